@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.18)
+
+# The version is written once, in pyproject.toml; a plain CMake build reads it from there.
+if(DEFINED SKBUILD_PROJECT_VERSION)
+  set(BEZGA_VERSION ${SKBUILD_PROJECT_VERSION})
+else()
+  file(READ "${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml" _pyproject)
+  string(REGEX MATCH "version = \"([0-9.]+)\"" _ "${_pyproject}")
+  set(BEZGA_VERSION ${CMAKE_MATCH_1})
+endif()
+project(bezga VERSION ${BEZGA_VERSION} LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BEZGA_BUILD_PYTHON "Build the pybind11 module bezga._core" ${SKBUILD})
+option(BEZGA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BEZGA_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(BEZGA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# How the batch kernels pick their instruction set:
+#   dispatch - compile SSE2, AVX2+FMA and AVX-512 variants, pick one at run time (default; portable wheels)
+#   native   - one variant for the build machine (-march=native)
+#   scalar   - no explicit SIMD variants
+set(BEZGA_SIMD "scalar" CACHE STRING "SIMD strategy: dispatch, native or scalar")
+set_property(CACHE BEZGA_SIMD PROPERTY STRINGS dispatch native scalar)
+
+if(SKBUILD)
+  set(BEZGA_BUILD_TESTS OFF)
+  set(BEZGA_BUILD_BENCH OFF)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fcl REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(xsimd REQUIRED)
+
+if(BEZGA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(cpp)
+
+if(BEZGA_BUILD_PYTHON)
+  add_subdirectory(cpp/bindings)
+endif()
+
+if(BEZGA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+
+if(BEZGA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,59 @@
+#pragma once
+// Closed-form inverse kinematics with all eight branches.
+//
+// Branch index b = 4*shoulder + 2*elbow + wrist, with shoulder 0 = front (wrist centre on the
+// +x1 side of joint 1), 1 = back; elbow 0 = up (elbow above the shoulder-wrist line), 1 = down;
+// wrist 0 = no flip (sin theta5 >= 0), 1 = flip (theta4 + pi, -theta5, theta6 + pi).
+// The paper's four arm configurations are C_k = branches {2k, 2k+1}, k = 0..3.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "bezga/robot.hpp"
+
+namespace bezga {
+
+constexpr int kBranches = 8;
+constexpr int kArmConfigurations = 4;
+extern const std::array<const char*, kBranches> kBranchNames;
+extern const std::array<const char*, kArmConfigurations> kArmConfigurationNames;
+
+// Singularity flags, per branch.
+enum Singularity : std::uint8_t {
+  kWristSingular = 1,     // theta5 = 0 or pi: only theta4 +- theta6 is defined; theta4 from the reference
+  kShoulderSingular = 2,  // wrist centre on the base axis: theta1 from the reference
+  kElbowSingular = 4,     // arm fully stretched or folded: elbow up and down coincide
+};
+
+struct IkSolution {
+  std::array<Vector6d, kBranches> q;          // wrapped to (-pi, pi], or nearest the reference; NaN where !reachable
+  std::array<bool, kBranches> reachable{};    // the branch exists (pose within reach)
+  std::array<bool, kBranches> valid{};        // reachable and every joint within limits
+  std::array<std::uint8_t, kBranches> singular{};
+};
+
+// Solve one pose. With a reference configuration, free angles at singularities come from it
+// and each joint is the 2*pi alternative within limits nearest to it; without one, the
+// free angles are 0 and the angles are wrapped to (-pi, pi].
+IkSolution solve_ik(const Robot& robot, const Pose& pose, const Vector6d* reference = nullptr);
+
+// Batch forms over contiguous arrays. poses: n x 16 (row-major 4x4 each); q: n x 8 x 6;
+// valid: n x 8 (0/1). reference: 6 values or nullptr. No allocation per pose.
+void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, double* q,
+                    std::uint8_t* valid, const double* reference = nullptr);
+
+// The hot path of the planner: one fixed tool rotation, n tool positions (n x 3); writes the
+// 8-branch validity (n x 8, 0/1) only. Runs the SIMD kernel picked for this CPU.
+void branch_validity(const Robot& robot, const Eigen::Matrix3d& rotation, const double* positions,
+                     std::size_t n, std::uint8_t* valid);
+
+// Fold eight-branch validity into the paper's four configurations: available when at least
+// one of its two wrist solutions is valid.
+inline std::array<bool, kArmConfigurations> arm_configurations(const std::array<bool, kBranches>& valid) {
+  return {valid[0] || valid[1], valid[2] || valid[3], valid[4] || valid[5], valid[6] || valid[7]};
+}
+
+// Name of the instruction set that branch_validity runs on this machine ("avx512", "avx2", "sse2", "scalar").
+const char* simd_variant();
+
+}  // namespace bezga
