@@ -1,0 +1,29 @@
+#include "common.hpp"
+
+#include <sstream>
+
+#include "bezga/ik.hpp"
+
+namespace bezga::py {
+
+void require_shape(const DoubleArray& array, const char* name, std::initializer_list<pyb::ssize_t> trailing, int ndim) {
+  bool ok = array.ndim() == ndim;
+  int axis = ndim - static_cast<int>(trailing.size());
+  for (auto it = trailing.begin(); ok && it != trailing.end(); ++it, ++axis) ok = array.shape(axis) == *it;
+  if (ok) return;
+  std::ostringstream got;
+  got << "(";
+  for (pyb::ssize_t i = 0; i < array.ndim(); ++i) got << (i ? ", " : "") << array.shape(i);
+  got << (array.ndim() == 1 ? ",)" : ")");
+  throw pyb::value_error(std::string(name) + " has shape " + got.str() + ", which does not fit");
+}
+
+}  // namespace bezga::py
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "bezga's C++ core: robot model, closed-form IK, Bezier paths and the genetic planner";
+  m.attr("__version__") = VERSION_INFO;
+  m.def("simd_variant", &bezga::simd_variant, "The instruction set the batch IK kernel runs on this machine.");
+  bezga::py::wrap_robot(m);
+  bezga::py::wrap_planner(m);
+}

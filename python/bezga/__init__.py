@@ -1,0 +1,21 @@
+"""bezga: point-to-point paths for 6-DOF arms, from a genetic algorithm over Bézier control points.
+
+    >>> import bezga
+    >>> robot = bezga.Robot.preset("paper-limited")
+    >>> q, valid = robot.ik(robot.fk([0.1, -0.5, 0.4, 0.2, 0.8, 0.0]))
+"""
+
+from . import _core
+from .robot import BRANCHES, CONFIGURATIONS, ELBOW_SINGULAR, SHOULDER_SINGULAR, WRIST_SINGULAR, IKSolutions, Robot, rotation_from_rpy
+from .result import PlanResult
+from .scenario import Box, GAConfig, Scenario
+from .survey import Survey, format_runs, runs, straight_line, survey
+
+__version__ = _core.__version__
+simd_variant = _core.simd_variant
+
+__all__ = [
+    "BRANCHES", "CONFIGURATIONS", "ELBOW_SINGULAR", "SHOULDER_SINGULAR", "WRIST_SINGULAR",
+    "Box", "GAConfig", "IKSolutions", "PlanResult", "Robot", "Scenario", "Survey", "format_runs", "rotation_from_rpy", "runs", "simd_variant",
+    "straight_line", "survey", "__version__",
+]

@@ -1,0 +1,61 @@
+"""Turning user input into the float64 arrays the core takes, with errors that name the argument."""
+
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+
+
+def as_float_array(value, name: str, trailing: tuple[int, ...], *, allow_batch: bool = True) -> tuple[np.ndarray, bool]:
+    """Return ``(array, batched)``: a C-contiguous float64 array of shape ``(N, *trailing)``.
+
+    ``value`` may have shape ``trailing`` (``batched`` is False, N = 1) or ``(N, *trailing)``.
+    Raises ValueError naming ``name`` for a wrong shape, a non-numeric dtype or a NaN/inf entry,
+    and TypeError for something that is not array-like at all.
+    """
+    if isinstance(value, (str, bytes)) or value is None:
+        raise TypeError(f"{name} must be an array of numbers, got {type(value).__name__}")
+    try:
+        array = np.asarray(value)
+    except Exception as exc:  # ragged lists and the like
+        raise ValueError(f"{name} must be an array of numbers: {exc}") from None
+    if array.dtype == object or not (np.issubdtype(array.dtype, np.number) or array.dtype == bool):
+        raise ValueError(f"{name} must hold real numbers, got dtype {array.dtype}")
+    if np.issubdtype(array.dtype, np.complexfloating):
+        raise ValueError(f"{name} must hold real numbers, got dtype {array.dtype}")
+    shape = tuple(array.shape)
+    if shape == trailing:
+        batched = False
+        array = array.reshape((1, *trailing))
+    elif allow_batch and len(shape) == len(trailing) + 1 and shape[1:] == trailing:
+        batched = True
+    else:
+        expected = f"{trailing} or (N, {', '.join(map(str, trailing))})" if allow_batch else f"{trailing}"
+        raise ValueError(f"{name} must have shape {expected}, got {shape}")
+    array = np.ascontiguousarray(array, dtype=np.float64)
+    if not np.all(np.isfinite(array)):
+        bad = np.argwhere(~np.isfinite(array))[0]
+        raise ValueError(f"{name} must be finite, got {array[tuple(bad)]} at index {tuple(int(i) for i in bad)}")
+    return array, batched
+
+
+def as_vector(value, name: str, length: int) -> tuple[float, ...]:
+    """A finite vector of exactly ``length`` real numbers, as a tuple of floats."""
+    array, _ = as_float_array(value, name, (length,), allow_batch=False)
+    return tuple(float(x) for x in array[0])
+
+
+def as_int(value, name: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an integer, got {value!r} ({type(value).__name__})")
+    return int(value)
+
+
+def as_float(value, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a number, got {value!r} ({type(value).__name__})")
+    value = float(value)
+    if not np.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value}")
+    return value

@@ -1,0 +1,59 @@
+"""What a planning run gives back: the path, its fitness history and its analysis."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+
+import numpy as np
+
+
+@dataclass(eq=False)
+class PlanResult:
+    """One planning run (or the analysis of one given path, e.g. the straight line, order 1).
+
+    Point indices are 0-based here; ``route`` rows are (configuration 0..3, first point, last point),
+    inclusive. ``available`` counts the paper's four configurations; ``available8`` the eight IK branches.
+    """
+
+    order: int
+    control_points: np.ndarray = field(repr=False)  # (order + 1, 3)
+    path: np.ndarray = field(repr=False)  # (n, 3)
+    fitness_history: np.ndarray = field(repr=False)  # (generations_run,) best fitness per generation
+    mean_fitness_history: np.ndarray = field(repr=False)  # (generations_run,)
+    best_fitness: float
+    best_generation: int  # first generation (1-based) that reached best_fitness; 0 for a given path
+    generations_run: int
+    interrupted: bool
+    available: np.ndarray = field(repr=False)  # (n, 4) bool
+    available8: np.ndarray = field(repr=False)  # (n, 8) bool
+    total_available: int  # sum of available (no lambda)
+    switches: int  # configuration switches on the fewest-switch route (gap runs included), without the +2
+    gaps: int  # points with no configuration
+    feasible: bool  # no gap: some configuration at every point
+    route: np.ndarray = field(repr=False)  # (k, 3) int: configuration, first, last
+    joint_angles: np.ndarray = field(repr=False)  # (n, 6) along the route, NaN in gaps
+    min_clearance: np.ndarray = field(repr=False)  # (boxes,) metres, 0 when the path enters a box
+    points_near_obstacles: int  # points within the safe distance of some box
+    wall_time: float  # seconds
+    threads: int
+    seed: int
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, PlanResult):
+            return NotImplemented
+        for f in fields(self):
+            a, b = getattr(self, f.name), getattr(other, f.name)
+            if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+                a, b = np.asarray(a), np.asarray(b)
+                if a.shape != b.shape or not np.array_equal(a, b, equal_nan=a.dtype.kind == "f"):
+                    return False
+            elif a != b:
+                return False
+        return True
+
+    def summary(self) -> str:
+        state = "interrupted after" if self.interrupted else "ran"
+        return (f"order {self.order}: fitness {self.best_fitness:g} (generation {self.best_generation}, {state} "
+                f"{self.generations_run}), {self.total_available} available configurations, "
+                f"{self.switches} switches, {self.gaps} points with none"
+                + (f", min clearance {', '.join(f'{c:.3f}' for c in self.min_clearance)} m" if len(self.min_clearance) else ""))
