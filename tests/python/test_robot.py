@@ -1,0 +1,184 @@
+import math
+import pickle
+
+import numpy as np
+import pytest
+from conftest import random_joints
+
+import bezga
+
+
+def wrapped_distance(a, b):
+    return np.abs(np.angle(np.exp(1j * (np.asarray(a) - np.asarray(b)))))
+
+
+def test_fk_shapes(limited):
+    q = random_joints(limited, 5)
+    assert limited.fk(q[0]).shape == (4, 4)
+    poses = limited.fk(q)
+    assert poses.shape == (5, 4, 4)
+    np.testing.assert_allclose(poses[3], limited.fk(q[3]))
+    np.testing.assert_allclose(poses[:, 3], np.tile([0, 0, 0, 1.0], (5, 1)))
+
+
+def test_fk_matches_a_numpy_dh_product(paper):
+    q = np.array([0.3, -0.4, 0.5, 0.6, -0.7, 0.8])
+    t = np.eye(4)
+    for theta, d, a, alpha in zip(q + np.array(paper.offset), paper.d, paper.a, paper.alpha):
+        ct, st, ca, sa = math.cos(theta), math.sin(theta), math.cos(alpha), math.sin(alpha)
+        t = t @ np.array([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d], [0, 0, 0, 1]])
+    np.testing.assert_allclose(paper.fk(q), t, atol=1e-14)
+
+
+def test_ik_round_trip_in_batch(limited):
+    q = random_joints(limited, 3000, seed=4)
+    poses = limited.fk(q)
+    sols, valid = limited.ik(poses)
+    assert sols.shape == (3000, 8, 6) and valid.shape == (3000, 8) and valid.dtype == bool
+    close = (wrapped_distance(sols, q[:, None, :]) < 1e-9).all(axis=2) & valid
+    assert close.any(axis=1).all(), "every generating q is among the valid branches"
+    back = limited.fk(sols[valid])
+    np.testing.assert_allclose(back, np.repeat(poses, valid.sum(axis=1), axis=0), atol=1e-9)
+    assert np.all((sols[valid] > -math.pi) & (sols[valid] <= math.pi)), "angles wrapped into (-pi, pi]"
+
+
+def test_single_pose_shapes_and_branch_names(paper):
+    q, valid = paper.ik(paper.fk([0.1, -0.5, 0.4, 0.2, 0.8, 0.0]))
+    assert q.shape == (8, 6) and valid.shape == (8,)
+    assert bezga.BRANCHES[0] == "front-up-noflip" and len(bezga.BRANCHES) == 8
+    assert bezga.CONFIGURATIONS == ("front-up", "front-down", "back-up", "back-down")
+    # The flip partner of every branch: theta4 + pi, -theta5, theta6 + pi.
+    for b in range(0, 8, 2):
+        if valid[b] and valid[b + 1]:
+            assert wrapped_distance(q[b + 1][3], q[b][3] + math.pi) < 1e-9
+            assert abs(q[b + 1][4] + q[b][4]) < 1e-9
+
+
+def test_arm_configurations_fold_wrist_solutions():
+    valid = np.zeros((3, 8), dtype=bool)
+    valid[0, 1] = True  # C1 through its flipped wrist only
+    valid[1, [4, 6]] = True
+    folded = bezga.Robot.arm_configurations(valid)
+    np.testing.assert_array_equal(folded, [[1, 0, 0, 0], [0, 0, 1, 1], [0, 0, 0, 0]])
+    with pytest.raises(ValueError, match="8 branches"):
+        bezga.Robot.arm_configurations(np.zeros(4))
+
+
+def test_reference_picks_free_angles_and_two_pi_alternatives():
+    base = bezga.Robot.preset("paper")
+    lower, upper = base.lower, base.upper
+    lower[5], upper[5] = -2 * math.pi, 2 * math.pi
+    robot = bezga.Robot.from_dh(base.alpha, base.a, base.d, lower, upper, name="wide-j6")
+    q = np.array([0.1, -0.7, 0.6, 0.4, 0.9, 5.5])
+    pose = robot.fk(q)
+    sols, valid = robot.ik(pose, reference=q)
+    assert np.any(valid & (np.abs(sols - q).max(axis=1) < 1e-9))
+    sols, valid = robot.ik(pose)
+    assert valid.any() and np.all(sols[valid][:, 5] <= math.pi)
+    np.testing.assert_allclose(robot.nearest_alternative(sols[0], q)[5] - sols[0][5], 2 * math.pi * round((q[5] - sols[0][5]) / (2 * math.pi)))
+
+
+def test_singular_pose_is_finite_and_flagged(paper):
+    q = np.array([0.4, -0.6, 0.7, 0.8, 0.0, -0.2])
+    details = paper.ik_details(paper.fk(q), reference=[0, 0, 0, 0.25, 0, 0])
+    front = details.q[:2]
+    assert np.isfinite(front).all()
+    assert (details.singular[:2] & bezga.WRIST_SINGULAR).all()
+    np.testing.assert_allclose(front[:, 3], 0.25)
+    np.testing.assert_allclose(paper.fk(front[0]), paper.fk(q), atol=1e-9)
+
+
+def test_unreachable_pose_has_nan_rows_and_no_valid_branch(paper):
+    pose = np.eye(4)
+    pose[:3, 3] = (3.0, 0.0, 0.5)
+    q, valid = paper.ik(pose)
+    assert not valid.any() and np.isnan(q).all()
+    assert paper.reach_excess((3.0, 0.0, 0.5)) > 2.0
+
+
+@pytest.mark.parametrize(
+    ("value", "match"),
+    [
+        (np.eye(3), r"T must have shape \(4, 4\) or \(N, 4, 4\), got \(3, 3\)"),
+        (np.full((4, 4), np.nan), "T must be finite"),
+        (np.diag([1.0, 1.0, 2.0, 1.0]), "T rotation part is not orthonormal"),
+        (np.diag([1.0, 1.0, -1.0, 1.0]), "reflection"),
+        (np.array([np.eye(4), np.diag([1, 1, 1, 2.0])]), r"T\[1\] must have last row"),
+        ("abc", "T must be an array of numbers"),
+    ],
+)
+def test_bad_poses_raise_value_error_naming_t(paper, value, match):
+    with pytest.raises((ValueError, TypeError), match=match):
+        paper.ik(value)
+
+
+def test_bad_joint_vectors(paper):
+    with pytest.raises(ValueError, match=r"q must have shape"):
+        paper.fk(np.zeros(5))
+    with pytest.raises(ValueError, match="q must be finite"):
+        paper.fk([0, 0, np.inf, 0, 0, 0])
+    assert paper.fk(np.zeros((0, 6))).shape == (0, 4, 4)
+    # Other dtypes and layouts are converted, not refused.
+    q = np.asfortranarray(random_joints(paper, 4).astype(np.float32))
+    np.testing.assert_allclose(paper.fk(q), paper.fk(q.astype(np.float64)))
+    np.testing.assert_allclose(paper.fk(np.zeros(6, dtype=int)), paper.fk(np.zeros(6)))
+
+
+def test_presets_and_unknown_preset():
+    assert set(bezga.Robot.preset_names()) == {"paper", "paper-limited"}
+    limited = bezga.Robot.preset("paper-limited")
+    np.testing.assert_allclose(np.degrees(limited.lower), [-170, -135, -170, -180, -125, -180])
+    np.testing.assert_allclose(np.degrees(limited.upper), [170, 35, 155, 180, 125, 180])
+    np.testing.assert_allclose(bezga.Robot.preset("paper").a, [0.1, 0.3, 0.11136, 0, 0, 0])
+    with pytest.raises(ValueError, match="unknown robot preset 'kr16'; known presets: paper, paper-limited"):
+        bezga.Robot.preset("kr16")
+
+
+def test_refuses_a_wrist_that_is_not_spherical(paper):
+    a = list(paper.a)
+    a[4] = 0.05
+    with pytest.raises(ValueError, match=r"robot\.a\[4\] \(joint 5\) must be 0 for a spherical wrist, got 0.05"):
+        bezga.Robot.from_dh(paper.alpha, a, paper.d, paper.lower, paper.upper)
+    alpha = list(paper.alpha)
+    alpha[1] = 0.4
+    with pytest.raises(ValueError, match=r"robot\.alpha\[1\]"):
+        bezga.Robot.from_dh(alpha, paper.a, paper.d, paper.lower, paper.upper)
+    with pytest.raises(ValueError, match=r"robot\.d must have shape \(6,\)"):
+        bezga.Robot.from_dh(paper.alpha, paper.a, paper.d[:5], paper.lower, paper.upper)
+
+
+def test_robot_from_toml_and_pickle(tmp_path, limited):
+    path = tmp_path / "arm.toml"
+    path.write_text(
+        'name = "kr-like"\nunit = "deg"\n[dh]\nalpha = [90, 0, 90, -90, 90, 0]\n'
+        "a = [0.1, 0.3, 0.11136, 0, 0, 0]\nd = [0.37, 0, 0, 0.3, 0, 0.105]\n"
+        "[limits]\nlower = [-170, -135, -170, -180, -125, -180]\nupper = [170, 35, 155, 180, 125, 180]\n"
+    )
+    robot = bezga.Robot.from_toml(path)
+    assert robot.name == "kr-like"
+    np.testing.assert_allclose(robot.lower, limited.lower)
+    q = random_joints(robot, 3)
+    np.testing.assert_allclose(robot.fk(q), limited.fk(q), atol=1e-14)
+    assert pickle.loads(pickle.dumps(robot)) == robot
+
+
+def test_shipped_robot_file_loads(limited):
+    from pathlib import Path
+
+    robot = bezga.Robot.from_toml(Path(__file__).parents[2] / "examples" / "robots" / "paper-limited.toml")
+    np.testing.assert_allclose(robot.lower, limited.lower, atol=1e-12)
+    np.testing.assert_allclose(robot.upper, limited.upper, atol=1e-12)
+
+
+def test_bad_robot_tables_report_every_problem(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text('unit = "grad"\ncolour = "red"\n[dh]\nalpha = [0, 0]\na = [0, 0, 0, 0, 0, 0]\n[limits]\nlower = [0, 0, 0, 0, 0, 0]\n')
+    with pytest.raises(ValueError) as info:
+        bezga.Robot.from_toml(path)
+    message = str(info.value)
+    for needle in ("colour: unknown key", "unit: must be 'rad' or 'deg'", "dh.alpha: must be six finite numbers",
+                   "dh.d: missing", "limits.upper: missing"):
+        assert needle in message
+    path.write_text("not = [toml")
+    with pytest.raises(ValueError, match="not valid TOML"):
+        bezga.Robot.from_toml(path)
