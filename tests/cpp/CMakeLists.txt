@@ -7,3 +7,10 @@ target_include_directories(bezga_tests PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(bezga_tests PRIVATE bezga::core GTest::gtest_main ${orocos_kdl_LIBRARIES} fcl OpenMP::OpenMP_CXX)
 include(GoogleTest)
 gtest_discover_tests(bezga_tests DISCOVERY_TIMEOUT 60)
+
+# The installed CMake package works for a C++ user: install, configure examples/cpp against
+# it, build and run the example.
+add_test(NAME installed_package_example
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/examples/cpp
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/installed_example -DGENERATOR=${CMAKE_GENERATOR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_example.cmake)
