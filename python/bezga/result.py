@@ -31,9 +31,13 @@ class PlanResult:
     gaps: int  # points with no configuration
     feasible: bool  # no gap: some configuration at every point
     route: np.ndarray = field(repr=False)  # (k, 3) int: configuration, first, last
+    route_configuration: np.ndarray = field(repr=False)  # (n,) int: the route's configuration per point, -1 in a gap
     joint_angles: np.ndarray = field(repr=False)  # (n, 6) along the route, NaN in gaps
     min_clearance: np.ndarray = field(repr=False)  # (boxes,) metres, 0 when the path enters a box
-    points_near_obstacles: int  # points within the safe distance of some box
+    near_obstacle: np.ndarray = field(repr=False)  # (n,) bool: point within the safe distance of some box
+    points_near_obstacles: int  # near_obstacle.sum()
+    objective: str  # "paper"
+    evaluations: int  # objective evaluations computed (the rest came from the GA's cache)
     wall_time: float  # seconds
     threads: int
     seed: int
