@@ -1,0 +1,439 @@
+"""MCAP logs of planning runs: one file per run, JSON messages under schemas pinned in ``bezga/schemas``.
+
+Channels, in the order they are written:
+
+- ``/config`` (``bezga.Config``): robot table, scenario, GA settings, bezga version, the caller's ``extra``.
+- ``/scene`` (``foxglove.SceneUpdate``, the official schema copied verbatim from foxglove-sdk): the path
+  as a line (cyan, red where no configuration exists), control points as spheres, the control polygon,
+  each box as a cube and its safe-distance inflation as a translucent cube. Foxglove's 3D panel shows it.
+- ``/generation`` (``bezga.Generation``): one message per generation, best and mean fitness.
+- ``/result`` (``bezga.Result``): every field of :class:`bezga.PlanResult`, arrays with dtype and shape.
+
+The metadata record ``bezga`` holds ``status`` ("complete" or "interrupted") and the log format.
+JSON has no NaN: a NaN float is written as null and the infinities as "Infinity" / "-Infinity".
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import numbers
+import os
+import secrets
+import time
+from dataclasses import asdict, dataclass, field, fields
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+from mcap.reader import make_reader
+from mcap.writer import Writer
+
+from . import _core
+from .result import PlanResult
+from .robot import BRANCHES, CONFIGURATIONS, Robot
+from .scenario import Box, GAConfig, Scenario
+
+FORMAT = "1"
+FRAME = "base"
+CHANNELS: dict[str, str] = {  # topic -> schema name, in the order written
+    "/config": "bezga.Config",
+    "/scene": "foxglove.SceneUpdate",
+    "/generation": "bezga.Generation",
+    "/result": "bezga.Result",
+}
+_TICK_NS = 1_000_000  # log_time is a counter from the time of writing, 1 ms per message: order, not timing
+
+
+@dataclass(frozen=True)
+class LogBundle:
+    """Everything a log holds: the result and what produced it."""
+
+    result: PlanResult = field(repr=False)
+    robot: Robot
+    scenario: Scenario
+    ga: GAConfig
+    extra: dict
+    status: str  # "complete" or "interrupted"
+    version: str  # bezga version that wrote the log
+
+
+def schema_text(name: str) -> bytes:
+    """The pinned JSON schema ``name`` (e.g. ``"foxglove.SceneUpdate"``), as shipped in the package."""
+    return (resources.files(__package__) / "schemas" / f"{name}.json").read_bytes()
+
+
+# -- writing ------------------------------------------------------------------------------------
+
+
+def write_log(path, result: PlanResult, *, robot: Robot, scenario: Scenario, ga: GAConfig,
+              extra: dict | None = None) -> Path:
+    """Write one planning run to the MCAP file ``path`` and return the path.
+
+    The file appears whole or not at all: it is written under a temporary name in the same folder,
+    fsynced and renamed over ``path``. An interrupted result is logged completely, marked interrupted.
+    """
+    path = Path(path)
+    for name, value, kind in (("result", result, PlanResult), ("robot", robot, Robot),
+                              ("scenario", scenario, Scenario), ("ga", ga, GAConfig)):
+        if not isinstance(value, kind):
+            raise TypeError(f"{name} must be a bezga.{kind.__name__}, got {type(value).__name__}")
+    # Encode everything before touching the disk, so that bad input leaves no file behind at all.
+    payloads = _payloads(result, robot, scenario, ga, extra, start_ns=time.time_ns())
+    status = _status(result)
+    tmp = path.with_name(f"{path.name}.{secrets.token_hex(4)}.tmp")
+    try:
+        with open(tmp, "xb") as stream:
+            _write_mcap(stream, payloads, {"status": status, "format": FORMAT, "bezga_version": _core.__version__,
+                                           "robot": robot.name, "order": str(result.order)})
+            stream.flush()
+            os.fsync(stream.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    _fsync_folder(path.parent)
+    return path
+
+
+def _payloads(result, robot, scenario, ga, extra, start_ns: int) -> list[tuple[str, int, bytes]]:
+    """(topic, log_time, JSON bytes) in the order they go into the file."""
+    stamp = lambda sequence: start_ns + sequence * _TICK_NS  # noqa: E731
+    config = {"bezga_version": _core.__version__, "robot": robot.to_dict(), "scenario": asdict(scenario),
+              "ga": asdict(ga), "configurations": list(CONFIGURATIONS), "branches": list(BRANCHES),
+              "extra": _plain(extra if extra is not None else {}, "extra")}
+    if not isinstance(config["extra"], dict):
+        raise TypeError(f"extra must be a dict, got {type(extra).__name__}")
+    payloads = [("/config", _dumps(config)), ("/scene", _dumps(_scene_update(result, scenario, stamp(1))))]
+    payloads += [("/generation", _dumps({"generation": g + 1, "best": _real(best), "mean": _real(mean)}))
+                 for g, (best, mean) in enumerate(zip(result.fitness_history, result.mean_fitness_history))]
+    message = {"status": _status(result)}
+    message.update({f.name: _encode_field(getattr(result, f.name), f.name) for f in fields(PlanResult)})
+    payloads.append(("/result", _dumps(message)))
+    return [(topic, stamp(sequence), data) for sequence, (topic, data) in enumerate(payloads)]
+
+
+def _status(result: PlanResult) -> str:
+    return "interrupted" if result.interrupted else "complete"
+
+
+def _write_mcap(stream, payloads: list[tuple[str, int, bytes]], metadata: dict[str, str]) -> None:
+    writer = Writer(stream)
+    writer.start(profile="", library=f"bezga {_core.__version__}")
+    channel = {}
+    for topic, schema_name in CHANNELS.items():
+        schema_id = writer.register_schema(name=schema_name, encoding="jsonschema", data=schema_text(schema_name))
+        channel[topic] = writer.register_channel(topic=topic, message_encoding="json", schema_id=schema_id)
+    for sequence, (topic, stamp, data) in enumerate(payloads):
+        writer.add_message(channel_id=channel[topic], log_time=stamp, publish_time=stamp, sequence=sequence, data=data)
+    writer.add_metadata("bezga", metadata)
+    writer.finish()
+
+
+def _fsync_folder(folder: Path) -> None:
+    """Make the rename itself durable; not every platform can open a folder, and that is fine."""
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def _dumps(obj) -> bytes:
+    # allow_nan=False: a NaN that slipped past the encoders is a bug here, not invalid JSON in a log.
+    return json.dumps(obj, allow_nan=False, separators=(",", ":")).encode()
+
+
+# -- values <-> JSON ------------------------------------------------------------------------------
+
+_ARRAY_DTYPES = {"b": "bool", "i": "int64", "u": "int64", "f": "float64"}
+
+
+def _real(x):
+    """A float as JSON: itself (repr round-trips exactly), null for NaN, a string for an infinity."""
+    x = float(x)
+    if math.isnan(x):
+        return None
+    if math.isinf(x):
+        return "Infinity" if x > 0 else "-Infinity"
+    return x
+
+
+def _unreal(value) -> float:
+    if value is None:
+        return math.nan
+    if value in ("Infinity", "-Infinity"):
+        return float(value)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"expected a number, null or an infinity, got {value!r}")
+    return float(value)
+
+
+def _encode_field(value, name: str):
+    """One PlanResult field: arrays keep dtype and shape, scalars keep their kind (bool, int, float)."""
+    if isinstance(value, np.ndarray):
+        return _encode_array(value, name)
+    if isinstance(value, str):
+        return value
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, numbers.Integral):
+        return int(value)
+    if isinstance(value, numbers.Real):
+        return _real(value)
+    raise TypeError(f"result.{name} cannot be logged: expected an array, string, bool or number, got {type(value).__name__}")
+
+
+def _encode_array(array: np.ndarray, name: str) -> dict:
+    dtype = _ARRAY_DTYPES.get(array.dtype.kind)
+    if dtype is None:
+        raise TypeError(f"result.{name} must be a bool, integer or float array, got dtype {array.dtype}")
+    if dtype == "float64":
+        floats = array.astype(np.float64)
+        values = floats.astype(object)  # Python floats, so that NaN and inf can be swapped for JSON stand-ins
+        values[np.isnan(floats)] = None
+        values[floats == np.inf] = "Infinity"
+        values[floats == -np.inf] = "-Infinity"
+    elif dtype == "int64":
+        if array.dtype.kind == "u" and array.size and array.max() > np.iinfo(np.int64).max:
+            raise ValueError(f"result.{name} holds integers beyond int64")
+        values = array.astype(np.int64)
+    else:
+        values = array.astype(bool)
+    return {"dtype": dtype, "shape": list(array.shape), "values": values.tolist()}
+
+
+def _decode_field(value, name: str, annotation: str):
+    if isinstance(value, dict):
+        return _decode_array(value, name)
+    if annotation == "str":  # a string field is never an infinity stand-in
+        if not isinstance(value, str):
+            raise ValueError(f"{name}: expected a string, got {value!r}")
+        return value
+    if isinstance(value, (bool, int)):
+        return value
+    return _unreal(value)
+
+
+def _decode_array(obj: dict, name: str) -> np.ndarray:
+    dtype, shape = obj["dtype"], tuple(int(n) for n in obj["shape"])
+    flat = list(_flatten(obj["values"]))
+    if dtype == "float64":
+        array = np.array([_unreal(v) for v in flat], dtype=np.float64)
+    elif dtype == "int64":
+        if not all(isinstance(v, int) and not isinstance(v, bool) for v in flat):
+            raise ValueError(f"{name}: int64 array holds non-integers")
+        array = np.array(flat, dtype=np.int64)
+    elif dtype == "bool":
+        if not all(isinstance(v, bool) for v in flat):
+            raise ValueError(f"{name}: bool array holds non-booleans")
+        array = np.array(flat, dtype=bool)
+    else:
+        raise ValueError(f"{name}: unknown dtype {dtype!r}")
+    if array.size != math.prod(shape):
+        raise ValueError(f"{name}: {array.size} values do not fill shape {shape}")
+    return array.reshape(shape)
+
+
+def _flatten(values):
+    if isinstance(values, list):
+        for v in values:
+            yield from _flatten(v)
+    else:
+        yield values
+
+
+def _plain(value, where: str):
+    """``extra`` as plain JSON values: numpy scalars and arrays unwrapped, NaN as null."""
+    if isinstance(value, dict):
+        out = {}
+        for key, item in value.items():
+            if not isinstance(key, str):
+                raise TypeError(f"{where}: keys must be strings, got {key!r}")
+            out[key] = _plain(item, f"{where}.{key}")
+        return out
+    if isinstance(value, (list, tuple)):
+        return [_plain(item, f"{where}[{i}]") for i, item in enumerate(value)]
+    if isinstance(value, np.ndarray):
+        return _plain(value.tolist(), where)
+    if value is None or isinstance(value, str):
+        return value
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, numbers.Integral):
+        return int(value)
+    if isinstance(value, numbers.Real):
+        x = float(value)
+        return x if math.isfinite(x) else None
+    raise TypeError(f"{where} cannot be written as JSON: {type(value).__name__}")
+
+
+# -- the Foxglove scene ---------------------------------------------------------------------------
+
+_CYAN, _RED = (0.0, 0.8, 0.9, 1.0), (0.95, 0.1, 0.1, 1.0)
+_GREY, _ORANGE = (0.6, 0.6, 0.6, 1.0), (1.0, 0.55, 0.0, 1.0)
+
+
+def _scene_update(result: PlanResult, scenario: Scenario, stamp_ns: int) -> dict:
+    stamp = dict(zip(("sec", "nsec"), divmod(stamp_ns, 10**9)))
+    path = np.asarray(result.path, dtype=np.float64)
+    finite = np.isfinite(path).all(axis=1)
+    covered = np.asarray(result.available, dtype=bool).any(axis=1)
+    if len(covered) != len(path):
+        raise ValueError(f"result.available has {len(covered)} rows but result.path has {len(path)} points")
+    entities = [_entity("path", stamp, lines=[_line(path[finite], [_CYAN if ok else _RED for ok in covered[finite]], 3.0)],
+                        metadata={"total_available": result.total_available, "gaps": result.gaps,
+                                  "switches": result.switches, "feasible": result.feasible})]
+    control = np.asarray(result.control_points, dtype=np.float64)
+    control = control[np.isfinite(control).all(axis=1)]
+    labels = ["A"] + [f"P{j}" for j in range(1, len(control) - 1)] + ["B"] if len(control) >= 2 else []
+    entities.append(_entity(
+        "control_points", stamp,
+        spheres=[{"pose": _pose(p), "size": _xyz((0.02, 0.02, 0.02)), "color": _rgba(_ORANGE)} for p in control],
+        lines=[_line(control, [], 1.5, color=_GREY)],
+        texts=[{"pose": _pose(p + (0.0, 0.0, 0.03)), "billboard": True, "font_size": 14.0, "scale_invariant": True,
+                "color": _rgba((1.0, 1.0, 1.0, 1.0)), "text": label} for p, label in zip(control, labels)]))
+    delta = scenario.safe_distance
+    for i, box in enumerate(scenario.obstacles, start=1):
+        lo, hi = np.array(box.min), np.array(box.max)
+        entities.append(_entity(f"obstacle_{i}", stamp, cubes=[_cube(lo, hi, (0.85, 0.2, 0.2, 0.8))]))
+        entities.append(_entity(f"obstacle_{i}_safe_distance", stamp, cubes=[_cube(lo - delta, hi + delta, (1.0, 0.6, 0.2, 0.2))],
+                                metadata={"safe_distance_m": delta}))
+    return {"deletions": [], "entities": entities}
+
+
+def _entity(entity_id: str, stamp: dict, metadata: dict | None = None, **primitives) -> dict:
+    entity = {"timestamp": stamp, "frame_id": FRAME, "id": entity_id, "lifetime": {"sec": 0, "nsec": 0},
+              "frame_locked": False, "metadata": [{"key": k, "value": str(v)} for k, v in (metadata or {}).items()]}
+    for kind in ("arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models"):
+        entity[kind] = primitives.pop(kind, [])
+    assert not primitives, primitives
+    return entity
+
+
+def _line(points: np.ndarray, colors, thickness: float, color=_CYAN) -> dict:
+    return {"type": 0, "pose": _pose((0.0, 0.0, 0.0)), "thickness": thickness, "scale_invariant": True,  # LINE_STRIP, pixels
+            "points": [_xyz(p) for p in points], "color": _rgba(color), "colors": [_rgba(c) for c in colors], "indices": []}
+
+
+def _cube(lo, hi, color) -> dict:
+    return {"pose": _pose((lo + hi) / 2.0), "size": _xyz(hi - lo), "color": _rgba(color)}
+
+
+def _pose(position) -> dict:
+    return {"position": _xyz(position), "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}}
+
+
+def _xyz(p) -> dict:
+    return {"x": float(p[0]), "y": float(p[1]), "z": float(p[2])}
+
+
+def _rgba(c) -> dict:
+    return dict(zip("rgba", map(float, c)))
+
+
+# -- reading --------------------------------------------------------------------------------------
+
+
+@dataclass
+class _Records:
+    messages: dict[str, list]  # topic -> decoded JSON messages, in log-time order
+    schemas: dict[str, str]  # topic -> schema name
+    metadata: dict[str, dict[str, str]]
+
+
+def read_log(path) -> PlanResult:
+    """The PlanResult written to ``path``, equal to the original (bit-exact floats, same dtypes and shapes)."""
+    return read_log_bundle(path).result
+
+
+def read_log_bundle(path) -> LogBundle:
+    """The result together with the robot, scenario, GA settings, extra and status it was logged with."""
+    path = Path(path)
+    return _bundle(path, _read_records(path))
+
+
+def _bundle(path: Path, records: _Records) -> LogBundle:
+    for topic in ("/config", "/result"):
+        if not records.messages.get(topic):
+            raise ValueError(f"{path}: not a bezga log (no {topic} message)")
+    config, message = records.messages["/config"][0], records.messages["/result"][-1]
+    try:
+        values = {f.name: _decode_field(message[f.name], f.name, f.type) for f in fields(PlanResult)}
+        result = PlanResult(**values)
+        scenario_table = dict(config["scenario"])
+        scenario_table["obstacles"] = tuple(Box(**box) for box in scenario_table["obstacles"])
+        scenario = Scenario(**scenario_table)
+        ga = GAConfig(**config["ga"])
+        robot = Robot.from_dict(config["robot"])
+    except (AttributeError, KeyError, TypeError, ValueError) as exc:
+        raise ValueError(f"{path}: malformed bezga log: {type(exc).__name__}: {exc}") from None
+    status = records.metadata.get("bezga", {}).get("status") or message.get("status", "complete")
+    return LogBundle(result=result, robot=robot, scenario=scenario, ga=ga, extra=config.get("extra", {}),
+                     status=status, version=config.get("bezga_version", "unknown"))
+
+
+def _read_records(path: Path) -> _Records:
+    with path.open("rb") as stream:  # FileNotFoundError passes through as is
+        try:
+            reader = make_reader(stream, validate_crcs=True)
+            messages: dict[str, list] = {}
+            schemas: dict[str, str] = {}
+            for schema, channel, message in reader.iter_messages():
+                messages.setdefault(channel.topic, []).append(message.data)
+                schemas[channel.topic] = schema.name if schema is not None else ""
+            metadata = {record.name: dict(record.metadata) for record in reader.iter_metadata()}
+        except Exception as exc:  # the mcap library raises many kinds for a damaged file; the caller needs one
+            raise ValueError(f"{path}: not a readable MCAP file ({type(exc).__name__}: {exc})") from None
+    decoded = {}
+    for topic, datas in messages.items():
+        try:
+            decoded[topic] = [json.loads(data) for data in datas]
+        except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+            raise ValueError(f"{path}: {topic} holds a message that is not JSON ({exc})") from None
+    return _Records(decoded, schemas, metadata)
+
+
+# -- summary --------------------------------------------------------------------------------------
+
+
+def summarise_log(path) -> str:
+    """The readable account of a log that ``bezga show LOG.mcap`` prints."""
+    path = Path(path)
+    records = _read_records(path)
+    bundle = _bundle(path, records)
+    r, s, ga = bundle.result, bundle.scenario, bundle.ga
+    vec = lambda v: "(" + ", ".join(f"{x:g}" for x in v) + ")"  # noqa: E731
+    inner = [f"P{j} {vec(p)}" for j, p in enumerate(r.control_points[1:-1], start=1)]
+    n = len(r.path)
+    lines = [
+        f"log          {path} ({bundle.status}; bezga {bundle.version}, log format "
+        f"{records.metadata.get('bezga', {}).get('format', '?')})",
+        f"robot        {bundle.robot.name}",
+        f"start, goal  {vec(s.start)} -> {vec(s.goal)} m, rpy {vec(s.rpy)} rad, {s.points} points",
+        f"order        {r.order}" + (f"; control points {', '.join(inner)}" if inner else ""),
+        f"fitness      {r.best_fitness:g} (best generation {r.best_generation}, "
+        f"{'interrupted after' if r.interrupted else 'ran'} {r.generations_run} of {ga.generations} generations)",
+        f"available    {r.total_available} of {4 * n} configurations; {r.switches} switches; {r.gaps} gap points"
+        f" ({'feasible' if r.feasible else 'not feasible'})",
+    ]
+    if s.obstacles:
+        clearance = ", ".join(f"box {i} {c:.4f} m" + (" (enters)" if c <= 0 else "")
+                              for i, c in enumerate(r.min_clearance, start=1))
+        lines.append(f"obstacles    {len(s.obstacles)}, safe distance {s.safe_distance:g} m; clearance {clearance}; "
+                     f"{r.points_near_obstacles} points within the safe distance")
+    else:
+        lines.append("obstacles    none")
+    lines.append(f"GA           population {ga.population}, seed {r.seed}, objective {r.objective}, "
+                 f"{r.evaluations} evaluations, {r.threads} threads, wall time {r.wall_time:.3f} s")
+    lines.append(f"status       {bundle.status}")
+    lines.append("channels")
+    for topic in sorted(records.messages, key=lambda t: list(CHANNELS).index(t) if t in CHANNELS else len(CHANNELS)):
+        count = len(records.messages[topic])
+        lines.append(f"  {topic:<12} {records.schemas.get(topic, ''):<22} {count} message{'s' if count != 1 else ''}")
+    return "\n".join(lines)
