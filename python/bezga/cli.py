@@ -1,0 +1,239 @@
+"""The ``bezga`` command line (also ``python -m bezga``).
+
+    bezga paper --out DIR [--quick] [--quiet] [--seed N] [--threads N]
+    bezga plan FILE.toml [--out DIR] [--quiet]
+    bezga survey [--robot PRESET|FILE.toml] [--start X Y Z] [--goal X Y Z] [--points N] [--rpy R P Y] [--out DIR]
+    bezga show LOG.mcap
+    bezga plot LOG.mcap --out DIR
+
+Exit status: 0 on success, 2 on bad input (one ``bezga: error:`` line per problem on stderr, no
+traceback), 130 on Ctrl-C (after the interrupted run's log is written). This module only parses
+arguments and checks input; the work is in bezga.paper.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from contextlib import contextmanager
+from pathlib import Path
+
+__all__ = ["main"]
+
+PROG = "bezga"
+
+
+class _UserError(Exception):
+    """Bad input: the lines to print after ``bezga: error:``."""
+
+    def __init__(self, lines):
+        self.lines = [line for line in lines if line.strip()] or ["invalid input"]
+        super().__init__("\n".join(self.lines))
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # argparse's usage errors, prefixed as every other error
+        self.print_usage(sys.stderr)
+        self.exit(2, f"{PROG}: error: {message}\n")
+
+
+@contextmanager
+def _user_input():
+    """Turn the exceptions that bad input raises into a _UserError; anything else is a bug and propagates."""
+    from .config import ConfigError
+
+    try:
+        yield
+    except ConfigError as exc:
+        raise _UserError(str(exc).splitlines()) from None
+    except FileNotFoundError as exc:
+        raise _UserError([f"no such file: {exc.filename}" if exc.filename else str(exc)]) from None
+    except (ValueError, TypeError) as exc:
+        raise _UserError(str(exc).splitlines()) from None
+    except OSError as exc:  # an output folder that is a file, no permission, ...
+        raise _UserError([f"{exc.filename}: {exc.strerror}" if exc.filename else str(exc)]) from None
+
+
+@contextmanager
+def _options(*names: str):
+    """Name the option in a dataclass's message: 'points must be at least 2' -> '--points: must be at least 2'."""
+    try:
+        yield
+    except (ValueError, TypeError) as exc:
+        message = str(exc)
+        name = next((n for n in names if message.startswith(n + " ")), None)
+        raise ValueError(f"--{name}: {message[len(name) + 1:]}" if name else message) from None
+
+
+def _folder(path: str) -> Path:
+    out = Path(path)
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+# -- commands -------------------------------------------------------------------------------------
+
+
+def _cmd_paper(args) -> int:
+    from . import paper
+
+    with _user_input():
+        with _options("seed", "threads"):
+            paper.paper_settings(quick=args.quick, seed=args.seed, threads=args.threads)  # GAConfig's checks
+        out = _folder(args.out)
+    run = paper.run_paper(out, quick=args.quick, seed=args.seed, threads=args.threads, quiet=args.quiet)
+    if not args.quiet:
+        figures = sum(len(p.figures) for p in run.presets)
+        logs = sum(len(p.logs) for p in run.presets)
+        print(f"wrote {run.summary}, {figures} figures and {logs} logs under {out} in {run.wall_time:.1f} s")
+    return 0
+
+
+def _cmd_plan(args) -> int:
+    from . import paper
+    from .config import load_config
+
+    with _user_input():
+        config = load_config(args.file)
+        out = _folder(args.out) if args.out is not None else _folder(str(config.output))
+    run = paper.run_plan(config, out, quiet=args.quiet)
+    if not args.quiet:
+        for order, result in run.results.items():
+            print(result.summary())
+        print(f"wrote {run.summary}, {len(run.figures)} figures and {len(run.logs)} logs under {out} "
+              f"in {run.wall_time:.1f} s")
+    return 0
+
+
+def _cmd_survey(args) -> int:
+    from . import paper
+    from .robot import Robot
+    from .scenario import Scenario
+
+    with _user_input():
+        value = args.robot
+        if value.endswith(".toml") or Path(value).is_file():
+            robot = Robot.from_toml(value)
+        else:
+            robot = Robot.preset(value)
+        with _options("start", "goal", "rpy", "points"):
+            s = Scenario(start=args.start, goal=args.goal, rpy=args.rpy, points=args.points)  # Scenario's checks
+        out = _folder(args.out) if args.out else None
+    line, figures = paper.run_survey(robot, s.start, s.goal, points=s.points, rpy=s.rpy, out=out)
+    vec = lambda v: "(" + ", ".join(f"{x:g}" for x in v) + ")"  # noqa: E731
+    print(f"robot {robot.name}: straight line A{vec(s.start)} -> B{vec(s.goal)}, rpy {vec(s.rpy)}")
+    print(line.report())
+    for path in figures:
+        print(f"wrote {path}")
+    return 0
+
+
+def _cmd_show(args) -> int:
+    from .log import summarise_log
+
+    with _user_input():
+        _existing_file(args.log)
+        text = summarise_log(args.log)
+    print(text)
+    return 0
+
+
+def _cmd_plot(args) -> int:
+    from .log import read_log_bundle
+    from .plots import plot_log
+
+    with _user_input():
+        _existing_file(args.log)
+        read_log_bundle(args.log)  # a damaged or foreign file is bad input, not a bug
+        out = _folder(args.out)
+    for path in plot_log(args.log, out):
+        print(f"wrote {path}")
+    return 0
+
+
+def _existing_file(path: str) -> None:
+    p = Path(path)
+    if not p.exists():
+        raise FileNotFoundError(2, "No such file or directory", path)
+    if not p.is_file():
+        raise ValueError(f"{path}: not a file")
+
+
+# -- parser ---------------------------------------------------------------------------------------
+
+
+def _parser() -> argparse.ArgumentParser:
+    from . import __version__
+    from .config import SEED_GOAL, SEED_START
+
+    parser = _Parser(prog=PROG, description="Point-to-point paths for 6-DOF arms: a genetic algorithm over "
+                                            "Bézier control points (Nguyen & Nguyen's method).")
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("paper", help="reproduce the seed's sections 4.1-4.4 under both presets",
+                       description="Reproduce the seed paper's sections 4.1-4.4 under the presets `paper` "
+                                   "(faithful) and `paper-limited`: the straight-line survey, orders 2-4 without "
+                                   "and with Table 5's boxes, and the smoothness analysis. Writes figures, one "
+                                   "MCAP log per run and summary.md (bezga's numbers beside the seed's).")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
+    p.add_argument("--quick", action="store_true", help="a short version (small GA, few points): a smoke test")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no messages")
+    p.add_argument("--seed", type=int, default=0, metavar="N", help="GA random seed (default 0)")
+    p.add_argument("--threads", type=int, default=0, metavar="N", help="GA threads (default 0: OpenMP's default)")
+    p.set_defaults(func=_cmd_paper)
+
+    p = sub.add_parser("plan", help="plan the orders of a run file",
+                       description="Plan every order listed in a TOML run file (see examples/*.toml) and write "
+                                   "one MCAP log per run, figures and summary.md into the output folder.")
+    p.add_argument("file", metavar="FILE.toml", help="the run file")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: the file's `output`)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no messages")
+    p.set_defaults(func=_cmd_plan)
+
+    p = sub.add_parser("survey", help="configurations available along a straight line (section 4.1)",
+                       description="Survey the arm configurations along a straight line at a fixed orientation "
+                                   "(the seed's line by default): print the intervals and totals and write "
+                                   "figures like the seed's Figures 3 and 4.")
+    p.add_argument("--robot", default="paper", metavar="PRESET|FILE.toml",
+                   help="a preset (paper, paper-limited) or a robot file; default paper")
+    p.add_argument("--start", type=float, nargs=3, default=list(SEED_START), metavar=("X", "Y", "Z"),
+                   help="start point, metres (default the seed's A -0.1 0.2 0.7)")
+    p.add_argument("--goal", type=float, nargs=3, default=list(SEED_GOAL), metavar=("X", "Y", "Z"),
+                   help="goal point, metres (default the seed's B 0.3 -0.1 0.4)")
+    p.add_argument("--points", type=int, default=1000, metavar="N", help="points on the line (default 1000)")
+    p.add_argument("--rpy", type=float, nargs=3, default=[0.0, 0.0, 0.0], metavar=("R", "P", "Y"),
+                   help="tool orientation roll pitch yaw, radians (default 0 0 0: R = I)")
+    p.add_argument("--out", default="results/survey", metavar="DIR",
+                   help="folder for the figures (default results/survey; '' for none)")
+    p.set_defaults(func=_cmd_survey)
+
+    p = sub.add_parser("show", help="print a log's summary", description="Print the summary of an MCAP log.")
+    p.add_argument("log", metavar="LOG.mcap")
+    p.set_defaults(func=_cmd_show)
+
+    p = sub.add_parser("plot", help="draw a log's figures", description="Draw the figures of an MCAP log.")
+    p.add_argument("log", metavar="LOG.mcap")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
+    p.set_defaults(func=_cmd_plot)
+    return parser
+
+
+def main(argv=None) -> int:
+    """Run the command line with ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version, usage errors
+        return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 2)
+    try:
+        return args.func(args)
+    except _UserError as exc:
+        for line in exc.lines:
+            print(f"{PROG}: error: {line}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt as exc:
+        log_path = getattr(exc, "log_path", None)
+        message = f"; the interrupted run's log is {log_path}" if log_path else ""
+        print(f"\n{PROG}: interrupted{message}", file=sys.stderr)
+        return 130

@@ -1,0 +1,281 @@
+"""Run files: one TOML file describes a planning run (robot, scenario, GA settings, orders, output).
+
+    orders = [2, 3, 4]             # Bézier orders to plan, each in [2, 10]
+    output = "results/run"         # folder for logs, figures and summary.md (relative to the working directory)
+
+    [robot]                        # either a preset ...
+    preset = "paper-limited"       # "paper" (the seed's Table 2, the default) or "paper-limited"
+    # ... or a file in the format of examples/robots/paper-limited.toml (relative to this file):
+    # file = "robots/paper-limited.toml"
+    # ... or the full table: name, unit ("rad" | "deg"), [robot.dh] alpha/a/d/offset, [robot.limits] lower/upper
+
+    [scenario]                     # defaults: the seed's section 4.1
+    start = [-0.1, 0.2, 0.7]
+    goal = [0.3, -0.1, 0.4]
+    rpy = [0.0, 0.0, 0.0]          # (roll, pitch, yaw), radians: R = Rz(yaw) Ry(pitch) Rx(roll)
+    points = 1000
+    arc_length = false
+    safe_distance = 0.05
+    reduction = -1.0
+    [[scenario.obstacles]]
+    min = [0.2, 0.3, 0.3]
+    max = [0.4, 0.5, 0.6]
+
+    [ga]                           # every bezga.GAConfig field; defaults: the seed's Table 3
+    population = 100
+    generations = 200
+    ...
+
+Every problem in a file is reported at once, one line each, with its key path::
+
+    run.toml: ga.population: must be at least 2, got 1
+    run.toml: scenario.colour: unknown key (known: arc_length, goal, ...)
+
+The rules themselves are the dataclasses' own (bezga.Scenario, GAConfig, Box, Robot): this module
+only walks the file, feeds each value to them and prefixes their messages with the key path.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from .robot import Robot, robot_table_errors
+from .scenario import Box, GAConfig, Scenario
+
+__all__ = ["ConfigError", "RunConfig", "SEED_GOAL", "SEED_START", "load_config", "parse_config"]
+
+SEED_START = (-0.1, 0.2, 0.7)
+"""The seed's point A (section 4.1), metres."""
+SEED_GOAL = (0.3, -0.1, 0.4)
+"""The seed's point B (section 4.1), metres."""
+
+DEFAULT_ORDERS = (2, 3, 4)
+DEFAULT_OUTPUT = "results/run"
+DEFAULT_PRESET = "paper"
+MIN_ORDER, MAX_ORDER = 2, 10  # order 1 (the straight line) has no control point to choose; the core stops at 10
+
+_TOP_KEYS = ("robot", "scenario", "ga", "orders", "output")
+_SCENARIO_KEYS = tuple(f.name for f in dataclasses.fields(Scenario))
+_GA_KEYS = tuple(f.name for f in dataclasses.fields(GAConfig))
+_BOX_KEYS = ("min", "max")
+
+
+class ConfigError(ValueError):
+    """Everything wrong with one run file; ``problems`` holds one key-path message per problem."""
+
+    def __init__(self, problems: list[str], source: str = "<config>"):
+        self.problems = list(problems)
+        self.source = source
+        super().__init__("\n".join(f"{source}: {p}" for p in self.problems))
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """A validated run file."""
+
+    robot: Robot
+    scenario: Scenario
+    ga: GAConfig
+    orders: tuple[int, ...] = DEFAULT_ORDERS
+    output: Path = Path(DEFAULT_OUTPUT)
+    source: str | None = None  # the file it came from, if any
+
+
+def load_config(path) -> RunConfig:
+    """Read and validate a run file; raises FileNotFoundError, or ConfigError listing every problem."""
+    path = Path(path)
+    try:
+        with path.open("rb") as f:
+            table = tomllib.load(f)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError([f"not valid TOML: {exc}"], str(path)) from None
+    except IsADirectoryError:
+        raise ConfigError(["is a folder, not a TOML file"], str(path)) from None
+    return parse_config(table, str(path), base_dir=path.parent)
+
+
+def parse_config(table: dict, source: str = "<config>", *, base_dir=None) -> RunConfig:
+    """Validate a parsed TOML table. ``base_dir`` resolves ``robot.file`` (default: the working directory)."""
+    if not isinstance(table, dict):
+        raise ConfigError([f"must be a table, got {type(table).__name__}"], source)
+    errors: list[str] = _unknown_keys(table, "", _TOP_KEYS)
+    base = Path(base_dir) if base_dir is not None else Path()
+
+    robot = _parse_robot(table.get("robot", {"preset": DEFAULT_PRESET}), base, errors)
+    scenario = _parse_scenario(table.get("scenario", {}), errors)
+    ga = _parse_dataclass(GAConfig, {}, table.get("ga", {}), "ga", _GA_KEYS, errors)
+    orders = _parse_orders(table.get("orders", list(DEFAULT_ORDERS)), errors)
+
+    output = table.get("output", DEFAULT_OUTPUT)
+    if not isinstance(output, str) or not output.strip():
+        errors.append(f"output: must be a non-empty string (a folder), got {output!r}")
+
+    if errors:
+        raise ConfigError(errors, source)
+    return RunConfig(robot=robot, scenario=scenario, ga=ga, orders=orders, output=Path(output), source=source)
+
+
+# -- sections ----------------------------------------------------------------------------------
+
+
+def _parse_robot(table, base: Path, errors: list[str]) -> Robot | None:
+    if not isinstance(table, dict):
+        errors.append(f"robot: must be a table, got {_type(table)}")
+        return None
+    for key in ("preset", "file"):
+        if key in table:
+            others = sorted(k for k in table if k != key)
+            if others:
+                errors += [f"robot.{k}: not allowed with robot.{key} (use one of: preset, file, or a full table)"
+                           for k in others]
+                return None
+            value = table[key]
+            if not isinstance(value, str):
+                errors.append(f"robot.{key}: must be a string, got {_type(value)}")
+                return None
+            try:
+                if key == "preset":
+                    return Robot.preset(value)
+                return Robot.from_toml(base / value)
+            except FileNotFoundError:
+                errors.append(f"robot.file: no such file: {base / value}")
+            except (ValueError, TypeError) as exc:
+                errors.append(f"robot.{key}: {exc}")
+            return None
+    problems = robot_table_errors(table, "robot")
+    if problems:
+        errors += problems
+        return None
+    try:
+        return Robot.from_dict(table, "robot")
+    except (ValueError, TypeError) as exc:  # the core's own checks, e.g. lower above upper
+        message = str(exc).removeprefix("robot: ")
+        for key, section in (("lower", "limits"), ("upper", "limits"), ("alpha", "dh"), ("a", "dh"), ("d", "dh"),
+                             ("offset", "dh")):
+            message = message.replace(f"robot.{key}[", f"robot.{section}.{key}[")
+        errors.append(message)
+        return None
+
+
+def _parse_scenario(table, errors: list[str]) -> Scenario | None:
+    if not isinstance(table, dict):
+        errors.append(f"scenario: must be a table, got {_type(table)}")
+        return None
+    values = dict(table)
+    n_before = len(errors)
+    boxes = _parse_obstacles(values.pop("obstacles"), errors) if "obstacles" in values else []
+    scenario = _parse_dataclass(Scenario, {"start": SEED_START, "goal": SEED_GOAL}, values, "scenario",
+                                _SCENARIO_KEYS, errors)
+    if scenario is None or len(errors) > n_before:
+        return None
+    return dataclasses.replace(scenario, obstacles=tuple(boxes))
+
+
+def _parse_obstacles(value, errors: list[str]) -> list[Box] | None:
+    if not isinstance(value, list):
+        errors.append(f"scenario.obstacles: must be an array of tables ([[scenario.obstacles]] with min and max), "
+                      f"got {_type(value)}")
+        return None
+    boxes, ok = [], True
+    for i, item in enumerate(value):
+        where = f"scenario.obstacles[{i}]"
+        if not isinstance(item, dict):
+            errors.append(f"{where}: must be a table with min and max, got {_type(item)}")
+            ok = False
+            continue
+        problems = _unknown_keys(item, where, _BOX_KEYS)
+        corners = {}
+        for key in _BOX_KEYS:
+            if key not in item:
+                problems.append(f"{where}.{key}: missing (three numbers, metres)")
+                continue
+            try:  # the corner alone, through Box's own checks
+                corners[key] = Box(min=item[key], max=item[key]).min
+            except (ValueError, TypeError) as exc:
+                problems.append(_prefix(f"{where}.{key}", exc, ("box.min", "box.max", "box")))
+        if not problems:
+            try:
+                boxes.append(Box(min=corners["min"], max=corners["max"]))
+            except (ValueError, TypeError) as exc:
+                problems.append(_prefix(where, exc, ("box",)))
+        errors += problems
+        ok = ok and not problems
+    return boxes if ok else None
+
+
+def _parse_orders(value, errors: list[str]) -> tuple[int, ...]:
+    if not isinstance(value, list) or not value:
+        errors.append(f"orders: must be a non-empty array of integers, got {value!r}")
+        return ()
+    good = True
+    for i, order in enumerate(value):
+        if isinstance(order, bool) or not isinstance(order, int):
+            errors.append(f"orders[{i}]: must be an integer, got {_type(order)} {order!r}")
+            good = False
+        elif not MIN_ORDER <= order <= MAX_ORDER:
+            errors.append(f"orders[{i}]: a Bézier order must be in [{MIN_ORDER}, {MAX_ORDER}], got {order}")
+            good = False
+    if good and len(set(value)) != len(value):
+        errors.append(f"orders: each order once, got {value!r}")
+    return tuple(value)
+
+
+def _parse_dataclass(cls, base: dict, table, where: str, keys: tuple[str, ...], errors: list[str]):
+    """Build ``cls(**base, **table)``, reporting each bad field on its own line.
+
+    Each field is first checked alone (the others at their defaults), so one bad value does not
+    hide another; rules that tie fields together (tournament <= population) are checked last.
+    """
+    if not isinstance(table, dict):
+        errors.append(f"{where}: must be a table, got {_type(table)}")
+        return None
+    problems = _unknown_keys(table, where, keys)
+    good = {}
+    for key, value in table.items():
+        if key not in keys:
+            continue
+        try:
+            cls(**{**base, key: value})
+        except (ValueError, TypeError) as exc:
+            problems.append(_prefix(f"{where}.{key}", exc, (key,)))
+        else:
+            good[key] = value
+    if problems:
+        errors += problems
+        return None
+    try:
+        return cls(**{**base, **good})
+    except (ValueError, TypeError) as exc:
+        field = next((k for k in sorted(keys, key=len, reverse=True) if str(exc).startswith(k + " ")), None)
+        errors.append(_prefix(f"{where}.{field}" if field else where, exc, (field,) if field else ()))
+        return None
+
+
+# -- helpers -------------------------------------------------------------------------------------
+
+
+def _unknown_keys(table: dict, where: str, known) -> list[str]:
+    prefix = f"{where}." if where else ""
+    return [f"{prefix}{key}: unknown key (known: {', '.join(sorted(known))})" for key in table if key not in known]
+
+
+def _prefix(path: str, exc: Exception, names) -> str:
+    """``path: message``, dropping the name the dataclass put in front of its own message."""
+    message = str(exc)
+    for name in names:
+        for sep in (": ", " "):
+            if name and message.startswith(name + sep):
+                message = message[len(name) + len(sep):]
+                break
+        else:
+            continue
+        break
+    return f"{path}: {message}"
+
+
+def _type(value) -> str:
+    return {dict: "a table", list: "an array", str: "a string", bool: "a boolean",
+            int: "an integer", float: "a number"}.get(type(value), type(value).__name__)
