@@ -1,0 +1,131 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "bezga/error.hpp"
+#include "bezga/obstacles.hpp"
+
+namespace bezga {
+namespace {
+
+Box table5_second() { return Box::from_limits(-0.2, 0.1, -0.3, 0.0, 0.5, 0.6); }  // PAPER-NOTES note 7
+
+// Random points in five families: inside, outside, on a face, on an edge, on a corner.
+Eigen::Vector3d random_point(const Box& b, int family, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  std::uniform_int_distribution<int> axis(0, 2), side(0, 1);
+  Eigen::Vector3d p;
+  for (int a = 0; a < 3; ++a) p[a] = b.min[a] + u(rng) * (b.max[a] - b.min[a]);
+  auto pin = [&](int a) { p[a] = side(rng) ? b.max[a] : b.min[a]; };
+  switch (family) {
+    case 0:  // inside
+      break;
+    case 1:  // outside, up to 0.5 m from the box
+      for (int a = 0; a < 3; ++a) p[a] = b.min[a] - 0.5 + u(rng) * (b.max[a] - b.min[a] + 1.0);
+      break;
+    case 2:  // on a face
+      pin(axis(rng));
+      break;
+    case 3: {  // on an edge
+      const int free_axis = axis(rng);
+      for (int a = 0; a < 3; ++a)
+        if (a != free_axis) pin(a);
+      break;
+    }
+    default:  // on a corner
+      for (int a = 0; a < 3; ++a) pin(a);
+  }
+  return p;
+}
+
+TEST(Obstacles, ClosedFormAgreesWithFclOnRandomPoints) {
+  std::mt19937_64 rng(11);
+  const Box boxes[] = {table5_second(), Box::from_limits(0.2, 0.3, 0.3, 0.4, 0.5, 0.6),
+                       Box::from_limits(-0.1, 0, 0.3, 0.4, 0.4, 0.5), Box::from_limits(0.1, 0.1, 0.1, 0.1, 0.3, 0.2)};
+  int outside = 0;
+  for (const Box& b : boxes)
+    for (int family = 0; family < 5; ++family)
+      for (int k = 0; k < 400; ++k) {
+        const Eigen::Vector3d p = random_point(b, family, rng);
+        const double closed = point_box_distance(b, p), fcl = point_box_distance_fcl(b, p);
+        ASSERT_NEAR(closed, fcl, 1e-12) << "family " << family << " p " << p.transpose();
+        if (family != 1) EXPECT_EQ(closed, 0.0);
+        outside += closed > 0;
+      }
+  EXPECT_GT(outside, 1000);  // the outside family is mostly outside
+}
+
+TEST(Obstacles, ClosedFormKnownValues) {
+  const Box b = Box::from_limits(0, 0, 0, 1, 2, 3);
+  EXPECT_EQ(point_box_distance(b, {0.5, 1, 1}), 0.0);        // inside
+  EXPECT_EQ(point_box_distance(b, {1.5, 1, 1}), 0.5);        // off a face
+  EXPECT_EQ(point_box_distance(b, {-3, -4, 1}), 5.0);        // off an edge
+  EXPECT_DOUBLE_EQ(point_box_distance(b, {2, 3, 4}), std::sqrt(3.0));  // off a corner
+  EXPECT_DOUBLE_EQ(point_box_distance_fcl(b, {2, 3, 4}), std::sqrt(3.0));
+  EXPECT_EQ(point_box_distance_fcl(b, {0.5, 1, 1}), 0.0);    // FCL's -1 inside becomes 0
+}
+
+TEST(Obstacles, NearTestIsInclusiveAndHoldsInsideTheBox) {
+  const Box b = Box::from_limits(0, 0, 0, 0.5, 0.5, 0.5);
+  const double delta = 0.25;  // exact in binary, as are the points below
+  EXPECT_TRUE(within_distance(b, {0.75, 0.25, 0.25}, delta));   // exactly delta away
+  EXPECT_FALSE(within_distance(b, {0.7500001, 0.25, 0.25}, delta));
+  EXPECT_TRUE(within_distance(b, {0.25, 0.25, 0.25}, delta));   // inside
+  EXPECT_TRUE(within_distance(b, {0.25, 0.25, 0.25}, 0.0));     // inside, delta 0
+  EXPECT_TRUE(within_distance(b, {0.5, 0.5, 0.5}, 0.0));        // on a corner, delta 0
+  // Decimal inputs: 0.25 - 0.2 rounds to 0.04999999999999999, still within 0.05.
+  EXPECT_TRUE(within_distance(Box::from_limits(0, 0, 0, 0.2, 1, 1), {0.25, 0.5, 0.5}, 0.05));
+  EXPECT_TRUE(within_distance(Box::from_limits(0.3, 0, 0, 1, 1, 1), {0.25, 0.5, 0.5}, 0.05));
+  // 0.4 - 0.35 rounds to 0.05000000000000004 > 0.05: the tolerance keeps "exactly delta" near.
+  ASSERT_GT(0.4 - 0.35, 0.05);
+  EXPECT_TRUE(within_distance(Box::from_limits(0, 0, 0, 0.35, 1, 1), {0.4, 0.5, 0.5}, 0.05));
+  EXPECT_FALSE(within_distance(Box::from_limits(0, 0, 0, 0.35, 1, 1), {0.40001, 0.5, 0.5}, 0.05));
+}
+
+TEST(Obstacles, SetMarksNearPointsAndReportsFclClearance) {
+  const ObstacleSet set({Box::from_limits(0, 0, 0, 0.5, 0.5, 0.5), Box::from_limits(2, 2, 2, 3, 3, 3)}, 0.25);
+  const double pts[] = {0.25, 0.25, 0.25,  // inside box 0
+                        0.75, 0.25, 0.25,  // exactly delta from box 0
+                        1.0,  0.25, 0.25,  // 0.5 from box 0
+                        1.5,  1.5,  1.5};  // far from both
+  std::uint8_t near[4];
+  EXPECT_EQ(set.near_mask(pts, 4, near), 2u);
+  EXPECT_EQ(near[0], 1);
+  EXPECT_EQ(near[1], 1);
+  EXPECT_EQ(near[2], 0);
+  EXPECT_EQ(near[3], 0);
+  const std::vector<double> clearance = set.min_clearance(pts, 4);
+  ASSERT_EQ(clearance.size(), 2u);
+  EXPECT_EQ(clearance[0], 0.0);
+  EXPECT_NEAR(clearance[1], std::sqrt(3 * 0.25), 1e-12);  // from (1.5, 1.5, 1.5) to the corner (2, 2, 2)
+  const std::vector<double> far_only = set.min_clearance(pts + 6, 2);
+  EXPECT_NEAR(far_only[0], 0.5, 1e-12);
+}
+
+TEST(Obstacles, BadBoxesNameTheFieldAndTheValues) {
+  try {
+    validate(Box::from_limits(0.4, 0, 0, 0.2, 1, 1), "scenario.obstacles[1]");
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_STREQ(e.what(), "scenario.obstacles[1]: x min 0.4 is above max 0.2");
+  }
+  try {
+    validate(Box::from_limits(0, 0.1, -0.3, -0.2, 0.5, 0.6), "scenario.obstacles[0]");  // Table 5 as printed
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_STREQ(e.what(), "scenario.obstacles[0]: x min 0 is above max -0.2");
+  }
+  try {
+    validate(Box::from_limits(0, std::nan(""), 0, 1, 1, 1), "box");
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_STREQ(e.what(), "box: y min must be finite, got nan");
+  }
+  EXPECT_NO_THROW(validate(Box::from_limits(0, 0, 0, 0, 1, 1)));  // flat is fine
+  EXPECT_THROW(ObstacleSet({}, -0.1), InvalidArgument);
+  EXPECT_THROW(ObstacleSet({Box::from_limits(1, 0, 0, 0, 1, 1)}, 0.1), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace bezga
