@@ -1,0 +1,46 @@
+#pragma once
+// The seed's method end to end: a robot, a scenario and the GA settings; plan(order) runs the
+// GA over the inner control points of a Bézier curve of that order with the paper's objective
+// and returns the best curve's full analysis.
+//
+//   bezga::Planner planner(bezga::Robot::preset("paper-limited"), bezga::Scenario{}, bezga::GAConfig{});
+//   bezga::PlanResult best = planner.plan(3);
+//   bezga::PlanResult line = planner.straight_line();
+#include <atomic>
+
+#include "bezga/bezier.hpp"
+#include "bezga/ga.hpp"
+#include "bezga/result.hpp"
+#include "bezga/robot.hpp"
+#include "bezga/scenario.hpp"
+
+namespace bezga {
+
+class Planner {
+ public:
+  // Validates the scenario against the robot and the GA settings; throws InvalidArgument.
+  Planner(Robot robot, Scenario scenario, GAConfig config = {});
+
+  const Robot& robot() const { return robot_; }
+  const Scenario& scenario() const { return scenario_; }
+  const GAConfig& config() const { return config_; }
+
+  // Runs the GA for a curve of this order (1..10: "order must be between 1 and 10, got 11").
+  // Order 1 has no genes: the result is the straight line's analysis (generations_run = 0).
+  // progress and cancel: see run_ga. Thread-safe (const): plans may run concurrently.
+  PlanResult plan(int order, const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr) const;
+
+  // The analysis of a given curve ((order + 1) x 3, any order 1..10, any endpoints) under this
+  // scenario with the paper's objective; best_fitness is its fitness, the search fields are empty.
+  PlanResult evaluate(const Eigen::Ref<const Points>& control_points) const;
+
+  // The straight line from start to goal (order 1).
+  PlanResult straight_line() const;
+
+ private:
+  Robot robot_;
+  Scenario scenario_;
+  GAConfig config_;
+};
+
+}  // namespace bezga
