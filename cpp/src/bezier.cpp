@@ -20,8 +20,12 @@ constexpr std::array<double, 5> kGaussWeights = {0.5 * 0.2369268850561891, 0.5 *
                                                  0.5 * 0.2369268850561891};
 // The arc-length table has at least this many steps, so that short paths (small n) still
 // get an accurate length function.
-constexpr int kMinArcLengthSteps = 64;
+constexpr int kMinArcLengthSteps = 256;
 constexpr int kNewtonSteps = 4;
+constexpr double kArcLengthTolerance = 1e-12;
+// Hermite inversion is used where both end speeds of a table step exceed this fraction of
+// the step's mean speed.
+constexpr double kWellConditioned = 0.25;
 
 double binomial(int n, int k) {
   double c = 1;
@@ -73,14 +77,19 @@ struct Hodograph {
 
 int arc_length_steps(int n) { return std::max(n - 1, kMinArcLengthSteps); }
 
-// Arc-length parameters (see the header) into t[0..n-1]; cumulative needs
-// arc_length_steps(n) + 1 doubles.
-void arc_length_fill(const double* cp, int order, int n, double* cumulative, double* t) {
+// Doubles of scratch that arc_length_fill needs: the length and the speed at every node.
+std::size_t arc_length_scratch(int n) { return 2 * (static_cast<std::size_t>(arc_length_steps(n)) + 1); }
+
+// Arc-length parameters (see the header) into t[0..n-1], with arc_length_scratch(n) doubles.
+void arc_length_fill(const double* cp, int order, int n, double* scratch, double* t) {
   const Hodograph h(cp, order);
   const int steps = arc_length_steps(n);
   const double dt = 1.0 / steps;
+  double* cumulative = scratch;          // S(t_j)
+  double* speed = scratch + steps + 1;   // |P'(t_j)|
   cumulative[0] = 0;
   for (int j = 0; j < steps; ++j) cumulative[j + 1] = cumulative[j] + h.length(j * dt, (j + 1) * dt);
+  for (int j = 0; j <= steps; ++j) speed[j] = h.speed(j * dt);
   const double total = cumulative[steps];
   t[0] = 0;
   t[n - 1] = 1;
@@ -93,12 +102,30 @@ void arc_length_fill(const double* cp, int order, int n, double* cumulative, dou
     const double s = total * i / (n - 1);
     while (j < steps - 1 && cumulative[j + 1] < s) ++j;
     const double lo = j * dt, hi = (j + 1) * dt, piece = cumulative[j + 1] - cumulative[j];
-    double u = piece > 0 ? lo + dt * (s - cumulative[j]) / piece : lo;
+    if (!(piece > 0)) {
+      t[i] = lo;
+      continue;
+    }
+    const double x = std::min(1.0, std::max(0.0, (s - cumulative[j]) / piece));
+    // On a segment where the speed stays comparable to its mean, t(s) is smooth: cubic
+    // Hermite interpolation with the end slopes dt/ds = 1/|P'| (error O(ds^4)).
+    const double mean_speed = piece / dt;
+    if (speed[j] > kWellConditioned * mean_speed && speed[j + 1] > kWellConditioned * mean_speed) {
+      const double m0 = mean_speed / speed[j], m1 = mean_speed / speed[j + 1];
+      const double x2 = x * x, x3 = x2 * x;
+      const double tau = (x3 - 2 * x2 + x) * m0 + (3 * x2 - 2 * x3) + (x3 - x2) * m1;
+      t[i] = lo + dt * std::min(1.0, std::max(0.0, tau));
+      continue;
+    }
+    // Near a point of zero speed (a cusp): Newton on S(u) - s from the linear guess, kept in
+    // the bracket; it converges quadratically, stop below 1e-12 of the length.
+    double u = lo + dt * x;
     for (int k = 0; k < kNewtonSteps; ++k) {
       const double f = cumulative[j] + h.length(lo, u) - s;
-      const double speed = h.speed(u);
-      if (!(speed > 0) || std::abs(f) <= 1e-15 * total) break;
-      u = std::min(hi, std::max(lo, u - f / speed));
+      if (std::abs(f) <= kArcLengthTolerance * total) break;
+      const double v = h.speed(u);
+      if (!(v > 0)) break;
+      u = std::min(hi, std::max(lo, u - f / v));
     }
     t[i] = u;
   }
@@ -188,9 +215,9 @@ Eigen::VectorXd arc_length_parameters(const Eigen::Ref<const Points>& cp, int n)
   const int order = check_control_points(cp);
   check_points(n, "n");
   const Points copy = cp;
-  std::vector<double> cumulative(arc_length_steps(n) + 1);
+  std::vector<double> scratch(arc_length_scratch(n));
   Eigen::VectorXd t(n);
-  arc_length_fill(copy.data(), order, n, cumulative.data(), t.data());
+  arc_length_fill(copy.data(), order, n, scratch.data(), t.data());
   return t;
 }
 
@@ -210,7 +237,7 @@ PathSampler::PathSampler(int order, int points, Spacing spacing) : order_(order)
   auto w = std::make_shared<RowMatrixXd>(points, order + 1);
   for (int i = 0; i < points; ++i) bernstein(order, i == points - 1 ? 1.0 : static_cast<double>(i) / (points - 1), w->row(i).data());
   weights_ = std::move(w);
-  if (spacing_ == Spacing::kArcLength) cumulative_.resize(arc_length_steps(points) + 1);
+  if (spacing_ == Spacing::kArcLength) scratch_.resize(arc_length_scratch(points));
 }
 
 void PathSampler::sample(const double* cp, double* out) {
@@ -234,7 +261,7 @@ void PathSampler::sample(const double* cp, double* out) {
   // the rows are filled back to front. Row i overwrites doubles 3i..3i+2, which hold only
   // parameters t_k with k >= i, already used; t_i itself is read before its row is written.
   double* t = out;
-  arc_length_fill(cp, order_, points_, cumulative_.data(), t);
+  arc_length_fill(cp, order_, points_, scratch_.data(), t);
   for (int i = points_ - 1; i >= 0; --i) {
     const double ti = t[i];
     point_at(cp, order_, ti, out + 3 * i);

@@ -64,10 +64,12 @@ Points bezier_evaluate(const Eigen::Ref<const Points>& control_points, const Eig
 double arc_length(const Eigen::Ref<const Points>& control_points, int segments = 1000);
 
 // Parameters t_0 = 0 < ... < t_{n-1} = 1 whose points are equally spaced in arc length.
-// Method: the cumulative length S(t) is tabulated at n - 1 equal steps of t with 5-node
-// Gauss-Legendre quadrature; each target length s_i = i L / (n - 1) is bracketed in the table,
-// started by linear interpolation and refined by Newton steps on S(t) - s_i = 0
-// (S' = |P'(t)|), kept inside its bracket. A curve of zero length gets equal steps in t.
+// Method: the cumulative length S(t) is tabulated at max(n - 1, 256) equal steps of t with
+// 5-node Gauss-Legendre quadrature, with the speed |P'(t)| at every node. Each target length
+// s_i = i L / (n - 1) is bracketed in the table and inverted by cubic Hermite interpolation
+// of t(s) (end slopes 1 / |P'|; error O(ds^4)); on a step where the speed drops below a quarter
+// of the step's mean (near a cusp), by Newton steps on S(t) - s_i = 0 kept inside the
+// bracket. A curve of zero length gets equal steps in t.
 Eigen::VectorXd arc_length_parameters(const Eigen::Ref<const Points>& control_points, int n);
 
 // n points of the curve, spaced as asked (n >= 2).
@@ -94,7 +96,7 @@ class PathSampler {
   int order_, points_;
   Spacing spacing_;
   std::shared_ptr<const RowMatrixXd> weights_;
-  std::vector<double> cumulative_;  // arc-length table, points() entries
+  std::vector<double> scratch_;  // arc-length table (lengths and speeds at the nodes)
 };
 
 }  // namespace bezga
