@@ -1,0 +1,136 @@
+// The seed's full run (issue 3) and the pieces of one objective evaluation.
+//
+//   bench_plan --benchmark_filter=SeedRun            # the figure in bench/RESULTS.md
+//   bench_plan --benchmark_filter='Evaluate|Sampling|Validity|Near|Fcl|Analyse'
+//
+// SeedRun: order 3, Table 3 parameters (population 100, 200 generations, crossover 0.89,
+// mutation 0.05, tournament 2, elite 1, bounds 0.5517, seed 0), 1000 points, robot
+// paper-limited, the seed's line A(-0.1, 0.2, 0.7) -> B(0.3, -0.1, 0.4), R = I, no obstacle;
+// on 1 and 2 threads, wall time, median of 3 repetitions.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "bezga/ik.hpp"
+#include "bezga/objective.hpp"
+#include "bezga/obstacles.hpp"
+#include "bezga/planner.hpp"
+
+namespace {
+
+using namespace bezga;
+
+// The seed's Table 4 third-order optimum, as a representative curve.
+const double kTable4Order3Genes[6] = {0.3299, 0.3317, 0.4009, 0.5517, 0.5517, 0.5517};
+
+std::vector<Box> table5_boxes() {
+  return {Box::from_limits(-0.2, 0.1, -0.3, 0.0, 0.5, 0.6), Box::from_limits(0.2, 0.3, 0.3, 0.4, 0.5, 0.6),
+          Box::from_limits(-0.1, 0, 0.3, 0.4, 0.4, 0.5)};
+}
+
+void SeedRun(benchmark::State& state) {
+  GAConfig config;  // Table 3
+  config.num_threads = static_cast<int>(state.range(0));
+  const Planner planner(Robot::preset("paper-limited"), Scenario{}, config);
+  PlanResult r;
+  for (auto _ : state) {
+    r = planner.plan(3);
+    benchmark::DoNotOptimize(r.best_fitness);
+  }
+  state.counters["threads"] = r.threads;
+  state.counters["evaluations"] = static_cast<double>(r.evaluations);
+  state.counters["best_fitness"] = r.best_fitness;
+  state.counters["best_generation"] = r.best_generation;
+  state.counters["total_available"] = r.total_available;
+  state.counters["switches"] = r.switches;
+  state.SetLabel(simd_variant());
+}
+BENCHMARK(SeedRun)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->UseRealTime();
+
+// One objective evaluation of an order-3 curve, 1000 points: what the GA repeats ~20 000 times.
+void Evaluate(benchmark::State& state) {
+  Scenario s;
+  if (state.range(0)) s.obstacles = table5_boxes();
+  const PaperObjective objective(Robot::preset("paper-limited"), s, 3);
+  auto ws = objective.make_workspace();
+  for (auto _ : state) benchmark::DoNotOptimize(objective.evaluate(kTable4Order3Genes, *ws));
+  state.SetItemsProcessed(state.iterations() * s.points);
+  state.SetLabel(simd_variant());
+}
+BENCHMARK(Evaluate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// Its parts: the IK kernel, the path sampling, the near-obstacle mask, the route count.
+void BranchValidity(benchmark::State& state) {
+  const PaperObjective objective(Robot::preset("paper-limited"), Scenario{}, 3);
+  auto ws = objective.make_workspace();
+  objective.evaluate(kTable4Order3Genes, *ws);  // fills ws->path
+  for (auto _ : state) {
+    branch_validity(objective.robot(), objective.rotation(), ws->path.data(), 1000, ws->valid8.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * 1000);
+  state.SetLabel(simd_variant());
+}
+BENCHMARK(BranchValidity)->Unit(benchmark::kMicrosecond);
+
+void Sampling(benchmark::State& state) {
+  Scenario s;
+  s.arc_length = state.range(0) != 0;
+  const PaperObjective objective(Robot::preset("paper-limited"), s, 3);
+  auto ws = objective.make_workspace();
+  const Points cp = objective.control_points(kTable4Order3Genes);
+  for (auto _ : state) {
+    ws->sampler.sample(cp.data(), ws->path.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * 1000);
+  state.SetLabel(s.arc_length ? "arc length" : "equal t");
+}
+BENCHMARK(Sampling)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void RouteCount(benchmark::State& state) {
+  const PaperObjective objective(Robot::preset("paper-limited"), Scenario{}, 3);
+  auto ws = objective.make_workspace();
+  objective.evaluate(kTable4Order3Genes, *ws);  // fills ws->masks
+  for (auto _ : state) benchmark::DoNotOptimize(count_switches(ws->masks.data(), 1000));
+  state.SetItemsProcessed(state.iterations() * 1000);
+}
+BENCHMARK(RouteCount)->Unit(benchmark::kMicrosecond);
+
+// Near-delta test for 1000 points against the three Table 5 boxes: closed form (the hot loop)
+// against FCL (one fcl::distance per point and box), to back the choice in obstacles.hpp.
+void NearMaskClosedForm(benchmark::State& state) {
+  const ObstacleSet set(table5_boxes(), 0.05);
+  const Points path = sample_curve(PaperObjective(Robot::preset("paper-limited"), Scenario{}, 3).control_points(kTable4Order3Genes));
+  std::vector<std::uint8_t> near(1000);
+  for (auto _ : state) benchmark::DoNotOptimize(set.near_mask(path.data(), 1000, near.data()));
+  state.SetItemsProcessed(state.iterations() * 1000 * 3);  // point-box pairs
+}
+BENCHMARK(NearMaskClosedForm)->Unit(benchmark::kMicrosecond);
+
+void NearMaskFcl(benchmark::State& state) {
+  const std::vector<Box> boxes = table5_boxes();
+  const Points path = sample_curve(PaperObjective(Robot::preset("paper-limited"), Scenario{}, 3).control_points(kTable4Order3Genes));
+  for (auto _ : state) {
+    int near = 0;
+    for (int i = 0; i < 1000; ++i)
+      for (const Box& b : boxes) near += point_box_distance_fcl(b, path.row(i).transpose()) <= 0.05;
+    benchmark::DoNotOptimize(near);
+  }
+  state.SetItemsProcessed(state.iterations() * 1000 * 3);
+}
+BENCHMARK(NearMaskFcl)->Unit(benchmark::kMicrosecond);
+
+// The full analysis of the best curve (once per plan): route, joint angles, FCL clearances.
+void Analyse(benchmark::State& state) {
+  Scenario s;
+  s.obstacles = table5_boxes();
+  const PaperObjective objective(Robot::preset("paper-limited"), s, 3);
+  const Points cp = objective.control_points(kTable4Order3Genes);
+  for (auto _ : state) benchmark::DoNotOptimize(objective.analyse(cp).best_fitness);
+}
+BENCHMARK(Analyse)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
