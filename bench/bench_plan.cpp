@@ -35,7 +35,9 @@ void SeedRun(benchmark::State& state) {
   PlanResult r;
   for (auto _ : state) {
     r = planner.plan(3);
-    benchmark::DoNotOptimize(r.best_fitness);
+    // The whole struct: DoNotOptimize on a double lvalue corrupts it with GCC 12 and
+    // benchmark 1.7.1 (google/benchmark#903, GCC bug 92597).
+    benchmark::DoNotOptimize(r);
   }
   state.counters["threads"] = r.threads;
   state.counters["evaluations"] = static_cast<double>(r.evaluations);

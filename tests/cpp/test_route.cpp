@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <random>
 #include <string>
 #include <vector>
@@ -110,6 +111,17 @@ TEST(Route, AllEmptyIsOneGapRun) {
 TEST(Route, ConfigurationMaskFoldsWristBranches) {
   const std::uint8_t valid[8] = {0, 1, 0, 0, 1, 1, 0, 0};
   EXPECT_EQ(configuration_mask(valid), 0b0101);
+  // Every one of the 256 patterns of 0/1 bytes against the definition (arm_configurations).
+  for (int bits = 0; bits < 256; ++bits) {
+    std::uint8_t v[8];
+    std::array<bool, kBranches> b{};
+    for (int k = 0; k < 8; ++k) b[k] = v[k] = (bits >> k) & 1;
+    const auto c = arm_configurations(b);
+    int expected = 0;
+    for (int k = 0; k < 4; ++k) expected |= c[k] << k;
+    ASSERT_EQ(configuration_mask(v), expected) << "bits " << bits;
+    EXPECT_EQ(configuration_count(configuration_mask(v)), c[0] + c[1] + c[2] + c[3]);
+  }
 }
 
 // Brute force over every assignment: the greedy is optimal (the proof is in route.hpp).

@@ -35,6 +35,7 @@
 // point of the overlap would give the same count).
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "bezga/ik.hpp"
@@ -65,10 +66,20 @@ struct SwitchCount {
 // Fold one point's 8 branch validities (0/1) into the 4-bit configuration mask
 // (C_k = branches 2k, 2k+1, as arm_configurations()).
 inline std::uint8_t configuration_mask(const std::uint8_t* valid8) noexcept {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  // The 8 bytes as one word (byte b at bits 8b): OR each wrist pair into the even bytes, then
+  // gather bit 0 of bytes 0, 2, 4, 6. Branch-free; any non-zero byte counts as valid.
+  std::uint64_t v;
+  std::memcpy(&v, valid8, sizeof v);
+  v = (v | (v >> 8)) & 0x00FF00FF00FF00FFull;
+  v = (v + 0x00FF00FF00FF00FFull) >> 8 & 0x0001000100010001ull;  // each pair: 1 if non-zero
+  return static_cast<std::uint8_t>((v & 1u) | (v >> 15 & 2u) | (v >> 30 & 4u) | (v >> 45 & 8u));
+#else
   std::uint8_t m = 0;
   for (int k = 0; k < kArmConfigurations; ++k)
     if (valid8[2 * k] | valid8[2 * k + 1]) m |= static_cast<std::uint8_t>(1u << k);
   return m;
+#endif
 }
 
 // How many configurations a mask holds (0..4).
