@@ -1,6 +1,175 @@
-// Planner bindings: filled in once the C++ planner lands (issue 3).
+// The planner: scenario and GA settings as plain structs, plan() with the GIL released, progress
+// forwarded and Ctrl-C checked once per generation, the result handed back as numpy arrays.
+#include <atomic>
+#include <memory>
+
+#include "bezga/ga.hpp"
+#include "bezga/planner.hpp"
 #include "common.hpp"
 
 namespace bezga::py {
-void wrap_planner(pyb::module_&) {}
+namespace {
+
+// A cancel flag Python can raise from any thread while a plan runs.
+struct CancelFlag {
+  std::atomic<bool> raised{false};
+};
+
+template <class Matrix>
+pyb::array_t<bool> as_bool_array(const Matrix& m) {
+  std::vector<pyb::ssize_t> shape{pyb::ssize_t(m.rows())};
+  if (Matrix::ColsAtCompileTime != 1) shape.push_back(pyb::ssize_t(m.cols()));
+  pyb::array_t<bool> out(shape);
+  bool* p = out.mutable_data();
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j) *p++ = m(i, j) != 0;
+  return out;
+}
+
+template <class Matrix>
+pyb::array_t<double> as_double_array(const Matrix& m) {
+  std::vector<pyb::ssize_t> shape{pyb::ssize_t(m.rows())};
+  if (Matrix::ColsAtCompileTime != 1) shape.push_back(pyb::ssize_t(m.cols()));
+  pyb::array_t<double> out(shape);
+  double* p = out.mutable_data();
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j) *p++ = m(i, j);
+  return out;
+}
+
+// The fields of bezga.PlanResult (python/bezga/result.py), as a dict.
+pyb::dict to_dict(const PlanResult& r) {
+  pyb::dict d;
+  d["order"] = r.order;
+  d["control_points"] = as_double_array(r.control_points);
+  d["path"] = as_double_array(r.path);
+  d["fitness_history"] = as_double_array(r.best_fitness_history);
+  d["mean_fitness_history"] = as_double_array(r.mean_fitness_history);
+  d["best_fitness"] = r.best_fitness;
+  d["best_generation"] = r.best_generation;
+  d["generations_run"] = r.generations_run;
+  d["interrupted"] = r.interrupted;
+  d["available"] = as_bool_array(r.available);
+  d["available8"] = as_bool_array(r.available8);
+  d["total_available"] = r.total_available;
+  d["switches"] = r.switches;
+  d["gaps"] = r.gaps;
+  d["feasible"] = r.feasible;
+  pyb::array_t<std::int64_t> route({pyb::ssize_t(r.route.size()), pyb::ssize_t(3)});
+  auto rv = route.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < r.route.size(); ++k) {
+    rv(k, 0) = r.route[k].configuration;
+    rv(k, 1) = r.route[k].first;
+    rv(k, 2) = r.route[k].last;
+  }
+  d["route"] = route;
+  pyb::array_t<std::int64_t> per_point(pyb::ssize_t(r.route_configuration.size()));
+  for (Eigen::Index i = 0; i < r.route_configuration.size(); ++i) per_point.mutable_at(i) = r.route_configuration[i];
+  d["route_configuration"] = per_point;
+  d["joint_angles"] = as_double_array(r.joint_angles);
+  d["min_clearance"] = as_double_array(r.min_clearance);
+  d["near_obstacle"] = as_bool_array(r.near_obstacle);
+  d["points_near_obstacles"] = r.points_near_obstacles;
+  d["objective"] = r.objective;
+  d["evaluations"] = r.evaluations;
+  d["wall_time"] = r.wall_time_s;
+  d["threads"] = r.threads;
+  d["seed"] = r.seed;
+  return d;
+}
+
+// Runs plan() without the GIL. Once per generation the GIL is taken back just long enough to
+// check for Ctrl-C and to call the Python progress callback. Returns (result, exception or
+// None): an exception raised meanwhile (KeyboardInterrupt, or one from the callback) stops the
+// run and comes back beside the partial result, for the Python layer to raise with it attached.
+pyb::tuple plan(const Planner& planner, int order, const pyb::object& progress, CancelFlag& cancel) {
+  pyb::object pending = pyb::none();
+  const ProgressFn forward = [&](int generation, double best, double mean) -> bool {
+    pyb::gil_scoped_acquire gil;
+    try {
+      if (PyErr_CheckSignals() != 0) throw pyb::error_already_set();
+      if (!progress.is_none()) {
+        const pyb::object answer = progress(generation, best, mean);
+        if (answer.is(pyb::bool_(false))) return false;
+      }
+    } catch (pyb::error_already_set& e) {
+      pending = e.value();
+      return false;
+    }
+    return true;
+  };
+  PlanResult result;
+  {
+    pyb::gil_scoped_release release;
+    result = planner.plan(order, forward, &cancel.raised);
+  }
+  return pyb::make_tuple(to_dict(result), pending);
+}
+
+}  // namespace
+
+void wrap_planner(pyb::module_& m) {
+  pyb::class_<Box>(m, "Box")
+      .def(pyb::init([](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return Box{lo, hi}; }), pyb::arg("min"), pyb::arg("max"))
+      .def_readwrite("min", &Box::min)
+      .def_readwrite("max", &Box::max);
+
+  pyb::class_<Scenario>(m, "Scenario")
+      .def(pyb::init<>())
+      .def_readwrite("start", &Scenario::start)
+      .def_readwrite("goal", &Scenario::goal)
+      .def_readwrite("rpy", &Scenario::rpy)
+      .def_readwrite("points", &Scenario::points)
+      .def_readwrite("arc_length", &Scenario::arc_length)
+      .def_readwrite("obstacles", &Scenario::obstacles)
+      .def_readwrite("safe_distance", &Scenario::safe_distance)
+      .def_readwrite("reduction", &Scenario::reduction);
+
+  pyb::class_<GAConfig>(m, "GAConfig")
+      .def(pyb::init<>())
+      .def_readwrite("population", &GAConfig::population)
+      .def_readwrite("generations", &GAConfig::generations)
+      .def_readwrite("crossover", &GAConfig::crossover)
+      .def_readwrite("mutation", &GAConfig::mutation)
+      .def_readwrite("tournament", &GAConfig::tournament)
+      .def_readwrite("elite", &GAConfig::elite)
+      .def_readwrite("bounds", &GAConfig::bounds)
+      .def_readwrite("seed", &GAConfig::seed)
+      .def_readwrite("early_stop", &GAConfig::early_stop)
+      .def_readwrite("mutation_sigma", &GAConfig::mutation_sigma)
+      .def_readwrite("num_threads", &GAConfig::num_threads)
+      .def_property(
+          "mutation_operator", [](const GAConfig& c) { return std::string(to_string(c.mutation_operator)); },
+          [](GAConfig& c, const std::string& name) { c.mutation_operator = parse_mutation_operator(name); });
+
+  pyb::class_<CancelFlag>(m, "CancelFlag")
+      .def(pyb::init<>())
+      .def("set", [](CancelFlag& f) { f.raised = true; })
+      .def("clear", [](CancelFlag& f) { f.raised = false; })
+      .def("is_set", [](const CancelFlag& f) { return f.raised.load(); });
+
+  pyb::class_<Planner>(m, "Planner")
+      .def(pyb::init<Robot, Scenario, GAConfig>(), pyb::arg("robot"), pyb::arg("scenario"), pyb::arg("config"))
+      .def("plan", &plan, pyb::arg("order"), pyb::arg("progress"), pyb::arg("cancel"))
+      .def(
+          "evaluate",
+          [](const Planner& p, const Eigen::Ref<const Points>& control_points) {
+            PlanResult r;
+            {
+              pyb::gil_scoped_release release;
+              r = p.evaluate(control_points);
+            }
+            return to_dict(r);
+          },
+          pyb::arg("control_points"))
+      .def("straight_line", [](const Planner& p) {
+        PlanResult r;
+        {
+          pyb::gil_scoped_release release;
+          r = p.straight_line();
+        }
+        return to_dict(r);
+      });
+}
+
 }  // namespace bezga::py

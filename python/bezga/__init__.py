@@ -7,6 +7,7 @@
 
 from . import _core
 from .robot import BRANCHES, CONFIGURATIONS, ELBOW_SINGULAR, SHOULDER_SINGULAR, WRIST_SINGULAR, IKSolutions, Robot, rotation_from_rpy
+from .planner import Planner
 from .result import PlanResult
 from .scenario import Box, GAConfig, Scenario
 from .survey import Survey, format_runs, runs, straight_line, survey
@@ -16,6 +17,6 @@ simd_variant = _core.simd_variant
 
 __all__ = [
     "BRANCHES", "CONFIGURATIONS", "ELBOW_SINGULAR", "SHOULDER_SINGULAR", "WRIST_SINGULAR",
-    "Box", "GAConfig", "IKSolutions", "PlanResult", "Robot", "Scenario", "Survey", "format_runs", "rotation_from_rpy", "runs", "simd_variant",
+    "Box", "GAConfig", "IKSolutions", "PlanResult", "Planner", "Robot", "Scenario", "Survey", "format_runs", "rotation_from_rpy", "runs", "simd_variant",
     "straight_line", "survey", "__version__",
 ]

@@ -79,6 +79,7 @@ class GAConfig:
     seed: int = 0
     early_stop: int = 0  # stop after this many generations without improvement; 0 = never
     mutation_operator: str = "gaussian"  # or "uniform" (reset the gene uniformly within the bounds)
+    mutation_sigma: float = 0.1  # gaussian: standard deviation as a fraction of bounds
     threads: int = 0  # 0 = OpenMP's default
     objective: str = "paper"
 
@@ -86,7 +87,7 @@ class GAConfig:
         set_ = lambda name, value: object.__setattr__(self, name, value)  # noqa: E731 (frozen)
         for name in ("population", "generations", "tournament", "elite", "seed", "early_stop", "threads"):
             set_(name, as_int(getattr(self, name), name))
-        for name in ("crossover", "mutation", "bounds"):
+        for name in ("crossover", "mutation", "bounds", "mutation_sigma"):
             set_(name, as_float(getattr(self, name), name))
         if self.population < 2:
             raise ValueError(f"population must be at least 2, got {self.population}")
@@ -101,6 +102,8 @@ class GAConfig:
             raise ValueError(f"elite must be between 0 and population - 1 ({self.population - 1}), got {self.elite}")
         if self.bounds <= 0:
             raise ValueError(f"bounds must be positive, got {self.bounds:g}")
+        if self.mutation_sigma <= 0:
+            raise ValueError(f"mutation_sigma must be positive, got {self.mutation_sigma:g}")
         if not 0 <= self.seed < 2**64:
             raise ValueError(f"seed must be in [0, 2**64), got {self.seed}")
         if self.early_stop < 0:

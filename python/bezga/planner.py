@@ -1,0 +1,95 @@
+"""The planner: the seed's GA over Bézier control points, run in the C++ core."""
+
+from __future__ import annotations
+
+from typing import Callable, Optional
+
+
+from . import _core
+from ._arrays import as_float_array, as_int
+from .result import PlanResult
+from .robot import Robot
+from .scenario import GAConfig, Scenario
+
+Progress = Callable[[int, float, float], Optional[bool]]
+
+
+def _core_scenario(s: Scenario) -> _core.Scenario:
+    c = _core.Scenario()
+    c.start, c.goal, c.rpy = s.start, s.goal, s.rpy
+    c.points, c.arc_length = s.points, s.arc_length
+    c.obstacles = [_core.Box(b.min, b.max) for b in s.obstacles]
+    c.safe_distance, c.reduction = s.safe_distance, s.reduction
+    return c
+
+
+def _core_ga(g: GAConfig) -> _core.GAConfig:
+    c = _core.GAConfig()
+    for name in ("population", "generations", "crossover", "mutation", "tournament", "elite", "bounds", "seed",
+                 "early_stop", "mutation_operator", "mutation_sigma"):
+        setattr(c, name, getattr(g, name))
+    c.num_threads = g.threads
+    return c
+
+
+class Planner:
+    """Plans paths for one robot and scenario with one set of GA settings.
+
+    ``plan()`` releases the GIL while the core works, so several threads may plan at once
+    (each call is independent). ``cancel()``, from any thread, stops the plans running now:
+    they return their partial result with ``interrupted=True``.
+    """
+
+    def __init__(self, robot: Robot, scenario: Scenario, ga: GAConfig | None = None):
+        if not isinstance(robot, Robot):
+            raise TypeError(f"robot must be a bezga.Robot, got {type(robot).__name__}")
+        if not isinstance(scenario, Scenario):
+            raise TypeError(f"scenario must be a bezga.Scenario, got {type(scenario).__name__}")
+        ga = GAConfig() if ga is None else ga
+        if not isinstance(ga, GAConfig):
+            raise TypeError(f"ga must be a bezga.GAConfig, got {type(ga).__name__}")
+        self.robot, self.scenario, self.ga = robot, scenario, ga
+        # The core checks what needs the robot: start and goal within reach and limits.
+        self._core = _core.Planner(robot._core, _core_scenario(scenario), _core_ga(ga))
+        self._cancel = _core.CancelFlag()
+
+    def plan(self, order: int = 3, *, progress: Progress | None = None) -> PlanResult:
+        """Run the GA for a Bézier curve of this order (1..10; 1 is the straight line).
+
+        ``progress(generation, best, mean)`` is called after every generation; returning False
+        stops the run (the result is then marked interrupted). Ctrl-C stops it too and raises
+        KeyboardInterrupt with the generations done attached as ``.partial_result``.
+        """
+        order = as_int(order, "order")
+        if not 1 <= order <= 10:
+            raise ValueError(f"order must be between 1 and 10, got {order}")
+        if progress is not None and not callable(progress):
+            raise TypeError(f"progress must be callable, got {type(progress).__name__}")
+        self._cancel.clear()
+        fields, pending = self._core.plan(order, progress, self._cancel)
+        result = PlanResult(**fields)
+        if pending is not None:
+            pending.partial_result = result
+            raise pending
+        return result
+
+    def cancel(self) -> None:
+        """Stop the plans of this planner that are running now (thread-safe)."""
+        self._cancel.set()
+
+    def evaluate(self, control_points) -> PlanResult:
+        """The analysis of a given curve, (order + 1, 3) control points, under this scenario."""
+        points, _ = as_float_array(control_points, "control_points", (3,))
+        if not 2 <= len(points) <= 11:
+            raise ValueError(f"control_points must have 2 to 11 rows (order 1 to 10), got {len(points)}")
+        return PlanResult(**self._core.evaluate(points))
+
+    def straight_line(self) -> PlanResult:
+        """The analysis of the straight line from start to goal (order 1)."""
+        return PlanResult(**self._core.straight_line())
+
+    def __repr__(self) -> str:
+        return f"Planner({self.robot!r}, {self.scenario!r}, {self.ga!r})"
+
+
+__all__ = ["Planner"]
