@@ -31,7 +31,7 @@ option(BEZGA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 #   dispatch - compile SSE2, AVX2+FMA and AVX-512 variants, pick one at run time (default; portable wheels)
 #   native   - one variant for the build machine (-march=native)
 #   scalar   - no explicit SIMD variants
-set(BEZGA_SIMD "scalar" CACHE STRING "SIMD strategy: dispatch, native or scalar")
+set(BEZGA_SIMD "dispatch" CACHE STRING "SIMD strategy: dispatch, native or scalar")
 set_property(CACHE BEZGA_SIMD PROPERTY STRINGS dispatch native scalar)
 
 if(DEFINED SKBUILD)

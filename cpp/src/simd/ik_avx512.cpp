@@ -1,0 +1,14 @@
+// AVX-512 F/CD/DQ/BW/VL (Skylake-SP and later, Zen 4), eight lanes.
+// Compiled with its own flags (cpp/CMakeLists.txt); only called when the CPU has them.
+// GCC 12's AVX-512 intrinsics trip -Wmaybe-uninitialized on their own _mm512_undefined_pd()
+// (GCC bug 105593, fixed in 13).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include "ik_kernel.hpp"
+
+namespace bezga::simd {
+
+std::size_t branch_validity_avx512(const ValiditySetup& setup, const double* positions, std::size_t n, std::uint8_t* valid) {
+  return ValidityKernel<xsimd::avx512bw>::run(setup, positions, n, valid);
+}
+
+}  // namespace bezga::simd
