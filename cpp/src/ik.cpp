@@ -90,7 +90,9 @@ IkSolution solve_ik(const Robot& robot, const Pose& pose, const Vector6d* refere
       const double sg = (elbow == 0 ? up_sign : -up_sign) * sin_abs;
       const double gamma = std::atan2(sg, cg);
       const double t3 = gamma - g.forearm_angle;
-      const double t2 = std::atan2(y, x) - std::atan2(g.forearm * sg, g.a2 + g.forearm * cg);
+      // Folded flat onto the shoulder (possible only when a2 = L3): theta2 is free.
+      const bool on_shoulder = std::hypot(x, y) < kShoulderSingularRadius;
+      const double t2 = on_shoulder ? ref_theta[1] : std::atan2(y, x) - std::atan2(g.forearm * sg, g.a2 + g.forearm * cg);
 
       // Orientation: M = R03^T R Rx(alpha6)^T = Rz(t4) Rx(alpha4) Rz(t5) Rx(alpha5) Rz(t6).
       const Eigen::Matrix3d r03 = rot_z(t1) * rot_x(dh.alpha[0]) * rot_z(t2 + t3) * rot_x(dh.alpha[2]);
@@ -124,7 +126,7 @@ IkSolution solve_ik(const Robot& robot, const Pose& pose, const Vector6d* refere
         out.q[b] = q;
         out.reachable[b] = true;
         out.valid[b] = robot.within_limits(q);
-        out.singular[b] = shoulder_flag | elbow_flag | wrist_flag;
+        out.singular[b] = shoulder_flag | elbow_flag | wrist_flag | (on_shoulder ? kElbowSingular : 0);
       }
     }
   }

@@ -18,7 +18,8 @@ const char* const kJointNumber[kJoints] = {"1", "2", "3", "4", "5", "6"};
 
 std::string field(const char* table, int j) { return detail::concat("robot.", table, "[", j, "] (joint ", kJointNumber[j], ")"); }
 
-bool is_quarter_turn(double alpha) { return std::abs(std::abs(std::sin(alpha)) - 1.0) < kStructureTolerance; }
+// |cos| rather than |sin| - 1: near +-pi/2 the sine is flat, so the latter would let alpha be 4e-5 rad off.
+bool is_quarter_turn(double alpha) { return std::abs(std::cos(alpha)) < kStructureTolerance; }
 
 void require_zero(const Joints& values, const char* table, int j, const char* why) {
   if (std::abs(values[j]) > kStructureTolerance)
@@ -76,7 +77,7 @@ Robot::Geometry derive_geometry(const DHTable& dh) {
   return g;
 }
 
-JointLimits symmetric_limits_deg(const Joints& lower_deg, const Joints& upper_deg) {
+JointLimits limits_from_degrees(const Joints& lower_deg, const Joints& upper_deg) {
   JointLimits l;
   for (int j = 0; j < kJoints; ++j) {
     l.lower[j] = lower_deg[j] * kPi / 180.0;
@@ -110,9 +111,9 @@ Robot::Robot(const DHTable& dh, const JointLimits& limits, std::string name)
 std::vector<std::string> Robot::preset_names() { return {"paper", "paper-limited"}; }
 
 Robot Robot::preset(const std::string& name) {
-  if (name == "paper") return Robot(paper_table(), symmetric_limits_deg({-180, -180, -180, -180, -180, -180}, {180, 180, 180, 180, 180, 180}), name);
+  if (name == "paper") return Robot(paper_table(), limits_from_degrees({-180, -180, -180, -180, -180, -180}, {180, 180, 180, 180, 180, 180}), name);
   if (name == "paper-limited")
-    return Robot(paper_table(), symmetric_limits_deg({-170, -135, -170, -180, -125, -180}, {170, 35, 155, 180, 125, 180}), name);
+    return Robot(paper_table(), limits_from_degrees({-170, -135, -170, -180, -125, -180}, {170, 35, 155, 180, 125, 180}), name);
   std::string known;
   for (const auto& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
   throw_invalid("unknown robot preset '", name, "'; known presets: ", known);
@@ -172,10 +173,9 @@ double Robot::reach_excess(const Eigen::Matrix3d& rotation, const Eigen::Vector3
   const double k = g.sigma1 * g.lateral;
   // Outside the lateral cylinder around the base axis: no theta1 at all.
   if (rho2 < k * k) return std::abs(k) - std::sqrt(rho2);
-  const double rho = std::sqrt(rho2), inplane = std::sqrt(std::max(0.0, rho2 - k * k));
+  const double inplane = std::sqrt(std::max(0.0, rho2 - k * k));
   double best = std::numeric_limits<double>::infinity();
   for (double reach_out : {inplane, -inplane}) {  // front and back shoulder
-    (void)rho;
     const double r = std::hypot(reach_out - g.a1, c.z() - g.d1);
     const double outer = g.a2 + g.forearm, inner = std::abs(g.a2 - g.forearm);
     best = std::min(best, std::max({0.0, r - outer, inner - r}));

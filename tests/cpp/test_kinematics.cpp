@@ -306,6 +306,9 @@ TEST(Robot, RefusesArmsTheClosedFormCannotSolve) {
   dh.alpha[3] = 0.3;
   refuses(dh, "robot.alpha[3]");
   dh = good;
+  dh.alpha[2] = kPi / 2 + 4e-5;  // close enough that |sin| is 1 to 1e-9, far enough to miss poses by 1e-5 m
+  refuses(dh, "robot.alpha[2]");
+  dh = good;
   dh.alpha[1] = kPi / 2;
   refuses(dh, "robot.alpha[1]");
   dh = good;

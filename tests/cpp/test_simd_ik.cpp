@@ -69,7 +69,8 @@ std::vector<std::string> runnable_variants() {
 // "mirrored": the opposite alpha signs, a tool with a6, d6 and alpha6 != 0, and J4/J6 short of
 // a full turn so that the kernel computes theta4 and theta6 too (J5 admits theta5 = pi, where the
 // wrist-singular theta6 takes the other formula). "tilted": mirrored with alpha3
-// 3e-5 off -pi/2 (still accepted), so cos(alpha3) is far from the rounding of cos(pi/2).
+// 5e-10 off -pi/2 (within the 1e-9 the model accepts), so cos(alpha3) is far from the
+// rounding of cos(pi/2).
 Robot test_robot(const std::string& name) {
   if (name == "paper" || name == "paper-limited") return Robot::preset(name);
   if (name == "offsets") {
@@ -84,7 +85,7 @@ Robot test_robot(const std::string& name) {
   }
   DHTable dh;
   dh.alpha = {-kPi / 2, 0, -kPi / 2, kPi / 2, -kPi / 2, 0.3};
-  if (name == "tilted") dh.alpha[2] += 3e-5;
+  if (name == "tilted") dh.alpha[2] += 5e-10;
   dh.a = {0.05, 0.35, 0.02, 0, 0, 0.01};
   dh.d = {0.4, 0.02, 0.0, 0.28, 0, 0.09};
   dh.offset = {-0.4, 0.2, -0.3, 0.7, 0.1, -0.6};
