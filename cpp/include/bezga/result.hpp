@@ -58,8 +58,8 @@ struct PlanResult {
   // --- the run ---
   std::string objective;  // the objective's name ("paper")
   double wall_time_s = 0;
-  int threads = 1;
-  std::uint64_t seed = 0;
+  int threads = 1;         // OpenMP threads the GA asked for (GAConfig::num_threads, or omp_get_max_threads() for 0)
+  std::uint64_t seed = 0;  // GAConfig::seed
 };
 
 }  // namespace bezga
