@@ -109,6 +109,8 @@ pyb::tuple plan(const Planner& planner, int order, const pyb::object& progress, 
 }  // namespace
 
 void wrap_planner(pyb::module_& m) {
+  m.attr("MAX_POINTS") = kMaxPoints;  // Scenario.points and straight_line() check it before allocating
+
   pyb::class_<Box>(m, "Box")
       .def(pyb::init([](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return Box{lo, hi}; }), pyb::arg("min"), pyb::arg("max"))
       .def_readwrite("min", &Box::min)

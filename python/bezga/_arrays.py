@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import math
 import numbers
 
 import numpy as np
+
+INT_MAX = 2**31 - 1
+"""The largest value of a C ``int``: the core's integer settings (GAConfig fields, Scenario.points) are ints."""
 
 
 def as_float_array(value, name: str, trailing: tuple[int, ...], *, allow_batch: bool = True) -> tuple[np.ndarray, bool]:
@@ -20,9 +24,8 @@ def as_float_array(value, name: str, trailing: tuple[int, ...], *, allow_batch: 
         array = np.asarray(value)
     except Exception as exc:  # ragged lists and the like
         raise ValueError(f"{name} must be an array of numbers: {exc}") from None
-    if array.dtype == object or not (np.issubdtype(array.dtype, np.number) or array.dtype == bool):
-        raise ValueError(f"{name} must hold real numbers, got dtype {array.dtype}")
-    if np.issubdtype(array.dtype, np.complexfloating):
+    # bool, signed and unsigned integers, floats; not complex, object, strings, dates or timedeltas
+    if array.dtype.kind not in "biuf":
         raise ValueError(f"{name} must hold real numbers, got dtype {array.dtype}")
     shape = tuple(array.shape)
     if shape == trailing:
@@ -33,7 +36,8 @@ def as_float_array(value, name: str, trailing: tuple[int, ...], *, allow_batch: 
     else:
         expected = f"{trailing} or (N, {', '.join(map(str, trailing))})" if allow_batch else f"{trailing}"
         raise ValueError(f"{name} must have shape {expected}, got {shape}")
-    array = np.ascontiguousarray(array, dtype=np.float64)
+    with np.errstate(over="ignore"):  # a longdouble beyond float64 becomes inf, reported just below
+        array = np.ascontiguousarray(array, dtype=np.float64)
     if not np.all(np.isfinite(array)):
         bad = np.argwhere(~np.isfinite(array))[0]
         raise ValueError(f"{name} must be finite, got {array[tuple(bad)]} at index {tuple(int(i) for i in bad)}")
@@ -48,14 +52,30 @@ def as_vector(value, name: str, length: int) -> tuple[float, ...]:
 
 def as_int(value, name: str) -> int:
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise TypeError(f"{name} must be an integer, got {value!r} ({type(value).__name__})")
+        raise TypeError(f"{name} must be an integer, got {show(value)} ({type(value).__name__})")
     return int(value)
 
 
 def as_float(value, name: str) -> float:
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} must be a number, got {value!r} ({type(value).__name__})")
-    value = float(value)
+        raise TypeError(f"{name} must be a number, got {show(value)} ({type(value).__name__})")
+    try:
+        value = float(value)
+    except OverflowError:  # an int or Fraction beyond the float range
+        raise ValueError(f"{name} must be finite, got {show(value)}, beyond the float range") from None
     if not np.isfinite(value):
         raise ValueError(f"{name} must be finite, got {value}")
     return value
+
+
+def show(value, limit: int = 80) -> str:
+    """``repr(value)`` for a message, shortened: Python refuses to print ints of more than 4300 digits."""
+    if isinstance(value, numbers.Integral) and not isinstance(value, bool):
+        digits = int(value).bit_length() * math.log10(2)
+        if digits > limit:
+            return f"{'a negative' if value < 0 else 'an'} integer of about {digits:.0f} digits"
+    try:
+        text = repr(value)
+    except ValueError:  # e.g. a list holding such an int
+        return f"a {type(value).__name__} too large to print"
+    return text if len(text) <= limit else text[: limit - 3] + "..."

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+import threading
 from typing import Callable, Optional
-
 
 from . import _core
 from ._arrays import as_float_array, as_int
@@ -51,7 +51,10 @@ class Planner:
         self.robot, self.scenario, self.ga = robot, scenario, ga
         # The core checks what needs the robot: start and goal within reach and limits.
         self._core = _core.Planner(robot._core, _core_scenario(scenario), _core_ga(ga))
-        self._cancel = _core.CancelFlag()
+        # One cancel flag per running plan: with a single shared flag, a plan starting in one
+        # thread cleared it and so swallowed a cancel() meant for a plan already running in another.
+        self._running: set = set()
+        self._running_lock = threading.Lock()
 
     def plan(self, order: int = 3, *, progress: Progress | None = None) -> PlanResult:
         """Run the GA for a Bézier curve of this order (1..10; 1 is the straight line).
@@ -65,8 +68,14 @@ class Planner:
             raise ValueError(f"order must be between 1 and 10, got {order}")
         if progress is not None and not callable(progress):
             raise TypeError(f"progress must be callable, got {type(progress).__name__}")
-        self._cancel.clear()
-        fields, pending = self._core.plan(order, progress, self._cancel)
+        flag = _core.CancelFlag()
+        with self._running_lock:
+            self._running.add(flag)
+        try:
+            fields, pending = self._core.plan(order, progress, flag)
+        finally:
+            with self._running_lock:
+                self._running.discard(flag)
         result = PlanResult(**fields)
         if pending is not None:
             pending.partial_result = result
@@ -74,8 +83,10 @@ class Planner:
         return result
 
     def cancel(self) -> None:
-        """Stop the plans of this planner that are running now (thread-safe)."""
-        self._cancel.set()
+        """Stop the plans of this planner that are running now (thread-safe); later plans are not affected."""
+        with self._running_lock:
+            for flag in self._running:
+                flag.set()
 
     def evaluate(self, control_points) -> PlanResult:
         """The analysis of a given curve, (order + 1, 3) control points, under this scenario."""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -10,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _core
-from ._arrays import as_float_array, as_vector
+from ._arrays import as_float_array, as_vector, show
 
 BRANCHES: tuple[str, ...] = tuple(_core.BRANCHES)
 """The eight IK branches, in the order of every ``(…, 8)`` axis: index = 4*shoulder + 2*elbow + wrist."""
@@ -55,16 +56,14 @@ class Robot:
         fields = {"alpha": alpha, "a": a, "d": d, "lower": lower, "upper": upper,
                   "offset": [0.0] * 6 if offsets is None else offsets}
         values = {key: as_vector(value, f"robot.{key}", 6) for key, value in fields.items()}
-        if not isinstance(name, str):
-            raise TypeError(f"robot.name must be a string, got {type(name).__name__}")
+        _check_name(name, "robot.name")
         return cls(_core.Robot(values["alpha"], values["a"], values["d"], values["lower"], values["upper"],
                                values["offset"], name))
 
     @classmethod
     def preset(cls, name: str) -> Robot:
         """``"paper"`` (the seed's Table 2, limits [-π, π]) or ``"paper-limited"`` (PAPER-NOTES note 4)."""
-        if not isinstance(name, str):
-            raise TypeError(f"preset name must be a string, got {type(name).__name__}")
+        _check_name(name, "preset name")
         return cls(_core.Robot.preset(name))
 
     @staticmethod
@@ -89,12 +88,23 @@ class Robot:
 
     @classmethod
     def from_toml(cls, path) -> Robot:
+        """A robot from a TOML file; FileNotFoundError if there is none, ValueError naming the file otherwise."""
+        if not isinstance(path, (str, os.PathLike)):
+            raise TypeError(f"path must be a str or os.PathLike, got {type(path).__name__}")
         path = Path(path)
         try:
             with path.open("rb") as f:
                 table = tomllib.load(f)
         except tomllib.TOMLDecodeError as exc:
             raise ValueError(f"{path}: not valid TOML: {exc}") from None
+        except UnicodeDecodeError as exc:  # tomllib decodes the whole file first
+            raise ValueError(f"{path}: not valid TOML: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+        except RecursionError:  # tomllib parses nested arrays and inline tables recursively
+            raise ValueError(f"{path}: not valid TOML: arrays or inline tables nested too deeply") from None
+        except IsADirectoryError:
+            raise ValueError(f"{path}: is a folder, not a TOML file") from None
+        except ValueError as exc:  # open(): "embedded null byte"
+            raise ValueError(f"path {str(path)!r} is not a file name: {exc}") from None
         return cls.from_dict(table, where=str(path))
 
     def to_dict(self) -> dict:
@@ -153,9 +163,20 @@ class Robot:
     @staticmethod
     def arm_configurations(valid) -> np.ndarray:
         """Fold eight-branch validity (…, 8) into the paper's four configurations (…, 4)."""
-        v = np.asarray(valid, dtype=bool)
+        if isinstance(valid, (str, bytes)) or valid is None:
+            raise TypeError(f"valid must be an array of booleans, got {type(valid).__name__}")
+        try:
+            v = np.asarray(valid)
+        except Exception as exc:  # ragged lists and the like
+            raise ValueError(f"valid must be an array of booleans: {exc}") from None
+        # Only bools and numbers (nonzero = valid): a cast would call "False" or NaN valid.
+        if v.dtype.kind not in "biuf":
+            raise ValueError(f"valid must hold booleans, got dtype {v.dtype}")
+        if v.dtype.kind == "f" and np.isnan(v).any():
+            raise ValueError("valid must hold booleans, got a NaN")
         if v.ndim == 0 or v.shape[-1] != 8:
             raise ValueError(f"valid must have a last axis of 8 branches, got shape {v.shape}")
+        v = v.astype(bool)
         return v.reshape(*v.shape[:-1], 4, 2).any(axis=-1)
 
     def validity(self, points, rpy=(0.0, 0.0, 0.0)) -> np.ndarray:
@@ -191,10 +212,11 @@ def robot_table_errors(table, where: str = "robot") -> list[str]:
         return [f"{where} must be a table, got {type(table).__name__}"]
     errors = [f"{where}.{key}: unknown key (known: {', '.join(sorted(_ROBOT_KEYS))})"
               for key in table if key not in _ROBOT_KEYS]
-    if table.get("unit", "rad") not in ("rad", "deg"):
-        errors.append(f"{where}.unit: must be 'rad' or 'deg', got {table['unit']!r}")
+    unit = table.get("unit", "rad")
+    if not isinstance(unit, str) or unit not in ("rad", "deg"):
+        errors.append(f"{where}.unit: must be 'rad' or 'deg', got {show(unit)}")
     if "name" in table and not isinstance(table["name"], str):
-        errors.append(f"{where}.name: must be a string, got {table['name']!r}")
+        errors.append(f"{where}.name: must be a string, got {show(table['name'])}")
     for section, keys, required in (("dh", _DH_KEYS, {"alpha", "a", "d"}), ("limits", _LIMIT_KEYS, _LIMIT_KEYS)):
         sub = table.get(section)
         if not isinstance(sub, dict):
@@ -207,10 +229,28 @@ def robot_table_errors(table, where: str = "robot") -> list[str]:
                     errors.append(f"{where}.{section}.{key}: missing (six numbers)")
                 continue
             value = sub[key]
-            if (not isinstance(value, list) or len(value) != 6
-                    or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in value)):
-                errors.append(f"{where}.{section}.{key}: must be six finite numbers, got {value!r}")
+            if not isinstance(value, list) or len(value) != 6 or not all(map(_finite_number, value)):
+                errors.append(f"{where}.{section}.{key}: must be six finite numbers, got {show(value)}")
     return errors
+
+
+def _finite_number(x) -> bool:
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        return False
+    try:
+        return math.isfinite(x)
+    except OverflowError:  # an int beyond the float range
+        return False
+
+
+def _check_name(name, what: str) -> None:
+    """A name must be a str the core can take: pybind11 passes it as UTF-8, which a lone surrogate is not."""
+    if not isinstance(name, str):
+        raise TypeError(f"{what} must be a string, got {type(name).__name__}")
+    try:
+        name.encode("utf-8")
+    except UnicodeEncodeError as exc:
+        raise ValueError(f"{what} must be valid Unicode text, got {show(name)} ({exc.reason} at {exc.start})") from None
 
 
 def _robot_from_dict(table: dict) -> Robot:

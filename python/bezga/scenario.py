@@ -6,9 +6,20 @@ Python and C++ users get the same messages.
 
 from __future__ import annotations
 
+import math
+import sys
 from dataclasses import dataclass, field
 
-from ._arrays import as_float, as_int, as_vector
+from . import _core
+from ._arrays import INT_MAX, as_float, as_int, as_vector, show
+
+MAX_POINTS: int = _core.MAX_POINTS
+"""The most points a scenario may have (the core's limit: memory is about 100 bytes per point and thread)."""
+
+MAX_THREADS = 1024
+"""The most OpenMP threads a plan may ask for. libgomp ends the whole process when it cannot create a
+team (40000 threads: "Thread creation failed"; 100000: a segfault in GOMP_parallel), and the core
+passes GAConfig.threads to it unchecked."""
 
 
 @dataclass(frozen=True)
@@ -45,8 +56,9 @@ class Scenario:
         set_("goal", as_vector(self.goal, "goal", 3))
         set_("rpy", as_vector(self.rpy, "rpy", 3))
         set_("points", as_int(self.points, "points"))
-        if self.points < 2:
-            raise ValueError(f"points must be at least 2, got {self.points}")
+        if not 2 <= self.points <= MAX_POINTS:
+            raise ValueError(f"points must be {'at least 2' if self.points < 2 else f'at most {MAX_POINTS}'}, "
+                             f"got {show(self.points)}")
         if isinstance(self.obstacles, Box):
             raise TypeError("obstacles must be a sequence of bezga.Box, got a single Box (wrap it in a list)")
         try:
@@ -89,28 +101,39 @@ class GAConfig:
             set_(name, as_int(getattr(self, name), name))
         for name in ("crossover", "mutation", "bounds", "mutation_sigma"):
             set_(name, as_float(getattr(self, name), name))
+        # The core holds these in C ints: a larger value would not even reach its own checks.
+        for name in ("population", "generations", "tournament", "elite", "early_stop", "threads"):
+            if getattr(self, name) > INT_MAX:
+                raise ValueError(f"{name} must be at most {INT_MAX}, got {show(getattr(self, name))}")
         if self.population < 2:
-            raise ValueError(f"population must be at least 2, got {self.population}")
+            raise ValueError(f"population must be at least 2, got {show(self.population)}")
         if self.generations < 1:
-            raise ValueError(f"generations must be at least 1, got {self.generations}")
+            raise ValueError(f"generations must be at least 1, got {show(self.generations)}")
         for name in ("crossover", "mutation"):
             if not 0.0 <= getattr(self, name) <= 1.0:
                 raise ValueError(f"{name} is a probability and must be in [0, 1], got {getattr(self, name):g}")
         if not 1 <= self.tournament <= self.population:
-            raise ValueError(f"tournament must be between 1 and population ({self.population}), got {self.tournament}")
+            raise ValueError(f"tournament must be between 1 and population ({self.population}), got {show(self.tournament)}")
         if not 0 <= self.elite < self.population:
-            raise ValueError(f"elite must be between 0 and population - 1 ({self.population - 1}), got {self.elite}")
+            raise ValueError(f"elite must be between 0 and population - 1 ({self.population - 1}), got {show(self.elite)}")
         if self.bounds <= 0:
             raise ValueError(f"bounds must be positive, got {self.bounds:g}")
+        # The GA draws genes as -bounds + 2 * bounds * U (ga.hpp): beyond half the largest float that
+        # overflows to inf, and the run would end in an error about control points instead of bounds.
+        if not math.isfinite(2.0 * self.bounds):
+            raise ValueError(f"bounds must be at most {sys.float_info.max / 2:g}, got {self.bounds:g}")
         if self.mutation_sigma <= 0:
             raise ValueError(f"mutation_sigma must be positive, got {self.mutation_sigma:g}")
         if not 0 <= self.seed < 2**64:
-            raise ValueError(f"seed must be in [0, 2**64), got {self.seed}")
+            raise ValueError(f"seed must be in [0, 2**64), got {show(self.seed)}")
         if self.early_stop < 0:
-            raise ValueError(f"early_stop must be at least 0 (0 = off), got {self.early_stop}")
-        if self.threads < 0:
-            raise ValueError(f"threads must be at least 0 (0 = OpenMP's default), got {self.threads}")
-        if self.mutation_operator not in ("gaussian", "uniform"):
-            raise ValueError(f"mutation_operator must be 'gaussian' or 'uniform', got {self.mutation_operator!r}")
-        if self.objective not in ("paper",):
-            raise ValueError(f"objective must be 'paper', got {self.objective!r}")
+            raise ValueError(f"early_stop must be at least 0 (0 = off), got {show(self.early_stop)}")
+        if not 0 <= self.threads <= MAX_THREADS:
+            raise ValueError(f"threads must be between 0 (OpenMP's default) and {MAX_THREADS}, got {show(self.threads)}")
+        for name, allowed in (("mutation_operator", ("gaussian", "uniform")), ("objective", ("paper",))):
+            value = getattr(self, name)
+            if not isinstance(value, str):
+                raise TypeError(f"{name} must be a string ({' or '.join(map(repr, allowed))}), got {show(value)} "
+                                f"({type(value).__name__})")
+            if value not in allowed:
+                raise ValueError(f"{name} must be {' or '.join(map(repr, allowed))}, got {show(value)}")

@@ -6,23 +6,34 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._arrays import as_float_array, as_int, as_vector
+from ._arrays import as_float_array, as_int, as_vector, show
 from .robot import CONFIGURATIONS, Robot
+from .scenario import MAX_POINTS
 
 
 def straight_line(start, goal, points: int = 1000) -> np.ndarray:
     """``points`` tool positions equally spaced from ``start`` to ``goal`` (both included), (points, 3)."""
     a, b = np.array(as_vector(start, "start", 3)), np.array(as_vector(goal, "goal", 3))
     n = as_int(points, "points")
-    if n < 2:
-        raise ValueError(f"points must be at least 2, got {n}")
+    if not 2 <= n <= MAX_POINTS:  # as a Scenario; and a huge n would exhaust memory in linspace
+        raise ValueError(f"points must be {'at least 2' if n < 2 else f'at most {MAX_POINTS}'}, got {show(n)}")
     t = np.linspace(0.0, 1.0, n)[:, None]
     return (1.0 - t) * a + t * b
 
 
 def runs(mask) -> list[tuple[int, int]]:
     """Maximal runs of True in a 1-D mask as 1-based inclusive (first, last), as the seed writes '(1-281)'."""
-    m = np.asarray(mask, dtype=bool).astype(np.int8)
+    if isinstance(mask, (str, bytes)) or mask is None:
+        raise TypeError(f"mask must be a 1-D array of booleans, got {type(mask).__name__}")
+    try:
+        m = np.asarray(mask)
+    except Exception as exc:  # ragged lists and the like
+        raise ValueError(f"mask must be a 1-D array of booleans: {exc}") from None
+    if m.dtype.kind not in "biuf" or (m.dtype.kind == "f" and np.isnan(m).any()):
+        raise ValueError(f"mask must hold booleans, got dtype {m.dtype}" + (" with a NaN" if m.dtype.kind == "f" else ""))
+    if m.ndim != 1:
+        raise ValueError(f"mask must be 1-D, got shape {m.shape}")
+    m = m.astype(bool).astype(np.int8)
     edges = np.diff(np.concatenate(([0], m, [0])))
     starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
     return [(int(s) + 1, int(e)) for s, e in zip(starts, ends)]
