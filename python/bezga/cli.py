@@ -14,6 +14,7 @@ arguments and checks input; the work is in bezga.paper.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from contextlib import contextmanager
 from pathlib import Path
@@ -232,6 +233,13 @@ def main(argv=None) -> int:
         for line in exc.lines:
             print(f"{PROG}: error: {line}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # `bezga show LOG | head`: the reader left; say nothing more
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        except (OSError, ValueError):  # stdout replaced by something without a descriptor (tests)
+            pass
+        return 141
     except KeyboardInterrupt as exc:
         log_path = getattr(exc, "log_path", None)
         message = f"; the interrupted run's log is {log_path}" if log_path else ""

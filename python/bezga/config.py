@@ -92,6 +92,10 @@ def load_config(path) -> RunConfig:
             table = tomllib.load(f)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError([f"not valid TOML: {exc}"], str(path)) from None
+    except UnicodeDecodeError as exc:  # tomllib decodes the whole file first
+        raise ConfigError([f"not valid TOML: not UTF-8 text ({exc.reason} at byte {exc.start})"], str(path)) from None
+    except RecursionError:  # tomllib parses nested arrays and inline tables recursively
+        raise ConfigError(["not valid TOML: arrays or inline tables nested too deeply"], str(path)) from None
     except IsADirectoryError:
         raise ConfigError(["is a folder, not a TOML file"], str(path)) from None
     return parse_config(table, str(path), base_dir=path.parent)
@@ -156,7 +160,8 @@ def _parse_robot(table, base: Path, errors: list[str]) -> Robot | None:
         for key, section in (("lower", "limits"), ("upper", "limits"), ("alpha", "dh"), ("a", "dh"), ("d", "dh"),
                              ("offset", "dh")):
             message = message.replace(f"robot.{key}[", f"robot.{section}.{key}[")
-        errors.append(message)
+        head, sep, rest = message.partition(" ")
+        errors.append(f"{head}: {rest}" if sep and head.startswith("robot.") and not head.endswith(":") else message)
         return None
 
 
@@ -216,7 +221,8 @@ def _parse_orders(value, errors: list[str]) -> tuple[int, ...]:
             errors.append(f"orders[{i}]: must be an integer, got {_type(order)} {order!r}")
             good = False
         elif not MIN_ORDER <= order <= MAX_ORDER:
-            errors.append(f"orders[{i}]: a Bézier order must be in [{MIN_ORDER}, {MAX_ORDER}], got {order}")
+            errors.append(f"orders[{i}]: a Bézier order must be in [{MIN_ORDER}, {MAX_ORDER}], got {order}"
+                          + (" (the straight line, order 1, is always analysed)" if order == 1 else ""))
             good = False
     if good and len(set(value)) != len(value):
         errors.append(f"orders: each order once, got {value!r}")

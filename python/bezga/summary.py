@@ -67,24 +67,32 @@ class Smoothness:
 
     max_step: np.ndarray  # (6,) rad; NaN when no two neighbouring points share a configuration
     jumps: np.ndarray  # (6,) int: steps above JUMP_RAD
+    max_motion: np.ndarray  # (6,) rad: the largest step that is not a jump
 
     @property
     def paper_test(self) -> float:
         """The seed's check: the largest step of θ1..θ3."""
         return _nanmax(self.max_step[:3])
 
+    @property
+    def paper_test_motion(self) -> float:
+        """The seed's check with the jumps left out."""
+        return _nanmax(self.max_motion[:3])
+
 
 def smoothness(result: PlanResult) -> Smoothness:
     """Largest |Δθ_j| and jump counts along ``result``'s route; steps across a switch or a gap are left out."""
     q = np.asarray(result.joint_angles, dtype=np.float64)
     if len(q) < 2:
-        return Smoothness(np.full(6, np.nan), np.zeros(6, dtype=int))
+        return Smoothness(np.full(6, np.nan), np.zeros(6, dtype=int), np.full(6, np.nan))
     steps = np.abs(np.diff(q, axis=0))
     configuration = np.asarray(result.route_configuration)
     same = (configuration[1:] == configuration[:-1]) & (configuration[1:] >= 0)
     steps = np.where(same[:, None] & np.isfinite(steps), steps, -np.inf)
     best = steps.max(axis=0)
-    return Smoothness(np.where(np.isfinite(best), best, np.nan), (steps > JUMP_RAD).sum(axis=0))
+    motion = np.where(steps <= JUMP_RAD, steps, -np.inf).max(axis=0)
+    return Smoothness(np.where(np.isfinite(best), best, np.nan), (steps > JUMP_RAD).sum(axis=0),
+                      np.where(np.isfinite(motion), motion, np.nan))
 
 
 # -- bezga paper ----------------------------------------------------------------------------------
@@ -146,18 +154,18 @@ def paper_summary(run: PaperRun) -> str:
             "new path. The seed prints the order-2 box as (0, 0.1, -0.3, -0.2, 0.5, 0.6), x min above x max; "
             "bezga puts the corners in order, x from -0.2 to 0 (PAPER-NOTES note 7).", ""]
     out += ["| order | source | obstacle (m) | max fitness | best generation | control points P'1… | total available "
-            "| min clearance (m) before → after | points within δ before → after | feasible |",
-            "|---|---|---|---|---|---|---|---|---|---|"]
+            "| switches | min clearance (m) before → after | points within δ before → after | feasible |",
+            "|---|---|---|---|---|---|---|---|---|---|---|"]
     for order in run.orders:
         seed = SEED_TABLE5.get(order)
         if seed:
             out.append(f"| {order} | seed | {seed.obstacle} | {_num(seed.fitness)} | {seed.generation} | "
-                       f"{_points(seed.control_points)} | {seed.total} | – | – | – |")
+                       f"{_points(seed.control_points)} | {seed.total} | – | – | – | – |")
         for p in presets:
             case = p.obstacle[order]
             b, a = case.before, case.after
             out.append(f"| {order} | bezga `{p.preset}` | {_box(case.box)} | {_num(a.best_fitness)}{_interrupted(a)} | "
-                       f"{a.best_generation} | {_points(a.control_points[1:-1])} | {a.total_available} | "
+                       f"{a.best_generation} | {_points(a.control_points[1:-1])} | {a.total_available} | {a.switches} | "
                        f"{_clearance(b)} → {_clearance(a)} | {b.points_near_obstacles} → {a.points_near_obstacles} | "
                        f"{_yes(a.feasible)} |")
     out.append("")
@@ -174,7 +182,7 @@ def paper_summary(run: PaperRun) -> str:
     for p in presets:
         labelled.append(("straight line", p.preset, p.straight))
         labelled += [(f"order {o}", p.preset, p.free[o]) for o in run.orders]
-        labelled += [(f"order {o}, obstacle", p.preset, p.obstacle[o].after) for o in run.orders]
+        labelled += [(f"order {o} + box", p.preset, p.obstacle[o].after) for o in run.orders]
     out += _smoothness_table(labelled, seed_row=True)
     out += ["", _smoothness_text(labelled, n), ""]
 
@@ -268,13 +276,16 @@ def _table5_text(run: PaperRun) -> str:
 
 def _smoothness_text(labelled, n: int) -> str:
     measured = [(label, preset, smoothness(r)) for label, preset, r in labelled]
-    test = [(label, preset, s.paper_test) for label, preset, s in measured if not math.isnan(s.paper_test)]
     text = ""
-    if test:
-        label, preset, worst = max(test, key=lambda t: t[2])
-        text += (f"bezga's largest θ1..θ3 step is {worst:.4f} rad ({label}, `{preset}`) against the seed's "
-                 f"{SEED_SMOOTHNESS_RAD:g} rad" + (f"; with {n} points instead of 1000 the steps are about "
-                                                   f"{1000 / n:.0f} times larger" if n != 1000 else "") + ". ")
+    for attr, what in (("paper_test", "bezga's largest θ1..θ3 step is"),
+                       ("paper_test_motion", "Leaving the jumps out, it is")):
+        test = [(label, preset, getattr(s, attr)) for label, preset, s in measured]
+        test = [t for t in test if not math.isnan(t[2])]
+        if test:
+            label, preset, worst = max(test, key=lambda t: t[2])
+            text += f"{what} {worst:.4f} rad ({label}, `{preset}`), against the seed's {SEED_SMOOTHNESS_RAD:g} rad. "
+    if n != 1000:
+        text += f"(With {n} points instead of 1000 every step is about {1000 / n:.0f} times larger.) "
     wrist = _grouped([(label, preset) for label, preset, s in measured if s.jumps[3] or s.jumps[5]])
     arm = _grouped([(label, preset) for label, preset, s in measured if s.jumps[:3].any() or s.jumps[4]])
     if wrist:
@@ -351,7 +362,7 @@ def _smoothness_table(labelled, *, seed_row: bool) -> list[str]:
             "seed's test (θ1..θ3) |",
             "|---|---|" + "---|" * 9]
     if seed_row:
-        rows.append(f"| order 4, obstacle | seed | {SEED_SMOOTHNESS_RAD:g} (largest of θ1..θ3) | – | – | not checked "
+        rows.append(f"| order 4 + box | seed | {SEED_SMOOTHNESS_RAD:g} (largest of θ1..θ3) | – | – | not checked "
                     f"| not checked | not checked | – | – | {SEED_SMOOTHNESS_RAD:g} |")
     for label, preset, r in labelled:
         s = smoothness(r)
@@ -361,11 +372,18 @@ def _smoothness_table(labelled, *, seed_row: bool) -> list[str]:
 
 
 def _route(r: PlanResult, limit: int = 4) -> str:
-    route = np.asarray(r.route).reshape(-1, 3)
-    parts = [f"{'none' if c < 0 else f'C{c + 1}'} ({a + 1}-{b + 1})" for c, a, b in route[:limit]]
-    if len(route) > limit:
-        parts.append(f"… {len(route) - limit} more")
-    return ", ".join(parts) or "–"
+    """The route's runs, 1-based: 'C2 (1-438), none (439-571), C2 (572-1000)'."""
+    configuration = np.asarray(r.route_configuration).reshape(-1)
+    if configuration.size == 0:
+        return "–"
+    edges = np.flatnonzero(np.diff(configuration)) + 1
+    starts = np.concatenate(([0], edges))
+    ends = np.concatenate((edges, [configuration.size])) - 1
+    parts = [f"{'none' if configuration[a] < 0 else f'C{configuration[a] + 1}'} ({a + 1}-{b + 1})"
+             for a, b in zip(starts[:limit], ends[:limit])]
+    if len(starts) > limit:
+        parts.append(f"… {len(starts) - limit} more")
+    return ", ".join(parts)
 
 
 def _limits_text(robot) -> str:

@@ -150,57 +150,61 @@ def test_parse_config_takes_a_table():
 
 # -- errors: one line per problem, with its key path ---------------------------------------------
 
+ROBOT_TABLE = ("[robot.dh]\nalpha = [0,0,0,0,0,0]\na = [0,0,0,0,0,0]\nd = [0,0,0,0,0,0]\n"
+               "[robot.limits]\nlower = [-1,-1,-1,-1,-1,-1]\nupper = [1,1,1,1,1,1]\n")
+
+# (file, key path, a fragment of the message). Messages from bezga's own dataclasses are only
+# matched loosely (their wording belongs to them); this module's own are matched exactly.
 ONE_PROBLEM = [
-    ("colour = 1", "colour: unknown key"),
-    ("orders = [1]", "orders[0]: a Bézier order must be in [2, 10], got 1"),
-    ("orders = [2, 2.5]", "orders[1]: must be an integer"),
-    ("orders = []", "orders: must be a non-empty array"),
-    ("orders = [3, 3]", "orders: each order once"),
-    ('orders = "2"', "orders: must be a non-empty array"),
-    ("output = 3", "output: must be a non-empty string"),
-    ("robot = 3", "robot: must be a table"),
-    ('[robot]\npreset = "nope"', "robot.preset: unknown robot preset 'nope'"),
-    ('[robot]\npreset = 3', "robot.preset: must be a string"),
-    ('[robot]\npreset = "paper"\nname = "x"', "robot.name: not allowed with robot.preset"),
-    ('[robot]\nfile = "missing.toml"', "robot.file: no such file"),
-    ('[robot]\nunit = "grad"\n[robot.dh]\nalpha = [0,0,0,0,0,0]\na = [0,0,0,0,0,0]\nd = [0,0,0,0,0,0]\n'
-     '[robot.limits]\nlower = [-1,-1,-1,-1,-1,-1]\nupper = [1,1,1,1,1,1]', "robot.unit: must be 'rad' or 'deg'"),
-    ('[robot.dh]\nalpha = [0,0,0,0,0,0]\na = [0,0,0,0,0,0]\nd = [0,0,0,0,0,0]\nlength = 1\n'
-     '[robot.limits]\nlower = [-1,-1,-1,-1,-1,-1]\nupper = [1,1,1,1,1,1]', "robot.dh.length: unknown key"),
-    ('[robot.dh]\nalpha = [0,0,0,0,0,0]\na = [0,0,0,0,0,0]\nd = [0,0,0,0,0,0]\n'
-     '[robot.limits]\nlower = [1,-1,-1,-1,-1,-1]\nupper = [0,1,1,1,1,1]', "robot.limits.lower[0] (joint 1) = 1 is above"),
-    ("[scenario]\ncolour = 1", "scenario.colour: unknown key"),
-    ("[scenario]\npoints = 1", "scenario.points: must be at least 2, got 1"),
-    ("[scenario]\npoints = 1.5", "scenario.points: must be an integer"),
-    ("[scenario]\nstart = [0, 1]", "scenario.start: must have shape (3,), got (2,)"),
-    ('[scenario]\ngoal = ["a", "b", "c"]', "scenario.goal: must hold real numbers"),
-    ('[scenario]\narc_length = "yes"', "scenario.arc_length: must be True or False"),
-    ("[scenario]\nsafe_distance = -0.1", "scenario.safe_distance: must be at least 0"),
-    ("[scenario]\nobstacles = 3", "scenario.obstacles: must be an array of tables"),
-    ("[[scenario.obstacles]]\nmin = [0, 0, 0]", "scenario.obstacles[0].max: missing"),
-    ("[[scenario.obstacles]]\nmin = [0, 0, 0]\nmax = [1, 1]", "scenario.obstacles[0].max: must have shape (3,)"),
-    ("[[scenario.obstacles]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\ncolour = 1", "scenario.obstacles[0].colour: unknown key"),
-    ("[[scenario.obstacles]]\nmin = [0, 0.1, -0.3]\nmax = [-0.2, 0.5, 0.6]", "scenario.obstacles[0]: x min 0 is above max -0.2"),
-    ("[ga]\npopulation = 1", "ga.population: must be at least 2, got 1"),
-    ('[ga]\npopulation = "100"', "ga.population: must be an integer"),
-    ("[ga]\ngenerations = 0", "ga.generations: must be at least 1"),
-    ("[ga]\ncrossover = 1.5", "ga.crossover: is a probability and must be in [0, 1]"),
-    ("[ga]\nmutation = -0.1", "ga.mutation: is a probability"),
-    ("[ga]\nbounds = 0", "ga.bounds: must be positive"),
-    ("[ga]\nseed = -1", "ga.seed: must be in [0, 2**64)"),
-    ('[ga]\nmutation_operator = "flip"', "ga.mutation_operator: must be 'gaussian' or 'uniform'"),
-    ("[ga]\nthreads = -2", "ga.threads: must be at least 0"),
-    ("[ga]\npopulation = 5\ntournament = 10", "ga.tournament: must be between 1 and population (5), got 10"),
-    ("[ga]\npopulation = 5\nelite = 5", "ga.elite: must be between 0 and population - 1 (4), got 5"),
-    ("[ga]\nsize = 5", "ga.size: unknown key"),
+    ("colour = 1", "colour", "unknown key"),
+    ("orders = [1]", "orders[0]", "a Bézier order must be in [2, 10], got 1"),
+    ("orders = [2, 2.5]", "orders[1]", "must be an integer"),
+    ("orders = []", "orders", "must be a non-empty array"),
+    ("orders = [3, 3]", "orders", "each order once"),
+    ('orders = "2"', "orders", "must be a non-empty array"),
+    ("output = 3", "output", "must be a non-empty string"),
+    ("robot = 3", "robot", "must be a table"),
+    ('[robot]\npreset = "nope"', "robot.preset", "'nope'"),
+    ("[robot]\npreset = 3", "robot.preset", "must be a string"),
+    ('[robot]\npreset = "paper"\nname = "x"', "robot.name", "not allowed with robot.preset"),
+    ('[robot]\nfile = "missing.toml"', "robot.file", "no such file"),
+    ('[robot]\nunit = "grad"\n' + ROBOT_TABLE, "robot.unit", "'grad'"),
+    (ROBOT_TABLE.replace("[robot.limits]", "length = 1\n[robot.limits]"), "robot.dh.length", "unknown key"),
+    (ROBOT_TABLE.replace("lower = [-1,", "lower = [1,").replace("upper = [1,", "upper = [0,"),
+     "robot.limits.lower[0]", "above"),
+    ("[scenario]\ncolour = 1", "scenario.colour", "unknown key"),
+    ("[scenario]\npoints = 1", "scenario.points", "got 1"),
+    ("[scenario]\npoints = 1.5", "scenario.points", "integer"),
+    ("[scenario]\nstart = [0, 1]", "scenario.start", "(2,)"),
+    ('[scenario]\ngoal = ["a", "b", "c"]', "scenario.goal", "number"),
+    ('[scenario]\narc_length = "yes"', "scenario.arc_length", "'yes'"),
+    ("[scenario]\nsafe_distance = -0.1", "scenario.safe_distance", "-0.1"),
+    ("[scenario]\nobstacles = 3", "scenario.obstacles", "must be an array of tables"),
+    ("[[scenario.obstacles]]\nmin = [0, 0, 0]", "scenario.obstacles[0].max", "missing"),
+    ("[[scenario.obstacles]]\nmin = [0, 0, 0]\nmax = [1, 1]", "scenario.obstacles[0].max", "(2,)"),
+    ("[[scenario.obstacles]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\ncolour = 1", "scenario.obstacles[0].colour",
+     "unknown key"),
+    ("[[scenario.obstacles]]\nmin = [0, 0.1, -0.3]\nmax = [-0.2, 0.5, 0.6]", "scenario.obstacles[0]", "-0.2"),
+    ("[ga]\npopulation = 1", "ga.population", "got 1"),
+    ('[ga]\npopulation = "100"', "ga.population", "integer"),
+    ("[ga]\ngenerations = 0", "ga.generations", "got 0"),
+    ("[ga]\ncrossover = 1.5", "ga.crossover", "1.5"),
+    ("[ga]\nmutation = -0.1", "ga.mutation", "-0.1"),
+    ("[ga]\nbounds = 0", "ga.bounds", "got 0"),
+    ("[ga]\nseed = -1", "ga.seed", "-1"),
+    ('[ga]\nmutation_operator = "flip"', "ga.mutation_operator", "'flip'"),
+    ("[ga]\nthreads = -2", "ga.threads", "-2"),
+    ("[ga]\npopulation = 5\ntournament = 10", "ga.tournament", "got 10"),
+    ("[ga]\npopulation = 5\nelite = 5", "ga.elite", "got 5"),
+    ("[ga]\nsize = 5", "ga.size", "unknown key"),
 ]
 
 
-@pytest.mark.parametrize("text, expected", ONE_PROBLEM, ids=[e.split(":")[0] for _, e in ONE_PROBLEM])
-def test_each_problem_has_its_own_message(tmp_path, text, expected):
+@pytest.mark.parametrize("text, key, fragment", ONE_PROBLEM, ids=[k for _, k, _ in ONE_PROBLEM])
+def test_each_problem_has_its_own_message(tmp_path, text, key, fragment):
     found = problems(tmp_path, text)
     assert len(found) == 1, found
-    assert found[0].startswith(expected), found
+    assert found[0].startswith(f"{key}: ") and fragment in found[0], found
 
 
 def test_all_problems_at_once(tmp_path):
@@ -226,16 +230,12 @@ def test_all_problems_at_once(tmp_path):
         load_config(path)
     error = info.value
     assert isinstance(error, ValueError)
-    expected = ["orders[1]: a Bézier order must be in [2, 10], got 11",
-                "colour: unknown key",
-                "scenario.points: must be at least 2, got 1",
-                "scenario.colour: unknown key",
-                "scenario.obstacles[1]: x min 0.4 is above max 0.2",
-                "ga.population: must be at least 2, got 1",
-                "ga.crossover: is a probability and must be in [0, 1], got 2"]
+    expected = [("orders[1]", "got 11"), ("colour", "unknown key"), ("scenario.points", "got 1"),
+                ("scenario.colour", "unknown key"), ("scenario.obstacles[1]", "0.4"), ("ga.population", "got 1"),
+                ("ga.crossover", "got 2")]
     assert len(error.problems) == len(expected), error.problems
-    for line in expected:
-        assert any(p.startswith(line) for p in error.problems), (line, error.problems)
+    for key, fragment in expected:
+        assert any(p.startswith(f"{key}: ") and fragment in p for p in error.problems), (key, error.problems)
     lines = str(error).splitlines()
     assert len(lines) == len(expected) and all(line.startswith(f"{path}: ") for line in lines)
 
@@ -248,3 +248,16 @@ def test_not_toml(tmp_path):
 def test_missing_file(tmp_path):
     with pytest.raises(FileNotFoundError):
         load_config(tmp_path / "nope.toml")
+
+
+def test_not_text_and_too_deep(tmp_path):
+    binary = tmp_path / "binary.toml"
+    binary.write_bytes(b"orders = [2]\n\xff\xfe\n")
+    with pytest.raises(ConfigError, match="not UTF-8"):
+        load_config(binary)
+    deep = tmp_path / "deep.toml"
+    deep.write_text("x = " + "[" * 5000 + "]" * 5000 + "\n")
+    with pytest.raises(ConfigError, match="nested too deeply"):
+        load_config(deep)
+    with pytest.raises(ConfigError, match="folder"):
+        load_config(tmp_path)
