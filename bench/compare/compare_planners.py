@@ -1,0 +1,196 @@
+#!/usr/bin/env python3
+"""bezga against the tools users would pick instead (issue 5), on the committed query set.
+
+    OMP_WAIT_POLICY=passive python3 bench/compare/compare_planners.py            # all 100 queries
+    OMP_WAIT_POLICY=passive python3 bench/compare/compare_planners.py --queries 5
+
+Per query and method: success = an executable path (one IK branch from A to B without a break,
+`bezga.analyse_path(...).executable`) that is collision-free (whole-arm clearance > 0; the share with
+clearance >= the safe distance is reported beside it), the planning time, and the path's quality.
+Methods: the straight line; bezga (order 3) with the seed's objective and with the executable one, same
+GA settings and seed; OMPL RRT-Connect in joint space between the IK configurations of the shared
+branch (queries.shared_branch), simplified, densified to --points states, mapped to tool points by FK
+and judged by the same analysis at the fixed orientation. RRT-Connect does not hold the tool
+orientation, so its "collision-free joint path" and "executable at the fixed orientation" are
+reported apart, with the orientation error along its path.
+
+Writes a markdown table to stdout and one CSV row per query (--csv); progress goes to stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+import bezga
+from queries import QUERY_FILE, arm_clearance, load, shared_branch
+
+HERE = Path(__file__).resolve().parent
+DEFAULT_CSV = HERE.parent / "results" / "compare-planners-paper-limited.csv"
+
+if hasattr(bezga, "analyse_path"):
+    analyse_path = bezga.analyse_path
+else:  # STAND-IN until the core's analysis lands
+    from standin import analyse_path
+
+
+def largest_turn_deg(points: np.ndarray) -> float:
+    """The largest change of direction (degrees) between neighbouring segments of a tool path."""
+    d = np.diff(points, axis=0)
+    d = d[np.linalg.norm(d, axis=1) > 1e-12]
+    if len(d) < 2:
+        return 0.0
+    u = d / np.linalg.norm(d, axis=1, keepdims=True)
+    return float(np.degrees(np.arccos(np.clip((u[1:] * u[:-1]).sum(axis=1), -1.0, 1.0))).max())
+
+
+def judged(prefix: str, robot, points, query, header, seconds: float) -> dict:
+    report = analyse_path(robot, points, rpy=header["rpy"], obstacles=query.boxes,
+                          safe_distance=header["safe_distance"])
+    clearance = float(report.arm_clearance)
+    return {f"{prefix}_success": bool(report.executable) and clearance > 0.0,
+            f"{prefix}_executable": bool(report.executable), f"{prefix}_coverage": float(report.coverage),
+            f"{prefix}_arm_clearance": clearance, f"{prefix}_time_s": seconds,
+            f"{prefix}_cartesian_length": float(report.cartesian_length),
+            f"{prefix}_joint_length": float(report.joint_length), f"{prefix}_largest_turn_deg": largest_turn_deg(points)}
+
+
+def ga_config(args, seed: int, objective: str) -> bezga.GAConfig:
+    settings = dict(population=args.population, generations=args.generations, early_stop=args.early_stop,
+                    seed=seed, threads=args.threads)
+    try:
+        return bezga.GAConfig(objective=objective, **settings)
+    except ValueError:  # STAND-IN until the core's executable objective lands: the seed's objective
+        return bezga.GAConfig(objective="paper", **settings)
+
+
+def run_bezga(prefix, robot, query, header, args, objective) -> dict:
+    scenario = bezga.Scenario(query.start, query.goal, rpy=header["rpy"], points=args.points,
+                              obstacles=query.boxes, safe_distance=header["safe_distance"])
+    began = time.perf_counter()
+    result = bezga.Planner(robot, scenario, ga_config(args, query.seed, objective)).plan(order=3)
+    seconds = time.perf_counter() - began
+    row = judged(prefix, robot, result.path, query, header, seconds)
+    row[f"{prefix}_generations"] = result.generations_run
+    row[f"{prefix}_objective"] = result.objective
+    return row
+
+
+def orientation_error_deg(robot, joints, rpy) -> float:
+    """The largest angle (degrees) between the tool's orientation along a joint path and the fixed one."""
+    rotations = robot.fk(joints)[:, :3, :3]
+    target = bezga.rotation_from_rpy(rpy)
+    cosine = (np.einsum("nij,ij->n", rotations, target) - 1.0) / 2.0  # trace(R^T R_target)
+    return float(np.degrees(np.arccos(np.clip(cosine, -1.0, 1.0))).max())
+
+
+def run_rrt(robot, query, header, args, q_start, q_goal) -> dict:
+    import rrt_connect  # OMPL only here: the other methods run without it
+
+    found = rrt_connect.plan(robot, query.boxes, q_start, q_goal, seed=query.seed, time_limit_s=args.time_limit)
+    row = {"rrt_found": found.solved, "rrt_time_s": found.plan_time_s, "rrt_checks": found.checks,
+           "rrt_vertices": len(found.vertices)}
+    if not found.solved:
+        return row | {"rrt_collision_free": False, "rrt_success": False, "rrt_executable": False}
+    joints = rrt_connect.densify(found.vertices, args.points)
+    points = robot.fk(joints)[:, :3, 3]
+    clearance = float(np.min(arm_clearance(robot, joints, query.boxes)))
+    row |= {"rrt_collision_free": clearance > 0.0, "rrt_joint_clearance": clearance,
+            "rrt_own_joint_length": float(np.linalg.norm(np.diff(joints, axis=0), axis=1).sum()),
+            "rrt_orientation_error_deg": orientation_error_deg(robot, joints, header["rpy"])}
+    return row | judged("rrt", robot, points, query, header, found.plan_time_s)
+
+
+def run_query(robot, query, header, args) -> dict:
+    branch, q_start, q_goal, end_clearance = shared_branch(robot, query, header["rpy"])
+    row = {"index": query.index, "boxes": len(query.boxes), "seed": query.seed, "branch": branch,
+           "end_clearance": end_clearance, "distance": float(np.linalg.norm(np.subtract(query.goal, query.start)))}
+    began = time.perf_counter()
+    line = bezga.straight_line(query.start, query.goal, args.points)
+    row |= judged("line", robot, line, query, header, 0.0)
+    row["line_time_s"] = time.perf_counter() - began  # building and checking the line is its "planning"
+    row |= run_bezga("paper", robot, query, header, args, "paper")
+    row |= run_bezga("exec", robot, query, header, args, "executable")
+    if not args.no_ompl:
+        row |= run_rrt(robot, query, header, args, q_start, q_goal)
+    return row
+
+
+def fmt(x, digits=3) -> str:
+    return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{digits}g}"
+
+
+def summary_rows(rows: list[dict], safe_distance: float, with_ompl: bool):
+    """(label, success column, time prefix, quality prefix, joint-length key, clearance key) per table row."""
+    methods = [("straight line", "line_success", "line", "line", "line_joint_length", "line_arm_clearance"),
+               ("bezga, seed objective (order 3)", "paper_success", "paper", "paper", "paper_joint_length", "paper_arm_clearance"),
+               ("bezga, executable objective (order 3)", "exec_success", "exec", "exec", "exec_joint_length", "exec_arm_clearance")]
+    if with_ompl:
+        methods += [("RRT-Connect: collision-free joint path", "rrt_collision_free", "rrt", None, "rrt_own_joint_length", "rrt_joint_clearance"),
+                    ("RRT-Connect: executable at the fixed orientation", "rrt_success", "rrt", "rrt", "rrt_joint_length", "rrt_arm_clearance")]
+    for label, success_key, time_prefix, quality_prefix, joint_key, clearance_key in methods:
+        ok = [r for r in rows if r.get(success_key)]
+        times = np.array([r[f"{time_prefix}_time_s"] for r in rows])
+        cleared = sum(1 for r in ok if r.get(clearance_key, -1.0) >= safe_distance)
+        median = lambda key: float(np.median([r[key] for r in ok if key in r])) if ok else float("nan")  # noqa: E731
+        cart_key = f"{quality_prefix or 'rrt'}_cartesian_length"
+        yield (label, f"{len(ok)}/{len(rows)}", f"{cleared}/{len(rows)}", fmt(float(np.median(times))),
+               fmt(float(np.percentile(times, 90))), fmt(median(cart_key)), fmt(median(joint_key)),
+               fmt(median(clearance_key)), fmt(median(f"{quality_prefix or 'rrt'}_largest_turn_deg")))
+
+
+def markdown(rows, header, args) -> str:
+    titles = ("method", "success", "and clearance >= δ", "median time (s)", "p90 time (s)", "Cartesian length (m)",
+              "joint length (rad)", "min clearance (m)", "largest turn (deg)")
+    lines = ["| " + " | ".join(titles) + " |", "|---|" + "---:|" * (len(titles) - 1)]
+    lines += ["| " + " | ".join(r) + " |" for r in summary_rows(rows, header["safe_distance"], not args.no_ompl)]
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--queries", type=int, default=None, help="only the first K queries")
+    parser.add_argument("--file", type=Path, default=QUERY_FILE)
+    parser.add_argument("--csv", type=Path, default=DEFAULT_CSV, help="per-query results (written)")
+    parser.add_argument("--points", type=int, default=1000, help="points per path (and RRT-Connect states)")
+    parser.add_argument("--population", type=int, default=100)
+    parser.add_argument("--generations", type=int, default=100)
+    parser.add_argument("--early-stop", type=int, default=0, help="GA: stop after this many generations without improvement")
+    parser.add_argument("--threads", type=int, default=0, help="GA threads (0: OpenMP's default)")
+    parser.add_argument("--time-limit", type=float, default=1.0, help="RRT-Connect: seconds per query")
+    parser.add_argument("--no-ompl", action="store_true", help="skip RRT-Connect")
+    args = parser.parse_args(argv)
+    header, queries = load(args.file)
+    queries = queries[:args.queries]
+    robot = bezga.Robot.preset(header["preset"])
+    rows = []
+    began = time.perf_counter()
+    for query in queries:
+        rows.append(run_query(robot, query, header, args))
+        r = rows[-1]
+        print(f"query {query.index:3d}: line {r['line_success']:d} paper {r['paper_success']:d} exec {r['exec_success']:d}"
+              + ("" if args.no_ompl else f" rrt {r['rrt_collision_free']:d}/{r['rrt_success']:d}")
+              + f"  ({time.perf_counter() - began:.0f} s)", file=sys.stderr, flush=True)
+    args.csv.parent.mkdir(parents=True, exist_ok=True)
+    keys = list(dict.fromkeys(key for r in rows for key in r))
+    with args.csv.open("w", newline="") as f:
+        writer = csv.DictWriter(f, keys, restval="")
+        writer.writeheader()
+        writer.writerows(rows)
+    print(markdown(rows, header, args))
+    print(f"\n{len(rows)} queries in {time.perf_counter() - began:.0f} s; per-query results: {args.csv}")
+    sys.stdout.flush()
+    sys.stderr.flush()
+    # nanobind reports OMPL objects kept alive by C++-side references as leaks at interpreter exit; skip that noise.
+    os._exit(0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""Write the benchmark's fixed query set (issue 5): 100 start/goal pairs with 0-2 boxes for `paper-limited`.
+
+    python3 bench/compare/make_queries.py            # rewrites bench/compare/queries-paper-limited.json
+
+Everything comes from one NumPy PCG64 stream (SEED), drawn in this order per query, with rejection:
+- start, then goal: uniform in x, y in [-0.7, 0.7] m, z in [0.05, 1.0] m, rounded to 1 mm; kept when
+  reachable within the joint limits at the fixed orientation rpy = (0, 0, 0) in at least one IK branch;
+  the goal also needs |goal - start| >= 0.2 m and one branch valid at both ends (a path that keeps one
+  branch, which an executable path must, cannot exist otherwise).
+- the number of boxes, uniform in {0, 1, 2}; each box centred at start + u (goal - start),
+  u ~ U(0.25, 0.75), plus N(0, 0.08 m) per axis, half-sizes U(0.03, 0.10) m per axis, corners rounded
+  to 1 mm; a box is redrawn when it comes within the safe distance (0.05 m) of either endpoint.
+- the boxes are kept when, on some branch valid at both ends, the whole arm clears every box by at
+  least the safe distance at both end configurations; else the boxes are redrawn (50 tries, then the
+  whole query is).
+- the planners' seed, uniform in [1, 2**31) (OMPL rejects 0).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+import bezga
+from queries import QUERY_FILE, Query, shared_branch
+
+SEED = 20260505
+PRESET = "paper-limited"
+RPY = (0.0, 0.0, 0.0)
+SAFE_DISTANCE = 0.05
+MIN_SEPARATION = 0.2
+WORKSPACE_LOW, WORKSPACE_HIGH = np.array([-0.7, -0.7, 0.05]), np.array([0.7, 0.7, 1.0])
+BOX_TRIES = 50
+
+
+def reachable(robot, point) -> bool:
+    return bool(robot.validity(np.asarray(point)[None], RPY).any())
+
+
+def draw_point(rng, robot) -> np.ndarray:
+    while True:
+        point = np.round(rng.uniform(WORKSPACE_LOW, WORKSPACE_HIGH), 3)
+        if reachable(robot, point):
+            return point
+
+
+def point_box_distance(point, box) -> float:
+    return float(np.linalg.norm(np.maximum(np.maximum(np.subtract(box.min, point), np.subtract(point, box.max)), 0.0)))
+
+
+def draw_box(rng, start, goal) -> bezga.Box:
+    while True:
+        centre = start + rng.uniform(0.25, 0.75) * (goal - start) + rng.normal(0.0, 0.08, 3)
+        half = rng.uniform(0.03, 0.10, 3)
+        box = bezga.Box(tuple(np.round(centre - half, 3)), tuple(np.round(centre + half, 3)))
+        if min(point_box_distance(start, box), point_box_distance(goal, box)) >= SAFE_DISTANCE:
+            return box
+
+
+def draw_query(rng, robot, index: int) -> Query:
+    while True:
+        start = draw_point(rng, robot)
+        goal = draw_point(rng, robot)
+        while np.linalg.norm(goal - start) < MIN_SEPARATION or shared_branch(
+                robot, Query(index, tuple(start), tuple(goal), (), 1), RPY)[0] < 0:
+            goal = draw_point(rng, robot)
+        count = int(rng.integers(0, 3))
+        for _ in range(BOX_TRIES):
+            boxes = tuple(draw_box(rng, start, goal) for _ in range(count))
+            query = Query(index, tuple(start.tolist()), tuple(goal.tolist()), boxes, 1)
+            if shared_branch(robot, query, RPY)[3] >= SAFE_DISTANCE:
+                return Query(index, query.start, query.goal, boxes, int(rng.integers(1, 2**31)))
+
+
+def _one_query_per_line(document: dict) -> str:
+    header = {key: value for key, value in document.items() if key != "queries"}
+    lines = [json.dumps(q, separators=(",", ":")) for q in document["queries"]]
+    return json.dumps(header, indent=1)[:-2] + ',\n "queries": [\n  ' + ",\n  ".join(lines) + "\n ]\n}\n"
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--count", type=int, default=100)
+    parser.add_argument("--out", type=Path, default=QUERY_FILE)
+    args = parser.parse_args(argv)
+    robot = bezga.Robot.preset(PRESET)
+    rng = np.random.Generator(np.random.PCG64(SEED))
+    queries = [draw_query(rng, robot, i) for i in range(args.count)]
+    document = {
+        "generator": "bench/compare/make_queries.py", "numpy_bit_generator": "PCG64", "seed": SEED,
+        "preset": PRESET, "rpy": list(RPY), "safe_distance": SAFE_DISTANCE, "min_separation": MIN_SEPARATION,
+        "arm_clearance": "bezga Robot.arm_clearance" if hasattr(robot, "arm_clearance") else "STAND-IN (bench/compare/standin.py)",
+        "queries": [{"index": q.index, "start": list(q.start), "goal": list(q.goal), "seed": q.seed,
+                     "boxes": [{"min": list(b.min), "max": list(b.max)} for b in q.boxes]} for q in queries],
+    }
+    args.out.write_text(_one_query_per_line(document))
+    counts = np.bincount([len(q.boxes) for q in queries], minlength=3)
+    print(f"wrote {args.out}: {len(queries)} queries, {counts[0]}/{counts[1]}/{counts[2]} with 0/1/2 boxes", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

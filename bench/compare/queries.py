@@ -1,0 +1,76 @@
+"""The benchmark's queries: loading the committed file, and the end configurations every method shares."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+import bezga
+
+QUERY_FILE = Path(__file__).with_name("queries-paper-limited.json")
+
+
+@dataclass(frozen=True)
+class Query:
+    index: int
+    start: tuple[float, float, float]
+    goal: tuple[float, float, float]
+    boxes: tuple[bezga.Box, ...]
+    seed: int  # for the planners: the GA's seed and OMPL's RNG seed
+
+
+def load(path=QUERY_FILE) -> tuple[dict, list[Query]]:
+    """The file's header (preset, rpy, safe_distance, rules) and its queries."""
+    data = json.loads(Path(path).read_text())
+    queries = [Query(q["index"], tuple(q["start"]), tuple(q["goal"]),
+                     tuple(bezga.Box(b["min"], b["max"]) for b in q["boxes"]), q["seed"]) for q in data["queries"]]
+    header = {key: value for key, value in data.items() if key != "queries"}
+    return header, queries
+
+
+def arm_clearance(robot, q, boxes):
+    """Whole-arm clearance (m) of q (6,) or (N, 6); +inf without boxes."""
+    if not boxes:
+        q = np.asarray(q, float)
+        return np.full(len(q), np.inf) if q.ndim == 2 else np.inf
+    if hasattr(robot, "arm_clearance"):
+        return robot.arm_clearance(q, list(boxes))
+    from standin import arm_clearance as standin_arm_clearance  # STAND-IN until the core lands
+    return standin_arm_clearance(robot, q, list(boxes))
+
+
+def pose(point, rpy) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3] = bezga.rotation_from_rpy(rpy)
+    T[:3, 3] = point
+    return T
+
+
+def end_configurations(robot, start, goal, rpy) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(8, 6) start and goal configurations per IK branch (the goal's nearest the start's
+    within limits) and (8,) whether the branch is valid at both ends."""
+    q_start, valid_start = robot.ik(pose(start, rpy))
+    q_goal = np.full((8, 6), np.nan)
+    valid_goal = np.zeros(8, bool)
+    for b in np.flatnonzero(valid_start):
+        q, valid = robot.ik(pose(goal, rpy), reference=q_start[b])
+        q_goal[b], valid_goal[b] = q[b], valid[b]
+    return q_start, q_goal, valid_start & valid_goal
+
+
+def shared_branch(robot, query: Query, rpy) -> tuple[int, np.ndarray, np.ndarray, float]:
+    """The branch valid at both ends whose arm is farthest from the boxes at its worse end
+    (ties: the lowest index); its start and goal configurations and that clearance.
+    Branch -1 (and NaN configurations) when no branch is valid at both ends."""
+    q_start, q_goal, both = end_configurations(robot, query.start, query.goal, rpy)
+    best, best_clearance = -1, -np.inf
+    for b in np.flatnonzero(both):
+        clearance = min(arm_clearance(robot, q_start[b], query.boxes), arm_clearance(robot, q_goal[b], query.boxes))
+        if clearance > best_clearance:
+            best, best_clearance = int(b), float(clearance)
+    if best < 0:
+        return -1, np.full(6, np.nan), np.full(6, np.nan), -np.inf
+    return best, q_start[best], q_goal[best], best_clearance
