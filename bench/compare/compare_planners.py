@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import math
 import os
 import sys
 import time
@@ -31,6 +30,7 @@ import numpy as np
 
 import bezga
 from queries import QUERY_FILE, arm_clearance, load, shared_branch
+from report import float_rows, markdown
 
 HERE = Path(__file__).resolve().parent
 DEFAULT_CSV = HERE.parent / "results" / "compare-planners-paper-limited.csv"
@@ -123,37 +123,6 @@ def run_query(robot, query, header, args) -> dict:
     return row
 
 
-def fmt(x, digits=3) -> str:
-    return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{digits}g}"
-
-
-def summary_rows(rows: list[dict], safe_distance: float, with_ompl: bool):
-    """(label, success column, time prefix, quality prefix, joint-length key, clearance key) per table row."""
-    methods = [("straight line", "line_success", "line", "line", "line_joint_length", "line_arm_clearance"),
-               ("bezga, seed objective (order 3)", "paper_success", "paper", "paper", "paper_joint_length", "paper_arm_clearance"),
-               ("bezga, executable objective (order 3)", "exec_success", "exec", "exec", "exec_joint_length", "exec_arm_clearance")]
-    if with_ompl:
-        methods += [("RRT-Connect: collision-free joint path", "rrt_collision_free", "rrt", None, "rrt_own_joint_length", "rrt_joint_clearance"),
-                    ("RRT-Connect: executable at the fixed orientation", "rrt_success", "rrt", "rrt", "rrt_joint_length", "rrt_arm_clearance")]
-    for label, success_key, time_prefix, quality_prefix, joint_key, clearance_key in methods:
-        ok = [r for r in rows if r.get(success_key)]
-        times = np.array([r[f"{time_prefix}_time_s"] for r in rows])
-        cleared = sum(1 for r in ok if r.get(clearance_key, -1.0) >= safe_distance)
-        median = lambda key: float(np.median([r[key] for r in ok if key in r])) if ok else float("nan")  # noqa: E731
-        cart_key = f"{quality_prefix or 'rrt'}_cartesian_length"
-        yield (label, f"{len(ok)}/{len(rows)}", f"{cleared}/{len(rows)}", fmt(float(np.median(times))),
-               fmt(float(np.percentile(times, 90))), fmt(median(cart_key)), fmt(median(joint_key)),
-               fmt(median(clearance_key)), fmt(median(f"{quality_prefix or 'rrt'}_largest_turn_deg")))
-
-
-def markdown(rows, header, args) -> str:
-    titles = ("method", "success", "and clearance >= δ", "median time (s)", "p90 time (s)", "Cartesian length (m)",
-              "joint length (rad)", "min clearance (m)", "largest turn (deg)")
-    lines = ["| " + " | ".join(titles) + " |", "|---|" + "---:|" * (len(titles) - 1)]
-    lines += ["| " + " | ".join(r) + " |" for r in summary_rows(rows, header["safe_distance"], not args.no_ompl)]
-    return "\n".join(lines)
-
-
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--queries", type=int, default=None, help="only the first K queries")
@@ -184,7 +153,7 @@ def main(argv=None) -> int:
         writer = csv.DictWriter(f, keys, restval="")
         writer.writeheader()
         writer.writerows(rows)
-    print(markdown(rows, header, args))
+    print(markdown(float_rows(rows), header["safe_distance"]))
     print(f"\n{len(rows)} queries in {time.perf_counter() - began:.0f} s; per-query results: {args.csv}")
     sys.stdout.flush()
     sys.stderr.flush()
