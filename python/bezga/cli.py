@@ -5,6 +5,7 @@
     bezga survey [--robot PRESET|FILE.toml] [--start X Y Z] [--goal X Y Z] [--points N] [--rpy R P Y] [--out DIR]
     bezga show LOG.mcap
     bezga plot LOG.mcap --out DIR
+    bezga batch QUERIES --config SETTINGS.toml --out DIR [--engine local|ray] [--address ADDR] [--workers N] [--quiet]
 
 Exit status: 0 on success, 2 on bad input (one ``bezga: error:`` line per problem on stderr, no
 traceback), 130 on Ctrl-C (after the interrupted run's log is written). This module only parses
@@ -152,6 +153,34 @@ def _cmd_plot(args) -> int:
     return 0
 
 
+def _cmd_batch(args) -> int:
+    import signal
+
+    from .batch import run_batch
+
+    # SIGTERM (a scheduler, `kill`) stops the batch like Ctrl-C: the finished rows are kept.
+    def stop(signum, frame):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, stop)
+    try:
+        with _user_input():
+            with _options("workers", "address", "engine"):
+                run = run_batch(args.queries, args.config, args.out, engine=args.engine, workers=args.workers,
+                                address=args.address, quiet=args.quiet)
+    except KeyboardInterrupt as exc:
+        run = getattr(exc, "batch_run", None)
+        kept = f"; {run.written} of {run.queries} rows kept in {run.results}, rerun to finish" if run else ""
+        print(f"\n{PROG}: interrupted{kept}", file=sys.stderr)
+        return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    if not args.quiet:
+        print(f"wrote {run.results}: {run.queries} queries, {run.failed} failed; ran {run.ran}, "
+              f"{run.skipped} already done, on the {run.engine} engine in {run.wall_time:.1f} s")
+    return 0
+
+
 def _existing_file(path: str) -> None:
     p = Path(path)
     if not p.exists():
@@ -217,6 +246,25 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("log", metavar="LOG.mcap")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
     p.set_defaults(func=_cmd_plot)
+
+    p = sub.add_parser("batch", help="plan every query of a table (CSV or Parquet), resumably",
+                       description="Plan every query of a table (CSV or Parquet: start, goal and optionally rpy, "
+                                   "obstacles, order, seed, objective, log; see docs/batch.md) under the shared "
+                                   "settings of a run file. Writes DIR/results.parquet (one row per query, a bad "
+                                   "row's error in its row) and DIR/logs/<id>.mcap for the queries with log = "
+                                   "true. Rerunning the same command skips the queries already done.")
+    p.add_argument("queries", metavar="QUERIES", help="the queries table, .csv or .parquet")
+    p.add_argument("--config", required=True, metavar="SETTINGS.toml",
+                   help="shared settings: a run file (robot, scenario defaults, ga; orders = [N] for the default order)")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
+    p.add_argument("--engine", choices=("local", "ray"), default="local",
+                   help="local (default: a process pool on this machine) or ray (Ray tasks)")
+    p.add_argument("--address", metavar="ADDR",
+                   help="with --engine ray: a running cluster (auto, ray://host:10001); default a local Ray")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="worker processes, or the local Ray's CPUs (default: every core)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no messages")
+    p.set_defaults(func=_cmd_batch)
     return parser
 
 

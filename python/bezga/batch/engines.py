@@ -1,0 +1,157 @@
+"""Where the queries run: in this process, in a pool of worker processes, or as Ray tasks.
+
+Every engine yields ``(query, row)`` as results finish, in whatever order they finish; the caller
+puts the rows back in the table's order. Every engine runs the same function (bezga.batch.plan), so
+the rows are the same whatever the engine: only ``time_s`` differs.
+
+The local default is the process pool (threads=1 per plan): on this 2-core machine it beats
+planning the queries one after the other on the core's own OpenMP threads for short queries, where
+the per-generation work is too small to share (bench/bench_batch.py, bench/RESULTS.md).
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import signal
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import replace
+from typing import Iterator
+
+from . import plan as _plan
+from .plan import BatchSettings
+from .queries import Query
+
+__all__ = ["ENGINES", "InProcessEngine", "ProcessPoolEngine", "RayEngine", "make_engine"]
+
+ENGINES = ("local", "ray")
+"""The engines of ``bezga batch --engine``; ``make_engine`` also takes "pool" and "inprocess"."""
+
+Rows = Iterator[tuple[Query, dict]]
+
+
+def make_engine(name: str, *, workers: int | None = None, address: str | None = None):
+    """``local`` (the pool, or in process for one worker), ``pool``, ``inprocess`` or ``ray``."""
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ValueError(f"workers must be a positive integer, got {workers!r}")
+    if address is not None and name != "ray":
+        raise ValueError(f"address is for the ray engine only, got engine {name!r}")
+    if name == "local":
+        name = "inprocess" if workers == 1 else "pool"
+    if name == "pool":
+        return ProcessPoolEngine(workers or os.cpu_count() or 1)
+    if name == "inprocess":
+        return InProcessEngine(threads=workers or 0)
+    if name == "ray":
+        return RayEngine(address=address, workers=workers)
+    raise ValueError(f"engine must be one of {', '.join(ENGINES)} (or pool, inprocess), got {name!r}")
+
+
+def chunks(queries: list[Query], workers: int, largest: int) -> list[list[Query]]:
+    """Small pieces of work: a few per worker for balance, no more than ``largest`` queries each."""
+    size = max(1, min(largest, len(queries) // (4 * max(1, workers))))
+    return [queries[i:i + size] for i in range(0, len(queries), size)]
+
+
+class InProcessEngine:
+    """One query after the other in this process, each plan on ``threads`` OpenMP threads (0: OpenMP's default)."""
+
+    name = "inprocess"
+
+    def __init__(self, threads: int = 0):
+        self.threads = threads
+
+    def run(self, settings: BatchSettings, queries: list[Query]) -> Rows:
+        settings = replace(settings, threads=self.threads)
+        for query in queries:
+            yield query, _plan.plan_query(settings, query)
+
+
+class ProcessPoolEngine:
+    """A pool of ``workers`` processes (forkserver: no fork of a process that has OpenMP threads)."""
+
+    name = "pool"
+    largest_chunk = 16
+
+    def __init__(self, workers: int):
+        self.workers = workers
+
+    def run(self, settings: BatchSettings, queries: list[Query]) -> Rows:
+        import multiprocessing
+
+        if not queries:
+            return
+        settings = replace(settings, threads=1)
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(["bezga.batch.plan"])  # imported once in the server, not per worker
+        pool = ProcessPoolExecutor(self.workers, mp_context=context,
+                                   initializer=_start_worker, initargs=(settings,))
+        try:
+            pending = {pool.submit(_worker_chunk, chunk): chunk
+                       for chunk in chunks(queries, self.workers, self.largest_chunk)}
+            while pending:
+                finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    chunk = pending.pop(future)
+                    yield from zip(chunk, future.result())
+        finally:  # Ctrl-C or the caller stopped: drop what has not started, let the running chunks end
+            pool.shutdown(wait=True, cancel_futures=True)
+
+
+_worker_settings: BatchSettings | None = None
+
+
+def _start_worker(settings: BatchSettings) -> None:
+    global _worker_settings
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle: it stops the pool
+    _worker_settings = settings
+
+
+def _worker_chunk(queries: list[Query]) -> list[dict]:
+    return _plan.plan_chunk(_worker_settings, queries)
+
+
+class RayEngine:
+    """Each chunk of queries is a Ray task (num_cpus=1, threads=1 per plan).
+
+    ``address`` connects to a running cluster ("auto", "ray://host:10001", ...); without it a local
+    Ray is started with ``workers`` CPUs (default: all) and shut down at the end. A Ray already
+    initialised in this process is used as it is and left running.
+    """
+
+    name = "ray"
+    largest_chunk = 32
+
+    def __init__(self, address: str | None = None, workers: int | None = None):
+        self.address, self.workers = address, workers
+
+    def run(self, settings: BatchSettings, queries: list[Query]) -> Rows:
+        try:
+            import ray
+        except ImportError:
+            raise ValueError("--engine ray needs Ray: pip install 'bezga[ray]' (or 'ray[default]')") from None
+        if not queries:
+            return
+        started = not ray.is_initialized()
+        if started:
+            options = dict(logging_level=logging.WARNING, log_to_driver=False)
+            if self.address is not None:
+                ray.init(address=self.address, **options)
+            else:
+                ray.init(num_cpus=self.workers or os.cpu_count() or 1, include_dashboard=False, **options)
+        pending: dict = {}
+        try:
+            task = ray.remote(num_cpus=1)(_plan.plan_chunk)
+            shared = ray.put(replace(settings, threads=1))
+            cpus = int(ray.cluster_resources().get("CPU", 1))
+            pending = {task.remote(shared, chunk): chunk for chunk in chunks(queries, cpus, self.largest_chunk)}
+            while pending:
+                finished, _ = ray.wait(list(pending), num_returns=1)
+                for ref in finished:
+                    chunk = pending.pop(ref)
+                    yield from zip(chunk, ray.get(ref))
+        finally:
+            for ref in pending:
+                ray.cancel(ref, force=True)
+            if started:
+                ray.shutdown()

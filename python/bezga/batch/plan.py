@@ -1,0 +1,232 @@
+"""One query, planned: the function every engine runs (in process, in a worker process, as a Ray task).
+
+A query's result depends only on the shared settings and its own cells, never on the engine or
+the thread count (the GA is deterministic across threads by design), so every engine gives the
+same rows. A bad value is that row's error, with the message naming the column; the batch goes on.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import numbers
+import re
+import tempfile
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from ..config import RunConfig
+from ..robot import Robot
+from ..scenario import Box, GAConfig, Scenario
+from .queries import AXES, Query
+
+__all__ = ["BatchSettings", "RESULT_FIELDS", "plan_chunk", "plan_query"]
+
+RESULT_FIELDS = ("id", "status", "success", "fitness", "switches", "total_available", "min_clearance", "coverage",
+                 "executable", "arm_clearance", "order", "seed", "objective", "time_s", "control_points", "log", "error")
+"""The columns of results.parquet, in order (types in bezga.batch.journal)."""
+
+LOG_BYTES = "_log_bytes"  # the MCAP log travels back in the row, so that it lands in DIR even from another node
+_FILE_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9._-]{0,199}")
+_TRUE, _FALSE = ("true", "yes", "1"), ("false", "no", "0")
+
+
+@dataclass(frozen=True)
+class BatchSettings:
+    """What every query shares: the robot, the scenario's defaults, the GA, the default order."""
+
+    robot: Robot
+    scenario: Scenario  # start and goal come from each query; the rest are defaults or shared
+    ga: GAConfig
+    order: int | None  # the default order: the settings' one order, None when they list several
+    threads: int = 1  # OpenMP threads per plan; the results do not depend on it
+
+    @classmethod
+    def from_config(cls, config: RunConfig, *, threads: int = 1) -> BatchSettings:
+        order = config.orders[0] if len(config.orders) == 1 else None
+        return cls(robot=config.robot, scenario=config.scenario, ga=config.ga, order=order, threads=threads)
+
+    def digest(self) -> str:
+        """A hash of everything that can change a result (not the thread count)."""
+        from .. import __version__
+
+        ga = asdict(self.ga)
+        ga.pop("threads")
+        text = json.dumps({"robot": self.robot.to_dict(), "scenario": asdict(self.scenario), "ga": ga,
+                           "order": self.order, "bezga": __version__}, sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def plan_chunk(settings: BatchSettings, queries: list[Query]) -> list[dict]:
+    """``plan_query`` over a few queries: the unit of work sent to a worker."""
+    return [plan_query(settings, q) for q in queries]
+
+
+def plan_query(settings: BatchSettings, query: Query) -> dict:
+    """The result row of one query; a failure is a row with status "error" and the message."""
+    t0 = time.perf_counter()
+    row = dict.fromkeys(RESULT_FIELDS)
+    row["id"] = query.id
+    try:
+        scenario, ga, order, want_log = resolve(settings, query)
+        row.update(order=order, seed=ga.seed, objective=ga.objective)
+        _plan_into(row, settings.robot, scenario, ga, order, want_log, query)
+        row["status"] = "ok"
+    except (ValueError, TypeError) as exc:  # bad input: the message names the field
+        row["status"], row["error"] = "error", str(exc)
+    except Exception as exc:  # noqa: BLE001 (anything else ends this row, not the batch)
+        row["status"], row["error"] = "error", f"{type(exc).__name__}: {exc}"
+    if row["status"] == "error":
+        for name in RESULT_FIELDS:
+            if name not in ("id", "status", "error", "order", "seed", "objective"):
+                row[name] = None
+        row.pop(LOG_BYTES, None)
+    row["time_s"] = time.perf_counter() - t0
+    return row
+
+
+def resolve(settings: BatchSettings, query: Query) -> tuple[Scenario, GAConfig, int, bool]:
+    """The query's scenario, GA settings, order and log flag: its cells over the settings' defaults."""
+    cells = query.cells
+    start, goal = (_point(cells, name) for name in ("start", "goal"))
+    rpy = settings.scenario.rpy if cells.get("rpy") is None else _numbers(cells["rpy"], "rpy", 3)
+    obstacles = settings.scenario.obstacles if cells.get("obstacles") is None else _boxes(cells["obstacles"])
+    scenario = dataclasses.replace(settings.scenario, start=start, goal=goal, rpy=rpy, obstacles=obstacles)
+    if cells.get("order") is not None:
+        order = _integer(cells["order"], "order")
+    elif settings.order is not None:
+        order = settings.order
+    else:
+        raise ValueError("order is missing, and the settings list several orders (give one in the settings' "
+                         "`orders` or an order per query)")
+    if not 1 <= order <= 10:
+        raise ValueError(f"order must be between 1 and 10, got {order}")
+    ga = settings.ga
+    seed = ga.seed if cells.get("seed") is None else _integer(cells["seed"], "seed")
+    objective = ga.objective if cells.get("objective") is None else cells["objective"]
+    ga = dataclasses.replace(ga, seed=seed, objective=objective, threads=settings.threads)  # GAConfig's checks
+    want_log = _flag(cells.get("log"), "log")
+    if want_log and not _FILE_NAME.fullmatch(str(query.id)):
+        raise ValueError(f"log: id {query.id!r} cannot name a log file (letters, digits, '.', '_' and '-' only, "
+                         f"not first '.' or '-', at most 200)")
+    return scenario, ga, order, want_log
+
+
+def _plan_into(row: dict, robot: Robot, scenario: Scenario, ga: GAConfig, order: int, want_log: bool,
+               query: Query) -> None:
+    import bezga
+
+    result = bezga.Planner(robot, scenario, ga).plan(order)
+    clearance = result.min_clearance
+    row.update(success=bool(result.feasible and result.points_near_obstacles == 0),
+               fitness=float(result.best_fitness), switches=int(result.switches),
+               total_available=int(result.total_available),
+               min_clearance=float(clearance.min()) if len(clearance) else None,
+               control_points=result.control_points.tolist())
+    analyse = getattr(bezga, "analyse_path", None)  # the executability analysis, where this bezga has it
+    if analyse is not None:
+        report = analyse(robot, result.path, rpy=scenario.rpy, obstacles=scenario.obstacles,
+                         safe_distance=scenario.safe_distance)
+        row.update(coverage=_real(report.coverage), executable=bool(report.executable),
+                   arm_clearance=_real(report.arm_clearance))
+    if want_log:
+        row["log"] = f"logs/{query.id}.mcap"
+        row[LOG_BYTES] = _log_bytes(result, robot, scenario, ga, query)
+
+
+def _log_bytes(result, robot, scenario, ga, query: Query) -> bytes:
+    from ..log import write_log
+
+    with tempfile.TemporaryDirectory(prefix="bezga-batch-") as folder:
+        path = write_log(Path(folder) / "query.mcap", result, robot=robot, scenario=scenario, ga=ga,
+                         extra={"experiment": "batch", "batch_id": query.id, "batch_row": query.index})
+        return path.read_bytes()
+
+
+# -- cells --------------------------------------------------------------------------------------
+
+
+def _point(cells: dict, name: str) -> tuple[float, float, float]:
+    if name in cells:
+        if cells[name] is None:
+            raise ValueError(f"{name} is missing (three numbers, metres)")
+        return _numbers(cells[name], name, 3)
+    return tuple(_number(cells[f"{name}_{axis}"], f"{name}_{axis}") for axis in AXES)
+
+
+def _numbers(value, name: str, count: int) -> tuple[float, ...]:
+    """Three numbers from a list cell (Parquet) or a JSON array string (CSV)."""
+    if isinstance(value, str):
+        try:
+            value = json.loads(value)
+        except json.JSONDecodeError as exc:
+            raise ValueError(f"{name} must be a JSON array of {count} numbers, got {value!r} ({exc.msg})") from None
+    if not isinstance(value, (list, tuple)) or len(value) != count:
+        raise ValueError(f"{name} must be {count} numbers, got {value!r}")
+    return tuple(_number(x, f"{name}[{i}]") for i, x in enumerate(value))
+
+
+def _number(value, name: str) -> float:
+    if value is None:
+        raise ValueError(f"{name} is missing (a number)")
+    if isinstance(value, str):  # a CSV column with one non-number in it is read as text
+        try:
+            value = float(value)
+        except ValueError:
+            raise ValueError(f"{name} must be a number, got {value!r}") from None
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a number, got {value!r} ({type(value).__name__})")
+    value = float(value)
+    if value != value or value in (float("inf"), float("-inf")):
+        raise ValueError(f"{name} must be finite, got {value}")
+    return value
+
+
+def _integer(value, name: str) -> int:
+    if isinstance(value, str):
+        try:
+            value = int(value.strip())
+        except ValueError:
+            raise ValueError(f"{name} must be an integer, got {value!r}") from None
+    if isinstance(value, float) and value.is_integer():  # a Parquet column written with a missing value
+        value = int(value)
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an integer, got {value!r} ({type(value).__name__})")
+    return int(value)
+
+
+def _flag(value, name: str) -> bool:
+    if value is None:
+        return False
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, numbers.Integral) and value in (0, 1):
+        return bool(value)
+    if isinstance(value, str) and value.strip().lower() in _TRUE + _FALSE:
+        return value.strip().lower() in _TRUE
+    raise ValueError(f"{name} must be true or false, got {value!r}")
+
+
+def _boxes(value) -> tuple[Box, ...]:
+    if isinstance(value, str):
+        try:
+            value = json.loads(value)
+        except json.JSONDecodeError as exc:
+            raise ValueError(f"obstacles must be a JSON array [[xmin, ymin, zmin, xmax, ymax, zmax], ...], "
+                             f"got {value!r} ({exc.msg})") from None
+    if not isinstance(value, (list, tuple)):
+        raise ValueError(f"obstacles must be a list of [xmin, ymin, zmin, xmax, ymax, zmax], got {value!r}")
+    boxes = []
+    for i, item in enumerate(value):
+        corners = _numbers(item, f"obstacles[{i}]", 6)
+        try:
+            boxes.append(Box(min=corners[:3], max=corners[3:]))
+        except ValueError as exc:
+            raise ValueError(f"obstacles[{i}]: {str(exc).removeprefix('box: ')}") from None
+    return tuple(boxes)
+
+
+def _real(value):
+    return None if value is None else float(value)

@@ -1,0 +1,141 @@
+"""The queries table: reading it (CSV or Parquet, by extension) and checking its shape.
+
+Only what concerns the whole table is checked here (columns, ids); a bad value in one row is that
+row's error, found when the row runs (bezga.batch.plan), so that the rest of the batch goes on.
+
+Columns (see docs/batch.md):
+
+- ``id``: optional, integers or strings, unique; default the row number (0-based).
+- ``start`` and ``goal``: required, either as three columns ``start_x, start_y, start_z`` or as one
+  column ``start`` holding three numbers (a Parquet list, or a JSON array string in CSV).
+- ``rpy``: optional, one column of three numbers like ``start``; default the settings' ``scenario.rpy``.
+- ``obstacles``: optional, ``[[xmin, ymin, zmin, xmax, ymax, zmax], ...]`` (JSON in CSV, a list of
+  lists in Parquet); an empty cell takes the settings' obstacles, ``[]`` means none.
+- ``order``, ``seed``, ``objective``: optional; defaults the settings' single order, ``ga.seed``, ``ga.objective``.
+- ``log``: optional boolean, write DIR/logs/<id>.mcap for this query.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+__all__ = ["AXES", "OPTIONAL_COLUMNS", "Query", "QueryTableError", "VECTORS", "read_queries"]
+
+VECTORS = ("start", "goal")  # required; three flat columns or one list column
+AXES = ("x", "y", "z")
+OPTIONAL_COLUMNS = ("rpy", "obstacles", "order", "seed", "objective", "log")
+_KNOWN = ("id", *VECTORS, *(f"{v}_{a}" for v in VECTORS for a in AXES), *OPTIONAL_COLUMNS)
+
+
+class QueryTableError(ValueError):
+    """The table as a whole is unusable (a missing column, duplicate ids, ...): nothing runs."""
+
+
+@dataclass(frozen=True)
+class Query:
+    """One row: its position in the table, its id and its cells (plain Python values, None when empty)."""
+
+    index: int
+    id: int | str
+    cells: dict
+
+    def key(self, settings_digest: str) -> str:
+        """What a finished result is matched on: the row's cells and the shared settings."""
+        text = json.dumps({"id": self.id, "cells": self.cells, "settings": settings_digest}, sort_keys=True,
+                          default=_json_default)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def read_queries(path) -> tuple[list[Query], str]:
+    """The rows of a queries table and the Arrow type of its ids ("int64" or "string").
+
+    Raises FileNotFoundError, or QueryTableError naming the file and the problem.
+    """
+    path = Path(path)
+    table = _read_table(path)
+    columns = list(table.column_names)
+    problems = [f"unknown column {c!r} (known: {', '.join(_KNOWN)})" for c in columns if c not in _KNOWN]
+    for vector in VECTORS:
+        flat = [f"{vector}_{a}" for a in AXES]
+        has_flat = [c for c in flat if c in columns]
+        if vector in columns and has_flat:
+            problems.append(f"{vector} is given twice: as column {vector!r} and as {', '.join(has_flat)}")
+        elif vector not in columns and len(has_flat) != 3:
+            missing = [c for c in flat if c not in columns]
+            problems.append(f"missing column {'s' if len(missing) > 1 else ''}{', '.join(missing)} "
+                            f"(or one column {vector!r} of three numbers)")
+    if table.num_rows == 0:
+        problems.append("no rows: nothing to plan")
+    ids, id_type = _ids(table, problems)
+    if problems:
+        raise QueryTableError("\n".join(f"{path}: {p}" for p in problems))
+    rows = table.to_pylist()
+    queries = [Query(index=i, id=ids[i], cells={k: v for k, v in row.items() if k != "id"})
+               for i, row in enumerate(rows)]
+    return queries, id_type
+
+
+def _read_table(path: Path):
+    import pyarrow as pa
+
+    suffix = path.suffix.lower()
+    if suffix not in (".csv", ".parquet", ".pq"):
+        raise QueryTableError(f"{path}: the queries table must be a .csv or .parquet file, got {suffix or 'no extension'!r}")
+    if not path.exists():
+        raise FileNotFoundError(2, "No such file or directory", str(path))
+    if path.is_dir():
+        raise QueryTableError(f"{path}: is a folder, not a queries table")
+    try:
+        if suffix == ".csv":
+            import pyarrow.csv as pcsv
+
+            # Only an empty cell is missing: "nan" stays a number, so that its row reports it as not finite.
+            options = pcsv.ConvertOptions(null_values=[""], strings_can_be_null=True)
+            return pcsv.read_csv(path, convert_options=options)
+        import pyarrow.parquet as pq
+
+        return pq.read_table(path)
+    except (pa.ArrowInvalid, pa.ArrowTypeError, OSError) as exc:
+        raise QueryTableError(f"{path}: cannot be read as {suffix[1:].upper()}: {exc}") from None
+
+
+def _ids(table, problems: list[str]) -> tuple[list, str]:
+    import pyarrow as pa
+
+    if "id" not in table.column_names:
+        return list(range(table.num_rows)), "int64"
+    column = table.column("id")
+    kind = column.type
+    if pa.types.is_integer(kind):
+        id_type = "int64"
+    elif pa.types.is_string(kind) or pa.types.is_large_string(kind):
+        id_type = "string"
+    else:
+        problems.append(f"id: must hold integers or strings, got {kind}")
+        return [], "int64"
+    ids = column.to_pylist()
+    empty = [i for i, v in enumerate(ids) if v is None or (isinstance(v, str) and not v.strip())]
+    if empty:
+        problems.append(f"id: empty in row{'s' if len(empty) > 1 else ''} {_few(empty)}")
+    seen: dict = {}
+    for i, v in enumerate(ids):
+        if v is not None:
+            seen.setdefault(v, []).append(i)
+    duplicates = {v: rows for v, rows in seen.items() if len(rows) > 1}
+    if duplicates:
+        shown = "; ".join(f"{v!r} in rows {_few(rows)}" for v, rows in list(duplicates.items())[:5])
+        problems.append(f"id: must be unique, got {len(duplicates)} duplicated: {shown}")
+    return ids, id_type
+
+
+def _few(values: list[int], limit: int = 8) -> str:
+    text = ", ".join(map(str, values[:limit]))
+    return text + (f", ... ({len(values)} in all)" if len(values) > limit else "")
+
+
+def _json_default(value):
+    """Cells that JSON has no type for (bytes, dates, decimals): their repr. json itself writes NaN."""
+    return repr(value)

@@ -1,0 +1,83 @@
+"""``bezga batch``: plan every query of a table under shared settings, resumably, on an engine."""
+
+from __future__ import annotations
+
+import contextlib
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..config import RunConfig, load_config
+from .engines import make_engine
+from .journal import Journal, write_results
+from .plan import BatchSettings
+from .progress import BatchProgress
+from .queries import QueryTableError, read_queries
+
+__all__ = ["BatchRun", "run_batch"]
+
+
+@dataclass
+class BatchRun:
+    """What one ``run_batch`` did. On Ctrl-C it rides on the KeyboardInterrupt as ``.batch_run``."""
+
+    out: Path
+    results: Path
+    queries: int  # rows in the table
+    written: int  # rows in results.parquet
+    ran: int  # queries run now
+    skipped: int  # queries already in the journal
+    failed: int  # rows with status "error", in results.parquet
+    engine: str
+    wall_time: float
+    interrupted: bool = False
+
+
+def run_batch(queries, settings, out, *, engine: str = "local", workers: int | None = None,
+              address: str | None = None, quiet: bool = True) -> BatchRun:
+    """Plan the queries table ``queries`` (a .csv or .parquet path) under ``settings`` (a run file's
+    path or a RunConfig) into the folder ``out``.
+
+    Bad input as a whole (settings, table shape, engine options) raises before anything is written
+    (ConfigError, QueryTableError, ValueError, FileNotFoundError); a bad row is that row's error.
+    """
+    t0 = time.perf_counter()
+    config = settings if isinstance(settings, RunConfig) else load_config(settings)
+    base = BatchSettings.from_config(config)
+    table, id_type = read_queries(queries)
+    if base.order is None and not any("order" in q.cells for q in table[:1]):
+        raise QueryTableError(f"{queries}: missing column 'order' (the settings list several orders: "
+                              f"{', '.join(map(str, config.orders))}; give one there or an order per query)")
+    runner = make_engine(engine, workers=workers, address=address)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+
+    digest = base.digest()
+    keys = [q.key(digest) for q in table]
+    journal = Journal(out)
+    todo = [q for q, key in zip(table, keys) if key not in journal.done]
+    key_of = {q.index: key for q, key in zip(table, keys)}
+    progress = BatchProgress(len(table), done=len(table) - len(todo), quiet=quiet,
+                             failed=sum(journal.done[k].get("status") != "ok" for k in keys if k in journal.done))
+    interrupted = False
+    try:
+        with journal, progress, contextlib.closing(runner.run(base, todo)) as rows:
+            for query, row in rows:
+                journal.record(key_of[query.index], row)
+                progress.advance(row)
+    except KeyboardInterrupt as exc:
+        interrupted = True
+        exc.batch_run = _finish(out, table, keys, journal, id_type, runner, progress, len(todo), t0, True)
+        raise
+    finally:
+        if not interrupted:
+            run = _finish(out, table, keys, journal, id_type, runner, progress, len(todo), t0, False)
+    return run
+
+
+def _finish(out, table, keys, journal, id_type, runner, progress, todo: int, t0: float, interrupted: bool) -> BatchRun:
+    path, written = write_results(out, table, keys, journal.done, id_type)
+    failed = sum(journal.done[k].get("status") != "ok" for k in keys if k in journal.done)
+    return BatchRun(out=out, results=path, queries=len(table), written=written, ran=progress.ran,
+                    skipped=len(table) - todo, failed=failed, engine=runner.name,
+                    wall_time=time.perf_counter() - t0, interrupted=interrupted)

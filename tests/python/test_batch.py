@@ -1,0 +1,351 @@
+"""``bezga batch``: results against direct Planner calls, engines agreeing bit for bit, resuming after an
+interruption (injected, and a real SIGINT), bad rows and malformed tables.
+
+Tiny GA runs (population 10, 5 generations, 50 points): the whole file takes seconds, except the
+Ray test, which starts one local Ray for the module (about 10 s).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+
+import bezga
+from bezga import batch
+from bezga.batch import plan as batch_plan
+from bezga.cli import main
+from bezga.log import read_log
+
+A, B = (-0.1, 0.2, 0.7), (0.3, -0.1, 0.4)
+BOX = [0.2, 0.3, 0.3, 0.4, 0.5, 0.6]
+GA = dict(population=10, generations=5)
+POINTS = 50
+
+# (id, start, goal, order, seed, obstacles or None, rpy or None); two bad rows
+GOOD = [
+    ("line", A, B, 3, 0, None, None),
+    ("box", A, B, 3, 1, [BOX], None),
+    ("order2", A, B, 2, 2, [], None),
+    ("tilted", (0.3, 0.2, 0.3), (0.35, -0.2, 0.35), 4, 3, None, (0.0, 0.2, 0.0)),
+]
+BAD = [
+    ("far", (2.0, 0.0, 0.5), B, 3, 4, None, None, "start"),  # out of reach
+    ("inverted", A, B, 3, 5, [[0.4, 0.3, 0.3, 0.2, 0.5, 0.6]], None, "obstacles[0]"),  # xmin > xmax
+]
+
+
+def settings_file(tmp_path: Path, generations: int = GA["generations"], points: int = POINTS,
+                  population: int = GA["population"]) -> Path:
+    path = tmp_path / "settings.toml"
+    path.write_text(textwrap.dedent(f"""
+        orders = [3]
+        [robot]
+        preset = "paper-limited"
+        [scenario]
+        points = {points}
+        [ga]
+        population = {population}
+        generations = {generations}
+        """), encoding="utf-8")
+    return path
+
+
+def csv_cell(value) -> str:
+    return "" if value is None else '"' + json.dumps(value) + '"'
+
+
+def write_csv(path: Path, rows, header="id,start_x,start_y,start_z,goal_x,goal_y,goal_z,order,seed,obstacles,rpy") -> Path:
+    lines = [header]
+    for qid, start, goal, order, seed, boxes, rpy, *_ in rows:
+        lines.append(",".join([qid, *map(repr, start), *map(repr, goal), str(order), str(seed), csv_cell(boxes),
+                               csv_cell(None if rpy is None else list(rpy))]))
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def results(out: Path) -> pa.Table:
+    return pq.read_table(out / batch.RESULTS)
+
+
+def without_time(table: pa.Table) -> pa.Table:
+    return table.drop_columns(["time_s"])
+
+
+@pytest.fixture
+def queries(tmp_path):
+    return write_csv(tmp_path / "queries.csv", GOOD[:2] + BAD[:1] + GOOD[2:] + BAD[1:])
+
+
+@pytest.fixture
+def settings(tmp_path):
+    return settings_file(tmp_path)
+
+
+# -- results ----------------------------------------------------------------------------------------
+
+
+def test_local_batch_matches_direct_planner_calls(tmp_path, queries, settings, limited):
+    run = batch.run_batch(queries, settings, tmp_path / "out", workers=2)
+    assert (run.queries, run.written, run.ran, run.skipped, run.failed) == (6, 6, 6, 0, 2)
+    rows = {r["id"]: r for r in results(tmp_path / "out").to_pylist()}
+    assert [r["id"] for r in results(tmp_path / "out").to_pylist()] == ["line", "box", "far", "order2", "tilted",
+                                                                        "inverted"]
+    for qid, start, goal, order, seed, boxes, rpy in GOOD:
+        scenario = bezga.Scenario(start=start, goal=goal, rpy=rpy or (0.0, 0.0, 0.0), points=POINTS,
+                                  obstacles=[bezga.Box(b[:3], b[3:]) for b in boxes or []])
+        direct = bezga.Planner(limited, scenario, bezga.GAConfig(**GA, seed=seed, threads=1)).plan(order)
+        row = rows[qid]
+        assert row["status"] == "ok" and row["error"] is None
+        assert (row["order"], row["seed"], row["objective"]) == (order, seed, "paper")
+        assert np.array_equal(np.array(row["control_points"]), direct.control_points)  # bit for bit
+        assert row["fitness"] == direct.best_fitness
+        assert (row["switches"], row["total_available"]) == (direct.switches, direct.total_available)
+        assert row["success"] == (direct.feasible and direct.points_near_obstacles == 0)
+        if boxes:
+            assert row["min_clearance"] == direct.min_clearance.min()
+        else:
+            assert row["min_clearance"] is None
+        assert row["time_s"] > 0
+    for qid, *_, field in BAD:
+        row = rows[qid]
+        assert row["status"] == "error" and row["success"] is None and row["control_points"] is None
+        assert field in row["error"], row["error"]
+
+
+def test_engines_give_identical_tables(tmp_path, queries, settings):
+    tables = {}
+    for engine, workers in (("pool", 2), ("inprocess", 2), ("inprocess", 1)):
+        out = tmp_path / f"{engine}{workers}"
+        batch.run_batch(queries, settings, out, engine=engine, workers=workers)
+        tables[engine, workers] = without_time(results(out))
+    first = tables["pool", 2]
+    assert all(t.equals(first) for t in tables.values())
+
+
+def test_parquet_list_columns_give_the_csv_results(tmp_path, queries, settings):
+    rows = [{"id": q, "start": list(s), "goal": list(g), "order": o, "seed": seed,
+             "obstacles": boxes, "rpy": None if rpy is None else list(rpy)}
+            for q, s, g, o, seed, boxes, rpy, *_ in GOOD[:2] + BAD[:1] + GOOD[2:] + BAD[1:]]
+    table = pa.Table.from_pylist(rows, schema=pa.schema([
+        ("id", pa.string()), ("start", pa.list_(pa.float64())), ("goal", pa.list_(pa.float64())),
+        ("order", pa.int64()), ("seed", pa.int64()), ("obstacles", pa.list_(pa.list_(pa.float64()))),
+        ("rpy", pa.list_(pa.float64()))]))
+    pq.write_table(table, tmp_path / "queries.parquet")
+    batch.run_batch(tmp_path / "queries.parquet", settings, tmp_path / "pq", engine="inprocess")
+    batch.run_batch(queries, settings, tmp_path / "csv", engine="inprocess")
+    assert without_time(results(tmp_path / "pq")).equals(without_time(results(tmp_path / "csv")))
+
+
+def test_defaults_ids_and_logs(tmp_path, settings):
+    path = tmp_path / "q.csv"
+    path.write_text("start_x,start_y,start_z,goal_x,goal_y,goal_z,log\n"
+                    "-0.1,0.2,0.7,0.3,-0.1,0.4,true\n-0.1,0.2,0.7,0.3,-0.1,0.4,\n", encoding="utf-8")
+    batch.run_batch(path, settings, tmp_path / "out", engine="inprocess")
+    rows = results(tmp_path / "out").to_pylist()
+    assert [r["id"] for r in rows] == [0, 1]  # row numbers
+    assert [(r["order"], r["seed"]) for r in rows] == [(3, 0), (3, 0)]  # the settings' order and seed
+    assert rows[0]["log"] == "logs/0.mcap" and rows[1]["log"] is None
+    assert sorted(p.name for p in (tmp_path / "out" / "logs").iterdir()) == ["0.mcap"]
+    logged = read_log(tmp_path / "out" / "logs" / "0.mcap")
+    assert np.array_equal(logged.control_points, np.array(rows[0]["control_points"]))
+    assert rows[0]["control_points"] == rows[1]["control_points"]
+
+
+def test_analysis_columns_are_filled_once_analyse_path_exists(tmp_path, queries, settings, monkeypatch):
+    class Report:
+        def __init__(self, points):
+            self.executable, self.coverage, self.arm_clearance = True, len(points) / 100.0, 0.25
+
+    seen = []
+
+    def analyse_path(robot, points, *, rpy, obstacles, safe_distance):
+        seen.append((len(points), rpy, len(obstacles), safe_distance))
+        return Report(points)
+
+    monkeypatch.setattr(bezga, "analyse_path", analyse_path, raising=False)
+    batch.run_batch(queries, settings, tmp_path / "out", engine="inprocess")
+    rows = {r["id"]: r for r in results(tmp_path / "out").to_pylist()}
+    assert (rows["box"]["coverage"], rows["box"]["executable"], rows["box"]["arm_clearance"]) == (0.5, True, 0.25)
+    assert rows["far"]["coverage"] is None
+    assert len(seen) == 4 and (POINTS, (0.0, 0.0, 0.0), 1, 0.05) in seen
+
+
+# -- bad rows and bad tables ------------------------------------------------------------------------
+
+
+def test_bad_rows_report_the_field_and_the_batch_goes_on(tmp_path, settings):
+    header = "id,start_x,start_y,start_z,goal_x,goal_y,goal_z,order,seed,objective,obstacles,rpy,log"
+    good = "-0.1,0.2,0.7,0.3,-0.1,0.4"
+    cases = {  # id: (cells after the id, text the error must contain)
+        "ok": (f"{good},3,0,paper,,,", None),
+        "text": ("abc,0.2,0.7,0.3,-0.1,0.4,3,0,paper,,,", "start_x must be a number, got 'abc'"),
+        "nan": ("-0.1,0.2,nan,0.3,-0.1,0.4,3,0,paper,,,", "start_z must be finite"),
+        "missing": ("-0.1,0.2,0.7,0.3,,0.4,3,0,paper,,,", "goal_y is missing"),
+        "order": (f"{good},11,0,paper,,,", "order must be between 1 and 10, got 11"),
+        "seed": (f"{good},3,-1,paper,,,", "seed must be in [0, 2**64)"),
+        "objective": (f"{good},3,0,nope,,,", "objective must be"),
+        "json": (f'{good},3,0,paper,"[[0.1,0.2",,', "obstacles must be a JSON array"),
+        "corners": (f'{good},3,0,paper,"[[0.1,0.2,0.3]]",,', "obstacles[0] must be 6 numbers"),
+        "rpy": (f'{good},3,0,paper,,"[0, 1]",', "rpy must be 3 numbers"),
+        "log": (f"{good},3,0,paper,,,maybe", "log must be true or false"),
+    }
+    path = tmp_path / "q.csv"
+    path.write_text(header + "\n" + "\n".join(f"{k},{cells}" for k, (cells, _) in cases.items()) + "\n", encoding="utf-8")
+    run = batch.run_batch(path, settings, tmp_path / "out", engine="inprocess")
+    assert (run.written, run.failed) == (len(cases), len(cases) - 1)
+    rows = {r["id"]: r for r in results(tmp_path / "out").to_pylist()}
+    assert rows["ok"]["status"] == "ok"
+    for qid, (_, expected) in cases.items():
+        if expected is not None:
+            assert rows[qid]["status"] == "error"
+            assert expected in rows[qid]["error"], (qid, rows[qid]["error"])
+
+
+@pytest.mark.parametrize("content, expected", [
+    ("id,start_x,start_y,start_z,goal_x,goal_y\na,0,0,0.5,0,0\n", "missing column goal_z"),
+    ("id,start,goal_x,goal_y,goal_z\n", "no rows"),
+    ("id,start_x,start_y,start_z,goal_x,goal_y,goal_z\na,0,0,0.5,0,0,0.5\na,0,0,0.5,0,0,0.6\n", "must be unique"),
+    ("id,start_x,start_y,start_z,goal_x,goal_y,goal_z,sead\na,0,0,0.5,0,0,0.5,1\n", "unknown column 'sead'"),
+    ("id,start,start_x,start_y,start_z,goal_x,goal_y,goal_z\n", "start is given twice"),
+])
+def test_malformed_table_exits_2_and_writes_nothing(tmp_path, capsys, settings, content, expected):
+    path = tmp_path / "q.csv"
+    path.write_text(content, encoding="utf-8")
+    code = main(["batch", str(path), "--config", str(settings), "--out", str(tmp_path / "out"), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert "Traceback" not in err and expected in err and err.startswith("bezga: error: ")
+    assert not (tmp_path / "out").exists()
+
+
+def test_bad_options_and_settings_exit_2(tmp_path, capsys, queries, settings):
+    out = str(tmp_path / "out")
+    assert main(["batch", str(queries), "--config", str(settings), "--out", out, "--workers", "0"]) == 2
+    assert "--workers: must be a positive integer, got 0" in capsys.readouterr().err
+    assert main(["batch", str(tmp_path / "q.txt"), "--config", str(settings), "--out", out]) == 2
+    assert ".csv or .parquet" in capsys.readouterr().err
+    several = tmp_path / "several.toml"
+    several.write_text(settings.read_text().replace("orders = [3]", "orders = [2, 3]"), encoding="utf-8")
+    nameless = write_csv(tmp_path / "nameless.csv", GOOD[:1], header="id,start_x,start_y,start_z,goal_x,goal_y,"
+                         "goal_z,ord,seed,obstacles,rpy")
+    assert main(["batch", str(nameless), "--config", str(several), "--out", out]) == 2
+    assert "unknown column 'ord'" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+# -- resuming ---------------------------------------------------------------------------------------
+
+
+def test_interrupted_batch_resumes_without_rerunning_done_queries(tmp_path, queries, settings, monkeypatch):
+    batch.run_batch(queries, settings, tmp_path / "whole", engine="inprocess")
+    whole = without_time(results(tmp_path / "whole"))
+    real, calls = batch_plan.plan_query, []
+
+    def interrupt_at_4(settings_, query):
+        calls.append(query.id)
+        if len(calls) == 4:
+            raise KeyboardInterrupt
+        return real(settings_, query)
+
+    monkeypatch.setattr(batch_plan, "plan_query", interrupt_at_4)
+    with pytest.raises(KeyboardInterrupt) as info:
+        batch.run_batch(queries, settings, tmp_path / "out", engine="inprocess")
+    run = info.value.batch_run
+    assert run.interrupted and (run.written, run.ran) == (3, 3)
+    assert without_time(results(tmp_path / "out")).equals(whole.slice(0, 3))  # written on interruption
+
+    calls.clear()
+    monkeypatch.setattr(batch_plan, "plan_query", lambda s, q: calls.append(q.id) or real(s, q))
+    run = batch.run_batch(queries, settings, tmp_path / "out", engine="inprocess")
+    assert calls == ["order2", "tilted", "inverted"]  # only what was not done
+    assert (run.ran, run.skipped) == (3, 3)
+    assert without_time(results(tmp_path / "out")).equals(whole)
+
+    # A changed query (and only it) runs again; a change of the shared settings reruns everything.
+    changed = queries.read_text().replace("order2,-0.1,0.2,0.7,0.3,-0.1,0.4,2,2", "order2,-0.1,0.2,0.7,0.3,-0.1,0.4,2,7")
+    queries.write_text(changed, encoding="utf-8")
+    calls.clear()
+    batch.run_batch(queries, settings, tmp_path / "out", engine="inprocess")
+    assert calls == ["order2"]
+    assert results(tmp_path / "out").column("seed").to_pylist()[3] == 7
+    settings.write_text(settings.read_text().replace("generations = 5", "generations = 4"), encoding="utf-8")
+    calls.clear()
+    batch.run_batch(queries, settings, tmp_path / "out", engine="inprocess")
+    assert len(calls) == 6
+
+
+def test_sigint_keeps_finished_rows_and_the_rerun_completes(tmp_path):
+    # Longer GA runs (tens of ms each), so that SIGINT arrives mid-batch; the default local engine.
+    settings = settings_file(tmp_path, generations=30, points=300, population=30)
+    rows = [(f"q{i}", A, B, 2 + i % 3, i, [BOX] if i % 2 else None, None) for i in range(120)]
+    queries = write_csv(tmp_path / "queries.csv", rows)
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "bezga", "batch", str(queries), "--config", str(settings), "--out", str(out)]
+    env = {**os.environ, "OMP_WAIT_POLICY": "passive"}
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    journal = out / batch.JOURNAL
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and proc.poll() is None:
+        if journal.exists() and journal.read_text().count("\n") >= 5:
+            break
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "interrupted" in err and "Traceback" not in err
+    kept = results(out)
+    lines = journal.read_text().splitlines()
+    assert 5 <= kept.num_rows == len(lines) < len(rows)  # everything finished is in the table
+
+    done = subprocess.run(command + ["--quiet"], capture_output=True, text=True, timeout=120, env=env)
+    assert done.returncode == 0, done.stderr
+    lines = journal.read_text().splitlines()
+    assert len(lines) == len(rows)  # each query journaled once: none ran twice
+    final = results(out)
+    assert final.column("id").to_pylist() == [r[0] for r in rows]
+    batch.run_batch(queries, settings, tmp_path / "whole", engine="inprocess", workers=1)
+    assert without_time(final).equals(without_time(results(tmp_path / "whole")))
+
+
+def test_progress_shows_counts_and_quiet_silences_it(tmp_path, capsys, queries, settings):
+    assert main(["batch", str(queries), "--config", str(settings), "--out", str(tmp_path / "a"), "--workers", "1"]) == 0
+    captured = capsys.readouterr()
+    assert "done 4, failed 2, remaining 0" in captured.err and "queries/s" in captured.err
+    assert "6 queries, 2 failed; ran 6, 0 already done" in captured.out
+    assert main(["batch", str(queries), "--config", str(settings), "--out", str(tmp_path / "b"), "--workers", "1",
+                 "--quiet"]) == 0
+    captured = capsys.readouterr()
+    assert captured.err == "" and captured.out == ""
+
+
+# -- Ray --------------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def local_ray():
+    ray = pytest.importorskip("ray", reason="Ray is not installed (pip install 'bezga[ray]')")
+    import logging
+
+    ray.init(num_cpus=2, include_dashboard=False, logging_level=logging.WARNING, log_to_driver=False)
+    yield ray
+    ray.shutdown()
+
+
+def test_ray_engine_gives_the_local_table(tmp_path, queries, settings, local_ray):
+    batch.run_batch(queries, settings, tmp_path / "local", engine="inprocess")
+    run = batch.run_batch(queries, settings, tmp_path / "ray", engine="ray")
+    assert run.engine == "ray" and local_ray.is_initialized()  # a Ray already running is used and left running
+    assert without_time(results(tmp_path / "ray")).equals(without_time(results(tmp_path / "local")))
+    assert math.isfinite(sum(results(tmp_path / "ray").column("time_s").to_pylist()))
