@@ -94,6 +94,12 @@ DHTable paper_table() {
   return dh;
 }
 
+// Capsule radii of the presets' links (m): base column and shoulder 0.08, upper arm 0.07,
+// elbow housing 0.06, forearm 0.05, wrist 0.04, flange and tool 0.03. About a quarter of each
+// link's length, tapering towards the tool as industrial arms of the KR 15 class do; the paper
+// arm is about half a KR 15's size, so these are about half a KR 15's casing radii.
+constexpr Joints kPresetLinkRadii = {0.08, 0.07, 0.06, 0.05, 0.04, 0.03};
+
 }  // namespace
 
 double wrap_angle(double angle) {
@@ -111,12 +117,24 @@ Robot::Robot(const DHTable& dh, const JointLimits& limits, std::string name)
 std::vector<std::string> Robot::preset_names() { return {"paper", "paper-limited"}; }
 
 Robot Robot::preset(const std::string& name) {
-  if (name == "paper") return Robot(paper_table(), limits_from_degrees({-180, -180, -180, -180, -180, -180}, {180, 180, 180, 180, 180, 180}), name);
+  if (name == "paper")
+    return Robot(paper_table(), limits_from_degrees({-180, -180, -180, -180, -180, -180}, {180, 180, 180, 180, 180, 180}), name)
+        .with_link_radii(kPresetLinkRadii);
   if (name == "paper-limited")
-    return Robot(paper_table(), limits_from_degrees({-170, -135, -170, -180, -125, -180}, {170, 35, 155, 180, 125, 180}), name);
+    return Robot(paper_table(), limits_from_degrees({-170, -135, -170, -180, -125, -180}, {170, 35, 155, 180, 125, 180}), name)
+        .with_link_radii(kPresetLinkRadii);
   std::string known;
   for (const auto& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
   throw_invalid("unknown robot preset '", name, "'; known presets: ", known);
+}
+
+Robot Robot::with_link_radii(const Joints& radii) const {
+  for (int j = 0; j < kJoints; ++j)
+    if (!std::isfinite(radii[j]) || radii[j] < 0)
+      throw_invalid("robot.link_radii[", j, "] (link ", kJointNumber[j], ") must be finite and at least 0, got ", radii[j]);
+  Robot copy = *this;
+  copy.link_radii_ = radii;
+  return copy;
 }
 
 Pose Robot::fk(const Vector6d& q) const { return frames(q)[kJoints]; }

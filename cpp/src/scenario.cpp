@@ -63,19 +63,27 @@ void check_endpoint(const Robot& robot, const Eigen::Matrix3d& rotation, const E
 
 Eigen::Matrix3d tool_rotation(const Scenario& s) { return rpy_to_rotation(s.rpy[0], s.rpy[1], s.rpy[2]); }
 
+Eigen::Matrix3d goal_rotation(const Scenario& s) {
+  if (!s.goal_rpy) return tool_rotation(s);
+  const Eigen::Vector3d& g = *s.goal_rpy;
+  return rpy_to_rotation(g[0], g[1], g[2]);
+}
+
+OrientationPath orientation_path(const Scenario& s) { return OrientationPath(tool_rotation(s), goal_rotation(s)); }
+
 void validate(const Scenario& s, const Robot& robot) {
   if (s.points < 2) throw_invalid("scenario.points must be at least 2, got ", s.points);
   if (s.points > kMaxPoints) throw_invalid("scenario.points must be at most ", kMaxPoints, ", got ", s.points);
   check_finite3(s.start, "scenario.start");
   check_finite3(s.goal, "scenario.goal");
   check_finite3(s.rpy, "scenario.rpy");
+  if (s.goal_rpy) check_finite3(*s.goal_rpy, "scenario.goal_rpy");
   if (!std::isfinite(s.safe_distance) || s.safe_distance < 0)
     throw_invalid("scenario.safe_distance must be finite and at least 0, got ", detail::shortest(s.safe_distance));
   if (!std::isfinite(s.reduction)) throw_invalid("scenario.reduction must be finite, got ", detail::shortest(s.reduction));
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) validate(s.obstacles[i], detail::concat("scenario.obstacles[", i, "]"));
-  const Eigen::Matrix3d rotation = tool_rotation(s);
-  check_endpoint(robot, rotation, s.start, "scenario.start");
-  check_endpoint(robot, rotation, s.goal, "scenario.goal");
+  check_endpoint(robot, tool_rotation(s), s.start, "scenario.start");
+  check_endpoint(robot, goal_rotation(s), s.goal, "scenario.goal");
 }
 
 }  // namespace bezga

@@ -48,6 +48,14 @@ class Robot {
   const JointLimits& limits() const { return limits_; }
   const std::string& name() const { return name_; }
 
+  // Radius r_i (m) of the capsules that stand for link i in whole-arm clearance checks
+  // (capsules.hpp); 0 = a line or point check. Robot() sets all six to 0; the presets set
+  // sizes for a KR 15-class arm (robot.cpp).
+  const Joints& link_radii() const { return link_radii_; }
+  // A copy of this robot with these link radii. Throws InvalidArgument naming
+  // robot.link_radii[j] unless every radius is finite and >= 0.
+  Robot with_link_radii(const Joints& radii) const;
+
   // Forward kinematics of one joint vector, and of n joint vectors stored row by row
   // (q: n x 6, poses: n x 16, each pose a row-major 4x4).
   Pose fk(const Vector6d& q) const;
@@ -82,6 +90,7 @@ class Robot {
   JointLimits limits_;
   std::string name_;
   Geometry geometry_{};
+  Joints link_radii_{};
 };
 
 // Wrap an angle into (-pi, pi].

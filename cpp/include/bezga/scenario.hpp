@@ -3,9 +3,11 @@
 // discretised, and what is in the way. The defaults are the seed's section 4.1 / Table 3
 // problem: A(-0.1, 0.2, 0.7) -> B(0.3, -0.1, 0.4), R = I, n = 1000, delta = 0.05, lambda = -1.
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "bezga/obstacles.hpp"
+#include "bezga/orientation.hpp"
 #include "bezga/robot.hpp"
 
 namespace bezga {
@@ -19,6 +21,9 @@ struct Scenario {
   // Fixed tool orientation (roll psi, pitch theta, yaw phi), rad:
   // R = rpy_to_rotation(rpy[0], rpy[1], rpy[2]) = Rz(yaw) Ry(pitch) Rx(roll).
   Eigen::Vector3d rpy{0, 0, 0};
+  // Tool orientation at B, same convention; empty = rpy (the seed's fixed orientation). Along
+  // the path the orientation is the slerp from R(rpy) to R(goal_rpy) (orientation.hpp).
+  std::optional<Eigen::Vector3d> goal_rpy;
   int points = 1000;        // n, path points including A and B
   bool arc_length = false;  // false: equally spaced in t (the seed); true: in arc length
   std::vector<Box> obstacles;
@@ -27,14 +32,18 @@ struct Scenario {
 };
 
 // Throws InvalidArgument, naming the field, unless: points in [2, kMaxPoints]; start, goal,
-// rpy, safe_distance and reduction finite; safe_distance >= 0; every box valid (min <= max);
+// rpy, goal_rpy, safe_distance and reduction finite; safe_distance >= 0; every box valid (min <= max);
 // start and goal each reachable in at least one arm configuration within the robot's limits,
 // e.g. "scenario.start (1.2, 0, 0.4) is out of reach: its wrist centre is 0.123 m beyond the
 // arm's reach", or "... is within reach, but no IK branch is within the joint limits of robot
 // 'paper-limited' (front-up: joint 2 = 47.1 deg outside [-135, 35]; ...)".
 void validate(const Scenario& scenario, const Robot& robot);
 
-// The scenario's fixed tool rotation.
+// The scenario's tool rotation at A (and everywhere, without goal_rpy).
 Eigen::Matrix3d tool_rotation(const Scenario& scenario);
+// The tool rotation at B: R(goal_rpy), or tool_rotation() without goal_rpy.
+Eigen::Matrix3d goal_rotation(const Scenario& scenario);
+// The orientation along the path; fixed() unless goal_rpy gives another rotation.
+OrientationPath orientation_path(const Scenario& scenario);
 
 }  // namespace bezga

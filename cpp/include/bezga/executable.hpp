@@ -1,0 +1,113 @@
+#pragma once
+// Can an arm follow a path in one continuous joint motion? The executable-path analysis of
+// issue 5, for any path (planned or given), and the pieces the `executable` objective shares.
+//
+// Definitions (n path points, orientation along the path from orientation.hpp):
+//  * Branch continuity, for each of the 8 IK branches (ik.hpp numbering): walk the path; at
+//    each point solve the branch with the previous point's angles as the reference (so each
+//    joint takes its 2*pi alternative within limits nearest the previous angle, and free
+//    angles at singular poses come from it; the first point of a stretch has no reference).
+//    A step is max_j |q_j(i) - q_j(i-1)|. A stretch breaks where the branch is not valid
+//    (unreachable or outside the limits) or a step exceeds max_joint_step.
+//  * Default max_joint_step = 0.02 rad * 999 / (n - 1): 0.02 rad at the seed's 1000 points.
+//  * Coverage of a branch = points in its longest unbroken stretch (the first, on ties) / n.
+//    The path is executable when some branch has coverage 1 (one stretch from A to B).
+//  * Best branch: the highest coverage, ties to the smaller joint-space length (sum of the
+//    Euclidean norms of the joint steps within the stretch), then to the lower index.
+//  * Singularity margins, along the best stretch: wrist |sin theta5|; elbow: how far (m) the
+//    distance from joint 2's axis to the wrist centre (in the arm's plane, as ik.cpp measures
+//    it) is from the fully stretched (a2 + L3) and the fully folded (|a2 - L3|) values, 0 where
+//    ik.cpp flags the elbow singular; shoulder: distance (m) of the wrist centre from the base
+//    axis minus the shoulder's lateral offset |d2 + d3| (where front and back solutions meet;
+//    for the paper arm, the distance from the z0 axis, 0 where ik.cpp flags it singular).
+//  * Whole-arm clearance along the best stretch: the link capsules (capsules.hpp) against
+//    every box with FCL, per point; the minimum and where (point, link, box).
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "bezga/bezier.hpp"
+#include "bezga/ik.hpp"
+#include "bezga/obstacles.hpp"
+#include "bezga/orientation.hpp"
+#include "bezga/result.hpp"
+#include "bezga/robot.hpp"
+
+namespace bezga {
+
+// 0.02 rad * 999 / (points - 1); points >= 2.
+double default_max_joint_step(int points);
+
+struct ExecutableOptions {
+  double max_joint_step = 0;  // rad; <= 0 = default_max_joint_step(n)
+};
+
+struct ExecutableReport {
+  bool executable = false;  // some branch covers the path from A to B
+  int best_branch = -1;     // 0..7, -1 when no branch is valid anywhere
+  double coverage = 0;      // of the best branch, in [0, 1]
+  std::array<double, kBranches> branch_coverage{};
+  int first = -1, last = -1;  // the best branch's stretch, inclusive point indices (-1 when none)
+  JointPath joint_angles;     // n x 6 along the best branch, NaN outside its stretch
+  double largest_step = 0;    // rad, within the stretch
+  Vector6d largest_step_per_joint = Vector6d::Zero();
+  double joint_length = 0;      // rad, within the stretch
+  double cartesian_length = 0;  // m, the whole path's polyline length
+  double max_joint_step = 0;    // rad, the limit used
+
+  // Minima along the stretch and the point where each occurs (-1 without a stretch).
+  double wrist_margin = std::numeric_limits<double>::quiet_NaN();
+  int wrist_margin_index = -1;
+  double elbow_margin = std::numeric_limits<double>::quiet_NaN();
+  int elbow_margin_index = -1;
+  double shoulder_margin = std::numeric_limits<double>::quiet_NaN();
+  int shoulder_margin_index = -1;
+
+  // FCL whole-arm clearance along the stretch: +inf without boxes (indices -1).
+  double arm_clearance = std::numeric_limits<double>::infinity();
+  int arm_clearance_index = -1, arm_clearance_link = -1, arm_clearance_box = -1;
+  Eigen::VectorXd clearance;  // n, per point; NaN outside the stretch (+inf inside without boxes)
+};
+
+// The analysis of a path (n x 3, n >= 2, finite) under an orientation path and boxes.
+// Throws InvalidArgument naming the field: "points ..." for the path, "max_joint_step ...",
+// "obstacles[i]: ..." for a box.
+ExecutableReport analyse_executable(const Robot& robot, const Eigen::Ref<const Points>& path,
+                                    const OrientationPath& orientation, const std::vector<Box>& boxes,
+                                    const ExecutableOptions& options = {});
+
+// --- the shared pieces (what ExecutableObjective runs per evaluation) ---
+
+// IK of every path point without a reference, sized for n points (no allocation per call).
+struct PathIk {
+  explicit PathIk(int points = 0)
+      : q(static_cast<std::size_t>(points) * kBranches * kJoints),
+        valid(static_cast<std::size_t>(points) * kBranches),
+        singular(static_cast<std::size_t>(points) * kBranches) {}
+  std::vector<double> q;               // n x 8 x 6, wrapped to (-pi, pi]
+  std::vector<std::uint8_t> valid;     // n x 8
+  std::vector<std::uint8_t> singular;  // n x 8, ik.hpp flags
+};
+void solve_path_ik(const Robot& robot, const double* path, int n, const OrientationPath& orientation, PathIk& out);
+
+struct BranchStretch {
+  int first = -1, last = -1;  // inclusive; -1 = none
+  double joint_length = 0;
+  int size() const { return first < 0 ? 0 : last - first + 1; }
+};
+
+// Walks branch b along the path (the continuity rule above) and returns its longest stretch.
+// angles (n x 6) receives the branch's angles at every point of every stretch walked.
+// The walk stops early once it can no longer reach `give_up_below` points (0 = never stops);
+// the stretch it returns is then shorter than that and need not be the branch's longest.
+BranchStretch walk_branch(const Robot& robot, const double* path, int n, const OrientationPath& orientation,
+                          const PathIk& ik, int b, double max_joint_step, double* angles, int give_up_below = 0);
+
+// Is stretch x better than y as the best branch (more points, then shorter in joint space)?
+inline bool better_stretch(const BranchStretch& x, const BranchStretch& y) {
+  return x.size() > y.size() || (x.size() == y.size() && x.size() > 0 && x.joint_length < y.joint_length);
+}
+
+}  // namespace bezga

@@ -1,0 +1,37 @@
+#pragma once
+// The tool orientation along a path of n points: the slerp from the start rotation to the
+// goal rotation, point i at s = i / (n - 1) (Eigen::Quaterniond::slerp, the shorter way
+// round). When both are the same matrix the path is "fixed": every point gets that matrix
+// bit for bit, which keeps the planner on the one-rotation SIMD kernel (branch_validity).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+
+namespace bezga {
+
+class OrientationPath {
+ public:
+  // Fixed: every point has rotation r.
+  explicit OrientationPath(const Eigen::Matrix3d& r) : OrientationPath(r, r) {}
+  OrientationPath(const Eigen::Matrix3d& start, const Eigen::Matrix3d& goal)
+      : start_(start), goal_(goal), q_start_(start), q_goal_(goal), fixed_(start == goal) {}
+
+  bool fixed() const { return fixed_; }
+  const Eigen::Matrix3d& start() const { return start_; }
+  const Eigen::Matrix3d& goal() const { return goal_; }
+
+  // Rotation at point i of n (n >= 2). The end points are the given matrices exactly.
+  Eigen::Matrix3d at(std::size_t i, std::size_t n) const {
+    if (fixed_ || i == 0) return start_;
+    if (i + 1 >= n) return goal_;
+    const double s = static_cast<double>(i) / static_cast<double>(n - 1);
+    return q_start_.slerp(s, q_goal_).toRotationMatrix();
+  }
+
+ private:
+  Eigen::Matrix3d start_, goal_;
+  Eigen::Quaterniond q_start_, q_goal_;
+  bool fixed_;
+};
+
+}  // namespace bezga

@@ -1,0 +1,167 @@
+// The executable-path analysis (executable.hpp).
+#include "bezga/executable.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "bezga/capsules.hpp"
+#include "bezga/error.hpp"
+#include "number_format.hpp"
+
+namespace bezga {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Pose pose_at(const OrientationPath& orientation, const double* path, int i, int n) {
+  Pose pose = Pose::Identity();
+  pose.topLeftCorner<3, 3>() = orientation.at(static_cast<std::size_t>(i), static_cast<std::size_t>(n));
+  pose.topRightCorner<3, 1>() = Eigen::Map<const Eigen::Vector3d>(path + 3 * i);
+  return pose;
+}
+
+void check_path(const Eigen::Ref<const Points>& path) {
+  if (path.rows() < 2) throw_invalid("points must have at least 2 rows (A and B), got ", path.rows());
+  for (Eigen::Index i = 0; i < path.rows(); ++i)
+    if (!path.row(i).allFinite()) throw_invalid("points must be finite, got ", detail::shortest3(path.row(i)), " at row ", i);
+}
+
+// The singularity margins of one configuration at one tool pose (see executable.hpp).
+struct Margins {
+  double wrist, elbow, shoulder;
+};
+Margins margins(const Robot& robot, const Pose& pose, const Vector6d& q) {
+  const Robot::Geometry& g = robot.geometry();
+  const DHTable& dh = robot.dh();
+  const Eigen::Vector3d c = robot.wrist_center(pose.topLeftCorner<3, 3>(), pose.topRightCorner<3, 1>());
+  const double theta1 = q[0] + dh.offset[0];
+  const double x = std::cos(theta1) * c.x() + std::sin(theta1) * c.y() - g.a1;
+  const double y = g.sigma1 * (c.z() - g.d1);
+  const double reach = std::hypot(x, y);
+  return {std::abs(std::sin(q[4] + dh.offset[4])),
+          std::min(reach - std::abs(g.a2 - g.forearm), g.a2 + g.forearm - reach),
+          std::hypot(c.x(), c.y()) - std::abs(g.lateral)};
+}
+
+}  // namespace
+
+double default_max_joint_step(int points) { return 0.02 * 999.0 / (points - 1); }
+
+void solve_path_ik(const Robot& robot, const double* path, int n, const OrientationPath& orientation, PathIk& out) {
+  for (int i = 0; i < n; ++i) {
+    const IkSolution s = solve_ik(robot, pose_at(orientation, path, i, n));
+    for (int b = 0; b < kBranches; ++b) {
+      const std::size_t k = static_cast<std::size_t>(i) * kBranches + b;
+      std::copy(s.q[b].data(), s.q[b].data() + kJoints, out.q.data() + k * kJoints);
+      out.valid[k] = s.valid[b];
+      out.singular[k] = s.singular[b];
+    }
+  }
+}
+
+BranchStretch walk_branch(const Robot& robot, const double* path, int n, const OrientationPath& orientation,
+                          const PathIk& ik, int b, double max_joint_step, double* angles, int give_up_below) {
+  BranchStretch best, current;
+  Vector6d reference;
+  bool have_reference = false;
+  const auto close = [&] {
+    if (current.size() > best.size()) best = current;
+    current = BranchStretch{};
+    have_reference = false;
+  };
+  for (int i = 0; i < n; ++i) {
+    // Nothing later can beat what is kept (or reach the caller's bar): stop.
+    const int reachable = current.size() + (n - i);
+    if (reachable <= best.size() || (give_up_below > 0 && reachable < give_up_below && best.size() < give_up_below)) break;
+
+    const std::size_t k = static_cast<std::size_t>(i) * kBranches + b;
+    bool valid = ik.valid[k] != 0;
+    Vector6d q = Eigen::Map<const Vector6d>(ik.q.data() + k * kJoints);
+    if (valid && have_reference) {
+      if (ik.singular[k]) {  // the free angle comes from the reference: solve again with it
+        const IkSolution s = solve_ik(robot, pose_at(orientation, path, i, n), &reference);
+        valid = s.valid[b];
+        q = s.q[b];
+      } else {
+        q = robot.nearest_alternative(q, reference);  // what solve_ik with the reference gives
+      }
+    }
+    if (!valid) {
+      close();
+      continue;
+    }
+    if (have_reference) {
+      const Vector6d step = q - reference;
+      if (step.cwiseAbs().maxCoeff() > max_joint_step) {
+        close();
+      } else {
+        current.last = i;
+        current.joint_length += step.norm();
+      }
+    }
+    if (!have_reference) current.first = current.last = i;
+    Eigen::Map<Vector6d>(angles + static_cast<std::size_t>(i) * kJoints) = q;
+    reference = q;
+    have_reference = true;
+  }
+  close();
+  return best;
+}
+
+ExecutableReport analyse_executable(const Robot& robot, const Eigen::Ref<const Points>& path,
+                                    const OrientationPath& orientation, const std::vector<Box>& boxes,
+                                    const ExecutableOptions& options) {
+  check_path(path);
+  if (!std::isfinite(options.max_joint_step))
+    throw_invalid("max_joint_step must be finite, got ", detail::shortest(options.max_joint_step));
+  for (std::size_t k = 0; k < boxes.size(); ++k) validate(boxes[k], detail::concat("obstacles[", k, "]"));
+  const int n = static_cast<int>(path.rows());
+  const Points points = path;  // contiguous row-major
+
+  ExecutableReport r;
+  r.max_joint_step = options.max_joint_step > 0 ? options.max_joint_step : default_max_joint_step(n);
+  for (int i = 1; i < n; ++i) r.cartesian_length += (points.row(i) - points.row(i - 1)).norm();
+
+  PathIk ik(n);
+  solve_path_ik(robot, points.data(), n, orientation, ik);
+  std::vector<JointPath> angles(kBranches, JointPath(n, kJoints));
+  BranchStretch best;
+  for (int b = 0; b < kBranches; ++b) {
+    const BranchStretch s = walk_branch(robot, points.data(), n, orientation, ik, b, r.max_joint_step, angles[b].data());
+    r.branch_coverage[b] = static_cast<double>(s.size()) / n;
+    if (better_stretch(s, best)) best = s, r.best_branch = b;
+  }
+
+  r.joint_angles = JointPath::Constant(n, kJoints, kNaN);
+  r.clearance = Eigen::VectorXd::Constant(n, kNaN);
+  if (r.best_branch < 0) return r;
+  r.coverage = static_cast<double>(best.size()) / n;
+  r.executable = best.size() == n;
+  r.first = best.first;
+  r.last = best.last;
+  r.joint_length = best.joint_length;
+  r.joint_angles.middleRows(best.first, best.size()) = angles[r.best_branch].middleRows(best.first, best.size());
+
+  r.wrist_margin = r.elbow_margin = r.shoulder_margin = std::numeric_limits<double>::infinity();
+  for (int i = best.first; i <= best.last; ++i) {
+    const Vector6d q = r.joint_angles.row(i).transpose();
+    if (i > best.first) {
+      const Vector6d step = (q - r.joint_angles.row(i - 1).transpose()).cwiseAbs();
+      r.largest_step_per_joint = r.largest_step_per_joint.cwiseMax(step);
+    }
+    const Margins m = margins(robot, pose_at(orientation, points.data(), i, n), q);
+    if (m.wrist < r.wrist_margin) r.wrist_margin = m.wrist, r.wrist_margin_index = i;
+    if (m.elbow < r.elbow_margin) r.elbow_margin = m.elbow, r.elbow_margin_index = i;
+    if (m.shoulder < r.shoulder_margin) r.shoulder_margin = m.shoulder, r.shoulder_margin_index = i;
+
+    const ArmClearance c = arm_clearance_fcl(arm_capsules(robot, q), boxes);
+    r.clearance[i] = c.clearance;
+    if (c.clearance < r.arm_clearance)
+      r.arm_clearance = c.clearance, r.arm_clearance_index = i, r.arm_clearance_link = c.link, r.arm_clearance_box = c.box;
+  }
+  r.largest_step = r.largest_step_per_joint.maxCoeff();
+  return r;
+}
+
+}  // namespace bezga
