@@ -21,6 +21,9 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kShoulderSingularRadius = 1e-9;  // m, wrist centre from the base axis
 constexpr double kWristSingularSine = 1e-10;      // |sin theta5|
 constexpr double kElbowSingularSine = 1e-7;       // |sin(theta3 + phi3)|: sqrt amplifies rounding in cos
+// At an elbow singularity theta3 is good to ~sqrt(eps) only, and so is theta5: a wrist
+// singularity there shows as |sin theta5| ~ 1e-8, so the elbow's threshold applies.
+constexpr double kWristSingularSineAtElbow = kElbowSingularSine;
 // Rounding beyond the edge of the workspace that is still taken as on the edge.
 constexpr double kReachTolerance = 1e-10;
 
@@ -43,15 +46,18 @@ IkSolution solve_ik(const Robot& robot, const Pose& pose, const Vector6d* refere
   const Robot::Geometry& g = robot.geometry();
   const DHTable& dh = robot.dh();
   const Vector6d ref = reference ? *reference : Vector6d::Zero();
-  // Reference angles in D-H terms (theta = q + offset).
+  // Reference angles in D-H terms (theta = q + offset), wrapped first: cos/sin reduce a huge
+  // angle by the true pi, wrap_angle by the double 2*pi, and a free angle must be one angle.
   Vector6d ref_theta;
-  for (int j = 0; j < kJoints; ++j) ref_theta[j] = ref[j] + dh.offset[j];
+  for (int j = 0; j < kJoints; ++j) ref_theta[j] = wrap_angle(ref[j]) + dh.offset[j];
 
   IkSolution out;
   for (auto& q : out.q) q.setConstant(std::numeric_limits<double>::quiet_NaN());
 
   const Eigen::Matrix3d rotation = pose.topLeftCorner<3, 3>();
   const Eigen::Vector3d c = robot.wrist_center(rotation, pose.topRightCorner<3, 1>());
+  // Out of reach by far: refused before its squares can overflow.
+  if (!(c.cwiseAbs().maxCoeff() <= g.reach_bound)) return out;
 
   // Joint 1: px sin(t1) - py cos(t1) = k, the lateral offset seen from the base.
   const double k = g.sigma1 * g.lateral;
@@ -102,7 +108,7 @@ IkSolution solve_ik(const Robot& robot, const Pose& pose, const Vector6d* refere
       const double sin5 = std::hypot(m(0, 2), m(1, 2));
       double t4[2], t5[2], t6[2];
       std::uint8_t wrist_flag = 0;
-      if (sin5 < kWristSingularSine) {
+      if (sin5 < (elbow_flag ? kWristSingularSineAtElbow : kWristSingularSine)) {
         // Only t4 -+ t6 is defined: take t4 from the reference, solve t6 from
         // Rz(t6) = N0^T Rz(-t4) M with N0 = Rx(alpha4) Rz(t5) Rx(alpha5) at sin(t5) = 0.
         wrist_flag = kWristSingular;

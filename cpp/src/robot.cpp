@@ -42,6 +42,9 @@ void validate(const DHTable& dh, const JointLimits& limits) {
                                                       {"offset", dh.offset[j]}, {"lower", limits.lower[j]}, {"upper", limits.upper[j]}};
     for (const auto& [name, value] : entries)
       if (!std::isfinite(value)) throw_invalid(field(name, j), " must be finite, got ", value);
+    for (const auto& [name, value] : {entries[1], entries[2]})
+      if (std::abs(value) > kMaxLinkLength)
+        throw_invalid(field(name, j), " must be at most ", kMaxLinkLength, " m in magnitude, got ", value);
     if (limits.lower[j] > limits.upper[j])
       throw_invalid(field("lower", j), " = ", limits.lower[j], " is above robot.upper[", j, "] = ", limits.upper[j]);
   }
@@ -74,6 +77,8 @@ Robot::Geometry derive_geometry(const DHTable& dh) {
   g.forearm_angle = std::atan2(-g.sigma3 * dh.d[3], dh.a[2]);
   // o6 = o5 + R06 * (a6 e_x + d6 (0, sin alpha6, cos alpha6)).
   g.tool_in_wrist = Eigen::Vector3d(dh.a[5], dh.d[5] * std::sin(dh.alpha[5]), dh.d[5] * std::cos(dh.alpha[5]));
+  // The wrist centre is at most |d1| + |a1| + |d2 + d3| + a2 + L3 from the base origin.
+  g.reach_bound = 2 * (std::abs(g.d1) + std::abs(g.a1) + std::abs(g.lateral) + g.a2 + g.forearm) + 1;
   return g;
 }
 
@@ -187,11 +192,12 @@ Eigen::Vector3d Robot::wrist_center(const Eigen::Matrix3d& rotation, const Eigen
 double Robot::reach_excess(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position) const {
   const Geometry& g = geometry_;
   const Eigen::Vector3d c = wrist_center(rotation, position);
-  const double rho2 = c.x() * c.x() + c.y() * c.y();
-  const double k = g.sigma1 * g.lateral;
+  // hypot, not a sum of squares: a far point's excess is large, not infinite.
+  const double rho = std::hypot(c.x(), c.y());
+  const double k = std::abs(g.lateral);
   // Outside the lateral cylinder around the base axis: no theta1 at all.
-  if (rho2 < k * k) return std::abs(k) - std::sqrt(rho2);
-  const double inplane = std::sqrt(std::max(0.0, rho2 - k * k));
+  if (rho < k) return k - rho;
+  const double inplane = std::sqrt(rho - k) * std::sqrt(rho + k);
   double best = std::numeric_limits<double>::infinity();
   for (double reach_out : {inplane, -inplane}) {  // front and back shoulder
     const double r = std::hypot(reach_out - g.a1, c.z() - g.d1);

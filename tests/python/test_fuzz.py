@@ -192,11 +192,6 @@ def check_ik(robot, T, reference, details):
         one = robot.ik_details(poses_[0], reference)
         np.testing.assert_array_equal(one.q, details.q[0])
         np.testing.assert_array_equal(one.valid, details.valid[0])
-    # A free angle at a singular pose is the reference's: beyond about 1e9 rad the other one,
-    # computed as a difference from it, loses the digits that matter (a core bug, see
-    # test_known_core_bugs), so the round trip is checked for sensible references only.
-    if reference is not None and np.abs(np.asarray(reference, dtype=float)).max() > 1e9:
-        return
     for i in range(n):
         for b in np.flatnonzero(valid[i]):
             assert robot.within_limits(q[i, b]), (i, b, q[i, b])
@@ -251,7 +246,6 @@ def test_ik_finds_the_configuration_that_made_the_pose(robot, u, with_reference)
     q0 = lo + u * (hi - lo)  # 0.5 is the middle: 0 for symmetric limits, where the paper's arm is singular
     T = robot.fk(q0)
     details = robot.ik_details(T, q0 if with_reference else None)
-    assume(not (details.singular & bezga.ELBOW_SINGULAR).any())  # see test_from_dh_round_trip
     assert details.valid.any(), (q0, details)
     check_ik(robot, T, q0, details)
     if with_reference:  # the nearest solution to q0 is q0 itself (free angles at singular poses from q0)
@@ -270,10 +264,7 @@ def test_validity_matches_the_scalar_ik(robot, points, rpy):
         T = np.tile(np.eye(4), (len(ok_points), 1, 1))
         T[:, :3, :3], T[:, :3, 3] = R, ok_points
         _, valid = robot.ik(T)
-        # Beyond about 1e154 m the SIMD kernels' squared distances overflow and they call such
-        # points valid (a core bug, test_known_core_bugs); below, kernel and scalar IK agree.
-        far = (np.abs(ok_points) > 1e150).any(axis=1)
-        disagree = np.flatnonzero((valid != result).any(axis=1) & ~far)
+        disagree = np.flatnonzero((valid != result).any(axis=1))
         for i in disagree:
             note(f"point {ok_points[i]}: kernel {result[i]} scalar {valid[i]}")
         assert len(disagree) == 0
@@ -331,11 +322,14 @@ def test_joint_functions(robot, q, reference):
 
 @given(ROBOTS, arrays_like((3,), batch=False), st.one_of(st.just((0.0, 0.0, 0.0)), arrays_like((3,), batch=False)))
 def test_reach_excess(robot, position, rpy):
-    ok = acceptable(position, (3,), batch=False) is not None and acceptable(rpy, (3,), batch=False) is not None
+    ok_position = acceptable(position, (3,), batch=False)
+    ok = ok_position is not None and acceptable(rpy, (3,), batch=False) is not None
     result, error = outcome(lambda: robot.reach_excess(position, rpy), "position", "rpy")
     assert (error is None) == ok
     if ok:
-        assert type(result) is float and result >= 0  # inf for a position near 1e300: see docs/reliability.md
+        assert type(result) is float and result >= 0
+        if np.abs(ok_position).max() < 1e300:  # scale-safe: far is large, not infinite
+            assert math.isfinite(result)
 
 
 @given(arrays_like((3,), batch=False))
@@ -380,10 +374,7 @@ def test_from_dh_round_trip(table, qs):
             # 1e-6: at an elbow singularity theta3 is an acos near 1, good to sqrt(eps) only.
             assert close_pose(robot.fk(details.q[b]), T, scale, tol=1e-6), (b, details.q[b])
         inside = np.all(q0 > np.array(robot.lower) + 1e-6) and np.all(q0 < np.array(robot.upper) - 1e-6)
-        # Completeness, except at an elbow singularity: there the sqrt(eps) error in theta3 makes
-        # theta5 ~ 3e-8 instead of 0, so a wrist singularity there goes undetected and theta4/6 are
-        # not taken from the reference (reported; see docs/reliability.md).
-        if inside and not (details.singular & bezga.ELBOW_SINGULAR).any():
+        if inside:  # completeness, also where elbow and wrist are singular at once
             assert details.valid.any()
     again = bezga.Robot.from_dict(robot.to_dict())
     assert again == robot
@@ -669,9 +660,8 @@ def _check_result(r: bezga.PlanResult, scene: bezga.Scenario, ga: bezga.GAConfig
     assert r.min_clearance.shape == (len(scene.obstacles),) and (r.min_clearance >= 0).all()
     assert r.near_obstacle.shape == (n,) and r.points_near_obstacles == int(r.near_obstacle.sum())
     assert r.seed == ga.seed and r.evaluations >= 0 and isinstance(r.summary(), str)
-    if (np.abs(r.path) < 1e150).all():  # beyond, the SIMD kernel's overflow (test_known_core_bugs)
-        gap = r.route_configuration < 0
-        assert np.isnan(r.joint_angles[gap]).all() and np.isfinite(r.joint_angles[~gap]).all()
+    gap = r.route_configuration < 0
+    assert np.isnan(r.joint_angles[gap]).all() and np.isfinite(r.joint_angles[~gap]).all()
 
 
 @given(SMALL_SCENES, SMALL_GAS, st.one_of(st.integers(-2, 12), JUNK),
@@ -731,46 +721,62 @@ def test_straight_line_and_cancel_when_idle():
     np.testing.assert_allclose(line.path, bezga.straight_line(SEED_A, SEED_B, 50), atol=1e-12)
 
 
-# -- known core bugs (reported; docs/reliability.md) ------------------------------------------------
-# Each is strict: when the core is fixed the test passes unexpectedly and fails, so that its marker
-# is removed and it becomes an ordinary regression test.
+# -- core bugs that fuzzing found, fixed (docs/reliability.md; C++: tests/cpp/test_ik_extremes.cpp) ------
 
 
-@pytest.mark.xfail(bezga.simd_variant() != "scalar", strict=True,
-                   reason="core: the SIMD validity kernels overflow squaring distances >= ~1e154 m and call such points valid")
-def test_known_core_bugs_simd_validity_of_far_points():
+def test_far_points_are_invalid_on_the_simd_kernel_too():
+    """The SIMD kernels squared distances of ~1e154 m into inf and called such points valid."""
     far = np.array([[1e300, 1e300, 0.0], [1e160, 0.0, 0.0], [-7.5e299, 7.5e299, 0.05], [1e154, 1e154, 0.0]] * 4)
     assert not PAPER.validity(far).any()
+    _, valid = PAPER.ik(np.array([np.block([[np.eye(3), p[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]) for p in far]))
+    assert not valid.any()
 
 
-@pytest.mark.xfail(strict=True, reason="core: at a wrist singularity theta6 = phi - theta4(reference) loses phi for |reference| ~ 1e300")
-def test_known_core_bugs_huge_reference_at_a_wrist_singularity():
+def test_huge_reference_at_a_wrist_singularity():
+    """theta6 = phi - theta4(reference) lost phi for |reference| ~ 1e300 (cos and wrap_angle reduced differently)."""
     T = PAPER.fk(np.zeros(6))  # theta5 = 0
     q, valid = PAPER.ik(T, reference=np.full(6, 1e300))
+    assert valid.any()
     assert all(close_pose(PAPER.fk(q[b]), T) for b in np.flatnonzero(valid))
 
 
-@pytest.mark.xfail(strict=True, reason="core: lengths >= ~1e154 m overflow when squared; IK then reports wrong valid branches")
-def test_known_core_bugs_huge_link_lengths():
+def test_huge_link_lengths_are_refused_naming_the_parameter():
+    """Lengths of ~1e154 m overflowed when squared and IK reported wrong valid branches: now refused."""
     r = PAPER
-    try:
-        huge = bezga.Robot.from_dh(r.alpha, np.array(r.a) * 1e155, np.array(r.d) * 1e155, r.lower, r.upper)
-    except ValueError:
-        return  # rejecting such an arm is a fix too
-    T = huge.fk([0.1, 0.2, 0.3, 0.4, 0.5, 0.6])
-    q, valid = huge.ik(T)
-    assert all(close_pose(huge.fk(q[b]), T, scale=1e155) for b in np.flatnonzero(valid))
+    with pytest.raises(ValueError, match=r"robot\.a\[0\] \(joint 1\) must be at most 10000 m in magnitude, got 1e\+154"):
+        bezga.Robot.from_dh(r.alpha, np.array(r.a) * 1e155, np.array(r.d) * 1e155, r.lower, r.upper)
+    big = bezga.Robot.from_dh(r.alpha, np.array(r.a) * 1e4, np.array(r.d) * 1e4, r.lower, r.upper)  # 3 km: accepted
+    T = big.fk([0.1, 0.2, 0.3, 0.4, 0.5, 0.6])
+    q, valid = big.ik(T)
+    assert valid.any() and all(close_pose(big.fk(q[b]), T, scale=1e4) for b in np.flatnonzero(valid))
 
 
-@pytest.mark.xfail(strict=True, reason="core: an elbow singularity hides a wrist singularity (theta5 ~ 3e-8), so the in-limits solution is missed")
-def test_known_core_bugs_elbow_and_wrist_singular_at_once():
+def test_elbow_and_wrist_singular_at_once():
+    """An elbow singularity hid a wrist singularity (theta5 ~ 3e-8), so the in-limits solution was missed."""
     h = math.pi / 2
     robot = bezga.Robot.from_dh([h, 0, h, h, h, 0], [0, 18.641172293407017, 0, 0, 0, 0], [0, 0, 0, -1, 0, 0],
                                 [-1, 0, -1, -1, -1, -4], [1, 2, 1, 1, 1, -3], [0, 0, h, h, 0, 0])
     q0 = np.array([0, 1, 0, 0, 0, -math.pi])  # inside the limits
-    assert robot.ik(robot.fk(q0), q0)[1].any()
+    T = robot.fk(q0)
+    details = robot.ik_details(T, q0)
+    assert details.valid.any()
+    singular = details.singular[details.valid]
+    assert (singular & bezga.ELBOW_SINGULAR).all() and (singular & bezga.WRIST_SINGULAR).all()
+    assert all(close_pose(robot.fk(details.q[b]), T, tol=1e-6) for b in np.flatnonzero(details.valid))
+    # The SIMD kernel (zero reference) decides the pose as the scalar IK does.
+    rpy = _rpy_of(T[:3, :3])
+    T_rpy = T.copy()
+    T_rpy[:3, :3] = bezga.rotation_from_rpy(rpy)  # the same rotation to rounding
+    np.testing.assert_array_equal(robot.validity(np.tile(T[:3, 3], (16, 1)), rpy), np.tile(robot.ik(T_rpy)[1], (16, 1)))
 
 
-@pytest.mark.xfail(strict=True, reason="core: reach_excess squares the wrist centre's distance and returns inf beyond ~1e154 m")
-def test_known_core_bugs_reach_excess_of_a_far_point():
-    assert math.isfinite(PAPER.reach_excess((1e200, 0.0, 0.0)))
+def _rpy_of(R: np.ndarray) -> tuple[float, float, float]:
+    """(roll, pitch, yaw) with R = Rz(yaw) Ry(pitch) Rx(roll), away from pitch = +-pi/2."""
+    return (math.atan2(R[2, 1], R[2, 2]), -math.asin(R[2, 0]), math.atan2(R[1, 0], R[0, 0]))
+
+
+def test_reach_excess_of_a_far_point_is_finite():
+    """reach_excess squared the wrist centre's distance and returned inf beyond ~1e154 m."""
+    for x in (1e200, -1e300):
+        excess = PAPER.reach_excess((x, 0.0, 0.0))
+        assert math.isfinite(excess) and excess == pytest.approx(abs(x), rel=1e-9)

@@ -31,12 +31,17 @@ struct JointLimits {
 // drop whole stretches of path on the last bit).
 constexpr double kLimitTolerance = 1e-12;
 
+// Longest |a_i| or |d_i| accepted, in metres: far beyond any arm, and small enough that
+// squared distances in the IK stay far from overflow and lengths keep sub-micron precision.
+constexpr double kMaxLinkLength = 1e4;
+
 class IkSolution;  // ik.hpp
 
 class Robot {
  public:
   // Throws InvalidArgument naming the offending parameter when the table is not finite,
-  // the limits are inverted, or the closed form cannot solve this arm.
+  // a length exceeds kMaxLinkLength, the limits are inverted, or the closed form cannot
+  // solve this arm.
   Robot(const DHTable& dh, const JointLimits& limits, std::string name = "custom");
 
   // "paper": the seed's Table 2 with limits [-pi, pi]; "paper-limited": the same table with
@@ -82,6 +87,9 @@ class Robot {
     double d1, a1, a2, lateral;             // lateral = d2 + d3
     double forearm, forearm_angle;          // L3 = |(a3, -sigma3 d4)| and its angle phi3
     Eigen::Vector3d tool_in_wrist;          // wrist centre = p - R * tool_in_wrist
+    // No reachable wrist centre has a coordinate beyond this (twice the sum of the lengths):
+    // farther points are refused before anything is squared, so nothing overflows.
+    double reach_bound;
   };
   const Geometry& geometry() const { return geometry_; }
 

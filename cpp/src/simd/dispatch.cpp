@@ -100,6 +100,7 @@ simd::ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotati
   simd::ValiditySetup s{};
   const Eigen::Vector3d wrist_offset = rotation * g.tool_in_wrist;
   for (int i = 0; i < 3; ++i) s.wrist_offset[i] = wrist_offset[i];
+  s.reach_bound = g.reach_bound;
   s.sigma1 = g.sigma1;
   s.lateral = g.sigma1 * g.lateral;
   s.a1 = g.a1;

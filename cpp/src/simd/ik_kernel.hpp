@@ -14,7 +14,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <limits>
 
 #include <xsimd/xsimd.hpp>
 
@@ -31,6 +30,7 @@ struct JointRange {
 
 struct ValiditySetup {
   double wrist_offset[3];  // R * tool_in_wrist: wrist centre = p - wrist_offset
+  double reach_bound;      // Robot::Geometry::reach_bound: farther wrist centres are unreachable
   double sigma1, lateral;  // lateral = sigma1 * (d2 + d3), the "k" of ik.cpp
   double a1, d1, a2_squared, forearm_squared, cos_gamma_denominator;  // 2 a2 L3
   double a2, forearm, forearm_angle;
@@ -62,6 +62,8 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kShoulderSingularRadius = 1e-9;
 constexpr double kWristSingularSine = 1e-10;
+constexpr double kElbowSingularSine = 1e-7;
+constexpr double kWristSingularSineAtElbow = kElbowSingularSine;
 constexpr double kReachTolerance = 1e-10;
 
 // Internal linkage: every ik_<arch>.cpp compiles its own copy with its own flags, so the
@@ -115,12 +117,14 @@ struct ValidityKernel {
   }
 
   // Validity of the two wrist branches (no flip, flip) for one shoulder/elbow pair.
-  static void wrist(const ValiditySetup& s, const Column (&n)[3], const B& c23, const B& s23, Mask& noflip, Mask& flip) {
+  // wrist_singular_sine: below it sin(theta5) counts as 0 (larger at an elbow singularity).
+  static void wrist(const ValiditySetup& s, const Column (&n)[3], const B& c23, const B& s23, const B& wrist_singular_sine,
+                    Mask& noflip, Mask& flip) {
     const JointRange* joint = s.joint;
     const Column m2 = m_column(s, n[2], c23, s23);
     const B c5 = clamp_unit(B(-s.sigma4 * s.sigma5) * m2.z);
     const B sin5 = xsimd::sqrt(m2.x * m2.x + m2.y * m2.y);
-    const Mask singular = sin5 < B(kWristSingularSine);
+    const Mask singular = sin5 < wrist_singular_sine;
     const bool any_singular = xsimd::any(singular);
 
     // Joint 5: t5 (no flip), -t5 (flip); at the singularity 0 or pi for both.
@@ -163,13 +167,14 @@ struct ValidityKernel {
   // Branch codes of one batch of wrist centres: bit b set when branch b is valid.
   static B branch_codes(const ValiditySetup& s, const B& cx, const B& cy, const B& cz) {
     const JointRange* joint = s.joint;
-    const B finite_max(std::numeric_limits<double>::max());
-    const Mask finite = (xsimd::abs(cx) <= finite_max) & (xsimd::abs(cy) <= finite_max) & (xsimd::abs(cz) <= finite_max);
+    // Far out of reach (or not finite): refused before squaring can overflow.
+    const B bound(s.reach_bound);
+    const Mask near = (xsimd::abs(cx) <= bound) & (xsimd::abs(cy) <= bound) & (xsimd::abs(cz) <= bound);
 
     // Joint 1: px sin(t1) - py cos(t1) = k.
     const B k(s.lateral);
     const B rho2 = cx * cx + cy * cy;
-    const Mask in_cylinder = finite & !(rho2 < B(s.lateral * s.lateral - kReachTolerance));
+    const Mask in_cylinder = near & !(rho2 < B(s.lateral * s.lateral - kReachTolerance));
     const B rho = xsimd::sqrt(rho2);
     const Mask shoulder_singular = rho < B(kShoulderSingularRadius);
     const B beta = atan2(cy, cx);
@@ -200,6 +205,8 @@ struct ValidityKernel {
       if (!xsimd::any(shoulder_ok)) continue;
       const B cg = clamp_unit(cos_gamma);
       const B sin_abs = xsimd::sqrt(xsimd::max(B(0.), B(1.) - cg * cg));
+      const B wrist_singular_sine =
+          xsimd::select(sin_abs < B(kElbowSingularSine), B(kWristSingularSineAtElbow), B(kWristSingularSine));
       const double up_sign = -s.sigma1 * (shoulder == 0 ? 1.0 : -1.0);
       // atan2 is odd in its first argument, so elbow down is elbow up mirrored.
       const B sg_up = B(up_sign) * sin_abs;
@@ -223,7 +230,7 @@ struct ValidityKernel {
         Mask noflip = arm, flip = arm;
         if (s.wrist_needed && xsimd::any(arm)) {
           const auto sin_cos23 = xsimd::sincos(t2 + t3);
-          wrist(s, n, sin_cos23.second, sin_cos23.first, noflip, flip);
+          wrist(s, n, sin_cos23.second, sin_cos23.first, wrist_singular_sine, noflip, flip);
         }
         const int b = 4 * shoulder + 2 * elbow;
         codes = codes + xsimd::select(noflip, B(double(1 << b)), B(0.)) + xsimd::select(flip, B(double(2 << b)), B(0.));
