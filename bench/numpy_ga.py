@@ -321,8 +321,8 @@ def run_ga(fitness: PaperFitness, config: GAConfig) -> dict:
             new_fit[i] = fit[order[i]]
         i = config.elite
         while i < size:
-            a, c = tournament(fit), tournament(fit)
-            c1, c2 = list(pop[a]), list(pop[c])
+            pa, pb = tournament(fit), tournament(fit)
+            c1, c2 = list(pop[pa]), list(pop[pb])
             room_for_two = i + 1 < size
             if rng.uniform() < config.crossover and dim >= 2:
                 cut1, cut2 = 1 + rng.below(dim), 1 + rng.below(dim - 1)
@@ -334,7 +334,7 @@ def run_ga(fitness: PaperFitness, config: GAConfig) -> dict:
             children = (c1, c2) if room_for_two else (c1,)
             for child in children:
                 mutate(child)
-                for parent in (a, c):  # a child bitwise equal to a parent keeps its fitness
+                for parent in (pa, pb):  # a child bitwise equal to a parent keeps its fitness
                     if same_bits(child, pop[parent]):
                         new_fit[len(genes)] = fit[parent]
                         break
@@ -345,17 +345,16 @@ def run_ga(fitness: PaperFitness, config: GAConfig) -> dict:
     pop = [[-b + 2 * b * rng.uniform() for _ in range(dim)] for _ in range(size)]
     fit = [None] * size
     out = {"best_fitness": -math.inf, "best_genes": None, "best_generation": 0, "best_history": [],
-           "mean_history": [], "evaluations": 0,
-           "fitness_seconds": 0.0}
+           "mean_history": [], "evaluations": 0, "fitness_seconds": 0.0}
     for generation in range(1, config.generations + 1):
         if generation > 1:
             pop, fit = breed(pop, fit)
         todo = [i for i in range(size) if fit[i] is None]
         if todo:
-            t0 = time.perf_counter()
+            t0 = time.process_time()  # CPU time: the split stays meaningful on a loaded machine
             for i, v in zip(todo, fitness(np.array([pop[i] for i in todo])).tolist()):
                 fit[i] = v
-            out["fitness_seconds"] += time.perf_counter() - t0
+            out["fitness_seconds"] += time.process_time() - t0
         out["evaluations"] += len(todo)
         best, total = 0, 0.0
         for i in range(size):  # serial sum, lowest index on ties, as ga.cpp
@@ -600,9 +599,9 @@ def main():
         numpy_row.add(timed.wall, timed.cpu, timed.others)
     deterministic = same_plan(api[1], api[2])
     print(f"check: C++ results on 1 and 2 threads identical (all but wall time and threads): {deterministic}")
-    print(f"NumPy GA: {ours['evaluations']} evaluations; in the last run the fitness calls took "
-          f"{ours['fitness_seconds']:.2f} s ({ours['fitness_seconds'] / ours['evaluations'] * 1e3:.2f} ms per curve), "
-          f"the rest is the breeding in Python")
+    print(f"NumPy GA, last run: {ours['evaluations']} evaluations; CPU time {numpy_row.cpus[-1]:.2f} s, of which "
+          f"fitness calls {ours['fitness_seconds']:.2f} s ({ours['fitness_seconds'] / ours['evaluations'] * 1e3:.2f} ms "
+          f"per curve), the rest mostly the breeding in Python")
     matched = compare_runs(ours, api[1], f"{args.generations} generations")
 
     print(f"\nend: load average {load_average()}\n")
