@@ -258,11 +258,12 @@ def _parser() -> argparse.ArgumentParser:
                    help="shared settings: a run file (robot, scenario defaults, ga; orders = [N] for the default order)")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
     p.add_argument("--engine", choices=("local", "ray"), default="local",
-                   help="local (default: a process pool on this machine) or ray (Ray tasks)")
+                   help="local (default: a pool of threads on this machine) or ray (Ray tasks)")
     p.add_argument("--address", metavar="ADDR",
                    help="with --engine ray: a running cluster (auto, ray://host:10001); default a local Ray")
     p.add_argument("--workers", type=int, metavar="N",
-                   help="worker processes, or the local Ray's CPUs (default: every core)")
+                   help="local worker threads (1: one query after the other), or the local Ray's CPUs "
+                        "(default: every core)")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no messages")
     p.set_defaults(func=_cmd_batch)
     return parser

@@ -117,6 +117,13 @@ def test_local_batch_matches_direct_planner_calls(tmp_path, queries, settings, l
             assert row["min_clearance"] == direct.min_clearance.min()
         else:
             assert row["min_clearance"] is None
+        if hasattr(bezga, "analyse_path"):  # the executability columns, where this bezga has the analysis
+            report = bezga.analyse_path(limited, direct.path, rpy=scenario.rpy, obstacles=scenario.obstacles,
+                                        safe_distance=scenario.safe_distance)
+            assert (row["coverage"], row["executable"], row["arm_clearance"]) == (
+                report.coverage, report.executable, report.arm_clearance)
+        else:
+            assert (row["coverage"], row["executable"], row["arm_clearance"]) == (None, None, None)
         assert row["time_s"] > 0
     for qid, *_, field in BAD:
         row = rows[qid]
@@ -126,7 +133,7 @@ def test_local_batch_matches_direct_planner_calls(tmp_path, queries, settings, l
 
 def test_engines_give_identical_tables(tmp_path, queries, settings):
     tables = {}
-    for engine, workers in (("pool", 2), ("inprocess", 2), ("inprocess", 1)):
+    for engine, workers in (("pool", 2), ("threads", 2), ("inprocess", 2), ("inprocess", 1)):
         out = tmp_path / f"{engine}{workers}"
         batch.run_batch(queries, settings, out, engine=engine, workers=workers)
         tables[engine, workers] = without_time(results(out))
@@ -170,7 +177,7 @@ def test_analysis_columns_are_filled_once_analyse_path_exists(tmp_path, queries,
 
     seen = []
 
-    def analyse_path(robot, points, *, rpy, obstacles, safe_distance):
+    def analyse_path(robot, points, *, rpy, obstacles, safe_distance, **more):
         seen.append((len(points), rpy, len(obstacles), safe_distance))
         return Report(points)
 
@@ -238,10 +245,14 @@ def test_bad_options_and_settings_exit_2(tmp_path, capsys, queries, settings):
     assert ".csv or .parquet" in capsys.readouterr().err
     several = tmp_path / "several.toml"
     several.write_text(settings.read_text().replace("orders = [3]", "orders = [2, 3]"), encoding="utf-8")
-    nameless = write_csv(tmp_path / "nameless.csv", GOOD[:1], header="id,start_x,start_y,start_z,goal_x,goal_y,"
-                         "goal_z,ord,seed,obstacles,rpy")
-    assert main(["batch", str(nameless), "--config", str(several), "--out", out]) == 2
-    assert "unknown column 'ord'" in capsys.readouterr().err
+    orderless = tmp_path / "orderless.csv"
+    orderless.write_text("start_x,start_y,start_z,goal_x,goal_y,goal_z\n-0.1,0.2,0.7,0.3,-0.1,0.4\n", encoding="utf-8")
+    assert main(["batch", str(orderless), "--config", str(several), "--out", out]) == 2
+    assert "missing column 'order' (the settings list several orders: 2, 3" in capsys.readouterr().err
+    broken = tmp_path / "broken.toml"
+    broken.write_text(settings.read_text().replace("population = 10", "population = 1"), encoding="utf-8")
+    assert main(["batch", str(queries), "--config", str(broken), "--out", out]) == 2
+    assert "ga.population: must be at least 2, got 1" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
 
 

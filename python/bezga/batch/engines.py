@@ -1,12 +1,14 @@
-"""Where the queries run: in this process, in a pool of worker processes, or as Ray tasks.
+"""Where the queries run: threads or worker processes on this machine, or Ray tasks.
 
 Every engine yields ``(query, row)`` as results finish, in whatever order they finish; the caller
 puts the rows back in the table's order. Every engine runs the same function (bezga.batch.plan), so
 the rows are the same whatever the engine: only ``time_s`` differs.
 
-The local default is the process pool (threads=1 per plan): on this 2-core machine it beats
-planning the queries one after the other on the core's own OpenMP threads for short queries, where
-the per-generation work is too small to share (bench/bench_batch.py, bench/RESULTS.md).
+The local default is a pool of threads in this process, one OpenMP thread per plan (the core
+releases the GIL while it plans). Measured on this 2-core machine for short queries
+(bench/bench_batch.py, bench/RESULTS.md): one query after the other on the core's two OpenMP
+threads collapses when the machine is shared (libgomp's spinning threads wait for a core), and a
+pool of processes pays a start-up of about a second; the thread pool has neither cost.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ from __future__ import annotations
 import logging
 import os
 import signal
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from dataclasses import replace
 from typing import Iterator
 
@@ -22,29 +24,31 @@ from . import plan as _plan
 from .plan import BatchSettings
 from .queries import Query
 
-__all__ = ["ENGINES", "InProcessEngine", "ProcessPoolEngine", "RayEngine", "make_engine"]
+__all__ = ["ENGINES", "InProcessEngine", "ProcessPoolEngine", "RayEngine", "ThreadPoolEngine", "make_engine"]
 
 ENGINES = ("local", "ray")
-"""The engines of ``bezga batch --engine``; ``make_engine`` also takes "pool" and "inprocess"."""
+"""The engines of ``bezga batch --engine``; ``make_engine`` also takes "pool", "threads" and "inprocess"."""
 
 Rows = Iterator[tuple[Query, dict]]
 
 
 def make_engine(name: str, *, workers: int | None = None, address: str | None = None):
-    """``local`` (the pool, or in process for one worker), ``pool``, ``inprocess`` or ``ray``."""
+    """``local`` (the thread pool; one worker: in process), ``threads``, ``pool``, ``inprocess`` or ``ray``."""
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise ValueError(f"workers must be a positive integer, got {workers!r}")
     if address is not None and name != "ray":
         raise ValueError(f"address is for the ray engine only, got engine {name!r}")
     if name == "local":
-        name = "inprocess" if workers == 1 else "pool"
+        name = "inprocess" if workers == 1 else "threads"
     if name == "pool":
         return ProcessPoolEngine(workers or os.cpu_count() or 1)
     if name == "inprocess":
         return InProcessEngine(threads=workers or 0)
+    if name == "threads":
+        return ThreadPoolEngine(workers or os.cpu_count() or 1)
     if name == "ray":
         return RayEngine(address=address, workers=workers)
-    raise ValueError(f"engine must be one of {', '.join(ENGINES)} (or pool, inprocess), got {name!r}")
+    raise ValueError(f"engine must be one of {', '.join(ENGINES)} (or pool, threads, inprocess), got {name!r}")
 
 
 def chunks(queries: list[Query], workers: int, largest: int) -> list[list[Query]]:
@@ -67,11 +71,39 @@ class InProcessEngine:
             yield query, _plan.plan_query(settings, query)
 
 
+class ThreadPoolEngine:
+    """``workers`` threads in this process, each plan on one OpenMP thread (the core releases the GIL)."""
+
+    name = "threads"
+    largest_chunk = 1  # a future per query costs microseconds; Ctrl-C then waits for one query per thread
+
+    def __init__(self, workers: int):
+        self.workers = workers
+
+    def run(self, settings: BatchSettings, queries: list[Query]) -> Rows:
+        if not queries:
+            return
+        settings = replace(settings, threads=1)
+        pool = ThreadPoolExecutor(self.workers, thread_name_prefix="bezga-batch")
+        try:
+            pending = {pool.submit(_plan.plan_chunk, settings, chunk): chunk
+                       for chunk in chunks(queries, self.workers, self.largest_chunk)}
+            yield from _as_finished(pending)
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _as_finished(pending: dict) -> Rows:
+    """``(query, row)`` of each chunk future as it finishes."""
+    for future in as_completed(pending):
+        yield from zip(pending[future], future.result())
+
+
 class ProcessPoolEngine:
     """A pool of ``workers`` processes (forkserver: no fork of a process that has OpenMP threads)."""
 
     name = "pool"
-    largest_chunk = 16
+    largest_chunk = 8  # each task costs a message each way; Ctrl-C waits for the chunks running
 
     def __init__(self, workers: int):
         self.workers = workers
@@ -89,11 +121,7 @@ class ProcessPoolEngine:
         try:
             pending = {pool.submit(_worker_chunk, chunk): chunk
                        for chunk in chunks(queries, self.workers, self.largest_chunk)}
-            while pending:
-                finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-                for future in finished:
-                    chunk = pending.pop(future)
-                    yield from zip(chunk, future.result())
+            yield from _as_finished(pending)
         finally:  # Ctrl-C or the caller stopped: drop what has not started, let the running chunks end
             pool.shutdown(wait=True, cancel_futures=True)
 
@@ -145,8 +173,8 @@ class RayEngine:
             shared = ray.put(replace(settings, threads=1))
             cpus = int(ray.cluster_resources().get("CPU", 1))
             pending = {task.remote(shared, chunk): chunk for chunk in chunks(queries, cpus, self.largest_chunk)}
-            while pending:
-                finished, _ = ray.wait(list(pending), num_returns=1)
+            while pending:  # whatever finished within a tenth of a second, in one call
+                finished, _ = ray.wait(list(pending), num_returns=len(pending), timeout=0.1)
                 for ref in finished:
                     chunk = pending.pop(ref)
                     yield from zip(chunk, ray.get(ref))

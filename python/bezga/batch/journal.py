@@ -55,12 +55,12 @@ class Journal:
         if log is not None:
             _write_atomic(self.path.parent / row["log"], log)
         line = json.dumps({"key": key, "row": row}, separators=(",", ":")) + "\n"
+        self.done[key] = row
         self._file.write(line.encode())
         self._file.flush()  # in the OS now: the process may die, the line stays
         if time.monotonic() - self._synced > _FSYNC_EVERY_S:
             os.fsync(self._file.fileno())
             self._synced = time.monotonic()
-        self.done[key] = row
 
 
 def result_schema(id_type: str):

@@ -75,9 +75,9 @@ def plan_query(settings: BatchSettings, query: Query) -> dict:
         _plan_into(row, settings.robot, scenario, ga, order, want_log, query)
         row["status"] = "ok"
     except (ValueError, TypeError) as exc:  # bad input: the message names the field
-        row["status"], row["error"] = "error", str(exc)
+        row["status"], row["error"] = "error", _short(str(exc))
     except Exception as exc:  # noqa: BLE001 (anything else ends this row, not the batch)
-        row["status"], row["error"] = "error", f"{type(exc).__name__}: {exc}"
+        row["status"], row["error"] = "error", _short(f"{type(exc).__name__}: {exc}")
     if row["status"] == "error":
         for name in RESULT_FIELDS:
             if name not in ("id", "status", "error", "order", "seed", "objective"):
@@ -91,9 +91,16 @@ def resolve(settings: BatchSettings, query: Query) -> tuple[Scenario, GAConfig, 
     """The query's scenario, GA settings, order and log flag: its cells over the settings' defaults."""
     cells = query.cells
     start, goal = (_point(cells, name) for name in ("start", "goal"))
-    rpy = settings.scenario.rpy if cells.get("rpy") is None else _numbers(cells["rpy"], "rpy", 3)
-    obstacles = settings.scenario.obstacles if cells.get("obstacles") is None else _boxes(cells["obstacles"])
-    scenario = dataclasses.replace(settings.scenario, start=start, goal=goal, rpy=rpy, obstacles=obstacles)
+    given = {"start": start, "goal": goal}
+    if cells.get("rpy") is not None:
+        given["rpy"] = _numbers(cells["rpy"], "rpy", 3)
+    if cells.get("goal_rpy") is not None:
+        if "goal_rpy" not in {f.name for f in dataclasses.fields(Scenario)}:
+            raise ValueError("goal_rpy: this bezga has no goal orientation (the tool keeps rpy along the path)")
+        given["goal_rpy"] = _numbers(cells["goal_rpy"], "goal_rpy", 3)
+    if cells.get("obstacles") is not None:
+        given["obstacles"] = _boxes(cells["obstacles"])
+    scenario = dataclasses.replace(settings.scenario, **given)  # the rest: the settings' values
     if cells.get("order") is not None:
         order = _integer(cells["order"], "order")
     elif settings.order is not None:
@@ -127,7 +134,10 @@ def _plan_into(row: dict, robot: Robot, scenario: Scenario, ga: GAConfig, order:
                control_points=result.control_points.tolist())
     analyse = getattr(bezga, "analyse_path", None)  # the executability analysis, where this bezga has it
     if analyse is not None:
-        report = analyse(robot, result.path, rpy=scenario.rpy, obstacles=scenario.obstacles,
+        orientation = {"rpy": scenario.rpy}
+        if getattr(scenario, "goal_rpy", None) is not None:
+            orientation["goal_rpy"] = scenario.goal_rpy
+        report = analyse(robot, result.path, **orientation, obstacles=scenario.obstacles,
                          safe_distance=scenario.safe_distance)
         row.update(coverage=_real(report.coverage), executable=bool(report.executable),
                    arm_clearance=_real(report.arm_clearance))
@@ -226,6 +236,11 @@ def _boxes(value) -> tuple[Box, ...]:
         except ValueError as exc:
             raise ValueError(f"obstacles[{i}]: {str(exc).removeprefix('box: ')}") from None
     return tuple(boxes)
+
+
+def _short(message: str, limit: int = 400) -> str:
+    """A message for a table cell: pybind11's "incompatible arguments" lists every array it got."""
+    return message if len(message) <= limit else message[: limit - 3] + "..."
 
 
 def _real(value):

@@ -5,10 +5,12 @@ row's error, found when the row runs (bezga.batch.plan), so that the rest of the
 
 Columns (see docs/batch.md):
 
-- ``id``: optional, integers or strings, unique; default the row number (0-based).
+- ``id``: optional, unique; strings in CSV (as written), integers or strings in Parquet; default the
+  row number (0-based).
 - ``start`` and ``goal``: required, either as three columns ``start_x, start_y, start_z`` or as one
   column ``start`` holding three numbers (a Parquet list, or a JSON array string in CSV).
-- ``rpy``: optional, one column of three numbers like ``start``; default the settings' ``scenario.rpy``.
+- ``rpy``: optional, one column of three numbers like ``start``; default the settings' ``scenario.rpy``;
+  ``goal_rpy`` likewise, the orientation at the goal where this bezga's Scenario has one.
 - ``obstacles``: optional, ``[[xmin, ymin, zmin, xmax, ymax, zmax], ...]`` (JSON in CSV, a list of
   lists in Parquet); an empty cell takes the settings' obstacles, ``[]`` means none.
 - ``order``, ``seed``, ``objective``: optional; defaults the settings' single order, ``ga.seed``, ``ga.objective``.
@@ -26,7 +28,7 @@ __all__ = ["AXES", "OPTIONAL_COLUMNS", "Query", "QueryTableError", "VECTORS", "r
 
 VECTORS = ("start", "goal")  # required; three flat columns or one list column
 AXES = ("x", "y", "z")
-OPTIONAL_COLUMNS = ("rpy", "obstacles", "order", "seed", "objective", "log")
+OPTIONAL_COLUMNS = ("rpy", "goal_rpy", "obstacles", "order", "seed", "objective", "log")
 _KNOWN = ("id", *VECTORS, *(f"{v}_{a}" for v in VECTORS for a in AXES), *OPTIONAL_COLUMNS)
 
 
@@ -93,7 +95,8 @@ def _read_table(path: Path):
             import pyarrow.csv as pcsv
 
             # Only an empty cell is missing: "nan" stays a number, so that its row reports it as not finite.
-            options = pcsv.ConvertOptions(null_values=[""], strings_can_be_null=True)
+            # Ids are text, as written: "007" stays "007".
+            options = pcsv.ConvertOptions(null_values=[""], strings_can_be_null=True, column_types={"id": pa.string()})
             return pcsv.read_csv(path, convert_options=options)
         import pyarrow.parquet as pq
 
