@@ -155,6 +155,7 @@ def _cmd_plot(args) -> int:
 
 def _cmd_batch(args) -> int:
     import signal
+    import threading
 
     from .batch import run_batch
 
@@ -162,7 +163,8 @@ def _cmd_batch(args) -> int:
     def stop(signum, frame):
         raise KeyboardInterrupt
 
-    previous = signal.signal(signal.SIGTERM, stop)
+    main_thread = threading.current_thread() is threading.main_thread()  # only it may set handlers
+    previous = signal.signal(signal.SIGTERM, stop) if main_thread else None
     try:
         with _user_input():
             with _options("workers", "address", "engine"):
@@ -174,7 +176,8 @@ def _cmd_batch(args) -> int:
         print(f"\n{PROG}: interrupted{kept}", file=sys.stderr)
         return 130
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
     if not args.quiet:
         print(f"wrote {run.results}: {run.queries} queries, {run.failed} failed; ran {run.ran}, "
               f"{run.skipped} already done, on the {run.engine} engine in {run.wall_time:.1f} s")

@@ -297,7 +297,8 @@ def test_interrupted_batch_resumes_without_rerunning_done_queries(tmp_path, quer
     assert len(calls) == 6
 
 
-def test_sigint_keeps_finished_rows_and_the_rerun_completes(tmp_path):
+@pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_a_stopped_batch_keeps_finished_rows_and_the_rerun_completes(tmp_path, stop):
     # Longer GA runs (tens of ms each), so that SIGINT arrives mid-batch; the default local engine.
     settings = settings_file(tmp_path, generations=30, points=300, population=30)
     rows = [(f"q{i}", A, B, 2 + i % 3, i, [BOX] if i % 2 else None, None) for i in range(120)]
@@ -312,7 +313,7 @@ def test_sigint_keeps_finished_rows_and_the_rerun_completes(tmp_path):
         if journal.exists() and journal.read_text().count("\n") >= 5:
             break
         time.sleep(0.02)
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(stop)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err

@@ -50,12 +50,13 @@ class BatchSettings:
 
     def digest(self) -> str:
         """A hash of everything that can change a result (not the thread count)."""
-        from .. import __version__
+        import bezga
 
         ga = asdict(self.ga)
         ga.pop("threads")
         text = json.dumps({"robot": self.robot.to_dict(), "scenario": asdict(self.scenario), "ga": ga,
-                           "order": self.order, "bezga": __version__}, sort_keys=True)
+                           "order": self.order, "bezga": bezga.__version__,
+                           "analysis": hasattr(bezga, "analyse_path")}, sort_keys=True)  # its columns appear
         return hashlib.sha256(text.encode()).hexdigest()
 
 
