@@ -480,6 +480,18 @@ def load_average():
         return " ".join(f.read().split()[:3])
 
 
+def wait_until_quiet(max_others: float, patience=300.0) -> float:
+    """Waits (at most `patience` s) until the rest of the machine uses below max_others cores
+    over 2 s; returns the seconds waited."""
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < patience:
+        with Timed() as timed:
+            time.sleep(2.0)
+        if timed.others < max_others:
+            break
+    return time.perf_counter() - t0
+
+
 class Timed:
     """Wall time of a block, the CPU time of this process tree in it, and the CPU the rest of
     the machine used meanwhile, in cores (machine busy time minus ours, over the wall time)."""
@@ -495,13 +507,14 @@ class Timed:
 
 
 class Row:
-    """One timed configuration: per run, the wall time, our CPU time (None if unknown) and the
-    others' CPU meanwhile."""
+    """One timed configuration: per run, its round, the wall time, our CPU time (None if
+    unknown) and the others' CPU meanwhile."""
 
     def __init__(self, label):
-        self.label, self.times, self.cpus, self.others = label, [], [], []
+        self.label, self.rounds, self.times, self.cpus, self.others = label, [], [], [], []
 
-    def add(self, wall, cpu, others):
+    def add(self, round_, wall, cpu, others):
+        self.rounds.append(round_)
         self.times.append(wall)
         self.cpus.append(cpu)
         self.others.append(others)
@@ -514,13 +527,16 @@ class Row:
     def cpu_median(self):
         return statistics.median(self.cpus) if None not in self.cpus else None
 
+    def round_median(self, round_):
+        return statistics.median(t for r, t in zip(self.rounds, self.times) if r == round_)
+
     def cells(self):
         cpu = "-" if self.cpu_median is None else f"{self.cpu_median:.3f}"
         return (f"| {self.label} | {self.median:.3f} | {cpu} | {', '.join(f'{t:.3f}' for t in self.times)} | "
                 f"{', '.join(f'{o:.2f}' for o in self.others)} |")
 
 
-def bench_plan_seed_run(binary: str, rows: dict):
+def bench_plan_seed_run(binary: str, rows: dict, round_: int):
     """One bench_plan SeedRun call (1 and 2 threads, 3 repetitions each, JSON), its wall times
     added to rows[threads] (created on the first call); the others' CPU is the whole call's."""
     cmd = [binary, "--benchmark_filter=SeedRun", "--benchmark_format=json"]
@@ -535,7 +551,7 @@ def bench_plan_seed_run(binary: str, rows: dict):
             print(f"{rows[threads].label}: best {b['best_fitness']:g} at generation {b['best_generation']:g}, "
                   f"{b['evaluations']:g} evaluations, kernel {b.get('label', '?')}; command: {' '.join(cmd)}")
         scale = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}[b["time_unit"]]
-        rows[threads].add(b["real_time"] * scale, None, timed.others)
+        rows[threads].add(round_, b["real_time"] * scale, None, timed.others)
 
 
 def same_plan(a, b) -> bool:
@@ -561,6 +577,8 @@ def main():
     parser.add_argument("--budget", type=float, default=300.0,
                         help="seconds for the NumPy GA runs: no further run starts if it would exceed them "
                              "(the first always runs)")
+    parser.add_argument("--quiet", type=float, metavar="CORES",
+                        help="before each round, wait (up to 300 s) until the others use fewer than CORES cores")
     args = parser.parse_args()
     if args.generations < 1:
         parser.error(f"--generations must be at least 1, got {args.generations}")
@@ -584,19 +602,21 @@ def main():
     planners = {t: seed_planner(bezga, threads=t, generations=args.generations) for t in (1, 2)}
     api_rows = {t: Row(f"C++ via Python API Planner.plan(3), threads={t}") for t in (1, 2)}
     numpy_row = Row("NumPy GA, 1 thread")
-    for _ in range(args.repeats):
+    for round_ in range(args.repeats):
         if numpy_row.times and sum(numpy_row.times) + numpy_row.times[-1] > args.budget:
             print(f"(stopped after {len(numpy_row.times)} rounds: another NumPy run would exceed --budget {args.budget:g} s)")
             break
+        if args.quiet is not None:
+            print(f"round {round_ + 1}: waited {wait_until_quiet(args.quiet):.0f} s for the others to use < {args.quiet:g} cores")
         if args.cpp and args.generations == 200:
-            bench_plan_seed_run(args.cpp, bench_rows)
+            bench_plan_seed_run(args.cpp, bench_rows, round_)
         for t, planner in planners.items():
             with Timed() as timed:
                 api[t] = planner.plan(3)
-            api_rows[t].add(timed.wall, timed.cpu, timed.others)
+            api_rows[t].add(round_, timed.wall, timed.cpu, timed.others)
         with Timed() as timed:
             ours = run_ga(fitness, GAConfig(generations=args.generations))
-        numpy_row.add(timed.wall, timed.cpu, timed.others)
+        numpy_row.add(round_, timed.wall, timed.cpu, timed.others)
     deterministic = same_plan(api[1], api[2])
     print(f"check: C++ results on 1 and 2 threads identical (all but wall time and threads): {deterministic}")
     print(f"NumPy GA, last run: {ours['evaluations']} evaluations; CPU time {numpy_row.cpus[-1]:.2f} s, of which "
@@ -612,9 +632,13 @@ def main():
         print(r.cells())
     print()
     one, two = (bench_rows[1], bench_rows[2]) if bench_rows else (api_rows[1], api_rows[2])
-    print(f"wall: NumPy / {one.label}: {numpy_row.median / one.median:.1f}x")
-    print(f"wall: NumPy / {two.label}: {numpy_row.median / two.median:.1f}x")
-    print(f"wall: C++, 1 thread / 2 threads: {one.median / two.median:.2f}x")
+    for cpp in (one, two):  # each round's NumPy run over the same round's C++ runs: the load varies less
+        ratios = [numpy_row.times[r] / cpp.round_median(r) for r in range(len(numpy_row.times))]
+        print(f"wall: NumPy / {cpp.label}: {numpy_row.median / cpp.median:.1f}x (medians); per round "
+              f"{', '.join(f'{x:.1f}' for x in ratios)}x, median {statistics.median(ratios):.1f}x")
+    speedups = [one.round_median(r) / two.round_median(r) for r in range(len(numpy_row.times))]
+    print(f"wall: C++, 1 thread / 2 threads: {one.median / two.median:.2f}x (medians); per round "
+          f"{', '.join(f'{x:.2f}' for x in speedups)}x")
     print(f"CPU time: NumPy / {api_rows[1].label}: {numpy_row.cpu_median / api_rows[1].cpu_median:.1f}x")
     if bench_rows:
         print(f"wall: Python API / bench_plan: {api_rows[1].median / one.median:.3f} (1 thread), "
