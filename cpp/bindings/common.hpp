@@ -19,5 +19,6 @@ void require_shape(const DoubleArray& array, const char* name, std::initializer_
 
 void wrap_robot(pyb::module_& m);
 void wrap_planner(pyb::module_& m);
+void wrap_executable(pyb::module_& m);
 
 }  // namespace bezga::py

@@ -26,4 +26,5 @@ PYBIND11_MODULE(_core, m) {
   m.def("simd_variant", &bezga::simd_variant, "The instruction set the batch IK kernel runs on this machine.");
   bezga::py::wrap_robot(m);
   bezga::py::wrap_planner(m);
+  bezga::py::wrap_executable(m);
 }

@@ -121,6 +121,7 @@ void wrap_planner(pyb::module_& m) {
       .def_readwrite("start", &Scenario::start)
       .def_readwrite("goal", &Scenario::goal)
       .def_readwrite("rpy", &Scenario::rpy)
+      .def_readwrite("goal_rpy", &Scenario::goal_rpy)
       .def_readwrite("points", &Scenario::points)
       .def_readwrite("arc_length", &Scenario::arc_length)
       .def_readwrite("obstacles", &Scenario::obstacles)
@@ -140,6 +141,7 @@ void wrap_planner(pyb::module_& m) {
       .def_readwrite("early_stop", &GAConfig::early_stop)
       .def_readwrite("mutation_sigma", &GAConfig::mutation_sigma)
       .def_readwrite("num_threads", &GAConfig::num_threads)
+      .def_readwrite("objective", &GAConfig::objective)
       .def_property(
           "mutation_operator", [](const GAConfig& c) { return std::string(to_string(c.mutation_operator)); },
           [](GAConfig& c, const std::string& name) { c.mutation_operator = parse_mutation_operator(name); });

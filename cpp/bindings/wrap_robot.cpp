@@ -124,6 +124,10 @@ void wrap_robot(pyb::module_& m) {
       .def_property_readonly("offset", [](const Robot& r) { return to_vector(r.dh().offset); })
       .def_property_readonly("lower", [](const Robot& r) { return to_vector(r.limits().lower); })
       .def_property_readonly("upper", [](const Robot& r) { return to_vector(r.limits().upper); })
+      .def_property_readonly("link_radii", [](const Robot& r) { return to_vector(r.link_radii()); })
+      .def("with_link_radii", [](const Robot& r, const std::vector<double>& radii) {
+        return r.with_link_radii(joints_from(radii, "robot.link_radii"));
+      }, pyb::arg("radii"))
       .def("fk", &fk, pyb::arg("q"))
       .def("ik", &ik, pyb::arg("poses"), pyb::arg("reference") = pyb::none())
       .def("validity", &validity, pyb::arg("rotation"), pyb::arg("points"))

@@ -61,30 +61,46 @@ void solve_path_ik(const Robot& robot, const double* path, int n, const Orientat
 }
 
 BranchStretch walk_branch(const Robot& robot, const double* path, int n, const OrientationPath& orientation,
-                          const PathIk& ik, int b, double max_joint_step, double* angles, int give_up_below) {
+                          const PathIk& ik, int b, double max_joint_step, double* angles, int give_up_below,
+                          bool wrist_crossing) {
   BranchStretch best, current;
   Vector6d reference;
   bool have_reference = false;
+  int label = b;  // the branch the walk is on: b, or its wrist partner after a crossing
   const auto close = [&] {
     if (current.size() > best.size()) best = current;
     current = BranchStretch{};
     have_reference = false;
+    label = b;
+  };
+  // Branch c at point i, solved with the reference when there is one; false when not valid.
+  const auto solve = [&](int i, int c, Vector6d& q) {
+    const std::size_t k = static_cast<std::size_t>(i) * kBranches + c;
+    if (!ik.valid[k]) return false;
+    q = Eigen::Map<const Vector6d>(ik.q.data() + k * kJoints);
+    if (!have_reference) return true;
+    if (ik.singular[k]) {  // the free angle comes from the reference: solve again with it
+      const IkSolution s = solve_ik(robot, pose_at(orientation, path, i, n), &reference);
+      q = s.q[c];
+      return s.valid[c];
+    }
+    q = robot.nearest_alternative(q, reference);  // what solve_ik with the reference gives
+    return true;
   };
   for (int i = 0; i < n; ++i) {
     // Nothing later can beat what is kept (or reach the caller's bar): stop.
     const int reachable = current.size() + (n - i);
     if (reachable <= best.size() || (give_up_below > 0 && reachable < give_up_below && best.size() < give_up_below)) break;
 
-    const std::size_t k = static_cast<std::size_t>(i) * kBranches + b;
-    bool valid = ik.valid[k] != 0;
-    Vector6d q = Eigen::Map<const Vector6d>(ik.q.data() + k * kJoints);
-    if (valid && have_reference) {
-      if (ik.singular[k]) {  // the free angle comes from the reference: solve again with it
-        const IkSolution s = solve_ik(robot, pose_at(orientation, path, i, n), &reference);
-        valid = s.valid[b];
-        q = s.q[b];
-      } else {
-        q = robot.nearest_alternative(q, reference);  // what solve_ik with the reference gives
+    Vector6d q;
+    bool valid = solve(i, label, q);
+    if (wrist_crossing && have_reference) {
+      Vector6d partner;
+      if (solve(i, label ^ 1, partner) &&
+          (!valid || (partner - reference).cwiseAbs().maxCoeff() < (q - reference).cwiseAbs().maxCoeff())) {
+        q = partner;
+        valid = true;
+        label ^= 1;
       }
     }
     if (!valid) {
@@ -95,6 +111,7 @@ BranchStretch walk_branch(const Robot& robot, const double* path, int n, const O
       const Vector6d step = q - reference;
       if (step.cwiseAbs().maxCoeff() > max_joint_step) {
         close();
+        if (!solve(i, b, q)) continue;  // a new stretch starts here, on b itself
       } else {
         current.last = i;
         current.joint_length += step.norm();
@@ -128,7 +145,8 @@ ExecutableReport analyse_executable(const Robot& robot, const Eigen::Ref<const P
   std::vector<JointPath> angles(kBranches, JointPath(n, kJoints));
   BranchStretch best;
   for (int b = 0; b < kBranches; ++b) {
-    const BranchStretch s = walk_branch(robot, points.data(), n, orientation, ik, b, r.max_joint_step, angles[b].data());
+    const BranchStretch s = walk_branch(robot, points.data(), n, orientation, ik, b, r.max_joint_step, angles[b].data(), 0,
+                                        options.wrist_crossing);
     r.branch_coverage[b] = static_cast<double>(s.size()) / n;
     if (better_stretch(s, best)) best = s, r.best_branch = b;
   }

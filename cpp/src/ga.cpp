@@ -227,6 +227,8 @@ void validate(const GAConfig& c) {
   if (c.num_threads < 0) throw_invalid("ga.num_threads must be at least 0 (0 = OpenMP default), got ", c.num_threads);
   if (c.mutation_operator != MutationOperator::kGaussian && c.mutation_operator != MutationOperator::kUniformReset)
     throw_invalid("ga.mutation_operator must be gaussian or uniform, got ", static_cast<int>(c.mutation_operator));
+  if (c.objective != "paper" && c.objective != "executable")
+    throw_invalid("ga.objective must be \"paper\" or \"executable\", got \"", c.objective, "\"");
 }
 
 GAResult run_ga(const Objective& objective, const GAConfig& config, const ProgressFn& progress,

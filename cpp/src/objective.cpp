@@ -40,6 +40,7 @@ Objective::Objective(Robot robot, Scenario scenario, int order)
       scenario_(validated(std::move(scenario), robot_)),
       order_(validated_order(order)),
       rotation_(tool_rotation(scenario_)),
+      orientation_(orientation_path(scenario_)),
       obstacles_(scenario_.obstacles, scenario_.safe_distance),
       sampler_(order_, scenario_.points, spacing()) {}
 
@@ -68,7 +69,17 @@ void Objective::sample_path(Workspace& ws) const { ws.sampler.sample(ws.control_
 
 void Objective::compute_availability(Workspace& ws) const {
   const std::size_t n = static_cast<std::size_t>(scenario_.points);
-  branch_validity(robot_, rotation_, ws.path.data(), n, ws.valid8.data());
+  if (orientation_.fixed()) {
+    branch_validity(robot_, rotation_, ws.path.data(), n, ws.valid8.data());
+  } else {
+    Pose pose = Pose::Identity();
+    for (std::size_t i = 0; i < n; ++i) {
+      pose.topLeftCorner<3, 3>() = orientation_.at(i, n);
+      pose.topRightCorner<3, 1>() = ws.path.row(static_cast<Eigen::Index>(i)).transpose();
+      const IkSolution s = solve_ik(robot_, pose);
+      for (int b = 0; b < kBranches; ++b) ws.valid8[i * kBranches + b] = s.valid[b];
+    }
+  }
   for (std::size_t i = 0; i < n; ++i) ws.masks[i] = configuration_mask(ws.valid8.data() + kBranches * i);
 }
 
@@ -122,6 +133,7 @@ PlanResult Objective::analyse(const Eigen::Ref<const Points>& control_points) co
   for (int i = 0; i < n; ++i) {
     const int k = route.configuration[i];
     if (k < 0) continue;
+    pose.topLeftCorner<3, 3>() = orientation_.at(static_cast<std::size_t>(i), static_cast<std::size_t>(n));
     pose.topRightCorner<3, 1>() = r.path.row(i).transpose();
     const IkSolution s = solve_ik(robot_, pose, have_reference ? &reference : nullptr);
     int chosen = -1;

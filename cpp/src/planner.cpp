@@ -5,6 +5,7 @@
 
 #include "bezga/error.hpp"
 #include "bezga/objective.hpp"
+#include "bezga/objective_executable.hpp"
 
 namespace bezga {
 namespace {
@@ -30,7 +31,8 @@ PlanResult Planner::plan(int order, const ProgressFn& progress, const std::atomi
     r.wall_time_s = seconds_since(t0);
     return r;
   }
-  const PaperObjective objective(robot_, scenario_, order);
+  const std::unique_ptr<Objective> chosen = make_objective(config_.objective, robot_, scenario_, order);
+  const Objective& objective = *chosen;
   const GAResult ga = run_ga(objective, config_, progress, cancel);
   PlanResult r = objective.analyse(objective.control_points(ga.best_genes.data()));
   // r.best_fitness is recomputed from the same control points by the same code: it equals
@@ -50,8 +52,7 @@ PlanResult Planner::plan(int order, const ProgressFn& progress, const std::atomi
 PlanResult Planner::evaluate(const Eigen::Ref<const Points>& control_points) const {
   const auto t0 = std::chrono::steady_clock::now();
   const int order = check_control_points(control_points);
-  const PaperObjective objective(robot_, scenario_, order);
-  PlanResult r = objective.analyse(control_points);
+  PlanResult r = make_objective(config_.objective, robot_, scenario_, order)->analyse(control_points);
   r.evaluations = 1;
   r.seed = config_.seed;
   r.wall_time_s = seconds_since(t0);

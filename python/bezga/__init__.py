@@ -7,6 +7,7 @@
 
 from . import _core
 from .robot import BRANCHES, CONFIGURATIONS, ELBOW_SINGULAR, SHOULDER_SINGULAR, WRIST_SINGULAR, IKSolutions, Robot, rotation_from_rpy
+from .executable import ExecutableReport, analyse_path
 from .planner import Planner
 from .result import PlanResult
 from .scenario import Box, GAConfig, Scenario
@@ -17,6 +18,6 @@ simd_variant = _core.simd_variant
 
 __all__ = [
     "BRANCHES", "CONFIGURATIONS", "ELBOW_SINGULAR", "SHOULDER_SINGULAR", "WRIST_SINGULAR",
-    "Box", "GAConfig", "IKSolutions", "PlanResult", "Planner", "Robot", "Scenario", "Survey", "format_runs", "rotation_from_rpy", "runs", "simd_variant",
+    "Box", "ExecutableReport", "GAConfig", "IKSolutions", "PlanResult", "Planner", "Robot", "Scenario", "Survey", "analyse_path", "format_runs", "rotation_from_rpy", "runs", "simd_variant",
     "straight_line", "survey", "__version__",
 ]

@@ -16,7 +16,7 @@ Progress = Callable[[int, float, float], Optional[bool]]
 
 def _core_scenario(s: Scenario) -> _core.Scenario:
     c = _core.Scenario()
-    c.start, c.goal, c.rpy = s.start, s.goal, s.rpy
+    c.start, c.goal, c.rpy, c.goal_rpy = s.start, s.goal, s.rpy, s.goal_rpy
     c.points, c.arc_length = s.points, s.arc_length
     c.obstacles = [_core.Box(b.min, b.max) for b in s.obstacles]
     c.safe_distance, c.reduction = s.safe_distance, s.reduction
@@ -26,7 +26,7 @@ def _core_scenario(s: Scenario) -> _core.Scenario:
 def _core_ga(g: GAConfig) -> _core.GAConfig:
     c = _core.GAConfig()
     for name in ("population", "generations", "crossover", "mutation", "tournament", "elite", "bounds", "seed",
-                 "early_stop", "mutation_operator", "mutation_sigma"):
+                 "early_stop", "mutation_operator", "mutation_sigma", "objective"):
         setattr(c, name, getattr(g, name))
     c.num_threads = g.threads
     return c

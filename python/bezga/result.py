@@ -55,6 +55,14 @@ class PlanResult:
                 return False
         return True
 
+    def analyse(self, robot, scenario, *, max_joint_step=None):
+        """The executable-path analysis (bezga.ExecutableReport) of this path for ``robot`` under ``scenario``:
+        its orientation (rpy, goal_rpy), obstacles and safe distance."""
+        from .executable import analyse_path  # executable -> robot -> ... keeps this module light
+
+        return analyse_path(robot, self.path, rpy=scenario.rpy, goal_rpy=scenario.goal_rpy, obstacles=scenario.obstacles,
+                            safe_distance=scenario.safe_distance, max_joint_step=max_joint_step)
+
     def summary(self) -> str:
         state = "interrupted after" if self.interrupted else "ran"
         return (f"order {self.order}: fitness {self.best_fitness:g} (generation {self.best_generation}, {state} "

@@ -23,7 +23,7 @@ WRIST_SINGULAR = _core.WRIST_SINGULAR
 SHOULDER_SINGULAR = _core.SHOULDER_SINGULAR
 ELBOW_SINGULAR = _core.ELBOW_SINGULAR
 
-_ROBOT_KEYS = {"name", "unit", "dh", "limits"}
+_ROBOT_KEYS = {"name", "unit", "dh", "limits", "link_radii"}
 _DH_KEYS = {"alpha", "a", "d", "offset"}
 _LIMIT_KEYS = {"lower", "upper"}
 
@@ -51,14 +51,19 @@ class Robot:
 
     # -- construction -------------------------------------------------------------------
     @classmethod
-    def from_dh(cls, alpha, a, d, lower, upper, offsets=None, name: str = "custom") -> Robot:
-        """A robot from six-entry sequences; raises ValueError naming the offending parameter."""
+    def from_dh(cls, alpha, a, d, lower, upper, offsets=None, name: str = "custom", link_radii=None) -> Robot:
+        """A robot from six-entry sequences; raises ValueError naming the offending parameter.
+
+        ``link_radii`` (m, six values >= 0) size the link capsules of whole-arm clearance checks;
+        None = all 0 (the links as lines).
+        """
         fields = {"alpha": alpha, "a": a, "d": d, "lower": lower, "upper": upper,
                   "offset": [0.0] * 6 if offsets is None else offsets}
         values = {key: as_vector(value, f"robot.{key}", 6) for key, value in fields.items()}
         _check_name(name, "robot.name")
-        return cls(_core.Robot(values["alpha"], values["a"], values["d"], values["lower"], values["upper"],
-                               values["offset"], name))
+        robot = cls(_core.Robot(values["alpha"], values["a"], values["d"], values["lower"], values["upper"],
+                                values["offset"], name))
+        return robot if link_radii is None else robot.with_link_radii(link_radii)
 
     @classmethod
     def preset(cls, name: str) -> Robot:
@@ -82,7 +87,7 @@ class Robot:
             return cls.from_dh(dh["alpha"] if scale == 1.0 else [x * scale for x in dh["alpha"]], dh["a"], dh["d"],
                                [x * scale for x in limits["lower"]], [x * scale for x in limits["upper"]],
                                None if "offset" not in dh else [x * scale for x in dh["offset"]],
-                               name=table.get("name", "custom"))
+                               name=table.get("name", "custom"), link_radii=table.get("link_radii"))
         except ValueError as exc:
             raise ValueError(f"{where}: {exc}") from None
 
@@ -111,7 +116,7 @@ class Robot:
         """The TOML table that rebuilds this robot (radians)."""
         return {"name": self.name, "unit": "rad",
                 "dh": {"alpha": self.alpha, "a": self.a, "d": self.d, "offset": self.offset},
-                "limits": {"lower": self.lower, "upper": self.upper}}
+                "limits": {"lower": self.lower, "upper": self.upper}, "link_radii": self.link_radii}
 
     def __reduce__(self):
         return (_robot_from_dict, (self.to_dict(),))
@@ -133,6 +138,28 @@ class Robot:
     offset = property(lambda self: list(self._core.offset))
     lower = property(lambda self: list(self._core.lower))
     upper = property(lambda self: list(self._core.upper))
+
+    @property
+    def link_radii(self) -> list[float]:
+        """Radii (m) of the six link capsules used by whole-arm clearance (0 = a line)."""
+        return list(self._core.link_radii)
+
+    def with_link_radii(self, radii) -> Robot:
+        """A copy with these link radii (six finite values >= 0, metres)."""
+        return Robot(self._core.with_link_radii(list(as_vector(radii, "robot.link_radii", 6))))
+
+    def arm_clearance(self, q, obstacles=()):
+        """Whole-arm clearance (m): the link capsules against the boxes, min over links and boxes.
+
+        q (6,) gives a float, (N, 6) gives (N,). Negative = a link penetrates a box; inf without
+        boxes. Closed form (exact to rounding; the tests check it against FCL).
+        """
+        from .executable import _boxes  # executable imports this module
+
+        array, batched = as_float_array(q, "q", (6,))
+        boxes = [_core.Box(b.min, b.max) for b in _boxes(obstacles)]
+        out = _core.arm_clearance(self._core, array, boxes)
+        return out if batched else float(out[0])
 
     # -- kinematics -----------------------------------------------------------------------
     def fk(self, q) -> np.ndarray:
@@ -217,6 +244,11 @@ def robot_table_errors(table, where: str = "robot") -> list[str]:
         errors.append(f"{where}.unit: must be 'rad' or 'deg', got {show(unit)}")
     if "name" in table and not isinstance(table["name"], str):
         errors.append(f"{where}.name: must be a string, got {show(table['name'])}")
+    if "link_radii" in table:
+        radii = table["link_radii"]
+        if (not isinstance(radii, list) or len(radii) != 6 or not all(map(_finite_number, radii))
+                or any(r < 0 for r in radii)):
+            errors.append(f"{where}.link_radii: must be six finite numbers >= 0 (metres), got {show(radii)}")
     for section, keys, required in (("dh", _DH_KEYS, {"alpha", "a", "d"}), ("limits", _LIMIT_KEYS, _LIMIT_KEYS)):
         sub = table.get(section)
         if not isinstance(sub, dict):

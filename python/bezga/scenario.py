@@ -39,7 +39,11 @@ class Box:
 
 @dataclass(frozen=True)
 class Scenario:
-    """From ``start`` to ``goal`` at a fixed orientation rpy = (roll, pitch, yaw), ``points`` samples."""
+    """From ``start`` to ``goal``, ``points`` samples, tool orientation rpy = (roll, pitch, yaw) at the start.
+
+    ``goal_rpy`` is the orientation at the goal (None: the same as ``rpy``, the seed's fixed
+    orientation); along the path the orientation is the slerp between the two.
+    """
 
     start: tuple[float, float, float]
     goal: tuple[float, float, float]
@@ -49,12 +53,15 @@ class Scenario:
     safe_distance: float = 0.05
     reduction: float = -1.0
     arc_length: bool = False
+    goal_rpy: tuple[float, float, float] | None = None
 
     def __post_init__(self):
         set_ = lambda name, value: object.__setattr__(self, name, value)  # noqa: E731 (frozen)
         set_("start", as_vector(self.start, "start", 3))
         set_("goal", as_vector(self.goal, "goal", 3))
         set_("rpy", as_vector(self.rpy, "rpy", 3))
+        if self.goal_rpy is not None:
+            set_("goal_rpy", as_vector(self.goal_rpy, "goal_rpy", 3))
         set_("points", as_int(self.points, "points"))
         if not 2 <= self.points <= MAX_POINTS:
             raise ValueError(f"points must be {'at least 2' if self.points < 2 else f'at most {MAX_POINTS}'}, "
@@ -93,7 +100,7 @@ class GAConfig:
     mutation_operator: str = "gaussian"  # or "uniform" (reset the gene uniformly within the bounds)
     mutation_sigma: float = 0.1  # gaussian: standard deviation as a fraction of bounds
     threads: int = 0  # 0 = OpenMP's default
-    objective: str = "paper"
+    objective: str = "paper"  # or "executable": coverage, then whole-arm clearance, then joint length (issue 5)
 
     def __post_init__(self):
         set_ = lambda name, value: object.__setattr__(self, name, value)  # noqa: E731 (frozen)
@@ -130,7 +137,7 @@ class GAConfig:
             raise ValueError(f"early_stop must be at least 0 (0 = off), got {show(self.early_stop)}")
         if not 0 <= self.threads <= MAX_THREADS:
             raise ValueError(f"threads must be between 0 (OpenMP's default) and {MAX_THREADS}, got {show(self.threads)}")
-        for name, allowed in (("mutation_operator", ("gaussian", "uniform")), ("objective", ("paper",))):
+        for name, allowed in (("mutation_operator", ("gaussian", "uniform")), ("objective", ("paper", "executable"))):
             value = getattr(self, name)
             if not isinstance(value, str):
                 raise TypeError(f"{name} must be a string ({' or '.join(map(repr, allowed))}), got {show(value)} "

@@ -80,23 +80,59 @@ TEST(Executable, SmoothJointMotionIsExecutableAndItsAnglesAreRecovered) {
   EXPECT_EQ(r.arm_clearance_index, -1);
 }
 
-TEST(Executable, WristFlipBreaksTheBranch) {
+TEST(Executable, ThroughTheWristSingularityOnlyWithWristCrossing) {
   const Robot robot = Robot::preset("paper-limited");
   Vector6d q0 = kGeneral;
   q0[4] = 0.3;
   const JointLine line = joint_line(robot, q0, 4, -0.6, 201);  // theta5 0.3 -> -0.3 through 0
-  const ExecutableReport r = analyse_executable(robot, line.points, line.orientation, {});
   const int b = branch_of(robot, q0);
   ASSERT_GE(b, 0);
   ASSERT_EQ(b % 2, 0);  // sin theta5 > 0: no flip
-  // Where theta5 changes sign the no-flip solution jumps by pi in theta4 and theta6, and so
-  // does its flip partner: neither covers the path.
+  // Strictly per branch: where theta5 changes sign the no-flip solution jumps by pi in theta4
+  // and theta6, and so does its flip partner: neither covers the path.
+  ExecutableOptions strict;
+  strict.wrist_crossing = false;
+  const ExecutableReport r = analyse_executable(robot, line.points, line.orientation, {}, strict);
   EXPECT_LT(r.branch_coverage[b], 0.51);
   EXPECT_GT(r.branch_coverage[b], 0.49);
   EXPECT_LT(r.branch_coverage[b + 1], 0.51);
-  // Off the singularity (theta5 0.3 -> 0.05) the same branch is continuous.
+  // The joint motion itself is smooth: with wrist crossing the walk passes onto the partner.
+  const ExecutableReport crossing = analyse_executable(robot, line.points, line.orientation, {});
+  EXPECT_EQ(crossing.branch_coverage[b], 1.0);
+  // Off the singularity (theta5 0.3 -> 0.05) the branch is continuous either way.
   const JointLine half = joint_line(robot, q0, 4, -0.25, 201);
-  EXPECT_EQ(analyse_executable(robot, half.points, half.orientation, {}).branch_coverage[b], 1.0);
+  EXPECT_EQ(analyse_executable(robot, half.points, half.orientation, {}, strict).branch_coverage[b], 1.0);
+}
+
+// Near the wrist singularity (theta5 = 0.05) a small turn of the tool (theta4 + pi/2 with
+// theta6 - pi/2) needs theta4 to turn by at least pi/2 in any wrist solution: a wrist flip.
+TEST(Executable, WristFlipBreaksOnTheStepLimitWithOrWithoutCrossing) {
+  const Robot robot = Robot::preset("paper-limited");
+  Vector6d qa = kGeneral, qb = kGeneral;
+  qa[4] = qb[4] = 0.05;
+  qb[3] += kPi / 2;
+  qb[5] -= kPi / 2;
+  const Pose ta = robot.fk(qa), tb = robot.fk(qb);
+  const OrientationPath orientation(ta.topLeftCorner<3, 3>(), tb.topLeftCorner<3, 3>());
+  const Eigen::AngleAxisd turn(ta.topLeftCorner<3, 3>().transpose() * tb.topLeftCorner<3, 3>());
+  ASSERT_LT(turn.angle(), 0.1);  // the tool barely turns
+  const int n = 21;
+  const Eigen::Vector3d wrist = robot.wrist_center(ta.topLeftCorner<3, 3>(), ta.topRightCorner<3, 1>());
+  Points points(n, 3);
+  for (int i = 0; i < n; ++i)  // the wrist centre stays put: the tool point swings about it
+    points.row(i) = (wrist + orientation.at(i, n) * robot.geometry().tool_in_wrist).transpose();
+  const int b = branch_of(robot, qa);
+  ASSERT_GE(b, 0);
+  ExecutableOptions options;
+  options.max_joint_step = 0.05;  // below (pi / 2) / 20
+  for (const bool crossing : {true, false}) {
+    options.wrist_crossing = crossing;
+    const ExecutableReport r = analyse_executable(robot, points, orientation, {}, options);
+    EXPECT_LT(r.branch_coverage[b], 1.0) << "crossing " << crossing;  // (other arm configurations are far from
+    EXPECT_LT(r.branch_coverage[b ^ 1], 1.0) << "crossing " << crossing;  // the singularity and need not flip)
+  }
+  options.max_joint_step = 2.0;  // a loose limit lets it through
+  EXPECT_EQ(analyse_executable(robot, points, orientation, {}, options).branch_coverage[b], 1.0);
 }
 
 // theta_j crosses +pi (2.9 -> 3.4): with limits [-pi, pi] the branch must jump by 2 pi; with

@@ -9,6 +9,14 @@
 //    angles at singular poses come from it; the first point of a stretch has no reference).
 //    A step is max_j |q_j(i) - q_j(i-1)|. A stretch breaks where the branch is not valid
 //    (unreachable or outside the limits) or a step exceeds max_joint_step.
+//  * Wrist crossing (ExecutableOptions::wrist_crossing, on by default): the walk of branch b
+//    may pass to its wrist partner b ^ 1 (same shoulder and elbow) at a point where the
+//    partner's angles are the nearer continuation (a smaller step). That is theta5 passing
+//    through 0 with theta4 and theta6 continuous: one smooth joint motion, which the wrist-flip
+//    labels (sign of sin theta5) would otherwise cut in two. With the paper arm at R = I,
+//    theta4 sits at exactly 0 or pi and every path that changes the sign of theta5 does this.
+//    A real wrist flip (theta4 and theta6 turning fast near theta5 = 0) still breaks on the
+//    step limit. Off: the strict per-branch rule. A stretch that breaks restarts on b.
 //  * Default max_joint_step = 0.02 rad * 999 / (n - 1): 0.02 rad at the seed's 1000 points.
 //  * Coverage of a branch = points in its longest unbroken stretch (the first, on ties) / n.
 //    The path is executable when some branch has coverage 1 (one stretch from A to B).
@@ -42,11 +50,12 @@ double default_max_joint_step(int points);
 
 struct ExecutableOptions {
   double max_joint_step = 0;  // rad; <= 0 = default_max_joint_step(n)
+  bool wrist_crossing = true;  // see the top of this file
 };
 
 struct ExecutableReport {
   bool executable = false;  // some branch covers the path from A to B
-  int best_branch = -1;     // 0..7, -1 when no branch is valid anywhere
+  int best_branch = -1;     // 0..7, the branch the best stretch starts on; -1 when none is valid anywhere
   double coverage = 0;      // of the best branch, in [0, 1]
   std::array<double, kBranches> branch_coverage{};
   int first = -1, last = -1;  // the best branch's stretch, inclusive point indices (-1 when none)
@@ -98,12 +107,14 @@ struct BranchStretch {
   int size() const { return first < 0 ? 0 : last - first + 1; }
 };
 
-// Walks branch b along the path (the continuity rule above) and returns its longest stretch.
+// Walks branch b along the path (the continuity rule above, with or without wrist crossing)
+// and returns its longest stretch.
 // angles (n x 6) receives the branch's angles at every point of every stretch walked.
 // The walk stops early once it can no longer reach `give_up_below` points (0 = never stops);
 // the stretch it returns is then shorter than that and need not be the branch's longest.
 BranchStretch walk_branch(const Robot& robot, const double* path, int n, const OrientationPath& orientation,
-                          const PathIk& ik, int b, double max_joint_step, double* angles, int give_up_below = 0);
+                          const PathIk& ik, int b, double max_joint_step, double* angles, int give_up_below = 0,
+                          bool wrist_crossing = true);
 
 // Is stretch x better than y as the best branch (more points, then shorter in joint space)?
 inline bool better_stretch(const BranchStretch& x, const BranchStretch& y) {

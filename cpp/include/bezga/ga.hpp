@@ -57,12 +57,15 @@ struct GAConfig {
   MutationOperator mutation_operator = MutationOperator::kGaussian;
   double mutation_sigma = 0.1;  // gaussian: standard deviation as a fraction of bounds (0.1 -> 0.055 m)
   int num_threads = 0;          // 0 = OpenMP's default (omp_get_max_threads())
+  // What the planner maximises: "paper" (the seed's fitness, objective.hpp) or "executable"
+  // (objective_executable.hpp).
+  std::string objective = "paper";
 };
 
 // Throws InvalidArgument naming the field ("ga.population must be at least 2, got 1") unless:
 // population >= 2, generations >= 1, crossover and mutation in [0, 1], tournament in
 // [1, population], elite in [0, population - 1], bounds and mutation_sigma finite and > 0,
-// early_stop >= 0, num_threads >= 0.
+// early_stop >= 0, num_threads >= 0, objective "paper" or "executable".
 void validate(const GAConfig& config);
 
 // Called on the calling thread after every generation; return false to stop (the result is

@@ -16,6 +16,7 @@
 
 #include "bezga/bezier.hpp"
 #include "bezga/obstacles.hpp"
+#include "bezga/orientation.hpp"
 #include "bezga/result.hpp"
 #include "bezga/robot.hpp"
 #include "bezga/scenario.hpp"
@@ -53,7 +54,8 @@ class Objective {
   int points() const { return scenario_.points; }
   const Robot& robot() const { return robot_; }
   const Scenario& scenario() const { return scenario_; }
-  const Eigen::Matrix3d& rotation() const { return rotation_; }
+  const Eigen::Matrix3d& rotation() const { return rotation_; }  // at the start (everywhere when fixed)
+  const OrientationPath& orientation() const { return orientation_; }
   const ObstacleSet& obstacles() const { return obstacles_; }
   Spacing spacing() const { return scenario_.arc_length ? Spacing::kArcLength : Spacing::kParameter; }
   // The path sampler every workspace copies (the copies share its weight matrix).
@@ -79,7 +81,8 @@ class Objective {
  protected:
   // Shared steps for evaluate_curve implementations.
   void sample_path(Workspace& ws) const;          // ws.control_points -> ws.path
-  void compute_availability(Workspace& ws) const;  // ws.path -> ws.valid8, ws.masks
+  // ws.path -> ws.valid8, ws.masks: the SIMD kernel for a fixed orientation, else solve_ik per point.
+  void compute_availability(Workspace& ws) const;
   void compute_near(Workspace& ws) const;          // ws.path -> ws.near
 
  private:
@@ -87,6 +90,7 @@ class Objective {
   Scenario scenario_;
   int order_;
   Eigen::Matrix3d rotation_;
+  OrientationPath orientation_;
   ObstacleSet obstacles_;
   PathSampler sampler_;  // the prototype every workspace copies
 };

@@ -1,6 +1,6 @@
 #pragma once
 // The seed's method end to end: a robot, a scenario and the GA settings; plan(order) runs the
-// GA over the inner control points of a Bézier curve of that order with the paper's objective
+// GA over the inner control points of a Bézier curve of that order with the objective that GAConfig::objective names
 // and returns the best curve's full analysis.
 //
 //   bezga::Planner planner(bezga::Robot::preset("paper-limited"), bezga::Scenario{}, bezga::GAConfig{});
@@ -31,7 +31,7 @@ class Planner {
   PlanResult plan(int order, const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr) const;
 
   // The analysis of a given curve ((order + 1) x 3, any order 1..10, any endpoints) under this
-  // scenario with the paper's objective; best_fitness is its fitness, the search fields are empty.
+  // scenario with the configured objective; best_fitness is its fitness, the search fields are empty.
   PlanResult evaluate(const Eigen::Ref<const Points>& control_points) const;
 
   // The straight line from start to goal (order 1).

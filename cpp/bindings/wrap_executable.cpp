@@ -1,0 +1,88 @@
+// The executable-path analysis and whole-arm clearance (executable.hpp, capsules.hpp), with
+// the GIL released; python/bezga/executable.py words the argument errors and builds the report.
+#include <vector>
+
+#include "bezga/capsules.hpp"
+#include "bezga/error.hpp"
+#include "bezga/executable.hpp"
+#include "common.hpp"
+
+namespace bezga::py {
+namespace {
+
+template <class Vector>
+pyb::array_t<double> vector_array(const Vector& v) {
+  pyb::array_t<double> out(pyb::ssize_t(v.size()));
+  for (Eigen::Index i = 0; i < Eigen::Index(v.size()); ++i) out.mutable_at(i) = v[i];
+  return out;
+}
+
+pyb::dict report_dict(const ExecutableReport& r) {
+  pyb::dict d;
+  d["executable"] = r.executable;
+  d["best_branch"] = r.best_branch;
+  d["coverage"] = r.coverage;
+  d["branch_coverage"] = vector_array(r.branch_coverage);
+  d["stretch"] = pyb::make_tuple(r.first, r.last);
+  pyb::array_t<double> angles({pyb::ssize_t(r.joint_angles.rows()), pyb::ssize_t(kJoints)});
+  std::copy(r.joint_angles.data(), r.joint_angles.data() + r.joint_angles.size(), angles.mutable_data());
+  d["joint_angles"] = angles;
+  d["largest_step"] = r.largest_step;
+  d["largest_step_per_joint"] = vector_array(r.largest_step_per_joint);
+  d["joint_length"] = r.joint_length;
+  d["cartesian_length"] = r.cartesian_length;
+  d["max_joint_step"] = r.max_joint_step;
+  d["wrist_margin"] = r.wrist_margin;
+  d["wrist_margin_index"] = r.wrist_margin_index;
+  d["elbow_margin"] = r.elbow_margin;
+  d["elbow_margin_index"] = r.elbow_margin_index;
+  d["shoulder_margin"] = r.shoulder_margin;
+  d["shoulder_margin_index"] = r.shoulder_margin_index;
+  d["arm_clearance"] = r.arm_clearance;
+  d["arm_clearance_index"] = r.arm_clearance_index;
+  d["arm_clearance_link"] = r.arm_clearance_link;
+  d["arm_clearance_box"] = r.arm_clearance_box;
+  d["clearance"] = vector_array(r.clearance);
+  return d;
+}
+
+pyb::dict analyse_path(const Robot& robot, const DoubleArray& points, const Eigen::Matrix3d& start_rotation,
+                       const Eigen::Matrix3d& goal_rotation, const std::vector<Box>& boxes, double max_joint_step,
+                       bool wrist_crossing) {
+  require_shape(points, "points", {3}, 2);
+  const Eigen::Map<const Points> path(points.data(), points.shape(0), 3);
+  ExecutableOptions options;
+  options.max_joint_step = max_joint_step;
+  options.wrist_crossing = wrist_crossing;
+  ExecutableReport r;
+  {
+    pyb::gil_scoped_release release;
+    r = analyse_executable(robot, path, OrientationPath(start_rotation, goal_rotation), boxes, options);
+  }
+  return report_dict(r);
+}
+
+// q (N, 6) -> (N,) closed-form arm clearance (capsules.hpp), +inf without boxes.
+pyb::array_t<double> arm_clearance(const Robot& robot, const DoubleArray& q, const std::vector<Box>& boxes) {
+  require_shape(q, "q", {6}, 2);
+  const pyb::ssize_t n = q.shape(0);
+  for (std::size_t k = 0; k < boxes.size(); ++k) validate(boxes[k], detail::concat("obstacles[", k, "]"));
+  pyb::array_t<double> out(n);
+  double* o = out.mutable_data();
+  const double* in = q.data();
+  pyb::gil_scoped_release release;
+  for (pyb::ssize_t i = 0; i < n; ++i) o[i] = arm_clearance_capped(arm_capsules(robot, Eigen::Map<const Vector6d>(in + 6 * i)), boxes);
+  return out;
+}
+
+}  // namespace
+
+void wrap_executable(pyb::module_& m) {
+  m.def("analyse_path", &analyse_path, pyb::arg("robot"), pyb::arg("points"), pyb::arg("start_rotation"),
+        pyb::arg("goal_rotation"), pyb::arg("boxes"), pyb::arg("max_joint_step"),
+        pyb::arg("wrist_crossing"));
+  m.def("arm_clearance", &arm_clearance, pyb::arg("robot"), pyb::arg("q"), pyb::arg("boxes"));
+  m.def("default_max_joint_step", &default_max_joint_step, pyb::arg("points"));
+}
+
+}  // namespace bezga::py

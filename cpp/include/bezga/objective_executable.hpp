@@ -1,0 +1,42 @@
+#pragma once
+// The `executable` objective (issue 5): lexicographic on one double, so that the unchanged GA
+// maximises it. With coverage, executable, joint length and clearance as in executable.hpp
+// (clearance = whole-arm capsule clearance along the best branch, closed form, capped at delta):
+//   f = coverage                              in [0, 1) when no branch covers the path;
+//   f = 1 + (c + P) / (delta + P)             in [1, 2) when one does but c < delta;
+//   f = 2 + 1 / (1 + joint_length)            in (2, 3] when c >= delta,
+// with c = min(clearance, delta) and P = the largest link radius. c >= -P always (a segment's
+// distance is >= 0), so penetrating paths rank below grazing ones and never below the
+// non-executable ones; with all radii 0 the middle line is 1 + c / delta. For delta = 0 the
+// test is c >= 0, and a colliding path scores 1 + (c + P) / P (1 when P = 0).
+//
+// Per evaluation: path sampling, one solve_ik per point (all branches, no reference), the
+// branch walks of executable.hpp with early give-up against the best stretch so far, then (only
+// for executable paths with boxes) one FK and the capped capsule clearance per point. All
+// scratch is in the per-thread workspace; the same genes give the same bits on every thread.
+#include <memory>
+
+#include "bezga/executable.hpp"
+#include "bezga/objective.hpp"
+
+namespace bezga {
+
+class ExecutableObjective final : public Objective {
+ public:
+  // max_joint_step <= 0: default_max_joint_step(scenario.points).
+  ExecutableObjective(Robot robot, Scenario scenario, int order, double max_joint_step = 0);
+  const char* name() const override { return "executable"; }
+  std::unique_ptr<Workspace> make_workspace() const override;
+  double evaluate_curve(Workspace& ws) const override;
+  double max_joint_step() const { return max_joint_step_; }
+
+ private:
+  double max_joint_step_;
+  double largest_radius_;
+};
+
+// "paper" -> PaperObjective, "executable" -> ExecutableObjective; otherwise InvalidArgument
+// naming ga.objective.
+std::unique_ptr<Objective> make_objective(const std::string& name, Robot robot, Scenario scenario, int order);
+
+}  // namespace bezga

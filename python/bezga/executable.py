@@ -1,0 +1,152 @@
+"""Can the arm follow a path in one continuous joint motion? The executable-path analysis (issue 5).
+
+    >>> report = bezga.analyse_path(robot, result.path, obstacles=scene.obstacles)
+    >>> report.executable, report.best_branch_name, report.arm_clearance
+
+Definitions (the C++ header cpp/include/bezga/executable.hpp has them in full):
+
+- Branch continuity: for each of the eight IK branches, walk the path solving the branch at each
+  point with the previous point's angles as the reference (2π alternatives within limits nearest
+  the previous angle; free angles at singular poses from it). A stretch breaks where the branch
+  is invalid or some joint moves more than ``max_joint_step`` between neighbours (default
+  0.02 rad at 1000 points, 0.02 * 999 / (n - 1) in general).
+- Wrist crossing (on by default): a stretch may continue on the branch's wrist partner where θ5
+  passes through 0 with θ4 and θ6 continuous (with the paper arm at R = I, θ4 sits at exactly 0 or
+  π, and every path that changes the sign of θ5 does this); a real flip still breaks on the step limit.
+- Coverage = points in a branch's longest stretch / n; executable = some branch covers A to B.
+  The best branch has the highest coverage, ties to the smaller joint-space length.
+- Singularity margins along the best stretch: wrist |sin θ5|; elbow, how far (m) the
+  shoulder-to-wrist-centre distance is from fully stretched or folded; shoulder, the wrist
+  centre's distance (m) from the base axis (less the lateral shoulder offset |d2 + d3|).
+- Whole-arm clearance along the best stretch: the links as capsules (``Robot.link_radii``)
+  against every box with FCL; negative = penetrating.
+- Orientation: the slerp from R(rpy) at A to R(goal_rpy) at B, point i at s = i / (n - 1).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _core
+from ._arrays import as_float, as_float_array, as_vector
+from .robot import BRANCHES, Robot, rotation_from_rpy
+from .scenario import Box
+
+__all__ = ["ExecutableReport", "analyse_path", "default_max_joint_step"]
+
+
+def default_max_joint_step(points: int) -> float:
+    """The default joint step limit (rad) for a path of ``points`` points: 0.02 * 999 / (points - 1)."""
+    return float(_core.default_max_joint_step(int(points)))
+
+
+@dataclass(frozen=True, eq=False)
+class ExecutableReport:
+    """The executable-path analysis of one path. Point indices are 0-based; -1 where there is none."""
+
+    executable: bool  # some branch covers the path from A to B without a break
+    best_branch: int  # 0..7 (bezga.BRANCHES order), -1 when no branch is valid anywhere
+    coverage: float  # of the best branch, in [0, 1]
+    branch_coverage: np.ndarray = field(repr=False)  # (8,)
+    stretch: tuple[int, int] = (-1, -1)  # the best branch's stretch, (first, last) inclusive
+    joint_angles: np.ndarray = field(repr=False, default=None)  # (n, 6) rad along the best branch, NaN outside
+    largest_step: float = 0.0  # rad, within the stretch
+    largest_step_per_joint: np.ndarray = field(repr=False, default=None)  # (6,)
+    joint_length: float = 0.0  # rad, sum of |Δq| within the stretch
+    cartesian_length: float = 0.0  # m, of the whole path
+    max_joint_step: float = 0.0  # rad, the limit used
+    wrist_margin: float = math.nan  # |sin θ5|, minimum along the stretch
+    wrist_margin_index: int = -1
+    elbow_margin: float = math.nan  # m
+    elbow_margin_index: int = -1
+    shoulder_margin: float = math.nan  # m
+    shoulder_margin_index: int = -1
+    arm_clearance: float = math.inf  # m, FCL, minimum along the stretch; inf without boxes
+    arm_clearance_index: int = -1
+    arm_clearance_link: int = -1  # 0..5 = link 1..6
+    arm_clearance_box: int = -1
+    clearance: np.ndarray = field(repr=False, default=None)  # (n,) m per point, NaN outside the stretch
+    safe_distance: float = 0.05  # the δ that `collision_free` is judged against
+
+    @property
+    def best_branch_name(self) -> str:
+        return BRANCHES[self.best_branch] if self.best_branch >= 0 else "none"
+
+    @property
+    def collision_free(self) -> bool:
+        """The whole arm keeps at least ``safe_distance`` from every box along the best stretch."""
+        return self.best_branch >= 0 and self.arm_clearance >= self.safe_distance
+
+    def summary(self) -> str:
+        first, last = self.stretch
+        if self.best_branch < 0:
+            return f"not executable: no IK branch is valid at any point ({len(self.clearance)} points)"
+        head = "executable" if self.executable else f"not executable: best stretch {first}..{last}"
+        clearance = ("no obstacles" if math.isinf(self.arm_clearance) else
+                     f"arm clearance {self.arm_clearance:.4f} m (point {self.arm_clearance_index}, "
+                     f"link {self.arm_clearance_link + 1}, box {self.arm_clearance_box})")
+        return (f"{head}; branch {self.best_branch_name}, coverage {self.coverage:.3f}, largest step "
+                f"{self.largest_step:.4f} rad (limit {self.max_joint_step:.4f}), joint length {self.joint_length:.3f} rad, "
+                f"path {self.cartesian_length:.3f} m; margins wrist {self.wrist_margin:.3f}, elbow "
+                f"{self.elbow_margin:.3f} m, shoulder {self.shoulder_margin:.3f} m; {clearance}")
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, ExecutableReport):
+            return NotImplemented
+        for name in self.__dataclass_fields__:
+            a, b = getattr(self, name), getattr(other, name)
+            if isinstance(a, np.ndarray):
+                if not np.array_equal(a, b, equal_nan=True):
+                    return False
+            elif a != b and not (isinstance(a, float) and math.isnan(a) and math.isnan(b)):
+                return False
+        return True
+
+
+def analyse_path(robot: Robot, points, *, rpy=(0.0, 0.0, 0.0), goal_rpy=None, obstacles=(), safe_distance: float = 0.05,
+                 max_joint_step: float | None = None, wrist_crossing: bool = True) -> ExecutableReport:
+    """The executable-path analysis of ``points`` (n, 3), n >= 2, for ``robot``.
+
+    ``rpy``/``goal_rpy`` give the tool orientation at A and B (``goal_rpy=None``: the same as ``rpy``);
+    ``obstacles`` are bezga.Box; ``max_joint_step`` (rad) ``None`` means the default for n points.
+    ``wrist_crossing`` lets a branch's stretch continue on its wrist partner where θ5 passes
+    through 0 with θ4 and θ6 continuous (one smooth joint motion); False = the strict per-branch rule.
+    """
+    if not isinstance(robot, Robot):
+        raise TypeError(f"robot must be a bezga.Robot, got {type(robot).__name__}")
+    path, batched = as_float_array(points, "points", (3,))
+    if not batched or len(path) < 2:
+        raise ValueError(f"points must have shape (n, 3) with n >= 2, got {np.shape(points)}")
+    start = rotation_from_rpy(as_vector(rpy, "rpy", 3))
+    goal = start if goal_rpy is None else rotation_from_rpy(as_vector(goal_rpy, "goal_rpy", 3))
+    boxes = _boxes(obstacles)
+    safe_distance = as_float(safe_distance, "safe_distance")
+    if safe_distance < 0:
+        raise ValueError(f"safe_distance must be at least 0, got {safe_distance:g}")
+    step = 0.0
+    if max_joint_step is not None:
+        step = as_float(max_joint_step, "max_joint_step")
+        if step <= 0:
+            raise ValueError(f"max_joint_step must be positive (or None for the default), got {step:g}")
+    if not isinstance(wrist_crossing, bool):
+        raise TypeError(f"wrist_crossing must be True or False, got {wrist_crossing!r}")
+    fields = _core.analyse_path(robot._core, path, start, goal, [_core.Box(b.min, b.max) for b in boxes], step,
+                                wrist_crossing)
+    fields["stretch"] = tuple(int(i) for i in fields["stretch"])
+    return ExecutableReport(safe_distance=safe_distance, **fields)
+
+
+def _boxes(obstacles) -> tuple[Box, ...]:
+    if isinstance(obstacles, Box):
+        raise TypeError("obstacles must be a sequence of bezga.Box, got a single Box (wrap it in a list)")
+    try:
+        boxes = tuple(obstacles)
+    except TypeError:
+        raise TypeError(f"obstacles must be a sequence of bezga.Box, got {type(obstacles).__name__}") from None
+    for i, box in enumerate(boxes):
+        if not isinstance(box, Box):
+            raise TypeError(f"obstacles[{i}] must be a bezga.Box, got {type(box).__name__}")
+    return boxes

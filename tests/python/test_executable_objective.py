@@ -1,0 +1,63 @@
+"""The `executable` objective (issue 5): executable paths on the seed's cases, checked by the independent analysis."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from conftest import SEED_A, SEED_B
+
+import bezga
+
+# The seed's Table 5 boxes, corners in order (PAPER-NOTES note 7).
+TABLE5 = [bezga.Box((-0.2, 0.1, -0.3), (0.0, 0.5, 0.6)), bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)),
+          bezga.Box((-0.1, 0.0, 0.3), (0.4, 0.4, 0.5))]
+SMALL_GA = dict(population=40, generations=40)
+
+
+def plan_executable(robot, box, *, threads=0, seed=0, points=200):
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, points=points, obstacles=[box])
+    ga = bezga.GAConfig(seed=seed, threads=threads, objective="executable", **SMALL_GA)
+    return scene, bezga.Planner(robot, scene, ga).plan(order=3)
+
+
+def start_clearances(robot, scene):
+    """The whole-arm clearance of every valid IK branch at A: no path can do better at its first point."""
+    q, valid = robot.ik(np.block([[bezga.rotation_from_rpy(scene.rpy), np.array(scene.start)[:, None]],
+                                  [np.zeros((1, 3)), np.ones((1, 1))]]))
+    return robot.arm_clearance(q[valid], scene.obstacles)
+
+
+@pytest.mark.parametrize("box", [0, 1, 2])
+def test_executable_objective_on_the_seeds_obstacle_cases(limited, box):
+    scene, result = plan_executable(limited, TABLE5[box])
+    assert result.objective == "executable"
+    report = result.analyse(limited, scene)  # the independent analysis, not the optimiser's score
+    assert report.executable and report.coverage == 1.0
+    if start_clearances(limited, scene).max() >= scene.safe_distance:
+        assert report.arm_clearance >= scene.safe_distance and report.collision_free
+        assert result.best_fitness > 2
+    else:  # the arm at A is already within delta of this box in every branch: no path clears it
+        assert report.arm_clearance < scene.safe_distance
+        assert 1 <= result.best_fitness < 2
+
+
+def test_executable_objective_is_deterministic_over_threads(limited):
+    _, one = plan_executable(limited, TABLE5[1], threads=1, seed=4, points=120)
+    _, two = plan_executable(limited, TABLE5[1], threads=2, seed=4, points=120)
+    assert dataclasses.replace(one, wall_time=0.0, threads=0) == dataclasses.replace(two, wall_time=0.0, threads=0)
+
+
+def test_goal_rpy_plans_and_its_score_agrees_with_the_analysis(limited):
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, points=150, goal_rpy=(0.0, 0.3, 0.2))
+    result = bezga.Planner(limited, scene, bezga.GAConfig(population=20, generations=10, objective="executable")).plan(3)
+    report = result.analyse(limited, scene)
+    assert report.best_branch >= 0
+    if report.executable:
+        assert result.best_fitness >= 1
+        np.testing.assert_allclose(limited.fk(report.joint_angles[-1])[:3, :3], bezga.rotation_from_rpy((0.0, 0.3, 0.2)),
+                                   atol=1e-9)
+    else:
+        assert result.best_fitness == report.coverage
+    first = report.stretch[0]
+    if first == 0:
+        np.testing.assert_allclose(limited.fk(report.joint_angles[0])[:3, :3], np.eye(3), atol=1e-9)
