@@ -331,6 +331,12 @@ def test_a_stopped_batch_keeps_finished_rows_and_the_rerun_completes(tmp_path, s
     assert without_time(final).equals(without_time(results(tmp_path / "whole")))
 
 
+def test_help(capsys):
+    assert main(["batch", "--help"]) == 0
+    out = capsys.readouterr().out
+    assert "usage: bezga batch" in out and "--engine {local,ray}" in out and "--address" in out
+
+
 def test_progress_shows_counts_and_quiet_silences_it(tmp_path, capsys, queries, settings):
     assert main(["batch", str(queries), "--config", str(settings), "--out", str(tmp_path / "a"), "--workers", "1"]) == 0
     captured = capsys.readouterr()
@@ -350,6 +356,7 @@ def local_ray():
     ray = pytest.importorskip("ray", reason="Ray is not installed (pip install 'bezga[ray]')")
     import logging
 
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
     ray.init(num_cpus=2, include_dashboard=False, logging_level=logging.WARNING, log_to_driver=False)
     yield ray
     ray.shutdown()

@@ -18,6 +18,7 @@ import os
 import signal
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from dataclasses import replace
+from functools import partial
 from typing import Iterator
 
 from . import plan as _plan
@@ -83,20 +84,19 @@ class ThreadPoolEngine:
     def run(self, settings: BatchSettings, queries: list[Query]) -> Rows:
         if not queries:
             return
-        settings = replace(settings, threads=1)
         pool = ThreadPoolExecutor(self.workers, thread_name_prefix="bezga-batch")
-        try:
-            pending = {pool.submit(_plan.plan_chunk, settings, chunk): chunk
-                       for chunk in chunks(queries, self.workers, self.largest_chunk)}
-            yield from _as_finished(pending)
-        finally:
-            pool.shutdown(wait=True, cancel_futures=True)
+        task = partial(_plan.plan_chunk, replace(settings, threads=1))
+        yield from _pooled(pool, task, chunks(queries, self.workers, self.largest_chunk))
 
 
-def _as_finished(pending: dict) -> Rows:
-    """``(query, row)`` of each chunk future as it finishes."""
-    for future in as_completed(pending):
-        yield from zip(pending[future], future.result())
+def _pooled(pool, task, pieces: list[list[Query]]) -> Rows:
+    """``task(piece)`` for every piece on an executor, ``(query, row)`` as pieces finish; then its shutdown."""
+    try:
+        pending = {pool.submit(task, piece): piece for piece in pieces}
+        for future in as_completed(pending):
+            yield from zip(pending[future], future.result())
+    finally:  # Ctrl-C or the caller stopped: drop what has not started, let the pieces running end
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 class ProcessPoolEngine:
@@ -118,12 +118,7 @@ class ProcessPoolEngine:
         context.set_forkserver_preload(["bezga.batch.plan"])  # imported once in the server, not per worker
         pool = ProcessPoolExecutor(self.workers, mp_context=context,
                                    initializer=_start_worker, initargs=(settings,))
-        try:
-            pending = {pool.submit(_worker_chunk, chunk): chunk
-                       for chunk in chunks(queries, self.workers, self.largest_chunk)}
-            yield from _as_finished(pending)
-        finally:  # Ctrl-C or the caller stopped: drop what has not started, let the running chunks end
-            pool.shutdown(wait=True, cancel_futures=True)
+        yield from _pooled(pool, _worker_chunk, chunks(queries, self.workers, self.largest_chunk))
 
 
 _worker_settings: BatchSettings | None = None
@@ -162,6 +157,7 @@ class RayEngine:
             return
         started = not ray.is_initialized()
         if started:
+            os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # a batch run sends nothing home
             options = dict(logging_level=logging.WARNING, log_to_driver=False)
             if self.address is not None:
                 ray.init(address=self.address, **options)
