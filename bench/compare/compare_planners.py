@@ -35,10 +35,6 @@ from report import float_rows, markdown
 HERE = Path(__file__).resolve().parent
 DEFAULT_CSV = HERE.parent / "results" / "compare-planners-paper-limited.csv"
 
-if hasattr(bezga, "analyse_path"):
-    analyse_path = bezga.analyse_path
-else:  # STAND-IN until the core's analysis lands
-    from standin import analyse_path
 
 
 def largest_turn_deg(points: np.ndarray) -> float:
@@ -52,32 +48,45 @@ def largest_turn_deg(points: np.ndarray) -> float:
 
 
 def judged(prefix: str, robot, points, query, header, seconds: float) -> dict:
-    report = analyse_path(robot, points, rpy=header["rpy"], obstacles=query.boxes,
+    report = bezga.analyse_path(robot, points, rpy=header["rpy"], obstacles=query.boxes,
                           safe_distance=header["safe_distance"])
     clearance = float(report.arm_clearance)
+    row_break = {f"{prefix}_break": break_cause(robot, points, report, header["rpy"])} if not report.executable else {}
     return {f"{prefix}_success": bool(report.executable) and clearance > 0.0,
             f"{prefix}_executable": bool(report.executable), f"{prefix}_coverage": float(report.coverage),
             f"{prefix}_arm_clearance": clearance, f"{prefix}_time_s": seconds,
             f"{prefix}_cartesian_length": float(report.cartesian_length),
-            f"{prefix}_joint_length": float(report.joint_length), f"{prefix}_largest_turn_deg": largest_turn_deg(points)}
+            f"{prefix}_joint_length": float(report.joint_length), f"{prefix}_largest_turn_deg": largest_turn_deg(points)
+            } | row_break
+
+
+def break_cause(robot, points, report, rpy) -> str:
+    """Why the best stretch ends short of A or B: "limits" when its branch (or its wrist partner,
+    which a stretch may cross to) has no valid solution at the next point, "step" when a joint jumps."""
+    if report.best_branch < 0:
+        return "limits"
+    first, last = report.stretch
+    after = last + 1 if last < len(points) - 1 else first - 1
+    valid = robot.validity(points[after][None], rpy)[0]
+    return "step" if valid[report.best_branch] or valid[report.best_branch ^ 1] else "limits"
 
 
 def ga_config(args, seed: int, objective: str) -> bezga.GAConfig:
     settings = dict(population=args.population, generations=args.generations, early_stop=args.early_stop,
                     seed=seed, threads=args.threads)
-    try:
-        return bezga.GAConfig(objective=objective, **settings)
-    except ValueError:  # STAND-IN until the core's executable objective lands: the seed's objective
-        return bezga.GAConfig(objective="paper", **settings)
+    return bezga.GAConfig(objective=objective, **settings)
 
 
 def run_bezga(prefix, robot, query, header, args, objective) -> dict:
-    scenario = bezga.Scenario(query.start, query.goal, rpy=header["rpy"], points=args.points,
-                              obstacles=query.boxes, safe_distance=header["safe_distance"])
+    scenario = lambda points: bezga.Scenario(query.start, query.goal, rpy=header["rpy"], points=points,  # noqa: E731
+                                             obstacles=query.boxes, safe_distance=header["safe_distance"])
     began = time.perf_counter()
-    result = bezga.Planner(robot, scenario, ga_config(args, query.seed, objective)).plan(order=3)
+    result = bezga.Planner(robot, scenario(args.plan_points), ga_config(args, query.seed, objective)).plan(order=3)
     seconds = time.perf_counter() - began
-    row = judged(prefix, robot, result.path, query, header, seconds)
+    path = result.path
+    if args.plan_points != args.points:  # judge the same curve at the same density as every other method
+        path = bezga.Planner(robot, scenario(args.points)).evaluate(result.control_points).path
+    row = judged(prefix, robot, path, query, header, seconds)
     row[f"{prefix}_generations"] = result.generations_run
     row[f"{prefix}_objective"] = result.objective
     return row
@@ -129,6 +138,8 @@ def main(argv=None) -> int:
     parser.add_argument("--file", type=Path, default=QUERY_FILE)
     parser.add_argument("--csv", type=Path, default=DEFAULT_CSV, help="per-query results (written)")
     parser.add_argument("--points", type=int, default=1000, help="points per path (and RRT-Connect states)")
+    parser.add_argument("--plan-points", type=int, default=None,
+                        help="points the GA's objectives sample (default --points); the curve is judged at --points")
     parser.add_argument("--population", type=int, default=100)
     parser.add_argument("--generations", type=int, default=100)
     parser.add_argument("--early-stop", type=int, default=0, help="GA: stop after this many generations without improvement")
@@ -136,6 +147,7 @@ def main(argv=None) -> int:
     parser.add_argument("--time-limit", type=float, default=1.0, help="RRT-Connect: seconds per query")
     parser.add_argument("--no-ompl", action="store_true", help="skip RRT-Connect")
     args = parser.parse_args(argv)
+    args.plan_points = args.plan_points or args.points
     header, queries = load(args.file)
     queries = queries[:args.queries]
     robot = bezga.Robot.preset(header["preset"])

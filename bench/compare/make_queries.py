@@ -94,7 +94,7 @@ def main(argv=None) -> int:
     document = {
         "generator": "bench/compare/make_queries.py", "numpy_bit_generator": "PCG64", "seed": SEED,
         "preset": PRESET, "rpy": list(RPY), "safe_distance": SAFE_DISTANCE, "min_separation": MIN_SEPARATION,
-        "arm_clearance": "bezga Robot.arm_clearance" if hasattr(robot, "arm_clearance") else "STAND-IN (bench/compare/standin.py)",
+        "link_radii": robot.link_radii,
         "queries": [{"index": q.index, "start": list(q.start), "goal": list(q.goal), "seed": q.seed,
                      "boxes": [{"min": list(b.min), "max": list(b.max)} for b in q.boxes]} for q in queries],
     }

@@ -32,14 +32,8 @@ def load(path=QUERY_FILE) -> tuple[dict, list[Query]]:
 
 
 def arm_clearance(robot, q, boxes):
-    """Whole-arm clearance (m) of q (6,) or (N, 6); +inf without boxes."""
-    if not boxes:
-        q = np.asarray(q, float)
-        return np.full(len(q), np.inf) if q.ndim == 2 else np.inf
-    if hasattr(robot, "arm_clearance"):
-        return robot.arm_clearance(q, list(boxes))
-    from standin import arm_clearance as standin_arm_clearance  # STAND-IN until the core lands
-    return standin_arm_clearance(robot, q, list(boxes))
+    """Whole-arm clearance (m) of q (6,) or (N, 6): the link capsules against the boxes; +inf without boxes."""
+    return robot.arm_clearance(q, boxes)
 
 
 def pose(point, rpy) -> np.ndarray:

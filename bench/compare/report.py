@@ -57,9 +57,9 @@ def main_table(rows, safe_distance) -> list[str]:
 
 
 def failure_table(rows) -> list[str]:
-    """Why the fixed-orientation judgements failed: no unbroken branch, or a collision on it."""
-    lines = ["| method | failed | no unbroken branch (coverage < 1) | median coverage then | executable but colliding |",
-             "|---|---:|---:|---:|---:|"]
+    """Why the fixed-orientation judgements failed: no unbroken branch (and where its best stretch ends), or a collision."""
+    lines = ["| method | failed | no unbroken branch (coverage < 1) | median coverage then | ends at reach or limits | "
+             "ends at a joint jump | executable but colliding |", "|---|---:|---:|---:|---:|---:|---:|"]
     for label, success, prefix, _, _ in methods(rows):
         if success == "rrt_collision_free":
             continue
@@ -67,8 +67,9 @@ def failure_table(rows) -> list[str]:
         judged = [r for r in failed if f"{prefix}_executable" in r and f"{prefix}_coverage" in r]
         broken = [r for r in judged if r[f"{prefix}_executable"] is not True]
         colliding = [r for r in judged if r[f"{prefix}_executable"] is True]
+        cause = lambda c: sum(r.get(f"{prefix}_break") == c for r in broken)  # noqa: E731
         lines.append(f"| {label} | {len(failed)} | {len(broken)} | {fmt(median(broken, f'{prefix}_coverage'))} | "
-                     f"{len(colliding)} |")
+                     f"{cause('limits')} | {cause('step')} | {len(colliding)} |")
     return lines
 
 

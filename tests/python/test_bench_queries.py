@@ -72,3 +72,17 @@ def test_boxes_valid_and_clear_of_the_endpoints(document):
             ends = np.array([q["start"], q["goal"]])
             assert np.all(point_box_distance(ends, box) >= document["safe_distance"]), q["index"]
     assert set(counts) == {0, 1, 2}  # every box count occurs
+
+
+def test_whole_arm_clear_of_the_boxes_at_both_ends_on_a_shared_branch(document, robot):
+    """On some branch valid at A and at B, the link capsules keep the safe distance from every box there."""
+    for q in document["queries"]:
+        if not q["boxes"]:
+            continue
+        boxes = [bezga.Box(b["min"], b["max"]) for b in q["boxes"]]
+        q_start, valid_start = robot.ik(tool_pose(q["start"], document["rpy"]))
+        q_goal, valid_goal = robot.ik(tool_pose(q["goal"], document["rpy"]))
+        shared = np.flatnonzero(valid_start & valid_goal)
+        assert len(shared), q["index"]
+        clearance = np.minimum(robot.arm_clearance(q_start[shared], boxes), robot.arm_clearance(q_goal[shared], boxes))
+        assert clearance.max() >= document["safe_distance"], q["index"]
