@@ -69,6 +69,8 @@ def test_the_measure_sees_a_leak():
     """The same measure does notice memory that is kept: without this, the test above could pass blind."""
     gc.collect()
     before = resident_bytes()
-    kept = [np.ones(2**20 // 8) for _ in range(3 * ALLOWED_GROWTH // 2**20 // 2)]  # 1.5x the allowance, touched
-    assert resident_bytes() - before > ALLOWED_GROWTH
+    # One block of 40 MB: above glibc's largest mmap threshold (32 MB), so it is fresh memory
+    # whatever the heap already holds (smaller blocks may reuse freed, resident heap), and touched.
+    kept = np.ones(40 * 2**20 // 8)
+    assert resident_bytes() - before > 1.5 * ALLOWED_GROWTH
     del kept
