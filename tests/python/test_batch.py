@@ -202,6 +202,8 @@ def test_bad_rows_report_the_field_and_the_batch_goes_on(tmp_path, settings):
         "missing": ("-0.1,0.2,0.7,0.3,,0.4,3,0,paper,,,", "goal_y is missing"),
         "order": (f"{good},11,0,paper,,,", "order must be between 1 and 10, got 11"),
         "seed": (f"{good},3,-1,paper,,,", "seed must be in [0, 2**64)"),
+        "half": (f"{good},3,3.5,paper,,,", "seed must be an integer, got '3.5'"),
+        "big": (f"{good},3,18446744073709551615,paper,,,", None),  # exact, though "3.5" is in the column
         "objective": (f"{good},3,0,nope,,,", "objective must be"),
         "json": (f'{good},3,0,paper,"[[0.1,0.2",,', "obstacles must be a JSON array"),
         "corners": (f'{good},3,0,paper,"[[0.1,0.2,0.3]]",,', "obstacles[0] must be 6 numbers"),
@@ -211,9 +213,10 @@ def test_bad_rows_report_the_field_and_the_batch_goes_on(tmp_path, settings):
     path = tmp_path / "q.csv"
     path.write_text(header + "\n" + "\n".join(f"{k},{cells}" for k, (cells, _) in cases.items()) + "\n", encoding="utf-8")
     run = batch.run_batch(path, settings, tmp_path / "out", engine="inprocess")
-    assert (run.written, run.failed) == (len(cases), len(cases) - 1)
+    assert (run.written, run.failed) == (len(cases), len(cases) - 2)
     rows = {r["id"]: r for r in results(tmp_path / "out").to_pylist()}
-    assert rows["ok"]["status"] == "ok"
+    assert rows["ok"]["status"] == "ok" and rows["big"]["status"] == "ok"
+    assert rows["big"]["seed"] == 2**64 - 1
     for qid, (_, expected) in cases.items():
         if expected is not None:
             assert rows[qid]["status"] == "error"
@@ -368,3 +371,6 @@ def test_ray_engine_gives_the_local_table(tmp_path, queries, settings, local_ray
     assert run.engine == "ray" and local_ray.is_initialized()  # a Ray already running is used and left running
     assert without_time(results(tmp_path / "ray")).equals(without_time(results(tmp_path / "local")))
     assert math.isfinite(sum(results(tmp_path / "ray").column("time_s").to_pylist()))
+    command = ["batch", str(queries), "--config", str(settings), "--out", str(tmp_path / "cli"), "--engine", "ray"]
+    assert main(command + ["--quiet"]) == 0  # the command line's way in
+    assert without_time(results(tmp_path / "cli")).equals(without_time(results(tmp_path / "local")))

@@ -201,7 +201,7 @@ def _integer(value, name: str) -> int:
             value = int(value.strip())
         except ValueError:
             raise ValueError(f"{name} must be an integer, got {value!r}") from None
-    if isinstance(value, float) and value.is_integer():  # a Parquet column written with a missing value
+    if isinstance(value, float) and value.is_integer() and abs(value) <= 2**53:  # exact: e.g. pandas' ints with NaN
         value = int(value)
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise TypeError(f"{name} must be an integer, got {value!r} ({type(value).__name__})")

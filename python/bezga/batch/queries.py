@@ -95,8 +95,10 @@ def _read_table(path: Path):
             import pyarrow.csv as pcsv
 
             # Only an empty cell is missing: "nan" stays a number, so that its row reports it as not finite.
-            # Ids are text, as written: "007" stays "007".
-            options = pcsv.ConvertOptions(null_values=[""], strings_can_be_null=True, column_types={"id": pa.string()})
+            # Ids are text, as written ("007" stays "007"); seeds and orders are parsed as integers per row,
+            # since one stray "3.5" would make Arrow read the whole column as doubles and round big seeds.
+            text = {name: pa.string() for name in ("id", "seed", "order")}
+            options = pcsv.ConvertOptions(null_values=[""], strings_can_be_null=True, column_types=text)
             return pcsv.read_csv(path, convert_options=options)
         import pyarrow.parquet as pq
 
