@@ -244,6 +244,9 @@ def test_bad_options_and_settings_exit_2(tmp_path, capsys, queries, settings):
     out = str(tmp_path / "out")
     assert main(["batch", str(queries), "--config", str(settings), "--out", out, "--workers", "0"]) == 2
     assert "--workers: must be a positive integer, got 0" in capsys.readouterr().err
+    assert main(["batch", str(queries), "--config", str(settings), "--out", out, "--engine", "ray", "--workers", "2",
+                 "--address", "auto"]) == 2
+    assert "--workers: is for this machine (or a local Ray), got 2 with address 'auto'" in capsys.readouterr().err
     assert main(["batch", str(tmp_path / "q.txt"), "--config", str(settings), "--out", out]) == 2
     assert ".csv or .parquet" in capsys.readouterr().err
     several = tmp_path / "several.toml"
@@ -298,6 +301,20 @@ def test_interrupted_batch_resumes_without_rerunning_done_queries(tmp_path, quer
     calls.clear()
     batch.run_batch(queries, settings, tmp_path / "out", engine="inprocess")
     assert len(calls) == 6
+
+
+def test_a_line_torn_by_a_crash_runs_its_query_again(tmp_path, queries, settings):
+    out = tmp_path / "out"
+    batch.run_batch(queries, settings, out, engine="inprocess")
+    whole = without_time(results(out))
+    journal = out / batch.JOURNAL
+    lines = journal.read_text().splitlines(keepends=True)
+    journal.write_text("".join(lines[:-1]) + lines[-1][: len(lines[-1]) // 2], encoding="utf-8")  # no newline
+    run = batch.run_batch(queries, settings, out, engine="inprocess")
+    assert (run.ran, run.skipped) == (1, 5)
+    assert without_time(results(out)).equals(whole)
+    assert len(journal.read_text().splitlines()) == len(lines) + 1  # the torn line kept apart, then the new one
+    assert batch.run_batch(queries, settings, out, engine="inprocess").ran == 0
 
 
 @pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])

@@ -39,6 +39,9 @@ def make_engine(name: str, *, workers: int | None = None, address: str | None = 
         raise ValueError(f"workers must be a positive integer, got {workers!r}")
     if address is not None and name != "ray":
         raise ValueError(f"address is for the ray engine only, got engine {name!r}")
+    if address is not None and workers is not None:
+        raise ValueError(f"workers is for this machine (or a local Ray), got {workers} with address {address!r}: "
+                         "a cluster's queries run on all its CPUs")
     if name == "local":
         name = "inprocess" if workers == 1 else "threads"
     if name == "pool":
