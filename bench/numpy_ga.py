@@ -571,7 +571,7 @@ def same_plan(a, b) -> bool:
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--cpp", help="path to bench_plan (e.g. build/h5/bench/bench_plan); it times the 200-generation "
-                                      "seed run only, so it is skipped with --generations")
+                                      "seed run only, so it is skipped for other --generations")
     parser.add_argument("--generations", type=int, default=200, help="GA generations (default 200, the seed run)")
     parser.add_argument("--repeats", type=int, default=3, help="rounds of timed runs, each: bench_plan, the Python API, the NumPy GA (medians reported)")
     parser.add_argument("--budget", type=float, default=300.0,
