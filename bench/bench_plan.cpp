@@ -1,6 +1,6 @@
 // The seed's full run (issue 3) and the pieces of one objective evaluation.
 //
-//   bench_plan --benchmark_filter=SeedRun            # the figure in bench/RESULTS.md
+//   bench_plan --benchmark_filter=SeedRun            # the figure in bench/RESULTS.md (and SeedRunExecutable)
 //   bench_plan --benchmark_filter='Evaluate|Sampling|Validity|Near|Fcl|Analyse'
 //
 // SeedRun: order 3, Table 3 parameters (population 100, 200 generations, crossover 0.89,
@@ -48,6 +48,26 @@ void SeedRun(benchmark::State& state) {
   state.SetLabel(simd_variant());
 }
 BENCHMARK(SeedRun)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->UseRealTime();
+
+// The same run with the executable objective (issue 5): coverage of the best continuous branch,
+// then whole-arm clearance, then joint-space length (objective_executable.hpp).
+void SeedRunExecutable(benchmark::State& state) {
+  GAConfig config;  // Table 3
+  config.num_threads = static_cast<int>(state.range(0));
+  config.objective = "executable";
+  const Planner planner(Robot::preset("paper-limited"), Scenario{}, config);
+  PlanResult r;
+  for (auto _ : state) {
+    r = planner.plan(3);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["threads"] = r.threads;
+  state.counters["evaluations"] = static_cast<double>(r.evaluations);
+  state.counters["best_fitness"] = r.best_fitness;
+  state.counters["best_generation"] = r.best_generation;
+  state.SetLabel(simd_variant());
+}
+BENCHMARK(SeedRunExecutable)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->UseRealTime();
 
 // One objective evaluation of an order-3 curve, 1000 points: what the GA repeats ~20 000 times.
 void Evaluate(benchmark::State& state) {

@@ -60,6 +60,12 @@ void solve_path_ik(const Robot& robot, const double* path, int n, const Orientat
   }
 }
 
+void solve_path_ik_batch(const Robot& robot, const double* path, int n, const OrientationPath& orientation, PathIk& out) {
+  if (!orientation.fixed()) return solve_path_ik(robot, path, n, orientation, out);
+  branch_angles(robot, orientation.start(), path, static_cast<std::size_t>(n), out.q.data(), out.valid.data(),
+                out.singular.data());
+}
+
 BranchStretch walk_branch(const Robot& robot, const double* path, int n, const OrientationPath& orientation,
                           const PathIk& ik, int b, double max_joint_step, double* angles, int give_up_below,
                           bool wrist_crossing) {
@@ -94,10 +100,10 @@ BranchStretch walk_branch(const Robot& robot, const double* path, int n, const O
 
     Vector6d q;
     bool valid = solve(i, label, q);
-    if (wrist_crossing && have_reference) {
+    // Where this branch would break, its wrist partner may continue the motion (theta5 through 0).
+    if (wrist_crossing && have_reference && !(valid && (q - reference).cwiseAbs().maxCoeff() <= max_joint_step)) {
       Vector6d partner;
-      if (solve(i, label ^ 1, partner) &&
-          (!valid || (partner - reference).cwiseAbs().maxCoeff() < (q - reference).cwiseAbs().maxCoeff())) {
+      if (solve(i, label ^ 1, partner) && (partner - reference).cwiseAbs().maxCoeff() <= max_joint_step) {
         q = partner;
         valid = true;
         label ^= 1;

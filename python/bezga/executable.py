@@ -10,8 +10,8 @@ Definitions (the C++ header cpp/include/bezga/executable.hpp has them in full):
   the previous angle; free angles at singular poses from it). A stretch breaks where the branch
   is invalid or some joint moves more than ``max_joint_step`` between neighbours (default
   0.02 rad at 1000 points, 0.02 * 999 / (n - 1) in general).
-- Wrist crossing (on by default): a stretch may continue on the branch's wrist partner where θ5
-  passes through 0 with θ4 and θ6 continuous (with the paper arm at R = I, θ4 sits at exactly 0 or
+- Wrist crossing (on by default): where a branch would break but its wrist partner continues within
+  the step limit, the stretch goes on on the partner: θ5 passing through 0 with θ4 and θ6 continuous (with the paper arm at R = I, θ4 sits at exactly 0 or
   π, and every path that changes the sign of θ5 does this); a real flip still breaks on the step limit.
 - Coverage = points in a branch's longest stretch / n; executable = some branch covers A to B.
   The best branch has the highest coverage, ties to the smaller joint-space length.

@@ -9,9 +9,10 @@
 //    angles at singular poses come from it; the first point of a stretch has no reference).
 //    A step is max_j |q_j(i) - q_j(i-1)|. A stretch breaks where the branch is not valid
 //    (unreachable or outside the limits) or a step exceeds max_joint_step.
-//  * Wrist crossing (ExecutableOptions::wrist_crossing, on by default): the walk of branch b
-//    may pass to its wrist partner b ^ 1 (same shoulder and elbow) at a point where the
-//    partner's angles are the nearer continuation (a smaller step). That is theta5 passing
+//  * Wrist crossing (ExecutableOptions::wrist_crossing, on by default): where the walk of
+//    branch b would break (invalid, or a step above max_joint_step) but its wrist partner b ^ 1
+//    (same shoulder and elbow) continues within the limit, the walk goes on on the partner
+//    (and may pass back the same way). That is theta5 passing
 //    through 0 with theta4 and theta6 continuous: one smooth joint motion, which the wrist-flip
 //    labels (sign of sin theta5) would otherwise cut in two. With the paper arm at R = I,
 //    theta4 sits at exactly 0 or pi and every path that changes the sign of theta5 does this.
@@ -100,6 +101,9 @@ struct PathIk {
   std::vector<std::uint8_t> singular;  // n x 8, ik.hpp flags
 };
 void solve_path_ik(const Robot& robot, const double* path, int n, const OrientationPath& orientation, PathIk& out);
+// The same on the SIMD kernel (branch_angles) when the orientation is fixed: what the objective
+// runs. The analysis keeps the scalar reference above.
+void solve_path_ik_batch(const Robot& robot, const double* path, int n, const OrientationPath& orientation, PathIk& out);
 
 struct BranchStretch {
   int first = -1, last = -1;  // inclusive; -1 = none

@@ -47,6 +47,12 @@ void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, doub
 void branch_validity(const Robot& robot, const Eigen::Matrix3d& rotation, const double* positions,
                      std::size_t n, std::uint8_t* valid);
 
+// The same with the joint angles too, for the executable objective: q (n x 8 x 6) as solve_ik
+// without a reference gives them (to a few ulps: the SIMD kernel's trigonometry is not std's),
+// valid (n x 8, 0/1) and singular (n x 8, Singularity flags).
+void branch_angles(const Robot& robot, const Eigen::Matrix3d& rotation, const double* positions, std::size_t n,
+                   double* q, std::uint8_t* valid, std::uint8_t* singular);
+
 // Fold eight-branch validity into the paper's four configurations: available when at least
 // one of its two wrist solutions is valid.
 inline std::array<bool, kArmConfigurations> arm_configurations(const std::array<bool, kBranches>& valid) {

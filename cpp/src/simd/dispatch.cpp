@@ -13,6 +13,7 @@
 #include <cstring>
 
 #include "bezga/ik.hpp"
+#include "angles_kernel.hpp"
 #include "ik_kernel.hpp"
 
 namespace bezga {
@@ -168,6 +169,40 @@ void branch_validity(const Robot& robot, const Eigen::Matrix3d& rotation, const 
     pose.topRightCorner<3, 1>() = Eigen::Map<const Eigen::Vector3d>(positions + 3 * i);
     const IkSolution s = solve_ik(robot, pose);
     for (int b = 0; b < kBranches; ++b) valid[i * kBranches + b] = s.valid[b];
+  }
+}
+
+// The executable objective's batch IK (angles_kernel.hpp); the tail and a scalar build go
+// through solve_ik without a reference, which the kernel mirrors.
+void branch_angles(const Robot& robot, const Eigen::Matrix3d& rotation, const double* positions, std::size_t n,
+                   double* q, std::uint8_t* valid, std::uint8_t* singular) {
+  std::size_t done = 0;
+  const Variant v = chosen_variant();
+  if (v != Variant::kScalar && n >= 2 && rotation.allFinite()) {
+    const simd::ValiditySetup setup = make_setup(robot, rotation);
+#if defined(BEZGA_SIMD_DISPATCH)
+    switch (v) {
+      case Variant::kAvx512: done = simd::branch_angles_avx512(setup, positions, n, q, valid, singular); break;
+      case Variant::kAvx2: done = simd::branch_angles_avx2(setup, positions, n, q, valid, singular); break;
+      case Variant::kSse2: done = simd::branch_angles_sse2(setup, positions, n, q, valid, singular); break;
+      case Variant::kScalar: break;
+    }
+#elif defined(BEZGA_SIMD_NATIVE)
+    done = simd::branch_angles_native(setup, positions, n, q, valid, singular);
+#else
+    (void)setup;
+#endif
+  }
+  Pose pose = Pose::Identity();
+  pose.topLeftCorner<3, 3>() = rotation;
+  for (std::size_t i = done; i < n; ++i) {
+    pose.topRightCorner<3, 1>() = Eigen::Map<const Eigen::Vector3d>(positions + 3 * i);
+    const IkSolution s = solve_ik(robot, pose);
+    for (int b = 0; b < kBranches; ++b) {
+      for (int j = 0; j < kJoints; ++j) q[(i * kBranches + b) * kJoints + j] = s.q[b][j];
+      valid[i * kBranches + b] = s.valid[b];
+      singular[i * kBranches + b] = s.singular[b];
+    }
   }
 }
 

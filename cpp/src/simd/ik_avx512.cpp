@@ -3,12 +3,18 @@
 // GCC 12's AVX-512 intrinsics trip -Wmaybe-uninitialized on their own _mm512_undefined_pd()
 // (GCC bug 105593, fixed in 13).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include "angles_kernel.hpp"
 #include "ik_kernel.hpp"
 
 namespace bezga::simd {
 
 std::size_t branch_validity_avx512(const ValiditySetup& setup, const double* positions, std::size_t n, std::uint8_t* valid) {
   return ValidityKernel<xsimd::avx512bw>::run(setup, positions, n, valid);
+}
+
+std::size_t branch_angles_avx512(const ValiditySetup& setup, const double* positions, std::size_t n, double* q,
+                               std::uint8_t* valid, std::uint8_t* singular) {
+  return AnglesKernel<xsimd::avx512bw>::run(setup, positions, n, q, valid, singular);
 }
 
 }  // namespace bezga::simd
