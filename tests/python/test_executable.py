@@ -120,3 +120,21 @@ def test_bad_input_names_the_field(limited):
     table["link_radii"] = [0.1, -1, 0, 0, 0, 0]
     with pytest.raises(ValueError, match=r"robot.link_radii: must be six finite numbers >= 0"):
         bezga.Robot.from_dict(table)
+
+
+def test_run_file_keys_for_issue_5(limited):
+    from bezga.config import ConfigError, parse_config
+
+    robot = {**limited.to_dict(), "link_radii": [0.1, 0.1, 0.1, 0.05, 0.05, 0.0]}
+    cfg = parse_config({"robot": robot, "ga": {"objective": "executable"}, "scenario": {"goal_rpy": [0.0, 0.2, 0.0]}})
+    assert cfg.ga.objective == "executable"
+    assert cfg.scenario.goal_rpy == (0.0, 0.2, 0.0) and cfg.scenario.rpy == (0.0, 0.0, 0.0)
+    assert cfg.robot.link_radii == [0.1, 0.1, 0.1, 0.05, 0.05, 0.0]
+    assert parse_config({}).scenario.goal_rpy is None
+    with pytest.raises(ConfigError) as info:
+        parse_config({"robot": {**robot, "link_radii": [0.1, -0.1, 0, 0, 0, 0]}, "ga": {"objective": "fast"},
+                      "scenario": {"goal_rpy": [0.0, 0.2]}})
+    problems = "\n".join(info.value.problems)
+    assert "robot.link_radii: must be six finite numbers >= 0 (metres), got [0.1, -0.1, 0, 0, 0, 0]" in problems
+    assert "ga.objective: must be 'paper' or 'executable', got 'fast'" in problems
+    assert "scenario.goal_rpy: must have shape (3,), got (2,)" in problems

@@ -61,3 +61,15 @@ def test_goal_rpy_plans_and_its_score_agrees_with_the_analysis(limited):
     first = report.stretch[0]
     if first == 0:
         np.testing.assert_allclose(limited.fk(report.joint_angles[0])[:3, :3], np.eye(3), atol=1e-9)
+
+
+def test_a_logged_executable_plan_reads_back_and_reanalyses(tmp_path, limited):
+    from bezga.log import read_log_bundle, write_log
+
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, points=100, goal_rpy=(0.0, 0.3, 0.2), obstacles=[TABLE5[1]])
+    ga = bezga.GAConfig(population=10, generations=3, objective="executable")
+    result = bezga.Planner(limited, scene, ga).plan(2)
+    path = write_log(tmp_path / "run.mcap", result, robot=limited, scenario=scene, ga=ga)
+    bundle = read_log_bundle(path)
+    assert bundle.result == result and bundle.scenario == scene and bundle.ga == ga and bundle.robot == limited
+    assert bundle.result.analyse(bundle.robot, bundle.scenario) == result.analyse(limited, scene)
