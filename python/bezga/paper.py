@@ -2,8 +2,10 @@
 
 ``run_paper`` does what ``bezga paper`` does: under both presets (``paper``, faithful, and
 ``paper-limited``) it surveys the straight line, plans orders 2-4 without an obstacle, plans the three
-obstacle cases of Table 5, and writes figures (bezga.plots), one MCAP log per run (bezga.log) and
-``summary.md`` (bezga.summary) with the seed's numbers beside bezga's.
+obstacle cases of Table 5, plans each of those six cases again with the ``executable`` objective and
+analyses both paths (bezga.analyse_path: one continuous IK branch, margins, whole-arm clearance), and
+writes figures (bezga.plots), one MCAP log per run (bezga.log) and ``summary.md`` (bezga.summary)
+with the seed's numbers beside bezga's.
 
 Ctrl-C during a run raises KeyboardInterrupt after the interrupted run's log is written; the
 exception's ``log_path`` attribute then names that log.
@@ -19,13 +21,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .config import SEED_GOAL, SEED_START, RunConfig
+from .executable import ExecutableReport
 from .result import PlanResult
 from .robot import Robot
 from .scenario import Box, GAConfig, Scenario
 from .survey import Survey, straight_line, survey
 from . import summary as _summary
 
-__all__ = ["PRESETS", "QUICK", "SEED_OBSTACLES", "SEED_ORDERS", "ObstacleCase", "PaperRun", "PlanRun", "PresetRun",
+__all__ = ["PRESETS", "QUICK", "SEED_OBSTACLES", "SEED_ORDERS", "ExecutableCase", "ObstacleCase", "PaperRun", "PlanRun",
+           "PresetRun",
            "RunProgress", "paper_settings", "run_paper", "run_plan", "run_survey"]
 
 PRESETS = ("paper", "paper-limited")
@@ -110,8 +114,22 @@ class ObstacleCase:
 
 
 @dataclass
+class ExecutableCase:
+    """One case of 4.2 or 4.3 planned again with the executable objective; both paths analysed."""
+
+    label: str  # "order 3", "order 3 + box"
+    order: int
+    box: Box | None
+    seed: PlanResult = field(repr=False)  # the seed objective's path (4.2 or 4.3)
+    seed_report: ExecutableReport = field(repr=False)
+    executable: PlanResult = field(repr=False)  # the executable objective's path
+    executable_report: ExecutableReport = field(repr=False)
+    executable_seed_fitness: float = float("nan")  # fitness (7) of the executable objective's path
+
+
+@dataclass
 class PresetRun:
-    """Sections 4.1-4.4 under one robot preset."""
+    """Sections 4.1-4.4 under one robot preset, and the executable-path comparison."""
 
     preset: str
     robot: Robot
@@ -119,6 +137,8 @@ class PresetRun:
     straight: PlanResult = field(repr=False)
     free: dict[int, PlanResult] = field(default_factory=dict, repr=False)
     obstacle: dict[int, ObstacleCase] = field(default_factory=dict, repr=False)
+    straight_report: ExecutableReport | None = field(default=None, repr=False)
+    executable: list[ExecutableCase] = field(default_factory=list, repr=False)
     figures: list[Path] = field(default_factory=list)
     logs: list[Path] = field(default_factory=list)
 
@@ -161,7 +181,7 @@ def run_paper(out, *, quick: bool = False, seed: int = 0, threads: int = 0, quie
     out.mkdir(parents=True, exist_ok=True)
     ga, points = paper_settings(quick=quick, seed=seed, threads=threads)
     runs = []
-    with RunProgress(len(presets) * 2 * len(SEED_ORDERS), quiet=quiet) as progress:
+    with RunProgress(len(presets) * 4 * len(SEED_ORDERS), quiet=quiet) as progress:
         for name in presets:
             runs.append(_paper_preset(bezga.Planner, name, Robot.preset(name), ga, points, out / name, progress))
     run = PaperRun(out=out, quick=quick, ga=ga, points=points, presets=runs, summary=out / "summary.md",
@@ -197,6 +217,7 @@ def _paper_preset(Planner, name: str, robot: Robot, ga: GAConfig, points: int, f
                             robot, scenario, ga, name, "4.3 obstacle", progress)
         run.obstacle[order] = ObstacleCase(order, box, before, after)
         run.logs.append(path)
+    _executable_cases(Planner, run, base, ga, logs, progress)
 
     # The figures, numbered as the seed's.
     def fig(filename: str) -> Path:
@@ -225,7 +246,50 @@ def _paper_preset(Planner, name: str, robot: Robot, ga: GAConfig, points: int, f
     plots.plot_joint_angles({f"order {o}": run.free[o] for o in SEED_ORDERS}, fig("fig15a-joint-angles.png"))
     plots.plot_joint_angles({f"order {o}": run.obstacle[o].after for o in SEED_ORDERS},
                             fig("fig15b-joint-angles-obstacle.png"))
+    # Beyond the seed: the joint angles along each path's best continuous branch, both objectives.
+    for suffix, boxed, what in (("a", False, "no obstacle"), ("b", True, "with the box")):
+        cases = [c for c in run.executable if (c.box is not None) == boxed]
+        reports = {}
+        for c in cases:
+            reports[f"{c.label}, seed objective"] = c.seed_report
+            reports[f"{c.label}, executable objective"] = c.executable_report
+        plots.plot_joint_angles(reports, fig(f"fig16{suffix}-executable-joint-angles.png"),
+                                f"Joint angles along the best continuous IK branch, {what}, {name} "
+                                f"(a line ends where the branch breaks)")
+        if not boxed:
+            plots.plot_path_3d({f"{c.label}, {objective}": result for c in cases
+                                for objective, result in (("seed", c.seed), ("executable", c.executable))},
+                               fig("fig17a-executable-paths.png"),
+                               title=f"Paths of the seed objective and the executable objective, {name}")
+    for c in (c for c in run.executable if c.box is not None):
+        plots.plot_avoidance(c.seed, c.executable, c.box, base.safe_distance,
+                             fig(f"fig17b-order{c.order}-executable-avoidance.png"),
+                             f"Order {c.order} with the box, {name}: the seed objective's path and the executable one",
+                             names=("(a) seed objective", "(b) executable objective"))
     return run
+
+
+def _executable_cases(Planner, run: PresetRun, base: Scenario, ga: GAConfig, logs: Path,
+                      progress: RunProgress) -> None:
+    """Beyond the seed (PAPER-NOTES notes 11, 12): each case of 4.2 and 4.3 planned again with the
+    executable objective, and both paths judged by the same independent analysis."""
+    robot, name = run.robot, run.preset
+    run.straight_report = run.straight.analyse(robot, base)
+    executable_ga = dataclasses.replace(ga, objective="executable")
+    for boxed in (False, True):
+        for order in SEED_ORDERS:
+            box = SEED_OBSTACLES[order] if boxed else None
+            scenario = dataclasses.replace(base, obstacles=(box,)) if boxed else base
+            seed_path = run.obstacle[order].after if boxed else run.free[order]
+            label = f"order {order}" + (" + box" if boxed else "")
+            stem = f"order{order}" + ("-obstacle" if boxed else "") + "-executable"
+            result, path = _plan(Planner(robot, scenario, executable_ga), order, f"{name}: {label}, executable",
+                                 logs / f"{stem}.mcap", robot, scenario, executable_ga, name,
+                                 "beyond the seed: executable objective", progress)
+            run.logs.append(path)
+            seed_fitness = Planner(robot, scenario, ga).evaluate(result.control_points).best_fitness
+            run.executable.append(ExecutableCase(label, order, box, seed_path, seed_path.analyse(robot, scenario),
+                                                 result, result.analyse(robot, scenario), seed_fitness))
 
 
 # -- bezga plan -----------------------------------------------------------------------------------

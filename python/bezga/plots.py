@@ -101,12 +101,12 @@ def plot_path_3d(results: dict[str, PlanResult], out, obstacles=(), safe_distanc
 
 
 def plot_avoidance(before: PlanResult, after: PlanResult, box: Box, safe_distance: float, out,
-                   title: str = "Obstacle avoidance") -> Path:
+                   title: str = "Obstacle avoidance", names: tuple[str, str] = ("(a) before", "(b) after")) -> Path:
     """Figures 9, 11, 13: the path before (a) and after (b) avoidance; the stretch within delta of the box in red."""
     fig = Figure(figsize=(14, 6.8), layout="constrained")
     clouds = [np.asarray(r.path, float) for r in (before, after)] + [np.asarray(r.control_points, float) for r in (before, after)]
     extent = (*clouds, *_box_corners([box], safe_distance))
-    for column, (name, result) in enumerate((("(a) before", before), ("(b) after", after)), start=1):
+    for column, (name, result) in enumerate(zip(names, (before, after)), start=1):
         ax = fig.add_subplot(1, 2, column, projection="3d")
         _draw_clearance(ax, result, [box], safe_distance)
         _frame_3d(ax, *extent)

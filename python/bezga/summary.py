@@ -186,6 +186,8 @@ def paper_summary(run: PaperRun) -> str:
     out += _smoothness_table(labelled, seed_row=True)
     out += ["", _smoothness_text(labelled, n), ""]
 
+    out += _executable_section(run)
+
     # files
     out += ["## Files", ""]
     root = Path(run.out)
@@ -202,6 +204,70 @@ def paper_summary(run: PaperRun) -> str:
             "- Table 5 prints the fourth order's P'2 as (0.3929, 0.4779, 0.5517); the text says (-0.3929, …). "
             "The table's value is used above.", ""]
     return "\n".join(out)
+
+
+def _executable_section(run: PaperRun) -> list[str]:
+    """Beyond the seed: can the arm follow each path in one continuous joint motion (issue 5)?"""
+    presets = [p for p in run.presets if p.executable]
+    if not presets:
+        return []
+    step = presets[0].executable[0].seed_report.max_joint_step
+    out = ["## Beyond the seed: paths the arm can execute", "",
+           "The seed's fitness counts configurations point by point; a controller needs one IK branch that "
+           "covers the path from A to B with every joint continuous (PAPER-NOTES notes 11, 12). Each path is "
+           "judged by the same analysis (`bezga.analyse_path`): for each of the eight branches, the longest "
+           f"stretch on which the branch is valid and no joint moves more than {step:.4f} rad between neighbouring "
+           "points (0.02 rad at 1000 points; ±2π alternatives where the limits allow); *executable* = one branch "
+           "covers every point. Along that stretch: the singularity margins (wrist |sin θ5|; elbow and shoulder in "
+           "metres from the stretched/folded arm and the base axis) and the whole-arm clearance (links as capsules "
+           "of the robot's `link_radii`, FCL). Each case of 4.2 and 4.3 was planned again with "
+           "`objective = \"executable\"` (lexicographic: coverage, then whole-arm clearance ≥ δ, then the "
+           "shortest joint-space path), same GA settings and seed.", "",
+           "| path | robot | objective | executable | branch | coverage | largest step (rad) | joint length (rad) "
+           "| path length (m) | wrist margin | elbow margin (m) | shoulder margin (m) | arm clearance (m) | fitness (7) |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for p in presets:
+        if p.straight_report is not None:
+            out.append(_executable_row("straight line", p.preset, "–", p.straight_report, p.straight.best_fitness))
+        for c in p.executable:
+            out.append(_executable_row(c.label, p.preset, "seed", c.seed_report, c.seed.best_fitness))
+            out.append(_executable_row(c.label, p.preset, "executable", c.executable_report,
+                                       c.executable_seed_fitness, c.executable))
+    out.append("")
+    sentences = []
+    for p in presets:
+        seed_ok = sum(c.seed_report.executable for c in p.executable)
+        exe_ok = sum(c.executable_report.executable for c in p.executable)
+        exe_clear = sum(c.executable_report.executable and c.executable_report.collision_free for c in p.executable)
+        sentences.append(f"under `{p.preset}`, {seed_ok} of the {len(p.executable)} seed-objective paths are "
+                         f"executable and {exe_ok} of the executable-objective paths ({exe_clear} of them also keep "
+                         f"the whole arm at least δ = {run.safe_distance:g} m from the box)")
+    text = ("Of the six cases, " + "; ".join(sentences) + ". The executable objective gives up some of the seed's "
+            "fitness (7) for one continuous branch and a shorter joint motion; the margins are reported, not "
+            "optimised. Figures 16a/b show all six joint angles along each path's best branch, 17a/b the paths.")
+    # Link 1 is the column from the base and the shoulder offset: a box reaching into it is beyond any tool path.
+    column = sorted({c.order for p in presets for c in p.executable if c.box is not None
+                     and all(r.arm_clearance_link == 0 and r.arm_clearance < 0
+                             for r in (c.seed_report, c.executable_report))})
+    if column:
+        text += (" For the box of order " + " and ".join(map(str, column)) + ", the link nearest the box is link 1 "
+                 "(the column from the base and the shoulder offset), inside it, on the paths of both objectives: "
+                 "the box reaches into the arm's base, which the seed's tool-point test cannot see "
+                 "(PAPER-NOTES note 12).")
+    out += [text, ""]
+    return out
+
+
+def _executable_row(label: str, preset: str, objective: str, report, fitness: float, result=None) -> str:
+    r = report
+    interrupted = _interrupted(result) if result is not None else ""
+    clearance = "–" if math.isinf(r.arm_clearance) else f"{r.arm_clearance:.3f}"
+    if r.best_branch < 0:
+        return f"| {label} | `{preset}` | {objective}{interrupted} | no | none | 0 | – | – | {r.cartesian_length:.3f} | – | – | – | – | {_num(fitness)} |"
+    stretch = "" if r.executable else f" ({r.stretch[0] + 1}-{r.stretch[1] + 1})"
+    return (f"| {label} | `{preset}` | {objective}{interrupted} | {_yes(r.executable)} | {r.best_branch_name} | "
+            f"{r.coverage:.3f}{stretch} | {r.largest_step:.4f} | {r.joint_length:.3f} | {r.cartesian_length:.3f} | "
+            f"{r.wrist_margin:.3f} | {r.elbow_margin:.3f} | {r.shoulder_margin:.3f} | {clearance} | {_num(fitness)} |")
 
 
 def _run_line(run: PaperRun) -> str:

@@ -104,15 +104,16 @@ def test_paper_quick_exit_and_files(paper_run):
     for preset in ("paper", "paper-limited"):
         folder = out / preset
         figures = sorted(folder.glob("*.png"))
-        assert len(figures) == 15, figures
+        assert len(figures) == 21, figures
         for name in ("fig03-straight-line", "fig04-straight-line-configurations", "fig05-fitness",
                      "fig06-08a-paths", "fig09-order2-avoidance", "fig14-order4-obstacle", "fig15a-joint-angles",
-                     "fig15b-joint-angles-obstacle"):
+                     "fig15b-joint-angles-obstacle", "fig16a-executable-joint-angles", "fig16b-executable-joint-angles",
+                     "fig17a-executable-paths", "fig17b-order3-executable-avoidance"):
             assert is_png(folder / f"{name}.png"), name
         assert all(is_png(f) for f in figures)
         logs = sorted((folder / "logs").glob("*.mcap"))
-        assert {f.stem for f in logs} == {"straight-line", "order2", "order3", "order4",
-                                         "order2-obstacle", "order3-obstacle", "order4-obstacle"}
+        runs = {"order2", "order3", "order4", "order2-obstacle", "order3-obstacle", "order4-obstacle"}
+        assert {f.stem for f in logs} == {"straight-line", *runs, *(f"{r}-executable" for r in runs)}
     assert not list(out.rglob("*.tmp"))
 
 
@@ -146,6 +147,26 @@ def test_paper_summary_has_the_tables(paper_run):
         assert text.count(f"| 2 | bezga `{preset}` |") == 2
         assert text.count(f"| 4 | bezga `{preset}` |") == 2
     assert "(paper/fig05-fitness.png)" in text and "(paper-limited/logs/order4.mcap)" in text
+
+
+def test_paper_executable_table_matches_an_independent_analysis(paper_run):
+    """Each executable-objective row of summary.md is what analyse_path says of the logged path."""
+    from bezga.log import read_log_bundle
+
+    _, out = paper_run
+    text = (out / "summary.md").read_text(encoding="utf-8")
+    assert "## Beyond the seed: paths the arm can execute" in text
+    section = text[text.index("## Beyond the seed"):text.index("## Files")]
+    rows = [line.split(" | ") for line in section.splitlines() if line.startswith("| order 3 + box | `paper-limited` |")]
+    assert [r[2] for r in rows] == ["seed", "executable"]
+    for row, stem in zip(rows, ("order3-obstacle", "order3-obstacle-executable")):
+        bundle = read_log_bundle(out / "paper-limited" / "logs" / f"{stem}.mcap")
+        assert bundle.ga.objective == ("executable" if "executable" in stem else "paper")
+        report = bundle.result.analyse(bundle.robot, bundle.scenario)
+        assert row[3] == ("yes" if report.executable else "no")
+        assert row[4] == report.best_branch_name
+        assert row[5].startswith(f"{report.coverage:.3f}")
+        assert row[12] == f"{report.arm_clearance:.3f}"
 
 
 def test_paper_bad_options(capsys, tmp_path):
