@@ -85,7 +85,8 @@ def main() -> int:
 
         os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
         t0 = time.perf_counter()
-        ray.init(num_cpus=2, include_dashboard=False, logging_level=logging.WARNING, log_to_driver=False)
+        ray.init(address="local", num_cpus=2, include_dashboard=False, logging_level=logging.WARNING,
+                 log_to_driver=False)
         ray_init = time.perf_counter() - t0
         empty = ray.remote(num_cpus=1)(lambda: None)
         ray.get(empty.remote())

@@ -258,7 +258,7 @@ def _parser() -> argparse.ArgumentParser:
                                    "true. Rerunning the same command skips the queries already done.")
     p.add_argument("queries", metavar="QUERIES", help="the queries table, .csv or .parquet")
     p.add_argument("--config", required=True, metavar="SETTINGS.toml",
-                   help="shared settings: a run file (robot, scenario defaults, ga; orders = [N] for the default order)")
+                   help="shared settings: a run file (robot, scenario defaults, ga; orders = [N]: the default order)")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
     p.add_argument("--engine", choices=("local", "ray"), default="local",
                    help="local (default: a pool of threads on this machine) or ray (Ray tasks)")

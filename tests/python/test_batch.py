@@ -66,7 +66,10 @@ def csv_cell(value) -> str:
     return "" if value is None else '"' + json.dumps(value) + '"'
 
 
-def write_csv(path: Path, rows, header="id,start_x,start_y,start_z,goal_x,goal_y,goal_z,order,seed,obstacles,rpy") -> Path:
+HEADER = "id,start_x,start_y,start_z,goal_x,goal_y,goal_z,order,seed,obstacles,rpy"
+
+
+def write_csv(path: Path, rows, header: str = HEADER) -> Path:
     lines = [header]
     for qid, start, goal, order, seed, boxes, rpy, *_ in rows:
         lines.append(",".join([qid, *map(repr, start), *map(repr, goal), str(order), str(seed), csv_cell(boxes),
@@ -211,7 +214,8 @@ def test_bad_rows_report_the_field_and_the_batch_goes_on(tmp_path, settings):
         "log": (f"{good},3,0,paper,,,maybe", "log must be true or false"),
     }
     path = tmp_path / "q.csv"
-    path.write_text(header + "\n" + "\n".join(f"{k},{cells}" for k, (cells, _) in cases.items()) + "\n", encoding="utf-8")
+    lines = [header, *(f"{qid},{cells}" for qid, (cells, _) in cases.items())]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     run = batch.run_batch(path, settings, tmp_path / "out", engine="inprocess")
     assert (run.written, run.failed) == (len(cases), len(cases) - 2)
     rows = {r["id"]: r for r in results(tmp_path / "out").to_pylist()}
@@ -291,7 +295,8 @@ def test_interrupted_batch_resumes_without_rerunning_done_queries(tmp_path, quer
     assert without_time(results(tmp_path / "out")).equals(whole)
 
     # A changed query (and only it) runs again; a change of the shared settings reruns everything.
-    changed = queries.read_text().replace("order2,-0.1,0.2,0.7,0.3,-0.1,0.4,2,2", "order2,-0.1,0.2,0.7,0.3,-0.1,0.4,2,7")
+    row = "order2,-0.1,0.2,0.7,0.3,-0.1,0.4,2,"
+    changed = queries.read_text().replace(row + "2", row + "7")
     queries.write_text(changed, encoding="utf-8")
     calls.clear()
     batch.run_batch(queries, settings, tmp_path / "out", engine="inprocess")
@@ -377,7 +382,7 @@ def local_ray():
     import logging
 
     os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
-    ray.init(num_cpus=2, include_dashboard=False, logging_level=logging.WARNING, log_to_driver=False)
+    ray.init(address="local", num_cpus=2, include_dashboard=False, logging_level=logging.WARNING, log_to_driver=False)
     yield ray
     ray.shutdown()
 

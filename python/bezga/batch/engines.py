@@ -165,7 +165,9 @@ class RayEngine:
             if self.address is not None:
                 ray.init(address=self.address, **options)
             else:
-                ray.init(num_cpus=self.workers or os.cpu_count() or 1, include_dashboard=False, **options)
+                # "local": a new Ray of our own, even where `ray start` left a cluster on this machine
+                ray.init(address="local", num_cpus=self.workers or os.cpu_count() or 1, include_dashboard=False,
+                         **options)
         pending: dict = {}
         try:
             task = ray.remote(num_cpus=1)(_plan.plan_chunk)

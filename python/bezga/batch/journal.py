@@ -75,7 +75,8 @@ def result_schema(id_type: str):
     return pa.schema([(name, types[name]) for name in RESULT_FIELDS])
 
 
-def write_results(out: Path, queries: list[Query], keys: list[str], done: dict[str, dict], id_type: str) -> tuple[Path, int]:
+def write_results(out: Path, queries: list[Query], keys: list[str], done: dict[str, dict],
+                  id_type: str) -> tuple[Path, int]:
     """Write DIR/results.parquet: the finished queries, in the table's order. Returns (path, rows)."""
     import pyarrow as pa
     import pyarrow.parquet as pq

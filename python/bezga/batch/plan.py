@@ -25,7 +25,8 @@ from .queries import AXES, Query
 __all__ = ["BatchSettings", "RESULT_FIELDS", "plan_chunk", "plan_query"]
 
 RESULT_FIELDS = ("id", "status", "success", "fitness", "switches", "total_available", "min_clearance", "coverage",
-                 "executable", "arm_clearance", "order", "seed", "objective", "time_s", "control_points", "log", "error")
+                 "executable", "arm_clearance", "order", "seed", "objective", "time_s", "control_points", "log",
+                 "error")
 """The columns of results.parquet, in order (types in bezga.batch.journal)."""
 
 LOG_BYTES = "_log_bytes"  # the MCAP log travels back in the row, so that it lands in DIR even from another node

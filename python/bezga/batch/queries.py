@@ -85,7 +85,8 @@ def _read_table(path: Path):
 
     suffix = path.suffix.lower()
     if suffix not in (".csv", ".parquet", ".pq"):
-        raise QueryTableError(f"{path}: the queries table must be a .csv or .parquet file, got {suffix or 'no extension'!r}")
+        raise QueryTableError(f"{path}: the queries table must be a .csv or .parquet file, "
+                              f"got {suffix or 'no extension'!r}")
     if not path.exists():
         raise FileNotFoundError(2, "No such file or directory", str(path))
     if path.is_dir():

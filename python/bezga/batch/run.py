@@ -45,7 +45,7 @@ def run_batch(queries, settings, out, *, engine: str = "local", workers: int | N
     config = settings if isinstance(settings, RunConfig) else load_config(settings)
     base = BatchSettings.from_config(config)
     table, id_type = read_queries(queries)
-    if base.order is None and not any("order" in q.cells for q in table[:1]):
+    if base.order is None and "order" not in table[0].cells:
         raise QueryTableError(f"{queries}: missing column 'order' (the settings list several orders: "
                               f"{', '.join(map(str, config.orders))}; give one there or an order per query)")
     runner = make_engine(engine, workers=workers, address=address)
@@ -59,20 +59,17 @@ def run_batch(queries, settings, out, *, engine: str = "local", workers: int | N
     key_of = {q.index: key for q, key in zip(table, keys)}
     progress = BatchProgress(len(table), done=len(table) - len(todo), quiet=quiet,
                              failed=sum(journal.done[k].get("status") != "ok" for k in keys if k in journal.done))
-    interrupted = False
     try:
         with journal, progress, contextlib.closing(runner.run(base, todo)) as rows:
             for query, row in rows:
                 journal.record(key_of[query.index], row)
                 progress.advance(row)
-    except KeyboardInterrupt as exc:
-        interrupted = True
-        exc.batch_run = _finish(out, table, keys, journal, id_type, runner, progress, len(todo), t0, True)
+    except BaseException as exc:  # Ctrl-C, SIGTERM (see bezga.cli) or a failure: keep what finished
+        run = _finish(out, table, keys, journal, id_type, runner, progress, len(todo), t0, True)
+        if isinstance(exc, KeyboardInterrupt):
+            exc.batch_run = run
         raise
-    finally:
-        if not interrupted:
-            run = _finish(out, table, keys, journal, id_type, runner, progress, len(todo), t0, False)
-    return run
+    return _finish(out, table, keys, journal, id_type, runner, progress, len(todo), t0, False)
 
 
 def _finish(out, table, keys, journal, id_type, runner, progress, todo: int, t0: float, interrupted: bool) -> BatchRun:
