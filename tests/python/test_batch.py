@@ -120,13 +120,10 @@ def test_local_batch_matches_direct_planner_calls(tmp_path, queries, settings, l
             assert row["min_clearance"] == direct.min_clearance.min()
         else:
             assert row["min_clearance"] is None
-        if hasattr(bezga, "analyse_path"):  # the executability columns, where this bezga has the analysis
-            report = bezga.analyse_path(limited, direct.path, rpy=scenario.rpy, obstacles=scenario.obstacles,
-                                        safe_distance=scenario.safe_distance)
-            assert (row["coverage"], row["executable"], row["arm_clearance"]) == (
-                report.coverage, report.executable, report.arm_clearance)
-        else:
-            assert (row["coverage"], row["executable"], row["arm_clearance"]) == (None, None, None)
+        report = bezga.analyse_path(limited, direct.path, rpy=scenario.rpy, obstacles=scenario.obstacles,
+                                    safe_distance=scenario.safe_distance)
+        assert (row["coverage"], row["executable"], row["arm_clearance"]) == (
+            report.coverage, report.executable, report.arm_clearance)
         assert row["time_s"] > 0
     for qid, *_, field in BAD:
         row = rows[qid]
@@ -173,23 +170,17 @@ def test_defaults_ids_and_logs(tmp_path, settings):
     assert rows[0]["control_points"] == rows[1]["control_points"]
 
 
-def test_analysis_columns_are_filled_once_analyse_path_exists(tmp_path, queries, settings, monkeypatch):
-    class Report:
-        def __init__(self, points):
-            self.executable, self.coverage, self.arm_clearance = True, len(points) / 100.0, 0.25
-
-    seen = []
-
-    def analyse_path(robot, points, *, rpy, obstacles, safe_distance, **more):
-        seen.append((len(points), rpy, len(obstacles), safe_distance))
-        return Report(points)
-
-    monkeypatch.setattr(bezga, "analyse_path", analyse_path, raising=False)
-    batch.run_batch(queries, settings, tmp_path / "out", engine="inprocess")
-    rows = {r["id"]: r for r in results(tmp_path / "out").to_pylist()}
-    assert (rows["box"]["coverage"], rows["box"]["executable"], rows["box"]["arm_clearance"]) == (0.5, True, 0.25)
-    assert rows["far"]["coverage"] is None
-    assert len(seen) == 4 and (POINTS, (0.0, 0.0, 0.0), 1, 0.05) in seen
+def test_objective_and_goal_rpy_columns_reach_the_planner(tmp_path, settings, limited):
+    path = tmp_path / "q.csv"
+    path.write_text('id,start,goal,objective,goal_rpy\n'
+                    f'turn,"{list(A)}","{list(B)}",executable,"[0.0, 0.3, 0.0]"\n', encoding="utf-8")
+    batch.run_batch(path, settings, tmp_path / "out", engine="inprocess")
+    row = results(tmp_path / "out").to_pylist()[0]
+    scenario = bezga.Scenario(start=A, goal=B, goal_rpy=(0.0, 0.3, 0.0), points=POINTS)
+    direct = bezga.Planner(limited, scenario, bezga.GAConfig(**GA, objective="executable")).plan(3)
+    assert (row["status"], row["objective"]) == ("ok", "executable")
+    assert np.array_equal(np.array(row["control_points"]), direct.control_points)
+    assert row["fitness"] == direct.best_fitness
 
 
 # -- bad rows and bad tables ------------------------------------------------------------------------

@@ -56,8 +56,8 @@ class BatchSettings:
         ga = asdict(self.ga)
         ga.pop("threads")
         text = json.dumps({"robot": self.robot.to_dict(), "scenario": asdict(self.scenario), "ga": ga,
-                           "order": self.order, "bezga": bezga.__version__,
-                           "analysis": hasattr(bezga, "analyse_path")}, sort_keys=True)  # its columns appear
+                           "order": self.order, "bezga": bezga.__version__, "columns": RESULT_FIELDS},
+                          sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -97,8 +97,6 @@ def resolve(settings: BatchSettings, query: Query) -> tuple[Scenario, GAConfig, 
     if cells.get("rpy") is not None:
         given["rpy"] = _numbers(cells["rpy"], "rpy", 3)
     if cells.get("goal_rpy") is not None:
-        if "goal_rpy" not in {f.name for f in dataclasses.fields(Scenario)}:
-            raise ValueError("goal_rpy: this bezga has no goal orientation (the tool keeps rpy along the path)")
         given["goal_rpy"] = _numbers(cells["goal_rpy"], "goal_rpy", 3)
     if cells.get("obstacles") is not None:
         given["obstacles"] = _boxes(cells["obstacles"])
@@ -134,15 +132,10 @@ def _plan_into(row: dict, robot: Robot, scenario: Scenario, ga: GAConfig, order:
                total_available=int(result.total_available),
                min_clearance=float(clearance.min()) if len(clearance) else None,
                control_points=result.control_points.tolist())
-    analyse = getattr(bezga, "analyse_path", None)  # the executability analysis, where this bezga has it
-    if analyse is not None:
-        orientation = {"rpy": scenario.rpy}
-        if getattr(scenario, "goal_rpy", None) is not None:
-            orientation["goal_rpy"] = scenario.goal_rpy
-        report = analyse(robot, result.path, **orientation, obstacles=scenario.obstacles,
-                         safe_distance=scenario.safe_distance)
-        row.update(coverage=_real(report.coverage), executable=bool(report.executable),
-                   arm_clearance=_real(report.arm_clearance))
+    report = bezga.analyse_path(robot, result.path, rpy=scenario.rpy, goal_rpy=scenario.goal_rpy,
+                                obstacles=scenario.obstacles, safe_distance=scenario.safe_distance)
+    row.update(coverage=float(report.coverage), executable=bool(report.executable),
+               arm_clearance=float(report.arm_clearance))
     if want_log:
         row["log"] = f"logs/{query.id}.mcap"
         row[LOG_BYTES] = _log_bytes(result, robot, scenario, ga, query)
@@ -243,7 +236,3 @@ def _boxes(value) -> tuple[Box, ...]:
 def _short(message: str, limit: int = 400) -> str:
     """A message for a table cell: pybind11's "incompatible arguments" lists every array it got."""
     return message if len(message) <= limit else message[: limit - 3] + "..."
-
-
-def _real(value):
-    return None if value is None else float(value)

@@ -10,7 +10,7 @@ Columns (see docs/batch.md):
 - ``start`` and ``goal``: required, either as three columns ``start_x, start_y, start_z`` or as one
   column ``start`` holding three numbers (a Parquet list, or a JSON array string in CSV).
 - ``rpy``: optional, one column of three numbers like ``start``; default the settings' ``scenario.rpy``;
-  ``goal_rpy`` likewise, the orientation at the goal where this bezga's Scenario has one.
+  ``goal_rpy`` likewise, the orientation at the goal (default the settings' ``scenario.goal_rpy``).
 - ``obstacles``: optional, ``[[xmin, ymin, zmin, xmax, ymax, zmax], ...]`` (JSON in CSV, a list of
   lists in Parquet); an empty cell takes the settings' obstacles, ``[]`` means none.
 - ``order``, ``seed``, ``objective``: optional; defaults the settings' single order, ``ga.seed``, ``ga.objective``.
