@@ -7,7 +7,7 @@
 Per query and method: success = an executable path (one IK branch from A to B without a break,
 `bezga.analyse_path(...).executable`) that is collision-free (whole-arm clearance > 0; the share with
 clearance >= the safe distance is reported beside it), the planning time, and the path's quality.
-Methods: the straight line; bezga (order 3) with the seed's objective and with the executable one, same
+Methods: the straight line; bezga (order 3 unless --order) with the seed's objective and with the executable one, same
 GA settings and seed; OMPL RRT-Connect in joint space between the IK configurations of the shared
 branch (queries.shared_branch), simplified, densified to --points states, mapped to tool points by FK
 and judged by the same analysis at the fixed orientation. RRT-Connect does not hold the tool
@@ -73,7 +73,7 @@ def break_cause(robot, points, report, rpy) -> str:
 
 def ga_config(args, seed: int, objective: str) -> bezga.GAConfig:
     settings = dict(population=args.population, generations=args.generations, early_stop=args.early_stop,
-                    seed=seed, threads=args.threads)
+                    bounds=args.bounds, seed=seed, threads=args.threads)
     return bezga.GAConfig(objective=objective, **settings)
 
 
@@ -81,7 +81,7 @@ def run_bezga(prefix, robot, query, header, args, objective) -> dict:
     scenario = lambda points: bezga.Scenario(query.start, query.goal, rpy=header["rpy"], points=points,  # noqa: E731
                                              obstacles=query.boxes, safe_distance=header["safe_distance"])
     began = time.perf_counter()
-    result = bezga.Planner(robot, scenario(args.plan_points), ga_config(args, query.seed, objective)).plan(order=3)
+    result = bezga.Planner(robot, scenario(args.plan_points), ga_config(args, query.seed, objective)).plan(order=args.order)
     seconds = time.perf_counter() - began
     path = result.path
     if args.plan_points != args.points:  # judge the same curve at the same density as every other method
@@ -135,21 +135,25 @@ def run_query(robot, query, header, args) -> dict:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--queries", type=int, default=None, help="only the first K queries")
+    parser.add_argument("--only", type=lambda text: {int(i) for i in text.split(",")}, default=None,
+                        help="only these query indices (comma-separated)")
+    parser.add_argument("--order", type=int, default=3, help="Bezier order of bezga's curves")
     parser.add_argument("--file", type=Path, default=QUERY_FILE)
     parser.add_argument("--csv", type=Path, default=DEFAULT_CSV, help="per-query results (written)")
     parser.add_argument("--points", type=int, default=1000, help="points per path (and RRT-Connect states)")
-    parser.add_argument("--plan-points", type=int, default=None,
-                        help="points the GA's objectives sample (default --points); the curve is judged at --points")
+    parser.add_argument("--plan-points", type=int, default=250,
+                        help="points the GA's objectives sample (fewer: faster); the curve is judged at --points")
     parser.add_argument("--population", type=int, default=100)
     parser.add_argument("--generations", type=int, default=100)
+    parser.add_argument("--bounds", type=float, default=1.0,
+                        help="GA: control points within [-b, b]^3 m; the seed's 0.5517 stops below the queries' z up to 1 m")
     parser.add_argument("--early-stop", type=int, default=0, help="GA: stop after this many generations without improvement")
     parser.add_argument("--threads", type=int, default=0, help="GA threads (0: OpenMP's default)")
     parser.add_argument("--time-limit", type=float, default=1.0, help="RRT-Connect: seconds per query")
     parser.add_argument("--no-ompl", action="store_true", help="skip RRT-Connect")
     args = parser.parse_args(argv)
-    args.plan_points = args.plan_points or args.points
     header, queries = load(args.file)
-    queries = queries[:args.queries]
+    queries = [q for q in queries[:args.queries] if args.only is None or q.index in args.only]
     robot = bezga.Robot.preset(header["preset"])
     rows = []
     began = time.perf_counter()
@@ -165,6 +169,9 @@ def main(argv=None) -> int:
         writer = csv.DictWriter(f, keys, restval="")
         writer.writeheader()
         writer.writerows(rows)
+    print(f"GA: order {args.order}, population {args.population}, generations {args.generations}, early stop "
+          f"{args.early_stop or 'off'}, bounds {args.bounds:g} m, {args.plan_points} points (judged at {args.points}); "
+          f"RRT-Connect: {args.time_limit:g} s limit; bezga {bezga.__version__}\n")
     print(markdown(float_rows(rows), header["safe_distance"]))
     print(f"\n{len(rows)} queries in {time.perf_counter() - began:.0f} s; per-query results: {args.csv}")
     sys.stdout.flush()

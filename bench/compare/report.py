@@ -18,8 +18,8 @@ SAFE_DISTANCE = 0.05  # the query file's; repeated so a CSV can be reported alon
 # (label, success key, prefix of time and quality keys, joint-length key, clearance key)
 FIXED_ORIENTATION = [
     ("straight line", "line_success", "line", "line_joint_length", "line_arm_clearance"),
-    ("bezga, seed objective (order 3)", "paper_success", "paper", "paper_joint_length", "paper_arm_clearance"),
-    ("bezga, executable objective (order 3)", "exec_success", "exec", "exec_joint_length", "exec_arm_clearance"),
+    ("bezga, seed objective", "paper_success", "paper", "paper_joint_length", "paper_arm_clearance"),
+    ("bezga, executable objective", "exec_success", "exec", "exec_joint_length", "exec_arm_clearance"),
 ]
 RRT = [
     ("RRT-Connect: collision-free joint path", "rrt_collision_free", "rrt", "rrt_own_joint_length", "rrt_joint_clearance"),
