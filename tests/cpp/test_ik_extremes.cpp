@@ -162,5 +162,27 @@ TEST(IkExtremes, ElbowAndWristSingularAtOnceFindsTheSolutionWithinLimits) {
   });
 }
 
+// A rotation orthonormal only to ~5e-9 (check_pose accepts 1e-6) with theta5 ~ 4e-9, just
+// above the singular threshold: theta4 and theta6 each came from a small row or column of M,
+// so each carried an independent error of ~1 rad and FK missed the pose by 0.96 (found by
+// the hypothesis profile "long").
+TEST(IkExtremes, NearlyOrthonormalPoseNearAWristSingularityIsMet) {
+  const Robot robot = Robot::preset("paper");
+  const double e = 2.5e-9;
+  Pose pose = Pose::Identity();
+  pose.topLeftCorner<3, 3>() << 1, e, e, e, -1 + 2e-9, e, e, e, -1 + 2e-9;
+  pose.topRightCorner<3, 1>() << 0.51136, 0.0, -0.035;
+  check_pose(pose, "T");
+  const IkSolution s = solve_ik(robot, pose);
+  int reachable = 0;
+  for (int b = 0; b < kBranches; ++b) {
+    if (!s.reachable[b]) continue;
+    ++reachable;
+    EXPECT_EQ(s.singular[b] & kWristSingular, 0) << kBranchNames[b];  // above the threshold: the general formula
+    EXPECT_LT(pose_error(robot.fk(s.q[b]), pose), 1e-7) << kBranchNames[b];
+  }
+  EXPECT_GT(reachable, 0);
+}
+
 }  // namespace
 }  // namespace bezga

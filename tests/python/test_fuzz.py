@@ -397,7 +397,9 @@ def test_from_dh_rejects_each_bad_field_by_name(table, field, data):
     shown = {"offsets": "offset"}.get(field, field)
     # A changed field can break a rule that ties two together: "robot.lower[0] ... is above robot.upper[0]".
     result, error = outcome(lambda: bezga.Robot.from_dh(**kwargs), f"robot.{shown}")
-    if acceptable(value, (6,), batch=False) is None:
+    if field == "offsets" and value is None:  # the default: no offsets
+        assert error is None, error
+    elif acceptable(value, (6,), batch=False) is None:
         assert error is not None, f"robot.{shown} = {value!r} was accepted"
 
 
@@ -780,3 +782,16 @@ def test_reach_excess_of_a_far_point_is_finite():
     for x in (1e200, -1e300):
         excess = PAPER.reach_excess((x, 0.0, 0.0))
         assert math.isfinite(excess) and excess == pytest.approx(abs(x), rel=1e-9)
+
+
+def test_nearly_orthonormal_pose_near_a_wrist_singularity():
+    """theta4 and theta6 came from small entries of M, each with the pose's non-orthonormality
+    (2.5e-9 here, accepted up to 1e-6) as error: FK missed the pose by 0.96 (profile "long")."""
+    e = 2.5e-9
+    T = np.eye(4)
+    T[:3, :3] = [[1, e, e], [e, -1 + 2e-9, e], [e, e, -1 + 2e-9]]
+    T[:3, 3] = [0.51136, 0.0, -0.035]
+    details = PAPER.ik_details(T)
+    assert details.reachable.any()
+    for b in np.flatnonzero(details.reachable):
+        assert np.abs(PAPER.fk(details.q[b]) - T).max() < 1e-7, b

@@ -6,7 +6,9 @@
 // and builds the ValiditySetup (everything that depends only on the robot and the rotation).
 //
 // Agreement with solve_ik: the same formulas in the same order (but cos/sin theta1 by the
-// angle-sum rule, and M expanded so that only theta1 and theta2 + theta3 vary), so decisions
+// angle-sum rule, M expanded so that only theta1 and theta2 + theta3 vary, and theta6 from row
+// 2 of M where solve_ik fits it to the whole of M: for the orthonormal rotations from rpy the
+// two differ by rounding / sin theta5, under 1e-10 rad unless sin theta5 < 1e-6), so decisions
 // differ only where rounding (xsimd's atan2/asin/sincos are not std's) moves an angle across
 // a limit edge, or a point across a reach or singularity threshold, by a few ulps.
 // Cost (callgrind and timings): the xsimd atan2 calls dominate (11 per point for
