@@ -13,13 +13,13 @@ import os
 import signal
 import subprocess
 import sys
-import textwrap
 import threading
 import time
 
 import numpy as np
 import pytest
 from conftest import SEED_A, SEED_B
+from test_cli import small_run
 
 import bezga
 from bezga.log import read_log_bundle, write_log
@@ -106,18 +106,9 @@ def test_sigint_stops_within_one_generation_with_the_partial_result(tmp_path, li
 
 
 def test_sigint_to_bezga_plan_exits_130_with_the_interrupted_log(tmp_path):
-    run = tmp_path / "endless.toml"
-    run.write_text(textwrap.dedent(f"""
-        orders = [2]
-        output = "out"
-        [robot]
-        preset = "paper-limited"
-        [scenario]
-        points = 60
-        [ga]
-        population = 8
-        generations = {ENDLESS}
-        """), encoding="utf-8")
+    run = small_run(tmp_path)  # orders 2 and 3, 60 points, population 8: made endless
+    run.write_text(run.read_text(encoding="utf-8").replace("generations = 3", f"generations = {ENDLESS}"), encoding="utf-8")
+    assert str(ENDLESS) in run.read_text(encoding="utf-8")
     logs = tmp_path / "out" / "logs"
     child = subprocess.Popen([sys.executable, "-m", "bezga", "plan", str(run), "--quiet"], cwd=tmp_path,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
