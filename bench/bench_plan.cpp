@@ -13,6 +13,7 @@
 
 #include "bezga/ik.hpp"
 #include "bezga/objective.hpp"
+#include "bezga/objective_executable.hpp"
 #include "bezga/obstacles.hpp"
 #include "bezga/planner.hpp"
 
@@ -80,6 +81,24 @@ void Evaluate(benchmark::State& state) {
   state.SetLabel(simd_variant());
 }
 BENCHMARK(Evaluate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The executable objective: Arg 0 the same curve (not executable: batch IK with angles and the
+// branch walks), Arg 1 the straight line with Table 5's order-3 box (executable and clear of it:
+// also the whole-arm clearance along the best branch at every point).
+void EvaluateExecutable(benchmark::State& state) {
+  Scenario s;
+  const bool line = state.range(0) != 0;
+  if (line) s.obstacles = {table5_boxes()[1]};
+  const ExecutableObjective objective(Robot::preset("paper-limited"), s, line ? 1 : 3);
+  auto ws = objective.make_workspace();
+  const double* genes = line ? nullptr : kTable4Order3Genes;
+  double f = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(f = objective.evaluate(genes, *ws));
+  state.counters["fitness"] = f;
+  state.SetItemsProcessed(state.iterations() * s.points);
+  state.SetLabel(simd_variant());
+}
+BENCHMARK(EvaluateExecutable)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // Its parts: the IK kernel, the path sampling, the near-obstacle mask, the route count.
 void BranchValidity(benchmark::State& state) {

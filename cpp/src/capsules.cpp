@@ -54,6 +54,40 @@ ArmCapsules arm_capsules(const Robot& robot, const std::array<Pose, kJoints + 1>
 
 ArmCapsules arm_capsules(const Robot& robot, const Vector6d& q) { return arm_capsules(robot, robot.frames(q)); }
 
+ArmCapsuleModel::ArmCapsuleModel(const Robot& robot) {
+  const DHTable& dh = robot.dh();
+  for (int j = 0; j < kJoints; ++j) {
+    cos_alpha_[j] = std::cos(dh.alpha[j]);
+    sin_alpha_[j] = std::sin(dh.alpha[j]);
+    a_[j] = dh.a[j];
+    d_[j] = dh.d[j];
+    offset_[j] = dh.offset[j];
+    radius_[j] = robot.link_radii()[j];
+  }
+}
+
+ArmCapsules ArmCapsuleModel::at(const Vector6d& q) const {
+  ArmCapsules out;
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  for (int j = 0; j < kJoints; ++j) {
+    // A_j = Rz(theta) Tz(d) Tx(a) Rx(alpha), as Robot::frames.
+    const double theta = q[j] + offset_[j], ct = std::cos(theta), st = std::sin(theta);
+    const double ca = cos_alpha_[j], sa = sin_alpha_[j];
+    Eigen::Matrix3d a;
+    a << ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0, sa, ca;
+    const Eigen::Vector3d bend = o + d_[j] * r.col(2);
+    const Eigen::Vector3d next = bend + a_[j] * (ct * r.col(0) + st * r.col(1));
+    const bool along_z = d_[j] != 0, along_x = a_[j] != 0;
+    if (along_z) out.capsule[out.count++] = Capsule{o, bend, radius_[j], j};
+    if (along_x) out.capsule[out.count++] = Capsule{bend, next, radius_[j], j};
+    if (!along_z && !along_x) out.capsule[out.count++] = Capsule{o, o, radius_[j], j};
+    r = r * a;
+    o = next;
+  }
+  return out;
+}
+
 double segment_box_distance(const Box& box, const Eigen::Vector3d& a, const Eigen::Vector3d& b) noexcept {
   // f(t) = |gap(a + t (b - a))|^2 is convex and quadratic between the parameters where a
   // coordinate crosses a face plane: minimise each piece in closed form and keep the least.

@@ -22,7 +22,8 @@ struct ExecutableWorkspace final : Workspace {
 ExecutableObjective::ExecutableObjective(Robot robot, Scenario scenario, int order, double max_joint_step)
     : Objective(std::move(robot), std::move(scenario), order),
       max_joint_step_(max_joint_step > 0 ? max_joint_step : default_max_joint_step(points())),
-      largest_radius_(*std::max_element(this->robot().link_radii().begin(), this->robot().link_radii().end())) {}
+      largest_radius_(*std::max_element(this->robot().link_radii().begin(), this->robot().link_radii().end())),
+      capsules_(this->robot()) {}
 
 std::unique_ptr<Workspace> ExecutableObjective::make_workspace() const { return std::make_unique<ExecutableWorkspace>(*this); }
 
@@ -43,9 +44,8 @@ double ExecutableObjective::evaluate_curve(Workspace& base) const {
   const double delta = scenario().safe_distance;
   double c = delta;  // min(clearance, delta), each point's search capped by the minimum so far
   if (!obstacles().empty())
-    for (int i = 0; i < n; ++i)
-      c = std::min(c, arm_clearance_capped(arm_capsules(robot(), Vector6d(ws.angles[kept].row(i).transpose())),
-                                           obstacles().boxes(), c));
+    for (int i = 0; i < n && c > -largest_radius_; ++i)  // no clearance is below -P: stop there
+      c = std::min(c, arm_clearance_capped(capsules_.at(ws.angles[kept].row(i).transpose()), obstacles().boxes(), c));
   if (c >= delta) return 2.0 + 1.0 / (1.0 + best.joint_length);
   const double span = delta + largest_radius_;
   return span > 0 ? 1.0 + (c + largest_radius_) / span : 1.0;

@@ -135,6 +135,29 @@ TEST(Capsules, FastClearanceAgreesWithFclOnRandomConfigurations) {
   EXPECT_GT(skipped_cap, 10);  // the cap mattered in some trials
 }
 
+TEST(Capsules, TheBatchModelGivesTheSamePieces) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> angle(-3.1, 3.1);
+  DHTable dh = Robot::preset("paper").dh();
+  dh.offset = {0.3, -1.2, 0.1, 0.2, -0.2, 0.5};
+  dh.d[1] = 0.05;  // a lateral offset: link 2 gets a z piece too
+  for (const Robot& robot : {Robot::preset("paper-limited"), Robot(dh, Robot::preset("paper").limits()).with_link_radii({0.1, 0.2, 0.3, 0.4, 0.5, 0.6})}) {
+    const ArmCapsuleModel model(robot);
+    for (int trial = 0; trial < 50; ++trial) {
+      Vector6d q;
+      for (int j = 0; j < kJoints; ++j) q[j] = angle(rng);
+      const ArmCapsules want = arm_capsules(robot, q), got = model.at(q);
+      ASSERT_EQ(got.count, want.count);
+      for (int k = 0; k < got.count; ++k) {
+        EXPECT_LT((got.capsule[k].a - want.capsule[k].a).norm(), 1e-12);
+        EXPECT_LT((got.capsule[k].b - want.capsule[k].b).norm(), 1e-12);
+        EXPECT_EQ(got.capsule[k].radius, want.capsule[k].radius);
+        EXPECT_EQ(got.capsule[k].link, want.capsule[k].link);
+      }
+    }
+  }
+}
+
 TEST(Capsules, LinkRadiiAreValidated) {
   const Robot robot = Robot::preset("paper-limited");
   EXPECT_EQ(robot.link_radii()[0], 0.08);

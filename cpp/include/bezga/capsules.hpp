@@ -47,6 +47,17 @@ struct ArmCapsules {
 ArmCapsules arm_capsules(const Robot& robot, const std::array<Pose, kJoints + 1>& frames);
 ArmCapsules arm_capsules(const Robot& robot, const Vector6d& q);
 
+// The same pieces for many configurations: the robot's constant D-H trigonometry computed once,
+// frames chained as rotation + origin (what the executable objective runs per path point).
+class ArmCapsuleModel {
+ public:
+  explicit ArmCapsuleModel(const Robot& robot);
+  ArmCapsules at(const Vector6d& q) const;
+
+ private:
+  Joints cos_alpha_{}, sin_alpha_{}, a_{}, d_{}, offset_{}, radius_{};
+};
+
 // Euclidean distance from the segment a-b to the box (0 when they touch or overlap). Closed form.
 double segment_box_distance(const Box& box, const Eigen::Vector3d& a, const Eigen::Vector3d& b) noexcept;
 // One capsule's clearance against one box with FCL (see the top of this file).

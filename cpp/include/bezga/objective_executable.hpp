@@ -16,6 +16,7 @@
 // scratch is in the per-thread workspace; the same genes give the same bits on every thread.
 #include <memory>
 
+#include "bezga/capsules.hpp"
 #include "bezga/executable.hpp"
 #include "bezga/objective.hpp"
 
@@ -33,6 +34,7 @@ class ExecutableObjective final : public Objective {
  private:
   double max_joint_step_;
   double largest_radius_;
+  ArmCapsuleModel capsules_;
 };
 
 // "paper" -> PaperObjective, "executable" -> ExecutableObjective; otherwise InvalidArgument
