@@ -216,6 +216,18 @@ TEST(Executable, SingularityMarginsMatchClosedFormValues) {
   const ExecutableReport r = analyse_executable(robot, two, OrientationPath(t.topLeftCorner<3, 3>()), {});
   EXPECT_NEAR(r.elbow_margin, 0.0, 1e-9);
   EXPECT_TRUE(solve_ik(robot, t).singular[r.best_branch] & kElbowSingular);
+
+  // Wrist centre on the base axis, (0, 0, 0.6) with R = I (the tool 0.105 above it): shoulder
+  // margin 0, where ik.cpp flags the shoulder singular; reached over the back, 0.25 m from o1.
+  Points above(2, 3);
+  above << 0, 0, 0.705, 0, 0, 0.705;
+  const ExecutableReport s = analyse_executable(robot, above, OrientationPath(Eigen::Matrix3d::Identity()), {});
+  ASSERT_GE(s.best_branch, 0);
+  EXPECT_EQ(s.shoulder_margin, 0.0);
+  Pose on_axis = Pose::Identity();
+  on_axis(2, 3) = 0.705;
+  EXPECT_TRUE(solve_ik(robot, on_axis).singular[s.best_branch] & kShoulderSingular);
+  EXPECT_NEAR(s.elbow_margin, std::min(std::hypot(0.1, 0.23) - std::abs(a2 - forearm), a2 + forearm - std::hypot(0.1, 0.23)), 1e-9);
 }
 
 TEST(Executable, ClearanceAlongTheStretchComesFromFcl) {
