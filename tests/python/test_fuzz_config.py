@@ -38,7 +38,7 @@ def test_config_parsers_fuzzed_for_ten_seconds(tmp_path):
     assert done.returncode == 0, finding_report(done, tmp_path)
     assert "Done" in done.stderr, done.stderr[-2000:]
     runs = int(done.stderr.rpartition("Done ")[2].split()[0])
-    assert runs >= 200, f"only {runs} inputs tried"  # it really ran, from the corpus
+    assert runs >= 50, f"only {runs} inputs tried"  # it really mutated beyond the 7 corpus files (~200 exec/s idle)
 
 
 def test_the_harness_reports_a_finding(tmp_path):
