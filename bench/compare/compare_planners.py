@@ -141,8 +141,8 @@ def main(argv=None) -> int:
     parser.add_argument("--file", type=Path, default=QUERY_FILE)
     parser.add_argument("--csv", type=Path, default=DEFAULT_CSV, help="per-query results (written)")
     parser.add_argument("--points", type=int, default=1000, help="points per path (and RRT-Connect states)")
-    parser.add_argument("--plan-points", type=int, default=250,
-                        help="points the GA's objectives sample (fewer: faster); the curve is judged at --points")
+    parser.add_argument("--plan-points", type=int, default=None,
+                        help="points the GA's objectives sample (default --points; fewer is faster); the curve is judged at --points")
     parser.add_argument("--population", type=int, default=100)
     parser.add_argument("--generations", type=int, default=100)
     parser.add_argument("--bounds", type=float, default=1.0,
@@ -152,6 +152,7 @@ def main(argv=None) -> int:
     parser.add_argument("--time-limit", type=float, default=1.0, help="RRT-Connect: seconds per query")
     parser.add_argument("--no-ompl", action="store_true", help="skip RRT-Connect")
     args = parser.parse_args(argv)
+    args.plan_points = args.plan_points or args.points
     header, queries = load(args.file)
     queries = [q for q in queries[:args.queries] if args.only is None or q.index in args.only]
     robot = bezga.Robot.preset(header["preset"])
