@@ -1,14 +1,15 @@
 #!/usr/bin/env python3
 """bezga against the tools users would pick instead (issue 5), on the committed query set.
 
-    OMP_WAIT_POLICY=passive python3 bench/compare/compare_planners.py            # all 100 queries
+    pip install -e '.[bench]'                                                   # OMPL (2.x wheel)
+    OMP_WAIT_POLICY=passive python3 bench/compare/compare_planners.py            # all 100 queries, ~6.5 min
     OMP_WAIT_POLICY=passive python3 bench/compare/compare_planners.py --queries 5
 
 Per query and method: success = an executable path (one IK branch from A to B without a break,
 `bezga.analyse_path(...).executable`) that is collision-free (whole-arm clearance > 0; the share with
 clearance >= the safe distance is reported beside it), the planning time, and the path's quality.
-Methods: the straight line; bezga (order 3 unless --order) with the seed's objective and with the executable one, same
-GA settings and seed; OMPL RRT-Connect in joint space between the IK configurations of the shared
+Methods: the straight line; bezga (order 3 unless --order) with the seed's objective and with the
+executable one, same GA settings and seed (population 100, 100 generations, bounds 1 m, else Table 3); OMPL RRT-Connect in joint space between the IK configurations of the shared
 branch (queries.shared_branch), simplified, densified to --points states, mapped to tool points by FK
 and judged by the same analysis at the fixed orientation. RRT-Connect does not hold the tool
 orientation, so its "collision-free joint path" and "executable at the fixed orientation" are
