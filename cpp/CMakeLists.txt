@@ -1,4 +1,5 @@
 # The C++ core: knows nothing of Python.
+include(GNUInstallDirs)  # before CMAKE_INSTALL_INCLUDEDIR is used in the include directories below
 file(GLOB BEZGA_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(bezga_core ${BEZGA_CORE_SOURCES})
 add_library(bezga::core ALIAS bezga_core)
@@ -39,7 +40,6 @@ elseif(_simd STREQUAL "native")
 endif()
 target_sources(bezga_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/simd/dispatch.cpp)
 
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS bezga_core EXPORT bezgaTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT cpp
