@@ -238,10 +238,13 @@ def _executable_section(run: PaperRun) -> list[str]:
     for p in presets:
         seed_ok = sum(c.seed_report.executable for c in p.executable)
         exe_ok = sum(c.executable_report.executable for c in p.executable)
-        exe_clear = sum(c.executable_report.executable and c.executable_report.collision_free for c in p.executable)
+        boxed = [c for c in p.executable if c.box is not None]
+        exe_clear = sum(c.executable_report.executable and c.executable_report.collision_free for c in boxed)
+        seed_clear = sum(c.seed_report.executable and c.seed_report.collision_free for c in boxed)
         sentences.append(f"under `{p.preset}`, {seed_ok} of the {len(p.executable)} seed-objective paths are "
-                         f"executable and {exe_ok} of the executable-objective paths ({exe_clear} of them also keep "
-                         f"the whole arm at least δ = {run.safe_distance:g} m from the box)")
+                         f"executable and {exe_ok} of the executable-objective paths; with the box, {seed_clear} and "
+                         f"{exe_clear} of {len(boxed)} are executable and keep the whole arm at least "
+                         f"δ = {run.safe_distance:g} m from it")
     text = ("Of the six cases, " + "; ".join(sentences) + ". The executable objective gives up some of the seed's "
             "fitness (7) for one continuous branch and a shorter joint motion; the margins are reported, not "
             "optimised. Figures 16a/b show all six joint angles along each path's best branch, 17a/b the paths.")
