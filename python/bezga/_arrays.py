@@ -18,15 +18,7 @@ def as_float_array(value, name: str, trailing: tuple[int, ...], *, allow_batch: 
     Raises ValueError naming ``name`` for a wrong shape, a non-numeric dtype or a NaN/inf entry,
     and TypeError for something that is not array-like at all.
     """
-    if isinstance(value, (str, bytes)) or value is None:
-        raise TypeError(f"{name} must be an array of numbers, got {type(value).__name__}")
-    try:
-        array = np.asarray(value)
-    except Exception as exc:  # ragged lists and the like
-        raise ValueError(f"{name} must be an array of numbers: {exc}") from None
-    # bool, signed and unsigned integers, floats; not complex, object, strings, dates or timedeltas
-    if array.dtype.kind not in "biuf":
-        raise ValueError(f"{name} must hold real numbers, got dtype {array.dtype}")
+    array = as_real_array(value, name, "numbers")
     shape = tuple(array.shape)
     if shape == trailing:
         batched = False
@@ -42,6 +34,29 @@ def as_float_array(value, name: str, trailing: tuple[int, ...], *, allow_batch: 
         bad = np.argwhere(~np.isfinite(array))[0]
         raise ValueError(f"{name} must be finite, got {array[tuple(bad)]} at index {tuple(int(i) for i in bad)}")
     return array, batched
+
+
+def as_real_array(value, name: str, what: str = "numbers") -> np.ndarray:
+    """``np.asarray(value)`` if its dtype is bool, an integer or a float; TypeError or ValueError naming ``name``."""
+    if isinstance(value, (str, bytes)) or value is None:
+        raise TypeError(f"{name} must be an array of {what}, got {type(value).__name__}")
+    try:
+        array = np.asarray(value)
+    except Exception as exc:  # ragged lists and the like
+        raise ValueError(f"{name} must be an array of {what}: {exc}") from None
+    # bool, signed and unsigned integers, floats; not complex, object, strings, dates or timedeltas
+    if array.dtype.kind not in "biuf":
+        raise ValueError(f"{name} must hold {'real numbers' if what == 'numbers' else what}, got dtype {array.dtype}")
+    return array
+
+
+def as_bool_array(value, name: str) -> np.ndarray:
+    """Booleans given as bools or numbers (nonzero = True). A NaN is refused: a cast would call it True,
+    as it would the string "False"."""
+    array = as_real_array(value, name, "booleans")
+    if array.dtype.kind == "f" and np.isnan(array).any():
+        raise ValueError(f"{name} must hold booleans, got a NaN")
+    return array.astype(bool)
 
 
 def as_vector(value, name: str, length: int) -> tuple[float, ...]:

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _core
-from ._arrays import as_float_array, as_vector, show
+from ._arrays import as_bool_array, as_float_array, as_vector, show
 
 BRANCHES: tuple[str, ...] = tuple(_core.BRANCHES)
 """The eight IK branches, in the order of every ``(…, 8)`` axis: index = 4*shoulder + 2*elbow + wrist."""
@@ -190,20 +190,9 @@ class Robot:
     @staticmethod
     def arm_configurations(valid) -> np.ndarray:
         """Fold eight-branch validity (…, 8) into the paper's four configurations (…, 4)."""
-        if isinstance(valid, (str, bytes)) or valid is None:
-            raise TypeError(f"valid must be an array of booleans, got {type(valid).__name__}")
-        try:
-            v = np.asarray(valid)
-        except Exception as exc:  # ragged lists and the like
-            raise ValueError(f"valid must be an array of booleans: {exc}") from None
-        # Only bools and numbers (nonzero = valid): a cast would call "False" or NaN valid.
-        if v.dtype.kind not in "biuf":
-            raise ValueError(f"valid must hold booleans, got dtype {v.dtype}")
-        if v.dtype.kind == "f" and np.isnan(v).any():
-            raise ValueError("valid must hold booleans, got a NaN")
+        v = as_bool_array(valid, "valid")
         if v.ndim == 0 or v.shape[-1] != 8:
             raise ValueError(f"valid must have a last axis of 8 branches, got shape {v.shape}")
-        v = v.astype(bool)
         return v.reshape(*v.shape[:-1], 4, 2).any(axis=-1)
 
     def validity(self, points, rpy=(0.0, 0.0, 0.0)) -> np.ndarray:

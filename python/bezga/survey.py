@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._arrays import as_float_array, as_int, as_vector, show
+from ._arrays import as_bool_array, as_float_array, as_int, as_vector, show
 from .robot import CONFIGURATIONS, Robot
 from .scenario import MAX_POINTS
 
@@ -23,17 +23,10 @@ def straight_line(start, goal, points: int = 1000) -> np.ndarray:
 
 def runs(mask) -> list[tuple[int, int]]:
     """Maximal runs of True in a 1-D mask as 1-based inclusive (first, last), as the seed writes '(1-281)'."""
-    if isinstance(mask, (str, bytes)) or mask is None:
-        raise TypeError(f"mask must be a 1-D array of booleans, got {type(mask).__name__}")
-    try:
-        m = np.asarray(mask)
-    except Exception as exc:  # ragged lists and the like
-        raise ValueError(f"mask must be a 1-D array of booleans: {exc}") from None
-    if m.dtype.kind not in "biuf" or (m.dtype.kind == "f" and np.isnan(m).any()):
-        raise ValueError(f"mask must hold booleans, got dtype {m.dtype}" + (" with a NaN" if m.dtype.kind == "f" else ""))
+    m = as_bool_array(mask, "mask")
     if m.ndim != 1:
         raise ValueError(f"mask must be 1-D, got shape {m.shape}")
-    m = m.astype(bool).astype(np.int8)
+    m = m.astype(np.int8)
     edges = np.diff(np.concatenate(([0], m, [0])))
     starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
     return [(int(s) + 1, int(e)) for s, e in zip(starts, ends)]
