@@ -98,19 +98,7 @@ struct AnglesKernel {
         const Column m0 = K::m_column(s, n[0], c23, s23);
         const Column m1 = K::m_column(s, n[1], c23, s23);
         const B t6 = K::atan2(B(-s.sigma4) * m1.z, B(s.sigma4) * m0.z);
-        B t6_singular(0.);
-        if (xsimd::any(wrist_singular)) {
-          const Mask cos5_positive = c5 >= B(0.);
-          B row_dot[2];
-          for (int r = 0; r < 2; ++r) {
-            const double* pos = s.singular_t6_rows[0][r];
-            const double* neg = s.singular_t6_rows[1][r];
-            row_dot[r] = xsimd::select(cos5_positive, B(pos[0]), B(neg[0])) * m0.x +
-                         xsimd::select(cos5_positive, B(pos[1]), B(neg[1])) * m0.y +
-                         xsimd::select(cos5_positive, B(pos[2]), B(neg[2])) * m0.z;
-          }
-          t6_singular = K::atan2(row_dot[1], row_dot[0]);
-        }
+        const B t6_singular = xsimd::any(wrist_singular) ? K::singular_theta6(s, m0, c5) : B(0.);
         const B q2 = joint_angle(t2, joint[1].offset), q3 = joint_angle(t3, joint[2].offset);
         const Mask arm = reachable & K::within(t1, joint[0]) & K::within(t2, joint[1]) & K::within(t3, joint[2]);
         const B wrist_flag = xsimd::select(wrist_singular, B(1.), B(0.));

@@ -118,6 +118,21 @@ struct ValidityKernel {
             B(s.cos_alpha3) * n.z - B(s.sin_alpha3) * p1};
   }
 
+  // theta6 at a wrist singularity (theta5 = 0 or pi), the one that completes theta4 + theta6:
+  // from column 0 of M and the setup's rows for cos(theta5) >= 0 and < 0.
+  static B singular_theta6(const ValiditySetup& s, const Column& m0, const B& c5) {
+    const Mask cos5_positive = c5 >= B(0.);
+    B row_dot[2];
+    for (int r = 0; r < 2; ++r) {
+      const double* pos = s.singular_t6_rows[0][r];
+      const double* neg = s.singular_t6_rows[1][r];
+      row_dot[r] = xsimd::select(cos5_positive, B(pos[0]), B(neg[0])) * m0.x +
+                   xsimd::select(cos5_positive, B(pos[1]), B(neg[1])) * m0.y +
+                   xsimd::select(cos5_positive, B(pos[2]), B(neg[2])) * m0.z;
+    }
+    return atan2(row_dot[1], row_dot[0]);
+  }
+
   // Validity of the two wrist branches (no flip, flip) for one shoulder/elbow pair.
   // wrist_singular_sine: below it sin(theta5) counts as 0 (larger at an elbow singularity).
   static void wrist(const ValiditySetup& s, const Column (&n)[3], const B& c23, const B& s23, const B& wrist_singular_sine,
@@ -148,19 +163,7 @@ struct ValidityKernel {
       const Column m0 = m_column(s, n[0], c23, s23);
       const Column m1 = m_column(s, n[1], c23, s23);
       const B t6 = atan2(B(-s.sigma4) * m1.z, B(s.sigma4) * m0.z);  // m21, m20
-      B t6_singular(0.);
-      if (any_singular) {
-        const Mask cos5_positive = c5 >= B(0.);
-        B row_dot[2];
-        for (int r = 0; r < 2; ++r) {
-          const double* pos = s.singular_t6_rows[0][r];
-          const double* neg = s.singular_t6_rows[1][r];
-          row_dot[r] = xsimd::select(cos5_positive, B(pos[0]), B(neg[0])) * m0.x +
-                       xsimd::select(cos5_positive, B(pos[1]), B(neg[1])) * m0.y +
-                       xsimd::select(cos5_positive, B(pos[2]), B(neg[2])) * m0.z;
-        }
-        t6_singular = atan2(row_dot[1], row_dot[0]);
-      }
+      const B t6_singular = any_singular ? singular_theta6(s, m0, c5) : B(0.);
       noflip = noflip & within(xsimd::select(singular, t6_singular, t6), joint[5]);
       flip = flip & within(xsimd::select(singular, t6_singular, t6 + B(kPi)), joint[5]);
     }
