@@ -539,7 +539,7 @@ class Row:
 def bench_plan_seed_run(binary: str, rows: dict, round_: int):
     """One bench_plan SeedRun call (1 and 2 threads, 3 repetitions each, JSON), its wall times
     added to rows[threads] (created on the first call); the others' CPU is the whole call's."""
-    cmd = [binary, "--benchmark_filter=SeedRun", "--benchmark_format=json"]
+    cmd = [binary, "--benchmark_filter=^SeedRun/", "--benchmark_format=json"]
     with Timed() as timed:
         out = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
     for b in out["benchmarks"]:
