@@ -262,15 +262,19 @@ def _executable_section(run: PaperRun) -> list[str]:
 
 
 def _executable_row(label: str, preset: str, objective: str, report, fitness: float, result=None) -> str:
-    r = report
     interrupted = _interrupted(result) if result is not None else ""
+    return "| " + " | ".join([label, f"`{preset}`", objective + interrupted, *_executable_cells(report, fitness)]) + " |"
+
+
+def _executable_cells(r, fitness: float) -> list[str]:
+    """executable, branch, coverage, largest step, joint length, path length, three margins, arm clearance, fitness."""
     clearance = "–" if math.isinf(r.arm_clearance) else f"{r.arm_clearance:.3f}"
     if r.best_branch < 0:
-        return f"| {label} | `{preset}` | {objective}{interrupted} | no | none | 0 | – | – | {r.cartesian_length:.3f} | – | – | – | – | {_num(fitness)} |"
+        return ["no", "none", "0", "–", "–", f"{r.cartesian_length:.3f}", "–", "–", "–", "–", _num(fitness)]
     stretch = "" if r.executable else f" ({r.stretch[0] + 1}-{r.stretch[1] + 1})"
-    return (f"| {label} | `{preset}` | {objective}{interrupted} | {_yes(r.executable)} | {r.best_branch_name} | "
-            f"{r.coverage:.3f}{stretch} | {r.largest_step:.4f} | {r.joint_length:.3f} | {r.cartesian_length:.3f} | "
-            f"{r.wrist_margin:.3f} | {r.elbow_margin:.3f} | {r.shoulder_margin:.3f} | {clearance} | {_num(fitness)} |")
+    return [_yes(r.executable), r.best_branch_name, f"{r.coverage:.3f}{stretch}", f"{r.largest_step:.4f}",
+            f"{r.joint_length:.3f}", f"{r.cartesian_length:.3f}", f"{r.wrist_margin:.3f}", f"{r.elbow_margin:.3f}",
+            f"{r.shoulder_margin:.3f}", clearance, _num(fitness)]
 
 
 def _run_line(run: PaperRun) -> str:
@@ -400,6 +404,15 @@ def plan_summary(config: RunConfig, straight: PlanResult, results: dict[int, Pla
         if s.obstacles:
             row += f" {_clearance(r)} | {r.points_near_obstacles} |"
         lines.append(row)
+    lines += ["", f"## Can the arm execute it? (objective `{ga.objective}`)", "",
+              "`bezga.analyse_path` of each path (docs/executable.md): one IK branch from A to B with every "
+              "joint continuous, the singularity margins and the whole-arm clearance along it.", "",
+              "| path | executable | branch | coverage | largest step (rad) | joint length (rad) | path length (m) "
+              "| wrist margin | elbow margin (m) | shoulder margin (m) | arm clearance (m) | fitness |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for label, r in [("straight line", straight)] + [(f"order {o}", r) for o, r in results.items()]:
+        cells = [label + _interrupted(r), *_executable_cells(r.analyse(config.robot, s), r.best_fitness)]
+        lines.append("| " + " | ".join(cells) + " |")
     lines += ["", "## Smoothness", ""]
     labelled = [("straight line", config.robot.name, straight)] + [(f"order {o}", config.robot.name, r)
                                                                   for o, r in results.items()]

@@ -229,6 +229,28 @@ def test_plan(tmp_path, capsys, monkeypatch):
 
 
 @needs_planner
+def test_plan_with_the_executable_objective_reports_the_analysis(tmp_path, capsys):
+    run = small_run(tmp_path, """
+        objective = "executable"
+        [[scenario.obstacles]]
+        min = [0.2, 0.3, 0.3]
+        max = [0.4, 0.5, 0.6]
+        """)
+    assert main(["plan", str(run), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    text = (tmp_path / "out" / "summary.md").read_text(encoding="utf-8")
+    assert "## Can the arm execute it? (objective `executable`)" in text
+    from bezga.log import read_log_bundle
+
+    bundle = read_log_bundle(tmp_path / "out" / "logs" / "order3.mcap")
+    assert bundle.ga.objective == "executable"
+    report = bundle.result.analyse(bundle.robot, bundle.scenario)
+    row = next(line for line in text.splitlines() if line.startswith("| order 3 | ") and line.count("|") == 13)
+    cells = row.split(" | ")
+    assert cells[1] == ("yes" if report.executable else "no") and cells[2] == report.best_branch_name
+    assert cells[10] == f"{report.arm_clearance:.3f}"
+
+
+@needs_planner
 def test_plan_out_overrides_output_and_quiet_is_silent(tmp_path, capsys):
     run = small_run(tmp_path)
     assert main(["plan", str(run), "--out", str(tmp_path / "elsewhere"), "--quiet"]) == 0
