@@ -66,7 +66,7 @@ def main() -> int:
     import pyarrow.parquet as pq
 
     import bezga
-    from bezga.batch import make_engine, run_batch
+    from bezga.batch import run_batch
     from bezga.config import parse_config
     import tomllib
 

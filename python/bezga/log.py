@@ -18,8 +18,6 @@ from __future__ import annotations
 import json
 import math
 import numbers
-import os
-import secrets
 import time
 from dataclasses import asdict, dataclass, field, fields
 from importlib import resources
@@ -30,6 +28,7 @@ from mcap.reader import make_reader
 from mcap.writer import Writer
 
 from . import _core
+from ._files import write_atomic
 from .result import PlanResult
 from .robot import BRANCHES, CONFIGURATIONS, Robot
 from .scenario import Box, GAConfig, Scenario
@@ -81,19 +80,9 @@ def write_log(path, result: PlanResult, *, robot: Robot, scenario: Scenario, ga:
     # Encode everything before touching the disk, so that bad input leaves no file behind at all.
     payloads = _payloads(result, robot, scenario, ga, extra, start_ns=time.time_ns())
     status = _status(result)
-    tmp = path.with_name(f"{path.name}.{secrets.token_hex(4)}.tmp")
-    try:
-        with open(tmp, "xb") as stream:
-            _write_mcap(stream, payloads, {"status": status, "format": FORMAT, "bezga_version": _core.__version__,
-                                           "robot": robot.name, "order": str(result.order)})
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    _fsync_folder(path.parent)
-    return path
+    metadata = {"status": status, "format": FORMAT, "bezga_version": _core.__version__, "robot": robot.name,
+                "order": str(result.order)}
+    return write_atomic(path, lambda stream: _write_mcap(stream, payloads, metadata))
 
 
 def _payloads(result, robot, scenario, ga, extra, start_ns: int) -> list[tuple[str, int, bytes]]:
@@ -128,20 +117,6 @@ def _write_mcap(stream, payloads: list[tuple[str, int, bytes]], metadata: dict[s
         writer.add_message(channel_id=channel[topic], log_time=stamp, publish_time=stamp, sequence=sequence, data=data)
     writer.add_metadata("bezga", metadata)
     writer.finish()
-
-
-def _fsync_folder(folder: Path) -> None:
-    """Make the rename itself durable; not every platform can open a folder, and that is fine."""
-    try:
-        fd = os.open(folder, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
 
 
 def _dumps(obj) -> bytes:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from . import _core
 from ._arrays import INT_MAX, as_float, as_int, as_vector, show

@@ -13,7 +13,6 @@ The hypothesis profile is set in conftest.py: "ci" (default, derandomized) or BE
 
 from __future__ import annotations
 
-import dataclasses
 import decimal
 import fractions
 import math

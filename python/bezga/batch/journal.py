@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import json
 import os
-import secrets
 import time
 from pathlib import Path
 
+from .._files import write_atomic
 from .plan import LOG_BYTES, RESULT_FIELDS
 from .queries import Query
 
@@ -53,7 +53,9 @@ class Journal:
         """Append one finished query (its MCAP log, if any, is written first, atomically)."""
         log = row.pop(LOG_BYTES, None)
         if log is not None:
-            _write_atomic(self.path.parent / row["log"], log)
+            target = self.path.parent / row["log"]
+            target.parent.mkdir(parents=True, exist_ok=True)
+            write_atomic(target, lambda stream: stream.write(log))
         line = json.dumps({"key": key, "row": row}, separators=(",", ":")) + "\n"
         self.done[key] = row
         self._file.write(line.encode())
@@ -83,14 +85,7 @@ def write_results(out: Path, queries: list[Query], keys: list[str], done: dict[s
 
     rows = [{name: done[key].get(name) for name in RESULT_FIELDS} for key in keys if key in done]
     table = pa.Table.from_pylist(rows, schema=result_schema(id_type))
-    path = Path(out) / RESULTS
-    tmp = path.with_name(f"{path.name}.{secrets.token_hex(4)}.tmp")
-    try:
-        pq.write_table(table, tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+    path = write_atomic(Path(out) / RESULTS, lambda stream: pq.write_table(table, stream))
     return path, len(rows)
 
 
@@ -112,17 +107,3 @@ def _ends_with_newline(path: Path) -> bool:
     with open(path, "rb") as f:
         f.seek(-1, os.SEEK_END)
         return f.read(1) == b"\n"
-
-
-def _write_atomic(path: Path, data: bytes) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f"{path.name}.{secrets.token_hex(4)}.tmp")
-    try:
-        with open(tmp, "xb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
