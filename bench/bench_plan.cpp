@@ -29,9 +29,11 @@ std::vector<Box> table5_boxes() {
           Box::from_limits(-0.1, 0, 0.3, 0.4, 0.4, 0.5)};
 }
 
-void SeedRun(benchmark::State& state) {
+// The seed's full run (Table 3, order 3, 1000 points, paper-limited) with one objective.
+void seed_run(benchmark::State& state, const char* objective) {
   GAConfig config;  // Table 3
   config.num_threads = static_cast<int>(state.range(0));
+  config.objective = objective;
   const Planner planner(Robot::preset("paper-limited"), Scenario{}, config);
   PlanResult r;
   for (auto _ : state) {
@@ -48,26 +50,13 @@ void SeedRun(benchmark::State& state) {
   state.counters["switches"] = r.switches;
   state.SetLabel(simd_variant());
 }
+
+void SeedRun(benchmark::State& state) { seed_run(state, "paper"); }
 BENCHMARK(SeedRun)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->UseRealTime();
 
 // The same run with the executable objective (issue 5): coverage of the best continuous branch,
 // then whole-arm clearance, then joint-space length (objective_executable.hpp).
-void SeedRunExecutable(benchmark::State& state) {
-  GAConfig config;  // Table 3
-  config.num_threads = static_cast<int>(state.range(0));
-  config.objective = "executable";
-  const Planner planner(Robot::preset("paper-limited"), Scenario{}, config);
-  PlanResult r;
-  for (auto _ : state) {
-    r = planner.plan(3);
-    benchmark::DoNotOptimize(r);
-  }
-  state.counters["threads"] = r.threads;
-  state.counters["evaluations"] = static_cast<double>(r.evaluations);
-  state.counters["best_fitness"] = r.best_fitness;
-  state.counters["best_generation"] = r.best_generation;
-  state.SetLabel(simd_variant());
-}
+void SeedRunExecutable(benchmark::State& state) { seed_run(state, "executable"); }
 BENCHMARK(SeedRunExecutable)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->UseRealTime();
 
 // One objective evaluation of an order-3 curve, 1000 points: what the GA repeats ~20 000 times.
