@@ -38,10 +38,10 @@ only walks the file, feeds each value to them and prefixes their messages with t
 from __future__ import annotations
 
 import dataclasses
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+from ._files import TomlFileError, read_toml
 from .robot import Robot, robot_table_errors
 from .scenario import Box, GAConfig, Scenario
 
@@ -88,16 +88,9 @@ def load_config(path) -> RunConfig:
     """Read and validate a run file; raises FileNotFoundError, or ConfigError listing every problem."""
     path = Path(path)
     try:
-        with path.open("rb") as f:
-            table = tomllib.load(f)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError([f"not valid TOML: {exc}"], str(path)) from None
-    except UnicodeDecodeError as exc:  # tomllib decodes the whole file first
-        raise ConfigError([f"not valid TOML: not UTF-8 text ({exc.reason} at byte {exc.start})"], str(path)) from None
-    except RecursionError:  # tomllib parses nested arrays and inline tables recursively
-        raise ConfigError(["not valid TOML: arrays or inline tables nested too deeply"], str(path)) from None
-    except IsADirectoryError:
-        raise ConfigError(["is a folder, not a TOML file"], str(path)) from None
+        table = read_toml(path)
+    except TomlFileError as exc:
+        raise ConfigError([str(exc)], str(path)) from None
     return parse_config(table, str(path), base_dir=path.parent)
 
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import os
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -12,6 +11,7 @@ import numpy as np
 
 from . import _core
 from ._arrays import as_bool_array, as_float_array, as_vector, show
+from ._files import TomlFileError, read_toml
 
 BRANCHES: tuple[str, ...] = tuple(_core.BRANCHES)
 """The eight IK branches, in the order of every ``(…, 8)`` axis: index = 4*shoulder + 2*elbow + wrist."""
@@ -98,16 +98,9 @@ class Robot:
             raise TypeError(f"path must be a str or os.PathLike, got {type(path).__name__}")
         path = Path(path)
         try:
-            with path.open("rb") as f:
-                table = tomllib.load(f)
-        except tomllib.TOMLDecodeError as exc:
-            raise ValueError(f"{path}: not valid TOML: {exc}") from None
-        except UnicodeDecodeError as exc:  # tomllib decodes the whole file first
-            raise ValueError(f"{path}: not valid TOML: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
-        except RecursionError:  # tomllib parses nested arrays and inline tables recursively
-            raise ValueError(f"{path}: not valid TOML: arrays or inline tables nested too deeply") from None
-        except IsADirectoryError:
-            raise ValueError(f"{path}: is a folder, not a TOML file") from None
+            table = read_toml(path)
+        except TomlFileError as exc:
+            raise ValueError(f"{path}: {exc}") from None
         except ValueError as exc:  # open(): "embedded null byte"
             raise ValueError(f"path {str(path)!r} is not a file name: {exc}") from None
         return cls.from_dict(table, where=str(path))
