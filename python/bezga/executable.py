@@ -33,7 +33,7 @@ import numpy as np
 from . import _core
 from ._arrays import as_float, as_float_array, as_vector
 from .robot import BRANCHES, Robot, rotation_from_rpy
-from .scenario import Box
+from .scenario import as_boxes
 
 __all__ = ["ExecutableReport", "analyse_path", "default_max_joint_step"]
 
@@ -122,7 +122,7 @@ def analyse_path(robot: Robot, points, *, rpy=(0.0, 0.0, 0.0), goal_rpy=None, ob
         raise ValueError(f"points must have shape (n, 3) with n >= 2, got {np.shape(points)}")
     start = rotation_from_rpy(as_vector(rpy, "rpy", 3))
     goal = start if goal_rpy is None else rotation_from_rpy(as_vector(goal_rpy, "goal_rpy", 3))
-    boxes = _boxes(obstacles)
+    boxes = as_boxes(obstacles)
     safe_distance = as_float(safe_distance, "safe_distance")
     if safe_distance < 0:
         raise ValueError(f"safe_distance must be at least 0, got {safe_distance:g}")
@@ -138,15 +138,3 @@ def analyse_path(robot: Robot, points, *, rpy=(0.0, 0.0, 0.0), goal_rpy=None, ob
     fields["stretch"] = tuple(int(i) for i in fields["stretch"])
     return ExecutableReport(safe_distance=safe_distance, **fields)
 
-
-def _boxes(obstacles) -> tuple[Box, ...]:
-    if isinstance(obstacles, Box):
-        raise TypeError("obstacles must be a sequence of bezga.Box, got a single Box (wrap it in a list)")
-    try:
-        boxes = tuple(obstacles)
-    except TypeError:
-        raise TypeError(f"obstacles must be a sequence of bezga.Box, got {type(obstacles).__name__}") from None
-    for i, box in enumerate(boxes):
-        if not isinstance(box, Box):
-            raise TypeError(f"obstacles[{i}] must be a bezga.Box, got {type(box).__name__}")
-    return boxes

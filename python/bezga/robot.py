@@ -12,6 +12,7 @@ import numpy as np
 from . import _core
 from ._arrays import as_bool_array, as_float_array, as_vector, show
 from ._files import TomlFileError, read_toml
+from .scenario import as_boxes
 
 BRANCHES: tuple[str, ...] = tuple(_core.BRANCHES)
 """The eight IK branches, in the order of every ``(…, 8)`` axis: index = 4*shoulder + 2*elbow + wrist."""
@@ -147,10 +148,8 @@ class Robot:
         q (6,) gives a float, (N, 6) gives (N,). Negative = a link penetrates a box; inf without
         boxes. Closed form (exact to rounding; the tests check it against FCL).
         """
-        from .executable import _boxes  # executable imports this module
-
         array, batched = as_float_array(q, "q", (6,))
-        boxes = [_core.Box(b.min, b.max) for b in _boxes(obstacles)]
+        boxes = [_core.Box(b.min, b.max) for b in as_boxes(obstacles)]
         out = _core.arm_clearance(self._core, array, boxes)
         return out if batched else float(out[0])
 

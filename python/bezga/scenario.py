@@ -37,6 +37,20 @@ class Box:
                 raise ValueError(f"box: {axis} min {lo:g} is above max {hi:g}")
 
 
+def as_boxes(obstacles) -> tuple[Box, ...]:
+    """``obstacles`` as a tuple of bezga.Box; TypeError naming ``obstacles`` (or the item) otherwise."""
+    if isinstance(obstacles, Box):
+        raise TypeError("obstacles must be a sequence of bezga.Box, got a single Box (wrap it in a list)")
+    try:
+        boxes = tuple(obstacles)
+    except TypeError:
+        raise TypeError(f"obstacles must be a sequence of bezga.Box, got {type(obstacles).__name__}") from None
+    for i, box in enumerate(boxes):
+        if not isinstance(box, Box):
+            raise TypeError(f"obstacles[{i}] must be a bezga.Box, got {type(box).__name__}")
+    return boxes
+
+
 @dataclass(frozen=True)
 class Scenario:
     """From ``start`` to ``goal``, ``points`` samples, tool orientation rpy = (roll, pitch, yaw) at the start.
@@ -66,16 +80,7 @@ class Scenario:
         if not 2 <= self.points <= MAX_POINTS:
             raise ValueError(f"points must be {'at least 2' if self.points < 2 else f'at most {MAX_POINTS}'}, "
                              f"got {show(self.points)}")
-        if isinstance(self.obstacles, Box):
-            raise TypeError("obstacles must be a sequence of bezga.Box, got a single Box (wrap it in a list)")
-        try:
-            obstacles = tuple(self.obstacles)
-        except TypeError:
-            raise TypeError(f"obstacles must be a sequence of bezga.Box, got {type(self.obstacles).__name__}") from None
-        for i, box in enumerate(obstacles):
-            if not isinstance(box, Box):
-                raise TypeError(f"obstacles[{i}] must be a bezga.Box, got {type(box).__name__}")
-        set_("obstacles", obstacles)
+        set_("obstacles", as_boxes(self.obstacles))
         set_("safe_distance", as_float(self.safe_distance, "safe_distance"))
         if self.safe_distance < 0:
             raise ValueError(f"safe_distance must be at least 0, got {self.safe_distance:g}")
