@@ -15,6 +15,7 @@ JSON has no NaN: a NaN float is written as null and the infinities as "Infinity"
 
 from __future__ import annotations
 
+import io
 import json
 import math
 import numbers
@@ -72,17 +73,24 @@ def write_log(path, result: PlanResult, *, robot: Robot, scenario: Scenario, ga:
     The file appears whole or not at all: it is written under a temporary name in the same folder,
     fsynced and renamed over ``path``. An interrupted result is logged completely, marked interrupted.
     """
-    path = Path(path)
+    # Encode everything before touching the disk, so that bad input leaves no file behind at all.
+    data = encode_log(result, robot=robot, scenario=scenario, ga=ga, extra=extra)
+    return write_atomic(Path(path), lambda stream: stream.write(data))
+
+
+def encode_log(result: PlanResult, *, robot: Robot, scenario: Scenario, ga: GAConfig,
+               extra: dict | None = None) -> bytes:
+    """The bytes of the MCAP log ``write_log`` writes (what bezga batch sends back from a worker)."""
     for name, value, kind in (("result", result, PlanResult), ("robot", robot, Robot),
                               ("scenario", scenario, Scenario), ("ga", ga, GAConfig)):
         if not isinstance(value, kind):
             raise TypeError(f"{name} must be a bezga.{kind.__name__}, got {type(value).__name__}")
-    # Encode everything before touching the disk, so that bad input leaves no file behind at all.
     payloads = _payloads(result, robot, scenario, ga, extra, start_ns=time.time_ns())
-    status = _status(result)
-    metadata = {"status": status, "format": FORMAT, "bezga_version": _core.__version__, "robot": robot.name,
+    metadata = {"status": _status(result), "format": FORMAT, "bezga_version": _core.__version__, "robot": robot.name,
                 "order": str(result.order)}
-    return write_atomic(path, lambda stream: _write_mcap(stream, payloads, metadata))
+    stream = io.BytesIO()
+    _write_mcap(stream, payloads, metadata)
+    return stream.getvalue()
 
 
 def _payloads(result, robot, scenario, ga, extra, start_ns: int) -> list[tuple[str, int, bytes]]:

@@ -12,10 +12,8 @@ import hashlib
 import json
 import numbers
 import re
-import tempfile
 import time
 from dataclasses import asdict, dataclass
-from pathlib import Path
 
 from ..config import RunConfig
 from ..robot import Robot
@@ -142,12 +140,10 @@ def _plan_into(row: dict, robot: Robot, scenario: Scenario, ga: GAConfig, order:
 
 
 def _log_bytes(result, robot, scenario, ga, query: Query) -> bytes:
-    from ..log import write_log
+    from ..log import encode_log
 
-    with tempfile.TemporaryDirectory(prefix="bezga-batch-") as folder:
-        path = write_log(Path(folder) / "query.mcap", result, robot=robot, scenario=scenario, ga=ga,
-                         extra={"experiment": "batch", "batch_id": query.id, "batch_row": query.index})
-        return path.read_bytes()
+    return encode_log(result, robot=robot, scenario=scenario, ga=ga,
+                      extra={"experiment": "batch", "batch_id": query.id, "batch_row": query.index})
 
 
 # -- cells --------------------------------------------------------------------------------------
