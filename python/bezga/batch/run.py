@@ -57,8 +57,7 @@ def run_batch(queries, settings, out, *, engine: str = "local", workers: int | N
     journal = Journal(out)
     todo = [q for q, key in zip(table, keys) if key not in journal.done]
     key_of = {q.index: key for q, key in zip(table, keys)}
-    progress = BatchProgress(len(table), done=len(table) - len(todo), quiet=quiet,
-                             failed=sum(journal.done[k].get("status") != "ok" for k in keys if k in journal.done))
+    progress = BatchProgress(len(table), done=len(table) - len(todo), quiet=quiet, failed=_failed(journal, keys))
     try:
         with journal, progress, contextlib.closing(runner.run(base, todo)) as rows:
             for query, row in rows:
@@ -74,7 +73,11 @@ def run_batch(queries, settings, out, *, engine: str = "local", workers: int | N
 
 def _finish(out, table, keys, journal, id_type, runner, progress, todo: int, t0: float, interrupted: bool) -> BatchRun:
     path, written = write_results(out, table, keys, journal.done, id_type)
-    failed = sum(journal.done[k].get("status") != "ok" for k in keys if k in journal.done)
     return BatchRun(out=out, results=path, queries=len(table), written=written, ran=progress.ran,
-                    skipped=len(table) - todo, failed=failed, engine=runner.name,
+                    skipped=len(table) - todo, failed=_failed(journal, keys), engine=runner.name,
                     wall_time=time.perf_counter() - t0, interrupted=interrupted)
+
+
+def _failed(journal, keys) -> int:
+    """Rows of this table in the journal whose status is not "ok"."""
+    return sum(journal.done[k].get("status") != "ok" for k in keys if k in journal.done)
