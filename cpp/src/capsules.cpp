@@ -11,16 +11,6 @@
 namespace bezga {
 namespace {
 
-// Squared distance from p to the box.
-double squared_box_distance(const Box& box, const Eigen::Vector3d& p) noexcept {
-  double sum = 0;
-  for (int k = 0; k < 3; ++k) {
-    const double gap = std::max({box.min[k] - p[k], 0.0, p[k] - box.max[k]});
-    sum += gap * gap;
-  }
-  return sum;
-}
-
 // fcl::distance between a shape placed at `pose` and the box.
 template <class Shape>
 double fcl_distance_to_box(const Box& box, const Shape& shape, const fcl::Transform3d& pose) {
@@ -34,6 +24,16 @@ double fcl_distance_to_box(const Box& box, const Shape& shape, const fcl::Transf
   return fcl::distance(&fcl_box, box_pose, &shape, pose, request, result);
 }
 
+// Link j's pieces (capsules.hpp): from its frame origin along z to the bend (|d| long), then
+// along x to the next origin (|a| long); a link with neither is a sphere at its origin.
+void add_link(ArmCapsules& out, const Eigen::Vector3d& origin, const Eigen::Vector3d& bend, const Eigen::Vector3d& next,
+              double d, double a, double radius, int j) {
+  const bool along_z = d != 0, along_x = a != 0;
+  if (along_z) out.capsule[out.count++] = Capsule{origin, bend, radius, j};
+  if (along_x) out.capsule[out.count++] = Capsule{bend, next, radius, j};
+  if (!along_z && !along_x) out.capsule[out.count++] = Capsule{origin, origin, radius, j};
+}
+
 }  // namespace
 
 ArmCapsules arm_capsules(const Robot& robot, const std::array<Pose, kJoints + 1>& frames) {
@@ -43,11 +43,7 @@ ArmCapsules arm_capsules(const Robot& robot, const std::array<Pose, kJoints + 1>
     const Eigen::Vector3d o_prev = frames[j].topRightCorner<3, 1>();
     const Eigen::Vector3d bend = o_prev + dh.d[j] * frames[j].block<3, 1>(0, 2);
     const Eigen::Vector3d o = frames[j + 1].topRightCorner<3, 1>();
-    const double r = robot.link_radii()[j];
-    const bool along_z = dh.d[j] != 0, along_x = dh.a[j] != 0;
-    if (along_z) out.capsule[out.count++] = Capsule{o_prev, bend, r, j};
-    if (along_x) out.capsule[out.count++] = Capsule{bend, o, r, j};
-    if (!along_z && !along_x) out.capsule[out.count++] = Capsule{o_prev, o_prev, r, j};
+    add_link(out, o_prev, bend, o, dh.d[j], dh.a[j], robot.link_radii()[j], j);
   }
   return out;
 }
@@ -78,10 +74,7 @@ ArmCapsules ArmCapsuleModel::at(const Vector6d& q) const {
     a << ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0, sa, ca;
     const Eigen::Vector3d bend = o + d_[j] * r.col(2);
     const Eigen::Vector3d next = bend + a_[j] * (ct * r.col(0) + st * r.col(1));
-    const bool along_z = d_[j] != 0, along_x = a_[j] != 0;
-    if (along_z) out.capsule[out.count++] = Capsule{o, bend, radius_[j], j};
-    if (along_x) out.capsule[out.count++] = Capsule{bend, next, radius_[j], j};
-    if (!along_z && !along_x) out.capsule[out.count++] = Capsule{o, o, radius_[j], j};
+    add_link(out, o, bend, next, d_[j], a_[j], radius_[j], j);
     r = r * a;
     o = next;
   }
@@ -105,7 +98,7 @@ double segment_box_distance(const Box& box, const Eigen::Vector3d& a, const Eige
   cuts[count++] = 1.0;
   for (int c = 1; c < count; ++c)  // insertion sort of at most 8 (std::sort trips -Warray-bounds in GCC 12)
     for (int k = c; k > 0 && cuts[k] < cuts[k - 1]; --k) std::swap(cuts[k], cuts[k - 1]);
-  double best = std::min(squared_box_distance(box, a), squared_box_distance(box, b));
+  double best = std::min(squared_point_box_distance(box, a.data()), squared_point_box_distance(box, b.data()));
   for (int c = 0; c + 1 < count; ++c) {
     const double t0 = cuts[c], t1 = cuts[c + 1];
     if (!(t1 > t0)) continue;
@@ -119,7 +112,8 @@ double segment_box_distance(const Box& box, const Eigen::Vector3d& a, const Eige
     }
     if (alpha == 0) continue;  // constant piece: its ends are candidates already
     const double t = std::min(t1, std::max(t0, -beta / alpha));
-    best = std::min(best, squared_box_distance(box, a + t * d));
+    const Eigen::Vector3d closest = a + t * d;
+    best = std::min(best, squared_point_box_distance(box, closest.data()));
   }
   return std::sqrt(best);
 }
@@ -165,7 +159,7 @@ double arm_clearance_capped(const ArmCapsules& capsules, const std::vector<Box>&
     const double half = 0.5 * (s.b - s.a).norm();
     for (const Box& box : boxes) {
       // Every point of the piece is within `half` of its middle.
-      if (std::sqrt(squared_box_distance(box, mid)) - half - s.radius >= best) continue;
+      if (std::sqrt(squared_point_box_distance(box, mid.data())) - half - s.radius >= best) continue;
       best = std::min(best, segment_box_distance(box, s.a, s.b) - s.radius);
     }
   }

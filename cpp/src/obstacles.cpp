@@ -15,16 +15,6 @@ namespace {
 
 constexpr const char* kAxis[3] = {"x", "y", "z"};
 
-double squared_distance(const Box& b, const double* p) noexcept {
-  double sum = 0;
-  for (int a = 0; a < 3; ++a) {
-    const double below = b.min[a] - p[a], above = p[a] - b.max[a];
-    const double gap = below > 0 ? below : (above > 0 ? above : 0.0);
-    sum += gap * gap;
-  }
-  return sum;
-}
-
 // One FCL query set-up per box: the box centred at its middle, and the zero-radius sphere.
 struct FclProbe {
   fcl::Boxd box;
@@ -60,14 +50,14 @@ void validate(const Box& box, const std::string& what) {
 }
 
 double point_box_distance(const Box& box, const Eigen::Vector3d& p) noexcept {
-  return std::sqrt(squared_distance(box, p.data()));
+  return std::sqrt(squared_point_box_distance(box, p.data()));
 }
 
 double point_box_distance_fcl(const Box& box, const Eigen::Vector3d& p) { return FclProbe(box).distance(p); }
 
 bool within_distance(const Box& box, const Eigen::Vector3d& p, double delta) noexcept {
   const double limit = delta + kNearTolerance;
-  return squared_distance(box, p.data()) <= limit * limit;
+  return squared_point_box_distance(box, p.data()) <= limit * limit;
 }
 
 ObstacleSet::ObstacleSet(std::vector<Box> boxes, double safe_distance)
@@ -85,7 +75,7 @@ std::size_t ObstacleSet::near_mask(const double* points, std::size_t n, std::uin
     const double* p = points + 3 * i;
     std::uint8_t hit = 0;
     for (const Box& b : boxes_)
-      if (squared_distance(b, p) <= threshold2_) {
+      if (squared_point_box_distance(b, p) <= threshold2_) {
         hit = 1;
         break;
       }

@@ -42,6 +42,18 @@ void validate(const Box& box, const std::string& what = "box");
 // Rounding that still counts as "within delta": distance <= delta + kNearTolerance.
 constexpr double kNearTolerance = 1e-12;
 
+// Squared Euclidean distance from p (3 values) to the box, closed form: what every closed-form
+// distance here is built on (inline: it sits in the planners' hot loops).
+inline double squared_point_box_distance(const Box& box, const double* p) noexcept {
+  double sum = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double below = box.min[a] - p[a], above = p[a] - box.max[a];
+    const double gap = below > 0 ? below : (above > 0 ? above : 0.0);
+    sum += gap * gap;
+  }
+  return sum;
+}
+
 // Euclidean distance from p to the box (closed form); 0 inside and on the surface.
 double point_box_distance(const Box& box, const Eigen::Vector3d& p) noexcept;
 // The same distance with FCL: a zero-radius sphere at p against the box, fcl::distance.
