@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <string>
+#include <vector>
 
 namespace bezga::py {
 
@@ -16,6 +17,29 @@ using DoubleArray = pyb::array_t<double, pyb::array::c_style | pyb::array::force
 
 // Raise ValueError unless `array` has exactly `ndim` dimensions with the given trailing shape.
 void require_shape(const DoubleArray& array, const char* name, std::initializer_list<pyb::ssize_t> trailing, int ndim);
+
+// An Eigen matrix or vector as a new numpy array: (rows,) for a column vector type, else (rows, cols).
+template <class Matrix>
+pyb::array_t<bool> as_bool_array(const Matrix& m) {
+  std::vector<pyb::ssize_t> shape{pyb::ssize_t(m.rows())};
+  if (Matrix::ColsAtCompileTime != 1) shape.push_back(pyb::ssize_t(m.cols()));
+  pyb::array_t<bool> out(shape);
+  bool* p = out.mutable_data();
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j) *p++ = m(i, j) != 0;
+  return out;
+}
+
+template <class Matrix>
+pyb::array_t<double> as_double_array(const Matrix& m) {
+  std::vector<pyb::ssize_t> shape{pyb::ssize_t(m.rows())};
+  if (Matrix::ColsAtCompileTime != 1) shape.push_back(pyb::ssize_t(m.cols()));
+  pyb::array_t<double> out(shape);
+  double* p = out.mutable_data();
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j) *p++ = m(i, j);
+  return out;
+}
 
 void wrap_robot(pyb::module_& m);
 void wrap_planner(pyb::module_& m);

@@ -10,25 +10,16 @@
 namespace bezga::py {
 namespace {
 
-template <class Vector>
-pyb::array_t<double> vector_array(const Vector& v) {
-  pyb::array_t<double> out(pyb::ssize_t(v.size()));
-  for (Eigen::Index i = 0; i < Eigen::Index(v.size()); ++i) out.mutable_at(i) = v[i];
-  return out;
-}
-
 pyb::dict report_dict(const ExecutableReport& r) {
   pyb::dict d;
   d["executable"] = r.executable;
   d["best_branch"] = r.best_branch;
   d["coverage"] = r.coverage;
-  d["branch_coverage"] = vector_array(r.branch_coverage);
+  d["branch_coverage"] = as_double_array(Eigen::Map<const Eigen::Matrix<double, kBranches, 1>>(r.branch_coverage.data()));
   d["stretch"] = pyb::make_tuple(r.first, r.last);
-  pyb::array_t<double> angles({pyb::ssize_t(r.joint_angles.rows()), pyb::ssize_t(kJoints)});
-  std::copy(r.joint_angles.data(), r.joint_angles.data() + r.joint_angles.size(), angles.mutable_data());
-  d["joint_angles"] = angles;
+  d["joint_angles"] = as_double_array(r.joint_angles);
   d["largest_step"] = r.largest_step;
-  d["largest_step_per_joint"] = vector_array(r.largest_step_per_joint);
+  d["largest_step_per_joint"] = as_double_array(r.largest_step_per_joint);
   d["joint_length"] = r.joint_length;
   d["cartesian_length"] = r.cartesian_length;
   d["max_joint_step"] = r.max_joint_step;
@@ -42,7 +33,7 @@ pyb::dict report_dict(const ExecutableReport& r) {
   d["arm_clearance_index"] = r.arm_clearance_index;
   d["arm_clearance_link"] = r.arm_clearance_link;
   d["arm_clearance_box"] = r.arm_clearance_box;
-  d["clearance"] = vector_array(r.clearance);
+  d["clearance"] = as_double_array(r.clearance);
   return d;
 }
 
@@ -71,7 +62,8 @@ pyb::array_t<double> arm_clearance(const Robot& robot, const DoubleArray& q, con
   double* o = out.mutable_data();
   const double* in = q.data();
   pyb::gil_scoped_release release;
-  for (pyb::ssize_t i = 0; i < n; ++i) o[i] = arm_clearance_capped(arm_capsules(robot, Eigen::Map<const Vector6d>(in + 6 * i)), boxes);
+  const ArmCapsuleModel model(robot);  // the D-H trigonometry once, not per configuration
+  for (pyb::ssize_t i = 0; i < n; ++i) o[i] = arm_clearance_capped(model.at(Eigen::Map<const Vector6d>(in + 6 * i)), boxes);
   return out;
 }
 

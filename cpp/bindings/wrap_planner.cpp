@@ -15,28 +15,6 @@ struct CancelFlag {
   std::atomic<bool> raised{false};
 };
 
-template <class Matrix>
-pyb::array_t<bool> as_bool_array(const Matrix& m) {
-  std::vector<pyb::ssize_t> shape{pyb::ssize_t(m.rows())};
-  if (Matrix::ColsAtCompileTime != 1) shape.push_back(pyb::ssize_t(m.cols()));
-  pyb::array_t<bool> out(shape);
-  bool* p = out.mutable_data();
-  for (Eigen::Index i = 0; i < m.rows(); ++i)
-    for (Eigen::Index j = 0; j < m.cols(); ++j) *p++ = m(i, j) != 0;
-  return out;
-}
-
-template <class Matrix>
-pyb::array_t<double> as_double_array(const Matrix& m) {
-  std::vector<pyb::ssize_t> shape{pyb::ssize_t(m.rows())};
-  if (Matrix::ColsAtCompileTime != 1) shape.push_back(pyb::ssize_t(m.cols()));
-  pyb::array_t<double> out(shape);
-  double* p = out.mutable_data();
-  for (Eigen::Index i = 0; i < m.rows(); ++i)
-    for (Eigen::Index j = 0; j < m.cols(); ++j) *p++ = m(i, j);
-  return out;
-}
-
 // The fields of bezga.PlanResult (python/bezga/result.py), as a dict.
 pyb::dict to_dict(const PlanResult& r) {
   pyb::dict d;
