@@ -9,7 +9,7 @@
 
 Exit status: 0 on success, 2 on bad input (one ``bezga: error:`` line per problem on stderr, no
 traceback), 130 on Ctrl-C (after the interrupted run's log is written). This module only parses
-arguments and checks input; the work is in bezga.paper.
+arguments and checks input; the work is in bezga.paper (the seed's experiments) and bezga.jobs (plan, survey).
 """
 
 from __future__ import annotations
@@ -92,13 +92,13 @@ def _cmd_paper(args) -> int:
 
 
 def _cmd_plan(args) -> int:
-    from . import paper
+    from . import jobs
     from .config import load_config
 
     with _user_input():
         config = load_config(args.file)
         out = _folder(args.out) if args.out is not None else _folder(str(config.output))
-    run = paper.run_plan(config, out, quiet=args.quiet)
+    run = jobs.run_plan(config, out, quiet=args.quiet)
     if not args.quiet:
         for order, result in run.results.items():
             print(result.summary())
@@ -108,7 +108,7 @@ def _cmd_plan(args) -> int:
 
 
 def _cmd_survey(args) -> int:
-    from . import paper
+    from . import jobs
     from .robot import Robot
     from .scenario import Scenario
 
@@ -121,7 +121,7 @@ def _cmd_survey(args) -> int:
         with _options("start", "goal", "rpy", "points"):
             s = Scenario(start=args.start, goal=args.goal, rpy=args.rpy, points=args.points)  # Scenario's checks
         out = _folder(args.out) if args.out else None
-    line, figures = paper.run_survey(robot, s.start, s.goal, points=s.points, rpy=s.rpy, out=out)
+    line, figures = jobs.run_survey(robot, s.start, s.goal, points=s.points, rpy=s.rpy, out=out)
     vec = lambda v: "(" + ", ".join(f"{x:g}" for x in v) + ")"  # noqa: E731
     print(f"robot {robot.name}: straight line A{vec(s.start)} -> B{vec(s.goal)}, rpy {vec(s.rpy)}")
     print(line.report())

@@ -1,6 +1,6 @@
 """The markdown that ``bezga paper`` and ``bezga plan`` write as ``summary.md``.
 
-Pure formatting: the runs come in finished (bezga.paper's ``PaperRun``, or a RunConfig and its
+Pure formatting: the runs come in finished (bezga.paper_results' ``PaperRun``, or a RunConfig and its
 results) and go out as text. The seed's own numbers are kept here, for the side-by-side tables.
 """
 
@@ -19,7 +19,7 @@ from .survey import format_runs, runs
 
 if TYPE_CHECKING:  # pragma: no cover
     from .config import RunConfig
-    from .paper import PaperRun
+    from .paper_results import PaperRun
     from .result import PlanResult
 
 __all__ = ["JUMP_RAD", "SEED_STRAIGHT_LINE", "SEED_TABLE4", "SEED_TABLE5", "SeedRow", "Smoothness",

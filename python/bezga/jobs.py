@@ -1,0 +1,210 @@
+"""The generic jobs behind ``bezga plan`` and ``bezga survey``, and what every run shares.
+
+``run_plan`` plans every order of a run file (bezga.config) into one folder: one MCAP log per run
+(bezga.log), figures (bezga.plots) and ``summary.md`` (bezga.summary). ``run_survey`` surveys a
+straight line. ``RunProgress``, ``plan_logged`` and ``write_log_for`` are shared with the seed's
+experiments in bezga.paper.
+
+Ctrl-C during a run raises KeyboardInterrupt after the interrupted run's log is written; the
+exception's ``log_path`` attribute then names that log.
+"""
+
+from __future__ import annotations
+
+import datetime
+import shutil
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .config import SEED_GOAL, SEED_START, RunConfig
+from .result import PlanResult
+from .robot import Robot
+from .survey import Survey, straight_line, survey
+from . import summary as _summary
+
+__all__ = ["SEED_POINTS", "PlanRun", "RunProgress", "plan_logged", "run_plan", "run_survey", "write_log_for"]
+
+SEED_POINTS = 1000
+
+
+# -- progress -------------------------------------------------------------------------------------
+
+
+class RunProgress:
+    """A rich progress bar on stderr: one bar for the runs, one for the current run's generations.
+
+    ``quiet`` silences it (and ``note``). Use as a context manager; ``run(label, generations)``
+    returns the callback to hand to ``Planner.plan``.
+    """
+
+    def __init__(self, runs: int, *, quiet: bool = False):
+        self.quiet = quiet
+        self._total = runs
+        self._bar = None
+
+    def __enter__(self) -> RunProgress:
+        if not self.quiet:
+            from rich.console import Console
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+            self._bar = Progress(TextColumn("{task.description:<28}"), BarColumn(), MofNCompleteColumn(),
+                                 TextColumn("{task.fields[info]}"), TimeElapsedColumn(),
+                                 console=Console(stderr=True))
+            self._bar.__enter__()
+            self._runs = self._bar.add_task("runs", total=self._total, info="")
+            self._gens = self._bar.add_task("generations", total=1, info="", visible=False)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._bar is not None:
+            self._bar.__exit__(*exc)
+            self._bar = None
+
+    def run(self, label: str, generations: int):
+        bar = self._bar
+        if bar is None:
+            return None
+        bar.reset(self._gens, total=generations, description=label, visible=True, info="")
+
+        def progress(generation: int, best: float, mean: float) -> bool:
+            bar.update(self._gens, completed=min(int(generation), generations), info=f"best {best:g}, mean {mean:.1f}")
+            return True
+
+        return progress
+
+    def finish_run(self, text: str | None = None) -> None:
+        if self._bar is not None:
+            self._bar.advance(self._runs)
+            if text:
+                self._bar.console.print(text, highlight=False, markup=False)
+
+    def note(self, text: str) -> None:
+        if self._bar is not None:
+            self._bar.console.print(text, highlight=False, markup=False)
+
+
+# -- bezga plan -----------------------------------------------------------------------------------
+
+
+@dataclass
+class PlanRun:
+    """Everything ``bezga plan`` did."""
+
+    config: RunConfig
+    out: Path
+    straight: PlanResult = field(repr=False)
+    results: dict[int, PlanResult] = field(repr=False)
+    figures: list[Path]
+    logs: list[Path]
+    summary: Path
+    wall_time: float
+
+
+def run_plan(config: RunConfig, out=None, *, quiet: bool = False) -> PlanRun:
+    """Plan every order of a run file into ``out`` (default: the file's ``output``)."""
+    import bezga
+    from . import plots
+
+    t0 = time.perf_counter()
+    out = Path(out) if out is not None else config.output
+    logs_dir = out / "logs"
+    logs_dir.mkdir(parents=True, exist_ok=True)
+    robot, scenario, ga = config.robot, config.scenario, config.ga
+    planner = bezga.Planner(robot, scenario, ga)
+    straight = planner.straight_line()
+    logs = [write_log_for(logs_dir / "straight-line.mcap", straight, robot, scenario, ga, robot.name, "straight line")]
+    results: dict[int, PlanResult] = {}
+    with RunProgress(len(config.orders), quiet=quiet) as progress:
+        for order in config.orders:
+            results[order], path = plan_logged(planner, order, f"order {order}", logs_dir / f"order{order}.mcap",
+                                         robot, scenario, ga, robot.name, "plan", progress)
+            logs.append(path)
+
+    figures: list[Path] = []
+
+    def fig(filename: str) -> Path:
+        figures.append(out / filename)
+        return out / filename
+
+    labelled = {f"order {o}": r for o, r in results.items()}
+    plots.plot_fitness(labelled, fig("fitness.png"))
+    plots.plot_path_3d({"straight line": straight, **labelled}, fig("paths.png"), obstacles=scenario.obstacles,
+                       safe_distance=scenario.safe_distance)
+    plots.plot_availability(straight.available, fig("straight-line-configurations.png"),
+                            f"Straight line: {straight.total_available} configurations")
+    for order, r in results.items():
+        plots.plot_fitness_and_availability(r, fig(f"order{order}.png"), f"Order {order}")
+        if len(scenario.obstacles) == 1:
+            plots.plot_avoidance(straight, r, scenario.obstacles[0], scenario.safe_distance,
+                                 fig(f"order{order}-avoidance.png"))
+    plots.plot_joint_angles({"straight line": straight, **labelled}, fig("joint-angles.png"))
+
+    if config.source and Path(config.source).is_file():
+        shutil.copyfile(config.source, out / "config.toml")
+    summary_path = out / "summary.md"
+    wall = time.perf_counter() - t0
+    write_text(summary_path, _summary.plan_summary(config, straight, results, figures=figures, logs=logs, out=out,
+                                                    version=bezga.__version__, date=now_text(), wall_time=wall))
+    return PlanRun(config=config, out=out, straight=straight, results=results, figures=figures, logs=logs,
+                   summary=summary_path, wall_time=wall)
+
+
+# -- bezga survey ---------------------------------------------------------------------------------
+
+
+def run_survey(robot: Robot, start=SEED_START, goal=SEED_GOAL, *, points: int = SEED_POINTS, rpy=(0.0, 0.0, 0.0),
+               out=None) -> tuple[Survey, list[Path]]:
+    """The straight line's survey (section 4.1) and, with ``out``, its figures (like Figures 3 and 4)."""
+    line = survey(robot, straight_line(start, goal, points), rpy)
+    figures: list[Path] = []
+    if out is not None:
+        from . import plots
+
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        title = f"A{format_vector(start)} → B{format_vector(goal)}, {robot.name}"
+        figures = [out / "survey-line.png", out / "survey-configurations.png"]
+        plots.plot_line_3d(line, figures[0], f"{title}: {line.total} configurations")
+        plots.plot_availability(line.available, figures[1], f"Configurations, {title}")
+    return line, figures
+
+
+# -- helpers --------------------------------------------------------------------------------------
+
+
+def plan_logged(planner, order: int, label: str, log_path: Path, robot, scenario, ga, preset: str, experiment: str,
+          progress: RunProgress) -> tuple[PlanResult, Path]:
+    """One GA run, logged; on Ctrl-C the partial run is logged before the interrupt goes on."""
+    try:
+        result = planner.plan(order, progress=progress.run(label, ga.generations))
+    except KeyboardInterrupt as exc:
+        partial = getattr(exc, "partial_result", None)
+        if isinstance(partial, PlanResult):
+            exc.log_path = write_log_for(log_path, partial, robot, scenario, ga, preset, experiment)
+        raise
+    path = write_log_for(log_path, result, robot, scenario, ga, preset, experiment)
+    progress.finish_run(f"{label}: {result.summary().partition(': ')[2]}")
+    return result, path
+
+
+def write_log_for(path: Path, result: PlanResult, robot, scenario, ga, preset: str, experiment: str) -> Path:
+    from .log import write_log
+
+    write_log(path, result, robot=robot, scenario=scenario, ga=ga,
+              extra={"robot_preset": preset, "experiment": experiment, "label": path.stem})
+    return path
+
+
+def write_text(path: Path, text: str) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(path)
+
+
+def format_vector(v) -> str:
+    return "(" + ", ".join(f"{x:g}" for x in v) + ")"
+
+
+def now_text() -> str:
+    return datetime.datetime.now().astimezone().isoformat(timespec="seconds")
