@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "bezga/ga.hpp"
+#include "bezga/memory.hpp"
 #include "bezga/planner.hpp"
 #include "common.hpp"
 
@@ -88,6 +89,9 @@ pyb::tuple plan(const Planner& planner, int order, const pyb::object& progress, 
 
 void wrap_planner(pyb::module_& m) {
   m.attr("MAX_POINTS") = kMaxPoints;  // Scenario.points and straight_line() check it before allocating
+  // The estimate Planner::plan checks before allocating (cpp/src/memory.cpp), for the CLI's early refusal.
+  m.def("plan_memory_bytes", &plan_memory_bytes, pyb::arg("population"), pyb::arg("order"), pyb::arg("points"),
+        pyb::arg("threads"));
 
   pyb::class_<Box>(m, "Box")
       .def(pyb::init([](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return Box{lo, hi}; }), pyb::arg("min"), pyb::arg("max"))

@@ -3,7 +3,10 @@
 #include <chrono>
 #include <utility>
 
+#include <omp.h>
+
 #include "bezga/error.hpp"
+#include "bezga/memory.hpp"
 #include "bezga/objective.hpp"
 #include "bezga/objective_executable.hpp"
 
@@ -31,6 +34,8 @@ PlanResult Planner::plan(int order, const ProgressFn& progress, const std::atomi
     r.wall_time_s = seconds_since(t0);
     return r;
   }
+  // Refused before anything is allocated: a plan that cannot fit is bad input, not std::bad_alloc.
+  check_plan_memory(config_, scenario_, order, config_.num_threads > 0 ? config_.num_threads : omp_get_max_threads());
   const std::unique_ptr<Objective> chosen = make_objective(config_.objective, robot_, scenario_, order);
   const Objective& objective = *chosen;
   const GAResult ga = run_ga(objective, config_, progress, cancel);

@@ -13,6 +13,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kStructureTolerance = 1e-9;
+constexpr const char* kToleranceText = "1e-09";  // as messages say it (the stream prints 17 digits)
 
 const char* const kJointNumber[kJoints] = {"1", "2", "3", "4", "5", "6"};
 
@@ -23,7 +24,7 @@ bool is_quarter_turn(double alpha) { return std::abs(std::cos(alpha)) < kStructu
 
 void require_zero(const Joints& values, const char* table, int j, const char* why) {
   if (std::abs(values[j]) > kStructureTolerance)
-    throw_invalid(field(table, j), " must be 0 ", why, ", got ", values[j]);
+    throw_invalid(field(table, j), " must be 0 ", why, " (to within the tolerance ", kToleranceText, "), got ", values[j]);
 }
 
 Pose dh_transform(double theta, double d, double a, double alpha) {
@@ -55,12 +56,16 @@ void validate(const DHTable& dh, const JointLimits& limits) {
   require_zero(dh.d, "d", 4, "for a spherical wrist");
   for (int j : {0, 2, 3, 4})
     if (!is_quarter_turn(dh.alpha[j]))
-      throw_invalid(field("alpha", j), " must be +pi/2 or -pi/2 for the closed-form IK, got ", dh.alpha[j]);
+      throw_invalid(field("alpha", j), " must be +pi/2 or -pi/2 for the closed-form IK (|cos| within the tolerance ",
+                    kToleranceText, "), got ", dh.alpha[j]);
   if (std::abs(std::sin(dh.alpha[1])) > kStructureTolerance || std::cos(dh.alpha[1]) < 0)
-    throw_invalid(field("alpha", 1), " must be 0 (joints 2 and 3 parallel) for the closed-form IK, got ", dh.alpha[1]);
-  if (!(dh.a[1] > kStructureTolerance)) throw_invalid(field("a", 1), " (upper arm length) must be positive, got ", dh.a[1]);
+    throw_invalid(field("alpha", 1), " must be 0 (joints 2 and 3 parallel) for the closed-form IK (|sin| within the tolerance ",
+                  kToleranceText, "), got ", dh.alpha[1]);
+  if (!(dh.a[1] > kStructureTolerance)) throw_invalid(field("a", 1), " (upper arm length) must be positive: above the tolerance ", kToleranceText,
+                  " m, got ", dh.a[1]);
   if (std::hypot(dh.a[2], dh.d[3]) <= kStructureTolerance)
-    throw_invalid("robot.a[2] and robot.d[3] (forearm) must not both be 0, got ", dh.a[2], " and ", dh.d[3]);
+    throw_invalid("robot.a[2] and robot.d[3] (forearm) must not both be 0 (their hypot must be above the tolerance ",
+                  kToleranceText, " m), got ", dh.a[2], " and ", dh.d[3]);
 }
 
 Robot::Geometry derive_geometry(const DHTable& dh) {

@@ -28,12 +28,19 @@ def as_float_array(value, name: str, trailing: tuple[int, ...], *, allow_batch: 
     else:
         expected = f"{trailing} or (N, {', '.join(map(str, trailing))})" if allow_batch else f"{trailing}"
         raise ValueError(f"{name} must have shape {expected}, got {shape}")
-    with np.errstate(over="ignore"):  # a longdouble beyond float64 becomes inf, reported just below
-        array = np.ascontiguousarray(array, dtype=np.float64)
+    array = owned_float64(array)
     if not np.all(np.isfinite(array)):
         bad = np.argwhere(~np.isfinite(array))[0]
         raise ValueError(f"{name} must be finite, got {array[tuple(bad)]} at index {tuple(int(i) for i in bad)}")
     return array, batched
+
+
+def owned_float64(array: np.ndarray) -> np.ndarray:
+    """A C-contiguous float64 copy that nobody else holds. The finiteness check and the core then read
+    the same values: checking the caller's own buffer let another thread write a NaN between the
+    check and the core's read (issue 15). The copy costs one pass over memory the core reads anyway."""
+    with np.errstate(over="ignore"):  # a longdouble beyond float64 becomes inf, reported by the caller
+        return np.array(array, dtype=np.float64, order="C", copy=True)
 
 
 def as_real_array(value, name: str, what: str = "numbers") -> np.ndarray:

@@ -1,51 +1,183 @@
-"""Files: written so that a reader sees them whole or not at all (logs, results tables), and TOML read
-with one set of messages for run files and robot files."""
+"""Files: every read and write of the package goes through here (docs/reliability.md, issue 15).
+
+- Inputs are opened with ``open_input``: a FIFO, a device or a folder is refused before anything
+  waits on it, and the size can be bounded before a byte is read.
+- Outputs are written with ``write_atomic``: a fresh unpredictable temporary name in the target's
+  folder (``tempfile.mkstemp``: O_CREAT | O_EXCL | O_NOFOLLOW), fsync, an atomic rename. A symlink
+  planted at the target is replaced, never written through; a full disk or Ctrl-C leaves the old
+  file (or none) under the final name, never a truncated one.
+- Appends (the batch journal) go through ``open_append``: O_NOFOLLOW, and only a regular file.
+- Folders the package creates inside an output folder go through ``make_folder``: a symlink there
+  is refused, so nothing is written outside the output.
+"""
 
 from __future__ import annotations
 
+import io
 import os
-import secrets
+import stat
+import tempfile
 import tomllib
 from pathlib import Path
 from typing import BinaryIO, Callable
+
+__all__ = ["InputFileError", "TomlFileError", "copy_atomic", "fsync_folder", "make_folder", "open_append",
+           "open_input", "printable", "read_input", "read_toml", "write_atomic", "write_text"]
+
+_NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
+_NONBLOCK = getattr(os, "O_NONBLOCK", 0)
+_CLOEXEC = getattr(os, "O_CLOEXEC", 0)
+
+
+class InputFileError(ValueError):
+    """An input that exists but cannot be read as a file: the message names the path and the reason."""
 
 
 class TomlFileError(ValueError):
     """A file that exists but is not a TOML table; the message is the reason, without the path."""
 
 
+def _kind(mode: int) -> str:
+    for test, name in ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
+                       (stat.S_ISSOCK, "a socket"), (stat.S_ISCHR, "a character device"),
+                       (stat.S_ISBLK, "a block device"), (stat.S_ISLNK, "a symbolic link")):
+        if test(mode):
+            return name
+    return "not a regular file"
+
+
+def printable(text) -> str:
+    """``text`` with control characters (and other unprintable ones) escaped: a string from a file
+    (a log's metadata, a table's cell) never drives the terminal it is printed on."""
+    text = str(text)
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in text)
+
+
+def open_input(path, *, max_bytes: int | None = None, what: str = "file") -> BinaryIO:
+    """``path`` opened for reading, if it is a regular file (a symlink to one is fine) of at most
+    ``max_bytes``. O_NONBLOCK on the open: a FIFO is refused instead of waiting for a writer.
+    FileNotFoundError if there is nothing; InputFileError naming the path otherwise."""
+    path = os.fspath(path)
+    if "\0" in path:
+        raise InputFileError(f"{path!r}: a path must not contain a NUL character")
+    fd = os.open(path, os.O_RDONLY | _NONBLOCK | _CLOEXEC)
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise InputFileError(f"{path}: is {_kind(info.st_mode)}, not a {what}")
+        if max_bytes is not None and info.st_size > max_bytes:
+            raise InputFileError(f"{path}: {info.st_size:,} bytes, more than the {max_bytes:,} a {what} may have")
+        if _NONBLOCK:
+            import fcntl
+
+            fcntl.fcntl(fd, fcntl.F_SETFL, fcntl.fcntl(fd, fcntl.F_GETFL) & ~_NONBLOCK)
+        return os.fdopen(fd, "rb")
+    except BaseException:
+        os.close(fd)
+        raise
+
+
+def read_input(path, *, max_bytes: int | None = None, what: str = "file") -> bytes:
+    """The bytes of the regular file ``path`` (see ``open_input``)."""
+    with open_input(path, max_bytes=max_bytes, what=what) as f:
+        data = f.read() if max_bytes is None else f.read(max_bytes + 1)
+    if max_bytes is not None and len(data) > max_bytes:  # it grew while being read
+        raise InputFileError(f"{os.fspath(path)}: more than the {max_bytes:,} bytes a {what} may have")
+    return data
+
+
 def read_toml(path: Path) -> dict:
     """The table in the TOML file ``path``. FileNotFoundError if there is none; TomlFileError if it is
-    a folder, not UTF-8, not TOML or nested too deeply for the parser."""
+    a folder, a FIFO or another non-regular file, not UTF-8, not TOML or nested too deeply."""
     try:
-        with path.open("rb") as f:
-            return tomllib.load(f)
+        data = read_input(path, max_bytes=16 * 2**20, what="TOML file")
+    except InputFileError as exc:
+        raise TomlFileError(str(exc).partition(": ")[2]) from None
+    except IsADirectoryError:
+        raise TomlFileError("is a folder, not a TOML file") from None
+    try:
+        return tomllib.load(io.BytesIO(data))
     except tomllib.TOMLDecodeError as exc:
         raise TomlFileError(f"not valid TOML: {exc}") from None
     except UnicodeDecodeError as exc:  # tomllib decodes the whole file first
         raise TomlFileError(f"not valid TOML: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     except RecursionError:  # tomllib parses nested arrays and inline tables recursively
         raise TomlFileError("not valid TOML: arrays or inline tables nested too deeply") from None
-    except IsADirectoryError:
-        raise TomlFileError("is a folder, not a TOML file") from None
 
 
 def write_atomic(path, write: Callable[[BinaryIO], None]) -> Path:
-    """Write ``path`` through ``write(stream)`` under a temporary name beside it, fsync it and rename it
-    into place, then fsync the folder. An exception (Ctrl-C included) removes the temporary file and
-    leaves whatever was at ``path`` untouched."""
+    """Write ``path`` through ``write(stream)`` under a fresh temporary name beside it (mkstemp:
+    O_EXCL | O_NOFOLLOW, unpredictable), fsync it and rename it into place, then fsync the folder.
+    An exception (Ctrl-C, a full disk included) removes the temporary file and leaves whatever was
+    at ``path`` untouched. A symlink at ``path`` is replaced by the file, not followed; a folder
+    there is an IsADirectoryError."""
     path = Path(path)
-    tmp = path.with_name(f"{path.name}.{secrets.token_hex(4)}.tmp")
+    if path.is_dir() and not path.is_symlink():
+        raise IsADirectoryError(21, "Is a directory", str(path))
     try:
-        with open(tmp, "xb") as stream:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name[:60]}.", suffix=".tmp", dir=path.parent)
+    except OSError as exc:  # a read-only folder: the message names the file meant, not the temporary
+        raise _naming(exc, path) from None
+    try:
+        with os.fdopen(fd, "wb") as stream:
             write(stream)
             stream.flush()
             os.fsync(stream.fileno())
         os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
+    except BaseException as exc:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        if isinstance(exc, OSError) and exc.filename in (None, tmp):  # a full disk: name the file meant
+            raise _naming(exc, path) from None
         raise
     fsync_folder(path.parent)
+    return path
+
+
+def _naming(exc: OSError, path: Path) -> OSError:
+    return type(exc)(exc.errno, exc.strerror or str(exc), str(path)) if exc.errno else exc
+
+
+def write_text(path, text: str) -> Path:
+    """``write_atomic`` for UTF-8 text."""
+    data = text.encode("utf-8")
+    return write_atomic(path, lambda stream: stream.write(data))
+
+
+def copy_atomic(source, target, *, max_bytes: int = 16 * 2**20) -> Path:
+    """Copy the regular file ``source`` to ``target`` with ``write_atomic``."""
+    data = read_input(source, max_bytes=max_bytes)
+    return write_atomic(target, lambda stream: stream.write(data))
+
+
+def open_append(path) -> BinaryIO:
+    """``path`` opened for appending (created if missing), refusing a symlink (O_NOFOLLOW) or
+    anything but a regular file: an append never writes through a link planted in the folder."""
+    path = os.fspath(path)
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT | _NOFOLLOW | _NONBLOCK | _CLOEXEC, 0o644)
+    except OSError as exc:
+        if os.path.islink(path):
+            raise InputFileError(f"{path}: is a symbolic link; refusing to append through it") from None
+        raise exc
+    info = os.fstat(fd)
+    if not stat.S_ISREG(info.st_mode):
+        os.close(fd)
+        raise InputFileError(f"{path}: is {_kind(info.st_mode)}; refusing to append to it")
+    return os.fdopen(fd, "ab")
+
+
+def make_folder(path) -> Path:
+    """``path`` as a folder (created with its parents if missing). A symlink at ``path`` itself is
+    refused: the package's own subfolders (``logs/``) are never links to somewhere else."""
+    path = Path(path)
+    if path.is_symlink():
+        raise InputFileError(f"{path}: is a symbolic link; refusing to write through it")
+    path.mkdir(parents=True, exist_ok=True)
     return path
 
 

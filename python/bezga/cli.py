@@ -7,8 +7,10 @@
     bezga plot LOG.mcap --out DIR
     bezga batch QUERIES --config SETTINGS.toml --out DIR [--engine local|ray] [--address ADDR] [--workers N] [--quiet]
 
-Exit status: 0 on success, 2 on bad input (one ``bezga: error:`` line per problem on stderr, no
-traceback), 130 on Ctrl-C (after the interrupted run's log is written). This module only parses
+Exit status: 0 on success, 2 on bad input or a problem of the environment (a read-only folder, a
+full disk, not enough memory: one ``bezga: error:`` line per problem on stderr, naming the file,
+key or row, no traceback), 130 on Ctrl-C or SIGTERM (after the interrupted run's log is written),
+1 with a traceback and "please report" only for a bug in bezga. This module only parses
 arguments and checks input; the work is in bezga.paper (the seed's experiments) and bezga.jobs (plan, survey).
 """
 
@@ -41,19 +43,29 @@ class _Parser(argparse.ArgumentParser):
 
 @contextmanager
 def _user_input():
-    """Turn the exceptions that bad input raises into a _UserError; anything else is a bug and propagates."""
+    """Turn the exceptions that bad input or the environment raise into a _UserError; anything else
+    is a bug and propagates (to main: exit 1, "please report"). Every command runs inside it, the
+    work included: a planning error from input (a start out of reach), a read-only folder, a full
+    disk or too little memory is the user's to fix, not a traceback."""
     from .config import ConfigError
 
     try:
         yield
     except ConfigError as exc:
         raise _UserError(str(exc).splitlines()) from None
+    except BrokenPipeError:
+        raise
     except FileNotFoundError as exc:
         raise _UserError([f"no such file: {exc.filename}" if exc.filename else str(exc)]) from None
-    except (ValueError, TypeError) as exc:
+    except (ValueError, TypeError) as exc:  # bezga's documented errors for bad input
         raise _UserError(str(exc).splitlines()) from None
-    except OSError as exc:  # an output folder that is a file, no permission, ...
-        raise _UserError([f"{exc.filename}: {exc.strerror}" if exc.filename else str(exc)]) from None
+    except OSError as exc:  # an output folder that is a file, no permission, a full disk, ...
+        reason = exc.strerror or str(exc)
+        raise _UserError([f"{exc.filename}: {reason}" if exc.filename else reason]) from None
+    except MemoryError:
+        raise _UserError(["not enough memory for this run (make it smaller: population, points, rows)"]) from None
+    except RecursionError:
+        raise _UserError(["input nested too deeply"]) from None
 
 
 @contextmanager
@@ -68,8 +80,15 @@ def _options(*names: str):
 
 
 def _folder(path: str) -> Path:
+    """The output folder, created if missing, refused unless writable (before any work)."""
     out = Path(path)
+    if "\0" in str(path):
+        raise ValueError(f"--out {str(path)!r}: a folder name must not contain a NUL character")
     out.mkdir(parents=True, exist_ok=True)
+    if not out.is_dir():
+        raise ValueError(f"{out}: not a folder")
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise ValueError(f"{out}: the output folder is not writable")
     return out
 
 
@@ -83,7 +102,7 @@ def _cmd_paper(args) -> int:
         with _options("seed", "threads"):
             paper.paper_settings(quick=args.quick, seed=args.seed, threads=args.threads)  # GAConfig's checks
         out = _folder(args.out)
-    run = paper.run_paper(out, quick=args.quick, seed=args.seed, threads=args.threads, quiet=args.quiet)
+        run = paper.run_paper(out, quick=args.quick, seed=args.seed, threads=args.threads, quiet=args.quiet)
     if not args.quiet:
         figures = sum(len(p.figures) for p in run.presets)
         logs = sum(len(p.logs) for p in run.presets)
@@ -97,8 +116,9 @@ def _cmd_plan(args) -> int:
 
     with _user_input():
         config = load_config(args.file)
+        jobs.check_plan(config)  # reach, memory, log size: refused before any folder or file is made
         out = _folder(args.out) if args.out is not None else _folder(str(config.output))
-    run = jobs.run_plan(config, out, quiet=args.quiet)
+        run = jobs.run_plan(config, out, quiet=args.quiet)
     if not args.quiet:
         for order, result in run.results.items():
             print(result.summary())
@@ -114,14 +134,14 @@ def _cmd_survey(args) -> int:
 
     with _user_input():
         value = args.robot
-        if value.endswith(".toml") or Path(value).is_file():
+        if value.endswith(".toml") or os.path.lexists(value):
             robot = Robot.from_toml(value)
         else:
             robot = Robot.preset(value)
         with _options("start", "goal", "rpy", "points"):
             s = Scenario(start=args.start, goal=args.goal, rpy=args.rpy, points=args.points)  # Scenario's checks
         out = _folder(args.out) if args.out else None
-    line, figures = jobs.run_survey(robot, s.start, s.goal, points=s.points, rpy=s.rpy, out=out)
+        line, figures = jobs.run_survey(robot, s.start, s.goal, points=s.points, rpy=s.rpy, out=out)
     vec = lambda v: "(" + ", ".join(f"{x:g}" for x in v) + ")"  # noqa: E731
     print(f"robot {robot.name}: straight line A{vec(s.start)} -> B{vec(s.goal)}, rpy {vec(s.rpy)}")
     print(line.report())
@@ -148,48 +168,69 @@ def _cmd_plot(args) -> int:
         _existing_file(args.log)
         read_log_bundle(args.log)  # a damaged or foreign file is bad input, not a bug
         out = _folder(args.out)
-    for path in plot_log(args.log, out):
+        written = plot_log(args.log, out)
+    for path in written:
         print(f"wrote {path}")
     return 0
 
 
 def _cmd_batch(args) -> int:
-    import signal
-    import threading
-
     from .batch import run_batch
 
-    # SIGTERM (a scheduler, `kill`) stops the batch like Ctrl-C: the finished rows are kept.
-    def stop(signum, frame):
-        raise KeyboardInterrupt
-
-    main_thread = threading.current_thread() is threading.main_thread()  # only it may set handlers
-    previous = signal.signal(signal.SIGTERM, stop) if main_thread else None
-    try:
-        with _user_input():
-            with _options("workers", "address", "engine"):
-                run = run_batch(args.queries, args.config, args.out, engine=args.engine, workers=args.workers,
-                                address=args.address, quiet=args.quiet)
-    except KeyboardInterrupt as exc:
-        run = getattr(exc, "batch_run", None)
-        kept = f"; {run.written} of {run.queries} rows kept in {run.results}, rerun to finish" if run else ""
-        print(f"\n{PROG}: interrupted{kept}", file=sys.stderr)
-        return 130
-    finally:
-        if main_thread:
-            signal.signal(signal.SIGTERM, previous)
+    with _batch_signals():
+        try:
+            with _user_input():
+                with _options("workers", "address", "engine"):
+                    run = run_batch(args.queries, args.config, args.out, engine=args.engine, workers=args.workers,
+                                    address=args.address, quiet=args.quiet)
+        except KeyboardInterrupt as exc:
+            run = getattr(exc, "batch_run", None)
+            kept = f"; {run.written} of {run.queries} rows kept in {run.results}, rerun to finish" if run else ""
+            print(f"\n{PROG}: interrupted{kept}", file=sys.stderr)
+            return 130
     if not args.quiet:
         print(f"wrote {run.results}: {run.queries} queries, {run.failed} failed; ran {run.ran}, "
               f"{run.skipped} already done, on the {run.engine} engine in {run.wall_time:.1f} s")
     return 0
 
 
+@contextmanager
+def _batch_signals():
+    """SIGINT and SIGTERM during a batch: the first raises KeyboardInterrupt (the finished rows are
+    kept, the plans running finish); every later one only cancels the plans still running, so that
+    the shutdown is faster, and never raises again. A second KeyboardInterrupt used to break out of
+    the wait for the worker threads, so the interpreter finalised while a worker was still inside
+    the core; that worker then died taking the GIL back (pthread_exit's unwinding through
+    pybind11's noexcept gil_scoped_acquire: "terminate called without an active exception").
+    The handlers stay until run_batch has joined every worker."""
+    import signal
+    import threading
+
+    from .batch.plan import cancel_running
+
+    if threading.current_thread() is not threading.main_thread():  # only it may set handlers
+        yield
+        return
+    received = []
+
+    def stop(signum, frame):
+        received.append(signum)
+        if len(received) == 1:
+            raise KeyboardInterrupt
+        cancel_running()
+
+    previous = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
 def _existing_file(path: str) -> None:
-    p = Path(path)
-    if not p.exists():
-        raise FileNotFoundError(2, "No such file or directory", path)
-    if not p.is_file():
-        raise ValueError(f"{path}: not a file")
+    from ._files import open_input
+
+    open_input(path).close()  # no such file, a folder, a FIFO (which would block), a device: refused here
 
 
 # -- parser ---------------------------------------------------------------------------------------
@@ -282,8 +323,10 @@ def main(argv=None) -> int:
     try:
         return args.func(args)
     except _UserError as exc:
+        from ._files import printable
+
         for line in exc.lines:
-            print(f"{PROG}: error: {line}", file=sys.stderr)
+            print(f"{PROG}: error: {printable(line)}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # `bezga show LOG | head`: the reader left; say nothing more
         try:
@@ -297,3 +340,19 @@ def main(argv=None) -> int:
         message = f"; the interrupted run's log is {log_path}" if log_path else ""
         print(f"\n{PROG}: interrupted{message}", file=sys.stderr)
         return 130
+    except Exception:  # noqa: BLE001 - a bug in bezga: the traceback, and where to send it
+        import traceback
+
+        traceback.print_exc()
+        print(f"{PROG}: error: internal error (a bug in bezga {_version()}); please report it with the "
+              "traceback above and the command", file=sys.stderr)
+        return 1
+
+
+def _version() -> str:
+    try:
+        from . import __version__
+
+        return __version__
+    except Exception:  # noqa: BLE001
+        return "?"

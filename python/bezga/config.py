@@ -109,6 +109,8 @@ def parse_config(table: dict, source: str = "<config>", *, base_dir=None) -> Run
     output = table.get("output", DEFAULT_OUTPUT)
     if not isinstance(output, str) or not output.strip():
         errors.append(f"output: must be a non-empty string (a folder), got {output!r}")
+    elif "\0" in output:
+        errors.append(f"output: a folder name must not contain a NUL character, got {output!r}")
 
     if errors:
         raise ConfigError(errors, source)

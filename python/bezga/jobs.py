@@ -12,18 +12,19 @@ exception's ``log_path`` attribute then names that log.
 from __future__ import annotations
 
 import datetime
-import shutil
+import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ._files import copy_atomic, make_folder, write_text
 from .config import SEED_GOAL, SEED_START, RunConfig
 from .result import PlanResult
 from .robot import Robot
 from .survey import Survey, straight_line, survey
 from . import summary as _summary
 
-__all__ = ["SEED_POINTS", "PlanRun", "RunProgress", "plan_logged", "run_plan", "run_survey", "write_log_for"]
+__all__ = ["SEED_POINTS", "PlanRun", "RunProgress", "check_plan", "plan_logged", "run_plan", "run_survey", "write_log_for"]
 
 SEED_POINTS = 1000
 
@@ -101,6 +102,27 @@ class PlanRun:
     wall_time: float
 
 
+def check_plan(config: RunConfig) -> None:
+    """Refuse, before any file is made, a run file that cannot run: the Planner's checks (a start
+    out of reach, ...), a log too large to write, more memory than the machine has. The core
+    checks the GA's own memory again when it plans (cpp/src/memory.cpp)."""
+    import bezga
+    from ._machine import check_fits
+    from .log import LOG_BYTES_PER_POINT, check_loggable
+
+    from . import _core
+
+    bezga.Planner(config.robot, config.scenario, config.ga)
+    points, ga = config.scenario.points, config.ga
+    threads = ga.threads or os.cpu_count() or 1
+    for order in config.orders:  # the core's own estimate; plan() checks it again (C++ users)
+        check_fits(_core.plan_memory_bytes(ga.population, order, points, threads),
+                   f"ga.population {ga.population} x scenario.points {points} at order {order}")
+    check_loggable(points)
+    # The log as JSON and bytes at once while it is encoded, a few times the file.
+    check_fits(4 * points * LOG_BYTES_PER_POINT, f"scenario.points = {points:,}: logging the run")
+
+
 def run_plan(config: RunConfig, out=None, *, quiet: bool = False) -> PlanRun:
     """Plan every order of a run file into ``out`` (default: the file's ``output``)."""
     import bezga
@@ -108,8 +130,7 @@ def run_plan(config: RunConfig, out=None, *, quiet: bool = False) -> PlanRun:
 
     t0 = time.perf_counter()
     out = Path(out) if out is not None else config.output
-    logs_dir = out / "logs"
-    logs_dir.mkdir(parents=True, exist_ok=True)
+    logs_dir = make_folder(out / "logs")
     robot, scenario, ga = config.robot, config.scenario, config.ga
     planner = bezga.Planner(robot, scenario, ga)
     straight = planner.straight_line()
@@ -141,7 +162,7 @@ def run_plan(config: RunConfig, out=None, *, quiet: bool = False) -> PlanRun:
     plots.plot_joint_angles({"straight line": straight, **labelled}, fig("joint-angles.png"))
 
     if config.source and Path(config.source).is_file():
-        shutil.copyfile(config.source, out / "config.toml")
+        copy_atomic(config.source, out / "config.toml")
     summary_path = out / "summary.md"
     wall = time.perf_counter() - t0
     write_text(summary_path, _summary.plan_summary(config, straight, results, figures=figures, logs=logs, out=out,
@@ -161,8 +182,7 @@ def run_survey(robot: Robot, start=SEED_START, goal=SEED_GOAL, *, points: int = 
     if out is not None:
         from . import plots
 
-        out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
+        out = make_folder(out)
         title = f"A{format_vector(start)} → B{format_vector(goal)}, {robot.name}"
         figures = [out / "survey-line.png", out / "survey-configurations.png"]
         plots.plot_line_3d(line, figures[0], f"{title}: {line.total} configurations")
@@ -194,12 +214,6 @@ def write_log_for(path: Path, result: PlanResult, robot, scenario, ga, preset: s
     write_log(path, result, robot=robot, scenario=scenario, ga=ga,
               extra={"robot_preset": preset, "experiment": experiment, "label": path.stem})
     return path
-
-
-def write_text(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
 
 
 def format_vector(v) -> str:

@@ -15,21 +15,22 @@ JSON has no NaN: a NaN float is written as null and the infinities as "Infinity"
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import json
 import math
 import numbers
 import time
+from struct import error as struct_error
 from dataclasses import asdict, dataclass, field, fields
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
-from mcap.reader import make_reader
 from mcap.writer import Writer
 
 from . import _core
-from ._files import write_atomic
+from ._files import printable as _escape, read_input, write_atomic
 from .result import PlanResult
 from .robot import BRANCHES, CONFIGURATIONS, Robot
 from .scenario import Box, GAConfig, Scenario
@@ -42,6 +43,11 @@ CHANNELS: dict[str, str] = {  # topic -> schema name, in the order written
     "/generation": "bezga.Generation",
     "/result": "bezga.Result",
 }
+LOG_BUDGET_BYTES = 256 * 2**20
+"""The most a log may hold, file and decompressed records alike: the reader refuses more (a
+decompression bomb) and the writer refuses a run whose log would not fit (``max_logged_points``)."""
+LOG_BYTES_PER_POINT = 700
+"""An upper estimate of a log's bytes per path point (the /result arrays and the /scene line, as JSON)."""
 _TICK_NS = 1_000_000  # log_time is a counter from the time of writing, 1 ms per message: order, not timing
 
 
@@ -78,6 +84,19 @@ def write_log(path, result: PlanResult, *, robot: Robot, scenario: Scenario, ga:
     return write_atomic(Path(path), lambda stream: stream.write(data))
 
 
+def max_logged_points() -> int:
+    """The most path points a logged run may have: what fits in LOG_BUDGET_BYTES."""
+    return (LOG_BUDGET_BYTES - 2**20) // LOG_BYTES_PER_POINT
+
+
+def check_loggable(points: int, what: str = "scenario.points") -> None:
+    """Refuse, before any planning, a run whose log could not be written or read back."""
+    if points > max_logged_points():
+        raise ValueError(f"{what}: {points:,} points would make a log of about {points * LOG_BYTES_PER_POINT / 1e6:,.0f} MB, "
+                         f"more than the {LOG_BUDGET_BYTES / 2**20:.0f} MiB a bezga log may hold; "
+                         f"at most {max_logged_points():,} points are logged")
+
+
 def encode_log(result: PlanResult, *, robot: Robot, scenario: Scenario, ga: GAConfig,
                extra: dict | None = None) -> bytes:
     """The bytes of the MCAP log ``write_log`` writes (what bezga batch sends back from a worker)."""
@@ -85,6 +104,7 @@ def encode_log(result: PlanResult, *, robot: Robot, scenario: Scenario, ga: GACo
                               ("scenario", scenario, Scenario), ("ga", ga, GAConfig)):
         if not isinstance(value, kind):
             raise TypeError(f"{name} must be a bezga.{kind.__name__}, got {type(value).__name__}")
+    check_loggable(len(result.path), "result.path")
     payloads = _payloads(result, robot, scenario, ga, extra, start_ns=time.time_ns())
     metadata = {"status": _status(result), "format": FORMAT, "bezga_version": _core.__version__, "robot": robot.name,
                 "order": str(result.order)}
@@ -349,37 +369,144 @@ def _bundle(path: Path, records: _Records) -> LogBundle:
     try:
         values = {f.name: _decode_field(message[f.name], f.name, f.type) for f in fields(PlanResult)}
         result = PlanResult(**values)
+        _check_shapes(result)
         scenario_table = dict(config["scenario"])
         scenario_table["obstacles"] = tuple(Box(**box) for box in scenario_table["obstacles"])
         scenario = Scenario(**scenario_table)
         ga = GAConfig(**config["ga"])
         robot = Robot.from_dict(config["robot"])
-    except (AttributeError, KeyError, TypeError, ValueError) as exc:
-        raise ValueError(f"{path}: malformed bezga log: {type(exc).__name__}: {exc}") from None
+    except (AttributeError, KeyError, TypeError, ValueError, IndexError, RecursionError, OverflowError) as exc:
+        raise ValueError(f"{path}: malformed bezga log: {type(exc).__name__}: {_escape(exc)[:300]}") from None
+    if len(result.min_clearance) != len(scenario.obstacles):
+        raise ValueError(f"{path}: malformed bezga log: result.min_clearance has {len(result.min_clearance)} values "
+                         f"for {len(scenario.obstacles)} obstacles")
     status = records.metadata.get("bezga", {}).get("status") or message.get("status", "complete")
     return LogBundle(result=result, robot=robot, scenario=scenario, ga=ga, extra=config.get("extra", {}),
                      status=status, version=config.get("bezga_version", "unknown"))
 
 
+def _check_shapes(r: PlanResult) -> None:
+    """The arrays of one result agree with each other (what the plots and the summary index by)."""
+    n = len(r.path) if r.path.ndim >= 1 else 0
+    expected = {"path": (n, 3), "available": (n, 4), "available8": (n, 8), "route_configuration": (n,),
+                "joint_angles": (n, 6), "near_obstacle": (n,), "control_points": (r.order + 1, 3),
+                "fitness_history": (len(r.fitness_history),), "mean_fitness_history": (len(r.fitness_history),)}
+    for name, shape in expected.items():
+        got = getattr(r, name).shape
+        if got != shape:
+            raise ValueError(f"result.{name} has shape {got}, expected {shape} (for {n} path points, order {r.order})")
+    if r.route.ndim != 2 or r.route.shape[1] != 3:
+        raise ValueError(f"result.route has shape {r.route.shape}, expected (k, 3)")
+    if r.min_clearance.ndim != 1:
+        raise ValueError(f"result.min_clearance has shape {r.min_clearance.shape}, expected (boxes,)")
+    if not 1 <= r.order <= 10:
+        raise ValueError(f"result.order must be between 1 and 10, got {r.order}")
+
+
 def _read_records(path: Path) -> _Records:
-    with path.open("rb") as stream:  # FileNotFoundError passes through as is
-        try:
-            reader = make_reader(stream, validate_crcs=True)
-            messages: dict[str, list] = {}
-            schemas: dict[str, str] = {}
-            for schema, channel, message in reader.iter_messages():
-                messages.setdefault(channel.topic, []).append(message.data)
-                schemas[channel.topic] = schema.name if schema is not None else ""
-            metadata = {record.name: dict(record.metadata) for record in reader.iter_metadata()}
-        except Exception as exc:  # the mcap library raises many kinds for a damaged file; the caller needs one
-            raise ValueError(f"{path}: not a readable MCAP file ({type(exc).__name__}: {exc})") from None
+    """The records of the MCAP file ``path``, within LOG_BUDGET_BYTES of decompressed data.
+
+    The file is read by hand over mcap's StreamReader with ``emit_chunks``: each chunk's declared
+    uncompressed size is checked against what is left of the budget *before* it is decompressed,
+    and decompression itself stops at the declared size, so a small file that unpacks to
+    gigabytes (a decompression bomb) is refused instead of filling memory.
+    """
+    from mcap.exceptions import McapError
+    from mcap.records import Channel, Chunk, Message, Metadata, Schema
+    from mcap.stream_reader import StreamReader
+
+    data = read_input(path, max_bytes=LOG_BUDGET_BYTES, what="bezga log")  # FileNotFoundError passes through
+    stream = io.BytesIO(data)
+    budget = [LOG_BUDGET_BYTES - len(data)]
+    schemas_by_id: dict[int, str] = {}
+    topics: dict[int, tuple[str, int]] = {}
+    found: list[tuple[int, int, int, bytes]] = []  # (log_time, order, channel, data)
+    metadata: dict[str, dict[str, str]] = {}
+
+    def take(record) -> None:
+        if isinstance(record, Schema):
+            schemas_by_id[record.id] = record.name
+        elif isinstance(record, Channel):
+            topics[record.id] = (record.topic, record.schema_id)
+        elif isinstance(record, Message):
+            found.append((record.log_time, len(found), record.channel_id, record.data))
+        elif isinstance(record, Metadata):
+            metadata[record.name] = dict(record.metadata)
+
+    try:
+        reader = StreamReader(stream, emit_chunks=True, validate_crcs=True, record_size_limit=LOG_BUDGET_BYTES)
+        for record in reader.records:
+            if isinstance(record, Chunk):
+                for inner in _chunk_records(record, budget, path):
+                    take(inner)
+            else:
+                take(record)
+    except ValueError as exc:
+        if str(exc).startswith(str(path)):  # ours: the budget
+            raise
+        raise _corrupt(path, stream, len(data), exc) from None
+    except (McapError, EOFError, OSError, struct_error, UnicodeDecodeError, KeyError, IndexError, MemoryError) as exc:
+        raise _corrupt(path, stream, len(data), exc) from None
+    messages: dict[str, list] = {}
+    schemas: dict[str, str] = {}
+    for _, _, channel_id, payload in sorted(found, key=lambda m: (m[0], m[1])):
+        if channel_id not in topics:
+            raise ValueError(f"{path}: truncated or corrupt MCAP file: a message on channel {channel_id}, "
+                             "which no channel record defines")
+        topic, schema_id = topics[channel_id]
+        messages.setdefault(topic, []).append(payload)
+        schemas[topic] = schemas_by_id.get(schema_id, "")
     decoded = {}
     for topic, datas in messages.items():
         try:
-            decoded[topic] = [json.loads(data) for data in datas]
+            decoded[topic] = [json.loads(payload) for payload in datas]
         except (UnicodeDecodeError, json.JSONDecodeError) as exc:
             raise ValueError(f"{path}: {topic} holds a message that is not JSON ({exc})") from None
+        except RecursionError:
+            raise ValueError(f"{path}: {topic} holds JSON nested too deeply to be a bezga log") from None
     return _Records(decoded, schemas, metadata)
+
+
+def _chunk_records(chunk, budget: list[int], path: Path) -> list:
+    """The records inside one chunk, decompressed only if its declared size fits what is left of the budget."""
+    import zlib
+
+    from mcap.stream_reader import breakup_chunk
+
+    size = chunk.uncompressed_size
+    if size > budget[0]:
+        raise ValueError(f"{path}: a chunk declares {size:,} bytes uncompressed, more than the {max(budget[0], 0):,} "
+                         f"left of the {LOG_BUDGET_BYTES:,}-byte budget for a bezga log (a decompression bomb or "
+                         "a log too large to read)")
+    budget[0] -= size
+    if chunk.compression == "zstd":
+        import zstandard
+
+        with zstandard.ZstdDecompressor().stream_reader(io.BytesIO(chunk.data)) as unpack:
+            raw = unpack.read(size + 1)  # never more than declared (+1 to see a lie)
+    elif chunk.compression == "lz4":
+        try:
+            import lz4.frame
+        except ImportError:
+            raise ValueError("an lz4 chunk, and the lz4 package is not installed") from None
+
+        raw = lz4.frame.LZ4FrameDecompressor().decompress(chunk.data, max_length=size + 1)
+    elif chunk.compression == "":
+        raw = chunk.data
+    else:
+        raise ValueError(f"unknown chunk compression {chunk.compression!r}")
+    if len(raw) != size:
+        raise ValueError(f"a chunk declares {size:,} bytes uncompressed but holds "
+                         f"{'more' if len(raw) > size else len(raw)}")
+    if chunk.uncompressed_crc and zlib.crc32(raw) != chunk.uncompressed_crc:
+        raise ValueError("a chunk's CRC does not match its data")
+    return breakup_chunk(dataclasses.replace(chunk, compression="", data=raw), validate_crc=False)
+
+
+def _corrupt(path: Path, stream, size: int, exc: BaseException) -> ValueError:
+    detail = str(exc) or type(exc).__name__
+    return ValueError(f"{path}: truncated or corrupt MCAP file (at byte {min(stream.tell(), size):,} of {size:,}: "
+                      f"{_escape(detail)[:200]})")
 
 
 # -- summary --------------------------------------------------------------------------------------
@@ -419,4 +546,4 @@ def summarise_log(path) -> str:
     for topic in sorted(records.messages, key=lambda t: list(CHANNELS).index(t) if t in CHANNELS else len(CHANNELS)):
         count = len(records.messages[topic])
         lines.append(f"  {topic:<12} {records.schemas.get(topic, ''):<22} {count} message{'s' if count != 1 else ''}")
-    return "\n".join(lines)
+    return "\n".join(_escape(line) for line in lines)

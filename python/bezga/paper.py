@@ -20,7 +20,8 @@ from pathlib import Path
 from .config import SEED_GOAL, SEED_START
 from .paper_results import ExecutableCase, ObstacleCase, PaperRun, PresetRun
 from .robot import Robot
-from .jobs import SEED_POINTS, RunProgress, format_vector, now_text, plan_logged, write_log_for, write_text
+from .jobs import SEED_POINTS, RunProgress, format_vector, now_text, plan_logged, write_log_for
+from ._files import make_folder, write_text
 from .scenario import Box, GAConfig, Scenario
 from .survey import straight_line, survey
 from . import summary as _summary
@@ -70,8 +71,8 @@ def _paper_preset(Planner, name: str, robot: Robot, ga: GAConfig, points: int, f
                   progress: RunProgress) -> PresetRun:
     from . import plots
 
-    logs = folder / "logs"
-    logs.mkdir(parents=True, exist_ok=True)
+    logs = make_folder(folder) / "logs"
+    make_folder(logs)
     base = Scenario(start=SEED_START, goal=SEED_GOAL, points=points)
     line = survey(robot, straight_line(base.start, base.goal, points), base.rpy)
     planner = Planner(robot, base, ga)

@@ -336,8 +336,11 @@ def _max_abs(values: np.ndarray) -> str:
 
 
 def _save(fig: Figure, out) -> Path:
+    from ._files import write_atomic
+
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     FigureCanvasAgg(fig)
-    fig.savefig(out, dpi=DPI, format="png")
-    return out
+    # Through a fresh temporary file and a rename: a full disk leaves no truncated PNG under the
+    # final name, and a symlink planted there is replaced, not written through.
+    return write_atomic(out, lambda stream: fig.savefig(stream, dpi=DPI, format="png"))

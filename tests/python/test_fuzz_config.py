@@ -1,6 +1,8 @@
-"""The run-file/robot-file fuzz target (fuzz/fuzz_config.py, atheris) run briefly in CI: about
-10 s from the seed corpus with a fixed seed, in a subprocess; any finding (an undocumented
-exception, a crash, a hang) fails the test and prints the input. Longer runs: docs/reliability.md.
+"""The atheris fuzz targets run briefly in CI: the run-file/robot-file parsers (fuzz/fuzz_config.py,
+about 10 s), the MCAP log reader (fuzz/fuzz_log.py) and the batch journal (fuzz/fuzz_journal.py),
+a few seconds each, from their seed corpora with a fixed seed, in a subprocess; any finding (an
+undocumented exception, a crash, a hang, a memory blow-up) fails the test and prints the input.
+Longer runs: docs/reliability.md.
 """
 
 from __future__ import annotations
@@ -15,14 +17,17 @@ pytest.importorskip("atheris", reason="atheris is in the test extra (Linux x86-6
 
 FUZZ = Path(__file__).resolve().parents[2] / "fuzz"
 SECONDS = 10
+SHORT = 5  # the log reader and the journal
 
 
-def fuzz(tmp_path: Path, target: Path, *extra: str) -> subprocess.CompletedProcess:
+def fuzz(tmp_path: Path, target: Path, *extra: str, corpus: str = "corpus", dictionary: str | None = "toml.dict"
+         ) -> subprocess.CompletedProcess:
     new, findings = tmp_path / "new", tmp_path / "findings"
     new.mkdir()
     findings.mkdir()
     # New inputs go to the first folder (a temporary one); the checked-in corpus is only read.
-    command = [sys.executable, str(target), str(new), str(FUZZ / "corpus"), f"-dict={FUZZ / 'toml.dict'}",
+    command = [sys.executable, str(target), str(new), str(FUZZ / corpus),
+               *([f"-dict={FUZZ / dictionary}"] if dictionary else []),
                "-seed=1", "-timeout=10", "-rss_limit_mb=2048", f"-artifact_prefix={findings}/", *extra]
     return subprocess.run(command, capture_output=True, text=True, timeout=SECONDS + 120, cwd=tmp_path, check=False)
 
@@ -39,6 +44,15 @@ def test_config_parsers_fuzzed_for_ten_seconds(tmp_path):
     assert "Done" in done.stderr, done.stderr[-2000:]
     runs = int(done.stderr.rpartition("Done ")[2].split()[0])
     assert runs >= 50, f"only {runs} inputs tried"  # it really mutated beyond the 7 corpus files (~200 exec/s idle)
+
+
+@pytest.mark.parametrize("target, corpus", [("fuzz_log.py", "corpus-log"), ("fuzz_journal.py", "corpus-journal")])
+def test_log_reader_and_journal_fuzzed_for_a_few_seconds(tmp_path, target, corpus):
+    done = fuzz(tmp_path, FUZZ / target, f"-max_total_time={SHORT}", corpus=corpus, dictionary=None)
+    assert done.returncode == 0, finding_report(done, tmp_path)
+    assert "Done" in done.stderr, done.stderr[-2000:]
+    runs = int(done.stderr.rpartition("Done ")[2].split()[0])
+    assert runs >= 20, f"only {runs} inputs tried"
 
 
 def test_the_harness_reports_a_finding(tmp_path):

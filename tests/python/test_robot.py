@@ -137,7 +137,7 @@ def test_presets_and_unknown_preset():
 def test_refuses_a_wrist_that_is_not_spherical(paper):
     a = list(paper.a)
     a[4] = 0.05
-    with pytest.raises(ValueError, match=r"robot\.a\[4\] \(joint 5\) must be 0 for a spherical wrist, got 0.05"):
+    with pytest.raises(ValueError, match=r"robot\.a\[4\] \(joint 5\) must be 0 for a spherical wrist \(to within the tolerance 1e-09\), got 0.05"):
         bezga.Robot.from_dh(paper.alpha, a, paper.d, paper.lower, paper.upper)
     alpha = list(paper.alpha)
     alpha[1] = 0.4

@@ -149,13 +149,15 @@ class RayEngine:
     largest_chunk = 32
 
     def __init__(self, address: str | None = None, workers: int | None = None):
+        import importlib.util
+
+        # Checked here, before run_batch makes the folder: without Ray nothing is written (docs/batch.md).
+        if importlib.util.find_spec("ray") is None:
+            raise ValueError("--engine ray needs Ray: pip install 'bezga[ray]' (or 'ray[default]')")
         self.address, self.workers = address, workers
 
     def run(self, settings: BatchSettings, queries: list[Query]) -> Rows:
-        try:
-            import ray
-        except ImportError:
-            raise ValueError("--engine ray needs Ray: pip install 'bezga[ray]' (or 'ray[default]')") from None
+        import ray
         if not queries:
             return
         started = not ray.is_initialized()

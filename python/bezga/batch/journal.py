@@ -8,24 +8,37 @@ bit for bit (shortest repr round trip). A rerun reads the journal and skips ever
 
 ``DIR/results.parquet`` is assembled from the journal, rows in the table's order, at the end of a
 run and when it is interrupted; it is written under a temporary name and renamed into place.
+
+Each line carries a checksum of its key and row, and each row is checked against the results'
+column types when read: a corrupt, torn or altered line is skipped and reported (``problems``,
+as "DIR/journal.jsonl:LINE: reason"), and its query simply runs again. A line never stops a rerun.
+
+``lock_folder`` takes an exclusive ``flock`` on ``DIR/batch.lock`` for the whole run, so that two
+batches on one folder never both plan every query; the second is told which process holds it.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
+import math
+import numbers
 import os
+import stat
 import time
 from pathlib import Path
 
-from .._files import write_atomic
+from .._files import InputFileError, make_folder, open_append, open_input, printable, write_atomic
 from .plan import LOG_BYTES, RESULT_FIELDS
 from .queries import Query
 
-__all__ = ["JOURNAL", "Journal", "RESULTS", "result_schema", "write_results"]
+__all__ = ["JOURNAL", "Journal", "LOCK", "RESULTS", "check_row", "lock_folder", "result_schema", "write_results"]
 
 JOURNAL = "journal.jsonl"
 RESULTS = "results.parquet"
+LOCK = "batch.lock"
 _FSYNC_EVERY_S = 1.0
+_MAX_LINE = 1 << 20  # a row is a few kB; a longer line is damage, skipped without being parsed
 
 
 class Journal:
@@ -33,12 +46,13 @@ class Journal:
 
     def __init__(self, out: Path):
         self.path = Path(out) / JOURNAL
-        self.done: dict[str, dict] = _read(self.path)
+        self.problems: list[str] = []  # "DIR/journal.jsonl:LINE: reason", one per line skipped
+        self.done: dict[str, dict] = _read(self.path, self.problems)
         self._file = None
         self._synced = time.monotonic()
 
     def __enter__(self) -> Journal:
-        self._file = open(self.path, "ab")
+        self._file = open_append(self.path)  # never through a symlink planted in the folder
         if self._file.tell() and not _ends_with_newline(self.path):  # a line torn by a crash: close it off
             self._file.write(b"\n")
         return self
@@ -54,9 +68,9 @@ class Journal:
         log = row.pop(LOG_BYTES, None)
         if log is not None:
             target = self.path.parent / row["log"]
-            target.parent.mkdir(parents=True, exist_ok=True)
+            make_folder(target.parent)  # DIR/logs: refused if it is a link to somewhere else
             write_atomic(target, lambda stream: stream.write(log))
-        line = json.dumps({"key": key, "row": row}, separators=(",", ":")) + "\n"
+        line = json.dumps({"key": key, "row": row, "check": _check(key, row)}, separators=(",", ":")) + "\n"
         self.done[key] = row
         self._file.write(line.encode())
         self._file.flush()  # in the OS now: the process may die, the line stays
@@ -89,18 +103,134 @@ def write_results(out: Path, queries: list[Query], keys: list[str], done: dict[s
     return path, len(rows)
 
 
-def _read(path: Path) -> dict[str, dict]:
+def _check(key: str, row: dict) -> str:
+    """A checksum of one journal entry: a value changed on disk (by hand, by damage) is noticed."""
+    text = json.dumps({"key": key, "row": row}, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _read(path: Path, problems: list[str]) -> dict[str, dict]:
     done: dict[str, dict] = {}
-    if not path.exists():
+    try:
+        f = open_input(path, what="journal")
+    except FileNotFoundError:
         return done
-    with open(path, "rb") as f:
-        for line in f:
-            try:
-                entry = json.loads(line)
-                done[entry["key"]] = entry["row"]
-            except (ValueError, KeyError, TypeError):  # a line torn by a crash: that query runs again
+    with f:
+        number = 0
+        while True:
+            line = f.readline(_MAX_LINE + 1)
+            if not line:
+                break
+            number += 1
+            if len(line) > _MAX_LINE and not line.endswith(b"\n"):
+                while line and not line.endswith(b"\n"):  # skip the rest of it, a block at a time
+                    line = f.readline(_MAX_LINE)
+                problems.append(f"{path}:{number}: a line longer than {_MAX_LINE:,} bytes")
                 continue
+            try:
+                key, row = _entry(line)
+            except ValueError as exc:
+                problems.append(f"{path}:{number}: {printable(exc)[:200]}")
+                continue
+            done[key] = row
     return done
+
+
+def _entry(line: bytes) -> tuple[str, dict]:
+    """The key and row of one journal line; ValueError saying what is wrong with it."""
+    if not line.endswith(b"\n"):
+        raise ValueError("a line torn by an interrupted run (no newline)")
+    if not line.strip():
+        raise ValueError("an empty line")
+    try:
+        entry = json.loads(line)
+    except RecursionError:
+        raise ValueError("not JSON: nested too deeply") from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"not JSON ({exc})") from None
+    if not isinstance(entry, dict) or set(entry) != {"key", "row", "check"}:
+        keys = sorted(entry) if isinstance(entry, dict) else type(entry).__name__
+        raise ValueError(f"expected an object with key, row and check, got {keys}")
+    key, row = entry["key"], entry["row"]
+    if not (isinstance(key, str) and len(key) == 64 and all(c in "0123456789abcdef" for c in key)):
+        raise ValueError("key: not a query key (64 hexadecimal digits)")
+    check_row(row)
+    if entry["check"] != _check(key, row):
+        raise ValueError("the checksum does not match: the line was changed or damaged")
+    return key, row
+
+
+_INT64 = (-(2**63), 2**63 - 1)
+_KINDS = {"id": "id", "status": "status", "success": "bool", "fitness": "float", "switches": "int",
+          "total_available": "int", "min_clearance": "float", "coverage": "float", "executable": "bool",
+          "arm_clearance": "float", "order": "int", "seed": "uint", "objective": "str", "time_s": "float",
+          "control_points": "points", "log": "str", "error": "str"}
+
+
+def check_row(row) -> None:
+    """ValueError naming the column unless ``row`` has exactly the results' columns, each of its type
+    (result_schema) or empty: what a journal line must hold to go into results.parquet."""
+    if not isinstance(row, dict):
+        raise ValueError(f"row: expected an object, got {type(row).__name__}")
+    if set(row) != set(RESULT_FIELDS):
+        missing, extra = set(RESULT_FIELDS) - set(row), set(row) - set(RESULT_FIELDS)
+        raise ValueError("row: " + "; ".join(filter(None, [f"missing {', '.join(sorted(missing))}" if missing else "",
+                                                           f"unknown {', '.join(sorted(map(str, extra)))[:100]}" if extra else ""])))
+    for name in RESULT_FIELDS:
+        value, kind = row[name], _KINDS[name]
+        if value is None and name not in ("id", "status"):
+            continue
+        if not _is(kind, value):
+            raise ValueError(f"row.{name}: not a valid {kind} value: {printable(repr(value))[:60]}")
+    if row["status"] == "error" and not isinstance(row["error"], str):
+        raise ValueError("row.error: a failed row must hold its message")
+
+
+def _is(kind: str, value) -> bool:
+    integer = isinstance(value, int) and not isinstance(value, bool)
+    if kind == "id":
+        return isinstance(value, str) or (integer and _INT64[0] <= value <= _INT64[1])
+    if kind == "status":
+        return value in ("ok", "error")
+    if kind == "bool":
+        return isinstance(value, bool)
+    if kind == "int":
+        return integer and _INT64[0] <= value <= _INT64[1]
+    if kind == "uint":
+        return integer and 0 <= value < 2**64
+    if kind == "float":
+        return isinstance(value, numbers.Real) and not isinstance(value, bool) and (
+            not integer or abs(value) <= 2**53)
+    if kind == "str":
+        return isinstance(value, str)
+    if kind == "points":
+        return isinstance(value, list) and all(
+            isinstance(p, list) and len(p) == 3 and all(_is("float", x) and math.isfinite(x) for x in p) for p in value)
+    return False
+
+
+def lock_folder(out: Path):
+    """An exclusive flock on ``DIR/batch.lock`` (a regular file, not a link), with this process's id
+    in it; ValueError naming the process that holds it. Returns the open file: closing it unlocks."""
+    import fcntl
+
+    path = Path(out) / LOCK
+    fd = os.open(path, os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0) | os.O_CLOEXEC, 0o644)
+    try:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise InputFileError(f"{path}: not a regular file")
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 64, 0).decode("ascii", "replace").strip()
+            raise ValueError(f"{out}: another bezga batch is writing this folder (process {holder or 'unknown'}, "
+                             f"lock {path}); wait for it to finish or choose another --out") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        return os.fdopen(fd, "rb+")
+    except BaseException:
+        os.close(fd)
+        raise
 
 
 def _ends_with_newline(path: Path) -> bool:

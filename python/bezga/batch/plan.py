@@ -12,6 +12,7 @@ import hashlib
 import json
 import numbers
 import re
+import threading
 import time
 from dataclasses import asdict, dataclass
 
@@ -20,7 +21,7 @@ from ..robot import Robot
 from ..scenario import Box, GAConfig, Scenario
 from .queries import AXES, Query
 
-__all__ = ["BatchSettings", "RESULT_FIELDS", "plan_chunk", "plan_query"]
+__all__ = ["BatchSettings", "RESULT_FIELDS", "cancel_running", "plan_chunk", "plan_query"]
 
 RESULT_FIELDS = ("id", "status", "success", "fitness", "switches", "total_available", "min_clearance", "coverage",
                  "executable", "arm_clearance", "order", "seed", "objective", "time_s", "control_points", "log",
@@ -57,6 +58,21 @@ class BatchSettings:
                            "order": self.order, "bezga": bezga.__version__, "columns": RESULT_FIELDS},
                           sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()
+
+
+class Cancelled(BaseException):
+    """A plan stopped by cancel_running: its row is not a result, so it is neither journaled nor an error row."""
+
+
+_running: set = set()  # the planners of this process planning now (the thread engine's workers)
+_running_lock = threading.Lock()
+
+
+def cancel_running() -> None:
+    """Stop every plan running in this process now (a second Ctrl-C): their queries run again next time."""
+    with _running_lock:
+        for planner in _running:
+            planner.cancel()
 
 
 def plan_chunk(settings: BatchSettings, queries: list[Query]) -> list[dict]:
@@ -113,6 +129,10 @@ def resolve(settings: BatchSettings, query: Query) -> tuple[Scenario, GAConfig, 
     objective = ga.objective if cells.get("objective") is None else cells["objective"]
     ga = dataclasses.replace(ga, seed=seed, objective=objective, threads=settings.threads)  # GAConfig's checks
     want_log = _flag(cells.get("log"), "log")
+    if want_log:
+        from ..log import check_loggable
+
+        check_loggable(scenario.points)
     if want_log and not _FILE_NAME.fullmatch(str(query.id)):
         raise ValueError(f"log: id {query.id!r} cannot name a log file (letters, digits, '.', '_' and '-' only, "
                          f"not first '.' or '-', at most 200)")
@@ -123,7 +143,16 @@ def _plan_into(row: dict, robot: Robot, scenario: Scenario, ga: GAConfig, order:
                query: Query) -> None:
     import bezga
 
-    result = bezga.Planner(robot, scenario, ga).plan(order)
+    planner = bezga.Planner(robot, scenario, ga)
+    with _running_lock:
+        _running.add(planner)
+    try:
+        result = planner.plan(order)
+    finally:
+        with _running_lock:
+            _running.discard(planner)
+    if result.interrupted:  # cancelled part way: not this query's result
+        raise Cancelled
     clearance = result.min_clearance
     row.update(success=bool(result.feasible and result.points_near_obstacles == 0),
                fitness=float(result.best_fitness), switches=int(result.switches),

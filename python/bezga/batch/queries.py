@@ -24,12 +24,19 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
+from .._files import InputFileError, open_input, printable
+
 __all__ = ["AXES", "OPTIONAL_COLUMNS", "Query", "QueryTableError", "VECTORS", "read_queries"]
 
 VECTORS = ("start", "goal")  # required; three flat columns or one list column
 AXES = ("x", "y", "z")
 OPTIONAL_COLUMNS = ("rpy", "goal_rpy", "obstacles", "order", "seed", "objective", "log")
 _KNOWN = ("id", *VECTORS, *(f"{v}_{a}" for v in VECTORS for a in AXES), *OPTIONAL_COLUMNS)
+
+
+MAX_ROWS = 1_000_000
+"""The most queries one table may hold (a Parquet file's row count is read from its footer first)."""
+_CSV_BLOCK = 16 * 2**20  # the longest CSV row Arrow can read: a row must fit in one block
 
 
 class QueryTableError(ValueError):
@@ -59,7 +66,10 @@ def read_queries(path) -> tuple[list[Query], str]:
     path = Path(path)
     table = _read_table(path)
     columns = list(table.column_names)
-    problems = [f"unknown column {c!r} (known: {', '.join(_KNOWN)})" for c in columns if c not in _KNOWN]
+    problems = [f"column {c!r} appears {columns.count(c)} times: which one is meant?"
+                for c in dict.fromkeys(columns) if columns.count(c) > 1]
+    problems += [f"unknown column {printable(repr(c))} (known: {', '.join(_KNOWN)})"
+                 for c in dict.fromkeys(columns) if c not in _KNOWN]
     for vector in VECTORS:
         flat = [f"{vector}_{a}" for a in AXES]
         has_flat = [c for c in flat if c in columns]
@@ -74,6 +84,8 @@ def read_queries(path) -> tuple[list[Query], str]:
     ids, id_type = _ids(table, problems)
     if problems:
         raise QueryTableError("\n".join(f"{path}: {p}" for p in problems))
+    if table.num_rows > MAX_ROWS:
+        raise QueryTableError(f"{path}: {table.num_rows:,} rows, more than the {MAX_ROWS:,} a queries table may hold")
     rows = table.to_pylist()
     queries = [Query(index=i, id=ids[i], cells={k: v for k, v in row.items() if k != "id"})
                for i, row in enumerate(rows)]
@@ -87,25 +99,38 @@ def _read_table(path: Path):
     if suffix not in (".csv", ".parquet", ".pq"):
         raise QueryTableError(f"{path}: the queries table must be a .csv or .parquet file, "
                               f"got {suffix or 'no extension'!r}")
-    if not path.exists():
-        raise FileNotFoundError(2, "No such file or directory", str(path))
-    if path.is_dir():
-        raise QueryTableError(f"{path}: is a folder, not a queries table")
     try:
-        if suffix == ".csv":
-            import pyarrow.csv as pcsv
+        stream = open_input(path, what="queries table")  # FileNotFoundError passes through
+    except InputFileError as exc:
+        raise QueryTableError(str(exc)) from None
+    with stream:
+        try:
+            if suffix == ".csv":
+                return _read_csv(path, stream)
+            import pyarrow.parquet as pq
 
-            # Only an empty cell is missing: "nan" stays a number, so that its row reports it as not finite.
-            # Ids are text, as written ("007" stays "007"); seeds and orders are parsed as integers per row,
-            # since one stray "3.5" would make Arrow read the whole column as doubles and round big seeds.
-            text = {name: pa.string() for name in ("id", "seed", "order")}
-            options = pcsv.ConvertOptions(null_values=[""], strings_can_be_null=True, column_types=text)
-            return pcsv.read_csv(path, convert_options=options)
-        import pyarrow.parquet as pq
+            parquet = pq.ParquetFile(stream)
+            rows = parquet.metadata.num_rows  # from the footer: a table too long is refused before it is read
+            if rows > MAX_ROWS:
+                raise QueryTableError(f"{path}: {rows:,} rows, more than the {MAX_ROWS:,} a queries table may hold")
+            return parquet.read()
+        except (pa.ArrowInvalid, pa.ArrowTypeError, pa.ArrowNotImplementedError, OSError) as exc:
+            message = str(exc)
+            if "straddling" in message:  # Arrow's words for a row longer than a block
+                message = f"a row longer than {_CSV_BLOCK // 2**20} MB (a cell that large is not a query)"
+            raise QueryTableError(f"{path}: cannot be read as {suffix[1:].upper()}: {printable(message)[:300]}") from None
 
-        return pq.read_table(path)
-    except (pa.ArrowInvalid, pa.ArrowTypeError, OSError) as exc:
-        raise QueryTableError(f"{path}: cannot be read as {suffix[1:].upper()}: {exc}") from None
+
+def _read_csv(path: Path, stream):
+    import pyarrow as pa
+    import pyarrow.csv as pcsv
+
+    # Only an empty cell is missing: "nan" stays a number, so that its row reports it as not finite.
+    # Ids are text, as written ("007" stays "007"); seeds and orders are parsed as integers per row,
+    # since one stray "3.5" would make Arrow read the whole column as doubles and round big seeds.
+    text = {name: pa.string() for name in ("id", "seed", "order")}
+    options = pcsv.ConvertOptions(null_values=[""], strings_can_be_null=True, column_types=text)
+    return pcsv.read_csv(stream, read_options=pcsv.ReadOptions(block_size=_CSV_BLOCK), convert_options=options)
 
 
 def _ids(table, problems: list[str]) -> tuple[list, str]:
@@ -117,6 +142,12 @@ def _ids(table, problems: list[str]) -> tuple[list, str]:
     kind = column.type
     if pa.types.is_integer(kind):
         id_type = "int64"
+        if pa.types.is_uint64(kind):
+            big = [i for i, v in enumerate(column.to_pylist()) if v is not None and v > 2**63 - 1]
+            if big:
+                problems.append(f"id: {column[big[0]].as_py()} in row {_few(big)} is beyond the int64 ids of "
+                                f"results.parquet (at most {2**63 - 1}); write such ids as strings")
+                return [], "int64"
     elif pa.types.is_string(kind) or pa.types.is_large_string(kind):
         id_type = "string"
     else:

@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import contextlib
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..config import RunConfig, load_config
 from .engines import make_engine
-from .journal import Journal, write_results
+from .._files import printable
+from .journal import Journal, lock_folder, write_results
 from .plan import BatchSettings
 from .progress import BatchProgress
 from .queries import QueryTableError, read_queries
@@ -31,6 +33,7 @@ class BatchRun:
     engine: str
     wall_time: float
     interrupted: bool = False
+    journal_problems: tuple[str, ...] = ()  # journal lines skipped ("file:line: reason"); their queries ran again
 
 
 def run_batch(queries, settings, out, *, engine: str = "local", workers: int | None = None,
@@ -48,13 +51,25 @@ def run_batch(queries, settings, out, *, engine: str = "local", workers: int | N
     if base.order is None and "order" not in table[0].cells:
         raise QueryTableError(f"{queries}: missing column 'order' (the settings list several orders: "
                               f"{', '.join(map(str, config.orders))}; give one there or an order per query)")
-    runner = make_engine(engine, workers=workers, address=address)
+    runner = make_engine(engine, workers=workers, address=address)  # Ray missing: refused here, nothing written
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    with contextlib.closing(lock_folder(out)):  # one batch per folder at a time
+        return _run(out, config, base, table, id_type, runner, quiet, t0)
 
+
+def _run(out: Path, config, base: BatchSettings, table, id_type: str, runner, quiet: bool, t0: float) -> BatchRun:
     digest = base.digest()
     keys = [q.key(digest) for q in table]
     journal = Journal(out)
+    for q, key in zip(table, keys):  # a valid row under another query's key (ids swapped by hand): run it again
+        row = journal.done.get(key)
+        if row is not None and row["id"] != q.id:
+            journal.problems.append(f"{journal.path}: the row for id {printable(repr(q.id))[:40]} holds id "
+                                    f"{printable(repr(row['id']))[:40]}")
+            del journal.done[key]
+    for problem in journal.problems:
+        print(f"bezga: warning: {problem}; skipped, that query runs again", file=sys.stderr)
     todo = [q for q, key in zip(table, keys) if key not in journal.done]
     key_of = {q.index: key for q, key in zip(table, keys)}
     progress = BatchProgress(len(table), done=len(table) - len(todo), quiet=quiet, failed=_failed(journal, keys))
@@ -75,7 +90,8 @@ def _finish(out, table, keys, journal, id_type, runner, progress, todo: int, t0:
     path, written = write_results(out, table, keys, journal.done, id_type)
     return BatchRun(out=out, results=path, queries=len(table), written=written, ran=progress.ran,
                     skipped=len(table) - todo, failed=_failed(journal, keys), engine=runner.name,
-                    wall_time=time.perf_counter() - t0, interrupted=interrupted)
+                    wall_time=time.perf_counter() - t0, interrupted=interrupted,
+                    journal_problems=tuple(journal.problems))
 
 
 def _failed(journal, keys) -> int:

@@ -1,0 +1,579 @@
+"""Hostile files, signals and full disks (issue 15): one regression test per class of failure.
+
+Each test reproduces the original failure (a crash, a traceback, a hang, a write through a
+planted symlink, a silent misread) and asserts what is promised instead: exit status 2 with one
+``bezga: error:`` line naming the file, key or row, or the behaviour docs/reliability.md states.
+"""
+
+from __future__ import annotations
+
+import errno
+import io
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+from mcap.reader import make_reader
+from mcap.writer import CompressionType, Writer
+
+import bezga
+from bezga import _files, batch
+from bezga import log as bezga_log
+from bezga.cli import main
+from bezga.config import load_config
+
+A, B = (-0.1, 0.2, 0.7), (0.3, -0.1, 0.4)
+HEADER = "id,start_x,start_y,start_z,goal_x,goal_y,goal_z,order,seed"
+
+
+def run_file(tmp_path: Path, extra: str = "", name: str = "run.toml", points: int = 40) -> Path:
+    path = tmp_path / name
+    path.write_text(textwrap.dedent(f"""
+        orders = [2]
+        output = "out"
+        [robot]
+        preset = "paper-limited"
+        [scenario]
+        points = {points}
+        [ga]
+        population = 8
+        generations = 2
+        """) + textwrap.dedent(extra), encoding="utf-8")
+    return path
+
+
+def settings_file(tmp_path: Path, generations: int = 2, points: int = 40, population: int = 8) -> Path:
+    path = tmp_path / "settings.toml"
+    path.write_text(textwrap.dedent(f"""
+        orders = [2]
+        [robot]
+        preset = "paper-limited"
+        [scenario]
+        points = {points}
+        [ga]
+        population = {population}
+        generations = {generations}
+        """), encoding="utf-8")
+    return path
+
+
+def queries_csv(path: Path, n: int = 4, header: str = HEADER) -> Path:
+    rows = [header] + [",".join([f"q{i}", *map(repr, A), *map(repr, B), "2", str(i)]) for i in range(n)]
+    path.write_text("\n".join(rows) + "\n", encoding="utf-8")
+    return path
+
+
+def one_error(capsys, code: int, *expected: str) -> str:
+    """Exit 2, no traceback, and every ``expected`` text on a ``bezga: error:`` line."""
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert "Traceback" not in err, err
+    errors = [line for line in err.splitlines() if line.startswith("bezga: error: ")]
+    assert errors, err
+    for text in expected:
+        assert any(text in line for line in errors), (text, err)
+    return err
+
+
+@pytest.fixture(scope="module")
+def small_log(tmp_path_factory) -> Path:
+    folder = tmp_path_factory.mktemp("log")
+    robot = bezga.Robot.preset("paper-limited")
+    scenario = bezga.Scenario(start=A, goal=B, points=30, obstacles=(bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)),))
+    ga = bezga.GAConfig(population=8, generations=2)
+    result = bezga.Planner(robot, scenario, ga).plan(2)
+    return bezga_log.write_log(folder / "run.mcap", result, robot=robot, scenario=scenario, ga=ga)
+
+
+def rewrite_log(source: Path, target: Path, edit=None, metadata=None, compression=CompressionType.ZSTD) -> Path:
+    """``source``'s messages written again to ``target``, each JSON payload through ``edit(topic, bytes)``."""
+    with open(source, "rb") as f:
+        reader = make_reader(f)
+        records = list(reader.iter_messages())
+        meta = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
+    with open(target, "wb") as out:
+        writer = Writer(out, compression=compression)
+        writer.start()
+        channels = {}
+        for schema, channel, message in records:
+            if channel.topic not in channels:
+                sid = writer.register_schema(schema.name, schema.encoding, schema.data)
+                channels[channel.topic] = writer.register_channel(channel.topic, channel.message_encoding, sid)
+            data = edit(channel.topic, message.data) if edit else message.data
+            writer.add_message(channels[channel.topic], message.log_time, data, message.publish_time)
+        for name, values in (metadata or meta).items():
+            writer.add_metadata(name, values)
+        writer.finish()
+    return target
+
+
+# -- 1. a second signal during a batch ------------------------------------------------------------
+
+
+@pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_two_signals_during_a_batch_never_abort(tmp_path, stop):
+    """Two signals 5 ms apart, three times: exit 130 with the rows kept, never SIGABRT
+    ("terminate called without an active exception" came about one run in three)."""
+    settings = settings_file(tmp_path, generations=40, points=300, population=30)
+    queries = queries_csv(tmp_path / "queries.csv", n=60)
+    env = {**os.environ, "OMP_WAIT_POLICY": "passive"}
+    for attempt in range(3):
+        out = tmp_path / f"out{attempt}"
+        command = [sys.executable, "-m", "bezga", "batch", str(queries), "--config", str(settings), "--out", str(out),
+                   "--workers", "2", "--quiet"]
+        proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+        journal = out / batch.JOURNAL
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and proc.poll() is None:
+            if journal.exists() and journal.read_text().count("\n") >= 2:
+                break
+            time.sleep(0.01)
+        proc.send_signal(stop)
+        time.sleep(0.005)
+        proc.send_signal(stop)
+        _, err = proc.communicate(timeout=60)
+        assert proc.returncode == 130, (attempt, proc.returncode, err)
+        assert "terminate called" not in err and "Traceback" not in err, err
+        kept = pq.read_table(out / batch.RESULTS)
+        assert kept.num_rows == len(journal.read_text().splitlines()) >= 2
+        assert set(kept.column("status").to_pylist()) <= {"ok"}  # a cancelled plan is never a row
+
+
+def test_a_second_signal_cancels_the_plans_running(tmp_path):
+    """The mechanism: cancel_running stops a plan in another thread at its next generation."""
+    from bezga.batch import plan as batch_plan
+
+    settings = batch.BatchSettings.from_config(load_config(settings_file(tmp_path, generations=100000)))
+    query = batch.Query(index=0, id="q", cells={"start": list(A), "goal": list(B)})
+    outcome = []
+    worker = threading.Thread(target=lambda: outcome.append(_catch(batch_plan.plan_query, settings, query)))
+    worker.start()
+    time.sleep(0.5)
+    batch_plan.cancel_running()
+    worker.join(timeout=30)
+    assert not worker.is_alive()
+    assert outcome and isinstance(outcome[0], batch_plan.Cancelled)
+
+
+def _catch(function, *args):
+    try:
+        return function(*args)
+    except BaseException as exc:  # noqa: BLE001
+        return exc
+
+
+# -- 2. writes never follow a planted symlink -----------------------------------------------------
+
+
+def test_plan_replaces_planted_symlinks_and_never_writes_through_them(tmp_path, capsys):
+    victim = tmp_path / "victim.txt"
+    victim.write_text("precious", encoding="utf-8")
+    out = tmp_path / "out"
+    (out / "logs").mkdir(parents=True)
+    for name in ("summary.md", "config.toml", "fitness.png", "logs/order2.mcap", "summary.md.tmp"):
+        (out / name).symlink_to(victim)
+    assert main(["plan", str(run_file(tmp_path)), "--out", str(out), "--quiet"]) == 0
+    assert victim.read_text(encoding="utf-8") == "precious"
+    for name in ("summary.md", "config.toml", "fitness.png", "logs/order2.mcap"):
+        assert (out / name).is_file() and not (out / name).is_symlink(), name
+    assert not [p for p in out.rglob("*.tmp") if not p.is_symlink()]  # no temporary file left
+
+
+def test_a_planted_logs_link_or_journal_link_is_refused(tmp_path, capsys):
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "logs").symlink_to(elsewhere)
+    code = main(["plan", str(run_file(tmp_path)), "--out", str(out), "--quiet"])
+    one_error(capsys, code, "logs", "symbolic link")
+    assert list(elsewhere.iterdir()) == []
+
+    victim = tmp_path / "victim.jsonl"
+    victim.write_text("keep\n", encoding="utf-8")
+    bout = tmp_path / "bout"
+    bout.mkdir()
+    (bout / batch.JOURNAL).symlink_to(victim)
+    code = main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
+                 "--out", str(bout), "--quiet"])
+    one_error(capsys, code, "journal.jsonl")
+    assert victim.read_text(encoding="utf-8") == "keep\n"
+
+
+def test_write_atomic_uses_a_fresh_temporary_name_each_time(tmp_path, monkeypatch):
+    names = []
+    real = _files.tempfile.mkstemp
+
+    def spy(*args, **kwargs):
+        fd, name = real(*args, **kwargs)
+        names.append(name)
+        return fd, name
+
+    monkeypatch.setattr(_files.tempfile, "mkstemp", spy)
+    for _ in range(3):
+        _files.write_text(tmp_path / "summary.md", "x")
+    assert len(set(names)) == 3 and all(Path(n).parent == tmp_path for n in names)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["summary.md"]
+
+
+# -- 3. decompression bombs -----------------------------------------------------------------------
+
+
+def _bomb(path: Path, declared: int, actual: bytes) -> Path:
+    """An MCAP file whose one chunk declares ``declared`` bytes uncompressed and holds zstd(actual)."""
+    import zstandard
+    from mcap.data_stream import RecordBuilder
+    from mcap.records import Chunk, DataEnd, Footer, Header
+    from mcap.stream_reader import MAGIC_SIZE  # noqa: F401 - the module has the magic's layout
+
+    b = RecordBuilder()
+    b.write(b"\x89MCAP0\r\n")
+    Header(profile="", library="bomb").write(b)
+    Chunk(message_start_time=0, message_end_time=0, uncompressed_size=declared, uncompressed_crc=0,
+          compression="zstd", data=zstandard.compress(actual)).write(b)
+    DataEnd(data_section_crc=0).write(b)
+    Footer(summary_start=0, summary_offset_start=0, summary_crc=0).write(b)
+    b.write(b"\x89MCAP0\r\n")
+    path.write_bytes(b.end())
+    return path
+
+
+def test_a_chunk_declaring_a_gigabyte_is_refused_before_decompression(tmp_path, capsys):
+    path = _bomb(tmp_path / "bomb.mcap", 2**30, b"\0" * 1000)
+    assert path.stat().st_size < 10_000
+    code = main(["show", str(path)])
+    one_error(capsys, code, str(path), "1,073,741,824 bytes uncompressed", "budget")
+
+
+def test_a_chunk_lying_about_its_size_is_cut_off_at_the_declared_size(tmp_path, capsys, monkeypatch):
+    path = _bomb(tmp_path / "liar.mcap", 1000, b"\0" * (64 * 2**20))  # 64 MiB in a few kB, declared 1000 bytes
+    code = main(["show", str(path)])
+    one_error(capsys, code, "truncated or corrupt MCAP file", "declares 1,000 bytes")
+
+
+def test_the_budget_counts_every_chunk(tmp_path, small_log, monkeypatch):
+    size = small_log.stat().st_size
+    monkeypatch.setattr(bezga_log, "LOG_BUDGET_BYTES", 3 * size)  # the file and its records fit
+    bezga_log.read_log(small_log)
+    many = rewrite_log(small_log, tmp_path / "many.mcap", edit=lambda topic, data: data + b" " * 100_000)
+    assert many.stat().st_size < 2 * size  # spaces compress: the file is small, its records are not
+    with pytest.raises(ValueError, match="budget|more than the"):
+        bezga_log.read_log(many)
+
+
+# -- 4. tracebacks where exit 2 is promised -------------------------------------------------------
+
+
+def test_plan_with_a_start_out_of_reach_exits_2_before_writing(tmp_path, capsys):
+    path = run_file(tmp_path, name="far.toml").read_text(encoding="utf-8").replace(
+        "[scenario]", "[scenario]\nstart = [3.0, 0.0, 0.5]")
+    (tmp_path / "far.toml").write_text(path, encoding="utf-8")
+    code = main(["plan", str(tmp_path / "far.toml"), "--out", str(tmp_path / "out"), "--quiet"])
+    one_error(capsys, code, "out of reach")
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("topic", ["/config", "/result"])
+def test_deeply_nested_json_in_a_log_exits_2(tmp_path, capsys, small_log, topic):
+    deep = b"[" * 200_000 + b"]" * 200_000
+    path = rewrite_log(small_log, tmp_path / "deep.mcap", edit=lambda t, data: deep if t == topic else data)
+    for command in (["show", str(path)], ["plot", str(path), "--out", str(tmp_path / "fig")]):
+        one_error(capsys, main(command), str(path), "nested too deeply")
+
+
+def test_a_log_with_inconsistent_shapes_exits_2_in_plot(tmp_path, capsys, small_log):
+    def shorten(topic, data):
+        if topic != "/result":
+            return data
+        message = json.loads(data)
+        angles = message["joint_angles"]
+        angles["shape"][0] -= 1
+        angles["values"] = angles["values"][:-1]
+        return json.dumps(message).encode()
+
+    path = rewrite_log(small_log, tmp_path / "shapes.mcap", edit=shorten)
+    code = main(["plot", str(path), "--out", str(tmp_path / "fig")])
+    one_error(capsys, code, str(path), "joint_angles has shape (29, 6), expected (30, 6)")
+
+
+def test_uint64_ids_beyond_int64_are_refused_naming_the_row(tmp_path, capsys):
+    table = pa.table({"id": pa.array([1, 2**64 - 1], pa.uint64()), "start": [list(A)] * 2, "goal": [list(B)] * 2})
+    pq.write_table(table, tmp_path / "q.parquet")
+    code = main(["batch", str(tmp_path / "q.parquet"), "--config", str(settings_file(tmp_path)),
+                 "--out", str(tmp_path / "out"), "--quiet"])
+    one_error(capsys, code, "18446744073709551615 in row 1", "as strings")
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_read_only_folder_exits_2_naming_the_file(tmp_path, capsys, monkeypatch):
+    # Root ignores permission bits, so the refusal a read-only folder gives is injected where it arises.
+    real = _files.tempfile.mkstemp
+
+    def refuse(*args, dir=None, **kwargs):
+        if Path(dir).name == "logs":
+            raise PermissionError(errno.EACCES, "Permission denied", str(Path(dir) / "x.tmp"))
+        return real(*args, dir=dir, **kwargs)
+
+    monkeypatch.setattr(_files.tempfile, "mkstemp", refuse)
+    code = main(["plan", str(run_file(tmp_path)), "--out", str(tmp_path / "out"), "--quiet"])
+    one_error(capsys, code, "straight-line.mcap: Permission denied")
+
+
+def test_an_output_folder_that_is_not_writable_is_refused_first(tmp_path, capsys, monkeypatch):
+    out = tmp_path / "out"
+    out.mkdir()
+    monkeypatch.setattr(os, "access", lambda path, mode: Path(path) != out)
+    code = main(["plan", str(run_file(tmp_path)), "--out", str(out), "--quiet"])
+    one_error(capsys, code, f"{out}: the output folder is not writable")
+    assert list(out.iterdir()) == []
+
+
+def test_a_full_disk_exits_2_and_leaves_no_truncated_png(tmp_path, capsys, monkeypatch):
+    from matplotlib.figure import Figure
+
+    real = Figure.savefig
+
+    def half_then_full(self, stream, **kwargs):
+        buffer = io.BytesIO()
+        real(self, buffer, **kwargs)
+        stream.write(buffer.getvalue()[:100])  # part of the PNG, then the disk is full
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(Figure, "savefig", half_then_full)
+    out = tmp_path / "out"
+    code = main(["plan", str(run_file(tmp_path)), "--out", str(out), "--quiet"])
+    one_error(capsys, code, "fitness.png: No space left on device")
+    assert not list(out.glob("*.png")) and not list(out.rglob("*.tmp"))
+
+
+def test_a_genuine_bug_exits_1_with_please_report(tmp_path, capsys, monkeypatch):
+    from bezga import jobs
+
+    monkeypatch.setattr(jobs, "run_plan", lambda *a, **k: {}["a bug"])
+    code = main(["plan", str(run_file(tmp_path)), "--out", str(tmp_path / "out"), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 1 and "Traceback" in err and "KeyError" in err and "please report" in err
+
+
+# -- 5. work that cannot fit is refused before it is allocated ------------------------------------
+
+
+def test_a_population_beyond_memory_is_refused_with_the_estimate(tmp_path, capsys):
+    path = run_file(tmp_path).read_text(encoding="utf-8").replace("population = 8", "population = 1000000000")
+    (tmp_path / "big.toml").write_text(path, encoding="utf-8")
+    t0 = time.perf_counter()
+    code = main(["plan", str(tmp_path / "big.toml"), "--out", str(tmp_path / "out"), "--quiet"])
+    one_error(capsys, code, "ga.population 1000000000", "GB", "available")
+    assert time.perf_counter() - t0 < 5  # refused, not tried (bad_alloc came after 0.8 s of allocating)
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_core_refuses_the_same_plan_for_api_users():
+    planner = bezga.Planner(bezga.Robot.preset("paper-limited"), bezga.Scenario(start=A, goal=B, points=50),
+                            bezga.GAConfig(population=2_000_000_000, generations=1))
+    with pytest.raises(ValueError, match=r"needs about .* GB, more than the .* GB of memory available"):
+        planner.plan(10)
+
+
+def test_a_log_too_large_to_write_is_refused_before_planning(tmp_path, capsys):
+    path = run_file(tmp_path, points=10_000_000)
+    code = main(["plan", str(path), "--out", str(tmp_path / "out"), "--quiet"])
+    one_error(capsys, code, "scenario.points", "10,000,000 points", f"at most {bezga_log.max_logged_points():,}")
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_parquet_table_of_too_many_rows_is_refused_from_its_footer(tmp_path, capsys, monkeypatch):
+    rows = batch.queries.MAX_ROWS + 1
+    pq.write_table(pa.table({"start": pa.nulls(rows, pa.list_(pa.float64())), "goal": pa.nulls(rows, pa.list_(pa.float64()))}),
+                   tmp_path / "long.parquet")
+    monkeypatch.setattr(pq.ParquetFile, "read", lambda *a, **k: pytest.fail("the table was read"))
+    code = main(["batch", str(tmp_path / "long.parquet"), "--config", str(settings_file(tmp_path)),
+                 "--out", str(tmp_path / "out"), "--quiet"])
+    one_error(capsys, code, f"{rows:,} rows, more than the {batch.queries.MAX_ROWS:,}")
+
+
+# -- 6. a corrupt journal never blocks a rerun ----------------------------------------------------
+
+
+def test_corrupt_journal_lines_are_reported_and_their_queries_run_again(tmp_path, capsys):
+    queries, settings, out = queries_csv(tmp_path / "q.csv", n=6), settings_file(tmp_path), tmp_path / "out"
+    assert main(["batch", str(queries), "--config", str(settings), "--out", str(out), "--quiet"]) == 0
+    whole = pq.read_table(out / batch.RESULTS).drop_columns(["time_s"])
+    journal = out / batch.JOURNAL
+    lines = journal.read_text(encoding="utf-8").splitlines()
+    entries = [json.loads(line) for line in lines]
+    changed = dict(entries[3], row={**entries[3]["row"], "fitness": entries[3]["row"]["fitness"] + 1.0})
+    lines[0] = json.dumps({"key": entries[0]["key"], "row": 5, "check": "0" * 16})  # AttributeError before
+    lines[1] = "[" * 200_000  # RecursionError before
+    lines[2] = json.dumps({**entries[2], "row": {**entries[2]["row"], "fitness": "abc"}})  # a message naming neither
+    lines[3] = json.dumps(changed)  # a changed but valid value: went into the results unchecked
+    journal.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    capsys.readouterr()
+    assert main(["batch", str(queries), "--config", str(settings), "--out", str(out)]) == 0
+    captured = capsys.readouterr()
+    for number, reason in ((1, "row: expected an object"), (2, "not JSON: nested too deeply"), (3, "row.fitness"),
+                           (4, "checksum")):
+        assert f"{journal}:{number}: {reason}" in captured.err, captured.err
+    assert "ran 4, 2 already done" in captured.out
+    assert pq.read_table(out / batch.RESULTS).drop_columns(["time_s"]).equals(whole)
+
+
+# -- 7. silent misreads ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("header, expected", [
+    (HEADER.replace("goal_z", "start_x"), "column 'start_x' appears 2 times"),
+    (HEADER + ",colour", "unknown column 'colour'"),
+])
+def test_duplicate_and_unknown_csv_columns_are_refused(tmp_path, capsys, header, expected):
+    path = tmp_path / "q.csv"
+    path.write_text(header + "\n" + ",".join(["a", *map(repr, A), *map(repr, B), "2", "0"] + (["red"] if "colour" in header else [])) + "\n",
+                    encoding="utf-8")
+    code = main(["batch", str(path), "--config", str(settings_file(tmp_path)), "--out", str(tmp_path / "out")])
+    one_error(capsys, code, str(path), expected)
+
+
+# -- 8. no input hangs ----------------------------------------------------------------------------
+
+
+def test_fifos_are_refused_for_every_input(tmp_path):
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    for name in ("fifo.toml", "fifo.csv", "fifo.mcap"):
+        (tmp_path / name).symlink_to(fifo)
+    settings = settings_file(tmp_path)
+    queries = queries_csv(tmp_path / "q.csv")
+    commands = [["plan", "fifo.toml"], ["survey", "--robot", "fifo.toml", "--out", ""], ["show", "fifo.mcap"],
+                ["plot", "fifo.mcap", "--out", "fig"], ["batch", "fifo.csv", "--config", str(settings), "--out", "b1"],
+                ["batch", str(queries), "--config", "fifo.toml", "--out", "b2"]]
+    for command in commands:
+        done = subprocess.run([sys.executable, "-m", "bezga", *command], capture_output=True, text=True, timeout=60,
+                              cwd=tmp_path)
+        assert done.returncode == 2, (command, done.stderr)
+        assert "FIFO" in done.stderr and "Traceback" not in done.stderr, (command, done.stderr)
+
+
+# -- 9. promises the docs make --------------------------------------------------------------------
+
+
+def test_engine_ray_without_ray_writes_nothing(tmp_path, capsys, monkeypatch):
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "ray" else real(name, *a))
+    out = tmp_path / "out"
+    code = main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
+                 "--out", str(out), "--engine", "ray"])
+    one_error(capsys, code, "needs Ray")
+    assert not out.exists()
+
+
+def test_a_second_batch_on_the_same_folder_is_told_who_holds_it(tmp_path, capsys):
+    out = tmp_path / "out"
+    out.mkdir()
+    holder = batch.journal.lock_folder(out)  # another open file: flock conflicts as between processes
+    try:
+        code = main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
+                     "--out", str(out), "--quiet"])
+        one_error(capsys, code, "another bezga batch", f"process {os.getpid()}")
+        assert not (out / batch.JOURNAL).exists()
+    finally:
+        holder.close()
+    assert main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
+                 "--out", str(out), "--quiet"]) == 0
+
+
+# -- 10. messages that help -----------------------------------------------------------------------
+
+
+def test_a_structural_threshold_is_stated_as_a_tolerance():
+    table = bezga.Robot.preset("paper").to_dict()
+    table["dh"]["a"][1] = 1e-9
+    with pytest.raises(ValueError, match=r"robot\.a\[1\].*must be positive: above the tolerance 1e-09 m, got 1(\.0+1)?e-09"):
+        bezga.Robot.from_dict(table)
+
+
+@pytest.mark.parametrize("cut", [0.3, 0.6, 0.9, 0.99])
+def test_a_truncated_log_says_so_with_the_offset(tmp_path, capsys, small_log, cut):
+    data = small_log.read_bytes()
+    path = tmp_path / "cut.mcap"
+    path.write_bytes(data[: int(len(data) * cut)])
+    code = main(["show", str(path)])
+    one_error(capsys, code, str(path), "truncated or corrupt MCAP file (at byte ")
+
+
+def test_a_huge_csv_cell_says_the_row_is_too_long(tmp_path, capsys, monkeypatch):
+    # The reader's block is 16 MB; with a 1 MB block the issue's 2.8 MB cell gives Arrow's
+    # "straddling object straddles two block boundaries".
+    monkeypatch.setattr(batch.queries, "_CSV_BLOCK", 2**20)
+    path = tmp_path / "q.csv"
+    path.write_text(HEADER + ",obstacles\n" + ",".join(["a", *map(repr, A), *map(repr, B), "2", "0"]) + ",[]\n"
+                    + ",".join(["b", *map(repr, A), *map(repr, B), "2", "0"]) + ',"' + "[" * int(2.8 * 2**20) + '"\n',
+                    encoding="utf-8")
+    code = main(["batch", str(path), "--config", str(settings_file(tmp_path)), "--out", str(tmp_path / "out")])
+    err = one_error(capsys, code, str(path), "a row longer than 1 MB")
+    assert "straddl" not in err
+
+
+def test_a_nul_in_output_names_the_key(tmp_path, capsys):
+    path = run_file(tmp_path).read_text(encoding="utf-8").replace('output = "out"', 'output = "o\\u0000ut"')
+    (tmp_path / "nul.toml").write_text(path, encoding="utf-8")
+    code = main(["plan", str(tmp_path / "nul.toml"), "--quiet"])
+    one_error(capsys, code, "nul.toml: output:", "NUL")
+
+
+def test_control_characters_from_a_log_are_escaped(tmp_path, capsys, small_log):
+    evil = "\x1b]0;owned\x07\x1b[2J"
+    path = rewrite_log(small_log, tmp_path / "evil.mcap", metadata={"bezga": {"status": "complete", "format": evil}})
+    assert main(["show", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "\x1b" not in out and "\x07" not in out
+    assert "\\x1b]0;owned\\x07" in out
+
+
+# -- 11. fk's input changed by another thread -----------------------------------------------------
+
+
+def test_the_core_reads_a_private_copy_of_the_input():
+    from bezga._arrays import as_float_array
+
+    q = np.zeros((1000, 6))
+    array, _ = as_float_array(q, "q", (6,))
+    assert not np.shares_memory(array, q)
+    q[:] = np.nan  # what another thread could do after the check
+    assert np.isfinite(array).all()
+
+
+def test_fk_never_returns_nan_while_another_thread_writes_nans():
+    robot = bezga.Robot.preset("paper")
+    q = np.zeros((20_000, 6))
+    stop = threading.Event()
+
+    def vandal():
+        while not stop.is_set():
+            q[10_000:, 0] = np.nan
+            q[10_000:, 0] = 0.0
+
+    thread = threading.Thread(target=vandal)
+    thread.start()
+    try:
+        for _ in range(40):
+            try:
+                poses = robot.fk(q)
+            except ValueError as exc:
+                assert "must be finite" in str(exc)
+                continue
+            assert np.isfinite(poses).all()
+    finally:
+        stop.set()
+        thread.join()
