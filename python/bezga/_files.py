@@ -27,6 +27,8 @@ __all__ = ["InputFileError", "TomlFileError", "copy_atomic", "fsync_folder", "ma
 _NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
 _NONBLOCK = getattr(os, "O_NONBLOCK", 0)
 _CLOEXEC = getattr(os, "O_CLOEXEC", 0)
+_UMASK = os.umask(0o022)  # read once (os.umask can only be read by setting it) and put back at once
+os.umask(_UMASK)
 
 
 class InputFileError(ValueError):
@@ -121,6 +123,7 @@ def write_atomic(path, write: Callable[[BinaryIO], None]) -> Path:
     except OSError as exc:  # a read-only folder: the message names the file meant, not the temporary
         raise _naming(exc, path) from None
     try:
+        os.fchmod(fd, 0o666 & ~_UMASK)  # as open() would make it: mkstemp's 0600 is for the temporary name only
         with os.fdopen(fd, "wb") as stream:
             write(stream)
             stream.flush()

@@ -21,7 +21,6 @@ import json
 import math
 import numbers
 import time
-from struct import error as struct_error
 from dataclasses import asdict, dataclass, field, fields
 from importlib import resources
 from pathlib import Path
@@ -411,7 +410,6 @@ def _read_records(path: Path) -> _Records:
     and decompression itself stops at the declared size, so a small file that unpacks to
     gigabytes (a decompression bomb) is refused instead of filling memory.
     """
-    from mcap.exceptions import McapError
     from mcap.records import Channel, Chunk, Message, Metadata, Schema
     from mcap.stream_reader import StreamReader
 
@@ -445,7 +443,7 @@ def _read_records(path: Path) -> _Records:
         if str(exc).startswith(str(path)):  # ours: the budget
             raise
         raise _corrupt(path, stream, len(data), exc) from None
-    except (McapError, EOFError, OSError, struct_error, UnicodeDecodeError, KeyError, IndexError, MemoryError) as exc:
+    except Exception as exc:  # noqa: BLE001 - mcap, zstandard and lz4 raise many kinds for a damaged file
         raise _corrupt(path, stream, len(data), exc) from None
     messages: dict[str, list] = {}
     schemas: dict[str, str] = {}
