@@ -422,7 +422,7 @@ def test_corrupt_journal_lines_are_reported_and_their_queries_run_again(tmp_path
     assert main(["batch", str(queries), "--config", str(settings), "--out", str(out)]) == 0
     captured = capsys.readouterr()
     for number, reason in ((1, "row: expected an object"), (2, "not JSON: nested too deeply"), (3, "row.fitness"),
-                           (4, "checksum")):
+                           (4, "the checksum does not match")):
         assert f"{journal}:{number}: {reason}" in captured.err, captured.err
     assert "ran 4, 2 already done" in captured.out
     assert pq.read_table(out / batch.RESULTS).drop_columns(["time_s"]).equals(whole)
