@@ -356,6 +356,26 @@ def test_a_full_disk_exits_2_and_leaves_no_truncated_png(tmp_path, capsys, monke
     assert not list(out.glob("*.png")) and not list(out.rglob("*.tmp"))
 
 
+def test_a_real_full_disk_exits_2_and_every_file_left_is_whole(tmp_path, capsys):
+    """A 400 kB tmpfs (needs root, so skipped elsewhere): the plan fills it part way through."""
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=400k", "tmpfs", str(disk)], capture_output=True)
+    if mounted.returncode != 0:
+        pytest.skip("cannot mount a tmpfs here")
+    try:
+        code = main(["plan", str(run_file(tmp_path)),
+                     "--out", str(disk / "out"), "--quiet"])
+        one_error(capsys, code, "No space left on device")
+        pngs = list((disk / "out").glob("*.png"))
+        assert pngs and all(p.read_bytes()[-8:-4] == b"IEND" for p in pngs)  # every PNG there is whole
+        for log in (disk / "out" / "logs").glob("*.mcap"):
+            bezga_log.read_log(log)  # every log there reads
+        assert not list((disk / "out").rglob("*.tmp"))
+    finally:
+        subprocess.run(["umount", str(disk)], check=False)
+
+
 def test_a_genuine_bug_exits_1_with_please_report(tmp_path, capsys, monkeypatch):
     from bezga import jobs
 
