@@ -43,6 +43,15 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(xsimd REQUIRED)
+# URDF import (cpp/src/urdf.cpp): Debian's kdl_parser and urdfdom. kdl_parser's own CMake config
+# pulls in ROS's pluginlib and ament, so the libraries and headers are found directly.
+find_package(orocos_kdl REQUIRED)
+find_library(BEZGA_KDL_PARSER_LIBRARY kdl_parser REQUIRED)
+find_library(BEZGA_URDFDOM_MODEL_LIBRARY urdfdom_model REQUIRED)
+find_library(BEZGA_TINYXML2_LIBRARY tinyxml2 REQUIRED)
+find_library(BEZGA_CONSOLE_BRIDGE_LIBRARY console_bridge REQUIRED)
+find_path(BEZGA_KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
+find_path(BEZGA_URDFDOM_INCLUDE_DIR urdf_parser/urdf_parser.h REQUIRED)
 
 if(BEZGA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

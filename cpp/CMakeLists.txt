@@ -9,7 +9,9 @@ target_include_directories(bezga_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # xsimd is header-only; its Debian target drags in xtl, which nothing here needs.
 target_include_directories(bezga_core SYSTEM PRIVATE ${xsimd_INCLUDE_DIRS})
-target_link_libraries(bezga_core PUBLIC Eigen3::Eigen PRIVATE fcl OpenMP::OpenMP_CXX)
+target_include_directories(bezga_core SYSTEM PRIVATE ${BEZGA_KDL_PARSER_INCLUDE_DIR} ${BEZGA_URDFDOM_INCLUDE_DIR})
+target_link_libraries(bezga_core PUBLIC Eigen3::Eigen PRIVATE fcl OpenMP::OpenMP_CXX
+  ${BEZGA_KDL_PARSER_LIBRARY} orocos-kdl ${BEZGA_URDFDOM_MODEL_LIBRARY} ${BEZGA_TINYXML2_LIBRARY} ${BEZGA_CONSOLE_BRIDGE_LIBRARY})
 target_compile_definitions(bezga_core PRIVATE BEZGA_VERSION="${PROJECT_VERSION}")
 target_compile_options(bezga_core PRIVATE -Wall -Wextra -Wpedantic)
 

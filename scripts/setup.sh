@@ -4,7 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-debian_packages=(g++ cmake libeigen3-dev liborocos-kdl-dev libfcl-dev libgtest-dev libbenchmark-dev libxsimd-dev)
+debian_packages=(g++ cmake libeigen3-dev liborocos-kdl-dev libfcl-dev libgtest-dev libbenchmark-dev libxsimd-dev
+                 libkdl-parser-dev liburdfdom-dev libtinyxml2-dev libconsole-bridge-dev)
 missing=()
 for package in "${debian_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")

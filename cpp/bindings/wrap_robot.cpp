@@ -1,6 +1,9 @@
 // Robot, FK and IK. Arrays arrive as C-contiguous float64 with leading batch axes already
 // flattened by the Python layer (python/bezga/robot.py), which also words the shape errors.
 #include <cstring>
+#include <map>
+#include <optional>
+#include <tuple>
 #include <string>
 
 #include "bezga/error.hpp"
@@ -23,7 +26,7 @@ std::vector<double> to_vector(const Joints& j) { return {j.begin(), j.end()}; }
 
 Robot make_robot(const std::vector<double>& alpha, const std::vector<double>& a, const std::vector<double>& d,
                  const std::vector<double>& lower, const std::vector<double>& upper, const std::vector<double>& offset,
-                 const std::string& name) {
+                 const std::string& name, std::optional<std::vector<double>> signs) {
   DHTable dh;
   dh.alpha = joints_from(alpha, "robot.alpha");
   dh.a = joints_from(a, "robot.a");
@@ -32,7 +35,42 @@ Robot make_robot(const std::vector<double>& alpha, const std::vector<double>& a,
   JointLimits limits;
   limits.lower = joints_from(lower, "robot.lower");
   limits.upper = joints_from(upper, "robot.upper");
-  return Robot(dh, limits, name);
+  const Joints s = signs ? joints_from(*signs, "robot.signs") : Joints{1, 1, 1, 1, 1, 1};
+  return Robot(dh, limits, s, name);
+}
+
+Robot make_opw_robot(const std::map<std::string, double>& lengths, const std::vector<double>& offsets,
+                     const std::vector<double>& signs, const std::vector<double>& lower, const std::vector<double>& upper,
+                     const std::string& name) {
+  OpwParameters p;
+  const std::pair<const char*, double*> keys[] = {{"a1", &p.a1}, {"a2", &p.a2}, {"b", &p.b},  {"c1", &p.c1},
+                                                  {"c2", &p.c2}, {"c3", &p.c3}, {"c4", &p.c4}};
+  for (const auto& [key, slot] : keys) {
+    const auto it = lengths.find(key);
+    if (it == lengths.end()) throw_invalid("robot.opw.", key, " is missing");
+    *slot = it->second;
+  }
+  p.offsets = joints_from(offsets, "robot.opw.offsets");
+  p.signs = joints_from(signs, "robot.opw.sign_corrections");
+  JointLimits limits;
+  limits.lower = joints_from(lower, "robot.lower");
+  limits.upper = joints_from(upper, "robot.upper");
+  return Robot::from_opw(p, limits, name);
+}
+
+// Link capsules as Python values: None, or (a (3,), b (3,), radius) in the link's D-H frame.
+using CapsuleTuple = std::optional<std::tuple<Eigen::Vector3d, Eigen::Vector3d, double>>;
+std::vector<CapsuleTuple> capsules_to_python(const LinkCapsules& c) {
+  std::vector<CapsuleTuple> out;
+  for (const LinkCapsule& l : c) out.push_back(l.present ? CapsuleTuple{{l.a, l.b, l.radius}} : std::nullopt);
+  return out;
+}
+LinkCapsules capsules_from_python(const std::vector<CapsuleTuple>& in) {
+  if (in.size() != kJoints) throw_invalid("robot.link_capsules must have 6 entries (one per link), got ", in.size());
+  LinkCapsules out;
+  for (int j = 0; j < kJoints; ++j)
+    if (in[j]) out[j] = LinkCapsule{true, std::get<0>(*in[j]), std::get<1>(*in[j]), std::get<2>(*in[j])};
+  return out;
 }
 
 // poses: (n, 4, 4) -> q (n, 8, 6), valid/reachable (n, 8) bool, singular (n, 8) uint8.
@@ -114,7 +152,12 @@ void wrap_robot(pyb::module_& m) {
 
   pyb::class_<Robot>(m, "Robot")
       .def(pyb::init(&make_robot), pyb::arg("alpha"), pyb::arg("a"), pyb::arg("d"), pyb::arg("lower"), pyb::arg("upper"),
-           pyb::arg("offset"), pyb::arg("name") = "custom")
+           pyb::arg("offset"), pyb::arg("name") = "custom", pyb::arg("signs") = pyb::none())
+      .def_static("from_opw", &make_opw_robot, pyb::arg("lengths"), pyb::arg("offsets"), pyb::arg("signs"), pyb::arg("lower"),
+                  pyb::arg("upper"), pyb::arg("name") = "custom")
+      .def_static("from_urdf", [](const std::string& path, const std::string& base_link, const std::string& tip_link) {
+        return Robot::from_urdf(path, UrdfOptions{base_link, tip_link});
+      }, pyb::arg("path"), pyb::arg("base_link") = "", pyb::arg("tip_link") = "", pyb::call_guard<pyb::gil_scoped_release>())
       .def_static("preset", &Robot::preset, pyb::arg("name"))
       .def_static("preset_names", &Robot::preset_names)
       .def_property_readonly("name", &Robot::name)
@@ -125,6 +168,23 @@ void wrap_robot(pyb::module_& m) {
       .def_property_readonly("lower", [](const Robot& r) { return to_vector(r.limits().lower); })
       .def_property_readonly("upper", [](const Robot& r) { return to_vector(r.limits().upper); })
       .def_property_readonly("link_radii", [](const Robot& r) { return to_vector(r.link_radii()); })
+      .def_property_readonly("signs", [](const Robot& r) { return to_vector(r.signs()); })
+      .def_property_readonly("base", &Robot::base)
+      .def_property_readonly("tool", &Robot::tool)
+      .def_property_readonly("mount", &Robot::mount)
+      .def_property_readonly("flange", &Robot::flange)
+      .def("with_base", &Robot::with_base, pyb::arg("base"))
+      .def("with_tool", &Robot::with_tool, pyb::arg("tool"))
+      .def("with_mount_and_flange", &Robot::with_mount_and_flange, pyb::arg("mount"), pyb::arg("flange"))
+      .def_property_readonly("max_velocity", [](const Robot& r) { return to_vector(r.max_velocity()); })
+      .def_property_readonly("max_acceleration", [](const Robot& r) { return to_vector(r.max_acceleration()); })
+      .def("with_joint_speed_limits", [](const Robot& r, const std::vector<double>& v, const std::vector<double>& a) {
+        return r.with_joint_speed_limits(joints_from(v, "robot.max_velocity"), joints_from(a, "robot.max_acceleration"));
+      }, pyb::arg("velocity"), pyb::arg("acceleration"))
+      .def_property_readonly("link_capsules", [](const Robot& r) { return capsules_to_python(r.link_capsules()); })
+      .def("with_link_capsules", [](const Robot& r, const std::vector<CapsuleTuple>& c) {
+        return r.with_link_capsules(capsules_from_python(c));
+      }, pyb::arg("capsules"))
       .def("with_link_radii", [](const Robot& r, const std::vector<double>& radii) {
         return r.with_link_radii(joints_from(radii, "robot.link_radii"));
       }, pyb::arg("radii"))

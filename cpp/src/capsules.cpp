@@ -40,6 +40,13 @@ ArmCapsules arm_capsules(const Robot& robot, const std::array<Pose, kJoints + 1>
   ArmCapsules out;
   const DHTable& dh = robot.dh();
   for (int j = 0; j < kJoints; ++j) {
+    const LinkCapsule& shape = robot.link_capsules()[j];
+    if (shape.present) {  // the link's own geometry, carried by its frame j + 1
+      const Eigen::Matrix3d r = frames[j + 1].topLeftCorner<3, 3>();
+      const Eigen::Vector3d o = frames[j + 1].topRightCorner<3, 1>();
+      out.capsule[out.count++] = Capsule{o + r * shape.a, o + r * shape.b, shape.radius, j};
+      continue;
+    }
     const Eigen::Vector3d o_prev = frames[j].topRightCorner<3, 1>();
     const Eigen::Vector3d bend = o_prev + dh.d[j] * frames[j].block<3, 1>(0, 2);
     const Eigen::Vector3d o = frames[j + 1].topRightCorner<3, 1>();
@@ -50,7 +57,8 @@ ArmCapsules arm_capsules(const Robot& robot, const std::array<Pose, kJoints + 1>
 
 ArmCapsules arm_capsules(const Robot& robot, const Vector6d& q) { return arm_capsules(robot, robot.frames(q)); }
 
-ArmCapsuleModel::ArmCapsuleModel(const Robot& robot) {
+ArmCapsuleModel::ArmCapsuleModel(const Robot& robot)
+    : signs_(robot.signs()), shapes_(robot.link_capsules()), base_(robot.frames(Vector6d::Zero())[0]) {
   const DHTable& dh = robot.dh();
   for (int j = 0; j < kJoints; ++j) {
     cos_alpha_[j] = std::cos(dh.alpha[j]);
@@ -64,18 +72,21 @@ ArmCapsuleModel::ArmCapsuleModel(const Robot& robot) {
 
 ArmCapsules ArmCapsuleModel::at(const Vector6d& q) const {
   ArmCapsules out;
-  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d r = base_.topLeftCorner<3, 3>();  // frame 0 in the world (base * mount)
+  Eigen::Vector3d o = base_.topRightCorner<3, 1>();
   for (int j = 0; j < kJoints; ++j) {
     // A_j = Rz(theta) Tz(d) Tx(a) Rx(alpha), as Robot::frames.
-    const double theta = q[j] + offset_[j], ct = std::cos(theta), st = std::sin(theta);
+    const double theta = signs_[j] * q[j] + offset_[j], ct = std::cos(theta), st = std::sin(theta);
     const double ca = cos_alpha_[j], sa = sin_alpha_[j];
     Eigen::Matrix3d a;
     a << ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0, sa, ca;
     const Eigen::Vector3d bend = o + d_[j] * r.col(2);
     const Eigen::Vector3d next = bend + a_[j] * (ct * r.col(0) + st * r.col(1));
-    add_link(out, o, bend, next, d_[j], a_[j], radius_[j], j);
     r = r * a;
+    if (shapes_[j].present)
+      out.capsule[out.count++] = Capsule{next + r * shapes_[j].a, next + r * shapes_[j].b, shapes_[j].radius, j};
+    else
+      add_link(out, o, bend, next, d_[j], a_[j], radius_[j], j);
     o = next;
   }
   return out;

@@ -35,11 +35,12 @@ Margins margins(const Robot& robot, const Pose& pose, const Vector6d& q) {
   const Robot::Geometry& g = robot.geometry();
   const DHTable& dh = robot.dh();
   const Eigen::Vector3d c = robot.wrist_center(pose.topLeftCorner<3, 3>(), pose.topRightCorner<3, 1>());
-  const double theta1 = q[0] + dh.offset[0];
+  const Vector6d qc = robot.to_canonical(q);  // the canonical arm's angles (robot.hpp)
+  const double theta1 = qc[0] + dh.offset[0];
   const double x = std::cos(theta1) * c.x() + std::sin(theta1) * c.y() - g.a1;
   const double y = g.sigma1 * (c.z() - g.d1);
   const double reach = std::hypot(x, y);
-  return {std::abs(std::sin(q[4] + dh.offset[4])),
+  return {std::abs(std::sin(qc[4] + dh.offset[4])),
           std::min(reach - std::abs(g.a2 - g.forearm), g.a2 + g.forearm - reach),
           std::hypot(c.x(), c.y()) - std::abs(g.lateral)};
 }

@@ -56,17 +56,20 @@ struct WristTransposed {
 IkSolution solve_ik(const Robot& robot, const Pose& pose, const Vector6d* reference) {
   const Robot::Geometry& g = robot.geometry();
   const DHTable& dh = robot.dh();
+  const Joints& sign = robot.signs();
   const Vector6d ref = reference ? *reference : Vector6d::Zero();
-  // Reference angles in D-H terms (theta = q + offset), wrapped first: cos/sin reduce a huge
-  // angle by the true pi, wrap_angle by the double 2*pi, and a free angle must be one angle.
+  // Reference angles in D-H terms (theta = sign q + offset), wrapped first: cos/sin reduce a
+  // huge angle by the true pi, wrap_angle by the double 2*pi, and a free angle must be one angle.
   Vector6d ref_theta;
-  for (int j = 0; j < kJoints; ++j) ref_theta[j] = wrap_angle(ref[j]) + dh.offset[j];
+  for (int j = 0; j < kJoints; ++j) ref_theta[j] = wrap_angle(sign[j] * ref[j]) + dh.offset[j];
 
   IkSolution out;
   for (auto& q : out.q) q.setConstant(std::numeric_limits<double>::quiet_NaN());
 
-  const Eigen::Matrix3d rotation = pose.topLeftCorner<3, 3>();
-  const Eigen::Vector3d c = robot.wrist_center(rotation, pose.topRightCorner<3, 1>());
+  // The mapping layer: the world pose as the canonical arm's flange pose (a no-op without frames).
+  const Pose flange = robot.canonical_pose(pose);
+  const Eigen::Matrix3d rotation = flange.topLeftCorner<3, 3>();
+  const Eigen::Vector3d c = flange.topRightCorner<3, 1>() - rotation * g.tool_in_wrist;
   // Out of reach by far: refused before its squares can overflow.
   if (!(c.cwiseAbs().maxCoeff() <= g.reach_bound)) return out;
 
@@ -147,7 +150,7 @@ IkSolution solve_ik(const Robot& robot, const Pose& pose, const Vector6d* refere
         const int b = 4 * shoulder + 2 * elbow + wrist;
         const double theta[kJoints] = {t1, t2, t3, t4[wrist], t5[wrist], t6[wrist]};
         Vector6d q;
-        for (int j = 0; j < kJoints; ++j) q[j] = wrap_angle(theta[j] - dh.offset[j]);
+        for (int j = 0; j < kJoints; ++j) q[j] = wrap_angle(sign[j] * (theta[j] - dh.offset[j]));
         if (reference) q = robot.nearest_alternative(q, ref);
         out.q[b] = q;
         out.reachable[b] = true;

@@ -58,8 +58,9 @@ void validate(const DHTable& dh, const JointLimits& limits) {
     if (!is_quarter_turn(dh.alpha[j]))
       throw_invalid(field("alpha", j), " must be +pi/2 or -pi/2 for the closed-form IK (|cos| within the tolerance ",
                     kToleranceText, "), got ", dh.alpha[j]);
-  if (std::abs(std::sin(dh.alpha[1])) > kStructureTolerance || std::cos(dh.alpha[1]) < 0)
-    throw_invalid(field("alpha", 1), " must be 0 (joints 2 and 3 parallel) for the closed-form IK (|sin| within the tolerance ",
+  if (std::abs(std::sin(dh.alpha[1])) > kStructureTolerance)
+    throw_invalid(field("alpha", 1),
+                  " must be 0 or pi (joints 2 and 3 parallel, same or opposite sense) for the closed-form IK (|sin| within the tolerance ",
                   kToleranceText, "), got ", dh.alpha[1]);
   if (!(dh.a[1] > kStructureTolerance)) throw_invalid(field("a", 1), " (upper arm length) must be positive: above the tolerance ", kToleranceText,
                   " m, got ", dh.a[1]);
@@ -87,28 +88,19 @@ Robot::Geometry derive_geometry(const DHTable& dh) {
   return g;
 }
 
-JointLimits limits_from_degrees(const Joints& lower_deg, const Joints& upper_deg) {
-  JointLimits l;
-  for (int j = 0; j < kJoints; ++j) {
-    l.lower[j] = lower_deg[j] * kPi / 180.0;
-    l.upper[j] = upper_deg[j] * kPi / 180.0;
-  }
-  return l;
+// Joints 2 and 3 antiparallel (alpha_2 = pi): the same chain as alpha_2 = 0 with joint 3
+// reversed, Rx(pi) moved into alpha_3, and d_3 and offset_3 negated (Rx(pi) Rz(t) Tz(d) Rx(pi)
+// = Rz(-t) Tz(-d)). The closed form then sees joints 2 and 3 in the same sense.
+void fold_antiparallel(DHTable& dh, Joints& signs) {
+  if (std::cos(dh.alpha[1]) >= 0) return;
+  dh.alpha[1] = 0;
+  dh.alpha[2] = wrap_angle(dh.alpha[2] - kPi);
+  dh.d[2] = -dh.d[2];
+  dh.offset[2] = -dh.offset[2];
+  signs[2] = -signs[2];
 }
 
-DHTable paper_table() {
-  DHTable dh;
-  dh.alpha = {kPi / 2, 0, kPi / 2, -kPi / 2, kPi / 2, 0};
-  dh.a = {0.100, 0.300, 0.11136, 0, 0, 0};
-  dh.d = {0.370, 0, 0, 0.300, 0, 0.105};
-  return dh;
-}
-
-// Capsule radii of the presets' links (m): base column and shoulder 0.08, upper arm 0.07,
-// elbow housing 0.06, forearm 0.05, wrist 0.04, flange and tool 0.03. About a quarter of each
-// link's length, tapering towards the tool as industrial arms of the KR 15 class do; the paper
-// arm is about half a KR 15's size, so these are about half a KR 15's casing radii.
-constexpr Joints kPresetLinkRadii = {0.08, 0.07, 0.06, 0.05, 0.04, 0.03};
+bool is_identity(const Pose& t) { return t == Pose::Identity(); }
 
 }  // namespace
 
@@ -119,23 +111,106 @@ double wrap_angle(double angle) {
 }
 
 Robot::Robot(const DHTable& dh, const JointLimits& limits, std::string name)
-    : dh_(dh), limits_(limits), name_(std::move(name)) {
+    : Robot(dh, limits, Joints{1, 1, 1, 1, 1, 1}, std::move(name)) {}
+
+Robot::Robot(const DHTable& dh, const JointLimits& limits, const Joints& signs, std::string name)
+    : dh_(dh), limits_(limits), signs_(signs), name_(std::move(name)) {
+  for (int j = 0; j < kJoints; ++j)
+    if (signs_[j] != 1.0 && signs_[j] != -1.0) throw_invalid(field("signs", j), " must be +1 or -1, got ", signs_[j]);
   validate(dh_, limits_);
+  fold_antiparallel(dh_, signs_);
   geometry_ = derive_geometry(dh_);
+  canonical_limits_ = limits_;
+  for (int j = 0; j < kJoints; ++j) {
+    if (signs_[j] > 0) continue;
+    any_reversed_ = true;
+    canonical_limits_.lower[j] = -limits_.upper[j];
+    canonical_limits_.upper[j] = -limits_.lower[j];
+  }
+  max_velocity_.fill(kDefaultMaxVelocity);
+  max_acceleration_.fill(kAccelerationPerVelocity * kDefaultMaxVelocity);
 }
 
-std::vector<std::string> Robot::preset_names() { return {"paper", "paper-limited"}; }
+Robot Robot::from_opw(const OpwParameters& p, const JointLimits& limits, std::string name) {
+  const std::pair<const char*, double> lengths[] = {{"a1", p.a1}, {"a2", p.a2}, {"b", p.b}, {"c1", p.c1},
+                                                    {"c2", p.c2}, {"c3", p.c3}, {"c4", p.c4}};
+  for (const auto& [key, value] : lengths)
+    if (!std::isfinite(value)) throw_invalid("robot.opw.", key, " must be finite, got ", value);
+  for (int j = 0; j < kJoints; ++j) {
+    if (!std::isfinite(p.offsets[j])) throw_invalid("robot.opw.offsets[", j, "] must be finite, got ", p.offsets[j]);
+    if (p.signs[j] != 1.0 && p.signs[j] != -1.0)
+      throw_invalid("robot.opw.sign_corrections[", j, "] must be +1 or -1, got ", p.signs[j]);
+  }
+  if (!(p.c2 > 0)) throw_invalid("robot.opw.c2 (upper arm length) must be positive, got ", p.c2);
+  // The standard D-H form of an OPW arm: q_opw = sign q - offset, theta = q_opw + (0, -pi/2, pi/2, 0, 0, 0).
+  DHTable dh;
+  dh.alpha = {-kPi / 2, 0, kPi / 2, -kPi / 2, kPi / 2, 0};
+  dh.a = {p.a1, p.c2, p.a2, 0, 0, 0};
+  dh.d = {p.c1, p.b, 0, p.c3, 0, p.c4};
+  const Joints base_offset = {0, -kPi / 2, kPi / 2, 0, 0, 0};
+  for (int j = 0; j < kJoints; ++j) dh.offset[j] = base_offset[j] - p.offsets[j];
+  return Robot(dh, limits, p.signs, std::move(name));
+}
 
-Robot Robot::preset(const std::string& name) {
-  if (name == "paper")
-    return Robot(paper_table(), limits_from_degrees({-180, -180, -180, -180, -180, -180}, {180, 180, 180, 180, 180, 180}), name)
-        .with_link_radii(kPresetLinkRadii);
-  if (name == "paper-limited")
-    return Robot(paper_table(), limits_from_degrees({-170, -135, -170, -180, -125, -180}, {170, 35, 155, 180, 125, 180}), name)
-        .with_link_radii(kPresetLinkRadii);
-  std::string known;
-  for (const auto& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
-  throw_invalid("unknown robot preset '", name, "'; known presets: ", known);
+void Robot::update_frames() {
+  world_from_frame0_ = base_ * mount_;
+  frame6_to_tool_ = flange_ * tool_;
+  frame0_from_world_ = rigid_inverse(world_from_frame0_);
+  tool_to_frame6_ = rigid_inverse(frame6_to_tool_);
+  identity_frames_ = is_identity(world_from_frame0_) && is_identity(frame6_to_tool_);
+}
+
+Robot Robot::with_base(const Pose& base) const {
+  check_pose(base, "robot.base");
+  Robot copy = *this;
+  copy.base_ = base;
+  copy.update_frames();
+  return copy;
+}
+
+Robot Robot::with_tool(const Pose& tool) const {
+  check_pose(tool, "robot.tool");
+  Robot copy = *this;
+  copy.tool_ = tool;
+  copy.update_frames();
+  return copy;
+}
+
+Robot Robot::with_mount_and_flange(const Pose& mount, const Pose& flange) const {
+  check_pose(mount, "robot.mount");
+  check_pose(flange, "robot.flange");
+  Robot copy = *this;
+  copy.mount_ = mount;
+  copy.flange_ = flange;
+  copy.update_frames();
+  return copy;
+}
+
+Robot Robot::with_joint_speed_limits(const Joints& velocity, const Joints& acceleration) const {
+  for (int j = 0; j < kJoints; ++j) {
+    if (!std::isfinite(velocity[j]) || !(velocity[j] > 0))
+      throw_invalid("robot.max_velocity[", j, "] (joint ", kJointNumber[j], ") must be finite and > 0 (rad/s), got ", velocity[j]);
+    if (!std::isfinite(acceleration[j]) || !(acceleration[j] > 0))
+      throw_invalid("robot.max_acceleration[", j, "] (joint ", kJointNumber[j], ") must be finite and > 0 (rad/s^2), got ",
+                    acceleration[j]);
+  }
+  Robot copy = *this;
+  copy.max_velocity_ = velocity;
+  copy.max_acceleration_ = acceleration;
+  return copy;
+}
+
+Robot Robot::with_link_capsules(const LinkCapsules& capsules) const {
+  for (int j = 0; j < kJoints; ++j) {
+    const LinkCapsule& c = capsules[j];
+    if (!c.present) continue;
+    if (!c.a.allFinite() || !c.b.allFinite() || !std::isfinite(c.radius) || c.radius < 0)
+      throw_invalid("robot.link_capsules[", j, "] (link ", kJointNumber[j], ") must have finite ends and a radius >= 0, got radius ",
+                    c.radius);
+  }
+  Robot copy = *this;
+  copy.link_capsules_ = capsules;
+  return copy;
 }
 
 Robot Robot::with_link_radii(const Joints& radii) const {
@@ -147,13 +222,45 @@ Robot Robot::with_link_radii(const Joints& radii) const {
   return copy;
 }
 
-Pose Robot::fk(const Vector6d& q) const { return frames(q)[kJoints]; }
+Pose Robot::fk(const Vector6d& q) const {
+  if (identity_frames_) return frames(q)[kJoints];
+  return frames(q)[kJoints] * frame6_to_tool_;
+}
 
 std::array<Pose, kJoints + 1> Robot::frames(const Vector6d& q) const {
   std::array<Pose, kJoints + 1> f;
-  f[0].setIdentity();
-  for (int j = 0; j < kJoints; ++j) f[j + 1] = f[j] * dh_transform(q[j] + dh_.offset[j], dh_.d[j], dh_.a[j], dh_.alpha[j]);
+  f[0] = world_from_frame0_;
+  for (int j = 0; j < kJoints; ++j)
+    f[j + 1] = f[j] * dh_transform(signs_[j] * q[j] + dh_.offset[j], dh_.d[j], dh_.a[j], dh_.alpha[j]);
   return f;
+}
+
+Vector6d Robot::to_canonical(const Vector6d& q) const {
+  Vector6d out;
+  for (int j = 0; j < kJoints; ++j) out[j] = signs_[j] * q[j];
+  return out;
+}
+
+Vector6d Robot::from_canonical(const Vector6d& q_canonical) const { return to_canonical(q_canonical); }
+
+Pose Robot::canonical_pose(const Pose& world) const {
+  if (identity_frames_) return world;
+  return frame0_from_world_ * world * tool_to_frame6_;
+}
+
+Eigen::Matrix3d Robot::canonical_rotation(const Eigen::Matrix3d& rotation) const {
+  if (identity_frames_) return rotation;
+  return frame0_from_world_.topLeftCorner<3, 3>() * rotation * tool_to_frame6_.topLeftCorner<3, 3>();
+}
+
+void Robot::canonical_positions(const Eigen::Matrix3d& rotation, const double* positions, std::size_t n, double* out) const {
+  // p_flange = Rb^T p + (Rb^T (R t_tool) + t_b) with (Rb^T, t_b) = frame0_from_world and t_tool
+  // the position part of tool_to_frame6: one affine map for the whole batch.
+  const Eigen::Matrix3d rb = frame0_from_world_.topLeftCorner<3, 3>();
+  const Eigen::Vector3d shift =
+      rb * (rotation * tool_to_frame6_.topRightCorner<3, 1>()) + frame0_from_world_.topRightCorner<3, 1>();
+  for (std::size_t i = 0; i < n; ++i)
+    Eigen::Map<Eigen::Vector3d>(out + 3 * i) = rb * Eigen::Map<const Eigen::Vector3d>(positions + 3 * i) + shift;
 }
 
 void Robot::fk_batch(const double* q, std::size_t n, double* poses) const {
@@ -191,7 +298,12 @@ Vector6d Robot::nearest_alternative(const Vector6d& q, const Vector6d& reference
 }
 
 Eigen::Vector3d Robot::wrist_center(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position) const {
-  return position - rotation * geometry_.tool_in_wrist;
+  if (identity_frames_) return position - rotation * geometry_.tool_in_wrist;
+  Pose world = Pose::Identity();
+  world.topLeftCorner<3, 3>() = rotation;
+  world.topRightCorner<3, 1>() = position;
+  const Pose p = canonical_pose(world);
+  return p.topRightCorner<3, 1>() - p.topLeftCorner<3, 3>() * geometry_.tool_in_wrist;
 }
 
 double Robot::reach_excess(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position) const {
@@ -216,6 +328,13 @@ Eigen::Matrix3d rpy_to_rotation(double roll, double pitch, double yaw) {
   return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
+}
+
+Pose rigid_inverse(const Pose& t) {
+  Pose out = Pose::Identity();
+  out.topLeftCorner<3, 3>() = t.topLeftCorner<3, 3>().transpose();
+  out.topRightCorner<3, 1>() = -(t.topLeftCorner<3, 3>().transpose() * t.topRightCorner<3, 1>());
+  return out;
 }
 
 void check_pose(const Pose& pose, const std::string& what) {

@@ -5,8 +5,10 @@
 //   o_{i-1}  ->  o_{i-1} + d_i z_{i-1}  ->  o_i,
 // i.e. up to two segments (one along z_{i-1} of length |d_i|, one along x_i of length |a_i|);
 // a segment of zero length in the table is left out, and a link with neither is a sphere at
-// o_{i-1}. Every piece has the link's radius r_i (Robot::link_radii). The base below frame 0
-// and any tool beyond frame 6 are not modelled.
+// o_{i-1}. Every piece has the link's radius r_i (Robot::link_radii). A link whose robot
+// description gives geometry (Robot::link_capsules, from URDF collision shapes) is instead its
+// one bounding capsule, carried by frame i. The base below frame 0 and any tool beyond frame 6
+// are not modelled. Frames are the world's (Robot::frames: base and mount included).
 //
 // Clearance of a piece against a box = (Euclidean distance from the segment to the box) - r:
 // negative or 0 means touching or penetrating (down to -r when the segment enters the box).
@@ -55,7 +57,9 @@ class ArmCapsuleModel {
   ArmCapsules at(const Vector6d& q) const;
 
  private:
-  Joints cos_alpha_{}, sin_alpha_{}, a_{}, d_{}, offset_{}, radius_{};
+  Joints cos_alpha_{}, sin_alpha_{}, a_{}, d_{}, offset_{}, radius_{}, signs_{};
+  LinkCapsules shapes_{};
+  Pose base_ = Pose::Identity();
 };
 
 // Euclidean distance from the segment a-b to the box (0 when they touch or overlap). Closed form.

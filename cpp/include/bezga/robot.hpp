@@ -1,8 +1,22 @@
 #pragma once
-// A 6-joint serial arm described by a standard (Spong) D-H table:
-//   A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i),  theta_i = q_i + offset_i.
-// Metres and radians. Only arms that the closed-form IK in ik.hpp solves are accepted:
-// a spherical wrist (a4 = a5 = d5 = 0) and the alpha pattern (+-pi/2, 0, +-pi/2, +-pi/2, +-pi/2, any).
+// A 6-joint serial arm: one canonical standard (Spong) D-H arm that the closed-form IK and its
+// SIMD kernels solve, and a thin mapping layer that carries the conventions of real arms.
+//
+// Canonical arm:  A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i),  theta_i = s_i q_i + offset_i,
+// with a spherical wrist (a4 = a5 = d5 = 0) and the alpha pattern
+// (+-pi/2, 0, +-pi/2, +-pi/2, +-pi/2, any). Metres and radians.
+//
+// Mapping layer (every kernel serves every arm through it):
+//  * joint signs s_i = +-1: a reversed joint turns the other way. Joint limits are given for
+//    the user's q and mapped once at construction (a reversed joint swaps and negates them).
+//    Joints 2 and 3 antiparallel (alpha_2 = pi) become s_3 = -1 and alpha_2 = 0 (the Rx(pi)
+//    moves into alpha_3, d_3 and offset_3 change sign: the same chain).
+//  * frames: world pose of the tool = base * mount * A_1...A_6 * flange * tool. base and tool
+//    are the user's (with_base, with_tool: the arm mounted anywhere, a TCP off the flange);
+//    mount (canonical frame 0 in the arm's own base frame) and flange (the arm's flange in
+//    canonical frame 6) are what from_urdf derives, identity otherwise.
+//  So IK of a world pose is the canonical IK of (base mount)^-1 pose (flange tool)^-1, and each
+//  canonical joint angle maps back by its sign.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
@@ -37,21 +51,88 @@ constexpr double kMaxLinkLength = 1e4;
 
 class IkSolution;  // ik.hpp
 
+// The OPW form (Brandstoetter, Angerer, Hofbaur 2014) of an ortho-parallel arm with a
+// spherical wrist, as opw_kinematics and the MoveIt OPW plugin's YAML state it: seven lengths,
+// and per joint an offset and a sign correction, q_opw = sign * q - offset.
+struct OpwParameters {
+  double a1 = 0, a2 = 0, b = 0, c1 = 0, c2 = 0, c3 = 0, c4 = 0;
+  Joints offsets{};
+  Joints signs{1, 1, 1, 1, 1, 1};
+};
+
+// A link's bounding capsule in its own canonical D-H frame (frame i for link i), when the
+// robot's description gives link geometry (URDF <collision> shapes); see capsules.hpp.
+struct LinkCapsule {
+  bool present = false;
+  Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
+  double radius = 0;
+};
+using LinkCapsules = std::array<LinkCapsule, kJoints>;
+
+// Speeds a robot without data gets (rad/s and rad/s^2): 180 deg/s, a common axis speed of
+// medium industrial arms, and full speed reached in 0.4 s (the presets' rule, robot.cpp).
+constexpr double kDefaultMaxVelocity = 3.14159265358979323846;
+constexpr double kAccelerationPerVelocity = 2.5;  // 1/s: max_acceleration = 2.5 * max_velocity
+
+struct UrdfOptions {
+  std::string base_link, tip_link;  // empty: picked when the tree has one 6-revolute chain
+};
+
 class Robot {
  public:
   // Throws InvalidArgument naming the offending parameter when the table is not finite,
   // a length exceeds kMaxLinkLength, the limits are inverted, or the closed form cannot
   // solve this arm.
   Robot(const DHTable& dh, const JointLimits& limits, std::string name = "custom");
+  // The same with joint signs (theta_i = signs[i] q_i + offset_i); signs must be +1 or -1.
+  Robot(const DHTable& dh, const JointLimits& limits, const Joints& signs, std::string name);
+
+  // An arm in the OPW form; limits are for the user's q (the manufacturer's joint angles).
+  static Robot from_opw(const OpwParameters& opw, const JointLimits& limits, std::string name = "custom");
+
+  // An arm from a URDF file (urdf.cpp): the chain base_link -> tip_link of its kinematic tree
+  // (kdl_parser), its joint limits and velocities, and link capsules from its collision
+  // shapes. The closed-form family is decided from the joint axes and origins, and an arm
+  // outside it is refused in words ("axes 4 and 6 miss each other by 0.012 m").
+  static Robot from_urdf(const std::string& path, const UrdfOptions& options = {});
 
   // "paper": the seed's Table 2 with limits [-pi, pi]; "paper-limited": the same table with
-  // KUKA KR 15-class limits (PAPER-NOTES note 4).
+  // KUKA KR 15-class limits (PAPER-NOTES note 4); seven industrial arms (robot_presets.cpp).
   static Robot preset(const std::string& name);
   static std::vector<std::string> preset_names();
 
+  // The canonical D-H table the IK solves (after the antiparallel fold), the user's limits.
   const DHTable& dh() const { return dh_; }
   const JointLimits& limits() const { return limits_; }
+  // The limits in canonical joint angles (what the SIMD kernels test).
+  const JointLimits& canonical_limits() const { return canonical_limits_; }
+  const Joints& signs() const { return signs_; }
   const std::string& name() const { return name_; }
+
+  // Frames (see the top of this file). with_base / with_tool replace the user's frames and
+  // throw InvalidArgument unless the pose is rigid (check_pose).
+  const Pose& base() const { return base_; }
+  const Pose& tool() const { return tool_; }
+  const Pose& mount() const { return mount_; }
+  const Pose& flange() const { return flange_; }
+  Robot with_base(const Pose& base) const;
+  Robot with_tool(const Pose& tool) const;
+  Robot with_mount_and_flange(const Pose& mount, const Pose& flange) const;
+  // True when no frame and no sign changes anything: the kernels run on the inputs as given.
+  bool canonical() const { return identity_frames_ && !any_reversed_; }
+  bool identity_frames() const { return identity_frames_; }
+
+  // Maximum joint speeds (rad/s) and accelerations (rad/s^2), per joint.
+  const Joints& max_velocity() const { return max_velocity_; }
+  const Joints& max_acceleration() const { return max_acceleration_; }
+  // A copy with these limits; InvalidArgument naming robot.max_velocity[j] or
+  // robot.max_acceleration[j] unless every value is finite and > 0.
+  Robot with_joint_speed_limits(const Joints& velocity, const Joints& acceleration) const;
+
+  // Bounding capsules of the links from the robot description (none present: the kinematic
+  // segments with link_radii stand for the links, capsules.hpp).
+  const LinkCapsules& link_capsules() const { return link_capsules_; }
+  Robot with_link_capsules(const LinkCapsules& capsules) const;
 
   // Radius r_i (m) of the capsules that stand for link i in whole-arm clearance checks
   // (capsules.hpp); 0 = a line or point check. Robot() sets all six to 0; the presets set
@@ -61,12 +142,23 @@ class Robot {
   // robot.link_radii[j] unless every radius is finite and >= 0.
   Robot with_link_radii(const Joints& radii) const;
 
-  // Forward kinematics of one joint vector, and of n joint vectors stored row by row
-  // (q: n x 6, poses: n x 16, each pose a row-major 4x4).
+  // Forward kinematics (world pose of the tool) of one joint vector, and of n joint vectors
+  // stored row by row (q: n x 6, poses: n x 16, each pose a row-major 4x4).
   Pose fk(const Vector6d& q) const;
   void fk_batch(const double* q, std::size_t n, double* poses) const;
-  // The frames 0..6 (base, then after each joint): what link geometry needs.
+  // The canonical D-H frames 0..6 in the world (base * mount * A_1...A_j): what link geometry
+  // needs. fk(q) = frames(q)[6] * flange * tool.
   std::array<Pose, kJoints + 1> frames(const Vector6d& q) const;
+
+  // The mapping layer. Joint angles: canonical = sign * user, and back.
+  Vector6d to_canonical(const Vector6d& q) const;
+  Vector6d from_canonical(const Vector6d& q_canonical) const;
+  // A world tool pose as the canonical arm's frame-6 pose in its frame 0.
+  Pose canonical_pose(const Pose& world) const;
+  // For one world tool rotation R and n world tool positions: the canonical rotation and
+  // positions (the flange pose's position is affine in the tool position).
+  Eigen::Matrix3d canonical_rotation(const Eigen::Matrix3d& rotation) const;
+  void canonical_positions(const Eigen::Matrix3d& rotation, const double* positions, std::size_t n, double* out) const;
 
   // Is this angle (or any angle + 2*pi*k) within joint j's limits?
   bool joint_within_limits(int j, double angle) const;
@@ -75,7 +167,8 @@ class Robot {
   // reference(j); joints with no alternative within limits are left as they are.
   Vector6d nearest_alternative(const Vector6d& q, const Vector6d& reference) const;
 
-  // Where the wrist centre of a tool pose lies (the point that fixes theta1..theta3).
+  // Where the wrist centre of a world tool pose lies, in the canonical arm's frame 0 (the
+  // point that fixes theta1..theta3).
   Eigen::Vector3d wrist_center(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position) const;
   // How far a tool pose's wrist centre lies outside the arm's reach (0 when some arm
   // configuration reaches it): what an error message quotes.
@@ -94,12 +187,26 @@ class Robot {
   const Geometry& geometry() const { return geometry_; }
 
  private:
+  void update_frames();
+
   DHTable dh_;
-  JointLimits limits_;
+  JointLimits limits_, canonical_limits_;
+  Joints signs_{1, 1, 1, 1, 1, 1};
+  bool any_reversed_ = false;
   std::string name_;
   Geometry geometry_{};
   Joints link_radii_{};
+  Joints max_velocity_{}, max_acceleration_{};
+  LinkCapsules link_capsules_{};
+  Pose base_ = Pose::Identity(), tool_ = Pose::Identity(), mount_ = Pose::Identity(), flange_ = Pose::Identity();
+  // base * mount and flange * tool, and their inverses: what fk and the IK mapping apply.
+  Pose world_from_frame0_ = Pose::Identity(), frame6_to_tool_ = Pose::Identity();
+  Pose frame0_from_world_ = Pose::Identity(), tool_to_frame6_ = Pose::Identity();
+  bool identity_frames_ = true;
 };
+
+// The inverse of a rigid transform.
+Pose rigid_inverse(const Pose& t);
 
 // Wrap an angle into (-pi, pi].
 double wrap_angle(double angle);

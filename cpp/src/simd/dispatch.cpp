@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <vector>
 
 #include "bezga/ik.hpp"
 #include "angles_kernel.hpp"
@@ -96,7 +97,7 @@ Eigen::Matrix3d rot_x(double t) {
 simd::ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotation) {
   const Robot::Geometry& g = robot.geometry();
   const DHTable& dh = robot.dh();
-  const JointLimits& limits = robot.limits();
+  const JointLimits& limits = robot.canonical_limits();  // the kernels solve the canonical arm
   constexpr double kPi = simd::kPi;
   simd::ValiditySetup s{};
   const Eigen::Vector3d wrist_offset = rotation * g.tool_in_wrist;
@@ -153,6 +154,16 @@ simd::ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotati
   return s;
 }
 
+// The mapping layer for the kernels: world tool positions as the canonical arm's flange
+// positions (one affine map per batch); the caller's array when the robot has no frames.
+const double* canonical_positions(const Robot& robot, const Eigen::Matrix3d& rotation, const double* positions,
+                                  std::size_t n, std::vector<double>& buffer) {
+  if (robot.identity_frames()) return positions;
+  buffer.resize(3 * n);
+  robot.canonical_positions(rotation, positions, n, buffer.data());
+  return buffer.data();
+}
+
 }  // namespace
 
 void branch_validity(const Robot& robot, const Eigen::Matrix3d& rotation, const double* positions, std::size_t n,
@@ -160,8 +171,11 @@ void branch_validity(const Robot& robot, const Eigen::Matrix3d& rotation, const 
   std::size_t done = 0;
   const Variant v = chosen_variant();
   // A non-finite rotation is left to the reference, which decides it pose by pose.
-  if (v != Variant::kScalar && n >= 2 && rotation.allFinite())
-    done = run_kernel(v, make_setup(robot, rotation), positions, n, valid);
+  if (v != Variant::kScalar && n >= 2 && rotation.allFinite()) {
+    thread_local std::vector<double> buffer;
+    done = run_kernel(v, make_setup(robot, robot.canonical_rotation(rotation)),
+                      canonical_positions(robot, rotation, positions, n, buffer), n, valid);
+  }
 
   Pose pose = Pose::Identity();
   pose.topLeftCorner<3, 3>() = rotation;
@@ -179,19 +193,29 @@ void branch_angles(const Robot& robot, const Eigen::Matrix3d& rotation, const do
   std::size_t done = 0;
   const Variant v = chosen_variant();
   if (v != Variant::kScalar && n >= 2 && rotation.allFinite()) {
-    const simd::ValiditySetup setup = make_setup(robot, rotation);
+    const simd::ValiditySetup setup = make_setup(robot, robot.canonical_rotation(rotation));
+    thread_local std::vector<double> buffer;
+    const double* pc = canonical_positions(robot, rotation, positions, n, buffer);
 #if defined(BEZGA_SIMD_DISPATCH)
     switch (v) {
-      case Variant::kAvx512: done = simd::branch_angles_avx512(setup, positions, n, q, valid, singular); break;
-      case Variant::kAvx2: done = simd::branch_angles_avx2(setup, positions, n, q, valid, singular); break;
-      case Variant::kSse2: done = simd::branch_angles_sse2(setup, positions, n, q, valid, singular); break;
+      case Variant::kAvx512: done = simd::branch_angles_avx512(setup, pc, n, q, valid, singular); break;
+      case Variant::kAvx2: done = simd::branch_angles_avx2(setup, pc, n, q, valid, singular); break;
+      case Variant::kSse2: done = simd::branch_angles_sse2(setup, pc, n, q, valid, singular); break;
       case Variant::kScalar: break;
     }
 #elif defined(BEZGA_SIMD_NATIVE)
-    done = simd::branch_angles_native(setup, positions, n, q, valid, singular);
+    done = simd::branch_angles_native(setup, pc, n, q, valid, singular);
 #else
     (void)setup;
+    (void)pc;
 #endif
+    // Canonical angles back to the user's: a reversed joint's angle changes sign (wrapped
+    // again into (-pi, pi], as solve_ik gives it).
+    const Joints& sign = robot.signs();
+    for (int j = 0; j < kJoints; ++j) {
+      if (sign[j] > 0) continue;
+      for (std::size_t k = 0; k < done * kBranches; ++k) q[k * kJoints + j] = wrap_angle(-q[k * kJoints + j]);
+    }
   }
   Pose pose = Pose::Identity();
   pose.topLeftCorner<3, 3>() = rotation;
