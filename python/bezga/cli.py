@@ -2,7 +2,7 @@
 
     bezga paper --out DIR [--quick] [--quiet] [--seed N] [--threads N]
     bezga plan FILE.toml [--out DIR] [--quiet]
-    bezga survey [--robot PRESET|FILE.toml] [--start X Y Z] [--goal X Y Z] [--points N] [--rpy R P Y] [--out DIR]
+    bezga survey [--robot PRESET|FILE.toml|FILE.urdf] [--start X Y Z] [--goal X Y Z] [--points N] [--rpy R P Y] [--out DIR]
     bezga show LOG.mcap
     bezga plot LOG.mcap --out DIR
     bezga batch QUERIES --config SETTINGS.toml --out DIR [--engine local|ray] [--address ADDR] [--workers N] [--quiet]
@@ -134,7 +134,9 @@ def _cmd_survey(args) -> int:
 
     with _user_input():
         value = args.robot
-        if value.endswith(".toml") or os.path.lexists(value):
+        if value.endswith(".urdf"):
+            robot = Robot.from_urdf(value)
+        elif value.endswith(".toml") or os.path.lexists(value):
             robot = Robot.from_toml(value)
         else:
             robot = Robot.preset(value)
@@ -269,8 +271,8 @@ def _parser() -> argparse.ArgumentParser:
                        description="Survey the arm configurations along a straight line at a fixed orientation "
                                    "(the seed's line by default): print the intervals and totals and write "
                                    "figures like the seed's Figures 3 and 4.")
-    p.add_argument("--robot", default="paper", metavar="PRESET|FILE.toml",
-                   help="a preset (paper, paper-limited) or a robot file; default paper")
+    p.add_argument("--robot", default="paper", metavar="PRESET|FILE.toml|FILE.urdf",
+                   help="a preset (bezga.Robot.preset_names()), a robot file or a URDF file; default paper")
     p.add_argument("--start", type=float, nargs=3, default=list(SEED_START), metavar=("X", "Y", "Z"),
                    help="start point, metres (default the seed's A -0.1 0.2 0.7)")
     p.add_argument("--goal", type=float, nargs=3, default=list(SEED_GOAL), metavar=("X", "Y", "Z"),

@@ -4,10 +4,14 @@
     output = "results/run"         # folder for logs, figures and summary.md (relative to the working directory)
 
     [robot]                        # either a preset ...
-    preset = "paper-limited"       # "paper" (the seed's Table 2, the default) or "paper-limited"
+    preset = "paper-limited"       # "paper" (the seed's Table 2, the default), "paper-limited", or an
+                                   # industrial arm (bezga.Robot.preset_names(), e.g. "kuka-kr6-r700-sixx")
     # ... or a file in the format of examples/robots/paper-limited.toml (relative to this file):
     # file = "robots/paper-limited.toml"
     # ... or the full table: name, unit ("rad" | "deg"), [robot.dh] alpha/a/d/offset, [robot.limits] lower/upper
+    # ... or the OPW form: [robot.opw] a1, a2, b, c1, c2, c3, c4, offsets, sign_corrections and [robot.limits]
+    # ... or a URDF file (relative to this file): urdf = "robots/kuka-kr6-r700-sixx.urdf", base_link, tip_link
+    # with any of them: base / tool = {xyz = [...], rpy = [...]}, max_velocity, max_acceleration, link_radii
 
     [scenario]                     # defaults: the seed's section 4.1
     start = [-0.1, 0.2, 0.7]
@@ -149,7 +153,7 @@ def _parse_robot(table, base: Path, errors: list[str]) -> Robot | None:
         errors += problems
         return None
     try:
-        return Robot.from_dict(table, "robot")
+        return Robot.from_dict(table, "robot", base_dir=base)
     except (ValueError, TypeError) as exc:  # the core's own checks, e.g. lower above upper
         message = str(exc).removeprefix("robot: ")
         for key, section in (("lower", "limits"), ("upper", "limits"), ("alpha", "dh"), ("a", "dh"), ("d", "dh"),

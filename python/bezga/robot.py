@@ -12,6 +12,7 @@ import numpy as np
 from . import _core
 from ._arrays import as_bool_array, as_float_array, as_vector, show
 from ._files import TomlFileError, read_toml
+from ._opw_yaml import read_opw_yaml
 from .scenario import as_boxes
 
 BRANCHES: tuple[str, ...] = tuple(_core.BRANCHES)
@@ -24,9 +25,14 @@ WRIST_SINGULAR = _core.WRIST_SINGULAR
 SHOULDER_SINGULAR = _core.SHOULDER_SINGULAR
 ELBOW_SINGULAR = _core.ELBOW_SINGULAR
 
-_ROBOT_KEYS = {"name", "unit", "dh", "limits", "link_radii"}
+_ROBOT_KEYS = {"name", "unit", "dh", "opw", "urdf", "base_link", "tip_link", "limits", "link_radii", "signs", "base",
+               "tool", "mount", "flange", "max_velocity", "max_acceleration", "link_capsules"}
 _DH_KEYS = {"alpha", "a", "d", "offset"}
+_OPW_LENGTHS = ("a1", "a2", "b", "c1", "c2", "c3", "c4")
+_OPW_KEYS = set(_OPW_LENGTHS) | {"offsets", "sign_corrections"}
 _LIMIT_KEYS = {"lower", "upper"}
+_FRAME_KEYS = {"xyz", "rpy", "matrix"}
+_CAPSULE_KEYS = {"a", "b", "radius"}
 
 
 @dataclass(frozen=True)
@@ -42,7 +48,10 @@ class IKSolutions:
 class Robot:
     """A 6-DOF arm with a spherical wrist, standard (Spong) D-H: A_i = Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i).
 
-    θ_i = q_i + offset_i. Metres and radians. Limits are inclusive.
+    θ_i = s_i q_i + offset_i with joint signs s_i = ±1 (a reversed joint). Metres and radians.
+    Limits are inclusive and apply to q. ``fk``, ``ik`` and everything built on them work in the
+    world frame with the tool: pose = base · mount · A_1…A_6 · flange · tool (``with_base``,
+    ``with_tool``; mount and flange are what ``from_urdf`` derives). See cpp/include/bezga/robot.hpp.
     """
 
     __slots__ = ("_core",)
@@ -67,8 +76,47 @@ class Robot:
         return robot if link_radii is None else robot.with_link_radii(link_radii)
 
     @classmethod
+    def from_opw(cls, a1, a2, b, c1, c2, c3, c4, offsets=None, signs=None, lower=None, upper=None,
+                 name: str = "custom", link_radii=None) -> Robot:
+        """An arm in the OPW form (lengths in metres), as opw_kinematics and the MoveIt OPW plugin state it.
+
+        ``offsets`` and ``signs`` (the sign corrections, ±1) per joint: q_opw = sign * q - offset.
+        ``lower``/``upper``: joint limits of q (default ±π). Raises ValueError naming the parameter.
+        """
+        lengths = {key: as_vector([value], f"robot.opw.{key}", 1)[0]
+                   for key, value in zip(_OPW_LENGTHS, (a1, a2, b, c1, c2, c3, c4))}
+        _check_name(name, "robot.name")
+        robot = cls(_core.Robot.from_opw(
+            lengths, as_vector([0.0] * 6 if offsets is None else offsets, "robot.opw.offsets", 6),
+            as_vector([1.0] * 6 if signs is None else signs, "robot.opw.sign_corrections", 6),
+            as_vector([-math.pi] * 6 if lower is None else lower, "robot.lower", 6),
+            as_vector([math.pi] * 6 if upper is None else upper, "robot.upper", 6), name))
+        return robot if link_radii is None else robot.with_link_radii(link_radii)
+
+    @classmethod
+    def from_urdf(cls, path, base_link: str | None = None, tip_link: str | None = None, tool=None) -> Robot:
+        """An arm from a URDF file: the chain ``base_link`` → ``tip_link`` (picked when there is one
+        6-revolute chain), its limits and velocities, link capsules from its collision shapes.
+
+        ``tool``: an optional 4x4 tool transform from the tip link (the TCP). FileNotFoundError if
+        there is no file; ValueError with the parser's message (file and line) or, for an arm the
+        closed form cannot solve, the joint and the property that break it.
+        """
+        if not isinstance(path, (str, os.PathLike)):
+            raise TypeError(f"path must be a str or os.PathLike, got {type(path).__name__}")
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"no such URDF file: {path}")
+        for value, what in ((base_link, "base_link"), (tip_link, "tip_link")):
+            if value is not None:
+                _check_name(value, what)
+        robot = cls(_core.Robot.from_urdf(str(path), base_link or "", tip_link or ""))
+        return robot if tool is None else robot.with_tool(tool)
+
+    @classmethod
     def preset(cls, name: str) -> Robot:
-        """``"paper"`` (the seed's Table 2, limits [-π, π]) or ``"paper-limited"`` (PAPER-NOTES note 4)."""
+        """``"paper"`` (the seed's Table 2, limits [-π, π]), ``"paper-limited"`` (PAPER-NOTES note 4), or an
+        industrial arm: ``Robot.preset_names()`` lists them (sources in cpp/src/robot_presets.cpp)."""
         _check_name(name, "preset name")
         return cls(_core.Robot.preset(name))
 
@@ -77,20 +125,66 @@ class Robot:
         return list(_core.Robot.preset_names())
 
     @classmethod
-    def from_dict(cls, table: dict, where: str = "robot") -> Robot:
-        """A robot from a TOML-style table (see examples/robots/paper-limited.toml)."""
+    def from_dict(cls, table: dict, where: str = "robot", base_dir=None) -> Robot:
+        """A robot from a TOML-style table (see examples/robots/*.toml): a D-H table (``dh``), the OPW
+        form (``opw``) or a URDF file (``urdf``, relative to ``base_dir``), with optional signs, base,
+        tool, speeds and link radii."""
         errors = robot_table_errors(table, where)
         if errors:
             raise ValueError("; ".join(errors))
         scale = math.pi / 180.0 if table.get("unit", "rad") == "deg" else 1.0
-        dh, limits = table["dh"], table["limits"]
+
+        def angles(values):
+            return None if values is None else [x * scale for x in values]
+
+        name = table.get("name", "custom")
+        limits = table.get("limits", {})
         try:
-            return cls.from_dh(dh["alpha"] if scale == 1.0 else [x * scale for x in dh["alpha"]], dh["a"], dh["d"],
-                               [x * scale for x in limits["lower"]], [x * scale for x in limits["upper"]],
-                               None if "offset" not in dh else [x * scale for x in dh["offset"]],
-                               name=table.get("name", "custom"), link_radii=table.get("link_radii"))
+            if "urdf" in table:
+                path = Path(base_dir or ".") / table["urdf"]
+                robot = cls.from_urdf(path, table.get("base_link"), table.get("tip_link"))
+                if "name" in table:
+                    robot = robot._renamed(name)
+            elif "opw" in table:
+                opw = table["opw"]
+                if isinstance(opw, str):  # the MoveIt OPW plugin's YAML file, relative to base_dir
+                    opw = read_opw_yaml(Path(base_dir or ".") / opw)
+                    opw = {**opw, "offsets": [x / scale for x in opw["offsets"]]}  # radians there, whatever `unit` says
+                robot = cls.from_opw(*(opw[k] for k in _OPW_LENGTHS), offsets=angles(opw.get("offsets")),
+                                     signs=opw.get("sign_corrections"), lower=angles(limits["lower"]),
+                                     upper=angles(limits["upper"]), name=name)
+            else:
+                dh = table["dh"]
+                robot = cls(_core.Robot(*(as_vector(v, f"robot.{k}", 6) for k, v in (
+                    ("alpha", angles(dh["alpha"])), ("a", dh["a"]), ("d", dh["d"]), ("lower", angles(limits["lower"])),
+                    ("upper", angles(limits["upper"])), ("offset", angles(dh.get("offset", [0.0] * 6))))),
+                    name, None if "signs" not in table else list(as_vector(table["signs"], "robot.signs", 6))))
+            if "mount" in table or "flange" in table:
+                robot = Robot(robot._core.with_mount_and_flange(_frame(table.get("mount"), scale),
+                                                                 _frame(table.get("flange"), scale)))
+            if "link_radii" in table:
+                robot = robot.with_link_radii(table["link_radii"])
+            if "base" in table:
+                robot = robot.with_base(_frame(table["base"], scale))
+            if "tool" in table:
+                robot = robot.with_tool(_frame(table["tool"], scale))
+            if "max_velocity" in table or "max_acceleration" in table:
+                robot = robot.with_joint_speed_limits(
+                    angles(table["max_velocity"]) if "max_velocity" in table else robot.max_velocity,
+                    angles(table["max_acceleration"]) if "max_acceleration" in table else robot.max_acceleration)
+            if "link_capsules" in table:
+                robot = Robot(robot._core.with_link_capsules(
+                    [None if not c else (c["a"], c["b"], float(c["radius"])) for c in table["link_capsules"]]))
+            return robot
+        except FileNotFoundError as exc:
+            raise ValueError(f"{where}.{'urdf' if 'urdf' in table else 'opw'}: no such file: {exc.filename or exc}") from None
         except ValueError as exc:
             raise ValueError(f"{where}: {exc}") from None
+
+    def _renamed(self, name: str) -> Robot:
+        table = self.to_dict()
+        table["name"] = name
+        return Robot.from_dict(table)
 
     @classmethod
     def from_toml(cls, path) -> Robot:
@@ -104,13 +198,25 @@ class Robot:
             raise ValueError(f"{path}: {exc}") from None
         except ValueError as exc:  # open(): "embedded null byte"
             raise ValueError(f"path {str(path)!r} is not a file name: {exc}") from None
-        return cls.from_dict(table, where=str(path))
+        return cls.from_dict(table, where=str(path), base_dir=path.parent)
 
     def to_dict(self) -> dict:
-        """The TOML table that rebuilds this robot (radians)."""
-        return {"name": self.name, "unit": "rad",
-                "dh": {"alpha": self.alpha, "a": self.a, "d": self.d, "offset": self.offset},
-                "limits": {"lower": self.lower, "upper": self.upper}, "link_radii": self.link_radii}
+        """The TOML table that rebuilds this robot (radians): the canonical D-H table with its signs,
+        frames (only those that are not the identity), speeds and link capsules (when it has any)."""
+        table = {"name": self.name, "unit": "rad",
+                 "dh": {"alpha": self.alpha, "a": self.a, "d": self.d, "offset": self.offset},
+                 "limits": {"lower": self.lower, "upper": self.upper}, "link_radii": self.link_radii,
+                 "signs": self.signs, "max_velocity": self.max_velocity.tolist(),
+                 "max_acceleration": self.max_acceleration.tolist()}
+        for key in ("mount", "flange", "base", "tool"):
+            matrix = np.asarray(getattr(self._core, key))
+            if not np.array_equal(matrix, np.eye(4)):
+                table[key] = {"matrix": matrix.tolist()}
+        capsules = self._core.link_capsules
+        if any(c is not None for c in capsules):
+            table["link_capsules"] = [{} if c is None else {"a": list(map(float, c[0])), "b": list(map(float, c[1])),
+                                                            "radius": float(c[2])} for c in capsules]
+        return table
 
     def __reduce__(self):
         return (_robot_from_dict, (self.to_dict(),))
@@ -141,6 +247,33 @@ class Robot:
     def with_link_radii(self, radii) -> Robot:
         """A copy with these link radii (six finite values >= 0, metres)."""
         return Robot(self._core.with_link_radii(list(as_vector(radii, "robot.link_radii", 6))))
+
+    signs = property(lambda self: list(self._core.signs), doc="Joint signs (±1): θ_i = s_i q_i + offset_i.")
+    base = property(lambda self: np.asarray(self._core.base), doc="World pose of the robot's base (4, 4).")
+    tool = property(lambda self: np.asarray(self._core.tool), doc="Tool (TCP) pose on the flange (4, 4).")
+
+    def with_base(self, T) -> Robot:
+        """A copy mounted at world pose T (4, 4): fk, ik, survey, planner and analysis use world coordinates."""
+        return Robot(self._core.with_base(_rigid(T, "robot.base")))
+
+    def with_tool(self, T) -> Robot:
+        """A copy with tool T (4, 4) on the flange: fk gives, and ik takes, the tool centre point's pose."""
+        return Robot(self._core.with_tool(_rigid(T, "robot.tool")))
+
+    @property
+    def max_velocity(self) -> np.ndarray:
+        """Maximum joint speeds (6,), rad/s."""
+        return np.asarray(self._core.max_velocity, dtype=float)
+
+    @property
+    def max_acceleration(self) -> np.ndarray:
+        """Maximum joint accelerations (6,), rad/s²."""
+        return np.asarray(self._core.max_acceleration, dtype=float)
+
+    def with_joint_speed_limits(self, velocity, acceleration) -> Robot:
+        """A copy with these joint speed limits (six finite values > 0 each; rad/s and rad/s²)."""
+        return Robot(self._core.with_joint_speed_limits(list(as_vector(velocity, "robot.max_velocity", 6)),
+                                                        list(as_vector(acceleration, "robot.max_acceleration", 6))))
 
     def arm_clearance(self, q, obstacles=()):
         """Whole-arm clearance (m): the link capsules against the boxes, min over links and boxes.
@@ -214,12 +347,103 @@ def rotation_from_rpy(rpy) -> np.ndarray:
     return np.asarray(_core.rpy_to_rotation(roll, pitch, yaw))
 
 
+def _rigid(T, name: str) -> np.ndarray:
+    array, _ = as_float_array(T, name, (4, 4), allow_batch=False)
+    return array[0]
+
+
+def _frame(table, scale: float) -> np.ndarray:
+    """A frame table ({xyz, rpy} or {matrix}) as a 4x4; None is the identity."""
+    if table is None:
+        return np.eye(4)
+    if "matrix" in table:
+        return np.asarray(table["matrix"], dtype=float)
+    t = np.eye(4)
+    roll, pitch, yaw = (x * scale for x in table.get("rpy", [0.0, 0.0, 0.0]))
+    t[:3, :3] = rotation_from_rpy((roll, pitch, yaw))
+    t[:3, 3] = table.get("xyz", [0.0, 0.0, 0.0])
+    return t
+
+
+def _vector_errors(value, key: str, n: int = 6, positive: bool = False) -> list[str]:
+    if not isinstance(value, list) or len(value) != n or not all(map(_finite_number, value)):
+        return [f"{key}: must be {n} finite numbers, got {show(value)}"]
+    if positive and any(x <= 0 for x in value):
+        return [f"{key}: must be {n} numbers > 0, got {show(value)}"]
+    return []
+
+
+def _frame_errors(value, key: str) -> list[str]:
+    if not isinstance(value, dict):
+        return [f"{key}: must be a table with xyz (m) and rpy, or matrix (4x4), got {show(value)}"]
+    errors = [f"{key}.{k}: unknown key (known: {', '.join(sorted(_FRAME_KEYS))})" for k in value if k not in _FRAME_KEYS]
+    if "matrix" in value:
+        if set(value) & {"xyz", "rpy"}:
+            errors.append(f"{key}: give either matrix or xyz/rpy, not both")
+        m = value["matrix"]
+        if (not isinstance(m, list) or len(m) != 4
+                or not all(isinstance(r, list) and len(r) == 4 and all(map(_finite_number, r)) for r in m)):
+            errors.append(f"{key}.matrix: must be 4 rows of 4 finite numbers, got {show(m)}")
+    for k in ("xyz", "rpy"):
+        if k in value:
+            errors += _vector_errors(value[k], f"{key}.{k}", 3)
+    return errors
+
+
 def robot_table_errors(table, where: str = "robot") -> list[str]:
     """Every problem with a robot table, each naming its key path."""
     if not isinstance(table, dict):
         return [f"{where} must be a table, got {type(table).__name__}"]
     errors = [f"{where}.{key}: unknown key (known: {', '.join(sorted(_ROBOT_KEYS))})"
               for key in table if key not in _ROBOT_KEYS]
+    forms = [key for key in ("dh", "opw", "urdf") if key in table]
+    if len(forms) > 1:
+        errors.append(f"{where}: give one of dh, opw or urdf, got {', '.join(forms)}")
+    for key in ("base", "tool", "mount", "flange"):
+        if key in table:
+            errors += _frame_errors(table[key], f"{where}.{key}")
+    if "signs" in table:
+        signs = table["signs"]
+        if not isinstance(signs, list) or len(signs) != 6 or any(isinstance(x, bool) or x not in (1, -1) for x in signs):
+            errors.append(f"{where}.signs: must be six values +1 or -1, got {show(signs)}")
+    for key in ("max_velocity", "max_acceleration"):
+        if key in table:
+            errors += _vector_errors(table[key], f"{where}.{key}", positive=True)
+    if "link_capsules" in table:
+        caps = table["link_capsules"]
+        if not isinstance(caps, list) or len(caps) != 6 or not all(isinstance(c, dict) for c in caps):
+            errors.append(f"{where}.link_capsules: must be six tables ({{}} or a, b, radius), got {show(caps)}")
+        else:
+            for i, c in enumerate(caps):
+                if c and (set(c) != _CAPSULE_KEYS or _vector_errors(c["a"], "a", 3) or _vector_errors(c["b"], "b", 3)
+                          or not _finite_number(c["radius"]) or c["radius"] < 0):
+                    errors.append(f"{where}.link_capsules[{i}]: must be {{}} or a (3), b (3), radius >= 0, got {show(c)}")
+    if "urdf" in table:
+        for key in ("urdf", "base_link", "tip_link"):
+            if key in table and (not isinstance(table[key], str) or not table[key]):
+                errors.append(f"{where}.{key}: must be a non-empty string, got {show(table[key])}")
+        errors += [f"{where}.{key}: not allowed with {where}.urdf (the URDF gives it)" for key in ("limits", "signs")
+                   if key in table]
+    elif any(k in table for k in ("base_link", "tip_link")):
+        errors.append(f"{where}.base_link/tip_link: only with {where}.urdf")
+    if "opw" in table:
+        opw = table["opw"]
+        if isinstance(opw, str):
+            if not opw:
+                errors.append(f"{where}.opw: a file name must not be empty")
+        elif not isinstance(opw, dict):
+            errors.append(f"{where}.opw: must be a table with {', '.join(_OPW_LENGTHS)}, offsets, sign_corrections")
+        else:
+            errors += [f"{where}.opw.{key}: unknown key (known: {', '.join(sorted(_OPW_KEYS))})" for key in opw
+                       if key not in _OPW_KEYS]
+            errors += [f"{where}.opw.{key}: missing (metres)" for key in _OPW_LENGTHS if key not in opw]
+            errors += [f"{where}.opw.{key}: must be a finite number (metres), got {show(opw[key])}" for key in _OPW_LENGTHS
+                       if key in opw and not _finite_number(opw[key])]
+            for key in ("offsets", "sign_corrections"):
+                if key in opw:
+                    errors += _vector_errors(opw[key], f"{where}.opw.{key}")
+        if "signs" in table:
+            errors.append(f"{where}.signs: not allowed with {where}.opw (use opw.sign_corrections)")
     unit = table.get("unit", "rad")
     if not isinstance(unit, str) or unit not in ("rad", "deg"):
         errors.append(f"{where}.unit: must be 'rad' or 'deg', got {show(unit)}")
@@ -230,7 +454,10 @@ def robot_table_errors(table, where: str = "robot") -> list[str]:
         if (not isinstance(radii, list) or len(radii) != 6 or not all(map(_finite_number, radii))
                 or any(r < 0 for r in radii)):
             errors.append(f"{where}.link_radii: must be six finite numbers >= 0 (metres), got {show(radii)}")
-    for section, keys, required in (("dh", _DH_KEYS, {"alpha", "a", "d"}), ("limits", _LIMIT_KEYS, _LIMIT_KEYS)):
+    sections = [] if "urdf" in table else [("limits", _LIMIT_KEYS, _LIMIT_KEYS)]
+    if not forms or "dh" in table:
+        sections.insert(0, ("dh", _DH_KEYS, {"alpha", "a", "d"}))
+    for section, keys, required in sections:
         sub = table.get(section)
         if not isinstance(sub, dict):
             errors.append(f"{where}.{section}: missing table with {', '.join(sorted(required))}")

@@ -125,12 +125,13 @@ def test_bad_joint_vectors(paper):
 
 
 def test_presets_and_unknown_preset():
-    assert set(bezga.Robot.preset_names()) == {"paper", "paper-limited"}
+    assert set(bezga.Robot.preset_names()) == {"paper", "paper-limited", "kuka-kr6-r700-sixx", "abb-irb2400", "abb-irb2600",
+                                               "abb-irb4600", "fanuc-r2000ib-200r", "fanuc-m10ia", "staubli-tx40"}
     limited = bezga.Robot.preset("paper-limited")
     np.testing.assert_allclose(np.degrees(limited.lower), [-170, -135, -170, -180, -125, -180])
     np.testing.assert_allclose(np.degrees(limited.upper), [170, 35, 155, 180, 125, 180])
     np.testing.assert_allclose(bezga.Robot.preset("paper").a, [0.1, 0.3, 0.11136, 0, 0, 0])
-    with pytest.raises(ValueError, match="unknown robot preset 'kr16'; known presets: paper, paper-limited"):
+    with pytest.raises(ValueError, match="unknown robot preset 'kr16'; known presets: paper, paper-limited, kuka-kr6-r700-sixx, "):
         bezga.Robot.preset("kr16")
 
 
