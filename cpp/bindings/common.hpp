@@ -44,5 +44,6 @@ pyb::array_t<double> as_double_array(const Matrix& m) {
 void wrap_robot(pyb::module_& m);
 void wrap_planner(pyb::module_& m);
 void wrap_executable(pyb::module_& m);
+void wrap_roadmap(pyb::module_& m);
 
 }  // namespace bezga::py

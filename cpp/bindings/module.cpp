@@ -27,4 +27,5 @@ PYBIND11_MODULE(_core, m) {
   bezga::py::wrap_robot(m);
   bezga::py::wrap_planner(m);
   bezga::py::wrap_executable(m);
+  bezga::py::wrap_roadmap(m);
 }

@@ -54,6 +54,13 @@ pyb::dict to_dict(const PlanResult& r) {
   d["wall_time"] = r.wall_time_s;
   d["threads"] = r.threads;
   d["seed"] = r.seed;
+  d["verdict"] = r.status;
+  d["reason"] = r.reason;
+  d["verdict_code"] = r.verdict_code;
+  std::string warnings;
+  for (const std::string& w : r.warnings) warnings += (warnings.empty() ? "" : "\n") + w;
+  d["warning_text"] = warnings;
+  d["roadmap_time"] = r.roadmap_s;
   return d;
 }
 
@@ -124,6 +131,7 @@ void wrap_planner(pyb::module_& m) {
       .def_readwrite("mutation_sigma", &GAConfig::mutation_sigma)
       .def_readwrite("num_threads", &GAConfig::num_threads)
       .def_readwrite("objective", &GAConfig::objective)
+      .def_readwrite("refine", &GAConfig::refine)
       .def_property(
           "mutation_operator", [](const GAConfig& c) { return std::string(to_string(c.mutation_operator)); },
           [](GAConfig& c, const std::string& name) { c.mutation_operator = parse_mutation_operator(name); });

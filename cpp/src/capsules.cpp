@@ -163,8 +163,14 @@ ArmClearance arm_clearance_fcl(const ArmCapsules& capsules, const std::vector<Bo
 }
 
 double arm_clearance_capped(const ArmCapsules& capsules, const std::vector<Box>& boxes, double cap) noexcept {
+  return arm_clearance_capped(capsules, boxes, cap, std::array<bool, kMaxArmCapsules>{});
+}
+
+double arm_clearance_capped(const ArmCapsules& capsules, const std::vector<Box>& boxes, double cap,
+                            const std::array<bool, kMaxArmCapsules>& skip) noexcept {
   double best = cap;
   for (int c = 0; c < capsules.count; ++c) {
+    if (skip[c]) continue;
     const Capsule& s = capsules.capsule[c];
     const Eigen::Vector3d mid = 0.5 * (s.a + s.b);
     const double half = 0.5 * (s.b - s.a).norm();

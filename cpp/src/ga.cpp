@@ -50,10 +50,15 @@ class Engine {
     for (int t = 0; t < threads_; ++t) workspaces_.push_back(objective.make_workspace());
   }
 
-  GAResult run(const ProgressFn& progress, const std::atomic<bool>* cancel) {
+  GAResult run(const ProgressFn& progress, const std::atomic<bool>* cancel,
+              const std::vector<std::vector<double>>* seeds = nullptr, double stop_at = std::numeric_limits<double>::infinity()) {
     const double b = config_.bounds;
     Population pop(config_.population, dim_);
     for (double& g : pop.genes) g = -b + 2 * b * rng_.uniform();
+    if (seeds)
+      for (std::size_t s = 0; s < seeds->size() && s < static_cast<std::size_t>(pop.size); ++s)
+        for (int d = 0; d < dim_ && d < static_cast<int>((*seeds)[s].size()); ++d)
+          pop.row(static_cast<int>(s))[d] = std::min(b, std::max(-b, (*seeds)[s][d]));
     GAResult out;
     out.threads = threads_;
     out.best_genes.assign(dim_, 0.0);
@@ -88,6 +93,7 @@ class Engine {
         break;
       }
       if (generation >= config_.generations) break;
+      if (out.best_fitness >= stop_at) break;
       if (config_.early_stop > 0 && generation - last_improvement >= config_.early_stop) break;
     }
     return out;
@@ -238,6 +244,15 @@ GAResult run_ga(const Objective& objective, const GAConfig& config, const Progre
     throw_invalid("the objective has no genes (order ", objective.order(), "): there is nothing to search");
   Engine engine(objective, config);
   return engine.run(progress, cancel);
+}
+
+GAResult run_ga_seeded(const Objective& objective, const GAConfig& config, const std::vector<std::vector<double>>& seeds,
+                       double stop_at, const ProgressFn& progress, const std::atomic<bool>* cancel) {
+  validate(config);
+  if (objective.gene_count() < 1)
+    throw_invalid("the objective has no genes (order ", objective.order(), "): there is nothing to search");
+  Engine engine(objective, config);
+  return engine.run(progress, cancel, &seeds, stop_at);
 }
 
 }  // namespace bezga

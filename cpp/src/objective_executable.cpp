@@ -2,10 +2,12 @@
 #include "bezga/objective_executable.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "bezga/capsules.hpp"
 #include "bezga/error.hpp"
+#include "bezga/roadmap.hpp"
 
 namespace bezga {
 namespace {
@@ -23,7 +25,8 @@ ExecutableObjective::ExecutableObjective(Robot robot, Scenario scenario, int ord
     : Objective(std::move(robot), std::move(scenario), order),
       max_joint_step_(max_joint_step > 0 ? max_joint_step : default_max_joint_step(points())),
       largest_radius_(*std::max_element(this->robot().link_radii().begin(), this->robot().link_radii().end())),
-      capsules_(this->robot()) {}
+      capsules_(this->robot()),
+      static_(pinned_pieces(this->robot(), this->scenario()).piece) {}
 
 std::unique_ptr<Workspace> ExecutableObjective::make_workspace() const { return std::make_unique<ExecutableWorkspace>(*this); }
 
@@ -44,8 +47,11 @@ double ExecutableObjective::evaluate_curve(Workspace& base) const {
   const double delta = scenario().safe_distance;
   double c = delta;  // min(clearance, delta), each point's search capped by the minimum so far
   if (!obstacles().empty())
-    for (int i = 0; i < n && c > -largest_radius_; ++i)  // no clearance is below -P: stop there
-      c = std::min(c, arm_clearance_capped(capsules_.at(ws.angles[kept].row(i).transpose()), obstacles().boxes(), c));
+    for (int i = 0; i < n && c > -largest_radius_; ++i) {  // no clearance is below -P: stop there
+      const double* tool = ws.path.data() + 3 * static_cast<std::size_t>(i);
+      for (const Box& box : obstacles().boxes()) c = std::min(c, std::sqrt(squared_point_box_distance(box, tool)));
+      c = std::min(c, arm_clearance_capped(capsules_.at(ws.angles[kept].row(i).transpose()), obstacles().boxes(), c, static_));
+    }
   if (c >= delta) return 2.0 + 1.0 / (1.0 + best.joint_length);
   const double span = delta + largest_radius_;
   return span > 0 ? 1.0 + (c + largest_radius_) / span : 1.0;

@@ -9,6 +9,7 @@
 #include "bezga/memory.hpp"
 #include "bezga/objective.hpp"
 #include "bezga/objective_executable.hpp"
+#include "bezga/roadmap.hpp"
 
 namespace bezga {
 namespace {
@@ -17,7 +18,30 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The straight line from A to B as a curve of this order (control points evenly spaced on it).
+Points line_of_order(const Scenario& scenario, int order) {
+  Points cp(order + 1, 3);
+  for (int j = 0; j <= order; ++j)
+    cp.row(j) = (scenario.start + (scenario.goal - scenario.start) * (static_cast<double>(j) / order)).transpose();
+  return cp;
+}
+
+std::vector<double> inner_genes(const Points& cp) {
+  std::vector<double> genes;
+  for (Eigen::Index j = 1; j + 1 < cp.rows(); ++j)
+    for (int c = 0; c < 3; ++c) genes.push_back(cp(j, c));
+  return genes;
+}
+
 }  // namespace
+
+// The executable objective's lowest fitness of an executable path whose moving links and tool
+// keep clearance > 0 (objective_executable.hpp: 1 + (c + P) / (delta + P) at c = 0).
+double executable_clear_threshold(const Robot& robot, double delta) {
+  double radius = 0;
+  for (double r : robot.link_radii()) radius = std::max(radius, r);
+  return delta + radius > 0 ? 1.0 + radius / (delta + radius) : 1.0;
+}
 
 Planner::Planner(Robot robot, Scenario scenario, GAConfig config)
     : robot_(std::move(robot)), scenario_(std::move(scenario)), config_(std::move(config)) {
@@ -38,7 +62,63 @@ PlanResult Planner::plan(int order, const ProgressFn& progress, const std::atomi
   check_plan_memory(config_, scenario_, order, config_.num_threads > 0 ? config_.num_threads : omp_get_max_threads());
   const std::unique_ptr<Objective> chosen = make_objective(config_.objective, robot_, scenario_, order);
   const Objective& objective = *chosen;
-  const GAResult ga = run_ga(objective, config_, progress, cancel);
+  const bool answer = config_.objective == "executable" && orientation_path(scenario_).fixed();
+  if (!answer) return finish(objective, run_ga(objective, config_, progress, cancel), t0);
+
+  // The executable objective asks the roadmap first (roadmap.hpp).
+  const auto t_roadmap = std::chrono::steady_clock::now();
+  const RoadmapResult map = plan_roadmap(robot_, scenario_);
+  const double roadmap_s = seconds_since(t_roadmap);
+  const auto annotate = [&](PlanResult& r, const char* status) {
+    r.status = status;
+    r.reason = map.reason;
+    r.verdict_code = map.code;
+    r.warnings = map.warnings;
+    r.roadmap_s = roadmap_s;
+    r.seed = config_.seed;
+    r.threads = config_.num_threads > 0 ? config_.num_threads : r.threads;
+    r.wall_time_s = seconds_since(t0);
+  };
+  if (!map.solvable) {
+    PlanResult r = objective.analyse(line_of_order(scenario_, order));
+    annotate(r, "infeasible");
+    return r;
+  }
+  const double clear_enough = executable_clear_threshold(robot_, scenario_.safe_distance);
+  // Stop once executable with clearance >= delta (or > 0 when the roadmap found no delta corridor).
+  const double stop_at = config_.refine ? std::numeric_limits<double>::infinity()
+                                        : (map.clear ? 2.0 : std::nextafter(clear_enough, 3.0));
+  // Seeds: the least-squares fit of the roadmap's polyline, then perturbations of it.
+  const Points fit = fit_bezier(map.path, order);
+  std::vector<std::vector<double>> seeds{inner_genes(fit)};
+  {
+    const std::unique_ptr<Workspace> ws = objective.make_workspace();
+    const double f = objective.evaluate(seeds[0].data(), *ws);
+    if (f >= stop_at) {
+      PlanResult r = objective.analyse(objective.control_points(seeds[0].data()));
+      r.evaluations = 1;
+      annotate(r, "executable");
+      return r;
+    }
+  }
+  GaRandom rng(config_.seed ^ 0x9e3779b97f4a7c15ULL);  // apart from the GA's own stream
+  const int perturbed = std::max(0, config_.population / 2 - 1);
+  for (int s = 0; s < perturbed; ++s) {
+    std::vector<double> genes = seeds[0];
+    const double sigma = 0.005 * (1 + s % 8);  // m: 5 mm to 4 cm
+    for (double& g : genes) g += sigma * rng.normal();
+    seeds.push_back(std::move(genes));
+  }
+  const GAResult ga = run_ga_seeded(objective, config_, seeds, stop_at, progress, cancel);
+  PlanResult r = finish(objective, ga, t0);
+  annotate(r, r.best_fitness > clear_enough || (r.best_fitness >= 2.0) ? "executable" : "not-found");
+  if (r.status == std::string("not-found"))
+    r.reason = "the roadmap found a corridor (" + map.reason + "), but no Bezier curve of order " + std::to_string(order) +
+               " found by the GA follows it";
+  return r;
+}
+
+PlanResult Planner::finish(const Objective& objective, const GAResult& ga, std::chrono::steady_clock::time_point t0) const {
   PlanResult r = objective.analyse(objective.control_points(ga.best_genes.data()));
   // r.best_fitness is recomputed from the same control points by the same code: it equals
   // ga.best_fitness bit for bit (the tests check it).

@@ -9,6 +9,7 @@ from . import _core
 from .robot import BRANCHES, CONFIGURATIONS, ELBOW_SINGULAR, SHOULDER_SINGULAR, WRIST_SINGULAR, IKSolutions, Robot, rotation_from_rpy
 from .executable import ExecutableReport, analyse_path
 from .planner import Planner
+from .roadmap import Roadmap, roadmap
 from .result import PlanResult
 from .scenario import Box, GAConfig, Scenario
 from .survey import Survey, format_runs, runs, straight_line, survey
@@ -18,6 +19,6 @@ simd_variant = _core.simd_variant
 
 __all__ = [
     "BRANCHES", "CONFIGURATIONS", "ELBOW_SINGULAR", "SHOULDER_SINGULAR", "WRIST_SINGULAR",
-    "Box", "ExecutableReport", "GAConfig", "IKSolutions", "PlanResult", "Planner", "Robot", "Scenario", "Survey", "analyse_path", "format_runs", "rotation_from_rpy", "runs", "simd_variant",
+    "Box", "ExecutableReport", "GAConfig", "IKSolutions", "PlanResult", "Planner", "Roadmap", "Robot", "Scenario", "Survey", "analyse_path", "format_runs", "roadmap", "rotation_from_rpy", "runs", "simd_variant",
     "straight_line", "survey", "__version__",
 ]

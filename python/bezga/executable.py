@@ -70,6 +70,17 @@ class ExecutableReport:
     arm_clearance_box: int = -1
     clearance: np.ndarray = field(repr=False, default=None)  # (n,) m per point, NaN outside the stretch
     safe_distance: float = 0.05  # the δ that `collision_free` is judged against
+    tool_clearance: float = math.inf  # m, the tool point's smallest distance to the boxes along the whole path
+
+    @property
+    def verdict(self) -> str:
+        """"yes" only when executable with the tool at least δ from every box and no link penetrating one;
+        "executable, colliding (...)" when executable but not that; else "no" (issue 11)."""
+        if not self.executable:
+            return "no"
+        if self.tool_clearance >= self.safe_distance and not self.arm_clearance <= 0:
+            return "yes"
+        return f"executable, colliding (tool {self.tool_clearance:.3f} m, arm {self.arm_clearance:.3f} m)"
 
     @property
     def best_branch_name(self) -> str:
@@ -136,5 +147,9 @@ def analyse_path(robot: Robot, points, *, rpy=(0.0, 0.0, 0.0), goal_rpy=None, ob
     fields = _core.analyse_path(robot._core, path, start, goal, [_core.Box(b.min, b.max) for b in boxes], step,
                                 wrist_crossing)
     fields["stretch"] = tuple(int(i) for i in fields["stretch"])
-    return ExecutableReport(safe_distance=safe_distance, **fields)
+    tool = math.inf
+    for b in boxes:  # the seed's own criterion, the tool point's Euclidean distance (closed form)
+        gap = np.maximum(np.maximum(np.asarray(b.min) - path, path - np.asarray(b.max)), 0.0)
+        tool = min(tool, float(np.sqrt((gap * gap).sum(axis=1)).min()))
+    return ExecutableReport(safe_distance=safe_distance, tool_clearance=tool, **fields)
 

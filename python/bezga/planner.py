@@ -26,7 +26,7 @@ def _core_scenario(s: Scenario) -> _core.Scenario:
 def _core_ga(g: GAConfig) -> _core.GAConfig:
     c = _core.GAConfig()
     for name in ("population", "generations", "crossover", "mutation", "tournament", "elite", "bounds", "seed",
-                 "early_stop", "mutation_operator", "mutation_sigma", "objective"):
+                 "early_stop", "mutation_operator", "mutation_sigma", "objective", "refine"):
         setattr(c, name, getattr(g, name))
     c.num_threads = g.threads
     return c

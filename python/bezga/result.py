@@ -41,6 +41,22 @@ class PlanResult:
     wall_time: float  # seconds
     threads: int
     seed: int
+    # The executable objective's answer (issue 11; empty for the seed's objective): "executable",
+    # "infeasible" (the roadmap proved no path exists: reason says why; no GA run) or "not-found".
+    verdict: str = ""
+    reason: str = ""
+    verdict_code: str = ""  # the roadmap's code (cpp/include/bezga/roadmap.hpp)
+    warning_text: str = ""  # static links near boxes, one per line
+    roadmap_time: float = 0.0  # s
+
+    @property
+    def status(self) -> str:
+        """"executable", "infeasible" or "not-found" for the executable objective; "" for the seed's."""
+        return self.verdict
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        return tuple(line for line in self.warning_text.split("\n") if line)
 
     def __eq__(self, other) -> bool:
         if not isinstance(other, PlanResult):

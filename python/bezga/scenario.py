@@ -106,6 +106,9 @@ class GAConfig:
     mutation_sigma: float = 0.1  # gaussian: standard deviation as a fraction of bounds
     threads: int = 0  # 0 = OpenMP's default
     objective: str = "paper"  # or "executable": coverage, then whole-arm clearance, then joint length (issue 5)
+    # executable only: False = stop as soon as the best path is executable and clear (the roadmap seeds
+    # the GA, issue 11); True = run every generation to improve it further.
+    refine: bool = False
 
     def __post_init__(self):
         set_ = lambda name, value: object.__setattr__(self, name, value)  # noqa: E731 (frozen)
@@ -142,6 +145,8 @@ class GAConfig:
             raise ValueError(f"early_stop must be at least 0 (0 = off), got {show(self.early_stop)}")
         if not 0 <= self.threads <= MAX_THREADS:
             raise ValueError(f"threads must be between 0 (OpenMP's default) and {MAX_THREADS}, got {show(self.threads)}")
+        if not isinstance(self.refine, bool):
+            raise TypeError(f"refine must be True or False, got {show(self.refine)} ({type(self.refine).__name__})")
         for name, allowed in (("mutation_operator", ("gaussian", "uniform")), ("objective", ("paper", "executable"))):
             value = getattr(self, name)
             if not isinstance(value, str):

@@ -272,7 +272,7 @@ def _executable_cells(r, fitness: float) -> list[str]:
     if r.best_branch < 0:
         return ["no", "none", "0", "–", "–", f"{r.cartesian_length:.3f}", "–", "–", "–", "–", _num(fitness)]
     stretch = "" if r.executable else f" ({r.stretch[0] + 1}-{r.stretch[1] + 1})"
-    return [_yes(r.executable), r.best_branch_name, f"{r.coverage:.3f}{stretch}", f"{r.largest_step:.4f}",
+    return [r.verdict, r.best_branch_name, f"{r.coverage:.3f}{stretch}", f"{r.largest_step:.4f}",
             f"{r.joint_length:.3f}", f"{r.cartesian_length:.3f}", f"{r.wrist_margin:.3f}", f"{r.elbow_margin:.3f}",
             f"{r.shoulder_margin:.3f}", clearance, _num(fitness)]
 

@@ -78,5 +78,8 @@ ArmClearance arm_clearance_fcl(const ArmCapsules& capsules, const std::vector<Bo
 // min(arm clearance, cap), closed form with the early-out; no allocation.
 double arm_clearance_capped(const ArmCapsules& capsules, const std::vector<Box>& boxes,
                             double cap = std::numeric_limits<double>::infinity()) noexcept;
+// The same leaving out the pieces with skip[c] set (the static ones: roadmap.hpp static_pieces).
+double arm_clearance_capped(const ArmCapsules& capsules, const std::vector<Box>& boxes, double cap,
+                            const std::array<bool, kMaxArmCapsules>& skip) noexcept;
 
 }  // namespace bezga

@@ -60,6 +60,9 @@ struct GAConfig {
   // What the planner maximises: "paper" (the seed's fitness, objective.hpp) or "executable"
   // (objective_executable.hpp).
   std::string objective = "paper";
+  // The executable objective only (issue 11): false = stop as soon as the best path is
+  // executable and clear (roadmap.hpp seeds the population); true = run every generation.
+  bool refine = false;
 };
 
 // Throws InvalidArgument naming the field ("ga.population must be at least 2, got 1") unless:
@@ -90,6 +93,14 @@ struct GAResult {
 // Throws InvalidArgument for a bad config or an objective without genes.
 GAResult run_ga(const Objective& objective, const GAConfig& config, const ProgressFn& progress = {},
                 const std::atomic<bool>* cancel = nullptr);
+
+// The same with a seeded start (the executable objective's roadmap seeds, planner.cpp): the
+// initial population is drawn exactly as above, then its first seeds.size() individuals are
+// replaced by the seeds (each gene_count() values, clipped to the bounds); the run also stops
+// after the first generation whose best fitness is >= stop_at. With no seeds and stop_at =
+// +inf it is run_ga above, draw for draw.
+GAResult run_ga_seeded(const Objective& objective, const GAConfig& config, const std::vector<std::vector<double>>& seeds,
+                       double stop_at, const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
 // The GA's random numbers (see the top of this file).
 class GaRandom {

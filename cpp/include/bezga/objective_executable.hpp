@@ -1,7 +1,11 @@
 #pragma once
 // The `executable` objective (issue 5): lexicographic on one double, so that the unchanged GA
 // maximises it. With coverage, executable, joint length and clearance as in executable.hpp
-// (clearance = whole-arm capsule clearance along the best branch, closed form, capped at delta):
+// (clearance = the smaller of the links' capsule clearance and the tool point's distance to the
+// boxes along the best branch, closed form, capped at delta; the pieces no path can keep clear,
+// roadmap.hpp pinned_pieces (the base column, a link touching a box on every branch at A or B),
+// are left out: they would otherwise pin every path's clearance and flatten the tier, issue 11;
+// the roadmap reports them as warnings instead):
 //   f = coverage                              in [0, 1) when no branch covers the path;
 //   f = 1 + (c + P) / (delta + P)             in [1, 2) when one does but c < delta;
 //   f = 2 + 1 / (1 + joint_length)            in (2, 3] when c >= delta,
@@ -35,7 +39,11 @@ class ExecutableObjective final : public Objective {
   double max_joint_step_;
   double largest_radius_;
   ArmCapsuleModel capsules_;
+  std::array<bool, kMaxArmCapsules> static_;  // pieces left out of the clearance
 };
+
+// The lowest fitness of an executable path whose clearance (as above) is > 0: 1 + P / (delta + P).
+double executable_clear_threshold(const Robot& robot, double delta);
 
 // "paper" -> PaperObjective, "executable" -> ExecutableObjective; otherwise InvalidArgument
 // naming ga.objective.

@@ -7,6 +7,7 @@
 //   bezga::PlanResult best = planner.plan(3);
 //   bezga::PlanResult line = planner.straight_line();
 #include <atomic>
+#include <chrono>
 
 #include "bezga/bezier.hpp"
 #include "bezga/ga.hpp"
@@ -25,6 +26,11 @@ class Planner {
   const Scenario& scenario() const { return scenario_; }
   const GAConfig& config() const { return config_; }
 
+  // With GAConfig::objective == "executable" at a fixed orientation, plan() asks the roadmap
+  // (roadmap.hpp) first: unsolvable -> status "infeasible" at once (the straight line's
+  // analysis, no GA run); solvable -> the GA starts from the least-squares fit of its polyline
+  // plus perturbations and stops once the best path is executable and clear (unless
+  // GAConfig::refine); status "executable" or "not-found". The seed's objective is unchanged.
   // Runs the GA for a curve of this order (1..10: "order must be between 1 and 10, got 11").
   // Order 1 has no genes: the result is the straight line's analysis (generations_run = 0).
   // progress and cancel: see run_ga. Thread-safe (const): plans may run concurrently.
@@ -38,6 +44,8 @@ class Planner {
   PlanResult straight_line() const;
 
  private:
+  PlanResult finish(const class Objective& objective, const GAResult& ga, std::chrono::steady_clock::time_point t0) const;
+
   Robot robot_;
   Scenario scenario_;
   GAConfig config_;

@@ -55,6 +55,16 @@ struct PlanResult {
   PointFlags near_obstacle;       // n: point within safe_distance of some box (closed form, as the objective)
   int points_near_obstacles = 0;  // sum of near_obstacle
 
+  // --- the answer (the executable objective, issue 11; empty for the seed's objective) ---
+  // "executable" (the path is executable and its moving links and tool clear every box),
+  // "infeasible" (the roadmap proved no path exists at its resolution: reason says why, no GA
+  // run) or "not-found" (the roadmap found a corridor, but no curve of this order followed it).
+  std::string status;
+  std::string reason;
+  std::string verdict_code;           // the roadmap's code (roadmap.hpp)
+  std::vector<std::string> warnings;  // static links near boxes, said up front
+  double roadmap_s = 0;               // time in the roadmap
+
   // --- the run ---
   std::string objective;  // the objective's name ("paper")
   double wall_time_s = 0;

@@ -1,0 +1,48 @@
+// The workspace roadmap (roadmap.hpp) with the GIL released; python/bezga/roadmap.py builds the answer.
+#include "bezga/roadmap.hpp"
+#include "common.hpp"
+
+namespace bezga::py {
+namespace {
+
+pyb::dict roadmap(const Robot& robot, const Scenario& scenario, double resolution, double rate, int max_rounds,
+                  bool use_cache) {
+  RoadmapOptions options;
+  options.resolution = resolution;
+  options.rate = rate;
+  options.max_rounds = max_rounds;
+  options.use_cache = use_cache;
+  RoadmapResult r;
+  {
+    pyb::gil_scoped_release release;
+    r = plan_roadmap(robot, scenario, options);
+  }
+  pyb::dict d;
+  d["solvable"] = r.solvable;
+  d["code"] = r.code;
+  d["reason"] = r.reason;
+  d["branch"] = r.branch;
+  d["path"] = as_double_array(r.path);
+  d["joints"] = as_double_array(r.joints);
+  d["clear"] = r.clear;
+  d["clearance"] = r.clearance;
+  d["warnings"] = r.warnings;
+  d["resolution"] = r.resolution;
+  d["cached"] = r.cached;
+  d["build_time"] = r.build_s;
+  d["search_time"] = r.search_s;
+  d["time"] = r.total_s;
+  d["rounds"] = r.rounds;
+  d["expanded"] = r.expanded;
+  return d;
+}
+
+}  // namespace
+
+void wrap_roadmap(pyb::module_& m) {
+  m.def("roadmap", &roadmap, pyb::arg("robot"), pyb::arg("scenario"), pyb::arg("resolution"), pyb::arg("rate"),
+        pyb::arg("max_rounds"), pyb::arg("use_cache"));
+  m.attr("DEFAULT_ROADMAP_RESOLUTION") = kDefaultRoadmapResolution;
+}
+
+}  // namespace bezga::py

@@ -1,0 +1,150 @@
+#pragma once
+// The workspace roadmap (issue 11): one answer per query at a fixed tool orientation, a path
+// the arm can execute or the reason why none exists at resolution h.
+//
+// The grid (built once per robot, rotation and h, cached; RoadmapGrid): tool positions
+// origin + h (i, j, k) over the box that holds every reachable wrist centre, shifted by the
+// tool offset. At every grid point the SIMD batch kernel (branch_angles, ik.hpp) gives the
+// eight branches' validity and joint angles, slab by slab into contiguous arrays (float
+// angles, one byte of validity per point and branch; nothing is allocated per point).
+//
+// The graph, per arm configuration k (branches 2k and 2k + 1, so a path may cross the wrist
+// as executable.hpp allows): node (p, b) where branch b is valid at p; an edge joins (p, b)
+// and (p', b') for p' among p's 26 neighbours and b' in {b, b ^ 1} when every joint moves by at
+// most rate * |p' - p| (the continuity rule of docs/executable.md on a grid: a +-2 pi wrap,
+// a wrist flip or a branch change are jumps of pi or more over a few centimetres, far above the
+// rate; joints whose limits span a full turn compare angles modulo 2 pi). A and B are extra
+// nodes joined (by the same test, with their exact IK) to the grid points of the 4 x 4 x 4
+// block around them.
+//
+// The obstacle pass, per query and lazily (only for nodes the search reaches): the clearance of
+// the moving links' capsules (capsules.hpp, pieces that do not move with any joint left out:
+// the base column) and of the tool point against every box. A node is open in the first tier
+// when its clearance is >= delta, in the second when it is > 0.
+//
+// The search: A* (cost = Cartesian length + 0.02 m/rad * joint-space length, heuristic = the
+// straight distance to B), per arm configuration valid at both ends, first tier then second.
+// Every path found is checked the way the executable objective checks a curve: resampled at
+// `points` points by arc length, walked on its start branch (walk_branch with the default step
+// limit and wrist crossing) and its clearance computed at every sample. An edge where that
+// check breaks is removed and the search runs again (a few dozen rounds at most; where the step
+// limit breaks, the rate is lowered to what the path's length allows). So a solvable answer is
+// a polyline that passes the executable test by construction.
+//
+// Verdicts (RoadmapResult::code), in the order they are decided:
+//   start-out-of-reach / goal-out-of-reach   no branch reaches the pose
+//   start-outside-limits / goal-outside-limits  reachable, but no branch within the limits
+//   start-in-collision / goal-in-collision   every valid branch's arm or tool touches a box
+//                                            (the reason names the link and the box)
+//   no-shared-branch                         no arm configuration valid at both ends
+//   joint-limit-band                         on every shared configuration A and B lie in
+//                                            different pieces of the obstacle-free graph and
+//                                            a joint's angle at B is outside every angle the
+//                                            joint takes in A's piece (the reason names the
+//                                            joint, its angles at A and B and the excluded band)
+//   no-kinematic-corridor                    separated without obstacles, no single joint to blame
+//   obstacles-cut                            connected without obstacles, not with them (names
+//                                            the boxes that close the corridors)
+//   solvable                                 path found (clear = whole-arm clearance >= delta)
+// Static links (pieces that never move) within delta of a box are reported in `warnings`.
+#include <Eigen/Core>
+#include <array>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bezga/bezier.hpp"
+#include "bezga/result.hpp"
+#include "bezga/robot.hpp"
+#include "bezga/scenario.hpp"
+
+namespace bezga {
+
+// The default grid step, chosen by measurement (bench/RESULTS.md, "Workspace roadmap").
+constexpr double kDefaultRoadmapResolution = 0.03;
+
+struct RoadmapOptions {
+  double resolution = 0;  // h, m; <= 0: kDefaultRoadmapResolution
+  double rate = 20.0;     // rad per metre: the largest joint move per metre an edge may make
+  int max_rounds = 40;    // search + check rounds before giving up
+  bool use_cache = true;  // reuse the grid of an earlier query with the same robot, rotation and h
+};
+
+// The obstacle-free grid of one robot at one rotation (see the top of this file).
+class RoadmapGrid {
+ public:
+  RoadmapGrid(const Robot& robot, const Eigen::Matrix3d& rotation, double resolution);
+  // From the cache (built on first use); thread-safe. Keeps the last few grids.
+  static std::shared_ptr<const RoadmapGrid> get(const Robot& robot, const Eigen::Matrix3d& rotation, double resolution,
+                                                bool* was_cached = nullptr);
+
+  const Robot& robot() const { return robot_; }
+  const Eigen::Matrix3d& rotation() const { return rotation_; }
+  double resolution() const { return h_; }
+  int nx() const { return n_[0]; }
+  int ny() const { return n_[1]; }
+  int nz() const { return n_[2]; }
+  std::size_t size() const { return static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]; }
+  const Eigen::Vector3d& origin() const { return origin_; }
+  Eigen::Vector3d position(std::size_t p) const;
+  bool valid(std::size_t p, int b) const { return valid_[p * 8 + b] != 0; }
+  const float* angles(std::size_t p, int b) const { return angles_.data() + (p * 8 + b) * kJoints; }
+  double build_seconds() const { return build_s_; }
+  std::size_t valid_nodes() const { return valid_count_; }
+
+ private:
+  Robot robot_;
+  Eigen::Matrix3d rotation_;
+  double h_;
+  int n_[3];
+  Eigen::Vector3d origin_;
+  std::vector<std::uint8_t> valid_;  // size() x 8
+  std::vector<float> angles_;        // size() x 8 x 6
+  std::size_t valid_count_ = 0;
+  double build_s_ = 0;
+};
+
+struct RoadmapResult {
+  bool solvable = false;
+  std::string code;    // see the top of this file
+  std::string reason;  // in words
+  int branch = -1;     // the path's branch at A (0..7), -1 when not solvable
+  Points path;         // k x 3 polyline from A to B (empty when not solvable)
+  JointPath joints;    // k x 6 along it
+  bool clear = false;  // the checked path keeps whole-arm (moving links) and tool clearance >= delta
+  double clearance = std::numeric_limits<double>::infinity();  // its smallest clearance, m (+inf without boxes)
+  std::vector<std::string> warnings;  // static links near boxes
+  double resolution = 0;
+  bool cached = false;  // the grid came from the cache
+  double build_s = 0, search_s = 0, total_s = 0;
+  int rounds = 0;          // search + check rounds
+  long long expanded = 0;  // nodes the searches expanded
+};
+
+// The roadmap's answer for this scenario (its start, goal, rotation, boxes, delta, points).
+// Throws InvalidArgument when the scenario's orientation is not fixed (goal_rpy differs),
+// or for non-finite fields / bad options, naming the field.
+RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const RoadmapOptions& options = {});
+
+// The least-squares Bezier curve of this order (1..10) through a polyline (k x 3, k >= 2) with
+// its first and last points as the end control points: the polyline resampled at `samples`
+// points by arc length, sample i at parameter i / (samples - 1) (the chord-length
+// parametrisation). Returns (order + 1) x 3 control points.
+Points fit_bezier(const Eigen::Ref<const Points>& polyline, int order, int samples = 200);
+
+// Which capsule pieces (capsules.hpp order) never move with any joint, e.g. the base column.
+std::array<bool, 2 * kJoints> static_pieces(const Robot& robot);
+
+// The pieces no path of this scenario can keep delta from its boxes, left out of the clearance
+// by the roadmap and the executable objective (so that the clearance never goes flat) and said
+// up front in `warnings`: a piece whose static part (an end no joint moves: the base column, the
+// shoulder's start on the base axis) is within delta of a box, and a piece within delta of a box
+// on every valid branch at A, or at B (the tool point itself is never left out).
+struct PinnedPieces {
+  std::array<bool, 2 * kJoints> piece{};
+  std::vector<std::string> warnings;
+};
+PinnedPieces pinned_pieces(const Robot& robot, const Scenario& scenario);
+
+}  // namespace bezga

@@ -1,0 +1,90 @@
+"""The workspace roadmap and the executable objective's answer (issue 11), judged by the independent analysis."""
+
+import numpy as np
+import pytest
+from conftest import SEED_A, SEED_B
+
+import bezga
+
+ORDER4_BOX = bezga.Box((-0.1, 0.0, 0.3), (0.4, 0.4, 0.5))  # the seed's order-4 obstacle case; overlaps the base column
+SIDE_BOX = bezga.Box((0.05, 0.0, 0.45), (0.25, 0.15, 0.6))  # across the straight line, off the base column
+
+
+def tool_clearance(path, boxes):
+    """The tool point's smallest distance to the boxes (closed form, here)."""
+    best = np.inf
+    for b in boxes:
+        gap = np.maximum(np.maximum(np.asarray(b.min) - path, path - np.asarray(b.max)), 0.0)
+        best = min(best, float(np.linalg.norm(gap, axis=1).min()))
+    return best
+
+
+def test_roadmap_answers_the_seed_line_case(limited):
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B)
+    answer = bezga.roadmap(limited, scene)
+    assert answer.solvable and answer.code == "solvable" and answer.branch >= 0
+    assert answer.path.shape[1] == 3 and np.array_equal(answer.path[0], SEED_A) and np.array_equal(answer.path[-1], SEED_B)
+    assert answer.time > 0
+    # The polyline, resampled by arc length, passes the analysis.
+    length = np.r_[0, np.cumsum(np.linalg.norm(np.diff(answer.path, axis=0), axis=1))]
+    s = np.linspace(0, length[-1], 1000)
+    points = np.column_stack([np.interp(s, length, answer.path[:, k]) for k in range(3)])
+    assert bezga.analyse_path(limited, points).executable
+
+
+def test_roadmap_rejects_bad_input(limited):
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B)
+    with pytest.raises(ValueError, match="resolution"):
+        bezga.roadmap(limited, scene, resolution=-1)
+    with pytest.raises(TypeError, match="scene"):
+        bezga.roadmap(limited, "scene")
+    with pytest.raises(ValueError, match="fixed tool orientation"):
+        bezga.roadmap(limited, bezga.Scenario(start=SEED_A, goal=SEED_B, goal_rpy=(0.2, 0, 0)))
+
+
+@pytest.mark.parametrize("threads", [1, 2, 4])
+def test_plan_on_a_solvable_query_is_executable_and_clear(limited, threads):
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[SIDE_BOX])
+    answer = bezga.roadmap(limited, scene)
+    assert answer.solvable and answer.clear
+    ga = bezga.GAConfig(objective="executable", population=40, generations=60, threads=threads)
+    result = bezga.Planner(limited, scene, ga).plan(order=5)
+    assert result.status == "executable", result.reason
+    report = result.analyse(limited, scene)
+    assert report.executable
+    assert tool_clearance(result.path, scene.obstacles) >= scene.safe_distance
+    assert report.arm_clearance >= scene.safe_distance  # no static link is near this box
+    if threads == 1:
+        test_plan_on_a_solvable_query_is_executable_and_clear.first = result
+    else:  # the same answer whatever the thread count
+        first = test_plan_on_a_solvable_query_is_executable_and_clear.first
+        assert np.array_equal(first.control_points, result.control_points)
+        assert first.best_fitness == result.best_fitness and first.status == result.status
+
+
+def test_order4_seed_case_keeps_the_tool_clear_and_warns_about_the_base_column(limited):
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[ORDER4_BOX])
+    result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable", population=60, generations=100)).plan(order=4)
+    assert result.warnings and "base column" in result.warnings[0]
+    assert result.status == "executable", result.reason
+    assert tool_clearance(result.path, scene.obstacles) >= scene.safe_distance
+    report = result.analyse(limited, scene)
+    assert report.executable
+    # The whole-arm clearance is pinned by the base column: it cannot reach delta, which is what the warning says.
+    assert report.arm_clearance < scene.safe_distance
+
+
+def test_plan_on_an_infeasible_query_answers_at_once(limited):
+    # A box around B: the goal is in collision on every branch, so no GA runs.
+    half = np.array([0.06, 0.06, 0.06])
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[bezga.Box(np.subtract(SEED_B, half), np.add(SEED_B, half))])
+    result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable")).plan(order=3)
+    assert result.status == "infeasible" and result.verdict_code == "goal-in-collision"
+    assert "goal" in result.reason and "box 0" in result.reason
+    assert result.generations_run == 0 and result.evaluations == 0
+
+
+def test_seed_objective_has_no_status(limited):
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, points=100)
+    result = bezga.Planner(limited, scene, bezga.GAConfig(population=10, generations=3)).plan(order=3)
+    assert result.status == "" and result.warnings == ()
