@@ -1,5 +1,6 @@
 #include "bezga/planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <utility>
 
@@ -109,7 +110,10 @@ PlanResult Planner::plan(int order, const ProgressFn& progress, const std::atomi
     for (double& g : genes) g += sigma * rng.normal();
     seeds.push_back(std::move(genes));
   }
-  const GAResult ga = run_ga_seeded(objective, config_, seeds, stop_at, progress, cancel);
+  // The gene box must hold the roadmap's corridor, or the seeds would be clipped off it.
+  GAConfig config = config_;
+  config.bounds = std::max(config.bounds, map.path.cwiseAbs().maxCoeff() + 0.05);
+  const GAResult ga = run_ga_seeded(objective, config, seeds, stop_at, progress, cancel);
   PlanResult r = finish(objective, ga, t0);
   annotate(r, r.best_fitness > clear_enough || (r.best_fitness >= 2.0) ? "executable" : "not-found");
   if (r.status == std::string("not-found"))

@@ -124,7 +124,7 @@ PinnedPieces pinned_pieces(const Robot& robot, const Scenario& scenario) {
   const auto add = [&](int c, std::size_t k, double d, const std::string& why) {
     if (!out.piece[c])
       out.warnings.push_back(box_name(boxes, static_cast<int>(k)) + (d <= 0 ? " overlaps " : " is within the safe distance of ") +
-                             link_name(c0.capsule[c].link) + " " + why + " (clearance " + fmt("%.3f", d) +
+                             link_name(c0.capsule[c].link) + (why[0] == ',' ? "" : " ") + why + " (clearance " + fmt("%.3f", d) +
                              " m): whole-arm clearance >= " + fmt("%.3g", delta) +
                              " m is impossible there, so that piece is left out and the other links and the tool are kept clear");
     out.piece[c] = true;

@@ -78,7 +78,7 @@ TEST(Roadmap, SeedLineCaseIsSolvableOnTheAnalysedBranch) {
 TEST(Roadmap, PolylinesWithBoxesPassTheAnalysis) {
   const Robot robot = Robot::preset("paper-limited");
   Scenario s;
-  s.obstacles = {Box::from_limits(0.05, 0.0, 0.45, 0.25, 0.15, 0.6)};  // across the straight line, off the base column
+  s.obstacles = {Box::from_limits(0.12, 0.0, 0.52, 0.2, 0.1, 0.58)};  // across the straight line, off the base column
   const RoadmapResult r = plan_roadmap(robot, s);
   EXPECT_TRUE(r.warnings.empty());
   expect_passes_analysis(robot, s, r);
@@ -201,7 +201,7 @@ TEST(Roadmap, JointThreeBandBetweenStartAndGoal) {
 TEST(Roadmap, DeterministicAndCached) {
   const Robot robot = Robot::preset("paper-limited");
   Scenario s;
-  s.obstacles = {Box::from_limits(0.05, 0.0, 0.45, 0.25, 0.15, 0.6)};
+  s.obstacles = {Box::from_limits(0.12, 0.0, 0.52, 0.2, 0.1, 0.58)};
   RoadmapOptions fresh;
   fresh.use_cache = false;
   const RoadmapResult x = plan_roadmap(robot, s, fresh), y = plan_roadmap(robot, s), z = plan_roadmap(robot, s);

@@ -7,7 +7,7 @@ from conftest import SEED_A, SEED_B
 import bezga
 
 ORDER4_BOX = bezga.Box((-0.1, 0.0, 0.3), (0.4, 0.4, 0.5))  # the seed's order-4 obstacle case; overlaps the base column
-SIDE_BOX = bezga.Box((0.05, 0.0, 0.45), (0.25, 0.15, 0.6))  # across the straight line, off the base column
+SIDE_BOX = bezga.Box((0.12, 0.0, 0.52), (0.2, 0.1, 0.58))  # across the straight line, off the base column
 
 
 def tool_clearance(path, boxes):

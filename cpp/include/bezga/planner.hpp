@@ -29,7 +29,8 @@ class Planner {
   // With GAConfig::objective == "executable" at a fixed orientation, plan() asks the roadmap
   // (roadmap.hpp) first: unsolvable -> status "infeasible" at once (the straight line's
   // analysis, no GA run); solvable -> the GA starts from the least-squares fit of its polyline
-  // plus perturbations and stops once the best path is executable and clear (unless
+  // plus perturbations (the gene bounds widened to hold that path when it leaves them) and stops
+  // once the best path is executable and clear (unless
   // GAConfig::refine); status "executable" or "not-found". The seed's objective is unchanged.
   // Runs the GA for a curve of this order (1..10: "order must be between 1 and 10, got 11").
   // Order 1 has no genes: the result is the straight line's analysis (generations_run = 0).
