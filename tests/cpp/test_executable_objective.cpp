@@ -8,6 +8,10 @@
 #include "bezga/executable.hpp"
 #include "bezga/objective_executable.hpp"
 #include "bezga/planner.hpp"
+#include "bezga/roadmap.hpp"
+#include "bezga/capsules.hpp"
+
+#include <algorithm>
 
 namespace bezga {
 namespace {
@@ -57,7 +61,22 @@ TEST(ExecutableObjective, ScoresClearanceWhenExecutableButClose) {
   ASSERT_TRUE(r.executable);
   ASSERT_LT(r.arm_clearance, s.safe_distance);
   const double largest_radius = 0.08, delta = s.safe_distance;
-  EXPECT_NEAR(fitness_of_line(objective), 1.0 + (r.arm_clearance + largest_radius) / (delta + largest_radius), 1e-5);
+  // Issue 11: the pieces no path can keep clear (the base column, links touching the box on every
+  // branch at A or B) are left out and the tool point always counts, so the tier is not flat.
+  const PinnedPieces pinned = pinned_pieces(objective.robot(), s);
+  EXPECT_TRUE(pinned.piece[0]);
+  double c = delta;
+  const PlanResult line = objective.analyse((Points(2, 3) << s.start.transpose(), s.goal.transpose()).finished());
+  for (int i = 0; i < r.joint_angles.rows(); ++i) {
+    ArmCapsules all = arm_capsules(objective.robot(), Vector6d(r.joint_angles.row(i).transpose())), kept;
+    for (int k = 0; k < all.count; ++k)
+      if (!pinned.piece[k]) kept.capsule[kept.count++] = all.capsule[k];
+    c = std::min(c, arm_clearance_fcl(kept, s.obstacles).clearance);
+    c = std::min(c, point_box_distance_fcl(s.obstacles[0], line.path.row(i).transpose()));
+  }
+  const double expected = 1.0 + (c + largest_radius) / (delta + largest_radius);
+  EXPECT_NEAR(fitness_of_line(objective), expected, 1e-5);
+  EXPECT_GT(fitness_of_line(objective), 1.0 + (r.arm_clearance + largest_radius) / (delta + largest_radius));
 }
 
 TEST(ExecutableObjective, IsChosenByName) {
