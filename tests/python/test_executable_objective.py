@@ -38,13 +38,17 @@ def test_executable_objective_on_the_seeds_obstacle_cases(limited, box):
         assert result.best_fitness > 2
     else:  # the arm at A is already within delta of this box in every branch: no path clears it
         assert report.arm_clearance < scene.safe_distance
-        assert 1 <= result.best_fitness < 2
+        # Issue 11: the pieces that cannot be kept clear are said up front and left out of the score,
+        # so the rest of the arm and the tool still keep delta (fitness in the top tier).
+        assert result.warnings and result.status == "executable"
+        assert report.tool_clearance >= scene.safe_distance and result.best_fitness > 2
 
 
 def test_executable_objective_is_deterministic_over_threads(limited):
     _, one = plan_executable(limited, TABLE5[1], threads=1, seed=4, points=120)
     _, two = plan_executable(limited, TABLE5[1], threads=2, seed=4, points=120)
-    assert dataclasses.replace(one, wall_time=0.0, threads=0) == dataclasses.replace(two, wall_time=0.0, threads=0)
+    timing = dict(wall_time=0.0, roadmap_time=0.0, threads=0)  # how long, not what
+    assert dataclasses.replace(one, **timing) == dataclasses.replace(two, **timing)
 
 
 def test_goal_rpy_plans_and_its_score_agrees_with_the_analysis(limited):
