@@ -45,5 +45,6 @@ void wrap_robot(pyb::module_& m);
 void wrap_planner(pyb::module_& m);
 void wrap_executable(pyb::module_& m);
 void wrap_roadmap(pyb::module_& m);
+void wrap_trajectory(pyb::module_& m);
 
 }  // namespace bezga::py

@@ -28,4 +28,5 @@ PYBIND11_MODULE(_core, m) {
   bezga::py::wrap_planner(m);
   bezga::py::wrap_executable(m);
   bezga::py::wrap_roadmap(m);
+  bezga::py::wrap_trajectory(m);
 }

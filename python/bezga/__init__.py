@@ -13,6 +13,9 @@ from .roadmap import Roadmap, roadmap
 from .result import PlanResult
 from .scenario import Box, GAConfig, Scenario
 from .survey import Survey, format_runs, runs, straight_line, survey
+from .trajectory import Trajectory, time_parameterize
+
+from .log import read_log, read_trajectory
 
 __version__ = _core.__version__
 simd_variant = _core.simd_variant
@@ -20,5 +23,5 @@ simd_variant = _core.simd_variant
 __all__ = [
     "BRANCHES", "CONFIGURATIONS", "ELBOW_SINGULAR", "SHOULDER_SINGULAR", "WRIST_SINGULAR",
     "Box", "ExecutableReport", "GAConfig", "IKSolutions", "PlanResult", "Planner", "Roadmap", "Robot", "Scenario", "Survey", "analyse_path", "format_runs", "roadmap", "rotation_from_rpy", "runs", "simd_variant",
-    "straight_line", "survey", "__version__",
+    "straight_line", "survey", "Trajectory", "time_parameterize", "read_log", "read_trajectory", "__version__",
 ]

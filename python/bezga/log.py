@@ -9,6 +9,22 @@ Channels, in the order they are written:
 - ``/generation`` (``bezga.Generation``): one message per generation, best and mean fitness.
 - ``/result`` (``bezga.Result``): every field of :class:`bezga.PlanResult`, arrays with dtype and shape.
 
+With a trajectory (``write_log(..., trajectory=traj)``, bezga.Trajectory), the arm moves on the
+trajectory's time axis: the trajectory starts at log time T0 (1 ms after ``/result``) and the
+sample at trajectory time t is logged at T0 + t (nanoseconds; header timestamps equal log times):
+
+- ``/trajectory`` (``bezga.Trajectory``, at T0): the samples t, q, qd, qdd, tool_speed, s (arrays as
+  in ``/result``), the rate, durations and the limits used: what ``read_trajectory`` gives back exactly.
+- ``/arm/links`` (``foxglove.SceneUpdate``, at T0): one entity per link, ``link1`` .. ``link6``, its
+  capsule (capsules.hpp: each piece a cylinder with a sphere at either end, radius ``link_radii``;
+  a line where the radius is 0) fixed in its own frame ``link<i>`` (frame_locked), so it moves
+  with the transforms below.
+- ``/arm/transforms`` (``foxglove.FrameTransforms``, one per sample): the chain base -> link1 ->
+  ... -> link6 -> tool, each transform the child's D-H frame in its parent's (Robot.frames:
+  frame i = link<i>; tool = the fk pose, frame 6 for the presets). All pinned from foxglove-sdk.
+- ``/arm/joints`` (``foxglove.JointStates``, one per sample): joint1 .. joint6 with position (rad),
+  velocity (rad/s) and acceleration (rad/s²).
+
 The metadata record ``bezga`` holds ``status`` ("complete" or "interrupted") and the log format.
 JSON has no NaN: a NaN float is written as null and the infinities as "Infinity" / "-Infinity".
 """
@@ -47,6 +63,12 @@ LOG_BUDGET_BYTES = 256 * 2**20
 decompression bomb) and the writer refuses a run whose log would not fit (``max_logged_points``)."""
 LOG_BYTES_PER_POINT = 700
 """An upper estimate of a log's bytes per path point (the /result arrays and the /scene line, as JSON)."""
+TRAJECTORY_CHANNELS: dict[str, str] = {  # topic -> schema name, written after CHANNELS when a log has a trajectory
+    "/trajectory": "bezga.Trajectory",
+    "/arm/links": "foxglove.SceneUpdate",
+    "/arm/transforms": "foxglove.FrameTransforms",
+    "/arm/joints": "foxglove.JointStates",
+}
 _TICK_NS = 1_000_000  # log_time is a counter from the time of writing, 1 ms per message: order, not timing
 
 
@@ -72,14 +94,14 @@ def schema_text(name: str) -> bytes:
 
 
 def write_log(path, result: PlanResult, *, robot: Robot, scenario: Scenario, ga: GAConfig,
-              extra: dict | None = None) -> Path:
+              extra: dict | None = None, trajectory=None) -> Path:
     """Write one planning run to the MCAP file ``path`` and return the path.
 
     The file appears whole or not at all: it is written under a temporary name in the same folder,
     fsynced and renamed over ``path``. An interrupted result is logged completely, marked interrupted.
     """
     # Encode everything before touching the disk, so that bad input leaves no file behind at all.
-    data = encode_log(result, robot=robot, scenario=scenario, ga=ga, extra=extra)
+    data = encode_log(result, robot=robot, scenario=scenario, ga=ga, extra=extra, trajectory=trajectory)
     return write_atomic(Path(path), lambda stream: stream.write(data))
 
 
@@ -97,7 +119,7 @@ def check_loggable(points: int, what: str = "scenario.points") -> None:
 
 
 def encode_log(result: PlanResult, *, robot: Robot, scenario: Scenario, ga: GAConfig,
-               extra: dict | None = None) -> bytes:
+               extra: dict | None = None, trajectory=None) -> bytes:
     """The bytes of the MCAP log ``write_log`` writes (what bezga batch sends back from a worker)."""
     for name, value, kind in (("result", result, PlanResult), ("robot", robot, Robot),
                               ("scenario", scenario, Scenario), ("ga", ga, GAConfig)):
@@ -105,10 +127,14 @@ def encode_log(result: PlanResult, *, robot: Robot, scenario: Scenario, ga: GACo
             raise TypeError(f"{name} must be a bezga.{kind.__name__}, got {type(value).__name__}")
     check_loggable(len(result.path), "result.path")
     payloads = _payloads(result, robot, scenario, ga, extra, start_ns=time.time_ns())
+    channels = dict(CHANNELS)
+    if trajectory is not None:
+        payloads += _trajectory_payloads(trajectory, robot, start_ns=payloads[-1][1] + _TICK_NS)
+        channels.update(TRAJECTORY_CHANNELS)
     metadata = {"status": _status(result), "format": FORMAT, "bezga_version": _core.__version__, "robot": robot.name,
                 "order": str(result.order)}
     stream = io.BytesIO()
-    _write_mcap(stream, payloads, metadata)
+    _write_mcap(stream, payloads, metadata, channels)
     return stream.getvalue()
 
 
@@ -133,11 +159,12 @@ def _status(result: PlanResult) -> str:
     return "interrupted" if result.interrupted else "complete"
 
 
-def _write_mcap(stream, payloads: list[tuple[str, int, bytes]], metadata: dict[str, str]) -> None:
+def _write_mcap(stream, payloads: list[tuple[str, int, bytes]], metadata: dict[str, str],
+                channels: dict[str, str] = CHANNELS) -> None:
     writer = Writer(stream)
     writer.start(profile="", library=f"bezga {_core.__version__}")
     channel = {}
-    for topic, schema_name in CHANNELS.items():
+    for topic, schema_name in channels.items():
         schema_id = writer.register_schema(name=schema_name, encoding="jsonschema", data=schema_text(schema_name))
         channel[topic] = writer.register_channel(topic=topic, message_encoding="json", schema_id=schema_id)
     for sequence, (topic, stamp, data) in enumerate(payloads):
@@ -337,6 +364,160 @@ def _xyz(p) -> dict:
 
 def _rgba(c) -> dict:
     return dict(zip("rgba", map(float, c)))
+
+
+# -- the arm on the trajectory's time axis (see the top of this file) ------------------------------
+
+_LINK_COLOUR = (0.95, 0.75, 0.2, 0.85)
+_TRAJECTORY_ARRAYS = ("t", "q", "qd", "qdd", "tool_speed", "s")
+_JOINT_NAMES = tuple(f"joint{j}" for j in range(1, 7))
+ARM_FRAMES = ("link1", "link2", "link3", "link4", "link5", "link6", "tool")
+"""Child frames of ``/arm/transforms``, in chain order; the first one's parent is ``base``."""
+
+
+def _trajectory_payloads(trajectory, robot: Robot, start_ns: int) -> list[tuple[str, int, bytes]]:
+    from .trajectory import Trajectory
+
+    if not isinstance(trajectory, Trajectory):
+        raise TypeError(f"trajectory must be a bezga.Trajectory, got {type(trajectory).__name__}")
+    message = {name: _encode_array(np.asarray(getattr(trajectory, name), dtype=np.float64), f"trajectory.{name}")
+               for name in _TRAJECTORY_ARRAYS}
+    message.update(rate=_real(trajectory.rate), duration=_real(trajectory.duration),
+                   optimal_duration=_real(trajectory.optimal_duration),
+                   max_velocity=[_real(v) for v in trajectory.max_velocity],
+                   max_acceleration=[_real(v) for v in trajectory.max_acceleration],
+                   max_tool_speed=_real(trajectory.max_tool_speed))
+    stamp = _stamp(start_ns)
+    payloads = [("/trajectory", start_ns, _dumps(message)),
+                ("/arm/links", start_ns, _dumps({"deletions": [], "entities": _link_entities(robot, stamp)}))]
+    frames = robot.frames(trajectory.q)  # (K + 1, 7, 4, 4)
+    tools = robot.fk(trajectory.q)  # (K + 1, 4, 4)
+    for k, t in enumerate(np.asarray(trajectory.t, dtype=np.float64)):
+        log_time = start_ns + int(round(float(t) * 1e9))
+        stamp = _stamp(log_time)
+        poses = list(frames[k, 1:]) + [tools[k]]
+        parents = [np.eye(4)] + list(frames[k, 1:])
+        transforms = [_frame_transform(stamp, parent_id, child_id, np.linalg.solve(parent, pose))
+                      for parent_id, child_id, parent, pose in zip((FRAME,) + ARM_FRAMES[:-1], ARM_FRAMES, parents, poses)]
+        joints = [{"name": name, "position": _finite(trajectory.q[k, j]), "velocity": _finite(trajectory.qd[k, j]),
+                   "acceleration": _finite(trajectory.qdd[k, j])} for j, name in enumerate(_JOINT_NAMES)]
+        payloads.append(("/arm/transforms", log_time, _dumps({"transforms": transforms})))
+        payloads.append(("/arm/joints", log_time, _dumps({"timestamp": stamp, "joints": joints})))
+    return payloads
+
+
+def _stamp(ns: int) -> dict:
+    return dict(zip(("sec", "nsec"), divmod(int(ns), 10**9)))
+
+
+def _finite(x) -> float:
+    x = float(x)
+    if not math.isfinite(x):
+        raise ValueError(f"trajectory holds a non-finite value {x}")
+    return x
+
+
+def _frame_transform(stamp: dict, parent: str, child: str, pose: np.ndarray) -> dict:
+    return {"timestamp": stamp, "parent_frame_id": parent, "child_frame_id": child, "translation": _xyz(pose[:3, 3]),
+            "rotation": _quaternion(pose[:3, :3])}
+
+
+def _quaternion(r: np.ndarray) -> dict:
+    """A rotation matrix as a unit quaternion (Shepperd's method: the largest of w, x, y, z first)."""
+    trace = r[0, 0] + r[1, 1] + r[2, 2]
+    candidates = (trace, r[0, 0], r[1, 1], r[2, 2])
+    k = int(np.argmax(candidates))
+    if k == 0:
+        w = math.sqrt(max(0.0, 1.0 + trace)) / 2
+        x, y, z = (r[2, 1] - r[1, 2]) / (4 * w), (r[0, 2] - r[2, 0]) / (4 * w), (r[1, 0] - r[0, 1]) / (4 * w)
+    elif k == 1:
+        x = math.sqrt(max(0.0, 1.0 + r[0, 0] - r[1, 1] - r[2, 2])) / 2
+        w, y, z = (r[2, 1] - r[1, 2]) / (4 * x), (r[0, 1] + r[1, 0]) / (4 * x), (r[0, 2] + r[2, 0]) / (4 * x)
+    elif k == 2:
+        y = math.sqrt(max(0.0, 1.0 - r[0, 0] + r[1, 1] - r[2, 2])) / 2
+        w, x, z = (r[0, 2] - r[2, 0]) / (4 * y), (r[0, 1] + r[1, 0]) / (4 * y), (r[1, 2] + r[2, 1]) / (4 * y)
+    else:
+        z = math.sqrt(max(0.0, 1.0 - r[0, 0] - r[1, 1] + r[2, 2])) / 2
+        w, x, y = (r[1, 0] - r[0, 1]) / (4 * z), (r[0, 2] + r[2, 0]) / (4 * z), (r[1, 2] + r[2, 1]) / (4 * z)
+    norm = math.sqrt(w * w + x * x + y * y + z * z)
+    return {"x": float(x / norm), "y": float(y / norm), "z": float(z / norm), "w": float(w / norm)}
+
+
+def link_capsules_in_frames(robot: Robot) -> list[list[tuple[np.ndarray, np.ndarray]]]:
+    """Each link's capsule pieces (segment ends a, b) in the link's own D-H frame i (capsules.hpp's model).
+
+    Link i runs o_{i-1} -> o_{i-1} + d_i z_{i-1} -> o_i; a piece of zero length in the table is left out and a
+    link with neither is one point (a sphere). These points are fixed in frame i whatever the joint angles.
+    """
+    frames = robot.frames(np.zeros(6))
+    pieces = []
+    for i in range(1, 7):
+        back = np.linalg.inv(frames[i])
+        local = lambda p: (back @ np.append(p, 1.0))[:3]  # noqa: E731
+        start = frames[i - 1][:3, 3]
+        middle = start + robot.d[i - 1] * frames[i - 1][:3, 2]
+        end = frames[i][:3, 3]
+        link = [(local(a), local(b)) for a, b, length in ((start, middle, robot.d[i - 1]), (middle, end, robot.a[i - 1]))
+                if length != 0]
+        pieces.append(link or [(local(start), local(start))])
+    return pieces
+
+
+def _link_entities(robot: Robot, stamp: dict) -> list[dict]:
+    entities = []
+    for i, (pieces, radius) in enumerate(zip(link_capsules_in_frames(robot), robot.link_radii), start=1):
+        cylinders, spheres, lines = [], [], []
+        for a, b in pieces:
+            if radius > 0:
+                diameter = _xyz((2 * radius, 2 * radius, 2 * radius))
+                spheres += [{"pose": _pose(p), "size": diameter, "color": _rgba(_LINK_COLOUR)} for p in (a, b)]
+                length = float(np.linalg.norm(b - a))
+                if length > 0:
+                    cylinders.append({"pose": {"position": _xyz((a + b) / 2), "orientation": _z_onto(b - a)},
+                                      "size": _xyz((2 * radius, 2 * radius, length)), "bottom_scale": 1.0,
+                                      "top_scale": 1.0, "color": _rgba(_LINK_COLOUR)})
+            else:
+                lines.append(_line(np.array([a, b]), [], 4.0, color=_LINK_COLOUR))
+        entity = _entity(f"link{i}", stamp, cylinders=cylinders, spheres=spheres, lines=lines,
+                         metadata={"radius_m": radius, "pieces": len(pieces)})
+        entity["frame_id"] = f"link{i}"
+        entity["frame_locked"] = True
+        entities.append(entity)
+    return entities
+
+
+def _z_onto(direction: np.ndarray) -> dict:
+    """The quaternion that turns the z axis onto ``direction`` (a cylinder's axis)."""
+    z = np.array([0.0, 0.0, 1.0])
+    d = direction / np.linalg.norm(direction)
+    axis = np.cross(z, d)
+    s, c = float(np.linalg.norm(axis)), float(z @ d)
+    if s < 1e-12:
+        return {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0} if c > 0 else {"x": 1.0, "y": 0.0, "z": 0.0, "w": 0.0}
+    half = math.atan2(s, c) / 2
+    axis = axis / s * math.sin(half)
+    return {"x": float(axis[0]), "y": float(axis[1]), "z": float(axis[2]), "w": math.cos(half)}
+
+
+def read_trajectory(path):
+    """The bezga.Trajectory written to the log ``path`` (bit-exact), or None when the log has none."""
+    from .trajectory import Trajectory
+
+    path = Path(path)
+    records = _read_records(path)
+    messages = records.messages.get("/trajectory")
+    if not messages:
+        return None
+    message = messages[-1]
+    try:
+        arrays = {name: _decode_array(message[name], name) for name in _TRAJECTORY_ARRAYS}
+        return Trajectory(**arrays, duration=_unreal(message["duration"]), rate=_unreal(message["rate"]),
+                          optimal_duration=_unreal(message["optimal_duration"]),
+                          max_velocity=np.array([_unreal(v) for v in message["max_velocity"]]),
+                          max_acceleration=np.array([_unreal(v) for v in message["max_acceleration"]]),
+                          max_tool_speed=_unreal(message["max_tool_speed"]))
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ValueError(f"{path}: malformed /trajectory message: {type(exc).__name__}: {exc}") from None
 
 
 # -- reading --------------------------------------------------------------------------------------

@@ -79,6 +79,22 @@ class PlanResult:
         return analyse_path(robot, self.path, rpy=scenario.rpy, goal_rpy=scenario.goal_rpy, obstacles=scenario.obstacles,
                             safe_distance=scenario.safe_distance, max_joint_step=max_joint_step)
 
+    def trajectory(self, robot, max_velocity=None, max_acceleration=None, max_tool_speed=None, rate=250, *,
+                   scenario=None):
+        """The time-optimal trajectory (bezga.Trajectory) along this path's executable IK branch.
+
+        The branch is the executable-path analysis' best one (``analyse``) under ``scenario``'s tool
+        orientation (None: R = I at A and B, the seed's). Limits and ``rate`` as
+        bezga.time_parameterize. ValueError when the path is not executable (no one branch from A to B).
+        """
+        from .executable import analyse_path
+        from .trajectory import executable_joint_path, time_parameterize
+
+        rpy, goal_rpy = ((0.0, 0.0, 0.0), None) if scenario is None else (scenario.rpy, scenario.goal_rpy)
+        report = analyse_path(robot, self.path, rpy=rpy, goal_rpy=goal_rpy)
+        return time_parameterize(robot, executable_joint_path(report), max_velocity=max_velocity,
+                                 max_acceleration=max_acceleration, max_tool_speed=max_tool_speed, rate=rate)
+
     def summary(self) -> str:
         state = "interrupted after" if self.interrupted else "ran"
         return (f"order {self.order}: fitness {self.best_fitness:g} (generation {self.best_generation}, {state} "

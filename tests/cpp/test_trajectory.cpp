@@ -1,0 +1,177 @@
+// TOPP-RA time parameterization (trajectory.hpp) and its spline (spline.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "bezga/error.hpp"
+#include "bezga/spline.hpp"
+#include "bezga/trajectory.hpp"
+
+namespace bezga {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+TEST(CubicSpline, ReproducesACubicExactly) {
+  // Not-a-knot conditions make the spline of a cubic's samples the cubic itself, on uneven knots too.
+  Eigen::VectorXd s(7);
+  s << 0.0, 0.1, 0.35, 0.4, 0.6, 0.9, 1.0;
+  RowMatrixXd y(7, 2);
+  auto f = [](double x) { return 2 * x * x * x - x * x + 0.5 * x - 3; };
+  for (int i = 0; i < 7; ++i) y(i, 0) = f(s[i]), y(i, 1) = -f(s[i]);
+  const CubicSpline spline(s, y);
+  for (double x : {0.0, 0.05, 0.2, 0.37, 0.5, 0.77, 0.95, 1.0}) {
+    double v[2], d1[2], d2[2];
+    spline.evaluate(x, v, d1, d2);
+    EXPECT_NEAR(v[0], f(x), 1e-12) << x;
+    EXPECT_NEAR(d1[0], 6 * x * x - 2 * x + 0.5, 1e-11) << x;
+    EXPECT_NEAR(d2[0], 12 * x - 2, 1e-10) << x;
+    EXPECT_NEAR(v[1], -f(x), 1e-12) << x;
+  }
+}
+
+TEST(CubicSpline, RefusesBadKnots) {
+  Eigen::VectorXd s(3);
+  s << 0.0, 0.5, 0.5;
+  EXPECT_THROW(CubicSpline(s, RowMatrixXd::Zero(3, 1)), InvalidArgument);
+  s << 0.0, 0.5, 1.0;
+  EXPECT_THROW(CubicSpline(s, RowMatrixXd::Zero(2, 1)), InvalidArgument);
+}
+
+Robot paper() { return Robot::preset("paper-limited"); }
+
+TrajectoryLimits limits(double v, double a) {
+  TrajectoryLimits l;
+  l.max_velocity.fill(v);
+  l.max_acceleration.fill(a);
+  return l;
+}
+
+JointPath line_path(int n, double length) {
+  JointPath q = JointPath::Zero(n, kJoints);
+  for (int i = 0; i < n; ++i) q(i, 0) = length * i / (n - 1.0), q(i, 1) = -0.5, q(i, 2) = 0.3;
+  return q;
+}
+
+TEST(Trajectory, OneJointMoveIsTheBangBangProfile) {
+  // Joint 1 over 2 rad at 1 rad/s and 2 rad/s^2: accelerate 0.5 s, cruise 1.5 s, brake 0.5 s: 2.5 s.
+  const Trajectory t = time_parameterize(paper(), line_path(1001, 2.0), limits(1.0, 2.0), 250);
+  EXPECT_NEAR(t.optimal_duration, 2.5, 2.5e-3);
+  EXPECT_GE(t.duration, t.optimal_duration);
+  EXPECT_LT(t.duration, t.optimal_duration + 1.0 / 250 + 1e-12);
+  // Short move: never reaches the speed, T = 2 sqrt(L / a).
+  const Trajectory short_move = time_parameterize(paper(), line_path(1001, 0.2), limits(1.0, 2.0), 250);
+  EXPECT_NEAR(short_move.optimal_duration, 2 * std::sqrt(0.2 / 2.0), 1e-3);
+}
+
+JointPath curved_path(int n) {
+  JointPath q(n, kJoints);
+  for (int i = 0; i < n; ++i) {
+    const double s = i / (n - 1.0);
+    for (int j = 0; j < kJoints; ++j) q(i, j) = 0.4 * std::sin(2 * kPi * s * (j + 1) / 3.0 + j) + 0.8 * s * (j % 2 ? -1 : 1);
+  }
+  return q;
+}
+
+TEST(Trajectory, RespectsTheLimitsAndStartsAndEndsAtRest) {
+  TrajectoryLimits l = limits(1.5, 4.0);
+  l.max_velocity[3] = 0.7;  // one slow joint
+  const Trajectory t = time_parameterize(paper(), curved_path(1000), l, 500);
+  const Eigen::Index k = t.t.size();
+  ASSERT_GT(k, 10);
+  EXPECT_DOUBLE_EQ(t.t[k - 1], t.duration);
+  EXPECT_NEAR(t.t[1] - t.t[0], 1.0 / 500, 1e-15);
+  EXPECT_EQ(t.qd.row(0).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(t.qd.row(k - 1).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(t.s[0], 0.0);
+  EXPECT_EQ(t.s[k - 1], 1.0);
+  // Collocation enforces the limits at the grid points; between them they hold to 1%.
+  for (Eigen::Index i = 0; i < k; ++i)
+    for (int j = 0; j < kJoints; ++j) {
+      EXPECT_LE(std::abs(t.qd(i, j)), l.max_velocity[j] * 1.01) << i << " " << j;
+      EXPECT_LE(std::abs(t.qdd(i, j)), l.max_acceleration[j] * 1.01) << i << " " << j;
+    }
+  // The path itself: q(0) and q(T) are the path's ends.
+  const JointPath path = curved_path(1000);
+  EXPECT_NEAR((t.q.row(0) - path.row(0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((t.q.row(k - 1) - path.row(999)).norm(), 0, 1e-12);
+}
+
+TEST(Trajectory, ToolSpeedLimitHolds) {
+  const TrajectoryLimits free = limits(3.0, 10.0);
+  TrajectoryLimits slow = free;
+  slow.max_tool_speed = 0.1;
+  const Trajectory fast = time_parameterize(paper(), curved_path(800), free);
+  const Trajectory limited = time_parameterize(paper(), curved_path(800), slow);
+  ASSERT_GT(fast.tool_speed.maxCoeff(), 0.1);
+  EXPECT_LE(limited.tool_speed.maxCoeff(), 0.1 * 1.01);
+  EXPECT_GT(limited.duration, fast.duration);
+}
+
+TEST(Trajectory, RobotLimitsAreThePresetsSpeeds) {
+  const Robot r = paper();
+  EXPECT_NEAR(r.max_velocity()[0], 156 * kPi / 180, 1e-15);
+  EXPECT_NEAR(r.max_velocity()[5], 615 * kPi / 180, 1e-15);
+  EXPECT_NEAR(r.max_acceleration()[0], kAccelerationPerVelocity * r.max_velocity()[0], 1e-15);
+  const TrajectoryLimits l = robot_limits(r);
+  EXPECT_EQ(l.max_velocity, r.max_velocity());
+  EXPECT_TRUE(std::isinf(l.max_tool_speed));
+  Joints bad = r.max_velocity();
+  bad[2] = 0;
+  try {
+    (void)r.with_joint_speed_limits(bad, r.max_acceleration());
+    FAIL() << "no throw";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("robot.max_velocity[2]"), std::string::npos) << e.what();
+  }
+  Joints nan_acc = r.max_acceleration();
+  nan_acc[4] = std::nan("");
+  EXPECT_THROW((void)r.with_joint_speed_limits(r.max_velocity(), nan_acc), InvalidArgument);
+}
+
+void expect_message(const std::function<void()>& f, const std::string& field) {
+  try {
+    f();
+    FAIL() << "no throw for " << field;
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
+
+TEST(Trajectory, BadInputNamesTheArgument) {
+  const Robot r = paper();
+  const JointPath q = curved_path(50);
+  TrajectoryLimits l = limits(1, 1);
+  l.max_velocity[4] = -1;
+  expect_message([&] { time_parameterize(r, q, l); }, "max_velocity[4]");
+  l = limits(1, 1);
+  l.max_acceleration[0] = std::numeric_limits<double>::infinity();
+  expect_message([&] { time_parameterize(r, q, l); }, "max_acceleration[0]");
+  l = limits(1, 1);
+  l.max_tool_speed = 0;
+  expect_message([&] { time_parameterize(r, q, l); }, "max_tool_speed");
+  expect_message([&] { time_parameterize(r, q, limits(1, 1), 0.0); }, "rate");
+  expect_message([&] { time_parameterize(r, q, limits(1, 1), std::nan("")); }, "rate");
+  expect_message([&] { time_parameterize(r, q.topRows(1), limits(1, 1)); }, "q must have at least 2");
+  JointPath bad = q;
+  bad(7, 2) = std::nan("");
+  expect_message([&] { time_parameterize(r, bad, limits(1, 1)); }, "q[7][2]");
+  Eigen::VectorXd s = Eigen::VectorXd::LinSpaced(50, 0, 1);
+  s[10] = s[9];
+  expect_message([&] { time_parameterize(r, q, s, limits(1, 1)); }, "s must increase");
+  expect_message([&] { time_parameterize(r, q, limits(1e-9, 1e-9), 1e5); }, "rate");  // 10^7 samples and more
+  ExecutableReport not_executable;
+  not_executable.coverage = 0.5;
+  expect_message([&] { time_parameterize(r, not_executable, limits(1, 1)); }, "not executable");
+}
+
+TEST(Trajectory, StandingStillIsOneSample) {
+  JointPath q = JointPath::Constant(20, kJoints, 0.3);
+  const Trajectory t = time_parameterize(paper(), q, limits(1, 1));
+  EXPECT_EQ(t.t.size(), 1);
+  EXPECT_EQ(t.duration, 0.0);
+}
+
+}  // namespace
+}  // namespace bezga
