@@ -179,12 +179,12 @@ def test_bad_joint_path_names_the_argument(q_path, match):
 
 def test_a_path_that_is_not_executable_is_refused():
     seed_line = bezga.Scenario(start=(-0.1, 0.2, 0.7), goal=(0.3, -0.1, 0.4))
-    line = bezga.Planner(ROBOT, seed_line, bezga.GAConfig()).straight_line()
-    report = line.analyse(ROBOT, seed_line)
-    if report.executable:
-        pytest.skip("the straight line is executable on this build")
+    # A curve whose middle leaves the arm's reach (the inner control point is 3 m out).
+    far = bezga.Planner(ROBOT, seed_line, bezga.GAConfig()).evaluate(np.array([seed_line.start, (3.0, 0.0, 0.5),
+                                                                                seed_line.goal]))
+    assert not far.analyse(ROBOT, seed_line).executable
     with pytest.raises(ValueError, match="not executable"):
-        line.trajectory(ROBOT)
+        far.trajectory(ROBOT)
 
 
 # -- robot speed fields -----------------------------------------------------------------------------
