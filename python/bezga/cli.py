@@ -5,6 +5,7 @@
     bezga survey [--robot PRESET|FILE.toml|FILE.urdf] [--start X Y Z] [--goal X Y Z] [--points N] [--rpy R P Y] [--out DIR]
     bezga show LOG.mcap
     bezga plot LOG.mcap --out DIR
+    bezga animate LOG.mcap --out ARM.gif|ARM.mp4 [--fps N]
     bezga batch QUERIES --config SETTINGS.toml --out DIR [--engine local|ray] [--address ADDR] [--workers N] [--quiet]
 
 Exit status: 0 on success, 2 on bad input or a problem of the environment (a read-only folder, a
@@ -122,8 +123,12 @@ def _cmd_plan(args) -> int:
     if not args.quiet:
         for order, result in run.results.items():
             print(result.summary())
-        print(f"wrote {run.summary}, {len(run.figures)} figures and {len(run.logs)} logs under {out} "
-              f"in {run.wall_time:.1f} s")
+        for label, trajectory in run.trajectories.items():
+            print(f"{label}: executable, {trajectory.summary()}")
+        if not run.trajectories:
+            print("no path is executable (one continuous IK branch from A to B): no trajectory")
+        print(f"wrote {run.summary}, {len(run.figures)} figures, {len(run.logs)} logs and "
+              f"{len(run.trajectory_files)} trajectory files under {out} in {run.wall_time:.1f} s")
     return 0
 
 
@@ -173,6 +178,16 @@ def _cmd_plot(args) -> int:
         written = plot_log(args.log, out)
     for path in written:
         print(f"wrote {path}")
+    return 0
+
+
+def _cmd_animate(args) -> int:
+    from .animate import animate_log
+
+    with _user_input():
+        _existing_file(args.log)
+        path, frames = animate_log(args.log, args.out, fps=args.fps)
+    print(f"wrote {path} ({frames} frames at {args.fps:g} fps)")
     return 0
 
 
@@ -292,6 +307,15 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("log", metavar="LOG.mcap")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
     p.set_defaults(func=_cmd_plot)
+
+    p = sub.add_parser("animate", help="a video of a log's trajectory (GIF, or MP4 with ffmpeg)",
+                       description="Draw the arm moving along the trajectory in an MCAP log (logs of executable "
+                                   "paths carry one): the arm as sticks and capsules in 3D with the boxes and the "
+                                   "tool path, and the joint angles below with a moving cursor. Real time at --fps.")
+    p.add_argument("log", metavar="LOG.mcap")
+    p.add_argument("--out", required=True, metavar="ARM.gif|ARM.mp4", help="the video: .gif (Pillow) or .mp4 (ffmpeg)")
+    p.add_argument("--fps", type=float, default=12.0, metavar="N", help="frames per second of trajectory time (default 12)")
+    p.set_defaults(func=_cmd_animate)
 
     p = sub.add_parser("batch", help="plan every query of a table (CSV or Parquet), resumably",
                        description="Plan every query of a table (CSV or Parquet: start, goal and optionally rpy, "

@@ -1,7 +1,9 @@
 """The generic jobs behind ``bezga plan`` and ``bezga survey``, and what every run shares.
 
 ``run_plan`` plans every order of a run file (bezga.config) into one folder: one MCAP log per run
-(bezga.log), figures (bezga.plots) and ``summary.md`` (bezga.summary). ``run_survey`` surveys a
+(bezga.log), figures (bezga.plots) and ``summary.md`` (bezga.summary); every executable path also gets
+its time-optimal trajectory (bezga.trajectory), in its log and as ``logs/<run>-trajectory.csv`` and
+``.parquet`` beside it. ``run_survey`` surveys a
 straight line. ``RunProgress``, ``plan_logged`` and ``write_log_for`` are shared with the seed's
 experiments in bezga.paper.
 
@@ -24,7 +26,8 @@ from .robot import Robot
 from .survey import Survey, straight_line, survey
 from . import summary as _summary
 
-__all__ = ["SEED_POINTS", "PlanRun", "RunProgress", "check_plan", "plan_logged", "run_plan", "run_survey", "write_log_for"]
+__all__ = ["SEED_POINTS", "PlanRun", "RunProgress", "check_plan", "plan_logged", "run_plan", "run_survey",
+           "trajectory_for", "write_log_for"]
 
 SEED_POINTS = 1000
 
@@ -100,6 +103,8 @@ class PlanRun:
     logs: list[Path]
     summary: Path
     wall_time: float
+    trajectories: dict = field(default_factory=dict, repr=False)  # run label -> bezga.Trajectory (executable paths)
+    trajectory_files: list[Path] = field(default_factory=list)
 
 
 def check_plan(config: RunConfig) -> None:
@@ -163,12 +168,20 @@ def run_plan(config: RunConfig, out=None, *, quiet: bool = False) -> PlanRun:
 
     if config.source and Path(config.source).is_file():
         copy_atomic(config.source, out / "config.toml")
+    trajectories, trajectory_files = {}, []
+    for label, result, log in [("straight line", straight, logs[0])] + [
+            (f"order {o}", r, p) for (o, r), p in zip(results.items(), logs[1:])]:
+        trajectory = trajectory_for(result, robot, scenario)
+        if trajectory is not None:
+            trajectories[label] = trajectory
+            trajectory_files += [trajectory.write_csv(log.with_name(f"{log.stem}-trajectory.csv")),
+                                 trajectory.write_parquet(log.with_name(f"{log.stem}-trajectory.parquet"))]
     summary_path = out / "summary.md"
     wall = time.perf_counter() - t0
     write_text(summary_path, _summary.plan_summary(config, straight, results, figures=figures, logs=logs, out=out,
                                                     version=bezga.__version__, date=now_text(), wall_time=wall))
     return PlanRun(config=config, out=out, straight=straight, results=results, figures=figures, logs=logs,
-                   summary=summary_path, wall_time=wall)
+                   summary=summary_path, wall_time=wall, trajectories=trajectories, trajectory_files=trajectory_files)
 
 
 # -- bezga survey ---------------------------------------------------------------------------------
@@ -209,11 +222,22 @@ def plan_logged(planner, order: int, label: str, log_path: Path, robot, scenario
 
 
 def write_log_for(path: Path, result: PlanResult, robot, scenario, ga, preset: str, experiment: str) -> Path:
+    """The run's log, with its time-optimal trajectory when the path is executable (a complete run only)."""
     from .log import write_log
 
-    write_log(path, result, robot=robot, scenario=scenario, ga=ga,
+    trajectory = None if result.interrupted else trajectory_for(result, robot, scenario)
+    write_log(path, result, robot=robot, scenario=scenario, ga=ga, trajectory=trajectory,
               extra={"robot_preset": preset, "experiment": experiment, "label": path.stem})
     return path
+
+
+def trajectory_for(result: PlanResult, robot, scenario):
+    """The time-optimal trajectory (robot's limits, 250 Hz) along the path's executable branch, or None."""
+    from .executable import analyse_path
+    from .trajectory import time_parameterize
+
+    report = analyse_path(robot, result.path, rpy=scenario.rpy, goal_rpy=scenario.goal_rpy)
+    return time_parameterize(robot, report.joint_angles) if report.executable else None
 
 
 def format_vector(v) -> str:

@@ -4,8 +4,10 @@
 ``paper-limited``) it surveys the straight line, plans orders 2-4 without an obstacle, plans the three
 obstacle cases of Table 5, plans each of those six cases again with the ``executable`` objective and
 analyses both paths (bezga.analyse_path: one continuous IK branch, margins, whole-arm clearance), and
-writes figures (bezga.plots), one MCAP log per run (bezga.log) and ``summary.md`` (bezga.summary)
-with the seed's numbers beside bezga's.
+writes figures (bezga.plots), one MCAP log per run (bezga.log; an executable path's log carries its
+time-optimal trajectory and the arm for Foxglove) and ``summary.md`` (bezga.summary) with the seed's
+numbers beside bezga's. One video (bezga.animate) shows the arm along the seed's order-3 obstacle
+case under ``paper-limited``: ``paper-limited/arm-order3-obstacle.gif``.
 
 Ctrl-C during a run raises KeyboardInterrupt after the interrupted run's log is written; the
 exception's ``log_path`` attribute then names that log.
@@ -61,10 +63,31 @@ def run_paper(out, *, quick: bool = False, seed: int = 0, threads: int = 0, quie
     with RunProgress(len(presets) * 4 * len(SEED_ORDERS), quiet=quiet) as progress:
         for name in presets:
             runs.append(_paper_preset(bezga.Planner, name, Robot.preset(name), ga, points, out / name, progress))
+    _animate_obstacle_case(runs)
     run = PaperRun(out=out, quick=quick, ga=ga, points=points, presets=runs, summary=out / "summary.md",
                    wall_time=time.perf_counter() - t0, version=bezga.__version__, date=now_text())
     write_text(run.summary, _summary.paper_summary(run))
     return run
+
+
+ANIMATION_FPS = 10  # a short, small GIF: about 14 frames for the 1.3 s of the seed's order-3 obstacle case
+
+
+def _animate_obstacle_case(runs: list[PresetRun]) -> None:
+    """The video of the seed's order-3 obstacle case: the executable objective's path if it has a
+    trajectory, else the seed objective's; under paper-limited (else the last preset). Nothing when
+    neither path is executable (e.g. --quick)."""
+    from .animate import animate_log
+    from .log import read_trajectory
+
+    if not runs:
+        return
+    run = next((r for r in runs if r.preset == "paper-limited"), runs[-1])
+    for log in (p for stem in ("order3-obstacle-executable", "order3-obstacle") for p in run.logs if p.stem == stem):
+        if read_trajectory(log) is not None:
+            path, _ = animate_log(log, log.parent.parent / "arm-order3-obstacle.gif", fps=ANIMATION_FPS)
+            run.figures.append(path)
+            return
 
 
 def _paper_preset(Planner, name: str, robot: Robot, ga: GAConfig, points: int, folder: Path,

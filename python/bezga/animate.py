@@ -1,0 +1,183 @@
+"""The arm moving along a logged trajectory, as a GIF or MP4 without Foxglove: what ``bezga animate`` writes.
+
+Top: the arm in 3D as sticks (the D-H frame origins joined, joints as dots) inside translucent capsules
+(capsules.hpp's model: each piece a cylinder with a sphere at either end), the boxes and the tool path,
+the part already travelled drawn solid. Bottom: the six joint angles against time with a moving cursor.
+Frames are evenly spaced in trajectory time at ``fps`` per second, so the video plays in real time:
+``frame_count(duration, fps)`` of them. GIF through Pillow; MP4 through ffmpeg, refused when it is missing.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .log import link_capsules_in_frames, read_log_bundle, read_trajectory
+
+__all__ = ["DEFAULT_FPS", "animate_log", "frame_count"]
+
+DEFAULT_FPS = 12
+MAX_FRAMES = 2000
+_JOINT_COLOURS = ("#1e88e5", "#fb8c00", "#43a047", "#8e24aa", "#6d4c41", "#00897b")
+
+
+def frame_count(duration: float, fps: float) -> int:
+    """Frames of a video of the trajectory: one every 1 / fps seconds from t = 0, the last at t = duration."""
+    return max(2, int(math.ceil(duration * fps - 1e-9)) + 1)
+
+
+def _writer(out: Path, fps: float):
+    from matplotlib import animation
+
+    suffix = out.suffix.lower()
+    if suffix == ".gif":
+        return animation.PillowWriter(fps=fps)
+    if suffix == ".mp4":
+        if not animation.writers.is_available("ffmpeg"):
+            raise ValueError(f"--out {out}: writing .mp4 needs ffmpeg, which is not installed here "
+                             f"(apt-get install ffmpeg), or write a .gif")
+        return animation.FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])
+    raise ValueError(f"--out {out}: the video must be a .gif or an .mp4 file, got {suffix or 'no suffix'!r}")
+
+
+def _capsule_surface(a: np.ndarray, b: np.ndarray, radius: float, sides: int = 8):
+    """Mesh of a capsule a-b of this radius: a cylinder with hemispherical caps, as X, Y, Z grids."""
+    axis = b - a
+    length = float(np.linalg.norm(axis))
+    w = axis / length if length > 0 else np.array([0.0, 0.0, 1.0])
+    helper = np.array([1.0, 0.0, 0.0]) if abs(w[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    u = np.cross(w, helper)
+    u /= np.linalg.norm(u)
+    v = np.cross(w, u)
+    phi = np.linspace(0, 2 * np.pi, sides + 1)
+    # Profile along the axis: the bottom cap, the cylinder, the top cap (polar angle from -pi/2 to pi/2).
+    theta = np.linspace(-np.pi / 2, np.pi / 2, 7)
+    along = np.concatenate([radius * np.sin(theta[:4]), length + radius * np.sin(theta[3:])])
+    ring = np.concatenate([radius * np.cos(theta[:4]), radius * np.cos(theta[3:])])
+    points = (a[None, None, :] + along[:, None, None] * w
+              + ring[:, None, None] * (np.cos(phi)[None, :, None] * u + np.sin(phi)[None, :, None] * v))
+    return points[..., 0], points[..., 1], points[..., 2]
+
+
+def _box_edges(lo, hi):
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+    return [(corners[i], corners[j]) for i in range(8) for j in range(i + 1, 8)
+            if np.count_nonzero(corners[i] != corners[j]) == 1]
+
+
+def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[Path, int]:
+    """Write the video of the trajectory in the log ``log`` to ``out`` (.gif or .mp4); returns (path, frames).
+
+    ValueError when the log holds no trajectory (the path was not executable, or the log predates them),
+    when ``fps`` is not positive or the video would exceed MAX_FRAMES frames, or for an unknown suffix.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    log, out = Path(log), Path(out)
+    if not (isinstance(fps, (int, float)) and math.isfinite(fps) and fps > 0):
+        raise ValueError(f"--fps must be a positive number, got {fps!r}")
+    writer = _writer(out, fps)
+    bundle = read_log_bundle(log)
+    trajectory = read_trajectory(log)
+    if trajectory is None:
+        raise ValueError(f"{log}: the log holds no trajectory (only executable paths get one; plan with "
+                         f"objective = \"executable\")")
+    frames_total = frame_count(trajectory.duration, fps)
+    if frames_total > MAX_FRAMES:
+        raise ValueError(f"--fps {fps:g}: {frames_total} frames over {trajectory.duration:.2f} s exceed {MAX_FRAMES}")
+    robot, scenario = bundle.robot, bundle.scenario
+    times = np.minimum(np.arange(frames_total) / fps, trajectory.duration)
+    index = np.searchsorted(trajectory.t, times - 1e-12).clip(0, len(trajectory.t) - 1)
+    q = trajectory.q[index]
+    frames = robot.frames(q)  # (F, 7, 4, 4)
+    tool_path = robot.fk(trajectory.q)[:, :3, 3]
+    pieces = link_capsules_in_frames(robot)
+    radii = robot.link_radii
+
+    # A fixed layout: constrained layout would be solved again for every frame.
+    fig = Figure(figsize=(6.4, 6.6))
+    FigureCanvasAgg(fig)
+    grid = fig.add_gridspec(2, 1, height_ratios=(3.2, 1), left=0.12, right=0.97, bottom=0.08, top=0.95, hspace=0.25)
+    ax = fig.add_subplot(grid[0], projection="3d")
+    strip = fig.add_subplot(grid[1])
+    # Fixed limits around everything the video shows, equal aspect.
+    origins = frames[:, :, :3, 3].reshape(-1, 3)
+    cloud = [origins, tool_path] + [np.array(e) for box in scenario.obstacles for e in _box_edges(box.min, box.max)]
+    cloud = np.vstack(cloud)
+    centre = (cloud.max(axis=0) + cloud.min(axis=0)) / 2
+    half = (cloud.max(axis=0) - cloud.min(axis=0)).max() / 2 + max(radii) + 0.02
+    for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
+        setter(c - half, c + half)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    ax.view_init(elev=22, azim=-55)
+    for box in scenario.obstacles:
+        for a, b in _box_edges(box.min, box.max):
+            ax.plot(*np.array([a, b]).T, color="#8d2a2a", lw=1.2)
+    ax.plot(*tool_path.T, color="#00b8d4", lw=1.0, alpha=0.5)
+    travelled, = ax.plot([], [], [], color="#00b8d4", lw=2.2)
+    sticks, = ax.plot([], [], [], color="#333333", lw=2.5, marker="o", ms=4, mfc="#222222")
+    title = ax.set_title("")
+    for j in range(6):
+        strip.plot(trajectory.t, np.degrees(trajectory.q[:, j]), color=_JOINT_COLOURS[j], lw=1.2, label=f"θ{j + 1}")
+    cursor = strip.axvline(0.0, color="black", lw=1.0)
+    strip.set_xlim(0, max(trajectory.duration, 1e-9))
+    strip.set_xlabel("t (s)")
+    strip.set_ylabel("joint angle (°)")
+    strip.legend(ncols=6, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.32), frameon=False)
+    strip.grid(alpha=0.3)
+    surfaces = []
+
+    def draw(f: int):
+        for s in surfaces:
+            s.remove()
+        surfaces.clear()
+        pose = frames[f]
+        for i, (link, radius) in enumerate(zip(pieces, radii), start=1):
+            if radius <= 0:
+                continue
+            for a, b in link:
+                wa, wb = ((pose[i] @ np.append(p, 1.0))[:3] for p in (a, b))
+                surfaces.append(ax.plot_surface(*_capsule_surface(wa, wb, radius), color="#f2bf33", alpha=0.35,
+                                                linewidth=0, shade=True))
+        # Sticks through every capsule end, in chain order: the arm's polyline o0 -> ... -> o6.
+        chain = [pose[0][:3, 3]]
+        for i, link in enumerate(pieces, start=1):
+            chain += [(pose[i] @ np.append(b, 1.0))[:3] for _, b in link]
+        chain = np.array(chain)
+        sticks.set_data_3d(chain[:, 0], chain[:, 1], chain[:, 2])
+        done = tool_path[: index[f] + 1]
+        travelled.set_data_3d(done[:, 0], done[:, 1], done[:, 2])
+        cursor.set_xdata([times[f], times[f]])
+        title.set_text(f"{robot.name}, order {bundle.result.order}: t = {times[f]:.2f} s of {trajectory.duration:.2f} s")
+        return [sticks, travelled, cursor, title, *surfaces]
+
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with writer.saving(fig, str(out), dpi):  # one draw per frame (FuncAnimation draws each twice)
+        for f in range(frames_total):
+            draw(f)
+            writer.grab_frame()
+    return out, frames_total
+
+
+def save_frames(log, folder, frames=(0, -1), *, fps: float = DEFAULT_FPS) -> list[Path]:
+    """PNG stills of chosen frames of the video (for a look without a player): what the tests and docs use."""
+    from PIL import Image
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    gif, total = animate_log(log, folder / "animation.gif", fps=fps)
+    paths = []
+    with Image.open(gif) as image:
+        for f in frames:
+            image.seek(f % total)
+            path = folder / f"frame{f % total:04d}.png"
+            image.convert("RGB").save(path)
+            paths.append(path)
+    return paths

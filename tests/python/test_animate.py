@@ -1,0 +1,63 @@
+"""bezga animate: a video of a logged trajectory (frame count, refusals), through the CLI too."""
+
+from __future__ import annotations
+
+import pytest
+from PIL import Image
+
+import bezga
+from bezga.animate import animate_log, frame_count
+from bezga.cli import main
+from bezga.log import write_log
+
+ROBOT = bezga.Robot.preset("paper-limited")
+SCENARIO = bezga.Scenario(start=(-0.1, 0.2, 0.7), goal=(0.3, -0.1, 0.4),
+                          obstacles=(bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)),))
+GA = bezga.GAConfig(population=30, generations=25, seed=1, objective="executable")
+
+
+@pytest.fixture(scope="module")
+def logs(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("logs")
+    result = bezga.Planner(ROBOT, SCENARIO, GA).plan(3)
+    trajectory = result.trajectory(ROBOT, scenario=SCENARIO, rate=100)
+    with_arm = write_log(folder / "arm.mcap", result, robot=ROBOT, scenario=SCENARIO, ga=GA, trajectory=trajectory)
+    without = write_log(folder / "plain.mcap", result, robot=ROBOT, scenario=SCENARIO, ga=GA)
+    return with_arm, without, trajectory
+
+
+def test_frame_count_rule():
+    assert frame_count(1.0, 10) == 11
+    assert frame_count(1.01, 10) == 12
+    assert frame_count(0.0, 10) == 2
+
+
+def test_gif_has_the_expected_frames(logs, tmp_path):
+    log, _, trajectory = logs
+    path, frames = animate_log(log, tmp_path / "arm.gif", fps=4)
+    assert frames == frame_count(trajectory.duration, 4)
+    with Image.open(path) as image:
+        assert image.n_frames == frames
+        assert image.size[0] > 300 and image.size[1] > 300
+
+
+def test_cli_animate(logs, tmp_path, capsys):
+    log, plain, _ = logs
+    out = tmp_path / "cli.gif"
+    assert main(["animate", str(log), "--out", str(out), "--fps", "3"]) == 0
+    assert out.is_file() and f"wrote {out}" in capsys.readouterr().out
+    assert main(["animate", str(plain), "--out", str(tmp_path / "none.gif")]) == 2
+    assert "holds no trajectory" in capsys.readouterr().err
+    assert main(["animate", str(log), "--out", str(tmp_path / "arm.avi")]) == 2
+    assert ".gif or an .mp4" in capsys.readouterr().err
+    assert main(["animate", str(log), "--out", str(tmp_path / "x.gif"), "--fps", "0"]) == 2
+    assert "--fps" in capsys.readouterr().err
+
+
+def test_mp4_without_ffmpeg_is_refused_clearly(logs, tmp_path, monkeypatch):
+    from matplotlib import animation
+
+    monkeypatch.setattr(animation.writers, "is_available", lambda name: False)
+    with pytest.raises(ValueError, match="needs ffmpeg"):
+        animate_log(logs[0], tmp_path / "arm.mp4")
+    assert not (tmp_path / "arm.mp4").exists()
