@@ -367,8 +367,10 @@ def test_a_real_full_disk_exits_2_and_every_file_left_is_whole(tmp_path, capsys)
         code = main(["plan", str(run_file(tmp_path)),
                      "--out", str(disk / "out"), "--quiet"])
         one_error(capsys, code, "No space left on device")
+        # Since logs of executable paths carry their trajectory (issue 14), the disk may fill on a log,
+        # before any PNG: whatever is there is whole.
         pngs = list((disk / "out").glob("*.png"))
-        assert pngs and all(p.read_bytes()[-8:-4] == b"IEND" for p in pngs)  # every PNG there is whole
+        assert all(p.read_bytes()[-8:-4] == b"IEND" for p in pngs)  # every PNG there is whole
         for log in (disk / "out" / "logs").glob("*.mcap"):
             bezga_log.read_log(log)  # every log there reads
         assert not list((disk / "out").rglob("*.tmp"))
