@@ -188,11 +188,6 @@ void wrap_robot(pyb::module_& m) {
       .def("with_link_radii", [](const Robot& r, const std::vector<double>& radii) {
         return r.with_link_radii(joints_from(radii, "robot.link_radii"));
       }, pyb::arg("radii"))
-      .def_property_readonly("max_velocity", [](const Robot& r) { return to_vector(r.max_velocity()); })
-      .def_property_readonly("max_acceleration", [](const Robot& r) { return to_vector(r.max_acceleration()); })
-      .def("with_joint_speed_limits", [](const Robot& r, const std::vector<double>& v, const std::vector<double>& a) {
-        return r.with_joint_speed_limits(joints_from(v, "robot.max_velocity"), joints_from(a, "robot.max_acceleration"));
-      }, pyb::arg("velocity"), pyb::arg("acceleration"))
       .def("fk", &fk, pyb::arg("q"))
       .def("ik", &ik, pyb::arg("poses"), pyb::arg("reference") = pyb::none())
       .def("validity", &validity, pyb::arg("rotation"), pyb::arg("points"))

@@ -67,6 +67,16 @@ Robot industrial(const IndustrialArm& arm) {
   return Robot::from_opw(arm.opw, arm.limits, arm.name).with_link_radii(radii).with_joint_speed_limits(arm.velocity, acceleration);
 }
 
+// The paper presets' joint speeds: the KUKA KR 16-2's 156, 156, 156, 330, 330, 615 deg/s, the <limit
+// velocity> of ROS-Industrial kuka_experimental kuka_kr16_support/urdf/kr16_2_macro.xacro (the KR 15's
+// class; the seed gives no speeds); accelerations by the rule above.
+Robot with_kr16_speeds(const Robot& robot) {
+  const Joints velocity = degrees_to_radians({156, 156, 156, 330, 330, 615});
+  Joints acceleration;
+  for (int j = 0; j < kJoints; ++j) acceleration[j] = kAccelerationPerVelocity * velocity[j];
+  return robot.with_joint_speed_limits(velocity, acceleration);
+}
+
 const std::vector<IndustrialArm>& industrial_arms() {
   static const std::vector<IndustrialArm> arms = {
       // ros-industrial/kuka_experimental kuka_kr6_support/urdf/kr6r700sixx_macro.xacro
@@ -121,11 +131,13 @@ std::vector<std::string> Robot::preset_names() {
 
 Robot Robot::preset(const std::string& name) {
   if (name == "paper")
-    return Robot(paper_table(), limits_from_degrees({-180, -180, -180, -180, -180, -180}, {180, 180, 180, 180, 180, 180}), name)
-        .with_link_radii(kPaperLinkRadii);
+    return with_kr16_speeds(
+        Robot(paper_table(), limits_from_degrees({-180, -180, -180, -180, -180, -180}, {180, 180, 180, 180, 180, 180}), name)
+        .with_link_radii(kPaperLinkRadii));
   if (name == "paper-limited")
-    return Robot(paper_table(), limits_from_degrees({-170, -135, -170, -180, -125, -180}, {170, 35, 155, 180, 125, 180}), name)
-        .with_link_radii(kPaperLinkRadii);
+    return with_kr16_speeds(
+        Robot(paper_table(), limits_from_degrees({-170, -135, -170, -180, -125, -180}, {170, 35, 155, 180, 125, 180}), name)
+        .with_link_radii(kPaperLinkRadii));
   for (const IndustrialArm& arm : industrial_arms())
     if (name == arm.name) return industrial(arm);
   std::string known;

@@ -93,7 +93,7 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     times = np.minimum(np.arange(frames_total) / fps, trajectory.duration)
     index = np.searchsorted(trajectory.t, times - 1e-12).clip(0, len(trajectory.t) - 1)
     q = trajectory.q[index]
-    frames = robot.frames(q)  # (F, 7, 4, 4)
+    frames = np.array([robot.frames(row) for row in q])  # (F, 7, 4, 4)
     tool_path = robot.fk(trajectory.q)[:, :3, 3]
     pieces = link_capsules_in_frames(robot)
     radii = robot.link_radii

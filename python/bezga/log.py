@@ -390,7 +390,7 @@ def _trajectory_payloads(trajectory, robot: Robot, start_ns: int) -> list[tuple[
     stamp = _stamp(start_ns)
     payloads = [("/trajectory", start_ns, _dumps(message)),
                 ("/arm/links", start_ns, _dumps({"deletions": [], "entities": _link_entities(robot, stamp)}))]
-    frames = robot.frames(trajectory.q)  # (K + 1, 7, 4, 4)
+    frames = np.array([robot.frames(q) for q in trajectory.q])  # (K + 1, 7, 4, 4)
     tools = robot.fk(trajectory.q)  # (K + 1, 4, 4)
     for k, t in enumerate(np.asarray(trajectory.t, dtype=np.float64)):
         log_time = start_ns + int(round(float(t) * 1e9))

@@ -212,5 +212,5 @@ def test_robot_speed_fields_and_robot_files(tmp_path):
     robot = bezga.Robot.from_dict(degrees)
     np.testing.assert_allclose(np.degrees(robot.max_velocity), [100, 100, 100, 200, 200, 300])
     np.testing.assert_allclose(np.degrees(robot.max_acceleration), 250)
-    with pytest.raises(ValueError, match=r"robot.max_velocity: must be six finite numbers > 0"):
+    with pytest.raises(ValueError, match=r"robot.max_velocity: must be 6 finite numbers"):
         bezga.Robot.from_dict({**degrees, "max_velocity": [1, 2, 3]})
