@@ -1,22 +1,34 @@
 #!/usr/bin/env bash
-# Every test: set-up (scripts/setup.sh), the C++ suite under ctest, then pytest.
+# Every test: set-up (scripts/setup.sh), the C++ suite under ctest (plain, then under
+# ASan+UBSan), then pytest in the project's virtual environment .venv.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+step() { echo "test: $*"; }
 
-generator=()
-command -v ninja >/dev/null && generator=(-G Ninja)
-cmake -S . -B build/ctest "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DBEZGA_BUILD_BENCH=ON >/dev/null
-cmake --build build/ctest -j 2
-ctest --test-dir build/ctest --output-on-failure -j 2
+cmake_args=(-G Ninja)
+# A compiler cache, if the machine has one, makes a rerun after a small change quick.
+command -v ccache >/dev/null && cmake_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+jobs=${BEZGA_JOBS:-2}
+
+step "building the C++ suite and the benchmark programs (build/ctest)"
+cmake -S . -B build/ctest "${cmake_args[@]}" -DCMAKE_BUILD_TYPE=Release -DBEZGA_BUILD_BENCH=ON >/dev/null
+cmake --build build/ctest -j "$jobs"
+step "running the C++ suite (ctest)"
+ctest --test-dir build/ctest --output-on-failure -j "$jobs"
 
 # The same C++ suite under AddressSanitizer + UndefinedBehaviorSanitizer, in its own folder.
-# BEZGA_SKIP_SANITIZERS=1 skips it for a quick local run.
+# -O1 -g: full sanitizer checks and readable stacks, about half the compile time of -O2; the
+# benchmark programs are built once above, not here. BEZGA_SKIP_SANITIZERS=1 skips it locally.
 if [ "${BEZGA_SKIP_SANITIZERS:-0}" != 1 ]; then
-  cmake -S . -B build/asan "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBEZGA_SANITIZE=ON -DBEZGA_BUILD_BENCH=OFF >/dev/null
-  cmake --build build/asan -j 2
+  step "building the C++ suite under ASan+UBSan (build/asan)"
+  cmake -S . -B build/asan "${cmake_args[@]}" -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g -DNDEBUG" \
+    -DBEZGA_SANITIZE=ON -DBEZGA_BUILD_BENCH=OFF >/dev/null
+  cmake --build build/asan -j "$jobs"
+  step "running the C++ suite under ASan+UBSan"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build/asan --output-on-failure -j 2 -E installed_package_example
+    ctest --test-dir build/asan --output-on-failure -j "$jobs" -E installed_package_example
 fi
 
-python3 -m pytest
+step "running pytest"
+.venv/bin/python -m pytest

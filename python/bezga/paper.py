@@ -33,7 +33,7 @@ __all__ = ["PRESETS", "QUICK", "SEED_OBSTACLES", "SEED_ORDERS", "ExecutableCase"
 
 PRESETS = ("paper", "paper-limited")
 SEED_ORDERS = (2, 3, 4)
-SEED_OBSTACLES = {  # Table 5; the order-2 box with its x corners in order (PAPER-NOTES note 7)
+SEED_OBSTACLES = {  # Table 5; the order-2 box with its x corners in order (docs/paper.md reading 7)
     2: Box(min=(-0.2, 0.1, -0.3), max=(0.0, 0.5, 0.6)),
     3: Box(min=(0.2, 0.3, 0.3), max=(0.4, 0.5, 0.6)),
     4: Box(min=(-0.1, 0.0, 0.3), max=(0.4, 0.4, 0.5)),
@@ -171,7 +171,7 @@ def _paper_preset(Planner, name: str, robot: Robot, ga: GAConfig, points: int, f
 
 def _executable_cases(Planner, run: PresetRun, base: Scenario, ga: GAConfig, logs: Path,
                       progress: RunProgress) -> None:
-    """Beyond the seed (PAPER-NOTES notes 11, 12): each case of 4.2 and 4.3 planned again with the
+    """Beyond the seed (docs/paper.md readings 11, 12): each case of 4.2 and 4.3 planned again with the
     executable objective, and both paths judged by the same independent analysis."""
     robot, name = run.robot, run.preset
     run.straight_report = run.straight.analyse(robot, base)

@@ -129,7 +129,7 @@ def plot_fitness_and_availability(result: PlanResult, out, title: str = "Fitness
 
 
 def plot_joint_angles(results: dict[str, PlanResult], out, title: str = "Joint angles along the paths") -> Path:
-    """Figure 15, all six joints (PAPER-NOTES note 11): each angle (left) and its change between neighbours (right).
+    """Figure 15, all six joints (docs/paper.md reading 11): each angle (left) and its change between neighbours (right).
 
     Gaps (NaN) break the lines. The change is the raw difference, so a 2π wrap of θ4 or θ6 shows as the jump
     that a controller would have to make.

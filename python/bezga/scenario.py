@@ -55,12 +55,14 @@ def as_boxes(obstacles) -> tuple[Box, ...]:
 class Scenario:
     """From ``start`` to ``goal``, ``points`` samples, tool orientation rpy = (roll, pitch, yaw) at the start.
 
+    Every field has the seed's default, as C++ ``bezga::Scenario{}`` has: ``Scenario()`` is the
+    seed's straight line from A(-0.1, 0.2, 0.7) to B(0.3, -0.1, 0.4) m with no obstacle.
     ``goal_rpy`` is the orientation at the goal (None: the same as ``rpy``, the seed's fixed
     orientation); along the path the orientation is the slerp between the two.
     """
 
-    start: tuple[float, float, float]
-    goal: tuple[float, float, float]
+    start: tuple[float, float, float] = (-0.1, 0.2, 0.7)
+    goal: tuple[float, float, float] = (0.3, -0.1, 0.4)
     rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
     points: int = 1000
     obstacles: tuple[Box, ...] = ()
@@ -91,7 +93,7 @@ class Scenario:
 
 @dataclass(frozen=True)
 class GAConfig:
-    """The genetic algorithm's settings; the defaults are the seed's Table 3 (PAPER-NOTES notes 8, 10)."""
+    """The genetic algorithm's settings; the defaults are the seed's Table 3 (docs/paper.md readings 8, 10)."""
 
     population: int = 100
     generations: int = 200

@@ -58,7 +58,7 @@ SEED_STRAIGHT_NONE = "(282-308), (681-850)"
 SEED_SMOOTHNESS_RAD = 0.0011  # Figure 15b: the largest |Δθ| (θ1, fourth order, obstacle)
 
 
-# -- smoothness (section 4.4, PAPER-NOTES note 11) -----------------------------------------------
+# -- smoothness (section 4.4, docs/paper.md reading 11) -----------------------------------------------
 
 
 @dataclass(frozen=True)
@@ -106,8 +106,8 @@ def paper_summary(run: PaperRun) -> str:
     out += [_run_line(run), ""]
     out += ["Robots: " + "; ".join(f"`{p.preset}`: {_limits_text(p.robot)}" for p in presets) + ". "
             "`paper` is the seed's Table 2 with its stated limits (inclusive); `paper-limited` is the same arm "
-            "with the limits of a KUKA KR 15-class arm (PAPER-NOTES note 4).", ""]
-    out += ["The seed's numbers come from the authors' own tool (PAPER-NOTES note 4). bezga's are not expected "
+            "with the limits of a KUKA KR 15-class arm (docs/paper.md reading 4).", ""]
+    out += ["The seed's numbers come from the authors' own tool (docs/paper.md reading 4). bezga's are not expected "
             "to match them, and these tables put them side by side rather than tuning towards them."
             + (f" **This is a `--quick` run** ({_ga_text(run.ga)}, {n} points): a smoke test of the pipeline, "
                f"not a reproduction; counts scale with the number of points and the GA is too small to converge."
@@ -152,7 +152,7 @@ def paper_summary(run: PaperRun) -> str:
     out += [f"One box per order, safe distance δ = {run.safe_distance:g} m, reduction factor λ = {run.reduction:g}. "
             "*Before* is the order's no-obstacle path of section 4.2 scored against the box; *after* is the GA's "
             "new path. The seed prints the order-2 box as (0, 0.1, -0.3, -0.2, 0.5, 0.6), x min above x max; "
-            "bezga puts the corners in order, x from -0.2 to 0 (PAPER-NOTES note 7).", ""]
+            "bezga puts the corners in order, x from -0.2 to 0 (docs/paper.md reading 7).", ""]
     out += ["| order | source | obstacle (m) | max fitness | best generation | control points P'1… | total available "
             "| switches | min clearance (m) before → after | points within δ before → after | feasible |",
             "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -176,7 +176,7 @@ def paper_summary(run: PaperRun) -> str:
     out += [f"Largest |Δθ_j| (rad) between neighbouring points on the same configuration of each path's route "
             f"(steps across a configuration switch or a gap are left out; the route's switches are in the tables "
             f"above). A *jump* is a step above {JUMP_RAD:g} rad: not motion but a flip, typically θ4/θ6 by 2π "
-            f"across ±π or near a wrist singularity (PAPER-NOTES note 11). The seed checks θ1..θ3 only and "
+            f"across ±π or near a wrist singularity (docs/paper.md reading 11). The seed checks θ1..θ3 only and "
             f"reports a largest step of {SEED_SMOOTHNESS_RAD:g} rad (θ1, fourth order, obstacle; Figure 15b).", ""]
     labelled: list[tuple[str, str, PlanResult]] = []
     for p in presets:
@@ -214,7 +214,7 @@ def _executable_section(run: PaperRun) -> list[str]:
     step = presets[0].executable[0].seed_report.max_joint_step
     out = ["## Beyond the seed: paths the arm can execute", "",
            "The seed's fitness counts configurations point by point; a controller needs one IK branch that "
-           "covers the path from A to B with every joint continuous (PAPER-NOTES notes 11, 12). Each path is "
+           "covers the path from A to B with every joint continuous (docs/paper.md readings 11, 12). Each path is "
            "judged by the same analysis (`bezga.analyse_path`): for each of the eight branches, the longest "
            f"stretch on which the branch is valid and no joint moves more than {step:.4f} rad between neighbouring "
            "points (0.02 rad at 1000 points; ±2π alternatives where the limits allow); *executable* = one branch "
@@ -256,7 +256,7 @@ def _executable_section(run: PaperRun) -> list[str]:
         text += (" For the box of order " + " and ".join(map(str, column)) + ", the link nearest the box is link 1 "
                  "(the column from the base and the shoulder offset), inside it, on the paths of both objectives: "
                  "the box reaches into the arm's base, which the seed's tool-point test cannot see "
-                 "(PAPER-NOTES note 12).")
+                 "(docs/paper.md reading 12).")
     out += [text, ""]
     return out
 
@@ -299,7 +299,7 @@ def _straight_text(presets, n: int) -> str:
     return (f"{head} {'; '.join(parts)}. The seed's gaps (red in its Figure 3) cannot come from its stated "
             f"limits −π < θ_i < π: with those, and a closed-form IK whose angles are wrapped into (−π, π], the whole "
             f"line is inside the workspace with every configuration within the limits, as bezga's `paper` shows. "
-            f"They come from the authors' own tool and limits it does not publish (PAPER-NOTES note 4). "
+            f"They come from the authors' own tool and limits it does not publish (docs/paper.md reading 4). "
             f"`paper-limited` stands in for such limits; it is not the authors' robot, so its intervals are not "
             f"the seed's either. A straight line that *does* leave the limits on a stretch is "
             f"`examples/infeasible-line.toml`.")
@@ -327,7 +327,7 @@ def _table4_text(run: PaperRun) -> str:
         parts.append(text)
     seed_totals = " / ".join(str(SEED_TABLE4[o].total) for o in run.orders if o in SEED_TABLE4)
     return (f"The numbers differ from the seed's ({seed_totals}, straight line {SEED_STRAIGHT_LINE}): "
-            + "; ".join(parts) + ". The seed's counts come from its own tool and limits (PAPER-NOTES note 4); "
+            + "; ".join(parts) + ". The seed's counts come from its own tool and limits (docs/paper.md reading 4); "
             "what carries over is the shape of the result — a curve can hold more configurations than the "
             "straight line where the limits bite — not the numbers. Best generations are 1-based (the initial "
             "population is generation 1).")
@@ -344,7 +344,7 @@ def _table5_text(run: PaperRun) -> str:
                      f"{', '.join(map(str, cleared)) or 'none'}")
     return ("The numbers differ from the seed's, for the reasons of section 4.2; fitness now subtracts the points "
             "within δ of the box (λ = −1), so it can fall below total / 2. Under " + "; under ".join(parts) + ". "
-            "Only the tool point is checked against the box, not the links (PAPER-NOTES note 12).")
+            "Only the tool point is checked against the box, not the links (docs/paper.md reading 12).")
 
 
 def _smoothness_text(labelled, n: int) -> str:

@@ -34,7 +34,7 @@ Scenario small_scenario() {
   return s;
 }
 
-// The Table 5 box for each order (the second-order one with its corners in order, note 7).
+// The Table 5 box for each order (the second-order one with its corners in order, docs/paper.md reading 7).
 Box table5_box(int order) {
   switch (order) {
     case 2: return Box::from_limits(-0.2, 0.1, -0.3, 0.0, 0.5, 0.6);

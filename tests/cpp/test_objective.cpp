@@ -137,7 +137,7 @@ TEST(PaperObjective, ReportedClearanceIsFclAndMatchesTheClosedForm) {
 }
 
 TEST(PaperObjective, SeedStraightLineUnderPaperLimited) {
-  // Regression, from bezga's IK (not the paper's numbers, PAPER-NOTES note 4): front-down
+  // Regression, from bezga's IK (not the paper's numbers, docs/paper.md reading 4): front-down
   // covers the whole line, back-down 402 of the 1000 points, nothing else.
   const PlanResult r = Planner(limited(), Scenario{}).straight_line();
   EXPECT_EQ(r.order, 1);

@@ -9,7 +9,7 @@
 namespace bezga {
 namespace {
 
-Box table5_second() { return Box::from_limits(-0.2, 0.1, -0.3, 0.0, 0.5, 0.6); }  // PAPER-NOTES note 7
+Box table5_second() { return Box::from_limits(-0.2, 0.1, -0.3, 0.0, 0.5, 0.6); }  // docs/paper.md reading 7
 
 // Random points in five families: inside, outside, on a face, on an edge, on a corner.
 Eigen::Vector3d random_point(const Box& b, int family, std::mt19937_64& rng) {

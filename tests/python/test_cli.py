@@ -127,7 +127,7 @@ def test_paper_quick_logs_hold_the_runs(paper_run):
     assert bundle.scenario.obstacles == (bezga.Box(min=(0.2, 0.3, 0.3), max=(0.4, 0.5, 0.6)),)
     assert bundle.ga.seed == 3 and bundle.result.generations_run >= 1
     order2 = read_log_bundle(out / "paper" / "logs" / "order2-obstacle.mcap")
-    assert order2.scenario.obstacles == (bezga.Box(min=(-0.2, 0.1, -0.3), max=(0.0, 0.5, 0.6)),)  # note 7
+    assert order2.scenario.obstacles == (bezga.Box(min=(-0.2, 0.1, -0.3), max=(0.0, 0.5, 0.6)),)  # docs/paper.md reading 7
 
 
 def test_paper_summary_has_the_tables(paper_run):
@@ -141,7 +141,7 @@ def test_paper_summary_has_the_tables(paper_run):
     assert "| path | robot | max abs Δθ1 |" in text and "θ4 jumps | θ6 jumps" in text
     for number in ("832", "747.5", "695", "847", "1663", "1494", "1389", "633.5", "535.5", "663.5", "0.0011"):
         assert f"| {number}" in text or f"{number} " in text, number
-    assert "note 4" in text and "differ" in text
+    assert "reading 4" in text and "differ" in text
     assert "--quick" in text
     for preset in ("paper", "paper-limited"):  # one bezga row per order and preset in each table
         assert text.count(f"| 2 | bezga `{preset}` |") == 2

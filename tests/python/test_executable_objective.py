@@ -8,7 +8,7 @@ from conftest import SEED_A, SEED_B
 
 import bezga
 
-# The seed's Table 5 boxes, corners in order (PAPER-NOTES note 7).
+# The seed's Table 5 boxes, corners in order (docs/paper.md reading 7).
 TABLE5 = [bezga.Box((-0.2, 0.1, -0.3), (0.0, 0.5, 0.6)), bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)),
           bezga.Box((-0.1, 0.0, 0.3), (0.4, 0.4, 0.5))]
 SMALL_GA = dict(population=40, generations=40)

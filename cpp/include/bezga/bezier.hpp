@@ -30,7 +30,7 @@ using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen:
 
 // How the n points of a path are spaced along the curve.
 enum class Spacing {
-  kParameter,  // equally spaced in t: t_i = i / (n - 1) (the seed's reading, PAPER-NOTES note 9)
+  kParameter,  // equally spaced in t: t_i = i / (n - 1) (the seed's reading, docs/paper.md reading 9)
   kArcLength,  // equally spaced in arc length (see arc_length_parameters)
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// The genetic algorithm (the seed's Table 3 and PAPER-NOTES notes 8 and 10), generic over an
+// The genetic algorithm (the seed's Table 3 and docs/paper.md readings 8 and 10), generic over an
 // Objective (objective.hpp): it searches gene vectors in the box [-bounds, bounds]^D,
 // D = objective.gene_count(), maximising objective.evaluate().
 //
@@ -51,7 +51,7 @@ struct GAConfig {
   double mutation = 0.05;    // per-gene mutation probability (Table 3)
   int tournament = 2;        // tournament size (not in the paper; the usual default)
   int elite = 1;             // best individuals copied unchanged into the next generation
-  double bounds = 0.5517;    // genes in [-bounds, bounds] m (PAPER-NOTES note 8)
+  double bounds = 0.5517;    // genes in [-bounds, bounds] m (docs/paper.md reading 8)
   std::uint64_t seed = 0;
   int early_stop = 0;        // 0 = off; k > 0: stop after k generations without improvement
   MutationOperator mutation_operator = MutationOperator::kGaussian;

@@ -95,7 +95,7 @@ class Objective {
   PathSampler sampler_;  // the prototype every workspace copies
 };
 
-// The seed's objective, equation (7) with Table 1 and PAPER-NOTES notes 5 and 6:
+// The seed's objective, equation (7) with Table 1 and docs/paper.md readings 5 and 6:
 //   SAC_i = number of the 4 configurations available at point i (within reach and limits),
 //           times lambda when point i is within delta of any box (Euclidean, closed form);
 //   fitness = sum_i SAC_i / (switches + 2), switches on the fewest-switch route, each gap run

@@ -1,10 +1,10 @@
 #pragma once
 // Axis-aligned box obstacles and the end-effector point's distance to them.
 //
-// The seed's Table 1 test, read as PAPER-NOTES note 6 does: a path point is "near" a box
+// The seed's Table 1 test, in the reading of docs/paper.md reading 6: a path point is "near" a box
 // when its Euclidean distance to the box is at most the safe distance delta (a point inside
 // the box or on its surface has distance 0, so it is always near). Only the end-effector
-// point is tested, not the links (note 12).
+// point is tested, not the links (docs/paper.md reading 12).
 //
 // Two implementations of the distance, on purpose:
 //  * point_box_distance: the closed form |max(min - p, 0, p - max)|. ObstacleSet::near_mask

@@ -38,7 +38,7 @@ struct PlanResult {
   std::int64_t evaluations = 0;  // objective evaluations actually computed (the rest came from the cache)
 
   // --- the configurations along the path ---
-  Availability available;          // n x 4: configuration C_k available at point i (PAPER-NOTES note 3)
+  Availability available;          // n x 4: configuration C_k available at point i (docs/paper.md reading 3)
   BranchAvailability available8;   // n x 8: IK branch b valid at point i (ik.hpp numbering)
   int total_available = 0;         // sum of available (the raw 4-configuration counts, no lambda)
   int switches = 0;                // on the fewest-switch route, gap runs included, without the +2 (route.hpp)
