@@ -8,10 +8,12 @@
 #include <exception>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <numeric>
 
 #include "bezga/error.hpp"
 #include "bezga/objective.hpp"
+#include "eval_pool.hpp"
 #include "number_format.hpp"
 
 namespace bezga {
@@ -44,8 +46,12 @@ bool same_genes(const double* a, const double* b, int dim) { return std::memcmp(
 class Engine {
  public:
   Engine(const Objective& objective, const GAConfig& config)
-      : objective_(objective), config_(config), dim_(objective.gene_count()), rng_(config.seed) {
-    threads_ = config.num_threads > 0 ? config.num_threads : std::max(1, omp_get_max_threads());
+      : objective_(objective),
+        config_(config),
+        dim_(objective.gene_count()),
+        rng_(config.seed),
+        threads_(config.num_threads > 0 ? config.num_threads : std::max(1, omp_get_max_threads())),
+        pool_(threads_ - 1) {
     workspaces_.reserve(threads_);
     for (int t = 0; t < threads_; ++t) workspaces_.push_back(objective.make_workspace());
   }
@@ -176,17 +182,20 @@ class Engine {
     for (int i = 0; i < pop.size; ++i)
       if (!pop.known[i]) todo_.push_back(i);
     const int count = static_cast<int>(todo_.size());
+    // On the pool (eval_pool.hpp), not an OpenMP team: two threads must not lose to one when
+    // the other core is busy. Each evaluation depends on its genes alone, so which thread
+    // computes an item does not change the result.
     std::exception_ptr failure;
-#pragma omp parallel for num_threads(threads_) schedule(dynamic)
-    for (int j = 0; j < count; ++j) {
+    std::mutex failure_mutex;
+    pool_.run(count, [&](int j, int slot) {
       const int i = todo_[j];
       try {
-        pop.fitness[i] = objective_.evaluate(pop.row(i), *workspaces_[omp_get_thread_num()]);
+        pop.fitness[i] = objective_.evaluate(pop.row(i), *workspaces_[slot]);
       } catch (...) {
-#pragma omp critical(bezga_ga_failure)
+        std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
       }
-    }
+    });
     if (failure) std::rethrow_exception(failure);
     for (int i : todo_) pop.known[i] = 1;
     evaluations += count;
@@ -197,6 +206,7 @@ class Engine {
   int dim_;
   GaRandom rng_;
   int threads_ = 1;
+  detail::EvalPool pool_;
   std::vector<std::unique_ptr<Workspace>> workspaces_;
   std::vector<int> todo_;
   std::vector<double> scratch_;

@@ -1,0 +1,55 @@
+#pragma once
+// A small pool of worker threads for the GA's evaluations, one job per generation.
+//
+// Why not an OpenMP team: libgomp's threads spin at the end of a parallel region (its default
+// wait policy, fixed when the library loads, so the core cannot change it). On a machine where
+// the other core is busy, the spinning worker is a CPU hog to the scheduler, gets time slices of
+// milliseconds, and the generation waits for whichever item it was preempted in: two threads
+// ran slower than one (bench/RESULTS.md, "A busy machine"). Here the workers sleep on a
+// condition variable between generations (a woken sleeper is scheduled promptly) and items are
+// handed out one at a time from an atomic counter, so the calling thread takes every item a
+// late or preempted worker has not claimed yet. The caller never waits for a worker that has
+// not started; it waits only for items already claimed.
+//
+// run(count, body) calls body(item, slot) once for every item in [0, count): slot 0 is the
+// calling thread, 1..workers the pool's threads (each slot is used by one thread at a time, so
+// per-slot scratch space needs no lock). body must not throw (catch inside it).
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace bezga::detail {
+
+class EvalPool {
+ public:
+  explicit EvalPool(int workers);
+  ~EvalPool();
+  EvalPool(const EvalPool&) = delete;
+  EvalPool& operator=(const EvalPool&) = delete;
+
+  void run(int count, const std::function<void(int item, int slot)>& body);
+
+ private:
+  void work(int slot);
+  void drain(std::uint32_t job, int slot);
+
+  // The job's number in the high 32 bits, the next unclaimed item in the low 32: a worker that
+  // wakes late for job k cannot claim an item of job k + 1.
+  std::atomic<std::uint64_t> ticket_{0};
+  std::atomic<int> finished_{0};
+  std::atomic<int> count_{0};  // atomic: a worker late from the last job may read it as the next one starts
+  const std::function<void(int, int)>* body_ = nullptr;
+
+  std::mutex mutex_;
+  std::condition_variable wake_;  // workers: a new job, or stop
+  std::condition_variable done_;  // caller: the last claimed item finished
+  std::uint32_t job_ = 0;
+  bool stop_ = false;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace bezga::detail
