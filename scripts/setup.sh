@@ -52,7 +52,7 @@ if [ -f "$stamp" ] && [ -z "$(find "${build_inputs[@]}" -newer "$stamp" -print -
    && "$venv/bin/python" -c "import bezga._core" 2>/dev/null; then
   step "bezga up to date in $venv"
 else
-  step "building bezga and installing it with its test extras into $venv (first time: a few minutes)"
+  step "building bezga and installing it with its test extras into $venv (a few minutes the first time, then only what changed)"
   log=$(mktemp)
   if ! "${pip[@]}" install -q --no-build-isolation -e ".[test]" >"$log" 2>&1; then
     cat "$log"

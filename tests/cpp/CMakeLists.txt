@@ -12,9 +12,10 @@ target_compile_definitions(bezga_tests PRIVATE BEZGA_SOURCE_DIR="${PROJECT_SOURC
 include(GoogleTest)
 gtest_discover_tests(bezga_tests DISCOVERY_TIMEOUT 60)
 
-# The installed CMake package works for a C++ user: install, configure examples/cpp against
-# it, build and run the example.
+# The installed CMake package works for a C++ user: install, configure examples/cpp and the
+# README's C++ block against it, build and run both.
 add_test(NAME installed_package_example
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/examples/cpp
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/installed_example -DGENERATOR=${CMAKE_GENERATOR}
+          -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_example.cmake)

@@ -11,3 +11,25 @@ run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix --compon
 run(${CMAKE_COMMAND} -S ${EXAMPLE_DIR} -B ${WORK_DIR}/build -G ${GENERATOR} -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${WORK_DIR}/build/ik_example)
+
+# The README's C++ block, as written, built against the same installed package and run.
+file(READ ${SOURCE_DIR}/README.md readme)
+string(FIND "${readme}" "```cpp\n" begin)
+if(begin EQUAL -1)
+  message(FATAL_ERROR "README.md has no ```cpp block")
+endif()
+math(EXPR begin "${begin} + 7")
+string(SUBSTRING "${readme}" ${begin} -1 rest)
+string(FIND "${rest}" "```" end)
+string(SUBSTRING "${rest}" 0 ${end} snippet)
+file(WRITE ${WORK_DIR}/readme/readme_snippet.cpp "${snippet}")
+file(WRITE ${WORK_DIR}/readme/CMakeLists.txt
+  "cmake_minimum_required(VERSION 3.18)\nproject(bezga_readme LANGUAGES CXX)\nfind_package(bezga 0.1 REQUIRED)\n"
+  "add_executable(readme_snippet readme_snippet.cpp)\ntarget_link_libraries(readme_snippet PRIVATE bezga::core)\n")
+run(${CMAKE_COMMAND} -S ${WORK_DIR}/readme -B ${WORK_DIR}/readme/build -G ${GENERATOR} -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/readme/build)
+execute_process(COMMAND ${WORK_DIR}/readme/build/readme_snippet RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "fitness \\(7\\) [0-9]" OR NOT out MATCHES "refused: unknown robot preset 'no-such-robot'")
+  message(FATAL_ERROR "the README's C++ block failed (${rc}):\n${out}\n${err}")
+endif()
+message(STATUS "${out}")
