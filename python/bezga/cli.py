@@ -6,7 +6,7 @@
     bezga show LOG.mcap
     bezga plot LOG.mcap --out DIR
     bezga animate LOG.mcap --out ARM.gif|ARM.mp4 [--fps N]
-    bezga batch QUERIES --config SETTINGS.toml --out DIR [--engine local|ray] [--address ADDR] [--workers N] [--quiet]
+    bezga batch QUERIES --config SETTINGS.toml --out DIR [--engine local|ray] [--address ADDR] [--workers N] [--retry-failed] [--quiet]
 
 Exit status: 0 on success, 2 on bad input or a problem of the environment (a read-only folder, a
 full disk, not enough memory: one ``bezga: error:`` line per problem on stderr, naming the file,
@@ -199,15 +199,17 @@ def _cmd_batch(args) -> int:
             with _user_input():
                 with _options("workers", "address", "engine"):
                     run = run_batch(args.queries, args.config, args.out, engine=args.engine, workers=args.workers,
-                                    address=args.address, quiet=args.quiet)
+                                    address=args.address, quiet=args.quiet, retry_failed=args.retry_failed)
         except KeyboardInterrupt as exc:
             run = getattr(exc, "batch_run", None)
             kept = f"; {run.written} of {run.queries} rows kept in {run.results}, rerun to finish" if run else ""
             print(f"\n{PROG}: interrupted{kept}", file=sys.stderr)
             return 130
     if not args.quiet:
-        print(f"wrote {run.results}: {run.queries} queries, {run.failed} failed; ran {run.ran}, "
-              f"{run.skipped} already done, on the {run.engine} engine in {run.wall_time:.1f} s")
+        how = {"inprocess": "one query after the other", "threads": "a pool of threads"}.get(run.engine, "Ray tasks")
+        retry = " (kept on a rerun; --retry-failed plans them again)" if run.failed else ""
+        print(f"wrote {run.results}: {run.queries} queries, {run.failed} failed{retry}; ran {run.ran}, "
+              f"{run.skipped} already done, with --engine {args.engine} ({how}) in {run.wall_time:.1f} s")
     return 0
 
 
@@ -322,7 +324,8 @@ def _parser() -> argparse.ArgumentParser:
                                    "obstacles, order, seed, objective, log; see docs/batch.md) under the shared "
                                    "settings of a run file. Writes DIR/results.parquet (one row per query, a bad "
                                    "row's error in its row) and DIR/logs/<id>.mcap for the queries with log = "
-                                   "true. Rerunning the same command skips the queries already done.")
+                                   "true. Rerunning the same command skips the queries already done, failed "
+                                   "ones too unless --retry-failed.")
     p.add_argument("queries", metavar="QUERIES", help="the queries table, .csv or .parquet")
     p.add_argument("--config", required=True, metavar="SETTINGS.toml",
                    help="shared settings: a run file (robot, scenario defaults, ga; orders = [N]: the default order)")
@@ -334,6 +337,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, metavar="N",
                    help="local worker threads (1: one query after the other), or the local Ray's CPUs "
                         "(default: every core)")
+    p.add_argument("--retry-failed", action="store_true",
+                   help="plan again the queries whose row in DIR failed (a rerun keeps them by default)")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no messages")
     p.set_defaults(func=_cmd_batch)
     return parser

@@ -43,6 +43,10 @@ def default_max_joint_step(points: int) -> float:
     return float(_core.default_max_joint_step(int(points)))
 
 
+WRIST_SINGULAR = 5e-4
+"""A wrist margin |sin θ5| below this (θ5 within 0.03° of 0; it prints as 0.000) counts as a singularity crossing."""
+
+
 @dataclass(frozen=True, eq=False)
 class ExecutableReport:
     """The executable-path analysis of one path. Point indices are 0-based; -1 where there is none."""
@@ -87,6 +91,12 @@ class ExecutableReport:
         return BRANCHES[self.best_branch] if self.best_branch >= 0 else "none"
 
     @property
+    def crosses_wrist_singularity(self) -> bool:
+        """The best stretch passes (within WRIST_SINGULAR of) sin θ5 = 0, where θ4 and θ6 are not
+        determined: a controller may have to spin the wrist there, however smooth the path looks."""
+        return self.best_branch >= 0 and self.wrist_margin < WRIST_SINGULAR
+
+    @property
     def collision_free(self) -> bool:
         """The whole arm keeps at least ``safe_distance`` from every box along the best stretch."""
         return self.best_branch >= 0 and self.arm_clearance >= self.safe_distance
@@ -101,7 +111,8 @@ class ExecutableReport:
                      f"link {self.arm_clearance_link + 1}, box {self.arm_clearance_box})")
         return (f"{head}; branch {self.best_branch_name}, coverage {self.coverage:.3f}, largest step "
                 f"{self.largest_step:.4f} rad (limit {self.max_joint_step:.4f}), joint length {self.joint_length:.3f} rad, "
-                f"path {self.cartesian_length:.3f} m; margins wrist {self.wrist_margin:.3f}, elbow "
+                f"path {self.cartesian_length:.3f} m; margins wrist {self.wrist_margin:.3f}"
+                f"{' (crosses a wrist singularity)' if self.crosses_wrist_singularity else ''}, elbow "
                 f"{self.elbow_margin:.3f} m, shoulder {self.shoulder_margin:.3f} m; {clearance}")
 
     def __eq__(self, other) -> bool:

@@ -7,6 +7,19 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 
 
+def score_text(objective: str, value: float) -> str:
+    """An objective's score in words: ``"fitness (7) 956"`` for the seed's objective; for the
+    executable one its band (cpp/include/bezga/objective_executable.hpp), e.g. ``"executable, clear;
+    joint length 3.5 rad"``."""
+    if objective != "executable":
+        return f"fitness (7) {value:g}"
+    if value < 1:
+        return f"not executable: one branch covers {100 * value:.0f}% of the path"
+    if value < 2:
+        return "executable, but closer to an obstacle than the safe distance"
+    return f"executable, clear; joint length {1 / (value - 2) - 1:.3g} rad" if value > 2 else "executable, clear"
+
+
 @dataclass(eq=False)
 class PlanResult:
     """One planning run (or the analysis of one given path, e.g. the straight line, order 1).
@@ -79,6 +92,10 @@ class PlanResult:
         return analyse_path(robot, self.path, rpy=scenario.rpy, goal_rpy=scenario.goal_rpy, obstacles=scenario.obstacles,
                             safe_distance=scenario.safe_distance, max_joint_step=max_joint_step)
 
+    def score(self) -> str:
+        """best_fitness in words, named by the objective (score_text)."""
+        return score_text(self.objective, self.best_fitness)
+
     def trajectory(self, robot, max_velocity=None, max_acceleration=None, max_tool_speed=None, rate=250, *,
                    scenario=None):
         """The time-optimal trajectory (bezga.Trajectory) along this path's executable IK branch.
@@ -97,7 +114,7 @@ class PlanResult:
 
     def summary(self) -> str:
         state = "interrupted after" if self.interrupted else "ran"
-        return (f"order {self.order}: fitness {self.best_fitness:g} (generation {self.best_generation}, {state} "
+        return (f"order {self.order}: {self.score()} (generation {self.best_generation}, {state} "
                 f"{self.generations_run}), {self.total_available} available configurations, "
                 f"{self.switches} switches, {self.gaps} points with none"
                 + (f", min clearance {', '.join(f'{c:.3f}' for c in self.min_clearance)} m" if len(self.min_clearance) else ""))

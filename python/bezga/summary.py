@@ -257,8 +257,15 @@ def _executable_section(run: PaperRun) -> list[str]:
                  "(the column from the base and the shoulder offset), inside it, on the paths of both objectives: "
                  "the box reaches into the arm's base, which the seed's tool-point test cannot see "
                  "(docs/paper.md reading 12).")
+    if any(r.crosses_wrist_singularity for p in presets for c in p.executable for r in (c.seed_report, c.executable_report)):
+        text += " " + SINGULAR_NOTE
     out += [text, ""]
     return out
+
+
+SINGULAR_NOTE = ("A wrist margin marked (singular) is below 0.0005 (|sin θ5|): the path crosses a wrist "
+                 "singularity, where θ4 and θ6 are not determined and a controller may have to spin the wrist; "
+                 "such a path is continuous in the analysis but not safe to execute as planned.")
 
 
 def _executable_row(label: str, preset: str, objective: str, report, fitness: float, result=None) -> str:
@@ -273,7 +280,7 @@ def _executable_cells(r, fitness: float) -> list[str]:
         return ["no", "none", "0", "–", "–", f"{r.cartesian_length:.3f}", "–", "–", "–", "–", _num(fitness)]
     stretch = "" if r.executable else f" ({r.stretch[0] + 1}-{r.stretch[1] + 1})"
     return [r.verdict, r.best_branch_name, f"{r.coverage:.3f}{stretch}", f"{r.largest_step:.4f}",
-            f"{r.joint_length:.3f}", f"{r.cartesian_length:.3f}", f"{r.wrist_margin:.3f}", f"{r.elbow_margin:.3f}",
+            f"{r.joint_length:.3f}", f"{r.cartesian_length:.3f}", f"{r.wrist_margin:.3f}" + (" (singular)" if r.crosses_wrist_singularity else ""), f"{r.elbow_margin:.3f}",
             f"{r.shoulder_margin:.3f}", clearance, _num(fitness)]
 
 
@@ -396,11 +403,12 @@ def plan_summary(config: RunConfig, straight: PlanResult, results: dict[int, Pla
         lines.append("")
         lines.append(f"Obstacles (safe distance {s.safe_distance:g} m, reduction {s.reduction:g}): "
                      + ", ".join(_box(b) for b in s.obstacles) + ".")
-    lines += ["", "| order | max fitness | best generation | control points P1… | total available | route | "
+    score = "max fitness (7)" if ga.objective == "paper" else "score (objective `executable`)"
+    lines += ["", f"| order | {score} | best generation | control points P1… | total available | route | "
               "switches | gap points | feasible" + (" | min clearance (m) | points within δ" if s.obstacles else "") + " |",
               "|---|---|---|---|---|---|---|---|---|" + ("---|---|" if s.obstacles else "")]
     for label, r in [("1 (straight line)", straight)] + [(str(o), r) for o, r in results.items()]:
-        row = _result_row(label, None, r)
+        row = _result_row(label, None, r, worded=ga.objective != "paper")
         if s.obstacles:
             row += f" {_clearance(r)} | {r.points_near_obstacles} |"
         lines.append(row)
@@ -408,11 +416,18 @@ def plan_summary(config: RunConfig, straight: PlanResult, results: dict[int, Pla
               "`bezga.analyse_path` of each path (docs/executable.md): one IK branch from A to B with every "
               "joint continuous, the singularity margins and the whole-arm clearance along it.", "",
               "| path | executable | branch | coverage | largest step (rad) | joint length (rad) | path length (m) "
-              "| wrist margin | elbow margin (m) | shoulder margin (m) | arm clearance (m) | fitness |",
+              f"| wrist margin | elbow margin (m) | shoulder margin (m) | arm clearance (m) | {score} |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    singular = False
     for label, r in [("straight line", straight)] + [(f"order {o}", r) for o, r in results.items()]:
-        cells = [label + _interrupted(r), *_executable_cells(r.analyse(config.robot, s), r.best_fitness)]
+        report = r.analyse(config.robot, s)
+        singular |= report.crosses_wrist_singularity
+        cells = [label + _interrupted(r), *_executable_cells(report, r.best_fitness)]
+        if ga.objective != "paper":
+            cells[-1] = r.score()
         lines.append("| " + " | ".join(cells) + " |")
+    if singular:
+        lines += ["", SINGULAR_NOTE]
     lines += ["", "## Smoothness", ""]
     labelled = [("straight line", config.robot.name, straight)] + [(f"order {o}", config.robot.name, r)
                                                                   for o, r in results.items()]
@@ -431,9 +446,9 @@ def plan_summary(config: RunConfig, straight: PlanResult, results: dict[int, Pla
 # -- pieces ---------------------------------------------------------------------------------------
 
 
-def _result_row(order: str, source: str | None, r: PlanResult) -> str:
+def _result_row(order: str, source: str | None, r: PlanResult, *, worded: bool = False) -> str:
     cells = [order] + ([source] if source is not None else [])
-    cells += [_num(r.best_fitness) + _interrupted(r), str(r.best_generation) if r.order > 1 else "–",
+    cells += [(r.score() if worded else _num(r.best_fitness)) + _interrupted(r), str(r.best_generation) if r.order > 1 else "–",
               _points(r.control_points[1:-1]) if r.order > 1 else "–", str(r.total_available), _route(r),
               str(r.switches), str(r.gaps), _yes(r.feasible)]
     return "| " + " | ".join(cells) + " |"

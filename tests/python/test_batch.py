@@ -387,3 +387,15 @@ def test_ray_engine_gives_the_local_table(tmp_path, queries, settings, local_ray
     command = ["batch", str(queries), "--config", str(settings), "--out", str(tmp_path / "cli"), "--engine", "ray"]
     assert main(command + ["--quiet"]) == 0  # the command line's way in
     assert without_time(results(tmp_path / "cli")).equals(without_time(results(tmp_path / "local")))
+
+
+def test_rerun_keeps_failed_rows_unless_retry_failed(tmp_path, queries, settings, monkeypatch):
+    first = batch.run_batch(queries, settings, tmp_path / "out", engine="inprocess")
+    assert (first.ran, first.failed) == (6, 2)
+    real, calls = batch_plan.plan_query, []
+    monkeypatch.setattr(batch_plan, "plan_query", lambda s, q: calls.append(q.id) or real(s, q))
+    again = batch.run_batch(queries, settings, tmp_path / "out", engine="inprocess")
+    assert (calls, again.ran, again.skipped, again.failed) == ([], 0, 6, 2)  # failed rows count as done
+    retried = batch.run_batch(queries, settings, tmp_path / "out", engine="inprocess", retry_failed=True)
+    assert sorted(calls) == sorted(r["id"] for r in results(tmp_path / "out").to_pylist() if r["status"] == "error")
+    assert (retried.ran, retried.skipped, retried.failed) == (2, 4, 2)

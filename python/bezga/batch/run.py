@@ -37,12 +37,14 @@ class BatchRun:
 
 
 def run_batch(queries, settings, out, *, engine: str = "local", workers: int | None = None,
-              address: str | None = None, quiet: bool = True) -> BatchRun:
+              address: str | None = None, quiet: bool = True, retry_failed: bool = False) -> BatchRun:
     """Plan the queries table ``queries`` (a .csv or .parquet path) under ``settings`` (a run file's
     path or a RunConfig) into the folder ``out``.
 
     Bad input as a whole (settings, table shape, engine options) raises before anything is written
     (ConfigError, QueryTableError, ValueError, FileNotFoundError); a bad row is that row's error.
+    A rerun skips every query already in the folder's journal, failed ones included (their error
+    does not change unless the query or the settings do); ``retry_failed`` plans those again.
     """
     t0 = time.perf_counter()
     config = settings if isinstance(settings, RunConfig) else load_config(settings)
@@ -55,10 +57,11 @@ def run_batch(queries, settings, out, *, engine: str = "local", workers: int | N
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     with contextlib.closing(lock_folder(out)):  # one batch per folder at a time
-        return _run(out, config, base, table, id_type, runner, quiet, t0)
+        return _run(out, config, base, table, id_type, runner, quiet, t0, retry_failed)
 
 
-def _run(out: Path, config, base: BatchSettings, table, id_type: str, runner, quiet: bool, t0: float) -> BatchRun:
+def _run(out: Path, config, base: BatchSettings, table, id_type: str, runner, quiet: bool, t0: float,
+         retry_failed: bool = False) -> BatchRun:
     digest = base.digest()
     keys = [q.key(digest) for q in table]
     journal = Journal(out)
@@ -70,9 +73,14 @@ def _run(out: Path, config, base: BatchSettings, table, id_type: str, runner, qu
             del journal.done[key]
     for problem in journal.problems:
         print(f"bezga: warning: {problem}; skipped, that query runs again", file=sys.stderr)
-    todo = [q for q, key in zip(table, keys) if key not in journal.done]
+
+    def done(key: str) -> bool:
+        return key in journal.done and not (retry_failed and journal.done[key].get("status") != "ok")
+
+    todo = [q for q, key in zip(table, keys) if not done(key)]
     key_of = {q.index: key for q, key in zip(table, keys)}
-    progress = BatchProgress(len(table), done=len(table) - len(todo), quiet=quiet, failed=_failed(journal, keys))
+    progress = BatchProgress(len(table), done=len(table) - len(todo), quiet=quiet,
+                             failed=_failed(journal, [k for k in keys if done(k)]))
     try:
         with journal, progress, contextlib.closing(runner.run(base, todo)) as rows:
             for query, row in rows:
