@@ -306,6 +306,9 @@ def _plain(value, where: str):
 
 _CYAN, _RED = (0.0, 0.8, 0.9, 1.0), (0.95, 0.1, 0.1, 1.0)
 _GREY, _ORANGE = (0.6, 0.6, 0.6, 1.0), (1.0, 0.55, 0.0, 1.0)
+# The control points' labels: a dark orange with a contrast ratio of about 4 against white (Foxglove's
+# light theme) and about 5 against its near-black dark theme (tests/python/test_log.py); white was unreadable on light.
+LABEL_COLOR = (0.85, 0.33, 0.0, 1.0)
 
 
 def _scene_update(result: PlanResult, scenario: Scenario, stamp_ns: int) -> dict:
@@ -326,7 +329,7 @@ def _scene_update(result: PlanResult, scenario: Scenario, stamp_ns: int) -> dict
         spheres=[{"pose": _pose(p), "size": _xyz((0.02, 0.02, 0.02)), "color": _rgba(_ORANGE)} for p in control],
         lines=[_line(control, [], 1.5, color=_GREY)],
         texts=[{"pose": _pose(p + (0.0, 0.0, 0.03)), "billboard": True, "font_size": 14.0, "scale_invariant": True,
-                "color": _rgba((1.0, 1.0, 1.0, 1.0)), "text": label} for p, label in zip(control, labels)]))
+                "color": _rgba(LABEL_COLOR), "text": label} for p, label in zip(control, labels)]))
     delta = scenario.safe_distance
     for i, box in enumerate(scenario.obstacles, start=1):
         lo, hi = np.array(box.min), np.array(box.max)

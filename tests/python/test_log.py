@@ -331,3 +331,19 @@ def test_real_plan_round_trip(tmp_path):
     assert bundle.result == result
     assert (bundle.robot, bundle.scenario, bundle.ga) == (ROBOT, plan_scenario, ga)
     assert "order        2" in summarise_log(path)
+
+
+def test_scene_labels_read_on_light_and_dark_backgrounds():
+    from bezga.log import LABEL_COLOR
+
+    def luminance(rgb):  # WCAG relative luminance of an sRGB colour
+        lin = [c / 12.92 if c <= 0.03928 else ((c + 0.055) / 1.055) ** 2.4 for c in rgb]
+        return 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2]
+
+    def contrast(a, b):
+        hi, lo = sorted((luminance(a), luminance(b)), reverse=True)
+        return (hi + 0.05) / (lo + 0.05)
+
+    label = LABEL_COLOR[:3]
+    assert contrast(label, (1.0, 1.0, 1.0)) >= 3.5   # light theme
+    assert contrast(label, (0.07, 0.07, 0.09)) >= 3.5  # dark theme
