@@ -270,7 +270,8 @@ def _parser() -> argparse.ArgumentParser:
                                    "and with Table 5's boxes, and the smoothness analysis. Writes figures, one "
                                    "MCAP log per run and summary.md (bezga's numbers beside the seed's).")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
-    p.add_argument("--quick", action="store_true", help="a short version (small GA, few points): a smoke test")
+    p.add_argument("--quick", action="store_true", help="a short version (small GA, few points): a smoke test; still draws every figure, "
+                        "which is most of its time (about a minute on two idle cores)")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no messages")
     p.add_argument("--seed", type=int, default=0, metavar="N", help="GA random seed (default 0)")
     p.add_argument("--threads", type=int, default=0, metavar="N", help="GA threads (default 0: OpenMP's default)")

@@ -39,7 +39,10 @@ SEED_OBSTACLES = {  # Table 5; the order-2 box with its x corners in order (docs
     4: Box(min=(-0.1, 0.0, 0.3), max=(0.4, 0.4, 0.5)),
 }
 QUICK = {"population": 12, "generations": 6, "points": 120}
-"""``--quick``: a smoke test of the whole pipeline in seconds, not a reproduction."""
+"""``--quick``: a smoke test of the whole pipeline, not a reproduction. The planning takes a second or
+two; drawing the same 42 figures as the full run does not get cheaper with fewer points, and is
+over 80% of the time (cProfile: matplotlib's savefig, mostly tick and text layout of the joint and
+avoidance panels), so the whole --quick run takes about a minute on two idle cores."""
 
 
 def paper_settings(*, quick: bool = False, seed: int = 0, threads: int = 0) -> tuple[GAConfig, int]:
