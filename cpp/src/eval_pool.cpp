@@ -1,11 +1,10 @@
 #include "eval_pool.hpp"
 
+#include <chrono>
+
 namespace bezga::detail {
 
-EvalPool::EvalPool(int workers) {
-  threads_.reserve(workers > 0 ? workers : 0);
-  for (int slot = 1; slot <= workers; ++slot) threads_.emplace_back([this, slot] { work(slot); });
-}
+EvalPool::EvalPool(int workers) : workers_(workers > 0 ? workers : 0) {}
 
 EvalPool::~EvalPool() {
   {
@@ -18,6 +17,23 @@ EvalPool::~EvalPool() {
 
 void EvalPool::run(int count, const std::function<void(int, int)>& body) {
   if (count <= 0) return;
+  const auto start = std::chrono::steady_clock::now();
+  const auto learn = [&](int items) {  // the caller's seconds per item, for the next job's choice
+    if (items <= 0) return;
+    const double per_item = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / items;
+    item_seconds_ = item_seconds_ > 0 ? 0.5 * (item_seconds_ + per_item) : per_item;
+  };
+  // The first job, and any job too small to pay for waking a worker (and for waiting on a
+  // preempted one), runs here alone; the workers start with the first job that needs them.
+  if (workers_ == 0 || item_seconds_ == 0 || count * item_seconds_ < kMinParallelSeconds) {
+    for (int item = 0; item < count; ++item) body(item, 0);
+    learn(count);
+    return;
+  }
+  if (threads_.empty()) {
+    threads_.reserve(workers_);
+    for (int slot = 1; slot <= workers_; ++slot) threads_.emplace_back([this, slot] { work(slot); });
+  }
   std::uint32_t job;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -27,21 +43,23 @@ void EvalPool::run(int count, const std::function<void(int, int)>& body) {
     finished_.store(0, std::memory_order_relaxed);
     ticket_.store(static_cast<std::uint64_t>(job) << 32, std::memory_order_release);
   }
-  if (!threads_.empty()) wake_.notify_all();
-  drain(job, 0);
+  wake_.notify_all();
+  learn(drain(job, 0));
   if (finished_.load(std::memory_order_acquire) == count) return;
   std::unique_lock<std::mutex> lock(mutex_);
   done_.wait(lock, [&] { return finished_.load(std::memory_order_acquire) == count; });
 }
 
-void EvalPool::drain(std::uint32_t job, int slot) {
+int EvalPool::drain(std::uint32_t job, int slot) {
+  int items = 0;
   std::uint64_t t = ticket_.load(std::memory_order_acquire);
   for (;;) {
-    if (static_cast<std::uint32_t>(t >> 32) != job) return;                 // a later job began
+    if (static_cast<std::uint32_t>(t >> 32) != job) return items;           // a later job began
     const int item = static_cast<int>(static_cast<std::uint32_t>(t));
-    if (item >= count_.load(std::memory_order_relaxed)) return;                                         // none left to claim
+    if (item >= count_.load(std::memory_order_relaxed)) return items;                                         // none left to claim
     if (!ticket_.compare_exchange_weak(t, t + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
     (*body_)(item, slot);
+    ++items;
     if (finished_.fetch_add(1, std::memory_order_acq_rel) + 1 == count_.load(std::memory_order_relaxed) && slot != 0) {
       std::lock_guard<std::mutex> lock(mutex_);  // so the caller cannot miss the notification
       done_.notify_one();

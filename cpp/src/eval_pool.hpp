@@ -9,7 +9,9 @@
 // condition variable between generations (a woken sleeper is scheduled promptly) and items are
 // handed out one at a time from an atomic counter, so the calling thread takes every item a
 // late or preempted worker has not claimed yet. The caller never waits for a worker that has
-// not started; it waits only for items already claimed.
+// not started; it waits only for items already claimed. A job too small to gain from a second
+// thread (under 0.3 ms by the caller's own timing of earlier jobs) runs on the caller alone, as
+// does the first job (which gives that timing); the threads start when a job first needs them.
 //
 // run(count, body) calls body(item, slot) once for every item in [0, count): slot 0 is the
 // calling thread, 1..workers the pool's threads (each slot is used by one thread at a time, so
@@ -35,7 +37,13 @@ class EvalPool {
 
  private:
   void work(int slot);
-  void drain(std::uint32_t job, int slot);
+  int drain(std::uint32_t job, int slot);  // returns the items this thread ran
+
+  // Jobs expected to take less than this on the caller alone skip the workers. The estimate is
+  // the caller's own time per item in earlier jobs, so the choice never changes a result.
+  static constexpr double kMinParallelSeconds = 300e-6;
+  double item_seconds_ = 0;
+  int workers_ = 0;
 
   // The job's number in the high 32 bits, the next unclaimed item in the low 32: a worker that
   // wakes late for job k cannot claim an item of job k + 1.
