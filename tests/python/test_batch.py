@@ -357,7 +357,8 @@ def test_progress_shows_counts_and_quiet_silences_it(tmp_path, capsys, queries, 
     assert main(["batch", str(queries), "--config", str(settings), "--out", str(tmp_path / "a"), "--workers", "1"]) == 0
     captured = capsys.readouterr()
     assert "done 4, failed 2, remaining 0" in captured.err and "queries/s" in captured.err
-    assert "6 queries, 2 failed; ran 6, 0 already done" in captured.out
+    assert "6 queries, 2 failed (kept on a rerun; --retry-failed plans them again); ran 6, 0 already done" in captured.out
+    assert "with --engine local" in captured.out
     assert main(["batch", str(queries), "--config", str(settings), "--out", str(tmp_path / "b"), "--workers", "1",
                  "--quiet"]) == 0
     captured = capsys.readouterr()
