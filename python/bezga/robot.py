@@ -115,7 +115,7 @@ class Robot:
 
     @classmethod
     def preset(cls, name: str) -> Robot:
-        """``"paper"`` (the seed's Table 2, limits [-π, π]), ``"paper-limited"`` (PAPER-NOTES note 4), or an
+        """``"paper"`` (the seed's Table 2, limits [-π, π]), ``"paper-limited"`` (docs/paper.md reading 4), or an
         industrial arm: ``Robot.preset_names()`` lists them (sources in cpp/src/robot_presets.cpp)."""
         _check_name(name, "preset name")
         return cls(_core.Robot.preset(name))

@@ -97,7 +97,7 @@ class Robot {
   static Robot from_urdf(const std::string& path, const UrdfOptions& options = {});
 
   // "paper": the seed's Table 2 with limits [-pi, pi]; "paper-limited": the same table with
-  // KUKA KR 15-class limits (PAPER-NOTES note 4); seven industrial arms (robot_presets.cpp).
+  // KUKA KR 15-class limits (docs/paper.md reading 4); seven industrial arms (robot_presets.cpp).
   static Robot preset(const std::string& name);
   static std::vector<std::string> preset_names();
 
