@@ -75,14 +75,12 @@ class Trajectory:
 
     def write_csv(self, path) -> Path:
         """Write the samples as CSV (one row per sample, columns as ``columns()``; floats exact: repr)."""
-        path = Path(path)
+        from ._files import write_text
+
         columns = self.columns()
         rows = zip(*(values.tolist() for values in columns.values()))
-        with path.open("w", encoding="utf-8", newline="") as stream:
-            stream.write(",".join(columns) + "\n")
-            for row in rows:
-                stream.write(",".join(repr(x) for x in row) + "\n")
-        return path
+        lines = [",".join(columns)] + [",".join(repr(x) for x in row) for row in rows]
+        return write_text(path, "\n".join(lines) + "\n")  # a fresh temporary, then a rename: never through a link
 
     def write_parquet(self, path) -> Path:
         """Write the samples as Parquet (columns as ``columns()``; the limits, rate and durations as metadata)."""
@@ -96,9 +94,10 @@ class Trajectory:
                     "max_tool_speed": None if math.isinf(self.max_tool_speed) else self.max_tool_speed}
         import json
 
+        from ._files import write_atomic
+
         table = table.replace_schema_metadata({"bezga.trajectory": json.dumps(metadata)})
-        pq.write_table(table, path)
-        return path
+        return write_atomic(path, lambda stream: pq.write_table(table, stream))
 
 
 def _limits(robot: Robot, max_velocity, max_acceleration, max_tool_speed) -> tuple[np.ndarray, np.ndarray, float]:

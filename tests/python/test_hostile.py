@@ -189,6 +189,21 @@ def test_plan_replaces_planted_symlinks_and_never_writes_through_them(tmp_path, 
     assert not [p for p in out.rglob("*.tmp") if not p.is_symlink()]  # no temporary file left
 
 
+def test_trajectory_files_replace_planted_symlinks(tmp_path):
+    robot = bezga.Robot.preset("paper-limited")
+    q = np.linspace([0.0, -0.5, 0.3, 0.0, 0.6, 0.0], [0.4, -0.3, 0.5, 0.2, 0.9, 0.3], 50)
+    traj = bezga.time_parameterize(robot, q)
+    victim = tmp_path / "victim.txt"
+    victim.write_text("precious", encoding="utf-8")
+    for name, write in (("t.csv", traj.write_csv), ("t.parquet", traj.write_parquet)):
+        (tmp_path / name).symlink_to(victim)
+        write(tmp_path / name)
+        assert (tmp_path / name).is_file() and not (tmp_path / name).is_symlink(), name
+    assert victim.read_text(encoding="utf-8") == "precious"
+    assert (tmp_path / "t.csv").read_text(encoding="utf-8").splitlines()[0].startswith("t,")
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
 def test_a_planted_logs_link_or_journal_link_is_refused(tmp_path, capsys):
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
