@@ -73,55 +73,47 @@ LinkCapsules capsules_from_python(const std::vector<CapsuleTuple>& in) {
   return out;
 }
 
-// poses: (n, 4, 4) -> q (n, 8, 6), valid/reachable (n, 8) bool, singular (n, 8) uint8.
+// poses: (n, 4, 4) -> q (n, 8, 6), valid/reachable (n, 8) bool, singular (n, 8) uint8, on the
+// SIMD kernel. The poses are checked (check_pose) in the kernel's own pass over them, on the
+// copy it solves: no separate pass, and nothing another thread writes meanwhile gets past.
 pyb::tuple ik(const Robot& robot, const DoubleArray& poses, std::optional<DoubleArray> reference) {
   require_shape(poses, "T", {4, 4}, 3);
   const pyb::ssize_t n = poses.shape(0);
-  const double* p = poses.data();
   Vector6d ref;
   if (reference) {
     require_shape(*reference, "reference", {6}, 1);
     ref = Eigen::Map<const Vector6d>(reference->data());
     if (!ref.allFinite()) throw_invalid("reference must be finite, got ", ref.transpose());
   }
-  // Check every pose before any work, so an error names the first bad one.
-  for (pyb::ssize_t i = 0; i < n; ++i)
-    check_pose(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(p + 16 * i),
-               n == 1 ? std::string("T") : "T[" + std::to_string(i) + "]");
   pyb::array_t<double> q({n, pyb::ssize_t(kBranches), pyb::ssize_t(kJoints)});
   pyb::array_t<bool> valid({n, pyb::ssize_t(kBranches)}), reachable({n, pyb::ssize_t(kBranches)});
   pyb::array_t<std::uint8_t> singular({n, pyb::ssize_t(kBranches)});
-  double* qo = q.mutable_data();
-  bool* vo = valid.mutable_data();
-  bool* ro = reachable.mutable_data();
-  std::uint8_t* so = singular.mutable_data();
+  static_assert(sizeof(bool) == sizeof(std::uint8_t), "bool arrays are written as bytes");
+  IkBatchOutput out;
+  out.q = q.mutable_data();
+  out.valid = reinterpret_cast<std::uint8_t*>(valid.mutable_data());
+  out.reachable = reinterpret_cast<std::uint8_t*>(reachable.mutable_data());
+  out.singular = singular.mutable_data();
+  const double* p = poses.data();
   {
     pyb::gil_scoped_release release;
-    for (pyb::ssize_t i = 0; i < n; ++i) {
-      const Pose pose = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(p + 16 * i);
-      const IkSolution s = solve_ik(robot, pose, reference ? &ref : nullptr);
-      for (int b = 0; b < kBranches; ++b) {
-        std::memcpy(qo + (i * kBranches + b) * kJoints, s.q[b].data(), sizeof(double) * kJoints);
-        vo[i * kBranches + b] = s.valid[b];
-        ro[i * kBranches + b] = s.reachable[b];
-        so[i * kBranches + b] = s.singular[b];
-      }
-    }
+    solve_ik_batch(robot, p, static_cast<std::size_t>(n), out, reference ? ref.data() : nullptr, "T");
   }
   return pyb::make_tuple(q, valid, reachable, singular);
 }
 
-pyb::array_t<double> fk(const Robot& robot, const DoubleArray& q) {
+// q (n, 6) -> poses (n, 4, 4), or with all_frames the frames 0..6 (n, 7, 4, 4), on the SIMD
+// kernel; finiteness is checked in the kernel's pass, as for ik.
+pyb::array_t<double> fk(const Robot& robot, const DoubleArray& q, bool all_frames) {
   require_shape(q, "q", {6}, 2);
   const pyb::ssize_t n = q.shape(0);
-  if (!Eigen::Map<const Eigen::ArrayXd>(q.data(), n * kJoints).allFinite())
-    throw_invalid("q must be finite, got a NaN or infinite entry");
-  pyb::array_t<double> poses({n, pyb::ssize_t(4), pyb::ssize_t(4)});
-  double* out = poses.mutable_data();
+  pyb::array_t<double> out = all_frames ? pyb::array_t<double>({n, pyb::ssize_t(kJoints + 1), pyb::ssize_t(4), pyb::ssize_t(4)})
+                                        : pyb::array_t<double>({n, pyb::ssize_t(4), pyb::ssize_t(4)});
+  double* o = out.mutable_data();
   const double* in = q.data();
   pyb::gil_scoped_release release;
-  robot.fk_batch(in, static_cast<std::size_t>(n), out);
-  return poses;
+  fk_batch(robot, in, static_cast<std::size_t>(n), all_frames ? nullptr : o, all_frames ? o : nullptr, "q");
+  return out;
 }
 
 // positions (n, 3) at one rotation -> (n, 8) bool validity, on the SIMD kernel.
@@ -188,7 +180,7 @@ void wrap_robot(pyb::module_& m) {
       .def("with_link_radii", [](const Robot& r, const std::vector<double>& radii) {
         return r.with_link_radii(joints_from(radii, "robot.link_radii"));
       }, pyb::arg("radii"))
-      .def("fk", &fk, pyb::arg("q"))
+      .def("fk", &fk, pyb::arg("q"), pyb::arg("all_frames") = false)
       .def("ik", &ik, pyb::arg("poses"), pyb::arg("reference") = pyb::none())
       .def("validity", &validity, pyb::arg("rotation"), pyb::arg("points"))
       .def("within_limits", [](const Robot& r, const Vector6d& q) { return r.within_limits(q); })

@@ -61,8 +61,15 @@ void solve_path_ik(const Robot& robot, const double* path, int n, const Orientat
   }
 }
 
-void solve_path_ik_batch(const Robot& robot, const double* path, int n, const OrientationPath& orientation, PathIk& out) {
-  if (!orientation.fixed()) return solve_path_ik(robot, path, n, orientation, out);
+void solve_path_ik_batch(const Robot& robot, const double* path, int n, const OrientationPath& orientation, PathIk& out,
+                         const double* rotations) {
+  if (!orientation.fixed()) {
+    std::vector<double> made;
+    if (!rotations) made = orientation.rotations(static_cast<std::size_t>(n)), rotations = made.data();
+    IkBatchOutput batch;
+    batch.q = out.q.data(), batch.valid = out.valid.data(), batch.singular = out.singular.data();
+    return solve_ik_batch(robot, rotations, path, static_cast<std::size_t>(n), batch);
+  }
   branch_angles(robot, orientation.start(), path, static_cast<std::size_t>(n), out.q.data(), out.valid.data(),
                 out.singular.data());
 }

@@ -162,18 +162,4 @@ IkSolution solve_ik(const Robot& robot, const Pose& pose, const Vector6d* refere
   return out;
 }
 
-void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, double* q, std::uint8_t* valid,
-                    const double* reference) {
-  Vector6d ref;
-  if (reference) ref = Eigen::Map<const Vector6d>(reference);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Pose pose = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(poses + 16 * i);
-    const IkSolution s = solve_ik(robot, pose, reference ? &ref : nullptr);
-    for (int b = 0; b < kBranches; ++b) {
-      Eigen::Map<Vector6d>(q + (i * kBranches + b) * kJoints) = s.q[b];
-      valid[i * kBranches + b] = s.valid[b];
-    }
-  }
-}
-
 }  // namespace bezga

@@ -41,6 +41,8 @@ Objective::Objective(Robot robot, Scenario scenario, int order)
       order_(validated_order(order)),
       rotation_(tool_rotation(scenario_)),
       orientation_(orientation_path(scenario_)),
+      path_rotations_(orientation_.fixed() ? std::vector<double>{}
+                                           : orientation_.rotations(static_cast<std::size_t>(scenario_.points))),
       obstacles_(scenario_.obstacles, scenario_.safe_distance),
       sampler_(order_, scenario_.points, spacing()) {}
 
@@ -72,13 +74,9 @@ void Objective::compute_availability(Workspace& ws) const {
   if (orientation_.fixed()) {
     branch_validity(robot_, rotation_, ws.path.data(), n, ws.valid8.data());
   } else {
-    Pose pose = Pose::Identity();
-    for (std::size_t i = 0; i < n; ++i) {
-      pose.topLeftCorner<3, 3>() = orientation_.at(i, n);
-      pose.topRightCorner<3, 1>() = ws.path.row(static_cast<Eigen::Index>(i)).transpose();
-      const IkSolution s = solve_ik(robot_, pose);
-      for (int b = 0; b < kBranches; ++b) ws.valid8[i * kBranches + b] = s.valid[b];
-    }
+    IkBatchOutput out;
+    out.valid = ws.valid8.data();
+    solve_ik_batch(robot_, path_rotations_.data(), ws.path.data(), n, out);
   }
   for (std::size_t i = 0; i < n; ++i) ws.masks[i] = configuration_mask(ws.valid8.data() + kBranches * i);
 }

@@ -34,7 +34,8 @@ double ExecutableObjective::evaluate_curve(Workspace& base) const {
   auto& ws = static_cast<ExecutableWorkspace&>(base);
   const int n = points();
   sample_path(ws);
-  solve_path_ik_batch(robot(), ws.path.data(), n, orientation(), ws.ik);
+  solve_path_ik_batch(robot(), ws.path.data(), n, orientation(), ws.ik,
+                      path_rotations().empty() ? nullptr : path_rotations().data());
   BranchStretch best;
   int kept = 0;  // angles[kept] holds the best branch's walk
   for (int b = 0; b < kBranches; ++b) {

@@ -11,12 +11,16 @@ INT_MAX = 2**31 - 1
 """The largest value of a C ``int``: the core's integer settings (GAConfig fields, Scenario.points) are ints."""
 
 
-def as_float_array(value, name: str, trailing: tuple[int, ...], *, allow_batch: bool = True) -> tuple[np.ndarray, bool]:
+def as_float_array(value, name: str, trailing: tuple[int, ...], *, allow_batch: bool = True,
+                   check_finite: bool = True) -> tuple[np.ndarray, bool]:
     """Return ``(array, batched)``: a C-contiguous float64 array of shape ``(N, *trailing)``.
 
     ``value`` may have shape ``trailing`` (``batched`` is False, N = 1) or ``(N, *trailing)``.
     Raises ValueError naming ``name`` for a wrong shape, a non-numeric dtype or a NaN/inf entry,
-    and TypeError for something that is not array-like at all.
+    and TypeError for something that is not array-like at all. ``check_finite=False`` leaves the
+    NaN/inf check to a core call that makes it in the pass that reads the values, on the copy
+    it uses (Robot.ik, fk, frames): then a float64 C-contiguous input is passed through without
+    a copy; otherwise the check and the core read a private copy (owned_float64).
     """
     array = as_real_array(value, name, "numbers")
     shape = tuple(array.shape)
@@ -28,8 +32,12 @@ def as_float_array(value, name: str, trailing: tuple[int, ...], *, allow_batch: 
     else:
         expected = f"{trailing} or (N, {', '.join(map(str, trailing))})" if allow_batch else f"{trailing}"
         raise ValueError(f"{name} must have shape {expected}, got {shape}")
-    array = owned_float64(array)
-    if not np.all(np.isfinite(array)):
+    if check_finite:
+        array = owned_float64(array)
+    else:  # the core checks, in the pass that reads, the copy it uses (Robot.ik, fk): no copy here
+        with np.errstate(over="ignore"):  # a longdouble beyond float64 becomes inf, reported by the core
+            array = np.ascontiguousarray(array, dtype=np.float64)
+    if check_finite and not np.all(np.isfinite(array)):
         bad = np.argwhere(~np.isfinite(array))[0]
         raise ValueError(f"{name} must be finite, got {array[tuple(bad)]} at index {tuple(int(i) for i in bad)}")
     return array, batched

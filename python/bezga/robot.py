@@ -289,7 +289,7 @@ class Robot:
     # -- kinematics -----------------------------------------------------------------------
     def fk(self, q) -> np.ndarray:
         """Tool pose(s): q of shape (6,) gives (4, 4); (N, 6) gives (N, 4, 4)."""
-        array, batched = as_float_array(q, "q", (6,))
+        array, batched = as_float_array(q, "q", (6,), check_finite=False)  # checked in the kernel's pass
         poses = self._core.fk(array)
         return poses if batched else poses[0]
 
@@ -300,7 +300,8 @@ class Robot:
         free angles at singular poses are taken from it; without, free angles are 0 and every
         angle is wrapped into (-π, π].
         """
-        poses, batched = as_float_array(T, "T", (4, 4))
+        # Finiteness, the last row and the rotation are checked by the core, in the pass that solves.
+        poses, batched = as_float_array(T, "T", (4, 4), check_finite=False)
         ref = None if reference is None else as_float_array(reference, "reference", (6,), allow_batch=False)[0][0]
         q, valid, reachable, singular = self._core.ik(poses, ref)
         if not batched:
@@ -333,8 +334,10 @@ class Robot:
         return np.asarray(self._core.nearest_alternative(as_vector(q, "q", 6), as_vector(reference, "reference", 6)))
 
     def frames(self, q) -> np.ndarray:
-        """The seven frames base, 1..6 of one configuration, (7, 4, 4)."""
-        return np.asarray(self._core.frames(as_vector(q, "q", 6)))
+        """The seven frames base, 1..6: (7, 4, 4) for q (6,), (N, 7, 4, 4) for (N, 6) (the batch FK kernel)."""
+        array, batched = as_float_array(q, "q", (6,), check_finite=False)
+        frames = self._core.fk(array, all_frames=True)
+        return frames if batched else frames[0]
 
     def reach_excess(self, position, rpy=(0.0, 0.0, 0.0)) -> float:
         """How far (m) the wrist centre of this tool position lies outside the arm's reach (0 inside)."""

@@ -19,6 +19,7 @@
 
 #include "bezga/ik.hpp"
 #include "bezga/robot.hpp"
+#include "forced_variant.hpp"
 
 namespace bezga {
 namespace {
@@ -26,43 +27,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kEdge = 1e-9;
 
-// Sets BEZGA_SIMD (or clears it, given nullptr) for its lifetime and restores what was there.
-class ForcedVariant {
- public:
-  explicit ForcedVariant(const char* name) {
-    if (const char* old = std::getenv("BEZGA_SIMD")) had_ = true, old_ = old;
-    if (name)
-      setenv("BEZGA_SIMD", name, 1);
-    else
-      unsetenv("BEZGA_SIMD");
-  }
-  explicit ForcedVariant(const std::string& name) : ForcedVariant(name.c_str()) {}
-  ~ForcedVariant() {
-    if (had_)
-      setenv("BEZGA_SIMD", old_.c_str(), 1);
-    else
-      unsetenv("BEZGA_SIMD");
-  }
-  ForcedVariant(const ForcedVariant&) = delete;
-  ForcedVariant& operator=(const ForcedVariant&) = delete;
-
- private:
-  bool had_ = false;
-  std::string old_;
-};
-
-const std::vector<std::string> kAllVariants = {"scalar", "sse2", "avx2", "avx512"};
-
-// The variants that can actually run here: forcing one that is not compiled in or not
-// supported by the CPU falls back to a lower one.
-std::vector<std::string> runnable_variants() {
-  std::vector<std::string> out;
-  for (const std::string& v : kAllVariants) {
-    ForcedVariant forced(v);
-    if (simd_variant() == v) out.push_back(v);
-  }
-  return out;
-}
+using testing_support::ForcedVariant;
+using testing_support::runnable_variants;
 
 // The test robots. "offsets": joint offsets, a lateral shoulder offset d2 + d3 = 0.03, J6 over
 // [-2pi, 2pi] (a full turn twice: never limiting) and J4 narrowed so that its angle is checked.

@@ -101,9 +101,11 @@ struct PathIk {
   std::vector<std::uint8_t> singular;  // n x 8, ik.hpp flags
 };
 void solve_path_ik(const Robot& robot, const double* path, int n, const OrientationPath& orientation, PathIk& out);
-// The same on the SIMD kernel (branch_angles) when the orientation is fixed: what the objective
-// runs. The analysis keeps the scalar reference above.
-void solve_path_ik_batch(const Robot& robot, const double* path, int n, const OrientationPath& orientation, PathIk& out);
+// The same on the SIMD kernels: branch_angles when the orientation is fixed, else the general-pose
+// kernel on `rotations` (orientation.rotations(n), n x 9; made here when null). What the
+// objective runs. The analysis keeps the scalar reference above.
+void solve_path_ik_batch(const Robot& robot, const double* path, int n, const OrientationPath& orientation, PathIk& out,
+                         const double* rotations = nullptr);
 
 struct BranchStretch {
   int first = -1, last = -1;  // inclusive; -1 = none

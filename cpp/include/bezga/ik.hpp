@@ -37,10 +37,43 @@ struct IkSolution {
 // free angles are 0 and the angles are wrapped to (-pi, pi].
 IkSolution solve_ik(const Robot& robot, const Pose& pose, const Vector6d* reference = nullptr);
 
-// Batch forms over contiguous arrays. poses: n x 16 (row-major 4x4 each); q: n x 8 x 6;
-// valid: n x 8 (0/1). reference: 6 values or nullptr. No allocation per pose.
-void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, double* q,
-                    std::uint8_t* valid, const double* reference = nullptr);
+// Where the batch IK writes: q (n x 8 x 6, as IkSolution::q), valid, reachable, singular
+// (n x 8 bytes: 0/1, 0/1, Singularity flags). valid is required; a null other is not written.
+struct IkBatchOutput {
+  double* q = nullptr;
+  std::uint8_t* valid = nullptr;
+  std::uint8_t* reachable = nullptr;
+  std::uint8_t* singular = nullptr;
+};
+
+// solve_ik for n poses (n x 16, each a row-major 4x4) on the SIMD kernel picked for this CPU
+// (simd/pose_kernel.hpp): the same angles to a few ulps and the same flags except where such
+// ulps cross a limit edge or a singularity threshold. Every pose is checked as check_pose()
+// does, on the copy the kernel then solves (a pose changed by another thread meanwhile cannot
+// slip a NaN through); the first that fails throws InvalidArgument naming `what`[i] (or `what`
+// when n = 1), and the outputs are then unspecified. reference: 6 finite values or nullptr.
+// Large batches run on the OpenMP team (not when called inside a parallel region); every pose
+// gets the same result whatever the thread count.
+void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, const IkBatchOutput& out,
+                    const double* reference = nullptr, const char* what = "T");
+
+// The same for rotations (n x 9, row-major 3x3) and positions (n x 3) that the library made
+// itself and need no check, e.g. the slerped orientation along a path. Single-threaded.
+void solve_ik_batch(const Robot& robot, const double* rotations, const double* positions, std::size_t n,
+                    const IkBatchOutput& out, const double* reference = nullptr);
+
+// The older form: q and valid only.
+void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, double* q, std::uint8_t* valid,
+                    const double* reference = nullptr);
+
+// Forward kinematics of n joint vectors (n x 6) on the SIMD kernel (simd/fk_kernel.hpp): one
+// sincos per joint, the D-H products unrolled; poses (n x 16 row-major 4x4, or null) and, when
+// frames is not null, the frames 0..6 of Robot::frames (n x 7 x 16) for link geometry. Agrees
+// with Robot::fk / frames to an ulp or two. Each vector is checked finite on the copy that is
+// used: InvalidArgument naming `what`[i] (or `what` when n = 1) for the first that is not.
+// OpenMP for large n as solve_ik_batch.
+void fk_batch(const Robot& robot, const double* q, std::size_t n, double* poses, double* frames = nullptr,
+              const char* what = "q");
 
 // The hot path of the planner: one fixed tool rotation, n tool positions (n x 3); writes the
 // 8-branch validity (n x 8, 0/1) only. Runs the SIMD kernel picked for this CPU.
@@ -49,7 +82,8 @@ void branch_validity(const Robot& robot, const Eigen::Matrix3d& rotation, const 
 
 // The same with the joint angles too, for the executable objective: q (n x 8 x 6) as solve_ik
 // without a reference gives them (to a few ulps: the SIMD kernel's trigonometry is not std's),
-// valid (n x 8, 0/1) and singular (n x 8, Singularity flags).
+// valid (n x 8, 0/1) and singular (n x 8, Singularity flags). The general-pose kernel with the
+// one rotation in every lane.
 void branch_angles(const Robot& robot, const Eigen::Matrix3d& rotation, const double* positions, std::size_t n,
                    double* q, std::uint8_t* valid, std::uint8_t* singular);
 

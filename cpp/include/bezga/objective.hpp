@@ -56,6 +56,8 @@ class Objective {
   const Scenario& scenario() const { return scenario_; }
   const Eigen::Matrix3d& rotation() const { return rotation_; }  // at the start (everywhere when fixed)
   const OrientationPath& orientation() const { return orientation_; }
+  // orientation().rotations(points()) when the orientation is not fixed (else empty), made once.
+  const std::vector<double>& path_rotations() const { return path_rotations_; }
   const ObstacleSet& obstacles() const { return obstacles_; }
   Spacing spacing() const { return scenario_.arc_length ? Spacing::kArcLength : Spacing::kParameter; }
   // The path sampler every workspace copies (the copies share its weight matrix).
@@ -81,7 +83,8 @@ class Objective {
  protected:
   // Shared steps for evaluate_curve implementations.
   void sample_path(Workspace& ws) const;          // ws.control_points -> ws.path
-  // ws.path -> ws.valid8, ws.masks: the SIMD kernel for a fixed orientation, else solve_ik per point.
+  // ws.path -> ws.valid8, ws.masks: the SIMD kernels, the one-rotation validity kernel for a
+  // fixed orientation, else the general-pose kernel on path_rotations().
   void compute_availability(Workspace& ws) const;
   void compute_near(Workspace& ws) const;          // ws.path -> ws.near
 
@@ -91,6 +94,7 @@ class Objective {
   int order_;
   Eigen::Matrix3d rotation_;
   OrientationPath orientation_;
+  std::vector<double> path_rotations_;
   ObstacleSet obstacles_;
   PathSampler sampler_;  // the prototype every workspace copies
 };

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <vector>
 
 namespace bezga {
 
@@ -26,6 +27,17 @@ class OrientationPath {
     if (i + 1 >= n) return goal_;
     const double s = static_cast<double>(i) / static_cast<double>(n - 1);
     return q_start_.slerp(s, q_goal_).toRotationMatrix();
+  }
+
+  // at(i, n) for i = 0..n-1, each row-major: n x 9, what the batch IK reads.
+  std::vector<double> rotations(std::size_t n) const {
+    std::vector<double> out(9 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Matrix3d r = at(i, n);
+      for (int row = 0; row < 3; ++row)
+        for (int col = 0; col < 3; ++col) out[9 * i + 3 * row + col] = r(row, col);
+    }
+    return out;
   }
 
  private:

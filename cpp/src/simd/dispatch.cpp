@@ -1,21 +1,30 @@
-// branch_validity(): builds the robot- and rotation-dependent constants once, runs the SIMD
-// kernel (ik_kernel.hpp) compiled for the best instruction set this CPU has, and finishes
-// the last n % lanes points (and everything, in a BEZGA_SIMD=scalar build) with solve_ik.
+// The batch kinematics: branch_validity(), branch_angles(), solve_ik_batch() and fk_batch()
+// build the robot-, rotation- and reference-dependent constants once, run the SIMD kernel
+// (ik_kernel.hpp, pose_kernel.hpp, fk_kernel.hpp) compiled for the best instruction set this
+// CPU has, and finish the last n % lanes points (and everything, in a BEZGA_SIMD=scalar
+// build) with the scalar reference (solve_ik, Robot::frames).
 //
 // Run-time override: the environment variable BEZGA_SIMD = scalar | sse2 | avx2 | avx512
 // caps the variant (tests and benchmarks use it to compare them in one process). It can
 // only lower the pick: a variant above what the CPU supports or the build compiled is never
 // used, and other values are ignored. It is read on every call, which costs far less than
 // a single pose of the scalar path.
+#include <omp.h>
+
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
+#include <string>
 #include <vector>
 
+#include "bezga/error.hpp"
 #include "bezga/ik.hpp"
-#include "angles_kernel.hpp"
+#include "fk_kernel.hpp"
 #include "ik_kernel.hpp"
+#include "pose_kernel.hpp"
 
 namespace bezga {
 namespace {
@@ -92,14 +101,25 @@ Eigen::Matrix3d rot_x(double t) {
   return r;
 }
 
-// Everything of solve_ik that depends on the robot and the rotation only, with the zero
-// reference (free angles at singularities = 0 in joint terms, i.e. theta = offset).
-simd::ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotation) {
+// Everything of solve_ik that depends on the robot, the rotation (when there is one for all
+// points) and the reference (free angles at singularities; none = 0 in joint terms, i.e.
+// theta = offset).
+simd::ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotation, const double* reference = nullptr) {
   const Robot::Geometry& g = robot.geometry();
   const DHTable& dh = robot.dh();
   const JointLimits& limits = robot.canonical_limits();  // the kernels solve the canonical arm
   constexpr double kPi = simd::kPi;
   simd::ValiditySetup s{};
+  // Reference angles in D-H terms, wrapped first as solve_ik does.
+  double ref_theta[kJoints];
+  for (int j = 0; j < kJoints; ++j) ref_theta[j] = wrap_angle(reference ? reference[j] : 0.0) + dh.offset[j];
+  s.has_reference = reference != nullptr;
+  for (int j = 0; j < kJoints; ++j) s.reference[j] = reference ? reference[j] : 0.0;
+  for (int i = 0; i < 3; ++i) s.tool_in_wrist[i] = g.tool_in_wrist[i];
+  s.cos_alpha4 = std::cos(dh.alpha[3]), s.sin_alpha4 = std::sin(dh.alpha[3]);
+  s.cos_alpha5 = std::cos(dh.alpha[4]), s.sin_alpha5 = std::sin(dh.alpha[4]);
+  s.cos_alpha6 = std::cos(dh.alpha[5]), s.sin_alpha6 = std::sin(dh.alpha[5]);
+  s.singular_theta2 = ref_theta[1];
   const Eigen::Vector3d wrist_offset = rotation * g.tool_in_wrist;
   for (int i = 0; i < 3; ++i) s.wrist_offset[i] = wrist_offset[i];
   s.reach_bound = g.reach_bound;
@@ -113,8 +133,8 @@ simd::ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotati
   s.a2_squared = g.a2 * g.a2;
   s.forearm_squared = g.forearm * g.forearm;
   s.cos_gamma_denominator = 2 * g.a2 * g.forearm;
-  s.singular_theta1[0] = dh.offset[0];
-  s.singular_theta1[1] = dh.offset[0] + kPi;
+  s.singular_theta1[0] = ref_theta[0];
+  s.singular_theta1[1] = ref_theta[0] + kPi;
   for (int i = 0; i < 2; ++i) {
     s.singular_cos1[i] = std::cos(s.singular_theta1[i]);
     s.singular_sin1[i] = std::sin(s.singular_theta1[i]);
@@ -130,11 +150,11 @@ simd::ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotati
   s.sigma4 = g.sigma4;
   s.sigma5 = g.sigma5;
 
-  s.singular_theta4 = dh.offset[3];
+  s.singular_theta4 = ref_theta[3];
   for (int c5_sign = 0; c5_sign < 2; ++c5_sign) {
     const double t5 = c5_sign == 0 ? 0.0 : kPi;
     const Eigen::Matrix3d n0 = rot_x(dh.alpha[3]) * rot_z(t5) * rot_x(dh.alpha[4]);
-    const Eigen::Matrix3d rows = n0.transpose() * rot_z(-dh.offset[3]);
+    const Eigen::Matrix3d rows = n0.transpose() * rot_z(-ref_theta[3]);
     for (int r = 0; r < 2; ++r)
       for (int c = 0; c < 3; ++c) s.singular_t6_rows[c5_sign][r][c] = rows(r, c);
   }
@@ -164,6 +184,118 @@ const double* canonical_positions(const Robot& robot, const Eigen::Matrix3d& rot
   return buffer.data();
 }
 
+// The pose kernels of one variant; 0 = none (the scalar path does everything).
+std::size_t run_poses(Variant v, const simd::ValiditySetup& s, const double* poses, std::size_t n,
+                      const simd::PoseOutput& out) {
+#if defined(BEZGA_SIMD_DISPATCH)
+  switch (v) {
+    case Variant::kAvx512: return simd::solve_poses_avx512(s, poses, n, out);
+    case Variant::kAvx2: return simd::solve_poses_avx2(s, poses, n, out);
+    case Variant::kSse2: return simd::solve_poses_sse2(s, poses, n, out);
+    case Variant::kScalar: break;
+  }
+#elif defined(BEZGA_SIMD_NATIVE)
+  if (v != Variant::kScalar) return simd::solve_poses_native(s, poses, n, out);
+#else
+  (void)v, (void)s, (void)poses, (void)n, (void)out;
+#endif
+  return 0;
+}
+
+std::size_t run_rotations(Variant v, const simd::ValiditySetup& s, const double* rotations, const double* positions,
+                          std::size_t n, const simd::PoseOutput& out) {
+#if defined(BEZGA_SIMD_DISPATCH)
+  switch (v) {
+    case Variant::kAvx512: return simd::solve_rotations_avx512(s, rotations, positions, n, out);
+    case Variant::kAvx2: return simd::solve_rotations_avx2(s, rotations, positions, n, out);
+    case Variant::kSse2: return simd::solve_rotations_sse2(s, rotations, positions, n, out);
+    case Variant::kScalar: break;
+  }
+#elif defined(BEZGA_SIMD_NATIVE)
+  if (v != Variant::kScalar) return simd::solve_rotations_native(s, rotations, positions, n, out);
+#else
+  (void)v, (void)s, (void)rotations, (void)positions, (void)n, (void)out;
+#endif
+  return 0;
+}
+
+std::size_t run_positions(Variant v, const simd::ValiditySetup& s, const double* positions, std::size_t n,
+                          const simd::PoseOutput& out) {
+#if defined(BEZGA_SIMD_DISPATCH)
+  switch (v) {
+    case Variant::kAvx512: return simd::solve_positions_avx512(s, positions, n, out);
+    case Variant::kAvx2: return simd::solve_positions_avx2(s, positions, n, out);
+    case Variant::kSse2: return simd::solve_positions_sse2(s, positions, n, out);
+    case Variant::kScalar: break;
+  }
+#elif defined(BEZGA_SIMD_NATIVE)
+  if (v != Variant::kScalar) return simd::solve_positions_native(s, positions, n, out);
+#else
+  (void)v, (void)s, (void)positions, (void)n, (void)out;
+#endif
+  return 0;
+}
+
+std::size_t run_fk(Variant v, const simd::FkSetup& s, const double* q, std::size_t n, double* poses, double* frames) {
+#if defined(BEZGA_SIMD_DISPATCH)
+  switch (v) {
+    case Variant::kAvx512: return simd::fk_avx512(s, q, n, poses, frames);
+    case Variant::kAvx2: return simd::fk_avx2(s, q, n, poses, frames);
+    case Variant::kSse2: return simd::fk_sse2(s, q, n, poses, frames);
+    case Variant::kScalar: break;
+  }
+#elif defined(BEZGA_SIMD_NATIVE)
+  if (v != Variant::kScalar) return simd::fk_native(s, q, n, poses, frames);
+#else
+  (void)v, (void)s, (void)q, (void)n, (void)poses, (void)frames;
+#endif
+  return 0;
+}
+
+simd::PoseOutput shifted(const IkBatchOutput& out, std::size_t i) {
+  return {out.q ? out.q + i * kBranches * kJoints : nullptr, out.valid + i * kBranches,
+          out.reachable ? out.reachable + i * kBranches : nullptr, out.singular ? out.singular + i * kBranches : nullptr};
+}
+
+void write_solution(const IkSolution& s, std::size_t i, const IkBatchOutput& out) {
+  for (int b = 0; b < kBranches; ++b) {
+    const std::size_t k = i * kBranches + b;
+    if (out.q) std::memcpy(out.q + k * kJoints, s.q[b].data(), sizeof(double) * kJoints);
+    out.valid[k] = s.valid[b];
+    if (out.reachable) out.reachable[k] = s.reachable[b];
+    if (out.singular) out.singular[k] = s.singular[b];
+  }
+}
+
+std::string item_name(const char* what, std::size_t i, std::size_t n) {
+  return n == 1 ? std::string(what) : std::string(what) + "[" + std::to_string(i) + "]";
+}
+
+// Blocks of this many items go to one thread at a time: a multiple of every lane count, and
+// fixed, so which items the scalar tail of a block takes does not depend on the thread count.
+constexpr std::size_t kChunk = 8192;
+
+// Runs body(begin, end) over [0, n) in chunks, on the OpenMP team when that pays; body returns
+// an error message (empty = none). The first chunk's error, in index order, is thrown.
+template <class Body>
+void over_chunks(std::size_t n, const Body& body) {
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  if (chunks <= 1 || omp_in_parallel() || omp_get_max_threads() == 1) {
+    const std::string error = body(std::size_t(0), n);
+    if (!error.empty()) throw InvalidArgument(error);
+    return;
+  }
+  std::vector<std::string> errors(chunks);
+  const long long count = static_cast<long long>(chunks);
+#pragma omp parallel for schedule(static)
+  for (long long c = 0; c < count; ++c) {
+    const std::size_t begin = static_cast<std::size_t>(c) * kChunk;
+    errors[static_cast<std::size_t>(c)] = body(begin, std::min(n, begin + kChunk));
+  }
+  for (const std::string& e : errors)
+    if (!e.empty()) throw InvalidArgument(e);
+}
+
 }  // namespace
 
 void branch_validity(const Robot& robot, const Eigen::Matrix3d& rotation, const double* positions, std::size_t n,
@@ -186,29 +318,73 @@ void branch_validity(const Robot& robot, const Eigen::Matrix3d& rotation, const 
   }
 }
 
-// The executable objective's batch IK (angles_kernel.hpp); the tail and a scalar build go
-// through solve_ik without a reference, which the kernel mirrors.
+void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, const IkBatchOutput& out,
+                    const double* reference, const char* what) {
+  if (n == 0) return;
+  if (!out.valid) throw_invalid("solve_ik_batch: valid must not be null");
+  Vector6d ref = Vector6d::Zero();
+  if (reference) {
+    ref = Eigen::Map<const Vector6d>(reference);
+    if (!ref.allFinite()) throw_invalid("reference must be finite, got ", ref.transpose());
+  }
+  // The kernels solve the canonical arm; a robot with frames or reversed joints (issue 12's
+  // mapping layer) goes through solve_ik, which maps. Mapping the batch is still to do.
+  const Variant v = robot.canonical() ? chosen_variant() : Variant::kScalar;
+  const simd::ValiditySetup setup = make_setup(robot, Eigen::Matrix3d::Identity(), reference);
+  over_chunks(n, [&](std::size_t begin, std::size_t end) -> std::string {
+    std::size_t i = begin;
+    while (i < end) {
+      i += run_poses(v, setup, poses + 16 * i, end - i, shifted(out, i));
+      if (i >= end) break;
+      // The tail, or the first pose of a block that holds one the kernel refused: the
+      // reference, on a copy that is checked and then used.
+      const Pose pose = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(poses + 16 * i);
+      try {
+        check_pose(pose, item_name(what, i, n));
+      } catch (const InvalidArgument& e) {
+        return e.what();
+      }
+      write_solution(solve_ik(robot, pose, reference ? &ref : nullptr), i, out);
+      ++i;
+    }
+    return {};
+  });
+}
+
+void solve_ik_batch(const Robot& robot, const double* rotations, const double* positions, std::size_t n,
+                    const IkBatchOutput& out, const double* reference) {
+  Vector6d ref = Vector6d::Zero();
+  if (reference) ref = Eigen::Map<const Vector6d>(reference);
+  const Variant v = robot.canonical() ? chosen_variant() : Variant::kScalar;  // as above
+  const simd::ValiditySetup setup = make_setup(robot, Eigen::Matrix3d::Identity(), reference);
+  const std::size_t done = n >= 2 ? run_rotations(v, setup, rotations, positions, n, shifted(out, 0)) : 0;
+  Pose pose = Pose::Identity();
+  for (std::size_t i = done; i < n; ++i) {
+    pose.topLeftCorner<3, 3>() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotations + 9 * i);
+    pose.topRightCorner<3, 1>() = Eigen::Map<const Eigen::Vector3d>(positions + 3 * i);
+    write_solution(solve_ik(robot, pose, reference ? &ref : nullptr), i, out);
+  }
+}
+
+void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, double* q, std::uint8_t* valid,
+                    const double* reference) {
+  IkBatchOutput out;
+  out.q = q, out.valid = valid;
+  solve_ik_batch(robot, poses, n, out, reference);
+}
+
+// The executable objective's batch IK: the general-pose kernel with the one rotation in every
+// lane; the tail and a scalar build go through solve_ik without a reference.
 void branch_angles(const Robot& robot, const Eigen::Matrix3d& rotation, const double* positions, std::size_t n,
                    double* q, std::uint8_t* valid, std::uint8_t* singular) {
+  IkBatchOutput out;
+  out.q = q, out.valid = valid, out.singular = singular;
   std::size_t done = 0;
   const Variant v = chosen_variant();
   if (v != Variant::kScalar && n >= 2 && rotation.allFinite()) {
-    const simd::ValiditySetup setup = make_setup(robot, robot.canonical_rotation(rotation));
     thread_local std::vector<double> buffer;
     const double* pc = canonical_positions(robot, rotation, positions, n, buffer);
-#if defined(BEZGA_SIMD_DISPATCH)
-    switch (v) {
-      case Variant::kAvx512: done = simd::branch_angles_avx512(setup, pc, n, q, valid, singular); break;
-      case Variant::kAvx2: done = simd::branch_angles_avx2(setup, pc, n, q, valid, singular); break;
-      case Variant::kSse2: done = simd::branch_angles_sse2(setup, pc, n, q, valid, singular); break;
-      case Variant::kScalar: break;
-    }
-#elif defined(BEZGA_SIMD_NATIVE)
-    done = simd::branch_angles_native(setup, pc, n, q, valid, singular);
-#else
-    (void)setup;
-    (void)pc;
-#endif
+    done = run_positions(v, make_setup(robot, robot.canonical_rotation(rotation)), pc, n, shifted(out, 0));
     // Canonical angles back to the user's: a reversed joint's angle changes sign (wrapped
     // again into (-pi, pi], as solve_ik gives it).
     const Joints& sign = robot.signs();
@@ -221,13 +397,35 @@ void branch_angles(const Robot& robot, const Eigen::Matrix3d& rotation, const do
   pose.topLeftCorner<3, 3>() = rotation;
   for (std::size_t i = done; i < n; ++i) {
     pose.topRightCorner<3, 1>() = Eigen::Map<const Eigen::Vector3d>(positions + 3 * i);
-    const IkSolution s = solve_ik(robot, pose);
-    for (int b = 0; b < kBranches; ++b) {
-      for (int j = 0; j < kJoints; ++j) q[(i * kBranches + b) * kJoints + j] = s.q[b][j];
-      valid[i * kBranches + b] = s.valid[b];
-      singular[i * kBranches + b] = s.singular[b];
-    }
+    write_solution(solve_ik(robot, pose), i, out);
   }
+}
+
+void fk_batch(const Robot& robot, const double* q, std::size_t n, double* poses, double* frames, const char* what) {
+  if (n == 0) return;
+  const DHTable& dh = robot.dh();
+  simd::FkSetup setup{};
+  for (int j = 0; j < kJoints; ++j) {
+    setup.offset[j] = dh.offset[j], setup.d[j] = dh.d[j], setup.a[j] = dh.a[j];
+    setup.cos_alpha[j] = std::cos(dh.alpha[j]), setup.sin_alpha[j] = std::sin(dh.alpha[j]);
+  }
+  const Variant v = robot.canonical() ? chosen_variant() : Variant::kScalar;  // as solve_ik_batch
+  over_chunks(n, [&](std::size_t begin, std::size_t end) -> std::string {
+    std::size_t i = begin;
+    while (i < end) {
+      i += run_fk(v, setup, q + 6 * i, end - i, poses ? poses + 16 * i : nullptr, frames ? frames + 7 * 16 * i : nullptr);
+      if (i >= end) break;
+      const Vector6d qi = Eigen::Map<const Vector6d>(q + 6 * i);  // a copy, checked and then used
+      if (!qi.allFinite()) return item_name(what, i, n) + " must be finite, got a NaN or infinite entry";
+      const std::array<Pose, kJoints + 1> f = robot.frames(qi);
+      using RowMajor = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
+      if (poses) Eigen::Map<RowMajor>(poses + 16 * i) = robot.fk(qi);
+      if (frames)
+        for (int k = 0; k <= kJoints; ++k) Eigen::Map<RowMajor>(frames + (7 * i + k) * 16) = f[k];
+      ++i;
+    }
+    return {};
+  });
 }
 
 const char* simd_variant() { return kVariantNames[static_cast<int>(chosen_variant())]; }

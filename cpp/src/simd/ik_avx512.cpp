@@ -1,20 +1,13 @@
 // AVX-512 F/CD/DQ/BW/VL (Skylake-SP and later, Zen 4), eight lanes.
 // Compiled with its own flags (cpp/CMakeLists.txt); only called when the CPU has them.
-// GCC 12's AVX-512 intrinsics trip -Wmaybe-uninitialized on their own _mm512_undefined_pd()
+// GCC 12's AVX-512 intrinsics trip -W(maybe-)uninitialized on their own _mm512_undefined_pd()
 // (GCC bug 105593, fixed in 13).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include "angles_kernel.hpp"
-#include "ik_kernel.hpp"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#include "entries.hpp"
 
 namespace bezga::simd {
 
-std::size_t branch_validity_avx512(const ValiditySetup& setup, const double* positions, std::size_t n, std::uint8_t* valid) {
-  return ValidityKernel<xsimd::avx512bw>::run(setup, positions, n, valid);
-}
-
-std::size_t branch_angles_avx512(const ValiditySetup& setup, const double* positions, std::size_t n, double* q,
-                               std::uint8_t* valid, std::uint8_t* singular) {
-  return AnglesKernel<xsimd::avx512bw>::run(setup, positions, n, q, valid, singular);
-}
+BEZGA_SIMD_ENTRIES(avx512, xsimd::avx512bw)
 
 }  // namespace bezga::simd

@@ -50,6 +50,13 @@ struct ValiditySetup {
   double singular_t6_rows[2][2][3];
   JointRange joint[6];
   bool wrist_needed;  // some of joints 4-6 has a limit short of a full turn
+
+  // Used by the general-pose kernel (pose_kernel.hpp) only.
+  double tool_in_wrist[3];                  // wrist centre = p - R * tool_in_wrist
+  double cos_alpha4, sin_alpha4, cos_alpha5, sin_alpha5, cos_alpha6, sin_alpha6;
+  double singular_theta2;                   // theta2 when the wrist centre sits on joint 2's axis
+  bool has_reference;                       // q is moved to the 2*pi alternative nearest reference
+  double reference[6];                      // the reference in joint terms (as given)
 };
 
 // Entry points, one per compiled instruction set. Each handles the largest multiple of its
@@ -67,6 +74,8 @@ constexpr double kWristSingularSine = 1e-10;
 constexpr double kElbowSingularSine = 1e-7;
 constexpr double kWristSingularSineAtElbow = kElbowSingularSine;
 constexpr double kReachTolerance = 1e-10;
+// Singularity flags of ik.hpp.
+constexpr int kWristSingularFlag = 1, kShoulderSingularFlag = 2, kElbowSingularFlag = 4;
 
 // Internal linkage: every ik_<arch>.cpp compiles its own copy with its own flags, so the
 // linker can never hand the SSE2 path a helper that was compiled for AVX-512.
@@ -105,7 +114,10 @@ struct ValidityKernel {
     B x, y, z;
   };
   static Column shoulder_column(const ValiditySetup& s, int col, const B& c1, const B& s1) {
-    const B r0(s.r_prime[0][col]), r1(s.r_prime[1][col]), r2(s.r_prime[2][col]);
+    return shoulder_column(s, B(s.r_prime[0][col]), B(s.r_prime[1][col]), B(s.r_prime[2][col]), c1, s1);
+  }
+  // The same for a column (r0, r1, r2) of R' that varies from lane to lane.
+  static Column shoulder_column(const ValiditySetup& s, const B& r0, const B& r1, const B& r2, const B& c1, const B& s1) {
     const B row0 = c1 * r0 + s1 * r1;   // Rz(t1)^T R'
     const B row1 = c1 * r1 - s1 * r0;
     return {row0, B(s.cos_alpha1) * row1 + B(s.sin_alpha1) * r2,  // Rx(a1)^T

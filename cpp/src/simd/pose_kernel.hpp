@@ -1,0 +1,316 @@
+#pragma once
+// The general-pose SIMD kernel: solve_ik() (ik.cpp) for a batch of poses, every lane with its
+// own rotation, all eight branches with their angles, validity, reachability and singularity
+// flags, with or without a reference. It is built from the validity kernel's pieces
+// (ik_kernel.hpp: atan2, the columns of M, the singular theta6), so there is one closed form
+// over xsimd lanes; the fixed-rotation entry (branch_angles, the executable objective) is this
+// kernel with the rotation broadcast to every lane.
+//
+// Agreement with solve_ik: the same formulas in the same order, theta6 fitted to the whole of
+// M as there, the same thresholds (the wrist's is the elbow's at an elbow singularity), the
+// reference's free angles and Robot::nearest_alternative / joint_within_limits per joint. The
+// differences: cos and sin of theta1 by the angle-sum rule (as the validity kernel), M with R'
+// multiplied in a different order, and xsimd's atan2/asin/sincos for std's; together a few
+// ulps on well-conditioned angles (more where the pose is near a singularity, as for any
+// closed form), and a decision differs only where such ulps cross a limit edge or a threshold.
+//
+// Transcendentals per pose: 1 atan2 + 1 asin for theta1, per shoulder 3 atan2 (gamma, the
+// elbow angle, the wrist-centre direction), per shoulder-elbow pair 1 sincos (theta2 + theta3)
+// and 3 atan2 (theta4, theta5, theta6): 14 atan2, 4 sincos, 1 asin; plus 7 sqrt and 11
+// divisions, the 48 wraps and (with a reference) 48 nearest-alternative roundings.
+#include <limits>
+
+#include "ik_kernel.hpp"
+
+namespace bezga::simd {
+
+// Output per pose i: q[(8 i + b) * 6 + j] (NaN where branch b is out of reach), and bytes
+// valid/reachable/singular[8 i + b]. Any output pointer but valid may be null: not written.
+struct PoseOutput {
+  double* q;
+  std::uint8_t* valid;
+  std::uint8_t* reachable;
+  std::uint8_t* singular;
+};
+
+// General poses, n x 16 (row-major 4x4). Every pose is checked as check_pose() does (finite,
+// last row 0 0 0 1, orthonormal rotation, no reflection) on the copy that is then solved, so
+// what is checked is what is used. Stops before the first block holding a pose that fails
+// and returns how many poses it solved (a multiple of the lane count); the caller finishes.
+std::size_t solve_poses_sse2(const ValiditySetup& setup, const double* poses, std::size_t n, const PoseOutput& out);
+std::size_t solve_poses_avx2(const ValiditySetup& setup, const double* poses, std::size_t n, const PoseOutput& out);
+std::size_t solve_poses_avx512(const ValiditySetup& setup, const double* poses, std::size_t n, const PoseOutput& out);
+std::size_t solve_poses_native(const ValiditySetup& setup, const double* poses, std::size_t n, const PoseOutput& out);
+
+// Separate rotations (n x 9, row-major 3x3, trusted: made by the library) and positions (n x 3).
+std::size_t solve_rotations_sse2(const ValiditySetup& setup, const double* rotations, const double* positions,
+                                 std::size_t n, const PoseOutput& out);
+std::size_t solve_rotations_avx2(const ValiditySetup& setup, const double* rotations, const double* positions,
+                                 std::size_t n, const PoseOutput& out);
+std::size_t solve_rotations_avx512(const ValiditySetup& setup, const double* rotations, const double* positions,
+                                   std::size_t n, const PoseOutput& out);
+std::size_t solve_rotations_native(const ValiditySetup& setup, const double* rotations, const double* positions,
+                                   std::size_t n, const PoseOutput& out);
+
+// One rotation for all (setup.r_prime, setup.wrist_offset), positions n x 3.
+std::size_t solve_positions_sse2(const ValiditySetup& setup, const double* positions, std::size_t n, const PoseOutput& out);
+std::size_t solve_positions_avx2(const ValiditySetup& setup, const double* positions, std::size_t n, const PoseOutput& out);
+std::size_t solve_positions_avx512(const ValiditySetup& setup, const double* positions, std::size_t n, const PoseOutput& out);
+std::size_t solve_positions_native(const ValiditySetup& setup, const double* positions, std::size_t n, const PoseOutput& out);
+
+constexpr double kRotationToleranceKernel = 1e-6;  // robot.hpp kRotationTolerance
+
+namespace {
+
+template <class Arch>
+struct PoseKernel {
+  using K = ValidityKernel<Arch>;
+  using B = typename K::B;
+  using Mask = typename K::Mask;
+  using Column = typename K::Column;
+  static constexpr std::size_t kLanes = K::kLanes;
+
+  struct Out {
+    B q[8][6];
+    Mask valid[8], reachable[8];
+    B singular[8];  // flag values as doubles
+  };
+
+  // wrap_angle(theta - offset): into (-pi, pi] (std::remainder's rounding of the quotient).
+  static B joint_angle(const B& theta, double offset) {
+    const B q = theta - B(offset);
+    const B y = xsimd::fnma(xsimd::nearbyint(q * B(1.0 / kTwoPi)), B(kTwoPi), q);
+    return xsimd::select(y <= B(-kPi), y + B(kTwoPi), y);
+  }
+
+  // Robot::nearest_alternative for one joint (q finite or NaN; NaN stays NaN).
+  static B nearest(const B& q, const JointRange& range, double reference) {
+    const B k_min = xsimd::ceil((B(range.lower) - q) / B(kTwoPi));
+    const B k_max = xsimd::floor((B(range.upper) - q) / B(kTwoPi));
+    const B k = xsimd::min(k_max, xsimd::max(k_min, xsimd::round((B(reference) - q) / B(kTwoPi))));
+    return xsimd::select(k_min <= k_max, q + B(kTwoPi) * k, q);
+  }
+
+  // Robot::joint_within_limits, exactly: in range as it is, or its lift to the lower edge is.
+  static Mask joint_ok(const B& q, const JointRange& range) {
+    if (range.full_turn) return q == q;  // every finite angle
+    const B lo(range.lower), hi(range.upper);
+    const B lifted = q + B(kTwoPi) * xsimd::ceil((lo - q) / B(kTwoPi));
+    return ((q >= lo) & (q <= hi)) | (lifted <= hi);
+  }
+
+  static B final_angle(const ValiditySetup& s, const B& theta, int j) {
+    const B q = joint_angle(theta, s.joint[j].offset);
+    return s.has_reference ? nearest(q, s.joint[j], s.reference[j]) : q;
+  }
+
+  // rp: R' = R Rx(alpha6)^T per lane; (cx, cy, cz) the wrist centre.
+  static void solve(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& out) {
+    const B nan(std::numeric_limits<double>::quiet_NaN());
+    const B bound(s.reach_bound);
+    const Mask near = (xsimd::abs(cx) <= bound) & (xsimd::abs(cy) <= bound) & (xsimd::abs(cz) <= bound);
+    const B k(s.lateral);
+    const B rho2 = cx * cx + cy * cy;
+    const Mask in_cylinder = near & !(rho2 < B(s.lateral * s.lateral - kReachTolerance));
+    const B rho = xsimd::sqrt(rho2);
+    const Mask shoulder_singular = rho < B(kShoulderSingularRadius);
+    const B beta = K::atan2(cy, cx);
+    const B sin_delta = K::clamp_unit(k / rho);
+    const B delta = xsimd::asin(sin_delta);
+    const B theta1[2] = {xsimd::select(shoulder_singular, B(s.singular_theta1[0]), beta + delta),
+                         xsimd::select(shoulder_singular, B(s.singular_theta1[1]), (beta + B(kPi)) - delta)};
+    // cos, sin of theta1 by the angle-sum rule, as the validity kernel.
+    const B cos_beta = cx / rho, sin_beta = cy / rho;
+    const B cos_delta = xsimd::sqrt(xsimd::max(B(0.), B(1.) - sin_delta * sin_delta));
+    const B cos_theta1[2] = {
+        xsimd::select(shoulder_singular, B(s.singular_cos1[0]), cos_beta * cos_delta - sin_beta * sin_delta),
+        xsimd::select(shoulder_singular, B(s.singular_cos1[1]), -(cos_beta * cos_delta + sin_beta * sin_delta))};
+    const B sin_theta1[2] = {
+        xsimd::select(shoulder_singular, B(s.singular_sin1[0]), sin_beta * cos_delta + cos_beta * sin_delta),
+        xsimd::select(shoulder_singular, B(s.singular_sin1[1]), cos_beta * sin_delta - sin_beta * cos_delta)};
+    const B y = B(s.sigma1) * (cz - B(s.d1));
+    const B shoulder_flag = xsimd::select(shoulder_singular, B(double(kShoulderSingularFlag)), B(0.));
+
+    for (int shoulder = 0; shoulder < 2; ++shoulder) {
+      const B t1 = theta1[shoulder], c1 = cos_theta1[shoulder], s1 = sin_theta1[shoulder];
+      const B x = (c1 * cx + s1 * cy) - B(s.a1);
+      const B cos_gamma = (((x * x + y * y) - B(s.a2_squared)) - B(s.forearm_squared)) / B(s.cos_gamma_denominator);
+      const Mask reachable = in_cylinder & !(xsimd::abs(cos_gamma) > B(1.0 + kReachTolerance));
+      const B cg = K::clamp_unit(cos_gamma);
+      const B sin_abs = xsimd::sqrt(xsimd::max(B(0.), B(1.) - cg * cg));
+      const Mask elbow_singular = sin_abs < B(kElbowSingularSine);
+      const Mask on_shoulder = xsimd::sqrt(x * x + y * y) < B(kShoulderSingularRadius);
+      const B elbow_flag = xsimd::select(elbow_singular | on_shoulder, B(double(kElbowSingularFlag)), B(0.));
+      const B wrist_singular_sine = xsimd::select(elbow_singular, B(kWristSingularSineAtElbow), B(kWristSingularSine));
+      const double up_sign = -s.sigma1 * (shoulder == 0 ? 1.0 : -1.0);
+      const B sg_up = B(up_sign) * sin_abs;
+      const B gamma_up = K::atan2(sg_up, cg);
+      const B elbow_up = K::atan2(B(s.forearm) * sg_up, B(s.a2) + B(s.forearm) * cg);
+      const B to_wrist = K::atan2(y, x);
+      const Column n0 = K::shoulder_column(s, rp[0][0], rp[1][0], rp[2][0], c1, s1);
+      const Column n2 = K::shoulder_column(s, rp[0][2], rp[1][2], rp[2][2], c1, s1);
+      const B q1 = final_angle(s, t1, 0);
+
+      for (int elbow = 0; elbow < 2; ++elbow) {
+        const B gamma = elbow == 0 ? gamma_up : -gamma_up;
+        const B t3 = gamma - B(s.forearm_angle);
+        const B t2 = xsimd::select(on_shoulder, B(s.singular_theta2), to_wrist - (elbow == 0 ? elbow_up : -elbow_up));
+        const auto sc23 = xsimd::sincos(t2 + t3);
+        const B c23 = sc23.second, s23 = sc23.first;
+        const Column m2 = K::m_column(s, n2, c23, s23);
+        const Column m0 = K::m_column(s, n0, c23, s23);
+        const B c5 = K::clamp_unit(B(-s.sigma4 * s.sigma5) * m2.z);
+        const B sin5 = xsimd::sqrt(m2.x * m2.x + m2.y * m2.y);
+        const Mask wrist_singular = sin5 < wrist_singular_sine;
+        const B t5 = K::atan2(sin5, c5);
+        const B t4 = K::atan2(B(s.sigma5) * m2.y, B(s.sigma5) * m2.x);
+        // theta6 from the whole of M given theta4 and theta5, Rz(t6) = N^T M (ik.cpp).
+        const B to_unit4 = B(s.sigma5) / sin5, to_unit5 = B(1.) / xsimd::sqrt(sin5 * sin5 + c5 * c5);
+        const B cos4 = to_unit4 * m2.x, sin4 = to_unit4 * m2.y, cos5 = to_unit5 * c5, sin5u = to_unit5 * sin5;
+        const B x1 = cos4 * m0.x + sin4 * m0.y, y1 = cos4 * m0.y - sin4 * m0.x;
+        const B y2 = B(s.cos_alpha4) * y1 + B(s.sin_alpha4) * m0.z, z2 = B(s.cos_alpha4) * m0.z - B(s.sin_alpha4) * y1;
+        const B x3 = cos5 * x1 + sin5u * y2, y3 = cos5 * y2 - sin5u * x1;
+        const B t6 = K::atan2(B(s.cos_alpha5) * y3 + B(s.sin_alpha5) * z2, x3);
+        const B t5_singular = xsimd::select(c5 >= B(0.), B(0.), B(kPi));
+        const B t6_singular = xsimd::any(wrist_singular) ? K::singular_theta6(s, m0, c5) : B(0.);
+        const B q2 = final_angle(s, t2, 1), q3 = final_angle(s, t3, 2);
+        const Mask arm = reachable & joint_ok(q1, s.joint[0]) & joint_ok(q2, s.joint[1]) & joint_ok(q3, s.joint[2]);
+        const B flags = xsimd::select(reachable,
+                                      shoulder_flag + elbow_flag +
+                                          xsimd::select(wrist_singular, B(double(kWristSingularFlag)), B(0.)),
+                                      B(0.));
+        for (int wrist = 0; wrist < 2; ++wrist) {
+          const int b = 4 * shoulder + 2 * elbow + wrist;
+          const B th4 = xsimd::select(wrist_singular, B(s.singular_theta4), wrist == 0 ? t4 : t4 + B(kPi));
+          const B th5 = xsimd::select(wrist_singular, t5_singular, wrist == 0 ? t5 : -t5);
+          const B th6 = xsimd::select(wrist_singular, t6_singular, wrist == 0 ? t6 : t6 + B(kPi));
+          const B q4 = final_angle(s, th4, 3), q5 = final_angle(s, th5, 4), q6 = final_angle(s, th6, 5);
+          const B angles[6] = {q1, q2, q3, q4, q5, q6};
+          for (int j = 0; j < 6; ++j) out.q[b][j] = xsimd::select(reachable, angles[j], nan);
+          out.valid[b] = arm & joint_ok(q4, s.joint[3]) & joint_ok(q5, s.joint[4]) & joint_ok(q6, s.joint[5]);
+          out.reachable[b] = reachable;
+          out.singular[b] = flags;
+        }
+      }
+    }
+  }
+
+  // Lanes to the caller's arrays, pose-major.
+  static void store(const Out& o, std::size_t i, const PoseOutput& out) {
+    alignas(64) double lanes[8 * 6][kLanes];
+    alignas(64) double flags[3 * 8][kLanes];
+    if (out.q) {
+      for (int b = 0; b < 8; ++b)
+        for (int j = 0; j < 6; ++j) o.q[b][j].store_aligned(lanes[6 * b + j]);
+      for (std::size_t l = 0; l < kLanes; ++l) {
+        double* q = out.q + (i + l) * 48;
+        for (int k = 0; k < 48; ++k) q[k] = lanes[k][l];
+      }
+    }
+    for (int b = 0; b < 8; ++b) {
+      xsimd::select(o.valid[b], B(1.), B(0.)).store_aligned(flags[b]);
+      xsimd::select(o.reachable[b], B(1.), B(0.)).store_aligned(flags[8 + b]);
+      o.singular[b].store_aligned(flags[16 + b]);
+    }
+    for (std::size_t l = 0; l < kLanes; ++l)
+      for (int b = 0; b < 8; ++b) {
+        const std::size_t k = (i + l) * 8 + b;
+        out.valid[k] = static_cast<std::uint8_t>(flags[b][l]);
+        if (out.reachable) out.reachable[k] = static_cast<std::uint8_t>(flags[8 + b][l]);
+        if (out.singular) out.singular[k] = static_cast<std::uint8_t>(flags[16 + b][l]);
+      }
+  }
+
+  // R' = R Rx(alpha6)^T and the wrist centre p - R tool_in_wrist, per lane.
+  static void prepare(const ValiditySetup& s, const B (&r)[3][3], const B (&p)[3], B (&rp)[3][3], B (&c)[3]) {
+    const B ca(s.cos_alpha6), sa(s.sin_alpha6);
+    const B t0(s.tool_in_wrist[0]), t1(s.tool_in_wrist[1]), t2(s.tool_in_wrist[2]);
+    for (int row = 0; row < 3; ++row) {
+      rp[row][0] = r[row][0];
+      rp[row][1] = r[row][1] * ca - r[row][2] * sa;
+      rp[row][2] = r[row][1] * sa + r[row][2] * ca;
+      c[row] = p[row] - ((r[row][0] * t0 + r[row][1] * t1) + r[row][2] * t2);
+    }
+  }
+
+  // check_pose on lanes: finite, last row exactly (0 0 0 1), |R^T R - I| <= tolerance, det >= 0.
+  static Mask pose_ok(const double (&in)[16][kLanes]) {
+    B v[16];
+    for (int k = 0; k < 16; ++k) v[k] = B::load_aligned(in[k]);
+    const B finite_max(std::numeric_limits<double>::max());
+    Mask ok = (v[12] == B(0.)) & (v[13] == B(0.)) & (v[14] == B(0.)) & (v[15] == B(1.));
+    for (int k = 0; k < 12; ++k) ok = ok & (xsimd::abs(v[k]) <= finite_max);
+    const B tol(kRotationToleranceKernel);
+    for (int a = 0; a < 3; ++a)
+      for (int b = a; b < 3; ++b) {
+        const B g = (v[a] * v[b] + v[4 + a] * v[4 + b]) + v[8 + a] * v[8 + b];
+        ok = ok & (xsimd::abs(a == b ? g - B(1.) : g) <= tol);
+      }
+    const B det = v[0] * (v[5] * v[10] - v[6] * v[9]) - v[1] * (v[4] * v[10] - v[6] * v[8]) +
+                  v[2] * (v[4] * v[9] - v[5] * v[8]);
+    return ok & (det >= B(0.));
+  }
+
+  static std::size_t run_poses(const ValiditySetup& s, const double* poses, std::size_t n, const PoseOutput& out) {
+    const std::size_t whole = n - n % kLanes;
+    alignas(64) double in[16][kLanes];
+    Out o;
+    for (std::size_t i = 0; i < whole; i += kLanes) {
+      const double* p = poses + 16 * i;
+      for (std::size_t l = 0; l < kLanes; ++l)
+        for (int k = 0; k < 16; ++k) in[k][l] = p[16 * l + k];
+      if (!xsimd::all(pose_ok(in))) return i;  // the caller finds and reports the bad pose
+      B r[3][3], t[3], rp[3][3], c[3];
+      for (int row = 0; row < 3; ++row) {
+        for (int col = 0; col < 3; ++col) r[row][col] = B::load_aligned(in[4 * row + col]);
+        t[row] = B::load_aligned(in[4 * row + 3]);
+      }
+      prepare(s, r, t, rp, c);
+      solve(s, rp, c[0], c[1], c[2], o);
+      store(o, i, out);
+    }
+    return whole;
+  }
+
+  static std::size_t run_rotations(const ValiditySetup& s, const double* rotations, const double* positions,
+                                   std::size_t n, const PoseOutput& out) {
+    const std::size_t whole = n - n % kLanes;
+    alignas(64) double in[12][kLanes];
+    Out o;
+    for (std::size_t i = 0; i < whole; i += kLanes) {
+      for (std::size_t l = 0; l < kLanes; ++l) {
+        for (int k = 0; k < 9; ++k) in[k][l] = rotations[9 * (i + l) + k];
+        for (int k = 0; k < 3; ++k) in[9 + k][l] = positions[3 * (i + l) + k];
+      }
+      B r[3][3], t[3], rp[3][3], c[3];
+      for (int row = 0; row < 3; ++row) {
+        for (int col = 0; col < 3; ++col) r[row][col] = B::load_aligned(in[3 * row + col]);
+        t[row] = B::load_aligned(in[9 + row]);
+      }
+      prepare(s, r, t, rp, c);
+      solve(s, rp, c[0], c[1], c[2], o);
+      store(o, i, out);
+    }
+    return whole;
+  }
+
+  static std::size_t run_positions(const ValiditySetup& s, const double* positions, std::size_t n, const PoseOutput& out) {
+    const std::size_t whole = n - n % kLanes;
+    const B w0(s.wrist_offset[0]), w1(s.wrist_offset[1]), w2(s.wrist_offset[2]);
+    B rp[3][3];
+    for (int row = 0; row < 3; ++row)
+      for (int col = 0; col < 3; ++col) rp[row][col] = B(s.r_prime[row][col]);
+    alignas(64) double px[kLanes], py[kLanes], pz[kLanes];
+    Out o;
+    for (std::size_t i = 0; i < whole; i += kLanes) {
+      const double* p = positions + 3 * i;
+      for (std::size_t l = 0; l < kLanes; ++l) px[l] = p[3 * l], py[l] = p[3 * l + 1], pz[l] = p[3 * l + 2];
+      solve(s, rp, B::load_aligned(px) - w0, B::load_aligned(py) - w1, B::load_aligned(pz) - w2, o);
+      store(o, i, out);
+    }
+    return whole;
+  }
+};
+
+}  // namespace
+}  // namespace bezga::simd

@@ -1,0 +1,466 @@
+// The general-pose batch IK (solve_ik_batch, simd/pose_kernel.hpp) and the batch FK (fk_batch,
+// simd/fk_kernel.hpp) on every SIMD variant this build and CPU run, against the scalar
+// references solve_ik, Robot::fk / frames and KDL.
+//
+// What "agree" means for the IK: the same reachability and singularity flags; the same
+// validity except where a joint angle sits within 1e-9 of a limit edge (the kernel's
+// trigonometry is xsimd's, not std's, so such a branch may go either way); and the same angles
+// to kAngleTolerance. Where the pose is ill-conditioned (near a singularity the angles of any
+// closed form move by rounding / distance to it: at an elbow singularity theta3 is a square
+// root of a rounding error) the angles may differ more, but then the kernel's solution must
+// still reach the pose (FK residual <= kResidual); such branches must be rare in random
+// poses. Flag differences are allowed only where a pose sits within rounding of a threshold,
+// and must stay rare too.
+#include <gtest/gtest.h>
+
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <omp.h>
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bezga/error.hpp"
+#include "bezga/ik.hpp"
+#include "bezga/robot.hpp"
+#include "forced_variant.hpp"
+
+namespace bezga {
+namespace {
+
+using testing_support::ForcedVariant;
+using testing_support::runnable_variants;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kEdge = 1e-9;
+constexpr double kAngleTolerance = 1e-11;
+constexpr double kResidual = 1e-9;
+
+// Every preset (the industrial ones too, as they are added), and the awkward test arms of
+// test_simd_ik.cpp: joint offsets with a lateral shoulder offset, and mirrored alpha signs
+// with a tool offset and alpha6 != 0.
+std::vector<Robot> test_robots() {
+  std::vector<Robot> robots;
+  for (const std::string& name : Robot::preset_names()) robots.push_back(Robot::preset(name));
+  DHTable dh = Robot::preset("paper").dh();
+  dh.offset = {0.3, -kPi / 2, 0.1, 0.2, -0.2, 0.5};
+  dh.d[1] = 0.05, dh.d[2] = -0.02;
+  JointLimits lim = Robot::preset("paper-limited").limits();
+  lim.lower[3] = -2.8, lim.upper[3] = 3.0;
+  robots.emplace_back(dh, lim, "offsets");
+  DHTable m;
+  m.alpha = {-kPi / 2, 0, -kPi / 2, kPi / 2, -kPi / 2, 0.3};
+  m.a = {0.05, 0.35, 0.02, 0, 0, 0.01};
+  m.d = {0.4, 0.02, 0.0, 0.28, 0, 0.09};
+  m.offset = {-0.4, 0.2, -0.3, 0.7, 0.1, -0.6};
+  JointLimits ml;
+  ml.lower = {-2.9, -2.0, -2.5, -1.5, -2.0, -2.5};
+  ml.upper = {2.9, 1.2, 2.7, 2.9, 3.5, 1.0};
+  robots.emplace_back(m, ml, "mirrored");
+  return robots;
+}
+
+Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> g;
+  Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+  return q.normalized().toRotationMatrix();
+}
+
+Vector6d random_q(const Robot& robot, std::mt19937_64& rng, double widen = 0.3) {
+  Vector6d q;
+  for (int j = 0; j < kJoints; ++j) {
+    std::uniform_real_distribution<double> u(std::max(-kPi, robot.limits().lower[j]) - widen,
+                                             std::min(kPi, robot.limits().upper[j]) + widen);
+    q[j] = u(rng);
+  }
+  return q;
+}
+
+void append(std::vector<double>& poses, const Pose& t) {
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) poses.push_back(t(r, c));
+}
+
+// Random poses: half from FK of random joint vectors (mostly reachable), half a random
+// rotation at a random position around the arm (many out of reach).
+std::vector<double> random_poses(const Robot& robot, std::size_t n, std::mt19937_64& rng) {
+  std::vector<double> poses;
+  poses.reserve(16 * n);
+  std::uniform_real_distribution<double> xy(-1.0, 1.0), z(-0.5, 1.5);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i % 2 == 0) {
+      append(poses, robot.fk(random_q(robot, rng)));
+    } else {
+      Pose t = Pose::Identity();
+      t.topLeftCorner<3, 3>() = random_rotation(rng);
+      t.topRightCorner<3, 1>() = Eigen::Vector3d(xy(rng), xy(rng), z(rng));
+      append(poses, t);
+    }
+  }
+  return poses;
+}
+
+struct Batch {
+  std::vector<double> q;
+  std::vector<std::uint8_t> valid, reachable, singular;
+  explicit Batch(std::size_t n) : q(48 * n, -7.0), valid(8 * n, 7), reachable(8 * n, 7), singular(8 * n, 7) {}
+  IkBatchOutput out() { return {q.data(), valid.data(), reachable.data(), singular.data()}; }
+};
+
+struct Agreement {
+  std::size_t branches = 0, reachable = 0, valid = 0, edges = 0, flag_differences = 0, reach_differences = 0,
+              valid_differences = 0, angle_failures = 0, ill_conditioned = 0;
+  double worst_regular = 0, worst_singular = 0;
+};
+
+bool at_edge(const Robot& robot, const Vector6d& q) {
+  for (int j = 0; j < kJoints; ++j) {
+    const bool here = robot.joint_within_limits(j, q[j]);
+    if (here != robot.joint_within_limits(j, q[j] + kEdge) || here != robot.joint_within_limits(j, q[j] - kEdge))
+      return true;
+  }
+  return false;
+}
+
+// Runs solve_ik_batch on `variant` and compares it with solve_ik pose by pose.
+Agreement compare(const std::string& variant, const Robot& robot, const std::vector<double>& poses,
+                  const Vector6d* reference, const std::string& what) {
+  const std::size_t n = poses.size() / 16;
+  Batch b(n);
+  {
+    ForcedVariant forced(variant);
+    EXPECT_EQ(simd_variant(), variant);
+    solve_ik_batch(robot, poses.data(), n, b.out(), reference ? reference->data() : nullptr);
+  }
+  Agreement a;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Pose pose = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(&poses[16 * i]);
+    const IkSolution s = solve_ik(robot, pose, reference);
+    for (int br = 0; br < kBranches; ++br) {
+      const std::size_t k = 8 * i + br;
+      ++a.branches;
+      if (b.reachable[k] != s.reachable[br]) {
+        ++a.reach_differences;
+        continue;
+      }
+      if (!s.reachable[br]) {
+        for (int j = 0; j < kJoints; ++j) EXPECT_TRUE(std::isnan(b.q[6 * k + j])) << what << " pose " << i;
+        EXPECT_EQ(b.valid[k], 0);
+        continue;
+      }
+      ++a.reachable;
+      a.valid += s.valid[br];
+      if (b.singular[k] != s.singular[br]) {
+        ++a.flag_differences;
+        continue;
+      }
+      const bool edge = at_edge(robot, s.q[br]);
+      a.edges += edge;
+      if (b.valid[k] != s.valid[br] && !edge) {
+        if (++a.valid_differences <= 3)
+          ADD_FAILURE() << variant << " " << what << " on " << robot.name() << ": pose " << i << " branch "
+                        << kBranchNames[br] << " valid " << int(b.valid[k]) << " vs " << s.valid[br];
+      }
+      const bool elbow = s.singular[br] != 0;
+      double err = 0;
+      for (int j = 0; j < kJoints; ++j) {
+        double d = std::abs(b.q[6 * k + j] - s.q[br][j]);
+        // Without a reference both wrap into (-pi, pi]: an angle at the seam may land on either side.
+        if (!reference) d = std::min(d, std::abs(wrap_angle(b.q[6 * k + j] - s.q[br][j])));
+        err = std::max(err, d);
+      }
+      double& worst = elbow ? a.worst_singular : a.worst_regular;
+      worst = std::max(worst, err);
+      bool ok = err <= kAngleTolerance;
+      if (!ok) {
+        const Vector6d qk = Eigen::Map<const Vector6d>(&b.q[6 * k]);
+        ok = (robot.fk(qk) - pose).cwiseAbs().maxCoeff() <= kResidual;
+        a.ill_conditioned += ok;
+      }
+      if (!ok) {
+        if (++a.angle_failures <= 3)
+          ADD_FAILURE() << variant << " " << what << " on " << robot.name() << ": pose " << i << " branch "
+                        << kBranchNames[br] << " angles differ by " << err << " (flags " << int(s.singular[br]) << ")\n"
+                        << "kernel " << Eigen::Map<const Vector6d>(&b.q[6 * k]).transpose() << "\nsolve_ik "
+                        << s.q[br].transpose();
+      }
+    }
+  }
+  return a;
+}
+
+void expect_agreement(const Agreement& a, const std::string& what, std::size_t rare_divisor, bool singular_family) {
+  EXPECT_EQ(a.angle_failures, 0u) << what;
+  if (!singular_family) EXPECT_LE(a.ill_conditioned, a.branches / 10000) << what;
+  EXPECT_EQ(a.valid_differences, 0u) << what;
+  EXPECT_LE(a.reach_differences + a.flag_differences, a.branches / rare_divisor)
+      << what << ": " << a.reach_differences << " reachability and " << a.flag_differences
+      << " singularity flag differences of " << a.branches;
+}
+
+TEST(SimdPoseIk, EveryVariantAgreesWithSolveIkOnRandomPosesOfEveryRobot) {
+  std::mt19937_64 rng(2026);
+  for (const Robot& robot : test_robots()) {
+    const std::vector<double> poses = random_poses(robot, 100000, rng);
+    const Vector6d reference = random_q(robot, rng, 0.0);
+    for (const std::string& v : runnable_variants()) {
+      for (const bool with_reference : {false, true}) {
+        const std::string what = robot.name() + (with_reference ? " with reference" : "");
+        const Agreement a = compare(v, robot, poses, with_reference ? &reference : nullptr, what);
+        expect_agreement(a, v + " " + what, 100000, false);
+        EXPECT_GT(a.valid, a.branches / 20) << "too few valid branches for a meaningful comparison";
+        EXPECT_LT(a.edges, a.branches / 10000);
+        if (v == runnable_variants().back())
+          std::cout << v << " " << what << ": " << a.reachable << " reachable, " << a.valid << " valid of " << a.branches
+                    << ", worst angle difference " << a.worst_regular << " (" << a.worst_singular
+                    << " on singular branches), " << a.ill_conditioned << " ill-conditioned, " << a.reach_differences + a.flag_differences
+                    << " flag differences\n";
+      }
+    }
+  }
+}
+
+// Families of poses exactly at (or within rounding of) the singular configurations.
+TEST(SimdPoseIk, EveryVariantAgreesOnTheSingularFamilies) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const Robot& robot : test_robots()) {
+    const DHTable& dh = robot.dh();
+    const Robot::Geometry& g = robot.geometry();
+    struct Family {
+      std::string what;
+      std::vector<double> poses;
+      std::uint8_t flag;
+    };
+    std::vector<Family> families;
+    for (const double theta5 : {0.0, kPi}) {
+      Family f{theta5 == 0 ? "theta5 = 0" : "theta5 = pi", {}, kWristSingular};
+      for (int i = 0; i < 2000; ++i) {
+        Vector6d q = random_q(robot, rng);
+        q[4] = theta5 - dh.offset[4];
+        append(f.poses, robot.fk(q));
+      }
+      families.push_back(f);
+    }
+    if (g.lateral == 0) {  // with a lateral offset the base axis is out of reach
+      Family f{"wrist centre on the base axis", {}, kShoulderSingular};
+      for (int i = 0; i < 2000; ++i) {
+        Pose t = Pose::Identity();
+        t.topLeftCorner<3, 3>() = random_rotation(rng);
+        t.topRightCorner<3, 1>() = t.topLeftCorner<3, 3>() * g.tool_in_wrist + Eigen::Vector3d(0, 0, dh.d[0] + 0.6 * u(rng));
+        append(f.poses, t);
+      }
+      families.push_back(f);
+    }
+    for (const double gamma : {0.0, kPi}) {
+      Family f{gamma == 0 ? "stretched elbow" : "folded elbow", {}, kElbowSingular};
+      for (int i = 0; i < 2000; ++i) {
+        Vector6d q = random_q(robot, rng);
+        q[2] = gamma - g.forearm_angle - dh.offset[2];
+        append(f.poses, robot.fk(q));
+      }
+      families.push_back(f);
+    }
+    const Vector6d reference = random_q(robot, rng, 0.0);
+    for (const Family& f : families) {
+      std::size_t singular = 0, reachable = 0;
+      for (std::size_t i = 0; i < f.poses.size() / 16; ++i) {
+        const IkSolution s = solve_ik(robot, Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(&f.poses[16 * i]));
+        for (int b = 0; b < kBranches; ++b) singular += s.reachable[b] && (s.singular[b] & f.flag), reachable += s.reachable[b];
+      }
+      EXPECT_GT(singular, reachable / 8) << robot.name() << " " << f.what << ": the family should be singular";
+      for (const std::string& v : runnable_variants())
+        for (const bool with_reference : {false, true}) {
+          const std::string what = robot.name() + " " + f.what + (with_reference ? " with reference" : "");
+          // Exactly at a threshold rounding decides, in either code: allow 1 in 200 flag differences.
+          expect_agreement(compare(v, robot, f.poses, with_reference ? &reference : nullptr, what), v + " " + what, 200,
+                           true);
+        }
+    }
+  }
+}
+
+TEST(SimdPoseIk, EveryLengthMatchesTheReferenceAndNothingPastTheEndIsWritten) {
+  const Robot robot = Robot::preset("paper-limited");
+  std::mt19937_64 rng(5);
+  const std::vector<double> poses = random_poses(robot, 24, rng);
+  for (const std::string& v : runnable_variants()) {
+    ForcedVariant forced(v);
+    for (std::size_t start = 0; start < 3; ++start)
+      for (std::size_t n = 0; n <= 17; ++n) {
+        Batch b(n + 2);
+        IkBatchOutput out = b.out();
+        solve_ik_batch(robot, poses.data() + 16 * start, n, out);
+        for (std::size_t i = 0; i < n; ++i) {
+          const IkSolution s = solve_ik(robot, Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(&poses[16 * (start + i)]));
+          for (int br = 0; br < kBranches; ++br) ASSERT_EQ(b.reachable[8 * i + br], s.reachable[br]) << v << " n " << n;
+        }
+        for (std::size_t k = 8 * n; k < b.valid.size(); ++k) ASSERT_EQ(b.valid[k], 7) << v << " wrote past the end";
+        for (std::size_t k = 48 * n; k < b.q.size(); ++k) ASSERT_EQ(b.q[k], -7.0) << v << " wrote past the end";
+      }
+  }
+}
+
+TEST(SimdPoseIk, TheFirstBadPoseIsNamedOnEveryVariant) {
+  const Robot robot = Robot::preset("paper");
+  std::mt19937_64 rng(9);
+  for (const std::string& v : runnable_variants()) {
+    ForcedVariant forced(v);
+    for (const std::size_t bad : {std::size_t(0), std::size_t(5), std::size_t(17), std::size_t(20000)}) {
+      std::vector<double> poses = random_poses(robot, 20003, rng);
+      struct Case {
+        int index;
+        double value;
+        const char* message;
+      };
+      for (const Case& c : {Case{3, std::numeric_limits<double>::quiet_NaN(), "must be finite"},
+                            Case{7, std::numeric_limits<double>::infinity(), "must be finite"},
+                            Case{0, 2.0, "not orthonormal"}, Case{13, 0.5, "last row"}}) {
+        std::vector<double> p = poses;
+        p[16 * bad + c.index] = c.value;
+        if (c.index == 0) p[16 * (bad + 1) + 1] = std::numeric_limits<double>::quiet_NaN();  // a later one is not reported
+        Batch b(20003);
+        try {
+          solve_ik_batch(robot, p.data(), 20003, b.out());
+          ADD_FAILURE() << v << ": no error for pose " << bad;
+        } catch (const InvalidArgument& e) {
+          const std::string m = e.what();
+          EXPECT_NE(m.find("T[" + std::to_string(bad) + "]"), std::string::npos) << v << ": " << m;
+          EXPECT_NE(m.find(c.message), std::string::npos) << v << ": " << m;
+        }
+      }
+    }
+    // A reflection.
+    std::vector<double> p = random_poses(robot, 9, rng);
+    for (int k = 0; k < 3; ++k) p[16 * 4 + 4 * k] = -p[16 * 4 + 4 * k];
+    Batch b(9);
+    EXPECT_THROW(solve_ik_batch(robot, p.data(), 9, b.out()), InvalidArgument);
+  }
+}
+
+TEST(SimdPoseIk, ResultsDoNotDependOnTheThreadCount) {
+  const Robot robot = Robot::preset("paper-limited");
+  std::mt19937_64 rng(3);
+  const std::size_t n = 3 * 8192 + 5;
+  const std::vector<double> poses = random_poses(robot, n, rng);
+  const Vector6d reference = random_q(robot, rng, 0.0);
+  const int threads = omp_get_max_threads();
+  Batch one(n), many(n);
+  omp_set_num_threads(1);
+  solve_ik_batch(robot, poses.data(), n, one.out(), reference.data());
+  omp_set_num_threads(3);
+  solve_ik_batch(robot, poses.data(), n, many.out(), reference.data());
+  omp_set_num_threads(threads);
+  EXPECT_EQ(std::memcmp(one.q.data(), many.q.data(), sizeof(double) * one.q.size()), 0);  // NaNs compare by bits
+  EXPECT_EQ(one.valid, many.valid);
+  EXPECT_EQ(one.singular, many.singular);
+}
+
+// The one-rotation and the separate-rotations entries are the general kernel too.
+TEST(SimdPoseIk, RotationsAndFixedRotationEntriesMatchTheGeneralOne) {
+  const Robot robot = Robot::preset("paper-limited");
+  std::mt19937_64 rng(21);
+  const std::size_t n = 1001;
+  std::vector<double> poses = random_poses(robot, n, rng), rotations, positions;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) rotations.push_back(poses[16 * i + 4 * r + c]);
+    for (int r = 0; r < 3; ++r) positions.push_back(poses[16 * i + 4 * r + 3]);
+  }
+  for (const std::string& v : runnable_variants()) {
+    ForcedVariant forced(v);
+    Batch general(n), split(n);
+    solve_ik_batch(robot, poses.data(), n, general.out());
+    solve_ik_batch(robot, rotations.data(), positions.data(), n, split.out());
+    EXPECT_EQ(std::memcmp(general.q.data(), split.q.data(), sizeof(double) * general.q.size()), 0) << v;
+    EXPECT_EQ(general.valid, split.valid) << v;
+    EXPECT_EQ(general.singular, split.singular) << v;
+  }
+}
+
+// ---- FK ----
+
+KDL::Chain kdl_chain(const Robot& robot) {
+  KDL::Chain chain;
+  const DHTable& dh = robot.dh();
+  for (int j = 0; j < kJoints; ++j)
+    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(dh.a[j], dh.alpha[j], dh.d[j], dh.offset[j])));
+  return chain;
+}
+
+TEST(SimdFk, EveryVariantAgreesWithRobotFkFramesAndKdl) {
+  std::mt19937_64 rng(31);
+  for (const Robot& robot : test_robots()) {
+    const std::size_t n = 100003;
+    std::vector<double> q(6 * n);
+    std::uniform_real_distribution<double> u(-4.0, 4.0);
+    for (double& x : q) x = u(rng);
+    const KDL::Chain chain = kdl_chain(robot);
+    KDL::ChainFkSolverPos_recursive kdl(chain);
+    for (const std::string& v : runnable_variants()) {
+      ForcedVariant forced(v);
+      std::vector<double> poses(16 * n, -7.0);
+      fk_batch(robot, q.data(), n, poses.data());
+      double worst = 0, worst_kdl = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const Vector6d qi = Eigen::Map<const Vector6d>(&q[6 * i]);
+        const Pose ref = robot.fk(qi);
+        const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> got(&poses[16 * i]);
+        worst = std::max(worst, (got - ref).cwiseAbs().maxCoeff());
+        ASSERT_EQ(got.row(3), Eigen::RowVector4d(0, 0, 0, 1));
+        if (i % 97 == 0) {
+          KDL::JntArray jq(kJoints);
+          for (int j = 0; j < kJoints; ++j) jq(j) = qi[j];
+          KDL::Frame f;
+          ASSERT_GE(kdl.JntToCart(jq, f), 0);
+          for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) worst_kdl = std::max(worst_kdl, std::abs(got(r, c) - f.M(r, c)));
+            worst_kdl = std::max(worst_kdl, std::abs(got(r, 3) - f.p(r)));
+          }
+        }
+      }
+      EXPECT_LT(worst, 1e-14) << v << " on " << robot.name();
+      EXPECT_LT(worst_kdl, 1e-13) << v << " on " << robot.name();
+      // All frames, on a few.
+      const std::size_t m = 37;
+      std::vector<double> frames(7 * 16 * m);
+      fk_batch(robot, q.data(), m, nullptr, frames.data());
+      for (std::size_t i = 0; i < m; ++i) {
+        const auto ref = robot.frames(Eigen::Map<const Vector6d>(&q[6 * i]));
+        for (int k = 0; k <= kJoints; ++k) {
+          const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> got(&frames[(7 * i + k) * 16]);
+          ASSERT_LT((got - ref[k]).cwiseAbs().maxCoeff(), 1e-14) << v << " frame " << k;
+        }
+      }
+    }
+  }
+}
+
+TEST(SimdFk, TheFirstNonFiniteVectorIsNamedAndNothingPastTheEndIsWritten) {
+  const Robot robot = Robot::preset("paper");
+  for (const std::string& v : runnable_variants()) {
+    ForcedVariant forced(v);
+    for (std::size_t n = 0; n <= 19; ++n) {
+      std::vector<double> q(6 * n, 0.25), poses(16 * n + 16, -7.0);
+      fk_batch(robot, q.data(), n, poses.data());
+      for (std::size_t k = 16 * n; k < poses.size(); ++k) ASSERT_EQ(poses[k], -7.0) << v;
+      if (n < 3) continue;
+      q[6 * (n - 2) + 4] = std::numeric_limits<double>::quiet_NaN();
+      q[6 * (n - 1) + 1] = std::numeric_limits<double>::infinity();
+      try {
+        fk_batch(robot, q.data(), n, poses.data());
+        ADD_FAILURE() << v << ": no error";
+      } catch (const InvalidArgument& e) {
+        EXPECT_NE(std::string(e.what()).find("q[" + std::to_string(n - 2) + "] must be finite"), std::string::npos)
+            << e.what();
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace bezga
