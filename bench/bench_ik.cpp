@@ -6,11 +6,23 @@
 //   taskset -c 0 bench_ik --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 //   bench_ik --dump_points=FILE  writes the 100000 points and their validity (kernel and
 //                                solve_ik) as CSV, for bench/numpy_ik.py to check against.
+//
+// Issue 13: general poses. BM_PoseIk/<variant>/<robot> is solve_ik_batch (all eight branches,
+// angles, valid/reachable/singular, the pose checks) on random poses, BM_PoseIkReference the
+// same with a reference, BM_SolveIkPoseLoop the scalar solve_ik loop on the same poses, and
+// BM_Fk/<variant>/<robot> fk_batch against BM_FkScalarLoop (Robot::fk per vector). Robots:
+// "paper-limited" and "irb2400" (an ABB IRB 2400 D-H table built from its published OPW
+// parameters, bench/bench_pose_ik.py). The poses are FK of joint vectors uniform in the
+// limits (clipped to +-pi), 100000 of them, or, with --poses_dir=DIR (bench/bench_pose_ik.py),
+// DIR/<robot>.poses.f64 and DIR/<robot>.q.f64 (raw float64, n x 16 and n x 6) so that every
+// implementation in that script's run times the same poses.
+//   OMP_NUM_THREADS=1 taskset -c 0 bench_ik --benchmark_filter='Pose|Fk' --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -119,6 +131,128 @@ void preset_solve_ik(benchmark::State& state, const std::string& name, bool fram
   state.counters["poses/s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// An ABB IRB 2400 as a standard D-H table from its OPW parameters (a1 0.100, a2 -0.135, b 0,
+// c1 0.615, c2 0.705, c3 0.755, c4 0.085 m; limits from ABB's product specification, degrees:
+// +-180, -100..110, -60..65, +-200, +-120, +-400). Home (q = 0): upper arm vertical,
+// forearm and flange pointing along +x, flange centre at (0.940, 0, 1.455).
+bezga::Robot irb2400() {
+  constexpr double kPi = 3.14159265358979323846, kDeg = kPi / 180.0;
+  bezga::DHTable dh;
+  dh.alpha = {-kPi / 2, 0, -kPi / 2, kPi / 2, -kPi / 2, 0};
+  dh.a = {0.100, 0.705, 0.135, 0, 0, 0};
+  dh.d = {0.615, 0, 0, 0.755, 0, 0.085};
+  dh.offset = {0, -kPi / 2, 0, 0, 0, 0};
+  bezga::JointLimits lim;
+  const double lo[6] = {-180, -100, -60, -200, -120, -400}, hi[6] = {180, 110, 65, 200, 120, 400};
+  for (int j = 0; j < 6; ++j) lim.lower[j] = lo[j] * kDeg, lim.upper[j] = hi[j] * kDeg;
+  return bezga::Robot(dh, lim, "irb2400");
+}
+
+bezga::Robot bench_robot(const std::string& name) { return name == "irb2400" ? irb2400() : bezga::Robot::preset(name); }
+
+std::string g_poses_dir;
+
+std::vector<double> read_f64(const std::string& path) {
+  std::vector<double> v;
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    double buf[4096];
+    std::size_t got;
+    while ((got = std::fread(buf, sizeof(double), 4096, f)) > 0) v.insert(v.end(), buf, buf + got);
+    std::fclose(f);
+  }
+  return v;
+}
+
+// Joint vectors uniform in the limits (clipped to +-pi) and their poses.
+struct PoseSet {
+  std::vector<double> q, poses;
+  std::size_t n = 0;
+};
+const PoseSet& pose_set(const std::string& robot_name) {
+  static std::map<std::string, PoseSet> cache;
+  auto it = cache.find(robot_name);
+  if (it != cache.end()) return it->second;
+  PoseSet s;
+  if (!g_poses_dir.empty()) {
+    s.q = read_f64(g_poses_dir + "/" + robot_name + ".q.f64");
+    s.poses = read_f64(g_poses_dir + "/" + robot_name + ".poses.f64");
+    s.n = s.q.size() / 6;
+    if (s.n == 0 || s.poses.size() != 16 * s.n) std::fprintf(stderr, "bad pose files in %s\n", g_poses_dir.c_str()), std::exit(2);
+  } else {
+    const bezga::Robot robot = bench_robot(robot_name);
+    s.n = 100000;
+    std::mt19937_64 rng(13);
+    s.q.resize(6 * s.n);
+    for (std::size_t i = 0; i < s.n; ++i)
+      for (int j = 0; j < 6; ++j) {
+        std::uniform_real_distribution<double> u(std::max(-3.14159, robot.limits().lower[j]), std::min(3.14159, robot.limits().upper[j]));
+        s.q[6 * i + j] = u(rng);
+      }
+    s.poses.resize(16 * s.n);
+    robot.fk_batch(s.q.data(), s.n, s.poses.data());
+  }
+  return cache.emplace(robot_name, std::move(s)).first->second;
+}
+
+void pose_ik_on(benchmark::State& state, const std::string& variant, const std::string& robot_name, bool reference) {
+  setenv("BEZGA_SIMD", variant.c_str(), 1);
+  const bezga::Robot robot = bench_robot(robot_name);
+  const PoseSet& set = pose_set(robot_name);
+  std::vector<double> q(48 * set.n);
+  std::vector<std::uint8_t> valid(8 * set.n), reachable(8 * set.n), singular(8 * set.n);
+  const bezga::IkBatchOutput out{q.data(), valid.data(), reachable.data(), singular.data()};
+  const double ref[6] = {0.1, -0.2, 0.3, 0.4, -0.5, 0.6};
+  if (variant != bezga::simd_variant()) state.SkipWithError("variant not available");
+  for (auto _ : state) {
+    bezga::solve_ik_batch(robot, set.poses.data(), set.n, out, reference ? ref : nullptr);
+    benchmark::DoNotOptimize(q.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["poses/s"] = benchmark::Counter(static_cast<double>(set.n), benchmark::Counter::kIsIterationInvariantRate);
+  unsetenv("BEZGA_SIMD");
+}
+
+void scalar_pose_loop(benchmark::State& state, const std::string& robot_name) {
+  const bezga::Robot robot = bench_robot(robot_name);
+  const PoseSet& set = pose_set(robot_name);
+  for (auto _ : state) {
+    int any = 0;
+    for (std::size_t i = 0; i < set.n; ++i) {
+      const bezga::Pose pose = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(&set.poses[16 * i]);
+      any += bezga::solve_ik(robot, pose).valid[0];
+    }
+    benchmark::DoNotOptimize(any);
+  }
+  state.counters["poses/s"] = benchmark::Counter(static_cast<double>(set.n), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void fk_on(benchmark::State& state, const std::string& variant, const std::string& robot_name) {
+  setenv("BEZGA_SIMD", variant.c_str(), 1);
+  const bezga::Robot robot = bench_robot(robot_name);
+  const PoseSet& set = pose_set(robot_name);
+  std::vector<double> poses(16 * set.n);
+  if (variant != bezga::simd_variant()) state.SkipWithError("variant not available");
+  for (auto _ : state) {
+    bezga::fk_batch(robot, set.q.data(), set.n, poses.data());
+    benchmark::DoNotOptimize(poses.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["poses/s"] = benchmark::Counter(static_cast<double>(set.n), benchmark::Counter::kIsIterationInvariantRate);
+  unsetenv("BEZGA_SIMD");
+}
+
+void scalar_fk_loop(benchmark::State& state, const std::string& robot_name) {
+  const bezga::Robot robot = bench_robot(robot_name);
+  const PoseSet& set = pose_set(robot_name);
+  std::vector<double> poses(16 * set.n);
+  for (auto _ : state) {
+    robot.fk_batch(set.q.data(), set.n, poses.data());  // Robot::fk per vector (Eigen 4x4 products)
+    benchmark::DoNotOptimize(poses.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["poses/s"] = benchmark::Counter(static_cast<double>(set.n), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 int dump_points(const char* path) {
   const bezga::Robot robot = bezga::Robot::preset("paper-limited");
   const std::size_t n = 100000;
@@ -148,8 +282,15 @@ int dump_points(const char* path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i)
+  for (int i = 1; i < argc; ++i) {
     if (std::strncmp(argv[i], "--dump_points=", 14) == 0) return dump_points(argv[i] + 14);
+    if (std::strncmp(argv[i], "--poses_dir=", 12) == 0) {
+      g_poses_dir = argv[i] + 12;
+      for (int k = i; k + 1 < argc; ++k) argv[k] = argv[k + 1];
+      --argc, --i;
+    }
+  }
+
 
   // The variants this machine runs: forcing a higher one falls back, so it would repeat a lower one.
   for (const char* v : {"avx512", "avx2", "sse2", "scalar"}) {
@@ -173,6 +314,23 @@ int main(int argc, char** argv) {
           ->Arg(1000)
           ->Unit(benchmark::kMicrosecond);
     }
+
+  for (const std::string robot : {"paper-limited", "irb2400"}) {
+    for (const char* v : {"avx512", "avx2", "sse2", "scalar"}) {
+      setenv("BEZGA_SIMD", v, 1);
+      const bool runs = std::string(bezga::simd_variant()) == v;
+      unsetenv("BEZGA_SIMD");
+      if (!runs) continue;
+      const std::string tail = std::string("/") + v + "/" + robot;
+      benchmark::RegisterBenchmark(("BM_PoseIk" + tail).c_str(), pose_ik_on, std::string(v), robot, false)->Unit(benchmark::kMillisecond);
+      if (std::string(v) == "avx512" || std::string(v) == "avx2")
+        benchmark::RegisterBenchmark(("BM_PoseIkReference" + tail).c_str(), pose_ik_on, std::string(v), robot, true)
+            ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_Fk" + tail).c_str(), fk_on, std::string(v), robot)->Unit(benchmark::kMillisecond);
+    }
+    benchmark::RegisterBenchmark(("BM_SolveIkPoseLoop/" + robot).c_str(), scalar_pose_loop, robot)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_FkScalarLoop/" + robot).c_str(), scalar_fk_loop, robot)->Unit(benchmark::kMillisecond);
+  }
 
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

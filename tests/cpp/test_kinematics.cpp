@@ -276,7 +276,8 @@ TEST(Kinematics, BatchAgreesWithSinglePose) {
       ASSERT_EQ(valid_positions[i * 8 + b], s.valid[b]) << "point " << i << " branch " << b << " on " << simd_variant();
       any += s.valid[b];
       if (s.reachable[b])
-        for (int j = 0; j < kJoints; ++j) ASSERT_EQ(q[(i * 8 + b) * 6 + j], s.q[b][j]);
+        // The batch runs the SIMD kernel: the same angles to rounding (test_simd_pose_ik.cpp).
+        for (int j = 0; j < kJoints; ++j) ASSERT_NEAR(q[(i * 8 + b) * 6 + j], s.q[b][j], 1e-11);
     }
   }
   EXPECT_GT(any, 100);

@@ -229,6 +229,9 @@ TEST(SimdPoseIk, EveryVariantAgreesOnTheSingularFamilies) {
   std::mt19937_64 rng(77);
   std::uniform_real_distribution<double> u(-1, 1);
   for (const Robot& robot : test_robots()) {
+    // The families are built in canonical D-H terms; a preset with frames or reversed joints
+    // runs solve_ik inside solve_ik_batch (the kernels solve the canonical arm only).
+    if (!robot.canonical()) continue;
     const DHTable& dh = robot.dh();
     const Robot::Geometry& g = robot.geometry();
     struct Family {
@@ -412,7 +415,7 @@ TEST(SimdFk, EveryVariantAgreesWithRobotFkFramesAndKdl) {
         const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> got(&poses[16 * i]);
         worst = std::max(worst, (got - ref).cwiseAbs().maxCoeff());
         ASSERT_EQ(got.row(3), Eigen::RowVector4d(0, 0, 0, 1));
-        if (i % 97 == 0) {
+        if (i % 97 == 0 && robot.canonical()) {  // KDL's chain is the canonical D-H table
           KDL::JntArray jq(kJoints);
           for (int j = 0; j < kJoints; ++j) jq(j) = qi[j];
           KDL::Frame f;

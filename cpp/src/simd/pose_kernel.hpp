@@ -83,19 +83,24 @@ struct PoseKernel {
     return xsimd::select(y <= B(-kPi), y + B(kTwoPi), y);
   }
 
-  // Robot::nearest_alternative for one joint (q finite or NaN; NaN stays NaN).
+  // Robot::nearest_alternative for one joint (q finite or NaN; NaN stays NaN). The turns are
+  // counted with a product by 1/(2 pi) where the scalar code divides: a division per joint and
+  // branch would cost more than all the atan2 calls together (vdivpd), and the two differ
+  // only when an angle lies within an ulp of a limit edge (or halfway between two turns).
   static B nearest(const B& q, const JointRange& range, double reference) {
-    const B k_min = xsimd::ceil((B(range.lower) - q) / B(kTwoPi));
-    const B k_max = xsimd::floor((B(range.upper) - q) / B(kTwoPi));
-    const B k = xsimd::min(k_max, xsimd::max(k_min, xsimd::round((B(reference) - q) / B(kTwoPi))));
+    const B turn(1.0 / kTwoPi);
+    const B k_min = xsimd::ceil((B(range.lower) - q) * turn);
+    const B k_max = xsimd::floor((B(range.upper) - q) * turn);
+    const B k = xsimd::min(k_max, xsimd::max(k_min, xsimd::round((B(reference) - q) * turn)));
     return xsimd::select(k_min <= k_max, q + B(kTwoPi) * k, q);
   }
 
-  // Robot::joint_within_limits, exactly: in range as it is, or its lift to the lower edge is.
+  // Robot::joint_within_limits: in range as it is, or its lift to the lower edge is (the turns
+  // counted as in nearest()).
   static Mask joint_ok(const B& q, const JointRange& range) {
     if (range.full_turn) return q == q;  // every finite angle
     const B lo(range.lower), hi(range.upper);
-    const B lifted = q + B(kTwoPi) * xsimd::ceil((lo - q) / B(kTwoPi));
+    const B lifted = q + B(kTwoPi) * xsimd::ceil((lo - q) * B(1.0 / kTwoPi));
     return ((q >= lo) & (q <= hi)) | (lifted <= hi);
   }
 
@@ -195,10 +200,11 @@ struct PoseKernel {
     }
   }
 
-  // Lanes to the caller's arrays, pose-major.
+  // Lanes to the caller's arrays, pose-major. The flags travel as one exact double per lane:
+  // a bit per branch for valid and reachable, three bits per branch for the singular flags.
   static void store(const Out& o, std::size_t i, const PoseOutput& out) {
     alignas(64) double lanes[8 * 6][kLanes];
-    alignas(64) double flags[3 * 8][kLanes];
+    alignas(64) double codes[3][kLanes];
     if (out.q) {
       for (int b = 0; b < 8; ++b)
         for (int j = 0; j < 6; ++j) o.q[b][j].store_aligned(lanes[6 * b + j]);
@@ -207,18 +213,28 @@ struct PoseKernel {
         for (int k = 0; k < 48; ++k) q[k] = lanes[k][l];
       }
     }
+    B valid(0.), reachable(0.), singular(0.);
     for (int b = 0; b < 8; ++b) {
-      xsimd::select(o.valid[b], B(1.), B(0.)).store_aligned(flags[b]);
-      xsimd::select(o.reachable[b], B(1.), B(0.)).store_aligned(flags[8 + b]);
-      o.singular[b].store_aligned(flags[16 + b]);
+      valid = valid + xsimd::select(o.valid[b], B(double(1 << b)), B(0.));
+      reachable = reachable + xsimd::select(o.reachable[b], B(double(1 << b)), B(0.));
+      singular = xsimd::fma(o.singular[b], B(double(1 << (3 * b))), singular);
     }
-    for (std::size_t l = 0; l < kLanes; ++l)
-      for (int b = 0; b < 8; ++b) {
-        const std::size_t k = (i + l) * 8 + b;
-        out.valid[k] = static_cast<std::uint8_t>(flags[b][l]);
-        if (out.reachable) out.reachable[k] = static_cast<std::uint8_t>(flags[8 + b][l]);
-        if (out.singular) out.singular[k] = static_cast<std::uint8_t>(flags[16 + b][l]);
+    valid.store_aligned(codes[0]);
+    reachable.store_aligned(codes[1]);
+    singular.store_aligned(codes[2]);
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const std::size_t k = (i + l) * 8;
+      std::uint64_t bytes = K::bits_to_bytes(static_cast<unsigned>(codes[0][l]));
+      std::memcpy(out.valid + k, &bytes, 8);  // little-endian: byte b is branch b
+      if (out.reachable) {
+        bytes = K::bits_to_bytes(static_cast<unsigned>(codes[1][l]));
+        std::memcpy(out.reachable + k, &bytes, 8);
       }
+      if (out.singular) {
+        const unsigned code = static_cast<unsigned>(codes[2][l]);
+        for (int b = 0; b < 8; ++b) out.singular[k + b] = static_cast<std::uint8_t>((code >> (3 * b)) & 7u);
+      }
+    }
   }
 
   // R' = R Rx(alpha6)^T and the wrist centre p - R tool_in_wrist, per lane.
