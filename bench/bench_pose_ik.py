@@ -131,14 +131,18 @@ def numpy_pose_ik(robot, T):
 
 def ik_geo_robot(robot):
     """IK-Geo's description (joint axes h, offsets p at q = 0) of our D-H arm. Its tool frame
-    is the base frame's orientation at q = 0, so poses go in as R R6(0)^T."""
+    is the base frame's orientation at q = 0, so poses go in as R R6(0)^T, and it takes (and its
+    forward_kinematics returns) the transpose of our rotation matrix."""
     import ik_geo
 
     f = robot.frames(np.zeros(6))
     origins = f[:, :3, 3]
     h = [f[i, :3, 2].tolist() for i in range(6)]
-    p = [origins[0].tolist()] + [(origins[i] - origins[i - 1]).tolist() for i in range(1, 6)] + [
-        (origins[6] - origins[5]).tolist()]
+    # Joint i turns about z of frame i-1 through its origin; joint 4's point is moved along its
+    # axis to the wrist centre (frame 4's origin), where IK-Geo's spherical solver wants it.
+    points = [origins[0], origins[1], origins[2], origins[4], origins[4], origins[5]]
+    p = [points[0].tolist()] + [(points[i] - points[i - 1]).tolist() for i in range(1, 6)] + [
+        (origins[6] - points[5]).tolist()]
     return ik_geo.Robot.spherical_two_parallel(h, p), f[6, :3, :3]
 
 
@@ -178,7 +182,7 @@ def main() -> int:
                 geo = None
             if geo is not None:
                 g = args.ikgeo_n
-                rots = [np.ascontiguousarray(T[i, :3, :3] @ r6.T) for i in range(g)]
+                rots = [np.ascontiguousarray((T[i, :3, :3] @ r6.T).T) for i in range(g)]
                 pos = [np.ascontiguousarray(T[i, :3, 3]) for i in range(g)]
 
                 def run_geo():

@@ -183,3 +183,42 @@ def test_bad_robot_tables_report_every_problem(tmp_path):
     path.write_text("not = [toml")
     with pytest.raises(ValueError, match="not valid TOML"):
         bezga.Robot.from_toml(path)
+
+
+def test_batch_ik_matches_single_poses_with_any_rotation(limited):
+    """robot.ik on (N, 4, 4) runs the SIMD kernel; each pose alone must give the same answer."""
+    rng = np.random.default_rng(4)
+    q = random_joints(limited, 203)
+    poses = limited.fk(q)
+    reference = q[0]
+    batch = limited.ik_details(poses, reference=reference)
+    assert batch.q.shape == (203, 8, 6) and batch.singular.dtype == np.uint8
+    for i in rng.choice(203, 25, replace=False):
+        one = limited.ik_details(poses[i], reference=reference)
+        np.testing.assert_array_equal(one.reachable, batch.reachable[i])
+        np.testing.assert_allclose(one.q, batch.q[i], atol=1e-11)
+    # Every solution reaches its pose.
+    back = limited.fk(batch.q[batch.valid])
+    target = np.repeat(poses[:, None], 8, axis=1)[batch.valid]
+    assert np.abs(back - target).max() < 1e-9
+
+
+def test_batch_errors_name_the_first_bad_pose_or_vector(paper):
+    poses = paper.fk(random_joints(paper, 50))
+    poses[31, 1, 2] = np.nan
+    poses[40, 0, 0] = 3.0
+    with pytest.raises(ValueError, match=r"T\[31\] must be finite"):
+        paper.ik(poses)
+    q = random_joints(paper, 50)
+    q[17, 3] = -np.inf
+    with pytest.raises(ValueError, match=r"q\[17\] must be finite"):
+        paper.fk(q)
+
+
+def test_frames_in_batch_match_single_configurations(paper):
+    q = random_joints(paper, 11)
+    frames = paper.frames(q)
+    assert frames.shape == (11, 7, 4, 4)
+    for i in range(11):
+        np.testing.assert_allclose(frames[i], paper.frames(q[i]), atol=1e-14)
+    np.testing.assert_allclose(frames[:, 6], paper.fk(q), atol=1e-14)
