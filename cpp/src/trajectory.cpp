@@ -137,9 +137,14 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
   std::vector<double> hi(n, 0.0);
   for (int i = N - 1; i >= 0; --i) {
     const double delta = grid[i + 1] - grid[i];
+    // Where hi_{i+1} = 0 (the last stage: end at rest) the two clips below leave a segment of
+    // zero area, which rounding in Sutherland-Hodgman can empty (the stage then looked
+    // uncontrollable and the motion stalled before the end): a relative slack of 1e-12 on x_{i+1}
+    // keeps it a thin polygon; the forward pass clamps x_{i+1} to [0, hi_{i+1}] exactly.
+    const double slack = 1e-12 * std::max(hi[i + 1], x_bound[i]);
     Polygon p(0.0, x_bound[i], -x_bound[i] / (2 * delta), hi[i + 1] / (2 * delta));
-    p.clip(-1.0, -2 * delta, 0.0);     // x_{i+1} = x + 2 delta u >= 0
-    p.clip(1.0, 2 * delta, hi[i + 1]);  // x_{i+1} <= hi_{i+1}
+    p.clip(-1.0, -2 * delta, slack);             // x_{i+1} = x + 2 delta u >= 0
+    p.clip(1.0, 2 * delta, hi[i + 1] + slack);  // x_{i+1} <= hi_{i+1}
     for (int j = 0; j < kJoints; ++j) {
       const double a = limits.max_acceleration[j];
       p.clip(d2(i, j), d1(i, j), a);     //   q'' x + q' u <= a
@@ -179,42 +184,67 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
   const double optimal = out.grid_t[N];
   if (!(optimal * rate <= kMaxSamples))
     throw_invalid("rate: ", rate, " Hz over the optimal duration ", optimal, " s makes more than ", kMaxSamples, " samples");
-  const long steps = std::max(1L, static_cast<long>(std::ceil(optimal * rate - 1e-9)));
   out.optimal_duration = optimal;
-  out.duration = static_cast<double>(steps) / rate;
-  const double slow = out.duration / optimal;  // >= 1
 
-  const Eigen::Index samples = steps + 1;
-  out.t.resize(samples);
-  out.q.resize(samples, kJoints);
-  out.qd.resize(samples, kJoints);
-  out.qdd.resize(samples, kJoints);
-  out.s.resize(samples);
-  out.sd.resize(samples);
-  out.tool_speed.resize(samples);
-  int seg = 0;
-  for (Eigen::Index k = 0; k < samples; ++k) {
-    out.t[k] = static_cast<double>(k) / rate;
-    const double tau = k == steps ? optimal : static_cast<double>(k) * optimal / static_cast<double>(steps);
-    while (seg < N - 1 && out.grid_t[seg + 1] <= tau) ++seg;
-    double s, sd, sdd = u[seg];
-    if (k == steps) {
-      s = grid[N], sd = 0;
-    } else {
-      const double sigma = tau - out.grid_t[seg];
-      sd = std::max(0.0, out.grid_sd[seg] + u[seg] * sigma);
-      s = std::clamp(grid[seg] + out.grid_sd[seg] * sigma + 0.5 * u[seg] * sigma * sigma, grid[seg], grid[seg + 1]);
+  // Resample the optimum, slowed by `slow` >= 1 and rounded up to whole controller periods;
+  // returns the worst ratio of a sample's velocity, acceleration or tool speed to its limit.
+  double scale = 1;  // the slow-down of the last resample: duration / optimal, >= slow
+  auto resample = [&](double slow) {
+    if (!(optimal * slow * rate <= 2 * kMaxSamples))
+      throw_invalid("rate: ", rate, " Hz over the duration ", optimal * slow, " s makes more than ", 2 * kMaxSamples, " samples");
+    const long steps = std::max(1L, static_cast<long>(std::ceil(optimal * slow * rate - 1e-9)));
+    out.duration = static_cast<double>(steps) / rate;
+    scale = out.duration / optimal;
+    const Eigen::Index samples = steps + 1;
+    out.t.resize(samples);
+    out.q.resize(samples, kJoints);
+    out.qd.resize(samples, kJoints);
+    out.qdd.resize(samples, kJoints);
+    out.s.resize(samples);
+    out.sd.resize(samples);
+    out.tool_speed.resize(samples);
+    double worst = 0;
+    int seg = 0;
+    for (Eigen::Index k = 0; k < samples; ++k) {
+      out.t[k] = static_cast<double>(k) / rate;
+      const double tau = k == steps ? optimal : static_cast<double>(k) * optimal / static_cast<double>(steps);
+      while (seg < N - 1 && out.grid_t[seg + 1] <= tau) ++seg;
+      double s, sd, sdd = u[seg];
+      if (k == steps) {
+        s = grid[N], sd = 0;
+      } else {
+        const double sigma = tau - out.grid_t[seg];
+        sd = std::max(0.0, out.grid_sd[seg] + u[seg] * sigma);
+        s = std::clamp(grid[seg] + out.grid_sd[seg] * sigma + 0.5 * u[seg] * sigma * sigma, grid[seg], grid[seg + 1]);
+      }
+      sd /= scale;
+      sdd /= scale * scale;
+      Vector6d value, first, second;
+      spline.evaluate(s, value.data(), first.data(), second.data(), seg);
+      out.s[k] = s;
+      out.sd[k] = sd;
+      out.q.row(k) = value.transpose();
+      out.qd.row(k) = (first * sd).transpose();
+      out.qdd.row(k) = (first * sdd + second * sd * sd).transpose();
+      out.tool_speed[k] = sd == 0 ? 0.0 : tool_rate(robot, value, first) * sd;
+      for (int j = 0; j < kJoints; ++j) {
+        worst = std::max(worst, std::abs(out.qd(k, j)) / limits.max_velocity[j]);
+        worst = std::max(worst, std::sqrt(std::abs(out.qdd(k, j)) / limits.max_acceleration[j]));
+      }
+      worst = std::max(worst, out.tool_speed[k] / limits.max_tool_speed);
     }
-    sd /= slow;
-    sdd /= slow * slow;
-    Vector6d value, first, second;
-    spline.evaluate(s, value.data(), first.data(), second.data(), seg);
-    out.s[k] = s;
-    out.sd[k] = sd;
-    out.q.row(k) = value.transpose();
-    out.qd.row(k) = (first * sd).transpose();
-    out.qdd.row(k) = (first * sdd + second * sd * sd).transpose();
-    out.tool_speed[k] = sd == 0 ? 0.0 : tool_rate(robot, value, first) * sd;
+    return worst;
+  };
+  // The constraints hold at the grid points (collocation); between them, on a sharply curved
+  // path, a sample may exceed a limit by a little. Slowing the whole motion by r scales
+  // velocities by 1/r and accelerations by 1/r^2, so a few rounds of "slow by the worst ratio"
+  // bring every streamed sample within its limits (to 1e-9), at the cost of a slightly longer
+  // motion; out.optimal_duration stays TOPP-RA's optimum.
+  double slow = 1;
+  for (int round = 0; round < 8; ++round) {
+    const double worst = resample(slow);
+    if (worst <= 1 + 1e-9) break;
+    slow = scale * worst * (1 + 1e-6);  // relative to what was applied: the rounding to periods included
   }
   return out;
 }

@@ -86,17 +86,38 @@ TEST(Trajectory, RespectsTheLimitsAndStartsAndEndsAtRest) {
   EXPECT_EQ(t.qd.row(k - 1).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(t.s[0], 0.0);
   EXPECT_EQ(t.s[k - 1], 1.0);
-  // Collocation enforces the limits at the grid points; between them, on a path about as curved
-  // as a planned one, they hold to 1% (a sharper path overshoots more between grid points).
+  // Every streamed sample within the limits (the guard after TOPP-RA's collocation), to 1e-9.
   for (Eigen::Index i = 0; i < k; ++i)
     for (int j = 0; j < kJoints; ++j) {
-      EXPECT_LE(std::abs(t.qd(i, j)), l.max_velocity[j] * 1.01) << i << " " << j;
-      EXPECT_LE(std::abs(t.qdd(i, j)), l.max_acceleration[j] * 1.01) << i << " " << j;
+      EXPECT_LE(std::abs(t.qd(i, j)), l.max_velocity[j] * (1 + 1e-9)) << i << " " << j;
+      EXPECT_LE(std::abs(t.qdd(i, j)), l.max_acceleration[j] * (1 + 1e-9)) << i << " " << j;
     }
+  // Finite differences of the streamed positions agree with qd: a controller sees these limits.
+  for (Eigen::Index i = 1; i + 1 < k; ++i)
+    for (int j = 0; j < kJoints; ++j)
+      EXPECT_LE(std::abs(t.q(i + 1, j) - t.q(i - 1, j)) * 500 / 2, l.max_velocity[j] * 1.001) << i << " " << j;
   // The path itself: q(0) and q(T) are the path's ends.
   const JointPath path = curved_path(1000);
   EXPECT_NEAR((t.q.row(0) - path.row(0)).norm(), 0, 1e-12);
   EXPECT_NEAR((t.q.row(k - 1) - path.row(999)).norm(), 0, 1e-12);
+}
+
+TEST(Trajectory, ACoarseGridOnACurvedPathStillKeepsEverySampleWithinTheLimits) {
+  // 25 grid points on a path that turns every joint: between grid points the collocated
+  // constraints alone overshoot; the guard slows the motion until no sample does.
+  const TrajectoryLimits l = limits(1.0, 2.0);
+  const Trajectory t = time_parameterize(paper(), curved_path(25), l, 1000);
+  double worst_v = 0, worst_a = 0;
+  for (Eigen::Index i = 0; i < t.t.size(); ++i)
+    for (int j = 0; j < kJoints; ++j) {
+      worst_v = std::max(worst_v, std::abs(t.qd(i, j)) / l.max_velocity[j]);
+      worst_a = std::max(worst_a, std::abs(t.qdd(i, j)) / l.max_acceleration[j]);
+    }
+  EXPECT_LE(worst_v, 1 + 1e-9);
+  EXPECT_LE(worst_a, 1 + 1e-9);
+  EXPECT_GT(std::max(worst_v, worst_a), 0.97);  // still time-optimal in spirit: some limit is met
+  EXPECT_GE(t.duration, t.optimal_duration);
+  EXPECT_LT(t.duration, 1.5 * t.optimal_duration);
 }
 
 TEST(Trajectory, ToolSpeedLimitHolds) {
@@ -106,7 +127,7 @@ TEST(Trajectory, ToolSpeedLimitHolds) {
   const Trajectory fast = time_parameterize(paper(), curved_path(800), free);
   const Trajectory limited = time_parameterize(paper(), curved_path(800), slow);
   ASSERT_GT(fast.tool_speed.maxCoeff(), 0.1);
-  EXPECT_LE(limited.tool_speed.maxCoeff(), 0.1 * 1.01);
+  EXPECT_LE(limited.tool_speed.maxCoeff(), 0.1 * (1 + 1e-9));
   EXPECT_GT(limited.duration, fast.duration);
 }
 

@@ -1,7 +1,8 @@
 """Time-optimal trajectories (TOPP-RA, cpp/include/bezga/trajectory.hpp) along planned and given joint paths.
 
-Tolerances: the limits are enforced at the grid points (collocation) and checked here at the
-controller samples, between grid points, and on finite differences of the output: to 1%.
+Tolerances: TOPP-RA enforces the limits at the grid points (collocation); the resampling then slows
+the motion until every controller sample is within them (to 1e-9, checked here); finite differences
+of the output, which a controller interpolating between samples sees, are checked to 1%.
 """
 
 from __future__ import annotations
@@ -45,8 +46,9 @@ def test_limits_hold_on_the_samples_and_on_finite_differences(trajectory):
     traj = trajectory
     dt = 1.0 / traj.rate
     assert np.allclose(np.diff(traj.t), dt, rtol=0, atol=1e-12)
-    assert np.all(np.abs(traj.qd) <= v * (1 + TOLERANCE))
-    assert np.all(np.abs(traj.qdd) <= a * (1 + TOLERANCE))
+    # The samples a controller streams: within the limits to rounding (the guard in trajectory.hpp).
+    assert np.all(np.abs(traj.qd) <= v * (1 + 1e-9))
+    assert np.all(np.abs(traj.qdd) <= a * (1 + 1e-9))
     # Finite differences of the output: the mean velocity and acceleration over each period.
     assert np.all(np.abs(np.diff(traj.q, axis=0)) / dt <= v * (1 + TOLERANCE))
     assert np.all(np.abs(np.diff(traj.qd, axis=0)) / dt <= a * (1 + TOLERANCE))
@@ -69,7 +71,9 @@ def test_starts_and_ends_at_rest_on_the_path(plan, trajectory):
     assert np.all(traj.qd[0] == 0) and np.all(traj.qd[-1] == 0)
     assert traj.tool_speed[0] == 0 and traj.tool_speed[-1] == 0
     assert traj.duration == traj.t[-1] and traj.duration >= traj.optimal_duration
-    assert traj.duration < traj.optimal_duration + 1 / traj.rate + 1e-12
+    # Rounded up to whole periods, and slowed where a sample between grid points would exceed a
+    # limit (trajectory.hpp): a small price, stated here.
+    assert traj.duration < 1.02 * traj.optimal_duration + 1 / traj.rate + 1e-12
     np.testing.assert_allclose(traj.q[0], report.joint_angles[0], atol=1e-12)
     np.testing.assert_allclose(traj.q[-1], report.joint_angles[-1], atol=1e-12)
     # The tool stays on the Bézier curve: fk(q(t)) against the curve at the same parameter s.
@@ -80,6 +84,21 @@ def test_starts_and_ends_at_rest_on_the_path(plan, trajectory):
     speed = np.linalg.norm(np.diff(tool, axis=0), axis=1) * traj.rate
     middle = (traj.tool_speed[1:] + traj.tool_speed[:-1]) / 2
     assert np.abs(speed - middle).max() <= 0.01 * traj.tool_speed.max()
+
+
+@pytest.mark.parametrize("rate", [100, 1000])
+def test_every_limit_and_rate_gives_a_trajectory_within_its_limits(plan, rate):
+    # Over a sweep of limits four decades wide, on the planned path: a trajectory always comes out
+    # (the last stage, where the motion must end at rest, once looked uncontrollable at some
+    # limits through rounding, and the path was refused as "cannot be followed"), every sample
+    # within its limits, and the duration within 2% of TOPP-RA's optimum plus one period.
+    q = np.asarray(plan[1].joint_angles)
+    for v in (0.01, 0.05, 0.3, 1.0, 3.0):
+        for a in (0.01, 0.2, 1.0, 20.0):
+            traj = bezga.time_parameterize(ROBOT, q, max_velocity=[v] * 6, max_acceleration=[a] * 6, rate=rate)
+            assert np.abs(traj.qd).max() <= v * (1 + 1e-9), (v, a)
+            assert np.abs(traj.qdd).max() <= a * (1 + 1e-9), (v, a)
+            assert traj.optimal_duration <= traj.duration < 1.02 * traj.optimal_duration + 1 / rate, (v, a)
 
 
 def test_tool_speed_limit(plan, trajectory):

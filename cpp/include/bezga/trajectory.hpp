@@ -23,8 +23,11 @@
 // controller periods, T = K / rate, by slowing the whole motion by T / T* >= 1 (velocities scale
 // by T* / T, accelerations by its square: the limits still hold), so the K + 1 samples
 // t_k = k / rate end exactly at rest at t_K = T. Between grid points the constraints are not
-// enforced (collocation): with N = 999 steps along the seed's path they hold there to well
-// under 1% (tests/cpp/test_trajectory.cpp states the tolerance it checks).
+// enforced by TOPP-RA (collocation), and on a sharply curved path a sample between them can exceed
+// a limit by a few percent; so the resampled samples are checked, and while one exceeds a limit
+// the whole motion is slowed by the worst ratio r (velocities scale by 1/r, accelerations by
+// 1/r^2) and resampled: every streamed sample's qd, qdd and tool speed are within the limits to
+// 1e-9 relative, and `duration` >= `optimal_duration` says what that cost.
 #include <Eigen/Core>
 #include <limits>
 
