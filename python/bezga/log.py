@@ -19,11 +19,17 @@ sample at trajectory time t is logged at T0 + t (nanoseconds; header timestamps 
   capsule (capsules.hpp: each piece a cylinder with a sphere at either end, radius ``link_radii``;
   a line where the radius is 0) fixed in its own frame ``link<i>`` (frame_locked), so it moves
   with the transforms below.
-- ``/arm/transforms`` (``foxglove.FrameTransforms``, one per sample): the chain base -> link1 ->
+- ``/arm/transforms`` (``foxglove.FrameTransforms``, one per sample; see below for long ones): the chain base -> link1 ->
   ... -> link6 -> tool, each transform the child's D-H frame in its parent's (Robot.frames:
   frame i = link<i>; tool = the fk pose, frame 6 for the presets). All pinned from foxglove-sdk.
 - ``/arm/joints`` (``foxglove.JointStates``, one per sample): joint1 .. joint6 with position (rad),
   velocity (rad/s) and acceleration (rad/s²).
+
+A log must fit its budget (``LOG_BUDGET_BYTES``). The arm channels take about
+``ARM_BYTES_PER_SAMPLE`` per sample, so a trajectory too long for half the budget (over ~40,000
+samples: minutes of motion at 250 Hz) has its arm drawn at every k-th sample (the last one always
+included), while ``/trajectory`` still holds every sample; a trajectory whose samples alone would
+not fit is refused with a ValueError before anything is written.
 
 The metadata record ``bezga`` holds ``status`` ("complete" or "interrupted") and the log format.
 JSON has no NaN: a NaN float is written as null and the infinities as "Infinity" / "-Infinity".
@@ -63,6 +69,10 @@ LOG_BUDGET_BYTES = 256 * 2**20
 decompression bomb) and the writer refuses a run whose log would not fit (``max_logged_points``)."""
 LOG_BYTES_PER_POINT = 700
 """An upper estimate of a log's bytes per path point (the /result arrays and the /scene line, as JSON)."""
+TRAJECTORY_BYTES_PER_SAMPLE = 600
+"""An upper estimate of the /trajectory message's bytes per sample (21 floats as JSON text)."""
+ARM_BYTES_PER_SAMPLE = 3400
+"""An upper estimate of /arm/transforms and /arm/joints per sample (seven transforms, six joints; measured ~3.1 kB)."""
 TRAJECTORY_CHANNELS: dict[str, str] = {  # topic -> schema name, written after CHANNELS when a log has a trajectory
     "/trajectory": "bezga.Trajectory",
     "/arm/links": "foxglove.SceneUpdate",
@@ -383,6 +393,13 @@ def _trajectory_payloads(trajectory, robot: Robot, start_ns: int) -> list[tuple[
 
     if not isinstance(trajectory, Trajectory):
         raise TypeError(f"trajectory must be a bezga.Trajectory, got {type(trajectory).__name__}")
+    samples = len(trajectory.t)
+    if samples * TRAJECTORY_BYTES_PER_SAMPLE > LOG_BUDGET_BYTES // 2:
+        raise ValueError(f"trajectory: {samples:,} samples ({trajectory.duration:g} s at {trajectory.rate:g} Hz) would make "
+                         f"a log of over {samples * TRAJECTORY_BYTES_PER_SAMPLE / 1e6:,.0f} MB, more than the "
+                         f"{LOG_BUDGET_BYTES / 2**20:.0f} MiB a bezga log may hold; log it at a lower rate")
+    stride = arm_stride(samples)
+    logged = np.unique(np.append(np.arange(0, samples, stride), samples - 1))  # every stride-th sample and the last
     message = {name: _encode_array(np.asarray(getattr(trajectory, name), dtype=np.float64), f"trajectory.{name}")
                for name in _TRAJECTORY_ARRAYS}
     message.update(rate=_real(trajectory.rate), duration=_real(trajectory.duration),
@@ -393,13 +410,15 @@ def _trajectory_payloads(trajectory, robot: Robot, start_ns: int) -> list[tuple[
     stamp = _stamp(start_ns)
     payloads = [("/trajectory", start_ns, _dumps(message)),
                 ("/arm/links", start_ns, _dumps({"deletions": [], "entities": _link_entities(robot, stamp)}))]
-    frames = np.array([robot.frames(q) for q in trajectory.q])  # (K + 1, 7, 4, 4)
-    tools = robot.fk(trajectory.q)  # (K + 1, 4, 4)
-    for k, t in enumerate(np.asarray(trajectory.t, dtype=np.float64)):
-        log_time = start_ns + int(round(float(t) * 1e9))
+    q = np.asarray(trajectory.q, dtype=np.float64)[logged]
+    frames = np.array([robot.frames(row) for row in q])  # (logged, 7, 4, 4)
+    tools = robot.fk(q)  # (logged, 4, 4)
+    times = np.asarray(trajectory.t, dtype=np.float64)
+    for i, k in enumerate(logged):
+        log_time = start_ns + int(round(float(times[k]) * 1e9))
         stamp = _stamp(log_time)
-        poses = list(frames[k, 1:]) + [tools[k]]
-        parents = [np.eye(4)] + list(frames[k, 1:])
+        poses = list(frames[i, 1:]) + [tools[i]]
+        parents = [np.eye(4)] + list(frames[i, 1:])
         transforms = [_frame_transform(stamp, parent_id, child_id, np.linalg.solve(parent, pose))
                       for parent_id, child_id, parent, pose in zip((FRAME,) + ARM_FRAMES[:-1], ARM_FRAMES, parents, poses)]
         joints = [{"name": name, "position": _finite(trajectory.q[k, j]), "velocity": _finite(trajectory.qd[k, j]),
@@ -407,6 +426,12 @@ def _trajectory_payloads(trajectory, robot: Robot, start_ns: int) -> list[tuple[
         payloads.append(("/arm/transforms", log_time, _dumps({"transforms": transforms})))
         payloads.append(("/arm/joints", log_time, _dumps({"timestamp": stamp, "joints": joints})))
     return payloads
+
+
+def arm_stride(samples: int) -> int:
+    """Every how many trajectory samples the arm channels are logged: 1 unless they would take more
+    than half of LOG_BUDGET_BYTES."""
+    return max(1, math.ceil(samples * ARM_BYTES_PER_SAMPLE / (LOG_BUDGET_BYTES // 2)))
 
 
 def _stamp(ns: int) -> dict:

@@ -165,3 +165,39 @@ def test_pinned_foxglove_schemas_have_the_official_field_names(name):
     compare(official, pinned, f"foxglove.{name}")
     if name != "SceneUpdate":  # the two pinned for this issue match field for field
         assert set(pinned) == set(official)
+
+
+def test_a_trajectory_too_long_for_the_budget_draws_the_arm_every_kth_sample(logged, tmp_path, monkeypatch):
+    from bezga import log
+
+    _, result, _ = logged
+    slow = ROBOT.with_joint_speed_limits([0.05] * 6, [0.2] * 6)  # a long, slow motion: many samples
+    trajectory = result.trajectory(slow, scenario=SCENARIO, rate=250)
+    samples = len(trajectory.t)
+    # A budget that holds the samples but not the arm at every one of them.
+    monkeypatch.setattr(log, "LOG_BUDGET_BYTES", 2**20 + len(result.path) * log.LOG_BYTES_PER_POINT
+                        + 4 * samples * log.TRAJECTORY_BYTES_PER_SAMPLE)
+    stride = log.arm_stride(samples)
+    assert stride > 1, (samples, stride)
+    path = write_log(tmp_path / "slow.mcap", result, robot=slow, scenario=SCENARIO, ga=GA, trajectory=trajectory)
+    assert path.stat().st_size <= log.LOG_BUDGET_BYTES
+    assert read_trajectory(path) == trajectory  # every sample kept in /trajectory
+    transforms = messages(path, "/arm/transforms")
+    assert len(transforms) == len(range(0, samples, stride)) + (0 if (samples - 1) % stride == 0 else 1)
+    start = messages(path, "/trajectory")[0][0]
+    assert transforms[-1][0] == start + round(trajectory.t[-1] * 1e9)  # the arm ends where the motion does
+    assert len(messages(path, "/arm/joints")) == len(transforms)
+
+
+def test_a_trajectory_whose_samples_alone_exceed_the_budget_is_refused(logged, tmp_path, monkeypatch):
+    from bezga import log
+
+    _, result, _ = logged
+    slow = ROBOT.with_joint_speed_limits([0.05] * 6, [0.2] * 6)
+    trajectory = result.trajectory(slow, scenario=SCENARIO, rate=250)
+    # Room for the result, not for the trajectory's samples.
+    monkeypatch.setattr(log, "LOG_BUDGET_BYTES", 2**20 + len(result.path) * log.LOG_BYTES_PER_POINT + 1000)
+    assert len(trajectory.t) * log.TRAJECTORY_BYTES_PER_SAMPLE > log.LOG_BUDGET_BYTES // 2
+    with pytest.raises(ValueError, match=r"trajectory: .* samples .* Hz.*lower rate"):
+        write_log(tmp_path / "big.mcap", result, robot=slow, scenario=SCENARIO, ga=GA, trajectory=trajectory)
+    assert not (tmp_path / "big.mcap").exists()
