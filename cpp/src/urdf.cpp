@@ -36,7 +36,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 // Lines closer than this (m), directions within this (rad) count as meeting, parallel or
 // perpendicular; the derived model then matches the URDF to about this much.
-constexpr double kFamilyTolerance = 1e-9;
+constexpr double kFamilyTolerance = 1e-9;  // the messages below say "1e-9"
 constexpr Joints kPaperLinkRadii = {0.08, 0.07, 0.06, 0.05, 0.04, 0.03};
 constexpr double kPaperArmLength = 0.6;
 
@@ -119,32 +119,39 @@ std::string joint_words(int j, const Axis& a) { return detail::concat("joint ", 
 
 // Refuse, in words, an arm outside the closed form's family.
 void check_family(const std::vector<Axis>& ax, const std::string& where) {
-  const auto fail = [&](const std::string& why) { throw_invalid(where, ": ", why); };
+  // A miss of a few micrometres or microradians is almost always a rounded number in the URDF
+  // (rpy="1.5708" for pi/2 is 3.7e-6 rad off): say so, since the fix is in the file.
+  const auto fail = [&](const std::string& why, double miss) {
+    const char* hint = miss < 1e-4 ? "; so small a miss is usually a rounded value in the URDF (rpy=\"1.5708\" is 3.7e-06 rad "
+                                     "from pi/2): write such angles to 10 digits (1.5707963268) or as xacro's ${pi/2}"
+                                   : "";
+    throw_invalid(where, ": ", why, " (tolerance 1e-9)", hint);
+  };
   // Spherical wrist: axes 4, 5, 6 through one point.
   const double d45 = line_distance(ax[3], ax[4]), d56 = line_distance(ax[4], ax[5]);
   if (d45 > kFamilyTolerance)
     fail(detail::concat("axes 4 and 5 ('", ax[3].name, "', '", ax[4].name, "') miss each other by ", d45,
-                        " m: not a spherical wrist (axes 4, 5 and 6 must pass through one point)"));
+                        " m: not a spherical wrist (axes 4, 5 and 6 must pass through one point)"), d45);
   if (d56 > kFamilyTolerance)
     fail(detail::concat("axes 5 and 6 ('", ax[4].name, "', '", ax[5].name, "') miss each other by ", d56,
-                        " m: not a spherical wrist (axes 4, 5 and 6 must pass through one point)"));
+                        " m: not a spherical wrist (axes 4, 5 and 6 must pass through one point)"), d56);
   Vec c4, c5;
   closest_points(ax[3].point, ax[3].direction, ax[4].point, ax[4].direction, c4, c5);
   const Vec off = c4 - ax[5].point;
   const double d46 = (off - off.dot(ax[5].direction) * ax[5].direction).norm();
   if (d46 > kFamilyTolerance)
     fail(detail::concat("axes 4 and 6 ('", ax[3].name, "', '", ax[5].name, "') miss each other by ", d46,
-                        " m at the wrist (axis 6 passes that far from where axes 4 and 5 meet): not a spherical wrist"));
+                        " m at the wrist (axis 6 passes that far from where axes 4 and 5 meet): not a spherical wrist"), d46);
   const double a23 = std::min(angle_between(ax[1].direction, ax[2].direction), angle_between(ax[1].direction, -ax[2].direction));
   if (a23 > kFamilyTolerance)
     fail(detail::concat("axes 2 and 3 ('", ax[1].name, "', '", ax[2].name, "') are ", a23,
-                        " rad from parallel: the closed form needs them parallel (same or opposite sense)"));
+                        " rad from parallel: the closed form needs them parallel (same or opposite sense)"), a23);
   const std::pair<int, int> perpendicular[] = {{0, 1}, {2, 3}, {3, 4}, {4, 5}};
   for (const auto& [i, j] : perpendicular) {
     const double off_right = std::abs(angle_between(ax[i].direction, ax[j].direction) - kPi / 2);
     if (off_right > kFamilyTolerance)
       fail(detail::concat("axis of ", joint_words(j, ax[j]), " is ", off_right, " rad from perpendicular to the axis of ",
-                          joint_words(i, ax[i]), ": the closed form needs them perpendicular"));
+                          joint_words(i, ax[i]), ": the closed form needs them perpendicular"), off_right);
   }
 }
 

@@ -92,6 +92,23 @@ def test_from_urdf_errors():
         bezga.Robot.from_urdf(ROBOTS / "kuka-kr6-r700-sixx.urdf", tip_link="tool9")
 
 
+def test_a_rounded_angle_in_a_urdf_is_named_as_the_likely_cause(tmp_path):
+    # Joint 3's origin tilted by 5e-6 rad (what rpy="1.5708" for pi/2 does): axes 2 and 3 are no
+    # longer parallel to the closed form's tolerance; the message says how far and why it happens.
+    path = tmp_path / "rounded.urdf"
+    text = (ROBOTS / "fanuc-m10ia.urdf").read_text()
+    tilted = text.replace('<origin xyz="0 -0.0225 0.6" rpy="0 0 0"/>', '<origin xyz="0 -0.0225 0.6" rpy="5e-06 0 0"/>')
+    assert tilted != text
+    path.write_text(tilted)
+    with pytest.raises(ValueError, match=r"axes 2 and 3 .* are 5(\.0*\d*)?e-06 rad from parallel.*tolerance 1e-9\).*rounded value"):
+        bezga.Robot.from_urdf(path)
+    # A real departure from the family gets no such hint.
+    path.write_text(text.replace('<origin xyz="0 -0.0225 0.6" rpy="0 0 0"/>', '<origin xyz="0 -0.0225 0.6" rpy="0.2 0 0"/>'))
+    with pytest.raises(ValueError, match=r"from parallel") as caught:
+        bezga.Robot.from_urdf(path)
+    assert "rounded value" not in str(caught.value)
+
+
 def test_malformed_urdf_names_file_and_line(tmp_path):
     path = tmp_path / "broken.urdf"
     path.write_text((ROBOTS / "kuka-kr6-r700-sixx.urdf").read_text().replace("</joint>", "</joint", 1))
