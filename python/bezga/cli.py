@@ -274,7 +274,7 @@ def _parser() -> argparse.ArgumentParser:
                         "which is most of its time (about a minute on two idle cores)")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no messages")
     p.add_argument("--seed", type=int, default=0, metavar="N", help="GA random seed (default 0)")
-    p.add_argument("--threads", type=int, default=0, metavar="N", help="GA threads (default 0: OpenMP's default)")
+    p.add_argument("--threads", type=int, default=0, metavar="N", help="GA threads (default 0: OMP_NUM_THREADS if set, else one per core)")
     p.set_defaults(func=_cmd_paper)
 
     p = sub.add_parser("plan", help="plan the orders of a run file",

@@ -17,9 +17,9 @@ MAX_POINTS: int = _core.MAX_POINTS
 """The most points a scenario may have (the core's limit: memory is about 100 bytes per point and thread)."""
 
 MAX_THREADS = 1024
-"""The most OpenMP threads a plan may ask for. libgomp ends the whole process when it cannot create a
-team (40000 threads: "Thread creation failed"; 100000: a segfault in GOMP_parallel), and the core
-passes GAConfig.threads to it unchecked."""
+"""The most threads a plan may ask for: a bound far above any machine, so that a typo cannot make the
+core try to start tens of thousands of threads (the GA's pool, and the OpenMP team of batch calls,
+fail or end the process when thread creation fails)."""
 
 
 @dataclass(frozen=True)
@@ -106,7 +106,7 @@ class GAConfig:
     early_stop: int = 0  # stop after this many generations without improvement; 0 = never
     mutation_operator: str = "gaussian"  # or "uniform" (reset the gene uniformly within the bounds)
     mutation_sigma: float = 0.1  # gaussian: standard deviation as a fraction of bounds
-    threads: int = 0  # 0 = OpenMP's default
+    threads: int = 0  # 0 = OMP_NUM_THREADS if set, else one per core (omp_get_max_threads)
     objective: str = "paper"  # or "executable": coverage, then whole-arm clearance, then joint length (issue 5)
     # executable only: False = stop as soon as the best path is executable and clear (the roadmap seeds
     # the GA, issue 11); True = run every generation to improve it further.
@@ -146,7 +146,7 @@ class GAConfig:
         if self.early_stop < 0:
             raise ValueError(f"early_stop must be at least 0 (0 = off), got {show(self.early_stop)}")
         if not 0 <= self.threads <= MAX_THREADS:
-            raise ValueError(f"threads must be between 0 (OpenMP's default) and {MAX_THREADS}, got {show(self.threads)}")
+            raise ValueError(f"threads must be between 0 (the default: OMP_NUM_THREADS, else one per core) and {MAX_THREADS}, got {show(self.threads)}")
         if not isinstance(self.refine, bool):
             raise TypeError(f"refine must be True or False, got {show(self.refine)} ({type(self.refine).__name__})")
         for name, allowed in (("mutation_operator", ("gaussian", "uniform")), ("objective", ("paper", "executable"))):

@@ -286,10 +286,10 @@ def _executable_cells(r, fitness: float) -> list[str]:
 
 def _run_line(run: PaperRun) -> str:
     ga = run.ga
-    threads = ga.threads or os.cpu_count() or 1
+    default = os.environ.get("OMP_NUM_THREADS", "").strip() or str(os.cpu_count() or 1)
     return (f"bezga {run.version}, {run.date}. GA: {_ga_text(ga)}, crossover {ga.crossover:g}, mutation "
             f"{ga.mutation:g} ({ga.mutation_operator}), tournament {ga.tournament}, elite {ga.elite}, gene bounds "
-            f"±{ga.bounds:g} m, seed {ga.seed}, {'OpenMP default threads' if ga.threads == 0 else f'{threads} threads'}. "
+            f"±{ga.bounds:g} m, seed {ga.seed}, {f'{ga.threads} threads' if ga.threads else f'{default} threads (the default: OMP_NUM_THREADS, else one per core)'}. "
             f"{run.points} points per path, R = I. Wall time {run.wall_time:.1f} s.")
 
 

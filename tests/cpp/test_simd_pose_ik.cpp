@@ -202,16 +202,24 @@ void expect_agreement(const Agreement& a, const std::string& what, std::size_t r
       << " singularity flag differences of " << a.branches;
 }
 
+// 100k poses per robot in the plain build; the sanitizer build (ASan at -O1, several times slower)
+// runs 10k of them: it looks for memory and UB errors, which do not need the full count.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr std::size_t kRandomPosesPerRobot = 10000;
+#else
+constexpr std::size_t kRandomPosesPerRobot = 100000;
+#endif
+
 TEST(SimdPoseIk, EveryVariantAgreesWithSolveIkOnRandomPosesOfEveryRobot) {
   std::mt19937_64 rng(2026);
   for (const Robot& robot : test_robots()) {
-    const std::vector<double> poses = random_poses(robot, 100000, rng);
+    const std::vector<double> poses = random_poses(robot, kRandomPosesPerRobot, rng);
     const Vector6d reference = random_q(robot, rng, 0.0);
     for (const std::string& v : runnable_variants()) {
       for (const bool with_reference : {false, true}) {
         const std::string what = robot.name() + (with_reference ? " with reference" : "");
         const Agreement a = compare(v, robot, poses, with_reference ? &reference : nullptr, what);
-        expect_agreement(a, v + " " + what, 100000, false);
+        expect_agreement(a, v + " " + what, kRandomPosesPerRobot, false);
         EXPECT_GT(a.valid, a.branches / 20) << "too few valid branches for a meaningful comparison";
         EXPECT_LT(a.edges, a.branches / 10000);
         if (v == runnable_variants().back())
