@@ -45,6 +45,87 @@ Margins margins(const Robot& robot, const Pose& pose, const Vector6d& q) {
           std::hypot(c.x(), c.y()) - std::abs(g.lateral)};
 }
 
+// The deviation of the joint-space interpolation from the planned pose between two samples
+// (executable.hpp): position error and rotation vector (planned^-1 * fk), 6 numbers.
+using Error = Eigen::Matrix<double, 6, 1>;
+
+class SegmentCheck {
+ public:
+  SegmentCheck(const Robot& robot, const ExecutableOptions& options, ExecutableReport& report)
+      : robot_(robot), position_(options.position_precision), orientation_(options.orientation_precision), r_(report) {}
+
+  // The error of configuration q against the pose (p, r).
+  Error error(const Vector6d& q, const Eigen::Vector3d& p, const Eigen::Quaterniond& r) const {
+    const Pose f = robot_.fk(q);
+    Error e;
+    e.head<3>() = f.topRightCorner<3, 1>() - p;
+    Eigen::Quaterniond d = r.conjugate() * Eigen::Quaterniond(Eigen::Matrix3d(f.topLeftCorner<3, 3>()));
+    if (d.w() < 0) d.coeffs() = -d.coeffs();
+    const double v = d.vec().norm();
+    // 2 atan2 keeps small angles exact, where acos(w) loses them.
+    e.tail<3>() = v > 0 ? (2 * std::atan2(v, d.w()) / v) * d.vec() : Eigen::Vector3d(2 * d.vec());
+    return e;
+  }
+
+  // Segment i: from (q0, p0, r0) to (q1, p1, r1), with the errors e0, e1 at its ends.
+  void segment(int i, const Vector6d& q0, const Vector6d& q1, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+               const Eigen::Quaterniond& r0, const Eigen::Quaterniond& r1, const Error& e0, const Error& e1) {
+    i_ = i, q0_ = q0, dq_ = q1 - q0, p0_ = p0, dp_ = p1 - p0, r0_ = r0, r1_ = r1;
+    same_rotation_ = r0.coeffs() == r1.coeffs();
+    Error em;
+    if (!evaluate(0.5, em)) return;
+    halves(0, 1, e0, em, e1, 1);
+  }
+
+ private:
+  // The error at parameter t, recorded; false when it is beyond a precision (the segment fails).
+  bool evaluate(double t, Error& e) {
+    const Eigen::Quaterniond r = same_rotation_ ? r0_ : r0_.slerp(t, r1_);
+    e = error(q0_ + t * dq_, p0_ + t * dp_, r);
+    ++r_.deviation_evaluations;
+    const double p = e.head<3>().norm(), o = e.tail<3>().norm();
+    if (p > r_.position_deviation) r_.position_deviation = p, r_.position_deviation_index = i_;
+    if (o > r_.orientation_deviation) r_.orientation_deviation = o, r_.orientation_deviation_index = i_;
+    if (p <= position_ && o <= orientation_) return true;
+    r_.within_precision = false;
+    return false;
+  }
+
+  // [t0, t1] with errors e0, em, e1 at its ends and midpoint: evaluate its halves' midpoints (at
+  // `level`) and bisect a half where the parabola through e0, em, e1 does not predict it.
+  void halves(double t0, double t1, const Error& e0, const Error& em, const Error& e1, int level) {
+    const double tm = 0.5 * (t0 + t1);
+    Error ea, eb;
+    if (!evaluate(0.5 * (t0 + tm), ea) || !evaluate(0.5 * (tm + t1), eb)) return;
+    const bool a = predicted(ea, (3 * e0 + 6 * em - e1) / 8), b = predicted(eb, (-e0 + 6 * em + 3 * e1) / 8);
+    if ((!a || !b) && level == kDeviationDepth) {
+      r_.within_precision = false;
+      if (r_.unresolved_index < 0) r_.unresolved_index = i_;
+      return;
+    }
+    if (!a) halves(t0, tm, e0, ea, em, level + 1);
+    if (!b) halves(tm, t1, em, eb, e1, level + 1);
+  }
+
+  bool predicted(const Error& e, const Error& parabola) const {
+    return (e.head<3>() - parabola.head<3>()).norm() <= 0.25 * position_ &&
+           (e.tail<3>() - parabola.tail<3>()).norm() <= 0.25 * orientation_;
+  }
+
+  const Robot& robot_;
+  double position_, orientation_;
+  ExecutableReport& r_;
+  int i_ = -1;
+  Vector6d q0_, dq_;
+  Eigen::Vector3d p0_, dp_;
+  Eigen::Quaterniond r0_, r1_;
+  bool same_rotation_ = false;
+};
+
+void check_precision(double value, const char* name) {
+  if (!std::isfinite(value) || value <= 0) throw_invalid(name, " must be finite and > 0, got ", detail::shortest(value));
+}
+
 }  // namespace
 
 double default_max_joint_step(int points) { return 0.02 * 999.0 / (points - 1); }
@@ -146,6 +227,8 @@ ExecutableReport analyse_executable(const Robot& robot, const Eigen::Ref<const P
   check_path(path);
   if (!std::isfinite(options.max_joint_step))
     throw_invalid("max_joint_step must be finite, got ", detail::shortest(options.max_joint_step));
+  check_precision(options.position_precision, "position_precision");
+  check_precision(options.orientation_precision, "orientation_precision");
   for (std::size_t k = 0; k < boxes.size(); ++k) validate(boxes[k], detail::concat("obstacles[", k, "]"));
   const int n = static_cast<int>(path.rows());
   const Points points = path;  // contiguous row-major
@@ -193,6 +276,25 @@ ExecutableReport analyse_executable(const Robot& robot, const Eigen::Ref<const P
       r.arm_clearance = c.clearance, r.arm_clearance_index = i, r.arm_clearance_link = c.link, r.arm_clearance_box = c.box;
   }
   r.largest_step = r.largest_step_per_joint.maxCoeff();
+
+  r.position_precision = options.position_precision;
+  r.orientation_precision = options.orientation_precision;
+  if (options.check_between_samples) {
+    SegmentCheck check(robot, options, r);
+    Eigen::Vector3d p0 = points.row(best.first).transpose();
+    Eigen::Quaterniond r0(orientation.at(best.first, n));
+    Vector6d q0 = r.joint_angles.row(best.first).transpose();
+    Error e0 = check.error(q0, p0, r0);
+    for (int i = best.first; i < best.last; ++i) {
+      const Eigen::Vector3d p1 = points.row(i + 1).transpose();
+      const Eigen::Quaterniond r1(orientation.at(i + 1, n));
+      const Vector6d q1 = r.joint_angles.row(i + 1).transpose();
+      const Error e1 = check.error(q1, p1, r1);
+      check.segment(i, q0, q1, p0, p1, r0, r1, e0, e1);
+      p0 = p1, r0 = r1, q0 = q1, e0 = e1;
+    }
+    r.executable = r.executable && r.within_precision;
+  }
   return r;
 }
 

@@ -6,6 +6,7 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "bezga/error.hpp"
 #include "bezga/capsules.hpp"
@@ -284,6 +285,146 @@ TEST(Executable, BadInputNamesTheField) {
   options.max_joint_step = NAN;
   expect_invalid([&] { analyse_executable(robot, ok, fixed, {}, options); }, "max_joint_step must be finite");
   expect_invalid([&] { analyse_executable(robot, ok, fixed, {Box::from_limits(1, 0, 0, 0, 1, 1)}); }, "obstacles[0]: x min");
+}
+
+// Between the samples (issue 11): joint 0 alone turns the tool point on a circle about the
+// base axis, so the joint-space midpoint of a step of d lies on the arc, off the chord by
+// the sagitta rho (1 - cos(d / 2)), and the tool orientation is exactly the slerp.
+TEST(Executable, CoarseArcLeavesThePathBetweenTheSamples) {
+  const Robot robot = Robot::preset("paper-limited");
+  const Eigen::Vector3d p0 = robot.fk(kGeneral).topRightCorner<3, 1>();
+  Vector6d q1 = kGeneral;
+  q1[0] += 1.0;
+  // The axis of joint 0 is the world z axis through the origin.
+  ASSERT_LT((robot.fk(q1).topRightCorner<3, 1>() - Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()) * p0).norm(), 1e-12);
+  const double rho = std::hypot(p0.x(), p0.y());
+
+  const JointLine coarse = joint_line(robot, kGeneral, 0, 1.0, 6);  // steps of 0.2 rad
+  ExecutableOptions options;
+  options.max_joint_step = 0.25;  // the samples alone pass
+  const ExecutableReport r = analyse_executable(robot, coarse.points, coarse.orientation, {}, options);
+  EXPECT_EQ(r.coverage, 1.0);
+  EXPECT_NEAR(r.largest_step, 0.2, 1e-9);
+  const double sagitta = rho * (1 - std::cos(0.1));
+  ASSERT_GT(sagitta, 2e-3);
+  EXPECT_FALSE(r.within_precision);
+  EXPECT_FALSE(r.executable);
+  EXPECT_NEAR(r.position_deviation, sagitta, 1e-9);
+  EXPECT_GE(r.position_deviation_index, 0);
+  EXPECT_LE(r.position_deviation_index, 4);
+  EXPECT_LT(r.orientation_deviation, 1e-9);
+  EXPECT_EQ(r.position_precision, 1e-3);
+  EXPECT_EQ(r.unresolved_index, -1);
+
+  // A precision above the sagitta lets the same samples through.
+  options.position_precision = 1.01 * sagitta;
+  EXPECT_TRUE(analyse_executable(robot, coarse.points, coarse.orientation, {}, options).executable);
+  options.check_between_samples = false;  // the samples-only rule of issue 5
+  options.position_precision = 1e-3;
+  const ExecutableReport off = analyse_executable(robot, coarse.points, coarse.orientation, {}, options);
+  EXPECT_TRUE(off.executable);
+  EXPECT_EQ(off.deviation_evaluations, 0);
+
+  // The same arc sampled densely: the sagitta of a step of 1/200 rad, far below 1 mm.
+  const JointLine dense = joint_line(robot, kGeneral, 0, 1.0, 201);
+  const ExecutableReport d = analyse_executable(robot, dense.points, dense.orientation, {});
+  EXPECT_TRUE(d.executable);
+  const double small = rho * (1 - std::cos(0.5 / 200));
+  EXPECT_NEAR(d.position_deviation, small, 1e-6 * small);
+  EXPECT_LT(d.position_deviation, 1e-2 * d.position_precision);
+  EXPECT_EQ(d.deviation_evaluations, 3 * 200);  // midpoint and quarters: the parabola holds
+}
+
+// The deviation of the tool from the chord and the slerp at t along segment i of r's stretch.
+std::pair<double, double> deviation_at(const Robot& robot, const Points& points, const OrientationPath& orientation,
+                                       const ExecutableReport& r, int i, double t) {
+  const int n = static_cast<int>(points.rows());
+  const Vector6d q = (1 - t) * r.joint_angles.row(i).transpose() + t * r.joint_angles.row(i + 1).transpose();
+  const Pose f = robot.fk(q);
+  const Eigen::Vector3d p = (1 - t) * points.row(i).transpose() + t * points.row(i + 1).transpose();
+  const Eigen::Quaterniond planned = Eigen::Quaterniond(orientation.at(i, n)).slerp(t, Eigen::Quaterniond(orientation.at(i + 1, n)));
+  const Eigen::AngleAxisd turn(planned.toRotationMatrix().transpose() * f.topLeftCorner<3, 3>());
+  return {(f.topRightCorner<3, 1>() - p).norm(), turn.angle()};
+}
+
+// A dense straight line with a turning tool passes; the largest deviation is what sampling
+// every segment at 31 parameters finds.
+TEST(Executable, DenseStraightLinePassesWithTheDeviationFoundBySampling) {
+  const Robot robot = Robot::preset("paper-limited");
+  const Pose start = robot.fk(kGeneral);
+  Vector6d qg = kGeneral;
+  qg[3] += 0.3, qg[5] -= 0.2;
+  const OrientationPath orientation(start.topLeftCorner<3, 3>(), robot.fk(qg).topLeftCorner<3, 3>());
+  const int n = 1000;
+  Points points(n, 3);
+  const Eigen::Vector3d a = start.topRightCorner<3, 1>(), b = a + Eigen::Vector3d(-0.1, 0.05, 0.05);
+  for (int i = 0; i < n; ++i) points.row(i) = (a + (b - a) * (i / (n - 1.0))).transpose();
+  const ExecutableReport r = analyse_executable(robot, points, orientation, {});
+  ASSERT_TRUE(r.executable) << "coverage " << r.coverage << ", largest step " << r.largest_step << ", deviation "
+                            << r.position_deviation << " m, " << r.orientation_deviation << " rad";
+  double position = 0, angle = 0;
+  int at = -1;
+  for (int i = 0; i + 1 < n; ++i)
+    for (int k = 1; k < 32; ++k) {
+      const auto [p, o] = deviation_at(robot, points, orientation, r, i, k / 32.0);
+      if (p > position) position = p, at = i;
+      angle = std::max(angle, o);
+    }
+  ASSERT_GT(position, 0);
+  EXPECT_NEAR(r.position_deviation, position, 1e-3 * position);
+  EXPECT_NEAR(r.orientation_deviation, angle, 1e-3 * angle + 1e-12);
+  EXPECT_EQ(r.position_deviation_index, at);
+  EXPECT_LT(r.position_deviation, 0.01 * r.position_precision);
+  EXPECT_LT(r.orientation_deviation, 0.01 * r.orientation_precision);
+  EXPECT_EQ(r.deviation_evaluations, 3 * (n - 1));
+}
+
+// One long step (found by a random search) where the deviation peaks off the midpoint and the
+// parabola through the midpoint misses the quarter: the bisection goes deeper there and finds
+// more than the midpoint does, close to what dense sampling finds.
+TEST(Executable, BisectsWhereTheMidpointDoesNotBoundTheDeviation) {
+  const Robot robot = Robot::preset("paper-limited");
+  const Vector6d q0 = (Vector6d() << -0.707, -1.21, -1.675, 0.48, -0.504, 1.604).finished();
+  const Vector6d q1 = (Vector6d() << -1.401, -1.23, -1.445, 0.127, -0.328, 1.786).finished();
+  const Pose t0 = robot.fk(q0), t1 = robot.fk(q1);
+  Points points(2, 3);
+  points << t0.topRightCorner<3, 1>().transpose(), t1.topRightCorner<3, 1>().transpose();
+  const OrientationPath orientation(t0.topLeftCorner<3, 3>(), t1.topLeftCorner<3, 3>());
+  ExecutableOptions options;
+  options.max_joint_step = 3;
+  options.position_precision = 0.02;
+  options.orientation_precision = 0.2;
+  const ExecutableReport r = analyse_executable(robot, points, orientation, {}, options);
+  ASSERT_EQ(r.coverage, 1.0);
+  EXPECT_TRUE(r.executable);
+  EXPECT_GT(r.deviation_evaluations, 3);
+  double dense = 0;
+  for (int k = 1; k < 1024; ++k) dense = std::max(dense, deviation_at(robot, points, orientation, r, 0, k / 1024.0).first);
+  const double midpoint = deviation_at(robot, points, orientation, r, 0, 0.5).first;
+  EXPECT_GT(r.position_deviation, midpoint + 1e-4);
+  EXPECT_LE(r.position_deviation, dense + 1e-12);
+  EXPECT_GT(r.position_deviation, 0.98 * dense);
+  EXPECT_EQ(r.position_deviation_index, 0);
+}
+
+TEST(Executable, PrecisionsAreValidated) {
+  const Robot robot = Robot::preset("paper-limited");
+  const OrientationPath fixed(Eigen::Matrix3d::Identity());
+  Points ok(2, 3);
+  ok << 0.3, 0, 0.4, 0.3, 0.1, 0.4;
+  for (const double bad : {0.0, -1e-3, double(NAN), double(INFINITY)}) {
+    ExecutableOptions options;
+    options.position_precision = bad;
+    expect_invalid([&] { analyse_executable(robot, ok, fixed, {}, options); }, "position_precision must be finite and > 0");
+    options.position_precision = 1e-3;
+    options.orientation_precision = bad;
+    expect_invalid([&] { analyse_executable(robot, ok, fixed, {}, options); }, "orientation_precision must be finite and > 0");
+  }
+  ExecutableOptions options;
+  options.orientation_precision = -0.25;
+  expect_invalid([&] { analyse_executable(robot, ok, fixed, {}, options); }, "orientation_precision must be finite and > 0, got -0.25");
+  options.orientation_precision = NAN;
+  expect_invalid([&] { analyse_executable(robot, ok, fixed, {}, options); }, "got nan");
 }
 
 }  // namespace

@@ -31,6 +31,21 @@
 //    for the paper arm, the distance from the z0 axis, 0 where ik.cpp flags it singular).
 //  * Whole-arm clearance along the best stretch: the link capsules (capsules.hpp) against
 //    every box with FCL, per point; the minimum and where (point, link, box).
+//  * Between the samples (issue 11): a controller interpolates linearly in joint space from
+//    the stretch's q_i to q_(i+1) (the angles the walk chose, with its 2*pi alternatives and
+//    wrist crossings). The planned pose between the samples is the chord p_i -> p_(i+1) (the
+//    analysis has the samples, not the curve) with the slerp from R_i to R_(i+1). The deviation
+//    at t in [0, 1] is the distance (m) and rotation angle (rad) between fk(q_i + t (q_(i+1) - q_i))
+//    and that pose. As in MoveIt's Cartesian precision check, t = 1/2 must be within
+//    position_precision and orientation_precision; the segment is then bisected (joint segment
+//    and parameter together, t = 1/4, 3/4) and a half is bisected further where the deviation
+//    at its midpoint is not the parabola's through the ends and midpoint of the whole (off by
+//    more than a quarter of a precision: there the midpoint does not bound the deviation), down
+//    to level kDeviationDepth (level 0 = t = 1/2, level k spacing 2^-(k+1): 1/128 at level 6).
+//    Any evaluated point beyond a precision fails the segment, and so does a half still
+//    unresolved at the last level. MoveIt inserts IK waypoints where the midpoint fails; an
+//    analysis of given samples cannot, so a failure here means "sample this stretch more densely".
+//    executable requires every segment of the stretch to pass.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -49,9 +64,17 @@ namespace bezga {
 // 0.02 rad * 999 / (points - 1); points >= 2.
 double default_max_joint_step(int points);
 
+// The deepest level of bisection between two samples (level 0 = the midpoint; see the top).
+constexpr int kDeviationDepth = 6;
+
 struct ExecutableOptions {
   double max_joint_step = 0;  // rad; <= 0 = default_max_joint_step(n)
   bool wrist_crossing = true;  // see the top of this file
+  double position_precision = 1e-3;                           // m, finite and > 0
+  double orientation_precision = 0.5 * 3.14159265358979323846 / 180;  // rad (0.5 degrees), finite and > 0
+  // Off: the samples-only rule of issue 5 (executable without the check between samples; the
+  // deviation fields stay 0 / -1). For comparison and the benchmark, not a tolerance.
+  bool check_between_samples = true;
 };
 
 struct ExecutableReport {
@@ -79,11 +102,23 @@ struct ExecutableReport {
   double arm_clearance = std::numeric_limits<double>::infinity();
   int arm_clearance_index = -1, arm_clearance_link = -1, arm_clearance_box = -1;
   Eigen::VectorXd clearance;  // n, per point; NaN outside the stretch (+inf inside without boxes)
+
+  // Between the samples of the stretch (the top of this file): the largest deviation found and
+  // the segment (its first sample i: between i and i + 1; -1 without a segment). Where a segment
+  // fails the search in it stops, so these are lower bounds of the true largest deviation there.
+  double position_precision = 0, orientation_precision = 0;  // the limits used
+  double position_deviation = 0;  // m
+  int position_deviation_index = -1;
+  double orientation_deviation = 0;  // rad
+  int orientation_deviation_index = -1;
+  int unresolved_index = -1;   // the first segment still unresolved after kDeviationDepth levels
+  int deviation_evaluations = 0;  // tool poses evaluated between samples (3 per segment at least)
+  bool within_precision = true;  // every segment of the stretch passed
 };
 
 // The analysis of a path (n x 3, n >= 2, finite) under an orientation path and boxes.
 // Throws InvalidArgument naming the field: "points ..." for the path, "max_joint_step ...",
-// "obstacles[i]: ..." for a box.
+// "position_precision ...", "orientation_precision ...", "obstacles[i]: ..." for a box.
 ExecutableReport analyse_executable(const Robot& robot, const Eigen::Ref<const Points>& path,
                                     const OrientationPath& orientation, const std::vector<Box>& boxes,
                                     const ExecutableOptions& options = {});
