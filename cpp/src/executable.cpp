@@ -48,15 +48,18 @@ Margins margins(const Robot& robot, const Pose& pose, const Vector6d& q) {
 // The deviation of the joint-space interpolation from the planned pose between two samples
 // (executable.hpp): position error and rotation vector (planned^-1 * fk), 6 numbers.
 using Error = Eigen::Matrix<double, 6, 1>;
+using RowPose = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
+
+// Each segment's first poses, at t = 1/2, 1/4, 3/4, come from one batch FK; deeper ones from fk.
+constexpr double kFirstLevels[3] = {0.5, 0.25, 0.75};
 
 class SegmentCheck {
  public:
   SegmentCheck(const Robot& robot, const ExecutableOptions& options, ExecutableReport& report)
       : robot_(robot), position_(options.position_precision), orientation_(options.orientation_precision), r_(report) {}
 
-  // The error of configuration q against the pose (p, r).
-  Error error(const Vector6d& q, const Eigen::Vector3d& p, const Eigen::Quaterniond& r) const {
-    const Pose f = robot_.fk(q);
+  // The error of the tool pose f against the pose (p, r).
+  static Error error(const Pose& f, const Eigen::Vector3d& p, const Eigen::Quaterniond& r) {
     Error e;
     e.head<3>() = f.topRightCorner<3, 1>() - p;
     Eigen::Quaterniond d = r.conjugate() * Eigen::Quaterniond(Eigen::Matrix3d(f.topLeftCorner<3, 3>()));
@@ -67,21 +70,26 @@ class SegmentCheck {
     return e;
   }
 
-  // Segment i: from (q0, p0, r0) to (q1, p1, r1), with the errors e0, e1 at its ends.
+  // Segment i: from (q0, p0, r0) to (q1, p1, r1), with the errors e0, e1 at its ends and the
+  // tool poses at kFirstLevels (3 row-major 4x4).
   void segment(int i, const Vector6d& q0, const Vector6d& q1, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
-               const Eigen::Quaterniond& r0, const Eigen::Quaterniond& r1, const Error& e0, const Error& e1) {
+               const Eigen::Quaterniond& r0, const Eigen::Quaterniond& r1, const Error& e0, const Error& e1,
+               const double* first_poses) {
     i_ = i, q0_ = q0, dq_ = q1 - q0, p0_ = p0, dp_ = p1 - p0, r0_ = r0, r1_ = r1;
     same_rotation_ = r0.coeffs() == r1.coeffs();
+    first_ = first_poses;
     Error em;
-    if (!evaluate(0.5, em)) return;
+    if (!evaluate(0.5, em, first_)) return;
     halves(0, 1, e0, em, e1, 1);
   }
 
  private:
-  // The error at parameter t, recorded; false when it is beyond a precision (the segment fails).
-  bool evaluate(double t, Error& e) {
+  // The error at parameter t (the tool pose given, else fk), recorded; false when it is beyond
+  // a precision (the segment fails).
+  bool evaluate(double t, Error& e, const double* pose = nullptr) {
     const Eigen::Quaterniond r = same_rotation_ ? r0_ : r0_.slerp(t, r1_);
-    e = error(q0_ + t * dq_, p0_ + t * dp_, r);
+    const Pose f = pose ? Pose(Eigen::Map<const RowPose>(pose)) : robot_.fk(q0_ + t * dq_);
+    e = error(f, p0_ + t * dp_, r);
     ++r_.deviation_evaluations;
     const double p = e.head<3>().norm(), o = e.tail<3>().norm();
     if (p > r_.position_deviation) r_.position_deviation = p, r_.position_deviation_index = i_;
@@ -96,7 +104,10 @@ class SegmentCheck {
   void halves(double t0, double t1, const Error& e0, const Error& em, const Error& e1, int level) {
     const double tm = 0.5 * (t0 + t1);
     Error ea, eb;
-    if (!evaluate(0.5 * (t0 + tm), ea) || !evaluate(0.5 * (tm + t1), eb)) return;
+    const bool first = level == 1;  // t = 1/4 and 3/4: in the batch
+    if (!evaluate(0.5 * (t0 + tm), ea, first ? first_ + 16 : nullptr) ||
+        !evaluate(0.5 * (tm + t1), eb, first ? first_ + 32 : nullptr))
+      return;
     const bool a = predicted(ea, (3 * e0 + 6 * em - e1) / 8), b = predicted(eb, (-e0 + 6 * em + 3 * e1) / 8);
     if ((!a || !b) && level == kDeviationDepth) {
       r_.within_precision = false;
@@ -120,7 +131,42 @@ class SegmentCheck {
   Eigen::Vector3d p0_, dp_;
   Eigen::Quaterniond r0_, r1_;
   bool same_rotation_ = false;
+  const double* first_ = nullptr;
 };
+
+// The check between the samples of the stretch first..last (executable.hpp) into r.
+void check_between_samples(const Robot& robot, const Points& points, const OrientationPath& orientation,
+                           const ExecutableOptions& options, int first, int last, ExecutableReport& r) {
+  const int n = static_cast<int>(points.rows()), m = last - first + 1, segments = m - 1;
+  if (segments < 1) return;
+  // One batch FK for the samples and every segment's t = 1/2, 1/4, 3/4.
+  const std::size_t count = static_cast<std::size_t>(m) + 3 * static_cast<std::size_t>(segments);
+  std::vector<double> q(count * kJoints), poses(count * 16);
+  for (int i = 0; i < m; ++i) Eigen::Map<Vector6d>(q.data() + i * kJoints) = r.joint_angles.row(first + i).transpose();
+  for (int s = 0; s < segments; ++s) {
+    const Vector6d q0 = r.joint_angles.row(first + s).transpose(), dq = r.joint_angles.row(first + s + 1).transpose() - q0;
+    for (int k = 0; k < 3; ++k)
+      Eigen::Map<Vector6d>(q.data() + (m + 3 * s + k) * kJoints) = q0 + kFirstLevels[k] * dq;
+  }
+  robot.fk_batch(q.data(), count, poses.data());
+
+  SegmentCheck check(robot, options, r);
+  const auto sample = [&](int i, Eigen::Vector3d& p, Eigen::Quaterniond& rotation, Vector6d& qi) {
+    p = points.row(i).transpose();
+    rotation = Eigen::Quaterniond(orientation.at(i, n));
+    qi = r.joint_angles.row(i).transpose();
+    return SegmentCheck::error(Eigen::Map<const RowPose>(poses.data() + 16 * (i - first)), p, rotation);
+  };
+  Eigen::Vector3d p0, p1;
+  Eigen::Quaterniond r0, r1;
+  Vector6d q0, q1;
+  Error e0 = sample(first, p0, r0, q0);
+  for (int s = 0; s < segments; ++s) {
+    const Error e1 = sample(first + s + 1, p1, r1, q1);
+    check.segment(first + s, q0, q1, p0, p1, r0, r1, e0, e1, poses.data() + 16 * (m + 3 * s));
+    p0 = p1, r0 = r1, q0 = q1, e0 = e1;
+  }
+}
 
 void check_precision(double value, const char* name) {
   if (!std::isfinite(value) || value <= 0) throw_invalid(name, " must be finite and > 0, got ", detail::shortest(value));
@@ -280,19 +326,7 @@ ExecutableReport analyse_executable(const Robot& robot, const Eigen::Ref<const P
   r.position_precision = options.position_precision;
   r.orientation_precision = options.orientation_precision;
   if (options.check_between_samples) {
-    SegmentCheck check(robot, options, r);
-    Eigen::Vector3d p0 = points.row(best.first).transpose();
-    Eigen::Quaterniond r0(orientation.at(best.first, n));
-    Vector6d q0 = r.joint_angles.row(best.first).transpose();
-    Error e0 = check.error(q0, p0, r0);
-    for (int i = best.first; i < best.last; ++i) {
-      const Eigen::Vector3d p1 = points.row(i + 1).transpose();
-      const Eigen::Quaterniond r1(orientation.at(i + 1, n));
-      const Vector6d q1 = r.joint_angles.row(i + 1).transpose();
-      const Error e1 = check.error(q1, p1, r1);
-      check.segment(i, q0, q1, p0, p1, r0, r1, e0, e1);
-      p0 = p1, r0 = r1, q0 = q1, e0 = e1;
-    }
+    check_between_samples(robot, points, orientation, options, best.first, best.last, r);
     r.executable = r.executable && r.within_precision;
   }
   return r;
