@@ -254,6 +254,12 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
 }
 
 Trajectory time_parameterize(const Robot& robot, const ExecutableReport& report, const TrajectoryLimits& limits, double rate) {
+  if (!report.executable && report.coverage == 1)  // one branch covers it, the joint interpolation leaves the path
+    throw_invalid("path is not executable: between its samples the tool leaves the path by ",
+                  report.position_deviation, " m (points ", report.position_deviation_index, "-",
+                  report.position_deviation_index + 1, ", precision ", report.position_precision, ") and ",
+                  report.orientation_deviation, " rad (points ", report.orientation_deviation_index, "-",
+                  report.orientation_deviation_index + 1, ", precision ", report.orientation_precision, ")");
   if (!report.executable)
     throw_invalid("path is not executable: its best IK branch covers ", report.coverage * 100,
                   "% of the points (a trajectory needs one continuous branch from A to B)");

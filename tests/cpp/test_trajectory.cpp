@@ -186,6 +186,11 @@ TEST(Trajectory, BadInputNamesTheArgument) {
   ExecutableReport not_executable;
   not_executable.coverage = 0.5;
   expect_message([&] { time_parameterize(r, not_executable, limits(1, 1)); }, "not executable");
+  not_executable.coverage = 1;  // covered, but off the path between samples 3 and 4
+  not_executable.within_precision = false;
+  not_executable.position_deviation = 0.002;
+  not_executable.position_deviation_index = 3;
+  expect_message([&] { time_parameterize(r, not_executable, limits(1, 1)); }, "leaves the path by 0.002 m (points 3-4");
 }
 
 TEST(Trajectory, StandingStillIsOneSample) {
