@@ -2,6 +2,7 @@
 //
 //   bench_plan --benchmark_filter=SeedRun            # the figure in bench/RESULTS.md (and SeedRunExecutable)
 //   bench_plan --benchmark_filter='Evaluate|Sampling|Validity|Near|Fcl|Analyse'
+//   bench_plan --benchmark_filter=AnalyseExecutable  # samples only (/0) and with the check between samples (/1)
 //
 // SeedRun: order 3, Table 3 parameters (population 100, 200 generations, crossover 0.89,
 // mutation 0.05, tournament 2, elite 1, bounds 0.5517, seed 0), 1000 points, robot
@@ -11,6 +12,7 @@
 
 #include <vector>
 
+#include "bezga/executable.hpp"
 #include "bezga/ik.hpp"
 #include "bezga/objective.hpp"
 #include "bezga/objective_executable.hpp"
@@ -160,6 +162,33 @@ void Analyse(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(objective.analyse(cp).best_fitness);
 }
 BENCHMARK(Analyse)->Unit(benchmark::kMillisecond);
+
+// The executable-path analysis at the seed's 1000 points, R = I, no boxes: Arg 0 the path,
+// 0 = Table 4's order-3 optimum (its best stretch covers a third of it), 1 = the straight line
+// A -> B (executable: all 999 segments checked); Arg 1: 0 = the samples-only rule, 1 = with the
+// check between samples (issue 11).
+void AnalyseExecutable(benchmark::State& state) {
+  const Robot robot = Robot::preset("paper-limited");
+  const Scenario scenario;
+  const PaperObjective objective(robot, scenario, 3);
+  Points path = objective.analyse(objective.control_points(kTable4Order3Genes)).path;
+  if (state.range(0) == 1)
+    for (Eigen::Index i = 0; i < path.rows(); ++i)
+      path.row(i) = (scenario.start + (scenario.goal - scenario.start) * (i / (path.rows() - 1.0))).transpose();
+  const OrientationPath orientation(Eigen::Matrix3d::Identity());
+  ExecutableOptions options;
+  options.check_between_samples = state.range(1) != 0;
+  ExecutableReport r;
+  for (auto _ : state) {
+    r = analyse_executable(robot, path, orientation, {}, options);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["executable"] = r.executable;
+  state.counters["stretch"] = r.last - r.first + 1;
+  state.counters["evaluations"] = r.deviation_evaluations;
+  state.counters["deviation_um"] = r.position_deviation * 1e6;
+}
+BENCHMARK(AnalyseExecutable)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->Repetitions(5);
 
 }  // namespace
 
