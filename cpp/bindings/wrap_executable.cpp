@@ -34,17 +34,28 @@ pyb::dict report_dict(const ExecutableReport& r) {
   d["arm_clearance_link"] = r.arm_clearance_link;
   d["arm_clearance_box"] = r.arm_clearance_box;
   d["clearance"] = as_double_array(r.clearance);
+  d["position_precision"] = r.position_precision;
+  d["orientation_precision"] = r.orientation_precision;
+  d["position_deviation"] = r.position_deviation;
+  d["position_deviation_index"] = r.position_deviation_index;
+  d["orientation_deviation"] = r.orientation_deviation;
+  d["orientation_deviation_index"] = r.orientation_deviation_index;
+  d["unresolved_index"] = r.unresolved_index;
+  d["deviation_evaluations"] = r.deviation_evaluations;
+  d["within_precision"] = r.within_precision;
   return d;
 }
 
 pyb::dict analyse_path(const Robot& robot, const DoubleArray& points, const Eigen::Matrix3d& start_rotation,
                        const Eigen::Matrix3d& goal_rotation, const std::vector<Box>& boxes, double max_joint_step,
-                       bool wrist_crossing) {
+                       bool wrist_crossing, double position_precision, double orientation_precision) {
   require_shape(points, "points", {3}, 2);
   const Eigen::Map<const Points> path(points.data(), points.shape(0), 3);
   ExecutableOptions options;
   options.max_joint_step = max_joint_step;
   options.wrist_crossing = wrist_crossing;
+  options.position_precision = position_precision;
+  options.orientation_precision = orientation_precision;
   ExecutableReport r;
   {
     pyb::gil_scoped_release release;
@@ -72,7 +83,7 @@ pyb::array_t<double> arm_clearance(const Robot& robot, const DoubleArray& q, con
 void wrap_executable(pyb::module_& m) {
   m.def("analyse_path", &analyse_path, pyb::arg("robot"), pyb::arg("points"), pyb::arg("start_rotation"),
         pyb::arg("goal_rotation"), pyb::arg("boxes"), pyb::arg("max_joint_step"),
-        pyb::arg("wrist_crossing"));
+        pyb::arg("wrist_crossing"), pyb::arg("position_precision"), pyb::arg("orientation_precision"));
   m.def("arm_clearance", &arm_clearance, pyb::arg("robot"), pyb::arg("q"), pyb::arg("boxes"));
   m.def("default_max_joint_step", &default_max_joint_step, pyb::arg("points"));
 }

@@ -21,6 +21,12 @@ Definitions (the C++ header cpp/include/bezga/executable.hpp has them in full):
 - Whole-arm clearance along the best stretch: the links as capsules (``Robot.link_radii``)
   against every box with FCL; negative = penetrating.
 - Orientation: the slerp from R(rpy) at A to R(goal_rpy) at B, point i at s = i / (n - 1).
+- Between the samples (issue 11): a controller moving linearly in joint space from point i's
+  angles to point i + 1's must keep the tool within ``position_precision`` (default 1 mm) and
+  ``orientation_precision`` (default 0.5°) of the chord between the two points and the slerp
+  between their orientations: checked at the joint-space midpoint (MoveIt's test) and the
+  quarters, bisected further where the midpoint does not bound the deviation (at most 6 levels;
+  still unresolved there = a failure). ``executable`` requires it.
 """
 
 from __future__ import annotations
@@ -73,6 +79,15 @@ class ExecutableReport:
     arm_clearance_link: int = -1  # 0..5 = link 1..6
     arm_clearance_box: int = -1
     clearance: np.ndarray = field(repr=False, default=None)  # (n,) m per point, NaN outside the stretch
+    position_precision: float = 1e-3  # m, the limit used between samples
+    orientation_precision: float = math.radians(0.5)  # rad
+    position_deviation: float = 0.0  # m, the largest found between samples of the stretch
+    position_deviation_index: int = -1  # the segment: between this point and the next (-1: none)
+    orientation_deviation: float = 0.0  # rad
+    orientation_deviation_index: int = -1
+    unresolved_index: int = -1  # first segment still unresolved after 6 levels of bisection
+    deviation_evaluations: int = 0  # tool poses evaluated between samples (at least 3 per segment)
+    within_precision: bool = True  # every segment of the stretch passed
     safe_distance: float = 0.05  # the δ that `collision_free` is judged against
     tool_clearance: float = math.inf  # m, the tool point's smallest distance to the boxes along the whole path
 
@@ -105,15 +120,31 @@ class ExecutableReport:
         first, last = self.stretch
         if self.best_branch < 0:
             return f"not executable: no IK branch is valid at any point ({len(self.clearance)} points)"
-        head = "executable" if self.executable else f"not executable: best stretch {first}..{last}"
+        if self.executable:
+            head = "executable"
+        elif self.coverage == 1:
+            head = "not executable: " + ("the joint interpolation leaves the path between samples"
+                                         if self.unresolved_index < 0 else
+                                         f"the deviation between points {self.unresolved_index} and "
+                                         f"{self.unresolved_index + 1} is unresolved after 6 bisections")
+        else:
+            head = f"not executable: best stretch {first}..{last}"
         clearance = ("no obstacles" if math.isinf(self.arm_clearance) else
                      f"arm clearance {self.arm_clearance:.4f} m (point {self.arm_clearance_index}, "
                      f"link {self.arm_clearance_link + 1}, box {self.arm_clearance_box})")
         return (f"{head}; branch {self.best_branch_name}, coverage {self.coverage:.3f}, largest step "
                 f"{self.largest_step:.4f} rad (limit {self.max_joint_step:.4f}), joint length {self.joint_length:.3f} rad, "
-                f"path {self.cartesian_length:.3f} m; margins wrist {self.wrist_margin:.3f}"
+                f"path {self.cartesian_length:.3f} m; between samples {self.deviation_text()}; margins wrist {self.wrist_margin:.3f}"
                 f"{' (crosses a wrist singularity)' if self.crosses_wrist_singularity else ''}, elbow "
                 f"{self.elbow_margin:.3f} m, shoulder {self.shoulder_margin:.3f} m; {clearance}")
+
+    def deviation_text(self) -> str:
+        """The largest deviation between samples against the precision, with where it is."""
+        def at(index: int) -> str:
+            return f"points {index}-{index + 1}, " if index >= 0 else ""
+        return (f"largest deviation {self.position_deviation * 1000:.3g} mm ({at(self.position_deviation_index)}"
+                f"limit {self.position_precision * 1000:.3g} mm) and {math.degrees(self.orientation_deviation):.3g}° "
+                f"({at(self.orientation_deviation_index)}limit {math.degrees(self.orientation_precision):.3g}°)")
 
     def __eq__(self, other) -> bool:
         if not isinstance(other, ExecutableReport):
@@ -129,13 +160,16 @@ class ExecutableReport:
 
 
 def analyse_path(robot: Robot, points, *, rpy=(0.0, 0.0, 0.0), goal_rpy=None, obstacles=(), safe_distance: float = 0.05,
-                 max_joint_step: float | None = None, wrist_crossing: bool = True) -> ExecutableReport:
+                 max_joint_step: float | None = None, wrist_crossing: bool = True, position_precision: float = 1e-3,
+                 orientation_precision: float = math.radians(0.5)) -> ExecutableReport:
     """The executable-path analysis of ``points`` (n, 3), n >= 2, for ``robot``.
 
     ``rpy``/``goal_rpy`` give the tool orientation at A and B (``goal_rpy=None``: the same as ``rpy``);
     ``obstacles`` are bezga.Box; ``max_joint_step`` (rad) ``None`` means the default for n points.
     ``wrist_crossing`` lets a branch's stretch continue on its wrist partner where θ5 passes
     through 0 with θ4 and θ6 continuous (one smooth joint motion); False = the strict per-branch rule.
+    ``position_precision`` (m) and ``orientation_precision`` (rad) bound the tool's deviation between
+    samples under joint-space interpolation (the module docstring); finite and > 0.
     """
     if not isinstance(robot, Robot):
         raise TypeError(f"robot must be a bezga.Robot, got {type(robot).__name__}")
@@ -153,10 +187,16 @@ def analyse_path(robot: Robot, points, *, rpy=(0.0, 0.0, 0.0), goal_rpy=None, ob
         step = as_float(max_joint_step, "max_joint_step")
         if step <= 0:
             raise ValueError(f"max_joint_step must be positive (or None for the default), got {step:g}")
+    precisions = []
+    for name, value in (("position_precision", position_precision), ("orientation_precision", orientation_precision)):
+        value = as_float(value, name)
+        if value <= 0:
+            raise ValueError(f"{name} must be finite and > 0, got {value:g}")
+        precisions.append(value)
     if not isinstance(wrist_crossing, bool):
         raise TypeError(f"wrist_crossing must be True or False, got {wrist_crossing!r}")
     fields = _core.analyse_path(robot._core, path, start, goal, [_core.Box(b.min, b.max) for b in boxes], step,
-                                wrist_crossing)
+                                wrist_crossing, *precisions)
     fields["stretch"] = tuple(int(i) for i in fields["stretch"])
     tool = math.inf
     for b in boxes:  # the seed's own criterion, the tool point's Euclidean distance (closed form)

@@ -279,6 +279,8 @@ def _executable_cells(r, fitness: float) -> list[str]:
     if r.best_branch < 0:
         return ["no", "none", "0", "–", "–", f"{r.cartesian_length:.3f}", "–", "–", "–", "–", _num(fitness)]
     stretch = "" if r.executable else f" ({r.stretch[0] + 1}-{r.stretch[1] + 1})"
+    if not r.executable and r.coverage == 1:  # covered, but the joint interpolation leaves the path
+        stretch = f" (off between samples: {r.position_deviation * 1000:.2f} mm, {math.degrees(r.orientation_deviation):.2f}°)"
     return [r.verdict, r.best_branch_name, f"{r.coverage:.3f}{stretch}", f"{r.largest_step:.4f}",
             f"{r.joint_length:.3f}", f"{r.cartesian_length:.3f}", f"{r.wrist_margin:.3f}" + (" (singular)" if r.crosses_wrist_singularity else ""), f"{r.elbow_margin:.3f}",
             f"{r.shoulder_margin:.3f}", clearance, _num(fitness)]

@@ -150,6 +150,8 @@ def time_parameterize(robot: Robot, q_path, *, s=None, max_velocity=None, max_ac
 def executable_joint_path(report) -> np.ndarray:
     """The joint path (n, 6) along an executable report's best branch; ValueError unless executable."""
     if not report.executable:
+        if report.coverage == 1:  # one branch covers it, the joint interpolation leaves the path
+            raise ValueError(f"path is not executable: between its samples, {report.deviation_text()}")
         raise ValueError(f"path is not executable: its best IK branch covers {report.coverage:.1%} of the points "
                          f"(a trajectory needs one continuous branch from A to B)")
     return np.asarray(report.joint_angles, dtype=float)

@@ -76,6 +76,61 @@ def test_arm_clearance_matches_the_fcl_report(limited):
     assert (thin.arm_clearance(r.joint_angles, boxes) > fast).all()
 
 
+# -- between the samples (issue 11) ----------------------------------------------------------------
+
+
+def test_coarse_arc_leaves_the_path_between_samples(limited):
+    # Joint 0 alone: the joint-space midpoint of a 0.2 rad step lies on the arc about the base
+    # axis, off the chord by the sagitta rho (1 - cos 0.1); the orientation is exactly the slerp.
+    q, poses = joint_line(limited, Q0, 0, 1.0, 6)
+    points, ends = poses[:, :3, 3], dict(rpy=rpy_of(poses[0]), goal_rpy=rpy_of(poses[-1]))
+    r = bezga.analyse_path(limited, points, **ends, max_joint_step=0.25)
+    sagitta = math.hypot(*points[0, :2]) * (1 - math.cos(0.1))
+    assert sagitta > 2e-3
+    assert r.coverage == 1.0 and not r.executable and not r.within_precision and r.verdict == "no"
+    assert r.position_deviation == pytest.approx(sagitta, abs=1e-9) and 0 <= r.position_deviation_index <= 4
+    assert r.orientation_deviation < 1e-9 and r.unresolved_index == -1
+    text = r.summary()
+    assert text.startswith("not executable: the joint interpolation leaves the path between samples")
+    assert f"largest deviation {sagitta * 1000:.3g} mm (points {r.position_deviation_index}-" in text
+    assert "limit 1 mm" in text
+    from bezga.trajectory import executable_joint_path
+    with pytest.raises(ValueError, match=r"not executable: between its samples, largest deviation [0-9.]+ mm \(points"):
+        executable_joint_path(r)
+    loose = bezga.analyse_path(limited, points, **ends, max_joint_step=0.25, position_precision=1.01 * sagitta)
+    assert loose.executable and loose.position_precision == 1.01 * sagitta
+
+
+def test_dense_straight_line_passes_with_its_midpoint_deviation(limited):
+    points = np.linspace(SEED_A, SEED_B, 1000)
+    r = bezga.analyse_path(limited, points)
+    assert r.executable and r.within_precision
+    # The deviation at every joint-space midpoint, computed here from the report's angles.
+    middle = limited.fk((r.joint_angles[:-1] + r.joint_angles[1:]) / 2)
+    gaps = np.linalg.norm(middle[:, :3, 3] - (points[:-1] + points[1:]) / 2, axis=1)
+    assert 0 < gaps.max() < 0.01 * r.position_precision
+    # The quarters are checked too: at least the midpoints (to rounding), and here no more.
+    assert r.position_deviation >= gaps.max() * (1 - 1e-9) and r.position_deviation == pytest.approx(gaps.max(), rel=0.01)
+    assert r.position_deviation_index == int(gaps.argmax())
+    assert r.orientation_deviation < 1e-6 and r.deviation_evaluations == 3 * 999
+    assert f"largest deviation {r.position_deviation * 1000:.3g} mm" in r.summary()
+
+
+def test_precisions_are_validated(limited):
+    good = np.array([[0.3, 0.0, 0.4], [0.3, 0.1, 0.4]])
+    for name in ("position_precision", "orientation_precision"):
+        for bad, shown in ((0.0, "0"), (-1e-3, "-0.001")):
+            with pytest.raises(ValueError, match=f"{name} must be finite and > 0, got {shown}"):
+                bezga.analyse_path(limited, good, **{name: bad})
+        for bad in (math.nan, math.inf):
+            with pytest.raises(ValueError, match=f"{name} must be finite, got {bad}"):
+                bezga.analyse_path(limited, good, **{name: bad})
+        with pytest.raises(TypeError, match=f"{name} must be a number"):
+            bezga.analyse_path(limited, good, **{name: "1 mm"})
+    r = bezga.analyse_path(limited, good)
+    assert r.position_precision == 1e-3 and r.orientation_precision == pytest.approx(math.radians(0.5))
+
+
 def test_link_radii_round_trip_and_presets(tmp_path, limited):
     assert limited.link_radii == [0.08, 0.07, 0.06, 0.05, 0.04, 0.03]
     table = limited.to_dict()
