@@ -58,15 +58,15 @@ class SegmentCheck {
   SegmentCheck(const Robot& robot, const ExecutableOptions& options, ExecutableReport& report)
       : robot_(robot), position_(options.position_precision), orientation_(options.orientation_precision), r_(report) {}
 
-  // The error of the tool pose f against the pose (p, r).
-  static Error error(const Pose& f, const Eigen::Vector3d& p, const Eigen::Quaterniond& r) {
+  // The error of the tool pose f against the pose (p, r): the rotation vector of r^T f from its
+  // skew part and trace, atan2 keeping small angles exact (acos of the trace loses them).
+  static Error error(const Pose& f, const Eigen::Vector3d& p, const Eigen::Matrix3d& r) {
     Error e;
     e.head<3>() = f.topRightCorner<3, 1>() - p;
-    Eigen::Quaterniond d = r.conjugate() * Eigen::Quaterniond(Eigen::Matrix3d(f.topLeftCorner<3, 3>()));
-    if (d.w() < 0) d.coeffs() = -d.coeffs();
-    const double v = d.vec().norm();
-    // 2 atan2 keeps small angles exact, where acos(w) loses them.
-    e.tail<3>() = v > 0 ? (2 * std::atan2(v, d.w()) / v) * d.vec() : Eigen::Vector3d(2 * d.vec());
+    const Eigen::Matrix3d m = r.transpose() * f.topLeftCorner<3, 3>();
+    const Eigen::Vector3d s(0.5 * (m(2, 1) - m(1, 2)), 0.5 * (m(0, 2) - m(2, 0)), 0.5 * (m(1, 0) - m(0, 1)));
+    const double sine = s.norm(), angle = std::atan2(sine, 0.5 * (m.trace() - 1));
+    e.tail<3>() = sine > 0 ? Eigen::Vector3d((angle / sine) * s) : Eigen::Vector3d::Zero();
     return e;
   }
 
@@ -77,6 +77,7 @@ class SegmentCheck {
                const double* first_poses) {
     i_ = i, q0_ = q0, dq_ = q1 - q0, p0_ = p0, dp_ = p1 - p0, r0_ = r0, r1_ = r1;
     same_rotation_ = r0.coeffs() == r1.coeffs();
+    if (same_rotation_) fixed_ = r0.toRotationMatrix();
     first_ = first_poses;
     Error em;
     if (!evaluate(0.5, em, first_)) return;
@@ -87,7 +88,7 @@ class SegmentCheck {
   // The error at parameter t (the tool pose given, else fk), recorded; false when it is beyond
   // a precision (the segment fails).
   bool evaluate(double t, Error& e, const double* pose = nullptr) {
-    const Eigen::Quaterniond r = same_rotation_ ? r0_ : r0_.slerp(t, r1_);
+    const Eigen::Matrix3d r = same_rotation_ ? fixed_ : r0_.slerp(t, r1_).toRotationMatrix();
     const Pose f = pose ? Pose(Eigen::Map<const RowPose>(pose)) : robot_.fk(q0_ + t * dq_);
     e = error(f, p0_ + t * dp_, r);
     ++r_.deviation_evaluations;
@@ -131,40 +132,45 @@ class SegmentCheck {
   Eigen::Vector3d p0_, dp_;
   Eigen::Quaterniond r0_, r1_;
   bool same_rotation_ = false;
+  Eigen::Matrix3d fixed_;
   const double* first_ = nullptr;
 };
 
 // The check between the samples of the stretch first..last (executable.hpp) into r.
 void check_between_samples(const Robot& robot, const Points& points, const OrientationPath& orientation,
                            const ExecutableOptions& options, int first, int last, ExecutableReport& r) {
-  const int n = static_cast<int>(points.rows()), m = last - first + 1, segments = m - 1;
-  if (segments < 1) return;
-  // One batch FK for the samples and every segment's t = 1/2, 1/4, 3/4.
-  const std::size_t count = static_cast<std::size_t>(m) + 3 * static_cast<std::size_t>(segments);
-  std::vector<double> q(count * kJoints), poses(count * 16);
-  for (int i = 0; i < m; ++i) Eigen::Map<Vector6d>(q.data() + i * kJoints) = r.joint_angles.row(first + i).transpose();
-  for (int s = 0; s < segments; ++s) {
-    const Vector6d q0 = r.joint_angles.row(first + s).transpose(), dq = r.joint_angles.row(first + s + 1).transpose() - q0;
-    for (int k = 0; k < 3; ++k)
-      Eigen::Map<Vector6d>(q.data() + (m + 3 * s + k) * kJoints) = q0 + kFirstLevels[k] * dq;
-  }
-  robot.fk_batch(q.data(), count, poses.data());
-
+  const int n = static_cast<int>(points.rows());
+  // Blocks of segments, each with one batch FK of its end samples and every segment's t = 1/2,
+  // 1/4, 3/4: small buffers (72 KB) that stay in the allocator's pool and the cache.
+  constexpr int kBlock = 128;
+  std::vector<double> q(static_cast<std::size_t>(4 * kBlock + 1) * kJoints), poses(static_cast<std::size_t>(4 * kBlock + 1) * 16);
   SegmentCheck check(robot, options, r);
-  const auto sample = [&](int i, Eigen::Vector3d& p, Eigen::Quaterniond& rotation, Vector6d& qi) {
-    p = points.row(i).transpose();
-    rotation = Eigen::Quaterniond(orientation.at(i, n));
-    qi = r.joint_angles.row(i).transpose();
-    return SegmentCheck::error(Eigen::Map<const RowPose>(poses.data() + 16 * (i - first)), p, rotation);
-  };
   Eigen::Vector3d p0, p1;
   Eigen::Quaterniond r0, r1;
   Vector6d q0, q1;
-  Error e0 = sample(first, p0, r0, q0);
-  for (int s = 0; s < segments; ++s) {
-    const Error e1 = sample(first + s + 1, p1, r1, q1);
-    check.segment(first + s, q0, q1, p0, p1, r0, r1, e0, e1, poses.data() + 16 * (m + 3 * s));
-    p0 = p1, r0 = r1, q0 = q1, e0 = e1;
+  Error e0;
+  for (int begin = first; begin < last; begin += kBlock) {
+    const int segments = std::min(kBlock, last - begin), m = segments + 1;
+    for (int k = 0; k < m; ++k) Eigen::Map<Vector6d>(q.data() + k * kJoints) = r.joint_angles.row(begin + k).transpose();
+    for (int s = 0; s < segments; ++s) {
+      const Vector6d a = r.joint_angles.row(begin + s).transpose(), d = r.joint_angles.row(begin + s + 1).transpose() - a;
+      for (int k = 0; k < 3; ++k) Eigen::Map<Vector6d>(q.data() + (m + 3 * s + k) * kJoints) = a + kFirstLevels[k] * d;
+    }
+    fk_batch(robot, q.data(), static_cast<std::size_t>(m + 3 * segments), poses.data());  // SIMD, an ulp or two of fk
+    const auto sample = [&](int k, Eigen::Vector3d& p, Eigen::Quaterniond& rotation, Vector6d& qi) {
+      const int i = begin + k;
+      p = points.row(i).transpose();
+      const Eigen::Matrix3d matrix = orientation.at(i, n);
+      rotation = Eigen::Quaterniond(matrix);
+      qi = r.joint_angles.row(i).transpose();
+      return SegmentCheck::error(Eigen::Map<const RowPose>(poses.data() + 16 * k), p, matrix);
+    };
+    e0 = sample(0, p0, r0, q0);  // the previous block's last sample, again
+    for (int s = 0; s < segments; ++s) {
+      const Error e1 = sample(s + 1, p1, r1, q1);
+      check.segment(begin + s, q0, q1, p0, p1, r0, r1, e0, e1, poses.data() + 16 * (m + 3 * s));
+      p0 = p1, r0 = r1, q0 = q1, e0 = e1;
+    }
   }
 }
 
