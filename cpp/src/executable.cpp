@@ -287,6 +287,8 @@ ExecutableReport analyse_executable(const Robot& robot, const Eigen::Ref<const P
 
   ExecutableReport r;
   r.max_joint_step = options.max_joint_step > 0 ? options.max_joint_step : default_max_joint_step(n);
+  r.position_precision = options.position_precision;
+  r.orientation_precision = options.orientation_precision;
   for (int i = 1; i < n; ++i) r.cartesian_length += (points.row(i) - points.row(i - 1)).norm();
 
   PathIk ik(n);
@@ -329,8 +331,6 @@ ExecutableReport analyse_executable(const Robot& robot, const Eigen::Ref<const P
   }
   r.largest_step = r.largest_step_per_joint.maxCoeff();
 
-  r.position_precision = options.position_precision;
-  r.orientation_precision = options.orientation_precision;
   if (options.check_between_samples) {
     check_between_samples(robot, points, orientation, options, best.first, best.last, r);
     r.executable = r.executable && r.within_precision;

@@ -86,7 +86,7 @@ class ExecutableReport:
     orientation_deviation: float = 0.0  # rad
     orientation_deviation_index: int = -1
     unresolved_index: int = -1  # first segment still unresolved after 6 levels of bisection
-    deviation_evaluations: int = 0  # tool poses evaluated between samples (at least 3 per segment)
+    deviation_evaluations: int = 0  # tool poses evaluated between samples (3 per segment whose midpoint passes, or more)
     within_precision: bool = True  # every segment of the stretch passed
     safe_distance: float = 0.05  # the δ that `collision_free` is judged against
     tool_clearance: float = math.inf  # m, the tool point's smallest distance to the boxes along the whole path

@@ -259,6 +259,9 @@ TEST(Executable, NoBranchAnywhereGivesAnEmptyReport) {
   EXPECT_EQ(r.coverage, 0.0);
   EXPECT_TRUE(std::isnan(r.joint_angles(0, 0)));
   EXPECT_NEAR(r.cartesian_length, 0.1, 1e-15);
+  EXPECT_EQ(r.position_deviation_index, -1);  // no segment checked, the limits still reported
+  EXPECT_EQ(r.deviation_evaluations, 0);
+  EXPECT_EQ(r.position_precision, 1e-3);
 }
 
 void expect_invalid(const std::function<void()>& call, const std::string& needle) {

@@ -112,7 +112,7 @@ struct ExecutableReport {
   double orientation_deviation = 0;  // rad
   int orientation_deviation_index = -1;
   int unresolved_index = -1;   // the first segment still unresolved after kDeviationDepth levels
-  int deviation_evaluations = 0;  // tool poses evaluated between samples (3 per segment at least)
+  int deviation_evaluations = 0;  // tool poses evaluated between samples (3 per segment whose midpoint passes, or more)
   bool within_precision = true;  // every segment of the stretch passed
 };
 
