@@ -224,7 +224,7 @@ def test_plan(tmp_path, capsys, monkeypatch):
     assert len(figures) >= 6 and all(is_png(f) for f in figures)
     assert (out / "config.toml").read_text() == run.read_text()
     text = (out / "summary.md").read_text(encoding="utf-8")
-    assert "| order | max fitness | best generation |" in text and "min clearance" in text
+    assert "| order | max fitness (7) | best generation |" in text and "min clearance" in text
     assert "| 1 (straight line) |" in text and "| 3 |" in text and "## Smoothness" in text
 
 

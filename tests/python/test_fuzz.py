@@ -188,8 +188,10 @@ def check_ik(robot, T, reference, details):
     assert np.isfinite(q[reachable]).all() and np.isnan(q[~reachable]).all()
     assert (singular <= 7).all()
     if batched and n:
+        # One pose goes through the scalar solve_ik, a batch through the SIMD kernel: the same
+        # branches and flags, angles to a few ulps (xsimd's atan2 is not libm's).
         one = robot.ik_details(poses_[0], reference)
-        np.testing.assert_array_equal(one.q, details.q[0])
+        np.testing.assert_allclose(one.q, details.q[0], rtol=0, atol=1e-12)
         np.testing.assert_array_equal(one.valid, details.valid[0])
     for i in range(n):
         for b in np.flatnonzero(valid[i]):

@@ -34,11 +34,12 @@ def test_first_block_is_the_two_commands_in_the_venv():
     assert "bash scripts/test.sh" in (ROOT / ".ci/run").read_text(encoding="utf-8")
 
 
-def test_python_blocks_run_as_written(tmp_path):
+def test_python_blocks_run_as_written():
     python = blocks("python")
     assert python, "README.md has no ```python block"
     for code in python:
-        done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=600)
+        # From the checkout, as the README's set-up has it (the blocks name files under examples/).
+        done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=600)
         assert done.returncode == 0, done.stderr
         assert done.stdout.strip()
 

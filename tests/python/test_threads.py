@@ -135,7 +135,8 @@ def test_python_runs_while_plan_works(limited):
 def test_python_runs_while_ik_works(limited):
     q = random_joints(limited, 60000, seed=9)
     poses = limited.fk(q)
-    duration, stall = longest_stall(lambda: limited.ik(poses, q[0]))
+    # Five calls: one takes ~0.06 s on an idle core with the SIMD kernel, too short to show a stall.
+    duration, stall = longest_stall(lambda: [limited.ik(poses, q[0]) for _ in range(5)])
     assert duration > 0.05, "ik too short to show anything"
     assert stall < 0.5 * duration, (stall, duration)
 
