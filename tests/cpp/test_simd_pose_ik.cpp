@@ -410,7 +410,7 @@ KDL::Chain kdl_chain(const Robot& robot) {
 TEST(SimdFk, EveryVariantAgreesWithRobotFkFramesAndKdl) {
   std::mt19937_64 rng(31);
   for (const Robot& robot : test_robots()) {
-    const std::size_t n = 100003;
+    const std::size_t n = kRandomPosesPerRobot + 3;  // not a multiple of any lane count: the tail runs too
     std::vector<double> q(6 * n);
     std::uniform_real_distribution<double> u(-4.0, 4.0);
     for (double& x : q) x = u(rng);
