@@ -18,14 +18,17 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bezga/error.hpp"
 #include "bezga/ik.hpp"
+#include "bezga/kernel_items.hpp"
 #include "bezga/robot.hpp"
 #include "forced_variant.hpp"
 
@@ -61,6 +64,56 @@ std::vector<Robot> test_robots() {
   ml.lower = {-2.9, -2.0, -2.5, -1.5, -2.0, -2.5};
   ml.upper = {2.9, 1.2, 2.7, 2.9, 3.5, 1.0};
   robots.emplace_back(m, ml, "mirrored");
+  return robots;
+}
+
+Pose rigid(const Eigen::Matrix3d& r, const Eigen::Vector3d& t) {
+  Pose p = Pose::Identity();
+  p.topLeftCorner<3, 3>() = r;
+  p.topRightCorner<3, 1>() = t;
+  return p;
+}
+
+// A copy of `robot` under another name (the IK compares name the robot in their messages).
+Robot renamed(const Robot& robot, const std::string& name) {
+  return Robot(robot.dh(), robot.limits(), robot.signs(), name)
+      .with_mount_and_flange(robot.mount(), robot.flange())
+      .with_base(robot.base())
+      .with_tool(robot.tool());
+}
+
+// Robots the kernels reach only through the mapping layer (dispatch.cpp): frames, reversed
+// joints, joints 2 and 3 antiparallel, and all of them at once. (Some presets in test_robots()
+// have reversed joints too.) The frames are rigid transforms with every entry non-trivial.
+std::vector<Robot> mapped_robots() {
+  const Pose base = rigid(rpy_to_rotation(0.3, -0.2, 0.7), {0.3, -0.2, 0.1});
+  const Pose tool = rigid(rpy_to_rotation(-0.4, 0.25, -0.2), {0.02, -0.01, 0.12});
+  const Pose mount = rigid(rpy_to_rotation(0.0, 0.0, 0.5), {0.0, 0.0, 0.05});
+  const Pose flange = rigid(rpy_to_rotation(0.1, 0.0, 0.0), {0.0, 0.0, 0.01});
+  std::vector<Robot> robots;
+  robots.push_back(renamed(Robot::preset("paper-limited"), "paper-limited with base").with_base(base));
+  robots.push_back(renamed(Robot::preset("paper-limited"), "paper-limited with tool").with_tool(tool));
+  // A KUKA preset (its joints 1, 4 and 6 reversed) mounted, with a tool, and URDF-style frames.
+  robots.push_back(renamed(Robot::preset("kuka-kr6-r700-sixx"), "kr6 with base, tool, mount and flange")
+                       .with_base(base)
+                       .with_tool(tool)
+                       .with_mount_and_flange(mount, flange));
+  // Reversed joints only (no frames), on the mirrored arm with limits that are not symmetric.
+  DHTable m;
+  m.alpha = {-kPi / 2, 0, -kPi / 2, kPi / 2, -kPi / 2, 0.3};
+  m.a = {0.05, 0.35, 0.02, 0, 0, 0.01};
+  m.d = {0.4, 0.02, 0.0, 0.28, 0, 0.09};
+  m.offset = {-0.4, 0.2, -0.3, 0.7, 0.1, -0.6};
+  JointLimits ml;
+  ml.lower = {-2.9, -2.0, -2.5, -1.5, -2.0, -2.5};
+  ml.upper = {2.9, 1.2, 2.7, 2.9, 3.5, 1.0};
+  robots.emplace_back(m, ml, Joints{-1, 1, -1, -1, 1, -1}, "reversed");
+  // Joints 2 and 3 antiparallel (alpha_2 = pi: folded into joint 3 reversed), with a tool.
+  DHTable a = Robot::preset("paper").dh();
+  a.alpha[1] = kPi;
+  a.d[2] = 0.03;
+  a.offset[2] = 0.2;
+  robots.push_back(Robot(a, Robot::preset("paper-limited").limits(), "antiparallel").with_tool(tool));
   return robots;
 }
 
@@ -210,10 +263,19 @@ constexpr std::size_t kRandomPosesPerRobot = 10000;
 constexpr std::size_t kRandomPosesPerRobot = 100000;
 #endif
 
+// Every preset with kRandomPosesPerRobot poses, and the mapped robots with a quarter of that
+// each (25k; the presets with reversed joints go through the mapping layer too).
+std::vector<std::pair<Robot, std::size_t>> random_pose_robots() {
+  std::vector<std::pair<Robot, std::size_t>> out;
+  for (const Robot& robot : test_robots()) out.emplace_back(robot, kRandomPosesPerRobot);
+  for (const Robot& robot : mapped_robots()) out.emplace_back(robot, kRandomPosesPerRobot / 4);
+  return out;
+}
+
 TEST(SimdPoseIk, EveryVariantAgreesWithSolveIkOnRandomPosesOfEveryRobot) {
   std::mt19937_64 rng(2026);
-  for (const Robot& robot : test_robots()) {
-    const std::vector<double> poses = random_poses(robot, kRandomPosesPerRobot, rng);
+  for (const auto& [robot, count] : random_pose_robots()) {
+    const std::vector<double> poses = random_poses(robot, count, rng);
     const Vector6d reference = random_q(robot, rng, 0.0);
     for (const std::string& v : runnable_variants()) {
       for (const bool with_reference : {false, true}) {
@@ -236,12 +298,17 @@ TEST(SimdPoseIk, EveryVariantAgreesWithSolveIkOnRandomPosesOfEveryRobot) {
 TEST(SimdPoseIk, EveryVariantAgreesOnTheSingularFamilies) {
   std::mt19937_64 rng(77);
   std::uniform_real_distribution<double> u(-1, 1);
-  for (const Robot& robot : test_robots()) {
-    // The families are built in canonical D-H terms; a preset with frames or reversed joints
-    // runs solve_ik inside solve_ik_batch (the kernels solve the canonical arm only).
-    if (!robot.canonical()) continue;
+  std::vector<Robot> robots = test_robots();
+  for (const Robot& robot : mapped_robots()) robots.push_back(robot);
+  for (const Robot& robot : robots) {
+    // The families are built in canonical D-H terms and mapped into the user's: a joint angle
+    // through its sign, a canonical flange pose through the frames (world = base mount T
+    // flange tool). The free angles at these singularities come from the reference, so this is
+    // where the reference's mapping to canonical angles is tested.
     const DHTable& dh = robot.dh();
     const Robot::Geometry& g = robot.geometry();
+    const Joints& sign = robot.signs();
+    const Pose world_from_frame0 = robot.base() * robot.mount(), frame6_to_tool = robot.flange() * robot.tool();
     struct Family {
       std::string what;
       std::vector<double> poses;
@@ -252,7 +319,7 @@ TEST(SimdPoseIk, EveryVariantAgreesOnTheSingularFamilies) {
       Family f{theta5 == 0 ? "theta5 = 0" : "theta5 = pi", {}, kWristSingular};
       for (int i = 0; i < 2000; ++i) {
         Vector6d q = random_q(robot, rng);
-        q[4] = theta5 - dh.offset[4];
+        q[4] = sign[4] * (theta5 - dh.offset[4]);
         append(f.poses, robot.fk(q));
       }
       families.push_back(f);
@@ -263,7 +330,7 @@ TEST(SimdPoseIk, EveryVariantAgreesOnTheSingularFamilies) {
         Pose t = Pose::Identity();
         t.topLeftCorner<3, 3>() = random_rotation(rng);
         t.topRightCorner<3, 1>() = t.topLeftCorner<3, 3>() * g.tool_in_wrist + Eigen::Vector3d(0, 0, dh.d[0] + 0.6 * u(rng));
-        append(f.poses, t);
+        append(f.poses, world_from_frame0 * t * frame6_to_tool);
       }
       families.push_back(f);
     }
@@ -275,7 +342,7 @@ TEST(SimdPoseIk, EveryVariantAgreesOnTheSingularFamilies) {
       Family f{gamma == 0 ? "stretched elbow" : "folded elbow", {}, kElbowSingular};
       for (int i = 0; i < 2000; ++i) {
         Vector6d q = random_q(robot, rng);
-        q[2] = gamma - g.forearm_angle - dh.offset[2];
+        q[2] = sign[2] * (gamma - g.forearm_angle - dh.offset[2]);
         append(f.poses, robot.fk(q));
       }
       families.push_back(f);
@@ -300,23 +367,24 @@ TEST(SimdPoseIk, EveryVariantAgreesOnTheSingularFamilies) {
 }
 
 TEST(SimdPoseIk, EveryLengthMatchesTheReferenceAndNothingPastTheEndIsWritten) {
-  const Robot robot = Robot::preset("paper-limited");
-  std::mt19937_64 rng(5);
-  const std::vector<double> poses = random_poses(robot, 24, rng);
-  for (const std::string& v : runnable_variants()) {
-    ForcedVariant forced(v);
-    for (std::size_t start = 0; start < 3; ++start)
-      for (std::size_t n = 0; n <= 17; ++n) {
-        Batch b(n + 2);
-        IkBatchOutput out = b.out();
-        solve_ik_batch(robot, poses.data() + 16 * start, n, out);
-        for (std::size_t i = 0; i < n; ++i) {
-          const IkSolution s = solve_ik(robot, Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(&poses[16 * (start + i)]));
-          for (int br = 0; br < kBranches; ++br) ASSERT_EQ(b.reachable[8 * i + br], s.reachable[br]) << v << " n " << n;
+  for (const Robot& robot : {Robot::preset("paper-limited"), mapped_robots()[2]}) {
+    std::mt19937_64 rng(5);
+    const std::vector<double> poses = random_poses(robot, 24, rng);
+    for (const std::string& v : runnable_variants()) {
+      ForcedVariant forced(v);
+      for (std::size_t start = 0; start < 3; ++start)
+        for (std::size_t n = 0; n <= 17; ++n) {
+          Batch b(n + 2);
+          IkBatchOutput out = b.out();
+          solve_ik_batch(robot, poses.data() + 16 * start, n, out);
+          for (std::size_t i = 0; i < n; ++i) {
+            const IkSolution s = solve_ik(robot, Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(&poses[16 * (start + i)]));
+            for (int br = 0; br < kBranches; ++br) ASSERT_EQ(b.reachable[8 * i + br], s.reachable[br]) << v << " n " << n;
+          }
+          for (std::size_t k = 8 * n; k < b.valid.size(); ++k) ASSERT_EQ(b.valid[k], 7) << v << " wrote past the end";
+          for (std::size_t k = 48 * n; k < b.q.size(); ++k) ASSERT_EQ(b.q[k], -7.0) << v << " wrote past the end";
         }
-        for (std::size_t k = 8 * n; k < b.valid.size(); ++k) ASSERT_EQ(b.valid[k], 7) << v << " wrote past the end";
-        for (std::size_t k = 48 * n; k < b.q.size(); ++k) ASSERT_EQ(b.q[k], -7.0) << v << " wrote past the end";
-      }
+    }
   }
 }
 
@@ -358,42 +426,129 @@ TEST(SimdPoseIk, TheFirstBadPoseIsNamedOnEveryVariant) {
 }
 
 TEST(SimdPoseIk, ResultsDoNotDependOnTheThreadCount) {
-  const Robot robot = Robot::preset("paper-limited");
-  std::mt19937_64 rng(3);
-  const std::size_t n = 3 * 8192 + 5;
-  const std::vector<double> poses = random_poses(robot, n, rng);
-  const Vector6d reference = random_q(robot, rng, 0.0);
-  const int threads = omp_get_max_threads();
-  Batch one(n), many(n);
-  omp_set_num_threads(1);
-  solve_ik_batch(robot, poses.data(), n, one.out(), reference.data());
-  omp_set_num_threads(3);
-  solve_ik_batch(robot, poses.data(), n, many.out(), reference.data());
-  omp_set_num_threads(threads);
-  EXPECT_EQ(std::memcmp(one.q.data(), many.q.data(), sizeof(double) * one.q.size()), 0);  // NaNs compare by bits
-  EXPECT_EQ(one.valid, many.valid);
-  EXPECT_EQ(one.singular, many.singular);
+  for (const Robot& robot : {Robot::preset("paper-limited"), mapped_robots()[2]}) {
+    std::mt19937_64 rng(3);
+    const std::size_t n = 3 * 8192 + 5;
+    const std::vector<double> poses = random_poses(robot, n, rng);
+    const Vector6d reference = random_q(robot, rng, 0.0);
+    const int threads = omp_get_max_threads();
+    Batch one(n), many(n);
+    omp_set_num_threads(1);
+    solve_ik_batch(robot, poses.data(), n, one.out(), reference.data());
+    omp_set_num_threads(3);
+    solve_ik_batch(robot, poses.data(), n, many.out(), reference.data());
+    omp_set_num_threads(threads);
+    EXPECT_EQ(std::memcmp(one.q.data(), many.q.data(), sizeof(double) * one.q.size()), 0);  // NaNs compare by bits
+    EXPECT_EQ(one.valid, many.valid) << robot.name();
+    EXPECT_EQ(one.singular, many.singular) << robot.name();
+  }
 }
 
 // The one-rotation and the separate-rotations entries are the general kernel too.
 TEST(SimdPoseIk, RotationsAndFixedRotationEntriesMatchTheGeneralOne) {
-  const Robot robot = Robot::preset("paper-limited");
-  std::mt19937_64 rng(21);
-  const std::size_t n = 1001;
-  std::vector<double> poses = random_poses(robot, n, rng), rotations, positions;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) rotations.push_back(poses[16 * i + 4 * r + c]);
-    for (int r = 0; r < 3; ++r) positions.push_back(poses[16 * i + 4 * r + 3]);
+  for (const Robot& robot : {Robot::preset("paper-limited"), mapped_robots()[2]}) {
+    std::mt19937_64 rng(21);
+    const std::size_t n = 1001;
+    std::vector<double> poses = random_poses(robot, n, rng), rotations, positions;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) rotations.push_back(poses[16 * i + 4 * r + c]);
+      for (int r = 0; r < 3; ++r) positions.push_back(poses[16 * i + 4 * r + 3]);
+    }
+    for (const std::string& v : runnable_variants()) {
+      ForcedVariant forced(v);
+      Batch general(n), split(n);
+      solve_ik_batch(robot, poses.data(), n, general.out());
+      solve_ik_batch(robot, rotations.data(), positions.data(), n, split.out());
+      EXPECT_EQ(std::memcmp(general.q.data(), split.q.data(), sizeof(double) * general.q.size()), 0) << v;
+      EXPECT_EQ(general.valid, split.valid) << v;
+      EXPECT_EQ(general.singular, split.singular) << v;
+    }
   }
+}
+
+// The mapped robots really run on the kernels: the dispatcher counts what its kernels did
+// (detail::kernel_items). Every variant but scalar must take all but the last n % lanes items
+// (lanes <= 8) of each call; the scalar variant none.
+TEST(SimdPoseIk, MappedRobotsRunOnTheKernels) {
+  const std::size_t n = 1005;
+  for (const Robot& robot : mapped_robots()) {
+    ASSERT_FALSE(robot.canonical()) << robot.name();
+    std::mt19937_64 rng(11);
+    const std::vector<double> poses = random_poses(robot, n, rng);
+    std::vector<double> rotations, positions, q(6 * n), fk_poses(16 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) rotations.push_back(poses[16 * i + 4 * r + c]);
+      for (int r = 0; r < 3; ++r) positions.push_back(poses[16 * i + 4 * r + 3]);
+    }
+    std::uniform_real_distribution<double> u(-3.0, 3.0);
+    for (double& x : q) x = u(rng);
+    const Vector6d reference = random_q(robot, rng, 0.0);
+    for (const std::string& v : runnable_variants()) {
+      ForcedVariant forced(v);
+      const auto expect_kernel = [&](std::uint64_t before, const char* call) {
+        const std::uint64_t did = detail::kernel_items() - before;
+        if (v == "scalar") {
+          EXPECT_EQ(did, 0u) << v << " " << call << " on " << robot.name();
+        } else {
+          EXPECT_GE(did, n - 7) << v << " " << call << " on " << robot.name();
+          EXPECT_LE(did, n) << v << " " << call << " on " << robot.name();
+        }
+      };
+      Batch b(n);
+      std::uint64_t before = detail::kernel_items();
+      solve_ik_batch(robot, poses.data(), n, b.out());
+      expect_kernel(before, "solve_ik_batch");
+      before = detail::kernel_items();
+      solve_ik_batch(robot, poses.data(), n, b.out(), reference.data());
+      expect_kernel(before, "solve_ik_batch with a reference");
+      before = detail::kernel_items();
+      solve_ik_batch(robot, rotations.data(), positions.data(), n, b.out());
+      expect_kernel(before, "solve_ik_batch on rotations and positions");
+      before = detail::kernel_items();
+      fk_batch(robot, q.data(), n, fk_poses.data());
+      expect_kernel(before, "fk_batch");
+    }
+  }
+}
+
+// A mapped robot's poses are checked as the user gave them (the kernel sees only mapped
+// copies): the first bad one is refused with the user's item named, wherever it falls among the
+// kernel's lanes and blocks (8192 poses a block).
+TEST(SimdPoseIk, AMappedRobotNamesTheUsersBadPose) {
+  const Robot robot = mapped_robots()[2];  // frames and reversed joints
+  std::mt19937_64 rng(19);
+  const std::size_t n = 9003;
+  const std::vector<double> poses = random_poses(robot, n, rng);
   for (const std::string& v : runnable_variants()) {
     ForcedVariant forced(v);
-    Batch general(n), split(n);
-    solve_ik_batch(robot, poses.data(), n, general.out());
-    solve_ik_batch(robot, rotations.data(), positions.data(), n, split.out());
-    EXPECT_EQ(std::memcmp(general.q.data(), split.q.data(), sizeof(double) * general.q.size()), 0) << v;
-    EXPECT_EQ(general.valid, split.valid) << v;
-    EXPECT_EQ(general.singular, split.singular) << v;
+    for (const std::size_t bad : {std::size_t(0), std::size_t(6), std::size_t(8191), std::size_t(8200), std::size_t(9002)}) {
+      struct Case {
+        int index;
+        double value;
+        const char* message;
+      };
+      // index -1: the rotation's first column scaled by 1 + 2e-6, so |R^T R - I| = 4e-6 is
+      // above check_pose's 1e-6 (and still small enough that a scaled copy looks plausible).
+      for (const Case& c : {Case{3, std::numeric_limits<double>::quiet_NaN(), "must be finite"},
+                            Case{-1, 1 + 2e-6, "not orthonormal"}, Case{14, 1e-3, "last row"}}) {
+        std::vector<double> p = poses;
+        if (c.index < 0)
+          for (int r = 0; r < 3; ++r) p[16 * bad + 4 * r] *= c.value;
+        else
+          p[16 * bad + c.index] += c.value;
+        Batch b(n);
+        try {
+          solve_ik_batch(robot, p.data(), n, b.out(), nullptr, "poses");
+          ADD_FAILURE() << v << ": no error for pose " << bad << " (" << c.message << ")";
+        } catch (const InvalidArgument& e) {
+          const std::string m = e.what();
+          EXPECT_NE(m.find("poses[" + std::to_string(bad) + "]"), std::string::npos) << v << ": " << m;
+          EXPECT_NE(m.find(c.message), std::string::npos) << v << ": " << m;
+        }
+      }
+    }
   }
 }
 
@@ -409,7 +564,13 @@ KDL::Chain kdl_chain(const Robot& robot) {
 
 TEST(SimdFk, EveryVariantAgreesWithRobotFkFramesAndKdl) {
   std::mt19937_64 rng(31);
-  for (const Robot& robot : test_robots()) {
+  std::vector<Robot> robots = test_robots();
+  for (const Robot& robot : mapped_robots()) robots.push_back(robot);
+  for (const Robot& robot : robots) {
+    // With frames the kernel's canonical frames are multiplied by the frames afterwards, where
+    // Robot::frames starts from them: the same products grouped differently, so rounding of
+    // order 1e-16 times the frames' translations; without frames the same sums in the same order.
+    const double tolerance = robot.identity_frames() ? 1e-14 : 1e-12;
     const std::size_t n = kRandomPosesPerRobot + 3;  // not a multiple of any lane count: the tail runs too
     std::vector<double> q(6 * n);
     std::uniform_real_distribution<double> u(-4.0, 4.0);
@@ -438,17 +599,22 @@ TEST(SimdFk, EveryVariantAgreesWithRobotFkFramesAndKdl) {
           }
         }
       }
-      EXPECT_LT(worst, 1e-14) << v << " on " << robot.name();
+      EXPECT_LT(worst, tolerance) << v << " on " << robot.name();
       EXPECT_LT(worst_kdl, 1e-13) << v << " on " << robot.name();
-      // All frames, on a few.
-      const std::size_t m = 37;
-      std::vector<double> frames(7 * 16 * m);
+      // All frames, on a few: alone, and with the poses in the same call.
+      const std::size_t m = 1003;
+      std::vector<double> frames(7 * 16 * m), both_frames(7 * 16 * m), both_poses(16 * m);
       fk_batch(robot, q.data(), m, nullptr, frames.data());
+      fk_batch(robot, q.data(), m, both_poses.data(), both_frames.data());
+      EXPECT_EQ(frames, both_frames) << v << " on " << robot.name();
       for (std::size_t i = 0; i < m; ++i) {
         const auto ref = robot.frames(Eigen::Map<const Vector6d>(&q[6 * i]));
+        const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> pose(&both_poses[16 * i]);
+        ASSERT_LT((pose - robot.fk(Eigen::Map<const Vector6d>(&q[6 * i]))).cwiseAbs().maxCoeff(), tolerance)
+            << v << " pose with frames on " << robot.name();
         for (int k = 0; k <= kJoints; ++k) {
           const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> got(&frames[(7 * i + k) * 16]);
-          ASSERT_LT((got - ref[k]).cwiseAbs().maxCoeff(), 1e-14) << v << " frame " << k;
+          ASSERT_LT((got - ref[k]).cwiseAbs().maxCoeff(), tolerance) << v << " frame " << k << " on " << robot.name();
         }
       }
     }
@@ -456,22 +622,23 @@ TEST(SimdFk, EveryVariantAgreesWithRobotFkFramesAndKdl) {
 }
 
 TEST(SimdFk, TheFirstNonFiniteVectorIsNamedAndNothingPastTheEndIsWritten) {
-  const Robot robot = Robot::preset("paper");
-  for (const std::string& v : runnable_variants()) {
-    ForcedVariant forced(v);
-    for (std::size_t n = 0; n <= 19; ++n) {
-      std::vector<double> q(6 * n, 0.25), poses(16 * n + 16, -7.0);
-      fk_batch(robot, q.data(), n, poses.data());
-      for (std::size_t k = 16 * n; k < poses.size(); ++k) ASSERT_EQ(poses[k], -7.0) << v;
-      if (n < 3) continue;
-      q[6 * (n - 2) + 4] = std::numeric_limits<double>::quiet_NaN();
-      q[6 * (n - 1) + 1] = std::numeric_limits<double>::infinity();
-      try {
+  for (const Robot& robot : {Robot::preset("paper"), mapped_robots()[2]}) {
+    for (const std::string& v : runnable_variants()) {
+      ForcedVariant forced(v);
+      for (std::size_t n = 0; n <= 19; ++n) {
+        std::vector<double> q(6 * n, 0.25), poses(16 * n + 16, -7.0);
         fk_batch(robot, q.data(), n, poses.data());
-        ADD_FAILURE() << v << ": no error";
-      } catch (const InvalidArgument& e) {
-        EXPECT_NE(std::string(e.what()).find("q[" + std::to_string(n - 2) + "] must be finite"), std::string::npos)
-            << e.what();
+        for (std::size_t k = 16 * n; k < poses.size(); ++k) ASSERT_EQ(poses[k], -7.0) << v;
+        if (n < 3) continue;
+        q[6 * (n - 2) + 4] = std::numeric_limits<double>::quiet_NaN();
+        q[6 * (n - 1) + 1] = std::numeric_limits<double>::infinity();
+        try {
+          fk_batch(robot, q.data(), n, poses.data());
+          ADD_FAILURE() << v << ": no error";
+        } catch (const InvalidArgument& e) {
+          EXPECT_NE(std::string(e.what()).find("q[" + std::to_string(n - 2) + "] must be finite"), std::string::npos)
+              << e.what();
+        }
       }
     }
   }

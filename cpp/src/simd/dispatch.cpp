@@ -4,6 +4,11 @@
 // CPU has, and finish the last n % lanes points (and everything, in a BEZGA_SIMD=scalar
 // build) with the scalar reference (solve_ik, Robot::frames).
 //
+// The kernels solve the canonical arm only (robot.hpp). Every robot runs on them: a robot with
+// frames or reversed joints is mapped here, around the kernel, the way solve_ik and
+// Robot::frames map it (poses to canonical flange poses, the reference and q to canonical
+// angles, and the results back), so one kernel family serves every preset.
+//
 // Run-time override: the environment variable BEZGA_SIMD = scalar | sse2 | avx2 | avx512
 // caps the variant (tests and benchmarks use it to compare them in one process). It can
 // only lower the pick: a variant above what the CPU supports or the build compiled is never
@@ -13,6 +18,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -22,6 +28,7 @@
 
 #include "bezga/error.hpp"
 #include "bezga/ik.hpp"
+#include "bezga/kernel_items.hpp"
 #include "fk_kernel.hpp"
 #include "ik_kernel.hpp"
 #include "pose_kernel.hpp"
@@ -271,6 +278,55 @@ std::string item_name(const char* what, std::size_t i, std::size_t n) {
   return n == 1 ? std::string(what) : std::string(what) + "[" + std::to_string(i) + "]";
 }
 
+// How many items the general-pose IK and the FK kernels have done (detail::kernel_items).
+std::atomic<std::uint64_t> kernel_item_count{0};
+
+void count_kernel_items(std::size_t count) {
+  if (count) kernel_item_count.fetch_add(count, std::memory_order_relaxed);
+}
+
+using RowMajor4 = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
+
+// The mapping layer for the general-pose kernel: world poses [0, n) as the canonical arm's
+// flange poses (Robot::canonical_pose, the very products solve_ik applies, so the kernel sees
+// the pose solve_ik would), into `buffer` (16 n). Each pose is copied, checked as check_pose
+// does, and the copy mapped: the kernel's own check then sees only the mapped copy, so the
+// user's pose must pass here. Stops before the first pose that fails and returns how many it
+// mapped; the caller's scalar fallback reports that pose by the user's name.
+std::size_t map_poses(const Robot& robot, const double* poses, std::size_t n, double* buffer) {
+  static const std::string kUnnamed = "T";  // the message is not used: the fallback names the pose
+  for (std::size_t i = 0; i < n; ++i) {
+    const Pose world = Eigen::Map<const RowMajor4>(poses + 16 * i);
+    try {
+      check_pose(world, kUnnamed);  // check_pose itself, so the decision is exactly the scalar path's
+    } catch (const InvalidArgument&) {
+      return i;
+    }
+    Eigen::Map<RowMajor4>(buffer + 16 * i) = robot.canonical_pose(world);
+  }
+  return n;
+}
+
+// Canonical angles of items [first, first + count) of a batch output (n x 8 x 6; null: no
+// angles asked for) back to the user's, as solve_ik returns them. A reversed joint's angle
+// changes sign. Without a reference solve_ik wraps sign (theta - offset) into (-pi, pi] and the
+// kernel wrapped theta - offset: negating maps (-pi, pi] onto [-pi, pi), so it is wrapped again
+// (pi stays pi). With a reference the kernel took the 2 pi alternative nearest the canonical
+// reference (sign * reference) within the canonical limits (the user's limits negated and
+// swapped): the mirror image of Robot::nearest_alternative in the user's terms, so negating is
+// all. NaN (an unreachable branch) stays NaN.
+void to_user_angles(const Robot& robot, bool has_reference, double* q, std::size_t first, std::size_t count) {
+  if (!q) return;
+  const Joints& sign = robot.signs();
+  for (int j = 0; j < kJoints; ++j) {
+    if (sign[j] > 0) continue;
+    for (std::size_t k = first * kBranches; k < (first + count) * kBranches; ++k) {
+      double& angle = q[k * kJoints + j];
+      angle = has_reference ? -angle : wrap_angle(-angle);
+    }
+  }
+}
+
 // Blocks of this many items go to one thread at a time: a multiple of every lane count, and
 // fixed, so which items the scalar tail of a block takes does not depend on the thread count.
 constexpr std::size_t kChunk = 8192;
@@ -327,18 +383,45 @@ void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, cons
     ref = Eigen::Map<const Vector6d>(reference);
     if (!ref.allFinite()) throw_invalid("reference must be finite, got ", ref.transpose());
   }
-  // The kernels solve the canonical arm; a robot with frames or reversed joints (issue 12's
-  // mapping layer) goes through solve_ik, which maps. Mapping the batch is still to do.
-  const Variant v = robot.canonical() ? chosen_variant() : Variant::kScalar;
-  const simd::ValiditySetup setup = make_setup(robot, Eigen::Matrix3d::Identity(), reference);
+  const Variant v = chosen_variant();
+  // The kernel solves the canonical arm: a robot with frames or reversed joints has its poses
+  // mapped block by block (map_poses) and its angles mapped back (to_user_angles). The
+  // reference goes in as canonical angles, as solve_ik maps it (its free angles at
+  // singularities are wrap(sign * reference) + offset there, make_setup's wrap + offset here).
+  const bool mapped = !robot.canonical();
+  const Vector6d canonical_ref = robot.to_canonical(ref);
+  const simd::ValiditySetup setup = make_setup(robot, Eigen::Matrix3d::Identity(), reference ? canonical_ref.data() : nullptr);
   over_chunks(n, [&](std::size_t begin, std::size_t end) -> std::string {
+    thread_local std::vector<double> buffer;  // this thread's mapped poses, at most one chunk
     std::size_t i = begin;
     while (i < end) {
-      i += run_poses(v, setup, poses + 16 * i, end - i, shifted(out, i));
-      if (i >= end) break;
-      // The tail, or the first pose of a block that holds one the kernel refused: the
-      // reference, on a copy that is checked and then used.
-      const Pose pose = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(poses + 16 * i);
+      if (v != Variant::kScalar) {
+        std::size_t done;
+        if (!mapped) {
+          done = run_poses(v, setup, poses + 16 * i, end - i, shifted(out, i));
+        } else {
+          // Blocks that end where the chunks do (the whole batch comes here in one piece when
+          // it runs on one thread): the buffer stays small, and the same poses fall to the
+          // scalar tail whatever the thread count.
+          const std::size_t block = std::min(end, (i / kChunk + 1) * kChunk) - i;
+          buffer.resize(16 * block);
+          const std::size_t checked = map_poses(robot, poses + 16 * i, block, buffer.data());
+          done = run_poses(v, setup, buffer.data(), checked, shifted(out, i));
+          to_user_angles(robot, reference != nullptr, out.q, i, done);
+          if (done == block && i + done < end) {  // a whole block done: map the next
+            count_kernel_items(done);
+            i += done;
+            continue;
+          }
+        }
+        count_kernel_items(done);
+        i += done;
+        if (i >= end) break;
+      }
+      // The tail, or the first pose of a block that holds one the kernel (or map_poses)
+      // refused: the reference, on a copy of the user's pose that is checked and then used,
+      // so an error names the user's item.
+      const Pose pose = Eigen::Map<const RowMajor4>(poses + 16 * i);
       try {
         check_pose(pose, item_name(what, i, n));
       } catch (const InvalidArgument& e) {
@@ -355,9 +438,38 @@ void solve_ik_batch(const Robot& robot, const double* rotations, const double* p
                     const IkBatchOutput& out, const double* reference) {
   Vector6d ref = Vector6d::Zero();
   if (reference) ref = Eigen::Map<const Vector6d>(reference);
-  const Variant v = robot.canonical() ? chosen_variant() : Variant::kScalar;  // as above
-  const simd::ValiditySetup setup = make_setup(robot, Eigen::Matrix3d::Identity(), reference);
-  const std::size_t done = n >= 2 ? run_rotations(v, setup, rotations, positions, n, shifted(out, 0)) : 0;
+  const Variant v = chosen_variant();
+  const bool mapped = !robot.canonical();  // mapped as in the poses' overload above
+  const Vector6d canonical_ref = robot.to_canonical(ref);
+  const simd::ValiditySetup setup = make_setup(robot, Eigen::Matrix3d::Identity(), reference ? canonical_ref.data() : nullptr);
+  std::size_t done = 0;
+  if (v != Variant::kScalar && n >= 2) {
+    if (!mapped) {
+      done = run_rotations(v, setup, rotations, positions, n, shifted(out, 0));
+    } else {
+      thread_local std::vector<double> mapped_rotations, mapped_positions;
+      Pose world = Pose::Identity();
+      while (done < n) {
+        const std::size_t block = std::min(n - done, kChunk);
+        mapped_rotations.resize(9 * block);
+        mapped_positions.resize(3 * block);
+        for (std::size_t k = 0; k < block; ++k) {
+          const std::size_t i = done + k;
+          world.topLeftCorner<3, 3>() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotations + 9 * i);
+          world.topRightCorner<3, 1>() = Eigen::Map<const Eigen::Vector3d>(positions + 3 * i);
+          const Pose flange = robot.canonical_pose(world);  // solve_ik's own products
+          Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mapped_rotations.data() + 9 * k) = flange.topLeftCorner<3, 3>();
+          Eigen::Map<Eigen::Vector3d>(mapped_positions.data() + 3 * k) = flange.topRightCorner<3, 1>();
+        }
+        // kChunk is a multiple of every lane count: only the last block leaves a tail.
+        const std::size_t k = run_rotations(v, setup, mapped_rotations.data(), mapped_positions.data(), block, shifted(out, done));
+        to_user_angles(robot, reference != nullptr, out.q, done, k);
+        done += k;
+        if (k < block) break;
+      }
+    }
+  }
+  count_kernel_items(done);
   Pose pose = Pose::Identity();
   for (std::size_t i = done; i < n; ++i) {
     pose.topLeftCorner<3, 3>() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotations + 9 * i);
@@ -409,19 +521,62 @@ void fk_batch(const Robot& robot, const double* q, std::size_t n, double* poses,
     setup.offset[j] = dh.offset[j], setup.d[j] = dh.d[j], setup.a[j] = dh.a[j];
     setup.cos_alpha[j] = std::cos(dh.alpha[j]), setup.sin_alpha[j] = std::sin(dh.alpha[j]);
   }
-  const Variant v = robot.canonical() ? chosen_variant() : Variant::kScalar;  // as solve_ik_batch
+  const Variant v = chosen_variant();
+  // The kernel gives the canonical arm's frames 1..6 in its frame 0 (frame 0 = I) from
+  // canonical angles. A mapped robot gets q as sign * q (what Robot::frames puts into each
+  // joint) and then the frames of Robot::frames / fk: frame k = (base mount) * kernel frame k,
+  // pose = (base mount) * kernel pose * (flange tool). The same products as Robot::frames,
+  // grouped differently: they agree to rounding, not bit for bit.
+  const bool mapped = !robot.canonical(), framed = !robot.identity_frames();
+  const Pose world_from_frame0 = robot.base() * robot.mount(), frame6_to_tool = robot.flange() * robot.tool();
+  const Joints& sign = robot.signs();
   over_chunks(n, [&](std::size_t begin, std::size_t end) -> std::string {
+    thread_local std::vector<double> buffer;  // this thread's canonical angles, at most one chunk
     std::size_t i = begin;
     while (i < end) {
-      i += run_fk(v, setup, q + 6 * i, end - i, poses ? poses + 16 * i : nullptr, frames ? frames + 7 * 16 * i : nullptr);
-      if (i >= end) break;
+      if (v != Variant::kScalar) {
+        std::size_t done;
+        if (!mapped) {
+          done = run_fk(v, setup, q + 6 * i, end - i, poses ? poses + 16 * i : nullptr, frames ? frames + 7 * 16 * i : nullptr);
+        } else {
+          const std::size_t block = std::min(end, (i / kChunk + 1) * kChunk) - i;  // as in solve_ik_batch
+          buffer.resize(6 * block);
+          // The kernel checks this copy and uses it; a sign flip keeps a value finite or not,
+          // so it refuses exactly the blocks the user's q would fail.
+          for (std::size_t k = 0; k < block; ++k)
+            for (int j = 0; j < kJoints; ++j) buffer[6 * k + j] = sign[j] * q[6 * (i + k) + j];
+          done = run_fk(v, setup, buffer.data(), block, poses ? poses + 16 * i : nullptr, frames ? frames + 7 * 16 * i : nullptr);
+          if (framed) {
+            for (std::size_t k = i; k < i + done; ++k) {
+              if (poses) {
+                Eigen::Map<RowMajor4> p(poses + 16 * k);
+                const Pose world = world_from_frame0 * Pose(p) * frame6_to_tool;
+                p = world;
+              }
+              if (frames)
+                for (int f = 0; f <= kJoints; ++f) {
+                  Eigen::Map<RowMajor4> t(frames + (7 * k + f) * 16);
+                  const Pose world = world_from_frame0 * Pose(t);
+                  t = world;
+                }
+            }
+          }
+          if (done == block && i + done < end) {
+            count_kernel_items(done);
+            i += done;
+            continue;
+          }
+        }
+        count_kernel_items(done);
+        i += done;
+        if (i >= end) break;
+      }
       const Vector6d qi = Eigen::Map<const Vector6d>(q + 6 * i);  // a copy, checked and then used
       if (!qi.allFinite()) return item_name(what, i, n) + " must be finite, got a NaN or infinite entry";
       const std::array<Pose, kJoints + 1> f = robot.frames(qi);
-      using RowMajor = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
-      if (poses) Eigen::Map<RowMajor>(poses + 16 * i) = robot.fk(qi);
+      if (poses) Eigen::Map<RowMajor4>(poses + 16 * i) = robot.fk(qi);
       if (frames)
-        for (int k = 0; k <= kJoints; ++k) Eigen::Map<RowMajor>(frames + (7 * i + k) * 16) = f[k];
+        for (int k = 0; k <= kJoints; ++k) Eigen::Map<RowMajor4>(frames + (7 * i + k) * 16) = f[k];
       ++i;
     }
     return {};
@@ -429,5 +584,9 @@ void fk_batch(const Robot& robot, const double* q, std::size_t n, double* poses,
 }
 
 const char* simd_variant() { return kVariantNames[static_cast<int>(chosen_variant())]; }
+
+namespace detail {
+std::uint64_t kernel_items() { return kernel_item_count.load(std::memory_order_relaxed); }
+}  // namespace detail
 
 }  // namespace bezga
