@@ -311,7 +311,9 @@ std::size_t map_poses(const Robot& robot, const double* poses, std::size_t n, do
 // angles asked for) back to the user's, as solve_ik returns them. A reversed joint's angle
 // changes sign. Without a reference solve_ik wraps sign (theta - offset) into (-pi, pi] and the
 // kernel wrapped theta - offset: negating maps (-pi, pi] onto [-pi, pi), so it is wrapped again
-// (pi stays pi). With a reference the kernel took the 2 pi alternative nearest the canonical
+// (pi stays pi); wrap_angle leaves |x| < pi as it is (std::remainder is exact), so it is only
+// called at the seam (and for NaN), which keeps std::remainder's ~10 ns out of the 8 x 6 angles
+// of every pose. With a reference the kernel took the 2 pi alternative nearest the canonical
 // reference (sign * reference) within the canonical limits (the user's limits negated and
 // swapped): the mirror image of Robot::nearest_alternative in the user's terms, so negating is
 // all. NaN (an unreachable branch) stays NaN.
@@ -322,7 +324,8 @@ void to_user_angles(const Robot& robot, bool has_reference, double* q, std::size
     if (sign[j] > 0) continue;
     for (std::size_t k = first * kBranches; k < (first + count) * kBranches; ++k) {
       double& angle = q[k * kJoints + j];
-      angle = has_reference ? -angle : wrap_angle(-angle);
+      const double negated = -angle;
+      angle = has_reference || std::abs(negated) < simd::kPi ? negated : wrap_angle(negated);
     }
   }
 }
@@ -384,11 +387,13 @@ void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, cons
     if (!ref.allFinite()) throw_invalid("reference must be finite, got ", ref.transpose());
   }
   const Variant v = chosen_variant();
-  // The kernel solves the canonical arm: a robot with frames or reversed joints has its poses
-  // mapped block by block (map_poses) and its angles mapped back (to_user_angles). The
-  // reference goes in as canonical angles, as solve_ik maps it (its free angles at
-  // singularities are wrap(sign * reference) + offset there, make_setup's wrap + offset here).
-  const bool mapped = !robot.canonical();
+  // The kernel solves the canonical arm: a robot with frames has its poses mapped block by
+  // block (map_poses; without frames the user's pose is the canonical one, and the kernel's own
+  // check sees it), and the angles of reversed joints are mapped back (to_user_angles; a no-op
+  // without them). The reference goes in as canonical angles, as solve_ik maps it (its free
+  // angles at singularities are wrap(sign * reference) + offset there, make_setup's wrap +
+  // offset here).
+  const bool framed = !robot.identity_frames();
   const Vector6d canonical_ref = robot.to_canonical(ref);
   const simd::ValiditySetup setup = make_setup(robot, Eigen::Matrix3d::Identity(), reference ? canonical_ref.data() : nullptr);
   over_chunks(n, [&](std::size_t begin, std::size_t end) -> std::string {
@@ -397,8 +402,9 @@ void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, cons
     while (i < end) {
       if (v != Variant::kScalar) {
         std::size_t done;
-        if (!mapped) {
+        if (!framed) {
           done = run_poses(v, setup, poses + 16 * i, end - i, shifted(out, i));
+          to_user_angles(robot, reference != nullptr, out.q, i, done);
         } else {
           // Blocks that end where the chunks do (the whole batch comes here in one piece when
           // it runs on one thread): the buffer stays small, and the same poses fall to the
@@ -439,13 +445,14 @@ void solve_ik_batch(const Robot& robot, const double* rotations, const double* p
   Vector6d ref = Vector6d::Zero();
   if (reference) ref = Eigen::Map<const Vector6d>(reference);
   const Variant v = chosen_variant();
-  const bool mapped = !robot.canonical();  // mapped as in the poses' overload above
+  const bool framed = !robot.identity_frames();  // mapped as in the poses' overload above
   const Vector6d canonical_ref = robot.to_canonical(ref);
   const simd::ValiditySetup setup = make_setup(robot, Eigen::Matrix3d::Identity(), reference ? canonical_ref.data() : nullptr);
   std::size_t done = 0;
   if (v != Variant::kScalar && n >= 2) {
-    if (!mapped) {
+    if (!framed) {
       done = run_rotations(v, setup, rotations, positions, n, shifted(out, 0));
+      to_user_angles(robot, reference != nullptr, out.q, 0, done);
     } else {
       thread_local std::vector<double> mapped_rotations, mapped_positions;
       Pose world = Pose::Identity();
