@@ -12,7 +12,8 @@
 // same with a reference, BM_SolveIkPoseLoop the scalar solve_ik loop on the same poses, and
 // BM_Fk/<variant>/<robot> fk_batch against BM_FkScalarLoop (Robot::fk per vector). Robots:
 // "paper-limited" and "irb2400" (an ABB IRB 2400 D-H table built from its published OPW
-// parameters, bench/bench_pose_ik.py). The poses are FK of joint vectors uniform in the
+// parameters, bench/bench_pose_ik.py), and "kr6" / "kr6-framed" (a preset with reversed joints,
+// and the same with a base and a tool: the mapped robots, see bench_robot). The poses are FK of joint vectors uniform in the
 // limits (clipped to +-pi), 100000 of them, or, with --poses_dir=DIR (bench/bench_pose_ik.py),
 // DIR/<robot>.poses.f64 and DIR/<robot>.q.f64 (raw float64, n x 16 and n x 6) so that every
 // implementation in that script's run times the same poses.
@@ -148,7 +149,23 @@ bezga::Robot irb2400() {
   return bezga::Robot(dh, lim, "irb2400");
 }
 
-bezga::Robot bench_robot(const std::string& name) { return name == "irb2400" ? irb2400() : bezga::Robot::preset(name); }
+// "kr6": the KUKA KR 6 R700 sixx preset as it comes (joints 1, 4 and 6 reversed: the mapping
+// layer's sign flips); "kr6-framed": the same mounted with a base and a tool (preset_robot's
+// frames: all of the mapping layer). Issue 13 put both on the kernels; before, they ran solve_ik
+// per pose inside solve_ik_batch, which BM_PoseIk/scalar/<robot> still measures.
+// "kr6-canonical": the same arm without the mapping (its canonical table and limits, signs +1),
+// solving kr6's poses (pose_set): the mapping layer's cost is kr6 against kr6-canonical. kr6-framed
+// solves the same joint vectors' poses seen through its frames, so the same canonical poses.
+bezga::Robot bench_robot(const std::string& name) {
+  if (name == "irb2400") return irb2400();
+  if (name == "kr6") return bezga::Robot::preset("kuka-kr6-r700-sixx");
+  if (name == "kr6-canonical") {
+    const bezga::Robot kr6 = bezga::Robot::preset("kuka-kr6-r700-sixx");
+    return bezga::Robot(kr6.dh(), kr6.canonical_limits(), "kr6-canonical");
+  }
+  if (name == "kr6-framed") return preset_robot("kuka-kr6-r700-sixx", true);
+  return bezga::Robot::preset(name);
+}
 
 std::string g_poses_dir;
 
@@ -168,7 +185,8 @@ struct PoseSet {
   std::vector<double> q, poses;
   std::size_t n = 0;
 };
-const PoseSet& pose_set(const std::string& robot_name) {
+const PoseSet& pose_set(const std::string& name) {
+  const std::string robot_name = name == "kr6-canonical" ? "kr6" : name;  // see bench_robot
   static std::map<std::string, PoseSet> cache;
   auto it = cache.find(robot_name);
   if (it != cache.end()) return it->second;
@@ -315,7 +333,7 @@ int main(int argc, char** argv) {
           ->Unit(benchmark::kMicrosecond);
     }
 
-  for (const std::string robot : {"paper-limited", "irb2400"}) {
+  for (const std::string robot : {"paper-limited", "irb2400", "kr6-canonical", "kr6", "kr6-framed"}) {
     for (const char* v : {"avx512", "avx2", "sse2", "scalar"}) {
       setenv("BEZGA_SIMD", v, 1);
       const bool runs = std::string(bezga::simd_variant()) == v;

@@ -202,7 +202,9 @@ def main() -> int:
                 r["ik-geo exact solutions per pose"] = exact / len(range(0, g, 10))
         if args.bench:
             out = os.path.join(tmp, "bench.json")
-            subprocess.run([args.bench, f"--poses_dir={tmp}", "--benchmark_filter=PoseIk|SolveIkPoseLoop|Fk",
+            # Only the robots this script wrote poses for (bench_ik's kr6 robots make their own).
+            subprocess.run([args.bench, f"--poses_dir={tmp}",
+                            "--benchmark_filter=(PoseIk|SolveIkPoseLoop|Fk).*/(paper-limited|irb2400)$",
                             f"--benchmark_repetitions={args.repeat}", "--benchmark_report_aggregates_only=true",
                             f"--benchmark_out={out}", "--benchmark_out_format=json"], check=True,
                            stdout=subprocess.DEVNULL)
