@@ -4,10 +4,12 @@
 // CPU has, and finish the last n % lanes points (and everything, in a BEZGA_SIMD=scalar
 // build) with the scalar reference (solve_ik, Robot::frames).
 //
-// The kernels solve the canonical arm only (robot.hpp). Every robot runs on them: a robot with
-// frames or reversed joints is mapped here, around the kernel, the way solve_ik and
-// Robot::frames map it (poses to canonical flange poses, the reference and q to canonical
-// angles, and the results back), so one kernel family serves every preset.
+// The kernels solve the canonical arm (robot.hpp), and every robot runs on them: the mapping
+// layer is applied the way solve_ik and Robot::frames apply it. World poses become canonical
+// flange poses here (map_poses, Robot::canonical_pose) and FK's canonical frames are carried
+// into the world here; joint signs are applied inside the kernels (JointRange::sign,
+// FkSetup::sign), and the reference goes in as canonical angles. So one kernel family serves
+// every preset, with base and tool frames, reversed and antiparallel joints.
 //
 // Run-time override: the environment variable BEZGA_SIMD = scalar | sse2 | avx2 | avx512
 // caps the variant (tests and benchmarks use it to compare them in one process). It can
@@ -169,6 +171,7 @@ simd::ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotati
   for (int j = 0; j < kJoints; ++j) {
     simd::JointRange& range = s.joint[j];
     range.offset = dh.offset[j];
+    range.sign = robot.signs()[j];  // the pose kernel writes the user's angles
     range.lower = limits.lower[j] - kLimitTolerance;
     range.upper = limits.upper[j] + kLimitTolerance;
     // Robot::joint_within_limits then accepts every finite angle: its smallest alternative
@@ -307,28 +310,10 @@ std::size_t map_poses(const Robot& robot, const double* poses, std::size_t n, do
   return n;
 }
 
-// Canonical angles of items [first, first + count) of a batch output (n x 8 x 6; null: no
-// angles asked for) back to the user's, as solve_ik returns them. A reversed joint's angle
-// changes sign. Without a reference solve_ik wraps sign (theta - offset) into (-pi, pi] and the
-// kernel wrapped theta - offset: negating maps (-pi, pi] onto [-pi, pi), so it is wrapped again
-// (pi stays pi); wrap_angle leaves |x| < pi as it is (std::remainder is exact), so it is only
-// called at the seam (and for NaN), which keeps std::remainder's ~10 ns out of the 8 x 6 angles
-// of every pose. With a reference the kernel took the 2 pi alternative nearest the canonical
-// reference (sign * reference) within the canonical limits (the user's limits negated and
-// swapped): the mirror image of Robot::nearest_alternative in the user's terms, so negating is
-// all. NaN (an unreachable branch) stays NaN.
-void to_user_angles(const Robot& robot, bool has_reference, double* q, std::size_t first, std::size_t count) {
-  if (!q) return;
-  const Joints& sign = robot.signs();
-  for (int j = 0; j < kJoints; ++j) {
-    if (sign[j] > 0) continue;
-    for (std::size_t k = first * kBranches; k < (first + count) * kBranches; ++k) {
-      double& angle = q[k * kJoints + j];
-      const double negated = -angle;
-      angle = has_reference || std::abs(negated) < simd::kPi ? negated : wrap_angle(negated);
-    }
-  }
-}
+// A robot with frames goes to the kernels in blocks this small (a multiple of every lane count,
+// and a divisor of kChunk), so that its mapped poses (8 KB), or the poses and frames to map
+// after the FK kernel, are still in L1 when they are used.
+constexpr std::size_t kMappedBlock = 64;
 
 // Blocks of this many items go to one thread at a time: a multiple of every lane count, and
 // fixed, so which items the scalar tail of a block takes does not depend on the thread count.
@@ -389,31 +374,30 @@ void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, cons
   const Variant v = chosen_variant();
   // The kernel solves the canonical arm: a robot with frames has its poses mapped block by
   // block (map_poses; without frames the user's pose is the canonical one, and the kernel's own
-  // check sees it), and the angles of reversed joints are mapped back (to_user_angles; a no-op
-  // without them). The reference goes in as canonical angles, as solve_ik maps it (its free
-  // angles at singularities are wrap(sign * reference) + offset there, make_setup's wrap +
-  // offset here).
+  // check sees it). The kernel writes the user's angles (reversed joints' signs applied,
+  // pose_kernel.hpp user_angle). The reference goes in as canonical angles, as solve_ik maps
+  // it (its free angles at singularities are wrap(sign * reference) + offset there,
+  // make_setup's wrap + offset here).
   const bool framed = !robot.identity_frames();
   const Vector6d canonical_ref = robot.to_canonical(ref);
   const simd::ValiditySetup setup = make_setup(robot, Eigen::Matrix3d::Identity(), reference ? canonical_ref.data() : nullptr);
   over_chunks(n, [&](std::size_t begin, std::size_t end) -> std::string {
-    thread_local std::vector<double> buffer;  // this thread's mapped poses, at most one chunk
+    thread_local std::vector<double> mapped_poses;  // this thread's, one block
+    mapped_poses.resize(16 * kMappedBlock);  // allocates on a thread's first call only
+    double* const buffer = mapped_poses.data();
     std::size_t i = begin;
     while (i < end) {
       if (v != Variant::kScalar) {
         std::size_t done;
         if (!framed) {
           done = run_poses(v, setup, poses + 16 * i, end - i, shifted(out, i));
-          to_user_angles(robot, reference != nullptr, out.q, i, done);
         } else {
-          // Blocks that end where the chunks do (the whole batch comes here in one piece when
-          // it runs on one thread): the buffer stays small, and the same poses fall to the
-          // scalar tail whatever the thread count.
-          const std::size_t block = std::min(end, (i / kChunk + 1) * kChunk) - i;
-          buffer.resize(16 * block);
-          const std::size_t checked = map_poses(robot, poses + 16 * i, block, buffer.data());
-          done = run_poses(v, setup, buffer.data(), checked, shifted(out, i));
-          to_user_angles(robot, reference != nullptr, out.q, i, done);
+          // Blocks of kMappedBlock that end where the chunks do (the whole batch comes here in
+          // one piece when it runs on one thread), so the same poses fall to the scalar tail
+          // whatever the thread count.
+          const std::size_t block = std::min(end, (i / kMappedBlock + 1) * kMappedBlock) - i;
+          const std::size_t checked = map_poses(robot, poses + 16 * i, block, buffer);
+          done = run_poses(v, setup, buffer, checked, shifted(out, i));
           if (done == block && i + done < end) {  // a whole block done: map the next
             count_kernel_items(done);
             i += done;
@@ -445,21 +429,20 @@ void solve_ik_batch(const Robot& robot, const double* rotations, const double* p
   Vector6d ref = Vector6d::Zero();
   if (reference) ref = Eigen::Map<const Vector6d>(reference);
   const Variant v = chosen_variant();
-  const bool framed = !robot.identity_frames();  // mapped as in the poses' overload above
+  const bool framed = !robot.identity_frames();  // as in the poses' overload
   const Vector6d canonical_ref = robot.to_canonical(ref);
   const simd::ValiditySetup setup = make_setup(robot, Eigen::Matrix3d::Identity(), reference ? canonical_ref.data() : nullptr);
   std::size_t done = 0;
   if (v != Variant::kScalar && n >= 2) {
     if (!framed) {
       done = run_rotations(v, setup, rotations, positions, n, shifted(out, 0));
-      to_user_angles(robot, reference != nullptr, out.q, 0, done);
     } else {
       thread_local std::vector<double> mapped_rotations, mapped_positions;
+      mapped_rotations.resize(9 * kMappedBlock);
+      mapped_positions.resize(3 * kMappedBlock);
       Pose world = Pose::Identity();
       while (done < n) {
-        const std::size_t block = std::min(n - done, kChunk);
-        mapped_rotations.resize(9 * block);
-        mapped_positions.resize(3 * block);
+        const std::size_t block = std::min(n - done, kMappedBlock);
         for (std::size_t k = 0; k < block; ++k) {
           const std::size_t i = done + k;
           world.topLeftCorner<3, 3>() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotations + 9 * i);
@@ -468,9 +451,8 @@ void solve_ik_batch(const Robot& robot, const double* rotations, const double* p
           Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mapped_rotations.data() + 9 * k) = flange.topLeftCorner<3, 3>();
           Eigen::Map<Eigen::Vector3d>(mapped_positions.data() + 3 * k) = flange.topRightCorner<3, 1>();
         }
-        // kChunk is a multiple of every lane count: only the last block leaves a tail.
+        // kMappedBlock is a multiple of every lane count: only the last block leaves a tail.
         const std::size_t k = run_rotations(v, setup, mapped_rotations.data(), mapped_positions.data(), block, shifted(out, done));
-        to_user_angles(robot, reference != nullptr, out.q, done, k);
         done += k;
         if (k < block) break;
       }
@@ -504,13 +486,6 @@ void branch_angles(const Robot& robot, const Eigen::Matrix3d& rotation, const do
     thread_local std::vector<double> buffer;
     const double* pc = canonical_positions(robot, rotation, positions, n, buffer);
     done = run_positions(v, make_setup(robot, robot.canonical_rotation(rotation)), pc, n, shifted(out, 0));
-    // Canonical angles back to the user's: a reversed joint's angle changes sign (wrapped
-    // again into (-pi, pi], as solve_ik gives it).
-    const Joints& sign = robot.signs();
-    for (int j = 0; j < kJoints; ++j) {
-      if (sign[j] > 0) continue;
-      for (std::size_t k = 0; k < done * kBranches; ++k) q[k * kJoints + j] = wrap_angle(-q[k * kJoints + j]);
-    }
   }
   Pose pose = Pose::Identity();
   pose.topLeftCorner<3, 3>() = rotation;
@@ -525,58 +500,46 @@ void fk_batch(const Robot& robot, const double* q, std::size_t n, double* poses,
   const DHTable& dh = robot.dh();
   simd::FkSetup setup{};
   for (int j = 0; j < kJoints; ++j) {
+    setup.sign[j] = robot.signs()[j];
     setup.offset[j] = dh.offset[j], setup.d[j] = dh.d[j], setup.a[j] = dh.a[j];
     setup.cos_alpha[j] = std::cos(dh.alpha[j]), setup.sin_alpha[j] = std::sin(dh.alpha[j]);
   }
   const Variant v = chosen_variant();
-  // The kernel gives the canonical arm's frames 1..6 in its frame 0 (frame 0 = I) from
-  // canonical angles. A mapped robot gets q as sign * q (what Robot::frames puts into each
-  // joint) and then the frames of Robot::frames / fk: frame k = (base mount) * kernel frame k,
-  // pose = (base mount) * kernel pose * (flange tool). The same products as Robot::frames,
-  // grouped differently: they agree to rounding, not bit for bit.
-  const bool mapped = !robot.canonical(), framed = !robot.identity_frames();
+  // The kernel gives the canonical arm's frames 1..6 in its frame 0 (frame 0 = I), with each
+  // joint's sign applied as Robot::frames does. A robot with frames then gets those of
+  // Robot::frames / fk: frame k = (base mount) * kernel frame k, pose = (base mount) * kernel
+  // pose * (flange tool), in blocks of kMappedBlock while they are in cache. The same products
+  // as Robot::frames, grouped differently: they agree to rounding, not bit for bit.
+  const bool framed = !robot.identity_frames();
   const Pose world_from_frame0 = robot.base() * robot.mount(), frame6_to_tool = robot.flange() * robot.tool();
-  const Joints& sign = robot.signs();
   over_chunks(n, [&](std::size_t begin, std::size_t end) -> std::string {
-    thread_local std::vector<double> buffer;  // this thread's canonical angles, at most one chunk
     std::size_t i = begin;
     while (i < end) {
       if (v != Variant::kScalar) {
-        std::size_t done;
-        if (!mapped) {
-          done = run_fk(v, setup, q + 6 * i, end - i, poses ? poses + 16 * i : nullptr, frames ? frames + 7 * 16 * i : nullptr);
-        } else {
-          const std::size_t block = std::min(end, (i / kChunk + 1) * kChunk) - i;  // as in solve_ik_batch
-          buffer.resize(6 * block);
-          // The kernel checks this copy and uses it; a sign flip keeps a value finite or not,
-          // so it refuses exactly the blocks the user's q would fail.
-          for (std::size_t k = 0; k < block; ++k)
-            for (int j = 0; j < kJoints; ++j) buffer[6 * k + j] = sign[j] * q[6 * (i + k) + j];
-          done = run_fk(v, setup, buffer.data(), block, poses ? poses + 16 * i : nullptr, frames ? frames + 7 * 16 * i : nullptr);
-          if (framed) {
-            for (std::size_t k = i; k < i + done; ++k) {
-              if (poses) {
-                Eigen::Map<RowMajor4> p(poses + 16 * k);
-                const Pose world = world_from_frame0 * Pose(p) * frame6_to_tool;
-                p = world;
-              }
-              if (frames)
-                for (int f = 0; f <= kJoints; ++f) {
-                  Eigen::Map<RowMajor4> t(frames + (7 * k + f) * 16);
-                  const Pose world = world_from_frame0 * Pose(t);
-                  t = world;
-                }
+        // Without frames all of [i, end) at once; with them a block that ends where the
+        // chunks do (as in solve_ik_batch).
+        const std::size_t block = framed ? std::min(end, (i / kMappedBlock + 1) * kMappedBlock) - i : end - i;
+        const std::size_t done =
+            run_fk(v, setup, q + 6 * i, block, poses ? poses + 16 * i : nullptr, frames ? frames + 7 * 16 * i : nullptr);
+        if (framed) {
+          for (std::size_t k = i; k < i + done; ++k) {
+            if (poses) {
+              Eigen::Map<RowMajor4> p(poses + 16 * k);
+              const Pose world = world_from_frame0 * Pose(p) * frame6_to_tool;
+              p = world;
             }
-          }
-          if (done == block && i + done < end) {
-            count_kernel_items(done);
-            i += done;
-            continue;
+            if (frames)
+              for (int f = 0; f <= kJoints; ++f) {
+                Eigen::Map<RowMajor4> t(frames + (7 * k + f) * 16);
+                const Pose world = world_from_frame0 * Pose(t);
+                t = world;
+              }
           }
         }
         count_kernel_items(done);
         i += done;
         if (i >= end) break;
+        if (done == block) continue;  // a whole block: the next one
       }
       const Vector6d qi = Eigen::Map<const Vector6d>(q + 6 * i);  // a copy, checked and then used
       if (!qi.allFinite()) return item_name(what, i, n) + " must be finite, got a NaN or infinite entry";

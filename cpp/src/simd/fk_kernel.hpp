@@ -11,8 +11,9 @@
 
 namespace bezga::simd {
 
+// theta_j = sign_j q_j + offset_j (Robot::frames: a reversed joint's sign; x * +-1 is exact).
 struct FkSetup {
-  double offset[6], d[6], a[6], cos_alpha[6], sin_alpha[6];
+  double sign[6], offset[6], d[6], a[6], cos_alpha[6], sin_alpha[6];
 };
 
 // q: n x 6; poses: n x 16 (row-major 4x4); frames (optional): n x 7 x 16 (base, then after
@@ -67,7 +68,7 @@ struct FkKernel {
       for (int j = 0; j < 6; ++j) {
         const B v = B::load_aligned(in[j]);
         finite = finite & (xsimd::abs(v) <= finite_max);
-        theta[j] = v + B(s.offset[j]);
+        theta[j] = v * B(s.sign[j]) + B(s.offset[j]);
       }
       if (!xsimd::all(finite)) return i;
       B t[3][4];

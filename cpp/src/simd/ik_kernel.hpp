@@ -28,6 +28,9 @@ struct JointRange {
   // [lower, upper] spans a full turn: every finite angle has an alternative inside, so the
   // angle need not even be computed.
   bool full_turn = false;
+  // The joint's sign (Robot::signs): the general-pose kernel hands out sign * q, the user's
+  // angle (pose_kernel.hpp, user_angle). Limits, reference and tests stay canonical.
+  double sign = 1;
 };
 
 struct ValiditySetup {

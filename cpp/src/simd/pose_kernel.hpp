@@ -6,6 +6,11 @@
 // over xsimd lanes; the fixed-rotation entry (branch_angles, the executable objective) is this
 // kernel with the rotation broadcast to every lane.
 //
+// It solves the canonical arm (robot.hpp): the caller (dispatch.cpp) hands it canonical
+// flange poses and a canonical reference; limits and tests are canonical too. The angles it
+// writes are the user's (each joint's sign applied, user_angle), so no pass over the
+// 8 x 6 angles of a pose follows.
+//
 // Agreement with solve_ik: the same formulas in the same order, theta6 fitted to the whole of
 // M as there, the same thresholds (the wrist's is the elbow's at an elbow singularity), the
 // reference's free angles and Robot::nearest_alternative / joint_within_limits per joint. The
@@ -109,6 +114,19 @@ struct PoseKernel {
     return s.has_reference ? nearest(q, s.joint[j], s.reference[j]) : q;
   }
 
+  // The user's angle from the canonical one q (Robot::from_canonical), as solve_ik returns it:
+  // a reversed joint's angle changes sign. Without a reference solve_ik wraps sign (theta -
+  // offset) into (-pi, pi]; q is joint_angle's, in (-pi, pi + a few ulps], so -q lies in
+  // [-pi - ulps, pi), where that wrap is "at or below -pi: + 2 pi" (exact there, by Sterbenz's
+  // lemma; above -pi std::remainder leaves it as it is). With a reference q is the alternative
+  // nearest the canonical reference within the canonical limits, the mirror image of
+  // Robot::nearest_alternative in the user's terms: negated only. NaN stays NaN.
+  static B user_angle(const ValiditySetup& s, const B& q, int j) {
+    if (s.joint[j].sign > 0) return q;
+    const B v = -q;
+    return s.has_reference ? v : xsimd::select(v <= B(-kPi), v + B(kTwoPi), v);
+  }
+
   // rp: R' = R Rx(alpha6)^T per lane; (cx, cy, cz) the wrist centre.
   static void solve(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& out) {
     const B nan(std::numeric_limits<double>::quiet_NaN());
@@ -191,7 +209,7 @@ struct PoseKernel {
           const B th6 = xsimd::select(wrist_singular, t6_singular, wrist == 0 ? t6 : t6 + B(kPi));
           const B q4 = final_angle(s, th4, 3), q5 = final_angle(s, th5, 4), q6 = final_angle(s, th6, 5);
           const B angles[6] = {q1, q2, q3, q4, q5, q6};
-          for (int j = 0; j < 6; ++j) out.q[b][j] = xsimd::select(reachable, angles[j], nan);
+          for (int j = 0; j < 6; ++j) out.q[b][j] = xsimd::select(reachable, user_angle(s, angles[j], j), nan);
           out.valid[b] = arm & joint_ok(q4, s.joint[3]) & joint_ok(q5, s.joint[4]) & joint_ok(q6, s.joint[5]);
           out.reachable[b] = reachable;
           out.singular[b] = flags;
