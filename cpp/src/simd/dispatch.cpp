@@ -544,7 +544,8 @@ void fk_batch(const Robot& robot, const double* q, std::size_t n, double* poses,
       const Vector6d qi = Eigen::Map<const Vector6d>(q + 6 * i);  // a copy, checked and then used
       if (!qi.allFinite()) return item_name(what, i, n) + " must be finite, got a NaN or infinite entry";
       const std::array<Pose, kJoints + 1> f = robot.frames(qi);
-      if (poses) Eigen::Map<RowMajor4>(poses + 16 * i) = robot.fk(qi);
+      // Robot::fk is frames(q)[6] * (flange tool), the same product: not the frames twice.
+      if (poses) Eigen::Map<RowMajor4>(poses + 16 * i) = framed ? Pose(f[kJoints] * frame6_to_tool) : f[kJoints];
       if (frames)
         for (int k = 0; k <= kJoints; ++k) Eigen::Map<RowMajor4>(frames + (7 * i + k) * 16) = f[k];
       ++i;
