@@ -14,6 +14,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from matplotlib.ticker import MaxNLocator
 
 from .log import read_log_bundle
 from .result import PlanResult
@@ -135,19 +136,24 @@ def plot_joint_angles(results: dict[str, PlanResult], out, title: str = "Joint a
     that a controller would have to make.
     """
     fig = Figure(figsize=(14, 15))  # a fixed grid: the layout engine would double the drawing time of twelve axes
-    fig.subplots_adjust(left=0.07, right=0.98, top=0.94, bottom=0.07, hspace=0.12, wspace=0.2)
+    # Room at the right for each Δθ panel's key (outside the curves) and at the bottom for the series.
+    rows = -(-len(results) // 3)  # the series key: three per row
+    fig.subplots_adjust(left=0.07, right=0.87, top=0.94, bottom=0.05 + 0.018 * rows, hspace=0.12, wspace=0.2)
     axes = fig.subplots(6, 2, sharex="col")
     for (label, result), colour in zip(results.items(), cycle(SERIES_COLOURS)):
         q = np.degrees(np.asarray(result.joint_angles, float))
         index = np.arange(1, len(q) + 1)
         dq = np.diff(q, axis=0)
+        dq[np.abs(dq) < 1e-9] = 0.0  # rounding (1e-17°) is not motion: do not draw it as spikes
         for j in range(6):
             axes[j, 0].plot(index, q[:, j], color=colour, lw=1.4, label=label)
-            axes[j, 1].plot(index[1:], dq[:, j], color=colour, lw=1.1, label=f"{label}: max |Δθ{j + 1}| {_max_abs(dq[:, j])}")
+            axes[j, 1].plot(index[1:], dq[:, j], color=colour, lw=1.1, label=f"max {_max_abs(dq[:, j])}")
     for j in range(6):
         axes[j, 0].set_ylabel(f"θ{j + 1} (deg)")
         axes[j, 1].set_ylabel(f"Δθ{j + 1} (deg)")
-        axes[j, 1].legend(loc="upper right", fontsize=7)
+        if results:  # each series' largest step, in its colour, beside the panel
+            axes[j, 1].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, title=f"|Δθ{j + 1}|",
+                              title_fontsize=7, handlelength=1.2, borderaxespad=0.0)
         for ax in axes[j]:
             ax.grid(True, alpha=0.3)
     for ax in axes[-1]:
@@ -155,7 +161,7 @@ def plot_joint_angles(results: dict[str, PlanResult], out, title: str = "Joint a
     axes[0, 0].set_title("joint angle")
     axes[0, 1].set_title("change between neighbouring points")
     if results:
-        fig.legend(*axes[0, 0].get_legend_handles_labels(), loc="lower center", ncols=min(len(results), 6))
+        fig.legend(*axes[0, 0].get_legend_handles_labels(), loc="lower center", ncols=min(len(results), 3), fontsize=9)
     fig.suptitle(title)
     return _save(fig, out)
 
@@ -325,6 +331,8 @@ def _frame_3d(ax, *clouds) -> None:
         ax.set_ylim(centre[1] - half, centre[1] + half)
         ax.set_zlim(centre[2] - half, centre[2] + half)
     ax.set_box_aspect((1, 1, 1), zoom=0.88)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):  # at most ~5 ticks: labels like -0.05 would run together
+        axis.set_major_locator(MaxNLocator(nbins=5))
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
