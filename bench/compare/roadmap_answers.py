@@ -62,33 +62,38 @@ def run(query, header, robot, args) -> dict:
             "evaluations": result.evaluations, "executable": bool(report.executable),
             "arm_clearance": float(report.arm_clearance), "tool_clearance": tool,
             "success": bool(report.executable) and float(report.arm_clearance) > 0.0,
-            "warnings": len(result.warnings), "reason": result.reason}
+            "segments": result.segments, "warnings": len(result.warnings), "reason": result.reason}
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--file", type=Path, default=QUERY_FILE)
-    parser.add_argument("--csv", type=Path, default=RESULTS / "roadmap-answers-paper-limited.csv")
+    parser.add_argument("--csv", type=Path, default=None,
+                        help="default: bench/results/roadmap-answers-paper-limited.csv (not written with --only)")
     parser.add_argument("--order", type=int, default=3)
     parser.add_argument("--points", type=int, default=1000)
     parser.add_argument("--population", type=int, default=100)
     parser.add_argument("--generations", type=int, default=100)
     parser.add_argument("--bounds", type=float, default=1.0)
     parser.add_argument("--queries", type=int, default=None)
+    parser.add_argument("--only", type=int, nargs="+", default=None, help="just these query indices")
     args = parser.parse_args(argv)
+    if args.csv is None and args.only is None:
+        args.csv = RESULTS / "roadmap-answers-paper-limited.csv"
     header, queries = load(args.file)
     robot = bezga.Robot.preset(header["preset"])
     rows = []
-    for q in queries[:args.queries]:
+    for q in [q for q in queries if q.index in args.only] if args.only else queries[:args.queries]:
         rows.append(run(q, header, robot, args))
         r = rows[-1]
-        print(f"query {q.index:3d}: {r['roadmap_code']:<22} {r['status']:<11} success {r['success']:d} "
-              f"{r['plan_s'] * 1e3:8.1f} ms", file=sys.stderr, flush=True)
-    args.csv.parent.mkdir(parents=True, exist_ok=True)
-    with args.csv.open("w", newline="") as f:
-        writer = csv.DictWriter(f, list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+        print(f"query {q.index:3d}: {r['roadmap_code']:<22} {r['status']:<11} segments {r['segments']:3d} "
+              f"success {r['success']:d} {r['plan_s'] * 1e3:8.1f} ms", file=sys.stderr, flush=True)
+    if args.csv is not None:
+        args.csv.parent.mkdir(parents=True, exist_ok=True)
+        with args.csv.open("w", newline="") as f:
+            writer = csv.DictWriter(f, list(rows[0]))
+            writer.writeheader()
+            writer.writerows(rows)
     before = solved_before()
     done = {r["index"] for r in rows}
     ok = [r for r in rows if r["status"] == "executable"]
@@ -107,6 +112,9 @@ def main(argv=None) -> int:
               f"{np.median(times) if times else float('nan'):.1f} | {np.percentile(times, 90) if times else float('nan'):.1f} |")
     print(f"\nsolved by some method before: {len(before & done)}; solved here: {sum(r['success'] for r in rows)}; "
           f"of those solved before, missed here: {missed or 'none'}; called infeasible but solved before: {wrongly or 'none'}")
+    chains = [r for r in rows if r["segments"] > 1]
+    print(f"composite paths (segments > 1): {len(chains)}: "
+          + (", ".join(f"query {r['index']} ({r['segments']} segments, success {r['success']:d})" for r in chains) or "none"))
     print("\n| verdict | queries |\n|---|---:|")
     for code, count in Counter(r["roadmap_code"] for r in rows).most_common():
         print(f"| {code} | {count} |")

@@ -20,7 +20,10 @@ struct CancelFlag {
 pyb::dict to_dict(const PlanResult& r) {
   pyb::dict d;
   d["order"] = r.order;
-  d["control_points"] = as_double_array(r.control_points);
+  d["segments"] = r.segments;
+  // A composite path's stacked control points as (segments, order + 1, 3).
+  d["control_points"] = r.segments > 1 ? as_double_array(r.control_points).attr("reshape")(r.segments, r.order + 1, 3)
+                                       : pyb::object(as_double_array(r.control_points));
   d["path"] = as_double_array(r.path);
   d["fitness_history"] = as_double_array(r.best_fitness_history);
   d["mean_fitness_history"] = as_double_array(r.mean_fitness_history);
@@ -68,7 +71,7 @@ pyb::dict to_dict(const PlanResult& r) {
 // check for Ctrl-C and to call the Python progress callback. Returns (result, exception or
 // None): an exception raised meanwhile (KeyboardInterrupt, or one from the callback) stops the
 // run and comes back beside the partial result, for the Python layer to raise with it attached.
-pyb::tuple plan(const Planner& planner, int order, const pyb::object& progress, CancelFlag& cancel) {
+pyb::tuple plan(const Planner& planner, int order, int segments, const pyb::object& progress, CancelFlag& cancel) {
   pyb::object pending = pyb::none();
   const ProgressFn forward = [&](int generation, double best, double mean) -> bool {
     pyb::gil_scoped_acquire gil;
@@ -87,7 +90,7 @@ pyb::tuple plan(const Planner& planner, int order, const pyb::object& progress, 
   PlanResult result;
   {
     pyb::gil_scoped_release release;
-    result = planner.plan(order, forward, &cancel.raised);
+    result = planner.plan(order, segments, forward, &cancel.raised);
   }
   return pyb::make_tuple(to_dict(result), pending);
 }
@@ -144,7 +147,7 @@ void wrap_planner(pyb::module_& m) {
 
   pyb::class_<Planner>(m, "Planner")
       .def(pyb::init<Robot, Scenario, GAConfig>(), pyb::arg("robot"), pyb::arg("scenario"), pyb::arg("config"))
-      .def("plan", &plan, pyb::arg("order"), pyb::arg("progress"), pyb::arg("cancel"))
+      .def("plan", &plan, pyb::arg("order"), pyb::arg("segments"), pyb::arg("progress"), pyb::arg("cancel"))
       .def(
           "evaluate",
           [](const Planner& p, const Eigen::Ref<const Points>& control_points) {

@@ -67,7 +67,31 @@ double Objective::evaluate(const double* genes, Workspace& ws) const {
   return evaluate_curve(ws);
 }
 
-void Objective::sample_path(Workspace& ws) const { ws.sampler.sample(ws.control_points.data(), ws.path.data()); }
+void Objective::sample_path(Workspace& ws) const {
+  if (!ws.path_given) ws.sampler.sample(ws.control_points.data(), ws.path.data());
+}
+
+double Objective::evaluate_path(const Eigen::Ref<const Points>& path, Workspace& ws) const {
+  if (path.rows() != scenario_.points || !path.allFinite())
+    throw_invalid("path must be ", scenario_.points, " finite points for this scenario, got ", path.rows());
+  ws.path = path;
+  ws.path_given = true;
+  return evaluate_curve(ws);
+}
+
+PlanResult Objective::analyse_path(const Eigen::Ref<const Points>& path, const Eigen::Ref<const Points>& control_points,
+                                   int segments) const {
+  std::unique_ptr<Workspace> ws = make_workspace();
+  const double fitness = evaluate_path(path, *ws);
+  PlanResult r;
+  r.objective = name();
+  r.order = order_;
+  r.segments = segments;
+  r.control_points = control_points;
+  r.best_fitness = fitness;
+  analyse_workspace(*ws, r);
+  return r;
+}
 
 void Objective::compute_availability(Workspace& ws) const {
   const std::size_t n = static_cast<std::size_t>(scenario_.points);
@@ -90,7 +114,6 @@ PlanResult Objective::analyse(const Eigen::Ref<const Points>& control_points) co
   if (order != order_)
     throw_invalid("control_points must have ", order_ + 1, " rows for this order-", order_, " objective, got ",
                   control_points.rows());
-  const int n = scenario_.points;
   std::unique_ptr<Workspace> ws = make_workspace();
   ws->control_points = control_points;
 
@@ -99,6 +122,13 @@ PlanResult Objective::analyse(const Eigen::Ref<const Points>& control_points) co
   r.order = order_;
   r.control_points = control_points;
   r.best_fitness = evaluate_curve(*ws);
+  analyse_workspace(*ws, r);
+  return r;
+}
+
+void Objective::analyse_workspace(Workspace& workspace, PlanResult& r) const {
+  const int n = scenario_.points;
+  Workspace* ws = &workspace;
   // Recompute the shared steps: an objective's evaluate_curve need not leave them in ws.
   sample_path(*ws);
   compute_availability(*ws);
@@ -158,7 +188,6 @@ PlanResult Objective::analyse(const Eigen::Ref<const Points>& control_points) co
   }
   r.near_obstacle = Eigen::Map<const PointFlags>(ws->near.data(), n);
   r.points_near_obstacles = static_cast<int>(r.near_obstacle.cast<int>().sum());
-  return r;
 }
 
 }  // namespace bezga

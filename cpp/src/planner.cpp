@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <utility>
 
 #include <omp.h>
 
+#include "bezga/composite.hpp"
 #include "bezga/error.hpp"
 #include "bezga/memory.hpp"
 #include "bezga/objective.hpp"
@@ -51,7 +53,47 @@ Planner::Planner(Robot robot, Scenario scenario, GAConfig config)
 }
 
 PlanResult Planner::plan(int order, const ProgressFn& progress, const std::atomic<bool>* cancel) const {
+  return plan(order, kSegmentsDefault, progress, cancel);
+}
+
+namespace {
+
+struct Chain {
+  double fitness = -std::numeric_limits<double>::infinity();
+  int segments = 0;
+  Points control_points, path;
+};
+
+// k segments of the objective's order through k + 1 waypoints equally spaced in arc length on
+// the polyline, sampled at the scenario's points by parameter, and its fitness.
+Chain chain_through(const Objective& objective, const Points& polyline, int k, Workspace& ws) {
+  Chain c;
+  c.segments = k;
+  c.control_points = c2_spline(resample_polyline(polyline, k + 1), objective.order());
+  c.path = sample_composite(c.control_points, k, objective.points());
+  c.fitness = objective.evaluate_path(c.path, ws);
+  return c;
+}
+
+}  // namespace
+
+PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, const std::atomic<bool>* cancel) const {
   check_order(order);
+  if (segments < kSegmentsDefault || segments > kMaxSegments)
+    throw_invalid("segments must be \"auto\" (", kSegmentsAuto, "), the default (", kSegmentsDefault, ") or between 1 and ",
+                  kMaxSegments, ", got ", segments);
+  const bool has_roadmap = config_.objective == "executable" && orientation_path(scenario_).fixed();
+  if (segments == kSegmentsDefault) segments = has_roadmap ? kSegmentsAuto : 1;
+  if (segments == kSegmentsAuto && !has_roadmap) segments = 1;
+  if (segments > 1) {
+    if (!has_roadmap)
+      throw_invalid("segments = ", segments, " needs the executable objective at a fixed orientation (a composite path ",
+                    "follows the roadmap), got objective \"", config_.objective, "\"",
+                    config_.objective == "executable" ? " with an orientation that changes" : "");
+    if (order < 3) throw_invalid("segments = ", segments, " needs order >= 3 (segments joined C2), got order ", order);
+    if (segments > scenario_.points - 1)
+      throw_invalid("segments must be at most scenario.points - 1 = ", scenario_.points - 1, ", got ", segments);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   if (order == 1) {
     PlanResult r = straight_line();
@@ -86,6 +128,19 @@ PlanResult Planner::plan(int order, const ProgressFn& progress, const std::atomi
     return r;
   }
   const double clear_enough = executable_clear_threshold(robot_, scenario_.safe_distance);
+  const double chain_stop = map.clear ? 2.0 : std::nextafter(clear_enough, 3.0);
+  const auto chain_status = [&](double f) { return f > clear_enough || f >= 2.0 ? "executable" : "not-found"; };
+  if (segments > 1) {
+    const std::unique_ptr<Workspace> ws = objective.make_workspace();
+    const Chain c = chain_through(objective, map.path, segments, *ws);
+    PlanResult r = objective.analyse_path(c.path, c.control_points, c.segments);
+    r.evaluations = 1;
+    annotate(r, chain_status(c.fitness));
+    if (r.status == std::string("not-found"))
+      r.reason = "the roadmap found a corridor (" + map.reason + "), but the C2 chain of " + std::to_string(segments) +
+                 " order-" + std::to_string(order) + " segments through its polyline does not follow it";
+    return r;
+  }
   // Stop once executable with clearance >= delta (or > 0 when the roadmap found no delta corridor).
   const double stop_at = config_.refine ? std::numeric_limits<double>::infinity()
                                         : (map.clear ? 2.0 : std::nextafter(clear_enough, 3.0));
@@ -116,10 +171,43 @@ PlanResult Planner::plan(int order, const ProgressFn& progress, const std::atomi
   const GAResult ga = run_ga_seeded(objective, config, seeds, stop_at, progress, cancel);
   PlanResult r = finish(objective, ga, t0);
   annotate(r, r.best_fitness > clear_enough || (r.best_fitness >= 2.0) ? "executable" : "not-found");
-  if (r.status == std::string("not-found"))
-    r.reason = "the roadmap found a corridor (" + map.reason + "), but no Bezier curve of order " + std::to_string(order) +
-               " found by the GA follows it";
-  return r;
+  if (r.status == std::string("executable") || segments == 1 || ga.interrupted) {
+    if (r.status == std::string("not-found"))
+      r.reason = "the roadmap found a corridor (" + map.reason + "), but no Bezier curve of order " + std::to_string(order) +
+                 " found by the GA follows it";
+    return r;
+  }
+  // auto: the one curve does not follow the corridor; C2 chains through the roadmap's polyline.
+  const int chain_order = std::max(order, 3);
+  const std::unique_ptr<Objective> chain_made =
+      chain_order == order ? nullptr : make_objective(config_.objective, robot_, scenario_, chain_order);
+  const Objective& chain_objective = chain_made ? *chain_made : objective;
+  const std::unique_ptr<Workspace> ws = chain_objective.make_workspace();
+  Chain best;
+  int tried = 0, last = 0;
+  for (const int k : {2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128, 192, 256}) {
+    if (k > scenario_.points - 1) break;
+    Chain c = chain_through(chain_objective, map.path, k, *ws);
+    ++tried;
+    last = k;
+    if (c.fitness > best.fitness) best = std::move(c);
+    if (best.fitness >= chain_stop) break;
+  }
+  if (best.segments == 0 || std::string(chain_status(best.fitness)) != "executable") {
+    r.reason = "the roadmap found a corridor (" + map.reason + "), but neither a Bezier curve of order " +
+               std::to_string(order) + " found by the GA nor a C2 chain of up to " + std::to_string(last) +
+               " segments through its polyline follows it";
+    r.evaluations += tried;
+    return r;
+  }
+  PlanResult chain = chain_objective.analyse_path(best.path, best.control_points, best.segments);
+  chain.evaluations = r.evaluations + tried;
+  chain.threads = r.threads;
+  annotate(chain, "executable");
+  chain.reason = map.reason + "; one curve of order " + std::to_string(order) +
+                 " did not follow the corridor, a C2 chain of " + std::to_string(best.segments) + " order-" +
+                 std::to_string(chain_order) + " segments through the roadmap's polyline does";
+  return chain;
 }
 
 PlanResult Planner::finish(const Objective& objective, const GAResult& ga, std::chrono::steady_clock::time_point t0) const {

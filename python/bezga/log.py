@@ -331,7 +331,7 @@ def _scene_update(result: PlanResult, scenario: Scenario, stamp_ns: int) -> dict
     entities = [_entity("path", stamp, lines=[_line(path[finite], [_CYAN if ok else _RED for ok in covered[finite]], 3.0)],
                         metadata={"total_available": result.total_available, "gaps": result.gaps,
                                   "switches": result.switches, "feasible": result.feasible})]
-    control = np.asarray(result.control_points, dtype=np.float64)
+    control = np.asarray(result.control_points, dtype=np.float64).reshape(-1, 3)  # a composite path's segments in a row
     control = control[np.isfinite(control).all(axis=1)]
     labels = ["A"] + [f"P{j}" for j in range(1, len(control) - 1)] + ["B"] if len(control) >= 2 else []
     entities.append(_entity(
@@ -575,7 +575,9 @@ def _bundle(path: Path, records: _Records) -> LogBundle:
             raise ValueError(f"{path}: not a bezga log (no {topic} message)")
     config, message = records.messages["/config"][0], records.messages["/result"][-1]
     try:
-        values = {f.name: _decode_field(message[f.name], f.name, f.type) for f in fields(PlanResult)}
+        # Logs written before composite paths have no "segments" field: one curve.
+        values = {f.name: _decode_field(message[f.name], f.name, f.type) for f in fields(PlanResult)
+                  if f.name in message or f.name != "segments"}
         result = PlanResult(**values)
         _check_shapes(result)
         scenario_table = dict(config["scenario"])
@@ -596,8 +598,11 @@ def _bundle(path: Path, records: _Records) -> LogBundle:
 def _check_shapes(r: PlanResult) -> None:
     """The arrays of one result agree with each other (what the plots and the summary index by)."""
     n = len(r.path) if r.path.ndim >= 1 else 0
+    if isinstance(r.segments, bool) or not isinstance(r.segments, int) or not 1 <= r.segments <= 256:
+        raise ValueError(f"result.segments must be an integer between 1 and 256, got {r.segments!r}")
+    control = (r.order + 1, 3) if r.segments == 1 else (r.segments, r.order + 1, 3)
     expected = {"path": (n, 3), "available": (n, 4), "available8": (n, 8), "route_configuration": (n,),
-                "joint_angles": (n, 6), "near_obstacle": (n,), "control_points": (r.order + 1, 3),
+                "joint_angles": (n, 6), "near_obstacle": (n,), "control_points": control,
                 "fitness_history": (len(r.fitness_history),), "mean_fitness_history": (len(r.fitness_history),)}
     for name, shape in expected.items():
         got = getattr(r, name).shape
@@ -726,14 +731,15 @@ def summarise_log(path) -> str:
     bundle = _bundle(path, records)
     r, s, ga = bundle.result, bundle.scenario, bundle.ga
     vec = lambda v: "(" + ", ".join(f"{x:g}" for x in v) + ")"  # noqa: E731
-    inner = [f"P{j} {vec(p)}" for j, p in enumerate(r.control_points[1:-1], start=1)]
+    inner = [f"P{j} {vec(p)}" for j, p in enumerate(r.control_points[1:-1], start=1)] if r.segments == 1 else []
     n = len(r.path)
     lines = [
         f"log          {path} ({bundle.status}; bezga {bundle.version}, log format "
         f"{records.metadata.get('bezga', {}).get('format', '?')})",
         f"robot        {bundle.robot.name}",
         f"start, goal  {vec(s.start)} -> {vec(s.goal)} m, rpy {vec(s.rpy)} rad, {s.points} points",
-        f"order        {r.order}" + (f"; control points {', '.join(inner)}" if inner else ""),
+        f"order        {r.order}" + (f"; control points {', '.join(inner)}" if inner else "")
+        + (f"; composite path: {r.segments} segments joined C2" if r.segments > 1 else ""),
         f"fitness      {r.best_fitness:g} (best generation {r.best_generation}, "
         f"{'interrupted after' if r.interrupted else 'ran'} {r.generations_run} of {ga.generations} generations)",
         f"available    {r.total_available} of {4 * n} configurations; {r.switches} switches; {r.gaps} gap points"

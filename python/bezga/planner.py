@@ -5,6 +5,8 @@ from __future__ import annotations
 import threading
 from typing import Callable, Optional
 
+import numpy as np
+
 from . import _core
 from ._arrays import as_float_array, as_int
 from .result import PlanResult
@@ -32,6 +34,19 @@ def _core_ga(g: GAConfig) -> _core.GAConfig:
     return c
 
 
+MAX_SEGMENTS = 256
+
+
+def _segments_value(segments) -> int:
+    """"auto" -> 0 (the core's kSegmentsAuto), an integer 1..MAX_SEGMENTS as it is; else ValueError."""
+    if isinstance(segments, str) and segments == "auto":
+        return 0
+    if isinstance(segments, (bool, np.bool_)) or not isinstance(segments, (int, np.integer)) \
+            or not 1 <= int(segments) <= MAX_SEGMENTS:
+        raise ValueError(f'segments must be "auto" or an integer between 1 and {MAX_SEGMENTS}, got {segments!r}')
+    return int(segments)
+
+
 class Planner:
     """Plans paths for one robot and scenario with one set of GA settings.
 
@@ -56,8 +71,23 @@ class Planner:
         self._running: set = set()
         self._running_lock = threading.Lock()
 
-    def plan(self, order: int = 3, *, progress: Progress | None = None) -> PlanResult:
+    def plan(self, order: int = 3, segments: int | str = "auto", *, progress: Progress | None = None) -> PlanResult:
         """Run the GA for a Bézier curve of this order (1..10; 1 is the straight line).
+
+        ``segments`` (issue 11): ``"auto"`` (the default) or a count 1..256. With the executable
+        objective at a fixed orientation, ``"auto"`` plans one curve and, when that curve does not
+        follow the roadmap's corridor (status would be "not-found"), a composite path: a
+        C2-continuous chain of Bézier segments of order max(order, 3) through waypoints on the
+        roadmap's polyline (2, 3, 4, 6, 8, ... segments until one is executable and clear). A
+        count n > 1 asks for that chain directly (order >= 3; no GA run). With the seed's
+        objective (or an orientation that changes, no roadmap) ``"auto"`` is one curve, exactly
+        as before, and n > 1 is refused.
+
+        A composite result has ``segments > 1``, ``order`` = its segments' order and
+        ``control_points`` of shape (segments, order + 1, 3), segment s's last point being segment
+        s + 1's first; ``path`` stays (n, 3), sampled by the chain's parameter. One curve:
+        ``segments == 1`` and ``control_points`` (order + 1, 3). A composite result carries no GA
+        history (``generations_run`` 0; ``evaluations`` counts the GA's and the chains').
 
         ``progress(generation, best, mean)`` is called after every generation; returning False
         stops the run (the result is then marked interrupted). Ctrl-C stops it too and raises
@@ -66,13 +96,14 @@ class Planner:
         order = as_int(order, "order")
         if not 1 <= order <= 10:
             raise ValueError(f"order must be between 1 and 10, got {order}")
+        segments = _segments_value(segments)
         if progress is not None and not callable(progress):
             raise TypeError(f"progress must be callable, got {type(progress).__name__}")
         flag = _core.CancelFlag()
         with self._running_lock:
             self._running.add(flag)
         try:
-            fields, pending = self._core.plan(order, progress, flag)
+            fields, pending = self._core.plan(order, segments, progress, flag)
         finally:
             with self._running_lock:
                 self._running.discard(flag)

@@ -79,7 +79,7 @@ def plot_path_3d(results: dict[str, PlanResult], out, obstacles=(), safe_distanc
     ax = fig.add_subplot(projection="3d")
     clouds = []
     for (label, result), colour in zip(results.items(), cycle(SERIES_COLOURS)):
-        path, control = np.asarray(result.path, float), np.asarray(result.control_points, float)
+        path, control = np.asarray(result.path, float), np.asarray(result.control_points, float).reshape(-1, 3)
         ax.plot(*path.T, color=colour, lw=2.2, label=f"{label}: path")
         ax.plot(*control.T, "--", color=colour, lw=1, alpha=0.8)
         ax.scatter(*control.T, s=36, color=colour, edgecolor="black", linewidth=0.6, depthshade=False,
@@ -105,7 +105,7 @@ def plot_avoidance(before: PlanResult, after: PlanResult, box: Box, safe_distanc
                    title: str = "Obstacle avoidance", names: tuple[str, str] = ("(a) before", "(b) after")) -> Path:
     """Figures 9, 11, 13: the path before (a) and after (b) avoidance; the stretch within delta of the box in red."""
     fig = Figure(figsize=(14, 6.8), layout="constrained")
-    clouds = [np.asarray(r.path, float) for r in (before, after)] + [np.asarray(r.control_points, float) for r in (before, after)]
+    clouds = [np.asarray(r.path, float) for r in (before, after)] + [np.asarray(r.control_points, float).reshape(-1, 3) for r in (before, after)]
     extent = (*clouds, *_box_corners([box], safe_distance))
     for column, (name, result) in enumerate(zip(names, (before, after)), start=1):
         ax = fig.add_subplot(1, 2, column, projection="3d")
@@ -188,7 +188,7 @@ def plot_log(log_path, out_dir) -> list[Path]:
         ax = fig.add_subplot(projection="3d")
         boxes = list(scenario.obstacles)
         _draw_clearance(ax, result, boxes, scenario.safe_distance)
-        _frame_3d(ax, result.path, result.control_points, *_box_corners(boxes, scenario.safe_distance))
+        _frame_3d(ax, result.path, np.asarray(result.control_points, float).reshape(-1, 3), *_box_corners(boxes, scenario.safe_distance))
         ax.legend(loc="upper left", fontsize=8)
         ax.set_title(f"{stem}: the path near the obstacles, {run}")
         written.append(_save(fig, out_dir / f"{stem}-obstacles.png"))
@@ -255,7 +255,7 @@ def _draw_clearance(ax, result: PlanResult, boxes: list[Box], safe_distance: flo
             label=f"within δ = {safe_distance:g} m of a box ({int(near.sum())} points)")
     if near.any():  # a lone near point draws no segment; a dot keeps it visible
         ax.scatter(*path[near].T, s=6, color=MISSING_COLOUR, depthshade=False)
-    control = np.asarray(result.control_points, float)
+    control = np.asarray(result.control_points, float).reshape(-1, 3)
     ax.plot(*control.T, "--", color="0.45", lw=1)
     ax.scatter(*control.T, s=30, color="0.45", edgecolor="black", linewidth=0.5, depthshade=False, label="control points")
     for i, box in enumerate(boxes):

@@ -26,10 +26,15 @@ class PlanResult:
 
     Point indices are 0-based here; ``route`` rows are (configuration 0..3, first point, last point),
     inclusive. ``available`` counts the paper's four configurations; ``available8`` the eight IK branches.
+
+    ``segments`` is 1 for one Bézier curve, whose ``control_points`` are (order + 1, 3); a composite
+    path (issue 11, ``Planner.plan(order, segments=...)``) has ``segments > 1`` and ``control_points``
+    of shape (segments, order + 1, 3): a C2 chain of order-``order`` curves, each segment's last
+    point the next one's first. ``path`` is (n, 3) either way.
     """
 
     order: int
-    control_points: np.ndarray = field(repr=False)  # (order + 1, 3)
+    control_points: np.ndarray = field(repr=False)  # (order + 1, 3); composite: (segments, order + 1, 3)
     path: np.ndarray = field(repr=False)  # (n, 3)
     fitness_history: np.ndarray = field(repr=False)  # (generations_run,) best fitness per generation
     mean_fitness_history: np.ndarray = field(repr=False)  # (generations_run,)
@@ -61,6 +66,7 @@ class PlanResult:
     verdict_code: str = ""  # the roadmap's code (cpp/include/bezga/roadmap.hpp)
     warning_text: str = ""  # static links near boxes, one per line
     roadmap_time: float = 0.0  # s
+    segments: int = 1  # 1: one curve; > 1: a composite path (C2 chain), control_points (segments, order + 1, 3)
 
     @property
     def status(self) -> str:
@@ -114,7 +120,8 @@ class PlanResult:
 
     def summary(self) -> str:
         state = "interrupted after" if self.interrupted else "ran"
-        return (f"order {self.order}: {self.score()} (generation {self.best_generation}, {state} "
+        shape = f"order {self.order}" if self.segments == 1 else f"{self.segments} order-{self.order} segments (C2)"
+        return (f"{shape}: {self.score()} (generation {self.best_generation}, {state} "
                 f"{self.generations_run}), {self.total_available} available configurations, "
                 f"{self.switches} switches, {self.gaps} points with none"
                 + (f", min clearance {', '.join(f'{c:.3f}' for c in self.min_clearance)} m" if len(self.min_clearance) else ""))

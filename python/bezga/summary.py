@@ -451,7 +451,7 @@ def plan_summary(config: RunConfig, straight: PlanResult, results: dict[int, Pla
 def _result_row(order: str, source: str | None, r: PlanResult, *, worded: bool = False) -> str:
     cells = [order] + ([source] if source is not None else [])
     cells += [(r.score() if worded else _num(r.best_fitness)) + _interrupted(r), str(r.best_generation) if r.order > 1 else "–",
-              _points(r.control_points[1:-1]) if r.order > 1 else "–", str(r.total_available), _route(r),
+              _points(np.asarray(r.control_points).reshape(-1, 3)[1:-1]) if r.order > 1 else "–", str(r.total_available), _route(r),
               str(r.switches), str(r.gaps), _yes(r.feasible)]
     return "| " + " | ".join(cells) + " |"
 

@@ -37,6 +37,9 @@ struct Workspace {
   std::vector<std::uint8_t> valid8;  // n x 8, branch_validity's output
   std::vector<std::uint8_t> masks;   // n, bit k = configuration C_k available
   std::vector<std::uint8_t> near;    // n, 1 = within the safe distance of a box
+  // Set by evaluate_path / analyse_path: `path` holds a given path (a composite chain's
+  // samples) and sample_path leaves it as it is.
+  bool path_given = false;
 };
 
 class Objective {
@@ -80,6 +83,13 @@ class Objective {
   // Throws InvalidArgument when the control points are not finite or not of this order.
   PlanResult analyse(const Eigen::Ref<const Points>& control_points) const;
 
+  // The same for a given path of points() x 3 (a composite chain's samples, composite.hpp):
+  // evaluate_path is its fitness, analyse_path its analysis with control_points = the chain's
+  // stacked control points (segments * (order() + 1) rows) and segments recorded.
+  double evaluate_path(const Eigen::Ref<const Points>& path, Workspace& ws) const;
+  PlanResult analyse_path(const Eigen::Ref<const Points>& path, const Eigen::Ref<const Points>& control_points,
+                          int segments) const;
+
  protected:
   // Shared steps for evaluate_curve implementations.
   void sample_path(Workspace& ws) const;          // ws.control_points -> ws.path
@@ -87,6 +97,8 @@ class Objective {
   // fixed orientation, else the general-pose kernel on path_rotations().
   void compute_availability(Workspace& ws) const;
   void compute_near(Workspace& ws) const;          // ws.path -> ws.near
+  // ws holds the path (sampled or given) -> every field of r after best_fitness.
+  void analyse_workspace(Workspace& ws, PlanResult& r) const;
 
  private:
   Robot robot_;

@@ -17,6 +17,9 @@
 
 namespace bezga {
 
+constexpr int kSegmentsDefault = -1;
+constexpr int kSegmentsAuto = 0;
+
 class Planner {
  public:
   // Validates the scenario against the robot and the GA settings; throws InvalidArgument.
@@ -35,7 +38,26 @@ class Planner {
   // Runs the GA for a curve of this order (1..10: "order must be between 1 and 10, got 11").
   // Order 1 has no genes: the result is the straight line's analysis (generations_run = 0).
   // progress and cancel: see run_ga. Thread-safe (const): plans may run concurrently.
+  // plan(order) is plan(order, kSegmentsDefault).
   PlanResult plan(int order, const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr) const;
+
+  // Composite paths (issue 11, composite.hpp). segments:
+  //   kSegmentsDefault (-1): kSegmentsAuto for the executable objective at a fixed orientation, else 1;
+  //   kSegmentsAuto (0): one curve as above; when its status would be "not-found", C2 chains of
+  //     2, 3, 4, 6, 8, 12, ... kMaxSegments cubic-or-higher segments (order max(order, 3)) through
+  //     waypoints equally spaced in arc length on the roadmap's polyline (c2_spline), each sampled
+  //     at scenario.points points by parameter and checked with the objective, until one is
+  //     executable and clear (as the GA's stop); the best of them is returned when it is
+  //     executable, else the single curve's "not-found". With the seed's objective, or without
+  //     a roadmap (orientation not fixed), auto is 1;
+  //   1: one curve (the behaviour before composite paths, bit for bit);
+  //   2..kMaxSegments (at most scenario.points - 1): that chain of order-`order` segments
+  //     (order >= 3) through the roadmap's polyline, no GA run; executable objective at a fixed
+  //     orientation only.
+  // A composite result has segments > 1, order = its segments' order, control_points stacked
+  // (segments * (order + 1) rows), and no GA history (generations_run 0; evaluations counts the
+  // GA's and the chains'). Bad values throw InvalidArgument naming segments and the value.
+  PlanResult plan(int order, int segments, const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr) const;
 
   // The analysis of a given curve ((order + 1) x 3, any order 1..10, any endpoints) under this
   // scenario with the configured objective; best_fitness is its fitness, the search fields are empty.

@@ -24,8 +24,11 @@ using PointLabels = Eigen::Matrix<int, Eigen::Dynamic, 1>;                      
 
 struct PlanResult {
   // --- the curve ---
-  int order = 0;          // Bézier order (1 = straight line)
-  Points control_points;  // (order + 1) x 3; row 0 = start, last row = goal
+  int order = 0;          // Bézier order (1 = straight line); a composite path's segment order
+  int segments = 1;       // 1: one curve; > 1: a composite path, a C2 chain of curves (composite.hpp)
+  // (order + 1) x 3 for one curve, row 0 = start, last row = goal; a composite path's segments
+  // stacked: segments * (order + 1) rows, segment s from row s * (order + 1) (composite.hpp).
+  Points control_points;
   Points path;            // n x 3, the evaluated points
 
   // --- the search (empty / 0 for an analysed curve: Planner::evaluate, order 1) ---
