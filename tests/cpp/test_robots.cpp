@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <unistd.h>  // getpid
+
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/tree.hpp>
@@ -398,7 +400,10 @@ TEST(Urdf, CollisionShapesBecomeLinkCapsulesThatContainThem) {
 // Temporary URDF files for the refusals.
 class TempUrdf {
  public:
-  explicit TempUrdf(const std::string& text) : path_(testing::TempDir() + "bezga_" + std::to_string(counter_++) + ".urdf") {
+  // The process id in the name: ctest runs each test in its own process, two at a time, and a
+  // name from the counter alone let one test read the chain another had just written.
+  explicit TempUrdf(const std::string& text)
+      : path_(testing::TempDir() + "bezga_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++) + ".urdf") {
     std::ofstream(path_) << text;
   }
   ~TempUrdf() { std::remove(path_.c_str()); }
