@@ -189,9 +189,13 @@ def check_ik(robot, T, reference, details):
     assert (singular <= 7).all()
     if batched and n:
         # One pose goes through the scalar solve_ik, a batch through the SIMD kernel: the same
-        # branches and flags, angles to a few ulps (xsimd's atan2 is not libm's).
+        # branches and flags, angles to a few ulps (xsimd's atan2 is not libm's), and so at the
+        # seam of (-pi, pi] one may give pi where the other gives -pi + 1 ulp: compare modulo 2 pi.
         one = robot.ik_details(poses_[0], reference)
-        np.testing.assert_allclose(one.q, details.q[0], rtol=0, atol=1e-12)
+        assert np.array_equal(np.isnan(one.q), np.isnan(details.q[0]))
+        finite = ~np.isnan(one.q)
+        difference = one.q[finite] - details.q[0][finite]
+        assert np.all(np.abs(np.remainder(difference + np.pi, 2 * np.pi) - np.pi) <= 1e-12), difference
         np.testing.assert_array_equal(one.valid, details.valid[0])
     for i in range(n):
         for b in np.flatnonzero(valid[i]):
