@@ -43,6 +43,23 @@ constexpr double kEdge = 1e-9;
 constexpr double kAngleTolerance = 1e-11;
 constexpr double kResidual = 1e-9;
 
+// The mirrored test arm: alpha signs flipped, a tool offset, alpha6 != 0, limits not symmetric.
+DHTable mirrored_dh() {
+  DHTable m;
+  m.alpha = {-kPi / 2, 0, -kPi / 2, kPi / 2, -kPi / 2, 0.3};
+  m.a = {0.05, 0.35, 0.02, 0, 0, 0.01};
+  m.d = {0.4, 0.02, 0.0, 0.28, 0, 0.09};
+  m.offset = {-0.4, 0.2, -0.3, 0.7, 0.1, -0.6};
+  return m;
+}
+
+JointLimits mirrored_limits() {
+  JointLimits ml;
+  ml.lower = {-2.9, -2.0, -2.5, -1.5, -2.0, -2.5};
+  ml.upper = {2.9, 1.2, 2.7, 2.9, 3.5, 1.0};
+  return ml;
+}
+
 // Every preset (the industrial ones too, as they are added), and the awkward test arms of
 // test_simd_ik.cpp: joint offsets with a lateral shoulder offset, and mirrored alpha signs
 // with a tool offset and alpha6 != 0.
@@ -55,15 +72,7 @@ std::vector<Robot> test_robots() {
   JointLimits lim = Robot::preset("paper-limited").limits();
   lim.lower[3] = -2.8, lim.upper[3] = 3.0;
   robots.emplace_back(dh, lim, "offsets");
-  DHTable m;
-  m.alpha = {-kPi / 2, 0, -kPi / 2, kPi / 2, -kPi / 2, 0.3};
-  m.a = {0.05, 0.35, 0.02, 0, 0, 0.01};
-  m.d = {0.4, 0.02, 0.0, 0.28, 0, 0.09};
-  m.offset = {-0.4, 0.2, -0.3, 0.7, 0.1, -0.6};
-  JointLimits ml;
-  ml.lower = {-2.9, -2.0, -2.5, -1.5, -2.0, -2.5};
-  ml.upper = {2.9, 1.2, 2.7, 2.9, 3.5, 1.0};
-  robots.emplace_back(m, ml, "mirrored");
+  robots.emplace_back(mirrored_dh(), mirrored_limits(), "mirrored");
   return robots;
 }
 
@@ -99,15 +108,7 @@ std::vector<Robot> mapped_robots() {
                        .with_tool(tool)
                        .with_mount_and_flange(mount, flange));
   // Reversed joints only (no frames), on the mirrored arm with limits that are not symmetric.
-  DHTable m;
-  m.alpha = {-kPi / 2, 0, -kPi / 2, kPi / 2, -kPi / 2, 0.3};
-  m.a = {0.05, 0.35, 0.02, 0, 0, 0.01};
-  m.d = {0.4, 0.02, 0.0, 0.28, 0, 0.09};
-  m.offset = {-0.4, 0.2, -0.3, 0.7, 0.1, -0.6};
-  JointLimits ml;
-  ml.lower = {-2.9, -2.0, -2.5, -1.5, -2.0, -2.5};
-  ml.upper = {2.9, 1.2, 2.7, 2.9, 3.5, 1.0};
-  robots.emplace_back(m, ml, Joints{-1, 1, -1, -1, 1, -1}, "reversed");
+  robots.emplace_back(mirrored_dh(), mirrored_limits(), Joints{-1, 1, -1, -1, 1, -1}, "reversed");
   // Joints 2 and 3 antiparallel (alpha_2 = pi: folded into joint 3 reversed), with a tool.
   DHTable a = Robot::preset("paper").dh();
   a.alpha[1] = kPi;
