@@ -411,7 +411,7 @@ def _trajectory_payloads(trajectory, robot: Robot, start_ns: int) -> list[tuple[
     payloads = [("/trajectory", start_ns, _dumps(message)),
                 ("/arm/links", start_ns, _dumps({"deletions": [], "entities": _link_entities(robot, stamp)}))]
     q = np.asarray(trajectory.q, dtype=np.float64)[logged]
-    frames = np.array([robot.frames(row) for row in q])  # (logged, 7, 4, 4)
+    frames = robot.frames(q)  # (logged, 7, 4, 4), one batch FK call
     tools = robot.fk(q)  # (logged, 4, 4)
     times = np.asarray(trajectory.t, dtype=np.float64)
     for i, k in enumerate(logged):
