@@ -7,7 +7,6 @@ results) and go out as text. The seed's own numbers are kept here, for the side-
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -288,10 +287,11 @@ def _executable_cells(r, fitness: float) -> list[str]:
 
 def _run_line(run: PaperRun) -> str:
     ga = run.ga
-    default = os.environ.get("OMP_NUM_THREADS", "").strip() or str(os.cpu_count() or 1)
+    used = next((r.threads for preset in run.presets for r in preset.free.values()), ga.threads)  # what the GA ran on
+    threads = f"{used} threads" + (" (the default: OMP_NUM_THREADS, else one per core)" if ga.threads == 0 else "")
     return (f"bezga {run.version}, {run.date}. GA: {_ga_text(ga)}, crossover {ga.crossover:g}, mutation "
             f"{ga.mutation:g} ({ga.mutation_operator}), tournament {ga.tournament}, elite {ga.elite}, gene bounds "
-            f"±{ga.bounds:g} m, seed {ga.seed}, {f'{ga.threads} threads' if ga.threads else f'{default} threads (the default: OMP_NUM_THREADS, else one per core)'}. "
+            f"±{ga.bounds:g} m, seed {ga.seed}, {threads}. "
             f"{run.points} points per path, R = I. Wall time {run.wall_time:.1f} s.")
 
 
