@@ -5,3 +5,12 @@ foreach(src IN LISTS BEZGA_BENCH_SOURCES)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE bezga::core benchmark::benchmark OpenMP::OpenMP_CXX)
 endforeach()
+
+# bench/opw_compare.cpp: bezga against opw_kinematics (header-only, not shipped here) on the same
+# poses, built only when the path of an opw_kinematics checkout's include/ folder is given.
+set(BEZGA_OPW_KINEMATICS_INCLUDE "" CACHE PATH "opw_kinematics include/ folder for bench/opw_compare.cpp (optional)")
+if(BEZGA_OPW_KINEMATICS_INCLUDE)
+  add_executable(opw_compare ${CMAKE_CURRENT_SOURCE_DIR}/opw_compare.cpp)
+  target_include_directories(opw_compare SYSTEM PRIVATE ${BEZGA_OPW_KINEMATICS_INCLUDE})
+  target_link_libraries(opw_compare PRIVATE bezga::core benchmark::benchmark)
+endif()
