@@ -168,7 +168,7 @@ struct Batch {
 struct Agreement {
   std::size_t branches = 0, reachable = 0, valid = 0, edges = 0, flag_differences = 0, reach_differences = 0,
               valid_differences = 0, angle_failures = 0, ill_conditioned = 0;
-  double worst_regular = 0, worst_singular = 0;
+  double worst_regular = 0, worst_singular = 0, worst_residual = 0;
 };
 
 bool at_edge(const Robot& robot, const Vector6d& q) {
@@ -182,7 +182,8 @@ bool at_edge(const Robot& robot, const Vector6d& q) {
 
 // Runs solve_ik_batch on `variant` and compares it with solve_ik pose by pose.
 Agreement compare(const std::string& variant, const Robot& robot, const std::vector<double>& poses,
-                  const Vector6d* reference, const std::string& what) {
+                  const Vector6d* reference, const std::string& what, double residual = kResidual,
+                  bool report_valid_differences = true) {
   const std::size_t n = poses.size() / 16;
   Batch b(n);
   {
@@ -215,7 +216,7 @@ Agreement compare(const std::string& variant, const Robot& robot, const std::vec
       const bool edge = at_edge(robot, s.q[br]);
       a.edges += edge;
       if (b.valid[k] != s.valid[br] && !edge) {
-        if (++a.valid_differences <= 3)
+        if (++a.valid_differences <= 3 && report_valid_differences)
           ADD_FAILURE() << variant << " " << what << " on " << robot.name() << ": pose " << i << " branch "
                         << kBranchNames[br] << " valid " << int(b.valid[k]) << " vs " << s.valid[br];
       }
@@ -232,7 +233,8 @@ Agreement compare(const std::string& variant, const Robot& robot, const std::vec
       bool ok = err <= kAngleTolerance;
       if (!ok) {
         const Vector6d qk = Eigen::Map<const Vector6d>(&b.q[6 * k]);
-        ok = (robot.fk(qk) - pose).cwiseAbs().maxCoeff() <= kResidual;
+        a.worst_residual = std::max(a.worst_residual, (robot.fk(qk) - pose).cwiseAbs().maxCoeff());
+        ok = (robot.fk(qk) - pose).cwiseAbs().maxCoeff() <= residual;
         a.ill_conditioned += ok;
       }
       if (!ok) {
@@ -295,6 +297,12 @@ TEST(SimdPoseIk, EveryVariantAgreesWithSolveIkOnRandomPosesOfEveryRobot) {
   }
 }
 
+// The folded-elbow family of an arm whose forearm equals a2 (staubli-tx40): see its test below.
+template <class Family>
+bool on_joint2_axis(const Robot& robot, const Family& f) {
+  return f.what == "folded elbow" && std::abs(robot.geometry().a2 - robot.geometry().forearm) < 1e-9;
+}
+
 // Families of poses exactly at (or within rounding of) the singular configurations.
 TEST(SimdPoseIk, EveryVariantAgreesOnTheSingularFamilies) {
   std::mt19937_64 rng(77);
@@ -336,10 +344,6 @@ TEST(SimdPoseIk, EveryVariantAgreesOnTheSingularFamilies) {
       families.push_back(f);
     }
     for (const double gamma : {0.0, kPi}) {
-      // Known gap: with a2 = L3 (staubli-tx40) the folded elbow puts the wrist centre on joint
-      // 2's axis, where theta2 is free and a 1e-9 m threshold on a rounded distance decides it;
-      // kernel and solve_ik then take different (both valid) theta2. Not covered yet.
-      if (gamma == kPi && std::abs(g.a2 - g.forearm) < 1e-9) continue;
       Family f{gamma == 0 ? "stretched elbow" : "folded elbow", {}, kElbowSingular};
       for (int i = 0; i < 2000; ++i) {
         Vector6d q = random_q(robot, rng);
@@ -360,8 +364,30 @@ TEST(SimdPoseIk, EveryVariantAgreesOnTheSingularFamilies) {
         for (const bool with_reference : {false, true}) {
           const std::string what = robot.name() + " " + f.what + (with_reference ? " with reference" : "");
           // Exactly at a threshold rounding decides, in either code: allow 1 in 200 flag differences.
-          expect_agreement(compare(v, robot, f.poses, with_reference ? &reference : nullptr, what), v + " " + what, 200,
-                           true);
+          if (!on_joint2_axis(robot, f)) {
+            expect_agreement(compare(v, robot, f.poses, with_reference ? &reference : nullptr, what), v + " " + what, 200,
+                             true);
+            continue;
+          }
+          // a2 = L3 (staubli-tx40) with the elbow folded: the wrist centre sits on joint 2's axis
+          // and on the cylinder of radius |d2 + d3| round the base axis, both at once. theta1
+          // comes from asin(k / rho) with k / rho = 1 up to rounding (an error of sqrt(ulp), 1e-8
+          // rad, in either code), theta2 is free, and whether the wrist centre counts as on the
+          // axis is a 1e-9 m threshold on a distance whose rounding is of that size. So the two
+          // codes may pick different solutions here; each must still reach the pose (to the 1e-8
+          // rad the ill-conditioning allows, times the arm's reach), and they may differ on
+          // validity (the free theta2 inside the limits or not) and on the flags in a few branches in a
+          // hundred (measured: under 1 in 100).
+          const Agreement a = compare(v, robot, f.poses, with_reference ? &reference : nullptr, what, 1e-8, false);
+          EXPECT_EQ(a.angle_failures, 0u) << v << " " << what << ": worst residual " << a.worst_residual;
+          EXPECT_LE(a.valid_differences + a.reach_differences + a.flag_differences, a.branches / 50)
+              << v << " " << what << ": " << a.valid_differences << " validity, " << a.reach_differences
+              << " reachability and " << a.flag_differences << " singularity flag differences of " << a.branches;
+          EXPECT_GT(a.reachable, a.branches / 4) << v << " " << what;
+          if (v == runnable_variants().back())
+            std::cout << v << " " << what << ": " << a.valid_differences << " validity, " << a.reach_differences
+                      << " reachability, " << a.flag_differences << " flag differences of " << a.branches
+                      << " branches; worst residual where angles differ " << a.worst_residual << "\n";
         }
     }
   }
