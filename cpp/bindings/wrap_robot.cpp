@@ -76,7 +76,29 @@ LinkCapsules capsules_from_python(const std::vector<CapsuleTuple>& in) {
 // poses: (n, 4, 4) -> q (n, 8, 6), valid/reachable (n, 8) bool, singular (n, 8) uint8, on the
 // SIMD kernel. The poses are checked (check_pose) in the kernel's own pass over them, on the
 // copy it solves: no separate pass, and nothing another thread writes meanwhile gets past.
-pyb::tuple ik(const Robot& robot, const DoubleArray& poses, std::optional<DoubleArray> reference) {
+// An output array the caller lends (`out=` in Python): exactly this dtype and shape,
+// C-contiguous and writeable, so the kernel writes into it directly. ValueError otherwise.
+template <class T>
+T* lent_output(const pyb::array& a, const char* name, const std::vector<pyb::ssize_t>& shape) {
+  const std::vector<pyb::ssize_t> got(a.shape(), a.shape() + a.ndim());
+  auto describe = [](const std::vector<pyb::ssize_t>& v) {
+    std::string s = "(";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+    return s + (v.size() == 1 ? ",)" : ")");
+  };
+  if (!a.dtype().is(pyb::dtype::of<T>()))
+    throw pyb::value_error(std::string("out.") + name + " must have dtype " + std::string(pyb::str(pyb::dtype::of<T>())) +
+                           ", got " + std::string(pyb::str(a.dtype())));
+  if (got != shape) throw pyb::value_error(std::string("out.") + name + " must have shape " + describe(shape) + ", got " + describe(got));
+  if (!(a.flags() & pyb::array::c_style)) throw pyb::value_error(std::string("out.") + name + " must be C-contiguous");
+  if (!a.writeable()) throw pyb::value_error(std::string("out.") + name + " must be writeable");
+  return static_cast<T*>(const_cast<void*>(a.data()));
+}
+
+// poses (n, 4, 4) -> q (n, 8, 6), valid, reachable (n, 8) bool, singular (n, 8) uint8; into the
+// caller's arrays when `out` holds them (q, valid, reachable, singular), else new ones.
+pyb::tuple ik(const Robot& robot, const DoubleArray& poses, std::optional<DoubleArray> reference,
+              std::optional<pyb::tuple> out_arrays) {
   require_shape(poses, "T", {4, 4}, 3);
   const pyb::ssize_t n = poses.shape(0);
   Vector6d ref;
@@ -85,15 +107,23 @@ pyb::tuple ik(const Robot& robot, const DoubleArray& poses, std::optional<Double
     ref = Eigen::Map<const Vector6d>(reference->data());
     if (!ref.allFinite()) throw_invalid("reference must be finite, got ", ref.transpose());
   }
-  pyb::array_t<double> q({n, pyb::ssize_t(kBranches), pyb::ssize_t(kJoints)});
-  pyb::array_t<bool> valid({n, pyb::ssize_t(kBranches)}), reachable({n, pyb::ssize_t(kBranches)});
-  pyb::array_t<std::uint8_t> singular({n, pyb::ssize_t(kBranches)});
   static_assert(sizeof(bool) == sizeof(std::uint8_t), "bool arrays are written as bytes");
+  pyb::array q, valid, reachable, singular;
+  if (out_arrays) {
+    if (out_arrays->size() != 4) throw pyb::value_error("out must hold 4 arrays (q, valid, reachable, singular), got " +
+                                                        std::to_string(out_arrays->size()));
+    q = (*out_arrays)[0].cast<pyb::array>(), valid = (*out_arrays)[1].cast<pyb::array>();
+    reachable = (*out_arrays)[2].cast<pyb::array>(), singular = (*out_arrays)[3].cast<pyb::array>();
+  } else {
+    q = pyb::array_t<double>({n, pyb::ssize_t(kBranches), pyb::ssize_t(kJoints)});
+    valid = pyb::array_t<bool>({n, pyb::ssize_t(kBranches)}), reachable = pyb::array_t<bool>({n, pyb::ssize_t(kBranches)});
+    singular = pyb::array_t<std::uint8_t>({n, pyb::ssize_t(kBranches)});
+  }
   IkBatchOutput out;
-  out.q = q.mutable_data();
-  out.valid = reinterpret_cast<std::uint8_t*>(valid.mutable_data());
-  out.reachable = reinterpret_cast<std::uint8_t*>(reachable.mutable_data());
-  out.singular = singular.mutable_data();
+  out.q = lent_output<double>(q, "q", {n, pyb::ssize_t(kBranches), pyb::ssize_t(kJoints)});
+  out.valid = reinterpret_cast<std::uint8_t*>(lent_output<bool>(valid, "valid", {n, pyb::ssize_t(kBranches)}));
+  out.reachable = reinterpret_cast<std::uint8_t*>(lent_output<bool>(reachable, "reachable", {n, pyb::ssize_t(kBranches)}));
+  out.singular = lent_output<std::uint8_t>(singular, "singular", {n, pyb::ssize_t(kBranches)});
   const double* p = poses.data();
   {
     pyb::gil_scoped_release release;
@@ -104,12 +134,13 @@ pyb::tuple ik(const Robot& robot, const DoubleArray& poses, std::optional<Double
 
 // q (n, 6) -> poses (n, 4, 4), or with all_frames the frames 0..6 (n, 7, 4, 4), on the SIMD
 // kernel; finiteness is checked in the kernel's pass, as for ik.
-pyb::array_t<double> fk(const Robot& robot, const DoubleArray& q, bool all_frames) {
+pyb::array fk(const Robot& robot, const DoubleArray& q, bool all_frames, std::optional<pyb::array> lent) {
   require_shape(q, "q", {6}, 2);
   const pyb::ssize_t n = q.shape(0);
-  pyb::array_t<double> out = all_frames ? pyb::array_t<double>({n, pyb::ssize_t(kJoints + 1), pyb::ssize_t(4), pyb::ssize_t(4)})
-                                        : pyb::array_t<double>({n, pyb::ssize_t(4), pyb::ssize_t(4)});
-  double* o = out.mutable_data();
+  const std::vector<pyb::ssize_t> shape = all_frames ? std::vector<pyb::ssize_t>{n, pyb::ssize_t(kJoints + 1), 4, 4}
+                                                     : std::vector<pyb::ssize_t>{n, 4, 4};
+  pyb::array out = lent ? *lent : pyb::array_t<double>(shape);
+  double* o = lent_output<double>(out, "poses", shape);
   const double* in = q.data();
   pyb::gil_scoped_release release;
   fk_batch(robot, in, static_cast<std::size_t>(n), all_frames ? nullptr : o, all_frames ? o : nullptr, "q");
@@ -180,8 +211,8 @@ void wrap_robot(pyb::module_& m) {
       .def("with_link_radii", [](const Robot& r, const std::vector<double>& radii) {
         return r.with_link_radii(joints_from(radii, "robot.link_radii"));
       }, pyb::arg("radii"))
-      .def("fk", &fk, pyb::arg("q"), pyb::arg("all_frames") = false)
-      .def("ik", &ik, pyb::arg("poses"), pyb::arg("reference") = pyb::none())
+      .def("fk", &fk, pyb::arg("q"), pyb::arg("all_frames") = false, pyb::arg("out") = pyb::none())
+      .def("ik", &ik, pyb::arg("poses"), pyb::arg("reference") = pyb::none(), pyb::arg("out") = pyb::none())
       .def("validity", &validity, pyb::arg("rotation"), pyb::arg("points"))
       .def("within_limits", [](const Robot& r, const Vector6d& q) { return r.within_limits(q); })
       .def("nearest_alternative", &Robot::nearest_alternative, pyb::arg("q"), pyb::arg("reference"))

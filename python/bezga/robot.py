@@ -287,30 +287,51 @@ class Robot:
         return out if batched else float(out[0])
 
     # -- kinematics -----------------------------------------------------------------------
-    def fk(self, q) -> np.ndarray:
-        """Tool pose(s): q of shape (6,) gives (4, 4); (N, 6) gives (N, 4, 4)."""
+    def fk(self, q, out: np.ndarray | None = None) -> np.ndarray:
+        """Tool pose(s): q of shape (6,) gives (4, 4); (N, 6) gives (N, 4, 4).
+
+        ``out``: a float64 C-contiguous array of that shape, written in place and returned."""
         array, batched = as_float_array(q, "q", (6,), check_finite=False)  # checked in the kernel's pass
+        if out is not None:
+            self._core.fk(array, False, _lent_array(out, "poses", (array.shape[0], 4, 4), array))
+            return out
         poses = self._core.fk(array)
         return poses if batched else poses[0]
 
-    def ik_details(self, T, reference=None) -> IKSolutions:
+    def ik_details(self, T, reference=None, out: IKSolutions | None = None) -> IKSolutions:
         """All eight branches of pose(s) T, with reachability and singularity flags.
 
         With ``reference`` (6,), each joint is the 2π alternative within limits nearest it and
         free angles at singular poses are taken from it; without, free angles are 0 and every
         angle is wrapped into (-π, π].
+
+        ``out``: an ``IKSolutions`` whose arrays (float64 q, bool valid and reachable, uint8
+        singular, C-contiguous, of this call's shapes) are written in place and returned, e.g.
+        the answer of an earlier call on a batch of the same size: a loop over large batches then
+        allocates nothing (fresh output memory costs the operating system's page faults).
         """
         # Finiteness, the last row and the rotation are checked by the core, in the pass that solves.
         poses, batched = as_float_array(T, "T", (4, 4), check_finite=False)
         ref = None if reference is None else as_float_array(reference, "reference", (6,), allow_batch=False)[0][0]
-        q, valid, reachable, singular = self._core.ik(poses, ref)
+        lent = None
+        if out is not None:
+            if not isinstance(out, IKSolutions):
+                raise TypeError(f"out must be a bezga.IKSolutions (e.g. an earlier answer), got {type(out).__name__}")
+            n = poses.shape[0]
+            lent = tuple(_lent_array(getattr(out, name), name, shape, poses)
+                         for name, shape in (("q", (n, 8, 6)), ("valid", (n, 8)), ("reachable", (n, 8)), ("singular", (n, 8))))
+        q, valid, reachable, singular = self._core.ik(poses, ref, lent)
+        if out is not None:
+            return out
         if not batched:
             q, valid, reachable, singular = q[0], valid[0], reachable[0], singular[0]
         return IKSolutions(q, valid, reachable, singular)
 
-    def ik(self, T, reference=None) -> tuple[np.ndarray, np.ndarray]:
-        """``q, valid``: (8, 6) and (8,) for a (4, 4) pose; (N, 8, 6) and (N, 8) for (N, 4, 4)."""
-        s = self.ik_details(T, reference)
+    def ik(self, T, reference=None, out: IKSolutions | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """``q, valid``: (8, 6) and (8,) for a (4, 4) pose; (N, 8, 6) and (N, 8) for (N, 4, 4).
+
+        ``out``: as for ``ik_details`` (its q and valid are returned, filled in place)."""
+        s = self.ik_details(T, reference, out)
         return s.q, s.valid
 
     @staticmethod
@@ -342,6 +363,18 @@ class Robot:
     def reach_excess(self, position, rpy=(0.0, 0.0, 0.0)) -> float:
         """How far (m) the wrist centre of this tool position lies outside the arm's reach (0 inside)."""
         return float(self._core.reach_excess(rotation_from_rpy(rpy), as_vector(position, "position", 3)))
+
+
+def _lent_array(array, name: str, shape: tuple, source: np.ndarray) -> np.ndarray:
+    """out.<name> as the core writes it: a view of the caller's array with the batch axis made
+    explicit (a single pose's (8, 6) becomes (1, 8, 6)); the core checks dtype and layout."""
+    if not isinstance(array, np.ndarray):
+        raise ValueError(f"out.{name} must be a numpy array, got {type(array).__name__}")
+    if array.size != int(np.prod(shape)) or array.shape[-len(shape) + 1:] != shape[1:]:
+        raise ValueError(f"out.{name} must have shape {shape} (or {shape[1:]} for one pose), got {array.shape}")
+    if np.may_share_memory(array, source):
+        raise ValueError(f"out.{name} shares memory with T: the kernel would overwrite poses it has not solved yet")
+    return array.reshape(shape) if array.flags.c_contiguous else array
 
 
 def rotation_from_rpy(rpy) -> np.ndarray:

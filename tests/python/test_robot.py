@@ -222,3 +222,57 @@ def test_frames_in_batch_match_single_configurations(paper):
     for i in range(11):
         np.testing.assert_allclose(frames[i], paper.frames(q[i]), atol=1e-14)
     np.testing.assert_allclose(frames[:, 6], paper.fk(q), atol=1e-14)
+
+
+def _empty_solutions(n):
+    return bezga.IKSolutions(np.empty((n, 8, 6)), np.empty((n, 8), bool), np.empty((n, 8), bool), np.empty((n, 8), np.uint8))
+
+
+def test_ik_and_fk_write_into_lent_arrays(limited):
+    q = random_joints(limited, 97)
+    poses = limited.fk(q)
+    fresh = limited.ik_details(poses, reference=q[0])
+    lent = _empty_solutions(97)
+    lent.q.fill(7.0)  # stale values must all be overwritten
+    assert limited.ik_details(poses, reference=q[0], out=lent) is lent
+    np.testing.assert_array_equal(lent.q, fresh.q)
+    for name in ("valid", "reachable", "singular"):
+        np.testing.assert_array_equal(getattr(lent, name), getattr(fresh, name))
+    q_out, valid_out = limited.ik(poses[:3] * 1.0, out=_empty_solutions(3))
+    np.testing.assert_array_equal(valid_out, limited.ik(poses[:3])[1])
+    one = bezga.IKSolutions(np.empty((8, 6)), np.empty(8, bool), np.empty(8, bool), np.empty(8, np.uint8))
+    limited.ik_details(poses[5], out=one)  # a single pose into (8, 6) / (8,) arrays
+    np.testing.assert_array_equal(one.q, limited.ik_details(poses[5]).q)
+    out_poses = np.full((97, 4, 4), np.nan)
+    assert limited.fk(q, out=out_poses) is out_poses
+    np.testing.assert_array_equal(out_poses, poses)
+
+
+@pytest.mark.parametrize("change, match", [
+    (lambda s: s.__class__(s.q.astype(np.float32), s.valid, s.reachable, s.singular), r"out\.q must have dtype float64, got float32"),
+    (lambda s: s.__class__(s.q[:4], s.valid, s.reachable, s.singular), r"out\.q must have shape \(5, 8, 6\)"),
+    (lambda s: s.__class__(s.q, s.valid.view(np.uint8), s.reachable, s.singular), r"out\.valid must have dtype bool"),
+    (lambda s: s.__class__(np.empty((5, 6, 8)).transpose(0, 2, 1), s.valid, s.reachable, s.singular), r"out\.q must be C-contiguous"),
+    (lambda s: s.__class__(s.q, s.valid, s.reachable, s.singular.astype(np.int64)), r"out\.singular must have dtype uint8"),
+])
+def test_lent_arrays_of_the_wrong_kind_raise_value_error_naming_them(limited, change, match):
+    poses = limited.fk(random_joints(limited, 5))
+    with pytest.raises(ValueError, match=match):
+        limited.ik_details(poses, out=change(_empty_solutions(5)))
+
+
+def test_lent_arrays_must_be_writeable_and_apart_from_the_poses(limited):
+    poses = limited.fk(random_joints(limited, 10))
+    frozen = _empty_solutions(10)
+    frozen.q.flags.writeable = False
+    with pytest.raises(ValueError, match=r"out\.q must be writeable"):
+        limited.ik_details(poses, out=frozen)
+    shared = _empty_solutions(10)
+    overlapping = shared.q.reshape(-1)[:160].reshape(10, 4, 4)
+    overlapping[:] = poses
+    with pytest.raises(ValueError, match=r"out\.q shares memory with T"):
+        limited.ik_details(overlapping, out=shared)
+    with pytest.raises(TypeError, match="out must be a bezga.IKSolutions"):
+        limited.ik(poses, out=np.empty((10, 8, 6)))
+    with pytest.raises(ValueError, match=r"out\.poses must have dtype float64"):
+        limited.fk(random_joints(limited, 10), out=np.empty((10, 4, 4), np.float32))
