@@ -5,8 +5,10 @@
 
 For the paper arm (preset paper-limited) and an ABB IRB 2400 (a D-H table built from its
 published OPW parameters, the same as irb2400() in bench/bench_ik.cpp), 1 M joint vectors
-uniform in the limits (clipped to +-pi) and their poses (robot.fk). Timed, medians of
---repeat runs: robot.ik and robot.fk from Python on all of them; bench_ik's C++ batch kernel
+uniform in the limits (clipped to +-pi) and their poses (robot.fk). Timed (CPU time of the one
+thread, so a busy other core changes little), medians of --repeat runs: robot.ik and robot.fk from
+Python on all of them, with fresh output arrays and with out= (the arrays of an earlier answer
+written again: the Python layer's own cost); bench_ik's C++ batch kernel
 (solve_ik_batch, fk_batch) and scalar loops (solve_ik, Robot::fk) on the same poses, read from
 files this script writes; a vectorised NumPy closed form (numpy_pose_ik below: all eight
 branches, angles and limits, theta6 from row 2 of M, no singular-case handling) on the first
@@ -54,11 +56,13 @@ def joint_vectors(robot, n, seed=13):
 
 
 def median_time(fn, repeat):
+    """Median CPU time of the process (user + system: page faults count) over ``repeat`` calls;
+    with one thread it is the wall time of an idle core, and it stays so when the other core is busy."""
     times = []
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = time.process_time()
         fn()
-        times.append(time.perf_counter() - t)
+        times.append(time.process_time() - t)
     return statistics.median(times)
 
 
@@ -165,9 +169,13 @@ def main() -> int:
             T.tofile(os.path.join(tmp, f"{name}.poses.f64"))
             r = results[name] = {}
             r["robot.ik"] = median_time(lambda: robot.ik(T), args.repeat) / args.n
+            lent = robot.ik_details(T)  # the arrays of one answer, lent to the next calls
+            r["robot.ik out="] = median_time(lambda: robot.ik(T, out=lent), args.repeat) / args.n
             r["robot.ik_details"] = median_time(lambda: robot.ik_details(T), args.repeat) / args.n
             r["_core.ik"] = median_time(lambda: robot._core.ik(T, None), args.repeat) / args.n
             r["robot.fk"] = median_time(lambda: robot.fk(q), args.repeat) / args.n
+            lent_poses = np.empty_like(T)
+            r["robot.fk out="] = median_time(lambda: robot.fk(q, out=lent_poses), args.repeat) / args.n
             m = args.numpy_n
             r["numpy"] = median_time(lambda: numpy_pose_ik(robot, T[:m]), max(1, args.repeat // 2)) / m
             nq, nvalid = numpy_pose_ik(robot, T[:m])
@@ -215,7 +223,7 @@ def main() -> int:
                 robot_name = parts[-1]
                 label = "/".join(parts[:-1]).removeprefix("BM_")
                 unit = {"ms": 1e-3, "us": 1e-6, "ns": 1e-9}[b["time_unit"]]
-                results[robot_name]["C++ " + label] = b["real_time"] * unit / args.n
+                results[robot_name]["C++ " + label] = b["cpu_time"] * unit / args.n
     for name, r in results.items():
         print(f"\n{name}: per pose (us) and poses/s")
         for key, value in r.items():
@@ -225,11 +233,13 @@ def main() -> int:
                 print(f"  {key:36s} {value * 1e6:9.4f} us  {1 / value / 1e6:8.3f} M/s")
         kernel = r.get("C++ PoseIk/avx512") or r.get("C++ PoseIk/avx2")
         if kernel:
-            print("  ratios: robot.ik / kernel %.3f, scalar loop / kernel %.2f, numpy / kernel %.1f, ik-geo / kernel %.0f"
-                  % (r["robot.ik"] / kernel, r["C++ SolveIkPoseLoop"] / kernel, r["numpy"] / kernel,
-                     r.get("ik-geo", float("nan")) / kernel))
+            print("  ratios: robot.ik out= / kernel %.3f (the Python layer), robot.ik / kernel %.3f (and fresh output"
+                  " arrays), scalar loop / kernel %.2f, numpy / kernel %.1f, ik-geo / kernel %.0f"
+                  % (r["robot.ik out="] / kernel, r["robot.ik"] / kernel, r["C++ SolveIkPoseLoop"] / kernel,
+                     r["numpy"] / kernel, r.get("ik-geo", float("nan")) / kernel))
             fk = r.get("C++ Fk/avx512") or r.get("C++ Fk/avx2")
-            print("  FK: robot.fk / kernel %.3f, scalar loop / kernel %.2f" % (r["robot.fk"] / fk, r["C++ FkScalarLoop"] / fk))
+            print("  FK: robot.fk out= / kernel %.3f, robot.fk / kernel %.3f, scalar loop / kernel %.2f"
+                  % (r["robot.fk out="] / fk, r["robot.fk"] / fk, r["C++ FkScalarLoop"] / fk))
     return 0
 
 
