@@ -90,6 +90,10 @@ def run_bezga(prefix, robot, query, header, args, objective) -> dict:
     row = judged(prefix, robot, path, query, header, seconds)
     row[f"{prefix}_generations"] = result.generations_run
     row[f"{prefix}_objective"] = result.objective
+    if objective == "executable":  # the roadmap's answer and where the time went
+        row |= {f"{prefix}_status": result.status, f"{prefix}_code": result.verdict_code,
+                f"{prefix}_roadmap_s": result.roadmap_time, f"{prefix}_ga_s": seconds - result.roadmap_time,
+                f"{prefix}_segments": result.segments}
     return row
 
 
@@ -127,6 +131,13 @@ def run_query(robot, query, header, args) -> dict:
     row |= judged("line", robot, line, query, header, 0.0)
     row["line_time_s"] = time.perf_counter() - began  # building and checking the line is its "planning"
     row |= run_bezga("paper", robot, query, header, args, "paper")
+    # The roadmap's grid for this robot and orientation, built once (cached across queries): its
+    # build time apart, so that the executable objective's time per query is the obstacle pass,
+    # the search and the GA.
+    scene = bezga.Scenario(query.start, query.goal, rpy=header["rpy"], points=args.plan_points, obstacles=query.boxes,
+                           safe_distance=header["safe_distance"])
+    answer = bezga.roadmap(robot, scene)
+    row |= {"roadmap_build_s": 0.0 if answer.cached else answer.build_time, "roadmap_search_s": answer.search_time}
     row |= run_bezga("exec", robot, query, header, args, "executable")
     if not args.no_ompl:
         row |= run_rrt(robot, query, header, args, q_start, q_goal)

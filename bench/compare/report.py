@@ -94,8 +94,38 @@ def notes(rows) -> list[str]:
     return out
 
 
+def answers_table(rows) -> list[str]:
+    """The executable objective's answers (issue 11): status counts, the roadmap's reasons, and the
+    time per query split into the roadmap (obstacle pass and search; the grid is built once) and the GA."""
+    rows = [r for r in rows if "exec_status" in r]
+    if not rows:
+        return []
+    lines = ["| executable objective's answer | queries | success | median time (ms) | p90 (ms) | "
+             "median roadmap (ms) | median GA and chains (ms) |", "|---|---:|---:|---:|---:|---:|---:|"]
+    for status in ("executable", "infeasible", "not-found"):
+        group = [r for r in rows if r["exec_status"] == status]
+        if not group:
+            continue
+        ms = lambda key: [1e3 * r[key] for r in group]  # noqa: E731
+        lines.append(f"| {status} | {len(group)} | {sum(r.get('exec_success') is True for r in group)} | "
+                     f"{fmt(float(np.median(ms('exec_time_s'))))} | {fmt(float(np.percentile(ms('exec_time_s'), 90)))} | "
+                     f"{fmt(float(np.median(ms('exec_roadmap_s'))))} | {fmt(float(np.median(ms('exec_ga_s'))))} |")
+    codes = {}
+    for r in rows:
+        codes[r["exec_code"]] = codes.get(r["exec_code"], 0) + 1
+    lines += ["", "| roadmap verdict | queries |", "|---|---:|"]
+    lines += [f"| {code} | {count} |" for code, count in sorted(codes.items(), key=lambda kv: -kv[1])]
+    builds = [1e3 * r["roadmap_build_s"] for r in rows if r.get("roadmap_build_s", 0.0) > 0.0]
+    if builds:
+        lines += ["", f"- The roadmap's grid (this robot and orientation) was built {len(builds)} time(s): "
+                  f"{', '.join(fmt(b) for b in builds)} ms; every other query reused it."]
+    return lines
+
+
 def markdown(rows, safe_distance=SAFE_DISTANCE) -> str:
-    return "\n".join(main_table(rows, safe_distance) + [""] + failure_table(rows) + [""] + notes(rows))
+    answers = answers_table(rows)
+    return "\n".join(main_table(rows, safe_distance) + [""] + failure_table(rows) + [""] + (answers + [""] if answers else [])
+                     + notes(rows))
 
 
 def parse(value: str):
