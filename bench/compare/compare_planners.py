@@ -49,10 +49,10 @@ def largest_turn_deg(points: np.ndarray) -> float:
 
 
 def judged(prefix: str, robot, points, query, header, seconds: float) -> dict:
-    report = bezga.analyse_path(robot, points, rpy=header["rpy"], obstacles=query.boxes,
+    report = bezga.analyse_path(robot, points, rpy=query.rpy, obstacles=query.boxes,
                           safe_distance=header["safe_distance"])
     clearance = float(report.arm_clearance)
-    row_break = {f"{prefix}_break": break_cause(robot, points, report, header["rpy"])} if not report.executable else {}
+    row_break = {f"{prefix}_break": break_cause(robot, points, report, query.rpy)} if not report.executable else {}
     return {f"{prefix}_success": bool(report.executable) and clearance > 0.0,
             f"{prefix}_executable": bool(report.executable), f"{prefix}_coverage": float(report.coverage),
             f"{prefix}_arm_clearance": clearance, f"{prefix}_time_s": seconds,
@@ -79,7 +79,7 @@ def ga_config(args, seed: int, objective: str) -> bezga.GAConfig:
 
 
 def run_bezga(prefix, robot, query, header, args, objective) -> dict:
-    scenario = lambda points: bezga.Scenario(query.start, query.goal, rpy=header["rpy"], points=points,  # noqa: E731
+    scenario = lambda points: bezga.Scenario(query.start, query.goal, rpy=query.rpy, points=points,  # noqa: E731
                                              obstacles=query.boxes, safe_distance=header["safe_distance"])
     began = time.perf_counter()
     result = bezga.Planner(robot, scenario(args.plan_points), ga_config(args, query.seed, objective)).plan(order=args.order)
@@ -118,12 +118,12 @@ def run_rrt(robot, query, header, args, q_start, q_goal) -> dict:
     clearance = float(np.min(arm_clearance(robot, joints, query.boxes)))
     row |= {"rrt_collision_free": clearance > 0.0, "rrt_joint_clearance": clearance,
             "rrt_own_joint_length": float(np.linalg.norm(np.diff(joints, axis=0), axis=1).sum()),
-            "rrt_orientation_error_deg": orientation_error_deg(robot, joints, header["rpy"])}
+            "rrt_orientation_error_deg": orientation_error_deg(robot, joints, query.rpy)}
     return row | judged("rrt", robot, points, query, header, found.plan_time_s)
 
 
 def run_query(robot, query, header, args) -> dict:
-    branch, q_start, q_goal, end_clearance = shared_branch(robot, query, header["rpy"])
+    branch, q_start, q_goal, end_clearance = shared_branch(robot, query, query.rpy)
     row = {"index": query.index, "boxes": len(query.boxes), "seed": query.seed, "branch": branch,
            "end_clearance": end_clearance, "distance": float(np.linalg.norm(np.subtract(query.goal, query.start)))}
     began = time.perf_counter()

@@ -1,11 +1,19 @@
 #!/usr/bin/env python3
-"""Write the benchmark's fixed query set (issue 5): 100 start/goal pairs with 0-2 boxes for `paper-limited`.
+"""Write the benchmark's fixed query sets (issues 5, 11): 100 start/goal pairs with 0-2 boxes for `paper-limited`.
 
-    python3 bench/compare/make_queries.py            # rewrites bench/compare/queries-paper-limited.json
+    python3 bench/compare/make_queries.py                            # rewrites bench/compare/queries-paper-limited.json
+    python3 bench/compare/make_queries.py --set paper-limited-down   # rewrites bench/compare/queries-paper-limited-down.json
+
+The two sets differ only in their seed and tool orientations (SETS below): the first keeps the
+tool pointing up, rpy = (0, 0, 0), for every query; the second ("other orientations, tool pointing
+down", issue 11) gives query i the orientation ORIENTATIONS_DOWN[i % 5]: pointing down, rpy =
+(pi, 0, 0), for i % 5 in {0, 1, 2}, horizontal along +x, (0, pi/2, 0), for 3, and 45 deg below
+the horizontal towards +x, (pi, -pi/4, 0), for 4. Its queries carry their own "rpy" and its
+header's "rpy" is null. Below, "the fixed orientation" is the query's.
 
 Everything comes from one NumPy PCG64 stream (SEED), drawn in this order per query, with rejection:
 - start, then goal: uniform in x, y in [-0.7, 0.7] m, z in [0.05, 1.0] m, rounded to 1 mm; kept when
-  reachable within the joint limits at the fixed orientation rpy = (0, 0, 0) in at least one IK branch;
+  reachable within the joint limits at the fixed orientation in at least one IK branch;
   the goal also needs |goal - start| >= 0.2 m and one branch valid at both ends (a path that keeps one
   branch, which an executable path must, cannot exist otherwise).
 - the number of boxes, uniform in {0, 1, 2}; each box centred at start + u (goal - start),
@@ -21,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -29,23 +38,29 @@ import numpy as np
 import bezga
 from queries import QUERY_FILE, Query, shared_branch
 
-SEED = 20260505
 PRESET = "paper-limited"
-RPY = (0.0, 0.0, 0.0)
+UP = (0.0, 0.0, 0.0)
+ORIENTATIONS_DOWN = ((math.pi, 0.0, 0.0),) * 3 + ((0.0, math.pi / 2, 0.0), (math.pi, -math.pi / 4, 0.0))
+HERE = Path(__file__).resolve().parent
+# name -> seed, orientation of query i, output file, whether queries carry their own rpy
+SETS = {
+    "paper-limited": (20260505, lambda i: UP, QUERY_FILE, False),
+    "paper-limited-down": (20261221, lambda i: ORIENTATIONS_DOWN[i % 5], HERE / "queries-paper-limited-down.json", True),
+}
 SAFE_DISTANCE = 0.05
 MIN_SEPARATION = 0.2
 WORKSPACE_LOW, WORKSPACE_HIGH = np.array([-0.7, -0.7, 0.05]), np.array([0.7, 0.7, 1.0])
 BOX_TRIES = 50
 
 
-def reachable(robot, point) -> bool:
-    return bool(robot.validity(np.asarray(point)[None], RPY).any())
+def reachable(robot, point, rpy) -> bool:
+    return bool(robot.validity(np.asarray(point)[None], rpy).any())
 
 
-def draw_point(rng, robot) -> np.ndarray:
+def draw_point(rng, robot, rpy) -> np.ndarray:
     while True:
         point = np.round(rng.uniform(WORKSPACE_LOW, WORKSPACE_HIGH), 3)
-        if reachable(robot, point):
+        if reachable(robot, point, rpy):
             return point
 
 
@@ -62,19 +77,27 @@ def draw_box(rng, start, goal) -> bezga.Box:
             return box
 
 
-def draw_query(rng, robot, index: int) -> Query:
+def draw_query(rng, robot, index: int, rpy) -> Query:
     while True:
-        start = draw_point(rng, robot)
-        goal = draw_point(rng, robot)
+        start = draw_point(rng, robot, rpy)
+        goal = draw_point(rng, robot, rpy)
         while np.linalg.norm(goal - start) < MIN_SEPARATION or shared_branch(
-                robot, Query(index, tuple(start), tuple(goal), (), 1), RPY)[0] < 0:
-            goal = draw_point(rng, robot)
+                robot, Query(index, tuple(start), tuple(goal), (), 1), rpy)[0] < 0:
+            goal = draw_point(rng, robot, rpy)
         count = int(rng.integers(0, 3))
         for _ in range(BOX_TRIES):
             boxes = tuple(draw_box(rng, start, goal) for _ in range(count))
             query = Query(index, tuple(start.tolist()), tuple(goal.tolist()), boxes, 1)
-            if shared_branch(robot, query, RPY)[3] >= SAFE_DISTANCE:
-                return Query(index, query.start, query.goal, boxes, int(rng.integers(1, 2**31)))
+            if shared_branch(robot, query, rpy)[3] >= SAFE_DISTANCE:
+                return Query(index, query.start, query.goal, boxes, int(rng.integers(1, 2**31)), tuple(rpy))
+
+
+def query_entry(q: Query, with_rpy: bool) -> dict:
+    entry = {"index": q.index, "start": list(q.start), "goal": list(q.goal), "seed": q.seed}
+    if with_rpy:  # the second set mixes orientations; the first set's entries stay as committed
+        entry["rpy"] = list(q.rpy)
+    entry["boxes"] = [{"min": list(b.min), "max": list(b.max)} for b in q.boxes]
+    return entry
 
 
 def _one_query_per_line(document: dict) -> str:
@@ -85,18 +108,21 @@ def _one_query_per_line(document: dict) -> str:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--set", choices=sorted(SETS), default="paper-limited", help="which query set (default: the first)")
     parser.add_argument("--count", type=int, default=100)
-    parser.add_argument("--out", type=Path, default=QUERY_FILE)
+    parser.add_argument("--out", type=Path, default=None, help="default: the set's committed file")
     args = parser.parse_args(argv)
+    seed, orientation, default_out, per_query_rpy = SETS[args.set]
+    args.out = args.out or default_out
     robot = bezga.Robot.preset(PRESET)
-    rng = np.random.Generator(np.random.PCG64(SEED))
-    queries = [draw_query(rng, robot, i) for i in range(args.count)]
+    rng = np.random.Generator(np.random.PCG64(seed))
+    queries = [draw_query(rng, robot, i, orientation(i)) for i in range(args.count)]
     document = {
-        "generator": "bench/compare/make_queries.py", "numpy_bit_generator": "PCG64", "seed": SEED,
-        "preset": PRESET, "rpy": list(RPY), "safe_distance": SAFE_DISTANCE, "min_separation": MIN_SEPARATION,
+        "generator": "bench/compare/make_queries.py" + ("" if args.set == "paper-limited" else f" --set {args.set}"),
+        "numpy_bit_generator": "PCG64", "seed": seed, "preset": PRESET,
+        "rpy": None if per_query_rpy else list(UP), "safe_distance": SAFE_DISTANCE, "min_separation": MIN_SEPARATION,
         "link_radii": robot.link_radii,
-        "queries": [{"index": q.index, "start": list(q.start), "goal": list(q.goal), "seed": q.seed,
-                     "boxes": [{"min": list(b.min), "max": list(b.max)} for b in q.boxes]} for q in queries],
+        "queries": [query_entry(q, per_query_rpy) for q in queries],
     }
     args.out.write_text(_one_query_per_line(document))
     counts = np.bincount([len(q.boxes) for q in queries], minlength=3)

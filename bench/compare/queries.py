@@ -20,13 +20,18 @@ class Query:
     goal: tuple[float, float, float]
     boxes: tuple[bezga.Box, ...]
     seed: int  # for the planners: the GA's seed and OMPL's RNG seed
+    rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)  # the fixed tool orientation of this query
 
 
 def load(path=QUERY_FILE) -> tuple[dict, list[Query]]:
-    """The file's header (preset, rpy, safe_distance, rules) and its queries."""
+    """The file's header (preset, rpy, safe_distance, rules) and its queries.
+
+    A query's orientation is its own "rpy" when it has one (the second set mixes orientations;
+    its header's rpy is null), else the header's."""
     data = json.loads(Path(path).read_text())
     queries = [Query(q["index"], tuple(q["start"]), tuple(q["goal"]),
-                     tuple(bezga.Box(b["min"], b["max"]) for b in q["boxes"]), q["seed"]) for q in data["queries"]]
+                     tuple(bezga.Box(b["min"], b["max"]) for b in q["boxes"]), q["seed"],
+                     tuple(q.get("rpy", data["rpy"]))) for q in data["queries"]]
     header = {key: value for key, value in data.items() if key != "queries"}
     return header, queries
 

@@ -1,14 +1,18 @@
 #!/usr/bin/env python3
-"""The roadmap's answers and the executable planner's status on the committed query set (issue 11).
+"""The roadmap's answers and the executable planner's status on a committed query set (issue 11).
 
     taskset -c 0 env OMP_NUM_THREADS=1 .venv/bin/python bench/compare/roadmap_answers.py
+    taskset -c 0 env OMP_NUM_THREADS=1 .venv/bin/python bench/compare/roadmap_answers.py \
+        --file bench/compare/queries-paper-limited-down.json   # -> roadmap-answers-paper-limited-down.csv
 
 Per query: the roadmap's verdict (code, time: grid build vs search), then
 Planner(objective="executable").plan(order) and its status, judged by bezga.analyse_path at the
 same density as compare_planners.py (success = executable and whole-arm clearance > 0, the share
->= delta beside it). Every query that some method solved in the earlier per-query CSVs
-(bench/results/compare-planners-*.csv) is checked: it must be solved here, and never called
-infeasible. Writes bench/results/roadmap-answers-paper-limited.csv and a markdown report.
+>= delta beside it), each query at its own fixed orientation (the file's rpy, or the query's).
+On the first set, every query that some method solved in the earlier per-query CSVs
+(bench/results/compare-planners-*.csv, made on that set) is checked: it must be solved here, and
+never called infeasible. Writes bench/results/roadmap-answers-<set>.csv (<set>: the query file's
+name without "queries-") and a markdown report.
 """
 
 from __future__ import annotations
@@ -41,7 +45,7 @@ def solved_before(index_key="index") -> set[int]:
 
 
 def run(query, header, robot, args) -> dict:
-    scene = bezga.Scenario(query.start, query.goal, rpy=header["rpy"], points=args.points, obstacles=query.boxes,
+    scene = bezga.Scenario(query.start, query.goal, rpy=query.rpy, points=args.points, obstacles=query.boxes,
                            safe_distance=header["safe_distance"])
     answer = bezga.roadmap(robot, scene)
     ga = bezga.GAConfig(objective="executable", population=args.population, generations=args.generations,
@@ -49,7 +53,7 @@ def run(query, header, robot, args) -> dict:
     began = time.perf_counter()
     result = bezga.Planner(robot, scene, ga).plan(order=args.order)
     seconds = time.perf_counter() - began
-    report = bezga.analyse_path(robot, result.path, rpy=header["rpy"], obstacles=query.boxes,
+    report = bezga.analyse_path(robot, result.path, rpy=query.rpy, obstacles=query.boxes,
                                 safe_distance=header["safe_distance"])
     tool = np.inf
     for b in query.boxes:
@@ -69,7 +73,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--file", type=Path, default=QUERY_FILE)
     parser.add_argument("--csv", type=Path, default=None,
-                        help="default: bench/results/roadmap-answers-paper-limited.csv (not written with --only)")
+                        help="default: bench/results/roadmap-answers-<set>.csv (not written with --only)")
     parser.add_argument("--order", type=int, default=3)
     parser.add_argument("--points", type=int, default=1000)
     parser.add_argument("--population", type=int, default=100)
@@ -79,7 +83,7 @@ def main(argv=None) -> int:
     parser.add_argument("--only", type=int, nargs="+", default=None, help="just these query indices")
     args = parser.parse_args(argv)
     if args.csv is None and args.only is None:
-        args.csv = RESULTS / "roadmap-answers-paper-limited.csv"
+        args.csv = RESULTS / f"roadmap-answers-{args.file.stem.removeprefix('queries-')}.csv"
     header, queries = load(args.file)
     robot = bezga.Robot.preset(header["preset"])
     rows = []
@@ -94,7 +98,8 @@ def main(argv=None) -> int:
             writer = csv.DictWriter(f, list(rows[0]))
             writer.writeheader()
             writer.writerows(rows)
-    before = solved_before()
+    # The earlier CSVs were made on the first set: their indices mean nothing for another file.
+    before = solved_before() if args.file.resolve() == QUERY_FILE.resolve() else set()
     done = {r["index"] for r in rows}
     ok = [r for r in rows if r["status"] == "executable"]
     infeasible = [r for r in rows if r["status"] == "infeasible"]
