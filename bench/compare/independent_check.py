@@ -65,7 +65,7 @@ START_RATE = 20.0            # rad/m: at most 0.6 rad per 3 cm edge
 MIDPOINT_TOLERANCE = 0.15    # rad: a jump of ~0.3 rad or more inside an edge fails the midpoint test
 JOINT_WEIGHT = 0.05          # m per rad in the path cost: prefer calm joint motion among equal lengths
 CHECK_POINTS = 1000          # samples of the verified path, as roadmap_answers.py judges paths
-MAX_RATE_ROUNDS = 4
+MAX_CHECK_ROUNDS = 30      # search + check rounds per tier
 TIERS = ("delta", "touch")   # clearance >= safe distance, then > 0
 
 
@@ -371,6 +371,77 @@ def resample(polyline: np.ndarray, count: int) -> np.ndarray:
     return out
 
 
+def node_angles(grid: Grid, ends, ids: np.ndarray) -> np.ndarray:
+    n = grid.nodes
+    out = np.empty((len(ids), 6))
+    grid_ids = ids < n
+    out[grid_ids] = grid.angles[grid.node_point[ids[grid_ids]], grid.node_branch[ids[grid_ids]]]
+    for i in np.flatnonzero(~grid_ids):
+        end = ends[(ids[i] - n) // 8]
+        out[i] = end.angles[(ids[i] - n) % 8]
+    return out
+
+
+def failing_edges(report, polyline: np.ndarray) -> list[int]:
+    """The polyline edges (i: points i, i + 1) around the sample where the check of the resampled
+    path breaks: a branch break, a deviation between samples, or the arm touching a box."""
+    n = CHECK_POINTS
+    if report.coverage < 1.0:
+        first, last = report.stretch
+        at = [first - 1, first] if first > 0 else [last, last + 1]
+    elif not report.within_precision:
+        worst = (report.position_deviation_index if report.position_deviation > report.position_precision
+                 else report.orientation_deviation_index if report.orientation_deviation > report.orientation_precision
+                 else report.unresolved_index)
+        at = [worst, worst + 1]
+    else:
+        at = [report.arm_clearance_index]
+    cumulative = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(polyline, axis=0), axis=1))])
+    s = cumulative[-1] * np.clip(np.array(at), 0, n - 1) / (n - 1)
+    return sorted(set(np.clip(np.searchsorted(cumulative, s, side="right") - 1, 0, len(polyline) - 2).tolist()))
+
+
+@dataclass
+class Found:
+    ids: np.ndarray | None  # node path A ... B that passed the check, None when none did
+    report: object = None
+    length: float = math.nan
+    rate: float = START_RATE
+    failed_checks: int = 0
+
+
+def verified_path(robot, query, grid, ends, node_clear, tier, delta) -> Found:
+    """Search, check with analyse_path, and on a failure remove the edges where it broke (or, when
+    the path moved a joint faster than its length allows, lower the rate) and search again."""
+    rate, banned, failed = START_RATE, [], 0
+    matrix, a_ids, b_ids = query_graph(grid, ends, node_clear, tier, delta, rate)
+    for _ in range(MAX_CHECK_ROUNDS):
+        pair = connecting_pair(matrix, a_ids, b_ids)
+        if pair is None:
+            break
+        ids = shortest_path(matrix, *pair)
+        polyline = node_positions(grid, ends, ids)
+        report = bezga.analyse_path(robot, resample(polyline, CHECK_POINTS), rpy=query.rpy, obstacles=list(query.boxes),
+                                    safe_distance=delta)
+        steps = np.linalg.norm(np.diff(polyline, axis=0), axis=1)
+        length = float(steps.sum())
+        if report.executable and report.arm_clearance > 0.0:
+            return Found(ids, report, length, rate, failed)
+        failed += 1
+        allowed = 0.02 * (CHECK_POINTS - 1) / length  # the step limit as a joint rate per metre of tool path
+        path_rate = float((np.abs(np.diff(node_angles(grid, ends, ids), axis=0)).max(axis=1) / steps).max())
+        if report.coverage < 1.0 and path_rate > allowed:
+            rate = 0.95 * allowed  # ask for a calmer path; the banned edges stay banned
+            matrix, a_ids, b_ids = query_graph(grid, ends, node_clear, tier, delta, rate)
+        else:
+            banned += [(int(ids[e]), int(ids[e + 1])) for e in failing_edges(report, polyline)]
+        for u, v in banned:
+            if matrix[u, v] != 0:  # after a rebuild at a lower rate the edge may be gone already
+                matrix[u, v] = matrix[v, u] = 0.0
+        matrix.eliminate_zeros()
+    return Found(None, failed_checks=failed)
+
+
 def coarse_reason(grid, ends, node_clear, delta, rate) -> str:
     """Why no configuration connects A and B at tier "touch"."""
     a, b = ends
@@ -399,32 +470,21 @@ def check_query(robot, query, safe_distance, h) -> dict:
     row = {"index": query.index, "boxes": len(boxes), "rpy": " ".join(f"{x:.4f}" for x in query.rpy), "h": h,
            "grid_points": len(grid.points), "nodes": grid.nodes, "edges": len(grid.edges),
            "grid_build_s": 0.0 if cached else grid.build_s}
-    too_fast = False
+    failed_checks = 0
     for tier in TIERS:
-        rate = START_RATE
-        for _ in range(MAX_RATE_ROUNDS):
-            matrix, a_ids, b_ids = query_graph(grid, ends, node_clear, tier, safe_distance, rate)
-            pair = connecting_pair(matrix, a_ids, b_ids)
-            if pair is None:
-                break
-            ids = shortest_path(matrix, *pair)
-            polyline = node_positions(grid, ends, ids)
-            report = bezga.analyse_path(robot, resample(polyline, CHECK_POINTS), rpy=query.rpy, obstacles=boxes,
-                                        safe_distance=safe_distance)
-            length = float(np.linalg.norm(np.diff(polyline, axis=0), axis=1).sum())
-            verified = bool(report.executable) and float(report.arm_clearance) > 0.0
-            allowed = 0.02 * (CHECK_POINTS - 1) / length  # the step limit as a joint rate per metre
-            if verified or rate <= allowed or report.coverage >= 1.0:  # a lower rate would not change the answer
-                return row | {"verdict": "solvable", "code": f"solvable-{tier}", "rate": rate,
-                              "configuration": int(((pair[0] - grid.nodes) % 8) // 2), "path_nodes": len(ids),
-                              "path_length": length, "verified": verified,
-                              "analyse_executable": bool(report.executable), "analyse_coverage": float(report.coverage),
-                              "analyse_clearance": float(report.arm_clearance), "check_s": time.perf_counter() - began}
-            rate = 0.95 * allowed  # the path moved a joint too fast for its length: ask for a calmer one
-            too_fast = True
-    code = "too-fast-for-length" if too_fast else coarse_reason(grid, ends, node_clear, safe_distance, START_RATE)
-    return row | {"verdict": "unsolvable", "code": code, "rate": rate, "configuration": -1, "path_nodes": 0,
-                  "path_length": math.nan, "verified": False, "analyse_executable": False,
+        found = verified_path(robot, query, grid, ends, node_clear, tier, safe_distance)
+        failed_checks += found.failed_checks
+        if found.ids is not None:
+            report = found.report
+            return row | {"verdict": "solvable", "code": f"solvable-{tier}", "rate": found.rate,
+                          "configuration": int(((found.ids[0] - grid.nodes) % 8) // 2), "path_nodes": len(found.ids),
+                          "path_length": found.length, "failed_checks": failed_checks, "verified": True,
+                          "analyse_executable": bool(report.executable), "analyse_coverage": float(report.coverage),
+                          "analyse_clearance": float(report.arm_clearance), "check_s": time.perf_counter() - began}
+    # Connected at some tier but no path passed the check: no verified path at this resolution.
+    code = "every-path-fails-check" if failed_checks else coarse_reason(grid, ends, node_clear, safe_distance, START_RATE)
+    return row | {"verdict": "unsolvable", "code": code, "rate": math.nan, "configuration": -1, "path_nodes": 0,
+                  "path_length": math.nan, "failed_checks": failed_checks, "verified": False, "analyse_executable": False,
                   "analyse_coverage": math.nan, "analyse_clearance": math.nan, "check_s": time.perf_counter() - began}
 
 
