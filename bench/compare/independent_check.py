@@ -36,7 +36,8 @@ orientation):
   bezga.analyse_path (executable and whole-arm clearance > 0), as roadmap_answers.py judges the
   roadmap's answers.
 
-Writes bench/results/independent-check-<set>-h<cm>cm.csv; with --roadmap-csv (default: the set's
+Writes bench/results/independent-check-<set>-h<cm>cm.csv (and .json: the verified polylines, A to B,
+for replaying with analyse_path after resampling at 1000 points); with --roadmap-csv (default: the set's
 roadmap-answers CSV when it exists) prints the query-by-query agreement with the roadmap.
 """
 
@@ -44,6 +45,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
 import math
 import sys
 import time
@@ -65,8 +67,10 @@ START_RATE = 20.0            # rad/m: at most 0.6 rad per 3 cm edge
 MIDPOINT_TOLERANCE = 0.15    # rad: a jump of ~0.3 rad or more inside an edge fails the midpoint test
 JOINT_WEIGHT = 0.05          # m per rad in the path cost: prefer calm joint motion among equal lengths
 CHECK_POINTS = 1000          # samples of the verified path, as roadmap_answers.py judges paths
-MAX_CHECK_ROUNDS = 30      # search + check rounds per tier
+MAX_CHECK_ROUNDS = 40      # search + check rounds per tier
+NODE_BAN_AFTER = 10        # failed checks after which a failure bans the neighbouring path edges too
 TIERS = ("delta", "touch")   # clearance >= safe distance, then > 0
+REPAIRS = ("report", "walk")  # how a failed check picks the edges to remove (verified_path)
 
 
 # --------------------------------------------------------------------------------------------
@@ -382,6 +386,41 @@ def node_angles(grid: Grid, ends, ids: np.ndarray) -> np.ndarray:
     return out
 
 
+def walk_break(robot, joints: JointModel, samples: np.ndarray, rotation, start_angles, configuration: int, boxes) -> int:
+    """Our own walk of the resampled path on one arm configuration: at each sample the branch of
+    the pair (2k, 2k + 1) nearest the previous angles; the first sample where every joint cannot
+    stay within the step limit of 0.02 * 999 / (n - 1) rad, or where the arm touches a box; -1 when
+    none. It locates a failure on the configuration the path was planned on (analyse_path reports
+    the best branch, which may be another one)."""
+    n = len(samples)
+    limit = 0.02 * (CHECK_POINTS - 1) / (n - 1)
+    q, valid = branch_angles(robot, joints, samples, rotation)
+    pair = [2 * configuration, 2 * configuration + 1]
+    current = start_angles
+    walked = np.empty((n, 6))
+    walked[0] = current
+    for i in range(1, n):
+        steps = np.abs(joints.difference(current[None], q[i, pair])).max(axis=1)
+        steps[~valid[i, pair]] = np.inf
+        c = int(np.argmin(steps))
+        if steps[c] > limit:
+            return i
+        current = walked[i] = q[i, pair[c]]
+    if boxes:
+        touching = np.flatnonzero(clearance_of(robot, walked, samples, boxes) <= 0.0)
+        if len(touching):
+            return int(touching[0])
+    return -1
+
+
+def edges_at(polyline: np.ndarray, sample_indices) -> list[int]:
+    """The polyline edges (i: points i, i + 1) that hold these of the CHECK_POINTS samples."""
+    n = CHECK_POINTS
+    cumulative = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(polyline, axis=0), axis=1))])
+    s = cumulative[-1] * np.clip(np.array(sample_indices), 0, n - 1) / (n - 1)
+    return sorted(set(np.clip(np.searchsorted(cumulative, s, side="right") - 1, 0, len(polyline) - 2).tolist()))
+
+
 def failing_edges(report, polyline: np.ndarray) -> list[int]:
     """The polyline edges (i: points i, i + 1) around the sample where the check of the resampled
     path breaks: a branch break, a deviation between samples, or the arm touching a box."""
@@ -396,9 +435,7 @@ def failing_edges(report, polyline: np.ndarray) -> list[int]:
         at = [worst, worst + 1]
     else:
         at = [report.arm_clearance_index]
-    cumulative = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(polyline, axis=0), axis=1))])
-    s = cumulative[-1] * np.clip(np.array(at), 0, n - 1) / (n - 1)
-    return sorted(set(np.clip(np.searchsorted(cumulative, s, side="right") - 1, 0, len(polyline) - 2).tolist()))
+    return edges_at(polyline, at)
 
 
 @dataclass
@@ -410,9 +447,12 @@ class Found:
     failed_checks: int = 0
 
 
-def verified_path(robot, query, grid, ends, node_clear, tier, delta) -> Found:
+def verified_path(robot, query, grid, ends, node_clear, tier, delta, repair) -> Found:
     """Search, check with analyse_path, and on a failure remove the edges where it broke (or, when
-    the path moved a joint faster than its length allows, lower the rate) and search again."""
+    the path moved a joint faster than its length allows, lower the rate) and search again.
+    repair "report": the edges where analyse_path's best branch breaks; "walk": those and the
+    edges where our own walk on the planned configuration breaks, and after NODE_BAN_AFTER
+    failures their neighbours too. Neither is complete: two heuristics, tried in turn."""
     rate, banned, failed = START_RATE, [], 0
     matrix, a_ids, b_ids = query_graph(grid, ends, node_clear, tier, delta, rate)
     for _ in range(MAX_CHECK_ROUNDS):
@@ -421,8 +461,8 @@ def verified_path(robot, query, grid, ends, node_clear, tier, delta) -> Found:
             break
         ids = shortest_path(matrix, *pair)
         polyline = node_positions(grid, ends, ids)
-        report = bezga.analyse_path(robot, resample(polyline, CHECK_POINTS), rpy=query.rpy, obstacles=list(query.boxes),
-                                    safe_distance=delta)
+        samples = resample(polyline, CHECK_POINTS)
+        report = bezga.analyse_path(robot, samples, rpy=query.rpy, obstacles=list(query.boxes), safe_distance=delta)
         steps = np.linalg.norm(np.diff(polyline, axis=0), axis=1)
         length = float(steps.sum())
         if report.executable and report.arm_clearance > 0.0:
@@ -434,7 +474,15 @@ def verified_path(robot, query, grid, ends, node_clear, tier, delta) -> Found:
             rate = 0.95 * allowed  # ask for a calmer path; the banned edges stay banned
             matrix, a_ids, b_ids = query_graph(grid, ends, node_clear, tier, delta, rate)
         else:
-            banned += [(int(ids[e]), int(ids[e + 1])) for e in failing_edges(report, polyline)]
+            where = set(failing_edges(report, polyline))
+            if repair == "walk":
+                a_branch = (ids[0] - grid.nodes) % 8
+                at = walk_break(robot, JointModel.of(robot), samples, grid.rotation, ends[0].angles[a_branch],
+                                a_branch // 2, list(query.boxes))
+                where |= set(edges_at(polyline, [at - 1, at]) if at >= 0 else [])
+            if repair == "walk" and failed > NODE_BAN_AFTER:  # edge by edge is slow through a wide bad patch: close its grid nodes
+                where |= {e - 1 for e in where if e > 0} | {e + 1 for e in where if e + 2 < len(ids)}
+            banned += [(int(ids[e]), int(ids[e + 1])) for e in sorted(where)]
         for u, v in banned:
             if matrix[u, v] != 0:  # after a rebuild at a lower rate the edge may be gone already
                 matrix[u, v] = matrix[v, u] = 0.0
@@ -471,19 +519,22 @@ def check_query(robot, query, safe_distance, h) -> dict:
            "grid_points": len(grid.points), "nodes": grid.nodes, "edges": len(grid.edges),
            "grid_build_s": 0.0 if cached else grid.build_s}
     failed_checks = 0
-    for tier in TIERS:
-        found = verified_path(robot, query, grid, ends, node_clear, tier, safe_distance)
+    for tier, repair in [(t, r) for t in (TIERS if boxes else TIERS[:1]) for r in REPAIRS]:  # no boxes: one graph
+        found = verified_path(robot, query, grid, ends, node_clear, tier, safe_distance, repair)
         failed_checks += found.failed_checks
+        if found.ids is None and found.failed_checks == 0:
+            continue  # not connected at this tier: the other repair would find the same
         if found.ids is not None:
             report = found.report
-            return row | {"verdict": "solvable", "code": f"solvable-{tier}", "rate": found.rate,
+            return row | {"verdict": "solvable", "code": f"solvable-{tier}", "repair": repair, "rate": found.rate,
                           "configuration": int(((found.ids[0] - grid.nodes) % 8) // 2), "path_nodes": len(found.ids),
                           "path_length": found.length, "failed_checks": failed_checks, "verified": True,
                           "analyse_executable": bool(report.executable), "analyse_coverage": float(report.coverage),
-                          "analyse_clearance": float(report.arm_clearance), "check_s": time.perf_counter() - began}
+                          "analyse_clearance": float(report.arm_clearance), "check_s": time.perf_counter() - began,
+                          "polyline": node_positions(grid, ends, found.ids)}
     # Connected at some tier but no path passed the check: no verified path at this resolution.
     code = "every-path-fails-check" if failed_checks else coarse_reason(grid, ends, node_clear, safe_distance, START_RATE)
-    return row | {"verdict": "unsolvable", "code": code, "rate": math.nan, "configuration": -1, "path_nodes": 0,
+    return row | {"verdict": "unsolvable", "code": code, "repair": "", "rate": math.nan, "configuration": -1, "path_nodes": 0,
                   "path_length": math.nan, "failed_checks": failed_checks, "verified": False, "analyse_executable": False,
                   "analyse_coverage": math.nan, "analyse_clearance": math.nan, "check_s": time.perf_counter() - began}
 
@@ -512,6 +563,18 @@ def agreement(rows, roadmap) -> str:
     return "\n".join(lines + (disagreements or ["no disagreement"]))
 
 
+def write_results(rows, path: Path) -> None:
+    """The per-query CSV, and beside it (.json) the verified paths, so that a disagreement's path can be replayed."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    columns = [k for k in rows[0] if k != "polyline"]
+    with path.open("w", newline="") as f:
+        writer = csv.DictWriter(f, columns, extrasaction="ignore")
+        writer.writeheader()
+        writer.writerows(rows)
+    paths = {str(r["index"]): np.round(r["polyline"], 6).tolist() for r in rows if "polyline" in r}
+    path.with_suffix(".json").write_text(json.dumps({"polylines": paths}, separators=(",", ":")) + "\n")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--file", type=Path, default=QUERY_FILE)
@@ -533,11 +596,7 @@ def main(argv=None) -> int:
         print(f"query {q.index:3d}: {r['code']:<24} verified {r['verified']:d} {r['check_s'] * 1e3:8.1f} ms",
               file=sys.stderr, flush=True)
     if args.csv is not None:
-        args.csv.parent.mkdir(parents=True, exist_ok=True)
-        with args.csv.open("w", newline="") as f:
-            writer = csv.DictWriter(f, list(rows[0]))
-            writer.writeheader()
-            writer.writerows(rows)
+        write_results(rows, args.csv)
     solvable = [r for r in rows if r["verdict"] == "solvable"]
     times = [r["check_s"] for r in rows]
     builds = ", ".join(f"{r['grid_build_s']:.1f}" for r in rows if r["grid_build_s"] > 0)
