@@ -4,6 +4,7 @@
     taskset -c 0 env OMP_NUM_THREADS=1 /work/main/.venv/bin/python bench/compare/independent_check.py
     taskset -c 0 env OMP_NUM_THREADS=1 /work/main/.venv/bin/python bench/compare/independent_check.py \\
         --file bench/compare/queries-paper-limited-down.json --resolution 0.02
+    ... independent_check.py --file bench/compare/queries-paper-limited-down.json --replay 28 53   # saved paths
 
 A second implementation of "is there an executable, collision-free path at resolution h", in
 NumPy/SciPy over bezga's public batch kernels only (robot.ik, robot.arm_clearance, robot.frames,
@@ -575,6 +576,16 @@ def write_results(rows, path: Path) -> None:
     path.with_suffix(".json").write_text(json.dumps({"polylines": paths}, separators=(",", ":")) + "\n")
 
 
+def replay(robot, header, queries, saved: Path, indices) -> None:
+    """analyse_path's summary of saved verified polylines (resampled at 1000 points), e.g. a disagreement's."""
+    polylines = json.loads(saved.read_text())["polylines"]
+    for i in indices:
+        q = queries[i]
+        samples = resample(np.array(polylines[str(i)]), CHECK_POINTS)
+        report = bezga.analyse_path(robot, samples, rpy=q.rpy, obstacles=list(q.boxes), safe_distance=header["safe_distance"])
+        print(f"query {i} (rpy {q.rpy}, {len(q.boxes)} boxes), {len(polylines[str(i)])} vertices: {report.summary()}")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--file", type=Path, default=QUERY_FILE)
@@ -582,13 +593,22 @@ def main(argv=None) -> int:
     parser.add_argument("--csv", type=Path, default=None, help="default: bench/results/independent-check-<set>-h<cm>cm.csv")
     parser.add_argument("--roadmap-csv", type=Path, default=None, help="default: bench/results/roadmap-answers-<set>.csv")
     parser.add_argument("--only", type=int, nargs="+", default=None, help="just these query indices (no CSV)")
+    parser.add_argument("--rounds", type=int, default=MAX_CHECK_ROUNDS, help="search + check rounds per tier and repair")
+    parser.add_argument("--replay", type=int, nargs="+", default=None,
+                        help="judge these queries' saved polylines (the CSV's .json) with analyse_path, nothing else")
     args = parser.parse_args(argv)
+    global MAX_CHECK_ROUNDS
+    MAX_CHECK_ROUNDS = args.rounds
     name = args.file.stem.removeprefix("queries-")
-    if args.csv is None and args.only is None:
+    if args.csv is None and args.only is None and args.replay is None:
         args.csv = RESULTS / f"independent-check-{name}-h{args.resolution * 100:g}cm.csv"
     roadmap_csv = args.roadmap_csv or RESULTS / f"roadmap-answers-{name}.csv"
     header, queries = load(args.file)
     robot = bezga.Robot.preset(header["preset"])
+    if args.replay:
+        replay(robot, header, queries, (args.csv or RESULTS / f"independent-check-{name}-h{args.resolution * 100:g}cm.csv")
+               .with_suffix(".json"), args.replay)
+        return 0
     rows = []
     for q in [q for q in queries if q.index in args.only] if args.only else queries:
         rows.append(check_query(robot, q, header["safe_distance"], args.resolution))
