@@ -597,8 +597,7 @@ def main(argv=None) -> int:
     parser.add_argument("--replay", type=int, nargs="+", default=None,
                         help="judge these queries' saved polylines (the CSV's .json) with analyse_path, nothing else")
     args = parser.parse_args(argv)
-    global MAX_CHECK_ROUNDS
-    MAX_CHECK_ROUNDS = args.rounds
+    globals()["MAX_CHECK_ROUNDS"] = args.rounds  # the module's setting, read by verified_path
     name = args.file.stem.removeprefix("queries-")
     if args.csv is None and args.only is None and args.replay is None:
         args.csv = RESULTS / f"independent-check-{name}-h{args.resolution * 100:g}cm.csv"
