@@ -134,7 +134,7 @@ def run_query(robot, query, header, args) -> dict:
     # The roadmap's grid for this robot and orientation, built once (cached across queries): its
     # build time apart, so that the executable objective's time per query is the obstacle pass,
     # the search and the GA.
-    scene = bezga.Scenario(query.start, query.goal, rpy=header["rpy"], points=args.plan_points, obstacles=query.boxes,
+    scene = bezga.Scenario(query.start, query.goal, rpy=query.rpy, points=args.plan_points, obstacles=query.boxes,
                            safe_distance=header["safe_distance"])
     answer = bezga.roadmap(robot, scene)
     row |= {"roadmap_build_s": 0.0 if answer.cached else answer.build_time, "roadmap_search_s": answer.search_time}
