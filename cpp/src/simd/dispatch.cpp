@@ -48,9 +48,10 @@ Variant best_available() {
     __builtin_cpu_init();
     // __builtin_cpu_supports also checks that the OS saves the wider registers (XCR0).
     if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
-        __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("fma"))
+        __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("fma") &&
+        __builtin_cpu_supports("bmi2"))
       return Variant::kAvx512;
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return Variant::kAvx2;
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2")) return Variant::kAvx2;
     return Variant::kSse2;  // the x86-64 baseline
   }();
   return best;
@@ -139,6 +140,9 @@ simd::ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotati
   s.a2 = g.a2;
   s.forearm = g.forearm;
   s.forearm_angle = g.forearm_angle;
+  s.cos_forearm_angle = std::cos(g.forearm_angle), s.sin_forearm_angle = std::sin(g.forearm_angle);
+  s.cos_singular_t23 = std::cos(s.singular_theta2 - g.forearm_angle);
+  s.sin_singular_t23 = std::sin(s.singular_theta2 - g.forearm_angle);
   s.a2_squared = g.a2 * g.a2;
   s.forearm_squared = g.forearm * g.forearm;
   s.cos_gamma_denominator = 2 * g.a2 * g.forearm;

@@ -9,6 +9,8 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include "transpose.hpp"
+
 namespace bezga::simd {
 
 // theta_j = sign_j q_j + offset_j (Robot::frames: a reversed joint's sign; x * +-1 is exact).
@@ -45,20 +47,16 @@ struct FkKernel {
     }
   }
 
-  static void write(const B (&t)[3][4], double (&lanes)[12][kLanes], double* out, std::size_t stride) {
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) t[r][c].store_aligned(lanes[4 * r + c]);
-    for (std::size_t l = 0; l < kLanes; ++l) {
-      double* p = out + stride * l;
-      for (int k = 0; k < 12; ++k) p[k] = lanes[k][l];
-      p[12] = 0.0, p[13] = 0.0, p[14] = 0.0, p[15] = 1.0;
-    }
+  // Each lane's 4x4 pose (rows of t, then 0 0 0 1) to out + stride * lane: in-register transposes.
+  static void write(const B (&t)[3][4], double* out, std::size_t stride) {
+    const B entries[16] = {t[0][0], t[0][1], t[0][2], t[0][3], t[1][0], t[1][1], t[1][2], t[1][3],
+                           t[2][0], t[2][1], t[2][2], t[2][3], B(0.), B(0.), B(0.), B(1.)};
+    store_rows<Arch>(entries, 16, out, stride);
   }
 
   static std::size_t run(const FkSetup& s, const double* q, std::size_t n, double* poses, double* frames) {
     const std::size_t whole = n - n % kLanes;
     alignas(64) double in[6][kLanes];
-    alignas(64) double lanes[12][kLanes];
     const B finite_max(std::numeric_limits<double>::max());
     for (std::size_t i = 0; i < whole; i += kLanes) {
       for (std::size_t l = 0; l < kLanes; ++l)
@@ -75,7 +73,7 @@ struct FkKernel {
       const B zero(0.), one(1.);
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 4; ++c) t[r][c] = r == c ? one : zero;
-      if (frames) write(t, lanes, frames + 7 * 16 * i, 7 * 16);
+      if (frames) write(t, frames + 7 * 16 * i, 7 * 16);
       for (int j = 0; j < 6; ++j) {
         const auto sc = xsimd::sincos(theta[j]);
         if (j == 0) {  // the identity times A_1 is A_1
@@ -87,9 +85,9 @@ struct FkKernel {
         } else {
           times_dh(t, sc.second, sc.first, s.d[j], s.a[j], s.cos_alpha[j], s.sin_alpha[j]);
         }
-        if (frames) write(t, lanes, frames + 7 * 16 * i + 16 * (j + 1), 7 * 16);
+        if (frames) write(t, frames + 7 * 16 * i + 16 * (j + 1), 7 * 16);
       }
-      if (poses) write(t, lanes, poses + 16 * i, 16);
+      if (poses) write(t, poses + 16 * i, 16);
     }
     return whole;
   }

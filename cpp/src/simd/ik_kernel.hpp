@@ -58,6 +58,8 @@ struct ValiditySetup {
   double tool_in_wrist[3];                  // wrist centre = p - R * tool_in_wrist
   double cos_alpha4, sin_alpha4, cos_alpha5, sin_alpha5, cos_alpha6, sin_alpha6;
   double singular_theta2;                   // theta2 when the wrist centre sits on joint 2's axis
+  double cos_forearm_angle, sin_forearm_angle;
+  double cos_singular_t23, sin_singular_t23;  // of singular_theta2 - forearm_angle
   bool has_reference;                       // q is moved to the 2*pi alternative nearest reference
   double reference[6];                      // the reference in joint terms (as given)
 };

@@ -20,12 +20,17 @@
 // closed form), and a decision differs only where such ulps cross a limit edge or a threshold.
 //
 // Transcendentals per pose: 1 atan2 + 1 asin for theta1, per shoulder 3 atan2 (gamma, the
-// elbow angle, the wrist-centre direction), per shoulder-elbow pair 1 sincos (theta2 + theta3)
-// and 3 atan2 (theta4, theta5, theta6): 14 atan2, 4 sincos, 1 asin; plus 7 sqrt and 11
-// divisions, the 48 wraps and (with a reference) 48 nearest-alternative roundings.
+// elbow angle, the wrist-centre direction), per shoulder-elbow pair 3 atan2 (theta4, theta5,
+// theta6): 19 atan2 and 1 asin, no sincos (cos and sin of theta2 + theta3 come from the unit
+// vectors the shoulder already has, cos_sin_theta23); plus 16 sqrt and 17 divisions (and the
+// four inside each of xsimd 8's atan2), the 48 wraps and (with a reference) 48 nearest-
+// alternative roundings. Lanes move in and out through in-register transposes (transpose.hpp).
+// With or without a reference and reversed joints are template parameters (solve_as), decided
+// once per block.
 #include <limits>
 
 #include "ik_kernel.hpp"
+#include "transpose.hpp"
 
 namespace bezga::simd {
 
@@ -109,9 +114,11 @@ struct PoseKernel {
     return ((q >= lo) & (q <= hi)) | (lifted <= hi);
   }
 
+  template <bool kReference>
   static B final_angle(const ValiditySetup& s, const B& theta, int j) {
     const B q = joint_angle(theta, s.joint[j].offset);
-    return s.has_reference ? nearest(q, s.joint[j], s.reference[j]) : q;
+    if constexpr (kReference) return nearest(q, s.joint[j], s.reference[j]);
+    return q;
   }
 
   // The user's angle from the canonical one q (Robot::from_canonical), as solve_ik returns it:
@@ -121,14 +128,59 @@ struct PoseKernel {
   // lemma; above -pi std::remainder leaves it as it is). With a reference q is the alternative
   // nearest the canonical reference within the canonical limits, the mirror image of
   // Robot::nearest_alternative in the user's terms: negated only. NaN stays NaN.
+  // kReversed: some joint of the robot is reversed. Then every joint takes the branch-free form
+  // (q times its sign is exact, and q from joint_angle lies above -pi, so for a joint that is not
+  // reversed the wrap changes nothing).
+  template <bool kReference, bool kReversed>
   static B user_angle(const ValiditySetup& s, const B& q, int j) {
-    if (s.joint[j].sign > 0) return q;
-    const B v = -q;
-    return s.has_reference ? v : xsimd::select(v <= B(-kPi), v + B(kTwoPi), v);
+    if constexpr (!kReversed) return q;
+    const B v = q * B(s.joint[j].sign);
+    if constexpr (kReference) return v;
+    return xsimd::select(v <= B(-kPi), v + B(kTwoPi), v);
   }
 
   // rp: R' = R Rx(alpha6)^T per lane; (cx, cy, cz) the wrist centre.
+  // cos and sin of theta2 + theta3 for elbow up [0] and down [1], without a sincos: the angle is
+  // to_wrist -+ elbow_up +- gamma_up - forearm_angle, and each of those is known by its cos and sin:
+  // (x, y) / |(x, y)|, (a2 + L3 cos gamma, L3 sin gamma) normalised, (cos gamma, sin gamma), and the
+  // constant. With P = e^(i (to_wrist - forearm_angle)) and Q = e^(i (gamma_up - elbow_up)), elbow
+  // up is P Q and elbow down P conj(Q). Where the wrist centre sits on joint 2's axis theta2 is the
+  // setup's, and the angle is (singular_theta2 - forearm_angle) +- gamma_up. Two divisions and a
+  // square root per shoulder in place of two sincos (9% of the kernel's instructions).
+  static void cos_sin_theta23(const ValiditySetup& s, const B& x, const B& y, const B& to_wrist_distance, const B& cg,
+                              const B& sg_up, const Mask& on_shoulder, B (&cos23)[2], B (&sin23)[2]) {
+    const B inv_r = B(1.) / to_wrist_distance;  // infinite on the axis, where the select below takes over
+    const B ax = x * inv_r, ay = y * inv_r;
+    // (a2 + L3 cos gamma, L3 sin gamma) is (0, 0) when a2 = L3 and the elbow is folded: there
+    // elbow_up is atan2(0, 0) = 0, so its unit vector is (1, 0).
+    const B ex = B(s.a2) + B(s.forearm) * cg, ey = B(s.forearm) * sg_up;
+    const B e2 = ex * ex + ey * ey;
+    const Mask zero_e = e2 == B(0.);
+    const B inv_e = B(1.) / xsimd::sqrt(e2);
+    const B ux = xsimd::select(zero_e, B(1.), ex * inv_e), uy = xsimd::select(zero_e, B(0.), ey * inv_e);
+    const B cf(s.cos_forearm_angle), sf(s.sin_forearm_angle);
+    const B px = ax * cf + ay * sf, py = ay * cf - ax * sf;
+    const B qx = cg * ux + sg_up * uy, qy = sg_up * ux - cg * uy;
+    const B sx(s.cos_singular_t23), sy(s.sin_singular_t23);
+    cos23[0] = xsimd::select(on_shoulder, sx * cg - sy * sg_up, px * qx - py * qy);
+    sin23[0] = xsimd::select(on_shoulder, sx * sg_up + sy * cg, px * qy + py * qx);
+    cos23[1] = xsimd::select(on_shoulder, sx * cg + sy * sg_up, px * qx + py * qy);
+    sin23[1] = xsimd::select(on_shoulder, sy * cg - sx * sg_up, py * qx - px * qy);
+  }
+
   static void solve(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& out) {
+    bool reversed = false;
+    for (const JointRange& joint : s.joint) reversed = reversed || joint.sign < 0;
+    if (s.has_reference)
+      reversed ? solve_as<true, true>(s, rp, cx, cy, cz, out) : solve_as<true, false>(s, rp, cx, cy, cz, out);
+    else
+      reversed ? solve_as<false, true>(s, rp, cx, cy, cz, out) : solve_as<false, false>(s, rp, cx, cy, cz, out);
+  }
+
+  // With or without a reference, with or without reversed joints: decided once per block
+  // rather than per angle (a branch per angle cost 5% of the kernel's instructions).
+  template <bool kReference, bool kReversed>
+  static void solve_as(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& out) {
     const B nan(std::numeric_limits<double>::quiet_NaN());
     const B bound(s.reach_bound);
     const Mask near = (xsimd::abs(cx) <= bound) & (xsimd::abs(cy) <= bound) & (xsimd::abs(cz) <= bound);
@@ -162,7 +214,8 @@ struct PoseKernel {
       const B cg = K::clamp_unit(cos_gamma);
       const B sin_abs = xsimd::sqrt(xsimd::max(B(0.), B(1.) - cg * cg));
       const Mask elbow_singular = sin_abs < B(kElbowSingularSine);
-      const Mask on_shoulder = xsimd::sqrt(x * x + y * y) < B(kShoulderSingularRadius);
+      const B to_wrist_distance = xsimd::sqrt(x * x + y * y);
+      const Mask on_shoulder = to_wrist_distance < B(kShoulderSingularRadius);
       const B elbow_flag = xsimd::select(elbow_singular | on_shoulder, B(double(kElbowSingularFlag)), B(0.));
       const B wrist_singular_sine = xsimd::select(elbow_singular, B(kWristSingularSineAtElbow), B(kWristSingularSine));
       const double up_sign = -s.sigma1 * (shoulder == 0 ? 1.0 : -1.0);
@@ -172,14 +225,15 @@ struct PoseKernel {
       const B to_wrist = K::atan2(y, x);
       const Column n0 = K::shoulder_column(s, rp[0][0], rp[1][0], rp[2][0], c1, s1);
       const Column n2 = K::shoulder_column(s, rp[0][2], rp[1][2], rp[2][2], c1, s1);
-      const B q1 = final_angle(s, t1, 0);
+      const B q1 = final_angle<kReference>(s, t1, 0);
+      B cos23[2], sin23[2];
+      cos_sin_theta23(s, x, y, to_wrist_distance, cg, sg_up, on_shoulder, cos23, sin23);
 
       for (int elbow = 0; elbow < 2; ++elbow) {
         const B gamma = elbow == 0 ? gamma_up : -gamma_up;
         const B t3 = gamma - B(s.forearm_angle);
         const B t2 = xsimd::select(on_shoulder, B(s.singular_theta2), to_wrist - (elbow == 0 ? elbow_up : -elbow_up));
-        const auto sc23 = xsimd::sincos(t2 + t3);
-        const B c23 = sc23.second, s23 = sc23.first;
+        const B c23 = cos23[elbow], s23 = sin23[elbow];
         const Column m2 = K::m_column(s, n2, c23, s23);
         const Column m0 = K::m_column(s, n0, c23, s23);
         const B c5 = K::clamp_unit(B(-s.sigma4 * s.sigma5) * m2.z);
@@ -196,7 +250,7 @@ struct PoseKernel {
         const B t6 = K::atan2(B(s.cos_alpha5) * y3 + B(s.sin_alpha5) * z2, x3);
         const B t5_singular = xsimd::select(c5 >= B(0.), B(0.), B(kPi));
         const B t6_singular = xsimd::any(wrist_singular) ? K::singular_theta6(s, m0, c5) : B(0.);
-        const B q2 = final_angle(s, t2, 1), q3 = final_angle(s, t3, 2);
+        const B q2 = final_angle<kReference>(s, t2, 1), q3 = final_angle<kReference>(s, t3, 2);
         const Mask arm = reachable & joint_ok(q1, s.joint[0]) & joint_ok(q2, s.joint[1]) & joint_ok(q3, s.joint[2]);
         const B flags = xsimd::select(reachable,
                                       shoulder_flag + elbow_flag +
@@ -207,9 +261,10 @@ struct PoseKernel {
           const B th4 = xsimd::select(wrist_singular, B(s.singular_theta4), wrist == 0 ? t4 : t4 + B(kPi));
           const B th5 = xsimd::select(wrist_singular, t5_singular, wrist == 0 ? t5 : -t5);
           const B th6 = xsimd::select(wrist_singular, t6_singular, wrist == 0 ? t6 : t6 + B(kPi));
-          const B q4 = final_angle(s, th4, 3), q5 = final_angle(s, th5, 4), q6 = final_angle(s, th6, 5);
+          const B q4 = final_angle<kReference>(s, th4, 3), q5 = final_angle<kReference>(s, th5, 4),
+                  q6 = final_angle<kReference>(s, th6, 5);
           const B angles[6] = {q1, q2, q3, q4, q5, q6};
-          for (int j = 0; j < 6; ++j) out.q[b][j] = xsimd::select(reachable, user_angle(s, angles[j], j), nan);
+          for (int j = 0; j < 6; ++j) out.q[b][j] = xsimd::select(reachable, user_angle<kReference, kReversed>(s, angles[j], j), nan);
           out.valid[b] = arm & joint_ok(q4, s.joint[3]) & joint_ok(q5, s.joint[4]) & joint_ok(q6, s.joint[5]);
           out.reachable[b] = reachable;
           out.singular[b] = flags;
@@ -221,16 +276,9 @@ struct PoseKernel {
   // Lanes to the caller's arrays, pose-major. The flags travel as one exact double per lane:
   // a bit per branch for valid and reachable, three bits per branch for the singular flags.
   static void store(const Out& o, std::size_t i, const PoseOutput& out) {
-    alignas(64) double lanes[8 * 6][kLanes];
     alignas(64) double codes[3][kLanes];
-    if (out.q) {
-      for (int b = 0; b < 8; ++b)
-        for (int j = 0; j < 6; ++j) o.q[b][j].store_aligned(lanes[6 * b + j]);
-      for (std::size_t l = 0; l < kLanes; ++l) {
-        double* q = out.q + (i + l) * 48;
-        for (int k = 0; k < 48; ++k) q[k] = lanes[k][l];
-      }
-    }
+    // o.q[b][j] is value 6 b + j of each lane's pose: in-register transposes (transpose.hpp).
+    if (out.q) store_rows<Arch>(&o.q[0][0], 48, out.q + i * 48, 48);
     B valid(0.), reachable(0.), singular(0.);
     for (int b = 0; b < 8; ++b) {
       valid = valid + xsimd::select(o.valid[b], B(double(1 << b)), B(0.));
@@ -250,7 +298,12 @@ struct PoseKernel {
       }
       if (out.singular) {
         const unsigned code = static_cast<unsigned>(codes[2][l]);
+#if defined(__BMI2__)  // the AVX2 and AVX-512 builds (dispatch.cpp checks the CPU has it)
+        bytes = _pdep_u64(code, 0x0707070707070707ull);  // three bits to each byte
+        std::memcpy(out.singular + k, &bytes, 8);
+#else
         for (int b = 0; b < 8; ++b) out.singular[k + b] = static_cast<std::uint8_t>((code >> (3 * b)) & 7u);
+#endif
       }
     }
   }
@@ -268,9 +321,7 @@ struct PoseKernel {
   }
 
   // check_pose on lanes: finite, last row exactly (0 0 0 1), |R^T R - I| <= tolerance, det >= 0.
-  static Mask pose_ok(const double (&in)[16][kLanes]) {
-    B v[16];
-    for (int k = 0; k < 16; ++k) v[k] = B::load_aligned(in[k]);
+  static Mask pose_ok(const B (&v)[16]) {
     const B finite_max(std::numeric_limits<double>::max());
     Mask ok = (v[12] == B(0.)) & (v[13] == B(0.)) & (v[14] == B(0.)) & (v[15] == B(1.));
     for (int k = 0; k < 12; ++k) ok = ok & (xsimd::abs(v[k]) <= finite_max);
@@ -287,17 +338,15 @@ struct PoseKernel {
 
   static std::size_t run_poses(const ValiditySetup& s, const double* poses, std::size_t n, const PoseOutput& out) {
     const std::size_t whole = n - n % kLanes;
-    alignas(64) double in[16][kLanes];
     Out o;
     for (std::size_t i = 0; i < whole; i += kLanes) {
-      const double* p = poses + 16 * i;
-      for (std::size_t l = 0; l < kLanes; ++l)
-        for (int k = 0; k < 16; ++k) in[k][l] = p[16 * l + k];
+      B in[16];  // entry k of each lane's pose (row-major 4x4)
+      load_rows<Arch>(poses + 16 * i, 16, 16, in);
       if (!xsimd::all(pose_ok(in))) return i;  // the caller finds and reports the bad pose
       B r[3][3], t[3], rp[3][3], c[3];
       for (int row = 0; row < 3; ++row) {
-        for (int col = 0; col < 3; ++col) r[row][col] = B::load_aligned(in[4 * row + col]);
-        t[row] = B::load_aligned(in[4 * row + 3]);
+        for (int col = 0; col < 3; ++col) r[row][col] = in[4 * row + col];
+        t[row] = in[4 * row + 3];
       }
       prepare(s, r, t, rp, c);
       solve(s, rp, c[0], c[1], c[2], o);

@@ -1,0 +1,96 @@
+#pragma once
+// Square transposes of lanes x lanes doubles in registers, for moving between the kernels'
+// structure of arrays (one batch per value, a lane per pose) and the callers' arrays of
+// structures (the values of one pose in a row). In registers a transpose is lanes * log2(lanes)
+// shuffles; through memory it is lanes^2 scalar loads and stores, which measured about a fifth of
+// the general-pose IK kernel's time on AVX-512 (bench/RESULTS.md, issue 13).
+//
+// AVX-512 and AVX2 use their own intrinsics (xsimd 8's zip_lo/zip_hi interleave within 128-bit
+// lanes on these instruction sets, so they are not a transpose step); any other architecture goes
+// through memory. Each instantiation lives in the translation unit compiled for its instruction set.
+#include <cstddef>
+#include <type_traits>
+
+#include <immintrin.h>
+#include <xsimd/xsimd.hpp>
+
+namespace bezga::simd {
+namespace {
+
+template <class Arch>
+constexpr bool kIsAvx512 = std::is_base_of_v<xsimd::avx512f, Arch> && xsimd::batch<double, Arch>::size == 8;
+template <class Arch>
+constexpr bool kIsAvx2 = std::is_base_of_v<xsimd::avx2, Arch> && xsimd::batch<double, Arch>::size == 4;
+
+// rows[k] lane l  ->  rows[l] lane k.
+template <class Arch>
+inline void transpose(xsimd::batch<double, Arch> (&rows)[xsimd::batch<double, Arch>::size]) {
+  using B = xsimd::batch<double, Arch>;
+  constexpr std::size_t kLanes = B::size;
+  if constexpr (kIsAvx512<Arch>) {
+    // Pairs within 128-bit chunks, then chunks gathered in two rounds of shuffle_f64x2.
+    __m512d t[8], s[8];
+    for (int k = 0; k < 4; ++k) {
+      t[2 * k] = _mm512_unpacklo_pd(rows[2 * k], rows[2 * k + 1]);
+      t[2 * k + 1] = _mm512_unpackhi_pd(rows[2 * k], rows[2 * k + 1]);
+    }
+    for (int h = 0; h < 2; ++h)      // even (h = 0) and odd (h = 1) columns
+      for (int g = 0; g < 2; ++g) {  // rows 0-3 (g = 0) and 4-7
+        const __m512d a = t[4 * g + h], b = t[4 * g + 2 + h];
+        s[4 * h + 2 * g] = _mm512_shuffle_f64x2(a, b, 0x88);      // chunks 0, 2 of a and of b
+        s[4 * h + 2 * g + 1] = _mm512_shuffle_f64x2(a, b, 0xDD);  // chunks 1, 3
+      }
+    for (int h = 0; h < 2; ++h)
+      for (int m = 0; m < 2; ++m) {  // chunk m gives column 2 m + h, chunk m + 2 column 2 m + 4 + h
+        const __m512d a = s[4 * h + m], b = s[4 * h + 2 + m];
+        rows[2 * m + h] = B(_mm512_shuffle_f64x2(a, b, 0x88));
+        rows[2 * m + 4 + h] = B(_mm512_shuffle_f64x2(a, b, 0xDD));
+      }
+  } else if constexpr (kIsAvx2<Arch>) {
+    const __m256d t0 = _mm256_unpacklo_pd(rows[0], rows[1]), t1 = _mm256_unpackhi_pd(rows[0], rows[1]);
+    const __m256d t2 = _mm256_unpacklo_pd(rows[2], rows[3]), t3 = _mm256_unpackhi_pd(rows[2], rows[3]);
+    rows[0] = B(_mm256_permute2f128_pd(t0, t2, 0x20));
+    rows[1] = B(_mm256_permute2f128_pd(t1, t3, 0x20));
+    rows[2] = B(_mm256_permute2f128_pd(t0, t2, 0x31));
+    rows[3] = B(_mm256_permute2f128_pd(t1, t3, 0x31));
+  } else if constexpr (kLanes > 1) {
+    alignas(64) double m[kLanes][kLanes];
+    for (std::size_t k = 0; k < kLanes; ++k) rows[k].store_aligned(m[k]);
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      alignas(64) double column[kLanes];
+      for (std::size_t k = 0; k < kLanes; ++k) column[k] = m[k][l];
+      rows[l] = B::load_aligned(column);
+    }
+  }
+}
+
+// values[0 .. count) (count a multiple of the lane count), one batch per value, to lane l's row
+// out + l * stride (count doubles each, unaligned).
+template <class Arch>
+inline void store_rows(const xsimd::batch<double, Arch>* values, std::size_t count, double* out, std::size_t stride) {
+  using B = xsimd::batch<double, Arch>;
+  constexpr std::size_t kLanes = B::size;
+  static_assert(kLanes == 1 || kLanes == 2 || kLanes == 4 || kLanes == 8, "a power-of-two lane count");
+  for (std::size_t g = 0; g < count; g += kLanes) {
+    B block[kLanes];
+    for (std::size_t k = 0; k < kLanes; ++k) block[k] = values[g + k];
+    transpose<Arch>(block);
+    for (std::size_t l = 0; l < kLanes; ++l) block[l].store_unaligned(out + l * stride + g);
+  }
+}
+
+// The inverse: lane l's row in + l * stride (count doubles) to one batch per value.
+template <class Arch>
+inline void load_rows(const double* in, std::size_t stride, std::size_t count, xsimd::batch<double, Arch>* values) {
+  using B = xsimd::batch<double, Arch>;
+  constexpr std::size_t kLanes = B::size;
+  for (std::size_t g = 0; g < count; g += kLanes) {
+    B block[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) block[l] = B::load_unaligned(in + l * stride + g);
+    transpose<Arch>(block);
+    for (std::size_t k = 0; k < kLanes; ++k) values[g + k] = block[k];
+  }
+}
+
+}  // namespace
+}  // namespace bezga::simd
