@@ -114,7 +114,9 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   const double roadmap_s = seconds_since(t_roadmap);
   const auto annotate = [&](PlanResult& r, const char* status) {
     r.status = status;
-    r.reason = map.reason;
+    r.reason = map.solvable || std::string(status) != "executable"
+                   ? map.reason
+                   : "the roadmap proved nothing (" + map.reason + "); the GA, started from its last path, found this one";
     r.verdict_code = map.code;
     r.warnings = map.warnings;
     r.roadmap_s = roadmap_s;
@@ -122,11 +124,15 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
     r.threads = config_.num_threads > 0 ? config_.num_threads : r.threads;
     r.wall_time_s = seconds_since(t0);
   };
-  if (!map.solvable) {
+  // "unresolved": the roadmap proved nothing (its paths all failed the check); the GA then starts
+  // from the last of them, and the answer is "executable" or "not-found", never "infeasible".
+  if (!map.solvable && map.code != "unresolved") {
     PlanResult r = objective.analyse(line_of_order(scenario_, order));
     annotate(r, "infeasible");
     return r;
   }
+  const std::string corridor = map.solvable ? "the roadmap found a corridor (" + map.reason + ")"
+                                            : "the roadmap proved nothing (" + map.reason + ")";
   const double clear_enough = executable_clear_threshold(robot_, scenario_.safe_distance);
   const double chain_stop = map.clear ? 2.0 : std::nextafter(clear_enough, 3.0);
   const auto chain_status = [&](double f) { return f > clear_enough || f >= 2.0 ? "executable" : "not-found"; };
@@ -137,7 +143,7 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
     r.evaluations = 1;
     annotate(r, chain_status(c.fitness));
     if (r.status == std::string("not-found"))
-      r.reason = "the roadmap found a corridor (" + map.reason + "), but the C2 chain of " + std::to_string(segments) +
+      r.reason = corridor + ", but the C2 chain of " + std::to_string(segments) +
                  " order-" + std::to_string(order) + " segments through its polyline does not follow it";
     return r;
   }
@@ -173,7 +179,7 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   annotate(r, r.best_fitness > clear_enough || (r.best_fitness >= 2.0) ? "executable" : "not-found");
   if (r.status == std::string("executable") || segments == 1 || ga.interrupted) {
     if (r.status == std::string("not-found"))
-      r.reason = "the roadmap found a corridor (" + map.reason + "), but no Bezier curve of order " + std::to_string(order) +
+      r.reason = corridor + ", but no Bezier curve of order " + std::to_string(order) +
                  " found by the GA follows it";
     return r;
   }
@@ -194,7 +200,7 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
     if (best.fitness >= chain_stop) break;
   }
   if (best.segments == 0 || std::string(chain_status(best.fitness)) != "executable") {
-    r.reason = "the roadmap found a corridor (" + map.reason + "), but neither a Bezier curve of order " +
+    r.reason = corridor + ", but neither a Bezier curve of order " +
                std::to_string(order) + " found by the GA nor a C2 chain of up to " + std::to_string(last) +
                " segments through its polyline follows it";
     r.evaluations += tried;

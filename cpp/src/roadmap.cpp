@@ -702,13 +702,21 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
     return finish();
   }
 
-  // Search, tier by tier, per shared configuration; keep the cheapest checked path.
+  // Search, tier by tier, per shared configuration; keep the cheapest checked path. A path the
+  // check refuses has its broken edge removed (after kWidenAfter refusals the edges beside it
+  // too: edge by edge is slow through a wide bad patch near a singularity), or, where the step
+  // limit broke, the rate lowered to what its length allows; removed edges stay removed.
+  constexpr int kWidenAfter = 10;
+  int refused = 0;             // searched paths the check refused, over every tier and configuration
+  Points last_refused;         // the last of them, for the GA to start from when nothing is proved
+  std::string last_break;      // where and why it broke
   for (int tier = 0; tier < 2 && !r.solvable; ++tier) {
     if (q.boxes().empty() && tier == 1) break;
     double best_cost = std::numeric_limits<double>::infinity();
     for (int k : shared) {
       Query::Banned banned;
       double rate = options.rate;
+      int failed = 0;
       for (int round = 0; round < options.max_rounds; ++round) {
         ++r.rounds;
         Query::Found f = q.search(k, tier, rate, banned, false);
@@ -731,15 +739,35 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
           }
           break;
         }
+        ++failed, ++refused;
+        last_refused.resize(static_cast<Eigen::Index>(f.nodes.size()), 3);
+        for (std::size_t i = 0; i < f.nodes.size(); ++i) last_refused.row(static_cast<Eigen::Index>(i)) = q.position(f.nodes[i]).transpose();
+        const Eigen::Vector3d at = q.position(f.nodes[c.broken_edge]);
+        last_break = std::string(kArmConfigurationNames[k]) + " near (" + fmt("%.3f", at.x()) + ", " + fmt("%.3f", at.y()) + ", " +
+                     fmt("%.3f", at.z()) + ") m: " +
+                     (c.step_break ? "a joint step over the limit" : c.clearance < std::numeric_limits<double>::infinity()
+                                                                          ? "too close to a box"
+                                                                          : "no branch valid along it");
         const double allowed = default_max_joint_step(scenario.points) * (scenario.points - 1) / std::max(c.length, 1e-9);
         if (c.step_break && rate > 0.9 * allowed) {
           rate = 0.9 * allowed;  // the path is too long for its joint rate: ask for gentler edges
-          banned.clear();
-        } else {
-          banned.insert(Query::edge_key(f.nodes[c.broken_edge], f.nodes[c.broken_edge + 1]));
+          continue;
         }
+        const int m = static_cast<int>(f.nodes.size());
+        for (int e = c.broken_edge - (failed > kWidenAfter); e <= c.broken_edge + (failed > kWidenAfter); ++e)
+          if (e >= 0 && e + 1 < m) banned.insert(Query::edge_key(f.nodes[e], f.nodes[e + 1]));
       }
     }
+  }
+  if (!r.solvable && refused > 0) {
+    // Corridors join A and B in the graph, but no path the search found passed the check: this
+    // is no proof either way, and must never read as one (e.g. "obstacles-cut" without boxes).
+    r.code = "unresolved";
+    r.path = last_refused;
+    r.reason = "corridors join A and B at resolution " + fmt("%.3g", h) + " m, but none of the " + std::to_string(refused) +
+               " paths the search found passed the executable check (the last broke on " + last_break +
+               "), so nothing is proved";
+    return finish();
   }
   if (r.solvable) {
     r.code = "solvable";

@@ -88,3 +88,34 @@ def test_seed_objective_has_no_status(limited):
     scene = bezga.Scenario(start=SEED_A, goal=SEED_B, points=100)
     result = bezga.Planner(limited, scene, bezga.GAConfig(population=10, generations=3)).plan(order=3)
     assert result.status == "" and result.warnings == ()
+
+
+def resampled(polyline, count=1000):
+    length = np.r_[0, np.cumsum(np.linalg.norm(np.diff(polyline, axis=0), axis=1))]
+    s = np.linspace(0, length[-1], count)
+    return np.column_stack([np.interp(s, length, polyline[:, k]) for k in range(3)])
+
+
+def test_a_query_without_boxes_is_never_called_cut_by_obstacles(limited):
+    # Around the base from +y to -y at the tool pointing up: the search's first paths pass the wrist
+    # singularity too fast; the verdict was once "obstacles-cut" (with no boxes at all). The repair
+    # (removed edges stay removed, a wider cut after ten refusals) now finds a checked path.
+    scene = bezga.Scenario(start=(0.257, 0.306, 0.2), goal=(0.257, -0.306, 0.2))
+    answer = bezga.roadmap(limited, scene)
+    assert answer.code == "solvable", answer.reason
+    assert bezga.analyse_path(limited, resampled(answer.path)).executable
+
+
+def test_an_unproved_query_is_unresolved_and_the_planner_never_calls_it_infeasible(limited):
+    # Query 28 of bench/compare/queries-paper-limited-down.json: tool horizontal, no boxes. Every
+    # path the roadmap's search finds steps too fast past the wrist singularity, and its repairs
+    # close the corridor before one passes: nothing is proved, so it must not say "infeasible".
+    scene = bezga.Scenario(start=(0.461, 0.311, 0.72), goal=(0.672, -0.071, 0.15), rpy=(0.0, np.pi / 2, 0.0))
+    answer = bezga.roadmap(limited, scene)
+    assert not answer.solvable and answer.code == "unresolved"
+    assert "nothing is proved" in answer.reason and "joint step" in answer.reason
+    assert answer.path.shape[0] >= 2 and np.array_equal(answer.path[0], scene.start)  # the last refused path
+    result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable", population=20, generations=5)).plan(order=3)
+    assert result.status in ("executable", "not-found")
+    assert result.verdict_code == "unresolved" and "proved nothing" in result.reason
+    assert result.generations_run > 0  # the GA ran, from the roadmap's last path

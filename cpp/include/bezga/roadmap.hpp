@@ -46,6 +46,12 @@
 //   obstacles-cut                            connected without obstacles, not with them (names
 //                                            the boxes that close the corridors)
 //   solvable                                 path found (clear = whole-arm clearance >= delta)
+//   unresolved                               the graph joins A and B, but every path found failed
+//                                            the check until the repairs closed the corridor:
+//                                            nothing proved (path = the last refused one), so the
+//                                            planner runs the GA from it, never says infeasible
+// (unresolved is decided right after the search: any refused path means a corridor existed, so
+// none of the unsolvable verdicts above may be given.)
 // Static links (pieces that never move) within delta of a box are reported in `warnings`.
 #include <Eigen/Core>
 #include <array>
@@ -110,7 +116,7 @@ struct RoadmapResult {
   std::string code;    // see the top of this file
   std::string reason;  // in words
   int branch = -1;     // the path's branch at A (0..7), -1 when not solvable
-  Points path;         // k x 3 polyline from A to B (empty when not solvable)
+  Points path;         // k x 3 polyline from A to B (unresolved: the last refused one; else empty when not solvable)
   JointPath joints;    // k x 6 along it
   bool clear = false;  // the checked path keeps whole-arm (moving links) and tool clearance >= delta
   double clearance = std::numeric_limits<double>::infinity();  // its smallest clearance, m (+inf without boxes)
