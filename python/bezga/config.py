@@ -1,6 +1,8 @@
 """Run files: one TOML file describes a planning run (robot, scenario, GA settings, orders, output).
 
     orders = [2, 3, 4]             # Bézier orders to plan, each in [2, 10]
+    segments = "auto"              # "auto" (default) or 1..256: a C2 chain of that many segments
+                                   # (the executable objective; see bezga.Planner.plan)
     output = "results/run"         # folder for logs, figures and summary.md (relative to the working directory)
 
     [robot]                        # either a preset ...
@@ -61,7 +63,7 @@ DEFAULT_OUTPUT = "results/run"
 DEFAULT_PRESET = "paper"
 MIN_ORDER, MAX_ORDER = 2, 10  # order 1 (the straight line) has no control point to choose; the core stops at 10
 
-_TOP_KEYS = ("robot", "scenario", "ga", "orders", "output")
+_TOP_KEYS = ("robot", "scenario", "ga", "orders", "segments", "output")
 _SCENARIO_KEYS = tuple(f.name for f in dataclasses.fields(Scenario))
 _GA_KEYS = tuple(f.name for f in dataclasses.fields(GAConfig))
 _BOX_KEYS = ("min", "max")
@@ -85,6 +87,7 @@ class RunConfig:
     ga: GAConfig
     orders: tuple[int, ...] = DEFAULT_ORDERS
     output: Path = Path(DEFAULT_OUTPUT)
+    segments: int | str = "auto"  # Planner.plan's segments
     source: str | None = None  # the file it came from, if any
 
 
@@ -109,6 +112,10 @@ def parse_config(table: dict, source: str = "<config>", *, base_dir=None) -> Run
     scenario = _parse_scenario(table.get("scenario", {}), errors)
     ga = _parse_dataclass(GAConfig, {}, table.get("ga", {}), "ga", _GA_KEYS, errors)
     orders = _parse_orders(table.get("orders", list(DEFAULT_ORDERS)), errors)
+    segments = _parse_segments(table.get("segments", "auto"), ga, errors)
+    if isinstance(segments, int) and segments > 1 and any(order < 3 for order in orders):
+        errors.append(f"segments: a chain of {segments} segments is built of cubic or higher segments, so every order "
+                      f"must be at least 3, got orders {list(orders)}")
 
     output = table.get("output", DEFAULT_OUTPUT)
     if not isinstance(output, str) or not output.strip():
@@ -118,7 +125,8 @@ def parse_config(table: dict, source: str = "<config>", *, base_dir=None) -> Run
 
     if errors:
         raise ConfigError(errors, source)
-    return RunConfig(robot=robot, scenario=scenario, ga=ga, orders=orders, output=Path(output), source=source)
+    return RunConfig(robot=robot, scenario=scenario, ga=ga, orders=orders, output=Path(output), segments=segments,
+                     source=source)
 
 
 # -- sections ----------------------------------------------------------------------------------
@@ -208,6 +216,21 @@ def _parse_obstacles(value, errors: list[str]) -> list[Box] | None:
         errors += problems
         ok = ok and not problems
     return boxes if ok else None
+
+
+def _parse_segments(value, ga, errors: list[str]) -> int | str:
+    """ "auto" or a count 1..256; a chain (> 1) only with the executable objective."""
+    from .planner import MAX_SEGMENTS
+
+    if value == "auto":
+        return value
+    if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= MAX_SEGMENTS:
+        errors.append(f'segments: must be "auto" or an integer between 1 and {MAX_SEGMENTS}, got {value!r}')
+        return "auto"
+    if value > 1 and ga is not None and getattr(ga, "objective", "paper") != "executable":
+        errors.append(f'segments: a chain of {value} segments needs ga.objective = "executable" (it follows the roadmap), '
+                      f'got objective {getattr(ga, "objective", "paper")!r}')
+    return value
 
 
 def _parse_orders(value, errors: list[str]) -> tuple[int, ...]:

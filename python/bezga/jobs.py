@@ -144,7 +144,7 @@ def run_plan(config: RunConfig, out=None, *, quiet: bool = False) -> PlanRun:
     with RunProgress(len(config.orders), quiet=quiet) as progress:
         for order in config.orders:
             results[order], path = plan_logged(planner, order, f"order {order}", logs_dir / f"order{order}.mcap",
-                                         robot, scenario, ga, robot.name, "plan", progress)
+                                         robot, scenario, ga, robot.name, "plan", progress, segments=config.segments)
             logs.append(path)
 
     figures: list[Path] = []
@@ -207,10 +207,10 @@ def run_survey(robot: Robot, start=SEED_START, goal=SEED_GOAL, *, points: int = 
 
 
 def plan_logged(planner, order: int, label: str, log_path: Path, robot, scenario, ga, preset: str, experiment: str,
-          progress: RunProgress) -> tuple[PlanResult, Path]:
+          progress: RunProgress, segments: int | str = "auto") -> tuple[PlanResult, Path]:
     """One GA run, logged; on Ctrl-C the partial run is logged before the interrupt goes on."""
     try:
-        result = planner.plan(order, progress=progress.run(label, ga.generations))
+        result = planner.plan(order, segments, progress=progress.run(label, ga.generations))
     except KeyboardInterrupt as exc:
         partial = getattr(exc, "partial_result", None)
         if isinstance(partial, PlanResult):

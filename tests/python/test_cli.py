@@ -11,6 +11,7 @@ import sys
 import textwrap
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import bezga
@@ -250,6 +251,28 @@ def test_plan_with_the_executable_objective_reports_the_analysis(tmp_path, capsy
     assert cells[10] == f"{report.arm_clearance:.3f}"
 
 
+def test_plan_with_a_chain_of_segments_from_the_run_file(tmp_path, capsys):
+    run = tmp_path / "chain.toml"
+    run.write_text(textwrap.dedent("""
+        orders = [3]
+        segments = 4
+        [robot]
+        preset = "paper-limited"
+        [scenario]
+        points = 200
+        [ga]
+        objective = "executable"
+        population = 8
+        generations = 3
+        """), encoding="utf-8")
+    assert main(["plan", str(run), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    from bezga.log import read_log_bundle
+
+    result = read_log_bundle(tmp_path / "out" / "logs" / "order3.mcap").result
+    assert result.segments == 4 and result.control_points.shape == (4, 4, 3)
+    np.testing.assert_allclose(result.control_points[1:, 0], result.control_points[:-1, -1])  # the chain is joined
+
+
 @needs_planner
 def test_plan_out_overrides_output_and_quiet_is_silent(tmp_path, capsys):
     run = small_run(tmp_path)
@@ -292,8 +315,8 @@ def test_ctrl_c_writes_the_interrupted_log_and_exits_130(tmp_path, capsys, monke
         def evaluate(self, control_points):
             return self.inner.evaluate(control_points)
 
-        def plan(self, order, progress=None):
-            result = self.inner.plan(order, progress=lambda generation, best, mean: generation < 2)
+        def plan(self, order, segments="auto", progress=None):
+            result = self.inner.plan(order, segments, progress=lambda generation, best, mean: generation < 2)
             interrupt = KeyboardInterrupt()
             interrupt.partial_result = result
             raise interrupt

@@ -197,6 +197,10 @@ ONE_PROBLEM = [
     ("[ga]\npopulation = 5\ntournament = 10", "ga.tournament", "got 10"),
     ("[ga]\npopulation = 5\nelite = 5", "ga.elite", "got 5"),
     ("[ga]\nsize = 5", "ga.size", "unknown key"),
+    ("segments = 0", "segments", 'must be "auto" or an integer between 1 and 256, got 0'),
+    ('segments = "two"', "segments", "got 'two'"),
+    ("segments = 4\norders = [3]", "segments", 'needs ga.objective = "executable"'),
+    ('segments = 4\norders = [2, 3]\n[ga]\nobjective = "executable"', "segments", "every order must be at least 3"),
 ]
 
 
