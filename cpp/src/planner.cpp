@@ -116,7 +116,7 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
     r.status = status;
     r.reason = map.solvable || std::string(status) != "executable"
                    ? map.reason
-                   : "the roadmap proved nothing (" + map.reason + "); the GA, started from its last path, found this one";
+                   : "the roadmap could not decide (" + map.reason + "); the GA, started from its last path, found this one";
     r.verdict_code = map.code;
     r.warnings = map.warnings;
     r.roadmap_s = roadmap_s;
@@ -132,7 +132,7 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
     return r;
   }
   const std::string corridor = map.solvable ? "the roadmap found a corridor (" + map.reason + ")"
-                                            : "the roadmap proved nothing (" + map.reason + ")";
+                                            : "the roadmap could not decide (" + map.reason + ")";
   const double clear_enough = executable_clear_threshold(robot_, scenario_.safe_distance);
   const double chain_stop = map.clear ? 2.0 : std::nextafter(clear_enough, 3.0);
   const auto chain_status = [&](double f) { return f > clear_enough || f >= 2.0 ? "executable" : "not-found"; };

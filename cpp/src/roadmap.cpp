@@ -744,7 +744,7 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
         for (std::size_t i = 0; i < f.nodes.size(); ++i) last_refused.row(static_cast<Eigen::Index>(i)) = q.position(f.nodes[i]).transpose();
         const Eigen::Vector3d at = q.position(f.nodes[c.broken_edge]);
         last_break = std::string(kArmConfigurationNames[k]) + " near (" + fmt("%.3f", at.x()) + ", " + fmt("%.3f", at.y()) + ", " +
-                     fmt("%.3f", at.z()) + ") m: " +
+                     fmt("%.3f", at.z()) + ") m, " +
                      (c.step_break ? "a joint step over the limit" : c.clearance < std::numeric_limits<double>::infinity()
                                                                           ? "too close to a box"
                                                                           : "no branch valid along it");
@@ -765,8 +765,8 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
     r.code = "unresolved";
     r.path = last_refused;
     r.reason = "corridors join A and B at resolution " + fmt("%.3g", h) + " m, but none of the " + std::to_string(refused) +
-               " paths the search found passed the executable check (the last broke on " + last_break +
-               "), so nothing is proved";
+               " paths the search found passed the executable check; the last broke on " + last_break +
+               "; nothing is proved either way";
     return finish();
   }
   if (r.solvable) {

@@ -113,9 +113,9 @@ def test_an_unproved_query_is_unresolved_and_the_planner_never_calls_it_infeasib
     scene = bezga.Scenario(start=(0.461, 0.311, 0.72), goal=(0.672, -0.071, 0.15), rpy=(0.0, np.pi / 2, 0.0))
     answer = bezga.roadmap(limited, scene)
     assert not answer.solvable and answer.code == "unresolved"
-    assert "nothing is proved" in answer.reason and "joint step" in answer.reason
+    assert "nothing is proved either way" in answer.reason and "joint step" in answer.reason
     assert answer.path.shape[0] >= 2 and np.array_equal(answer.path[0], scene.start)  # the last refused path
     result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable", population=20, generations=5)).plan(order=3)
     assert result.status in ("executable", "not-found")
-    assert result.verdict_code == "unresolved" and "proved nothing" in result.reason
+    assert result.verdict_code == "unresolved" and result.reason.startswith("the roadmap could not decide")
     assert result.generations_run > 0  # the GA ran, from the roadmap's last path
