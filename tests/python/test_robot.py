@@ -225,7 +225,8 @@ def test_frames_in_batch_match_single_configurations(paper):
 
 
 def _empty_solutions(n):
-    return bezga.IKSolutions(np.empty((n, 8, 6)), np.empty((n, 8), bool), np.empty((n, 8), bool), np.empty((n, 8), np.uint8))
+    # Zeros, not np.empty: a cast of uninitialised memory (to float32 below) may overflow and warn.
+    return bezga.IKSolutions(np.zeros((n, 8, 6)), np.zeros((n, 8), bool), np.zeros((n, 8), bool), np.zeros((n, 8), np.uint8))
 
 
 def test_ik_and_fk_write_into_lent_arrays(limited):
