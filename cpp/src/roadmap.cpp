@@ -709,6 +709,7 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
   constexpr int kWidenAfter = 10;
   int refused = 0;             // searched paths the check refused, over every tier and configuration
   Points last_refused;         // the last of them, for the GA to start from when nothing is proved
+  JointPath last_refused_joints;
   std::string last_break;      // where and why it broke
   for (int tier = 0; tier < 2 && !r.solvable; ++tier) {
     if (q.boxes().empty() && tier == 1) break;
@@ -741,7 +742,11 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
         }
         ++failed, ++refused;
         last_refused.resize(static_cast<Eigen::Index>(f.nodes.size()), 3);
-        for (std::size_t i = 0; i < f.nodes.size(); ++i) last_refused.row(static_cast<Eigen::Index>(i)) = q.position(f.nodes[i]).transpose();
+        last_refused_joints.resize(static_cast<Eigen::Index>(f.nodes.size()), kJoints);
+        for (std::size_t i = 0; i < f.nodes.size(); ++i) {
+          last_refused.row(static_cast<Eigen::Index>(i)) = q.position(f.nodes[i]).transpose();
+          last_refused_joints.row(static_cast<Eigen::Index>(i)) = q.angles_d(f.nodes[i]).transpose();
+        }
         const Eigen::Vector3d at = q.position(f.nodes[c.broken_edge]);
         last_break = std::string(kArmConfigurationNames[k]) + " near (" + fmt("%.3f", at.x()) + ", " + fmt("%.3f", at.y()) + ", " +
                      fmt("%.3f", at.z()) + ") m, " +
@@ -764,6 +769,7 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
     // is no proof either way, and must never read as one (e.g. "obstacles-cut" without boxes).
     r.code = "unresolved";
     r.path = last_refused;
+    r.joints = last_refused_joints;
     r.reason = "corridors join A and B at resolution " + fmt("%.3g", h) + " m, but none of the " + std::to_string(refused) +
                " paths the search found passed the executable check; the last broke on " + last_break +
                "; nothing is proved either way";

@@ -35,7 +35,7 @@ class Roadmap:
     code: str  # "solvable" or the verdict (roadmap.hpp lists them)
     reason: str  # in words
     branch: int  # the path's branch at A (bezga.BRANCHES order), -1 when not solvable
-    path: np.ndarray = field(repr=False)  # (k, 3) polyline from A to B; (0, 3) when not solvable
+    path: np.ndarray = field(repr=False)  # (k, 3) polyline from A to B; "unresolved": the last refused one; else (0, 3)
     joints: np.ndarray = field(repr=False)  # (k, 6) joint angles along it
     clear: bool  # the path keeps the moving links and the tool at least safe_distance from every box
     clearance: float  # its smallest clearance, m (inf without boxes)

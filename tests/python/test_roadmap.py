@@ -115,6 +115,8 @@ def test_an_unproved_query_is_unresolved_and_the_planner_never_calls_it_infeasib
     assert not answer.solvable and answer.code == "unresolved"
     assert "nothing is proved either way" in answer.reason and "joint step" in answer.reason
     assert answer.path.shape[0] >= 2 and np.array_equal(answer.path[0], scene.start)  # the last refused path
+    assert answer.joints.shape == (answer.path.shape[0], 6)
+    np.testing.assert_allclose(limited.fk(answer.joints)[:, :3, 3], answer.path, atol=1e-6)  # its angles reach its points
     result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable", population=20, generations=5)).plan(order=3)
     assert result.status in ("executable", "not-found")
     assert result.verdict_code == "unresolved" and result.reason.startswith("the roadmap could not decide")
