@@ -153,7 +153,8 @@ def test_a_second_signal_cancels_the_plans_running(tmp_path):
     """The mechanism: cancel_running stops a plan in another thread at its next generation."""
     from bezga.batch import plan as batch_plan
 
-    settings = batch.BatchSettings.from_config(load_config(settings_file(tmp_path, generations=100000)))
+    # Far more work than the 0.5 s before the cancel (about a minute): the plan can only end by it.
+    settings = batch.BatchSettings.from_config(load_config(settings_file(tmp_path, generations=1_000_000, points=400)))
     query = batch.Query(index=0, id="q", cells={"start": list(A), "goal": list(B)})
     outcome = []
     worker = threading.Thread(target=lambda: outcome.append(_catch(batch_plan.plan_query, settings, query)))
