@@ -707,10 +707,20 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
   // too: edge by edge is slow through a wide bad patch near a singularity), or, where the step
   // limit broke, the rate lowered to what its length allows; removed edges stay removed.
   constexpr int kWidenAfter = 10;
-  int refused = 0;             // searched paths the check refused, over every tier and configuration
-  Points last_refused;         // the last of them, for the GA to start from when nothing is proved
-  JointPath last_refused_joints;
-  std::string last_break;      // where and why it broke
+  int refused = 0;  // searched paths the check refused, over every tier and configuration
+  struct Refusal {  // the last of them, for the GA to start from when nothing is proved
+    std::vector<std::size_t> nodes;
+    int configuration = -1, broken_edge = -1;
+    const char* cause = "";
+  } last;
+  const auto set_path = [&](const std::vector<std::size_t>& nodes) {  // r.path and r.joints along nodes
+    r.path.resize(static_cast<Eigen::Index>(nodes.size()), 3);
+    r.joints.resize(static_cast<Eigen::Index>(nodes.size()), kJoints);
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      r.path.row(static_cast<Eigen::Index>(i)) = q.position(nodes[i]).transpose();
+      r.joints.row(static_cast<Eigen::Index>(i)) = q.angles_d(nodes[i]).transpose();
+    }
+  };
   for (int tier = 0; tier < 2 && !r.solvable; ++tier) {
     if (q.boxes().empty() && tier == 1) break;
     double best_cost = std::numeric_limits<double>::infinity();
@@ -731,28 +741,15 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
             r.branch = q.branch(f.nodes[0]);
             r.clearance = c.clearance;
             r.clear = q.boxes().empty() || c.clearance >= q.delta();
-            r.path.resize(static_cast<Eigen::Index>(f.nodes.size()), 3);
-            r.joints.resize(static_cast<Eigen::Index>(f.nodes.size()), kJoints);
-            for (std::size_t i = 0; i < f.nodes.size(); ++i) {
-              r.path.row(static_cast<Eigen::Index>(i)) = q.position(f.nodes[i]).transpose();
-              r.joints.row(static_cast<Eigen::Index>(i)) = q.angles_d(f.nodes[i]).transpose();
-            }
+            set_path(f.nodes);
           }
           break;
         }
         ++failed, ++refused;
-        last_refused.resize(static_cast<Eigen::Index>(f.nodes.size()), 3);
-        last_refused_joints.resize(static_cast<Eigen::Index>(f.nodes.size()), kJoints);
-        for (std::size_t i = 0; i < f.nodes.size(); ++i) {
-          last_refused.row(static_cast<Eigen::Index>(i)) = q.position(f.nodes[i]).transpose();
-          last_refused_joints.row(static_cast<Eigen::Index>(i)) = q.angles_d(f.nodes[i]).transpose();
-        }
-        const Eigen::Vector3d at = q.position(f.nodes[c.broken_edge]);
-        last_break = std::string(kArmConfigurationNames[k]) + " near (" + fmt("%.3f", at.x()) + ", " + fmt("%.3f", at.y()) + ", " +
-                     fmt("%.3f", at.z()) + ") m, " +
-                     (c.step_break ? "a joint step over the limit" : c.clearance < std::numeric_limits<double>::infinity()
-                                                                          ? "too close to a box"
-                                                                          : "no branch valid along it");
+        last.nodes = f.nodes, last.configuration = k, last.broken_edge = c.broken_edge;
+        last.cause = c.step_break ? "a joint step over the limit"
+                     : c.clearance < std::numeric_limits<double>::infinity() ? "too close to a box"
+                                                                              : "no branch valid along it";
         const double allowed = default_max_joint_step(scenario.points) * (scenario.points - 1) / std::max(c.length, 1e-9);
         if (c.step_break && rate > 0.9 * allowed) {
           rate = 0.9 * allowed;  // the path is too long for its joint rate: ask for gentler edges
@@ -768,11 +765,12 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
     // Corridors join A and B in the graph, but no path the search found passed the check: this
     // is no proof either way, and must never read as one (e.g. "obstacles-cut" without boxes).
     r.code = "unresolved";
-    r.path = last_refused;
-    r.joints = last_refused_joints;
+    set_path(last.nodes);
+    const Eigen::Vector3d at = q.position(last.nodes[static_cast<std::size_t>(last.broken_edge)]);
     r.reason = "corridors join A and B at resolution " + fmt("%.3g", h) + " m, but none of the " + std::to_string(refused) +
-               " paths the search found passed the executable check; the last broke on " + last_break +
-               "; nothing is proved either way";
+               " paths the search found passed the executable check; the last broke on " +
+               kArmConfigurationNames[last.configuration] + " near (" + fmt("%.3f", at.x()) + ", " + fmt("%.3f", at.y()) +
+               ", " + fmt("%.3f", at.z()) + ") m, " + last.cause + "; nothing is proved either way";
     return finish();
   }
   if (r.solvable) {
