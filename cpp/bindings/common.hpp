@@ -15,6 +15,9 @@ namespace pyb = pybind11;
 // C-contiguous float64 arrays: numpy converts (and copies) anything else on the way in.
 using DoubleArray = pyb::array_t<double, pyb::array::c_style | pyb::array::forcecast>;
 
+// A numpy-style shape in words: "(3,)", "(2, 4)".
+std::string shape_text(const pyb::ssize_t* shape, pyb::ssize_t ndim);
+
 // Raise ValueError unless `array` has exactly `ndim` dimensions with the given trailing shape.
 void require_shape(const DoubleArray& array, const char* name, std::initializer_list<pyb::ssize_t> trailing, int ndim);
 

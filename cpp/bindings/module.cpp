@@ -11,11 +11,15 @@ void require_shape(const DoubleArray& array, const char* name, std::initializer_
   int axis = ndim - static_cast<int>(trailing.size());
   for (auto it = trailing.begin(); ok && it != trailing.end(); ++it, ++axis) ok = array.shape(axis) == *it;
   if (ok) return;
-  std::ostringstream got;
-  got << "(";
-  for (pyb::ssize_t i = 0; i < array.ndim(); ++i) got << (i ? ", " : "") << array.shape(i);
-  got << (array.ndim() == 1 ? ",)" : ")");
-  throw pyb::value_error(std::string(name) + " has shape " + got.str() + ", which does not fit");
+  throw pyb::value_error(std::string(name) + " has shape " + shape_text(array.shape(), array.ndim()) + ", which does not fit");
+}
+
+std::string shape_text(const pyb::ssize_t* shape, pyb::ssize_t ndim) {
+  std::ostringstream text;
+  text << "(";
+  for (pyb::ssize_t i = 0; i < ndim; ++i) text << (i ? ", " : "") << shape[i];
+  text << (ndim == 1 ? ",)" : ")");
+  return text.str();
 }
 
 }  // namespace bezga::py

@@ -81,15 +81,12 @@ LinkCapsules capsules_from_python(const std::vector<CapsuleTuple>& in) {
 template <class T>
 T* lent_output(const pyb::array& a, const char* name, const std::vector<pyb::ssize_t>& shape) {
   const std::vector<pyb::ssize_t> got(a.shape(), a.shape() + a.ndim());
-  auto describe = [](const std::vector<pyb::ssize_t>& v) {
-    std::string s = "(";
-    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
-    return s + (v.size() == 1 ? ",)" : ")");
-  };
   if (!a.dtype().is(pyb::dtype::of<T>()))
     throw pyb::value_error(std::string("out.") + name + " must have dtype " + std::string(pyb::str(pyb::dtype::of<T>())) +
                            ", got " + std::string(pyb::str(a.dtype())));
-  if (got != shape) throw pyb::value_error(std::string("out.") + name + " must have shape " + describe(shape) + ", got " + describe(got));
+  if (got != shape)
+    throw pyb::value_error(std::string("out.") + name + " must have shape " + shape_text(shape.data(), pyb::ssize_t(shape.size())) +
+                           ", got " + shape_text(a.shape(), a.ndim()));
   if (!(a.flags() & pyb::array::c_style)) throw pyb::value_error(std::string("out.") + name + " must be C-contiguous");
   if (!a.writeable()) throw pyb::value_error(std::string("out.") + name + " must be writeable");
   return static_cast<T*>(const_cast<void*>(a.data()));
