@@ -17,7 +17,9 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <iostream>
 #include <limits>
@@ -412,6 +414,42 @@ TEST(SimdPoseIk, EveryLengthMatchesTheReferenceAndNothingPastTheEndIsWritten) {
           for (std::size_t k = 48 * n; k < b.q.size(); ++k) ASSERT_EQ(b.q[k], -7.0) << v << " wrote past the end";
         }
     }
+  }
+}
+
+// The angles go out line by line, shifted in registers when the array does not start on a
+// 64-byte line, and by non-temporal stores for large calls (pose_kernel.hpp store, transpose.hpp
+// copy_lines): the same bits at every start within a line, streamed or not, and nothing written
+// before the start or past the end.
+TEST(SimdPoseIk, AnglesAreTheSameBitsWhereverTheOutputStartsAndWhenStreamed) {
+  const Robot robot = mapped_robots()[2];
+  std::mt19937_64 rng(21);
+  const std::size_t n = 33000 + 5;  // above the streaming threshold (dispatch.cpp kStreamPoses)
+  const std::vector<double> poses = random_poses(robot, n, rng);
+  for (const std::string& v : runnable_variants()) {
+    ForcedVariant forced(v);
+    Batch reference(n);  // in calls of 1000 poses: never streamed
+    for (std::size_t i = 0; i < n; i += 1000) {
+      IkBatchOutput out = reference.out();
+      out.q += 48 * i, out.valid += 8 * i, out.reachable += 8 * i, out.singular += 8 * i;
+      solve_ik_batch(robot, poses.data() + 16 * i, std::min<std::size_t>(1000, n - i), out);
+    }
+    for (const std::size_t count : {n, std::size_t(56)})  // 56: no scalar tail, as in the reference
+      for (std::size_t shift = 0; shift < 8; ++shift) {
+        std::vector<double> storage(48 * count + 32, -7.0);
+        double* base = storage.data();
+        while (reinterpret_cast<std::uintptr_t>(base) % 64) ++base;
+        double* q = base + 8 + shift;  // 8 guard values before, at least 8 after
+        std::vector<std::uint8_t> valid(8 * count), reachable(8 * count), singular(8 * count);
+        solve_ik_batch(robot, poses.data(), count, IkBatchOutput{q, valid.data(), reachable.data(), singular.data()});
+        EXPECT_EQ(std::memcmp(q, reference.q.data(), sizeof(double) * 48 * count), 0) << v << " shift " << shift << " n " << count;
+        EXPECT_EQ(std::memcmp(valid.data(), reference.valid.data(), 8 * count), 0) << v << " shift " << shift;
+        EXPECT_EQ(std::memcmp(singular.data(), reference.singular.data(), 8 * count), 0) << v << " shift " << shift;
+        EXPECT_EQ(std::memcmp(reachable.data(), reference.reachable.data(), 8 * count), 0) << v << " shift " << shift;
+        for (const double* g = storage.data(); g < q; ++g) ASSERT_EQ(*g, -7.0) << v << " wrote before the start";
+        for (const double* g = q + 48 * count; g < storage.data() + storage.size(); ++g)
+          ASSERT_EQ(*g, -7.0) << v << " wrote past the end, shift " << shift;
+      }
   }
 }
 

@@ -1,5 +1,7 @@
 #pragma once
-// A hook for tests (defined in simd/dispatch.cpp): which path did a batch take?
+// Hooks for tests (defined in simd/dispatch.cpp): which path did a batch take, and the
+// kernels' own atan2.
+#include <cstddef>
 #include <cstdint>
 
 namespace bezga::detail {
@@ -10,5 +12,9 @@ namespace bezga::detail {
 // that a robot (e.g. one with frames or reversed joints) ran on the kernels. One relaxed
 // atomic addition per block of items.
 std::uint64_t kernel_items();
+
+// out[i] = the SIMD kernels' atan2(y[i], x[i]) (simd/atan2.hpp) on the chosen variant (BEZGA_SIMD
+// caps it, as for the kernels); std::atan2 on a scalar build and for the tail.
+void simd_atan2(const double* y, const double* x, std::size_t n, double* out);
 
 }  // namespace bezga::detail

@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +32,7 @@
 #include "bezga/error.hpp"
 #include "bezga/ik.hpp"
 #include "bezga/kernel_items.hpp"
+#include "atan2.hpp"
 #include "fk_kernel.hpp"
 #include "ik_kernel.hpp"
 #include "pose_kernel.hpp"
@@ -183,6 +185,23 @@ simd::ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotati
     // kLimitTolerance dwarfs those ulps for limits of sane size.
     range.full_turn = range.upper - range.lower >= simd::kTwoPi + kLimitTolerance && std::abs(range.lower) < 1e3 &&
                       std::abs(range.upper) < 1e3;
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    range.short_lower = range.full_turn ? -kInf : range.lower;
+    range.short_upper = range.full_turn ? kInf : range.upper;
+  }
+  // The short forms: joint_angle's needs |offset| <= pi (joints 2-6); joint_ok's needs that an
+  // angle q in (-pi, pi + ulps] below the range has no alternative q + 2 pi inside it (possible
+  // only when the lower limit is above -pi and the upper above pi) and one above it none at q - 2 pi
+  // (upper below pi, lower below -pi). The margins (1e-12, far above those ulps) only make the
+  // short forms apply less often. Most presets qualify (the KR 6's joint 2, -190..45 degrees, does
+  // not).
+  s.short_forms = true;
+  for (int j = 0; j < kJoints; ++j) {
+    const simd::JointRange& range = s.joint[j];
+    if (j > 0 && !(std::abs(range.offset) <= kPi)) s.short_forms = false;
+    const bool turn_up = range.lower > -kPi - 1e-12 && range.upper > kPi - 1e-12;
+    const bool turn_down = range.upper < kPi + 1e-12 && range.lower < -kPi + 1e-12;
+    if (!range.full_turn && (turn_up || turn_down)) s.short_forms = false;
   }
   s.wrist_needed = !(s.joint[3].full_turn && s.joint[4].full_turn && s.joint[5].full_turn);
   return s;
@@ -250,6 +269,22 @@ std::size_t run_positions(Variant v, const simd::ValiditySetup& s, const double*
   return 0;
 }
 
+std::size_t run_atan2(Variant v, const double* y, const double* x, std::size_t n, double* out) {
+#if defined(BEZGA_SIMD_DISPATCH)
+  switch (v) {
+    case Variant::kAvx512: return simd::atan2_avx512(y, x, n, out);
+    case Variant::kAvx2: return simd::atan2_avx2(y, x, n, out);
+    case Variant::kSse2: return simd::atan2_sse2(y, x, n, out);
+    case Variant::kScalar: break;
+  }
+#elif defined(BEZGA_SIMD_NATIVE)
+  if (v != Variant::kScalar) return simd::atan2_native(y, x, n, out);
+#else
+  (void)v, (void)y, (void)x, (void)n, (void)out;
+#endif
+  return 0;
+}
+
 std::size_t run_fk(Variant v, const simd::FkSetup& s, const double* q, std::size_t n, double* poses, double* frames) {
 #if defined(BEZGA_SIMD_DISPATCH)
   switch (v) {
@@ -266,9 +301,16 @@ std::size_t run_fk(Variant v, const simd::FkSetup& s, const double* q, std::size
   return 0;
 }
 
-simd::PoseOutput shifted(const IkBatchOutput& out, std::size_t i) {
+// From this many poses a call's angles (384 bytes a pose: 12 MB here) go out by non-temporal
+// stores: far more than a core's L2 (1-2 MB) and a good part of a shared L3, so they would only
+// evict what is cached and make every line cost a read before its write (bench/RESULTS.md, issue 13).
+constexpr std::size_t kStreamPoses = 32768;
+
+// The kernel's outputs from pose i of a call of n poses.
+simd::PoseOutput shifted(const IkBatchOutput& out, std::size_t i, std::size_t n) {
   return {out.q ? out.q + i * kBranches * kJoints : nullptr, out.valid + i * kBranches,
-          out.reachable ? out.reachable + i * kBranches : nullptr, out.singular ? out.singular + i * kBranches : nullptr};
+          out.reachable ? out.reachable + i * kBranches : nullptr, out.singular ? out.singular + i * kBranches : nullptr,
+          out.q != nullptr && n >= kStreamPoses};
 }
 
 void write_solution(const IkSolution& s, std::size_t i, const IkBatchOutput& out) {
@@ -394,14 +436,14 @@ void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, cons
       if (v != Variant::kScalar) {
         std::size_t done;
         if (!framed) {
-          done = run_poses(v, setup, poses + 16 * i, end - i, shifted(out, i));
+          done = run_poses(v, setup, poses + 16 * i, end - i, shifted(out, i, n));
         } else {
           // Blocks of kMappedBlock that end where the chunks do (the whole batch comes here in
           // one piece when it runs on one thread), so the same poses fall to the scalar tail
           // whatever the thread count.
           const std::size_t block = std::min(end, (i / kMappedBlock + 1) * kMappedBlock) - i;
           const std::size_t checked = map_poses(robot, poses + 16 * i, block, buffer);
-          done = run_poses(v, setup, buffer, checked, shifted(out, i));
+          done = run_poses(v, setup, buffer, checked, shifted(out, i, n));
           if (done == block && i + done < end) {  // a whole block done: map the next
             count_kernel_items(done);
             i += done;
@@ -439,7 +481,7 @@ void solve_ik_batch(const Robot& robot, const double* rotations, const double* p
   std::size_t done = 0;
   if (v != Variant::kScalar && n >= 2) {
     if (!framed) {
-      done = run_rotations(v, setup, rotations, positions, n, shifted(out, 0));
+      done = run_rotations(v, setup, rotations, positions, n, shifted(out, 0, n));
     } else {
       thread_local std::vector<double> mapped_rotations, mapped_positions;
       mapped_rotations.resize(9 * kMappedBlock);
@@ -456,7 +498,7 @@ void solve_ik_batch(const Robot& robot, const double* rotations, const double* p
           Eigen::Map<Eigen::Vector3d>(mapped_positions.data() + 3 * k) = flange.topRightCorner<3, 1>();
         }
         // kMappedBlock is a multiple of every lane count: only the last block leaves a tail.
-        const std::size_t k = run_rotations(v, setup, mapped_rotations.data(), mapped_positions.data(), block, shifted(out, done));
+        const std::size_t k = run_rotations(v, setup, mapped_rotations.data(), mapped_positions.data(), block, shifted(out, done, n));
         done += k;
         if (k < block) break;
       }
@@ -489,7 +531,7 @@ void branch_angles(const Robot& robot, const Eigen::Matrix3d& rotation, const do
   if (v != Variant::kScalar && n >= 2 && rotation.allFinite()) {
     thread_local std::vector<double> buffer;
     const double* pc = canonical_positions(robot, rotation, positions, n, buffer);
-    done = run_positions(v, make_setup(robot, robot.canonical_rotation(rotation)), pc, n, shifted(out, 0));
+    done = run_positions(v, make_setup(robot, robot.canonical_rotation(rotation)), pc, n, shifted(out, 0, n));
   }
   Pose pose = Pose::Identity();
   pose.topLeftCorner<3, 3>() = rotation;
@@ -562,6 +604,10 @@ const char* simd_variant() { return kVariantNames[static_cast<int>(chosen_varian
 
 namespace detail {
 std::uint64_t kernel_items() { return kernel_item_count.load(std::memory_order_relaxed); }
+
+void simd_atan2(const double* y, const double* x, std::size_t n, double* out) {
+  for (std::size_t i = run_atan2(chosen_variant(), y, x, n, out); i < n; ++i) out[i] = std::atan2(y[i], x[i]);
+}
 }  // namespace detail
 
 }  // namespace bezga

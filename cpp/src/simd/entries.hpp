@@ -1,6 +1,7 @@
 #pragma once
 // The entry points of every kernel for one instruction set: each ik_<arch>.cpp includes this
 // once, with its own compiler flags, and names its suffix and xsimd architecture.
+#include "atan2.hpp"
 #include "fk_kernel.hpp"
 #include "ik_kernel.hpp"
 #include "pose_kernel.hpp"
@@ -24,4 +25,7 @@
   }                                                                                                                    \
   std::size_t fk_##suffix(const FkSetup& setup, const double* q, std::size_t n, double* poses, double* frames) {       \
     return FkKernel<Arch>::run(setup, q, n, poses, frames);                                                            \
+  }                                                                                                                    \
+  std::size_t atan2_##suffix(const double* y, const double* x, std::size_t n, double* out) {                           \
+    return Atan2<Arch>::run(y, x, n, out);                                                                             \
   }

@@ -29,6 +29,7 @@
 // once per block.
 #include <limits>
 
+#include "atan2.hpp"
 #include "ik_kernel.hpp"
 #include "transpose.hpp"
 
@@ -36,11 +37,13 @@ namespace bezga::simd {
 
 // Output per pose i: q[(8 i + b) * 6 + j] (NaN where branch b is out of reach), and bytes
 // valid/reachable/singular[8 i + b]. Any output pointer but valid may be null: not written.
+// stream: the angles go out by non-temporal stores (an output far larger than the caches).
 struct PoseOutput {
   double* q;
   std::uint8_t* valid;
   std::uint8_t* reachable;
   std::uint8_t* singular;
+  bool stream = false;
 };
 
 // General poses, n x 16 (row-major 4x4). Every pose is checked as check_pose() does (finite,
@@ -75,38 +78,98 @@ namespace {
 template <class Arch>
 struct PoseKernel {
   using K = ValidityKernel<Arch>;
+  using A = Atan2<Arch>;
   using B = typename K::B;
   using Mask = typename K::Mask;
   using Column = typename K::Column;
   static constexpr std::size_t kLanes = K::kLanes;
 
+  // The flags travel as bytes already: byte b of each lane (a double's bit pattern, never used as a
+  // number) is branch b's flag, so store() writes them as they are.
   struct Out {
     B q[8][6];
-    Mask valid[8], reachable[8];
-    B singular[8];  // flag values as doubles
+    B valid, reachable, singular;
   };
 
-  // wrap_angle(theta - offset): into (-pi, pi] (std::remainder's rounding of the quotient).
-  static B joint_angle(const B& theta, double offset) {
-    const B q = theta - B(offset);
-    const B y = xsimd::fnma(xsimd::nearbyint(q * B(1.0 / kTwoPi)), B(kTwoPi), q);
-    return xsimd::select(y <= B(-kPi), y + B(kTwoPi), y);
+  // A batch whose every lane has the bit pattern `bits`.
+  static B pattern(std::uint64_t bits) {
+    double d;
+    std::memcpy(&d, &bits, sizeof d);
+    return B(d);
+  }
+  // std::atan2's 0 at (0, 0), where A::eval gives NaN (elbow_up meets it when a2 = L3 and the
+  // elbow is folded).
+  static B atan2_at_origin_zero(const B& y, const B& x) {
+    return xsimd::select((y == B(0.)) & (x == B(0.)), B(0.), A::eval(y, x));
   }
 
-  // Robot::nearest_alternative for one joint (q finite or NaN; NaN stays NaN). The turns are
-  // counted with a product by 1/(2 pi) where the scalar code divides: a division per joint and
-  // branch would cost more than all the atan2 calls together (vdivpd), and the two differ
-  // only when an angle lies within an ulp of a limit edge (or halfway between two turns).
-  static B nearest(const B& q, const JointRange& range, double reference) {
+  // Masked operations. On AVX-512 they are single instructions under a mask register; xsimd 8
+  // has none (a select costs an operation more), and it does & of two masks through a general
+  // register, so these take the intrinsics there.
+  // bytes | bits where mask, bytes elsewhere.
+  static B add_bytes(const B& bytes, const Mask& mask, std::uint64_t bits) {
+    if constexpr (kIsAvx512<Arch>) {
+      const __m512i b = _mm512_castpd_si512(bytes);
+      return B(_mm512_castsi512_pd(_mm512_mask_or_epi64(b, mask, b, _mm512_set1_epi64(static_cast<long long>(bits)))));
+    } else {
+      return bytes | xsimd::select(mask, pattern(bits), B(0.));
+    }
+  }
+  // a + c where mask, a elsewhere.
+  static B add_where(const Mask& mask, const B& a, double c) {
+    if constexpr (kIsAvx512<Arch>) return B(_mm512_mask_add_pd(a, mask, a, _mm512_set1_pd(c)));
+    else return xsimd::select(mask, a + B(c), a);
+  }
+  // mask & (lower <= q <= upper): two compares under the mask.
+  static Mask in_range(const Mask& mask, const B& q, double lower, double upper) {
+    if constexpr (kIsAvx512<Arch>) {
+      const __mmask8 above = _mm512_mask_cmp_pd_mask(mask, q, _mm512_set1_pd(lower), _CMP_GE_OQ);
+      return Mask(_mm512_mask_cmp_pd_mask(above, q, _mm512_set1_pd(upper), _CMP_LE_OQ));
+    } else {
+      return mask & (q >= B(lower)) & (q <= B(upper));
+    }
+  }
+
+  // wrap_angle(theta - offset): into (-pi, pi] (std::remainder's rounding of the quotient).
+  // kShort (the setup's short_forms) and bounded (|theta| <= 2 pi: joints 2-6, whose angles are
+  // sums of two atan2 or of one and a constant within pi, or the reference's free angles, wrap +
+  // offset): with |offset| <= pi q lies within 3 pi, and one turn off or on brings it home;
+  // q -+ 2 pi is exact there (Sterbenz's lemma), so this is std::remainder's exact answer, in four
+  // operations instead of six.
+  template <bool kShort>
+  static B joint_angle(const B& theta, double offset, bool bounded) {
+    const B q = theta - B(offset);
+    if (kShort && bounded) {
+      const B down = add_where(q > B(kPi), q, -kTwoPi);
+      return add_where(down <= B(-kPi), down, kTwoPi);
+    }
+    const B y = xsimd::fnma(xsimd::nearbyint(q * B(1.0 / kTwoPi)), B(kTwoPi), q);
+    return add_where(y <= B(-kPi), y, kTwoPi);
+  }
+
+  // A joint's final angle and whether it is within limits.
+  struct Angle {
+    B q;
+    Mask ok;
+  };
+
+  // Robot::nearest_alternative for one joint (q finite or NaN; NaN stays NaN), and whether an
+  // alternative lies within limits (Robot::joint_within_limits of it, but for an ulp at an
+  // edge). The turns are counted with a product by 1/(2 pi) where the scalar code divides: a
+  // division per joint and branch would cost more than all the atan2 calls together (vdivpd),
+  // and the two differ only when an angle lies within an ulp of a limit edge (or halfway between
+  // two turns).
+  static Angle nearest(const B& q, const JointRange& range, double reference) {
     const B turn(1.0 / kTwoPi);
     const B k_min = xsimd::ceil((B(range.lower) - q) * turn);
     const B k_max = xsimd::floor((B(range.upper) - q) * turn);
     const B k = xsimd::min(k_max, xsimd::max(k_min, xsimd::round((B(reference) - q) * turn)));
-    return xsimd::select(k_min <= k_max, q + B(kTwoPi) * k, q);
+    const Mask inside = k_min <= k_max;  // also for a full turn: false only for NaN
+    return {xsimd::select(inside, q + B(kTwoPi) * k, q), inside};
   }
 
-  // Robot::joint_within_limits: in range as it is, or its lift to the lower edge is (the turns
-  // counted as in nearest()).
+  // Robot::joint_within_limits for q from joint_angle, in (-pi, pi + a few ulps]: in range as it
+  // is, or its lift to the lower edge is (the turns counted as in nearest()).
   static Mask joint_ok(const B& q, const JointRange& range) {
     if (range.full_turn) return q == q;  // every finite angle
     const B lo(range.lower), hi(range.upper);
@@ -114,11 +177,24 @@ struct PoseKernel {
     return ((q >= lo) & (q <= hi)) | (lifted <= hi);
   }
 
-  template <bool kReference>
-  static B final_angle(const ValiditySetup& s, const B& theta, int j) {
-    const B q = joint_angle(theta, s.joint[j].offset);
-    if constexpr (kReference) return nearest(q, s.joint[j], s.reference[j]);
-    return q;
+  // The final angle of joint j; ok (within limits) where the kernel does not test it later in
+  // within_limits.
+  template <bool kReference, bool kShort>
+  static Angle final_angle(const ValiditySetup& s, const B& theta, int j) {
+    const JointRange& range = s.joint[j];
+    const B q = joint_angle<kShort>(theta, range.offset, j > 0);
+    if constexpr (kReference) return nearest(q, range, s.reference[j]);
+    if constexpr (kShort) return {q, Mask()};
+    return {q, joint_ok(q, range)};
+  }
+
+  // mask & (joint j's angle a within limits). kShort without a reference: no lift to another turn
+  // can help (ValiditySetup::short_forms), so it is two compares under the mask with the range (a
+  // full turn's infinite; a NaN angle, of an unreachable branch, fails, and is masked anyway).
+  template <bool kReference, bool kShort>
+  static Mask within_limits(const ValiditySetup& s, const Mask& mask, const Angle& a, int j) {
+    if constexpr (kShort && !kReference) return in_range(mask, a.q, s.joint[j].short_lower, s.joint[j].short_upper);
+    return mask & a.ok;
   }
 
   // The user's angle from the canonical one q (Robot::from_canonical), as solve_ik returns it:
@@ -136,7 +212,7 @@ struct PoseKernel {
     if constexpr (!kReversed) return q;
     const B v = q * B(s.joint[j].sign);
     if constexpr (kReference) return v;
-    return xsimd::select(v <= B(-kPi), v + B(kTwoPi), v);
+    return add_where(v <= B(-kPi), v, kTwoPi);
   }
 
   // rp: R' = R Rx(alpha6)^T per lane; (cx, cy, cz) the wrist centre.
@@ -171,16 +247,24 @@ struct PoseKernel {
   static void solve(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& out) {
     bool reversed = false;
     for (const JointRange& joint : s.joint) reversed = reversed || joint.sign < 0;
-    if (s.has_reference)
-      reversed ? solve_as<true, true>(s, rp, cx, cy, cz, out) : solve_as<true, false>(s, rp, cx, cy, cz, out);
+    if (s.short_forms)
+      solve_with<true>(s, reversed, rp, cx, cy, cz, out);
     else
-      reversed ? solve_as<false, true>(s, rp, cx, cy, cz, out) : solve_as<false, false>(s, rp, cx, cy, cz, out);
+      solve_with<false>(s, reversed, rp, cx, cy, cz, out);
+  }
+  template <bool kShort>
+  static void solve_with(const ValiditySetup& s, bool reversed, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz,
+                         Out& out) {
+    if (s.has_reference)
+      reversed ? solve_as<true, true, kShort>(s, rp, cx, cy, cz, out) : solve_as<true, false, kShort>(s, rp, cx, cy, cz, out);
+    else
+      reversed ? solve_as<false, true, kShort>(s, rp, cx, cy, cz, out) : solve_as<false, false, kShort>(s, rp, cx, cy, cz, out);
   }
 
-  // With or without a reference, with or without reversed joints: decided once per block
-  // rather than per angle (a branch per angle cost 5% of the kernel's instructions).
-  template <bool kReference, bool kReversed>
-  static void solve_as(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& out) {
+  // With or without a reference, with or without reversed joints, short forms or not: decided
+  // once per block rather than per angle (a branch per angle cost 5% of the kernel's instructions).
+  template <bool kReference, bool kReversed, bool kShort>
+  static void solve_as(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& __restrict out) {
     const B nan(std::numeric_limits<double>::quiet_NaN());
     const B bound(s.reach_bound);
     const Mask near = (xsimd::abs(cx) <= bound) & (xsimd::abs(cy) <= bound) & (xsimd::abs(cz) <= bound);
@@ -189,7 +273,7 @@ struct PoseKernel {
     const Mask in_cylinder = near & !(rho2 < B(s.lateral * s.lateral - kReachTolerance));
     const B rho = xsimd::sqrt(rho2);
     const Mask shoulder_singular = rho < B(kShoulderSingularRadius);
-    const B beta = K::atan2(cy, cx);
+    const B beta = A::eval(cy, cx);  // NaN at (0, 0): shoulder_singular takes over
     const B sin_delta = K::clamp_unit(k / rho);
     const B delta = xsimd::asin(sin_delta);
     const B theta1[2] = {xsimd::select(shoulder_singular, B(s.singular_theta1[0]), beta + delta),
@@ -204,7 +288,7 @@ struct PoseKernel {
         xsimd::select(shoulder_singular, B(s.singular_sin1[0]), sin_beta * cos_delta + cos_beta * sin_delta),
         xsimd::select(shoulder_singular, B(s.singular_sin1[1]), cos_beta * sin_delta - sin_beta * cos_delta)};
     const B y = B(s.sigma1) * (cz - B(s.d1));
-    const B shoulder_flag = xsimd::select(shoulder_singular, B(double(kShoulderSingularFlag)), B(0.));
+    out.valid = out.reachable = out.singular = B(0.);
 
     for (int shoulder = 0; shoulder < 2; ++shoulder) {
       const B t1 = theta1[shoulder], c1 = cos_theta1[shoulder], s1 = sin_theta1[shoulder];
@@ -216,16 +300,22 @@ struct PoseKernel {
       const Mask elbow_singular = sin_abs < B(kElbowSingularSine);
       const B to_wrist_distance = xsimd::sqrt(x * x + y * y);
       const Mask on_shoulder = to_wrist_distance < B(kShoulderSingularRadius);
-      const B elbow_flag = xsimd::select(elbow_singular | on_shoulder, B(double(kElbowSingularFlag)), B(0.));
+      // Bytes 4 shoulder .. 4 shoulder + 3: this shoulder's branches.
+      const std::uint64_t shoulder_bytes = 0x01010101ull << (32 * shoulder);
+      out.reachable = add_bytes(out.reachable, reachable, shoulder_bytes);
+      out.singular = add_bytes(out.singular, reachable & shoulder_singular, kShoulderSingularFlag * shoulder_bytes);
+      out.singular = add_bytes(out.singular, reachable & (elbow_singular | on_shoulder), kElbowSingularFlag * shoulder_bytes);
       const B wrist_singular_sine = xsimd::select(elbow_singular, B(kWristSingularSineAtElbow), B(kWristSingularSine));
       const double up_sign = -s.sigma1 * (shoulder == 0 ? 1.0 : -1.0);
       const B sg_up = B(up_sign) * sin_abs;
-      const B gamma_up = K::atan2(sg_up, cg);
-      const B elbow_up = K::atan2(B(s.forearm) * sg_up, B(s.a2) + B(s.forearm) * cg);
-      const B to_wrist = K::atan2(y, x);
+      const B gamma_up = A::eval(sg_up, cg);  // (cg, sg_up) is a unit vector
+      const B elbow_up = atan2_at_origin_zero(B(s.forearm) * sg_up, B(s.a2) + B(s.forearm) * cg);
+      const B to_wrist = A::eval(y, x);  // NaN at (0, 0): on_shoulder takes over
       const Column n0 = K::shoulder_column(s, rp[0][0], rp[1][0], rp[2][0], c1, s1);
       const Column n2 = K::shoulder_column(s, rp[0][2], rp[1][2], rp[2][2], c1, s1);
-      const B q1 = final_angle<kReference>(s, t1, 0);
+      const Angle q1 = final_angle<kReference, kShort>(s, t1, 0);
+      // Unreachable lanes' angles are NaN; in most blocks every lane is reachable.
+      const bool all_reachable = xsimd::all(reachable);
       B cos23[2], sin23[2];
       cos_sin_theta23(s, x, y, to_wrist_distance, cg, sg_up, on_shoulder, cos23, sin23);
 
@@ -239,73 +329,60 @@ struct PoseKernel {
         const B c5 = K::clamp_unit(B(-s.sigma4 * s.sigma5) * m2.z);
         const B sin5 = xsimd::sqrt(m2.x * m2.x + m2.y * m2.y);
         const Mask wrist_singular = sin5 < wrist_singular_sine;
-        const B t5 = K::atan2(sin5, c5);
-        const B t4 = K::atan2(B(s.sigma5) * m2.y, B(s.sigma5) * m2.x);
+        const B t5 = A::eval(sin5, c5);  // (c5, sin5): a unit vector to rounding
+        const B t4 = A::eval(B(s.sigma5) * m2.y, B(s.sigma5) * m2.x);  // NaN at (0, 0): wrist_singular
         // theta6 from the whole of M given theta4 and theta5, Rz(t6) = N^T M (ik.cpp).
         const B to_unit4 = B(s.sigma5) / sin5, to_unit5 = B(1.) / xsimd::sqrt(sin5 * sin5 + c5 * c5);
         const B cos4 = to_unit4 * m2.x, sin4 = to_unit4 * m2.y, cos5 = to_unit5 * c5, sin5u = to_unit5 * sin5;
         const B x1 = cos4 * m0.x + sin4 * m0.y, y1 = cos4 * m0.y - sin4 * m0.x;
         const B y2 = B(s.cos_alpha4) * y1 + B(s.sin_alpha4) * m0.z, z2 = B(s.cos_alpha4) * m0.z - B(s.sin_alpha4) * y1;
         const B x3 = cos5 * x1 + sin5u * y2, y3 = cos5 * y2 - sin5u * x1;
-        const B t6 = K::atan2(B(s.cos_alpha5) * y3 + B(s.sin_alpha5) * z2, x3);
+        const B t6 = A::eval(B(s.cos_alpha5) * y3 + B(s.sin_alpha5) * z2, x3);  // cos, sin of theta6
         const B t5_singular = xsimd::select(c5 >= B(0.), B(0.), B(kPi));
         const B t6_singular = xsimd::any(wrist_singular) ? K::singular_theta6(s, m0, c5) : B(0.);
-        const B q2 = final_angle<kReference>(s, t2, 1), q3 = final_angle<kReference>(s, t3, 2);
-        const Mask arm = reachable & joint_ok(q1, s.joint[0]) & joint_ok(q2, s.joint[1]) & joint_ok(q3, s.joint[2]);
-        const B flags = xsimd::select(reachable,
-                                      shoulder_flag + elbow_flag +
-                                          xsimd::select(wrist_singular, B(double(kWristSingularFlag)), B(0.)),
-                                      B(0.));
+        const Angle q2 = final_angle<kReference, kShort>(s, t2, 1), q3 = final_angle<kReference, kShort>(s, t3, 2);
+        const Mask arm = within_limits<kReference, kShort>(
+            s, within_limits<kReference, kShort>(s, within_limits<kReference, kShort>(s, reachable, q1, 0), q2, 1), q3, 2);
+        const std::uint64_t pair_bytes = 0x0101ull << (16 * (2 * shoulder + elbow));  // both wrists
+        out.singular = add_bytes(out.singular, reachable & wrist_singular, kWristSingularFlag * pair_bytes);
         for (int wrist = 0; wrist < 2; ++wrist) {
           const int b = 4 * shoulder + 2 * elbow + wrist;
           const B th4 = xsimd::select(wrist_singular, B(s.singular_theta4), wrist == 0 ? t4 : t4 + B(kPi));
           const B th5 = xsimd::select(wrist_singular, t5_singular, wrist == 0 ? t5 : -t5);
           const B th6 = xsimd::select(wrist_singular, t6_singular, wrist == 0 ? t6 : t6 + B(kPi));
-          const B q4 = final_angle<kReference>(s, th4, 3), q5 = final_angle<kReference>(s, th5, 4),
-                  q6 = final_angle<kReference>(s, th6, 5);
-          const B angles[6] = {q1, q2, q3, q4, q5, q6};
-          for (int j = 0; j < 6; ++j) out.q[b][j] = xsimd::select(reachable, user_angle<kReference, kReversed>(s, angles[j], j), nan);
-          out.valid[b] = arm & joint_ok(q4, s.joint[3]) & joint_ok(q5, s.joint[4]) & joint_ok(q6, s.joint[5]);
-          out.reachable[b] = reachable;
-          out.singular[b] = flags;
+          const Angle q4 = final_angle<kReference, kShort>(s, th4, 3), q5 = final_angle<kReference, kShort>(s, th5, 4),
+                      q6 = final_angle<kReference, kShort>(s, th6, 5);
+          const B angles[6] = {q1.q, q2.q, q3.q, q4.q, q5.q, q6.q};
+          for (int j = 0; j < 6; ++j) {
+            const B user = user_angle<kReference, kReversed>(s, angles[j], j);
+            out.q[b][j] = all_reachable ? user : xsimd::select(reachable, user, nan);
+          }
+          const Mask valid = within_limits<kReference, kShort>(
+              s, within_limits<kReference, kShort>(s, within_limits<kReference, kShort>(s, arm, q4, 3), q5, 4), q6, 5);
+          out.valid = add_bytes(out.valid, valid, 1ull << (8 * b));
         }
       }
     }
   }
 
-  // Lanes to the caller's arrays, pose-major. The flags travel as one exact double per lane:
-  // a bit per branch for valid and reachable, three bits per branch for the singular flags.
+  // Lanes to the caller's arrays, pose-major: lane l's flags are its 8 bytes of Out's, in place
+  // (little-endian: byte b is branch b); its angles are row l of the transposed o.q, and they go
+  // out by whole lines where that pays (copy_lines: an output not on a 64-byte line, or streamed).
   static void store(const Out& o, std::size_t i, const PoseOutput& out) {
-    alignas(64) double codes[3][kLanes];
-    // o.q[b][j] is value 6 b + j of each lane's pose: in-register transposes (transpose.hpp).
-    if (out.q) store_rows<Arch>(&o.q[0][0], 48, out.q + i * 48, 48);
-    B valid(0.), reachable(0.), singular(0.);
-    for (int b = 0; b < 8; ++b) {
-      valid = valid + xsimd::select(o.valid[b], B(double(1 << b)), B(0.));
-      reachable = reachable + xsimd::select(o.reachable[b], B(double(1 << b)), B(0.));
-      singular = xsimd::fma(o.singular[b], B(double(1 << (3 * b))), singular);
-    }
-    valid.store_aligned(codes[0]);
-    reachable.store_aligned(codes[1]);
-    singular.store_aligned(codes[2]);
-    for (std::size_t l = 0; l < kLanes; ++l) {
-      const std::size_t k = (i + l) * 8;
-      std::uint64_t bytes = K::bits_to_bytes(static_cast<unsigned>(codes[0][l]));
-      std::memcpy(out.valid + k, &bytes, 8);  // little-endian: byte b is branch b
-      if (out.reachable) {
-        bytes = K::bits_to_bytes(static_cast<unsigned>(codes[1][l]));
-        std::memcpy(out.reachable + k, &bytes, 8);
-      }
-      if (out.singular) {
-        const unsigned code = static_cast<unsigned>(codes[2][l]);
-#if defined(__BMI2__)  // the AVX2 and AVX-512 builds (dispatch.cpp checks the CPU has it)
-        bytes = _pdep_u64(code, 0x0707070707070707ull);  // three bits to each byte
-        std::memcpy(out.singular + k, &bytes, 8);
-#else
-        for (int b = 0; b < 8; ++b) out.singular[k + b] = static_cast<std::uint8_t>((code >> (3 * b)) & 7u);
-#endif
+    using Bytes = xsimd::batch<std::uint8_t, Arch>;
+    if (out.q) {
+      double* q = out.q + i * 48;
+      if (copy_lines_pays<Arch>(q, out.stream)) {
+        alignas(64) double rows[48 * kLanes];
+        store_rows<Arch>(&o.q[0][0], 48, rows, 48);
+        copy_lines<Arch>(rows, q, 48 * kLanes, out.stream);
+      } else {
+        store_rows<Arch>(&o.q[0][0], 48, q, 48);
       }
     }
+    xsimd::bitwise_cast<Bytes>(o.valid).store_unaligned(out.valid + 8 * i);
+    if (out.reachable) xsimd::bitwise_cast<Bytes>(o.reachable).store_unaligned(out.reachable + 8 * i);
+    if (out.singular) xsimd::bitwise_cast<Bytes>(o.singular).store_unaligned(out.singular + 8 * i);
   }
 
   // R' = R Rx(alpha6)^T and the wrist centre p - R tool_in_wrist, per lane.
@@ -342,7 +419,10 @@ struct PoseKernel {
     for (std::size_t i = 0; i < whole; i += kLanes) {
       B in[16];  // entry k of each lane's pose (row-major 4x4)
       load_rows<Arch>(poses + 16 * i, 16, 16, in);
-      if (!xsimd::all(pose_ok(in))) return i;  // the caller finds and reports the bad pose
+      if (!xsimd::all(pose_ok(in))) {  // the caller finds and reports the bad pose
+        if (out.stream) stream_fence();
+        return i;
+      }
       B r[3][3], t[3], rp[3][3], c[3];
       for (int row = 0; row < 3; ++row) {
         for (int col = 0; col < 3; ++col) r[row][col] = in[4 * row + col];
@@ -352,6 +432,7 @@ struct PoseKernel {
       solve(s, rp, c[0], c[1], c[2], o);
       store(o, i, out);
     }
+    if (out.stream) stream_fence();
     return whole;
   }
 
@@ -374,6 +455,7 @@ struct PoseKernel {
       solve(s, rp, c[0], c[1], c[2], o);
       store(o, i, out);
     }
+    if (out.stream) stream_fence();
     return whole;
   }
 
@@ -391,6 +473,7 @@ struct PoseKernel {
       solve(s, rp, B::load_aligned(px) - w0, B::load_aligned(py) - w1, B::load_aligned(pz) - w2, o);
       store(o, i, out);
     }
+    if (out.stream) stream_fence();
     return whole;
   }
 };

@@ -9,6 +9,8 @@
 // lanes on these instruction sets, so they are not a transpose step); any other architecture goes
 // through memory. Each instantiation lives in the translation unit compiled for its instruction set.
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #include <immintrin.h>
@@ -78,6 +80,76 @@ inline void store_rows(const xsimd::batch<double, Arch>* values, std::size_t cou
     for (std::size_t l = 0; l < kLanes; ++l) block[l].store_unaligned(out + l * stride + g);
   }
 }
+
+// count doubles (a multiple of 8) from the 64-byte-aligned `in` to `out` (where copy_lines_pays),
+// by whole 64-byte lines. An output array rarely starts on a line (malloc and NumPy give 16
+// bytes), and then every unaligned 64-byte store splits across two lines, which
+// cost about 7% of the general-pose kernel on AVX-512 (bench/RESULTS.md, issue 13). So the values
+// are shifted in registers (valignq) and written line by line, the partial first and last lines by
+// masked stores. stream: the whole lines go out non-temporally (no read of the line before it is
+// written; for outputs far larger than the caches); the caller fences (stream_fence) before the
+// values are read elsewhere.
+
+#if defined(__AVX512F__)
+template <int kShift>
+inline void copy_lines_shifted(const double* in, double* out, std::size_t count, bool stream) {
+  // out sits kShift doubles past a line: line m of `line` is in[8 m - kShift .. 8 m - kShift + 7].
+  double* line = out - kShift;
+  __m512d prev = _mm512_load_pd(in);
+  _mm512_mask_storeu_pd(line, static_cast<__mmask8>(0xFFu << kShift), _mm512_castsi512_pd(_mm512_alignr_epi64(
+      _mm512_castpd_si512(prev), _mm512_castpd_si512(prev), 8 - kShift)));
+  for (std::size_t m = 1; m < count / 8; ++m) {
+    const __m512d cur = _mm512_load_pd(in + 8 * m);
+    const __m512d v = _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(cur), _mm512_castpd_si512(prev), 8 - kShift));
+    if (stream)
+      _mm512_stream_pd(line + 8 * m, v);
+    else
+      _mm512_store_pd(line + 8 * m, v);
+    prev = cur;
+  }
+  _mm512_mask_storeu_pd(line + count, static_cast<__mmask8>((1u << kShift) - 1), _mm512_castsi512_pd(_mm512_alignr_epi64(
+      _mm512_castpd_si512(prev), _mm512_castpd_si512(prev), 8 - kShift)));
+}
+#endif
+
+// Whether copy_lines has a line-by-line path for this output (else the caller stores directly).
+template <class Arch>
+inline bool copy_lines_pays(const double* out, bool stream) {
+  const std::uintptr_t address = reinterpret_cast<std::uintptr_t>(out);
+  if constexpr (kIsAvx512<Arch>) return address % 8 == 0 && (stream || address % 64 != 0);
+  if constexpr (kIsAvx2<Arch>) return stream && address % 32 == 0;  // 32-byte stores split at most 1 in 2
+  return false;
+}
+
+template <class Arch>
+inline void copy_lines(const double* in, double* out, std::size_t count, [[maybe_unused]] bool stream) {
+  [[maybe_unused]] const std::uintptr_t address = reinterpret_cast<std::uintptr_t>(out);
+  if constexpr (kIsAvx512<Arch>) {
+#if defined(__AVX512F__)
+    switch ((address / 8) % 8) {
+      case 0:
+        for (std::size_t m = 0; m < count; m += 8)
+          stream ? _mm512_stream_pd(out + m, _mm512_load_pd(in + m)) : _mm512_store_pd(out + m, _mm512_load_pd(in + m));
+        return;
+      case 1: return copy_lines_shifted<1>(in, out, count, stream);
+      case 2: return copy_lines_shifted<2>(in, out, count, stream);
+      case 3: return copy_lines_shifted<3>(in, out, count, stream);
+      case 4: return copy_lines_shifted<4>(in, out, count, stream);
+      case 5: return copy_lines_shifted<5>(in, out, count, stream);
+      case 6: return copy_lines_shifted<6>(in, out, count, stream);
+      default: return copy_lines_shifted<7>(in, out, count, stream);
+    }
+#endif
+  } else if constexpr (kIsAvx2<Arch>) {
+    for (std::size_t m = 0; m < count; m += 4) _mm256_stream_pd(out + m, _mm256_load_pd(in + m));
+    return;
+  }
+  std::memcpy(out, in, count * sizeof(double));
+}
+
+// After non-temporal stores: they are weakly ordered, so fence before another thread (or the
+// caller's next load through another path) may read them.
+inline void stream_fence() { _mm_sfence(); }
 
 // The inverse: lane l's row in + l * stride (count doubles) to one batch per value.
 template <class Arch>

@@ -1,0 +1,86 @@
+#pragma once
+// atan2 over xsimd lanes in 30 operations and two divisions, where xsimd 8's takes about 40 and
+// four (its Cephes kernel forms both y / x and its reciprocal, and a rational function): the
+// general-pose IK kernel calls it 19 times a pose, so it was a quarter of the kernel's
+// instructions (bench/RESULTS.md, issue 13).
+//
+// The method: t = min(|x|, |y|) / max(|x|, |y|) in [0, 1]; above tan(pi/8) it is moved to
+// u = (t - 1) / (t + 1) with atan t = pi/4 + atan u, so |u| <= tan(pi/8); atan u = u + u z P(z),
+// z = u^2, with P of degree 10 (below); then the octant and the sign are restored. Accuracy: within
+// 3 ulps of std::atan2 on finite arguments, as xsimd's (tests/cpp/test_simd_atan2.cpp). Semantics
+// as std::atan2 for finite arguments, signed zeros included, but (0, 0) gives NaN, as xsimd's does:
+// callers that can meet it select their own value there.
+//
+// P: the Chebyshev interpolant of degree 10 of (atan(sqrt z) / sqrt z - 1) / z on
+// [0, tan^2(pi/8)], computed for this file in 50-digit arithmetic (mpmath.chebyfit); its largest
+// error there is 3.2e-17, 5e-18 on atan u, a tenth of an ulp. Highest degree first.
+#include <cstddef>
+
+#include <xsimd/xsimd.hpp>
+
+#include "transpose.hpp"  // kIsAvx512
+
+namespace bezga::simd {
+namespace {
+
+template <class Arch>
+struct Atan2 {
+  using B = xsimd::batch<double, Arch>;
+  using Mask = typename B::batch_bool_type;
+
+  // a - b where mask, a elsewhere; c - a where mask, a elsewhere: one masked instruction on AVX-512.
+  static B add_where(const Mask& mask, const B& a, double c) {
+    if constexpr (kIsAvx512<Arch>) return B(_mm512_mask_add_pd(a, mask, a, _mm512_set1_pd(c)));
+    else return xsimd::select(mask, a + B(c), a);
+  }
+  static B reverse_where(const Mask& mask, const B& a, double c) {
+    if constexpr (kIsAvx512<Arch>) return B(_mm512_mask_sub_pd(a, mask, _mm512_set1_pd(c), a));
+    else return xsimd::select(mask, B(c) - a, a);
+  }
+
+  static B eval(const B& y, const B& x) {
+    constexpr double kTanPi8 = 0.41421356237309504880;  // sqrt(2) - 1
+    constexpr double kPi = 3.14159265358979323846, kPi2 = kPi / 2, kPi4 = kPi / 4;
+    constexpr double kPi4Low = 3.061616997868383e-17;  // pi/4 - kPi4
+    const B ax = xsimd::abs(x), ay = xsimd::abs(y);
+    const Mask steep = ay > ax;
+    const B t = xsimd::min(ax, ay) / xsimd::max(ax, ay);
+    const Mask far = t > B(kTanPi8);
+    const B u = xsimd::select(far, (t - B(1.)) / (t + B(1.)), t);
+    const B z = u * u;
+    B p(-0.01917688711906226);
+    p = xsimd::fma(p, z, B(0.03923165829558719));
+    p = xsimd::fma(p, z, B(-0.0508544973794026));
+    p = xsimd::fma(p, z, B(0.0585814891280221));
+    p = xsimd::fma(p, z, B(-0.06664511447381948));
+    p = xsimd::fma(p, z, B(0.07692183190826087));
+    p = xsimd::fma(p, z, B(-0.09090904578123903));
+    p = xsimd::fma(p, z, B(0.11111111015256361));
+    p = xsimd::fma(p, z, B(-0.14285714284666542));
+    p = xsimd::fma(p, z, B(0.1999999999999552));
+    p = xsimd::fma(p, z, B(-0.3333333333333333));
+    B r = xsimd::fma(u * z, p, u);     // atan u
+    r = add_where(far, r, kPi4Low);       // atan t: the angle of (max, min) in [0, pi/4], pi/4
+    r = add_where(far, r, kPi4);          // in two parts (the low one first) for a last bit
+    r = reverse_where(steep, r, kPi2);    // of (|x|, |y|) in [0, pi/2]
+    r = reverse_where(x < B(0.), r, kPi); // of (x, |y|) in [0, pi]
+    return r | (y & B(-0.));              // y's sign (signed zeros too)
+  }
+
+  // For the accuracy test (detail::simd_atan2): the largest multiple of the lane count.
+  static std::size_t run(const double* y, const double* x, std::size_t n, double* out) {
+    const std::size_t whole = n - n % B::size;
+    for (std::size_t i = 0; i < whole; i += B::size)
+      eval(B::load_unaligned(y + i), B::load_unaligned(x + i)).store_unaligned(out + i);
+    return whole;
+  }
+};
+
+}  // namespace
+
+std::size_t atan2_sse2(const double* y, const double* x, std::size_t n, double* out);
+std::size_t atan2_avx2(const double* y, const double* x, std::size_t n, double* out);
+std::size_t atan2_avx512(const double* y, const double* x, std::size_t n, double* out);
+std::size_t atan2_native(const double* y, const double* x, std::size_t n, double* out);
+
+}  // namespace bezga::simd
