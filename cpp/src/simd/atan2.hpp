@@ -28,7 +28,7 @@ struct Atan2 {
   using B = xsimd::batch<double, Arch>;
   using Mask = typename B::batch_bool_type;
 
-  // a - b where mask, a elsewhere; c - a where mask, a elsewhere: one masked instruction on AVX-512.
+  // a + c where mask, a elsewhere; c - a where mask, a elsewhere: one masked instruction on AVX-512.
   static B add_where(const Mask& mask, const B& a, double c) {
     if constexpr (kIsAvx512<Arch>) return B(_mm512_mask_add_pd(a, mask, a, _mm512_set1_pd(c)));
     else return xsimd::select(mask, a + B(c), a);
@@ -39,10 +39,15 @@ struct Atan2 {
   }
 
   static B eval(const B& y, const B& x) {
+    return upper(xsimd::abs(y), x) | (y & B(-0.));  // atan2 is odd in y (signed zeros too)
+  }
+
+  // atan2(y, x) for y >= 0 (or +0), in [0, pi]: three operations fewer.
+  static B upper(const B& ay, const B& x) {
     constexpr double kTanPi8 = 0.41421356237309504880;  // sqrt(2) - 1
     constexpr double kPi = 3.14159265358979323846, kPi2 = kPi / 2, kPi4 = kPi / 4;
     constexpr double kPi4Low = 3.061616997868383e-17;  // pi/4 - kPi4
-    const B ax = xsimd::abs(x), ay = xsimd::abs(y);
+    const B ax = xsimd::abs(x);
     const Mask steep = ay > ax;
     const B t = xsimd::min(ax, ay) / xsimd::max(ax, ay);
     const Mask far = t > B(kTanPi8);
@@ -63,8 +68,7 @@ struct Atan2 {
     r = add_where(far, r, kPi4Low);       // atan t: the angle of (max, min) in [0, pi/4], pi/4
     r = add_where(far, r, kPi4);          // in two parts (the low one first) for a last bit
     r = reverse_where(steep, r, kPi2);    // of (|x|, |y|) in [0, pi/2]
-    r = reverse_where(x < B(0.), r, kPi); // of (x, |y|) in [0, pi]
-    return r | (y & B(-0.));              // y's sign (signed zeros too)
+    return reverse_where(x < B(0.), r, kPi);  // of (x, |y|) in [0, pi]
   }
 
   // For the accuracy test (detail::simd_atan2): the largest multiple of the lane count.

@@ -97,10 +97,10 @@ struct PoseKernel {
     std::memcpy(&d, &bits, sizeof d);
     return B(d);
   }
-  // std::atan2's 0 at (0, 0), where A::eval gives NaN (elbow_up meets it when a2 = L3 and the
-  // elbow is folded).
-  static B atan2_at_origin_zero(const B& y, const B& x) {
-    return xsimd::select((y == B(0.)) & (x == B(0.)), B(0.), A::eval(y, x));
+  // A::upper(y, x) with std::atan2's 0 at (0, 0), where A's gives NaN (elbow_up meets it when
+  // a2 = L3 and the elbow is folded).
+  static B upper_at_origin_zero(const B& y, const B& x) {
+    return xsimd::select((y == B(0.)) & (x == B(0.)), B(0.), A::upper(y, x));
   }
 
   // Masked operations. On AVX-512 they are single instructions under a mask register; xsimd 8
@@ -275,12 +275,14 @@ struct PoseKernel {
     const Mask shoulder_singular = rho < B(kShoulderSingularRadius);
     const B beta = A::eval(cy, cx);  // NaN at (0, 0): shoulder_singular takes over
     const B sin_delta = K::clamp_unit(k / rho);
-    const B delta = xsimd::asin(sin_delta);
+    // delta = asin(sin_delta), from the cos_delta the angle-sum rule needs anyway: an atan2 costs
+    // less than xsimd's asin.
+    const B cos_delta = xsimd::sqrt(xsimd::max(B(0.), B(1.) - sin_delta * sin_delta));
+    const B delta = A::eval(sin_delta, cos_delta);
     const B theta1[2] = {xsimd::select(shoulder_singular, B(s.singular_theta1[0]), beta + delta),
                          xsimd::select(shoulder_singular, B(s.singular_theta1[1]), (beta + B(kPi)) - delta)};
     // cos, sin of theta1 by the angle-sum rule, as the validity kernel.
     const B cos_beta = cx / rho, sin_beta = cy / rho;
-    const B cos_delta = xsimd::sqrt(xsimd::max(B(0.), B(1.) - sin_delta * sin_delta));
     const B cos_theta1[2] = {
         xsimd::select(shoulder_singular, B(s.singular_cos1[0]), cos_beta * cos_delta - sin_beta * sin_delta),
         xsimd::select(shoulder_singular, B(s.singular_cos1[1]), -(cos_beta * cos_delta + sin_beta * sin_delta))};
@@ -308,8 +310,9 @@ struct PoseKernel {
       const B wrist_singular_sine = xsimd::select(elbow_singular, B(kWristSingularSineAtElbow), B(kWristSingularSine));
       const double up_sign = -s.sigma1 * (shoulder == 0 ? 1.0 : -1.0);
       const B sg_up = B(up_sign) * sin_abs;
-      const B gamma_up = A::eval(sg_up, cg);  // (cg, sg_up) is a unit vector
-      const B elbow_up = atan2_at_origin_zero(B(s.forearm) * sg_up, B(s.a2) + B(s.forearm) * cg);
+      // atan2 is odd in y, and sg_up = up_sign sin_abs with sin_abs >= 0 (and forearm >= 0).
+      const B gamma_up = B(up_sign) * A::upper(sin_abs, cg);  // (cg, sin_abs) is a unit vector
+      const B elbow_up = B(up_sign) * upper_at_origin_zero(B(s.forearm) * sin_abs, B(s.a2) + B(s.forearm) * cg);
       const B to_wrist = A::eval(y, x);  // NaN at (0, 0): on_shoulder takes over
       const Column n0 = K::shoulder_column(s, rp[0][0], rp[1][0], rp[2][0], c1, s1);
       const Column n2 = K::shoulder_column(s, rp[0][2], rp[1][2], rp[2][2], c1, s1);
@@ -329,7 +332,7 @@ struct PoseKernel {
         const B c5 = K::clamp_unit(B(-s.sigma4 * s.sigma5) * m2.z);
         const B sin5 = xsimd::sqrt(m2.x * m2.x + m2.y * m2.y);
         const Mask wrist_singular = sin5 < wrist_singular_sine;
-        const B t5 = A::eval(sin5, c5);  // (c5, sin5): a unit vector to rounding
+        const B t5 = A::upper(sin5, c5);  // (c5, sin5 >= 0): a unit vector to rounding
         const B t4 = A::eval(B(s.sigma5) * m2.y, B(s.sigma5) * m2.x);  // NaN at (0, 0): wrist_singular
         // theta6 from the whole of M given theta4 and theta5, Rz(t6) = N^T M (ik.cpp).
         const B to_unit4 = B(s.sigma5) / sin5, to_unit5 = B(1.) / xsimd::sqrt(sin5 * sin5 + c5 * c5);
@@ -401,7 +404,9 @@ struct PoseKernel {
   static Mask pose_ok(const B (&v)[16]) {
     const B finite_max(std::numeric_limits<double>::max());
     Mask ok = (v[12] == B(0.)) & (v[13] == B(0.)) & (v[14] == B(0.)) & (v[15] == B(1.));
-    for (int k = 0; k < 12; ++k) ok = ok & (xsimd::abs(v[k]) <= finite_max);
+    // The translation must be finite; a rotation entry that is not (or is huge) makes its column's
+    // squared norm below inf or NaN, which the orthonormality test refuses, as check_pose does.
+    for (int k = 3; k < 12; k += 4) ok = ok & (xsimd::abs(v[k]) <= finite_max);
     const B tol(kRotationToleranceKernel);
     for (int a = 0; a < 3; ++a)
       for (int b = a; b < 3; ++b) {
