@@ -263,8 +263,10 @@ struct PoseKernel {
 
   // With or without a reference, with or without reversed joints, short forms or not: decided
   // once per block rather than per angle (a branch per angle cost 5% of the kernel's instructions).
+  // Flattened: every helper inlined, whatever GCC's budget says (left to it, it put an atan2 or
+  // cos_sin_theta23 out of line as the kernel grew, with arguments through memory).
   template <bool kReference, bool kReversed, bool kShort>
-  static void solve_as(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& __restrict out) {
+  [[gnu::flatten]] static void solve_as(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& __restrict out) {
     const B nan(std::numeric_limits<double>::quiet_NaN());
     const B bound(s.reach_bound);
     const Mask near = (xsimd::abs(cx) <= bound) & (xsimd::abs(cy) <= bound) & (xsimd::abs(cz) <= bound);
@@ -370,15 +372,14 @@ struct PoseKernel {
 
   // Lanes to the caller's arrays, pose-major: lane l's flags are its 8 bytes of Out's, in place
   // (little-endian: byte b is branch b); its angles are row l of the transposed o.q, and they go
-  // out by whole lines where that pays (copy_lines: an output not on a 64-byte line, or streamed).
+  // out by whole lines where that pays (store_rows_by_lines: an output not on a 64-byte line, or
+  // streamed).
   static void store(const Out& o, std::size_t i, const PoseOutput& out) {
     using Bytes = xsimd::batch<std::uint8_t, Arch>;
     if (out.q) {
       double* q = out.q + i * 48;
-      if (copy_lines_pays<Arch>(q, out.stream)) {
-        alignas(64) double rows[48 * kLanes];
-        store_rows<Arch>(&o.q[0][0], 48, rows, 48);
-        copy_lines<Arch>(rows, q, 48 * kLanes, out.stream);
+      if (rows_by_lines_pays<Arch>(q, out.stream)) {
+        store_rows_by_lines<48>(&o.q[0][0], q, out.stream);
       } else {
         store_rows<Arch>(&o.q[0][0], 48, q, 48);
       }

@@ -81,70 +81,97 @@ inline void store_rows(const xsimd::batch<double, Arch>* values, std::size_t cou
   }
 }
 
-// count doubles (a multiple of 8) from the 64-byte-aligned `in` to `out` (where copy_lines_pays),
-// by whole 64-byte lines. An output array rarely starts on a line (malloc and NumPy give 16
-// bytes), and then every unaligned 64-byte store splits across two lines, which
-// cost about 7% of the general-pose kernel on AVX-512 (bench/RESULTS.md, issue 13). So the values
+// store_rows for rows that follow each other (stride == count, a multiple of the lane count), by
+// whole 64-byte lines. An output array rarely starts on a line (malloc and NumPy give 16 bytes),
+// and then every unaligned 64-byte store splits across two lines, which cost about 7% of the
+// general-pose kernel on AVX-512 (bench/RESULTS.md, issue 13). So on AVX-512 the transposed rows
 // are shifted in registers (valignq) and written line by line, the partial first and last lines by
-// masked stores. stream: the whole lines go out non-temporally (no read of the line before it is
+// masked stores. stream: whole lines go out by non-temporal stores (no read of a line before it is
 // written; for outputs far larger than the caches); the caller fences (stream_fence) before the
-// values are read elsewhere.
-
-#if defined(__AVX512F__)
-template <int kShift>
-inline void copy_lines_shifted(const double* in, double* out, std::size_t count, bool stream) {
-  // out sits kShift doubles past a line: line m of `line` is in[8 m - kShift .. 8 m - kShift + 7].
-  double* line = out - kShift;
-  __m512d prev = _mm512_load_pd(in);
-  _mm512_mask_storeu_pd(line, static_cast<__mmask8>(0xFFu << kShift), _mm512_castsi512_pd(_mm512_alignr_epi64(
-      _mm512_castpd_si512(prev), _mm512_castpd_si512(prev), 8 - kShift)));
-  for (std::size_t m = 1; m < count / 8; ++m) {
-    const __m512d cur = _mm512_load_pd(in + 8 * m);
-    const __m512d v = _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(cur), _mm512_castpd_si512(prev), 8 - kShift));
-    if (stream)
-      _mm512_stream_pd(line + 8 * m, v);
-    else
-      _mm512_store_pd(line + 8 * m, v);
-    prev = cur;
-  }
-  _mm512_mask_storeu_pd(line + count, static_cast<__mmask8>((1u << kShift) - 1), _mm512_castsi512_pd(_mm512_alignr_epi64(
-      _mm512_castpd_si512(prev), _mm512_castpd_si512(prev), 8 - kShift)));
-}
-#endif
-
-// Whether copy_lines has a line-by-line path for this output (else the caller stores directly).
+// values are read elsewhere. Where it does not pay (rows_by_lines_pays) it is store_rows.
 template <class Arch>
-inline bool copy_lines_pays(const double* out, bool stream) {
+inline bool rows_by_lines_pays(const double* out, bool stream) {
   const std::uintptr_t address = reinterpret_cast<std::uintptr_t>(out);
   if constexpr (kIsAvx512<Arch>) return address % 8 == 0 && (stream || address % 64 != 0);
   if constexpr (kIsAvx2<Arch>) return stream && address % 32 == 0;  // 32-byte stores split at most 1 in 2
   return false;
 }
 
-template <class Arch>
-inline void copy_lines(const double* in, double* out, std::size_t count, [[maybe_unused]] bool stream) {
-  [[maybe_unused]] const std::uintptr_t address = reinterpret_cast<std::uintptr_t>(out);
+#if defined(__AVX512F__)
+// Output lines m = G l + g of the rows (G = kCount / 8 groups of 8 values a row, l the row): line m
+// holds the tail of value block m - 1 and the head of block m, so block G - 1 of every row is
+// transposed first and kept for the lines that start the next row.
+template <int kShift, std::size_t kCount, class Arch>
+inline void store_rows_shifted(const xsimd::batch<double, Arch>* values, double* out, bool stream) {
+  using B = xsimd::batch<double, Arch>;
+  constexpr std::size_t kGroups = kCount / 8;
+  double* const line = out - kShift;  // on a line
+  const auto put = [&](std::size_t m, __m512d v) {
+    if (stream)
+      _mm512_stream_pd(line + 8 * m, v);
+    else
+      _mm512_store_pd(line + 8 * m, v);
+  };
+  // Lanes kShift.. of the result come from `head`, lanes ..kShift - 1 from the tail of `tail`.
+  const auto join = [](__m512d head, __m512d tail) {
+    if constexpr (kShift == 0) return head;
+    return _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(head), _mm512_castpd_si512(tail), (8 - kShift) % 8));
+  };
+  const auto group = [&](std::size_t g, B (&block)[8]) {
+    for (std::size_t k = 0; k < 8; ++k) block[k] = values[8 * g + k];
+    transpose<Arch>(block);
+  };
+  B last[8], prev[8], cur[8];
+  group(kGroups - 1, last);
+  if constexpr (kGroups == 1) {
+    for (std::size_t l = 0; l < 8; ++l) prev[l] = last[l];
+  } else {
+    group(0, prev);
+  }
+  // Line 0, and the first line of every later row.
+  if constexpr (kShift == 0)
+    put(0, prev[0]);
+  else
+    _mm512_mask_storeu_pd(line, static_cast<__mmask8>(0xFFu << kShift), join(prev[0], prev[0]));
+  for (std::size_t l = 1; l < 8; ++l) put(kGroups * l, join(prev[l], last[l - 1]));
+  for (std::size_t g = 1; g + 1 < kGroups; ++g) {
+    group(g, cur);
+    for (std::size_t l = 0; l < 8; ++l) put(kGroups * l + g, join(cur[l], prev[l]));
+    for (std::size_t l = 0; l < 8; ++l) prev[l] = cur[l];
+  }
+  if constexpr (kGroups > 1)
+    for (std::size_t l = 0; l < 8; ++l) put(kGroups * l + kGroups - 1, join(last[l], prev[l]));
+  if constexpr (kShift != 0)  // the tail of the last row's last block
+    _mm512_mask_storeu_pd(line + 8 * kCount, static_cast<__mmask8>((1u << kShift) - 1), join(last[7], last[7]));
+}
+#endif
+
+template <std::size_t kCount, class Arch>
+inline void store_rows_by_lines(const xsimd::batch<double, Arch>* values, double* out, [[maybe_unused]] bool stream) {
+  static_assert(kCount % 8 == 0, "whole groups of eight values");
   if constexpr (kIsAvx512<Arch>) {
 #if defined(__AVX512F__)
-    switch ((address / 8) % 8) {
-      case 0:
-        for (std::size_t m = 0; m < count; m += 8)
-          stream ? _mm512_stream_pd(out + m, _mm512_load_pd(in + m)) : _mm512_store_pd(out + m, _mm512_load_pd(in + m));
-        return;
-      case 1: return copy_lines_shifted<1>(in, out, count, stream);
-      case 2: return copy_lines_shifted<2>(in, out, count, stream);
-      case 3: return copy_lines_shifted<3>(in, out, count, stream);
-      case 4: return copy_lines_shifted<4>(in, out, count, stream);
-      case 5: return copy_lines_shifted<5>(in, out, count, stream);
-      case 6: return copy_lines_shifted<6>(in, out, count, stream);
-      default: return copy_lines_shifted<7>(in, out, count, stream);
+    switch ((reinterpret_cast<std::uintptr_t>(out) / 8) % 8) {
+      case 0: return store_rows_shifted<0, kCount>(values, out, stream);
+      case 1: return store_rows_shifted<1, kCount>(values, out, stream);
+      case 2: return store_rows_shifted<2, kCount>(values, out, stream);
+      case 3: return store_rows_shifted<3, kCount>(values, out, stream);
+      case 4: return store_rows_shifted<4, kCount>(values, out, stream);
+      case 5: return store_rows_shifted<5, kCount>(values, out, stream);
+      case 6: return store_rows_shifted<6, kCount>(values, out, stream);
+      default: return store_rows_shifted<7, kCount>(values, out, stream);
     }
 #endif
-  } else if constexpr (kIsAvx2<Arch>) {
-    for (std::size_t m = 0; m < count; m += 4) _mm256_stream_pd(out + m, _mm256_load_pd(in + m));
+  } else if constexpr (kIsAvx2<Arch>) {  // on a 32-byte boundary, streamed (rows_by_lines_pays)
+    for (std::size_t g = 0; g < kCount; g += 4) {
+      xsimd::batch<double, Arch> block[4];
+      for (std::size_t k = 0; k < 4; ++k) block[k] = values[g + k];
+      transpose<Arch>(block);
+      for (std::size_t l = 0; l < 4; ++l) _mm256_stream_pd(out + l * kCount + g, block[l]);
+    }
     return;
   }
-  std::memcpy(out, in, count * sizeof(double));
+  store_rows<Arch>(values, kCount, out, kCount);
 }
 
 // After non-temporal stores: they are weakly ordered, so fence before another thread (or the
