@@ -6,6 +6,10 @@ foreach(src IN LISTS BEZGA_BENCH_SOURCES)
   target_link_libraries(${name} PRIVATE bezga::core benchmark::benchmark OpenMP::OpenMP_CXX)
 endforeach()
 
+# bench/ik_instructions.cpp: the marked solve_ik_batch call that bench/tools/step_count.c counts.
+add_executable(ik_instructions ${CMAKE_CURRENT_SOURCE_DIR}/ik_instructions.cpp)
+target_link_libraries(ik_instructions PRIVATE bezga::core)
+
 # bench/opw_compare.cpp: bezga against opw_kinematics (header-only, not shipped here) on the same
 # poses, built only when the path of an opw_kinematics checkout's include/ folder is given.
 set(BEZGA_OPW_KINEMATICS_INCLUDE "" CACHE PATH "opw_kinematics include/ folder for bench/opw_compare.cpp (optional)")

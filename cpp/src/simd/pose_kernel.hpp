@@ -2,9 +2,9 @@
 // The general-pose SIMD kernel: solve_ik() (ik.cpp) for a batch of poses, every lane with its
 // own rotation, all eight branches with their angles, validity, reachability and singularity
 // flags, with or without a reference. It is built from the validity kernel's pieces
-// (ik_kernel.hpp: atan2, the columns of M, the singular theta6), so there is one closed form
-// over xsimd lanes; the fixed-rotation entry (branch_angles, the executable objective) is this
-// kernel with the rotation broadcast to every lane.
+// (ik_kernel.hpp: the columns of M, the singular theta6) and the kernels' atan2 (atan2.hpp), so
+// there is one closed form over xsimd lanes; the fixed-rotation entry (branch_angles, the
+// executable objective) is this kernel with the rotation broadcast to every lane.
 //
 // It solves the canonical arm (robot.hpp): the caller (dispatch.cpp) hands it canonical
 // flange poses and a canonical reference; limits and tests are canonical too. The angles it
@@ -14,19 +14,21 @@
 // Agreement with solve_ik: the same formulas in the same order, theta6 fitted to the whole of
 // M as there, the same thresholds (the wrist's is the elbow's at an elbow singularity), the
 // reference's free angles and Robot::nearest_alternative / joint_within_limits per joint. The
-// differences: cos and sin of theta1 by the angle-sum rule (as the validity kernel), M with R'
-// multiplied in a different order, and xsimd's atan2/asin/sincos for std's; together a few
-// ulps on well-conditioned angles (more where the pose is near a singularity, as for any
-// closed form), and a decision differs only where such ulps cross a limit edge or a threshold.
+// differences: cos and sin of theta1 by the angle-sum rule (as the validity kernel), delta by an
+// atan2 where solve_ik takes an asin, M with R' multiplied in a different order, the kernels'
+// atan2 (3 ulps) for std's; together a few ulps on well-conditioned angles (more where the pose
+// is near a singularity, as for any closed form), and a decision differs only where such ulps
+// cross a limit edge or a threshold.
 //
-// Transcendentals per pose: 1 atan2 + 1 asin for theta1, per shoulder 3 atan2 (gamma, the
-// elbow angle, the wrist-centre direction), per shoulder-elbow pair 3 atan2 (theta4, theta5,
-// theta6): 19 atan2 and 1 asin, no sincos (cos and sin of theta2 + theta3 come from the unit
-// vectors the shoulder already has, cos_sin_theta23); plus 16 sqrt and 17 divisions (and the
-// four inside each of xsimd 8's atan2), the 48 wraps and (with a reference) 48 nearest-
-// alternative roundings. Lanes move in and out through in-register transposes (transpose.hpp).
-// With or without a reference and reversed joints are template parameters (solve_as), decided
-// once per block.
+// Work per pose: 1 + 1 atan2 for theta1, per shoulder 3 (gamma, the elbow angle, the wrist-centre
+// direction), per shoulder-elbow pair 3 (theta4, theta5, theta6): 20 atan2 (two divisions and
+// about 30 operations each), no other transcendental (cos and sin of theta2 + theta3 come from
+// the unit vectors the shoulder already has, cos_sin_theta23); 16 sqrt and 17 more divisions;
+// 34 wraps and limit tests (short forms where ValiditySetup::short_forms: most presets) or,
+// with a reference, 34 nearest-alternative roundings. On AVX-512 that is about 316 instructions
+// a pose (bench/RESULTS.md, issue 13). Lanes move in and out through in-register transposes, and
+// the angles leave by whole 64-byte lines (transpose.hpp). With or without a reference, reversed
+// joints and the short forms are template parameters (solve_as), decided once per block.
 #include <limits>
 
 #include "atan2.hpp"

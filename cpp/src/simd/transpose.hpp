@@ -25,8 +25,10 @@ template <class Arch>
 constexpr bool kIsAvx2 = std::is_base_of_v<xsimd::avx2, Arch> && xsimd::batch<double, Arch>::size == 4;
 
 // rows[k] lane l  ->  rows[l] lane k.
+// Always inlined: out of line (GCC's budget did that in some of store_rows_shifted's eight
+// instantiations) the rows travel through memory.
 template <class Arch>
-inline void transpose(xsimd::batch<double, Arch> (&rows)[xsimd::batch<double, Arch>::size]) {
+[[gnu::always_inline]] inline void transpose(xsimd::batch<double, Arch> (&rows)[xsimd::batch<double, Arch>::size]) {
   using B = xsimd::batch<double, Arch>;
   constexpr std::size_t kLanes = B::size;
   if constexpr (kIsAvx512<Arch>) {
@@ -102,7 +104,7 @@ inline bool rows_by_lines_pays(const double* out, bool stream) {
 // holds the tail of value block m - 1 and the head of block m, so block G - 1 of every row is
 // transposed first and kept for the lines that start the next row.
 template <int kShift, std::size_t kCount, class Arch>
-inline void store_rows_shifted(const xsimd::batch<double, Arch>* values, double* out, bool stream) {
+[[gnu::flatten]] inline void store_rows_shifted(const xsimd::batch<double, Arch>* values, double* out, bool stream) {
   using B = xsimd::batch<double, Arch>;
   constexpr std::size_t kGroups = kCount / 8;
   double* const line = out - kShift;  // on a line
