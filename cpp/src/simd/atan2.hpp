@@ -20,7 +20,7 @@
 
 #include <xsimd/xsimd.hpp>
 
-#include "transpose.hpp"  // kIsAvx512
+#include "masked.hpp"
 
 namespace bezga::simd {
 namespace {
@@ -30,15 +30,7 @@ struct Atan2 {
   using B = xsimd::batch<double, Arch>;
   using Mask = typename B::batch_bool_type;
 
-  // a + c where mask, a elsewhere; c - a where mask, a elsewhere: one masked instruction on AVX-512.
-  static B add_where(const Mask& mask, const B& a, double c) {
-    if constexpr (kIsAvx512<Arch>) return B(_mm512_mask_add_pd(a, mask, a, _mm512_set1_pd(c)));
-    else return xsimd::select(mask, a + B(c), a);
-  }
-  static B reverse_where(const Mask& mask, const B& a, double c) {
-    if constexpr (kIsAvx512<Arch>) return B(_mm512_mask_sub_pd(a, mask, _mm512_set1_pd(c), a));
-    else return xsimd::select(mask, B(c) - a, a);
-  }
+  using M = Masked<Arch>;
 
   static B eval(const B& y, const B& x) {
     return upper(xsimd::abs(y), x) | (y & B(-0.));  // atan2 is odd in y (signed zeros too)
@@ -69,10 +61,10 @@ struct Atan2 {
     const B p8x = xsimd::fma(B(-0.01917688711906226), z2, p89);
     const B p = xsimd::fma(p8x, z8, xsimd::fma(p47, z4, p03));
     B r = xsimd::fma(u * z, p, u);     // atan u
-    r = add_where(far, r, kPi4Low);       // atan t: the angle of (max, min) in [0, pi/4], pi/4
-    r = add_where(far, r, kPi4);          // in two parts (the low one first) for a last bit
-    r = reverse_where(steep, r, kPi2);    // of (|x|, |y|) in [0, pi/2]
-    return reverse_where(x < B(0.), r, kPi);  // of (x, |y|) in [0, pi]
+    r = M::add_where(far, r, kPi4Low);       // atan t: the angle of (max, min) in [0, pi/4], pi/4
+    r = M::add_where(far, r, kPi4);          // in two parts (the low one first) for a last bit
+    r = M::reverse_where(steep, r, kPi2);    // of (|x|, |y|) in [0, pi/2]
+    return M::reverse_where(x < B(0.), r, kPi);  // of (x, |y|) in [0, pi]
   }
 
   // For the accuracy test (detail::simd_atan2): the largest multiple of the lane count.

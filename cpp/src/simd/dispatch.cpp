@@ -174,6 +174,7 @@ simd::ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotati
       for (int c = 0; c < 3; ++c) s.singular_t6_rows[c5_sign][r][c] = rows(r, c);
   }
 
+  s.short_forms = true;  // until a joint says otherwise
   for (int j = 0; j < kJoints; ++j) {
     simd::JointRange& range = s.joint[j];
     range.offset = dh.offset[j];
@@ -188,20 +189,15 @@ simd::ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotati
     constexpr double kInf = std::numeric_limits<double>::infinity();
     range.short_lower = range.full_turn ? -kInf : range.lower;
     range.short_upper = range.full_turn ? kInf : range.upper;
-  }
-  // The short forms: joint_angle's needs |offset| <= pi (joints 2-6); joint_ok's needs that an
-  // angle q in (-pi, pi + ulps] below the range has no alternative q + 2 pi inside it (possible
-  // only when the lower limit is above -pi and the upper above pi) and one above it none at q - 2 pi
-  // (upper below pi, lower below -pi). The margins (1e-12, far above those ulps) only make the
-  // short forms apply less often. Most presets qualify (the KR 6's joint 2, -190..45 degrees, does
-  // not).
-  s.short_forms = true;
-  for (int j = 0; j < kJoints; ++j) {
-    const simd::JointRange& range = s.joint[j];
-    if (j > 0 && !(std::abs(range.offset) <= kPi)) s.short_forms = false;
+    // The short forms: the one-turn wrap needs |offset| <= pi (joints 2-6); the two-compare limit
+    // test needs that an angle q in (-pi, pi + ulps] below the range has no alternative q + 2 pi
+    // inside it (possible only when the lower limit is above -pi and the upper above pi) and one
+    // above it none at q - 2 pi (upper below pi, lower below -pi). The margins (1e-12, far above
+    // those ulps) only make the short forms apply less often. Most presets qualify (the KR 6's
+    // joint 2, -190..45 degrees, does not).
     const bool turn_up = range.lower > -kPi - 1e-12 && range.upper > kPi - 1e-12;
     const bool turn_down = range.upper < kPi + 1e-12 && range.lower < -kPi + 1e-12;
-    if (!range.full_turn && (turn_up || turn_down)) s.short_forms = false;
+    if ((j > 0 && !(std::abs(range.offset) <= kPi)) || (!range.full_turn && (turn_up || turn_down))) s.short_forms = false;
   }
   s.wrist_needed = !(s.joint[3].full_turn && s.joint[4].full_turn && s.joint[5].full_turn);
   return s;

@@ -31,7 +31,7 @@ struct JointRange {
   // The joint's sign (Robot::signs): the general-pose kernel hands out sign * q, the user's
   // angle (pose_kernel.hpp, user_angle). Limits, reference and tests stay canonical.
   double sign = 1;
-  // The general-pose kernel's short limit test (pose_kernel.hpp joint_ok, when the setup's
+  // The general-pose kernel's short limit test (pose_kernel.hpp within_limits, when the setup's
   // short_forms): an angle in (-pi, pi] is within limits when it is in [short_lower, short_upper]
   // (a full turn's are -inf and inf: every finite angle).
   double short_lower = 0, short_upper = 0;
@@ -57,7 +57,7 @@ struct ValiditySetup {
   double singular_t6_rows[2][2][3];
   JointRange joint[6];
   bool wrist_needed;  // some of joints 4-6 has a limit short of a full turn
-  // The general-pose kernel's short forms apply (pose_kernel.hpp joint_angle, joint_ok): joints
+  // The general-pose kernel's short forms apply (pose_kernel.hpp joint_angle, within_limits): joints
   // 2-6 have |offset| <= pi, and every joint is a full turn or no angle in (-pi, pi] outside its
   // range has an alternative a turn up or down inside it.
   bool short_forms;

@@ -26,13 +26,14 @@
 // the unit vectors the shoulder already has, cos_sin_theta23); 16 sqrt and 17 more divisions;
 // 34 wraps and limit tests (short forms where ValiditySetup::short_forms: most presets) or,
 // with a reference, 34 nearest-alternative roundings. On AVX-512 that is about 360 instructions
-// a pose (bench/RESULTS.md, issue 13, counted by bench/tools/step_count.c). Lanes move in and out through in-register transposes, and
-// the angles leave by whole 64-byte lines (transpose.hpp). With or without a reference, reversed
+// a pose (bench/RESULTS.md, issue 13, counted by bench/tools/step_count.c). Lanes move in and out
+// through in-register transposes, and the angles leave by whole 64-byte lines (transpose.hpp). With or without a reference, reversed
 // joints and the short forms are template parameters (solve_as), decided once per block.
 #include <limits>
 
 #include "atan2.hpp"
 #include "ik_kernel.hpp"
+#include "masked.hpp"
 #include "transpose.hpp"
 
 namespace bezga::simd {
@@ -81,6 +82,7 @@ template <class Arch>
 struct PoseKernel {
   using K = ValidityKernel<Arch>;
   using A = Atan2<Arch>;
+  using M = Masked<Arch>;
   using B = typename K::B;
   using Mask = typename K::Mask;
   using Column = typename K::Column;
@@ -93,43 +95,10 @@ struct PoseKernel {
     B valid, reachable, singular;
   };
 
-  // A batch whose every lane has the bit pattern `bits`.
-  static B pattern(std::uint64_t bits) {
-    double d;
-    std::memcpy(&d, &bits, sizeof d);
-    return B(d);
-  }
   // A::upper(y, x) with std::atan2's 0 at (0, 0), where A's gives NaN (elbow_up meets it when
   // a2 = L3 and the elbow is folded).
   static B upper_at_origin_zero(const B& y, const B& x) {
     return xsimd::select((y == B(0.)) & (x == B(0.)), B(0.), A::upper(y, x));
-  }
-
-  // Masked operations. On AVX-512 they are single instructions under a mask register; xsimd 8
-  // has none (a select costs an operation more), and it does & of two masks through a general
-  // register, so these take the intrinsics there.
-  // bytes | bits where mask, bytes elsewhere.
-  static B add_bytes(const B& bytes, const Mask& mask, std::uint64_t bits) {
-    if constexpr (kIsAvx512<Arch>) {
-      const __m512i b = _mm512_castpd_si512(bytes);
-      return B(_mm512_castsi512_pd(_mm512_mask_or_epi64(b, mask, b, _mm512_set1_epi64(static_cast<long long>(bits)))));
-    } else {
-      return bytes | xsimd::select(mask, pattern(bits), B(0.));
-    }
-  }
-  // a + c where mask, a elsewhere.
-  static B add_where(const Mask& mask, const B& a, double c) {
-    if constexpr (kIsAvx512<Arch>) return B(_mm512_mask_add_pd(a, mask, a, _mm512_set1_pd(c)));
-    else return xsimd::select(mask, a + B(c), a);
-  }
-  // mask & (lower <= q <= upper): two compares under the mask.
-  static Mask in_range(const Mask& mask, const B& q, double lower, double upper) {
-    if constexpr (kIsAvx512<Arch>) {
-      const __mmask8 above = _mm512_mask_cmp_pd_mask(mask, q, _mm512_set1_pd(lower), _CMP_GE_OQ);
-      return Mask(_mm512_mask_cmp_pd_mask(above, q, _mm512_set1_pd(upper), _CMP_LE_OQ));
-    } else {
-      return mask & (q >= B(lower)) & (q <= B(upper));
-    }
   }
 
   // wrap_angle(theta - offset): into (-pi, pi] (std::remainder's rounding of the quotient).
@@ -142,11 +111,11 @@ struct PoseKernel {
   static B joint_angle(const B& theta, double offset, bool bounded) {
     const B q = theta - B(offset);
     if (kShort && bounded) {
-      const B down = add_where(q > B(kPi), q, -kTwoPi);
-      return add_where(down <= B(-kPi), down, kTwoPi);
+      const B down = M::add_where(q > B(kPi), q, -kTwoPi);
+      return M::add_where(down <= B(-kPi), down, kTwoPi);
     }
     const B y = xsimd::fnma(xsimd::nearbyint(q * B(1.0 / kTwoPi)), B(kTwoPi), q);
-    return add_where(y <= B(-kPi), y, kTwoPi);
+    return M::add_where(y <= B(-kPi), y, kTwoPi);
   }
 
   // A joint's final angle and whether it is within limits.
@@ -195,7 +164,7 @@ struct PoseKernel {
   // full turn's infinite; a NaN angle, of an unreachable branch, fails, and is masked anyway).
   template <bool kReference, bool kShort>
   static Mask within_limits(const ValiditySetup& s, const Mask& mask, const Angle& a, int j) {
-    if constexpr (kShort && !kReference) return in_range(mask, a.q, s.joint[j].short_lower, s.joint[j].short_upper);
+    if constexpr (kShort && !kReference) return M::in_range(mask, a.q, s.joint[j].short_lower, s.joint[j].short_upper);
     return mask & a.ok;
   }
 
@@ -214,7 +183,7 @@ struct PoseKernel {
     if constexpr (!kReversed) return q;
     const B v = q * B(s.joint[j].sign);
     if constexpr (kReference) return v;
-    return add_where(v <= B(-kPi), v, kTwoPi);
+    return M::add_where(v <= B(-kPi), v, kTwoPi);
   }
 
   // rp: R' = R Rx(alpha6)^T per lane; (cx, cy, cz) the wrist centre.
@@ -268,7 +237,7 @@ struct PoseKernel {
   // Flattened: every helper inlined, whatever GCC's budget says (left to it, it put an atan2 or
   // cos_sin_theta23 out of line as the kernel grew, with arguments through memory).
   template <bool kReference, bool kReversed, bool kShort>
-  [[gnu::flatten]] static void solve_as(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& __restrict out) {
+  [[gnu::flatten]] static void solve_as(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& out) {
     const B nan(std::numeric_limits<double>::quiet_NaN());
     const B bound(s.reach_bound);
     const Mask near = (xsimd::abs(cx) <= bound) & (xsimd::abs(cy) <= bound) & (xsimd::abs(cz) <= bound);
@@ -308,9 +277,9 @@ struct PoseKernel {
       const Mask on_shoulder = to_wrist_distance < B(kShoulderSingularRadius);
       // Bytes 4 shoulder .. 4 shoulder + 3: this shoulder's branches.
       const std::uint64_t shoulder_bytes = 0x01010101ull << (32 * shoulder);
-      out.reachable = add_bytes(out.reachable, reachable, shoulder_bytes);
-      out.singular = add_bytes(out.singular, reachable & shoulder_singular, kShoulderSingularFlag * shoulder_bytes);
-      out.singular = add_bytes(out.singular, reachable & (elbow_singular | on_shoulder), kElbowSingularFlag * shoulder_bytes);
+      out.reachable = M::or_where(reachable, out.reachable, shoulder_bytes);
+      out.singular = M::or_where(reachable & shoulder_singular, out.singular, kShoulderSingularFlag * shoulder_bytes);
+      out.singular = M::or_where(reachable & (elbow_singular | on_shoulder), out.singular, kElbowSingularFlag * shoulder_bytes);
       const B wrist_singular_sine = xsimd::select(elbow_singular, B(kWristSingularSineAtElbow), B(kWristSingularSine));
       const double up_sign = -s.sigma1 * (shoulder == 0 ? 1.0 : -1.0);
       const B sg_up = B(up_sign) * sin_abs;
@@ -351,7 +320,7 @@ struct PoseKernel {
         const Mask arm = within_limits<kReference, kShort>(
             s, within_limits<kReference, kShort>(s, within_limits<kReference, kShort>(s, reachable, q1, 0), q2, 1), q3, 2);
         const std::uint64_t pair_bytes = 0x0101ull << (16 * (2 * shoulder + elbow));  // both wrists
-        out.singular = add_bytes(out.singular, reachable & wrist_singular, kWristSingularFlag * pair_bytes);
+        out.singular = M::or_where(reachable & wrist_singular, out.singular, kWristSingularFlag * pair_bytes);
         for (int wrist = 0; wrist < 2; ++wrist) {
           const int b = 4 * shoulder + 2 * elbow + wrist;
           const B th4 = xsimd::select(wrist_singular, B(s.singular_theta4), wrist == 0 ? t4 : t4 + B(kPi));
@@ -366,7 +335,7 @@ struct PoseKernel {
           }
           const Mask valid = within_limits<kReference, kShort>(
               s, within_limits<kReference, kShort>(s, within_limits<kReference, kShort>(s, arm, q4, 3), q5, 4), q6, 5);
-          out.valid = add_bytes(out.valid, valid, 1ull << (8 * b));
+          out.valid = M::or_where(valid, out.valid, 1ull << (8 * b));
         }
       }
     }

@@ -10,7 +10,6 @@
 // through memory. Each instantiation lives in the translation unit compiled for its instruction set.
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <type_traits>
 
 #include <immintrin.h>
