@@ -3,20 +3,65 @@
 // machine's perf has no hardware counters: with it the AVX-512 kernels' instructions per pose are
 // counted exactly (bench/ik_instructions.cpp makes the marked call; bench/RESULTS.md, issue 13).
 // Slow (a few microseconds a step): keep the marked work to some 100 000 instructions.
+// With --histogram FILE it also writes how often each instruction of PROGRAM itself ran, as
+// "address count" lines (addresses as objdump prints them, for a PIE or not), which
+// bench/tools/instruction_mix.py turns into the instruction mix.
 //
 //   cc -O2 -o build/step_count bench/tools/step_count.c
-//   build/step_count PROGRAM [ARGS...]     prints the count
+//   build/step_count [--histogram FILE] PROGRAM [ARGS...]     prints the count
+#include <limits.h>
 #include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 #include <sys/ptrace.h>
 #include <sys/syscall.h>
 #include <sys/user.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+// Instruction addresses and how often each ran: open addressing, enough for any kernel here.
+enum { kSlots = 1 << 20 };
+static unsigned long long slot_address[kSlots], slot_count[kSlots];
+
+static void count_address(unsigned long long rip) {
+  unsigned long long h = (rip * 0x9E3779B97F4A7C15ull) >> 44;
+  while (slot_count[h] != 0 && slot_address[h] != rip) h = (h + 1) & (kSlots - 1);
+  slot_address[h] = rip;
+  ++slot_count[h];
+}
+
+// The program's load address: the start of its mapping at file offset 0 (0 for a non-PIE,
+// whose objdump addresses are the run-time ones; then nothing is subtracted).
+static unsigned long long load_base(pid_t pid, const char* program, int* pie) {
+  char maps[64], wanted[PATH_MAX], line[PATH_MAX + 128];
+  snprintf(maps, sizeof maps, "/proc/%d/maps", (int)pid);
+  if (!realpath(program, wanted)) return 0;
+  FILE* f = fopen(maps, "r");
+  unsigned long long base = 0;
+  while (f && fgets(line, sizeof line, f)) {
+    unsigned long long start, end, offset;
+    char path[PATH_MAX] = "";
+    if (sscanf(line, "%llx-%llx %*s %llx %*s %*s %4095s", &start, &end, &offset, path) == 4 && offset == 0 &&
+        strcmp(path, wanted) == 0) {
+      base = start;
+      break;
+    }
+  }
+  if (f) fclose(f);
+  *pie = base >= 0x500000000000ull;  // a non-PIE's first mapping is its linked address (0x400000)
+  return *pie ? base : 0;
+}
+
 int main(int argc, char** argv) {
+  const char* histogram = NULL;
+  if (argc > 2 && strcmp(argv[1], "--histogram") == 0) {
+    histogram = argv[2];
+    argv += 2;
+    argc -= 2;
+  }
   if (argc < 2) {
-    fprintf(stderr, "usage: %s PROGRAM [ARGS...]\n", argv[0]);
+    fprintf(stderr, "usage: %s [--histogram FILE] PROGRAM [ARGS...]\n", argv[0]);
     return 2;
   }
   const pid_t pid = fork();
@@ -57,10 +102,24 @@ int main(int argc, char** argv) {
     ++count;
     struct user_regs_struct regs;
     ptrace(PTRACE_GETREGS, pid, 0, &regs);
+    if (histogram) count_address(regs.rip);
     const long word = ptrace(PTRACE_PEEKTEXT, pid, regs.rip, 0);
     if ((word & 0xffff) == 0x050f && regs.rax == SYS_getppid) break;
   }
   printf("%llu\n", count);
+  if (histogram) {
+    int pie = 0;
+    const unsigned long long base = load_base(pid, argv[1], &pie);
+    FILE* out = fopen(histogram, "w");
+    if (!out) {
+      perror(histogram);
+      kill(pid, SIGKILL);
+      return 1;
+    }
+    for (int h = 0; h < kSlots; ++h)
+      if (slot_count[h]) fprintf(out, "%llx %llu\n", slot_address[h] - base, slot_count[h]);
+    fclose(out);
+  }
   kill(pid, SIGKILL);
   return 0;
 }
