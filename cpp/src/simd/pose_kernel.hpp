@@ -25,7 +25,7 @@
 // about 30 operations each), no other transcendental (cos and sin of theta2 + theta3 come from
 // the unit vectors the shoulder already has, cos_sin_theta23); 16 sqrt and 17 more divisions;
 // 34 wraps and limit tests (short forms where ValiditySetup::short_forms: most presets) or,
-// with a reference, 34 nearest-alternative roundings. On AVX-512 that is about 360 instructions
+// with a reference, 34 nearest-alternative roundings. On AVX-512 that is about 345 instructions
 // a pose (bench/RESULTS.md, issue 13, counted by bench/tools/step_count.c). Lanes move in and out
 // through in-register transposes, and the angles leave by whole 64-byte lines (transpose.hpp). With or without a reference, reversed
 // joints and the short forms are template parameters (solve_as), decided once per block.
@@ -265,73 +265,118 @@ struct PoseKernel {
     const B y = B(s.sigma1) * (cz - B(s.d1));
     out.valid = out.reachable = out.singular = B(0.);
 
-    for (int shoulder = 0; shoulder < 2; ++shoulder) {
-      const B t1 = theta1[shoulder], c1 = cos_theta1[shoulder], s1 = sin_theta1[shoulder];
-      const B x = (c1 * cx + s1 * cy) - B(s.a1);
-      const B cos_gamma = (((x * x + y * y) - B(s.a2_squared)) - B(s.forearm_squared)) / B(s.cos_gamma_denominator);
-      const Mask reachable = in_cylinder & !(xsimd::abs(cos_gamma) > B(1.0 + kReachTolerance));
-      const B cg = K::clamp_unit(cos_gamma);
-      const B sin_abs = xsimd::sqrt(xsimd::max(B(0.), B(1.) - cg * cg));
-      const Mask elbow_singular = sin_abs < B(kElbowSingularSine);
-      const B to_wrist_distance = xsimd::sqrt(x * x + y * y);
-      const Mask on_shoulder = to_wrist_distance < B(kShoulderSingularRadius);
+    // Stage-major: each step runs for both shoulders (and then for the four shoulder-elbow pairs)
+    // before the next, so independent chains sit side by side in the instruction stream, where the
+    // out-of-order window can overlap them; branch by branch, one chain of dependent atan2s,
+    // divisions and square roots filled the window (1.13-1.3x faster, bench/RESULTS.md, issue 13).
+    // The operations are the same, but GCC may fuse another product into an FMA, so an angle can
+    // differ from the branch-major form's in its last bits (no flag did: 1 M poses each of three robots).
+    // The loops are unrolled: left rolled, their indexing cost 25 instructions a pose.
+    B x[2], cg[2], sin_abs[2], to_wrist_distance[2], sg_up[2], gamma_up[2], elbow_up[2], to_wrist[2];
+    B wrist_singular_sine[2];
+    Mask reachable[2], on_shoulder[2];
+    #pragma GCC unroll 8
+    for (int sh = 0; sh < 2; ++sh) {
+      x[sh] = (cos_theta1[sh] * cx + sin_theta1[sh] * cy) - B(s.a1);
+      const B cos_gamma = (((x[sh] * x[sh] + y * y) - B(s.a2_squared)) - B(s.forearm_squared)) / B(s.cos_gamma_denominator);
+      reachable[sh] = in_cylinder & !(xsimd::abs(cos_gamma) > B(1.0 + kReachTolerance));
+      cg[sh] = K::clamp_unit(cos_gamma);
+      to_wrist_distance[sh] = xsimd::sqrt(x[sh] * x[sh] + y * y);
+    }
+    #pragma GCC unroll 8
+    for (int sh = 0; sh < 2; ++sh) {
+      sin_abs[sh] = xsimd::sqrt(xsimd::max(B(0.), B(1.) - cg[sh] * cg[sh]));
+      const Mask elbow_singular = sin_abs[sh] < B(kElbowSingularSine);
+      on_shoulder[sh] = to_wrist_distance[sh] < B(kShoulderSingularRadius);
       // Bytes 4 shoulder .. 4 shoulder + 3: this shoulder's branches.
-      const std::uint64_t shoulder_bytes = 0x01010101ull << (32 * shoulder);
-      out.reachable = M::or_where(reachable, out.reachable, shoulder_bytes);
-      out.singular = M::or_where(reachable & shoulder_singular, out.singular, kShoulderSingularFlag * shoulder_bytes);
-      out.singular = M::or_where(reachable & (elbow_singular | on_shoulder), out.singular, kElbowSingularFlag * shoulder_bytes);
-      const B wrist_singular_sine = xsimd::select(elbow_singular, B(kWristSingularSineAtElbow), B(kWristSingularSine));
-      const double up_sign = -s.sigma1 * (shoulder == 0 ? 1.0 : -1.0);
-      const B sg_up = B(up_sign) * sin_abs;
-      // atan2 is odd in y, and sg_up = up_sign sin_abs with sin_abs >= 0 (and forearm >= 0).
-      const B gamma_up = B(up_sign) * A::upper(sin_abs, cg);  // (cg, sin_abs) is a unit vector
-      const B elbow_up = B(up_sign) * upper_at_origin_zero(B(s.forearm) * sin_abs, B(s.a2) + B(s.forearm) * cg);
-      const B to_wrist = A::eval(y, x);  // NaN at (0, 0): on_shoulder takes over
-      const Column n0 = K::shoulder_column(s, rp[0][0], rp[1][0], rp[2][0], c1, s1);
-      const Column n2 = K::shoulder_column(s, rp[0][2], rp[1][2], rp[2][2], c1, s1);
-      const Angle q1 = final_angle<kReference, kShort>(s, t1, 0);
-      // Unreachable lanes' angles are NaN; in most blocks every lane is reachable.
-      const bool all_reachable = xsimd::all(reachable);
-      B cos23[2], sin23[2];
-      cos_sin_theta23(s, x, y, to_wrist_distance, cg, sg_up, on_shoulder, cos23, sin23);
+      const std::uint64_t shoulder_bytes = 0x01010101ull << (32 * sh);
+      out.reachable = M::or_where(reachable[sh], out.reachable, shoulder_bytes);
+      out.singular = M::or_where(reachable[sh] & shoulder_singular, out.singular, kShoulderSingularFlag * shoulder_bytes);
+      out.singular =
+          M::or_where(reachable[sh] & (elbow_singular | on_shoulder[sh]), out.singular, kElbowSingularFlag * shoulder_bytes);
+      wrist_singular_sine[sh] = xsimd::select(elbow_singular, B(kWristSingularSineAtElbow), B(kWristSingularSine));
+      sg_up[sh] = B(up_sign(s, sh)) * sin_abs[sh];
+    }
+    // atan2 is odd in y, and sg_up = up_sign sin_abs with sin_abs >= 0 (and forearm >= 0).
+    #pragma GCC unroll 8
+    for (int sh = 0; sh < 2; ++sh) gamma_up[sh] = B(up_sign(s, sh)) * A::upper(sin_abs[sh], cg[sh]);  // a unit vector
+    #pragma GCC unroll 8
+    for (int sh = 0; sh < 2; ++sh)
+      elbow_up[sh] =
+          B(up_sign(s, sh)) * upper_at_origin_zero(B(s.forearm) * sin_abs[sh], B(s.a2) + B(s.forearm) * cg[sh]);
+    #pragma GCC unroll 8
+    for (int sh = 0; sh < 2; ++sh) to_wrist[sh] = A::eval(y, x[sh]);  // NaN at (0, 0): on_shoulder takes over
+    B cos23[2][2], sin23[2][2];
+    Column n0[2], n2[2];
+    #pragma GCC unroll 8
+    for (int sh = 0; sh < 2; ++sh) {
+      cos_sin_theta23(s, x[sh], y, to_wrist_distance[sh], cg[sh], sg_up[sh], on_shoulder[sh], cos23[sh], sin23[sh]);
+      n0[sh] = K::shoulder_column(s, rp[0][0], rp[1][0], rp[2][0], cos_theta1[sh], sin_theta1[sh]);
+      n2[sh] = K::shoulder_column(s, rp[0][2], rp[1][2], rp[2][2], cos_theta1[sh], sin_theta1[sh]);
+    }
 
+    // The four shoulder-elbow pairs, pair = 2 shoulder + elbow.
+    B t2[4], t3[4], c5[4], sin5[4], t4[4], t5[4], t6[4];
+    Column m0[4], m2[4];
+    Mask wrist_singular[4];
+    #pragma GCC unroll 8
+    for (int pair = 0; pair < 4; ++pair) {
+      const int sh = pair / 2, elbow = pair % 2;
+      const B gamma = elbow == 0 ? gamma_up[sh] : -gamma_up[sh];
+      t3[pair] = gamma - B(s.forearm_angle);
+      t2[pair] = xsimd::select(on_shoulder[sh], B(s.singular_theta2), to_wrist[sh] - (elbow == 0 ? elbow_up[sh] : -elbow_up[sh]));
+      m2[pair] = K::m_column(s, n2[sh], cos23[sh][elbow], sin23[sh][elbow]);
+      m0[pair] = K::m_column(s, n0[sh], cos23[sh][elbow], sin23[sh][elbow]);
+      c5[pair] = K::clamp_unit(B(-s.sigma4 * s.sigma5) * m2[pair].z);
+      sin5[pair] = xsimd::sqrt(m2[pair].x * m2[pair].x + m2[pair].y * m2[pair].y);
+      wrist_singular[pair] = sin5[pair] < wrist_singular_sine[sh];
+    }
+    #pragma GCC unroll 8
+    for (int pair = 0; pair < 4; ++pair) t5[pair] = A::upper(sin5[pair], c5[pair]);  // (c5, sin5 >= 0): a unit vector to rounding
+    #pragma GCC unroll 8
+    for (int pair = 0; pair < 4; ++pair)  // NaN at (0, 0): wrist_singular
+      t4[pair] = A::eval(B(s.sigma5) * m2[pair].y, B(s.sigma5) * m2[pair].x);
+    #pragma GCC unroll 8
+    for (int pair = 0; pair < 4; ++pair) {
+      // theta6 from the whole of M given theta4 and theta5, Rz(t6) = N^T M (ik.cpp).
+      const Column& n = m0[pair];
+      const B to_unit4 = B(s.sigma5) / sin5[pair], to_unit5 = B(1.) / xsimd::sqrt(sin5[pair] * sin5[pair] + c5[pair] * c5[pair]);
+      const B cos4 = to_unit4 * m2[pair].x, sin4 = to_unit4 * m2[pair].y, cos5 = to_unit5 * c5[pair], sin5u = to_unit5 * sin5[pair];
+      const B x1 = cos4 * n.x + sin4 * n.y, y1 = cos4 * n.y - sin4 * n.x;
+      const B y2 = B(s.cos_alpha4) * y1 + B(s.sin_alpha4) * n.z, z2 = B(s.cos_alpha4) * n.z - B(s.sin_alpha4) * y1;
+      const B x3 = cos5 * x1 + sin5u * y2, y3 = cos5 * y2 - sin5u * x1;
+      t6[pair] = A::eval(B(s.cos_alpha5) * y3 + B(s.sin_alpha5) * z2, x3);  // cos, sin of theta6
+    }
+
+    #pragma GCC unroll 8
+
+    for (int sh = 0; sh < 2; ++sh) {
+      const Angle q1 = final_angle<kReference, kShort>(s, theta1[sh], 0);
+      // Unreachable lanes' angles are NaN; in most blocks every lane is reachable.
+      const bool all_reachable = xsimd::all(reachable[sh]);
+      #pragma GCC unroll 8
       for (int elbow = 0; elbow < 2; ++elbow) {
-        const B gamma = elbow == 0 ? gamma_up : -gamma_up;
-        const B t3 = gamma - B(s.forearm_angle);
-        const B t2 = xsimd::select(on_shoulder, B(s.singular_theta2), to_wrist - (elbow == 0 ? elbow_up : -elbow_up));
-        const B c23 = cos23[elbow], s23 = sin23[elbow];
-        const Column m2 = K::m_column(s, n2, c23, s23);
-        const Column m0 = K::m_column(s, n0, c23, s23);
-        const B c5 = K::clamp_unit(B(-s.sigma4 * s.sigma5) * m2.z);
-        const B sin5 = xsimd::sqrt(m2.x * m2.x + m2.y * m2.y);
-        const Mask wrist_singular = sin5 < wrist_singular_sine;
-        const B t5 = A::upper(sin5, c5);  // (c5, sin5 >= 0): a unit vector to rounding
-        const B t4 = A::eval(B(s.sigma5) * m2.y, B(s.sigma5) * m2.x);  // NaN at (0, 0): wrist_singular
-        // theta6 from the whole of M given theta4 and theta5, Rz(t6) = N^T M (ik.cpp).
-        const B to_unit4 = B(s.sigma5) / sin5, to_unit5 = B(1.) / xsimd::sqrt(sin5 * sin5 + c5 * c5);
-        const B cos4 = to_unit4 * m2.x, sin4 = to_unit4 * m2.y, cos5 = to_unit5 * c5, sin5u = to_unit5 * sin5;
-        const B x1 = cos4 * m0.x + sin4 * m0.y, y1 = cos4 * m0.y - sin4 * m0.x;
-        const B y2 = B(s.cos_alpha4) * y1 + B(s.sin_alpha4) * m0.z, z2 = B(s.cos_alpha4) * m0.z - B(s.sin_alpha4) * y1;
-        const B x3 = cos5 * x1 + sin5u * y2, y3 = cos5 * y2 - sin5u * x1;
-        const B t6 = A::eval(B(s.cos_alpha5) * y3 + B(s.sin_alpha5) * z2, x3);  // cos, sin of theta6
-        const B t5_singular = xsimd::select(c5 >= B(0.), B(0.), B(kPi));
-        const B t6_singular = xsimd::any(wrist_singular) ? K::singular_theta6(s, m0, c5) : B(0.);
-        const Angle q2 = final_angle<kReference, kShort>(s, t2, 1), q3 = final_angle<kReference, kShort>(s, t3, 2);
+        const int pair = 2 * sh + elbow;
+        const B t5_singular = xsimd::select(c5[pair] >= B(0.), B(0.), B(kPi));
+        const B t6_singular = xsimd::any(wrist_singular[pair]) ? K::singular_theta6(s, m0[pair], c5[pair]) : B(0.);
+        const Angle q2 = final_angle<kReference, kShort>(s, t2[pair], 1), q3 = final_angle<kReference, kShort>(s, t3[pair], 2);
         const Mask arm = within_limits<kReference, kShort>(
-            s, within_limits<kReference, kShort>(s, within_limits<kReference, kShort>(s, reachable, q1, 0), q2, 1), q3, 2);
-        const std::uint64_t pair_bytes = 0x0101ull << (16 * (2 * shoulder + elbow));  // both wrists
-        out.singular = M::or_where(reachable & wrist_singular, out.singular, kWristSingularFlag * pair_bytes);
+            s, within_limits<kReference, kShort>(s, within_limits<kReference, kShort>(s, reachable[sh], q1, 0), q2, 1), q3, 2);
+        const std::uint64_t pair_bytes = 0x0101ull << (16 * pair);  // both wrists
+        out.singular = M::or_where(reachable[sh] & wrist_singular[pair], out.singular, kWristSingularFlag * pair_bytes);
+        #pragma GCC unroll 8
         for (int wrist = 0; wrist < 2; ++wrist) {
-          const int b = 4 * shoulder + 2 * elbow + wrist;
-          const B th4 = xsimd::select(wrist_singular, B(s.singular_theta4), wrist == 0 ? t4 : t4 + B(kPi));
-          const B th5 = xsimd::select(wrist_singular, t5_singular, wrist == 0 ? t5 : -t5);
-          const B th6 = xsimd::select(wrist_singular, t6_singular, wrist == 0 ? t6 : t6 + B(kPi));
+          const int b = 2 * pair + wrist;
+          const B th4 = xsimd::select(wrist_singular[pair], B(s.singular_theta4), wrist == 0 ? t4[pair] : t4[pair] + B(kPi));
+          const B th5 = xsimd::select(wrist_singular[pair], t5_singular, wrist == 0 ? t5[pair] : -t5[pair]);
+          const B th6 = xsimd::select(wrist_singular[pair], t6_singular, wrist == 0 ? t6[pair] : t6[pair] + B(kPi));
           const Angle q4 = final_angle<kReference, kShort>(s, th4, 3), q5 = final_angle<kReference, kShort>(s, th5, 4),
                       q6 = final_angle<kReference, kShort>(s, th6, 5);
           const B angles[6] = {q1.q, q2.q, q3.q, q4.q, q5.q, q6.q};
+          #pragma GCC unroll 8
           for (int j = 0; j < 6; ++j) {
             const B user = user_angle<kReference, kReversed>(s, angles[j], j);
-            out.q[b][j] = all_reachable ? user : xsimd::select(reachable, user, nan);
+            out.q[b][j] = all_reachable ? user : xsimd::select(reachable[sh], user, nan);
           }
           const Mask valid = within_limits<kReference, kShort>(
               s, within_limits<kReference, kShort>(s, within_limits<kReference, kShort>(s, arm, q4, 3), q5, 4), q6, 5);
@@ -340,6 +385,9 @@ struct PoseKernel {
       }
     }
   }
+
+  // The elbow-up sign of a shoulder: -sigma1 for the first, +sigma1 for the second.
+  static double up_sign(const ValiditySetup& s, int shoulder) { return -s.sigma1 * (shoulder == 0 ? 1.0 : -1.0); }
 
   // Lanes to the caller's arrays, pose-major: lane l's flags are its 8 bytes of Out's, in place
   // (little-endian: byte b is branch b); its angles are row l of the transposed o.q, and they go
