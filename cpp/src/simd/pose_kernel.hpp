@@ -23,9 +23,9 @@
 // Work per pose: 1 + 1 atan2 for theta1, per shoulder 3 (gamma, the elbow angle, the wrist-centre
 // direction), per shoulder-elbow pair 3 (theta4, theta5, theta6): 20 atan2 (two divisions and
 // about 30 operations each), no other transcendental (cos and sin of theta2 + theta3 come from
-// the unit vectors the shoulder already has, cos_sin_theta23); 16 sqrt and 17 more divisions;
+// the unit vectors the shoulder already has, cos_sin_theta23); 16 sqrt and 9 more divisions;
 // 34 wraps and limit tests (short forms where ValiditySetup::short_forms: most presets) or,
-// with a reference, 34 nearest-alternative roundings. On AVX-512 that is about 345 instructions
+// with a reference, 34 nearest-alternative roundings. On AVX-512 that is about 340 instructions
 // a pose (bench/RESULTS.md, issue 13, counted by bench/tools/step_count.c). Lanes move in and out
 // through in-register transposes, and the angles leave by whole 64-byte lines (transpose.hpp). With or without a reference, reversed
 // joints and the short forms are template parameters (solve_as), decided once per block.
@@ -338,14 +338,18 @@ struct PoseKernel {
       t4[pair] = A::eval(B(s.sigma5) * m2[pair].y, B(s.sigma5) * m2[pair].x);
     #pragma GCC unroll 8
     for (int pair = 0; pair < 4; ++pair) {
-      // theta6 from the whole of M given theta4 and theta5, Rz(t6) = N^T M (ik.cpp).
+      // theta6 from the whole of M given theta4 and theta5, Rz(t6) = N^T M (ik.cpp), with
+      // (cos4, sin4) = sigma5 (m2.x, m2.y) / sin5 and (cos5, sin5) = (c5, sin5) / p: both
+      // arguments of the atan2 are taken times sin5 p > 0, which leaves the angle as it is and
+      // takes the two divisions out (the divider is the kernel's second busiest unit).
       const Column& n = m0[pair];
-      const B to_unit4 = B(s.sigma5) / sin5[pair], to_unit5 = B(1.) / xsimd::sqrt(sin5[pair] * sin5[pair] + c5[pair] * c5[pair]);
-      const B cos4 = to_unit4 * m2[pair].x, sin4 = to_unit4 * m2[pair].y, cos5 = to_unit5 * c5[pair], sin5u = to_unit5 * sin5[pair];
-      const B x1 = cos4 * n.x + sin4 * n.y, y1 = cos4 * n.y - sin4 * n.x;
-      const B y2 = B(s.cos_alpha4) * y1 + B(s.sin_alpha4) * n.z, z2 = B(s.cos_alpha4) * n.z - B(s.sin_alpha4) * y1;
-      const B x3 = cos5 * x1 + sin5u * y2, y3 = cos5 * y2 - sin5u * x1;
-      t6[pair] = A::eval(B(s.cos_alpha5) * y3 + B(s.sin_alpha5) * z2, x3);  // cos, sin of theta6
+      const B sigma5(s.sigma5), ca4(s.cos_alpha4), sa4(s.sin_alpha4);
+      const B p = xsimd::sqrt(sin5[pair] * sin5[pair] + c5[pair] * c5[pair]);
+      const B x1 = sigma5 * (m2[pair].x * n.x + m2[pair].y * n.y), y1 = sigma5 * (m2[pair].x * n.y - m2[pair].y * n.x);
+      const B nz = sin5[pair] * n.z;
+      const B y2 = ca4 * y1 + sa4 * nz, z2 = ca4 * nz - sa4 * y1;
+      const B x3 = c5[pair] * x1 + sin5[pair] * y2, y3 = c5[pair] * y2 - sin5[pair] * x1;
+      t6[pair] = A::eval(B(s.cos_alpha5) * y3 + B(s.sin_alpha5) * (p * z2), x3);  // cos, sin of theta6, scaled
     }
 
     #pragma GCC unroll 8
