@@ -299,7 +299,7 @@ struct PoseKernel {
     }
     // atan2 is odd in y, and sg_up = up_sign sin_abs with sin_abs >= 0 (and forearm >= 0).
     #pragma GCC unroll 8
-    for (int sh = 0; sh < 2; ++sh) gamma_up[sh] = B(up_sign(s, sh)) * A::upper(sin_abs[sh], cg[sh]);  // a unit vector
+    for (int sh = 0; sh < 2; ++sh) gamma_up[sh] = B(up_sign(s, sh)) * A::upper(sin_abs[sh], cg[sh]);  // (cg, sin_abs): a unit vector
     #pragma GCC unroll 8
     for (int sh = 0; sh < 2; ++sh)
       elbow_up[sh] =
@@ -353,7 +353,6 @@ struct PoseKernel {
     }
 
     #pragma GCC unroll 8
-
     for (int sh = 0; sh < 2; ++sh) {
       const Angle q1 = final_angle<kReference, kShort>(s, theta1[sh], 0);
       // Unreachable lanes' angles are NaN; in most blocks every lane is reachable.
