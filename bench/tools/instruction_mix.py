@@ -24,15 +24,16 @@ from collections import Counter
 # zmm_throughput.cpp show (on the Zen 4 here: compares take the multiply pipes, shuffles take
 # both the multiply and the add pipes, the divider is its own unit).
 CLASSES = [
-    ("divide", r"vdiv"),
-    ("square root", r"vsqrt"),
-    ("multiply / FMA", r"vmul|vf(n?)m(add|sub)"),
-    ("add / sub / min / max", r"vadd|vsub|vmin|vmax"),
-    ("compare to mask", r"vcmp|vfpclass"),
-    ("shuffle", r"vshuf|valign|vunpck|vperm|vinsert|vextract|vpbroadcast.*zmm.*zmm|vmovddup"),
-    ("blend / logic", r"vblendm|vpblendm|vand|vor|vxor|vpand|vpor|vpxor|vpternlog|vrndscale"),
+    ("divide", r"^vdiv"),
+    ("square root", r"^vsqrt"),
+    ("multiply / FMA", r"^(vmul|vfn?m(add|sub))"),
+    ("add / sub / min / max", r"^(vadd|vsub|vmin|vmax)"),
+    ("compare to mask", r"^(vcmp|vfpclass)"),
+    ("shuffle", r"^(vshuf|valign|vunpck|vperm|vinsert|vextract|vmovddup)"),
+    ("blend / logic", r"^(vblendm|vpblendm|vand|vor|vxor|vpand|vpor|vpxor|vpternlog|vrndscale)"),
     ("mask register", r"^k"),
-    ("vector move / load / store", r"vmov|vbroadcast"),
+    # Broadcasts bring one value from memory or a general register into every lane.
+    ("vector move / load / store", r"^(vmov|vbroadcast|vpbroadcast)"),
 ]
 
 
@@ -52,9 +53,9 @@ def histogram(path):
         return {int(a, 16): int(c) for a, c in (line.split() for line in f)}
 
 
-def classify(mnemonic, operands):
+def classify(mnemonic):
     for name, pattern in CLASSES:
-        if re.search(pattern, mnemonic + " " + operands if "zmm" in pattern else mnemonic):
+        if re.search(pattern, mnemonic):
             return name
     return "scalar / integer / branch"
 
@@ -81,7 +82,7 @@ def main():
         if count == 0 or address not in table:
             continue
         mnemonic, operands = table[address]
-        per_pose[classify(mnemonic, operands)] += count
+        per_pose[classify(mnemonic)] += count
         zmm += count if "zmm" in operands else 0
         if "PTR" in operands:
             if "PTR" in operands.split(",")[0] and not mnemonic.startswith(("vcmp", "cmp", "test")):

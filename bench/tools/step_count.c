@@ -31,9 +31,15 @@ static void count_address(unsigned long long rip) {
   ++slot_count[h];
 }
 
-// The program's load address: the start of its mapping at file offset 0 (0 for a non-PIE,
-// whose objdump addresses are the run-time ones; then nothing is subtracted).
-static unsigned long long load_base(pid_t pid, const char* program, int* pie) {
+// What to subtract from a run-time address to get objdump's: for a position-independent
+// executable (ELF type ET_DYN) its load address, the start of its mapping at file offset 0; for
+// one linked at a fixed address, nothing.
+static unsigned long long load_base(pid_t pid, const char* program) {
+  unsigned char header[18] = {0};
+  FILE* elf = fopen(program, "rb");
+  const int is_pie = elf && fread(header, 1, sizeof header, elf) == sizeof header && header[16] == 3;  // ET_DYN
+  if (elf) fclose(elf);
+  if (!is_pie) return 0;
   char maps[64], wanted[PATH_MAX], line[PATH_MAX + 128];
   snprintf(maps, sizeof maps, "/proc/%d/maps", (int)pid);
   if (!realpath(program, wanted)) return 0;
@@ -49,8 +55,7 @@ static unsigned long long load_base(pid_t pid, const char* program, int* pie) {
     }
   }
   if (f) fclose(f);
-  *pie = base >= 0x500000000000ull;  // a non-PIE's first mapping is its linked address (0x400000)
-  return *pie ? base : 0;
+  return base;
 }
 
 int main(int argc, char** argv) {
@@ -108,8 +113,7 @@ int main(int argc, char** argv) {
   }
   printf("%llu\n", count);
   if (histogram) {
-    int pie = 0;
-    const unsigned long long base = load_base(pid, argv[1], &pie);
+    const unsigned long long base = load_base(pid, argv[1]);
     FILE* out = fopen(histogram, "w");
     if (!out) {
       perror(histogram);
