@@ -24,7 +24,7 @@
 // direction), per shoulder-elbow pair 3 (theta4, theta5, theta6): 20 atan2 (two divisions and
 // about 30 operations each), no other transcendental (cos and sin of theta2 + theta3 come from
 // the unit vectors the shoulder already has, cos_sin_theta23); 16 sqrt and 9 more divisions;
-// 34 wraps and limit tests (short forms where ValiditySetup::short_forms: most presets) or,
+// 34 wraps and 36 limit tests (short forms where ValiditySetup::short_forms: most presets) or,
 // with a reference, 34 nearest-alternative roundings. On AVX-512 that is about 340 instructions
 // a pose (bench/RESULTS.md, issue 13, counted by bench/tools/step_count.c). Lanes move in and out
 // through in-register transposes, and the angles leave by whole 64-byte lines (transpose.hpp). With or without a reference, reversed
