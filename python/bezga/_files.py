@@ -15,14 +15,16 @@ from __future__ import annotations
 
 import io
 import os
+import re
 import stat
 import tempfile
 import tomllib
 from pathlib import Path
 from typing import BinaryIO, Callable
 
-__all__ = ["InputFileError", "TomlFileError", "copy_atomic", "fsync_folder", "make_folder", "open_append",
-           "open_input", "printable", "read_input", "read_toml", "write_atomic", "write_text"]
+__all__ = ["TOML_MAX_BYTES", "TOML_MAX_KEY_DEPTH", "InputFileError", "TomlFileError", "check_utf8_name", "copy_atomic", "fsync_folder",
+           "make_folder", "open_append", "open_input", "printable", "read_input", "read_toml", "write_atomic",
+           "write_atomic_by_name", "write_text"]
 
 _NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
 _NONBLOCK = getattr(os, "O_NONBLOCK", 0)
@@ -55,6 +57,18 @@ def printable(text) -> str:
     if text.isprintable():
         return text
     return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in text)
+
+
+def check_utf8_name(path, what: str = "file") -> None:
+    """InputFileError when the name ``path`` holds bytes that are not UTF-8 (Python keeps them as lone
+    surrogates): such a name cannot be written into a summary or a log, so it is refused before any work."""
+    name = os.fspath(path)
+    if isinstance(name, str):
+        try:
+            name.encode("utf-8")
+        except UnicodeEncodeError:
+            raise InputFileError(f"{printable(name)}: the {what} name holds bytes that are not UTF-8 text; "
+                                 "rename it") from None
 
 
 def open_input(path, *, max_bytes: int | None = None, what: str = "file") -> BinaryIO:
@@ -90,15 +104,26 @@ def read_input(path, *, max_bytes: int | None = None, what: str = "file") -> byt
     return data
 
 
-def read_toml(path: Path) -> dict:
+TOML_MAX_BYTES = 16 * 2**20
+"""The largest TOML file (run file, robot file) read."""
+TOML_MAX_KEY_DEPTH = 64
+"""The most parts a TOML key may have (``a.b.c`` has three): tomllib's time grows with the square of it."""
+_UTF8_BOM = b"\xef\xbb\xbf"
+
+
+def read_toml(path: Path, *, max_key_depth: int = TOML_MAX_KEY_DEPTH) -> dict:
     """The table in the TOML file ``path``. FileNotFoundError if there is none; TomlFileError if it is
-    a folder, a FIFO or another non-regular file, not UTF-8, not TOML or nested too deeply."""
+    a folder, a FIFO or another non-regular file, not UTF-8, not TOML, nested too deeply or holding a
+    key of more than ``max_key_depth`` parts. A UTF-8 byte order mark (as Windows editors write) is
+    skipped."""
     try:
-        data = read_input(path, max_bytes=16 * 2**20, what="TOML file")
+        data = read_input(path, max_bytes=TOML_MAX_BYTES, what="TOML file")
     except InputFileError as exc:
         raise TomlFileError(str(exc).partition(": ")[2]) from None
     except IsADirectoryError:
         raise TomlFileError("is a folder, not a TOML file") from None
+    data = data.removeprefix(_UTF8_BOM)
+    _check_key_depth(data, max_key_depth)
     try:
         return tomllib.load(io.BytesIO(data))
     except tomllib.TOMLDecodeError as exc:
@@ -107,6 +132,21 @@ def read_toml(path: Path) -> dict:
         raise TomlFileError(f"not valid TOML: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     except RecursionError:  # tomllib parses nested arrays and inline tables recursively
         raise TomlFileError("not valid TOML: arrays or inline tables nested too deeply") from None
+
+
+def _check_key_depth(data: bytes, max_depth: int) -> None:
+    """Refuse a dotted key of more than ``max_depth`` parts before tomllib sees it: one linear regex
+    search for that many parts joined by dots (bare or quoted), wherever they stand."""
+    match = _deep_key(max_depth).search(data)
+    if match:
+        line = data.count(b"\n", 0, match.start()) + 1
+        raise TomlFileError(f"line {line}: a dotted key of more than {max_depth} parts (at most {max_depth} are allowed)")
+
+
+def _deep_key(max_depth: int) -> "re.Pattern[bytes]":
+    # A bare part starts where a run of key characters starts, so that no run is rescanned from within.
+    part = rb"""(?:(?<![A-Za-z0-9_-])[A-Za-z0-9_-]+|"[^"\n]*"|'[^'\n]*')"""
+    return re.compile(part + rb"(?:[ \t]*\.[ \t]*" + part + rb"){%d}" % max_depth)
 
 
 def write_atomic(path, write: Callable[[BinaryIO], None]) -> Path:
@@ -135,6 +175,44 @@ def write_atomic(path, write: Callable[[BinaryIO], None]) -> Path:
         except OSError:
             pass
         if isinstance(exc, OSError) and exc.filename in (None, tmp):  # a full disk: name the file meant
+            raise _naming(exc, path) from None
+        raise
+    fsync_folder(path.parent)
+    return path
+
+
+def write_atomic_by_name(path, write: Callable[[Path], None]) -> Path:
+    """``write_atomic`` for writers that take a file name rather than a stream (Pillow, ffmpeg):
+    ``write(temporary)`` writes the fresh temporary file (made by mkstemp beside ``path``, with
+    ``path``'s suffix so that the writer picks the same format), which is then checked to be still
+    a regular file, fsynced and renamed into place. A symlink at ``path`` is replaced, never
+    followed; on any failure the temporary file is removed and ``path`` is untouched."""
+    path = Path(path)
+    if path.is_dir() and not path.is_symlink():
+        raise IsADirectoryError(21, "Is a directory", str(path))
+    try:
+        fd, name = tempfile.mkstemp(prefix=f".{path.name[:60]}.", suffix=f".tmp{path.suffix}", dir=path.parent)
+    except OSError as exc:
+        raise _naming(exc, path) from None
+    tmp = Path(name)
+    try:
+        os.fchmod(fd, 0o666 & ~_UMASK)
+        os.close(fd)
+        write(tmp)
+        check = os.open(tmp, os.O_RDONLY | _NOFOLLOW | _CLOEXEC)  # not swapped for a link meanwhile
+        try:
+            if not stat.S_ISREG(os.fstat(check).st_mode):
+                raise InputFileError(f"{path}: the temporary file beside it was replaced while being written")
+            os.fsync(check)
+        finally:
+            os.close(check)
+        os.replace(tmp, path)
+    except BaseException as exc:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        if isinstance(exc, OSError) and exc.filename in (None, name, str(tmp)):
             raise _naming(exc, path) from None
         raise
     fsync_folder(path.parent)

@@ -19,6 +19,11 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from ._files import InputFileError, read_input
+
+OPW_YAML_MAX_BYTES = 2**20
+"""The largest OPW parameter file read (the real ones are under 1 kB)."""
+
 _LENGTHS = ("a1", "a2", "b", "c1", "c2", "c3", "c4")
 _LINE = re.compile(r"^(?P<indent> *)(?P<key>[A-Za-z0-9_]+):(?P<value>.*)$")
 
@@ -33,7 +38,14 @@ def _number(text: str, where: str) -> float:
 def read_opw_yaml(path) -> dict:
     """``{"a1": ..., ..., "c4": ..., "offsets": [6], "sign_corrections": [6]}`` from an OPW YAML file."""
     path = Path(path)
-    text = path.read_text(encoding="utf-8")  # FileNotFoundError passes through
+    try:  # the guarded open: no FIFO or device, at most OPW_YAML_MAX_BYTES (FileNotFoundError passes through)
+        data = read_input(path, max_bytes=OPW_YAML_MAX_BYTES, what="OPW parameter file")
+    except InputFileError as exc:
+        raise ValueError(str(exc)) from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     lengths: dict[str, float] = {}
     lists: dict[str, list[float]] = {}
     in_lengths = False

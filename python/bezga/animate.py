@@ -14,18 +14,35 @@ from pathlib import Path
 
 import numpy as np
 
+from ._files import write_atomic_by_name
 from .log import link_capsules_in_frames, read_log_bundle, read_trajectory
 
-__all__ = ["DEFAULT_FPS", "animate_log", "frame_count"]
+__all__ = ["DEFAULT_FPS", "MAX_FPS", "MIN_FPS", "animate_log", "frame_count"]
 
 DEFAULT_FPS = 12
 MAX_FRAMES = 2000
+MIN_FPS, MAX_FPS = 0.01, 100.0
+"""The frame rates a video may have: a GIF counts each frame's delay in hundredths of a second, so
+100 fps is its finest step, and 0.01 fps (100 s a frame) stays far inside its 655.35 s at most."""
 _JOINT_COLOURS = ("#1e88e5", "#fb8c00", "#43a047", "#8e24aa", "#6d4c41", "#00897b")
 
 
 def frame_count(duration: float, fps: float) -> int:
-    """Frames of a video of the trajectory: one every 1 / fps seconds from t = 0, the last at t = duration."""
-    return max(2, int(math.ceil(duration * fps - 1e-9)) + 1)
+    """Frames of a video of the trajectory: one every 1 / fps seconds from t = 0, the last at t = duration.
+    ValueError when that is more than MAX_FRAMES (the product is compared before it becomes an integer,
+    so that a huge duration is refused rather than overflowing)."""
+    span = duration * fps
+    if not span <= MAX_FRAMES:
+        raise ValueError(f"--fps {fps:g}: {span:.4g} frames over {duration:.4g} s exceed {MAX_FRAMES}")
+    return max(2, int(math.ceil(span - 1e-9)) + 1)
+
+
+def check_fps(fps) -> float:
+    """``fps`` as a float in [MIN_FPS, MAX_FPS]; ValueError naming --fps and the value otherwise."""
+    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not MIN_FPS <= fps <= MAX_FPS:
+        raise ValueError(f"--fps must be a number from {MIN_FPS:g} to {MAX_FPS:g} frames per second "
+                         f"(a GIF's frame delay is counted in hundredths of a second), got {fps!r}")
+    return float(fps)
 
 
 def _writer(out: Path, fps: float):
@@ -72,14 +89,15 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     """Write the video of the trajectory in the log ``log`` to ``out`` (.gif or .mp4); returns (path, frames).
 
     ValueError when the log holds no trajectory (the path was not executable, or the log predates them),
-    when ``fps`` is not positive or the video would exceed MAX_FRAMES frames, or for an unknown suffix.
+    when ``fps`` is outside [MIN_FPS, MAX_FPS] or the video would exceed MAX_FRAMES frames, or for an
+    unknown suffix. The video is written atomically (``write_atomic_by_name``): a symlink at ``out`` is
+    replaced, never followed, and a failure leaves no partial file under ``out``.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     log, out = Path(log), Path(out)
-    if not (isinstance(fps, (int, float)) and math.isfinite(fps) and fps > 0):
-        raise ValueError(f"--fps must be a positive number, got {fps!r}")
+    fps = check_fps(fps)
     writer = _writer(out, fps)
     bundle = read_log_bundle(log)
     trajectory = read_trajectory(log)
@@ -87,8 +105,6 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
         raise ValueError(f"{log}: the log holds no trajectory (only executable paths get one; plan with "
                          f"objective = \"executable\")")
     frames_total = frame_count(trajectory.duration, fps)
-    if frames_total > MAX_FRAMES:
-        raise ValueError(f"--fps {fps:g}: {frames_total} frames over {trajectory.duration:.2f} s exceed {MAX_FRAMES}")
     robot, scenario = bundle.robot, bundle.scenario
     times = np.minimum(np.arange(frames_total) / fps, trajectory.duration)
     index = np.searchsorted(trajectory.t, times - 1e-12).clip(0, len(trajectory.t) - 1)
@@ -117,9 +133,11 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
     ax.view_init(elev=22, azim=-55)
-    for box in scenario.obstacles:
-        for a, b in _box_edges(box.min, box.max):
-            ax.plot(*np.array([a, b]).T, color="#8d2a2a", lw=1.2)
+    if scenario.obstacles:  # one artist for every edge of every box
+        from mpl_toolkits.mplot3d.art3d import Line3DCollection
+
+        ax.add_collection3d(Line3DCollection([np.array(e) for box in scenario.obstacles
+                                              for e in _box_edges(box.min, box.max)], colors="#8d2a2a", linewidths=1.2))
     ax.plot(*tool_path.T, color="#00b8d4", lw=1.0, alpha=0.5)
     travelled, = ax.plot([], [], [], color="#00b8d4", lw=2.2)
     sticks, = ax.plot([], [], [], color="#333333", lw=2.5, marker="o", ms=4, mfc="#222222")
@@ -158,11 +176,14 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
         title.set_text(f"{robot.name}, order {bundle.result.order}: t = {times[f]:.2f} s of {trajectory.duration:.2f} s")
         return [sticks, travelled, cursor, title, *surfaces]
 
+    def write(temporary: Path) -> None:
+        with writer.saving(fig, str(temporary), dpi):  # one draw per frame (FuncAnimation draws each twice)
+            for f in range(frames_total):
+                draw(f)
+                writer.grab_frame()
+
     out.parent.mkdir(parents=True, exist_ok=True)
-    with writer.saving(fig, str(out), dpi):  # one draw per frame (FuncAnimation draws each twice)
-        for f in range(frames_total):
-            draw(f)
-            writer.grab_frame()
+    write_atomic_by_name(out, write)
     return out, frames_total
 
 

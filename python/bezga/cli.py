@@ -9,15 +9,18 @@
     bezga batch QUERIES --config SETTINGS.toml --out DIR [--engine local|ray] [--address ADDR] [--workers N] [--retry-failed] [--quiet]
 
 Exit status: 0 on success, 2 on bad input or a problem of the environment (a read-only folder, a
-full disk, not enough memory: one ``bezga: error:`` line per problem on stderr, naming the file,
-key or row, no traceback), 130 on Ctrl-C or SIGTERM (after the interrupted run's log is written),
-1 with a traceback and "please report" only for a bug in bezga. This module only parses
+full disk, not enough memory, a standard output that cannot be written: one ``bezga: error:`` line
+per problem on stderr, naming the file, key or row, no traceback), 130 on Ctrl-C, SIGTERM or SIGHUP
+(after the interrupted run's log is written), 1 with a traceback and "please report" only for a bug
+in bezga. An option given twice is refused. Everything printed passes through ``_files.printable``:
+a name from a file never drives the terminal. This module only parses
 arguments and checks input; the work is in bezga.paper (the seed's experiments) and bezga.jobs (plan, survey).
 """
 
 from __future__ import annotations
 
 import argparse
+import io
 import os
 import sys
 from contextlib import contextmanager
@@ -82,9 +85,12 @@ def _options(*names: str):
 
 def _folder(path: str) -> Path:
     """The output folder, created if missing, refused unless writable (before any work)."""
+    from ._files import check_utf8_name
+
     out = Path(path)
     if "\0" in str(path):
         raise ValueError(f"--out {str(path)!r}: a folder name must not contain a NUL character")
+    check_utf8_name(out, "output folder")
     out.mkdir(parents=True, exist_ok=True)
     if not out.is_dir():
         raise ValueError(f"{out}: not a folder")
@@ -215,7 +221,7 @@ def _cmd_batch(args) -> int:
 
 @contextmanager
 def _batch_signals():
-    """SIGINT and SIGTERM during a batch: the first raises KeyboardInterrupt (the finished rows are
+    """SIGINT, SIGTERM and SIGHUP during a batch (those not ignored at start): the first raises KeyboardInterrupt (the finished rows are
     kept, the plans running finish); every later one only cancels the plans still running, so that
     the shutdown is faster, and never raises again. A second KeyboardInterrupt used to break out of
     the wait for the worker threads, so the interpreter finalised while a worker was still inside
@@ -238,12 +244,71 @@ def _batch_signals():
             raise KeyboardInterrupt
         cancel_running()
 
-    previous = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
+    previous = {sig: signal.signal(sig, stop) for sig in _stop_signals()
+                if signal.getsignal(sig) != signal.SIG_IGN}
     try:
         yield
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+
+
+def _stop_signals() -> tuple:
+    """The signals that stop a command as Ctrl-C does (SIGHUP only where the platform has it)."""
+    import signal
+
+    return tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
+
+
+@contextmanager
+def _signals_as_ctrl_c():
+    """SIGTERM and SIGHUP raise KeyboardInterrupt, as Ctrl-C does, while a command runs: the run that
+    is interrupted logs itself, and the exit status is 130. A signal ignored when bezga started (as
+    ``nohup`` leaves SIGHUP) stays ignored; only the main thread may set handlers."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {sig: signal.signal(sig, signal.default_int_handler) for sig in _stop_signals()
+                if sig != signal.SIGINT and signal.getsignal(sig) == signal.SIG_DFL}
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+class _PrintableOutput:
+    """Standard output with every line passed through ``_files.printable``: a robot name or a path
+    holding terminal escapes is shown escaped, whichever command prints it."""
+
+    def __init__(self, stream):
+        self._stream = stream
+
+    def write(self, text: str) -> int:
+        from ._files import printable
+
+        self._stream.write("\n".join(printable(line) for line in text.split("\n")))
+        return len(text)
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+
+def _refuse_repeated_options(argv: list[str]) -> str | None:
+    """The first option (``--name``) given twice in ``argv``, up to a ``--``; argparse silently keeps the last."""
+    seen = set()
+    for token in argv:
+        if token == "--":
+            break
+        if token.startswith("--"):
+            name = token.split("=", 1)[0]
+            if name in seen:
+                return name
+            seen.add(name)
+    return None
 
 
 def _existing_file(path: str) -> None:
@@ -348,12 +413,21 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     """Run the command line with ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
     parser = _parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
     try:
+        repeated = _refuse_repeated_options(argv)
+        if repeated:
+            parser.error(f"option {repeated} given twice: give it once")
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version, usage errors
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 2)
+    stdout = sys.stdout
     try:
-        return args.func(args)
+        sys.stdout = _PrintableOutput(stdout)
+        with _signals_as_ctrl_c():
+            code = args.func(args)
+        stdout.flush()  # a full disk behind stdout shows here, inside the handlers below
+        return code
     except _UserError as exc:
         from ._files import printable
 
@@ -361,12 +435,12 @@ def main(argv=None) -> int:
             print(f"{PROG}: error: {printable(line)}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # `bezga show LOG | head`: the reader left; say nothing more
-        try:
-            devnull = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(devnull, sys.stdout.fileno())
-        except (OSError, ValueError):  # stdout replaced by something without a descriptor (tests)
-            pass
+        _discard_stdout(stdout)
         return 141
+    except OSError as exc:  # only printing happens outside _user_input: stdout on a full disk, ...
+        _discard_stdout(stdout)
+        print(f"{PROG}: error: cannot write to standard output: {exc.strerror or exc}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt as exc:
         log_path = getattr(exc, "log_path", None)
         message = f"; the interrupted run's log is {log_path}" if log_path else ""
@@ -379,6 +453,21 @@ def main(argv=None) -> int:
         print(f"{PROG}: error: internal error (a bug in bezga {_version()}); please report it with the "
               "traceback above and the command", file=sys.stderr)
         return 1
+    finally:
+        sys.stdout = stdout
+
+
+def _discard_stdout(stdout) -> None:
+    """Point stdout's descriptor at /dev/null, so that the interpreter's last flush has nowhere to fail."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, stdout.fileno())
+    except (OSError, ValueError, AttributeError, io.UnsupportedOperation):  # a stdout without a descriptor (tests)
+        return
+    try:
+        stdout.flush()  # what is left in the buffer goes to /dev/null
+    except (OSError, ValueError):
+        pass
 
 
 def _version() -> str:

@@ -47,9 +47,9 @@ import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
-from ._files import TomlFileError, read_toml
+from ._files import InputFileError, TomlFileError, check_utf8_name, printable, read_toml
 from .robot import Robot, robot_table_errors
-from .scenario import Box, GAConfig, Scenario
+from .scenario import Box, GAConfig, Scenario, check_obstacle_count
 
 __all__ = ["ConfigError", "RunConfig", "SEED_GOAL", "SEED_START", "load_config", "parse_config"]
 
@@ -95,7 +95,10 @@ def load_config(path) -> RunConfig:
     """Read and validate a run file; raises FileNotFoundError, or ConfigError listing every problem."""
     path = Path(path)
     try:
+        check_utf8_name(path, "run file")
         table = read_toml(path)
+    except InputFileError as exc:
+        raise ConfigError([str(exc).removeprefix(printable(str(path)) + ": ")], printable(str(path))) from None
     except TomlFileError as exc:
         raise ConfigError([str(exc)], str(path)) from None
     return parse_config(table, str(path), base_dir=path.parent)
@@ -190,6 +193,11 @@ def _parse_obstacles(value, errors: list[str]) -> list[Box] | None:
     if not isinstance(value, list):
         errors.append(f"scenario.obstacles: must be an array of tables ([[scenario.obstacles]] with min and max), "
                       f"got {_type(value)}")
+        return None
+    try:
+        check_obstacle_count(len(value), "scenario.obstacles")  # before any box is built
+    except ValueError as exc:
+        errors.append(str(exc))
         return None
     boxes, ok = [], True
     for i, item in enumerate(value):

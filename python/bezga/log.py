@@ -54,7 +54,7 @@ from . import _core
 from ._files import printable as _escape, read_input, write_atomic
 from .result import PlanResult
 from .robot import BRANCHES, CONFIGURATIONS, Robot
-from .scenario import Box, GAConfig, Scenario
+from .scenario import Box, GAConfig, Scenario, check_obstacle_count
 
 FORMAT = "1"
 FRAME = "base"
@@ -79,6 +79,7 @@ TRAJECTORY_CHANNELS: dict[str, str] = {  # topic -> schema name, written after C
     "/arm/transforms": "foxglove.FrameTransforms",
     "/arm/joints": "foxglove.JointStates",
 }
+_MCAP_MAGIC = b"\x89MCAP0\r\n"
 _TICK_NS = 1_000_000  # log_time is a counter from the time of writing, 1 ms per message: order, not timing
 
 
@@ -536,26 +537,78 @@ def read_trajectory(path):
     messages = records.messages.get("/trajectory")
     if not messages:
         return None
-    message = messages[-1]
+    message = records.decode("/trajectory", -1, TRAJECTORY_MAX_BYTES)
     try:
         arrays = {name: _decode_array(message[name], name) for name in _TRAJECTORY_ARRAYS}
-        return Trajectory(**arrays, duration=_unreal(message["duration"]), rate=_unreal(message["rate"]),
-                          optimal_duration=_unreal(message["optimal_duration"]),
-                          max_velocity=np.array([_unreal(v) for v in message["max_velocity"]]),
-                          max_acceleration=np.array([_unreal(v) for v in message["max_acceleration"]]),
-                          max_tool_speed=_unreal(message["max_tool_speed"]))
-    except (KeyError, TypeError, ValueError) as exc:
-        raise ValueError(f"{path}: malformed /trajectory message: {type(exc).__name__}: {exc}") from None
+        trajectory = Trajectory(**arrays, duration=_unreal(message["duration"]), rate=_unreal(message["rate"]),
+                                optimal_duration=_unreal(message["optimal_duration"]),
+                                max_velocity=np.array([_unreal(v) for v in message["max_velocity"]]),
+                                max_acceleration=np.array([_unreal(v) for v in message["max_acceleration"]]),
+                                max_tool_speed=_unreal(message["max_tool_speed"]))
+        _check_trajectory(trajectory)
+        return trajectory
+    except (AttributeError, KeyError, TypeError, ValueError, IndexError, RecursionError, OverflowError) as exc:
+        raise ValueError(f"{path}: malformed /trajectory message: {type(exc).__name__}: {_escape(exc)[:300]}") from None
+
+
+TRAJECTORY_MAX_BYTES = LOG_BUDGET_BYTES // 2
+"""The longest /trajectory message read: what the writer allows its samples (TRAJECTORY_BYTES_PER_SAMPLE each)."""
+
+
+def _check_trajectory(tr) -> None:
+    """A trajectory read from a log is whole before anything draws it: one time axis of finite,
+    non-decreasing samples from 0 to ``duration``, every array sized to it, finite positive limits."""
+    t = tr.t
+    if t.ndim != 1 or len(t) < 1:
+        raise ValueError(f"t has shape {t.shape}, expected (samples,) with at least one sample")
+    n = len(t)
+    for name, shape in (("q", (n, 6)), ("qd", (n, 6)), ("qdd", (n, 6)), ("tool_speed", (n,)), ("s", (n,))):
+        if getattr(tr, name).shape != shape:
+            raise ValueError(f"{name} has shape {getattr(tr, name).shape}, expected {shape} (for {n} samples of t)")
+    for name in ("t", *_TRAJECTORY_ARRAYS[1:]):
+        if not np.isfinite(getattr(tr, name)).all():
+            raise ValueError(f"{name} holds a value that is not finite")
+    if t[0] != 0 or (np.diff(t) < 0).any():
+        raise ValueError("t must start at 0 and never decrease")
+    if not (math.isfinite(tr.duration) and abs(tr.duration - t[-1]) <= 1e-9 * max(1.0, abs(t[-1]))):
+        raise ValueError(f"duration {tr.duration!r} is not the last sample's time {t[-1]!r}")
+    if not (math.isfinite(tr.rate) and tr.rate > 0):
+        raise ValueError(f"rate must be a positive number (Hz), got {tr.rate!r}")
+    for name in ("max_velocity", "max_acceleration"):
+        limits = getattr(tr, name)
+        if limits.shape != (6,) or not (limits > 0).all():
+            raise ValueError(f"{name} must be six positive numbers, got {limits.tolist()}")
+    if not tr.max_tool_speed > 0:
+        raise ValueError(f"max_tool_speed must be positive (or Infinity), got {tr.max_tool_speed!r}")
 
 
 # -- reading --------------------------------------------------------------------------------------
 
 
+CONFIG_MAX_BYTES = 8 * 2**20
+"""The largest /config message read (a robot table, a scenario of at most MAX_OBSTACLES boxes, GA settings)."""
+
+
 @dataclass
 class _Records:
-    messages: dict[str, list]  # topic -> decoded JSON messages, in log-time order
+    path: Path
+    messages: dict[str, list[bytes]]  # topic -> JSON payloads, in log-time order, decoded on demand
     schemas: dict[str, str]  # topic -> schema name
     metadata: dict[str, dict[str, str]]
+
+    def decode(self, topic: str, index: int, max_bytes: int):
+        """Message ``index`` of ``topic`` as JSON, refused unread when longer than ``max_bytes``: what is
+        then built from it bounds what its decoding may cost, so a small file of huge JSON is refused."""
+        payload = self.messages[topic][index]
+        if len(payload) > max_bytes:
+            raise ValueError(f"{self.path}: a {topic} message of {len(payload):,} bytes, more than the {max_bytes:,} "
+                             f"that the log's own settings allow for it")
+        try:
+            return json.loads(payload)
+        except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+            raise ValueError(f"{self.path}: {topic} holds a message that is not JSON ({exc})") from None
+        except RecursionError:
+            raise ValueError(f"{self.path}: {topic} holds JSON nested too deeply to be a bezga log") from None
 
 
 def read_log(path) -> PlanResult:
@@ -573,18 +626,21 @@ def _bundle(path: Path, records: _Records) -> LogBundle:
     for topic in ("/config", "/result"):
         if not records.messages.get(topic):
             raise ValueError(f"{path}: not a bezga log (no {topic} message)")
-    config, message = records.messages["/config"][0], records.messages["/result"][-1]
+    config = records.decode("/config", 0, CONFIG_MAX_BYTES)
     try:
+        scenario_table = dict(config["scenario"])
+        boxes = scenario_table["obstacles"]
+        check_obstacle_count(len(boxes), "scenario.obstacles")
+        scenario_table["obstacles"] = tuple(Box(**box) for box in boxes)
+        scenario = Scenario(**scenario_table)
+        ga = GAConfig(**config["ga"])
+        robot = _logged_robot(config["robot"])
+        message = records.decode("/result", -1, result_max_bytes(scenario, ga))
         # Logs written before composite paths have no "segments" field: one curve.
         values = {f.name: _decode_field(message[f.name], f.name, f.type) for f in fields(PlanResult)
                   if f.name in message or f.name != "segments"}
         result = PlanResult(**values)
         _check_shapes(result)
-        scenario_table = dict(config["scenario"])
-        scenario_table["obstacles"] = tuple(Box(**box) for box in scenario_table["obstacles"])
-        scenario = Scenario(**scenario_table)
-        ga = GAConfig(**config["ga"])
-        robot = Robot.from_dict(config["robot"])
     except (AttributeError, KeyError, TypeError, ValueError, IndexError, RecursionError, OverflowError) as exc:
         raise ValueError(f"{path}: malformed bezga log: {type(exc).__name__}: {_escape(exc)[:300]}") from None
     if len(result.min_clearance) != len(scenario.obstacles):
@@ -593,6 +649,26 @@ def _bundle(path: Path, records: _Records) -> LogBundle:
     status = records.metadata.get("bezga", {}).get("status") or message.get("status", "complete")
     return LogBundle(result=result, robot=robot, scenario=scenario, ga=ga, extra=config.get("extra", {}),
                      status=status, version=config.get("bezga_version", "unknown"))
+
+
+def result_max_bytes(scenario: Scenario, ga: GAConfig) -> int:
+    """The longest /result message a run of these settings writes: LOG_BYTES_PER_POINT per point, two
+    fitness values per generation, a clearance per box, and a fixed part."""
+    return 2**20 + LOG_BYTES_PER_POINT * scenario.points + 64 * ga.generations + 64 * len(scenario.obstacles)
+
+
+def _logged_robot(table) -> Robot:
+    """The robot of a log, rebuilt from the table the log holds and nothing else: a log is self-contained,
+    so a table naming a file (``urdf``, ``opw`` as a YAML file, ``file``, ``preset``) is refused unopened."""
+    if not isinstance(table, dict):
+        raise ValueError(f"robot: must be a table, got {type(table).__name__}")
+    named = [key for key in ("urdf", "file", "preset") if key in table]
+    if isinstance(table.get("opw"), str):
+        named.append("opw")
+    if named:
+        raise ValueError(f"robot.{named[0]}: names a file or preset; a log holds its robot as a full table "
+                         f"(D-H form) and bezga opens no file a log names")
+    return Robot.from_dict(table)
 
 
 def _check_shapes(r: PlanResult) -> None:
@@ -628,6 +704,9 @@ def _read_records(path: Path) -> _Records:
     from mcap.stream_reader import StreamReader
 
     data = read_input(path, max_bytes=LOG_BUDGET_BYTES, what="bezga log")  # FileNotFoundError passes through
+    if not data.startswith(_MCAP_MAGIC):
+        raise ValueError(f"{path}: not an MCAP file (a bezga log starts with the MCAP magic bytes, this file "
+                         f"with {_escape(repr(data[:8]))})")
     stream = io.BytesIO(data)
     budget = [LOG_BUDGET_BYTES - len(data)]
     schemas_by_id: dict[int, str] = {}
@@ -668,15 +747,7 @@ def _read_records(path: Path) -> _Records:
         topic, schema_id = topics[channel_id]
         messages.setdefault(topic, []).append(payload)
         schemas[topic] = schemas_by_id.get(schema_id, "")
-    decoded = {}
-    for topic, datas in messages.items():
-        try:
-            decoded[topic] = [json.loads(payload) for payload in datas]
-        except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-            raise ValueError(f"{path}: {topic} holds a message that is not JSON ({exc})") from None
-        except RecursionError:
-            raise ValueError(f"{path}: {topic} holds JSON nested too deeply to be a bezga log") from None
-    return _Records(decoded, schemas, metadata)
+    return _Records(path, messages, schemas, metadata)
 
 
 def _chunk_records(chunk, budget: list[int], path: Path) -> list:

@@ -91,8 +91,7 @@ def plot_path_3d(results: dict[str, PlanResult], out, obstacles=(), safe_distanc
             ax.scatter(*path[missing].T, s=10, color=MISSING_COLOUR, depthshade=False,
                        label=f"{label}: no configuration ({int(missing.sum())} points)")
         clouds += [path, control]
-    for i, box in enumerate(boxes):
-        _draw_box(ax, box, safe_distance, label=i == 0)
+    _draw_boxes(ax, boxes, safe_distance)
     if results:
         _mark_ends(ax, clouds[0])
     _frame_3d(ax, *clouds, *_box_corners(boxes, safe_distance))
@@ -258,21 +257,27 @@ def _draw_clearance(ax, result: PlanResult, boxes: list[Box], safe_distance: flo
     control = np.asarray(result.control_points, float).reshape(-1, 3)
     ax.plot(*control.T, "--", color="0.45", lw=1)
     ax.scatter(*control.T, s=30, color="0.45", edgecolor="black", linewidth=0.5, depthshade=False, label="control points")
-    for i, box in enumerate(boxes):
-        _draw_box(ax, box, safe_distance, label=i == 0)
+    _draw_boxes(ax, boxes, safe_distance)
     _mark_ends(ax, path)
     text = ", ".join(f"{c:.3f}" for c in clearance)
     ax.text2D(0.02, 0.02, f"min distance to box{'es' if len(boxes) > 1 else ''}: {text} m", transform=ax.transAxes, fontsize=9)
 
 
-def _draw_box(ax, box: Box, safe_distance: float, label: bool) -> None:
-    lo, hi = np.array(box.min, float), np.array(box.max, float)
-    for k, segment in enumerate(_box_edges(lo, hi)):
-        ax.plot(*segment.T, color=BOX_COLOUR, lw=1.6, label="obstacle" if label and k == 0 else None)
+def _draw_boxes(ax, boxes, safe_distance: float) -> None:
+    """Every box as one wireframe collection (and its inflation by ``safe_distance`` as another): one
+    artist however many boxes, so that a scene of hundreds draws in about the time of one."""
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection
+
+    if not boxes:
+        return
+    lows = [np.array(b.min, float) for b in boxes]
+    highs = [np.array(b.max, float) for b in boxes]
+    ax.add_collection3d(Line3DCollection([e for lo, hi in zip(lows, highs) for e in _box_edges(lo, hi)],
+                                         colors=BOX_COLOUR, linewidths=1.6, label="obstacle"))
     if safe_distance > 0:
-        for k, segment in enumerate(_box_edges(lo - safe_distance, hi + safe_distance)):
-            ax.plot(*segment.T, color=BOX_COLOUR, lw=0.8, ls=":",
-                    label=f"obstacle inflated by δ = {safe_distance:g} m" if label and k == 0 else None)
+        inflated = [e for lo, hi in zip(lows, highs) for e in _box_edges(lo - safe_distance, hi + safe_distance)]
+        ax.add_collection3d(Line3DCollection(inflated, colors=BOX_COLOUR, linewidths=0.8, linestyles=":",
+                                             label=f"obstacle inflated by δ = {safe_distance:g} m"))
 
 
 def _box_edges(lo: np.ndarray, hi: np.ndarray) -> list[np.ndarray]:

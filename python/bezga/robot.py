@@ -293,7 +293,7 @@ class Robot:
         ``out``: a float64 C-contiguous array of that shape, written in place and returned."""
         array, batched = as_float_array(q, "q", (6,), check_finite=False)  # checked in the kernel's pass
         if out is not None:
-            self._core.fk(array, False, _lent_array(out, "poses", (array.shape[0], 4, 4), array))
+            self._core.fk(array, False, _lent_array(out, "poses", (array.shape[0], 4, 4), array, "q"))
             return out
         poses = self._core.fk(array)
         return poses if batched else poses[0]
@@ -365,7 +365,7 @@ class Robot:
         return float(self._core.reach_excess(rotation_from_rpy(rpy), as_vector(position, "position", 3)))
 
 
-def _lent_array(array, name: str, shape: tuple, source: np.ndarray) -> np.ndarray:
+def _lent_array(array, name: str, shape: tuple, source: np.ndarray, source_name: str = "T") -> np.ndarray:
     """out.<name> as the core writes it: a view of the caller's array with the batch axis made
     explicit (a single pose's (8, 6) becomes (1, 8, 6)); the core checks dtype and layout."""
     if not isinstance(array, np.ndarray):
@@ -373,7 +373,8 @@ def _lent_array(array, name: str, shape: tuple, source: np.ndarray) -> np.ndarra
     if array.size != int(np.prod(shape)) or array.shape[-len(shape) + 1:] != shape[1:]:
         raise ValueError(f"out.{name} must have shape {shape} (or {shape[1:]} for one pose), got {array.shape}")
     if np.may_share_memory(array, source):
-        raise ValueError(f"out.{name} shares memory with T: the kernel would overwrite poses it has not solved yet")
+        raise ValueError(f"out.{name} shares memory with {source_name}: the kernel would overwrite input it has not "
+                         "read yet")
     return array.reshape(shape) if array.flags.c_contiguous else array
 
 

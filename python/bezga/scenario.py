@@ -37,14 +37,27 @@ class Box:
                 raise ValueError(f"box: {axis} min {lo:g} is above max {hi:g}")
 
 
+MAX_OBSTACLES = 1000
+"""The most boxes a scenario may hold: each is checked against every point of every candidate path,
+and drawn in the figures; a scene of more belongs in a coarser model."""
+
+
+def check_obstacle_count(count: int, what: str = "obstacles") -> None:
+    """ValueError naming ``what`` when ``count`` boxes are more than MAX_OBSTACLES (checked before any is built)."""
+    if count > MAX_OBSTACLES:
+        raise ValueError(f"{what}: {count:,} boxes, more than the {MAX_OBSTACLES:,} a scenario may hold")
+
+
 def as_boxes(obstacles) -> tuple[Box, ...]:
-    """``obstacles`` as a tuple of bezga.Box; TypeError naming ``obstacles`` (or the item) otherwise."""
+    """``obstacles`` as a tuple of bezga.Box; TypeError naming ``obstacles`` (or the item) otherwise,
+    ValueError for more than MAX_OBSTACLES."""
     if isinstance(obstacles, Box):
         raise TypeError("obstacles must be a sequence of bezga.Box, got a single Box (wrap it in a list)")
     try:
         boxes = tuple(obstacles)
     except TypeError:
         raise TypeError(f"obstacles must be a sequence of bezga.Box, got {type(obstacles).__name__}") from None
+    check_obstacle_count(len(boxes))
     for i, box in enumerate(boxes):
         if not isinstance(box, Box):
             raise TypeError(f"obstacles[{i}] must be a bezga.Box, got {type(box).__name__}")

@@ -1,7 +1,19 @@
+import signal
+
 import numpy as np
 import pytest
 
 import bezga
+
+
+def pytest_configure(config):
+    """The interrupt tests send SIGINT and SIGTERM, to this process and to children. Started in the
+    background of a non-interactive shell (``cmd &``, as scripts and CI runners do), SIGINT is ignored
+    from the start, so Python installs no KeyboardInterrupt handler and children inherit the
+    ignoring: set the handler here (a handled signal is reset to the default in every child).
+    SIGHUP is left as it is (``nohup`` ignores it on purpose); a test of it resets it in its child."""
+    if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
 
 SEED_A = (-0.1, 0.2, 0.7)
 SEED_B = (0.3, -0.1, 0.4)

@@ -615,3 +615,396 @@ def test_fk_never_returns_nan_while_another_thread_writes_nans():
     finally:
         stop.set()
         thread.join()
+
+
+# == Round two: files opened from logs and robot files, animations, stdout, signals, CSV bytes, limits ==
+
+
+def add_trajectory(source: Path, target: Path, message: dict) -> Path:
+    """``source`` with one /trajectory message (``message`` as JSON) appended, as a log of an executable path has."""
+    rewrite_log(source, target)
+    with open(source, "rb") as f:
+        reader = make_reader(f)
+        records = list(reader.iter_messages())
+        meta = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
+    with open(target, "wb") as out:
+        writer = Writer(out, compression=CompressionType.ZSTD)
+        writer.start()
+        channels = {}
+        for schema, channel, record in records:
+            if channel.topic not in channels:
+                sid = writer.register_schema(schema.name, schema.encoding, schema.data)
+                channels[channel.topic] = writer.register_channel(channel.topic, channel.message_encoding, sid)
+            writer.add_message(channels[channel.topic], record.log_time, record.data, record.publish_time)
+        sid = writer.register_schema("bezga.Trajectory", "jsonschema", bezga_log.schema_text("bezga.Trajectory"))
+        channel = writer.register_channel("/trajectory", "json", sid)
+        stamp = records[-1][2].log_time + 1
+        writer.add_message(channel, stamp, json.dumps(message).encode(), stamp)
+        for name, values in meta.items():
+            writer.add_metadata(name, values)
+        writer.finish()
+    return target
+
+
+def trajectory_message(t, q, **fields) -> dict:
+    """A /trajectory message as the writer encodes one: samples ``t`` (s) and ``q`` (rad), resting."""
+    t, q = np.asarray(t, float), np.asarray(q, float)
+    arrays = {"t": t, "q": q, "qd": np.zeros(q.shape), "qdd": np.zeros(q.shape), "tool_speed": np.zeros(len(t)),
+              "s": np.linspace(0.0, 1.0, len(t))}
+    message = {name: bezga_log._encode_array(value, name) for name, value in arrays.items()}
+    message.update(rate=100.0, duration=float(t[-1]) if len(t) else 0.0, optimal_duration=float(t[-1]) if len(t) else 0.0,
+                   max_velocity=[1.0] * 6, max_acceleration=[1.0] * 6, max_tool_speed="Infinity")
+    message.update(fields)
+    return message
+
+
+@pytest.fixture(scope="module")
+def moving_log(small_log, tmp_path_factory) -> Path:
+    """small_log with a short trajectory between two configurations inside the limits: something to animate."""
+    robot = bezga.Robot.preset("paper-limited")
+    middle = (np.array(robot.lower) + np.array(robot.upper)) / 2
+    q = np.array([middle, middle + 0.1])
+    return add_trajectory(small_log, tmp_path_factory.mktemp("moving") / "moving.mcap",
+                          trajectory_message([0.0, 0.5], q))
+
+
+# -- an OPW parameter file is a guarded input ---------------------------------------------------------
+
+
+@pytest.mark.parametrize("target", ["fifo", "/dev/zero"])
+def test_an_opw_file_that_is_a_fifo_or_a_device_is_refused(tmp_path, target):
+    if target == "fifo":
+        os.mkfifo(tmp_path / "fifo")
+    robot = tmp_path / "robot.toml"
+    robot.write_text(textwrap.dedent(f"""
+        name = "yaml"
+        opw = "{target}"
+        [limits]
+        lower = [-3.0, -3.0, -3.0, -3.0, -3.0, -3.0]
+        upper = [3.0, 3.0, 3.0, 3.0, 3.0, 3.0]
+        """), encoding="utf-8")
+    started = time.monotonic()
+    done = subprocess.run([sys.executable, "-m", "bezga", "survey", "--robot", str(robot), "--out", ""],
+                          capture_output=True, text=True, timeout=60, cwd=tmp_path)
+    assert done.returncode == 2, done.stderr
+    assert "Traceback" not in done.stderr and time.monotonic() - started < 30
+    assert ("FIFO" if target == "fifo" else "character device") in done.stderr, done.stderr
+
+
+# -- a log is self-contained ----------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("robot", [{"opw": "/etc/passwd"}, {"urdf": "/etc/hostname"}, {"file": "robot.toml"},
+                                   {"preset": "paper"}], ids=["opw", "urdf", "file", "preset"])
+def test_a_log_opens_no_file_it_names(tmp_path, capsys, monkeypatch, small_log, robot):
+    def never(*args, **kwargs):
+        raise AssertionError(f"a log made bezga open {args}")
+
+    monkeypatch.setattr(bezga.Robot, "from_urdf", never)
+    monkeypatch.setattr(bezga.robot, "read_opw_yaml", never)
+    monkeypatch.setattr(bezga.Robot, "from_toml", never)
+
+    def edit(topic, data):
+        if topic != "/config":
+            return data
+        config = json.loads(data)
+        config["robot"] = {**robot, "limits": config["robot"]["limits"]}
+        return json.dumps(config).encode()
+
+    path = rewrite_log(small_log, tmp_path / "named.mcap", edit)
+    for command in (["show", str(path)], ["plot", str(path), "--out", str(tmp_path / "fig")],
+                    ["animate", str(path), "--out", str(tmp_path / "arm.gif")]):
+        err = one_error(capsys, main(command), f"robot.{next(iter(robot))}: names a file")
+        assert "root:" not in err  # no line of /etc/passwd
+
+
+def test_a_result_larger_than_its_settings_allow_is_refused_unread(tmp_path, capsys, monkeypatch, small_log):
+    """Compressed zeros: a small file whose /result decompresses to far more JSON than its 30 points need."""
+    def edit(topic, data):
+        if topic != "/result":
+            return data
+        result = json.loads(data)
+        result["fitness_history"]["values"] = [0] * 1_500_000
+        return json.dumps(result).encode()
+
+    path = rewrite_log(small_log, tmp_path / "zeros.mcap", edit)
+    assert path.stat().st_size < 100_000
+    decoded = []
+    real = json.loads
+    monkeypatch.setattr(bezga_log.json, "loads", lambda data, *a, **k: decoded.append(len(data)) or real(data, *a, **k))
+    one_error(capsys, main(["show", str(path)]), "a /result message of", "that the log's own settings allow")
+    assert max(decoded) < 2**20  # the /config only: the 3 MB of zeros were never parsed
+
+
+def test_show_on_a_file_that_is_not_mcap_says_so(tmp_path, capsys):
+    (tmp_path / "run.mcap").write_text("orders = [2]\n", encoding="utf-8")
+    one_error(capsys, main(["show", str(tmp_path / "run.mcap")]), "not an MCAP file")
+
+
+# -- animate: frame rates and trajectories from a log -------------------------------------------------
+
+
+@pytest.mark.parametrize("fps", ["0.001", "1e-300", "1.7e308", "101", "nan", "inf"])
+def test_animate_refuses_a_frame_rate_out_of_range(tmp_path, capsys, moving_log, fps):
+    code = main(["animate", str(moving_log), "--out", str(tmp_path / "arm.gif"), "--fps", fps])
+    one_error(capsys, code, "--fps must be a number from 0.01 to 100")
+    assert not (tmp_path / "arm.gif").exists()
+
+
+def _q(n: int) -> np.ndarray:
+    return np.tile(np.array([0.1, -0.2, 0.3, 0.0, 0.5, 0.0]), (n, 1))
+
+
+@pytest.mark.parametrize("message, expected", [
+    (trajectory_message([0.0, 1.0], _q(2), duration="Infinity"), "duration"),
+    (trajectory_message([0.0, 1e308], _q(2)), "frames over"),
+    (trajectory_message(np.arange(416) / 100, _q(3)), "q has shape (3, 6), expected (416, 6)"),
+    (trajectory_message([], np.zeros((0, 6))), "at least one sample"),
+    (trajectory_message([0.0, 0.2, 0.1], _q(3)), "never decrease"),
+    (trajectory_message([0.0, 1.0], _q(2), rate=-5.0), "rate must be a positive number"),
+], ids=["infinite-duration", "huge-duration", "q-shape", "empty", "backwards", "negative-rate"])
+def test_animate_refuses_a_crafted_trajectory(tmp_path, capsys, small_log, message, expected):
+    path = add_trajectory(small_log, tmp_path / "crafted.mcap", message)
+    one_error(capsys, main(["animate", str(path), "--out", str(tmp_path / "arm.gif")]), expected)
+    assert not (tmp_path / "arm.gif").exists()
+
+
+def test_animate_replaces_a_planted_symlink_and_never_writes_through_it(tmp_path, capsys, moving_log):
+    victim = tmp_path / "victim.txt"
+    victim.write_text("keep me\n", encoding="utf-8")
+    planted = tmp_path / "planted.gif"
+    planted.symlink_to(victim)
+    assert main(["animate", str(moving_log), "--out", str(planted), "--fps", "4"]) == 0
+    assert victim.read_text(encoding="utf-8") == "keep me\n"
+    assert not planted.is_symlink() and planted.read_bytes()[:6] == b"GIF89a"
+    assert not list(tmp_path.glob(".*.tmp*"))
+
+
+def test_animate_on_a_full_disk_names_the_file_and_leaves_no_torn_gif(tmp_path, capsys, monkeypatch, moving_log):
+    from matplotlib import animation
+
+    def full(self):
+        with open(self.outfile, "wb") as f:
+            f.write(b"GIF89a")  # the start of the file, then the disk is full
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(animation.PillowWriter, "finish", full)
+    out = tmp_path / "arm.gif"
+    one_error(capsys, main(["animate", str(moving_log), "--out", str(out), "--fps", "4"]),
+              f"{out}: No space left on device")
+    assert not out.exists() and not list(tmp_path.glob(".*.tmp*"))
+
+
+# -- a full stdout ------------------------------------------------------------------------------
+
+
+def test_a_full_stdout_exits_2_with_one_error_line(tmp_path, small_log):
+    queries = queries_csv(tmp_path / "q.csv", n=2)
+    commands = [["show", str(small_log)], ["survey", "--out", "", "--points", "50"],
+                ["plan", str(run_file(tmp_path)), "--out", str(tmp_path / "plan")],
+                ["batch", str(queries), "--config", str(settings_file(tmp_path)), "--out", str(tmp_path / "batch")]]
+    for command in commands:
+        with open("/dev/full", "w") as full:
+            done = subprocess.run([sys.executable, "-m", "bezga", *command], stdout=full, stderr=subprocess.PIPE,
+                                  text=True, timeout=120, cwd=tmp_path)
+        assert done.returncode == 2, (command, done.stderr)
+        assert "Traceback" not in done.stderr and "Exception ignored" not in done.stderr, (command, done.stderr)
+        errors = [line for line in done.stderr.splitlines() if "bezga:" in line]  # beside the progress bars
+        assert errors == ["bezga: error: cannot write to standard output: No space left on device"], (command, errors)
+
+
+# -- SIGTERM and SIGHUP are Ctrl-C ----------------------------------------------------------------
+
+
+def _default_hangup():
+    signal.signal(signal.SIGHUP, signal.SIG_DFL)  # as in a terminal, even when the tests run under nohup
+
+
+@pytest.mark.parametrize("stop", [signal.SIGTERM, signal.SIGHUP], ids=["SIGTERM", "SIGHUP"])
+def test_sigterm_and_sighup_to_bezga_plan_exit_130_with_the_interrupted_log(tmp_path, stop):
+    run = run_file(tmp_path, points=60)
+    run.write_text(run.read_text(encoding="utf-8").replace("generations = 2", "generations = 100000000"),
+                   encoding="utf-8")
+    logs = tmp_path / "out" / "logs"
+    with subprocess.Popen([sys.executable, "-m", "bezga", "plan", str(run), "--quiet"], cwd=tmp_path,
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_default_hangup) as child:
+        try:
+            deadline = time.monotonic() + 60
+            while not (logs / "straight-line.mcap").exists():  # written just before the GA starts
+                assert child.poll() is None, child.communicate()
+                assert time.monotonic() < deadline, "bezga plan never started its run"
+                time.sleep(0.02)
+            time.sleep(0.3)
+            child.send_signal(stop)
+            _, err = child.communicate(timeout=30)
+        finally:
+            if child.poll() is None:
+                child.kill()
+    assert child.returncode == 130, err
+    assert "interrupted" in err and "order2.mcap" in err and "Traceback" not in err
+    bundle = bezga_log.read_log_bundle(logs / "order2.mcap")
+    assert bundle.status == "interrupted" and bundle.result.interrupted
+
+
+# -- file names, run files and CSV bytes --------------------------------------------------------------
+
+
+def test_a_run_file_name_that_is_not_utf8_is_refused_before_planning(tmp_path, capsys):
+    name = os.fsdecode(os.fsencode(str(tmp_path)) + b"/run\xff.toml")
+    Path(name).write_text(run_file(tmp_path).read_text(encoding="utf-8"), encoding="utf-8")
+    one_error(capsys, main(["plan", name, "--quiet"]), "run\\udcff.toml", "not UTF-8")
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_run_file_with_a_utf8_bom_is_read(tmp_path):
+    path = run_file(tmp_path)
+    path.write_bytes(b"\xef\xbb\xbf" + path.read_bytes())
+    config = load_config(path)
+    assert config.orders == (2,) and config.scenario.points == 40
+
+
+def test_a_deep_dotted_key_is_refused_before_tomllib(tmp_path, capsys):
+    path = tmp_path / "deep.toml"
+    path.write_text("orders = [2]\n[robot]\n" + ".".join(["k"] * 50_000) + " = 1\n", encoding="utf-8")
+    started = time.monotonic()
+    one_error(capsys, main(["plan", str(path), "--quiet"]), "deep.toml: line 3: a dotted key of more than 64 parts")
+    assert time.monotonic() - started < 5
+
+
+def test_a_key_of_the_largest_depth_is_still_read(tmp_path):
+    path = tmp_path / "ok.toml"
+    path.write_text(".".join(["k"] * 64) + " = 1\n", encoding="utf-8")
+    assert _files.read_toml(path)["k"]["k"]["k"] is not None
+
+
+def test_too_many_boxes_are_refused_before_any_is_built(tmp_path, capsys, monkeypatch):
+    from bezga import scenario
+
+    monkeypatch.setattr(scenario, "MAX_OBSTACLES", 3)
+    box = "[[scenario.obstacles]]\nmin = [0.2, 0.3, 0.3]\nmax = [0.4, 0.5, 0.6]\n"
+    path = run_file(tmp_path, extra=box * 4)
+    one_error(capsys, main(["plan", str(path), "--quiet"]), "scenario.obstacles: 4 boxes, more than the 3")
+    with pytest.raises(ValueError, match="obstacles: 4 boxes, more than the 3"):
+        bezga.Scenario(obstacles=[bezga.Box((0, 0, 0), (1, 1, 1))] * 4)
+
+
+def test_the_3d_figure_draws_every_box_in_one_artist(tmp_path, monkeypatch, small_log):
+    from mpl_toolkits.mplot3d import Axes3D
+
+    from bezga import plots
+
+    calls = []
+    real = Axes3D.plot
+    monkeypatch.setattr(Axes3D, "plot", lambda self, *a, **k: calls.append(1) or real(self, *a, **k))
+    result = bezga_log.read_log(small_log)
+    counts = []
+    for n in (1, 40):
+        calls.clear()
+        boxes = [bezga.Box((0.2 + 0.01 * i, 0.3, 0.3), (0.25 + 0.01 * i, 0.5, 0.6)) for i in range(n)]
+        plots.plot_path_3d({"order 2": result}, tmp_path / f"boxes{n}.png", obstacles=boxes)
+        counts.append(len(calls))
+    assert counts[0] == counts[1], counts  # the drawing does not grow with the boxes
+
+
+def test_a_bad_byte_in_one_csv_row_fails_only_that_row(tmp_path, capsys):
+    queries = queries_csv(tmp_path / "q.csv", n=4)
+    lines = queries.read_bytes().split(b"\n")
+    lines[3] = lines[3].replace(b"-0.1", b"\xff\xfe-0.1", 1)  # row q2's start_x
+    queries.write_bytes(b"\n".join(lines))
+    out = tmp_path / "out"
+    assert main(["batch", str(queries), "--config", str(settings_file(tmp_path)), "--out", str(out), "--quiet"]) == 0
+    table = pq.read_table(out / batch.RESULTS).to_pylist()
+    assert [r["status"] for r in table] == ["ok", "ok", "error", "ok"]
+    assert table[2]["error"].startswith("start_x: not UTF-8 text"), table[2]["error"]
+    assert (table[2]["order"], table[2]["seed"]) == (2, 2)  # the columns the row gave, kept
+
+
+@pytest.mark.parametrize("damage, expected", [
+    (lambda line: line + b",extra", "line 4: expected 9 fields, got 10"),
+    (lambda line: line.rsplit(b",", 2)[0], "line 4: expected 9 fields, got 7"),
+    (lambda line: line.replace(b"q2,", b'"q2,', 1), "line 4"),
+], ids=["extra-field", "missing-fields", "unterminated-quote"])
+def test_csv_structure_errors_name_the_line(tmp_path, capsys, damage, expected):
+    queries = queries_csv(tmp_path / "q.csv", n=6)
+    lines = queries.read_bytes().split(b"\n")
+    lines[3] = damage(lines[3])
+    queries.write_bytes(b"\n".join(lines))
+    code = main(["batch", str(queries), "--config", str(settings_file(tmp_path)), "--out", str(tmp_path / "out"),
+                 "--quiet"])
+    one_error(capsys, code, "q.csv: " + expected)
+
+
+def test_a_failed_row_keeps_the_order_seed_and_objective_it_gave(tmp_path):
+    header = HEADER + ",obstacles"
+    queries = tmp_path / "q.csv"
+    queries.write_text(header + "\n" + ",".join(["bad", *map(repr, A), *map(repr, B), "3", "7", '"[[1, 2]]"']) + "\n",
+                       encoding="utf-8")
+    out = tmp_path / "out"
+    assert main(["batch", str(queries), "--config", str(settings_file(tmp_path)), "--out", str(out), "--quiet"]) == 0
+    row = pq.read_table(out / batch.RESULTS).to_pylist()[0]
+    assert row["status"] == "error" and "obstacles[0]" in row["error"]
+    assert (row["order"], row["seed"], row["objective"]) == (3, 7, bezga.GAConfig().objective)
+
+
+# -- a batch's lock --------------------------------------------------------------------------------
+
+
+def test_a_batch_removes_its_lock_and_takes_over_a_stale_one(tmp_path, capsys):
+    out = tmp_path / "out"
+    out.mkdir()
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    (out / batch.journal.LOCK).write_text(dead.stdout, encoding="ascii")  # left by a batch that was killed
+    queries, settings = queries_csv(tmp_path / "q.csv", n=2), settings_file(tmp_path)
+    assert main(["batch", str(queries), "--config", str(settings), "--out", str(out), "--quiet"]) == 0
+    assert f"a stale lock of process {dead.stdout.strip()}" in capsys.readouterr().err
+    assert not (out / batch.journal.LOCK).exists()
+
+
+# -- options and settings the command line refuses ---------------------------------------------------------
+
+
+def test_an_option_given_twice_is_refused(tmp_path, capsys):
+    code = main(["plan", str(run_file(tmp_path)), "--out", str(tmp_path / "a"), "--out", str(tmp_path / "b")])
+    one_error(capsys, code, "option --out given twice")
+    assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists()
+
+
+def test_workers_beyond_the_bound_are_refused(tmp_path, capsys):
+    code = main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
+                 "--out", str(tmp_path / "out"), "--workers", str(10**20)])
+    one_error(capsys, code, "--workers: must be an integer from 1 to 1024")
+
+
+def test_a_worker_thread_the_machine_cannot_start_names_workers(tmp_path, capsys, monkeypatch):
+    from concurrent.futures import ThreadPoolExecutor
+
+    def refuse(self, *args, **kwargs):
+        raise RuntimeError("can't start new thread")
+
+    monkeypatch.setattr(ThreadPoolExecutor, "submit", refuse)
+    code = main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
+                 "--out", str(tmp_path / "out"), "--workers", "2", "--quiet"])
+    one_error(capsys, code, "workers: this machine could not start another worker thread")
+
+
+def test_fk_names_q_when_out_shares_its_memory():
+    robot = bezga.Robot.preset("paper")
+    buffer = np.zeros(2 * 16)
+    q = buffer[:12].reshape(2, 6)
+    with pytest.raises(ValueError, match=r"out\.poses shares memory with q"):
+        robot.fk(q, out=buffer.reshape(2, 4, 4))
+
+
+# -- terminal escapes in everything printed ---------------------------------------------------------
+
+
+def test_survey_escapes_a_robot_name(tmp_path, capsys):
+    source = Path(__file__).parents[2] / "examples" / "robots" / "paper-limited.toml"
+    text = source.read_text(encoding="utf-8")
+    assert 'name = "' in text
+    evil = tmp_path / "evil.toml"
+    evil.write_text(text.replace('name = "', 'name = "\\u001b]0;owned\\u0007\\u001b[2J', 1), encoding="utf-8")
+    assert main(["survey", "--robot", str(evil), "--out", "", "--points", "50"]) == 0
+    out = capsys.readouterr().out
+    assert "\x1b" not in out and "\x07" not in out
+    assert "\\x1b]0;owned\\x07" in out

@@ -126,7 +126,9 @@ def test_sigint_to_bezga_plan_exits_130_with_the_interrupted_log(tmp_path):
     finally:
         if child.poll() is None:
             child.kill()
-            child.wait()
+        child.stdout.close()  # also when the wait above timed out: no unclosed pipe for a later test's warning
+        child.stderr.close()
+        child.wait()
     assert child.returncode == 130, err
     assert "interrupted" in err and "order2.mcap" in err and "Traceback" not in err
     # Prompt: the log is written and the process gone within seconds, not the hours left to run.

@@ -33,10 +33,15 @@ ENGINES = ("local", "ray")
 Rows = Iterator[tuple[Query, dict]]
 
 
+MAX_WORKERS = 1024
+"""The most workers a batch may ask for (as ``ga.threads``): one thread or process, and its stack, each."""
+
+
 def make_engine(name: str, *, workers: int | None = None, address: str | None = None):
     """``local`` (the thread pool; one worker: in process), ``threads``, ``pool``, ``inprocess`` or ``ray``."""
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise ValueError(f"workers must be a positive integer, got {workers!r}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or not 1 <= workers <= MAX_WORKERS):
+        raise ValueError(f"workers must be an integer from 1 to {MAX_WORKERS}, got {workers!r}")
     if address is not None and name != "ray":
         raise ValueError(f"address is for the ray engine only, got engine {name!r}")
     if address is not None and workers is not None:
@@ -95,7 +100,13 @@ class ThreadPoolEngine:
 def _pooled(pool, task, pieces: list[list[Query]]) -> Rows:
     """``task(piece)`` for every piece on an executor, ``(query, row)`` as pieces finish; then its shutdown."""
     try:
-        pending = {pool.submit(task, piece): piece for piece in pieces}
+        pending = {}
+        for piece in pieces:
+            try:
+                pending[pool.submit(task, piece)] = piece
+            except RuntimeError as exc:  # "can't start new thread": a pids or memory limit
+                raise ValueError(f"workers: this machine could not start another worker thread ({exc}); "
+                                 "use fewer --workers") from None
         for future in as_completed(pending):
             yield from zip(pending[future], future.result())
     finally:  # Ctrl-C or the caller stopped: drop what has not started, let the pieces running end

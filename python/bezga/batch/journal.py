@@ -25,6 +25,7 @@ import math
 import numbers
 import os
 import stat
+import sys
 import time
 from pathlib import Path
 
@@ -209,28 +210,74 @@ def _is(kind: str, value) -> bool:
     return False
 
 
-def lock_folder(out: Path):
+def lock_folder(out: Path) -> "FolderLock":
     """An exclusive flock on ``DIR/batch.lock`` (a regular file, not a link), with this process's id
-    in it; ValueError naming the process that holds it. Returns the open file: closing it unlocks."""
+    in it; ValueError naming the process that holds it. Closing the returned lock removes the file
+    and unlocks, so no lock file outlives its batch; one left by a batch that was killed holds a
+    process id that no longer runs, is said to be stale, and is taken over (its flock died with it)."""
+    path = Path(out) / LOCK
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0) | os.O_CLOEXEC, 0o644)
+        try:
+            if _lock(fd, path, out):
+                return FolderLock(fd, path)
+        except BaseException:
+            os.close(fd)
+            raise
+        os.close(fd)  # the file was removed by the batch that held it: lock the new one
+
+
+def _lock(fd: int, path: Path, out: Path) -> bool:
+    """Lock ``fd``; False when ``path`` no longer names it (removed by its last holder meanwhile)."""
     import fcntl
 
-    path = Path(out) / LOCK
-    fd = os.open(path, os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0) | os.O_CLOEXEC, 0o644)
+    if not stat.S_ISREG(os.fstat(fd).st_mode):
+        raise InputFileError(f"{path}: not a regular file")
     try:
-        if not stat.S_ISREG(os.fstat(fd).st_mode):
-            raise InputFileError(f"{path}: not a regular file")
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        holder = os.pread(fd, 64, 0).decode("ascii", "replace").strip()
+        raise ValueError(f"{out}: another bezga batch is writing this folder (process {holder or 'unknown'}, "
+                         f"lock {path}); wait for it to finish or choose another --out") from None
+    try:
+        if os.stat(path, follow_symlinks=False).st_ino != os.fstat(fd).st_ino:
+            return False
+    except FileNotFoundError:
+        return False
+    stale = os.pread(fd, 64, 0).decode("ascii", "replace").strip()
+    if stale and not _running(stale):
+        print(f"bezga: warning: {path}: a stale lock of process {stale}, which no longer runs; taken over",
+              file=sys.stderr)
+    os.ftruncate(fd, 0)
+    os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+    return True
+
+
+def _running(pid_text: str) -> bool:
+    try:
+        os.kill(int(pid_text), 0)
+    except (ValueError, OverflowError, ProcessLookupError):
+        return False
+    except PermissionError:  # someone else's process
+        return True
+    return True
+
+
+class FolderLock:
+    """The held ``DIR/batch.lock``: ``close()`` removes the file, then unlocks."""
+
+    def __init__(self, fd: int, path: Path):
+        self._fd, self.path = fd, path
+
+    def close(self) -> None:
+        if self._fd < 0:
+            return
         try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            holder = os.pread(fd, 64, 0).decode("ascii", "replace").strip()
-            raise ValueError(f"{out}: another bezga batch is writing this folder (process {holder or 'unknown'}, "
-                             f"lock {path}); wait for it to finish or choose another --out") from None
-        os.ftruncate(fd, 0)
-        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
-        return os.fdopen(fd, "rb+")
-    except BaseException:
-        os.close(fd)
-        raise
+            os.unlink(self.path)
+        except OSError:
+            pass
+        os.close(self._fd)
+        self._fd = -1
 
 
 def _ends_with_newline(path: Path) -> bool:

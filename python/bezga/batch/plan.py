@@ -18,8 +18,8 @@ from dataclasses import asdict, dataclass
 
 from ..config import RunConfig
 from ..robot import Robot
-from ..scenario import Box, GAConfig, Scenario
-from .queries import AXES, Query
+from ..scenario import Box, GAConfig, Scenario, check_obstacle_count
+from .queries import AXES, NotText, Query
 
 __all__ = ["BatchSettings", "RESULT_FIELDS", "cancel_running", "plan_chunk", "plan_query"]
 
@@ -86,6 +86,7 @@ def plan_query(settings: BatchSettings, query: Query) -> dict:
     row = dict.fromkeys(RESULT_FIELDS)
     row["id"] = query.id
     try:
+        _check_text(query.cells)
         scenario, ga, order, want_log = resolve(settings, query)
         row.update(order=order, seed=ga.seed, objective=ga.objective)
         _plan_into(row, settings.robot, scenario, ga, order, want_log, query)
@@ -98,9 +99,33 @@ def plan_query(settings: BatchSettings, query: Query) -> dict:
         for name in RESULT_FIELDS:
             if name not in ("id", "status", "error", "order", "seed", "objective"):
                 row[name] = None
+        for name, value in _given(settings, query).items():  # what the row asked for, whatever failed
+            if row.get(name) is None:
+                row[name] = value
         row.pop(LOG_BYTES, None)
     row["time_s"] = time.perf_counter() - t0
     return row
+
+
+def _check_text(cells: dict) -> None:
+    for column, value in cells.items():
+        if isinstance(value, NotText):
+            raise ValueError(value.problem(column))
+
+
+def _given(settings: BatchSettings, query: Query) -> dict:
+    """The order, seed and objective a failed row asked for, each read on its own (None if unreadable)."""
+    cells, given = query.cells, {}
+    fits = {"order": lambda v: 1 <= v <= 10, "seed": lambda v: 0 <= v < 2**64}  # the results' column types
+    for name, default in (("order", settings.order), ("seed", settings.ga.seed), ("objective", settings.ga.objective)):
+        value = cells.get(name)
+        try:
+            value = default if value is None else value if name == "objective" else _integer(value, name)
+        except (ValueError, TypeError):
+            value = None
+        ok = isinstance(value, str) if name == "objective" else isinstance(value, int) and fits[name](value)
+        given[name] = value if ok else None
+    return given
 
 
 def resolve(settings: BatchSettings, query: Query) -> tuple[Scenario, GAConfig, int, bool]:
@@ -248,6 +273,7 @@ def _boxes(value) -> tuple[Box, ...]:
                              f"got {value!r} ({exc.msg})") from None
     if not isinstance(value, (list, tuple)):
         raise ValueError(f"obstacles must be a list of [xmin, ymin, zmin, xmax, ymax, zmax], got {value!r}")
+    check_obstacle_count(len(value))
     boxes = []
     for i, item in enumerate(value):
         corners = _numbers(item, f"obstacles[{i}]", 6)

@@ -26,7 +26,7 @@ from pathlib import Path
 
 from .._files import InputFileError, open_input, printable
 
-__all__ = ["AXES", "OPTIONAL_COLUMNS", "Query", "QueryTableError", "VECTORS", "read_queries"]
+__all__ = ["AXES", "NotText", "OPTIONAL_COLUMNS", "Query", "QueryTableError", "VECTORS", "read_queries"]
 
 VECTORS = ("start", "goal")  # required; three flat columns or one list column
 AXES = ("x", "y", "z")
@@ -64,7 +64,7 @@ def read_queries(path) -> tuple[list[Query], str]:
     Raises FileNotFoundError, or QueryTableError naming the file and the problem.
     """
     path = Path(path)
-    table = _read_table(path)
+    table, not_text = _read_table(path)
     columns = list(table.column_names)
     problems = [f"column {c!r} appears {columns.count(c)} times: which one is meant?"
                 for c in dict.fromkeys(columns) if columns.count(c) > 1]
@@ -81,12 +81,17 @@ def read_queries(path) -> tuple[list[Query], str]:
                             f"(or one column {vector!r} of three numbers)")
     if table.num_rows == 0:
         problems.append("no rows: nothing to plan")
-    ids, id_type = _ids(table, problems)
+    bad_ids = sorted(row for row, column in not_text if column == "id")
+    if bad_ids:
+        problems.append(f"id: not UTF-8 text in row{'s' if len(bad_ids) > 1 else ''} {_few(bad_ids)}")
+    ids, id_type = _ids(table, problems) if not bad_ids else ([], "string")
     if problems:
         raise QueryTableError("\n".join(f"{path}: {p}" for p in problems))
     if table.num_rows > MAX_ROWS:
         raise QueryTableError(f"{path}: {table.num_rows:,} rows, more than the {MAX_ROWS:,} a queries table may hold")
     rows = table.to_pylist()
+    for (row, column), cell in not_text.items():
+        rows[row][column] = cell  # the row's error, when it runs
     queries = [Query(index=i, id=ids[i], cells={k: v for k, v in row.items() if k != "id"})
                for i, row in enumerate(rows)]
     return queries, id_type
@@ -113,12 +118,29 @@ def _read_table(path: Path):
             rows = parquet.metadata.num_rows  # from the footer: a table too long is refused before it is read
             if rows > MAX_ROWS:
                 raise QueryTableError(f"{path}: {rows:,} rows, more than the {MAX_ROWS:,} a queries table may hold")
-            return parquet.read()
+            return parquet.read(), {}
         except (pa.ArrowInvalid, pa.ArrowTypeError, pa.ArrowNotImplementedError, OSError) as exc:
             message = str(exc)
             if "straddling" in message:  # Arrow's words for a row longer than a block
                 message = f"a row longer than {_CSV_BLOCK // 2**20} MB (a cell that large is not a query)"
             raise QueryTableError(f"{path}: cannot be read as {suffix[1:].upper()}: {printable(message)[:300]}") from None
+
+
+@dataclass(frozen=True)
+class NotText:
+    """A CSV cell whose bytes are not UTF-8: that row's error (``plan_query``), not the whole column's."""
+
+    data: bytes
+
+    def problem(self, column: str) -> str:
+        try:
+            self.data.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            return f"{column}: not UTF-8 text ({exc.reason} at byte {exc.start} of {printable(repr(self.data[:60]))})"
+        return f"{column}: not UTF-8 text"
+
+
+_TEXT_COLUMNS = ("id", "seed", "order")
 
 
 def _read_csv(path: Path, stream):
@@ -128,9 +150,66 @@ def _read_csv(path: Path, stream):
     # Only an empty cell is missing: "nan" stays a number, so that its row reports it as not finite.
     # Ids are text, as written ("007" stays "007"); seeds and orders are parsed as integers per row,
     # since one stray "3.5" would make Arrow read the whole column as doubles and round big seeds.
-    text = {name: pa.string() for name in ("id", "seed", "order")}
-    options = pcsv.ConvertOptions(null_values=[""], strings_can_be_null=True, column_types=text)
-    return pcsv.read_csv(stream, read_options=pcsv.ReadOptions(block_size=_CSV_BLOCK), convert_options=options)
+    # They are read as bytes and decoded here, as is any column that Arrow reads as bytes because of
+    # one cell that is not UTF-8, so that only that cell's row fails (``_decode_binary``).
+    options = pcsv.ConvertOptions(null_values=[""], strings_can_be_null=True,
+                                  column_types={name: pa.binary() for name in _TEXT_COLUMNS})
+    bad_rows: list = []
+
+    def skip_and_note(row) -> str:  # an extra or a missing field: noted with its line, then refused below
+        bad_rows.append(row)
+        return "skip"
+
+    table = pcsv.read_csv(stream, read_options=pcsv.ReadOptions(block_size=_CSV_BLOCK, use_threads=False),
+                          parse_options=pcsv.ParseOptions(invalid_row_handler=skip_and_note), convert_options=options)
+    if bad_rows:
+        shown = "; ".join(f"line {r.number if r.number is not None else '?'}: expected {r.expected_columns} fields, "
+                          f"got {r.actual_columns} ({printable(r.text[:60])!s})" for r in bad_rows[:3])
+        more = f" (and {len(bad_rows) - 3} more rows)" if len(bad_rows) > 3 else ""
+        raise QueryTableError(f"{path}: {shown}{more}")
+    return _decode_binary(table)
+
+
+def _decode_binary(table) -> tuple:
+    """Every bytes column as text, and the cells that are not UTF-8 as ``{(row, column): NotText}``
+    (null in the table). A column Arrow read as bytes because of such a cell gets the values Arrow
+    would have given it without them: integers, else floats, else text."""
+    import pyarrow as pa
+
+    bad: dict = {}
+    for index, name in enumerate(table.column_names):
+        column = table.column(index)
+        if not pa.types.is_binary(column.type):
+            continue
+        cells = []
+        for row, value in enumerate(column.to_pylist()):
+            try:
+                cells.append(None if value is None else value.decode("utf-8"))
+            except UnicodeDecodeError:
+                bad[row, name] = NotText(value)
+                cells.append(None)
+        if name not in _TEXT_COLUMNS:
+            cells = _as_arrow_would(cells)
+        table = table.set_column(index, name, pa.array(cells, type=_cell_type(cells)))
+    return table, bad
+
+
+def _as_arrow_would(cells: list) -> list:
+    texts = [c for c in cells if c is not None]
+    for parse in (int, float):
+        try:
+            values = {c: parse(c) for c in texts}
+        except ValueError:
+            continue
+        return [None if c is None else values[c] for c in cells]
+    return cells
+
+
+def _cell_type(cells: list):
+    import pyarrow as pa
+
+    kinds = {type(c) for c in cells if c is not None}
+    return pa.string() if kinds <= {str} else (pa.int64() if kinds <= {int} else pa.float64())
 
 
 def _ids(table, problems: list[str]) -> tuple[list, str]:
