@@ -104,8 +104,9 @@ def read_input(path, *, max_bytes: int | None = None, what: str = "file") -> byt
     return data
 
 
-TOML_MAX_BYTES = 16 * 2**20
-"""The largest TOML file (run file, robot file) read."""
+TOML_MAX_BYTES = 2 * 2**20
+"""The largest TOML file (run file, robot file) read: tomllib takes about a second a megabyte on a
+loaded core, and a run file of MAX_OBSTACLES boxes is under 100 kB."""
 TOML_MAX_KEY_DEPTH = 64
 """The most parts a TOML key may have (``a.b.c`` has three): tomllib's time grows with the square of it."""
 _UTF8_BOM = b"\xef\xbb\xbf"

@@ -43,6 +43,7 @@ import json
 import math
 import numbers
 import time
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field, fields
 from importlib import resources
 from pathlib import Path
@@ -627,7 +628,7 @@ def _bundle(path: Path, records: _Records) -> LogBundle:
         if not records.messages.get(topic):
             raise ValueError(f"{path}: not a bezga log (no {topic} message)")
     config = records.decode("/config", 0, CONFIG_MAX_BYTES)
-    try:
+    with _malformed(path):
         scenario_table = dict(config["scenario"])
         boxes = scenario_table["obstacles"]
         check_obstacle_count(len(boxes), "scenario.obstacles")
@@ -635,20 +636,28 @@ def _bundle(path: Path, records: _Records) -> LogBundle:
         scenario = Scenario(**scenario_table)
         ga = GAConfig(**config["ga"])
         robot = _logged_robot(config["robot"])
-        message = records.decode("/result", -1, result_max_bytes(scenario, ga))
+    message = records.decode("/result", -1, result_max_bytes(scenario, ga))  # bounded by the settings just read
+    with _malformed(path):
         # Logs written before composite paths have no "segments" field: one curve.
         values = {f.name: _decode_field(message[f.name], f.name, f.type) for f in fields(PlanResult)
                   if f.name in message or f.name != "segments"}
         result = PlanResult(**values)
         _check_shapes(result)
-    except (AttributeError, KeyError, TypeError, ValueError, IndexError, RecursionError, OverflowError) as exc:
-        raise ValueError(f"{path}: malformed bezga log: {type(exc).__name__}: {_escape(exc)[:300]}") from None
+        status = records.metadata.get("bezga", {}).get("status") or message.get("status", "complete")
     if len(result.min_clearance) != len(scenario.obstacles):
         raise ValueError(f"{path}: malformed bezga log: result.min_clearance has {len(result.min_clearance)} values "
                          f"for {len(scenario.obstacles)} obstacles")
-    status = records.metadata.get("bezga", {}).get("status") or message.get("status", "complete")
     return LogBundle(result=result, robot=robot, scenario=scenario, ga=ga, extra=config.get("extra", {}),
                      status=status, version=config.get("bezga_version", "unknown"))
+
+
+@contextmanager
+def _malformed(path: Path):
+    """What a damaged log raises while being rebuilt, as one ValueError naming the file."""
+    try:
+        yield
+    except (AttributeError, KeyError, TypeError, ValueError, IndexError, RecursionError, OverflowError) as exc:
+        raise ValueError(f"{path}: malformed bezga log: {type(exc).__name__}: {_escape(exc)[:300]}") from None
 
 
 def result_max_bytes(scenario: Scenario, ga: GAConfig) -> int:

@@ -888,6 +888,14 @@ def test_too_many_boxes_are_refused_before_any_is_built(tmp_path, capsys, monkey
         bezga.Scenario(obstacles=[bezga.Box((0, 0, 0), (1, 1, 1))] * 4)
 
 
+def test_a_run_file_too_large_to_parse_quickly_is_refused_from_its_size(tmp_path, capsys):
+    box = "[[scenario.obstacles]]\nmin = [0.2, 0.3, 0.3]\nmax = [0.4, 0.5, 0.6]\n"
+    path = run_file(tmp_path, extra=box * (_files.TOML_MAX_BYTES // len(box) + 1))
+    started = time.monotonic()
+    one_error(capsys, main(["plan", str(path), "--quiet"]), f"more than the {_files.TOML_MAX_BYTES:,} a TOML file may have")
+    assert time.monotonic() - started < 2
+
+
 def test_the_3d_figure_draws_every_box_in_one_artist(tmp_path, monkeypatch, small_log):
     from mpl_toolkits.mplot3d import Axes3D
 
