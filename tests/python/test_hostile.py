@@ -914,17 +914,22 @@ def test_the_3d_figure_draws_every_box_in_one_artist(tmp_path, monkeypatch, smal
     assert counts[0] == counts[1], counts  # the drawing does not grow with the boxes
 
 
-def test_a_bad_byte_in_one_csv_row_fails_only_that_row(tmp_path, capsys):
+@pytest.mark.parametrize("column", ["start_x", "seed"])
+def test_a_bad_byte_in_one_csv_row_fails_only_that_row(tmp_path, capsys, column):
     queries = queries_csv(tmp_path / "q.csv", n=4)
     lines = queries.read_bytes().split(b"\n")
-    lines[3] = lines[3].replace(b"-0.1", b"\xff\xfe-0.1", 1)  # row q2's start_x
+    if column == "start_x":
+        lines[3] = lines[3].replace(b"-0.1", b"\xff\xfe-0.1", 1)  # row q2's start_x
+    else:
+        lines[3] = lines[3][:-1] + b"\xff2"  # row q2's seed, its last cell
     queries.write_bytes(b"\n".join(lines))
     out = tmp_path / "out"
     assert main(["batch", str(queries), "--config", str(settings_file(tmp_path)), "--out", str(out), "--quiet"]) == 0
     table = pq.read_table(out / batch.RESULTS).to_pylist()
     assert [r["status"] for r in table] == ["ok", "ok", "error", "ok"]
-    assert table[2]["error"].startswith("start_x: not UTF-8 text"), table[2]["error"]
-    assert (table[2]["order"], table[2]["seed"]) == (2, 2)  # the columns the row gave, kept
+    assert table[2]["error"].startswith(f"{column}: not UTF-8 text"), table[2]["error"]
+    assert table[2]["order"] == 2 and table[2]["seed"] == (2 if column == "start_x" else None)  # what the row gave
+    assert [r["seed"] for r in table if r["id"] != "q2"] == [0, 1, 3]
 
 
 @pytest.mark.parametrize("damage, expected", [

@@ -181,6 +181,12 @@ def _decode_binary(table) -> tuple:
         column = table.column(index)
         if not pa.types.is_binary(column.type):
             continue
+        if name in _TEXT_COLUMNS:
+            try:  # all UTF-8 (Arrow checks it): the usual case, at Arrow's speed
+                table = table.set_column(index, name, column.cast(pa.string()))
+                continue
+            except pa.ArrowInvalid:
+                pass
         cells = []
         for row, value in enumerate(column.to_pylist()):
             try:
