@@ -39,7 +39,7 @@ def read_opw_yaml(path) -> dict:
     """``{"a1": ..., ..., "c4": ..., "offsets": [6], "sign_corrections": [6]}`` from an OPW YAML file."""
     path = Path(path)
     try:  # the guarded open: no FIFO or device, at most OPW_YAML_MAX_BYTES (FileNotFoundError passes through)
-        data = read_input(path, max_bytes=OPW_YAML_MAX_BYTES, what="OPW parameter file")
+        data = read_input(path, max_bytes=OPW_YAML_MAX_BYTES, what="YAML file of OPW parameters")
     except InputFileError as exc:
         raise ValueError(str(exc)) from None
     try:

@@ -148,7 +148,10 @@ class Robot:
             elif "opw" in table:
                 opw = table["opw"]
                 if isinstance(opw, str):  # the MoveIt OPW plugin's YAML file, relative to base_dir
-                    opw = read_opw_yaml(Path(base_dir or ".") / opw)
+                    try:
+                        opw = read_opw_yaml(Path(base_dir or ".") / opw)
+                    except ValueError as exc:  # the file named, not found or not readable: say which key named it
+                        raise ValueError(f"opw: {exc}") from None
                     opw = {**opw, "offsets": [x / scale for x in opw["offsets"]]}  # radians there, whatever `unit` says
                 robot = cls.from_opw(*(opw[k] for k in _OPW_LENGTHS), offsets=angles(opw.get("offsets")),
                                      signs=opw.get("sign_corrections"), lower=angles(limits["lower"]),
