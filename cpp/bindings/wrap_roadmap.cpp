@@ -26,6 +26,7 @@ pyb::dict roadmap(const Robot& robot, const Scenario& scenario, double resolutio
   d["joints"] = as_double_array(r.joints);
   d["clear"] = r.clear;
   d["clearance"] = r.clearance;
+  d["arm_clearance"] = r.arm_clearance;
   d["warnings"] = r.warnings;
   d["resolution"] = r.resolution;
   d["cached"] = r.cached;

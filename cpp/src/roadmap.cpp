@@ -49,11 +49,23 @@ std::string link_name(int link) {
   return link == 0 ? "link 1 (the base column)" : "link " + std::to_string(link + 1);
 }
 
+// Everything a grid's joint angles depend on: the table, the limits, the joint signs and the frames.
 bool same_robot(const Robot& a, const Robot& b) {
   const auto eq = [](const Joints& x, const Joints& y) { return std::memcmp(x.data(), y.data(), sizeof(Joints)) == 0; };
   return eq(a.dh().alpha, b.dh().alpha) && eq(a.dh().a, b.dh().a) && eq(a.dh().d, b.dh().d) &&
          eq(a.dh().offset, b.dh().offset) && eq(a.limits().lower, b.limits().lower) &&
-         eq(a.limits().upper, b.limits().upper);
+         eq(a.limits().upper, b.limits().upper) && eq(a.signs(), b.signs()) && a.base() == b.base() &&
+         a.mount() == b.mount() && a.flange() == b.flange() && a.tool() == b.tool();
+}
+
+// The IK wraps angles into (-pi, pi], so a joint that sits at +-pi (the paper's arm at R = I has
+// theta4 = pi) comes out as pi or as -pi + a rounding error, depending on the frames it was
+// solved in. Where the joint may be at +pi, an angle this close above -pi is taken as +pi's side,
+// so that the graph's edges do not depend on the rounding of a mount.
+constexpr double kWrapRounding = 1e-9;
+double on_upper_side(const Robot& robot, int j, double angle) {
+  if (angle < -kPi + kWrapRounding && robot.limits().upper[j] >= kPi - kWrapRounding) return angle + kTwoPi;
+  return angle;
 }
 
 bool full_turn(const Robot& robot, int j) {
@@ -113,6 +125,35 @@ Points fit_bezier(const Eigen::Ref<const Points>& polyline, int order, int sampl
   return cp;
 }
 
+namespace {
+
+// Why one piece is pinned: the box it is nearest, its clearance there and where.
+struct Pin {
+  int box = -1;
+  double clearance = std::numeric_limits<double>::infinity();
+  std::string where;
+};
+
+// One warning per link, from the tightest of its pinned pieces.
+std::vector<std::string> pin_warnings(const std::vector<Box>& boxes, const ArmCapsules& pieces,
+                                      const std::array<Pin, 2 * kJoints>& pins, double delta) {
+  std::vector<std::string> out;
+  for (int link = 0; link < kJoints; ++link) {
+    const Pin* tightest = nullptr;
+    for (int c = 0; c < pieces.count; ++c)
+      if (pieces.capsule[c].link == link && pins[c].box >= 0 && (!tightest || pins[c].clearance < tightest->clearance))
+        tightest = &pins[c];
+    if (!tightest) continue;
+    const double d = tightest->clearance;
+    out.push_back(box_name(boxes, tightest->box) + (d <= 0 ? " overlaps " : " is within the safe distance of ") + link_name(link) +
+                  tightest->where + " (clearance " + fmt("%.3f", d) + " m): whole-arm clearance >= " + fmt("%.3g", delta) +
+                  " m is impossible there, so that link is left out of the clearance and the other links and the tool are kept clear");
+  }
+  return out;
+}
+
+}  // namespace
+
 PinnedPieces pinned_pieces(const Robot& robot, const Scenario& scenario) {
   PinnedPieces out;
   const std::vector<Box>& boxes = scenario.obstacles;
@@ -121,13 +162,11 @@ PinnedPieces pinned_pieces(const Robot& robot, const Scenario& scenario) {
   Vector6d q0 = Vector6d::Zero(), q1;
   q1 << 1.1, -0.7, 0.9, 1.3, -0.6, 2.1;
   const ArmCapsules c0 = arm_capsules(robot, q0), c1 = arm_capsules(robot, q1);
-  const auto add = [&](int c, std::size_t k, double d, const std::string& why) {
-    if (!out.piece[c])
-      out.warnings.push_back(box_name(boxes, static_cast<int>(k)) + (d <= 0 ? " overlaps " : " is within the safe distance of ") +
-                             link_name(c0.capsule[c].link) + (why[0] == ',' ? "" : " ") + why + " (clearance " + fmt("%.3f", d) +
-                             " m): whole-arm clearance >= " + fmt("%.3g", delta) +
-                             " m is impossible there, so that piece is left out and the other links and the tool are kept clear");
+  std::array<Pin, 2 * kJoints> pins{};
+  const auto pin = [&](int c, int box, double d, const char* where) {
+    if (out.piece[c]) return;
     out.piece[c] = true;
+    pins[c] = Pin{box, d, where};
   };
   for (int c = 0; c < c0.count; ++c) {
     const Capsule &x = c0.capsule[c], &y = c1.capsule[c];
@@ -137,7 +176,8 @@ PinnedPieces pinned_pieces(const Robot& robot, const Scenario& scenario) {
       if (fixed_a && fixed_b) d = segment_box_distance(boxes[k], x.a, x.b) - x.radius;
       else if (fixed_a) d = point_box_distance(boxes[k], x.a) - x.radius;
       else if (fixed_b) d = point_box_distance(boxes[k], x.b) - x.radius;
-      if (d < delta) add(c, k, d, fixed_a && fixed_b ? ", which no joint moves" : ", whose end on the base axis no joint moves");
+      if (d < delta)
+        pin(c, static_cast<int>(k), d, fixed_a && fixed_b ? ", which no joint moves" : " at its end on the base axis, which no joint moves");
     }
   }
   // At the ends: a piece near a box on every valid branch.
@@ -166,8 +206,9 @@ PinnedPieces pinned_pieces(const Robot& robot, const Scenario& scenario) {
     }
     if (!any) continue;
     for (int c = 0; c < c0.count; ++c)
-      if (best[c] < delta) add(c, static_cast<std::size_t>(which[c]), best[c], e == 0 ? "on every valid branch at A" : "on every valid branch at B");
+      if (best[c] < delta) pin(c, which[c], best[c], e == 0 ? " on every valid branch at A" : " on every valid branch at B");
   }
+  out.warnings = pin_warnings(boxes, c0, pins, delta);
   return out;
 }
 
@@ -179,11 +220,17 @@ RoadmapGrid::RoadmapGrid(const Robot& robot, const Eigen::Matrix3d& rotation, do
   const auto t0 = Clock::now();
   if (!std::isfinite(h_) || !(h_ > 0)) throw_invalid("roadmap resolution must be finite and above 0, got ", h_);
   if (!rotation.allFinite()) throw_invalid("roadmap rotation must be finite");
+  // The lattice lives in the arm's own frame 0 (base * mount), where the reach box is: the wrist
+  // centres within reach, shifted to the tool points whose wrist centres they are.
+  world_from_lattice_ = robot.base() * robot.mount();
+  const Pose lattice_from_world = rigid_inverse(world_from_lattice_);
+  const Eigen::Vector3d tool_from_wrist =
+      lattice_from_world.topRightCorner<3, 1>() - robot.wrist_center(rotation, Eigen::Vector3d::Zero());
   const Robot::Geometry& g = robot.geometry();
-  const Eigen::Vector3d w = rotation * g.tool_in_wrist;
   const double arm = g.a2 + g.forearm;
   const double rho = std::hypot(std::abs(g.a1) + arm, g.lateral);
-  const Eigen::Vector3d lo = Eigen::Vector3d(-rho, -rho, g.d1 - arm) + w, hi = Eigen::Vector3d(rho, rho, g.d1 + arm) + w;
+  const Eigen::Vector3d lo = Eigen::Vector3d(-rho, -rho, g.d1 - arm) + tool_from_wrist;
+  const Eigen::Vector3d hi = Eigen::Vector3d(rho, rho, g.d1 + arm) + tool_from_wrist;
   std::size_t total = 1;
   for (int a = 0; a < 3; ++a) {
     const double count = std::ceil((hi[a] - lo[a]) / h_) + 1;
@@ -203,8 +250,8 @@ RoadmapGrid::RoadmapGrid(const Robot& robot, const Eigen::Matrix3d& rotation, do
   for (int k = 0; k < n_[2]; ++k) {
     for (int j = 0; j < n_[1]; ++j)
       for (int i = 0; i < n_[0]; ++i) {
-        double* p = positions.data() + 3 * (static_cast<std::size_t>(j) * n_[0] + i);
-        p[0] = origin_.x() + h_ * i, p[1] = origin_.y() + h_ * j, p[2] = origin_.z() + h_ * k;
+        const std::size_t p = static_cast<std::size_t>(k) * slab + static_cast<std::size_t>(j) * n_[0] + i;
+        Eigen::Map<Eigen::Vector3d>(positions.data() + 3 * (p - static_cast<std::size_t>(k) * slab)) = position(p);
       }
     branch_angles(robot, rotation, positions.data(), slab, q.data(), valid.data(), singular.data());
     const std::size_t base = static_cast<std::size_t>(k) * slab;
@@ -212,14 +259,25 @@ RoadmapGrid::RoadmapGrid(const Robot& robot, const Eigen::Matrix3d& rotation, do
       valid_[base * 8 + s] = valid[s];
       valid_count_ += valid[s];
     }
-    for (std::size_t s = 0; s < slab * 8 * kJoints; ++s) angles_[base * 8 * kJoints + s] = static_cast<float>(q[s]);
+    for (std::size_t s = 0; s < slab * 8 * kJoints; ++s)
+      angles_[base * 8 * kJoints + s] = static_cast<float>(on_upper_side(robot, static_cast<int>(s % kJoints), q[s]));
   }
   build_s_ = seconds_since(t0);
 }
 
-Eigen::Vector3d RoadmapGrid::position(std::size_t p) const {
+Eigen::Vector3d RoadmapGrid::lattice_point(std::size_t p) const {
   const std::size_t i = p % n_[0], j = (p / n_[0]) % n_[1], k = p / (static_cast<std::size_t>(n_[0]) * n_[1]);
   return origin_ + h_ * Eigen::Vector3d(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
+}
+
+Eigen::Vector3d RoadmapGrid::position(std::size_t p) const {
+  if (robot_.identity_frames()) return lattice_point(p);
+  return world_from_lattice_.topLeftCorner<3, 3>() * lattice_point(p) + world_from_lattice_.topRightCorner<3, 1>();
+}
+
+Eigen::Vector3d RoadmapGrid::to_lattice(const Eigen::Vector3d& world) const {
+  const Eigen::Matrix3d r = world_from_lattice_.topLeftCorner<3, 3>();
+  return r.transpose() * (world - world_from_lattice_.topRightCorner<3, 1>());
 }
 
 std::shared_ptr<const RoadmapGrid> RoadmapGrid::get(const Robot& robot, const Eigen::Matrix3d& rotation,
@@ -269,6 +327,7 @@ class Query {
         delta_(scenario.safe_distance),
         model_(robot),
         static_(pinned),
+        fixed_(static_pieces(robot)),
         points_(scenario.points),
         n_(grid.size()),
         clear_(n_ * 8 + 16, std::numeric_limits<float>::quiet_NaN()),
@@ -305,17 +364,36 @@ class Query {
     return q;
   }
 
-  // The clearance of a configuration at a tool point: moving pieces and the tool point.
+  // The clearance of a configuration at a tool point: the tool point and the pieces not pinned.
   Clearance clearance_of(const Vector6d& q, const Eigen::Vector3d& tool) const {
+    if (boxes_.empty()) return Clearance{};
+    return pieces_clearance(q, &tool, static_);
+  }
+  // The same over the pieces left out because they are pinned, though a joint moves them.
+  Clearance left_out_clearance(const Vector6d& q) const {
+    std::array<bool, 2 * kJoints> skip;
+    for (int c = 0; c < 2 * kJoints; ++c) skip[c] = !static_[c] || fixed_[c];
+    if (boxes_.empty()) return Clearance{};
+    return pieces_clearance(q, nullptr, skip);
+  }
+  // The links left out of clearance_of that a joint moves (each once, in order).
+  std::vector<int> left_out_links() const {
+    std::vector<int> links;
+    const ArmCapsules caps = model_.at(Vector6d::Zero());
+    for (int c = 0; c < caps.count; ++c)
+      if (static_[c] && !fixed_[c] && std::find(links.begin(), links.end(), caps.capsule[c].link) == links.end())
+        links.push_back(caps.capsule[c].link);
+    return links;
+  }
+  Clearance pieces_clearance(const Vector6d& q, const Eigen::Vector3d* tool, const std::array<bool, 2 * kJoints>& skip) const {
     Clearance best;
-    if (boxes_.empty()) return best;
     const ArmCapsules caps = model_.at(q);
-    for (std::size_t k = 0; k < boxes_.size(); ++k) {
-      const double t = point_box_distance(boxes_[k], tool);
+    for (std::size_t k = 0; tool && k < boxes_.size(); ++k) {
+      const double t = point_box_distance(boxes_[k], *tool);
       if (t < best.value) best = Clearance{t, -1, static_cast<int>(k)};
     }
     for (int c = 0; c < caps.count; ++c) {
-      if (static_[c]) continue;
+      if (skip[c]) continue;
       const Capsule& s = caps.capsule[c];
       const Eigen::Vector3d mid = 0.5 * (s.a + s.b);
       const double half = 0.5 * (s.b - s.a).norm();
@@ -467,7 +545,8 @@ class Query {
   struct Check {
     int broken_edge = -1;
     bool step_break = false;
-    double clearance = std::numeric_limits<double>::infinity();
+    double clearance = std::numeric_limits<double>::infinity();  // the tool and the pieces not pinned
+    Clearance left_out;  // the pinned pieces a joint moves, at their closest along the path
     double length = 0;
   };
   Check check(const std::vector<std::size_t>& nodes, int tier) {
@@ -514,6 +593,8 @@ class Query {
       for (int i = 0; i < n; ++i) {
         const double c = clearance_of(angles.row(i).transpose(), path.row(i).transpose()).value;
         out.clearance = std::min(out.clearance, c);
+        const Clearance l = left_out_clearance(angles.row(i).transpose());
+        if (l.value < out.left_out.value) out.left_out = l;
         const bool ok = tier == 0 ? c >= delta_ : (tier == 1 ? c > 0 : true);
         if (!ok) {
           out.broken_edge = segment_of[i];
@@ -536,8 +617,8 @@ class Query {
     pose.topRightCorner<3, 1>() = p;
     end_ik_[e] = solve_ik(robot_, pose);
     for (int b = 0; b < 8; ++b)
-      for (int j = 0; j < kJoints; ++j) end_angles_[e][b][j] = static_cast<float>(end_ik_[e].q[b][j]);
-    const Eigen::Vector3d u = (p - grid_.origin()) / grid_.resolution();
+      for (int j = 0; j < kJoints; ++j) end_angles_[e][b][j] = static_cast<float>(on_upper_side(robot_, j, end_ik_[e].q[b][j]));
+    const Eigen::Vector3d u = (grid_.to_lattice(p) - grid_.origin()) / grid_.resolution();
     const int n[3] = {grid_.nx(), grid_.ny(), grid_.nz()};
     int lo[3];
     for (int a = 0; a < 3; ++a) lo[a] = static_cast<int>(std::floor(u[a])) - 1;
@@ -556,7 +637,8 @@ class Query {
   std::vector<Box> boxes_;
   double delta_;
   ArmCapsuleModel model_;
-  std::array<bool, 2 * kJoints> static_;
+  std::array<bool, 2 * kJoints> static_;  // pinned: left out of clearance_of (roadmap.hpp pinned_pieces)
+  std::array<bool, 2 * kJoints> fixed_;   // the pieces no joint moves (static_pieces)
   std::array<bool, kJoints> full_turn_{};
   int points_;
   std::size_t n_;
@@ -640,6 +722,76 @@ std::string end_verdict(const Robot& robot, const Query& q, const Eigen::Matrix3
          kBranchNames[worst_branch] + ", the least colliding, " + contact;
 }
 
+// Why arm configuration k (branches 2k, 2k + 1) has no usable branch at end e, or "" when it has one.
+std::string configuration_excluded_at(const Robot& robot, const Query& q, int e, int k) {
+  const char* end = e == 0 ? "A" : "B";
+  const IkSolution& s = q.end_ik(e);
+  bool reachable = false, valid = false;
+  for (int b = 2 * k; b < 2 * k + 2; ++b) reachable |= s.reachable[b], valid |= s.valid[b];
+  if (!reachable) return std::string("out of reach at ") + end;
+  if (!valid) {
+    for (int b = 2 * k; b < 2 * k + 2; ++b)
+      for (int j = 0; s.reachable[b] && j < kJoints; ++j)
+        if (!robot.joint_within_limits(j, s.q[b][j]))
+          return std::string("outside the joint limits at ") + end + " (joint " + std::to_string(j + 1) + " at " + deg(s.q[b][j]) +
+                 " deg on " + kBranchNames[b] + ", limits [" + deg(robot.limits().lower[j]) + ", " + deg(robot.limits().upper[j]) + "] deg)";
+    return std::string("outside the joint limits at ") + end;
+  }
+  Clearance least;
+  least.value = -std::numeric_limits<double>::infinity();
+  for (int b = 2 * k; b < 2 * k + 2; ++b) {
+    if (!s.valid[b]) continue;
+    const Clearance c = q.clearance_of(s.q[b], q.end_point(e));
+    if (c.value > 0) return "";
+    if (c.value > least.value) least = c;
+  }
+  if (q.boxes().empty() || least.box < 0) return "";
+  const std::string contact = least.link < 0 ? "the tool is inside " + box_name(q.boxes(), least.box)
+                                             : link_name(least.link) + " penetrates " + box_name(q.boxes(), least.box) + " by " +
+                                                   fmt("%.3f", -least.value) + " m";
+  return std::string("in collision at ") + end + " on every valid branch (" + contact + ")";
+}
+
+// Every arm configuration not valid and clear at both ends, and why: what the verdicts below add,
+// so that an infeasibility reason names each configuration it rules out.
+std::string excluded_configurations(const Robot& robot, const Query& q, const std::vector<int>& shared) {
+  std::string text;
+  for (int k = 0; k < kArmConfigurations; ++k) {
+    if (std::find(shared.begin(), shared.end(), k) != shared.end()) continue;
+    std::string why;
+    for (int e = 0; e < 2; ++e) {
+      const std::string at = configuration_excluded_at(robot, q, e, k);
+      if (!at.empty()) why += (why.empty() ? "" : ", and ") + at;
+    }
+    text += (text.empty() ? "" : "; ") + std::string(kArmConfigurationNames[k]) + ": " + why;
+  }
+  return text;
+}
+
+// What the checked path keeps, in the terms its check measured: the tool and the pieces not
+// pinned, and apart from them the pinned links a joint moves (said to be left out, with how
+// close they come), so the claim never contradicts the warnings or an analysis of the whole arm.
+std::string corridor_claim(const Query& q, const RoadmapResult& r, const Clearance& left_out) {
+  const std::string on = "a path on branch " + std::string(kBranchNames[r.branch]);
+  if (q.boxes().empty()) return on + " joins A and B (no boxes)";
+  const std::vector<int> links = q.left_out_links();
+  std::string measured = "the tool and the moving links";
+  if (!links.empty()) {
+    measured += " other than ";
+    for (std::size_t i = 0; i < links.size(); ++i)
+      measured += (i == 0 ? "" : i + 1 == links.size() ? " and " : ", ") + link_name(links[i]);
+  }
+  const std::string delta = fmt("%.3g", q.delta());
+  std::string claim = r.clear ? on + " keeps " + measured + " at least " + delta + " m from every box (smallest clearance " +
+                                    fmt("%.3f", r.clearance) + " m)"
+                              : on + " keeps " + measured + " off every box, but no corridor keeps " + delta +
+                                    " m: their smallest clearance is " + fmt("%.3f", r.clearance) + " m";
+  if (!links.empty() && left_out.box >= 0)
+    claim += "; the links left out (see the warnings) come to " + fmt("%.3f", left_out.value) + " m of " +
+             box_name(q.boxes(), left_out.box) + " along it (" + link_name(left_out.link) + ")";
+  return claim;
+}
+
 }  // namespace
 
 RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const RoadmapOptions& options) {
@@ -698,7 +850,8 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
       return s;
     };
     r.code = "no-shared-branch";
-    r.reason = "no arm configuration is valid (and clear) at both ends: at A only " + list(usable_a) + ", at B only " + list(usable_b);
+    r.reason = "no arm configuration is valid (and clear) at both ends: at A only " + list(usable_a) + ", at B only " + list(usable_b) +
+               " (" + excluded_configurations(robot, q, shared) + ")";
     return finish();
   }
 
@@ -708,6 +861,7 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
   // limit broke, the rate lowered to what its length allows; removed edges stay removed.
   constexpr int kWidenAfter = 10;
   int refused = 0;  // searched paths the check refused, over every tier and configuration
+  Clearance left_out;  // the chosen path's pinned moving pieces at their closest
   struct Refusal {  // the last of them, for the GA to start from when nothing is proved
     std::vector<std::size_t> nodes;
     int configuration = -1, broken_edge = -1;
@@ -741,6 +895,8 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
             r.branch = q.branch(f.nodes[0]);
             r.clearance = c.clearance;
             r.clear = q.boxes().empty() || c.clearance >= q.delta();
+            r.arm_clearance = std::min(c.clearance, c.left_out.value);
+            left_out = c.left_out;
             set_path(f.nodes);
           }
           break;
@@ -775,10 +931,7 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
   }
   if (r.solvable) {
     r.code = "solvable";
-    r.reason = r.clear ? "a path on branch " + std::string(kBranchNames[r.branch]) + " keeps the moving links and the tool at least " +
-                             fmt("%.3g", q.delta()) + " m from every box"
-                       : "a path on branch " + std::string(kBranchNames[r.branch]) + " avoids every box, but no corridor keeps " +
-                             fmt("%.3g", q.delta()) + " m: its smallest clearance is " + fmt("%.3f", r.clearance) + " m";
+    r.reason = corridor_claim(q, r, left_out);
     return finish();
   }
 
@@ -839,10 +992,12 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
                         deg(lower + kTwoPi) + ") deg is excluded)";
     }
   }
+  const std::string excluded = excluded_configurations(robot, q, shared);
+  const std::string at_the_ends = excluded.empty() ? "" : "; the other arm configurations are ruled out at the ends: " + excluded;
   if (all_kinematic) {
     r.code = all_named ? "joint-limit-band" : "no-kinematic-corridor";
     r.reason = "no continuous motion joins A and B at resolution " + fmt("%.3g", h) + " m on any arm configuration valid at both ends: " +
-               kinematic_text;
+               kinematic_text + at_the_ends;
     return finish();
   }
   r.code = "obstacles-cut";
@@ -850,7 +1005,8 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
   for (std::size_t k = 0; k < blocking.size(); ++k)
     if (blocking[k] > 0) names += (names.empty() ? "" : ", ") + box_name(q.boxes(), static_cast<int>(k));
   r.reason = "the obstacles cut every corridor from A to B at resolution " + fmt("%.3g", h) + " m (closed by " +
-             (names.empty() ? std::string("the boxes") : names) + ")" + (kinematic_text.empty() ? "" : "; without them, " + kinematic_text);
+             (names.empty() ? std::string("the boxes") : names) + ")" + (kinematic_text.empty() ? "" : "; without them, " + kinematic_text) +
+             at_the_ends;
   return finish();
 }
 

@@ -37,9 +37,10 @@ class Roadmap:
     branch: int  # the path's branch at A (bezga.BRANCHES order), -1 when not solvable
     path: np.ndarray = field(repr=False)  # (k, 3) polyline from A to B; "unresolved": the last refused one; else (0, 3)
     joints: np.ndarray = field(repr=False)  # (k, 6) joint angles along it
-    clear: bool  # the path keeps the moving links and the tool at least safe_distance from every box
-    clearance: float  # its smallest clearance, m (inf without boxes)
-    warnings: tuple[str, ...]  # static links (the base column) near boxes
+    clear: bool  # clearance >= safe_distance
+    clearance: float  # its smallest clearance, m (inf without boxes): the tool and the links not left out (warnings)
+    arm_clearance: float  # the same with the left-out links a joint moves counted too (the reason quotes it)
+    warnings: tuple[str, ...]  # the links left out of the clearance (the base column, a link in a box at A or B), one each
     resolution: float  # m
     cached: bool  # the grid was reused from an earlier query
     build_time: float  # s, grid build (0 when cached)

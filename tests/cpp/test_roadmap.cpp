@@ -2,9 +2,11 @@
 // every polyline it returns checked by the independent analysis (analyse_executable, FCL).
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <string>
 
 #include "bezga/capsules.hpp"
@@ -47,6 +49,8 @@ Points resample(const Points& polyline, int n) {
 }
 
 // A solvable answer must pass the analysis: executable, and clear (>= delta when it says so).
+std::string link_name_for_test(int link) { return "link " + std::to_string(link + 1); }
+
 void expect_passes_analysis(const Robot& robot, const Scenario& s, const RoadmapResult& r) {
   ASSERT_TRUE(r.solvable) << r.code << ": " << r.reason;
   ASSERT_GE(r.path.rows(), 2);
@@ -196,6 +200,173 @@ TEST(Roadmap, JointThreeBandBetweenStartAndGoal) {
   }
   EXPECT_GE(named, 1) << r.reason;
   EXPECT_NE(r.reason.find("(155.0, 190.0)"), std::string::npos) << r.reason;
+}
+
+
+// --- A mounted arm: the same answer as the arm at the origin, for the query in its base frame ---
+
+Pose mount_pose(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& offset) {
+  Pose t = Pose::Identity();
+  t.topLeftCorner<3, 3>() = rotation;
+  t.topRightCorner<3, 1>() = offset;
+  return t;
+}
+
+Eigen::Vector3d carry(const Pose& t, const Eigen::Vector3d& p) { return t.topLeftCorner<3, 3>() * p + t.topRightCorner<3, 1>(); }
+
+// The scenario moved by t: A and B, the tool rotation, and the boxes (t must map axes onto axes,
+// so that a box stays a box).
+Scenario carried(const Scenario& s, const Pose& t) {
+  Scenario out = s;
+  out.start = carry(t, s.start);
+  out.goal = carry(t, s.goal);
+  const Eigen::Matrix3d r = t.topLeftCorner<3, 3>() * tool_rotation(s);
+  const Eigen::Vector3d ypr = r.eulerAngles(2, 1, 0);  // R = Rz(yaw) Ry(pitch) Rx(roll)
+  out.rpy = Eigen::Vector3d(ypr[2], ypr[1], ypr[0]);
+  out.obstacles.clear();
+  for (const Box& b : s.obstacles) {
+    const Eigen::Vector3d u = carry(t, b.min), v = carry(t, b.max);
+    out.obstacles.push_back(Box{u.cwiseMin(v), u.cwiseMax(v)});
+  }
+  return out;
+}
+
+void expect_same_answer(const Robot& robot, const Pose& base, const Scenario& in_base, const std::string& what) {
+  const Robot mounted = robot.with_base(base);
+  const Scenario in_world = carried(in_base, base);
+  ASSERT_LT((tool_rotation(in_world) - base.topLeftCorner<3, 3>() * tool_rotation(in_base)).norm(), 1e-12) << what;
+  const RoadmapResult origin = plan_roadmap(robot, in_base), moved = plan_roadmap(mounted, in_world);
+  EXPECT_EQ(moved.code, origin.code) << what << "\nmounted: " << moved.reason << "\nat the origin: " << origin.reason;
+  EXPECT_EQ(moved.solvable, origin.solvable) << what;
+  EXPECT_EQ(moved.branch, origin.branch) << what;
+  EXPECT_EQ(moved.clear, origin.clear) << what;
+  EXPECT_EQ(moved.warnings.size(), origin.warnings.size()) << what;
+  if (std::isfinite(origin.clearance)) EXPECT_NEAR(moved.clearance, origin.clearance, 1e-6) << what;
+  ASSERT_EQ(moved.path.rows(), origin.path.rows()) << what;
+  for (Eigen::Index i = 0; i < origin.path.rows(); ++i)
+    ASSERT_LT((carry(base, origin.path.row(i).transpose()) - moved.path.row(i).transpose()).norm(), 1e-9) << what << " point " << i;
+  ASSERT_EQ(moved.joints.rows(), origin.joints.rows()) << what;
+  for (Eigen::Index i = 0; i < origin.joints.size(); ++i)  // the same angle: at +-pi either sign is the same joint position
+    ASSERT_LT(std::abs(std::remainder(moved.joints(i) - origin.joints(i), 2 * kPi)), 1e-6) << what << " joint entry " << i;
+  if (moved.solvable) expect_passes_analysis(mounted, in_world, moved);
+}
+
+TEST(Roadmap, MountedArmAnswersAsTheArmAtTheOriginForTheQueryInItsBaseFrame) {
+  const Robot robot = Robot::preset("paper-limited");
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d ceiling = Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d wall = Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d quarter = Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const std::vector<std::pair<std::string, Pose>> mounts = {
+      {"offset (1.0, 0.5, 0)", mount_pose(I, {1.0, 0.5, 0.0})},
+      {"at z 0.8 m", mount_pose(I, {0.0, 0.0, 0.8})},
+      {"ceiling", mount_pose(ceiling, {0.2, -0.3, 2.0})},
+      {"wall", mount_pose(wall, {-0.7, 0.1, 1.0})},
+      {"turned a quarter on a pedestal", mount_pose(quarter, {0.4, 0.4, 0.3})},
+  };
+  Scenario plain;  // the seed's A -> B
+  Scenario boxed = plain;
+  boxed.obstacles = {Box::from_limits(0.12, 0.0, 0.52, 0.2, 0.1, 0.58)};
+  Scenario down = plain;  // tool pointing down
+  down.rpy = Eigen::Vector3d(kPi, 0, 0);
+  down.start = Eigen::Vector3d(0.611, -0.102, 0.274);  // query 1 of bench/compare/queries-paper-limited-down.json
+  down.goal = Eigen::Vector3d(0.549, -0.384, 0.113);
+  down.obstacles = {Box::from_limits(0.565, -0.258, 0.11, 0.655, -0.187, 0.216)};
+  Scenario down_free = down;
+  down_free.obstacles.clear();
+  for (const auto& [name, base] : mounts)
+    for (const Scenario* s : {&plain, &boxed, &down, &down_free}) expect_same_answer(robot, base, *s, name);
+  // Tilted mounts carry no box (a tilted box is no box); the grid turns with the arm all the same.
+  for (const double tilt : {30.0, -45.0}) {
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(tilt * kPi / 180, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+    expect_same_answer(robot, mount_pose(r, {0.3, -0.2, 0.5}), plain, "tilted " + std::to_string(tilt));
+    expect_same_answer(robot, mount_pose(r, {0.3, -0.2, 0.5}), down_free, "tilted, tool down " + std::to_string(tilt));
+  }
+}
+
+TEST(Roadmap, GridCacheTellsMountsApart) {
+  // The same arm at the origin and mounted: the cache must not hand one the other's grid.
+  const Robot robot = Robot::preset("paper-limited");
+  const Scenario s;
+  ASSERT_EQ(plan_roadmap(robot, s).code, "solvable");
+  const Pose base = mount_pose(Eigen::Matrix3d::Identity(), {1.0, 0.5, 0.0});
+  const RoadmapResult moved = plan_roadmap(robot.with_base(base), carried(s, base));
+  EXPECT_FALSE(moved.cached);
+  EXPECT_EQ(moved.code, "solvable") << moved.reason;
+}
+
+// --- What the reason says agrees with the warnings and with the analysis ---
+
+TEST(Roadmap, EachLinkIsWarnedAboutOnce) {
+  const Robot robot = Robot::preset("paper-limited");
+  Scenario s;
+  s.obstacles = {Box::from_limits(-0.1, 0.0, 0.3, 0.4, 0.4, 0.5)};  // over the base column and the shoulder
+  const RoadmapResult r = plan_roadmap(robot, s);
+  ASSERT_FALSE(r.warnings.empty());
+  std::set<std::string> links;
+  for (const std::string& w : r.warnings) {
+    const std::size_t at = w.find("link ");
+    ASSERT_NE(at, std::string::npos) << w;
+    const std::string link = w.substr(at, 6);
+    EXPECT_TRUE(links.insert(link).second) << link << " twice:\n" << w;
+  }
+}
+
+// The links a warning names as left out of the clearance.
+std::vector<int> warned_links(const RoadmapResult& r) {
+  std::vector<int> out;
+  for (const std::string& w : r.warnings)
+    for (int link = 0; link < kJoints; ++link)
+      if (w.find("link " + std::to_string(link + 1)) != std::string::npos) out.push_back(link);
+  return out;
+}
+
+TEST(Roadmap, CorridorClaimHoldsForEveryLinkItNames) {
+  // The order-4 box over the base column: links near it at A on every branch are left out, and
+  // the claim says so; every link it does claim keeps delta along the checked path (FCL here).
+  const Robot robot = Robot::preset("paper-limited");
+  Scenario s;
+  s.obstacles = {Box::from_limits(-0.1, 0.0, 0.3, 0.4, 0.4, 0.5)};
+  const RoadmapResult r = plan_roadmap(robot, s);
+  ASSERT_TRUE(r.solvable) << r.code << ": " << r.reason;
+  const std::vector<int> warned = warned_links(r);
+  const std::array<bool, 2 * kJoints> fixed = static_pieces(robot);
+  for (int link : warned) {
+    if (link == 0) continue;  // the base column: static, never claimed
+    EXPECT_NE(r.reason.find(link_name_for_test(link)), std::string::npos) << "link " << link + 1 << " not said left out: " << r.reason;
+  }
+  const Points path = resample(r.path, s.points);
+  const ExecutableReport a = analyse_executable(robot, path, OrientationPath(tool_rotation(s)), s.obstacles);
+  ASSERT_TRUE(a.executable);
+  double claimed = std::numeric_limits<double>::infinity(), all = claimed;
+  for (int i = a.first; i <= a.last; ++i) {
+    const ArmCapsules caps = arm_capsules(robot, Vector6d(a.joint_angles.row(i).transpose()));
+    ArmCapsules kept, moving;
+    for (int c = 0; c < caps.count; ++c) {
+      if (fixed[c]) continue;
+      moving.capsule[moving.count++] = caps.capsule[c];
+      if (std::find(warned.begin(), warned.end(), caps.capsule[c].link) == warned.end()) kept.capsule[kept.count++] = caps.capsule[c];
+    }
+    claimed = std::min({claimed, arm_clearance_fcl(kept, s.obstacles).clearance,
+                        point_box_distance(s.obstacles[0], path.row(i).transpose())});
+    all = std::min(all, arm_clearance_fcl(moving, s.obstacles).clearance);
+  }
+  if (r.clear) EXPECT_GE(claimed, s.safe_distance - 2e-3) << r.reason;  // the polyline between the checked samples
+  EXPECT_GT(claimed, 0.0) << r.reason;
+  EXPECT_NEAR(r.arm_clearance, all, 2e-3) << r.reason;
+  if (all < s.safe_distance) EXPECT_EQ(r.reason.find("keeps the tool and the moving links at least"), std::string::npos) << r.reason;
+}
+
+TEST(Roadmap, InfeasibleReasonNamesEveryConfigurationItRulesOut) {
+  // The paper arm (limits +-180 deg) and the order-4 box: whatever the verdict, an unsolvable
+  // answer names all four arm configurations.
+  const Robot robot = Robot::preset("paper");
+  Scenario s;
+  s.obstacles = {Box::from_limits(-0.1, 0.0, 0.3, 0.4, 0.4, 0.5)};
+  const RoadmapResult r = plan_roadmap(robot, s);
+  if (r.solvable || r.code == "unresolved") GTEST_SKIP() << r.code << ": " << r.reason;
+  for (int k = 0; k < kArmConfigurations; ++k)
+    EXPECT_NE(r.reason.find(std::string(kArmConfigurationNames[k]) + ":"), std::string::npos) << kArmConfigurationNames[k] << ": " << r.reason;
 }
 
 TEST(Roadmap, DeterministicAndCached) {

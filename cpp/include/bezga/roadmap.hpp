@@ -4,7 +4,9 @@
 //
 // The grid (built once per robot, rotation and h, cached; RoadmapGrid): tool positions
 // origin + h (i, j, k) over the box that holds every reachable wrist centre, shifted by the
-// tool offset. At every grid point the SIMD batch kernel (branch_angles, ik.hpp) gives the
+// tool offset, laid out in the arm's own frame 0 (base * mount) and carried into the world with
+// it: an arm mounted anywhere (with_base, a URDF's world link) gets the grid of the same arm at
+// the origin, and so the same verdict and path for the same query in its base frame. At every grid point the SIMD batch kernel (branch_angles, ik.hpp) gives the
 // eight branches' validity and joint angles, slab by slab into contiguous arrays (float
 // angles, one byte of validity per point and branch; nothing is allocated per point).
 //
@@ -92,8 +94,13 @@ class RoadmapGrid {
   int ny() const { return n_[1]; }
   int nz() const { return n_[2]; }
   std::size_t size() const { return static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]; }
-  const Eigen::Vector3d& origin() const { return origin_; }
-  Eigen::Vector3d position(std::size_t p) const;
+  // The lattice is origin + h (i, j, k) in the arm's frame 0 (world_from_lattice = base * mount),
+  // so that a mounted arm's grid is the unmounted arm's, carried along with it.
+  const Pose& world_from_lattice() const { return world_from_lattice_; }
+  const Eigen::Vector3d& origin() const { return origin_; }  // in frame 0
+  Eigen::Vector3d lattice_point(std::size_t p) const;         // in frame 0
+  Eigen::Vector3d position(std::size_t p) const;              // in the world: where the tool is
+  Eigen::Vector3d to_lattice(const Eigen::Vector3d& world) const;
   bool valid(std::size_t p, int b) const { return valid_[p * 8 + b] != 0; }
   const float* angles(std::size_t p, int b) const { return angles_.data() + (p * 8 + b) * kJoints; }
   double build_seconds() const { return build_s_; }
@@ -104,6 +111,7 @@ class RoadmapGrid {
   Eigen::Matrix3d rotation_;
   double h_;
   int n_[3];
+  Pose world_from_lattice_ = Pose::Identity();
   Eigen::Vector3d origin_;
   std::vector<std::uint8_t> valid_;  // size() x 8
   std::vector<float> angles_;        // size() x 8 x 6
@@ -118,9 +126,14 @@ struct RoadmapResult {
   int branch = -1;     // the path's branch at A (0..7), -1 when not solvable
   Points path;         // k x 3 polyline from A to B (unresolved: the last refused one; else empty when not solvable)
   JointPath joints;    // k x 6 along it
-  bool clear = false;  // the checked path keeps whole-arm (moving links) and tool clearance >= delta
-  double clearance = std::numeric_limits<double>::infinity();  // its smallest clearance, m (+inf without boxes)
-  std::vector<std::string> warnings;  // static links near boxes
+  bool clear = false;  // the checked path keeps `clearance` >= delta
+  // Its smallest clearance, m (+inf without boxes): the tool and the moving pieces not pinned
+  // (pinned_pieces), what `clear` and the check measure.
+  double clearance = std::numeric_limits<double>::infinity();
+  // The same with the pinned pieces a joint moves counted too: below `clearance` only when a link
+  // is left out (the warnings say which), and then what the reason quotes for them.
+  double arm_clearance = std::numeric_limits<double>::infinity();
+  std::vector<std::string> warnings;  // the pinned links, one warning per link (pinned_pieces)
   double resolution = 0;
   bool cached = false;  // the grid came from the cache
   double build_s = 0, search_s = 0, total_s = 0;
