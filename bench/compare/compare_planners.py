@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 import bezga
+from bezga.roadmap import counterexample
 from queries import QUERY_FILE, arm_clearance, load, shared_branch
 from report import float_rows, markdown
 
@@ -141,6 +142,11 @@ def run_query(robot, query, header, args) -> dict:
     row |= run_bezga("exec", robot, query, header, args, "executable")
     if not args.no_ompl:
         row |= run_rrt(robot, query, header, args, q_start, q_goal)
+    if row.get("exec_status") == "infeasible":  # the claim must survive every other method and a GA without the roadmap
+        by = [m for m in ("line", "paper", "rrt") if row.get(f"{m}_success") is True]
+        found = counterexample(robot, scene, population=args.population // 2, generations=args.generations // 2,
+                               seed=query.seed)
+        row["exec_refuted_by"] = "; ".join(by + ([f"GA without the roadmap: {found}"] if found else []))
     return row
 
 

@@ -110,6 +110,12 @@ def answers_table(rows) -> list[str]:
         lines.append(f"| {status} | {len(group)} | {sum(r.get('exec_success') is True for r in group)} | "
                      f"{fmt(float(np.median(ms('exec_time_s'))))} | {fmt(float(np.percentile(ms('exec_time_s'), 90)))} | "
                      f"{fmt(float(np.median(ms('exec_roadmap_s'))))} | {fmt(float(np.median(ms('exec_ga_s'))))} |")
+    infeasible = [r for r in rows if r["exec_status"] == "infeasible"]
+    if infeasible:
+        refuted = [r for r in infeasible if r.get("exec_refuted_by")]
+        lines += ["", f"- Every infeasible answer ({len(infeasible)}) was cross-checked by the straight line, the seed's "
+                  f"objective, RRT-Connect (when run) and the executable objective's GA without the roadmap; refuted: "
+                  + ("; ".join(f"query {r['index']} by {r['exec_refuted_by']}" for r in refuted) or "none") + "."]
     codes = {}
     for r in rows:
         codes[r["exec_code"]] = codes.get(r["exec_code"], 0) + 1

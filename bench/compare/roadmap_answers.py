@@ -11,7 +11,10 @@ same density as compare_planners.py (success = executable and whole-arm clearanc
 >= delta beside it), each query at its own fixed orientation (the file's rpy, or the query's).
 On the first set, every query that some method solved in the earlier per-query CSVs
 (bench/results/compare-planners-*.csv, made on that set) is checked: it must be solved here, and
-never called infeasible. Writes bench/results/roadmap-answers-<set>.csv (<set>: the query file's
+never called infeasible. Every "infeasible" is cross-checked by bezga.roadmap.counterexample (the
+straight line, then the executable objective's GA without the roadmap; column "refuted" says what
+either found, empty when neither found an executable path clear of the boxes), and the count of
+refuted ones is printed. Writes bench/results/roadmap-answers-<set>.csv (<set>: the query file's
 name without "queries-") and a markdown report.
 """
 
@@ -27,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 import bezga
+from bezga.roadmap import counterexample
 from queries import QUERY_FILE, load
 
 HERE = Path(__file__).resolve().parent
@@ -59,6 +63,9 @@ def run(query, header, robot, args) -> dict:
     for b in query.boxes:
         gap = np.maximum(np.maximum(np.asarray(b.min) - result.path, result.path - np.asarray(b.max)), 0.0)
         tool = min(tool, float(np.linalg.norm(gap, axis=1).min()))
+    # An infeasible claim must survive the straight line and the GA run without the roadmap.
+    refuted = counterexample(robot, scene, population=args.population // 2, generations=args.generations // 2,
+                             seed=query.seed) if result.status == "infeasible" else None
     return {"index": query.index, "boxes": len(query.boxes), "roadmap_code": answer.code, "roadmap_clear": answer.clear,
             "roadmap_cached": answer.cached, "roadmap_build_s": answer.build_time, "roadmap_search_s": answer.search_time,
             "roadmap_s": answer.time, "status": result.status, "plan_s": seconds,
@@ -66,7 +73,8 @@ def run(query, header, robot, args) -> dict:
             "evaluations": result.evaluations, "executable": bool(report.executable),
             "arm_clearance": float(report.arm_clearance), "tool_clearance": tool,
             "success": bool(report.executable) and float(report.arm_clearance) > 0.0,
-            "segments": result.segments, "warnings": len(result.warnings), "reason": result.reason}
+            "segments": result.segments, "warnings": len(result.warnings), "reason": result.reason,
+            "refuted": refuted or ""}
 
 
 def main(argv=None) -> int:
@@ -117,6 +125,9 @@ def main(argv=None) -> int:
               f"{np.median(times) if times else float('nan'):.1f} | {np.percentile(times, 90) if times else float('nan'):.1f} |")
     print(f"\nsolved by some method before: {len(before & done)}; solved here: {sum(r['success'] for r in rows)}; "
           f"of those solved before, missed here: {missed or 'none'}; called infeasible but solved before: {wrongly or 'none'}")
+    refuted = [r for r in infeasible if r["refuted"]]
+    print(f"infeasible answers cross-checked by the straight line and the GA without the roadmap: {len(infeasible)}, "
+          f"refuted: " + ("; ".join(f"query {r['index']} ({r['refuted']})" for r in refuted) or "none"))
     chains = [r for r in rows if r["segments"] > 1]
     print(f"composite paths (segments > 1): {len(chains)}: "
           + (", ".join(f"query {r['index']} ({r['segments']} segments, success {r['success']:d})" for r in chains) or "none"))

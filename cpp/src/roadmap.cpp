@@ -787,8 +787,10 @@ std::string corridor_claim(const Query& q, const RoadmapResult& r, const Clearan
                               : on + " keeps " + measured + " off every box, but no corridor keeps " + delta +
                                     " m: their smallest clearance is " + fmt("%.3f", r.clearance) + " m";
   if (!links.empty() && left_out.box >= 0)
-    claim += "; the links left out (see the warnings) come to " + fmt("%.3f", left_out.value) + " m of " +
-             box_name(q.boxes(), left_out.box) + " along it (" + link_name(left_out.link) + ")";
+    claim += "; of the links left out (see the warnings), " + link_name(left_out.link) +
+             (left_out.value <= 0 ? " overlaps " + box_name(q.boxes(), left_out.box) + " by " + fmt("%.3f", -left_out.value) + " m"
+                                  : " comes within " + fmt("%.3f", left_out.value) + " m of " + box_name(q.boxes(), left_out.box)) +
+             " along it";
   return claim;
 }
 

@@ -8,10 +8,14 @@ the joint angles from the SIMD batch kernel, edges between neighbours whose join
 continuously, the whole arm's moving links and the tool kept clear of the boxes; A* from A to B
 and every path found checked by the executable rule before it is returned. The C++ header
 ``cpp/include/bezga/roadmap.hpp`` has the definitions and every verdict code.
+
+A proof can be cross-checked: ``counterexample(robot, scene)`` looks for an executable, clear path
+where the roadmap says there is none (the straight line, then the executable objective's GA).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -22,7 +26,7 @@ from ._arrays import as_float, as_int
 from .robot import BRANCHES, Robot
 from .scenario import Scenario
 
-__all__ = ["DEFAULT_RESOLUTION", "Roadmap", "roadmap"]
+__all__ = ["DEFAULT_RESOLUTION", "Roadmap", "counterexample", "roadmap"]
 
 DEFAULT_RESOLUTION: float = _core.DEFAULT_ROADMAP_RESOLUTION
 
@@ -84,3 +88,50 @@ def roadmap(robot: Robot, scene: Scenario, resolution: float | None = None, *, r
     fields = _core.roadmap(robot._core, _core_scenario(scene), h, rate, max_rounds, bool(cache))
     fields["warnings"] = tuple(fields["warnings"])
     return Roadmap(**fields)
+
+
+# The GA's search runs on the scene with its goal orientation turned by this much (rad, about the
+# tool's x axis): then the planner has no fixed orientation and runs the executable objective's GA
+# without asking the roadmap. Every path it finds is judged on the scene itself.
+_GA_ONLY_TURN = 1e-9
+
+
+def counterexample(robot: Robot, scene: Scenario, *, orders=(3,), population: int = 30, generations: int = 40,
+                   seed: int = 0) -> str | None:
+    """An executable path for a scene whose roadmap answer is unsolvable, described, or None.
+
+    Tries the straight line, then for each order the executable objective's GA run without the
+    roadmap. A path counts when ``bezga.analyse_path`` (the scene's orientation, boxes and safe
+    distance) finds it executable with the tool and every link clear of every box (clearance > 0):
+    a path the roadmap's "infeasible" rules out. None means neither found one, which is what a
+    proof of infeasibility must survive (it is no proof of its own).
+    """
+    from .executable import analyse_path
+    from .planner import Planner
+    from .scenario import GAConfig
+
+    if not isinstance(robot, Robot):
+        raise TypeError(f"robot must be a bezga.Robot, got {type(robot).__name__}")
+    if not isinstance(scene, Scenario):
+        raise TypeError(f"scene must be a bezga.Scenario, got {type(scene).__name__}")
+    if scene.goal_rpy is not None and tuple(scene.goal_rpy) != tuple(scene.rpy):
+        raise ValueError("counterexample needs a fixed tool orientation: scene.goal_rpy must be None or equal to scene.rpy")
+
+    def refutes(path) -> str | None:
+        report = analyse_path(robot, path, rpy=scene.rpy, obstacles=scene.obstacles, safe_distance=scene.safe_distance)
+        if report.executable and report.tool_clearance > 0 and report.arm_clearance > 0:
+            return (f"executable on {report.best_branch_name} with tool clearance {report.tool_clearance:.3f} m "
+                    f"and arm clearance {report.arm_clearance:.3f} m")
+        return None
+
+    found = refutes(Planner(robot, scene).straight_line().path)
+    if found:
+        return "the straight line: " + found
+    roll, pitch, yaw = (float(v) for v in scene.rpy)
+    ga_scene = dataclasses.replace(scene, goal_rpy=(roll + _GA_ONLY_TURN, pitch, yaw))
+    for order in orders:
+        ga = GAConfig(objective="executable", population=population, generations=generations, seed=seed, threads=1)
+        found = refutes(Planner(robot, ga_scene, ga).plan(order=order).path)
+        if found:
+            return f"the GA's order-{order} path: " + found
+    return None

@@ -5,6 +5,7 @@ import pytest
 from conftest import SEED_A, SEED_B
 
 import bezga
+from bezga.roadmap import counterexample
 
 ORDER4_BOX = bezga.Box((-0.1, 0.0, 0.3), (0.4, 0.4, 0.5))  # the seed's order-4 obstacle case; overlaps the base column
 SIDE_BOX = bezga.Box((0.12, 0.0, 0.52), (0.2, 0.1, 0.58))  # across the straight line, off the base column
@@ -82,6 +83,7 @@ def test_plan_on_an_infeasible_query_answers_at_once(limited):
     assert result.status == "infeasible" and result.verdict_code == "goal-in-collision"
     assert "goal" in result.reason and "box 0" in result.reason
     assert result.generations_run == 0 and result.evaluations == 0
+    assert counterexample(limited, scene) is None  # neither the straight line nor the GA finds a way
 
 
 def test_seed_objective_has_no_status(limited):
@@ -121,3 +123,50 @@ def test_an_unproved_query_is_unresolved_and_the_planner_never_calls_it_infeasib
     assert result.status in ("executable", "not-found")
     assert result.verdict_code == "unresolved" and result.reason.startswith("the roadmap could not decide")
     assert result.generations_run > 0  # the GA ran, from the roadmap's last path
+
+
+CONFIGURATIONS = ("front-up", "front-down", "back-up", "back-down")
+
+
+def test_infeasible_reason_names_every_configuration_and_why(paper):
+    # The paper arm and the order-4 box: front-up is cut kinematically, the other three are in a box at an
+    # end (front-down's straight line is followable, but link 3 is in the box at A on both wrists).
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[ORDER4_BOX])
+    answer = bezga.roadmap(paper, scene)
+    assert answer.code == "no-kinematic-corridor", answer.reason
+    for name in CONFIGURATIONS:
+        assert f"{name}:" in answer.reason, (name, answer.reason)
+    assert "front-down: in collision at A on every valid branch (link 3 penetrates box 0" in answer.reason
+    assert counterexample(paper, scene) is None
+    result = bezga.Planner(paper, scene, bezga.GAConfig(objective="executable")).plan(order=4)
+    assert result.status == "infeasible" and result.reason == answer.reason
+
+
+def warned_links(warnings):
+    return [w.split(" link ")[1].split()[0] for w in warnings]
+
+
+def test_each_link_is_warned_about_once(limited):
+    answer = bezga.roadmap(limited, bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[ORDER4_BOX]))
+    links = warned_links(answer.warnings)
+    assert links and len(links) == len(set(links)), answer.warnings
+
+
+def test_corridor_claim_agrees_with_the_warnings_and_the_analysis(limited):
+    # paper-limited, the order-4 box: links 2-4 overlap the box at A on every branch. The claim must leave
+    # them out in words and quote how deep the left-out links go, which the analysis of the path confirms.
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[ORDER4_BOX])
+    answer = bezga.roadmap(limited, scene)
+    assert answer.solvable and answer.clear, answer.reason
+    left_out = [link for link in warned_links(answer.warnings) if link != "1"]
+    assert left_out, answer.warnings
+    claim = answer.reason.split(";")[0]
+    assert "other than" in claim
+    for link in left_out:
+        assert f"link {link}" in claim, (link, answer.reason)
+    assert answer.arm_clearance < 0 <= scene.safe_distance <= answer.clearance + 1e-9
+    assert f"by {-answer.arm_clearance:.3f} m" in answer.reason
+    report = bezga.analyse_path(limited, resampled(answer.path), obstacles=scene.obstacles)
+    assert report.executable
+    assert report.arm_clearance < scene.safe_distance  # what the warnings and the claim both say
+    assert report.arm_clearance <= answer.arm_clearance + 1e-3
