@@ -13,6 +13,8 @@
 #include "bezga/error.hpp"
 #include "bezga/executable.hpp"
 #include "bezga/ik.hpp"
+#include "bezga/obstacles.hpp"
+#include "bezga/planner.hpp"
 #include "bezga/roadmap.hpp"
 
 namespace bezga {
@@ -65,6 +67,35 @@ void expect_passes_analysis(const Robot& robot, const Scenario& s, const Roadmap
   }
 }
 
+// Why a path refutes an unsolvable verdict: executable under the scenario's own orientation with
+// the tool and every link clear of every box; "" when it does not.
+std::string refutes(const Robot& robot, const Scenario& s, const Points& path) {
+  const ExecutableReport a = analyse_executable(robot, path, OrientationPath(tool_rotation(s)), s.obstacles);
+  double tool = std::numeric_limits<double>::infinity();
+  for (const Box& b : s.obstacles)
+    for (Eigen::Index i = 0; i < path.rows(); ++i) tool = std::min(tool, point_box_distance(b, path.row(i).transpose()));
+  if (!a.executable || !(a.arm_clearance > 0) || !(tool > 0)) return "";
+  return std::string("executable on ") + kBranchNames[a.best_branch] + ", arm clearance " + std::to_string(a.arm_clearance) + " m";
+}
+
+// An unsolvable verdict must survive the straight line and the executable objective's GA run
+// without the roadmap (the goal orientation turned by 1e-9 rad, so the planner has no fixed
+// orientation to ask the roadmap about; the paths are judged on the scenario itself).
+void expect_no_counterexample(const Robot& robot, const Scenario& s) {
+  Points line(s.points, 3);
+  for (int i = 0; i < s.points; ++i) line.row(i) = (s.start + (s.goal - s.start) * (double(i) / (s.points - 1))).transpose();
+  EXPECT_EQ(refutes(robot, s, line), "") << "the straight line refutes the verdict";
+  Scenario ga_only = s;
+  ga_only.goal_rpy = s.rpy + Eigen::Vector3d(1e-9, 0, 0);
+  GAConfig config;
+  config.objective = "executable";
+  config.population = 30;
+  config.generations = 40;
+  config.num_threads = 1;
+  const PlanResult r = Planner(robot, ga_only, config).plan(3);
+  EXPECT_EQ(refutes(robot, s, r.path), "") << "the GA's order-3 path refutes the verdict";
+}
+
 TEST(Roadmap, SeedLineCaseIsSolvableOnTheAnalysedBranch) {
   const Robot robot = Robot::preset("paper-limited");
   const Scenario s;  // the seed's A -> B at R = I
@@ -112,6 +143,7 @@ TEST(Roadmap, BoxAroundStartIsStartInCollisionNamingTheLink) {
     ++named;
   }
   EXPECT_EQ(named, 1) << r.reason;
+  expect_no_counterexample(robot, s);
 }
 
 TEST(Roadmap, BoxOnTheBaseColumnIsAStaticLinkWarning) {
@@ -167,6 +199,7 @@ TEST(Roadmap, NoSharedBranch) {
   const IkSolution a = solve_ik(robot, tool_pose(s.start));
   for (int b = 0; b < kBranches; ++b)
     if (a.valid[b]) EXPECT_NE(r.reason.find(kBranchNames[b]), std::string::npos) << r.reason;
+  expect_no_counterexample(robot, s);
 }
 
 // A and B on one branch with joint 3 on either side of its excluded band (155, 190) deg.
@@ -200,6 +233,7 @@ TEST(Roadmap, JointThreeBandBetweenStartAndGoal) {
   }
   EXPECT_GE(named, 1) << r.reason;
   EXPECT_NE(r.reason.find("(155.0, 190.0)"), std::string::npos) << r.reason;
+  expect_no_counterexample(robot, s);
 }
 
 
@@ -358,15 +392,28 @@ TEST(Roadmap, CorridorClaimHoldsForEveryLinkItNames) {
 }
 
 TEST(Roadmap, InfeasibleReasonNamesEveryConfigurationItRulesOut) {
-  // The paper arm (limits +-180 deg) and the order-4 box: whatever the verdict, an unsolvable
-  // answer names all four arm configurations.
+  // The paper arm (limits +-180 deg) and the order-4 box: front-up is cut off kinematically, the
+  // other three configurations are in the box at an end; the reason names all four and why.
   const Robot robot = Robot::preset("paper");
   Scenario s;
   s.obstacles = {Box::from_limits(-0.1, 0.0, 0.3, 0.4, 0.4, 0.5)};
   const RoadmapResult r = plan_roadmap(robot, s);
-  if (r.solvable || r.code == "unresolved") GTEST_SKIP() << r.code << ": " << r.reason;
+  ASSERT_EQ(r.code, "no-kinematic-corridor") << r.reason;
   for (int k = 0; k < kArmConfigurations; ++k)
     EXPECT_NE(r.reason.find(std::string(kArmConfigurationNames[k]) + ":"), std::string::npos) << kArmConfigurationNames[k] << ": " << r.reason;
+  // front-down's straight line is followable; what rules it out is a link in the box at A, on both wrists.
+  EXPECT_NE(r.reason.find("front-down: in collision at A on every valid branch"), std::string::npos) << r.reason;
+  const IkSolution a = solve_ik(robot, tool_pose(s.start));
+  const std::array<bool, 2 * kJoints> pinned = pinned_pieces(robot, s).piece;
+  for (int b = 2; b < 4; ++b) {
+    if (!a.valid[b]) continue;
+    const ArmCapsules caps = arm_capsules(robot, a.q[b]);
+    double deepest = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < caps.count; ++c)
+      if (!pinned[c]) deepest = std::min(deepest, segment_box_distance(s.obstacles[0], caps.capsule[c].a, caps.capsule[c].b) - caps.capsule[c].radius);
+    EXPECT_LT(deepest, 0.0) << kBranchNames[b];
+  }
+  expect_no_counterexample(robot, s);
 }
 
 TEST(Roadmap, DeterministicAndCached) {
