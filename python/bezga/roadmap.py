@@ -1,4 +1,4 @@
-"""The workspace roadmap: one answer per query at a fixed tool orientation (issue 11).
+"""The workspace roadmap: one answer per query at a fixed tool orientation.
 
     >>> answer = bezga.roadmap(robot, scenario)
     >>> answer.solvable, answer.code, answer.reason, answer.branch, answer.path

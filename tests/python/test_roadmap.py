@@ -1,4 +1,4 @@
-"""The workspace roadmap and the executable objective's answer (issue 11), judged by the independent analysis."""
+"""The workspace roadmap and the executable objective's answer, judged by the independent analysis."""
 
 import numpy as np
 import pytest

@@ -1,5 +1,5 @@
 #pragma once
-// The workspace roadmap (issue 11): one answer per query at a fixed tool orientation, a path
+// The workspace roadmap: one answer per query at a fixed tool orientation, a path
 // the arm can execute or the reason why none exists at resolution h.
 //
 // The grid (built once per robot, rotation and h, cached; RoadmapGrid): tool positions
@@ -53,8 +53,13 @@
 //                                            nothing proved (path = the last refused one), so the
 //                                            planner runs the GA from it, never says infeasible
 // (unresolved is decided right after the search: any refused path means a corridor existed, so
-// none of the unsolvable verdicts above may be given.)
-// Static links (pieces that never move) within delta of a box are reported in `warnings`.
+// none of the unsolvable verdicts above may be given.) The reason of no-shared-branch,
+// joint-limit-band, no-kinematic-corridor and obstacles-cut also names every arm configuration
+// not valid and clear at both ends and why ("front-down: in collision at A on every valid branch
+// (link 3 penetrates box 0 ...)"), so that it accounts for all four.
+// The pieces left out of the clearance (pinned_pieces) are said in `warnings`, one per link; a
+// solvable reason claims clearance only for what the check measured (the tool and the links not
+// left out) and quotes how close the left-out links come (arm_clearance).
 #include <Eigen/Core>
 #include <array>
 #include <limits>
