@@ -209,7 +209,7 @@ def _cmd_batch(args) -> int:
         except KeyboardInterrupt as exc:
             run = getattr(exc, "batch_run", None)
             kept = f"; {run.written} of {run.queries} rows kept in {run.results}, rerun to finish" if run else ""
-            print(f"\n{PROG}: interrupted{kept}", file=sys.stderr)
+            print(f"\n{PROG}: interrupted{_printable(kept)}", file=sys.stderr)
             return 130
     if not args.quiet:
         how = {"inprocess": "one query after the other", "threads": "a pool of threads"}.get(run.engine, "Ray tasks")
@@ -309,6 +309,12 @@ def _refuse_repeated_options(argv: list[str]) -> str | None:
                 return name
             seen.add(name)
     return None
+
+
+def _printable(text: str) -> str:
+    from ._files import printable
+
+    return printable(text)
 
 
 def _existing_file(path: str) -> None:
@@ -444,7 +450,7 @@ def main(argv=None) -> int:
     except KeyboardInterrupt as exc:
         log_path = getattr(exc, "log_path", None)
         message = f"; the interrupted run's log is {log_path}" if log_path else ""
-        print(f"\n{PROG}: interrupted{message}", file=sys.stderr)
+        print(f"\n{PROG}: interrupted{_printable(message)}", file=sys.stderr)
         return 130
     except Exception:  # noqa: BLE001 - a bug in bezga: the traceback, and where to send it
         import traceback

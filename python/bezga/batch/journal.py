@@ -246,8 +246,8 @@ def _lock(fd: int, path: Path, out: Path) -> bool:
         return False
     stale = os.pread(fd, 64, 0).decode("ascii", "replace").strip()
     if stale and not _running(stale):
-        print(f"bezga: warning: {path}: a stale lock of process {stale}, which no longer runs; taken over",
-              file=sys.stderr)
+        print(f"bezga: warning: {printable(str(path))}: a stale lock of process {printable(stale)}, which no longer "
+              "runs; taken over", file=sys.stderr)
     os.ftruncate(fd, 0)
     os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
     return True

@@ -72,7 +72,7 @@ def _run(out: Path, config, base: BatchSettings, table, id_type: str, runner, qu
                                     f"{printable(repr(row['id']))[:40]}")
             del journal.done[key]
     for problem in journal.problems:
-        print(f"bezga: warning: {problem}; skipped, that query runs again", file=sys.stderr)
+        print(f"bezga: warning: {printable(problem)}; skipped, that query runs again", file=sys.stderr)
 
     def done(key: str) -> bool:
         return key in journal.done and not (retry_failed and journal.done[key].get("status") != "ok")
