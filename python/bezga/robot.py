@@ -11,7 +11,7 @@ import numpy as np
 
 from . import _core
 from ._arrays import as_bool_array, as_float_array, as_vector, show
-from ._files import TomlFileError, read_toml
+from ._files import InputFileError, TomlFileError, open_input, read_toml
 from ._opw_yaml import read_opw_yaml
 from .scenario import as_boxes
 
@@ -105,8 +105,12 @@ class Robot:
         if not isinstance(path, (str, os.PathLike)):
             raise TypeError(f"path must be a str or os.PathLike, got {type(path).__name__}")
         path = Path(path)
-        if not path.is_file():
+        if not path.exists():
             raise FileNotFoundError(f"no such URDF file: {path}")
+        try:  # the guarded open: a FIFO, a device or a folder is refused before the parser waits on it
+            open_input(path, what="URDF file").close()
+        except InputFileError as exc:
+            raise ValueError(str(exc)) from None
         for value, what in ((base_link, "base_link"), (tip_link, "tip_link")):
             if value is not None:
                 _check_name(value, what)

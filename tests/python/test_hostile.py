@@ -691,6 +691,15 @@ def test_an_opw_file_that_is_a_fifo_or_a_device_is_refused(tmp_path, target):
     assert ("FIFO" if target == "fifo" else "character device") in done.stderr, done.stderr
 
 
+def test_a_urdf_that_is_a_fifo_or_a_device_is_named_as_such(tmp_path):
+    os.mkfifo(tmp_path / "fifo.urdf")
+    for path in (tmp_path / "fifo.urdf", Path("/dev/null")):
+        with pytest.raises(ValueError, match="is a (FIFO|character device).*not a URDF file"):
+            bezga.Robot.from_urdf(path)
+    with pytest.raises(FileNotFoundError, match="no such URDF file"):
+        bezga.Robot.from_urdf(tmp_path / "missing.urdf")
+
+
 # -- a log is self-contained ----------------------------------------------------------------------
 
 
