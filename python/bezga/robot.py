@@ -11,7 +11,7 @@ import numpy as np
 
 from . import _core
 from ._arrays import as_bool_array, as_float_array, as_vector, show
-from ._files import TomlFileError, read_toml
+from ._files import InputFileError, TomlFileError, open_input, read_toml
 from ._opw_yaml import read_opw_yaml
 from .scenario import as_boxes
 
@@ -105,8 +105,12 @@ class Robot:
         if not isinstance(path, (str, os.PathLike)):
             raise TypeError(f"path must be a str or os.PathLike, got {type(path).__name__}")
         path = Path(path)
-        if not path.is_file():
+        if not path.exists():
             raise FileNotFoundError(f"no such URDF file: {path}")
+        try:  # the guarded open: a FIFO, a device or a folder is refused before the parser waits on it
+            open_input(path, what="URDF file").close()
+        except InputFileError as exc:
+            raise ValueError(str(exc)) from None
         for value, what in ((base_link, "base_link"), (tip_link, "tip_link")):
             if value is not None:
                 _check_name(value, what)
@@ -148,7 +152,10 @@ class Robot:
             elif "opw" in table:
                 opw = table["opw"]
                 if isinstance(opw, str):  # the MoveIt OPW plugin's YAML file, relative to base_dir
-                    opw = read_opw_yaml(Path(base_dir or ".") / opw)
+                    try:
+                        opw = read_opw_yaml(Path(base_dir or ".") / opw)
+                    except ValueError as exc:  # the file named, not found or not readable: say which key named it
+                        raise ValueError(f"opw: {exc}") from None
                     opw = {**opw, "offsets": [x / scale for x in opw["offsets"]]}  # radians there, whatever `unit` says
                 robot = cls.from_opw(*(opw[k] for k in _OPW_LENGTHS), offsets=angles(opw.get("offsets")),
                                      signs=opw.get("sign_corrections"), lower=angles(limits["lower"]),
@@ -293,7 +300,7 @@ class Robot:
         ``out``: a float64 C-contiguous array of that shape, written in place and returned."""
         array, batched = as_float_array(q, "q", (6,), check_finite=False)  # checked in the kernel's pass
         if out is not None:
-            self._core.fk(array, False, _lent_array(out, "poses", (array.shape[0], 4, 4), array))
+            self._core.fk(array, False, _lent_array(out, "poses", (array.shape[0], 4, 4), array, "q"))
             return out
         poses = self._core.fk(array)
         return poses if batched else poses[0]
@@ -365,7 +372,7 @@ class Robot:
         return float(self._core.reach_excess(rotation_from_rpy(rpy), as_vector(position, "position", 3)))
 
 
-def _lent_array(array, name: str, shape: tuple, source: np.ndarray) -> np.ndarray:
+def _lent_array(array, name: str, shape: tuple, source: np.ndarray, source_name: str = "T") -> np.ndarray:
     """out.<name> as the core writes it: a view of the caller's array with the batch axis made
     explicit (a single pose's (8, 6) becomes (1, 8, 6)); the core checks dtype and layout."""
     if not isinstance(array, np.ndarray):
@@ -373,7 +380,8 @@ def _lent_array(array, name: str, shape: tuple, source: np.ndarray) -> np.ndarra
     if array.size != int(np.prod(shape)) or array.shape[-len(shape) + 1:] != shape[1:]:
         raise ValueError(f"out.{name} must have shape {shape} (or {shape[1:]} for one pose), got {array.shape}")
     if np.may_share_memory(array, source):
-        raise ValueError(f"out.{name} shares memory with T: the kernel would overwrite poses it has not solved yet")
+        raise ValueError(f"out.{name} shares memory with {source_name}: the kernel would overwrite input it has not "
+                         "read yet")
     return array.reshape(shape) if array.flags.c_contiguous else array
 
 
