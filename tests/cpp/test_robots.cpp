@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sys/stat.h>  // mkfifo
 #include <unistd.h>  // getpid
 
 #include <kdl/chain.hpp>
@@ -521,6 +523,135 @@ TEST(Urdf, ChainChoiceAndMissingLinks) {
     EXPECT_NE(std::string(e.what()).find("has 5 moving joints"), std::string::npos) << e.what();
   }
   EXPECT_THROW(Robot::from_urdf("/nonexistent/robot.urdf"), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace bezga
+
+namespace bezga {
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// The KR 6 file with `extra` fixed links chained after its tip (tool0).
+std::string kr6_with_links_after_the_tip(int extra) {
+  std::string text = read_text(example("kuka-kr6-r700-sixx.urdf"));
+  std::string chain;
+  for (int i = 0; i < extra; ++i) {
+    const std::string parent = i == 0 ? "tool0" : "extra_" + std::to_string(i - 1), child = "extra_" + std::to_string(i);
+    chain += "<link name=\"" + child + "\"/><joint name=\"fix_" + child + "\" type=\"fixed\"><parent link=\"" + parent +
+             "\"/><child link=\"" + child + "\"/></joint>\n";
+  }
+  return text.insert(text.rfind("</robot>"), chain);
+}
+
+// kdl_parser recursed once per link and overflowed the stack at 10 000: the count is refused
+// before it runs, naming the file, the count and the limit.
+TEST(UrdfLimits, ADeepTreeIsRefusedBeforeTheParserRecurses) {
+  std::string m = refusal(kr6_with_links_after_the_tip(10'000));
+  EXPECT_NE(m.find("the URDF has 10009 links, more than the limit of 1000"), std::string::npos) << m;
+  m = refusal(kr6_with_links_after_the_tip(100'000));  // four elements a link: the element count says no first
+  EXPECT_NE(m.find("more than 100000 XML elements, the limit for a URDF"), std::string::npos) << m;
+  const TempUrdf within(kr6_with_links_after_the_tip(900));
+  EXPECT_EQ(Robot::from_urdf(within.path()).name(), "kuka-kr6-r700-sixx");
+}
+
+std::string with_attributes(int n) {
+  std::string text = chain_urdf(kGood), attributes;
+  for (int i = 0; i < n; ++i) attributes += " a" + std::to_string(i) + "=\"1\"";
+  return text.insert(text.find("<link name=\"base_link\"") + 5, attributes);
+}
+
+// tinyxml2 is quadratic in one element's attributes (200 000 did not finish in 180 s).
+TEST(UrdfLimits, AttributesElementsAndSizeAreCountedBeforeParsing) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string m = refusal(with_attributes(200'000));
+  EXPECT_NE(m.find(".urdf:3: an element with more than 64 attributes, the limit for a URDF"), std::string::npos) << m;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+  EXPECT_NE(refusal(with_attributes(65)).find("more than 64 attributes"), std::string::npos);
+  // Attributes in comments and quoted '=' signs are not counted.
+  std::string quiet = chain_urdf(kGood);
+  quiet.insert(quiet.find("<robot"), "<!-- " + std::string(200, '=') + " <a b=\"1\"> -->\n");
+  quiet.replace(quiet.find("name=\"test\""), 11, "name=\"t=e=s=t\"");
+  {
+    const TempUrdf f(quiet);
+    EXPECT_EQ(Robot::from_urdf(f.path()).name(), "t=e=s=t");
+  }
+  std::string many = chain_urdf(kGood);
+  std::string empties;
+  for (std::size_t i = 0; i < kMaxUrdfElements; ++i) empties += "<x/>";
+  many.insert(many.find("</robot>"), empties);
+  m = refusal(many);
+  EXPECT_NE(m.find("more than 100000 XML elements, the limit for a URDF"), std::string::npos) << m;
+  std::string big = chain_urdf(kGood);
+  big.insert(big.find("<robot"), "<!--" + std::string(kMaxUrdfBytes, ' ') + "-->\n");
+  m = refusal(big);
+  EXPECT_NE(m.find("bytes, more than the limit of 16777216 for a URDF"), std::string::npos) << m;
+}
+
+// A FIFO blocked the read and a device never ended: only regular files are read.
+TEST(UrdfLimits, OnlyRegularFilesAreRead) {
+  const std::string fifo = testing::TempDir() + "bezga_fifo_" + std::to_string(::getpid()) + ".urdf";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& path : {fifo, std::string("/dev/zero")}) {
+    try {
+      Robot::from_urdf(path);
+      ADD_FAILURE() << path;
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find(path + ": not a regular file"), std::string::npos) << e.what();
+    }
+  }
+  std::remove(fifo.c_str());
+}
+
+std::string with_collision(const std::string& geometry) {
+  std::string text = chain_urdf(kGood);
+  return text.replace(text.find("<link name=\"l3\"/>"), 17,
+                      "<link name=\"l3\"><collision><geometry>" + geometry + "</geometry></collision></link>");
+}
+
+// A NaN or inf size was dropped without a word, a negative length became a long capsule.
+TEST(UrdfLimits, BadCollisionShapesAreRefusedNamingTheLink) {
+  for (const std::string& geometry : {std::string("<cylinder length=\"nan\" radius=\"0.1\"/>"),
+                                      std::string("<cylinder length=\"0.3\" radius=\"inf\"/>"), std::string("<box size=\"nan 1 1\"/>"),
+                                      std::string("<sphere radius=\"-inf\"/>")}) {
+    const std::string m = refusal(with_collision(geometry));
+    EXPECT_NE(m.find("link 'l3'"), std::string::npos) << geometry << ": " << m;
+  }
+  std::string m = refusal(with_collision("<cylinder length=\"-10\" radius=\"0.1\"/>"));
+  EXPECT_NE(m.find("link 'l3': collision cylinder length must be finite, at least 0 and at most 10000 m in magnitude, got -10"),
+            std::string::npos) << m;
+  m = refusal(with_collision("<box size=\"0.1 -0.2 0.3\"/>"));
+  EXPECT_NE(m.find("link 'l3': collision box size"), std::string::npos) << m;
+  const TempUrdf fine(with_collision("<cylinder length=\"0.3\" radius=\"0.05\"/>"));
+  EXPECT_TRUE(Robot::from_urdf(fine.path()).link_capsules()[2].present);
+}
+
+// q + 2*pi*k drifted from the pose of q (8.5 mm at 1e14 rad, 1.7 m at 1e18) and left the limits.
+TEST(NearestAlternative, AnglesBeyondTheExactRangeAreRefused) {
+  const Robot r = Robot::preset("paper-limited");
+  for (double huge : {1e7, 1e14, 1e18, -1e300, std::numeric_limits<double>::infinity()}) {
+    Vector6d q = Vector6d::Zero();
+    q[0] = huge;
+    try {
+      r.nearest_alternative(q, Vector6d::Zero());
+      ADD_FAILURE() << huge;
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("q[0] (joint 1) must be at most 1000000 rad in magnitude"), std::string::npos) << e.what();
+    }
+  }
+  // At the edge of the range the result is within the limits and keeps the pose.
+  Vector6d q = Vector6d::Constant(0.3);
+  q[0] = kMaxAlternativeAngle - 0.5;
+  const Vector6d alt = r.nearest_alternative(q, Vector6d::Zero());
+  EXPECT_TRUE(r.within_limits(alt)) << alt.transpose();
+  EXPECT_LT((r.fk(alt) - r.fk(q)).cwiseAbs().maxCoeff(), 1e-9);
+  Vector6d missing = Vector6d::Zero();
+  missing[3] = std::nan("");
+  EXPECT_TRUE(std::isnan(r.nearest_alternative(missing, Vector6d::Zero())[3]));
 }
 
 }  // namespace

@@ -44,6 +44,10 @@ struct JointLimits {
 // (with R = I the paper's arm sits at exactly theta4 = +-pi, and a strict test would
 // drop whole stretches of path on the last bit).
 constexpr double kLimitTolerance = 1e-12;
+// Largest |q| nearest_alternative moves by multiples of 2*pi: there the double 2*pi's own error
+// (2.4e-16 per turn) and the rounding of q + 2*pi*k stay below 1e-9 rad. Beyond, the result
+// drifted from the pose of q (1.7 m at 1e18 rad) and could land outside the limits.
+constexpr double kMaxAlternativeAngle = 1e6;
 
 // Longest |a_i| or |d_i| accepted, in metres: far beyond any arm, and small enough that
 // squared distances in the IK stay far from overflow and lengths keep sub-micron precision.
@@ -72,7 +76,21 @@ using LinkCapsules = std::array<LinkCapsule, kJoints>;
 // Speeds a robot without data gets (rad/s and rad/s^2): 180 deg/s, a common axis speed of
 // medium industrial arms, and full speed reached in 0.4 s (the presets' rule, robot.cpp).
 constexpr double kDefaultMaxVelocity = 3.14159265358979323846;
+// The range of a velocity (rad/s, m/s) or acceleration (rad/s^2) limit, the robot's and
+// time_parameterize's. Squares of such limits lie in [1e-12, 1e12], so TOPP-RA's bounds
+// v^2 / q'(s)^2 stay exact unless the path's own derivatives pass about 1e148 (then refused as
+// a path that leaves no speed); a limit of 1e-200 underflowed to a path that "stood still".
+constexpr double kMinSpeedLimit = 1e-6;
+constexpr double kMaxSpeedLimit = 1e6;
 constexpr double kAccelerationPerVelocity = 2.5;  // 1/s: max_acceleration = 2.5 * max_velocity
+
+// Limits on a URDF file, checked before any parser sees it: tinyxml2 is quadratic in the
+// attributes of one element, and kdl_parser builds the tree recursively (one stack frame per
+// link, so a deep tree overflows the stack). Far above any arm's or cell's description.
+constexpr std::size_t kMaxUrdfBytes = 16u << 20;       // the file's size
+constexpr std::size_t kMaxUrdfElements = 100'000;      // XML elements in the file
+constexpr std::size_t kMaxUrdfAttributes = 64;         // attributes of one element
+constexpr std::size_t kMaxUrdfLinks = 1'000;           // <link> elements (and so the tree's depth)
 
 struct UrdfOptions {
   std::string base_link, tip_link;  // empty: picked when the tree has one 6-revolute chain
@@ -164,7 +182,8 @@ class Robot {
   bool joint_within_limits(int j, double angle) const;
   bool within_limits(const Vector6d& q) const;
   // Each joint moved by a multiple of 2*pi to the alternative within its limits nearest
-  // reference(j); joints with no alternative within limits are left as they are.
+  // reference(j); joints with no alternative within limits are left as they are, NaN stays NaN.
+  // Throws InvalidArgument for an angle beyond kMaxAlternativeAngle in magnitude (or infinite).
   Vector6d nearest_alternative(const Vector6d& q, const Vector6d& reference) const;
 
   // Where the wrist centre of a world tool pose lies, in the canonical arm's frame 0 (the
