@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "bezga/error.hpp"
+#include "number_format.hpp"
 
 namespace bezga {
 namespace {
@@ -187,12 +188,15 @@ Robot Robot::with_mount_and_flange(const Pose& mount, const Pose& flange) const 
 }
 
 Robot Robot::with_joint_speed_limits(const Joints& velocity, const Joints& acceleration) const {
+  const auto outside = [](double value, const char* unit) {
+    return detail::concat(" must be between ", detail::shortest(kMinSpeedLimit), " and ", detail::shortest(kMaxSpeedLimit), " ",
+                          unit, ", got ", detail::shortest(value));
+  };
   for (int j = 0; j < kJoints; ++j) {
-    if (!std::isfinite(velocity[j]) || !(velocity[j] > 0))
-      throw_invalid("robot.max_velocity[", j, "] (joint ", kJointNumber[j], ") must be finite and > 0 (rad/s), got ", velocity[j]);
-    if (!std::isfinite(acceleration[j]) || !(acceleration[j] > 0))
-      throw_invalid("robot.max_acceleration[", j, "] (joint ", kJointNumber[j], ") must be finite and > 0 (rad/s^2), got ",
-                    acceleration[j]);
+    if (!(velocity[j] >= kMinSpeedLimit && velocity[j] <= kMaxSpeedLimit))
+      throw_invalid(field("max_velocity", j), outside(velocity[j], "rad/s"));
+    if (!(acceleration[j] >= kMinSpeedLimit && acceleration[j] <= kMaxSpeedLimit))
+      throw_invalid(field("max_acceleration", j), outside(acceleration[j], "rad/s^2"));
   }
   Robot copy = *this;
   copy.max_velocity_ = velocity;
@@ -287,7 +291,10 @@ bool Robot::within_limits(const Vector6d& q) const {
 Vector6d Robot::nearest_alternative(const Vector6d& q, const Vector6d& reference) const {
   Vector6d out = q;
   for (int j = 0; j < kJoints; ++j) {
-    if (!std::isfinite(q[j])) continue;
+    if (std::isnan(q[j])) continue;  // a missing IK branch stays missing
+    if (!(std::abs(q[j]) <= kMaxAlternativeAngle))
+      throw_invalid("q[", j, "] (joint ", kJointNumber[j], ") must be at most ", kMaxAlternativeAngle,
+                    " rad in magnitude, where its 2*pi alternatives are exact to 1e-9 rad, got ", q[j]);
     const double lo = limits_.lower[j] - kLimitTolerance, hi = limits_.upper[j] + kLimitTolerance;
     const double k_min = std::ceil((lo - q[j]) / kTwoPi), k_max = std::floor((hi - q[j]) / kTwoPi);
     if (k_min > k_max) continue;  // no alternative within limits

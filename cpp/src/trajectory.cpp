@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "bezga/error.hpp"
 #include "bezga/spline.hpp"
+#include "number_format.hpp"
 
 namespace bezga {
 namespace {
@@ -56,15 +58,22 @@ class Polygon {
   int n_ = 0;
 };
 
+bool in_speed_range(double limit) { return limit >= kMinSpeedLimit && limit <= kMaxSpeedLimit; }
+
+// "must be between 1e-06 and 1e+06 rad/s, got 1e-200"
+std::string outside_range(const char* unit, double value) {
+  return detail::concat(" must be between ", detail::shortest(kMinSpeedLimit), " and ", detail::shortest(kMaxSpeedLimit), " ", unit,
+                        ", got ", detail::shortest(value));
+}
+
 void check_limits(const TrajectoryLimits& limits, double rate) {
   for (int j = 0; j < kJoints; ++j) {
-    if (!std::isfinite(limits.max_velocity[j]) || !(limits.max_velocity[j] > 0))
-      throw_invalid("max_velocity[", j, "] must be finite and > 0 (rad/s), got ", limits.max_velocity[j]);
-    if (!std::isfinite(limits.max_acceleration[j]) || !(limits.max_acceleration[j] > 0))
-      throw_invalid("max_acceleration[", j, "] must be finite and > 0 (rad/s^2), got ", limits.max_acceleration[j]);
+    if (!in_speed_range(limits.max_velocity[j])) throw_invalid("max_velocity[", j, "]", outside_range("rad/s", limits.max_velocity[j]));
+    if (!in_speed_range(limits.max_acceleration[j]))
+      throw_invalid("max_acceleration[", j, "]", outside_range("rad/s^2", limits.max_acceleration[j]));
   }
-  if (std::isnan(limits.max_tool_speed) || !(limits.max_tool_speed > 0))
-    throw_invalid("max_tool_speed must be > 0 (m/s; infinity = no limit), got ", limits.max_tool_speed);
+  if (!in_speed_range(limits.max_tool_speed) && limits.max_tool_speed != kInf)
+    throw_invalid("max_tool_speed", outside_range("m/s (or infinity: no limit)", limits.max_tool_speed));
   if (!std::isfinite(rate) || !(rate > 0) || rate > kMaxControllerRate)
     throw_invalid("rate must be finite, > 0 and at most ", kMaxControllerRate, " Hz, got ", rate);
 }
@@ -117,7 +126,12 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
   double finite_max = 0;
   for (double b : x_bound)
     if (std::isfinite(b)) finite_max = std::max(finite_max, b);
-  if (finite_max == 0) {
+  // Standing still is decided from the path's derivatives, never from the bounds (a bound that
+  // underflowed to 0 once passed for a path that stands still).
+  const bool moves = (d1.array() != 0).any() || (d2.array() != 0).any();
+  if (moves && !(finite_max > 0))
+    throw_invalid("q: the path's derivatives (largest |q'(s)| ", d1.cwiseAbs().maxCoeff(), " rad) leave no speed within the limits");
+  if (!moves) {
     // No grid point moves any joint: the path stands still. One sample at rest.
     Trajectory still;
     still.rate = rate;

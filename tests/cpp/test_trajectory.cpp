@@ -182,7 +182,7 @@ TEST(Trajectory, BadInputNamesTheArgument) {
   Eigen::VectorXd s = Eigen::VectorXd::LinSpaced(50, 0, 1);
   s[10] = s[9];
   expect_message([&] { time_parameterize(r, q, s, limits(1, 1)); }, "s must increase");
-  expect_message([&] { time_parameterize(r, q, limits(1e-9, 1e-9), 1e5); }, "rate");  // 10^7 samples and more
+  expect_message([&] { time_parameterize(r, q, limits(1e-6, 1e-6), 1e5); }, "rate");  // 10^7 samples and more
   ExecutableReport not_executable;
   not_executable.coverage = 0.5;
   expect_message([&] { time_parameterize(r, not_executable, limits(1, 1)); }, "not executable");
@@ -191,6 +191,40 @@ TEST(Trajectory, BadInputNamesTheArgument) {
   not_executable.position_deviation = 0.002;
   not_executable.position_deviation_index = 3;
   expect_message([&] { time_parameterize(r, not_executable, limits(1, 1)); }, "leaves the path by 0.002 m (points 3-4");
+}
+
+// Limits whose squares underflowed (1e-200) or overflowed (1e200) once gave one sample of
+// duration 0, as if the path stood still: now refused, naming the field and the range.
+TEST(Trajectory, LimitsOutsideTheExactRangeAreRefusedNamingTheField) {
+  const Robot r = paper();
+  const JointPath q = curved_path(50);
+  for (double bad : {1e-200, 1e-300, 1e-7, 2e6, 1e200, 1e308}) {
+    expect_message([&] { time_parameterize(r, q, limits(bad, 1)); }, "max_velocity[0] must be between 1e-06 and 1e+06 rad/s, got");
+    expect_message([&] { time_parameterize(r, q, limits(1, bad)); }, "max_acceleration[0] must be between 1e-06 and 1e+06");
+    TrajectoryLimits tool = limits(1, 1);
+    tool.max_tool_speed = bad;
+    expect_message([&] { time_parameterize(r, q, tool); }, "max_tool_speed must be between 1e-06 and 1e+06 m/s");
+  }
+  expect_message([&] { time_parameterize(r, q, limits(1e200, 1e200)); }, "max_velocity[0]");
+  expect_message([&] { r.with_joint_speed_limits(Joints{1e-200, 1, 1, 1, 1, 1}, Joints{1, 1, 1, 1, 1, 1}); },
+                 "robot.max_velocity[0] (joint 1) must be between 1e-06 and 1e+06 rad/s, got 1e-200");
+  expect_message([&] { r.with_joint_speed_limits(Joints{1, 1, 1, 1, 1, 1}, Joints{1, 1, 1e308, 1, 1, 1}); },
+                 "robot.max_acceleration[2] (joint 3)");
+  // The ends of the range are planned, and the motion leaves the start.
+  for (double edge : {kMinSpeedLimit, kMaxSpeedLimit}) {
+    const Trajectory t = time_parameterize(r, q, limits(edge, edge), edge == kMinSpeedLimit ? 1e-4 : 250.0);
+    EXPECT_GT(t.t.size(), 1) << edge;
+    EXPECT_GT(t.duration, 0) << edge;
+    EXPECT_NEAR(t.q(t.q.rows() - 1, 0), q(q.rows() - 1, 0), 1e-9) << edge;
+  }
+}
+
+// Standing still is read from the path, not from bounds that can round to zero: a path whose
+// derivatives are so large that no speed fits is refused, never returned as one sample at rest.
+TEST(Trajectory, APathBeyondTheRangeIsRefusedNotStoodStill) {
+  JointPath q = JointPath::Zero(20, kJoints);
+  for (int i = 0; i < 20; ++i) q(i, 1) = 1e300 * (i / 19.0);
+  expect_message([&] { time_parameterize(paper(), q, limits(1e-6, 1)); }, "q: the path's derivatives");
 }
 
 TEST(Trajectory, StandingStillIsOneSample) {

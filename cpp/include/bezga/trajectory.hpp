@@ -38,9 +38,9 @@
 namespace bezga {
 
 struct TrajectoryLimits {
-  Joints max_velocity{};      // rad/s, finite and > 0
-  Joints max_acceleration{};  // rad/s^2, finite and > 0
-  double max_tool_speed = std::numeric_limits<double>::infinity();  // m/s, > 0; +inf = none
+  Joints max_velocity{};      // rad/s, in [kMinSpeedLimit, kMaxSpeedLimit]
+  Joints max_acceleration{};  // rad/s^2, in [kMinSpeedLimit, kMaxSpeedLimit]
+  double max_tool_speed = std::numeric_limits<double>::infinity();  // m/s, in the same range; +inf = none
 };
 
 // The robot's own limits (Robot::max_velocity, max_acceleration), no tool-speed limit.
