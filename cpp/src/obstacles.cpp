@@ -6,6 +6,7 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/distance.h>
 #include <limits>
+#include <utility>
 
 #include "bezga/error.hpp"
 #include "number_format.hpp"
@@ -42,6 +43,10 @@ void validate(const Box& box, const std::string& what) {
       throw_invalid(what, ": ", kAxis[a], " min must be finite, got ", detail::shortest(box.min[a]));
     if (!std::isfinite(box.max[a]))
       throw_invalid(what, ": ", kAxis[a], " max must be finite, got ", detail::shortest(box.max[a]));
+    for (const auto& [end, value] : {std::pair<const char*, double>{"min", box.min[a]}, {"max", box.max[a]}})
+      if (std::abs(value) > kMaxObstacleCoordinate)
+        throw_invalid(what, ": ", kAxis[a], " ", end, " must be at most ", detail::shortest(kMaxObstacleCoordinate),
+                      " m in magnitude, got ", detail::shortest(value));
   }
   for (int a = 0; a < 3; ++a)
     if (box.min[a] > box.max[a])

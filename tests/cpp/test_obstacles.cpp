@@ -123,8 +123,27 @@ TEST(Obstacles, BadBoxesNameTheFieldAndTheValues) {
     EXPECT_STREQ(e.what(), "box: y min must be finite, got nan");
   }
   EXPECT_NO_THROW(validate(Box::from_limits(0, 0, 0, 0, 1, 1)));  // flat is fine
+  // Beyond kMaxObstacleCoordinate the squared distances overflowed (a clearance of 1.8e308).
+  for (double far : {1e160, 1e300, -2e6}) {
+    try {
+      validate(Box::from_limits(far, 0, 0, std::abs(far) + 1, 1, 1), "scenario.obstacles[2]");
+      ADD_FAILURE() << far;
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("scenario.obstacles[2]: x min must be at most 1e+06 m in magnitude, got"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_NO_THROW(validate(Box::from_limits(-kMaxObstacleCoordinate, 0, 0, kMaxObstacleCoordinate, 1, 1)));
   EXPECT_THROW(ObstacleSet({}, -0.1), InvalidArgument);
   EXPECT_THROW(ObstacleSet({Box::from_limits(1, 0, 0, 0, 1, 1)}, 0.1), InvalidArgument);
+}
+
+
+// At the edge of the range the clearance is exact, not an overflow.
+TEST(Obstacles, FarBoxesWithinTheRangeGiveTheirTrueClearance) {
+  const ObstacleSet set({Box::from_limits(kMaxObstacleCoordinate - 1, 0, 0, kMaxObstacleCoordinate, 1, 1)}, 0.0);
+  const double origin[3] = {0, 0, 0};
+  EXPECT_NEAR(set.min_clearance(origin, 1)[0], kMaxObstacleCoordinate - 1, 1e-6);
 }
 
 }  // namespace

@@ -34,9 +34,14 @@ struct Box {
   }
 };
 
-// Throws InvalidArgument unless every corner coordinate is finite and min <= max on every
-// axis (a degenerate, flat box is allowed). `what` prefixes the message, e.g.
-// "scenario.obstacles[1]: x min 0.4 is above max 0.2".
+// Largest |coordinate| of a box corner, in metres: a thousand kilometres, far beyond any cell,
+// and small enough that squared distances (FCL's and the closed form's) stay exact; a box
+// 1e160 m away overflowed them into a clearance of 1.8e308.
+constexpr double kMaxObstacleCoordinate = 1e6;
+
+// Throws InvalidArgument unless every corner coordinate is finite, at most
+// kMaxObstacleCoordinate in magnitude, and min <= max on every axis (a degenerate, flat box is
+// allowed). `what` prefixes the message, e.g. "scenario.obstacles[1]: x min 0.4 is above max 0.2".
 void validate(const Box& box, const std::string& what = "box");
 
 // Rounding that still counts as "within delta": distance <= delta + kNearTolerance.
