@@ -102,6 +102,14 @@ void wrap_planner(pyb::module_& m) {
   // The estimate Planner::plan checks before allocating (cpp/src/memory.cpp), for the CLI's early refusal.
   m.def("plan_memory_bytes", &plan_memory_bytes, pyb::arg("population"), pyb::arg("order"), pyb::arg("points"),
         pyb::arg("threads"));
+  m.def(
+      "resolve_threads",
+      [](int threads) {
+        GAConfig c;
+        c.num_threads = threads;
+        return resolve_threads(c);
+      },
+      pyb::arg("threads"), "The GA threads a run uses: threads, or OpenMP's default (OMP_NUM_THREADS) for 0, at most 1024.");
 
   pyb::class_<Box>(m, "Box")
       .def(pyb::init([](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return Box{lo, hi}; }), pyb::arg("min"), pyb::arg("max"))

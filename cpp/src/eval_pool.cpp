@@ -1,5 +1,6 @@
 #include "eval_pool.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 namespace bezga::detail {
@@ -18,22 +19,18 @@ EvalPool::~EvalPool() {
 void EvalPool::run(int count, const std::function<void(int, int)>& body) {
   if (count <= 0) return;
   const auto start = std::chrono::steady_clock::now();
-  const auto learn = [&](int items) {  // the caller's seconds per item, for the next job's choice
+  const auto since_start = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const auto learn = [&](int items, double seconds) {  // the caller's seconds per item, for the next job's choice
     if (items <= 0) return;
-    const double per_item = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / items;
+    const double per_item = seconds / items;
     item_seconds_ = item_seconds_ > 0 ? 0.5 * (item_seconds_ + per_item) : per_item;
   };
-  // The first job, and any job too small to pay for waking a worker (and for waiting on a
-  // preempted one), runs here alone; the workers start with the first job that needs them.
-  if (workers_ == 0 || item_seconds_ == 0 || count * item_seconds_ < kMinParallelSeconds) {
+  if (!parallel_pays(count)) {
     for (int item = 0; item < count; ++item) body(item, 0);
-    learn(count);
+    learn(count, since_start());
     return;
   }
-  if (threads_.empty()) {
-    threads_.reserve(workers_);
-    for (int slot = 1; slot <= workers_; ++slot) threads_.emplace_back([this, slot] { work(slot); });
-  }
+  start_workers();
   std::uint32_t job;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -44,10 +41,58 @@ void EvalPool::run(int count, const std::function<void(int, int)>& body) {
     ticket_.store(static_cast<std::uint64_t>(job) << 32, std::memory_order_release);
   }
   wake_.notify_all();
-  learn(drain(job, 0));
-  if (finished_.load(std::memory_order_acquire) == count) return;
-  std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [&] { return finished_.load(std::memory_order_acquire) == count; });
+  const int mine = drain(job, 0);
+  const double my_seconds = since_start();
+  learn(mine, my_seconds);
+  if (finished_.load(std::memory_order_acquire) != count) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [&] { return finished_.load(std::memory_order_acquire) == count; });
+  }
+  if (mine > 0) judge(since_start(), my_seconds / mine * count);
+}
+
+// The first job, any job too small to pay for waking a worker (and for waiting on a preempted
+// one), and the jobs of a serial run after a loss run on the caller alone.
+bool EvalPool::parallel_pays(int count) {
+  if (workers_ == 0 || item_seconds_ == 0 || count * item_seconds_ < kMinParallelSeconds) return false;
+  if (serial_left_ > 0) {
+    --serial_left_;
+    return false;
+  }
+  return true;
+}
+
+void EvalPool::judge(double parallel_seconds, double alone_seconds) {
+  if (parallel_seconds <= alone_seconds) {
+    serial_run_ = 0;
+    return;
+  }
+  ++lost_jobs_;
+  serial_run_ = serial_run_ == 0 ? 1 : std::min(2 * serial_run_, kMaxSerialRun);
+  serial_left_ = serial_run_;
+}
+
+// The workers start with the first job that needs them; a thread the machine refuses ends the
+// attempt (the ones started stop with the pool).
+void EvalPool::start_workers() {
+  if (!threads_.empty()) return;
+  threads_.reserve(workers_);
+  for (int slot = 1; slot <= workers_; ++slot) {
+    try {
+      threads_.emplace_back([this, slot] { work(slot); });
+    } catch (const std::system_error& e) {
+      const int started = static_cast<int>(threads_.size());
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        stop_ = true;
+      }
+      wake_.notify_all();
+      for (std::thread& t : threads_) t.join();
+      threads_.clear();
+      stop_ = false;
+      throw ThreadStartFailed(started + 1, e.code().message());  // + 1: the caller's own thread
+    }
+  }
 }
 
 int EvalPool::drain(std::uint32_t job, int slot) {

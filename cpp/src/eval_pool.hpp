@@ -13,6 +13,14 @@
 // thread (under 0.3 ms by the caller's own timing of earlier jobs) runs on the caller alone, as
 // does the first job (which gives that timing); the threads start when a job first needs them.
 //
+//
+// A worker preempted in the middle of an item still makes the caller wait for it, and on a
+// machine with more runnable threads than cores that wait can cost more than the second thread
+// gains. So every parallel job is timed against the caller's own pace in it (its seconds per
+// item times the count: what the caller alone would have taken); a job that came out slower
+// sends the next jobs to the caller alone, 1 after the first loss, twice as many after each
+// further loss in a row (at most kMaxSerialRun), and the pool is tried again after them.
+//
 // run(count, body) calls body(item, slot) once for every item in [0, count): slot 0 is the
 // calling thread, 1..workers the pool's threads (each slot is used by one thread at a time, so
 // per-slot scratch space needs no lock). body must not throw (catch inside it).
@@ -21,10 +29,23 @@
 #include <cstdint>
 #include <functional>
 #include <mutex>
+#include <stdexcept>
+#include <string>
+#include <system_error>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace bezga::detail {
+
+// The machine refused to start a worker thread (std::thread's std::system_error, as under a
+// limit on processes): the threads started before it, and the system's words.
+struct ThreadStartFailed : std::runtime_error {
+  ThreadStartFailed(int started, std::string reason)
+      : std::runtime_error("cannot start a thread: " + reason), started(started), reason(std::move(reason)) {}
+  int started;
+  std::string reason;
+};
 
 class EvalPool {
  public:
@@ -33,17 +54,29 @@ class EvalPool {
   EvalPool(const EvalPool&) = delete;
   EvalPool& operator=(const EvalPool&) = delete;
 
+  // Throws ThreadStartFailed when the first parallel job cannot start its workers.
   void run(int count, const std::function<void(int item, int slot)>& body);
+
+  // How many parallel jobs came out slower than the caller alone (each one started a serial run).
+  int lost_jobs() const { return lost_jobs_; }
 
  private:
   void work(int slot);
+  void start_workers();
   int drain(std::uint32_t job, int slot);  // returns the items this thread ran
+  bool parallel_pays(int count);           // false: this job runs on the caller alone
+  void judge(double parallel_seconds, double alone_seconds);
 
   // Jobs expected to take less than this on the caller alone skip the workers. The estimate is
   // the caller's own time per item in earlier jobs, so the choice never changes a result.
   static constexpr double kMinParallelSeconds = 300e-6;
   double item_seconds_ = 0;
   int workers_ = 0;
+
+  static constexpr int kMaxSerialRun = 64;
+  int serial_run_ = 0;   // the length of the last serial run after a loss, 0 after a gain
+  int serial_left_ = 0;  // jobs still to run on the caller alone
+  int lost_jobs_ = 0;
 
   // The job's number in the high 32 bits, the next unclaimed item in the low 32: a worker that
   // wakes late for job k cannot claim an item of job k + 1.

@@ -50,7 +50,7 @@ class Engine {
         config_(config),
         dim_(objective.gene_count()),
         rng_(config.seed),
-        threads_(config.num_threads > 0 ? config.num_threads : std::max(1, omp_get_max_threads())),
+        threads_(resolve_threads(config)),
         pool_(threads_ - 1) {
     workspaces_.reserve(threads_);
     for (int t = 0; t < threads_; ++t) workspaces_.push_back(objective.make_workspace());
@@ -187,7 +187,7 @@ class Engine {
     // computes an item does not change the result.
     std::exception_ptr failure;
     std::mutex failure_mutex;
-    pool_.run(count, [&](int j, int slot) {
+    run_on_pool(count, [&](int j, int slot) {
       const int i = todo_[j];
       try {
         pop.fitness[i] = objective_.evaluate(pop.row(i), *workspaces_[slot]);
@@ -199,6 +199,18 @@ class Engine {
     if (failure) std::rethrow_exception(failure);
     for (int i : todo_) pop.known[i] = 1;
     evaluations += count;
+  }
+
+  // pool_.run, with a thread the machine refuses to start (a limit on processes, a pids
+  // cgroup) reported as a setting that is too high.
+  void run_on_pool(int count, const std::function<void(int, int)>& body) {
+    try {
+      pool_.run(count, body);
+    } catch (const detail::ThreadStartFailed& e) {
+      throw_invalid("ga.threads = ", threads_, ": the machine refused to start thread ", e.started + 1, " (", e.reason,
+                    "; a limit on processes or threads, `ulimit -u` or a pids cgroup, is lower): it started ", e.started,
+                    ", so set ga.threads to at most ", e.started);
+    }
   }
 
   const Objective& objective_;
@@ -240,11 +252,21 @@ void validate(const GAConfig& c) {
   check_positive(c.bounds, "ga.bounds");
   check_positive(c.mutation_sigma, "ga.mutation_sigma");
   if (c.early_stop < 0) throw_invalid("ga.early_stop must be at least 0 (0 = off), got ", c.early_stop);
-  if (c.num_threads < 0) throw_invalid("ga.num_threads must be at least 0 (0 = OpenMP default), got ", c.num_threads);
+  if (c.num_threads < 0 || c.num_threads > kMaxThreads)
+    throw_invalid("ga.num_threads must be between 0 (0 = OpenMP default) and ", kMaxThreads, ", got ", c.num_threads);
   if (c.mutation_operator != MutationOperator::kGaussian && c.mutation_operator != MutationOperator::kUniformReset)
     throw_invalid("ga.mutation_operator must be gaussian or uniform, got ", static_cast<int>(c.mutation_operator));
   if (c.objective != "paper" && c.objective != "executable")
     throw_invalid("ga.objective must be \"paper\" or \"executable\", got \"", c.objective, "\"");
+}
+
+int resolve_threads(const GAConfig& config) {
+  if (config.num_threads > 0) return config.num_threads;
+  const int openmp = std::max(1, omp_get_max_threads());
+  if (openmp > kMaxThreads)
+    throw_invalid("ga.threads is 0, so OpenMP's default applies: OMP_NUM_THREADS gives ", openmp, " threads, more than the limit of ",
+                  kMaxThreads, "; set OMP_NUM_THREADS or ga.threads to at most ", kMaxThreads);
+  return openmp;
 }
 
 GAResult run_ga(const Objective& objective, const GAConfig& config, const ProgressFn& progress,

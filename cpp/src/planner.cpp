@@ -102,7 +102,7 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
     return r;
   }
   // Refused before anything is allocated: a plan that cannot fit is bad input, not std::bad_alloc.
-  check_plan_memory(config_, scenario_, order, config_.num_threads > 0 ? config_.num_threads : omp_get_max_threads());
+  check_plan_memory(config_, scenario_, order, resolve_threads(config_));
   const std::unique_ptr<Objective> chosen = make_objective(config_.objective, robot_, scenario_, order);
   const Objective& objective = *chosen;
   const bool answer = config_.objective == "executable" && orientation_path(scenario_).fixed();

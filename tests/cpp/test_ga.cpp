@@ -1,14 +1,25 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <string>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+#include <omp.h>
 
 #include "bezga/error.hpp"
 #include "bezga/ga.hpp"
 #include "bezga/objective.hpp"
 #include "bezga/planner.hpp"
+#include "../../cpp/src/eval_pool.hpp"
 
 namespace bezga {
 namespace {
@@ -256,6 +267,109 @@ TEST(Ga, ObstacleAwarePlansStayFurtherFromTheBox) {
   }
 }
 
+// OMP_NUM_THREADS was used without the bound that ga.threads has.
+TEST(GaThreads, OpenMpsDefaultIsBoundedLikeTheSetting) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(100'000);
+  GAConfig c;
+  c.num_threads = 0;
+  try {
+    resolve_threads(c);
+    ADD_FAILURE() << "accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("OMP_NUM_THREADS gives 100000 threads, more than the limit of 1024"), std::string::npos)
+        << e.what();
+  }
+  omp_set_num_threads(3);
+  EXPECT_EQ(resolve_threads(c), 3);
+  c.num_threads = 7;
+  EXPECT_EQ(resolve_threads(c), 7);
+  omp_set_num_threads(saved);
+}
+
+// Under a limit on processes, std::thread's "Resource temporarily unavailable" reached the user
+// as it was. A real limit: a child process, as an unprivileged user, with RLIMIT_NPROC at 4.
+TEST(GaThreads, AThreadTheMachineRefusesNamesTheSetting) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to take an unprivileged user's identity (RLIMIT_NPROC binds no root)";
+  int pipe_ends[2];
+  ASSERT_EQ(::pipe(pipe_ends), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::close(pipe_ends[0]);
+    const rlimit few{4, 4};
+    std::string message = "no refusal";
+    if (::setgid(65534) != 0 || ::setuid(65534) != 0 || ::setrlimit(RLIMIT_NPROC, &few) != 0) {
+      message = "setup failed";
+    } else {
+      omp_set_num_threads(1);  // libgomp's pool does not survive fork: no parallel region in the child
+      GAConfig c = small_budget(1, 64);
+      c.population = 100;  // jobs large enough for the workers (eval_pool.hpp's small-job rule)
+      Scenario s = small_scenario();
+      s.points = 1000;
+      try {
+        Planner(limited(), s, c).plan(2);
+      } catch (const InvalidArgument& e) {
+        message = e.what();
+      } catch (const std::exception& e) {
+        message = std::string("other: ") + e.what();
+      }
+    }
+    (void)!::write(pipe_ends[1], message.data(), message.size());
+    ::_exit(0);
+  }
+  ::close(pipe_ends[1]);
+  std::string message;
+  char buffer[512];
+  for (ssize_t n; (n = ::read(pipe_ends[0], buffer, sizeof buffer)) > 0;) message.append(buffer, static_cast<std::size_t>(n));
+  ::close(pipe_ends[0]);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  if (message == "setup failed") GTEST_SKIP() << "cannot take user 65534's identity here";
+  EXPECT_NE(message.find("ga.threads = 64: the machine refused to start thread"), std::string::npos) << message;
+  EXPECT_NE(message.find("set ga.threads to at most"), std::string::npos) << message;
+}
+
+// A worker that stalls in its item (as a preempted one does) made the caller wait longer than it
+// would have taken alone: such a job sends the next ones to the caller alone, 1, then 2, 4 ...
+TEST(EvalPool, AJobSlowerThanTheCallerAloneSendsTheNextJobsToTheCaller) {
+  detail::EvalPool pool(1);
+  constexpr int kCount = 10;
+  std::vector<int> runs(kCount);
+  std::atomic<bool> worker_in_item{false};
+  std::vector<int> slots_seen;
+  std::mutex seen_mutex;
+  const auto body = [&](int item, int slot) {
+    ++runs[item];
+    {
+      std::lock_guard<std::mutex> lock(seen_mutex);
+      slots_seen.push_back(slot);
+    }
+    if (slot == 1) {
+      worker_in_item = true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));  // stalls
+      return;
+    }
+    // The caller's first item waits (up to 1 s) until the worker holds an item, so that every
+    // parallel job has a stalled worker.
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    while (item == 0 && !worker_in_item && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  };
+  std::vector<bool> parallel;  // whether each job used the worker
+  for (int job = 0; job < 6; ++job) {
+    slots_seen.clear();
+    worker_in_item = false;
+    pool.run(kCount, body);
+    parallel.push_back(std::count(slots_seen.begin(), slots_seen.end(), 1) > 0);
+  }
+  for (int item = 0; item < kCount; ++item) EXPECT_EQ(runs[item], 6) << item;  // each item once per job
+  // Job 0 learns the pace on the caller; 1 is parallel and loses; 2 alone; 3 parallel, loses; 4, 5 alone.
+  EXPECT_EQ(parallel, (std::vector<bool>{false, true, false, true, false, false}));
+  EXPECT_EQ(pool.lost_jobs(), 2);
+}
+
 TEST(GaValidation, EveryRuleNamesItsField) {
   auto check = [](auto edit, const std::string& expected) {
     GAConfig c;
@@ -280,7 +394,8 @@ TEST(GaValidation, EveryRuleNamesItsField) {
   check([](GAConfig& c) { c.bounds = INFINITY; }, "ga.bounds");
   check([](GAConfig& c) { c.mutation_sigma = -1; }, "ga.mutation_sigma");
   check([](GAConfig& c) { c.early_stop = -1; }, "ga.early_stop must be at least 0");
-  check([](GAConfig& c) { c.num_threads = -2; }, "ga.num_threads must be at least 0");
+  check([](GAConfig& c) { c.num_threads = -2; }, "ga.num_threads must be between 0 (0 = OpenMP default) and 1024, got -2");
+  check([](GAConfig& c) { c.num_threads = 1025; }, "ga.num_threads must be between 0 (0 = OpenMP default) and 1024, got 1025");
   EXPECT_NO_THROW(validate(GAConfig{}));
   EXPECT_THROW(Planner(limited(), small_scenario(), [] {
                  GAConfig c;

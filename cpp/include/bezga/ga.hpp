@@ -71,6 +71,14 @@ struct GAConfig {
 // early_stop >= 0, num_threads >= 0, objective "paper" or "executable".
 void validate(const GAConfig& config);
 
+// Most threads one GA run starts, whether asked for (ga.num_threads) or taken from OpenMP's
+// default (OMP_NUM_THREADS).
+constexpr int kMaxThreads = 1024;
+
+// The threads a run uses: config.num_threads, or omp_get_max_threads() for 0. Throws
+// InvalidArgument naming ga.threads or OMP_NUM_THREADS when that is beyond kMaxThreads.
+int resolve_threads(const GAConfig& config);
+
 // Called on the calling thread after every generation; return false to stop (the result is
 // then marked interrupted).
 using ProgressFn = std::function<bool(int generation, double best, double mean)>;
