@@ -2,11 +2,13 @@
 
     .venv/bin/python bench/busy_threads.py --repeat 9            # idle, then core 1 busy
     .venv/bin/python bench/busy_threads.py --repeat 9 --busy-only
+    .venv/bin/python bench/busy_threads.py --repeat 9 --busy-only --oversubscribed   # a loop on each core
 
 The run: order 3, Table 3 parameters, 1000 points, robot paper-limited, the seed's line, no
 obstacle (the same as bench_plan's SeedRun). The 1- and 2-thread runs alternate so that a change
 in the machine's load hits both; medians of --repeat runs, and `uptime` before and after.
-The busy loop is `taskset -c 1 sh -c 'while :; do :; done'`, ended by its process id afterwards.
+The busy loop is `taskset -c 1 sh -c 'while :; do :; done'`, ended by its process id afterwards;
+with --oversubscribed, one such loop on each core (0 and 1), so every thread of the run competes.
 """
 
 from __future__ import annotations
@@ -49,17 +51,20 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=9)
     parser.add_argument("--busy-only", action="store_true")
+    parser.add_argument("--oversubscribed", action="store_true", help="a busy loop on core 0 as well as on core 1")
     args = parser.parse_args()
     print(uptime(), flush=True)
     if not args.busy_only:
         report("idle core 1", measure(args.repeat))
-    busy = subprocess.Popen(["taskset", "-c", "1", "sh", "-c", "while :; do :; done"])
+    cores = ("0", "1") if args.oversubscribed else ("1",)
+    loops = [subprocess.Popen(["taskset", "-c", core, "sh", "-c", "while :; do :; done"]) for core in cores]
     try:
         time.sleep(0.5)
-        report("core 1 busy", measure(args.repeat))
+        report("a busy loop on each core" if args.oversubscribed else "core 1 busy", measure(args.repeat))
     finally:
-        busy.kill()
-        busy.wait()
+        for loop in loops:
+            loop.kill()
+            loop.wait()
     print(uptime(), flush=True)
 
 

@@ -111,6 +111,7 @@ void wrap_planner(pyb::module_& m) {
       },
       pyb::arg("threads"), "The GA threads a run uses: threads, or OpenMP's default (OMP_NUM_THREADS) for 0, at most 1024.");
 
+  m.attr("MAX_OBSTACLE_COORDINATE") = kMaxObstacleCoordinate;
   pyb::class_<Box>(m, "Box")
       .def(pyb::init([](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return Box{lo, hi}; }), pyb::arg("min"), pyb::arg("max"))
       .def_readwrite("min", &Box::min)

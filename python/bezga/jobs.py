@@ -14,7 +14,6 @@ exception's ``log_path`` attribute then names that log.
 from __future__ import annotations
 
 import datetime
-import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -119,7 +118,7 @@ def check_plan(config: RunConfig) -> None:
 
     bezga.Planner(config.robot, config.scenario, config.ga)
     points, ga = config.scenario.points, config.ga
-    threads = ga.threads or os.cpu_count() or 1
+    threads = _core.resolve_threads(ga.threads)  # OMP_NUM_THREADS for 0, refused beyond 1024
     for order in config.orders:  # the core's own estimate; plan() checks it again (C++ users)
         check_fits(_core.plan_memory_bytes(ga.population, order, points, threads),
                    f"ga.population {ga.population} x scenario.points {points} at order {order}")

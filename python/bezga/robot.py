@@ -105,7 +105,7 @@ class Robot:
         if not isinstance(path, (str, os.PathLike)):
             raise TypeError(f"path must be a str or os.PathLike, got {type(path).__name__}")
         path = Path(path)
-        if not path.is_file():
+        if not path.exists():  # a FIFO, a device or a folder: the core's guarded open says what it is
             raise FileNotFoundError(f"no such URDF file: {path}")
         for value, what in ((base_link, "base_link"), (tip_link, "tip_link")):
             if value is not None:

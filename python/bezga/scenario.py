@@ -16,6 +16,9 @@ from ._arrays import INT_MAX, as_float, as_int, as_vector, show
 MAX_POINTS: int = _core.MAX_POINTS
 """The most points a scenario may have (the core's limit: memory is about 100 bytes per point and thread)."""
 
+MAX_OBSTACLE_COORDINATE: float = _core.MAX_OBSTACLE_COORDINATE
+"""The largest |coordinate| of a box corner, in metres (the core's limit: squared distances stay exact)."""
+
 MAX_THREADS = 1024
 """The most threads a plan may ask for: a bound far above any machine, so that a typo cannot make the
 core try to start tens of thousands of threads (the GA's pool, and the OpenMP team of batch calls,
@@ -33,6 +36,9 @@ class Box:
         object.__setattr__(self, "min", as_vector(self.min, "box.min", 3))
         object.__setattr__(self, "max", as_vector(self.max, "box.max", 3))
         for axis, lo, hi in zip("xyz", self.min, self.max):
+            for end, value in (("min", lo), ("max", hi)):
+                if abs(value) > MAX_OBSTACLE_COORDINATE:
+                    raise ValueError(f"box: {axis} {end} must be at most {MAX_OBSTACLE_COORDINATE:g} m in magnitude, got {value:g}")
             if lo > hi:
                 raise ValueError(f"box: {axis} min {lo:g} is above max {hi:g}")
 

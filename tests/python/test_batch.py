@@ -238,7 +238,7 @@ def test_malformed_table_exits_2_and_writes_nothing(tmp_path, capsys, settings, 
 def test_bad_options_and_settings_exit_2(tmp_path, capsys, queries, settings):
     out = str(tmp_path / "out")
     assert main(["batch", str(queries), "--config", str(settings), "--out", out, "--workers", "0"]) == 2
-    assert "--workers: must be a positive integer, got 0" in capsys.readouterr().err
+    assert "--workers: must be an integer between 1 and 1024, got 0" in capsys.readouterr().err
     assert main(["batch", str(queries), "--config", str(settings), "--out", out, "--engine", "ray", "--workers", "2",
                  "--address", "auto"]) == 2
     assert "--workers: is for this machine (or a local Ray), got 2 with address 'auto'" in capsys.readouterr().err

@@ -304,7 +304,8 @@ def test_joint_functions(robot, q, reference):
     frames, error = outcome(lambda: robot.frames(q), "q")
     assert (error is None) == (ok_q is not None)
     moved, error = outcome(lambda: robot.nearest_alternative(q, reference), "q", "reference")
-    assert (error is None) == (ok_q is not None and ok_ref is not None)
+    exact = ok_q is not None and bool(np.all(np.abs(ok_q[0]) <= 1e6))  # beyond, 2*pi*k is refused as inexact
+    assert (error is None) == (exact and ok_ref is not None)
     if ok_q is None:
         return
     q64 = ok_q[0]
@@ -315,7 +316,7 @@ def test_joint_functions(robot, q, reference):
     assert frames.shape == (7, 4, 4) and np.isfinite(frames).all()
     np.testing.assert_array_equal(frames[0], np.eye(4))
     np.testing.assert_allclose(frames[-1], robot.fk(q64), rtol=0, atol=1e-12)
-    if ok_ref is None:
+    if ok_ref is None or not exact:
         return
     assert moved.shape == (6,) and np.isfinite(moved).all()
     if np.all(np.abs(q64) < 1e6) and np.all(np.abs(ok_ref[0]) < 1e6):  # beyond, 2*pi*k is not representable
@@ -526,7 +527,8 @@ INTEGER = st.one_of(st.integers(-5, 300), st.sampled_from([0, 1, 2, INT_MAX, INT
 def test_box(lo, hi):
     ok_lo, ok_hi = acceptable(lo, (3,), batch=False), acceptable(hi, (3,), batch=False)
     box, error = outcome(lambda: bezga.Box(lo, hi), "box", "box.min", "box.max")
-    valid = ok_lo is not None and ok_hi is not None and bool(np.all(ok_lo[0] <= ok_hi[0]))
+    valid = (ok_lo is not None and ok_hi is not None and bool(np.all(ok_lo[0] <= ok_hi[0]))
+             and bool(np.all(np.abs(np.concatenate([ok_lo[0], ok_hi[0]])) <= 1e6)))
     assert (error is None) == valid, (lo, hi, error)
     if valid:
         assert box.min == tuple(ok_lo[0]) and box.max == tuple(ok_hi[0])
@@ -539,7 +541,7 @@ SCENARIO_FIELDS = {
     "rpy": st.one_of(st.just((0.0, 0.0, 0.0)), VECTOR3),
     "points": POINT_COUNTS,
     "obstacles": st.one_of(st.lists(st.builds(bezga.Box, st.just((0.2, 0.3, 0.3)), st.just((0.4, 0.5, 0.6))), max_size=2),
-                           st.just([bezga.Box((0, 0, 0), (1e300, 1e300, 1e300))]), JUNK, st.lists(JUNK, max_size=2)),
+                           st.just([bezga.Box((0, 0, 0), (1e6, 1e6, 1e6))]), JUNK, st.lists(JUNK, max_size=2)),
     "safe_distance": NUMBER,
     "reduction": NUMBER,
     "arc_length": st.one_of(st.booleans(), JUNK, st.just(np.bool_(True))),
@@ -637,7 +639,7 @@ SMALL_SCENES = st.builds(
     bezga.Scenario, start=st.just(SEED_A), goal=st.just(SEED_B), points=st.integers(2, 60),
     rpy=st.sampled_from([(0.0, 0.0, 0.0), (1e-300, 0.0, 0.0), (0.0, 0.0, 1e-9)]),
     obstacles=st.sampled_from([(), (bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)),),
-                               (bezga.Box((-1e300,) * 3, (1e300,) * 3),), (bezga.Box((0.1, 0.0, 0.5), (0.1, 0.0, 0.5)),)]),
+                               (bezga.Box((-1e6,) * 3, (1e6,) * 3),), (bezga.Box((0.1, 0.0, 0.5), (0.1, 0.0, 0.5)),)]),
     safe_distance=st.sampled_from([0.0, 0.05, 1e-300, 1e300]), reduction=st.sampled_from([-1.0, 0.0, 1e300, -1e300, 1e-300]),
     arc_length=st.booleans())
 SMALL_GAS = st.builds(

@@ -11,6 +11,7 @@ import errno
 import io
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -615,3 +616,190 @@ def test_fk_never_returns_nan_while_another_thread_writes_nans():
     finally:
         stop.set()
         thread.join()
+
+
+# == Round two (issue 26): the core's classes ====================================================
+
+KR6_URDF = Path(__file__).resolve().parents[2] / "examples" / "robots" / "kuka-kr6-r700-sixx.urdf"
+
+
+def kr6_with_links_after_the_tip(path: Path, extra: int) -> Path:
+    chain = "".join(f'<link name="extra_{i}"/><joint name="fix_{i}" type="fixed"><parent link="{"tool0" if i == 0 else f"extra_{i - 1}"}"/>'
+                    f'<child link="extra_{i}"/></joint>\n' for i in range(extra))
+    text = KR6_URDF.read_text(encoding="utf-8")
+    at = text.rindex("</robot>")
+    path.write_text(text[:at] + chain + text[at:], encoding="utf-8")
+    return path
+
+
+def bezga_command(*args: str, cwd: Path, env: dict | None = None, timeout: float = 60) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "bezga", *args], capture_output=True, text=True, timeout=timeout, cwd=cwd,
+                          env=env)
+
+
+def one_error_line(done: subprocess.CompletedProcess, *expected: str) -> str:
+    """A subprocess's exit 2 with one ``bezga: error:`` line holding every ``expected`` text."""
+    assert done.returncode == 2, (done.returncode, done.stderr)
+    assert "Traceback" not in done.stderr, done.stderr
+    errors = [line for line in done.stderr.splitlines() if line.startswith("bezga: error:")]
+    assert len(errors) == 1, done.stderr
+    for text in expected:
+        assert text in errors[0], (text, done.stderr)
+    return errors[0]
+
+
+def test_a_deep_urdf_is_refused_before_the_parser_recurses(tmp_path):
+    """10 000 fixed links after the tip overflowed kdl_parser's recursion: SIGSEGV, exit 139."""
+    deep = kr6_with_links_after_the_tip(tmp_path / "deep.urdf", 10_000)
+    run = run_file(tmp_path)
+    run.write_text(run.read_text(encoding="utf-8").replace('preset = "paper-limited"', 'urdf = "deep.urdf"'), encoding="utf-8")
+    for command in (["survey", "--robot", str(deep), "--out", ""], ["plan", "run.toml"]):
+        one_error_line(bezga_command(*command, cwd=tmp_path), "deep.urdf: the URDF has 10009 links, more than the limit of 1000")
+    done = subprocess.run([sys.executable, "-c", f"import bezga; bezga.Robot.from_urdf({str(deep)!r})"], capture_output=True,
+                          text=True, timeout=60)
+    assert done.returncode == 1 and "ValueError" in done.stderr and "10009 links" in done.stderr, (done.returncode, done.stderr)
+
+
+def test_urdf_attribute_element_and_size_limits_are_checked_before_parsing(tmp_path):
+    """One element with 200 000 attributes gave no answer in 180 s (tinyxml2 is quadratic)."""
+    text = KR6_URDF.read_text(encoding="utf-8")
+    wide = tmp_path / "wide.urdf"
+    wide.write_text(text.replace("<link name=\"base_link\"", "<link " + " ".join(f'a{i}="1"' for i in range(200_000))
+                                 + " name=\"base_link\"", 1), encoding="utf-8")
+    start = time.monotonic()
+    with pytest.raises(ValueError, match=r"wide\.urdf:9: an element with more than 64 attributes, the limit for a URDF"):
+        bezga.Robot.from_urdf(wide)
+    assert time.monotonic() - start < 5
+    big = tmp_path / "big.urdf"
+    with big.open("w", encoding="utf-8") as out:
+        out.write(text.replace("<robot", "<!--" + " " * (17 << 20) + "-->\n<robot", 1))
+    with pytest.raises(ValueError, match=r"big\.urdf: the file has \d+ bytes, more than the limit of 16777216"):
+        bezga.Robot.from_urdf(big)
+
+
+def test_a_urdf_that_is_a_fifo_or_a_device_is_refused(tmp_path):
+    fifo = tmp_path / "robot.urdf"
+    os.mkfifo(fifo)
+    for path in (fifo, Path("/dev/zero")):
+        done = subprocess.run([sys.executable, "-c", f"import bezga; bezga.Robot.from_urdf({str(path)!r})"], capture_output=True,
+                              text=True, timeout=60)
+        assert "not a regular file" in done.stderr and "ValueError" in done.stderr, done.stderr
+
+
+@pytest.mark.parametrize("geometry, expected", [
+    ('<cylinder length="nan" radius="0.1"/>', "link 'link_2'"),
+    ('<box size="inf 0.1 0.1"/>', "link 'link_2'"),
+    ('<cylinder length="-10" radius="0.1"/>', "link 'link_2': collision cylinder length must be finite, at least 0"),
+])
+def test_bad_urdf_collision_shapes_are_refused_naming_the_link(tmp_path, geometry, expected):
+    """NaN or inf shapes were dropped silently; a negative cylinder length became a long capsule."""
+    text = KR6_URDF.read_text(encoding="utf-8")
+    start = text.index('<link name="link_2">')
+    at = text.index("<geometry>", start) + len("<geometry>")
+    end = text.index("</geometry>", at)
+    path = tmp_path / "shapes.urdf"
+    path.write_text(text[:at] + geometry + text[end:], encoding="utf-8")
+    with pytest.raises(ValueError, match=re.escape(expected)):
+        bezga.Robot.from_urdf(path)
+
+
+@pytest.mark.parametrize("kwargs, field", [
+    (dict(max_velocity=[1e-200] * 6), "max_velocity[0]"),
+    (dict(max_velocity=[1e-300] * 6), "max_velocity[0]"),
+    (dict(max_tool_speed=1e-200), "max_tool_speed"),
+    (dict(max_tool_speed=1e-300), "max_tool_speed"),
+    (dict(max_velocity=[1e200] * 6, max_acceleration=[1e200] * 6), "max_velocity[0]"),
+    (dict(max_velocity=[1e308] * 6, max_acceleration=[1e308] * 6), "max_velocity[0]"),
+])
+def test_limits_outside_the_exact_range_are_refused_not_stood_still(kwargs, field):
+    """Such limits gave one sample of duration 0 at the start (the bounds under- or overflowed)."""
+    robot = bezga.Robot.preset("paper-limited")
+    q = np.linspace(0, 1, 20)[:, None] * np.full(6, 0.5)
+    with pytest.raises(ValueError, match=re.escape(field) + r" must be between 1e-06 and 1e\+06"):
+        bezga.time_parameterize(robot, q, **kwargs)
+    edge = bezga.time_parameterize(robot, q, max_velocity=[1e-6] * 6, max_acceleration=[1e-6] * 6, rate=1e-4)
+    assert len(edge.t) > 1 and edge.duration > 0
+
+
+@pytest.mark.parametrize("angle", [1e7, 1e14, 1e18, -1e300])
+def test_nearest_alternative_refuses_angles_beyond_the_exact_range(angle):
+    """At 1e14 the result's pose was 8.5 mm from fk(q), at 1e18 1.7 m, and outside the limits."""
+    robot = bezga.Robot.preset("paper-limited")
+    with pytest.raises(ValueError, match=r"q\[0\] \(joint 1\) must be at most 1000000 rad in magnitude"):
+        robot.nearest_alternative([angle, 0, 0, 0, 0, 0], np.zeros(6))
+    q = np.array([999_999.5, 0.3, 0.3, 0.3, 0.3, 0.3])
+    alternative = robot.nearest_alternative(q, np.zeros(6))
+    assert robot.within_limits(alternative)
+    np.testing.assert_allclose(robot.fk(alternative), robot.fk(q), atol=1e-9)
+
+
+@pytest.mark.parametrize("far", [1e160, 1e300])
+def test_a_box_beyond_the_coordinate_range_is_refused_naming_it(far):
+    """A box 1e160 m away gave min_clearance 1.797e308 (the squared distance overflowed)."""
+    with pytest.raises(ValueError, match=r"box: x min must be at most 1e\+06 m in magnitude, got 1e\+(160|300)"):
+        bezga.Box((far, 0, 0), (far + 1, 1, 1))
+    from bezga import _core
+    from bezga.planner import _core_ga, _core_scenario
+
+    scene = _core_scenario(bezga.Scenario())  # the core's own check, for C++ users and past the Python Box
+    scene.obstacles = [_core.Box((far, 0, 0), (far + 1, 1, 1))]
+    with pytest.raises(ValueError, match=r"scenario.obstacles\[0\]: x min must be at most 1e\+06 m in magnitude"):
+        _core.Planner(bezga.Robot.preset("paper-limited")._core, scene, _core_ga(bezga.GAConfig()))
+
+
+def test_omp_num_threads_beyond_the_bound_is_refused_naming_it(tmp_path):
+    """OMP_NUM_THREADS 1000-100 000 was used without the 1024 bound ga.threads has."""
+    env = {**os.environ, "OMP_NUM_THREADS": "100000"}
+    run_file(tmp_path)
+    one_error_line(bezga_command("plan", "run.toml", cwd=tmp_path, env=env), "OMP_NUM_THREADS gives 100000 threads",
+                   "more than the limit of 1024")
+    assert not (tmp_path / "out").exists()
+    code = ("import bezga\ntry:\n    bezga.Planner(bezga.Robot.preset('paper'), bezga.Scenario(), bezga.GAConfig(generations=1)).plan(order=2)\n"
+            "except ValueError as e:\n    print(e)\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, env=env)
+    assert "OMP_NUM_THREADS gives 100000 threads, more than the limit of 1024" in done.stdout, (done.stdout, done.stderr)
+
+
+@pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() != 0, reason="RLIMIT_NPROC binds no root, and only root can drop to another user")
+def test_threads_the_machine_cannot_start_name_the_setting():
+    """Under a limit on processes, ga.threads = 1000 gave 'RuntimeError: Resource temporarily unavailable'."""
+    code = textwrap.dedent("""
+        import os, resource
+        import bezga
+        planner = bezga.Planner(bezga.Robot.preset("paper-limited"), bezga.Scenario(points=1000),
+                                bezga.GAConfig(population=100, generations=3, threads=1000))
+        os.setgid(65534)
+        os.setuid(65534)
+        resource.setrlimit(resource.RLIMIT_NPROC, (8, 8))
+        try:
+            planner.plan(order=2)
+            print("planned")
+        except ValueError as e:
+            print("ValueError:", e)
+        """)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
+                          env={**os.environ, "OMP_NUM_THREADS": "1"})
+    assert "ValueError: ga.threads = 1000: the machine refused to start thread" in done.stdout, (done.stdout, done.stderr)
+    assert "set ga.threads to at most" in done.stdout, done.stdout
+
+
+def test_batch_workers_the_machine_cannot_start_exit_2_naming_the_option(tmp_path, capsys, monkeypatch):
+    """`bezga batch --workers 64` under a limit on processes: "can't start new thread", a traceback."""
+    real_start = threading.Thread.start
+    started = []
+
+    def limited_start(thread):
+        if thread.name.startswith("bezga-batch"):
+            if len(started) >= 2:
+                raise RuntimeError("can't start new thread")
+            started.append(thread)
+        real_start(thread)
+
+    monkeypatch.setattr(threading.Thread, "start", limited_start)
+    code = main(["batch", str(queries_csv(tmp_path / "q.csv", n=8)), "--config", str(settings_file(tmp_path)),
+                 "--out", str(tmp_path / "out"), "--workers", "8", "--quiet"])
+    one_error(capsys, code, "--workers: 8 is more than this machine starts: it refused worker 3 (can't start new thread",
+              "set --workers to at most 2")
+    code = main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
+                 "--out", str(tmp_path / "out2"), "--workers", str(10**20), "--quiet"])
+    one_error(capsys, code, "--workers: must be an integer between 1 and 1024, got 100000000000000000000")

@@ -13,6 +13,7 @@ pool of processes pays a start-up of about a second; the thread pool has neither
 
 from __future__ import annotations
 
+import errno
 import logging
 import os
 import signal
@@ -25,7 +26,8 @@ from . import plan as _plan
 from .plan import BatchSettings
 from .queries import Query
 
-__all__ = ["ENGINES", "InProcessEngine", "ProcessPoolEngine", "RayEngine", "ThreadPoolEngine", "make_engine"]
+__all__ = ["ENGINES", "MAX_WORKERS", "InProcessEngine", "ProcessPoolEngine", "RayEngine", "ThreadPoolEngine", "WorkerStartError",
+           "make_engine"]
 
 ENGINES = ("local", "ray")
 """The engines of ``bezga batch --engine``; ``make_engine`` also takes "pool", "threads" and "inprocess"."""
@@ -33,10 +35,14 @@ ENGINES = ("local", "ray")
 Rows = Iterator[tuple[Query, dict]]
 
 
+MAX_WORKERS = 1024
+"""The most workers a batch starts on this machine, the bound the GA's threads have too."""
+
+
 def make_engine(name: str, *, workers: int | None = None, address: str | None = None):
     """``local`` (the thread pool; one worker: in process), ``threads``, ``pool``, ``inprocess`` or ``ray``."""
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise ValueError(f"workers must be a positive integer, got {workers!r}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS):
+        raise ValueError(f"workers must be an integer between 1 and {MAX_WORKERS}, got {workers!r}")
     if address is not None and name != "ray":
         raise ValueError(f"address is for the ray engine only, got engine {name!r}")
     if address is not None and workers is not None:
@@ -89,13 +95,32 @@ class ThreadPoolEngine:
             return
         pool = ThreadPoolExecutor(self.workers, thread_name_prefix="bezga-batch")
         task = partial(_plan.plan_chunk, replace(settings, threads=1))
-        yield from _pooled(pool, task, chunks(queries, self.workers, self.largest_chunk))
+        yield from _pooled(pool, task, chunks(queries, self.workers, self.largest_chunk), self.workers)
 
 
-def _pooled(pool, task, pieces: list[list[Query]]) -> Rows:
+class WorkerStartError(ValueError):
+    """The machine refused to start a worker (a thread or a process): a limit on processes is lower than ``workers``."""
+
+
+def _submit(pool, task, piece: list[Query], workers: int):
+    """``pool.submit``, with a worker the machine cannot start reported as a ``workers`` that is too high."""
+    try:
+        return pool.submit(task, piece)
+    except (RuntimeError, OSError) as error:
+        if isinstance(error, OSError) and error.errno not in (errno.EAGAIN, errno.ENOMEM):
+            raise
+        if isinstance(error, RuntimeError) and "can't start new thread" not in str(error):
+            raise
+        started = len(getattr(pool, "_threads", ()) or getattr(pool, "_processes", None) or ())
+        raise WorkerStartError(
+            f"workers {workers} is more than this machine starts: it refused worker {started + 1} ({error}; a limit on "
+            f"processes or threads, `ulimit -u` or a pids cgroup, is lower); set --workers to at most {max(1, started)}") from None
+
+
+def _pooled(pool, task, pieces: list[list[Query]], workers: int) -> Rows:
     """``task(piece)`` for every piece on an executor, ``(query, row)`` as pieces finish; then its shutdown."""
     try:
-        pending = {pool.submit(task, piece): piece for piece in pieces}
+        pending = {_submit(pool, task, piece, workers): piece for piece in pieces}
         for future in as_completed(pending):
             yield from zip(pending[future], future.result())
     finally:  # Ctrl-C or the caller stopped: drop what has not started, let the pieces running end
@@ -121,7 +146,7 @@ class ProcessPoolEngine:
         context.set_forkserver_preload(["bezga.batch.plan"])  # imported once in the server, not per worker
         pool = ProcessPoolExecutor(self.workers, mp_context=context,
                                    initializer=_start_worker, initargs=(settings,))
-        yield from _pooled(pool, _worker_chunk, chunks(queries, self.workers, self.largest_chunk))
+        yield from _pooled(pool, _worker_chunk, chunks(queries, self.workers, self.largest_chunk), self.workers)
 
 
 _worker_settings: BatchSettings | None = None
