@@ -27,7 +27,9 @@ void EvalPool::run(int count, const std::function<void(int, int)>& body) {
   };
   if (!parallel_pays(count)) {
     for (int item = 0; item < count; ++item) body(item, 0);
-    learn(count, since_start());
+    const double seconds = since_start();
+    learn(count, seconds);
+    alone_item_seconds_ = seconds / count;
     return;
   }
   start_workers();
@@ -41,22 +43,24 @@ void EvalPool::run(int count, const std::function<void(int, int)>& body) {
     ticket_.store(static_cast<std::uint64_t>(job) << 32, std::memory_order_release);
   }
   wake_.notify_all();
-  const int mine = drain(job, 0);
-  const double my_seconds = since_start();
-  learn(mine, my_seconds);
+  learn(drain(job, 0), since_start());
   if (finished_.load(std::memory_order_acquire) != count) {
     std::unique_lock<std::mutex> lock(mutex_);
     done_.wait(lock, [&] { return finished_.load(std::memory_order_acquire) == count; });
   }
-  if (mine > 0) judge(since_start(), my_seconds / mine * count);
+  judge(since_start(), alone_item_seconds_ * count);
 }
 
 // The first job, any job too small to pay for waking a worker (and for waiting on a preempted
-// one), and the jobs of a serial run after a loss run on the caller alone.
+// one), the jobs of a serial run after a loss and each probe of the pace alone run on the caller.
 bool EvalPool::parallel_pays(int count) {
   if (workers_ == 0 || item_seconds_ == 0 || count * item_seconds_ < kMinParallelSeconds) return false;
   if (serial_left_ > 0) {
     --serial_left_;
+    return false;
+  }
+  if (++parallel_in_a_row_ >= kSerialProbe) {
+    parallel_in_a_row_ = 0;
     return false;
   }
   return true;
@@ -72,8 +76,8 @@ void EvalPool::judge(double parallel_seconds, double alone_seconds) {
   serial_left_ = serial_run_;
 }
 
-// The workers start with the first job that needs them; a thread the machine refuses ends the
-// attempt (the ones started stop with the pool).
+// The workers start with the first job that needs them. When the machine refuses one, the
+// workers already started are stopped and joined before ThreadStartFailed says how many ran.
 void EvalPool::start_workers() {
   if (!threads_.empty()) return;
   threads_.reserve(workers_);

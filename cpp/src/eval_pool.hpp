@@ -15,11 +15,14 @@
 //
 //
 // A worker preempted in the middle of an item still makes the caller wait for it, and on a
-// machine with more runnable threads than cores that wait can cost more than the second thread
-// gains. So every parallel job is timed against the caller's own pace in it (its seconds per
-// item times the count: what the caller alone would have taken); a job that came out slower
-// sends the next jobs to the caller alone, 1 after the first loss, twice as many after each
-// further loss in a row (at most kMaxSerialRun), and the pool is tried again after them.
+// machine with more runnable threads than cores (or where the scheduler gives the process, not
+// each thread, its share) that wait can cost more than the second thread gains. So every
+// parallel job is timed against the caller's pace in its latest job alone (seconds per item
+// times the count: what the caller alone would have taken); a job that came out slower sends
+// the next jobs to the caller alone, 1 after the first loss, twice as many after each further
+// loss in a row (at most kMaxSerialRun), and the pool is tried again after them. Every
+// kSerialProbe-th job in a row that would run in parallel runs alone instead, to keep that pace
+// current as the machine's load changes.
 //
 // run(count, body) calls body(item, slot) once for every item in [0, count): slot 0 is the
 // calling thread, 1..workers the pool's threads (each slot is used by one thread at a time, so
@@ -74,8 +77,11 @@ class EvalPool {
   int workers_ = 0;
 
   static constexpr int kMaxSerialRun = 64;
-  int serial_run_ = 0;   // the length of the last serial run after a loss, 0 after a gain
-  int serial_left_ = 0;  // jobs still to run on the caller alone
+  static constexpr int kSerialProbe = 16;
+  double alone_item_seconds_ = 0;  // the caller's seconds per item in its latest job alone
+  int serial_run_ = 0;             // the length of the last serial run after a loss, 0 after a gain
+  int serial_left_ = 0;            // jobs still to run on the caller alone
+  int parallel_in_a_row_ = 0;
   int lost_jobs_ = 0;
 
   // The job's number in the high 32 bits, the next unclaimed item in the low 32: a worker that

@@ -336,8 +336,10 @@ TEST(GaThreads, AThreadTheMachineRefusesNamesTheSetting) {
 TEST(EvalPool, AJobSlowerThanTheCallerAloneSendsTheNextJobsToTheCaller) {
   detail::EvalPool pool(1);
   constexpr int kCount = 10;
+  // Job 0 learns the pace on the caller; 1 is parallel and loses; 2 alone; 3 parallel, loses; 4, 5 alone.
+  const std::vector<bool> expected{false, true, false, true, false, false};
   std::vector<int> runs(kCount);
-  std::atomic<bool> worker_in_item{false};
+  std::atomic<bool> worker_in_item{false}, expect_parallel{false};
   std::vector<int> slots_seen;
   std::mutex seen_mutex;
   const auto body = [&](int item, int slot) {
@@ -351,22 +353,22 @@ TEST(EvalPool, AJobSlowerThanTheCallerAloneSendsTheNextJobsToTheCaller) {
       std::this_thread::sleep_for(std::chrono::milliseconds(200));  // stalls
       return;
     }
-    // The caller's first item waits (up to 1 s) until the worker holds an item, so that every
-    // parallel job has a stalled worker.
+    // In a job expected in parallel, the caller's first item waits (up to 1 s) until the worker
+    // holds an item, so that the job has a stalled worker whatever the machine's load.
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-    while (item == 0 && !worker_in_item && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    while (item == 0 && expect_parallel && !worker_in_item && std::chrono::steady_clock::now() < until) std::this_thread::yield();
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   };
   std::vector<bool> parallel;  // whether each job used the worker
-  for (int job = 0; job < 6; ++job) {
+  for (std::size_t job = 0; job < expected.size(); ++job) {
     slots_seen.clear();
     worker_in_item = false;
+    expect_parallel = expected[job];
     pool.run(kCount, body);
     parallel.push_back(std::count(slots_seen.begin(), slots_seen.end(), 1) > 0);
   }
   for (int item = 0; item < kCount; ++item) EXPECT_EQ(runs[item], 6) << item;  // each item once per job
-  // Job 0 learns the pace on the caller; 1 is parallel and loses; 2 alone; 3 parallel, loses; 4, 5 alone.
-  EXPECT_EQ(parallel, (std::vector<bool>{false, true, false, true, false, false}));
+  EXPECT_EQ(parallel, expected);
   EXPECT_EQ(pool.lost_jobs(), 2);
 }
 
