@@ -803,3 +803,23 @@ def test_batch_workers_the_machine_cannot_start_exit_2_naming_the_option(tmp_pat
     code = main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
                  "--out", str(tmp_path / "out2"), "--workers", str(10**20), "--quiet"])
     one_error(capsys, code, "--workers: must be an integer between 1 and 1024, got 100000000000000000000")
+
+
+def test_batch_kernels_bound_their_openmp_team_whatever_omp_num_threads_says():
+    """With OMP_NUM_THREADS=100000, an ik of 20 chunks of poses tried a team of 100 000 threads: SIGSEGV."""
+    code = textwrap.dedent("""
+        import hashlib
+        import numpy as np
+        import bezga
+        robot = bezga.Robot.preset("paper-limited")
+        q = np.tile(np.array([0.1, -0.3, 0.4, 0.2, 0.5, -0.1]), (20 * 8192, 1))
+        solutions, valid = robot.ik(robot.fk(q))
+        print(hashlib.sha256(np.ascontiguousarray(solutions).tobytes() + np.ascontiguousarray(valid).tobytes()).hexdigest())
+        """)
+    digests = []
+    for threads in ("1", "100000"):
+        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
+                              env={**os.environ, "OMP_NUM_THREADS": threads})
+        assert done.returncode == 0, (threads, done.returncode, done.stderr)
+        digests.append(done.stdout.strip())
+    assert digests[0] == digests[1] and len(digests[0]) == 64

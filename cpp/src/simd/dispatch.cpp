@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "bezga/error.hpp"
+#include "bezga/ga.hpp"
 #include "bezga/ik.hpp"
 #include "bezga/kernel_items.hpp"
 #include "atan2.hpp"
@@ -362,7 +363,9 @@ constexpr std::size_t kMappedBlock = 64;
 constexpr std::size_t kChunk = 8192;
 
 // Runs body(begin, end) over [0, n) in chunks, on the OpenMP team when that pays; body returns
-// an error message (empty = none). The first chunk's error, in index order, is thrown.
+// an error message (empty = none). The first chunk's error, in index order, is thrown. The team
+// has at most one thread per chunk and kMaxThreads in all, whatever OMP_NUM_THREADS says (libgomp
+// ends the process when it cannot start a thread).
 template <class Body>
 void over_chunks(std::size_t n, const Body& body) {
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
@@ -373,7 +376,9 @@ void over_chunks(std::size_t n, const Body& body) {
   }
   std::vector<std::string> errors(chunks);
   const long long count = static_cast<long long>(chunks);
-#pragma omp parallel for schedule(static)
+  const int team = static_cast<int>(std::min<std::size_t>({static_cast<std::size_t>(omp_get_max_threads()), chunks,
+                                                           static_cast<std::size_t>(kMaxThreads)}));
+#pragma omp parallel for schedule(static) num_threads(team)
   for (long long c = 0; c < count; ++c) {
     const std::size_t begin = static_cast<std::size_t>(c) * kChunk;
     errors[static_cast<std::size_t>(c)] = body(begin, std::min(n, begin + kChunk));
