@@ -38,7 +38,8 @@ class Box:
         for axis, lo, hi in zip("xyz", self.min, self.max):
             for end, value in (("min", lo), ("max", hi)):
                 if abs(value) > MAX_OBSTACLE_COORDINATE:
-                    raise ValueError(f"box: {axis} {end} must be at most {MAX_OBSTACLE_COORDINATE:g} m in magnitude, got {value:g}")
+                    raise ValueError(f"box: {axis} {end} must be at most {MAX_OBSTACLE_COORDINATE:g} m in magnitude, "
+                                     f"got {value:g}")
             if lo > hi:
                 raise ValueError(f"box: {axis} min {lo:g} is above max {hi:g}")
 

@@ -624,8 +624,9 @@ KR6_URDF = Path(__file__).resolve().parents[2] / "examples" / "robots" / "kuka-k
 
 
 def kr6_with_links_after_the_tip(path: Path, extra: int) -> Path:
-    chain = "".join(f'<link name="extra_{i}"/><joint name="fix_{i}" type="fixed"><parent link="{"tool0" if i == 0 else f"extra_{i - 1}"}"/>'
-                    f'<child link="extra_{i}"/></joint>\n' for i in range(extra))
+    parents = ["tool0"] + [f"extra_{i}" for i in range(extra - 1)]
+    chain = "".join(f'<link name="extra_{i}"/><joint name="fix_{i}" type="fixed"><parent link="{parent}"/>'
+                    f'<child link="extra_{i}"/></joint>\n' for i, parent in enumerate(parents))
     text = KR6_URDF.read_text(encoding="utf-8")
     at = text.rindex("</robot>")
     path.write_text(text[:at] + chain + text[at:], encoding="utf-8")
@@ -754,13 +755,19 @@ def test_omp_num_threads_beyond_the_bound_is_refused_naming_it(tmp_path):
     one_error_line(bezga_command("plan", "run.toml", cwd=tmp_path, env=env), "OMP_NUM_THREADS gives 100000 threads",
                    "more than the limit of 1024")
     assert not (tmp_path / "out").exists()
-    code = ("import bezga\ntry:\n    bezga.Planner(bezga.Robot.preset('paper'), bezga.Scenario(), bezga.GAConfig(generations=1)).plan(order=2)\n"
-            "except ValueError as e:\n    print(e)\n")
+    code = textwrap.dedent("""
+        import bezga
+        try:
+            bezga.Planner(bezga.Robot.preset("paper"), bezga.Scenario(), bezga.GAConfig(generations=1)).plan(order=2)
+        except ValueError as e:
+            print(e)
+        """)
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, env=env)
     assert "OMP_NUM_THREADS gives 100000 threads, more than the limit of 1024" in done.stdout, (done.stdout, done.stderr)
 
 
-@pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() != 0, reason="RLIMIT_NPROC binds no root, and only root can drop to another user")
+@pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() != 0,
+                    reason="RLIMIT_NPROC binds no root, and only root can drop to another user")
 def test_threads_the_machine_cannot_start_name_the_setting():
     """Under a limit on processes, ga.threads = 1000 gave 'RuntimeError: Resource temporarily unavailable'."""
     code = textwrap.dedent("""

@@ -114,7 +114,8 @@ def _submit(pool, task, piece: list[Query], workers: int):
         started = len(getattr(pool, "_threads", ()) or getattr(pool, "_processes", None) or ())
         raise WorkerStartError(
             f"workers {workers} is more than this machine starts: it refused worker {started + 1} ({error}; a limit on "
-            f"processes or threads, `ulimit -u` or a pids cgroup, is lower); set --workers to at most {max(1, started)}") from None
+            f"processes or threads, `ulimit -u` or a pids cgroup, is lower); set --workers to at most {max(1, started)}"
+        ) from None
 
 
 def _pooled(pool, task, pieces: list[list[Query]], workers: int) -> Rows:
