@@ -3,7 +3,7 @@
     orders = [2, 3, 4]             # Bézier orders to plan, each in [2, 10]
     segments = "auto"              # "auto" (default) or 1..256: a C2 chain of that many segments
                                    # (the executable objective; see bezga.Planner.plan)
-    output = "results/run"         # folder for logs, figures and summary.md (relative to the working directory)
+    output = "results/run"         # folder for logs, figures and summary.md (relative to this file's folder)
 
     [robot]                        # either a preset ...
     preset = "paper-limited"       # "paper" (the seed's Table 2, the default), "paper-limited", or an
@@ -37,6 +37,9 @@ Every problem in a file is reported at once, one line each, with its key path::
     run.toml: ga.population: must be at least 2, got 1
     run.toml: scenario.colour: unknown key (known: arc_length, goal, ...)
 
+Every path a run file gives (``robot.file``, ``robot.urdf``, ``robot.opw``, ``output``) is relative to the
+folder of the run file, whatever the working directory; an absolute path is taken as it is.
+
 The rules themselves are the dataclasses' own (bezga.Scenario, GAConfig, Box, Robot): this module
 only walks the file, feeds each value to them and prefixes their messages with the key path.
 """
@@ -63,6 +66,8 @@ DEFAULT_OUTPUT = "results/run"
 DEFAULT_PRESET = "paper"
 MIN_ORDER, MAX_ORDER = 2, 10  # order 1 (the straight line) has no control point to choose; the core stops at 10
 
+PATH_RULE = "(a run file's paths are relative to the run file's folder)"
+
 _TOP_KEYS = ("robot", "scenario", "ga", "orders", "segments", "output")
 _SCENARIO_KEYS = tuple(f.name for f in dataclasses.fields(Scenario))
 _GA_KEYS = tuple(f.name for f in dataclasses.fields(GAConfig))
@@ -70,12 +75,13 @@ _BOX_KEYS = ("min", "max")
 
 
 class ConfigError(ValueError):
-    """Everything wrong with one run file; ``problems`` holds one key-path message per problem."""
+    """Everything wrong with one run file; ``problems`` holds one key-path message per problem (a
+    problem of a command-line option, "--seed: ...", is not the file's and carries no file name)."""
 
     def __init__(self, problems: list[str], source: str = "<config>"):
         self.problems = list(problems)
         self.source = source
-        super().__init__("\n".join(f"{source}: {p}" for p in self.problems))
+        super().__init__("\n".join(p if p.startswith("--") else f"{source}: {p}" for p in self.problems))
 
 
 @dataclass(frozen=True)
@@ -91,18 +97,57 @@ class RunConfig:
     source: str | None = None  # the file it came from, if any
 
 
-def load_config(path) -> RunConfig:
-    """Read and validate a run file; raises FileNotFoundError, or ConfigError listing every problem."""
+def load_config(path, overrides: dict | None = None) -> RunConfig:
+    """Read and validate a run file; raises FileNotFoundError, or ConfigError listing every problem.
+
+    ``overrides`` maps a command-line option to the key it replaces and its value, e.g.
+    ``{"--seed": ("ga.seed", 7), "--order": ("orders", [3])}``: each value is checked by the same
+    rules as the file's, and a problem with it is reported under the option's name.
+    """
     path = Path(path)
     try:
         table = read_toml(path)
     except TomlFileError as exc:
         raise ConfigError([str(exc)], str(path)) from None
-    return parse_config(table, str(path), base_dir=path.parent)
+    if overrides and isinstance(table, dict):
+        table = _with_overrides(table, overrides)
+    try:
+        return parse_config(table, str(path), base_dir=path.parent)
+    except ConfigError as exc:
+        if not overrides:
+            raise
+        raise ConfigError([_option_problem(p, overrides) for p in exc.problems], exc.source) from None
+
+
+def _with_overrides(table: dict, overrides: dict) -> dict:
+    """A copy of ``table`` with each override's key set (sections created as needed)."""
+    table = {key: dict(value) if isinstance(value, dict) else value for key, value in table.items()}
+    for key, value in overrides.values():
+        *sections, name = key.split(".")
+        where = table
+        for section in sections:
+            if not isinstance(where.get(section), dict):
+                where[section] = {}
+            where = where[section]
+        where[name] = value
+    return table
+
+
+def _option_problem(problem: str, overrides: dict) -> str:
+    """ "ga.seed: must be ..." -> "--seed: must be ..." when --seed gave ga.seed."""
+    for option, (key, _) in overrides.items():
+        for sep in (": ", "["):
+            if problem.startswith(key + sep):
+                rest = problem[len(key):]
+                return f"{option}: {rest.partition(': ')[2] if sep == '[' else rest[2:]}"
+    return problem
 
 
 def parse_config(table: dict, source: str = "<config>", *, base_dir=None) -> RunConfig:
-    """Validate a parsed TOML table. ``base_dir`` resolves ``robot.file`` (default: the working directory)."""
+    """Validate a parsed TOML table. ``base_dir`` is the run file's folder: every path the file gives
+    (``robot.file``, ``robot.urdf``, ``robot.opw``, ``output``) is relative to it (default: the working
+    directory). Every problem that can be checked is reported at once, reach included: a start or
+    goal out of the arm's reach is listed with the file's other problems."""
     if not isinstance(table, dict):
         raise ConfigError([f"must be a table, got {type(table).__name__}"], source)
     errors: list[str] = _unknown_keys(table, "", _TOP_KEYS)
@@ -119,14 +164,28 @@ def parse_config(table: dict, source: str = "<config>", *, base_dir=None) -> Run
 
     output = table.get("output", DEFAULT_OUTPUT)
     if not isinstance(output, str) or not output.strip():
-        errors.append(f"output: must be a non-empty string (a folder), got {output!r}")
+        errors.append(f"output: must be a non-empty string (a folder, relative to the run file's folder), "
+                      f"got {output!r}")
     elif "\0" in output:
         errors.append(f"output: a folder name must not contain a NUL character, got {output!r}")
+    if robot is not None and scenario is not None:
+        errors += _reach_problems(robot, scenario)
 
     if errors:
         raise ConfigError(errors, source)
-    return RunConfig(robot=robot, scenario=scenario, ga=ga, orders=orders, output=Path(output), segments=segments,
+    return RunConfig(robot=robot, scenario=scenario, ga=ga, orders=orders, output=base / output, segments=segments,
                      source=source)
+
+
+def _reach_problems(robot: Robot, scenario: Scenario) -> list[str]:
+    """The core's checks of a scenario against the arm (start and goal within reach and limits)."""
+    from .planner import Planner
+
+    try:
+        Planner(robot, scenario)
+    except (ValueError, TypeError) as exc:
+        return [f"scenario: {line}" for line in str(exc).splitlines() if line.strip()]
+    return []
 
 
 # -- sections ----------------------------------------------------------------------------------
@@ -152,7 +211,7 @@ def _parse_robot(table, base: Path, errors: list[str]) -> Robot | None:
                     return Robot.preset(value)
                 return Robot.from_toml(base / value)
             except FileNotFoundError:
-                errors.append(f"robot.file: no such file: {base / value}")
+                errors.append(f"robot.file: no such file: {base / value} {PATH_RULE}")
             except (ValueError, TypeError) as exc:
                 errors.append(f"robot.{key}: {exc}")
             return None
@@ -168,7 +227,8 @@ def _parse_robot(table, base: Path, errors: list[str]) -> Robot | None:
                              ("offset", "dh")):
             message = message.replace(f"robot.{key}[", f"robot.{section}.{key}[")
         head, sep, rest = message.partition(" ")
-        errors.append(f"{head}: {rest}" if sep and head.startswith("robot.") and not head.endswith(":") else message)
+        message = f"{head}: {rest}" if sep and head.startswith("robot.") and not head.endswith(":") else message
+        errors.append(f"{message} {PATH_RULE}" if "no such file" in message else message)
         return None
 
 

@@ -37,7 +37,7 @@ def test_empty_file_gives_the_seeds_run(tmp_path):
     assert config.scenario.points == 1000 and config.scenario.obstacles == ()
     assert config.ga == bezga.GAConfig()
     assert config.orders == (2, 3, 4)
-    assert config.output == Path("results/run")
+    assert config.output == tmp_path / "results/run"  # relative to the run file's folder
     assert config.source == str(tmp_path / "run.toml")
 
 
@@ -63,7 +63,7 @@ def test_infeasible_line_example_has_a_gap_under_paper_limited():
     s = run.scenario
     line = bezga.survey(run.robot, bezga.straight_line(s.start, s.goal, s.points), s.rpy)
     assert s.points == 1000
-    assert bezga.runs(~line.available.any(axis=1)) == [(439, 571)]  # as its comment says
+    assert bezga.runs(~line.available.any(axis=1)) == [(438, 570)]  # as its comment says (0-based)
     assert bezga.survey(bezga.Robot.preset("paper"), line.points).total == 4000  # the seed's limits: no gap
 
 
@@ -133,7 +133,7 @@ def test_full_file_round_trip(tmp_path):
         threads = 1
         objective = "paper"
         """))
-    assert config.orders == (4, 2) and config.output == Path("out/here")
+    assert config.orders == (4, 2) and config.output == tmp_path / "out/here"
     s = config.scenario
     assert (s.start, s.rpy, s.points, s.arc_length, s.safe_distance, s.reduction) == (
         (0.0, 0.2, 0.6), (0.0, 0.0, 0.5), 300, True, 0.02, -0.5)
