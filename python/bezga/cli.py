@@ -1,7 +1,7 @@
 """The ``bezga`` command line (also ``python -m bezga``).
 
     bezga paper --out DIR [--quick] [--quiet] [--seed N] [--threads N]
-    bezga plan FILE.toml [--out DIR] [--quiet]
+    bezga plan FILE.toml [--out DIR] [--objective NAME] [--order N ...] [--seed N] [--points N] [--quick] [--quiet]
     bezga survey [--robot PRESET|FILE.toml|FILE.urdf] [--start X Y Z] [--goal X Y Z] [--points N] [--rpy R P Y] [--out DIR]
     bezga show LOG.mcap
     bezga plot LOG.mcap --out DIR
@@ -116,26 +116,51 @@ def _cmd_plan(args) -> int:
     from .config import load_config
 
     with _user_input():
-        config = load_config(args.file)
+        config = load_config(args.file, _plan_overrides(args))
         jobs.check_plan(config)  # reach, memory, log size: refused before any folder or file is made
         out = _folder(args.out) if args.out is not None else _folder(str(config.output))
         run = jobs.run_plan(config, out, quiet=args.quiet)
     if not args.quiet:
-        for order, result in run.results.items():
-            print(result.summary())
-        for label, trajectory in run.trajectories.items():
-            print(f"{label}: executable, {trajectory.summary()}")
-        if not run.trajectories:
-            print("no path is executable (one continuous IK branch from A to B): no trajectory")
+        for line in run.lines:
+            print(line)
         print(f"wrote {run.summary}, {len(run.figures)} figures, {len(run.logs)} logs and "
               f"{len(run.trajectory_files)} trajectory files under {out} in {run.wall_time:.1f} s")
     return 0
+
+
+QUICK_PLAN = {"ga.population": 12, "ga.generations": 6, "scenario.points": 120}
+"""``bezga plan --quick``: the settings of ``bezga paper --quick``, a smoke test rather than a plan."""
+
+
+def _plan_overrides(args) -> dict:
+    """The run-file keys the options of ``bezga plan`` replace: {option: (key, value)}."""
+    overrides = {}
+    if args.quick:
+        overrides.update({f"--quick ({key})": (key, value) for key, value in QUICK_PLAN.items()})
+    for option, key, value in (("--objective", "ga.objective", args.objective), ("--seed", "ga.seed", args.seed),
+                               ("--points", "scenario.points", args.points), ("--order", "orders", args.order)):
+        if value is not None:
+            overrides.pop(f"--quick ({key})", None)  # the explicit option wins over --quick's value
+            overrides[option] = (key, value)
+    return overrides
+
+
+def _toml_value(text: str):
+    """An option's text read as a TOML value (``7`` an integer, ``0.5`` a number), else the text as a
+    string, so that the run file's own rules check it and word the error."""
+    import tomllib
+
+    try:
+        return tomllib.loads(f"value = {text}")["value"]
+    except (tomllib.TOMLDecodeError, KeyError):
+        return text
 
 
 def _cmd_survey(args) -> int:
     from . import jobs
     from .robot import Robot
     from .scenario import Scenario
+    from .survey import why_none
 
     with _user_input():
         value = args.robot
@@ -152,6 +177,8 @@ def _cmd_survey(args) -> int:
     vec = lambda v: "(" + ", ".join(f"{x:g}" for x in v) + ")"  # noqa: E731
     print(f"robot {robot.name}: straight line A{vec(s.start)} -> B{vec(s.goal)}, rpy {vec(s.rpy)}")
     print(line.report())
+    for reason in why_none(robot, line, s.rpy):
+        print(f"note: {reason}")
     for path in figures:
         print(f"wrote {path}")
     return 0
@@ -281,7 +308,16 @@ def _parser() -> argparse.ArgumentParser:
                        description="Plan every order listed in a TOML run file (see examples/*.toml) and write "
                                    "one MCAP log per run, figures and summary.md into the output folder.")
     p.add_argument("file", metavar="FILE.toml", help="the run file")
-    p.add_argument("--out", metavar="DIR", help="output folder (default: the file's `output`)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: the file's `output`, relative to the file)")
+    p.add_argument("--objective", type=_toml_value, metavar="NAME",
+                   help='instead of the file\'s ga.objective: "paper" (the seed\'s fitness) or "executable"')
+    p.add_argument("--order", type=_toml_value, nargs="+", metavar="N",
+                   help="instead of the file's orders: the Bézier orders to plan, each in [2, 10]")
+    p.add_argument("--seed", type=_toml_value, metavar="N", help="instead of the file's ga.seed")
+    p.add_argument("--points", type=_toml_value, metavar="N", help="instead of the file's scenario.points")
+    p.add_argument("--quick", action="store_true",
+                   help=f"a smoke test: population {QUICK_PLAN['ga.population']}, {QUICK_PLAN['ga.generations']} "
+                        f"generations, {QUICK_PLAN['scenario.points']} points (--points still wins)")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no messages")
     p.set_defaults(func=_cmd_plan)
 

@@ -1,9 +1,9 @@
 """The generic jobs behind ``bezga plan`` and ``bezga survey``, and what every run shares.
 
 ``run_plan`` plans every order of a run file (bezga.config) into one folder: one MCAP log per run
-(bezga.log), figures (bezga.plots) and ``summary.md`` (bezga.summary); every executable path also gets
-its time-optimal trajectory (bezga.trajectory), in its log and as ``logs/<run>-trajectory.csv`` and
-``.parquet`` beside it. ``run_survey`` surveys a
+(bezga.log), figures (bezga.plots) and ``summary.md`` (bezga.summary); every run whose status is
+"executable" (PlanResult.status) also gets its time-optimal trajectory (bezga.trajectory), in its log and
+as ``logs/<run>-trajectory.csv`` and ``.parquet`` beside it; no other run gets one. ``run_survey`` surveys a
 straight line. ``RunProgress``, ``plan_logged`` and ``write_log_for`` are shared with the seed's
 experiments in bezga.paper.
 
@@ -36,25 +36,37 @@ SEED_POINTS = 1000
 
 
 class RunProgress:
-    """A rich progress bar on stderr: one bar for the runs, one for the current run's generations.
+    """Progress on stderr while the runs go: live bars in a terminal, plain lines otherwise.
 
-    ``quiet`` silences it (and ``note``). Use as a context manager; ``run(label, generations)``
-    returns the callback to hand to ``Planner.plan``.
+    In a terminal: one bar for the runs and one for the current run's generations, cleared when
+    the runs are done (the results are printed once, on stdout, by the command). Without a
+    terminal (a pipe, a file, CI) there are no bars, which would come out hard-wrapped and
+    truncated: one plain line per finished run instead, "run 2 of 3 done: order 3 (1.2 s)".
+    ``quiet`` silences both. Use as a context manager; ``run(label, generations)`` returns the
+    callback to hand to ``Planner.plan``.
     """
 
-    def __init__(self, runs: int, *, quiet: bool = False):
+    def __init__(self, runs: int, *, quiet: bool = False, stream=None):
         self.quiet = quiet
         self._total = runs
+        self._done = 0
         self._bar = None
+        self._stream = stream  # None: sys.stderr when the progress starts
+        self._label = ""
+        self._started = 0.0
 
     def __enter__(self) -> RunProgress:
-        if not self.quiet:
+        import sys
+
+        if self._stream is None:
+            self._stream = sys.stderr
+        if not self.quiet and _is_terminal(self._stream):
             from rich.console import Console
             from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
             self._bar = Progress(TextColumn("{task.description:<28}"), BarColumn(), MofNCompleteColumn(),
                                  TextColumn("{task.fields[info]}"), TimeElapsedColumn(),
-                                 console=Console(stderr=True))
+                                 console=Console(file=self._stream), transient=True)
             self._bar.__enter__()
             self._runs = self._bar.add_task("runs", total=self._total, info="")
             self._gens = self._bar.add_task("generations", total=1, info="", visible=False)
@@ -66,6 +78,7 @@ class RunProgress:
             self._bar = None
 
     def run(self, label: str, generations: int):
+        self._label, self._started = label, time.perf_counter()
         bar = self._bar
         if bar is None:
             return None
@@ -77,15 +90,29 @@ class RunProgress:
 
         return progress
 
-    def finish_run(self, text: str | None = None) -> None:
+    def finish_run(self) -> None:
+        self._done += 1
         if self._bar is not None:
             self._bar.advance(self._runs)
-            if text:
-                self._bar.console.print(text, highlight=False, markup=False)
+        elif not self.quiet:
+            self._plain(f"run {self._done} of {self._total} done: {self._label} "
+                        f"({time.perf_counter() - self._started:.1f} s)")
 
     def note(self, text: str) -> None:
         if self._bar is not None:
             self._bar.console.print(text, highlight=False, markup=False)
+        elif not self.quiet:
+            self._plain(text)
+
+    def _plain(self, text: str) -> None:
+        print(text, file=self._stream, flush=True)
+
+
+def _is_terminal(stream) -> bool:
+    try:
+        return stream.isatty()
+    except (AttributeError, ValueError):  # no isatty, or closed
+        return False
 
 
 # -- bezga plan -----------------------------------------------------------------------------------
@@ -105,6 +132,7 @@ class PlanRun:
     wall_time: float
     trajectories: dict = field(default_factory=dict, repr=False)  # run label -> bezga.Trajectory (executable paths)
     trajectory_files: list[Path] = field(default_factory=list)
+    lines: list[str] = field(default_factory=list)  # what `bezga plan` prints: per run, its status, reason, warnings
 
 
 def check_plan(config: RunConfig) -> None:
@@ -168,20 +196,31 @@ def run_plan(config: RunConfig, out=None, *, quiet: bool = False) -> PlanRun:
 
     if config.source and Path(config.source).is_file():
         copy_atomic(config.source, out / "config.toml")
-    trajectories, trajectory_files = {}, []
+    trajectories, trajectory_files, lines = {}, [], []
     for label, result, log in [("straight line", straight, logs[0])] + [
             (f"order {o}", r, p) for (o, r), p in zip(results.items(), logs[1:])]:
         trajectory = trajectory_for(result, robot, scenario)
+        written = []
         if trajectory is not None:
             trajectories[label] = trajectory
-            trajectory_files += [trajectory.write_csv(log.with_name(f"{log.stem}-trajectory.csv")),
-                                 trajectory.write_parquet(log.with_name(f"{log.stem}-trajectory.parquet"))]
+            written = [trajectory.write_csv(log.with_name(f"{log.stem}-trajectory.csv")),
+                       trajectory.write_parquet(log.with_name(f"{log.stem}-trajectory.parquet"))]
+            trajectory_files += written
+        lines += _summary.run_lines(label, result, trajectory, [_relative(f, out) for f in written])
     summary_path = out / "summary.md"
     wall = time.perf_counter() - t0
     write_text(summary_path, _summary.plan_summary(config, straight, results, figures=figures, logs=logs, out=out,
                                                     version=bezga.__version__, date=now_text(), wall_time=wall))
     return PlanRun(config=config, out=out, straight=straight, results=results, figures=figures, logs=logs,
-                   summary=summary_path, wall_time=wall, trajectories=trajectories, trajectory_files=trajectory_files)
+                   summary=summary_path, wall_time=wall, trajectories=trajectories, trajectory_files=trajectory_files,
+                   lines=lines)
+
+
+def _relative(path: Path, root: Path) -> str:
+    try:
+        return Path(path).relative_to(root).as_posix()
+    except ValueError:
+        return str(path)
 
 
 # -- bezga survey ---------------------------------------------------------------------------------
@@ -217,7 +256,7 @@ def plan_logged(planner, order: int, label: str, log_path: Path, robot, scenario
             exc.log_path = write_log_for(log_path, partial, robot, scenario, ga, preset, experiment)
         raise
     path = write_log_for(log_path, result, robot, scenario, ga, preset, experiment)
-    progress.finish_run(f"{label}: {result.summary().partition(': ')[2]}")
+    progress.finish_run()
     return result, path
 
 
@@ -232,12 +271,11 @@ def write_log_for(path: Path, result: PlanResult, robot, scenario, ga, preset: s
 
 
 def trajectory_for(result: PlanResult, robot, scenario):
-    """The time-optimal trajectory (robot's limits, 250 Hz) along the path's executable branch, or None."""
-    from .executable import analyse_path
-    from .trajectory import time_parameterize
-
-    report = analyse_path(robot, result.path, rpy=scenario.rpy, goal_rpy=scenario.goal_rpy)
-    return time_parameterize(robot, report.joint_angles) if report.executable else None
+    """The time-optimal trajectory (robot's limits, 250 Hz) along the path's executable branch; None
+    unless the result's status is "executable" (a controller may run nothing else)."""
+    if result.status != "executable":
+        return None
+    return result.trajectory(robot, scenario=scenario)
 
 
 def format_vector(v) -> str:

@@ -7,7 +7,9 @@ Channels, in the order they are written:
   as a line (cyan, red where no configuration exists), control points as spheres, the control polygon,
   each box as a cube and its safe-distance inflation as a translucent cube. Foxglove's 3D panel shows it.
 - ``/generation`` (``bezga.Generation``): one message per generation, best and mean fitness.
-- ``/result`` (``bezga.Result``): every field of :class:`bezga.PlanResult`, arrays with dtype and shape.
+- ``/result`` (``bezga.Result``): every field of :class:`bezga.PlanResult`, arrays with dtype and shape, and
+  the plan's ``status`` ("executable", "infeasible" or "not-found"), ``reason`` and ``warnings`` as the
+  result gives them; ``run`` says whether the run completed ("complete") or was "interrupted".
 
 With a trajectory (``write_log(..., trajectory=traj)``, bezga.Trajectory), the arm moves on the
 trajectory's time axis: the trajectory starts at log time T0 (1 ms after ``/result``) and the
@@ -31,7 +33,8 @@ samples: minutes of motion at 250 Hz) has its arm drawn at every k-th sample (th
 included), while ``/trajectory`` still holds every sample; a trajectory whose samples alone would
 not fit is refused with a ValueError before anything is written.
 
-The metadata record ``bezga`` holds ``status`` ("complete" or "interrupted") and the log format.
+The metadata record ``bezga`` holds ``run`` ("complete" or "interrupted"), the plan's ``status`` and the log
+format ("2"; format 1 logs said ``status`` for what is now ``run``, and are read as such).
 JSON has no NaN: a NaN float is written as null and the infinities as "Infinity" / "-Infinity".
 """
 
@@ -56,7 +59,7 @@ from .result import PlanResult
 from .robot import BRANCHES, CONFIGURATIONS, Robot
 from .scenario import Box, GAConfig, Scenario
 
-FORMAT = "1"
+FORMAT = "2"
 FRAME = "base"
 CHANNELS: dict[str, str] = {  # topic -> schema name, in the order written
     "/config": "bezga.Config",
@@ -91,7 +94,7 @@ class LogBundle:
     scenario: Scenario
     ga: GAConfig
     extra: dict
-    status: str  # "complete" or "interrupted"
+    run: str  # "complete" or "interrupted": the run, not the plan (the plan's status is result.status)
     version: str  # bezga version that wrote the log
 
 
@@ -141,7 +144,7 @@ def encode_log(result: PlanResult, *, robot: Robot, scenario: Scenario, ga: GACo
     if trajectory is not None:
         payloads += _trajectory_payloads(trajectory, robot, start_ns=payloads[-1][1] + _TICK_NS)
         channels.update(TRAJECTORY_CHANNELS)
-    metadata = {"status": _status(result), "format": FORMAT, "bezga_version": _core.__version__, "robot": robot.name,
+    metadata = {"run": _run(result), "status": result.status, "format": FORMAT, "bezga_version": _core.__version__, "robot": robot.name,
                 "order": str(result.order)}
     stream = io.BytesIO()
     _write_mcap(stream, payloads, metadata, channels)
@@ -159,13 +162,14 @@ def _payloads(result, robot, scenario, ga, extra, start_ns: int) -> list[tuple[s
     payloads = [("/config", _dumps(config)), ("/scene", _dumps(_scene_update(result, scenario, stamp(1))))]
     payloads += [("/generation", _dumps({"generation": g + 1, "best": _real(best), "mean": _real(mean)}))
                  for g, (best, mean) in enumerate(zip(result.fitness_history, result.mean_fitness_history))]
-    message = {"status": _status(result)}
+    message = {"run": _run(result), "status": result.status, "reason": result.reason,
+               "warnings": list(result.warnings)}
     message.update({f.name: _encode_field(getattr(result, f.name), f.name) for f in fields(PlanResult)})
     payloads.append(("/result", _dumps(message)))
     return [(topic, stamp(sequence), data) for sequence, (topic, data) in enumerate(payloads)]
 
 
-def _status(result: PlanResult) -> str:
+def _run(result: PlanResult) -> str:
     return "interrupted" if result.interrupted else "complete"
 
 
@@ -590,9 +594,16 @@ def _bundle(path: Path, records: _Records) -> LogBundle:
     if len(result.min_clearance) != len(scenario.obstacles):
         raise ValueError(f"{path}: malformed bezga log: result.min_clearance has {len(result.min_clearance)} values "
                          f"for {len(scenario.obstacles)} obstacles")
-    status = records.metadata.get("bezga", {}).get("status") or message.get("status", "complete")
     return LogBundle(result=result, robot=robot, scenario=scenario, ga=ga, extra=config.get("extra", {}),
-                     status=status, version=config.get("bezga_version", "unknown"))
+                     run=_logged_run(records.metadata.get("bezga", {}), message),
+                     version=config.get("bezga_version", "unknown"))
+
+
+def _logged_run(metadata: dict, message: dict) -> str:
+    """ "complete" or "interrupted"; a format-1 log called it ``status``."""
+    if metadata.get("format", "1") == "1":
+        return metadata.get("status") or message.get("status", "complete")
+    return metadata.get("run") or message.get("run", "complete")
 
 
 def _check_shapes(r: PlanResult) -> None:
@@ -725,7 +736,10 @@ def _corrupt(path: Path, stream, size: int, exc: BaseException) -> ValueError:
 
 
 def summarise_log(path) -> str:
-    """The readable account of a log that ``bezga show LOG.mcap`` prints."""
+    """The readable account of a log that ``bezga show LOG.mcap`` prints: the plan's status, reason and
+    warnings first, then what was planned and how; ``run`` says whether the run completed."""
+    from .summary import plural, status_text
+
     path = Path(path)
     records = _read_records(path)
     bundle = _bundle(path, records)
@@ -734,27 +748,31 @@ def summarise_log(path) -> str:
     inner = [f"P{j} {vec(p)}" for j, p in enumerate(r.control_points[1:-1], start=1)] if r.segments == 1 else []
     n = len(r.path)
     lines = [
-        f"log          {path} ({bundle.status}; bezga {bundle.version}, log format "
+        f"log          {path} (bezga {bundle.version}, log format "
         f"{records.metadata.get('bezga', {}).get('format', '?')})",
+        f"status       {status_text(r)}",
+        *[f"warning      {w}" for w in r.warnings],
         f"robot        {bundle.robot.name}",
         f"start, goal  {vec(s.start)} -> {vec(s.goal)} m, rpy {vec(s.rpy)} rad, {s.points} points",
         f"order        {r.order}" + (f"; control points {', '.join(inner)}" if inner else "")
         + (f"; composite path: {r.segments} segments joined C2" if r.segments > 1 else ""),
         f"fitness      {r.best_fitness:g} (best generation {r.best_generation}, "
         f"{'interrupted after' if r.interrupted else 'ran'} {r.generations_run} of {ga.generations} generations)",
-        f"available    {r.total_available} of {4 * n} configurations; {r.switches} switches; {r.gaps} gap points"
+        f"available    {r.total_available} of {4 * n} configurations; {plural(r.switches, 'switch', 'switches')}; "
+        f"{plural(r.gaps, 'gap point')}"
         f" ({'feasible' if r.feasible else 'not feasible'})",
     ]
     if s.obstacles:
         clearance = ", ".join(f"box {i} {c:.4f} m" + (" (enters)" if c <= 0 else "")
                               for i, c in enumerate(r.min_clearance, start=1))
         lines.append(f"obstacles    {len(s.obstacles)}, safe distance {s.safe_distance:g} m; clearance {clearance}; "
-                     f"{r.points_near_obstacles} points within the safe distance")
+                     f"{plural(r.points_near_obstacles, 'point')} within the safe distance")
     else:
         lines.append("obstacles    none")
     lines.append(f"GA           population {ga.population}, seed {r.seed}, objective {r.objective}, "
                  f"{r.evaluations} evaluations, {r.threads} threads, wall time {r.wall_time:.3f} s")
-    lines.append(f"status       {bundle.status}")
+    lines.append(f"run          {bundle.run}" + ("" if bundle.run == "complete" else
+                                                    f" (the log holds the path as it stood after {r.generations_run} generations)"))
     lines.append("channels")
     for topic in sorted(records.messages, key=lambda t: list(CHANNELS).index(t) if t in CHANNELS else len(CHANNELS)):
         count = len(records.messages[topic])

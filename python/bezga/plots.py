@@ -172,7 +172,7 @@ def plot_log(log_path, out_dir) -> list[Path]:
     result, scenario = bundle.result, bundle.scenario
     out_dir = Path(out_dir)
     stem = Path(log_path).name.removesuffix(".mcap")
-    run = f"order {result.order}" + (" (interrupted)" if bundle.status == "interrupted" else "")
+    run = f"order {result.order}" + (" (interrupted)" if bundle.run == "interrupted" else "")
     survey = Survey(points=result.path, available8=result.available8, available=result.available)
     written = [plot_line_3d(survey, out_dir / f"{stem}-line.png", f"{stem}: end-effector path, {run}")]
     if result.generations_run > 0:
@@ -205,16 +205,17 @@ def _draw_availability(ax, available) -> None:
         raise ValueError(f"available must have shape (n, 4), got {a.shape}")
     a = a.astype(bool)
     n = len(a)
-    rows = [(f"C{k + 1} {CONFIGURATIONS[k]}: {int(a[:, k].sum())} points", a[:, k], CONFIGURATION_COLOURS[k]) for k in range(4)]
+    count = lambda k: f"{k} point" + ("" if k == 1 else "s")  # noqa: E731
+    rows = [(f"C{k + 1} {CONFIGURATIONS[k]}: {count(int(a[:, k].sum()))}", a[:, k], CONFIGURATION_COLOURS[k]) for k in range(4)]
     missing = ~a.any(axis=1)
-    rows.append((f"none: {int(missing.sum())} points", missing, MISSING_COLOUR))
+    rows.append((f"none: {count(int(missing.sum()))}", missing, MISSING_COLOUR))
     for row, (label, mask, colour) in enumerate(rows):
         spans = [(first - 0.5, last - first + 1) for first, last in runs(mask)]
         ax.broken_barh(spans, (len(rows) - 1 - row - 0.38, 0.76), facecolors=colour, label=label)
     ax.set_yticks([len(rows) - 1 - row for row in range(len(rows))], [f"C{k + 1}" for k in range(4)] + ["none"])
     ax.set_ylim(-0.6, len(rows) - 0.4)
-    ax.set_xlim(0.5, max(n, 1) + 0.5)
-    ax.set_xlabel(f"point index along the path (1 = A, {n} = B)")
+    ax.set_xlim(-0.5, max(n, 1) - 0.5)
+    ax.set_xlabel(f"point index along the path, 0-based (0 = A, {n - 1} = B)")
     ax.set_ylabel("arm configuration")
     ax.grid(True, axis="x", alpha=0.3)
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8,

@@ -21,8 +21,12 @@ if TYPE_CHECKING:  # pragma: no cover
     from .paper_results import PaperRun
     from .result import PlanResult
 
-__all__ = ["JUMP_RAD", "SEED_STRAIGHT_LINE", "SEED_TABLE4", "SEED_TABLE5", "SeedRow", "Smoothness",
-           "paper_summary", "plan_summary", "smoothness"]
+__all__ = ["JUMP_RAD", "POINTS_NOTE", "SEED_ROBOTS", "SEED_STRAIGHT_LINE", "SEED_TABLE4", "SEED_TABLE5", "SeedRow",
+           "Smoothness", "paper_summary", "plan_summary", "plural", "run_lines", "smoothness", "status_section",
+           "status_text"]
+
+SEED_ROBOTS = ("paper", "paper-limited")
+"""The presets of the seed's arm: only their numbers are compared with the seed's."""
 
 JUMP_RAD = 0.5
 """A step of a joint between neighbouring points (same configuration) above this is a jump, not motion."""
@@ -52,9 +56,47 @@ SEED_TABLE5 = {
 }
 SEED_STRAIGHT_LINE = 847
 """Available configurations on the seed's straight line (section 4.1), out of 4 x 1000."""
-SEED_STRAIGHT_INTERVALS = ("(1-281), (309-680), (934-1000)", "none", "(851-1000)", "none")  # C1..C4, Figure 4
-SEED_STRAIGHT_NONE = "(282-308), (681-850)"
+# C1..C4 of the seed's Figure 4 and its points with none, shifted to 0-based point numbers: the seed's
+# 1-based "(1-281)" is "(0-280)" here, as every point number bezga prints (POINTS_NOTE).
+SEED_STRAIGHT_INTERVALS = ("(0-280), (308-679), (933-999)", "none", "(850-999)", "none")
+SEED_STRAIGHT_NONE = "(281-307), (680-849)"
 SEED_SMOOTHNESS_RAD = 0.0011  # Figure 15b: the largest |Δθ| (θ1, fourth order, obstacle)
+
+
+POINTS_NOTE = "Point numbers are 0-based (a path's first point is point 0), as in the Python and C++ API."
+"""Said once on every page or table that prints a point number (docs/outputs.md)."""
+
+
+# -- status: what every output says about a result ----------------------------------------------
+
+
+def status_text(result: PlanResult) -> str:
+    """The result's status and its reason, as every output prints them: "infeasible: <reason>",
+    "executable". Read from ``result.status`` and ``result.reason``, never worked out here."""
+    status = result.status or "no status"
+    return f"{status}: {result.reason}" if result.reason else status
+
+
+def plural(count: int, one: str, many: str | None = None) -> str:
+    """ "1 switch", "2 switches": ``many`` defaults to ``one`` + "s"."""
+    return f"{count} {one if count == 1 else (many or one + 's')}"
+
+
+def run_lines(label: str, result: PlanResult, trajectory=None, files=()) -> list[str]:
+    """What ``bezga plan`` prints for one run: its status and reason, the path's numbers, the
+    trajectory it wrote or why none, then each warning on its own line."""
+    measures = [] if result.objective == "executable" else [f"fitness (7) {_num(result.best_fitness)}"]
+    measures += [f"{result.total_available} available configurations",
+                 plural(result.switches, "switch", "switches"), f"{plural(result.gaps, 'point')} with none"]
+    if len(result.min_clearance):
+        measures.append("min clearance " + ", ".join(f"{c:.3f}" for c in result.min_clearance) + " m")
+    if trajectory is not None:
+        written = f" written to {' and '.join(files)}" if files else ""
+        outcome = f"trajectory {trajectory.duration:.3f} s{written}"
+    else:
+        outcome = f"no trajectory file (status {result.status or 'none'}: only an executable path gets one)"
+    head = f"{label}: {status_text(result)}{_interrupted(result)}"
+    return [f"{head}; {', '.join(measures)}; {outcome}"] + [f"  warning: {w}" for w in result.warnings]
 
 
 # -- smoothness (section 4.4, docs/paper.md reading 11) -----------------------------------------------
@@ -111,6 +153,10 @@ def paper_summary(run: PaperRun) -> str:
             + (f" **This is a `--quick` run** ({_ga_text(run.ga)}, {n} points): a smoke test of the pipeline, "
                f"not a reproduction; counts scale with the number of points and the GA is too small to converge."
                if run.quick else ""), ""]
+    out += [POINTS_NOTE + " The seed numbers its points from 1; its intervals are shifted here to match.", "",
+            STATUS_NOTE + " Every table gives each path's status (`PlanResult.status`, the same rules for the "
+            "seed's objective and the executable one); the reasons and warnings are listed under "
+            "*Beyond the seed*.", ""]
 
     # 4.1
     out += [f"## 4.1 The straight line A{_vec(run.start, 1)} → B{_vec(run.goal, 1)}", ""]
@@ -125,24 +171,25 @@ def paper_summary(run: PaperRun) -> str:
         out.append(f"| C{k + 1} {name} | {SEED_STRAIGHT_INTERVALS[k]} | "
                    + " | ".join(format_runs(p.survey.intervals[k]) for p in presets) + " |")
     out.append("| fitness (7) | – | " + " | ".join(_num(p.straight.best_fitness) for p in presets) + " |")
+    out.append("| status | – | " + " | ".join(status_text(p.straight) for p in presets) + " |")
     out.append("")
     out += [_straight_text(presets, n), ""]
 
     # 4.2
     out += ["## 4.2 Table 4: orders 2, 3 and 4, no obstacle", ""]
-    out += ["| order | source | max fitness | best generation | control points P1… | total available | "
+    out += ["| order | source | status | max fitness | best generation | control points P1… | total available | "
             "route | switches | gap points | feasible |",
-            "|---|---|---|---|---|---|---|---|---|---|"]
-    out.append(f"| 1 (straight line) | seed | – | – | – | {SEED_STRAIGHT_LINE} | – | – | 197 | no |")
+            "|---|---|---|---|---|---|---|---|---|---|---|"]
+    out.append(f"| 1 (straight line) | seed | – | – | – | – | {SEED_STRAIGHT_LINE} | – | – | 197 | no |")
     for p in presets:
-        out.append(_result_row("1 (straight line)", f"bezga `{p.preset}`", p.straight))
+        out.append(_result_row("1 (straight line)", f"bezga `{p.preset}`", p.straight, status=True))
     for order in run.orders:
         seed = SEED_TABLE4.get(order)
         if seed:
-            out.append(f"| {order} | seed | {_num(seed.fitness)} | {seed.generation} | {_points(seed.control_points)} "
+            out.append(f"| {order} | seed | – | {_num(seed.fitness)} | {seed.generation} | {_points(seed.control_points)} "
                        f"| {seed.total} | – | – | – | – |")
         for p in presets:
-            out.append(_result_row(str(order), f"bezga `{p.preset}`", p.free[order]))
+            out.append(_result_row(str(order), f"bezga `{p.preset}`", p.free[order], status=True))
     out.append("")
     out += [_table4_text(run), ""]
 
@@ -152,18 +199,19 @@ def paper_summary(run: PaperRun) -> str:
             "*Before* is the order's no-obstacle path of section 4.2 scored against the box; *after* is the GA's "
             "new path. The seed prints the order-2 box as (0, 0.1, -0.3, -0.2, 0.5, 0.6), x min above x max; "
             "bezga puts the corners in order, x from -0.2 to 0 (docs/paper.md reading 7).", ""]
-    out += ["| order | source | obstacle (m) | max fitness | best generation | control points P'1… | total available "
+    out += ["| order | source | obstacle (m) | status | max fitness | best generation | control points P'1… | total available "
             "| switches | min clearance (m) before → after | points within δ before → after | feasible |",
-            "|---|---|---|---|---|---|---|---|---|---|---|"]
+            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for order in run.orders:
         seed = SEED_TABLE5.get(order)
         if seed:
-            out.append(f"| {order} | seed | {seed.obstacle} | {_num(seed.fitness)} | {seed.generation} | "
+            out.append(f"| {order} | seed | {seed.obstacle} | – | {_num(seed.fitness)} | {seed.generation} | "
                        f"{_points(seed.control_points)} | {seed.total} | – | – | – | – |")
         for p in presets:
             case = p.obstacle[order]
             b, a = case.before, case.after
-            out.append(f"| {order} | bezga `{p.preset}` | {_box(case.box)} | {_num(a.best_fitness)}{_interrupted(a)} | "
+            out.append(f"| {order} | bezga `{p.preset}` | {_box(case.box)} | {a.status or 'no status'} | "
+                       f"{_num(a.best_fitness)}{_interrupted(a)} | "
                        f"{a.best_generation} | {_points(a.control_points[1:-1])} | {a.total_available} | {a.switches} | "
                        f"{_clearance(b)} → {_clearance(a)} | {b.points_near_obstacles} → {a.points_near_obstacles} | "
                        f"{_yes(a.feasible)} |")
@@ -221,30 +269,38 @@ def _executable_section(run: PaperRun) -> list[str]:
            "metres from the stretched/folded arm and the base axis) and the whole-arm clearance (links as capsules "
            "of the robot's `link_radii`, FCL). Each case of 4.2 and 4.3 was planned again with "
            "`objective = \"executable\"` (lexicographic: coverage, then whole-arm clearance ≥ δ, then the "
-           "shortest joint-space path), same GA settings and seed.", "",
-           "| path | robot | objective | executable | branch | coverage | largest step (rad) | joint length (rad) "
+           "shortest joint-space path), same GA settings and seed. The status column is each result's own "
+           "(`PlanResult.status`, the same rules for both objectives); the other columns are the analysis' "
+           "numbers behind it, and the reasons and warnings follow the table.", "",
+           "| path | robot | objective | status | branch | coverage | largest step (rad) | joint length (rad) "
            "| path length (m) | wrist margin | elbow margin (m) | shoulder margin (m) | arm clearance (m) | fitness (7) |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for p in presets:
         if p.straight_report is not None:
-            out.append(_executable_row("straight line", p.preset, "–", p.straight_report, p.straight.best_fitness))
+            out.append(_executable_row("straight line", p.preset, "–", p.straight_report, p.straight.best_fitness,
+                                       p.straight))
         for c in p.executable:
-            out.append(_executable_row(c.label, p.preset, "seed", c.seed_report, c.seed.best_fitness))
+            out.append(_executable_row(c.label, p.preset, "seed", c.seed_report, c.seed.best_fitness, c.seed))
             out.append(_executable_row(c.label, p.preset, "executable", c.executable_report,
                                        c.executable_seed_fitness, c.executable))
     out.append("")
+    for p in presets:
+        rows = [("straight line", p.straight)] if p.straight_report is not None else []
+        rows += [(f"{c.label}, {objective} objective", result) for c in p.executable
+                 for objective, result in (("seed", c.seed), ("executable", c.executable))]
+        out += status_section(rows, preset=p.preset, level="###", explain=p is presets[0]) + [""]
     sentences = []
     for p in presets:
-        seed_ok = sum(c.seed_report.executable for c in p.executable)
-        exe_ok = sum(c.executable_report.executable for c in p.executable)
-        boxed = [c for c in p.executable if c.box is not None]
-        exe_clear = sum(c.executable_report.executable and c.executable_report.collision_free for c in boxed)
-        seed_clear = sum(c.seed_report.executable and c.seed_report.collision_free for c in boxed)
-        sentences.append(f"under `{p.preset}`, {seed_ok} of the {len(p.executable)} seed-objective paths are "
-                         f"executable and {exe_ok} of the executable-objective paths; with the box, {seed_clear} and "
-                         f"{exe_clear} of {len(boxed)} are executable and keep the whole arm at least "
-                         f"δ = {run.safe_distance:g} m from it")
-    text = ("Of the six cases, " + "; ".join(sentences) + ". The executable objective gives up some of the seed's "
+        cases = len(p.executable)
+        seed_ok = sum(c.seed.status == "executable" for c in p.executable)
+        exe_ok = sum(c.executable.status == "executable" for c in p.executable)
+        proved = [c.label for c in p.executable if c.executable.status == "infeasible"]
+        sentences.append(f"under `{p.preset}`, {_count_of(seed_ok, cases, 'seed-objective path')} executable and "
+                         f"{_count_of(exe_ok, cases, 'executable-objective path')} executable"
+                         + (f" ({', '.join(proved)}: proved infeasible)" if proved else ""))
+    text = (f"Of the {len(presets[0].executable)} cases, executable meaning what the status says (one branch from A "
+            f"to B, within the precision, every moving link and the tool at least δ = {run.safe_distance:g} m "
+            "from the box, the wrist margin above its minimum): " + "; ".join(sentences) + ". The executable objective gives up some of the seed's "
             "fitness (7) for one continuous branch and a shorter joint motion; the margins are reported, not "
             "optimised. Figures 16a/b show all six joint angles along each path's best branch, 17a/b the paths.")
     # Link 1 is the column from the base and the shoulder offset: a box reaching into it is beyond any tool path.
@@ -267,20 +323,22 @@ SINGULAR_NOTE = ("A wrist margin marked (singular) is below 0.0005 (|sin θ5|): 
                  "such a path is continuous in the analysis but not safe to execute as planned.")
 
 
-def _executable_row(label: str, preset: str, objective: str, report, fitness: float, result=None) -> str:
-    interrupted = _interrupted(result) if result is not None else ""
-    return "| " + " | ".join([label, f"`{preset}`", objective + interrupted, *_executable_cells(report, fitness)]) + " |"
+def _executable_row(label: str, preset: str, objective: str, report, fitness: float, result: PlanResult) -> str:
+    return "| " + " | ".join([label, f"`{preset}`", objective + _interrupted(result),
+                              *_executable_cells(report, fitness, result)]) + " |"
 
 
-def _executable_cells(r, fitness: float) -> list[str]:
-    """executable, branch, coverage, largest step, joint length, path length, three margins, arm clearance, fitness."""
+def _executable_cells(r, fitness: float, result: PlanResult) -> list[str]:
+    """status (the result's), branch, coverage, largest step, joint length, path length, three margins, arm
+    clearance, fitness: the analysis' numbers, never its own verdict, beside the result's status."""
     clearance = "–" if math.isinf(r.arm_clearance) else f"{r.arm_clearance:.3f}"
+    status = result.status or "no status"
     if r.best_branch < 0:
-        return ["no", "none", "0", "–", "–", f"{r.cartesian_length:.3f}", "–", "–", "–", "–", _num(fitness)]
-    stretch = "" if r.executable else f" ({r.stretch[0] + 1}-{r.stretch[1] + 1})"
+        return [status, "none", "0", "–", "–", f"{r.cartesian_length:.3f}", "–", "–", "–", "–", _num(fitness)]
+    stretch = "" if r.executable else f" (points {r.stretch[0]}-{r.stretch[1]})"
     if not r.executable and r.coverage == 1:  # covered, but the joint interpolation leaves the path
         stretch = f" (off between samples: {r.position_deviation * 1000:.2f} mm, {math.degrees(r.orientation_deviation):.2f}°)"
-    return [r.verdict, r.best_branch_name, f"{r.coverage:.3f}{stretch}", f"{r.largest_step:.4f}",
+    return [status, r.best_branch_name, f"{r.coverage:.3f}{stretch}", f"{r.largest_step:.4f}",
             f"{r.joint_length:.3f}", f"{r.cartesian_length:.3f}", f"{r.wrist_margin:.3f}" + (" (singular)" if r.crosses_wrist_singularity else ""), f"{r.elbow_margin:.3f}",
             f"{r.shoulder_margin:.3f}", clearance, _num(fitness)]
 
@@ -356,7 +414,8 @@ def _table5_text(run: PaperRun) -> str:
             "Only the tool point is checked against the box, not the links (docs/paper.md reading 12).")
 
 
-def _smoothness_text(labelled, n: int) -> str:
+def _smoothness_text(labelled, n: int, *, seed_robot: bool = True) -> str:
+    """The largest steps in words; compared with the seed's only for the seed's robot (``seed_robot``)."""
     measured = [(label, preset, smoothness(r)) for label, preset, r in labelled]
     text = ""
     for attr, what in (("paper_test", "bezga's largest θ1..θ3 step is"),
@@ -365,8 +424,9 @@ def _smoothness_text(labelled, n: int) -> str:
         test = [t for t in test if not math.isnan(t[2])]
         if test:
             label, preset, worst = max(test, key=lambda t: t[2])
-            text += f"{what} {worst:.4f} rad ({label}, `{preset}`), against the seed's {SEED_SMOOTHNESS_RAD:g} rad. "
-    if n != 1000:
+            seed = f", against the seed's {SEED_SMOOTHNESS_RAD:g} rad" if seed_robot else ""
+            text += f"{what} {worst:.4f} rad ({label}, `{preset}`){seed}. "
+    if n != 1000 and seed_robot:
         text += f"(With {n} points instead of 1000 every step is about {1000 / n:.0f} times larger.) "
     wrist = _grouped([(label, preset) for label, preset, s in measured if s.jumps[3] or s.jumps[5]])
     arm = _grouped([(label, preset) for label, preset, s in measured if s.jumps[:3].any() or s.jumps[4]])
@@ -378,6 +438,11 @@ def _smoothness_text(labelled, n: int) -> str:
     if arm:
         text += f" θ1, θ2, θ3 or θ5 jump on {arm}."
     return text
+
+
+def _count_of(count: int, total: int, noun: str) -> str:
+    """ "1 of the 6 paths is", "2 of the 6 paths are"."""
+    return f"{count} of the {total} {noun}{'' if total == 1 else 's'} {'is' if count == 1 else 'are'}"
 
 
 def _grouped(items) -> str:
@@ -393,48 +458,51 @@ def _grouped(items) -> str:
 
 def plan_summary(config: RunConfig, straight: PlanResult, results: dict[int, PlanResult], *, figures=(), logs=(),
                  out=None, version: str = "", date: str = "", wall_time: float | None = None) -> str:
-    """summary.md for ``bezga plan``: one row per order, the straight line first, and the smoothness table."""
+    """summary.md for ``bezga plan``: each path's status, reason and warnings; one row per order, the
+    straight line first; the executable-path analysis and the smoothness table."""
     s, ga = config.scenario, config.ga
     out_dir = Path(out) if out is not None else None
+    labelled_results = [("straight line", straight)] + [(f"order {o}", r) for o, r in results.items()]
+    orientation = f"rpy {_vec(s.rpy)} rad" + (f" at A, goal_rpy {_vec(s.goal_rpy)} rad at B" if s.goal_rpy is not None else "")
     lines = [f"# bezga plan: {config.source or 'run'}", ""]
     lines.append(f"bezga {version}, {date}. Robot `{config.robot.name}`: {_limits_text(config.robot)}. "
-                 f"A{_vec(s.start)} → B{_vec(s.goal)} m, rpy {_vec(s.rpy)} rad, {s.points} points"
+                 f"A{_vec(s.start)} → B{_vec(s.goal)} m, {orientation}, {s.points} points"
                  f"{' (arc-length spacing)' if s.arc_length else ''}. GA: {_ga_text(ga)}, seed {ga.seed}."
                  + (f" Wall time {wall_time:.1f} s." if wall_time is not None else ""))
     if s.obstacles:
         lines.append("")
         lines.append(f"Obstacles (safe distance {s.safe_distance:g} m, reduction {s.reduction:g}): "
                      + ", ".join(_box(b) for b in s.obstacles) + ".")
-    score = "max fitness (7)" if ga.objective == "paper" else "score (objective `executable`)"
-    lines += ["", f"| order | {score} | best generation | control points P1… | total available | route | "
+    lines += ["", POINTS_NOTE, ""]
+    lines += status_section(labelled_results)
+    score = "max fitness (7)" if ga.objective == "paper" else "objective score (`executable`; the status says what it means)"
+    lines += ["", f"| order | status | {score} | best generation | control points P1… | total available | route | "
               "switches | gap points | feasible" + (" | min clearance (m) | points within δ" if s.obstacles else "") + " |",
-              "|---|---|---|---|---|---|---|---|---|" + ("---|---|" if s.obstacles else "")]
+              "|---|---|---|---|---|---|---|---|---|---|" + ("---|---|" if s.obstacles else "")]
     for label, r in [("1 (straight line)", straight)] + [(str(o), r) for o, r in results.items()]:
-        row = _result_row(label, None, r, worded=ga.objective != "paper")
+        row = _result_row(label, None, r, status=True)
         if s.obstacles:
             row += f" {_clearance(r)} | {r.points_near_obstacles} |"
         lines.append(row)
-    lines += ["", f"## Can the arm execute it? (objective `{ga.objective}`)", "",
-              "`bezga.analyse_path` of each path (docs/executable.md): one IK branch from A to B with every "
-              "joint continuous, the singularity margins and the whole-arm clearance along it.", "",
-              "| path | executable | branch | coverage | largest step (rad) | joint length (rad) | path length (m) "
+    lines += ["", f"## What the analysis measured (objective `{ga.objective}`)", "",
+              "`bezga.analyse_path` of each path (docs/executable.md): the best IK branch from A to B, its "
+              "coverage and joint steps, the singularity margins and the whole-arm clearance along it. The "
+              "status column is the result's own (above); these are the numbers behind it.", "",
+              "| path | status | branch | coverage | largest step (rad) | joint length (rad) | path length (m) "
               f"| wrist margin | elbow margin (m) | shoulder margin (m) | arm clearance (m) | {score} |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     singular = False
-    for label, r in [("straight line", straight)] + [(f"order {o}", r) for o, r in results.items()]:
+    for label, r in labelled_results:
         report = r.analyse(config.robot, s)
         singular |= report.crosses_wrist_singularity
-        cells = [label + _interrupted(r), *_executable_cells(report, r.best_fitness)]
-        if ga.objective != "paper":
-            cells[-1] = r.score()
+        cells = [label + _interrupted(r), *_executable_cells(report, r.best_fitness, r)]
         lines.append("| " + " | ".join(cells) + " |")
     if singular:
         lines += ["", SINGULAR_NOTE]
     lines += ["", "## Smoothness", ""]
-    labelled = [("straight line", config.robot.name, straight)] + [(f"order {o}", config.robot.name, r)
-                                                                  for o, r in results.items()]
+    labelled = [(label, config.robot.name, r) for label, r in labelled_results]
     lines += _smoothness_table(labelled, seed_row=False)
-    lines += ["", _smoothness_text(labelled, s.points), ""]
+    lines += ["", _smoothness_text(labelled, s.points, seed_robot=config.robot.name in SEED_ROBOTS), ""]
     if figures or logs:
         lines += ["## Files", ""]
         if figures:
@@ -445,40 +513,57 @@ def plan_summary(config: RunConfig, straight: PlanResult, results: dict[int, Pla
     return "\n".join(lines)
 
 
+STATUS_NOTE = ("*executable*: a controller may run the path as planned; *infeasible*: proved impossible (the "
+               "reason says why); *not-found*: no executable path was found (the reason says what the best one "
+               "lacks). Only an executable path gets a trajectory.")
+
+
+def status_section(labelled_results, preset: str | None = None, *, level: str = "##", explain: bool = True) -> list[str]:
+    """ "## Status": each path's status and reason, then its warnings, as the result gives them. Only a
+    path whose status is executable may be run by a controller; only it gets a trajectory."""
+    where = f" (`{preset}`)" if preset else ""
+    lines = [f"{level} Status{where}", ""] + ([STATUS_NOTE, ""] if explain else [])
+    for label, r in labelled_results:
+        lines.append(f"- {label}: **{r.status or 'no status'}**" + (f": {r.reason}" if r.reason else "")
+                     + _interrupted(r))
+        lines += [f"  - warning: {w}" for w in r.warnings]
+    return lines
+
+
 # -- pieces ---------------------------------------------------------------------------------------
 
 
-def _result_row(order: str, source: str | None, r: PlanResult, *, worded: bool = False) -> str:
-    cells = [order] + ([source] if source is not None else [])
-    cells += [(r.score() if worded else _num(r.best_fitness)) + _interrupted(r), str(r.best_generation) if r.order > 1 else "–",
+def _result_row(order: str, source: str | None, r: PlanResult, *, status: bool = False) -> str:
+    cells = [order] + ([source] if source is not None else []) + ([r.status or "no status"] if status else [])
+    cells += [_num(r.best_fitness) + _interrupted(r), str(r.best_generation) if r.order > 1 else "–",
               _points(np.asarray(r.control_points).reshape(-1, 3)[1:-1]) if r.order > 1 else "–", str(r.total_available), _route(r),
               str(r.switches), str(r.gaps), _yes(r.feasible)]
     return "| " + " | ".join(cells) + " |"
 
 
 def _smoothness_table(labelled, *, seed_row: bool) -> list[str]:
-    rows = ["| path | robot | " + " | ".join(f"max abs Δθ{j}" for j in range(1, 7)) + " | θ4 jumps | θ6 jumps | "
+    rows = ["| path | robot | status | " + " | ".join(f"max abs Δθ{j}" for j in range(1, 7)) + " | θ4 jumps | θ6 jumps | "
             "seed's test (θ1..θ3) |",
-            "|---|---|" + "---|" * 9]
+            "|---|---|---|" + "---|" * 9]
     if seed_row:
-        rows.append(f"| order 4 + box | seed | {SEED_SMOOTHNESS_RAD:g} (largest of θ1..θ3) | – | – | not checked "
+        rows.append(f"| order 4 + box | seed | – | {SEED_SMOOTHNESS_RAD:g} (largest of θ1..θ3) | – | – | not checked "
                     f"| not checked | not checked | – | – | {SEED_SMOOTHNESS_RAD:g} |")
     for label, preset, r in labelled:
         s = smoothness(r)
-        rows.append(f"| {label} | `{preset}` | " + " | ".join(_rad(x) for x in s.max_step)
+        rows.append(f"| {label} | `{preset}` | {r.status or 'no status'} | " + " | ".join(_rad(x) for x in s.max_step)
                     + f" | {s.jumps[3]} | {s.jumps[5]} | {_rad(s.paper_test)} |")
     return rows
 
 
 def _route(r: PlanResult, limit: int = 4) -> str:
-    """The route's runs, 1-based: 'C2 (1-438), none (439-571), C2 (572-1000)'."""
+    """The route's runs, 0-based: 'C2 (0-437), none (438-570), C2 (571-999)'."""
     configuration = np.asarray(r.route_configuration).reshape(-1)
     if configuration.size == 0:
         return "–"
     edges = np.flatnonzero(np.diff(configuration)) + 1
     starts = np.concatenate(([0], edges))
     ends = np.concatenate((edges, [configuration.size])) - 1
-    parts = [f"{'none' if configuration[a] < 0 else f'C{configuration[a] + 1}'} ({a + 1}-{b + 1})"
+    parts = [f"{'none' if configuration[a] < 0 else f'C{configuration[a] + 1}'} ({a}-{b})"
              for a, b in zip(starts[:limit], ends[:limit])]
     if len(starts) > limit:
         parts.append(f"… {len(starts) - limit} more")

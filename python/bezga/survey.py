@@ -22,14 +22,15 @@ def straight_line(start, goal, points: int = 1000) -> np.ndarray:
 
 
 def runs(mask) -> list[tuple[int, int]]:
-    """Maximal runs of True in a 1-D mask as 1-based inclusive (first, last), as the seed writes '(1-281)'."""
+    """Maximal runs of True in a 1-D mask as 0-based inclusive (first, last) point indices: the seed's
+    '(1-281)', 1-based, is (0, 280) here (docs/outputs.md: point numbers are 0-based everywhere)."""
     m = as_bool_array(mask, "mask")
     if m.ndim != 1:
         raise ValueError(f"mask must be 1-D, got shape {m.shape}")
     m = m.astype(np.int8)
     edges = np.diff(np.concatenate(([0], m, [0])))
     starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
-    return [(int(s) + 1, int(e)) for s, e in zip(starts, ends)]
+    return [(int(s), int(e) - 1) for s, e in zip(starts, ends)]
 
 
 def format_runs(intervals: list[tuple[int, int]]) -> str:
@@ -46,13 +47,13 @@ class Survey:
 
     @property
     def intervals(self) -> list[list[tuple[int, int]]]:
-        """For each configuration C1..C4, the 1-based point ranges where it is available."""
+        """For each configuration C1..C4, the 0-based point ranges (first, last) where it is available."""
         return [runs(self.available[:, k]) for k in range(self.available.shape[1])]
 
     @property
     def unavailable(self) -> np.ndarray:
-        """1-based indices of the points where no configuration is available (red in Figure 3)."""
-        return np.flatnonzero(~self.available.any(axis=1)) + 1
+        """0-based indices of the points where no configuration is available (red in Figure 3)."""
+        return np.flatnonzero(~self.available.any(axis=1))
 
     @property
     def total(self) -> int:
@@ -60,12 +61,43 @@ class Survey:
         return int(self.available.sum())
 
     def report(self) -> str:
-        lines = [f"{len(self.points)} points, {self.total} available configurations "
-                 f"(of {4 * len(self.points)}), {len(self.unavailable)} points with none"]
+        """The totals and each configuration's intervals (0-based point numbers, said in the first line)."""
+        lines = [f"{_count(len(self.points))}, {self.total} available configurations "
+                 f"(of {4 * len(self.points)}), {_count(len(self.unavailable))} with none (point numbers 0-based)"]
         for k, name in enumerate(CONFIGURATIONS):
-            lines.append(f"  C{k + 1} {name:<10} {int(self.available[:, k].sum()):5d} points: {format_runs(self.intervals[k])}")
-        lines.append(f"  none          {len(self.unavailable):5d} points: {format_runs(runs(~self.available.any(axis=1)))}")
+            lines.append(f"  C{k + 1} {name:<10} {_count(int(self.available[:, k].sum()), 5)}: {format_runs(self.intervals[k])}")
+        lines.append(f"  none          {_count(len(self.unavailable), 5)}: {format_runs(runs(~self.available.any(axis=1)))}")
         return "\n".join(lines)
+
+
+def _count(n: int, width: int = 0) -> str:
+    return f"{n:{width}d} point" + ("" if n == 1 else "s")
+
+
+def why_none(robot: Robot, line: Survey, rpy=(0.0, 0.0, 0.0)) -> list[str]:
+    """Why the points of ``line`` with no configuration have none, in a line or two: the wrist centre
+    out of the arm's reach at this tool orientation, or reached but only outside the joint limits.
+    Empty when every point has a configuration."""
+    missing = line.unavailable
+    if missing.size == 0:
+        return []
+    excess = np.array([robot.reach_excess(line.points[i], rpy) for i in missing])
+    far = int((excess > 0).sum())
+    vec = "(" + ", ".join(f"{x:g}" for x in rpy) + ")"
+    lines = []
+    if far:
+        lines.append(f"{_count(far)} with none {'is' if far == 1 else 'are'} out of {robot.name}'s reach with the tool "
+                     f"at rpy {vec} (the wrist centre up to {excess.max():.3f} m beyond it): move the line into "
+                     f"the workspace or try another orientation (--rpy)")
+    if far < missing.size:
+        lines.append(f"{_count(int(missing.size - far))} with none {'is' if missing.size - far == 1 else 'are'} "
+                     f"within reach at rpy {vec}, but every IK solution there leaves {robot.name}'s joint limits")
+    if far and not np.array_equal(rpy, (np.pi, 0.0, 0.0)):
+        down = int(Robot.arm_configurations(robot.validity(line.points[missing], (np.pi, 0.0, 0.0))).any(axis=1).sum())
+        if down:
+            lines.append(f"with the tool pointing down (--rpy {np.pi:.4f} 0 0), {_count(down)} of them "
+                         f"{'has' if down == 1 else 'have'} a configuration")
+    return lines
 
 
 def survey(robot: Robot, points, rpy=(0.0, 0.0, 0.0)) -> Survey:

@@ -110,19 +110,19 @@ def test_local_batch_matches_direct_planner_calls(tmp_path, queries, settings, l
                                   obstacles=[bezga.Box(b[:3], b[3:]) for b in boxes or []])
         direct = bezga.Planner(limited, scenario, bezga.GAConfig(**GA, seed=seed, threads=1)).plan(order)
         row = rows[qid]
-        assert row["status"] == "ok" and row["error"] is None
+        assert (row["status"], row["reason"]) == (direct.status, direct.reason) and row["error"] is None
         assert (row["order"], row["seed"], row["objective"]) == (order, seed, "paper")
         assert np.array_equal(np.array(row["control_points"]), direct.control_points)  # bit for bit
         assert row["fitness"] == direct.best_fitness
         assert (row["switches"], row["total_available"]) == (direct.switches, direct.total_available)
-        assert row["success"] == (direct.feasible and direct.points_near_obstacles == 0)
+        assert row["success"] == (direct.status == "executable")
         if boxes:
             assert row["min_clearance"] == direct.min_clearance.min()
         else:
             assert row["min_clearance"] is None
         report = bezga.analyse_path(limited, direct.path, rpy=scenario.rpy, obstacles=scenario.obstacles,
                                     safe_distance=scenario.safe_distance)
-        assert (row["coverage"], row["executable"], row["arm_clearance"]) == (
+        assert (row["coverage"], row["one_branch"], row["arm_clearance"]) == (
             report.coverage, report.executable, report.arm_clearance)
         assert row["time_s"] > 0
     for qid, *_, field in BAD:
@@ -178,7 +178,7 @@ def test_objective_and_goal_rpy_columns_reach_the_planner(tmp_path, settings, li
     row = results(tmp_path / "out").to_pylist()[0]
     scenario = bezga.Scenario(start=A, goal=B, goal_rpy=(0.0, 0.3, 0.0), points=POINTS)
     direct = bezga.Planner(limited, scenario, bezga.GAConfig(**GA, objective="executable")).plan(3)
-    assert (row["status"], row["objective"]) == ("ok", "executable")
+    assert (row["status"], row["reason"], row["objective"]) == (direct.status, direct.reason, "executable")
     assert np.array_equal(np.array(row["control_points"]), direct.control_points)
     assert row["fitness"] == direct.best_fitness
 
@@ -210,7 +210,7 @@ def test_bad_rows_report_the_field_and_the_batch_goes_on(tmp_path, settings):
     run = batch.run_batch(path, settings, tmp_path / "out", engine="inprocess")
     assert (run.written, run.failed) == (len(cases), len(cases) - 2)
     rows = {r["id"]: r for r in results(tmp_path / "out").to_pylist()}
-    assert rows["ok"]["status"] == "ok" and rows["big"]["status"] == "ok"
+    assert rows["ok"]["status"] != "error" and rows["big"]["status"] != "error"
     assert rows["big"]["seed"] == 2**64 - 1
     for qid, (_, expected) in cases.items():
         if expected is not None:

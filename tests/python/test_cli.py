@@ -123,7 +123,7 @@ def test_paper_quick_logs_hold_the_runs(paper_run):
 
     _, out = paper_run
     bundle = read_log_bundle(out / "paper-limited" / "logs" / "order3-obstacle.mcap")
-    assert bundle.result.order == 3 and bundle.status == "complete"
+    assert bundle.result.order == 3 and bundle.run == "complete"
     assert bundle.robot == bezga.Robot.preset("paper-limited")
     assert bundle.scenario.obstacles == (bezga.Box(min=(0.2, 0.3, 0.3), max=(0.4, 0.5, 0.6)),)
     assert bundle.ga.seed == 3 and bundle.result.generations_run >= 1
@@ -137,9 +137,9 @@ def test_paper_summary_has_the_tables(paper_run):
     for heading in ("## 4.1 The straight line", "## 4.2 Table 4", "## 4.3 Table 5", "## 4.4 Smoothness"):
         assert heading in text
     assert "| | seed | bezga `paper` | bezga `paper-limited` |" in text
-    assert "| order | source | max fitness | best generation | control points P1… | total available |" in text
-    assert "| order | source | obstacle (m) | max fitness | best generation |" in text
-    assert "| path | robot | max abs Δθ1 |" in text and "θ4 jumps | θ6 jumps" in text
+    assert "| order | source | status | max fitness | best generation | control points P1… | total available |" in text
+    assert "| order | source | obstacle (m) | status | max fitness | best generation |" in text
+    assert "| path | robot | status | max abs Δθ1 |" in text and "θ4 jumps | θ6 jumps" in text
     for number in ("832", "747.5", "695", "847", "1663", "1494", "1389", "633.5", "535.5", "663.5", "0.0011"):
         assert f"| {number}" in text or f"{number} " in text, number
     assert "reading 4" in text and "differ" in text
@@ -164,7 +164,7 @@ def test_paper_executable_table_matches_an_independent_analysis(paper_run):
         bundle = read_log_bundle(out / "paper-limited" / "logs" / f"{stem}.mcap")
         assert bundle.ga.objective == ("executable" if "executable" in stem else "paper")
         report = bundle.result.analyse(bundle.robot, bundle.scenario)
-        assert row[3] == ("yes" if report.executable else "no")
+        assert row[3] == bundle.result.status  # the result's own status, not the analysis' verdict
         assert row[4] == report.best_branch_name
         assert row[5].startswith(f"{report.coverage:.3f}")
         assert row[12] == f"{report.arm_clearance:.3f}"
@@ -186,6 +186,8 @@ def test_show(paper_run, capsys):
     assert main(["show", str(out / "paper-limited" / "logs" / "order2.mcap")]) == 0
     text = capsys.readouterr().out
     assert "order" in text and "fitness" in text and "paper-limited" in text
+    bundle = bezga.log.read_log_bundle(out / "paper-limited" / "logs" / "order2.mcap")
+    assert f"status       {bundle.result.status}" in text and "run          complete" in text
 
 
 def test_plot(paper_run, capsys, tmp_path):
@@ -219,13 +221,13 @@ def test_plan(tmp_path, capsys, monkeypatch):
     assert main(["plan", str(run)]) == 0  # with the progress bar
     captured = capsys.readouterr()
     assert "order 2" in captured.out and "summary.md" in captured.out
-    out = tmp_path / "out"  # the file's `output`, relative to the working directory
+    out = tmp_path / "out"  # the file's `output`, relative to the run file's folder
     assert {f.stem for f in (out / "logs").glob("*.mcap")} == {"straight-line", "order2", "order3"}
     figures = sorted(out.glob("*.png"))
     assert len(figures) >= 6 and all(is_png(f) for f in figures)
     assert (out / "config.toml").read_text() == run.read_text()
     text = (out / "summary.md").read_text(encoding="utf-8")
-    assert "| order | max fitness (7) | best generation |" in text and "min clearance" in text
+    assert "| order | status | max fitness (7) | best generation |" in text and "min clearance" in text
     assert "| 1 (straight line) |" in text and "| 3 |" in text and "## Smoothness" in text
 
 
@@ -239,7 +241,7 @@ def test_plan_with_the_executable_objective_reports_the_analysis(tmp_path, capsy
         """)
     assert main(["plan", str(run), "--out", str(tmp_path / "out"), "--quiet"]) == 0
     text = (tmp_path / "out" / "summary.md").read_text(encoding="utf-8")
-    assert "## Can the arm execute it? (objective `executable`)" in text
+    assert "## What the analysis measured (objective `executable`)" in text
     from bezga.log import read_log_bundle
 
     bundle = read_log_bundle(tmp_path / "out" / "logs" / "order3.mcap")
@@ -247,7 +249,7 @@ def test_plan_with_the_executable_objective_reports_the_analysis(tmp_path, capsy
     report = bundle.result.analyse(bundle.robot, bundle.scenario)
     row = next(line for line in text.splitlines() if line.startswith("| order 3 | ") and line.count("|") == 13)
     cells = row.split(" | ")
-    assert cells[1] == ("yes" if report.executable else "no") and cells[2] == report.best_branch_name
+    assert cells[1] == bundle.result.status and cells[2] == report.best_branch_name
     assert cells[10] == f"{report.arm_clearance:.3f}"
 
 
@@ -328,7 +330,7 @@ def test_ctrl_c_writes_the_interrupted_log_and_exits_130(tmp_path, capsys, monke
     from bezga.log import read_log_bundle
 
     bundle = read_log_bundle(tmp_path / "out" / "logs" / "order2.mcap")
-    assert bundle.result.interrupted and bundle.status == "interrupted"
+    assert bundle.result.interrupted and bundle.run == "interrupted"
     assert not (tmp_path / "out" / "logs" / "order3.mcap").exists()
 
 
@@ -349,7 +351,7 @@ def test_survey_the_infeasible_line(tmp_path, capsys):
             "--out", ""]
     assert main(argv) == 0
     out = capsys.readouterr().out
-    assert "133 points with none" in out and "(439-571)" in out and "wrote" not in out
+    assert "133 points with none" in out and "(438-570)" in out and "wrote" not in out
 
 
 def test_survey_options(tmp_path, capsys):

@@ -489,7 +489,7 @@ def test_survey(robot, points, rpy):
         for k, intervals in enumerate(result.intervals):
             mask = np.zeros(n, bool)
             for first, last in intervals:
-                mask[first - 1:last] = True
+                mask[first:last + 1] = True  # 0-based, inclusive
             np.testing.assert_array_equal(mask, result.available[:, k])
 
 
@@ -507,8 +507,8 @@ def test_runs(mask):
     if ok:
         rebuilt = np.zeros(len(array), bool)
         for first, last in result:
-            assert 1 <= first <= last <= len(array)
-            rebuilt[first - 1:last] = True
+            assert 0 <= first <= last < len(array)
+            rebuilt[first:last + 1] = True
         np.testing.assert_array_equal(rebuilt, array.astype(bool))
         assert isinstance(bezga.format_runs(result), str)
 

@@ -117,7 +117,7 @@ def test_bundle_restores_inputs(tmp_path):
     assert bundle.scenario == scenario()
     assert bundle.ga == GA
     assert bundle.extra == {"run": "seed-order3", "orders": [2, 3], "note": None, "count": 3}
-    assert bundle.status == "complete"
+    assert bundle.run == "complete"
     assert bundle.version == bezga.__version__
 
 
@@ -125,16 +125,16 @@ def test_interrupted_run_is_a_complete_log_marked_interrupted(tmp_path):
     result = synthetic_result(8, interrupted=True, generations=3)
     path = write(tmp_path, result)
     bundle = read_log_bundle(path)
-    assert bundle.status == "interrupted" and bundle.result.interrupted
+    assert bundle.run == "interrupted" and bundle.result.interrupted
     assert bundle.result == result
     with open(path, "rb") as stream:
         reader = make_reader(stream)
         metadata = {m.name: m.metadata for m in reader.iter_metadata()}
         (_, _, message), = reader.iter_messages(topics=["/result"])
-    assert metadata["bezga"]["status"] == "interrupted"
-    assert json.loads(message.data)["status"] == "interrupted"
+    assert metadata["bezga"]["run"] == "interrupted"
+    assert json.loads(message.data)["run"] == "interrupted"
     assert sum(1 for _, channel, _ in messages(path) if channel.topic == "/generation") == 3
-    assert read_log_bundle(write(tmp_path, synthetic_result(8), name="done.mcap")).status == "complete"
+    assert read_log_bundle(write(tmp_path, synthetic_result(8), name="done.mcap")).run == "complete"
 
 
 # -- what other tools see ----------------------------------------------------------------------------

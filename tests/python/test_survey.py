@@ -33,7 +33,7 @@ def test_paper_preset_has_every_configuration_on_the_seed_line(paper):
     s = bezga.survey(paper, line)
     assert s.available.all() and s.available8.all()
     assert s.total == 4000 and len(s.unavailable) == 0
-    assert s.intervals == [[(1, 1000)]] * 4
+    assert s.intervals == [[(0, 999)]] * 4  # 0-based point numbers
 
 
 def test_paper_limited_survey_has_gaps_that_an_independent_check_confirms(limited):
@@ -55,8 +55,8 @@ def test_paper_limited_survey_has_gaps_that_an_independent_check_confirms(limite
     assert s.total == int(inside.reshape(-1, 4, 2).any(axis=2).sum())
 
 
-def test_intervals_are_one_based_runs():
-    assert bezga.runs([True, True, False, True]) == [(1, 2), (4, 4)]
+def test_intervals_are_zero_based_runs():
+    assert bezga.runs([True, True, False, True]) == [(0, 1), (3, 3)]
     assert bezga.runs([False, False]) == []
     assert bezga.format_runs([(1, 281), (309, 680)]) == "(1-281), (309-680)"
 

@@ -82,9 +82,10 @@ class Journal:
 def result_schema(id_type: str):
     import pyarrow as pa
 
-    types = {"id": pa.int64() if id_type == "int64" else pa.string(), "status": pa.string(), "success": pa.bool_(),
+    types = {"id": pa.int64() if id_type == "int64" else pa.string(), "status": pa.string(), "reason": pa.string(),
+             "success": pa.bool_(),
              "fitness": pa.float64(), "switches": pa.int64(), "total_available": pa.int64(),
-             "min_clearance": pa.float64(), "coverage": pa.float64(), "executable": pa.bool_(),
+             "min_clearance": pa.float64(), "coverage": pa.float64(), "one_branch": pa.bool_(),
              "arm_clearance": pa.float64(), "order": pa.int64(), "seed": pa.uint64(), "objective": pa.string(),
              "time_s": pa.float64(), "control_points": pa.list_(pa.list_(pa.float64())), "log": pa.string(),
              "error": pa.string()}
@@ -161,8 +162,8 @@ def _entry(line: bytes) -> tuple[str, dict]:
 
 
 _INT64 = (-(2**63), 2**63 - 1)
-_KINDS = {"id": "id", "status": "status", "success": "bool", "fitness": "float", "switches": "int",
-          "total_available": "int", "min_clearance": "float", "coverage": "float", "executable": "bool",
+_KINDS = {"id": "id", "status": "status", "reason": "str", "success": "bool", "fitness": "float", "switches": "int",
+          "total_available": "int", "min_clearance": "float", "coverage": "float", "one_branch": "bool",
           "arm_clearance": "float", "order": "int", "seed": "uint", "objective": "str", "time_s": "float",
           "control_points": "points", "log": "str", "error": "str"}
 
@@ -191,7 +192,7 @@ def _is(kind: str, value) -> bool:
     if kind == "id":
         return isinstance(value, str) or (integer and _INT64[0] <= value <= _INT64[1])
     if kind == "status":
-        return value in ("ok", "error")
+        return value in ("executable", "infeasible", "not-found", "error")
     if kind == "bool":
         return isinstance(value, bool)
     if kind == "int":

@@ -23,10 +23,15 @@ from .queries import AXES, Query
 
 __all__ = ["BatchSettings", "RESULT_FIELDS", "cancel_running", "plan_chunk", "plan_query"]
 
-RESULT_FIELDS = ("id", "status", "success", "fitness", "switches", "total_available", "min_clearance", "coverage",
-                 "executable", "arm_clearance", "order", "seed", "objective", "time_s", "control_points", "log",
-                 "error")
-"""The columns of results.parquet, in order (types in bezga.batch.journal)."""
+RESULT_FIELDS = ("id", "status", "reason", "success", "fitness", "switches", "total_available", "min_clearance",
+                 "coverage", "one_branch", "arm_clearance", "order", "seed", "objective", "time_s", "control_points",
+                 "log", "error")
+"""The columns of results.parquet, in order (types in bezga.batch.journal). ``status`` is the plan's own
+(PlanResult.status: "executable", "infeasible", "not-found") or "error" for a query that could not be
+planned; ``success`` is ``status == "executable"``."""
+
+ERROR = "error"
+"""The status of a row whose query could not be planned (its message in ``error``)."""
 
 LOG_BYTES = "_log_bytes"  # the MCAP log travels back in the row, so that it lands in DIR even from another node
 _FILE_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9._-]{0,199}")
@@ -81,7 +86,8 @@ def plan_chunk(settings: BatchSettings, queries: list[Query]) -> list[dict]:
 
 
 def plan_query(settings: BatchSettings, query: Query) -> dict:
-    """The result row of one query; a failure is a row with status "error" and the message."""
+    """The result row of one query: the plan's status and reason; a failure is a row with status "error"
+    and the message."""
     t0 = time.perf_counter()
     row = dict.fromkeys(RESULT_FIELDS)
     row["id"] = query.id
@@ -89,12 +95,11 @@ def plan_query(settings: BatchSettings, query: Query) -> dict:
         scenario, ga, order, want_log = resolve(settings, query)
         row.update(order=order, seed=ga.seed, objective=ga.objective)
         _plan_into(row, settings.robot, scenario, ga, order, want_log, query)
-        row["status"] = "ok"
     except (ValueError, TypeError) as exc:  # bad input: the message names the field
-        row["status"], row["error"] = "error", _short(str(exc))
+        row["status"], row["error"] = ERROR, _short(str(exc))
     except Exception as exc:  # noqa: BLE001 (anything else ends this row, not the batch)
-        row["status"], row["error"] = "error", _short(f"{type(exc).__name__}: {exc}")
-    if row["status"] == "error":
+        row["status"], row["error"] = ERROR, _short(f"{type(exc).__name__}: {exc}")
+    if row["status"] == ERROR:
         for name in RESULT_FIELDS:
             if name not in ("id", "status", "error", "order", "seed", "objective"):
                 row[name] = None
@@ -154,14 +159,14 @@ def _plan_into(row: dict, robot: Robot, scenario: Scenario, ga: GAConfig, order:
     if result.interrupted:  # cancelled part way: not this query's result
         raise Cancelled
     clearance = result.min_clearance
-    row.update(success=bool(result.feasible and result.points_near_obstacles == 0),
+    row.update(status=result.status, reason=result.reason, success=result.status == "executable",
                fitness=float(result.best_fitness), switches=int(result.switches),
                total_available=int(result.total_available),
                min_clearance=float(clearance.min()) if len(clearance) else None,
                control_points=result.control_points.tolist())
     report = bezga.analyse_path(robot, result.path, rpy=scenario.rpy, goal_rpy=scenario.goal_rpy,
                                 obstacles=scenario.obstacles, safe_distance=scenario.safe_distance)
-    row.update(coverage=float(report.coverage), executable=bool(report.executable),
+    row.update(coverage=float(report.coverage), one_branch=bool(report.executable),
                arm_clearance=float(report.arm_clearance))
     if want_log:
         row["log"] = f"logs/{query.id}.mcap"

@@ -38,7 +38,7 @@ class BatchProgress:
     def advance(self, row: dict) -> None:
         self.done += 1
         self.ran += 1
-        self.failed += row.get("status") != "ok"
+        self.failed += row.get("status") == "error"
         if self._bar is not None:
             self._bar.update(self._task, completed=self.done, info=self._info())
 

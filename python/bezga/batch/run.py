@@ -75,7 +75,7 @@ def _run(out: Path, config, base: BatchSettings, table, id_type: str, runner, qu
         print(f"bezga: warning: {problem}; skipped, that query runs again", file=sys.stderr)
 
     def done(key: str) -> bool:
-        return key in journal.done and not (retry_failed and journal.done[key].get("status") != "ok")
+        return key in journal.done and not (retry_failed and journal.done[key].get("status") == "error")
 
     todo = [q for q, key in zip(table, keys) if not done(key)]
     key_of = {q.index: key for q, key in zip(table, keys)}
@@ -103,5 +103,5 @@ def _finish(out, table, keys, journal, id_type, runner, progress, todo: int, t0:
 
 
 def _failed(journal, keys) -> int:
-    """Rows of this table in the journal whose status is not "ok"."""
-    return sum(journal.done[k].get("status") != "ok" for k in keys if k in journal.done)
+    """Rows of this table in the journal whose query failed (status "error")."""
+    return sum(journal.done[k].get("status") == "error" for k in keys if k in journal.done)
