@@ -97,12 +97,13 @@ class RunConfig:
     source: str | None = None  # the file it came from, if any
 
 
-def load_config(path, overrides: dict | None = None) -> RunConfig:
+def load_config(path, overrides: dict | None = None, *, check_reach: bool = True) -> RunConfig:
     """Read and validate a run file; raises FileNotFoundError, or ConfigError listing every problem.
 
     ``overrides`` maps a command-line option to the key it replaces and its value, e.g.
     ``{"--seed": ("ga.seed", 7), "--order": ("orders", [3])}``: each value is checked by the same
-    rules as the file's, and a problem with it is reported under the option's name.
+    rules as the file's, and a problem with it is reported under the option's name. ``check_reach``
+    as parse_config.
     """
     path = Path(path)
     try:
@@ -112,7 +113,7 @@ def load_config(path, overrides: dict | None = None) -> RunConfig:
     if overrides and isinstance(table, dict):
         table = _with_overrides(table, overrides)
     try:
-        return parse_config(table, str(path), base_dir=path.parent)
+        return parse_config(table, str(path), base_dir=path.parent, check_reach=check_reach)
     except ConfigError as exc:
         if not overrides:
             raise
@@ -143,11 +144,12 @@ def _option_problem(problem: str, overrides: dict) -> str:
     return problem
 
 
-def parse_config(table: dict, source: str = "<config>", *, base_dir=None) -> RunConfig:
+def parse_config(table: dict, source: str = "<config>", *, base_dir=None, check_reach: bool = True) -> RunConfig:
     """Validate a parsed TOML table. ``base_dir`` is the run file's folder: every path the file gives
     (``robot.file``, ``robot.urdf``, ``robot.opw``, ``output``) is relative to it (default: the working
     directory). Every problem that can be checked is reported at once, reach included: a start or
-    goal out of the arm's reach is listed with the file's other problems."""
+    goal out of the arm's reach is listed with the file's other problems (``check_reach=False``: not
+    checked, for settings whose start and goal are only defaults, as bezga batch's)."""
     if not isinstance(table, dict):
         raise ConfigError([f"must be a table, got {type(table).__name__}"], source)
     errors: list[str] = _unknown_keys(table, "", _TOP_KEYS)
@@ -168,7 +170,7 @@ def parse_config(table: dict, source: str = "<config>", *, base_dir=None) -> Run
                       f"got {output!r}")
     elif "\0" in output:
         errors.append(f"output: a folder name must not contain a NUL character, got {output!r}")
-    if robot is not None and scenario is not None:
+    if check_reach and robot is not None and scenario is not None:
         errors += _reach_problems(robot, scenario)
 
     if errors:

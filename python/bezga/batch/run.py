@@ -47,7 +47,7 @@ def run_batch(queries, settings, out, *, engine: str = "local", workers: int | N
     does not change unless the query or the settings do); ``retry_failed`` plans those again.
     """
     t0 = time.perf_counter()
-    config = settings if isinstance(settings, RunConfig) else load_config(settings)
+    config = settings if isinstance(settings, RunConfig) else load_config(settings, check_reach=False)  # each query's own ends are checked
     base = BatchSettings.from_config(config)
     table, id_type = read_queries(queries)
     if base.order is None and "order" not in table[0].cells:
