@@ -348,8 +348,8 @@ def _parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_plot)
 
     p = sub.add_parser("animate", help="a video of a log's trajectory (GIF, or MP4 with ffmpeg)",
-                       description="Draw the arm moving along the trajectory in an MCAP log (logs of executable "
-                                   "paths carry one): the arm as sticks and capsules in 3D with the boxes and the "
+                       description="Draw the arm moving along the trajectory in an MCAP log (logs of results whose "
+                                   "status is executable carry one): the arm as sticks and capsules in 3D with the boxes and the "
                                    "tool path, and the joint angles below with a moving cursor. Real time at --fps.")
     p.add_argument("log", metavar="LOG.mcap")
     p.add_argument("--out", required=True, metavar="ARM.gif|ARM.mp4", help="the video: .gif (Pillow) or .mp4 (ffmpeg)")

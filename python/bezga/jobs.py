@@ -130,7 +130,7 @@ class PlanRun:
     logs: list[Path]
     summary: Path
     wall_time: float
-    trajectories: dict = field(default_factory=dict, repr=False)  # run label -> bezga.Trajectory (executable paths)
+    trajectories: dict = field(default_factory=dict, repr=False)  # run label -> bezga.Trajectory (status executable)
     trajectory_files: list[Path] = field(default_factory=list)
     lines: list[str] = field(default_factory=list)  # what `bezga plan` prints: per run, its status, reason, warnings
 
@@ -261,7 +261,7 @@ def plan_logged(planner, order: int, label: str, log_path: Path, robot, scenario
 
 
 def write_log_for(path: Path, result: PlanResult, robot, scenario, ga, preset: str, experiment: str) -> Path:
-    """The run's log, with its time-optimal trajectory when the path is executable (a complete run only)."""
+    """The run's log, with its time-optimal trajectory when the status is executable (a complete run only)."""
     from .log import write_log
 
     trajectory = None if result.interrupted else trajectory_for(result, robot, scenario)

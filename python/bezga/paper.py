@@ -4,8 +4,8 @@
 ``paper-limited``) it surveys the straight line, plans orders 2-4 without an obstacle, plans the three
 obstacle cases of Table 5, plans each of those six cases again with the ``executable`` objective and
 analyses both paths (bezga.analyse_path: one continuous IK branch, margins, whole-arm clearance), and
-writes figures (bezga.plots), one MCAP log per run (bezga.log; an executable path's log carries its
-time-optimal trajectory and the arm for Foxglove) and ``summary.md`` (bezga.summary) with the seed's
+writes figures (bezga.plots), one MCAP log per run (bezga.log; the log of a result whose status is
+executable carries its time-optimal trajectory and the arm for Foxglove, no other log does) and ``summary.md`` (bezga.summary) with the seed's
 numbers beside bezga's. One video (bezga.animate) shows the arm along the seed's order-3 obstacle
 case under ``paper-limited``: ``paper-limited/arm-order3-obstacle.gif``.
 

@@ -171,7 +171,7 @@ def paper_summary(run: PaperRun) -> str:
         out.append(f"| C{k + 1} {name} | {SEED_STRAIGHT_INTERVALS[k]} | "
                    + " | ".join(format_runs(p.survey.intervals[k]) for p in presets) + " |")
     out.append("| fitness (7) | – | " + " | ".join(_num(p.straight.best_fitness) for p in presets) + " |")
-    out.append("| status | – | " + " | ".join(status_text(p.straight) for p in presets) + " |")
+    out.append("| status | – | " + " | ".join(p.straight.status or "no status" for p in presets) + " |")
     out.append("")
     out += [_straight_text(presets, n), ""]
 

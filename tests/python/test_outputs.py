@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import re
 import textwrap
 from pathlib import Path
 
@@ -257,10 +258,10 @@ def test_plan_without_a_terminal_prints_each_line_once_and_no_bars(tmp_path, cap
         line_for(captured.out, label)
         assert f"{label}: " not in captured.err
     assert "━" not in captured.err and "…" not in captured.err  # no progress bar drawn into a pipe
-    assert [line for line in captured.err.splitlines() if line.strip()] == [
-        f"run {i} of 2 done: order {o} ({line.rsplit('(', 1)[1]}" for i, (o, line) in
-        enumerate(zip((2, 3), [x for x in captured.err.splitlines() if x.strip()]), start=1)]
-    assert all(line == line.rstrip() for line in captured.err.splitlines())
+    progress = captured.err.splitlines()
+    assert len(progress) == 2, captured.err  # one plain line per finished run, nothing else
+    for number, (order, line) in enumerate(zip((2, 3), progress), start=1):
+        assert re.fullmatch(rf"run {number} of 2 done: order {order} \(\d+\.\d s\)", line), line
 
 
 def test_plan_line_wording(tmp_path):
