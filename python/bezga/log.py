@@ -223,13 +223,16 @@ def _encode_field(value, name: str):
         return _encode_array(value, name)
     if isinstance(value, str):
         return value
+    if isinstance(value, (tuple, list)) and all(isinstance(v, str) for v in value):  # e.g. warnings
+        return list(value)
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     if isinstance(value, numbers.Integral):
         return int(value)
     if isinstance(value, numbers.Real):
         return _real(value)
-    raise TypeError(f"result.{name} cannot be logged: expected an array, string, bool or number, got {type(value).__name__}")
+    raise TypeError(f"result.{name} cannot be logged: expected an array, string, strings, bool or number, "
+                    f"got {type(value).__name__}")
 
 
 def _encode_array(array: np.ndarray, name: str) -> dict:
@@ -254,6 +257,10 @@ def _encode_array(array: np.ndarray, name: str) -> dict:
 def _decode_field(value, name: str, annotation: str):
     if isinstance(value, dict):
         return _decode_array(value, name)
+    if isinstance(value, list):  # strings (warnings), logged as a JSON array
+        if not all(isinstance(v, str) for v in value):
+            raise ValueError(f"{name}: expected strings, got {str(value)[:80]}")
+        return tuple(value)
     if annotation == "str":  # a string field is never an infinity stand-in
         if not isinstance(value, str):
             raise ValueError(f"{name}: expected a string, got {value!r}")
