@@ -6,6 +6,7 @@
 #include "bezga/ga.hpp"
 #include "bezga/memory.hpp"
 #include "bezga/planner.hpp"
+#include "bezga/status.hpp"
 #include "common.hpp"
 
 namespace bezga::py {
@@ -57,12 +58,24 @@ pyb::dict to_dict(const PlanResult& r) {
   d["wall_time"] = r.wall_time_s;
   d["threads"] = r.threads;
   d["seed"] = r.seed;
-  d["verdict"] = r.status;
+  d["status"] = to_string(r.status);
   d["reason"] = r.reason;
   d["verdict_code"] = r.verdict_code;
-  std::string warnings;
-  for (const std::string& w : r.warnings) warnings += (warnings.empty() ? "" : "\n") + w;
-  d["warning_text"] = warnings;
+  pyb::tuple warnings(r.warnings.size());
+  for (std::size_t k = 0; k < r.warnings.size(); ++k) warnings[k] = pyb::str(r.warnings[k]);
+  d["warnings"] = warnings;
+  const PathCheck& c = r.check;
+  d["best_branch"] = c.best_branch;
+  d["coverage"] = c.coverage;
+  d["within_precision"] = c.within_precision;
+  d["clearance"] = c.clearance;
+  d["clearance_index"] = c.clearance_index;
+  d["clearance_link"] = c.clearance_link;
+  d["clearance_box"] = c.clearance_box;
+  d["tool_clearance"] = c.tool_clearance;
+  d["wrist_margin"] = c.wrist_margin;
+  d["wrist_margin_index"] = c.wrist_margin_index;
+  d["min_wrist_margin"] = c.min_wrist_margin;
   d["roadmap_time"] = r.roadmap_s;
   return d;
 }
@@ -98,7 +111,12 @@ pyb::tuple plan(const Planner& planner, int order, int segments, const pyb::obje
 }  // namespace
 
 void wrap_planner(pyb::module_& m) {
-  m.attr("MAX_POINTS") = kMaxPoints;  // Scenario.points and straight_line() check it before allocating
+  m.attr("MAX_POINTS") = kMaxPoints;
+  m.attr("DEFAULT_MIN_WRIST_MARGIN") = kDefaultMinWristMargin;
+  pyb::tuple names(3);
+  for (const Status s : {Status::executable, Status::infeasible, Status::not_found})
+    names[static_cast<std::size_t>(s)] = pyb::str(to_string(s));
+  m.attr("STATUSES") = names;  // the status names, from the core's one table  // Scenario.points and straight_line() check it before allocating
   // The estimate Planner::plan checks before allocating (cpp/src/memory.cpp), for the CLI's early refusal.
   m.def("plan_memory_bytes", &plan_memory_bytes, pyb::arg("population"), pyb::arg("order"), pyb::arg("points"),
         pyb::arg("threads"));
@@ -118,7 +136,8 @@ void wrap_planner(pyb::module_& m) {
       .def_readwrite("arc_length", &Scenario::arc_length)
       .def_readwrite("obstacles", &Scenario::obstacles)
       .def_readwrite("safe_distance", &Scenario::safe_distance)
-      .def_readwrite("reduction", &Scenario::reduction);
+      .def_readwrite("reduction", &Scenario::reduction)
+      .def_readwrite("min_wrist_margin", &Scenario::min_wrist_margin);
 
   pyb::class_<GAConfig>(m, "GAConfig")
       .def(pyb::init<>())

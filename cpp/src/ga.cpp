@@ -57,7 +57,8 @@ class Engine {
   }
 
   GAResult run(const ProgressFn& progress, const std::atomic<bool>* cancel,
-              const std::vector<std::vector<double>>* seeds = nullptr, double stop_at = std::numeric_limits<double>::infinity()) {
+              const std::vector<std::vector<double>>* seeds = nullptr, double stop_at = std::numeric_limits<double>::infinity(),
+              const AcceptFn* accept = nullptr) {
     const double b = config_.bounds;
     Population pop(config_.population, dim_);
     for (double& g : pop.genes) g = -b + 2 * b * rng_.uniform();
@@ -70,6 +71,7 @@ class Engine {
     out.best_genes.assign(dim_, 0.0);
     out.best_fitness = -std::numeric_limits<double>::infinity();
     int last_improvement = 0;
+    int judged = 0;  // the generation whose new best `accept` last judged
     for (int generation = 1;; ++generation) {
       if (generation > 1) pop = breed(pop);
       evaluate(pop, out.evaluations);
@@ -99,7 +101,10 @@ class Engine {
         break;
       }
       if (generation >= config_.generations) break;
-      if (out.best_fitness >= stop_at) break;
+      if (out.best_fitness >= stop_at && out.best_generation != judged) {
+        judged = out.best_generation;
+        if (!accept || !*accept || (*accept)(out.best_genes)) break;
+      }
       if (config_.early_stop > 0 && generation - last_improvement >= config_.early_stop) break;
     }
     return out;
@@ -257,12 +262,13 @@ GAResult run_ga(const Objective& objective, const GAConfig& config, const Progre
 }
 
 GAResult run_ga_seeded(const Objective& objective, const GAConfig& config, const std::vector<std::vector<double>>& seeds,
-                       double stop_at, const ProgressFn& progress, const std::atomic<bool>* cancel) {
+                       double stop_at, const ProgressFn& progress, const std::atomic<bool>* cancel,
+                       const AcceptFn& accept) {
   validate(config);
   if (objective.gene_count() < 1)
     throw_invalid("the objective has no genes (order ", objective.order(), "): there is nothing to search");
   Engine engine(objective, config);
-  return engine.run(progress, cancel, &seeds, stop_at);
+  return engine.run(progress, cancel, &seeds, stop_at, &accept);
 }
 
 }  // namespace bezga

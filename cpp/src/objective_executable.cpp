@@ -53,9 +53,14 @@ double ExecutableObjective::evaluate_curve(Workspace& base) const {
       for (const Box& box : obstacles().boxes()) c = std::min(c, std::sqrt(squared_point_box_distance(box, tool)));
       c = std::min(c, arm_clearance_capped(capsules_.at(ws.angles[kept].row(i).transpose()), obstacles().boxes(), c, static_));
     }
-  if (c >= delta) return 2.0 + 1.0 / (1.0 + best.joint_length);
+  const double min_margin = scenario().min_wrist_margin;
+  double margin = 1;  // |sin theta5|, the smallest along the walk
+  if (min_margin > 0)
+    for (int i = 0; i < n; ++i) margin = std::min(margin, std::abs(std::sin(ws.angles[kept](i, 4))));
+  if (c >= delta && margin >= min_margin) return 2.0 + 1.0 / (1.0 + best.joint_length);
   const double span = delta + largest_radius_;
-  return span > 0 ? 1.0 + (c + largest_radius_) / span : 1.0;
+  const double clear = c >= delta ? 1.0 : span > 0 ? (c + largest_radius_) / span : 0.0;
+  return 1.0 + (margin >= min_margin ? clear : std::min(clear, margin / min_margin));
 }
 
 std::unique_ptr<Objective> make_objective(const std::string& name, Robot robot, Scenario scenario, int order) {

@@ -13,6 +13,7 @@
 #include "bezga/objective.hpp"
 #include "bezga/objective_executable.hpp"
 #include "bezga/roadmap.hpp"
+#include "bezga/status.hpp"
 
 namespace bezga {
 namespace {
@@ -27,6 +28,12 @@ Points line_of_order(const Scenario& scenario, int order) {
   for (int j = 0; j <= order; ++j)
     cp.row(j) = (scenario.start + (scenario.goal - scenario.start) * (static_cast<double>(j) / order)).transpose();
   return cp;
+}
+
+// Appends the warnings not there yet (each once).
+void add_warnings(std::vector<std::string>& to, const std::vector<std::string>& more) {
+  for (const std::string& w : more)
+    if (std::find(to.begin(), to.end(), w) == to.end()) to.push_back(w);
 }
 
 std::vector<double> inner_genes(const Points& cp) {
@@ -112,14 +119,11 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   const auto t_roadmap = std::chrono::steady_clock::now();
   const RoadmapResult map = plan_roadmap(robot_, scenario_);
   const double roadmap_s = seconds_since(t_roadmap);
-  const auto annotate = [&](PlanResult& r, const char* status) {
-    r.status = status;
-    r.reason = map.solvable || std::string(status) != "executable"
-                   ? map.reason
-                   : "the roadmap could not decide (" + map.reason + "); the GA, started from its last path, found this one";
+  // The roadmap's part of a result: its code, time and warnings; the status is the path's.
+  const auto from_roadmap = [&](PlanResult& r) {
     r.verdict_code = map.code;
-    r.warnings = map.warnings;
     r.roadmap_s = roadmap_s;
+    add_warnings(r.warnings, map.warnings);
     r.seed = config_.seed;
     r.threads = config_.num_threads > 0 ? config_.num_threads : r.threads;
     r.wall_time_s = seconds_since(t0);
@@ -128,38 +132,50 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   // from the last of them, and the answer is "executable" or "not-found", never "infeasible".
   if (!map.solvable && map.code != "unresolved") {
     PlanResult r = objective.analyse(line_of_order(scenario_, order));
-    annotate(r, "infeasible");
+    label(r);
+    from_roadmap(r);
+    if (r.status == Status::executable)  // the analysis overrules a proof its own path refutes
+      r.warnings.push_back("the roadmap answered infeasible (" + map.reason + "), but the straight line is executable");
+    else
+      r.status = Status::infeasible, r.reason = map.reason;
     return r;
   }
   const std::string corridor = map.solvable ? "the roadmap found a corridor (" + map.reason + ")"
                                             : "the roadmap could not decide (" + map.reason + ")";
-  const double clear_enough = executable_clear_threshold(robot_, scenario_.safe_distance);
-  const double chain_stop = map.clear ? 2.0 : std::nextafter(clear_enough, 3.0);
-  const auto chain_status = [&](double f) { return f > clear_enough || f >= 2.0 ? "executable" : "not-found"; };
+  const auto found_by = [&](PlanResult& r, const std::string& how) {
+    from_roadmap(r);
+    r.reason = r.status == Status::executable ? r.reason + "; " + how : r.reason + "; " + corridor + ", but " + how;
+  };
+  const std::string segment_text = " order-" + std::to_string(order) + " segments through its polyline";
   if (segments > 1) {
     const std::unique_ptr<Workspace> ws = objective.make_workspace();
     const Chain c = chain_through(objective, map.path, segments, *ws);
     PlanResult r = objective.analyse_path(c.path, c.control_points, c.segments);
     r.evaluations = 1;
-    annotate(r, chain_status(c.fitness));
-    if (r.status == std::string("not-found"))
-      r.reason = corridor + ", but the C2 chain of " + std::to_string(segments) +
-                 " order-" + std::to_string(order) + " segments through its polyline does not follow it";
+    label(r);
+    found_by(r, r.status == Status::executable
+                    ? "a C2 chain of " + std::to_string(segments) + segment_text
+                    : "the C2 chain of " + std::to_string(segments) + segment_text + " is not executable");
     return r;
   }
-  // Stop once executable with clearance >= delta (or > 0 when the roadmap found no delta corridor).
-  const double stop_at = config_.refine ? std::numeric_limits<double>::infinity()
-                                        : (map.clear ? 2.0 : std::nextafter(clear_enough, 3.0));
+  // Stop once the best path is in the objective's top tier (clearance >= delta, wrist margin >=
+  // the minimum) and the status takes it (the check between samples); else the GA keeps searching.
+  const double stop_at = config_.refine ? std::numeric_limits<double>::infinity() : 2.0;
+  const auto executable_genes = [&](const std::vector<double>& genes) {
+    return check_path(robot_, scenario_, objective.analyse(objective.control_points(genes.data())).path).status ==
+           Status::executable;
+  };
   // Seeds: the least-squares fit of the roadmap's polyline, then perturbations of it.
   const Points fit = fit_bezier(map.path, order);
   std::vector<std::vector<double>> seeds{inner_genes(fit)};
   {
     const std::unique_ptr<Workspace> ws = objective.make_workspace();
     const double f = objective.evaluate(seeds[0].data(), *ws);
-    if (f >= stop_at) {
+    if (f >= stop_at && executable_genes(seeds[0])) {
       PlanResult r = objective.analyse(objective.control_points(seeds[0].data()));
       r.evaluations = 1;
-      annotate(r, "executable");
+      label(r);
+      found_by(r, "the least-squares fit of the roadmap's corridor");
       return r;
     }
   }
@@ -174,46 +190,41 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   // The gene box must hold the roadmap's corridor, or the seeds would be clipped off it.
   GAConfig config = config_;
   config.bounds = std::max(config.bounds, map.path.cwiseAbs().maxCoeff() + 0.05);
-  const GAResult ga = run_ga_seeded(objective, config, seeds, stop_at, progress, cancel);
+  const GAResult ga = run_ga_seeded(objective, config, seeds, stop_at, progress, cancel, executable_genes);
   PlanResult r = finish(objective, ga, t0);
-  annotate(r, r.best_fitness > clear_enough || (r.best_fitness >= 2.0) ? "executable" : "not-found");
-  if (r.status == std::string("executable") || segments == 1 || ga.interrupted) {
-    if (r.status == std::string("not-found"))
-      r.reason = corridor + ", but no Bezier curve of order " + std::to_string(order) +
-                 " found by the GA follows it";
+  if (r.status == Status::executable || segments == 1 || ga.interrupted) {
+    found_by(r, r.status == Status::executable ? "found by the GA from the roadmap's corridor"
+                                               : "the best Bezier curve of order " + std::to_string(order) +
+                                                     " the GA found is not executable");
     return r;
   }
-  // auto: the one curve does not follow the corridor; C2 chains through the roadmap's polyline.
+  // auto: the one curve is not executable; C2 chains through the roadmap's polyline.
   const int chain_order = std::max(order, 3);
   const std::unique_ptr<Objective> chain_made =
       chain_order == order ? nullptr : make_objective(config_.objective, robot_, scenario_, chain_order);
   const Objective& chain_objective = chain_made ? *chain_made : objective;
   const std::unique_ptr<Workspace> ws = chain_objective.make_workspace();
-  Chain best;
   int tried = 0, last = 0;
   for (const int k : {2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128, 192, 256}) {
     if (k > scenario_.points - 1) break;
-    Chain c = chain_through(chain_objective, map.path, k, *ws);
+    const Chain c = chain_through(chain_objective, map.path, k, *ws);
     ++tried;
     last = k;
-    if (c.fitness > best.fitness) best = std::move(c);
-    if (best.fitness >= chain_stop) break;
+    if (check_path(robot_, scenario_, c.path).status != Status::executable) continue;
+    PlanResult chain = chain_objective.analyse_path(c.path, c.control_points, c.segments);
+    chain.evaluations = r.evaluations + tried;
+    chain.threads = r.threads;
+    label(chain);
+    found_by(chain, "one curve of order " + std::to_string(order) + " was not executable, a C2 chain of " +
+                        std::to_string(c.segments) + " order-" + std::to_string(chain_order) +
+                        " segments through the roadmap's polyline is");
+    return chain;
   }
-  if (best.segments == 0 || std::string(chain_status(best.fitness)) != "executable") {
-    r.reason = corridor + ", but neither a Bezier curve of order " +
-               std::to_string(order) + " found by the GA nor a C2 chain of up to " + std::to_string(last) +
-               " segments through its polyline follows it";
-    r.evaluations += tried;
-    return r;
-  }
-  PlanResult chain = chain_objective.analyse_path(best.path, best.control_points, best.segments);
-  chain.evaluations = r.evaluations + tried;
-  chain.threads = r.threads;
-  annotate(chain, "executable");
-  chain.reason = map.reason + "; one curve of order " + std::to_string(order) +
-                 " did not follow the corridor, a C2 chain of " + std::to_string(best.segments) + " order-" +
-                 std::to_string(chain_order) + " segments through the roadmap's polyline does";
-  return chain;
+  r.evaluations += tried;
+  found_by(r, "neither the best Bezier curve of order " + std::to_string(order) +
+                  " the GA found nor a C2 chain of up to " + std::to_string(last) +
+                  " segments through its polyline is executable");
+  return r;
 }
 
 PlanResult Planner::finish(const Objective& objective, const GAResult& ga, std::chrono::steady_clock::time_point t0) const {
@@ -228,6 +239,7 @@ PlanResult Planner::finish(const Objective& objective, const GAResult& ga, std::
   r.evaluations = ga.evaluations;
   r.threads = ga.threads;
   r.seed = config_.seed;
+  label(r);
   r.wall_time_s = seconds_since(t0);
   return r;
 }
@@ -238,8 +250,17 @@ PlanResult Planner::evaluate(const Eigen::Ref<const Points>& control_points) con
   PlanResult r = make_objective(config_.objective, robot_, scenario_, order)->analyse(control_points);
   r.evaluations = 1;
   r.seed = config_.seed;
+  label(r);
   r.wall_time_s = seconds_since(t0);
   return r;
+}
+
+void Planner::label(PlanResult& r) const {
+  r.scenario = scenario_;
+  r.check = check_path(robot_, scenario_, r.path);
+  r.status = r.check.status;
+  r.reason = r.check.reason;
+  add_warnings(r.warnings, r.check.warnings);
 }
 
 PlanResult Planner::straight_line() const {

@@ -80,6 +80,8 @@ void validate(const Scenario& s, const Robot& robot) {
   if (s.goal_rpy) check_finite3(*s.goal_rpy, "scenario.goal_rpy");
   if (!std::isfinite(s.safe_distance) || s.safe_distance < 0)
     throw_invalid("scenario.safe_distance must be finite and at least 0, got ", detail::shortest(s.safe_distance));
+  if (!(s.min_wrist_margin >= 0 && s.min_wrist_margin <= 1))
+    throw_invalid("scenario.min_wrist_margin must be between 0 and 1 (|sin theta5|), got ", detail::shortest(s.min_wrist_margin));
   if (!std::isfinite(s.reduction)) throw_invalid("scenario.reduction must be finite, got ", detail::shortest(s.reduction));
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) validate(s.obstacles[i], detail::concat("scenario.obstacles[", i, "]"));
   check_endpoint(robot, tool_rotation(s), s.start, "scenario.start");

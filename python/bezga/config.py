@@ -23,6 +23,7 @@
     arc_length = false
     safe_distance = 0.05
     reduction = -1.0
+    min_wrist_margin = 0.0005      # |sin θ5| an executable result keeps at least (docs/executable.md)
     [[scenario.obstacles]]
     min = [0.2, 0.3, 0.3]
     max = [0.4, 0.5, 0.6]

@@ -49,8 +49,9 @@ def default_max_joint_step(points: int) -> float:
     return float(_core.default_max_joint_step(int(points)))
 
 
-WRIST_SINGULAR = 5e-4
-"""A wrist margin |sin θ5| below this (θ5 within 0.03° of 0; it prints as 0.000) counts as a singularity crossing."""
+WRIST_SINGULAR = float(_core.DEFAULT_MIN_WRIST_MARGIN)
+"""A wrist margin |sin θ5| below this (5e-4: θ5 within 0.03° of 0; it prints as 0.000) counts as a singularity
+crossing; it is also the default Scenario.min_wrist_margin, so no result whose path crosses one is "executable"."""
 
 
 @dataclass(frozen=True, eq=False)

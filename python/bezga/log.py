@@ -159,8 +159,10 @@ def _payloads(result, robot, scenario, ga, extra, start_ns: int) -> list[tuple[s
     payloads = [("/config", _dumps(config)), ("/scene", _dumps(_scene_update(result, scenario, stamp(1))))]
     payloads += [("/generation", _dumps({"generation": g + 1, "best": _real(best), "mean": _real(mean)}))
                  for g, (best, mean) in enumerate(zip(result.fitness_history, result.mean_fitness_history))]
-    message = {"status": _status(result)}
-    message.update({f.name: _encode_field(getattr(result, f.name), f.name) for f in fields(PlanResult)})
+    message = {"run": _status(result)}  # the plan's own "status" is a PlanResult field
+    # The scenario travels in /config (the result's own, when it has one).
+    message.update({f.name: _encode_field(getattr(result, f.name), f.name) for f in fields(PlanResult)
+                    if f.name != "scenario"})
     payloads.append(("/result", _dumps(message)))
     return [(topic, stamp(sequence), data) for sequence, (topic, data) in enumerate(payloads)]
 
@@ -219,6 +221,8 @@ def _encode_field(value, name: str):
         return _encode_array(value, name)
     if isinstance(value, str):
         return value
+    if isinstance(value, tuple) and all(isinstance(v, str) for v in value):
+        return list(value)
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     if isinstance(value, numbers.Integral):
@@ -248,6 +252,10 @@ def _encode_array(array: np.ndarray, name: str) -> dict:
 
 
 def _decode_field(value, name: str, annotation: str):
+    if annotation == "tuple[str, ...]":
+        if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+            raise ValueError(f"{name}: expected a list of strings, got {value!r}")
+        return tuple(value)
     if isinstance(value, dict):
         return _decode_array(value, name)
     if annotation == "str":  # a string field is never an infinity stand-in
@@ -406,7 +414,8 @@ def _trajectory_payloads(trajectory, robot: Robot, start_ns: int) -> list[tuple[
                    optimal_duration=_real(trajectory.optimal_duration),
                    max_velocity=[_real(v) for v in trajectory.max_velocity],
                    max_acceleration=[_real(v) for v in trajectory.max_acceleration],
-                   max_tool_speed=_real(trajectory.max_tool_speed))
+                   max_tool_speed=_real(trajectory.max_tool_speed), status=trajectory.status, reason=trajectory.reason,
+                   unsafe=trajectory.unsafe)
     stamp = _stamp(start_ns)
     payloads = [("/trajectory", start_ns, _dumps(message)),
                 ("/arm/links", start_ns, _dumps({"deletions": [], "entities": _link_entities(robot, stamp)}))]
@@ -543,7 +552,8 @@ def read_trajectory(path):
                           optimal_duration=_unreal(message["optimal_duration"]),
                           max_velocity=np.array([_unreal(v) for v in message["max_velocity"]]),
                           max_acceleration=np.array([_unreal(v) for v in message["max_acceleration"]]),
-                          max_tool_speed=_unreal(message["max_tool_speed"]))
+                          max_tool_speed=_unreal(message["max_tool_speed"]),
+                          status=str(message.get("status", "")), reason=str(message.get("reason", "")))
     except (KeyError, TypeError, ValueError) as exc:
         raise ValueError(f"{path}: malformed /trajectory message: {type(exc).__name__}: {exc}") from None
 
@@ -575,14 +585,17 @@ def _bundle(path: Path, records: _Records) -> LogBundle:
             raise ValueError(f"{path}: not a bezga log (no {topic} message)")
     config, message = records.messages["/config"][0], records.messages["/result"][-1]
     try:
-        # Logs written before composite paths have no "segments" field: one curve.
-        values = {f.name: _decode_field(message[f.name], f.name, f.type) for f in fields(PlanResult)
-                  if f.name in message or f.name != "segments"}
-        result = PlanResult(**values)
-        _check_shapes(result)
         scenario_table = dict(config["scenario"])
         scenario_table["obstacles"] = tuple(Box(**box) for box in scenario_table["obstacles"])
         scenario = Scenario(**scenario_table)
+        # Older logs lack the later fields (segments, the status's figures): their defaults; a
+        # missing field without a default makes PlanResult raise TypeError below.
+        values = {f.name: _decode_field(message[f.name], f.name, f.type) for f in fields(PlanResult)
+                  if f.name in message and f.name != "scenario"}
+        if values.get("status") in ("complete", "interrupted"):  # a log from before the status: no plan status
+            del values["status"]
+        result = PlanResult(**values, scenario=scenario)
+        _check_shapes(result)
         ga = GAConfig(**config["ga"])
         robot = Robot.from_dict(config["robot"])
     except (AttributeError, KeyError, TypeError, ValueError, IndexError, RecursionError, OverflowError) as exc:
@@ -590,7 +603,7 @@ def _bundle(path: Path, records: _Records) -> LogBundle:
     if len(result.min_clearance) != len(scenario.obstacles):
         raise ValueError(f"{path}: malformed bezga log: result.min_clearance has {len(result.min_clearance)} values "
                          f"for {len(scenario.obstacles)} obstacles")
-    status = records.metadata.get("bezga", {}).get("status") or message.get("status", "complete")
+    status = records.metadata.get("bezga", {}).get("status") or message.get("run", "complete")
     return LogBundle(result=result, robot=robot, scenario=scenario, ga=ga, extra=config.get("extra", {}),
                      status=status, version=config.get("bezga_version", "unknown"))
 

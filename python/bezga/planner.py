@@ -22,6 +22,7 @@ def _core_scenario(s: Scenario) -> _core.Scenario:
     c.points, c.arc_length = s.points, s.arc_length
     c.obstacles = [_core.Box(b.min, b.max) for b in s.obstacles]
     c.safe_distance, c.reduction = s.safe_distance, s.reduction
+    c.min_wrist_margin = s.min_wrist_margin
     return c
 
 
@@ -107,7 +108,7 @@ class Planner:
         finally:
             with self._running_lock:
                 self._running.discard(flag)
-        result = PlanResult(**fields)
+        result = PlanResult(**fields, scenario=self.scenario)
         if pending is not None:
             pending.partial_result = result
             raise pending
@@ -124,11 +125,11 @@ class Planner:
         points, _ = as_float_array(control_points, "control_points", (3,))
         if not 2 <= len(points) <= 11:
             raise ValueError(f"control_points must have 2 to 11 rows (order 1 to 10), got {len(points)}")
-        return PlanResult(**self._core.evaluate(points))
+        return PlanResult(**self._core.evaluate(points), scenario=self.scenario)
 
     def straight_line(self) -> PlanResult:
         """The analysis of the straight line from start to goal (order 1)."""
-        return PlanResult(**self._core.straight_line())
+        return PlanResult(**self._core.straight_line(), scenario=self.scenario)
 
     def __repr__(self) -> str:
         return f"Planner({self.robot!r}, {self.scenario!r}, {self.ga!r})"

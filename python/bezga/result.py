@@ -2,22 +2,38 @@
 
 from __future__ import annotations
 
+import math
+import warnings
 from dataclasses import dataclass, field, fields
 
 import numpy as np
 
+from . import _core
+from .scenario import Scenario
+
+
+STATUSES: tuple[str, ...] = tuple(_core.STATUSES)
+"""The three status names, from the core's one table: "executable", "infeasible", "not-found"."""
+
+EXECUTABLE, INFEASIBLE, NOT_FOUND = STATUSES
+
 
 def score_text(objective: str, value: float) -> str:
     """An objective's score in words: ``"fitness (7) 956"`` for the seed's objective; for the
-    executable one its band (cpp/include/bezga/objective_executable.hpp), e.g. ``"executable, clear;
-    joint length 3.5 rad"``."""
+    executable one its band (cpp/include/bezga/objective_executable.hpp), e.g. ``"one branch, clear;
+    joint length 3.5 rad"``. A band is the objective's ranking, not the status: only ``status``
+    says whether a path is executable."""
     if objective != "executable":
         return f"fitness (7) {value:g}"
     if value < 1:
-        return f"not executable: one branch covers {100 * value:.0f}% of the path"
+        return f"fitness {value:.4g}: one branch covers {100 * value:.0f}% of the path"
     if value < 2:
-        return "executable, but closer to an obstacle than the safe distance"
-    return f"executable, clear; joint length {1 / (value - 2) - 1:.3g} rad" if value > 2 else "executable, clear"
+        return f"fitness {value:.4g}: one branch, closer to an obstacle than the safe distance"
+    return f"fitness {value:.4g}: one branch, clear" + (f"; joint length {1 / (value - 2) - 1:.3g} rad" if value > 2 else "")
+
+
+def _deprecated(old: str, new: str) -> None:
+    warnings.warn(f"PlanResult.{old} is deprecated, use {new}", DeprecationWarning, stacklevel=3)
 
 
 @dataclass(eq=False)
@@ -59,69 +75,128 @@ class PlanResult:
     wall_time: float  # seconds
     threads: int
     seed: int
-    # The executable objective's answer (issue 11; empty for the seed's objective): "executable",
-    # "infeasible" (the roadmap proved no path exists: reason says why; no GA run) or "not-found".
-    verdict: str = ""
+    # The status (cpp/include/bezga/status.hpp), for every result of both objectives: "executable" (a
+    # controller may run the path as planned), "infeasible" (the roadmap proved no executable path
+    # exists; reason says why) or "not-found" (reason says what the path lacks, in numbers).
+    status: str = NOT_FOUND
     reason: str = ""
-    verdict_code: str = ""  # the roadmap's code (cpp/include/bezga/roadmap.hpp)
-    warning_text: str = ""  # static links near boxes, one per line
+    verdict_code: str = ""  # the roadmap's code (cpp/include/bezga/roadmap.hpp); "" without a roadmap
+    warnings: tuple[str, ...] = ()  # each once: pieces left out of the clearance, the roadmap's notes
     roadmap_time: float = 0.0  # s
     segments: int = 1  # 1: one curve; > 1: a composite path (C2 chain), control_points (segments, order + 1, 3)
+    # The analysis of this path the status was decided from (point indices 0-based, -1 where none):
+    best_branch: int = -1  # 0..7 (bezga.BRANCHES order)
+    coverage: float = 0.0  # of the best branch, [0, 1]
+    within_precision: bool = False  # the joint motion stays on the path between the samples
+    clearance: float = math.inf  # m: moving links (pinned pieces left out) and tool, along the best stretch
+    clearance_index: int = -1  # the point
+    clearance_link: int = -1  # 0..5 = link 1..6, 6 = the tool point
+    clearance_box: int = -1  # index into scenario.obstacles
+    tool_clearance: float = math.inf  # m: the tool point alone, along the whole path
+    wrist_margin: float = math.nan  # |sin θ5|, the minimum along the best stretch
+    wrist_margin_index: int = -1
+    min_wrist_margin: float = float(_core.DEFAULT_MIN_WRIST_MARGIN)  # the limit the status used
+    # What it was planned for (orientation at A and B, obstacles, safe distance); None for a result
+    # built by hand.
+    scenario: Scenario | None = field(default=None, repr=False)
+
+    def __post_init__(self):
+        if self.status not in STATUSES:
+            raise ValueError(f"status must be one of {', '.join(STATUSES)}, got {self.status!r}")
+        if isinstance(self.warnings, str):
+            raise TypeError("warnings must be a tuple of strings, got a string")
+        self.warnings = tuple(dict.fromkeys(self.warnings))
 
     @property
-    def status(self) -> str:
-        """"executable", "infeasible" or "not-found" for the executable objective; "" for the seed's."""
-        return self.verdict
+    def executable(self) -> bool:
+        """status == "executable": a controller may run this path as planned."""
+        return self.status == EXECUTABLE
 
     @property
-    def warnings(self) -> tuple[str, ...]:
-        return tuple(line for line in self.warning_text.split("\n") if line)
+    def verdict(self) -> str:
+        """Deprecated: ``status``."""
+        _deprecated("verdict", "status")
+        return self.status
+
+    @property
+    def warning_text(self) -> str:
+        """Deprecated: ``warnings`` (a tuple)."""
+        _deprecated("warning_text", "warnings")
+        return "\n".join(self.warnings)
 
     def __eq__(self, other) -> bool:
         if not isinstance(other, PlanResult):
             return NotImplemented
         for f in fields(self):
+            if f.name == "scenario":  # what it was planned for, not what it found (a log keeps it in /config)
+                continue
             a, b = getattr(self, f.name), getattr(other, f.name)
             if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
                 a, b = np.asarray(a), np.asarray(b)
                 if a.shape != b.shape or not np.array_equal(a, b, equal_nan=a.dtype.kind == "f"):
                     return False
+            elif isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+                continue
             elif a != b:
                 return False
         return True
 
-    def analyse(self, robot, scenario, *, max_joint_step=None):
-        """The executable-path analysis (bezga.ExecutableReport) of this path for ``robot`` under ``scenario``:
-        its orientation (rpy, goal_rpy), obstacles and safe distance."""
+    def _scenario(self, scenario, method: str) -> Scenario:
+        if scenario is not None:
+            if not isinstance(scenario, Scenario):
+                raise TypeError(f"scenario must be a bezga.Scenario, got {type(scenario).__name__}")
+            if scenario != self.scenario:  # the result's own scenario again changes nothing
+                warnings.warn(f"PlanResult.{method}(..., scenario=) with another scenario than the result's is "
+                              "deprecated: a result knows its scenario (result.scenario)", DeprecationWarning,
+                              stacklevel=3)
+            return scenario
+        if self.scenario is None:
+            raise ValueError(f"this result does not know its scenario (scenario=None: built by hand); "
+                             f"pass {method}(..., scenario=)")
+        return self.scenario
+
+    def analyse(self, robot, scenario=None, *, max_joint_step=None):
+        """The executable-path analysis (bezga.ExecutableReport) of this path for ``robot`` under the
+        scenario it was planned for: its orientation (rpy, goal_rpy), obstacles and safe distance.
+        ``scenario`` is deprecated (the result's own is used without it)."""
+        return self._analysis(robot, self._scenario(scenario, "analyse"), max_joint_step)
+
+    def _analysis(self, robot, scenario: Scenario, max_joint_step=None):
         from .executable import analyse_path  # executable -> robot -> ... keeps this module light
 
         return analyse_path(robot, self.path, rpy=scenario.rpy, goal_rpy=scenario.goal_rpy, obstacles=scenario.obstacles,
                             safe_distance=scenario.safe_distance, max_joint_step=max_joint_step)
 
     def score(self) -> str:
-        """best_fitness in words, named by the objective (score_text)."""
+        """best_fitness in words, named by the objective (score_text); not the status."""
         return score_text(self.objective, self.best_fitness)
 
     def trajectory(self, robot, max_velocity=None, max_acceleration=None, max_tool_speed=None, rate=250, *,
-                   scenario=None):
-        """The time-optimal trajectory (bezga.Trajectory) along this path's executable IK branch.
+                   scenario=None, unsafe_ok: bool = False):
+        """The time-optimal trajectory (bezga.Trajectory) along this path's executable IK branch, under the
+        tool orientation the path was planned for. Limits and ``rate`` as bezga.time_parameterize.
 
-        The branch is the executable-path analysis' best one (``analyse``) under ``scenario``'s tool
-        orientation (None: R = I at A and B, the seed's). Limits and ``rate`` as
-        bezga.time_parameterize. ValueError when the path is not executable (no one branch from A to B).
+        ValueError naming the status and the reason unless ``status == "executable"``. ``unsafe_ok=True``
+        (for studies) returns one for any path one IK branch covers; the trajectory then says so
+        (``Trajectory.unsafe``, ``.status``, ``.reason``). ``scenario`` is deprecated.
         """
-        from .executable import analyse_path
         from .trajectory import executable_joint_path, time_parameterize
 
-        rpy, goal_rpy = ((0.0, 0.0, 0.0), None) if scenario is None else (scenario.rpy, scenario.goal_rpy)
-        report = analyse_path(robot, self.path, rpy=rpy, goal_rpy=goal_rpy)
-        return time_parameterize(robot, executable_joint_path(report), max_velocity=max_velocity,
+        if not isinstance(unsafe_ok, bool):
+            raise TypeError(f"unsafe_ok must be True or False, got {unsafe_ok!r}")
+        if self.status != EXECUTABLE and not unsafe_ok:
+            raise ValueError(f"no trajectory for a path whose status is {self.status!r}: {self.reason} "
+                             f"(a controller must not run it; trajectory(..., unsafe_ok=True) returns one for a study)")
+        report = self._analysis(robot, self._scenario(scenario, "trajectory"))
+        traj = time_parameterize(robot, executable_joint_path(report), max_velocity=max_velocity,
                                  max_acceleration=max_acceleration, max_tool_speed=max_tool_speed, rate=rate)
+        return traj.marked(self.status, self.reason)
 
     def summary(self) -> str:
         state = "interrupted after" if self.interrupted else "ran"
         shape = f"order {self.order}" if self.segments == 1 else f"{self.segments} order-{self.order} segments (C2)"
-        return (f"{shape}: {self.score()} (generation {self.best_generation}, {state} "
-                f"{self.generations_run}), {self.total_available} available configurations, "
+        notes = f"; {len(self.warnings)} warning{'s' if len(self.warnings) != 1 else ''}" if self.warnings else ""
+        return (f"{shape}: {self.status} ({self.reason}){notes}; {self.score()} (generation {self.best_generation}, "
+                f"{state} {self.generations_run}), {self.total_available} available configurations, "
                 f"{self.switches} switches, {self.gaps} points with none"
                 + (f", min clearance {', '.join(f'{c:.3f}' for c in self.min_clearance)} m" if len(self.min_clearance) else ""))

@@ -70,6 +70,8 @@ class Scenario:
     reduction: float = -1.0
     arc_length: bool = False
     goal_rpy: tuple[float, float, float] | None = None
+    # The smallest wrist margin |sin θ5| an "executable" result may have (docs/executable.md says why 5e-4).
+    min_wrist_margin: float = _core.DEFAULT_MIN_WRIST_MARGIN
 
     def __post_init__(self):
         set_ = lambda name, value: object.__setattr__(self, name, value)  # noqa: E731 (frozen)
@@ -87,6 +89,9 @@ class Scenario:
         if self.safe_distance < 0:
             raise ValueError(f"safe_distance must be at least 0, got {self.safe_distance:g}")
         set_("reduction", as_float(self.reduction, "reduction"))
+        set_("min_wrist_margin", as_float(self.min_wrist_margin, "min_wrist_margin"))
+        if not 0 <= self.min_wrist_margin <= 1:
+            raise ValueError(f"min_wrist_margin must be between 0 and 1 (|sin θ5|), got {self.min_wrist_margin:g}")
         if not isinstance(self.arc_length, bool):
             raise TypeError(f"arc_length must be True or False, got {self.arc_length!r}")
 

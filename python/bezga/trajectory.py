@@ -15,6 +15,7 @@ rest and is sampled at ``rate`` Hz, its optimal duration rounded up to whole con
 from __future__ import annotations
 
 import math
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -46,6 +47,19 @@ class Trajectory:
     max_velocity: np.ndarray = field(repr=False)  # (6,) rad/s, the limits used
     max_acceleration: np.ndarray = field(repr=False)  # (6,) rad/s²
     max_tool_speed: float = math.inf  # m/s; inf = none
+    # The status of the path it follows (PlanResult.status) and its reason; "" for a joint path
+    # given directly. unsafe: made for a path whose status is not "executable" (unsafe_ok=True).
+    status: str = ""
+    reason: str = ""
+
+    @property
+    def unsafe(self) -> bool:
+        """Made for a path a controller must not run (status not "executable", unsafe_ok=True)."""
+        return self.status not in ("", "executable")
+
+    def marked(self, status: str, reason: str) -> "Trajectory":
+        """This trajectory labelled with the status and reason of the path it follows."""
+        return dataclasses.replace(self, status=status, reason=reason)
 
     def __eq__(self, other) -> bool:
         if not isinstance(other, Trajectory):
@@ -61,7 +75,8 @@ class Trajectory:
 
     def summary(self) -> str:
         tool = "" if math.isinf(self.max_tool_speed) else f", tool speed <= {self.max_tool_speed:g} m/s"
-        return (f"trajectory: {self.duration:.3f} s ({len(self.t)} samples at {self.rate:g} Hz; optimum "
+        unsafe = f"UNSAFE, for study only (path {self.status}: {self.reason}) " if self.unsafe else ""
+        return (f"{unsafe}trajectory: {self.duration:.3f} s ({len(self.t)} samples at {self.rate:g} Hz; optimum "
                 f"{self.optimal_duration:.4f} s), peak tool speed {self.tool_speed.max():.3f} m/s{tool}")
 
     def columns(self) -> dict[str, np.ndarray]:
@@ -91,7 +106,8 @@ class Trajectory:
         table = pa.table(self.columns())
         metadata = {"rate": self.rate, "duration": self.duration, "optimal_duration": self.optimal_duration,
                     "max_velocity": self.max_velocity.tolist(), "max_acceleration": self.max_acceleration.tolist(),
-                    "max_tool_speed": None if math.isinf(self.max_tool_speed) else self.max_tool_speed}
+                    "max_tool_speed": None if math.isinf(self.max_tool_speed) else self.max_tool_speed,
+                    "status": self.status, "reason": self.reason, "unsafe": self.unsafe}
         import json
 
         from ._files import write_atomic

@@ -97,10 +97,10 @@ TEST(PlannerComposite, QueryWhereOneCurveFailsIsExecutableAsAChain) {
   const Scenario s = query18();
   const Planner planner(robot, s, small_ga(1));
   const PlanResult one = planner.plan(3, 1);
-  EXPECT_EQ(one.status, "not-found");
+  EXPECT_EQ(one.status, bezga::Status::not_found);
   EXPECT_EQ(one.segments, 1);
   const PlanResult r = planner.plan(3);  // auto, the executable objective's default
-  ASSERT_EQ(r.status, "executable") << r.reason;
+  ASSERT_EQ(r.status, bezga::Status::executable) << r.reason;
   ASSERT_GT(r.segments, 1);
   EXPECT_EQ(r.order, 3);
   EXPECT_EQ(r.control_points.rows(), r.segments * 4);

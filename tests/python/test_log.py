@@ -85,7 +85,10 @@ def test_round_trip_is_exact(tmp_path, case):
     path = write(tmp_path, result, boxes=case.get("boxes", 2))
     back = read_log(path)
     assert back == result
+    assert back.scenario == scenario(len(result.path), case.get("boxes", 2))  # the logged one, from /config
     for f in fields(bezga.PlanResult):
+        if f.name == "scenario":
+            continue
         a, b = getattr(result, f.name), getattr(back, f.name)
         if isinstance(a, np.ndarray):
             assert b.dtype == {"b": np.dtype(bool), "i": np.dtype(np.int64), "f": np.dtype(np.float64)}[a.dtype.kind], f.name
@@ -132,7 +135,7 @@ def test_interrupted_run_is_a_complete_log_marked_interrupted(tmp_path):
         metadata = {m.name: m.metadata for m in reader.iter_metadata()}
         (_, _, message), = reader.iter_messages(topics=["/result"])
     assert metadata["bezga"]["status"] == "interrupted"
-    assert json.loads(message.data)["status"] == "interrupted"
+    assert json.loads(message.data)["run"] == "interrupted"  # the file's state; "status" is the plan's
     assert sum(1 for _, channel, _ in messages(path) if channel.topic == "/generation") == 3
     assert read_log_bundle(write(tmp_path, synthetic_result(8), name="done.mcap")).status == "complete"
 

@@ -84,10 +84,11 @@ def test_plan_on_an_infeasible_query_answers_at_once(limited):
     assert result.generations_run == 0 and result.evaluations == 0
 
 
-def test_seed_objective_has_no_status(limited):
+def test_seed_objective_gets_the_status_of_its_path_but_no_roadmap(limited):
     scene = bezga.Scenario(start=SEED_A, goal=SEED_B, points=100)
     result = bezga.Planner(limited, scene, bezga.GAConfig(population=10, generations=3)).plan(order=3)
-    assert result.status == "" and result.warnings == ()
+    assert result.status in ("executable", "not-found") and result.reason
+    assert result.verdict_code == "" and result.warnings == ()
 
 
 def resampled(polyline, count=1000):
@@ -119,5 +120,5 @@ def test_an_unproved_query_is_unresolved_and_the_planner_never_calls_it_infeasib
     np.testing.assert_allclose(limited.fk(answer.joints)[:, :3, 3], answer.path, atol=1e-6)  # its angles reach its points
     result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable", population=20, generations=5)).plan(order=3)
     assert result.status in ("executable", "not-found")
-    assert result.verdict_code == "unresolved" and result.reason.startswith("the roadmap could not decide")
+    assert result.verdict_code == "unresolved" and "the roadmap could not decide" in result.reason
     assert result.generations_run > 0  # the GA ran, from the roadmap's last path

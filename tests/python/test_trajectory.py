@@ -202,7 +202,7 @@ def test_a_path_that_is_not_executable_is_refused():
     far = bezga.Planner(ROBOT, seed_line, bezga.GAConfig()).evaluate(np.array([seed_line.start, (3.0, 0.0, 0.5),
                                                                                 seed_line.goal]))
     assert not far.analyse(ROBOT, seed_line).executable
-    with pytest.raises(ValueError, match="not executable"):
+    with pytest.raises(ValueError, match="status is 'not-found'"):
         far.trajectory(ROBOT)
 
 

@@ -97,10 +97,14 @@ GAResult run_ga(const Objective& objective, const GAConfig& config, const Progre
 // The same with a seeded start (the executable objective's roadmap seeds, planner.cpp): the
 // initial population is drawn exactly as above, then its first seeds.size() individuals are
 // replaced by the seeds (each gene_count() values, clipped to the bounds); the run also stops
-// after the first generation whose best fitness is >= stop_at. With no seeds and stop_at =
-// +inf it is run_ga above, draw for draw.
+// after the first generation whose best fitness is >= stop_at and whose best genes `accept`
+// takes (no accept: any); accept is asked once per new best, on the calling thread, so the run
+// stays the same for every thread count. With no seeds and stop_at = +inf it is run_ga above,
+// draw for draw.
+using AcceptFn = std::function<bool(const std::vector<double>& genes)>;
 GAResult run_ga_seeded(const Objective& objective, const GAConfig& config, const std::vector<std::vector<double>>& seeds,
-                       double stop_at, const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr);
+                       double stop_at, const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr,
+                       const AcceptFn& accept = {});
 
 // The GA's random numbers (see the top of this file).
 class GaRandom {

@@ -7,9 +7,12 @@
 // are left out: they would otherwise pin every path's clearance and flatten the tier, issue 11;
 // the roadmap reports them as warnings instead):
 //   f = coverage                              in [0, 1) when no branch covers the path;
-//   f = 1 + (c + P) / (delta + P)             in [1, 2) when one does but c < delta;
-//   f = 2 + 1 / (1 + joint_length)            in (2, 3] when c >= delta,
-// with c = min(clearance, delta) and P = the largest link radius. c >= -P always (a segment's
+//   f = 1 + min(k, w / w_min)                 in [1, 2) when one does but c < delta or w < w_min,
+//           with k = (c + P) / (delta + P) (1 when c >= delta; the second term only when w < w_min);
+//   f = 2 + 1 / (1 + joint_length)            in (2, 3] when c >= delta and w >= w_min,
+// with c = min(clearance, delta), P = the largest link radius, w the wrist margin |sin theta5|
+// (the smallest along the walk) and w_min = scenario.min_wrist_margin: the top tier is the
+// status's clearance and margin rules (status.hpp), the precision check between samples aside. c >= -P always (a segment's
 // distance is >= 0), so penetrating paths rank below grazing ones and never below the
 // non-executable ones; with all radii 0 the middle line is 1 + c / delta. For delta = 0 the
 // test is c >= 0, and a colliding path scores 1 + (c + P) / P (1 when P = 0).

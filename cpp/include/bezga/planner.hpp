@@ -29,12 +29,16 @@ class Planner {
   const Scenario& scenario() const { return scenario_; }
   const GAConfig& config() const { return config_; }
 
+  // Every result carries its scenario and the status of its path (status.hpp: executable or
+  // not-found from the analysis of the returned path; infeasible only from the roadmap), with
+  // its reason and warnings; the seed's objective's search and fitness are unchanged.
   // With GAConfig::objective == "executable" at a fixed orientation, plan() asks the roadmap
   // (roadmap.hpp) first: unsolvable -> status "infeasible" at once (the straight line's
-  // analysis, no GA run); solvable -> the GA starts from the least-squares fit of its polyline
-  // plus perturbations (the gene bounds widened to hold that path when it leaves them) and stops
-  // once the best path is executable and clear (unless
-  // GAConfig::refine); status "executable" or "not-found". The seed's objective is unchanged.
+  // analysis, no GA run; should that line be executable after all, it is "executable" with a
+  // warning); solvable -> the GA starts from the least-squares fit of its polyline plus
+  // perturbations (the gene bounds widened to hold that path when it leaves them) and stops
+  // once the best path is in the objective's top tier and its status is "executable" (unless
+  // GAConfig::refine); status "executable" or "not-found".
   // Runs the GA for a curve of this order (1..10: "order must be between 1 and 10, got 11").
   // Order 1 has no genes: the result is the straight line's analysis (generations_run = 0).
   // progress and cancel: see run_ga. Thread-safe (const): plans may run concurrently.
@@ -68,6 +72,8 @@ class Planner {
 
  private:
   PlanResult finish(const class Objective& objective, const GAResult& ga, std::chrono::steady_clock::time_point t0) const;
+  // r.scenario, and r's status, reason and warnings from the analysis of its path (status.hpp).
+  void label(PlanResult& r) const;
 
   Robot robot_;
   Scenario scenario_;

@@ -13,6 +13,8 @@
 #include "bezga/bezier.hpp"
 #include "bezga/ik.hpp"
 #include "bezga/route.hpp"
+#include "bezga/scenario.hpp"
+#include "bezga/status.hpp"
 
 namespace bezga {
 
@@ -58,15 +60,19 @@ struct PlanResult {
   PointFlags near_obstacle;       // n: point within safe_distance of some box (closed form, as the objective)
   int points_near_obstacles = 0;  // sum of near_obstacle
 
-  // --- the answer (the executable objective, issue 11; empty for the seed's objective) ---
-  // "executable" (the path is executable and its moving links and tool clear every box),
-  // "infeasible" (the roadmap proved no path exists at its resolution: reason says why, no GA
-  // run) or "not-found" (the roadmap found a corridor, but no curve of this order followed it).
-  std::string status;
+  // --- the status (status.hpp), for every result of every objective ---
+  // executable: a controller may run the path as planned; infeasible: the roadmap proved no
+  // executable path exists (reason says why; the path is the straight line, not an answer);
+  // not-found: the path is not executable, reason says what it lacks, in numbers.
+  Status status = Status::not_found;
   std::string reason;
-  std::string verdict_code;           // the roadmap's code (roadmap.hpp)
-  std::vector<std::string> warnings;  // static links near boxes, said up front
+  std::string verdict_code;           // the roadmap's code (roadmap.hpp); empty without a roadmap
+  std::vector<std::string> warnings;  // each once: pieces left out of the clearance, the roadmap's notes
+  PathCheck check;                    // the analysis of this path the status was decided from
   double roadmap_s = 0;               // time in the roadmap
+
+  // --- what it was planned for: orientation at A and B, obstacles, safe distance, wrist margin ---
+  Scenario scenario;
 
   // --- the run ---
   std::string objective;  // the objective's name ("paper")

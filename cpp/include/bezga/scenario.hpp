@@ -15,6 +15,9 @@ namespace bezga {
 // Upper bound on Scenario::points (memory: about 100 bytes per point and thread).
 constexpr int kMaxPoints = 10'000'000;
 
+// Scenario::min_wrist_margin's default.
+constexpr double kDefaultMinWristMargin = 5e-4;
+
 struct Scenario {
   Eigen::Vector3d start{-0.1, 0.2, 0.7};  // A, m
   Eigen::Vector3d goal{0.3, -0.1, 0.4};   // B, m
@@ -29,10 +32,14 @@ struct Scenario {
   std::vector<Box> obstacles;
   double safe_distance = 0.05;  // delta, m
   double reduction = -1.0;      // lambda: SAC_i is multiplied by it at points within delta of a box
+  // The smallest wrist margin |sin theta5| along the path that a result may have and still be
+  // "executable" (status.hpp; docs/executable.md says why this default): 5e-4, theta5 at least
+  // 0.03 degrees from the wrist singularity (a margin that prints as 0.000 is refused).
+  double min_wrist_margin = kDefaultMinWristMargin;
 };
 
 // Throws InvalidArgument, naming the field, unless: points in [2, kMaxPoints]; start, goal,
-// rpy, goal_rpy, safe_distance and reduction finite; safe_distance >= 0; every box valid (min <= max);
+// rpy, goal_rpy, safe_distance and reduction finite; safe_distance >= 0; min_wrist_margin in [0, 1]; every box valid (min <= max);
 // start and goal each reachable in at least one arm configuration within the robot's limits,
 // e.g. "scenario.start (1.2, 0, 0.4) is out of reach: its wrist centre is 0.123 m beyond the
 // arm's reach", or "... is within reach, but no IK branch is within the joint limits of robot

@@ -1,0 +1,68 @@
+// The status of a path (status.hpp): decided from the analysis, each rule on a real path.
+#include <gtest/gtest.h>
+
+#include "bezga/executable.hpp"
+#include "bezga/planner.hpp"
+#include "bezga/status.hpp"
+
+namespace bezga {
+namespace {
+
+Points seed_line() {
+  const Scenario s;
+  return (Points(2, 3) << s.start.transpose(), s.goal.transpose()).finished();
+}
+
+Points sampled(const Scenario& s) {
+  Points path(s.points, 3);
+  for (int i = 0; i < s.points; ++i)
+    path.row(i) = (s.start + (s.goal - s.start) * (static_cast<double>(i) / (s.points - 1))).transpose();
+  return path;
+}
+
+TEST(Status, NamesComeFromOneTableAndParseBack) {
+  for (const Status s : {Status::executable, Status::infeasible, Status::not_found}) EXPECT_EQ(parse_status(to_string(s)), s);
+  EXPECT_STREQ(to_string(Status::not_found), "not-found");
+  EXPECT_THROW(parse_status("yes"), InvalidArgument);
+}
+
+TEST(Status, AWristCrossingIsNotExecutableAndTheReasonSaysWhere) {
+  Scenario s;
+  s.points = 400;
+  const Robot robot = Robot::preset("paper");
+  const PathCheck c = check_path(robot, s, sampled(s));
+  ASSERT_DOUBLE_EQ(c.coverage, 1.0);
+  ASSERT_LT(c.wrist_margin, s.min_wrist_margin);
+  EXPECT_EQ(c.status, Status::not_found);
+  EXPECT_NE(c.reason.find("wrist margin"), std::string::npos) << c.reason;
+  s.min_wrist_margin = 0;
+  EXPECT_EQ(check_path(robot, s, sampled(s)).status, Status::executable);
+}
+
+TEST(Status, APathThroughABoxIsNotExecutable) {
+  Scenario s;
+  s.points = 400;
+  s.min_wrist_margin = 0;
+  s.obstacles = {Box::from_limits(0.0, -0.05, 0.45, 0.2, 0.15, 0.65)};
+  const PathCheck c = check_path(Robot::preset("paper"), s, sampled(s));
+  EXPECT_LT(c.clearance, 0);
+  EXPECT_EQ(c.clearance_box, 0);
+  EXPECT_EQ(c.status, Status::not_found);
+  EXPECT_NE(c.reason.find("closest approach"), std::string::npos) << c.reason;
+}
+
+TEST(Status, EveryPlannerResultCarriesItsScenarioAndStatus) {
+  Scenario s;
+  s.points = 200;
+  s.rpy = Eigen::Vector3d(0, 0, 0.1);
+  const Planner planner(Robot::preset("paper"), s);
+  const PlanResult line = planner.straight_line();
+  EXPECT_EQ(line.scenario.rpy, s.rpy);
+  EXPECT_EQ(line.status, check_path(planner.robot(), s, line.path).status);
+  EXPECT_FALSE(line.reason.empty());
+  const PlanResult given = planner.evaluate(seed_line());
+  EXPECT_EQ(given.status, line.status);
+}
+
+}  // namespace
+}  // namespace bezga
