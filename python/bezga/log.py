@@ -162,9 +162,11 @@ def _payloads(result, robot, scenario, ga, extra, start_ns: int) -> list[tuple[s
     payloads = [("/config", _dumps(config)), ("/scene", _dumps(_scene_update(result, scenario, stamp(1))))]
     payloads += [("/generation", _dumps({"generation": g + 1, "best": _real(best), "mean": _real(mean)}))
                  for g, (best, mean) in enumerate(zip(result.fitness_history, result.mean_fitness_history))]
-    message = {"run": _run(result), "status": result.status, "reason": result.reason,
-               "warnings": list(result.warnings)}
-    message.update({f.name: _encode_field(getattr(result, f.name), f.name) for f in fields(PlanResult)})
+    # The plan's own status, reason and warnings are PlanResult fields; "run" is the run's completeness.
+    message = {"run": _run(result)}
+    # The scenario travels in /config (the result's own, when it has one).
+    message.update({f.name: _encode_field(getattr(result, f.name), f.name) for f in fields(PlanResult)
+                    if f.name != "scenario"})
     payloads.append(("/result", _dumps(message)))
     return [(topic, stamp(sequence), data) for sequence, (topic, data) in enumerate(payloads)]
 
@@ -223,7 +225,7 @@ def _encode_field(value, name: str):
         return _encode_array(value, name)
     if isinstance(value, str):
         return value
-    if isinstance(value, (tuple, list)) and all(isinstance(v, str) for v in value):  # e.g. warnings
+    if isinstance(value, tuple) and all(isinstance(v, str) for v in value):  # warnings
         return list(value)
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
@@ -255,12 +257,12 @@ def _encode_array(array: np.ndarray, name: str) -> dict:
 
 
 def _decode_field(value, name: str, annotation: str):
+    if annotation == "tuple[str, ...]":
+        if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+            raise ValueError(f"{name}: expected a list of strings, got {value!r}")
+        return tuple(value)
     if isinstance(value, dict):
         return _decode_array(value, name)
-    if isinstance(value, list):  # strings (warnings), logged as a JSON array
-        if not all(isinstance(v, str) for v in value):
-            raise ValueError(f"{name}: expected strings, got {str(value)[:80]}")
-        return tuple(value)
     if annotation == "str":  # a string field is never an infinity stand-in
         if not isinstance(value, str):
             raise ValueError(f"{name}: expected a string, got {value!r}")
@@ -417,7 +419,8 @@ def _trajectory_payloads(trajectory, robot: Robot, start_ns: int) -> list[tuple[
                    optimal_duration=_real(trajectory.optimal_duration),
                    max_velocity=[_real(v) for v in trajectory.max_velocity],
                    max_acceleration=[_real(v) for v in trajectory.max_acceleration],
-                   max_tool_speed=_real(trajectory.max_tool_speed))
+                   max_tool_speed=_real(trajectory.max_tool_speed), status=trajectory.status, reason=trajectory.reason,
+                   unsafe=trajectory.unsafe)
     stamp = _stamp(start_ns)
     payloads = [("/trajectory", start_ns, _dumps(message)),
                 ("/arm/links", start_ns, _dumps({"deletions": [], "entities": _link_entities(robot, stamp)}))]
@@ -554,7 +557,8 @@ def read_trajectory(path):
                           optimal_duration=_unreal(message["optimal_duration"]),
                           max_velocity=np.array([_unreal(v) for v in message["max_velocity"]]),
                           max_acceleration=np.array([_unreal(v) for v in message["max_acceleration"]]),
-                          max_tool_speed=_unreal(message["max_tool_speed"]))
+                          max_tool_speed=_unreal(message["max_tool_speed"]),
+                          status=str(message.get("status", "")), reason=str(message.get("reason", "")))
     except (KeyError, TypeError, ValueError) as exc:
         raise ValueError(f"{path}: malformed /trajectory message: {type(exc).__name__}: {exc}") from None
 
@@ -586,14 +590,17 @@ def _bundle(path: Path, records: _Records) -> LogBundle:
             raise ValueError(f"{path}: not a bezga log (no {topic} message)")
     config, message = records.messages["/config"][0], records.messages["/result"][-1]
     try:
-        # Logs written before composite paths have no "segments" field: one curve.
-        values = {f.name: _decode_field(message[f.name], f.name, f.type) for f in fields(PlanResult)
-                  if f.name in message or f.name != "segments"}
-        result = PlanResult(**values)
-        _check_shapes(result)
         scenario_table = dict(config["scenario"])
         scenario_table["obstacles"] = tuple(Box(**box) for box in scenario_table["obstacles"])
         scenario = Scenario(**scenario_table)
+        # Older logs lack the later fields (segments, the status's figures): their defaults; a
+        # missing field without a default makes PlanResult raise TypeError below.
+        values = {f.name: _decode_field(message[f.name], f.name, f.type) for f in fields(PlanResult)
+                  if f.name in message and f.name != "scenario"}
+        if values.get("status") in ("complete", "interrupted"):  # a log from before the status: no plan status
+            del values["status"]
+        result = PlanResult(**values, scenario=scenario)
+        _check_shapes(result)
         ga = GAConfig(**config["ga"])
         robot = Robot.from_dict(config["robot"])
     except (AttributeError, KeyError, TypeError, ValueError, IndexError, RecursionError, OverflowError) as exc:
