@@ -275,7 +275,7 @@ def trajectory_for(result: PlanResult, robot, scenario):
     unless the result's status is "executable" (a controller may run nothing else)."""
     if result.status != "executable":
         return None
-    return result.trajectory(robot, scenario=scenario)
+    return result.trajectory(robot, scenario=None if result.scenario is not None else scenario)
 
 
 def format_vector(v) -> str:

@@ -22,7 +22,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .result import PlanResult
 
 __all__ = ["JUMP_RAD", "POINTS_NOTE", "SEED_ROBOTS", "SEED_STRAIGHT_LINE", "SEED_TABLE4", "SEED_TABLE5", "SeedRow",
-           "Smoothness", "paper_summary", "plan_summary", "plural", "run_lines", "smoothness", "status_section",
+           "Smoothness", "paper_summary", "plan_summary", "plural", "reason_text", "run_lines", "smoothness", "status_section",
            "status_text"]
 
 SEED_ROBOTS = ("paper", "paper-limited")
@@ -73,8 +73,13 @@ POINTS_NOTE = "Point numbers are 0-based (a path's first point is point 0), as i
 def status_text(result: PlanResult) -> str:
     """The result's status and its reason, as every output prints them: "infeasible: <reason>",
     "executable". Read from ``result.status`` and ``result.reason``, never worked out here."""
-    status = result.status or "no status"
-    return f"{status}: {result.reason}" if result.reason else status
+    reason = reason_text(result)
+    return f"{result.status}: {reason}" if reason else result.status
+
+
+def reason_text(result: PlanResult) -> str:
+    """The result's reason without the status word some reasons start with ("executable: one IK branch ...")."""
+    return result.reason.removeprefix(f"{result.status}: ")
 
 
 def plural(count: int, one: str, many: str | None = None) -> str:
@@ -94,7 +99,7 @@ def run_lines(label: str, result: PlanResult, trajectory=None, files=()) -> list
         written = f" written to {' and '.join(files)}" if files else ""
         outcome = f"trajectory {trajectory.duration:.3f} s{written}"
     else:
-        outcome = f"no trajectory file (status {result.status or 'none'}: only an executable path gets one)"
+        outcome = f"no trajectory file (status {result.status}: only an executable path gets one)"
     head = f"{label}: {status_text(result)}{_interrupted(result)}"
     return [f"{head}; {', '.join(measures)}; {outcome}"] + [f"  warning: {w}" for w in result.warnings]
 
@@ -171,7 +176,7 @@ def paper_summary(run: PaperRun) -> str:
         out.append(f"| C{k + 1} {name} | {SEED_STRAIGHT_INTERVALS[k]} | "
                    + " | ".join(format_runs(p.survey.intervals[k]) for p in presets) + " |")
     out.append("| fitness (7) | – | " + " | ".join(_num(p.straight.best_fitness) for p in presets) + " |")
-    out.append("| status | – | " + " | ".join(p.straight.status or "no status" for p in presets) + " |")
+    out.append("| status | – | " + " | ".join(p.straight.status for p in presets) + " |")
     out.append("")
     out += [_straight_text(presets, n), ""]
 
@@ -210,7 +215,7 @@ def paper_summary(run: PaperRun) -> str:
         for p in presets:
             case = p.obstacle[order]
             b, a = case.before, case.after
-            out.append(f"| {order} | bezga `{p.preset}` | {_box(case.box)} | {a.status or 'no status'} | "
+            out.append(f"| {order} | bezga `{p.preset}` | {_box(case.box)} | {a.status} | "
                        f"{_num(a.best_fitness)}{_interrupted(a)} | "
                        f"{a.best_generation} | {_points(a.control_points[1:-1])} | {a.total_available} | {a.switches} | "
                        f"{_clearance(b)} → {_clearance(a)} | {b.points_near_obstacles} → {a.points_near_obstacles} | "
@@ -332,7 +337,7 @@ def _executable_cells(r, fitness: float, result: PlanResult) -> list[str]:
     """status (the result's), branch, coverage, largest step, joint length, path length, three margins, arm
     clearance, fitness: the analysis' numbers, never its own verdict, beside the result's status."""
     clearance = "–" if math.isinf(r.arm_clearance) else f"{r.arm_clearance:.3f}"
-    status = result.status or "no status"
+    status = result.status
     if r.best_branch < 0:
         return [status, "none", "0", "–", "–", f"{r.cartesian_length:.3f}", "–", "–", "–", "–", _num(fitness)]
     stretch = "" if r.executable else f" (points {r.stretch[0]}-{r.stretch[1]})"
@@ -493,7 +498,7 @@ def plan_summary(config: RunConfig, straight: PlanResult, results: dict[int, Pla
               "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     singular = False
     for label, r in labelled_results:
-        report = r.analyse(config.robot, s)
+        report = r.analyse(config.robot, None if r.scenario is not None else s)  # the scenario it was planned for
         singular |= report.crosses_wrist_singularity
         cells = [label + _interrupted(r), *_executable_cells(report, r.best_fitness, r)]
         lines.append("| " + " | ".join(cells) + " |")
@@ -524,7 +529,7 @@ def status_section(labelled_results, preset: str | None = None, *, level: str = 
     where = f" (`{preset}`)" if preset else ""
     lines = [f"{level} Status{where}", ""] + ([STATUS_NOTE, ""] if explain else [])
     for label, r in labelled_results:
-        lines.append(f"- {label}: **{r.status or 'no status'}**" + (f": {r.reason}" if r.reason else "")
+        lines.append(f"- {label}: **{r.status}**" + (f": {reason_text(r)}" if r.reason else "")
                      + _interrupted(r))
         lines += [f"  - warning: {w}" for w in r.warnings]
     return lines
@@ -534,7 +539,7 @@ def status_section(labelled_results, preset: str | None = None, *, level: str = 
 
 
 def _result_row(order: str, source: str | None, r: PlanResult, *, status: bool = False) -> str:
-    cells = [order] + ([source] if source is not None else []) + ([r.status or "no status"] if status else [])
+    cells = [order] + ([source] if source is not None else []) + ([r.status] if status else [])
     cells += [_num(r.best_fitness) + _interrupted(r), str(r.best_generation) if r.order > 1 else "–",
               _points(np.asarray(r.control_points).reshape(-1, 3)[1:-1]) if r.order > 1 else "–", str(r.total_available), _route(r),
               str(r.switches), str(r.gaps), _yes(r.feasible)]
@@ -550,7 +555,7 @@ def _smoothness_table(labelled, *, seed_row: bool) -> list[str]:
                     f"| not checked | not checked | – | – | {SEED_SMOOTHNESS_RAD:g} |")
     for label, preset, r in labelled:
         s = smoothness(r)
-        rows.append(f"| {label} | `{preset}` | {r.status or 'no status'} | " + " | ".join(_rad(x) for x in s.max_step)
+        rows.append(f"| {label} | `{preset}` | {r.status} | " + " | ".join(_rad(x) for x in s.max_step)
                     + f" | {s.jumps[3]} | {s.jumps[5]} | {_rad(s.paper_test)} |")
     return rows
 

@@ -41,7 +41,7 @@ def check_logged(tmp_path, result, robot, scene, ga) -> None:
     assert result.interrupted and result.generations_run >= 1
     assert len(result.fitness_history) == len(result.mean_fitness_history) == result.generations_run
     bundle = read_log_bundle(write_log(tmp_path / "partial.mcap", result, robot=robot, scenario=scene, ga=ga))
-    assert bundle.status == "interrupted" and bundle.result == result
+    assert bundle.run == "interrupted" and bundle.result == result
     np.testing.assert_array_equal(bundle.result.fitness_history, result.fitness_history)
 
 
@@ -133,7 +133,7 @@ def test_sigint_to_bezga_plan_exits_130_with_the_interrupted_log(tmp_path):
     assert stopped_after < 10, stopped_after
     bundle = read_log_bundle(logs / "order2.mcap")
     result = bundle.result
-    assert bundle.status == "interrupted" and result.interrupted
+    assert bundle.run == "interrupted" and result.interrupted
     assert 1 <= result.generations_run < ENDLESS and bundle.ga.generations == ENDLESS
     assert len(result.fitness_history) == result.generations_run
     assert result.path.shape == (60, 3) and result.order == 2

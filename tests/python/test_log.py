@@ -293,12 +293,13 @@ def test_bad_input_fails_before_any_file(tmp_path):
 def test_damaged_file_raises_value_error_naming_it(tmp_path, damage):
     path = write(tmp_path, synthetic_result(18))
     data = path.read_bytes()
+    flip = data.index(b"\x28\xb5\x2f\xfd") + 64  # inside the first zstd-compressed chunk, wherever it starts
     broken = {
         "truncated": data[:-40],
         "half": data[: len(data) // 2],
         "garbage": b"this is not an MCAP file at all\n" * 10,
         "empty": b"",
-        "flipped": data[:200] + bytes([data[200] ^ 0xFF]) + data[201:],
+        "flipped": data[:flip] + bytes([data[flip] ^ 0xFF]) + data[flip + 1:],
     }[damage]
     path.write_bytes(broken)
     with pytest.raises(ValueError, match=str(path).replace("\\", "\\\\")):
