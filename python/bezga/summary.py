@@ -304,8 +304,8 @@ def _executable_section(run: PaperRun) -> list[str]:
                          f"{_count_of(exe_ok, cases, 'executable-objective path')} executable"
                          + (f" ({', '.join(proved)}: proved infeasible)" if proved else ""))
     text = (f"Of the {len(presets[0].executable)} cases, executable meaning what the status says (one branch from A "
-            f"to B, within the precision, every moving link and the tool at least δ = {run.safe_distance:g} m "
-            "from the box, the wrist margin above its minimum): " + "; ".join(sentences) + ". The executable objective gives up some of the seed's "
+            f"to B, within the precision, the links and the tool at least δ = {run.safe_distance:g} m "
+            "from the box, any piece left out named in the warnings, the wrist margin above its minimum): " + "; ".join(sentences) + ". The executable objective gives up some of the seed's "
             "fitness (7) for one continuous branch and a shorter joint motion; the margins are reported, not "
             "optimised. Figures 16a/b show all six joint angles along each path's best branch, 17a/b the paths.")
     # Link 1 is the column from the base and the shoulder offset: a box reaching into it is beyond any tool path.
