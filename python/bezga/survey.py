@@ -92,11 +92,10 @@ def why_none(robot: Robot, line: Survey, rpy=(0.0, 0.0, 0.0)) -> list[str]:
     if far < missing.size:
         lines.append(f"{_count(int(missing.size - far))} with none {'is' if missing.size - far == 1 else 'are'} "
                      f"within reach at rpy {vec}, but every IK solution there leaves {robot.name}'s joint limits")
-    if far and not np.array_equal(rpy, (np.pi, 0.0, 0.0)):
+    if not np.allclose(rpy, (np.pi, 0.0, 0.0)):
         down = int(Robot.arm_configurations(robot.validity(line.points[missing], (np.pi, 0.0, 0.0))).any(axis=1).sum())
-        if down:
-            lines.append(f"with the tool pointing down (--rpy {np.pi:.4f} 0 0), {_count(down)} of them "
-                         f"{'has' if down == 1 else 'have'} a configuration")
+        lines.append(f"with the tool pointing down (--rpy {np.pi:.4f} 0 0), {down or 'none'} of them "
+                     f"{'has' if down == 1 else 'have'} a configuration")
     return lines
 
 
