@@ -1,4 +1,5 @@
-"""The batch's progress bar on stderr (rich): done / failed / remaining, queries per second."""
+"""The batch's progress on stderr: done / failed / remaining, queries per second. A live bar (rich) in a
+terminal; without one (a pipe, a file, CI) one plain line when the batch ends, not a bar drawn into a file."""
 
 from __future__ import annotations
 
@@ -18,8 +19,10 @@ class BatchProgress:
         self._t0 = time.perf_counter()
 
     def __enter__(self) -> BatchProgress:
+        import sys
+
         self._t0 = time.perf_counter()
-        if not self.quiet:
+        if not self.quiet and _is_terminal(sys.stderr):
             from rich.console import Console
             from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -34,6 +37,10 @@ class BatchProgress:
             self._bar.update(self._task, info=self._info())
             self._bar.__exit__(*exc)
             self._bar = None
+        elif not self.quiet:
+            import sys
+
+            print(f"batch: {self.done}/{self.total}, {self._info()}", file=sys.stderr, flush=True)
 
     def advance(self, row: dict) -> None:
         self.done += 1
@@ -50,3 +57,10 @@ class BatchProgress:
     def _info(self) -> str:
         return (f"done {self.done - self.failed}, failed {self.failed}, remaining {self.total - self.done}, "
                 f"{self.rate:.1f} queries/s")
+
+
+def _is_terminal(stream) -> bool:
+    try:
+        return stream.isatty()
+    except (AttributeError, ValueError):  # no isatty, or closed
+        return False
