@@ -1,6 +1,10 @@
 // The status of a path (status.hpp): decided from the analysis, each rule on a real path.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <string>
+
+#include "bezga/error.hpp"
 #include "bezga/executable.hpp"
 #include "bezga/planner.hpp"
 #include "bezga/status.hpp"
@@ -26,17 +30,23 @@ TEST(Status, NamesComeFromOneTableAndParseBack) {
   EXPECT_THROW(parse_status("yes"), InvalidArgument);
 }
 
-TEST(Status, AWristCrossingIsNotExecutableAndTheReasonSaysWhere) {
+TEST(Status, AWristMarginBelowTheMinimumIsNotExecutableAndTheReasonSaysWhere) {
+  // The seed's line on the paper arm passes close to theta5 = 0 (|sin theta5| about 0.002).
   Scenario s;
   s.points = 400;
-  const Robot robot = Robot::preset("paper");
-  const PathCheck c = check_path(robot, s, sampled(s));
-  ASSERT_DOUBLE_EQ(c.coverage, 1.0);
-  ASSERT_LT(c.wrist_margin, s.min_wrist_margin);
-  EXPECT_EQ(c.status, Status::not_found);
-  EXPECT_NE(c.reason.find("wrist margin"), std::string::npos) << c.reason;
   s.min_wrist_margin = 0;
-  EXPECT_EQ(check_path(robot, s, sampled(s)).status, Status::executable);
+  const Robot robot = Robot::preset("paper");
+  const PathCheck free = check_path(robot, s, sampled(s));
+  ASSERT_EQ(free.status, Status::executable) << free.reason;
+  ASSERT_LT(free.wrist_margin, 0.01);
+  s.min_wrist_margin = 0.01;
+  const PathCheck c = check_path(robot, s, sampled(s));
+  EXPECT_EQ(c.status, Status::not_found);
+  EXPECT_EQ(c.wrist_margin_index, free.wrist_margin_index);
+  char expected[96];
+  std::snprintf(expected, sizeof expected, "wrist margin %.3f at point %d, minimum 0.01", c.wrist_margin,
+                c.wrist_margin_index);
+  EXPECT_NE(c.reason.find(expected), std::string::npos) << c.reason;
 }
 
 TEST(Status, APathThroughABoxIsNotExecutable) {
