@@ -232,12 +232,11 @@ def write_log_for(path: Path, result: PlanResult, robot, scenario, ga, preset: s
 
 
 def trajectory_for(result: PlanResult, robot, scenario):
-    """The time-optimal trajectory (robot's limits, 250 Hz) along the path's executable branch, or None."""
-    from .executable import analyse_path
-    from .trajectory import time_parameterize
-
-    report = analyse_path(robot, result.path, rpy=scenario.rpy, goal_rpy=scenario.goal_rpy)
-    return time_parameterize(robot, report.joint_angles) if report.executable else None
+    """The time-optimal trajectory (robot's limits, 250 Hz) along the path's executable branch; None unless
+    the result's status is "executable"."""
+    if result.status != "executable":
+        return None
+    return result.trajectory(robot, scenario=None if result.scenario is not None else scenario)
 
 
 def format_vector(v) -> str:

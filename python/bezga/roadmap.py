@@ -128,7 +128,8 @@ def counterexample(robot: Robot, scene: Scenario, *, orders=(3,), population: in
     if found:
         return "the straight line: " + found
     roll, pitch, yaw = (float(v) for v in scene.rpy)
-    ga_scene = dataclasses.replace(scene, goal_rpy=(roll + _GA_ONLY_TURN, pitch, yaw))
+    # min_wrist_margin 0: the roadmap's rules know no wrist margin, so the search is not steered by one.
+    ga_scene = dataclasses.replace(scene, goal_rpy=(roll + _GA_ONLY_TURN, pitch, yaw), min_wrist_margin=0.0)
     for order in orders:
         ga = GAConfig(objective="executable", population=population, generations=generations, seed=seed, threads=1)
         found = refutes(Planner(robot, ga_scene, ga).plan(order=order).path)

@@ -87,6 +87,7 @@ void expect_no_counterexample(const Robot& robot, const Scenario& s) {
   EXPECT_EQ(refutes(robot, s, line), "") << "the straight line refutes the verdict";
   Scenario ga_only = s;
   ga_only.goal_rpy = s.rpy + Eigen::Vector3d(1e-9, 0, 0);
+  ga_only.min_wrist_margin = 0;  // the roadmap's rules know no wrist margin: nor may the search
   GAConfig config;
   config.objective = "executable";
   config.population = 30;

@@ -147,3 +147,9 @@ def test_status_names_come_from_the_core():
 def test_min_wrist_margin_is_checked():
     with pytest.raises(ValueError, match="min_wrist_margin must be between 0 and 1"):
         bezga.Scenario(min_wrist_margin=1.5)
+
+
+def test_the_run_writes_no_trajectory_for_a_result_that_is_not_executable(infeasible_order4):
+    from bezga.jobs import trajectory_for
+
+    assert trajectory_for(infeasible_order4, PAPER, infeasible_order4.scenario) is None
