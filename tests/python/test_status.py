@@ -121,8 +121,8 @@ def test_trajectory_holds_the_planned_orientation_without_scenario(preset, rpy, 
     robot = bezga.Robot.preset(preset)
     scene = bezga.Scenario(start=start, goal=goal, rpy=rpy, points=200)
     line = bezga.Planner(robot, scene, bezga.GAConfig(objective="executable")).straight_line()
-    assert line.scenario == scene
-    traj = line.trajectory(robot, unsafe_ok=line.status != "executable")
+    assert line.scenario == scene and line.status == "executable", line.reason
+    traj = line.trajectory(robot)  # no scenario=: the result's own orientation
     rotation = bezga.rotation_from_rpy(rpy)
     assert _tool_rotation_error(robot, traj, rotation) < math.radians(0.5)
 
