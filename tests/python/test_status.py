@@ -121,8 +121,8 @@ def test_trajectory_holds_the_planned_orientation_without_scenario(preset, rpy, 
     robot = bezga.Robot.preset(preset)
     scene = bezga.Scenario(start=start, goal=goal, rpy=rpy, points=200)
     line = bezga.Planner(robot, scene, bezga.GAConfig(objective="executable")).straight_line()
-    assert line.scenario == scene
-    traj = line.trajectory(robot, unsafe_ok=line.status != "executable")
+    assert line.scenario == scene and line.status == "executable", line.reason
+    traj = line.trajectory(robot)  # no scenario=: the result's own orientation
     rotation = bezga.rotation_from_rpy(rpy)
     assert _tool_rotation_error(robot, traj, rotation) < math.radians(0.5)
 
@@ -147,3 +147,9 @@ def test_status_names_come_from_the_core():
 def test_min_wrist_margin_is_checked():
     with pytest.raises(ValueError, match="min_wrist_margin must be between 0 and 1"):
         bezga.Scenario(min_wrist_margin=1.5)
+
+
+def test_the_run_writes_no_trajectory_for_a_result_that_is_not_executable(infeasible_order4):
+    from bezga.jobs import trajectory_for
+
+    assert trajectory_for(infeasible_order4, PAPER, infeasible_order4.scenario) is None
