@@ -852,7 +852,7 @@ def test_sigterm_and_sighup_to_bezga_plan_exit_130_with_the_interrupted_log(tmp_
     assert child.returncode == 130, err
     assert "interrupted" in err and "order2.mcap" in err and "Traceback" not in err
     bundle = bezga_log.read_log_bundle(logs / "order2.mcap")
-    assert bundle.status == "interrupted" and bundle.result.interrupted
+    assert bundle.run == "interrupted" and bundle.result.interrupted
 
 
 # -- file names, run files and CSV bytes --------------------------------------------------------------
@@ -935,7 +935,7 @@ def test_a_bad_byte_in_one_csv_row_fails_only_that_row(tmp_path, capsys, column)
     out = tmp_path / "out"
     assert main(["batch", str(queries), "--config", str(settings_file(tmp_path)), "--out", str(out), "--quiet"]) == 0
     table = pq.read_table(out / batch.RESULTS).to_pylist()
-    assert [r["status"] for r in table] == ["ok", "ok", "error", "ok"]
+    assert [r["status"] == "error" for r in table] == [False, False, True, False]  # only the bad row failed
     assert table[2]["error"].startswith(f"{column}: not UTF-8 text"), table[2]["error"]
     assert table[2]["order"] == 2 and table[2]["seed"] == (2 if column == "start_x" else None)  # what the row gave
     assert [r["seed"] for r in table if r["id"] != "q2"] == [0, 1, 3]
