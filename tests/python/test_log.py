@@ -85,7 +85,10 @@ def test_round_trip_is_exact(tmp_path, case):
     path = write(tmp_path, result, boxes=case.get("boxes", 2))
     back = read_log(path)
     assert back == result
+    assert back.scenario == scenario(len(result.path), case.get("boxes", 2))  # the logged one, from /config
     for f in fields(bezga.PlanResult):
+        if f.name == "scenario":
+            continue
         a, b = getattr(result, f.name), getattr(back, f.name)
         if isinstance(a, np.ndarray):
             assert b.dtype == {"b": np.dtype(bool), "i": np.dtype(np.int64), "f": np.dtype(np.float64)}[a.dtype.kind], f.name
@@ -117,7 +120,7 @@ def test_bundle_restores_inputs(tmp_path):
     assert bundle.scenario == scenario()
     assert bundle.ga == GA
     assert bundle.extra == {"run": "seed-order3", "orders": [2, 3], "note": None, "count": 3}
-    assert bundle.status == "complete"
+    assert bundle.run == "complete"
     assert bundle.version == bezga.__version__
 
 
@@ -125,16 +128,16 @@ def test_interrupted_run_is_a_complete_log_marked_interrupted(tmp_path):
     result = synthetic_result(8, interrupted=True, generations=3)
     path = write(tmp_path, result)
     bundle = read_log_bundle(path)
-    assert bundle.status == "interrupted" and bundle.result.interrupted
+    assert bundle.run == "interrupted" and bundle.result.interrupted
     assert bundle.result == result
     with open(path, "rb") as stream:
         reader = make_reader(stream)
         metadata = {m.name: m.metadata for m in reader.iter_metadata()}
         (_, _, message), = reader.iter_messages(topics=["/result"])
-    assert metadata["bezga"]["status"] == "interrupted"
-    assert json.loads(message.data)["status"] == "interrupted"
+    assert metadata["bezga"]["run"] == "interrupted" and metadata["bezga"]["status"] == result.status
+    assert json.loads(message.data)["run"] == "interrupted"  # the file's state; "status" is the plan's
     assert sum(1 for _, channel, _ in messages(path) if channel.topic == "/generation") == 3
-    assert read_log_bundle(write(tmp_path, synthetic_result(8), name="done.mcap")).status == "complete"
+    assert read_log_bundle(write(tmp_path, synthetic_result(8), name="done.mcap")).run == "complete"
 
 
 # -- what other tools see ----------------------------------------------------------------------------
@@ -290,12 +293,13 @@ def test_bad_input_fails_before_any_file(tmp_path):
 def test_damaged_file_raises_value_error_naming_it(tmp_path, damage):
     path = write(tmp_path, synthetic_result(18))
     data = path.read_bytes()
+    flip = data.index(b"\x28\xb5\x2f\xfd") + 64  # inside the first zstd-compressed chunk, wherever it starts
     broken = {
         "truncated": data[:-40],
         "half": data[: len(data) // 2],
         "garbage": b"this is not an MCAP file at all\n" * 10,
         "empty": b"",
-        "flipped": data[:200] + bytes([data[200] ^ 0xFF]) + data[201:],
+        "flipped": data[:flip] + bytes([data[flip] ^ 0xFF]) + data[flip + 1:],
     }[damage]
     path.write_bytes(broken)
     with pytest.raises(ValueError, match=str(path).replace("\\", "\\\\")):
