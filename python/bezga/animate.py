@@ -68,6 +68,16 @@ def _box_edges(lo, hi):
             if np.count_nonzero(corners[i] != corners[j]) == 1]
 
 
+def _sparse_ticks(ax) -> None:
+    """At most four ticks per axis with short labels: at this figure size, matplotlib's default of
+    about eight, printed as -0.25, -0.20, …, run into each other along x and y."""
+    from matplotlib.ticker import MaxNLocator
+
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(nbins=4))
+    ax.tick_params(labelsize=7, pad=0)
+
+
 def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[Path, int]:
     """Write the video of the trajectory in the log ``log`` to ``out`` (.gif or .mp4); returns (path, frames).
 
@@ -113,6 +123,7 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
         setter(c - half, c + half)
     ax.set_box_aspect((1, 1, 1))
+    _sparse_ticks(ax)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")

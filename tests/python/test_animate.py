@@ -61,3 +61,24 @@ def test_mp4_without_ffmpeg_is_refused_clearly(logs, tmp_path, monkeypatch):
     with pytest.raises(ValueError, match="needs ffmpeg"):
         animate_log(logs[0], tmp_path / "arm.mp4")
     assert not (tmp_path / "arm.mp4").exists()
+
+
+def test_the_tick_labels_of_the_arm_view_do_not_run_together(logs, tmp_path, monkeypatch):
+    from bezga import animate
+
+    views = []
+    sparse = animate._sparse_ticks
+    monkeypatch.setattr(animate, "_sparse_ticks", lambda ax: (views.append(ax), sparse(ax)))
+    animate_log(logs[0], tmp_path / "arm.gif", fps=2)
+    ax = views[0]
+    renderer = ax.figure.canvas.get_renderer()
+    ax.figure.draw(renderer)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        low, high = sorted(axis.get_view_interval())
+        labels = [t for loc, t in zip(axis.get_majorticklocs(), axis.get_majorticklabels())
+                  if low <= loc <= high and t.get_text()]  # the ticks drawn
+        assert 2 <= len(labels) <= 5, [t.get_text() for t in labels]
+        boxes = [t.get_window_extent(renderer) for t in labels]
+        for i, a in enumerate(boxes):
+            for b in boxes[i + 1:]:
+                assert not a.overlaps(b), f"{axis.axis_name} tick labels overlap: {[t.get_text() for t in labels]}"
