@@ -149,21 +149,19 @@ def _paper_preset(Planner, name: str, robot: Robot, ga: GAConfig, points: int, f
     plots.plot_joint_angles({f"order {o}": run.free[o] for o in SEED_ORDERS}, fig("fig15a-joint-angles.png"))
     plots.plot_joint_angles({f"order {o}": run.obstacle[o].after for o in SEED_ORDERS},
                             fig("fig15b-joint-angles-obstacle.png"))
-    # Beyond the seed: the joint angles along each path's best continuous branch, both objectives.
+    # Beyond the seed: the joint angles along each path's best continuous branch, both objectives,
+    # each case in one colour (the seed objective dashed, the executable one solid).
     for suffix, boxed, what in (("a", False, "no obstacle"), ("b", True, "with the box")):
         cases = [c for c in run.executable if (c.box is not None) == boxed]
-        reports = {}
-        for c in cases:
-            reports[f"{c.label}, seed objective"] = c.seed_report
-            reports[f"{c.label}, executable objective"] = c.executable_report
-        plots.plot_joint_angles(reports, fig(f"fig16{suffix}-executable-joint-angles.png"),
-                                f"Joint angles along the best continuous IK branch, {what}, {name} "
-                                f"(a line ends where the branch breaks)")
+        plots.plot_branch_joint_angles({c.label: {"seed objective": (c.seed, c.seed_report),
+                                                  "executable objective": (c.executable, c.executable_report)}
+                                        for c in cases}, fig(f"fig16{suffix}-executable-joint-angles.png"),
+                                       f"Joint angles along the best continuous IK branch, {what}, {name} "
+                                       f"(a line ends where the branch breaks)")
         if not boxed:
-            plots.plot_path_3d({f"{c.label}, {objective}": result for c in cases
-                                for objective, result in (("seed", c.seed), ("executable", c.executable))},
-                               fig("fig17a-executable-paths.png"),
-                               title=f"Paths of the seed objective and the executable objective, {name}")
+            plots.plot_path_pairs({c.label: {"seed objective": c.seed, "executable objective": c.executable}
+                                   for c in cases}, fig("fig17a-executable-paths.png"),
+                                  title=f"Paths of the seed objective and the executable objective, {name}")
     for c in (c for c in run.executable if c.box is not None):
         plots.plot_avoidance(c.seed, c.executable, c.box, base.safe_distance,
                              fig(f"fig17b-order{c.order}-executable-avoidance.png"),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -145,3 +146,163 @@ def test_distance_to_box_closed_form():
     distance = plots.distance_to_box(points, box)
     assert distance[:5] == pytest.approx([0.0, 0.0, 0.5, 0.5, math.sqrt(3.0)])
     assert np.isnan(distance[5])
+
+
+# -- what the figures say ---------------------------------------------------------------------------
+
+
+@pytest.fixture
+def drawn(monkeypatch):
+    """The figures the plot functions save, kept open for inspection (each is still written)."""
+    figures = []
+    save = plots._save
+
+    def keep(fig, out):
+        figures.append(fig)
+        return save(fig, out)
+
+    monkeypatch.setattr(plots, "_save", keep)
+    return figures
+
+
+def switching(seed: int = 40, n: int = 120, switch_at: int = 60) -> bezga.PlanResult:
+    """A route on C1 then C2 with a 3 rad step of every joint at the switch (another configuration's angles)."""
+    r = result(seed, 3, n=n, gap=None)
+    configuration = np.where(np.arange(n) < switch_at, 0, 1).astype(np.int64)
+    angles = np.array(r.joint_angles)
+    angles[switch_at:] += 3.0
+    return dataclasses.replace(r, route_configuration=configuration, joint_angles=angles, switches=1,
+                               route=np.array([[0, 0, switch_at - 1], [1, switch_at, n - 1]], dtype=np.int64))
+
+
+def infeasible(seed: int = 50, boxes=BOXES[:1]) -> bezga.PlanResult:
+    """The straight line through a box, answered "infeasible" with a reason, as the roadmap does."""
+    r = result(seed, 4, gap=None, boxes=boxes)
+    line = np.linspace(A, B, len(r.path))
+    return dataclasses.replace(r, path=line, control_points=np.linspace(A, B, 5), objective="executable",
+                               verdict="infeasible", reason="no-kinematic-corridor: every branch meets the box")
+
+
+def lines_with(ax, points: np.ndarray) -> list:
+    """The 3D lines of ``ax`` that draw ``points`` (n, 3) or a part of them (the rest NaN), judged in x and y."""
+    points = np.asarray(points, float)
+    found = []
+    for line in ax.get_lines():
+        x, y, _ = (np.asarray(v, float) for v in line.get_data_3d())
+        shown = np.isfinite(x) & np.isfinite(y)
+        if (len(x) == len(points) and shown.any() and np.allclose(x[shown], points[shown, 0])
+                and np.allclose(y[shown], points[shown, 1])):
+            found.append(line)
+    return found
+
+
+def test_joint_steps_break_at_a_switch_and_the_key_gives_the_tables_maxima(tmp_path, drawn):
+    from bezga.summary import _smoothness_table, smoothness
+
+    r = switching()
+    plots.plot_joint_angles({"order 3": r}, tmp_path / "fig15.png")
+    fig = drawn[-1]
+    angle_panels, step_panels = fig.axes[0:12:2], fig.axes[1:12:2]
+    for j, (angle_panel, step_panel) in enumerate(zip(angle_panels, step_panels)):
+        x, theta = (np.asarray(v, float) for v in angle_panel.get_lines()[0].get_data())
+        broken = np.flatnonzero(np.isnan(x))
+        assert len(broken) == 1 and x[broken[0] - 1] == 59 and x[broken[0] + 1] == 60  # the line breaks at the switch
+        steps = np.asarray(step_panel.get_lines()[0].get_ydata(), float)
+        assert np.isnan(steps[59]) and np.isfinite(np.delete(steps, 59)).all()  # the 3 rad step is not drawn
+        assert np.nanmax(np.abs(steps)) < 0.5
+        key = [t.get_text() for t in step_panel.get_legend().get_texts()]
+        assert key == [f"{smoothness(r).max_step[j]:.4f}"]
+        assert "(rad)" in step_panel.get_legend().get_title().get_text() and "(rad)" in step_panel.get_ylabel()
+    row = _smoothness_table([("order 3", "paper", r)], seed_row=False)[-1]
+    assert all(f"| {t.get_text()} |" in row for ax in step_panels for t in ax.get_legend().get_texts())
+
+
+def test_joint_steps_of_a_branch_end_where_it_breaks_and_pair_the_objectives(tmp_path, drawn):
+    report = bezga.analyse_path(ROBOT, bezga.straight_line(A, B, 200))
+    assert report.executable
+    assert np.allclose(report.largest_step_per_joint, np.nanmax(np.abs(np.diff(report.joint_angles, axis=0)), axis=0))
+    kept = np.where(np.arange(200)[:, None] < 150, report.joint_angles, np.nan)
+    broken = dataclasses.replace(report, executable=False, joint_angles=kept, stretch=(0, 149),
+                                 largest_step_per_joint=np.nanmax(np.abs(np.diff(kept, axis=0)), axis=0))
+    seed, executable = result(60, 3, n=200, gap=None), result(61, 3, n=200, gap=None)
+    plots.plot_branch_joint_angles({"order 3": {"seed objective": (seed, broken), "executable objective": (executable, report)}},
+                                   tmp_path / "fig16.png")
+    fig = drawn[-1]
+    dashed, solid = fig.axes[0].get_lines()
+    assert dashed.get_color() == solid.get_color() and dashed.get_linestyle() != solid.get_linestyle()
+    assert np.isnan(dashed.get_ydata()[150:]).all() and np.isfinite(solid.get_ydata()).all()
+    for j in range(6):
+        key = [t.get_text() for t in fig.axes[2 * j + 1].get_legend().get_texts()]
+        assert key == [f"{broken.largest_step_per_joint[j]:.4f} / {report.largest_step_per_joint[j]:.4f}"]
+    assert "seed / executable" in fig.axes[1].get_legend().get_title().get_text()
+    assert [t.get_text() for t in fig.legends[0].get_texts()] == ["order 3", "seed objective", "executable objective"]
+
+
+def test_an_infeasible_result_is_said_and_its_path_not_drawn(tmp_path, drawn):
+    box = BOXES[0]
+    seed, answer = result(70, 4, boxes=[box]), infeasible()
+    plots.plot_avoidance(seed, answer, box, 0.05, tmp_path / "fig17b.png",
+                         names=("(a) seed objective", "(b) executable objective"))
+    left, right = drawn[-1].axes
+    assert "infeasible: no-kinematic-corridor" in right.get_title()
+    assert not lines_with(right, answer.path) and lines_with(left, seed.path)
+    assert "infeasible" not in left.get_title()
+
+    plots.plot_path_pairs({"order 4": {"seed objective": seed, "executable objective": answer}},
+                          tmp_path / "fig17a.png", obstacles=[box])
+    ax = drawn[-1].axes[0]
+    assert "order 4, executable objective: infeasible: no-kinematic-corridor" in ax.get_title()
+    assert not lines_with(ax, answer.path) and lines_with(ax, seed.path)
+
+    plots.plot_joint_angles({"order 4": answer, "order 3": result(71, 3)}, tmp_path / "fig15.png")
+    fig = drawn[-1]
+    assert len(fig.axes[0].get_lines()) == 1  # order 3's only
+    assert any("order 4: infeasible: no-kinematic-corridor" in t.get_text() for t in fig.texts)
+
+
+def test_a_not_found_result_is_drawn_as_the_best_path_and_said(tmp_path, drawn):
+    box = BOXES[0]
+    best = dataclasses.replace(result(72, 4, boxes=[box]), objective="executable", verdict="not-found",
+                               reason="closest approach 0.012 m to box 0, δ 0.05 m")
+    plots.plot_avoidance(result(73, 4, boxes=[box]), best, box, 0.05, tmp_path / "fig.png")
+    right = drawn[-1].axes[1]
+    assert "not found: closest approach 0.012 m" in right.get_title() and "not executable" in right.get_title()
+    assert lines_with(right, best.path)
+
+
+def test_coinciding_control_points_get_one_label(tmp_path, drawn):
+    corner = (0.5517, 0.5517, 0.5517)
+    order3 = np.array([A, (0.3, 0.3, 0.4), corner, B])
+    order4 = np.array([A, (-0.2, 0.2, 0.2), corner, corner, B])
+    labels = plots.control_point_labels([("order 3", order3), ("order 4", order4)], tolerance=0.005)
+    texts = [text for _, text, _ in labels]
+    assert texts == ["P1", "P2 (order 3) = P2, P3 (order 4)", "P1"]
+    positions = np.array([p for p, _, _ in labels])
+    assert min(np.linalg.norm(a - b) for i, a in enumerate(positions) for b in positions[i + 1:]) > 0.005
+
+    results = {name: dataclasses.replace(result(80 + k, k + 2, n=150), control_points=c, path=bezier(c, 150))
+               for k, (name, c) in enumerate((("order 3", order3), ("order 4", order4)))}
+    plots.plot_path_3d(results, tmp_path / "fig06a.png")
+    ax = drawn[-1].axes[0]
+    drawn_texts = [t.get_text().strip() for t in ax.texts if t.get_text().strip().startswith("P")]
+    assert sorted(drawn_texts) == sorted(texts)
+    assert len(lines_with(ax, results["order 3"].path)) == 1 and len(lines_with(ax, results["order 4"].path)) == 1
+
+
+def test_the_z_label_reads_upright_from_every_view(tmp_path, drawn):
+    r = result(90)
+    plots.plot_line_3d(bezga.Survey(points=r.path, available8=r.available8, available=r.available), tmp_path / "f.png")
+    for ax in drawn[-1].axes:
+        label = ax.zaxis.label
+        assert label.get_rotation() == 90 and not ax.zaxis.get_rotate_label(label.get_text())
+
+
+def test_availability_axis_is_0_based(tmp_path, drawn):
+    available = np.zeros((10, 4), bool)
+    available[0, 0] = available[9, 0] = True
+    plots.plot_availability(available, tmp_path / "fig4.png", "ends only")
+    ax = drawn[-1].axes[0]
+    bars = [p for p in ax.collections if p.get_label().startswith("C1")][0]
+    starts = sorted(path.vertices[:, 0].min() for path in bars.get_paths())
+    assert starts == [-0.5, 8.5]
+    assert "0 = A, 9 = B" in ax.get_xlabel()
