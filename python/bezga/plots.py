@@ -110,7 +110,9 @@ def plot_path_3d(results: dict[str, PlanResult], out, obstacles=(), safe_distanc
     Control points that coincide (the GA's genes at their bounds often do) get one label naming them
     all. An infeasible result's path is not drawn; the title says so.
     """
-    series = [_PathSeries(label, colour, "-", result) for (label, result), colour in zip(results.items(), cycle(SERIES_COLOURS))]
+    # Each path a little thinner than the one before, so that a later path never hides an earlier one it runs along.
+    series = [_PathSeries(label, colour, "-", result, width=max(3.6 - 0.5 * k, 1.2))
+              for k, ((label, result), colour) in enumerate(zip(results.items(), cycle(SERIES_COLOURS)))]
     key = [Line2D([], [], color=s.colour, lw=s.width, label=s.label + _missing_text(s.result)) for s in series if s.drawn]
     return _path_figure(series, key, out, obstacles, safe_distance, title)
 
@@ -337,7 +339,7 @@ def _joint_figure(series: list[_JointSeries], title: str, colour_key, style_key,
         for ax in axes[j]:
             ax.grid(True, alpha=0.3)
     for ax in axes[-1]:
-        ax.set_xlabel("point index along the path (0-based: 0 = A)")
+        ax.set_xlabel("point index along the path, 0-based (0 = A)")
     axes[0, 0].set_title(f"joint angle ({rule[0]})")
     axes[0, 1].set_title(f"step from the previous point {rule[1]}")
     handles = [Line2D([], [], color=colour, lw=2, label=label) for label, colour in colour_key]
@@ -388,14 +390,15 @@ class _PathSeries:
     result: PlanResult
     objective: str = ""
     marker: str = "o"  # of its control points
+    width: float = 0.0  # of its line; 0: by its style
+
+    def __post_init__(self):
+        if not self.width:
+            object.__setattr__(self, "width", _line_width(self.style))
 
     @property
     def drawn(self) -> bool:
         return _drawn(self.result)
-
-    @property
-    def width(self) -> float:
-        return _line_width(self.style)
 
     @property
     def name(self) -> str:
@@ -418,13 +421,14 @@ def _path_figure(series: list[_PathSeries], key: list, out, obstacles, safe_dist
     drawn = [s for s in series if s.drawn]
     clouds = [np.asarray(s.result.path, float) for s in drawn] + [_control(s.result) for s in drawn]
     clouds += _box_corners(boxes, safe_distance)
-    # The straight line and the no-obstacle curves are often close: the widest line first, so that
-    # none hides another.
-    for s in sorted(drawn, key=lambda s: -s.width):
+    # Paths and control points often coincide (the GA's genes at their bounds, a curve along the
+    # straight line): the widest line and the largest markers first, so that each shows around the next.
+    for k, s in enumerate(sorted(drawn, key=lambda s: -s.width)):
         path, control = np.asarray(s.result.path, float), _control(s.result)
         ax.plot(*path.T, color=s.colour, ls=s.style, lw=s.width)
         ax.plot(*control.T, ":", color=s.colour, lw=1, alpha=0.9)
-        ax.scatter(*control.T, s=30, marker=s.marker, color=s.colour, edgecolor="black", linewidth=0.5, depthshade=False)
+        ax.scatter(*control.T, s=30 + 22 * (len(drawn) - 1 - k), marker=s.marker, color=s.colour, edgecolor="black",
+                   linewidth=0.5, depthshade=False)
         missing = ~np.asarray(s.result.available, bool).any(axis=1)
         if missing.any():
             ax.scatter(*path[missing].T, s=10, color=MISSING_COLOUR, depthshade=False)
@@ -500,7 +504,7 @@ def _draw_availability(ax, available) -> None:
     ax.set_yticks([len(rows) - 1 - row for row in range(len(rows))], [f"C{k + 1}" for k in range(4)] + ["none"])
     ax.set_ylim(-0.6, len(rows) - 0.4)
     ax.set_xlim(-0.5, max(n, 1) - 0.5)
-    ax.set_xlabel(f"point index along the path (0-based: 0 = A, {n - 1} = B)")
+    ax.set_xlabel(f"point index along the path, 0-based (0 = A, {n - 1} = B)")
     ax.set_ylabel("arm configuration")
     ax.grid(True, axis="x", alpha=0.3)
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8,
