@@ -421,14 +421,13 @@ def _path_figure(series: list[_PathSeries], key: list, out, obstacles, safe_dist
     drawn = [s for s in series if s.drawn]
     clouds = [np.asarray(s.result.path, float) for s in drawn] + [_control(s.result) for s in drawn]
     clouds += _box_corners(boxes, safe_distance)
-    # Paths and control points often coincide (the GA's genes at their bounds, a curve along the
-    # straight line): the widest line and the largest markers first, so that each shows around the next.
-    for k, s in enumerate(sorted(drawn, key=lambda s: -s.width)):
+    # Paths often run together (a curve along the straight line): the widest line first, so that
+    # each shows around the next.
+    for s in sorted(drawn, key=lambda s: -s.width):
         path, control = np.asarray(s.result.path, float), _control(s.result)
         ax.plot(*path.T, color=s.colour, ls=s.style, lw=s.width)
         ax.plot(*control.T, ":", color=s.colour, lw=1, alpha=0.9)
-        ax.scatter(*control.T, s=30 + 22 * (len(drawn) - 1 - k), marker=s.marker, color=s.colour, edgecolor="black",
-                   linewidth=0.5, depthshade=False)
+        ax.scatter(*control.T, s=30, marker=s.marker, color=s.colour, edgecolor="black", linewidth=0.5, depthshade=False)
         missing = ~np.asarray(s.result.available, bool).any(axis=1)
         if missing.any():
             ax.scatter(*path[missing].T, s=10, color=MISSING_COLOUR, depthshade=False)
@@ -480,13 +479,17 @@ def control_point_labels(series: list[tuple[str, np.ndarray]], tolerance: float)
 
 
 def _label_control_points(ax, drawn: list[_PathSeries], clouds) -> None:
-    """Each place's label in its polygon's colour, black where polygons of several paths meet."""
+    """Each place's label in its polygon's colour; where polygons of several paths meet, a black
+    label and a ring in each one's colour around the marker that the last one drew on top."""
     pts = np.vstack([np.asarray(c, float).reshape(-1, 3) for c in clouds]) if clouds else np.empty((0, 3))
     pts = pts[np.isfinite(pts).all(axis=1)]
     extent = float((pts.max(axis=0) - pts.min(axis=0)).max()) if len(pts) else 1.0
     colours = {s.name: s.colour for s in drawn}
     for position, text, owners in control_point_labels([(s.name, _control(s.result)) for s in drawn], 0.01 * extent):
-        ax.text(*position, f" {text}", color=colours[owners[0]] if len(owners) == 1 else "black", fontsize=8)
+        ax.text(*position, f"  {text}", color=colours[owners[0]] if len(owners) == 1 else "black", fontsize=8)
+        for ring, name in enumerate(owners[:-1]):
+            ax.scatter(*position, s=30 + 45 * (len(owners) - 1 - ring), facecolor="none", edgecolor=colours[name],
+                       linewidth=1.6, depthshade=False)
 
 
 def _draw_availability(ax, available) -> None:
