@@ -38,28 +38,27 @@ OBJECTIVE_MARKERS = ("s", "o")  # and their control points as squares and dots
 # -- what a figure may call an answer --------------------------------------------------------------
 
 
-def status_note(result) -> str:
-    """What a figure must say of ``result`` beside its path: "" for an executable result (or one
-    without a status), else "infeasible: <reason>" or "not found: <reason>".
+def status_note(result: PlanResult) -> str:
+    """What a figure must say of ``result`` beside its path: "" for an executable result, else
+    "infeasible: <reason>" or "not found: <reason>" (PlanResult.status and .reason).
 
     An infeasible result's path is not an answer (no path exists) and is not drawn; a not-found
-    result's best path is drawn, labelled as the best found and not executable.
+    result's path is drawn, labelled "(drawn, not executable)".
     """
-    status, reason = getattr(result, "status", ""), getattr(result, "reason", "")
-    if status in ("infeasible", "not-found"):
-        word = "infeasible" if status == "infeasible" else "not found"
-        return f"{word}: {reason}" if reason else word
-    return ""
+    if result.status == "executable":
+        return ""
+    word = "infeasible" if result.status == "infeasible" else "not found"
+    return f"{word}: {result.reason}" if result.reason else word
 
 
-def _drawn(result) -> bool:
-    return getattr(result, "status", "") != "infeasible"
+def _drawn(result: PlanResult) -> bool:
+    return result.status != "infeasible"
 
 
 def _note_of_drawing(note: str, drawn: bool) -> str:
     if not note:
         return ""
-    return note + (" (its path is not drawn)" if not drawn else " (drawn: the best path found, not executable)")
+    return note + (" (its path is not drawn)" if not drawn else " (drawn, not executable)")
 
 
 # -- the figures ---------------------------------------------------------------------------------
@@ -159,11 +158,11 @@ def plot_avoidance(before: PlanResult, after: PlanResult, box: Box, safe_distanc
 
 
 def _status_title(result) -> str:
-    """", executable" / ", infeasible: <reason>" / ", not found: <reason> (the best path found)"; "" without a status."""
+    """", executable", ", infeasible: <reason>" or ", not found: <reason> (drawn, not executable)"."""
     note = status_note(result)
     if note:
-        return f", {note}" + ("" if not _drawn(result) else " (the best path found, not executable)")
-    return ", executable" if getattr(result, "status", "") == "executable" else ""
+        return f", {note}" + ("" if not _drawn(result) else " (drawn, not executable)")
+    return ", executable"
 
 
 def plot_fitness_and_availability(result: PlanResult, out, title: str = "Fitness and available configurations") -> Path:

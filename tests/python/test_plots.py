@@ -180,7 +180,7 @@ def infeasible(seed: int = 50, boxes=BOXES[:1]) -> bezga.PlanResult:
     r = result(seed, 4, gap=None, boxes=boxes)
     line = np.linspace(A, B, len(r.path))
     return dataclasses.replace(r, path=line, control_points=np.linspace(A, B, 5), objective="executable",
-                               verdict="infeasible", reason="no-kinematic-corridor: every branch meets the box")
+                               status="infeasible", reason="no-kinematic-corridor: every branch meets the box")
 
 
 def lines_with(ax, points: np.ndarray) -> list:
@@ -262,11 +262,11 @@ def test_an_infeasible_result_is_said_and_its_path_not_drawn(tmp_path, drawn):
 
 def test_a_not_found_result_is_drawn_as_the_best_path_and_said(tmp_path, drawn):
     box = BOXES[0]
-    best = dataclasses.replace(result(72, 4, boxes=[box]), objective="executable", verdict="not-found",
+    best = dataclasses.replace(result(72, 4, boxes=[box]), objective="executable", status="not-found",
                                reason="closest approach 0.012 m to box 0, δ 0.05 m")
     plots.plot_avoidance(result(73, 4, boxes=[box]), best, box, 0.05, tmp_path / "fig.png")
     right = drawn[-1].axes[1]
-    assert "not found: closest approach 0.012 m" in right.get_title() and "not executable" in right.get_title()
+    assert "not found: closest approach 0.012 m" in right.get_title() and "(drawn, not executable)" in right.get_title()
     assert lines_with(right, best.path)
 
 
