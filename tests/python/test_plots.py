@@ -306,3 +306,32 @@ def test_availability_axis_is_0_based(tmp_path, drawn):
     starts = sorted(path.vertices[:, 0].min() for path in bars.get_paths())
     assert starts == [-0.5, 8.5]
     assert "0 = A, 9 = B" in ax.get_xlabel()
+
+
+def figure_text(fig) -> str:
+    """Every title, note and label text of a figure, joined."""
+    parts = [fig._suptitle.get_text() if fig._suptitle else ""] + [t.get_text() for t in fig.texts]
+    for ax in fig.axes:
+        parts += [ax.get_title()] + [t.get_text() for t in ax.texts]
+    return "\n".join(parts)
+
+
+@pytest.mark.parametrize("status", ["executable", "infeasible", "not-found"])
+def test_every_figure_of_a_log_says_its_results_status(tmp_path, drawn, status):
+    box = BOXES[0]
+    reason = f"the {status} reason"
+    r = dataclasses.replace(result(95, 3, generations=8, boxes=[box]), status=status, reason=reason)
+    scenario = bezga.Scenario(start=A, goal=B, points=len(r.path), obstacles=(box,))
+    log = write_log(tmp_path / "run.mcap", r, robot=ROBOT, scenario=scenario, ga=bezga.GAConfig(generations=8))
+    written = plots.plot_log(log, tmp_path / "figures")
+    assert len(drawn) == len(written) == 5
+    said = {"executable": None, "infeasible": f"infeasible: {reason}", "not-found": f"not found: {reason}"}[status]
+    for fig, path in zip(drawn, written):
+        text = figure_text(fig)
+        if said is None:
+            assert "infeasible" not in text and "not found" not in text, path.name
+        else:
+            assert said in text.replace("\n", " ").replace("    ", ""), path.name
+        for ax in fig.axes:
+            if hasattr(ax, "get_zlim") and path.name != "run-line.png":  # the path figures
+                assert bool(lines_with(ax, r.path)) == (status != "infeasible"), path.name
