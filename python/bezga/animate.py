@@ -78,6 +78,15 @@ def _sparse_ticks(ax) -> None:
     ax.tick_params(labelsize=7, pad=0)
 
 
+def _unsafe_note(trajectory) -> str:
+    """The note of a video of a trajectory made for a path a controller must not run."""
+    import textwrap
+
+    status = "infeasible" if trajectory.status == "infeasible" else "not found"
+    return "\n".join(textwrap.wrap(f"UNSAFE, for study only: the path is {status} ({trajectory.reason}); "
+                                    f"not a motion to execute", 95))
+
+
 def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[Path, int]:
     """Write the video of the trajectory in the log ``log`` to ``out`` (.gif or .mp4); returns (path, frames).
 
@@ -111,7 +120,8 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     # A fixed layout: constrained layout would be solved again for every frame.
     fig = Figure(figsize=(6.4, 6.6))
     FigureCanvasAgg(fig)
-    grid = fig.add_gridspec(2, 1, height_ratios=(3.2, 1), left=0.12, right=0.97, bottom=0.08, top=0.95, hspace=0.25)
+    grid = fig.add_gridspec(2, 1, height_ratios=(3.2, 1), left=0.12, right=0.97, bottom=0.08,
+                            top=0.9 if trajectory.unsafe else 0.95, hspace=0.25)  # room for the note
     ax = fig.add_subplot(grid[0], projection="3d")
     strip = fig.add_subplot(grid[1])
     # Fixed limits around everything the video shows, equal aspect.
@@ -135,6 +145,8 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     travelled, = ax.plot([], [], [], color="#00b8d4", lw=2.2)
     sticks, = ax.plot([], [], [], color="#333333", lw=2.5, marker="o", ms=4, mfc="#222222")
     title = ax.set_title("")
+    if trajectory.unsafe:  # made with unsafe_ok=True: the video must not pass for an executable motion
+        fig.text(0.5, 0.995, _unsafe_note(trajectory), ha="center", va="top", fontsize=7, color="#e53935")
     for j in range(6):
         strip.plot(trajectory.t, np.degrees(trajectory.q[:, j]), color=_JOINT_COLOURS[j], lw=1.2, label=f"θ{j + 1}")
     cursor = strip.axvline(0.0, color="black", lw=1.0)

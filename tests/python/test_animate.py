@@ -82,3 +82,23 @@ def test_the_tick_labels_of_the_arm_view_do_not_run_together(logs, tmp_path, mon
         for i, a in enumerate(boxes):
             for b in boxes[i + 1:]:
                 assert not a.overlaps(b), f"{axis.axis_name} tick labels overlap: {[t.get_text() for t in labels]}"
+
+
+def test_a_video_of_an_unsafe_trajectory_says_so(logs, tmp_path, monkeypatch):
+    from bezga import animate
+
+    from bezga.log import read_log_bundle
+
+    log, _, trajectory = logs
+    unsafe = trajectory.marked("not-found", "closest approach 0.012 m to box 0, δ 0.05 m")
+    assert unsafe.unsafe
+    marked = write_log(tmp_path / "unsafe.mcap", read_log_bundle(log).result, robot=ROBOT, scenario=SCENARIO, ga=GA,
+                       trajectory=unsafe)
+    notes = []
+    sparse = animate._sparse_ticks
+    monkeypatch.setattr(animate, "_sparse_ticks", lambda ax: (notes.append(ax.figure), sparse(ax)))
+    animate_log(marked, tmp_path / "unsafe.gif", fps=2)
+    animate_log(log, tmp_path / "safe.gif", fps=2)
+    unsafe_text, safe_text = (" ".join(t.get_text() for t in fig.texts).replace("\n", " ") for fig in notes)
+    assert "UNSAFE" in unsafe_text and "not found (closest approach 0.012 m" in unsafe_text
+    assert "UNSAFE" not in safe_text
