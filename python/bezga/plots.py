@@ -151,7 +151,9 @@ def plot_avoidance(before: PlanResult, after: PlanResult, box: Box, safe_distanc
         else:
             _draw_no_path(ax, result, [box], safe_distance)
         _frame_3d(ax, *extent)
-        ax.set_title(_wrap(f"{name}: order {result.order}{_status_title(result)}", 70), fontsize=10)
+        heading = f"{name}: order {result.order}{_status_title(result)}"
+        long = len(heading) > 140  # a reason that names every configuration: smaller, so the panel keeps its room
+        ax.set_title(_wrap(heading, 110 if long else 70), fontsize=8 if long else 10)
         ax.legend(loc="upper left", fontsize=8)
     fig.suptitle(title)
     return _save(fig, out)
@@ -185,7 +187,7 @@ def plot_joint_angles(results: dict[str, PlanResult], out, title: str = "Joint a
     one configuration, and summary.md's smoothness table (section 4.4) leaves it out as well. Each
     Δθ panel's key gives the largest |Δθ| per path in rad, the table's quantity and unit
     (bezga.summary.smoothness). A 2π wrap of θ4 or θ6 within one configuration still shows as the
-    jump a controller would have to make. An infeasible result is not drawn: the key says so.
+    jump a controller would have to make. An infeasible result is not drawn; the note under the key says so.
     """
     series = [_JointSeries(label, colour, "-", _route_curves(result), status_note(result), drawn=_drawn(result))
               for (label, result), colour in zip(results.items(), cycle(SERIES_COLOURS))]
@@ -202,7 +204,7 @@ def plot_branch_joint_angles(cases: dict[str, dict[str, tuple[PlanResult, Execut
 
     Each value is a result and its analysis; a line ends where the branch breaks. Each Δθ panel's
     key gives the largest |Δθ| of each case per objective (rad, the analysis' ``largest_step_per_joint``,
-    the executable table's quantity). An infeasible result is not drawn: the key says so.
+    the executable table's quantity). An infeasible result is not drawn; the note under the key says so.
     """
     objectives = list(dict.fromkeys(name for paths in cases.values() for name in paths))
     styles = dict(zip(objectives, cycle(OBJECTIVE_STYLES)))
@@ -279,7 +281,6 @@ class _JointSeries:
     curves: _JointCurves
     note: str  # status_note of the result: "" when it is drawn as an answer
     objective: str = ""
-
     drawn: bool = True  # False for an infeasible result: no path is its answer
 
 
