@@ -205,8 +205,14 @@ PinnedPieces pinned_pieces(const Robot& robot, const Scenario& scenario) {
       }
     }
     if (!any) continue;
-    for (int c = 0; c < c0.count; ++c)
-      if (best[c] < delta) pin(c, which[c], best[c], e == 0 ? " on every valid branch at A" : " on every valid branch at B");
+    for (int c = 0; c < c0.count; ++c) {
+      if (out.piece[c] || !(best[c] < delta)) continue;
+      const int link = c0.capsule[c].link;
+      auto same = std::find_if(out.end_contacts.begin(), out.end_contacts.end(),
+                               [&](const EndContact& x) { return x.end == e && x.link == link; });
+      if (same == out.end_contacts.end()) out.end_contacts.push_back(EndContact{e, link, which[c], best[c]});
+      else if (best[c] < same->clearance) *same = EndContact{e, link, which[c], best[c]};
+    }
   }
   out.warnings = pin_warnings(boxes, c0, pins, delta);
   return out;
@@ -796,6 +802,29 @@ std::string corridor_claim(const Query& q, const RoadmapResult& r, const Clearan
 
 }  // namespace
 
+namespace {
+
+// "at A every valid IK branch has link 3 within the safe distance (0.05 m) of box 0 ... (clearance
+// -0.031 m on the branch where it is farthest), and link 4 ...; at B ...": why no path is executable.
+std::string end_contact_reason(const Scenario& scenario, const std::vector<EndContact>& contacts) {
+  std::string text;
+  for (int e = 0; e < 2; ++e) {
+    std::string links;
+    for (const EndContact& c : contacts) {
+      if (c.end != e) continue;
+      links += std::string(links.empty() ? "" : ", and ") + link_name(c.link) +
+               (c.clearance <= 0 ? " overlaps " : " is within the safe distance " + fmt("%.3g", scenario.safe_distance) + " m of ") +
+               box_name(scenario.obstacles, c.box) + " (clearance " + fmt("%.3f", c.clearance) + " m on the branch that keeps it farthest)";
+    }
+    if (links.empty()) continue;
+    text += std::string(text.empty() ? "" : "; ") + "at " + (e == 0 ? "the start " : "the goal ") +
+            vec3(e == 0 ? scenario.start : scenario.goal) + " on every valid IK branch " + links;
+  }
+  return text + ": every path starts or ends on one of those branches, so none keeps the arm the safe distance from the boxes";
+}
+
+}  // namespace
+
 RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const RoadmapOptions& options) {
   const auto t0 = Clock::now();
   if (!scenario.start.allFinite()) throw_invalid("scenario.start must be finite");
@@ -830,6 +859,11 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
     r.total_s = seconds_since(t0);
     return r;
   };
+  if (!pinned.end_contacts.empty()) {
+    r.code = pinned.end_contacts.front().end == 0 ? "start-in-collision" : "goal-in-collision";
+    r.reason = end_contact_reason(scenario, pinned.end_contacts);
+    return finish();
+  }
 
   std::array<bool, 8> usable_a{}, usable_b{};
   for (int e = 0; e < 2; ++e) {

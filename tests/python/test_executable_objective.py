@@ -31,17 +31,18 @@ def start_clearances(robot, scene):
 def test_executable_objective_on_the_seeds_obstacle_cases(limited, box):
     scene, result = plan_executable(limited, TABLE5[box])
     assert result.objective == "executable"
-    report = result.analyse(limited, scene)  # the independent analysis, not the optimiser's score
+    if result.status == "infeasible":
+        # A moving link within delta of this box on every valid branch at A or B: no path clears it.
+        assert result.verdict_code in ("start-in-collision", "goal-in-collision"), result.reason
+        assert "on every valid IK branch" in result.reason
+        assert start_clearances(limited, scene).max() < scene.safe_distance or "at the goal" in result.reason
+        return
+    assert result.status == "executable", result.reason
+    report = result.analyse(limited)  # the independent analysis, not the optimiser's score
     assert report.executable and report.coverage == 1.0
-    if start_clearances(limited, scene).max() >= scene.safe_distance:
+    assert report.tool_clearance >= scene.safe_distance and result.clearance >= scene.safe_distance
+    if not result.warnings:
         assert report.arm_clearance >= scene.safe_distance and report.collision_free
-        assert result.best_fitness > 2
-    else:  # the arm at A is already within delta of this box in every branch: no path clears it
-        assert report.arm_clearance < scene.safe_distance
-        # Issue 11: the pieces that cannot be kept clear are said up front and left out of the score,
-        # so the rest of the arm and the tool still keep delta (fitness in the top tier).
-        assert result.warnings and result.status == "executable"
-        assert report.tool_clearance >= scene.safe_distance and result.best_fitness > 2
 
 
 def test_executable_objective_is_deterministic_over_threads(limited):

@@ -181,12 +181,7 @@ UNSAFE_SCENES = {  # abb-irb2400 straight lines on one IK branch that a controll
 }
 
 
-ARM_IN_THE_BOX_GAP = pytest.mark.xfail(strict=True, reason=(
-    "the status leaves a moving link out of the clearance when it overlaps the box at B on every branch "
-    "(link 4 here, clearance -0.023 m) and so calls the path executable: the status's definition, not an output"))
-
-
-@pytest.mark.parametrize("scene", [pytest.param("arm in the box", marks=ARM_IN_THE_BOX_GAP), "singular wrist"])
+@pytest.mark.parametrize("scene", ["arm in the box", "singular wrist"])
 def test_an_arm_in_a_box_or_a_singular_wrist_is_never_labelled_executable(tmp_path, scene):
     """The issue's abb-irb2400 cases: the straight line followable on one branch with the arm inside
     the box (the tool outside it), and one crossing a wrist singularity."""

@@ -63,16 +63,26 @@ def test_plan_on_a_solvable_query_is_executable_and_clear(limited, threads):
         assert first.best_fitness == result.best_fitness and first.status == result.status
 
 
-def test_order4_seed_case_keeps_the_tool_clear_and_warns_about_the_base_column(limited):
+def test_order4_seed_case_is_infeasible_with_links_in_the_box_at_a(limited):
+    # paper-limited and the order-4 box: links 2, 3 and 4 overlap the box at A on every valid branch, so
+    # no path keeps the arm the safe distance from it (the base column, which no joint moves, is only warned about).
     scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[ORDER4_BOX])
     result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable", population=60, generations=100)).plan(order=4)
-    assert result.warnings and "base column" in result.warnings[0]
-    assert result.status == "executable", result.reason
-    assert tool_clearance(result.path, scene.obstacles) >= scene.safe_distance
-    report = result.analyse(limited, scene)
-    assert report.executable
-    # The whole-arm clearance is pinned by the base column: it cannot reach delta, which is what the warning says.
-    assert report.arm_clearance < scene.safe_distance
+    assert result.status == "infeasible" and result.verdict_code == "start-in-collision", result.reason
+    assert len(result.warnings) == 1 and "base column" in result.warnings[0]
+    for link in (2, 3, 4):
+        assert f"link {link} overlaps box 0" in result.reason, (link, result.reason)
+    assert start_clearances(limited, scene).max() < scene.safe_distance  # what the reason says, checked from the IK
+    assert counterexample(limited, scene) is None
+    with pytest.raises(ValueError, match="infeasible"):
+        result.trajectory(limited)
+
+
+def start_clearances(robot, scene):
+    """The whole-arm clearance of every valid IK branch at A."""
+    q, valid = robot.ik(np.block([[bezga.rotation_from_rpy(scene.rpy), np.array(scene.start)[:, None]],
+                                  [np.zeros((1, 3)), np.ones((1, 1))]]))
+    return robot.arm_clearance(q[valid], scene.obstacles)
 
 
 def test_plan_on_an_infeasible_query_answers_at_once(limited):
@@ -129,15 +139,15 @@ def test_an_unproved_query_is_unresolved_and_the_planner_never_calls_it_infeasib
 CONFIGURATIONS = ("front-up", "front-down", "back-up", "back-down")
 
 
-def test_infeasible_reason_names_every_configuration_and_why(paper):
-    # The paper arm and the order-4 box: front-up is cut kinematically, the other three are in a box at an
-    # end (front-down's straight line is followable, but link 3 is in the box at A on both wrists).
+def test_infeasible_reason_names_every_link_at_both_ends(paper):
+    # The paper arm and the order-4 box: link 2 (and 4) within the safe distance at A on every valid branch,
+    # link 2 inside the box at B on every valid branch. The reason names both ends.
     scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[ORDER4_BOX])
     answer = bezga.roadmap(paper, scene)
-    assert answer.code == "no-kinematic-corridor", answer.reason
-    for name in CONFIGURATIONS:
-        assert f"{name}:" in answer.reason, (name, answer.reason)
-    assert "front-down: in collision at A on every valid branch (link 3 penetrates box 0" in answer.reason
+    assert answer.code == "start-in-collision", answer.reason
+    start, goal = answer.reason.split("; at the goal")
+    assert "at the start" in start and "link 2 is within the safe distance 0.05 m of box 0" in start, answer.reason
+    assert "link 2 overlaps box 0" in goal, answer.reason
     assert counterexample(paper, scene) is None
     result = bezga.Planner(paper, scene, bezga.GAConfig(objective="executable")).plan(order=4)
     assert result.status == "infeasible" and result.reason == answer.reason
@@ -154,20 +164,18 @@ def test_each_link_is_warned_about_once(limited):
 
 
 def test_corridor_claim_agrees_with_the_warnings_and_the_analysis(limited):
-    # paper-limited, the order-4 box: links 2-4 overlap the box at A on every branch. The claim must leave
-    # them out in words and quote how deep the left-out links go, which the analysis of the path confirms.
-    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[ORDER4_BOX])
+    # A box beside the base column: the column, which no joint moves, is within the safe distance, left out of
+    # the clearance and warned about once; the claim is about the moving links and the tool, as measured.
+    box = bezga.Box((-0.3, -0.1, 0.0), (-0.1, 0.1, 0.15))
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[box])
     answer = bezga.roadmap(limited, scene)
     assert answer.solvable and answer.clear, answer.reason
-    left_out = [link for link in warned_links(answer.warnings) if link != "1"]
-    assert left_out, answer.warnings
-    claim = answer.reason.split(";")[0]
-    assert "other than" in claim
-    for link in left_out:
-        assert f"link {link}" in claim, (link, answer.reason)
-    assert answer.arm_clearance < 0 <= scene.safe_distance <= answer.clearance + 1e-9
-    assert f"by {-answer.arm_clearance:.3f} m" in answer.reason
+    assert warned_links(answer.warnings) == ["1"] and "which no joint moves" in answer.warnings[0], answer.warnings
+    assert "keeps the tool and the moving links at least 0.05 m" in answer.reason
+    assert f"smallest clearance {answer.clearance:.3f} m" in answer.reason
     report = bezga.analyse_path(limited, resampled(answer.path), obstacles=scene.obstacles)
     assert report.executable
-    assert report.arm_clearance < scene.safe_distance  # what the warnings and the claim both say
-    assert report.arm_clearance <= answer.arm_clearance + 1e-3
+    assert report.arm_clearance < scene.safe_distance  # the whole arm, the base column included: what the warning says
+    result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable")).plan(order=3)
+    assert result.status == "executable", result.reason
+    assert result.clearance >= scene.safe_distance  # the moving links and the tool

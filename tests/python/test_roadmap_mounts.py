@@ -128,7 +128,7 @@ def run_file_robot(t_xyz, t_rpy):
     table = tomllib.loads((EXAMPLES / "robots" / "paper-limited.toml").read_text())
     assert table["unit"] == "deg"  # the table's angles, the base's rpy among them
     table["base"] = {"xyz": list(t_xyz), "rpy": [math.degrees(a) for a in t_rpy]}
-    return parse_config({"robot": table}).robot
+    return parse_config({"robot": table}, check_reach=False).robot  # the seed's default line is not this mount's
 
 
 def test_run_file_base_answers_as_the_arm_at_the_origin(limited):

@@ -160,14 +160,25 @@ Points fit_bezier(const Eigen::Ref<const Points>& polyline, int order, int sampl
 // Which capsule pieces (capsules.hpp order) never move with any joint, e.g. the base column.
 std::array<bool, 2 * kJoints> static_pieces(const Robot& robot);
 
-// The pieces no path of this scenario can keep delta from its boxes, left out of the clearance
-// by the roadmap and the executable objective (so that the clearance never goes flat) and said
-// up front in `warnings`: a piece whose static part (an end no joint moves: the base column, the
-// shoulder's start on the base axis) is within delta of a box, and a piece within delta of a box
-// on every valid branch at A, or at B (the tool point itself is never left out).
+// The pieces no path of this scenario can keep delta from its boxes.
+//  * Static pins: a piece whose static part (an end no joint moves: the base column, the
+//    shoulder's start on the base axis) is within delta of a box. That is the cell's layout, not
+//    the path's: the roadmap, the executable objective and the status leave such a piece out of
+//    the clearance (so that the clearance never goes flat) and say so up front in `warnings`.
+//  * End contacts: a moving piece within delta of a box on every valid branch at A, or at B. No
+//    executable path exists then (every path starts or ends on one of those branches), so the
+//    roadmap answers start-in-collision or goal-in-collision; the piece is not left out of any
+//    clearance. The tool point itself is never left out.
+struct EndContact {
+  int end = 0;     // 0 = A (the start), 1 = B (the goal)
+  int link = -1;   // 0..5 = link 1..6
+  int box = -1;    // index into scenario.obstacles
+  double clearance = 0;  // m, on the branch where this piece is farthest from the boxes
+};
 struct PinnedPieces {
-  std::array<bool, 2 * kJoints> piece{};
-  std::vector<std::string> warnings;
+  std::array<bool, 2 * kJoints> piece{};  // static pins, left out of the clearance
+  std::vector<std::string> warnings;      // one per statically pinned link
+  std::vector<EndContact> end_contacts;   // one per link and end, the tightest piece
 };
 PinnedPieces pinned_pieces(const Robot& robot, const Scenario& scenario);
 

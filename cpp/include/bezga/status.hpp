@@ -6,9 +6,9 @@
 //      - one IK branch covers it from A to B (coverage 1, wrist crossings included);
 //      - all six joints continuous at and between the samples (the precision check of
 //        executable.hpp: within_precision);
-//      - every moving link and the tool at least scenario.safe_distance from every box; the
-//        pinned pieces (roadmap.hpp pinned_pieces: the base column, a link near a box on every
-//        branch at A or B) are left out of that and said in the warnings;
+//      - every moving link and the tool at least scenario.safe_distance from every box; only
+//        the statically pinned pieces (roadmap.hpp pinned_pieces: a part no joint moves, such as
+//        the base column, within the safe distance of a box) are left out, and said in the warnings;
 //      - the wrist margin |sin theta5| along the branch at least scenario.min_wrist_margin.
 //  * infeasible: the roadmap proved that no executable path exists (its reason says why); set by
 //    the planner, never by the analysis of a path.
