@@ -150,6 +150,14 @@ PathCheck decide_status(const Robot& robot, const Scenario& scenario, const Eige
 }
 
 PathCheck check_path(const Robot& robot, const Scenario& scenario, const Eigen::Ref<const Points>& path) {
+  for (Eigen::Index i = 0; i < path.rows(); ++i)
+    if (!path.row(i).allFinite()) {  // e.g. control points so large that the curve overflows
+      PathCheck c;
+      c.safe_distance = scenario.safe_distance;
+      c.min_wrist_margin = scenario.min_wrist_margin;
+      c.reason = format("path point %d is not finite: no IK branch can follow it", static_cast<int>(i));
+      return c;
+    }
   const ExecutableReport report = analyse_executable(robot, path, orientation_path(scenario), scenario.obstacles);
   return decide_status(robot, scenario, path, report);
 }

@@ -69,7 +69,8 @@ struct PathCheck {
 PathCheck decide_status(const Robot& robot, const Scenario& scenario, const Eigen::Ref<const Points>& path,
                         const ExecutableReport& report);
 
-// analyse_executable of the path under the scenario, then decide_status.
+// analyse_executable of the path under the scenario, then decide_status; a path with a point
+// that is not finite is not-found, saying which.
 PathCheck check_path(const Robot& robot, const Scenario& scenario, const Eigen::Ref<const Points>& path);
 
 }  // namespace bezga
