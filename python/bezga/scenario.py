@@ -16,6 +16,9 @@ from ._arrays import INT_MAX, as_float, as_int, as_vector, show
 MAX_POINTS: int = _core.MAX_POINTS
 """The most points a scenario may have (the core's limit: memory is about 100 bytes per point and thread)."""
 
+MAX_OBSTACLE_COORDINATE: float = _core.MAX_OBSTACLE_COORDINATE
+"""The largest |coordinate| of a box corner, in metres (the core's limit: squared distances stay exact)."""
+
 MAX_THREADS = 1024
 """The most threads a plan may ask for: a bound far above any machine, so that a typo cannot make the
 core try to start tens of thousands of threads (the GA's pool, and the OpenMP team of batch calls,
@@ -33,18 +36,35 @@ class Box:
         object.__setattr__(self, "min", as_vector(self.min, "box.min", 3))
         object.__setattr__(self, "max", as_vector(self.max, "box.max", 3))
         for axis, lo, hi in zip("xyz", self.min, self.max):
+            for end, value in (("min", lo), ("max", hi)):
+                if abs(value) > MAX_OBSTACLE_COORDINATE:
+                    raise ValueError(f"box: {axis} {end} must be at most {MAX_OBSTACLE_COORDINATE:g} m in magnitude, "
+                                     f"got {value:g}")
             if lo > hi:
                 raise ValueError(f"box: {axis} min {lo:g} is above max {hi:g}")
 
 
+MAX_OBSTACLES = 1000
+"""The most boxes a scenario may hold: each is checked against every point of every candidate path,
+and drawn in the figures; a scene of more belongs in a coarser model."""
+
+
+def check_obstacle_count(count: int, what: str = "obstacles") -> None:
+    """ValueError naming ``what`` when ``count`` boxes are more than MAX_OBSTACLES (checked before any is built)."""
+    if count > MAX_OBSTACLES:
+        raise ValueError(f"{what}: {count:,} boxes, more than the {MAX_OBSTACLES:,} a scenario may hold")
+
+
 def as_boxes(obstacles) -> tuple[Box, ...]:
-    """``obstacles`` as a tuple of bezga.Box; TypeError naming ``obstacles`` (or the item) otherwise."""
+    """``obstacles`` as a tuple of bezga.Box; TypeError naming ``obstacles`` (or the item) otherwise,
+    ValueError for more than MAX_OBSTACLES."""
     if isinstance(obstacles, Box):
         raise TypeError("obstacles must be a sequence of bezga.Box, got a single Box (wrap it in a list)")
     try:
         boxes = tuple(obstacles)
     except TypeError:
         raise TypeError(f"obstacles must be a sequence of bezga.Box, got {type(obstacles).__name__}") from None
+    check_obstacle_count(len(boxes))
     for i, box in enumerate(boxes):
         if not isinstance(box, Box):
             raise TypeError(f"obstacles[{i}] must be a bezga.Box, got {type(box).__name__}")
