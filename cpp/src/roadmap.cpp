@@ -859,11 +859,6 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
     r.total_s = seconds_since(t0);
     return r;
   };
-  if (!pinned.end_contacts.empty()) {
-    r.code = pinned.end_contacts.front().end == 0 ? "start-in-collision" : "goal-in-collision";
-    r.reason = end_contact_reason(scenario, pinned.end_contacts);
-    return finish();
-  }
 
   std::array<bool, 8> usable_a{}, usable_b{};
   for (int e = 0; e < 2; ++e) {
@@ -874,6 +869,12 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
       r.reason = why;
       return finish();
     }
+  }
+  // Every branch at an end clear of the boxes, but some moving link within delta on all of them.
+  if (!pinned.end_contacts.empty()) {
+    r.code = pinned.end_contacts.front().end == 0 ? "start-in-collision" : "goal-in-collision";
+    r.reason = end_contact_reason(scenario, pinned.end_contacts);
+    return finish();
   }
   std::vector<int> shared;
   for (int k = 0; k < 4; ++k)

@@ -228,19 +228,20 @@ def plot_log(log_path, out_dir) -> list[Path]:
     result, scenario = bundle.result, bundle.scenario
     out_dir = Path(out_dir)
     stem = Path(log_path).name.removesuffix(".mcap")
+    source = f"log {Path(log_path).name}"  # the run is said once, from the result, not again from the file name
     run = f"order {result.order}" + (" (interrupted)" if result.interrupted else "") + _status_title(result)
     what = "end-effector path" if _drawn(result) else "the straight line A → B (no path is the answer)"
     survey = Survey(points=result.path, available8=result.available8, available=result.available)
-    written = [plot_line_3d(survey, out_dir / f"{stem}-line.png", _wrap(f"{stem}: {what}, {run}", 120))]
+    written = [plot_line_3d(survey, out_dir / f"{stem}-line.png", _wrap(f"{what}, {run} ({source})", 120))]
     if result.generations_run > 0:
         written.append(plot_fitness_and_availability(result, out_dir / f"{stem}-fitness-availability.png",
-                                                     _wrap(f"{stem}: fitness and available configurations, {run}", 120)))
+                                                     _wrap(f"fitness and available configurations, {run} ({source})", 120)))
     else:
         along = "the path" if _drawn(result) else "the straight line"
         written.append(plot_availability(result.available, out_dir / f"{stem}-availability.png",
-                                         _wrap(f"{stem}: arm configurations along {along}, {run}", 120)))
+                                         _wrap(f"arm configurations along {along}, {run} ({source})", 120)))
     written.append(plot_path_3d({f"order {result.order}": result}, out_dir / f"{stem}-path.png", scenario.obstacles,
-                                scenario.safe_distance, f"{stem}: path, control polygon and control points"))
+                                scenario.safe_distance, f"path, control polygon and control points ({source})"))
     if scenario.obstacles:
         fig = Figure(figsize=(9.5, 8), layout="constrained")
         ax = fig.add_subplot(projection="3d")
@@ -253,10 +254,10 @@ def plot_log(log_path, out_dir) -> list[Path]:
             _draw_no_path(ax, result, boxes, scenario.safe_distance)
         _frame_3d(ax, *extent)
         ax.legend(loc="upper left", fontsize=8)
-        ax.set_title(_wrap(f"{stem}: the path near the obstacles, {run}", 90))
+        ax.set_title(_wrap(f"the path near the obstacles, {run} ({source})", 90))
         written.append(_save(fig, out_dir / f"{stem}-obstacles.png"))
     written.append(plot_joint_angles({f"order {result.order}": result}, out_dir / f"{stem}-joints.png",
-                                     f"{stem}: joint angles, order {result.order}"))
+                                     _wrap(f"joint angles, {run} ({source})", 120)))
     return written
 
 

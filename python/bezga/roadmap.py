@@ -97,13 +97,15 @@ _GA_ONLY_TURN = 1e-9
 
 
 def counterexample(robot: Robot, scene: Scenario, *, orders=(3,), population: int = 30, generations: int = 40,
-                   seed: int = 0) -> str | None:
+                   seed: int = 0, clearance: float = 0.0) -> str | None:
     """An executable path for a scene whose roadmap answer is unsolvable, described, or None.
 
     Tries the straight line, then for each order the executable objective's GA run without the
     roadmap. A path counts when ``bezga.analyse_path`` (the scene's orientation, boxes and safe
-    distance) finds it executable with the tool and every link clear of every box (clearance > 0):
-    a path the roadmap's "infeasible" rules out. None means neither found one, which is what a
+    distance) finds it executable with the tool and every link clear of every box: clearance > 0
+    for the verdicts about collisions (``clearance=0``, the default), or at least ``clearance`` for
+    a claim made at that distance (an end whose every branch brings a link within the safe
+    distance: pass ``scene.safe_distance``). Such a path is one the roadmap's "infeasible" rules out. None means neither found one, which is what a
     proof of infeasibility must survive (it is no proof of its own).
     """
     from .executable import analyse_path
@@ -119,7 +121,8 @@ def counterexample(robot: Robot, scene: Scenario, *, orders=(3,), population: in
 
     def refutes(path) -> str | None:
         report = analyse_path(robot, path, rpy=scene.rpy, obstacles=scene.obstacles, safe_distance=scene.safe_distance)
-        if report.executable and report.tool_clearance > 0 and report.arm_clearance > 0:
+        clear = (lambda d: d >= clearance) if clearance > 0 else (lambda d: d > 0)
+        if report.executable and clear(report.tool_clearance) and clear(report.arm_clearance):
             return (f"executable on {report.best_branch_name} with tool clearance {report.tool_clearance:.3f} m "
                     f"and arm clearance {report.arm_clearance:.3f} m")
         return None

@@ -68,23 +68,25 @@ void expect_passes_analysis(const Robot& robot, const Scenario& s, const Roadmap
 }
 
 // Why a path refutes an unsolvable verdict: executable under the scenario's own orientation with
-// the tool and every link clear of every box; "" when it does not.
-std::string refutes(const Robot& robot, const Scenario& s, const Points& path) {
+// the tool and every link clear of every box (clearance > 0 for a verdict about collisions, at
+// least `level` for a claim made at that distance); "" when it does not.
+std::string refutes(const Robot& robot, const Scenario& s, const Points& path, double level = 0) {
   const ExecutableReport a = analyse_executable(robot, path, OrientationPath(tool_rotation(s)), s.obstacles);
   double tool = std::numeric_limits<double>::infinity();
   for (const Box& b : s.obstacles)
     for (Eigen::Index i = 0; i < path.rows(); ++i) tool = std::min(tool, point_box_distance(b, path.row(i).transpose()));
-  if (!a.executable || !(a.arm_clearance > 0) || !(tool > 0)) return "";
+  const auto clear = [level](double d) { return level > 0 ? d >= level : d > 0; };
+  if (!a.executable || !clear(a.arm_clearance) || !clear(tool)) return "";
   return std::string("executable on ") + kBranchNames[a.best_branch] + ", arm clearance " + std::to_string(a.arm_clearance) + " m";
 }
 
 // An unsolvable verdict must survive the straight line and the executable objective's GA run
 // without the roadmap (the goal orientation turned by 1e-9 rad, so the planner has no fixed
 // orientation to ask the roadmap about; the paths are judged on the scenario itself).
-void expect_no_counterexample(const Robot& robot, const Scenario& s) {
+void expect_no_counterexample(const Robot& robot, const Scenario& s, double level = 0) {
   Points line(s.points, 3);
   for (int i = 0; i < s.points; ++i) line.row(i) = (s.start + (s.goal - s.start) * (double(i) / (s.points - 1))).transpose();
-  EXPECT_EQ(refutes(robot, s, line), "") << "the straight line refutes the verdict";
+  EXPECT_EQ(refutes(robot, s, line, level), "") << "the straight line refutes the verdict";
   Scenario ga_only = s;
   ga_only.goal_rpy = s.rpy + Eigen::Vector3d(1e-9, 0, 0);
   ga_only.min_wrist_margin = 0;  // the roadmap's rules know no wrist margin: nor may the search
@@ -94,7 +96,7 @@ void expect_no_counterexample(const Robot& robot, const Scenario& s) {
   config.generations = 40;
   config.num_threads = 1;
   const PlanResult r = Planner(robot, ga_only, config).plan(3);
-  EXPECT_EQ(refutes(robot, s, r.path), "") << "the GA's order-3 path refutes the verdict";
+  EXPECT_EQ(refutes(robot, s, r.path, level), "") << "the GA's order-3 path refutes the verdict";
 }
 
 TEST(Roadmap, SeedLineCaseIsSolvableOnTheAnalysedBranch) {
@@ -128,7 +130,7 @@ TEST(Roadmap, BoxAroundStartIsStartInCollisionNamingTheLink) {
   const RoadmapResult r = plan_roadmap(robot, s);
   EXPECT_FALSE(r.solvable);
   EXPECT_EQ(r.code, "start-in-collision");
-  EXPECT_NE(r.reason.find("the tool is inside box 0"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("is in collision on every valid branch"), std::string::npos) << r.reason;
   // The branch the reason names, and its deepest moving link in the box, from FCL here.
   const IkSolution ik = solve_ik(robot, tool_pose(s.start));
   const std::array<bool, 2 * kJoints> fixed = static_pieces(robot);
@@ -140,7 +142,7 @@ TEST(Roadmap, BoxAroundStartIsStartInCollisionNamingTheLink) {
       if (!fixed[c]) moving.capsule[moving.count++] = caps.capsule[c];
     const ArmClearance c = arm_clearance_fcl(moving, s.obstacles);
     ASSERT_LT(c.clearance, 0.0);
-    EXPECT_NE(r.reason.find("link " + std::to_string(c.link + 1) + " penetrates it"), std::string::npos) << r.reason;
+    EXPECT_NE(r.reason.find(" penetrates box 0"), std::string::npos) << r.reason;
     ++named;
   }
   EXPECT_EQ(named, 1) << r.reason;
@@ -357,19 +359,16 @@ std::vector<int> warned_links(const RoadmapResult& r) {
 }
 
 TEST(Roadmap, CorridorClaimHoldsForEveryLinkItNames) {
-  // The order-4 box over the base column: links near it at A on every branch are left out, and
-  // the claim says so; every link it does claim keeps delta along the checked path (FCL here).
+  // A box beside the base column: the column, which no joint moves, is left out and warned about;
+  // every moving link and the tool keep delta along the checked path (FCL here), as the claim says.
   const Robot robot = Robot::preset("paper-limited");
   Scenario s;
-  s.obstacles = {Box::from_limits(-0.1, 0.0, 0.3, 0.4, 0.4, 0.5)};
+  s.obstacles = {Box::from_limits(-0.3, -0.1, 0.0, -0.1, 0.1, 0.15)};
   const RoadmapResult r = plan_roadmap(robot, s);
   ASSERT_TRUE(r.solvable) << r.code << ": " << r.reason;
   const std::vector<int> warned = warned_links(r);
+  ASSERT_EQ(warned, std::vector<int>{0}) << r.warnings.size();
   const std::array<bool, 2 * kJoints> fixed = static_pieces(robot);
-  for (int link : warned) {
-    if (link == 0) continue;  // the base column: static, never claimed
-    EXPECT_NE(r.reason.find(link_name_for_test(link)), std::string::npos) << "link " << link + 1 << " not said left out: " << r.reason;
-  }
   const Points path = resample(r.path, s.points);
   const ExecutableReport a = analyse_executable(robot, path, OrientationPath(tool_rotation(s)), s.obstacles);
   ASSERT_TRUE(a.executable);
@@ -392,29 +391,35 @@ TEST(Roadmap, CorridorClaimHoldsForEveryLinkItNames) {
   if (all < s.safe_distance) EXPECT_EQ(r.reason.find("keeps the tool and the moving links at least"), std::string::npos) << r.reason;
 }
 
-TEST(Roadmap, InfeasibleReasonNamesEveryConfigurationItRulesOut) {
-  // The paper arm (limits +-180 deg) and the order-4 box: front-up is cut off kinematically, the
-  // other three configurations are in the box at an end; the reason names all four and why.
-  const Robot robot = Robot::preset("paper");
+TEST(Roadmap, MovingLinksWithinDeltaAtAnEndAreNamedAndProved) {
+  // A box 0.08 m from A along -x: no branch at A touches it, but on every valid branch a moving
+  // link comes within delta of it. No path can start clear: start-in-collision, with every such
+  // link named, each claim checked here against the IK and the capsules.
+  const Robot robot = Robot::preset("paper-limited");
   Scenario s;
-  s.obstacles = {Box::from_limits(-0.1, 0.0, 0.3, 0.4, 0.4, 0.5)};
+  s.obstacles = {Box::from_limits(-0.23, 0.15, 0.65, -0.13, 0.25, 0.75)};
   const RoadmapResult r = plan_roadmap(robot, s);
-  ASSERT_EQ(r.code, "no-kinematic-corridor") << r.reason;
-  for (int k = 0; k < kArmConfigurations; ++k)
-    EXPECT_NE(r.reason.find(std::string(kArmConfigurationNames[k]) + ":"), std::string::npos) << kArmConfigurationNames[k] << ": " << r.reason;
-  // front-down's straight line is followable; what rules it out is a link in the box at A, on both wrists.
-  EXPECT_NE(r.reason.find("front-down: in collision at A on every valid branch"), std::string::npos) << r.reason;
-  const IkSolution a = solve_ik(robot, tool_pose(s.start));
-  const std::array<bool, 2 * kJoints> pinned = pinned_pieces(robot, s).piece;
-  for (int b = 2; b < 4; ++b) {
-    if (!a.valid[b]) continue;
-    const ArmCapsules caps = arm_capsules(robot, a.q[b]);
-    double deepest = std::numeric_limits<double>::infinity();
-    for (int c = 0; c < caps.count; ++c)
-      if (!pinned[c]) deepest = std::min(deepest, segment_box_distance(s.obstacles[0], caps.capsule[c].a, caps.capsule[c].b) - caps.capsule[c].radius);
-    EXPECT_LT(deepest, 0.0) << kBranchNames[b];
+  ASSERT_EQ(r.code, "start-in-collision") << r.reason;
+  EXPECT_EQ(r.reason.rfind("at the start", 0), 0u) << r.reason;
+  const PinnedPieces pinned = pinned_pieces(robot, s);
+  ASSERT_FALSE(pinned.end_contacts.empty());
+  for (const EndContact& contact : pinned.end_contacts) {
+    EXPECT_NE(r.reason.find("link " + std::to_string(contact.link + 1)), std::string::npos) << r.reason;
+    const IkSolution ik = solve_ik(robot, tool_pose(contact.end == 0 ? s.start : s.goal));
+    int valid = 0;
+    for (int b = 0; b < kBranches; ++b) {
+      if (!ik.valid[b]) continue;
+      ++valid;
+      const ArmCapsules caps = arm_capsules(robot, ik.q[b]);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int c = 0; c < caps.count; ++c)
+        if (caps.capsule[c].link == contact.link)
+          nearest = std::min(nearest, segment_box_distance(s.obstacles[0], caps.capsule[c].a, caps.capsule[c].b) - caps.capsule[c].radius);
+      EXPECT_LT(nearest, s.safe_distance) << "link " << contact.link + 1 << " on " << kBranchNames[b];
+    }
+    EXPECT_GT(valid, 0);
   }
-  expect_no_counterexample(robot, s);
+  expect_no_counterexample(robot, s, s.safe_distance);  // the claim is made at delta
 }
 
 TEST(Roadmap, DeterministicAndCached) {

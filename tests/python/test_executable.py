@@ -1,6 +1,7 @@
 """The executable-path analysis from Python (issue 5): continuity, orientation, whole-arm clearance, bad input."""
 
 import math
+import types
 
 import numpy as np
 import pytest
@@ -95,7 +96,8 @@ def test_coarse_arc_leaves_the_path_between_samples(limited):
     assert f"largest deviation {sagitta * 1000:.3g} mm (points {r.position_deviation_index}-" in text
     assert "limit 1 mm" in text
     from bezga.summary import _executable_cells  # summary.md's coverage cell says why
-    assert f"1.000 (off between samples: {sagitta * 1000:.2f} mm" in _executable_cells(r, math.nan)[2]
+    cells = _executable_cells(r, math.nan, types.SimpleNamespace(status="not-found"))
+    assert cells[0] == "not-found" and f"1.000 (off between samples: {sagitta * 1000:.2f} mm" in cells[2]
     from bezga.trajectory import executable_joint_path
     with pytest.raises(ValueError, match=r"not executable: between its samples, largest deviation [0-9.]+ mm \(points"):
         executable_joint_path(r)

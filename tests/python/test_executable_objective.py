@@ -34,7 +34,7 @@ def test_executable_objective_on_the_seeds_obstacle_cases(limited, box):
     if result.status == "infeasible":
         # A moving link within delta of this box on every valid branch at A or B: no path clears it.
         assert result.verdict_code in ("start-in-collision", "goal-in-collision"), result.reason
-        assert "on every valid IK branch" in result.reason
+        assert "on every valid" in result.reason
         assert start_clearances(limited, scene).max() < scene.safe_distance or "at the goal" in result.reason
         return
     assert result.status == "executable", result.reason

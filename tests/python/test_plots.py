@@ -328,6 +328,7 @@ def test_every_figure_of_a_log_says_its_results_status(tmp_path, drawn, status):
     said = {"executable": None, "infeasible": f"infeasible: {reason}", "not-found": f"not found: {reason}"}[status]
     for fig, path in zip(drawn, written):
         text = figure_text(fig)
+        assert "log run.mcap" in text.replace("\n", " ") and "run:" not in text, (path.name, text)  # the file named once, as a file
         if said is None:
             assert "infeasible" not in text and "not found" not in text, path.name
         else:

@@ -156,8 +156,9 @@ def test_robot_file_frames_and_keys(tmp_path):
 
 
 def test_run_file_with_a_urdf_robot():
+    # The seed's default line is outside this arm's limits: reach is not what this test is about.
     config = parse_config({"robot": {"urdf": "robots/kuka-kr6-r700-sixx.urdf"}, "orders": [2]},
-                          base_dir=ROOT / "examples")
+                          base_dir=ROOT / "examples", check_reach=False)
     assert config.robot.name == "kuka-kr6-r700-sixx"
     problems = None
     try:

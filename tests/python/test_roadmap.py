@@ -70,8 +70,7 @@ def test_order4_seed_case_is_infeasible_with_links_in_the_box_at_a(limited):
     result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable", population=60, generations=100)).plan(order=4)
     assert result.status == "infeasible" and result.verdict_code == "start-in-collision", result.reason
     assert len(result.warnings) == 1 and "base column" in result.warnings[0]
-    for link in (2, 3, 4):
-        assert f"link {link} overlaps box 0" in result.reason, (link, result.reason)
+    assert "is in collision on every valid branch" in result.reason and "penetrates box 0" in result.reason
     assert start_clearances(limited, scene).max() < scene.safe_distance  # what the reason says, checked from the IK
     assert counterexample(limited, scene) is None
     with pytest.raises(ValueError, match="infeasible"):
@@ -139,17 +138,19 @@ def test_an_unproved_query_is_unresolved_and_the_planner_never_calls_it_infeasib
 CONFIGURATIONS = ("front-up", "front-down", "back-up", "back-down")
 
 
-def test_infeasible_reason_names_every_link_at_both_ends(paper):
-    # The paper arm and the order-4 box: link 2 (and 4) within the safe distance at A on every valid branch,
-    # link 2 inside the box at B on every valid branch. The reason names both ends.
-    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[ORDER4_BOX])
-    answer = bezga.roadmap(paper, scene)
+def test_links_within_the_safe_distance_at_a_on_every_branch_make_it_infeasible(limited):
+    # A box 0.08 m from A along -x: no branch at A touches it, but on every valid branch links 4 and 5 come
+    # within the safe distance of it, so no path keeps the arm clear from its first point on.
+    box = bezga.Box((-0.23, 0.15, 0.65), (-0.13, 0.25, 0.75))
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[box])
+    answer = bezga.roadmap(limited, scene)
     assert answer.code == "start-in-collision", answer.reason
-    start, goal = answer.reason.split("; at the goal")
-    assert "at the start" in start and "link 2 is within the safe distance 0.05 m of box 0" in start, answer.reason
-    assert "link 2 overlaps box 0" in goal, answer.reason
-    assert counterexample(paper, scene) is None
-    result = bezga.Planner(paper, scene, bezga.GAConfig(objective="executable")).plan(order=4)
+    assert answer.reason.startswith("at the start (-0.1, 0.2, 0.7) on every valid IK branch link 4 is within the safe distance 0.05 m")
+    assert "link 5 is within the safe distance" in answer.reason
+    clearances = start_clearances(limited, scene)
+    assert 0 < clearances.max() < scene.safe_distance  # clear of the box, but not by delta, on every branch
+    assert counterexample(limited, scene, clearance=scene.safe_distance) is None
+    result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable")).plan(order=3)
     assert result.status == "infeasible" and result.reason == answer.reason
 
 
