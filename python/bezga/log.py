@@ -858,8 +858,8 @@ def summarise_log(path) -> str:
     ]
     if s.obstacles:
         clearance = ", ".join(f"box {i} {c:.4f} m" + (" (enters)" if c <= 0 else "")
-                              for i, c in enumerate(r.min_clearance, start=1))
-        lines.append(f"obstacles    {len(s.obstacles)}, safe distance {s.safe_distance:g} m; clearance {clearance}; "
+                              for i, c in enumerate(r.min_clearance))  # boxes 0-based, as in the reasons and warnings
+        lines.append(f"obstacles    {len(s.obstacles)}, safe distance {s.safe_distance:g} m; tool clearance {clearance}; "
                      f"{plural(r.points_near_obstacles, 'point')} within the safe distance")
     else:
         lines.append("obstacles    none")

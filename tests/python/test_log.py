@@ -235,7 +235,7 @@ def test_summary_names_the_essentials(tmp_path):
     for expected in ("paper-limited", "(-0.1, 0.2, 0.7) -> (0.3, -0.1, 0.4)", f"order        {result.order}",
                      f"{result.best_fitness:g}", f"best generation {result.best_generation}",
                      f"{result.total_available} of", f"{result.switches} switches", f"{result.gaps} gap points",
-                     "box 1 0.0000 m (enters)", "box 2", "interrupted", "5 of 12 generations", "wall time",
+                     "tool clearance box 0 0.0000 m (enters)", "box 1", "interrupted", "5 of 12 generations", "wall time",
                      "/generation", "bezga.Generation", "5 messages", "foxglove.SceneUpdate"):
         assert expected in text, expected
 
