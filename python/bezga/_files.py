@@ -19,6 +19,7 @@ import re
 import stat
 import tempfile
 import tomllib
+from contextlib import contextmanager
 from pathlib import Path
 from typing import BinaryIO, Callable
 
@@ -157,28 +158,11 @@ def write_atomic(path, write: Callable[[BinaryIO], None]) -> Path:
     at ``path`` untouched. A symlink at ``path`` is replaced by the file, not followed; a folder
     there is an IsADirectoryError."""
     path = Path(path)
-    if path.is_dir() and not path.is_symlink():
-        raise IsADirectoryError(21, "Is a directory", str(path))
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name[:60]}.", suffix=".tmp", dir=path.parent)
-    except OSError as exc:  # a read-only folder: the message names the file meant, not the temporary
-        raise _naming(exc, path) from None
-    try:
-        os.fchmod(fd, 0o666 & ~_UMASK)  # as open() would make it: mkstemp's 0600 is for the temporary name only
+    with _replacing(path, ".tmp") as (fd, _):
         with os.fdopen(fd, "wb") as stream:
             write(stream)
             stream.flush()
             os.fsync(stream.fileno())
-        os.replace(tmp, path)
-    except BaseException as exc:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        if isinstance(exc, OSError) and exc.filename in (None, tmp):  # a full disk: name the file meant
-            raise _naming(exc, path) from None
-        raise
-    fsync_folder(path.parent)
     return path
 
 
@@ -189,35 +173,43 @@ def write_atomic_by_name(path, write: Callable[[Path], None]) -> Path:
     a regular file, fsynced and renamed into place. A symlink at ``path`` is replaced, never
     followed; on any failure the temporary file is removed and ``path`` is untouched."""
     path = Path(path)
-    if path.is_dir() and not path.is_symlink():
-        raise IsADirectoryError(21, "Is a directory", str(path))
-    try:
-        fd, name = tempfile.mkstemp(prefix=f".{path.name[:60]}.", suffix=f".tmp{path.suffix}", dir=path.parent)
-    except OSError as exc:
-        raise _naming(exc, path) from None
-    tmp = Path(name)
-    try:
-        os.fchmod(fd, 0o666 & ~_UMASK)
+    with _replacing(path, f".tmp{path.suffix}") as (fd, name):
         os.close(fd)
-        write(tmp)
-        check = os.open(tmp, os.O_RDONLY | _NOFOLLOW | _CLOEXEC)  # not swapped for a link meanwhile
+        write(Path(name))
+        check = os.open(name, os.O_RDONLY | _NOFOLLOW | _CLOEXEC)  # not swapped for a link meanwhile
         try:
             if not stat.S_ISREG(os.fstat(check).st_mode):
                 raise InputFileError(f"{path}: the temporary file beside it was replaced while being written")
             os.fsync(check)
         finally:
             os.close(check)
-        os.replace(tmp, path)
+    return path
+
+
+@contextmanager
+def _replacing(path: Path, suffix: str):
+    """A fresh temporary file beside ``path`` (mkstemp, with the mode open() would give it), as
+    ``(fd, name)`` for the body to fill and fsync: renamed over ``path`` when the body returns and
+    the folder fsynced; removed on any exception, an OSError about it named as ``path``."""
+    if path.is_dir() and not path.is_symlink():
+        raise IsADirectoryError(21, "Is a directory", str(path))
+    try:
+        fd, name = tempfile.mkstemp(prefix=f".{path.name[:60]}.", suffix=suffix, dir=path.parent)
+    except OSError as exc:  # a read-only folder: the message names the file meant, not the temporary
+        raise _naming(exc, path) from None
+    try:
+        os.fchmod(fd, 0o666 & ~_UMASK)  # as open() would make it: mkstemp's 0600 is for the temporary name only
+        yield fd, name
+        os.replace(name, path)
     except BaseException as exc:
         try:
-            os.unlink(tmp)
+            os.unlink(name)
         except OSError:
             pass
-        if isinstance(exc, OSError) and exc.filename in (None, name, str(tmp)):
+        if isinstance(exc, OSError) and exc.filename in (None, name):  # a full disk: name the file meant
             raise _naming(exc, path) from None
         raise
     fsync_folder(path.parent)
-    return path
 
 
 def _naming(exc: OSError, path: Path) -> OSError:
