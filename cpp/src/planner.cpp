@@ -161,9 +161,15 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   // Stop once the best path is in the objective's top tier (clearance >= delta, wrist margin >=
   // the minimum) and the status takes it (the check between samples); else the GA keeps searching.
   const double stop_at = config_.refine ? std::numeric_limits<double>::infinity() : 2.0;
+  struct Accepted {  // the last genes the accept test took, and its check (kept for finish)
+    std::vector<double> genes;
+    PathCheck check;
+  } accepted;
   const auto executable_genes = [&](const std::vector<double>& genes) {
-    return check_path(robot_, scenario_, objective.analyse(objective.control_points(genes.data())).path).status ==
-           Status::executable;
+    PathCheck check = check_path(robot_, scenario_, objective.analyse(objective.control_points(genes.data())).path);
+    const bool executable = check.status == Status::executable;
+    if (executable) accepted = Accepted{genes, std::move(check)};
+    return executable;
   };
   // Seeds: the least-squares fit of the roadmap's polyline, then perturbations of it.
   const Points fit = fit_bezier(map.path, order);
@@ -171,12 +177,14 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   {
     const std::unique_ptr<Workspace> ws = objective.make_workspace();
     const double f = objective.evaluate(seeds[0].data(), *ws);
-    if (f >= stop_at && executable_genes(seeds[0])) {
+    if (f >= stop_at) {
       PlanResult r = objective.analyse(objective.control_points(seeds[0].data()));
-      r.evaluations = 1;
       label(r);
-      found_by(r, "the least-squares fit of the roadmap's corridor");
-      return r;
+      if (r.status == Status::executable) {
+        r.evaluations = 1;
+        found_by(r, "the least-squares fit of the roadmap's corridor");
+        return r;
+      }
     }
   }
   GaRandom rng(config_.seed ^ 0x9e3779b97f4a7c15ULL);  // apart from the GA's own stream
@@ -191,7 +199,8 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   GAConfig config = config_;
   config.bounds = std::max(config.bounds, map.path.cwiseAbs().maxCoeff() + 0.05);
   const GAResult ga = run_ga_seeded(objective, config, seeds, stop_at, progress, cancel, executable_genes);
-  PlanResult r = finish(objective, ga, t0);
+  const bool known = !accepted.genes.empty() && accepted.genes == ga.best_genes;
+  PlanResult r = finish(objective, ga, t0, known ? &accepted.check : nullptr);
   if (r.status == Status::executable || segments == 1 || ga.interrupted) {
     found_by(r, r.status == Status::executable ? "found by the GA from the roadmap's corridor"
                                                : "the best Bezier curve of order " + std::to_string(order) +
@@ -210,11 +219,12 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
     const Chain c = chain_through(chain_objective, map.path, k, *ws);
     ++tried;
     last = k;
-    if (check_path(robot_, scenario_, c.path).status != Status::executable) continue;
+    const PathCheck check = check_path(robot_, scenario_, c.path);
+    if (check.status != Status::executable) continue;
     PlanResult chain = chain_objective.analyse_path(c.path, c.control_points, c.segments);
     chain.evaluations = r.evaluations + tried;
     chain.threads = r.threads;
-    label(chain);
+    label(chain, &check);
     found_by(chain, "one curve of order " + std::to_string(order) + " was not executable, a C2 chain of " +
                         std::to_string(c.segments) + " order-" + std::to_string(chain_order) +
                         " segments through the roadmap's polyline is");
@@ -227,7 +237,8 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   return r;
 }
 
-PlanResult Planner::finish(const Objective& objective, const GAResult& ga, std::chrono::steady_clock::time_point t0) const {
+PlanResult Planner::finish(const Objective& objective, const GAResult& ga, std::chrono::steady_clock::time_point t0,
+                           const PathCheck* known) const {
   PlanResult r = objective.analyse(objective.control_points(ga.best_genes.data()));
   // r.best_fitness is recomputed from the same control points by the same code: it equals
   // ga.best_fitness bit for bit (the tests check it).
@@ -239,7 +250,7 @@ PlanResult Planner::finish(const Objective& objective, const GAResult& ga, std::
   r.evaluations = ga.evaluations;
   r.threads = ga.threads;
   r.seed = config_.seed;
-  label(r);
+  label(r, known);
   r.wall_time_s = seconds_since(t0);
   return r;
 }
@@ -255,9 +266,9 @@ PlanResult Planner::evaluate(const Eigen::Ref<const Points>& control_points) con
   return r;
 }
 
-void Planner::label(PlanResult& r) const {
+void Planner::label(PlanResult& r, const PathCheck* known) const {
   r.scenario = scenario_;
-  r.check = check_path(robot_, scenario_, r.path);
+  r.check = known ? *known : check_path(robot_, scenario_, r.path);
   r.status = r.check.status;
   r.reason = r.check.reason;
   add_warnings(r.warnings, r.check.warnings);

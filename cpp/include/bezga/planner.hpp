@@ -71,9 +71,12 @@ class Planner {
   PlanResult straight_line() const;
 
  private:
-  PlanResult finish(const class Objective& objective, const GAResult& ga, std::chrono::steady_clock::time_point t0) const;
-  // r.scenario, and r's status, reason and warnings from the analysis of its path (status.hpp).
-  void label(PlanResult& r) const;
+  // known: the status check of the GA's best path when the caller made it already (the accept test).
+  PlanResult finish(const class Objective& objective, const GAResult& ga, std::chrono::steady_clock::time_point t0,
+                    const PathCheck* known = nullptr) const;
+  // r.scenario, and r's status, reason and warnings from the analysis of its path (status.hpp);
+  // known: that check when it was made already for the same path, so it is not made twice.
+  void label(PlanResult& r, const PathCheck* known = nullptr) const;
 
   Robot robot_;
   Scenario scenario_;
