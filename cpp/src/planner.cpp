@@ -45,14 +45,6 @@ std::vector<double> inner_genes(const Points& cp) {
 
 }  // namespace
 
-// The executable objective's lowest fitness of an executable path whose moving links and tool
-// keep clearance > 0 (objective_executable.hpp: 1 + (c + P) / (delta + P) at c = 0).
-double executable_clear_threshold(const Robot& robot, double delta) {
-  double radius = 0;
-  for (double r : robot.link_radii()) radius = std::max(radius, r);
-  return delta + radius > 0 ? 1.0 + radius / (delta + radius) : 1.0;
-}
-
 Planner::Planner(Robot robot, Scenario scenario, GAConfig config)
     : robot_(std::move(robot)), scenario_(std::move(scenario)), config_(std::move(config)) {
   validate(scenario_, robot_);
@@ -66,19 +58,17 @@ PlanResult Planner::plan(int order, const ProgressFn& progress, const std::atomi
 namespace {
 
 struct Chain {
-  double fitness = -std::numeric_limits<double>::infinity();
   int segments = 0;
   Points control_points, path;
 };
 
 // k segments of the objective's order through k + 1 waypoints equally spaced in arc length on
-// the polyline, sampled at the scenario's points by parameter, and its fitness.
-Chain chain_through(const Objective& objective, const Points& polyline, int k, Workspace& ws) {
+// the polyline, sampled at the scenario's points by parameter (the status judges it, not the fitness).
+Chain chain_through(const Objective& objective, const Points& polyline, int k) {
   Chain c;
   c.segments = k;
   c.control_points = c2_spline(resample_polyline(polyline, k + 1), objective.order());
   c.path = sample_composite(c.control_points, k, objective.points());
-  c.fitness = objective.evaluate_path(c.path, ws);
   return c;
 }
 
@@ -148,8 +138,7 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   };
   const std::string segment_text = " order-" + std::to_string(order) + " segments through its polyline";
   if (segments > 1) {
-    const std::unique_ptr<Workspace> ws = objective.make_workspace();
-    const Chain c = chain_through(objective, map.path, segments, *ws);
+    const Chain c = chain_through(objective, map.path, segments);
     PlanResult r = objective.analyse_path(c.path, c.control_points, c.segments);
     r.evaluations = 1;
     label(r);
@@ -212,11 +201,10 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   const std::unique_ptr<Objective> chain_made =
       chain_order == order ? nullptr : make_objective(config_.objective, robot_, scenario_, chain_order);
   const Objective& chain_objective = chain_made ? *chain_made : objective;
-  const std::unique_ptr<Workspace> ws = chain_objective.make_workspace();
   int tried = 0, last = 0;
   for (const int k : {2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128, 192, 256}) {
     if (k > scenario_.points - 1) break;
-    const Chain c = chain_through(chain_objective, map.path, k, *ws);
+    const Chain c = chain_through(chain_objective, map.path, k);
     ++tried;
     last = k;
     const PathCheck check = check_path(robot_, scenario_, c.path);

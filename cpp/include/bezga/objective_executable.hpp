@@ -1,11 +1,10 @@
 #pragma once
-// The `executable` objective (issue 5): lexicographic on one double, so that the unchanged GA
-// maximises it. With coverage, executable, joint length and clearance as in executable.hpp
-// (clearance = the smaller of the links' capsule clearance and the tool point's distance to the
-// boxes along the best branch, closed form, capped at delta; the pieces no path can keep clear,
-// roadmap.hpp pinned_pieces (the base column, a link touching a box on every branch at A or B),
-// are left out: they would otherwise pin every path's clearance and flatten the tier, issue 11;
-// the roadmap reports them as warnings instead):
+// The `executable` objective: lexicographic on one double, so that the unchanged GA maximises
+// it. With coverage, executable, joint length and clearance as in executable.hpp (clearance = the
+// smaller of the links' capsule clearance and the tool point's distance to the boxes along the
+// best branch, closed form, capped at delta; the statically pinned pieces of roadmap.hpp
+// pinned_pieces (a part no joint moves, such as the base column, near a box) are left out: they
+// would otherwise pin every path's clearance and flatten the tier; they are said as warnings):
 //   f = coverage                              in [0, 1) when no branch covers the path;
 //   f = 1 + min(k, w / w_min)                 in [1, 2) when one does but c < delta or w < w_min,
 //           with k = (c + P) / (delta + P) (1 when c >= delta; the second term only when w < w_min);
@@ -44,9 +43,6 @@ class ExecutableObjective final : public Objective {
   ArmCapsuleModel capsules_;
   std::array<bool, kMaxArmCapsules> static_;  // pieces left out of the clearance
 };
-
-// The lowest fitness of an executable path whose clearance (as above) is > 0: 1 + P / (delta + P).
-double executable_clear_threshold(const Robot& robot, double delta);
 
 // "paper" -> PaperObjective, "executable" -> ExecutableObjective; otherwise InvalidArgument
 // naming ga.objective.
