@@ -1,6 +1,7 @@
 // The status of a result (status.hpp).
 #include "bezga/status.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -48,6 +49,12 @@ void measure_clearance(const Robot& robot, const Scenario& scenario, const Eigen
       if (d < check.tool_clearance) check.tool_clearance = d;
       keep(d, static_cast<int>(i), kToolPiece, static_cast<int>(k));
     }
+  }
+  if (std::none_of(pinned.begin(), pinned.end(), [](bool p) { return p; })) {
+    // Nothing left out: the analysis measured these very capsules at these angles, in this order.
+    if (report.arm_clearance_index >= 0)
+      keep(report.arm_clearance, report.arm_clearance_index, report.arm_clearance_link, report.arm_clearance_box);
+    return;
   }
   for (int i = report.first; i >= 0 && i <= report.last; ++i) {
     const ArmCapsules all = arm_capsules(robot, Vector6d(report.joint_angles.row(i).transpose()));
