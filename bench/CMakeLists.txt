@@ -1,8 +1,6 @@
 find_package(benchmark REQUIRED)
-file(GLOB BEZGA_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
-foreach(src IN LISTS BEZGA_BENCH_SOURCES)
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+foreach(name IN ITEMS bench_ik bench_plan)
+  add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE bezga::core benchmark::benchmark OpenMP::OpenMP_CXX)
 endforeach()
 

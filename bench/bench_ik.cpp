@@ -28,8 +28,8 @@
 #include <string>
 #include <vector>
 
-#include "bezga/ik.hpp"
-#include "bezga/robot.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/kinematics/robot.hpp"
 
 namespace {
 

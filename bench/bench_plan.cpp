@@ -12,12 +12,12 @@
 
 #include <vector>
 
-#include "bezga/executable.hpp"
-#include "bezga/ik.hpp"
-#include "bezga/objective.hpp"
-#include "bezga/objective_executable.hpp"
-#include "bezga/obstacles.hpp"
-#include "bezga/planner.hpp"
+#include "bezga/analysis/executable.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/planning/objective.hpp"
+#include "bezga/planning/objective_executable.hpp"
+#include "bezga/collision/obstacles.hpp"
+#include "bezga/planning/planner.hpp"
 
 namespace {
 

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "bezga/ik.hpp"
-#include "bezga/robot.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/kinematics/robot.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 3) {

@@ -32,8 +32,8 @@
 
 #include <opw_kinematics/opw_kinematics.h>
 
-#include "bezga/ik.hpp"
-#include "bezga/robot.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/kinematics/robot.hpp"
 
 namespace {
 

@@ -1,12 +1,26 @@
 # The C++ core: knows nothing of Python.
 include(GNUInstallDirs)  # before CMAKE_INSTALL_INCLUDEDIR is used in the include directories below
-file(GLOB BEZGA_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# The sources by domain (the folders of include/bezga and src mirror each other; README "Layout").
+# Listed, not globbed: a new file is a deliberate change to this list.
+set(BEZGA_CORE_SOURCES
+  src/kinematics/robot.cpp src/kinematics/robot_presets.cpp src/kinematics/urdf.cpp src/kinematics/ik.cpp
+  src/kinematics/simd/dispatch.cpp
+  src/geometry/bezier.cpp src/geometry/composite.cpp
+  src/collision/obstacles.cpp src/collision/capsules.cpp
+  src/analysis/executable.cpp src/analysis/route.cpp
+  src/planning/scenario.cpp src/planning/status.cpp src/planning/plan_size.cpp
+  src/planning/ga.cpp src/planning/eval_pool.cpp
+  src/planning/objective.cpp src/planning/objective_paper.cpp src/planning/objective_executable.cpp
+  src/planning/planner.cpp src/planning/roadmap.cpp
+  src/trajectory/spline.cpp src/trajectory/trajectory.cpp)
 add_library(bezga_core ${BEZGA_CORE_SOURCES})
 add_library(bezga::core ALIAS bezga_core)
 set_target_properties(bezga_core PROPERTIES EXPORT_NAME core OUTPUT_NAME bezga)
 target_include_directories(bezga_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Private headers (src/detail, a kernel's own headers) are included relative to src and never installed.
+target_include_directories(bezga_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # xsimd is header-only; its Debian target drags in xtl, which nothing here needs.
 target_include_directories(bezga_core SYSTEM PRIVATE ${xsimd_INCLUDE_DIRS})
 target_include_directories(bezga_core SYSTEM PRIVATE ${BEZGA_KDL_PARSER_INCLUDE_DIR} ${BEZGA_URDFDOM_INCLUDE_DIR})
@@ -15,7 +29,7 @@ target_link_libraries(bezga_core PUBLIC Eigen3::Eigen PRIVATE fcl OpenMP::OpenMP
 target_compile_definitions(bezga_core PRIVATE BEZGA_VERSION="${PROJECT_VERSION}")
 target_compile_options(bezga_core PRIVATE -Wall -Wextra -Wpedantic)
 
-# SIMD variants of the batch kernels (see simd/dispatch.cpp).
+# SIMD variants of the batch kernels (see src/kinematics/simd/dispatch.cpp).
 set(_simd ${BEZGA_SIMD})
 if(_simd STREQUAL "dispatch" AND NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64|i.86)$")
   message(STATUS "bezga: no x86 SIMD variants for ${CMAKE_SYSTEM_PROCESSOR}; the batch IK runs scalar")
@@ -27,7 +41,7 @@ if(_simd STREQUAL "dispatch")
   set(_flags_avx2 "-mavx2;-mfma;-mbmi2")
   set(_flags_avx512 "-mavx512f;-mavx512dq;-mavx512cd;-mavx512bw;-mavx512vl;-mfma;-mbmi2")
   foreach(v IN LISTS _variants)
-    set(_src ${CMAKE_CURRENT_SOURCE_DIR}/src/simd/ik_${v}.cpp)
+    set(_src ${CMAKE_CURRENT_SOURCE_DIR}/src/kinematics/simd/ik_${v}.cpp)
     target_sources(bezga_core PRIVATE ${_src})
     set_source_files_properties(${_src} PROPERTIES COMPILE_OPTIONS "${_flags_${v}}")
   endforeach()
@@ -35,12 +49,11 @@ if(_simd STREQUAL "dispatch")
 elseif(_simd STREQUAL "native")
   # On the kernel's file only: the rest of the library must keep the ABI (Eigen's alignment)
   # that code including its headers sees.
-  set(_src ${CMAKE_CURRENT_SOURCE_DIR}/src/simd/ik_native.cpp)
+  set(_src ${CMAKE_CURRENT_SOURCE_DIR}/src/kinematics/simd/ik_native.cpp)
   target_sources(bezga_core PRIVATE ${_src})
   set_source_files_properties(${_src} PROPERTIES COMPILE_OPTIONS "-march=native")
   target_compile_definitions(bezga_core PRIVATE BEZGA_SIMD_NATIVE=1)
 endif()
-target_sources(bezga_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/simd/dispatch.cpp)
 
 include(CMakePackageConfigHelpers)
 install(TARGETS bezga_core EXPORT bezgaTargets

@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-#include "bezga/ik.hpp"
+#include "bezga/kinematics/ik.hpp"
 
 namespace bezga::py {
 

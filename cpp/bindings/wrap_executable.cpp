@@ -2,9 +2,9 @@
 // the GIL released; python/bezga/executable.py words the argument errors and builds the report.
 #include <vector>
 
-#include "bezga/capsules.hpp"
-#include "bezga/error.hpp"
-#include "bezga/executable.hpp"
+#include "bezga/collision/capsules.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/analysis/executable.hpp"
 #include "common.hpp"
 
 namespace bezga::py {

@@ -3,10 +3,10 @@
 #include <atomic>
 #include <memory>
 
-#include "bezga/ga.hpp"
-#include "bezga/memory.hpp"
-#include "bezga/planner.hpp"
-#include "bezga/status.hpp"
+#include "bezga/planning/ga.hpp"
+#include "bezga/planning/plan_size.hpp"
+#include "bezga/planning/planner.hpp"
+#include "bezga/planning/status.hpp"
 #include "common.hpp"
 
 namespace bezga::py {

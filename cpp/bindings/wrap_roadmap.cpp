@@ -1,5 +1,5 @@
 // The workspace roadmap (roadmap.hpp) with the GIL released; python/bezga/roadmap.py builds the answer.
-#include "bezga/roadmap.hpp"
+#include "bezga/planning/roadmap.hpp"
 #include "common.hpp"
 
 namespace bezga::py {

@@ -6,9 +6,9 @@
 #include <tuple>
 #include <string>
 
-#include "bezga/error.hpp"
-#include "bezga/ik.hpp"
-#include "bezga/robot.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/kinematics/robot.hpp"
 #include "common.hpp"
 
 namespace bezga::py {

@@ -3,9 +3,9 @@
 #include <optional>
 #include <vector>
 
-#include "bezga/error.hpp"
-#include "bezga/spline.hpp"
-#include "bezga/trajectory.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/trajectory/spline.hpp"
+#include "bezga/trajectory/trajectory.hpp"
 #include "common.hpp"
 
 namespace bezga::py {

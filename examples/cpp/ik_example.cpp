@@ -1,7 +1,7 @@
 // A controller's view: build the robot, compute a pose, get every IK branch back, and pick
 // the branch nearest the current configuration.
-#include <bezga/ik.hpp>
-#include <bezga/robot.hpp>
+#include <bezga/kinematics/ik.hpp>
+#include <bezga/kinematics/robot.hpp>
 
 #include <cstdio>
 

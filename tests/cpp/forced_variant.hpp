@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "bezga/ik.hpp"
+#include "bezga/kinematics/ik.hpp"
 
 namespace bezga::testing_support {
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <random>
 
-#include "bezga/bezier.hpp"
-#include "bezga/error.hpp"
+#include "bezga/geometry/bezier.hpp"
+#include "bezga/core/error.hpp"
 
 namespace bezga {
 namespace {

@@ -6,10 +6,10 @@
 #include <random>
 #include <string>
 
-#include "bezga/composite.hpp"
-#include "bezga/error.hpp"
-#include "bezga/executable.hpp"
-#include "bezga/planner.hpp"
+#include "bezga/geometry/composite.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/analysis/executable.hpp"
+#include "bezga/planning/planner.hpp"
 
 namespace bezga {
 namespace {

@@ -8,9 +8,9 @@
 #include <string>
 #include <utility>
 
-#include "bezga/error.hpp"
-#include "bezga/capsules.hpp"
-#include "bezga/executable.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/collision/capsules.hpp"
+#include "bezga/analysis/executable.hpp"
 
 namespace bezga {
 namespace {

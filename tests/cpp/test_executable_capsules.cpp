@@ -5,8 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include "bezga/capsules.hpp"
-#include "bezga/error.hpp"
+#include "bezga/collision/capsules.hpp"
+#include "bezga/core/error.hpp"
 
 namespace bezga {
 namespace {

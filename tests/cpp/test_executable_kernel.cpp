@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "bezga/ik.hpp"
+#include "bezga/kinematics/ik.hpp"
 
 namespace bezga {
 namespace {

@@ -4,12 +4,12 @@
 
 #include <string>
 
-#include "bezga/error.hpp"
-#include "bezga/executable.hpp"
-#include "bezga/objective_executable.hpp"
-#include "bezga/planner.hpp"
-#include "bezga/roadmap.hpp"
-#include "bezga/capsules.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/analysis/executable.hpp"
+#include "bezga/planning/objective_executable.hpp"
+#include "bezga/planning/planner.hpp"
+#include "bezga/planning/roadmap.hpp"
+#include "bezga/collision/capsules.hpp"
 
 #include <algorithm>
 

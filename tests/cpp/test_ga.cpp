@@ -15,11 +15,11 @@
 
 #include <omp.h>
 
-#include "bezga/error.hpp"
-#include "bezga/ga.hpp"
-#include "bezga/objective.hpp"
-#include "bezga/planner.hpp"
-#include "../../cpp/src/eval_pool.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/planning/ga.hpp"
+#include "bezga/planning/objective.hpp"
+#include "bezga/planning/planner.hpp"
+#include "../../cpp/src/planning/eval_pool.hpp"
 
 namespace bezga {
 namespace {

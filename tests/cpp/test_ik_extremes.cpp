@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "bezga/error.hpp"
-#include "bezga/ik.hpp"
-#include "bezga/robot.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/kinematics/robot.hpp"
 
 namespace bezga {
 namespace {

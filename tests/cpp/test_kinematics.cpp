@@ -5,9 +5,9 @@
 #include <cmath>
 #include <random>
 
-#include "bezga/error.hpp"
-#include "bezga/ik.hpp"
-#include "bezga/robot.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/kinematics/robot.hpp"
 
 namespace bezga {
 namespace {

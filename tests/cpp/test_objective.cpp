@@ -4,10 +4,10 @@
 #include <random>
 #include <string>
 
-#include "bezga/error.hpp"
-#include "bezga/ik.hpp"
-#include "bezga/objective.hpp"
-#include "bezga/planner.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/planning/objective.hpp"
+#include "bezga/planning/planner.hpp"
 
 namespace bezga {
 namespace {

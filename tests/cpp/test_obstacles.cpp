@@ -3,8 +3,8 @@
 #include <cmath>
 #include <random>
 
-#include "bezga/error.hpp"
-#include "bezga/obstacles.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/collision/obstacles.hpp"
 
 namespace bezga {
 namespace {

@@ -9,13 +9,13 @@
 #include <set>
 #include <string>
 
-#include "bezga/capsules.hpp"
-#include "bezga/error.hpp"
-#include "bezga/executable.hpp"
-#include "bezga/ik.hpp"
-#include "bezga/obstacles.hpp"
-#include "bezga/planner.hpp"
-#include "bezga/roadmap.hpp"
+#include "bezga/collision/capsules.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/analysis/executable.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/collision/obstacles.hpp"
+#include "bezga/planning/planner.hpp"
+#include "bezga/planning/roadmap.hpp"
 
 namespace bezga {
 namespace {

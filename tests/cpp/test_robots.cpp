@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "bezga/capsules.hpp"
-#include "bezga/error.hpp"
-#include "bezga/ik.hpp"
-#include "bezga/robot.hpp"
+#include "bezga/collision/capsules.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/kinematics/robot.hpp"
 
 #ifndef BEZGA_SOURCE_DIR
 #error "BEZGA_SOURCE_DIR must be defined (tests/cpp/CMakeLists.txt)"

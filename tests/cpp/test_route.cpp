@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "bezga/route.hpp"
+#include "bezga/analysis/route.hpp"
 
 namespace bezga {
 namespace {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "bezga/kernel_items.hpp"
+#include "bezga/kinematics/kernel_items.hpp"
 #include "forced_variant.hpp"
 
 namespace bezga {

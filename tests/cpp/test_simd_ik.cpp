@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "bezga/ik.hpp"
-#include "bezga/robot.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/kinematics/robot.hpp"
 #include "forced_variant.hpp"
 
 namespace bezga {

@@ -28,10 +28,10 @@
 #include <utility>
 #include <vector>
 
-#include "bezga/error.hpp"
-#include "bezga/ik.hpp"
-#include "bezga/kernel_items.hpp"
-#include "bezga/robot.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/kinematics/kernel_items.hpp"
+#include "bezga/kinematics/robot.hpp"
 #include "forced_variant.hpp"
 
 namespace bezga {

@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <string>
 
-#include "bezga/error.hpp"
-#include "bezga/executable.hpp"
-#include "bezga/planner.hpp"
-#include "bezga/status.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/analysis/executable.hpp"
+#include "bezga/planning/planner.hpp"
+#include "bezga/planning/status.hpp"
 
 namespace bezga {
 namespace {

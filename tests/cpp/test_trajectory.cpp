@@ -4,9 +4,9 @@
 #include <cmath>
 #include <functional>
 
-#include "bezga/error.hpp"
-#include "bezga/spline.hpp"
-#include "bezga/trajectory.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/trajectory/spline.hpp"
+#include "bezga/trajectory/trajectory.hpp"
 
 namespace bezga {
 namespace {

@@ -1,0 +1,26 @@
+#pragma once
+// Everything a user of the core may include, in one header. The folders are the core's layers,
+// each including only those before it: core, kinematics, geometry, collision, analysis, then
+// planning and trajectory (README "Layout").
+#include "bezga/core/error.hpp"
+#include "bezga/core/threads.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/kinematics/robot.hpp"
+#include "bezga/geometry/bezier.hpp"
+#include "bezga/geometry/composite.hpp"
+#include "bezga/geometry/orientation.hpp"
+#include "bezga/collision/capsules.hpp"
+#include "bezga/collision/obstacles.hpp"
+#include "bezga/analysis/executable.hpp"
+#include "bezga/analysis/route.hpp"
+#include "bezga/planning/ga.hpp"
+#include "bezga/planning/objective.hpp"
+#include "bezga/planning/objective_executable.hpp"
+#include "bezga/planning/plan_size.hpp"
+#include "bezga/planning/planner.hpp"
+#include "bezga/planning/result.hpp"
+#include "bezga/planning/roadmap.hpp"
+#include "bezga/planning/scenario.hpp"
+#include "bezga/planning/status.hpp"
+#include "bezga/trajectory/spline.hpp"
+#include "bezga/trajectory/trajectory.hpp"

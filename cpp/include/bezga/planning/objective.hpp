@@ -1,0 +1,129 @@
+#pragma once
+// The planner's objective as a strategy: the GA (ga.hpp) sees only Objective, so a later
+// objective (e.g. one that also scores executability) plugs in without touching the GA.
+//
+// Genes are the inner control points of a Bézier curve of a fixed order, row-major
+// (order - 1) x 3: (x_1, y_1, z_1, x_2, ...). The curve's first and last control points are
+// the scenario's start and goal. Order 1 has no genes: its one curve is the straight line.
+//
+// Threading: evaluate() is const and touches only its Workspace, so any number of threads
+// may evaluate at once, each with its own workspace (make_workspace()). Its result depends on
+// the genes alone: the same genes give the same bits on every thread.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "bezga/geometry/bezier.hpp"
+#include "bezga/collision/obstacles.hpp"
+#include "bezga/geometry/orientation.hpp"
+#include "bezga/planning/result.hpp"
+#include "bezga/kinematics/robot.hpp"
+#include "bezga/planning/scenario.hpp"
+
+namespace bezga {
+
+class Objective;
+
+// Per-thread scratch, sized once for the objective's order and point count. An objective
+// with more state derives from it and returns its own type from make_workspace().
+struct Workspace {
+  explicit Workspace(const Objective& objective);
+  virtual ~Workspace() = default;
+
+  Points control_points;             // (order + 1) x 3
+  PathSampler sampler;               // this thread's sampler (shares the weight matrix)
+  Points path;                       // n x 3
+  std::vector<std::uint8_t> valid8;  // n x 8, branch_validity's output
+  std::vector<std::uint8_t> masks;   // n, bit k = configuration C_k available
+  std::vector<std::uint8_t> near;    // n, 1 = within the safe distance of a box
+  // Set by evaluate_path / analyse_path: `path` holds a given path (a composite chain's
+  // samples) and sample_path leaves it as it is.
+  bool path_given = false;
+};
+
+class Objective {
+ public:
+  // Validates the scenario against the robot and the order (1..10).
+  Objective(Robot robot, Scenario scenario, int order);
+  virtual ~Objective() = default;
+  Objective(const Objective&) = delete;
+  Objective& operator=(const Objective&) = delete;
+
+  virtual const char* name() const = 0;
+
+  int order() const { return order_; }
+  int gene_count() const { return 3 * (order_ - 1); }
+  int points() const { return scenario_.points; }
+  const Robot& robot() const { return robot_; }
+  const Scenario& scenario() const { return scenario_; }
+  const Eigen::Matrix3d& rotation() const { return rotation_; }  // at the start (everywhere when fixed)
+  const OrientationPath& orientation() const { return orientation_; }
+  // orientation().rotations(points()) when the orientation is not fixed (else empty), made once.
+  const std::vector<double>& path_rotations() const { return path_rotations_; }
+  const ObstacleSet& obstacles() const { return obstacles_; }
+  Spacing spacing() const { return scenario_.arc_length ? Spacing::kArcLength : Spacing::kParameter; }
+  // The path sampler every workspace copies (the copies share its weight matrix).
+  const PathSampler& sampler() const { return sampler_; }
+
+  virtual std::unique_ptr<Workspace> make_workspace() const;
+
+  // (order + 1) x 3 control points for these genes: start, genes, goal.
+  Points control_points(const double* genes) const;
+
+  // Fitness of the curve whose inner control points are `genes` (gene_count() values, may be
+  // nullptr for order 1). Writes the control points into ws.control_points and evaluates.
+  double evaluate(const double* genes, Workspace& ws) const;
+  // Fitness of the curve in ws.control_points (any endpoints). What a new objective overrides.
+  virtual double evaluate_curve(Workspace& ws) const = 0;
+
+  // Everything a result reports about one curve of this objective's order (any endpoints):
+  // path, availability (4 and 8), route, joint angles along the route, FCL clearances, points
+  // near obstacles, and best_fitness = evaluate_curve of it. The search fields stay empty.
+  // Throws InvalidArgument when the control points are not finite or not of this order.
+  PlanResult analyse(const Eigen::Ref<const Points>& control_points) const;
+
+  // The same for a given path of points() x 3 (a composite chain's samples, composite.hpp):
+  // evaluate_path is its fitness, analyse_path its analysis with control_points = the chain's
+  // stacked control points (segments * (order() + 1) rows) and segments recorded.
+  double evaluate_path(const Eigen::Ref<const Points>& path, Workspace& ws) const;
+  PlanResult analyse_path(const Eigen::Ref<const Points>& path, const Eigen::Ref<const Points>& control_points,
+                          int segments) const;
+
+ protected:
+  // Shared steps for evaluate_curve implementations.
+  void sample_path(Workspace& ws) const;          // ws.control_points -> ws.path
+  // ws.path -> ws.valid8, ws.masks: the SIMD kernels, the one-rotation validity kernel for a
+  // fixed orientation, else the general-pose kernel on path_rotations().
+  void compute_availability(Workspace& ws) const;
+  void compute_near(Workspace& ws) const;          // ws.path -> ws.near
+  // ws holds the path (sampled or given) -> every field of r after best_fitness.
+  void analyse_workspace(Workspace& ws, PlanResult& r) const;
+
+ private:
+  Robot robot_;
+  Scenario scenario_;
+  int order_;
+  Eigen::Matrix3d rotation_;
+  OrientationPath orientation_;
+  std::vector<double> path_rotations_;
+  ObstacleSet obstacles_;
+  PathSampler sampler_;  // the prototype every workspace copies
+};
+
+// The seed's objective, equation (7) with Table 1 and docs/paper.md readings 5 and 6:
+//   SAC_i = number of the 4 configurations available at point i (within reach and limits),
+//           times lambda when point i is within delta of any box (Euclidean, closed form);
+//   fitness = sum_i SAC_i / (switches + 2), switches on the fewest-switch route, each gap run
+//           counting as one switch (route.hpp).
+// The numerator is summed in integers (far count + lambda * near count), so it is exact and
+// independent of summation order. Note the seed's formula as it stands: when the numerator is
+// negative (lambda < 0 and most points near a box), more switches make the fitness larger.
+class PaperObjective final : public Objective {
+ public:
+  PaperObjective(Robot robot, Scenario scenario, int order);
+  const char* name() const override { return "paper"; }
+  double evaluate_curve(Workspace& ws) const override;
+};
+
+}  // namespace bezga

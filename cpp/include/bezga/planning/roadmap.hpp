@@ -1,0 +1,185 @@
+#pragma once
+// The workspace roadmap: one answer per query at a fixed tool orientation, a path
+// the arm can execute or the reason why none exists at resolution h.
+//
+// The grid (built once per robot, rotation and h, cached; RoadmapGrid): tool positions
+// origin + h (i, j, k) over the box that holds every reachable wrist centre, shifted by the
+// tool offset, laid out in the arm's own frame 0 (base * mount) and carried into the world with
+// it: an arm mounted anywhere (with_base, a URDF's world link) gets the grid of the same arm at
+// the origin, and so the same verdict and path for the same query in its base frame. At every grid point the SIMD batch kernel (branch_angles, ik.hpp) gives the
+// eight branches' validity and joint angles, slab by slab into contiguous arrays (float
+// angles, one byte of validity per point and branch; nothing is allocated per point).
+//
+// The graph, per arm configuration k (branches 2k and 2k + 1, so a path may cross the wrist
+// as executable.hpp allows): node (p, b) where branch b is valid at p; an edge joins (p, b)
+// and (p', b') for p' among p's 26 neighbours and b' in {b, b ^ 1} when every joint moves by at
+// most rate * |p' - p| (the continuity rule of docs/executable.md on a grid: a +-2 pi wrap,
+// a wrist flip or a branch change are jumps of pi or more over a few centimetres, far above the
+// rate; joints whose limits span a full turn compare angles modulo 2 pi). A and B are extra
+// nodes joined (by the same test, with their exact IK) to the grid points of the 4 x 4 x 4
+// block around them.
+//
+// The obstacle pass, per query and lazily (only for nodes the search reaches): the clearance of
+// the moving links' capsules (capsules.hpp, pieces that do not move with any joint left out:
+// the base column) and of the tool point against every box. A node is open in the first tier
+// when its clearance is >= delta, in the second when it is > 0.
+//
+// The search: A* (cost = Cartesian length + 0.02 m/rad * joint-space length, heuristic = the
+// straight distance to B), per arm configuration valid at both ends, first tier then second.
+// Every path found is checked the way the executable objective checks a curve: resampled at
+// `points` points by arc length, walked on its start branch (walk_branch with the default step
+// limit and wrist crossing) and its clearance computed at every sample. An edge where that
+// check breaks is removed and the search runs again (a few dozen rounds at most; where the step
+// limit breaks, the rate is lowered to what the path's length allows). So a solvable answer is
+// a polyline that passes the executable test by construction.
+//
+// Verdicts (RoadmapResult::code), in the order they are decided:
+//   start-out-of-reach / goal-out-of-reach   no branch reaches the pose
+//   start-outside-limits / goal-outside-limits  reachable, but no branch within the limits
+//   start-in-collision / goal-in-collision   every valid branch's arm or tool touches a box
+//                                            (the reason names the link and the box)
+//   no-shared-branch                         no arm configuration valid at both ends
+//   joint-limit-band                         on every shared configuration A and B lie in
+//                                            different pieces of the obstacle-free graph and
+//                                            a joint's angle at B is outside every angle the
+//                                            joint takes in A's piece (the reason names the
+//                                            joint, its angles at A and B and the excluded band)
+//   no-kinematic-corridor                    separated without obstacles, no single joint to blame
+//   obstacles-cut                            connected without obstacles, not with them (names
+//                                            the boxes that close the corridors)
+//   solvable                                 path found (clear = whole-arm clearance >= delta)
+//   unresolved                               the graph joins A and B, but every path found failed
+//                                            the check until the repairs closed the corridor:
+//                                            nothing proved (path = the last refused one), so the
+//                                            planner runs the GA from it, never says infeasible
+// (unresolved is decided right after the search: any refused path means a corridor existed, so
+// none of the unsolvable verdicts above may be given.) The reason of no-shared-branch,
+// joint-limit-band, no-kinematic-corridor and obstacles-cut also names every arm configuration
+// not valid and clear at both ends and why ("front-down: in collision at A on every valid branch
+// (link 3 penetrates box 0 ...)"), so that it accounts for all four.
+// The pieces left out of the clearance (pinned_pieces) are said in `warnings`, one per link; a
+// solvable reason claims clearance only for what the check measured (the tool and the links not
+// left out) and quotes how close the left-out links come (arm_clearance).
+#include <Eigen/Core>
+#include <array>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bezga/geometry/bezier.hpp"
+#include "bezga/planning/result.hpp"
+#include "bezga/kinematics/robot.hpp"
+#include "bezga/planning/scenario.hpp"
+
+namespace bezga {
+
+// The default grid step, chosen by measurement (bench/RESULTS.md, "Workspace roadmap").
+constexpr double kDefaultRoadmapResolution = 0.03;
+
+struct RoadmapOptions {
+  double resolution = 0;  // h, m; <= 0: kDefaultRoadmapResolution
+  double rate = 20.0;     // rad per metre: the largest joint move per metre an edge may make
+  int max_rounds = 40;    // search + check rounds before giving up
+  bool use_cache = true;  // reuse the grid of an earlier query with the same robot, rotation and h
+};
+
+// The obstacle-free grid of one robot at one rotation (see the top of this file).
+class RoadmapGrid {
+ public:
+  RoadmapGrid(const Robot& robot, const Eigen::Matrix3d& rotation, double resolution);
+  // From the cache (built on first use); thread-safe. Keeps the last few grids.
+  static std::shared_ptr<const RoadmapGrid> get(const Robot& robot, const Eigen::Matrix3d& rotation, double resolution,
+                                                bool* was_cached = nullptr);
+
+  const Robot& robot() const { return robot_; }
+  const Eigen::Matrix3d& rotation() const { return rotation_; }
+  double resolution() const { return h_; }
+  int nx() const { return n_[0]; }
+  int ny() const { return n_[1]; }
+  int nz() const { return n_[2]; }
+  std::size_t size() const { return static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]; }
+  // The lattice is origin + h (i, j, k) in the arm's frame 0 (world_from_lattice = base * mount),
+  // so that a mounted arm's grid is the unmounted arm's, carried along with it.
+  const Pose& world_from_lattice() const { return world_from_lattice_; }
+  const Eigen::Vector3d& origin() const { return origin_; }  // in frame 0
+  Eigen::Vector3d lattice_point(std::size_t p) const;         // in frame 0
+  Eigen::Vector3d position(std::size_t p) const;              // in the world: where the tool is
+  Eigen::Vector3d to_lattice(const Eigen::Vector3d& world) const;
+  bool valid(std::size_t p, int b) const { return valid_[p * 8 + b] != 0; }
+  const float* angles(std::size_t p, int b) const { return angles_.data() + (p * 8 + b) * kJoints; }
+  double build_seconds() const { return build_s_; }
+  std::size_t valid_nodes() const { return valid_count_; }
+
+ private:
+  Robot robot_;
+  Eigen::Matrix3d rotation_;
+  double h_;
+  int n_[3];
+  Pose world_from_lattice_ = Pose::Identity();
+  Eigen::Vector3d origin_;
+  std::vector<std::uint8_t> valid_;  // size() x 8
+  std::vector<float> angles_;        // size() x 8 x 6
+  std::size_t valid_count_ = 0;
+  double build_s_ = 0;
+};
+
+struct RoadmapResult {
+  bool solvable = false;
+  std::string code;    // see the top of this file
+  std::string reason;  // in words
+  int branch = -1;     // the path's branch at A (0..7), -1 when not solvable
+  Points path;         // k x 3 polyline from A to B (unresolved: the last refused one; else empty when not solvable)
+  JointPath joints;    // k x 6 along it
+  bool clear = false;  // the checked path keeps `clearance` >= delta
+  // Its smallest clearance, m (+inf without boxes): the tool and the moving pieces not pinned
+  // (pinned_pieces), what `clear` and the check measure.
+  double clearance = std::numeric_limits<double>::infinity();
+  // The same with the pinned pieces a joint moves counted too: below `clearance` only when a link
+  // is left out (the warnings say which), and then what the reason quotes for them.
+  double arm_clearance = std::numeric_limits<double>::infinity();
+  std::vector<std::string> warnings;  // the pinned links, one warning per link (pinned_pieces)
+  double resolution = 0;
+  bool cached = false;  // the grid came from the cache
+  double build_s = 0, search_s = 0, total_s = 0;
+  int rounds = 0;          // search + check rounds
+  long long expanded = 0;  // nodes the searches expanded
+};
+
+// The roadmap's answer for this scenario (its start, goal, rotation, boxes, delta, points).
+// Throws InvalidArgument when the scenario's orientation is not fixed (goal_rpy differs),
+// or for non-finite fields / bad options, naming the field.
+RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const RoadmapOptions& options = {});
+
+// The least-squares Bezier curve of this order (1..10) through a polyline (k x 3, k >= 2) with
+// its first and last points as the end control points: the polyline resampled at `samples`
+// points by arc length, sample i at parameter i / (samples - 1) (the chord-length
+// parametrisation). Returns (order + 1) x 3 control points.
+Points fit_bezier(const Eigen::Ref<const Points>& polyline, int order, int samples = 200);
+
+// Which capsule pieces (capsules.hpp order) never move with any joint, e.g. the base column.
+std::array<bool, 2 * kJoints> static_pieces(const Robot& robot);
+
+// The pieces no path of this scenario can keep delta from its boxes.
+//  * Static pins: a piece whose static part (an end no joint moves: the base column, the
+//    shoulder's start on the base axis) is within delta of a box. That is the cell's layout, not
+//    the path's: the roadmap, the executable objective and the status leave such a piece out of
+//    the clearance (so that the clearance never goes flat) and say so up front in `warnings`.
+//  * End contacts: a moving piece within delta of a box on every valid branch at A, or at B. No
+//    executable path exists then (every path starts or ends on one of those branches), so the
+//    roadmap answers start-in-collision or goal-in-collision; the piece is not left out of any
+//    clearance. The tool point itself is never left out.
+struct EndContact {
+  int end = 0;     // 0 = A (the start), 1 = B (the goal)
+  int link = -1;   // 0..5 = link 1..6
+  int box = -1;    // index into scenario.obstacles
+  double clearance = 0;  // m, on the branch where this piece is farthest from the boxes
+};
+struct PinnedPieces {
+  std::array<bool, 2 * kJoints> piece{};  // static pins, left out of the clearance
+  std::vector<std::string> warnings;      // one per statically pinned link
+  std::vector<EndContact> end_contacts;   // one per link and end, the tightest piece
+};
+PinnedPieces pinned_pieces(const Robot& robot, const Scenario& scenario);
+
+}  // namespace bezga

@@ -1,0 +1,56 @@
+#pragma once
+// One planning problem: where the end-effector goes, with which orientation, how the path is
+// discretised, and what is in the way. The defaults are the seed's section 4.1 / Table 3
+// problem: A(-0.1, 0.2, 0.7) -> B(0.3, -0.1, 0.4), R = I, n = 1000, delta = 0.05, lambda = -1.
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "bezga/collision/obstacles.hpp"
+#include "bezga/geometry/orientation.hpp"
+#include "bezga/kinematics/robot.hpp"
+
+namespace bezga {
+
+// Upper bound on Scenario::points (memory: about 100 bytes per point and thread).
+constexpr int kMaxPoints = 10'000'000;
+
+// Scenario::min_wrist_margin's default.
+constexpr double kDefaultMinWristMargin = 5e-4;
+
+struct Scenario {
+  Eigen::Vector3d start{-0.1, 0.2, 0.7};  // A, m
+  Eigen::Vector3d goal{0.3, -0.1, 0.4};   // B, m
+  // Fixed tool orientation (roll psi, pitch theta, yaw phi), rad:
+  // R = rpy_to_rotation(rpy[0], rpy[1], rpy[2]) = Rz(yaw) Ry(pitch) Rx(roll).
+  Eigen::Vector3d rpy{0, 0, 0};
+  // Tool orientation at B, same convention; empty = rpy (the seed's fixed orientation). Along
+  // the path the orientation is the slerp from R(rpy) to R(goal_rpy) (orientation.hpp).
+  std::optional<Eigen::Vector3d> goal_rpy;
+  int points = 1000;        // n, path points including A and B
+  bool arc_length = false;  // false: equally spaced in t (the seed); true: in arc length
+  std::vector<Box> obstacles;
+  double safe_distance = 0.05;  // delta, m
+  double reduction = -1.0;      // lambda: SAC_i is multiplied by it at points within delta of a box
+  // The smallest wrist margin |sin theta5| along the path that a result may have and still be
+  // "executable" (status.hpp; docs/executable.md says why this default): 5e-4, theta5 at least
+  // 0.03 degrees from the wrist singularity (a margin that prints as 0.000 is refused).
+  double min_wrist_margin = kDefaultMinWristMargin;
+};
+
+// Throws InvalidArgument, naming the field, unless: points in [2, kMaxPoints]; start, goal,
+// rpy, goal_rpy, safe_distance and reduction finite; safe_distance >= 0; min_wrist_margin in [0, 1]; every box valid (min <= max);
+// start and goal each reachable in at least one arm configuration within the robot's limits,
+// e.g. "scenario.start (1.2, 0, 0.4) is out of reach: its wrist centre is 0.123 m beyond the
+// arm's reach", or "... is within reach, but no IK branch is within the joint limits of robot
+// 'paper-limited' (front-up: joint 2 = 47.1 deg outside [-135, 35]; ...)".
+void validate(const Scenario& scenario, const Robot& robot);
+
+// The scenario's tool rotation at A (and everywhere, without goal_rpy).
+Eigen::Matrix3d tool_rotation(const Scenario& scenario);
+// The tool rotation at B: R(goal_rpy), or tool_rotation() without goal_rpy.
+Eigen::Matrix3d goal_rotation(const Scenario& scenario);
+// The orientation along the path; fixed() unless goal_rpy gives another rotation.
+OrientationPath orientation_path(const Scenario& scenario);
+
+}  // namespace bezga

@@ -1,0 +1,193 @@
+// The objective base: gene layout, the shared evaluation steps and the full analysis of one
+// curve. The seed's fitness itself is in objective_paper.cpp.
+#include "bezga/planning/objective.hpp"
+
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "bezga/core/error.hpp"
+#include "bezga/kinematics/ik.hpp"
+
+namespace bezga {
+namespace {
+
+Scenario validated(Scenario scenario, const Robot& robot) {
+  validate(scenario, robot);
+  return scenario;
+}
+
+int validated_order(int order) {
+  check_order(order);
+  return order;
+}
+
+}  // namespace
+
+Workspace::Workspace(const Objective& objective)
+    : control_points(objective.order() + 1, 3),
+      sampler(objective.sampler()),
+      path(objective.points(), 3),
+      valid8(static_cast<std::size_t>(objective.points()) * kBranches),
+      masks(objective.points()),
+      near(objective.points()) {
+  control_points.row(0) = objective.scenario().start.transpose();
+  control_points.row(objective.order()) = objective.scenario().goal.transpose();
+}
+
+Objective::Objective(Robot robot, Scenario scenario, int order)
+    : robot_(std::move(robot)),
+      scenario_(validated(std::move(scenario), robot_)),
+      order_(validated_order(order)),
+      rotation_(tool_rotation(scenario_)),
+      orientation_(orientation_path(scenario_)),
+      path_rotations_(orientation_.fixed() ? std::vector<double>{}
+                                           : orientation_.rotations(static_cast<std::size_t>(scenario_.points))),
+      obstacles_(scenario_.obstacles, scenario_.safe_distance),
+      sampler_(order_, scenario_.points, spacing()) {}
+
+std::unique_ptr<Workspace> Objective::make_workspace() const { return std::make_unique<Workspace>(*this); }
+
+Points Objective::control_points(const double* genes) const {
+  Points cp(order_ + 1, 3);
+  cp.row(0) = scenario_.start.transpose();
+  for (int j = 1; j < order_; ++j)
+    for (int c = 0; c < 3; ++c) cp(j, c) = genes[3 * (j - 1) + c];
+  cp.row(order_) = scenario_.goal.transpose();
+  return cp;
+}
+
+double Objective::evaluate(const double* genes, Workspace& ws) const {
+  double* cp = ws.control_points.data();
+  for (int c = 0; c < 3; ++c) {
+    cp[c] = scenario_.start[c];
+    cp[3 * order_ + c] = scenario_.goal[c];
+  }
+  for (int g = 0; g < gene_count(); ++g) cp[3 + g] = genes[g];
+  return evaluate_curve(ws);
+}
+
+void Objective::sample_path(Workspace& ws) const {
+  if (!ws.path_given) ws.sampler.sample(ws.control_points.data(), ws.path.data());
+}
+
+double Objective::evaluate_path(const Eigen::Ref<const Points>& path, Workspace& ws) const {
+  if (path.rows() != scenario_.points || !path.allFinite())
+    throw_invalid("path must be ", scenario_.points, " finite points for this scenario, got ", path.rows());
+  ws.path = path;
+  ws.path_given = true;
+  return evaluate_curve(ws);
+}
+
+PlanResult Objective::analyse_path(const Eigen::Ref<const Points>& path, const Eigen::Ref<const Points>& control_points,
+                                   int segments) const {
+  std::unique_ptr<Workspace> ws = make_workspace();
+  const double fitness = evaluate_path(path, *ws);
+  PlanResult r;
+  r.objective = name();
+  r.order = order_;
+  r.segments = segments;
+  r.control_points = control_points;
+  r.best_fitness = fitness;
+  analyse_workspace(*ws, r);
+  return r;
+}
+
+void Objective::compute_availability(Workspace& ws) const {
+  const std::size_t n = static_cast<std::size_t>(scenario_.points);
+  if (orientation_.fixed()) {
+    branch_validity(robot_, rotation_, ws.path.data(), n, ws.valid8.data());
+  } else {
+    IkBatchOutput out;
+    out.valid = ws.valid8.data();
+    solve_ik_batch(robot_, path_rotations_.data(), ws.path.data(), n, out);
+  }
+  for (std::size_t i = 0; i < n; ++i) ws.masks[i] = configuration_mask(ws.valid8.data() + kBranches * i);
+}
+
+void Objective::compute_near(Workspace& ws) const {
+  obstacles_.near_mask(ws.path.data(), static_cast<std::size_t>(scenario_.points), ws.near.data());
+}
+
+PlanResult Objective::analyse(const Eigen::Ref<const Points>& control_points) const {
+  const int order = check_control_points(control_points);
+  if (order != order_)
+    throw_invalid("control_points must have ", order_ + 1, " rows for this order-", order_, " objective, got ",
+                  control_points.rows());
+  std::unique_ptr<Workspace> ws = make_workspace();
+  ws->control_points = control_points;
+
+  PlanResult r;
+  r.objective = name();
+  r.order = order_;
+  r.control_points = control_points;
+  r.best_fitness = evaluate_curve(*ws);
+  analyse_workspace(*ws, r);
+  return r;
+}
+
+void Objective::analyse_workspace(Workspace& workspace, PlanResult& r) const {
+  const int n = scenario_.points;
+  Workspace* ws = &workspace;
+  // Recompute the shared steps: an objective's evaluate_curve need not leave them in ws.
+  sample_path(*ws);
+  compute_availability(*ws);
+  compute_near(*ws);
+  r.path = ws->path;
+
+  r.available8 = Eigen::Map<const BranchAvailability>(ws->valid8.data(), n, kBranches);
+  r.available.resize(n, kArmConfigurations);
+  r.total_available = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < kArmConfigurations; ++k) r.available(i, k) = (ws->masks[i] >> k) & 1u;
+    r.total_available += configuration_count(ws->masks[i]);
+  }
+
+  const Route route = fewest_switch_route(ws->masks);
+  r.switches = route.switches;
+  r.gaps = route.gaps;
+  r.feasible = route.feasible;
+  r.route = route.intervals;
+  r.route_configuration = Eigen::Map<const PointLabels>(route.configuration.data(), n);
+
+  // Joint angles along the route. solve_ik (the scalar reference IK) may disagree with the
+  // batch kernel on the last bit at a joint limit; then the reachable branch of the route's
+  // configuration nearest the reference is taken, as it is within rounding of the limit.
+  r.joint_angles = JointPath::Constant(n, kJoints, std::numeric_limits<double>::quiet_NaN());
+  Pose pose = Pose::Identity();
+  pose.topLeftCorner<3, 3>() = rotation_;
+  Vector6d reference = Vector6d::Zero();
+  bool have_reference = false;
+  for (int i = 0; i < n; ++i) {
+    const int k = route.configuration[i];
+    if (k < 0) continue;
+    pose.topLeftCorner<3, 3>() = orientation_.at(static_cast<std::size_t>(i), static_cast<std::size_t>(n));
+    pose.topRightCorner<3, 1>() = r.path.row(i).transpose();
+    const IkSolution s = solve_ik(robot_, pose, have_reference ? &reference : nullptr);
+    int chosen = -1;
+    double chosen_distance = std::numeric_limits<double>::infinity();
+    for (const bool need_valid : {true, false}) {
+      for (int b = 2 * k; b <= 2 * k + 1; ++b) {
+        if (!(need_valid ? s.valid[b] : s.reachable[b])) continue;
+        const double d = have_reference ? (s.q[b] - reference).cwiseAbs().maxCoeff() : static_cast<double>(b);
+        if (d < chosen_distance) chosen = b, chosen_distance = d;
+      }
+      if (chosen >= 0) break;
+    }
+    if (chosen < 0) continue;
+    r.joint_angles.row(i) = s.q[chosen].transpose();
+    reference = s.q[chosen];
+    have_reference = true;
+  }
+
+  if (!obstacles_.empty()) {
+    const std::vector<double> clearance = obstacles_.min_clearance(r.path.data(), static_cast<std::size_t>(n));
+    r.min_clearance = Eigen::Map<const Eigen::VectorXd>(clearance.data(), static_cast<Eigen::Index>(clearance.size()));
+  } else {
+    r.min_clearance.resize(0);
+  }
+  r.near_obstacle = Eigen::Map<const PointFlags>(ws->near.data(), n);
+  r.points_near_obstacles = static_cast<int>(r.near_obstacle.cast<int>().sum());
+}
+
+}  // namespace bezga

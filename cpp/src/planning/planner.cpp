@@ -1,0 +1,272 @@
+#include "bezga/planning/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <utility>
+
+#include <omp.h>
+
+#include "bezga/geometry/composite.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/planning/plan_size.hpp"
+#include "bezga/planning/objective.hpp"
+#include "bezga/planning/objective_executable.hpp"
+#include "bezga/planning/roadmap.hpp"
+#include "bezga/planning/status.hpp"
+
+namespace bezga {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The straight line from A to B as a curve of this order (control points evenly spaced on it).
+Points line_of_order(const Scenario& scenario, int order) {
+  Points cp(order + 1, 3);
+  for (int j = 0; j <= order; ++j)
+    cp.row(j) = (scenario.start + (scenario.goal - scenario.start) * (static_cast<double>(j) / order)).transpose();
+  return cp;
+}
+
+// Appends the warnings not there yet (each once).
+void add_warnings(std::vector<std::string>& to, const std::vector<std::string>& more) {
+  for (const std::string& w : more)
+    if (std::find(to.begin(), to.end(), w) == to.end()) to.push_back(w);
+}
+
+std::vector<double> inner_genes(const Points& cp) {
+  std::vector<double> genes;
+  for (Eigen::Index j = 1; j + 1 < cp.rows(); ++j)
+    for (int c = 0; c < 3; ++c) genes.push_back(cp(j, c));
+  return genes;
+}
+
+}  // namespace
+
+Planner::Planner(Robot robot, Scenario scenario, GAConfig config)
+    : robot_(std::move(robot)), scenario_(std::move(scenario)), config_(std::move(config)) {
+  validate(scenario_, robot_);
+  validate(config_);
+}
+
+PlanResult Planner::plan(int order, const ProgressFn& progress, const std::atomic<bool>* cancel) const {
+  return plan(order, kSegmentsDefault, progress, cancel);
+}
+
+namespace {
+
+struct Chain {
+  int segments = 0;
+  Points control_points, path;
+};
+
+// k segments of the objective's order through k + 1 waypoints equally spaced in arc length on
+// the polyline, sampled at the scenario's points by parameter (the status judges it, not the fitness).
+Chain chain_through(const Objective& objective, const Points& polyline, int k) {
+  Chain c;
+  c.segments = k;
+  c.control_points = c2_spline(resample_polyline(polyline, k + 1), objective.order());
+  c.path = sample_composite(c.control_points, k, objective.points());
+  return c;
+}
+
+}  // namespace
+
+PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, const std::atomic<bool>* cancel) const {
+  check_order(order);
+  if (segments < kSegmentsDefault || segments > kMaxSegments)
+    throw_invalid("segments must be \"auto\" (", kSegmentsAuto, "), the default (", kSegmentsDefault, ") or between 1 and ",
+                  kMaxSegments, ", got ", segments);
+  const bool has_roadmap = config_.objective == "executable" && orientation_path(scenario_).fixed();
+  if (segments == kSegmentsDefault) segments = has_roadmap ? kSegmentsAuto : 1;
+  if (segments == kSegmentsAuto && !has_roadmap) segments = 1;
+  if (segments > 1) {
+    if (!has_roadmap)
+      throw_invalid("segments = ", segments, " needs the executable objective at a fixed orientation (a composite path ",
+                    "follows the roadmap), got objective \"", config_.objective, "\"",
+                    config_.objective == "executable" ? " with an orientation that changes" : "");
+    if (order < 3) throw_invalid("segments = ", segments, " needs order >= 3 (segments joined C2), got order ", order);
+    if (segments > scenario_.points - 1)
+      throw_invalid("segments must be at most scenario.points - 1 = ", scenario_.points - 1, ", got ", segments);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  if (order == 1) {
+    PlanResult r = straight_line();
+    r.seed = config_.seed;
+    r.wall_time_s = seconds_since(t0);
+    return r;
+  }
+  // Refused before anything is allocated: a plan that cannot fit is bad input, not std::bad_alloc.
+  check_plan_memory(config_, scenario_, order, resolve_threads(config_));
+  const std::unique_ptr<Objective> chosen = make_objective(config_.objective, robot_, scenario_, order);
+  const Objective& objective = *chosen;
+  const bool answer = config_.objective == "executable" && orientation_path(scenario_).fixed();
+  if (!answer) return finish(objective, run_ga(objective, config_, progress, cancel), t0);
+
+  // The executable objective asks the roadmap first (roadmap.hpp).
+  const auto t_roadmap = std::chrono::steady_clock::now();
+  const RoadmapResult map = plan_roadmap(robot_, scenario_);
+  const double roadmap_s = seconds_since(t_roadmap);
+  // The roadmap's part of a result: its code, time and warnings; the status is the path's.
+  const auto from_roadmap = [&](PlanResult& r) {
+    r.verdict_code = map.code;
+    r.roadmap_s = roadmap_s;
+    add_warnings(r.warnings, map.warnings);
+    r.seed = config_.seed;
+    r.threads = config_.num_threads > 0 ? config_.num_threads : r.threads;
+    r.wall_time_s = seconds_since(t0);
+  };
+  // "unresolved": the roadmap proved nothing (its paths all failed the check); the GA then starts
+  // from the last of them, and the answer is "executable" or "not-found", never "infeasible".
+  if (!map.solvable && map.code != "unresolved") {
+    PlanResult r = objective.analyse(line_of_order(scenario_, order));
+    label(r);
+    from_roadmap(r);
+    if (r.status == Status::executable)  // the analysis overrules a proof its own path refutes
+      r.warnings.push_back("the roadmap answered infeasible (" + map.reason + "), but the straight line is executable");
+    else
+      r.status = Status::infeasible, r.reason = map.reason;
+    return r;
+  }
+  const std::string corridor = map.solvable ? "the roadmap found a corridor (" + map.reason + ")"
+                                            : "the roadmap could not decide (" + map.reason + ")";
+  const auto found_by = [&](PlanResult& r, const std::string& how) {
+    from_roadmap(r);
+    r.reason = r.status == Status::executable ? r.reason + "; " + how : r.reason + "; " + corridor + ", but " + how;
+  };
+  const std::string segment_text = " order-" + std::to_string(order) + " segments through its polyline";
+  if (segments > 1) {
+    const Chain c = chain_through(objective, map.path, segments);
+    PlanResult r = objective.analyse_path(c.path, c.control_points, c.segments);
+    r.evaluations = 1;
+    label(r);
+    found_by(r, r.status == Status::executable
+                    ? "a C2 chain of " + std::to_string(segments) + segment_text
+                    : "the C2 chain of " + std::to_string(segments) + segment_text + " is not executable");
+    return r;
+  }
+  // Stop once the best path is in the objective's top tier (clearance >= delta, wrist margin >=
+  // the minimum) and the status takes it (the check between samples); else the GA keeps searching.
+  const double stop_at = config_.refine ? std::numeric_limits<double>::infinity() : 2.0;
+  struct Accepted {  // the last genes the accept test took, and its check (kept for finish)
+    std::vector<double> genes;
+    PathCheck check;
+  } accepted;
+  const auto executable_genes = [&](const std::vector<double>& genes) {
+    PathCheck check = check_path(robot_, scenario_, objective.analyse(objective.control_points(genes.data())).path);
+    const bool executable = check.status == Status::executable;
+    if (executable) accepted = Accepted{genes, std::move(check)};
+    return executable;
+  };
+  // Seeds: the least-squares fit of the roadmap's polyline, then perturbations of it.
+  const Points fit = fit_bezier(map.path, order);
+  std::vector<std::vector<double>> seeds{inner_genes(fit)};
+  {
+    const std::unique_ptr<Workspace> ws = objective.make_workspace();
+    const double f = objective.evaluate(seeds[0].data(), *ws);
+    if (f >= stop_at) {
+      PlanResult r = objective.analyse(objective.control_points(seeds[0].data()));
+      label(r);
+      if (r.status == Status::executable) {
+        r.evaluations = 1;
+        found_by(r, "the least-squares fit of the roadmap's corridor");
+        return r;
+      }
+    }
+  }
+  GaRandom rng(config_.seed ^ 0x9e3779b97f4a7c15ULL);  // apart from the GA's own stream
+  const int perturbed = std::max(0, config_.population / 2 - 1);
+  for (int s = 0; s < perturbed; ++s) {
+    std::vector<double> genes = seeds[0];
+    const double sigma = 0.005 * (1 + s % 8);  // m: 5 mm to 4 cm
+    for (double& g : genes) g += sigma * rng.normal();
+    seeds.push_back(std::move(genes));
+  }
+  // The gene box must hold the roadmap's corridor, or the seeds would be clipped off it.
+  GAConfig config = config_;
+  config.bounds = std::max(config.bounds, map.path.cwiseAbs().maxCoeff() + 0.05);
+  const GAResult ga = run_ga_seeded(objective, config, seeds, stop_at, progress, cancel, executable_genes);
+  const bool known = !accepted.genes.empty() && accepted.genes == ga.best_genes;
+  PlanResult r = finish(objective, ga, t0, known ? &accepted.check : nullptr);
+  if (r.status == Status::executable || segments == 1 || ga.interrupted) {
+    found_by(r, r.status == Status::executable ? "found by the GA from the roadmap's corridor"
+                                               : "the best Bezier curve of order " + std::to_string(order) +
+                                                     " the GA found is not executable");
+    return r;
+  }
+  // auto: the one curve is not executable; C2 chains through the roadmap's polyline.
+  const int chain_order = std::max(order, 3);
+  const std::unique_ptr<Objective> chain_made =
+      chain_order == order ? nullptr : make_objective(config_.objective, robot_, scenario_, chain_order);
+  const Objective& chain_objective = chain_made ? *chain_made : objective;
+  int tried = 0, last = 0;
+  for (const int k : {2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128, 192, 256}) {
+    if (k > scenario_.points - 1) break;
+    const Chain c = chain_through(chain_objective, map.path, k);
+    ++tried;
+    last = k;
+    const PathCheck check = check_path(robot_, scenario_, c.path);
+    if (check.status != Status::executable) continue;
+    PlanResult chain = chain_objective.analyse_path(c.path, c.control_points, c.segments);
+    chain.evaluations = r.evaluations + tried;
+    chain.threads = r.threads;
+    label(chain, &check);
+    found_by(chain, "one curve of order " + std::to_string(order) + " was not executable, a C2 chain of " +
+                        std::to_string(c.segments) + " order-" + std::to_string(chain_order) +
+                        " segments through the roadmap's polyline is");
+    return chain;
+  }
+  r.evaluations += tried;
+  found_by(r, "neither the best Bezier curve of order " + std::to_string(order) +
+                  " the GA found nor a C2 chain of up to " + std::to_string(last) +
+                  " segments through its polyline is executable");
+  return r;
+}
+
+PlanResult Planner::finish(const Objective& objective, const GAResult& ga, std::chrono::steady_clock::time_point t0,
+                           const PathCheck* known) const {
+  PlanResult r = objective.analyse(objective.control_points(ga.best_genes.data()));
+  // r.best_fitness is recomputed from the same control points by the same code: it equals
+  // ga.best_fitness bit for bit (the tests check it).
+  r.best_fitness_history = Eigen::Map<const Eigen::VectorXd>(ga.best_history.data(), static_cast<Eigen::Index>(ga.best_history.size()));
+  r.mean_fitness_history = Eigen::Map<const Eigen::VectorXd>(ga.mean_history.data(), static_cast<Eigen::Index>(ga.mean_history.size()));
+  r.best_generation = ga.best_generation;
+  r.generations_run = ga.generations_run;
+  r.interrupted = ga.interrupted;
+  r.evaluations = ga.evaluations;
+  r.threads = ga.threads;
+  r.seed = config_.seed;
+  label(r, known);
+  r.wall_time_s = seconds_since(t0);
+  return r;
+}
+
+PlanResult Planner::evaluate(const Eigen::Ref<const Points>& control_points) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int order = check_control_points(control_points);
+  PlanResult r = make_objective(config_.objective, robot_, scenario_, order)->analyse(control_points);
+  r.evaluations = 1;
+  r.seed = config_.seed;
+  label(r);
+  r.wall_time_s = seconds_since(t0);
+  return r;
+}
+
+void Planner::label(PlanResult& r, const PathCheck* known) const {
+  r.scenario = scenario_;
+  r.check = known ? *known : check_path(robot_, scenario_, r.path);
+  r.status = r.check.status;
+  r.reason = r.check.reason;
+  add_warnings(r.warnings, r.check.warnings);
+}
+
+PlanResult Planner::straight_line() const {
+  Points line(2, 3);
+  line.row(0) = scenario_.start.transpose();
+  line.row(1) = scenario_.goal.transpose();
+  return evaluate(line);
+}
+
+}  // namespace bezga

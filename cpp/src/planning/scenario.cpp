@@ -1,0 +1,91 @@
+#include "bezga/planning/scenario.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "bezga/core/error.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "detail/number_format.hpp"
+
+namespace bezga {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string degrees(double rad) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.1f", rad * 180.0 / kPi);
+  return buffer;
+}
+
+std::string metres(double m) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", m);
+  return buffer;
+}
+
+void check_finite3(const Eigen::Vector3d& v, const char* what) {
+  if (!v.allFinite()) throw_invalid(what, " must be finite, got ", detail::shortest3(v));
+}
+
+// The start or the goal must have at least one IK branch within the limits.
+void check_endpoint(const Robot& robot, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& p, const char* what) {
+  const double excess = robot.reach_excess(rotation, p);
+  if (excess > 0)
+    throw_invalid(what, " ", detail::shortest3(p), " is out of reach: its wrist centre is ", metres(excess),
+                  " m beyond the arm's reach");
+  Pose pose = Pose::Identity();
+  pose.topLeftCorner<3, 3>() = rotation;
+  pose.topRightCorner<3, 1>() = p;
+  const IkSolution s = solve_ik(robot, pose);
+  std::string why;
+  bool any_reachable = false;
+  for (int b = 0; b < kBranches; ++b) {
+    if (s.valid[b]) return;
+    if (!s.reachable[b]) continue;
+    any_reachable = true;
+    for (int j = 0; j < kJoints; ++j)
+      if (!robot.joint_within_limits(j, s.q[b][j])) {
+        why += detail::concat(why.empty() ? "" : "; ", kBranchNames[b], ": joint ", j + 1, " = ", degrees(s.q[b][j]),
+                              " deg outside [", degrees(robot.limits().lower[j]), ", ", degrees(robot.limits().upper[j]),
+                              "]");
+        break;
+      }
+  }
+  if (!any_reachable)
+    throw_invalid(what, " ", detail::shortest3(p), " is out of reach: no IK branch reaches it");
+  throw_invalid(what, " ", detail::shortest3(p), " is within reach, but no IK branch is within the joint limits of robot '",
+                robot.name(), "' (", why, ")");
+}
+
+}  // namespace
+
+Eigen::Matrix3d tool_rotation(const Scenario& s) { return rpy_to_rotation(s.rpy[0], s.rpy[1], s.rpy[2]); }
+
+Eigen::Matrix3d goal_rotation(const Scenario& s) {
+  if (!s.goal_rpy) return tool_rotation(s);
+  const Eigen::Vector3d& g = *s.goal_rpy;
+  return rpy_to_rotation(g[0], g[1], g[2]);
+}
+
+OrientationPath orientation_path(const Scenario& s) { return OrientationPath(tool_rotation(s), goal_rotation(s)); }
+
+void validate(const Scenario& s, const Robot& robot) {
+  if (s.points < 2) throw_invalid("scenario.points must be at least 2, got ", s.points);
+  if (s.points > kMaxPoints) throw_invalid("scenario.points must be at most ", kMaxPoints, ", got ", s.points);
+  check_finite3(s.start, "scenario.start");
+  check_finite3(s.goal, "scenario.goal");
+  check_finite3(s.rpy, "scenario.rpy");
+  if (s.goal_rpy) check_finite3(*s.goal_rpy, "scenario.goal_rpy");
+  if (!std::isfinite(s.safe_distance) || s.safe_distance < 0)
+    throw_invalid("scenario.safe_distance must be finite and at least 0, got ", detail::shortest(s.safe_distance));
+  if (!(s.min_wrist_margin >= 0 && s.min_wrist_margin <= 1))
+    throw_invalid("scenario.min_wrist_margin must be between 0 and 1 (|sin theta5|), got ", detail::shortest(s.min_wrist_margin));
+  if (!std::isfinite(s.reduction)) throw_invalid("scenario.reduction must be finite, got ", detail::shortest(s.reduction));
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) validate(s.obstacles[i], detail::concat("scenario.obstacles[", i, "]"));
+  check_endpoint(robot, tool_rotation(s), s.start, "scenario.start");
+  check_endpoint(robot, goal_rotation(s), s.goal, "scenario.goal");
+}
+
+}  // namespace bezga

@@ -1,0 +1,172 @@
+// The status of a result (status.hpp).
+#include "bezga/planning/status.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <utility>
+
+#include "bezga/collision/capsules.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/analysis/executable.hpp"
+#include "bezga/collision/obstacles.hpp"
+#include "bezga/planning/roadmap.hpp"
+
+namespace bezga {
+namespace {
+
+constexpr double kDegreesPerRadian = 57.295779513082320876798;
+
+// The one table of the status names.
+constexpr std::array<std::pair<Status, const char*>, 3> kStatusNames{{
+    {Status::executable, "executable"},
+    {Status::infeasible, "infeasible"},
+    {Status::not_found, "not-found"},
+}};
+
+template <class... Args>
+std::string format(const char* pattern, Args... args) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer, pattern, args...);
+  return buffer;
+}
+
+std::string piece_name(int link) { return link == kToolPiece ? std::string("the tool") : format("link %d", link + 1); }
+
+// The moving pieces' and the tool's smallest clearance along the stretch, into check.
+void measure_clearance(const Robot& robot, const Scenario& scenario, const Eigen::Ref<const Points>& path,
+                       const ExecutableReport& report, const std::array<bool, kMaxArmCapsules>& pinned, PathCheck& check) {
+  const std::vector<Box>& boxes = scenario.obstacles;
+  if (boxes.empty()) return;
+  const auto keep = [&](double d, int index, int link, int box) {
+    if (d < check.clearance) check.clearance = d, check.clearance_index = index, check.clearance_link = link, check.clearance_box = box;
+  };
+  for (Eigen::Index i = 0; i < path.rows(); ++i) {
+    const Eigen::Vector3d tool = path.row(i).transpose();
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      const double d = std::sqrt(squared_point_box_distance(boxes[k], tool.data()));
+      if (d < check.tool_clearance) check.tool_clearance = d;
+      keep(d, static_cast<int>(i), kToolPiece, static_cast<int>(k));
+    }
+  }
+  if (std::none_of(pinned.begin(), pinned.end(), [](bool p) { return p; })) {
+    // Nothing left out: the analysis measured these very capsules at these angles, in this order.
+    if (report.arm_clearance_index >= 0)
+      keep(report.arm_clearance, report.arm_clearance_index, report.arm_clearance_link, report.arm_clearance_box);
+    return;
+  }
+  for (int i = report.first; i >= 0 && i <= report.last; ++i) {
+    const ArmCapsules all = arm_capsules(robot, Vector6d(report.joint_angles.row(i).transpose()));
+    ArmCapsules moving;
+    for (int c = 0; c < all.count; ++c)
+      if (!pinned[c]) moving.capsule[moving.count++] = all.capsule[c];
+    const ArmClearance arm = arm_clearance_fcl(moving, boxes);
+    keep(arm.clearance, i, arm.link, arm.box);
+  }
+}
+
+void measure_wrist(const ExecutableReport& report, PathCheck& check) {
+  for (int i = report.first; i >= 0 && i <= report.last; ++i) {
+    const double margin = std::abs(std::sin(report.joint_angles(i, 4)));
+    if (!(margin >= check.wrist_margin)) check.wrist_margin = margin, check.wrist_margin_index = i;
+  }
+}
+
+// What the path lacks, in numbers; empty when it lacks nothing.
+std::vector<std::string> shortcomings(const PathCheck& c, const ExecutableReport& report, int n) {
+  std::vector<std::string> out;
+  if (c.best_branch < 0) return {"no IK branch is valid at any point"};
+  if (c.coverage < 1) {
+    out.push_back(format("one IK branch covers %.0f%% of the path (%s, points %d..%d of 0..%d)", 100 * c.coverage,
+                         kBranchNames[c.best_branch], c.first, c.last, n - 1));
+    return out;  // the rest is measured along a stretch that does not reach from A to B
+  }
+  if (!c.within_precision) {
+    if (report.unresolved_index >= 0 && report.position_deviation <= report.position_precision &&
+        report.orientation_deviation <= report.orientation_precision)
+      out.push_back(format("the joint motion between points %d and %d is unresolved after %d bisections",
+                           report.unresolved_index, report.unresolved_index + 1, kDeviationDepth + 1));
+    else
+      out.push_back(format("between the samples the joint motion leaves the path by %.3g mm and %.3g deg "
+                           "(limits %.3g mm, %.3g deg; first at points %d-%d)",
+                           1e3 * report.position_deviation, report.orientation_deviation * kDegreesPerRadian,
+                           1e3 * report.position_precision, report.orientation_precision * kDegreesPerRadian,
+                           c.deviation_index, c.deviation_index + 1));
+  }
+  if (c.clearance < c.safe_distance)
+    out.push_back(format("closest approach %.3f m (%s at point %d) to obstacles[%d], safe distance %.3g m", c.clearance,
+                         piece_name(c.clearance_link).c_str(), c.clearance_index, c.clearance_box, c.safe_distance));
+  if (!(c.wrist_margin >= c.min_wrist_margin))
+    out.push_back(format("wrist margin %.3f at point %d, minimum %.3g", c.wrist_margin, c.wrist_margin_index,
+                         c.min_wrist_margin));
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& parts) {
+  std::string out;
+  for (const std::string& p : parts) out += (out.empty() ? "" : "; ") + p;
+  return out;
+}
+
+}  // namespace
+
+const char* to_string(Status status) noexcept {
+  for (const auto& [s, name] : kStatusNames)
+    if (s == status) return name;
+  return "not-found";
+}
+
+Status parse_status(std::string_view name) {
+  for (const auto& [s, text] : kStatusNames)
+    if (name == text) return s;
+  throw_invalid("status must be \"executable\", \"infeasible\" or \"not-found\", got \"", std::string(name), "\"");
+}
+
+PathCheck decide_status(const Robot& robot, const Scenario& scenario, const Eigen::Ref<const Points>& path,
+                        const ExecutableReport& report) {
+  PathCheck c;
+  c.safe_distance = scenario.safe_distance;
+  c.min_wrist_margin = scenario.min_wrist_margin;
+  c.best_branch = report.best_branch;
+  c.coverage = report.coverage;
+  c.first = report.first;
+  c.last = report.last;
+  c.within_precision = report.within_precision;
+  c.position_deviation = report.position_deviation;
+  c.orientation_deviation = report.orientation_deviation;
+  c.deviation_index = report.unresolved_index >= 0 ? report.unresolved_index
+                      : report.position_deviation > report.position_precision ? report.position_deviation_index
+                                                                              : report.orientation_deviation_index;
+  PinnedPieces pinned = pinned_pieces(robot, scenario);
+  c.warnings = std::move(pinned.warnings);
+  measure_clearance(robot, scenario, path, report, pinned.piece, c);
+  measure_wrist(report, c);
+  const std::vector<std::string> lacking = shortcomings(c, report, static_cast<int>(path.rows()));
+  if (lacking.empty()) {
+    c.status = Status::executable;
+    c.reason = format("executable: one IK branch (%s) from A to B within precision, clearance %s, wrist margin %.3f",
+                      kBranchNames[c.best_branch],
+                      std::isinf(c.clearance) ? "not limited (no obstacles)" : format("%.3f m", c.clearance).c_str(),
+                      c.wrist_margin);
+  } else {
+    c.status = Status::not_found;
+    c.reason = joined(lacking);
+  }
+  return c;
+}
+
+PathCheck check_path(const Robot& robot, const Scenario& scenario, const Eigen::Ref<const Points>& path) {
+  for (Eigen::Index i = 0; i < path.rows(); ++i)
+    if (!path.row(i).allFinite()) {  // e.g. control points so large that the curve overflows
+      PathCheck c;
+      c.safe_distance = scenario.safe_distance;
+      c.min_wrist_margin = scenario.min_wrist_margin;
+      c.reason = format("path point %d is not finite: no IK branch can follow it", static_cast<int>(i));
+      return c;
+    }
+  const ExecutableReport report = analyse_executable(robot, path, orientation_path(scenario), scenario.obstacles);
+  return decide_status(robot, scenario, path, report);
+}
+
+}  // namespace bezga
