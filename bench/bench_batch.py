@@ -67,7 +67,7 @@ def main() -> int:
 
     import bezga
     from bezga.batch import run_batch
-    from bezga.config import parse_config
+    from bezga.io.config import parse_config
     import tomllib
 
     work = Path(tempfile.mkdtemp(prefix="bezga-bench-batch-"))

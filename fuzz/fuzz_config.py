@@ -30,7 +30,7 @@ with atheris.instrument_imports(include=["bezga", "tomllib"]):
     import tomllib  # noqa: F401 - instrumented: coverage feedback from the TOML grammar too
 
     import bezga
-    from bezga.config import ConfigError, RunConfig, load_config
+    from bezga.io.config import ConfigError, RunConfig, load_config
 
 DOCUMENTED = (ConfigError, ValueError, TypeError, FileNotFoundError)
 FOLDER = Path(tempfile.mkdtemp(prefix="bezga-fuzz-"))

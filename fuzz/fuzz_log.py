@@ -1,7 +1,7 @@
 """Coverage-guided fuzzing of the MCAP log reader (``bezga show`` and ``bezga plot`` inputs) with atheris (issue 15).
 
-Each input is written as ``run.mcap`` in a private folder and read by ``bezga.log.read_log_bundle``
-and ``bezga.log.summarise_log``. The property: every input either reads, or raises ValueError
+Each input is written as ``run.mcap`` in a private folder and read by ``bezga.io.log.read_log_bundle``
+and ``bezga.io.log.summarise_log``. The property: every input either reads, or raises ValueError
 (or its subclasses) with a message naming the file; nothing else escapes, no decompression bomb
 gets past the budget (libFuzzer's -rss_limit_mb), no hang (-timeout). A summary never holds a
 control character (the terminal it is printed on is not the log's to drive), and a bundle that
@@ -24,7 +24,7 @@ import atheris
 
 with atheris.instrument_imports(include=["bezga", "mcap"]):
     import bezga
-    from bezga.log import read_log_bundle, summarise_log
+    from bezga.io.log import read_log_bundle, summarise_log
 
 FOLDER = Path(tempfile.mkdtemp(prefix="bezga-fuzz-log-"))
 LOG = FOLDER / "run.mcap"

@@ -46,9 +46,13 @@ fi
 # The package itself with its test extras; editable, so the checkout is what runs. The build
 # folder build/<wheel tag> is kept, so a rebuild only compiles what changed. The stamp skips
 # pip altogether when no build input changed since the last successful install.
+# The editable install maps each Python module to its file, so a module added, moved or removed
+# needs a reinstall too: the stamp holds the list of modules it was made with.
 stamp=$venv/.bezga-installed
 build_inputs=(cpp cmake CMakeLists.txt pyproject.toml)
-if [ -f "$stamp" ] && [ -z "$(find "${build_inputs[@]}" -newer "$stamp" -print -quit)" ] \
+modules=$(find python -name '*.py' | LC_ALL=C sort | md5sum | cut -d' ' -f1)
+if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$modules" ] \
+   && [ -z "$(find "${build_inputs[@]}" -newer "$stamp" -print -quit)" ] \
    && "$venv/bin/python" -c "import bezga._core" 2>/dev/null; then
   step "bezga up to date in $venv"
 else
@@ -59,6 +63,6 @@ else
     exit 1
   fi
   rm -f "$log"
-  touch "$stamp"
+  echo "$modules" >"$stamp"
 fi
 "$venv/bin/python" -c "import bezga; print('setup: bezga', bezga.__version__, 'ready in .venv, IK kernel:', bezga.simd_variant())"

@@ -5,7 +5,7 @@
     >>> q, valid = robot.ik(robot.fk([0.1, -0.5, 0.4, 0.2, 0.8, 0.0]))
 """
 
-from . import _core
+from . import _core, _moved
 from .robot import BRANCHES, CONFIGURATIONS, ELBOW_SINGULAR, SHOULDER_SINGULAR, WRIST_SINGULAR, IKSolutions, Robot, rotation_from_rpy
 from .executable import ExecutableReport, analyse_path
 from .planner import Planner
@@ -15,7 +15,10 @@ from .scenario import Box, GAConfig, Scenario
 from .survey import Survey, format_runs, runs, straight_line, survey
 from .trajectory import Trajectory, time_parameterize
 
-from .log import read_log, read_trajectory
+from .io.log import read_log, read_trajectory
+
+_moved.install()
+__getattr__ = _moved.module_getattr
 
 __version__ = _core.__version__
 simd_variant = _core.simd_variant

@@ -14,7 +14,7 @@ per problem on stderr, naming the file, key or row, no traceback), 130 on Ctrl-C
 (after the interrupted run's log is written), 1 with a traceback and "please report" only for a bug
 in bezga. An option given twice is refused. Everything printed passes through ``_files.printable``:
 a name from a file never drives the terminal. This module only parses
-arguments and checks input; the work is in bezga.paper (the seed's experiments) and bezga.jobs (plan, survey).
+arguments and checks input; the work is in bezga.experiments.paper (the seed's experiments) and bezga.experiments.jobs (plan, survey).
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ def _user_input():
     is a bug and propagates (to main: exit 1, "please report"). Every command runs inside it, the
     work included: a planning error from input (a start out of reach), a read-only folder, a full
     disk or too little memory is the user's to fix, not a traceback."""
-    from .config import ConfigError
+    from .io.config import ConfigError
 
     try:
         yield
@@ -85,7 +85,7 @@ def _options(*names: str):
 
 def _folder(path: str) -> Path:
     """The output folder, created if missing, refused unless writable (before any work)."""
-    from ._files import check_utf8_name
+    from .io.files import check_utf8_name
 
     out = Path(path)
     if "\0" in str(path):
@@ -103,7 +103,7 @@ def _folder(path: str) -> Path:
 
 
 def _cmd_paper(args) -> int:
-    from . import paper
+    from .experiments import paper
 
     with _user_input():
         with _options("seed", "threads"):
@@ -118,8 +118,8 @@ def _cmd_paper(args) -> int:
 
 
 def _cmd_plan(args) -> int:
-    from . import jobs
-    from .config import load_config
+    from .experiments import jobs
+    from .io.config import load_config
 
     with _user_input():
         config = load_config(args.file, _plan_overrides(args))
@@ -163,7 +163,7 @@ def _toml_value(text: str):
 
 
 def _cmd_survey(args) -> int:
-    from . import jobs
+    from .experiments import jobs
     from .robot import Robot
     from .scenario import Scenario
     from .survey import why_none
@@ -191,7 +191,7 @@ def _cmd_survey(args) -> int:
 
 
 def _cmd_show(args) -> int:
-    from .log import summarise_log
+    from .io.log import summarise_log
 
     with _user_input():
         _existing_file(args.log)
@@ -201,8 +201,8 @@ def _cmd_show(args) -> int:
 
 
 def _cmd_plot(args) -> int:
-    from .log import read_log_bundle
-    from .plots import plot_log
+    from .io.log import read_log_bundle
+    from .viz.plots import plot_log
 
     with _user_input():
         _existing_file(args.log)
@@ -215,7 +215,7 @@ def _cmd_plot(args) -> int:
 
 
 def _cmd_animate(args) -> int:
-    from .animate import animate_log
+    from .viz.animate import animate_log
 
     with _user_input():
         _existing_file(args.log)
@@ -315,7 +315,7 @@ class _PrintableOutput:
         self._stream = stream
 
     def write(self, text: str) -> int:
-        from ._files import printable
+        from .io.files import printable
 
         self._stream.write("\n".join(printable(line) for line in text.split("\n")))
         return len(text)
@@ -339,13 +339,13 @@ def _refuse_repeated_options(argv: list[str]) -> str | None:
 
 
 def _printable(text: str) -> str:
-    from ._files import printable
+    from .io.files import printable
 
     return printable(text)
 
 
 def _existing_file(path: str) -> None:
-    from ._files import open_input
+    from .io.files import open_input
 
     open_input(path).close()  # no such file, a folder, a FIFO (which would block), a device: refused here
 
@@ -355,7 +355,7 @@ def _existing_file(path: str) -> None:
 
 def _parser() -> argparse.ArgumentParser:
     from . import __version__
-    from .config import SEED_GOAL, SEED_START
+    from .io.config import SEED_GOAL, SEED_START
 
     parser = _Parser(prog=PROG, description="Point-to-point paths for 6-DOF arms: a genetic algorithm over "
                                             "Bézier control points (Nguyen & Nguyen's method).")
@@ -471,7 +471,7 @@ def main(argv=None) -> int:
         stdout.flush()  # a full disk behind stdout shows here, inside the handlers below
         return code
     except _UserError as exc:
-        from ._files import printable
+        from .io.files import printable
 
         for line in exc.lines:
             print(f"{PROG}: error: {printable(line)}", file=sys.stderr)

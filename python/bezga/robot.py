@@ -11,8 +11,8 @@ import numpy as np
 
 from . import _core
 from ._arrays import as_bool_array, as_float_array, as_vector, show
-from ._files import InputFileError, TomlFileError, open_input, read_toml
-from ._opw_yaml import read_opw_yaml
+from .io.files import InputFileError, TomlFileError, open_input, read_toml
+from .io.opw_yaml import read_opw_yaml
 from .scenario import as_boxes
 
 BRANCHES: tuple[str, ...] = tuple(_core.BRANCHES)

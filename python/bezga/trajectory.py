@@ -90,7 +90,7 @@ class Trajectory:
 
     def write_csv(self, path) -> Path:
         """Write the samples as CSV (one row per sample, columns as ``columns()``; floats exact: repr)."""
-        from ._files import write_text
+        from .io.files import write_text
 
         columns = self.columns()
         rows = zip(*(values.tolist() for values in columns.values()))
@@ -110,7 +110,7 @@ class Trajectory:
                     "status": self.status, "reason": self.reason, "unsafe": self.unsafe}
         import json
 
-        from ._files import write_atomic
+        from .io.files import write_atomic
 
         table = table.replace_schema_metadata({"bezga.trajectory": json.dumps(metadata)})
         return write_atomic(path, lambda stream: pq.write_table(table, stream))

@@ -6,9 +6,9 @@ import pytest
 from PIL import Image
 
 import bezga
-from bezga.animate import animate_log, frame_count
+from bezga.viz.animate import animate_log, frame_count
 from bezga.cli import main
-from bezga.log import write_log
+from bezga.io.log import write_log
 
 ROBOT = bezga.Robot.preset("paper-limited")
 SCENARIO = bezga.Scenario(start=(-0.1, 0.2, 0.7), goal=(0.3, -0.1, 0.4),
@@ -64,7 +64,7 @@ def test_mp4_without_ffmpeg_is_refused_clearly(logs, tmp_path, monkeypatch):
 
 
 def test_the_tick_labels_of_the_arm_view_do_not_run_together(logs, tmp_path, monkeypatch):
-    from bezga import animate
+    from bezga.viz import animate
 
     views = []
     sparse = animate._sparse_ticks
@@ -85,9 +85,9 @@ def test_the_tick_labels_of_the_arm_view_do_not_run_together(logs, tmp_path, mon
 
 
 def test_a_video_of_an_unsafe_trajectory_says_so(logs, tmp_path, monkeypatch):
-    from bezga import animate
+    from bezga.viz import animate
 
-    from bezga.log import read_log_bundle
+    from bezga.io.log import read_log_bundle
 
     log, _, trajectory = logs
     unsafe = trajectory.marked("not-found", "closest approach 0.012 m to box 0, δ 0.05 m")

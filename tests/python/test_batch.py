@@ -26,7 +26,7 @@ import bezga
 from bezga import batch
 from bezga.batch import plan as batch_plan
 from bezga.cli import main
-from bezga.log import read_log
+from bezga.io.log import read_log
 
 A, B = (-0.1, 0.2, 0.7), (0.3, -0.1, 0.4)
 BOX = [0.2, 0.3, 0.3, 0.4, 0.5, 0.6]

@@ -119,7 +119,7 @@ def test_paper_quick_exit_and_files(paper_run):
 
 
 def test_paper_quick_logs_hold_the_runs(paper_run):
-    from bezga.log import read_log_bundle
+    from bezga.io.log import read_log_bundle
 
     _, out = paper_run
     bundle = read_log_bundle(out / "paper-limited" / "logs" / "order3-obstacle.mcap")
@@ -152,7 +152,7 @@ def test_paper_summary_has_the_tables(paper_run):
 
 def test_paper_executable_table_matches_an_independent_analysis(paper_run):
     """Each executable-objective row of summary.md is what analyse_path says of the logged path."""
-    from bezga.log import read_log_bundle
+    from bezga.io.log import read_log_bundle
 
     _, out = paper_run
     text = (out / "summary.md").read_text(encoding="utf-8")
@@ -186,7 +186,7 @@ def test_show(paper_run, capsys):
     assert main(["show", str(out / "paper-limited" / "logs" / "order2.mcap")]) == 0
     text = capsys.readouterr().out
     assert "order" in text and "fitness" in text and "paper-limited" in text
-    bundle = bezga.log.read_log_bundle(out / "paper-limited" / "logs" / "order2.mcap")
+    bundle = bezga.io.log.read_log_bundle(out / "paper-limited" / "logs" / "order2.mcap")
     assert f"status       {bundle.result.status}" in text and "run          complete" in text
 
 
@@ -242,7 +242,7 @@ def test_plan_with_the_executable_objective_reports_the_analysis(tmp_path, capsy
     assert main(["plan", str(run), "--out", str(tmp_path / "out"), "--quiet"]) == 0
     text = (tmp_path / "out" / "summary.md").read_text(encoding="utf-8")
     assert "## What the analysis measured (objective `executable`)" in text
-    from bezga.log import read_log_bundle
+    from bezga.io.log import read_log_bundle
 
     bundle = read_log_bundle(tmp_path / "out" / "logs" / "order3.mcap")
     assert bundle.ga.objective == "executable"
@@ -268,7 +268,7 @@ def test_plan_with_a_chain_of_segments_from_the_run_file(tmp_path, capsys):
         generations = 3
         """), encoding="utf-8")
     assert main(["plan", str(run), "--out", str(tmp_path / "out"), "--quiet"]) == 0
-    from bezga.log import read_log_bundle
+    from bezga.io.log import read_log_bundle
 
     result = read_log_bundle(tmp_path / "out" / "logs" / "order3.mcap").result
     assert result.segments == 4 and result.control_points.shape == (4, 4, 3)
@@ -327,7 +327,7 @@ def test_ctrl_c_writes_the_interrupted_log_and_exits_130(tmp_path, capsys, monke
     assert main(["plan", str(small_run(tmp_path)), "--out", str(tmp_path / "out"), "--quiet"]) == 130
     err = capsys.readouterr().err
     assert "interrupted" in err and "order2.mcap" in err and "Traceback" not in err
-    from bezga.log import read_log_bundle
+    from bezga.io.log import read_log_bundle
 
     bundle = read_log_bundle(tmp_path / "out" / "logs" / "order2.mcap")
     assert bundle.result.interrupted and bundle.run == "interrupted"

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import bezga
-from bezga.log import read_log, summarise_log, write_log
+from bezga.io.log import read_log, summarise_log, write_log
 from test_log import GA, scenario, synthetic_result, write
 
 ROBOT = bezga.Robot.preset("paper-limited")

@@ -1,4 +1,4 @@
-"""Run files (bezga.config): defaults, the shipped examples, and one message per problem with its key path."""
+"""Run files (bezga.io.config): defaults, the shipped examples, and one message per problem with its key path."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import bezga
-from bezga.config import ConfigError, RunConfig, SEED_GOAL, SEED_START, load_config, parse_config
+from bezga.io.config import ConfigError, RunConfig, SEED_GOAL, SEED_START, load_config, parse_config
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 

@@ -95,7 +95,7 @@ def test_coarse_arc_leaves_the_path_between_samples(limited):
     assert text.startswith("not executable: the joint interpolation leaves the path between samples")
     assert f"largest deviation {sagitta * 1000:.3g} mm (points {r.position_deviation_index}-" in text
     assert "limit 1 mm" in text
-    from bezga.summary import _executable_cells  # summary.md's coverage cell says why
+    from bezga.experiments.summary import _executable_cells  # summary.md's coverage cell says why
     cells = _executable_cells(r, math.nan, types.SimpleNamespace(status="not-found"))
     assert cells[0] == "not-found" and f"1.000 (off between samples: {sagitta * 1000:.2f} mm" in cells[2]
     from bezga.trajectory import executable_joint_path
@@ -182,7 +182,7 @@ def test_bad_input_names_the_field(limited):
 
 
 def test_run_file_keys_for_issue_5(limited):
-    from bezga.config import ConfigError, parse_config
+    from bezga.io.config import ConfigError, parse_config
 
     robot = {**limited.to_dict(), "link_radii": [0.1, 0.1, 0.1, 0.05, 0.05, 0.0]}
     cfg = parse_config({"robot": robot, "ga": {"objective": "executable"}, "scenario": {"goal_rpy": [0.0, 0.2, 0.0]}})

@@ -69,7 +69,7 @@ def test_goal_rpy_plans_and_its_score_agrees_with_the_analysis(limited):
 
 
 def test_a_logged_executable_plan_reads_back_and_reanalyses(tmp_path, limited):
-    from bezga.log import read_log_bundle, write_log
+    from bezga.io.log import read_log_bundle, write_log
 
     scene = bezga.Scenario(start=SEED_A, goal=SEED_B, points=100, goal_rpy=(0.0, 0.3, 0.2), obstacles=[TABLE5[1]])
     ga = bezga.GAConfig(population=10, generations=3, objective="executable")

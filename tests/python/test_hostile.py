@@ -28,10 +28,11 @@ from mcap.reader import make_reader
 from mcap.writer import CompressionType, Writer
 
 import bezga
-from bezga import _files, batch
-from bezga import log as bezga_log
+from bezga.io import files as _files
+from bezga import batch
+from bezga.io import log as bezga_log
 from bezga.cli import main
-from bezga.config import load_config
+from bezga.io.config import load_config
 
 A, B = (-0.1, 0.2, 0.7), (0.3, -0.1, 0.4)
 HEADER = "id,start_x,start_y,start_z,goal_x,goal_y,goal_z,order,seed"
@@ -396,7 +397,7 @@ def test_a_real_full_disk_exits_2_and_every_file_left_is_whole(tmp_path, capsys)
 
 
 def test_a_genuine_bug_exits_1_with_please_report(tmp_path, capsys, monkeypatch):
-    from bezga import jobs
+    from bezga.experiments import jobs
 
     monkeypatch.setattr(jobs, "run_plan", lambda *a, **k: {}["a bug"])
     code = main(["plan", str(run_file(tmp_path)), "--out", str(tmp_path / "out"), "--quiet"])
@@ -909,7 +910,7 @@ def test_a_run_file_too_large_to_parse_quickly_is_refused_from_its_size(tmp_path
 def test_the_3d_figure_draws_every_box_in_one_artist(tmp_path, monkeypatch, small_log):
     from mpl_toolkits.mplot3d import Axes3D
 
-    from bezga import plots
+    from bezga.viz import plots
 
     calls = []
     real = Axes3D.plot

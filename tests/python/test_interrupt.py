@@ -22,7 +22,7 @@ from conftest import SEED_A, SEED_B
 from test_cli import small_run
 
 import bezga
-from bezga.log import read_log_bundle, write_log
+from bezga.io.log import read_log_bundle, write_log
 
 ENDLESS = 1_000_000  # generations: the run only ends when it is stopped
 

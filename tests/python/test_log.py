@@ -11,8 +11,8 @@ import pytest
 from mcap.reader import make_reader
 
 import bezga
-from bezga import log as bezga_log
-from bezga.log import CHANNELS, read_log, read_log_bundle, schema_text, summarise_log, write_log
+from bezga.io import log as bezga_log
+from bezga.io.log import CHANNELS, read_log, read_log_bundle, schema_text, summarise_log, write_log
 
 try:
     import jsonschema
@@ -338,7 +338,7 @@ def test_real_plan_round_trip(tmp_path):
 
 
 def test_scene_labels_read_on_light_and_dark_backgrounds():
-    from bezga.log import LABEL_COLOR
+    from bezga.io.log import LABEL_COLOR
 
     def luminance(rgb):  # WCAG relative luminance of an sRGB colour
         lin = [c / 12.92 if c <= 0.03928 else ((c + 0.055) / 1.055) ** 2.4 for c in rgb]

@@ -9,7 +9,7 @@ import pytest
 from mcap.reader import make_reader
 
 import bezga
-from bezga.log import ARM_FRAMES, TRAJECTORY_CHANNELS, link_capsules_in_frames, read_log, read_trajectory, schema_text, write_log
+from bezga.io.log import ARM_FRAMES, TRAJECTORY_CHANNELS, link_capsules_in_frames, read_log, read_trajectory, schema_text, write_log
 
 ROBOT = bezga.Robot.preset("paper-limited")
 BOX = bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6))
@@ -168,7 +168,7 @@ def test_pinned_foxglove_schemas_have_the_official_field_names(name):
 
 
 def test_a_trajectory_too_long_for_the_budget_draws_the_arm_every_kth_sample(logged, tmp_path, monkeypatch):
-    from bezga import log
+    from bezga.io import log
 
     _, result, _ = logged
     slow = ROBOT.with_joint_speed_limits([0.05] * 6, [0.2] * 6)  # a long, slow motion: many samples
@@ -190,7 +190,7 @@ def test_a_trajectory_too_long_for_the_budget_draws_the_arm_every_kth_sample(log
 
 
 def test_a_trajectory_whose_samples_alone_exceed_the_budget_is_refused(logged, tmp_path, monkeypatch):
-    from bezga import log
+    from bezga.io import log
 
     _, result, _ = logged
     slow = ROBOT.with_joint_speed_limits([0.05] * 6, [0.2] * 6)

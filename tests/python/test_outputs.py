@@ -26,8 +26,8 @@ from bezga import batch
 from bezga.batch.plan import BatchSettings, plan_query
 from bezga.batch.queries import Query
 from bezga.cli import main
-from bezga.log import read_log_bundle, summarise_log, write_log
-from bezga.summary import plan_summary, run_lines
+from bezga.io.log import read_log_bundle, summarise_log, write_log
+from bezga.experiments.summary import plan_summary, run_lines
 
 STATUSES = ("executable", "infeasible", "not-found")
 
@@ -87,7 +87,7 @@ def shown_status(text: str) -> str:
 def order4_box(tmp_path_factory):
     folder = tmp_path_factory.mktemp("order4")
     path = run_file(folder, ORDER4_BOX, points=200)
-    config = bezga.config.load_config(path)
+    config = bezga.io.config.load_config(path)
     result = bezga.Planner(config.robot, config.scenario, config.ga).plan(4)
     return folder, path, config, result
 
@@ -146,7 +146,7 @@ def test_the_result_message_holds_status_reason_and_warnings(order4_box, tmp_pat
 
 def labels(result, robot, scenario, ga, tmp_path: Path) -> dict[str, str]:
     """The status each output gives ``result``: the CLI line, summary.md, bezga show, the batch row."""
-    config = bezga.config.RunConfig(robot=robot, scenario=scenario, ga=ga, orders=(result.order,))
+    config = bezga.io.config.RunConfig(robot=robot, scenario=scenario, ga=ga, orders=(result.order,))
     line = run_lines(f"order {result.order}", result)[0]
     summary = plan_summary(config, result, {result.order: result})
     log = write_log(tmp_path / "l.mcap", result, robot=robot, scenario=scenario, ga=ga)
@@ -288,7 +288,7 @@ def test_output_is_relative_to_the_run_file_as_robot_files_are(tmp_path, monkeyp
     folder.mkdir()
     path = run_file(folder, SMALL.replace("orders = [2, 3]", "orders = [2]"))
     monkeypatch.chdir(tmp_path)
-    assert bezga.config.load_config(path).output == folder / "out"
+    assert bezga.io.config.load_config(path).output == folder / "out"
     missing = run_file(folder, SMALL.replace('preset = "paper-limited"', 'file = "robots/none.toml"'), "m.toml")
     assert main(["plan", str(missing)]) == 2
     assert "relative to the run file's folder" in capsys.readouterr().err

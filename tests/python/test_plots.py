@@ -11,8 +11,8 @@ import pytest
 from matplotlib.image import imread
 
 import bezga
-from bezga import plots
-from bezga.log import write_log
+from bezga.viz import plots
+from bezga.io.log import write_log
 
 ROBOT = bezga.Robot.preset("paper-limited")
 A, B = (-0.1, 0.2, 0.7), (0.3, -0.1, 0.4)
@@ -197,7 +197,7 @@ def lines_with(ax, points: np.ndarray) -> list:
 
 
 def test_joint_steps_break_at_a_switch_and_the_key_gives_the_tables_maxima(tmp_path, drawn):
-    from bezga.summary import _smoothness_table, smoothness
+    from bezga.experiments.summary import _smoothness_table, smoothness
 
     r = switching()
     plots.plot_joint_angles({"order 3": r}, tmp_path / "fig15.png")

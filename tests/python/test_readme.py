@@ -14,7 +14,7 @@ from pathlib import Path
 
 import bezga
 from bezga import _core
-from bezga.config import parse_config
+from bezga.io.config import parse_config
 
 ROOT = Path(__file__).resolve().parents[2]
 README = (ROOT / "README.md").read_text(encoding="utf-8")

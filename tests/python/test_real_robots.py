@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import bezga
-from bezga.config import parse_config
+from bezga.io.config import parse_config
 
 ROOT = Path(__file__).resolve().parents[2]
 ROBOTS = ROOT / "examples" / "robots"
@@ -163,13 +163,13 @@ def test_run_file_with_a_urdf_robot():
     problems = None
     try:
         parse_config({"robot": {"urdf": "robots/missing.urdf"}}, base_dir=ROOT / "examples")
-    except bezga.config.ConfigError as exc:
+    except bezga.io.config.ConfigError as exc:
         problems = exc.problems
     assert problems and "robot.urdf" in problems[0]
 
 
 def test_example_run_file_plans_on_the_urdf_robot():
-    config = bezga.config.load_config(ROOT / "examples" / "kr6-urdf-seed-obstacle.toml")
+    config = bezga.io.config.load_config(ROOT / "examples" / "kr6-urdf-seed-obstacle.toml")
     assert config.robot.name == "kuka-kr6-r700-sixx"
     np.testing.assert_allclose(config.robot.tool[:3, 3], [0, 0, 0.05])
     ga = bezga.GAConfig(population=20, generations=5, seed=0)

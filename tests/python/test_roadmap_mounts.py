@@ -17,7 +17,7 @@ import pytest
 from conftest import SEED_A, SEED_B
 
 import bezga
-from bezga.config import parse_config
+from bezga.io.config import parse_config
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 SIDE_BOX = bezga.Box((0.12, 0.0, 0.52), (0.2, 0.1, 0.58))  # across the straight line, off the base column

@@ -29,7 +29,7 @@ import sys
 import time
 from pathlib import Path
 
-from .._files import InputFileError, make_folder, open_append, open_input, printable, write_atomic
+from ..io.files import InputFileError, make_folder, open_append, open_input, printable, write_atomic
 from .plan import LOG_BYTES, RESULT_FIELDS
 from .queries import Query
 

@@ -16,7 +16,7 @@ import threading
 import time
 from dataclasses import asdict, dataclass
 
-from ..config import RunConfig
+from ..io.config import RunConfig
 from ..robot import Robot
 from ..scenario import Box, GAConfig, Scenario, check_obstacle_count
 from .queries import AXES, NotText, Query
@@ -160,7 +160,7 @@ def resolve(settings: BatchSettings, query: Query) -> tuple[Scenario, GAConfig, 
     ga = dataclasses.replace(ga, seed=seed, objective=objective, threads=settings.threads)  # GAConfig's checks
     want_log = _flag(cells.get("log"), "log")
     if want_log:
-        from ..log import check_loggable
+        from ..io.log import check_loggable
 
         check_loggable(scenario.points)
     if want_log and not _FILE_NAME.fullmatch(str(query.id)):
@@ -199,7 +199,7 @@ def _plan_into(row: dict, robot: Robot, scenario: Scenario, ga: GAConfig, order:
 
 
 def _log_bytes(result, robot, scenario, ga, query: Query) -> bytes:
-    from ..log import encode_log
+    from ..io.log import encode_log
 
     return encode_log(result, robot=robot, scenario=scenario, ga=ga,
                       extra={"experiment": "batch", "batch_id": query.id, "batch_row": query.index})

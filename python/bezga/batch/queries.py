@@ -24,7 +24,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from .._files import InputFileError, open_input, printable
+from ..io.files import InputFileError, open_input, printable
 
 __all__ = ["AXES", "NotText", "OPTIONAL_COLUMNS", "Query", "QueryTableError", "VECTORS", "read_queries"]
 

@@ -8,9 +8,9 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..config import RunConfig, load_config
+from ..io.config import RunConfig, load_config
 from .engines import make_engine
-from .._files import printable
+from ..io.files import printable
 from .journal import Journal, lock_folder, write_results
 from .plan import BatchSettings
 from .progress import BatchProgress

@@ -1,11 +1,11 @@
 """The generic jobs behind ``bezga plan`` and ``bezga survey``, and what every run shares.
 
-``run_plan`` plans every order of a run file (bezga.config) into one folder: one MCAP log per run
-(bezga.log), figures (bezga.plots) and ``summary.md`` (bezga.summary); every run whose status is
+``run_plan`` plans every order of a run file (bezga.io.config) into one folder: one MCAP log per run
+(bezga.io.log), figures (bezga.viz.plots) and ``summary.md`` (bezga.experiments.summary); every run whose status is
 "executable" (PlanResult.status) also gets its time-optimal trajectory (bezga.trajectory), in its log and
 as ``logs/<run>-trajectory.csv`` and ``.parquet`` beside it; no other run gets one. ``run_survey`` surveys a
 straight line. ``RunProgress``, ``plan_logged`` and ``write_log_for`` are shared with the seed's
-experiments in bezga.paper.
+experiments in bezga.experiments.paper.
 
 Ctrl-C during a run raises KeyboardInterrupt after the interrupted run's log is written; the
 exception's ``log_path`` attribute then names that log.
@@ -18,11 +18,11 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ._files import copy_atomic, make_folder, write_text
-from .config import SEED_GOAL, SEED_START, RunConfig
-from .result import PlanResult
-from .robot import Robot
-from .survey import Survey, straight_line, survey
+from ..io.files import copy_atomic, make_folder, write_text
+from ..io.config import SEED_GOAL, SEED_START, RunConfig
+from ..result import PlanResult
+from ..robot import Robot
+from ..survey import Survey, straight_line, survey
 from . import summary as _summary
 
 __all__ = ["SEED_POINTS", "PlanRun", "RunProgress", "check_plan", "plan_logged", "run_plan", "run_survey",
@@ -139,10 +139,10 @@ def check_plan(config: RunConfig) -> None:
     out of reach, ...), a log too large to write, more memory than the machine has. The core
     checks the GA's own memory again when it plans (cpp/src/memory.cpp)."""
     import bezga
-    from ._machine import check_fits
-    from .log import LOG_BYTES_PER_POINT, check_loggable
+    from .._machine import check_fits
+    from ..io.log import LOG_BYTES_PER_POINT, check_loggable
 
-    from . import _core
+    from .. import _core
 
     bezga.Planner(config.robot, config.scenario, config.ga)
     points, ga = config.scenario.points, config.ga
@@ -158,7 +158,7 @@ def check_plan(config: RunConfig) -> None:
 def run_plan(config: RunConfig, out=None, *, quiet: bool = False) -> PlanRun:
     """Plan every order of a run file into ``out`` (default: the file's ``output``)."""
     import bezga
-    from . import plots
+    from ..viz import plots
 
     t0 = time.perf_counter()
     out = Path(out) if out is not None else config.output
@@ -231,7 +231,7 @@ def run_survey(robot: Robot, start=SEED_START, goal=SEED_GOAL, *, points: int = 
     line = survey(robot, straight_line(start, goal, points), rpy)
     figures: list[Path] = []
     if out is not None:
-        from . import plots
+        from ..viz import plots
 
         out = make_folder(out)
         title = f"A{format_vector(start)} → B{format_vector(goal)}, {robot.name}"
@@ -261,7 +261,7 @@ def plan_logged(planner, order: int, label: str, log_path: Path, robot, scenario
 
 def write_log_for(path: Path, result: PlanResult, robot, scenario, ga, preset: str, experiment: str) -> Path:
     """The run's log, with its time-optimal trajectory when the status is executable (a complete run only)."""
-    from .log import write_log
+    from ..io.log import write_log
 
     trajectory = None if result.interrupted else trajectory_for(result, robot, scenario)
     write_log(path, result, robot=robot, scenario=scenario, ga=ga, trajectory=trajectory,

@@ -4,9 +4,9 @@
 ``paper-limited``) it surveys the straight line, plans orders 2-4 without an obstacle, plans the three
 obstacle cases of Table 5, plans each of those six cases again with the ``executable`` objective and
 analyses both paths (bezga.analyse_path: one continuous IK branch, margins, whole-arm clearance), and
-writes figures (bezga.plots), one MCAP log per run (bezga.log; the log of a result whose status is
-executable carries its time-optimal trajectory and the arm for Foxglove, no other log does) and ``summary.md`` (bezga.summary) with the seed's
-numbers beside bezga's. One video (bezga.animate) shows the arm along the seed's order-3 obstacle
+writes figures (bezga.viz.plots), one MCAP log per run (bezga.io.log; the log of a result whose status is
+executable carries its time-optimal trajectory and the arm for Foxglove, no other log does) and ``summary.md`` (bezga.experiments.summary) with the seed's
+numbers beside bezga's. One video (bezga.viz.animate) shows the arm along the seed's order-3 obstacle
 case under ``paper-limited``: ``paper-limited/arm-order3-obstacle.gif``.
 
 Ctrl-C during a run raises KeyboardInterrupt after the interrupted run's log is written; the
@@ -19,13 +19,13 @@ import dataclasses
 import time
 from pathlib import Path
 
-from .config import SEED_GOAL, SEED_START
+from ..io.config import SEED_GOAL, SEED_START
 from .paper_results import ExecutableCase, ObstacleCase, PaperRun, PresetRun
-from .robot import Robot
+from ..robot import Robot
 from .jobs import SEED_POINTS, RunProgress, format_vector, now_text, plan_logged, write_log_for
-from ._files import make_folder, write_text
-from .scenario import Box, GAConfig, Scenario
-from .survey import straight_line, survey
+from ..io.files import make_folder, write_text
+from ..scenario import Box, GAConfig, Scenario
+from ..survey import straight_line, survey
 from . import summary as _summary
 
 __all__ = ["PRESETS", "QUICK", "SEED_OBSTACLES", "SEED_ORDERS", "ExecutableCase", "ObstacleCase", "PaperRun",
@@ -80,8 +80,8 @@ def _animate_obstacle_case(runs: list[PresetRun]) -> None:
     """The video of the seed's order-3 obstacle case: the executable objective's path if it has a
     trajectory, else the seed objective's; under paper-limited (else the last preset). Nothing when
     neither path is executable (e.g. --quick)."""
-    from .animate import animate_log
-    from .log import read_trajectory
+    from ..viz.animate import animate_log
+    from ..io.log import read_trajectory
 
     if not runs:
         return
@@ -95,7 +95,7 @@ def _animate_obstacle_case(runs: list[PresetRun]) -> None:
 
 def _paper_preset(Planner, name: str, robot: Robot, ga: GAConfig, points: int, folder: Path,
                   progress: RunProgress) -> PresetRun:
-    from . import plots
+    from ..viz import plots
 
     logs = make_folder(folder) / "logs"
     make_folder(logs)

@@ -1,17 +1,17 @@
-"""What ``bezga paper`` did, as data: the seed's experiments (bezga.paper) fill these in and
-bezga.summary formats them. A leaf module, so the two need not import each other."""
+"""What ``bezga paper`` did, as data: the seed's experiments (bezga.experiments.paper) fill these in and
+bezga.experiments.summary formats them. A leaf module, so the two need not import each other."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .config import SEED_GOAL, SEED_START
-from .executable import ExecutableReport
-from .result import PlanResult
-from .robot import Robot
-from .scenario import Box, GAConfig
-from .survey import Survey
+from ..io.config import SEED_GOAL, SEED_START
+from ..executable import ExecutableReport
+from ..result import PlanResult
+from ..robot import Robot
+from ..scenario import Box, GAConfig
+from ..survey import Survey
 
 __all__ = ["ExecutableCase", "ObstacleCase", "PaperRun", "PresetRun"]
 

@@ -1,6 +1,6 @@
 """The markdown that ``bezga paper`` and ``bezga plan`` write as ``summary.md``.
 
-Pure formatting: the runs come in finished (bezga.paper_results' ``PaperRun``, or a RunConfig and its
+Pure formatting: the runs come in finished (bezga.experiments.paper_results' ``PaperRun``, or a RunConfig and its
 results) and go out as text. The seed's own numbers are kept here, for the side-by-side tables.
 """
 
@@ -13,13 +13,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .robot import CONFIGURATIONS
-from .survey import format_runs, runs
+from ..robot import CONFIGURATIONS
+from ..survey import format_runs, runs
 
 if TYPE_CHECKING:  # pragma: no cover
-    from .config import RunConfig
+    from ..io.config import RunConfig
     from .paper_results import PaperRun
-    from .result import PlanResult
+    from ..result import PlanResult
 
 __all__ = ["JUMP_RAD", "POINTS_NOTE", "SEED_ROBOTS", "SEED_STRAIGHT_LINE", "SEED_TABLE4", "SEED_TABLE5", "SeedRow",
            "Smoothness", "paper_summary", "plan_summary", "plural", "reason_text", "run_lines", "smoothness", "status_section",

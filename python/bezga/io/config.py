@@ -51,9 +51,9 @@ import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
-from ._files import InputFileError, TomlFileError, check_utf8_name, printable, read_toml
-from .robot import Robot, robot_table_errors
-from .scenario import Box, GAConfig, Scenario, check_obstacle_count
+from .files import InputFileError, TomlFileError, check_utf8_name, printable, read_toml
+from ..robot import Robot, robot_table_errors
+from ..scenario import Box, GAConfig, Scenario, check_obstacle_count
 
 __all__ = ["ConfigError", "RunConfig", "SEED_GOAL", "SEED_START", "load_config", "parse_config"]
 
@@ -185,7 +185,7 @@ def parse_config(table: dict, source: str = "<config>", *, base_dir=None, check_
 
 def _reach_problems(robot: Robot, scenario: Scenario) -> list[str]:
     """The core's checks of a scenario against the arm (start and goal within reach and limits)."""
-    from .planner import Planner
+    from ..planner import Planner
 
     try:
         Planner(robot, scenario)
@@ -291,7 +291,7 @@ def _parse_obstacles(value, errors: list[str]) -> list[Box] | None:
 
 def _parse_segments(value, ga, errors: list[str]) -> int | str:
     """ "auto" or a count 1..256; a chain (> 1) only with the executable objective."""
-    from .planner import MAX_SEGMENTS
+    from ..planner import MAX_SEGMENTS
 
     if value == "auto":
         return value

@@ -54,11 +54,11 @@ from pathlib import Path
 import numpy as np
 from mcap.writer import Writer
 
-from . import _core
-from ._files import printable as _escape, read_input, write_atomic
-from .result import PlanResult
-from .robot import BRANCHES, CONFIGURATIONS, Robot
-from .scenario import Box, GAConfig, Scenario, check_obstacle_count
+from .. import _core
+from .files import printable as _escape, read_input, write_atomic
+from ..result import PlanResult
+from ..robot import BRANCHES, CONFIGURATIONS, Robot
+from ..scenario import Box, GAConfig, Scenario, check_obstacle_count
 
 FORMAT = "2"
 FRAME = "base"
@@ -404,7 +404,7 @@ ARM_FRAMES = ("link1", "link2", "link3", "link4", "link5", "link6", "tool")
 
 
 def _trajectory_payloads(trajectory, robot: Robot, start_ns: int) -> list[tuple[str, int, bytes]]:
-    from .trajectory import Trajectory
+    from ..trajectory import Trajectory
 
     if not isinstance(trajectory, Trajectory):
         raise TypeError(f"trajectory must be a bezga.Trajectory, got {type(trajectory).__name__}")
@@ -545,7 +545,7 @@ def _z_onto(direction: np.ndarray) -> dict:
 
 def read_trajectory(path):
     """The bezga.Trajectory written to the log ``path`` (bit-exact), or None when the log has none."""
-    from .trajectory import Trajectory
+    from ..trajectory import Trajectory
 
     path = Path(path)
     records = _read_records(path)
@@ -832,7 +832,7 @@ def _corrupt(path: Path, stream, size: int, exc: BaseException) -> ValueError:
 def summarise_log(path) -> str:
     """The readable account of a log that ``bezga show LOG.mcap`` prints: the plan's status, reason and
     warnings first, then what was planned and how; ``run`` says whether the run completed."""
-    from .summary import plural, status_text
+    from ..experiments.summary import plural, status_text
 
     path = Path(path)
     records = _read_records(path)

@@ -19,7 +19,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from ._files import InputFileError, read_input
+from .files import InputFileError, read_input
 
 OPW_YAML_MAX_BYTES = 2**20
 """The largest OPW parameter file read (the real ones are under 1 kB)."""

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ._files import write_atomic_by_name
-from .log import link_capsules_in_frames, read_log_bundle, read_trajectory
+from ..io.files import write_atomic_by_name
+from ..io.log import link_capsules_in_frames, read_log_bundle, read_trajectory
 
 __all__ = ["DEFAULT_FPS", "MAX_FPS", "MIN_FPS", "animate_log", "frame_count"]
 

@@ -18,12 +18,12 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 
-from .executable import ExecutableReport
-from .log import read_log_bundle
-from .result import PlanResult
-from .robot import CONFIGURATIONS
-from .scenario import Box
-from .survey import Survey
+from ..executable import ExecutableReport
+from ..io.log import read_log_bundle
+from ..result import PlanResult
+from ..robot import CONFIGURATIONS
+from ..scenario import Box
+from ..survey import Survey
 
 DPI = 120
 AVAILABLE_COLOUR = "#00b8d4"  # the paper's cyan
@@ -186,7 +186,7 @@ def plot_joint_angles(results: dict[str, PlanResult], out, title: str = "Joint a
     A line breaks at a gap and at a configuration switch: the step across either is not a motion of
     one configuration, and summary.md's smoothness table (section 4.4) leaves it out as well. Each
     Δθ panel's key gives the largest |Δθ| per path in rad, the table's quantity and unit
-    (bezga.summary.smoothness). A 2π wrap of θ4 or θ6 within one configuration still shows as the
+    (bezga.experiments.summary.smoothness). A 2π wrap of θ4 or θ6 within one configuration still shows as the
     jump a controller would have to make. An infeasible result is not drawn; the note under the key says so.
     """
     series = [_JointSeries(label, colour, "-", _route_curves(result), status_note(result), drawn=_drawn(result))
@@ -287,7 +287,7 @@ class _JointSeries:
 
 def _route_curves(result: PlanResult) -> _JointCurves:
     """The route's joint angles, broken at every gap and configuration switch (summary.smoothness' rule)."""
-    from .summary import smoothness  # the table's own numbers, so that the key cannot disagree with it
+    from ..experiments.summary import smoothness  # the table's own numbers, so that the key cannot disagree with it
 
     angles = np.asarray(result.joint_angles, float)
     configuration = np.asarray(result.route_configuration).reshape(-1)
@@ -657,7 +657,7 @@ def _frame_3d(ax, *clouds) -> None:
 
 
 def _save(fig: Figure, out) -> Path:
-    from ._files import write_atomic
+    from ..io.files import write_atomic
 
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,1 @@
+"""Figures and animations of plans, logs and trajectories (matplotlib)."""
