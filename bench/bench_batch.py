@@ -64,19 +64,24 @@ def main() -> int:
     args = parser.parse_args()
 
     import pyarrow.parquet as pq
+    import tomllib
 
     import bezga
     from bezga.batch import run_batch
     from bezga.io.config import parse_config
-    import tomllib
 
     work = Path(tempfile.mkdtemp(prefix="bezga-bench-batch-"))
     queries = work / "queries.csv"
     write_queries(queries, args.queries)
-    config = parse_config(tomllib.loads(SETTINGS.format(points=args.points, population=args.population,
-                                                        generations=args.generations)))
-    engines = {"inprocess threads=1": ("inprocess", 1), "inprocess threads=2": ("inprocess", 2),
-               "pool 2 workers": ("pool", 2), "threads 2 workers": ("threads", 2)}
+    config = parse_config(
+        tomllib.loads(SETTINGS.format(points=args.points, population=args.population, generations=args.generations))
+    )
+    engines = {
+        "inprocess threads=1": ("inprocess", 1),
+        "inprocess threads=2": ("inprocess", 2),
+        "pool 2 workers": ("pool", 2),
+        "threads 2 workers": ("threads", 2),
+    }
     ray_init = ray_rt = None
     if not args.no_ray:
         import logging
@@ -85,8 +90,9 @@ def main() -> int:
 
         os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
         t0 = time.perf_counter()
-        ray.init(address="local", num_cpus=2, include_dashboard=False, logging_level=logging.WARNING,
-                 log_to_driver=False)
+        ray.init(
+            address="local", num_cpus=2, include_dashboard=False, logging_level=logging.WARNING, log_to_driver=False
+        )
         ray_init = time.perf_counter() - t0
         empty = ray.remote(num_cpus=1)(lambda: None)
         ray.get(empty.remote())
@@ -116,21 +122,27 @@ def main() -> int:
             return 1
     failed = sum(s != "ok" for s in reference.column("status").to_pylist())
 
-    print(f"bezga {bezga.__version__}, {args.queries} queries ({failed} failed by design of the generator), "
-          f"order 3, population {args.population}, generations {args.generations}, points {args.points}, "
-          f"paper-limited; {os.cpu_count()} CPUs, OMP_WAIT_POLICY={os.environ.get('OMP_WAIT_POLICY', '(unset)')}; "
-          f"median of {args.repeats}; load average {load_before:.1f} before, {os.getloadavg()[0]:.1f} after")
+    print(
+        f"bezga {bezga.__version__}, {args.queries} queries ({failed} failed by design of the generator), "
+        f"order 3, population {args.population}, generations {args.generations}, points {args.points}, "
+        f"paper-limited; {os.cpu_count()} CPUs, OMP_WAIT_POLICY={os.environ.get('OMP_WAIT_POLICY', '(unset)')}; "
+        f"median of {args.repeats}; load average {load_before:.1f} before, {os.getloadavg()[0]:.1f} after"
+    )
     base = statistics.median(times["threads 2 workers"])
     print("| engine | wall s (min-max) | queries/s | per query | time vs thread pool |")
     print("|---|---:|---:|---:|---:|")
     for name, ts in times.items():
         m = statistics.median(ts)
-        print(f"| {name} | {m:.2f} ({min(ts):.2f}-{max(ts):.2f}) | {args.queries / m:.0f} | "
-              f"{1e3 * m / args.queries:.2f} ms | {m / base:.2f}x |")
+        print(
+            f"| {name} | {m:.2f} ({min(ts):.2f}-{max(ts):.2f}) | {args.queries / m:.0f} | "
+            f"{1e3 * m / args.queries:.2f} ms | {m / base:.2f}x |"
+        )
     if ray_init is not None:
         extra = (statistics.median(times["ray num_cpus=2"]) - base) / args.queries
-        print(f"ray.init(num_cpus=2): {ray_init:.1f} s (once, not in the table); empty-task round trip "
-              f"{1e3 * ray_rt:.2f} ms; Ray minus thread pool per query {1e3 * extra:+.3f} ms")
+        print(
+            f"ray.init(num_cpus=2): {ray_init:.1f} s (once, not in the table); empty-task round trip "
+            f"{1e3 * ray_rt:.2f} ms; Ray minus thread pool per query {1e3 * extra:+.3f} ms"
+        )
         ray.shutdown()
     print("rows identical across engines (time_s aside): yes")
     return 0

@@ -13,8 +13,8 @@
 // BM_Fk/<variant>/<robot> fk_batch against BM_FkScalarLoop (Robot::fk per vector). Robots:
 // "paper-limited" and "irb2400" (an ABB IRB 2400 D-H table built from its published OPW
 // parameters, bench/bench_pose_ik.py), and "kr6" / "kr6-framed" (a preset with reversed joints,
-// and the same with a base and a tool: the mapped robots, see bench_robot). The poses are FK of joint vectors uniform in the
-// limits (clipped to +-pi), 100000 of them, or, with --poses_dir=DIR (bench/bench_pose_ik.py),
+// and the same with a base and a tool: the mapped robots, see bench_robot). The poses are FK of joint vectors uniform
+// in the limits (clipped to +-pi), 100000 of them, or, with --poses_dir=DIR (bench/bench_pose_ik.py),
 // DIR/<robot>.poses.f64 and DIR/<robot>.q.f64 (raw float64, n x 16 and n x 6) so that every
 // implementation in that script's run times the same poses.
 //   OMP_NUM_THREADS=1 taskset -c 0 bench_ik --benchmark_filter='Pose|Fk' --benchmark_repetitions=5
@@ -195,7 +195,8 @@ const PoseSet& pose_set(const std::string& name) {
     s.q = read_f64(g_poses_dir + "/" + robot_name + ".q.f64");
     s.poses = read_f64(g_poses_dir + "/" + robot_name + ".poses.f64");
     s.n = s.q.size() / 6;
-    if (s.n == 0 || s.poses.size() != 16 * s.n) std::fprintf(stderr, "bad pose files in %s\n", g_poses_dir.c_str()), std::exit(2);
+    if (s.n == 0 || s.poses.size() != 16 * s.n)
+      std::fprintf(stderr, "bad pose files in %s\n", g_poses_dir.c_str()), std::exit(2);
   } else {
     const bezga::Robot robot = bench_robot(robot_name);
     s.n = 100000;
@@ -203,7 +204,8 @@ const PoseSet& pose_set(const std::string& name) {
     s.q.resize(6 * s.n);
     for (std::size_t i = 0; i < s.n; ++i)
       for (int j = 0; j < 6; ++j) {
-        std::uniform_real_distribution<double> u(std::max(-3.14159, robot.limits().lower[j]), std::min(3.14159, robot.limits().upper[j]));
+        std::uniform_real_distribution<double> u(std::max(-3.14159, robot.limits().lower[j]),
+                                                 std::min(3.14159, robot.limits().upper[j]));
         s.q[6 * i + j] = u(rng);
       }
     s.poses.resize(16 * s.n);
@@ -226,7 +228,8 @@ void pose_ik_on(benchmark::State& state, const std::string& variant, const std::
     benchmark::DoNotOptimize(q.data());
     benchmark::ClobberMemory();
   }
-  state.counters["poses/s"] = benchmark::Counter(static_cast<double>(set.n), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["poses/s"] =
+      benchmark::Counter(static_cast<double>(set.n), benchmark::Counter::kIsIterationInvariantRate);
   unsetenv("BEZGA_SIMD");
 }
 
@@ -241,7 +244,8 @@ void scalar_pose_loop(benchmark::State& state, const std::string& robot_name) {
     }
     benchmark::DoNotOptimize(any);
   }
-  state.counters["poses/s"] = benchmark::Counter(static_cast<double>(set.n), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["poses/s"] =
+      benchmark::Counter(static_cast<double>(set.n), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void fk_on(benchmark::State& state, const std::string& variant, const std::string& robot_name) {
@@ -255,7 +259,8 @@ void fk_on(benchmark::State& state, const std::string& variant, const std::strin
     benchmark::DoNotOptimize(poses.data());
     benchmark::ClobberMemory();
   }
-  state.counters["poses/s"] = benchmark::Counter(static_cast<double>(set.n), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["poses/s"] =
+      benchmark::Counter(static_cast<double>(set.n), benchmark::Counter::kIsIterationInvariantRate);
   unsetenv("BEZGA_SIMD");
 }
 
@@ -268,7 +273,8 @@ void scalar_fk_loop(benchmark::State& state, const std::string& robot_name) {
     benchmark::DoNotOptimize(poses.data());
     benchmark::ClobberMemory();
   }
-  state.counters["poses/s"] = benchmark::Counter(static_cast<double>(set.n), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["poses/s"] =
+      benchmark::Counter(static_cast<double>(set.n), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 int dump_points(const char* path) {
@@ -309,7 +315,6 @@ int main(int argc, char** argv) {
     }
   }
 
-
   // The variants this machine runs: forcing a higher one falls back, so it would repeat a lower one.
   for (const char* v : {"avx512", "avx2", "sse2", "scalar"}) {
     setenv("BEZGA_SIMD", v, 1);
@@ -321,7 +326,10 @@ int main(int argc, char** argv) {
         ->Arg(100000)
         ->Unit(benchmark::kMicrosecond);
   }
-  benchmark::RegisterBenchmark("BM_SolveIkScalarLoop", scalar_solve_ik)->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_SolveIkScalarLoop", scalar_solve_ik)
+      ->Arg(1000)
+      ->Arg(100000)
+      ->Unit(benchmark::kMicrosecond);
   for (const std::string& name : bezga::Robot::preset_names())
     for (const bool framed : {false, true}) {
       const std::string tag = name + (framed ? "/framed" : "/flange");
@@ -340,14 +348,18 @@ int main(int argc, char** argv) {
       unsetenv("BEZGA_SIMD");
       if (!runs) continue;
       const std::string tail = std::string("/") + v + "/" + robot;
-      benchmark::RegisterBenchmark(("BM_PoseIk" + tail).c_str(), pose_ik_on, std::string(v), robot, false)->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_PoseIk" + tail).c_str(), pose_ik_on, std::string(v), robot, false)
+          ->Unit(benchmark::kMillisecond);
       if (std::string(v) == "avx512" || std::string(v) == "avx2")
         benchmark::RegisterBenchmark(("BM_PoseIkReference" + tail).c_str(), pose_ik_on, std::string(v), robot, true)
             ->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark(("BM_Fk" + tail).c_str(), fk_on, std::string(v), robot)->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_Fk" + tail).c_str(), fk_on, std::string(v), robot)
+          ->Unit(benchmark::kMillisecond);
     }
-    benchmark::RegisterBenchmark(("BM_SolveIkPoseLoop/" + robot).c_str(), scalar_pose_loop, robot)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("BM_FkScalarLoop/" + robot).c_str(), scalar_fk_loop, robot)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_SolveIkPoseLoop/" + robot).c_str(), scalar_pose_loop, robot)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_FkScalarLoop/" + robot).c_str(), scalar_fk_loop, robot)
+        ->Unit(benchmark::kMillisecond);
   }
 
   benchmark::Initialize(&argc, argv);

@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "bezga/analysis/executable.hpp"
+#include "bezga/collision/obstacles.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/planning/objective.hpp"
 #include "bezga/planning/objective_executable.hpp"
-#include "bezga/collision/obstacles.hpp"
 #include "bezga/planning/planner.hpp"
 
 namespace {
@@ -133,7 +133,8 @@ BENCHMARK(RouteCount)->Unit(benchmark::kMicrosecond);
 // against FCL (one fcl::distance per point and box), to back the choice in obstacles.hpp.
 void NearMaskClosedForm(benchmark::State& state) {
   const ObstacleSet set(table5_boxes(), 0.05);
-  const Points path = sample_curve(PaperObjective(Robot::preset("paper-limited"), Scenario{}, 3).control_points(kTable4Order3Genes));
+  const Points path =
+      sample_curve(PaperObjective(Robot::preset("paper-limited"), Scenario{}, 3).control_points(kTable4Order3Genes));
   std::vector<std::uint8_t> near(1000);
   for (auto _ : state) benchmark::DoNotOptimize(set.near_mask(path.data(), 1000, near.data()));
   state.SetItemsProcessed(state.iterations() * 1000 * 3);  // point-box pairs
@@ -142,7 +143,8 @@ BENCHMARK(NearMaskClosedForm)->Unit(benchmark::kMicrosecond);
 
 void NearMaskFcl(benchmark::State& state) {
   const std::vector<Box> boxes = table5_boxes();
-  const Points path = sample_curve(PaperObjective(Robot::preset("paper-limited"), Scenario{}, 3).control_points(kTable4Order3Genes));
+  const Points path =
+      sample_curve(PaperObjective(Robot::preset("paper-limited"), Scenario{}, 3).control_points(kTable4Order3Genes));
   for (auto _ : state) {
     int near = 0;
     for (int i = 0; i < 1000; ++i)

@@ -16,6 +16,7 @@ branches, angles and limits, theta6 from row 2 of M, no singular-case handling) 
 per pose) on the first 20 k. Prints per-pose times and the ratios within this run, and checks
 that NumPy and ik-geo solve the poses (FK of their solutions).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -38,10 +39,15 @@ PI = math.pi
 
 def irb2400() -> bezga.Robot:
     deg = PI / 180
-    return bezga.Robot.from_dh([-PI / 2, 0, -PI / 2, PI / 2, -PI / 2, 0], [0.100, 0.705, 0.135, 0, 0, 0],
-                               [0.615, 0, 0, 0.755, 0, 0.085], [x * deg for x in (-180, -100, -60, -200, -120, -400)],
-                               [x * deg for x in (180, 110, 65, 200, 120, 400)], offsets=[0, -PI / 2, 0, 0, 0, 0],
-                               name="irb2400")
+    return bezga.Robot.from_dh(
+        [-PI / 2, 0, -PI / 2, PI / 2, -PI / 2, 0],
+        [0.100, 0.705, 0.135, 0, 0, 0],
+        [0.615, 0, 0, 0.755, 0, 0.085],
+        [x * deg for x in (-180, -100, -60, -200, -120, -400)],
+        [x * deg for x in (180, 110, 65, 200, 120, 400)],
+        offsets=[0, -PI / 2, 0, 0, 0, 0],
+        name="irb2400",
+    )
 
 
 def robots():
@@ -67,6 +73,7 @@ def median_time(fn, repeat):
 
 
 # ---- the NumPy closed form (ik.cpp's, vectorised) ----
+
 
 def _rz(t):
     c, s = np.cos(t), np.sin(t)
@@ -104,7 +111,7 @@ def numpy_pose_ik(robot, T):
             c1, sn1 = np.cos(t1), np.sin(t1)
             x = c1 * c[:, 0] + sn1 * c[:, 1] - a[0]
             y = s1 * (c[:, 2] - d[0])
-            cg = (x * x + y * y - a[1] ** 2 - L3 ** 2) / (2 * a[1] * L3)
+            cg = (x * x + y * y - a[1] ** 2 - L3**2) / (2 * a[1] * L3)
             reach = (np.abs(cg) <= 1 + 1e-10) & (rho * rho >= k * k - 1e-10)
             cg = np.clip(cg, -1, 1)
             sa = np.sqrt(1 - cg * cg)
@@ -133,6 +140,7 @@ def numpy_pose_ik(robot, T):
 
 # ---- ik-geo ----
 
+
 def ik_geo_robot(robot):
     """IK-Geo's description (joint axes h, offsets p at q = 0) of our D-H arm. Its tool frame
     is the base frame's orientation at q = 0, so poses go in as R R6(0)^T, and it takes (and its
@@ -145,8 +153,11 @@ def ik_geo_robot(robot):
     # Joint i turns about z of frame i-1 through its origin; joint 4's point is moved along its
     # axis to the wrist centre (frame 4's origin), where IK-Geo's spherical solver wants it.
     points = [origins[0], origins[1], origins[2], origins[4], origins[4], origins[5]]
-    p = [points[0].tolist()] + [(points[i] - points[i - 1]).tolist() for i in range(1, 6)] + [
-        (origins[6] - points[5]).tolist()]
+    p = (
+        [points[0].tolist()]
+        + [(points[i] - points[i - 1]).tolist() for i in range(1, 6)]
+        + [(origins[6] - points[5]).tolist()]
+    )
     return ik_geo.Robot.spherical_two_parallel(h, p), f[6, :3, :3]
 
 
@@ -158,8 +169,10 @@ def main() -> int:
     ap.add_argument("--ikgeo-n", type=int, default=20_000)
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
-    print(f"SIMD variant {bezga._core.simd_variant()}, OMP_NUM_THREADS={os.environ['OMP_NUM_THREADS']}, "
-          f"load {os.getloadavg()}")
+    print(
+        f"SIMD variant {bezga._core.simd_variant()}, OMP_NUM_THREADS={os.environ['OMP_NUM_THREADS']}, "
+        f"load {os.getloadavg()}"
+    )
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
         for name, robot in robots().items():
@@ -211,12 +224,22 @@ def main() -> int:
         if args.bench:
             out = os.path.join(tmp, "bench.json")
             # Only the robots this script wrote poses for (bench_ik's kr6 robots make their own).
-            subprocess.run([args.bench, f"--poses_dir={tmp}",
-                            "--benchmark_filter=(PoseIk|SolveIkPoseLoop|Fk).*/(paper-limited|irb2400)$",
-                            f"--benchmark_repetitions={args.repeat}", "--benchmark_report_aggregates_only=true",
-                            f"--benchmark_out={out}", "--benchmark_out_format=json"], check=True,
-                           stdout=subprocess.DEVNULL)
-            for b in json.load(open(out))["benchmarks"]:
+            subprocess.run(
+                [
+                    args.bench,
+                    f"--poses_dir={tmp}",
+                    "--benchmark_filter=(PoseIk|SolveIkPoseLoop|Fk).*/(paper-limited|irb2400)$",
+                    f"--benchmark_repetitions={args.repeat}",
+                    "--benchmark_report_aggregates_only=true",
+                    f"--benchmark_out={out}",
+                    "--benchmark_out_format=json",
+                ],
+                check=True,
+                stdout=subprocess.DEVNULL,
+            )
+            with open(out) as results_file:
+                benchmarks = json.load(results_file)["benchmarks"]
+            for b in benchmarks:
                 if b.get("aggregate_name") != "median":
                     continue
                 parts = b["run_name"].split("/")
@@ -233,13 +256,22 @@ def main() -> int:
                 print(f"  {key:36s} {value * 1e6:9.4f} us  {1 / value / 1e6:8.3f} M/s")
         kernel = r.get("C++ PoseIk/avx512") or r.get("C++ PoseIk/avx2")
         if kernel:
-            print("  ratios: robot.ik out= / kernel %.3f (the Python layer), robot.ik / kernel %.3f (and fresh output"
-                  " arrays), scalar loop / kernel %.2f, numpy / kernel %.1f, ik-geo / kernel %.0f"
-                  % (r["robot.ik out="] / kernel, r["robot.ik"] / kernel, r["C++ SolveIkPoseLoop"] / kernel,
-                     r["numpy"] / kernel, r.get("ik-geo", float("nan")) / kernel))
+            print(
+                "  ratios: robot.ik out= / kernel {:.3f} (the Python layer), robot.ik / kernel {:.3f} (and fresh output"
+                " arrays), scalar loop / kernel {:.2f}, numpy / kernel {:.1f}, ik-geo / kernel {:.0f}".format(
+                    r["robot.ik out="] / kernel,
+                    r["robot.ik"] / kernel,
+                    r["C++ SolveIkPoseLoop"] / kernel,
+                    r["numpy"] / kernel,
+                    r.get("ik-geo", float("nan")) / kernel,
+                )
+            )
             fk = r.get("C++ Fk/avx512") or r.get("C++ Fk/avx2")
-            print("  FK: robot.fk out= / kernel %.3f, robot.fk / kernel %.3f, scalar loop / kernel %.2f"
-                  % (r["robot.fk out="] / fk, r["robot.fk"] / fk, r["C++ FkScalarLoop"] / fk))
+            print(
+                "  FK: robot.fk out= / kernel {:.3f}, robot.fk / kernel {:.3f}, scalar loop / kernel {:.2f}".format(
+                    r["robot.fk out="] / fk, r["robot.fk"] / fk, r["C++ FkScalarLoop"] / fk
+                )
+            )
     return 0
 
 

@@ -24,8 +24,9 @@ import bezga
 
 def seed_path() -> np.ndarray:
     robot = bezga.Robot.preset("paper-limited")
-    scenario = bezga.Scenario(start=(-0.1, 0.2, 0.7), goal=(0.3, -0.1, 0.4),
-                              obstacles=(bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)),))
+    scenario = bezga.Scenario(
+        start=(-0.1, 0.2, 0.7), goal=(0.3, -0.1, 0.4), obstacles=(bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)),)
+    )
     result = bezga.Planner(robot, scenario, bezga.GAConfig(seed=0, objective="executable")).plan(3)
     report = result.analyse(robot, scenario)
     assert report.executable, report.summary()
@@ -39,10 +40,13 @@ def toppra_run(q: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray) ->
 
     s = np.linspace(0.0, 1.0, len(q))
     path = toppra.SplineInterpolator(s, q)
-    constraints = [toppra.constraint.JointVelocityConstraint(np.column_stack([-velocity, velocity])),
-                   toppra.constraint.JointAccelerationConstraint(
-                       np.column_stack([-acceleration, acceleration]),
-                       discretization_scheme=toppra.constraint.DiscretizationType.Collocation)]
+    constraints = [
+        toppra.constraint.JointVelocityConstraint(np.column_stack([-velocity, velocity])),
+        toppra.constraint.JointAccelerationConstraint(
+            np.column_stack([-acceleration, acceleration]),
+            discretization_scheme=toppra.constraint.DiscretizationType.Collocation,
+        ),
+    ]
     instance = toppra.algorithm.TOPPRA(constraints, path, gridpoints=s, solver_wrapper="seidel")
     _, sd, _ = instance.compute_parameterization(0, 0)
     return float(np.sum(2 * np.diff(s) / (sd[1:] + sd[:-1])))
@@ -70,10 +74,16 @@ def main() -> None:
     theirs = toppra_run(q, v, a)
     bezga_s = median_seconds(lambda: bezga.time_parameterize(robot, q), args.repeat)
     toppra_s = median_seconds(lambda: toppra_run(q, v, a), args.repeat)
-    print(f"path: {len(q)} points; duration bezga {ours.optimal_duration:.5f} s, toppra {theirs:.5f} s "
-          f"(difference {100 * (ours.optimal_duration / theirs - 1):+.3f}%)")
-    print(f"bezga.time_parameterize (C++ TOPP-RA + 250 Hz resampling): {bezga_s * 1e3:.3f} ms (median of {args.repeat})")
-    print(f"toppra (seidel, compute_parameterization):                 {toppra_s * 1e3:.3f} ms (median of {args.repeat})")
+    print(
+        f"path: {len(q)} points; duration bezga {ours.optimal_duration:.5f} s, toppra {theirs:.5f} s "
+        f"(difference {100 * (ours.optimal_duration / theirs - 1):+.3f}%)"
+    )
+    print(
+        f"bezga.time_parameterize (C++ TOPP-RA + 250 Hz resampling): {bezga_s * 1e3:.3f} ms (median of {args.repeat})"
+    )
+    print(
+        f"toppra (seidel, compute_parameterization):                 {toppra_s * 1e3:.3f} ms (median of {args.repeat})"
+    )
     print(f"ratio toppra / bezga: {toppra_s / bezga_s:.1f}x; load {os.getloadavg()[0]:.2f}")
 
 

@@ -22,7 +22,9 @@ import bezga
 
 
 def seed_run_seconds(threads: int) -> float:
-    planner = bezga.Planner(bezga.Robot.preset("paper-limited"), bezga.Scenario(), bezga.GAConfig(seed=0, threads=threads))
+    planner = bezga.Planner(
+        bezga.Robot.preset("paper-limited"), bezga.Scenario(), bezga.GAConfig(seed=0, threads=threads)
+    )
     start = time.perf_counter()
     planner.plan(order=3)
     return time.perf_counter() - start
@@ -39,8 +41,11 @@ def measure(repeat: int) -> dict[int, float]:
 
 def report(label: str, medians: dict[int, float]) -> None:
     one, two = medians[1], medians[2]
-    print(f"{label}: 1 thread {one:.3f} s, 2 threads {two:.3f} s, 2 threads / 1 thread = {two / one:.2f} "
-          f"(speed-up {one / two:.2f}x)", flush=True)
+    print(
+        f"{label}: 1 thread {one:.3f} s, 2 threads {two:.3f} s, 2 threads / 1 thread = {two / one:.2f} "
+        f"(speed-up {one / two:.2f}x)",
+        flush=True,
+    )
 
 
 def uptime() -> str:

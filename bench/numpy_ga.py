@@ -31,6 +31,7 @@ It exits non-zero when a check fails. `--generations 20` makes a quick run.
 
 NumPy runs on one thread (element-wise ufuncs; no BLAS call in the hot path).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -57,6 +58,7 @@ SEED_START, SEED_GOAL = (-0.1, 0.2, 0.7), (0.3, -0.1, 0.4)  # the seed's line A 
 
 # ---------------------------------------------------------------------------------------------
 # Random numbers: std::mt19937_64 and ga.hpp's GaRandom on top of it.
+
 
 class MT19937_64:
     """std::mt19937_64 (Matsumoto-Nishimura 64-bit MT, the C++11 parameters), pure Python."""
@@ -125,6 +127,7 @@ def check_mt19937_64():
 
 # ---------------------------------------------------------------------------------------------
 # The objective: objective_paper.cpp, vectorised over a batch of curves.
+
 
 def bernstein_weights(order: int, n: int) -> np.ndarray:
     """PathSampler's n x (order + 1) weights: bernstein() of bezier.cpp (de Casteljau's
@@ -205,11 +208,21 @@ def count_switches(masks: np.ndarray):
 class PaperFitness:
     """objective_paper.cpp for curves of one order: genes (k, 3 (order - 1)) -> fitness (k,)."""
 
-    def __init__(self, robot: Robot, order=3, points=1000, start=SEED_START, goal=SEED_GOAL,
-                 rotation=np.eye(3), obstacles=(), safe_distance=0.05, reduction=-1.0):
+    def __init__(
+        self,
+        robot: Robot,
+        order=3,
+        points=1000,
+        start=SEED_START,
+        goal=SEED_GOAL,
+        rotation=None,
+        obstacles=(),
+        safe_distance=0.05,
+        reduction=-1.0,
+    ):
         self.robot, self.order, self.points = robot, order, points
         self.start, self.goal = np.asarray(start, float), np.asarray(goal, float)
-        self.rotation = np.asarray(rotation, float)
+        self.rotation = np.eye(3) if rotation is None else np.asarray(rotation, float)
         self.weights = bernstein_weights(order, points)
         self.boxes = [(np.asarray(lo, float), np.asarray(hi, float)) for lo, hi in obstacles]
         limit = safe_distance + NEAR_TOLERANCE
@@ -268,12 +281,19 @@ class PaperFitness:
             far_sum, near_sum = counts.sum(1), np.zeros(len(path), np.int64)
         switches, gaps = count_switches(masks)
         total = far_sum.astype(float) + self.reduction * near_sum.astype(float)
-        return {"fitness": total / (switches + 2), "total_available": counts.sum(1), "switches": switches,
-                "gaps": gaps, "path": path, "valid8": valid8}
+        return {
+            "fitness": total / (switches + 2),
+            "total_available": counts.sum(1),
+            "switches": switches,
+            "gaps": gaps,
+            "path": path,
+            "valid8": valid8,
+        }
 
 
 # ---------------------------------------------------------------------------------------------
 # The GA: ga.cpp's Engine, draw for draw.
+
 
 @dataclass
 class GAConfig:
@@ -344,8 +364,15 @@ def run_ga(fitness: PaperFitness, config: GAConfig) -> dict:
 
     pop = [[-b + 2 * b * rng.uniform() for _ in range(dim)] for _ in range(size)]
     fit = [None] * size
-    out = {"best_fitness": -math.inf, "best_genes": None, "best_generation": 0, "best_history": [],
-           "mean_history": [], "evaluations": 0, "fitness_seconds": 0.0}
+    out = {
+        "best_fitness": -math.inf,
+        "best_genes": None,
+        "best_generation": 0,
+        "best_history": [],
+        "mean_history": [],
+        "evaluations": 0,
+        "fitness_seconds": 0.0,
+    }
     for generation in range(1, config.generations + 1):
         if generation > 1:
             pop, fit = breed(pop, fit)
@@ -377,14 +404,22 @@ def run_ga(fitness: PaperFitness, config: GAConfig) -> dict:
 # ---------------------------------------------------------------------------------------------
 # Checks against the C++ core.
 
-TABLE5_BOXES = [((-0.2, -0.3, 0.5), (0.1, 0.0, 0.6)), ((0.2, 0.3, 0.5), (0.3, 0.4, 0.6)), ((-0.1, 0.3, 0.4), (0.0, 0.4, 0.5))]
+TABLE5_BOXES = [
+    ((-0.2, -0.3, 0.5), (0.1, 0.0, 0.6)),
+    ((0.2, 0.3, 0.5), (0.3, 0.4, 0.6)),
+    ((-0.1, 0.3, 0.4), (0.0, 0.4, 0.5)),
+]
 
 
 def seed_planner(bezga, threads=1, generations=200, obstacles=()):
-    scenario = bezga.Scenario(start=SEED_START, goal=SEED_GOAL,  # R = I, 1000 points, no obstacle by default
-                              obstacles=[bezga.Box(lo, hi) for lo, hi in obstacles])
-    return bezga.Planner(bezga.Robot.preset("paper-limited"), scenario,
-                         bezga.GAConfig(threads=threads, generations=generations))
+    scenario = bezga.Scenario(
+        start=SEED_START,
+        goal=SEED_GOAL,  # R = I, 1000 points, no obstacle by default
+        obstacles=[bezga.Box(lo, hi) for lo, hi in obstacles],
+    )
+    return bezga.Planner(
+        bezga.Robot.preset("paper-limited"), scenario, bezga.GAConfig(threads=threads, generations=generations)
+    )
 
 
 def check_pieces(bezga, fitness: PaperFitness, curves=200):
@@ -402,9 +437,11 @@ def check_pieces(bezga, fitness: PaperFitness, curves=200):
         valid_bad += int((np.asarray(r.available8, bool) != ours["valid8"][k]).sum())
         fit_bad += not same_bits(r.best_fitness, ours["fitness"][k])
         sw_bad += r.switches != ours["switches"][k]
-    print(f"check: {curves} random order-3 curves against Planner.evaluate: paths not bit-equal {path_bits}, "
-          f"branch decisions differing {valid_bad} of {curves * fitness.points * 8}, switch counts differing {sw_bad}, "
-          f"fitness not bit-equal {fit_bad}")
+    print(
+        f"check: {curves} random order-3 curves against Planner.evaluate: paths not bit-equal {path_bits}, "
+        f"branch decisions differing {valid_bad} of {curves * fitness.points * 8}, switch counts differing {sw_bad}, "
+        f"fitness not bit-equal {fit_bad}"
+    )
     boxed = PaperFitness(fitness.robot, obstacles=TABLE5_BOXES)
     boxed_planner = seed_planner(bezga, obstacles=TABLE5_BOXES)
     near_genes = rng.uniform(-0.3, 0.4, (curves // 4, fitness.dim))  # curves that pass near the boxes
@@ -414,12 +451,14 @@ def check_pieces(bezga, fitness: PaperFitness, curves=200):
         r = boxed_planner.evaluate(boxed.control_points(near_genes[k])[0])
         near_points += int(r.points_near_obstacles)
         boxed_fit_bad += not same_bits(r.best_fitness, boxed_ours["fitness"][k])
-        near_bad += int((np.asarray(r.near_obstacle, bool) != boxed.near(boxed_ours["path"][k:k + 1])[0]).sum())
-    print(f"check: {len(near_genes)} curves with the Table 5 boxes (lambda = -1, delta = 0.05): {near_points} points "
-          f"near a box, near flags differing {near_bad}, fitness not bit-equal {boxed_fit_bad}")
+        near_bad += int((np.asarray(r.near_obstacle, bool) != boxed.near(boxed_ours["path"][k : k + 1])[0]).sum())
+    print(
+        f"check: {len(near_genes)} curves with the Table 5 boxes (lambda = -1, delta = 0.05): {near_points} points "
+        f"near a box, near flags differing {near_bad}, fitness not bit-equal {boxed_fit_bad}"
+    )
     # The switch-count scan against the literal loop, on masks with many runs, gaps and switches.
     masks = rng.choice(np.array([0, 1, 3, 5, 6, 8, 12, 15], np.uint8), size=(50, 400))
-    masks = np.tile(np.repeat(masks, rng.integers(1, 6, size=400), axis=1), 3)[:, :fitness.points]
+    masks = np.tile(np.repeat(masks, rng.integers(1, 6, size=400), axis=1), 3)[:, : fitness.points]
     masks = np.concatenate([masks, fitness.availability(ours["path"][:10])[2]])  # and a few real ones
     scan = count_switches(masks)[0]
     loop = np.array([count_switches_loop(m.tolist())[0] for m in masks])
@@ -433,8 +472,11 @@ def compare_runs(ours: dict, theirs, label: str) -> bool:
     """NumPy GA result against a bezga PlanResult of the same configuration."""
     hist = np.asarray(theirs.fitness_history)
     mean = np.asarray(theirs.mean_fitness_history)
-    diverge = [g + 1 for g in range(len(hist)) if not (same_bits(hist[g], ours["best_history"][g])
-                                                     and same_bits(mean[g], ours["mean_history"][g]))]
+    diverge = [
+        g + 1
+        for g in range(len(hist))
+        if not (same_bits(hist[g], ours["best_history"][g]) and same_bits(mean[g], ours["mean_history"][g]))
+    ]
     cp_diff = float(np.abs(np.asarray(theirs.control_points) - ours["control_points"]).max())
     same = {
         "best fitness": same_bits(theirs.best_fitness, ours["best_fitness"]),
@@ -446,14 +488,18 @@ def compare_runs(ours: dict, theirs, label: str) -> bool:
         "switches": theirs.switches == ours["switches"],
     }
     ok = all(same.values())
-    print(f"reproduction, {label}: {'MATCH' if ok else 'DIFFERS'}: C++ best {theirs.best_fitness:.17g} at generation "
-          f"{theirs.best_generation}, {theirs.evaluations} evaluations, total available {theirs.total_available}, "
-          f"switches {theirs.switches}; NumPy best {ours['best_fitness']:.17g} at generation {ours['best_generation']}, "
-          f"{ours['evaluations']} evaluations, total available {ours['total_available']}, switches {ours['switches']}; "
-          f"control points max |diff| {cp_diff:.3g}; {ours['draws']} random draws")
+    print(
+        f"reproduction, {label}: {'MATCH' if ok else 'DIFFERS'}: C++ best {theirs.best_fitness:.17g} at generation "
+        f"{theirs.best_generation}, {theirs.evaluations} evaluations, total available {theirs.total_available}, "
+        f"switches {theirs.switches}; NumPy best {ours['best_fitness']:.17g} at generation {ours['best_generation']}, "
+        f"{ours['evaluations']} evaluations, total available {ours['total_available']}, switches {ours['switches']}; "
+        f"control points max |diff| {cp_diff:.3g}; {ours['draws']} random draws"
+    )
     for what, equal in same.items():
         if not equal:
-            print(f"  differs: {what}" + (f" (first generation: {diverge[0]})" if diverge and "history" in what else ""))
+            print(
+                f"  differs: {what}" + (f" (first generation: {diverge[0]})" if diverge and "history" in what else "")
+            )
     return ok
 
 
@@ -532,8 +578,10 @@ class Row:
 
     def cells(self):
         cpu = "-" if self.cpu_median is None else f"{self.cpu_median:.3f}"
-        return (f"| {self.label} | {self.median:.3f} | {cpu} | {', '.join(f'{t:.3f}' for t in self.times)} | "
-                f"{', '.join(f'{o:.2f}' for o in self.others)} |")
+        return (
+            f"| {self.label} | {self.median:.3f} | {cpu} | {', '.join(f'{t:.3f}' for t in self.times)} | "
+            f"{', '.join(f'{o:.2f}' for o in self.others)} |"
+        )
 
 
 def bench_plan_seed_run(binary: str, rows: dict, round_: int):
@@ -548,8 +596,10 @@ def bench_plan_seed_run(binary: str, rows: dict, round_: int):
         threads = int(b["run_name"].split("/")[1])  # SeedRun/<threads>/...; the "threads" key is ambiguous
         if threads not in rows:
             rows[threads] = Row(f"C++ bench_plan SeedRun, {threads} thread{'s' if threads > 1 else ''}")
-            print(f"{rows[threads].label}: best {b['best_fitness']:g} at generation {b['best_generation']:g}, "
-                  f"{b['evaluations']:g} evaluations, kernel {b.get('label', '?')}; command: {' '.join(cmd)}")
+            print(
+                f"{rows[threads].label}: best {b['best_fitness']:g} at generation {b['best_generation']:g}, "
+                f"{b['evaluations']:g} evaluations, kernel {b.get('label', '?')}; command: {' '.join(cmd)}"
+            )
         scale = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}[b["time_unit"]]
         rows[threads].add(round_, b["real_time"] * scale, None, timed.others)
 
@@ -570,15 +620,30 @@ def same_plan(a, b) -> bool:
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--cpp", help="path to bench_plan (e.g. build/h5/bench/bench_plan); it times the 200-generation "
-                                      "seed run only, so it is skipped for other --generations")
+    parser.add_argument(
+        "--cpp",
+        help="path to bench_plan (e.g. build/h5/bench/bench_plan); it times the 200-generation "
+        "seed run only, so it is skipped for other --generations",
+    )
     parser.add_argument("--generations", type=int, default=200, help="GA generations (default 200, the seed run)")
-    parser.add_argument("--repeats", type=int, default=3, help="rounds of timed runs, each: bench_plan, the Python API, the NumPy GA (medians reported)")
-    parser.add_argument("--budget", type=float, default=300.0,
-                        help="seconds for the NumPy GA runs: no further run starts if it would exceed them "
-                             "(the first always runs)")
-    parser.add_argument("--quiet", type=float, metavar="CORES",
-                        help="before each round, wait (up to 300 s) until the others use fewer than CORES cores")
+    parser.add_argument(
+        "--repeats",
+        type=int,
+        default=3,
+        help="rounds of timed runs, each: bench_plan, the Python API, the NumPy GA (medians reported)",
+    )
+    parser.add_argument(
+        "--budget",
+        type=float,
+        default=300.0,
+        help="seconds for the NumPy GA runs: no further run starts if it would exceed them (the first always runs)",
+    )
+    parser.add_argument(
+        "--quiet",
+        type=float,
+        metavar="CORES",
+        help="before each round, wait (up to 300 s) until the others use fewer than CORES cores",
+    )
     args = parser.parse_args()
     if args.generations < 1:
         parser.error(f"--generations must be at least 1, got {args.generations}")
@@ -586,9 +651,12 @@ def main():
         parser.error(f"--repeats must be at least 1, got {args.repeats}")
 
     import bezga
-    print(f"start: load average {load_average()}; OMP_WAIT_POLICY={os.environ.get('OMP_WAIT_POLICY', '(unset)')}; "
-          f"NumPy {np.__version__}, Python {sys.version.split()[0]}, bezga {bezga.__version__} "
-          f"({bezga.simd_variant()}); {os.cpu_count()} CPUs")
+
+    print(
+        f"start: load average {load_average()}; OMP_WAIT_POLICY={os.environ.get('OMP_WAIT_POLICY', '(unset)')}; "
+        f"NumPy {np.__version__}, Python {sys.version.split()[0]}, bezga {bezga.__version__} "
+        f"({bezga.simd_variant()}); {os.cpu_count()} CPUs"
+    )
     fitness = PaperFitness(Robot.preset("paper-limited"))  # the seed scenario: A -> B, R = I, 1000 points
     check_mt19937_64()
     if not check_pieces(bezga, fitness):
@@ -604,10 +672,14 @@ def main():
     numpy_row = Row("NumPy GA, 1 thread")
     for round_ in range(args.repeats):
         if numpy_row.times and sum(numpy_row.times) + numpy_row.times[-1] > args.budget:
-            print(f"(stopped after {len(numpy_row.times)} rounds: another NumPy run would exceed --budget {args.budget:g} s)")
+            print(
+                f"(stopped after {len(numpy_row.times)} rounds: another NumPy run would exceed --budget {args.budget:g} s)"
+            )
             break
         if args.quiet is not None:
-            print(f"round {round_ + 1}: waited {wait_until_quiet(args.quiet):.0f} s for the others to use < {args.quiet:g} cores")
+            print(
+                f"round {round_ + 1}: waited {wait_until_quiet(args.quiet):.0f} s for the others to use < {args.quiet:g} cores"
+            )
         if args.cpp and args.generations == 200:
             bench_plan_seed_run(args.cpp, bench_rows, round_)
         for t, planner in planners.items():
@@ -619,14 +691,18 @@ def main():
         numpy_row.add(round_, timed.wall, timed.cpu, timed.others)
     deterministic = same_plan(api[1], api[2])
     print(f"check: C++ results on 1 and 2 threads identical (all but wall time and threads): {deterministic}")
-    print(f"NumPy GA, last run: {ours['evaluations']} evaluations; CPU time {numpy_row.cpus[-1]:.2f} s, of which "
-          f"fitness calls {ours['fitness_seconds']:.2f} s ({ours['fitness_seconds'] / ours['evaluations'] * 1e3:.2f} ms "
-          f"per curve), the rest mostly the breeding in Python")
+    print(
+        f"NumPy GA, last run: {ours['evaluations']} evaluations; CPU time {numpy_row.cpus[-1]:.2f} s, of which "
+        f"fitness calls {ours['fitness_seconds']:.2f} s ({ours['fitness_seconds'] / ours['evaluations'] * 1e3:.2f} ms "
+        f"per curve), the rest mostly the breeding in Python"
+    )
     matched = compare_runs(ours, api[1], f"{args.generations} generations")
 
     print(f"\nend: load average {load_average()}\n")
     rows = [bench_rows[t] for t in sorted(bench_rows)] + list(api_rows.values()) + [numpy_row]
-    print("| run | wall time, median (s) | CPU time, median (s) | wall times (s) | others' CPU during each (cores of 2) |")
+    print(
+        "| run | wall time, median (s) | CPU time, median (s) | wall times (s) | others' CPU during each (cores of 2) |"
+    )
     print("|---|---:|---:|---|---|")
     for r in rows:
         print(r.cells())
@@ -634,19 +710,31 @@ def main():
     one, two = (bench_rows[1], bench_rows[2]) if bench_rows else (api_rows[1], api_rows[2])
     for cpp in (one, two):  # each round's NumPy run over the same round's C++ runs: the load varies less
         ratios = [numpy_row.times[r] / cpp.round_median(r) for r in range(len(numpy_row.times))]
-        print(f"wall: NumPy / {cpp.label}: {numpy_row.median / cpp.median:.1f}x (medians); per round "
-              f"{', '.join(f'{x:.1f}' for x in ratios)}x, median {statistics.median(ratios):.1f}x")
+        print(
+            f"wall: NumPy / {cpp.label}: {numpy_row.median / cpp.median:.1f}x (medians); per round "
+            f"{', '.join(f'{x:.1f}' for x in ratios)}x, median {statistics.median(ratios):.1f}x"
+        )
     speedups = [one.round_median(r) / two.round_median(r) for r in range(len(numpy_row.times))]
-    print(f"wall: C++, 1 thread / 2 threads: {one.median / two.median:.2f}x (medians); per round "
-          f"{', '.join(f'{x:.2f}' for x in speedups)}x")
+    print(
+        f"wall: C++, 1 thread / 2 threads: {one.median / two.median:.2f}x (medians); per round "
+        f"{', '.join(f'{x:.2f}' for x in speedups)}x"
+    )
     print(f"CPU time: NumPy / {api_rows[1].label}: {numpy_row.cpu_median / api_rows[1].cpu_median:.1f}x")
     if bench_rows:
-        print(f"wall: Python API / bench_plan: {api_rows[1].median / one.median:.3f} (1 thread), "
-              f"{api_rows[2].median / two.median:.3f} (2 threads)")
+        print(
+            f"wall: Python API / bench_plan: {api_rows[1].median / one.median:.3f} (1 thread), "
+            f"{api_rows[2].median / two.median:.3f} (2 threads)"
+        )
     print(f"reproduced the C++ run: {'yes' if matched else 'NO'}")
     if not (matched and deterministic):
-        sys.exit("FAILED: " + ("the NumPy GA does not reproduce the C++ run" if not matched
-                                else "the C++ results differ between 1 and 2 threads"))
+        sys.exit(
+            "FAILED: "
+            + (
+                "the NumPy GA does not reproduce the C++ run"
+                if not matched
+                else "the C++ results differ between 1 and 2 threads"
+            )
+        )
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ the same process tree and prints the C++/NumPy ratios, all medians of repeated r
 Without --bench it times NumPy alone (on its own copy of the points' distribution) and,
 when `import bezga` works, checks against Robot.validity.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -102,16 +103,25 @@ def branch_validity(robot: Robot, rotation, positions):
         shoulder_singular = rho < SHOULDER_SINGULAR_RADIUS
         beta = np.arctan2(cy, cx)
         delta = np.arcsin(np.clip(k / rho, -1.0, 1.0))
-        theta1 = (np.where(shoulder_singular, off[0], beta + delta),
-                  np.where(shoulder_singular, off[0] + PI, beta + PI - delta))
+        theta1 = (
+            np.where(shoulder_singular, off[0], beta + delta),
+            np.where(shoulder_singular, off[0] + PI, beta + PI - delta),
+        )
         y = robot.sigma1 * (cz - robot.d1)
         # M = r03^T R Rx(alpha6)^T = Rx(a3)^T Rz(t23)^T Rx(a1)^T Rz(t1)^T R': expanded so that
         # only t1 and t23 vary per point.
         rp = rotation @ rot_x(robot.alpha[5]).T
-        ca1, sa1, ca3, sa3 = np.cos(robot.alpha[0]), np.sin(robot.alpha[0]), np.cos(robot.alpha[2]), np.sin(robot.alpha[2])
+        ca1, sa1, ca3, sa3 = (
+            np.cos(robot.alpha[0]),
+            np.sin(robot.alpha[0]),
+            np.cos(robot.alpha[2]),
+            np.sin(robot.alpha[2]),
+        )
         s4, s5 = robot.sigma4, robot.sigma5
         # Wrist singular: rows 0, 1 of N0^T Rz(-theta4_ref), N0 = Rx(a4) Rz(t5) Rx(a5), t5 = 0 or pi.
-        singular_rows = [(rot_x(robot.alpha[3]) @ rot_z(t5) @ rot_x(robot.alpha[4])).T @ rot_z(-off[3]) for t5 in (0.0, PI)]
+        singular_rows = [
+            (rot_x(robot.alpha[3]) @ rot_z(t5) @ rot_x(robot.alpha[4])).T @ rot_z(-off[3]) for t5 in (0.0, PI)
+        ]
 
         for shoulder in range(2):
             t1 = theta1[shoulder]
@@ -131,7 +141,12 @@ def branch_validity(robot: Robot, rotation, positions):
                 sg = (up_sign if elbow == 0 else -up_sign) * sin_abs
                 t3 = np.arctan2(sg, cg) - robot.forearm_angle
                 t2 = np.arctan2(y, x) - np.arctan2(robot.forearm * sg, robot.a2 + robot.forearm * cg)
-                arm = reachable & ok1 & robot.within(1, wrap_angle(t2 - off[1])) & robot.within(2, wrap_angle(t3 - off[2]))
+                arm = (
+                    reachable
+                    & ok1
+                    & robot.within(1, wrap_angle(t2 - off[1]))
+                    & robot.within(2, wrap_angle(t3 - off[2]))
+                )
                 t23 = t2 + t3
                 c23, s23 = np.cos(t23), np.sin(t23)
                 p0 = c23 * n0 + s23 * n1  # rows of Rz(t23)^T N, each (3 columns, n)
@@ -149,7 +164,11 @@ def branch_validity(robot: Robot, rotation, positions):
                 t6 = np.arctan2(-s4 * m2[1], s4 * m2[0])
                 wrist_angles = (
                     (np.where(singular, off[3], t4), np.where(singular, t5s, t5), np.where(singular, t6s, t6)),
-                    (np.where(singular, off[3], t4 + PI), np.where(singular, t5s, -t5), np.where(singular, t6s, t6 + PI)),
+                    (
+                        np.where(singular, off[3], t4 + PI),
+                        np.where(singular, t5s, -t5),
+                        np.where(singular, t6s, t6 + PI),
+                    ),
                 )
                 for wrist, (a4, a5, a6) in enumerate(wrist_angles):
                     ok = arm & robot.within(3, wrap_angle(a4 - off[3])) & robot.within(4, wrap_angle(a5 - off[4]))
@@ -203,9 +222,18 @@ def check_against_bindings(robot_name, points, ours):
 
 
 def cpp_rates(bench, repetitions):
-    out = subprocess.run([bench, "--benchmark_format=json", f"--benchmark_repetitions={repetitions}",
-                          "--benchmark_report_aggregates_only=true", "--benchmark_min_time=0.2"],
-                         check=True, capture_output=True, text=True).stdout
+    out = subprocess.run(
+        [
+            bench,
+            "--benchmark_format=json",
+            f"--benchmark_repetitions={repetitions}",
+            "--benchmark_report_aggregates_only=true",
+            "--benchmark_min_time=0.2",
+        ],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
     rates = {}
     for b in json.loads(out)["benchmarks"]:
         if b.get("aggregate_name") == "median":
@@ -230,7 +258,9 @@ def main():
         sample = points[:n]
         repeats = args.repeats * (20 if n == 1000 else 1)
         numpy_rates[n] = median_rate(lambda: branch_validity(robot, np.eye(3), sample), n, repeats)
-        print(f"NumPy {np.__version__} branch validity, n = {n}: {numpy_rates[n] / 1e6:.3f} M poses/s (median of {repeats})")
+        print(
+            f"NumPy {np.__version__} branch validity, n = {n}: {numpy_rates[n] / 1e6:.3f} M poses/s (median of {repeats})"
+        )
     if not args.bench:
         return
 
@@ -240,9 +270,14 @@ def main():
     for n in (1000, 100000):
         for name, rate in rates.items():
             if name.endswith(f"/{n}"):
-                label = name.rsplit("/", 1)[0].replace("BM_BranchValidity/", "branch_validity ").replace(
-                    "BM_SolveIkScalarLoop", "solve_ik loop")
-                print(f"| {n} | {label} | {rate / 1e6:.2f} M | {numpy_rates[n] / 1e6:.3f} M | {rate / numpy_rates[n]:.1f}x |")
+                label = (
+                    name.rsplit("/", 1)[0]
+                    .replace("BM_BranchValidity/", "branch_validity ")
+                    .replace("BM_SolveIkScalarLoop", "solve_ik loop")
+                )
+                print(
+                    f"| {n} | {label} | {rate / 1e6:.2f} M | {numpy_rates[n] / 1e6:.3f} M | {rate / numpy_rates[n]:.1f}x |"
+                )
 
 
 if __name__ == "__main__":

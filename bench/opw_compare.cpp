@@ -6,7 +6,8 @@
 //   git clone https://github.com/Jmeyer1292/opw_kinematics /tmp/opw_kinematics
 //   cmake -S . -B build/opw -G Ninja -DCMAKE_BUILD_TYPE=Release -DBEZGA_BUILD_BENCH=ON \
 //         -DBEZGA_OPW_KINEMATICS_INCLUDE=/tmp/opw_kinematics/include && cmake --build build/opw --target opw_compare
-//   OMP_NUM_THREADS=1 taskset -c 0 build/opw/bench/opw_compare --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   OMP_NUM_THREADS=1 taskset -c 0 build/opw/bench/opw_compare --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
 //
 // The arm is opw_kinematics' own example, the ABB IRB 2400 (a1 0.100, a2 -0.135, b 0, c1 0.615,
 // c2 0.705, c3 0.755, c4 0.085), on both sides from the same seven numbers (bezga through
@@ -64,7 +65,7 @@ opw_kinematics::Parameters<double> to_opw(const bezga::OpwParameters& p) {
 struct Setup {
   bezga::Robot robot = bezga::Robot::from_opw(irb2400_opw(), irb2400_limits(), "irb2400");
   opw_kinematics::Parameters<double> opw = to_opw(irb2400_opw());
-  std::vector<double> poses;                               // n x 16, row-major
+  std::vector<double> poses;                                  // n x 16, row-major
   std::vector<opw_kinematics::Transform<double>> isometries;  // the same poses, as opw takes them
 };
 
@@ -117,7 +118,8 @@ void cross_check() {
   const std::size_t n = 100'000;
   std::vector<double> q(48 * n);
   std::vector<std::uint8_t> valid(8 * n), reachable(8 * n);
-  bezga::solve_ik_batch(s.robot, s.poses.data(), n, bezga::IkBatchOutput{q.data(), valid.data(), reachable.data(), nullptr});
+  bezga::solve_ik_batch(s.robot, s.poses.data(), n,
+                        bezga::IkBatchOutput{q.data(), valid.data(), reachable.data(), nullptr});
   double worst_opw = 0, worst_bezga = 0;
   std::size_t count_opw = 0, count_bezga = 0, differ = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -129,14 +131,16 @@ void cross_check() {
         ++in_opw;
         worst_opw = std::max(worst_opw, residual(s.robot, sol + 6 * b, &s.poses[16 * i]));
       }
-      if (reachable[8 * i + b]) worst_bezga = std::max(worst_bezga, residual(s.robot, &q[48 * i + 6 * b], &s.poses[16 * i]));
+      if (reachable[8 * i + b])
+        worst_bezga = std::max(worst_bezga, residual(s.robot, &q[48 * i + 6 * b], &s.poses[16 * i]));
       in_bezga += valid[8 * i + b];
     }
     count_opw += in_opw, count_bezga += in_bezga, differ += in_opw != in_bezga;
   }
-  std::printf("cross-check on %zu poses (bezga kernel %s): in-limit solutions %zu (opw_kinematics) and %zu (bezga), "
-              "poses whose counts differ %zu; worst FK residual %.2g (opw) and %.2g (bezga)\n",
-              n, bezga::simd_variant(), count_opw, count_bezga, differ, worst_opw, worst_bezga);
+  std::printf(
+      "cross-check on %zu poses (bezga kernel %s): in-limit solutions %zu (opw_kinematics) and %zu (bezga), "
+      "poses whose counts differ %zu; worst FK residual %.2g (opw) and %.2g (bezga)\n",
+      n, bezga::simd_variant(), count_opw, count_bezga, differ, worst_opw, worst_bezga);
 }
 
 void BM_OpwInverse(benchmark::State& state) {

@@ -1,10 +1,19 @@
 #!/usr/bin/env bash
-# Every test: set-up (scripts/setup.sh), the C++ suite under ctest (plain, then under
-# ASan+UBSan), then pytest in the project's virtual environment .venv.
+# Every test: set-up (scripts/setup.sh), the style checks (clang-format, ruff), the C++ suite under
+# ctest (plain, then under ASan+UBSan), then pytest in the project's virtual environment .venv.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 step() { echo "test: $*"; }
+
+# Style first: quick, and a finding fails the run like a failing test.
+step "checking the C++ format (clang-format, .clang-format)"
+find cpp tests bench examples fuzz \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' -o -name '*.c' \) -print0 \
+  | xargs -0 clang-format --dry-run --Werror
+step "checking the Python format and lint (ruff, pyproject.toml [tool.ruff])"
+python_trees=(python tests bench fuzz examples)
+.venv/bin/ruff format --check --quiet "${python_trees[@]}"
+.venv/bin/ruff check --quiet "${python_trees[@]}"
 
 cmake_args=(-G Ninja)
 # A compiler cache, if the machine has one, makes a rerun after a small change quick.

@@ -15,10 +15,10 @@ import csv
 import math
 
 import numpy as np
-
-import bezga
 from compare_planners import DEFAULT_CSV
 from queries import load
+
+import bezga
 
 
 def main() -> None:
@@ -33,21 +33,31 @@ def main() -> None:
             if objective is None:
                 points = np.linspace(q.start, q.goal, 1000)
             else:
-                scenario = bezga.Scenario(q.start, q.goal, rpy=header["rpy"], points=1000, obstacles=q.boxes,
-                                          safe_distance=header["safe_distance"])
-                config = bezga.GAConfig(objective=objective, population=100, generations=100, bounds=1.0, seed=q.seed,
-                                        threads=1)
+                scenario = bezga.Scenario(
+                    q.start,
+                    q.goal,
+                    rpy=header["rpy"],
+                    points=1000,
+                    obstacles=q.boxes,
+                    safe_distance=header["safe_distance"],
+                )
+                config = bezga.GAConfig(
+                    objective=objective, population=100, generations=100, bounds=1.0, seed=q.seed, threads=1
+                )
                 points = bezga.Planner(robot, scenario, config).plan(order=3).path
-            r = bezga.analyse_path(robot, points, rpy=header["rpy"], obstacles=q.boxes,
-                                   safe_distance=header["safe_distance"])
+            r = bezga.analyse_path(
+                robot, points, rpy=header["rpy"], obstacles=q.boxes, safe_distance=header["safe_distance"]
+            )
             if r.coverage == 1:
                 covered += 1
                 failing += not r.within_precision
                 position, orientation = max(position, r.position_deviation), max(orientation, r.orientation_deviation)
             if (rows[q.index][f"{method}_executable"] == "True") != r.executable:
                 differ.append(q.index)
-        print(f"{method}: {covered} covered by one branch, {failing} of them fail the check; largest deviation "
-              f"{position * 1e6:.2f} µm, {math.degrees(orientation):.2g}°; verdicts differing from the CSV: {differ}")
+        print(
+            f"{method}: {covered} covered by one branch, {failing} of them fail the check; largest deviation "
+            f"{position * 1e6:.2f} µm, {math.degrees(orientation):.2g}°; verdicts differing from the CSV: {differ}"
+        )
 
 
 if __name__ == "__main__":

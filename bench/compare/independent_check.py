@@ -55,27 +55,28 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from queries import QUERY_FILE, load
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra
 
 import bezga
-from queries import QUERY_FILE, load
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE.parent / "results"
 
-START_RATE = 20.0            # rad/m: at most 0.6 rad per 3 cm edge
-MIDPOINT_TOLERANCE = 0.15    # rad: a jump of ~0.3 rad or more inside an edge fails the midpoint test
-JOINT_WEIGHT = 0.05          # m per rad in the path cost: prefer calm joint motion among equal lengths
-CHECK_POINTS = 1000          # samples of the verified path, as roadmap_answers.py judges paths
-MAX_CHECK_ROUNDS = 40      # search + check rounds per tier
-NODE_BAN_AFTER = 10        # failed checks after which a failure bans the neighbouring path edges too
-TIERS = ("delta", "touch")   # clearance >= safe distance, then > 0
+START_RATE = 20.0  # rad/m: at most 0.6 rad per 3 cm edge
+MIDPOINT_TOLERANCE = 0.15  # rad: a jump of ~0.3 rad or more inside an edge fails the midpoint test
+JOINT_WEIGHT = 0.05  # m per rad in the path cost: prefer calm joint motion among equal lengths
+CHECK_POINTS = 1000  # samples of the verified path, as roadmap_answers.py judges paths
+MAX_CHECK_ROUNDS = 40  # search + check rounds per tier
+NODE_BAN_AFTER = 10  # failed checks after which a failure bans the neighbouring path edges too
+TIERS = ("delta", "touch")  # clearance >= safe distance, then > 0
 REPAIRS = ("report", "walk")  # how a failed check picks the edges to remove (verified_path)
 
 
 # --------------------------------------------------------------------------------------------
 # Angles: the alternative within limits, differences that respect full-turn joints.
+
 
 @dataclass(frozen=True)
 class JointModel:
@@ -116,8 +117,9 @@ def branch_angles(robot, joints: JointModel, points: np.ndarray, rotation: np.nd
 # --------------------------------------------------------------------------------------------
 # The grid and its obstacle-free graph, per (rotation, h).
 
-NEIGHBOURS = np.array([(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)
-                       if (i, j, k) > (0, 0, 0)])  # 13 half-directions: each edge once
+NEIGHBOURS = np.array(
+    [(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1) if (i, j, k) > (0, 0, 0)]
+)  # 13 half-directions: each edge once
 PARTNER = np.arange(8) ^ 1
 
 
@@ -141,17 +143,17 @@ def wrist_reach(robot) -> tuple[np.ndarray, float]:
 class Grid:
     h: float
     rotation: np.ndarray
-    points: np.ndarray        # (P, 3) tool positions
-    ijk: np.ndarray           # (P, 3) lattice indices
-    angles: np.ndarray        # (P, 8, 6)
-    valid: np.ndarray         # (P, 8)
-    node_of: np.ndarray       # (P, 8) node id, -1 where invalid
-    node_point: np.ndarray    # (nodes,) grid point of each node
-    node_branch: np.ndarray   # (nodes,)
-    edges: np.ndarray         # (E, 2) node ids
-    edge_rate: np.ndarray     # (E,) largest joint move per metre
-    edge_length: np.ndarray   # (E,) m
-    edge_joint: np.ndarray    # (E,) joint-space distance, rad
+    points: np.ndarray  # (P, 3) tool positions
+    ijk: np.ndarray  # (P, 3) lattice indices
+    angles: np.ndarray  # (P, 8, 6)
+    valid: np.ndarray  # (P, 8)
+    node_of: np.ndarray  # (P, 8) node id, -1 where invalid
+    node_point: np.ndarray  # (nodes,) grid point of each node
+    node_branch: np.ndarray  # (nodes,)
+    edges: np.ndarray  # (E, 2) node ids
+    edge_rate: np.ndarray  # (E,) largest joint move per metre
+    edge_length: np.ndarray  # (E,) m
+    edge_joint: np.ndarray  # (E,) joint-space distance, rad
     build_s: float = 0.0
 
     @property
@@ -218,9 +220,20 @@ def grid_edges(robot, joints, rotation, h, points, ijk, angles, valid, node_of):
                 if not len(a_idx):
                     continue
                 mid = np.flatnonzero(both)
-                ok, rate, joint = continuous_pairs(joints, angles[a_idx, b], True, angles[b_idx, c], True,
-                                                   qm[mid][:, [b, b ^ 1]], vm[mid][:, [b, b ^ 1]], length, START_RATE)
-                parts.append((node_of[a_idx[ok], b], node_of[b_idx[ok], c], rate[ok], np.full(ok.sum(), length), joint[ok]))
+                ok, rate, joint = continuous_pairs(
+                    joints,
+                    angles[a_idx, b],
+                    True,
+                    angles[b_idx, c],
+                    True,
+                    qm[mid][:, [b, b ^ 1]],
+                    vm[mid][:, [b, b ^ 1]],
+                    length,
+                    START_RATE,
+                )
+                parts.append(
+                    (node_of[a_idx[ok], b], node_of[b_idx[ok], c], rate[ok], np.full(ok.sum(), length), joint[ok])
+                )
     a, b, rate, length, joint = (np.concatenate(x) for x in zip(*parts))
     return np.stack([a, b], axis=1), rate, length, joint
 
@@ -236,8 +249,22 @@ def build_grid(robot, rotation, h) -> Grid:
     node_point, node_branch = np.nonzero(valid)
     node_of[node_point, node_branch] = np.arange(len(node_point))
     edges, rate, length, joint = grid_edges(robot, joints, rotation, h, points, ijk, angles, valid, node_of)
-    return Grid(h, rotation, points, ijk, angles, valid, node_of, node_point, node_branch, edges, rate, length, joint,
-                time.perf_counter() - began)
+    return Grid(
+        h,
+        rotation,
+        points,
+        ijk,
+        angles,
+        valid,
+        node_of,
+        node_point,
+        node_branch,
+        edges,
+        rate,
+        length,
+        joint,
+        time.perf_counter() - began,
+    )
 
 
 _GRIDS: dict = {}
@@ -254,14 +281,16 @@ def grid_for(robot, rpy, h) -> tuple[Grid, bool]:
 # --------------------------------------------------------------------------------------------
 # One query.
 
+
 @dataclass
 class EndNodes:
     """A's (or B's) nodes: per branch its angles, validity, clearance, and its edges to the grid."""
+
     point: np.ndarray
-    angles: np.ndarray      # (8, 6)
-    valid: np.ndarray       # (8,)
-    clearance: np.ndarray   # (8,)
-    edges: np.ndarray       # (k, 2): branch, grid node
+    angles: np.ndarray  # (8, 6)
+    valid: np.ndarray  # (8,)
+    clearance: np.ndarray  # (8,)
+    edges: np.ndarray  # (k, 2): branch, grid node
     rate: np.ndarray
     length: np.ndarray
     joint: np.ndarray
@@ -292,9 +321,17 @@ def end_nodes(robot, joints, grid: Grid, point, boxes) -> EndNodes:
         qm, vm = branch_angles(robot, joints, 0.5 * (grid.points[near] + point), grid.rotation)
         for b in np.flatnonzero(valid):
             for c in (b, b ^ 1):
-                ok, rate, joint = continuous_pairs(joints, np.repeat(angles[b][None], len(near), 0), True,
-                                                   grid.angles[near, c], grid.valid[near, c],
-                                                   qm[:, [b, b ^ 1]], vm[:, [b, b ^ 1]], length, START_RATE)
+                ok, rate, joint = continuous_pairs(
+                    joints,
+                    np.repeat(angles[b][None], len(near), 0),
+                    True,
+                    grid.angles[near, c],
+                    grid.valid[near, c],
+                    qm[:, [b, b ^ 1]],
+                    vm[:, [b, b ^ 1]],
+                    length,
+                    START_RATE,
+                )
                 parts.append((np.full(ok.sum(), b), grid.node_of[near[ok], c], rate[ok], length[ok], joint[ok]))
     if parts:
         b, n, rate, length, joint = (np.concatenate(x) for x in zip(*parts))
@@ -315,8 +352,13 @@ def query_graph(grid: Grid, ends: tuple[EndNodes, EndNodes], node_clear, tier, d
     open nodes and the edges of rate <= rate: (symmetric CSR of costs, A ids, B ids; -1 = closed)."""
     n = grid.nodes
     a, b = ends
-    open_nodes = np.concatenate([open_mask(node_clear, tier, delta), a.valid & open_mask(a.clearance, tier, delta),
-                                 b.valid & open_mask(b.clearance, tier, delta)])
+    open_nodes = np.concatenate(
+        [
+            open_mask(node_clear, tier, delta),
+            a.valid & open_mask(a.clearance, tier, delta),
+            b.valid & open_mask(b.clearance, tier, delta),
+        ]
+    )
     rows, cols, cost = [grid.edges[:, 0]], [grid.edges[:, 1]], [grid.edge_length + JOINT_WEIGHT * grid.edge_joint]
     rates = [grid.edge_rate]
     for e, end in enumerate(ends):
@@ -327,8 +369,10 @@ def query_graph(grid: Grid, ends: tuple[EndNodes, EndNodes], node_clear, tier, d
     rows, cols, cost, rates = (np.concatenate(x) for x in (rows, cols, cost, rates))
     keep = open_nodes[rows] & open_nodes[cols] & (rates <= rate)
     rows, cols, cost = rows[keep], cols[keep], np.maximum(cost[keep], 1e-12)
-    matrix = coo_matrix((np.concatenate([cost, cost]), (np.concatenate([rows, cols]), np.concatenate([cols, rows]))),
-                        shape=(n + 16, n + 16)).tocsr()
+    matrix = coo_matrix(
+        (np.concatenate([cost, cost]), (np.concatenate([rows, cols]), np.concatenate([cols, rows]))),
+        shape=(n + 16, n + 16),
+    ).tocsr()
     ids = np.arange(8)
     return matrix, np.where(open_nodes[n + ids], n + ids, -1), np.where(open_nodes[n + 8 + ids], n + 8 + ids, -1)
 
@@ -342,8 +386,8 @@ def connecting_pair(matrix, a_ids, b_ids) -> tuple[int, int] | None:
     """An (A node, B node) pair of one configuration in one connected component, or None."""
     _, labels = connected_components(matrix, directed=False)
     for k in range(4):
-        for x in a_ids[2 * k: 2 * k + 2]:
-            for y in b_ids[2 * k: 2 * k + 2]:
+        for x in a_ids[2 * k : 2 * k + 2]:
+            for y in b_ids[2 * k : 2 * k + 2]:
                 if x >= 0 and y >= 0 and labels[x] == labels[y]:
                     return int(x), int(y)
     return None
@@ -387,7 +431,9 @@ def node_angles(grid: Grid, ends, ids: np.ndarray) -> np.ndarray:
     return out
 
 
-def walk_break(robot, joints: JointModel, samples: np.ndarray, rotation, start_angles, configuration: int, boxes) -> int:
+def walk_break(
+    robot, joints: JointModel, samples: np.ndarray, rotation, start_angles, configuration: int, boxes
+) -> int:
     """Our own walk of the resampled path on one arm configuration: at each sample the branch of
     the pair (2k, 2k + 1) nearest the previous angles; the first sample where every joint cannot
     stay within the step limit of 0.02 * 999 / (n - 1) rad, or where the arm touches a box; -1 when
@@ -425,14 +471,17 @@ def edges_at(polyline: np.ndarray, sample_indices) -> list[int]:
 def failing_edges(report, polyline: np.ndarray) -> list[int]:
     """The polyline edges (i: points i, i + 1) around the sample where the check of the resampled
     path breaks: a branch break, a deviation between samples, or the arm touching a box."""
-    n = CHECK_POINTS
     if report.coverage < 1.0:
         first, last = report.stretch
         at = [first - 1, first] if first > 0 else [last, last + 1]
     elif not report.within_precision:
-        worst = (report.position_deviation_index if report.position_deviation > report.position_precision
-                 else report.orientation_deviation_index if report.orientation_deviation > report.orientation_precision
-                 else report.unresolved_index)
+        worst = (
+            report.position_deviation_index
+            if report.position_deviation > report.position_precision
+            else report.orientation_deviation_index
+            if report.orientation_deviation > report.orientation_precision
+            else report.unresolved_index
+        )
         at = [worst, worst + 1]
     else:
         at = [report.arm_clearance_index]
@@ -478,10 +527,19 @@ def verified_path(robot, query, grid, ends, node_clear, tier, delta, repair) -> 
             where = set(failing_edges(report, polyline))
             if repair == "walk":
                 a_branch = (ids[0] - grid.nodes) % 8
-                at = walk_break(robot, JointModel.of(robot), samples, grid.rotation, ends[0].angles[a_branch],
-                                a_branch // 2, list(query.boxes))
+                at = walk_break(
+                    robot,
+                    JointModel.of(robot),
+                    samples,
+                    grid.rotation,
+                    ends[0].angles[a_branch],
+                    a_branch // 2,
+                    list(query.boxes),
+                )
                 where |= set(edges_at(polyline, [at - 1, at]) if at >= 0 else [])
-            if repair == "walk" and failed > NODE_BAN_AFTER:  # edge by edge is slow through a wide bad patch: close its grid nodes
+            if (
+                repair == "walk" and failed > NODE_BAN_AFTER
+            ):  # edge by edge is slow through a wide bad patch: close its grid nodes
                 where |= {e - 1 for e in where if e > 0} | {e + 1 for e in where if e + 2 < len(ids)}
             banned += [(int(ids[e]), int(ids[e + 1])) for e in sorted(where)]
         for u, v in banned:
@@ -516,9 +574,16 @@ def check_query(robot, query, safe_distance, h) -> dict:
     node_q = grid.angles[grid.node_point, grid.node_branch]
     node_clear = clearance_of(robot, node_q, grid.points[grid.node_point], boxes)
     ends = (end_nodes(robot, joints, grid, query.start, boxes), end_nodes(robot, joints, grid, query.goal, boxes))
-    row = {"index": query.index, "boxes": len(boxes), "rpy": " ".join(f"{x:.4f}" for x in query.rpy), "h": h,
-           "grid_points": len(grid.points), "nodes": grid.nodes, "edges": len(grid.edges),
-           "grid_build_s": 0.0 if cached else grid.build_s}
+    row = {
+        "index": query.index,
+        "boxes": len(boxes),
+        "rpy": " ".join(f"{x:.4f}" for x in query.rpy),
+        "h": h,
+        "grid_points": len(grid.points),
+        "nodes": grid.nodes,
+        "edges": len(grid.edges),
+        "grid_build_s": 0.0 if cached else grid.build_s,
+    }
     failed_checks = 0
     for tier, repair in [(t, r) for t in (TIERS if boxes else TIERS[:1]) for r in REPAIRS]:  # no boxes: one graph
         found = verified_path(robot, query, grid, ends, node_clear, tier, safe_distance, repair)
@@ -527,21 +592,46 @@ def check_query(robot, query, safe_distance, h) -> dict:
             continue  # not connected at this tier: the other repair would find the same
         if found.ids is not None:
             report = found.report
-            return row | {"verdict": "solvable", "code": f"solvable-{tier}", "repair": repair, "rate": found.rate,
-                          "configuration": int(((found.ids[0] - grid.nodes) % 8) // 2), "path_nodes": len(found.ids),
-                          "path_length": found.length, "failed_checks": failed_checks, "verified": True,
-                          "analyse_executable": bool(report.executable), "analyse_coverage": float(report.coverage),
-                          "analyse_clearance": float(report.arm_clearance), "check_s": time.perf_counter() - began,
-                          "polyline": node_positions(grid, ends, found.ids)}
+            return row | {
+                "verdict": "solvable",
+                "code": f"solvable-{tier}",
+                "repair": repair,
+                "rate": found.rate,
+                "configuration": int(((found.ids[0] - grid.nodes) % 8) // 2),
+                "path_nodes": len(found.ids),
+                "path_length": found.length,
+                "failed_checks": failed_checks,
+                "verified": True,
+                "analyse_executable": bool(report.executable),
+                "analyse_coverage": float(report.coverage),
+                "analyse_clearance": float(report.arm_clearance),
+                "check_s": time.perf_counter() - began,
+                "polyline": node_positions(grid, ends, found.ids),
+            }
     # Connected at some tier but no path passed the check: no verified path at this resolution.
-    code = "every-path-fails-check" if failed_checks else coarse_reason(grid, ends, node_clear, safe_distance, START_RATE)
-    return row | {"verdict": "unsolvable", "code": code, "repair": "", "rate": math.nan, "configuration": -1, "path_nodes": 0,
-                  "path_length": math.nan, "failed_checks": failed_checks, "verified": False, "analyse_executable": False,
-                  "analyse_coverage": math.nan, "analyse_clearance": math.nan, "check_s": time.perf_counter() - began}
+    code = (
+        "every-path-fails-check" if failed_checks else coarse_reason(grid, ends, node_clear, safe_distance, START_RATE)
+    )
+    return row | {
+        "verdict": "unsolvable",
+        "code": code,
+        "repair": "",
+        "rate": math.nan,
+        "configuration": -1,
+        "path_nodes": 0,
+        "path_length": math.nan,
+        "failed_checks": failed_checks,
+        "verified": False,
+        "analyse_executable": False,
+        "analyse_coverage": math.nan,
+        "analyse_clearance": math.nan,
+        "check_s": time.perf_counter() - began,
+    }
 
 
 # --------------------------------------------------------------------------------------------
 # Agreement with the roadmap.
+
 
 def roadmap_verdicts(path: Path) -> dict[int, tuple[str, bool]]:
     with path.open() as f:
@@ -556,11 +646,17 @@ def agreement(rows, roadmap) -> str:
         mine = r["verdict"] == "solvable"
         cells[(road, mine)] += 1
         if road != mine:
-            disagreements.append(f"query {r['index']}: roadmap {code}, independent {r['code']}"
-                                 + (f" (verified {r['verified']:d}, length {r['path_length']:.2f} m)" if mine else ""))
-    lines = ["| roadmap \\ independent | solvable | unsolvable |", "|---|---:|---:|",
-             f"| solvable | {cells[(True, True)]} | {cells[(True, False)]} |",
-             f"| unsolvable | {cells[(False, True)]} | {cells[(False, False)]} |", ""]
+            disagreements.append(
+                f"query {r['index']}: roadmap {code}, independent {r['code']}"
+                + (f" (verified {r['verified']:d}, length {r['path_length']:.2f} m)" if mine else "")
+            )
+    lines = [
+        "| roadmap \\ independent | solvable | unsolvable |",
+        "|---|---:|---:|",
+        f"| solvable | {cells[(True, True)]} | {cells[(True, False)]} |",
+        f"| unsolvable | {cells[(False, True)]} | {cells[(False, False)]} |",
+        "",
+    ]
     return "\n".join(lines + (disagreements or ["no disagreement"]))
 
 
@@ -582,7 +678,9 @@ def replay(robot, header, queries, saved: Path, indices) -> None:
     for i in indices:
         q = queries[i]
         samples = resample(np.array(polylines[str(i)]), CHECK_POINTS)
-        report = bezga.analyse_path(robot, samples, rpy=q.rpy, obstacles=list(q.boxes), safe_distance=header["safe_distance"])
+        report = bezga.analyse_path(
+            robot, samples, rpy=q.rpy, obstacles=list(q.boxes), safe_distance=header["safe_distance"]
+        )
         print(f"query {i} (rpy {q.rpy}, {len(q.boxes)} boxes), {len(polylines[str(i)])} vertices: {report.summary()}")
 
 
@@ -590,12 +688,23 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--file", type=Path, default=QUERY_FILE)
     parser.add_argument("--resolution", type=float, default=0.03, help="grid step h, m")
-    parser.add_argument("--csv", type=Path, default=None, help="default: bench/results/independent-check-<set>-h<cm>cm.csv")
-    parser.add_argument("--roadmap-csv", type=Path, default=None, help="default: bench/results/roadmap-answers-<set>.csv")
+    parser.add_argument(
+        "--csv", type=Path, default=None, help="default: bench/results/independent-check-<set>-h<cm>cm.csv"
+    )
+    parser.add_argument(
+        "--roadmap-csv", type=Path, default=None, help="default: bench/results/roadmap-answers-<set>.csv"
+    )
     parser.add_argument("--only", type=int, nargs="+", default=None, help="just these query indices (no CSV)")
-    parser.add_argument("--rounds", type=int, default=MAX_CHECK_ROUNDS, help="search + check rounds per tier and repair")
-    parser.add_argument("--replay", type=int, nargs="+", default=None,
-                        help="judge these queries' saved polylines (the CSV's .json) with analyse_path, nothing else")
+    parser.add_argument(
+        "--rounds", type=int, default=MAX_CHECK_ROUNDS, help="search + check rounds per tier and repair"
+    )
+    parser.add_argument(
+        "--replay",
+        type=int,
+        nargs="+",
+        default=None,
+        help="judge these queries' saved polylines (the CSV's .json) with analyse_path, nothing else",
+    )
     args = parser.parse_args(argv)
     globals()["MAX_CHECK_ROUNDS"] = args.rounds  # the module's setting, read by verified_path
     name = args.file.stem.removeprefix("queries-")
@@ -605,24 +714,34 @@ def main(argv=None) -> int:
     header, queries = load(args.file)
     robot = bezga.Robot.preset(header["preset"])
     if args.replay:
-        replay(robot, header, queries, (args.csv or RESULTS / f"independent-check-{name}-h{args.resolution * 100:g}cm.csv")
-               .with_suffix(".json"), args.replay)
+        replay(
+            robot,
+            header,
+            queries,
+            (args.csv or RESULTS / f"independent-check-{name}-h{args.resolution * 100:g}cm.csv").with_suffix(".json"),
+            args.replay,
+        )
         return 0
     rows = []
     for q in [q for q in queries if q.index in args.only] if args.only else queries:
         rows.append(check_query(robot, q, header["safe_distance"], args.resolution))
         r = rows[-1]
-        print(f"query {q.index:3d}: {r['code']:<24} verified {r['verified']:d} {r['check_s'] * 1e3:8.1f} ms",
-              file=sys.stderr, flush=True)
+        print(
+            f"query {q.index:3d}: {r['code']:<24} verified {r['verified']:d} {r['check_s'] * 1e3:8.1f} ms",
+            file=sys.stderr,
+            flush=True,
+        )
     if args.csv is not None:
         write_results(rows, args.csv)
     solvable = [r for r in rows if r["verdict"] == "solvable"]
     times = [r["check_s"] for r in rows]
     builds = ", ".join(f"{r['grid_build_s']:.1f}" for r in rows if r["grid_build_s"] > 0)
-    print(f"{args.file.name}, h = {args.resolution * 100:g} cm, bezga {bezga.__version__}: {len(solvable)} solvable "
-          f"({sum(r['verified'] for r in solvable)} verified by analyse_path), {len(rows) - len(solvable)} unsolvable; "
-          f"per query median {np.median(times):.2f} s, total {sum(times):.0f} s (grid builds "
-          f"{builds} s)\n")
+    print(
+        f"{args.file.name}, h = {args.resolution * 100:g} cm, bezga {bezga.__version__}: {len(solvable)} solvable "
+        f"({sum(r['verified'] for r in solvable)} verified by analyse_path), {len(rows) - len(solvable)} unsolvable; "
+        f"per query median {np.median(times):.2f} s, total {sum(times):.0f} s (grid builds "
+        f"{builds} s)\n"
+    )
     print("| independent verdict | queries |\n|---|---:|")
     for code, count in Counter(r["code"] for r in rows).most_common():
         print(f"| {code} | {count} |")

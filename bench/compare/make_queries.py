@@ -34,9 +34,9 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from queries import QUERY_FILE, Query, shared_branch
 
 import bezga
-from queries import QUERY_FILE, Query, shared_branch
 
 PRESET = "paper-limited"
 UP = (0.0, 0.0, 0.0)
@@ -45,7 +45,12 @@ HERE = Path(__file__).resolve().parent
 # name -> seed, orientation of query i, output file, whether queries carry their own rpy
 SETS = {
     "paper-limited": (20260505, lambda i: UP, QUERY_FILE, False),
-    "paper-limited-down": (20261221, lambda i: ORIENTATIONS_DOWN[i % 5], HERE / "queries-paper-limited-down.json", True),
+    "paper-limited-down": (
+        20261221,
+        lambda i: ORIENTATIONS_DOWN[i % 5],
+        HERE / "queries-paper-limited-down.json",
+        True,
+    ),
 }
 SAFE_DISTANCE = 0.05
 MIN_SEPARATION = 0.2
@@ -81,8 +86,10 @@ def draw_query(rng, robot, index: int, rpy) -> Query:
     while True:
         start = draw_point(rng, robot, rpy)
         goal = draw_point(rng, robot, rpy)
-        while np.linalg.norm(goal - start) < MIN_SEPARATION or shared_branch(
-                robot, Query(index, tuple(start), tuple(goal), (), 1), rpy)[0] < 0:
+        while (
+            np.linalg.norm(goal - start) < MIN_SEPARATION
+            or shared_branch(robot, Query(index, tuple(start), tuple(goal), (), 1), rpy)[0] < 0
+        ):
             goal = draw_point(rng, robot, rpy)
         count = int(rng.integers(0, 3))
         for _ in range(BOX_TRIES):
@@ -108,7 +115,9 @@ def _one_query_per_line(document: dict) -> str:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--set", choices=sorted(SETS), default="paper-limited", help="which query set (default: the first)")
+    parser.add_argument(
+        "--set", choices=sorted(SETS), default="paper-limited", help="which query set (default: the first)"
+    )
     parser.add_argument("--count", type=int, default=100)
     parser.add_argument("--out", type=Path, default=None, help="default: the set's committed file")
     args = parser.parse_args(argv)
@@ -119,14 +128,21 @@ def main(argv=None) -> int:
     queries = [draw_query(rng, robot, i, orientation(i)) for i in range(args.count)]
     document = {
         "generator": "bench/compare/make_queries.py" + ("" if args.set == "paper-limited" else f" --set {args.set}"),
-        "numpy_bit_generator": "PCG64", "seed": seed, "preset": PRESET,
-        "rpy": None if per_query_rpy else list(UP), "safe_distance": SAFE_DISTANCE, "min_separation": MIN_SEPARATION,
+        "numpy_bit_generator": "PCG64",
+        "seed": seed,
+        "preset": PRESET,
+        "rpy": None if per_query_rpy else list(UP),
+        "safe_distance": SAFE_DISTANCE,
+        "min_separation": MIN_SEPARATION,
         "link_radii": robot.link_radii,
         "queries": [query_entry(q, per_query_rpy) for q in queries],
     }
     args.out.write_text(_one_query_per_line(document))
     counts = np.bincount([len(q.boxes) for q in queries], minlength=3)
-    print(f"wrote {args.out}: {len(queries)} queries, {counts[0]}/{counts[1]}/{counts[2]} with 0/1/2 boxes", file=sys.stderr)
+    print(
+        f"wrote {args.out}: {len(queries)} queries, {counts[0]}/{counts[1]}/{counts[2]} with 0/1/2 boxes",
+        file=sys.stderr,
+    )
     return 0
 
 

@@ -29,9 +29,17 @@ def load(path=QUERY_FILE) -> tuple[dict, list[Query]]:
     A query's orientation is its own "rpy" when it has one (the second set mixes orientations;
     its header's rpy is null), else the header's."""
     data = json.loads(Path(path).read_text())
-    queries = [Query(q["index"], tuple(q["start"]), tuple(q["goal"]),
-                     tuple(bezga.Box(b["min"], b["max"]) for b in q["boxes"]), q["seed"],
-                     tuple(q.get("rpy", data["rpy"]))) for q in data["queries"]]
+    queries = [
+        Query(
+            q["index"],
+            tuple(q["start"]),
+            tuple(q["goal"]),
+            tuple(bezga.Box(b["min"], b["max"]) for b in q["boxes"]),
+            q["seed"],
+            tuple(q.get("rpy", data["rpy"])),
+        )
+        for q in data["queries"]
+    ]
     header = {key: value for key, value in data.items() if key != "queries"}
     return header, queries
 

@@ -28,10 +28,10 @@ from collections import Counter
 from pathlib import Path
 
 import numpy as np
+from queries import QUERY_FILE, load
 
 import bezga
 from bezga.roadmap import counterexample
-from queries import QUERY_FILE, load
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE.parent / "results"
@@ -49,39 +49,75 @@ def solved_before(index_key="index") -> set[int]:
 
 
 def run(query, header, robot, args) -> dict:
-    scene = bezga.Scenario(query.start, query.goal, rpy=query.rpy, points=args.points, obstacles=query.boxes,
-                           safe_distance=header["safe_distance"])
+    scene = bezga.Scenario(
+        query.start,
+        query.goal,
+        rpy=query.rpy,
+        points=args.points,
+        obstacles=query.boxes,
+        safe_distance=header["safe_distance"],
+    )
     answer = bezga.roadmap(robot, scene)
-    ga = bezga.GAConfig(objective="executable", population=args.population, generations=args.generations,
-                        bounds=args.bounds, seed=query.seed, threads=1)
+    ga = bezga.GAConfig(
+        objective="executable",
+        population=args.population,
+        generations=args.generations,
+        bounds=args.bounds,
+        seed=query.seed,
+        threads=1,
+    )
     began = time.perf_counter()
     result = bezga.Planner(robot, scene, ga).plan(order=args.order)
     seconds = time.perf_counter() - began
-    report = bezga.analyse_path(robot, result.path, rpy=query.rpy, obstacles=query.boxes,
-                                safe_distance=header["safe_distance"])
+    report = bezga.analyse_path(
+        robot, result.path, rpy=query.rpy, obstacles=query.boxes, safe_distance=header["safe_distance"]
+    )
     tool = np.inf
     for b in query.boxes:
         gap = np.maximum(np.maximum(np.asarray(b.min) - result.path, result.path - np.asarray(b.max)), 0.0)
         tool = min(tool, float(np.linalg.norm(gap, axis=1).min()))
     # An infeasible claim must survive the straight line and the GA run without the roadmap.
-    refuted = counterexample(robot, scene, population=args.population // 2, generations=args.generations // 2,
-                             seed=query.seed) if result.status == "infeasible" else None
-    return {"index": query.index, "boxes": len(query.boxes), "roadmap_code": answer.code, "roadmap_clear": answer.clear,
-            "roadmap_cached": answer.cached, "roadmap_build_s": answer.build_time, "roadmap_search_s": answer.search_time,
-            "roadmap_s": answer.time, "status": result.status, "plan_s": seconds,
-            "ga_s": seconds - result.roadmap_time, "generations": result.generations_run,
-            "evaluations": result.evaluations, "executable": bool(report.executable),
-            "arm_clearance": float(report.arm_clearance), "tool_clearance": tool,
-            "success": bool(report.executable) and float(report.arm_clearance) > 0.0,
-            "segments": result.segments, "warnings": len(result.warnings), "reason": result.reason,
-            "refuted": refuted or ""}
+    refuted = (
+        counterexample(
+            robot, scene, population=args.population // 2, generations=args.generations // 2, seed=query.seed
+        )
+        if result.status == "infeasible"
+        else None
+    )
+    return {
+        "index": query.index,
+        "boxes": len(query.boxes),
+        "roadmap_code": answer.code,
+        "roadmap_clear": answer.clear,
+        "roadmap_cached": answer.cached,
+        "roadmap_build_s": answer.build_time,
+        "roadmap_search_s": answer.search_time,
+        "roadmap_s": answer.time,
+        "status": result.status,
+        "plan_s": seconds,
+        "ga_s": seconds - result.roadmap_time,
+        "generations": result.generations_run,
+        "evaluations": result.evaluations,
+        "executable": bool(report.executable),
+        "arm_clearance": float(report.arm_clearance),
+        "tool_clearance": tool,
+        "success": bool(report.executable) and float(report.arm_clearance) > 0.0,
+        "segments": result.segments,
+        "warnings": len(result.warnings),
+        "reason": result.reason,
+        "refuted": refuted or "",
+    }
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--file", type=Path, default=QUERY_FILE)
-    parser.add_argument("--csv", type=Path, default=None,
-                        help="default: bench/results/roadmap-answers-<set>.csv (not written with --only)")
+    parser.add_argument(
+        "--csv",
+        type=Path,
+        default=None,
+        help="default: bench/results/roadmap-answers-<set>.csv (not written with --only)",
+    )
     parser.add_argument("--order", type=int, default=3)
     parser.add_argument("--points", type=int, default=1000)
     parser.add_argument("--population", type=int, default=100)
@@ -95,11 +131,15 @@ def main(argv=None) -> int:
     header, queries = load(args.file)
     robot = bezga.Robot.preset(header["preset"])
     rows = []
-    for q in [q for q in queries if q.index in args.only] if args.only else queries[:args.queries]:
+    for q in [q for q in queries if q.index in args.only] if args.only else queries[: args.queries]:
         rows.append(run(q, header, robot, args))
         r = rows[-1]
-        print(f"query {q.index:3d}: {r['roadmap_code']:<22} {r['status']:<11} segments {r['segments']:3d} "
-              f"success {r['success']:d} {r['plan_s'] * 1e3:8.1f} ms", file=sys.stderr, flush=True)
+        print(
+            f"query {q.index:3d}: {r['roadmap_code']:<22} {r['status']:<11} segments {r['segments']:3d} "
+            f"success {r['success']:d} {r['plan_s'] * 1e3:8.1f} ms",
+            file=sys.stderr,
+            flush=True,
+        )
     if args.csv is not None:
         args.csv.parent.mkdir(parents=True, exist_ok=True)
         with args.csv.open("w", newline="") as f:
@@ -113,33 +153,51 @@ def main(argv=None) -> int:
     infeasible = [r for r in rows if r["status"] == "infeasible"]
     missed = sorted(i for i in before & done if not next(r for r in rows if r["index"] == i)["success"])
     wrongly = sorted(r["index"] for r in infeasible if r["index"] in before)
-    print(f"order {args.order}, population {args.population}, generations {args.generations}, bounds {args.bounds:g} m, "
-          f"{args.points} points, one thread; bezga {bezga.__version__}\n")
+    print(
+        f"order {args.order}, population {args.population}, generations {args.generations}, bounds {args.bounds:g} m, "
+        f"{args.points} points, one thread; bezga {bezga.__version__}\n"
+    )
     print("| answer | queries | success (executable, clearance > 0) | clearance >= δ | median time (ms) | p90 (ms) |")
     print("|---|---:|---:|---:|---:|---:|")
-    for label, group in (("executable", ok), ("infeasible", infeasible),
-                         ("not-found", [r for r in rows if r["status"] == "not-found"])):
+    for label, group in (
+        ("executable", ok),
+        ("infeasible", infeasible),
+        ("not-found", [r for r in rows if r["status"] == "not-found"]),
+    ):
         times = [r["plan_s"] * 1e3 for r in group]
-        print(f"| {label} | {len(group)} | {sum(r['success'] for r in group)} | "
-              f"{sum(r['success'] and r['arm_clearance'] >= header['safe_distance'] for r in group)} | "
-              f"{np.median(times) if times else float('nan'):.1f} | {np.percentile(times, 90) if times else float('nan'):.1f} |")
-    print(f"\nsolved by some method before: {len(before & done)}; solved here: {sum(r['success'] for r in rows)}; "
-          f"of those solved before, missed here: {missed or 'none'}; called infeasible but solved before: {wrongly or 'none'}")
+        print(
+            f"| {label} | {len(group)} | {sum(r['success'] for r in group)} | "
+            f"{sum(r['success'] and r['arm_clearance'] >= header['safe_distance'] for r in group)} | "
+            f"{np.median(times) if times else float('nan'):.1f} | {np.percentile(times, 90) if times else float('nan'):.1f} |"
+        )
+    print(
+        f"\nsolved by some method before: {len(before & done)}; solved here: {sum(r['success'] for r in rows)}; "
+        f"of those solved before, missed here: {missed or 'none'}; called infeasible but solved before: {wrongly or 'none'}"
+    )
     refuted = [r for r in infeasible if r["refuted"]]
-    print(f"infeasible answers cross-checked by the straight line and the GA without the roadmap: {len(infeasible)}, "
-          f"refuted: " + ("; ".join(f"query {r['index']} ({r['refuted']})" for r in refuted) or "none"))
+    print(
+        f"infeasible answers cross-checked by the straight line and the GA without the roadmap: {len(infeasible)}, "
+        f"refuted: " + ("; ".join(f"query {r['index']} ({r['refuted']})" for r in refuted) or "none")
+    )
     chains = [r for r in rows if r["segments"] > 1]
-    print(f"composite paths (segments > 1): {len(chains)}: "
-          + (", ".join(f"query {r['index']} ({r['segments']} segments, success {r['success']:d})" for r in chains) or "none"))
+    print(
+        f"composite paths (segments > 1): {len(chains)}: "
+        + (
+            ", ".join(f"query {r['index']} ({r['segments']} segments, success {r['success']:d})" for r in chains)
+            or "none"
+        )
+    )
     print("\n| verdict | queries |\n|---|---:|")
     for code, count in Counter(r["roadmap_code"] for r in rows).most_common():
         print(f"| {code} | {count} |")
     build = [r["roadmap_build_s"] * 1e3 for r in rows if not r["roadmap_cached"]]
     search = [r["roadmap_search_s"] * 1e3 for r in rows]
     ga = [r["ga_s"] * 1e3 for r in ok]
-    print(f"\ngrid build (once, uncached): {', '.join(f'{b:.0f}' for b in build)} ms; roadmap search per query: median "
-          f"{np.median(search):.1f} ms, p90 {np.percentile(search, 90):.1f} ms; GA after the roadmap (executable answers): "
-          f"median {np.median(ga) if ga else float('nan'):.1f} ms")
+    print(
+        f"\ngrid build (once, uncached): {', '.join(f'{b:.0f}' for b in build)} ms; roadmap search per query: median "
+        f"{np.median(search):.1f} ms, p90 {np.percentile(search, 90):.1f} ms; GA after the roadmap (executable answers): "
+        f"median {np.median(ga) if ga else float('nan'):.1f} ms"
+    )
     return 0
 
 

@@ -13,7 +13,6 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
-
 from queries import arm_clearance
 
 ou.setLogLevel(ou.LogLevel.LOG_NONE)  # re-seeding per query makes OMPL log an error; the seeding still holds

@@ -14,6 +14,7 @@ largest of them, and --measured (ns per pose of the kernel, in cache) says how f
   python3 bench/tools/instruction_mix.py build/ctest/bench/ik_instructions build/mix64.txt 64 build/mix128.txt 128 \\
       --throughput build/zmm_throughput.txt --measured 69.0
 """
+
 import argparse
 import re
 import subprocess
@@ -38,8 +39,9 @@ CLASSES = [
 
 
 def disassembly(binary):
-    out = subprocess.run(["objdump", "-d", "--no-show-raw-insn", "-M", "intel", binary],
-                         check=True, capture_output=True, text=True).stdout
+    out = subprocess.run(
+        ["objdump", "-d", "--no-show-raw-insn", "-M", "intel", binary], check=True, capture_output=True, text=True
+    ).stdout
     table = {}
     for line in out.splitlines():
         m = re.match(r"\s*([0-9a-f]+):\s+(\S+)\s*(.*)", line)
@@ -106,8 +108,8 @@ def main():
     c = per_pose
     # ns per pose each unit needs on its own.
     units = {
-        "multiply pipes (mul, FMA, compare, shuffle)":
-            (c["multiply / FMA"] + c["compare to mask"] + c["shuffle"]) * t["fma"],
+        "multiply pipes (mul, FMA, compare, shuffle)": (c["multiply / FMA"] + c["compare to mask"] + c["shuffle"])
+        * t["fma"],
         "add pipes (add, min, max, shuffle)": (c["add / sub / min / max"] + c["shuffle"]) * t["add"],
         "divider (divide, square root)": c["divide"] * t["div"] + c["square root"] * t["sqrt"],
         "stores (64-byte)": stores * t["store"],
@@ -118,8 +120,10 @@ def main():
     bound = max(units.values())
     print(f"  the kernel cannot run in less than {bound:.1f} ns per pose ({1e3 / bound:.1f} M poses/s) on this mix")
     if args.measured:
-        print(f"  measured {args.measured:.1f} ns per pose, {args.measured / bound:.2f}x that limit: the busiest unit"
-              f" is busy {bound / args.measured:.0%} of the time")
+        print(
+            f"  measured {args.measured:.1f} ns per pose, {args.measured / bound:.2f}x that limit: the busiest unit"
+            f" is busy {bound / args.measured:.0%} of the time"
+        )
     return 0
 
 

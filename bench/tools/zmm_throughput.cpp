@@ -31,30 +31,73 @@ double ns_per_instruction(F f, int ops) {
 
 // Eight chains with distinct starting values, so the compiler cannot merge them; kept in
 // registers and published at the end so none of the work is dropped.
-#define CHAINS                                                                                      \
-  __m512d x0 = _mm512_set1_pd(1.1), x1 = _mm512_set1_pd(1.2), x2 = _mm512_set1_pd(1.3),             \
-          x3 = _mm512_set1_pd(1.4), x4 = _mm512_set1_pd(1.5), x5 = _mm512_set1_pd(1.6),             \
-          x6 = _mm512_set1_pd(1.7), x7 = _mm512_set1_pd(1.8);                                       \
-  const __m512d b = _mm512_set1_pd(1.0000001), e = _mm512_set1_pd(1e-9);                            \
+#define CHAINS                                                                                                    \
+  __m512d x0 = _mm512_set1_pd(1.1), x1 = _mm512_set1_pd(1.2), x2 = _mm512_set1_pd(1.3), x3 = _mm512_set1_pd(1.4), \
+          x4 = _mm512_set1_pd(1.5), x5 = _mm512_set1_pd(1.6), x6 = _mm512_set1_pd(1.7), x7 = _mm512_set1_pd(1.8); \
+  const __m512d b = _mm512_set1_pd(1.0000001), e = _mm512_set1_pd(1e-9);                                          \
   (void)b, (void)e
 #define PUBLISH asm volatile("" ::"v"(x0), "v"(x1), "v"(x2), "v"(x3), "v"(x4), "v"(x5), "v"(x6), "v"(x7))
 // S on each chain x, whose index is k.
-#define ON_EACH(S) { __m512d& x = x0; constexpr int k = 0; (void)k; S } \
-  { __m512d& x = x1; constexpr int k = 1; (void)k; S } \
-  { __m512d& x = x2; constexpr int k = 2; (void)k; S } \
-  { __m512d& x = x3; constexpr int k = 3; (void)k; S } \
-  { __m512d& x = x4; constexpr int k = 4; (void)k; S } \
-  { __m512d& x = x5; constexpr int k = 5; (void)k; S } \
-  { __m512d& x = x6; constexpr int k = 6; (void)k; S } \
-  { __m512d& x = x7; constexpr int k = 7; (void)k; S }
-#define MEASURE(NAME, OPS, S)                                        \
-  std::printf("%-22s %.4f\n", NAME, ns_per_instruction(              \
-                                        [] {                         \
-                                          CHAINS;                    \
-                                          for (int i = 0; i < kIterations; ++i) { ON_EACH(S) } \
-                                          PUBLISH;                   \
-                                        },                           \
-                                        8 * (OPS)))
+#define ON_EACH(S)       \
+  {                      \
+    __m512d& x = x0;     \
+    constexpr int k = 0; \
+    (void)k;             \
+    S                    \
+  }                      \
+  {                      \
+    __m512d& x = x1;     \
+    constexpr int k = 1; \
+    (void)k;             \
+    S                    \
+  }                      \
+  {                      \
+    __m512d& x = x2;     \
+    constexpr int k = 2; \
+    (void)k;             \
+    S                    \
+  }                      \
+  {                      \
+    __m512d& x = x3;     \
+    constexpr int k = 3; \
+    (void)k;             \
+    S                    \
+  }                      \
+  {                      \
+    __m512d& x = x4;     \
+    constexpr int k = 4; \
+    (void)k;             \
+    S                    \
+  }                      \
+  {                      \
+    __m512d& x = x5;     \
+    constexpr int k = 5; \
+    (void)k;             \
+    S                    \
+  }                      \
+  {                      \
+    __m512d& x = x6;     \
+    constexpr int k = 6; \
+    (void)k;             \
+    S                    \
+  }                      \
+  {                      \
+    __m512d& x = x7;     \
+    constexpr int k = 7; \
+    (void)k;             \
+    S                    \
+  }
+#define MEASURE(NAME, OPS, S)                               \
+  std::printf("%-22s %.4f\n", NAME,                         \
+              ns_per_instruction(                           \
+                  [] {                                      \
+                    CHAINS;                                 \
+                    for (int i = 0; i < kIterations; ++i) { \
+                      ON_EACH(S)                            \
+                    }                                       \
+                    PUBLISH;                                \
+                  },                                        \
+                  8 * (OPS)))
 
 }  // namespace
 
@@ -77,7 +120,6 @@ int main() {
   // Stores and loads of whole 64-byte lines in L1, and broadcasts of one double.
   MEASURE("store", 1, _mm512_store_pd(g_buffer + 8 * k, x); asm volatile("" ::: "memory"););
   MEASURE("load", 1, x = _mm512_add_pd(x, _mm512_load_pd(g_buffer + 8 * k)); asm volatile("" ::: "memory"););
-  MEASURE("broadcast+add", 2,
-          x = _mm512_add_pd(x, _mm512_set1_pd(g_buffer[8 * k])); asm volatile("" ::: "memory"););
+  MEASURE("broadcast+add", 2, x = _mm512_add_pd(x, _mm512_set1_pd(g_buffer[8 * k])); asm volatile("" ::: "memory"););
   return 0;
 }

@@ -11,7 +11,8 @@ void require_shape(const DoubleArray& array, const char* name, std::initializer_
   int axis = ndim - static_cast<int>(trailing.size());
   for (auto it = trailing.begin(); ok && it != trailing.end(); ++it, ++axis) ok = array.shape(axis) == *it;
   if (ok) return;
-  throw pyb::value_error(std::string(name) + " has shape " + shape_text(array.shape(), array.ndim()) + ", which does not fit");
+  throw pyb::value_error(std::string(name) + " has shape " + shape_text(array.shape(), array.ndim()) +
+                         ", which does not fit");
 }
 
 std::string shape_text(const pyb::ssize_t* shape, pyb::ssize_t ndim) {

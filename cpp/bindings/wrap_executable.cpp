@@ -2,9 +2,9 @@
 // the GIL released; python/bezga/executable.py words the argument errors and builds the report.
 #include <vector>
 
+#include "bezga/analysis/executable.hpp"
 #include "bezga/collision/capsules.hpp"
 #include "bezga/core/error.hpp"
-#include "bezga/analysis/executable.hpp"
 #include "common.hpp"
 
 namespace bezga::py {
@@ -15,7 +15,8 @@ pyb::dict report_dict(const ExecutableReport& r) {
   d["executable"] = r.executable;
   d["best_branch"] = r.best_branch;
   d["coverage"] = r.coverage;
-  d["branch_coverage"] = as_double_array(Eigen::Map<const Eigen::Matrix<double, kBranches, 1>>(r.branch_coverage.data()));
+  d["branch_coverage"] =
+      as_double_array(Eigen::Map<const Eigen::Matrix<double, kBranches, 1>>(r.branch_coverage.data()));
   d["stretch"] = pyb::make_tuple(r.first, r.last);
   d["joint_angles"] = as_double_array(r.joint_angles);
   d["largest_step"] = r.largest_step;
@@ -74,7 +75,8 @@ pyb::array_t<double> arm_clearance(const Robot& robot, const DoubleArray& q, con
   const double* in = q.data();
   pyb::gil_scoped_release release;
   const ArmCapsuleModel model(robot);  // the D-H trigonometry once, not per configuration
-  for (pyb::ssize_t i = 0; i < n; ++i) o[i] = arm_clearance_capped(model.at(Eigen::Map<const Vector6d>(in + 6 * i)), boxes);
+  for (pyb::ssize_t i = 0; i < n; ++i)
+    o[i] = arm_clearance_capped(model.at(Eigen::Map<const Vector6d>(in + 6 * i)), boxes);
   return out;
 }
 
@@ -82,8 +84,8 @@ pyb::array_t<double> arm_clearance(const Robot& robot, const DoubleArray& q, con
 
 void wrap_executable(pyb::module_& m) {
   m.def("analyse_path", &analyse_path, pyb::arg("robot"), pyb::arg("points"), pyb::arg("start_rotation"),
-        pyb::arg("goal_rotation"), pyb::arg("boxes"), pyb::arg("max_joint_step"),
-        pyb::arg("wrist_crossing"), pyb::arg("position_precision"), pyb::arg("orientation_precision"));
+        pyb::arg("goal_rotation"), pyb::arg("boxes"), pyb::arg("max_joint_step"), pyb::arg("wrist_crossing"),
+        pyb::arg("position_precision"), pyb::arg("orientation_precision"));
   m.def("arm_clearance", &arm_clearance, pyb::arg("robot"), pyb::arg("q"), pyb::arg("boxes"));
   m.def("default_max_joint_step", &default_max_joint_step, pyb::arg("points"));
 }

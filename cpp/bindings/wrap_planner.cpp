@@ -116,7 +116,8 @@ void wrap_planner(pyb::module_& m) {
   pyb::tuple names(3);
   for (const Status s : {Status::executable, Status::infeasible, Status::not_found})
     names[static_cast<std::size_t>(s)] = pyb::str(to_string(s));
-  m.attr("STATUSES") = names;  // the status names, from the core's one table  // Scenario.points and straight_line() check it before allocating
+  m.attr("STATUSES") = names;  // the status names, from the core's one table  // Scenario.points and straight_line()
+                               // check it before allocating
   // The estimate Planner::plan checks before allocating (cpp/src/memory.cpp), for the CLI's early refusal.
   m.def("plan_memory_bytes", &plan_memory_bytes, pyb::arg("population"), pyb::arg("order"), pyb::arg("points"),
         pyb::arg("threads"));
@@ -127,11 +128,15 @@ void wrap_planner(pyb::module_& m) {
         c.num_threads = threads;
         return resolve_threads(c);
       },
-      pyb::arg("threads"), "The GA threads a run uses: threads, or OpenMP's default (OMP_NUM_THREADS) for 0, at most 1024.");
+      pyb::arg("threads"),
+      "The GA threads a run uses: threads, or OpenMP's default (OMP_NUM_THREADS) for 0, at most 1024.");
 
   m.attr("MAX_OBSTACLE_COORDINATE") = kMaxObstacleCoordinate;
   pyb::class_<Box>(m, "Box")
-      .def(pyb::init([](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return Box{lo, hi}; }), pyb::arg("min"), pyb::arg("max"))
+      .def(pyb::init([](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+             return Box{lo, hi};
+           }),
+           pyb::arg("min"), pyb::arg("max"))
       .def_readwrite("min", &Box::min)
       .def_readwrite("max", &Box::max);
 

@@ -3,8 +3,8 @@
 #include <cstring>
 #include <map>
 #include <optional>
-#include <tuple>
 #include <string>
+#include <tuple>
 
 #include "bezga/core/error.hpp"
 #include "bezga/kinematics/ik.hpp"
@@ -15,8 +15,7 @@ namespace bezga::py {
 namespace {
 
 Joints joints_from(const std::vector<double>& values, const char* name) {
-  if (values.size() != kJoints)
-    throw_invalid(name, " must have 6 entries (one per joint), got ", values.size());
+  if (values.size() != kJoints) throw_invalid(name, " must have 6 entries (one per joint), got ", values.size());
   Joints out;
   std::copy(values.begin(), values.end(), out.begin());
   return out;
@@ -40,8 +39,8 @@ Robot make_robot(const std::vector<double>& alpha, const std::vector<double>& a,
 }
 
 Robot make_opw_robot(const std::map<std::string, double>& lengths, const std::vector<double>& offsets,
-                     const std::vector<double>& signs, const std::vector<double>& lower, const std::vector<double>& upper,
-                     const std::string& name) {
+                     const std::vector<double>& signs, const std::vector<double>& lower,
+                     const std::vector<double>& upper, const std::string& name) {
   OpwParameters p;
   const std::pair<const char*, double*> keys[] = {{"a1", &p.a1}, {"a2", &p.a2}, {"b", &p.b},  {"c1", &p.c1},
                                                   {"c2", &p.c2}, {"c3", &p.c3}, {"c4", &p.c4}};
@@ -82,11 +81,12 @@ template <class T>
 T* lent_output(const pyb::array& a, const char* name, const std::vector<pyb::ssize_t>& shape) {
   const std::vector<pyb::ssize_t> got(a.shape(), a.shape() + a.ndim());
   if (!a.dtype().is(pyb::dtype::of<T>()))
-    throw pyb::value_error(std::string("out.") + name + " must have dtype " + std::string(pyb::str(pyb::dtype::of<T>())) +
-                           ", got " + std::string(pyb::str(a.dtype())));
+    throw pyb::value_error(std::string("out.") + name + " must have dtype " +
+                           std::string(pyb::str(pyb::dtype::of<T>())) + ", got " + std::string(pyb::str(a.dtype())));
   if (got != shape)
-    throw pyb::value_error(std::string("out.") + name + " must have shape " + shape_text(shape.data(), pyb::ssize_t(shape.size())) +
-                           ", got " + shape_text(a.shape(), a.ndim()));
+    throw pyb::value_error(std::string("out.") + name + " must have shape " +
+                           shape_text(shape.data(), pyb::ssize_t(shape.size())) + ", got " +
+                           shape_text(a.shape(), a.ndim()));
   if (!(a.flags() & pyb::array::c_style)) throw pyb::value_error(std::string("out.") + name + " must be C-contiguous");
   if (!a.writeable()) throw pyb::value_error(std::string("out.") + name + " must be writeable");
   return static_cast<T*>(const_cast<void*>(a.data()));
@@ -107,19 +107,22 @@ pyb::tuple ik(const Robot& robot, const DoubleArray& poses, std::optional<Double
   static_assert(sizeof(bool) == sizeof(std::uint8_t), "bool arrays are written as bytes");
   pyb::array q, valid, reachable, singular;
   if (out_arrays) {
-    if (out_arrays->size() != 4) throw pyb::value_error("out must hold 4 arrays (q, valid, reachable, singular), got " +
-                                                        std::to_string(out_arrays->size()));
+    if (out_arrays->size() != 4)
+      throw pyb::value_error("out must hold 4 arrays (q, valid, reachable, singular), got " +
+                             std::to_string(out_arrays->size()));
     q = (*out_arrays)[0].cast<pyb::array>(), valid = (*out_arrays)[1].cast<pyb::array>();
     reachable = (*out_arrays)[2].cast<pyb::array>(), singular = (*out_arrays)[3].cast<pyb::array>();
   } else {
     q = pyb::array_t<double>({n, pyb::ssize_t(kBranches), pyb::ssize_t(kJoints)});
-    valid = pyb::array_t<bool>({n, pyb::ssize_t(kBranches)}), reachable = pyb::array_t<bool>({n, pyb::ssize_t(kBranches)});
+    valid = pyb::array_t<bool>({n, pyb::ssize_t(kBranches)}),
+    reachable = pyb::array_t<bool>({n, pyb::ssize_t(kBranches)});
     singular = pyb::array_t<std::uint8_t>({n, pyb::ssize_t(kBranches)});
   }
   IkBatchOutput out;
   out.q = lent_output<double>(q, "q", {n, pyb::ssize_t(kBranches), pyb::ssize_t(kJoints)});
   out.valid = reinterpret_cast<std::uint8_t*>(lent_output<bool>(valid, "valid", {n, pyb::ssize_t(kBranches)}));
-  out.reachable = reinterpret_cast<std::uint8_t*>(lent_output<bool>(reachable, "reachable", {n, pyb::ssize_t(kBranches)}));
+  out.reachable =
+      reinterpret_cast<std::uint8_t*>(lent_output<bool>(reachable, "reachable", {n, pyb::ssize_t(kBranches)}));
   out.singular = lent_output<std::uint8_t>(singular, "singular", {n, pyb::ssize_t(kBranches)});
   const double* p = poses.data();
   {
@@ -134,8 +137,8 @@ pyb::tuple ik(const Robot& robot, const DoubleArray& poses, std::optional<Double
 pyb::array fk(const Robot& robot, const DoubleArray& q, bool all_frames, std::optional<pyb::array> lent) {
   require_shape(q, "q", {6}, 2);
   const pyb::ssize_t n = q.shape(0);
-  const std::vector<pyb::ssize_t> shape = all_frames ? std::vector<pyb::ssize_t>{n, pyb::ssize_t(kJoints + 1), 4, 4}
-                                                     : std::vector<pyb::ssize_t>{n, 4, 4};
+  const std::vector<pyb::ssize_t> shape =
+      all_frames ? std::vector<pyb::ssize_t>{n, pyb::ssize_t(kJoints + 1), 4, 4} : std::vector<pyb::ssize_t>{n, 4, 4};
   pyb::array out = lent ? *lent : pyb::array_t<double>(shape);
   double* o = lent_output<double>(out, "poses", shape);
   const double* in = q.data();
@@ -163,7 +166,8 @@ pyb::array_t<bool> validity(const Robot& robot, const Eigen::Matrix3d& rotation,
 
 void wrap_robot(pyb::module_& m) {
   m.attr("BRANCHES") = pyb::cast(std::vector<std::string>(kBranchNames.begin(), kBranchNames.end()));
-  m.attr("CONFIGURATIONS") = pyb::cast(std::vector<std::string>(kArmConfigurationNames.begin(), kArmConfigurationNames.end()));
+  m.attr("CONFIGURATIONS") =
+      pyb::cast(std::vector<std::string>(kArmConfigurationNames.begin(), kArmConfigurationNames.end()));
   m.attr("LIMIT_TOLERANCE") = kLimitTolerance;
   m.attr("ROTATION_TOLERANCE") = kRotationTolerance;
   m.attr("WRIST_SINGULAR") = int(kWristSingular);
@@ -171,13 +175,17 @@ void wrap_robot(pyb::module_& m) {
   m.attr("ELBOW_SINGULAR") = int(kElbowSingular);
 
   pyb::class_<Robot>(m, "Robot")
-      .def(pyb::init(&make_robot), pyb::arg("alpha"), pyb::arg("a"), pyb::arg("d"), pyb::arg("lower"), pyb::arg("upper"),
-           pyb::arg("offset"), pyb::arg("name") = "custom", pyb::arg("signs") = pyb::none())
-      .def_static("from_opw", &make_opw_robot, pyb::arg("lengths"), pyb::arg("offsets"), pyb::arg("signs"), pyb::arg("lower"),
-                  pyb::arg("upper"), pyb::arg("name") = "custom")
-      .def_static("from_urdf", [](const std::string& path, const std::string& base_link, const std::string& tip_link) {
-        return Robot::from_urdf(path, UrdfOptions{base_link, tip_link});
-      }, pyb::arg("path"), pyb::arg("base_link") = "", pyb::arg("tip_link") = "", pyb::call_guard<pyb::gil_scoped_release>())
+      .def(pyb::init(&make_robot), pyb::arg("alpha"), pyb::arg("a"), pyb::arg("d"), pyb::arg("lower"),
+           pyb::arg("upper"), pyb::arg("offset"), pyb::arg("name") = "custom", pyb::arg("signs") = pyb::none())
+      .def_static("from_opw", &make_opw_robot, pyb::arg("lengths"), pyb::arg("offsets"), pyb::arg("signs"),
+                  pyb::arg("lower"), pyb::arg("upper"), pyb::arg("name") = "custom")
+      .def_static(
+          "from_urdf",
+          [](const std::string& path, const std::string& base_link, const std::string& tip_link) {
+            return Robot::from_urdf(path, UrdfOptions{base_link, tip_link});
+          },
+          pyb::arg("path"), pyb::arg("base_link") = "", pyb::arg("tip_link") = "",
+          pyb::call_guard<pyb::gil_scoped_release>())
       .def_static("preset", &Robot::preset, pyb::arg("name"))
       .def_static("preset_names", &Robot::preset_names)
       .def_property_readonly("name", &Robot::name)
@@ -198,16 +206,26 @@ void wrap_robot(pyb::module_& m) {
       .def("with_mount_and_flange", &Robot::with_mount_and_flange, pyb::arg("mount"), pyb::arg("flange"))
       .def_property_readonly("max_velocity", [](const Robot& r) { return to_vector(r.max_velocity()); })
       .def_property_readonly("max_acceleration", [](const Robot& r) { return to_vector(r.max_acceleration()); })
-      .def("with_joint_speed_limits", [](const Robot& r, const std::vector<double>& v, const std::vector<double>& a) {
-        return r.with_joint_speed_limits(joints_from(v, "robot.max_velocity"), joints_from(a, "robot.max_acceleration"));
-      }, pyb::arg("velocity"), pyb::arg("acceleration"))
+      .def(
+          "with_joint_speed_limits",
+          [](const Robot& r, const std::vector<double>& v, const std::vector<double>& a) {
+            return r.with_joint_speed_limits(joints_from(v, "robot.max_velocity"),
+                                             joints_from(a, "robot.max_acceleration"));
+          },
+          pyb::arg("velocity"), pyb::arg("acceleration"))
       .def_property_readonly("link_capsules", [](const Robot& r) { return capsules_to_python(r.link_capsules()); })
-      .def("with_link_capsules", [](const Robot& r, const std::vector<CapsuleTuple>& c) {
-        return r.with_link_capsules(capsules_from_python(c));
-      }, pyb::arg("capsules"))
-      .def("with_link_radii", [](const Robot& r, const std::vector<double>& radii) {
-        return r.with_link_radii(joints_from(radii, "robot.link_radii"));
-      }, pyb::arg("radii"))
+      .def(
+          "with_link_capsules",
+          [](const Robot& r, const std::vector<CapsuleTuple>& c) {
+            return r.with_link_capsules(capsules_from_python(c));
+          },
+          pyb::arg("capsules"))
+      .def(
+          "with_link_radii",
+          [](const Robot& r, const std::vector<double>& radii) {
+            return r.with_link_radii(joints_from(radii, "robot.link_radii"));
+          },
+          pyb::arg("radii"))
       .def("fk", &fk, pyb::arg("q"), pyb::arg("all_frames") = false, pyb::arg("out") = pyb::none())
       .def("ik", &ik, pyb::arg("poses"), pyb::arg("reference") = pyb::none(), pyb::arg("out") = pyb::none())
       .def("validity", &validity, pyb::arg("rotation"), pyb::arg("points"))

@@ -20,6 +20,7 @@ int main() {
     const double distance = (ik.q[b] - current).norm();
     if (distance < best) best = distance, nearest = b;
   }
-  std::printf("%d valid branches; nearest is %s at %.2e rad\n", valid, nearest >= 0 ? bezga::kBranchNames[nearest] : "none", best);
+  std::printf("%d valid branches; nearest is %s at %.2e rad\n", valid,
+              nearest >= 0 ? bezga::kBranchNames[nearest] : "none", best);
   return (nearest >= 0 && best < 1e-9) ? 0 : 1;
 }

@@ -1,21 +1,29 @@
 """bezga: point-to-point paths for 6-DOF arms, from a genetic algorithm over Bézier control points.
 
-    >>> import bezga
-    >>> robot = bezga.Robot.preset("paper-limited")
-    >>> q, valid = robot.ik(robot.fk([0.1, -0.5, 0.4, 0.2, 0.8, 0.0]))
+>>> import bezga
+>>> robot = bezga.Robot.preset("paper-limited")
+>>> q, valid = robot.ik(robot.fk([0.1, -0.5, 0.4, 0.2, 0.8, 0.0]))
 """
 
 from . import _core, _moved
-from .robot import BRANCHES, CONFIGURATIONS, ELBOW_SINGULAR, SHOULDER_SINGULAR, WRIST_SINGULAR, IKSolutions, Robot, rotation_from_rpy
 from .executable import ExecutableReport, analyse_path
+from .io.log import read_log, read_trajectory
 from .planner import Planner
-from .roadmap import Roadmap, roadmap
 from .result import PlanResult
+from .roadmap import Roadmap, roadmap
+from .robot import (
+    BRANCHES,
+    CONFIGURATIONS,
+    ELBOW_SINGULAR,
+    SHOULDER_SINGULAR,
+    WRIST_SINGULAR,
+    IKSolutions,
+    Robot,
+    rotation_from_rpy,
+)
 from .scenario import Box, GAConfig, Scenario
 from .survey import Survey, format_runs, runs, straight_line, survey
 from .trajectory import Trajectory, time_parameterize
-
-from .io.log import read_log, read_trajectory
 
 _moved.install()
 __getattr__ = _moved.module_getattr
@@ -24,7 +32,32 @@ __version__ = _core.__version__
 simd_variant = _core.simd_variant
 
 __all__ = [
-    "BRANCHES", "CONFIGURATIONS", "ELBOW_SINGULAR", "SHOULDER_SINGULAR", "WRIST_SINGULAR",
-    "Box", "ExecutableReport", "GAConfig", "IKSolutions", "PlanResult", "Planner", "Roadmap", "Robot", "Scenario", "Survey", "analyse_path", "format_runs", "roadmap", "rotation_from_rpy", "runs", "simd_variant",
-    "straight_line", "survey", "Trajectory", "time_parameterize", "read_log", "read_trajectory", "__version__",
+    "BRANCHES",
+    "CONFIGURATIONS",
+    "ELBOW_SINGULAR",
+    "SHOULDER_SINGULAR",
+    "WRIST_SINGULAR",
+    "Box",
+    "ExecutableReport",
+    "GAConfig",
+    "IKSolutions",
+    "PlanResult",
+    "Planner",
+    "Roadmap",
+    "Robot",
+    "Scenario",
+    "Survey",
+    "analyse_path",
+    "format_runs",
+    "roadmap",
+    "rotation_from_rpy",
+    "runs",
+    "simd_variant",
+    "straight_line",
+    "survey",
+    "Trajectory",
+    "time_parameterize",
+    "read_log",
+    "read_trajectory",
+    "__version__",
 ]

@@ -11,8 +11,9 @@ INT_MAX = 2**31 - 1
 """The largest value of a C ``int``: the core's integer settings (GAConfig fields, Scenario.points) are ints."""
 
 
-def as_float_array(value, name: str, trailing: tuple[int, ...], *, allow_batch: bool = True,
-                   check_finite: bool = True) -> tuple[np.ndarray, bool]:
+def as_float_array(
+    value, name: str, trailing: tuple[int, ...], *, allow_batch: bool = True, check_finite: bool = True
+) -> tuple[np.ndarray, bool]:
     """Return ``(array, batched)``: a C-contiguous float64 array of shape ``(N, *trailing)``.
 
     ``value`` may have shape ``trailing`` (``batched`` is False, N = 1) or ``(N, *trailing)``.

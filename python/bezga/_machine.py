@@ -27,5 +27,7 @@ def check_fits(need: int, what: str) -> None:
     """ValueError naming ``what``, the estimate and the memory available, if ``need`` bytes cannot fit."""
     have = available_memory_bytes()
     if have is not None and need > have:
-        raise ValueError(f"{what} needs about {need / 1e9:.3g} GB of memory, more than the {have / 1e9:.3g} GB "
-                         "available on this machine")
+        raise ValueError(
+            f"{what} needs about {need / 1e9:.3g} GB of memory, more than the {have / 1e9:.3g} GB "
+            "available on this machine"
+        )

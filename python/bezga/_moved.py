@@ -40,8 +40,9 @@ class _MovedFinder(importlib.abc.MetaPathFinder):
         new = MOVED.get(fullname)
         if new is None:
             return None
-        warnings.warn(f"{fullname} moved to {new}; the old name goes in the next release", DeprecationWarning,
-                      stacklevel=3)
+        warnings.warn(
+            f"{fullname} moved to {new}; the old name goes in the next release", DeprecationWarning, stacklevel=3
+        )
         return importlib.util.spec_from_loader(fullname, _Alias(new))
 
 

@@ -80,7 +80,7 @@ def _options(*names: str):
     except (ValueError, TypeError) as exc:
         message = str(exc)
         name = next((n for n in names if message.startswith(n + " ")), None)
-        raise ValueError(f"--{name}: {message[len(name) + 1:]}" if name else message) from None
+        raise ValueError(f"--{name}: {message[len(name) + 1 :]}" if name else message) from None
 
 
 def _folder(path: str) -> Path:
@@ -129,8 +129,10 @@ def _cmd_plan(args) -> int:
     if not args.quiet:
         for line in run.lines:
             print(line)
-        print(f"wrote {run.summary}, {len(run.figures)} figures, {len(run.logs)} logs and "
-              f"{len(run.trajectory_files)} trajectory files under {out} in {run.wall_time:.1f} s")
+        print(
+            f"wrote {run.summary}, {len(run.figures)} figures, {len(run.logs)} logs and "
+            f"{len(run.trajectory_files)} trajectory files under {out} in {run.wall_time:.1f} s"
+        )
     return 0
 
 
@@ -143,8 +145,12 @@ def _plan_overrides(args) -> dict:
     overrides = {}
     if args.quick:
         overrides.update({f"--quick ({key})": (key, value) for key, value in QUICK_PLAN.items()})
-    for option, key, value in (("--objective", "ga.objective", args.objective), ("--seed", "ga.seed", args.seed),
-                               ("--points", "scenario.points", args.points), ("--order", "orders", args.order)):
+    for option, key, value in (
+        ("--objective", "ga.objective", args.objective),
+        ("--seed", "ga.seed", args.seed),
+        ("--points", "scenario.points", args.points),
+        ("--order", "orders", args.order),
+    ):
         if value is not None:
             overrides.pop(f"--quick ({key})", None)  # the explicit option wins over --quick's value
             overrides[option] = (key, value)
@@ -229,10 +235,17 @@ def _cmd_batch(args) -> int:
 
     with _batch_signals():
         try:
-            with _user_input():
-                with _options("workers", "address", "engine"):
-                    run = run_batch(args.queries, args.config, args.out, engine=args.engine, workers=args.workers,
-                                    address=args.address, quiet=args.quiet, retry_failed=args.retry_failed)
+            with _user_input(), _options("workers", "address", "engine"):
+                run = run_batch(
+                    args.queries,
+                    args.config,
+                    args.out,
+                    engine=args.engine,
+                    workers=args.workers,
+                    address=args.address,
+                    quiet=args.quiet,
+                    retry_failed=args.retry_failed,
+                )
         except KeyboardInterrupt as exc:
             run = getattr(exc, "batch_run", None)
             kept = f"; {run.written} of {run.queries} rows kept in {run.results}, rerun to finish" if run else ""
@@ -241,8 +254,10 @@ def _cmd_batch(args) -> int:
     if not args.quiet:
         how = {"inprocess": "one query after the other", "threads": "a pool of threads"}.get(run.engine, "Ray tasks")
         retry = " (kept on a rerun; --retry-failed plans them again)" if run.failed else ""
-        print(f"wrote {run.results}: {run.queries} queries, {run.failed} failed{retry}; ran {run.ran}, "
-              f"{run.skipped} already done, with --engine {args.engine} ({how}) in {run.wall_time:.1f} s")
+        print(
+            f"wrote {run.results}: {run.queries} queries, {run.failed} failed{retry}; ran {run.ran}, "
+            f"{run.skipped} already done, with --engine {args.engine} ({how}) in {run.wall_time:.1f} s"
+        )
     return 0
 
 
@@ -271,8 +286,7 @@ def _batch_signals():
             raise KeyboardInterrupt
         cancel_running()
 
-    previous = {sig: signal.signal(sig, stop) for sig in _stop_signals()
-                if signal.getsignal(sig) != signal.SIG_IGN}
+    previous = {sig: signal.signal(sig, stop) for sig in _stop_signals() if signal.getsignal(sig) != signal.SIG_IGN}
     try:
         yield
     finally:
@@ -298,8 +312,11 @@ def _signals_as_ctrl_c():
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = {sig: signal.signal(sig, signal.default_int_handler) for sig in _stop_signals()
-                if sig != signal.SIGINT and signal.getsignal(sig) == signal.SIG_DFL}
+    previous = {
+        sig: signal.signal(sig, signal.default_int_handler)
+        for sig in _stop_signals()
+        if sig != signal.SIGINT and signal.getsignal(sig) == signal.SIG_DFL
+    }
     try:
         yield
     finally:
@@ -357,56 +374,116 @@ def _parser() -> argparse.ArgumentParser:
     from . import __version__
     from .io.config import SEED_GOAL, SEED_START
 
-    parser = _Parser(prog=PROG, description="Point-to-point paths for 6-DOF arms: a genetic algorithm over "
-                                            "Bézier control points (Nguyen & Nguyen's method).")
+    parser = _Parser(
+        prog=PROG,
+        description="Point-to-point paths for 6-DOF arms: a genetic algorithm over "
+        "Bézier control points (Nguyen & Nguyen's method).",
+    )
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True, parser_class=_Parser)
 
-    p = sub.add_parser("paper", help="reproduce the seed's sections 4.1-4.4 under both presets",
-                       description="Reproduce the seed paper's sections 4.1-4.4 under the presets `paper` "
-                                   "(faithful) and `paper-limited`: the straight-line survey, orders 2-4 without "
-                                   "and with Table 5's boxes, and the smoothness analysis. Writes figures, one "
-                                   "MCAP log per run and summary.md (bezga's numbers beside the seed's).")
+    p = sub.add_parser(
+        "paper",
+        help="reproduce the seed's sections 4.1-4.4 under both presets",
+        description="Reproduce the seed paper's sections 4.1-4.4 under the presets `paper` "
+        "(faithful) and `paper-limited`: the straight-line survey, orders 2-4 without "
+        "and with Table 5's boxes, and the smoothness analysis. Writes figures, one "
+        "MCAP log per run and summary.md (bezga's numbers beside the seed's).",
+    )
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
-    p.add_argument("--quick", action="store_true", help="a short version (small GA, few points): a smoke test; still draws every figure, "
-                        "which is most of its time (about a minute on two idle cores)")
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="a short version (small GA, few points): a smoke test; still draws every figure, "
+        "which is most of its time (about a minute on two idle cores)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar and no messages")
     p.add_argument("--seed", type=int, default=0, metavar="N", help="GA random seed (default 0)")
-    p.add_argument("--threads", type=int, default=0, metavar="N", help="GA threads (default 0: OMP_NUM_THREADS if set, else one per core)")
+    p.add_argument(
+        "--threads",
+        type=int,
+        default=0,
+        metavar="N",
+        help="GA threads (default 0: OMP_NUM_THREADS if set, else one per core)",
+    )
     p.set_defaults(func=_cmd_paper)
 
-    p = sub.add_parser("plan", help="plan the orders of a run file",
-                       description="Plan every order listed in a TOML run file (see examples/*.toml) and write "
-                                   "one MCAP log per run, figures and summary.md into the output folder.")
+    p = sub.add_parser(
+        "plan",
+        help="plan the orders of a run file",
+        description="Plan every order listed in a TOML run file (see examples/*.toml) and write "
+        "one MCAP log per run, figures and summary.md into the output folder.",
+    )
     p.add_argument("file", metavar="FILE.toml", help="the run file")
     p.add_argument("--out", metavar="DIR", help="output folder (default: the file's `output`, relative to the file)")
-    p.add_argument("--objective", type=_toml_value, metavar="NAME",
-                   help='instead of the file\'s ga.objective: "paper" (the seed\'s fitness) or "executable"')
-    p.add_argument("--order", type=_toml_value, nargs="+", metavar="N",
-                   help="instead of the file's orders: the Bézier orders to plan, each in [2, 10]")
+    p.add_argument(
+        "--objective",
+        type=_toml_value,
+        metavar="NAME",
+        help='instead of the file\'s ga.objective: "paper" (the seed\'s fitness) or "executable"',
+    )
+    p.add_argument(
+        "--order",
+        type=_toml_value,
+        nargs="+",
+        metavar="N",
+        help="instead of the file's orders: the Bézier orders to plan, each in [2, 10]",
+    )
     p.add_argument("--seed", type=_toml_value, metavar="N", help="instead of the file's ga.seed")
     p.add_argument("--points", type=_toml_value, metavar="N", help="instead of the file's scenario.points")
-    p.add_argument("--quick", action="store_true",
-                   help=f"a smoke test: population {QUICK_PLAN['ga.population']}, {QUICK_PLAN['ga.generations']} "
-                        f"generations, {QUICK_PLAN['scenario.points']} points (--points still wins)")
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help=f"a smoke test: population {QUICK_PLAN['ga.population']}, {QUICK_PLAN['ga.generations']} "
+        f"generations, {QUICK_PLAN['scenario.points']} points (--points still wins)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar and no messages")
     p.set_defaults(func=_cmd_plan)
 
-    p = sub.add_parser("survey", help="configurations available along a straight line (section 4.1)",
-                       description="Survey the arm configurations along a straight line at a fixed orientation "
-                                   "(the seed's line by default): print the intervals and totals and write "
-                                   "figures like the seed's Figures 3 and 4.")
-    p.add_argument("--robot", default="paper", metavar="PRESET|FILE.toml|FILE.urdf",
-                   help="a preset (bezga.Robot.preset_names()), a robot file or a URDF file; default paper")
-    p.add_argument("--start", type=float, nargs=3, default=list(SEED_START), metavar=("X", "Y", "Z"),
-                   help="start point, metres (default the seed's A -0.1 0.2 0.7)")
-    p.add_argument("--goal", type=float, nargs=3, default=list(SEED_GOAL), metavar=("X", "Y", "Z"),
-                   help="goal point, metres (default the seed's B 0.3 -0.1 0.4)")
+    p = sub.add_parser(
+        "survey",
+        help="configurations available along a straight line (section 4.1)",
+        description="Survey the arm configurations along a straight line at a fixed orientation "
+        "(the seed's line by default): print the intervals and totals and write "
+        "figures like the seed's Figures 3 and 4.",
+    )
+    p.add_argument(
+        "--robot",
+        default="paper",
+        metavar="PRESET|FILE.toml|FILE.urdf",
+        help="a preset (bezga.Robot.preset_names()), a robot file or a URDF file; default paper",
+    )
+    p.add_argument(
+        "--start",
+        type=float,
+        nargs=3,
+        default=list(SEED_START),
+        metavar=("X", "Y", "Z"),
+        help="start point, metres (default the seed's A -0.1 0.2 0.7)",
+    )
+    p.add_argument(
+        "--goal",
+        type=float,
+        nargs=3,
+        default=list(SEED_GOAL),
+        metavar=("X", "Y", "Z"),
+        help="goal point, metres (default the seed's B 0.3 -0.1 0.4)",
+    )
     p.add_argument("--points", type=int, default=1000, metavar="N", help="points on the line (default 1000)")
-    p.add_argument("--rpy", type=float, nargs=3, default=[0.0, 0.0, 0.0], metavar=("R", "P", "Y"),
-                   help="tool orientation roll pitch yaw, radians (default 0 0 0: R = I)")
-    p.add_argument("--out", default="results/survey", metavar="DIR",
-                   help="folder for the figures (default results/survey; '' for none)")
+    p.add_argument(
+        "--rpy",
+        type=float,
+        nargs=3,
+        default=[0.0, 0.0, 0.0],
+        metavar=("R", "P", "Y"),
+        help="tool orientation roll pitch yaw, radians (default 0 0 0: R = I)",
+    )
+    p.add_argument(
+        "--out",
+        default="results/survey",
+        metavar="DIR",
+        help="folder for the figures (default results/survey; '' for none)",
+    )
     p.set_defaults(func=_cmd_survey)
 
     p = sub.add_parser("show", help="print a log's summary", description="Print the summary of an MCAP log.")
@@ -418,35 +495,60 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
     p.set_defaults(func=_cmd_plot)
 
-    p = sub.add_parser("animate", help="a video of a log's trajectory (GIF, or MP4 with ffmpeg)",
-                       description="Draw the arm moving along the trajectory in an MCAP log (logs of results whose "
-                                   "status is executable carry one): the arm as sticks and capsules in 3D with the boxes and the "
-                                   "tool path, and the joint angles below with a moving cursor. Real time at --fps.")
+    p = sub.add_parser(
+        "animate",
+        help="a video of a log's trajectory (GIF, or MP4 with ffmpeg)",
+        description="Draw the arm moving along the trajectory in an MCAP log (logs of results whose "
+        "status is executable carry one): the arm as sticks and capsules in 3D with the boxes and the "
+        "tool path, and the joint angles below with a moving cursor. Real time at --fps.",
+    )
     p.add_argument("log", metavar="LOG.mcap")
     p.add_argument("--out", required=True, metavar="ARM.gif|ARM.mp4", help="the video: .gif (Pillow) or .mp4 (ffmpeg)")
-    p.add_argument("--fps", type=float, default=12.0, metavar="N", help="frames per second of trajectory time (default 12)")
+    p.add_argument(
+        "--fps", type=float, default=12.0, metavar="N", help="frames per second of trajectory time (default 12)"
+    )
     p.set_defaults(func=_cmd_animate)
 
-    p = sub.add_parser("batch", help="plan every query of a table (CSV or Parquet), resumably",
-                       description="Plan every query of a table (CSV or Parquet: start, goal and optionally rpy, "
-                                   "obstacles, order, seed, objective, log; see docs/batch.md) under the shared "
-                                   "settings of a run file. Writes DIR/results.parquet (one row per query, a bad "
-                                   "row's error in its row) and DIR/logs/<id>.mcap for the queries with log = "
-                                   "true. Rerunning the same command skips the queries already done, failed "
-                                   "ones too unless --retry-failed.")
+    p = sub.add_parser(
+        "batch",
+        help="plan every query of a table (CSV or Parquet), resumably",
+        description="Plan every query of a table (CSV or Parquet: start, goal and optionally rpy, "
+        "obstacles, order, seed, objective, log; see docs/batch.md) under the shared "
+        "settings of a run file. Writes DIR/results.parquet (one row per query, a bad "
+        "row's error in its row) and DIR/logs/<id>.mcap for the queries with log = "
+        "true. Rerunning the same command skips the queries already done, failed "
+        "ones too unless --retry-failed.",
+    )
     p.add_argument("queries", metavar="QUERIES", help="the queries table, .csv or .parquet")
-    p.add_argument("--config", required=True, metavar="SETTINGS.toml",
-                   help="shared settings: a run file (robot, scenario defaults, ga; orders = [N]: the default order)")
+    p.add_argument(
+        "--config",
+        required=True,
+        metavar="SETTINGS.toml",
+        help="shared settings: a run file (robot, scenario defaults, ga; orders = [N]: the default order)",
+    )
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
-    p.add_argument("--engine", choices=("local", "ray"), default="local",
-                   help="local (default: a pool of threads on this machine) or ray (Ray tasks)")
-    p.add_argument("--address", metavar="ADDR",
-                   help="with --engine ray: a running cluster (auto, ray://host:10001); default a local Ray")
-    p.add_argument("--workers", type=int, metavar="N",
-                   help="local worker threads (1: one query after the other), or the local Ray's CPUs "
-                        "(default: every core)")
-    p.add_argument("--retry-failed", action="store_true",
-                   help="plan again the queries whose row in DIR failed (a rerun keeps them by default)")
+    p.add_argument(
+        "--engine",
+        choices=("local", "ray"),
+        default="local",
+        help="local (default: a pool of threads on this machine) or ray (Ray tasks)",
+    )
+    p.add_argument(
+        "--address",
+        metavar="ADDR",
+        help="with --engine ray: a running cluster (auto, ray://host:10001); default a local Ray",
+    )
+    p.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help="local worker threads (1: one query after the other), or the local Ray's CPUs (default: every core)",
+    )
+    p.add_argument(
+        "--retry-failed",
+        action="store_true",
+        help="plan again the queries whose row in DIR failed (a rerun keeps them by default)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar and no messages")
     p.set_defaults(func=_cmd_batch)
     return parser
@@ -492,8 +594,11 @@ def main(argv=None) -> int:
         import traceback
 
         traceback.print_exc()
-        print(f"{PROG}: error: internal error (a bug in bezga {_version()}); please report it with the "
-              "traceback above and the command", file=sys.stderr)
+        print(
+            f"{PROG}: error: internal error (a bug in bezga {_version()}); please report it with the "
+            "traceback above and the command",
+            file=sys.stderr,
+        )
         return 1
     finally:
         sys.stdout = stdout

@@ -87,14 +87,16 @@ class ExecutableReport:
     orientation_deviation: float = 0.0  # rad
     orientation_deviation_index: int = -1
     unresolved_index: int = -1  # first segment still unresolved after 6 levels of bisection
-    deviation_evaluations: int = 0  # tool poses evaluated between samples (3 per segment whose midpoint passes, or more)
+    deviation_evaluations: int = (
+        0  # tool poses evaluated between samples (3 per segment whose midpoint passes, or more)
+    )
     within_precision: bool = True  # every segment of the stretch passed
     safe_distance: float = 0.05  # the δ that `collision_free` is judged against
     tool_clearance: float = math.inf  # m, the tool point's smallest distance to the boxes along the whole path
 
     @property
     def verdict(self) -> str:
-        """"yes" only when executable with the tool at least δ from every box and no link penetrating one;
+        """ "yes" only when executable with the tool at least δ from every box and no link penetrating one;
         "executable, colliding (...)" when executable but not that; else "no" (issue 11)."""
         if not self.executable:
             return "no"
@@ -124,28 +126,39 @@ class ExecutableReport:
         if self.executable:
             head = "executable"
         elif self.coverage == 1:
-            head = "not executable: " + ("the joint interpolation leaves the path between samples"
-                                         if self.unresolved_index < 0 else
-                                         f"the deviation between points {self.unresolved_index} and "
-                                         f"{self.unresolved_index + 1} is unresolved after 6 bisections")
+            head = "not executable: " + (
+                "the joint interpolation leaves the path between samples"
+                if self.unresolved_index < 0
+                else f"the deviation between points {self.unresolved_index} and "
+                f"{self.unresolved_index + 1} is unresolved after 6 bisections"
+            )
         else:
             head = f"not executable: best stretch {first}..{last}"
-        clearance = ("no obstacles" if math.isinf(self.arm_clearance) else
-                     f"arm clearance {self.arm_clearance:.4f} m (point {self.arm_clearance_index}, "
-                     f"link {self.arm_clearance_link + 1}, box {self.arm_clearance_box})")
-        return (f"{head}; branch {self.best_branch_name}, coverage {self.coverage:.3f}, largest step "
-                f"{self.largest_step:.4f} rad (limit {self.max_joint_step:.4f}), joint length {self.joint_length:.3f} rad, "
-                f"path {self.cartesian_length:.3f} m; between samples {self.deviation_text()}; margins wrist {self.wrist_margin:.3f}"
-                f"{' (crosses a wrist singularity)' if self.crosses_wrist_singularity else ''}, elbow "
-                f"{self.elbow_margin:.3f} m, shoulder {self.shoulder_margin:.3f} m; {clearance}")
+        clearance = (
+            "no obstacles"
+            if math.isinf(self.arm_clearance)
+            else f"arm clearance {self.arm_clearance:.4f} m (point {self.arm_clearance_index}, "
+            f"link {self.arm_clearance_link + 1}, box {self.arm_clearance_box})"
+        )
+        return (
+            f"{head}; branch {self.best_branch_name}, coverage {self.coverage:.3f}, largest step "
+            f"{self.largest_step:.4f} rad (limit {self.max_joint_step:.4f}), joint length {self.joint_length:.3f} rad, "
+            f"path {self.cartesian_length:.3f} m; between samples {self.deviation_text()}; margins wrist {self.wrist_margin:.3f}"
+            f"{' (crosses a wrist singularity)' if self.crosses_wrist_singularity else ''}, elbow "
+            f"{self.elbow_margin:.3f} m, shoulder {self.shoulder_margin:.3f} m; {clearance}"
+        )
 
     def deviation_text(self) -> str:
         """The largest deviation between samples against the precision, with where it is."""
+
         def at(index: int) -> str:
             return f"points {index}-{index + 1}, " if index >= 0 else ""
-        return (f"largest deviation {self.position_deviation * 1000:.3g} mm ({at(self.position_deviation_index)}"
-                f"limit {self.position_precision * 1000:.3g} mm) and {math.degrees(self.orientation_deviation):.3g}° "
-                f"({at(self.orientation_deviation_index)}limit {math.degrees(self.orientation_precision):.3g}°)")
+
+        return (
+            f"largest deviation {self.position_deviation * 1000:.3g} mm ({at(self.position_deviation_index)}"
+            f"limit {self.position_precision * 1000:.3g} mm) and {math.degrees(self.orientation_deviation):.3g}° "
+            f"({at(self.orientation_deviation_index)}limit {math.degrees(self.orientation_precision):.3g}°)"
+        )
 
     def __eq__(self, other) -> bool:
         if not isinstance(other, ExecutableReport):
@@ -160,9 +173,19 @@ class ExecutableReport:
         return True
 
 
-def analyse_path(robot: Robot, points, *, rpy=(0.0, 0.0, 0.0), goal_rpy=None, obstacles=(), safe_distance: float = 0.05,
-                 max_joint_step: float | None = None, wrist_crossing: bool = True, position_precision: float = 1e-3,
-                 orientation_precision: float = math.radians(0.5)) -> ExecutableReport:
+def analyse_path(
+    robot: Robot,
+    points,
+    *,
+    rpy=(0.0, 0.0, 0.0),
+    goal_rpy=None,
+    obstacles=(),
+    safe_distance: float = 0.05,
+    max_joint_step: float | None = None,
+    wrist_crossing: bool = True,
+    position_precision: float = 1e-3,
+    orientation_precision: float = math.radians(0.5),
+) -> ExecutableReport:
     """The executable-path analysis of ``points`` (n, 3), n >= 2, for ``robot``.
 
     ``rpy``/``goal_rpy`` give the tool orientation at A and B (``goal_rpy=None``: the same as ``rpy``);
@@ -196,12 +219,12 @@ def analyse_path(robot: Robot, points, *, rpy=(0.0, 0.0, 0.0), goal_rpy=None, ob
         precisions.append(value)
     if not isinstance(wrist_crossing, bool):
         raise TypeError(f"wrist_crossing must be True or False, got {wrist_crossing!r}")
-    fields = _core.analyse_path(robot._core, path, start, goal, [_core.Box(b.min, b.max) for b in boxes], step,
-                                wrist_crossing, *precisions)
+    fields = _core.analyse_path(
+        robot._core, path, start, goal, [_core.Box(b.min, b.max) for b in boxes], step, wrist_crossing, *precisions
+    )
     fields["stretch"] = tuple(int(i) for i in fields["stretch"])
     tool = math.inf
     for b in boxes:  # the seed's own criterion, the tool point's Euclidean distance (closed form)
         gap = np.maximum(np.maximum(np.asarray(b.min) - path, path - np.asarray(b.max)), 0.0)
         tool = min(tool, float(np.sqrt((gap * gap).sum(axis=1)).min()))
     return ExecutableReport(safe_distance=safe_distance, tool_clearance=tool, **fields)
-

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import threading
-from typing import Callable, Optional
+from collections.abc import Callable
 
 import numpy as np
 
@@ -13,7 +13,7 @@ from .result import PlanResult
 from .robot import Robot
 from .scenario import GAConfig, Scenario
 
-Progress = Callable[[int, float, float], Optional[bool]]
+Progress = Callable[[int, float, float], bool | None]
 
 
 def _core_scenario(s: Scenario) -> _core.Scenario:
@@ -28,8 +28,21 @@ def _core_scenario(s: Scenario) -> _core.Scenario:
 
 def _core_ga(g: GAConfig) -> _core.GAConfig:
     c = _core.GAConfig()
-    for name in ("population", "generations", "crossover", "mutation", "tournament", "elite", "bounds", "seed",
-                 "early_stop", "mutation_operator", "mutation_sigma", "objective", "refine"):
+    for name in (
+        "population",
+        "generations",
+        "crossover",
+        "mutation",
+        "tournament",
+        "elite",
+        "bounds",
+        "seed",
+        "early_stop",
+        "mutation_operator",
+        "mutation_sigma",
+        "objective",
+        "refine",
+    ):
         setattr(c, name, getattr(g, name))
     c.num_threads = g.threads
     return c
@@ -39,11 +52,14 @@ MAX_SEGMENTS = 256
 
 
 def _segments_value(segments) -> int:
-    """"auto" -> 0 (the core's kSegmentsAuto), an integer 1..MAX_SEGMENTS as it is; else ValueError."""
+    """ "auto" -> 0 (the core's kSegmentsAuto), an integer 1..MAX_SEGMENTS as it is; else ValueError."""
     if isinstance(segments, str) and segments == "auto":
         return 0
-    if isinstance(segments, (bool, np.bool_)) or not isinstance(segments, (int, np.integer)) \
-            or not 1 <= int(segments) <= MAX_SEGMENTS:
+    if (
+        isinstance(segments, (bool, np.bool_))
+        or not isinstance(segments, (int, np.integer))
+        or not 1 <= int(segments) <= MAX_SEGMENTS
+    ):
         raise ValueError(f'segments must be "auto" or an integer between 1 and {MAX_SEGMENTS}, got {segments!r}')
     return int(segments)
 

@@ -11,7 +11,6 @@ import numpy as np
 from . import _core
 from .scenario import Scenario
 
-
 STATUSES: tuple[str, ...] = tuple(_core.STATUSES)
 """The three status names, from the core's one table: "executable", "infeasible", "not-found"."""
 
@@ -29,7 +28,9 @@ def score_text(objective: str, value: float) -> str:
         return f"fitness {value:.4g}: one branch covers {100 * value:.0f}% of the path"
     if value < 2:
         return f"fitness {value:.4g}: one branch, closer to an obstacle than the safe distance"
-    return f"fitness {value:.4g}: one branch, clear" + (f"; joint length {1 / (value - 2) - 1:.3g} rad" if value > 2 else "")
+    return f"fitness {value:.4g}: one branch, clear" + (
+        f"; joint length {1 / (value - 2) - 1:.3g} rad" if value > 2 else ""
+    )
 
 
 def _deprecated(old: str, new: str) -> None:
@@ -146,13 +147,17 @@ class PlanResult:
             if not isinstance(scenario, Scenario):
                 raise TypeError(f"scenario must be a bezga.Scenario, got {type(scenario).__name__}")
             if scenario != self.scenario:  # the result's own scenario again changes nothing
-                warnings.warn(f"PlanResult.{method}(..., scenario=) with another scenario than the result's is "
-                              "deprecated: a result knows its scenario (result.scenario)", DeprecationWarning,
-                              stacklevel=3)
+                warnings.warn(
+                    f"PlanResult.{method}(..., scenario=) with another scenario than the result's is "
+                    "deprecated: a result knows its scenario (result.scenario)",
+                    DeprecationWarning,
+                    stacklevel=3,
+                )
             return scenario
         if self.scenario is None:
-            raise ValueError(f"this result does not know its scenario (scenario=None: built by hand); "
-                             f"pass {method}(..., scenario=)")
+            raise ValueError(
+                f"this result does not know its scenario (scenario=None: built by hand); pass {method}(..., scenario=)"
+            )
         return self.scenario
 
     def analyse(self, robot, scenario=None, *, max_joint_step=None):
@@ -164,15 +169,31 @@ class PlanResult:
     def _analysis(self, robot, scenario: Scenario, max_joint_step=None):
         from .executable import analyse_path  # executable -> robot -> ... keeps this module light
 
-        return analyse_path(robot, self.path, rpy=scenario.rpy, goal_rpy=scenario.goal_rpy, obstacles=scenario.obstacles,
-                            safe_distance=scenario.safe_distance, max_joint_step=max_joint_step)
+        return analyse_path(
+            robot,
+            self.path,
+            rpy=scenario.rpy,
+            goal_rpy=scenario.goal_rpy,
+            obstacles=scenario.obstacles,
+            safe_distance=scenario.safe_distance,
+            max_joint_step=max_joint_step,
+        )
 
     def score(self) -> str:
         """best_fitness in words, named by the objective (score_text); not the status."""
         return score_text(self.objective, self.best_fitness)
 
-    def trajectory(self, robot, max_velocity=None, max_acceleration=None, max_tool_speed=None, rate=250, *,
-                   scenario=None, unsafe_ok: bool = False):
+    def trajectory(
+        self,
+        robot,
+        max_velocity=None,
+        max_acceleration=None,
+        max_tool_speed=None,
+        rate=250,
+        *,
+        scenario=None,
+        unsafe_ok: bool = False,
+    ):
         """The time-optimal trajectory (bezga.Trajectory) along this path's executable IK branch, under the
         tool orientation the path was planned for. Limits and ``rate`` as bezga.time_parameterize.
 
@@ -185,18 +206,32 @@ class PlanResult:
         if not isinstance(unsafe_ok, bool):
             raise TypeError(f"unsafe_ok must be True or False, got {unsafe_ok!r}")
         if self.status != EXECUTABLE and not unsafe_ok:
-            raise ValueError(f"no trajectory for a path whose status is {self.status!r}: {self.reason} "
-                             f"(a controller must not run it; trajectory(..., unsafe_ok=True) returns one for a study)")
+            raise ValueError(
+                f"no trajectory for a path whose status is {self.status!r}: {self.reason} "
+                f"(a controller must not run it; trajectory(..., unsafe_ok=True) returns one for a study)"
+            )
         report = self._analysis(robot, self._scenario(scenario, "trajectory"))
-        traj = time_parameterize(robot, executable_joint_path(report), max_velocity=max_velocity,
-                                 max_acceleration=max_acceleration, max_tool_speed=max_tool_speed, rate=rate)
+        traj = time_parameterize(
+            robot,
+            executable_joint_path(report),
+            max_velocity=max_velocity,
+            max_acceleration=max_acceleration,
+            max_tool_speed=max_tool_speed,
+            rate=rate,
+        )
         return traj.marked(self.status, self.reason)
 
     def summary(self) -> str:
         state = "interrupted after" if self.interrupted else "ran"
         shape = f"order {self.order}" if self.segments == 1 else f"{self.segments} order-{self.order} segments (C2)"
         notes = f"; {len(self.warnings)} warning{'s' if len(self.warnings) != 1 else ''}" if self.warnings else ""
-        return (f"{shape}: {self.status} ({self.reason}){notes}; {self.score()} (generation {self.best_generation}, "
-                f"{state} {self.generations_run}), {self.total_available} available configurations, "
-                f"{self.switches} switches, {self.gaps} points with none"
-                + (f", min clearance {', '.join(f'{c:.3f}' for c in self.min_clearance)} m" if len(self.min_clearance) else ""))
+        return (
+            f"{shape}: {self.status} ({self.reason}){notes}; {self.score()} (generation {self.best_generation}, "
+            f"{state} {self.generations_run}), {self.total_available} available configurations, "
+            f"{self.switches} switches, {self.gaps} points with none"
+            + (
+                f", min clearance {', '.join(f'{c:.3f}' for c in self.min_clearance)} m"
+                if len(self.min_clearance)
+                else ""
+            )
+        )

@@ -44,7 +44,9 @@ class Roadmap:
     clear: bool  # clearance >= safe_distance
     clearance: float  # its smallest clearance, m (inf without boxes): the tool and the links not left out (warnings)
     arm_clearance: float  # the same with the left-out links a joint moves counted too (the reason quotes it)
-    warnings: tuple[str, ...]  # the links left out of the clearance (the base column, a link in a box at A or B), one each
+    warnings: tuple[
+        str, ...
+    ]  # the links left out of the clearance (the base column, a link in a box at A or B), one each
     resolution: float  # m
     cached: bool  # the grid was reused from an earlier query
     build_time: float  # s, grid build (0 when cached)
@@ -61,8 +63,15 @@ class Roadmap:
         return f"{self.code}: {self.reason}"
 
 
-def roadmap(robot: Robot, scene: Scenario, resolution: float | None = None, *, rate: float = 20.0,
-            max_rounds: int = 40, cache: bool = True) -> Roadmap:
+def roadmap(
+    robot: Robot,
+    scene: Scenario,
+    resolution: float | None = None,
+    *,
+    rate: float = 20.0,
+    max_rounds: int = 40,
+    cache: bool = True,
+) -> Roadmap:
     """The roadmap's answer for ``scene`` (its start, goal, rpy, obstacles, safe distance, points).
 
     ``resolution`` (m) is the grid step, None for the default. ``rate`` (rad/m) is the largest joint
@@ -96,8 +105,16 @@ def roadmap(robot: Robot, scene: Scenario, resolution: float | None = None, *, r
 _GA_ONLY_TURN = 1e-9
 
 
-def counterexample(robot: Robot, scene: Scenario, *, orders=(3,), population: int = 30, generations: int = 40,
-                   seed: int = 0, clearance: float = 0.0) -> str | None:
+def counterexample(
+    robot: Robot,
+    scene: Scenario,
+    *,
+    orders=(3,),
+    population: int = 30,
+    generations: int = 40,
+    seed: int = 0,
+    clearance: float = 0.0,
+) -> str | None:
     """An executable path for a scene whose roadmap answer is unsolvable, described, or None.
 
     Tries the straight line, then for each order the executable objective's GA run without the
@@ -117,14 +134,18 @@ def counterexample(robot: Robot, scene: Scenario, *, orders=(3,), population: in
     if not isinstance(scene, Scenario):
         raise TypeError(f"scene must be a bezga.Scenario, got {type(scene).__name__}")
     if scene.goal_rpy is not None and tuple(scene.goal_rpy) != tuple(scene.rpy):
-        raise ValueError("counterexample needs a fixed tool orientation: scene.goal_rpy must be None or equal to scene.rpy")
+        raise ValueError(
+            "counterexample needs a fixed tool orientation: scene.goal_rpy must be None or equal to scene.rpy"
+        )
 
     def refutes(path) -> str | None:
         report = analyse_path(robot, path, rpy=scene.rpy, obstacles=scene.obstacles, safe_distance=scene.safe_distance)
         clear = (lambda d: d >= clearance) if clearance > 0 else (lambda d: d > 0)
         if report.executable and clear(report.tool_clearance) and clear(report.arm_clearance):
-            return (f"executable on {report.best_branch_name} with tool clearance {report.tool_clearance:.3f} m "
-                    f"and arm clearance {report.arm_clearance:.3f} m")
+            return (
+                f"executable on {report.best_branch_name} with tool clearance {report.tool_clearance:.3f} m "
+                f"and arm clearance {report.arm_clearance:.3f} m"
+            )
         return None
 
     found = refutes(Planner(robot, scene).straight_line().path)

@@ -25,8 +25,25 @@ WRIST_SINGULAR = _core.WRIST_SINGULAR
 SHOULDER_SINGULAR = _core.SHOULDER_SINGULAR
 ELBOW_SINGULAR = _core.ELBOW_SINGULAR
 
-_ROBOT_KEYS = {"name", "unit", "dh", "opw", "urdf", "base_link", "tip_link", "limits", "link_radii", "signs", "base",
-               "tool", "mount", "flange", "max_velocity", "max_acceleration", "link_capsules"}
+_ROBOT_KEYS = {
+    "name",
+    "unit",
+    "dh",
+    "opw",
+    "urdf",
+    "base_link",
+    "tip_link",
+    "limits",
+    "link_radii",
+    "signs",
+    "base",
+    "tool",
+    "mount",
+    "flange",
+    "max_velocity",
+    "max_acceleration",
+    "link_capsules",
+}
 _DH_KEYS = {"alpha", "a", "d", "offset"}
 _OPW_LENGTHS = ("a1", "a2", "b", "c1", "c2", "c3", "c4")
 _OPW_KEYS = set(_OPW_LENGTHS) | {"offsets", "sign_corrections"}
@@ -67,30 +84,60 @@ class Robot:
         ``link_radii`` (m, six values >= 0) size the link capsules of whole-arm clearance checks;
         None = all 0 (the links as lines).
         """
-        fields = {"alpha": alpha, "a": a, "d": d, "lower": lower, "upper": upper,
-                  "offset": [0.0] * 6 if offsets is None else offsets}
+        fields = {
+            "alpha": alpha,
+            "a": a,
+            "d": d,
+            "lower": lower,
+            "upper": upper,
+            "offset": [0.0] * 6 if offsets is None else offsets,
+        }
         values = {key: as_vector(value, f"robot.{key}", 6) for key, value in fields.items()}
         _check_name(name, "robot.name")
-        robot = cls(_core.Robot(values["alpha"], values["a"], values["d"], values["lower"], values["upper"],
-                                values["offset"], name))
+        robot = cls(
+            _core.Robot(
+                values["alpha"], values["a"], values["d"], values["lower"], values["upper"], values["offset"], name
+            )
+        )
         return robot if link_radii is None else robot.with_link_radii(link_radii)
 
     @classmethod
-    def from_opw(cls, a1, a2, b, c1, c2, c3, c4, offsets=None, signs=None, lower=None, upper=None,
-                 name: str = "custom", link_radii=None) -> Robot:
+    def from_opw(
+        cls,
+        a1,
+        a2,
+        b,
+        c1,
+        c2,
+        c3,
+        c4,
+        offsets=None,
+        signs=None,
+        lower=None,
+        upper=None,
+        name: str = "custom",
+        link_radii=None,
+    ) -> Robot:
         """An arm in the OPW form (lengths in metres), as opw_kinematics and the MoveIt OPW plugin state it.
 
         ``offsets`` and ``signs`` (the sign corrections, ±1) per joint: q_opw = sign * q - offset.
         ``lower``/``upper``: joint limits of q (default ±π). Raises ValueError naming the parameter.
         """
-        lengths = {key: as_vector([value], f"robot.opw.{key}", 1)[0]
-                   for key, value in zip(_OPW_LENGTHS, (a1, a2, b, c1, c2, c3, c4))}
+        lengths = {
+            key: as_vector([value], f"robot.opw.{key}", 1)[0]
+            for key, value in zip(_OPW_LENGTHS, (a1, a2, b, c1, c2, c3, c4))
+        }
         _check_name(name, "robot.name")
-        robot = cls(_core.Robot.from_opw(
-            lengths, as_vector([0.0] * 6 if offsets is None else offsets, "robot.opw.offsets", 6),
-            as_vector([1.0] * 6 if signs is None else signs, "robot.opw.sign_corrections", 6),
-            as_vector([-math.pi] * 6 if lower is None else lower, "robot.lower", 6),
-            as_vector([math.pi] * 6 if upper is None else upper, "robot.upper", 6), name))
+        robot = cls(
+            _core.Robot.from_opw(
+                lengths,
+                as_vector([0.0] * 6 if offsets is None else offsets, "robot.opw.offsets", 6),
+                as_vector([1.0] * 6 if signs is None else signs, "robot.opw.sign_corrections", 6),
+                as_vector([-math.pi] * 6 if lower is None else lower, "robot.lower", 6),
+                as_vector([math.pi] * 6 if upper is None else upper, "robot.upper", 6),
+                name,
+            )
+        )
         return robot if link_radii is None else robot.with_link_radii(link_radii)
 
     @classmethod
@@ -157,18 +204,39 @@ class Robot:
                     except ValueError as exc:  # the file named, not found or not readable: say which key named it
                         raise ValueError(f"opw: {exc}") from None
                     opw = {**opw, "offsets": [x / scale for x in opw["offsets"]]}  # radians there, whatever `unit` says
-                robot = cls.from_opw(*(opw[k] for k in _OPW_LENGTHS), offsets=angles(opw.get("offsets")),
-                                     signs=opw.get("sign_corrections"), lower=angles(limits["lower"]),
-                                     upper=angles(limits["upper"]), name=name)
+                robot = cls.from_opw(
+                    *(opw[k] for k in _OPW_LENGTHS),
+                    offsets=angles(opw.get("offsets")),
+                    signs=opw.get("sign_corrections"),
+                    lower=angles(limits["lower"]),
+                    upper=angles(limits["upper"]),
+                    name=name,
+                )
             else:
                 dh = table["dh"]
-                robot = cls(_core.Robot(*(as_vector(v, f"robot.{k}", 6) for k, v in (
-                    ("alpha", angles(dh["alpha"])), ("a", dh["a"]), ("d", dh["d"]), ("lower", angles(limits["lower"])),
-                    ("upper", angles(limits["upper"])), ("offset", angles(dh.get("offset", [0.0] * 6))))),
-                    name, None if "signs" not in table else list(as_vector(table["signs"], "robot.signs", 6))))
+                robot = cls(
+                    _core.Robot(
+                        *(
+                            as_vector(v, f"robot.{k}", 6)
+                            for k, v in (
+                                ("alpha", angles(dh["alpha"])),
+                                ("a", dh["a"]),
+                                ("d", dh["d"]),
+                                ("lower", angles(limits["lower"])),
+                                ("upper", angles(limits["upper"])),
+                                ("offset", angles(dh.get("offset", [0.0] * 6))),
+                            )
+                        ),
+                        name,
+                        None if "signs" not in table else list(as_vector(table["signs"], "robot.signs", 6)),
+                    )
+                )
             if "mount" in table or "flange" in table:
-                robot = Robot(robot._core.with_mount_and_flange(_frame(table.get("mount"), scale),
-                                                                 _frame(table.get("flange"), scale)))
+                robot = Robot(
+                    robot._core.with_mount_and_flange(
+                        _frame(table.get("mount"), scale), _frame(table.get("flange"), scale)
+                    )
+                )
             if "link_radii" in table:
                 robot = robot.with_link_radii(table["link_radii"])
             if "base" in table:
@@ -178,13 +246,19 @@ class Robot:
             if "max_velocity" in table or "max_acceleration" in table:
                 robot = robot.with_joint_speed_limits(
                     angles(table["max_velocity"]) if "max_velocity" in table else robot.max_velocity,
-                    angles(table["max_acceleration"]) if "max_acceleration" in table else robot.max_acceleration)
+                    angles(table["max_acceleration"]) if "max_acceleration" in table else robot.max_acceleration,
+                )
             if "link_capsules" in table:
-                robot = Robot(robot._core.with_link_capsules(
-                    [None if not c else (c["a"], c["b"], float(c["radius"])) for c in table["link_capsules"]]))
+                robot = Robot(
+                    robot._core.with_link_capsules(
+                        [None if not c else (c["a"], c["b"], float(c["radius"])) for c in table["link_capsules"]]
+                    )
+                )
             return robot
         except FileNotFoundError as exc:
-            raise ValueError(f"{where}.{'urdf' if 'urdf' in table else 'opw'}: no such file: {exc.filename or exc}") from None
+            raise ValueError(
+                f"{where}.{'urdf' if 'urdf' in table else 'opw'}: no such file: {exc.filename or exc}"
+            ) from None
         except ValueError as exc:
             raise ValueError(f"{where}: {exc}") from None
 
@@ -210,19 +284,26 @@ class Robot:
     def to_dict(self) -> dict:
         """The TOML table that rebuilds this robot (radians): the canonical D-H table with its signs,
         frames (only those that are not the identity), speeds and link capsules (when it has any)."""
-        table = {"name": self.name, "unit": "rad",
-                 "dh": {"alpha": self.alpha, "a": self.a, "d": self.d, "offset": self.offset},
-                 "limits": {"lower": self.lower, "upper": self.upper}, "link_radii": self.link_radii,
-                 "signs": self.signs, "max_velocity": self.max_velocity.tolist(),
-                 "max_acceleration": self.max_acceleration.tolist()}
+        table = {
+            "name": self.name,
+            "unit": "rad",
+            "dh": {"alpha": self.alpha, "a": self.a, "d": self.d, "offset": self.offset},
+            "limits": {"lower": self.lower, "upper": self.upper},
+            "link_radii": self.link_radii,
+            "signs": self.signs,
+            "max_velocity": self.max_velocity.tolist(),
+            "max_acceleration": self.max_acceleration.tolist(),
+        }
         for key in ("mount", "flange", "base", "tool"):
             matrix = np.asarray(getattr(self._core, key))
             if not np.array_equal(matrix, np.eye(4)):
                 table[key] = {"matrix": matrix.tolist()}
         capsules = self._core.link_capsules
         if any(c is not None for c in capsules):
-            table["link_capsules"] = [{} if c is None else {"a": list(map(float, c[0])), "b": list(map(float, c[1])),
-                                                            "radius": float(c[2])} for c in capsules]
+            table["link_capsules"] = [
+                {} if c is None else {"a": list(map(float, c[0])), "b": list(map(float, c[1])), "radius": float(c[2])}
+                for c in capsules
+            ]
         return table
 
     def __reduce__(self):
@@ -279,8 +360,12 @@ class Robot:
 
     def with_joint_speed_limits(self, velocity, acceleration) -> Robot:
         """A copy with these joint speed limits (six finite values > 0 each; rad/s and rad/s²)."""
-        return Robot(self._core.with_joint_speed_limits(list(as_vector(velocity, "robot.max_velocity", 6)),
-                                                        list(as_vector(acceleration, "robot.max_acceleration", 6))))
+        return Robot(
+            self._core.with_joint_speed_limits(
+                list(as_vector(velocity, "robot.max_velocity", 6)),
+                list(as_vector(acceleration, "robot.max_acceleration", 6)),
+            )
+        )
 
     def arm_clearance(self, q, obstacles=()):
         """Whole-arm clearance (m): the link capsules against the boxes, min over links and boxes.
@@ -325,8 +410,10 @@ class Robot:
             if not isinstance(out, IKSolutions):
                 raise TypeError(f"out must be a bezga.IKSolutions (e.g. an earlier answer), got {type(out).__name__}")
             n = poses.shape[0]
-            lent = tuple(_lent_array(getattr(out, name), name, shape, poses)
-                         for name, shape in (("q", (n, 8, 6)), ("valid", (n, 8)), ("reachable", (n, 8)), ("singular", (n, 8))))
+            lent = tuple(
+                _lent_array(getattr(out, name), name, shape, poses)
+                for name, shape in (("q", (n, 8, 6)), ("valid", (n, 8)), ("reachable", (n, 8)), ("singular", (n, 8)))
+            )
         q, valid, reachable, singular = self._core.ik(poses, ref, lent)
         if out is not None:
             return out
@@ -377,11 +464,12 @@ def _lent_array(array, name: str, shape: tuple, source: np.ndarray, source_name:
     explicit (a single pose's (8, 6) becomes (1, 8, 6)); the core checks dtype and layout."""
     if not isinstance(array, np.ndarray):
         raise ValueError(f"out.{name} must be a numpy array, got {type(array).__name__}")
-    if array.size != int(np.prod(shape)) or array.shape[-len(shape) + 1:] != shape[1:]:
+    if array.size != int(np.prod(shape)) or array.shape[-len(shape) + 1 :] != shape[1:]:
         raise ValueError(f"out.{name} must have shape {shape} (or {shape[1:]} for one pose), got {array.shape}")
     if np.may_share_memory(array, source):
-        raise ValueError(f"out.{name} shares memory with {source_name}: the kernel would overwrite input it has not "
-                         "read yet")
+        raise ValueError(
+            f"out.{name} shares memory with {source_name}: the kernel would overwrite input it has not read yet"
+        )
     return array.reshape(shape) if array.flags.c_contiguous else array
 
 
@@ -420,13 +508,18 @@ def _vector_errors(value, key: str, n: int = 6, positive: bool = False) -> list[
 def _frame_errors(value, key: str) -> list[str]:
     if not isinstance(value, dict):
         return [f"{key}: must be a table with xyz (m) and rpy, or matrix (4x4), got {show(value)}"]
-    errors = [f"{key}.{k}: unknown key (known: {', '.join(sorted(_FRAME_KEYS))})" for k in value if k not in _FRAME_KEYS]
+    errors = [
+        f"{key}.{k}: unknown key (known: {', '.join(sorted(_FRAME_KEYS))})" for k in value if k not in _FRAME_KEYS
+    ]
     if "matrix" in value:
         if set(value) & {"xyz", "rpy"}:
             errors.append(f"{key}: give either matrix or xyz/rpy, not both")
         m = value["matrix"]
-        if (not isinstance(m, list) or len(m) != 4
-                or not all(isinstance(r, list) and len(r) == 4 and all(map(_finite_number, r)) for r in m)):
+        if (
+            not isinstance(m, list)
+            or len(m) != 4
+            or not all(isinstance(r, list) and len(r) == 4 and all(map(_finite_number, r)) for r in m)
+        ):
             errors.append(f"{key}.matrix: must be 4 rows of 4 finite numbers, got {show(m)}")
     for k in ("xyz", "rpy"):
         if k in value:
@@ -438,8 +531,11 @@ def robot_table_errors(table, where: str = "robot") -> list[str]:
     """Every problem with a robot table, each naming its key path."""
     if not isinstance(table, dict):
         return [f"{where} must be a table, got {type(table).__name__}"]
-    errors = [f"{where}.{key}: unknown key (known: {', '.join(sorted(_ROBOT_KEYS))})"
-              for key in table if key not in _ROBOT_KEYS]
+    errors = [
+        f"{where}.{key}: unknown key (known: {', '.join(sorted(_ROBOT_KEYS))})"
+        for key in table
+        if key not in _ROBOT_KEYS
+    ]
     forms = [key for key in ("dh", "opw", "urdf") if key in table]
     if len(forms) > 1:
         errors.append(f"{where}: give one of dh, opw or urdf, got {', '.join(forms)}")
@@ -448,7 +544,11 @@ def robot_table_errors(table, where: str = "robot") -> list[str]:
             errors += _frame_errors(table[key], f"{where}.{key}")
     if "signs" in table:
         signs = table["signs"]
-        if not isinstance(signs, list) or len(signs) != 6 or any(isinstance(x, bool) or x not in (1, -1) for x in signs):
+        if (
+            not isinstance(signs, list)
+            or len(signs) != 6
+            or any(isinstance(x, bool) or x not in (1, -1) for x in signs)
+        ):
             errors.append(f"{where}.signs: must be six values +1 or -1, got {show(signs)}")
     for key in ("max_velocity", "max_acceleration"):
         if key in table:
@@ -459,15 +559,25 @@ def robot_table_errors(table, where: str = "robot") -> list[str]:
             errors.append(f"{where}.link_capsules: must be six tables ({{}} or a, b, radius), got {show(caps)}")
         else:
             for i, c in enumerate(caps):
-                if c and (set(c) != _CAPSULE_KEYS or _vector_errors(c["a"], "a", 3) or _vector_errors(c["b"], "b", 3)
-                          or not _finite_number(c["radius"]) or c["radius"] < 0):
-                    errors.append(f"{where}.link_capsules[{i}]: must be {{}} or a (3), b (3), radius >= 0, got {show(c)}")
+                if c and (
+                    set(c) != _CAPSULE_KEYS
+                    or _vector_errors(c["a"], "a", 3)
+                    or _vector_errors(c["b"], "b", 3)
+                    or not _finite_number(c["radius"])
+                    or c["radius"] < 0
+                ):
+                    errors.append(
+                        f"{where}.link_capsules[{i}]: must be {{}} or a (3), b (3), radius >= 0, got {show(c)}"
+                    )
     if "urdf" in table:
         for key in ("urdf", "base_link", "tip_link"):
             if key in table and (not isinstance(table[key], str) or not table[key]):
                 errors.append(f"{where}.{key}: must be a non-empty string, got {show(table[key])}")
-        errors += [f"{where}.{key}: not allowed with {where}.urdf (the URDF gives it)" for key in ("limits", "signs")
-                   if key in table]
+        errors += [
+            f"{where}.{key}: not allowed with {where}.urdf (the URDF gives it)"
+            for key in ("limits", "signs")
+            if key in table
+        ]
     elif any(k in table for k in ("base_link", "tip_link")):
         errors.append(f"{where}.base_link/tip_link: only with {where}.urdf")
     if "opw" in table:
@@ -478,11 +588,17 @@ def robot_table_errors(table, where: str = "robot") -> list[str]:
         elif not isinstance(opw, dict):
             errors.append(f"{where}.opw: must be a table with {', '.join(_OPW_LENGTHS)}, offsets, sign_corrections")
         else:
-            errors += [f"{where}.opw.{key}: unknown key (known: {', '.join(sorted(_OPW_KEYS))})" for key in opw
-                       if key not in _OPW_KEYS]
+            errors += [
+                f"{where}.opw.{key}: unknown key (known: {', '.join(sorted(_OPW_KEYS))})"
+                for key in opw
+                if key not in _OPW_KEYS
+            ]
             errors += [f"{where}.opw.{key}: missing (metres)" for key in _OPW_LENGTHS if key not in opw]
-            errors += [f"{where}.opw.{key}: must be a finite number (metres), got {show(opw[key])}" for key in _OPW_LENGTHS
-                       if key in opw and not _finite_number(opw[key])]
+            errors += [
+                f"{where}.opw.{key}: must be a finite number (metres), got {show(opw[key])}"
+                for key in _OPW_LENGTHS
+                if key in opw and not _finite_number(opw[key])
+            ]
             for key in ("offsets", "sign_corrections"):
                 if key in opw:
                     errors += _vector_errors(opw[key], f"{where}.opw.{key}")
@@ -495,8 +611,12 @@ def robot_table_errors(table, where: str = "robot") -> list[str]:
         errors.append(f"{where}.name: must be a string, got {show(table['name'])}")
     if "link_radii" in table:
         radii = table["link_radii"]
-        if (not isinstance(radii, list) or len(radii) != 6 or not all(map(_finite_number, radii))
-                or any(r < 0 for r in radii)):
+        if (
+            not isinstance(radii, list)
+            or len(radii) != 6
+            or not all(map(_finite_number, radii))
+            or any(r < 0 for r in radii)
+        ):
             errors.append(f"{where}.link_radii: must be six finite numbers >= 0 (metres), got {show(radii)}")
     sections = [] if "urdf" in table else [("limits", _LIMIT_KEYS, _LIMIT_KEYS)]
     if not forms or "dh" in table:
@@ -506,7 +626,9 @@ def robot_table_errors(table, where: str = "robot") -> list[str]:
         if not isinstance(sub, dict):
             errors.append(f"{where}.{section}: missing table with {', '.join(sorted(required))}")
             continue
-        errors += [f"{where}.{section}.{key}: unknown key (known: {', '.join(sorted(keys))})" for key in sub if key not in keys]
+        errors += [
+            f"{where}.{section}.{key}: unknown key (known: {', '.join(sorted(keys))})" for key in sub if key not in keys
+        ]
         for key in sorted(keys):
             if key not in sub:
                 if key in required:

@@ -38,8 +38,9 @@ class Box:
         for axis, lo, hi in zip("xyz", self.min, self.max):
             for end, value in (("min", lo), ("max", hi)):
                 if abs(value) > MAX_OBSTACLE_COORDINATE:
-                    raise ValueError(f"box: {axis} {end} must be at most {MAX_OBSTACLE_COORDINATE:g} m in magnitude, "
-                                     f"got {value:g}")
+                    raise ValueError(
+                        f"box: {axis} {end} must be at most {MAX_OBSTACLE_COORDINATE:g} m in magnitude, got {value:g}"
+                    )
             if lo > hi:
                 raise ValueError(f"box: {axis} min {lo:g} is above max {hi:g}")
 
@@ -102,8 +103,10 @@ class Scenario:
             set_("goal_rpy", as_vector(self.goal_rpy, "goal_rpy", 3))
         set_("points", as_int(self.points, "points"))
         if not 2 <= self.points <= MAX_POINTS:
-            raise ValueError(f"points must be {'at least 2' if self.points < 2 else f'at most {MAX_POINTS}'}, "
-                             f"got {show(self.points)}")
+            raise ValueError(
+                f"points must be {'at least 2' if self.points < 2 else f'at most {MAX_POINTS}'}, "
+                f"got {show(self.points)}"
+            )
         set_("obstacles", as_boxes(self.obstacles))
         set_("safe_distance", as_float(self.safe_distance, "safe_distance"))
         if self.safe_distance < 0:
@@ -155,9 +158,13 @@ class GAConfig:
             if not 0.0 <= getattr(self, name) <= 1.0:
                 raise ValueError(f"{name} is a probability and must be in [0, 1], got {getattr(self, name):g}")
         if not 1 <= self.tournament <= self.population:
-            raise ValueError(f"tournament must be between 1 and population ({self.population}), got {show(self.tournament)}")
+            raise ValueError(
+                f"tournament must be between 1 and population ({self.population}), got {show(self.tournament)}"
+            )
         if not 0 <= self.elite < self.population:
-            raise ValueError(f"elite must be between 0 and population - 1 ({self.population - 1}), got {show(self.elite)}")
+            raise ValueError(
+                f"elite must be between 0 and population - 1 ({self.population - 1}), got {show(self.elite)}"
+            )
         if self.bounds <= 0:
             raise ValueError(f"bounds must be positive, got {self.bounds:g}")
         # The GA draws genes as -bounds + 2 * bounds * U (ga.hpp): beyond half the largest float that
@@ -171,13 +178,17 @@ class GAConfig:
         if self.early_stop < 0:
             raise ValueError(f"early_stop must be at least 0 (0 = off), got {show(self.early_stop)}")
         if not 0 <= self.threads <= MAX_THREADS:
-            raise ValueError(f"threads must be between 0 (the default: OMP_NUM_THREADS, else one per core) and {MAX_THREADS}, got {show(self.threads)}")
+            raise ValueError(
+                f"threads must be between 0 (the default: OMP_NUM_THREADS, else one per core) and {MAX_THREADS}, got {show(self.threads)}"
+            )
         if not isinstance(self.refine, bool):
             raise TypeError(f"refine must be True or False, got {show(self.refine)} ({type(self.refine).__name__})")
         for name, allowed in (("mutation_operator", ("gaussian", "uniform")), ("objective", ("paper", "executable"))):
             value = getattr(self, name)
             if not isinstance(value, str):
-                raise TypeError(f"{name} must be a string ({' or '.join(map(repr, allowed))}), got {show(value)} "
-                                f"({type(value).__name__})")
+                raise TypeError(
+                    f"{name} must be a string ({' or '.join(map(repr, allowed))}), got {show(value)} "
+                    f"({type(value).__name__})"
+                )
             if value not in allowed:
                 raise ValueError(f"{name} must be {' or '.join(map(repr, allowed))}, got {show(value)}")

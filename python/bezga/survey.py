@@ -62,11 +62,17 @@ class Survey:
 
     def report(self) -> str:
         """The totals and each configuration's intervals (0-based point numbers, said in the first line)."""
-        lines = [f"{_count(len(self.points))}, {self.total} available configurations "
-                 f"(of {4 * len(self.points)}), {_count(len(self.unavailable))} with none (point numbers 0-based)"]
+        lines = [
+            f"{_count(len(self.points))}, {self.total} available configurations "
+            f"(of {4 * len(self.points)}), {_count(len(self.unavailable))} with none (point numbers 0-based)"
+        ]
         for k, name in enumerate(CONFIGURATIONS):
-            lines.append(f"  C{k + 1} {name:<10} {_count(int(self.available[:, k].sum()), 5)}: {format_runs(self.intervals[k])}")
-        lines.append(f"  none          {_count(len(self.unavailable), 5)}: {format_runs(runs(~self.available.any(axis=1)))}")
+            lines.append(
+                f"  C{k + 1} {name:<10} {_count(int(self.available[:, k].sum()), 5)}: {format_runs(self.intervals[k])}"
+            )
+        lines.append(
+            f"  none          {_count(len(self.unavailable), 5)}: {format_runs(runs(~self.available.any(axis=1)))}"
+        )
         return "\n".join(lines)
 
 
@@ -86,16 +92,22 @@ def why_none(robot: Robot, line: Survey, rpy=(0.0, 0.0, 0.0)) -> list[str]:
     vec = "(" + ", ".join(f"{x:g}" for x in rpy) + ")"
     lines = []
     if far:
-        lines.append(f"{_count(far)} with none {'is' if far == 1 else 'are'} out of {robot.name}'s reach with the tool "
-                     f"at rpy {vec} (the wrist centre up to {excess.max():.3f} m beyond it): move the line into "
-                     f"the workspace or try another orientation (--rpy)")
+        lines.append(
+            f"{_count(far)} with none {'is' if far == 1 else 'are'} out of {robot.name}'s reach with the tool "
+            f"at rpy {vec} (the wrist centre up to {excess.max():.3f} m beyond it): move the line into "
+            f"the workspace or try another orientation (--rpy)"
+        )
     if far < missing.size:
-        lines.append(f"{_count(int(missing.size - far))} with none {'is' if missing.size - far == 1 else 'are'} "
-                     f"within reach at rpy {vec}, but every IK solution there leaves {robot.name}'s joint limits")
+        lines.append(
+            f"{_count(int(missing.size - far))} with none {'is' if missing.size - far == 1 else 'are'} "
+            f"within reach at rpy {vec}, but every IK solution there leaves {robot.name}'s joint limits"
+        )
     if not np.allclose(rpy, (np.pi, 0.0, 0.0)):
         down = int(Robot.arm_configurations(robot.validity(line.points[missing], (np.pi, 0.0, 0.0))).any(axis=1).sum())
-        lines.append(f"with the tool pointing down (--rpy {np.pi:.4f} 0 0), {down or 'none'} of them "
-                     f"{'has' if down == 1 else 'have'} a configuration")
+        lines.append(
+            f"with the tool pointing down (--rpy {np.pi:.4f} 0 0), {down or 'none'} of them "
+            f"{'has' if down == 1 else 'have'} a configuration"
+        )
     return lines
 
 

@@ -14,8 +14,8 @@ rest and is sampled at ``rate`` Hz, its optimal duration rounded up to whole con
 
 from __future__ import annotations
 
-import math
 import dataclasses
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -57,7 +57,7 @@ class Trajectory:
         """Made for a path a controller must not run (status not "executable", unsafe_ok=True)."""
         return self.status not in ("", "executable")
 
-    def marked(self, status: str, reason: str) -> "Trajectory":
+    def marked(self, status: str, reason: str) -> Trajectory:
         """This trajectory labelled with the status and reason of the path it follows."""
         return dataclasses.replace(self, status=status, reason=reason)
 
@@ -76,8 +76,10 @@ class Trajectory:
     def summary(self) -> str:
         tool = "" if math.isinf(self.max_tool_speed) else f", tool speed <= {self.max_tool_speed:g} m/s"
         unsafe = f"UNSAFE, for study only (path {self.status}: {self.reason}) " if self.unsafe else ""
-        return (f"{unsafe}trajectory: {self.duration:.3f} s ({len(self.t)} samples at {self.rate:g} Hz; optimum "
-                f"{self.optimal_duration:.4f} s), peak tool speed {self.tool_speed.max():.3f} m/s{tool}")
+        return (
+            f"{unsafe}trajectory: {self.duration:.3f} s ({len(self.t)} samples at {self.rate:g} Hz; optimum "
+            f"{self.optimal_duration:.4f} s), peak tool speed {self.tool_speed.max():.3f} m/s{tool}"
+        )
 
     def columns(self) -> dict[str, np.ndarray]:
         """The samples as named columns: t, q1..q6, qd1..qd6, qdd1..qdd6, tool_speed, s."""
@@ -104,10 +106,17 @@ class Trajectory:
 
         path = Path(path)
         table = pa.table(self.columns())
-        metadata = {"rate": self.rate, "duration": self.duration, "optimal_duration": self.optimal_duration,
-                    "max_velocity": self.max_velocity.tolist(), "max_acceleration": self.max_acceleration.tolist(),
-                    "max_tool_speed": None if math.isinf(self.max_tool_speed) else self.max_tool_speed,
-                    "status": self.status, "reason": self.reason, "unsafe": self.unsafe}
+        metadata = {
+            "rate": self.rate,
+            "duration": self.duration,
+            "optimal_duration": self.optimal_duration,
+            "max_velocity": self.max_velocity.tolist(),
+            "max_acceleration": self.max_acceleration.tolist(),
+            "max_tool_speed": None if math.isinf(self.max_tool_speed) else self.max_tool_speed,
+            "status": self.status,
+            "reason": self.reason,
+            "unsafe": self.unsafe,
+        }
         import json
 
         from .io.files import write_atomic
@@ -118,7 +127,9 @@ class Trajectory:
 
 def _limits(robot: Robot, max_velocity, max_acceleration, max_tool_speed) -> tuple[np.ndarray, np.ndarray, float]:
     velocity = robot.max_velocity if max_velocity is None else as_vector(max_velocity, "max_velocity", 6)
-    acceleration = robot.max_acceleration if max_acceleration is None else as_vector(max_acceleration, "max_acceleration", 6)
+    acceleration = (
+        robot.max_acceleration if max_acceleration is None else as_vector(max_acceleration, "max_acceleration", 6)
+    )
     for name, values, unit in (("max_velocity", velocity, "rad/s"), ("max_acceleration", acceleration, "rad/s²")):
         bad = np.flatnonzero(~(np.asarray(values) > 0))
         if bad.size:
@@ -138,8 +149,9 @@ def _rate(rate) -> float:
     return value
 
 
-def time_parameterize(robot: Robot, q_path, *, s=None, max_velocity=None, max_acceleration=None,
-                      max_tool_speed=None, rate=DEFAULT_RATE) -> Trajectory:
+def time_parameterize(
+    robot: Robot, q_path, *, s=None, max_velocity=None, max_acceleration=None, max_tool_speed=None, rate=DEFAULT_RATE
+) -> Trajectory:
     """The time-optimal trajectory along the joint path ``q_path`` (n, 6), n >= 2, from rest to rest.
 
     ``s`` (n,) strictly increasing path-parameter values of the samples (None: i / (n - 1), the Bézier
@@ -158,9 +170,20 @@ def time_parameterize(robot: Robot, q_path, *, s=None, max_velocity=None, max_ac
         grid = grid[0]
     velocity, acceleration, tool = _limits(robot, max_velocity, max_acceleration, max_tool_speed)
     r = _core.time_parameterize(robot._core, path, grid, velocity.tolist(), acceleration.tolist(), tool, _rate(rate))
-    return Trajectory(t=r["t"], q=r["q"], qd=r["qd"], qdd=r["qdd"], tool_speed=r["tool_speed"], s=r["s"],
-                      duration=float(r["duration"]), optimal_duration=float(r["optimal_duration"]), rate=float(r["rate"]),
-                      max_velocity=velocity, max_acceleration=acceleration, max_tool_speed=tool)
+    return Trajectory(
+        t=r["t"],
+        q=r["q"],
+        qd=r["qd"],
+        qdd=r["qdd"],
+        tool_speed=r["tool_speed"],
+        s=r["s"],
+        duration=float(r["duration"]),
+        optimal_duration=float(r["optimal_duration"]),
+        rate=float(r["rate"]),
+        max_velocity=velocity,
+        max_acceleration=acceleration,
+        max_tool_speed=tool,
+    )
 
 
 def executable_joint_path(report) -> np.ndarray:
@@ -168,6 +191,8 @@ def executable_joint_path(report) -> np.ndarray:
     if not report.executable:
         if report.coverage == 1:  # one branch covers it, the joint interpolation leaves the path
             raise ValueError(f"path is not executable: between its samples, {report.deviation_text()}")
-        raise ValueError(f"path is not executable: its best IK branch covers {report.coverage:.1%} of the points "
-                         f"(a trajectory needs one continuous branch from A to B)")
+        raise ValueError(
+            f"path is not executable: its best IK branch covers {report.coverage:.1%} of the points "
+            f"(a trajectory needs one continuous branch from A to B)"
+        )
     return np.asarray(report.joint_angles, dtype=float)

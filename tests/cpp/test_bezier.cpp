@@ -3,8 +3,8 @@
 #include <cmath>
 #include <random>
 
-#include "bezga/geometry/bezier.hpp"
 #include "bezga/core/error.hpp"
+#include "bezga/geometry/bezier.hpp"
 
 namespace bezga {
 namespace {

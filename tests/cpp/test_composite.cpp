@@ -6,9 +6,9 @@
 #include <random>
 #include <string>
 
-#include "bezga/geometry/composite.hpp"
-#include "bezga/core/error.hpp"
 #include "bezga/analysis/executable.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/geometry/composite.hpp"
 #include "bezga/planning/planner.hpp"
 
 namespace bezga {

@@ -8,9 +8,9 @@
 #include <string>
 #include <utility>
 
-#include "bezga/core/error.hpp"
-#include "bezga/collision/capsules.hpp"
 #include "bezga/analysis/executable.hpp"
+#include "bezga/collision/capsules.hpp"
+#include "bezga/core/error.hpp"
 
 namespace bezga {
 namespace {
@@ -129,7 +129,7 @@ TEST(Executable, WristFlipBreaksOnTheStepLimitWithOrWithoutCrossing) {
   for (const bool crossing : {true, false}) {
     options.wrist_crossing = crossing;
     const ExecutableReport r = analyse_executable(robot, points, orientation, {}, options);
-    EXPECT_LT(r.branch_coverage[b], 1.0) << "crossing " << crossing;  // (other arm configurations are far from
+    EXPECT_LT(r.branch_coverage[b], 1.0) << "crossing " << crossing;      // (other arm configurations are far from
     EXPECT_LT(r.branch_coverage[b ^ 1], 1.0) << "crossing " << crossing;  // the singularity and need not flip)
   }
   options.max_joint_step = 2.0;  // a loose limit lets it through
@@ -228,13 +228,15 @@ TEST(Executable, SingularityMarginsMatchClosedFormValues) {
   Pose on_axis = Pose::Identity();
   on_axis(2, 3) = 0.705;
   EXPECT_TRUE(solve_ik(robot, on_axis).singular[s.best_branch] & kShoulderSingular);
-  EXPECT_NEAR(s.elbow_margin, std::min(std::hypot(0.1, 0.23) - std::abs(a2 - forearm), a2 + forearm - std::hypot(0.1, 0.23)), 1e-9);
+  EXPECT_NEAR(s.elbow_margin,
+              std::min(std::hypot(0.1, 0.23) - std::abs(a2 - forearm), a2 + forearm - std::hypot(0.1, 0.23)), 1e-9);
 }
 
 TEST(Executable, ClearanceAlongTheStretchComesFromFcl) {
   const Robot robot = Robot::preset("paper-limited");
   const JointLine line = joint_line(robot, kGeneral, 0, 0.4, 41);
-  const std::vector<Box> boxes = {Box::from_limits(0.5, -0.2, 0.0, 0.7, 0.2, 0.2), Box::from_limits(-1, -1, -1, 1, 1, -0.9)};
+  const std::vector<Box> boxes = {Box::from_limits(0.5, -0.2, 0.0, 0.7, 0.2, 0.2),
+                                  Box::from_limits(-1, -1, -1, 1, 1, -0.9)};
   const ExecutableReport r = analyse_executable(robot, line.points, line.orientation, boxes);
   ASSERT_TRUE(r.executable);
   double smallest = std::numeric_limits<double>::infinity();
@@ -287,7 +289,8 @@ TEST(Executable, BadInputNamesTheField) {
   ExecutableOptions options;
   options.max_joint_step = NAN;
   expect_invalid([&] { analyse_executable(robot, ok, fixed, {}, options); }, "max_joint_step must be finite");
-  expect_invalid([&] { analyse_executable(robot, ok, fixed, {Box::from_limits(1, 0, 0, 0, 1, 1)}); }, "obstacles[0]: x min");
+  expect_invalid([&] { analyse_executable(robot, ok, fixed, {Box::from_limits(1, 0, 0, 0, 1, 1)}); },
+                 "obstacles[0]: x min");
 }
 
 // Between the samples (issue 11): joint 0 alone turns the tool point on a circle about the
@@ -299,7 +302,8 @@ TEST(Executable, CoarseArcLeavesThePathBetweenTheSamples) {
   Vector6d q1 = kGeneral;
   q1[0] += 1.0;
   // The axis of joint 0 is the world z axis through the origin.
-  ASSERT_LT((robot.fk(q1).topRightCorner<3, 1>() - Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()) * p0).norm(), 1e-12);
+  ASSERT_LT((robot.fk(q1).topRightCorner<3, 1>() - Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()) * p0).norm(),
+            1e-12);
   const double rho = std::hypot(p0.x(), p0.y());
 
   const JointLine coarse = joint_line(robot, kGeneral, 0, 1.0, 6);  // steps of 0.2 rad
@@ -345,7 +349,8 @@ std::pair<double, double> deviation_at(const Robot& robot, const Points& points,
   const Vector6d q = (1 - t) * r.joint_angles.row(i).transpose() + t * r.joint_angles.row(i + 1).transpose();
   const Pose f = robot.fk(q);
   const Eigen::Vector3d p = (1 - t) * points.row(i).transpose() + t * points.row(i + 1).transpose();
-  const Eigen::Quaterniond planned = Eigen::Quaterniond(orientation.at(i, n)).slerp(t, Eigen::Quaterniond(orientation.at(i + 1, n)));
+  const Eigen::Quaterniond planned =
+      Eigen::Quaterniond(orientation.at(i, n)).slerp(t, Eigen::Quaterniond(orientation.at(i + 1, n)));
   const Eigen::AngleAxisd turn(planned.toRotationMatrix().transpose() * f.topLeftCorner<3, 3>());
   return {(f.topRightCorner<3, 1>() - p).norm(), turn.angle()};
 }
@@ -402,7 +407,8 @@ TEST(Executable, BisectsWhereTheMidpointDoesNotBoundTheDeviation) {
   EXPECT_TRUE(r.executable);
   EXPECT_GT(r.deviation_evaluations, 3);
   double dense = 0;
-  for (int k = 1; k < 1024; ++k) dense = std::max(dense, deviation_at(robot, points, orientation, r, 0, k / 1024.0).first);
+  for (int k = 1; k < 1024; ++k)
+    dense = std::max(dense, deviation_at(robot, points, orientation, r, 0, k / 1024.0).first);
   const double midpoint = deviation_at(robot, points, orientation, r, 0, 0.5).first;
   EXPECT_GT(r.position_deviation, midpoint + 1e-4);
   EXPECT_LE(r.position_deviation, dense + 1e-12);
@@ -418,14 +424,17 @@ TEST(Executable, PrecisionsAreValidated) {
   for (const double bad : {0.0, -1e-3, double(NAN), double(INFINITY)}) {
     ExecutableOptions options;
     options.position_precision = bad;
-    expect_invalid([&] { analyse_executable(robot, ok, fixed, {}, options); }, "position_precision must be finite and > 0");
+    expect_invalid([&] { analyse_executable(robot, ok, fixed, {}, options); },
+                   "position_precision must be finite and > 0");
     options.position_precision = 1e-3;
     options.orientation_precision = bad;
-    expect_invalid([&] { analyse_executable(robot, ok, fixed, {}, options); }, "orientation_precision must be finite and > 0");
+    expect_invalid([&] { analyse_executable(robot, ok, fixed, {}, options); },
+                   "orientation_precision must be finite and > 0");
   }
   ExecutableOptions options;
   options.orientation_precision = -0.25;
-  expect_invalid([&] { analyse_executable(robot, ok, fixed, {}, options); }, "orientation_precision must be finite and > 0, got -0.25");
+  expect_invalid([&] { analyse_executable(robot, ok, fixed, {}, options); },
+                 "orientation_precision must be finite and > 0, got -0.25");
   options.orientation_precision = NAN;
   expect_invalid([&] { analyse_executable(robot, ok, fixed, {}, options); }, "got nan");
 }

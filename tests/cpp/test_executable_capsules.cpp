@@ -38,7 +38,7 @@ TEST(Capsules, SegmentBoxDistanceMatchesDenseSampling) {
   for (int trial = 0; trial < 300; ++trial) {
     const Box box = random_box(rng);
     Eigen::Vector3d a = random_point(rng), b = random_point(rng);
-    if (trial % 10 == 0) b = a;                         // a point
+    if (trial % 10 == 0) b = a;                               // a point
     if (trial % 10 == 1) b = a + Eigen::Vector3d(0.3, 0, 0);  // axis-parallel
     const double exact = segment_box_distance(box, a, b), sampled = sampled_segment_distance(box, a, b);
     ASSERT_LE(exact, sampled + 1e-12) << "trial " << trial;
@@ -70,13 +70,13 @@ TEST(Capsules, FclCapsuleClearanceMatchesDenseSampling) {
 TEST(Capsules, PaperArmAtZeroHasTheHandComputedPieces) {
   const Robot robot = Robot::preset("paper");
   const ArmCapsules caps = arm_capsules(robot, Vector6d::Zero());
-  const Eigen::Vector3d pieces[][2] = {
-      {{0, 0, 0}, {0, 0, 0.37}},          {{0, 0, 0.37}, {0.1, 0, 0.37}},       // link 1: d1 then a1
-      {{0.1, 0, 0.37}, {0.4, 0, 0.37}},                                          // link 2: a2
-      {{0.4, 0, 0.37}, {0.51136, 0, 0.37}},                                      // link 3: a3
-      {{0.51136, 0, 0.37}, {0.51136, 0, 0.07}},                                  // link 4: d4
-      {{0.51136, 0, 0.07}, {0.51136, 0, 0.07}},                                  // link 5: a sphere
-      {{0.51136, 0, 0.07}, {0.51136, 0, -0.035}}};                               // link 6: d6
+  const Eigen::Vector3d pieces[][2] = {{{0, 0, 0}, {0, 0, 0.37}},
+                                       {{0, 0, 0.37}, {0.1, 0, 0.37}},               // link 1: d1 then a1
+                                       {{0.1, 0, 0.37}, {0.4, 0, 0.37}},             // link 2: a2
+                                       {{0.4, 0, 0.37}, {0.51136, 0, 0.37}},         // link 3: a3
+                                       {{0.51136, 0, 0.37}, {0.51136, 0, 0.07}},     // link 4: d4
+                                       {{0.51136, 0, 0.07}, {0.51136, 0, 0.07}},     // link 5: a sphere
+                                       {{0.51136, 0, 0.07}, {0.51136, 0, -0.035}}};  // link 6: d6
   const int links[] = {0, 0, 1, 2, 3, 4, 5};
   ASSERT_EQ(caps.count, 7);
   for (int k = 0; k < 7; ++k) {
@@ -141,7 +141,9 @@ TEST(Capsules, TheBatchModelGivesTheSamePieces) {
   DHTable dh = Robot::preset("paper").dh();
   dh.offset = {0.3, -1.2, 0.1, 0.2, -0.2, 0.5};
   dh.d[1] = 0.05;  // a lateral offset: link 2 gets a z piece too
-  for (const Robot& robot : {Robot::preset("paper-limited"), Robot(dh, Robot::preset("paper").limits()).with_link_radii({0.1, 0.2, 0.3, 0.4, 0.5, 0.6})}) {
+  for (const Robot& robot :
+       {Robot::preset("paper-limited"),
+        Robot(dh, Robot::preset("paper").limits()).with_link_radii({0.1, 0.2, 0.3, 0.4, 0.5, 0.6})}) {
     const ArmCapsuleModel model(robot);
     for (int trial = 0; trial < 50; ++trial) {
       Vector6d q;

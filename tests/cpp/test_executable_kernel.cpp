@@ -65,7 +65,8 @@ TEST(BranchAngles, EveryVariantAgreesWithSolveIk) {
             if (!s.reachable[b]) continue;
             ++reachable;
             for (int j = 0; j < kJoints; ++j)
-              ASSERT_NEAR(wrap_angle(got[j] - s.q[b][j]), 0.0, 1e-9) << v << " point " << i << " branch " << b << " joint " << j;
+              ASSERT_NEAR(wrap_angle(got[j] - s.q[b][j]), 0.0, 1e-9)
+                  << v << " point " << i << " branch " << b << " joint " << j;
             ASSERT_EQ(singular[k], s.singular[b]) << v << " point " << i << " branch " << b;
             if (valid[k] != s.valid[b]) {
               ASSERT_TRUE(at_edge(robot, s.q[b])) << v << " point " << i << " branch " << b;

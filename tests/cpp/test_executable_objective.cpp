@@ -4,12 +4,12 @@
 
 #include <string>
 
-#include "bezga/core/error.hpp"
 #include "bezga/analysis/executable.hpp"
+#include "bezga/collision/capsules.hpp"
+#include "bezga/core/error.hpp"
 #include "bezga/planning/objective_executable.hpp"
 #include "bezga/planning/planner.hpp"
 #include "bezga/planning/roadmap.hpp"
-#include "bezga/collision/capsules.hpp"
 
 #include <algorithm>
 
@@ -28,11 +28,12 @@ double fitness_of_line(const ExecutableObjective& objective) {
 }
 
 ExecutableReport analysis_of_line(const ExecutableObjective& objective) {
-  const PlanResult line = objective.analyse((Points(2, 3) << objective.scenario().start.transpose(),
-                                             objective.scenario().goal.transpose()).finished());
+  const PlanResult line = objective.analyse(
+      (Points(2, 3) << objective.scenario().start.transpose(), objective.scenario().goal.transpose()).finished());
   ExecutableOptions options;
   options.max_joint_step = objective.max_joint_step();
-  return analyse_executable(objective.robot(), line.path, objective.orientation(), objective.scenario().obstacles, options);
+  return analyse_executable(objective.robot(), line.path, objective.orientation(), objective.scenario().obstacles,
+                            options);
 }
 
 TEST(ExecutableObjective, ScoresCoverageWhenNotExecutable) {

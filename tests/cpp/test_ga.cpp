@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -7,19 +10,16 @@
 #include <cstring>
 #include <mutex>
 #include <string>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 #include <vector>
 
 #include <omp.h>
 
+#include "../../cpp/src/planning/eval_pool.hpp"
 #include "bezga/core/error.hpp"
 #include "bezga/planning/ga.hpp"
 #include "bezga/planning/objective.hpp"
 #include "bezga/planning/planner.hpp"
-#include "../../cpp/src/planning/eval_pool.hpp"
 
 namespace bezga {
 namespace {
@@ -48,9 +48,12 @@ Scenario small_scenario() {
 // The Table 5 box for each order (the second-order one with its corners in order, docs/paper.md reading 7).
 Box table5_box(int order) {
   switch (order) {
-    case 2: return Box::from_limits(-0.2, 0.1, -0.3, 0.0, 0.5, 0.6);
-    case 3: return Box::from_limits(0.2, 0.3, 0.3, 0.4, 0.5, 0.6);
-    default: return Box::from_limits(-0.1, 0, 0.3, 0.4, 0.4, 0.5);
+    case 2:
+      return Box::from_limits(-0.2, 0.1, -0.3, 0.0, 0.5, 0.6);
+    case 3:
+      return Box::from_limits(0.2, 0.3, 0.3, 0.4, 0.5, 0.6);
+    default:
+      return Box::from_limits(-0.1, 0, 0.3, 0.4, 0.4, 0.5);
   }
 }
 
@@ -166,12 +169,13 @@ TEST(Ga, CopiesAreNotReevaluated) {
 
 TEST(Ga, ProgressCancelsAfterKGenerations) {
   int calls = 0;
-  const PlanResult r = Planner(limited(), small_scenario(), small_budget(2, 2)).plan(2, [&](int generation, double best, double mean) {
-    ++calls;
-    EXPECT_EQ(generation, calls);
-    EXPECT_GE(best, mean);
-    return generation < 4;
-  });
+  const PlanResult r =
+      Planner(limited(), small_scenario(), small_budget(2, 2)).plan(2, [&](int generation, double best, double mean) {
+        ++calls;
+        EXPECT_EQ(generation, calls);
+        EXPECT_GE(best, mean);
+        return generation < 4;
+      });
   EXPECT_TRUE(r.interrupted);
   EXPECT_EQ(r.generations_run, 4);
   EXPECT_EQ(calls, 4);
@@ -277,7 +281,8 @@ TEST(GaThreads, OpenMpsDefaultIsBoundedLikeTheSetting) {
     resolve_threads(c);
     ADD_FAILURE() << "accepted";
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("OMP_NUM_THREADS gives 100000 threads, more than the limit of 1024"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("OMP_NUM_THREADS gives 100000 threads, more than the limit of 1024"),
+              std::string::npos)
         << e.what();
   }
   omp_set_num_threads(3);
@@ -290,7 +295,8 @@ TEST(GaThreads, OpenMpsDefaultIsBoundedLikeTheSetting) {
 // Under a limit on processes, std::thread's "Resource temporarily unavailable" reached the user
 // as it was. A real limit: a child process, as an unprivileged user, with RLIMIT_NPROC at 4.
 TEST(GaThreads, AThreadTheMachineRefusesNamesTheSetting) {
-  if (::geteuid() != 0) GTEST_SKIP() << "needs root to take an unprivileged user's identity (RLIMIT_NPROC binds no root)";
+  if (::geteuid() != 0)
+    GTEST_SKIP() << "needs root to take an unprivileged user's identity (RLIMIT_NPROC binds no root)";
   int pipe_ends[2];
   ASSERT_EQ(::pipe(pipe_ends), 0);
   const pid_t child = ::fork();
@@ -321,7 +327,8 @@ TEST(GaThreads, AThreadTheMachineRefusesNamesTheSetting) {
   ::close(pipe_ends[1]);
   std::string message;
   char buffer[512];
-  for (ssize_t n; (n = ::read(pipe_ends[0], buffer, sizeof buffer)) > 0;) message.append(buffer, static_cast<std::size_t>(n));
+  for (ssize_t n; (n = ::read(pipe_ends[0], buffer, sizeof buffer)) > 0;)
+    message.append(buffer, static_cast<std::size_t>(n));
   ::close(pipe_ends[0]);
   int status = 0;
   ::waitpid(child, &status, 0);
@@ -356,7 +363,8 @@ TEST(EvalPool, AJobSlowerThanTheCallerAloneSendsTheNextJobsToTheCaller) {
     // In a job expected in parallel, the caller's first item waits (up to 1 s) until the worker
     // holds an item, so that the job has a stalled worker whatever the machine's load.
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-    while (item == 0 && expect_parallel && !worker_in_item && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    while (item == 0 && expect_parallel && !worker_in_item && std::chrono::steady_clock::now() < until)
+      std::this_thread::yield();
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   };
   std::vector<bool> parallel;  // whether each job used the worker
@@ -396,14 +404,17 @@ TEST(GaValidation, EveryRuleNamesItsField) {
   check([](GAConfig& c) { c.bounds = INFINITY; }, "ga.bounds");
   check([](GAConfig& c) { c.mutation_sigma = -1; }, "ga.mutation_sigma");
   check([](GAConfig& c) { c.early_stop = -1; }, "ga.early_stop must be at least 0");
-  check([](GAConfig& c) { c.num_threads = -2; }, "ga.num_threads must be between 0 (0 = OpenMP default) and 1024, got -2");
-  check([](GAConfig& c) { c.num_threads = 1025; }, "ga.num_threads must be between 0 (0 = OpenMP default) and 1024, got 1025");
+  check([](GAConfig& c) { c.num_threads = -2; },
+        "ga.num_threads must be between 0 (0 = OpenMP default) and 1024, got -2");
+  check([](GAConfig& c) { c.num_threads = 1025; },
+        "ga.num_threads must be between 0 (0 = OpenMP default) and 1024, got 1025");
   EXPECT_NO_THROW(validate(GAConfig{}));
-  EXPECT_THROW(Planner(limited(), small_scenario(), [] {
-                 GAConfig c;
-                 c.population = 1;
-                 return c;
-               }()),
+  EXPECT_THROW(Planner(limited(), small_scenario(),
+                       [] {
+                         GAConfig c;
+                         c.population = 1;
+                         return c;
+                       }()),
                InvalidArgument);
   EXPECT_EQ(parse_mutation_operator("uniform"), MutationOperator::kUniformReset);
   EXPECT_STREQ(to_string(parse_mutation_operator("gaussian")), "gaussian");

@@ -38,8 +38,9 @@ void on_every_variant(Check check) {
 // points for reachable.
 TEST(IkExtremes, FarPointsAreUnreachableOnEveryVariant) {
   const Robot robot = Robot::preset("paper");
-  const std::vector<double> far_points = {1e300, 1e300, 0.0, 1e160, 0.0, 0.0, -7.5e299, 7.5e299, 0.05,
-                                          1e154, 1e154, 0.0, 0.0, 0.0, 1e200, 3.0, 0.0, 0.5};  // the last: 3 m, out of reach
+  const std::vector<double> far_points = {
+      1e300, 1e300, 0.0, 1e160, 0.0, 0.0,   -7.5e299, 7.5e299, 0.05,
+      1e154, 1e154, 0.0, 0.0,   0.0, 1e200, 3.0,      0.0,     0.5};  // the last: 3 m, out of reach
   std::vector<double> positions;
   for (int copies = 0; copies < 4; ++copies) positions.insert(positions.end(), far_points.begin(), far_points.end());
   const std::size_t n = positions.size() / 3;

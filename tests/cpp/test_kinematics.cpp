@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
-#include <cmath>
 #include <random>
 
 #include "bezga/core/error.hpp"
@@ -29,8 +29,8 @@ KDL::Chain kdl_chain(const Robot& robot) {
   KDL::Chain chain;
   const DHTable& dh = robot.dh();
   for (int j = 0; j < kJoints; ++j)
-    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ),
-                                  KDL::Frame::DH(dh.a[j], dh.alpha[j], dh.d[j], dh.offset[j])));
+    chain.addSegment(
+        KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(dh.a[j], dh.alpha[j], dh.d[j], dh.offset[j])));
   return chain;
 }
 
@@ -102,7 +102,8 @@ TEST(Kinematics, BranchesKeepTheirPostureAlongASmoothPath) {
       ASSERT_EQ(s.reachable[b], previous.reachable[b]) << "reach changed along a path far from the workspace edge";
       if (!s.reachable[b]) continue;
       for (int j = 0; j < kJoints; ++j)
-        ASSERT_LT(angle_distance(s.q[b][j], previous.q[b][j]), 0.05) << kBranchNames[b] << " joint " << j << " step " << step;
+        ASSERT_LT(angle_distance(s.q[b][j], previous.q[b][j]), 0.05)
+            << kBranchNames[b] << " joint " << j << " step " << step;
     }
     // The generating configuration keeps one branch index all the way.
     int which = -1;

@@ -63,7 +63,8 @@ TEST(PaperObjective, HandComputedFitnessAndRoute) {
   for (int i = 0; i < 9; ++i) EXPECT_EQ(r.available.row(i).cast<int>().sum(), expected_counts[i]) << "point " << i;
   EXPECT_EQ(r.available(3, kFrontDown), 1);
   EXPECT_EQ(r.available(3, kBackDown), 1);
-  const int expected_route[9] = {kFrontDown, -1, kBackDown, kBackDown, kFrontDown, kFrontDown, kBackDown, -1, kFrontDown};
+  const int expected_route[9] = {kFrontDown, -1,        kBackDown, kBackDown, kFrontDown,
+                                 kFrontDown, kBackDown, -1,        kFrontDown};
   for (int i = 0; i < 9; ++i) EXPECT_EQ(r.route_configuration[i], expected_route[i]) << "point " << i;
   ASSERT_EQ(r.route.size(), 5u);
   EXPECT_EQ(r.route[1].configuration, kBackDown);
@@ -129,11 +130,12 @@ TEST(PaperObjective, ReportedClearanceIsFclAndMatchesTheClosedForm) {
   ASSERT_EQ(r.min_clearance.size(), 3);
   for (int k = 0; k < 3; ++k) {
     double closed = INFINITY;
-    for (int i = 0; i < s.points; ++i) closed = std::min(closed, point_box_distance(s.obstacles[k], r.path.row(i).transpose()));
+    for (int i = 0; i < s.points; ++i)
+      closed = std::min(closed, point_box_distance(s.obstacles[k], r.path.row(i).transpose()));
     EXPECT_NEAR(r.min_clearance[k], closed, 1e-12) << "box " << k;
   }
   EXPECT_NEAR(point_box_distance_fcl(s.obstacles[0], s.start), 0.1, 1e-12);  // A is 0.1 above the first box
-  EXPECT_LT(r.min_clearance[0], 0.1);  // and the line passes closer
+  EXPECT_LT(r.min_clearance[0], 0.1);                                        // and the line passes closer
 }
 
 TEST(PaperObjective, SeedStraightLineUnderPaperLimited) {
@@ -210,12 +212,22 @@ TEST(ScenarioValidation, EveryRuleNamesItsField) {
   check([](Scenario& s) { s.safe_distance = -0.1; }, "scenario.safe_distance must be finite and at least 0, got -0.1");
   check([](Scenario& s) { s.safe_distance = NAN; }, "scenario.safe_distance");
   check([](Scenario& s) { s.reduction = INFINITY; }, "scenario.reduction must be finite, got inf");
-  check([](Scenario& s) { s.obstacles = {Box::from_limits(0, 0, 0, 1, 1, 1), Box::from_limits(0.4, 0, 0, 0.2, 1, 1)}; },
-        "scenario.obstacles[1]: x min 0.4 is above max 0.2");
-  check([](Scenario& s) { s.start = {1.2, 0, 0.4}; },
-        "scenario.start (1.2, 0, 0.4) is out of reach: its wrist centre is 0.483 m beyond the arm's reach");
-  check([](Scenario& s) { s.goal = {-0.5, 0, 0.25}; },
-        "scenario.goal (-0.5, 0, 0.25) is within reach, but no IK branch is within the joint limits of robot 'paper-limited'");
+  check(
+      [](Scenario& s) {
+        s.obstacles = {Box::from_limits(0, 0, 0, 1, 1, 1), Box::from_limits(0.4, 0, 0, 0.2, 1, 1)};
+      },
+      "scenario.obstacles[1]: x min 0.4 is above max 0.2");
+  check(
+      [](Scenario& s) {
+        s.start = {1.2, 0, 0.4};
+      },
+      "scenario.start (1.2, 0, 0.4) is out of reach: its wrist centre is 0.483 m beyond the arm's reach");
+  check(
+      [](Scenario& s) {
+        s.goal = {-0.5, 0, 0.25};
+      },
+      "scenario.goal (-0.5, 0, 0.25) is within reach, but no IK branch is within the joint limits of robot "
+      "'paper-limited'");
   // The same goal is fine under the seed's own limits.
   Scenario ok;
   ok.goal = {-0.5, 0, 0.25};

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <random>
 
-#include "bezga/core/error.hpp"
 #include "bezga/collision/obstacles.hpp"
+#include "bezga/core/error.hpp"
 
 namespace bezga {
 namespace {
@@ -58,22 +58,22 @@ TEST(Obstacles, ClosedFormAgreesWithFclOnRandomPoints) {
 
 TEST(Obstacles, ClosedFormKnownValues) {
   const Box b = Box::from_limits(0, 0, 0, 1, 2, 3);
-  EXPECT_EQ(point_box_distance(b, {0.5, 1, 1}), 0.0);        // inside
-  EXPECT_EQ(point_box_distance(b, {1.5, 1, 1}), 0.5);        // off a face
-  EXPECT_EQ(point_box_distance(b, {-3, -4, 1}), 5.0);        // off an edge
+  EXPECT_EQ(point_box_distance(b, {0.5, 1, 1}), 0.0);                  // inside
+  EXPECT_EQ(point_box_distance(b, {1.5, 1, 1}), 0.5);                  // off a face
+  EXPECT_EQ(point_box_distance(b, {-3, -4, 1}), 5.0);                  // off an edge
   EXPECT_DOUBLE_EQ(point_box_distance(b, {2, 3, 4}), std::sqrt(3.0));  // off a corner
   EXPECT_DOUBLE_EQ(point_box_distance_fcl(b, {2, 3, 4}), std::sqrt(3.0));
-  EXPECT_EQ(point_box_distance_fcl(b, {0.5, 1, 1}), 0.0);    // FCL's -1 inside becomes 0
+  EXPECT_EQ(point_box_distance_fcl(b, {0.5, 1, 1}), 0.0);  // FCL's -1 inside becomes 0
 }
 
 TEST(Obstacles, NearTestIsInclusiveAndHoldsInsideTheBox) {
   const Box b = Box::from_limits(0, 0, 0, 0.5, 0.5, 0.5);
-  const double delta = 0.25;  // exact in binary, as are the points below
-  EXPECT_TRUE(within_distance(b, {0.75, 0.25, 0.25}, delta));   // exactly delta away
+  const double delta = 0.25;                                   // exact in binary, as are the points below
+  EXPECT_TRUE(within_distance(b, {0.75, 0.25, 0.25}, delta));  // exactly delta away
   EXPECT_FALSE(within_distance(b, {0.7500001, 0.25, 0.25}, delta));
-  EXPECT_TRUE(within_distance(b, {0.25, 0.25, 0.25}, delta));   // inside
-  EXPECT_TRUE(within_distance(b, {0.25, 0.25, 0.25}, 0.0));     // inside, delta 0
-  EXPECT_TRUE(within_distance(b, {0.5, 0.5, 0.5}, 0.0));        // on a corner, delta 0
+  EXPECT_TRUE(within_distance(b, {0.25, 0.25, 0.25}, delta));  // inside
+  EXPECT_TRUE(within_distance(b, {0.25, 0.25, 0.25}, 0.0));    // inside, delta 0
+  EXPECT_TRUE(within_distance(b, {0.5, 0.5, 0.5}, 0.0));       // on a corner, delta 0
   // Decimal inputs: 0.25 - 0.2 rounds to 0.04999999999999999, still within 0.05.
   EXPECT_TRUE(within_distance(Box::from_limits(0, 0, 0, 0.2, 1, 1), {0.25, 0.5, 0.5}, 0.05));
   EXPECT_TRUE(within_distance(Box::from_limits(0.3, 0, 0, 1, 1, 1), {0.25, 0.5, 0.5}, 0.05));
@@ -129,7 +129,8 @@ TEST(Obstacles, BadBoxesNameTheFieldAndTheValues) {
       validate(Box::from_limits(far, 0, 0, std::abs(far) + 1, 1, 1), "scenario.obstacles[2]");
       ADD_FAILURE() << far;
     } catch (const InvalidArgument& e) {
-      EXPECT_NE(std::string(e.what()).find("scenario.obstacles[2]: x min must be at most 1e+06 m in magnitude, got"), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("scenario.obstacles[2]: x min must be at most 1e+06 m in magnitude, got"),
+                std::string::npos)
           << e.what();
     }
   }
@@ -137,7 +138,6 @@ TEST(Obstacles, BadBoxesNameTheFieldAndTheValues) {
   EXPECT_THROW(ObstacleSet({}, -0.1), InvalidArgument);
   EXPECT_THROW(ObstacleSet({Box::from_limits(1, 0, 0, 0, 1, 1)}, 0.1), InvalidArgument);
 }
-
 
 // At the edge of the range the clearance is exact, not an overflow.
 TEST(Obstacles, FarBoxesWithinTheRangeGiveTheirTrueClearance) {

@@ -9,11 +9,11 @@
 #include <set>
 #include <string>
 
-#include "bezga/collision/capsules.hpp"
-#include "bezga/core/error.hpp"
 #include "bezga/analysis/executable.hpp"
-#include "bezga/kinematics/ik.hpp"
+#include "bezga/collision/capsules.hpp"
 #include "bezga/collision/obstacles.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/kinematics/ik.hpp"
 #include "bezga/planning/planner.hpp"
 #include "bezga/planning/roadmap.hpp"
 
@@ -37,7 +37,8 @@ Pose tool_pose(const Eigen::Vector3d& p) {
 // The polyline resampled at n points by arc length.
 Points resample(const Points& polyline, int n) {
   std::vector<double> cumulative(polyline.rows(), 0.0);
-  for (Eigen::Index i = 1; i < polyline.rows(); ++i) cumulative[i] = cumulative[i - 1] + (polyline.row(i) - polyline.row(i - 1)).norm();
+  for (Eigen::Index i = 1; i < polyline.rows(); ++i)
+    cumulative[i] = cumulative[i - 1] + (polyline.row(i) - polyline.row(i - 1)).norm();
   Points out(n, 3);
   Eigen::Index seg = 0;
   for (int i = 0; i < n; ++i) {
@@ -74,10 +75,12 @@ std::string refutes(const Robot& robot, const Scenario& s, const Points& path, d
   const ExecutableReport a = analyse_executable(robot, path, OrientationPath(tool_rotation(s)), s.obstacles);
   double tool = std::numeric_limits<double>::infinity();
   for (const Box& b : s.obstacles)
-    for (Eigen::Index i = 0; i < path.rows(); ++i) tool = std::min(tool, point_box_distance(b, path.row(i).transpose()));
+    for (Eigen::Index i = 0; i < path.rows(); ++i)
+      tool = std::min(tool, point_box_distance(b, path.row(i).transpose()));
   const auto clear = [level](double d) { return level > 0 ? d >= level : d > 0; };
   if (!a.executable || !clear(a.arm_clearance) || !clear(tool)) return "";
-  return std::string("executable on ") + kBranchNames[a.best_branch] + ", arm clearance " + std::to_string(a.arm_clearance) + " m";
+  return std::string("executable on ") + kBranchNames[a.best_branch] + ", arm clearance " +
+         std::to_string(a.arm_clearance) + " m";
 }
 
 // An unsolvable verdict must survive the straight line and the executable objective's GA run
@@ -85,7 +88,8 @@ std::string refutes(const Robot& robot, const Scenario& s, const Points& path, d
 // orientation to ask the roadmap about; the paths are judged on the scenario itself).
 void expect_no_counterexample(const Robot& robot, const Scenario& s, double level = 0) {
   Points line(s.points, 3);
-  for (int i = 0; i < s.points; ++i) line.row(i) = (s.start + (s.goal - s.start) * (double(i) / (s.points - 1))).transpose();
+  for (int i = 0; i < s.points; ++i)
+    line.row(i) = (s.start + (s.goal - s.start) * (double(i) / (s.points - 1))).transpose();
   EXPECT_EQ(refutes(robot, s, line, level), "") << "the straight line refutes the verdict";
   Scenario ga_only = s;
   ga_only.goal_rpy = s.rpy + Eigen::Vector3d(1e-9, 0, 0);
@@ -159,7 +163,8 @@ TEST(Roadmap, BoxOnTheBaseColumnIsAStaticLinkWarning) {
   for (int c = 1; c < caps.count; ++c) EXPECT_FALSE(fixed[c]) << c;
   Scenario s;
   s.obstacles = {Box::from_limits(-0.1, 0.0, 0.3, 0.4, 0.4, 0.5)};  // the seed's order-4 obstacle case
-  const double column = segment_box_distance(s.obstacles[0], caps.capsule[0].a, caps.capsule[0].b) - caps.capsule[0].radius;
+  const double column =
+      segment_box_distance(s.obstacles[0], caps.capsule[0].a, caps.capsule[0].b) - caps.capsule[0].radius;
   ASSERT_LT(column, 0.0);
   const RoadmapResult r = plan_roadmap(robot, s);
   ASSERT_FALSE(r.warnings.empty());
@@ -231,14 +236,14 @@ TEST(Roadmap, JointThreeBandBetweenStartAndGoal) {
       if (b.valid[2 * k + w]) at_b = 2 * k + w;
     }
     if (at_a < 0 || at_b < 0) continue;
-    const std::string expected = "joint 3 is at " + deg1(a.q[at_a][2]) + " deg at A and " + deg1(b.q[at_b][2]) + " deg at B";
+    const std::string expected =
+        "joint 3 is at " + deg1(a.q[at_a][2]) + " deg at A and " + deg1(b.q[at_b][2]) + " deg at B";
     if (r.reason.find(expected) != std::string::npos) ++named;
   }
   EXPECT_GE(named, 1) << r.reason;
   EXPECT_NE(r.reason.find("(155.0, 190.0)"), std::string::npos) << r.reason;
   expect_no_counterexample(robot, s);
 }
-
 
 // --- A mounted arm: the same answer as the arm at the origin, for the query in its base frame ---
 
@@ -249,7 +254,9 @@ Pose mount_pose(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& offset) 
   return t;
 }
 
-Eigen::Vector3d carry(const Pose& t, const Eigen::Vector3d& p) { return t.topLeftCorner<3, 3>() * p + t.topRightCorner<3, 1>(); }
+Eigen::Vector3d carry(const Pose& t, const Eigen::Vector3d& p) {
+  return t.topLeftCorner<3, 3>() * p + t.topRightCorner<3, 1>();
+}
 
 // The scenario moved by t: A and B, the tool rotation, and the boxes (t must map axes onto axes,
 // so that a box stays a box).
@@ -281,10 +288,13 @@ void expect_same_answer(const Robot& robot, const Pose& base, const Scenario& in
   if (std::isfinite(origin.clearance)) EXPECT_NEAR(moved.clearance, origin.clearance, 1e-6) << what;
   ASSERT_EQ(moved.path.rows(), origin.path.rows()) << what;
   for (Eigen::Index i = 0; i < origin.path.rows(); ++i)
-    ASSERT_LT((carry(base, origin.path.row(i).transpose()) - moved.path.row(i).transpose()).norm(), 1e-9) << what << " point " << i;
+    ASSERT_LT((carry(base, origin.path.row(i).transpose()) - moved.path.row(i).transpose()).norm(), 1e-9)
+        << what << " point " << i;
   ASSERT_EQ(moved.joints.rows(), origin.joints.rows()) << what;
-  for (Eigen::Index i = 0; i < origin.joints.size(); ++i)  // the same angle: at +-pi either sign is the same joint position
-    ASSERT_LT(std::abs(std::remainder(moved.joints(i) - origin.joints(i), 2 * kPi)), 1e-6) << what << " joint entry " << i;
+  for (Eigen::Index i = 0; i < origin.joints.size();
+       ++i)  // the same angle: at +-pi either sign is the same joint position
+    ASSERT_LT(std::abs(std::remainder(moved.joints(i) - origin.joints(i), 2 * kPi)), 1e-6)
+        << what << " joint entry " << i;
   if (moved.solvable) expect_passes_analysis(mounted, in_world, moved);
 }
 
@@ -315,7 +325,8 @@ TEST(Roadmap, MountedArmAnswersAsTheArmAtTheOriginForTheQueryInItsBaseFrame) {
     for (const Scenario* s : {&plain, &boxed, &down, &down_free}) expect_same_answer(robot, base, *s, name);
   // Tilted mounts carry no box (a tilted box is no box); the grid turns with the arm all the same.
   for (const double tilt : {30.0, -45.0}) {
-    const Eigen::Matrix3d r = Eigen::AngleAxisd(tilt * kPi / 180, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+    const Eigen::Matrix3d r =
+        Eigen::AngleAxisd(tilt * kPi / 180, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
     expect_same_answer(robot, mount_pose(r, {0.3, -0.2, 0.5}), plain, "tilted " + std::to_string(tilt));
     expect_same_answer(robot, mount_pose(r, {0.3, -0.2, 0.5}), down_free, "tilted, tool down " + std::to_string(tilt));
   }
@@ -379,7 +390,8 @@ TEST(Roadmap, CorridorClaimHoldsForEveryLinkItNames) {
     for (int c = 0; c < caps.count; ++c) {
       if (fixed[c]) continue;
       moving.capsule[moving.count++] = caps.capsule[c];
-      if (std::find(warned.begin(), warned.end(), caps.capsule[c].link) == warned.end()) kept.capsule[kept.count++] = caps.capsule[c];
+      if (std::find(warned.begin(), warned.end(), caps.capsule[c].link) == warned.end())
+        kept.capsule[kept.count++] = caps.capsule[c];
     }
     claimed = std::min({claimed, arm_clearance_fcl(kept, s.obstacles).clearance,
                         point_box_distance(s.obstacles[0], path.row(i).transpose())});
@@ -388,7 +400,8 @@ TEST(Roadmap, CorridorClaimHoldsForEveryLinkItNames) {
   if (r.clear) EXPECT_GE(claimed, s.safe_distance - 2e-3) << r.reason;  // the polyline between the checked samples
   EXPECT_GT(claimed, 0.0) << r.reason;
   EXPECT_NEAR(r.arm_clearance, all, 2e-3) << r.reason;
-  if (all < s.safe_distance) EXPECT_EQ(r.reason.find("keeps the tool and the moving links at least"), std::string::npos) << r.reason;
+  if (all < s.safe_distance)
+    EXPECT_EQ(r.reason.find("keeps the tool and the moving links at least"), std::string::npos) << r.reason;
 }
 
 TEST(Roadmap, MovingLinksWithinDeltaAtAnEndAreNamedAndProved) {
@@ -414,7 +427,8 @@ TEST(Roadmap, MovingLinksWithinDeltaAtAnEndAreNamedAndProved) {
       double nearest = std::numeric_limits<double>::infinity();
       for (int c = 0; c < caps.count; ++c)
         if (caps.capsule[c].link == contact.link)
-          nearest = std::min(nearest, segment_box_distance(s.obstacles[0], caps.capsule[c].a, caps.capsule[c].b) - caps.capsule[c].radius);
+          nearest = std::min(nearest, segment_box_distance(s.obstacles[0], caps.capsule[c].a, caps.capsule[c].b) -
+                                          caps.capsule[c].radius);
       EXPECT_LT(nearest, s.safe_distance) << "link " << contact.link + 1 << " on " << kBranchNames[b];
     }
     EXPECT_GT(valid, 0);
@@ -458,7 +472,8 @@ TEST(Roadmap, FitBezierReproducesACurveOfItsOrder) {
   for (int order : {1, 3, 5}) {
     const Points f = fit_bezier(line, order);
     ASSERT_EQ(f.rows(), order + 1);
-    for (int j = 0; j <= order; ++j) EXPECT_NEAR((f.row(j) - line.row(0) - (line.row(1) - line.row(0)) * j / order).norm(), 0.0, 1e-9);
+    for (int j = 0; j <= order; ++j)
+      EXPECT_NEAR((f.row(j) - line.row(0) - (line.row(1) - line.row(0)) * j / order).norm(), 0.0, 1e-9);
   }
   EXPECT_THROW(fit_bezier(Points(1, 3), 3), InvalidArgument);
 }

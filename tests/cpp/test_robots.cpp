@@ -3,14 +3,14 @@
 // the refusals of arms outside the closed form's family.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>  // mkfifo
+#include <unistd.h>    // getpid
 #include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <sys/stat.h>  // mkfifo
-#include <unistd.h>  // getpid
 
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -40,7 +40,8 @@ std::string example(const std::string& file) { return std::string(BEZGA_SOURCE_D
 
 Vector6d random_within_limits(const Robot& robot, std::mt19937_64& rng) {
   Vector6d q;
-  for (int j = 0; j < kJoints; ++j) q[j] = std::uniform_real_distribution<double>(robot.limits().lower[j], robot.limits().upper[j])(rng);
+  for (int j = 0; j < kJoints; ++j)
+    q[j] = std::uniform_real_distribution<double>(robot.limits().lower[j], robot.limits().upper[j])(rng);
   return q;
 }
 
@@ -86,12 +87,14 @@ Vector6d opw_q(const OpwParameters& p, const Vector6d& q) {
 
 // The presets' OPW parameters, as published (robot_presets.cpp cites the sources).
 OpwParameters published_opw(const std::string& name) {
-  if (name == "kuka-kr6-r700-sixx") return {0.025, -0.035, 0, 0.400, 0.315, 0.365, 0.080, {0, -kPi / 2, 0, 0, 0, 0}, {-1, 1, 1, -1, 1, -1}};
+  if (name == "kuka-kr6-r700-sixx")
+    return {0.025, -0.035, 0, 0.400, 0.315, 0.365, 0.080, {0, -kPi / 2, 0, 0, 0, 0}, {-1, 1, 1, -1, 1, -1}};
   if (name == "abb-irb2400") return {0.100, -0.135, 0, 0.615, 0.705, 0.755, 0.085, {0, 0, -kPi / 2, 0, 0, 0}};
   if (name == "abb-irb2600") return {0.150, -0.115, 0, 0.445, 0.700, 0.795, 0.085, {0, 0, -kPi / 2, 0, 0, 0}};
   if (name == "abb-irb4600") return {0.175, -0.175, 0, 0.495, 0.900, 0.960, 0.135, {0, 0, -kPi / 2, 0, 0, 0}};
   if (name == "fanuc-r2000ib-200r") return {0.720, -0.225, 0, 0.600, 1.075, 1.280, 0.235, {0, 0, -kPi / 2, 0, 0, 0}};
-  if (name == "fanuc-m10ia") return {0.15, -0.20, 0, 0.45, 0.60, 0.64, 0.10, {0, 0, -kPi / 2, 0, 0, kPi}, {1, 1, -1, -1, -1, -1}};
+  if (name == "fanuc-m10ia")
+    return {0.15, -0.20, 0, 0.45, 0.60, 0.64, 0.10, {0, 0, -kPi / 2, 0, 0, kPi}, {1, 1, -1, -1, -1, -1}};
   if (name == "staubli-tx40") return {0, 0, 0.035, 0.320, 0.225, 0.225, 0.065, {0, 0, -kPi / 2, 0, 0, 0}};
   throw std::runtime_error("no OPW parameters for " + name);
 }
@@ -146,8 +149,8 @@ TEST_P(Industrial, InverseContainsTheJointVectorAndEveryBranchReproducesThePose)
         // TX40 folds its forearm onto its shoulder: a2 = 0 and c2 = c3).
         found = found || worst < (frames ? 1e-8 : 1e-9);
       }
-      ASSERT_TRUE(found) << GetParam() << (frames ? " with frames" : "") << ": q not among the valid branches at sample " << i
-                         << ": " << q.transpose();
+      ASSERT_TRUE(found) << GetParam() << (frames ? " with frames" : "")
+                         << ": q not among the valid branches at sample " << i << ": " << q.transpose();
     }
   }
 }
@@ -164,12 +167,11 @@ TEST_P(Industrial, CarriesLimitsSpeedsAndRadii) {
   EXPECT_GT(r.link_radii()[0], r.link_radii()[5]);  // tapering towards the tool
 }
 
-INSTANTIATE_TEST_SUITE_P(Presets, Industrial, ::testing::ValuesIn(kIndustrial),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Presets, Industrial, ::testing::ValuesIn(kIndustrial), [](const auto& info) {
+  std::string n = info.param;
+  for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return n;
+});
 
 TEST(Industrial, KukaKr6MatchesTheMoveItPoseOfOpwKinematicsSignCorrectionTest) {
   // opw_kinematics test/sign_corrections_tests.cpp: forward kinematics of q = 0.2 rad on every
@@ -184,7 +186,7 @@ TEST(Industrial, KukaKr6MatchesTheMoveItPoseOfOpwKinematicsSignCorrectionTest) {
 
 TEST(Industrial, ReversedJointSwapsAndNegatesItsLimits) {
   const Robot r = Robot::preset("kuka-kr6-r700-sixx");  // joint 1 reversed, limits [-170, 170] deg
-  const Robot m = Robot::preset("fanuc-m10ia");          // joint 3 reversed, limits [-3.14, 4.61]
+  const Robot m = Robot::preset("fanuc-m10ia");         // joint 3 reversed, limits [-3.14, 4.61]
   EXPECT_EQ(r.signs()[0], -1.0);
   EXPECT_EQ(m.canonical_limits().lower[2], -4.61);
   EXPECT_EQ(m.canonical_limits().upper[2], 3.14);
@@ -208,7 +210,8 @@ TEST(Industrial, AntiparallelJointsAreAcceptedAndWordedAsParallel) {
     DHTable user = dh;  // FK of the table as written, by KDL
     KDL::Chain chain;
     for (int j = 0; j < kJoints; ++j)
-      chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(user.a[j], user.alpha[j], user.d[j], user.offset[j])));
+      chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ),
+                                    KDL::Frame::DH(user.a[j], user.alpha[j], user.d[j], user.offset[j])));
     ASSERT_LT(pose_error(r.fk(q), kdl_fk(chain, q)), 1e-12);
   }
   dh.alpha[1] = 1.0;
@@ -216,7 +219,9 @@ TEST(Industrial, AntiparallelJointsAreAcceptedAndWordedAsParallel) {
     Robot bad(dh, Robot::preset("paper").limits());
     FAIL();
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("0 or pi (joints 2 and 3 parallel, same or opposite sense)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0 or pi (joints 2 and 3 parallel, same or opposite sense)"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -224,7 +229,8 @@ TEST(Industrial, AntiparallelJointsAreAcceptedAndWordedAsParallel) {
 // Base and tool frames.
 
 TEST(Frames, IkOfAWorldPoseIsTheFlangeIkOfTheMappedPose) {
-  for (const std::string& name : {std::string("kuka-kr6-r700-sixx"), std::string("fanuc-m10ia"), std::string("paper")}) {
+  for (const std::string& name :
+       {std::string("kuka-kr6-r700-sixx"), std::string("fanuc-m10ia"), std::string("paper")}) {
     const Robot flange = Robot::preset(name);
     const Pose b = some_base(), t = some_tool();
     const Robot world = flange.with_base(b).with_tool(t);
@@ -309,7 +315,8 @@ TEST(Speeds, WithJointSpeedLimitsNamesTheBadValue) {
 struct Shipped {
   std::string file, preset;
 };
-const std::vector<Shipped> kShipped = {{"kuka-kr6-r700-sixx.urdf", "kuka-kr6-r700-sixx"}, {"fanuc-m10ia.urdf", "fanuc-m10ia"}};
+const std::vector<Shipped> kShipped = {{"kuka-kr6-r700-sixx.urdf", "kuka-kr6-r700-sixx"},
+                                       {"fanuc-m10ia.urdf", "fanuc-m10ia"}};
 
 KDL::Chain kdl_chain_of(const std::string& path, const std::string& tip) {
   KDL::Tree tree;
@@ -424,9 +431,10 @@ std::string chain_urdf(const std::vector<J>& joints) {
   for (std::size_t i = 0; i < joints.size(); ++i) s += "  <link name=\"l" + std::to_string(i + 1) + "\"/>\n";
   for (std::size_t i = 0; i < joints.size(); ++i) {
     const J& j = joints[i];
-    s += "  <joint name=\"" + j.name + "\" type=\"" + j.type + "\">\n    <origin xyz=\"" + j.xyz + "\" rpy=\"0 0 0\"/>\n    <parent link=\"" +
-         (i == 0 ? std::string("base_link") : "l" + std::to_string(i)) + "\"/>\n    <child link=\"l" + std::to_string(i + 1) +
-         "\"/>\n    <axis xyz=\"" + j.axis + "\"/>\n    <limit lower=\"-3\" upper=\"3\" effort=\"0\" velocity=\"2\"/>\n  </joint>\n";
+    s += "  <joint name=\"" + j.name + "\" type=\"" + j.type + "\">\n    <origin xyz=\"" + j.xyz +
+         "\" rpy=\"0 0 0\"/>\n    <parent link=\"" + (i == 0 ? std::string("base_link") : "l" + std::to_string(i)) +
+         "\"/>\n    <child link=\"l" + std::to_string(i + 1) + "\"/>\n    <axis xyz=\"" + j.axis +
+         "\"/>\n    <limit lower=\"-3\" upper=\"3\" effort=\"0\" velocity=\"2\"/>\n  </joint>\n";
   }
   return s + "</robot>\n";
 }
@@ -444,7 +452,7 @@ std::string refusal(const std::string& text) {
   return "";
 }
 
-const std::vector<J> kGood = {{"j1", "revolute", "0 0 0.4", "0 0 1"},    {"j2", "revolute", "0.025 0 0", "0 1 0"},
+const std::vector<J> kGood = {{"j1", "revolute", "0 0 0.4", "0 0 1"},   {"j2", "revolute", "0.025 0 0", "0 1 0"},
                               {"j3", "revolute", "0.315 0 0", "0 1 0"}, {"j4", "revolute", "0 0 0.035", "1 0 0"},
                               {"j5", "revolute", "0.365 0 0", "0 1 0"}, {"j6", "revolute", "0.08 0 0", "1 0 0"}};
 
@@ -465,7 +473,8 @@ TEST(Urdf, UrStyleOffsetWristIsRefusedNamingTheAxes) {
                                             {"wrist_3_joint", "revolute", "0 0 -0.09465", "0 1 0"}}));
   EXPECT_NE(m.find("wrist_"), std::string::npos) << m;
   EXPECT_NE(m.find("spherical wrist"), std::string::npos) << m;
-  EXPECT_NE(m.find("axes 4 and 6 ('wrist_1_joint', 'wrist_3_joint') miss each other by 0.0946"), std::string::npos) << m;
+  EXPECT_NE(m.find("axes 4 and 6 ('wrist_1_joint', 'wrist_3_joint') miss each other by 0.0946"), std::string::npos)
+      << m;
 }
 
 TEST(Urdf, SevenJointsAreRefusedListingThem) {
@@ -541,7 +550,8 @@ std::string kr6_with_links_after_the_tip(int extra) {
   std::string text = read_text(example("kuka-kr6-r700-sixx.urdf"));
   std::string chain;
   for (int i = 0; i < extra; ++i) {
-    const std::string parent = i == 0 ? "tool0" : "extra_" + std::to_string(i - 1), child = "extra_" + std::to_string(i);
+    const std::string parent = i == 0 ? "tool0" : "extra_" + std::to_string(i - 1),
+                      child = "extra_" + std::to_string(i);
     chain += "<link name=\"" + child + "\"/><joint name=\"fix_" + child + "\" type=\"fixed\"><parent link=\"" + parent +
              "\"/><child link=\"" + child + "\"/></joint>\n";
   }
@@ -615,15 +625,19 @@ std::string with_collision(const std::string& geometry) {
 
 // A NaN or inf size was dropped without a word, a negative length became a long capsule.
 TEST(UrdfLimits, BadCollisionShapesAreRefusedNamingTheLink) {
-  for (const std::string& geometry : {std::string("<cylinder length=\"nan\" radius=\"0.1\"/>"),
-                                      std::string("<cylinder length=\"0.3\" radius=\"inf\"/>"), std::string("<box size=\"nan 1 1\"/>"),
-                                      std::string("<sphere radius=\"-inf\"/>")}) {
+  for (const std::string& geometry :
+       {std::string("<cylinder length=\"nan\" radius=\"0.1\"/>"),
+        std::string("<cylinder length=\"0.3\" radius=\"inf\"/>"), std::string("<box size=\"nan 1 1\"/>"),
+        std::string("<sphere radius=\"-inf\"/>")}) {
     const std::string m = refusal(with_collision(geometry));
     EXPECT_NE(m.find("link 'l3'"), std::string::npos) << geometry << ": " << m;
   }
   std::string m = refusal(with_collision("<cylinder length=\"-10\" radius=\"0.1\"/>"));
-  EXPECT_NE(m.find("link 'l3': collision cylinder length must be finite, at least 0 and at most 10000 m in magnitude, got -10"),
-            std::string::npos) << m;
+  EXPECT_NE(
+      m.find(
+          "link 'l3': collision cylinder length must be finite, at least 0 and at most 10000 m in magnitude, got -10"),
+      std::string::npos)
+      << m;
   m = refusal(with_collision("<box size=\"0.1 -0.2 0.3\"/>"));
   EXPECT_NE(m.find("link 'l3': collision box size"), std::string::npos) << m;
   const TempUrdf fine(with_collision("<cylinder length=\"0.3\" radius=\"0.05\"/>"));
@@ -640,7 +654,9 @@ TEST(NearestAlternative, AnglesBeyondTheExactRangeAreRefused) {
       r.nearest_alternative(q, Vector6d::Zero());
       ADD_FAILURE() << huge;
     } catch (const InvalidArgument& e) {
-      EXPECT_NE(std::string(e.what()).find("q[0] (joint 1) must be at most 1000000 rad in magnitude"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("q[0] (joint 1) must be at most 1000000 rad in magnitude"),
+                std::string::npos)
+          << e.what();
     }
   }
   // At the edge of the range the result is within the limits and keeps the pose.

@@ -55,8 +55,10 @@ TEST(SimdAtan2, EveryVariantIsWithinThreeUlpsOfStdAtan2) {
 TEST(SimdAtan2, AxesAndSignedZerosGiveStdsQuadrants) {
   const double big = 1e300, tiny = 1e-300, pi = 3.14159265358979323846;
   // y, x pairs (zero with zero is NaN, as xsimd's: the kernels select their own value there).
-  const std::vector<double> y = {0.0, -0.0, 0.0, -0.0, 1.0, -1.0, 1.0, -1.0, tiny, -tiny, big, 1.0, 1.0, -1.0, 2.0, -3.0};
-  const std::vector<double> x = {1.0, 1.0, -1.0, -1.0, 0.0, 0.0, -0.0, -0.0, -big, -big, tiny, 1.0, -1.0, -1.0, 2.0 * std::tan(pi / 8), 3.0};
+  const std::vector<double> y = {0.0,  -0.0,  0.0, -0.0, 1.0, -1.0, 1.0, -1.0,
+                                 tiny, -tiny, big, 1.0,  1.0, -1.0, 2.0, -3.0};
+  const std::vector<double> x = {
+      1.0, 1.0, -1.0, -1.0, 0.0, 0.0, -0.0, -0.0, -big, -big, tiny, 1.0, -1.0, -1.0, 2.0 * std::tan(pi / 8), 3.0};
   for (const std::string& v : runnable_variants()) {
     ForcedVariant forced(v);
     std::vector<double> out(y.size());
@@ -67,7 +69,8 @@ TEST(SimdAtan2, AxesAndSignedZerosGiveStdsQuadrants) {
       EXPECT_EQ(std::signbit(out[i]), std::signbit(expected)) << v << ": atan2(" << y[i] << ", " << x[i] << ")";
     }
     // Eight (0, 0) pairs, a whole block on every variant (the tail would be std's).
-    const double zero_y[8] = {0.0, -0.0, 0.0, -0.0, 0.0, -0.0, 0.0, -0.0}, zero_x[8] = {0.0, 0.0, -0.0, -0.0, 0.0, 0.0, -0.0, -0.0};
+    const double zero_y[8] = {0.0, -0.0, 0.0, -0.0, 0.0, -0.0, 0.0, -0.0},
+                 zero_x[8] = {0.0, 0.0, -0.0, -0.0, 0.0, 0.0, -0.0, -0.0};
     double nan_out[8];
     detail::simd_atan2(zero_y, zero_x, 8, nan_out);
     for (int i = 0; i < 8 && v != "scalar"; ++i) EXPECT_TRUE(std::isnan(nan_out[i])) << v << " " << i;

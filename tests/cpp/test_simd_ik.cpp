@@ -203,7 +203,8 @@ TEST_P(SimdIkSingular, EveryVariantAgreesAtSingularities) {
   // Shoulder: p = R * tool + (0, 0, z) puts the wrist centre exactly on the axis (out of
   // reach with a lateral offset, so only without one).
   const bool lateral = std::abs(robot.geometry().lateral) > 0;
-  for (const Eigen::Matrix3d& r : std::vector<Eigen::Matrix3d>{Eigen::Matrix3d::Identity(), rpy_to_rotation(0.3, 1.2, -0.4)}) {
+  for (const Eigen::Matrix3d& r :
+       std::vector<Eigen::Matrix3d>{Eigen::Matrix3d::Identity(), rpy_to_rotation(0.3, 1.2, -0.4)}) {
     if (lateral) break;
     Family f{"shoulder", r, {}, kShoulderSingular};
     const Eigen::Vector3d w = r * robot.geometry().tool_in_wrist;
@@ -314,7 +315,8 @@ TEST(SimdIkTails, EveryLengthAndAlignmentMatchesAndNothingPastTheEndIsWritten) {
         for (std::size_t k = 0; k < 8 * n; ++k)
           if (!ref.at_edge[8 * start + k])
             ASSERT_EQ(valid[k], ref.valid[8 * start + k]) << v << " n " << n << " start " << start << " byte " << k;
-        for (std::size_t k = 8 * n; k < valid.size(); ++k) ASSERT_EQ(valid[k], 0xAB) << v << " wrote past the end, n " << n;
+        for (std::size_t k = 8 * n; k < valid.size(); ++k)
+          ASSERT_EQ(valid[k], 0xAB) << v << " wrote past the end, n " << n;
       }
     branch_validity(robot, rotation, nullptr, 0, nullptr);  // n = 0 touches nothing
   }

@@ -13,9 +13,9 @@
 // and must stay rare too.
 #include <gtest/gtest.h>
 
+#include <omp.h>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -290,10 +290,10 @@ TEST(SimdPoseIk, EveryVariantAgreesWithSolveIkOnRandomPosesOfEveryRobot) {
         EXPECT_GT(a.valid, a.branches / 20) << "too few valid branches for a meaningful comparison";
         EXPECT_LT(a.edges, a.branches / 10000);
         if (v == runnable_variants().back())
-          std::cout << v << " " << what << ": " << a.reachable << " reachable, " << a.valid << " valid of " << a.branches
-                    << ", worst angle difference " << a.worst_regular << " (" << a.worst_singular
-                    << " on singular branches), " << a.ill_conditioned << " ill-conditioned, " << a.reach_differences + a.flag_differences
-                    << " flag differences\n";
+          std::cout << v << " " << what << ": " << a.reachable << " reachable, " << a.valid << " valid of "
+                    << a.branches << ", worst angle difference " << a.worst_regular << " (" << a.worst_singular
+                    << " on singular branches), " << a.ill_conditioned << " ill-conditioned, "
+                    << a.reach_differences + a.flag_differences << " flag differences\n";
       }
     }
   }
@@ -340,7 +340,8 @@ TEST(SimdPoseIk, EveryVariantAgreesOnTheSingularFamilies) {
       for (int i = 0; i < 2000; ++i) {
         Pose t = Pose::Identity();
         t.topLeftCorner<3, 3>() = random_rotation(rng);
-        t.topRightCorner<3, 1>() = t.topLeftCorner<3, 3>() * g.tool_in_wrist + Eigen::Vector3d(0, 0, dh.d[0] + 0.6 * u(rng));
+        t.topRightCorner<3, 1>() =
+            t.topLeftCorner<3, 3>() * g.tool_in_wrist + Eigen::Vector3d(0, 0, dh.d[0] + 0.6 * u(rng));
         append(f.poses, world_from_frame0 * t * frame6_to_tool);
       }
       families.push_back(f);
@@ -358,8 +359,10 @@ TEST(SimdPoseIk, EveryVariantAgreesOnTheSingularFamilies) {
     for (const Family& f : families) {
       std::size_t singular = 0, reachable = 0;
       for (std::size_t i = 0; i < f.poses.size() / 16; ++i) {
-        const IkSolution s = solve_ik(robot, Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(&f.poses[16 * i]));
-        for (int b = 0; b < kBranches; ++b) singular += s.reachable[b] && (s.singular[b] & f.flag), reachable += s.reachable[b];
+        const IkSolution s =
+            solve_ik(robot, Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(&f.poses[16 * i]));
+        for (int b = 0; b < kBranches; ++b)
+          singular += s.reachable[b] && (s.singular[b] & f.flag), reachable += s.reachable[b];
       }
       EXPECT_GT(singular, reachable / 8) << robot.name() << " " << f.what << ": the family should be singular";
       for (const std::string& v : runnable_variants())
@@ -367,8 +370,8 @@ TEST(SimdPoseIk, EveryVariantAgreesOnTheSingularFamilies) {
           const std::string what = robot.name() + " " + f.what + (with_reference ? " with reference" : "");
           // Exactly at a threshold rounding decides, in either code: allow 1 in 200 flag differences.
           if (!on_joint2_axis(robot, f)) {
-            expect_agreement(compare(v, robot, f.poses, with_reference ? &reference : nullptr, what), v + " " + what, 200,
-                             true);
+            expect_agreement(compare(v, robot, f.poses, with_reference ? &reference : nullptr, what), v + " " + what,
+                             200, true);
             continue;
           }
           // a2 = L3 (staubli-tx40) with the elbow folded: the wrist centre sits on joint 2's axis
@@ -407,8 +410,10 @@ TEST(SimdPoseIk, EveryLengthMatchesTheReferenceAndNothingPastTheEndIsWritten) {
           IkBatchOutput out = b.out();
           solve_ik_batch(robot, poses.data() + 16 * start, n, out);
           for (std::size_t i = 0; i < n; ++i) {
-            const IkSolution s = solve_ik(robot, Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(&poses[16 * (start + i)]));
-            for (int br = 0; br < kBranches; ++br) ASSERT_EQ(b.reachable[8 * i + br], s.reachable[br]) << v << " n " << n;
+            const IkSolution s = solve_ik(
+                robot, Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(&poses[16 * (start + i)]));
+            for (int br = 0; br < kBranches; ++br)
+              ASSERT_EQ(b.reachable[8 * i + br], s.reachable[br]) << v << " n " << n;
           }
           for (std::size_t k = 8 * n; k < b.valid.size(); ++k) ASSERT_EQ(b.valid[k], 7) << v << " wrote past the end";
           for (std::size_t k = 48 * n; k < b.q.size(); ++k) ASSERT_EQ(b.q[k], -7.0) << v << " wrote past the end";
@@ -442,7 +447,8 @@ TEST(SimdPoseIk, AnglesAreTheSameBitsWhereverTheOutputStartsAndWhenStreamed) {
         double* q = base + 8 + shift;  // 8 guard values before, at least 8 after
         std::vector<std::uint8_t> valid(8 * count), reachable(8 * count), singular(8 * count);
         solve_ik_batch(robot, poses.data(), count, IkBatchOutput{q, valid.data(), reachable.data(), singular.data()});
-        EXPECT_EQ(std::memcmp(q, reference.q.data(), sizeof(double) * 48 * count), 0) << v << " shift " << shift << " n " << count;
+        EXPECT_EQ(std::memcmp(q, reference.q.data(), sizeof(double) * 48 * count), 0)
+            << v << " shift " << shift << " n " << count;
         EXPECT_EQ(std::memcmp(valid.data(), reference.valid.data(), 8 * count), 0) << v << " shift " << shift;
         EXPECT_EQ(std::memcmp(singular.data(), reference.singular.data(), 8 * count), 0) << v << " shift " << shift;
         EXPECT_EQ(std::memcmp(reachable.data(), reference.reachable.data(), 8 * count), 0) << v << " shift " << shift;
@@ -470,7 +476,8 @@ TEST(SimdPoseIk, TheFirstBadPoseIsNamedOnEveryVariant) {
                             Case{0, 2.0, "not orthonormal"}, Case{13, 0.5, "last row"}}) {
         std::vector<double> p = poses;
         p[16 * bad + c.index] = c.value;
-        if (c.index == 0) p[16 * (bad + 1) + 1] = std::numeric_limits<double>::quiet_NaN();  // a later one is not reported
+        if (c.index == 0)
+          p[16 * (bad + 1) + 1] = std::numeric_limits<double>::quiet_NaN();  // a later one is not reported
         Batch b(20003);
         try {
           solve_ik_batch(robot, p.data(), 20003, b.out());
@@ -588,7 +595,8 @@ TEST(SimdPoseIk, AMappedRobotNamesTheUsersBadPose) {
   const std::vector<double> poses = random_poses(robot, n, rng);
   for (const std::string& v : runnable_variants()) {
     ForcedVariant forced(v);
-    for (const std::size_t bad : {std::size_t(0), std::size_t(6), std::size_t(8191), std::size_t(8200), std::size_t(9002)}) {
+    for (const std::size_t bad :
+         {std::size_t(0), std::size_t(6), std::size_t(8191), std::size_t(8200), std::size_t(9002)}) {
       struct Case {
         int index;
         double value;
@@ -623,7 +631,8 @@ KDL::Chain kdl_chain(const Robot& robot) {
   KDL::Chain chain;
   const DHTable& dh = robot.dh();
   for (int j = 0; j < kJoints; ++j)
-    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(dh.a[j], dh.alpha[j], dh.d[j], dh.offset[j])));
+    chain.addSegment(
+        KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(dh.a[j], dh.alpha[j], dh.d[j], dh.offset[j])));
   return chain;
 }
 

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <string>
 
-#include "bezga/core/error.hpp"
 #include "bezga/analysis/executable.hpp"
+#include "bezga/core/error.hpp"
 #include "bezga/planning/planner.hpp"
 #include "bezga/planning/status.hpp"
 
@@ -25,7 +25,8 @@ Points sampled(const Scenario& s) {
 }
 
 TEST(Status, NamesComeFromOneTableAndParseBack) {
-  for (const Status s : {Status::executable, Status::infeasible, Status::not_found}) EXPECT_EQ(parse_status(to_string(s)), s);
+  for (const Status s : {Status::executable, Status::infeasible, Status::not_found})
+    EXPECT_EQ(parse_status(to_string(s)), s);
   EXPECT_STREQ(to_string(Status::not_found), "not-found");
   EXPECT_THROW(parse_status("yes"), InvalidArgument);
 }

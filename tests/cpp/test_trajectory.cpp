@@ -69,7 +69,8 @@ JointPath curved_path(int n) {
   JointPath q(n, kJoints);
   for (int i = 0; i < n; ++i) {
     const double s = i / (n - 1.0);
-    for (int j = 0; j < kJoints; ++j) q(i, j) = 0.4 * std::sin(kPi * s * (j + 1) / 3.0 + j) + 0.8 * s * (j % 2 ? -1 : 1);
+    for (int j = 0; j < kJoints; ++j)
+      q(i, j) = 0.4 * std::sin(kPi * s * (j + 1) / 3.0 + j) + 0.8 * s * (j % 2 ? -1 : 1);
   }
   return q;
 }
@@ -199,17 +200,25 @@ TEST(Trajectory, LimitsOutsideTheExactRangeAreRefusedNamingTheField) {
   const Robot r = paper();
   const JointPath q = curved_path(50);
   for (double bad : {1e-200, 1e-300, 1e-7, 2e6, 1e200, 1e308}) {
-    expect_message([&] { time_parameterize(r, q, limits(bad, 1)); }, "max_velocity[0] must be between 1e-06 and 1e+06 rad/s, got");
-    expect_message([&] { time_parameterize(r, q, limits(1, bad)); }, "max_acceleration[0] must be between 1e-06 and 1e+06");
+    expect_message([&] { time_parameterize(r, q, limits(bad, 1)); },
+                   "max_velocity[0] must be between 1e-06 and 1e+06 rad/s, got");
+    expect_message([&] { time_parameterize(r, q, limits(1, bad)); },
+                   "max_acceleration[0] must be between 1e-06 and 1e+06");
     TrajectoryLimits tool = limits(1, 1);
     tool.max_tool_speed = bad;
     expect_message([&] { time_parameterize(r, q, tool); }, "max_tool_speed must be between 1e-06 and 1e+06 m/s");
   }
   expect_message([&] { time_parameterize(r, q, limits(1e200, 1e200)); }, "max_velocity[0]");
-  expect_message([&] { r.with_joint_speed_limits(Joints{1e-200, 1, 1, 1, 1, 1}, Joints{1, 1, 1, 1, 1, 1}); },
-                 "robot.max_velocity[0] (joint 1) must be between 1e-06 and 1e+06 rad/s, got 1e-200");
-  expect_message([&] { r.with_joint_speed_limits(Joints{1, 1, 1, 1, 1, 1}, Joints{1, 1, 1e308, 1, 1, 1}); },
-                 "robot.max_acceleration[2] (joint 3)");
+  expect_message(
+      [&] {
+        r.with_joint_speed_limits(Joints{1e-200, 1, 1, 1, 1, 1}, Joints{1, 1, 1, 1, 1, 1});
+      },
+      "robot.max_velocity[0] (joint 1) must be between 1e-06 and 1e+06 rad/s, got 1e-200");
+  expect_message(
+      [&] {
+        r.with_joint_speed_limits(Joints{1, 1, 1, 1, 1, 1}, Joints{1, 1, 1e308, 1, 1, 1});
+      },
+      "robot.max_acceleration[2] (joint 3)");
   // The ends of the range are planned, and the motion leaves the start.
   for (double edge : {kMinSpeedLimit, kMaxSpeedLimit}) {
     const Trajectory t = time_parameterize(r, q, limits(edge, edge), edge == kMinSpeedLimit ? 1e-4 : 250.0);

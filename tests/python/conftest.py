@@ -15,6 +15,7 @@ def pytest_configure(config):
     if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
         signal.signal(signal.SIGINT, signal.default_int_handler)
 
+
 SEED_A = (-0.1, 0.2, 0.7)
 SEED_B = (0.3, -0.1, 0.4)
 
@@ -44,8 +45,16 @@ import os as _os  # noqa: E402
 from hypothesis import HealthCheck as _HealthCheck  # noqa: E402
 from hypothesis import settings as _settings  # noqa: E402
 
-_settings.register_profile("ci", max_examples=250, derandomize=True, database=None, deadline=None, print_blob=True,
-                           suppress_health_check=[_HealthCheck.too_slow])
-_settings.register_profile("long", max_examples=3000, deadline=None, print_blob=True,
-                           suppress_health_check=[_HealthCheck.too_slow])
+_settings.register_profile(
+    "ci",
+    max_examples=250,
+    derandomize=True,
+    database=None,
+    deadline=None,
+    print_blob=True,
+    suppress_health_check=[_HealthCheck.too_slow],
+)
+_settings.register_profile(
+    "long", max_examples=3000, deadline=None, print_blob=True, suppress_health_check=[_HealthCheck.too_slow]
+)
 _settings.load_profile(_os.environ.get("BEZGA_FUZZ_PROFILE", "ci"))

@@ -6,13 +6,14 @@ import pytest
 from PIL import Image
 
 import bezga
-from bezga.viz.animate import animate_log, frame_count
 from bezga.cli import main
 from bezga.io.log import write_log
+from bezga.viz.animate import animate_log, frame_count
 
 ROBOT = bezga.Robot.preset("paper-limited")
-SCENARIO = bezga.Scenario(start=(-0.1, 0.2, 0.7), goal=(0.3, -0.1, 0.4),
-                          obstacles=(bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)),))
+SCENARIO = bezga.Scenario(
+    start=(-0.1, 0.2, 0.7), goal=(0.3, -0.1, 0.4), obstacles=(bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)),)
+)
 GA = bezga.GAConfig(population=30, generations=25, seed=1, objective="executable")
 
 
@@ -75,25 +76,28 @@ def test_the_tick_labels_of_the_arm_view_do_not_run_together(logs, tmp_path, mon
     ax.figure.draw(renderer)
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
         low, high = sorted(axis.get_view_interval())
-        labels = [t for loc, t in zip(axis.get_majorticklocs(), axis.get_majorticklabels())
-                  if low <= loc <= high and t.get_text()]  # the ticks drawn
+        labels = [
+            t
+            for loc, t in zip(axis.get_majorticklocs(), axis.get_majorticklabels())
+            if low <= loc <= high and t.get_text()
+        ]  # the ticks drawn
         assert 2 <= len(labels) <= 5, [t.get_text() for t in labels]
         boxes = [t.get_window_extent(renderer) for t in labels]
         for i, a in enumerate(boxes):
-            for b in boxes[i + 1:]:
+            for b in boxes[i + 1 :]:
                 assert not a.overlaps(b), f"{axis.axis_name} tick labels overlap: {[t.get_text() for t in labels]}"
 
 
 def test_a_video_of_an_unsafe_trajectory_says_so(logs, tmp_path, monkeypatch):
-    from bezga.viz import animate
-
     from bezga.io.log import read_log_bundle
+    from bezga.viz import animate
 
     log, _, trajectory = logs
     unsafe = trajectory.marked("not-found", "closest approach 0.012 m to box 0, δ 0.05 m")
     assert unsafe.unsafe
-    marked = write_log(tmp_path / "unsafe.mcap", read_log_bundle(log).result, robot=ROBOT, scenario=SCENARIO, ga=GA,
-                       trajectory=unsafe)
+    marked = write_log(
+        tmp_path / "unsafe.mcap", read_log_bundle(log).result, robot=ROBOT, scenario=SCENARIO, ga=GA, trajectory=unsafe
+    )
     notes = []
     sparse = animate._sparse_ticks
     monkeypatch.setattr(animate, "_sparse_ticks", lambda ax: (notes.append(ax.figure), sparse(ax)))

@@ -46,10 +46,12 @@ BAD = [
 ]
 
 
-def settings_file(tmp_path: Path, generations: int = GA["generations"], points: int = POINTS,
-                  population: int = GA["population"]) -> Path:
+def settings_file(
+    tmp_path: Path, generations: int = GA["generations"], points: int = POINTS, population: int = GA["population"]
+) -> Path:
     path = tmp_path / "settings.toml"
-    path.write_text(textwrap.dedent(f"""
+    path.write_text(
+        textwrap.dedent(f"""
         orders = [3]
         [robot]
         preset = "paper-limited"
@@ -58,7 +60,9 @@ def settings_file(tmp_path: Path, generations: int = GA["generations"], points: 
         [ga]
         population = {population}
         generations = {generations}
-        """), encoding="utf-8")
+        """),
+        encoding="utf-8",
+    )
     return path
 
 
@@ -72,8 +76,19 @@ HEADER = "id,start_x,start_y,start_z,goal_x,goal_y,goal_z,order,seed,obstacles,r
 def write_csv(path: Path, rows, header: str = HEADER) -> Path:
     lines = [header]
     for qid, start, goal, order, seed, boxes, rpy, *_ in rows:
-        lines.append(",".join([qid, *map(repr, start), *map(repr, goal), str(order), str(seed), csv_cell(boxes),
-                               csv_cell(None if rpy is None else list(rpy))]))
+        lines.append(
+            ",".join(
+                [
+                    qid,
+                    *map(repr, start),
+                    *map(repr, goal),
+                    str(order),
+                    str(seed),
+                    csv_cell(boxes),
+                    csv_cell(None if rpy is None else list(rpy)),
+                ]
+            )
+        )
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
 
@@ -103,11 +118,22 @@ def test_local_batch_matches_direct_planner_calls(tmp_path, queries, settings, l
     run = batch.run_batch(queries, settings, tmp_path / "out", workers=2)
     assert (run.queries, run.written, run.ran, run.skipped, run.failed) == (6, 6, 6, 0, 2)
     rows = {r["id"]: r for r in results(tmp_path / "out").to_pylist()}
-    assert [r["id"] for r in results(tmp_path / "out").to_pylist()] == ["line", "box", "far", "order2", "tilted",
-                                                                        "inverted"]
+    assert [r["id"] for r in results(tmp_path / "out").to_pylist()] == [
+        "line",
+        "box",
+        "far",
+        "order2",
+        "tilted",
+        "inverted",
+    ]
     for qid, start, goal, order, seed, boxes, rpy in GOOD:
-        scenario = bezga.Scenario(start=start, goal=goal, rpy=rpy or (0.0, 0.0, 0.0), points=POINTS,
-                                  obstacles=[bezga.Box(b[:3], b[3:]) for b in boxes or []])
+        scenario = bezga.Scenario(
+            start=start,
+            goal=goal,
+            rpy=rpy or (0.0, 0.0, 0.0),
+            points=POINTS,
+            obstacles=[bezga.Box(b[:3], b[3:]) for b in boxes or []],
+        )
         direct = bezga.Planner(limited, scenario, bezga.GAConfig(**GA, seed=seed, threads=1)).plan(order)
         row = rows[qid]
         assert (row["status"], row["reason"]) == (direct.status, direct.reason) and row["error"] is None
@@ -120,10 +146,14 @@ def test_local_batch_matches_direct_planner_calls(tmp_path, queries, settings, l
             assert row["min_clearance"] == direct.min_clearance.min()
         else:
             assert row["min_clearance"] is None
-        report = bezga.analyse_path(limited, direct.path, rpy=scenario.rpy, obstacles=scenario.obstacles,
-                                    safe_distance=scenario.safe_distance)
+        report = bezga.analyse_path(
+            limited, direct.path, rpy=scenario.rpy, obstacles=scenario.obstacles, safe_distance=scenario.safe_distance
+        )
         assert (row["coverage"], row["one_branch"], row["arm_clearance"]) == (
-            report.coverage, report.executable, report.arm_clearance)
+            report.coverage,
+            report.executable,
+            report.arm_clearance,
+        )
         assert row["time_s"] > 0
     for qid, *_, field in BAD:
         row = rows[qid]
@@ -142,13 +172,32 @@ def test_engines_give_identical_tables(tmp_path, queries, settings):
 
 
 def test_parquet_list_columns_give_the_csv_results(tmp_path, queries, settings):
-    rows = [{"id": q, "start": list(s), "goal": list(g), "order": o, "seed": seed,
-             "obstacles": boxes, "rpy": None if rpy is None else list(rpy)}
-            for q, s, g, o, seed, boxes, rpy, *_ in GOOD[:2] + BAD[:1] + GOOD[2:] + BAD[1:]]
-    table = pa.Table.from_pylist(rows, schema=pa.schema([
-        ("id", pa.string()), ("start", pa.list_(pa.float64())), ("goal", pa.list_(pa.float64())),
-        ("order", pa.int64()), ("seed", pa.int64()), ("obstacles", pa.list_(pa.list_(pa.float64()))),
-        ("rpy", pa.list_(pa.float64()))]))
+    rows = [
+        {
+            "id": q,
+            "start": list(s),
+            "goal": list(g),
+            "order": o,
+            "seed": seed,
+            "obstacles": boxes,
+            "rpy": None if rpy is None else list(rpy),
+        }
+        for q, s, g, o, seed, boxes, rpy, *_ in GOOD[:2] + BAD[:1] + GOOD[2:] + BAD[1:]
+    ]
+    table = pa.Table.from_pylist(
+        rows,
+        schema=pa.schema(
+            [
+                ("id", pa.string()),
+                ("start", pa.list_(pa.float64())),
+                ("goal", pa.list_(pa.float64())),
+                ("order", pa.int64()),
+                ("seed", pa.int64()),
+                ("obstacles", pa.list_(pa.list_(pa.float64()))),
+                ("rpy", pa.list_(pa.float64())),
+            ]
+        ),
+    )
     pq.write_table(table, tmp_path / "queries.parquet")
     batch.run_batch(tmp_path / "queries.parquet", settings, tmp_path / "pq", engine="inprocess")
     batch.run_batch(queries, settings, tmp_path / "csv", engine="inprocess")
@@ -157,8 +206,11 @@ def test_parquet_list_columns_give_the_csv_results(tmp_path, queries, settings):
 
 def test_defaults_ids_and_logs(tmp_path, settings):
     path = tmp_path / "q.csv"
-    path.write_text("start_x,start_y,start_z,goal_x,goal_y,goal_z,log\n"
-                    "-0.1,0.2,0.7,0.3,-0.1,0.4,true\n-0.1,0.2,0.7,0.3,-0.1,0.4,\n", encoding="utf-8")
+    path.write_text(
+        "start_x,start_y,start_z,goal_x,goal_y,goal_z,log\n"
+        "-0.1,0.2,0.7,0.3,-0.1,0.4,true\n-0.1,0.2,0.7,0.3,-0.1,0.4,\n",
+        encoding="utf-8",
+    )
     batch.run_batch(path, settings, tmp_path / "out", engine="inprocess")
     rows = results(tmp_path / "out").to_pylist()
     assert [r["id"] for r in rows] == [0, 1]  # row numbers
@@ -172,8 +224,10 @@ def test_defaults_ids_and_logs(tmp_path, settings):
 
 def test_objective_and_goal_rpy_columns_reach_the_planner(tmp_path, settings, limited):
     path = tmp_path / "q.csv"
-    path.write_text('id,start,goal,objective,goal_rpy\n'
-                    f'turn,"{list(A)}","{list(B)}",executable,"[0.0, 0.3, 0.0]"\n', encoding="utf-8")
+    path.write_text(
+        f'id,start,goal,objective,goal_rpy\nturn,"{list(A)}","{list(B)}",executable,"[0.0, 0.3, 0.0]"\n',
+        encoding="utf-8",
+    )
     batch.run_batch(path, settings, tmp_path / "out", engine="inprocess")
     row = results(tmp_path / "out").to_pylist()[0]
     scenario = bezga.Scenario(start=A, goal=B, goal_rpy=(0.0, 0.3, 0.0), points=POINTS)
@@ -218,13 +272,16 @@ def test_bad_rows_report_the_field_and_the_batch_goes_on(tmp_path, settings):
             assert expected in rows[qid]["error"], (qid, rows[qid]["error"])
 
 
-@pytest.mark.parametrize("content, expected", [
-    ("id,start_x,start_y,start_z,goal_x,goal_y\na,0,0,0.5,0,0\n", "missing column goal_z"),
-    ("id,start,goal_x,goal_y,goal_z\n", "no rows"),
-    ("id,start_x,start_y,start_z,goal_x,goal_y,goal_z\na,0,0,0.5,0,0,0.5\na,0,0,0.5,0,0,0.6\n", "must be unique"),
-    ("id,start_x,start_y,start_z,goal_x,goal_y,goal_z,sead\na,0,0,0.5,0,0,0.5,1\n", "unknown column 'sead'"),
-    ("id,start,start_x,start_y,start_z,goal_x,goal_y,goal_z\n", "start is given twice"),
-])
+@pytest.mark.parametrize(
+    "content, expected",
+    [
+        ("id,start_x,start_y,start_z,goal_x,goal_y\na,0,0,0.5,0,0\n", "missing column goal_z"),
+        ("id,start,goal_x,goal_y,goal_z\n", "no rows"),
+        ("id,start_x,start_y,start_z,goal_x,goal_y,goal_z\na,0,0,0.5,0,0,0.5\na,0,0,0.5,0,0,0.6\n", "must be unique"),
+        ("id,start_x,start_y,start_z,goal_x,goal_y,goal_z,sead\na,0,0,0.5,0,0,0.5,1\n", "unknown column 'sead'"),
+        ("id,start,start_x,start_y,start_z,goal_x,goal_y,goal_z\n", "start is given twice"),
+    ],
+)
 def test_malformed_table_exits_2_and_writes_nothing(tmp_path, capsys, settings, content, expected):
     path = tmp_path / "q.csv"
     path.write_text(content, encoding="utf-8")
@@ -239,8 +296,25 @@ def test_bad_options_and_settings_exit_2(tmp_path, capsys, queries, settings):
     out = str(tmp_path / "out")
     assert main(["batch", str(queries), "--config", str(settings), "--out", out, "--workers", "0"]) == 2
     assert "--workers: must be an integer between 1 and 1024, got 0" in capsys.readouterr().err
-    assert main(["batch", str(queries), "--config", str(settings), "--out", out, "--engine", "ray", "--workers", "2",
-                 "--address", "auto"]) == 2
+    assert (
+        main(
+            [
+                "batch",
+                str(queries),
+                "--config",
+                str(settings),
+                "--out",
+                out,
+                "--engine",
+                "ray",
+                "--workers",
+                "2",
+                "--address",
+                "auto",
+            ]
+        )
+        == 2
+    )
     assert "--workers: is for this machine (or a local Ray), got 2 with address 'auto'" in capsys.readouterr().err
     assert main(["batch", str(tmp_path / "q.txt"), "--config", str(settings), "--out", out]) == 2
     assert ".csv or .parquet" in capsys.readouterr().err
@@ -357,10 +431,26 @@ def test_progress_shows_counts_and_quiet_silences_it(tmp_path, capsys, queries, 
     assert main(["batch", str(queries), "--config", str(settings), "--out", str(tmp_path / "a"), "--workers", "1"]) == 0
     captured = capsys.readouterr()
     assert "done 4, failed 2, remaining 0" in captured.err and "queries/s" in captured.err
-    assert "6 queries, 2 failed (kept on a rerun; --retry-failed plans them again); ran 6, 0 already done" in captured.out
+    assert (
+        "6 queries, 2 failed (kept on a rerun; --retry-failed plans them again); ran 6, 0 already done" in captured.out
+    )
     assert "with --engine local" in captured.out
-    assert main(["batch", str(queries), "--config", str(settings), "--out", str(tmp_path / "b"), "--workers", "1",
-                 "--quiet"]) == 0
+    assert (
+        main(
+            [
+                "batch",
+                str(queries),
+                "--config",
+                str(settings),
+                "--out",
+                str(tmp_path / "b"),
+                "--workers",
+                "1",
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     captured = capsys.readouterr()
     assert captured.err == "" and captured.out == ""
 

@@ -29,7 +29,8 @@ def is_png(path: Path) -> bool:
 
 def small_run(tmp_path: Path, extra: str = "", name: str = "run.toml") -> Path:
     path = tmp_path / name
-    path.write_text(textwrap.dedent("""
+    path.write_text(
+        textwrap.dedent("""
         orders = [2, 3]
         output = "out"
         [robot]
@@ -39,7 +40,10 @@ def small_run(tmp_path: Path, extra: str = "", name: str = "run.toml") -> Path:
         [ga]
         population = 8
         generations = 3
-        """) + textwrap.dedent(extra), encoding="utf-8")
+        """)
+        + textwrap.dedent(extra),
+        encoding="utf-8",
+    )
     return path
 
 
@@ -106,10 +110,20 @@ def test_paper_quick_exit_and_files(paper_run):
         folder = out / preset
         figures = sorted(folder.glob("*.png"))
         assert len(figures) == 21, figures
-        for name in ("fig03-straight-line", "fig04-straight-line-configurations", "fig05-fitness",
-                     "fig06-08a-paths", "fig09-order2-avoidance", "fig14-order4-obstacle", "fig15a-joint-angles",
-                     "fig15b-joint-angles-obstacle", "fig16a-executable-joint-angles", "fig16b-executable-joint-angles",
-                     "fig17a-executable-paths", "fig17b-order3-executable-avoidance"):
+        for name in (
+            "fig03-straight-line",
+            "fig04-straight-line-configurations",
+            "fig05-fitness",
+            "fig06-08a-paths",
+            "fig09-order2-avoidance",
+            "fig14-order4-obstacle",
+            "fig15a-joint-angles",
+            "fig15b-joint-angles-obstacle",
+            "fig16a-executable-joint-angles",
+            "fig16b-executable-joint-angles",
+            "fig17a-executable-paths",
+            "fig17b-order3-executable-avoidance",
+        ):
             assert is_png(folder / f"{name}.png"), name
         assert all(is_png(f) for f in figures)
         logs = sorted((folder / "logs").glob("*.mcap"))
@@ -128,7 +142,9 @@ def test_paper_quick_logs_hold_the_runs(paper_run):
     assert bundle.scenario.obstacles == (bezga.Box(min=(0.2, 0.3, 0.3), max=(0.4, 0.5, 0.6)),)
     assert bundle.ga.seed == 3 and bundle.result.generations_run >= 1
     order2 = read_log_bundle(out / "paper" / "logs" / "order2-obstacle.mcap")
-    assert order2.scenario.obstacles == (bezga.Box(min=(-0.2, 0.1, -0.3), max=(0.0, 0.5, 0.6)),)  # docs/paper.md reading 7
+    assert order2.scenario.obstacles == (
+        bezga.Box(min=(-0.2, 0.1, -0.3), max=(0.0, 0.5, 0.6)),
+    )  # docs/paper.md reading 7
 
 
 def test_paper_summary_has_the_tables(paper_run):
@@ -157,8 +173,10 @@ def test_paper_executable_table_matches_an_independent_analysis(paper_run):
     _, out = paper_run
     text = (out / "summary.md").read_text(encoding="utf-8")
     assert "## Beyond the seed: paths the arm can execute" in text
-    section = text[text.index("## Beyond the seed"):text.index("## Files")]
-    rows = [line.split(" | ") for line in section.splitlines() if line.startswith("| order 3 + box | `paper-limited` |")]
+    section = text[text.index("## Beyond the seed") : text.index("## Files")]
+    rows = [
+        line.split(" | ") for line in section.splitlines() if line.startswith("| order 3 + box | `paper-limited` |")
+    ]
     assert [r[2] for r in rows] == ["seed", "executable"]
     for row, stem in zip(rows, ("order3-obstacle", "order3-obstacle-executable")):
         bundle = read_log_bundle(out / "paper-limited" / "logs" / f"{stem}.mcap")
@@ -213,11 +231,14 @@ def test_show_and_plot_bad_input(capsys, tmp_path):
 @needs_planner
 def test_plan(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    run = small_run(tmp_path, """
+    run = small_run(
+        tmp_path,
+        """
         [[scenario.obstacles]]
         min = [0.2, 0.3, 0.3]
         max = [0.4, 0.5, 0.6]
-        """)
+        """,
+    )
     assert main(["plan", str(run)]) == 0  # with the progress bar
     captured = capsys.readouterr()
     assert "order 2" in captured.out and "summary.md" in captured.out
@@ -233,12 +254,15 @@ def test_plan(tmp_path, capsys, monkeypatch):
 
 @needs_planner
 def test_plan_with_the_executable_objective_reports_the_analysis(tmp_path, capsys):
-    run = small_run(tmp_path, """
+    run = small_run(
+        tmp_path,
+        """
         objective = "executable"
         [[scenario.obstacles]]
         min = [0.2, 0.3, 0.3]
         max = [0.4, 0.5, 0.6]
-        """)
+        """,
+    )
     assert main(["plan", str(run), "--out", str(tmp_path / "out"), "--quiet"]) == 0
     text = (tmp_path / "out" / "summary.md").read_text(encoding="utf-8")
     assert "## What the analysis measured (objective `executable`)" in text
@@ -255,7 +279,8 @@ def test_plan_with_the_executable_objective_reports_the_analysis(tmp_path, capsy
 
 def test_plan_with_a_chain_of_segments_from_the_run_file(tmp_path, capsys):
     run = tmp_path / "chain.toml"
-    run.write_text(textwrap.dedent("""
+    run.write_text(
+        textwrap.dedent("""
         orders = [3]
         segments = 4
         [robot]
@@ -266,7 +291,9 @@ def test_plan_with_a_chain_of_segments_from_the_run_file(tmp_path, capsys):
         objective = "executable"
         population = 8
         generations = 3
-        """), encoding="utf-8")
+        """),
+        encoding="utf-8",
+    )
     assert main(["plan", str(run), "--out", str(tmp_path / "out"), "--quiet"]) == 0
     from bezga.io.log import read_log_bundle
 
@@ -289,10 +316,13 @@ def test_plan_config_errors_all_at_once(tmp_path, capsys):
     run += "\ncolour = 3\n[[scenario.obstacles]]\nmin = [0.4, 0, 0]\nmax = [0.2, 1, 1]\n"
     path = tmp_path / "bad.toml"
     path.write_text(run)
-    err = assert_user_error(capsys, main(["plan", str(path)]),
-                            f"bezga: error: {path}: ga.population: ",
-                            f"bezga: error: {path}: ga.colour: unknown key",
-                            f"bezga: error: {path}: scenario.obstacles[0]: ")
+    err = assert_user_error(
+        capsys,
+        main(["plan", str(path)]),
+        f"bezga: error: {path}: ga.population: ",
+        f"bezga: error: {path}: ga.colour: unknown key",
+        f"bezga: error: {path}: scenario.obstacles[0]: ",
+    )
     assert len([line for line in err.splitlines() if line.startswith("bezga: error:")]) == 3
     assert not (tmp_path / "out").exists()
 
@@ -347,16 +377,45 @@ def test_survey_the_seeds_line(tmp_path, capsys):
 
 def test_survey_the_infeasible_line(tmp_path, capsys):
     robot_file = EXAMPLES / "robots" / "paper-limited.toml"
-    argv = ["survey", "--robot", str(robot_file), "--start", "-0.1", "0.2", "0.7", "--goal", "0.1", "-0.2", "0.5",
-            "--out", ""]
+    argv = [
+        "survey",
+        "--robot",
+        str(robot_file),
+        "--start",
+        "-0.1",
+        "0.2",
+        "0.7",
+        "--goal",
+        "0.1",
+        "-0.2",
+        "0.5",
+        "--out",
+        "",
+    ]
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert "133 points with none" in out and "(438-570)" in out and "wrote" not in out
 
 
 def test_survey_options(tmp_path, capsys):
-    assert main(["survey", "--robot", "paper-limited", "--points", "50", "--rpy", "0", "0", "0.1",
-                 "--out", str(tmp_path / "s")]) == 0
+    assert (
+        main(
+            [
+                "survey",
+                "--robot",
+                "paper-limited",
+                "--points",
+                "50",
+                "--rpy",
+                "0",
+                "0",
+                "0.1",
+                "--out",
+                str(tmp_path / "s"),
+            ]
+        )
+        == 0
+    )
     assert "50 points" in capsys.readouterr().out
 
 

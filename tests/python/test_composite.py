@@ -7,17 +7,21 @@ import dataclasses
 
 import numpy as np
 import pytest
+from test_log import synthetic_result, write
 
 import bezga
 from bezga.io.log import read_log, summarise_log, write_log
-from test_log import GA, scenario, synthetic_result, write
 
 ROBOT = bezga.Robot.preset("paper-limited")
 
 # Query 18 of bench/compare/queries-paper-limited.json: the roadmap finds a corridor, one order-3
 # curve does not follow it.
-QUERY18 = bezga.Scenario(start=(-0.579, 0.155, 0.678), goal=(0.051, -0.656, 0.321), safe_distance=0.05,
-                         obstacles=(bezga.Box((-0.506, -0.115, 0.497), (-0.334, -0.054, 0.658)),))
+QUERY18 = bezga.Scenario(
+    start=(-0.579, 0.155, 0.678),
+    goal=(0.051, -0.656, 0.321),
+    safe_distance=0.05,
+    obstacles=(bezga.Box((-0.506, -0.115, 0.497), (-0.334, -0.054, 0.658)),),
+)
 
 
 def small_ga(threads: int) -> bezga.GAConfig:
@@ -38,8 +42,9 @@ def test_one_curve_is_not_found_and_auto_gives_an_executable_chain(chain):
     assert chain.path.shape == (QUERY18.points, 3)
     assert np.array_equal(chain.control_points[1:, 0], chain.control_points[:-1, -1])  # joined
     assert np.array_equal(chain.path[0], QUERY18.start) and np.array_equal(chain.path[-1], QUERY18.goal)
-    report = bezga.analyse_path(ROBOT, chain.path, rpy=QUERY18.rpy, obstacles=QUERY18.obstacles,
-                                safe_distance=QUERY18.safe_distance)
+    report = bezga.analyse_path(
+        ROBOT, chain.path, rpy=QUERY18.rpy, obstacles=QUERY18.obstacles, safe_distance=QUERY18.safe_distance
+    )
     assert report.executable
     assert report.arm_clearance > 0
     assert "segments (C2)" in chain.summary()

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import bezga
-from bezga.io.config import ConfigError, RunConfig, SEED_GOAL, SEED_START, load_config, parse_config
+from bezga.io.config import SEED_GOAL, SEED_START, ConfigError, RunConfig, load_config, parse_config
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -83,7 +83,10 @@ def test_robot_by_file_relative_to_the_run_file(tmp_path):
 
 
 def test_robot_as_a_full_table(tmp_path):
-    config = load_config(write(tmp_path, """
+    config = load_config(
+        write(
+            tmp_path,
+            """
         [robot]
         name = "mine"
         unit = "deg"
@@ -94,13 +97,18 @@ def test_robot_as_a_full_table(tmp_path):
         [robot.limits]
         lower = [-170, -135, -170, -180, -125, -180]
         upper = [170, 35, 155, 180, 125, 180]
-        """))
+        """,
+        )
+    )
     assert config.robot.name == "mine"
     np.testing.assert_allclose(config.robot.upper, bezga.Robot.preset("paper-limited").upper, atol=1e-15)
 
 
 def test_full_file_round_trip(tmp_path):
-    config = load_config(write(tmp_path, """
+    config = load_config(
+        write(
+            tmp_path,
+            """
         orders = [4, 2]
         output = "out/here"
         [robot]
@@ -132,15 +140,33 @@ def test_full_file_round_trip(tmp_path):
         mutation_operator = "uniform"
         threads = 1
         objective = "paper"
-        """))
+        """,
+        )
+    )
     assert config.orders == (4, 2) and config.output == tmp_path / "out/here"
     s = config.scenario
     assert (s.start, s.rpy, s.points, s.arc_length, s.safe_distance, s.reduction) == (
-        (0.0, 0.2, 0.6), (0.0, 0.0, 0.5), 300, True, 0.02, -0.5)
+        (0.0, 0.2, 0.6),
+        (0.0, 0.0, 0.5),
+        300,
+        True,
+        0.02,
+        -0.5,
+    )
     assert [b.min for b in s.obstacles] == [(0.2, 0.3, 0.3), (-0.1, 0.0, 0.3)]
-    assert config.ga == bezga.GAConfig(population=30, generations=5, crossover=0.5, mutation=0.1, tournament=3,
-                                       elite=2, bounds=0.6, seed=7, early_stop=3, mutation_operator="uniform",
-                                       threads=1)
+    assert config.ga == bezga.GAConfig(
+        population=30,
+        generations=5,
+        crossover=0.5,
+        mutation=0.1,
+        tournament=3,
+        elite=2,
+        bounds=0.6,
+        seed=7,
+        early_stop=3,
+        mutation_operator="uniform",
+        threads=1,
+    )
 
 
 def test_parse_config_takes_a_table():
@@ -150,8 +176,10 @@ def test_parse_config_takes_a_table():
 
 # -- errors: one line per problem, with its key path ---------------------------------------------
 
-ROBOT_TABLE = ("[robot.dh]\nalpha = [0,0,0,0,0,0]\na = [0,0,0,0,0,0]\nd = [0,0,0,0,0,0]\n"
-               "[robot.limits]\nlower = [-1,-1,-1,-1,-1,-1]\nupper = [1,1,1,1,1,1]\n")
+ROBOT_TABLE = (
+    "[robot.dh]\nalpha = [0,0,0,0,0,0]\na = [0,0,0,0,0,0]\nd = [0,0,0,0,0,0]\n"
+    "[robot.limits]\nlower = [-1,-1,-1,-1,-1,-1]\nupper = [1,1,1,1,1,1]\n"
+)
 
 # (file, key path, a fragment of the message). Messages from bezga's own dataclasses are only
 # matched loosely (their wording belongs to them); this module's own are matched exactly.
@@ -170,8 +198,11 @@ ONE_PROBLEM = [
     ('[robot]\nfile = "missing.toml"', "robot.file", "no such file"),
     ('[robot]\nunit = "grad"\n' + ROBOT_TABLE, "robot.unit", "'grad'"),
     (ROBOT_TABLE.replace("[robot.limits]", "length = 1\n[robot.limits]"), "robot.dh.length", "unknown key"),
-    (ROBOT_TABLE.replace("lower = [-1,", "lower = [1,").replace("upper = [1,", "upper = [0,"),
-     "robot.limits.lower[0]", "above"),
+    (
+        ROBOT_TABLE.replace("lower = [-1,", "lower = [1,").replace("upper = [1,", "upper = [0,"),
+        "robot.limits.lower[0]",
+        "above",
+    ),
     ("[scenario]\ncolour = 1", "scenario.colour", "unknown key"),
     ("[scenario]\npoints = 1", "scenario.points", "got 1"),
     ("[scenario]\npoints = 1.5", "scenario.points", "integer"),
@@ -182,8 +213,11 @@ ONE_PROBLEM = [
     ("[scenario]\nobstacles = 3", "scenario.obstacles", "must be an array of tables"),
     ("[[scenario.obstacles]]\nmin = [0, 0, 0]", "scenario.obstacles[0].max", "missing"),
     ("[[scenario.obstacles]]\nmin = [0, 0, 0]\nmax = [1, 1]", "scenario.obstacles[0].max", "(2,)"),
-    ("[[scenario.obstacles]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\ncolour = 1", "scenario.obstacles[0].colour",
-     "unknown key"),
+    (
+        "[[scenario.obstacles]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\ncolour = 1",
+        "scenario.obstacles[0].colour",
+        "unknown key",
+    ),
     ("[[scenario.obstacles]]\nmin = [0, 0.1, -0.3]\nmax = [-0.2, 0.5, 0.6]", "scenario.obstacles[0]", "-0.2"),
     ("[ga]\npopulation = 1", "ga.population", "got 1"),
     ('[ga]\npopulation = "100"', "ga.population", "integer"),
@@ -212,7 +246,9 @@ def test_each_problem_has_its_own_message(tmp_path, text, key, fragment):
 
 
 def test_all_problems_at_once(tmp_path):
-    path = write(tmp_path, """
+    path = write(
+        tmp_path,
+        """
         orders = [2, 11]
         colour = "red"
         [robot]
@@ -229,14 +265,21 @@ def test_all_problems_at_once(tmp_path):
         [ga]
         population = 1
         crossover = 2
-        """)
+        """,
+    )
     with pytest.raises(ConfigError) as info:
         load_config(path)
     error = info.value
     assert isinstance(error, ValueError)
-    expected = [("orders[1]", "got 11"), ("colour", "unknown key"), ("scenario.points", "got 1"),
-                ("scenario.colour", "unknown key"), ("scenario.obstacles[1]", "0.4"), ("ga.population", "got 1"),
-                ("ga.crossover", "got 2")]
+    expected = [
+        ("orders[1]", "got 11"),
+        ("colour", "unknown key"),
+        ("scenario.points", "got 1"),
+        ("scenario.colour", "unknown key"),
+        ("scenario.obstacles[1]", "0.4"),
+        ("ga.population", "got 1"),
+        ("ga.crossover", "got 2"),
+    ]
     assert len(error.problems) == len(expected), error.problems
     for key, fragment in expected:
         assert any(p.startswith(f"{key}: ") and fragment in p for p in error.problems), (key, error.problems)

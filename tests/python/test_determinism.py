@@ -49,8 +49,14 @@ CHILD = textwrap.dedent("""
 
 def run_child(omp_threads: int, ga_threads: int = 0) -> list[tuple[str, int, str]]:
     env = {**os.environ, "OMP_NUM_THREADS": str(omp_threads), "OMP_WAIT_POLICY": "passive"}
-    done = subprocess.run([sys.executable, "-c", CHILD, str(ga_threads)], env=env, capture_output=True, text=True,
-                          timeout=120, check=False)
+    done = subprocess.run(
+        [sys.executable, "-c", CHILD, str(ga_threads)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
     assert done.returncode == 0, done.stderr
     rows = [line.split() for line in done.stdout.splitlines()]
     assert len(rows) == 3, done.stdout
@@ -97,7 +103,8 @@ def test_a_different_seed_changes_the_digest(one_thread):
     """The digest is sensitive: without this, equal digests would prove nothing."""
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
     child = CHILD.replace("seed=11 + order", "seed=12 + order")
-    done = subprocess.run([sys.executable, "-c", child, "0"], env=env, capture_output=True, text=True, timeout=120,
-                          check=True)
+    done = subprocess.run(
+        [sys.executable, "-c", child, "0"], env=env, capture_output=True, text=True, timeout=120, check=True
+    )
     other = [line.split()[2] for line in done.stdout.splitlines()]
     assert len(other) == 3 and all(a != b for a, (_, _, b) in zip(other, one_thread))

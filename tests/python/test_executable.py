@@ -14,7 +14,11 @@ Q0 = np.array([0.3, -0.6, 0.5, 0.7, 0.9, -0.4])
 
 def rpy_of(rotation):
     """(roll, pitch, yaw) with R = Rz(yaw) Ry(pitch) Rx(roll)."""
-    return (math.atan2(rotation[2, 1], rotation[2, 2]), -math.asin(rotation[2, 0]), math.atan2(rotation[1, 0], rotation[0, 0]))
+    return (
+        math.atan2(rotation[2, 1], rotation[2, 2]),
+        -math.asin(rotation[2, 0]),
+        math.atan2(rotation[1, 0], rotation[0, 0]),
+    )
 
 
 def joint_line(robot, q0, joint, delta, n):
@@ -96,9 +100,11 @@ def test_coarse_arc_leaves_the_path_between_samples(limited):
     assert f"largest deviation {sagitta * 1000:.3g} mm (points {r.position_deviation_index}-" in text
     assert "limit 1 mm" in text
     from bezga.experiments.summary import _executable_cells  # summary.md's coverage cell says why
+
     cells = _executable_cells(r, math.nan, types.SimpleNamespace(status="not-found"))
     assert cells[0] == "not-found" and f"1.000 (off between samples: {sagitta * 1000:.2f} mm" in cells[2]
     from bezga.trajectory import executable_joint_path
+
     with pytest.raises(ValueError, match=r"not executable: between its samples, largest deviation [0-9.]+ mm \(points"):
         executable_joint_path(r)
     loose = bezga.analyse_path(limited, points, **ends, max_joint_step=0.25, position_precision=1.01 * sagitta)
@@ -114,7 +120,9 @@ def test_dense_straight_line_passes_with_its_midpoint_deviation(limited):
     gaps = np.linalg.norm(middle[:, :3, 3] - (points[:-1] + points[1:]) / 2, axis=1)
     assert 0 < gaps.max() < 0.01 * r.position_precision
     # The quarters are checked too: at least the midpoints (to rounding), and here no more.
-    assert r.position_deviation >= gaps.max() * (1 - 1e-9) and r.position_deviation == pytest.approx(gaps.max(), rel=0.01)
+    assert r.position_deviation >= gaps.max() * (1 - 1e-9) and r.position_deviation == pytest.approx(
+        gaps.max(), rel=0.01
+    )
     assert r.position_deviation_index == int(gaps.argmax())
     assert r.orientation_deviation < 1e-6 and r.deviation_evaluations == 3 * 999
     assert f"largest deviation {r.position_deviation * 1000:.3g} mm" in r.summary()
@@ -140,10 +148,15 @@ def test_link_radii_round_trip_and_presets(tmp_path, limited):
     table = limited.to_dict()
     assert table["link_radii"] == limited.link_radii
     assert bezga.Robot.from_dict(table) == limited
-    assert bezga.Robot.from_dh(limited.alpha, limited.a, limited.d, limited.lower, limited.upper).link_radii == [0.0] * 6
-    custom = bezga.Robot.from_dh(limited.alpha, limited.a, limited.d, limited.lower, limited.upper, link_radii=[0.1] * 6)
+    assert (
+        bezga.Robot.from_dh(limited.alpha, limited.a, limited.d, limited.lower, limited.upper).link_radii == [0.0] * 6
+    )
+    custom = bezga.Robot.from_dh(
+        limited.alpha, limited.a, limited.d, limited.lower, limited.upper, link_radii=[0.1] * 6
+    )
     assert custom.link_radii == [0.1] * 6 and custom != limited.with_link_radii([0.2] * 6)
     from pathlib import Path
+
     example = bezga.Robot.from_toml(Path(__file__).parents[2] / "examples" / "robots" / "paper-limited.toml")
     assert example.link_radii == limited.link_radii
 
@@ -191,8 +204,13 @@ def test_run_file_keys_for_issue_5(limited):
     assert cfg.robot.link_radii == [0.1, 0.1, 0.1, 0.05, 0.05, 0.0]
     assert parse_config({}).scenario.goal_rpy is None
     with pytest.raises(ConfigError) as info:
-        parse_config({"robot": {**robot, "link_radii": [0.1, -0.1, 0, 0, 0, 0]}, "ga": {"objective": "fast"},
-                      "scenario": {"goal_rpy": [0.0, 0.2]}})
+        parse_config(
+            {
+                "robot": {**robot, "link_radii": [0.1, -0.1, 0, 0, 0, 0]},
+                "ga": {"objective": "fast"},
+                "scenario": {"goal_rpy": [0.0, 0.2]},
+            }
+        )
     problems = "\n".join(info.value.problems)
     assert "robot.link_radii: must be six finite numbers >= 0 (metres), got [0.1, -0.1, 0, 0, 0, 0]" in problems
     assert "ga.objective: must be 'paper' or 'executable', got 'fast'" in problems

@@ -9,8 +9,11 @@ from conftest import SEED_A, SEED_B
 import bezga
 
 # The seed's Table 5 boxes, corners in order (docs/paper.md reading 7).
-TABLE5 = [bezga.Box((-0.2, 0.1, -0.3), (0.0, 0.5, 0.6)), bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)),
-          bezga.Box((-0.1, 0.0, 0.3), (0.4, 0.4, 0.5))]
+TABLE5 = [
+    bezga.Box((-0.2, 0.1, -0.3), (0.0, 0.5, 0.6)),
+    bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)),
+    bezga.Box((-0.1, 0.0, 0.3), (0.4, 0.4, 0.5)),
+]
 SMALL_GA = dict(population=40, generations=40)
 
 
@@ -22,8 +25,11 @@ def plan_executable(robot, box, *, threads=0, seed=0, points=200):
 
 def start_clearances(robot, scene):
     """The whole-arm clearance of every valid IK branch at A: no path can do better at its first point."""
-    q, valid = robot.ik(np.block([[bezga.rotation_from_rpy(scene.rpy), np.array(scene.start)[:, None]],
-                                  [np.zeros((1, 3)), np.ones((1, 1))]]))
+    q, valid = robot.ik(
+        np.block(
+            [[bezga.rotation_from_rpy(scene.rpy), np.array(scene.start)[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]
+        )
+    )
     return robot.arm_clearance(q[valid], scene.obstacles)
 
 
@@ -54,13 +60,16 @@ def test_executable_objective_is_deterministic_over_threads(limited):
 
 def test_goal_rpy_plans_and_its_score_agrees_with_the_analysis(limited):
     scene = bezga.Scenario(start=SEED_A, goal=SEED_B, points=150, goal_rpy=(0.0, 0.3, 0.2))
-    result = bezga.Planner(limited, scene, bezga.GAConfig(population=20, generations=10, objective="executable")).plan(3)
+    result = bezga.Planner(limited, scene, bezga.GAConfig(population=20, generations=10, objective="executable")).plan(
+        3
+    )
     report = result.analyse(limited, scene)
     assert report.best_branch >= 0
     if report.executable:
         assert result.best_fitness >= 1
-        np.testing.assert_allclose(limited.fk(report.joint_angles[-1])[:3, :3], bezga.rotation_from_rpy((0.0, 0.3, 0.2)),
-                                   atol=1e-9)
+        np.testing.assert_allclose(
+            limited.fk(report.joint_angles[-1])[:3, :3], bezga.rotation_from_rpy((0.0, 0.3, 0.2)), atol=1e-9
+        )
     else:
         assert result.best_fitness == report.coverage
     first = report.stretch[0]

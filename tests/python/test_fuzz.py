@@ -35,20 +35,48 @@ INT_MAX = 2**31 - 1
 
 # -- values ---------------------------------------------------------------------------------------
 
-SPECIAL = [math.nan, math.inf, -math.inf, 1e300, -1e300, 1e-300, -1e-300, 0.0, -0.0, 5e-324,
-           1.7976931348623157e308, -1.7976931348623157e308, 1e154, 1e-154]
+SPECIAL = [
+    math.nan,
+    math.inf,
+    -math.inf,
+    1e300,
+    -1e300,
+    1e-300,
+    -1e-300,
+    0.0,
+    -0.0,
+    5e-324,
+    1.7976931348623157e308,
+    -1.7976931348623157e308,
+    1e154,
+    1e-154,
+]
 # Mostly moderate numbers (so that results can be checked), often special ones, sometimes anything.
-FLOATS = st.one_of(st.floats(-4.0, 4.0), st.floats(-1e3, 1e3), st.sampled_from(SPECIAL),
-                   st.floats(allow_nan=True, allow_infinity=True))
-JUNK = st.one_of(
-    st.none(), st.booleans(), st.text(max_size=5), st.binary(max_size=5), st.just(object()),
-    st.dictionaries(st.text(max_size=2), st.integers(), max_size=2), st.sets(st.integers(), max_size=3),
-    st.just(decimal.Decimal("1.5")), st.just(fractions.Fraction(1, 3)), st.just(10**400), st.just(-10**400),
-    st.just(1j), st.just([[1.0, 2.0], [3.0]]), st.just(np.float64(np.nan)), st.just(np.int64(3)),
-    st.just(np.str_("gaussian")), st.just(bezga.Box((0, 0, 0), (1, 1, 1))),
+FLOATS = st.one_of(
+    st.floats(-4.0, 4.0), st.floats(-1e3, 1e3), st.sampled_from(SPECIAL), st.floats(allow_nan=True, allow_infinity=True)
 )
-DTYPES = st.sampled_from(["f8"] * 6 + ["f4", "f2", "g", "i1", "i4", "i8", "u1", "u8", "?", "c16", "O", "U3",
-                                       "M8[s]", "m8[s]"])
+JUNK = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.text(max_size=5),
+    st.binary(max_size=5),
+    st.just(object()),
+    st.dictionaries(st.text(max_size=2), st.integers(), max_size=2),
+    st.sets(st.integers(), max_size=3),
+    st.just(decimal.Decimal("1.5")),
+    st.just(fractions.Fraction(1, 3)),
+    st.just(10**400),
+    st.just(-(10**400)),
+    st.just(1j),
+    st.just([[1.0, 2.0], [3.0]]),
+    st.just(np.float64(np.nan)),
+    st.just(np.int64(3)),
+    st.just(np.str_("gaussian")),
+    st.just(bezga.Box((0, 0, 0), (1, 1, 1))),
+)
+DTYPES = st.sampled_from(
+    ["f8"] * 6 + ["f4", "f2", "g", "i1", "i4", "i8", "u1", "u8", "?", "c16", "O", "U3", "M8[s]", "m8[s]"]
+)
 
 
 def _data(draw, dtype: str, shape: tuple[int, ...]) -> np.ndarray:
@@ -59,8 +87,15 @@ def _data(draw, dtype: str, shape: tuple[int, ...]) -> np.ndarray:
             return raw.astype(dtype)
     if kind in "iu":
         info = np.iinfo(dtype)
-        return draw(hnp.arrays(dtype, shape, elements=st.one_of(st.integers(-3, 3).filter(lambda i: info.min <= i),
-                                                                 st.integers(int(info.min), int(info.max)))))
+        return draw(
+            hnp.arrays(
+                dtype,
+                shape,
+                elements=st.one_of(
+                    st.integers(-3, 3).filter(lambda i: info.min <= i), st.integers(int(info.min), int(info.max))
+                ),
+            )
+        )
     if kind == "b":
         return draw(hnp.arrays("?", shape))
     if kind == "c":
@@ -72,7 +107,11 @@ def _data(draw, dtype: str, shape: tuple[int, ...]) -> np.ndarray:
             out[index] = draw(st.one_of(FLOATS, st.integers(), st.just(None), st.text(max_size=2)))
         return out
     if kind == "U":
-        return draw(hnp.arrays(dtype, shape, elements=st.text(st.characters(codec="utf-8", exclude_characters="\x00"), max_size=3)))
+        return draw(
+            hnp.arrays(
+                dtype, shape, elements=st.text(st.characters(codec="utf-8", exclude_characters="\x00"), max_size=3)
+            )
+        )
     return np.zeros(shape, dtype=dtype)  # dates and timedeltas
 
 
@@ -154,7 +193,9 @@ def close_pose(a: np.ndarray, b: np.ndarray, scale: float = 1.0, tol: float = 1e
 
 # -- poses and joints -----------------------------------------------------------------------------
 
-MODERATE_Q = hnp.arrays("f8", (6,), elements=st.one_of(st.floats(-7.0, 7.0), st.sampled_from([0.0, math.pi, -math.pi, math.pi / 2])))
+MODERATE_Q = hnp.arrays(
+    "f8", (6,), elements=st.one_of(st.floats(-7.0, 7.0), st.sampled_from([0.0, math.pi, -math.pi, math.pi / 2]))
+)
 
 
 @st.composite
@@ -243,8 +284,11 @@ def test_ik_round_trip(data, robot):
     np.testing.assert_array_equal(valid, details.valid)
 
 
-@given(ROBOTS, hnp.arrays("f8", (6,), elements=st.one_of(st.floats(1e-6, 1 - 1e-6), st.sampled_from([0.5, 0.25, 0.75]))),
-       st.booleans())
+@given(
+    ROBOTS,
+    hnp.arrays("f8", (6,), elements=st.one_of(st.floats(1e-6, 1 - 1e-6), st.sampled_from([0.5, 0.25, 0.75]))),
+    st.booleans(),
+)
 def test_ik_finds_the_configuration_that_made_the_pose(robot, u, with_reference):
     """Completeness: T = FK(q0), q0 inside the limits (with a margin) -> some branch is valid and reproduces T."""
     lo, hi = np.array(robot.lower), np.array(robot.upper)
@@ -258,7 +302,11 @@ def test_ik_finds_the_configuration_that_made_the_pose(robot, u, with_reference)
         assert np.min(np.abs(robot.fk(q0) - np.array([robot.fk(x) for x in q])).max(axis=(1, 2))) <= 1e-6
 
 
-@given(ROBOTS, arrays_like((3,)), st.one_of(hnp.arrays("f8", (3,), elements=st.floats(-4, 4)), arrays_like((3,), batch=False)))
+@given(
+    ROBOTS,
+    arrays_like((3,)),
+    st.one_of(hnp.arrays("f8", (3,), elements=st.floats(-4, 4)), arrays_like((3,), batch=False)),
+)
 def test_validity_matches_the_scalar_ik(robot, points, rpy):
     ok_points, ok_rpy = acceptable(points, (3,)), acceptable(rpy, (3,), batch=False)
     result, error = outcome(lambda: robot.validity(points, rpy), "points", "rpy")
@@ -275,11 +323,23 @@ def test_validity_matches_the_scalar_ik(robot, points, rpy):
         assert len(disagree) == 0
 
 
-@given(st.one_of(arrays_like((8,)), hnp.arrays("?", hnp.array_shapes(min_dims=1, max_dims=3, max_side=4).map(lambda s: (*s[:-1], 8)))))
+@given(
+    st.one_of(
+        arrays_like((8,)),
+        hnp.arrays("?", hnp.array_shapes(min_dims=1, max_dims=3, max_side=4).map(lambda s: (*s[:-1], 8))),
+    )
+)
 def test_arm_configurations(valid):
-    array = None if isinstance(valid, (str, bytes)) or valid is None else np.asarray(valid) if _array_ok(valid) else None
-    ok = (array is not None and array.dtype.kind in "biuf" and array.ndim >= 1 and array.shape[-1] == 8
-          and not (array.dtype.kind == "f" and np.isnan(array).any()))
+    array = (
+        None if isinstance(valid, (str, bytes)) or valid is None else np.asarray(valid) if _array_ok(valid) else None
+    )
+    ok = (
+        array is not None
+        and array.dtype.kind in "biuf"
+        and array.ndim >= 1
+        and array.shape[-1] == 8
+        and not (array.dtype.kind == "f" and np.isnan(array).any())
+    )
     result, error = outcome(lambda: bezga.Robot.arm_configurations(valid), "valid")
     assert (error is None) == ok, (valid, error)
     if ok:
@@ -410,11 +470,21 @@ def test_from_dh_rejects_each_bad_field_by_name(table, field, data):
 
 
 # A robot table: mostly the real one with one part changed, sometimes anything at all.
-TOML_SCALARS = st.one_of(st.integers(-2**63, 2**63 - 1), FLOATS, st.booleans(), st.text(max_size=4),
-                         st.just("deg"), st.just("rad"), st.integers(), st.just("\ud800"))
-TABLE_VALUES = st.recursive(TOML_SCALARS, lambda inner: st.one_of(st.lists(inner, max_size=7),
-                                                                  st.dictionaries(st.text(max_size=6), inner, max_size=4)),
-                            max_leaves=12)
+TOML_SCALARS = st.one_of(
+    st.integers(-(2**63), 2**63 - 1),
+    FLOATS,
+    st.booleans(),
+    st.text(max_size=4),
+    st.just("deg"),
+    st.just("rad"),
+    st.integers(),
+    st.just("\ud800"),
+)
+TABLE_VALUES = st.recursive(
+    TOML_SCALARS,
+    lambda inner: st.one_of(st.lists(inner, max_size=7), st.dictionaries(st.text(max_size=6), inner, max_size=4)),
+    max_leaves=12,
+)
 
 
 @st.composite
@@ -423,9 +493,27 @@ def robot_tables(draw):
     if draw(st.integers(0, 9)) == 0:
         return draw(st.one_of(TABLE_VALUES, JUNK))
     for _ in range(draw(st.integers(1, 3))):
-        path = draw(st.sampled_from([("name",), ("unit",), ("dh",), ("limits",), ("colour",), ("dh", "alpha"), ("dh", "a"),
-                                     ("dh", "d"), ("dh", "offset"), ("limits", "lower"), ("limits", "upper"),
-                                     ("dh", "extra"), ("dh", "a", 1), ("limits", "lower", 0), ("limits", "upper", 5)]))
+        path = draw(
+            st.sampled_from(
+                [
+                    ("name",),
+                    ("unit",),
+                    ("dh",),
+                    ("limits",),
+                    ("colour",),
+                    ("dh", "alpha"),
+                    ("dh", "a"),
+                    ("dh", "d"),
+                    ("dh", "offset"),
+                    ("limits", "lower"),
+                    ("limits", "upper"),
+                    ("dh", "extra"),
+                    ("dh", "a", 1),
+                    ("limits", "lower", 0),
+                    ("limits", "upper", 5),
+                ]
+            )
+        )
         where = table
         try:
             for key in path[:-1]:
@@ -460,8 +548,14 @@ def test_preset(name):
 
 # -- straight line and survey ---------------------------------------------------------------------
 
-POINT_COUNTS = st.one_of(st.integers(-3, 40), st.sampled_from([0, 1, 2, MAX_POINTS + 1, 2**31, 2**63, 10**30, -10**30]),
-                         st.just(np.int64(5)), st.just(np.uint8(3)), JUNK, st.floats(0, 10))
+POINT_COUNTS = st.one_of(
+    st.integers(-3, 40),
+    st.sampled_from([0, 1, 2, MAX_POINTS + 1, 2**31, 2**63, 10**30, -(10**30)]),
+    st.just(np.int64(5)),
+    st.just(np.uint8(3)),
+    JUNK,
+    st.floats(0, 10),
+)
 
 
 @given(arrays_like((3,), batch=False), arrays_like((3,), batch=False), POINT_COUNTS)
@@ -490,7 +584,7 @@ def test_survey(robot, points, rpy):
         for k, intervals in enumerate(result.intervals):
             mask = np.zeros(n, bool)
             for first, last in intervals:
-                mask[first:last + 1] = True  # 0-based, inclusive
+                mask[first : last + 1] = True  # 0-based, inclusive
             np.testing.assert_array_equal(mask, result.available[:, k])
 
 
@@ -501,15 +595,19 @@ def test_survey_rejects_a_robot_that_is_not_one():
 @given(st.one_of(arrays_like((5,)), hnp.arrays("?", st.integers(0, 30))))
 def test_runs(mask):
     array = None if isinstance(mask, (str, bytes)) or mask is None or not _array_ok(mask) else np.asarray(mask)
-    ok = (array is not None and array.ndim == 1 and array.dtype.kind in "biuf"
-          and not (array.dtype.kind == "f" and np.isnan(array).any()))
+    ok = (
+        array is not None
+        and array.ndim == 1
+        and array.dtype.kind in "biuf"
+        and not (array.dtype.kind == "f" and np.isnan(array).any())
+    )
     result, error = outcome(lambda: bezga.runs(mask), "mask")
     assert (error is None) == ok, (mask, error)
     if ok:
         rebuilt = np.zeros(len(array), bool)
         for first, last in result:
             assert 0 <= first <= last < len(array)
-            rebuilt[first:last + 1] = True
+            rebuilt[first : last + 1] = True
         np.testing.assert_array_equal(rebuilt, array.astype(bool))
         assert isinstance(bezga.format_runs(result), str)
 
@@ -517,18 +615,32 @@ def test_runs(mask):
 # -- Box, Scenario, GAConfig -----------------------------------------------------------------------
 
 VECTOR3 = st.one_of(hnp.arrays("f8", (3,), elements=st.floats(-1, 1)), arrays_like((3,), batch=False))
-NUMBER = st.one_of(FLOATS, st.integers(-5, 5), st.sampled_from([10**400, -10**400, fractions.Fraction(10**400, 3)]),
-                   st.just(np.float32(0.5)), JUNK)
-INTEGER = st.one_of(st.integers(-5, 300), st.sampled_from([0, 1, 2, INT_MAX, INT_MAX + 1, 2**63, 2**64, 10**400, -10**400,
-                                                          -10**5000]), st.just(np.int64(7)), st.floats(0, 5), JUNK)
+NUMBER = st.one_of(
+    FLOATS,
+    st.integers(-5, 5),
+    st.sampled_from([10**400, -(10**400), fractions.Fraction(10**400, 3)]),
+    st.just(np.float32(0.5)),
+    JUNK,
+)
+INTEGER = st.one_of(
+    st.integers(-5, 300),
+    st.sampled_from([0, 1, 2, INT_MAX, INT_MAX + 1, 2**63, 2**64, 10**400, -(10**400), -(10**5000)]),
+    st.just(np.int64(7)),
+    st.floats(0, 5),
+    JUNK,
+)
 
 
 @given(VECTOR3, VECTOR3)
 def test_box(lo, hi):
     ok_lo, ok_hi = acceptable(lo, (3,), batch=False), acceptable(hi, (3,), batch=False)
     box, error = outcome(lambda: bezga.Box(lo, hi), "box", "box.min", "box.max")
-    valid = (ok_lo is not None and ok_hi is not None and bool(np.all(ok_lo[0] <= ok_hi[0]))
-             and bool(np.all(np.abs(np.concatenate([ok_lo[0], ok_hi[0]])) <= 1e6)))
+    valid = (
+        ok_lo is not None
+        and ok_hi is not None
+        and bool(np.all(ok_lo[0] <= ok_hi[0]))
+        and bool(np.all(np.abs(np.concatenate([ok_lo[0], ok_hi[0]])) <= 1e6))
+    )
     assert (error is None) == valid, (lo, hi, error)
     if valid:
         assert box.min == tuple(ok_lo[0]) and box.max == tuple(ok_hi[0])
@@ -540,8 +652,12 @@ SCENARIO_FIELDS = {
     "goal": st.one_of(st.just(SEED_B), VECTOR3),
     "rpy": st.one_of(st.just((0.0, 0.0, 0.0)), VECTOR3),
     "points": POINT_COUNTS,
-    "obstacles": st.one_of(st.lists(st.builds(bezga.Box, st.just((0.2, 0.3, 0.3)), st.just((0.4, 0.5, 0.6))), max_size=2),
-                           st.just([bezga.Box((0, 0, 0), (1e6, 1e6, 1e6))]), JUNK, st.lists(JUNK, max_size=2)),
+    "obstacles": st.one_of(
+        st.lists(st.builds(bezga.Box, st.just((0.2, 0.3, 0.3)), st.just((0.4, 0.5, 0.6))), max_size=2),
+        st.just([bezga.Box((0, 0, 0), (1e6, 1e6, 1e6))]),
+        JUNK,
+        st.lists(JUNK, max_size=2),
+    ),
     "safe_distance": NUMBER,
     "reduction": NUMBER,
     "arc_length": st.one_of(st.booleans(), JUNK, st.just(np.bool_(True))),
@@ -565,8 +681,13 @@ def test_scenario_names_the_bad_field_and_the_core_agrees(data, field):
         return
     _check_scenario(scenario)
     # The core's own checks only add what needs the robot (start and goal reachable), named so.
-    planner, error = outcome(lambda: bezga.Planner(LIMITED, scenario, bezga.GAConfig(population=4, generations=2)),
-                             "scenario.start", "scenario.goal", "scenario.obstacles", "scenario.points")
+    planner, error = outcome(
+        lambda: bezga.Planner(LIMITED, scenario, bezga.GAConfig(population=4, generations=2)),
+        "scenario.start",
+        "scenario.goal",
+        "scenario.obstacles",
+        "scenario.points",
+    )
     if error is None and scenario.points <= 100:
         r = planner.plan(2)
         _check_result(r, scenario, planner.ga, 2)
@@ -636,18 +757,38 @@ def test_planner_arguments(which, value):
 # -- planning ---------------------------------------------------------------------------------------
 
 SMALL_SCENES = st.builds(
-    bezga.Scenario, start=st.just(SEED_A), goal=st.just(SEED_B), points=st.integers(2, 60),
+    bezga.Scenario,
+    start=st.just(SEED_A),
+    goal=st.just(SEED_B),
+    points=st.integers(2, 60),
     rpy=st.sampled_from([(0.0, 0.0, 0.0), (1e-300, 0.0, 0.0), (0.0, 0.0, 1e-9)]),
-    obstacles=st.sampled_from([(), (bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)),),
-                               (bezga.Box((-1e6,) * 3, (1e6,) * 3),), (bezga.Box((0.1, 0.0, 0.5), (0.1, 0.0, 0.5)),)]),
-    safe_distance=st.sampled_from([0.0, 0.05, 1e-300, 1e300]), reduction=st.sampled_from([-1.0, 0.0, 1e300, -1e300, 1e-300]),
-    arc_length=st.booleans())
+    obstacles=st.sampled_from(
+        [
+            (),
+            (bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)),),
+            (bezga.Box((-1e6,) * 3, (1e6,) * 3),),
+            (bezga.Box((0.1, 0.0, 0.5), (0.1, 0.0, 0.5)),),
+        ]
+    ),
+    safe_distance=st.sampled_from([0.0, 0.05, 1e-300, 1e300]),
+    reduction=st.sampled_from([-1.0, 0.0, 1e300, -1e300, 1e-300]),
+    arc_length=st.booleans(),
+)
 SMALL_GAS = st.builds(
-    bezga.GAConfig, population=st.integers(2, 6), generations=st.integers(1, 4), tournament=st.just(2), elite=st.integers(0, 1),
-    bounds=st.sampled_from([0.5517, 1e-300, 1e300, 8e307]), seed=st.sampled_from([0, 1, 2**64 - 1]),
-    mutation=st.sampled_from([0.0, 0.05, 1.0]), crossover=st.sampled_from([0.0, 0.89, 1.0]),
-    mutation_operator=st.sampled_from(["gaussian", "uniform"]), mutation_sigma=st.sampled_from([0.1, 1e-300, 1e300]),
-    early_stop=st.integers(0, 2), threads=st.integers(0, 2))
+    bezga.GAConfig,
+    population=st.integers(2, 6),
+    generations=st.integers(1, 4),
+    tournament=st.just(2),
+    elite=st.integers(0, 1),
+    bounds=st.sampled_from([0.5517, 1e-300, 1e300, 8e307]),
+    seed=st.sampled_from([0, 1, 2**64 - 1]),
+    mutation=st.sampled_from([0.0, 0.05, 1.0]),
+    crossover=st.sampled_from([0.0, 0.89, 1.0]),
+    mutation_operator=st.sampled_from(["gaussian", "uniform"]),
+    mutation_sigma=st.sampled_from([0.1, 1e-300, 1e300]),
+    early_stop=st.integers(0, 2),
+    threads=st.integers(0, 2),
+)
 
 
 def _check_result(r: bezga.PlanResult, scene: bezga.Scenario, ga: bezga.GAConfig, order: int):
@@ -673,8 +814,12 @@ def _check_result(r: bezga.PlanResult, scene: bezga.Scenario, ga: bezga.GAConfig
     assert np.isnan(r.joint_angles[gap]).all() and np.isfinite(r.joint_angles[~gap]).all()
 
 
-@given(SMALL_SCENES, SMALL_GAS, st.one_of(st.integers(-2, 12), JUNK),
-       st.sampled_from([None, "none", "true", "false", "np-false", "zero", "raise", "not-callable"]))
+@given(
+    SMALL_SCENES,
+    SMALL_GAS,
+    st.one_of(st.integers(-2, 12), JUNK),
+    st.sampled_from([None, "none", "true", "false", "np-false", "zero", "raise", "not-callable"]),
+)
 def test_plan(scene, ga, order, progress_kind):
     planner = bezga.Planner(PAPER, scene, ga)
 
@@ -682,8 +827,13 @@ def test_plan(scene, ga, order, progress_kind):
         pass
 
     progress = {
-        None: None, "none": lambda g, b, m: None, "true": lambda g, b, m: True, "false": lambda g, b, m: False,
-        "np-false": lambda g, b, m: np.False_, "zero": lambda g, b, m: 0, "not-callable": 3,
+        None: None,
+        "none": lambda g, b, m: None,
+        "true": lambda g, b, m: True,
+        "false": lambda g, b, m: False,
+        "np-false": lambda g, b, m: np.False_,
+        "zero": lambda g, b, m: 0,
+        "not-callable": 3,
         "raise": lambda g, b, m: (_ for _ in ()).throw(Stop("from progress")),
     }[progress_kind]
     ok_order = not isinstance(order, bool) and isinstance(order, (int, np.integer)) and 1 <= order <= 10
@@ -721,7 +871,9 @@ def test_evaluate(scene, control_points):
 
 
 def test_straight_line_and_cancel_when_idle():
-    planner = bezga.Planner(LIMITED, bezga.Scenario(start=SEED_A, goal=SEED_B, points=50), bezga.GAConfig(population=4, generations=2))
+    planner = bezga.Planner(
+        LIMITED, bezga.Scenario(start=SEED_A, goal=SEED_B, points=50), bezga.GAConfig(population=4, generations=2)
+    )
     planner.cancel()  # nothing is running: a no-op, and the next plan is not affected
     r = planner.plan(2)
     assert not r.interrupted and r.generations_run == 2
@@ -737,7 +889,9 @@ def test_far_points_are_invalid_on_the_simd_kernel_too():
     """The SIMD kernels squared distances of ~1e154 m into inf and called such points valid."""
     far = np.array([[1e300, 1e300, 0.0], [1e160, 0.0, 0.0], [-7.5e299, 7.5e299, 0.05], [1e154, 1e154, 0.0]] * 4)
     assert not PAPER.validity(far).any()
-    _, valid = PAPER.ik(np.array([np.block([[np.eye(3), p[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]) for p in far]))
+    _, valid = PAPER.ik(
+        np.array([np.block([[np.eye(3), p[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]) for p in far])
+    )
     assert not valid.any()
 
 
@@ -752,7 +906,9 @@ def test_huge_reference_at_a_wrist_singularity():
 def test_huge_link_lengths_are_refused_naming_the_parameter():
     """Lengths of ~1e154 m overflowed when squared and IK reported wrong valid branches: now refused."""
     r = PAPER
-    with pytest.raises(ValueError, match=r"robot\.a\[0\] \(joint 1\) must be at most 10000 m in magnitude, got 1e\+154"):
+    with pytest.raises(
+        ValueError, match=r"robot\.a\[0\] \(joint 1\) must be at most 10000 m in magnitude, got 1e\+154"
+    ):
         bezga.Robot.from_dh(r.alpha, np.array(r.a) * 1e155, np.array(r.d) * 1e155, r.lower, r.upper)
     big = bezga.Robot.from_dh(r.alpha, np.array(r.a) * 1e4, np.array(r.d) * 1e4, r.lower, r.upper)  # 3 km: accepted
     T = big.fk([0.1, 0.2, 0.3, 0.4, 0.5, 0.6])
@@ -763,8 +919,14 @@ def test_huge_link_lengths_are_refused_naming_the_parameter():
 def test_elbow_and_wrist_singular_at_once():
     """An elbow singularity hid a wrist singularity (theta5 ~ 3e-8), so the in-limits solution was missed."""
     h = math.pi / 2
-    robot = bezga.Robot.from_dh([h, 0, h, h, h, 0], [0, 18.641172293407017, 0, 0, 0, 0], [0, 0, 0, -1, 0, 0],
-                                [-1, 0, -1, -1, -1, -4], [1, 2, 1, 1, 1, -3], [0, 0, h, h, 0, 0])
+    robot = bezga.Robot.from_dh(
+        [h, 0, h, h, h, 0],
+        [0, 18.641172293407017, 0, 0, 0, 0],
+        [0, 0, 0, -1, 0, 0],
+        [-1, 0, -1, -1, -1, -4],
+        [1, 2, 1, 1, 1, -3],
+        [0, 0, h, h, 0, 0],
+    )
     q0 = np.array([0, 1, 0, 0, 0, -math.pi])  # inside the limits
     T = robot.fk(q0)
     details = robot.ik_details(T, q0)

@@ -20,15 +20,25 @@ SECONDS = 10
 SHORT = 5  # the log reader and the journal
 
 
-def fuzz(tmp_path: Path, target: Path, *extra: str, corpus: str = "corpus", dictionary: str | None = "toml.dict"
-         ) -> subprocess.CompletedProcess:
+def fuzz(
+    tmp_path: Path, target: Path, *extra: str, corpus: str = "corpus", dictionary: str | None = "toml.dict"
+) -> subprocess.CompletedProcess:
     new, findings = tmp_path / "new", tmp_path / "findings"
     new.mkdir()
     findings.mkdir()
     # New inputs go to the first folder (a temporary one); the checked-in corpus is only read.
-    command = [sys.executable, str(target), str(new), str(FUZZ / corpus),
-               *([f"-dict={FUZZ / dictionary}"] if dictionary else []),
-               "-seed=1", "-timeout=10", "-rss_limit_mb=2048", f"-artifact_prefix={findings}/", *extra]
+    command = [
+        sys.executable,
+        str(target),
+        str(new),
+        str(FUZZ / corpus),
+        *([f"-dict={FUZZ / dictionary}"] if dictionary else []),
+        "-seed=1",
+        "-timeout=10",
+        "-rss_limit_mb=2048",
+        f"-artifact_prefix={findings}/",
+        *extra,
+    ]
     return subprocess.run(command, capture_output=True, text=True, timeout=SECONDS + 120, cwd=tmp_path, check=False)
 
 
@@ -60,10 +70,13 @@ def test_the_harness_reports_a_finding(tmp_path):
     broken = tmp_path / "broken.py"
     source = (FUZZ / "fuzz_config.py").read_text(encoding="utf-8")
     # The same target, with load_config made to fail in an undocumented way on the seed run file.
-    source = source.replace("def test_one_input(data: bytes) -> None:\n",
-                            "def test_one_input(data: bytes) -> None:\n"
-                            "    if b'population = 100' in data:\n"
-                            "        raise KeyError('planted')\n", 1)
+    source = source.replace(
+        "def test_one_input(data: bytes) -> None:\n",
+        "def test_one_input(data: bytes) -> None:\n"
+        "    if b'population = 100' in data:\n"
+        "        raise KeyError('planted')\n",
+        1,
+    )
     assert "planted" in source
     broken.write_text(source, encoding="utf-8")
     done = fuzz(tmp_path, broken, "-runs=50")

@@ -28,10 +28,10 @@ from mcap.reader import make_reader
 from mcap.writer import CompressionType, Writer
 
 import bezga
-from bezga.io import files as _files
 from bezga import batch
-from bezga.io import log as bezga_log
 from bezga.cli import main
+from bezga.io import files as _files
+from bezga.io import log as bezga_log
 from bezga.io.config import load_config
 
 A, B = (-0.1, 0.2, 0.7), (0.3, -0.1, 0.4)
@@ -40,7 +40,8 @@ HEADER = "id,start_x,start_y,start_z,goal_x,goal_y,goal_z,order,seed"
 
 def run_file(tmp_path: Path, extra: str = "", name: str = "run.toml", points: int = 40) -> Path:
     path = tmp_path / name
-    path.write_text(textwrap.dedent(f"""
+    path.write_text(
+        textwrap.dedent(f"""
         orders = [2]
         output = "out"
         [robot]
@@ -50,13 +51,17 @@ def run_file(tmp_path: Path, extra: str = "", name: str = "run.toml", points: in
         [ga]
         population = 8
         generations = 2
-        """) + textwrap.dedent(extra), encoding="utf-8")
+        """)
+        + textwrap.dedent(extra),
+        encoding="utf-8",
+    )
     return path
 
 
 def settings_file(tmp_path: Path, generations: int = 2, points: int = 40, population: int = 8) -> Path:
     path = tmp_path / "settings.toml"
-    path.write_text(textwrap.dedent(f"""
+    path.write_text(
+        textwrap.dedent(f"""
         orders = [2]
         [robot]
         preset = "paper-limited"
@@ -65,7 +70,9 @@ def settings_file(tmp_path: Path, generations: int = 2, points: int = 40, popula
         [ga]
         population = {population}
         generations = {generations}
-        """), encoding="utf-8")
+        """),
+        encoding="utf-8",
+    )
     return path
 
 
@@ -131,8 +138,20 @@ def test_two_signals_during_a_batch_never_abort(tmp_path, stop):
     env = {**os.environ, "OMP_WAIT_POLICY": "passive"}
     for attempt in range(3):
         out = tmp_path / f"out{attempt}"
-        command = [sys.executable, "-m", "bezga", "batch", str(queries), "--config", str(settings), "--out", str(out),
-                   "--workers", "2", "--quiet"]
+        command = [
+            sys.executable,
+            "-m",
+            "bezga",
+            "batch",
+            str(queries),
+            "--config",
+            str(settings),
+            "--out",
+            str(out),
+            "--workers",
+            "2",
+            "--quiet",
+        ]
         proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
         journal = out / batch.JOURNAL
         deadline = time.monotonic() + 60
@@ -222,8 +241,17 @@ def test_a_planted_logs_link_or_journal_link_is_refused(tmp_path, capsys):
     bout = tmp_path / "bout"
     bout.mkdir()
     (bout / batch.JOURNAL).symlink_to(victim)
-    code = main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
-                 "--out", str(bout), "--quiet"])
+    code = main(
+        [
+            "batch",
+            str(queries_csv(tmp_path / "q.csv")),
+            "--config",
+            str(settings_file(tmp_path)),
+            "--out",
+            str(bout),
+            "--quiet",
+        ]
+    )
     one_error(capsys, code, "journal.jsonl")
     assert victim.read_text(encoding="utf-8") == "keep\n"
 
@@ -257,8 +285,14 @@ def _bomb(path: Path, declared: int, actual: bytes) -> Path:
     b = RecordBuilder()
     b.write(b"\x89MCAP0\r\n")
     Header(profile="", library="bomb").write(b)
-    Chunk(message_start_time=0, message_end_time=0, uncompressed_size=declared, uncompressed_crc=0,
-          compression="zstd", data=zstandard.compress(actual)).write(b)
+    Chunk(
+        message_start_time=0,
+        message_end_time=0,
+        uncompressed_size=declared,
+        uncompressed_crc=0,
+        compression="zstd",
+        data=zstandard.compress(actual),
+    ).write(b)
     DataEnd(data_section_crc=0).write(b)
     Footer(summary_start=0, summary_offset_start=0, summary_crc=0).write(b)
     b.write(b"\x89MCAP0\r\n")
@@ -293,8 +327,11 @@ def test_the_budget_counts_every_chunk(tmp_path, small_log, monkeypatch):
 
 
 def test_plan_with_a_start_out_of_reach_exits_2_before_writing(tmp_path, capsys):
-    path = run_file(tmp_path, name="far.toml").read_text(encoding="utf-8").replace(
-        "[scenario]", "[scenario]\nstart = [3.0, 0.0, 0.5]")
+    path = (
+        run_file(tmp_path, name="far.toml")
+        .read_text(encoding="utf-8")
+        .replace("[scenario]", "[scenario]\nstart = [3.0, 0.0, 0.5]")
+    )
     (tmp_path / "far.toml").write_text(path, encoding="utf-8")
     code = main(["plan", str(tmp_path / "far.toml"), "--out", str(tmp_path / "out"), "--quiet"])
     one_error(capsys, code, "out of reach")
@@ -327,8 +364,17 @@ def test_a_log_with_inconsistent_shapes_exits_2_in_plot(tmp_path, capsys, small_
 def test_uint64_ids_beyond_int64_are_refused_naming_the_row(tmp_path, capsys):
     table = pa.table({"id": pa.array([1, 2**64 - 1], pa.uint64()), "start": [list(A)] * 2, "goal": [list(B)] * 2})
     pq.write_table(table, tmp_path / "q.parquet")
-    code = main(["batch", str(tmp_path / "q.parquet"), "--config", str(settings_file(tmp_path)),
-                 "--out", str(tmp_path / "out"), "--quiet"])
+    code = main(
+        [
+            "batch",
+            str(tmp_path / "q.parquet"),
+            "--config",
+            str(settings_file(tmp_path)),
+            "--out",
+            str(tmp_path / "out"),
+            "--quiet",
+        ]
+    )
     one_error(capsys, code, "18446744073709551615 in row 1", "as strings")
     assert not (tmp_path / "out").exists()
 
@@ -382,8 +428,7 @@ def test_a_real_full_disk_exits_2_and_every_file_left_is_whole(tmp_path, capsys)
     if mounted.returncode != 0:
         pytest.skip("cannot mount a tmpfs here")
     try:
-        code = main(["plan", str(run_file(tmp_path)),
-                     "--out", str(disk / "out"), "--quiet"])
+        code = main(["plan", str(run_file(tmp_path)), "--out", str(disk / "out"), "--quiet"])
         one_error(capsys, code, "No space left on device")
         # Since logs of executable paths carry their trajectory (issue 14), the disk may fill on a log,
         # before any PNG: whatever is there is whole.
@@ -419,8 +464,11 @@ def test_a_population_beyond_memory_is_refused_with_the_estimate(tmp_path, capsy
 
 
 def test_the_core_refuses_the_same_plan_for_api_users():
-    planner = bezga.Planner(bezga.Robot.preset("paper-limited"), bezga.Scenario(start=A, goal=B, points=50),
-                            bezga.GAConfig(population=2_000_000_000, generations=1))
+    planner = bezga.Planner(
+        bezga.Robot.preset("paper-limited"),
+        bezga.Scenario(start=A, goal=B, points=50),
+        bezga.GAConfig(population=2_000_000_000, generations=1),
+    )
     with pytest.raises(ValueError, match=r"needs about .* GB, more than the .* GB of memory available"):
         planner.plan(10)
 
@@ -434,11 +482,22 @@ def test_a_log_too_large_to_write_is_refused_before_planning(tmp_path, capsys):
 
 def test_a_parquet_table_of_too_many_rows_is_refused_from_its_footer(tmp_path, capsys, monkeypatch):
     rows = batch.queries.MAX_ROWS + 1
-    pq.write_table(pa.table({"start": pa.nulls(rows, pa.list_(pa.float64())), "goal": pa.nulls(rows, pa.list_(pa.float64()))}),
-                   tmp_path / "long.parquet")
+    pq.write_table(
+        pa.table({"start": pa.nulls(rows, pa.list_(pa.float64())), "goal": pa.nulls(rows, pa.list_(pa.float64()))}),
+        tmp_path / "long.parquet",
+    )
     monkeypatch.setattr(pq.ParquetFile, "read", lambda *a, **k: pytest.fail("the table was read"))
-    code = main(["batch", str(tmp_path / "long.parquet"), "--config", str(settings_file(tmp_path)),
-                 "--out", str(tmp_path / "out"), "--quiet"])
+    code = main(
+        [
+            "batch",
+            str(tmp_path / "long.parquet"),
+            "--config",
+            str(settings_file(tmp_path)),
+            "--out",
+            str(tmp_path / "out"),
+            "--quiet",
+        ]
+    )
     one_error(capsys, code, f"{rows:,} rows, more than the {batch.queries.MAX_ROWS:,}")
 
 
@@ -461,8 +520,12 @@ def test_corrupt_journal_lines_are_reported_and_their_queries_run_again(tmp_path
     capsys.readouterr()
     assert main(["batch", str(queries), "--config", str(settings), "--out", str(out)]) == 0
     captured = capsys.readouterr()
-    for number, reason in ((1, "row: expected an object"), (2, "not JSON: nested too deeply"), (3, "row.fitness"),
-                           (4, "the checksum does not match")):
+    for number, reason in (
+        (1, "row: expected an object"),
+        (2, "not JSON: nested too deeply"),
+        (3, "row.fitness"),
+        (4, "the checksum does not match"),
+    ):
         assert f"{journal}:{number}: {reason}" in captured.err, captured.err
     assert "ran 4, 2 already done" in captured.out
     assert pq.read_table(out / batch.RESULTS).drop_columns(["time_s"]).equals(whole)
@@ -471,14 +534,22 @@ def test_corrupt_journal_lines_are_reported_and_their_queries_run_again(tmp_path
 # -- 7. silent misreads ---------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("header, expected", [
-    (HEADER.replace("goal_z", "start_x"), "column 'start_x' appears 2 times"),
-    (HEADER + ",colour", "unknown column 'colour'"),
-])
+@pytest.mark.parametrize(
+    "header, expected",
+    [
+        (HEADER.replace("goal_z", "start_x"), "column 'start_x' appears 2 times"),
+        (HEADER + ",colour", "unknown column 'colour'"),
+    ],
+)
 def test_duplicate_and_unknown_csv_columns_are_refused(tmp_path, capsys, header, expected):
     path = tmp_path / "q.csv"
-    path.write_text(header + "\n" + ",".join(["a", *map(repr, A), *map(repr, B), "2", "0"] + (["red"] if "colour" in header else [])) + "\n",
-                    encoding="utf-8")
+    path.write_text(
+        header
+        + "\n"
+        + ",".join(["a", *map(repr, A), *map(repr, B), "2", "0"] + (["red"] if "colour" in header else []))
+        + "\n",
+        encoding="utf-8",
+    )
     code = main(["batch", str(path), "--config", str(settings_file(tmp_path)), "--out", str(tmp_path / "out")])
     one_error(capsys, code, str(path), expected)
 
@@ -493,12 +564,18 @@ def test_fifos_are_refused_for_every_input(tmp_path):
         (tmp_path / name).symlink_to(fifo)
     settings = settings_file(tmp_path)
     queries = queries_csv(tmp_path / "q.csv")
-    commands = [["plan", "fifo.toml"], ["survey", "--robot", "fifo.toml", "--out", ""], ["show", "fifo.mcap"],
-                ["plot", "fifo.mcap", "--out", "fig"], ["batch", "fifo.csv", "--config", str(settings), "--out", "b1"],
-                ["batch", str(queries), "--config", "fifo.toml", "--out", "b2"]]
+    commands = [
+        ["plan", "fifo.toml"],
+        ["survey", "--robot", "fifo.toml", "--out", ""],
+        ["show", "fifo.mcap"],
+        ["plot", "fifo.mcap", "--out", "fig"],
+        ["batch", "fifo.csv", "--config", str(settings), "--out", "b1"],
+        ["batch", str(queries), "--config", "fifo.toml", "--out", "b2"],
+    ]
     for command in commands:
-        done = subprocess.run([sys.executable, "-m", "bezga", *command], capture_output=True, text=True, timeout=60,
-                              cwd=tmp_path)
+        done = subprocess.run(
+            [sys.executable, "-m", "bezga", *command], capture_output=True, text=True, timeout=60, cwd=tmp_path
+        )
         assert done.returncode == 2, (command, done.stderr)
         assert "FIFO" in done.stderr and "Traceback" not in done.stderr, (command, done.stderr)
 
@@ -512,8 +589,18 @@ def test_engine_ray_without_ray_writes_nothing(tmp_path, capsys, monkeypatch):
     real = importlib.util.find_spec
     monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "ray" else real(name, *a))
     out = tmp_path / "out"
-    code = main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
-                 "--out", str(out), "--engine", "ray"])
+    code = main(
+        [
+            "batch",
+            str(queries_csv(tmp_path / "q.csv")),
+            "--config",
+            str(settings_file(tmp_path)),
+            "--out",
+            str(out),
+            "--engine",
+            "ray",
+        ]
+    )
     one_error(capsys, code, "needs Ray")
     assert not out.exists()
 
@@ -523,14 +610,35 @@ def test_a_second_batch_on_the_same_folder_is_told_who_holds_it(tmp_path, capsys
     out.mkdir()
     holder = batch.journal.lock_folder(out)  # another open file: flock conflicts as between processes
     try:
-        code = main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
-                     "--out", str(out), "--quiet"])
+        code = main(
+            [
+                "batch",
+                str(queries_csv(tmp_path / "q.csv")),
+                "--config",
+                str(settings_file(tmp_path)),
+                "--out",
+                str(out),
+                "--quiet",
+            ]
+        )
         one_error(capsys, code, "another bezga batch", f"process {os.getpid()}")
         assert not (out / batch.JOURNAL).exists()
     finally:
         holder.close()
-    assert main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
-                 "--out", str(out), "--quiet"]) == 0
+    assert (
+        main(
+            [
+                "batch",
+                str(queries_csv(tmp_path / "q.csv")),
+                "--config",
+                str(settings_file(tmp_path)),
+                "--out",
+                str(out),
+                "--quiet",
+            ]
+        )
+        == 0
+    )
 
 
 # -- 10. messages that help -----------------------------------------------------------------------
@@ -539,7 +647,9 @@ def test_a_second_batch_on_the_same_folder_is_told_who_holds_it(tmp_path, capsys
 def test_a_structural_threshold_is_stated_as_a_tolerance():
     table = bezga.Robot.preset("paper").to_dict()
     table["dh"]["a"][1] = 1e-9
-    with pytest.raises(ValueError, match=r"robot\.a\[1\].*must be positive: above the tolerance 1e-09 m, got 1(\.0+1)?e-09"):
+    with pytest.raises(
+        ValueError, match=r"robot\.a\[1\].*must be positive: above the tolerance 1e-09 m, got 1(\.0+1)?e-09"
+    ):
         bezga.Robot.from_dict(table)
 
 
@@ -557,9 +667,17 @@ def test_a_huge_csv_cell_says_the_row_is_too_long(tmp_path, capsys, monkeypatch)
     # "straddling object straddles two block boundaries".
     monkeypatch.setattr(batch.queries, "_CSV_BLOCK", 2**20)
     path = tmp_path / "q.csv"
-    path.write_text(HEADER + ",obstacles\n" + ",".join(["a", *map(repr, A), *map(repr, B), "2", "0"]) + ",[]\n"
-                    + ",".join(["b", *map(repr, A), *map(repr, B), "2", "0"]) + ',"' + "[" * int(2.8 * 2**20) + '"\n',
-                    encoding="utf-8")
+    path.write_text(
+        HEADER
+        + ",obstacles\n"
+        + ",".join(["a", *map(repr, A), *map(repr, B), "2", "0"])
+        + ",[]\n"
+        + ",".join(["b", *map(repr, A), *map(repr, B), "2", "0"])
+        + ',"'
+        + "[" * int(2.8 * 2**20)
+        + '"\n',
+        encoding="utf-8",
+    )
     code = main(["batch", str(path), "--config", str(settings_file(tmp_path)), "--out", str(tmp_path / "out")])
     err = one_error(capsys, code, str(path), "a row longer than 1 MB")
     assert "straddl" not in err
@@ -651,11 +769,23 @@ def add_trajectory(source: Path, target: Path, message: dict) -> Path:
 def trajectory_message(t, q, **fields) -> dict:
     """A /trajectory message as the writer encodes one: samples ``t`` (s) and ``q`` (rad), resting."""
     t, q = np.asarray(t, float), np.asarray(q, float)
-    arrays = {"t": t, "q": q, "qd": np.zeros(q.shape), "qdd": np.zeros(q.shape), "tool_speed": np.zeros(len(t)),
-              "s": np.linspace(0.0, 1.0, len(t))}
+    arrays = {
+        "t": t,
+        "q": q,
+        "qd": np.zeros(q.shape),
+        "qdd": np.zeros(q.shape),
+        "tool_speed": np.zeros(len(t)),
+        "s": np.linspace(0.0, 1.0, len(t)),
+    }
     message = {name: bezga_log._encode_array(value, name) for name, value in arrays.items()}
-    message.update(rate=100.0, duration=float(t[-1]) if len(t) else 0.0, optimal_duration=float(t[-1]) if len(t) else 0.0,
-                   max_velocity=[1.0] * 6, max_acceleration=[1.0] * 6, max_tool_speed="Infinity")
+    message.update(
+        rate=100.0,
+        duration=float(t[-1]) if len(t) else 0.0,
+        optimal_duration=float(t[-1]) if len(t) else 0.0,
+        max_velocity=[1.0] * 6,
+        max_acceleration=[1.0] * 6,
+        max_tool_speed="Infinity",
+    )
     message.update(fields)
     return message
 
@@ -666,8 +796,9 @@ def moving_log(small_log, tmp_path_factory) -> Path:
     robot = bezga.Robot.preset("paper-limited")
     middle = (np.array(robot.lower) + np.array(robot.upper)) / 2
     q = np.array([middle, middle + 0.1])
-    return add_trajectory(small_log, tmp_path_factory.mktemp("moving") / "moving.mcap",
-                          trajectory_message([0.0, 0.5], q))
+    return add_trajectory(
+        small_log, tmp_path_factory.mktemp("moving") / "moving.mcap", trajectory_message([0.0, 0.5], q)
+    )
 
 
 # -- an OPW parameter file is a guarded input ---------------------------------------------------------
@@ -678,16 +809,24 @@ def test_an_opw_file_that_is_a_fifo_or_a_device_is_refused(tmp_path, target):
     if target == "fifo":
         os.mkfifo(tmp_path / "fifo")
     robot = tmp_path / "robot.toml"
-    robot.write_text(textwrap.dedent(f"""
+    robot.write_text(
+        textwrap.dedent(f"""
         name = "yaml"
         opw = "{target}"
         [limits]
         lower = [-3.0, -3.0, -3.0, -3.0, -3.0, -3.0]
         upper = [3.0, 3.0, 3.0, 3.0, 3.0, 3.0]
-        """), encoding="utf-8")
+        """),
+        encoding="utf-8",
+    )
     started = time.monotonic()
-    done = subprocess.run([sys.executable, "-m", "bezga", "survey", "--robot", str(robot), "--out", ""],
-                          capture_output=True, text=True, timeout=60, cwd=tmp_path)
+    done = subprocess.run(
+        [sys.executable, "-m", "bezga", "survey", "--robot", str(robot), "--out", ""],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        cwd=tmp_path,
+    )
     assert done.returncode == 2, done.stderr
     assert "Traceback" not in done.stderr and time.monotonic() - started < 30
     assert ("FIFO" if target == "fifo" else "character device") in done.stderr, done.stderr
@@ -705,8 +844,11 @@ def test_a_urdf_that_is_a_fifo_or_a_device_is_named_as_such(tmp_path):
 # -- a log is self-contained ----------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("robot", [{"opw": "/etc/passwd"}, {"urdf": "/etc/hostname"}, {"file": "robot.toml"},
-                                   {"preset": "paper"}], ids=["opw", "urdf", "file", "preset"])
+@pytest.mark.parametrize(
+    "robot",
+    [{"opw": "/etc/passwd"}, {"urdf": "/etc/hostname"}, {"file": "robot.toml"}, {"preset": "paper"}],
+    ids=["opw", "urdf", "file", "preset"],
+)
 def test_a_log_opens_no_file_it_names(tmp_path, capsys, monkeypatch, small_log, robot):
     def never(*args, **kwargs):
         raise AssertionError(f"a log made bezga open {args}")
@@ -723,14 +865,18 @@ def test_a_log_opens_no_file_it_names(tmp_path, capsys, monkeypatch, small_log, 
         return json.dumps(config).encode()
 
     path = rewrite_log(small_log, tmp_path / "named.mcap", edit)
-    for command in (["show", str(path)], ["plot", str(path), "--out", str(tmp_path / "fig")],
-                    ["animate", str(path), "--out", str(tmp_path / "arm.gif")]):
+    for command in (
+        ["show", str(path)],
+        ["plot", str(path), "--out", str(tmp_path / "fig")],
+        ["animate", str(path), "--out", str(tmp_path / "arm.gif")],
+    ):
         err = one_error(capsys, main(command), f"robot.{next(iter(robot))}: names a file")
         assert "root:" not in err  # no line of /etc/passwd
 
 
 def test_a_result_larger_than_its_settings_allow_is_refused_unread(tmp_path, capsys, monkeypatch, small_log):
     """Compressed zeros: a small file whose /result decompresses to far more JSON than its 30 points need."""
+
     def edit(topic, data):
         if topic != "/result":
             return data
@@ -766,14 +912,18 @@ def _q(n: int) -> np.ndarray:
     return np.tile(np.array([0.1, -0.2, 0.3, 0.0, 0.5, 0.0]), (n, 1))
 
 
-@pytest.mark.parametrize("message, expected", [
-    (trajectory_message([0.0, 1.0], _q(2), duration="Infinity"), "duration"),
-    (trajectory_message([0.0, 1e308], _q(2)), "frames over"),
-    (trajectory_message(np.arange(416) / 100, _q(3)), "q has shape (3, 6), expected (416, 6)"),
-    (trajectory_message([], np.zeros((0, 6))), "at least one sample"),
-    (trajectory_message([0.0, 0.2, 0.1], _q(3)), "never decrease"),
-    (trajectory_message([0.0, 1.0], _q(2), rate=-5.0), "rate must be a positive number"),
-], ids=["infinite-duration", "huge-duration", "q-shape", "empty", "backwards", "negative-rate"])
+@pytest.mark.parametrize(
+    "message, expected",
+    [
+        (trajectory_message([0.0, 1.0], _q(2), duration="Infinity"), "duration"),
+        (trajectory_message([0.0, 1e308], _q(2)), "frames over"),
+        (trajectory_message(np.arange(416) / 100, _q(3)), "q has shape (3, 6), expected (416, 6)"),
+        (trajectory_message([], np.zeros((0, 6))), "at least one sample"),
+        (trajectory_message([0.0, 0.2, 0.1], _q(3)), "never decrease"),
+        (trajectory_message([0.0, 1.0], _q(2), rate=-5.0), "rate must be a positive number"),
+    ],
+    ids=["infinite-duration", "huge-duration", "q-shape", "empty", "backwards", "negative-rate"],
+)
 def test_animate_refuses_a_crafted_trajectory(tmp_path, capsys, small_log, message, expected):
     path = add_trajectory(small_log, tmp_path / "crafted.mcap", message)
     one_error(capsys, main(["animate", str(path), "--out", str(tmp_path / "arm.gif")]), expected)
@@ -801,8 +951,9 @@ def test_animate_on_a_full_disk_names_the_file_and_leaves_no_torn_gif(tmp_path, 
 
     monkeypatch.setattr(animation.PillowWriter, "finish", full)
     out = tmp_path / "arm.gif"
-    one_error(capsys, main(["animate", str(moving_log), "--out", str(out), "--fps", "4"]),
-              f"{out}: No space left on device")
+    one_error(
+        capsys, main(["animate", str(moving_log), "--out", str(out), "--fps", "4"]), f"{out}: No space left on device"
+    )
     assert not out.exists() and not list(tmp_path.glob(".*.tmp*"))
 
 
@@ -811,13 +962,22 @@ def test_animate_on_a_full_disk_names_the_file_and_leaves_no_torn_gif(tmp_path, 
 
 def test_a_full_stdout_exits_2_with_one_error_line(tmp_path, small_log):
     queries = queries_csv(tmp_path / "q.csv", n=2)
-    commands = [["show", str(small_log)], ["survey", "--out", "", "--points", "50"],
-                ["plan", str(run_file(tmp_path)), "--out", str(tmp_path / "plan")],
-                ["batch", str(queries), "--config", str(settings_file(tmp_path)), "--out", str(tmp_path / "batch")]]
+    commands = [
+        ["show", str(small_log)],
+        ["survey", "--out", "", "--points", "50"],
+        ["plan", str(run_file(tmp_path)), "--out", str(tmp_path / "plan")],
+        ["batch", str(queries), "--config", str(settings_file(tmp_path)), "--out", str(tmp_path / "batch")],
+    ]
     for command in commands:
         with open("/dev/full", "w") as full:
-            done = subprocess.run([sys.executable, "-m", "bezga", *command], stdout=full, stderr=subprocess.PIPE,
-                                  text=True, timeout=120, cwd=tmp_path)
+            done = subprocess.run(
+                [sys.executable, "-m", "bezga", *command],
+                stdout=full,
+                stderr=subprocess.PIPE,
+                text=True,
+                timeout=120,
+                cwd=tmp_path,
+            )
         assert done.returncode == 2, (command, done.stderr)
         assert "Traceback" not in done.stderr and "Exception ignored" not in done.stderr, (command, done.stderr)
         errors = [line for line in done.stderr.splitlines() if "bezga:" in line]  # beside the progress bars
@@ -834,11 +994,18 @@ def _default_hangup():
 @pytest.mark.parametrize("stop", [signal.SIGTERM, signal.SIGHUP], ids=["SIGTERM", "SIGHUP"])
 def test_sigterm_and_sighup_to_bezga_plan_exit_130_with_the_interrupted_log(tmp_path, stop):
     run = run_file(tmp_path, points=60)
-    run.write_text(run.read_text(encoding="utf-8").replace("generations = 2", "generations = 100000000"),
-                   encoding="utf-8")
+    run.write_text(
+        run.read_text(encoding="utf-8").replace("generations = 2", "generations = 100000000"), encoding="utf-8"
+    )
     logs = tmp_path / "out" / "logs"
-    with subprocess.Popen([sys.executable, "-m", "bezga", "plan", str(run), "--quiet"], cwd=tmp_path,
-                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_default_hangup) as child:
+    with subprocess.Popen(
+        [sys.executable, "-m", "bezga", "plan", str(run), "--quiet"],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=_default_hangup,
+    ) as child:
         try:
             deadline = time.monotonic() + 60
             while not (logs / "straight-line.mcap").exists():  # written just before the GA starts
@@ -903,7 +1070,9 @@ def test_a_run_file_too_large_to_parse_quickly_is_refused_from_its_size(tmp_path
     box = "[[scenario.obstacles]]\nmin = [0.2, 0.3, 0.3]\nmax = [0.4, 0.5, 0.6]\n"
     path = run_file(tmp_path, extra=box * (_files.TOML_MAX_BYTES // len(box) + 1))
     started = time.monotonic()
-    one_error(capsys, main(["plan", str(path), "--quiet"]), f"more than the {_files.TOML_MAX_BYTES:,} a TOML file may have")
+    one_error(
+        capsys, main(["plan", str(path), "--quiet"]), f"more than the {_files.TOML_MAX_BYTES:,} a TOML file may have"
+    )
     assert time.monotonic() - started < 2
 
 
@@ -943,26 +1112,32 @@ def test_a_bad_byte_in_one_csv_row_fails_only_that_row(tmp_path, capsys, column)
     assert [r["seed"] for r in table if r["id"] != "q2"] == [0, 1, 3]
 
 
-@pytest.mark.parametrize("damage, expected", [
-    (lambda line: line + b",extra", "line 4: expected 9 fields, got 10"),
-    (lambda line: line.rsplit(b",", 2)[0], "line 4: expected 9 fields, got 7"),
-    (lambda line: line.replace(b"q2,", b'"q2,', 1), "line 4"),
-], ids=["extra-field", "missing-fields", "unterminated-quote"])
+@pytest.mark.parametrize(
+    "damage, expected",
+    [
+        (lambda line: line + b",extra", "line 4: expected 9 fields, got 10"),
+        (lambda line: line.rsplit(b",", 2)[0], "line 4: expected 9 fields, got 7"),
+        (lambda line: line.replace(b"q2,", b'"q2,', 1), "line 4"),
+    ],
+    ids=["extra-field", "missing-fields", "unterminated-quote"],
+)
 def test_csv_structure_errors_name_the_line(tmp_path, capsys, damage, expected):
     queries = queries_csv(tmp_path / "q.csv", n=6)
     lines = queries.read_bytes().split(b"\n")
     lines[3] = damage(lines[3])
     queries.write_bytes(b"\n".join(lines))
-    code = main(["batch", str(queries), "--config", str(settings_file(tmp_path)), "--out", str(tmp_path / "out"),
-                 "--quiet"])
+    code = main(
+        ["batch", str(queries), "--config", str(settings_file(tmp_path)), "--out", str(tmp_path / "out"), "--quiet"]
+    )
     one_error(capsys, code, "q.csv: " + expected)
 
 
 def test_a_failed_row_keeps_the_order_seed_and_objective_it_gave(tmp_path):
     header = HEADER + ",obstacles"
     queries = tmp_path / "q.csv"
-    queries.write_text(header + "\n" + ",".join(["bad", *map(repr, A), *map(repr, B), "3", "7", '"[[1, 2]]"']) + "\n",
-                       encoding="utf-8")
+    queries.write_text(
+        header + "\n" + ",".join(["bad", *map(repr, A), *map(repr, B), "3", "7", '"[[1, 2]]"']) + "\n", encoding="utf-8"
+    )
     out = tmp_path / "out"
     assert main(["batch", str(queries), "--config", str(settings_file(tmp_path)), "--out", str(out), "--quiet"]) == 0
     row = pq.read_table(out / batch.RESULTS).to_pylist()[0]
@@ -994,8 +1169,18 @@ def test_an_option_given_twice_is_refused(tmp_path, capsys):
 
 
 def test_workers_beyond_the_bound_are_refused(tmp_path, capsys):
-    code = main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
-                 "--out", str(tmp_path / "out"), "--workers", str(10**20)])
+    code = main(
+        [
+            "batch",
+            str(queries_csv(tmp_path / "q.csv")),
+            "--config",
+            str(settings_file(tmp_path)),
+            "--out",
+            str(tmp_path / "out"),
+            "--workers",
+            str(10**20),
+        ]
+    )
     one_error(capsys, code, "--workers: must be an integer between 1 and 1024")
 
 
@@ -1006,8 +1191,19 @@ def test_a_worker_thread_the_machine_cannot_start_names_workers(tmp_path, capsys
         raise RuntimeError("can't start new thread")
 
     monkeypatch.setattr(ThreadPoolExecutor, "submit", refuse)
-    code = main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
-                 "--out", str(tmp_path / "out"), "--workers", "2", "--quiet"])
+    code = main(
+        [
+            "batch",
+            str(queries_csv(tmp_path / "q.csv")),
+            "--config",
+            str(settings_file(tmp_path)),
+            "--out",
+            str(tmp_path / "out"),
+            "--workers",
+            "2",
+            "--quiet",
+        ]
+    )
     one_error(capsys, code, "--workers: 2 is more than this machine starts")
 
 
@@ -1033,6 +1229,7 @@ def test_survey_escapes_a_robot_name(tmp_path, capsys):
     assert "\x1b" not in out and "\x07" not in out
     assert "\\x1b]0;owned\\x07" in out
 
+
 # == Round two: the core's classes ==========================================================
 
 KR6_URDF = Path(__file__).resolve().parents[2] / "examples" / "robots" / "kuka-kr6-r700-sixx.urdf"
@@ -1040,8 +1237,11 @@ KR6_URDF = Path(__file__).resolve().parents[2] / "examples" / "robots" / "kuka-k
 
 def kr6_with_links_after_the_tip(path: Path, extra: int) -> Path:
     parents = ["tool0"] + [f"extra_{i}" for i in range(extra - 1)]
-    chain = "".join(f'<link name="extra_{i}"/><joint name="fix_{i}" type="fixed"><parent link="{parent}"/>'
-                    f'<child link="extra_{i}"/></joint>\n' for i, parent in enumerate(parents))
+    chain = "".join(
+        f'<link name="extra_{i}"/><joint name="fix_{i}" type="fixed"><parent link="{parent}"/>'
+        f'<child link="extra_{i}"/></joint>\n'
+        for i, parent in enumerate(parents)
+    )
     text = KR6_URDF.read_text(encoding="utf-8")
     at = text.rindex("</robot>")
     path.write_text(text[:at] + chain + text[at:], encoding="utf-8")
@@ -1049,8 +1249,9 @@ def kr6_with_links_after_the_tip(path: Path, extra: int) -> Path:
 
 
 def bezga_command(*args: str, cwd: Path, env: dict | None = None, timeout: float = 60) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "bezga", *args], capture_output=True, text=True, timeout=timeout, cwd=cwd,
-                          env=env)
+    return subprocess.run(
+        [sys.executable, "-m", "bezga", *args], capture_output=True, text=True, timeout=timeout, cwd=cwd, env=env
+    )
 
 
 def one_error_line(done: subprocess.CompletedProcess, *expected: str) -> str:
@@ -1068,22 +1269,39 @@ def test_a_deep_urdf_is_refused_before_the_parser_recurses(tmp_path):
     """10 000 fixed links after the tip overflowed kdl_parser's recursion: SIGSEGV, exit 139."""
     deep = kr6_with_links_after_the_tip(tmp_path / "deep.urdf", 10_000)
     run = run_file(tmp_path)
-    run.write_text(run.read_text(encoding="utf-8").replace('preset = "paper-limited"', 'urdf = "deep.urdf"'), encoding="utf-8")
+    run.write_text(
+        run.read_text(encoding="utf-8").replace('preset = "paper-limited"', 'urdf = "deep.urdf"'), encoding="utf-8"
+    )
     for command in (["survey", "--robot", str(deep), "--out", ""], ["plan", "run.toml"]):
-        one_error_line(bezga_command(*command, cwd=tmp_path), "deep.urdf: the URDF has 10009 links, more than the limit of 1000")
-    done = subprocess.run([sys.executable, "-c", f"import bezga; bezga.Robot.from_urdf({str(deep)!r})"], capture_output=True,
-                          text=True, timeout=60)
-    assert done.returncode == 1 and "ValueError" in done.stderr and "10009 links" in done.stderr, (done.returncode, done.stderr)
+        one_error_line(
+            bezga_command(*command, cwd=tmp_path), "deep.urdf: the URDF has 10009 links, more than the limit of 1000"
+        )
+    done = subprocess.run(
+        [sys.executable, "-c", f"import bezga; bezga.Robot.from_urdf({str(deep)!r})"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert done.returncode == 1 and "ValueError" in done.stderr and "10009 links" in done.stderr, (
+        done.returncode,
+        done.stderr,
+    )
 
 
 def test_urdf_attribute_element_and_size_limits_are_checked_before_parsing(tmp_path):
     """One element with 200 000 attributes gave no answer in 180 s (tinyxml2 is quadratic)."""
     text = KR6_URDF.read_text(encoding="utf-8")
     wide = tmp_path / "wide.urdf"
-    wide.write_text(text.replace("<link name=\"base_link\"", "<link " + " ".join(f'a{i}="1"' for i in range(200_000))
-                                 + " name=\"base_link\"", 1), encoding="utf-8")
+    wide.write_text(
+        text.replace(
+            '<link name="base_link"', "<link " + " ".join(f'a{i}="1"' for i in range(200_000)) + ' name="base_link"', 1
+        ),
+        encoding="utf-8",
+    )
     start = time.monotonic()
-    with pytest.raises(ValueError, match=r"wide\.urdf:9: an element with more than 64 attributes, the limit for a URDF"):
+    with pytest.raises(
+        ValueError, match=r"wide\.urdf:9: an element with more than 64 attributes, the limit for a URDF"
+    ):
         bezga.Robot.from_urdf(wide)
     assert time.monotonic() - start < 5
     big = tmp_path / "big.urdf"
@@ -1097,17 +1315,27 @@ def test_a_urdf_that_is_a_fifo_or_a_device_is_refused(tmp_path):
     fifo = tmp_path / "robot.urdf"
     os.mkfifo(fifo)
     for path in (fifo, Path("/dev/zero")):
-        done = subprocess.run([sys.executable, "-c", f"import bezga; bezga.Robot.from_urdf({str(path)!r})"], capture_output=True,
-                              text=True, timeout=60)
+        done = subprocess.run(
+            [sys.executable, "-c", f"import bezga; bezga.Robot.from_urdf({str(path)!r})"],
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
         assert ("is a FIFO" if path == fifo else "is a character device") in done.stderr, done.stderr
         assert "ValueError" in done.stderr and "not a URDF file" in done.stderr, done.stderr
 
 
-@pytest.mark.parametrize("geometry, expected", [
-    ('<cylinder length="nan" radius="0.1"/>', "link 'link_2'"),
-    ('<box size="inf 0.1 0.1"/>', "link 'link_2'"),
-    ('<cylinder length="-10" radius="0.1"/>', "link 'link_2': collision cylinder length must be finite, at least 0"),
-])
+@pytest.mark.parametrize(
+    "geometry, expected",
+    [
+        ('<cylinder length="nan" radius="0.1"/>', "link 'link_2'"),
+        ('<box size="inf 0.1 0.1"/>', "link 'link_2'"),
+        (
+            '<cylinder length="-10" radius="0.1"/>',
+            "link 'link_2': collision cylinder length must be finite, at least 0",
+        ),
+    ],
+)
 def test_bad_urdf_collision_shapes_are_refused_naming_the_link(tmp_path, geometry, expected):
     """NaN or inf shapes were dropped silently; a negative cylinder length became a long capsule."""
     text = KR6_URDF.read_text(encoding="utf-8")
@@ -1120,14 +1348,17 @@ def test_bad_urdf_collision_shapes_are_refused_naming_the_link(tmp_path, geometr
         bezga.Robot.from_urdf(path)
 
 
-@pytest.mark.parametrize("kwargs, field", [
-    (dict(max_velocity=[1e-200] * 6), "max_velocity[0]"),
-    (dict(max_velocity=[1e-300] * 6), "max_velocity[0]"),
-    (dict(max_tool_speed=1e-200), "max_tool_speed"),
-    (dict(max_tool_speed=1e-300), "max_tool_speed"),
-    (dict(max_velocity=[1e200] * 6, max_acceleration=[1e200] * 6), "max_velocity[0]"),
-    (dict(max_velocity=[1e308] * 6, max_acceleration=[1e308] * 6), "max_velocity[0]"),
-])
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        (dict(max_velocity=[1e-200] * 6), "max_velocity[0]"),
+        (dict(max_velocity=[1e-300] * 6), "max_velocity[0]"),
+        (dict(max_tool_speed=1e-200), "max_tool_speed"),
+        (dict(max_tool_speed=1e-300), "max_tool_speed"),
+        (dict(max_velocity=[1e200] * 6, max_acceleration=[1e200] * 6), "max_velocity[0]"),
+        (dict(max_velocity=[1e308] * 6, max_acceleration=[1e308] * 6), "max_velocity[0]"),
+    ],
+)
 def test_limits_outside_the_exact_range_are_refused_not_stood_still(kwargs, field):
     """Such limits gave one sample of duration 0 at the start (the bounds under- or overflowed)."""
     robot = bezga.Robot.preset("paper-limited")
@@ -1168,8 +1399,11 @@ def test_omp_num_threads_beyond_the_bound_is_refused_naming_it(tmp_path):
     """OMP_NUM_THREADS 1000-100 000 was used without the 1024 bound ga.threads has."""
     env = {**os.environ, "OMP_NUM_THREADS": "100000"}
     run_file(tmp_path)
-    one_error_line(bezga_command("plan", "run.toml", cwd=tmp_path, env=env), "OMP_NUM_THREADS gives 100000 threads",
-                   "more than the limit of 1024")
+    one_error_line(
+        bezga_command("plan", "run.toml", cwd=tmp_path, env=env),
+        "OMP_NUM_THREADS gives 100000 threads",
+        "more than the limit of 1024",
+    )
     assert not (tmp_path / "out").exists()
     code = textwrap.dedent("""
         import bezga
@@ -1179,11 +1413,16 @@ def test_omp_num_threads_beyond_the_bound_is_refused_naming_it(tmp_path):
             print(e)
         """)
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, env=env)
-    assert "OMP_NUM_THREADS gives 100000 threads, more than the limit of 1024" in done.stdout, (done.stdout, done.stderr)
+    assert "OMP_NUM_THREADS gives 100000 threads, more than the limit of 1024" in done.stdout, (
+        done.stdout,
+        done.stderr,
+    )
 
 
-@pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() != 0,
-                    reason="RLIMIT_NPROC binds no root, and only root can drop to another user")
+@pytest.mark.skipif(
+    not hasattr(os, "geteuid") or os.geteuid() != 0,
+    reason="RLIMIT_NPROC binds no root, and only root can drop to another user",
+)
 def test_threads_the_machine_cannot_start_name_the_setting():
     """Under a limit on processes, ga.threads = 1000 gave 'RuntimeError: Resource temporarily unavailable'."""
     code = textwrap.dedent("""
@@ -1200,9 +1439,17 @@ def test_threads_the_machine_cannot_start_name_the_setting():
         except ValueError as e:
             print("ValueError:", e)
         """)
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
-                          env={**os.environ, "OMP_NUM_THREADS": "1"})
-    assert "ValueError: ga.threads = 1000: the machine refused to start thread" in done.stdout, (done.stdout, done.stderr)
+    done = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, "OMP_NUM_THREADS": "1"},
+    )
+    assert "ValueError: ga.threads = 1000: the machine refused to start thread" in done.stdout, (
+        done.stdout,
+        done.stderr,
+    )
     assert "set ga.threads to at most" in done.stdout, done.stdout
 
 
@@ -1219,12 +1466,38 @@ def test_batch_workers_the_machine_cannot_start_exit_2_naming_the_option(tmp_pat
         real_start(thread)
 
     monkeypatch.setattr(threading.Thread, "start", limited_start)
-    code = main(["batch", str(queries_csv(tmp_path / "q.csv", n=8)), "--config", str(settings_file(tmp_path)),
-                 "--out", str(tmp_path / "out"), "--workers", "8", "--quiet"])
-    one_error(capsys, code, "--workers: 8 is more than this machine starts: it refused worker 3 (can't start new thread",
-              "set --workers to at most 2")
-    code = main(["batch", str(queries_csv(tmp_path / "q.csv")), "--config", str(settings_file(tmp_path)),
-                 "--out", str(tmp_path / "out2"), "--workers", str(10**20), "--quiet"])
+    code = main(
+        [
+            "batch",
+            str(queries_csv(tmp_path / "q.csv", n=8)),
+            "--config",
+            str(settings_file(tmp_path)),
+            "--out",
+            str(tmp_path / "out"),
+            "--workers",
+            "8",
+            "--quiet",
+        ]
+    )
+    one_error(
+        capsys,
+        code,
+        "--workers: 8 is more than this machine starts: it refused worker 3 (can't start new thread",
+        "set --workers to at most 2",
+    )
+    code = main(
+        [
+            "batch",
+            str(queries_csv(tmp_path / "q.csv")),
+            "--config",
+            str(settings_file(tmp_path)),
+            "--out",
+            str(tmp_path / "out2"),
+            "--workers",
+            str(10**20),
+            "--quiet",
+        ]
+    )
     one_error(capsys, code, "--workers: must be an integer between 1 and 1024, got 100000000000000000000")
 
 
@@ -1241,8 +1514,13 @@ def test_batch_kernels_bound_their_openmp_team_whatever_omp_num_threads_says():
         """)
     digests = []
     for threads in ("1", "100000"):
-        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
-                              env={**os.environ, "OMP_NUM_THREADS": threads})
+        done = subprocess.run(
+            [sys.executable, "-c", code],
+            capture_output=True,
+            text=True,
+            timeout=120,
+            env={**os.environ, "OMP_NUM_THREADS": threads},
+        )
         assert done.returncode == 0, (threads, done.returncode, done.stderr)
         digests.append(done.stdout.strip())
     assert digests[0] == digests[1] and len(digests[0]) == 64

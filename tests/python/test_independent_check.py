@@ -86,6 +86,7 @@ def test_angles_are_compared_within_limits_and_modulo_a_full_turn():
 
 # -- the second query set --------------------------------------------------------------------------
 
+
 @pytest.fixture(scope="module")
 def document():
     return json.loads(DOWN_FILE.read_text())
@@ -104,7 +105,10 @@ def point_box_distance(points, box) -> np.ndarray:
 
 
 def test_both_query_files_are_what_make_queries_writes(tmp_path):
-    for name, committed in (("paper-limited", COMPARE / "queries-paper-limited.json"), ("paper-limited-down", DOWN_FILE)):
+    for name, committed in (
+        ("paper-limited", COMPARE / "queries-paper-limited.json"),
+        ("paper-limited-down", DOWN_FILE),
+    ):
         out = tmp_path / f"{name}.json"
         assert make_queries.main(["--set", name, "--out", str(out)]) == 0
         assert out.read_bytes() == committed.read_bytes(), name

@@ -88,7 +88,10 @@ def test_cancel_from_another_thread_stops_within_one_generation_and_logs(tmp_pat
     canceller.join()
     assert time.perf_counter() - started < 20, "cancel() did not stop the run"
     assert watch.at_request >= 5
-    assert watch.at_request <= result.generations_run <= watch.at_request + 1, (watch.at_request, result.generations_run)
+    assert watch.at_request <= result.generations_run <= watch.at_request + 1, (
+        watch.at_request,
+        result.generations_run,
+    )
     check_logged(tmp_path, result, limited, scene, planner.ga)
 
 
@@ -101,17 +104,27 @@ def test_sigint_stops_within_one_generation_with_the_partial_result(tmp_path, li
     sender.join()
     partial = info.value.partial_result
     # The signal is seen when the GIL is next taken, once per generation, before the callback.
-    assert watch.at_request <= partial.generations_run <= watch.at_request + 1, (watch.at_request, partial.generations_run)
+    assert watch.at_request <= partial.generations_run <= watch.at_request + 1, (
+        watch.at_request,
+        partial.generations_run,
+    )
     check_logged(tmp_path, partial, limited, scene, planner.ga)
 
 
 def test_sigint_to_bezga_plan_exits_130_with_the_interrupted_log(tmp_path):
     run = small_run(tmp_path)  # orders 2 and 3, 60 points, population 8: made endless
-    run.write_text(run.read_text(encoding="utf-8").replace("generations = 3", f"generations = {ENDLESS}"), encoding="utf-8")
+    run.write_text(
+        run.read_text(encoding="utf-8").replace("generations = 3", f"generations = {ENDLESS}"), encoding="utf-8"
+    )
     assert str(ENDLESS) in run.read_text(encoding="utf-8")
     logs = tmp_path / "out" / "logs"
-    child = subprocess.Popen([sys.executable, "-m", "bezga", "plan", str(run), "--quiet"], cwd=tmp_path,
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    child = subprocess.Popen(
+        [sys.executable, "-m", "bezga", "plan", str(run), "--quiet"],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         deadline = time.monotonic() + 60
         while not (logs / "straight-line.mcap").exists():  # written just before the GA starts

@@ -23,12 +23,13 @@ ROBOT = bezga.Robot.preset("paper-limited")
 BOXES = (bezga.Box((-0.2, 0.1, -0.3), (0.0, 0.5, 0.6)), bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)))
 
 
-def synthetic_result(seed: int = 0, *, n: int = 120, order: int = 3, generations: int = 12, boxes: int = 2,
-                     interrupted: bool = False) -> bezga.PlanResult:
+def synthetic_result(
+    seed: int = 0, *, n: int = 120, order: int = 3, generations: int = 12, boxes: int = 2, interrupted: bool = False
+) -> bezga.PlanResult:
     """Random but shaped like a planner's result, with a gap (NaN joint angles) and awkward floats."""
     rng = np.random.default_rng(seed)
     available8 = rng.random((n, 8)) < 0.6
-    available8[n // 3: n // 3 + 7] = False  # a gap
+    available8[n // 3 : n // 3 + 7] = False  # a gap
     available = bezga.Robot.arm_configurations(available8)
     gap = ~available.any(axis=1)
     configuration = np.where(gap, -1, available.argmax(axis=1)).astype(np.int64)
@@ -43,15 +44,33 @@ def synthetic_result(seed: int = 0, *, n: int = 120, order: int = 3, generations
         clearance[0] = 0.0
     near = rng.random(n) < 0.1
     return bezga.PlanResult(
-        order=order, control_points=rng.uniform(-0.5517, 0.5517, (order + 1, 3)), path=rng.uniform(-0.6, 0.6, (n, 3)),
-        fitness_history=best, mean_fitness_history=mean, best_fitness=float(best[-1]) if generations else 0.1 + 0.2,
-        best_generation=int(np.argmax(best == best[-1]) + 1) if generations else 0, generations_run=generations,
-        interrupted=interrupted, available=available, available8=available8, total_available=int(available.sum()),
-        switches=int(rng.integers(0, 9)), gaps=int(gap.sum()), feasible=not gap.any(),
-        route=np.array([[0, 0, n // 3 - 1], [2, n // 3 + 7, n - 1]], dtype=np.int64), route_configuration=configuration,
-        joint_angles=joint_angles, min_clearance=clearance, near_obstacle=near, points_near_obstacles=int(near.sum()),
-        objective="paper", evaluations=int(rng.integers(1, 5000)), wall_time=float(rng.random()) * 3.0, threads=2,
-        seed=2**64 - 1)
+        order=order,
+        control_points=rng.uniform(-0.5517, 0.5517, (order + 1, 3)),
+        path=rng.uniform(-0.6, 0.6, (n, 3)),
+        fitness_history=best,
+        mean_fitness_history=mean,
+        best_fitness=float(best[-1]) if generations else 0.1 + 0.2,
+        best_generation=int(np.argmax(best == best[-1]) + 1) if generations else 0,
+        generations_run=generations,
+        interrupted=interrupted,
+        available=available,
+        available8=available8,
+        total_available=int(available.sum()),
+        switches=int(rng.integers(0, 9)),
+        gaps=int(gap.sum()),
+        feasible=not gap.any(),
+        route=np.array([[0, 0, n // 3 - 1], [2, n // 3 + 7, n - 1]], dtype=np.int64),
+        route_configuration=configuration,
+        joint_angles=joint_angles,
+        min_clearance=clearance,
+        near_obstacle=near,
+        points_near_obstacles=int(near.sum()),
+        objective="paper",
+        evaluations=int(rng.integers(1, 5000)),
+        wall_time=float(rng.random()) * 3.0,
+        threads=2,
+        seed=2**64 - 1,
+    )
 
 
 def scenario(n: int = 120, boxes: int = 2) -> bezga.Scenario:
@@ -73,13 +92,16 @@ def messages(path: Path) -> list[tuple]:
 # -- round trip -----------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("case", [
-    dict(seed=1),
-    dict(seed=2, boxes=0, order=2),
-    dict(seed=3, interrupted=True, generations=4),
-    dict(seed=4, order=1, generations=0, boxes=0),  # a given path: no generations, empty histories
-    dict(seed=5, n=2),
-])
+@pytest.mark.parametrize(
+    "case",
+    [
+        dict(seed=1),
+        dict(seed=2, boxes=0, order=2),
+        dict(seed=3, interrupted=True, generations=4),
+        dict(seed=4, order=1, generations=0, boxes=0),  # a given path: no generations, empty histories
+        dict(seed=5, n=2),
+    ],
+)
 def test_round_trip_is_exact(tmp_path, case):
     result = synthetic_result(**case)
     path = write(tmp_path, result, boxes=case.get("boxes", 2))
@@ -91,7 +113,9 @@ def test_round_trip_is_exact(tmp_path, case):
             continue
         a, b = getattr(result, f.name), getattr(back, f.name)
         if isinstance(a, np.ndarray):
-            assert b.dtype == {"b": np.dtype(bool), "i": np.dtype(np.int64), "f": np.dtype(np.float64)}[a.dtype.kind], f.name
+            assert b.dtype == {"b": np.dtype(bool), "i": np.dtype(np.int64), "f": np.dtype(np.float64)}[a.dtype.kind], (
+                f.name
+            )
             assert b.shape == a.shape, f.name
             if a.dtype.kind == "f":  # bit-exact (signed zeros too), NaN where NaN
                 nan = np.isnan(a)
@@ -133,7 +157,7 @@ def test_interrupted_run_is_a_complete_log_marked_interrupted(tmp_path):
     with open(path, "rb") as stream:
         reader = make_reader(stream)
         metadata = {m.name: m.metadata for m in reader.iter_metadata()}
-        (_, _, message), = reader.iter_messages(topics=["/result"])
+        ((_, _, message),) = reader.iter_messages(topics=["/result"])
     assert metadata["bezga"]["run"] == "interrupted" and metadata["bezga"]["status"] == result.status
     assert json.loads(message.data)["run"] == "interrupted"  # the file's state; "status" is the plan's
     assert sum(1 for _, channel, _ in messages(path) if channel.topic == "/generation") == 3
@@ -167,7 +191,7 @@ def test_no_nan_in_any_message(tmp_path):
     def refuse(token):
         raise AssertionError(f"non-JSON constant {token} in a message")
 
-    for _, channel, message in messages(path):
+    for _, _, message in messages(path):
         json.loads(message.data, parse_constant=refuse)
 
 
@@ -198,7 +222,7 @@ def _structural_check(schema: dict, value, where: str = "$") -> None:
 @pytest.mark.parametrize("boxes", [0, 2])
 def test_every_message_validates_against_its_pinned_schema(tmp_path, boxes):
     path = write(tmp_path, synthetic_result(11, boxes=boxes), boxes=boxes)
-    for schema, channel, message in messages(path):
+    for schema, _, message in messages(path):
         document, value = json.loads(schema.data), json.loads(message.data)
         if jsonschema is not None:
             validator = jsonschema.Draft202012Validator(document)
@@ -211,10 +235,16 @@ def test_every_message_validates_against_its_pinned_schema(tmp_path, boxes):
 def test_scene_shows_path_control_points_and_boxes(tmp_path):
     result = synthetic_result(12)
     path = write(tmp_path, result)
-    (_, _, message), = [m for m in messages(path) if m[1].topic == "/scene"]
+    ((_, _, message),) = [m for m in messages(path) if m[1].topic == "/scene"]
     entities = {e["id"]: e for e in json.loads(message.data)["entities"]}
-    assert set(entities) == {"path", "control_points", "obstacle_1", "obstacle_1_safe_distance",
-                             "obstacle_2", "obstacle_2_safe_distance"}
+    assert set(entities) == {
+        "path",
+        "control_points",
+        "obstacle_1",
+        "obstacle_1_safe_distance",
+        "obstacle_2",
+        "obstacle_2_safe_distance",
+    }
     line = entities["path"]["lines"][0]
     assert len(line["points"]) == len(line["colors"]) == len(result.path)
     red = [c["r"] > 0.5 and c["g"] < 0.5 for c in line["colors"]]
@@ -232,11 +262,25 @@ def test_scene_shows_path_control_points_and_boxes(tmp_path):
 def test_summary_names_the_essentials(tmp_path):
     result = synthetic_result(13, interrupted=True, generations=5)
     text = summarise_log(write(tmp_path, result))
-    for expected in ("paper-limited", "(-0.1, 0.2, 0.7) -> (0.3, -0.1, 0.4)", f"order        {result.order}",
-                     f"{result.best_fitness:g}", f"best generation {result.best_generation}",
-                     f"{result.total_available} of", f"{result.switches} switches", f"{result.gaps} gap points",
-                     "tool clearance box 0 0.0000 m (enters)", "box 1", "interrupted", "5 of 12 generations", "wall time",
-                     "/generation", "bezga.Generation", "5 messages", "foxglove.SceneUpdate"):
+    for expected in (
+        "paper-limited",
+        "(-0.1, 0.2, 0.7) -> (0.3, -0.1, 0.4)",
+        f"order        {result.order}",
+        f"{result.best_fitness:g}",
+        f"best generation {result.best_generation}",
+        f"{result.total_available} of",
+        f"{result.switches} switches",
+        f"{result.gaps} gap points",
+        "tool clearance box 0 0.0000 m (enters)",
+        "box 1",
+        "interrupted",
+        "5 of 12 generations",
+        "wall time",
+        "/generation",
+        "bezga.Generation",
+        "5 messages",
+        "foxglove.SceneUpdate",
+    ):
         assert expected in text, expected
 
 
@@ -299,7 +343,7 @@ def test_damaged_file_raises_value_error_naming_it(tmp_path, damage):
         "half": data[: len(data) // 2],
         "garbage": b"this is not an MCAP file at all\n" * 10,
         "empty": b"",
-        "flipped": data[:flip] + bytes([data[flip] ^ 0xFF]) + data[flip + 1:],
+        "flipped": data[:flip] + bytes([data[flip] ^ 0xFF]) + data[flip + 1 :],
     }[damage]
     path.write_bytes(broken)
     with pytest.raises(ValueError, match=str(path).replace("\\", "\\\\")):
@@ -308,6 +352,7 @@ def test_damaged_file_raises_value_error_naming_it(tmp_path, damage):
 
 def test_mcap_that_is_not_a_bezga_log(tmp_path):
     from mcap.writer import Writer
+
     path = tmp_path / "other.mcap"
     with open(path, "wb") as stream:
         writer = Writer(stream)
@@ -349,5 +394,5 @@ def test_scene_labels_read_on_light_and_dark_backgrounds():
         return (hi + 0.05) / (lo + 0.05)
 
     label = LABEL_COLOR[:3]
-    assert contrast(label, (1.0, 1.0, 1.0)) >= 3.5   # light theme
+    assert contrast(label, (1.0, 1.0, 1.0)) >= 3.5  # light theme
     assert contrast(label, (0.07, 0.07, 0.09)) >= 3.5  # dark theme

@@ -9,7 +9,15 @@ import pytest
 from mcap.reader import make_reader
 
 import bezga
-from bezga.io.log import ARM_FRAMES, TRAJECTORY_CHANNELS, link_capsules_in_frames, read_log, read_trajectory, schema_text, write_log
+from bezga.io.log import (
+    ARM_FRAMES,
+    TRAJECTORY_CHANNELS,
+    link_capsules_in_frames,
+    read_log,
+    read_trajectory,
+    schema_text,
+    write_log,
+)
 
 ROBOT = bezga.Robot.preset("paper-limited")
 BOX = bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6))
@@ -21,8 +29,14 @@ GA = bezga.GAConfig(population=30, generations=25, seed=1, objective="executable
 def logged(tmp_path_factory):
     result = bezga.Planner(ROBOT, SCENARIO, GA).plan(3)
     trajectory = result.trajectory(ROBOT, scenario=SCENARIO, rate=100)
-    path = write_log(tmp_path_factory.mktemp("log") / "arm.mcap", result, robot=ROBOT, scenario=SCENARIO, ga=GA,
-                     trajectory=trajectory)
+    path = write_log(
+        tmp_path_factory.mktemp("log") / "arm.mcap",
+        result,
+        robot=ROBOT,
+        scenario=SCENARIO,
+        ga=GA,
+        trajectory=trajectory,
+    )
     return path, result, trajectory
 
 
@@ -35,9 +49,11 @@ def pose(transform) -> np.ndarray:
     t, r = transform["translation"], transform["rotation"]
     x, y, z, w = r["x"], r["y"], r["z"], r["w"]
     out = np.eye(4)
-    out[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                   [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                   [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+    out[:3, :3] = [
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ]
     out[:3, 3] = t["x"], t["y"], t["z"]
     return out
 
@@ -84,7 +100,7 @@ def test_transforms_at_time_t_are_the_robots_frames(logged):
 
 def test_links_are_capsules_fixed_in_their_frames(logged):
     path, _, trajectory = logged
-    (_, update), = messages(path, "/arm/links")
+    ((_, update),) = messages(path, "/arm/links")
     entities = {e["id"]: e for e in update["entities"]}
     assert set(entities) == {f"link{i}" for i in range(1, 7)}
     for i, radius in enumerate(ROBOT.link_radii, start=1):
@@ -100,8 +116,9 @@ def test_links_are_capsules_fixed_in_their_frames(logged):
     for i, pieces in enumerate(link_capsules_in_frames(ROBOT), start=1):
         ends = [(frames[i] @ np.append(p, 1))[:3] for piece in pieces for p in piece]
         np.testing.assert_allclose(ends[0], frames[i - 1][:3, 3], atol=1e-12)
-        np.testing.assert_allclose(ends[-1], frames[i][:3, 3] if (ROBOT.a[i - 1] or ROBOT.d[i - 1]) else frames[i - 1][:3, 3],
-                                   atol=1e-12)
+        np.testing.assert_allclose(
+            ends[-1], frames[i][:3, 3] if (ROBOT.a[i - 1] or ROBOT.d[i - 1]) else frames[i - 1][:3, 3], atol=1e-12
+        )
 
 
 def test_trajectory_messages_validate_against_their_pinned_schemas(logged):
@@ -147,8 +164,9 @@ def _json_fields(schema: dict) -> dict:
 
 @pytest.mark.parametrize("name", ["FrameTransforms", "JointStates", "SceneUpdate"])
 def test_pinned_foxglove_schemas_have_the_official_field_names(name):
-    module = pytest.importorskip(f"foxglove_schemas_protobuf.{name}_pb2",
-                                 reason="foxglove-schemas-protobuf (the test extra) is not installed")
+    module = pytest.importorskip(
+        f"foxglove_schemas_protobuf.{name}_pb2", reason="foxglove-schemas-protobuf (the test extra) is not installed"
+    )
     official = _protobuf_fields(getattr(module, name).DESCRIPTOR)
     pinned = _json_fields(json.loads(schema_text(f"foxglove.{name}")))
 
@@ -175,8 +193,11 @@ def test_a_trajectory_too_long_for_the_budget_draws_the_arm_every_kth_sample(log
     trajectory = result.trajectory(slow, scenario=SCENARIO, rate=250)
     samples = len(trajectory.t)
     # A budget that holds the samples but not the arm at every one of them.
-    monkeypatch.setattr(log, "LOG_BUDGET_BYTES", 2**20 + len(result.path) * log.LOG_BYTES_PER_POINT
-                        + 4 * samples * log.TRAJECTORY_BYTES_PER_SAMPLE)
+    monkeypatch.setattr(
+        log,
+        "LOG_BUDGET_BYTES",
+        2**20 + len(result.path) * log.LOG_BYTES_PER_POINT + 4 * samples * log.TRAJECTORY_BYTES_PER_SAMPLE,
+    )
     stride = log.arm_stride(samples)
     assert stride > 1, (samples, stride)
     path = write_log(tmp_path / "slow.mcap", result, robot=slow, scenario=SCENARIO, ga=GA, trajectory=trajectory)

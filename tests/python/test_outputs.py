@@ -26,8 +26,8 @@ from bezga import batch
 from bezga.batch.plan import BatchSettings, plan_query
 from bezga.batch.queries import Query
 from bezga.cli import main
-from bezga.io.log import read_log_bundle, summarise_log, write_log
 from bezga.experiments.summary import plan_summary, run_lines
+from bezga.io.log import read_log_bundle, summarise_log, write_log
 
 STATUSES = ("executable", "infeasible", "not-found")
 
@@ -121,9 +121,9 @@ def test_plan_line_summary_and_show_say_infeasible_and_write_no_trajectory(order
 def test_batch_row_says_infeasible_with_its_reason(order4_box, tmp_path):
     _, path, config, result = order4_box
     queries = tmp_path / "q.csv"
-    queries.write_text("id,start,goal,order\nbox,\"[-0.1, 0.2, 0.7]\",\"[0.3, -0.1, 0.4]\",4\n", encoding="utf-8")
+    queries.write_text('id,start,goal,order\nbox,"[-0.1, 0.2, 0.7]","[0.3, -0.1, 0.4]",4\n', encoding="utf-8")
     batch.run_batch(queries, path, tmp_path / "out", engine="inprocess")
-    row, = pq.read_table(tmp_path / "out" / batch.RESULTS).to_pylist()
+    (row,) = pq.read_table(tmp_path / "out" / batch.RESULTS).to_pylist()
     assert (row["status"], row["reason"], row["success"]) == ("infeasible", result.reason, False)
 
 
@@ -133,10 +133,13 @@ def test_the_result_message_holds_status_reason_and_warnings(order4_box, tmp_pat
     with open(path, "rb") as stream:
         reader = make_reader(stream)
         metadata = {m.name: m.metadata for m in reader.iter_metadata()}
-        (_, _, message), = reader.iter_messages(topics=["/result"])
+        ((_, _, message),) = reader.iter_messages(topics=["/result"])
     logged = json.loads(message.data)
-    assert (logged["status"], logged["reason"], logged["warnings"]) == ("infeasible", result.reason,
-                                                                        list(result.warnings))
+    assert (logged["status"], logged["reason"], logged["warnings"]) == (
+        "infeasible",
+        result.reason,
+        list(result.warnings),
+    )
     assert logged["run"] == "complete" and metadata["bezga"]["status"] == "infeasible"
     assert "/trajectory" not in {c.topic for c in reader.get_summary().channels.values()}
 
@@ -150,10 +153,16 @@ def labels(result, robot, scenario, ga, tmp_path: Path) -> dict[str, str]:
     line = run_lines(f"order {result.order}", result)[0]
     summary = plan_summary(config, result, {result.order: result})
     log = write_log(tmp_path / "l.mcap", result, robot=robot, scenario=scenario, ga=ga)
-    row = plan_query(BatchSettings(robot=robot, scenario=scenario, ga=ga, order=result.order),
-                     Query(index=0, id="q", cells={"start": list(scenario.start), "goal": list(scenario.goal)}))
-    return {"line": status_in_line(line), "summary": summary_status(summary, f"order {result.order}"),
-            "show": shown_status(summarise_log(log)), "batch": row["status"]}
+    row = plan_query(
+        BatchSettings(robot=robot, scenario=scenario, ga=ga, order=result.order),
+        Query(index=0, id="q", cells={"start": list(scenario.start), "goal": list(scenario.goal)}),
+    )
+    return {
+        "line": status_in_line(line),
+        "summary": summary_status(summary, f"order {result.order}"),
+        "show": shown_status(summarise_log(log)),
+        "batch": row["status"],
+    }
 
 
 @settings(max_examples=6, deadline=None)
@@ -175,8 +184,12 @@ def test_every_output_labels_a_random_scene_with_its_status(tmp_path_factory, se
 
 
 UNSAFE_SCENES = {  # abb-irb2400 straight lines on one IK branch that a controller must not run
-    "arm in the box": dict(start=(0.931, -0.14, 1.197), goal=(1.187, 0.223, 0.885), rpy=(0.0, math.pi / 2, 0.0),
-                           obstacles=(bezga.Box(min=(0.909, -0.108, 0.591), max=(1.209, 0.192, 0.791)),)),
+    "arm in the box": dict(
+        start=(0.931, -0.14, 1.197),
+        goal=(1.187, 0.223, 0.885),
+        rpy=(0.0, math.pi / 2, 0.0),
+        obstacles=(bezga.Box(min=(0.909, -0.108, 0.591), max=(1.209, 0.192, 0.791)),),
+    ),
     "singular wrist": dict(start=(0.6, 0.0, 0.3), goal=(0.9, 0.0, 0.3), rpy=(math.pi, 0.0, 0.0)),  # tool down
 }
 
@@ -191,8 +204,11 @@ def test_an_arm_in_a_box_or_a_singular_wrist_is_never_labelled_executable(tmp_pa
     result = bezga.Planner(robot, scenario, ga).straight_line()
     report = result.analyse(robot, scenario)
     assert report.executable  # one branch from A to B: only the box or the wrist makes it unsafe
-    assert report.arm_clearance < 0 <= report.tool_clearance - scenario.safe_distance \
-        if scene == "arm in the box" else report.crosses_wrist_singularity
+    assert (
+        report.arm_clearance < 0 <= report.tool_clearance - scenario.safe_distance
+        if scene == "arm in the box"
+        else report.crosses_wrist_singularity
+    )
     found = labels(result, robot, scenario, ga, tmp_path)
     assert set(found.values()) == {result.status}, found
     assert result.status != "executable", (report.arm_clearance, report.wrist_margin)
@@ -216,8 +232,26 @@ SMALL = """
 
 def test_plan_options_replace_the_files_keys(tmp_path, capsys):
     path = run_file(tmp_path, SMALL)
-    assert main(["plan", str(path), "--quiet", "--order", "4", "--seed", "7", "--points", "50",
-                 "--objective", "executable", "--out", str(tmp_path / "o")]) == 0
+    assert (
+        main(
+            [
+                "plan",
+                str(path),
+                "--quiet",
+                "--order",
+                "4",
+                "--seed",
+                "7",
+                "--points",
+                "50",
+                "--objective",
+                "executable",
+                "--out",
+                str(tmp_path / "o"),
+            ]
+        )
+        == 0
+    )
     bundle = read_log_bundle(tmp_path / "o" / "logs" / "order4.mcap")
     assert (bundle.ga.seed, bundle.ga.objective, bundle.scenario.points) == (7, "executable", 50)
     assert not (tmp_path / "o" / "logs" / "order2.mcap").exists()
@@ -226,13 +260,16 @@ def test_plan_options_replace_the_files_keys(tmp_path, capsys):
     assert (bundle.ga.population, bundle.ga.generations, bundle.scenario.points) == (12, 6, 120)
 
 
-@pytest.mark.parametrize("options, expected", [
-    (["--seed", "-1"], "bezga: error: --seed: "),
-    (["--seed", "abc"], "bezga: error: --seed: "),
-    (["--order", "11"], "bezga: error: --order: a Bézier order must be in [2, 10], got 11"),
-    (["--points", "1"], "bezga: error: --points: "),
-    (["--objective", "fast"], "bezga: error: --objective: "),
-])
+@pytest.mark.parametrize(
+    "options, expected",
+    [
+        (["--seed", "-1"], "bezga: error: --seed: "),
+        (["--seed", "abc"], "bezga: error: --seed: "),
+        (["--order", "11"], "bezga: error: --order: a Bézier order must be in [2, 10], got 11"),
+        (["--points", "1"], "bezga: error: --points: "),
+        (["--objective", "fast"], "bezga: error: --objective: "),
+    ],
+)
 def test_plan_options_are_checked_like_the_file(tmp_path, capsys, options, expected):
     path = run_file(tmp_path, SMALL)
     assert main(["plan", str(path), "--quiet", *options]) == 2
@@ -276,8 +313,10 @@ def test_plan_line_wording(tmp_path):
 
 
 def test_keys_and_reach_are_reported_in_one_pass(tmp_path, capsys):
-    path = run_file(tmp_path, SMALL.replace("[scenario]", "[scenario]\nstart = [3.0, 0.0, 0.5]")
-                    .replace("population = 8", "population = 1"))
+    path = run_file(
+        tmp_path,
+        SMALL.replace("[scenario]", "[scenario]\nstart = [3.0, 0.0, 0.5]").replace("population = 8", "population = 1"),
+    )
     assert main(["plan", str(path)]) == 2
     err = capsys.readouterr().err
     assert "ga.population" in err and "out of reach" in err, err
@@ -305,7 +344,25 @@ def test_survey_says_why_a_line_has_no_configuration(capsys):
 
 
 def test_survey_numbers_points_from_0(capsys):
-    assert main(["survey", "--robot", "paper-limited", "--start", "-0.1", "0.2", "0.7", "--goal", "0.1", "-0.2", "0.5",
-                 "--out", ""]) == 0
+    assert (
+        main(
+            [
+                "survey",
+                "--robot",
+                "paper-limited",
+                "--start",
+                "-0.1",
+                "0.2",
+                "0.7",
+                "--goal",
+                "0.1",
+                "-0.2",
+                "0.5",
+                "--out",
+                "",
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert "(point numbers 0-based)" in out and "none            133 points: (438-570)" in out

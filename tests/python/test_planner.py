@@ -26,8 +26,15 @@ def seed_scene():
 
 def test_defaults_are_the_seeds():
     ga = bezga.GAConfig()
-    assert (ga.population, ga.generations, ga.crossover, ga.mutation, ga.tournament, ga.elite, ga.bounds) == \
-        (100, 200, 0.89, 0.05, 2, 1, 0.5517)
+    assert (ga.population, ga.generations, ga.crossover, ga.mutation, ga.tournament, ga.elite, ga.bounds) == (
+        100,
+        200,
+        0.89,
+        0.05,
+        2,
+        1,
+        0.5517,
+    )
     s = bezga.Scenario(start=SEED_A, goal=SEED_B)
     assert (s.points, s.rpy, s.obstacles, s.safe_distance, s.reduction) == (1000, (0.0, 0.0, 0.0), (), 0.05, -1.0)
 
@@ -128,7 +135,9 @@ def test_ctrl_c_raises_keyboard_interrupt_with_the_partial_result(limited):
         planner.plan(2, progress=lambda g, b, m: started.set())
     sender.join()
     partial = info.value.partial_result
-    assert partial.interrupted and partial.generations_run >= 1 and len(partial.fitness_history) == partial.generations_run
+    assert (
+        partial.interrupted and partial.generations_run >= 1 and len(partial.fitness_history) == partial.generations_run
+    )
 
 
 def test_an_exception_in_progress_propagates_with_the_partial_result(limited, seed_scene):
@@ -148,7 +157,11 @@ def test_an_exception_in_progress_propagates_with_the_partial_result(limited, se
     [
         (lambda: bezga.GAConfig(population=1), ValueError, "population must be at least 2, got 1"),
         (lambda: bezga.GAConfig(generations=0), ValueError, "generations must be at least 1, got 0"),
-        (lambda: bezga.GAConfig(crossover=1.5), ValueError, r"crossover is a probability and must be in \[0, 1\], got 1.5"),
+        (
+            lambda: bezga.GAConfig(crossover=1.5),
+            ValueError,
+            r"crossover is a probability and must be in \[0, 1\], got 1.5",
+        ),
         (lambda: bezga.GAConfig(mutation=-0.1), ValueError, "mutation is a probability"),
         (lambda: bezga.GAConfig(tournament=101), ValueError, "tournament must be between 1 and population"),
         (lambda: bezga.GAConfig(elite=100), ValueError, "elite must be between 0"),
@@ -157,10 +170,18 @@ def test_an_exception_in_progress_propagates_with_the_partial_result(limited, se
         (lambda: bezga.GAConfig(mutation_operator="flip"), ValueError, "mutation_operator must be"),
         (lambda: bezga.Scenario(start=SEED_A, goal=SEED_B, points=1), ValueError, "points must be at least 2, got 1"),
         (lambda: bezga.Scenario(start=SEED_A, goal=(0, math.nan, 0)), ValueError, "goal must be finite"),
-        (lambda: bezga.Scenario(start=SEED_A, goal=SEED_B, safe_distance=-0.1), ValueError, "safe_distance must be at least 0"),
+        (
+            lambda: bezga.Scenario(start=SEED_A, goal=SEED_B, safe_distance=-0.1),
+            ValueError,
+            "safe_distance must be at least 0",
+        ),
         (lambda: bezga.Scenario(start=SEED_A, goal=SEED_B, reduction=math.inf), ValueError, "reduction must be finite"),
         (lambda: bezga.Box((0, 0.1, -0.3), (-0.2, 0.5, 0.6)), ValueError, "box: x min 0 is above max -0.2"),
-        (lambda: bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[(0, 1)]), TypeError, r"obstacles\[0\] must be a bezga.Box"),
+        (
+            lambda: bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[(0, 1)]),
+            TypeError,
+            r"obstacles\[0\] must be a bezga.Box",
+        ),
         (lambda: bezga.Scenario(start=(1, 2), goal=SEED_B), ValueError, r"start must have shape \(3,\)"),
     ],
 )

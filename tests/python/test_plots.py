@@ -11,13 +11,16 @@ import pytest
 from matplotlib.image import imread
 
 import bezga
-from bezga.viz import plots
 from bezga.io.log import write_log
+from bezga.viz import plots
 
 ROBOT = bezga.Robot.preset("paper-limited")
 A, B = (-0.1, 0.2, 0.7), (0.3, -0.1, 0.4)
-BOXES = (bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)), bezga.Box((-0.1, 0.0, 0.3), (0.0, 0.1, 0.5)),
-         bezga.Box((-0.2, 0.1, -0.3), (0.0, 0.5, 0.6)))
+BOXES = (
+    bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6)),
+    bezga.Box((-0.1, 0.0, 0.3), (0.0, 0.1, 0.5)),
+    bezga.Box((-0.2, 0.1, -0.3), (0.0, 0.5, 0.6)),
+)
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
@@ -27,8 +30,15 @@ def bezier(control: np.ndarray, n: int) -> np.ndarray:
     return sum(math.comb(k, j) * t**j * (1 - t) ** (k - j) * control[j] for j in range(k + 1))
 
 
-def result(seed: int = 0, order: int = 2, n: int = 150, generations: int = 15, gap: slice | None = slice(40, 55),
-           interrupted: bool = False, boxes=()) -> bezga.PlanResult:
+def result(
+    seed: int = 0,
+    order: int = 2,
+    n: int = 150,
+    generations: int = 15,
+    gap: slice | None = slice(40, 55),
+    interrupted: bool = False,
+    boxes=(),
+) -> bezga.PlanResult:
     """A smooth Bézier path from A to B with made-up availability, joint angles (NaN in the gap) and history."""
     rng = np.random.default_rng(seed)
     control = np.vstack([A, *rng.uniform(-0.5517, 0.5517, (order - 1, 3)), B])
@@ -47,15 +57,33 @@ def result(seed: int = 0, order: int = 2, n: int = 150, generations: int = 15, g
     for box in boxes:
         near |= plots.distance_to_box(path, box) <= 0.05
     return bezga.PlanResult(
-        order=order, control_points=control, path=path, fitness_history=best, mean_fitness_history=best * 0.6,
+        order=order,
+        control_points=control,
+        path=path,
+        fitness_history=best,
+        mean_fitness_history=best * 0.6,
         best_fitness=float(best[-1]) if generations else 0.0,
-        best_generation=int(np.argmax(best == best[-1]) + 1) if generations else 0, generations_run=generations,
-        interrupted=interrupted, available=available, available8=available8, total_available=int(available.sum()),
-        switches=1, gaps=int(missing.sum()), feasible=not missing.any(),
+        best_generation=int(np.argmax(best == best[-1]) + 1) if generations else 0,
+        generations_run=generations,
+        interrupted=interrupted,
+        available=available,
+        available8=available8,
+        total_available=int(available.sum()),
+        switches=1,
+        gaps=int(missing.sum()),
+        feasible=not missing.any(),
         route=np.array([[0, 0, n - 1]], dtype=np.int64),
-        route_configuration=np.where(missing, -1, 0).astype(np.int64), joint_angles=joint_angles,
-        min_clearance=np.array([plots.distance_to_box(path, b).min() for b in boxes]), near_obstacle=near,
-        points_near_obstacles=int(near.sum()), objective="paper", evaluations=100, wall_time=0.25, threads=2, seed=seed)
+        route_configuration=np.where(missing, -1, 0).astype(np.int64),
+        joint_angles=joint_angles,
+        min_clearance=np.array([plots.distance_to_box(path, b).min() for b in boxes]),
+        near_obstacle=near,
+        points_near_obstacles=int(near.sum()),
+        objective="paper",
+        evaluations=100,
+        wall_time=0.25,
+        threads=2,
+        seed=seed,
+    )
 
 
 def assert_png(path: Path) -> None:
@@ -82,8 +110,11 @@ def test_line_3d_with_points_that_have_no_configuration(tmp_path):
 @pytest.mark.parametrize("fill", ["random", "none", "all"])
 def test_availability(tmp_path, fill):
     rng = np.random.default_rng(2)
-    available = {"random": rng.random((300, 4)) < 0.5, "none": np.zeros((300, 4), bool),
-                 "all": np.ones((300, 4), bool)}[fill]
+    available = {
+        "random": rng.random((300, 4)) < 0.5,
+        "none": np.zeros((300, 4), bool),
+        "all": np.ones((300, 4), bool),
+    }[fill]
     assert_png(plots.plot_availability(available, tmp_path / "fig4.png", f"Figure 4 ({fill})"))
 
 
@@ -94,8 +125,11 @@ def test_availability_rejects_a_wrong_shape(tmp_path):
 
 
 def test_fitness(tmp_path):
-    histories = {"order 2": result(3, 2), "order 3": result(4, 3, interrupted=True, generations=6),
-                 "straight line": result(5, 2, generations=0)}
+    histories = {
+        "order 2": result(3, 2),
+        "order 3": result(4, 3, interrupted=True, generations=6),
+        "straight line": result(5, 2, generations=0),
+    }
     assert_png(plots.plot_fitness(histories, tmp_path / "fig5.png"))
 
 
@@ -141,8 +175,9 @@ def test_plot_log_draws_from_the_log_alone(tmp_path, boxes, generations):
 
 def test_distance_to_box_closed_form():
     box = bezga.Box((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))
-    points = np.array([[0.5, 0.5, 0.5], [1.0, 0.5, 0.5], [1.5, 0.5, 0.5], [-0.3, -0.4, 0.5], [2.0, 2.0, 2.0],
-                       [np.nan, 0.0, 0.0]])
+    points = np.array(
+        [[0.5, 0.5, 0.5], [1.0, 0.5, 0.5], [1.5, 0.5, 0.5], [-0.3, -0.4, 0.5], [2.0, 2.0, 2.0], [np.nan, 0.0, 0.0]]
+    )
     distance = plots.distance_to_box(points, box)
     assert distance[:5] == pytest.approx([0.0, 0.0, 0.5, 0.5, math.sqrt(3.0)])
     assert np.isnan(distance[5])
@@ -171,16 +206,27 @@ def switching(seed: int = 40, n: int = 120, switch_at: int = 60) -> bezga.PlanRe
     configuration = np.where(np.arange(n) < switch_at, 0, 1).astype(np.int64)
     angles = np.array(r.joint_angles)
     angles[switch_at:] += 3.0
-    return dataclasses.replace(r, route_configuration=configuration, joint_angles=angles, switches=1,
-                               route=np.array([[0, 0, switch_at - 1], [1, switch_at, n - 1]], dtype=np.int64))
+    return dataclasses.replace(
+        r,
+        route_configuration=configuration,
+        joint_angles=angles,
+        switches=1,
+        route=np.array([[0, 0, switch_at - 1], [1, switch_at, n - 1]], dtype=np.int64),
+    )
 
 
 def infeasible(seed: int = 50, boxes=BOXES[:1]) -> bezga.PlanResult:
     """The straight line through a box, answered "infeasible" with a reason, as the roadmap does."""
     r = result(seed, 4, gap=None, boxes=boxes)
     line = np.linspace(A, B, len(r.path))
-    return dataclasses.replace(r, path=line, control_points=np.linspace(A, B, 5), objective="executable",
-                               status="infeasible", reason="no-kinematic-corridor: every branch meets the box")
+    return dataclasses.replace(
+        r,
+        path=line,
+        control_points=np.linspace(A, B, 5),
+        objective="executable",
+        status="infeasible",
+        reason="no-kinematic-corridor: every branch meets the box",
+    )
 
 
 def lines_with(ax, points: np.ndarray) -> list:
@@ -190,8 +236,12 @@ def lines_with(ax, points: np.ndarray) -> list:
     for line in ax.get_lines():
         x, y, _ = (np.asarray(v, float) for v in line.get_data_3d())
         shown = np.isfinite(x) & np.isfinite(y)
-        if (len(x) == len(points) and shown.any() and np.allclose(x[shown], points[shown, 0])
-                and np.allclose(y[shown], points[shown, 1])):
+        if (
+            len(x) == len(points)
+            and shown.any()
+            and np.allclose(x[shown], points[shown, 0])
+            and np.allclose(y[shown], points[shown, 1])
+        ):
             found.append(line)
     return found
 
@@ -222,11 +272,18 @@ def test_joint_steps_of_a_branch_end_where_it_breaks_and_pair_the_objectives(tmp
     assert report.executable
     assert np.allclose(report.largest_step_per_joint, np.nanmax(np.abs(np.diff(report.joint_angles, axis=0)), axis=0))
     kept = np.where(np.arange(200)[:, None] < 150, report.joint_angles, np.nan)
-    broken = dataclasses.replace(report, executable=False, joint_angles=kept, stretch=(0, 149),
-                                 largest_step_per_joint=np.nanmax(np.abs(np.diff(kept, axis=0)), axis=0))
+    broken = dataclasses.replace(
+        report,
+        executable=False,
+        joint_angles=kept,
+        stretch=(0, 149),
+        largest_step_per_joint=np.nanmax(np.abs(np.diff(kept, axis=0)), axis=0),
+    )
     seed, executable = result(60, 3, n=200, gap=None), result(61, 3, n=200, gap=None)
-    plots.plot_branch_joint_angles({"order 3": {"seed objective": (seed, broken), "executable objective": (executable, report)}},
-                                   tmp_path / "fig16.png")
+    plots.plot_branch_joint_angles(
+        {"order 3": {"seed objective": (seed, broken), "executable objective": (executable, report)}},
+        tmp_path / "fig16.png",
+    )
     fig = drawn[-1]
     dashed, solid = fig.axes[0].get_lines()
     assert dashed.get_color() == solid.get_color() and dashed.get_linestyle() != solid.get_linestyle()
@@ -241,15 +298,17 @@ def test_joint_steps_of_a_branch_end_where_it_breaks_and_pair_the_objectives(tmp
 def test_an_infeasible_result_is_said_and_its_path_not_drawn(tmp_path, drawn):
     box = BOXES[0]
     seed, answer = result(70, 4, boxes=[box]), infeasible()
-    plots.plot_avoidance(seed, answer, box, 0.05, tmp_path / "fig17b.png",
-                         names=("(a) seed objective", "(b) executable objective"))
+    plots.plot_avoidance(
+        seed, answer, box, 0.05, tmp_path / "fig17b.png", names=("(a) seed objective", "(b) executable objective")
+    )
     left, right = drawn[-1].axes
     assert "infeasible: no-kinematic-corridor" in right.get_title()
     assert not lines_with(right, answer.path) and lines_with(left, seed.path)
     assert "infeasible" not in left.get_title()
 
-    plots.plot_path_pairs({"order 4": {"seed objective": seed, "executable objective": answer}},
-                          tmp_path / "fig17a.png", obstacles=[box])
+    plots.plot_path_pairs(
+        {"order 4": {"seed objective": seed, "executable objective": answer}}, tmp_path / "fig17a.png", obstacles=[box]
+    )
     ax = drawn[-1].axes[0]
     assert "order 4, executable objective: infeasible: no-kinematic-corridor" in ax.get_title()
     assert not lines_with(ax, answer.path) and lines_with(ax, seed.path)
@@ -262,8 +321,12 @@ def test_an_infeasible_result_is_said_and_its_path_not_drawn(tmp_path, drawn):
 
 def test_a_not_found_result_is_drawn_as_the_best_path_and_said(tmp_path, drawn):
     box = BOXES[0]
-    best = dataclasses.replace(result(72, 4, boxes=[box]), objective="executable", status="not-found",
-                               reason="closest approach 0.012 m to box 0, δ 0.05 m")
+    best = dataclasses.replace(
+        result(72, 4, boxes=[box]),
+        objective="executable",
+        status="not-found",
+        reason="closest approach 0.012 m to box 0, δ 0.05 m",
+    )
     plots.plot_avoidance(result(73, 4, boxes=[box]), best, box, 0.05, tmp_path / "fig.png")
     right = drawn[-1].axes[1]
     assert "not found: closest approach 0.012 m" in right.get_title() and "(drawn, not executable)" in right.get_title()
@@ -278,10 +341,12 @@ def test_coinciding_control_points_get_one_label(tmp_path, drawn):
     texts = [text for _, text, _ in labels]
     assert texts == ["P1", "P2 (order 3) = P2, P3 (order 4)", "P1"]
     positions = np.array([p for p, _, _ in labels])
-    assert min(np.linalg.norm(a - b) for i, a in enumerate(positions) for b in positions[i + 1:]) > 0.005
+    assert min(np.linalg.norm(a - b) for i, a in enumerate(positions) for b in positions[i + 1 :]) > 0.005
 
-    results = {name: dataclasses.replace(result(80 + k, k + 2, n=150), control_points=c, path=bezier(c, 150))
-               for k, (name, c) in enumerate((("order 3", order3), ("order 4", order4)))}
+    results = {
+        name: dataclasses.replace(result(80 + k, k + 2, n=150), control_points=c, path=bezier(c, 150))
+        for k, (name, c) in enumerate((("order 3", order3), ("order 4", order4)))
+    }
     plots.plot_path_3d(results, tmp_path / "fig06a.png")
     ax = drawn[-1].axes[0]
     drawn_texts = [t.get_text().strip() for t in ax.texts if t.get_text().strip().startswith("P")]
@@ -328,7 +393,10 @@ def test_every_figure_of_a_log_says_its_results_status(tmp_path, drawn, status):
     said = {"executable": None, "infeasible": f"infeasible: {reason}", "not-found": f"not found: {reason}"}[status]
     for fig, path in zip(drawn, written):
         text = figure_text(fig)
-        assert "log run.mcap" in text.replace("\n", " ") and "run:" not in text, (path.name, text)  # the file named once, as a file
+        assert "log run.mcap" in text.replace("\n", " ") and "run:" not in text, (
+            path.name,
+            text,
+        )  # the file named once, as a file
         if said is None:
             assert "infeasible" not in text and "not found" not in text, path.name
         else:

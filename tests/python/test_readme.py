@@ -9,8 +9,9 @@ from __future__ import annotations
 import re
 import subprocess
 import sys
-import tomllib
 from pathlib import Path
+
+import tomllib
 
 import bezga
 from bezga import _core
@@ -78,7 +79,11 @@ TRACKED = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, tex
 def test_nothing_cites_files_outside_the_repository():
     for name in TRACKED:
         path = ROOT / name
-        if name.startswith("tests/python/test_readme.py") or not path.is_file() or path.suffix in (".png", ".parquet", ".mcap"):
+        if (
+            name.startswith("tests/python/test_readme.py")
+            or not path.is_file()
+            or path.suffix in (".png", ".parquet", ".mcap")
+        ):
             continue
         text = path.read_text(encoding="utf-8", errors="replace")
         for outside in ("PAPER-NOTES", "../shared", "/work/shared"):

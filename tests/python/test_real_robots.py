@@ -10,8 +10,15 @@ from bezga.io.config import parse_config
 
 ROOT = Path(__file__).resolve().parents[2]
 ROBOTS = ROOT / "examples" / "robots"
-INDUSTRIAL = ["kuka-kr6-r700-sixx", "abb-irb2400", "abb-irb2600", "abb-irb4600", "fanuc-r2000ib-200r", "fanuc-m10ia",
-              "staubli-tx40"]
+INDUSTRIAL = [
+    "kuka-kr6-r700-sixx",
+    "abb-irb2400",
+    "abb-irb2600",
+    "abb-irb4600",
+    "fanuc-r2000ib-200r",
+    "fanuc-m10ia",
+    "staubli-tx40",
+]
 
 
 def random_q(robot, n, seed):
@@ -55,9 +62,20 @@ def test_speed_fields_of_the_presets_and_with_joint_speed_limits():
 
 
 def test_from_opw_equals_the_preset_and_refuses_bad_signs():
-    m10 = bezga.Robot.from_opw(0.15, -0.20, 0.0, 0.45, 0.60, 0.64, 0.10, offsets=[0, 0, -np.pi / 2, 0, 0, np.pi],
-                               signs=[1, 1, -1, -1, -1, -1], lower=[-3.14, -1.57, -3.14, -3.31, -3.31, -6.28],
-                               upper=[3.14, 2.79, 4.61, 3.31, 3.31, 6.28], name="fanuc-m10ia")
+    m10 = bezga.Robot.from_opw(
+        0.15,
+        -0.20,
+        0.0,
+        0.45,
+        0.60,
+        0.64,
+        0.10,
+        offsets=[0, 0, -np.pi / 2, 0, 0, np.pi],
+        signs=[1, 1, -1, -1, -1, -1],
+        lower=[-3.14, -1.57, -3.14, -3.31, -3.31, -6.28],
+        upper=[3.14, 2.79, 4.61, 3.31, 3.31, 6.28],
+        name="fanuc-m10ia",
+    )
     preset = bezga.Robot.preset("fanuc-m10ia")
     q = random_q(preset, 500, 2)
     np.testing.assert_allclose(m10.fk(q), preset.fk(q), atol=1e-12)
@@ -74,8 +92,9 @@ def test_opw_robot_file_equals_the_preset():
     np.testing.assert_allclose(robot.max_acceleration, preset.max_acceleration)
 
 
-@pytest.mark.parametrize("file,preset", [("kuka-kr6-r700-sixx.urdf", "kuka-kr6-r700-sixx"),
-                                         ("fanuc-m10ia.urdf", "fanuc-m10ia")])
+@pytest.mark.parametrize(
+    "file,preset", [("kuka-kr6-r700-sixx.urdf", "kuka-kr6-r700-sixx"), ("fanuc-m10ia.urdf", "fanuc-m10ia")]
+)
 def test_from_urdf_equals_the_preset(file, preset):
     u, p = bezga.Robot.from_urdf(ROBOTS / file), bezga.Robot.preset(preset)
     q = random_q(p, 1000, 4)
@@ -100,10 +119,14 @@ def test_a_rounded_angle_in_a_urdf_is_named_as_the_likely_cause(tmp_path):
     tilted = text.replace('<origin xyz="0 -0.0225 0.6" rpy="0 0 0"/>', '<origin xyz="0 -0.0225 0.6" rpy="5e-06 0 0"/>')
     assert tilted != text
     path.write_text(tilted)
-    with pytest.raises(ValueError, match=r"axes 2 and 3 .* are 5(\.0*\d*)?e-06 rad from parallel.*tolerance 1e-9\).*rounded value"):
+    with pytest.raises(
+        ValueError, match=r"axes 2 and 3 .* are 5(\.0*\d*)?e-06 rad from parallel.*tolerance 1e-9\).*rounded value"
+    ):
         bezga.Robot.from_urdf(path)
     # A real departure from the family gets no such hint.
-    path.write_text(text.replace('<origin xyz="0 -0.0225 0.6" rpy="0 0 0"/>', '<origin xyz="0 -0.0225 0.6" rpy="0.2 0 0"/>'))
+    path.write_text(
+        text.replace('<origin xyz="0 -0.0225 0.6" rpy="0 0 0"/>', '<origin xyz="0 -0.0225 0.6" rpy="0.2 0 0"/>')
+    )
     with pytest.raises(ValueError, match=r"from parallel") as caught:
         bezga.Robot.from_urdf(path)
     assert "rounded value" not in str(caught.value)
@@ -143,8 +166,12 @@ def test_planner_and_validity_work_in_the_world_frame():
 
 
 def test_robot_file_frames_and_keys(tmp_path):
-    table = {**bezga.Robot.preset("paper-limited").to_dict(), "unit": "rad",
-             "base": {"xyz": [0.1, 0.2, 0.3], "rpy": [0.0, 0.0, 0.5]}, "tool": {"xyz": [0, 0, 0.1]}}
+    table = {
+        **bezga.Robot.preset("paper-limited").to_dict(),
+        "unit": "rad",
+        "base": {"xyz": [0.1, 0.2, 0.3], "rpy": [0.0, 0.0, 0.5]},
+        "tool": {"xyz": [0, 0, 0.1]},
+    }
     robot = bezga.Robot.from_dict(table)
     np.testing.assert_allclose(robot.base[:3, 3], [0.1, 0.2, 0.3])
     with pytest.raises(ValueError, match=r"robot.tool.xyz"):
@@ -157,8 +184,11 @@ def test_robot_file_frames_and_keys(tmp_path):
 
 def test_run_file_with_a_urdf_robot():
     # The seed's default line is outside this arm's limits: reach is not what this test is about.
-    config = parse_config({"robot": {"urdf": "robots/kuka-kr6-r700-sixx.urdf"}, "orders": [2]},
-                          base_dir=ROOT / "examples", check_reach=False)
+    config = parse_config(
+        {"robot": {"urdf": "robots/kuka-kr6-r700-sixx.urdf"}, "orders": [2]},
+        base_dir=ROOT / "examples",
+        check_reach=False,
+    )
     assert config.robot.name == "kuka-kr6-r700-sixx"
     problems = None
     try:
@@ -185,6 +215,8 @@ def test_opw_yaml_robot_file_equals_the_preset_to_the_files_rounding(tmp_path):
     np.testing.assert_allclose(robot.fk(q), preset.fk(q), atol=1e-10)  # offsets to 11 decimals in the YAML
     bad = tmp_path / "bad.yaml"
     bad.write_text("kinematics_solver_geometric_parameters:\n  a1: zero\n")
-    (tmp_path / "arm.toml").write_text('opw = "bad.yaml"\n[limits]\nlower = [-1,-1,-1,-1,-1,-1]\nupper = [1,1,1,1,1,1]\n')
+    (tmp_path / "arm.toml").write_text(
+        'opw = "bad.yaml"\n[limits]\nlower = [-1,-1,-1,-1,-1,-1]\nupper = [1,1,1,1,1,1]\n'
+    )
     with pytest.raises(ValueError, match=r"bad\.yaml:2: a1: not a number"):
         bezga.Robot.from_toml(tmp_path / "arm.toml")

@@ -24,7 +24,9 @@ def test_roadmap_answers_the_seed_line_case(limited):
     scene = bezga.Scenario(start=SEED_A, goal=SEED_B)
     answer = bezga.roadmap(limited, scene)
     assert answer.solvable and answer.code == "solvable" and answer.branch >= 0
-    assert answer.path.shape[1] == 3 and np.array_equal(answer.path[0], SEED_A) and np.array_equal(answer.path[-1], SEED_B)
+    assert (
+        answer.path.shape[1] == 3 and np.array_equal(answer.path[0], SEED_A) and np.array_equal(answer.path[-1], SEED_B)
+    )
     assert answer.time > 0
     # The polyline, resampled by arc length, passes the analysis.
     length = np.r_[0, np.cumsum(np.linalg.norm(np.diff(answer.path, axis=0), axis=1))]
@@ -67,7 +69,9 @@ def test_order4_seed_case_is_infeasible_with_links_in_the_box_at_a(limited):
     # paper-limited and the order-4 box: links 2, 3 and 4 overlap the box at A on every valid branch, so
     # no path keeps the arm the safe distance from it (the base column, which no joint moves, is only warned about).
     scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[ORDER4_BOX])
-    result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable", population=60, generations=100)).plan(order=4)
+    result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable", population=60, generations=100)).plan(
+        order=4
+    )
     assert result.status == "infeasible" and result.verdict_code == "start-in-collision", result.reason
     assert len(result.warnings) == 1 and "base column" in result.warnings[0]
     assert "is in collision on every valid branch" in result.reason and "penetrates box 0" in result.reason
@@ -79,15 +83,20 @@ def test_order4_seed_case_is_infeasible_with_links_in_the_box_at_a(limited):
 
 def start_clearances(robot, scene):
     """The whole-arm clearance of every valid IK branch at A."""
-    q, valid = robot.ik(np.block([[bezga.rotation_from_rpy(scene.rpy), np.array(scene.start)[:, None]],
-                                  [np.zeros((1, 3)), np.ones((1, 1))]]))
+    q, valid = robot.ik(
+        np.block(
+            [[bezga.rotation_from_rpy(scene.rpy), np.array(scene.start)[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]
+        )
+    )
     return robot.arm_clearance(q[valid], scene.obstacles)
 
 
 def test_plan_on_an_infeasible_query_answers_at_once(limited):
     # A box around B: the goal is in collision on every branch, so no GA runs.
     half = np.array([0.06, 0.06, 0.06])
-    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[bezga.Box(np.subtract(SEED_B, half), np.add(SEED_B, half))])
+    scene = bezga.Scenario(
+        start=SEED_A, goal=SEED_B, obstacles=[bezga.Box(np.subtract(SEED_B, half), np.add(SEED_B, half))]
+    )
     result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable")).plan(order=3)
     assert result.status == "infeasible" and result.verdict_code == "goal-in-collision"
     assert "goal" in result.reason and "box 0" in result.reason
@@ -128,8 +137,12 @@ def test_an_unproved_query_is_unresolved_and_the_planner_never_calls_it_infeasib
     assert "nothing is proved either way" in answer.reason and "joint step" in answer.reason
     assert answer.path.shape[0] >= 2 and np.array_equal(answer.path[0], scene.start)  # the last refused path
     assert answer.joints.shape == (answer.path.shape[0], 6)
-    np.testing.assert_allclose(limited.fk(answer.joints)[:, :3, 3], answer.path, atol=1e-6)  # its angles reach its points
-    result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable", population=20, generations=5)).plan(order=3)
+    np.testing.assert_allclose(
+        limited.fk(answer.joints)[:, :3, 3], answer.path, atol=1e-6
+    )  # its angles reach its points
+    result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable", population=20, generations=5)).plan(
+        order=3
+    )
     assert result.status in ("executable", "not-found")
     assert result.verdict_code == "unresolved" and "the roadmap could not decide" in result.reason
     assert result.generations_run > 0  # the GA ran, from the roadmap's last path
@@ -145,7 +158,9 @@ def test_links_within_the_safe_distance_at_a_on_every_branch_make_it_infeasible(
     scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[box])
     answer = bezga.roadmap(limited, scene)
     assert answer.code == "start-in-collision", answer.reason
-    assert answer.reason.startswith("at the start (-0.1, 0.2, 0.7) on every valid IK branch link 4 is within the safe distance 0.05 m")
+    assert answer.reason.startswith(
+        "at the start (-0.1, 0.2, 0.7) on every valid IK branch link 4 is within the safe distance 0.05 m"
+    )
     assert "link 5 is within the safe distance" in answer.reason
     clearances = start_clearances(limited, scene)
     assert 0 < clearances.max() < scene.safe_distance  # clear of the box, but not by delta, on every branch

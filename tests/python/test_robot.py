@@ -26,7 +26,9 @@ def test_fk_matches_a_numpy_dh_product(paper):
     t = np.eye(4)
     for theta, d, a, alpha in zip(q + np.array(paper.offset), paper.d, paper.a, paper.alpha):
         ct, st, ca, sa = math.cos(theta), math.sin(theta), math.cos(alpha), math.sin(alpha)
-        t = t @ np.array([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d], [0, 0, 0, 1]])
+        t = t @ np.array(
+            [[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d], [0, 0, 0, 1]]
+        )
     np.testing.assert_allclose(paper.fk(q), t, atol=1e-14)
 
 
@@ -75,7 +77,9 @@ def test_reference_picks_free_angles_and_two_pi_alternatives():
     assert np.any(valid & (np.abs(sols - q).max(axis=1) < 1e-9))
     sols, valid = robot.ik(pose)
     assert valid.any() and np.all(sols[valid][:, 5] <= math.pi)
-    np.testing.assert_allclose(robot.nearest_alternative(sols[0], q)[5] - sols[0][5], 2 * math.pi * round((q[5] - sols[0][5]) / (2 * math.pi)))
+    np.testing.assert_allclose(
+        robot.nearest_alternative(sols[0], q)[5] - sols[0][5], 2 * math.pi * round((q[5] - sols[0][5]) / (2 * math.pi))
+    )
 
 
 def test_singular_pose_is_finite_and_flagged(paper):
@@ -125,20 +129,34 @@ def test_bad_joint_vectors(paper):
 
 
 def test_presets_and_unknown_preset():
-    assert set(bezga.Robot.preset_names()) == {"paper", "paper-limited", "kuka-kr6-r700-sixx", "abb-irb2400", "abb-irb2600",
-                                               "abb-irb4600", "fanuc-r2000ib-200r", "fanuc-m10ia", "staubli-tx40"}
+    assert set(bezga.Robot.preset_names()) == {
+        "paper",
+        "paper-limited",
+        "kuka-kr6-r700-sixx",
+        "abb-irb2400",
+        "abb-irb2600",
+        "abb-irb4600",
+        "fanuc-r2000ib-200r",
+        "fanuc-m10ia",
+        "staubli-tx40",
+    }
     limited = bezga.Robot.preset("paper-limited")
     np.testing.assert_allclose(np.degrees(limited.lower), [-170, -135, -170, -180, -125, -180])
     np.testing.assert_allclose(np.degrees(limited.upper), [170, 35, 155, 180, 125, 180])
     np.testing.assert_allclose(bezga.Robot.preset("paper").a, [0.1, 0.3, 0.11136, 0, 0, 0])
-    with pytest.raises(ValueError, match="unknown robot preset 'kr16'; known presets: paper, paper-limited, kuka-kr6-r700-sixx, "):
+    with pytest.raises(
+        ValueError, match="unknown robot preset 'kr16'; known presets: paper, paper-limited, kuka-kr6-r700-sixx, "
+    ):
         bezga.Robot.preset("kr16")
 
 
 def test_refuses_a_wrist_that_is_not_spherical(paper):
     a = list(paper.a)
     a[4] = 0.05
-    with pytest.raises(ValueError, match=r"robot\.a\[4\] \(joint 5\) must be 0 for a spherical wrist \(to within the tolerance 1e-09\), got 0.05"):
+    with pytest.raises(
+        ValueError,
+        match=r"robot\.a\[4\] \(joint 5\) must be 0 for a spherical wrist \(to within the tolerance 1e-09\), got 0.05",
+    ):
         bezga.Robot.from_dh(paper.alpha, a, paper.d, paper.lower, paper.upper)
     alpha = list(paper.alpha)
     alpha[1] = 0.4
@@ -173,12 +191,19 @@ def test_shipped_robot_file_loads(limited):
 
 def test_bad_robot_tables_report_every_problem(tmp_path):
     path = tmp_path / "bad.toml"
-    path.write_text('unit = "grad"\ncolour = "red"\n[dh]\nalpha = [0, 0]\na = [0, 0, 0, 0, 0, 0]\n[limits]\nlower = [0, 0, 0, 0, 0, 0]\n')
+    path.write_text(
+        'unit = "grad"\ncolour = "red"\n[dh]\nalpha = [0, 0]\na = [0, 0, 0, 0, 0, 0]\n[limits]\nlower = [0, 0, 0, 0, 0, 0]\n'
+    )
     with pytest.raises(ValueError) as info:
         bezga.Robot.from_toml(path)
     message = str(info.value)
-    for needle in ("colour: unknown key", "unit: must be 'rad' or 'deg'", "dh.alpha: must be six finite numbers",
-                   "dh.d: missing", "limits.upper: missing"):
+    for needle in (
+        "colour: unknown key",
+        "unit: must be 'rad' or 'deg'",
+        "dh.alpha: must be six finite numbers",
+        "dh.d: missing",
+        "limits.upper: missing",
+    ):
         assert needle in message
     path.write_text("not = [toml")
     with pytest.raises(ValueError, match="not valid TOML"):
@@ -226,7 +251,9 @@ def test_frames_in_batch_match_single_configurations(paper):
 
 def _empty_solutions(n):
     # Zeros, not np.empty: a cast of uninitialised memory (to float32 below) may overflow and warn.
-    return bezga.IKSolutions(np.zeros((n, 8, 6)), np.zeros((n, 8), bool), np.zeros((n, 8), bool), np.zeros((n, 8), np.uint8))
+    return bezga.IKSolutions(
+        np.zeros((n, 8, 6)), np.zeros((n, 8), bool), np.zeros((n, 8), bool), np.zeros((n, 8), np.uint8)
+    )
 
 
 def test_ik_and_fk_write_into_lent_arrays(limited):
@@ -249,13 +276,28 @@ def test_ik_and_fk_write_into_lent_arrays(limited):
     np.testing.assert_array_equal(out_poses, poses)
 
 
-@pytest.mark.parametrize("change, match", [
-    (lambda s: s.__class__(s.q.astype(np.float32), s.valid, s.reachable, s.singular), r"out\.q must have dtype float64, got float32"),
-    (lambda s: s.__class__(s.q[:4], s.valid, s.reachable, s.singular), r"out\.q must have shape \(5, 8, 6\)"),
-    (lambda s: s.__class__(s.q, s.valid.view(np.uint8), s.reachable, s.singular), r"out\.valid must have dtype bool"),
-    (lambda s: s.__class__(np.empty((5, 6, 8)).transpose(0, 2, 1), s.valid, s.reachable, s.singular), r"out\.q must be C-contiguous"),
-    (lambda s: s.__class__(s.q, s.valid, s.reachable, s.singular.astype(np.int64)), r"out\.singular must have dtype uint8"),
-])
+@pytest.mark.parametrize(
+    "change, match",
+    [
+        (
+            lambda s: s.__class__(s.q.astype(np.float32), s.valid, s.reachable, s.singular),
+            r"out\.q must have dtype float64, got float32",
+        ),
+        (lambda s: s.__class__(s.q[:4], s.valid, s.reachable, s.singular), r"out\.q must have shape \(5, 8, 6\)"),
+        (
+            lambda s: s.__class__(s.q, s.valid.view(np.uint8), s.reachable, s.singular),
+            r"out\.valid must have dtype bool",
+        ),
+        (
+            lambda s: s.__class__(np.empty((5, 6, 8)).transpose(0, 2, 1), s.valid, s.reachable, s.singular),
+            r"out\.q must be C-contiguous",
+        ),
+        (
+            lambda s: s.__class__(s.q, s.valid, s.reachable, s.singular.astype(np.int64)),
+            r"out\.singular must have dtype uint8",
+        ),
+    ],
+)
 def test_lent_arrays_of_the_wrong_kind_raise_value_error_naming_them(limited, change, match):
     poses = limited.fk(random_joints(limited, 5))
     with pytest.raises(ValueError, match=match):

@@ -80,8 +80,9 @@ def test_a_path_through_the_wrist_singularity_is_never_executable(wrist_crossing
 def test_the_executable_objective_does_not_stop_on_a_wrist_crossing(wrist_crossing):
     limited, scene, free = wrist_crossing
     # The same run with the rule on passes the crossing path by and returns one that keeps the margin.
-    r = bezga.Planner(limited, scene, bezga.GAConfig(population=30, generations=25, seed=1,
-                                                      objective="executable")).plan(3)
+    r = bezga.Planner(
+        limited, scene, bezga.GAConfig(population=30, generations=25, seed=1, objective="executable")
+    ).plan(3)
     assert r.status == "executable", r.reason
     assert r.wrist_margin >= scene.min_wrist_margin and not np.array_equal(r.control_points, free.control_points)
 
@@ -113,10 +114,13 @@ def _tool_rotation_error(robot, traj, rotation) -> float:
     return worst
 
 
-@pytest.mark.parametrize("preset, rpy, start, goal", [
-    ("kuka-kr6-r700-sixx", (math.pi, 0.0, 0.0), (0.45, -0.15, 0.35), (0.45, 0.15, 0.35)),
-    ("abb-irb2400", (0.0, 0.4, 0.0), (0.9, -0.2, 0.9), (0.9, 0.2, 0.9)),
-])
+@pytest.mark.parametrize(
+    "preset, rpy, start, goal",
+    [
+        ("kuka-kr6-r700-sixx", (math.pi, 0.0, 0.0), (0.45, -0.15, 0.35), (0.45, 0.15, 0.35)),
+        ("abb-irb2400", (0.0, 0.4, 0.0), (0.9, -0.2, 0.9), (0.9, 0.2, 0.9)),
+    ],
+)
 def test_trajectory_holds_the_planned_orientation_without_scenario(preset, rpy, start, goal):
     robot = bezga.Robot.preset(preset)
     scene = bezga.Scenario(start=start, goal=goal, rpy=rpy, points=200)
@@ -141,7 +145,8 @@ def test_status_names_come_from_the_core():
     assert bezga.result.STATUSES == ("executable", "infeasible", "not-found")
     with pytest.raises(ValueError, match="status must be one of"):
         bezga.Planner(PAPER, bezga.Scenario(points=50)).straight_line().__class__(
-            **{**vars(bezga.Planner(PAPER, bezga.Scenario(points=50)).straight_line()), "status": "yes"})
+            **{**vars(bezga.Planner(PAPER, bezga.Scenario(points=50)).straight_line()), "status": "yes"}
+        )
 
 
 def test_min_wrist_margin_is_checked():

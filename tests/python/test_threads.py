@@ -152,6 +152,7 @@ def test_two_plans_interleave_generations(limited):
         def progress(generation, best, mean):
             with lock:
                 events.append((tag, generation))
+
         return planner.plan(3, progress=progress)
 
     a, b = run_together([lambda: plan("a"), lambda: plan("b")])

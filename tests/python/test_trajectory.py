@@ -111,8 +111,13 @@ def test_tool_speed_limit(plan, trajectory):
 
 def test_overrides_and_rate(plan, trajectory):
     result, _ = plan
-    half = result.trajectory(ROBOT, max_velocity=ROBOT.max_velocity / 2, max_acceleration=ROBOT.max_acceleration / 4,
-                             rate=1000, scenario=SCENARIO)
+    half = result.trajectory(
+        ROBOT,
+        max_velocity=ROBOT.max_velocity / 2,
+        max_acceleration=ROBOT.max_acceleration / 4,
+        rate=1000,
+        scenario=SCENARIO,
+    )
     assert half.rate == 1000 and np.allclose(np.diff(half.t), 1e-3)
     assert np.all(np.abs(half.qd) <= ROBOT.max_velocity / 2 * (1 + TOLERANCE))
     # Halving every velocity and quartering every acceleration limit exactly doubles the optimal time.
@@ -129,10 +134,13 @@ def toppra_duration(q_path: np.ndarray, velocity: np.ndarray, acceleration: np.n
     toppra.setup_logging("WARNING")
     s = np.linspace(0.0, 1.0, len(q_path))
     path = toppra.SplineInterpolator(s, q_path)
-    constraints = [toppra.constraint.JointVelocityConstraint(np.column_stack([-velocity, velocity])),
-                   toppra.constraint.JointAccelerationConstraint(
-                       np.column_stack([-acceleration, acceleration]),
-                       discretization_scheme=toppra.constraint.DiscretizationType.Collocation)]
+    constraints = [
+        toppra.constraint.JointVelocityConstraint(np.column_stack([-velocity, velocity])),
+        toppra.constraint.JointAccelerationConstraint(
+            np.column_stack([-acceleration, acceleration]),
+            discretization_scheme=toppra.constraint.DiscretizationType.Collocation,
+        ),
+    ]
     instance = toppra.algorithm.TOPPRA(constraints, path, gridpoints=s, solver_wrapper="seidel")
     _, sd, _ = instance.compute_parameterization(0, 0)  # sddot (N,), sdot (N + 1,), v
     return float(np.sum(2 * np.diff(s) / (sd[1:] + sd[:-1])))
@@ -169,28 +177,34 @@ def test_spline_is_scipys_not_a_knot_spline():
 # -- input checks ----------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(max_velocity=[1, 1, 0, 1, 1, 1]), r"max_velocity\[2\]"),
-    (dict(max_velocity=[1, 1, 1]), "max_velocity"),
-    (dict(max_acceleration=[1, 1, 1, 1, 1, np.nan]), "max_acceleration"),
-    (dict(max_tool_speed=-0.1), "max_tool_speed"),
-    (dict(max_tool_speed=np.nan), "max_tool_speed"),
-    (dict(rate=0), "rate"),
-    (dict(rate=math.inf), "rate"),
-    (dict(s=np.zeros(20)), "s must increase"),
-    (dict(s=np.linspace(0, 1, 5)), "s must have shape"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(max_velocity=[1, 1, 0, 1, 1, 1]), r"max_velocity\[2\]"),
+        (dict(max_velocity=[1, 1, 1]), "max_velocity"),
+        (dict(max_acceleration=[1, 1, 1, 1, 1, np.nan]), "max_acceleration"),
+        (dict(max_tool_speed=-0.1), "max_tool_speed"),
+        (dict(max_tool_speed=np.nan), "max_tool_speed"),
+        (dict(rate=0), "rate"),
+        (dict(rate=math.inf), "rate"),
+        (dict(s=np.zeros(20)), "s must increase"),
+        (dict(s=np.linspace(0, 1, 5)), "s must have shape"),
+    ],
+)
 def test_bad_limits_name_the_argument(kwargs, match):
     q = np.linspace(0, 1, 20)[:, None] * np.ones(6)
     with pytest.raises(ValueError, match=match):
         bezga.time_parameterize(ROBOT, q, **kwargs)
 
 
-@pytest.mark.parametrize("q_path, match", [
-    (np.zeros((1, 6)), "q_path must have shape"),
-    (np.zeros((10, 5)), "q_path must have shape"),
-    (np.full((10, 6), np.nan), "q_path must be finite"),
-])
+@pytest.mark.parametrize(
+    "q_path, match",
+    [
+        (np.zeros((1, 6)), "q_path must have shape"),
+        (np.zeros((10, 5)), "q_path must have shape"),
+        (np.full((10, 6), np.nan), "q_path must be finite"),
+    ],
+)
 def test_bad_joint_path_names_the_argument(q_path, match):
     with pytest.raises(ValueError, match=match):
         bezga.time_parameterize(ROBOT, q_path)
@@ -199,8 +213,9 @@ def test_bad_joint_path_names_the_argument(q_path, match):
 def test_a_path_that_is_not_executable_is_refused():
     seed_line = bezga.Scenario(start=(-0.1, 0.2, 0.7), goal=(0.3, -0.1, 0.4))
     # A curve whose middle leaves the arm's reach (the inner control point is 3 m out).
-    far = bezga.Planner(ROBOT, seed_line, bezga.GAConfig()).evaluate(np.array([seed_line.start, (3.0, 0.0, 0.5),
-                                                                                seed_line.goal]))
+    far = bezga.Planner(ROBOT, seed_line, bezga.GAConfig()).evaluate(
+        np.array([seed_line.start, (3.0, 0.0, 0.5), seed_line.goal])
+    )
     assert not far.analyse(ROBOT, seed_line).executable
     with pytest.raises(ValueError, match="status is 'not-found'"):
         far.trajectory(ROBOT)
@@ -224,10 +239,13 @@ def test_robot_speed_fields_and_robot_files(tmp_path):
     with pytest.raises(ValueError, match=r"robot.max_acceleration must be finite"):
         ROBOT.with_joint_speed_limits(v, [1, 1, 1, 1, 1, math.inf])
     table = ROBOT.to_dict()
-    degrees = {"unit": "deg", "dh": {k: (np.degrees(x).tolist() if k in ("alpha", "offset") else x)
-                                     for k, x in table["dh"].items()},
-               "limits": {k: np.degrees(x).tolist() for k, x in table["limits"].items()},
-               "max_velocity": [100, 100, 100, 200, 200, 300], "max_acceleration": [250] * 6}
+    degrees = {
+        "unit": "deg",
+        "dh": {k: (np.degrees(x).tolist() if k in ("alpha", "offset") else x) for k, x in table["dh"].items()},
+        "limits": {k: np.degrees(x).tolist() for k, x in table["limits"].items()},
+        "max_velocity": [100, 100, 100, 200, 200, 300],
+        "max_acceleration": [250] * 6,
+    }
     robot = bezga.Robot.from_dict(degrees)
     np.testing.assert_allclose(np.degrees(robot.max_velocity), [100, 100, 100, 200, 200, 300])
     np.testing.assert_allclose(np.degrees(robot.max_acceleration), 250)

@@ -2,17 +2,17 @@
 // Everything a user of the core may include, in one header. The folders are the core's layers,
 // each including only those before it: core, kinematics, geometry, collision, analysis, then
 // planning and trajectory (README "Layout").
+#include "bezga/analysis/executable.hpp"
+#include "bezga/analysis/route.hpp"
+#include "bezga/collision/capsules.hpp"
+#include "bezga/collision/obstacles.hpp"
 #include "bezga/core/error.hpp"
 #include "bezga/core/threads.hpp"
-#include "bezga/kinematics/ik.hpp"
-#include "bezga/kinematics/robot.hpp"
 #include "bezga/geometry/bezier.hpp"
 #include "bezga/geometry/composite.hpp"
 #include "bezga/geometry/orientation.hpp"
-#include "bezga/collision/capsules.hpp"
-#include "bezga/collision/obstacles.hpp"
-#include "bezga/analysis/executable.hpp"
-#include "bezga/analysis/route.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/kinematics/robot.hpp"
 #include "bezga/planning/ga.hpp"
 #include "bezga/planning/objective.hpp"
 #include "bezga/planning/objective_executable.hpp"

@@ -24,7 +24,8 @@ Pose pose_at(const OrientationPath& orientation, const double* path, int i, int 
 void check_path(const Eigen::Ref<const Points>& path) {
   if (path.rows() < 2) throw_invalid("points must have at least 2 rows (A and B), got ", path.rows());
   for (Eigen::Index i = 0; i < path.rows(); ++i)
-    if (!path.row(i).allFinite()) throw_invalid("points must be finite, got ", detail::shortest3(path.row(i)), " at row ", i);
+    if (!path.row(i).allFinite())
+      throw_invalid("points must be finite, got ", detail::shortest3(path.row(i)), " at row ", i);
 }
 
 // The singularity margins of one configuration at one tool pose (see executable.hpp).
@@ -143,7 +144,8 @@ void check_between_samples(const Robot& robot, const Points& points, const Orien
   // Blocks of segments, each with one batch FK of its end samples and every segment's t = 1/2,
   // 1/4, 3/4: small buffers (72 KB) that stay in the allocator's pool and the cache.
   constexpr int kBlock = 128;
-  std::vector<double> q(static_cast<std::size_t>(4 * kBlock + 1) * kJoints), poses(static_cast<std::size_t>(4 * kBlock + 1) * 16);
+  std::vector<double> q(static_cast<std::size_t>(4 * kBlock + 1) * kJoints),
+      poses(static_cast<std::size_t>(4 * kBlock + 1) * 16);
   SegmentCheck check(robot, options, r);
   Eigen::Vector3d p0, p1;
   Eigen::Quaterniond r0, r1;
@@ -151,9 +153,11 @@ void check_between_samples(const Robot& robot, const Points& points, const Orien
   Error e0;
   for (int begin = first; begin < last; begin += kBlock) {
     const int segments = std::min(kBlock, last - begin), m = segments + 1;
-    for (int k = 0; k < m; ++k) Eigen::Map<Vector6d>(q.data() + k * kJoints) = r.joint_angles.row(begin + k).transpose();
+    for (int k = 0; k < m; ++k)
+      Eigen::Map<Vector6d>(q.data() + k * kJoints) = r.joint_angles.row(begin + k).transpose();
     for (int s = 0; s < segments; ++s) {
-      const Vector6d a = r.joint_angles.row(begin + s).transpose(), d = r.joint_angles.row(begin + s + 1).transpose() - a;
+      const Vector6d a = r.joint_angles.row(begin + s).transpose(),
+                     d = r.joint_angles.row(begin + s + 1).transpose() - a;
       for (int k = 0; k < 3; ++k) Eigen::Map<Vector6d>(q.data() + (m + 3 * s + k) * kJoints) = a + kFirstLevels[k] * d;
     }
     fk_batch(robot, q.data(), static_cast<std::size_t>(m + 3 * segments), poses.data());  // SIMD, an ulp or two of fk
@@ -175,7 +179,8 @@ void check_between_samples(const Robot& robot, const Points& points, const Orien
 }
 
 void check_precision(double value, const char* name) {
-  if (!std::isfinite(value) || value <= 0) throw_invalid(name, " must be finite and > 0, got ", detail::shortest(value));
+  if (!std::isfinite(value) || value <= 0)
+    throw_invalid(name, " must be finite and > 0, got ", detail::shortest(value));
 }
 
 }  // namespace
@@ -237,7 +242,8 @@ BranchStretch walk_branch(const Robot& robot, const double* path, int n, const O
   for (int i = 0; i < n; ++i) {
     // Nothing later can beat what is kept (or reach the caller's bar): stop.
     const int reachable = current.size() + (n - i);
-    if (reachable <= best.size() || (give_up_below > 0 && reachable < give_up_below && best.size() < give_up_below)) break;
+    if (reachable <= best.size() || (give_up_below > 0 && reachable < give_up_below && best.size() < give_up_below))
+      break;
 
     Vector6d q;
     bool valid = solve(i, label, q);
@@ -296,8 +302,8 @@ ExecutableReport analyse_executable(const Robot& robot, const Eigen::Ref<const P
   std::vector<JointPath> angles(kBranches, JointPath(n, kJoints));
   BranchStretch best;
   for (int b = 0; b < kBranches; ++b) {
-    const BranchStretch s = walk_branch(robot, points.data(), n, orientation, ik, b, r.max_joint_step, angles[b].data(), 0,
-                                        options.wrist_crossing);
+    const BranchStretch s = walk_branch(robot, points.data(), n, orientation, ik, b, r.max_joint_step, angles[b].data(),
+                                        0, options.wrist_crossing);
     r.branch_coverage[b] = static_cast<double>(s.size()) / n;
     if (better_stretch(s, best)) best = s, r.best_branch = b;
   }
@@ -327,7 +333,8 @@ ExecutableReport analyse_executable(const Robot& robot, const Eigen::Ref<const P
     const ArmClearance c = arm_clearance_fcl(arm_capsules(robot, q), boxes);
     r.clearance[i] = c.clearance;
     if (c.clearance < r.arm_clearance)
-      r.arm_clearance = c.clearance, r.arm_clearance_index = i, r.arm_clearance_link = c.link, r.arm_clearance_box = c.box;
+      r.arm_clearance = c.clearance, r.arm_clearance_index = i, r.arm_clearance_link = c.link,
+      r.arm_clearance_box = c.box;
   }
   r.largest_step = r.largest_step_per_joint.maxCoeff();
 

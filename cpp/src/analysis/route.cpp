@@ -42,7 +42,8 @@ SwitchCount walk(const std::uint8_t* masks, std::size_t n, OnInterval&& on_inter
 }  // namespace
 
 SwitchCount count_switches(const std::uint8_t* masks, std::size_t n) noexcept {
-  return walk(masks, n, [](int, std::size_t, std::size_t) {}, [](std::size_t, std::size_t) {});
+  return walk(
+      masks, n, [](int, std::size_t, std::size_t) {}, [](std::size_t, std::size_t) {});
 }
 
 Route fewest_switch_route(const std::uint8_t* masks, std::size_t n) {
@@ -61,6 +62,8 @@ Route fewest_switch_route(const std::uint8_t* masks, std::size_t n) {
   return route;
 }
 
-Route fewest_switch_route(const std::vector<std::uint8_t>& masks) { return fewest_switch_route(masks.data(), masks.size()); }
+Route fewest_switch_route(const std::vector<std::uint8_t>& masks) {
+  return fewest_switch_route(masks.data(), masks.size());
+}
 
 }  // namespace bezga

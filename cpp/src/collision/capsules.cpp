@@ -1,12 +1,12 @@
 // The links as capsules and their clearance against boxes (capsules.hpp).
 #include "bezga/collision/capsules.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/distance.h>
+#include <algorithm>
+#include <cmath>
 
 namespace bezga {
 namespace {
@@ -118,8 +118,10 @@ double segment_box_distance(const Box& box, const Eigen::Vector3d& a, const Eige
     double alpha = 0, beta = 0;
     for (int k = 0; k < 3; ++k) {
       const double p = a[k] + mid * d[k];
-      if (p < box.min[k]) alpha += d[k] * d[k], beta += (box.min[k] - a[k]) * -d[k];
-      else if (p > box.max[k]) alpha += d[k] * d[k], beta += (a[k] - box.max[k]) * d[k];
+      if (p < box.min[k])
+        alpha += d[k] * d[k], beta += (box.min[k] - a[k]) * -d[k];
+      else if (p > box.max[k])
+        alpha += d[k] * d[k], beta += (a[k] - box.max[k]) * d[k];
     }
     if (alpha == 0) continue;  // constant piece: its ends are candidates already
     const double t = std::min(t1, std::max(t0, -beta / alpha));

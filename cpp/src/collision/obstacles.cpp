@@ -1,10 +1,10 @@
 #include "bezga/collision/obstacles.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/distance.h>
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <utility>
 

@@ -86,8 +86,8 @@ void arc_length_fill(const double* cp, int order, int n, double* scratch, double
   const Hodograph h(cp, order);
   const int steps = arc_length_steps(n);
   const double dt = 1.0 / steps;
-  double* cumulative = scratch;          // S(t_j)
-  double* speed = scratch + steps + 1;   // |P'(t_j)|
+  double* cumulative = scratch;         // S(t_j)
+  double* speed = scratch + steps + 1;  // |P'(t_j)|
   cumulative[0] = 0;
   for (int j = 0; j < steps; ++j) cumulative[j + 1] = cumulative[j] + h.length(j * dt, (j + 1) * dt);
   for (int j = 0; j <= steps; ++j) speed[j] = h.speed(j * dt);
@@ -236,7 +236,8 @@ double arc_length(const Eigen::Ref<const Points>& cp, int segments) {
   const Points copy = cp;
   const Hodograph h(copy.data(), order);
   double total = 0;
-  for (int j = 0; j < segments; ++j) total += h.length(static_cast<double>(j) / segments, static_cast<double>(j + 1) / segments);
+  for (int j = 0; j < segments; ++j)
+    total += h.length(static_cast<double>(j) / segments, static_cast<double>(j + 1) / segments);
   return total;
 }
 
@@ -264,7 +265,8 @@ PathSampler::PathSampler(int order, int points, Spacing spacing) : order_(order)
   check_order(order);
   check_points(points, "points");
   auto w = std::make_shared<RowMatrixXd>(points, order + 1);
-  for (int i = 0; i < points; ++i) bernstein(order, i == points - 1 ? 1.0 : static_cast<double>(i) / (points - 1), w->row(i).data());
+  for (int i = 0; i < points; ++i)
+    bernstein(order, i == points - 1 ? 1.0 : static_cast<double>(i) / (points - 1), w->row(i).data());
   weights_ = std::move(w);
   if (spacing_ == Spacing::kArcLength) scratch_.resize(arc_length_scratch(points));
 }

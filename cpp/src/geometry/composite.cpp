@@ -37,7 +37,7 @@ Points c2_spline(const Eigen::Ref<const Points>& w, int order) {
   for (Eigen::Index i = 1; i < n; ++i) {
     const double b = (i == k) ? 2.0 : 4.0;
     const Eigen::RowVector3d rhs = (i == k) ? Eigen::RowVector3d(3.0 * (w.row(k) - w.row(k - 1)))
-                                             : Eigen::RowVector3d(3.0 * (w.row(i + 1) - w.row(i - 1)));
+                                            : Eigen::RowVector3d(3.0 * (w.row(i + 1) - w.row(i - 1)));
     const double denom = b - c[i - 1];
     c[i] = (i == k) ? 0.0 : 1.0 / denom;
     d.row(i) = (rhs - d.row(i - 1)) / denom;
@@ -99,7 +99,8 @@ Points resample_polyline(const Eigen::Ref<const Points>& polyline, int count) {
   if (k < 2 || !polyline.allFinite()) throw_invalid("polyline must be at least 2 finite points, got ", k);
   if (count < 2) throw_invalid("count must be at least 2, got ", count);
   std::vector<double> cumulative(static_cast<std::size_t>(k), 0.0);
-  for (Eigen::Index i = 1; i < k; ++i) cumulative[i] = cumulative[i - 1] + (polyline.row(i) - polyline.row(i - 1)).norm();
+  for (Eigen::Index i = 1; i < k; ++i)
+    cumulative[i] = cumulative[i - 1] + (polyline.row(i) - polyline.row(i - 1)).norm();
   const double length = cumulative.back();
   Points x(count, 3);
   Eigen::Index seg = 0;

@@ -9,10 +9,11 @@
 
 namespace bezga {
 
-const std::array<const char*, kBranches> kBranchNames = {
-    "front-up-noflip", "front-up-flip", "front-down-noflip", "front-down-flip",
-    "back-up-noflip",  "back-up-flip",  "back-down-noflip",  "back-down-flip"};
-const std::array<const char*, kArmConfigurations> kArmConfigurationNames = {"front-up", "front-down", "back-up", "back-down"};
+const std::array<const char*, kBranches> kBranchNames = {"front-up-noflip",  "front-up-flip",  "front-down-noflip",
+                                                         "front-down-flip",  "back-up-noflip", "back-up-flip",
+                                                         "back-down-noflip", "back-down-flip"};
+const std::array<const char*, kArmConfigurations> kArmConfigurationNames = {"front-up", "front-down", "back-up",
+                                                                            "back-down"};
 
 namespace {
 
@@ -44,10 +45,10 @@ Eigen::Matrix3d rot_x(double t) {
 struct WristTransposed {
   double cos_alpha4, sin_alpha4, cos_alpha5, sin_alpha5;
   Eigen::Vector3d apply(double c4, double s4, double c5, double s5, const Eigen::Vector3d& v) const {
-    const double x1 = c4 * v.x() + s4 * v.y(), y1 = c4 * v.y() - s4 * v.x();          // Rz(t4)^T
+    const double x1 = c4 * v.x() + s4 * v.y(), y1 = c4 * v.y() - s4 * v.x();                            // Rz(t4)^T
     const double y2 = cos_alpha4 * y1 + sin_alpha4 * v.z(), z2 = cos_alpha4 * v.z() - sin_alpha4 * y1;  // Rx^T
-    const double x3 = c5 * x1 + s5 * y2, y3 = c5 * y2 - s5 * x1;                      // Rz(t5)^T
-    return {x3, cos_alpha5 * y3 + sin_alpha5 * z2, cos_alpha5 * z2 - sin_alpha5 * y3};  // Rx(alpha5)^T
+    const double x3 = c5 * x1 + s5 * y2, y3 = c5 * y2 - s5 * x1;                                        // Rz(t5)^T
+    return {x3, cos_alpha5 * y3 + sin_alpha5 * z2, cos_alpha5 * z2 - sin_alpha5 * y3};                  // Rx(alpha5)^T
   }
 };
 
@@ -92,7 +93,8 @@ IkSolution solve_ik(const Robot& robot, const Pose& pose, const Vector6d* refere
   }
 
   const Eigen::Matrix3d wrist_rotation_tail = rot_x(dh.alpha[5]).transpose();
-  const WristTransposed wrist_tail_t{std::cos(dh.alpha[3]), std::sin(dh.alpha[3]), std::cos(dh.alpha[4]), std::sin(dh.alpha[4])};
+  const WristTransposed wrist_tail_t{std::cos(dh.alpha[3]), std::sin(dh.alpha[3]), std::cos(dh.alpha[4]),
+                                     std::sin(dh.alpha[4])};
   for (int shoulder = 0; shoulder < 2; ++shoulder) {
     const double t1 = theta1[shoulder];
     const double c1 = std::cos(t1), s1 = std::sin(t1);
@@ -113,7 +115,8 @@ IkSolution solve_ik(const Robot& robot, const Pose& pose, const Vector6d* refere
       const double t3 = gamma - g.forearm_angle;
       // Folded flat onto the shoulder (possible only when a2 = L3): theta2 is free.
       const bool on_shoulder = std::hypot(x, y) < kShoulderSingularRadius;
-      const double t2 = on_shoulder ? ref_theta[1] : std::atan2(y, x) - std::atan2(g.forearm * sg, g.a2 + g.forearm * cg);
+      const double t2 =
+          on_shoulder ? ref_theta[1] : std::atan2(y, x) - std::atan2(g.forearm * sg, g.a2 + g.forearm * cg);
 
       // Orientation: M = R03^T R Rx(alpha6)^T = Rz(t4) Rx(alpha4) Rz(t5) Rx(alpha5) Rz(t6).
       const Eigen::Matrix3d r03 = rot_z(t1) * rot_x(dh.alpha[0]) * rot_z(t2 + t3) * rot_x(dh.alpha[2]);
@@ -140,7 +143,8 @@ IkSolution solve_ik(const Robot& robot, const Pose& pose, const Vector6d* refere
         // (check_pose) would give t4 and t6 independent errors of 1e-6 / sin t5; this way
         // t6 absorbs t4's error and the pose is met to 1e-6. The cosines and sines come from
         // the entries that gave t4 and t5, so this costs no trigonometric call.
-        const double to_unit4 = s5 / sin5, to_unit5 = 1.0 / std::sqrt(sin5 * sin5 + c5 * c5);  // both at most 1: no overflow
+        const double to_unit4 = s5 / sin5,
+                     to_unit5 = 1.0 / std::sqrt(sin5 * sin5 + c5 * c5);  // both at most 1: no overflow
         const Eigen::Vector3d rz6 =
             wrist_tail_t.apply(to_unit4 * m(0, 2), to_unit4 * m(1, 2), to_unit5 * c5, to_unit5 * sin5, m.col(0));
         t6[0] = std::atan2(rz6.y(), rz6.x());

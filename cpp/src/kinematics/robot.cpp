@@ -18,14 +18,17 @@ constexpr const char* kToleranceText = "1e-09";  // as messages say it (the stre
 
 const char* const kJointNumber[kJoints] = {"1", "2", "3", "4", "5", "6"};
 
-std::string field(const char* table, int j) { return detail::concat("robot.", table, "[", j, "] (joint ", kJointNumber[j], ")"); }
+std::string field(const char* table, int j) {
+  return detail::concat("robot.", table, "[", j, "] (joint ", kJointNumber[j], ")");
+}
 
 // |cos| rather than |sin| - 1: near +-pi/2 the sine is flat, so the latter would let alpha be 4e-5 rad off.
 bool is_quarter_turn(double alpha) { return std::abs(std::cos(alpha)) < kStructureTolerance; }
 
 void require_zero(const Joints& values, const char* table, int j, const char* why) {
   if (std::abs(values[j]) > kStructureTolerance)
-    throw_invalid(field(table, j), " must be 0 ", why, " (to within the tolerance ", kToleranceText, "), got ", values[j]);
+    throw_invalid(field(table, j), " must be 0 ", why, " (to within the tolerance ", kToleranceText, "), got ",
+                  values[j]);
 }
 
 Pose dh_transform(double theta, double d, double a, double alpha) {
@@ -40,8 +43,9 @@ Pose dh_transform(double theta, double d, double a, double alpha) {
 
 void validate(const DHTable& dh, const JointLimits& limits) {
   for (int j = 0; j < kJoints; ++j) {
-    const std::pair<const char*, double> entries[] = {{"alpha", dh.alpha[j]}, {"a", dh.a[j]},           {"d", dh.d[j]},
-                                                      {"offset", dh.offset[j]}, {"lower", limits.lower[j]}, {"upper", limits.upper[j]}};
+    const std::pair<const char*, double> entries[] = {
+        {"alpha", dh.alpha[j]},    {"a", dh.a[j]}, {"d", dh.d[j]}, {"offset", dh.offset[j]}, {"lower", limits.lower[j]},
+        {"upper", limits.upper[j]}};
     for (const auto& [name, value] : entries)
       if (!std::isfinite(value)) throw_invalid(field(name, j), " must be finite, got ", value);
     for (const auto& [name, value] : {entries[1], entries[2]})
@@ -61,9 +65,11 @@ void validate(const DHTable& dh, const JointLimits& limits) {
                     kToleranceText, "), got ", dh.alpha[j]);
   if (std::abs(std::sin(dh.alpha[1])) > kStructureTolerance)
     throw_invalid(field("alpha", 1),
-                  " must be 0 or pi (joints 2 and 3 parallel, same or opposite sense) for the closed-form IK (|sin| within the tolerance ",
+                  " must be 0 or pi (joints 2 and 3 parallel, same or opposite sense) for the closed-form IK (|sin| "
+                  "within the tolerance ",
                   kToleranceText, "), got ", dh.alpha[1]);
-  if (!(dh.a[1] > kStructureTolerance)) throw_invalid(field("a", 1), " (upper arm length) must be positive: above the tolerance ", kToleranceText,
+  if (!(dh.a[1] > kStructureTolerance))
+    throw_invalid(field("a", 1), " (upper arm length) must be positive: above the tolerance ", kToleranceText,
                   " m, got ", dh.a[1]);
   if (std::hypot(dh.a[2], dh.d[3]) <= kStructureTolerance)
     throw_invalid("robot.a[2] and robot.d[3] (forearm) must not both be 0 (their hypot must be above the tolerance ",
@@ -133,7 +139,7 @@ Robot::Robot(const DHTable& dh, const JointLimits& limits, const Joints& signs, 
 }
 
 Robot Robot::from_opw(const OpwParameters& p, const JointLimits& limits, std::string name) {
-  const std::pair<const char*, double> lengths[] = {{"a1", p.a1}, {"a2", p.a2}, {"b", p.b}, {"c1", p.c1},
+  const std::pair<const char*, double> lengths[] = {{"a1", p.a1}, {"a2", p.a2}, {"b", p.b},  {"c1", p.c1},
                                                     {"c2", p.c2}, {"c3", p.c3}, {"c4", p.c4}};
   for (const auto& [key, value] : lengths)
     if (!std::isfinite(value)) throw_invalid("robot.opw.", key, " must be finite, got ", value);
@@ -189,8 +195,8 @@ Robot Robot::with_mount_and_flange(const Pose& mount, const Pose& flange) const 
 
 Robot Robot::with_joint_speed_limits(const Joints& velocity, const Joints& acceleration) const {
   const auto outside = [](double value, const char* unit) {
-    return detail::concat(" must be between ", detail::shortest(kMinSpeedLimit), " and ", detail::shortest(kMaxSpeedLimit), " ",
-                          unit, ", got ", detail::shortest(value));
+    return detail::concat(" must be between ", detail::shortest(kMinSpeedLimit), " and ",
+                          detail::shortest(kMaxSpeedLimit), " ", unit, ", got ", detail::shortest(value));
   };
   for (int j = 0; j < kJoints; ++j) {
     if (!(velocity[j] >= kMinSpeedLimit && velocity[j] <= kMaxSpeedLimit))
@@ -209,8 +215,8 @@ Robot Robot::with_link_capsules(const LinkCapsules& capsules) const {
     const LinkCapsule& c = capsules[j];
     if (!c.present) continue;
     if (!c.a.allFinite() || !c.b.allFinite() || !std::isfinite(c.radius) || c.radius < 0)
-      throw_invalid("robot.link_capsules[", j, "] (link ", kJointNumber[j], ") must have finite ends and a radius >= 0, got radius ",
-                    c.radius);
+      throw_invalid("robot.link_capsules[", j, "] (link ", kJointNumber[j],
+                    ") must have finite ends and a radius >= 0, got radius ", c.radius);
   }
   Robot copy = *this;
   copy.link_capsules_ = capsules;
@@ -220,7 +226,8 @@ Robot Robot::with_link_capsules(const LinkCapsules& capsules) const {
 Robot Robot::with_link_radii(const Joints& radii) const {
   for (int j = 0; j < kJoints; ++j)
     if (!std::isfinite(radii[j]) || radii[j] < 0)
-      throw_invalid("robot.link_radii[", j, "] (link ", kJointNumber[j], ") must be finite and at least 0, got ", radii[j]);
+      throw_invalid("robot.link_radii[", j, "] (link ", kJointNumber[j], ") must be finite and at least 0, got ",
+                    radii[j]);
   Robot copy = *this;
   copy.link_radii_ = radii;
   return copy;
@@ -257,7 +264,8 @@ Eigen::Matrix3d Robot::canonical_rotation(const Eigen::Matrix3d& rotation) const
   return frame0_from_world_.topLeftCorner<3, 3>() * rotation * tool_to_frame6_.topLeftCorner<3, 3>();
 }
 
-void Robot::canonical_positions(const Eigen::Matrix3d& rotation, const double* positions, std::size_t n, double* out) const {
+void Robot::canonical_positions(const Eigen::Matrix3d& rotation, const double* positions, std::size_t n,
+                                double* out) const {
   // p_flange = Rb^T p + (Rb^T (R t_tool) + t_b) with (Rb^T, t_b) = frame0_from_world and t_tool
   // the position part of tool_to_frame6: one affine map for the whole batch.
   const Eigen::Matrix3d rb = frame0_from_world_.topLeftCorner<3, 3>();
@@ -347,11 +355,13 @@ Pose rigid_inverse(const Pose& t) {
 void check_pose(const Pose& pose, const std::string& what) {
   if (!pose.allFinite()) throw_invalid(what, " must be finite, got a NaN or infinite entry");
   if (std::abs(pose(3, 0)) > 0 || std::abs(pose(3, 1)) > 0 || std::abs(pose(3, 2)) > 0 || pose(3, 3) != 1.0)
-    throw_invalid(what, " must have last row (0, 0, 0, 1), got (", pose(3, 0), ", ", pose(3, 1), ", ", pose(3, 2), ", ", pose(3, 3), ")");
+    throw_invalid(what, " must have last row (0, 0, 0, 1), got (", pose(3, 0), ", ", pose(3, 1), ", ", pose(3, 2), ", ",
+                  pose(3, 3), ")");
   const Eigen::Matrix3d r = pose.topLeftCorner<3, 3>();
   const double orthogonality = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (orthogonality > kRotationTolerance)
-    throw_invalid(what, " rotation part is not orthonormal: |R^T R - I| = ", orthogonality, " exceeds ", kRotationTolerance);
+    throw_invalid(what, " rotation part is not orthonormal: |R^T R - I| = ", orthogonality, " exceeds ",
+                  kRotationTolerance);
   const double det = r.determinant();
   if (det < 0) throw_invalid(what, " rotation part is a reflection (determinant ", det, "), not a rotation");
 }

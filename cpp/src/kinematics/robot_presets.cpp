@@ -64,7 +64,9 @@ Robot industrial(const IndustrialArm& arm) {
     radii[j] = kPaperLinkRadii[j] * scale;
     acceleration[j] = kAccelerationPerVelocity * arm.velocity[j];
   }
-  return Robot::from_opw(arm.opw, arm.limits, arm.name).with_link_radii(radii).with_joint_speed_limits(arm.velocity, acceleration);
+  return Robot::from_opw(arm.opw, arm.limits, arm.name)
+      .with_link_radii(radii)
+      .with_joint_speed_limits(arm.velocity, acceleration);
 }
 
 // The paper presets' joint speeds: the KUKA KR 16-2's 156, 156, 156, 330, 330, 615 deg/s, the <limit
@@ -132,12 +134,14 @@ std::vector<std::string> Robot::preset_names() {
 Robot Robot::preset(const std::string& name) {
   if (name == "paper")
     return with_kr16_speeds(
-        Robot(paper_table(), limits_from_degrees({-180, -180, -180, -180, -180, -180}, {180, 180, 180, 180, 180, 180}), name)
-        .with_link_radii(kPaperLinkRadii));
+        Robot(paper_table(), limits_from_degrees({-180, -180, -180, -180, -180, -180}, {180, 180, 180, 180, 180, 180}),
+              name)
+            .with_link_radii(kPaperLinkRadii));
   if (name == "paper-limited")
     return with_kr16_speeds(
-        Robot(paper_table(), limits_from_degrees({-170, -135, -170, -180, -125, -180}, {170, 35, 155, 180, 125, 180}), name)
-        .with_link_radii(kPaperLinkRadii));
+        Robot(paper_table(), limits_from_degrees({-170, -135, -170, -180, -125, -180}, {170, 35, 155, 180, 125, 180}),
+              name)
+            .with_link_radii(kPaperLinkRadii));
   for (const IndustrialArm& arm : industrial_arms())
     if (name == arm.name) return industrial(arm);
   std::string known;

@@ -19,13 +19,13 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cerrno>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
-#include <limits>
 #include <kdl/chain.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
+#include <limits>
 #include <mutex>
 #include <regex>
 #include <sstream>
@@ -89,9 +89,11 @@ std::string read_urdf_text(const std::string& path) {
   } closer{fd};
   struct stat info {};
   if (::fstat(fd, &info) != 0) throw_invalid("robot.urdf: cannot read '", path, "': ", std::strerror(errno));
-  if (!S_ISREG(info.st_mode)) throw_invalid(path, ": not a regular file (a URDF must be a file, not a FIFO, device or folder)");
+  if (!S_ISREG(info.st_mode))
+    throw_invalid(path, ": not a regular file (a URDF must be a file, not a FIFO, device or folder)");
   if (static_cast<std::uintmax_t>(info.st_size) > kMaxUrdfBytes)
-    throw_invalid(path, ": the file has ", info.st_size, " bytes, more than the limit of ", kMaxUrdfBytes, " for a URDF");
+    throw_invalid(path, ": the file has ", info.st_size, " bytes, more than the limit of ", kMaxUrdfBytes,
+                  " for a URDF");
   std::string text(static_cast<std::size_t>(info.st_size) + 1, '\0');  // one more: a file that grew is seen
   std::size_t got = 0;
   while (got < text.size()) {
@@ -101,7 +103,8 @@ std::string read_urdf_text(const std::string& path) {
     if (n == 0) break;
     got += static_cast<std::size_t>(n);
   }
-  if (got > kMaxUrdfBytes) throw_invalid(path, ": the file grew beyond the limit of ", kMaxUrdfBytes, " bytes while it was read");
+  if (got > kMaxUrdfBytes)
+    throw_invalid(path, ": the file grew beyond the limit of ", kMaxUrdfBytes, " bytes while it was read");
   text.resize(got);
   return text;
 }
@@ -123,10 +126,14 @@ void check_markup_counts(const std::string& text, const std::string& path) {
       continue;
     }
     std::size_t end;
-    if (text.compare(i, 4, "<!--") == 0) end = skip_past(i + 4, "-->");
-    else if (text.compare(i, 9, "<![CDATA[") == 0) end = skip_past(i + 9, "]]>");
-    else if (text.compare(i, 2, "<?") == 0) end = skip_past(i + 2, "?>");
-    else if (text.compare(i, 2, "<!") == 0 || text.compare(i, 2, "</") == 0) end = skip_past(i + 2, ">");
+    if (text.compare(i, 4, "<!--") == 0)
+      end = skip_past(i + 4, "-->");
+    else if (text.compare(i, 9, "<![CDATA[") == 0)
+      end = skip_past(i + 9, "]]>");
+    else if (text.compare(i, 2, "<?") == 0)
+      end = skip_past(i + 2, "?>");
+    else if (text.compare(i, 2, "<!") == 0 || text.compare(i, 2, "</") == 0)
+      end = skip_past(i + 2, ">");
     else {
       if (++elements > kMaxUrdfElements)
         throw_invalid(path, ":", line, ": more than ", kMaxUrdfElements, " XML elements, the limit for a URDF");
@@ -134,15 +141,19 @@ void check_markup_counts(const std::string& text, const std::string& path) {
       char quote = 0;
       for (end = i + 1; end < text.size() && (quote || text[end] != '>'); ++end) {
         const char t = text[end];
-        if (quote) quote = t == quote ? 0 : quote;
-        else if (t == '"' || t == '\'') quote = t;
+        if (quote)
+          quote = t == quote ? 0 : quote;
+        else if (t == '"' || t == '\'')
+          quote = t;
         else if (t == '=' && ++attributes > kMaxUrdfAttributes)
-          throw_invalid(path, ":", line, ": an element with more than ", kMaxUrdfAttributes, " attributes, the limit for a URDF");
+          throw_invalid(path, ":", line, ": an element with more than ", kMaxUrdfAttributes,
+                        " attributes, the limit for a URDF");
       }
       ++end;
     }
     line += static_cast<std::size_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(i + 1),
-                                                text.begin() + static_cast<std::ptrdiff_t>(std::min(end, text.size())), '\n'));
+                                                text.begin() + static_cast<std::ptrdiff_t>(std::min(end, text.size())),
+                                                '\n'));
     i = end;
   }
 }
@@ -168,7 +179,8 @@ void check_collisions_kept(const tinyxml2::XMLDocument& doc, const urdf::ModelIn
     const char* name = e->Attribute("name");
     if (!name) continue;
     std::size_t written = 0;
-    for (const tinyxml2::XMLElement* c = e->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision")) ++written;
+    for (const tinyxml2::XMLElement* c = e->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision"))
+      ++written;
     const urdf::LinkConstSharedPtr link = model.getLink(name);
     std::size_t kept = 0;
     if (link)
@@ -181,10 +193,11 @@ void check_collisions_kept(const tinyxml2::XMLDocument& doc, const urdf::ModelIn
 }
 
 // A collision shape's size and place: finite, not negative, at most kMaxLinkLength (m).
-void check_shape_value(double value, const char* what, const urdf::Link& link, const std::string& path, bool signed_ok = false) {
+void check_shape_value(double value, const char* what, const urdf::Link& link, const std::string& path,
+                       bool signed_ok = false) {
   if (!std::isfinite(value) || (!signed_ok && value < 0) || std::abs(value) > kMaxLinkLength)
-    throw_invalid(path, ": link '", link.name, "': collision ", what, " must be finite, ", signed_ok ? "" : "at least 0 and ",
-                  "at most ", kMaxLinkLength, " m in magnitude, got ", value);
+    throw_invalid(path, ": link '", link.name, "': collision ", what, " must be finite, ",
+                  signed_ok ? "" : "at least 0 and ", "at most ", kMaxLinkLength, " m in magnitude, got ", value);
 }
 
 void check_collision_shapes(const urdf::Link& link, const std::string& path) {
@@ -194,7 +207,8 @@ void check_collision_shapes(const urdf::Link& link, const std::string& path) {
     for (double v : {at.x, at.y, at.z}) check_shape_value(v, "origin xyz", link, path, true);
     const urdf::Rotation& r = collision->origin.rotation;
     for (double v : {r.x, r.y, r.z, r.w})
-      if (!std::isfinite(v)) throw_invalid(path, ": link '", link.name, "': collision origin rpy must be finite, got ", v);
+      if (!std::isfinite(v))
+        throw_invalid(path, ": link '", link.name, "': collision origin rpy must be finite, got ", v);
     const urdf::Geometry& g = *collision->geometry;
     if (g.type == urdf::Geometry::CYLINDER) {
       const auto& c = static_cast<const urdf::Cylinder&>(g);
@@ -220,7 +234,8 @@ Pose to_pose(const KDL::Frame& f) {
 
 Pose to_pose(const urdf::Pose& p) {
   Pose t = Pose::Identity();
-  t.topLeftCorner<3, 3>() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).toRotationMatrix();
+  t.topLeftCorner<3, 3>() =
+      Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).toRotationMatrix();
   t.topRightCorner<3, 1>() = Vec(p.position.x, p.position.y, p.position.z);
   return t;
 }
@@ -258,36 +273,44 @@ void check_family(const std::vector<Axis>& ax, const std::string& where) {
   // A miss of a few micrometres or microradians is almost always a rounded number in the URDF
   // (rpy="1.5708" for pi/2 is 3.7e-6 rad off): say so, since the fix is in the file.
   const auto fail = [&](const std::string& why, double miss) {
-    const char* hint = miss < 1e-4 ? "; so small a miss is usually a rounded value in the URDF (rpy=\"1.5708\" is 3.7e-06 rad "
-                                     "from pi/2): write such angles to 10 digits (1.5707963268) or as xacro's ${pi/2}"
-                                   : "";
+    const char* hint = miss < 1e-4
+                           ? "; so small a miss is usually a rounded value in the URDF (rpy=\"1.5708\" is 3.7e-06 rad "
+                             "from pi/2): write such angles to 10 digits (1.5707963268) or as xacro's ${pi/2}"
+                           : "";
     throw_invalid(where, ": ", why, " (tolerance 1e-9)", hint);
   };
   // Spherical wrist: axes 4, 5, 6 through one point.
   const double d45 = line_distance(ax[3], ax[4]), d56 = line_distance(ax[4], ax[5]);
   if (d45 > kFamilyTolerance)
     fail(detail::concat("axes 4 and 5 ('", ax[3].name, "', '", ax[4].name, "') miss each other by ", d45,
-                        " m: not a spherical wrist (axes 4, 5 and 6 must pass through one point)"), d45);
+                        " m: not a spherical wrist (axes 4, 5 and 6 must pass through one point)"),
+         d45);
   if (d56 > kFamilyTolerance)
     fail(detail::concat("axes 5 and 6 ('", ax[4].name, "', '", ax[5].name, "') miss each other by ", d56,
-                        " m: not a spherical wrist (axes 4, 5 and 6 must pass through one point)"), d56);
+                        " m: not a spherical wrist (axes 4, 5 and 6 must pass through one point)"),
+         d56);
   Vec c4, c5;
   closest_points(ax[3].point, ax[3].direction, ax[4].point, ax[4].direction, c4, c5);
   const Vec off = c4 - ax[5].point;
   const double d46 = (off - off.dot(ax[5].direction) * ax[5].direction).norm();
   if (d46 > kFamilyTolerance)
     fail(detail::concat("axes 4 and 6 ('", ax[3].name, "', '", ax[5].name, "') miss each other by ", d46,
-                        " m at the wrist (axis 6 passes that far from where axes 4 and 5 meet): not a spherical wrist"), d46);
-  const double a23 = std::min(angle_between(ax[1].direction, ax[2].direction), angle_between(ax[1].direction, -ax[2].direction));
+                        " m at the wrist (axis 6 passes that far from where axes 4 and 5 meet): not a spherical wrist"),
+         d46);
+  const double a23 =
+      std::min(angle_between(ax[1].direction, ax[2].direction), angle_between(ax[1].direction, -ax[2].direction));
   if (a23 > kFamilyTolerance)
     fail(detail::concat("axes 2 and 3 ('", ax[1].name, "', '", ax[2].name, "') are ", a23,
-                        " rad from parallel: the closed form needs them parallel (same or opposite sense)"), a23);
+                        " rad from parallel: the closed form needs them parallel (same or opposite sense)"),
+         a23);
   const std::pair<int, int> perpendicular[] = {{0, 1}, {2, 3}, {3, 4}, {4, 5}};
   for (const auto& [i, j] : perpendicular) {
     const double off_right = std::abs(angle_between(ax[i].direction, ax[j].direction) - kPi / 2);
     if (off_right > kFamilyTolerance)
-      fail(detail::concat("axis of ", joint_words(j, ax[j]), " is ", off_right, " rad from perpendicular to the axis of ",
-                          joint_words(i, ax[i]), ": the closed form needs them perpendicular"), off_right);
+      fail(detail::concat("axis of ", joint_words(j, ax[j]), " is ", off_right,
+                          " rad from perpendicular to the axis of ", joint_words(i, ax[i]),
+                          ": the closed form needs them perpendicular"),
+           off_right);
   }
 }
 
@@ -430,7 +453,8 @@ Robot Robot::from_urdf(const std::string& path, const UrdfOptions& options) {
     console_bridge::restorePreviousOutputHandler();
     if (model) check_collisions_kept(doc, *model, path, capture);
     if (!tree_ok) {
-      const std::string message = capture.messages.empty() ? std::string("the URDF parser refused it") : capture.joined();
+      const std::string message =
+          capture.messages.empty() ? std::string("the URDF parser refused it") : capture.joined();
       const int line = line_of_named_element(doc, message);
       if (line > 0) throw_invalid(path, ":", line, ": ", message);
       throw_invalid(path, ": ", message);
@@ -443,7 +467,8 @@ Robot Robot::from_urdf(const std::string& path, const UrdfOptions& options) {
   const auto& segments = tree.getSegments();
   for (const std::string* name : {&options.base_link, &options.tip_link})
     if (!name->empty() && !segments.count(*name))
-      throw_invalid(path, ": no link '", *name, "' in the URDF (", name == &options.base_link ? "base_link" : "tip_link", ")");
+      throw_invalid(path, ": no link '", *name, "' in the URDF (",
+                    name == &options.base_link ? "base_link" : "tip_link", ")");
   std::string tip = options.tip_link;
   if (tip.empty()) {
     std::vector<std::string> six, others;
@@ -482,8 +507,11 @@ Robot Robot::from_urdf(const std::string& path, const UrdfOptions& options) {
     const KDL::Segment& s = chain.getSegment(i);
     const KDL::Joint& j = s.getJoint();
     const urdf::JointConstSharedPtr uj = model->getJoint(j.getName());
-    if (uj && (uj->type == urdf::Joint::PRISMATIC || uj->type == urdf::Joint::PLANAR || uj->type == urdf::Joint::FLOATING)) {
-      const char* kind = uj->type == urdf::Joint::PRISMATIC ? "prismatic (it slides)" : uj->type == urdf::Joint::PLANAR ? "planar" : "floating";
+    if (uj &&
+        (uj->type == urdf::Joint::PRISMATIC || uj->type == urdf::Joint::PLANAR || uj->type == urdf::Joint::FLOATING)) {
+      const char* kind = uj->type == urdf::Joint::PRISMATIC ? "prismatic (it slides)"
+                         : uj->type == urdf::Joint::PLANAR  ? "planar"
+                                                            : "floating";
       throw_invalid(path, ": joint '", j.getName(), "' is ", kind, ": the closed form needs six revolute joints");
     }
     if (is_moving(j)) {
@@ -535,7 +563,8 @@ Robot Robot::from_urdf(const std::string& path, const UrdfOptions& options) {
 
   Robot robot = [&] {
     try {
-      return Robot(dh, limits, signs, model->getName()).with_mount_and_flange(f0.pose(), rigid_inverse(f6.pose()) * link_at_zero.back());
+      return Robot(dh, limits, signs, model->getName())
+          .with_mount_and_flange(f0.pose(), rigid_inverse(f6.pose()) * link_at_zero.back());
     } catch (const InvalidArgument& e) {
       throw_invalid(path, ": ", e.what());
     }
@@ -551,7 +580,8 @@ Robot Robot::from_urdf(const std::string& path, const UrdfOptions& options) {
       if (joint_of_segment[i] != j) continue;
       const urdf::LinkConstSharedPtr link = model->getLink(chain.getSegment(i).getName());
       if (link) check_collision_shapes(*link, path);
-      if (link) primitive = add_pieces(*link, rigid_inverse(canonical_frames[j + 1]) * link_at_zero[i], pieces) && primitive;
+      if (link)
+        primitive = add_pieces(*link, rigid_inverse(canonical_frames[j + 1]) * link_at_zero[i], pieces) && primitive;
     }
     if (primitive && !pieces.empty()) capsules[j] = bounding_capsule(pieces);
   }

@@ -19,7 +19,9 @@ EvalPool::~EvalPool() {
 void EvalPool::run(int count, const std::function<void(int, int)>& body) {
   if (count <= 0) return;
   const auto start = std::chrono::steady_clock::now();
-  const auto since_start = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const auto since_start = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   const auto learn = [&](int items, double seconds) {  // the caller's seconds per item, for the next job's choice
     if (items <= 0) return;
     const double per_item = seconds / items;
@@ -103,9 +105,9 @@ int EvalPool::drain(std::uint32_t job, int slot) {
   int items = 0;
   std::uint64_t t = ticket_.load(std::memory_order_acquire);
   for (;;) {
-    if (static_cast<std::uint32_t>(t >> 32) != job) return items;           // a later job began
+    if (static_cast<std::uint32_t>(t >> 32) != job) return items;  // a later job began
     const int item = static_cast<int>(static_cast<std::uint32_t>(t));
-    if (item >= count_.load(std::memory_order_relaxed)) return items;                                         // none left to claim
+    if (item >= count_.load(std::memory_order_relaxed)) return items;  // none left to claim
     if (!ticket_.compare_exchange_weak(t, t + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
     (*body_)(item, slot);
     ++items;

@@ -13,8 +13,8 @@
 
 #include "bezga/core/error.hpp"
 #include "bezga/planning/objective.hpp"
-#include "eval_pool.hpp"
 #include "detail/number_format.hpp"
+#include "eval_pool.hpp"
 
 namespace bezga {
 namespace {
@@ -57,8 +57,8 @@ class Engine {
   }
 
   GAResult run(const ProgressFn& progress, const std::atomic<bool>* cancel,
-              const std::vector<std::vector<double>>* seeds = nullptr, double stop_at = std::numeric_limits<double>::infinity(),
-              const AcceptFn* accept = nullptr) {
+               const std::vector<std::vector<double>>* seeds = nullptr,
+               double stop_at = std::numeric_limits<double>::infinity(), const AcceptFn* accept = nullptr) {
     const double b = config_.bounds;
     Population pop(config_.population, dim_);
     for (double& g : pop.genes) g = -b + 2 * b * rng_.uniform();
@@ -213,8 +213,8 @@ class Engine {
       pool_.run(count, body);
     } catch (const detail::ThreadStartFailed& e) {
       throw_invalid("ga.threads = ", threads_, ": the machine refused to start thread ", e.started + 1, " (", e.reason,
-                    "; a limit on processes or threads, `ulimit -u` or a pids cgroup, is lower): it started ", e.started,
-                    ", so set ga.threads to at most ", e.started);
+                    "; a limit on processes or threads, `ulimit -u` or a pids cgroup, is lower): it started ",
+                    e.started, ", so set ga.threads to at most ", e.started);
     }
   }
 
@@ -269,8 +269,9 @@ int resolve_threads(const GAConfig& config) {
   if (config.num_threads > 0) return config.num_threads;
   const int openmp = std::max(1, omp_get_max_threads());
   if (openmp > kMaxThreads)
-    throw_invalid("ga.threads is 0, so OpenMP's default applies: OMP_NUM_THREADS gives ", openmp, " threads, more than the limit of ",
-                  kMaxThreads, "; set OMP_NUM_THREADS or ga.threads to at most ", kMaxThreads);
+    throw_invalid("ga.threads is 0, so OpenMP's default applies: OMP_NUM_THREADS gives ", openmp,
+                  " threads, more than the limit of ", kMaxThreads, "; set OMP_NUM_THREADS or ga.threads to at most ",
+                  kMaxThreads);
   return openmp;
 }
 
@@ -283,9 +284,9 @@ GAResult run_ga(const Objective& objective, const GAConfig& config, const Progre
   return engine.run(progress, cancel);
 }
 
-GAResult run_ga_seeded(const Objective& objective, const GAConfig& config, const std::vector<std::vector<double>>& seeds,
-                       double stop_at, const ProgressFn& progress, const std::atomic<bool>* cancel,
-                       const AcceptFn& accept) {
+GAResult run_ga_seeded(const Objective& objective, const GAConfig& config,
+                       const std::vector<std::vector<double>>& seeds, double stop_at, const ProgressFn& progress,
+                       const std::atomic<bool>* cancel, const AcceptFn& accept) {
   validate(config);
   if (objective.gene_count() < 1)
     throw_invalid("the objective has no genes (order ", objective.order(), "): there is nothing to search");

@@ -14,7 +14,9 @@ namespace {
 
 struct ExecutableWorkspace final : Workspace {
   explicit ExecutableWorkspace(const Objective& objective)
-      : Workspace(objective), ik(objective.points()), angles{JointPath(objective.points(), kJoints), JointPath(objective.points(), kJoints)} {}
+      : Workspace(objective),
+        ik(objective.points()),
+        angles{JointPath(objective.points(), kJoints), JointPath(objective.points(), kJoints)} {}
   PathIk ik;
   JointPath angles[2];  // the best branch's walk and the one being walked
 };
@@ -28,7 +30,9 @@ ExecutableObjective::ExecutableObjective(Robot robot, Scenario scenario, int ord
       capsules_(this->robot()),
       static_(pinned_pieces(this->robot(), this->scenario()).piece) {}
 
-std::unique_ptr<Workspace> ExecutableObjective::make_workspace() const { return std::make_unique<ExecutableWorkspace>(*this); }
+std::unique_ptr<Workspace> ExecutableObjective::make_workspace() const {
+  return std::make_unique<ExecutableWorkspace>(*this);
+}
 
 double ExecutableObjective::evaluate_curve(Workspace& base) const {
   auto& ws = static_cast<ExecutableWorkspace&>(base);
@@ -51,7 +55,8 @@ double ExecutableObjective::evaluate_curve(Workspace& base) const {
     for (int i = 0; i < n && c > -largest_radius_; ++i) {  // no clearance is below -P: stop there
       const double* tool = ws.path.data() + 3 * static_cast<std::size_t>(i);
       for (const Box& box : obstacles().boxes()) c = std::min(c, std::sqrt(squared_point_box_distance(box, tool)));
-      c = std::min(c, arm_clearance_capped(capsules_.at(ws.angles[kept].row(i).transpose()), obstacles().boxes(), c, static_));
+      c = std::min(
+          c, arm_clearance_capped(capsules_.at(ws.angles[kept].row(i).transpose()), obstacles().boxes(), c, static_));
     }
   const double min_margin = scenario().min_wrist_margin;
   double margin = 1;  // |sin theta5|, the smallest along the walk

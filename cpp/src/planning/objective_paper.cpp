@@ -2,8 +2,8 @@
 #include <cstdint>
 #include <utility>
 
-#include "bezga/planning/objective.hpp"
 #include "bezga/analysis/route.hpp"
+#include "bezga/planning/objective.hpp"
 
 namespace bezga {
 PaperObjective::PaperObjective(Robot robot, Scenario scenario, int order)

@@ -7,11 +7,11 @@
 
 #include <omp.h>
 
-#include "bezga/geometry/composite.hpp"
 #include "bezga/core/error.hpp"
-#include "bezga/planning/plan_size.hpp"
+#include "bezga/geometry/composite.hpp"
 #include "bezga/planning/objective.hpp"
 #include "bezga/planning/objective_executable.hpp"
+#include "bezga/planning/plan_size.hpp"
 #include "bezga/planning/roadmap.hpp"
 #include "bezga/planning/status.hpp"
 
@@ -77,14 +77,15 @@ Chain chain_through(const Objective& objective, const Points& polyline, int k) {
 PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, const std::atomic<bool>* cancel) const {
   check_order(order);
   if (segments < kSegmentsDefault || segments > kMaxSegments)
-    throw_invalid("segments must be \"auto\" (", kSegmentsAuto, "), the default (", kSegmentsDefault, ") or between 1 and ",
-                  kMaxSegments, ", got ", segments);
+    throw_invalid("segments must be \"auto\" (", kSegmentsAuto, "), the default (", kSegmentsDefault,
+                  ") or between 1 and ", kMaxSegments, ", got ", segments);
   const bool has_roadmap = config_.objective == "executable" && orientation_path(scenario_).fixed();
   if (segments == kSegmentsDefault) segments = has_roadmap ? kSegmentsAuto : 1;
   if (segments == kSegmentsAuto && !has_roadmap) segments = 1;
   if (segments > 1) {
     if (!has_roadmap)
-      throw_invalid("segments = ", segments, " needs the executable objective at a fixed orientation (a composite path ",
+      throw_invalid("segments = ", segments,
+                    " needs the executable objective at a fixed orientation (a composite path ",
                     "follows the roadmap), got objective \"", config_.objective, "\"",
                     config_.objective == "executable" ? " with an orientation that changes" : "");
     if (order < 3) throw_invalid("segments = ", segments, " needs order >= 3 (segments joined C2), got order ", order);
@@ -191,9 +192,9 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   const bool known = !accepted.genes.empty() && accepted.genes == ga.best_genes;
   PlanResult r = finish(objective, ga, t0, known ? &accepted.check : nullptr);
   if (r.status == Status::executable || segments == 1 || ga.interrupted) {
-    found_by(r, r.status == Status::executable ? "found by the GA from the roadmap's corridor"
-                                               : "the best Bezier curve of order " + std::to_string(order) +
-                                                     " the GA found is not executable");
+    found_by(r, r.status == Status::executable
+                    ? "found by the GA from the roadmap's corridor"
+                    : "the best Bezier curve of order " + std::to_string(order) + " the GA found is not executable");
     return r;
   }
   // auto: the one curve is not executable; C2 chains through the roadmap's polyline.
@@ -230,8 +231,10 @@ PlanResult Planner::finish(const Objective& objective, const GAResult& ga, std::
   PlanResult r = objective.analyse(objective.control_points(ga.best_genes.data()));
   // r.best_fitness is recomputed from the same control points by the same code: it equals
   // ga.best_fitness bit for bit (the tests check it).
-  r.best_fitness_history = Eigen::Map<const Eigen::VectorXd>(ga.best_history.data(), static_cast<Eigen::Index>(ga.best_history.size()));
-  r.mean_fitness_history = Eigen::Map<const Eigen::VectorXd>(ga.mean_history.data(), static_cast<Eigen::Index>(ga.mean_history.size()));
+  r.best_fitness_history =
+      Eigen::Map<const Eigen::VectorXd>(ga.best_history.data(), static_cast<Eigen::Index>(ga.best_history.size()));
+  r.mean_fitness_history =
+      Eigen::Map<const Eigen::VectorXd>(ga.mean_history.data(), static_cast<Eigen::Index>(ga.mean_history.size()));
   r.best_generation = ga.best_generation;
   r.generations_run = ga.generations_run;
   r.interrupted = ga.interrupted;

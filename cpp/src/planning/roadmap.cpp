@@ -12,11 +12,11 @@
 #include <queue>
 #include <unordered_set>
 
-#include "bezga/collision/capsules.hpp"
-#include "bezga/core/error.hpp"
 #include "bezga/analysis/executable.hpp"
-#include "bezga/kinematics/ik.hpp"
+#include "bezga/collision/capsules.hpp"
 #include "bezga/collision/obstacles.hpp"
+#include "bezga/core/error.hpp"
+#include "bezga/kinematics/ik.hpp"
 #include "detail/number_format.hpp"
 
 namespace bezga {
@@ -24,10 +24,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2 * kPi;
-constexpr double kJointWeight = 0.02;       // m per rad in the edge cost
+constexpr double kJointWeight = 0.02;  // m per rad in the edge cost
 constexpr std::size_t kMaxGridPoints = 20'000'000;
-constexpr double kBandTolerance = 0.05;     // rad: B's angle this far outside A's piece's range counts
-constexpr double kLimitTouch = 0.15;        // rad: a piece whose range ends this close to a limit touches it
+constexpr double kBandTolerance = 0.05;  // rad: B's angle this far outside A's piece's range counts
+constexpr double kLimitTouch = 0.15;     // rad: a piece whose range ends this close to a limit touches it
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -91,7 +91,8 @@ Points fit_bezier(const Eigen::Ref<const Points>& polyline, int order, int sampl
   if (k < 2 || !polyline.allFinite()) throw_invalid("fit_bezier needs a finite polyline of at least 2 points, got ", k);
   samples = std::max(samples, order + 2);
   std::vector<double> cumulative(static_cast<std::size_t>(k), 0.0);
-  for (Eigen::Index i = 1; i < k; ++i) cumulative[i] = cumulative[i - 1] + (polyline.row(i) - polyline.row(i - 1)).norm();
+  for (Eigen::Index i = 1; i < k; ++i)
+    cumulative[i] = cumulative[i - 1] + (polyline.row(i) - polyline.row(i - 1)).norm();
   const double length = cumulative.back();
   Points x(samples, 3);
   Eigen::Index seg = 0;
@@ -145,9 +146,11 @@ std::vector<std::string> pin_warnings(const std::vector<Box>& boxes, const ArmCa
         tightest = &pins[c];
     if (!tightest) continue;
     const double d = tightest->clearance;
-    out.push_back(box_name(boxes, tightest->box) + (d <= 0 ? " overlaps " : " is within the safe distance of ") + link_name(link) +
-                  tightest->where + " (clearance " + fmt("%.3f", d) + " m): whole-arm clearance >= " + fmt("%.3g", delta) +
-                  " m is impossible there, so that link is left out of the clearance and the other links and the tool are kept clear");
+    out.push_back(box_name(boxes, tightest->box) + (d <= 0 ? " overlaps " : " is within the safe distance of ") +
+                  link_name(link) + tightest->where + " (clearance " + fmt("%.3f", d) +
+                  " m): whole-arm clearance >= " + fmt("%.3g", delta) +
+                  " m is impossible there, so that link is left out of the clearance and the other links and the tool "
+                  "are kept clear");
   }
   return out;
 }
@@ -173,11 +176,15 @@ PinnedPieces pinned_pieces(const Robot& robot, const Scenario& scenario) {
     const bool fixed_a = (x.a - y.a).norm() < 1e-12, fixed_b = (x.b - y.b).norm() < 1e-12;
     for (std::size_t k = 0; k < boxes.size() && !out.piece[c]; ++k) {
       double d = std::numeric_limits<double>::infinity();
-      if (fixed_a && fixed_b) d = segment_box_distance(boxes[k], x.a, x.b) - x.radius;
-      else if (fixed_a) d = point_box_distance(boxes[k], x.a) - x.radius;
-      else if (fixed_b) d = point_box_distance(boxes[k], x.b) - x.radius;
+      if (fixed_a && fixed_b)
+        d = segment_box_distance(boxes[k], x.a, x.b) - x.radius;
+      else if (fixed_a)
+        d = point_box_distance(boxes[k], x.a) - x.radius;
+      else if (fixed_b)
+        d = point_box_distance(boxes[k], x.b) - x.radius;
       if (d < delta)
-        pin(c, static_cast<int>(k), d, fixed_a && fixed_b ? ", which no joint moves" : " at its end on the base axis, which no joint moves");
+        pin(c, static_cast<int>(k), d,
+            fixed_a && fixed_b ? ", which no joint moves" : " at its end on the base axis, which no joint moves");
     }
   }
   // At the ends: a piece near a box on every valid branch.
@@ -198,7 +205,8 @@ PinnedPieces pinned_pieces(const Robot& robot, const Scenario& scenario) {
         double worst = std::numeric_limits<double>::infinity();
         int box = 0;
         for (std::size_t k = 0; k < boxes.size(); ++k) {
-          const double d = segment_box_distance(boxes[k], caps.capsule[c].a, caps.capsule[c].b) - caps.capsule[c].radius;
+          const double d =
+              segment_box_distance(boxes[k], caps.capsule[c].a, caps.capsule[c].b) - caps.capsule[c].radius;
           if (d < worst) worst = d, box = static_cast<int>(k);
         }
         if (worst > best[c]) best[c] = worst, which[c] = box;
@@ -210,8 +218,10 @@ PinnedPieces pinned_pieces(const Robot& robot, const Scenario& scenario) {
       const int link = c0.capsule[c].link;
       auto same = std::find_if(out.end_contacts.begin(), out.end_contacts.end(),
                                [&](const EndContact& x) { return x.end == e && x.link == link; });
-      if (same == out.end_contacts.end()) out.end_contacts.push_back(EndContact{e, link, which[c], best[c]});
-      else if (best[c] < same->clearance) *same = EndContact{e, link, which[c], best[c]};
+      if (same == out.end_contacts.end())
+        out.end_contacts.push_back(EndContact{e, link, which[c], best[c]});
+      else if (best[c] < same->clearance)
+        *same = EndContact{e, link, which[c], best[c]};
     }
   }
   out.warnings = pin_warnings(boxes, c0, pins, delta);
@@ -326,7 +336,8 @@ struct Clearance {
 // The query's graph over the grid plus the two end nodes, with the lazy obstacle pass.
 class Query {
  public:
-  Query(const RoadmapGrid& grid, const Robot& robot, const Scenario& scenario, const std::array<bool, 2 * kJoints>& pinned)
+  Query(const RoadmapGrid& grid, const Robot& robot, const Scenario& scenario,
+        const std::array<bool, 2 * kJoints>& pinned)
       : grid_(grid),
         robot_(robot),
         boxes_(scenario.obstacles),
@@ -354,7 +365,9 @@ class Query {
   // --- nodes ---
   bool is_end(std::size_t id) const { return id >= n_ * 8; }
   int branch(std::size_t id) const { return static_cast<int>(id % 8); }
-  Eigen::Vector3d position(std::size_t id) const { return is_end(id) ? end_[(id - n_ * 8) / 8] : grid_.position(id / 8); }
+  Eigen::Vector3d position(std::size_t id) const {
+    return is_end(id) ? end_[(id - n_ * 8) / 8] : grid_.position(id / 8);
+  }
   bool valid(std::size_t id) const {
     if (is_end(id)) return end_ik_[(id - n_ * 8) / 8].valid[id % 8];
     return grid_.valid(id / 8, static_cast<int>(id % 8));
@@ -391,7 +404,8 @@ class Query {
         links.push_back(caps.capsule[c].link);
     return links;
   }
-  Clearance pieces_clearance(const Vector6d& q, const Eigen::Vector3d* tool, const std::array<bool, 2 * kJoints>& skip) const {
+  Clearance pieces_clearance(const Vector6d& q, const Eigen::Vector3d* tool,
+                             const std::array<bool, 2 * kJoints>& skip) const {
     Clearance best;
     const ArmCapsules caps = model_.at(q);
     for (std::size_t k = 0; tool && k < boxes_.size(); ++k) {
@@ -464,7 +478,8 @@ class Query {
     }
     const std::size_t p = id / 8;
     const int nx = grid_.nx(), ny = grid_.ny(), nz = grid_.nz();
-    const int i = static_cast<int>(p % nx), j = static_cast<int>((p / nx) % ny), k = static_cast<int>(p / (static_cast<std::size_t>(nx) * ny));
+    const int i = static_cast<int>(p % nx), j = static_cast<int>((p / nx) % ny),
+              k = static_cast<int>(p / (static_cast<std::size_t>(nx) * ny));
     for (int dk = -1; dk <= 1; ++dk)
       for (int dj = -1; dj <= 1; ++dj)
         for (int di = -1; di <= 1; ++di) {
@@ -481,7 +496,7 @@ class Query {
     std::vector<std::size_t> nodes;  // A ... B
     double cost = 0;
     long long expanded = 0;
-    std::vector<std::size_t> closed;  // every node expanded (the piece of A when B was not reached)
+    std::vector<std::size_t> closed;   // every node expanded (the piece of A when B was not reached)
     std::vector<std::size_t> refused;  // nodes kinematically reachable but closed by an obstacle
   };
 
@@ -518,7 +533,8 @@ class Query {
       ++out.expanded;
       if (keep_closed) out.closed.push_back(id);
       if (is_end(id) && (id - n_ * 8) / 8 == 1) {  // B reached
-        for (std::int64_t x = static_cast<std::int64_t>(id); x >= 0; x = parent_[x]) out.nodes.push_back(static_cast<std::size_t>(x));
+        for (std::int64_t x = static_cast<std::int64_t>(id); x >= 0; x = parent_[x])
+          out.nodes.push_back(static_cast<std::size_t>(x));
         std::reverse(out.nodes.begin(), out.nodes.end());
         out.cost = g_[id];
         return out;
@@ -559,7 +575,8 @@ class Query {
     Check out;
     const int m = static_cast<int>(nodes.size());
     std::vector<double> cumulative(m, 0.0);
-    for (int i = 1; i < m; ++i) cumulative[i] = cumulative[i - 1] + (position(nodes[i]) - position(nodes[i - 1])).norm();
+    for (int i = 1; i < m; ++i)
+      cumulative[i] = cumulative[i - 1] + (position(nodes[i]) - position(nodes[i - 1])).norm();
     out.length = cumulative[m - 1];
     const int n = points_;
     Points path(n, 3);
@@ -582,8 +599,8 @@ class Query {
     solve_path_ik_batch(robot_, path.data(), n, orientation, ik_);
     JointPath angles(n, kJoints);
     const int b = branch(nodes[0]);
-    const BranchStretch s = walk_branch(robot_, path.data(), n, orientation, ik_, b, default_max_joint_step(n),
-                                        angles.data(), 0, true);
+    const BranchStretch s =
+        walk_branch(robot_, path.data(), n, orientation, ik_, b, default_max_joint_step(n), angles.data(), 0, true);
     if (s.size() < n) {
       // The break: where the longest stretch starts (it broke just before) or ends.
       const int at = s.first > 0 ? s.first : std::min(n - 1, s.last + 1);
@@ -623,7 +640,8 @@ class Query {
     pose.topRightCorner<3, 1>() = p;
     end_ik_[e] = solve_ik(robot_, pose);
     for (int b = 0; b < 8; ++b)
-      for (int j = 0; j < kJoints; ++j) end_angles_[e][b][j] = static_cast<float>(on_upper_side(robot_, j, end_ik_[e].q[b][j]));
+      for (int j = 0; j < kJoints; ++j)
+        end_angles_[e][b][j] = static_cast<float>(on_upper_side(robot_, j, end_ik_[e].q[b][j]));
     const Eigen::Vector3d u = (grid_.to_lattice(p) - grid_.origin()) / grid_.resolution();
     const int n[3] = {grid_.nx(), grid_.ny(), grid_.nz()};
     int lo[3];
@@ -678,14 +696,16 @@ std::string end_verdict(const Robot& robot, const Query& q, const Eigen::Matrix3
   }
   if (!valid) {
     code = std::string(name) + "-outside-limits";
-    std::string text = std::string("the ") + name + " " + vec3(p) + " is within reach, but no IK branch is within the joint limits (";
+    std::string text =
+        std::string("the ") + name + " " + vec3(p) + " is within reach, but no IK branch is within the joint limits (";
     bool first = true;
     for (int b = 0; b < 8; ++b) {
       if (!s.reachable[b]) continue;
       for (int j = 0; j < kJoints; ++j)
         if (!robot.joint_within_limits(j, s.q[b][j])) {
           text += (first ? "" : "; ") + std::string(kBranchNames[b]) + ": joint " + std::to_string(j + 1) + " = " +
-                  deg(s.q[b][j]) + " deg outside [" + deg(robot.limits().lower[j]) + ", " + deg(robot.limits().upper[j]) + "]";
+                  deg(s.q[b][j]) + " deg outside [" + deg(robot.limits().lower[j]) + ", " +
+                  deg(robot.limits().upper[j]) + "]";
           first = false;
           break;
         }
@@ -708,10 +728,10 @@ std::string end_verdict(const Robot& robot, const Query& q, const Eigen::Matrix3
   for (int b = 0; b < 8; ++b)
     if (usable[b]) return "";
   code = std::string(name) + "-in-collision";
-  std::string contact = worst_best.link < 0 ? "the tool is inside " + box_name(q.boxes(), worst_best.box)
-                                            : link_name(worst_best.link) + " penetrates " +
-                                                  box_name(q.boxes(), worst_best.box) + " by " +
-                                                  fmt("%.3f", -worst_best.value) + " m";
+  std::string contact = worst_best.link < 0
+                            ? "the tool is inside " + box_name(q.boxes(), worst_best.box)
+                            : link_name(worst_best.link) + " penetrates " + box_name(q.boxes(), worst_best.box) +
+                                  " by " + fmt("%.3f", -worst_best.value) + " m";
   if (worst_best.link < 0) {  // name the link that goes deepest into that box there too
     const ArmCapsules caps = arm_capsules(robot, s.q[worst_branch]);
     const std::array<bool, 2 * kJoints> fixed = static_pieces(robot);
@@ -719,10 +739,12 @@ std::string end_verdict(const Robot& robot, const Query& q, const Eigen::Matrix3
     int link = -1;
     for (int c = 0; c < caps.count; ++c) {
       if (fixed[c]) continue;
-      const double d = segment_box_distance(q.boxes()[worst_best.box], caps.capsule[c].a, caps.capsule[c].b) - caps.capsule[c].radius;
+      const double d = segment_box_distance(q.boxes()[worst_best.box], caps.capsule[c].a, caps.capsule[c].b) -
+                       caps.capsule[c].radius;
       if (d < deepest) deepest = d, link = caps.capsule[c].link;
     }
-    if (link >= 0 && deepest < 0) contact += ", and " + link_name(link) + " penetrates it by " + fmt("%.3f", -deepest) + " m";
+    if (link >= 0 && deepest < 0)
+      contact += ", and " + link_name(link) + " penetrates it by " + fmt("%.3f", -deepest) + " m";
   }
   return std::string("the ") + name + " " + vec3(p) + " is in collision on every valid branch: even on " +
          kBranchNames[worst_branch] + ", the least colliding, " + contact;
@@ -739,8 +761,9 @@ std::string configuration_excluded_at(const Robot& robot, const Query& q, int e,
     for (int b = 2 * k; b < 2 * k + 2; ++b)
       for (int j = 0; s.reachable[b] && j < kJoints; ++j)
         if (!robot.joint_within_limits(j, s.q[b][j]))
-          return std::string("outside the joint limits at ") + end + " (joint " + std::to_string(j + 1) + " at " + deg(s.q[b][j]) +
-                 " deg on " + kBranchNames[b] + ", limits [" + deg(robot.limits().lower[j]) + ", " + deg(robot.limits().upper[j]) + "] deg)";
+          return std::string("outside the joint limits at ") + end + " (joint " + std::to_string(j + 1) + " at " +
+                 deg(s.q[b][j]) + " deg on " + kBranchNames[b] + ", limits [" + deg(robot.limits().lower[j]) + ", " +
+                 deg(robot.limits().upper[j]) + "] deg)";
     return std::string("outside the joint limits at ") + end;
   }
   Clearance least;
@@ -753,8 +776,8 @@ std::string configuration_excluded_at(const Robot& robot, const Query& q, int e,
   }
   if (q.boxes().empty() || least.box < 0) return "";
   const std::string contact = least.link < 0 ? "the tool is inside " + box_name(q.boxes(), least.box)
-                                             : link_name(least.link) + " penetrates " + box_name(q.boxes(), least.box) + " by " +
-                                                   fmt("%.3f", -least.value) + " m";
+                                             : link_name(least.link) + " penetrates " + box_name(q.boxes(), least.box) +
+                                                   " by " + fmt("%.3f", -least.value) + " m";
   return std::string("in collision at ") + end + " on every valid branch (" + contact + ")";
 }
 
@@ -788,14 +811,15 @@ std::string corridor_claim(const Query& q, const RoadmapResult& r, const Clearan
       measured += (i == 0 ? "" : i + 1 == links.size() ? " and " : ", ") + link_name(links[i]);
   }
   const std::string delta = fmt("%.3g", q.delta());
-  std::string claim = r.clear ? on + " keeps " + measured + " at least " + delta + " m from every box (smallest clearance " +
-                                    fmt("%.3f", r.clearance) + " m)"
+  std::string claim = r.clear ? on + " keeps " + measured + " at least " + delta +
+                                    " m from every box (smallest clearance " + fmt("%.3f", r.clearance) + " m)"
                               : on + " keeps " + measured + " off every box, but no corridor keeps " + delta +
                                     " m: their smallest clearance is " + fmt("%.3f", r.clearance) + " m";
   if (!links.empty() && left_out.box >= 0)
     claim += "; of the links left out (see the warnings), " + link_name(left_out.link) +
-             (left_out.value <= 0 ? " overlaps " + box_name(q.boxes(), left_out.box) + " by " + fmt("%.3f", -left_out.value) + " m"
-                                  : " comes within " + fmt("%.3f", left_out.value) + " m of " + box_name(q.boxes(), left_out.box)) +
+             (left_out.value <= 0
+                  ? " overlaps " + box_name(q.boxes(), left_out.box) + " by " + fmt("%.3f", -left_out.value) + " m"
+                  : " comes within " + fmt("%.3f", left_out.value) + " m of " + box_name(q.boxes(), left_out.box)) +
              " along it";
   return claim;
 }
@@ -813,14 +837,17 @@ std::string end_contact_reason(const Scenario& scenario, const std::vector<EndCo
     for (const EndContact& c : contacts) {
       if (c.end != e) continue;
       links += std::string(links.empty() ? "" : ", and ") + link_name(c.link) +
-               (c.clearance <= 0 ? " overlaps " : " is within the safe distance " + fmt("%.3g", scenario.safe_distance) + " m of ") +
-               box_name(scenario.obstacles, c.box) + " (clearance " + fmt("%.3f", c.clearance) + " m on the branch that keeps it farthest)";
+               (c.clearance <= 0 ? " overlaps "
+                                 : " is within the safe distance " + fmt("%.3g", scenario.safe_distance) + " m of ") +
+               box_name(scenario.obstacles, c.box) + " (clearance " + fmt("%.3f", c.clearance) +
+               " m on the branch that keeps it farthest)";
     }
     if (links.empty()) continue;
     text += std::string(text.empty() ? "" : "; ") + "at " + (e == 0 ? "the start " : "the goal ") +
             vec3(e == 0 ? scenario.start : scenario.goal) + " on every valid IK branch " + links;
   }
-  return text + ": every path starts or ends on one of those branches, so none keeps the arm the safe distance from the boxes";
+  return text +
+         ": every path starts or ends on one of those branches, so none keeps the arm the safe distance from the boxes";
 }
 
 }  // namespace
@@ -837,9 +864,11 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
   for (std::size_t k = 0; k < scenario.obstacles.size(); ++k)
     validate(scenario.obstacles[k], detail::concat("scenario.obstacles[", k, "]"));
   if (!orientation_path(scenario).fixed())
-    throw_invalid("the roadmap needs a fixed tool orientation: scenario.goal_rpy must be empty or equal to scenario.rpy");
+    throw_invalid(
+        "the roadmap needs a fixed tool orientation: scenario.goal_rpy must be empty or equal to scenario.rpy");
   if (!std::isfinite(options.resolution)) throw_invalid("roadmap resolution must be finite, got ", options.resolution);
-  if (!std::isfinite(options.rate) || !(options.rate > 0)) throw_invalid("roadmap rate must be finite and above 0, got ", options.rate);
+  if (!std::isfinite(options.rate) || !(options.rate > 0))
+    throw_invalid("roadmap rate must be finite and above 0, got ", options.rate);
   if (options.max_rounds < 1) throw_invalid("roadmap max_rounds must be at least 1, got ", options.max_rounds);
   const double h = options.resolution > 0 ? options.resolution : kDefaultRoadmapResolution;
   const Eigen::Matrix3d rotation = tool_rotation(scenario);
@@ -847,8 +876,8 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
   RoadmapResult r;
   r.resolution = h;
   const auto t_build = Clock::now();
-  std::shared_ptr<const RoadmapGrid> grid =
-      options.use_cache ? RoadmapGrid::get(robot, rotation, h, &r.cached) : std::make_shared<const RoadmapGrid>(robot, rotation, h);
+  std::shared_ptr<const RoadmapGrid> grid = options.use_cache ? RoadmapGrid::get(robot, rotation, h, &r.cached)
+                                                              : std::make_shared<const RoadmapGrid>(robot, rotation, h);
   r.build_s = seconds_since(t_build);
   const auto t_search = Clock::now();
   const PinnedPieces pinned = pinned_pieces(robot, scenario);
@@ -887,8 +916,8 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
       return s;
     };
     r.code = "no-shared-branch";
-    r.reason = "no arm configuration is valid (and clear) at both ends: at A only " + list(usable_a) + ", at B only " + list(usable_b) +
-               " (" + excluded_configurations(robot, q, shared) + ")";
+    r.reason = "no arm configuration is valid (and clear) at both ends: at A only " + list(usable_a) + ", at B only " +
+               list(usable_b) + " (" + excluded_configurations(robot, q, shared) + ")";
     return finish();
   }
 
@@ -897,9 +926,9 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
   // too: edge by edge is slow through a wide bad patch near a singularity), or, where the step
   // limit broke, the rate lowered to what its length allows; removed edges stay removed.
   constexpr int kWidenAfter = 10;
-  int refused = 0;  // searched paths the check refused, over every tier and configuration
+  int refused = 0;     // searched paths the check refused, over every tier and configuration
   Clearance left_out;  // the chosen path's pinned moving pieces at their closest
-  struct Refusal {  // the last of them, for the GA to start from when nothing is proved
+  struct Refusal {     // the last of them, for the GA to start from when nothing is proved
     std::vector<std::size_t> nodes;
     int configuration = -1, broken_edge = -1;
     const char* cause = "";
@@ -940,10 +969,11 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
         }
         ++failed, ++refused;
         last.nodes = f.nodes, last.configuration = k, last.broken_edge = c.broken_edge;
-        last.cause = c.step_break ? "a joint step over the limit"
+        last.cause = c.step_break                                            ? "a joint step over the limit"
                      : c.clearance < std::numeric_limits<double>::infinity() ? "too close to a box"
-                                                                              : "no branch valid along it";
-        const double allowed = default_max_joint_step(scenario.points) * (scenario.points - 1) / std::max(c.length, 1e-9);
+                                                                             : "no branch valid along it";
+        const double allowed =
+            default_max_joint_step(scenario.points) * (scenario.points - 1) / std::max(c.length, 1e-9);
         if (c.step_break && rate > 0.9 * allowed) {
           rate = 0.9 * allowed;  // the path is too long for its joint rate: ask for gentler edges
           continue;
@@ -960,10 +990,11 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
     r.code = "unresolved";
     set_path(last.nodes);
     const Eigen::Vector3d at = q.position(last.nodes[static_cast<std::size_t>(last.broken_edge)]);
-    r.reason = "corridors join A and B at resolution " + fmt("%.3g", h) + " m, but none of the " + std::to_string(refused) +
-               " paths the search found passed the executable check; the last broke on " +
-               kArmConfigurationNames[last.configuration] + " near (" + fmt("%.3f", at.x()) + ", " + fmt("%.3f", at.y()) +
-               ", " + fmt("%.3f", at.z()) + ") m, " + last.cause + "; nothing is proved either way";
+    r.reason = "corridors join A and B at resolution " + fmt("%.3g", h) + " m, but none of the " +
+               std::to_string(refused) + " paths the search found passed the executable check; the last broke on " +
+               kArmConfigurationNames[last.configuration] + " near (" + fmt("%.3f", at.x()) + ", " +
+               fmt("%.3f", at.y()) + ", " + fmt("%.3f", at.z()) + ") m, " + last.cause +
+               "; nothing is proved either way";
     return finish();
   }
   if (r.solvable) {
@@ -995,7 +1026,8 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
     hi.fill(-std::numeric_limits<double>::infinity());
     for (std::size_t id : free.closed) {
       const float* a = q.angles(id);
-      for (int j = 0; j < kJoints; ++j) lo[j] = std::min(lo[j], static_cast<double>(a[j])), hi[j] = std::max(hi[j], static_cast<double>(a[j]));
+      for (int j = 0; j < kJoints; ++j)
+        lo[j] = std::min(lo[j], static_cast<double>(a[j])), hi[j] = std::max(hi[j], static_cast<double>(a[j]));
     }
     int band = -1;
     double at_a = 0, at_b = 0;
@@ -1009,7 +1041,8 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
           outside &= v < lo[j] - kBandTolerance || v > hi[j] + kBandTolerance;
           b_angle = v;
         }
-      const bool touches = std::abs(hi[j] - robot.limits().upper[j]) < kLimitTouch || std::abs(lo[j] - robot.limits().lower[j]) < kLimitTouch;
+      const bool touches = std::abs(hi[j] - robot.limits().upper[j]) < kLimitTouch ||
+                           std::abs(lo[j] - robot.limits().lower[j]) < kLimitTouch;
       if (outside && touches) {
         band = j;
         at_b = b_angle;
@@ -1023,18 +1056,19 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
       kinematic_text += config + ": the region this configuration reaches from A without a jump does not contain B";
     } else {
       const double lower = robot.limits().lower[band], upper = robot.limits().upper[band];
-      kinematic_text += config + ": joint " + std::to_string(band + 1) + " is at " + deg(at_a) + " deg at A and " + deg(at_b) +
-                        " deg at B, and no continuous motion from A takes it beyond [" + deg(lo[band]) + ", " + deg(hi[band]) +
-                        "] deg (limits [" + deg(lower) + ", " + deg(upper) + "] deg: the band (" + deg(upper) + ", " +
-                        deg(lower + kTwoPi) + ") deg is excluded)";
+      kinematic_text += config + ": joint " + std::to_string(band + 1) + " is at " + deg(at_a) + " deg at A and " +
+                        deg(at_b) + " deg at B, and no continuous motion from A takes it beyond [" + deg(lo[band]) +
+                        ", " + deg(hi[band]) + "] deg (limits [" + deg(lower) + ", " + deg(upper) +
+                        "] deg: the band (" + deg(upper) + ", " + deg(lower + kTwoPi) + ") deg is excluded)";
     }
   }
   const std::string excluded = excluded_configurations(robot, q, shared);
-  const std::string at_the_ends = excluded.empty() ? "" : "; the other arm configurations are ruled out at the ends: " + excluded;
+  const std::string at_the_ends =
+      excluded.empty() ? "" : "; the other arm configurations are ruled out at the ends: " + excluded;
   if (all_kinematic) {
     r.code = all_named ? "joint-limit-band" : "no-kinematic-corridor";
-    r.reason = "no continuous motion joins A and B at resolution " + fmt("%.3g", h) + " m on any arm configuration valid at both ends: " +
-               kinematic_text + at_the_ends;
+    r.reason = "no continuous motion joins A and B at resolution " + fmt("%.3g", h) +
+               " m on any arm configuration valid at both ends: " + kinematic_text + at_the_ends;
     return finish();
   }
   r.code = "obstacles-cut";
@@ -1042,8 +1076,8 @@ RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const R
   for (std::size_t k = 0; k < blocking.size(); ++k)
     if (blocking[k] > 0) names += (names.empty() ? "" : ", ") + box_name(q.boxes(), static_cast<int>(k));
   r.reason = "the obstacles cut every corridor from A to B at resolution " + fmt("%.3g", h) + " m (closed by " +
-             (names.empty() ? std::string("the boxes") : names) + ")" + (kinematic_text.empty() ? "" : "; without them, " + kinematic_text) +
-             at_the_ends;
+             (names.empty() ? std::string("the boxes") : names) + ")" +
+             (kinematic_text.empty() ? "" : "; without them, " + kinematic_text) + at_the_ends;
   return finish();
 }
 

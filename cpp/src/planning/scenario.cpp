@@ -48,15 +48,15 @@ void check_endpoint(const Robot& robot, const Eigen::Matrix3d& rotation, const E
     for (int j = 0; j < kJoints; ++j)
       if (!robot.joint_within_limits(j, s.q[b][j])) {
         why += detail::concat(why.empty() ? "" : "; ", kBranchNames[b], ": joint ", j + 1, " = ", degrees(s.q[b][j]),
-                              " deg outside [", degrees(robot.limits().lower[j]), ", ", degrees(robot.limits().upper[j]),
-                              "]");
+                              " deg outside [", degrees(robot.limits().lower[j]), ", ",
+                              degrees(robot.limits().upper[j]), "]");
         break;
       }
   }
-  if (!any_reachable)
-    throw_invalid(what, " ", detail::shortest3(p), " is out of reach: no IK branch reaches it");
-  throw_invalid(what, " ", detail::shortest3(p), " is within reach, but no IK branch is within the joint limits of robot '",
-                robot.name(), "' (", why, ")");
+  if (!any_reachable) throw_invalid(what, " ", detail::shortest3(p), " is out of reach: no IK branch reaches it");
+  throw_invalid(what, " ", detail::shortest3(p),
+                " is within reach, but no IK branch is within the joint limits of robot '", robot.name(), "' (", why,
+                ")");
 }
 
 }  // namespace
@@ -81,9 +81,12 @@ void validate(const Scenario& s, const Robot& robot) {
   if (!std::isfinite(s.safe_distance) || s.safe_distance < 0)
     throw_invalid("scenario.safe_distance must be finite and at least 0, got ", detail::shortest(s.safe_distance));
   if (!(s.min_wrist_margin >= 0 && s.min_wrist_margin <= 1))
-    throw_invalid("scenario.min_wrist_margin must be between 0 and 1 (|sin theta5|), got ", detail::shortest(s.min_wrist_margin));
-  if (!std::isfinite(s.reduction)) throw_invalid("scenario.reduction must be finite, got ", detail::shortest(s.reduction));
-  for (std::size_t i = 0; i < s.obstacles.size(); ++i) validate(s.obstacles[i], detail::concat("scenario.obstacles[", i, "]"));
+    throw_invalid("scenario.min_wrist_margin must be between 0 and 1 (|sin theta5|), got ",
+                  detail::shortest(s.min_wrist_margin));
+  if (!std::isfinite(s.reduction))
+    throw_invalid("scenario.reduction must be finite, got ", detail::shortest(s.reduction));
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i)
+    validate(s.obstacles[i], detail::concat("scenario.obstacles[", i, "]"));
   check_endpoint(robot, tool_rotation(s), s.start, "scenario.start");
   check_endpoint(robot, goal_rotation(s), s.goal, "scenario.goal");
 }

@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <utility>
 
-#include "bezga/collision/capsules.hpp"
-#include "bezga/core/error.hpp"
 #include "bezga/analysis/executable.hpp"
+#include "bezga/collision/capsules.hpp"
 #include "bezga/collision/obstacles.hpp"
+#include "bezga/core/error.hpp"
 #include "bezga/planning/roadmap.hpp"
 
 namespace bezga {
@@ -36,11 +36,13 @@ std::string piece_name(int link) { return link == kToolPiece ? std::string("the 
 
 // The moving pieces' and the tool's smallest clearance along the stretch, into check.
 void measure_clearance(const Robot& robot, const Scenario& scenario, const Eigen::Ref<const Points>& path,
-                       const ExecutableReport& report, const std::array<bool, kMaxArmCapsules>& pinned, PathCheck& check) {
+                       const ExecutableReport& report, const std::array<bool, kMaxArmCapsules>& pinned,
+                       PathCheck& check) {
   const std::vector<Box>& boxes = scenario.obstacles;
   if (boxes.empty()) return;
   const auto keep = [&](double d, int index, int link, int box) {
-    if (d < check.clearance) check.clearance = d, check.clearance_index = index, check.clearance_link = link, check.clearance_box = box;
+    if (d < check.clearance)
+      check.clearance = d, check.clearance_index = index, check.clearance_link = link, check.clearance_box = box;
   };
   for (Eigen::Index i = 0; i < path.rows(); ++i) {
     const Eigen::Vector3d tool = path.row(i).transpose();
@@ -88,11 +90,12 @@ std::vector<std::string> shortcomings(const PathCheck& c, const ExecutableReport
       out.push_back(format("the joint motion between points %d and %d is unresolved after %d bisections",
                            report.unresolved_index, report.unresolved_index + 1, kDeviationDepth + 1));
     else
-      out.push_back(format("between the samples the joint motion leaves the path by %.3g mm and %.3g deg "
-                           "(limits %.3g mm, %.3g deg; first at points %d-%d)",
-                           1e3 * report.position_deviation, report.orientation_deviation * kDegreesPerRadian,
-                           1e3 * report.position_precision, report.orientation_precision * kDegreesPerRadian,
-                           c.deviation_index, c.deviation_index + 1));
+      out.push_back(
+          format("between the samples the joint motion leaves the path by %.3g mm and %.3g deg "
+                 "(limits %.3g mm, %.3g deg; first at points %d-%d)",
+                 1e3 * report.position_deviation, report.orientation_deviation * kDegreesPerRadian,
+                 1e3 * report.position_precision, report.orientation_precision * kDegreesPerRadian, c.deviation_index,
+                 c.deviation_index + 1));
   }
   if (c.clearance < c.safe_distance)
     out.push_back(format("closest approach %.3f m (%s at point %d) to obstacles[%d], safe distance %.3g m", c.clearance,
@@ -135,7 +138,7 @@ PathCheck decide_status(const Robot& robot, const Scenario& scenario, const Eige
   c.within_precision = report.within_precision;
   c.position_deviation = report.position_deviation;
   c.orientation_deviation = report.orientation_deviation;
-  c.deviation_index = report.unresolved_index >= 0 ? report.unresolved_index
+  c.deviation_index = report.unresolved_index >= 0                            ? report.unresolved_index
                       : report.position_deviation > report.position_precision ? report.position_deviation_index
                                                                               : report.orientation_deviation_index;
   PinnedPieces pinned = pinned_pieces(robot, scenario);

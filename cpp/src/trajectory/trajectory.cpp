@@ -62,13 +62,14 @@ bool in_speed_range(double limit) { return limit >= kMinSpeedLimit && limit <= k
 
 // "must be between 1e-06 and 1e+06 rad/s, got 1e-200"
 std::string outside_range(const char* unit, double value) {
-  return detail::concat(" must be between ", detail::shortest(kMinSpeedLimit), " and ", detail::shortest(kMaxSpeedLimit), " ", unit,
-                        ", got ", detail::shortest(value));
+  return detail::concat(" must be between ", detail::shortest(kMinSpeedLimit), " and ",
+                        detail::shortest(kMaxSpeedLimit), " ", unit, ", got ", detail::shortest(value));
 }
 
 void check_limits(const TrajectoryLimits& limits, double rate) {
   for (int j = 0; j < kJoints; ++j) {
-    if (!in_speed_range(limits.max_velocity[j])) throw_invalid("max_velocity[", j, "]", outside_range("rad/s", limits.max_velocity[j]));
+    if (!in_speed_range(limits.max_velocity[j]))
+      throw_invalid("max_velocity[", j, "]", outside_range("rad/s", limits.max_velocity[j]));
     if (!in_speed_range(limits.max_acceleration[j]))
       throw_invalid("max_acceleration[", j, "]", outside_range("rad/s^2", limits.max_acceleration[j]));
   }
@@ -97,12 +98,14 @@ TrajectoryLimits robot_limits(const Robot& robot) {
   return limits;
 }
 
-Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPath>& q_path, const Eigen::Ref<const Eigen::VectorXd>& s_in,
-                             const TrajectoryLimits& limits, double rate) {
+Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPath>& q_path,
+                             const Eigen::Ref<const Eigen::VectorXd>& s_in, const TrajectoryLimits& limits,
+                             double rate) {
   check_limits(limits, rate);
   const Eigen::Index n = q_path.rows();
   if (n < 2) throw_invalid("q must have at least 2 points (rows), got ", n);
-  if (s_in.size() != 0 && s_in.size() != n) throw_invalid("s must have one value per point of q (", n, "), got ", s_in.size());
+  if (s_in.size() != 0 && s_in.size() != n)
+    throw_invalid("s must have one value per point of q (", n, "), got ", s_in.size());
   Eigen::VectorXd grid = s_in.size() ? Eigen::VectorXd(s_in) : Eigen::VectorXd::LinSpaced(n, 0.0, 1.0);
   const CubicSpline spline(grid, q_path);  // checks that s increases and q is finite
   const int N = static_cast<int>(n) - 1;
@@ -115,8 +118,10 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
     spline.evaluate(grid[i], nullptr, &d1(i, 0), &d2(i, 0), std::min(i, N - 1));
     for (int j = 0; j < kJoints; ++j) {
       const double v = limits.max_velocity[j], a = limits.max_acceleration[j];
-      if (d1(i, j) != 0) x_bound[i] = std::min(x_bound[i], v * v / (d1(i, j) * d1(i, j)));
-      else if (d2(i, j) != 0) x_bound[i] = std::min(x_bound[i], a / std::abs(d2(i, j)));  // u has no say here
+      if (d1(i, j) != 0)
+        x_bound[i] = std::min(x_bound[i], v * v / (d1(i, j) * d1(i, j)));
+      else if (d2(i, j) != 0)
+        x_bound[i] = std::min(x_bound[i], a / std::abs(d2(i, j)));  // u has no say here
     }
     if (std::isfinite(tool2)) {
       const double rate_s = tool_rate(robot, q_path.row(i).transpose(), d1.row(i).transpose());
@@ -130,7 +135,8 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
   // underflowed to 0 once passed for a path that stands still).
   const bool moves = (d1.array() != 0).any() || (d2.array() != 0).any();
   if (moves && !(finite_max > 0))
-    throw_invalid("q: the path's derivatives (largest |q'(s)| ", d1.cwiseAbs().maxCoeff(), " rad) leave no speed within the limits");
+    throw_invalid("q: the path's derivatives (largest |q'(s)| ", d1.cwiseAbs().maxCoeff(),
+                  " rad) leave no speed within the limits");
   if (!moves) {
     // No grid point moves any joint: the path stands still. One sample at rest.
     Trajectory still;
@@ -157,12 +163,12 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
     // keeps it a thin polygon; the forward pass clamps x_{i+1} to [0, hi_{i+1}] exactly.
     const double slack = 1e-12 * std::max(hi[i + 1], x_bound[i]);
     Polygon p(0.0, x_bound[i], -x_bound[i] / (2 * delta), hi[i + 1] / (2 * delta));
-    p.clip(-1.0, -2 * delta, slack);             // x_{i+1} = x + 2 delta u >= 0
+    p.clip(-1.0, -2 * delta, slack);            // x_{i+1} = x + 2 delta u >= 0
     p.clip(1.0, 2 * delta, hi[i + 1] + slack);  // x_{i+1} <= hi_{i+1}
     for (int j = 0; j < kJoints; ++j) {
       const double a = limits.max_acceleration[j];
-      p.clip(d2(i, j), d1(i, j), a);     //   q'' x + q' u <= a
-      p.clip(-d2(i, j), -d1(i, j), a);   // -(q'' x + q' u) <= a
+      p.clip(d2(i, j), d1(i, j), a);    //   q'' x + q' u <= a
+      p.clip(-d2(i, j), -d1(i, j), a);  // -(q'' x + q' u) <= a
     }
     hi[i] = std::min(p.max_x(), x_bound[i]);
   }
@@ -174,8 +180,10 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
     double up = (hi[i + 1] - x[i]) / (2 * delta);
     for (int j = 0; j < kJoints; ++j) {
       const double a = limits.max_acceleration[j], c1 = d1(i, j), c2 = d2(i, j);
-      if (c1 > 0) up = std::min(up, (a - c2 * x[i]) / c1);
-      else if (c1 < 0) up = std::min(up, (-a - c2 * x[i]) / c1);
+      if (c1 > 0)
+        up = std::min(up, (a - c2 * x[i]) / c1);
+      else if (c1 < 0)
+        up = std::min(up, (-a - c2 * x[i]) / c1);
     }
     x[i + 1] = std::clamp(x[i] + 2 * delta * up, 0.0, hi[i + 1]);
     u[i] = (x[i + 1] - x[i]) / (2 * delta);
@@ -197,7 +205,8 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
   }
   const double optimal = out.grid_t[N];
   if (!(optimal * rate <= kMaxSamples))
-    throw_invalid("rate: ", rate, " Hz over the optimal duration ", optimal, " s makes more than ", kMaxSamples, " samples");
+    throw_invalid("rate: ", rate, " Hz over the optimal duration ", optimal, " s makes more than ", kMaxSamples,
+                  " samples");
   out.optimal_duration = optimal;
 
   // Resample the optimum, slowed by `slow` >= 1 and rounded up to whole controller periods;
@@ -205,7 +214,8 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
   double scale = 1;  // the slow-down of the last resample: duration / optimal, >= slow
   auto resample = [&](double slow) {
     if (!(optimal * slow * rate <= 2 * kMaxSamples))
-      throw_invalid("rate: ", rate, " Hz over the duration ", optimal * slow, " s makes more than ", 2 * kMaxSamples, " samples");
+      throw_invalid("rate: ", rate, " Hz over the duration ", optimal * slow, " s makes more than ", 2 * kMaxSamples,
+                    " samples");
     const long steps = std::max(1L, static_cast<long>(std::ceil(optimal * slow * rate - 1e-9)));
     out.duration = static_cast<double>(steps) / rate;
     scale = out.duration / optimal;
@@ -263,17 +273,19 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
   return out;
 }
 
-Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPath>& q, const TrajectoryLimits& limits, double rate) {
+Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPath>& q, const TrajectoryLimits& limits,
+                             double rate) {
   return time_parameterize(robot, q, Eigen::VectorXd(), limits, rate);
 }
 
-Trajectory time_parameterize(const Robot& robot, const ExecutableReport& report, const TrajectoryLimits& limits, double rate) {
+Trajectory time_parameterize(const Robot& robot, const ExecutableReport& report, const TrajectoryLimits& limits,
+                             double rate) {
   if (!report.executable && report.coverage == 1)  // one branch covers it, the joint interpolation leaves the path
-    throw_invalid("path is not executable: between its samples the tool leaves the path by ",
-                  report.position_deviation, " m (points ", report.position_deviation_index, "-",
-                  report.position_deviation_index + 1, ", precision ", report.position_precision, ") and ",
-                  report.orientation_deviation, " rad (points ", report.orientation_deviation_index, "-",
-                  report.orientation_deviation_index + 1, ", precision ", report.orientation_precision, ")");
+    throw_invalid("path is not executable: between its samples the tool leaves the path by ", report.position_deviation,
+                  " m (points ", report.position_deviation_index, "-", report.position_deviation_index + 1,
+                  ", precision ", report.position_precision, ") and ", report.orientation_deviation, " rad (points ",
+                  report.orientation_deviation_index, "-", report.orientation_deviation_index + 1, ", precision ",
+                  report.orientation_precision, ")");
   if (!report.executable)
     throw_invalid("path is not executable: its best IK branch covers ", report.coverage * 100,
                   "% of the points (a trajectory needs one continuous branch from A to B)");

@@ -14,5 +14,18 @@ from .plan import RESULT_FIELDS, BatchSettings, plan_query
 from .queries import Query, QueryTableError, read_queries
 from .run import BatchRun, run_batch
 
-__all__ = ["ENGINES", "JOURNAL", "RESULTS", "RESULT_FIELDS", "BatchRun", "BatchSettings", "Query", "QueryTableError",
-           "make_engine", "plan_query", "read_queries", "result_schema", "run_batch"]
+__all__ = [
+    "ENGINES",
+    "JOURNAL",
+    "RESULTS",
+    "RESULT_FIELDS",
+    "BatchRun",
+    "BatchSettings",
+    "Query",
+    "QueryTableError",
+    "make_engine",
+    "plan_query",
+    "read_queries",
+    "result_schema",
+    "run_batch",
+]

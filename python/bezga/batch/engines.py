@@ -17,17 +17,25 @@ import errno
 import logging
 import os
 import signal
+from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from dataclasses import replace
 from functools import partial
-from typing import Iterator
 
 from . import plan as _plan
 from .plan import BatchSettings
 from .queries import Query
 
-__all__ = ["ENGINES", "MAX_WORKERS", "InProcessEngine", "ProcessPoolEngine", "RayEngine", "ThreadPoolEngine", "WorkerStartError",
-           "make_engine"]
+__all__ = [
+    "ENGINES",
+    "MAX_WORKERS",
+    "InProcessEngine",
+    "ProcessPoolEngine",
+    "RayEngine",
+    "ThreadPoolEngine",
+    "WorkerStartError",
+    "make_engine",
+]
 
 ENGINES = ("local", "ray")
 """The engines of ``bezga batch --engine``; ``make_engine`` also takes "pool", "threads" and "inprocess"."""
@@ -41,13 +49,17 @@ MAX_WORKERS = 1024
 
 def make_engine(name: str, *, workers: int | None = None, address: str | None = None):
     """``local`` (the thread pool; one worker: in process), ``threads``, ``pool``, ``inprocess`` or ``ray``."""
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS):
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS
+    ):
         raise ValueError(f"workers must be an integer between 1 and {MAX_WORKERS}, got {workers!r}")
     if address is not None and name != "ray":
         raise ValueError(f"address is for the ray engine only, got engine {name!r}")
     if address is not None and workers is not None:
-        raise ValueError(f"workers is for this machine (or a local Ray), got {workers} with address {address!r}: "
-                         "a cluster's queries run on all its CPUs")
+        raise ValueError(
+            f"workers is for this machine (or a local Ray), got {workers} with address {address!r}: "
+            "a cluster's queries run on all its CPUs"
+        )
     if name == "local":
         name = "inprocess" if workers == 1 else "threads"
     if name == "pool":
@@ -64,7 +76,7 @@ def make_engine(name: str, *, workers: int | None = None, address: str | None = 
 def chunks(queries: list[Query], workers: int, largest: int) -> list[list[Query]]:
     """Small pieces of work: a few per worker for balance, no more than ``largest`` queries each."""
     size = max(1, min(largest, len(queries) // (4 * max(1, workers))))
-    return [queries[i:i + size] for i in range(0, len(queries), size)]
+    return [queries[i : i + size] for i in range(0, len(queries), size)]
 
 
 class InProcessEngine:
@@ -145,8 +157,7 @@ class ProcessPoolEngine:
         settings = replace(settings, threads=1)
         context = multiprocessing.get_context("forkserver")
         context.set_forkserver_preload(["bezga.batch.plan"])  # imported once in the server, not per worker
-        pool = ProcessPoolExecutor(self.workers, mp_context=context,
-                                   initializer=_start_worker, initargs=(settings,))
+        pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=_start_worker, initargs=(settings,))
         yield from _pooled(pool, _worker_chunk, chunks(queries, self.workers, self.largest_chunk), self.workers)
 
 
@@ -184,6 +195,7 @@ class RayEngine:
 
     def run(self, settings: BatchSettings, queries: list[Query]) -> Rows:
         import ray
+
         if not queries:
             return
         started = not ray.is_initialized()
@@ -194,8 +206,9 @@ class RayEngine:
                 ray.init(address=self.address, **options)
             else:
                 # "local": a new Ray of our own, even where `ray start` left a cluster on this machine
-                ray.init(address="local", num_cpus=self.workers or os.cpu_count() or 1, include_dashboard=False,
-                         **options)
+                ray.init(
+                    address="local", num_cpus=self.workers or os.cpu_count() or 1, include_dashboard=False, **options
+                )
         pending: dict = {}
         try:
             task = ray.remote(num_cpus=1)(_plan.plan_chunk)

@@ -83,18 +83,32 @@ class Journal:
 def result_schema(id_type: str):
     import pyarrow as pa
 
-    types = {"id": pa.int64() if id_type == "int64" else pa.string(), "status": pa.string(), "reason": pa.string(),
-             "success": pa.bool_(),
-             "fitness": pa.float64(), "switches": pa.int64(), "total_available": pa.int64(),
-             "min_clearance": pa.float64(), "coverage": pa.float64(), "one_branch": pa.bool_(),
-             "arm_clearance": pa.float64(), "order": pa.int64(), "seed": pa.uint64(), "objective": pa.string(),
-             "time_s": pa.float64(), "control_points": pa.list_(pa.list_(pa.float64())), "log": pa.string(),
-             "error": pa.string()}
+    types = {
+        "id": pa.int64() if id_type == "int64" else pa.string(),
+        "status": pa.string(),
+        "reason": pa.string(),
+        "success": pa.bool_(),
+        "fitness": pa.float64(),
+        "switches": pa.int64(),
+        "total_available": pa.int64(),
+        "min_clearance": pa.float64(),
+        "coverage": pa.float64(),
+        "one_branch": pa.bool_(),
+        "arm_clearance": pa.float64(),
+        "order": pa.int64(),
+        "seed": pa.uint64(),
+        "objective": pa.string(),
+        "time_s": pa.float64(),
+        "control_points": pa.list_(pa.list_(pa.float64())),
+        "log": pa.string(),
+        "error": pa.string(),
+    }
     return pa.schema([(name, types[name]) for name in RESULT_FIELDS])
 
 
-def write_results(out: Path, queries: list[Query], keys: list[str], done: dict[str, dict],
-                  id_type: str) -> tuple[Path, int]:
+def write_results(
+    out: Path, queries: list[Query], keys: list[str], done: dict[str, dict], id_type: str
+) -> tuple[Path, int]:
     """Write DIR/results.parquet: the finished queries, in the table's order. Returns (path, rows)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
@@ -163,10 +177,26 @@ def _entry(line: bytes) -> tuple[str, dict]:
 
 
 _INT64 = (-(2**63), 2**63 - 1)
-_KINDS = {"id": "id", "status": "status", "reason": "str", "success": "bool", "fitness": "float", "switches": "int",
-          "total_available": "int", "min_clearance": "float", "coverage": "float", "one_branch": "bool",
-          "arm_clearance": "float", "order": "int", "seed": "uint", "objective": "str", "time_s": "float",
-          "control_points": "points", "log": "str", "error": "str"}
+_KINDS = {
+    "id": "id",
+    "status": "status",
+    "reason": "str",
+    "success": "bool",
+    "fitness": "float",
+    "switches": "int",
+    "total_available": "int",
+    "min_clearance": "float",
+    "coverage": "float",
+    "one_branch": "bool",
+    "arm_clearance": "float",
+    "order": "int",
+    "seed": "uint",
+    "objective": "str",
+    "time_s": "float",
+    "control_points": "points",
+    "log": "str",
+    "error": "str",
+}
 
 
 def check_row(row) -> None:
@@ -176,8 +206,18 @@ def check_row(row) -> None:
         raise ValueError(f"row: expected an object, got {type(row).__name__}")
     if set(row) != set(RESULT_FIELDS):
         missing, extra = set(RESULT_FIELDS) - set(row), set(row) - set(RESULT_FIELDS)
-        raise ValueError("row: " + "; ".join(filter(None, [f"missing {', '.join(sorted(missing))}" if missing else "",
-                                                           f"unknown {', '.join(sorted(map(str, extra)))[:100]}" if extra else ""])))
+        raise ValueError(
+            "row: "
+            + "; ".join(
+                filter(
+                    None,
+                    [
+                        f"missing {', '.join(sorted(missing))}" if missing else "",
+                        f"unknown {', '.join(sorted(map(str, extra)))[:100]}" if extra else "",
+                    ],
+                )
+            )
+        )
     for name in RESULT_FIELDS:
         value, kind = row[name], _KINDS[name]
         if value is None and name not in ("id", "status"):
@@ -201,17 +241,17 @@ def _is(kind: str, value) -> bool:
     if kind == "uint":
         return integer and 0 <= value < 2**64
     if kind == "float":
-        return isinstance(value, numbers.Real) and not isinstance(value, bool) and (
-            not integer or abs(value) <= 2**53)
+        return isinstance(value, numbers.Real) and not isinstance(value, bool) and (not integer or abs(value) <= 2**53)
     if kind == "str":
         return isinstance(value, str)
     if kind == "points":
         return isinstance(value, list) and all(
-            isinstance(p, list) and len(p) == 3 and all(_is("float", x) and math.isfinite(x) for x in p) for p in value)
+            isinstance(p, list) and len(p) == 3 and all(_is("float", x) and math.isfinite(x) for x in p) for p in value
+        )
     return False
 
 
-def lock_folder(out: Path) -> "FolderLock":
+def lock_folder(out: Path) -> FolderLock:
     """An exclusive flock on ``DIR/batch.lock`` (a regular file, not a link), with this process's id
     in it; ValueError naming the process that holds it. Closing the returned lock removes the file
     and unlocks, so no lock file outlives its batch; one left by a batch that was killed holds a
@@ -238,8 +278,10 @@ def _lock(fd: int, path: Path, out: Path) -> bool:
         fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
         holder = os.pread(fd, 64, 0).decode("ascii", "replace").strip()
-        raise ValueError(f"{out}: another bezga batch is writing this folder (process {holder or 'unknown'}, "
-                         f"lock {path}); wait for it to finish or choose another --out") from None
+        raise ValueError(
+            f"{out}: another bezga batch is writing this folder (process {holder or 'unknown'}, "
+            f"lock {path}); wait for it to finish or choose another --out"
+        ) from None
     try:
         if os.stat(path, follow_symlinks=False).st_ino != os.fstat(fd).st_ino:
             return False
@@ -247,8 +289,11 @@ def _lock(fd: int, path: Path, out: Path) -> bool:
         return False
     stale = os.pread(fd, 64, 0).decode("ascii", "replace").strip()
     if stale and not _running(stale):
-        print(f"bezga: warning: {printable(str(path))}: a stale lock of process {printable(stale)}, which no longer "
-              "runs; taken over", file=sys.stderr)
+        print(
+            f"bezga: warning: {printable(str(path))}: a stale lock of process {printable(stale)}, which no longer "
+            "runs; taken over",
+            file=sys.stderr,
+        )
     os.ftruncate(fd, 0)
     os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
     return True

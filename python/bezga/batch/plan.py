@@ -23,9 +23,26 @@ from .queries import AXES, NotText, Query
 
 __all__ = ["BatchSettings", "RESULT_FIELDS", "cancel_running", "plan_chunk", "plan_query"]
 
-RESULT_FIELDS = ("id", "status", "reason", "success", "fitness", "switches", "total_available", "min_clearance",
-                 "coverage", "one_branch", "arm_clearance", "order", "seed", "objective", "time_s", "control_points",
-                 "log", "error")
+RESULT_FIELDS = (
+    "id",
+    "status",
+    "reason",
+    "success",
+    "fitness",
+    "switches",
+    "total_available",
+    "min_clearance",
+    "coverage",
+    "one_branch",
+    "arm_clearance",
+    "order",
+    "seed",
+    "objective",
+    "time_s",
+    "control_points",
+    "log",
+    "error",
+)
 """The columns of results.parquet, in order (types in bezga.batch.journal). ``status`` is the plan's own
 (PlanResult.status: "executable", "infeasible", "not-found") or "error" for a query that could not be
 planned; ``success`` is ``status == "executable"``."""
@@ -59,9 +76,17 @@ class BatchSettings:
 
         ga = asdict(self.ga)
         ga.pop("threads")
-        text = json.dumps({"robot": self.robot.to_dict(), "scenario": asdict(self.scenario), "ga": ga,
-                           "order": self.order, "bezga": bezga.__version__, "columns": RESULT_FIELDS},
-                          sort_keys=True)
+        text = json.dumps(
+            {
+                "robot": self.robot.to_dict(),
+                "scenario": asdict(self.scenario),
+                "ga": ga,
+                "order": self.order,
+                "bezga": bezga.__version__,
+                "columns": RESULT_FIELDS,
+            },
+            sort_keys=True,
+        )
         return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -150,8 +175,10 @@ def resolve(settings: BatchSettings, query: Query) -> tuple[Scenario, GAConfig, 
     elif settings.order is not None:
         order = settings.order
     else:
-        raise ValueError("order is missing, and the settings list several orders (give one in the settings' "
-                         "`orders` or an order per query)")
+        raise ValueError(
+            "order is missing, and the settings list several orders (give one in the settings' "
+            "`orders` or an order per query)"
+        )
     if not 1 <= order <= 10:
         raise ValueError(f"order must be between 1 and 10, got {order}")
     ga = settings.ga
@@ -164,13 +191,16 @@ def resolve(settings: BatchSettings, query: Query) -> tuple[Scenario, GAConfig, 
 
         check_loggable(scenario.points)
     if want_log and not _FILE_NAME.fullmatch(str(query.id)):
-        raise ValueError(f"log: id {query.id!r} cannot name a log file (letters, digits, '.', '_' and '-' only, "
-                         f"not first '.' or '-', at most 200)")
+        raise ValueError(
+            f"log: id {query.id!r} cannot name a log file (letters, digits, '.', '_' and '-' only, "
+            f"not first '.' or '-', at most 200)"
+        )
     return scenario, ga, order, want_log
 
 
-def _plan_into(row: dict, robot: Robot, scenario: Scenario, ga: GAConfig, order: int, want_log: bool,
-               query: Query) -> None:
+def _plan_into(
+    row: dict, robot: Robot, scenario: Scenario, ga: GAConfig, order: int, want_log: bool, query: Query
+) -> None:
     import bezga
 
     planner = bezga.Planner(robot, scenario, ga)
@@ -184,15 +214,27 @@ def _plan_into(row: dict, robot: Robot, scenario: Scenario, ga: GAConfig, order:
     if result.interrupted:  # cancelled part way: not this query's result
         raise Cancelled
     clearance = result.min_clearance
-    row.update(status=result.status, reason=result.reason, success=result.status == "executable",
-               fitness=float(result.best_fitness), switches=int(result.switches),
-               total_available=int(result.total_available),
-               min_clearance=float(clearance.min()) if len(clearance) else None,
-               control_points=result.control_points.tolist())
-    report = bezga.analyse_path(robot, result.path, rpy=scenario.rpy, goal_rpy=scenario.goal_rpy,
-                                obstacles=scenario.obstacles, safe_distance=scenario.safe_distance)
-    row.update(coverage=float(report.coverage), one_branch=bool(report.executable),
-               arm_clearance=float(report.arm_clearance))
+    row.update(
+        status=result.status,
+        reason=result.reason,
+        success=result.status == "executable",
+        fitness=float(result.best_fitness),
+        switches=int(result.switches),
+        total_available=int(result.total_available),
+        min_clearance=float(clearance.min()) if len(clearance) else None,
+        control_points=result.control_points.tolist(),
+    )
+    report = bezga.analyse_path(
+        robot,
+        result.path,
+        rpy=scenario.rpy,
+        goal_rpy=scenario.goal_rpy,
+        obstacles=scenario.obstacles,
+        safe_distance=scenario.safe_distance,
+    )
+    row.update(
+        coverage=float(report.coverage), one_branch=bool(report.executable), arm_clearance=float(report.arm_clearance)
+    )
     if want_log:
         row["log"] = f"logs/{query.id}.mcap"
         row[LOG_BYTES] = _log_bytes(result, robot, scenario, ga, query)
@@ -201,8 +243,13 @@ def _plan_into(row: dict, robot: Robot, scenario: Scenario, ga: GAConfig, order:
 def _log_bytes(result, robot, scenario, ga, query: Query) -> bytes:
     from ..io.log import encode_log
 
-    return encode_log(result, robot=robot, scenario=scenario, ga=ga,
-                      extra={"experiment": "batch", "batch_id": query.id, "batch_row": query.index})
+    return encode_log(
+        result,
+        robot=robot,
+        scenario=scenario,
+        ga=ga,
+        extra={"experiment": "batch", "batch_id": query.id, "batch_row": query.index},
+    )
 
 
 # -- cells --------------------------------------------------------------------------------------
@@ -274,8 +321,9 @@ def _boxes(value) -> tuple[Box, ...]:
         try:
             value = json.loads(value)
         except json.JSONDecodeError as exc:
-            raise ValueError(f"obstacles must be a JSON array [[xmin, ymin, zmin, xmax, ymax, zmax], ...], "
-                             f"got {value!r} ({exc.msg})") from None
+            raise ValueError(
+                f"obstacles must be a JSON array [[xmin, ymin, zmin, xmax, ymax, zmax], ...], got {value!r} ({exc.msg})"
+            ) from None
     if not isinstance(value, (list, tuple)):
         raise ValueError(f"obstacles must be a list of [xmin, ymin, zmin, xmax, ymax, zmax], got {value!r}")
     check_obstacle_count(len(value))

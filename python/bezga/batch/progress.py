@@ -26,8 +26,14 @@ class BatchProgress:
             from rich.console import Console
             from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-            self._bar = Progress(TextColumn("batch"), BarColumn(), MofNCompleteColumn(),
-                                 TextColumn("{task.fields[info]}"), TimeElapsedColumn(), console=Console(stderr=True))
+            self._bar = Progress(
+                TextColumn("batch"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TextColumn("{task.fields[info]}"),
+                TimeElapsedColumn(),
+                console=Console(stderr=True),
+            )
             self._bar.__enter__()
             self._task = self._bar.add_task("batch", total=self.total, completed=self.done, info=self._info())
         return self
@@ -55,8 +61,10 @@ class BatchProgress:
         return self.ran / elapsed if elapsed > 0 else 0.0
 
     def _info(self) -> str:
-        return (f"done {self.done - self.failed}, failed {self.failed}, remaining {self.total - self.done}, "
-                f"{self.rate:.1f} queries/s")
+        return (
+            f"done {self.done - self.failed}, failed {self.failed}, remaining {self.total - self.done}, "
+            f"{self.rate:.1f} queries/s"
+        )
 
 
 def _is_terminal(stream) -> bool:

@@ -53,8 +53,9 @@ class Query:
 
     def key(self, settings_digest: str) -> str:
         """What a finished result is matched on: the row's cells and the shared settings."""
-        text = json.dumps({"id": self.id, "cells": self.cells, "settings": settings_digest}, sort_keys=True,
-                          default=_json_default)
+        text = json.dumps(
+            {"id": self.id, "cells": self.cells, "settings": settings_digest}, sort_keys=True, default=_json_default
+        )
         return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -66,10 +67,16 @@ def read_queries(path) -> tuple[list[Query], str]:
     path = Path(path)
     table, not_text = _read_table(path)
     columns = list(table.column_names)
-    problems = [f"column {c!r} appears {columns.count(c)} times: which one is meant?"
-                for c in dict.fromkeys(columns) if columns.count(c) > 1]
-    problems += [f"unknown column {printable(repr(c))} (known: {', '.join(_KNOWN)})"
-                 for c in dict.fromkeys(columns) if c not in _KNOWN]
+    problems = [
+        f"column {c!r} appears {columns.count(c)} times: which one is meant?"
+        for c in dict.fromkeys(columns)
+        if columns.count(c) > 1
+    ]
+    problems += [
+        f"unknown column {printable(repr(c))} (known: {', '.join(_KNOWN)})"
+        for c in dict.fromkeys(columns)
+        if c not in _KNOWN
+    ]
     for vector in VECTORS:
         flat = [f"{vector}_{a}" for a in AXES]
         has_flat = [c for c in flat if c in columns]
@@ -77,8 +84,10 @@ def read_queries(path) -> tuple[list[Query], str]:
             problems.append(f"{vector} is given twice: as column {vector!r} and as {', '.join(has_flat)}")
         elif vector not in columns and len(has_flat) != 3:
             missing = [c for c in flat if c not in columns]
-            problems.append(f"missing column {'s' if len(missing) > 1 else ''}{', '.join(missing)} "
-                            f"(or one column {vector!r} of three numbers)")
+            problems.append(
+                f"missing column {'s' if len(missing) > 1 else ''}{', '.join(missing)} "
+                f"(or one column {vector!r} of three numbers)"
+            )
     if table.num_rows == 0:
         problems.append("no rows: nothing to plan")
     bad_ids = sorted(row for row, column in not_text if column == "id")
@@ -92,8 +101,9 @@ def read_queries(path) -> tuple[list[Query], str]:
     rows = table.to_pylist()
     for (row, column), cell in not_text.items():
         rows[row][column] = cell  # the row's error, when it runs
-    queries = [Query(index=i, id=ids[i], cells={k: v for k, v in row.items() if k != "id"})
-               for i, row in enumerate(rows)]
+    queries = [
+        Query(index=i, id=ids[i], cells={k: v for k, v in row.items() if k != "id"}) for i, row in enumerate(rows)
+    ]
     return queries, id_type
 
 
@@ -102,8 +112,9 @@ def _read_table(path: Path):
 
     suffix = path.suffix.lower()
     if suffix not in (".csv", ".parquet", ".pq"):
-        raise QueryTableError(f"{path}: the queries table must be a .csv or .parquet file, "
-                              f"got {suffix or 'no extension'!r}")
+        raise QueryTableError(
+            f"{path}: the queries table must be a .csv or .parquet file, got {suffix or 'no extension'!r}"
+        )
     try:
         stream = open_input(path, what="queries table")  # FileNotFoundError passes through
     except InputFileError as exc:
@@ -123,7 +134,9 @@ def _read_table(path: Path):
             message = str(exc)
             if "straddling" in message:  # Arrow's words for a row longer than a block
                 message = f"a row longer than {_CSV_BLOCK // 2**20} MB (a cell that large is not a query)"
-            raise QueryTableError(f"{path}: cannot be read as {suffix[1:].upper()}: {printable(message)[:300]}") from None
+            raise QueryTableError(
+                f"{path}: cannot be read as {suffix[1:].upper()}: {printable(message)[:300]}"
+            ) from None
 
 
 @dataclass(frozen=True)
@@ -152,19 +165,27 @@ def _read_csv(path: Path, stream):
     # since one stray "3.5" would make Arrow read the whole column as doubles and round big seeds.
     # They are read as bytes and decoded here, as is any column that Arrow reads as bytes because of
     # one cell that is not UTF-8, so that only that cell's row fails (``_decode_binary``).
-    options = pcsv.ConvertOptions(null_values=[""], strings_can_be_null=True,
-                                  column_types={name: pa.binary() for name in _TEXT_COLUMNS})
+    options = pcsv.ConvertOptions(
+        null_values=[""], strings_can_be_null=True, column_types={name: pa.binary() for name in _TEXT_COLUMNS}
+    )
     bad_rows: list = []
 
     def skip_and_note(row) -> str:  # an extra or a missing field: noted with its line, then refused below
         bad_rows.append(row)
         return "skip"
 
-    table = pcsv.read_csv(stream, read_options=pcsv.ReadOptions(block_size=_CSV_BLOCK, use_threads=False),
-                          parse_options=pcsv.ParseOptions(invalid_row_handler=skip_and_note), convert_options=options)
+    table = pcsv.read_csv(
+        stream,
+        read_options=pcsv.ReadOptions(block_size=_CSV_BLOCK, use_threads=False),
+        parse_options=pcsv.ParseOptions(invalid_row_handler=skip_and_note),
+        convert_options=options,
+    )
     if bad_rows:
-        shown = "; ".join(f"line {r.number if r.number is not None else '?'}: expected {r.expected_columns} fields, "
-                          f"got {r.actual_columns} ({printable(r.text[:60])!s})" for r in bad_rows[:3])
+        shown = "; ".join(
+            f"line {r.number if r.number is not None else '?'}: expected {r.expected_columns} fields, "
+            f"got {r.actual_columns} ({printable(r.text[:60])!s})"
+            for r in bad_rows[:3]
+        )
         more = f" (and {len(bad_rows) - 3} more rows)" if len(bad_rows) > 3 else ""
         raise QueryTableError(f"{path}: {shown}{more}")
     return _decode_binary(table)
@@ -230,8 +251,10 @@ def _ids(table, problems: list[str]) -> tuple[list, str]:
         if pa.types.is_uint64(kind):
             big = [i for i, v in enumerate(column.to_pylist()) if v is not None and v > 2**63 - 1]
             if big:
-                problems.append(f"id: {column[big[0]].as_py()} in row {_few(big)} is beyond the int64 ids of "
-                                f"results.parquet (at most {2**63 - 1}); write such ids as strings")
+                problems.append(
+                    f"id: {column[big[0]].as_py()} in row {_few(big)} is beyond the int64 ids of "
+                    f"results.parquet (at most {2**63 - 1}); write such ids as strings"
+                )
                 return [], "int64"
     elif pa.types.is_string(kind) or pa.types.is_large_string(kind):
         id_type = "string"

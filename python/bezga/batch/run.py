@@ -9,8 +9,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..io.config import RunConfig, load_config
-from .engines import make_engine
 from ..io.files import printable
+from .engines import make_engine
 from .journal import Journal, lock_folder, write_results
 from .plan import BatchSettings
 from .progress import BatchProgress
@@ -36,8 +36,17 @@ class BatchRun:
     journal_problems: tuple[str, ...] = ()  # journal lines skipped ("file:line: reason"); their queries ran again
 
 
-def run_batch(queries, settings, out, *, engine: str = "local", workers: int | None = None,
-              address: str | None = None, quiet: bool = True, retry_failed: bool = False) -> BatchRun:
+def run_batch(
+    queries,
+    settings,
+    out,
+    *,
+    engine: str = "local",
+    workers: int | None = None,
+    address: str | None = None,
+    quiet: bool = True,
+    retry_failed: bool = False,
+) -> BatchRun:
     """Plan the queries table ``queries`` (a .csv or .parquet path) under ``settings`` (a run file's
     path or a RunConfig) into the folder ``out``.
 
@@ -47,12 +56,16 @@ def run_batch(queries, settings, out, *, engine: str = "local", workers: int | N
     does not change unless the query or the settings do); ``retry_failed`` plans those again.
     """
     t0 = time.perf_counter()
-    config = settings if isinstance(settings, RunConfig) else load_config(settings, check_reach=False)  # each query's own ends are checked
+    config = (
+        settings if isinstance(settings, RunConfig) else load_config(settings, check_reach=False)
+    )  # each query's own ends are checked
     base = BatchSettings.from_config(config)
     table, id_type = read_queries(queries)
     if base.order is None and "order" not in table[0].cells:
-        raise QueryTableError(f"{queries}: missing column 'order' (the settings list several orders: "
-                              f"{', '.join(map(str, config.orders))}; give one there or an order per query)")
+        raise QueryTableError(
+            f"{queries}: missing column 'order' (the settings list several orders: "
+            f"{', '.join(map(str, config.orders))}; give one there or an order per query)"
+        )
     runner = make_engine(engine, workers=workers, address=address)  # Ray missing: refused here, nothing written
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -60,16 +73,27 @@ def run_batch(queries, settings, out, *, engine: str = "local", workers: int | N
         return _run(out, config, base, table, id_type, runner, quiet, t0, retry_failed)
 
 
-def _run(out: Path, config, base: BatchSettings, table, id_type: str, runner, quiet: bool, t0: float,
-         retry_failed: bool = False) -> BatchRun:
+def _run(
+    out: Path,
+    config,
+    base: BatchSettings,
+    table,
+    id_type: str,
+    runner,
+    quiet: bool,
+    t0: float,
+    retry_failed: bool = False,
+) -> BatchRun:
     digest = base.digest()
     keys = [q.key(digest) for q in table]
     journal = Journal(out)
     for q, key in zip(table, keys):  # a valid row under another query's key (ids swapped by hand): run it again
         row = journal.done.get(key)
         if row is not None and row["id"] != q.id:
-            journal.problems.append(f"{journal.path}: the row for id {printable(repr(q.id))[:40]} holds id "
-                                    f"{printable(repr(row['id']))[:40]}")
+            journal.problems.append(
+                f"{journal.path}: the row for id {printable(repr(q.id))[:40]} holds id "
+                f"{printable(repr(row['id']))[:40]}"
+            )
             del journal.done[key]
     for problem in journal.problems:
         print(f"bezga: warning: {printable(problem)}; skipped, that query runs again", file=sys.stderr)
@@ -79,8 +103,9 @@ def _run(out: Path, config, base: BatchSettings, table, id_type: str, runner, qu
 
     todo = [q for q, key in zip(table, keys) if not done(key)]
     key_of = {q.index: key for q, key in zip(table, keys)}
-    progress = BatchProgress(len(table), done=len(table) - len(todo), quiet=quiet,
-                             failed=_failed(journal, [k for k in keys if done(k)]))
+    progress = BatchProgress(
+        len(table), done=len(table) - len(todo), quiet=quiet, failed=_failed(journal, [k for k in keys if done(k)])
+    )
     try:
         with journal, progress, contextlib.closing(runner.run(base, todo)) as rows:
             for query, row in rows:
@@ -96,10 +121,19 @@ def _run(out: Path, config, base: BatchSettings, table, id_type: str, runner, qu
 
 def _finish(out, table, keys, journal, id_type, runner, progress, todo: int, t0: float, interrupted: bool) -> BatchRun:
     path, written = write_results(out, table, keys, journal.done, id_type)
-    return BatchRun(out=out, results=path, queries=len(table), written=written, ran=progress.ran,
-                    skipped=len(table) - todo, failed=_failed(journal, keys), engine=runner.name,
-                    wall_time=time.perf_counter() - t0, interrupted=interrupted,
-                    journal_problems=tuple(journal.problems))
+    return BatchRun(
+        out=out,
+        results=path,
+        queries=len(table),
+        written=written,
+        ran=progress.ran,
+        skipped=len(table) - todo,
+        failed=_failed(journal, keys),
+        engine=runner.name,
+        wall_time=time.perf_counter() - t0,
+        interrupted=interrupted,
+        journal_problems=tuple(journal.problems),
+    )
 
 
 def _failed(journal, keys) -> int:

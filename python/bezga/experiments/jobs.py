@@ -18,15 +18,24 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..io.files import copy_atomic, make_folder, write_text
 from ..io.config import SEED_GOAL, SEED_START, RunConfig
+from ..io.files import copy_atomic, make_folder, write_text
 from ..result import PlanResult
 from ..robot import Robot
 from ..survey import Survey, straight_line, survey
 from . import summary as _summary
 
-__all__ = ["SEED_POINTS", "PlanRun", "RunProgress", "check_plan", "plan_logged", "run_plan", "run_survey",
-           "trajectory_for", "write_log_for"]
+__all__ = [
+    "SEED_POINTS",
+    "PlanRun",
+    "RunProgress",
+    "check_plan",
+    "plan_logged",
+    "run_plan",
+    "run_survey",
+    "trajectory_for",
+    "write_log_for",
+]
 
 SEED_POINTS = 1000
 
@@ -63,9 +72,15 @@ class RunProgress:
             from rich.console import Console
             from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-            self._bar = Progress(TextColumn("{task.description:<28}"), BarColumn(), MofNCompleteColumn(),
-                                 TextColumn("{task.fields[info]}"), TimeElapsedColumn(),
-                                 console=Console(file=self._stream), transient=True)
+            self._bar = Progress(
+                TextColumn("{task.description:<28}"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TextColumn("{task.fields[info]}"),
+                TimeElapsedColumn(),
+                console=Console(file=self._stream),
+                transient=True,
+            )
             self._bar.__enter__()
             self._runs = self._bar.add_task("runs", total=self._total, info="")
             self._gens = self._bar.add_task("generations", total=1, info="", visible=False)
@@ -94,8 +109,9 @@ class RunProgress:
         if self._bar is not None:
             self._bar.advance(self._runs)
         elif not self.quiet:
-            self._plain(f"run {self._done} of {self._total} done: {self._label} "
-                        f"({time.perf_counter() - self._started:.1f} s)")
+            self._plain(
+                f"run {self._done} of {self._total} done: {self._label} ({time.perf_counter() - self._started:.1f} s)"
+            )
 
     def note(self, text: str) -> None:
         if self._bar is not None:
@@ -139,17 +155,19 @@ def check_plan(config: RunConfig) -> None:
     out of reach, ...), a log too large to write, more memory than the machine has. The core
     checks the GA's own memory again when it plans (cpp/src/memory.cpp)."""
     import bezga
-    from .._machine import check_fits
-    from ..io.log import LOG_BYTES_PER_POINT, check_loggable
 
     from .. import _core
+    from .._machine import check_fits
+    from ..io.log import LOG_BYTES_PER_POINT, check_loggable
 
     bezga.Planner(config.robot, config.scenario, config.ga)
     points, ga = config.scenario.points, config.ga
     threads = _core.resolve_threads(ga.threads)  # OMP_NUM_THREADS for 0, refused beyond 1024
     for order in config.orders:  # the core's own estimate; plan() checks it again (C++ users)
-        check_fits(_core.plan_memory_bytes(ga.population, order, points, threads),
-                   f"ga.population {ga.population} x scenario.points {points} at order {order}")
+        check_fits(
+            _core.plan_memory_bytes(ga.population, order, points, threads),
+            f"ga.population {ga.population} x scenario.points {points} at order {order}",
+        )
     check_loggable(points)
     # The log as JSON and bytes at once while it is encoded, a few times the file.
     check_fits(4 * points * LOG_BYTES_PER_POINT, f"scenario.points = {points:,}: logging the run")
@@ -158,6 +176,7 @@ def check_plan(config: RunConfig) -> None:
 def run_plan(config: RunConfig, out=None, *, quiet: bool = False) -> PlanRun:
     """Plan every order of a run file into ``out`` (default: the file's ``output``)."""
     import bezga
+
     from ..viz import plots
 
     t0 = time.perf_counter()
@@ -170,8 +189,19 @@ def run_plan(config: RunConfig, out=None, *, quiet: bool = False) -> PlanRun:
     results: dict[int, PlanResult] = {}
     with RunProgress(len(config.orders), quiet=quiet) as progress:
         for order in config.orders:
-            results[order], path = plan_logged(planner, order, f"order {order}", logs_dir / f"order{order}.mcap",
-                                         robot, scenario, ga, robot.name, "plan", progress, segments=config.segments)
+            results[order], path = plan_logged(
+                planner,
+                order,
+                f"order {order}",
+                logs_dir / f"order{order}.mcap",
+                robot,
+                scenario,
+                ga,
+                robot.name,
+                "plan",
+                progress,
+                segments=config.segments,
+            )
             logs.append(path)
 
     figures: list[Path] = []
@@ -182,37 +212,70 @@ def run_plan(config: RunConfig, out=None, *, quiet: bool = False) -> PlanRun:
 
     labelled = {f"order {o}": r for o, r in results.items()}
     plots.plot_fitness(labelled, fig("fitness.png"))
-    plots.plot_path_3d({"straight line": straight, **labelled}, fig("paths.png"), obstacles=scenario.obstacles,
-                       safe_distance=scenario.safe_distance)
-    plots.plot_availability(straight.available, fig("straight-line-configurations.png"),
-                            f"Straight line: {straight.total_available} configurations")
+    plots.plot_path_3d(
+        {"straight line": straight, **labelled},
+        fig("paths.png"),
+        obstacles=scenario.obstacles,
+        safe_distance=scenario.safe_distance,
+    )
+    plots.plot_availability(
+        straight.available,
+        fig("straight-line-configurations.png"),
+        f"Straight line: {straight.total_available} configurations",
+    )
     for order, r in results.items():
         plots.plot_fitness_and_availability(r, fig(f"order{order}.png"), f"Order {order}")
         if len(scenario.obstacles) == 1:
-            plots.plot_avoidance(straight, r, scenario.obstacles[0], scenario.safe_distance,
-                                 fig(f"order{order}-avoidance.png"))
+            plots.plot_avoidance(
+                straight, r, scenario.obstacles[0], scenario.safe_distance, fig(f"order{order}-avoidance.png")
+            )
     plots.plot_joint_angles({"straight line": straight, **labelled}, fig("joint-angles.png"))
 
     if config.source and Path(config.source).is_file():
         copy_atomic(config.source, out / "config.toml")
     trajectories, trajectory_files, lines = {}, [], []
     for label, result, log in [("straight line", straight, logs[0])] + [
-            (f"order {o}", r, p) for (o, r), p in zip(results.items(), logs[1:])]:
+        (f"order {o}", r, p) for (o, r), p in zip(results.items(), logs[1:])
+    ]:
         trajectory = trajectory_for(result, robot, scenario)
         written = []
         if trajectory is not None:
             trajectories[label] = trajectory
-            written = [trajectory.write_csv(log.with_name(f"{log.stem}-trajectory.csv")),
-                       trajectory.write_parquet(log.with_name(f"{log.stem}-trajectory.parquet"))]
+            written = [
+                trajectory.write_csv(log.with_name(f"{log.stem}-trajectory.csv")),
+                trajectory.write_parquet(log.with_name(f"{log.stem}-trajectory.parquet")),
+            ]
             trajectory_files += written
         lines += _summary.run_lines(label, result, trajectory, [_relative(f, out) for f in written])
     summary_path = out / "summary.md"
     wall = time.perf_counter() - t0
-    write_text(summary_path, _summary.plan_summary(config, straight, results, figures=figures, logs=logs, out=out,
-                                                    version=bezga.__version__, date=now_text(), wall_time=wall))
-    return PlanRun(config=config, out=out, straight=straight, results=results, figures=figures, logs=logs,
-                   summary=summary_path, wall_time=wall, trajectories=trajectories, trajectory_files=trajectory_files,
-                   lines=lines)
+    write_text(
+        summary_path,
+        _summary.plan_summary(
+            config,
+            straight,
+            results,
+            figures=figures,
+            logs=logs,
+            out=out,
+            version=bezga.__version__,
+            date=now_text(),
+            wall_time=wall,
+        ),
+    )
+    return PlanRun(
+        config=config,
+        out=out,
+        straight=straight,
+        results=results,
+        figures=figures,
+        logs=logs,
+        summary=summary_path,
+        wall_time=wall,
+        trajectories=trajectories,
+        trajectory_files=trajectory_files,
+        lines=lines,
+    )
 
 
 def _relative(path: Path, root: Path) -> str:
@@ -225,8 +288,9 @@ def _relative(path: Path, root: Path) -> str:
 # -- bezga survey ---------------------------------------------------------------------------------
 
 
-def run_survey(robot: Robot, start=SEED_START, goal=SEED_GOAL, *, points: int = SEED_POINTS, rpy=(0.0, 0.0, 0.0),
-               out=None) -> tuple[Survey, list[Path]]:
+def run_survey(
+    robot: Robot, start=SEED_START, goal=SEED_GOAL, *, points: int = SEED_POINTS, rpy=(0.0, 0.0, 0.0), out=None
+) -> tuple[Survey, list[Path]]:
     """The straight line's survey (section 4.1) and, with ``out``, its figures (like Figures 3 and 4)."""
     line = survey(robot, straight_line(start, goal, points), rpy)
     figures: list[Path] = []
@@ -244,8 +308,19 @@ def run_survey(robot: Robot, start=SEED_START, goal=SEED_GOAL, *, points: int = 
 # -- helpers --------------------------------------------------------------------------------------
 
 
-def plan_logged(planner, order: int, label: str, log_path: Path, robot, scenario, ga, preset: str, experiment: str,
-          progress: RunProgress, segments: int | str = "auto") -> tuple[PlanResult, Path]:
+def plan_logged(
+    planner,
+    order: int,
+    label: str,
+    log_path: Path,
+    robot,
+    scenario,
+    ga,
+    preset: str,
+    experiment: str,
+    progress: RunProgress,
+    segments: int | str = "auto",
+) -> tuple[PlanResult, Path]:
     """One GA run, logged; on Ctrl-C the partial run is logged before the interrupt goes on."""
     try:
         result = planner.plan(order, segments, progress=progress.run(label, ga.generations))
@@ -264,8 +339,15 @@ def write_log_for(path: Path, result: PlanResult, robot, scenario, ga, preset: s
     from ..io.log import write_log
 
     trajectory = None if result.interrupted else trajectory_for(result, robot, scenario)
-    write_log(path, result, robot=robot, scenario=scenario, ga=ga, trajectory=trajectory,
-              extra={"robot_preset": preset, "experiment": experiment, "label": path.stem})
+    write_log(
+        path,
+        result,
+        robot=robot,
+        scenario=scenario,
+        ga=ga,
+        trajectory=trajectory,
+        extra={"robot_preset": preset, "experiment": experiment, "label": path.stem},
+    )
     return path
 
 

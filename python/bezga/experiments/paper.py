@@ -20,16 +20,26 @@ import time
 from pathlib import Path
 
 from ..io.config import SEED_GOAL, SEED_START
-from .paper_results import ExecutableCase, ObstacleCase, PaperRun, PresetRun
-from ..robot import Robot
-from .jobs import SEED_POINTS, RunProgress, format_vector, now_text, plan_logged, write_log_for
 from ..io.files import make_folder, write_text
+from ..robot import Robot
 from ..scenario import Box, GAConfig, Scenario
 from ..survey import straight_line, survey
 from . import summary as _summary
+from .jobs import SEED_POINTS, RunProgress, format_vector, now_text, plan_logged, write_log_for
+from .paper_results import ExecutableCase, ObstacleCase, PaperRun, PresetRun
 
-__all__ = ["PRESETS", "QUICK", "SEED_OBSTACLES", "SEED_ORDERS", "ExecutableCase", "ObstacleCase", "PaperRun",
-           "PresetRun", "paper_settings", "run_paper"]
+__all__ = [
+    "PRESETS",
+    "QUICK",
+    "SEED_OBSTACLES",
+    "SEED_ORDERS",
+    "ExecutableCase",
+    "ObstacleCase",
+    "PaperRun",
+    "PresetRun",
+    "paper_settings",
+    "run_paper",
+]
 
 PRESETS = ("paper", "paper-limited")
 SEED_ORDERS = (2, 3, 4)
@@ -53,8 +63,9 @@ def paper_settings(*, quick: bool = False, seed: int = 0, threads: int = 0) -> t
     return GAConfig(seed=seed, threads=threads), SEED_POINTS
 
 
-def run_paper(out, *, quick: bool = False, seed: int = 0, threads: int = 0, quiet: bool = False,
-              presets=PRESETS) -> PaperRun:
+def run_paper(
+    out, *, quick: bool = False, seed: int = 0, threads: int = 0, quiet: bool = False, presets=PRESETS
+) -> PaperRun:
     """Reproduce the seed's sections 4.1-4.4 into the folder ``out``; returns what was done."""
     import bezga
 
@@ -67,8 +78,17 @@ def run_paper(out, *, quick: bool = False, seed: int = 0, threads: int = 0, quie
         for name in presets:
             runs.append(_paper_preset(bezga.Planner, name, Robot.preset(name), ga, points, out / name, progress))
     _animate_obstacle_case(runs)
-    run = PaperRun(out=out, quick=quick, ga=ga, points=points, presets=runs, summary=out / "summary.md",
-                   wall_time=time.perf_counter() - t0, version=bezga.__version__, date=now_text())
+    run = PaperRun(
+        out=out,
+        quick=quick,
+        ga=ga,
+        points=points,
+        presets=runs,
+        summary=out / "summary.md",
+        wall_time=time.perf_counter() - t0,
+        version=bezga.__version__,
+        date=now_text(),
+    )
     write_text(run.summary, _summary.paper_summary(run))
     return run
 
@@ -80,8 +100,8 @@ def _animate_obstacle_case(runs: list[PresetRun]) -> None:
     """The video of the seed's order-3 obstacle case: the executable objective's path if it has a
     trajectory, else the seed objective's; under paper-limited (else the last preset). Nothing when
     neither path is executable (e.g. --quick)."""
-    from ..viz.animate import animate_log
     from ..io.log import read_trajectory
+    from ..viz.animate import animate_log
 
     if not runs:
         return
@@ -93,8 +113,9 @@ def _animate_obstacle_case(runs: list[PresetRun]) -> None:
             return
 
 
-def _paper_preset(Planner, name: str, robot: Robot, ga: GAConfig, points: int, folder: Path,
-                  progress: RunProgress) -> PresetRun:
+def _paper_preset(
+    Planner, name: str, robot: Robot, ga: GAConfig, points: int, folder: Path, progress: RunProgress
+) -> PresetRun:
     from ..viz import plots
 
     logs = make_folder(folder) / "logs"
@@ -107,8 +128,18 @@ def _paper_preset(Planner, name: str, robot: Robot, ga: GAConfig, points: int, f
     run.logs.append(write_log_for(logs / "straight-line.mcap", straight, robot, base, ga, name, "4.1 straight line"))
 
     for order in SEED_ORDERS:  # 4.2
-        result, path = plan_logged(planner, order, f"{name}: order {order}", logs / f"order{order}.mcap",
-                             robot, base, ga, name, "4.2 no obstacle", progress)
+        result, path = plan_logged(
+            planner,
+            order,
+            f"{name}: order {order}",
+            logs / f"order{order}.mcap",
+            robot,
+            base,
+            ga,
+            name,
+            "4.2 no obstacle",
+            progress,
+        )
         run.free[order] = result
         run.logs.append(path)
     for order in SEED_ORDERS:  # 4.3
@@ -116,8 +147,18 @@ def _paper_preset(Planner, name: str, robot: Robot, ga: GAConfig, points: int, f
         scenario = dataclasses.replace(base, obstacles=(box,))
         boxed = Planner(robot, scenario, ga)
         before = boxed.evaluate(run.free[order].control_points)
-        after, path = plan_logged(boxed, order, f"{name}: order {order}, box", logs / f"order{order}-obstacle.mcap",
-                            robot, scenario, ga, name, "4.3 obstacle", progress)
+        after, path = plan_logged(
+            boxed,
+            order,
+            f"{name}: order {order}, box",
+            logs / f"order{order}-obstacle.mcap",
+            robot,
+            scenario,
+            ga,
+            name,
+            "4.3 obstacle",
+            progress,
+        )
         run.obstacle[order] = ObstacleCase(order, box, before, after)
         run.logs.append(path)
     _executable_cases(Planner, run, base, ga, logs, progress)
@@ -129,49 +170,70 @@ def _paper_preset(Planner, name: str, robot: Robot, ga: GAConfig, points: int, f
         return path
 
     a, b = format_vector(SEED_START), format_vector(SEED_GOAL)
-    plots.plot_line_3d(line, fig("fig03-straight-line.png"),
-                       f"Straight line A{a} → B{b}, {name}: {line.total} configurations")
-    plots.plot_availability(line.available, fig("fig04-straight-line-configurations.png"),
-                            f"Configurations along the straight line, {name}")
+    plots.plot_line_3d(
+        line, fig("fig03-straight-line.png"), f"Straight line A{a} → B{b}, {name}: {line.total} configurations"
+    )
+    plots.plot_availability(
+        line.available, fig("fig04-straight-line-configurations.png"), f"Configurations along the straight line, {name}"
+    )
     plots.plot_fitness({f"order {o}": run.free[o] for o in SEED_ORDERS}, fig("fig05-fitness.png"))
-    plots.plot_path_3d({"straight line": straight, **{f"order {o}": run.free[o] for o in SEED_ORDERS}},
-                       fig("fig06-08a-paths.png"))
+    plots.plot_path_3d(
+        {"straight line": straight, **{f"order {o}": run.free[o] for o in SEED_ORDERS}}, fig("fig06-08a-paths.png")
+    )
     for figure, order in zip((6, 7, 8), SEED_ORDERS):
         r = run.free[order]
-        plots.plot_availability(r.available, fig(f"fig{figure:02d}b-order{order}-configurations.png"),
-                                f"Order {order}, {name}: {r.total_available} configurations")
+        plots.plot_availability(
+            r.available,
+            fig(f"fig{figure:02d}b-order{order}-configurations.png"),
+            f"Order {order}, {name}: {r.total_available} configurations",
+        )
     for (avoid, fitness), order in zip(((9, 10), (11, 12), (13, 14)), SEED_ORDERS):
         case = run.obstacle[order]
-        plots.plot_avoidance(case.before, case.after, case.box, base.safe_distance,
-                             fig(f"fig{avoid:02d}-order{order}-avoidance.png"))
-        plots.plot_fitness_and_availability(case.after, fig(f"fig{fitness:02d}-order{order}-obstacle.png"),
-                                            f"Order {order} with the box, {name}")
+        plots.plot_avoidance(
+            case.before, case.after, case.box, base.safe_distance, fig(f"fig{avoid:02d}-order{order}-avoidance.png")
+        )
+        plots.plot_fitness_and_availability(
+            case.after, fig(f"fig{fitness:02d}-order{order}-obstacle.png"), f"Order {order} with the box, {name}"
+        )
     plots.plot_joint_angles({f"order {o}": run.free[o] for o in SEED_ORDERS}, fig("fig15a-joint-angles.png"))
-    plots.plot_joint_angles({f"order {o}": run.obstacle[o].after for o in SEED_ORDERS},
-                            fig("fig15b-joint-angles-obstacle.png"))
+    plots.plot_joint_angles(
+        {f"order {o}": run.obstacle[o].after for o in SEED_ORDERS}, fig("fig15b-joint-angles-obstacle.png")
+    )
     # Beyond the seed: the joint angles along each path's best continuous branch, both objectives,
     # each case in one colour (the seed objective dashed, the executable one solid).
     for suffix, boxed, what in (("a", False, "no obstacle"), ("b", True, "with the box")):
         cases = [c for c in run.executable if (c.box is not None) == boxed]
-        plots.plot_branch_joint_angles({c.label: {"seed objective": (c.seed, c.seed_report),
-                                                  "executable objective": (c.executable, c.executable_report)}
-                                        for c in cases}, fig(f"fig16{suffix}-executable-joint-angles.png"),
-                                       f"Joint angles along the best continuous IK branch, {what}, {name} "
-                                       f"(a line ends where the branch breaks)")
+        plots.plot_branch_joint_angles(
+            {
+                c.label: {
+                    "seed objective": (c.seed, c.seed_report),
+                    "executable objective": (c.executable, c.executable_report),
+                }
+                for c in cases
+            },
+            fig(f"fig16{suffix}-executable-joint-angles.png"),
+            f"Joint angles along the best continuous IK branch, {what}, {name} (a line ends where the branch breaks)",
+        )
         if not boxed:
-            plots.plot_path_pairs({c.label: {"seed objective": c.seed, "executable objective": c.executable}
-                                   for c in cases}, fig("fig17a-executable-paths.png"),
-                                  title=f"Paths of the seed objective and the executable objective, {name}")
+            plots.plot_path_pairs(
+                {c.label: {"seed objective": c.seed, "executable objective": c.executable} for c in cases},
+                fig("fig17a-executable-paths.png"),
+                title=f"Paths of the seed objective and the executable objective, {name}",
+            )
     for c in (c for c in run.executable if c.box is not None):
-        plots.plot_avoidance(c.seed, c.executable, c.box, base.safe_distance,
-                             fig(f"fig17b-order{c.order}-executable-avoidance.png"),
-                             f"Order {c.order} with the box, {name}: the seed objective's path and the executable one",
-                             names=("(a) seed objective", "(b) executable objective"))
+        plots.plot_avoidance(
+            c.seed,
+            c.executable,
+            c.box,
+            base.safe_distance,
+            fig(f"fig17b-order{c.order}-executable-avoidance.png"),
+            f"Order {c.order} with the box, {name}: the seed objective's path and the executable one",
+            names=("(a) seed objective", "(b) executable objective"),
+        )
     return run
 
 
-def _executable_cases(Planner, run: PresetRun, base: Scenario, ga: GAConfig, logs: Path,
-                      progress: RunProgress) -> None:
+def _executable_cases(Planner, run: PresetRun, base: Scenario, ga: GAConfig, logs: Path, progress: RunProgress) -> None:
     """Beyond the seed (docs/paper.md readings 11, 12): each case of 4.2 and 4.3 planned again with the
     executable objective, and both paths judged by the same independent analysis."""
     robot, name = run.robot, run.preset
@@ -184,10 +246,29 @@ def _executable_cases(Planner, run: PresetRun, base: Scenario, ga: GAConfig, log
             seed_path = run.obstacle[order].after if boxed else run.free[order]
             label = f"order {order}" + (" + box" if boxed else "")
             stem = f"order{order}" + ("-obstacle" if boxed else "") + "-executable"
-            result, path = plan_logged(Planner(robot, scenario, executable_ga), order, f"{name}: {label}, executable",
-                                 logs / f"{stem}.mcap", robot, scenario, executable_ga, name,
-                                 "beyond the seed: executable objective", progress)
+            result, path = plan_logged(
+                Planner(robot, scenario, executable_ga),
+                order,
+                f"{name}: {label}, executable",
+                logs / f"{stem}.mcap",
+                robot,
+                scenario,
+                executable_ga,
+                name,
+                "beyond the seed: executable objective",
+                progress,
+            )
             run.logs.append(path)
             seed_fitness = Planner(robot, scenario, ga).evaluate(result.control_points).best_fitness
-            run.executable.append(ExecutableCase(label, order, box, seed_path, seed_path.analyse(robot, scenario),
-                                                 result, result.analyse(robot, scenario), seed_fitness))
+            run.executable.append(
+                ExecutableCase(
+                    label,
+                    order,
+                    box,
+                    seed_path,
+                    seed_path.analyse(robot, scenario),
+                    result,
+                    result.analyse(robot, scenario),
+                    seed_fitness,
+                )
+            )

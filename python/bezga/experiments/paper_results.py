@@ -6,8 +6,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..io.config import SEED_GOAL, SEED_START
 from ..executable import ExecutableReport
+from ..io.config import SEED_GOAL, SEED_START
 from ..result import PlanResult
 from ..robot import Robot
 from ..scenario import Box, GAConfig

@@ -51,9 +51,9 @@ import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
-from .files import InputFileError, TomlFileError, check_utf8_name, printable, read_toml
 from ..robot import Robot, robot_table_errors
 from ..scenario import Box, GAConfig, Scenario, check_obstacle_count
+from .files import InputFileError, TomlFileError, check_utf8_name, printable, read_toml
 
 __all__ = ["ConfigError", "RunConfig", "SEED_GOAL", "SEED_START", "load_config", "parse_config"]
 
@@ -143,7 +143,7 @@ def _option_problem(problem: str, overrides: dict) -> str:
     for option, (key, _) in overrides.items():
         for sep in (": ", "["):
             if problem.startswith(key + sep):
-                rest = problem[len(key):]
+                rest = problem[len(key) :]
                 return f"{option}: {rest.partition(': ')[2] if sep == '[' else rest[2:]}"
     return problem
 
@@ -165,13 +165,16 @@ def parse_config(table: dict, source: str = "<config>", *, base_dir=None, check_
     orders = _parse_orders(table.get("orders", list(DEFAULT_ORDERS)), errors)
     segments = _parse_segments(table.get("segments", "auto"), ga, errors)
     if isinstance(segments, int) and segments > 1 and any(order < 3 for order in orders):
-        errors.append(f"segments: a chain of {segments} segments is built of cubic or higher segments, so every order "
-                      f"must be at least 3, got orders {list(orders)}")
+        errors.append(
+            f"segments: a chain of {segments} segments is built of cubic or higher segments, so every order "
+            f"must be at least 3, got orders {list(orders)}"
+        )
 
     output = table.get("output", DEFAULT_OUTPUT)
     if not isinstance(output, str) or not output.strip():
-        errors.append(f"output: must be a non-empty string (a folder, relative to the run file's folder), "
-                      f"got {output!r}")
+        errors.append(
+            f"output: must be a non-empty string (a folder, relative to the run file's folder), got {output!r}"
+        )
     elif "\0" in output:
         errors.append(f"output: a folder name must not contain a NUL character, got {output!r}")
     if check_reach and robot is not None and scenario is not None:
@@ -179,8 +182,9 @@ def parse_config(table: dict, source: str = "<config>", *, base_dir=None, check_
 
     if errors:
         raise ConfigError(errors, source)
-    return RunConfig(robot=robot, scenario=scenario, ga=ga, orders=orders, output=base / output, segments=segments,
-                     source=source)
+    return RunConfig(
+        robot=robot, scenario=scenario, ga=ga, orders=orders, output=base / output, segments=segments, source=source
+    )
 
 
 def _reach_problems(robot: Robot, scenario: Scenario) -> list[str]:
@@ -205,8 +209,10 @@ def _parse_robot(table, base: Path, errors: list[str]) -> Robot | None:
         if key in table:
             others = sorted(k for k in table if k != key)
             if others:
-                errors += [f"robot.{k}: not allowed with robot.{key} (use one of: preset, file, or a full table)"
-                           for k in others]
+                errors += [
+                    f"robot.{k}: not allowed with robot.{key} (use one of: preset, file, or a full table)"
+                    for k in others
+                ]
                 return None
             value = table[key]
             if not isinstance(value, str):
@@ -229,8 +235,14 @@ def _parse_robot(table, base: Path, errors: list[str]) -> Robot | None:
         return Robot.from_dict(table, "robot", base_dir=base)
     except (ValueError, TypeError) as exc:  # the core's own checks, e.g. lower above upper
         message = str(exc).removeprefix("robot: ")
-        for key, section in (("lower", "limits"), ("upper", "limits"), ("alpha", "dh"), ("a", "dh"), ("d", "dh"),
-                             ("offset", "dh")):
+        for key, section in (
+            ("lower", "limits"),
+            ("upper", "limits"),
+            ("alpha", "dh"),
+            ("a", "dh"),
+            ("d", "dh"),
+            ("offset", "dh"),
+        ):
             message = message.replace(f"robot.{key}[", f"robot.{section}.{key}[")
         head, sep, rest = message.partition(" ")
         message = f"{head}: {rest}" if sep and head.startswith("robot.") and not head.endswith(":") else message
@@ -245,8 +257,9 @@ def _parse_scenario(table, errors: list[str]) -> Scenario | None:
     values = dict(table)
     n_before = len(errors)
     boxes = _parse_obstacles(values.pop("obstacles"), errors) if "obstacles" in values else []
-    scenario = _parse_dataclass(Scenario, {"start": SEED_START, "goal": SEED_GOAL}, values, "scenario",
-                                _SCENARIO_KEYS, errors)
+    scenario = _parse_dataclass(
+        Scenario, {"start": SEED_START, "goal": SEED_GOAL}, values, "scenario", _SCENARIO_KEYS, errors
+    )
     if scenario is None or len(errors) > n_before:
         return None
     return dataclasses.replace(scenario, obstacles=tuple(boxes))
@@ -254,8 +267,10 @@ def _parse_scenario(table, errors: list[str]) -> Scenario | None:
 
 def _parse_obstacles(value, errors: list[str]) -> list[Box] | None:
     if not isinstance(value, list):
-        errors.append(f"scenario.obstacles: must be an array of tables ([[scenario.obstacles]] with min and max), "
-                      f"got {_type(value)}")
+        errors.append(
+            f"scenario.obstacles: must be an array of tables ([[scenario.obstacles]] with min and max), "
+            f"got {_type(value)}"
+        )
         return None
     try:
         check_obstacle_count(len(value), "scenario.obstacles")  # before any box is built
@@ -299,8 +314,10 @@ def _parse_segments(value, ga, errors: list[str]) -> int | str:
         errors.append(f'segments: must be "auto" or an integer between 1 and {MAX_SEGMENTS}, got {value!r}')
         return "auto"
     if value > 1 and ga is not None and getattr(ga, "objective", "paper") != "executable":
-        errors.append(f'segments: a chain of {value} segments needs ga.objective = "executable" (it follows the roadmap), '
-                      f'got objective {getattr(ga, "objective", "paper")!r}')
+        errors.append(
+            f'segments: a chain of {value} segments needs ga.objective = "executable" (it follows the roadmap), '
+            f"got objective {getattr(ga, 'objective', 'paper')!r}"
+        )
     return value
 
 
@@ -314,8 +331,10 @@ def _parse_orders(value, errors: list[str]) -> tuple[int, ...]:
             errors.append(f"orders[{i}]: must be an integer, got {_type(order)} {order!r}")
             good = False
         elif not MIN_ORDER <= order <= MAX_ORDER:
-            errors.append(f"orders[{i}]: a Bézier order must be in [{MIN_ORDER}, {MAX_ORDER}], got {order}"
-                          + (" (the straight line, order 1, is always analysed)" if order == 1 else ""))
+            errors.append(
+                f"orders[{i}]: a Bézier order must be in [{MIN_ORDER}, {MAX_ORDER}], got {order}"
+                + (" (the straight line, order 1, is always analysed)" if order == 1 else "")
+            )
             good = False
     if good and len(set(value)) != len(value):
         errors.append(f"orders: each order once, got {value!r}")
@@ -367,7 +386,7 @@ def _prefix(path: str, exc: Exception, names) -> str:
     for name in names:
         for sep in (": ", " "):
             if name and message.startswith(name + sep):
-                message = message[len(name) + len(sep):]
+                message = message[len(name) + len(sep) :]
                 break
         else:
             continue
@@ -376,5 +395,11 @@ def _prefix(path: str, exc: Exception, names) -> str:
 
 
 def _type(value) -> str:
-    return {dict: "a table", list: "an array", str: "a string", bool: "a boolean",
-            int: "an integer", float: "a number"}.get(type(value), type(value).__name__)
+    return {
+        dict: "a table",
+        list: "an array",
+        str: "a string",
+        bool: "a boolean",
+        int: "an integer",
+        float: "a number",
+    }.get(type(value), type(value).__name__)

@@ -18,14 +18,31 @@ import os
 import re
 import stat
 import tempfile
-import tomllib
+from collections.abc import Callable
 from contextlib import contextmanager
 from pathlib import Path
-from typing import BinaryIO, Callable
+from typing import BinaryIO
 
-__all__ = ["TOML_MAX_BYTES", "TOML_MAX_KEY_DEPTH", "InputFileError", "TomlFileError", "check_utf8_name", "copy_atomic", "fsync_folder",
-           "make_folder", "open_append", "open_input", "printable", "read_input", "read_toml", "write_atomic",
-           "write_atomic_by_name", "write_text"]
+import tomllib
+
+__all__ = [
+    "TOML_MAX_BYTES",
+    "TOML_MAX_KEY_DEPTH",
+    "InputFileError",
+    "TomlFileError",
+    "check_utf8_name",
+    "copy_atomic",
+    "fsync_folder",
+    "make_folder",
+    "open_append",
+    "open_input",
+    "printable",
+    "read_input",
+    "read_toml",
+    "write_atomic",
+    "write_atomic_by_name",
+    "write_text",
+]
 
 _NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
 _NONBLOCK = getattr(os, "O_NONBLOCK", 0)
@@ -43,9 +60,14 @@ class TomlFileError(ValueError):
 
 
 def _kind(mode: int) -> str:
-    for test, name in ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
-                       (stat.S_ISSOCK, "a socket"), (stat.S_ISCHR, "a character device"),
-                       (stat.S_ISBLK, "a block device"), (stat.S_ISLNK, "a symbolic link")):
+    for test, name in (
+        (stat.S_ISDIR, "a folder"),
+        (stat.S_ISFIFO, "a FIFO (named pipe)"),
+        (stat.S_ISSOCK, "a socket"),
+        (stat.S_ISCHR, "a character device"),
+        (stat.S_ISBLK, "a block device"),
+        (stat.S_ISLNK, "a symbolic link"),
+    ):
         if test(mode):
             return name
     return "not a regular file"
@@ -68,8 +90,9 @@ def check_utf8_name(path, what: str = "file") -> None:
         try:
             name.encode("utf-8")
         except UnicodeEncodeError:
-            raise InputFileError(f"{printable(name)}: the {what} name holds bytes that are not UTF-8 text; "
-                                 "rename it") from None
+            raise InputFileError(
+                f"{printable(name)}: the {what} name holds bytes that are not UTF-8 text; rename it"
+            ) from None
 
 
 def open_input(path, *, max_bytes: int | None = None, what: str = "file") -> BinaryIO:
@@ -142,10 +165,12 @@ def _check_key_depth(data: bytes, max_depth: int) -> None:
     match = _deep_key(max_depth).search(data)
     if match:
         line = data.count(b"\n", 0, match.start()) + 1
-        raise TomlFileError(f"line {line}: a dotted key of more than {max_depth} parts (at most {max_depth} are allowed)")
+        raise TomlFileError(
+            f"line {line}: a dotted key of more than {max_depth} parts (at most {max_depth} are allowed)"
+        )
 
 
-def _deep_key(max_depth: int) -> "re.Pattern[bytes]":
+def _deep_key(max_depth: int) -> re.Pattern[bytes]:
     # A bare part starts where a run of key characters starts, so that no run is rescanned from within.
     part = rb"""(?:(?<![A-Za-z0-9_-])[A-Za-z0-9_-]+|"[^"\n]*"|'[^'\n]*')"""
     return re.compile(part + rb"(?:[ \t]*\.[ \t]*" + part + rb"){%d}" % max_depth)
@@ -158,11 +183,10 @@ def write_atomic(path, write: Callable[[BinaryIO], None]) -> Path:
     at ``path`` untouched. A symlink at ``path`` is replaced by the file, not followed; a folder
     there is an IsADirectoryError."""
     path = Path(path)
-    with _replacing(path, ".tmp") as (fd, _):
-        with os.fdopen(fd, "wb") as stream:
-            write(stream)
-            stream.flush()
-            os.fsync(stream.fileno())
+    with _replacing(path, ".tmp") as (fd, _), os.fdopen(fd, "wb") as stream:
+        write(stream)
+        stream.flush()
+        os.fsync(stream.fileno())
     return path
 
 

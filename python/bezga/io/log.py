@@ -55,10 +55,11 @@ import numpy as np
 from mcap.writer import Writer
 
 from .. import _core
-from .files import printable as _escape, read_input, write_atomic
 from ..result import PlanResult
 from ..robot import BRANCHES, CONFIGURATIONS, Robot
 from ..scenario import Box, GAConfig, Scenario, check_obstacle_count
+from .files import printable as _escape
+from .files import read_input, write_atomic
 
 FORMAT = "2"
 FRAME = "base"
@@ -108,8 +109,16 @@ def schema_text(name: str) -> bytes:
 # -- writing ------------------------------------------------------------------------------------
 
 
-def write_log(path, result: PlanResult, *, robot: Robot, scenario: Scenario, ga: GAConfig,
-              extra: dict | None = None, trajectory=None) -> Path:
+def write_log(
+    path,
+    result: PlanResult,
+    *,
+    robot: Robot,
+    scenario: Scenario,
+    ga: GAConfig,
+    extra: dict | None = None,
+    trajectory=None,
+) -> Path:
     """Write one planning run to the MCAP file ``path`` and return the path.
 
     The file appears whole or not at all: it is written under a temporary name in the same folder,
@@ -128,16 +137,23 @@ def max_logged_points() -> int:
 def check_loggable(points: int, what: str = "scenario.points") -> None:
     """Refuse, before any planning, a run whose log could not be written or read back."""
     if points > max_logged_points():
-        raise ValueError(f"{what}: {points:,} points would make a log of about {points * LOG_BYTES_PER_POINT / 1e6:,.0f} MB, "
-                         f"more than the {LOG_BUDGET_BYTES / 2**20:.0f} MiB a bezga log may hold; "
-                         f"at most {max_logged_points():,} points are logged")
+        raise ValueError(
+            f"{what}: {points:,} points would make a log of about {points * LOG_BYTES_PER_POINT / 1e6:,.0f} MB, "
+            f"more than the {LOG_BUDGET_BYTES / 2**20:.0f} MiB a bezga log may hold; "
+            f"at most {max_logged_points():,} points are logged"
+        )
 
 
-def encode_log(result: PlanResult, *, robot: Robot, scenario: Scenario, ga: GAConfig,
-               extra: dict | None = None, trajectory=None) -> bytes:
+def encode_log(
+    result: PlanResult, *, robot: Robot, scenario: Scenario, ga: GAConfig, extra: dict | None = None, trajectory=None
+) -> bytes:
     """The bytes of the MCAP log ``write_log`` writes (what bezga batch sends back from a worker)."""
-    for name, value, kind in (("result", result, PlanResult), ("robot", robot, Robot),
-                              ("scenario", scenario, Scenario), ("ga", ga, GAConfig)):
+    for name, value, kind in (
+        ("result", result, PlanResult),
+        ("robot", robot, Robot),
+        ("scenario", scenario, Scenario),
+        ("ga", ga, GAConfig),
+    ):
         if not isinstance(value, kind):
             raise TypeError(f"{name} must be a bezga.{kind.__name__}, got {type(value).__name__}")
     check_loggable(len(result.path), "result.path")
@@ -146,8 +162,14 @@ def encode_log(result: PlanResult, *, robot: Robot, scenario: Scenario, ga: GACo
     if trajectory is not None:
         payloads += _trajectory_payloads(trajectory, robot, start_ns=payloads[-1][1] + _TICK_NS)
         channels.update(TRAJECTORY_CHANNELS)
-    metadata = {"run": _run(result), "status": result.status, "format": FORMAT, "bezga_version": _core.__version__, "robot": robot.name,
-                "order": str(result.order)}
+    metadata = {
+        "run": _run(result),
+        "status": result.status,
+        "format": FORMAT,
+        "bezga_version": _core.__version__,
+        "robot": robot.name,
+        "order": str(result.order),
+    }
     stream = io.BytesIO()
     _write_mcap(stream, payloads, metadata, channels)
     return stream.getvalue()
@@ -156,19 +178,28 @@ def encode_log(result: PlanResult, *, robot: Robot, scenario: Scenario, ga: GACo
 def _payloads(result, robot, scenario, ga, extra, start_ns: int) -> list[tuple[str, int, bytes]]:
     """(topic, log_time, JSON bytes) in the order they go into the file."""
     stamp = lambda sequence: start_ns + sequence * _TICK_NS  # noqa: E731
-    config = {"bezga_version": _core.__version__, "robot": robot.to_dict(), "scenario": asdict(scenario),
-              "ga": asdict(ga), "configurations": list(CONFIGURATIONS), "branches": list(BRANCHES),
-              "extra": _plain(extra if extra is not None else {}, "extra")}
+    config = {
+        "bezga_version": _core.__version__,
+        "robot": robot.to_dict(),
+        "scenario": asdict(scenario),
+        "ga": asdict(ga),
+        "configurations": list(CONFIGURATIONS),
+        "branches": list(BRANCHES),
+        "extra": _plain(extra if extra is not None else {}, "extra"),
+    }
     if not isinstance(config["extra"], dict):
         raise TypeError(f"extra must be a dict, got {type(extra).__name__}")
     payloads = [("/config", _dumps(config)), ("/scene", _dumps(_scene_update(result, scenario, stamp(1))))]
-    payloads += [("/generation", _dumps({"generation": g + 1, "best": _real(best), "mean": _real(mean)}))
-                 for g, (best, mean) in enumerate(zip(result.fitness_history, result.mean_fitness_history))]
+    payloads += [
+        ("/generation", _dumps({"generation": g + 1, "best": _real(best), "mean": _real(mean)}))
+        for g, (best, mean) in enumerate(zip(result.fitness_history, result.mean_fitness_history))
+    ]
     # The plan's own status, reason and warnings are PlanResult fields; "run" is the run's completeness.
     message = {"run": _run(result)}
     # The scenario travels in /config (the result's own, when it has one).
-    message.update({f.name: _encode_field(getattr(result, f.name), f.name) for f in fields(PlanResult)
-                    if f.name != "scenario"})
+    message.update(
+        {f.name: _encode_field(getattr(result, f.name), f.name) for f in fields(PlanResult) if f.name != "scenario"}
+    )
     payloads.append(("/result", _dumps(message)))
     return [(topic, stamp(sequence), data) for sequence, (topic, data) in enumerate(payloads)]
 
@@ -177,8 +208,9 @@ def _run(result: PlanResult) -> str:
     return "interrupted" if result.interrupted else "complete"
 
 
-def _write_mcap(stream, payloads: list[tuple[str, int, bytes]], metadata: dict[str, str],
-                channels: dict[str, str] = CHANNELS) -> None:
+def _write_mcap(
+    stream, payloads: list[tuple[str, int, bytes]], metadata: dict[str, str], channels: dict[str, str] = CHANNELS
+) -> None:
     writer = Writer(stream)
     writer.start(profile="", library=f"bezga {_core.__version__}")
     channel = {}
@@ -235,8 +267,10 @@ def _encode_field(value, name: str):
         return int(value)
     if isinstance(value, numbers.Real):
         return _real(value)
-    raise TypeError(f"result.{name} cannot be logged: expected an array, string, strings, bool or number, "
-                    f"got {type(value).__name__}")
+    raise TypeError(
+        f"result.{name} cannot be logged: expected an array, string, strings, bool or number, "
+        f"got {type(value).__name__}"
+    )
 
 
 def _encode_array(array: np.ndarray, name: str) -> dict:
@@ -343,30 +377,65 @@ def _scene_update(result: PlanResult, scenario: Scenario, stamp_ns: int) -> dict
     covered = np.asarray(result.available, dtype=bool).any(axis=1)
     if len(covered) != len(path):
         raise ValueError(f"result.available has {len(covered)} rows but result.path has {len(path)} points")
-    entities = [_entity("path", stamp, lines=[_line(path[finite], [_CYAN if ok else _RED for ok in covered[finite]], 3.0)],
-                        metadata={"total_available": result.total_available, "gaps": result.gaps,
-                                  "switches": result.switches, "feasible": result.feasible})]
+    entities = [
+        _entity(
+            "path",
+            stamp,
+            lines=[_line(path[finite], [_CYAN if ok else _RED for ok in covered[finite]], 3.0)],
+            metadata={
+                "total_available": result.total_available,
+                "gaps": result.gaps,
+                "switches": result.switches,
+                "feasible": result.feasible,
+            },
+        )
+    ]
     control = np.asarray(result.control_points, dtype=np.float64).reshape(-1, 3)  # a composite path's segments in a row
     control = control[np.isfinite(control).all(axis=1)]
     labels = ["A"] + [f"P{j}" for j in range(1, len(control) - 1)] + ["B"] if len(control) >= 2 else []
-    entities.append(_entity(
-        "control_points", stamp,
-        spheres=[{"pose": _pose(p), "size": _xyz((0.02, 0.02, 0.02)), "color": _rgba(_ORANGE)} for p in control],
-        lines=[_line(control, [], 1.5, color=_GREY)],
-        texts=[{"pose": _pose(p + (0.0, 0.0, 0.03)), "billboard": True, "font_size": 14.0, "scale_invariant": True,
-                "color": _rgba(LABEL_COLOR), "text": label} for p, label in zip(control, labels)]))
+    entities.append(
+        _entity(
+            "control_points",
+            stamp,
+            spheres=[{"pose": _pose(p), "size": _xyz((0.02, 0.02, 0.02)), "color": _rgba(_ORANGE)} for p in control],
+            lines=[_line(control, [], 1.5, color=_GREY)],
+            texts=[
+                {
+                    "pose": _pose(p + (0.0, 0.0, 0.03)),
+                    "billboard": True,
+                    "font_size": 14.0,
+                    "scale_invariant": True,
+                    "color": _rgba(LABEL_COLOR),
+                    "text": label,
+                }
+                for p, label in zip(control, labels)
+            ],
+        )
+    )
     delta = scenario.safe_distance
     for i, box in enumerate(scenario.obstacles, start=1):
         lo, hi = np.array(box.min), np.array(box.max)
         entities.append(_entity(f"obstacle_{i}", stamp, cubes=[_cube(lo, hi, (0.85, 0.2, 0.2, 0.8))]))
-        entities.append(_entity(f"obstacle_{i}_safe_distance", stamp, cubes=[_cube(lo - delta, hi + delta, (1.0, 0.6, 0.2, 0.2))],
-                                metadata={"safe_distance_m": delta}))
+        entities.append(
+            _entity(
+                f"obstacle_{i}_safe_distance",
+                stamp,
+                cubes=[_cube(lo - delta, hi + delta, (1.0, 0.6, 0.2, 0.2))],
+                metadata={"safe_distance_m": delta},
+            )
+        )
     return {"deletions": [], "entities": entities}
 
 
 def _entity(entity_id: str, stamp: dict, metadata: dict | None = None, **primitives) -> dict:
-    entity = {"timestamp": stamp, "frame_id": FRAME, "id": entity_id, "lifetime": {"sec": 0, "nsec": 0},
-              "frame_locked": False, "metadata": [{"key": k, "value": str(v)} for k, v in (metadata or {}).items()]}
+    entity = {
+        "timestamp": stamp,
+        "frame_id": FRAME,
+        "id": entity_id,
+        "lifetime": {"sec": 0, "nsec": 0},
+        "frame_locked": False,
+        "metadata": [{"key": k, "value": str(v)} for k, v in (metadata or {}).items()],
+    }
     for kind in ("arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models"):
         entity[kind] = primitives.pop(kind, [])
     assert not primitives, primitives
@@ -374,8 +443,16 @@ def _entity(entity_id: str, stamp: dict, metadata: dict | None = None, **primiti
 
 
 def _line(points: np.ndarray, colors, thickness: float, color=_CYAN) -> dict:
-    return {"type": 0, "pose": _pose((0.0, 0.0, 0.0)), "thickness": thickness, "scale_invariant": True,  # LINE_STRIP, pixels
-            "points": [_xyz(p) for p in points], "color": _rgba(color), "colors": [_rgba(c) for c in colors], "indices": []}
+    return {
+        "type": 0,
+        "pose": _pose((0.0, 0.0, 0.0)),
+        "thickness": thickness,
+        "scale_invariant": True,  # LINE_STRIP, pixels
+        "points": [_xyz(p) for p in points],
+        "color": _rgba(color),
+        "colors": [_rgba(c) for c in colors],
+        "indices": [],
+    }
 
 
 def _cube(lo, hi, color) -> dict:
@@ -410,22 +487,33 @@ def _trajectory_payloads(trajectory, robot: Robot, start_ns: int) -> list[tuple[
         raise TypeError(f"trajectory must be a bezga.Trajectory, got {type(trajectory).__name__}")
     samples = len(trajectory.t)
     if samples * TRAJECTORY_BYTES_PER_SAMPLE > LOG_BUDGET_BYTES // 2:
-        raise ValueError(f"trajectory: {samples:,} samples ({trajectory.duration:g} s at {trajectory.rate:g} Hz) would make "
-                         f"a log of over {samples * TRAJECTORY_BYTES_PER_SAMPLE / 1e6:,.0f} MB, more than the "
-                         f"{LOG_BUDGET_BYTES / 2**20:.0f} MiB a bezga log may hold; log it at a lower rate")
+        raise ValueError(
+            f"trajectory: {samples:,} samples ({trajectory.duration:g} s at {trajectory.rate:g} Hz) would make "
+            f"a log of over {samples * TRAJECTORY_BYTES_PER_SAMPLE / 1e6:,.0f} MB, more than the "
+            f"{LOG_BUDGET_BYTES / 2**20:.0f} MiB a bezga log may hold; log it at a lower rate"
+        )
     stride = arm_stride(samples)
     logged = np.unique(np.append(np.arange(0, samples, stride), samples - 1))  # every stride-th sample and the last
-    message = {name: _encode_array(np.asarray(getattr(trajectory, name), dtype=np.float64), f"trajectory.{name}")
-               for name in _TRAJECTORY_ARRAYS}
-    message.update(rate=_real(trajectory.rate), duration=_real(trajectory.duration),
-                   optimal_duration=_real(trajectory.optimal_duration),
-                   max_velocity=[_real(v) for v in trajectory.max_velocity],
-                   max_acceleration=[_real(v) for v in trajectory.max_acceleration],
-                   max_tool_speed=_real(trajectory.max_tool_speed), status=trajectory.status, reason=trajectory.reason,
-                   unsafe=trajectory.unsafe)
+    message = {
+        name: _encode_array(np.asarray(getattr(trajectory, name), dtype=np.float64), f"trajectory.{name}")
+        for name in _TRAJECTORY_ARRAYS
+    }
+    message.update(
+        rate=_real(trajectory.rate),
+        duration=_real(trajectory.duration),
+        optimal_duration=_real(trajectory.optimal_duration),
+        max_velocity=[_real(v) for v in trajectory.max_velocity],
+        max_acceleration=[_real(v) for v in trajectory.max_acceleration],
+        max_tool_speed=_real(trajectory.max_tool_speed),
+        status=trajectory.status,
+        reason=trajectory.reason,
+        unsafe=trajectory.unsafe,
+    )
     stamp = _stamp(start_ns)
-    payloads = [("/trajectory", start_ns, _dumps(message)),
-                ("/arm/links", start_ns, _dumps({"deletions": [], "entities": _link_entities(robot, stamp)}))]
+    payloads = [
+        ("/trajectory", start_ns, _dumps(message)),
+        ("/arm/links", start_ns, _dumps({"deletions": [], "entities": _link_entities(robot, stamp)})),
+    ]
     q = np.asarray(trajectory.q, dtype=np.float64)[logged]
     frames = robot.frames(q)  # (logged, 7, 4, 4), one batch FK call
     tools = robot.fk(q)  # (logged, 4, 4)
@@ -435,10 +523,19 @@ def _trajectory_payloads(trajectory, robot: Robot, start_ns: int) -> list[tuple[
         stamp = _stamp(log_time)
         poses = list(frames[i, 1:]) + [tools[i]]
         parents = [np.eye(4)] + list(frames[i, 1:])
-        transforms = [_frame_transform(stamp, parent_id, child_id, np.linalg.solve(parent, pose))
-                      for parent_id, child_id, parent, pose in zip((FRAME,) + ARM_FRAMES[:-1], ARM_FRAMES, parents, poses)]
-        joints = [{"name": name, "position": _finite(trajectory.q[k, j]), "velocity": _finite(trajectory.qd[k, j]),
-                   "acceleration": _finite(trajectory.qdd[k, j])} for j, name in enumerate(_JOINT_NAMES)]
+        transforms = [
+            _frame_transform(stamp, parent_id, child_id, np.linalg.solve(parent, pose))
+            for parent_id, child_id, parent, pose in zip((FRAME,) + ARM_FRAMES[:-1], ARM_FRAMES, parents, poses)
+        ]
+        joints = [
+            {
+                "name": name,
+                "position": _finite(trajectory.q[k, j]),
+                "velocity": _finite(trajectory.qd[k, j]),
+                "acceleration": _finite(trajectory.qdd[k, j]),
+            }
+            for j, name in enumerate(_JOINT_NAMES)
+        ]
         payloads.append(("/arm/transforms", log_time, _dumps({"transforms": transforms})))
         payloads.append(("/arm/joints", log_time, _dumps({"timestamp": stamp, "joints": joints})))
     return payloads
@@ -462,8 +559,13 @@ def _finite(x) -> float:
 
 
 def _frame_transform(stamp: dict, parent: str, child: str, pose: np.ndarray) -> dict:
-    return {"timestamp": stamp, "parent_frame_id": parent, "child_frame_id": child, "translation": _xyz(pose[:3, 3]),
-            "rotation": _quaternion(pose[:3, :3])}
+    return {
+        "timestamp": stamp,
+        "parent_frame_id": parent,
+        "child_frame_id": child,
+        "translation": _xyz(pose[:3, 3]),
+        "rotation": _quaternion(pose[:3, :3]),
+    }
 
 
 def _quaternion(r: np.ndarray) -> dict:
@@ -497,12 +599,15 @@ def link_capsules_in_frames(robot: Robot) -> list[list[tuple[np.ndarray, np.ndar
     pieces = []
     for i in range(1, 7):
         back = np.linalg.inv(frames[i])
-        local = lambda p: (back @ np.append(p, 1.0))[:3]  # noqa: E731
+        local = lambda p: (back @ np.append(p, 1.0))[:3]  # noqa: E731, B023 (called in this iteration)
         start = frames[i - 1][:3, 3]
         middle = start + robot.d[i - 1] * frames[i - 1][:3, 2]
         end = frames[i][:3, 3]
-        link = [(local(a), local(b)) for a, b, length in ((start, middle, robot.d[i - 1]), (middle, end, robot.a[i - 1]))
-                if length != 0]
+        link = [
+            (local(a), local(b))
+            for a, b, length in ((start, middle, robot.d[i - 1]), (middle, end, robot.a[i - 1]))
+            if length != 0
+        ]
         pieces.append(link or [(local(start), local(start))])
     return pieces
 
@@ -517,13 +622,25 @@ def _link_entities(robot: Robot, stamp: dict) -> list[dict]:
                 spheres += [{"pose": _pose(p), "size": diameter, "color": _rgba(_LINK_COLOUR)} for p in (a, b)]
                 length = float(np.linalg.norm(b - a))
                 if length > 0:
-                    cylinders.append({"pose": {"position": _xyz((a + b) / 2), "orientation": _z_onto(b - a)},
-                                      "size": _xyz((2 * radius, 2 * radius, length)), "bottom_scale": 1.0,
-                                      "top_scale": 1.0, "color": _rgba(_LINK_COLOUR)})
+                    cylinders.append(
+                        {
+                            "pose": {"position": _xyz((a + b) / 2), "orientation": _z_onto(b - a)},
+                            "size": _xyz((2 * radius, 2 * radius, length)),
+                            "bottom_scale": 1.0,
+                            "top_scale": 1.0,
+                            "color": _rgba(_LINK_COLOUR),
+                        }
+                    )
             else:
                 lines.append(_line(np.array([a, b]), [], 4.0, color=_LINK_COLOUR))
-        entity = _entity(f"link{i}", stamp, cylinders=cylinders, spheres=spheres, lines=lines,
-                         metadata={"radius_m": radius, "pieces": len(pieces)})
+        entity = _entity(
+            f"link{i}",
+            stamp,
+            cylinders=cylinders,
+            spheres=spheres,
+            lines=lines,
+            metadata={"radius_m": radius, "pieces": len(pieces)},
+        )
         entity["frame_id"] = f"link{i}"
         entity["frame_locked"] = True
         entities.append(entity)
@@ -555,12 +672,17 @@ def read_trajectory(path):
     message = records.decode("/trajectory", -1, TRAJECTORY_MAX_BYTES)
     try:
         arrays = {name: _decode_array(message[name], name) for name in _TRAJECTORY_ARRAYS}
-        trajectory = Trajectory(**arrays, duration=_unreal(message["duration"]), rate=_unreal(message["rate"]),
-                                optimal_duration=_unreal(message["optimal_duration"]),
-                                max_velocity=np.array([_unreal(v) for v in message["max_velocity"]]),
-                                max_acceleration=np.array([_unreal(v) for v in message["max_acceleration"]]),
-                                max_tool_speed=_unreal(message["max_tool_speed"]),
-                                status=str(message.get("status", "")), reason=str(message.get("reason", "")))
+        trajectory = Trajectory(
+            **arrays,
+            duration=_unreal(message["duration"]),
+            rate=_unreal(message["rate"]),
+            optimal_duration=_unreal(message["optimal_duration"]),
+            max_velocity=np.array([_unreal(v) for v in message["max_velocity"]]),
+            max_acceleration=np.array([_unreal(v) for v in message["max_acceleration"]]),
+            max_tool_speed=_unreal(message["max_tool_speed"]),
+            status=str(message.get("status", "")),
+            reason=str(message.get("reason", "")),
+        )
         _check_trajectory(trajectory)
         return trajectory
     except (AttributeError, KeyError, TypeError, ValueError, IndexError, RecursionError, OverflowError) as exc:
@@ -617,8 +739,10 @@ class _Records:
         then built from it bounds what its decoding may cost, so a small file of huge JSON is refused."""
         payload = self.messages[topic][index]
         if len(payload) > max_bytes:
-            raise ValueError(f"{self.path}: a {topic} message of {len(payload):,} bytes, more than the {max_bytes:,} "
-                             f"that the log's own settings allow for it")
+            raise ValueError(
+                f"{self.path}: a {topic} message of {len(payload):,} bytes, more than the {max_bytes:,} "
+                f"that the log's own settings allow for it"
+            )
         try:
             return json.loads(payload)
         except (UnicodeDecodeError, json.JSONDecodeError) as exc:
@@ -655,18 +779,29 @@ def _bundle(path: Path, records: _Records) -> LogBundle:
     with _malformed(path):
         # Older logs lack the later fields (segments, the status's figures): their defaults; a
         # missing field without a default makes PlanResult raise TypeError below.
-        values = {f.name: _decode_field(message[f.name], f.name, f.type) for f in fields(PlanResult)
-                  if f.name in message and f.name != "scenario"}
+        values = {
+            f.name: _decode_field(message[f.name], f.name, f.type)
+            for f in fields(PlanResult)
+            if f.name in message and f.name != "scenario"
+        }
         if values.get("status") in ("complete", "interrupted"):  # a format-1 log: no plan status
             del values["status"]
         result = PlanResult(**values, scenario=scenario)
         _check_shapes(result)
     if len(result.min_clearance) != len(scenario.obstacles):
-        raise ValueError(f"{path}: malformed bezga log: result.min_clearance has {len(result.min_clearance)} values "
-                         f"for {len(scenario.obstacles)} obstacles")
-    return LogBundle(result=result, robot=robot, scenario=scenario, ga=ga, extra=config.get("extra", {}),
-                     run=_logged_run(records.metadata.get("bezga", {}), message),
-                     version=config.get("bezga_version", "unknown"))
+        raise ValueError(
+            f"{path}: malformed bezga log: result.min_clearance has {len(result.min_clearance)} values "
+            f"for {len(scenario.obstacles)} obstacles"
+        )
+    return LogBundle(
+        result=result,
+        robot=robot,
+        scenario=scenario,
+        ga=ga,
+        extra=config.get("extra", {}),
+        run=_logged_run(records.metadata.get("bezga", {}), message),
+        version=config.get("bezga_version", "unknown"),
+    )
 
 
 def _logged_run(metadata: dict, message: dict) -> str:
@@ -700,8 +835,10 @@ def _logged_robot(table) -> Robot:
     if isinstance(table.get("opw"), str):
         named.append("opw")
     if named:
-        raise ValueError(f"robot.{named[0]}: names a file or preset; a log holds its robot as a full table "
-                         f"(D-H form) and bezga opens no file a log names")
+        raise ValueError(
+            f"robot.{named[0]}: names a file or preset; a log holds its robot as a full table "
+            f"(D-H form) and bezga opens no file a log names"
+        )
     return Robot.from_dict(table)
 
 
@@ -711,9 +848,17 @@ def _check_shapes(r: PlanResult) -> None:
     if isinstance(r.segments, bool) or not isinstance(r.segments, int) or not 1 <= r.segments <= 256:
         raise ValueError(f"result.segments must be an integer between 1 and 256, got {r.segments!r}")
     control = (r.order + 1, 3) if r.segments == 1 else (r.segments, r.order + 1, 3)
-    expected = {"path": (n, 3), "available": (n, 4), "available8": (n, 8), "route_configuration": (n,),
-                "joint_angles": (n, 6), "near_obstacle": (n,), "control_points": control,
-                "fitness_history": (len(r.fitness_history),), "mean_fitness_history": (len(r.fitness_history),)}
+    expected = {
+        "path": (n, 3),
+        "available": (n, 4),
+        "available8": (n, 8),
+        "route_configuration": (n,),
+        "joint_angles": (n, 6),
+        "near_obstacle": (n,),
+        "control_points": control,
+        "fitness_history": (len(r.fitness_history),),
+        "mean_fitness_history": (len(r.fitness_history),),
+    }
     for name, shape in expected.items():
         got = getattr(r, name).shape
         if got != shape:
@@ -739,8 +884,10 @@ def _read_records(path: Path) -> _Records:
 
     data = read_input(path, max_bytes=LOG_BUDGET_BYTES, what="bezga log")  # FileNotFoundError passes through
     if not data.startswith(_MCAP_MAGIC):
-        raise ValueError(f"{path}: not an MCAP file (a bezga log starts with the MCAP magic bytes, this file "
-                         f"with {_escape(repr(data[:8]))})")
+        raise ValueError(
+            f"{path}: not an MCAP file (a bezga log starts with the MCAP magic bytes, this file "
+            f"with {_escape(repr(data[:8]))})"
+        )
     stream = io.BytesIO(data)
     budget = [LOG_BUDGET_BYTES - len(data)]
     schemas_by_id: dict[int, str] = {}
@@ -776,8 +923,10 @@ def _read_records(path: Path) -> _Records:
     schemas: dict[str, str] = {}
     for _, _, channel_id, payload in sorted(found, key=lambda m: (m[0], m[1])):
         if channel_id not in topics:
-            raise ValueError(f"{path}: truncated or corrupt MCAP file: a message on channel {channel_id}, "
-                             "which no channel record defines")
+            raise ValueError(
+                f"{path}: truncated or corrupt MCAP file: a message on channel {channel_id}, "
+                "which no channel record defines"
+            )
         topic, schema_id = topics[channel_id]
         messages.setdefault(topic, []).append(payload)
         schemas[topic] = schemas_by_id.get(schema_id, "")
@@ -792,9 +941,11 @@ def _chunk_records(chunk, budget: list[int], path: Path) -> list:
 
     size = chunk.uncompressed_size
     if size > budget[0]:
-        raise ValueError(f"{path}: a chunk declares {size:,} bytes uncompressed, more than the {max(budget[0], 0):,} "
-                         f"left of the {LOG_BUDGET_BYTES:,}-byte budget for a bezga log (a decompression bomb or "
-                         "a log too large to read)")
+        raise ValueError(
+            f"{path}: a chunk declares {size:,} bytes uncompressed, more than the {max(budget[0], 0):,} "
+            f"left of the {LOG_BUDGET_BYTES:,}-byte budget for a bezga log (a decompression bomb or "
+            "a log too large to read)"
+        )
     budget[0] -= size
     if chunk.compression == "zstd":
         import zstandard
@@ -813,8 +964,9 @@ def _chunk_records(chunk, budget: list[int], path: Path) -> list:
     else:
         raise ValueError(f"unknown chunk compression {chunk.compression!r}")
     if len(raw) != size:
-        raise ValueError(f"a chunk declares {size:,} bytes uncompressed but holds "
-                         f"{'more' if len(raw) > size else len(raw)}")
+        raise ValueError(
+            f"a chunk declares {size:,} bytes uncompressed but holds {'more' if len(raw) > size else len(raw)}"
+        )
     if chunk.uncompressed_crc and zlib.crc32(raw) != chunk.uncompressed_crc:
         raise ValueError("a chunk's CRC does not match its data")
     return breakup_chunk(dataclasses.replace(chunk, compression="", data=raw), validate_crc=False)
@@ -822,8 +974,10 @@ def _chunk_records(chunk, budget: list[int], path: Path) -> list:
 
 def _corrupt(path: Path, stream, size: int, exc: BaseException) -> ValueError:
     detail = str(exc) or type(exc).__name__
-    return ValueError(f"{path}: truncated or corrupt MCAP file (at byte {min(stream.tell(), size):,} of {size:,}: "
-                      f"{_escape(detail)[:200]})")
+    return ValueError(
+        f"{path}: truncated or corrupt MCAP file (at byte {min(stream.tell(), size):,} of {size:,}: "
+        f"{_escape(detail)[:200]})"
+    )
 
 
 # -- summary --------------------------------------------------------------------------------------
@@ -848,7 +1002,8 @@ def summarise_log(path) -> str:
         *[f"warning      {w}" for w in r.warnings],
         f"robot        {bundle.robot.name}",
         f"start, goal  {vec(s.start)} -> {vec(s.goal)} m, rpy {vec(s.rpy)} rad, {s.points} points",
-        f"order        {r.order}" + (f"; control points {', '.join(inner)}" if inner else "")
+        f"order        {r.order}"
+        + (f"; control points {', '.join(inner)}" if inner else "")
         + (f"; composite path: {r.segments} segments joined C2" if r.segments > 1 else ""),
         f"fitness      {r.best_fitness:g} (best generation {r.best_generation}, "
         f"{'interrupted after' if r.interrupted else 'ran'} {r.generations_run} of {ga.generations} generations)",
@@ -857,16 +1012,27 @@ def summarise_log(path) -> str:
         f" ({'feasible' if r.feasible else 'not feasible'})",
     ]
     if s.obstacles:
-        clearance = ", ".join(f"box {i} {c:.4f} m" + (" (enters)" if c <= 0 else "")
-                              for i, c in enumerate(r.min_clearance))  # boxes 0-based, as in the reasons and warnings
-        lines.append(f"obstacles    {len(s.obstacles)}, safe distance {s.safe_distance:g} m; tool clearance {clearance}; "
-                     f"{plural(r.points_near_obstacles, 'point')} within the safe distance")
+        clearance = ", ".join(
+            f"box {i} {c:.4f} m" + (" (enters)" if c <= 0 else "") for i, c in enumerate(r.min_clearance)
+        )  # boxes 0-based, as in the reasons and warnings
+        lines.append(
+            f"obstacles    {len(s.obstacles)}, safe distance {s.safe_distance:g} m; tool clearance {clearance}; "
+            f"{plural(r.points_near_obstacles, 'point')} within the safe distance"
+        )
     else:
         lines.append("obstacles    none")
-    lines.append(f"GA           population {ga.population}, seed {r.seed}, objective {r.objective}, "
-                 f"{r.evaluations} evaluations, {r.threads} threads, wall time {r.wall_time:.3f} s")
-    lines.append(f"run          {bundle.run}" + ("" if bundle.run == "complete" else
-                                                    f" (the log holds the path as it stood after {r.generations_run} generations)"))
+    lines.append(
+        f"GA           population {ga.population}, seed {r.seed}, objective {r.objective}, "
+        f"{r.evaluations} evaluations, {r.threads} threads, wall time {r.wall_time:.3f} s"
+    )
+    lines.append(
+        f"run          {bundle.run}"
+        + (
+            ""
+            if bundle.run == "complete"
+            else f" (the log holds the path as it stood after {r.generations_run} generations)"
+        )
+    )
     lines.append("channels")
     for topic in sorted(records.messages, key=lambda t: list(CHANNELS).index(t) if t in CHANNELS else len(CHANNELS)):
         count = len(records.messages[topic])

@@ -40,8 +40,10 @@ def frame_count(duration: float, fps: float) -> int:
 def check_fps(fps) -> float:
     """``fps`` as a float in [MIN_FPS, MAX_FPS]; ValueError naming --fps and the value otherwise."""
     if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not MIN_FPS <= fps <= MAX_FPS:
-        raise ValueError(f"--fps must be a number from {MIN_FPS:g} to {MAX_FPS:g} frames per second "
-                         f"(a GIF's frame delay is counted in hundredths of a second), got {fps!r}")
+        raise ValueError(
+            f"--fps must be a number from {MIN_FPS:g} to {MAX_FPS:g} frames per second "
+            f"(a GIF's frame delay is counted in hundredths of a second), got {fps!r}"
+        )
     return float(fps)
 
 
@@ -53,8 +55,10 @@ def _writer(out: Path, fps: float):
         return animation.PillowWriter(fps=fps)
     if suffix == ".mp4":
         if not animation.writers.is_available("ffmpeg"):
-            raise ValueError(f"--out {out}: writing .mp4 needs ffmpeg, which is not installed here "
-                             f"(apt-get install ffmpeg), or write a .gif")
+            raise ValueError(
+                f"--out {out}: writing .mp4 needs ffmpeg, which is not installed here "
+                f"(apt-get install ffmpeg), or write a .gif"
+            )
         return animation.FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])
     raise ValueError(f"--out {out}: the video must be a .gif or an .mp4 file, got {suffix or 'no suffix'!r}")
 
@@ -73,16 +77,23 @@ def _capsule_surface(a: np.ndarray, b: np.ndarray, radius: float, sides: int = 8
     theta = np.linspace(-np.pi / 2, np.pi / 2, 7)
     along = np.concatenate([radius * np.sin(theta[:4]), length + radius * np.sin(theta[3:])])
     ring = np.concatenate([radius * np.cos(theta[:4]), radius * np.cos(theta[3:])])
-    points = (a[None, None, :] + along[:, None, None] * w
-              + ring[:, None, None] * (np.cos(phi)[None, :, None] * u + np.sin(phi)[None, :, None] * v))
+    points = (
+        a[None, None, :]
+        + along[:, None, None] * w
+        + ring[:, None, None] * (np.cos(phi)[None, :, None] * u + np.sin(phi)[None, :, None] * v)
+    )
     return points[..., 0], points[..., 1], points[..., 2]
 
 
 def _box_edges(lo, hi):
     lo, hi = np.asarray(lo, float), np.asarray(hi, float)
     corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
-    return [(corners[i], corners[j]) for i in range(8) for j in range(i + 1, 8)
-            if np.count_nonzero(corners[i] != corners[j]) == 1]
+    return [
+        (corners[i], corners[j])
+        for i in range(8)
+        for j in range(i + 1, 8)
+        if np.count_nonzero(corners[i] != corners[j]) == 1
+    ]
 
 
 def _sparse_ticks(ax) -> None:
@@ -100,8 +111,11 @@ def _unsafe_note(trajectory) -> str:
     import textwrap
 
     status = "infeasible" if trajectory.status == "infeasible" else "not found"
-    return "\n".join(textwrap.wrap(f"UNSAFE, for study only: the path is {status} ({trajectory.reason}); "
-                                    f"not a motion to execute", 95))
+    return "\n".join(
+        textwrap.wrap(
+            f"UNSAFE, for study only: the path is {status} ({trajectory.reason}); not a motion to execute", 95
+        )
+    )
 
 
 def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[Path, int]:
@@ -121,8 +135,9 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     bundle = read_log_bundle(log)
     trajectory = read_trajectory(log)
     if trajectory is None:
-        raise ValueError(f"{log}: the log holds no trajectory (only executable paths get one; plan with "
-                         f"objective = \"executable\")")
+        raise ValueError(
+            f'{log}: the log holds no trajectory (only executable paths get one; plan with objective = "executable")'
+        )
     frames_total = frame_count(trajectory.duration, fps)
     robot, scenario = bundle.robot, bundle.scenario
     times = np.minimum(np.arange(frames_total) / fps, trajectory.duration)
@@ -136,8 +151,16 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     # A fixed layout: constrained layout would be solved again for every frame.
     fig = Figure(figsize=(6.4, 6.6))
     FigureCanvasAgg(fig)
-    grid = fig.add_gridspec(2, 1, height_ratios=(3.2, 1), left=0.12, right=0.97, bottom=0.08,
-                            top=0.9 if trajectory.unsafe else 0.95, hspace=0.25)  # room for the note
+    grid = fig.add_gridspec(
+        2,
+        1,
+        height_ratios=(3.2, 1),
+        left=0.12,
+        right=0.97,
+        bottom=0.08,
+        top=0.9 if trajectory.unsafe else 0.95,
+        hspace=0.25,
+    )  # room for the note
     ax = fig.add_subplot(grid[0], projection="3d")
     strip = fig.add_subplot(grid[1])
     # Fixed limits around everything the video shows, equal aspect.
@@ -157,11 +180,16 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     if scenario.obstacles:  # one artist for every edge of every box
         from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
-        ax.add_collection3d(Line3DCollection([np.array(e) for box in scenario.obstacles
-                                              for e in _box_edges(box.min, box.max)], colors="#8d2a2a", linewidths=1.2))
+        ax.add_collection3d(
+            Line3DCollection(
+                [np.array(e) for box in scenario.obstacles for e in _box_edges(box.min, box.max)],
+                colors="#8d2a2a",
+                linewidths=1.2,
+            )
+        )
     ax.plot(*tool_path.T, color="#00b8d4", lw=1.0, alpha=0.5)
-    travelled, = ax.plot([], [], [], color="#00b8d4", lw=2.2)
-    sticks, = ax.plot([], [], [], color="#333333", lw=2.5, marker="o", ms=4, mfc="#222222")
+    (travelled,) = ax.plot([], [], [], color="#00b8d4", lw=2.2)
+    (sticks,) = ax.plot([], [], [], color="#333333", lw=2.5, marker="o", ms=4, mfc="#222222")
     title = ax.set_title("")
     if trajectory.unsafe:  # made with unsafe_ok=True: the video must not pass for an executable motion
         fig.text(0.5, 0.995, _unsafe_note(trajectory), ha="center", va="top", fontsize=7, color="#e53935")
@@ -185,8 +213,11 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
                 continue
             for a, b in link:
                 wa, wb = ((pose[i] @ np.append(p, 1.0))[:3] for p in (a, b))
-                surfaces.append(ax.plot_surface(*_capsule_surface(wa, wb, radius), color="#f2bf33", alpha=0.35,
-                                                linewidth=0, shade=True))
+                surfaces.append(
+                    ax.plot_surface(
+                        *_capsule_surface(wa, wb, radius), color="#f2bf33", alpha=0.35, linewidth=0, shade=True
+                    )
+                )
         # Sticks through every capsule end, in chain order: the arm's polyline o0 -> ... -> o6.
         chain = [pose[0][:3, 3]]
         for i, link in enumerate(pieces, start=1):
@@ -196,7 +227,9 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
         done = tool_path[: index[f] + 1]
         travelled.set_data_3d(done[:, 0], done[:, 1], done[:, 2])
         cursor.set_xdata([times[f], times[f]])
-        title.set_text(f"{robot.name}, order {bundle.result.order}: t = {times[f]:.2f} s of {trajectory.duration:.2f} s")
+        title.set_text(
+            f"{robot.name}, order {bundle.result.order}: t = {times[f]:.2f} s of {trajectory.duration:.2f} s"
+        )
         return [sticks, travelled, cursor, title, *surfaces]
 
     def write(temporary: Path) -> None:

@@ -71,10 +71,20 @@ def plot_line_3d(survey: Survey, out, title: str = "End-effector along the strai
     fig = Figure(figsize=(13, 6.2), layout="constrained")
     for column, (elevation, azimuth) in enumerate(((25, -60), (12, 30)), start=1):
         ax = fig.add_subplot(1, 2, column, projection="3d")
-        ax.scatter(*points[covered].T, s=5, color=AVAILABLE_COLOUR, depthshade=False,
-                   label=f"at least one configuration ({int(covered.sum())} points)")
-        ax.scatter(*points[~covered].T, s=9, color=MISSING_COLOUR, depthshade=False,
-                   label=f"no configuration ({int((~covered).sum())} points)")
+        ax.scatter(
+            *points[covered].T,
+            s=5,
+            color=AVAILABLE_COLOUR,
+            depthshade=False,
+            label=f"at least one configuration ({int(covered.sum())} points)",
+        )
+        ax.scatter(
+            *points[~covered].T,
+            s=9,
+            color=MISSING_COLOUR,
+            depthshade=False,
+            label=f"no configuration ({int((~covered).sum())} points)",
+        )
         _mark_ends(ax, points)
         ax.view_init(elev=elevation, azim=azimuth)
         ax.set_title(f"view: elevation {elevation}°, azimuth {azimuth}°")
@@ -102,39 +112,73 @@ def plot_fitness(histories: dict[str, PlanResult], out, title: str = "Fitness pe
     return _save(fig, out)
 
 
-def plot_path_3d(results: dict[str, PlanResult], out, obstacles=(), safe_distance: float = 0.05,
-                 title: str = "End-effector paths (Bézier curves found by the GA)") -> Path:
+def plot_path_3d(
+    results: dict[str, PlanResult],
+    out,
+    obstacles=(),
+    safe_distance: float = 0.05,
+    title: str = "End-effector paths (Bézier curves found by the GA)",
+) -> Path:
     """Figures 6a-8a: the paths in 3D with control polygon and control points; boxes as wireframes.
 
     Control points that coincide (the GA's genes at their bounds often do) get one label naming them
     all. An infeasible result's path is not drawn; the title says so.
     """
     # Each path a little thinner than the one before, so that a later path never hides an earlier one it runs along.
-    series = [_PathSeries(label, colour, "-", result, width=max(3.6 - 0.5 * k, 1.2))
-              for k, ((label, result), colour) in enumerate(zip(results.items(), cycle(SERIES_COLOURS)))]
-    key = [Line2D([], [], color=s.colour, lw=s.width, label=s.label + _missing_text(s.result)) for s in series if s.drawn]
+    series = [
+        _PathSeries(label, colour, "-", result, width=max(3.6 - 0.5 * k, 1.2))
+        for k, ((label, result), colour) in enumerate(zip(results.items(), cycle(SERIES_COLOURS)))
+    ]
+    key = [
+        Line2D([], [], color=s.colour, lw=s.width, label=s.label + _missing_text(s.result)) for s in series if s.drawn
+    ]
     return _path_figure(series, key, out, obstacles, safe_distance, title)
 
 
-def plot_path_pairs(cases: dict[str, dict[str, PlanResult]], out, obstacles=(), safe_distance: float = 0.05,
-                    title: str = "Paths of two objectives") -> Path:
+def plot_path_pairs(
+    cases: dict[str, dict[str, PlanResult]],
+    out,
+    obstacles=(),
+    safe_distance: float = 0.05,
+    title: str = "Paths of two objectives",
+) -> Path:
     """Figure 17a: the paths of each case (``cases[label]``, e.g. the seed's and the executable
     objective's) in one colour, the first objective dashed, the second solid; control points and
     boxes as plot_path_3d. An infeasible result's path is not drawn; the title says so."""
     objectives = list(dict.fromkeys(name for paths in cases.values() for name in paths))
     styles = dict(zip(objectives, cycle(OBJECTIVE_STYLES)))
     markers = dict(zip(objectives, cycle(OBJECTIVE_MARKERS)))
-    series = [_PathSeries(label, colour, styles[objective], result, objective, markers[objective])
-              for (label, paths), colour in zip(cases.items(), cycle(SERIES_COLOURS))
-              for objective, result in paths.items()]
+    series = [
+        _PathSeries(label, colour, styles[objective], result, objective, markers[objective])
+        for (label, paths), colour in zip(cases.items(), cycle(SERIES_COLOURS))
+        for objective, result in paths.items()
+    ]
     key = [Line2D([], [], color=colour, lw=2.2, label=label) for label, colour in zip(cases, cycle(SERIES_COLOURS))]
-    key += [Line2D([], [], color="black", ls=styles[o], lw=_line_width(styles[o]), marker=markers[o], mfc="0.6",
-                   label=f"{o} (its control points {'squares' if markers[o] == 's' else 'dots'})") for o in objectives]
+    key += [
+        Line2D(
+            [],
+            [],
+            color="black",
+            ls=styles[o],
+            lw=_line_width(styles[o]),
+            marker=markers[o],
+            mfc="0.6",
+            label=f"{o} (its control points {'squares' if markers[o] == 's' else 'dots'})",
+        )
+        for o in objectives
+    ]
     return _path_figure(series, key, out, obstacles, safe_distance, title)
 
 
-def plot_avoidance(before: PlanResult, after: PlanResult, box: Box, safe_distance: float, out,
-                   title: str = "Obstacle avoidance", names: tuple[str, str] = ("(a) before", "(b) after")) -> Path:
+def plot_avoidance(
+    before: PlanResult,
+    after: PlanResult,
+    box: Box,
+    safe_distance: float,
+    out,
+    title: str = "Obstacle avoidance",
+    names: tuple[str, str] = ("(a) before", "(b) after"),
+) -> Path:
     """Figures 9, 11, 13: the path before (a) and after (b) avoidance; the stretch within delta of the box in red.
 
     Each panel's title gives its result's status where it has one; an infeasible result's panel
@@ -142,8 +186,9 @@ def plot_avoidance(before: PlanResult, after: PlanResult, box: Box, safe_distanc
     """
     fig = Figure(figsize=(14, 6.8), layout="constrained")
     drawn = [r for r in (before, after) if _drawn(r)]
-    extent = ([np.asarray(r.path, float) for r in drawn] + [_control(r) for r in drawn]
-              + _box_corners([box], safe_distance))
+    extent = (
+        [np.asarray(r.path, float) for r in drawn] + [_control(r) for r in drawn] + _box_corners([box], safe_distance)
+    )
     for column, (name, result) in enumerate(zip(names, (before, after)), start=1):
         ax = fig.add_subplot(1, 2, column, projection="3d")
         if _drawn(result):
@@ -160,7 +205,7 @@ def plot_avoidance(before: PlanResult, after: PlanResult, box: Box, safe_distanc
 
 
 def _status_title(result) -> str:
-    """", executable", ", infeasible: <reason>" or ", not found: <reason> (drawn, not executable)"."""
+    """ ", executable", ", infeasible: <reason>" or ", not found: <reason> (drawn, not executable)"."""
     note = status_note(result)
     if note:
         return f", {note}" + ("" if not _drawn(result) else " (drawn, not executable)")
@@ -189,15 +234,25 @@ def plot_joint_angles(results: dict[str, PlanResult], out, title: str = "Joint a
     (bezga.experiments.summary.smoothness). A 2π wrap of θ4 or θ6 within one configuration still shows as the
     jump a controller would have to make. An infeasible result is not drawn; the note under the key says so.
     """
-    series = [_JointSeries(label, colour, "-", _route_curves(result), status_note(result), drawn=_drawn(result))
-              for (label, result), colour in zip(results.items(), cycle(SERIES_COLOURS))]
-    fig = _joint_figure(series, title, [(s.label, s.colour) for s in series], (),
-                        ("a line breaks at a gap or a configuration switch", "on the same configuration"))
+    series = [
+        _JointSeries(label, colour, "-", _route_curves(result), status_note(result), drawn=_drawn(result))
+        for (label, result), colour in zip(results.items(), cycle(SERIES_COLOURS))
+    ]
+    fig = _joint_figure(
+        series,
+        title,
+        [(s.label, s.colour) for s in series],
+        (),
+        ("a line breaks at a gap or a configuration switch", "on the same configuration"),
+    )
     return _save(fig, out)
 
 
-def plot_branch_joint_angles(cases: dict[str, dict[str, tuple[PlanResult, ExecutableReport]]], out,
-                             title: str = "Joint angles along the best continuous IK branch") -> Path:
+def plot_branch_joint_angles(
+    cases: dict[str, dict[str, tuple[PlanResult, ExecutableReport]]],
+    out,
+    title: str = "Joint angles along the best continuous IK branch",
+) -> Path:
     """Figures 16a/b: the joint angles along each path's best IK branch (bezga.analyse_path), the
     paths of one case (``cases[label]``, e.g. the seed's and the executable objective's) in one
     colour, the first objective dashed, the second solid.
@@ -208,13 +263,20 @@ def plot_branch_joint_angles(cases: dict[str, dict[str, tuple[PlanResult, Execut
     """
     objectives = list(dict.fromkeys(name for paths in cases.values() for name in paths))
     styles = dict(zip(objectives, cycle(OBJECTIVE_STYLES)))
-    series = [_JointSeries(label, colour, styles[objective], _branch_curves(report), status_note(result), objective,
-                           _drawn(result))
-              for (label, paths), colour in zip(cases.items(), cycle(SERIES_COLOURS))
-              for objective, (result, report) in paths.items()]
-    fig = _joint_figure(series, title, [(label, colour) for label, colour in zip(cases, cycle(SERIES_COLOURS))],
-                        [(objective, styles[objective]) for objective in objectives],
-                        ("a line ends where the branch breaks", "on the branch"))
+    series = [
+        _JointSeries(
+            label, colour, styles[objective], _branch_curves(report), status_note(result), objective, _drawn(result)
+        )
+        for (label, paths), colour in zip(cases.items(), cycle(SERIES_COLOURS))
+        for objective, (result, report) in paths.items()
+    ]
+    fig = _joint_figure(
+        series,
+        title,
+        [(label, colour) for label, colour in zip(cases, cycle(SERIES_COLOURS))],
+        [(objective, styles[objective]) for objective in objectives],
+        ("a line ends where the branch breaks", "on the branch"),
+    )
     return _save(fig, out)
 
 
@@ -234,14 +296,31 @@ def plot_log(log_path, out_dir) -> list[Path]:
     survey = Survey(points=result.path, available8=result.available8, available=result.available)
     written = [plot_line_3d(survey, out_dir / f"{stem}-line.png", _wrap(f"{what}, {run} ({source})", 120))]
     if result.generations_run > 0:
-        written.append(plot_fitness_and_availability(result, out_dir / f"{stem}-fitness-availability.png",
-                                                     _wrap(f"fitness and available configurations, {run} ({source})", 120)))
+        written.append(
+            plot_fitness_and_availability(
+                result,
+                out_dir / f"{stem}-fitness-availability.png",
+                _wrap(f"fitness and available configurations, {run} ({source})", 120),
+            )
+        )
     else:
         along = "the path" if _drawn(result) else "the straight line"
-        written.append(plot_availability(result.available, out_dir / f"{stem}-availability.png",
-                                         _wrap(f"arm configurations along {along}, {run} ({source})", 120)))
-    written.append(plot_path_3d({f"order {result.order}": result}, out_dir / f"{stem}-path.png", scenario.obstacles,
-                                scenario.safe_distance, f"path, control polygon and control points ({source})"))
+        written.append(
+            plot_availability(
+                result.available,
+                out_dir / f"{stem}-availability.png",
+                _wrap(f"arm configurations along {along}, {run} ({source})", 120),
+            )
+        )
+    written.append(
+        plot_path_3d(
+            {f"order {result.order}": result},
+            out_dir / f"{stem}-path.png",
+            scenario.obstacles,
+            scenario.safe_distance,
+            f"path, control polygon and control points ({source})",
+        )
+    )
     if scenario.obstacles:
         fig = Figure(figsize=(9.5, 8), layout="constrained")
         ax = fig.add_subplot(projection="3d")
@@ -256,8 +335,13 @@ def plot_log(log_path, out_dir) -> list[Path]:
         ax.legend(loc="upper left", fontsize=8)
         ax.set_title(_wrap(f"the path near the obstacles, {run} ({source})", 90))
         written.append(_save(fig, out_dir / f"{stem}-obstacles.png"))
-    written.append(plot_joint_angles({f"order {result.order}": result}, out_dir / f"{stem}-joints.png",
-                                     _wrap(f"joint angles, {run} ({source})", 120)))
+    written.append(
+        plot_joint_angles(
+            {f"order {result.order}": result},
+            out_dir / f"{stem}-joints.png",
+            _wrap(f"joint angles, {run} ({source})", 120),
+        )
+    )
     return written
 
 
@@ -302,8 +386,11 @@ def _branch_curves(report: ExecutableReport) -> _JointCurves:
     steps = np.diff(angles, axis=0)
     breaks = ~np.isfinite(steps).all(axis=1)
     steps[breaks] = np.nan
-    largest = (np.asarray(report.largest_step_per_joint, float) if report.best_branch >= 0 and (~breaks).any()
-               else np.full(6, np.nan))
+    largest = (
+        np.asarray(report.largest_step_per_joint, float)
+        if report.best_branch >= 0 and (~breaks).any()
+        else np.full(6, np.nan)
+    )
     return _JointCurves(angles, steps, breaks, largest)
 
 
@@ -317,8 +404,11 @@ def _joint_figure(series: list[_JointSeries], title: str, colour_key, style_key,
     """Six rows of θ (deg, left) and Δθ (rad, right) panels; a key of colours (cases) and styles
     (objectives) below, the notes of paths not drawn as answers under it, and beside each Δθ panel
     the largest step of each case. ``rule``: where a line breaks, and what a step is taken along."""
-    notes = [_wrap(f"{s.label}{', ' + s.objective if s.objective else ''}: {_note_of_drawing(s.note, s.drawn)}", 150)
-             for s in series if s.note]
+    notes = [
+        _wrap(f"{s.label}{', ' + s.objective if s.objective else ''}: {_note_of_drawing(s.note, s.drawn)}", 150)
+        for s in series
+        if s.note
+    ]
     key_rows = -(-(len(colour_key) + len(style_key)) // 6)
     note_rows = sum(n.count("\n") + 1 for n in notes)
     fig = Figure(figsize=(14, 15 + 0.22 * note_rows))  # a fixed grid: a layout engine would double the drawing time
@@ -329,8 +419,13 @@ def _joint_figure(series: list[_JointSeries], title: str, colour_key, style_key,
         for j in range(6):
             x, angle = _broken(np.degrees(s.curves.angles[:, j]), s.curves.breaks)
             axes[j, 0].plot(x, angle, color=s.colour, ls=s.style, lw=1.4)
-            axes[j, 1].plot(np.arange(1, len(s.curves.steps) + 1), _no_rounding(s.curves.steps[:, j]), color=s.colour,
-                            ls=s.style, lw=1.1)
+            axes[j, 1].plot(
+                np.arange(1, len(s.curves.steps) + 1),
+                _no_rounding(s.curves.steps[:, j]),
+                color=s.colour,
+                ls=s.style,
+                lw=1.1,
+            )
     objectives = [name for name, _ in style_key]
     for j in range(6):
         axes[j, 0].set_ylabel(f"θ{j + 1} (deg)")
@@ -346,8 +441,13 @@ def _joint_figure(series: list[_JointSeries], title: str, colour_key, style_key,
     handles = [Line2D([], [], color=colour, lw=2, label=label) for label, colour in colour_key]
     handles += [Line2D([], [], color="black", ls=style, lw=1.4, label=name) for name, style in style_key]
     if handles:
-        fig.legend(handles=handles, loc="lower center", bbox_to_anchor=(0.5, (0.15 + 0.22 * note_rows) / fig.get_figheight()),
-                   ncols=min(len(handles), 6), fontsize=9)
+        fig.legend(
+            handles=handles,
+            loc="lower center",
+            bbox_to_anchor=(0.5, (0.15 + 0.22 * note_rows) / fig.get_figheight()),
+            ncols=min(len(handles), 6),
+            fontsize=9,
+        )
     if notes:
         fig.text(0.07, 0.12 / fig.get_figheight(), "\n".join(notes), fontsize=9, va="bottom", color=MISSING_COLOUR)
     fig.suptitle(title)
@@ -360,9 +460,19 @@ def _largest_step_key(ax, joint: int, series: list[_JointSeries], colour_key, ob
     for label, colour in colour_key:
         values = [_rad(s.curves.largest[joint]) if s.drawn else "–" for s in series if s.label == label]
         handles.append(Line2D([], [], color=colour, lw=2, label=" / ".join(values)))
-    title = f"max |Δθ{joint + 1}| (rad)" + ("\n" + " / ".join(_short(o) for o in objectives) if len(objectives) > 1 else "")
-    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, title=title,
-              title_fontsize=7, handlelength=1.2, borderaxespad=0.0)
+    title = f"max |Δθ{joint + 1}| (rad)" + (
+        "\n" + " / ".join(_short(o) for o in objectives) if len(objectives) > 1 else ""
+    )
+    ax.legend(
+        handles=handles,
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+        fontsize=7,
+        title=title,
+        title_fontsize=7,
+        handlelength=1.2,
+        borderaxespad=0.0,
+    )
 
 
 def _short(objective: str) -> str:
@@ -428,7 +538,9 @@ def _path_figure(series: list[_PathSeries], key: list, out, obstacles, safe_dist
         path, control = np.asarray(s.result.path, float), _control(s.result)
         ax.plot(*path.T, color=s.colour, ls=s.style, lw=s.width)
         ax.plot(*control.T, ":", color=s.colour, lw=1, alpha=0.9)
-        ax.scatter(*control.T, s=30, marker=s.marker, color=s.colour, edgecolor="black", linewidth=0.5, depthshade=False)
+        ax.scatter(
+            *control.T, s=30, marker=s.marker, color=s.colour, edgecolor="black", linewidth=0.5, depthshade=False
+        )
         missing = ~np.asarray(s.result.available, bool).any(axis=1)
         if missing.any():
             ax.scatter(*path[missing].T, s=10, color=MISSING_COLOUR, depthshade=False)
@@ -437,15 +549,31 @@ def _path_figure(series: list[_PathSeries], key: list, out, obstacles, safe_dist
     if drawn:
         _mark_ends(ax, clouds[0])
     _frame_3d(ax, *clouds)
-    key = list(key) + [Line2D([], [], color="0.4", ls=":", lw=1, marker="o", mec="black", mew=0.5,
-                              label="control polygon (dotted) and control points")]
+    key = list(key) + [
+        Line2D(
+            [],
+            [],
+            color="0.4",
+            ls=":",
+            lw=1,
+            marker="o",
+            mec="black",
+            mew=0.5,
+            label="control polygon (dotted) and control points",
+        )
+    ]
     if any((~np.asarray(s.result.available, bool).any(axis=1)).any() for s in drawn):
         key.append(Line2D([], [], color=MISSING_COLOUR, ls="", marker="o", ms=4, label="point with no configuration"))
     handles, _ = ax.get_legend_handles_labels()  # the boxes
     ax.legend(handles=key + handles, loc="upper left", fontsize=8)
-    notes = [_wrap(f"{s.label}{', ' + s.objective if s.objective else ''}: "
-                   f"{_note_of_drawing(status_note(s.result), s.drawn)}", 110)
-             for s in series if status_note(s.result)]
+    notes = [
+        _wrap(
+            f"{s.label}{', ' + s.objective if s.objective else ''}: {_note_of_drawing(status_note(s.result), s.drawn)}",
+            110,
+        )
+        for s in series
+        if status_note(s.result)
+    ]
     if notes:
         ax.set_title("\n".join([title, *notes]), fontsize=10)
     else:
@@ -457,7 +585,9 @@ def _control(result: PlanResult) -> np.ndarray:
     return np.asarray(result.control_points, float).reshape(-1, 3)
 
 
-def control_point_labels(series: list[tuple[str, np.ndarray]], tolerance: float) -> list[tuple[np.ndarray, str, list[str]]]:
+def control_point_labels(
+    series: list[tuple[str, np.ndarray]], tolerance: float
+) -> list[tuple[np.ndarray, str, list[str]]]:
     """One label per place: the inner control points (P1 … P(k-1)) of each named polygon, those
     within ``tolerance`` (m) of each other gathered into one label: "P2, P3" for two of one polygon,
     "P2 (order 3) = P2, P3 (order 4)" where polygons meet (elsewhere the colour names the polygon).
@@ -473,9 +603,17 @@ def control_point_labels(series: list[tuple[str, np.ndarray]], tolerance: float)
                 owners = {}
                 places.append((p, owners))
             owners.setdefault(name, []).append(j)
-    return [(position, " = ".join(", ".join(f"P{j}" for j in indices) + (f" ({name})" if len(owners) > 1 else "")
-                                  for name, indices in owners.items()), list(owners))
-            for position, owners in places]
+    return [
+        (
+            position,
+            " = ".join(
+                ", ".join(f"P{j}" for j in indices) + (f" ({name})" if len(owners) > 1 else "")
+                for name, indices in owners.items()
+            ),
+            list(owners),
+        )
+        for position, owners in places
+    ]
 
 
 def _label_control_points(ax, drawn: list[_PathSeries], clouds) -> None:
@@ -488,8 +626,14 @@ def _label_control_points(ax, drawn: list[_PathSeries], clouds) -> None:
     for position, text, owners in control_point_labels([(s.name, _control(s.result)) for s in drawn], 0.01 * extent):
         ax.text(*position, f"  {text}", color=colours[owners[0]] if len(owners) == 1 else "black", fontsize=8)
         for ring, name in enumerate(owners[:-1]):
-            ax.scatter(*position, s=30 + 45 * (len(owners) - 1 - ring), facecolor="none", edgecolor=colours[name],
-                       linewidth=1.6, depthshade=False)
+            ax.scatter(
+                *position,
+                s=30 + 45 * (len(owners) - 1 - ring),
+                facecolor="none",
+                edgecolor=colours[name],
+                linewidth=1.6,
+                depthshade=False,
+            )
 
 
 def _draw_availability(ax, available) -> None:
@@ -499,7 +643,10 @@ def _draw_availability(ax, available) -> None:
     a = a.astype(bool)
     n = len(a)
     count = lambda k: f"{k} point" + ("" if k == 1 else "s")  # noqa: E731
-    rows = [(f"C{k + 1} {CONFIGURATIONS[k]}: {count(int(a[:, k].sum()))}", a[:, k], CONFIGURATION_COLOURS[k]) for k in range(4)]
+    rows = [
+        (f"C{k + 1} {CONFIGURATIONS[k]}: {count(int(a[:, k].sum()))}", a[:, k], CONFIGURATION_COLOURS[k])
+        for k in range(4)
+    ]
     missing = ~a.any(axis=1)
     rows.append((f"none: {count(int(missing.sum()))}", missing, MISSING_COLOUR))
     for row, (label, mask, colour) in enumerate(rows):
@@ -511,8 +658,13 @@ def _draw_availability(ax, available) -> None:
     ax.set_xlabel(f"point index along the path, 0-based (0 = A, {n - 1} = B)")
     ax.set_ylabel("arm configuration")
     ax.grid(True, axis="x", alpha=0.3)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8,
-              title=f"available: {int(a.sum())} of {4 * n}", title_fontsize=8)
+    ax.legend(
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+        fontsize=8,
+        title=f"available: {int(a.sum())} of {4 * n}",
+        title_fontsize=8,
+    )
 
 
 def _spans(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -527,14 +679,22 @@ def _draw_fitness(ax, histories: dict[str, PlanResult]) -> None:
         best = np.asarray(result.fitness_history, float)
         mean = np.asarray(result.mean_fitness_history, float)
         state = ", interrupted" if result.interrupted else ""
-        ax.plot(np.arange(1, len(best) + 1), best, "-", color=colour, lw=2,
-                label=f"{label}: best {result.best_fitness:g} at generation {result.best_generation}{state}")
+        ax.plot(
+            np.arange(1, len(best) + 1),
+            best,
+            "-",
+            color=colour,
+            lw=2,
+            label=f"{label}: best {result.best_fitness:g} at generation {result.best_generation}{state}",
+        )
         ax.plot(np.arange(1, len(mean) + 1), mean, "--", color=colour, lw=1.2)
         if result.best_generation >= 1:
             ax.plot(result.best_generation, result.best_fitness, "o", ms=9, mfc="none", mec=colour, mew=2)
-    key = [Line2D([], [], color="black", lw=2, label="best of the population (solid)"),
-           Line2D([], [], color="black", lw=1.2, ls="--", label="population mean (dashed)"),
-           Line2D([], [], color="black", marker="o", mfc="none", ls="", label="first generation at the final best")]
+    key = [
+        Line2D([], [], color="black", lw=2, label="best of the population (solid)"),
+        Line2D([], [], color="black", lw=1.2, ls="--", label="population mean (dashed)"),
+        Line2D([], [], color="black", marker="o", mfc="none", ls="", label="first generation at the final best"),
+    ]
     handles, labels = ax.get_legend_handles_labels()
     ax.legend(handles + key, labels + [k.get_label() for k in key], loc="lower right", fontsize=8)
     ax.set_xlabel("generation")
@@ -552,25 +712,34 @@ def _draw_clearance(ax, result: PlanResult, boxes: list[Box], safe_distance: flo
         near |= distance <= safe_distance
         clearance.append(np.nanmin(distance) if np.isfinite(distance).any() else np.nan)
     ax.plot(*_keep(path, ~near).T, color=AVAILABLE_COLOUR, lw=2.2, label=f"path (order {result.order})")
-    ax.plot(*_keep(path, near).T, color=MISSING_COLOUR, lw=3.2,
-            label=f"within δ = {safe_distance:g} m of a box ({int(near.sum())} points)")
+    ax.plot(
+        *_keep(path, near).T,
+        color=MISSING_COLOUR,
+        lw=3.2,
+        label=f"within δ = {safe_distance:g} m of a box ({int(near.sum())} points)",
+    )
     if near.any():  # a lone near point draws no segment; a dot keeps it visible
         ax.scatter(*path[near].T, s=6, color=MISSING_COLOUR, depthshade=False)
     control = np.asarray(result.control_points, float).reshape(-1, 3)
     ax.plot(*control.T, "--", color="0.45", lw=1)
-    ax.scatter(*control.T, s=30, color="0.45", edgecolor="black", linewidth=0.5, depthshade=False, label="control points")
+    ax.scatter(
+        *control.T, s=30, color="0.45", edgecolor="black", linewidth=0.5, depthshade=False, label="control points"
+    )
     _draw_boxes(ax, boxes, safe_distance)
     _mark_ends(ax, path)
     text = ", ".join(f"{c:.3f}" for c in clearance)
-    ax.text2D(0.02, 0.02, f"min distance to box{'es' if len(boxes) > 1 else ''}: {text} m", transform=ax.transAxes, fontsize=9)
+    ax.text2D(
+        0.02, 0.02, f"min distance to box{'es' if len(boxes) > 1 else ''}: {text} m", transform=ax.transAxes, fontsize=9
+    )
 
 
 def _draw_no_path(ax, result: PlanResult, boxes: list[Box], safe_distance: float) -> None:
     """The panel of an infeasible result: the boxes and the query's ends A and B, and no path."""
     _draw_boxes(ax, boxes, safe_distance)
     _mark_ends(ax, result.path)
-    ax.text2D(0.02, 0.02, "no path drawn: none exists (infeasible)", transform=ax.transAxes, fontsize=9,
-              color=MISSING_COLOUR)
+    ax.text2D(
+        0.02, 0.02, "no path drawn: none exists (infeasible)", transform=ax.transAxes, fontsize=9, color=MISSING_COLOUR
+    )
 
 
 def _draw_boxes(ax, boxes, safe_distance: float) -> None:
@@ -582,16 +751,31 @@ def _draw_boxes(ax, boxes, safe_distance: float) -> None:
         return
     lows = [np.array(b.min, float) for b in boxes]
     highs = [np.array(b.max, float) for b in boxes]
-    ax.add_collection3d(Line3DCollection([e for lo, hi in zip(lows, highs) for e in _box_edges(lo, hi)],
-                                         colors=BOX_COLOUR, linewidths=1.6, label="obstacle"))
+    ax.add_collection3d(
+        Line3DCollection(
+            [e for lo, hi in zip(lows, highs) for e in _box_edges(lo, hi)],
+            colors=BOX_COLOUR,
+            linewidths=1.6,
+            label="obstacle",
+        )
+    )
     if safe_distance > 0:
         inflated = [e for lo, hi in zip(lows, highs) for e in _box_edges(lo - safe_distance, hi + safe_distance)]
-        ax.add_collection3d(Line3DCollection(inflated, colors=BOX_COLOUR, linewidths=0.8, linestyles=":",
-                                             label=f"obstacle inflated by δ = {safe_distance:g} m"))
+        ax.add_collection3d(
+            Line3DCollection(
+                inflated,
+                colors=BOX_COLOUR,
+                linewidths=0.8,
+                linestyles=":",
+                label=f"obstacle inflated by δ = {safe_distance:g} m",
+            )
+        )
 
 
 def _box_edges(lo: np.ndarray, hi: np.ndarray) -> list[np.ndarray]:
-    corners = np.array([[(lo, hi)[i][0], (lo, hi)[j][1], (lo, hi)[k][2]] for i in (0, 1) for j in (0, 1) for k in (0, 1)])
+    corners = np.array(
+        [[(lo, hi)[i][0], (lo, hi)[j][1], (lo, hi)[k][2]] for i in (0, 1) for j in (0, 1) for k in (0, 1)]
+    )
     # corners are indexed by bits (x, y, z); an edge joins two corners that differ in one bit
     return [corners[[a, b]] for a in range(8) for b in range(a + 1, 8) if bin(a ^ b).count("1") == 1]
 

@@ -52,10 +52,10 @@
 #include <limits>
 #include <vector>
 
-#include "bezga/geometry/bezier.hpp"
-#include "bezga/kinematics/ik.hpp"
 #include "bezga/collision/obstacles.hpp"
+#include "bezga/geometry/bezier.hpp"
 #include "bezga/geometry/orientation.hpp"
+#include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/robot.hpp"
 
 namespace bezga {
@@ -67,9 +67,9 @@ double default_max_joint_step(int points);
 constexpr int kDeviationDepth = 6;
 
 struct ExecutableOptions {
-  double max_joint_step = 0;  // rad; <= 0 = default_max_joint_step(n)
-  bool wrist_crossing = true;  // see the top of this file
-  double position_precision = 1e-3;                           // m, finite and > 0
+  double max_joint_step = 0;                                          // rad; <= 0 = default_max_joint_step(n)
+  bool wrist_crossing = true;                                         // see the top of this file
+  double position_precision = 1e-3;                                   // m, finite and > 0
   double orientation_precision = 0.5 * 3.14159265358979323846 / 180;  // rad (0.5 degrees), finite and > 0
   // Off: the samples-only rule of issue 5 (executable without the check between samples; the
   // deviation fields stay 0 / -1). For comparison and the benchmark, not a tolerance.
@@ -106,13 +106,13 @@ struct ExecutableReport {
   // the segment (its first sample i: between i and i + 1; -1 without a segment). Where a segment
   // fails the search in it stops, so these are lower bounds of the true largest deviation there.
   double position_precision = 0, orientation_precision = 0;  // the limits used
-  double position_deviation = 0;  // m
+  double position_deviation = 0;                             // m
   int position_deviation_index = -1;
   double orientation_deviation = 0;  // rad
   int orientation_deviation_index = -1;
-  int unresolved_index = -1;   // the first segment still unresolved after kDeviationDepth levels
+  int unresolved_index = -1;      // the first segment still unresolved after kDeviationDepth levels
   int deviation_evaluations = 0;  // tool poses evaluated between samples (3 per segment whose midpoint passes, or more)
-  bool within_precision = true;  // every segment of the stretch passed
+  bool within_precision = true;   // every segment of the stretch passed
 };
 
 // The analysis of a path (n x 3, n >= 2, finite) under an orientation path and boxes.

@@ -50,9 +50,9 @@ struct RouteInterval {
 };
 
 struct Route {
-  int switches = 0;   // configuration changes + gap runs (without the +2 of the fitness)
-  int gaps = 0;       // points with no configuration
-  int gap_runs = 0;   // maximal runs of such points (each counted as one switch)
+  int switches = 0;      // configuration changes + gap runs (without the +2 of the fitness)
+  int gaps = 0;          // points with no configuration
+  int gap_runs = 0;      // maximal runs of such points (each counted as one switch)
   bool feasible = true;  // no gap
   std::vector<RouteInterval> intervals;
   std::vector<int> configuration;  // per point: the chosen k, or -1 in a gap

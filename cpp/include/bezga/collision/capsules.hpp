@@ -34,8 +34,8 @@ namespace bezga {
 
 struct Capsule {
   Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();  // segment ends (a = b: a sphere)
-  double radius = 0;                                                          // m
-  int link = 0;                                                               // 0..5 = link 1..6
+  double radius = 0;                                                         // m
+  int link = 0;                                                              // 0..5 = link 1..6
 };
 
 constexpr int kMaxArmCapsules = 2 * kJoints;

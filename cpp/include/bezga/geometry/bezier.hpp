@@ -39,8 +39,7 @@ enum class Spacing {
 void check_order(int order, const std::string& what = "order");
 // Throws InvalidArgument unless the matrix has 2..11 rows (order 1..10) and is finite;
 // returns the order (rows - 1). `what` names the argument in the message.
-int check_control_points(const Eigen::Ref<const Points>& control_points,
-                         const std::string& what = "control_points");
+int check_control_points(const Eigen::Ref<const Points>& control_points, const std::string& what = "control_points");
 
 // The m + 1 Bernstein weights B_0^m(t) .. B_m^m(t) (de Casteljau's recurrence: non-negative,
 // sum to 1 up to rounding, exactly (1, 0, ..., 0) at t = 0 and (0, ..., 0, 1) at t = 1, so the
@@ -73,7 +72,8 @@ double arc_length(const Eigen::Ref<const Points>& control_points, int segments =
 Eigen::VectorXd arc_length_parameters(const Eigen::Ref<const Points>& control_points, int n);
 
 // n points of the curve, spaced as asked (n >= 2).
-Points sample_curve(const Eigen::Ref<const Points>& control_points, int n = 1000, Spacing spacing = Spacing::kParameter);
+Points sample_curve(const Eigen::Ref<const Points>& control_points, int n = 1000,
+                    Spacing spacing = Spacing::kParameter);
 
 // The planner's path sampler for one order and one point count. Equal-t spacing reuses the
 // n x (order + 1) weight matrix built once (shared, read-only, between copies); arc-length

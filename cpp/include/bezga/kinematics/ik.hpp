@@ -23,10 +23,10 @@ extern const std::array<const char*, kArmConfigurations> kArmConfigurationNames;
 // Per-point arrays along a path of n points, row-major so that a binding hands them to NumPy
 // without a copy. Point indices are 0-based.
 using Availability = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, kArmConfigurations, Eigen::RowMajor>;  // n x 4, 0/1
-using BranchAvailability = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, kBranches, Eigen::RowMajor>;    // n x 8, 0/1
-using JointPath = Eigen::Matrix<double, Eigen::Dynamic, kJoints, Eigen::RowMajor>;                     // n x 6, rad
-using PointFlags = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 1>;                                     // n, 0/1
-using PointLabels = Eigen::Matrix<int, Eigen::Dynamic, 1>;                                             // n
+using BranchAvailability = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, kBranches, Eigen::RowMajor>;     // n x 8, 0/1
+using JointPath = Eigen::Matrix<double, Eigen::Dynamic, kJoints, Eigen::RowMajor>;                      // n x 6, rad
+using PointFlags = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 1>;                                      // n, 0/1
+using PointLabels = Eigen::Matrix<int, Eigen::Dynamic, 1>;                                              // n
 
 // Singularity flags, per branch.
 enum Singularity : std::uint8_t {
@@ -36,9 +36,9 @@ enum Singularity : std::uint8_t {
 };
 
 struct IkSolution {
-  std::array<Vector6d, kBranches> q;          // wrapped to (-pi, pi], or nearest the reference; NaN where !reachable
-  std::array<bool, kBranches> reachable{};    // the branch exists (pose within reach)
-  std::array<bool, kBranches> valid{};        // reachable and every joint within limits
+  std::array<Vector6d, kBranches> q;        // wrapped to (-pi, pi], or nearest the reference; NaN where !reachable
+  std::array<bool, kBranches> reachable{};  // the branch exists (pose within reach)
+  std::array<bool, kBranches> valid{};      // reachable and every joint within limits
   std::array<std::uint8_t, kBranches> singular{};
 };
 
@@ -87,8 +87,8 @@ void fk_batch(const Robot& robot, const double* q, std::size_t n, double* poses,
 
 // The hot path of the planner: one fixed tool rotation, n tool positions (n x 3); writes the
 // 8-branch validity (n x 8, 0/1) only. Runs the SIMD kernel picked for this CPU.
-void branch_validity(const Robot& robot, const Eigen::Matrix3d& rotation, const double* positions,
-                     std::size_t n, std::uint8_t* valid);
+void branch_validity(const Robot& robot, const Eigen::Matrix3d& rotation, const double* positions, std::size_t n,
+                     std::uint8_t* valid);
 
 // The same with the joint angles too, for the executable objective: q (n x 8 x 6) as solve_ik
 // without a reference gives them (to a few ulps: the SIMD kernel's trigonometry is not std's),

@@ -87,10 +87,10 @@ constexpr double kAccelerationPerVelocity = 2.5;  // 1/s: max_acceleration = 2.5
 // Limits on a URDF file, checked before any parser sees it: tinyxml2 is quadratic in the
 // attributes of one element, and kdl_parser builds the tree recursively (one stack frame per
 // link, so a deep tree overflows the stack). Far above any arm's or cell's description.
-constexpr std::size_t kMaxUrdfBytes = 16u << 20;       // the file's size
-constexpr std::size_t kMaxUrdfElements = 100'000;      // XML elements in the file
-constexpr std::size_t kMaxUrdfAttributes = 64;         // attributes of one element
-constexpr std::size_t kMaxUrdfLinks = 1'000;           // <link> elements (and so the tree's depth)
+constexpr std::size_t kMaxUrdfBytes = 16u << 20;   // the file's size
+constexpr std::size_t kMaxUrdfElements = 100'000;  // XML elements in the file
+constexpr std::size_t kMaxUrdfAttributes = 64;     // attributes of one element
+constexpr std::size_t kMaxUrdfLinks = 1'000;       // <link> elements (and so the tree's depth)
 
 struct UrdfOptions {
   std::string base_link, tip_link;  // empty: picked when the tree has one 6-revolute chain

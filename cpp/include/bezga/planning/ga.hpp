@@ -47,15 +47,15 @@ const char* to_string(MutationOperator op);
 MutationOperator parse_mutation_operator(const std::string& name);
 
 struct GAConfig {
-  int population = 100;      // individuals per generation (Table 3)
-  int generations = 200;     // generations, the initial population being generation 1 (Table 3)
-  double crossover = 0.89;   // probability that a pair is crossed (Table 3)
-  double mutation = 0.05;    // per-gene mutation probability (Table 3)
-  int tournament = 2;        // tournament size (not in the paper; the usual default)
-  int elite = 1;             // best individuals copied unchanged into the next generation
-  double bounds = 0.5517;    // genes in [-bounds, bounds] m (docs/paper.md reading 8)
+  int population = 100;     // individuals per generation (Table 3)
+  int generations = 200;    // generations, the initial population being generation 1 (Table 3)
+  double crossover = 0.89;  // probability that a pair is crossed (Table 3)
+  double mutation = 0.05;   // per-gene mutation probability (Table 3)
+  int tournament = 2;       // tournament size (not in the paper; the usual default)
+  int elite = 1;            // best individuals copied unchanged into the next generation
+  double bounds = 0.5517;   // genes in [-bounds, bounds] m (docs/paper.md reading 8)
   std::uint64_t seed = 0;
-  int early_stop = 0;        // 0 = off; k > 0: stop after k generations without improvement
+  int early_stop = 0;  // 0 = off; k > 0: stop after k generations without improvement
   MutationOperator mutation_operator = MutationOperator::kGaussian;
   double mutation_sigma = 0.1;  // gaussian: standard deviation as a fraction of bounds (0.1 -> 0.055 m)
   int num_threads = 0;          // 0 = OpenMP's default (omp_get_max_threads())
@@ -86,7 +86,7 @@ struct GAResult {
   double best_fitness = 0;
   std::vector<double> best_history;  // per generation: the population's best fitness
   std::vector<double> mean_history;  // per generation: the population's mean fitness
-  int best_generation = 0;  // first generation whose best equals best_fitness (1-based)
+  int best_generation = 0;           // first generation whose best equals best_fitness (1-based)
   int generations_run = 0;
   bool interrupted = false;      // progress returned false or *cancel was set
   std::int64_t evaluations = 0;  // objective evaluations computed (not taken from the cache)
@@ -108,9 +108,9 @@ GAResult run_ga(const Objective& objective, const GAConfig& config, const Progre
 // stays the same for every thread count. With no seeds and stop_at = +inf it is run_ga above,
 // draw for draw.
 using AcceptFn = std::function<bool(const std::vector<double>& genes)>;
-GAResult run_ga_seeded(const Objective& objective, const GAConfig& config, const std::vector<std::vector<double>>& seeds,
-                       double stop_at, const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr,
-                       const AcceptFn& accept = {});
+GAResult run_ga_seeded(const Objective& objective, const GAConfig& config,
+                       const std::vector<std::vector<double>>& seeds, double stop_at, const ProgressFn& progress = {},
+                       const std::atomic<bool>* cancel = nullptr, const AcceptFn& accept = {});
 
 // The GA's random numbers (see the top of this file).
 class GaRandom {
@@ -118,7 +118,7 @@ class GaRandom {
   explicit GaRandom(std::uint64_t seed) : engine_(seed) {}
   std::uint64_t bits() { return engine_(); }
   double uniform() { return static_cast<double>(bits() >> 11) * 0x1p-53; }  // [0, 1)
-  int below(int n) {                                                         // [0, n)
+  int below(int n) {                                                        // [0, n)
     const int i = static_cast<int>(uniform() * n);
     return i < n ? i : n - 1;
   }

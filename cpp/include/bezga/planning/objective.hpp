@@ -14,11 +14,11 @@
 #include <memory>
 #include <vector>
 
-#include "bezga/geometry/bezier.hpp"
 #include "bezga/collision/obstacles.hpp"
+#include "bezga/geometry/bezier.hpp"
 #include "bezga/geometry/orientation.hpp"
-#include "bezga/planning/result.hpp"
 #include "bezga/kinematics/robot.hpp"
+#include "bezga/planning/result.hpp"
 #include "bezga/planning/scenario.hpp"
 
 namespace bezga {
@@ -92,11 +92,11 @@ class Objective {
 
  protected:
   // Shared steps for evaluate_curve implementations.
-  void sample_path(Workspace& ws) const;          // ws.control_points -> ws.path
+  void sample_path(Workspace& ws) const;  // ws.control_points -> ws.path
   // ws.path -> ws.valid8, ws.masks: the SIMD kernels, the one-rotation validity kernel for a
   // fixed orientation, else the general-pose kernel on path_rotations().
   void compute_availability(Workspace& ws) const;
-  void compute_near(Workspace& ws) const;          // ws.path -> ws.near
+  void compute_near(Workspace& ws) const;  // ws.path -> ws.near
   // ws holds the path (sampled or given) -> every field of r after best_fitness.
   void analyse_workspace(Workspace& ws, PlanResult& r) const;
 

@@ -11,10 +11,10 @@
 //   f = 2 + 1 / (1 + joint_length)            in (2, 3] when c >= delta and w >= w_min,
 // with c = min(clearance, delta), P = the largest link radius, w the wrist margin |sin theta5|
 // (the smallest along the walk) and w_min = scenario.min_wrist_margin: the top tier is the
-// status's clearance and margin rules (status.hpp), the precision check between samples aside. c >= -P always (a segment's
-// distance is >= 0), so penetrating paths rank below grazing ones and never below the
-// non-executable ones; with all radii 0 the middle line is 1 + c / delta. For delta = 0 the
-// test is c >= 0, and a colliding path scores 1 + (c + P) / P (1 when P = 0).
+// status's clearance and margin rules (status.hpp), the precision check between samples aside. c >= -P always (a
+// segment's distance is >= 0), so penetrating paths rank below grazing ones and never below the non-executable ones;
+// with all radii 0 the middle line is 1 + c / delta. For delta = 0 the test is c >= 0, and a colliding path scores 1 +
+// (c + P) / P (1 when P = 0).
 //
 // Per evaluation: path sampling, one solve_ik per point (all branches, no reference), the
 // branch walks of executable.hpp with early give-up against the best stretch so far, then (only
@@ -22,8 +22,8 @@
 // scratch is in the per-thread workspace; the same genes give the same bits on every thread.
 #include <memory>
 
-#include "bezga/collision/capsules.hpp"
 #include "bezga/analysis/executable.hpp"
+#include "bezga/collision/capsules.hpp"
 #include "bezga/planning/objective.hpp"
 
 namespace bezga {

@@ -10,9 +10,9 @@
 #include <chrono>
 
 #include "bezga/geometry/bezier.hpp"
+#include "bezga/kinematics/robot.hpp"
 #include "bezga/planning/ga.hpp"
 #include "bezga/planning/result.hpp"
-#include "bezga/kinematics/robot.hpp"
 #include "bezga/planning/scenario.hpp"
 
 namespace bezga {
@@ -61,7 +61,8 @@ class Planner {
   // A composite result has segments > 1, order = its segments' order, control_points stacked
   // (segments * (order + 1) rows), and no GA history (generations_run 0; evaluations counts the
   // GA's and the chains'). Bad values throw InvalidArgument naming segments and the value.
-  PlanResult plan(int order, int segments, const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr) const;
+  PlanResult plan(int order, int segments, const ProgressFn& progress = {},
+                  const std::atomic<bool>* cancel = nullptr) const;
 
   // The analysis of a given curve ((order + 1) x 3, any order 1..10, any endpoints) under this
   // scenario with the configured objective; best_fitness is its fitness, the search fields are empty.

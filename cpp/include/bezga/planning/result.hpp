@@ -10,40 +10,39 @@
 #include <string>
 #include <vector>
 
+#include "bezga/analysis/route.hpp"
 #include "bezga/geometry/bezier.hpp"
 #include "bezga/kinematics/ik.hpp"
-#include "bezga/analysis/route.hpp"
 #include "bezga/planning/scenario.hpp"
 #include "bezga/planning/status.hpp"
 
 namespace bezga {
 
-
 struct PlanResult {
   // --- the curve ---
-  int order = 0;          // Bézier order (1 = straight line); a composite path's segment order
-  int segments = 1;       // 1: one curve; > 1: a composite path, a C2 chain of curves (composite.hpp)
+  int order = 0;     // Bézier order (1 = straight line); a composite path's segment order
+  int segments = 1;  // 1: one curve; > 1: a composite path, a C2 chain of curves (composite.hpp)
   // (order + 1) x 3 for one curve, row 0 = start, last row = goal; a composite path's segments
   // stacked: segments * (order + 1) rows, segment s from row s * (order + 1) (composite.hpp).
   Points control_points;
-  Points path;            // n x 3, the evaluated points
+  Points path;  // n x 3, the evaluated points
 
   // --- the search (empty / 0 for an analysed curve: Planner::evaluate, order 1) ---
   Eigen::VectorXd best_fitness_history;  // one entry per generation run: that generation's best
   Eigen::VectorXd mean_fitness_history;  // one entry per generation run: that generation's mean
   double best_fitness = std::numeric_limits<double>::quiet_NaN();  // the objective's value of this curve
-  int best_generation = 0;  // first generation (1-based; 1 = the initial population) whose best equals best_fitness
-  int generations_run = 0;  // generations evaluated (including the initial population)
+  int best_generation = 0;   // first generation (1-based; 1 = the initial population) whose best equals best_fitness
+  int generations_run = 0;   // generations evaluated (including the initial population)
   bool interrupted = false;  // stopped by the progress callback or the cancel flag
   std::int64_t evaluations = 0;  // objective evaluations actually computed (the rest came from the cache)
 
   // --- the configurations along the path ---
-  Availability available;          // n x 4: configuration C_k available at point i (docs/paper.md reading 3)
-  BranchAvailability available8;   // n x 8: IK branch b valid at point i (ik.hpp numbering)
-  int total_available = 0;         // sum of available (the raw 4-configuration counts, no lambda)
-  int switches = 0;                // on the fewest-switch route, gap runs included, without the +2 (route.hpp)
-  int gaps = 0;                    // points with no configuration
-  bool feasible = false;           // gaps == 0
+  Availability available;            // n x 4: configuration C_k available at point i (docs/paper.md reading 3)
+  BranchAvailability available8;     // n x 8: IK branch b valid at point i (ik.hpp numbering)
+  int total_available = 0;           // sum of available (the raw 4-configuration counts, no lambda)
+  int switches = 0;                  // on the fewest-switch route, gap runs included, without the +2 (route.hpp)
+  int gaps = 0;                      // points with no configuration
+  bool feasible = false;             // gaps == 0
   std::vector<RouteInterval> route;  // the fewest-switch route as intervals (configuration, first, last)
   PointLabels route_configuration;   // n: the route's configuration per point, -1 in a gap
   // n x 6: joint angles along the route, each point solved with the previous point's angles as

@@ -6,9 +6,9 @@
 // origin + h (i, j, k) over the box that holds every reachable wrist centre, shifted by the
 // tool offset, laid out in the arm's own frame 0 (base * mount) and carried into the world with
 // it: an arm mounted anywhere (with_base, a URDF's world link) gets the grid of the same arm at
-// the origin, and so the same verdict and path for the same query in its base frame. At every grid point the SIMD batch kernel (branch_angles, ik.hpp) gives the
-// eight branches' validity and joint angles, slab by slab into contiguous arrays (float
-// angles, one byte of validity per point and branch; nothing is allocated per point).
+// the origin, and so the same verdict and path for the same query in its base frame. At every grid point the SIMD batch
+// kernel (branch_angles, ik.hpp) gives the eight branches' validity and joint angles, slab by slab into contiguous
+// arrays (float angles, one byte of validity per point and branch; nothing is allocated per point).
 //
 // The graph, per arm configuration k (branches 2k and 2k + 1, so a path may cross the wrist
 // as executable.hpp allows): node (p, b) where branch b is valid at p; an edge joins (p, b)
@@ -68,8 +68,8 @@
 #include <vector>
 
 #include "bezga/geometry/bezier.hpp"
-#include "bezga/planning/result.hpp"
 #include "bezga/kinematics/robot.hpp"
+#include "bezga/planning/result.hpp"
 #include "bezga/planning/scenario.hpp"
 
 namespace bezga {
@@ -103,8 +103,8 @@ class RoadmapGrid {
   // so that a mounted arm's grid is the unmounted arm's, carried along with it.
   const Pose& world_from_lattice() const { return world_from_lattice_; }
   const Eigen::Vector3d& origin() const { return origin_; }  // in frame 0
-  Eigen::Vector3d lattice_point(std::size_t p) const;         // in frame 0
-  Eigen::Vector3d position(std::size_t p) const;              // in the world: where the tool is
+  Eigen::Vector3d lattice_point(std::size_t p) const;        // in frame 0
+  Eigen::Vector3d position(std::size_t p) const;             // in the world: where the tool is
   Eigen::Vector3d to_lattice(const Eigen::Vector3d& world) const;
   bool valid(std::size_t p, int b) const { return valid_[p * 8 + b] != 0; }
   const float* angles(std::size_t p, int b) const { return angles_.data() + (p * 8 + b) * kJoints; }
@@ -170,9 +170,9 @@ std::array<bool, 2 * kJoints> static_pieces(const Robot& robot);
 //    roadmap answers start-in-collision or goal-in-collision; the piece is not left out of any
 //    clearance. The tool point itself is never left out.
 struct EndContact {
-  int end = 0;     // 0 = A (the start), 1 = B (the goal)
-  int link = -1;   // 0..5 = link 1..6
-  int box = -1;    // index into scenario.obstacles
+  int end = 0;           // 0 = A (the start), 1 = B (the goal)
+  int link = -1;         // 0..5 = link 1..6
+  int box = -1;          // index into scenario.obstacles
   double clearance = 0;  // m, on the branch where this piece is farthest from the boxes
 };
 struct PinnedPieces {

@@ -39,11 +39,11 @@ struct Scenario {
 };
 
 // Throws InvalidArgument, naming the field, unless: points in [2, kMaxPoints]; start, goal,
-// rpy, goal_rpy, safe_distance and reduction finite; safe_distance >= 0; min_wrist_margin in [0, 1]; every box valid (min <= max);
-// start and goal each reachable in at least one arm configuration within the robot's limits,
-// e.g. "scenario.start (1.2, 0, 0.4) is out of reach: its wrist centre is 0.123 m beyond the
-// arm's reach", or "... is within reach, but no IK branch is within the joint limits of robot
-// 'paper-limited' (front-up: joint 2 = 47.1 deg outside [-135, 35]; ...)".
+// rpy, goal_rpy, safe_distance and reduction finite; safe_distance >= 0; min_wrist_margin in [0, 1]; every box valid
+// (min <= max); start and goal each reachable in at least one arm configuration within the robot's limits, e.g.
+// "scenario.start (1.2, 0, 0.4) is out of reach: its wrist centre is 0.123 m beyond the arm's reach", or "... is within
+// reach, but no IK branch is within the joint limits of robot 'paper-limited' (front-up: joint 2 = 47.1 deg outside
+// [-135, 35]; ...)".
 void validate(const Scenario& scenario, const Robot& robot);
 
 // The scenario's tool rotation at A (and everywhere, without goal_rpy).

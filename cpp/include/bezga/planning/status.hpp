@@ -43,8 +43,8 @@ struct PathCheck {
   std::string reason;                 // why, in numbers
   std::vector<std::string> warnings;  // pinned pieces left out of the clearance, each once
 
-  int best_branch = -1;  // ik.hpp numbering
-  double coverage = 0;   // of the best branch, [0, 1]
+  int best_branch = -1;       // ik.hpp numbering
+  double coverage = 0;        // of the best branch, [0, 1]
   int first = -1, last = -1;  // its stretch
   bool within_precision = false;
   double position_deviation = 0, orientation_deviation = 0;  // m, rad: the largest found between samples
@@ -54,8 +54,8 @@ struct PathCheck {
   // along the best stretch (m; +inf without boxes), and where.
   double clearance = std::numeric_limits<double>::infinity();
   int clearance_index = -1;
-  int clearance_link = -1;  // 0..5 = link 1..6, kToolPiece = the tool point
-  int clearance_box = -1;   // index into scenario.obstacles
+  int clearance_link = -1;                                          // 0..5 = link 1..6, kToolPiece = the tool point
+  int clearance_box = -1;                                           // index into scenario.obstacles
   double tool_clearance = std::numeric_limits<double>::infinity();  // the tool point alone, whole path
 
   double wrist_margin = std::numeric_limits<double>::quiet_NaN();  // |sin theta5|, the minimum along the stretch

@@ -37,8 +37,8 @@
 namespace bezga {
 
 struct TrajectoryLimits {
-  Joints max_velocity{};      // rad/s, in [kMinSpeedLimit, kMaxSpeedLimit]
-  Joints max_acceleration{};  // rad/s^2, in [kMinSpeedLimit, kMaxSpeedLimit]
+  Joints max_velocity{};                                            // rad/s, in [kMinSpeedLimit, kMaxSpeedLimit]
+  Joints max_acceleration{};                                        // rad/s^2, in [kMinSpeedLimit, kMaxSpeedLimit]
   double max_tool_speed = std::numeric_limits<double>::infinity();  // m/s, in the same range; +inf = none
 };
 
@@ -65,8 +65,9 @@ struct Trajectory {
 // (n strictly increasing values; empty = s_i = i / (n - 1)), starting and ending at rest.
 // Throws InvalidArgument naming the argument: "q ...", "s ...", "max_velocity[j] ...",
 // "max_acceleration[j] ...", "max_tool_speed ...", "rate ...".
-Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPath>& q, const Eigen::Ref<const Eigen::VectorXd>& s,
-                             const TrajectoryLimits& limits, double rate = kDefaultControllerRate);
+Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPath>& q,
+                             const Eigen::Ref<const Eigen::VectorXd>& s, const TrajectoryLimits& limits,
+                             double rate = kDefaultControllerRate);
 Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPath>& q, const TrajectoryLimits& limits,
                              double rate = kDefaultControllerRate);
 

@@ -7,11 +7,11 @@
 // as much as its instruction count.
 //
 // The method: t = min(|x|, |y|) / max(|x|, |y|) in [0, 1]; above tan(pi/8) it is moved to
-// u = (t - 1) / (t + 1) (formed from the arguments) with atan t = pi/4 + atan u, so |u| <= tan(pi/8); atan u = u + u z P(z),
-// z = u^2, with P of degree 10 (below); then the octant and the sign are restored. Accuracy: within
-// 3 ulps of std::atan2 on finite arguments, as xsimd's (tests/cpp/test_simd_atan2.cpp). Semantics
-// as std::atan2 for finite arguments, signed zeros included, but (0, 0) gives NaN, as xsimd's does:
-// callers that can meet it select their own value there.
+// u = (t - 1) / (t + 1) (formed from the arguments) with atan t = pi/4 + atan u, so |u| <= tan(pi/8); atan u = u + u z
+// P(z), z = u^2, with P of degree 10 (below); then the octant and the sign are restored. Accuracy: within 3 ulps of
+// std::atan2 on finite arguments, as xsimd's (tests/cpp/test_simd_atan2.cpp). Semantics as std::atan2 for finite
+// arguments, signed zeros included, but (0, 0) gives NaN, as xsimd's does: callers that can meet it select their own
+// value there.
 //
 // P: the Chebyshev interpolant of degree 10 of (atan(sqrt z) / sqrt z - 1) / z on
 // [0, tan^2(pi/8)], computed for this file in 50-digit arithmetic (mpmath.chebyfit); its largest
@@ -60,10 +60,10 @@ struct Atan2 {
     const B p03 = xsimd::fma(p23, z2, p01), p47 = xsimd::fma(p67, z2, p45);
     const B p8x = xsimd::fma(B(-0.01917688711906226), z2, p89);
     const B p = xsimd::fma(p8x, z8, xsimd::fma(p47, z4, p03));
-    B r = xsimd::fma(u * z, p, u);     // atan u
-    r = M::add_where(far, r, kPi4Low);       // atan t: the angle of (max, min) in [0, pi/4], pi/4
-    r = M::add_where(far, r, kPi4);          // in two parts (the low one first) for a last bit
-    r = M::reverse_where(steep, r, kPi2);    // of (|x|, |y|) in [0, pi/2]
+    B r = xsimd::fma(u * z, p, u);               // atan u
+    r = M::add_where(far, r, kPi4Low);           // atan t: the angle of (max, min) in [0, pi/4], pi/4
+    r = M::add_where(far, r, kPi4);              // in two parts (the low one first) for a last bit
+    r = M::reverse_where(steep, r, kPi2);        // of (|x|, |y|) in [0, pi/2]
     return M::reverse_where(x < B(0.), r, kPi);  // of (x, |y|) in [0, pi]
   }
 

@@ -29,11 +29,11 @@
 #include <string>
 #include <vector>
 
+#include "atan2.hpp"
 #include "bezga/core/error.hpp"
 #include "bezga/core/threads.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/kernel_items.hpp"
-#include "atan2.hpp"
 #include "fk_kernel.hpp"
 #include "ik_kernel.hpp"
 #include "pose_kernel.hpp"
@@ -54,7 +54,8 @@ Variant best_available() {
         __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("fma") &&
         __builtin_cpu_supports("bmi2"))
       return Variant::kAvx512;
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2")) return Variant::kAvx2;
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2"))
+      return Variant::kAvx2;
     return Variant::kSse2;  // the x86-64 baseline
   }();
   return best;
@@ -88,10 +89,14 @@ std::size_t run_kernel(Variant v, const simd::ValiditySetup& setup, const double
                        std::uint8_t* valid) {
 #if defined(BEZGA_SIMD_DISPATCH)
   switch (v) {
-    case Variant::kAvx512: return simd::branch_validity_avx512(setup, positions, n, valid);
-    case Variant::kAvx2: return simd::branch_validity_avx2(setup, positions, n, valid);
-    case Variant::kSse2: return simd::branch_validity_sse2(setup, positions, n, valid);
-    case Variant::kScalar: break;
+    case Variant::kAvx512:
+      return simd::branch_validity_avx512(setup, positions, n, valid);
+    case Variant::kAvx2:
+      return simd::branch_validity_avx2(setup, positions, n, valid);
+    case Variant::kSse2:
+      return simd::branch_validity_sse2(setup, positions, n, valid);
+    case Variant::kScalar:
+      break;
   }
 #elif defined(BEZGA_SIMD_NATIVE)
   if (v != Variant::kScalar) return simd::branch_validity_native(setup, positions, n, valid);
@@ -198,7 +203,8 @@ simd::ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotati
     // joint 2, -190..45 degrees, does not).
     const bool turn_up = range.lower > -kPi - 1e-12 && range.upper > kPi - 1e-12;
     const bool turn_down = range.upper < kPi + 1e-12 && range.lower < -kPi + 1e-12;
-    if ((j > 0 && !(std::abs(range.offset) <= kPi)) || (!range.full_turn && (turn_up || turn_down))) s.short_forms = false;
+    if ((j > 0 && !(std::abs(range.offset) <= kPi)) || (!range.full_turn && (turn_up || turn_down)))
+      s.short_forms = false;
   }
   s.wrist_needed = !(s.joint[3].full_turn && s.joint[4].full_turn && s.joint[5].full_turn);
   return s;
@@ -219,10 +225,14 @@ std::size_t run_poses(Variant v, const simd::ValiditySetup& s, const double* pos
                       const simd::PoseOutput& out) {
 #if defined(BEZGA_SIMD_DISPATCH)
   switch (v) {
-    case Variant::kAvx512: return simd::solve_poses_avx512(s, poses, n, out);
-    case Variant::kAvx2: return simd::solve_poses_avx2(s, poses, n, out);
-    case Variant::kSse2: return simd::solve_poses_sse2(s, poses, n, out);
-    case Variant::kScalar: break;
+    case Variant::kAvx512:
+      return simd::solve_poses_avx512(s, poses, n, out);
+    case Variant::kAvx2:
+      return simd::solve_poses_avx2(s, poses, n, out);
+    case Variant::kSse2:
+      return simd::solve_poses_sse2(s, poses, n, out);
+    case Variant::kScalar:
+      break;
   }
 #elif defined(BEZGA_SIMD_NATIVE)
   if (v != Variant::kScalar) return simd::solve_poses_native(s, poses, n, out);
@@ -236,10 +246,14 @@ std::size_t run_rotations(Variant v, const simd::ValiditySetup& s, const double*
                           std::size_t n, const simd::PoseOutput& out) {
 #if defined(BEZGA_SIMD_DISPATCH)
   switch (v) {
-    case Variant::kAvx512: return simd::solve_rotations_avx512(s, rotations, positions, n, out);
-    case Variant::kAvx2: return simd::solve_rotations_avx2(s, rotations, positions, n, out);
-    case Variant::kSse2: return simd::solve_rotations_sse2(s, rotations, positions, n, out);
-    case Variant::kScalar: break;
+    case Variant::kAvx512:
+      return simd::solve_rotations_avx512(s, rotations, positions, n, out);
+    case Variant::kAvx2:
+      return simd::solve_rotations_avx2(s, rotations, positions, n, out);
+    case Variant::kSse2:
+      return simd::solve_rotations_sse2(s, rotations, positions, n, out);
+    case Variant::kScalar:
+      break;
   }
 #elif defined(BEZGA_SIMD_NATIVE)
   if (v != Variant::kScalar) return simd::solve_rotations_native(s, rotations, positions, n, out);
@@ -253,10 +267,14 @@ std::size_t run_positions(Variant v, const simd::ValiditySetup& s, const double*
                           const simd::PoseOutput& out) {
 #if defined(BEZGA_SIMD_DISPATCH)
   switch (v) {
-    case Variant::kAvx512: return simd::solve_positions_avx512(s, positions, n, out);
-    case Variant::kAvx2: return simd::solve_positions_avx2(s, positions, n, out);
-    case Variant::kSse2: return simd::solve_positions_sse2(s, positions, n, out);
-    case Variant::kScalar: break;
+    case Variant::kAvx512:
+      return simd::solve_positions_avx512(s, positions, n, out);
+    case Variant::kAvx2:
+      return simd::solve_positions_avx2(s, positions, n, out);
+    case Variant::kSse2:
+      return simd::solve_positions_sse2(s, positions, n, out);
+    case Variant::kScalar:
+      break;
   }
 #elif defined(BEZGA_SIMD_NATIVE)
   if (v != Variant::kScalar) return simd::solve_positions_native(s, positions, n, out);
@@ -269,10 +287,14 @@ std::size_t run_positions(Variant v, const simd::ValiditySetup& s, const double*
 std::size_t run_atan2(Variant v, const double* y, const double* x, std::size_t n, double* out) {
 #if defined(BEZGA_SIMD_DISPATCH)
   switch (v) {
-    case Variant::kAvx512: return simd::atan2_avx512(y, x, n, out);
-    case Variant::kAvx2: return simd::atan2_avx2(y, x, n, out);
-    case Variant::kSse2: return simd::atan2_sse2(y, x, n, out);
-    case Variant::kScalar: break;
+    case Variant::kAvx512:
+      return simd::atan2_avx512(y, x, n, out);
+    case Variant::kAvx2:
+      return simd::atan2_avx2(y, x, n, out);
+    case Variant::kSse2:
+      return simd::atan2_sse2(y, x, n, out);
+    case Variant::kScalar:
+      break;
   }
 #elif defined(BEZGA_SIMD_NATIVE)
   if (v != Variant::kScalar) return simd::atan2_native(y, x, n, out);
@@ -285,10 +307,14 @@ std::size_t run_atan2(Variant v, const double* y, const double* x, std::size_t n
 std::size_t run_fk(Variant v, const simd::FkSetup& s, const double* q, std::size_t n, double* poses, double* frames) {
 #if defined(BEZGA_SIMD_DISPATCH)
   switch (v) {
-    case Variant::kAvx512: return simd::fk_avx512(s, q, n, poses, frames);
-    case Variant::kAvx2: return simd::fk_avx2(s, q, n, poses, frames);
-    case Variant::kSse2: return simd::fk_sse2(s, q, n, poses, frames);
-    case Variant::kScalar: break;
+    case Variant::kAvx512:
+      return simd::fk_avx512(s, q, n, poses, frames);
+    case Variant::kAvx2:
+      return simd::fk_avx2(s, q, n, poses, frames);
+    case Variant::kSse2:
+      return simd::fk_sse2(s, q, n, poses, frames);
+    case Variant::kScalar:
+      break;
   }
 #elif defined(BEZGA_SIMD_NATIVE)
   if (v != Variant::kScalar) return simd::fk_native(s, q, n, poses, frames);
@@ -306,8 +332,8 @@ constexpr std::size_t kStreamPoses = 32768;
 // The kernel's outputs from pose i of a call of n poses.
 simd::PoseOutput shifted(const IkBatchOutput& out, std::size_t i, std::size_t n) {
   return {out.q ? out.q + i * kBranches * kJoints : nullptr, out.valid + i * kBranches,
-          out.reachable ? out.reachable + i * kBranches : nullptr, out.singular ? out.singular + i * kBranches : nullptr,
-          out.q != nullptr && n >= kStreamPoses};
+          out.reachable ? out.reachable + i * kBranches : nullptr,
+          out.singular ? out.singular + i * kBranches : nullptr, out.q != nullptr && n >= kStreamPoses};
 }
 
 void write_solution(const IkSolution& s, std::size_t i, const IkBatchOutput& out) {
@@ -376,8 +402,8 @@ void over_chunks(std::size_t n, const Body& body) {
   }
   std::vector<std::string> errors(chunks);
   const long long count = static_cast<long long>(chunks);
-  const int team = static_cast<int>(std::min<std::size_t>({static_cast<std::size_t>(omp_get_max_threads()), chunks,
-                                                           static_cast<std::size_t>(kMaxThreads)}));
+  const int team = static_cast<int>(std::min<std::size_t>(
+      {static_cast<std::size_t>(omp_get_max_threads()), chunks, static_cast<std::size_t>(kMaxThreads)}));
 #pragma omp parallel for schedule(static) num_threads(team)
   for (long long c = 0; c < count; ++c) {
     const std::size_t begin = static_cast<std::size_t>(c) * kChunk;
@@ -427,10 +453,11 @@ void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, cons
   // make_setup's wrap + offset here).
   const bool framed = !robot.identity_frames();
   const Vector6d canonical_ref = robot.to_canonical(ref);
-  const simd::ValiditySetup setup = make_setup(robot, Eigen::Matrix3d::Identity(), reference ? canonical_ref.data() : nullptr);
+  const simd::ValiditySetup setup =
+      make_setup(robot, Eigen::Matrix3d::Identity(), reference ? canonical_ref.data() : nullptr);
   over_chunks(n, [&](std::size_t begin, std::size_t end) -> std::string {
     thread_local std::vector<double> mapped_poses;  // this thread's, one block
-    mapped_poses.resize(16 * kMappedBlock);  // allocates on a thread's first call only
+    mapped_poses.resize(16 * kMappedBlock);         // allocates on a thread's first call only
     double* const buffer = mapped_poses.data();
     std::size_t i = begin;
     while (i < end) {
@@ -478,7 +505,8 @@ void solve_ik_batch(const Robot& robot, const double* rotations, const double* p
   const Variant v = chosen_variant();
   const bool framed = !robot.identity_frames();  // as in the poses' overload
   const Vector6d canonical_ref = robot.to_canonical(ref);
-  const simd::ValiditySetup setup = make_setup(robot, Eigen::Matrix3d::Identity(), reference ? canonical_ref.data() : nullptr);
+  const simd::ValiditySetup setup =
+      make_setup(robot, Eigen::Matrix3d::Identity(), reference ? canonical_ref.data() : nullptr);
   std::size_t done = 0;
   if (v != Variant::kScalar && n >= 2) {
     if (!framed) {
@@ -492,14 +520,17 @@ void solve_ik_batch(const Robot& robot, const double* rotations, const double* p
         const std::size_t block = std::min(n - done, kMappedBlock);
         for (std::size_t k = 0; k < block; ++k) {
           const std::size_t i = done + k;
-          world.topLeftCorner<3, 3>() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotations + 9 * i);
+          world.topLeftCorner<3, 3>() =
+              Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotations + 9 * i);
           world.topRightCorner<3, 1>() = Eigen::Map<const Eigen::Vector3d>(positions + 3 * i);
           const Pose flange = robot.canonical_pose(world);  // solve_ik's own products
-          Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mapped_rotations.data() + 9 * k) = flange.topLeftCorner<3, 3>();
+          Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mapped_rotations.data() + 9 * k) =
+              flange.topLeftCorner<3, 3>();
           Eigen::Map<Eigen::Vector3d>(mapped_positions.data() + 3 * k) = flange.topRightCorner<3, 1>();
         }
         // kMappedBlock is a multiple of every lane count: only the last block leaves a tail.
-        const std::size_t k = run_rotations(v, setup, mapped_rotations.data(), mapped_positions.data(), block, shifted(out, done, n));
+        const std::size_t k =
+            run_rotations(v, setup, mapped_rotations.data(), mapped_positions.data(), block, shifted(out, done, n));
         done += k;
         if (k < block) break;
       }
@@ -566,8 +597,8 @@ void fk_batch(const Robot& robot, const double* q, std::size_t n, double* poses,
         // Without frames all of [i, end) at once; with them a block that ends where the
         // chunks do (as in solve_ik_batch).
         const std::size_t block = framed ? std::min(end, (i / kMappedBlock + 1) * kMappedBlock) - i : end - i;
-        const std::size_t done =
-            run_fk(v, setup, q + 6 * i, block, poses ? poses + 16 * i : nullptr, frames ? frames + 7 * 16 * i : nullptr);
+        const std::size_t done = run_fk(v, setup, q + 6 * i, block, poses ? poses + 16 * i : nullptr,
+                                        frames ? frames + 7 * 16 * i : nullptr);
         if (framed) {
           for (std::size_t k = i; k < i + done; ++k) {
             if (poses) {

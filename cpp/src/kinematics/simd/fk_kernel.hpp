@@ -50,7 +50,7 @@ struct FkKernel {
   // Each lane's 4x4 pose (rows of t, then 0 0 0 1) to out + stride * lane: in-register transposes.
   static void write(const B (&t)[3][4], double* out, std::size_t stride) {
     const B entries[16] = {t[0][0], t[0][1], t[0][2], t[0][3], t[1][0], t[1][1], t[1][2], t[1][3],
-                           t[2][0], t[2][1], t[2][2], t[2][3], B(0.), B(0.), B(0.), B(1.)};
+                           t[2][0], t[2][1], t[2][2], t[2][3], B(0.),   B(0.),   B(0.),   B(1.)};
     store_rows<Arch>(entries, 16, out, stride);
   }
 

@@ -63,21 +63,25 @@ struct ValiditySetup {
   bool short_forms;
 
   // Used by the general-pose kernel (pose_kernel.hpp) only.
-  double tool_in_wrist[3];                  // wrist centre = p - R * tool_in_wrist
+  double tool_in_wrist[3];  // wrist centre = p - R * tool_in_wrist
   double cos_alpha4, sin_alpha4, cos_alpha5, sin_alpha5, cos_alpha6, sin_alpha6;
-  double singular_theta2;                   // theta2 when the wrist centre sits on joint 2's axis
+  double singular_theta2;  // theta2 when the wrist centre sits on joint 2's axis
   double cos_forearm_angle, sin_forearm_angle;
   double cos_singular_t23, sin_singular_t23;  // of singular_theta2 - forearm_angle
-  bool has_reference;                       // q is moved to the 2*pi alternative nearest reference
-  double reference[6];                      // the reference in joint terms (as given)
+  bool has_reference;                         // q is moved to the 2*pi alternative nearest reference
+  double reference[6];                        // the reference in joint terms (as given)
 };
 
 // Entry points, one per compiled instruction set. Each handles the largest multiple of its
 // lane count not above n and returns how many points it did; the caller finishes the tail.
-std::size_t branch_validity_sse2(const ValiditySetup& setup, const double* positions, std::size_t n, std::uint8_t* valid);
-std::size_t branch_validity_avx2(const ValiditySetup& setup, const double* positions, std::size_t n, std::uint8_t* valid);
-std::size_t branch_validity_avx512(const ValiditySetup& setup, const double* positions, std::size_t n, std::uint8_t* valid);
-std::size_t branch_validity_native(const ValiditySetup& setup, const double* positions, std::size_t n, std::uint8_t* valid);
+std::size_t branch_validity_sse2(const ValiditySetup& setup, const double* positions, std::size_t n,
+                                 std::uint8_t* valid);
+std::size_t branch_validity_avx2(const ValiditySetup& setup, const double* positions, std::size_t n,
+                                 std::uint8_t* valid);
+std::size_t branch_validity_avx512(const ValiditySetup& setup, const double* positions, std::size_t n,
+                                   std::uint8_t* valid);
+std::size_t branch_validity_native(const ValiditySetup& setup, const double* positions, std::size_t n,
+                                   std::uint8_t* valid);
 
 // Constants of ik.cpp; they must stay equal to those there.
 constexpr double kPi = 3.14159265358979323846;
@@ -130,8 +134,9 @@ struct ValidityKernel {
     return shoulder_column(s, B(s.r_prime[0][col]), B(s.r_prime[1][col]), B(s.r_prime[2][col]), c1, s1);
   }
   // The same for a column (r0, r1, r2) of R' that varies from lane to lane.
-  static Column shoulder_column(const ValiditySetup& s, const B& r0, const B& r1, const B& r2, const B& c1, const B& s1) {
-    const B row0 = c1 * r0 + s1 * r1;   // Rz(t1)^T R'
+  static Column shoulder_column(const ValiditySetup& s, const B& r0, const B& r1, const B& r2, const B& c1,
+                                const B& s1) {
+    const B row0 = c1 * r0 + s1 * r1;  // Rz(t1)^T R'
     const B row1 = c1 * r1 - s1 * r0;
     return {row0, B(s.cos_alpha1) * row1 + B(s.sin_alpha1) * r2,  // Rx(a1)^T
             B(s.cos_alpha1) * r2 - B(s.sin_alpha1) * row1};
@@ -160,8 +165,8 @@ struct ValidityKernel {
 
   // Validity of the two wrist branches (no flip, flip) for one shoulder/elbow pair.
   // wrist_singular_sine: below it sin(theta5) counts as 0 (larger at an elbow singularity).
-  static void wrist(const ValiditySetup& s, const Column (&n)[3], const B& c23, const B& s23, const B& wrist_singular_sine,
-                    Mask& noflip, Mask& flip) {
+  static void wrist(const ValiditySetup& s, const Column (&n)[3], const B& c23, const B& s23,
+                    const B& wrist_singular_sine, Mask& noflip, Mask& flip) {
     const JointRange* joint = s.joint;
     const Column m2 = m_column(s, n[2], c23, s23);
     const B c5 = clamp_unit(B(-s.sigma4 * s.sigma5) * m2.z);

@@ -20,13 +20,17 @@ struct Masked {
 
   // a + c where mask, a elsewhere.
   static B add_where(const Mask& mask, const B& a, double c) {
-    if constexpr (kIsAvx512<Arch>) return B(_mm512_mask_add_pd(a, mask, a, _mm512_set1_pd(c)));
-    else return xsimd::select(mask, a + B(c), a);
+    if constexpr (kIsAvx512<Arch>)
+      return B(_mm512_mask_add_pd(a, mask, a, _mm512_set1_pd(c)));
+    else
+      return xsimd::select(mask, a + B(c), a);
   }
   // c - a where mask, a elsewhere.
   static B reverse_where(const Mask& mask, const B& a, double c) {
-    if constexpr (kIsAvx512<Arch>) return B(_mm512_mask_sub_pd(a, mask, _mm512_set1_pd(c), a));
-    else return xsimd::select(mask, B(c) - a, a);
+    if constexpr (kIsAvx512<Arch>)
+      return B(_mm512_mask_sub_pd(a, mask, _mm512_set1_pd(c), a));
+    else
+      return xsimd::select(mask, B(c) - a, a);
   }
   // The bit pattern of a | bits where mask, a elsewhere (lanes holding bytes, not numbers).
   static B or_where(const Mask& mask, const B& a, std::uint64_t bits) {

@@ -27,8 +27,8 @@
 // 34 wraps and 36 limit tests (short forms where ValiditySetup::short_forms: most presets) or,
 // with a reference, 34 nearest-alternative roundings. On AVX-512 that is about 340 instructions
 // a pose (bench/RESULTS.md, issue 13, counted by bench/tools/step_count.c). Lanes move in and out
-// through in-register transposes, and the angles leave by whole 64-byte lines (transpose.hpp). With or without a reference, reversed
-// joints and the short forms are template parameters (solve_as), decided once per block.
+// through in-register transposes, and the angles leave by whole 64-byte lines (transpose.hpp). With or without a
+// reference, reversed joints and the short forms are template parameters (solve_as), decided once per block.
 #include <limits>
 
 #include "atan2.hpp"
@@ -69,10 +69,14 @@ std::size_t solve_rotations_native(const ValiditySetup& setup, const double* rot
                                    std::size_t n, const PoseOutput& out);
 
 // One rotation for all (setup.r_prime, setup.wrist_offset), positions n x 3.
-std::size_t solve_positions_sse2(const ValiditySetup& setup, const double* positions, std::size_t n, const PoseOutput& out);
-std::size_t solve_positions_avx2(const ValiditySetup& setup, const double* positions, std::size_t n, const PoseOutput& out);
-std::size_t solve_positions_avx512(const ValiditySetup& setup, const double* positions, std::size_t n, const PoseOutput& out);
-std::size_t solve_positions_native(const ValiditySetup& setup, const double* positions, std::size_t n, const PoseOutput& out);
+std::size_t solve_positions_sse2(const ValiditySetup& setup, const double* positions, std::size_t n,
+                                 const PoseOutput& out);
+std::size_t solve_positions_avx2(const ValiditySetup& setup, const double* positions, std::size_t n,
+                                 const PoseOutput& out);
+std::size_t solve_positions_avx512(const ValiditySetup& setup, const double* positions, std::size_t n,
+                                   const PoseOutput& out);
+std::size_t solve_positions_native(const ValiditySetup& setup, const double* positions, std::size_t n,
+                                   const PoseOutput& out);
 
 constexpr double kRotationToleranceKernel = 1e-6;  // robot.hpp kRotationTolerance
 
@@ -224,12 +228,14 @@ struct PoseKernel {
       solve_with<false>(s, reversed, rp, cx, cy, cz, out);
   }
   template <bool kShort>
-  static void solve_with(const ValiditySetup& s, bool reversed, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz,
-                         Out& out) {
+  static void solve_with(const ValiditySetup& s, bool reversed, const B (&rp)[3][3], const B& cx, const B& cy,
+                         const B& cz, Out& out) {
     if (s.has_reference)
-      reversed ? solve_as<true, true, kShort>(s, rp, cx, cy, cz, out) : solve_as<true, false, kShort>(s, rp, cx, cy, cz, out);
+      reversed ? solve_as<true, true, kShort>(s, rp, cx, cy, cz, out)
+               : solve_as<true, false, kShort>(s, rp, cx, cy, cz, out);
     else
-      reversed ? solve_as<false, true, kShort>(s, rp, cx, cy, cz, out) : solve_as<false, false, kShort>(s, rp, cx, cy, cz, out);
+      reversed ? solve_as<false, true, kShort>(s, rp, cx, cy, cz, out)
+               : solve_as<false, false, kShort>(s, rp, cx, cy, cz, out);
   }
 
   // With or without a reference, with or without reversed joints, short forms or not: decided
@@ -237,7 +243,8 @@ struct PoseKernel {
   // Flattened: every helper inlined, whatever GCC's budget says (left to it, it put an atan2 or
   // cos_sin_theta23 out of line as the kernel grew, with arguments through memory).
   template <bool kReference, bool kReversed, bool kShort>
-  [[gnu::flatten]] static void solve_as(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& out) {
+  [[gnu::flatten]] static void solve_as(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy,
+                                        const B& cz, Out& out) {
     const B nan(std::numeric_limits<double>::quiet_NaN());
     const B bound(s.reach_bound);
     const Mask near = (xsimd::abs(cx) <= bound) & (xsimd::abs(cy) <= bound) & (xsimd::abs(cz) <= bound);
@@ -275,15 +282,16 @@ struct PoseKernel {
     B x[2], cg[2], sin_abs[2], to_wrist_distance[2], sg_up[2], gamma_up[2], elbow_up[2], to_wrist[2];
     B wrist_singular_sine[2];
     Mask reachable[2], on_shoulder[2];
-    #pragma GCC unroll 8
+#pragma GCC unroll 8
     for (int sh = 0; sh < 2; ++sh) {
       x[sh] = (cos_theta1[sh] * cx + sin_theta1[sh] * cy) - B(s.a1);
-      const B cos_gamma = (((x[sh] * x[sh] + y * y) - B(s.a2_squared)) - B(s.forearm_squared)) / B(s.cos_gamma_denominator);
+      const B cos_gamma =
+          (((x[sh] * x[sh] + y * y) - B(s.a2_squared)) - B(s.forearm_squared)) / B(s.cos_gamma_denominator);
       reachable[sh] = in_cylinder & !(xsimd::abs(cos_gamma) > B(1.0 + kReachTolerance));
       cg[sh] = K::clamp_unit(cos_gamma);
       to_wrist_distance[sh] = xsimd::sqrt(x[sh] * x[sh] + y * y);
     }
-    #pragma GCC unroll 8
+#pragma GCC unroll 8
     for (int sh = 0; sh < 2; ++sh) {
       sin_abs[sh] = xsimd::sqrt(xsimd::max(B(0.), B(1.) - cg[sh] * cg[sh]));
       const Mask elbow_singular = sin_abs[sh] < B(kElbowSingularSine);
@@ -291,24 +299,26 @@ struct PoseKernel {
       // Bytes 4 shoulder .. 4 shoulder + 3: this shoulder's branches.
       const std::uint64_t shoulder_bytes = 0x01010101ull << (32 * sh);
       out.reachable = M::or_where(reachable[sh], out.reachable, shoulder_bytes);
-      out.singular = M::or_where(reachable[sh] & shoulder_singular, out.singular, kShoulderSingularFlag * shoulder_bytes);
       out.singular =
-          M::or_where(reachable[sh] & (elbow_singular | on_shoulder[sh]), out.singular, kElbowSingularFlag * shoulder_bytes);
+          M::or_where(reachable[sh] & shoulder_singular, out.singular, kShoulderSingularFlag * shoulder_bytes);
+      out.singular = M::or_where(reachable[sh] & (elbow_singular | on_shoulder[sh]), out.singular,
+                                 kElbowSingularFlag * shoulder_bytes);
       wrist_singular_sine[sh] = xsimd::select(elbow_singular, B(kWristSingularSineAtElbow), B(kWristSingularSine));
       sg_up[sh] = B(up_sign(s, sh)) * sin_abs[sh];
     }
-    // atan2 is odd in y, and sg_up = up_sign sin_abs with sin_abs >= 0 (and forearm >= 0).
-    #pragma GCC unroll 8
-    for (int sh = 0; sh < 2; ++sh) gamma_up[sh] = B(up_sign(s, sh)) * A::upper(sin_abs[sh], cg[sh]);  // (cg, sin_abs): a unit vector
-    #pragma GCC unroll 8
+// atan2 is odd in y, and sg_up = up_sign sin_abs with sin_abs >= 0 (and forearm >= 0).
+#pragma GCC unroll 8
+    for (int sh = 0; sh < 2; ++sh)
+      gamma_up[sh] = B(up_sign(s, sh)) * A::upper(sin_abs[sh], cg[sh]);  // (cg, sin_abs): a unit vector
+#pragma GCC unroll 8
     for (int sh = 0; sh < 2; ++sh)
       elbow_up[sh] =
           B(up_sign(s, sh)) * upper_at_origin_zero(B(s.forearm) * sin_abs[sh], B(s.a2) + B(s.forearm) * cg[sh]);
-    #pragma GCC unroll 8
+#pragma GCC unroll 8
     for (int sh = 0; sh < 2; ++sh) to_wrist[sh] = A::eval(y, x[sh]);  // NaN at (0, 0): on_shoulder takes over
     B cos23[2][2], sin23[2][2];
     Column n0[2], n2[2];
-    #pragma GCC unroll 8
+#pragma GCC unroll 8
     for (int sh = 0; sh < 2; ++sh) {
       cos_sin_theta23(s, x[sh], y, to_wrist_distance[sh], cg[sh], sg_up[sh], on_shoulder[sh], cos23[sh], sin23[sh]);
       n0[sh] = K::shoulder_column(s, rp[0][0], rp[1][0], rp[2][0], cos_theta1[sh], sin_theta1[sh]);
@@ -319,24 +329,26 @@ struct PoseKernel {
     B t2[4], t3[4], c5[4], sin5[4], t4[4], t5[4], t6[4];
     Column m0[4], m2[4];
     Mask wrist_singular[4];
-    #pragma GCC unroll 8
+#pragma GCC unroll 8
     for (int pair = 0; pair < 4; ++pair) {
       const int sh = pair / 2, elbow = pair % 2;
       const B gamma = elbow == 0 ? gamma_up[sh] : -gamma_up[sh];
       t3[pair] = gamma - B(s.forearm_angle);
-      t2[pair] = xsimd::select(on_shoulder[sh], B(s.singular_theta2), to_wrist[sh] - (elbow == 0 ? elbow_up[sh] : -elbow_up[sh]));
+      t2[pair] = xsimd::select(on_shoulder[sh], B(s.singular_theta2),
+                               to_wrist[sh] - (elbow == 0 ? elbow_up[sh] : -elbow_up[sh]));
       m2[pair] = K::m_column(s, n2[sh], cos23[sh][elbow], sin23[sh][elbow]);
       m0[pair] = K::m_column(s, n0[sh], cos23[sh][elbow], sin23[sh][elbow]);
       c5[pair] = K::clamp_unit(B(-s.sigma4 * s.sigma5) * m2[pair].z);
       sin5[pair] = xsimd::sqrt(m2[pair].x * m2[pair].x + m2[pair].y * m2[pair].y);
       wrist_singular[pair] = sin5[pair] < wrist_singular_sine[sh];
     }
-    #pragma GCC unroll 8
-    for (int pair = 0; pair < 4; ++pair) t5[pair] = A::upper(sin5[pair], c5[pair]);  // (c5, sin5 >= 0): a unit vector to rounding
-    #pragma GCC unroll 8
+#pragma GCC unroll 8
+    for (int pair = 0; pair < 4; ++pair)
+      t5[pair] = A::upper(sin5[pair], c5[pair]);  // (c5, sin5 >= 0): a unit vector to rounding
+#pragma GCC unroll 8
     for (int pair = 0; pair < 4; ++pair)  // NaN at (0, 0): wrist_singular
       t4[pair] = A::eval(B(s.sigma5) * m2[pair].y, B(s.sigma5) * m2[pair].x);
-    #pragma GCC unroll 8
+#pragma GCC unroll 8
     for (int pair = 0; pair < 4; ++pair) {
       // theta6 from the whole of M given theta4 and theta5, Rz(t6) = N^T M (ik.cpp), with
       // (cos4, sin4) = sigma5 (m2.x, m2.y) / sin5 and (cos5, sin5) = (c5, sin5) / p: both
@@ -352,31 +364,34 @@ struct PoseKernel {
       t6[pair] = A::eval(B(s.cos_alpha5) * y3 + B(s.sin_alpha5) * (p * z2), x3);  // cos, sin of theta6, scaled
     }
 
-    #pragma GCC unroll 8
+#pragma GCC unroll 8
     for (int sh = 0; sh < 2; ++sh) {
       const Angle q1 = final_angle<kReference, kShort>(s, theta1[sh], 0);
       // Unreachable lanes' angles are NaN; in most blocks every lane is reachable.
       const bool all_reachable = xsimd::all(reachable[sh]);
-      #pragma GCC unroll 8
+#pragma GCC unroll 8
       for (int elbow = 0; elbow < 2; ++elbow) {
         const int pair = 2 * sh + elbow;
         const B t5_singular = xsimd::select(c5[pair] >= B(0.), B(0.), B(kPi));
         const B t6_singular = xsimd::any(wrist_singular[pair]) ? K::singular_theta6(s, m0[pair], c5[pair]) : B(0.);
-        const Angle q2 = final_angle<kReference, kShort>(s, t2[pair], 1), q3 = final_angle<kReference, kShort>(s, t3[pair], 2);
+        const Angle q2 = final_angle<kReference, kShort>(s, t2[pair], 1),
+                    q3 = final_angle<kReference, kShort>(s, t3[pair], 2);
         const Mask arm = within_limits<kReference, kShort>(
-            s, within_limits<kReference, kShort>(s, within_limits<kReference, kShort>(s, reachable[sh], q1, 0), q2, 1), q3, 2);
+            s, within_limits<kReference, kShort>(s, within_limits<kReference, kShort>(s, reachable[sh], q1, 0), q2, 1),
+            q3, 2);
         const std::uint64_t pair_bytes = 0x0101ull << (16 * pair);  // both wrists
         out.singular = M::or_where(reachable[sh] & wrist_singular[pair], out.singular, kWristSingularFlag * pair_bytes);
-        #pragma GCC unroll 8
+#pragma GCC unroll 8
         for (int wrist = 0; wrist < 2; ++wrist) {
           const int b = 2 * pair + wrist;
-          const B th4 = xsimd::select(wrist_singular[pair], B(s.singular_theta4), wrist == 0 ? t4[pair] : t4[pair] + B(kPi));
+          const B th4 =
+              xsimd::select(wrist_singular[pair], B(s.singular_theta4), wrist == 0 ? t4[pair] : t4[pair] + B(kPi));
           const B th5 = xsimd::select(wrist_singular[pair], t5_singular, wrist == 0 ? t5[pair] : -t5[pair]);
           const B th6 = xsimd::select(wrist_singular[pair], t6_singular, wrist == 0 ? t6[pair] : t6[pair] + B(kPi));
           const Angle q4 = final_angle<kReference, kShort>(s, th4, 3), q5 = final_angle<kReference, kShort>(s, th5, 4),
                       q6 = final_angle<kReference, kShort>(s, th6, 5);
           const B angles[6] = {q1.q, q2.q, q3.q, q4.q, q5.q, q6.q};
-          #pragma GCC unroll 8
+#pragma GCC unroll 8
           for (int j = 0; j < 6; ++j) {
             const B user = user_angle<kReference, kReversed>(s, angles[j], j);
             out.q[b][j] = all_reachable ? user : xsimd::select(reachable[sh], user, nan);
@@ -436,8 +451,8 @@ struct PoseKernel {
         const B g = (v[a] * v[b] + v[4 + a] * v[4 + b]) + v[8 + a] * v[8 + b];
         ok = ok & (xsimd::abs(a == b ? g - B(1.) : g) <= tol);
       }
-    const B det = v[0] * (v[5] * v[10] - v[6] * v[9]) - v[1] * (v[4] * v[10] - v[6] * v[8]) +
-                  v[2] * (v[4] * v[9] - v[5] * v[8]);
+    const B det =
+        v[0] * (v[5] * v[10] - v[6] * v[9]) - v[1] * (v[4] * v[10] - v[6] * v[8]) + v[2] * (v[4] * v[9] - v[5] * v[8]);
     return ok & (det >= B(0.));
   }
 
@@ -487,7 +502,8 @@ struct PoseKernel {
     return whole;
   }
 
-  static std::size_t run_positions(const ValiditySetup& s, const double* positions, std::size_t n, const PoseOutput& out) {
+  static std::size_t run_positions(const ValiditySetup& s, const double* positions, std::size_t n,
+                                   const PoseOutput& out) {
     const std::size_t whole = n - n % kLanes;
     const B w0(s.wrist_offset[0]), w1(s.wrist_offset[1]), w2(s.wrist_offset[2]);
     B rp[3][3];

@@ -19,9 +19,9 @@ namespace bezga::simd {
 namespace {
 
 template <class Arch>
-constexpr bool kIsAvx512 = std::is_base_of_v<xsimd::avx512f, Arch> && xsimd::batch<double, Arch>::size == 8;
+constexpr bool kIsAvx512 = std::is_base_of_v<xsimd::avx512f, Arch>&& xsimd::batch<double, Arch>::size == 8;
 template <class Arch>
-constexpr bool kIsAvx2 = std::is_base_of_v<xsimd::avx2, Arch> && xsimd::batch<double, Arch>::size == 4;
+constexpr bool kIsAvx2 = std::is_base_of_v<xsimd::avx2, Arch>&& xsimd::batch<double, Arch>::size == 4;
 
 // rows[k] lane l  ->  rows[l] lane k.
 // Always inlined: out of line (GCC's budget did that in some of store_rows_shifted's eight
@@ -116,9 +116,10 @@ template <int kShift, std::size_t kCount, class Arch>
   // Lanes kShift.. of the result come from `head`, lanes ..kShift - 1 from the tail of `tail`.
   const auto join = [](__m512d head, __m512d tail) {
     if constexpr (kShift == 0) return head;
-    return _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(head), _mm512_castpd_si512(tail), (8 - kShift) % 8));
+    return _mm512_castsi512_pd(
+        _mm512_alignr_epi64(_mm512_castpd_si512(head), _mm512_castpd_si512(tail), (8 - kShift) % 8));
   };
-  const auto group = [&](std::size_t g, B (&block)[8]) {
+  const auto group = [&](std::size_t g, B(&block)[8]) {
     for (std::size_t k = 0; k < 8; ++k) block[k] = values[8 * g + k];
     transpose<Arch>(block);
   };
@@ -153,14 +154,22 @@ inline void store_rows_by_lines(const xsimd::batch<double, Arch>* values, double
   if constexpr (kIsAvx512<Arch>) {
 #if defined(__AVX512F__)
     switch ((reinterpret_cast<std::uintptr_t>(out) / 8) % 8) {
-      case 0: return store_rows_shifted<0, kCount>(values, out, stream);
-      case 1: return store_rows_shifted<1, kCount>(values, out, stream);
-      case 2: return store_rows_shifted<2, kCount>(values, out, stream);
-      case 3: return store_rows_shifted<3, kCount>(values, out, stream);
-      case 4: return store_rows_shifted<4, kCount>(values, out, stream);
-      case 5: return store_rows_shifted<5, kCount>(values, out, stream);
-      case 6: return store_rows_shifted<6, kCount>(values, out, stream);
-      default: return store_rows_shifted<7, kCount>(values, out, stream);
+      case 0:
+        return store_rows_shifted<0, kCount>(values, out, stream);
+      case 1:
+        return store_rows_shifted<1, kCount>(values, out, stream);
+      case 2:
+        return store_rows_shifted<2, kCount>(values, out, stream);
+      case 3:
+        return store_rows_shifted<3, kCount>(values, out, stream);
+      case 4:
+        return store_rows_shifted<4, kCount>(values, out, stream);
+      case 5:
+        return store_rows_shifted<5, kCount>(values, out, stream);
+      case 6:
+        return store_rows_shifted<6, kCount>(values, out, stream);
+      default:
+        return store_rows_shifted<7, kCount>(values, out, stream);
     }
 #endif
   } else if constexpr (kIsAvx2<Arch>) {  // on a 32-byte boundary, streamed (rows_by_lines_pays)
