@@ -1,4 +1,4 @@
-// The seed's full run (issue 3) and the pieces of one objective evaluation.
+// The paper's full run and the pieces of one objective evaluation.
 //
 //   bench_plan --benchmark_filter=SeedRun            # the figure in bench/RESULTS.md (and SeedRunExecutable)
 //   bench_plan --benchmark_filter='Evaluate|Sampling|Validity|Near|Fcl|Analyse'
@@ -6,7 +6,7 @@
 //
 // SeedRun: order 3, Table 3 parameters (population 100, 200 generations, crossover 0.89,
 // mutation 0.05, tournament 2, elite 1, bounds 0.5517, seed 0), 1000 points, robot
-// paper-limited, the seed's line A(-0.1, 0.2, 0.7) -> B(0.3, -0.1, 0.4), R = I, no obstacle;
+// paper-limited, the paper's line A(-0.1, 0.2, 0.7) -> B(0.3, -0.1, 0.4), R = I, no obstacle;
 // on 1 and 2 threads, wall time, median of 3 repetitions.
 #include <benchmark/benchmark.h>
 
@@ -23,7 +23,7 @@ namespace {
 
 using namespace bezga;
 
-// The seed's Table 4 third-order optimum, as a representative curve.
+// The paper's Table 4 third-order optimum, as a representative curve.
 const double kTable4Order3Genes[6] = {0.3299, 0.3317, 0.4009, 0.5517, 0.5517, 0.5517};
 
 std::vector<Box> table5_boxes() {
@@ -31,8 +31,8 @@ std::vector<Box> table5_boxes() {
           Box::from_limits(-0.1, 0, 0.3, 0.4, 0.4, 0.5)};
 }
 
-// The seed's full run (Table 3, order 3, 1000 points, paper-limited) with one objective.
-void seed_run(benchmark::State& state, const char* objective) {
+// The paper's full run (Table 3, order 3, 1000 points, paper-limited) with one objective.
+void paper_run(benchmark::State& state, const char* objective) {
   GAConfig config;  // Table 3
   config.num_threads = static_cast<int>(state.range(0));
   config.objective = objective;
@@ -53,12 +53,12 @@ void seed_run(benchmark::State& state, const char* objective) {
   state.SetLabel(simd_variant());
 }
 
-void SeedRun(benchmark::State& state) { seed_run(state, "paper"); }
+void SeedRun(benchmark::State& state) { paper_run(state, "paper"); }
 BENCHMARK(SeedRun)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->UseRealTime();
 
-// The same run with the executable objective (issue 5): coverage of the best continuous branch,
+// The same run with the executable objective: coverage of the best continuous branch,
 // then whole-arm clearance, then joint-space length (objective_executable.hpp).
-void SeedRunExecutable(benchmark::State& state) { seed_run(state, "executable"); }
+void SeedRunExecutable(benchmark::State& state) { paper_run(state, "executable"); }
 BENCHMARK(SeedRunExecutable)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->UseRealTime();
 
 // One objective evaluation of an order-3 curve, 1000 points: what the GA repeats ~20 000 times.
@@ -165,10 +165,10 @@ void Analyse(benchmark::State& state) {
 }
 BENCHMARK(Analyse)->Unit(benchmark::kMillisecond);
 
-// The executable-path analysis at the seed's 1000 points, R = I, no boxes: Arg 0 the path,
+// The executable-path analysis at the paper's 1000 points, R = I, no boxes: Arg 0 the path,
 // 0 = Table 4's order-3 optimum (its best stretch covers a third of it), 1 = the straight line
 // A -> B (executable: all 999 segments checked); Arg 1: 0 = the samples-only rule, 1 = with the
-// check between samples (issue 11).
+// check between samples.
 void AnalyseExecutable(benchmark::State& state) {
   const Robot robot = Robot::preset("paper-limited");
   const Scenario scenario;

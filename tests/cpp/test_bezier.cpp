@@ -17,7 +17,7 @@ Points random_control_points(int order, std::mt19937_64& rng) {
   return cp;
 }
 
-Points seed_line() {
+Points paper_line() {
   Points cp(2, 3);
   cp << -0.1, 0.2, 0.7, 0.3, -0.1, 0.4;
   return cp;
@@ -65,7 +65,7 @@ TEST(Bezier, TheCurveHitsTheEndpointsExactly) {
 }
 
 TEST(Bezier, OrderOneIsTheStraightLine) {
-  const Points cp = seed_line();
+  const Points cp = paper_line();
   const Points path = sample_curve(cp, 1000);
   for (int i = 0; i < 1000; ++i) {
     const double t = i / 999.0;
@@ -80,7 +80,7 @@ TEST(Bezier, OrderOneIsTheStraightLine) {
 TEST(Bezier, ElevatingTheDegreeKeepsTheCurve) {
   // A straight line written as an order-3 curve with evenly placed inner points is the same
   // line, equally parameterised.
-  const Points line = seed_line();
+  const Points line = paper_line();
   Points cubic(4, 3);
   for (int j = 0; j <= 3; ++j) cubic.row(j) = line.row(0) + (j / 3.0) * (line.row(1) - line.row(0));
   EXPECT_LT((sample_curve(cubic, 101) - sample_curve(line, 101)).cwiseAbs().maxCoeff(), 1e-15);
@@ -119,7 +119,7 @@ TEST(Bezier, DerivativesAtTheEndsAreTheControlPolygonsDirections) {
   const Points d2 = bezier_evaluate(cp, t, 2);
   EXPECT_LT((d2.row(0) - 12 * (cp.row(2) - 2 * cp.row(1) + cp.row(0))).cwiseAbs().maxCoeff(), 1e-13);
   // The second derivative of a line is zero.
-  EXPECT_EQ(bezier_evaluate(seed_line(), t, 2).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(bezier_evaluate(paper_line(), t, 2).cwiseAbs().maxCoeff(), 0.0);
 }
 
 // Length of the curve between t0 and t1 measured independently: a 200-piece polyline.
@@ -145,7 +145,7 @@ TEST(Bezier, ArcLengthSpacingGivesEqualPieces) {
 }
 
 TEST(Bezier, ArcLengthSpacingGivesNearEqualChords) {
-  // The seed's Table 4 third-order curve: gently curved, so chords and arc pieces agree closely.
+  // The paper's Table 4 third-order curve: gently curved, so chords and arc pieces agree closely.
   Points cp(4, 3);
   cp << -0.1, 0.2, 0.7, 0.3299, 0.3317, 0.4009, 0.5517, 0.5517, 0.5517, 0.3, -0.1, 0.4;
   const int n = 1000;
@@ -201,7 +201,7 @@ TEST(Bezier, BadInputNamesTheField) {
   } catch (const InvalidArgument& e) {
     EXPECT_STREQ(e.what(), "control_points must have 2 to 11 rows (order 1 to 10), got 12");
   }
-  Points bad = seed_line();
+  Points bad = paper_line();
   bad(1, 2) = std::nan("");
   try {
     sample_curve(bad, 10);
@@ -209,10 +209,10 @@ TEST(Bezier, BadInputNamesTheField) {
   } catch (const InvalidArgument& e) {
     EXPECT_STREQ(e.what(), "control_points[1][2] must be finite, got nan");
   }
-  EXPECT_THROW(sample_curve(seed_line(), 1), InvalidArgument);
+  EXPECT_THROW(sample_curve(paper_line(), 1), InvalidArgument);
   EXPECT_THROW(PathSampler(11, 10), InvalidArgument);
   EXPECT_THROW(PathSampler(0, 10), InvalidArgument);
-  EXPECT_THROW(bezier_evaluate(seed_line(), Eigen::VectorXd::Zero(1), 3), InvalidArgument);
+  EXPECT_THROW(bezier_evaluate(paper_line(), Eigen::VectorXd::Zero(1), 3), InvalidArgument);
   try {
     check_order(11);
     FAIL();

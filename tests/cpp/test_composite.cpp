@@ -1,4 +1,4 @@
-// Composite paths (composite.hpp) and Planner::plan(order, segments) (issue 11): C2 joints
+// Composite paths (composite.hpp) and Planner::plan(order, segments): C2 joints
 // computed from the segments, and the executable answer on a query of the committed set
 // (bench/compare/queries-paper-limited.json) where one order-3 curve does not follow the corridor.
 #include <gtest/gtest.h>
@@ -125,7 +125,7 @@ TEST(PlannerComposite, QueryWhereOneCurveFailsIsExecutableAsAChain) {
   EXPECT_EQ(fixed.generations_run, 0);
 }
 
-TEST(PlannerComposite, SeedObjectiveKeepsOneCurveBitForBit) {
+TEST(PlannerComposite, PaperObjectiveKeepsOneCurveBitForBit) {
   GAConfig ga;
   ga.population = 20;
   ga.generations = 5;

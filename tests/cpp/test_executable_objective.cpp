@@ -16,7 +16,7 @@
 namespace bezga {
 namespace {
 
-Scenario seed(int points) {
+Scenario paper_scenario(int points) {
   Scenario s;  // A -> B, R = I
   s.points = points;
   return s;
@@ -38,7 +38,7 @@ ExecutableReport analysis_of_line(const ExecutableObjective& objective) {
 
 TEST(ExecutableObjective, ScoresCoverageWhenNotExecutable) {
   // A step limit the line cannot keep: stretches are short, the score is their coverage.
-  const ExecutableObjective objective(Robot::preset("paper-limited"), seed(200), 1, 0.01);
+  const ExecutableObjective objective(Robot::preset("paper-limited"), paper_scenario(200), 1, 0.01);
   const ExecutableReport r = analysis_of_line(objective);
   ASSERT_FALSE(r.executable);
   // The objective's SIMD angles differ from the analysis's by ulps: a step right at the limit
@@ -48,21 +48,21 @@ TEST(ExecutableObjective, ScoresCoverageWhenNotExecutable) {
 }
 
 TEST(ExecutableObjective, ScoresJointLengthWhenExecutableAndClear) {
-  const ExecutableObjective objective(Robot::preset("paper-limited"), seed(200), 1);
+  const ExecutableObjective objective(Robot::preset("paper-limited"), paper_scenario(200), 1);
   const ExecutableReport r = analysis_of_line(objective);
   ASSERT_TRUE(r.executable);
   EXPECT_NEAR(fitness_of_line(objective), 2.0 + 1.0 / (1.0 + r.joint_length), 1e-9);
 }
 
 TEST(ExecutableObjective, ScoresClearanceWhenExecutableButClose) {
-  Scenario s = seed(200);
+  Scenario s = paper_scenario(200);
   s.obstacles = {Box::from_limits(-0.1, 0, 0.3, 0.4, 0.4, 0.5)};  // Table 5, order 4: the base column enters it
   const ExecutableObjective objective(Robot::preset("paper-limited"), s, 1);
   const ExecutableReport r = analysis_of_line(objective);
   ASSERT_TRUE(r.executable);
   ASSERT_LT(r.arm_clearance, s.safe_distance);
   const double largest_radius = 0.08, delta = s.safe_distance;
-  // Issue 11: the pieces no path can keep clear (the base column, links touching the box on every
+  // The pieces no path can keep clear (the base column, links touching the box on every
   // branch at A or B) are left out and the tool point always counts, so the tier is not flat.
   const PinnedPieces pinned = pinned_pieces(objective.robot(), s);
   EXPECT_TRUE(pinned.piece[0]);
@@ -85,12 +85,12 @@ TEST(ExecutableObjective, IsChosenByName) {
   config.objective = "executable";
   config.population = 4;
   config.generations = 1;
-  const PlanResult r = Planner(Robot::preset("paper-limited"), seed(50), config).plan(2);
+  const PlanResult r = Planner(Robot::preset("paper-limited"), paper_scenario(50), config).plan(2);
   EXPECT_EQ(r.objective, "executable");
   EXPECT_GE(r.best_fitness, 0.0);
   config.objective = "fastest";
   try {
-    Planner(Robot::preset("paper-limited"), seed(50), config);
+    Planner(Robot::preset("paper-limited"), paper_scenario(50), config);
     FAIL() << "an unknown objective was accepted";
   } catch (const InvalidArgument& e) {
     EXPECT_EQ(std::string(e.what()), "ga.objective must be \"paper\" or \"executable\", got \"fastest\"");

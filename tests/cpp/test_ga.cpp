@@ -40,7 +40,7 @@ GAConfig small_budget(std::uint64_t seed = 1, int threads = 1) {
 }
 
 Scenario small_scenario() {
-  Scenario s;  // the seed's line A(-0.1, 0.2, 0.7) -> B(0.3, -0.1, 0.4), R = I
+  Scenario s;  // the paper's line A(-0.1, 0.2, 0.7) -> B(0.3, -0.1, 0.4), R = I
   s.points = 60;
   return s;
 }
@@ -229,7 +229,7 @@ TEST(Ga, OrderOneIsTheStraightLine) {
   EXPECT_THROW(run_ga(no_genes, small_budget()), InvalidArgument);
 }
 
-// The seed's claim on its own line under paper-limited: each planned curve of order 2, 3 and 4
+// The paper's claim on its own line under paper-limited: each planned curve of order 2, 3 and 4
 // beats the straight line (higher fitness, no more switches).
 TEST(Ga, PlansBeatTheStraightLine) {
   const Planner planner(limited(), small_scenario(), small_budget(2024));
@@ -243,11 +243,11 @@ TEST(Ga, PlansBeatTheStraightLine) {
 }
 
 // Table 5: with the box in the scenario, the plan has fewer points within delta of it than
-// the plan made without it (judged against the same box). The seed places each obstacle "along
+// the plan made without it (judged against the same box). The paper places each obstacle "along
 // the current motion path" (section 4.3); bezga's box-free plans need not pass through the
-// seed's boxes, so the Table 5 box is required to give no more near points (and strictly fewer
+// paper's boxes, so the Table 5 box is required to give no more near points (and strictly fewer
 // when the box-free plan comes near it), and a box placed on the box-free plan's own midpoint,
-// as the seed's procedure does, is required to give strictly fewer.
+// as the paper's procedure does, is required to give strictly fewer.
 TEST(Ga, ObstacleAwarePlansStayFurtherFromTheBox) {
   const Scenario free = small_scenario();
   for (int order : {2, 3, 4}) {

@@ -122,7 +122,7 @@ TEST(PaperObjective, NearPointsGetLambdaTimesTheirCount) {
 }
 
 TEST(PaperObjective, ReportedClearanceIsFclAndMatchesTheClosedForm) {
-  Scenario s;  // the seed's line
+  Scenario s;  // the paper's line
   s.points = 200;
   s.obstacles = {Box::from_limits(-0.2, 0.1, -0.3, 0.0, 0.5, 0.6), Box::from_limits(0.2, 0.3, 0.3, 0.4, 0.5, 0.6),
                  Box::from_limits(-0.1, 0, 0.3, 0.4, 0.4, 0.5)};
@@ -138,7 +138,7 @@ TEST(PaperObjective, ReportedClearanceIsFclAndMatchesTheClosedForm) {
   EXPECT_LT(r.min_clearance[0], 0.1);                                        // and the line passes closer
 }
 
-TEST(PaperObjective, SeedStraightLineUnderPaperLimited) {
+TEST(PaperObjective, PaperStraightLineUnderPaperLimited) {
   // Regression, from bezga's IK (not the paper's numbers, docs/paper.md reading 4): front-down
   // covers the whole line, back-down 402 of the 1000 points, nothing else.
   const PlanResult r = Planner(limited(), Scenario{}).straight_line();
@@ -228,7 +228,7 @@ TEST(ScenarioValidation, EveryRuleNamesItsField) {
       },
       "scenario.goal (-0.5, 0, 0.25) is within reach, but no IK branch is within the joint limits of robot "
       "'paper-limited'");
-  // The same goal is fine under the seed's own limits.
+  // The same goal is fine under the paper's own limits.
   Scenario ok;
   ok.goal = {-0.5, 0, 0.25};
   EXPECT_NO_THROW(validate(ok, Robot::preset("paper")));

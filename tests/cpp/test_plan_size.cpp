@@ -1,4 +1,4 @@
-// A plan that cannot fit is refused before it allocates (issue 15): InvalidArgument with the
+// A plan that cannot fit is refused before it allocates: InvalidArgument with the
 // estimate and the memory available, never std::bad_alloc part way through.
 #include <gtest/gtest.h>
 

@@ -77,7 +77,7 @@ TEST(Route, LongestRunBeatsTheFirstAvailable) {
 }
 
 TEST(Route, AGapRunCountsAsOneSwitch) {
-  // The seed's Figure 4 shape: C_0 on 0..2, a gap on 3..4, C_0 on 5..6, a gap on 7, C_0 and C_2 after.
+  // The paper's Figure 4 shape: C_0 on 0..2, a gap on 3..4, C_0 on 5..6, a gap on 7, C_0 and C_2 after.
   const auto m = masks({"1110011011", "0000000000", "0000000011"});
   const Route r = fewest_switch_route(m);
   EXPECT_EQ(r.gaps, 3);

@@ -1,6 +1,6 @@
 #pragma once
 // The fewest-switch route through the arm configurations available along a path
-// (the seed's "number of switched points on the shortest path", docs/paper.md reading 5).
+// (the paper's "number of switched points on the shortest path", docs/paper.md reading 5).
 //
 // Input: one 4-bit mask per path point, bit k set when arm configuration C_k
 // (kArmConfigurationNames[k]) is available there. The route assigns one configuration to every

@@ -1,7 +1,7 @@
 #pragma once
 // Axis-aligned box obstacles and the end-effector point's distance to them.
 //
-// The seed's Table 1 test, in the reading of docs/paper.md reading 6: a path point is "near" a box
+// The paper's Table 1 test, in the reading of docs/paper.md reading 6: a path point is "near" a box
 // when its Euclidean distance to the box is at most the safe distance delta (a point inside
 // the box or on its surface has distance 0, so it is always near). Only the end-effector
 // point is tested, not the links (docs/paper.md reading 12).
@@ -28,7 +28,7 @@ struct Box {
   Eigen::Vector3d min = Eigen::Vector3d::Zero();  // (x_min, y_min, z_min), m
   Eigen::Vector3d max = Eigen::Vector3d::Zero();  // (x_max, y_max, z_max), m
 
-  // In the seed's Table 5 order: (x_min, y_min, z_min, x_max, y_max, z_max). Not validated.
+  // In the paper's Table 5 order: (x_min, y_min, z_min, x_max, y_max, z_max). Not validated.
   static Box from_limits(double x_min, double y_min, double z_min, double x_max, double y_max, double z_max) {
     return Box{Eigen::Vector3d(x_min, y_min, z_min), Eigen::Vector3d(x_max, y_max, z_max)};
   }

@@ -1,5 +1,5 @@
 #pragma once
-// What a plan needs in memory, checked before anything is allocated (issue 15): a population of
+// What a plan needs in memory, checked before anything is allocated: a population of
 // 1e9 or ten million points on a small machine is refused with the estimate and the memory
 // available (InvalidArgument), instead of std::bad_alloc part way through.
 #include <cstdint>
