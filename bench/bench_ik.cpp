@@ -1,4 +1,4 @@
-// IK throughput (issue 2): poses per second of branch_validity() on each SIMD variant this
+// IK throughput: poses per second of branch_validity() on each SIMD variant this
 // CPU runs (forced through BEZGA_SIMD), and of the scalar solve_ik() loop it replaces.
 // Points: uniform in a 1 m box around the arm, x, y in [-0.5, 0.5], z in [0, 1], R = I,
 // preset paper-limited; single thread. BM_Preset*: every preset, with and without base and tool.
@@ -7,7 +7,7 @@
 //   bench_ik --dump_points=FILE  writes the 100000 points and their validity (kernel and
 //                                solve_ik) as CSV, for bench/numpy_ik.py to check against.
 //
-// Issue 13: general poses. BM_PoseIk/<variant>/<robot> is solve_ik_batch (all eight branches,
+// General poses: BM_PoseIk/<variant>/<robot> is solve_ik_batch (all eight branches,
 // angles, valid/reachable/singular, the pose checks) on random poses, BM_PoseIkReference the
 // same with a reference, BM_SolveIkPoseLoop the scalar solve_ik loop on the same poses, and
 // BM_Fk/<variant>/<robot> fk_batch against BM_FkScalarLoop (Robot::fk per vector). Robots:
@@ -28,12 +28,21 @@
 #include <string>
 #include <vector>
 
+#include "bezga/core/math.hpp"
+#include "bezga/kinematics/fk.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/robot.hpp"
 
 namespace {
 
 using bezga::kBranches;
+
+// Robot::fk per vector (Eigen 4x4 products), row by row: q n x 6, poses n x 16 (row-major 4x4).
+void fk_each(const bezga::Robot& robot, const double* q, std::size_t n, double* poses) {
+  for (std::size_t i = 0; i < n; ++i)
+    Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(poses + 16 * i) =
+        robot.fk(Eigen::Map<const bezga::Vector6d>(q + 6 * i));
+}
 
 std::vector<double> box_points(std::size_t n) {
   std::mt19937_64 rng(2024);
@@ -77,7 +86,7 @@ void scalar_solve_ik(benchmark::State& state) {
   state.counters["poses/s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// Per preset (issue 12): branch_validity and solve_ik on points around each arm (the box
+// Per preset: branch_validity and solve_ik on points around each arm (the box
 // scaled by its upper arm + forearm), as the preset comes ("flange": its own conventions, joint
 // signs included) and mounted with a base and a tool ("framed"): the mapping layer's cost.
 bezga::Robot preset_robot(const std::string& name, bool framed) {
@@ -137,7 +146,8 @@ void preset_solve_ik(benchmark::State& state, const std::string& name, bool fram
 // +-180, -100..110, -60..65, +-200, +-120, +-400). Home (q = 0): upper arm vertical,
 // forearm and flange pointing along +x, flange centre at (0.940, 0, 1.455).
 bezga::Robot irb2400() {
-  constexpr double kPi = 3.14159265358979323846, kDeg = kPi / 180.0;
+  using bezga::kPi;
+  constexpr double kDeg = kPi / 180.0;
   bezga::DHTable dh;
   dh.alpha = {-kPi / 2, 0, -kPi / 2, kPi / 2, -kPi / 2, 0};
   dh.a = {0.100, 0.705, 0.135, 0, 0, 0};
@@ -151,8 +161,8 @@ bezga::Robot irb2400() {
 
 // "kr6": the KUKA KR 6 R700 sixx preset as it comes (joints 1, 4 and 6 reversed: the mapping
 // layer's sign flips); "kr6-framed": the same mounted with a base and a tool (preset_robot's
-// frames: all of the mapping layer). Issue 13 put both on the kernels; before, they ran solve_ik
-// per pose inside solve_ik_batch, which BM_PoseIk/scalar/<robot> still measures.
+// frames: all of the mapping layer). Both run on the kernels; BM_PoseIk/scalar/<robot> measures
+// the scalar path (solve_ik per pose inside solve_ik_batch) that they took before.
 // "kr6-canonical": the same arm without the mapping (its canonical table and limits, signs +1),
 // solving kr6's poses (pose_set): the mapping layer's cost is kr6 against kr6-canonical. kr6-framed
 // solves the same joint vectors' poses seen through its frames, so the same canonical poses.
@@ -209,7 +219,7 @@ const PoseSet& pose_set(const std::string& name) {
         s.q[6 * i + j] = u(rng);
       }
     s.poses.resize(16 * s.n);
-    robot.fk_batch(s.q.data(), s.n, s.poses.data());
+    fk_each(robot, s.q.data(), s.n, s.poses.data());
   }
   return cache.emplace(robot_name, std::move(s)).first->second;
 }
@@ -269,7 +279,7 @@ void scalar_fk_loop(benchmark::State& state, const std::string& robot_name) {
   const PoseSet& set = pose_set(robot_name);
   std::vector<double> poses(16 * set.n);
   for (auto _ : state) {
-    robot.fk_batch(set.q.data(), set.n, poses.data());  // Robot::fk per vector (Eigen 4x4 products)
+    fk_each(robot, set.q.data(), set.n, poses.data());
     benchmark::DoNotOptimize(poses.data());
     benchmark::ClobberMemory();
   }

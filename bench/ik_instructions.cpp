@@ -1,7 +1,7 @@
 // solve_ik_batch on n random poses of a preset, twice; the second call sits between two
 // getppid() calls, the markers bench/tools/step_count.c counts between. Instructions per pose are
 // the difference of two pose counts over the difference of the counts (that cancels the call's
-// set-up): bench/RESULTS.md, issue 13.
+// set-up): bench/RESULTS.md, "General-pose IK and FK".
 //
 //   BEZGA_SIMD=avx512 OMP_NUM_THREADS=1 build/step_count build/ctest/bench/ik_instructions abb-irb2400 64 [reference]
 #include <sys/syscall.h>

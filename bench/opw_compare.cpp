@@ -1,5 +1,5 @@
 // bezga's batch IK against opw_kinematics (Jmeyer1292/opw_kinematics, header-only C++, the
-// analytic OPW solver of ROS-Industrial), on the same poses, in the same process (issue 13).
+// analytic OPW solver of ROS-Industrial), on the same poses, in the same process.
 // Built only when the CMake cache variable BEZGA_OPW_KINEMATICS_INCLUDE points at an
 // opw_kinematics checkout's include/ folder; no line of it is in this repository:
 //
@@ -33,12 +33,15 @@
 
 #include <opw_kinematics/opw_kinematics.h>
 
+#include "bezga/core/math.hpp"
+#include "bezga/kinematics/fk.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/robot.hpp"
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846, kDeg = kPi / 180.0;
+using bezga::kPi;
+constexpr double kDeg = kPi / 180.0;
 constexpr std::size_t kPoses = 1'000'000;
 
 bezga::OpwParameters irb2400_opw() {

@@ -4,7 +4,8 @@ include(GNUInstallDirs)  # before CMAKE_INSTALL_INCLUDEDIR is used in the includ
 # Listed, not globbed: a new file is a deliberate change to this list.
 set(BEZGA_CORE_SOURCES
   src/kinematics/robot.cpp src/kinematics/robot_presets.cpp src/kinematics/urdf.cpp src/kinematics/ik.cpp
-  src/kinematics/simd/dispatch.cpp
+  src/kinematics/simd/variant.cpp src/kinematics/simd/setup.cpp src/kinematics/simd/kernel_items.cpp
+  src/kinematics/simd/ik_batch.cpp src/kinematics/simd/fk_batch.cpp
   src/geometry/bezier.cpp src/geometry/composite.cpp
   src/collision/obstacles.cpp src/collision/capsules.cpp
   src/analysis/executable.cpp src/analysis/route.cpp
@@ -29,7 +30,7 @@ target_link_libraries(bezga_core PUBLIC Eigen3::Eigen PRIVATE fcl OpenMP::OpenMP
 target_compile_definitions(bezga_core PRIVATE BEZGA_VERSION="${PROJECT_VERSION}")
 target_compile_options(bezga_core PRIVATE -Wall -Wextra -Wpedantic)
 
-# SIMD variants of the batch kernels (see src/kinematics/simd/dispatch.cpp).
+# SIMD variants of the batch kernels (see src/kinematics/simd/variant.cpp).
 set(_simd ${BEZGA_SIMD})
 if(_simd STREQUAL "dispatch" AND NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64|i.86)$")
   message(STATUS "bezga: no x86 SIMD variants for ${CMAKE_SYSTEM_PROCESSOR}; the batch IK runs scalar")

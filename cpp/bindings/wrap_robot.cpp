@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "bezga/core/error.hpp"
+#include "bezga/kinematics/fk.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/robot.hpp"
 #include "common.hpp"

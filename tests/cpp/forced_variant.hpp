@@ -1,5 +1,5 @@
 #pragma once
-// Forcing a SIMD variant in tests: dispatch.cpp reads BEZGA_SIMD on every call.
+// Forcing a SIMD variant in tests: simd/variant.cpp reads BEZGA_SIMD on every call.
 #include <cstdlib>
 #include <string>
 #include <vector>

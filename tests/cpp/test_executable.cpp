@@ -11,11 +11,10 @@
 #include "bezga/analysis/executable.hpp"
 #include "bezga/collision/capsules.hpp"
 #include "bezga/core/error.hpp"
+#include "bezga/core/math.hpp"
 
 namespace bezga {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // A path that moves one joint linearly from q0 to q0 + delta e_joint: the tool positions of
 // n points, and the orientation path between its end rotations (a rotation about one fixed
@@ -293,7 +292,7 @@ TEST(Executable, BadInputNamesTheField) {
                  "obstacles[0]: x min");
 }
 
-// Between the samples (issue 11): joint 0 alone turns the tool point on a circle about the
+// Between the samples: joint 0 alone turns the tool point on a circle about the
 // base axis, so the joint-space midpoint of a step of d lies on the arc, off the chord by
 // the sagitta rho (1 - cos(d / 2)), and the tool orientation is exactly the slerp.
 TEST(Executable, CoarseArcLeavesThePathBetweenTheSamples) {
@@ -326,7 +325,7 @@ TEST(Executable, CoarseArcLeavesThePathBetweenTheSamples) {
   // A precision above the sagitta lets the same samples through.
   options.position_precision = 1.01 * sagitta;
   EXPECT_TRUE(analyse_executable(robot, coarse.points, coarse.orientation, {}, options).executable);
-  options.check_between_samples = false;  // the samples-only rule of issue 5
+  options.check_between_samples = false;  // the samples-only rule
   options.position_precision = 1e-3;
   const ExecutableReport off = analyse_executable(robot, coarse.points, coarse.orientation, {}, options);
   EXPECT_TRUE(off.executable);

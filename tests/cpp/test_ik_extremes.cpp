@@ -1,4 +1,4 @@
-// Regression tests for the core bugs that fuzzing found (issue 6, docs/reliability.md):
+// Regression tests for the core bugs that fuzzing found (docs/reliability.md):
 // inputs at the extremes of scale and at two singularities at once, in solve_ik, the SIMD
 // validity kernels and Robot.
 #include <gtest/gtest.h>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bezga/core/error.hpp"
+#include "bezga/core/math.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/robot.hpp"
 
@@ -137,7 +138,7 @@ TEST(IkExtremes, ElbowAndWristSingularAtOnceFindsTheSolutionWithinLimits) {
   limits.lower = {-1, 0, -1, -1, -1, -4};
   limits.upper = {1, 2, 1, 1, 1, -3};
   const Robot robot(dh, limits);
-  const Vector6d q0 = (Vector6d() << 0, 1, 0, 0, 0, -3.14159265358979323846).finished();
+  const Vector6d q0 = (Vector6d() << 0, 1, 0, 0, 0, -kPi).finished();
   ASSERT_TRUE(robot.within_limits(q0));
   const Pose pose = robot.fk(q0);
   const IkSolution s = solve_ik(robot, pose, &q0);

@@ -6,13 +6,12 @@
 #include <random>
 
 #include "bezga/core/error.hpp"
+#include "bezga/core/math.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/robot.hpp"
 
 namespace bezga {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Vector6d random_within_limits(const Robot& robot, std::mt19937_64& rng) {
   Vector6d q;

@@ -13,14 +13,13 @@
 #include "bezga/collision/capsules.hpp"
 #include "bezga/collision/obstacles.hpp"
 #include "bezga/core/error.hpp"
+#include "bezga/core/math.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/planning/planner.hpp"
 #include "bezga/planning/roadmap.hpp"
 
 namespace bezga {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string deg1(double rad) {
   char buf[32];

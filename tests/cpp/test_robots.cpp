@@ -22,6 +22,7 @@
 
 #include "bezga/collision/capsules.hpp"
 #include "bezga/core/error.hpp"
+#include "bezga/core/math.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/robot.hpp"
 
@@ -32,7 +33,6 @@
 namespace bezga {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const std::vector<std::string> kIndustrial = {"kuka-kr6-r700-sixx", "abb-irb2400", "abb-irb2600", "abb-irb4600",
                                               "fanuc-r2000ib-200r", "fanuc-m10ia", "staubli-tx40"};
 

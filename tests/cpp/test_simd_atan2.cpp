@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bezga/core/math.hpp"
 #include "bezga/kinematics/kernel_items.hpp"
 #include "forced_variant.hpp"
 
@@ -53,7 +54,7 @@ TEST(SimdAtan2, EveryVariantIsWithinThreeUlpsOfStdAtan2) {
 }
 
 TEST(SimdAtan2, AxesAndSignedZerosGiveStdsQuadrants) {
-  const double big = 1e300, tiny = 1e-300, pi = 3.14159265358979323846;
+  const double big = 1e300, tiny = 1e-300, pi = bezga::kPi;
   // y, x pairs (zero with zero is NaN, as xsimd's: the kernels select their own value there).
   const std::vector<double> y = {0.0,  -0.0,  0.0, -0.0, 1.0, -1.0, 1.0, -1.0,
                                  tiny, -tiny, big, 1.0,  1.0, -1.0, 2.0, -3.0};

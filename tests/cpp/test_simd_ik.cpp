@@ -1,6 +1,6 @@
 // branch_validity() on every SIMD variant this build and CPU can run, against the scalar
 // reference solve_ik(). Variants are forced through the BEZGA_SIMD environment variable,
-// which dispatch.cpp reads on every call.
+// which simd/variant.cpp reads on every call.
 //
 // What "agree" means: the kernel computes the same angles with xsimd's atan2/asin/sincos,
 // which differ from std's by an ulp or so, so a branch whose angle sits right at a limit edge
@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bezga/core/math.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/robot.hpp"
 #include "forced_variant.hpp"
@@ -24,7 +25,6 @@
 namespace bezga {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kEdge = 1e-9;
 
 using testing_support::ForcedVariant;

@@ -29,6 +29,8 @@
 #include <vector>
 
 #include "bezga/core/error.hpp"
+#include "bezga/core/math.hpp"
+#include "bezga/kinematics/fk.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/kernel_items.hpp"
 #include "bezga/kinematics/robot.hpp"
@@ -40,7 +42,6 @@ namespace {
 using testing_support::ForcedVariant;
 using testing_support::runnable_variants;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kEdge = 1e-9;
 constexpr double kAngleTolerance = 1e-11;
 constexpr double kResidual = 1e-9;
@@ -93,8 +94,8 @@ Robot renamed(const Robot& robot, const std::string& name) {
       .with_tool(robot.tool());
 }
 
-// Robots the kernels reach only through the mapping layer (dispatch.cpp): frames, reversed
-// joints, joints 2 and 3 antiparallel, and all of them at once. (Some presets in test_robots()
+// Robots the kernels reach only through the mapping layer (simd/ik_batch.cpp, simd/fk_batch.cpp):
+// frames, reversed joints, joints 2 and 3 antiparallel, and all of them at once. (Some presets in test_robots()
 // have reversed joints too.) The frames are rigid transforms with every entry non-trivial.
 std::vector<Robot> mapped_robots() {
   const Pose base = rigid(rpy_to_rotation(0.3, -0.2, 0.7), {0.3, -0.2, 0.1});
@@ -429,7 +430,7 @@ TEST(SimdPoseIk, EveryLengthMatchesTheReferenceAndNothingPastTheEndIsWritten) {
 TEST(SimdPoseIk, AnglesAreTheSameBitsWhereverTheOutputStartsAndWhenStreamed) {
   const Robot robot = mapped_robots()[2];
   std::mt19937_64 rng(21);
-  const std::size_t n = 33000 + 5;  // above the streaming threshold (dispatch.cpp kStreamPoses)
+  const std::size_t n = 33000 + 5;  // above the streaming threshold (simd/ik_batch.cpp kStreamPoses)
   const std::vector<double> poses = random_poses(robot, n, rng);
   for (const std::string& v : runnable_variants()) {
     ForcedVariant forced(v);

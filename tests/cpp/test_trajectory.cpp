@@ -5,13 +5,12 @@
 #include <functional>
 
 #include "bezga/core/error.hpp"
+#include "bezga/core/math.hpp"
 #include "bezga/trajectory/spline.hpp"
 #include "bezga/trajectory/trajectory.hpp"
 
 namespace bezga {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(CubicSpline, ReproducesACubicExactly) {
   // Not-a-knot conditions make the spline of a cubic's samples the cubic itself, on uneven knots too.

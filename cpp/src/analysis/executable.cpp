@@ -7,6 +7,7 @@
 
 #include "bezga/collision/capsules.hpp"
 #include "bezga/core/error.hpp"
+#include "bezga/kinematics/fk.hpp"
 #include "detail/number_format.hpp"
 
 namespace bezga {

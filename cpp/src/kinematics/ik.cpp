@@ -6,6 +6,9 @@
 #include <limits>
 
 #include "bezga/core/error.hpp"
+#include "bezga/core/math.hpp"
+#include "detail/rotations.hpp"
+#include "kinematics/ik_thresholds.hpp"
 
 namespace bezga {
 
@@ -17,29 +20,8 @@ const std::array<const char*, kArmConfigurations> kArmConfigurationNames = {"fro
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-// Below these, a pose counts as singular and the free angle comes from the reference.
-constexpr double kShoulderSingularRadius = 1e-9;  // m, wrist centre from the base axis
-constexpr double kWristSingularSine = 1e-10;      // |sin theta5|
-constexpr double kElbowSingularSine = 1e-7;       // |sin(theta3 + phi3)|: sqrt amplifies rounding in cos
-// At an elbow singularity theta3 is good to ~sqrt(eps) only, and so is theta5: a wrist
-// singularity there shows as |sin theta5| ~ 1e-8, so the elbow's threshold applies.
-constexpr double kWristSingularSineAtElbow = kElbowSingularSine;
-// Rounding beyond the edge of the workspace that is still taken as on the edge.
-constexpr double kReachTolerance = 1e-10;
-
-Eigen::Matrix3d rot_z(double t) {
-  Eigen::Matrix3d r;
-  const double c = std::cos(t), s = std::sin(t);
-  r << c, -s, 0, s, c, 0, 0, 0, 1;
-  return r;
-}
-Eigen::Matrix3d rot_x(double t) {
-  Eigen::Matrix3d r;
-  const double c = std::cos(t), s = std::sin(t);
-  r << 1, 0, 0, 0, c, -s, 0, s, c;
-  return r;
-}
+using detail::rot_x;
+using detail::rot_z;
 
 // v -> N^T v for N = Rz(t4) Rx(alpha4) Rz(t5) Rx(alpha5), given cos and sin of t4 and t5.
 struct WristTransposed {

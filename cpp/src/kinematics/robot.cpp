@@ -6,13 +6,12 @@
 #include <utility>
 
 #include "bezga/core/error.hpp"
+#include "bezga/core/math.hpp"
 #include "detail/number_format.hpp"
 
 namespace bezga {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kStructureTolerance = 1e-9;
 constexpr const char* kToleranceText = "1e-09";  // as messages say it (the stream prints 17 digits)
 
@@ -273,13 +272,6 @@ void Robot::canonical_positions(const Eigen::Matrix3d& rotation, const double* p
       rb * (rotation * tool_to_frame6_.topRightCorner<3, 1>()) + frame0_from_world_.topRightCorner<3, 1>();
   for (std::size_t i = 0; i < n; ++i)
     Eigen::Map<Eigen::Vector3d>(out + 3 * i) = rb * Eigen::Map<const Eigen::Vector3d>(positions + 3 * i) + shift;
-}
-
-void Robot::fk_batch(const double* q, std::size_t n, double* poses) const {
-  for (std::size_t i = 0; i < n; ++i) {
-    const Pose t = fk(Eigen::Map<const Vector6d>(q + 6 * i));
-    Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(poses + 16 * i) = t;
-  }
 }
 
 bool Robot::joint_within_limits(int j, double angle) const {

@@ -1,4 +1,4 @@
-// The named robots of Robot::preset: the seed's arm and seven industrial arms.
+// The named robots of Robot::preset: the paper's arm and seven industrial arms.
 //
 // Industrial arms: the OPW parameters of opw_kinematics (Jmeyer1292/opw_kinematics,
 // include/opw_kinematics/opw_parameters_examples.h) and, for the Fanuc M-10iA, of ROS-Industrial
@@ -8,22 +8,19 @@
 // Rules where no source gives a figure:
 //  * max_acceleration = 2.5 * max_velocity per joint (full speed in 0.4 s; no ROS-Industrial
 //    description states accelerations).
-//  * link radii: the paper preset's radii (0.08, 0.07, 0.06, 0.05, 0.04, 0.03 m, for an upper
-//    arm plus forearm of 0.6 m) scaled by the arm's c2 + c3 over 0.6 m: the seed arm's
-//    proportions at the arm's size (the sources give no casing dimensions).
+//  * link radii: the paper preset's radii scaled to the arm's c2 + c3 (paper_link_radii_for,
+//    robot.hpp): the paper arm's proportions at the arm's size (the sources give no casing
+//    dimensions).
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "bezga/core/error.hpp"
+#include "bezga/core/math.hpp"
 #include "bezga/kinematics/robot.hpp"
 
 namespace bezga {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr Joints kPaperLinkRadii = {0.08, 0.07, 0.06, 0.05, 0.04, 0.03};
-constexpr double kPaperArmLength = 0.6;  // m, the paper arm's upper arm + forearm, rounded
 
 double radians(double degrees) { return degrees * kPi / 180.0; }
 
@@ -58,20 +55,16 @@ struct IndustrialArm {
 };
 
 Robot industrial(const IndustrialArm& arm) {
-  Joints radii, acceleration;
-  const double scale = (arm.opw.c2 + arm.opw.c3) / kPaperArmLength;
-  for (int j = 0; j < kJoints; ++j) {
-    radii[j] = kPaperLinkRadii[j] * scale;
-    acceleration[j] = kAccelerationPerVelocity * arm.velocity[j];
-  }
+  Joints acceleration;
+  for (int j = 0; j < kJoints; ++j) acceleration[j] = kAccelerationPerVelocity * arm.velocity[j];
   return Robot::from_opw(arm.opw, arm.limits, arm.name)
-      .with_link_radii(radii)
+      .with_link_radii(paper_link_radii_for(arm.opw.c2 + arm.opw.c3))
       .with_joint_speed_limits(arm.velocity, acceleration);
 }
 
 // The paper presets' joint speeds: the KUKA KR 16-2's 156, 156, 156, 330, 330, 615 deg/s, the <limit
 // velocity> of ROS-Industrial kuka_experimental kuka_kr16_support/urdf/kr16_2_macro.xacro (the KR 15's
-// class; the seed gives no speeds); accelerations by the rule above.
+// class; the paper gives no speeds); accelerations by the rule above.
 Robot with_kr16_speeds(const Robot& robot) {
   const Joints velocity = degrees_to_radians({156, 156, 156, 330, 330, 615});
   Joints acceleration;
@@ -124,6 +117,13 @@ const std::vector<IndustrialArm>& industrial_arms() {
 }
 
 }  // namespace
+
+Joints paper_link_radii_for(double arm_length) {
+  const double scale = arm_length / kPaperArmLength;
+  Joints radii;
+  for (int j = 0; j < kJoints; ++j) radii[j] = kPaperLinkRadii[j] * scale;
+  return radii;
+}
 
 std::vector<std::string> Robot::preset_names() {
   std::vector<std::string> names = {"paper", "paper-limited"};

@@ -33,17 +33,15 @@
 #include <vector>
 
 #include "bezga/core/error.hpp"
+#include "bezga/core/math.hpp"
 #include "bezga/kinematics/robot.hpp"
 
 namespace bezga {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Lines closer than this (m), directions within this (rad) count as meeting, parallel or
 // perpendicular; the derived model then matches the URDF to about this much.
 constexpr double kFamilyTolerance = 1e-9;  // the messages below say "1e-9"
-constexpr Joints kPaperLinkRadii = {0.08, 0.07, 0.06, 0.05, 0.04, 0.03};
-constexpr double kPaperArmLength = 0.6;
 
 using Vec = Eigen::Vector3d;
 
@@ -585,10 +583,9 @@ Robot Robot::from_urdf(const std::string& path, const UrdfOptions& options) {
     }
     if (primitive && !pieces.empty()) capsules[j] = bounding_capsule(pieces);
   }
-  const double scale = (dh.a[1] + robot.geometry().forearm) / kPaperArmLength;
-  Joints radii;
-  for (int j = 0; j < kJoints; ++j) radii[j] = kPaperLinkRadii[j] * scale;
-  return robot.with_link_radii(radii).with_joint_speed_limits(velocity, acceleration).with_link_capsules(capsules);
+  return robot.with_link_radii(paper_link_radii_for(dh.a[1] + robot.geometry().forearm))
+      .with_joint_speed_limits(velocity, acceleration)
+      .with_link_capsules(capsules);
 }
 
 }  // namespace bezga

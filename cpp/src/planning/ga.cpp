@@ -12,14 +12,13 @@
 #include <numeric>
 
 #include "bezga/core/error.hpp"
+#include "bezga/core/math.hpp"
 #include "bezga/planning/objective.hpp"
 #include "detail/number_format.hpp"
 #include "eval_pool.hpp"
 
 namespace bezga {
 namespace {
-
-constexpr double kTwoPi = 6.28318530717958647692;
 
 void check_probability(double p, const char* what) {
   if (!(p >= 0.0 && p <= 1.0)) throw_invalid(what, " must be between 0 and 1, got ", detail::shortest(p));
@@ -57,15 +56,15 @@ class Engine {
   }
 
   GAResult run(const ProgressFn& progress, const std::atomic<bool>* cancel,
-               const std::vector<std::vector<double>>* seeds = nullptr,
+               const std::vector<std::vector<double>>* initial = nullptr,
                double stop_at = std::numeric_limits<double>::infinity(), const AcceptFn* accept = nullptr) {
     const double b = config_.bounds;
     Population pop(config_.population, dim_);
     for (double& g : pop.genes) g = -b + 2 * b * rng_.uniform();
-    if (seeds)
-      for (std::size_t s = 0; s < seeds->size() && s < static_cast<std::size_t>(pop.size); ++s)
-        for (int d = 0; d < dim_ && d < static_cast<int>((*seeds)[s].size()); ++d)
-          pop.row(static_cast<int>(s))[d] = std::min(b, std::max(-b, (*seeds)[s][d]));
+    if (initial)
+      for (std::size_t k = 0; k < initial->size() && k < static_cast<std::size_t>(pop.size); ++k)
+        for (int d = 0; d < dim_ && d < static_cast<int>((*initial)[k].size()); ++d)
+          pop.row(static_cast<int>(k))[d] = std::min(b, std::max(-b, (*initial)[k][d]));
     GAResult out;
     out.threads = threads_;
     out.best_genes.assign(dim_, 0.0);
@@ -284,14 +283,14 @@ GAResult run_ga(const Objective& objective, const GAConfig& config, const Progre
   return engine.run(progress, cancel);
 }
 
-GAResult run_ga_seeded(const Objective& objective, const GAConfig& config,
-                       const std::vector<std::vector<double>>& seeds, double stop_at, const ProgressFn& progress,
-                       const std::atomic<bool>* cancel, const AcceptFn& accept) {
+GAResult run_ga_from(const Objective& objective, const GAConfig& config,
+                     const std::vector<std::vector<double>>& initial, double stop_at, const ProgressFn& progress,
+                     const std::atomic<bool>* cancel, const AcceptFn& accept) {
   validate(config);
   if (objective.gene_count() < 1)
     throw_invalid("the objective has no genes (order ", objective.order(), "): there is nothing to search");
   Engine engine(objective, config);
-  return engine.run(progress, cancel, &seeds, stop_at, &accept);
+  return engine.run(progress, cancel, &initial, stop_at, &accept);
 }
 
 }  // namespace bezga

@@ -2,20 +2,16 @@
 
 #include <unistd.h>
 
-#include <cstdio>
 #include <fstream>
 #include <string>
 
 #include "bezga/core/error.hpp"
+#include "detail/number_format.hpp"
 
 namespace bezga {
 namespace {
 
-std::string gigabytes(std::uint64_t bytes) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3g GB", static_cast<double>(bytes) / 1e9);
-  return text;
-}
+std::string gigabytes(std::uint64_t bytes) { return detail::significant(static_cast<double>(bytes) / 1e9, 3) + " GB"; }
 
 }  // namespace
 

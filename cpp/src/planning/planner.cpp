@@ -188,7 +188,7 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   // The gene box must hold the roadmap's corridor, or the seeds would be clipped off it.
   GAConfig config = config_;
   config.bounds = std::max(config.bounds, map.path.cwiseAbs().maxCoeff() + 0.05);
-  const GAResult ga = run_ga_seeded(objective, config, seeds, stop_at, progress, cancel, executable_genes);
+  const GAResult ga = run_ga_from(objective, config, seeds, stop_at, progress, cancel, executable_genes);
   const bool known = !accepted.genes.empty() && accepted.genes == ga.best_genes;
   PlanResult r = finish(objective, ga, t0, known ? &accepted.check : nullptr);
   if (r.status == Status::executable || segments == 1 || ga.interrupted) {

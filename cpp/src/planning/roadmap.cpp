@@ -16,14 +16,13 @@
 #include "bezga/collision/capsules.hpp"
 #include "bezga/collision/obstacles.hpp"
 #include "bezga/core/error.hpp"
+#include "bezga/core/math.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "detail/number_format.hpp"
 
 namespace bezga {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2 * kPi;
 constexpr double kJointWeight = 0.02;  // m per rad in the edge cost
 constexpr std::size_t kMaxGridPoints = 20'000'000;
 constexpr double kBandTolerance = 0.05;  // rad: B's angle this far outside A's piece's range counts

@@ -1,7 +1,6 @@
 #include "bezga/planning/scenario.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include "bezga/core/error.hpp"
@@ -11,19 +10,9 @@
 namespace bezga {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using detail::degrees;
 
-std::string degrees(double rad) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.1f", rad * 180.0 / kPi);
-  return buffer;
-}
-
-std::string metres(double m) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3g", m);
-  return buffer;
-}
+std::string metres(double m) { return detail::significant(m, 3); }
 
 void check_finite3(const Eigen::Vector3d& v, const char* what) {
   if (!v.allFinite()) throw_invalid(what, " must be finite, got ", detail::shortest3(v));

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <utility>
 
 #include "bezga/analysis/executable.hpp"
@@ -12,6 +11,7 @@
 #include "bezga/collision/obstacles.hpp"
 #include "bezga/core/error.hpp"
 #include "bezga/planning/roadmap.hpp"
+#include "detail/number_format.hpp"
 
 namespace bezga {
 namespace {
@@ -25,12 +25,7 @@ constexpr std::array<std::pair<Status, const char*>, 3> kStatusNames{{
     {Status::not_found, "not-found"},
 }};
 
-template <class... Args>
-std::string format(const char* pattern, Args... args) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof buffer, pattern, args...);
-  return buffer;
-}
+using detail::format;
 
 std::string piece_name(int link) { return link == kToolPiece ? std::string("the tool") : format("link %d", link + 1); }
 

@@ -1,6 +1,6 @@
 #pragma once
-// Can an arm follow a path in one continuous joint motion? The executable-path analysis of
-// issue 5, for any path (planned or given), and the pieces the `executable` objective shares.
+// Can an arm follow a path in one continuous joint motion? The executable-path analysis, for
+// any path (planned or given), and the pieces the `executable` objective shares.
 //
 // Definitions (n path points, orientation along the path from orientation.hpp):
 //  * Branch continuity, for each of the 8 IK branches (ik.hpp numbering): walk the path; at
@@ -18,7 +18,7 @@
 //    theta4 sits at exactly 0 or pi and every path that changes the sign of theta5 does this.
 //    A real wrist flip (theta4 and theta6 turning fast near theta5 = 0) still breaks on the
 //    step limit. Off: the strict per-branch rule. A stretch that breaks restarts on b.
-//  * Default max_joint_step = 0.02 rad * 999 / (n - 1): 0.02 rad at the seed's 1000 points.
+//  * Default max_joint_step = 0.02 rad * 999 / (n - 1): 0.02 rad at the paper's 1000 points.
 //  * Coverage of a branch = points in its longest unbroken stretch (the first, on ties) / n.
 //    The path is executable when some branch has coverage 1 (one stretch from A to B).
 //  * Best branch: the highest coverage, ties to the smaller joint-space length (sum of the
@@ -31,7 +31,7 @@
 //    for the paper arm, the distance from the z0 axis, 0 where ik.cpp flags it singular).
 //  * Whole-arm clearance along the best stretch: the link capsules (capsules.hpp) against
 //    every box with FCL, per point; the minimum and where (point, link, box).
-//  * Between the samples (issue 11): a controller interpolates linearly in joint space from
+//  * Between the samples: a controller interpolates linearly in joint space from
 //    the stretch's q_i to q_(i+1) (the angles the walk chose, with its 2*pi alternatives and
 //    wrist crossings). The planned pose between the samples is the chord p_i -> p_(i+1) (the
 //    analysis has the samples, not the curve) with the slerp from R_i to R_(i+1). The deviation
@@ -53,6 +53,7 @@
 #include <vector>
 
 #include "bezga/collision/obstacles.hpp"
+#include "bezga/core/math.hpp"
 #include "bezga/geometry/bezier.hpp"
 #include "bezga/geometry/orientation.hpp"
 #include "bezga/kinematics/ik.hpp"
@@ -67,11 +68,11 @@ double default_max_joint_step(int points);
 constexpr int kDeviationDepth = 6;
 
 struct ExecutableOptions {
-  double max_joint_step = 0;                                          // rad; <= 0 = default_max_joint_step(n)
-  bool wrist_crossing = true;                                         // see the top of this file
-  double position_precision = 1e-3;                                   // m, finite and > 0
-  double orientation_precision = 0.5 * 3.14159265358979323846 / 180;  // rad (0.5 degrees), finite and > 0
-  // Off: the samples-only rule of issue 5 (executable without the check between samples; the
+  double max_joint_step = 0;                       // rad; <= 0 = default_max_joint_step(n)
+  bool wrist_crossing = true;                      // see the top of this file
+  double position_precision = 1e-3;                // m, finite and > 0
+  double orientation_precision = 0.5 * kPi / 180;  // rad (0.5 degrees), finite and > 0
+  // Off: the samples-only rule (executable without the check between samples; the
   // deviation fields stay 0 / -1). For comparison and the benchmark, not a tolerance.
   bool check_between_samples = true;
 };

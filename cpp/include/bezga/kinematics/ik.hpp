@@ -76,15 +76,6 @@ void solve_ik_batch(const Robot& robot, const double* rotations, const double* p
 void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, double* q, std::uint8_t* valid,
                     const double* reference = nullptr);
 
-// Forward kinematics of n joint vectors (n x 6) on the SIMD kernel (simd/fk_kernel.hpp): one
-// sincos per joint, the D-H products unrolled; poses (n x 16 row-major 4x4, or null) and, when
-// frames is not null, the frames 0..6 of Robot::frames (n x 7 x 16) for link geometry. Agrees
-// with Robot::fk / frames to an ulp or two. Each vector is checked finite on the copy that is
-// used: InvalidArgument naming `what`[i] (or `what` when n = 1) for the first that is not.
-// OpenMP for large n as solve_ik_batch.
-void fk_batch(const Robot& robot, const double* q, std::size_t n, double* poses, double* frames = nullptr,
-              const char* what = "q");
-
 // The hot path of the planner: one fixed tool rotation, n tool positions (n x 3); writes the
 // 8-branch validity (n x 8, 0/1) only. Runs the SIMD kernel picked for this CPU.
 void branch_validity(const Robot& robot, const Eigen::Matrix3d& rotation, const double* positions, std::size_t n,
@@ -103,7 +94,8 @@ inline std::array<bool, kArmConfigurations> arm_configurations(const std::array<
   return {valid[0] || valid[1], valid[2] || valid[3], valid[4] || valid[5], valid[6] || valid[7]};
 }
 
-// Name of the instruction set that branch_validity runs on this machine ("avx512", "avx2", "sse2", "scalar").
+// Name of the instruction set that the batch IK and FK (fk.hpp) run on this machine ("avx512",
+// "avx2", "sse2", "scalar").
 const char* simd_variant();
 
 }  // namespace bezga

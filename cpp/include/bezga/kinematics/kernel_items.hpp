@@ -1,5 +1,5 @@
 #pragma once
-// Hooks for tests (defined in simd/dispatch.cpp): which path did a batch take, and the
+// Hooks for tests (defined in simd/kernel_items.cpp): which path did a batch take, and the
 // kernels' own atan2.
 #include <cstddef>
 #include <cstdint>

@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "bezga/core/math.hpp"
+
 namespace bezga {
 
 constexpr int kJoints = 6;
@@ -75,7 +77,7 @@ using LinkCapsules = std::array<LinkCapsule, kJoints>;
 
 // Speeds a robot without data gets (rad/s and rad/s^2): 180 deg/s, a common axis speed of
 // medium industrial arms, and full speed reached in 0.4 s (the presets' rule, robot.cpp).
-constexpr double kDefaultMaxVelocity = 3.14159265358979323846;
+constexpr double kDefaultMaxVelocity = kPi;
 // The range of a velocity (rad/s, m/s) or acceleration (rad/s^2) limit, the robot's and
 // time_parameterize's. Squares of such limits lie in [1e-12, 1e12], so TOPP-RA's bounds
 // v^2 / q'(s)^2 stay exact unless the path's own derivatives pass about 1e148 (then refused as
@@ -96,6 +98,16 @@ struct UrdfOptions {
   std::string base_link, tip_link;  // empty: picked when the tree has one 6-revolute chain
 };
 
+// The paper arm's link radii (m, links 1-6), for its upper arm plus forearm of about
+// kPaperArmLength. Arms whose sources give no casing dimensions (the industrial presets, a URDF
+// without collision shapes) get these radii scaled to their size: paper_link_radii_for(length).
+constexpr Joints kPaperLinkRadii = {0.08, 0.07, 0.06, 0.05, 0.04, 0.03};
+constexpr double kPaperArmLength = 0.6;  // m, the paper arm's upper arm + forearm, rounded
+
+// kPaperLinkRadii scaled by arm_length / kPaperArmLength, for an arm whose upper arm plus
+// forearm (a2 + L3) measures arm_length m: the paper arm's proportions at that arm's size.
+Joints paper_link_radii_for(double arm_length);
+
 class Robot {
  public:
   // Throws InvalidArgument naming the offending parameter when the table is not finite,
@@ -114,7 +126,7 @@ class Robot {
   // outside it is refused in words ("axes 4 and 6 miss each other by 0.012 m").
   static Robot from_urdf(const std::string& path, const UrdfOptions& options = {});
 
-  // "paper": the seed's Table 2 with limits [-pi, pi]; "paper-limited": the same table with
+  // "paper": the paper's Table 2 with limits [-pi, pi]; "paper-limited": the same table with
   // KUKA KR 15-class limits (docs/paper.md reading 4); seven industrial arms (robot_presets.cpp).
   static Robot preset(const std::string& name);
   static std::vector<std::string> preset_names();
@@ -154,16 +166,14 @@ class Robot {
 
   // Radius r_i (m) of the capsules that stand for link i in whole-arm clearance checks
   // (capsules.hpp); 0 = a line or point check. Robot() sets all six to 0; the presets set
-  // sizes for a KR 15-class arm (robot.cpp).
+  // sizes for a KR 15-class arm (robot_presets.cpp).
   const Joints& link_radii() const { return link_radii_; }
   // A copy of this robot with these link radii. Throws InvalidArgument naming
   // robot.link_radii[j] unless every radius is finite and >= 0.
   Robot with_link_radii(const Joints& radii) const;
 
-  // Forward kinematics (world pose of the tool) of one joint vector, and of n joint vectors
-  // stored row by row (q: n x 6, poses: n x 16, each pose a row-major 4x4).
+  // Forward kinematics: the world pose of the tool at joint vector q (for many, fk_batch in fk.hpp).
   Pose fk(const Vector6d& q) const;
-  void fk_batch(const double* q, std::size_t n, double* poses) const;
   // The canonical D-H frames 0..6 in the world (base * mount * A_1...A_j): what link geometry
   // needs. fk(q) = frames(q)[6] * flange * tool.
   std::array<Pose, kJoints + 1> frames(const Vector6d& q) const;
@@ -230,7 +240,7 @@ Pose rigid_inverse(const Pose& t);
 // Wrap an angle into (-pi, pi].
 double wrap_angle(double angle);
 
-// R = Rz(yaw) Ry(pitch) Rx(roll), the seed's equation (3) with (phi, theta, psi) = (yaw, pitch, roll).
+// R = Rz(yaw) Ry(pitch) Rx(roll), the paper's equation (3) with (phi, theta, psi) = (yaw, pitch, roll).
 Eigen::Matrix3d rpy_to_rotation(double roll, double pitch, double yaw);
 
 // Throws InvalidArgument unless the 4x4 is finite, has a rotation part that is orthonormal

@@ -1,5 +1,5 @@
 #pragma once
-// The genetic algorithm (the seed's Table 3 and docs/paper.md readings 8 and 10), generic over an
+// The genetic algorithm (the paper's Table 3 and docs/paper.md readings 8 and 10), generic over an
 // Objective (objective.hpp): it searches gene vectors in the box [-bounds, bounds]^D,
 // D = objective.gene_count(), maximising objective.evaluate().
 //
@@ -16,10 +16,10 @@
 //     are mutated gene by gene: U < mutation decides, and the gene becomes
 //       gaussian:      clip(g + mutation_sigma * bounds * N, -bounds, bounds)
 //       uniform reset: -bounds + 2 * bounds * U.
-//  3. The individuals whose fitness is not known are evaluated in parallel (OpenMP,
-//     schedule(dynamic)); a child bitwise equal to one of its parents (no crossover and no
-//     mutation, crossover of equal genes, a mutation clipped back to the same bound) and
-//     every elite keeps the known fitness instead.
+//  3. The individuals whose fitness is not known are evaluated in parallel (on the GA's own
+//     thread pool, eval_pool.hpp; each evaluation depends on its genes alone); a child bitwise
+//     equal to one of its parents (no crossover and no mutation, crossover of equal genes, a
+//     mutation clipped back to the same bound) and every elite keeps the known fitness instead.
 // Random numbers: one std::mt19937_64 seeded with `seed`, drawn only on the calling thread in
 // the order above. U = (x >> 11) * 2^-53 in [0, 1); N = Box-Muller
 // sqrt(-2 ln(1 - U1)) cos(2 pi U2), one normal per two draws. No standard-library
@@ -59,11 +59,11 @@ struct GAConfig {
   MutationOperator mutation_operator = MutationOperator::kGaussian;
   double mutation_sigma = 0.1;  // gaussian: standard deviation as a fraction of bounds (0.1 -> 0.055 m)
   int num_threads = 0;          // 0 = OpenMP's default (omp_get_max_threads())
-  // What the planner maximises: "paper" (the seed's fitness, objective.hpp) or "executable"
+  // What the planner maximises: "paper" (the paper's fitness, objective.hpp) or "executable"
   // (objective_executable.hpp).
   std::string objective = "paper";
-  // The executable objective only (issue 11): false = stop as soon as the best path is
-  // executable and clear (roadmap.hpp seeds the population); true = run every generation.
+  // The executable objective only: false = stop as soon as the best path is executable and
+  // clear (the roadmap's path starts the population, run_ga_from); true = run every generation.
   bool refine = false;
 };
 
@@ -100,17 +100,18 @@ struct GAResult {
 GAResult run_ga(const Objective& objective, const GAConfig& config, const ProgressFn& progress = {},
                 const std::atomic<bool>* cancel = nullptr);
 
-// The same with a seeded start (the executable objective's roadmap seeds, planner.cpp): the
-// initial population is drawn exactly as above, then its first seeds.size() individuals are
-// replaced by the seeds (each gene_count() values, clipped to the bounds); the run also stops
+// The same from a warm start (the executable objective's roadmap path and its perturbations,
+// planner.cpp): the initial population is drawn exactly as above, then its first
+// initial.size() individuals are replaced by `initial` (each gene_count() values, clipped to
+// the bounds); the run also stops
 // after the first generation whose best fitness is >= stop_at and whose best genes `accept`
 // takes (no accept: any); accept is asked once per new best, on the calling thread, so the run
-// stays the same for every thread count. With no seeds and stop_at = +inf it is run_ga above,
-// draw for draw.
+// stays the same for every thread count. With no initial individuals and stop_at = +inf it is
+// run_ga above, draw for draw.
 using AcceptFn = std::function<bool(const std::vector<double>& genes)>;
-GAResult run_ga_seeded(const Objective& objective, const GAConfig& config,
-                       const std::vector<std::vector<double>>& seeds, double stop_at, const ProgressFn& progress = {},
-                       const std::atomic<bool>* cancel = nullptr, const AcceptFn& accept = {});
+GAResult run_ga_from(const Objective& objective, const GAConfig& config,
+                     const std::vector<std::vector<double>>& initial, double stop_at, const ProgressFn& progress = {},
+                     const std::atomic<bool>* cancel = nullptr, const AcceptFn& accept = {});
 
 // The GA's random numbers (see the top of this file).
 class GaRandom {

@@ -1,8 +1,8 @@
 #pragma once
 // atan2 over xsimd lanes in 33 operations and two divisions, where xsimd 8's takes about 40 and
 // four (its Cephes kernel forms both y / x and its reciprocal, and a rational function): the
-// general-pose IK kernel calls it 20 times a pose, so it was a quarter of the kernel's
-// instructions (bench/RESULTS.md, issue 13). It is written for a short dependency chain too (one
+// general-pose IK kernel calls it 20 times a pose, so it was a large share of the kernel's
+// instructions (bench/RESULTS.md, "General-pose IK and FK"). It is written for a short dependency chain too (one
 // division deep, the polynomial by Estrin's scheme): the kernel's time follows its chains' latency
 // as much as its instruction count.
 //
@@ -20,6 +20,7 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include "bezga/core/math.hpp"  // kPi
 #include "masked.hpp"
 
 namespace bezga::simd {
@@ -39,7 +40,7 @@ struct Atan2 {
   // atan2(y, x) for y >= 0 (or +0), in [0, pi]: three operations fewer.
   static B upper(const B& ay, const B& x) {
     constexpr double kTanPi8 = 0.41421356237309504880;  // sqrt(2) - 1
-    constexpr double kPi = 3.14159265358979323846, kPi2 = kPi / 2, kPi4 = kPi / 4;
+    constexpr double kPi2 = kPi / 2, kPi4 = kPi / 4;
     constexpr double kPi4Low = 3.061616997868383e-17;  // pi/4 - kPi4
     const B ax = xsimd::abs(x);
     const Mask steep = ay > ax;
@@ -77,10 +78,5 @@ struct Atan2 {
 };
 
 }  // namespace
-
-std::size_t atan2_sse2(const double* y, const double* x, std::size_t n, double* out);
-std::size_t atan2_avx2(const double* y, const double* x, std::size_t n, double* out);
-std::size_t atan2_avx512(const double* y, const double* x, std::size_t n, double* out);
-std::size_t atan2_native(const double* y, const double* x, std::size_t n, double* out);
 
 }  // namespace bezga::simd

@@ -1,5 +1,5 @@
 #pragma once
-// The SIMD kernel behind fk_batch() (fk_batch.hpp): forward kinematics of many joint vectors,
+// The SIMD kernel behind fk_batch() (kinematics/fk.hpp, fk_batch.cpp): forward kinematics of many joint vectors,
 // one sincos per joint and the six D-H products unrolled on 3x4 affine blocks (the last row
 // is 0 0 0 1 throughout). The products sum in the order of Robot::frames' Eigen products
 // (terms that are exact zeros there are left out), so the poses agree with Robot::fk to an
@@ -9,23 +9,10 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include "kernel_inputs.hpp"
 #include "transpose.hpp"
 
 namespace bezga::simd {
-
-// theta_j = sign_j q_j + offset_j (Robot::frames: a reversed joint's sign; x * +-1 is exact).
-struct FkSetup {
-  double sign[6], offset[6], d[6], a[6], cos_alpha[6], sin_alpha[6];
-};
-
-// q: n x 6; poses: n x 16 (row-major 4x4); frames (optional): n x 7 x 16 (base, then after
-// each joint), written when not null. Each block of lanes is checked finite on the copy that
-// is then used; the kernel stops before the first block with a non-finite entry and returns
-// how many vectors it did (a multiple of the lane count): the caller finishes and reports.
-std::size_t fk_sse2(const FkSetup& setup, const double* q, std::size_t n, double* poses, double* frames);
-std::size_t fk_avx2(const FkSetup& setup, const double* q, std::size_t n, double* poses, double* frames);
-std::size_t fk_avx512(const FkSetup& setup, const double* q, std::size_t n, double* poses, double* frames);
-std::size_t fk_native(const FkSetup& setup, const double* q, std::size_t n, double* poses, double* frames);
 
 namespace {
 

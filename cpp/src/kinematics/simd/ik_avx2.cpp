@@ -4,6 +4,9 @@
 
 namespace bezga::simd {
 
-BEZGA_SIMD_ENTRIES(avx2, xsimd::fma3<xsimd::avx2>)
+const KernelTable& kernels_avx2() {
+  static constexpr KernelTable table = kernel_table<xsimd::fma3<xsimd::avx2>>();
+  return table;
+}
 
 }  // namespace bezga::simd

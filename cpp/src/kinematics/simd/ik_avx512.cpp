@@ -8,6 +8,9 @@
 
 namespace bezga::simd {
 
-BEZGA_SIMD_ENTRIES(avx512, xsimd::avx512bw)
+const KernelTable& kernels_avx512() {
+  static constexpr KernelTable table = kernel_table<xsimd::avx512bw>();
+  return table;
+}
 
 }  // namespace bezga::simd

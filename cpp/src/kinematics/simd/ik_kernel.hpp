@@ -2,8 +2,9 @@
 // The SIMD kernel behind branch_validity(): one tool rotation, many tool positions, the
 // 8-branch validity of each. It is the closed form of solve_ik() (ik.cpp) written once over
 // xsimd lanes, structure-of-arrays, with select() where the scalar code branches. Each
-// ik_<arch>.cpp instantiates it for one instruction set; dispatch.cpp picks one at run time
-// and builds the ValiditySetup (everything that depends only on the robot and the rotation).
+// ik_<arch>.cpp instantiates it for one instruction set (entries.hpp); variant.cpp picks one at
+// run time and setup.cpp builds the ValiditySetup (everything that depends only on the robot
+// and the rotation).
 //
 // Agreement with solve_ik: the same formulas in the same order (but cos/sin theta1 by the
 // angle-sum rule, M expanded so that only theta1 and theta2 + theta3 vary, and theta6 from row
@@ -11,86 +12,21 @@
 // two differ by rounding / sin theta5, under 1e-10 rad unless sin theta5 < 1e-6), so decisions
 // differ only where rounding (xsimd's atan2/asin/sincos are not std's) moves an angle across
 // a limit edge, or a point across a reach or singularity threshold, by a few ulps.
-// Cost (callgrind and timings): the xsimd atan2 calls dominate (11 per point for
-// paper-limited), then sqrt and division; the angle-sum theta1 beat a sincos pair by ~10%.
+// Cost (callgrind and timings, bench/RESULTS.md, "IK throughput"): the xsimd atan2 calls
+// dominate (11 per point for paper-limited), then sqrt and division; cos and sin of theta1 come
+// by the angle-sum rule because that beat a sincos pair.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 
 #include <xsimd/xsimd.hpp>
 
+#include "bezga/core/math.hpp"  // kPi, kTwoPi
+#include "kernel_inputs.hpp"
+#include "kinematics/ik_thresholds.hpp"
+
 namespace bezga::simd {
 
-// A joint's limit test in D-H terms: the joint angle is q = theta - offset, and it is
-// within limits when some q + 2*pi*k lies in [lower, upper] (already widened by kLimitTolerance).
-struct JointRange {
-  double offset = 0, lower = 0, upper = 0;
-  // [lower, upper] spans a full turn: every finite angle has an alternative inside, so the
-  // angle need not even be computed.
-  bool full_turn = false;
-  // The joint's sign (Robot::signs): the general-pose kernel hands out sign * q, the user's
-  // angle (pose_kernel.hpp, user_angle). Limits, reference and tests stay canonical.
-  double sign = 1;
-  // The general-pose kernel's short limit test (pose_kernel.hpp within_limits, when the setup's
-  // short_forms): an angle in (-pi, pi] is within limits when it is in [short_lower, short_upper]
-  // (a full turn's are -inf and inf: every finite angle).
-  double short_lower = 0, short_upper = 0;
-};
-
-struct ValiditySetup {
-  double wrist_offset[3];  // R * tool_in_wrist: wrist centre = p - wrist_offset
-  double reach_bound;      // Robot::Geometry::reach_bound: farther wrist centres are unreachable
-  double sigma1, lateral;  // lateral = sigma1 * (d2 + d3), the "k" of ik.cpp
-  double a1, d1, a2_squared, forearm_squared, cos_gamma_denominator;  // 2 a2 L3
-  double a2, forearm, forearm_angle;
-  // The shoulder-singular theta1 (from the zero reference) for front and back, and its cos, sin.
-  double singular_theta1[2], singular_cos1[2], singular_sin1[2];
-  // M = Rx(alpha3)^T Rz(t23)^T Rx(alpha1)^T Rz(t1)^T R', R' = R Rx(alpha6)^T: only t1 and
-  // t23 = theta2 + theta3 vary per point; R' and the alpha cosines/sines are fixed.
-  double r_prime[3][3];
-  double cos_alpha1, sin_alpha1, cos_alpha3, sin_alpha3;
-  double sigma4, sigma5;
-  // Wrist singular (sin theta5 ~ 0): theta4 = offset4 (zero reference), theta5 = 0 or pi and
-  // theta6 = atan2(row1 . M(:,0), row0 . M(:,0)), rows of N0^T Rz(-theta4) for cos theta5 >= 0
-  // ([0]) and < 0 ([1]).
-  double singular_theta4;
-  double singular_t6_rows[2][2][3];
-  JointRange joint[6];
-  bool wrist_needed;  // some of joints 4-6 has a limit short of a full turn
-  // The general-pose kernel's short forms apply (pose_kernel.hpp joint_angle, within_limits): joints
-  // 2-6 have |offset| <= pi, and every joint is a full turn or no angle in (-pi, pi] outside its
-  // range has an alternative a turn up or down inside it.
-  bool short_forms;
-
-  // Used by the general-pose kernel (pose_kernel.hpp) only.
-  double tool_in_wrist[3];  // wrist centre = p - R * tool_in_wrist
-  double cos_alpha4, sin_alpha4, cos_alpha5, sin_alpha5, cos_alpha6, sin_alpha6;
-  double singular_theta2;  // theta2 when the wrist centre sits on joint 2's axis
-  double cos_forearm_angle, sin_forearm_angle;
-  double cos_singular_t23, sin_singular_t23;  // of singular_theta2 - forearm_angle
-  bool has_reference;                         // q is moved to the 2*pi alternative nearest reference
-  double reference[6];                        // the reference in joint terms (as given)
-};
-
-// Entry points, one per compiled instruction set. Each handles the largest multiple of its
-// lane count not above n and returns how many points it did; the caller finishes the tail.
-std::size_t branch_validity_sse2(const ValiditySetup& setup, const double* positions, std::size_t n,
-                                 std::uint8_t* valid);
-std::size_t branch_validity_avx2(const ValiditySetup& setup, const double* positions, std::size_t n,
-                                 std::uint8_t* valid);
-std::size_t branch_validity_avx512(const ValiditySetup& setup, const double* positions, std::size_t n,
-                                   std::uint8_t* valid);
-std::size_t branch_validity_native(const ValiditySetup& setup, const double* positions, std::size_t n,
-                                   std::uint8_t* valid);
-
-// Constants of ik.cpp; they must stay equal to those there.
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
-constexpr double kShoulderSingularRadius = 1e-9;
-constexpr double kWristSingularSine = 1e-10;
-constexpr double kElbowSingularSine = 1e-7;
-constexpr double kWristSingularSineAtElbow = kElbowSingularSine;
-constexpr double kReachTolerance = 1e-10;
 // Singularity flags of ik.hpp.
 constexpr int kWristSingularFlag = 1, kShoulderSingularFlag = 2, kElbowSingularFlag = 4;
 

@@ -8,6 +8,9 @@
 
 namespace bezga::simd {
 
-BEZGA_SIMD_ENTRIES(native, xsimd::default_arch)
+const KernelTable& kernels_native() {
+  static constexpr KernelTable table = kernel_table<xsimd::default_arch>();
+  return table;
+}
 
 }  // namespace bezga::simd

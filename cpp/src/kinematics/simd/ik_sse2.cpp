@@ -4,6 +4,9 @@
 
 namespace bezga::simd {
 
-BEZGA_SIMD_ENTRIES(sse2, xsimd::sse2)
+const KernelTable& kernels_sse2() {
+  static constexpr KernelTable table = kernel_table<xsimd::sse2>();
+  return table;
+}
 
 }  // namespace bezga::simd

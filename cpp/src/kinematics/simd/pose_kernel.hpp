@@ -6,7 +6,7 @@
 // there is one closed form over xsimd lanes; the fixed-rotation entry (branch_angles, the
 // executable objective) is this kernel with the rotation broadcast to every lane.
 //
-// It solves the canonical arm (robot.hpp): the caller (dispatch.cpp) hands it canonical
+// It solves the canonical arm (robot.hpp): the caller (ik_batch.cpp) hands it canonical
 // flange poses and a canonical reference; limits and tests are canonical too. The angles it
 // writes are the user's (each joint's sign applied, user_angle), so no pass over the
 // 8 x 6 angles of a pose follows.
@@ -25,8 +25,8 @@
 // about 30 operations each), no other transcendental (cos and sin of theta2 + theta3 come from
 // the unit vectors the shoulder already has, cos_sin_theta23); 16 sqrt and 9 more divisions;
 // 34 wraps and 36 limit tests (short forms where ValiditySetup::short_forms: most presets) or,
-// with a reference, 34 nearest-alternative roundings. On AVX-512 that is about 340 instructions
-// a pose (bench/RESULTS.md, issue 13, counted by bench/tools/step_count.c). Lanes move in and out
+// with a reference, 34 nearest-alternative roundings. The instructions a pose takes, counted by
+// bench/tools/step_count.c, are in bench/RESULTS.md, "General-pose IK and FK". Lanes move in and out
 // through in-register transposes, and the angles leave by whole 64-byte lines (transpose.hpp). With or without a
 // reference, reversed joints and the short forms are template parameters (solve_as), decided once per block.
 #include <limits>
@@ -37,46 +37,6 @@
 #include "transpose.hpp"
 
 namespace bezga::simd {
-
-// Output per pose i: q[(8 i + b) * 6 + j] (NaN where branch b is out of reach), and bytes
-// valid/reachable/singular[8 i + b]. Any output pointer but valid may be null: not written.
-// stream: the angles go out by non-temporal stores (an output far larger than the caches).
-struct PoseOutput {
-  double* q;
-  std::uint8_t* valid;
-  std::uint8_t* reachable;
-  std::uint8_t* singular;
-  bool stream = false;
-};
-
-// General poses, n x 16 (row-major 4x4). Every pose is checked as check_pose() does (finite,
-// last row 0 0 0 1, orthonormal rotation, no reflection) on the copy that is then solved, so
-// what is checked is what is used. Stops before the first block holding a pose that fails
-// and returns how many poses it solved (a multiple of the lane count); the caller finishes.
-std::size_t solve_poses_sse2(const ValiditySetup& setup, const double* poses, std::size_t n, const PoseOutput& out);
-std::size_t solve_poses_avx2(const ValiditySetup& setup, const double* poses, std::size_t n, const PoseOutput& out);
-std::size_t solve_poses_avx512(const ValiditySetup& setup, const double* poses, std::size_t n, const PoseOutput& out);
-std::size_t solve_poses_native(const ValiditySetup& setup, const double* poses, std::size_t n, const PoseOutput& out);
-
-// Separate rotations (n x 9, row-major 3x3, trusted: made by the library) and positions (n x 3).
-std::size_t solve_rotations_sse2(const ValiditySetup& setup, const double* rotations, const double* positions,
-                                 std::size_t n, const PoseOutput& out);
-std::size_t solve_rotations_avx2(const ValiditySetup& setup, const double* rotations, const double* positions,
-                                 std::size_t n, const PoseOutput& out);
-std::size_t solve_rotations_avx512(const ValiditySetup& setup, const double* rotations, const double* positions,
-                                   std::size_t n, const PoseOutput& out);
-std::size_t solve_rotations_native(const ValiditySetup& setup, const double* rotations, const double* positions,
-                                   std::size_t n, const PoseOutput& out);
-
-// One rotation for all (setup.r_prime, setup.wrist_offset), positions n x 3.
-std::size_t solve_positions_sse2(const ValiditySetup& setup, const double* positions, std::size_t n,
-                                 const PoseOutput& out);
-std::size_t solve_positions_avx2(const ValiditySetup& setup, const double* positions, std::size_t n,
-                                 const PoseOutput& out);
-std::size_t solve_positions_avx512(const ValiditySetup& setup, const double* positions, std::size_t n,
-                                   const PoseOutput& out);
-std::size_t solve_positions_native(const ValiditySetup& setup, const double* positions, std::size_t n,
-                                   const PoseOutput& out);
 
 constexpr double kRotationToleranceKernel = 1e-6;  // robot.hpp kRotationTolerance
 
@@ -197,7 +157,7 @@ struct PoseKernel {
   // constant. With P = e^(i (to_wrist - forearm_angle)) and Q = e^(i (gamma_up - elbow_up)), elbow
   // up is P Q and elbow down P conj(Q). Where the wrist centre sits on joint 2's axis theta2 is the
   // setup's, and the angle is (singular_theta2 - forearm_angle) +- gamma_up. Two divisions and a
-  // square root per shoulder in place of two sincos (9% of the kernel's instructions).
+  // square root per shoulder in place of two sincos (their share: bench/RESULTS.md, "General-pose IK and FK").
   static void cos_sin_theta23(const ValiditySetup& s, const B& x, const B& y, const B& to_wrist_distance, const B& cg,
                               const B& sg_up, const Mask& on_shoulder, B (&cos23)[2], B (&sin23)[2]) {
     const B inv_r = B(1.) / to_wrist_distance;  // infinite on the axis, where the select below takes over
@@ -239,7 +199,7 @@ struct PoseKernel {
   }
 
   // With or without a reference, with or without reversed joints, short forms or not: decided
-  // once per block rather than per angle (a branch per angle cost 5% of the kernel's instructions).
+  // once per block rather than per angle (a branch per angle cost instructions: bench/RESULTS.md).
   // Flattened: every helper inlined, whatever GCC's budget says (left to it, it put an atan2 or
   // cos_sin_theta23 out of line as the kernel grew, with arguments through memory).
   template <bool kReference, bool kReversed, bool kShort>
@@ -275,7 +235,7 @@ struct PoseKernel {
     // Stage-major: each step runs for both shoulders (and then for the four shoulder-elbow pairs)
     // before the next, so independent chains sit side by side in the instruction stream, where the
     // out-of-order window can overlap them; branch by branch, one chain of dependent atan2s,
-    // divisions and square roots filled the window (1.13-1.3x faster, bench/RESULTS.md, issue 13).
+    // divisions and square roots filled the window (the gain: bench/RESULTS.md, "General-pose IK and FK").
     // The operations are the same, but GCC may fuse another product into an FMA, so an angle can
     // differ from the branch-major form's in its last bits (no flag did: 1 M poses each of three robots).
     // The loops are unrolled: left rolled, their indexing cost 25 instructions a pose.

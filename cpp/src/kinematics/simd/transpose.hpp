@@ -2,8 +2,8 @@
 // Square transposes of lanes x lanes doubles in registers, for moving between the kernels'
 // structure of arrays (one batch per value, a lane per pose) and the callers' arrays of
 // structures (the values of one pose in a row). In registers a transpose is lanes * log2(lanes)
-// shuffles; through memory it is lanes^2 scalar loads and stores, which measured about a fifth of
-// the general-pose IK kernel's time on AVX-512 (bench/RESULTS.md, issue 13).
+// shuffles; through memory it is lanes^2 scalar loads and stores, a large part of the general-pose
+// IK kernel's time (bench/RESULTS.md, "General-pose IK and FK").
 //
 // AVX-512 and AVX2 use their own intrinsics (xsimd 8's zip_lo/zip_hi interleave within 128-bit
 // lanes on these instruction sets, so they are not a transpose step); any other architecture goes
@@ -84,8 +84,8 @@ inline void store_rows(const xsimd::batch<double, Arch>* values, std::size_t cou
 
 // store_rows for rows that follow each other (stride == count, a multiple of the lane count), by
 // whole 64-byte lines. An output array rarely starts on a line (malloc and NumPy give 16 bytes),
-// and then every unaligned 64-byte store splits across two lines, which cost about 7% of the
-// general-pose kernel on AVX-512 (bench/RESULTS.md, issue 13). So on AVX-512 the transposed rows
+// and then every unaligned 64-byte store splits across two lines, a measurable part of the
+// general-pose kernel's time on AVX-512 (bench/RESULTS.md, "General-pose IK and FK"). So on AVX-512 the transposed rows
 // are shifted in registers (valignq) and written line by line, the partial first and last lines by
 // masked stores. stream: whole lines go out by non-temporal stores (no read of a line before it is
 // written; for outputs far larger than the caches); the caller fences (stream_fence) before the

@@ -1,0 +1,78 @@
+#pragma once
+// What the batch kernels are given and where they write: the robot's constants, built once per
+// call by setup.cpp, and the output pointers. Plain data, free of Eigen and xsimd, so that the
+// kernels' own files (compiled with their instruction-set flags) and the batch entry points
+// share it.
+#include <cstddef>
+#include <cstdint>
+
+namespace bezga::simd {
+
+// A joint's limit test in D-H terms: the joint angle is q = theta - offset, and it is
+// within limits when some q + 2*pi*k lies in [lower, upper] (already widened by kLimitTolerance).
+struct JointRange {
+  double offset = 0, lower = 0, upper = 0;
+  // [lower, upper] spans a full turn: every finite angle has an alternative inside, so the
+  // angle need not even be computed.
+  bool full_turn = false;
+  // The joint's sign (Robot::signs): the general-pose kernel hands out sign * q, the user's
+  // angle (pose_kernel.hpp, user_angle). Limits, reference and tests stay canonical.
+  double sign = 1;
+  // The general-pose kernel's short limit test (pose_kernel.hpp within_limits, when the setup's
+  // short_forms): an angle in (-pi, pi] is within limits when it is in [short_lower, short_upper]
+  // (a full turn's are -inf and inf: every finite angle).
+  double short_lower = 0, short_upper = 0;
+};
+
+struct ValiditySetup {
+  double wrist_offset[3];  // R * tool_in_wrist: wrist centre = p - wrist_offset
+  double reach_bound;      // Robot::Geometry::reach_bound: farther wrist centres are unreachable
+  double sigma1, lateral;  // lateral = sigma1 * (d2 + d3), the "k" of ik.cpp
+  double a1, d1, a2_squared, forearm_squared, cos_gamma_denominator;  // 2 a2 L3
+  double a2, forearm, forearm_angle;
+  // The shoulder-singular theta1 (from the zero reference) for front and back, and its cos, sin.
+  double singular_theta1[2], singular_cos1[2], singular_sin1[2];
+  // M = Rx(alpha3)^T Rz(t23)^T Rx(alpha1)^T Rz(t1)^T R', R' = R Rx(alpha6)^T: only t1 and
+  // t23 = theta2 + theta3 vary per point; R' and the alpha cosines/sines are fixed.
+  double r_prime[3][3];
+  double cos_alpha1, sin_alpha1, cos_alpha3, sin_alpha3;
+  double sigma4, sigma5;
+  // Wrist singular (sin theta5 ~ 0): theta4 = offset4 (zero reference), theta5 = 0 or pi and
+  // theta6 = atan2(row1 . M(:,0), row0 . M(:,0)), rows of N0^T Rz(-theta4) for cos theta5 >= 0
+  // ([0]) and < 0 ([1]).
+  double singular_theta4;
+  double singular_t6_rows[2][2][3];
+  JointRange joint[6];
+  bool wrist_needed;  // some of joints 4-6 has a limit short of a full turn
+  // The general-pose kernel's short forms apply (pose_kernel.hpp joint_angle, within_limits): joints
+  // 2-6 have |offset| <= pi, and every joint is a full turn or no angle in (-pi, pi] outside its
+  // range has an alternative a turn up or down inside it.
+  bool short_forms;
+
+  // Used by the general-pose kernel (pose_kernel.hpp) only.
+  double tool_in_wrist[3];  // wrist centre = p - R * tool_in_wrist
+  double cos_alpha4, sin_alpha4, cos_alpha5, sin_alpha5, cos_alpha6, sin_alpha6;
+  double singular_theta2;  // theta2 when the wrist centre sits on joint 2's axis
+  double cos_forearm_angle, sin_forearm_angle;
+  double cos_singular_t23, sin_singular_t23;  // of singular_theta2 - forearm_angle
+  bool has_reference;                         // q is moved to the 2*pi alternative nearest reference
+  double reference[6];                        // the reference in joint terms (as given)
+};
+
+// Output per pose i: q[(8 i + b) * 6 + j] (NaN where branch b is out of reach), and bytes
+// valid/reachable/singular[8 i + b]. Any output pointer but valid may be null: not written.
+// stream: the angles go out by non-temporal stores (an output far larger than the caches).
+struct PoseOutput {
+  double* q;
+  std::uint8_t* valid;
+  std::uint8_t* reachable;
+  std::uint8_t* singular;
+  bool stream = false;
+};
+
+// theta_j = sign_j q_j + offset_j (Robot::frames: a reversed joint's sign; x * +-1 is exact).
+struct FkSetup {
+  double sign[6], offset[6], d[6], a[6], cos_alpha[6], sin_alpha[6];
+};
+
+}  // namespace bezga::simd
