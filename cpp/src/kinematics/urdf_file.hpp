@@ -1,0 +1,26 @@
+#pragma once
+// Private: a URDF file read and parsed under guard (urdf_file.cpp), for Robot::from_urdf
+// (urdf.cpp), which builds the model from it. Every refusal is an InvalidArgument naming the
+// file, and the line where one is known.
+#include <urdf_parser/urdf_parser.h>
+#include <kdl/tree.hpp>
+#include <string>
+
+namespace bezga {
+
+struct ParsedUrdf {
+  urdf::ModelInterfaceSharedPtr model;  // urdfdom's model (collision shapes, limits)
+  KDL::Tree tree;                       // kdl_parser's tree of it
+};
+
+// The file at path, read through one guarded open (regular files only, at most kMaxUrdfBytes),
+// its markup counted against kMaxUrdfElements and kMaxUrdfAttributes before any parser sees it,
+// parsed as XML (links at most kMaxUrdfLinks), then by urdfdom and kdl_parser, whose messages
+// become ours; a <collision> that urdfdom could not read is refused, naming its link.
+ParsedUrdf parse_urdf_file(const std::string& path);
+
+// A link's collision shapes: every size and place finite, sizes at least 0, all at most
+// kMaxLinkLength in magnitude.
+void check_collision_shapes(const urdf::Link& link, const std::string& path);
+
+}  // namespace bezga
