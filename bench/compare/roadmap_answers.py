@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The roadmap's answers and the executable planner's status on a committed query set (issue 11).
+"""The roadmap's answers and the executable planner's status on a committed query set.
 
     taskset -c 0 env OMP_NUM_THREADS=1 .venv/bin/python bench/compare/roadmap_answers.py
     taskset -c 0 env OMP_NUM_THREADS=1 .venv/bin/python bench/compare/roadmap_answers.py \
@@ -25,6 +25,7 @@ import csv
 import sys
 import time
 from collections import Counter
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -48,7 +49,20 @@ def solved_before(index_key="index") -> set[int]:
     return solved
 
 
-def run(query, header, robot, args) -> dict:
+@dataclass(frozen=True)
+class Answer:
+    """One query's answers: the roadmap's, the executable planner's, and the analysis that judges it."""
+
+    roadmap: bezga.Roadmap
+    result: bezga.PlanResult
+    report: bezga.ExecutableReport
+    seconds: float  # the planner's wall time
+    tool_clearance: float  # m: the path's points (the tool alone) against the boxes
+    refuted: str | None  # what the cross-check of an infeasible answer found; None when nothing did
+
+
+def answer(query, header, robot, args) -> Answer:
+    """The roadmap and Planner(objective="executable") on one query, judged by bezga.analyse_path."""
     scene = bezga.Scenario(
         query.start,
         query.goal,
@@ -57,7 +71,7 @@ def run(query, header, robot, args) -> dict:
         obstacles=query.boxes,
         safe_distance=header["safe_distance"],
     )
-    answer = bezga.roadmap(robot, scene)
+    roadmap = bezga.roadmap(robot, scene)
     ga = bezga.GAConfig(
         objective="executable",
         population=args.population,
@@ -84,32 +98,40 @@ def run(query, header, robot, args) -> dict:
         if result.status == "infeasible"
         else None
     )
+    return Answer(roadmap, result, report, seconds, tool, refuted)
+
+
+def run(query, header, robot, args) -> dict:
+    """One query's CSV row."""
+    a = answer(query, header, robot, args)
+    roadmap, result, report = a.roadmap, a.result, a.report
     return {
         "index": query.index,
         "boxes": len(query.boxes),
-        "roadmap_code": answer.code,
-        "roadmap_clear": answer.clear,
-        "roadmap_cached": answer.cached,
-        "roadmap_build_s": answer.build_time,
-        "roadmap_search_s": answer.search_time,
-        "roadmap_s": answer.time,
+        "roadmap_code": roadmap.code,
+        "roadmap_clear": roadmap.clear,
+        "roadmap_cached": roadmap.cached,
+        "roadmap_build_s": roadmap.build_time,
+        "roadmap_search_s": roadmap.search_time,
+        "roadmap_s": roadmap.time,
         "status": result.status,
-        "plan_s": seconds,
-        "ga_s": seconds - result.roadmap_time,
+        "plan_s": a.seconds,
+        "ga_s": a.seconds - result.roadmap_time,
         "generations": result.generations_run,
         "evaluations": result.evaluations,
         "executable": bool(report.executable),
         "arm_clearance": float(report.arm_clearance),
-        "tool_clearance": tool,
+        "tool_clearance": a.tool_clearance,
         "success": bool(report.executable) and float(report.arm_clearance) > 0.0,
         "segments": result.segments,
         "warnings": len(result.warnings),
         "reason": result.reason,
-        "refuted": refuted or "",
+        "refuted": a.refuted or "",
     }
 
 
-def main(argv=None) -> int:
+def arguments(argv=None) -> argparse.Namespace:
+    """The command line; arguments([]) gives the committed runs' settings."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--file", type=Path, default=QUERY_FILE)
     parser.add_argument(
@@ -125,7 +147,11 @@ def main(argv=None) -> int:
     parser.add_argument("--bounds", type=float, default=1.0)
     parser.add_argument("--queries", type=int, default=None)
     parser.add_argument("--only", type=int, nargs="+", default=None, help="just these query indices")
-    args = parser.parse_args(argv)
+    return parser.parse_args(argv)
+
+
+def main(argv=None) -> int:
+    args = arguments(argv)
     if args.csv is None and args.only is None:
         args.csv = RESULTS / f"roadmap-answers-{args.file.stem.removeprefix('queries-')}.csv"
     header, queries = load(args.file)
