@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Batch throughput (issue 7): 1,000 short queries through ``bezga.batch.run_batch`` on each engine.
+"""Batch throughput: 1,000 short queries through ``bezga.batch.run_batch`` on each engine.
 
     OMP_WAIT_POLICY=passive python3 bench/bench_batch.py [--queries 1000] [--repeats 3]
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""General-pose IK and FK throughput (issue 13), every implementation on the same poses, one run.
+"""General-pose IK and FK throughput, every implementation on the same poses, one run.
 
     OMP_NUM_THREADS=1 taskset -c 0 .venv/bin/python bench/bench_pose_ik.py --bench build/dev/bench/bench_ik
 

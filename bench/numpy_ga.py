@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""Seed-run baseline (issue 3): the seed's GA and fitness (7) in vectorised NumPy, against the
+"""Seed-run baseline: the seed's GA and fitness (7) in vectorised NumPy, against the
 C++ core, in one run.
 
     OMP_WAIT_POLICY=passive python3 bench/numpy_ga.py --cpp build/h5/bench/bench_plan
 
-The GA is cpp/include/bezga/ga.hpp step for step (initial population, elitism, tournament,
+The GA is cpp/include/bezga/planning/ga.hpp step for step (initial population, elitism, tournament,
 two-point crossover, Gaussian mutation, fitness cache for elites and children bitwise equal
 to a parent), with the random numbers of std::mt19937_64 reimplemented in Python
 (U = (x >> 11) * 2^-53, Box-Muller normals), so that it reproduces the C++ run draw for draw.

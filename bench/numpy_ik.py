@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""IK throughput baseline (issue 2): the eight-branch validity of branch_validity() as a
-vectorised NumPy closed form, the same math as cpp/src/ik.cpp, timed on the same points as
+"""IK throughput baseline: the eight-branch validity of branch_validity() as a
+vectorised NumPy closed form, the same math as cpp/src/kinematics/ik.cpp, timed on the same points as
 bench/bench_ik.cpp (uniform in x, y in [-0.5, 0.5], z in [0, 1], R = I, paper-limited).
 
     taskset -c 0 python3 bench/numpy_ik.py --bench build/simd/bench/bench_ik

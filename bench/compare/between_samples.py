@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Re-judge the comparison's paths with the check between samples (issue 11, item 4).
+"""Re-judge the comparison's paths with the check between samples.
 
     PYTHONPATH=bench/compare .venv/bin/python bench/compare/between_samples.py     # ~2 min
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""bezga against the tools users would pick instead (issue 5), on the committed query set.
+"""bezga against the tools users would pick instead, on the committed query set.
 
     pip install -e '.[bench]'                                                   # OMPL (2.x wheel)
     OMP_WAIT_POLICY=passive python3 bench/compare/compare_planners.py            # all 100 queries, ~6.5 min

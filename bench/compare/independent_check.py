@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""An independent resolution-complete check of the roadmap's verdicts (issue 11).
+"""An independent resolution-complete check of the roadmap's verdicts.
 
     taskset -c 0 env OMP_NUM_THREADS=1 /work/main/.venv/bin/python bench/compare/independent_check.py
     taskset -c 0 env OMP_NUM_THREADS=1 /work/main/.venv/bin/python bench/compare/independent_check.py \\

@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
-"""Write the benchmark's fixed query sets (issues 5, 11): 100 start/goal pairs with 0-2 boxes for `paper-limited`.
+"""Write the benchmark's fixed query sets: 100 start/goal pairs with 0-2 boxes for `paper-limited`.
 
     python3 bench/compare/make_queries.py                            # rewrites bench/compare/queries-paper-limited.json
     python3 bench/compare/make_queries.py --set paper-limited-down   # rewrites bench/compare/queries-paper-limited-down.json
 
 The two sets differ only in their seed and tool orientations (SETS below): the first keeps the
 tool pointing up, rpy = (0, 0, 0), for every query; the second ("other orientations, tool pointing
-down", issue 11) gives query i the orientation ORIENTATIONS_DOWN[i % 5]: pointing down, rpy =
+down") gives query i the orientation ORIENTATIONS_DOWN[i % 5]: pointing down, rpy =
 (pi, 0, 0), for i % 5 in {0, 1, 2}, horizontal along +x, (0, pi/2, 0), for 3, and 45 deg below
 the horizontal towards +x, (pi, -pi/4, 0), for 4. Its queries carry their own "rpy" and its
 header's "rpy" is null. Below, "the fixed orientation" is the query's.

@@ -137,7 +137,7 @@ def notes(rows) -> list[str]:
 
 
 def answers_table(rows) -> list[str]:
-    """The executable objective's answers (issue 11): status counts, the roadmap's reasons, and the
+    """The executable objective's answers: status counts, the roadmap's reasons, and the
     time per query split into the roadmap (obstacle pass and search; the grid is built once) and the GA."""
     rows = [r for r in rows if "exec_status" in r]
     if not rows:

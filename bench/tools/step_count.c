@@ -1,7 +1,8 @@
 // Counts the user-space instructions a program executes between its first two getppid() calls,
 // by single-stepping it under ptrace. It exists because valgrind cannot run AVX-512 code and this
 // machine's perf has no hardware counters: with it the AVX-512 kernels' instructions per pose are
-// counted exactly (bench/ik_instructions.cpp makes the marked call; bench/RESULTS.md, issue 13).
+// counted exactly (bench/ik_instructions.cpp makes the marked call; bench/RESULTS.md,
+// "General-pose IK and FK").
 // Slow (a few microseconds a step): keep the marked work to some 100 000 instructions.
 // With --histogram FILE it also writes how often each instruction of PROGRAM itself ran, as
 // "address count" lines (addresses as objdump prints them, for a PIE or not), which

@@ -2,7 +2,7 @@
 // independent chains (so latency does not set the pace), and of the pairs that show which of them
 // share an execution unit. bench/tools/instruction_mix.py weighs the IK kernel's instruction mix
 // with these figures to tell how far the kernel is from the machine's limit (bench/RESULTS.md,
-// issue 13). Standalone, not part of the build:
+// "General-pose IK and FK"). Standalone, not part of the build:
 //
 //   g++ -O2 -march=native -o build/zmm_throughput bench/tools/zmm_throughput.cpp
 //   taskset -c 0 build/zmm_throughput > build/zmm_throughput.txt
