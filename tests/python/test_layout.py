@@ -80,9 +80,9 @@ def test_every_core_file_sits_in_a_layer_folder():
 def test_each_layer_includes_only_the_layers_before_it():
     wrong = []
     for path in core_files():
-        if path == UMBRELLA:
-            continue
         layer = layer_of(path)
+        if path == UMBRELLA or layer not in LAYERS:  # the umbrella; a misplaced file fails the test above
+            continue
         for delimiter, name in includes(path):
             target = resolve(path, delimiter, name)
             if target is None:
@@ -91,7 +91,9 @@ def test_each_layer_includes_only_the_layers_before_it():
                 wrong.append(f"{rel(path)} includes {name}, which is no file of the core")
             elif target == UMBRELLA:
                 wrong.append(f"{rel(path)} includes the umbrella header {name}")
-            elif (to := layer_of(target)) != layer and LAYERS[to] >= LAYERS[layer]:
+            elif (to := layer_of(target)) not in LAYERS:
+                wrong.append(f"{rel(path)} includes {name}, which is in no layer")
+            elif to != layer and LAYERS[to] >= LAYERS[layer]:
                 wrong.append(f"{rel(path)} ({layer}) includes {name} ({to})")
     assert not wrong, "\n".join(wrong)
 
