@@ -34,8 +34,8 @@ std::vector<Box> table5_boxes() {
 // The seed's full run (Table 3, order 3, 1000 points, paper-limited) with one objective.
 void seed_run(benchmark::State& state, const char* objective) {
   GAConfig config;  // Table 3
-  config.num_threads = static_cast<int>(state.range(0));
-  config.objective = objective;
+  config.threads = static_cast<int>(state.range(0));
+  config.objective = parse_objective_kind(objective);
   const Planner planner(Robot::preset("paper-limited"), Scenario{}, config);
   PlanResult r;
   for (auto _ : state) {

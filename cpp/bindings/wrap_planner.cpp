@@ -53,7 +53,7 @@ pyb::dict to_dict(const PlanResult& r) {
   d["min_clearance"] = as_double_array(r.min_clearance);
   d["near_obstacle"] = as_bool_array(r.near_obstacle);
   d["points_near_obstacles"] = r.points_near_obstacles;
-  d["objective"] = r.objective;
+  d["objective"] = std::string(to_string(r.objective));
   d["evaluations"] = r.evaluations;
   d["wall_time"] = r.wall_time_s;
   d["threads"] = r.threads;
@@ -125,7 +125,7 @@ void wrap_planner(pyb::module_& m) {
       "resolve_threads",
       [](int threads) {
         GAConfig c;
-        c.num_threads = threads;
+        c.threads = threads;
         return resolve_threads(c);
       },
       pyb::arg("threads"),
@@ -165,8 +165,10 @@ void wrap_planner(pyb::module_& m) {
       .def_readwrite("seed", &GAConfig::seed)
       .def_readwrite("early_stop", &GAConfig::early_stop)
       .def_readwrite("mutation_sigma", &GAConfig::mutation_sigma)
-      .def_readwrite("num_threads", &GAConfig::num_threads)
-      .def_readwrite("objective", &GAConfig::objective)
+      .def_readwrite("threads", &GAConfig::threads)
+      .def_property(
+          "objective", [](const GAConfig& c) { return std::string(to_string(c.objective)); },
+          [](GAConfig& c, const std::string& name) { c.objective = parse_objective_kind(name); })
       .def_readwrite("refine", &GAConfig::refine)
       .def_property(
           "mutation_operator", [](const GAConfig& c) { return std::string(to_string(c.mutation_operator)); },

@@ -44,7 +44,7 @@ def _core_ga(g: GAConfig) -> _core.GAConfig:
         "refine",
     ):
         setattr(c, name, getattr(g, name))
-    c.num_threads = g.threads
+    c.threads = g.threads
     return c
 
 

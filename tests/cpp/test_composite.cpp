@@ -84,11 +84,11 @@ Scenario query18() {
 
 GAConfig small_ga(int threads) {
   GAConfig ga;
-  ga.objective = "executable";
+  ga.objective = ObjectiveKind::executable;
   ga.population = 20;
   ga.generations = 3;
   ga.seed = 446429690;
-  ga.num_threads = threads;
+  ga.threads = threads;
   return ga;
 }
 
@@ -129,7 +129,7 @@ TEST(PlannerComposite, SeedObjectiveKeepsOneCurveBitForBit) {
   GAConfig ga;
   ga.population = 20;
   ga.generations = 5;
-  ga.num_threads = 1;
+  ga.threads = 1;
   const Planner planner(Robot::preset("paper-limited"), Scenario{}, ga);
   const PlanResult a = planner.plan(3);
   const PlanResult b = planner.plan(3, 1);
@@ -147,7 +147,7 @@ TEST(PlannerComposite, BadSegmentsAreRefusedNamingTheValue) {
   ga.population = 4;
   ga.generations = 1;
   const Planner paper(Robot::preset("paper-limited"), Scenario{}, ga);
-  ga.objective = "executable";
+  ga.objective = ObjectiveKind::executable;
   const Planner executable(Robot::preset("paper-limited"), Scenario{}, ga);
   const auto message = [](const Planner& p, int order, int segments) {
     try {

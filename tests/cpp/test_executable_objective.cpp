@@ -82,18 +82,18 @@ TEST(ExecutableObjective, ScoresClearanceWhenExecutableButClose) {
 
 TEST(ExecutableObjective, IsChosenByName) {
   GAConfig config;
-  config.objective = "executable";
+  config.objective = parse_objective_kind("executable");
   config.population = 4;
   config.generations = 1;
   const PlanResult r = Planner(Robot::preset("paper-limited"), seed(50), config).plan(2);
-  EXPECT_EQ(r.objective, "executable");
+  EXPECT_EQ(r.objective, ObjectiveKind::executable);
+  EXPECT_STREQ(to_string(r.objective), "executable");
   EXPECT_GE(r.best_fitness, 0.0);
-  config.objective = "fastest";
   try {
-    Planner(Robot::preset("paper-limited"), seed(50), config);
+    parse_objective_kind("fastest");
     FAIL() << "an unknown objective was accepted";
   } catch (const InvalidArgument& e) {
-    EXPECT_EQ(std::string(e.what()), "ga.objective must be \"paper\" or \"executable\", got \"fastest\"");
+    EXPECT_EQ(std::string(e.what()), "ga.objective must be 'paper' or 'executable', got 'fastest'");
   }
 }
 

@@ -35,7 +35,7 @@ GAConfig small_budget(std::uint64_t seed = 1, int threads = 1) {
   c.population = 30;
   c.generations = 20;
   c.seed = seed;
-  c.num_threads = threads;
+  c.threads = threads;
   return c;
 }
 
@@ -134,7 +134,7 @@ TEST(Ga, DifferentSeedsDiffer) {
 TEST(Ga, ResultIsConsistent) {
   const GAConfig c = small_budget(11);
   const PlanResult r = Planner(limited(), small_scenario(), c).plan(3);
-  EXPECT_EQ(r.objective, "paper");
+  EXPECT_EQ(r.objective, ObjectiveKind::paper);
   EXPECT_EQ(r.order, 3);
   EXPECT_EQ(r.generations_run, 20);
   EXPECT_FALSE(r.interrupted);
@@ -276,7 +276,7 @@ TEST(GaThreads, OpenMpsDefaultIsBoundedLikeTheSetting) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(100'000);
   GAConfig c;
-  c.num_threads = 0;
+  c.threads = 0;
   try {
     resolve_threads(c);
     ADD_FAILURE() << "accepted";
@@ -287,7 +287,7 @@ TEST(GaThreads, OpenMpsDefaultIsBoundedLikeTheSetting) {
   }
   omp_set_num_threads(3);
   EXPECT_EQ(resolve_threads(c), 3);
-  c.num_threads = 7;
+  c.threads = 7;
   EXPECT_EQ(resolve_threads(c), 7);
   omp_set_num_threads(saved);
 }
@@ -404,10 +404,8 @@ TEST(GaValidation, EveryRuleNamesItsField) {
   check([](GAConfig& c) { c.bounds = INFINITY; }, "ga.bounds");
   check([](GAConfig& c) { c.mutation_sigma = -1; }, "ga.mutation_sigma");
   check([](GAConfig& c) { c.early_stop = -1; }, "ga.early_stop must be at least 0");
-  check([](GAConfig& c) { c.num_threads = -2; },
-        "ga.num_threads must be between 0 (0 = OpenMP default) and 1024, got -2");
-  check([](GAConfig& c) { c.num_threads = 1025; },
-        "ga.num_threads must be between 0 (0 = OpenMP default) and 1024, got 1025");
+  check([](GAConfig& c) { c.threads = -2; }, "ga.threads must be between 0 (0 = OpenMP default) and 1024, got -2");
+  check([](GAConfig& c) { c.threads = 1025; }, "ga.threads must be between 0 (0 = OpenMP default) and 1024, got 1025");
   EXPECT_NO_THROW(validate(GAConfig{}));
   EXPECT_THROW(Planner(limited(), small_scenario(),
                        [] {

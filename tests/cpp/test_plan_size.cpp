@@ -31,7 +31,7 @@ TEST(PlanMemory, PlannerRefusesAPopulationBeyondMemoryWithTheEstimate) {
   GAConfig config;
   config.population = 2'000'000'000;
   config.generations = 1;
-  config.num_threads = 1;
+  config.threads = 1;
   Scenario scenario;
   scenario.points = 50;
   const Planner planner(Robot::preset("paper-limited"), scenario, config);

@@ -95,10 +95,10 @@ void expect_no_counterexample(const Robot& robot, const Scenario& s, double leve
   ga_only.goal_rpy = s.rpy + Eigen::Vector3d(1e-9, 0, 0);
   ga_only.min_wrist_margin = 0;  // the roadmap's rules know no wrist margin: nor may the search
   GAConfig config;
-  config.objective = "executable";
+  config.objective = ObjectiveKind::executable;
   config.population = 30;
   config.generations = 40;
-  config.num_threads = 1;
+  config.threads = 1;
   const PlanResult r = Planner(robot, ga_only, config).plan(3);
   EXPECT_EQ(refutes(robot, s, r.path, level), "") << "the GA's order-3 path refutes the verdict";
 }

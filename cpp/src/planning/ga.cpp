@@ -255,18 +255,22 @@ void validate(const GAConfig& c) {
   if (c.elite < 0 || c.elite > c.population - 1)
     throw_invalid("ga.elite must be between 0 and ga.population - 1 (", c.population - 1, "), got ", c.elite);
   check_positive(c.bounds, "ga.bounds");
+  // Genes are drawn as -bounds + 2 * bounds * U: beyond half the largest double that overflows.
+  if (!std::isfinite(2 * c.bounds))
+    throw_invalid("ga.bounds must be at most ", detail::shortest(std::numeric_limits<double>::max() / 2), ", got ",
+                  detail::shortest(c.bounds));
   check_positive(c.mutation_sigma, "ga.mutation_sigma");
   if (c.early_stop < 0) throw_invalid("ga.early_stop must be at least 0 (0 = off), got ", c.early_stop);
-  if (c.num_threads < 0 || c.num_threads > kMaxThreads)
-    throw_invalid("ga.num_threads must be between 0 (0 = OpenMP default) and ", kMaxThreads, ", got ", c.num_threads);
+  if (c.threads < 0 || c.threads > kMaxThreads)
+    throw_invalid("ga.threads must be between 0 (0 = OpenMP default) and ", kMaxThreads, ", got ", c.threads);
   if (c.mutation_operator != MutationOperator::kGaussian && c.mutation_operator != MutationOperator::kUniformReset)
     throw_invalid("ga.mutation_operator must be gaussian or uniform, got ", static_cast<int>(c.mutation_operator));
-  if (c.objective != "paper" && c.objective != "executable")
-    throw_invalid("ga.objective must be \"paper\" or \"executable\", got \"", c.objective, "\"");
+  if (c.objective != ObjectiveKind::paper && c.objective != ObjectiveKind::executable)
+    throw_invalid("ga.objective must be paper or executable, got ", static_cast<int>(c.objective));
 }
 
 int resolve_threads(const GAConfig& config) {
-  if (config.num_threads > 0) return config.num_threads;
+  if (config.threads > 0) return config.threads;
   const int openmp = std::max(1, omp_get_max_threads());
   if (openmp > kMaxThreads)
     throw_invalid("ga.threads is 0, so OpenMP's default applies: OMP_NUM_THREADS gives ", openmp,

@@ -2,8 +2,10 @@
 // curve. The seed's fitness itself is in objective_paper.cpp.
 #include "bezga/planning/objective.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
+#include <string_view>
 #include <utility>
 
 #include "bezga/core/error.hpp"
@@ -11,6 +13,12 @@
 
 namespace bezga {
 namespace {
+
+// The one table of the objective names.
+constexpr std::array<std::pair<ObjectiveKind, const char*>, 2> kObjectiveNames{{
+    {ObjectiveKind::paper, "paper"},
+    {ObjectiveKind::executable, "executable"},
+}};
 
 Scenario validated(Scenario scenario, const Robot& robot) {
   validate(scenario, robot);
@@ -23,6 +31,18 @@ int validated_order(int order) {
 }
 
 }  // namespace
+
+const char* to_string(ObjectiveKind kind) noexcept {
+  for (const auto& [k, name] : kObjectiveNames)
+    if (k == kind) return name;
+  return "unknown";
+}
+
+ObjectiveKind parse_objective_kind(std::string_view name) {
+  for (const auto& [kind, text] : kObjectiveNames)
+    if (name == text) return kind;
+  throw_invalid("ga.objective must be 'paper' or 'executable', got '", name, "'");
+}
 
 Workspace::Workspace(const Objective& objective)
     : control_points(objective.order() + 1, 3),
@@ -84,7 +104,7 @@ PlanResult Objective::analyse_path(const Eigen::Ref<const Points>& path, const E
   std::unique_ptr<Workspace> ws = make_workspace();
   const double fitness = evaluate_path(path, *ws);
   PlanResult r;
-  r.objective = name();
+  r.objective = kind();
   r.order = order_;
   r.segments = segments;
   r.control_points = control_points;
@@ -118,7 +138,7 @@ PlanResult Objective::analyse(const Eigen::Ref<const Points>& control_points) co
   ws->control_points = control_points;
 
   PlanResult r;
-  r.objective = name();
+  r.objective = kind();
   r.order = order_;
   r.control_points = control_points;
   r.best_fitness = evaluate_curve(*ws);

@@ -68,10 +68,10 @@ double ExecutableObjective::evaluate_curve(Workspace& base) const {
   return 1.0 + (margin >= min_margin ? clear : std::min(clear, margin / min_margin));
 }
 
-std::unique_ptr<Objective> make_objective(const std::string& name, Robot robot, Scenario scenario, int order) {
-  if (name == "paper") return std::make_unique<PaperObjective>(std::move(robot), std::move(scenario), order);
-  if (name == "executable") return std::make_unique<ExecutableObjective>(std::move(robot), std::move(scenario), order);
-  throw_invalid("ga.objective must be \"paper\" or \"executable\", got \"", name, "\"");
+std::unique_ptr<Objective> make_objective(ObjectiveKind kind, Robot robot, Scenario scenario, int order) {
+  if (kind == ObjectiveKind::executable)
+    return std::make_unique<ExecutableObjective>(std::move(robot), std::move(scenario), order);
+  return std::make_unique<PaperObjective>(std::move(robot), std::move(scenario), order);
 }
 
 }  // namespace bezga

@@ -79,15 +79,15 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   if (segments < kSegmentsDefault || segments > kMaxSegments)
     throw_invalid("segments must be \"auto\" (", kSegmentsAuto, "), the default (", kSegmentsDefault,
                   ") or between 1 and ", kMaxSegments, ", got ", segments);
-  const bool has_roadmap = config_.objective == "executable" && orientation_path(scenario_).fixed();
+  const bool has_roadmap = config_.objective == ObjectiveKind::executable && orientation_path(scenario_).fixed();
   if (segments == kSegmentsDefault) segments = has_roadmap ? kSegmentsAuto : 1;
   if (segments == kSegmentsAuto && !has_roadmap) segments = 1;
   if (segments > 1) {
     if (!has_roadmap)
       throw_invalid("segments = ", segments,
                     " needs the executable objective at a fixed orientation (a composite path ",
-                    "follows the roadmap), got objective \"", config_.objective, "\"",
-                    config_.objective == "executable" ? " with an orientation that changes" : "");
+                    "follows the roadmap), got objective \"", to_string(config_.objective), "\"",
+                    config_.objective == ObjectiveKind::executable ? " with an orientation that changes" : "");
     if (order < 3) throw_invalid("segments = ", segments, " needs order >= 3 (segments joined C2), got order ", order);
     if (segments > scenario_.points - 1)
       throw_invalid("segments must be at most scenario.points - 1 = ", scenario_.points - 1, ", got ", segments);
@@ -103,7 +103,7 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   check_plan_memory(config_, scenario_, order, resolve_threads(config_));
   const std::unique_ptr<Objective> chosen = make_objective(config_.objective, robot_, scenario_, order);
   const Objective& objective = *chosen;
-  const bool answer = config_.objective == "executable" && orientation_path(scenario_).fixed();
+  const bool answer = config_.objective == ObjectiveKind::executable && orientation_path(scenario_).fixed();
   if (!answer) return finish(objective, run_ga(objective, config_, progress, cancel), t0);
 
   // The executable objective asks the roadmap first (roadmap.hpp).
@@ -116,7 +116,7 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
     r.roadmap_s = roadmap_s;
     add_warnings(r.warnings, map.warnings);
     r.seed = config_.seed;
-    r.threads = config_.num_threads > 0 ? config_.num_threads : r.threads;
+    r.threads = config_.threads > 0 ? config_.threads : r.threads;
     r.wall_time_s = seconds_since(t0);
   };
   // "unresolved": the roadmap proved nothing (its paths all failed the check); the GA then starts

@@ -71,7 +71,7 @@ Eigen::Matrix3d goal_rotation(const Scenario& s) {
 
 OrientationPath orientation_path(const Scenario& s) { return OrientationPath(tool_rotation(s), goal_rotation(s)); }
 
-void validate(const Scenario& s, const Robot& robot) {
+void validate(const Scenario& s) {
   if (s.points < 2) throw_invalid("scenario.points must be at least 2, got ", s.points);
   if (s.points > kMaxPoints) throw_invalid("scenario.points must be at most ", kMaxPoints, ", got ", s.points);
   check_finite3(s.start, "scenario.start");
@@ -87,6 +87,10 @@ void validate(const Scenario& s, const Robot& robot) {
     throw_invalid("scenario.reduction must be finite, got ", detail::shortest(s.reduction));
   for (std::size_t i = 0; i < s.obstacles.size(); ++i)
     validate(s.obstacles[i], detail::concat("scenario.obstacles[", i, "]"));
+}
+
+void validate(const Scenario& s, const Robot& robot) {
+  validate(s);
   check_endpoint(robot, tool_rotation(s), s.start, "scenario.start");
   check_endpoint(robot, goal_rotation(s), s.goal, "scenario.goal");
 }

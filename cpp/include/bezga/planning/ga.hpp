@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "bezga/core/threads.hpp"
+#include "bezga/planning/objective_kind.hpp"
 
 namespace bezga {
 
@@ -58,10 +59,10 @@ struct GAConfig {
   int early_stop = 0;  // 0 = off; k > 0: stop after k generations without improvement
   MutationOperator mutation_operator = MutationOperator::kGaussian;
   double mutation_sigma = 0.1;  // gaussian: standard deviation as a fraction of bounds (0.1 -> 0.055 m)
-  int num_threads = 0;          // 0 = OpenMP's default (omp_get_max_threads())
-  // What the planner maximises: "paper" (the seed's fitness, objective.hpp) or "executable"
+  int threads = 0;              // 0 = OpenMP's default (omp_get_max_threads())
+  // What the planner maximises: the paper's fitness (objective.hpp) or the executable objective
   // (objective_executable.hpp).
-  std::string objective = "paper";
+  ObjectiveKind objective = ObjectiveKind::paper;
   // The executable objective only (issue 11): false = stop as soon as the best path is
   // executable and clear (roadmap.hpp seeds the population); true = run every generation.
   bool refine = false;
@@ -70,10 +71,10 @@ struct GAConfig {
 // Throws InvalidArgument naming the field ("ga.population must be at least 2, got 1") unless:
 // population >= 2, generations >= 1, crossover and mutation in [0, 1], tournament in
 // [1, population], elite in [0, population - 1], bounds and mutation_sigma finite and > 0,
-// early_stop >= 0, num_threads >= 0, objective "paper" or "executable".
+// early_stop >= 0, threads in [0, kMaxThreads], objective one of ObjectiveKind.
 void validate(const GAConfig& config);
 
-// The threads a run uses: config.num_threads, or omp_get_max_threads() for 0. Throws
+// The threads a run uses: config.threads, or omp_get_max_threads() for 0. Throws
 // InvalidArgument naming ga.threads or OMP_NUM_THREADS when that is beyond kMaxThreads.
 int resolve_threads(const GAConfig& config);
 

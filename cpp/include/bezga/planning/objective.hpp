@@ -50,7 +50,7 @@ class Objective {
   Objective(const Objective&) = delete;
   Objective& operator=(const Objective&) = delete;
 
-  virtual const char* name() const = 0;
+  virtual ObjectiveKind kind() const = 0;
 
   int order() const { return order_; }
   int gene_count() const { return 3 * (order_ - 1); }
@@ -122,7 +122,7 @@ class Objective {
 class PaperObjective final : public Objective {
  public:
   PaperObjective(Robot robot, Scenario scenario, int order);
-  const char* name() const override { return "paper"; }
+  ObjectiveKind kind() const override { return ObjectiveKind::paper; }
   double evaluate_curve(Workspace& ws) const override;
 };
 

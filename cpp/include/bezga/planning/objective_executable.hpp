@@ -32,7 +32,7 @@ class ExecutableObjective final : public Objective {
  public:
   // max_joint_step <= 0: default_max_joint_step(scenario.points).
   ExecutableObjective(Robot robot, Scenario scenario, int order, double max_joint_step = 0);
-  const char* name() const override { return "executable"; }
+  ObjectiveKind kind() const override { return ObjectiveKind::executable; }
   std::unique_ptr<Workspace> make_workspace() const override;
   double evaluate_curve(Workspace& ws) const override;
   double max_joint_step() const { return max_joint_step_; }
@@ -44,8 +44,7 @@ class ExecutableObjective final : public Objective {
   std::array<bool, kMaxArmCapsules> static_;  // pieces left out of the clearance
 };
 
-// "paper" -> PaperObjective, "executable" -> ExecutableObjective; otherwise InvalidArgument
-// naming ga.objective.
-std::unique_ptr<Objective> make_objective(const std::string& name, Robot robot, Scenario scenario, int order);
+// ObjectiveKind::paper -> PaperObjective, ObjectiveKind::executable -> ExecutableObjective.
+std::unique_ptr<Objective> make_objective(ObjectiveKind kind, Robot robot, Scenario scenario, int order);
 
 }  // namespace bezga

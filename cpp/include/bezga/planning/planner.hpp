@@ -45,7 +45,7 @@ class Planner {
   // plan(order) is plan(order, kSegmentsDefault).
   PlanResult plan(int order, const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr) const;
 
-  // Composite paths (issue 11, composite.hpp). segments:
+  // Composite paths (composite.hpp). segments:
   //   kSegmentsDefault (-1): kSegmentsAuto for the executable objective at a fixed orientation, else 1;
   //   kSegmentsAuto (0): one curve as above; when its status would be "not-found", C2 chains of
   //     2, 3, 4, 6, 8, 12, ... kMaxSegments cubic-or-higher segments (order max(order, 3)) through

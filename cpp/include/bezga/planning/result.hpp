@@ -13,6 +13,7 @@
 #include "bezga/analysis/route.hpp"
 #include "bezga/geometry/bezier.hpp"
 #include "bezga/kinematics/ik.hpp"
+#include "bezga/planning/objective_kind.hpp"
 #include "bezga/planning/scenario.hpp"
 #include "bezga/planning/status.hpp"
 
@@ -69,9 +70,9 @@ struct PlanResult {
   Scenario scenario;
 
   // --- the run ---
-  std::string objective;  // the objective's name ("paper")
+  ObjectiveKind objective = ObjectiveKind::paper;
   double wall_time_s = 0;
-  int threads = 1;         // OpenMP threads the GA asked for (GAConfig::num_threads, or omp_get_max_threads() for 0)
+  int threads = 1;         // threads the GA ran on (GAConfig::threads, or omp_get_max_threads() for 0)
   std::uint64_t seed = 0;  // GAConfig::seed
 };
 

@@ -38,11 +38,16 @@ struct Scenario {
   double min_wrist_margin = kDefaultMinWristMargin;
 };
 
-// Throws InvalidArgument, naming the field, unless: points in [2, kMaxPoints]; start, goal,
-// rpy, goal_rpy, safe_distance and reduction finite; safe_distance >= 0; min_wrist_margin in [0, 1]; every box valid
-// (min <= max); start and goal each reachable in at least one arm configuration within the robot's limits, e.g.
-// "scenario.start (1.2, 0, 0.4) is out of reach: its wrist centre is 0.123 m beyond the arm's reach", or "... is within
-// reach, but no IK branch is within the joint limits of robot 'paper-limited' (front-up: joint 2 = 47.1 deg outside
+// Throws InvalidArgument, naming the field ("scenario.points must be at least 2, got 1"), unless:
+// points in [2, kMaxPoints]; start, goal, rpy, goal_rpy, safe_distance and reduction finite;
+// safe_distance >= 0; min_wrist_margin in [0, 1]; every box valid (obstacles.hpp). The checks
+// that need no robot.
+void validate(const Scenario& scenario);
+
+// validate(scenario), then: start and goal each reachable in at least one arm configuration within the robot's limits,
+// e.g. "scenario.start (1.2, 0, 0.4) is out of reach: its wrist centre is 0.123 m beyond the arm's reach", or "... is
+// within reach, but no IK branch is within the joint limits of robot 'paper-limited' (front-up: joint 2 = 47.1 deg
+// outside
 // [-135, 35]; ...)".
 void validate(const Scenario& scenario, const Robot& robot);
 

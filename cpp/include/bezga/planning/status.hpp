@@ -25,7 +25,7 @@
 
 namespace bezga {
 
-struct ExecutableReport;  // executable.hpp (which includes result.hpp, which includes this file)
+struct ExecutableReport;  // analysis/executable.hpp
 
 enum class Status { executable, infeasible, not_found };
 
