@@ -46,6 +46,7 @@ pyb::array_t<double> as_double_array(const Matrix& m) {
 
 void wrap_robot(pyb::module_& m);
 void wrap_planner(pyb::module_& m);
+void wrap_result(pyb::module_& m);
 void wrap_executable(pyb::module_& m);
 void wrap_roadmap(pyb::module_& m);
 void wrap_trajectory(pyb::module_& m);

@@ -1,7 +1,9 @@
-// The planner: scenario and GA settings as plain structs, plan() with the GIL released, progress
-// forwarded and Ctrl-C checked once per generation, the result handed back as numpy arrays.
+// The planner: scenario and GA settings as plain structs with the core's own validate(), plan()
+// with the GIL released, progress forwarded and Ctrl-C checked once per generation, the result
+// handed back as the bound PlanResult (wrap_result.cpp).
 #include <atomic>
 #include <memory>
+#include <utility>
 
 #include "bezga/planning/ga.hpp"
 #include "bezga/planning/plan_size.hpp"
@@ -16,69 +18,6 @@ namespace {
 struct CancelFlag {
   std::atomic<bool> raised{false};
 };
-
-// The fields of bezga.PlanResult (python/bezga/result.py), as a dict.
-pyb::dict to_dict(const PlanResult& r) {
-  pyb::dict d;
-  d["order"] = r.order;
-  d["segments"] = r.segments;
-  // A composite path's stacked control points as (segments, order + 1, 3).
-  d["control_points"] = r.segments > 1 ? as_double_array(r.control_points).attr("reshape")(r.segments, r.order + 1, 3)
-                                       : pyb::object(as_double_array(r.control_points));
-  d["path"] = as_double_array(r.path);
-  d["fitness_history"] = as_double_array(r.best_fitness_history);
-  d["mean_fitness_history"] = as_double_array(r.mean_fitness_history);
-  d["best_fitness"] = r.best_fitness;
-  d["best_generation"] = r.best_generation;
-  d["generations_run"] = r.generations_run;
-  d["interrupted"] = r.interrupted;
-  d["available"] = as_bool_array(r.available);
-  d["available8"] = as_bool_array(r.available8);
-  d["total_available"] = r.total_available;
-  d["switches"] = r.switches;
-  d["gaps"] = r.gaps;
-  d["feasible"] = r.feasible;
-  pyb::array_t<std::int64_t> route({pyb::ssize_t(r.route.size()), pyb::ssize_t(3)});
-  auto rv = route.mutable_unchecked<2>();
-  for (std::size_t k = 0; k < r.route.size(); ++k) {
-    rv(k, 0) = r.route[k].configuration;
-    rv(k, 1) = r.route[k].first;
-    rv(k, 2) = r.route[k].last;
-  }
-  d["route"] = route;
-  pyb::array_t<std::int64_t> per_point(pyb::ssize_t(r.route_configuration.size()));
-  for (Eigen::Index i = 0; i < r.route_configuration.size(); ++i) per_point.mutable_at(i) = r.route_configuration[i];
-  d["route_configuration"] = per_point;
-  d["joint_angles"] = as_double_array(r.joint_angles);
-  d["min_clearance"] = as_double_array(r.min_clearance);
-  d["near_obstacle"] = as_bool_array(r.near_obstacle);
-  d["points_near_obstacles"] = r.points_near_obstacles;
-  d["objective"] = std::string(to_string(r.objective));
-  d["evaluations"] = r.evaluations;
-  d["wall_time"] = r.wall_time_s;
-  d["threads"] = r.threads;
-  d["seed"] = r.seed;
-  d["status"] = to_string(r.status);
-  d["reason"] = r.reason;
-  d["verdict_code"] = r.verdict_code;
-  pyb::tuple warnings(r.warnings.size());
-  for (std::size_t k = 0; k < r.warnings.size(); ++k) warnings[k] = pyb::str(r.warnings[k]);
-  d["warnings"] = warnings;
-  const PathCheck& c = r.check;
-  d["best_branch"] = c.best_branch;
-  d["coverage"] = c.coverage;
-  d["within_precision"] = c.within_precision;
-  d["clearance"] = c.clearance;
-  d["clearance_index"] = c.clearance_index;
-  d["clearance_link"] = c.clearance_link;
-  d["clearance_box"] = c.clearance_box;
-  d["tool_clearance"] = c.tool_clearance;
-  d["wrist_margin"] = c.wrist_margin;
-  d["wrist_margin_index"] = c.wrist_margin_index;
-  d["min_wrist_margin"] = c.min_wrist_margin;
-  d["roadmap_time"] = r.roadmap_s;
-  return d;
-}
 
 // Runs plan() without the GIL. Once per generation the GIL is taken back just long enough to
 // check for Ctrl-C and to call the Python progress callback. Returns (result, exception or
@@ -105,20 +44,24 @@ pyb::tuple plan(const Planner& planner, int order, int segments, const pyb::obje
     pyb::gil_scoped_release release;
     result = planner.plan(order, segments, forward, &cancel.raised);
   }
-  return pyb::make_tuple(to_dict(result), pending);
+  return pyb::make_tuple(std::move(result), pending);
 }
 
 }  // namespace
 
 void wrap_planner(pyb::module_& m) {
   m.attr("MAX_POINTS") = kMaxPoints;
+  m.attr("MAX_THREADS") = kMaxThreads;
   m.attr("DEFAULT_MIN_WRIST_MARGIN") = kDefaultMinWristMargin;
   pyb::tuple names(3);
   for (const Status s : {Status::executable, Status::infeasible, Status::not_found})
     names[static_cast<std::size_t>(s)] = pyb::str(to_string(s));
-  m.attr("STATUSES") = names;  // the status names, from the core's one table  // Scenario.points and straight_line()
-                               // check it before allocating
-  // The estimate Planner::plan checks before allocating (cpp/src/memory.cpp), for the CLI's early refusal.
+  m.attr("STATUSES") = names;  // the status names, from the core's one table
+  pyb::tuple objectives(2);
+  for (const ObjectiveKind k : {ObjectiveKind::paper, ObjectiveKind::executable})
+    objectives[static_cast<std::size_t>(k)] = pyb::str(to_string(k));
+  m.attr("OBJECTIVES") = objectives;  // the objective names, from the core's one table
+  // The estimate Planner::plan checks before allocating (plan_size.hpp), for the CLI's early refusal.
   m.def("plan_memory_bytes", &plan_memory_bytes, pyb::arg("population"), pyb::arg("order"), pyb::arg("points"),
         pyb::arg("threads"));
   m.def(
@@ -138,7 +81,11 @@ void wrap_planner(pyb::module_& m) {
            }),
            pyb::arg("min"), pyb::arg("max"))
       .def_readwrite("min", &Box::min)
-      .def_readwrite("max", &Box::max);
+      .def_readwrite("max", &Box::max)
+      .def(
+          "validate", [](const Box& b) { validate(b); },
+          "ValueError naming the corner unless every coordinate is finite, at most MAX_OBSTACLE_COORDINATE "
+          "in magnitude, and min <= max on every axis.");
 
   pyb::class_<Scenario>(m, "Scenario")
       .def(pyb::init<>())
@@ -151,7 +98,11 @@ void wrap_planner(pyb::module_& m) {
       .def_readwrite("obstacles", &Scenario::obstacles)
       .def_readwrite("safe_distance", &Scenario::safe_distance)
       .def_readwrite("reduction", &Scenario::reduction)
-      .def_readwrite("min_wrist_margin", &Scenario::min_wrist_margin);
+      .def_readwrite("min_wrist_margin", &Scenario::min_wrist_margin)
+      .def(
+          "validate", [](const Scenario& s) { validate(s); },
+          "ValueError naming the field (scenario.points, ...) unless the scenario is valid; the checks that need "
+          "no robot (Planner checks start and goal against the robot).");
 
   pyb::class_<GAConfig>(m, "GAConfig")
       .def(pyb::init<>())
@@ -172,7 +123,9 @@ void wrap_planner(pyb::module_& m) {
       .def_readwrite("refine", &GAConfig::refine)
       .def_property(
           "mutation_operator", [](const GAConfig& c) { return std::string(to_string(c.mutation_operator)); },
-          [](GAConfig& c, const std::string& name) { c.mutation_operator = parse_mutation_operator(name); });
+          [](GAConfig& c, const std::string& name) { c.mutation_operator = parse_mutation_operator(name); })
+      .def(
+          "validate", [](const GAConfig& c) { validate(c); }, "ValueError naming the field (ga.population, ...).");
 
   pyb::class_<CancelFlag>(m, "CancelFlag")
       .def(pyb::init<>())
@@ -191,7 +144,7 @@ void wrap_planner(pyb::module_& m) {
               pyb::gil_scoped_release release;
               r = p.evaluate(control_points);
             }
-            return to_dict(r);
+            return r;
           },
           pyb::arg("control_points"))
       .def("straight_line", [](const Planner& p) {
@@ -200,7 +153,7 @@ void wrap_planner(pyb::module_& m) {
           pyb::gil_scoped_release release;
           r = p.straight_line();
         }
-        return to_dict(r);
+        return r;
       });
 }
 

@@ -47,7 +47,7 @@ def as_float_array(
 def owned_float64(array: np.ndarray) -> np.ndarray:
     """A C-contiguous float64 copy that nobody else holds. The finiteness check and the core then read
     the same values: checking the caller's own buffer let another thread write a NaN between the
-    check and the core's read (issue 15). The copy costs one pass over memory the core reads anyway."""
+    check and the core's read. The copy costs one pass over memory the core reads anyway."""
     with np.errstate(over="ignore"):  # a longdouble beyond float64 becomes inf, reported by the caller
         return np.array(array, dtype=np.float64, order="C", copy=True)
 
@@ -75,9 +75,10 @@ def as_bool_array(value, name: str) -> np.ndarray:
     return array.astype(bool)
 
 
-def as_vector(value, name: str, length: int) -> tuple[float, ...]:
-    """A finite vector of exactly ``length`` real numbers, as a tuple of floats."""
-    array, _ = as_float_array(value, name, (length,), allow_batch=False)
+def as_vector(value, name: str, length: int, *, check_finite: bool = True) -> tuple[float, ...]:
+    """A vector of exactly ``length`` real numbers, as a tuple of floats; finite unless
+    ``check_finite=False`` leaves that to the core's own validate()."""
+    array, _ = as_float_array(value, name, (length,), allow_batch=False, check_finite=check_finite)
     return tuple(float(x) for x in array[0])
 
 
@@ -87,13 +88,28 @@ def as_int(value, name: str) -> int:
     return int(value)
 
 
-def as_float(value, name: str) -> float:
+def as_c_int(value, name: str) -> int:
+    """An integer the core holds in a C ``int``: a larger one would not even reach its own checks."""
+    value = as_int(value, name)
+    if not -INT_MAX - 1 <= value <= INT_MAX:
+        bound = f"at most {INT_MAX}" if value > 0 else f"at least {-INT_MAX - 1}"
+        raise ValueError(f"{name} must be {bound}, got {show(value)}")
+    return value
+
+
+def as_real(value, name: str) -> float:
+    """A real number as a float (NaN and inf included: the core's validate() names them)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name} must be a number, got {show(value)} ({type(value).__name__})")
     try:
-        value = float(value)
+        return float(value)
     except OverflowError:  # an int or Fraction beyond the float range
         raise ValueError(f"{name} must be finite, got {show(value)}, beyond the float range") from None
+
+
+def as_float(value, name: str) -> float:
+    """A finite real number as a float."""
+    value = as_real(value, name)
     if not np.isfinite(value):
         raise ValueError(f"{name} must be finite, got {value}")
     return value

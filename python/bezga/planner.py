@@ -1,4 +1,4 @@
-"""The planner: the seed's GA over Bézier control points, run in the C++ core."""
+"""The planner: the paper's GA over Bézier control points, run in the C++ core."""
 
 from __future__ import annotations
 
@@ -11,41 +11,9 @@ from . import _core
 from ._arrays import as_float_array, as_int
 from .result import PlanResult
 from .robot import Robot
-from .scenario import GAConfig, Scenario
+from .scenario import GAConfig, Scenario, to_core_ga, to_core_scenario
 
 Progress = Callable[[int, float, float], bool | None]
-
-
-def _core_scenario(s: Scenario) -> _core.Scenario:
-    c = _core.Scenario()
-    c.start, c.goal, c.rpy, c.goal_rpy = s.start, s.goal, s.rpy, s.goal_rpy
-    c.points, c.arc_length = s.points, s.arc_length
-    c.obstacles = [_core.Box(b.min, b.max) for b in s.obstacles]
-    c.safe_distance, c.reduction = s.safe_distance, s.reduction
-    c.min_wrist_margin = s.min_wrist_margin
-    return c
-
-
-def _core_ga(g: GAConfig) -> _core.GAConfig:
-    c = _core.GAConfig()
-    for name in (
-        "population",
-        "generations",
-        "crossover",
-        "mutation",
-        "tournament",
-        "elite",
-        "bounds",
-        "seed",
-        "early_stop",
-        "mutation_operator",
-        "mutation_sigma",
-        "objective",
-        "refine",
-    ):
-        setattr(c, name, getattr(g, name))
-    c.threads = g.threads
-    return c
 
 
 MAX_SEGMENTS = 256
@@ -82,23 +50,23 @@ class Planner:
             raise TypeError(f"ga must be a bezga.GAConfig, got {type(ga).__name__}")
         self.robot, self.scenario, self.ga = robot, scenario, ga
         # The core checks what needs the robot: start and goal within reach and limits.
-        self._core = _core.Planner(robot._core, _core_scenario(scenario), _core_ga(ga))
+        self._core = _core.Planner(robot._core, to_core_scenario(scenario), to_core_ga(ga))
         # One cancel flag per running plan: with a single shared flag, a plan starting in one
         # thread cleared it and so swallowed a cancel() meant for a plan already running in another.
-        self._running: set = set()
+        self._running: set[_core.CancelFlag] = set()
         self._running_lock = threading.Lock()
 
     def plan(self, order: int = 3, segments: int | str = "auto", *, progress: Progress | None = None) -> PlanResult:
         """Run the GA for a Bézier curve of this order (1..10; 1 is the straight line).
 
-        ``segments`` (issue 11): ``"auto"`` (the default) or a count 1..256. With the executable
+        ``segments``: ``"auto"`` (the default) or a count 1..256. With the executable
         objective at a fixed orientation, ``"auto"`` plans one curve and, when that curve does not
         follow the roadmap's corridor (status would be "not-found"), a composite path: a
         C2-continuous chain of Bézier segments of order max(order, 3) through waypoints on the
         roadmap's polyline (2, 3, 4, 6, 8, ... segments until one is executable and clear). A
-        count n > 1 asks for that chain directly (order >= 3; no GA run). With the seed's
-        objective (or an orientation that changes, no roadmap) ``"auto"`` is one curve, exactly
-        as before, and n > 1 is refused.
+        count n > 1 asks for that chain directly (order >= 3; no GA run). With the paper's
+        objective (or an orientation that changes, no roadmap) ``"auto"`` is one curve and n > 1
+        is refused.
 
         A composite result has ``segments > 1``, ``order`` = its segments' order and
         ``control_points`` of shape (segments, order + 1, 3), segment s's last point being segment
@@ -120,11 +88,11 @@ class Planner:
         with self._running_lock:
             self._running.add(flag)
         try:
-            fields, pending = self._core.plan(order, segments, progress, flag)
+            core_result, pending = self._core.plan(order, segments, progress, flag)
         finally:
             with self._running_lock:
                 self._running.discard(flag)
-        result = PlanResult(**fields, scenario=self.scenario)
+        result = PlanResult.from_core(core_result, self.scenario)
         if pending is not None:
             pending.partial_result = result
             raise pending
@@ -141,11 +109,11 @@ class Planner:
         points, _ = as_float_array(control_points, "control_points", (3,))
         if not 2 <= len(points) <= 11:
             raise ValueError(f"control_points must have 2 to 11 rows (order 1 to 10), got {len(points)}")
-        return PlanResult(**self._core.evaluate(points), scenario=self.scenario)
+        return PlanResult.from_core(self._core.evaluate(points), self.scenario)
 
     def straight_line(self) -> PlanResult:
         """The analysis of the straight line from start to goal (order 1)."""
-        return PlanResult(**self._core.straight_line(), scenario=self.scenario)
+        return PlanResult.from_core(self._core.straight_line(), self.scenario)
 
     def __repr__(self) -> str:
         return f"Planner({self.robot!r}, {self.scenario!r}, {self.ga!r})"

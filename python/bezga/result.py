@@ -18,8 +18,8 @@ EXECUTABLE, INFEASIBLE, NOT_FOUND = STATUSES
 
 
 def score_text(objective: str, value: float) -> str:
-    """An objective's score in words: ``"fitness (7) 956"`` for the seed's objective; for the
-    executable one its band (cpp/include/bezga/objective_executable.hpp), e.g. ``"one branch, clear;
+    """An objective's score in words: ``"fitness (7) 956"`` for the paper's objective; for the
+    executable one its band (cpp/include/bezga/planning/objective_executable.hpp), e.g. ``"one branch, clear;
     joint length 3.5 rad"``. A band is the objective's ranking, not the status: only ``status``
     says whether a path is executable."""
     if objective != "executable":
@@ -45,9 +45,13 @@ class PlanResult:
     inclusive. ``available`` counts the paper's four configurations; ``available8`` the eight IK branches.
 
     ``segments`` is 1 for one Bézier curve, whose ``control_points`` are (order + 1, 3); a composite
-    path (issue 11, ``Planner.plan(order, segments=...)``) has ``segments > 1`` and ``control_points``
+    path (``Planner.plan(order, segments=...)``) has ``segments > 1`` and ``control_points``
     of shape (segments, order + 1, 3): a C2 chain of order-``order`` curves, each segment's last
     point the next one's first. ``path`` is (n, 3) either way.
+
+    A result of the core (``from_core``) holds the core's arrays as read-only NumPy views of its
+    own storage, without a copy; one built by hand (``PlanResult(**fields)``, as a log reader does)
+    holds the arrays it is given.
     """
 
     order: int
@@ -71,17 +75,17 @@ class PlanResult:
     min_clearance: np.ndarray = field(repr=False)  # (boxes,) metres, 0 when the path enters a box
     near_obstacle: np.ndarray = field(repr=False)  # (n,) bool: point within the safe distance of some box
     points_near_obstacles: int  # near_obstacle.sum()
-    objective: str  # "paper"
+    objective: str  # "paper" or "executable"
     evaluations: int  # objective evaluations computed (the rest came from the GA's cache)
     wall_time: float  # seconds
     threads: int
     seed: int
-    # The status (cpp/include/bezga/status.hpp), for every result of both objectives: "executable" (a
+    # The status (cpp/include/bezga/planning/status.hpp), for every result of both objectives: "executable" (a
     # controller may run the path as planned), "infeasible" (the roadmap proved no executable path
     # exists; reason says why) or "not-found" (reason says what the path lacks, in numbers).
     status: str = NOT_FOUND
     reason: str = ""
-    verdict_code: str = ""  # the roadmap's code (cpp/include/bezga/roadmap.hpp); "" without a roadmap
+    verdict_code: str = ""  # the roadmap's code (cpp/include/bezga/planning/roadmap.hpp); "" without a roadmap
     warnings: tuple[str, ...] = ()  # each once: pieces left out of the clearance, the roadmap's notes
     roadmap_time: float = 0.0  # s
     segments: int = 1  # 1: one curve; > 1: a composite path (C2 chain), control_points (segments, order + 1, 3)
@@ -101,7 +105,13 @@ class PlanResult:
     # built by hand.
     scenario: Scenario | None = field(default=None, repr=False)
 
-    def __post_init__(self):
+    @classmethod
+    def from_core(cls, core: _core.PlanResult, scenario: Scenario | None = None) -> PlanResult:
+        """The result of the core's ``_core.PlanResult``, field by field under the same names (its
+        arrays are read-only views of the core's storage, no copy), planned for ``scenario``."""
+        return cls(**{f.name: getattr(core, f.name) for f in fields(cls) if f.name != "scenario"}, scenario=scenario)
+
+    def __post_init__(self) -> None:
         if self.status not in STATUSES:
             raise ValueError(f"status must be one of {', '.join(STATUSES)}, got {self.status!r}")
         if isinstance(self.warnings, str):

@@ -7,7 +7,7 @@ A grid of tool positions (step ``resolution``, default 3 cm) over the arm's reac
 the joint angles from the SIMD batch kernel, edges between neighbours whose joints move
 continuously, the whole arm's moving links and the tool kept clear of the boxes; A* from A to B
 and every path found checked by the executable rule before it is returned. The C++ header
-``cpp/include/bezga/roadmap.hpp`` has the definitions and every verdict code.
+``cpp/include/bezga/planning/roadmap.hpp`` has the definitions and every verdict code.
 
 A proof can be cross-checked: ``counterexample(robot, scene)`` looks for an executable, clear path
 where the roadmap says there is none (the straight line, then the executable objective's GA).
@@ -24,7 +24,7 @@ import numpy as np
 from . import _core
 from ._arrays import as_float, as_int
 from .robot import BRANCHES, Robot
-from .scenario import Scenario
+from .scenario import Scenario, to_core_scenario
 
 __all__ = ["DEFAULT_RESOLUTION", "Roadmap", "counterexample", "roadmap"]
 
@@ -77,8 +77,6 @@ def roadmap(
     ``resolution`` (m) is the grid step, None for the default. ``rate`` (rad/m) is the largest joint
     move per metre an edge may make. The scene's orientation must be fixed (``goal_rpy`` None or rpy).
     """
-    from .planner import _core_scenario
-
     if not isinstance(robot, Robot):
         raise TypeError(f"robot must be a bezga.Robot, got {type(robot).__name__}")
     if not isinstance(scene, Scenario):
@@ -94,7 +92,7 @@ def roadmap(
     max_rounds = as_int(max_rounds, "max_rounds")
     if max_rounds < 1:
         raise ValueError(f"max_rounds must be at least 1, got {max_rounds}")
-    fields = _core.roadmap(robot._core, _core_scenario(scene), h, rate, max_rounds, bool(cache))
+    fields = _core.roadmap(robot._core, to_core_scenario(scene), h, rate, max_rounds, bool(cache))
     fields["warnings"] = tuple(fields["warnings"])
     return Roadmap(**fields)
 

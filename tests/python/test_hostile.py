@@ -1387,12 +1387,12 @@ def test_a_box_beyond_the_coordinate_range_is_refused_naming_it(far):
     with pytest.raises(ValueError, match=r"box: x min must be at most 1e\+06 m in magnitude, got 1e\+(160|300)"):
         bezga.Box((far, 0, 0), (far + 1, 1, 1))
     from bezga import _core
-    from bezga.planner import _core_ga, _core_scenario
+    from bezga.scenario import to_core_ga, to_core_scenario
 
-    scene = _core_scenario(bezga.Scenario())  # the core's own check, for C++ users and past the Python Box
+    scene = to_core_scenario(bezga.Scenario())  # the core's own check, for C++ users and past the Python Box
     scene.obstacles = [_core.Box((far, 0, 0), (far + 1, 1, 1))]
     with pytest.raises(ValueError, match=r"scenario.obstacles\[0\]: x min must be at most 1e\+06 m in magnitude"):
-        _core.Planner(bezga.Robot.preset("paper-limited")._core, scene, _core_ga(bezga.GAConfig()))
+        _core.Planner(bezga.Robot.preset("paper-limited")._core, scene, to_core_ga(bezga.GAConfig()))
 
 
 def test_omp_num_threads_beyond_the_bound_is_refused_naming_it(tmp_path):

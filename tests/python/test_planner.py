@@ -160,9 +160,9 @@ def test_an_exception_in_progress_propagates_with_the_partial_result(limited, se
         (
             lambda: bezga.GAConfig(crossover=1.5),
             ValueError,
-            r"crossover is a probability and must be in \[0, 1\], got 1.5",
+            r"crossover must be between 0 and 1, got 1.5",
         ),
-        (lambda: bezga.GAConfig(mutation=-0.1), ValueError, "mutation is a probability"),
+        (lambda: bezga.GAConfig(mutation=-0.1), ValueError, "mutation must be between 0 and 1, got -0.1"),
         (lambda: bezga.GAConfig(tournament=101), ValueError, "tournament must be between 1 and population"),
         (lambda: bezga.GAConfig(elite=100), ValueError, "elite must be between 0"),
         (lambda: bezga.GAConfig(bounds=math.nan), ValueError, "bounds must be finite"),
@@ -173,7 +173,7 @@ def test_an_exception_in_progress_propagates_with_the_partial_result(limited, se
         (
             lambda: bezga.Scenario(start=SEED_A, goal=SEED_B, safe_distance=-0.1),
             ValueError,
-            "safe_distance must be at least 0",
+            "safe_distance must be finite and at least 0, got -0.1",
         ),
         (lambda: bezga.Scenario(start=SEED_A, goal=SEED_B, reduction=math.inf), ValueError, "reduction must be finite"),
         (lambda: bezga.Box((0, 0.1, -0.3), (-0.2, 0.5, 0.6)), ValueError, "box: x min 0 is above max -0.2"),
