@@ -5,6 +5,8 @@
 >>> q, valid = robot.ik(robot.fk([0.1, -0.5, 0.4, 0.2, 0.8, 0.0]))
 """
 
+from typing import TYPE_CHECKING
+
 from . import _core, _moved
 from .executable import ExecutableReport, analyse_path
 from .io.log import read_log, read_trajectory
@@ -26,7 +28,8 @@ from .survey import Survey, format_runs, runs, straight_line, survey
 from .trajectory import Trajectory, time_parameterize
 
 _moved.install()
-__getattr__ = _moved.module_getattr
+if not TYPE_CHECKING:  # the 0.1 module paths (bezga.plots, ...) are no part of the typed API
+    __getattr__ = _moved.module_getattr
 
 __version__ = _core.__version__
 simd_variant = _core.simd_variant

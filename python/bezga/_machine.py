@@ -1,4 +1,4 @@
-"""What this machine can hold: a run is refused with its estimate before it allocates (issue 15)."""
+"""What this machine can hold: a run is refused with its estimate before it allocates."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ __all__ = ["available_memory_bytes", "check_fits"]
 
 def available_memory_bytes() -> int | None:
     """MemAvailable from /proc/meminfo (Linux), else free physical pages; None when unknown.
-    The core's check (cpp/src/memory.cpp) reads the same."""
+    The core's check (cpp/src/planning/plan_size.cpp) reads the same."""
     try:
         with open("/proc/meminfo", "rb") as f:
             for line in f:

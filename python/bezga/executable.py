@@ -1,9 +1,9 @@
-"""Can the arm follow a path in one continuous joint motion? The executable-path analysis (issue 5).
+"""Can the arm follow a path in one continuous joint motion? The executable-path analysis.
 
     >>> report = bezga.analyse_path(robot, result.path, obstacles=scene.obstacles)
     >>> report.executable, report.best_branch_name, report.arm_clearance
 
-Definitions (the C++ header cpp/include/bezga/executable.hpp has them in full):
+Definitions (the C++ header cpp/include/bezga/analysis/executable.hpp has them in full):
 
 - Branch continuity: for each of the eight IK branches, walk the path solving the branch at each
   point with the previous point's angles as the reference (2π alternatives within limits nearest
@@ -21,7 +21,7 @@ Definitions (the C++ header cpp/include/bezga/executable.hpp has them in full):
 - Whole-arm clearance along the best stretch: the links as capsules (``Robot.link_radii``)
   against every box with FCL; negative = penetrating.
 - Orientation: the slerp from R(rpy) at A to R(goal_rpy) at B, point i at s = i / (n - 1).
-- Between the samples (issue 11): a controller moving linearly in joint space from point i's
+- Between the samples: a controller moving linearly in joint space from point i's
   angles to point i + 1's must keep the tool within ``position_precision`` (default 1 mm) and
   ``orientation_precision`` (default 0.5°) of the chord between the two points and the slerp
   between their orientations: checked at the joint-space midpoint (MoveIt's test) and the
@@ -63,9 +63,9 @@ class ExecutableReport:
     coverage: float  # of the best branch, in [0, 1]
     branch_coverage: np.ndarray = field(repr=False)  # (8,)
     stretch: tuple[int, int] = (-1, -1)  # the best branch's stretch, (first, last) inclusive
-    joint_angles: np.ndarray = field(repr=False, default=None)  # (n, 6) rad along the best branch, NaN outside
+    joint_angles: np.ndarray | None = field(repr=False, default=None)  # (n, 6) rad along the best branch, NaN outside
     largest_step: float = 0.0  # rad, within the stretch
-    largest_step_per_joint: np.ndarray = field(repr=False, default=None)  # (6,)
+    largest_step_per_joint: np.ndarray | None = field(repr=False, default=None)  # (6,)
     joint_length: float = 0.0  # rad, sum of |Δq| within the stretch
     cartesian_length: float = 0.0  # m, of the whole path
     max_joint_step: float = 0.0  # rad, the limit used
@@ -79,7 +79,7 @@ class ExecutableReport:
     arm_clearance_index: int = -1
     arm_clearance_link: int = -1  # 0..5 = link 1..6
     arm_clearance_box: int = -1
-    clearance: np.ndarray = field(repr=False, default=None)  # (n,) m per point, NaN outside the stretch
+    clearance: np.ndarray | None = field(repr=False, default=None)  # (n,) m per point, NaN outside the stretch
     position_precision: float = 1e-3  # m, the limit used between samples
     orientation_precision: float = math.radians(0.5)  # rad
     position_deviation: float = 0.0  # m, the largest found between samples of the stretch
@@ -97,7 +97,7 @@ class ExecutableReport:
     @property
     def verdict(self) -> str:
         """ "yes" only when executable with the tool at least δ from every box and no link penetrating one;
-        "executable, colliding (...)" when executable but not that; else "no" (issue 11)."""
+        "executable, colliding (...)" when executable but not that; else "no"."""
         if not self.executable:
             return "no"
         if self.tool_clearance >= self.safe_distance and not self.arm_clearance <= 0:
@@ -122,7 +122,8 @@ class ExecutableReport:
     def summary(self) -> str:
         first, last = self.stretch
         if self.best_branch < 0:
-            return f"not executable: no IK branch is valid at any point ({len(self.clearance)} points)"
+            points = 0 if self.clearance is None else len(self.clearance)
+            return f"not executable: no IK branch is valid at any point ({points} points)"
         if self.executable:
             head = "executable"
         elif self.coverage == 1:

@@ -94,7 +94,7 @@ class Planner:
                 self._running.discard(flag)
         result = PlanResult.from_core(core_result, self.scenario)
         if pending is not None:
-            pending.partial_result = result
+            pending.partial_result = result  # type: ignore[attr-defined]  # the generations done, for the caller
             raise pending
         return result
 

@@ -68,7 +68,7 @@ class Robot:
     θ_i = s_i q_i + offset_i with joint signs s_i = ±1 (a reversed joint). Metres and radians.
     Limits are inclusive and apply to q. ``fk``, ``ik`` and everything built on them work in the
     world frame with the tool: pose = base · mount · A_1…A_6 · flange · tool (``with_base``,
-    ``with_tool``; mount and flange are what ``from_urdf`` derives). See cpp/include/bezga/robot.hpp.
+    ``with_tool``; mount and flange are what ``from_urdf`` derives). See cpp/include/bezga/kinematics/robot.hpp.
     """
 
     __slots__ = ("_core",)
@@ -167,7 +167,7 @@ class Robot:
     @classmethod
     def preset(cls, name: str) -> Robot:
         """``"paper"`` (the seed's Table 2, limits [-π, π]), ``"paper-limited"`` (docs/paper.md reading 4), or an
-        industrial arm: ``Robot.preset_names()`` lists them (sources in cpp/src/robot_presets.cpp)."""
+        industrial arm: ``Robot.preset_names()`` lists them (sources in cpp/src/kinematics/robot_presets.cpp)."""
         _check_name(name, "preset name")
         return cls(_core.Robot.preset(name))
 
@@ -205,7 +205,7 @@ class Robot:
                         raise ValueError(f"opw: {exc}") from None
                     opw = {**opw, "offsets": [x / scale for x in opw["offsets"]]}  # radians there, whatever `unit` says
                 robot = cls.from_opw(
-                    *(opw[k] for k in _OPW_LENGTHS),
+                    **{k: opw[k] for k in _OPW_LENGTHS},
                     offsets=angles(opw.get("offsets")),
                     signs=opw.get("sign_corrections"),
                     lower=angles(limits["lower"]),
@@ -214,19 +214,18 @@ class Robot:
                 )
             else:
                 dh = table["dh"]
+
+                def vector(key: str, value) -> tuple[float, ...]:
+                    return as_vector(value, f"robot.{key}", 6)
+
                 robot = cls(
                     _core.Robot(
-                        *(
-                            as_vector(v, f"robot.{k}", 6)
-                            for k, v in (
-                                ("alpha", angles(dh["alpha"])),
-                                ("a", dh["a"]),
-                                ("d", dh["d"]),
-                                ("lower", angles(limits["lower"])),
-                                ("upper", angles(limits["upper"])),
-                                ("offset", angles(dh.get("offset", [0.0] * 6))),
-                            )
-                        ),
+                        vector("alpha", angles(dh["alpha"])),
+                        vector("a", dh["a"]),
+                        vector("d", dh["d"]),
+                        vector("lower", angles(limits["lower"])),
+                        vector("upper", angles(limits["upper"])),
+                        vector("offset", angles(dh.get("offset", [0.0] * 6))),
                         name,
                         None if "signs" not in table else list(as_vector(table["signs"], "robot.signs", 6)),
                     )
@@ -434,7 +433,7 @@ class Robot:
         v = as_bool_array(valid, "valid")
         if v.ndim == 0 or v.shape[-1] != 8:
             raise ValueError(f"valid must have a last axis of 8 branches, got shape {v.shape}")
-        return v.reshape(*v.shape[:-1], 4, 2).any(axis=-1)
+        return np.asarray(v.reshape(*v.shape[:-1], 4, 2).any(axis=-1))
 
     def validity(self, points, rpy=(0.0, 0.0, 0.0)) -> np.ndarray:
         """Eight-branch validity (N, 8) of tool positions (N, 3) at one orientation: the batch kernel."""

@@ -5,7 +5,7 @@
     >>> traj.t, traj.q, traj.qd, traj.qdd, traj.duration, traj.tool_speed
 
 The method (Pham & Pham, "A New Approach to Time-Optimal Path Parameterization based on
-Reachability Analysis", IEEE T-RO 2018) and every definition are in cpp/include/bezga/trajectory.hpp:
+Reachability Analysis", IEEE T-RO 2018) and every definition are in cpp/include/bezga/trajectory/trajectory.hpp:
 a not-a-knot cubic spline through the joint samples gives q'(s) and q''(s); per-joint velocity and
 acceleration limits (the robot's ``max_velocity`` and ``max_acceleration`` unless overridden) and
 an optional maximum tool speed are enforced at every grid point; the motion starts and ends at

@@ -1,0 +1,490 @@
+"""Types of bezga._core, the C++ core's bindings (cpp/bindings/).
+
+First drafted by pybind11-stubgen from the built module, then typed by hand where the draft says
+only ``tuple``, ``dict`` or ``list``. tests/python/test_boundary.py fails when the module exports a
+name this stub lacks, or this stub names one the module lacks.
+"""
+
+from __future__ import annotations
+
+import collections.abc
+import typing
+
+import numpy
+import numpy.typing
+
+__all__: list[str] = [
+    "BRANCHES",
+    "Box",
+    "CONFIGURATIONS",
+    "CancelFlag",
+    "DEFAULT_CONTROLLER_RATE",
+    "DEFAULT_MIN_WRIST_MARGIN",
+    "DEFAULT_ROADMAP_RESOLUTION",
+    "ELBOW_SINGULAR",
+    "GAConfig",
+    "LIMIT_TOLERANCE",
+    "MAX_CONTROLLER_RATE",
+    "MAX_OBSTACLE_COORDINATE",
+    "MAX_POINTS",
+    "MAX_THREADS",
+    "OBJECTIVES",
+    "PlanResult",
+    "Planner",
+    "ROTATION_TOLERANCE",
+    "Robot",
+    "SHOULDER_SINGULAR",
+    "STATUSES",
+    "Scenario",
+    "WRIST_SINGULAR",
+    "analyse_path",
+    "arm_clearance",
+    "cubic_spline",
+    "default_max_joint_step",
+    "plan_memory_bytes",
+    "resolve_threads",
+    "roadmap",
+    "rpy_to_rotation",
+    "simd_variant",
+    "time_parameterize",
+]
+
+class Robot:
+    @staticmethod
+    def from_opw(
+        lengths: collections.abc.Mapping[str, typing.SupportsFloat | typing.SupportsIndex],
+        offsets: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+        signs: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+        lower: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+        upper: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+        name: str = "custom",
+    ) -> Robot: ...
+    @staticmethod
+    def from_urdf(path: str, base_link: str = "", tip_link: str = "") -> Robot: ...
+    @staticmethod
+    def preset(name: str) -> Robot: ...
+    @staticmethod
+    def preset_names() -> list[str]: ...
+    def __init__(
+        self,
+        alpha: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+        a: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+        d: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+        lower: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+        upper: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+        offset: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+        name: str = "custom",
+        signs: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex] | None = None,
+    ) -> None: ...
+    def fk(
+        self,
+        q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        all_frames: bool = False,
+        out: numpy.ndarray[typing.Any, numpy.dtype[typing.Any]] | None = None,
+    ) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]: ...
+    def frames(
+        self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"]
+    ) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]]: ...
+    def ik(
+        self,
+        poses: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        reference: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None,
+        out: tuple[numpy.ndarray, ...] | None = None,
+    ) -> tuple[numpy.ndarray, numpy.ndarray, numpy.ndarray, numpy.ndarray]: ...
+    def nearest_alternative(
+        self,
+        q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"],
+        reference: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"],
+    ) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]: ...
+    def reach_excess(
+        self,
+        rotation: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"],
+        position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"],
+    ) -> float: ...
+    def validity(
+        self,
+        rotation: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"],
+        points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+    ) -> numpy.typing.NDArray[numpy.bool]: ...
+    def with_base(self, base: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"]) -> Robot: ...
+    def with_joint_speed_limits(
+        self,
+        velocity: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+        acceleration: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+    ) -> Robot: ...
+    def with_link_capsules(
+        self,
+        capsules: collections.abc.Sequence[
+            tuple[
+                typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"],
+                typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"],
+                typing.SupportsFloat | typing.SupportsIndex,
+            ]
+            | None
+        ],
+    ) -> Robot: ...
+    def with_link_radii(
+        self, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]
+    ) -> Robot: ...
+    def with_mount_and_flange(
+        self,
+        mount: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"],
+        flange: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"],
+    ) -> Robot: ...
+    def with_tool(self, tool: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"]) -> Robot: ...
+    def within_limits(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"]) -> bool: ...
+    @property
+    def a(self) -> list[float]: ...
+    @property
+    def alpha(self) -> list[float]: ...
+    @property
+    def base(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]: ...
+    @property
+    def d(self) -> list[float]: ...
+    @property
+    def flange(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]: ...
+    @property
+    def link_capsules(
+        self,
+    ) -> list[
+        tuple[
+            typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"],
+            typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"],
+            float,
+        ]
+        | None
+    ]: ...
+    @property
+    def link_radii(self) -> list[float]: ...
+    @property
+    def lower(self) -> list[float]: ...
+    @property
+    def max_acceleration(self) -> list[float]: ...
+    @property
+    def max_velocity(self) -> list[float]: ...
+    @property
+    def mount(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def offset(self) -> list[float]: ...
+    @property
+    def signs(self) -> list[float]: ...
+    @property
+    def tool(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]: ...
+    @property
+    def upper(self) -> list[float]: ...
+
+class PlanResult:
+    """
+    One plan's result as the core made it; bezga.PlanResult reads it field by field.
+    """
+    @property
+    def available(self) -> numpy.typing.NDArray[numpy.bool_]: ...
+    @property
+    def available8(self) -> numpy.typing.NDArray[numpy.bool_]: ...
+    @property
+    def best_branch(self) -> int: ...
+    @property
+    def best_fitness(self) -> float: ...
+    @property
+    def best_generation(self) -> int: ...
+    @property
+    def clearance(self) -> float: ...
+    @property
+    def clearance_box(self) -> int: ...
+    @property
+    def clearance_index(self) -> int: ...
+    @property
+    def clearance_link(self) -> int: ...
+    @property
+    def control_points(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def coverage(self) -> float: ...
+    @property
+    def evaluations(self) -> int: ...
+    @property
+    def feasible(self) -> bool: ...
+    @property
+    def fitness_history(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def gaps(self) -> int: ...
+    @property
+    def generations_run(self) -> int: ...
+    @property
+    def interrupted(self) -> bool: ...
+    @property
+    def joint_angles(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def mean_fitness_history(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def min_clearance(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def min_wrist_margin(self) -> float: ...
+    @property
+    def near_obstacle(self) -> numpy.typing.NDArray[numpy.bool_]: ...
+    @property
+    def objective(self) -> str: ...
+    @property
+    def order(self) -> int: ...
+    @property
+    def path(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def points_near_obstacles(self) -> int: ...
+    @property
+    def reason(self) -> str: ...
+    @property
+    def roadmap_time(self) -> float: ...
+    @property
+    def route(self) -> numpy.typing.NDArray[numpy.int64]: ...
+    @property
+    def route_configuration(self) -> numpy.typing.NDArray[numpy.int64]: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def segments(self) -> int: ...
+    @property
+    def status(self) -> str: ...
+    @property
+    def switches(self) -> int: ...
+    @property
+    def threads(self) -> int: ...
+    @property
+    def tool_clearance(self) -> float: ...
+    @property
+    def total_available(self) -> int: ...
+    @property
+    def verdict_code(self) -> str: ...
+    @property
+    def wall_time(self) -> float: ...
+    @property
+    def warnings(self) -> tuple[str, ...]: ...
+    @property
+    def within_precision(self) -> bool: ...
+    @property
+    def wrist_margin(self) -> float: ...
+    @property
+    def wrist_margin_index(self) -> int: ...
+
+class Box:
+    def __init__(
+        self,
+        min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"],
+        max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"],
+    ) -> None: ...
+    def validate(self) -> None:
+        """
+        ValueError naming the corner unless every coordinate is finite, at most MAX_OBSTACLE_COORDINATE in magnitude, and min <= max on every axis.
+        """
+    @property
+    def max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]: ...
+    @max.setter
+    def max(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None: ...
+    @property
+    def min(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]: ...
+    @min.setter
+    def min(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None: ...
+
+class Scenario:
+    arc_length: bool
+    def __init__(self) -> None: ...
+    def validate(self) -> None:
+        """
+        ValueError naming the field (scenario.points, ...) unless the scenario is valid; the checks that need no robot (Planner checks start and goal against the robot).
+        """
+    @property
+    def goal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]: ...
+    @goal.setter
+    def goal(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None: ...
+    @property
+    def goal_rpy(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"] | None: ...
+    @goal_rpy.setter
+    def goal_rpy(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] | None) -> None: ...
+    @property
+    def min_wrist_margin(self) -> float: ...
+    @min_wrist_margin.setter
+    def min_wrist_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def obstacles(self) -> list[Box]: ...
+    @obstacles.setter
+    def obstacles(self, arg0: collections.abc.Sequence[Box]) -> None: ...
+    @property
+    def points(self) -> int: ...
+    @points.setter
+    def points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    @property
+    def reduction(self) -> float: ...
+    @reduction.setter
+    def reduction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def rpy(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]: ...
+    @rpy.setter
+    def rpy(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None: ...
+    @property
+    def safe_distance(self) -> float: ...
+    @safe_distance.setter
+    def safe_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def start(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]: ...
+    @start.setter
+    def start(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None: ...
+
+class GAConfig:
+    mutation_operator: str
+    objective: str
+    refine: bool
+    def __init__(self) -> None: ...
+    def validate(self) -> None:
+        """
+        ValueError naming the field (ga.population, ...).
+        """
+    @property
+    def bounds(self) -> float: ...
+    @bounds.setter
+    def bounds(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def crossover(self) -> float: ...
+    @crossover.setter
+    def crossover(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def early_stop(self) -> int: ...
+    @early_stop.setter
+    def early_stop(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    @property
+    def elite(self) -> int: ...
+    @elite.setter
+    def elite(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    @property
+    def generations(self) -> int: ...
+    @generations.setter
+    def generations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    @property
+    def mutation(self) -> float: ...
+    @mutation.setter
+    def mutation(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def mutation_sigma(self) -> float: ...
+    @mutation_sigma.setter
+    def mutation_sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def population(self) -> int: ...
+    @population.setter
+    def population(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    @property
+    def seed(self) -> int: ...
+    @seed.setter
+    def seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    @property
+    def threads(self) -> int: ...
+    @threads.setter
+    def threads(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    @property
+    def tournament(self) -> int: ...
+    @tournament.setter
+    def tournament(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+
+class CancelFlag:
+    def __init__(self) -> None: ...
+    def clear(self) -> None: ...
+    def is_set(self) -> bool: ...
+    def set(self) -> None: ...
+
+class Planner:
+    def __init__(self, robot: Robot, scenario: Scenario, config: GAConfig) -> None: ...
+    def evaluate(
+        self, control_points: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"]
+    ) -> PlanResult: ...
+    def plan(
+        self,
+        order: typing.SupportsInt | typing.SupportsIndex,
+        segments: typing.SupportsInt | typing.SupportsIndex,
+        progress: collections.abc.Callable[[int, float, float], bool | None] | None,
+        cancel: CancelFlag,
+    ) -> tuple[PlanResult, BaseException | None]: ...
+    def straight_line(self) -> PlanResult: ...
+
+def analyse_path(
+    robot: Robot,
+    points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+    start_rotation: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"],
+    goal_rotation: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"],
+    boxes: collections.abc.Sequence[Box],
+    max_joint_step: typing.SupportsFloat | typing.SupportsIndex,
+    wrist_crossing: bool,
+    position_precision: typing.SupportsFloat | typing.SupportsIndex,
+    orientation_precision: typing.SupportsFloat | typing.SupportsIndex,
+) -> dict[str, typing.Any]: ...
+def arm_clearance(
+    robot: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], boxes: collections.abc.Sequence[Box]
+) -> numpy.typing.NDArray[numpy.float64]: ...
+def cubic_spline(
+    s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+    y: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+    at: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+) -> tuple[numpy.ndarray, numpy.ndarray, numpy.ndarray]: ...
+def default_max_joint_step(points: typing.SupportsInt | typing.SupportsIndex) -> float: ...
+def plan_memory_bytes(
+    population: typing.SupportsInt | typing.SupportsIndex,
+    order: typing.SupportsInt | typing.SupportsIndex,
+    points: typing.SupportsInt | typing.SupportsIndex,
+    threads: typing.SupportsInt | typing.SupportsIndex,
+) -> int: ...
+def resolve_threads(threads: typing.SupportsInt | typing.SupportsIndex) -> int:
+    """
+    The GA threads a run uses: threads, or OpenMP's default (OMP_NUM_THREADS) for 0, at most 1024.
+    """
+
+def roadmap(
+    robot: Robot,
+    scenario: Scenario,
+    resolution: typing.SupportsFloat | typing.SupportsIndex,
+    rate: typing.SupportsFloat | typing.SupportsIndex,
+    max_rounds: typing.SupportsInt | typing.SupportsIndex,
+    use_cache: bool,
+) -> dict[str, typing.Any]: ...
+def rpy_to_rotation(
+    roll: typing.SupportsFloat | typing.SupportsIndex,
+    pitch: typing.SupportsFloat | typing.SupportsIndex,
+    yaw: typing.SupportsFloat | typing.SupportsIndex,
+) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]: ...
+def simd_variant() -> str:
+    """
+    The instruction set the batch IK kernel runs on this machine.
+    """
+
+def time_parameterize(
+    robot: Robot,
+    q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+    s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None,
+    max_velocity: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+    max_acceleration: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+    max_tool_speed: typing.SupportsFloat | typing.SupportsIndex,
+    rate: typing.SupportsFloat | typing.SupportsIndex,
+) -> dict[str, typing.Any]: ...
+
+BRANCHES: list[str] = [
+    "front-up-noflip",
+    "front-up-flip",
+    "front-down-noflip",
+    "front-down-flip",
+    "back-up-noflip",
+    "back-up-flip",
+    "back-down-noflip",
+    "back-down-flip",
+]
+CONFIGURATIONS: list[str] = ["front-up", "front-down", "back-up", "back-down"]
+DEFAULT_CONTROLLER_RATE: float = 250.0
+DEFAULT_MIN_WRIST_MARGIN: float = 0.0005
+DEFAULT_ROADMAP_RESOLUTION: float = 0.03
+ELBOW_SINGULAR: int = 4
+LIMIT_TOLERANCE: float = 1e-12
+MAX_CONTROLLER_RATE: float = 100000.0
+MAX_OBSTACLE_COORDINATE: float = 1000000.0
+MAX_POINTS: int = 10000000
+MAX_THREADS: int = 1024
+OBJECTIVES: tuple[str, ...] = ("paper", "executable")
+ROTATION_TOLERANCE: float = 1e-06
+SHOULDER_SINGULAR: int = 2
+STATUSES: tuple[str, ...] = ("executable", "infeasible", "not-found")
+WRIST_SINGULAR: int = 1
+__version__: str = "0.1.0"
