@@ -1,4 +1,4 @@
-"""Composite paths (issue 11): Planner.plan(order, segments=...), C2 chains through the roadmap's
+"""Composite paths: Planner.plan(order, segments=...), C2 chains through the roadmap's
 polyline, their shapes, logs and summaries."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Determinism under load (issue 6; docs/reliability.md): the same seed gives bit-identical
+"""Determinism under load (docs/reliability.md): the same seed gives bit-identical
 PlanResults whatever the OpenMP thread count (OMP_NUM_THREADS in a fresh process, so that the
 runtime reads it, and GAConfig(threads=...)), and with the other core kept busy.
 

@@ -1,4 +1,4 @@
-"""The executable-path analysis from Python (issue 5): continuity, orientation, whole-arm clearance, bad input."""
+"""The executable-path analysis from Python: continuity, orientation, whole-arm clearance, bad input."""
 
 import math
 import types
@@ -81,7 +81,7 @@ def test_arm_clearance_matches_the_fcl_report(limited):
     assert (thin.arm_clearance(r.joint_angles, boxes) > fast).all()
 
 
-# -- between the samples (issue 11) ----------------------------------------------------------------
+# -- between the samples --------------------------------------------------------------------------
 
 
 def test_coarse_arc_leaves_the_path_between_samples(limited):
@@ -194,7 +194,7 @@ def test_bad_input_names_the_field(limited):
         bezga.Robot.from_dict(table)
 
 
-def test_run_file_keys_for_issue_5(limited):
+def test_run_file_keys_of_the_executable_analysis(limited):
     from bezga.io.config import ConfigError, parse_config
 
     robot = {**limited.to_dict(), "link_radii": [0.1, 0.1, 0.1, 0.05, 0.05, 0.0]}

@@ -1,4 +1,4 @@
-"""The `executable` objective (issue 5): executable paths on the seed's cases, checked by the independent analysis."""
+"""The `executable` objective: executable paths on the paper's cases, checked by the independent analysis."""
 
 import dataclasses
 

@@ -1,4 +1,4 @@
-"""Memory (issue 6; docs/reliability.md): planning 1,000 small problems in a loop does not grow
+"""Memory (docs/reliability.md): planning 1,000 small problems in a loop does not grow
 resident memory. LeakSanitizer covers the C++ suite (scripts/test.sh, ASan build); this covers
 the bindings and the Python layer around them.
 """

@@ -1,4 +1,4 @@
-"""Thread safety (issue 6; docs/reliability.md): Planner.plan, Robot.ik and Robot.fk called from
+"""Thread safety (docs/reliability.md): Planner.plan, Robot.ik and Robot.fk called from
 several Python threads at once give exactly, bit for bit, the results of sequential calls, and
 the GIL is really released while the core works (shown by overlap in time, not by speed).
 """
