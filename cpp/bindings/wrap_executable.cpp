@@ -1,5 +1,6 @@
 // The executable-path analysis and whole-arm clearance (executable.hpp, capsules.hpp), with
 // the GIL released; python/bezga/executable.py words the argument errors and builds the report.
+#include <algorithm>
 #include <vector>
 
 #include "bezga/analysis/executable.hpp"
@@ -80,6 +81,34 @@ pyb::array_t<double> arm_clearance(const Robot& robot, const DoubleArray& q, con
   return out;
 }
 
+// q (N, 6) -> the capsules the clearance above checks, in the world: ends (N, k, 2, 3), radius (k,)
+// and link (k,) 0..5. Their number k is the robot's, the same for every configuration.
+pyb::tuple arm_capsules(const Robot& robot, const DoubleArray& q) {
+  require_shape(q, "q", {6}, 2);
+  const pyb::ssize_t n = q.shape(0);
+  const ArmCapsuleModel model(robot);
+  const ArmCapsules first = model.at(Vector6d::Zero());
+  const pyb::ssize_t k = first.count;
+  pyb::array_t<double> ends({n, k, pyb::ssize_t(2), pyb::ssize_t(3)});
+  pyb::array_t<double> radius(k);
+  pyb::array_t<int> link(k);
+  for (pyb::ssize_t c = 0; c < k; ++c)
+    radius.mutable_at(c) = first.capsule[c].radius, link.mutable_at(c) = first.capsule[c].link;
+  double* o = ends.mutable_data();
+  const double* in = q.data();
+  {
+    pyb::gil_scoped_release release;
+    for (pyb::ssize_t i = 0; i < n; ++i) {
+      const ArmCapsules at = model.at(Eigen::Map<const Vector6d>(in + 6 * i));
+      for (pyb::ssize_t c = 0; c < k; ++c, o += 6) {
+        std::copy_n(at.capsule[c].a.data(), 3, o);
+        std::copy_n(at.capsule[c].b.data(), 3, o + 3);
+      }
+    }
+  }
+  return pyb::make_tuple(ends, radius, link);
+}
+
 }  // namespace
 
 void wrap_executable(pyb::module_& m) {
@@ -87,6 +116,7 @@ void wrap_executable(pyb::module_& m) {
         pyb::arg("goal_rotation"), pyb::arg("boxes"), pyb::arg("max_joint_step"), pyb::arg("wrist_crossing"),
         pyb::arg("position_precision"), pyb::arg("orientation_precision"));
   m.def("arm_clearance", &arm_clearance, pyb::arg("robot"), pyb::arg("q"), pyb::arg("boxes"));
+  m.def("arm_capsules", &arm_capsules, pyb::arg("robot"), pyb::arg("q"));
   m.def("default_max_joint_step", &default_max_joint_step, pyb::arg("points"));
 }
 
