@@ -14,7 +14,7 @@ per problem on stderr, naming the file, key or row, no traceback), 130 on Ctrl-C
 (after the interrupted run's log is written), 1 with a traceback and "please report" only for a bug
 in bezga. An option given twice is refused. Everything printed passes through ``_files.printable``:
 a name from a file never drives the terminal. This module only parses
-arguments and checks input; the work is in bezga.experiments.paper (the seed's experiments) and bezga.experiments.jobs (plan, survey).
+arguments and checks input; the work is in bezga.experiments.paper (the seed's experiments) and bezga.commands (plan, survey).
 """
 
 from __future__ import annotations
@@ -118,14 +118,14 @@ def _cmd_paper(args) -> int:
 
 
 def _cmd_plan(args) -> int:
-    from .experiments import jobs
+    from .commands.plan import check_plan, run_plan
     from .io.config import load_config
 
     with _user_input():
         config = load_config(args.file, _plan_overrides(args))
-        jobs.check_plan(config)  # reach, memory, log size: refused before any folder or file is made
+        check_plan(config)  # reach, memory, log size: refused before any folder or file is made
         out = _folder(args.out) if args.out is not None else _folder(str(config.output))
-        run = jobs.run_plan(config, out, quiet=args.quiet)
+        run = run_plan(config, out, quiet=args.quiet)
     if not args.quiet:
         for line in run.lines:
             print(line)
@@ -169,7 +169,8 @@ def _toml_value(text: str):
 
 
 def _cmd_survey(args) -> int:
-    from .experiments import jobs
+    from .commands.survey import run_survey
+    from .report.text import vector
     from .robot import Robot
     from .scenario import Scenario
     from .survey import why_none
@@ -185,9 +186,8 @@ def _cmd_survey(args) -> int:
         with _options("start", "goal", "rpy", "points"):
             s = Scenario(start=args.start, goal=args.goal, rpy=args.rpy, points=args.points)  # Scenario's checks
         out = _folder(args.out) if args.out else None
-        line, figures = jobs.run_survey(robot, s.start, s.goal, points=s.points, rpy=s.rpy, out=out)
-    vec = lambda v: "(" + ", ".join(f"{x:g}" for x in v) + ")"  # noqa: E731
-    print(f"robot {robot.name}: straight line A{vec(s.start)} -> B{vec(s.goal)}, rpy {vec(s.rpy)}")
+        line, figures = run_survey(robot, s.start, s.goal, points=s.points, rpy=s.rpy, out=out)
+    print(f"robot {robot.name}: straight line A{vector(s.start)} -> B{vector(s.goal)}, rpy {vector(s.rpy)}")
     print(line.report())
     for reason in why_none(robot, line, s.rpy):
         print(f"note: {reason}")

@@ -99,9 +99,9 @@ def test_coarse_arc_leaves_the_path_between_samples(limited):
     assert text.startswith("not executable: the joint interpolation leaves the path between samples")
     assert f"largest deviation {sagitta * 1000:.3g} mm (points {r.position_deviation_index}-" in text
     assert "limit 1 mm" in text
-    from bezga.experiments.summary import _executable_cells  # summary.md's coverage cell says why
+    from bezga.report.tables import executable_cells  # summary.md's coverage cell says why
 
-    cells = _executable_cells(r, math.nan, types.SimpleNamespace(status="not-found"))
+    cells = executable_cells(r, math.nan, types.SimpleNamespace(status="not-found"))
     assert cells[0] == "not-found" and f"1.000 (off between samples: {sagitta * 1000:.2f} mm" in cells[2]
     from bezga.trajectory import executable_joint_path
 

@@ -442,9 +442,9 @@ def test_a_real_full_disk_exits_2_and_every_file_left_is_whole(tmp_path, capsys)
 
 
 def test_a_genuine_bug_exits_1_with_please_report(tmp_path, capsys, monkeypatch):
-    from bezga.experiments import jobs
+    from bezga.commands import plan
 
-    monkeypatch.setattr(jobs, "run_plan", lambda *a, **k: {}["a bug"])
+    monkeypatch.setattr(plan, "run_plan", lambda *a, **k: {}["a bug"])
     code = main(["plan", str(run_file(tmp_path)), "--out", str(tmp_path / "out"), "--quiet"])
     err = capsys.readouterr().err
     assert code == 1 and "Traceback" in err and "KeyError" in err and "please report" in err

@@ -26,12 +26,12 @@ from bezga import batch
 from bezga.batch.plan import BatchSettings, plan_query
 from bezga.batch.queries import Query
 from bezga.cli import main
-from bezga.experiments.summary import plan_summary, run_lines
+from bezga.commands.plan_summary import plan_summary, run_lines
 from bezga.io.log import read_log_bundle, summarise_log, write_log
 
 STATUSES = ("executable", "infeasible", "not-found")
 
-# The issue's case: preset `paper`, Table 5's order-4 box, the executable objective. The roadmap
+# A case where the seed's objective finds a path the arm cannot execute: preset `paper`, Table 5's order-4 box, the executable objective. The roadmap
 # proves it infeasible (no GA run), so the case is fast.
 ORDER4_BOX = """
     orders = [4]
@@ -196,7 +196,7 @@ UNSAFE_SCENES = {  # abb-irb2400 straight lines on one IK branch that a controll
 
 @pytest.mark.parametrize("scene", ["arm in the box", "singular wrist"])
 def test_an_arm_in_a_box_or_a_singular_wrist_is_never_labelled_executable(tmp_path, scene):
-    """The issue's abb-irb2400 cases: the straight line followable on one branch with the arm inside
+    """Two abb-irb2400 cases that look executable to the tool-point checks: the straight line followable on one branch with the arm inside
     the box (the tool outside it), and one crossing a wrist singularity."""
     robot = bezga.Robot.preset("abb-irb2400")
     scenario = bezga.Scenario(points=120, **UNSAFE_SCENES[scene])

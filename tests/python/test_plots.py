@@ -247,7 +247,8 @@ def lines_with(ax, points: np.ndarray) -> list:
 
 
 def test_joint_steps_break_at_a_switch_and_the_key_gives_the_tables_maxima(tmp_path, drawn):
-    from bezga.experiments.summary import _smoothness_table, smoothness
+    from bezga.report.tables import smoothness_table
+    from bezga.smoothness import smoothness
 
     r = switching()
     plots.plot_joint_angles({"order 3": r}, tmp_path / "fig15.png")
@@ -263,7 +264,7 @@ def test_joint_steps_break_at_a_switch_and_the_key_gives_the_tables_maxima(tmp_p
         key = [t.get_text() for t in step_panel.get_legend().get_texts()]
         assert key == [f"{smoothness(r).max_step[j]:.4f}"]
         assert "(rad)" in step_panel.get_legend().get_title().get_text() and "(rad)" in step_panel.get_ylabel()
-    row = _smoothness_table([("order 3", "paper", r)], seed_row=False)[-1]
+    row = smoothness_table([("order 3", "paper", r)])[-1]
     assert all(f"| {t.get_text()} |" in row for ax in step_panels for t in ax.get_legend().get_texts())
 
 

@@ -155,6 +155,6 @@ def test_min_wrist_margin_is_checked():
 
 
 def test_the_run_writes_no_trajectory_for_a_result_that_is_not_executable(infeasible_order4):
-    from bezga.experiments.jobs import trajectory_for
+    from bezga.commands.runs import trajectory_for
 
     assert trajectory_for(infeasible_order4, PAPER, infeasible_order4.scenario) is None

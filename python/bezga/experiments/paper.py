@@ -4,9 +4,9 @@
 ``paper-limited``) it surveys the straight line, plans orders 2-4 without an obstacle, plans the three
 obstacle cases of Table 5, plans each of those six cases again with the ``executable`` objective and
 analyses both paths (bezga.analyse_path: one continuous IK branch, margins, whole-arm clearance), and
-writes figures (bezga.viz.plots), one MCAP log per run (bezga.io.log; the log of a result whose status is
-executable carries its time-optimal trajectory and the arm for Foxglove, no other log does) and ``summary.md`` (bezga.experiments.summary) with the seed's
-numbers beside bezga's. One video (bezga.viz.animate) shows the arm along the seed's order-3 obstacle
+writes figures (bezga.viz.plots), one MCAP log per run (bezga.io.log; the log of a result whose status
+is executable carries its time-optimal trajectory and the arm for Foxglove, no other log does) and
+``summary.md`` (bezga.experiments.summary) with the seed's numbers beside bezga's. One video (bezga.viz.animate) shows the arm along the seed's order-3 obstacle
 case under ``paper-limited``: ``paper-limited/arm-order3-obstacle.gif``.
 
 Ctrl-C during a run raises KeyboardInterrupt after the interrupted run's log is written; the
@@ -19,14 +19,16 @@ import dataclasses
 import time
 from pathlib import Path
 
-from ..io.config import SEED_GOAL, SEED_START
+from ..commands.progress import RunProgress
+from ..commands.runs import now_text, plan_logged, write_log_for
+from ..io.config import SEED_GOAL, SEED_POINTS, SEED_START
 from ..io.files import make_folder, write_text
+from ..report.text import vector
 from ..robot import Robot
 from ..scenario import Box, GAConfig, Scenario
 from ..survey import straight_line, survey
-from . import summary as _summary
-from .jobs import SEED_POINTS, RunProgress, format_vector, now_text, plan_logged, write_log_for
 from .paper_results import ExecutableCase, ObstacleCase, PaperRun, PresetRun
+from .summary import paper_summary
 
 __all__ = [
     "PRESETS",
@@ -89,7 +91,7 @@ def run_paper(
         version=bezga.__version__,
         date=now_text(),
     )
-    write_text(run.summary, _summary.paper_summary(run))
+    write_text(run.summary, paper_summary(run))
     return run
 
 
@@ -169,7 +171,7 @@ def _paper_preset(
         run.figures.append(path)
         return path
 
-    a, b = format_vector(SEED_START), format_vector(SEED_GOAL)
+    a, b = vector(SEED_START), vector(SEED_GOAL)
     plots.plot_line_3d(
         line, fig("fig03-straight-line.png"), f"Straight line A{a} → B{b}, {name}: {line.total} configurations"
     )
@@ -220,7 +222,9 @@ def _paper_preset(
                 fig("fig17a-executable-paths.png"),
                 title=f"Paths of the seed objective and the executable objective, {name}",
             )
-    for c in (c for c in run.executable if c.box is not None):
+    for c in run.executable:
+        if c.box is None:
+            continue
         plots.plot_avoidance(
             c.seed,
             c.executable,
@@ -242,7 +246,7 @@ def _executable_cases(Planner, run: PresetRun, base: Scenario, ga: GAConfig, log
     for boxed in (False, True):
         for order in SEED_ORDERS:
             box = SEED_OBSTACLES[order] if boxed else None
-            scenario = dataclasses.replace(base, obstacles=(box,)) if boxed else base
+            scenario = dataclasses.replace(base, obstacles=(SEED_OBSTACLES[order],)) if boxed else base
             seed_path = run.obstacle[order].after if boxed else run.free[order]
             label = f"order {order}" + (" + box" if boxed else "")
             stem = f"order{order}" + ("-obstacle" if boxed else "") + "-executable"

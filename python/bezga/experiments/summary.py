@@ -1,175 +1,50 @@
-"""The markdown that ``bezga paper`` and ``bezga plan`` write as ``summary.md``.
-
-Pure formatting: the runs come in finished (bezga.experiments.paper_results' ``PaperRun``, or a RunConfig and its
-results) and go out as text. The seed's own numbers are kept here, for the side-by-side tables.
-"""
+"""The ``summary.md`` that ``bezga paper`` writes: sections 4.1-4.4 and the executable-path comparison,
+bezga's numbers beside the seed paper's (bezga.experiments.paper_results). The runs come in finished."""
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import numpy as np
-
+from ..report.tables import (
+    box_text,
+    clearance_text,
+    executable_cells,
+    ga_text,
+    limits_text,
+    points_text,
+    result_row,
+    smoothness_table,
+    smoothness_text,
+    status_section,
+)
+from ..report.text import (
+    POINTS_NOTE,
+    SINGULAR_NOTE,
+    STATUS_NOTE,
+    interrupted,
+    link,
+    number,
+    vector,
+    yes,
+)
 from ..robot import CONFIGURATIONS
+from ..smoothness import JUMP_RAD
 from ..survey import format_runs, runs
+from .paper_results import (
+    SEED_SMOOTHNESS_RAD,
+    SEED_STRAIGHT_INTERVALS,
+    SEED_STRAIGHT_LINE,
+    SEED_STRAIGHT_NONE,
+    SEED_TABLE4,
+    SEED_TABLE5,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..io.config import RunConfig
     from ..result import PlanResult
     from .paper_results import PaperRun
 
-__all__ = [
-    "JUMP_RAD",
-    "POINTS_NOTE",
-    "SEED_ROBOTS",
-    "SEED_STRAIGHT_LINE",
-    "SEED_TABLE4",
-    "SEED_TABLE5",
-    "SeedRow",
-    "Smoothness",
-    "paper_summary",
-    "plan_summary",
-    "plural",
-    "reason_text",
-    "run_lines",
-    "smoothness",
-    "status_section",
-    "status_text",
-]
-
-SEED_ROBOTS = ("paper", "paper-limited")
-"""The presets of the seed's arm: only their numbers are compared with the seed's."""
-
-JUMP_RAD = 0.5
-"""A step of a joint between neighbouring points (same configuration) above this is a jump, not motion."""
-
-
-@dataclass(frozen=True)
-class SeedRow:
-    """One column of the seed's Table 4 or 5."""
-
-    fitness: float
-    generation: int
-    control_points: tuple[tuple[float, float, float], ...]
-    total: int
-    obstacle: str = ""  # as printed in Table 5
-
-
-SEED_TABLE4 = {
-    2: SeedRow(832, 32, ((0.0611, -0.5386, 0.5517),), 1663),
-    3: SeedRow(747.5, 73, ((0.3299, 0.3317, 0.4009), (0.5517, 0.5517, 0.5517)), 1494),
-    4: SeedRow(695, 27, ((-0.2425, 0.2177, 0.2307), (0.2627, 0.5517, 0.5517), (0.5517, 0.5517, 0.5517)), 1389),
-}
-SEED_TABLE5 = {
-    2: SeedRow(633.5, 2, ((0.0435, -0.2958, -0.0544),), 1266, "(0, 0.1, -0.3, -0.2, 0.5, 0.6)"),
-    3: SeedRow(
-        535.5, 25, ((-0.2650, 0.0424, 0.0436), (0.3937, 0.4334, 0.5517)), 1070, "(0.2, 0.3, 0.3, 0.4, 0.5, 0.6)"
-    ),
-    4: SeedRow(
-        663.5,
-        47,
-        ((-0.2862, 0.0347, 0.0660), (0.3929, 0.4779, 0.5517), (0.5517, 0.5517, 0.5517)),
-        1338,
-        "(-0.1, 0, 0.3, 0.4, 0.4, 0.5)",
-    ),
-}
-SEED_STRAIGHT_LINE = 847
-"""Available configurations on the seed's straight line (section 4.1), out of 4 x 1000."""
-# C1..C4 of the seed's Figure 4 and its points with none, shifted to 0-based point numbers: the seed's
-# 1-based "(1-281)" is "(0-280)" here, as every point number bezga prints (POINTS_NOTE).
-SEED_STRAIGHT_INTERVALS = ("(0-280), (308-679), (933-999)", "none", "(850-999)", "none")
-SEED_STRAIGHT_NONE = "(281-307), (680-849)"
-SEED_SMOOTHNESS_RAD = 0.0011  # Figure 15b: the largest |Δθ| (θ1, fourth order, obstacle)
-
-
-POINTS_NOTE = "Point numbers are 0-based (a path's first point is point 0), as in the Python and C++ API."
-"""Said once on every page or table that prints a point number (docs/outputs.md)."""
-
-
-# -- status: what every output says about a result ----------------------------------------------
-
-
-def status_text(result: PlanResult) -> str:
-    """The result's status and its reason, as every output prints them: "infeasible: <reason>",
-    "executable". Read from ``result.status`` and ``result.reason``, never worked out here."""
-    reason = reason_text(result)
-    return f"{result.status}: {reason}" if reason else result.status
-
-
-def reason_text(result: PlanResult) -> str:
-    """The result's reason without the status word some reasons start with ("executable: one IK branch ...")."""
-    return result.reason.removeprefix(f"{result.status}: ")
-
-
-def plural(count: int, one: str, many: str | None = None) -> str:
-    """ "1 switch", "2 switches": ``many`` defaults to ``one`` + "s"."""
-    return f"{count} {one if count == 1 else (many or one + 's')}"
-
-
-def run_lines(label: str, result: PlanResult, trajectory=None, files=()) -> list[str]:
-    """What ``bezga plan`` prints for one run: its status and reason, the path's numbers, the
-    trajectory it wrote or why none, then each warning on its own line."""
-    measures = [] if result.objective == "executable" else [f"fitness (7) {_num(result.best_fitness)}"]
-    measures += [
-        f"{result.total_available} available configurations",
-        plural(result.switches, "switch", "switches"),
-        f"{plural(result.gaps, 'point')} with none",
-    ]
-    if len(result.min_clearance):
-        measures.append("min clearance " + ", ".join(f"{c:.3f}" for c in result.min_clearance) + " m")
-    if trajectory is not None:
-        written = f" written to {' and '.join(files)}" if files else ""
-        outcome = f"trajectory {trajectory.duration:.3f} s{written}"
-    else:
-        outcome = f"no trajectory file (status {result.status}: only an executable path gets one)"
-    head = f"{label}: {status_text(result)}{_interrupted(result)}"
-    return [f"{head}; {', '.join(measures)}; {outcome}"] + [f"  warning: {w}" for w in result.warnings]
-
-
-# -- smoothness (section 4.4, docs/paper.md reading 11) -----------------------------------------------
-
-
-@dataclass(frozen=True)
-class Smoothness:
-    """Joint steps between neighbouring points on the same configuration of a path's route."""
-
-    max_step: np.ndarray  # (6,) rad; NaN when no two neighbouring points share a configuration
-    jumps: np.ndarray  # (6,) int: steps above JUMP_RAD
-    max_motion: np.ndarray  # (6,) rad: the largest step that is not a jump
-
-    @property
-    def paper_test(self) -> float:
-        """The seed's check: the largest step of θ1..θ3."""
-        return _nanmax(self.max_step[:3])
-
-    @property
-    def paper_test_motion(self) -> float:
-        """The seed's check with the jumps left out."""
-        return _nanmax(self.max_motion[:3])
-
-
-def smoothness(result: PlanResult) -> Smoothness:
-    """Largest |Δθ_j| and jump counts along ``result``'s route; steps across a switch or a gap are left out."""
-    q = np.asarray(result.joint_angles, dtype=np.float64)
-    if len(q) < 2:
-        return Smoothness(np.full(6, np.nan), np.zeros(6, dtype=int), np.full(6, np.nan))
-    steps = np.abs(np.diff(q, axis=0))
-    configuration = np.asarray(result.route_configuration)
-    same = (configuration[1:] == configuration[:-1]) & (configuration[1:] >= 0)
-    steps = np.where(same[:, None] & np.isfinite(steps), steps, -np.inf)
-    best = steps.max(axis=0)
-    motion = np.where(steps <= JUMP_RAD, steps, -np.inf).max(axis=0)
-    return Smoothness(
-        np.where(np.isfinite(best), best, np.nan),
-        (steps > JUMP_RAD).sum(axis=0),
-        np.where(np.isfinite(motion), motion, np.nan),
-    )
-
-
-# -- bezga paper ----------------------------------------------------------------------------------
+__all__ = ["paper_summary"]
 
 
 def paper_summary(run: PaperRun) -> str:
@@ -179,7 +54,7 @@ def paper_summary(run: PaperRun) -> str:
     out: list[str] = ["# bezga and the seed paper, sections 4.1-4.4", ""]
     out += [_run_line(run), ""]
     out += [
-        "Robots: " + "; ".join(f"`{p.preset}`: {_limits_text(p.robot)}" for p in presets) + ". "
+        "Robots: " + "; ".join(f"`{p.preset}`: {limits_text(p.robot)}" for p in presets) + ". "
         "`paper` is the seed's Table 2 with its stated limits (inclusive); `paper-limited` is the same arm "
         "with the limits of a KUKA KR 15-class arm (docs/paper.md reading 4).",
         "",
@@ -188,7 +63,7 @@ def paper_summary(run: PaperRun) -> str:
         "The seed's numbers come from the authors' own tool (docs/paper.md reading 4). bezga's are not expected "
         "to match them, and these tables put them side by side rather than tuning towards them."
         + (
-            f" **This is a `--quick` run** ({_ga_text(run.ga)}, {n} points): a smoke test of the pipeline, "
+            f" **This is a `--quick` run** ({ga_text(run.ga)}, {n} points): a smoke test of the pipeline, "
             f"not a reproduction; counts scale with the number of points and the GA is too small to converge."
             if run.quick
             else ""
@@ -205,7 +80,7 @@ def paper_summary(run: PaperRun) -> str:
     ]
 
     # 4.1
-    out += [f"## 4.1 The straight line A{_vec(run.start, 1)} → B{_vec(run.goal, 1)}", ""]
+    out += [f"## 4.1 The straight line A{vector(run.start, 1)} → B{vector(run.goal, 1)}", ""]
     out += [
         "| | seed | " + " | ".join(f"bezga `{p.preset}`" for p in presets) + " |",
         "|---|---|" + "---|" * len(presets),
@@ -228,7 +103,7 @@ def paper_summary(run: PaperRun) -> str:
             + " | ".join(format_runs(p.survey.intervals[k]) for p in presets)
             + " |"
         )
-    out.append("| fitness (7) | – | " + " | ".join(_num(p.straight.best_fitness) for p in presets) + " |")
+    out.append("| fitness (7) | – | " + " | ".join(number(p.straight.best_fitness) for p in presets) + " |")
     out.append("| status | – | " + " | ".join(p.straight.status for p in presets) + " |")
     out.append("")
     out += [_straight_text(presets, n), ""]
@@ -242,16 +117,16 @@ def paper_summary(run: PaperRun) -> str:
     ]
     out.append(f"| 1 (straight line) | seed | – | – | – | – | {SEED_STRAIGHT_LINE} | – | – | 197 | no |")
     for p in presets:
-        out.append(_result_row("1 (straight line)", f"bezga `{p.preset}`", p.straight, status=True))
+        out.append(result_row("1 (straight line)", f"bezga `{p.preset}`", p.straight, status=True))
     for order in run.orders:
         seed = SEED_TABLE4.get(order)
         if seed:
             out.append(
-                f"| {order} | seed | – | {_num(seed.fitness)} | {seed.generation} | {_points(seed.control_points)} "
+                f"| {order} | seed | – | {number(seed.fitness)} | {seed.generation} | {points_text(seed.control_points)} "
                 f"| {seed.total} | – | – | – | – |"
             )
         for p in presets:
-            out.append(_result_row(str(order), f"bezga `{p.preset}`", p.free[order], status=True))
+            out.append(result_row(str(order), f"bezga `{p.preset}`", p.free[order], status=True))
     out.append("")
     out += [_table4_text(run), ""]
 
@@ -273,18 +148,18 @@ def paper_summary(run: PaperRun) -> str:
         seed = SEED_TABLE5.get(order)
         if seed:
             out.append(
-                f"| {order} | seed | {seed.obstacle} | – | {_num(seed.fitness)} | {seed.generation} | "
-                f"{_points(seed.control_points)} | {seed.total} | – | – | – | – |"
+                f"| {order} | seed | {seed.obstacle} | – | {number(seed.fitness)} | {seed.generation} | "
+                f"{points_text(seed.control_points)} | {seed.total} | – | – | – | – |"
             )
         for p in presets:
             case = p.obstacle[order]
             b, a = case.before, case.after
             out.append(
-                f"| {order} | bezga `{p.preset}` | {_box(case.box)} | {a.status} | "
-                f"{_num(a.best_fitness)}{_interrupted(a)} | "
-                f"{a.best_generation} | {_points(a.control_points[1:-1])} | {a.total_available} | {a.switches} | "
-                f"{_clearance(b)} → {_clearance(a)} | {b.points_near_obstacles} → {a.points_near_obstacles} | "
-                f"{_yes(a.feasible)} |"
+                f"| {order} | bezga `{p.preset}` | {box_text(case.box)} | {a.status} | "
+                f"{number(a.best_fitness)}{interrupted(a)} | "
+                f"{a.best_generation} | {points_text(a.control_points[1:-1])} | {a.total_available} | {a.switches} | "
+                f"{clearance_text(b)} → {clearance_text(a)} | {b.points_near_obstacles} → {a.points_near_obstacles} | "
+                f"{yes(a.feasible)} |"
             )
     out.append("")
     out += [_table5_text(run), ""]
@@ -304,8 +179,8 @@ def paper_summary(run: PaperRun) -> str:
         labelled.append(("straight line", p.preset, p.straight))
         labelled += [(f"order {o}", p.preset, p.free[o]) for o in run.orders]
         labelled += [(f"order {o} + box", p.preset, p.obstacle[o].after) for o in run.orders]
-    out += _smoothness_table(labelled, seed_row=True)
-    out += ["", _smoothness_text(labelled, n), ""]
+    out += _smoothness_table_with_seed(labelled)
+    out += ["", smoothness_text(labelled, n, seed_step=SEED_SMOOTHNESS_RAD), ""]
 
     out += _executable_section(run)
 
@@ -313,10 +188,10 @@ def paper_summary(run: PaperRun) -> str:
     out += ["## Files", ""]
     root = Path(run.out)
     for p in presets:
-        out.append(f"- `{p.preset}`: figures " + ", ".join(_link(f, root) for f in p.figures))
+        out.append(f"- `{p.preset}`: figures " + ", ".join(link(f, root) for f in p.figures))
         out.append(
             "  - logs (`bezga show LOG.mcap`, `bezga plot LOG.mcap --out DIR`): "
-            + ", ".join(_link(f, root) for f in p.logs)
+            + ", ".join(link(f, root) for f in p.logs)
         )
     out.append("")
     out += [
@@ -333,8 +208,18 @@ def paper_summary(run: PaperRun) -> str:
     return "\n".join(out)
 
 
+def _smoothness_table_with_seed(labelled) -> list[str]:
+    """The smoothness table with the seed's one figure (Figure 15b) as its first row."""
+    header, rule, *rows = smoothness_table(labelled)
+    seed = (
+        f"| order 4 + box | seed | – | {SEED_SMOOTHNESS_RAD:g} (largest of θ1..θ3) | – | – | not checked "
+        f"| not checked | not checked | – | – | {SEED_SMOOTHNESS_RAD:g} |"
+    )
+    return [header, rule, seed, *rows]
+
+
 def _executable_section(run: PaperRun) -> list[str]:
-    """Beyond the seed: can the arm follow each path in one continuous joint motion (issue 5)?"""
+    """Beyond the seed: can the arm follow each path in one continuous joint motion?"""
     presets = [p for p in run.presets if p.executable]
     if not presets:
         return []
@@ -425,46 +310,14 @@ def _executable_section(run: PaperRun) -> list[str]:
     return out
 
 
-SINGULAR_NOTE = (
-    "A wrist margin marked (singular) is below 0.0005 (|sin θ5|): the path crosses a wrist "
-    "singularity, where θ4 and θ6 are not determined and a controller may have to spin the wrist; "
-    "such a path is continuous in the analysis but not safe to execute as planned."
-)
-
-
 def _executable_row(label: str, preset: str, objective: str, report, fitness: float, result: PlanResult) -> str:
     return (
         "| "
         + " | ".join(
-            [label, f"`{preset}`", objective + _interrupted(result), *_executable_cells(report, fitness, result)]
+            [label, f"`{preset}`", objective + interrupted(result), *executable_cells(report, fitness, result)]
         )
         + " |"
     )
-
-
-def _executable_cells(r, fitness: float, result: PlanResult) -> list[str]:
-    """status (the result's), branch, coverage, largest step, joint length, path length, three margins, arm
-    clearance, fitness: the analysis' numbers, never its own verdict, beside the result's status."""
-    clearance = "–" if math.isinf(r.arm_clearance) else f"{r.arm_clearance:.3f}"
-    status = result.status
-    if r.best_branch < 0:
-        return [status, "none", "0", "–", "–", f"{r.cartesian_length:.3f}", "–", "–", "–", "–", _num(fitness)]
-    stretch = "" if r.executable else f" (points {r.stretch[0]}-{r.stretch[1]})"
-    if not r.executable and r.coverage == 1:  # covered, but the joint interpolation leaves the path
-        stretch = f" (off between samples: {r.position_deviation * 1000:.2f} mm, {math.degrees(r.orientation_deviation):.2f}°)"
-    return [
-        status,
-        r.best_branch_name,
-        f"{r.coverage:.3f}{stretch}",
-        f"{r.largest_step:.4f}",
-        f"{r.joint_length:.3f}",
-        f"{r.cartesian_length:.3f}",
-        f"{r.wrist_margin:.3f}" + (" (singular)" if r.crosses_wrist_singularity else ""),
-        f"{r.elbow_margin:.3f}",
-        f"{r.shoulder_margin:.3f}",
-        clearance,
-        _num(fitness),
-    ]
 
 
 def _run_line(run: PaperRun) -> str:
@@ -472,7 +325,7 @@ def _run_line(run: PaperRun) -> str:
     used = next((r.threads for preset in run.presets for r in preset.free.values()), ga.threads)  # what the GA ran on
     threads = f"{used} threads" + (" (the default: OMP_NUM_THREADS, else one per core)" if ga.threads == 0 else "")
     return (
-        f"bezga {run.version}, {run.date}. GA: {_ga_text(ga)}, crossover {ga.crossover:g}, mutation "
+        f"bezga {run.version}, {run.date}. GA: {ga_text(ga)}, crossover {ga.crossover:g}, mutation "
         f"{ga.mutation:g} ({ga.mutation_operator}), tournament {ga.tournament}, elite {ga.elite}, gene bounds "
         f"±{ga.bounds:g} m, seed {ga.seed}, {threads}. "
         f"{run.points} points per path, R = I. Wall time {run.wall_time:.1f} s."
@@ -515,7 +368,7 @@ def _table4_text(run: PaperRun) -> str:
         if ceiling:
             text += (
                 f": every configuration at every point already on the straight line, fitness at its ceiling "
-                f"{_num(2 * n)} = 4n / 2, so the GA has nothing to improve and its control points are simply "
+                f"{number(2 * n)} = 4n / 2, so the GA has nothing to improve and its control points are simply "
                 f"the first that scored the ceiling"
             )
         else:
@@ -559,272 +412,6 @@ def _table5_text(run: PaperRun) -> str:
     )
 
 
-def _smoothness_text(labelled, n: int, *, seed_robot: bool = True) -> str:
-    """The largest steps in words; compared with the seed's only for the seed's robot (``seed_robot``)."""
-    measured = [(label, preset, smoothness(r)) for label, preset, r in labelled]
-    text = ""
-    for attr, what in (
-        ("paper_test", "bezga's largest θ1..θ3 step is"),
-        ("paper_test_motion", "Leaving the jumps out, it is"),
-    ):
-        test = [(label, preset, getattr(s, attr)) for label, preset, s in measured]
-        test = [t for t in test if not math.isnan(t[2])]
-        if test:
-            label, preset, worst = max(test, key=lambda t: t[2])
-            seed = f", against the seed's {SEED_SMOOTHNESS_RAD:g} rad" if seed_robot else ""
-            text += f"{what} {worst:.4f} rad ({label}, `{preset}`){seed}. "
-    if n != 1000 and seed_robot:
-        text += f"(With {n} points instead of 1000 every step is about {1000 / n:.0f} times larger.) "
-    wrist = _grouped([(label, preset) for label, preset, s in measured if s.jumps[3] or s.jumps[5]])
-    arm = _grouped([(label, preset) for label, preset, s in measured if s.jumps[:3].any() or s.jumps[4]])
-    if wrist:
-        text += (
-            f"θ4 or θ6 jump on {wrist}: those paths can pass the seed's θ1..θ3 test and still need the wrist "
-            f"to flip between two neighbouring points."
-        )
-    else:
-        text += "No path has a θ4 or θ6 jump."
-    if arm:
-        text += f" θ1, θ2, θ3 or θ5 jump on {arm}."
-    return text
-
-
 def _count_of(count: int, total: int, noun: str) -> str:
     """ "1 of the 6 paths is", "2 of the 6 paths are"."""
     return f"{count} of the {total} {noun}{'' if total == 1 else 's'} {'is' if count == 1 else 'are'}"
-
-
-def _grouped(items) -> str:
-    """'`paper`: order 2, order 3; `paper-limited`: straight line' (in order of first appearance)."""
-    groups: dict[str, list[str]] = {}
-    for label, preset in items:
-        groups.setdefault(preset, []).append(label)
-    return "; ".join(f"`{preset}`: {', '.join(labels)}" for preset, labels in groups.items())
-
-
-# -- bezga plan -----------------------------------------------------------------------------------
-
-
-def plan_summary(
-    config: RunConfig,
-    straight: PlanResult,
-    results: dict[int, PlanResult],
-    *,
-    figures=(),
-    logs=(),
-    out=None,
-    version: str = "",
-    date: str = "",
-    wall_time: float | None = None,
-) -> str:
-    """summary.md for ``bezga plan``: each path's status, reason and warnings; one row per order, the
-    straight line first; the executable-path analysis and the smoothness table."""
-    s, ga = config.scenario, config.ga
-    out_dir = Path(out) if out is not None else None
-    labelled_results = [("straight line", straight)] + [(f"order {o}", r) for o, r in results.items()]
-    orientation = f"rpy {_vec(s.rpy)} rad" + (
-        f" at A, goal_rpy {_vec(s.goal_rpy)} rad at B" if s.goal_rpy is not None else ""
-    )
-    lines = [f"# bezga plan: {config.source or 'run'}", ""]
-    lines.append(
-        f"bezga {version}, {date}. Robot `{config.robot.name}`: {_limits_text(config.robot)}. "
-        f"A{_vec(s.start)} → B{_vec(s.goal)} m, {orientation}, {s.points} points"
-        f"{' (arc-length spacing)' if s.arc_length else ''}. GA: {_ga_text(ga)}, seed {ga.seed}."
-        + (f" Wall time {wall_time:.1f} s." if wall_time is not None else "")
-    )
-    if s.obstacles:
-        lines.append("")
-        lines.append(
-            f"Obstacles (safe distance {s.safe_distance:g} m, reduction {s.reduction:g}): "
-            + ", ".join(_box(b) for b in s.obstacles)
-            + "."
-        )
-    lines += ["", POINTS_NOTE, ""]
-    lines += status_section(labelled_results)
-    score = (
-        "max fitness (7)"
-        if ga.objective == "paper"
-        else "objective score (`executable`; the status says what it means)"
-    )
-    lines += [
-        "",
-        f"| order | status | {score} | best generation | control points P1… | total available | route | "
-        "switches | gap points | feasible" + (" | min clearance (m) | points within δ" if s.obstacles else "") + " |",
-        "|---|---|---|---|---|---|---|---|---|---|" + ("---|---|" if s.obstacles else ""),
-    ]
-    for label, r in [("1 (straight line)", straight)] + [(str(o), r) for o, r in results.items()]:
-        row = _result_row(label, None, r, status=True)
-        if s.obstacles:
-            row += f" {_clearance(r)} | {r.points_near_obstacles} |"
-        lines.append(row)
-    lines += [
-        "",
-        f"## What the analysis measured (objective `{ga.objective}`)",
-        "",
-        "`bezga.analyse_path` of each path (docs/executable.md): the best IK branch from A to B, its "
-        "coverage and joint steps, the singularity margins and the whole-arm clearance along it. The "
-        "status column is the result's own (above); these are the numbers behind it.",
-        "",
-        "| path | status | branch | coverage | largest step (rad) | joint length (rad) | path length (m) "
-        f"| wrist margin | elbow margin (m) | shoulder margin (m) | arm clearance (m) | {score} |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
-    ]
-    singular = False
-    for label, r in labelled_results:
-        report = r.analyse(config.robot, None if r.scenario is not None else s)  # the scenario it was planned for
-        singular |= report.crosses_wrist_singularity
-        cells = [label + _interrupted(r), *_executable_cells(report, r.best_fitness, r)]
-        lines.append("| " + " | ".join(cells) + " |")
-    if singular:
-        lines += ["", SINGULAR_NOTE]
-    lines += ["", "## Smoothness", ""]
-    labelled = [(label, config.robot.name, r) for label, r in labelled_results]
-    lines += _smoothness_table(labelled, seed_row=False)
-    lines += ["", _smoothness_text(labelled, s.points, seed_robot=config.robot.name in SEED_ROBOTS), ""]
-    if figures or logs:
-        lines += ["## Files", ""]
-        if figures:
-            lines.append("- figures: " + ", ".join(_link(f, out_dir) for f in figures))
-        if logs:
-            lines.append("- logs: " + ", ".join(_link(f, out_dir) for f in logs))
-        lines.append("")
-    return "\n".join(lines)
-
-
-STATUS_NOTE = (
-    "*executable*: a controller may run the path as planned; *infeasible*: proved impossible (the "
-    "reason says why); *not-found*: no executable path was found (the reason says what the best one "
-    "lacks). Only an executable path gets a trajectory."
-)
-
-
-def status_section(
-    labelled_results, preset: str | None = None, *, level: str = "##", explain: bool = True
-) -> list[str]:
-    """ "## Status": each path's status and reason, then its warnings, as the result gives them. Only a
-    path whose status is executable may be run by a controller; only it gets a trajectory."""
-    where = f" (`{preset}`)" if preset else ""
-    lines = [f"{level} Status{where}", ""] + ([STATUS_NOTE, ""] if explain else [])
-    for label, r in labelled_results:
-        lines.append(f"- {label}: **{r.status}**" + (f": {reason_text(r)}" if r.reason else "") + _interrupted(r))
-        lines += [f"  - warning: {w}" for w in r.warnings]
-    return lines
-
-
-# -- pieces ---------------------------------------------------------------------------------------
-
-
-def _result_row(order: str, source: str | None, r: PlanResult, *, status: bool = False) -> str:
-    cells = [order] + ([source] if source is not None else []) + ([r.status] if status else [])
-    cells += [
-        _num(r.best_fitness) + _interrupted(r),
-        str(r.best_generation) if r.order > 1 else "–",
-        _points(np.asarray(r.control_points).reshape(-1, 3)[1:-1]) if r.order > 1 else "–",
-        str(r.total_available),
-        _route(r),
-        str(r.switches),
-        str(r.gaps),
-        _yes(r.feasible),
-    ]
-    return "| " + " | ".join(cells) + " |"
-
-
-def _smoothness_table(labelled, *, seed_row: bool) -> list[str]:
-    rows = [
-        "| path | robot | status | " + " | ".join(f"max abs Δθ{j}" for j in range(1, 7)) + " | θ4 jumps | θ6 jumps | "
-        "seed's test (θ1..θ3) |",
-        "|---|---|---|" + "---|" * 9,
-    ]
-    if seed_row:
-        rows.append(
-            f"| order 4 + box | seed | – | {SEED_SMOOTHNESS_RAD:g} (largest of θ1..θ3) | – | – | not checked "
-            f"| not checked | not checked | – | – | {SEED_SMOOTHNESS_RAD:g} |"
-        )
-    for label, preset, r in labelled:
-        s = smoothness(r)
-        rows.append(
-            f"| {label} | `{preset}` | {r.status} | "
-            + " | ".join(_rad(x) for x in s.max_step)
-            + f" | {s.jumps[3]} | {s.jumps[5]} | {_rad(s.paper_test)} |"
-        )
-    return rows
-
-
-def _route(r: PlanResult, limit: int = 4) -> str:
-    """The route's runs, 0-based: 'C2 (0-437), none (438-570), C2 (571-999)'."""
-    configuration = np.asarray(r.route_configuration).reshape(-1)
-    if configuration.size == 0:
-        return "–"
-    edges = np.flatnonzero(np.diff(configuration)) + 1
-    starts = np.concatenate(([0], edges))
-    ends = np.concatenate((edges, [configuration.size])) - 1
-    parts = [
-        f"{'none' if configuration[a] < 0 else f'C{configuration[a] + 1}'} ({a}-{b})"
-        for a, b in zip(starts[:limit], ends[:limit])
-    ]
-    if len(starts) > limit:
-        parts.append(f"… {len(starts) - limit} more")
-    return ", ".join(parts)
-
-
-def _limits_text(robot) -> str:
-    pairs = [(math.degrees(lo), math.degrees(hi)) for lo, hi in zip(robot.lower, robot.upper)]
-    return "limits " + ", ".join(f"J{j} [{lo:.4g}, {hi:.4g}]°" for j, (lo, hi) in enumerate(pairs, start=1))
-
-
-def _ga_text(ga) -> str:
-    return f"population {ga.population}, {ga.generations} generations" + (
-        f" (early stop after {ga.early_stop} without improvement)" if ga.early_stop else ""
-    )
-
-
-def _points(points) -> str:
-    points = list(points)
-    if not points:
-        return "–"
-    return "; ".join(f"P{j} {_vec(p, 4)}" for j, p in enumerate(points, start=1))
-
-
-def _vec(v, digits: int | None = None) -> str:
-    return "(" + ", ".join(f"{x:.{digits}f}" if digits else f"{x:g}" for x in v) + ")"
-
-
-def _box(box) -> str:
-    return f"{_vec(box.min)}–{_vec(box.max)}"
-
-
-def _clearance(r: PlanResult) -> str:
-    c = np.asarray(r.min_clearance, dtype=float)
-    return ", ".join(f"{x:.3f}" + (" (enters)" if x <= 0 else "") for x in c) if c.size else "–"
-
-
-def _num(x) -> str:
-    x = float(x)
-    return str(int(x)) if x.is_integer() else f"{x:g}"
-
-
-def _rad(x) -> str:
-    return "–" if x is None or math.isnan(x) else f"{x:.4f}"
-
-
-def _yes(b) -> str:
-    return "yes" if b else "no"
-
-
-def _interrupted(r: PlanResult) -> str:
-    return " (interrupted)" if r.interrupted else ""
-
-
-def _nanmax(values) -> float:
-    v = np.asarray(values, dtype=float)
-    v = v[~np.isnan(v)]
-    return float(v.max()) if v.size else math.nan
-
-
-def _link(path, root: Path | None) -> str:
-    path = Path(path)
-    try:
-        rel = path.relative_to(root) if root is not None else path
-    except ValueError:
-        rel = path
-    return f"[{path.name}]({rel.as_posix()})"

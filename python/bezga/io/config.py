@@ -55,12 +55,14 @@ from ..robot import Robot, robot_table_errors
 from ..scenario import Box, GAConfig, Scenario, check_obstacle_count
 from .files import InputFileError, TomlFileError, check_utf8_name, printable, read_toml
 
-__all__ = ["ConfigError", "RunConfig", "SEED_GOAL", "SEED_START", "load_config", "parse_config"]
+__all__ = ["ConfigError", "RunConfig", "SEED_GOAL", "SEED_POINTS", "SEED_START", "load_config", "parse_config"]
 
 SEED_START = (-0.1, 0.2, 0.7)
 """The seed's point A (section 4.1), metres."""
 SEED_GOAL = (0.3, -0.1, 0.4)
 """The seed's point B (section 4.1), metres."""
+SEED_POINTS = 1000
+"""Points on each of the seed paper's paths."""
 
 DEFAULT_ORDERS = (2, 3, 4)
 DEFAULT_OUTPUT = "results/run"
@@ -182,6 +184,7 @@ def parse_config(table: dict, source: str = "<config>", *, base_dir=None, check_
 
     if errors:
         raise ConfigError(errors, source)
+    assert robot is not None and scenario is not None  # a table that gave none gave an error
     return RunConfig(
         robot=robot, scenario=scenario, ga=ga, orders=orders, output=base / output, segments=segments, source=source
     )
@@ -260,7 +263,7 @@ def _parse_scenario(table, errors: list[str]) -> Scenario | None:
     scenario = _parse_dataclass(
         Scenario, {"start": SEED_START, "goal": SEED_GOAL}, values, "scenario", _SCENARIO_KEYS, errors
     )
-    if scenario is None or len(errors) > n_before:
+    if scenario is None or boxes is None or len(errors) > n_before:
         return None
     return dataclasses.replace(scenario, obstacles=tuple(boxes))
 

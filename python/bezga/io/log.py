@@ -986,14 +986,13 @@ def _corrupt(path: Path, stream, size: int, exc: BaseException) -> ValueError:
 def summarise_log(path) -> str:
     """The readable account of a log that ``bezga show LOG.mcap`` prints: the plan's status, reason and
     warnings first, then what was planned and how; ``run`` says whether the run completed."""
-    from ..experiments.summary import plural, status_text
+    from ..report.text import plural, status_text, vector
 
     path = Path(path)
     records = _read_records(path)
     bundle = _bundle(path, records)
     r, s, ga = bundle.result, bundle.scenario, bundle.ga
-    vec = lambda v: "(" + ", ".join(f"{x:g}" for x in v) + ")"  # noqa: E731
-    inner = [f"P{j} {vec(p)}" for j, p in enumerate(r.control_points[1:-1], start=1)] if r.segments == 1 else []
+    inner = [f"P{j} {vector(p)}" for j, p in enumerate(r.control_points[1:-1], start=1)] if r.segments == 1 else []
     n = len(r.path)
     lines = [
         f"log          {path} (bezga {bundle.version}, log format "
@@ -1001,7 +1000,7 @@ def summarise_log(path) -> str:
         f"status       {status_text(r)}",
         *[f"warning      {w}" for w in r.warnings],
         f"robot        {bundle.robot.name}",
-        f"start, goal  {vec(s.start)} -> {vec(s.goal)} m, rpy {vec(s.rpy)} rad, {s.points} points",
+        f"start, goal  {vector(s.start)} -> {vector(s.goal)} m, rpy {vector(s.rpy)} rad, {s.points} points",
         f"order        {r.order}"
         + (f"; control points {', '.join(inner)}" if inner else "")
         + (f"; composite path: {r.segments} segments joined C2" if r.segments > 1 else ""),

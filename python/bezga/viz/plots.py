@@ -231,7 +231,7 @@ def plot_joint_angles(results: dict[str, PlanResult], out, title: str = "Joint a
     A line breaks at a gap and at a configuration switch: the step across either is not a motion of
     one configuration, and summary.md's smoothness table (section 4.4) leaves it out as well. Each
     Δθ panel's key gives the largest |Δθ| per path in rad, the table's quantity and unit
-    (bezga.experiments.summary.smoothness). A 2π wrap of θ4 or θ6 within one configuration still shows as the
+    (bezga.smoothness). A 2π wrap of θ4 or θ6 within one configuration still shows as the
     jump a controller would have to make. An infeasible result is not drawn; the note under the key says so.
     """
     series = [
@@ -370,8 +370,8 @@ class _JointSeries:
 
 
 def _route_curves(result: PlanResult) -> _JointCurves:
-    """The route's joint angles, broken at every gap and configuration switch (summary.smoothness' rule)."""
-    from ..experiments.summary import smoothness  # the table's own numbers, so that the key cannot disagree with it
+    """The route's joint angles, broken at every gap and configuration switch (bezga.smoothness' rule)."""
+    from ..smoothness import smoothness  # the table's own numbers, so that the key cannot disagree with it
 
     angles = np.asarray(result.joint_angles, float)
     configuration = np.asarray(result.route_configuration).reshape(-1)
