@@ -315,7 +315,7 @@ def test_a_chunk_lying_about_its_size_is_cut_off_at_the_declared_size(tmp_path, 
 
 def test_the_budget_counts_every_chunk(tmp_path, small_log, monkeypatch):
     size = small_log.stat().st_size
-    monkeypatch.setattr(bezga_log, "LOG_BUDGET_BYTES", 3 * size)  # the file and its records fit
+    monkeypatch.setattr(bezga_log.format, "LOG_BUDGET_BYTES", 3 * size)  # the file and its records fit
     bezga_log.read_log(small_log)
     many = rewrite_log(small_log, tmp_path / "many.mcap", edit=lambda topic, data: data + b" " * 100_000)
     assert many.stat().st_size < 2 * size  # spaces compress: the file is small, its records are not
@@ -777,7 +777,7 @@ def trajectory_message(t, q, **fields) -> dict:
         "tool_speed": np.zeros(len(t)),
         "s": np.linspace(0.0, 1.0, len(t)),
     }
-    message = {name: bezga_log._encode_array(value, name) for name, value in arrays.items()}
+    message = {name: bezga_log.codec.encode_array(value, name) for name, value in arrays.items()}
     message.update(
         rate=100.0,
         duration=float(t[-1]) if len(t) else 0.0,
@@ -888,7 +888,9 @@ def test_a_result_larger_than_its_settings_allow_is_refused_unread(tmp_path, cap
     assert path.stat().st_size < 100_000
     decoded = []
     real = json.loads
-    monkeypatch.setattr(bezga_log.json, "loads", lambda data, *a, **k: decoded.append(len(data)) or real(data, *a, **k))
+    monkeypatch.setattr(
+        bezga_log.records.json, "loads", lambda data, *a, **k: decoded.append(len(data)) or real(data, *a, **k)
+    )
     one_error(capsys, main(["show", str(path)]), "a /result message of", "that the log's own settings allow")
     assert max(decoded) < 2**20  # the /config only: the 3 MB of zeros were never parsed
 

@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 from mcap.reader import make_reader
+from mcap.writer import Writer
 
 import bezga
-from bezga.io import log as bezga_log
 from bezga.io.log import CHANNELS, read_log, read_log_bundle, schema_text, summarise_log, write_log
 
 try:
@@ -289,7 +289,7 @@ def test_summary_names_the_essentials(tmp_path):
 
 def test_failure_midway_leaves_no_file(tmp_path, monkeypatch):
     calls = []
-    original = bezga_log.Writer.add_message
+    original = Writer.add_message
 
     def failing(self, *args, **kwargs):
         calls.append(1)
@@ -297,7 +297,7 @@ def test_failure_midway_leaves_no_file(tmp_path, monkeypatch):
             raise OSError("disk full")
         return original(self, *args, **kwargs)
 
-    monkeypatch.setattr(bezga_log.Writer, "add_message", failing)
+    monkeypatch.setattr(Writer, "add_message", failing)
     target = tmp_path / "run.mcap"
     with pytest.raises(OSError, match="disk full"):
         write_log(target, synthetic_result(14), robot=ROBOT, scenario=scenario(), ga=GA)
@@ -312,7 +312,7 @@ def test_failure_keeps_an_earlier_log_at_the_same_path(tmp_path, monkeypatch):
     def failing(self, *args, **kwargs):
         raise RuntimeError("boom")
 
-    monkeypatch.setattr(bezga_log.Writer, "finish", failing)
+    monkeypatch.setattr(Writer, "finish", failing)
     with pytest.raises(RuntimeError, match="boom"):
         write(tmp_path, synthetic_result(16))
     assert read_log(path) == first

@@ -181,12 +181,12 @@ def test_pinned_foxglove_schemas_have_the_official_field_names(name):
                 compare(sub, b[key], f"{where}.{key}")
 
     compare(official, pinned, f"foxglove.{name}")
-    if name != "SceneUpdate":  # the two pinned for this issue match field for field
+    if name != "SceneUpdate":  # the two pinned for the arm channels match field for field
         assert set(pinned) == set(official)
 
 
 def test_a_trajectory_too_long_for_the_budget_draws_the_arm_every_kth_sample(logged, tmp_path, monkeypatch):
-    from bezga.io import log
+    from bezga.io.log import format as log
 
     _, result, _ = logged
     slow = ROBOT.with_joint_speed_limits([0.05] * 6, [0.2] * 6)  # a long, slow motion: many samples
@@ -211,7 +211,7 @@ def test_a_trajectory_too_long_for_the_budget_draws_the_arm_every_kth_sample(log
 
 
 def test_a_trajectory_whose_samples_alone_exceed_the_budget_is_refused(logged, tmp_path, monkeypatch):
-    from bezga.io import log
+    from bezga.io.log import format as log
 
     _, result, _ = logged
     slow = ROBOT.with_joint_speed_limits([0.05] * 6, [0.2] * 6)

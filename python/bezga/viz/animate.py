@@ -1,7 +1,8 @@
 """The arm moving along a logged trajectory, as a GIF or MP4 without Foxglove: what ``bezga animate`` writes.
 
-Top: the arm in 3D as sticks (the D-H frame origins joined, joints as dots) inside translucent capsules
-(capsules.hpp's model: each piece a cylinder with a sphere at either end), the boxes and the tool path,
+Top: the arm in 3D as sticks (the D-H chain: each link's frame origin, the end of its offset d along z,
+the next origin; joints as dots) inside translucent capsules, the ones the core checks
+(bezga.arm_geometry: each a cylinder with a sphere at either end), the boxes and the tool path,
 the part already travelled drawn solid. Bottom: the six joint angles against time with a moving cursor.
 Frames are evenly spaced in trajectory time at ``fps`` per second, so the video plays in real time:
 ``frame_count(duration, fps)`` of them. GIF through Pillow; MP4 through ffmpeg, refused when it is missing.
@@ -14,8 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..arm_geometry import arm_capsules
 from ..io.files import write_atomic_by_name
-from ..io.log import link_capsules_in_frames, read_log_bundle, read_trajectory
+from ..io.log import read_log_bundle, read_trajectory
 
 __all__ = ["DEFAULT_FPS", "MAX_FPS", "MIN_FPS", "animate_log", "frame_count"]
 
@@ -52,14 +54,14 @@ def _writer(out: Path, fps: float):
 
     suffix = out.suffix.lower()
     if suffix == ".gif":
-        return animation.PillowWriter(fps=fps)
+        return animation.PillowWriter(fps=fps)  # type: ignore[arg-type]  # a float rate works; the stub says int
     if suffix == ".mp4":
         if not animation.writers.is_available("ffmpeg"):
             raise ValueError(
                 f"--out {out}: writing .mp4 needs ffmpeg, which is not installed here "
                 f"(apt-get install ffmpeg), or write a .gif"
             )
-        return animation.FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])
+        return animation.FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])  # type: ignore[arg-type]
     raise ValueError(f"--out {out}: the video must be a .gif or an .mp4 file, got {suffix or 'no suffix'!r}")
 
 
@@ -83,6 +85,18 @@ def _capsule_surface(a: np.ndarray, b: np.ndarray, radius: float, sides: int = 8
         + ring[:, None, None] * (np.cos(phi)[None, :, None] * u + np.sin(phi)[None, :, None] * v)
     )
     return points[..., 0], points[..., 1], points[..., 2]
+
+
+def _chain(frames: np.ndarray, d) -> np.ndarray:
+    """The arm's polyline for frames (F, 7, 4, 4): o0, then per link the end of its offset d_i along
+    z_{i-1} and the next origin o_i, (F, 13, 3)."""
+    origins = frames[:, :, :3, 3]
+    bends = origins[:, :-1] + np.asarray(d, float)[None, :, None] * frames[:, :-1, :3, 2]
+    chain = np.empty((len(frames), 13, 3))
+    chain[:, 0] = origins[:, 0]
+    chain[:, 1::2] = bends
+    chain[:, 2::2] = origins[:, 1:]
+    return chain
 
 
 def _box_edges(lo, hi):
@@ -143,10 +157,10 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     times = np.minimum(np.arange(frames_total) / fps, trajectory.duration)
     index = np.searchsorted(trajectory.t, times - 1e-12).clip(0, len(trajectory.t) - 1)
     q = trajectory.q[index]
-    frames = np.array([robot.frames(row) for row in q])  # (F, 7, 4, 4)
+    frames = robot.frames(q)  # (F, 7, 4, 4)
+    capsules = arm_capsules(robot, q)
+    chain = _chain(frames, robot.d)  # (F, 13, 3)
     tool_path = robot.fk(trajectory.q)[:, :3, 3]
-    pieces = link_capsules_in_frames(robot)
-    radii = robot.link_radii
 
     # A fixed layout: constrained layout would be solved again for every frame.
     fig = Figure(figsize=(6.4, 6.6))
@@ -164,11 +178,12 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     ax = fig.add_subplot(grid[0], projection="3d")
     strip = fig.add_subplot(grid[1])
     # Fixed limits around everything the video shows, equal aspect.
-    origins = frames[:, :, :3, 3].reshape(-1, 3)
-    cloud = [origins, tool_path] + [np.array(e) for box in scenario.obstacles for e in _box_edges(box.min, box.max)]
-    cloud = np.vstack(cloud)
+    cloud = np.vstack(
+        [chain.reshape(-1, 3), capsules.ends.reshape(-1, 3), tool_path]
+        + [np.array(e) for box in scenario.obstacles for e in _box_edges(box.min, box.max)]
+    )
     centre = (cloud.max(axis=0) + cloud.min(axis=0)) / 2
-    half = (cloud.max(axis=0) - cloud.min(axis=0)).max() / 2 + max(radii) + 0.02
+    half = (cloud.max(axis=0) - cloud.min(axis=0)).max() / 2 + max(capsules.radius, default=0.0) + 0.02
     for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
         setter(c - half, c + half)
     ax.set_box_aspect((1, 1, 1))
@@ -201,29 +216,20 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     strip.set_ylabel("joint angle (°)")
     strip.legend(ncols=6, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.32), frameon=False)
     strip.grid(alpha=0.3)
-    surfaces = []
+    surfaces: list = []
 
     def draw(f: int):
         for s in surfaces:
             s.remove()
         surfaces.clear()
-        pose = frames[f]
-        for i, (link, radius) in enumerate(zip(pieces, radii), start=1):
-            if radius <= 0:
-                continue
-            for a, b in link:
-                wa, wb = ((pose[i] @ np.append(p, 1.0))[:3] for p in (a, b))
+        for (a, b), radius in zip(capsules.ends[f], capsules.radius):
+            if radius > 0:
                 surfaces.append(
                     ax.plot_surface(
-                        *_capsule_surface(wa, wb, radius), color="#f2bf33", alpha=0.35, linewidth=0, shade=True
+                        *_capsule_surface(a, b, radius), color="#f2bf33", alpha=0.35, linewidth=0, shade=True
                     )
                 )
-        # Sticks through every capsule end, in chain order: the arm's polyline o0 -> ... -> o6.
-        chain = [pose[0][:3, 3]]
-        for i, link in enumerate(pieces, start=1):
-            chain += [(pose[i] @ np.append(b, 1.0))[:3] for _, b in link]
-        chain = np.array(chain)
-        sticks.set_data_3d(chain[:, 0], chain[:, 1], chain[:, 2])
+        sticks.set_data_3d(chain[f, :, 0], chain[f, :, 1], chain[f, :, 2])
         done = tool_path[: index[f] + 1]
         travelled.set_data_3d(done[:, 0], done[:, 1], done[:, 2])
         cursor.set_xdata([times[f], times[f]])
