@@ -12,7 +12,7 @@ from matplotlib.image import imread
 
 import bezga
 from bezga.io.log import write_log
-from bezga.viz import plots
+from bezga.viz import common, plots
 
 ROBOT = bezga.Robot.preset("paper-limited")
 A, B = (-0.1, 0.2, 0.7), (0.3, -0.1, 0.4)
@@ -190,13 +190,13 @@ def test_distance_to_box_closed_form():
 def drawn(monkeypatch):
     """The figures the plot functions save, kept open for inspection (each is still written)."""
     figures = []
-    save = plots._save
+    save = common.save
 
     def keep(fig, out):
         figures.append(fig)
         return save(fig, out)
 
-    monkeypatch.setattr(plots, "_save", keep)
+    monkeypatch.setattr(common, "save", keep)
     return figures
 
 
