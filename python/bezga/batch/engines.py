@@ -171,6 +171,7 @@ def _start_worker(settings: BatchSettings) -> None:
 
 
 def _worker_chunk(queries: list[Query]) -> list[dict]:
+    assert _worker_settings is not None, "the pool's initializer (_start_worker) sets the settings"
     return _plan.plan_chunk(_worker_settings, queries)
 
 
@@ -201,7 +202,7 @@ class RayEngine:
         started = not ray.is_initialized()
         if started:
             os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # a batch run sends nothing home
-            options = dict(logging_level=logging.WARNING, log_to_driver=False)
+            options: dict = dict(logging_level=logging.WARNING, log_to_driver=False)
             if self.address is not None:
                 ray.init(address=self.address, **options)
             else:

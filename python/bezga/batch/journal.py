@@ -28,6 +28,7 @@ import stat
 import sys
 import time
 from pathlib import Path
+from typing import BinaryIO
 
 from ..io.files import InputFileError, make_folder, open_append, open_input, printable, write_atomic
 from .plan import LOG_BYTES, RESULT_FIELDS
@@ -49,20 +50,27 @@ class Journal:
         self.path = Path(out) / JOURNAL
         self.problems: list[str] = []  # "DIR/journal.jsonl:LINE: reason", one per line skipped
         self.done: dict[str, dict] = _read(self.path, self.problems)
-        self._file = None
+        self._file: BinaryIO | None = None
         self._synced = time.monotonic()
 
     def __enter__(self) -> Journal:
-        self._file = open_append(self.path)  # never through a symlink planted in the folder
-        if self._file.tell() and not _ends_with_newline(self.path):  # a line torn by a crash: close it off
-            self._file.write(b"\n")
+        self._file = stream = open_append(self.path)  # never through a symlink planted in the folder
+        if stream.tell() and not _ends_with_newline(self.path):  # a line torn by a crash: close it off
+            stream.write(b"\n")
         return self
 
     def __exit__(self, *exc) -> None:
-        self._file.flush()
-        os.fsync(self._file.fileno())
-        self._file.close()
+        stream = self._opened()
+        stream.flush()
+        os.fsync(stream.fileno())
+        stream.close()
         self._file = None
+
+    def _opened(self) -> BinaryIO:
+        """The journal file, open between ``__enter__`` and ``__exit__``."""
+        if self._file is None:
+            raise RuntimeError(f"{self.path}: the journal is written to outside its with block")
+        return self._file
 
     def record(self, key: str, row: dict) -> None:
         """Append one finished query (its MCAP log, if any, is written first, atomically)."""
@@ -73,10 +81,11 @@ class Journal:
             write_atomic(target, lambda stream: stream.write(log))
         line = json.dumps({"key": key, "row": row, "check": _check(key, row)}, separators=(",", ":")) + "\n"
         self.done[key] = row
-        self._file.write(line.encode())
-        self._file.flush()  # in the OS now: the process may die, the line stays
+        stream = self._opened()
+        stream.write(line.encode())
+        stream.flush()  # in the OS now: the process may die, the line stays
         if time.monotonic() - self._synced > _FSYNC_EVERY_S:
-            os.fsync(self._file.fileno())
+            os.fsync(stream.fileno())
             self._synced = time.monotonic()
 
 
@@ -241,7 +250,9 @@ def _is(kind: str, value) -> bool:
     if kind == "uint":
         return integer and 0 <= value < 2**64
     if kind == "float":
-        return isinstance(value, numbers.Real) and not isinstance(value, bool) and (not integer or abs(value) <= 2**53)
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            return False
+        return not isinstance(value, int) or abs(value) <= 2**53  # an integer only where a float holds it exactly
     if kind == "str":
         return isinstance(value, str)
     if kind == "points":

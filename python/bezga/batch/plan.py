@@ -162,14 +162,14 @@ def resolve(settings: BatchSettings, query: Query) -> tuple[Scenario, GAConfig, 
     """The query's scenario, GA settings, order and log flag: its cells over the settings' defaults."""
     cells = query.cells
     start, goal = (_point(cells, name) for name in ("start", "goal"))
-    given = {"start": start, "goal": goal}
+    given: dict[str, object] = {"start": start, "goal": goal}
     if cells.get("rpy") is not None:
         given["rpy"] = _numbers(cells["rpy"], "rpy", 3)
     if cells.get("goal_rpy") is not None:
         given["goal_rpy"] = _numbers(cells["goal_rpy"], "goal_rpy", 3)
     if cells.get("obstacles") is not None:
         given["obstacles"] = _boxes(cells["obstacles"])
-    scenario = dataclasses.replace(settings.scenario, **given)  # the rest: the settings' values
+    scenario = dataclasses.replace(settings.scenario, **given)  # type: ignore[arg-type]  # the rest: the settings' values
     if cells.get("order") is not None:
         order = _integer(cells["order"], "order")
     elif settings.order is not None:
@@ -255,7 +255,7 @@ def _log_bytes(result, robot, scenario, ga, query: Query) -> bytes:
 # -- cells --------------------------------------------------------------------------------------
 
 
-def _point(cells: dict, name: str) -> tuple[float, float, float]:
+def _point(cells: dict, name: str) -> tuple[float, ...]:
     if name in cells:
         if cells[name] is None:
             raise ValueError(f"{name} is missing (three numbers, metres)")
@@ -331,7 +331,7 @@ def _boxes(value) -> tuple[Box, ...]:
     for i, item in enumerate(value):
         corners = _numbers(item, f"obstacles[{i}]", 6)
         try:
-            boxes.append(Box(min=corners[:3], max=corners[3:]))
+            boxes.append(Box(min=(corners[0], corners[1], corners[2]), max=(corners[3], corners[4], corners[5])))
         except ValueError as exc:
             raise ValueError(f"obstacles[{i}]: {str(exc).removeprefix('box: ')}") from None
     return tuple(boxes)

@@ -4,6 +4,10 @@ terminal; without one (a pipe, a file, CI) one plain line when the batch ends, n
 from __future__ import annotations
 
 import time
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # pragma: no cover
+    from rich.progress import Progress
 
 __all__ = ["BatchProgress"]
 
@@ -15,7 +19,7 @@ class BatchProgress:
         self.total, self.done, self.failed = total, done, failed
         self.ran = 0  # this run's rows, for the rate
         self.quiet = quiet
-        self._bar = None
+        self._bar: Progress | None = None
         self._t0 = time.perf_counter()
 
     def __enter__(self) -> BatchProgress:

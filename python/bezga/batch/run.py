@@ -114,7 +114,7 @@ def _run(
     except BaseException as exc:  # Ctrl-C, SIGTERM (see bezga.cli) or a failure: keep what finished
         run = _finish(out, table, keys, journal, id_type, runner, progress, len(todo), t0, True)
         if isinstance(exc, KeyboardInterrupt):
-            exc.batch_run = run
+            exc.batch_run = run  # type: ignore[attr-defined]  # the CLI reports what was kept (bezga.cli)
         raise
     return _finish(out, table, keys, journal, id_type, runner, progress, len(todo), t0, False)
 

@@ -1,4 +1,4 @@
-"""Files: every read and write of the package goes through here (docs/reliability.md, issue 15).
+"""Files: every read and write of the package goes through here (docs/reliability.md).
 
 - Inputs are opened with ``open_input``: a FIFO, a device or a folder is refused before anything
   waits on it, and the size can be bounded before a byte is read.
@@ -176,7 +176,7 @@ def _deep_key(max_depth: int) -> re.Pattern[bytes]:
     return re.compile(part + rb"(?:[ \t]*\.[ \t]*" + part + rb"){%d}" % max_depth)
 
 
-def write_atomic(path, write: Callable[[BinaryIO], None]) -> Path:
+def write_atomic(path, write: Callable[[BinaryIO], object]) -> Path:
     """Write ``path`` through ``write(stream)`` under a fresh temporary name beside it (mkstemp:
     O_EXCL | O_NOFOLLOW, unpredictable), fsync it and rename it into place, then fsync the folder.
     An exception (Ctrl-C, a full disk included) removes the temporary file and leaves whatever was
