@@ -1,4 +1,4 @@
-"""Coverage-guided fuzzing of the run-file and robot-file parsers with atheris (issue 6).
+"""Coverage-guided fuzzing of the run-file and robot-file parsers with atheris.
 
 Each input is written as ``run.toml`` and as ``robot.toml`` in a private folder, then read by
 ``bezga.load_config`` (the run file; its ``robot.file`` may name ``robot.toml``, i.e. the input

@@ -1,4 +1,4 @@
-"""Coverage-guided fuzzing of the batch journal reader with atheris (issue 15).
+"""Coverage-guided fuzzing of the batch journal reader with atheris.
 
 Each input is written as ``DIR/journal.jsonl`` and read by ``bezga.batch.journal.Journal``, as a
 rerun of ``bezga batch`` does. The property: reading never raises, whatever the bytes (a torn,

@@ -1,4 +1,4 @@
-"""Coverage-guided fuzzing of the MCAP log reader (``bezga show`` and ``bezga plot`` inputs) with atheris (issue 15).
+"""Coverage-guided fuzzing of the MCAP log reader (``bezga show`` and ``bezga plot`` inputs) with atheris.
 
 Each input is written as ``run.mcap`` in a private folder and read by ``bezga.io.log.read_log_bundle``
 and ``bezga.io.log.summarise_log``. The property: every input either reads, or raises ValueError

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.abc
+import importlib.machinery
 import importlib.util
 import sys
 import types
@@ -53,7 +54,7 @@ def _new_path(fullname: str) -> str:
 class _Alias(importlib.abc.Loader):
     def __init__(self, fullname: str) -> None:
         self.fullname = fullname
-        self.own_spec = None
+        self.own_spec: importlib.machinery.ModuleSpec | None = None
 
     def create_module(self, spec):
         if self.fullname in MOVED:

@@ -1,4 +1,4 @@
-"""Property-based fuzzing of every public Python entry point (issue 6; docs/reliability.md).
+"""Property-based fuzzing of every public Python entry point (docs/reliability.md).
 
 Every call gets random shapes, dtypes (ints, float16/32/64, longdouble, bool, complex, object,
 strings, dates), layouts (C, Fortran, strided views, nested lists), zero-length batches, NaN and

@@ -1,4 +1,4 @@
-"""Hostile files, signals and full disks (issue 15): one regression test per class of failure.
+"""Hostile files, signals and full disks: one regression test per class of failure.
 
 Each test reproduces the original failure (a crash, a traceback, a hang, a write through a
 planted symlink, a silent misread) and asserts what is promised instead: exit status 2 with one
@@ -430,7 +430,7 @@ def test_a_real_full_disk_exits_2_and_every_file_left_is_whole(tmp_path, capsys)
     try:
         code = main(["plan", str(run_file(tmp_path)), "--out", str(disk / "out"), "--quiet"])
         one_error(capsys, code, "No space left on device")
-        # Since logs of executable paths carry their trajectory (issue 14), the disk may fill on a log,
+        # Since logs of executable paths carry their trajectory, the disk may fill on a log,
         # before any PNG: whatever is there is whole.
         pngs = list((disk / "out").glob("*.png"))
         assert all(p.read_bytes()[-8:-4] == b"IEND" for p in pngs)  # every PNG there is whole
@@ -663,7 +663,7 @@ def test_a_truncated_log_says_so_with_the_offset(tmp_path, capsys, small_log, cu
 
 
 def test_a_huge_csv_cell_says_the_row_is_too_long(tmp_path, capsys, monkeypatch):
-    # The reader's block is 16 MB; with a 1 MB block the issue's 2.8 MB cell gives Arrow's
+    # The reader's block is 16 MB; with a 1 MB block a 2.8 MB cell gives Arrow's
     # "straddling object straddles two block boundaries".
     monkeypatch.setattr(batch.queries, "_CSV_BLOCK", 2**20)
     path = tmp_path / "q.csv"

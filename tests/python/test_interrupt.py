@@ -1,4 +1,4 @@
-"""Interrupted work (issue 6; docs/reliability.md): a plan stopped by its progress callback, by
+"""Interrupted work (docs/reliability.md): a plan stopped by its progress callback, by
 Planner.cancel() from another thread, or by SIGINT (in process, and to a real `bezga plan`)
 returns within one generation of the request and leaves a complete, readable MCAP log of the
 generations done, marked interrupted.
