@@ -38,6 +38,7 @@ __all__: list[str] = [
     "Scenario",
     "WRIST_SINGULAR",
     "analyse_path",
+    "arm_capsules",
     "arm_clearance",
     "cubic_spline",
     "default_max_joint_step",
@@ -414,6 +415,11 @@ def analyse_path(
     position_precision: typing.SupportsFloat | typing.SupportsIndex,
     orientation_precision: typing.SupportsFloat | typing.SupportsIndex,
 ) -> dict[str, typing.Any]: ...
+def arm_capsules(
+    robot: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]
+) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int32]]:
+    """The capsules arm_clearance checks, in the world: ends (N, k, 2, 3), radius (k,), link (k,) 0..5."""
+
 def arm_clearance(
     robot: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], boxes: collections.abc.Sequence[Box]
 ) -> numpy.typing.NDArray[numpy.float64]: ...
