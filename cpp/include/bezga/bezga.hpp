@@ -16,6 +16,7 @@
 #include "bezga/planning/ga.hpp"
 #include "bezga/planning/objective.hpp"
 #include "bezga/planning/objective_executable.hpp"
+#include "bezga/planning/objective_kind.hpp"
 #include "bezga/planning/plan_size.hpp"
 #include "bezga/planning/planner.hpp"
 #include "bezga/planning/result.hpp"
