@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every test: set-up (scripts/setup.sh), the style checks (clang-format, ruff), the C++ suite under
+# Every test: set-up (scripts/setup.sh), the style checks (clang-format, ruff, mypy), the C++ suite under
 # ctest (plain, then under ASan+UBSan), then pytest in the project's virtual environment .venv.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,6 +14,8 @@ step "checking the Python format and lint (ruff, pyproject.toml [tool.ruff])"
 python_trees=(python tests bench fuzz examples)
 .venv/bin/ruff format --check --quiet "${python_trees[@]}"
 .venv/bin/ruff check --quiet "${python_trees[@]}"
+step "checking the package's types (mypy, pyproject.toml [tool.mypy], bezga._core through its stub _core.pyi)"
+.venv/bin/mypy
 
 cmake_args=(-G Ninja)
 # A compiler cache, if the machine has one, makes a rerun after a small change quick.
