@@ -1,4 +1,4 @@
-"""Hostile files, signals and full disks (issue 15): one regression test per class of failure.
+"""Hostile files, signals and full disks: one regression test per class of failure.
 
 Each test reproduces the original failure (a crash, a traceback, a hang, a write through a
 planted symlink, a silent misread) and asserts what is promised instead: exit status 2 with one
@@ -315,7 +315,7 @@ def test_a_chunk_lying_about_its_size_is_cut_off_at_the_declared_size(tmp_path, 
 
 def test_the_budget_counts_every_chunk(tmp_path, small_log, monkeypatch):
     size = small_log.stat().st_size
-    monkeypatch.setattr(bezga_log, "LOG_BUDGET_BYTES", 3 * size)  # the file and its records fit
+    monkeypatch.setattr(bezga_log.format, "LOG_BUDGET_BYTES", 3 * size)  # the file and its records fit
     bezga_log.read_log(small_log)
     many = rewrite_log(small_log, tmp_path / "many.mcap", edit=lambda topic, data: data + b" " * 100_000)
     assert many.stat().st_size < 2 * size  # spaces compress: the file is small, its records are not
@@ -430,7 +430,7 @@ def test_a_real_full_disk_exits_2_and_every_file_left_is_whole(tmp_path, capsys)
     try:
         code = main(["plan", str(run_file(tmp_path)), "--out", str(disk / "out"), "--quiet"])
         one_error(capsys, code, "No space left on device")
-        # Since logs of executable paths carry their trajectory (issue 14), the disk may fill on a log,
+        # Since logs of executable paths carry their trajectory, the disk may fill on a log,
         # before any PNG: whatever is there is whole.
         pngs = list((disk / "out").glob("*.png"))
         assert all(p.read_bytes()[-8:-4] == b"IEND" for p in pngs)  # every PNG there is whole
@@ -442,9 +442,9 @@ def test_a_real_full_disk_exits_2_and_every_file_left_is_whole(tmp_path, capsys)
 
 
 def test_a_genuine_bug_exits_1_with_please_report(tmp_path, capsys, monkeypatch):
-    from bezga.experiments import jobs
+    from bezga.commands import plan
 
-    monkeypatch.setattr(jobs, "run_plan", lambda *a, **k: {}["a bug"])
+    monkeypatch.setattr(plan, "run_plan", lambda *a, **k: {}["a bug"])
     code = main(["plan", str(run_file(tmp_path)), "--out", str(tmp_path / "out"), "--quiet"])
     err = capsys.readouterr().err
     assert code == 1 and "Traceback" in err and "KeyError" in err and "please report" in err
@@ -663,7 +663,7 @@ def test_a_truncated_log_says_so_with_the_offset(tmp_path, capsys, small_log, cu
 
 
 def test_a_huge_csv_cell_says_the_row_is_too_long(tmp_path, capsys, monkeypatch):
-    # The reader's block is 16 MB; with a 1 MB block the issue's 2.8 MB cell gives Arrow's
+    # The reader's block is 16 MB; with a 1 MB block a 2.8 MB cell gives Arrow's
     # "straddling object straddles two block boundaries".
     monkeypatch.setattr(batch.queries, "_CSV_BLOCK", 2**20)
     path = tmp_path / "q.csv"
@@ -777,7 +777,7 @@ def trajectory_message(t, q, **fields) -> dict:
         "tool_speed": np.zeros(len(t)),
         "s": np.linspace(0.0, 1.0, len(t)),
     }
-    message = {name: bezga_log._encode_array(value, name) for name, value in arrays.items()}
+    message = {name: bezga_log.codec.encode_array(value, name) for name, value in arrays.items()}
     message.update(
         rate=100.0,
         duration=float(t[-1]) if len(t) else 0.0,
@@ -888,7 +888,9 @@ def test_a_result_larger_than_its_settings_allow_is_refused_unread(tmp_path, cap
     assert path.stat().st_size < 100_000
     decoded = []
     real = json.loads
-    monkeypatch.setattr(bezga_log.json, "loads", lambda data, *a, **k: decoded.append(len(data)) or real(data, *a, **k))
+    monkeypatch.setattr(
+        bezga_log.records.json, "loads", lambda data, *a, **k: decoded.append(len(data)) or real(data, *a, **k)
+    )
     one_error(capsys, main(["show", str(path)]), "a /result message of", "that the log's own settings allow")
     assert max(decoded) < 2**20  # the /config only: the 3 MB of zeros were never parsed
 
