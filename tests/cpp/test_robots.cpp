@@ -167,6 +167,18 @@ TEST_P(Industrial, CarriesLimitsSpeedsAndRadii) {
   EXPECT_GT(r.link_radii()[0], r.link_radii()[5]);  // tapering towards the tool
 }
 
+// The paper arm's radii scaled to the arm's upper arm plus forearm (c2 + c3 of the published
+// OPW parameters): 0.08 ... 0.03 m at the paper arm's 0.6 m, twice that at 1.2 m.
+TEST_P(Industrial, LinkRadiiAreThePaperArmsScaledToItsArmLength) {
+  const Robot r = Robot::preset(GetParam());
+  const OpwParameters opw = published_opw(GetParam());
+  const double arm_length = opw.c2 + opw.c3;
+  for (int j = 0; j < kJoints; ++j) {
+    EXPECT_EQ(r.link_radii()[j], paper_link_radii_for(arm_length)[j]) << "link " << j + 1;
+    EXPECT_NEAR(r.link_radii()[j], kPaperLinkRadii[j] * arm_length / 0.6, 1e-15) << "link " << j + 1;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Presets, Industrial, ::testing::ValuesIn(kIndustrial), [](const auto& info) {
   std::string n = info.param;
   for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
@@ -369,6 +381,21 @@ TEST(Urdf, ShippedFilesEqualTheirPresets) {
     }
     EXPECT_GT(compared, 1000);
   }
+}
+
+// A URDF arm gets the same rule as a preset, from its derived upper arm and forearm. Its forearm
+// is the elbow-to-wrist-centre distance, hypot(c3, a2 of OPW) where a preset takes c3, so the
+// shipped KUKA file's radii are its preset's to within that (0.25% for the KR 6's 35 mm offset).
+TEST(Urdf, LinkRadiiFollowThePresetsRule) {
+  const Robot u = Robot::from_urdf(example("kuka-kr6-r700-sixx.urdf"));
+  const Robot p = Robot::preset("kuka-kr6-r700-sixx");
+  const Joints expected = paper_link_radii_for(u.dh().a[1] + u.geometry().forearm);
+  for (int j = 0; j < kJoints; ++j) {
+    EXPECT_EQ(u.link_radii()[j], expected[j]) << "link " << j + 1;
+    EXPECT_NEAR(u.link_radii()[j], p.link_radii()[j], 3e-3 * p.link_radii()[j]) << "link " << j + 1;
+    EXPECT_GT(u.link_radii()[j], p.link_radii()[j]) << "link " << j + 1;  // hypot(c3, offset) > c3
+  }
+  EXPECT_EQ(paper_link_radii_for(kPaperArmLength), kPaperLinkRadii);
 }
 
 TEST(Urdf, CollisionShapesBecomeLinkCapsulesThatContainThem) {
