@@ -52,6 +52,18 @@ TEST(Bezier, BernsteinMatchesTheClosedForm) {
     }
 }
 
+TEST(Bezier, BernsteinPowerFormAgreesWithDeCasteljauUpToRounding) {
+  double a[kMaxOrder + 1], b[kMaxOrder + 1];
+  for (int order = kMinOrder; order <= kMaxOrder; ++order)
+    for (double t : {0.0, 0.005, 0.13, 0.5, 0.77, 0.995, 1.0}) {
+      bernstein(order, t, a);
+      bernstein_power_form(order, t, b);
+      for (int i = 0; i <= order; ++i) EXPECT_NEAR(a[i], b[i], 1e-14) << "order " << order << " t " << t << " i " << i;
+      if (t == 0.0 || t == 1.0)  // exactly the end weights, as de Casteljau's
+        for (int i = 0; i <= order; ++i) EXPECT_EQ(a[i], b[i]) << "order " << order << " t " << t << " i " << i;
+    }
+}
+
 TEST(Bezier, TheCurveHitsTheEndpointsExactly) {
   std::mt19937_64 rng(2);
   for (int order = kMinOrder; order <= kMaxOrder; ++order) {

@@ -167,5 +167,26 @@ TEST(PlannerComposite, BadSegmentsAreRefusedNamingTheValue) {
   EXPECT_NE(message(executable, 3, 1000).find("segments"), std::string::npos);
 }
 
+TEST(Composite, ArcLengthSamplesSayTheEdgeEachPointLiesOn) {
+  // An L of length 3: 1 m along x, then 2 m along y; four points 1 m apart.
+  Points polyline(3, 3);
+  polyline << 0, 0, 0, 1, 0, 0, 1, 2, 0;
+  const ArcLengthSamples s = arc_length_samples(polyline, 4);
+  EXPECT_EQ(s.length, 3.0);
+  Points expected(4, 3);
+  expected << 0, 0, 0, 1, 0, 0, 1, 1, 0, 1, 2, 0;
+  EXPECT_LT((s.points - expected).norm(), 1e-15) << s.points;
+  EXPECT_EQ(s.edge, (std::vector<int>{0, 0, 1, 1}));  // the corner on the first edge: the first whose end reaches it
+  EXPECT_TRUE(s.points == resample_polyline(polyline, 4));
+  // A repeated point is an edge of zero length: its point is that edge's start.
+  Points repeated(3, 3);
+  repeated << 0, 0, 0, 0, 0, 0, 2, 0, 0;
+  const ArcLengthSamples r = arc_length_samples(repeated, 3);
+  EXPECT_EQ(r.edge, (std::vector<int>{0, 1, 1}));
+  EXPECT_EQ(r.points(1, 0), 1.0);
+  EXPECT_THROW(arc_length_samples(polyline, 1), InvalidArgument);
+  EXPECT_THROW(arc_length_samples(Points(1, 3), 4), InvalidArgument);
+}
+
 }  // namespace
 }  // namespace bezga

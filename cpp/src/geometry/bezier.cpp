@@ -194,6 +194,14 @@ void bernstein(int order, double t, double* w) noexcept {
   }
 }
 
+void bernstein_power_form(int order, double t, double* w) noexcept {
+  double binom = 1;
+  for (int j = 0; j <= order; ++j) {
+    w[j] = binom * std::pow(t, j) * std::pow(1 - t, order - j);
+    binom = binom * (order - j) / (j + 1);
+  }
+}
+
 RowMatrixXd bernstein_matrix(int order, const Eigen::Ref<const Eigen::VectorXd>& t, int derivative) {
   check_order(order);
   if (derivative < 0) throw_invalid("derivative must be at least 0, got ", derivative);

@@ -94,26 +94,33 @@ Points sample_composite(const Eigen::Ref<const Points>& stacked, int segments, i
   return out;
 }
 
-Points resample_polyline(const Eigen::Ref<const Points>& polyline, int count) {
+ArcLengthSamples arc_length_samples(const Eigen::Ref<const Points>& polyline, int count) {
   const Eigen::Index k = polyline.rows();
   if (k < 2 || !polyline.allFinite()) throw_invalid("polyline must be at least 2 finite points, got ", k);
   if (count < 2) throw_invalid("count must be at least 2, got ", count);
   std::vector<double> cumulative(static_cast<std::size_t>(k), 0.0);
   for (Eigen::Index i = 1; i < k; ++i)
     cumulative[i] = cumulative[i - 1] + (polyline.row(i) - polyline.row(i - 1)).norm();
-  const double length = cumulative.back();
-  Points x(count, 3);
+  ArcLengthSamples out;
+  out.length = cumulative.back();
+  out.points.resize(count, 3);
+  out.edge.resize(static_cast<std::size_t>(count));
   Eigen::Index seg = 0;
   for (int i = 0; i < count; ++i) {
-    const double s = length * i / (count - 1);
+    const double s = out.length * i / (count - 1);
     while (seg + 2 < k && cumulative[seg + 1] < s) ++seg;
     const double span = cumulative[seg + 1] - cumulative[seg];
     const double t = span > 0 ? std::min(1.0, std::max(0.0, (s - cumulative[seg]) / span)) : 0.0;
-    x.row(i) = (1 - t) * polyline.row(seg) + t * polyline.row(seg + 1);
+    out.points.row(i) = (1 - t) * polyline.row(seg) + t * polyline.row(seg + 1);
+    out.edge[i] = static_cast<int>(seg);
   }
-  x.row(0) = polyline.row(0);
-  x.row(count - 1) = polyline.row(k - 1);
-  return x;
+  out.points.row(0) = polyline.row(0);
+  out.points.row(count - 1) = polyline.row(k - 1);
+  return out;
+}
+
+Points resample_polyline(const Eigen::Ref<const Points>& polyline, int count) {
+  return arc_length_samples(polyline, count).points;
 }
 
 }  // namespace bezga

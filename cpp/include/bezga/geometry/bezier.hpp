@@ -45,6 +45,10 @@ int check_control_points(const Eigen::Ref<const Points>& control_points, const s
 // sum to 1 up to rounding, exactly (1, 0, ..., 0) at t = 0 and (0, ..., 0, 1) at t = 1, so the
 // curve passes through A and B exactly). `weights` must hold order + 1 doubles. No allocation.
 void bernstein(int order, double t, double* weights) noexcept;
+// The same weights from their power form, C(m, i) t^i (1 - t)^(m - i), with std::pow and the
+// binomial built up term by term: equal to bernstein()'s up to rounding, not bit for bit.
+// fit_bezier (roadmap.hpp) uses it, so that its fits, the planner's first seeds, keep their bits.
+void bernstein_power_form(int order, double t, double* weights) noexcept;
 
 // Weights of the derivative-th derivative: P^(k)(t_i) = sum_j W_ij P_j. Row i is for t(i).
 // derivative 0 gives the Bernstein weights; derivatives above the order give zeros.

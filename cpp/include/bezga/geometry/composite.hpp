@@ -1,5 +1,5 @@
 #pragma once
-// Composite paths (issue 11): a C2-continuous chain of Bézier segments of one order (3..10).
+// Composite paths: a C2-continuous chain of Bézier segments of one order (3..10).
 //
 // Storage: `segments` curves stacked in one Points matrix of segments * (order + 1) rows;
 // segment s is rows s * (order + 1) .. s * (order + 1) + order, and its last row equals the
@@ -13,6 +13,7 @@
 // derivatives in u agree at every joint. For an order above 3 each cubic is degree-elevated,
 // which keeps the curve, so the joints stay C2 (up to rounding).
 #include <Eigen/Core>
+#include <vector>
 
 #include "bezga/geometry/bezier.hpp"
 
@@ -35,7 +36,18 @@ Points composite_segment(const Eigen::Ref<const Points>& stacked, int segments, 
 // exactly the last row.
 Points sample_composite(const Eigen::Ref<const Points>& stacked, int segments, int n);
 
-// count points of a polyline (k x 3, k >= 2) equally spaced in arc length, its ends exactly.
+// count points of a polyline (k x 3, k >= 2, finite) equally spaced in arc length, its ends
+// exactly: point i at arc length L i / (count - 1) (L the polyline's length), on the first edge
+// whose end lies at or beyond it, interpolated linearly there; a point on an edge of zero length
+// is that edge's start. Throws InvalidArgument naming the bad argument.
 Points resample_polyline(const Eigen::Ref<const Points>& polyline, int count);
+
+// The same points, with the edge each lies on and the polyline's length.
+struct ArcLengthSamples {
+  Points points;          // count x 3, as resample_polyline
+  std::vector<int> edge;  // edge[i] = s: point i lies on the edge from row s to row s + 1
+  double length = 0;      // L, m
+};
+ArcLengthSamples arc_length_samples(const Eigen::Ref<const Points>& polyline, int count);
 
 }  // namespace bezga
