@@ -19,7 +19,7 @@ pyb::dict roadmap(const Robot& robot, const Scenario& scenario, double resolutio
   }
   pyb::dict d;
   d["solvable"] = r.solvable;
-  d["code"] = r.code;
+  d["code"] = to_string(r.code);
   d["reason"] = r.reason;
   d["branch"] = r.branch;
   d["path"] = as_double_array(r.path);

@@ -18,6 +18,10 @@
 #include "bezga/planning/roadmap.hpp"
 
 namespace bezga {
+
+// gtest prints a verdict by its name.
+void PrintTo(VerdictCode code, std::ostream* os) { *os << to_string(code); }
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -55,7 +59,7 @@ Points resample(const Points& polyline, int n) {
 std::string link_name_for_test(int link) { return "link " + std::to_string(link + 1); }
 
 void expect_passes_analysis(const Robot& robot, const Scenario& s, const RoadmapResult& r) {
-  ASSERT_TRUE(r.solvable) << r.code << ": " << r.reason;
+  ASSERT_TRUE(r.solvable) << to_string(r.code) << ": " << r.reason;
   ASSERT_GE(r.path.rows(), 2);
   EXPECT_EQ((r.path.row(0).transpose() - s.start).norm(), 0.0);
   EXPECT_EQ((r.path.row(r.path.rows() - 1).transpose() - s.goal).norm(), 0.0);
@@ -103,9 +107,9 @@ void expect_no_counterexample(const Robot& robot, const Scenario& s, double leve
   EXPECT_EQ(refutes(robot, s, r.path, level), "") << "the GA's order-3 path refutes the verdict";
 }
 
-TEST(Roadmap, SeedLineCaseIsSolvableOnTheAnalysedBranch) {
+TEST(Roadmap, PaperLineCaseIsSolvableOnTheAnalysedBranch) {
   const Robot robot = Robot::preset("paper-limited");
-  const Scenario s;  // the seed's A -> B at R = I
+  const Scenario s;  // the paper's A -> B at R = I
   const RoadmapResult r = plan_roadmap(robot, s);
   expect_passes_analysis(robot, s, r);
   // The analysis of the straight line picks a branch; the roadmap's path starts on the same arm configuration.
@@ -114,7 +118,7 @@ TEST(Roadmap, SeedLineCaseIsSolvableOnTheAnalysedBranch) {
   const ExecutableReport a = analyse_executable(robot, resample(line, s.points), OrientationPath(tool_rotation(s)), {});
   ASSERT_GE(a.best_branch, 0);
   EXPECT_EQ(r.branch / 2, a.best_branch / 2) << kBranchNames[r.branch] << " vs " << kBranchNames[a.best_branch];
-  EXPECT_EQ(r.code, "solvable");
+  EXPECT_EQ(r.code, VerdictCode::solvable);
 }
 
 TEST(Roadmap, PolylinesWithBoxesPassTheAnalysis) {
@@ -133,7 +137,7 @@ TEST(Roadmap, BoxAroundStartIsStartInCollisionNamingTheLink) {
   s.obstacles = {Box{s.start - half, s.start + half}};
   const RoadmapResult r = plan_roadmap(robot, s);
   EXPECT_FALSE(r.solvable);
-  EXPECT_EQ(r.code, "start-in-collision");
+  EXPECT_EQ(r.code, VerdictCode::start_in_collision);
   EXPECT_NE(r.reason.find("is in collision on every valid branch"), std::string::npos) << r.reason;
   // The branch the reason names, and its deepest moving link in the box, from FCL here.
   const IkSolution ik = solve_ik(robot, tool_pose(s.start));
@@ -162,7 +166,7 @@ TEST(Roadmap, BoxOnTheBaseColumnIsAStaticLinkWarning) {
   EXPECT_EQ(caps.capsule[0].link, 0);
   for (int c = 1; c < caps.count; ++c) EXPECT_FALSE(fixed[c]) << c;
   Scenario s;
-  s.obstacles = {Box::from_limits(-0.1, 0.0, 0.3, 0.4, 0.4, 0.5)};  // the seed's order-4 obstacle case
+  s.obstacles = {Box::from_limits(-0.1, 0.0, 0.3, 0.4, 0.4, 0.5)};  // the paper's order-4 obstacle case
   const double column =
       segment_box_distance(s.obstacles[0], caps.capsule[0].a, caps.capsule[0].b) - caps.capsule[0].radius;
   ASSERT_LT(column, 0.0);
@@ -203,7 +207,7 @@ TEST(Roadmap, NoSharedBranch) {
   ASSERT_TRUE(found);
   const RoadmapResult r = plan_roadmap(robot, s);
   EXPECT_FALSE(r.solvable);
-  EXPECT_EQ(r.code, "no-shared-branch") << r.reason;
+  EXPECT_EQ(r.code, VerdictCode::no_shared_branch) << r.reason;
   const IkSolution a = solve_ik(robot, tool_pose(s.start));
   for (int b = 0; b < kBranches; ++b)
     if (a.valid[b]) EXPECT_NE(r.reason.find(kBranchNames[b]), std::string::npos) << r.reason;
@@ -226,7 +230,7 @@ TEST(Roadmap, JointThreeBandBetweenStartAndGoal) {
   const IkSolution a = solve_ik(robot, tool_pose(s.start)), b = solve_ik(robot, tool_pose(s.goal));
   const RoadmapResult r = plan_roadmap(robot, s);
   EXPECT_FALSE(r.solvable);
-  ASSERT_EQ(r.code, "joint-limit-band") << r.reason;
+  ASSERT_EQ(r.code, VerdictCode::joint_limit_band) << r.reason;
   // Every configuration valid at both ends is named with joint 3's angles at A and B from the IK here.
   int named = 0;
   for (int k = 0; k < kArmConfigurations; ++k) {
@@ -311,7 +315,7 @@ TEST(Roadmap, MountedArmAnswersAsTheArmAtTheOriginForTheQueryInItsBaseFrame) {
       {"wall", mount_pose(wall, {-0.7, 0.1, 1.0})},
       {"turned a quarter on a pedestal", mount_pose(quarter, {0.4, 0.4, 0.3})},
   };
-  Scenario plain;  // the seed's A -> B
+  Scenario plain;  // the paper's A -> B
   Scenario boxed = plain;
   boxed.obstacles = {Box::from_limits(0.12, 0.0, 0.52, 0.2, 0.1, 0.58)};
   Scenario down = plain;  // tool pointing down
@@ -336,11 +340,11 @@ TEST(Roadmap, GridCacheTellsMountsApart) {
   // The same arm at the origin and mounted: the cache must not hand one the other's grid.
   const Robot robot = Robot::preset("paper-limited");
   const Scenario s;
-  ASSERT_EQ(plan_roadmap(robot, s).code, "solvable");
+  ASSERT_EQ(plan_roadmap(robot, s).code, VerdictCode::solvable);
   const Pose base = mount_pose(Eigen::Matrix3d::Identity(), {1.0, 0.5, 0.0});
   const RoadmapResult moved = plan_roadmap(robot.with_base(base), carried(s, base));
   EXPECT_FALSE(moved.cached);
-  EXPECT_EQ(moved.code, "solvable") << moved.reason;
+  EXPECT_EQ(moved.code, VerdictCode::solvable) << moved.reason;
 }
 
 // --- What the reason says agrees with the warnings and with the analysis ---
@@ -376,7 +380,7 @@ TEST(Roadmap, CorridorClaimHoldsForEveryLinkItNames) {
   Scenario s;
   s.obstacles = {Box::from_limits(-0.3, -0.1, 0.0, -0.1, 0.1, 0.15)};
   const RoadmapResult r = plan_roadmap(robot, s);
-  ASSERT_TRUE(r.solvable) << r.code << ": " << r.reason;
+  ASSERT_TRUE(r.solvable) << to_string(r.code) << ": " << r.reason;
   const std::vector<int> warned = warned_links(r);
   ASSERT_EQ(warned, std::vector<int>{0}) << r.warnings.size();
   const std::array<bool, 2 * kJoints> fixed = static_pieces(robot);
@@ -412,7 +416,7 @@ TEST(Roadmap, MovingLinksWithinDeltaAtAnEndAreNamedAndProved) {
   Scenario s;
   s.obstacles = {Box::from_limits(-0.23, 0.15, 0.65, -0.13, 0.25, 0.75)};
   const RoadmapResult r = plan_roadmap(robot, s);
-  ASSERT_EQ(r.code, "start-in-collision") << r.reason;
+  ASSERT_EQ(r.code, VerdictCode::start_in_collision) << r.reason;
   EXPECT_EQ(r.reason.rfind("at the start", 0), 0u) << r.reason;
   const PinnedPieces pinned = pinned_pieces(robot, s);
   ASSERT_FALSE(pinned.end_contacts.empty());
@@ -476,6 +480,36 @@ TEST(Roadmap, FitBezierReproducesACurveOfItsOrder) {
       EXPECT_NEAR((f.row(j) - line.row(0) - (line.row(1) - line.row(0)) * j / order).norm(), 0.0, 1e-9);
   }
   EXPECT_THROW(fit_bezier(Points(1, 3), 3), InvalidArgument);
+}
+
+TEST(Roadmap, VerdictCodesHaveOneNameEach) {
+  const std::vector<std::pair<VerdictCode, std::string>> names = {
+      {VerdictCode::start_out_of_reach, "start-out-of-reach"},
+      {VerdictCode::goal_out_of_reach, "goal-out-of-reach"},
+      {VerdictCode::start_outside_limits, "start-outside-limits"},
+      {VerdictCode::goal_outside_limits, "goal-outside-limits"},
+      {VerdictCode::start_in_collision, "start-in-collision"},
+      {VerdictCode::goal_in_collision, "goal-in-collision"},
+      {VerdictCode::no_shared_branch, "no-shared-branch"},
+      {VerdictCode::joint_limit_band, "joint-limit-band"},
+      {VerdictCode::no_kinematic_corridor, "no-kinematic-corridor"},
+      {VerdictCode::obstacles_cut, "obstacles-cut"},
+      {VerdictCode::solvable, "solvable"},
+      {VerdictCode::unresolved, "unresolved"},
+  };
+  for (const auto& [code, name] : names) {
+    EXPECT_EQ(to_string(code), name);
+    EXPECT_EQ(parse_verdict_code(name), code) << name;
+  }
+  try {
+    parse_verdict_code("infeasible");
+    FAIL() << "no verdict is called infeasible";
+  } catch (const InvalidArgument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("verdict code"), std::string::npos) << m;
+    EXPECT_NE(m.find("\"infeasible\""), std::string::npos) << m;
+    EXPECT_NE(m.find("\"obstacles-cut\""), std::string::npos) << m;
+  }
 }
 
 }  // namespace

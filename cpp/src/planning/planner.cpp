@@ -112,7 +112,7 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   const double roadmap_s = seconds_since(t_roadmap);
   // The roadmap's part of a result: its code, time and warnings; the status is the path's.
   const auto from_roadmap = [&](PlanResult& r) {
-    r.verdict_code = map.code;
+    r.verdict_code = to_string(map.code);
     r.roadmap_s = roadmap_s;
     add_warnings(r.warnings, map.warnings);
     r.seed = config_.seed;
@@ -121,7 +121,7 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   };
   // "unresolved": the roadmap proved nothing (its paths all failed the check); the GA then starts
   // from the last of them, and the answer is "executable" or "not-found", never "infeasible".
-  if (!map.solvable && map.code != "unresolved") {
+  if (!map.solvable && map.code != VerdictCode::unresolved) {
     PlanResult r = objective.analyse(line_of_order(scenario_, order));
     label(r);
     from_roadmap(r);

@@ -22,18 +22,21 @@
 // The obstacle pass, per query and lazily (only for nodes the search reaches): the clearance of
 // the moving links' capsules (capsules.hpp, pieces that do not move with any joint left out:
 // the base column) and of the tool point against every box. A node is open in the first tier
-// when its clearance is >= delta, in the second when it is > 0.
+// when its clearance is >= delta, in the second when it is > 0; the second tier is searched only
+// when the first finds no path that passes the check.
 //
 // The search: A* (cost = Cartesian length + 0.02 m/rad * joint-space length, heuristic = the
 // straight distance to B), per arm configuration valid at both ends, first tier then second.
 // Every path found is checked the way the executable objective checks a curve: resampled at
 // `points` points by arc length, walked on its start branch (walk_branch with the default step
 // limit and wrist crossing) and its clearance computed at every sample. An edge where that
-// check breaks is removed and the search runs again (a few dozen rounds at most; where the step
-// limit breaks, the rate is lowered to what the path's length allows). So a solvable answer is
-// a polyline that passes the executable test by construction.
+// check breaks is removed and the search runs again (RoadmapOptions::max_rounds rounds at most per
+// configuration and tier; where the step limit breaks, the rate is lowered to what the path's
+// length allows). So a solvable answer is a polyline that passes the executable test by
+// construction.
 //
-// Verdicts (RoadmapResult::code), in the order they are decided:
+// Verdicts (RoadmapResult::code, VerdictCode below; the names are what to_string gives), in
+// the order they are decided:
 //   start-out-of-reach / goal-out-of-reach   no branch reaches the pose
 //   start-outside-limits / goal-outside-limits  reachable, but no branch within the limits
 //   start-in-collision / goal-in-collision   every valid branch's arm or tool touches a box
@@ -65,6 +68,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bezga/geometry/bezier.hpp"
@@ -124,11 +128,32 @@ class RoadmapGrid {
   double build_s_ = 0;
 };
 
+enum class VerdictCode {
+  start_out_of_reach,
+  goal_out_of_reach,
+  start_outside_limits,
+  goal_outside_limits,
+  start_in_collision,
+  goal_in_collision,
+  no_shared_branch,
+  joint_limit_band,
+  no_kinematic_corridor,
+  obstacles_cut,
+  solvable,
+  unresolved,
+};
+
+// "start-out-of-reach", ..., "unresolved" (the list at the top of this file): the names the
+// bindings and PlanResult::verdict_code carry.
+const char* to_string(VerdictCode code) noexcept;
+// The inverse of to_string; InvalidArgument naming the value otherwise.
+VerdictCode parse_verdict_code(std::string_view name);
+
 struct RoadmapResult {
   bool solvable = false;
-  std::string code;    // see the top of this file
-  std::string reason;  // in words
-  int branch = -1;     // the path's branch at A (0..7), -1 when not solvable
+  VerdictCode code = VerdictCode::unresolved;  // see the top of this file
+  std::string reason;                          // in words
+  int branch = -1;                             // the path's branch at A (0..7), -1 when not solvable
   Points path;         // k x 3 polyline from A to B (unresolved: the last refused one; else empty when not solvable)
   JointPath joints;    // k x 6 along it
   bool clear = false;  // the checked path keeps `clearance` >= delta

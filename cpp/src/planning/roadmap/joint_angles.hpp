@@ -1,0 +1,27 @@
+#pragma once
+// Private to the roadmap: how its grid and its end nodes read joint angles.
+#include <cmath>
+
+#include "bezga/kinematics/robot.hpp"
+
+namespace bezga::roadmap {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2 * kPi;
+
+// The IK wraps angles into (-pi, pi], so a joint that sits at +-pi (the paper's arm at R = I has
+// theta4 = pi) comes out as pi or as -pi + a rounding error, depending on the frames it was
+// solved in. Where the joint may be at +pi, an angle this close above -pi is taken as +pi's side,
+// so that the graph's edges do not depend on the rounding of a mount.
+constexpr double kWrapRounding = 1e-9;
+inline double on_upper_side(const Robot& robot, int j, double angle) {
+  if (angle < -kPi + kWrapRounding && robot.limits().upper[j] >= kPi - kWrapRounding) return angle + kTwoPi;
+  return angle;
+}
+
+// Whether joint j's limits span a full turn: its angles then compare modulo 2 pi.
+inline bool full_turn(const Robot& robot, int j) {
+  return robot.limits().upper[j] - robot.limits().lower[j] >= kTwoPi + kLimitTolerance;
+}
+
+}  // namespace bezga::roadmap

@@ -1,0 +1,124 @@
+// The pieces of the arm no path of a scenario can keep the safe distance from its boxes
+// (roadmap.hpp, static_pieces and pinned_pieces).
+#include <algorithm>
+#include <limits>
+
+#include "bezga/collision/capsules.hpp"
+#include "bezga/collision/obstacles.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/planning/roadmap.hpp"
+#include "planning/roadmap/verdict.hpp"
+
+namespace bezga {
+namespace {
+
+// Two unrelated configurations: a piece that is the same at both moves with no joint.
+Vector6d some_configuration() {
+  Vector6d q;
+  q << 1.1, -0.7, 0.9, 1.3, -0.6, 2.1;
+  return q;
+}
+
+// One warning per link, from the tightest of its pinned pieces.
+std::vector<std::string> pin_warnings(const std::vector<Box>& boxes, const ArmCapsules& pieces,
+                                      const std::array<roadmap::Pin, 2 * kJoints>& pins, double delta) {
+  std::vector<std::string> out;
+  for (int link = 0; link < kJoints; ++link) {
+    const roadmap::Pin* tightest = nullptr;
+    for (int c = 0; c < pieces.count; ++c)
+      if (pieces.capsule[c].link == link && pins[c].box >= 0 && (!tightest || pins[c].clearance < tightest->clearance))
+        tightest = &pins[c];
+    if (tightest) out.push_back(roadmap::pin_warning(link, *tightest, delta, boxes));
+  }
+  return out;
+}
+
+// The pieces with an end no joint moves within delta of a box: `piece` marks them, and the
+// result says why for each.
+std::array<roadmap::Pin, 2 * kJoints> static_pins(const Robot& robot, const Scenario& scenario,
+                                                  std::array<bool, 2 * kJoints>& piece) {
+  const std::vector<Box>& boxes = scenario.obstacles;
+  const ArmCapsules c0 = arm_capsules(robot, Vector6d::Zero()), c1 = arm_capsules(robot, some_configuration());
+  std::array<roadmap::Pin, 2 * kJoints> pins{};
+  for (int c = 0; c < c0.count; ++c) {
+    const Capsule &x = c0.capsule[c], &y = c1.capsule[c];
+    const bool fixed_a = (x.a - y.a).norm() < 1e-12, fixed_b = (x.b - y.b).norm() < 1e-12;
+    for (std::size_t k = 0; k < boxes.size() && !piece[c]; ++k) {
+      double d = std::numeric_limits<double>::infinity();
+      if (fixed_a && fixed_b)
+        d = segment_box_distance(boxes[k], x.a, x.b) - x.radius;
+      else if (fixed_a)
+        d = point_box_distance(boxes[k], x.a) - x.radius;
+      else if (fixed_b)
+        d = point_box_distance(boxes[k], x.b) - x.radius;
+      if (d < scenario.safe_distance) {
+        piece[c] = true;
+        pins[c] = roadmap::Pin{static_cast<int>(k), d,
+                               fixed_a && fixed_b ? roadmap::PinPlace::whole_piece : roadmap::PinPlace::base_axis_end};
+      }
+    }
+  }
+  return pins;
+}
+
+// At end e: each moving piece, not pinned, within delta of a box on every valid branch, into
+// out.end_contacts (one per link: its tightest piece).
+void add_end_contacts(const Robot& robot, const Scenario& scenario, int e, const ArmCapsules& pieces,
+                      PinnedPieces& out) {
+  const std::vector<Box>& boxes = scenario.obstacles;
+  Pose pose = Pose::Identity();
+  pose.topLeftCorner<3, 3>() = tool_rotation(scenario);
+  pose.topRightCorner<3, 1>() = e == 0 ? scenario.start : scenario.goal;
+  const IkSolution ik = solve_ik(robot, pose);
+  std::array<double, 2 * kJoints> best;  // per piece: its clearance on the branch that keeps it farthest
+  best.fill(-std::numeric_limits<double>::infinity());
+  std::array<int, 2 * kJoints> which{};
+  bool any = false;
+  for (int b = 0; b < kBranches; ++b) {
+    if (!ik.valid[b]) continue;
+    any = true;
+    const ArmCapsules caps = arm_capsules(robot, ik.q[b]);
+    for (int c = 0; c < caps.count; ++c) {
+      double worst = std::numeric_limits<double>::infinity();
+      int box = 0;
+      for (std::size_t k = 0; k < boxes.size(); ++k) {
+        const double d = segment_box_distance(boxes[k], caps.capsule[c].a, caps.capsule[c].b) - caps.capsule[c].radius;
+        if (d < worst) worst = d, box = static_cast<int>(k);
+      }
+      if (worst > best[c]) best[c] = worst, which[c] = box;
+    }
+  }
+  if (!any) return;
+  for (int c = 0; c < pieces.count; ++c) {
+    if (out.piece[c] || !(best[c] < scenario.safe_distance)) continue;
+    const int link = pieces.capsule[c].link;
+    auto same = std::find_if(out.end_contacts.begin(), out.end_contacts.end(),
+                             [&](const EndContact& x) { return x.end == e && x.link == link; });
+    if (same == out.end_contacts.end())
+      out.end_contacts.push_back(EndContact{e, link, which[c], best[c]});
+    else if (best[c] < same->clearance)
+      *same = EndContact{e, link, which[c], best[c]};
+  }
+}
+
+}  // namespace
+
+std::array<bool, 2 * kJoints> static_pieces(const Robot& robot) {
+  const ArmCapsules a = arm_capsules(robot, Vector6d::Zero()), b = arm_capsules(robot, some_configuration());
+  std::array<bool, 2 * kJoints> out{};
+  for (int c = 0; c < a.count; ++c)
+    out[c] = (a.capsule[c].a - b.capsule[c].a).norm() < 1e-12 && (a.capsule[c].b - b.capsule[c].b).norm() < 1e-12;
+  return out;
+}
+
+PinnedPieces pinned_pieces(const Robot& robot, const Scenario& scenario) {
+  PinnedPieces out;
+  if (scenario.obstacles.empty()) return out;
+  const ArmCapsules pieces = arm_capsules(robot, Vector6d::Zero());
+  const std::array<roadmap::Pin, 2 * kJoints> pins = static_pins(robot, scenario, out.piece);
+  for (int e = 0; e < 2; ++e) add_end_contacts(robot, scenario, e, pieces, out);
+  out.warnings = pin_warnings(scenario.obstacles, pieces, pins, scenario.safe_distance);
+  return out;
+}
+
+}  // namespace bezga

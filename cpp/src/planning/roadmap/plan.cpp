@@ -1,0 +1,130 @@
+// plan_roadmap (roadmap.hpp): the query's steps in the order the verdicts are decided.
+#include <cmath>
+#include <memory>
+
+#include "bezga/core/error.hpp"
+#include "bezga/geometry/orientation.hpp"
+#include "planning/roadmap/clock.hpp"
+#include "planning/roadmap/steps.hpp"
+
+namespace bezga {
+namespace {
+
+using roadmap::Clock;
+
+void check_query(const Scenario& scenario, const RoadmapOptions& options) {
+  if (!scenario.start.allFinite()) throw_invalid("scenario.start must be finite");
+  if (!scenario.goal.allFinite()) throw_invalid("scenario.goal must be finite");
+  if (!scenario.rpy.allFinite()) throw_invalid("scenario.rpy must be finite");
+  if (scenario.points < 2 || scenario.points > kMaxPoints)
+    throw_invalid("scenario.points must be between 2 and ", kMaxPoints, ", got ", scenario.points);
+  if (!std::isfinite(scenario.safe_distance) || scenario.safe_distance < 0)
+    throw_invalid("scenario.safe_distance must be finite and at least 0, got ", scenario.safe_distance);
+  for (std::size_t k = 0; k < scenario.obstacles.size(); ++k)
+    validate(scenario.obstacles[k], detail::concat("scenario.obstacles[", k, "]"));
+  if (!orientation_path(scenario).fixed())
+    throw_invalid(
+        "the roadmap needs a fixed tool orientation: scenario.goal_rpy must be empty or equal to scenario.rpy");
+  if (!std::isfinite(options.resolution)) throw_invalid("roadmap resolution must be finite, got ", options.resolution);
+  if (!std::isfinite(options.rate) || !(options.rate > 0))
+    throw_invalid("roadmap rate must be finite and above 0, got ", options.rate);
+  if (options.max_rounds < 1) throw_invalid("roadmap max_rounds must be at least 1, got ", options.max_rounds);
+}
+
+// The path and joint angles along a node path, into r.
+void set_path(const roadmap::Query& q, const std::vector<std::size_t>& nodes, RoadmapResult& r) {
+  r.path.resize(static_cast<Eigen::Index>(nodes.size()), 3);
+  r.joints.resize(static_cast<Eigen::Index>(nodes.size()), kJoints);
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    r.path.row(static_cast<Eigen::Index>(i)) = q.position(nodes[i]).transpose();
+    r.joints.row(static_cast<Eigen::Index>(i)) = q.angles_d(nodes[i]).transpose();
+  }
+}
+
+// solvable: the path that passed the check, into r, and what it keeps.
+roadmap::Verdict solvable(const roadmap::Query& q, const roadmap::CheckedPath& best, RoadmapResult& r) {
+  const roadmap::Check& c = best.check;
+  r.solvable = true;
+  r.branch = q.branch(best.nodes[0]);
+  r.clearance = c.clearance;
+  r.clear = q.boxes().empty() || c.clearance >= q.delta();
+  r.arm_clearance = std::min(c.clearance, c.left_out.value);
+  set_path(q, best.nodes, r);
+  const roadmap::Corridor facts{r.branch, q.left_out_links(), r.clear, q.delta(), r.clearance, c.left_out};
+  return {VerdictCode::solvable, describe(facts, q.boxes())};
+}
+
+// unresolved: corridors join A and B in the graph, but no path the search found passed the
+// check. That is no proof either way, and must never read as one (e.g. "obstacles-cut" without boxes).
+// The last refused path goes into r, for the planner's GA to start from.
+roadmap::Verdict unresolved(const roadmap::Query& q, const roadmap::Searched& searched, double h, RoadmapResult& r) {
+  const roadmap::CheckedPath& last = searched.last_refused;
+  set_path(q, last.nodes, r);
+  const Eigen::Vector3d at = q.position(last.nodes[static_cast<std::size_t>(last.check.broken_edge)]);
+  return {VerdictCode::unresolved,
+          describe(roadmap::Unresolved{h, searched.refused, last.configuration, at, roadmap::refusal(last.check)})};
+}
+
+}  // namespace
+
+RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const RoadmapOptions& options) {
+  const auto t0 = Clock::now();
+  check_query(scenario, options);
+  const double h = options.resolution > 0 ? options.resolution : kDefaultRoadmapResolution;
+  const Eigen::Matrix3d rotation = tool_rotation(scenario);
+
+  RoadmapResult r;
+  r.resolution = h;
+  const auto t_build = Clock::now();
+  std::shared_ptr<const RoadmapGrid> grid = options.use_cache ? RoadmapGrid::get(robot, rotation, h, &r.cached)
+                                                              : std::make_shared<const RoadmapGrid>(robot, rotation, h);
+  r.build_s = roadmap::seconds_since(t_build);
+  const auto t_search = Clock::now();
+  const PinnedPieces pinned = pinned_pieces(robot, scenario);
+  r.warnings = pinned.warnings;
+  roadmap::Query q(*grid, robot, scenario, pinned.piece);
+  const auto answer = [&](VerdictCode code, std::string reason) {
+    r.code = code;
+    r.reason = std::move(reason);
+    r.search_s = roadmap::seconds_since(t_search);
+    r.total_s = roadmap::seconds_since(t0);
+    return r;
+  };
+
+  // Each end: out of reach, outside the limits, in collision on every branch.
+  roadmap::Usable usable_a{}, usable_b{};
+  for (int e = 0; e < 2; ++e)
+    if (const auto facts = roadmap::end_facts(robot, q, rotation, e, e == 0 ? usable_a : usable_b))
+      return answer(facts->code, describe(*facts, q.boxes()));
+  // Every branch at an end clear of the boxes, but some moving link within delta on all of them.
+  if (!pinned.end_contacts.empty())
+    return answer(
+        pinned.end_contacts.front().end == 0 ? VerdictCode::start_in_collision : VerdictCode::goal_in_collision,
+        roadmap::describe_end_contacts(pinned.end_contacts, scenario));
+  const std::vector<int> shared = roadmap::shared_configurations(usable_a, usable_b);
+  if (shared.empty())
+    return answer(VerdictCode::no_shared_branch,
+                  roadmap::describe_no_shared_branch(usable_a, usable_b,
+                                                     roadmap::excluded_configurations(robot, q, shared), q.boxes()));
+
+  // The search: a path that passes the check, or refused paths only (nothing proved).
+  const roadmap::Searched searched = roadmap::search_corridors(q, shared, options, scenario.points);
+  r.rounds = searched.rounds;
+  r.expanded = searched.expanded;
+  if (searched.best) {
+    roadmap::Verdict v = solvable(q, *searched.best, r);
+    return answer(v.code, std::move(v.reason));
+  }
+  if (searched.refused > 0) {
+    roadmap::Verdict v = unresolved(q, searched, h, r);
+    return answer(v.code, std::move(v.reason));
+  }
+
+  // Why not: per shared configuration, with the obstacles ignored and then with them.
+  const roadmap::Unsolvable facts =
+      roadmap::diagnose(robot, q, shared, usable_a, usable_b, options.rate, h, r.expanded);
+  const VerdictCode code = roadmap::unsolvable_code(facts, shared);
+  return answer(code, describe(code, facts, q.boxes()));
+}
+
+}  // namespace bezga

@@ -1,0 +1,143 @@
+#pragma once
+// Private to the roadmap: one query's graph over the grid (roadmap.hpp, "The graph"), its two
+// end nodes, the lazy obstacle pass, the A* search and the executable check of a path found.
+//
+// Node ids: grid point p on branch b is p * 8 + b; the end nodes follow the grid's, end e
+// (0 = A, 1 = B) on branch b is size() * 8 + 8 e + b.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <unordered_set>
+#include <utility>
+#include <vector>
+
+#include "bezga/analysis/executable.hpp"
+#include "bezga/collision/capsules.hpp"
+#include "bezga/collision/obstacles.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/planning/roadmap.hpp"
+#include "bezga/planning/scenario.hpp"
+
+namespace bezga::roadmap {
+
+// The smallest clearance of a configuration and what it is between.
+struct Clearance {
+  double value = std::numeric_limits<double>::infinity();
+  int link = -1;  // 0..5, -1 = the tool point
+  int box = -1;   // index into the scenario's boxes, -1 without boxes
+};
+
+// Obstacle tiers of the search: clearance >= delta, > 0, or the obstacles ignored.
+enum class Tier { safe_distance, touch_free, no_obstacles };
+
+// A path the search found (empty nodes: B not reached).
+struct Found {
+  std::vector<std::size_t> nodes;  // A ... B
+  double cost = 0;
+  long long expanded = 0;
+  std::vector<std::size_t> closed;   // every node expanded (the piece of A when B was not reached)
+  std::vector<std::size_t> refused;  // nodes kinematically reachable but closed by an obstacle
+};
+
+// What the executable check says of a path found.
+struct Check {
+  int broken_edge = -1;                                        // the polyline edge where it breaks, -1 when it passes
+  bool step_break = false;                                     // a joint step over the limit broke it
+  double clearance = std::numeric_limits<double>::infinity();  // the tool and the pieces not pinned
+  Clearance left_out;  // the pinned pieces a joint moves, at their closest along the path
+  double length = 0;   // of the polyline, m
+};
+
+// Edges the repairs removed, as edge_key(a, b).
+using Banned = std::unordered_set<std::uint64_t>;
+inline std::uint64_t edge_key(std::size_t a, std::size_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b);
+}
+
+class Query {
+ public:
+  // pinned: the pieces left out of the clearance (pinned_pieces).
+  Query(const RoadmapGrid& grid, const Robot& robot, const Scenario& scenario,
+        const std::array<bool, 2 * kJoints>& pinned);
+
+  // --- the end nodes ---
+  const IkSolution& end_ik(int e) const { return end_ik_[e]; }
+  const Eigen::Vector3d& end_point(int e) const { return end_[e]; }
+  std::size_t end_node(int e, int b) const { return n_ * 8 + 8 * e + b; }
+
+  // --- nodes ---
+  bool is_end(std::size_t id) const { return id >= n_ * 8; }
+  int branch(std::size_t id) const { return static_cast<int>(id % 8); }
+  Eigen::Vector3d position(std::size_t id) const {
+    return is_end(id) ? end_[(id - n_ * 8) / 8] : grid_.position(id / 8);
+  }
+  bool valid(std::size_t id) const {
+    if (is_end(id)) return end_ik_[(id - n_ * 8) / 8].valid[id % 8];
+    return grid_.valid(id / 8, static_cast<int>(id % 8));
+  }
+  const float* angles(std::size_t id) const {
+    if (is_end(id)) return end_angles_[(id - n_ * 8) / 8][id % 8].data();
+    return grid_.angles(id / 8, static_cast<int>(id % 8));
+  }
+  Vector6d angles_d(std::size_t id) const;
+
+  // --- clearance ---
+  // The clearance of a configuration at a tool point: the tool point and the pieces not pinned.
+  Clearance clearance_of(const Vector6d& q, const Eigen::Vector3d& tool) const;
+  // The same over the pieces left out because they are pinned, though a joint moves them.
+  Clearance left_out_clearance(const Vector6d& q) const;
+  // The links left out of clearance_of that a joint moves (each once, in order).
+  std::vector<int> left_out_links() const;
+  // Lazily: a node's clearance (float; +inf without boxes), and the box nearest it (-1: none).
+  float clearance(std::size_t id);
+  int blocker(std::size_t id) const { return blocker_[id]; }
+  bool open(std::size_t id, Tier tier);
+
+  // A* over arm configuration k (branches 2k, 2k + 1) at this tier, edges allowed `rate` rad per
+  // metre and not banned. keep_closed: return every expanded and every refused node too.
+  Found search(int k, Tier tier, double rate, const Banned& banned, bool keep_closed);
+  // The executable check of a node path (roadmap.hpp, "The search").
+  Check check(const std::vector<std::size_t>& nodes, Tier tier);
+
+  const std::vector<Box>& boxes() const { return boxes_; }
+  double delta() const { return delta_; }
+  const std::array<bool, kJoints>& full_turns() const { return full_turn_; }
+
+ private:
+  void set_end(int e, const Eigen::Vector3d& p);
+  Clearance pieces_clearance(const Vector6d& q, const Eigen::Vector3d* tool,
+                             const std::array<bool, 2 * kJoints>& skip) const;
+  bool continuous(std::size_t a, std::size_t b, double limit) const;
+  double joint_distance(std::size_t a, std::size_t b) const;
+  // The neighbouring points of a node's point: grid point ids, or n_ + e for end e. An end
+  // node's neighbours are the grid points of the 4 x 4 x 4 block around it.
+  template <class F>
+  void neighbour_points(std::size_t id, F&& f) const;
+
+  const RoadmapGrid& grid_;
+  const Robot& robot_;
+  std::vector<Box> boxes_;
+  double delta_;
+  ArmCapsuleModel model_;
+  std::array<bool, 2 * kJoints> static_;  // pinned: left out of clearance_of (roadmap.hpp pinned_pieces)
+  std::array<bool, 2 * kJoints> fixed_;   // the pieces no joint moves (static_pieces)
+  std::array<bool, kJoints> full_turn_{};
+  int points_;
+  std::size_t n_;
+  Eigen::Vector3d end_[2];
+  IkSolution end_ik_[2];
+  std::array<std::array<float, kJoints>, 8> end_angles_[2];
+  std::vector<std::size_t> block_[2];
+  std::unordered_set<std::size_t> in_block_[2];
+  std::vector<float> clear_;
+  std::vector<std::int16_t> blocker_;
+  std::vector<float> g_;
+  std::vector<std::int64_t> parent_;
+  std::vector<std::uint8_t> closed_;
+  std::vector<std::size_t> touched_;
+  PathIk ik_;
+};
+
+}  // namespace bezga::roadmap

@@ -1,0 +1,224 @@
+// One query's graph over the roadmap's grid (query.hpp): the end nodes, the lazy obstacle pass
+// and the A* search per arm configuration.
+#include <algorithm>
+#include <cmath>
+#include <queue>
+
+#include "planning/roadmap/joint_angles.hpp"
+#include "planning/roadmap/query.hpp"
+
+namespace bezga::roadmap {
+namespace {
+
+constexpr double kJointWeight = 0.02;  // m per rad in the edge cost
+
+}  // namespace
+
+Query::Query(const RoadmapGrid& grid, const Robot& robot, const Scenario& scenario,
+             const std::array<bool, 2 * kJoints>& pinned)
+    : grid_(grid),
+      robot_(robot),
+      boxes_(scenario.obstacles),
+      delta_(scenario.safe_distance),
+      model_(robot),
+      static_(pinned),
+      fixed_(static_pieces(robot)),
+      points_(scenario.points),
+      n_(grid.size()),
+      clear_(n_ * 8 + 16, std::numeric_limits<float>::quiet_NaN()),
+      blocker_(n_ * 8 + 16, -1),
+      g_(n_ * 8 + 16, std::numeric_limits<float>::infinity()),
+      parent_(n_ * 8 + 16, -1),
+      closed_(n_ * 8 + 16, 0) {
+  for (int j = 0; j < kJoints; ++j) full_turn_[j] = full_turn(robot, j);
+  set_end(0, scenario.start);
+  set_end(1, scenario.goal);
+}
+
+void Query::set_end(int e, const Eigen::Vector3d& p) {
+  end_[e] = p;
+  Pose pose = Pose::Identity();
+  pose.topLeftCorner<3, 3>() = grid_.rotation();
+  pose.topRightCorner<3, 1>() = p;
+  end_ik_[e] = solve_ik(robot_, pose);
+  for (int b = 0; b < 8; ++b)
+    for (int j = 0; j < kJoints; ++j)
+      end_angles_[e][b][j] = static_cast<float>(on_upper_side(robot_, j, end_ik_[e].q[b][j]));
+  const Eigen::Vector3d u = (grid_.to_lattice(p) - grid_.origin()) / grid_.resolution();
+  const int n[3] = {grid_.nx(), grid_.ny(), grid_.nz()};
+  int lo[3];
+  for (int a = 0; a < 3; ++a) lo[a] = static_cast<int>(std::floor(u[a])) - 1;
+  for (int k = lo[2]; k < lo[2] + 4; ++k)
+    for (int j = lo[1]; j < lo[1] + 4; ++j)
+      for (int i = lo[0]; i < lo[0] + 4; ++i) {
+        if (i < 0 || j < 0 || k < 0 || i >= n[0] || j >= n[1] || k >= n[2]) continue;
+        const std::size_t q = (static_cast<std::size_t>(k) * n[1] + j) * n[0] + i;
+        block_[e].push_back(q);
+        in_block_[e].insert(q);
+      }
+}
+
+Vector6d Query::angles_d(std::size_t id) const {
+  if (is_end(id)) return end_ik_[(id - n_ * 8) / 8].q[id % 8];
+  Vector6d q;
+  for (int j = 0; j < kJoints; ++j) q[j] = angles(id)[j];
+  return q;
+}
+
+Clearance Query::clearance_of(const Vector6d& q, const Eigen::Vector3d& tool) const {
+  if (boxes_.empty()) return Clearance{};
+  return pieces_clearance(q, &tool, static_);
+}
+
+Clearance Query::left_out_clearance(const Vector6d& q) const {
+  std::array<bool, 2 * kJoints> skip;
+  for (int c = 0; c < 2 * kJoints; ++c) skip[c] = !static_[c] || fixed_[c];
+  if (boxes_.empty()) return Clearance{};
+  return pieces_clearance(q, nullptr, skip);
+}
+
+std::vector<int> Query::left_out_links() const {
+  std::vector<int> links;
+  const ArmCapsules caps = model_.at(Vector6d::Zero());
+  for (int c = 0; c < caps.count; ++c)
+    if (static_[c] && !fixed_[c] && std::find(links.begin(), links.end(), caps.capsule[c].link) == links.end())
+      links.push_back(caps.capsule[c].link);
+  return links;
+}
+
+Clearance Query::pieces_clearance(const Vector6d& q, const Eigen::Vector3d* tool,
+                                  const std::array<bool, 2 * kJoints>& skip) const {
+  Clearance best;
+  const ArmCapsules caps = model_.at(q);
+  for (std::size_t k = 0; tool && k < boxes_.size(); ++k) {
+    const double t = point_box_distance(boxes_[k], *tool);
+    if (t < best.value) best = Clearance{t, -1, static_cast<int>(k)};
+  }
+  for (int c = 0; c < caps.count; ++c) {
+    if (skip[c]) continue;
+    const Capsule& s = caps.capsule[c];
+    const Eigen::Vector3d mid = 0.5 * (s.a + s.b);
+    const double half = 0.5 * (s.b - s.a).norm();
+    for (std::size_t k = 0; k < boxes_.size(); ++k) {
+      if (std::sqrt(squared_point_box_distance(boxes_[k], mid.data())) - half - s.radius >= best.value) continue;
+      const double d = segment_box_distance(boxes_[k], s.a, s.b) - s.radius;
+      if (d < best.value) best = Clearance{d, s.link, static_cast<int>(k)};
+    }
+  }
+  return best;
+}
+
+float Query::clearance(std::size_t id) {
+  float& c = clear_[id];
+  if (std::isnan(c)) {
+    const Clearance x = clearance_of(angles_d(id), position(id));
+    c = static_cast<float>(std::max(x.value, -1e30));
+    blocker_[id] = static_cast<std::int16_t>(x.box);
+  }
+  return c;
+}
+
+bool Query::open(std::size_t id, Tier tier) {
+  if (tier == Tier::no_obstacles || boxes_.empty()) return true;
+  const float c = clearance(id);
+  return tier == Tier::safe_distance ? c >= delta_ - 1e-9 : c > 0;
+}
+
+bool Query::continuous(std::size_t a, std::size_t b, double limit) const {
+  const float *qa = angles(a), *qb = angles(b);
+  for (int j = 0; j < kJoints; ++j) {
+    double d = static_cast<double>(qb[j]) - qa[j];
+    if (full_turn_[j]) d = std::remainder(d, kTwoPi);
+    if (!(std::abs(d) <= limit)) return false;
+  }
+  return true;
+}
+
+double Query::joint_distance(std::size_t a, std::size_t b) const {
+  const float *qa = angles(a), *qb = angles(b);
+  double s = 0;
+  for (int j = 0; j < kJoints; ++j) {
+    double d = static_cast<double>(qb[j]) - qa[j];
+    if (full_turn_[j]) d = std::remainder(d, kTwoPi);
+    s += d * d;
+  }
+  return std::sqrt(s);
+}
+
+template <class F>
+void Query::neighbour_points(std::size_t id, F&& f) const {
+  if (is_end(id)) {
+    for (std::size_t p : block_[(id - n_ * 8) / 8]) f(p);
+    return;
+  }
+  const std::size_t p = id / 8;
+  const int nx = grid_.nx(), ny = grid_.ny(), nz = grid_.nz();
+  const int i = static_cast<int>(p % nx), j = static_cast<int>((p / nx) % ny),
+            k = static_cast<int>(p / (static_cast<std::size_t>(nx) * ny));
+  for (int dk = -1; dk <= 1; ++dk)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        if (!di && !dj && !dk) continue;
+        const int a = i + di, b = j + dj, c = k + dk;
+        if (a < 0 || b < 0 || c < 0 || a >= nx || b >= ny || c >= nz) continue;
+        f((static_cast<std::size_t>(c) * ny + b) * nx + a);
+      }
+  for (int e = 0; e < 2; ++e)
+    if (in_block_[e].count(p)) f(n_ + e);
+}
+
+Found Query::search(int k, Tier tier, double rate, const Banned& banned, bool keep_closed) {
+  Found out;
+  for (std::size_t id : touched_) g_[id] = std::numeric_limits<float>::infinity(), parent_[id] = -1, closed_[id] = 0;
+  touched_.clear();
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  const Eigen::Vector3d goal = end_[1];
+  const auto touch = [&](std::size_t id, float g, std::int64_t parent) {
+    if (std::isinf(g_[id]) && parent_[id] < 0 && !closed_[id]) touched_.push_back(id);
+    g_[id] = g;
+    parent_[id] = parent;
+    heap.push({g + (position(id) - goal).norm(), id});
+  };
+  for (int b = 2 * k; b < 2 * k + 2; ++b) {
+    const std::size_t a = end_node(0, b);
+    if (valid(a) && open(a, tier)) touch(a, 0.0f, -1);
+  }
+  while (!heap.empty()) {
+    const auto [f, id] = heap.top();
+    heap.pop();
+    if (closed_[id]) continue;
+    closed_[id] = 1;
+    ++out.expanded;
+    if (keep_closed) out.closed.push_back(id);
+    if (is_end(id) && (id - n_ * 8) / 8 == 1) {  // B reached
+      for (std::int64_t x = static_cast<std::int64_t>(id); x >= 0; x = parent_[x])
+        out.nodes.push_back(static_cast<std::size_t>(x));
+      std::reverse(out.nodes.begin(), out.nodes.end());
+      out.cost = g_[id];
+      return out;
+    }
+    const Eigen::Vector3d here = position(id);
+    const int b = branch(id);
+    neighbour_points(id, [&](std::size_t p) {
+      const bool end = p >= n_;
+      const Eigen::Vector3d there = end ? end_[p - n_] : grid_.position(p);
+      const double length = (there - here).norm();
+      for (int c : {b, b ^ 1}) {
+        const std::size_t next = end ? end_node(static_cast<int>(p - n_), c) : p * 8 + c;
+        if (closed_[next] || !valid(next)) continue;
+        if (!continuous(id, next, rate * std::max(length, 1e-9))) continue;
+        if (!banned.empty() && banned.count(edge_key(id, next))) continue;
+        if (!open(next, tier)) {
+          if (keep_closed) out.refused.push_back(next);
+          continue;
+        }
+        const double g = g_[id] + length + kJointWeight * joint_distance(id, next);
+        if (g < g_[next]) touch(next, static_cast<float>(g), static_cast<std::int64_t>(id));
+      }
+    });
+  }
+  return out;
+}
+
+}  // namespace bezga::roadmap

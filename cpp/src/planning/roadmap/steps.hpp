@@ -1,0 +1,58 @@
+#pragma once
+// Private to the roadmap: the named steps of plan_roadmap (plan.cpp), each gathering the facts
+// of the verdicts it may decide (verdict.hpp).
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/planning/roadmap.hpp"
+#include "planning/roadmap/query.hpp"
+#include "planning/roadmap/verdict.hpp"
+
+namespace bezga::roadmap {
+
+// The branches at one end that are valid within the limits and clear of every box.
+using Usable = std::array<bool, kBranches>;
+
+// --- ends.cpp ---
+// Why end e has no usable branch (nullopt when it has one); fills `usable` either way.
+std::optional<EndFacts> end_facts(const Robot& robot, const Query& q, const Eigen::Matrix3d& rotation, int e,
+                                  Usable& usable);
+// The arm configurations with a usable branch at both ends, in order.
+std::vector<int> shared_configurations(const Usable& at_a, const Usable& at_b);
+// Every arm configuration not among `shared`, and why an end rules it out.
+std::vector<ExcludedConfiguration> excluded_configurations(const Robot& robot, const Query& q,
+                                                           const std::vector<int>& shared);
+
+// --- repair.cpp ---
+// A path the search found, and what the check said of it.
+struct CheckedPath {
+  std::vector<std::size_t> nodes;
+  Check check;
+  int configuration = -1;
+};
+// What the search and check rounds found over the shared configurations.
+struct Searched {
+  std::optional<CheckedPath> best;  // the cheapest path that passed the check, at the first tier with one
+  int refused = 0;                  // paths the check refused, over every tier and configuration
+  CheckedPath last_refused;
+  int rounds = 0;          // search + check rounds
+  long long expanded = 0;  // nodes the searches expanded
+};
+// The rounds, tier by tier and configuration by configuration, each refused path repaired
+// (roadmap.hpp, "The search").
+Searched search_corridors(Query& q, const std::vector<int>& shared, const RoadmapOptions& options, int points);
+// Why the check refused a path.
+Refusal refusal(const Check& check);
+
+// --- diagnose.cpp ---
+// Why no path exists, from searches without the obstacles and with them (rate: the edges' rad
+// per metre); adds their work to `expanded`.
+Unsolvable diagnose(const Robot& robot, Query& q, const std::vector<int>& shared, const Usable& usable_a,
+                    const Usable& usable_b, double rate, double resolution, long long& expanded);
+// joint-limit-band, no-kinematic-corridor or obstacles-cut, from those facts.
+VerdictCode unsolvable_code(const Unsolvable& facts, const std::vector<int>& shared);
+
+}  // namespace bezga::roadmap

@@ -1,0 +1,254 @@
+// The roadmap's verdicts in words (verdict.hpp): the names of the codes, and every reason and
+// warning the roadmap gives, from the facts its steps gathered.
+#include "planning/roadmap/verdict.hpp"
+
+#include <cstdio>
+#include <string_view>
+#include <utility>
+
+#include "bezga/core/error.hpp"
+#include "planning/roadmap/joint_angles.hpp"
+
+namespace bezga {
+namespace {
+
+// The one table of the verdict names.
+constexpr std::array<std::pair<VerdictCode, const char*>, 12> kVerdictNames{{
+    {VerdictCode::start_out_of_reach, "start-out-of-reach"},
+    {VerdictCode::goal_out_of_reach, "goal-out-of-reach"},
+    {VerdictCode::start_outside_limits, "start-outside-limits"},
+    {VerdictCode::goal_outside_limits, "goal-outside-limits"},
+    {VerdictCode::start_in_collision, "start-in-collision"},
+    {VerdictCode::goal_in_collision, "goal-in-collision"},
+    {VerdictCode::no_shared_branch, "no-shared-branch"},
+    {VerdictCode::joint_limit_band, "joint-limit-band"},
+    {VerdictCode::no_kinematic_corridor, "no-kinematic-corridor"},
+    {VerdictCode::obstacles_cut, "obstacles-cut"},
+    {VerdictCode::solvable, "solvable"},
+    {VerdictCode::unresolved, "unresolved"},
+}};
+
+}  // namespace
+
+const char* to_string(VerdictCode code) noexcept {
+  for (const auto& [c, name] : kVerdictNames)
+    if (c == code) return name;
+  return "unresolved";
+}
+
+VerdictCode parse_verdict_code(std::string_view name) {
+  for (const auto& [c, text] : kVerdictNames)
+    if (name == text) return c;
+  std::string names;
+  for (const auto& [c, text] : kVerdictNames) names += std::string(names.empty() ? "" : ", ") + "\"" + text + "\"";
+  throw_invalid("verdict code must be one of ", names, ", got \"", std::string(name), "\"");
+}
+
+namespace roadmap {
+namespace {
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+std::string deg(double rad) { return fmt("%.1f", rad * 180.0 / kPi); }
+std::string vec3(const Eigen::Vector3d& v) {
+  return "(" + fmt("%.3g", v.x()) + ", " + fmt("%.3g", v.y()) + ", " + fmt("%.3g", v.z()) + ")";
+}
+std::string box_name(const std::vector<Box>& boxes, int k) {
+  return "box " + std::to_string(k) + " " + vec3(boxes[k].min) + "-" + vec3(boxes[k].max);
+}
+std::string link_name(int link) {
+  if (link < 0) return "the tool";
+  return link == 0 ? "link 1 (the base column)" : "link " + std::to_string(link + 1);
+}
+const char* end_name(int e) { return e == 0 ? "start" : "goal"; }
+const char* end_letter(int e) { return e == 0 ? "A" : "B"; }
+std::string joined(const std::vector<std::string>& parts, const char* separator) {
+  std::string text;
+  for (const std::string& part : parts) text += (text.empty() ? "" : separator) + part;
+  return text;
+}
+
+// "the tool is inside box 0 ...", "link 3 penetrates box 0 ... by 0.031 m".
+std::string contact_phrase(const Clearance& contact, const std::vector<Box>& boxes) {
+  if (contact.link < 0) return "the tool is inside " + box_name(boxes, contact.box);
+  return link_name(contact.link) + " penetrates " + box_name(boxes, contact.box) + " by " +
+         fmt("%.3f", -contact.value) + " m";
+}
+
+std::string describe(const EndExclusion& x, const std::vector<Box>& boxes) {
+  const std::string end = end_letter(x.end);
+  switch (x.why) {
+    case EndExclusion::Why::out_of_reach:
+      return "out of reach at " + end;
+    case EndExclusion::Why::outside_limits:
+      if (!x.breach) return "outside the joint limits at " + end;
+      return "outside the joint limits at " + end + " (joint " + std::to_string(x.breach->joint + 1) + " at " +
+             deg(x.breach->angle) + " deg on " + kBranchNames[x.breach->branch] + ", limits [" + deg(x.breach->lower) +
+             ", " + deg(x.breach->upper) + "] deg)";
+    case EndExclusion::Why::in_collision:
+      return "in collision at " + end + " on every valid branch (" + contact_phrase(x.contact, boxes) + ")";
+  }
+  return "";
+}
+
+// "front-down: in collision at A on every valid branch (...); back-up: outside the joint limits at B (...)".
+std::string describe(const std::vector<ExcludedConfiguration>& excluded, const std::vector<Box>& boxes) {
+  std::vector<std::string> parts;
+  for (const ExcludedConfiguration& c : excluded) {
+    std::vector<std::string> why;
+    for (const EndExclusion& x : c.ends) why.push_back(describe(x, boxes));
+    parts.push_back(std::string(kArmConfigurationNames[c.configuration]) + ": " + joined(why, ", and "));
+  }
+  return joined(parts, "; ");
+}
+
+std::string describe(const Separation& s) {
+  const std::string config = kArmConfigurationNames[s.configuration];
+  if (s.joint < 0) return config + ": the region this configuration reaches from A without a jump does not contain B";
+  return config + ": joint " + std::to_string(s.joint + 1) + " is at " + deg(s.at_a) + " deg at A and " + deg(s.at_b) +
+         " deg at B, and no continuous motion from A takes it beyond [" + deg(s.reached_lo) + ", " + deg(s.reached_hi) +
+         "] deg (limits [" + deg(s.lower) + ", " + deg(s.upper) + "] deg: the band (" + deg(s.upper) + ", " +
+         deg(s.lower + kTwoPi) + ") deg is excluded)";
+}
+
+const char* describe(Refusal cause) {
+  switch (cause) {
+    case Refusal::joint_step:
+      return "a joint step over the limit";
+    case Refusal::near_box:
+      return "too close to a box";
+    case Refusal::no_valid_branch:
+      return "no branch valid along it";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string describe(const EndFacts& f, const std::vector<Box>& boxes) {
+  const std::string end = std::string("the ") + end_name(f.end) + " " + vec3(f.point);
+  switch (f.code) {
+    case VerdictCode::start_out_of_reach:
+    case VerdictCode::goal_out_of_reach:
+      return end + " is out of reach: its wrist centre is " + fmt("%.3f", f.reach_excess) + " m beyond the arm's reach";
+    case VerdictCode::start_outside_limits:
+    case VerdictCode::goal_outside_limits: {
+      std::vector<std::string> parts;
+      for (const LimitBreach& b : f.breaches)
+        parts.push_back(std::string(kBranchNames[b.branch]) + ": joint " + std::to_string(b.joint + 1) + " = " +
+                        deg(b.angle) + " deg outside [" + deg(b.lower) + ", " + deg(b.upper) + "]");
+      return end + " is within reach, but no IK branch is within the joint limits (" + joined(parts, "; ") + ")";
+    }
+    default: {
+      std::string contact = contact_phrase(f.contact, boxes);
+      if (f.deepest_link >= 0)
+        contact += ", and " + link_name(f.deepest_link) + " penetrates it by " + fmt("%.3f", -f.deepest) + " m";
+      return end + " is in collision on every valid branch: even on " + kBranchNames[f.branch] +
+             ", the least colliding, " + contact;
+    }
+  }
+}
+
+std::string describe_end_contacts(const std::vector<EndContact>& contacts, const Scenario& scenario) {
+  std::vector<std::string> ends;
+  for (int e = 0; e < 2; ++e) {
+    std::vector<std::string> links;
+    for (const EndContact& c : contacts) {
+      if (c.end != e) continue;
+      links.push_back(link_name(c.link) +
+                      (c.clearance <= 0
+                           ? " overlaps "
+                           : " is within the safe distance " + fmt("%.3g", scenario.safe_distance) + " m of ") +
+                      box_name(scenario.obstacles, c.box) + " (clearance " + fmt("%.3f", c.clearance) +
+                      " m on the branch that keeps it farthest)");
+    }
+    if (links.empty()) continue;
+    ends.push_back(std::string("at ") + (e == 0 ? "the start " : "the goal ") +
+                   vec3(e == 0 ? scenario.start : scenario.goal) + " on every valid IK branch " +
+                   joined(links, ", and "));
+  }
+  return joined(ends, "; ") +
+         ": every path starts or ends on one of those branches, so none keeps the arm the safe distance from the boxes";
+}
+
+std::string describe_no_shared_branch(const std::array<bool, kBranches>& usable_a,
+                                      const std::array<bool, kBranches>& usable_b,
+                                      const std::vector<ExcludedConfiguration>& excluded,
+                                      const std::vector<Box>& boxes) {
+  const auto list = [](const std::array<bool, kBranches>& usable) {
+    std::vector<std::string> names;
+    for (int b = 0; b < kBranches; ++b)
+      if (usable[b]) names.emplace_back(kBranchNames[b]);
+    return joined(names, ", ");
+  };
+  return "no arm configuration is valid (and clear) at both ends: at A only " + list(usable_a) + ", at B only " +
+         list(usable_b) + " (" + describe(excluded, boxes) + ")";
+}
+
+std::string describe(VerdictCode code, const Unsolvable& f, const std::vector<Box>& boxes) {
+  std::vector<std::string> separated;
+  for (const Separation& s : f.separated) separated.push_back(describe(s));
+  const std::string kinematic = joined(separated, "; ");
+  const std::string excluded = describe(f.excluded, boxes);
+  const std::string at_the_ends =
+      excluded.empty() ? "" : "; the other arm configurations are ruled out at the ends: " + excluded;
+  const std::string resolution = fmt("%.3g", f.resolution);
+  if (code != VerdictCode::obstacles_cut)
+    return "no continuous motion joins A and B at resolution " + resolution +
+           " m on any arm configuration valid at both ends: " + kinematic + at_the_ends;
+  std::vector<std::string> names;
+  for (int k : f.blocking) names.push_back(box_name(boxes, k));
+  return "the obstacles cut every corridor from A to B at resolution " + resolution + " m (closed by " +
+         (names.empty() ? std::string("the boxes") : joined(names, ", ")) + ")" +
+         (kinematic.empty() ? "" : "; without them, " + kinematic) + at_the_ends;
+}
+
+// What the checked path keeps, in the terms its check measured: the tool and the pieces not
+// pinned, and apart from them the pinned links a joint moves (said to be left out, with how
+// close they come), so the claim never contradicts the warnings or an analysis of the whole arm.
+std::string describe(const Corridor& f, const std::vector<Box>& boxes) {
+  const std::string on = "a path on branch " + std::string(kBranchNames[f.branch]);
+  if (boxes.empty()) return on + " joins A and B (no boxes)";
+  const std::vector<int>& links = f.left_out_links;
+  std::string measured = "the tool and the moving links";
+  if (!links.empty()) {
+    measured += " other than ";
+    for (std::size_t i = 0; i < links.size(); ++i)
+      measured += (i == 0 ? "" : i + 1 == links.size() ? " and " : ", ") + link_name(links[i]);
+  }
+  const std::string delta = fmt("%.3g", f.delta);
+  std::string claim = f.clear ? on + " keeps " + measured + " at least " + delta +
+                                    " m from every box (smallest clearance " + fmt("%.3f", f.clearance) + " m)"
+                              : on + " keeps " + measured + " off every box, but no corridor keeps " + delta +
+                                    " m: their smallest clearance is " + fmt("%.3f", f.clearance) + " m";
+  if (!links.empty() && f.left_out.box >= 0)
+    claim += "; of the links left out (see the warnings), " + link_name(f.left_out.link) +
+             (f.left_out.value <= 0
+                  ? " overlaps " + box_name(boxes, f.left_out.box) + " by " + fmt("%.3f", -f.left_out.value) + " m"
+                  : " comes within " + fmt("%.3f", f.left_out.value) + " m of " + box_name(boxes, f.left_out.box)) +
+             " along it";
+  return claim;
+}
+
+std::string describe(const Unresolved& f) {
+  return "corridors join A and B at resolution " + fmt("%.3g", f.resolution) + " m, but none of the " +
+         std::to_string(f.refused) + " paths the search found passed the executable check; the last broke on " +
+         kArmConfigurationNames[f.configuration] + " near (" + fmt("%.3f", f.at.x()) + ", " + fmt("%.3f", f.at.y()) +
+         ", " + fmt("%.3f", f.at.z()) + ") m, " + describe(f.cause) + "; nothing is proved either way";
+}
+
+std::string pin_warning(int link, const Pin& pin, double delta, const std::vector<Box>& boxes) {
+  const double d = pin.clearance;
+  const char* where = pin.where == PinPlace::whole_piece ? ", which no joint moves"
+                                                         : " at its end on the base axis, which no joint moves";
+  return box_name(boxes, pin.box) + (d <= 0 ? " overlaps " : " is within the safe distance of ") + link_name(link) +
+         where + " (clearance " + fmt("%.3f", d) + " m): whole-arm clearance >= " + fmt("%.3g", delta) +
+         " m is impossible there, so that link is left out of the clearance and the other links and the tool "
+         "are kept clear";
+}
+
+}  // namespace roadmap
+}  // namespace bezga
