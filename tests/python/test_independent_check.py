@@ -1,5 +1,5 @@
 """The independent resolution-complete check (bench/compare/independent_check.py) and the second
-query set (bench/compare/queries-paper-limited-down.json), issue 11.
+query set (bench/compare/queries-paper-limited-down.json).
 
 The checker runs at h = 5 cm here (its grid takes about a second to build; the bench runs use 3 and
 2 cm) on hand-made scenes whose answer is known without either planner: the seed's straight-line

@@ -168,10 +168,6 @@ CITING_PLACES = ("cpp", "python", "tests", "bench", "fuzz")
 CITING_SUFFIXES = (".py", ".pyi", ".hpp", ".h", ".cpp", ".cc", ".c", ".cmake", ".txt")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="comments still cite tracker numbers until every engineer's sweep of them is merged",
-)
 def test_no_comment_cites_a_tracker_number():
     citing = []
     for place in CITING_PLACES:
