@@ -506,8 +506,8 @@ TEST(Roadmap, VerdictCodesHaveOneNameEach) {
   } catch (const InvalidArgument& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("verdict code"), std::string::npos) << m;
-    EXPECT_NE(m.find("\"infeasible\""), std::string::npos) << m;
-    EXPECT_NE(m.find("\"obstacles-cut\""), std::string::npos) << m;
+    EXPECT_NE(m.find("got 'infeasible'"), std::string::npos) << m;
+    EXPECT_NE(m.find("'obstacles-cut'"), std::string::npos) << m;
   }
 }
 

@@ -10,12 +10,13 @@
 
 #include "bezga/core/error.hpp"
 #include "bezga/kinematics/ik.hpp"
+#include "detail/enum_names.hpp"
 
 namespace bezga {
 namespace {
 
 // The one table of the objective names.
-constexpr std::array<std::pair<ObjectiveKind, const char*>, 2> kObjectiveNames{{
+constexpr detail::NameTable<ObjectiveKind, 2> kObjectiveNames{{
     {ObjectiveKind::paper, "paper"},
     {ObjectiveKind::executable, "executable"},
 }};
@@ -32,16 +33,10 @@ int validated_order(int order) {
 
 }  // namespace
 
-const char* to_string(ObjectiveKind kind) noexcept {
-  for (const auto& [k, name] : kObjectiveNames)
-    if (k == kind) return name;
-  return "unknown";
-}
+const char* to_string(ObjectiveKind kind) noexcept { return detail::name_of(kObjectiveNames, kind, "unknown"); }
 
 ObjectiveKind parse_objective_kind(std::string_view name) {
-  for (const auto& [kind, text] : kObjectiveNames)
-    if (name == text) return kind;
-  throw_invalid("ga.objective must be 'paper' or 'executable', got '", name, "'");
+  return detail::parse_name(kObjectiveNames, name, "ga.objective");
 }
 
 Workspace::Workspace(const Objective& objective)

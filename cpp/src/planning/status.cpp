@@ -11,6 +11,7 @@
 #include "bezga/collision/obstacles.hpp"
 #include "bezga/core/error.hpp"
 #include "bezga/planning/roadmap.hpp"
+#include "detail/enum_names.hpp"
 #include "detail/number_format.hpp"
 
 namespace bezga {
@@ -19,7 +20,7 @@ namespace {
 constexpr double kDegreesPerRadian = 57.295779513082320876798;
 
 // The one table of the status names.
-constexpr std::array<std::pair<Status, const char*>, 3> kStatusNames{{
+constexpr detail::NameTable<Status, 3> kStatusNames{{
     {Status::executable, "executable"},
     {Status::infeasible, "infeasible"},
     {Status::not_found, "not-found"},
@@ -109,17 +110,9 @@ std::string joined(const std::vector<std::string>& parts) {
 
 }  // namespace
 
-const char* to_string(Status status) noexcept {
-  for (const auto& [s, name] : kStatusNames)
-    if (s == status) return name;
-  return "not-found";
-}
+const char* to_string(Status status) noexcept { return detail::name_of(kStatusNames, status, "not-found"); }
 
-Status parse_status(std::string_view name) {
-  for (const auto& [s, text] : kStatusNames)
-    if (name == text) return s;
-  throw_invalid("status must be \"executable\", \"infeasible\" or \"not-found\", got \"", std::string(name), "\"");
-}
+Status parse_status(std::string_view name) { return detail::parse_name(kStatusNames, name, "status"); }
 
 PathCheck decide_status(const Robot& robot, const Scenario& scenario, const Eigen::Ref<const Points>& path,
                         const ExecutableReport& report) {

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "bezga/core/error.hpp"
+#include "detail/enum_names.hpp"
 #include "detail/number_format.hpp"
 #include "planning/roadmap/joint_angles.hpp"
 
@@ -13,7 +14,7 @@ namespace bezga {
 namespace {
 
 // The one table of the verdict names.
-constexpr std::array<std::pair<VerdictCode, const char*>, 12> kVerdictNames{{
+constexpr detail::NameTable<VerdictCode, 12> kVerdictNames{{
     {VerdictCode::start_out_of_reach, "start-out-of-reach"},
     {VerdictCode::goal_out_of_reach, "goal-out-of-reach"},
     {VerdictCode::start_outside_limits, "start-outside-limits"},
@@ -30,18 +31,10 @@ constexpr std::array<std::pair<VerdictCode, const char*>, 12> kVerdictNames{{
 
 }  // namespace
 
-const char* to_string(VerdictCode code) noexcept {
-  for (const auto& [c, name] : kVerdictNames)
-    if (c == code) return name;
-  return "unresolved";
-}
+const char* to_string(VerdictCode code) noexcept { return detail::name_of(kVerdictNames, code, "unresolved"); }
 
 VerdictCode parse_verdict_code(std::string_view name) {
-  for (const auto& [c, text] : kVerdictNames)
-    if (name == text) return c;
-  std::string names;
-  for (const auto& [c, text] : kVerdictNames) names += std::string(names.empty() ? "" : ", ") + "\"" + text + "\"";
-  throw_invalid("verdict code must be one of ", names, ", got \"", std::string(name), "\"");
+  return detail::parse_name(kVerdictNames, name, "verdict code");
 }
 
 namespace roadmap {
