@@ -43,7 +43,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(xsimd REQUIRED)
-# URDF import (cpp/src/urdf.cpp): Debian's kdl_parser and urdfdom. kdl_parser's own CMake config
+# URDF import (cpp/src/kinematics/urdf_file.cpp, urdf.cpp): Debian's kdl_parser and urdfdom. kdl_parser's own CMake config
 # pulls in ROS's pluginlib and ament, so the libraries and headers are found directly.
 find_package(orocos_kdl REQUIRED)
 find_library(BEZGA_KDL_PARSER_LIBRARY kdl_parser REQUIRED)

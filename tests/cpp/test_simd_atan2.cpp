@@ -1,4 +1,4 @@
-// The SIMD kernels' atan2 (cpp/src/simd/atan2.hpp) on every variant this build and CPU run,
+// The SIMD kernels' atan2 (cpp/src/kinematics/simd/atan2.hpp) on every variant this build and CPU run,
 // against std::atan2: within 3 ulps (as xsimd's own atan2) on random arguments over many magnitudes, and exactly std's
 // quadrants and signs on the axes and signed zeros.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-"""One status for every result (cpp/include/bezga/status.hpp): the issue's cases on their real outcomes."""
+"""One status for every result (cpp/include/bezga/planning/status.hpp): the issue's cases on their real outcomes."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Time-optimal trajectories (TOPP-RA, cpp/include/bezga/trajectory.hpp) along planned and given joint paths.
+"""Time-optimal trajectories (TOPP-RA, cpp/include/bezga/trajectory/trajectory.hpp) along planned and given joint paths.
 
 Tolerances: TOPP-RA enforces the limits at the grid points (collocation); the resampling then slows
 the motion until every controller sample is within them (to 1e-9, checked here); finite differences
