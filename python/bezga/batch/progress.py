@@ -9,6 +9,8 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:  # pragma: no cover
     from rich.progress import Progress
 
+from ..report.console import is_terminal, progress_bar
+
 __all__ = ["BatchProgress"]
 
 
@@ -26,18 +28,8 @@ class BatchProgress:
         import sys
 
         self._t0 = time.perf_counter()
-        if not self.quiet and _is_terminal(sys.stderr):
-            from rich.console import Console
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-
-            self._bar = Progress(
-                TextColumn("batch"),
-                BarColumn(),
-                MofNCompleteColumn(),
-                TextColumn("{task.fields[info]}"),
-                TimeElapsedColumn(),
-                console=Console(stderr=True),
-            )
+        if not self.quiet and is_terminal(sys.stderr):
+            self._bar = progress_bar("batch", sys.stderr)
             self._bar.__enter__()
             self._task = self._bar.add_task("batch", total=self.total, completed=self.done, info=self._info())
         return self
@@ -69,10 +61,3 @@ class BatchProgress:
             f"done {self.done - self.failed}, failed {self.failed}, remaining {self.total - self.done}, "
             f"{self.rate:.1f} queries/s"
         )
-
-
-def _is_terminal(stream) -> bool:
-    try:
-        return stream.isatty()
-    except (AttributeError, ValueError):  # no isatty, or closed
-        return False

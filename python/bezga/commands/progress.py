@@ -8,6 +8,8 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:  # pragma: no cover
     from rich.progress import Progress
 
+from ..report.console import is_terminal, progress_bar
+
 __all__ = ["RunProgress"]
 
 
@@ -36,19 +38,8 @@ class RunProgress:
 
         if self._stream is None:
             self._stream = sys.stderr
-        if not self.quiet and _is_terminal(self._stream):
-            from rich.console import Console
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-
-            self._bar = Progress(
-                TextColumn("{task.description:<28}"),
-                BarColumn(),
-                MofNCompleteColumn(),
-                TextColumn("{task.fields[info]}"),
-                TimeElapsedColumn(),
-                console=Console(file=self._stream),
-                transient=True,
-            )
+        if not self.quiet and is_terminal(self._stream):
+            self._bar = progress_bar("{task.description:<28}", self._stream, transient=True)
             self._bar.__enter__()
             self._runs = self._bar.add_task("runs", total=self._total, info="")
             self._gens = self._bar.add_task("generations", total=1, info="", visible=False)
@@ -89,10 +80,3 @@ class RunProgress:
 
     def _plain(self, text: str) -> None:
         print(text, file=self._stream, flush=True)
-
-
-def _is_terminal(stream) -> bool:
-    try:
-        return stream.isatty()
-    except (AttributeError, ValueError):  # no isatty, or closed
-        return False
