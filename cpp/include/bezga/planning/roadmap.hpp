@@ -72,8 +72,8 @@
 #include <vector>
 
 #include "bezga/geometry/bezier.hpp"
+#include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/robot.hpp"
-#include "bezga/planning/result.hpp"
 #include "bezga/planning/scenario.hpp"
 
 namespace bezga {
