@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._arrays import as_bool_array, as_float_array, as_int, as_vector, show
+from .report.text import vector
 from .robot import CONFIGURATIONS, Robot
 from .scenario import MAX_POINTS
 
@@ -89,7 +90,7 @@ def why_none(robot: Robot, line: Survey, rpy=(0.0, 0.0, 0.0)) -> list[str]:
         return []
     excess = np.array([robot.reach_excess(line.points[i], rpy) for i in missing])
     far = int((excess > 0).sum())
-    vec = "(" + ", ".join(f"{x:g}" for x in rpy) + ")"
+    vec = vector(rpy)
     lines = []
     if far:
         lines.append(
