@@ -38,10 +38,12 @@ __all__: list[str] = [
     "Scenario",
     "WRIST_SINGULAR",
     "analyse_path",
+    "build_roadmap_grid",
     "arm_capsules",
     "arm_clearance",
     "cubic_spline",
     "default_max_joint_step",
+    "default_roadmap_resolution",
     "plan_memory_bytes",
     "resolve_threads",
     "roadmap",
@@ -628,12 +630,18 @@ def robot_with_srdf(robot: Robot, path: str) -> Robot: ...
 def sample_allowed_collisions(
     robot: Robot, samples: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex
 ) -> numpy.typing.NDArray[numpy.bool_]: ...
+def build_roadmap_grid(
+    robot: Robot,
+    rotation: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"],
+    resolution: typing.SupportsFloat | typing.SupportsIndex,
+) -> dict[str, typing.Any]: ...
 def cubic_spline(
     s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
     y: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
     at: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
 ) -> tuple[numpy.ndarray, numpy.ndarray, numpy.ndarray]: ...
 def default_max_joint_step(points: typing.SupportsInt | typing.SupportsIndex) -> float: ...
+def default_roadmap_resolution(robot: Robot) -> float: ...
 def plan_memory_bytes(
     population: typing.SupportsInt | typing.SupportsIndex,
     order: typing.SupportsInt | typing.SupportsIndex,

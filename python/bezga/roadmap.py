@@ -26,7 +26,7 @@ from ._arrays import as_float, as_int
 from .robot import BRANCHES, Robot
 from .scenario import Scenario, to_core_scenario
 
-__all__ = ["DEFAULT_RESOLUTION", "Roadmap", "counterexample", "roadmap"]
+__all__ = ["DEFAULT_RESOLUTION", "Roadmap", "counterexample", "default_resolution", "roadmap"]
 
 DEFAULT_RESOLUTION: float = _core.DEFAULT_ROADMAP_RESOLUTION
 
@@ -55,11 +55,15 @@ class Roadmap:
     ]  # the links left out of the clearance (the base column, a link in a box at A or B), one each
     resolution: float  # m
     cached: bool  # the grid was reused from an earlier query
-    build_time: float  # s, grid build (0 when cached)
+    build_time: float  # s, filling the grid's blocks this query read first (0 when it read none new)
     search_time: float  # s, obstacle pass + searches + checks
     time: float  # s, everything
     rounds: int
     expanded: int
+    grid_points: int  # the lattice's points
+    grid_blocks: int  # its blocks of 8 x 8 x 8 points, filled as queries first read them
+    blocks_filled: int  # the blocks this query filled
+    grid_bytes: int  # the grid's tables after this query, bytes
 
     @property
     def branch_name(self) -> str:
@@ -67,6 +71,15 @@ class Roadmap:
 
     def __str__(self) -> str:
         return f"{self.code}: {self.reason}"
+
+
+def default_resolution(robot: Robot) -> float:
+    """The grid step ``roadmap`` takes for this robot when ``resolution`` is None, m: ``DEFAULT_RESOLUTION``
+    (3 cm) for an arm up to 0.75 m of reach (the paper arm's is 0.72 m), above it 3 cm scaled with the reach
+    (3 cm * reach / 0.75 m), so that no arm's grid has more points than a 0.75 m arm's (docs/roadmap.md)."""
+    if not isinstance(robot, Robot):
+        raise TypeError(f"robot must be a bezga.Robot, got {type(robot).__name__}")
+    return float(_core.default_roadmap_resolution(robot._core))
 
 
 def roadmap(
@@ -80,7 +93,8 @@ def roadmap(
 ) -> Roadmap:
     """The roadmap's answer for ``scene`` (its start, goal, rpy, obstacles, safe distance, points).
 
-    ``resolution`` (m) is the grid step, None for the default. ``rate`` (rad/m) is the largest joint
+    ``resolution`` (m) is the grid step, None for the default (``default_resolution(robot)``: 3 cm up to
+    0.75 m of reach, scaled with the reach above it). ``rate`` (rad/m) is the largest joint
     move per metre an edge may make. The scene's orientation must be fixed (``goal_rpy`` None or rpy).
     """
     if not isinstance(robot, Robot):

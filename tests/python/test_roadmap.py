@@ -196,3 +196,33 @@ def test_corridor_claim_agrees_with_the_warnings_and_the_analysis(limited):
     result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable")).plan(order=3)
     assert result.status == "executable", result.reason
     assert result.clearance >= scene.safe_distance  # the moving links and the tool
+
+
+def test_default_step_is_3cm_for_the_paper_arms_and_grows_with_a_large_arms_reach(limited):
+    from bezga.roadmap import DEFAULT_RESOLUTION, default_resolution
+
+    for name in ("paper", "paper-limited", "kuka-kr6-r700-sixx"):
+        assert default_resolution(bezga.Robot.preset(name)) == DEFAULT_RESOLUTION == 0.03
+    # The IRB 4600's wrist centre reaches a1 + c2 + |(c3, a2)| from joint 1's axis; 3 cm up to 0.75 m.
+    reach = 0.175 + 0.900 + np.hypot(0.960, 0.175)
+    irb4600 = bezga.Robot.preset("abb-irb4600")
+    assert default_resolution(irb4600) == pytest.approx(0.03 * reach / 0.75, abs=1e-12)
+    scene = bezga.Scenario(start=(1.2, -0.2, 0.6), goal=(1.2, 0.2, 0.6), rpy=(np.pi, 0.0, 0.0))
+    assert bezga.roadmap(irb4600, scene).resolution == default_resolution(irb4600)
+    assert bezga.roadmap(limited, bezga.Scenario(start=SEED_A, goal=SEED_B)).resolution == 0.03
+    with pytest.raises(TypeError, match="robot"):
+        default_resolution("abb-irb4600")
+
+
+def test_a_query_fills_the_grid_blocks_it_reads_and_the_next_reuses_them():
+    robot = bezga.Robot.preset("abb-irb4600")
+    scene = bezga.Scenario(start=(1.2, -0.2, 0.6), goal=(1.2, 0.2, 0.6), rpy=(np.pi, 0.0, 0.0))
+    first = bezga.roadmap(robot, scene, 0.03, cache=False)  # 2.4 million lattice points
+    assert first.solvable, first.reason
+    assert first.grid_points > 2_000_000
+    assert 0 < first.blocks_filled * 5 < first.grid_blocks  # a short path reads a small part of the lattice
+    assert 0 < first.grid_bytes
+    cached = bezga.roadmap(robot, scene, 0.03)
+    again = bezga.roadmap(robot, scene, 0.03)
+    assert again.cached and again.blocks_filled == 0 and again.build_time == 0
+    assert again.code == cached.code == first.code and np.array_equal(again.path, first.path)

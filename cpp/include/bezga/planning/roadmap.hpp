@@ -2,13 +2,15 @@
 // The workspace roadmap: one answer per query at a fixed tool orientation, a path
 // the arm can execute or the reason why none exists at resolution h.
 //
-// The grid (built once per robot, rotation and h, cached; RoadmapGrid): tool positions
+// The grid (one per robot, rotation and h, cached; RoadmapGrid): tool positions
 // origin + h (i, j, k) over the box that holds every reachable wrist centre, shifted by the
 // tool offset, laid out in the arm's own frame 0 (base * mount) and carried into the world with
 // it: an arm mounted anywhere (with_base, a URDF's world link) gets the grid of the same arm at
-// the origin, and so the same verdict and path for the same query in its base frame. At every grid point the SIMD batch
-// kernel (branch_angles, ik.hpp) gives the eight branches' validity and joint angles, slab by slab into contiguous
-// arrays (float angles, one byte of validity per point and branch; nothing is allocated per point).
+// the origin, and so the same verdict and path for the same query in its base frame. At every grid
+// point the SIMD batch kernel (branch_angles, ik.hpp) gives the eight branches' validity and joint
+// angles (float angles, one byte of validity per point and branch), computed lazily one block of
+// 8 x 8 x 8 points at a time when a query first reads it. The default h grows with the arm's
+// reach above 0.75 m (default_roadmap_resolution), so that large arms' grids stay small.
 //
 // The graph, per arm configuration k (branches 2k and 2k + 1, so a path may cross the wrist
 // as executable.hpp allows): node (p, b) where branch b is valid at p; an edge joins (p, b)
@@ -65,6 +67,8 @@
 // left out) and quotes how close the left-out links come (arm_clearance).
 #include <Eigen/Core>
 #include <array>
+#include <atomic>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -79,24 +83,53 @@
 
 namespace bezga {
 
-// The default grid step, chosen by measurement (bench/RESULTS.md, "Workspace roadmap").
+// The default grid step, chosen by measurement (bench/RESULTS.md, "Workspace roadmap"): the
+// step of every arm up to kRoadmapUnscaledReach.
 constexpr double kDefaultRoadmapResolution = 0.03;
+// Arms up to this reach (RoadmapGrid::reach, m) keep kDefaultRoadmapResolution; the paper arm's
+// reach is 0.72 m.
+constexpr double kRoadmapUnscaledReach = 0.75;
+
+// The step RoadmapOptions::resolution <= 0 asks for: kDefaultRoadmapResolution up to
+// kRoadmapUnscaledReach, and above it that step scaled with the reach (h = 3 cm * reach / 0.75 m),
+// so that a larger arm's lattice has no more points than a 0.75 m arm's and its queries cost what
+// they cost there (bench/RESULTS.md, "The roadmap grid of large arms"). The verdicts are proved
+// at that h, and their reasons name it.
+double default_roadmap_resolution(const Robot& robot);
 
 struct RoadmapOptions {
-  double resolution = 0;  // h, m; <= 0: kDefaultRoadmapResolution
+  double resolution = 0;  // h, m; <= 0: default_roadmap_resolution(robot)
   double rate = 20.0;     // rad per metre: the largest joint move per metre an edge may make
   int max_rounds = 40;    // search + check rounds before giving up
   bool use_cache = true;  // reuse the grid of an earlier query with the same robot, rotation and h
 };
 
-// The obstacle-free grid of one robot at one rotation (see the top of this file).
+// The obstacle-free grid of one robot at one rotation (see the top of this file), built lazily:
+// the lattice is cut into blocks of 8 x 8 x 8 points, and a block's branches and angles are
+// computed (one batch through the kernel) the first time a query reads one of its points. A
+// point's values are those the whole grid built at once, slab by slab, gives, bit for bit (the
+// points the slab build left to the kernel's scalar tail are solved the same way). Thread-safe:
+// queries on other threads may fill blocks of the same grid at the same time.
+//
+// Point ids: i + (j << bx) + (k << (bx + by)) for lattice indices (i, j, k), with 2^bx >= nx and
+// 2^by >= ny: ordered as i + nx (j + ny k) is, so the search breaks its ties as over a dense index.
 class RoadmapGrid {
  public:
+  static constexpr int kBlockBits = 3;  // a block is 2^3 = 8 points along each axis
+  static constexpr int kBlockPoints = 1 << (3 * kBlockBits);
+
   RoadmapGrid(const Robot& robot, const Eigen::Matrix3d& rotation, double resolution);
-  // From the cache (built on first use); thread-safe. Keeps the most recently used grids up to a
-  // bound on their bytes (1 GiB), the least recently used evicted first.
+  ~RoadmapGrid();
+  RoadmapGrid(const RoadmapGrid&) = delete;
+  RoadmapGrid& operator=(const RoadmapGrid&) = delete;
+  // From the cache (made on first use, its blocks filled as queries read them); thread-safe.
+  // Keeps the most recently used grids up to a bound on their bytes (1 GiB, counted as their
+  // blocks fill), the least recently used evicted first.
   static std::shared_ptr<const RoadmapGrid> get(const Robot& robot, const Eigen::Matrix3d& rotation, double resolution,
                                                 bool* was_cached = nullptr);
+  // The radius of the arm's reach that sizes the lattice: the farthest the wrist centre gets from
+  // joint 1's axis, m.
+  static double reach(const Robot& robot);
 
   const Robot& robot() const { return robot_; }
   const Eigen::Matrix3d& rotation() const { return rotation_; }
@@ -104,7 +137,28 @@ class RoadmapGrid {
   int nx() const { return n_[0]; }
   int ny() const { return n_[1]; }
   int nz() const { return n_[2]; }
-  std::size_t size() const { return static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]; }
+  std::size_t size() const { return static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]; }  // lattice points
+  // Every point id is below this.
+  std::size_t id_count() const { return static_cast<std::size_t>(n_[2]) << (bits_[0] + bits_[1]); }
+  std::size_t point_id(int i, int j, int k) const {
+    return static_cast<std::size_t>(i) | (static_cast<std::size_t>(j) << bits_[0]) |
+           (static_cast<std::size_t>(k) << (bits_[0] + bits_[1]));
+  }
+  int i_of(std::size_t p) const { return static_cast<int>(p & ((std::size_t{1} << bits_[0]) - 1)); }
+  int j_of(std::size_t p) const { return static_cast<int>((p >> bits_[0]) & ((std::size_t{1} << bits_[1]) - 1)); }
+  int k_of(std::size_t p) const { return static_cast<int>(p >> (bits_[0] + bits_[1])); }
+  // The block that holds point p, and p's place in it.
+  std::size_t block_of(std::size_t p) const {
+    return static_cast<std::size_t>(i_of(p) >> kBlockBits) +
+           blocks_[0] * (static_cast<std::size_t>(j_of(p) >> kBlockBits) +
+                         blocks_[1] * static_cast<std::size_t>(k_of(p) >> kBlockBits));
+  }
+  static int offset_in_block(int i, int j, int k) {
+    constexpr int m = (1 << kBlockBits) - 1;
+    return (i & m) | ((j & m) << kBlockBits) | ((k & m) << (2 * kBlockBits));
+  }
+  std::size_t block_count() const { return blocks_[0] * blocks_[1] * blocks_[2]; }
+
   // The lattice is origin + h (i, j, k) in the arm's frame 0 (world_from_lattice = base * mount),
   // so that a mounted arm's grid is the unmounted arm's, carried along with it.
   const Pose& world_from_lattice() const { return world_from_lattice_; }
@@ -112,24 +166,46 @@ class RoadmapGrid {
   Eigen::Vector3d lattice_point(std::size_t p) const;        // in frame 0
   Eigen::Vector3d position(std::size_t p) const;             // in the world: where the tool is
   Eigen::Vector3d to_lattice(const Eigen::Vector3d& world) const;
-  bool valid(std::size_t p, int b) const { return valid_[p * 8 + b] != 0; }
-  const float* angles(std::size_t p, int b) const { return angles_.data() + (p * 8 + b) * kJoints; }
-  double build_seconds() const { return build_s_; }
-  std::size_t valid_nodes() const { return valid_count_; }
-  // The memory its tables take.
-  std::size_t bytes() const { return valid_.size() + angles_.size() * sizeof(float); }
+  // Branch b's validity and joint angles at point p (the angles mean something only where valid);
+  // fills p's block on first use.
+  bool valid(std::size_t p, int b) const { return at(p).valid[in_block(p) * 8 + b] != 0; }
+  const float* angles(std::size_t p, int b) const {
+    return at(p).angles + (static_cast<std::size_t>(in_block(p)) * 8 + b) * kJoints;
+  }
+  // Every block now: the grid built at once (benchmarks, tests).
+  void fill_all() const;
+  // So far: the time spent filling blocks, s; the blocks filled; the valid nodes in them.
+  double build_seconds() const;
+  std::size_t blocks_filled() const;
+  std::size_t valid_nodes() const;
+  // The memory its tables take so far (blocks without a valid node share one empty block).
+  std::size_t bytes() const;
+
+  struct Block {
+    std::uint8_t valid[kBlockPoints * 8];
+    float angles[kBlockPoints * 8 * kJoints];
+  };
 
  private:
+  const Block& at(std::size_t p) const {
+    const Block* b = table_[block_of(p)].load(std::memory_order_acquire);
+    return b ? *b : fill(block_of(p));
+  }
+  int in_block(std::size_t p) const { return offset_in_block(i_of(p), j_of(p), k_of(p)); }
+  const Block& fill(std::size_t block) const;
+
   Robot robot_;
   Eigen::Matrix3d rotation_;
   double h_;
   int n_[3];
+  int bits_[2];
+  std::size_t blocks_[3];
   Pose world_from_lattice_ = Pose::Identity();
   Eigen::Vector3d origin_;
-  std::vector<std::uint8_t> valid_;  // size() x 8
-  std::vector<float> angles_;        // size() x 8 x 6
-  std::size_t valid_count_ = 0;
-  double build_s_ = 0;
+  int lanes_ = 0;  // the batch kernel's lanes (0: scalar): which points the slab build left to its tail
+  struct Store;    // the filled blocks, their counts and the lock that fills them (grid.cpp)
+  std::unique_ptr<std::atomic<const Block*>[]> table_;
+  std::unique_ptr<Store> store_;
 };
 
 enum class VerdictCode {
@@ -176,9 +252,14 @@ struct RoadmapResult {
   // is left out (the warnings say which), and then what the reason quotes for them.
   double arm_clearance = std::numeric_limits<double>::infinity();
   std::vector<std::string> warnings;  // the pinned links, one warning per link (pinned_pieces)
-  double resolution = 0;
-  bool cached = false;  // the grid came from the cache
+  double resolution = 0;  // h, m (default_roadmap_resolution unless the options set it)
+  bool cached = false;    // the grid came from the cache
+  // build_s: the time this query spent filling grid blocks; search_s: the rest of its work.
   double build_s = 0, search_s = 0, total_s = 0;
+  std::size_t grid_points = 0;    // the lattice's points (RoadmapGrid::size)
+  std::size_t grid_blocks = 0;    // its blocks (RoadmapGrid::block_count)
+  std::size_t blocks_filled = 0;  // the blocks this query filled (the others were filled before or never read)
+  std::size_t grid_bytes = 0;     // the grid's tables after this query (RoadmapGrid::bytes)
   int rounds = 0;          // search + check rounds
   long long expanded = 0;  // nodes the searches expanded
 };

@@ -1,8 +1,11 @@
 // The roadmap's grid (roadmap.hpp, RoadmapGrid): the eight branches' validity and joint angles at
-// every lattice point, from the SIMD batch kernel, and the cache of the last few grids.
+// every lattice point, from the SIMD batch kernel one block at a time as queries first read it,
+// and the cache of the last few grids.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <mutex>
+#include <string_view>
 
 #include "bezga/core/error.hpp"
 #include "bezga/kinematics/ik.hpp"
@@ -15,8 +18,10 @@ namespace {
 
 constexpr std::size_t kMaxGridPoints = 20'000'000;
 // The cache's bound on the grids it keeps, bytes (RoadmapGrid::bytes): the least recently used
-// go first; the grid just built is kept even when it alone is larger.
+// go first; the grid just asked for is kept even when it alone is larger.
 constexpr std::size_t kCacheBytes = std::size_t{1} << 30;
+// Edge keys (query.hpp) hold two node ids in 32 bits each.
+constexpr std::size_t kMaxNodeIds = std::size_t{1} << 32;
 
 // Everything a grid's joint angles depend on: the table, the limits, the joint signs and the frames.
 bool same_robot(const Robot& a, const Robot& b) {
@@ -27,11 +32,48 @@ bool same_robot(const Robot& a, const Robot& b) {
          a.mount() == b.mount() && a.flange() == b.flange() && a.tool() == b.tool();
 }
 
+int bits_for(int n) {
+  int bits = RoadmapGrid::kBlockBits;
+  while ((1 << bits) < n) ++bits;
+  return bits;
+}
+
+// The lanes of the kernel branch_angles runs on (simd_variant), 0 for the scalar build.
+int kernel_lanes() {
+  const std::string_view v = simd_variant();
+  if (v == "avx512") return 8;
+  if (v == "avx2") return 4;
+  if (v == "sse2") return 2;
+  return 0;
+}
+
+// One block with no valid node, shared by every such block of every grid.
+const RoadmapGrid::Block& empty_block() {
+  static const RoadmapGrid::Block* block = [] {
+    auto* b = new RoadmapGrid::Block;
+    std::memset(b->valid, 0, sizeof b->valid);
+    std::fill(std::begin(b->angles), std::end(b->angles), 0.0f);
+    return b;
+  }();
+  return *block;
+}
+
 }  // namespace
 
+struct RoadmapGrid::Store {
+  std::mutex mutex;  // held while a block fills
+  std::vector<std::unique_ptr<Block>> blocks;
+  std::atomic<std::size_t> filled{0}, valid_nodes{0}, bytes{0};
+  std::atomic<long long> fill_ns{0};
+};
+
+double RoadmapGrid::reach(const Robot& robot) {
+  const Robot::Geometry& g = robot.geometry();
+  return std::hypot(std::abs(g.a1) + g.a2 + g.forearm, g.lateral);
+}
+
 RoadmapGrid::RoadmapGrid(const Robot& robot, const Eigen::Matrix3d& rotation, double resolution)
-    : robot_(robot), rotation_(rotation), h_(resolution) {
-  const auto t0 = roadmap::Clock::now();
+    : robot_(robot), rotation_(rotation), h_(resolution), store_(std::make_unique<Store>()) {
   if (!std::isfinite(h_) || !(h_ > 0)) throw_invalid("roadmap resolution must be finite and above 0, got ", h_);
   if (!rotation.allFinite()) throw_invalid("roadmap rotation must be finite");
   // The lattice lives in the arm's own frame 0 (base * mount), where the reach box is: the wrist
@@ -42,7 +84,7 @@ RoadmapGrid::RoadmapGrid(const Robot& robot, const Eigen::Matrix3d& rotation, do
       lattice_from_world.topRightCorner<3, 1>() - robot.wrist_center(rotation, Eigen::Vector3d::Zero());
   const Robot::Geometry& g = robot.geometry();
   const double arm = g.a2 + g.forearm;
-  const double rho = std::hypot(std::abs(g.a1) + arm, g.lateral);
+  const double rho = reach(robot);
   const Eigen::Vector3d lo = Eigen::Vector3d(-rho, -rho, g.d1 - arm) + tool_from_wrist;
   const Eigen::Vector3d hi = Eigen::Vector3d(rho, rho, g.d1 + arm) + tool_from_wrist;
   std::size_t total = 1;
@@ -54,35 +96,99 @@ RoadmapGrid::RoadmapGrid(const Robot& robot, const Eigen::Matrix3d& rotation, do
   }
   if (total > kMaxGridPoints)
     throw_invalid("roadmap resolution ", h_, " m gives ", total, " grid points, more than ", kMaxGridPoints);
+  bits_[0] = bits_for(n_[0]), bits_[1] = bits_for(n_[1]);
+  if (id_count() * 8 + 16 > kMaxNodeIds)
+    throw_invalid("roadmap resolution ", h_, " m gives ", total, " grid points, too many node ids");
+  for (int a = 0; a < 3; ++a) blocks_[a] = (static_cast<std::size_t>(n_[a]) + (1 << kBlockBits) - 1) >> kBlockBits;
   origin_ = lo;
-  valid_.assign(total * 8, 0);
-  angles_.assign(total * 8 * kJoints, 0.0f);
-  // One z slab at a time through the batch kernel, into scratch sized once.
-  const std::size_t slab = static_cast<std::size_t>(n_[0]) * n_[1];
-  std::vector<double> positions(slab * 3), q(slab * 8 * kJoints);
-  std::vector<std::uint8_t> valid(slab * 8), singular(slab * 8);
-  for (int k = 0; k < n_[2]; ++k) {
-    for (int j = 0; j < n_[1]; ++j)
-      for (int i = 0; i < n_[0]; ++i) {
-        const std::size_t p = static_cast<std::size_t>(k) * slab + static_cast<std::size_t>(j) * n_[0] + i;
-        Eigen::Map<Eigen::Vector3d>(positions.data() + 3 * (p - static_cast<std::size_t>(k) * slab)) = position(p);
-      }
-    branch_angles(robot, rotation, positions.data(), slab, q.data(), valid.data(), singular.data());
-    const std::size_t base = static_cast<std::size_t>(k) * slab;
-    for (std::size_t s = 0; s < slab * 8; ++s) {
-      valid_[base * 8 + s] = valid[s];
-      valid_count_ += valid[s];
-    }
-    for (std::size_t s = 0; s < slab * 8 * kJoints; ++s)
-      angles_[base * 8 * kJoints + s] =
-          static_cast<float>(roadmap::on_upper_side(robot, static_cast<int>(s % kJoints), q[s]));
-  }
-  build_s_ = roadmap::seconds_since(t0);
+  lanes_ = kernel_lanes();
+  table_ = std::make_unique<std::atomic<const Block*>[]>(block_count());
+  for (std::size_t b = 0; b < block_count(); ++b) table_[b].store(nullptr, std::memory_order_relaxed);
 }
 
+RoadmapGrid::~RoadmapGrid() = default;
+
+// The block's points in one batch through the kernel's lanes, except those that the slab-by-slab
+// build (one z slab of nx * ny points per kernel call) left to the kernel's scalar tail: each of
+// those alone, which takes the scalar path too. A point's lanes do not depend on the other points
+// in its batch. The points of a block beyond the lattice's edge are not computed.
+const RoadmapGrid::Block& RoadmapGrid::fill(std::size_t block) const {
+  std::lock_guard<std::mutex> lock(store_->mutex);
+  if (const Block* done = table_[block].load(std::memory_order_acquire)) return *done;
+  const auto t0 = roadmap::Clock::now();
+  const int bi = static_cast<int>(block % blocks_[0]), bj = static_cast<int>((block / blocks_[0]) % blocks_[1]),
+            bk = static_cast<int>(block / (blocks_[0] * blocks_[1]));
+  constexpr int edge = 1 << kBlockBits;
+  const std::size_t slab = static_cast<std::size_t>(n_[0]) * n_[1];
+  const std::size_t tail_from = lanes_ > 0 ? slab - slab % static_cast<std::size_t>(lanes_) : 0;
+  std::vector<int> batch, alone;  // offsets in the block
+  std::vector<double> positions;
+  for (int k = bk * edge; k < std::min(n_[2], (bk + 1) * edge); ++k)
+    for (int j = bj * edge; j < std::min(n_[1], (bj + 1) * edge); ++j)
+      for (int i = bi * edge; i < std::min(n_[0], (bi + 1) * edge); ++i) {
+        const int o = offset_in_block(i, j, k);
+        const std::size_t in_slab = static_cast<std::size_t>(j) * n_[0] + i;
+        if (in_slab >= tail_from) {
+          alone.push_back(o);
+        } else {
+          batch.push_back(o);
+          const Eigen::Vector3d x = position(point_id(i, j, k));
+          positions.insert(positions.end(), {x[0], x[1], x[2]});
+        }
+      }
+  auto filled = std::make_unique<Block>();
+  std::memset(filled->valid, 0, sizeof filled->valid);
+  std::fill(std::begin(filled->angles), std::end(filled->angles), 0.0f);
+  // The batch padded with copies of its first point to a whole number of lanes (8 is one for every
+  // kernel), so that none of its own points falls to the kernel's tail.
+  const std::size_t padded = (batch.size() + 7) / 8 * 8;
+  for (std::size_t n = batch.size(); n < padded; ++n) positions.insert(positions.end(), {positions[0], positions[1], positions[2]});
+  std::vector<double> q(std::max<std::size_t>(padded, 1) * 8 * kJoints);
+  std::vector<std::uint8_t> valid(std::max<std::size_t>(padded, 1) * 8), singular(valid.size());
+  const auto keep = [&](int o, const double* qs, const std::uint8_t* vs) {
+    for (int s = 0; s < 8; ++s) filled->valid[o * 8 + s] = vs[s];
+    for (int s = 0; s < 8 * kJoints; ++s)
+      filled->angles[o * 8 * kJoints + s] = static_cast<float>(roadmap::on_upper_side(robot_, s % kJoints, qs[s]));
+  };
+  if (!batch.empty()) {
+    branch_angles(robot_, rotation_, positions.data(), padded, q.data(), valid.data(), singular.data());
+    for (std::size_t n = 0; n < batch.size(); ++n) keep(batch[n], q.data() + n * 8 * kJoints, valid.data() + n * 8);
+  }
+  for (int o : alone) {
+    const int i = bi * edge + (o & (edge - 1)), j = bj * edge + ((o >> kBlockBits) & (edge - 1)),
+              k = bk * edge + (o >> (2 * kBlockBits));
+    const Eigen::Vector3d x = position(point_id(i, j, k));
+    branch_angles(robot_, rotation_, x.data(), 1, q.data(), valid.data(), singular.data());
+    keep(o, q.data(), valid.data());
+  }
+  std::size_t count = 0;
+  for (std::uint8_t v : filled->valid) count += v;
+  const Block* result = &empty_block();
+  if (count > 0) {
+    result = filled.get();
+    store_->blocks.push_back(std::move(filled));
+    store_->bytes += sizeof(Block);
+  }
+  store_->valid_nodes += count;
+  ++store_->filled;
+  store_->fill_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(roadmap::Clock::now() - t0).count();
+  table_[block].store(result, std::memory_order_release);
+  return *result;
+}
+
+void RoadmapGrid::fill_all() const {
+  for (std::size_t b = 0; b < block_count(); ++b)
+    if (!table_[b].load(std::memory_order_acquire)) fill(b);
+}
+
+double RoadmapGrid::build_seconds() const { return 1e-9 * static_cast<double>(store_->fill_ns.load()); }
+std::size_t RoadmapGrid::blocks_filled() const { return store_->filled.load(); }
+std::size_t RoadmapGrid::valid_nodes() const { return store_->valid_nodes.load(); }
+std::size_t RoadmapGrid::bytes() const { return store_->bytes.load(); }
+
 Eigen::Vector3d RoadmapGrid::lattice_point(std::size_t p) const {
-  const std::size_t i = p % n_[0], j = (p / n_[0]) % n_[1], k = p / (static_cast<std::size_t>(n_[0]) * n_[1]);
-  return origin_ + h_ * Eigen::Vector3d(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
+  return origin_ + h_ * Eigen::Vector3d(static_cast<double>(i_of(p)), static_cast<double>(j_of(p)),
+                                        static_cast<double>(k_of(p)));
 }
 
 Eigen::Vector3d RoadmapGrid::position(std::size_t p) const {
@@ -100,26 +206,31 @@ std::shared_ptr<const RoadmapGrid> RoadmapGrid::get(const Robot& robot, const Ei
   static std::mutex mutex;
   static std::vector<std::shared_ptr<const RoadmapGrid>> cache;  // most recent last, at most kCacheBytes
   std::lock_guard<std::mutex> lock(mutex);
-  for (std::size_t i = 0; i < cache.size(); ++i) {
+  std::shared_ptr<const RoadmapGrid> grid;
+  for (std::size_t i = 0; i < cache.size() && !grid; ++i) {
     const RoadmapGrid& g = *cache[i];
     if (g.h_ == resolution && g.rotation_ == rotation && same_robot(g.robot_, robot)) {
-      std::shared_ptr<const RoadmapGrid> hit = cache[i];
+      grid = cache[i];
       cache.erase(cache.begin() + static_cast<std::ptrdiff_t>(i));
-      cache.push_back(hit);
-      if (was_cached) *was_cached = true;
-      return hit;
     }
   }
-  auto grid = std::make_shared<const RoadmapGrid>(robot, rotation, resolution);
+  if (was_cached) *was_cached = grid != nullptr;
+  if (!grid) grid = std::make_shared<const RoadmapGrid>(robot, rotation, resolution);
   cache.push_back(grid);
+  // The grids fill as queries read them: the bound is applied to what they hold now.
   std::size_t bytes = 0;
   for (const auto& g : cache) bytes += g->bytes();
   while (cache.size() > 1 && bytes > kCacheBytes) {
     bytes -= cache.front()->bytes();
     cache.erase(cache.begin());
   }
-  if (was_cached) *was_cached = false;
   return grid;
+}
+
+double default_roadmap_resolution(const Robot& robot) {
+  const double reach = RoadmapGrid::reach(robot);
+  return reach > kRoadmapUnscaledReach ? kDefaultRoadmapResolution * reach / kRoadmapUnscaledReach
+                                       : kDefaultRoadmapResolution;
 }
 
 }  // namespace bezga

@@ -1,4 +1,5 @@
 // plan_roadmap (roadmap.hpp): the query's steps in the order the verdicts are decided.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -73,14 +74,16 @@ roadmap::Verdict unresolved(const roadmap::Query& q, const roadmap::Searched& se
 RoadmapResult roadmap::plan_at_rotation(const Robot& robot, const Scenario& scenario, const Eigen::Matrix3d& rotation,
                                         const RoadmapOptions& options, bool joint6_free) {
   const auto t0 = Clock::now();
-  const double h = options.resolution > 0 ? options.resolution : kDefaultRoadmapResolution;
+  const double h = options.resolution > 0 ? options.resolution : default_roadmap_resolution(robot);
 
   RoadmapResult r;
   r.resolution = h;
-  const auto t_build = Clock::now();
   std::shared_ptr<const RoadmapGrid> grid = options.use_cache ? RoadmapGrid::get(robot, rotation, h, &r.cached)
                                                               : std::make_shared<const RoadmapGrid>(robot, rotation, h);
-  r.build_s = roadmap::seconds_since(t_build);
+  // The grid fills its blocks as the query reads them: build_s is the time this query spent
+  // filling, search_s the rest.
+  const double filled_before = grid->build_seconds();
+  const std::size_t blocks_before = grid->blocks_filled();
   const auto t_search = Clock::now();
   const PinnedPieces pinned = roadmap::pinned_pieces_at(robot, scenario, rotation);
   r.warnings = pinned.warnings;
@@ -88,8 +91,13 @@ RoadmapResult roadmap::plan_at_rotation(const Robot& robot, const Scenario& scen
   const auto answer = [&](VerdictCode code, std::string reason) {
     r.code = code;
     r.reason = std::move(reason);
-    r.search_s = roadmap::seconds_since(t_search);
+    r.build_s = grid->build_seconds() - filled_before;
+    r.search_s = std::max(0.0, roadmap::seconds_since(t_search) - r.build_s);
     r.total_s = roadmap::seconds_since(t0);
+    r.grid_points = grid->size();
+    r.grid_blocks = grid->block_count();
+    r.blocks_filled = grid->blocks_filled() - blocks_before;
+    r.grid_bytes = grid->bytes();
     return r;
   };
 

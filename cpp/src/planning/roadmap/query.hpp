@@ -2,12 +2,15 @@
 // Private to the roadmap: one query's graph over the grid (roadmap.hpp, "The graph"), its two
 // end nodes, the lazy obstacle pass, the A* search and the executable check of a path found.
 //
-// Node ids: grid point p on branch b is p * 8 + b; the end nodes follow the grid's, end e
-// (0 = A, 1 = B) on branch b is size() * 8 + 8 e + b.
+// Node ids: grid point p (RoadmapGrid's point ids) on branch b is p * 8 + b; the end nodes follow
+// the grid's, end e (0 = A, 1 = B) on branch b is id_count() * 8 + 8 e + b. The search's state of
+// a node lives in pages, one per grid block the query reaches, so that a query's memory grows with
+// what it explores, not with the grid.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <unordered_set>
 #include <utility>
 #include <vector>
@@ -94,7 +97,7 @@ class Query {
   std::vector<int> left_out_links() const;
   // Lazily: a node's clearance (float; +inf without boxes), and the box nearest it (-1: none).
   float clearance(std::size_t id);
-  int blocker(std::size_t id) const { return blocker_[id]; }
+  int blocker(std::size_t id) const;
   bool open(std::size_t id, Tier tier);
 
   // A* over arm configuration k (branches 2k, 2k + 1) at this tier, edges allowed `rate` rad per
@@ -151,11 +154,26 @@ class Query {
   std::array<std::array<float, kJoints>, 8> end_angles_[2];
   std::vector<std::size_t> block_[2];
   std::unordered_set<std::size_t> in_block_[2];
-  std::vector<float> clear_;
-  std::vector<std::int16_t> blocker_;
-  std::vector<float> g_;
-  std::vector<std::int64_t> parent_;
-  std::vector<std::uint8_t> closed_;
+  // A node's search state: A*'s cost and parent, whether it is closed, and its lazy clearance.
+  struct NodeState {
+    float g = std::numeric_limits<float>::infinity();
+    float clear = std::numeric_limits<float>::quiet_NaN();
+    std::int64_t parent = -1;
+    std::int16_t blocker = -1;
+    std::uint8_t closed = 0;
+  };
+  static constexpr std::size_t kPageNodes = RoadmapGrid::kBlockPoints * 8;
+  // The state of a node (its page made on first use).
+  NodeState& state(std::size_t id);
+  const NodeState* find_state(std::size_t id) const;
+  std::size_t page_slot(std::size_t id) const {
+    return static_cast<std::size_t>(grid_.offset_in_block(grid_.i_of(id / 8), grid_.j_of(id / 8), grid_.k_of(id / 8))) *
+               8 +
+           id % 8;
+  }
+  std::vector<std::int32_t> page_of_block_;  // -1: none yet
+  std::vector<std::unique_ptr<NodeState[]>> pages_;
+  std::array<NodeState, 16> end_state_;
   std::vector<std::size_t> touched_;
   PathIk ik_;
 };

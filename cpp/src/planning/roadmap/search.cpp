@@ -26,12 +26,8 @@ Query::Query(const RoadmapGrid& grid, const Robot& robot, const Scenario& scenar
       fixed_(static_pieces(robot)),
       points_(scenario.points),
       joint6_free_(joint6_free),
-      n_(grid.size()),
-      clear_(n_ * 8 + 16, std::numeric_limits<float>::quiet_NaN()),
-      blocker_(n_ * 8 + 16, -1),
-      g_(n_ * 8 + 16, std::numeric_limits<float>::infinity()),
-      parent_(n_ * 8 + 16, -1),
-      closed_(n_ * 8 + 16, 0) {
+      n_(grid.id_count()),
+      page_of_block_(grid.block_count(), -1) {
   for (int j = 0; j < kJoints; ++j) full_turn_[j] = full_turn(robot, j);
   if (joint6_free_) full_turn_[kJoints - 1] = true;  // no band of joint 6 to blame: it turns with the tool
   set_end(0, scenario.start);
@@ -55,10 +51,31 @@ void Query::set_end(int e, const Eigen::Vector3d& p) {
     for (int j = lo[1]; j < lo[1] + 4; ++j)
       for (int i = lo[0]; i < lo[0] + 4; ++i) {
         if (i < 0 || j < 0 || k < 0 || i >= n[0] || j >= n[1] || k >= n[2]) continue;
-        const std::size_t q = (static_cast<std::size_t>(k) * n[1] + j) * n[0] + i;
+        const std::size_t q = grid_.point_id(i, j, k);
         block_[e].push_back(q);
         in_block_[e].insert(q);
       }
+}
+
+Query::NodeState& Query::state(std::size_t id) {
+  if (is_end(id)) return end_state_[id - n_ * 8];
+  std::int32_t& page = page_of_block_[grid_.block_of(id / 8)];
+  if (page < 0) {
+    page = static_cast<std::int32_t>(pages_.size());
+    pages_.push_back(std::make_unique<NodeState[]>(kPageNodes));
+  }
+  return pages_[static_cast<std::size_t>(page)][page_slot(id)];
+}
+
+const Query::NodeState* Query::find_state(std::size_t id) const {
+  if (is_end(id)) return &end_state_[id - n_ * 8];
+  const std::int32_t page = page_of_block_[grid_.block_of(id / 8)];
+  return page < 0 ? nullptr : &pages_[static_cast<std::size_t>(page)][page_slot(id)];
+}
+
+int Query::blocker(std::size_t id) const {
+  const NodeState* s = find_state(id);
+  return s ? s->blocker : -1;
 }
 
 Vector6d Query::angles_d(std::size_t id) const {
@@ -117,13 +134,13 @@ Clearance Query::pieces_clearance(const Vector6d& q, const Eigen::Vector3d* tool
 }
 
 float Query::clearance(std::size_t id) {
-  float& c = clear_[id];
-  if (std::isnan(c)) {
+  NodeState& s = state(id);
+  if (std::isnan(s.clear)) {
     const Clearance x = clearance_of(angles_d(id), position(id));
-    c = static_cast<float>(std::max(x.value, -1e30));
-    blocker_[id] = static_cast<std::int16_t>(x.box);
+    s.clear = static_cast<float>(std::max(x.value, -1e30));
+    s.blocker = static_cast<std::int16_t>(x.box);
   }
-  return c;
+  return s.clear;
 }
 
 bool Query::open(std::size_t id, Tier tier) {
@@ -161,15 +178,14 @@ void Query::neighbour_points(std::size_t id, F&& f) const {
   }
   const std::size_t p = id / 8;
   const int nx = grid_.nx(), ny = grid_.ny(), nz = grid_.nz();
-  const int i = static_cast<int>(p % nx), j = static_cast<int>((p / nx) % ny),
-            k = static_cast<int>(p / (static_cast<std::size_t>(nx) * ny));
+  const int i = grid_.i_of(p), j = grid_.j_of(p), k = grid_.k_of(p);
   for (int dk = -1; dk <= 1; ++dk)
     for (int dj = -1; dj <= 1; ++dj)
       for (int di = -1; di <= 1; ++di) {
         if (!di && !dj && !dk) continue;
         const int a = i + di, b = j + dj, c = k + dk;
         if (a < 0 || b < 0 || c < 0 || a >= nx || b >= ny || c >= nz) continue;
-        f((static_cast<std::size_t>(c) * ny + b) * nx + a);
+        f(grid_.point_id(a, b, c));
       }
   for (int e = 0; e < 2; ++e)
     if (in_block_[e].count(p)) f(n_ + e);
@@ -177,35 +193,40 @@ void Query::neighbour_points(std::size_t id, F&& f) const {
 
 Found Query::search(int k, Tier tier, double rate, const Banned& banned, bool keep_closed) {
   Found out;
-  for (std::size_t id : touched_) g_[id] = std::numeric_limits<float>::infinity(), parent_[id] = -1, closed_[id] = 0;
+  for (std::size_t id : touched_) {
+    NodeState& s = state(id);
+    s.g = std::numeric_limits<float>::infinity(), s.parent = -1, s.closed = 0;
+  }
   touched_.clear();
   using Item = std::pair<double, std::size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
   const Eigen::Vector3d goal = end_[1];
-  const auto touch = [&](std::size_t id, float g, std::int64_t parent) {
-    if (std::isinf(g_[id]) && parent_[id] < 0 && !closed_[id]) touched_.push_back(id);
-    g_[id] = g;
-    parent_[id] = parent;
+  const auto touch = [&](std::size_t id, NodeState& s, float g, std::int64_t parent) {
+    if (std::isinf(s.g) && s.parent < 0 && !s.closed) touched_.push_back(id);
+    s.g = g;
+    s.parent = parent;
     heap.push({g + (position(id) - goal).norm(), id});
   };
   for (int b = 2 * k; b < 2 * k + 2; ++b) {
     const std::size_t a = end_node(0, b);
-    if (valid(a) && open(a, tier)) touch(a, 0.0f, -1);
+    if (valid(a) && open(a, tier)) touch(a, state(a), 0.0f, -1);
   }
   while (!heap.empty()) {
     const auto [f, id] = heap.top();
     heap.pop();
-    if (closed_[id]) continue;
-    closed_[id] = 1;
+    NodeState& here_state = state(id);
+    if (here_state.closed) continue;
+    here_state.closed = 1;
     ++out.expanded;
     if (keep_closed) out.closed.push_back(id);
     if (is_end(id) && (id - n_ * 8) / 8 == 1) {  // B reached
-      for (std::int64_t x = static_cast<std::int64_t>(id); x >= 0; x = parent_[x])
+      for (std::int64_t x = static_cast<std::int64_t>(id); x >= 0; x = state(static_cast<std::size_t>(x)).parent)
         out.nodes.push_back(static_cast<std::size_t>(x));
       std::reverse(out.nodes.begin(), out.nodes.end());
-      out.cost = g_[id];
+      out.cost = here_state.g;
       return out;
     }
+    const float g_here = here_state.g;
     const Eigen::Vector3d here = position(id);
     const int b = branch(id);
     neighbour_points(id, [&](std::size_t p) {
@@ -214,15 +235,17 @@ Found Query::search(int k, Tier tier, double rate, const Banned& banned, bool ke
       const double length = (there - here).norm();
       for (int c : {b, b ^ 1}) {
         const std::size_t next = end ? end_node(static_cast<int>(p - n_), c) : p * 8 + c;
-        if (closed_[next] || !valid(next)) continue;
+        if (!valid(next)) continue;
+        NodeState& s = state(next);
+        if (s.closed) continue;
         if (!continuous(id, next, rate * std::max(length, 1e-9))) continue;
         if (!banned.empty() && banned.count(edge_key(id, next))) continue;
         if (!open(next, tier)) {
           if (keep_closed) out.refused.push_back(next);
           continue;
         }
-        const double g = g_[id] + length + kJointWeight * joint_distance(id, next);
-        if (g < g_[next]) touch(next, static_cast<float>(g), static_cast<std::int64_t>(id));
+        const double g = g_here + length + kJointWeight * joint_distance(id, next);
+        if (g < s.g) touch(next, s, static_cast<float>(g), static_cast<std::int64_t>(id));
       }
     });
   }
