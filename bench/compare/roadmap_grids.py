@@ -8,10 +8,13 @@ with the reach above it) or at ``--at`` metres:
 - the whole grid built at once (every block filled, tool pointing down): lattice points, valid nodes,
   the memory of its tables and the build time ("cold");
 - ``--queries`` queries (tool down, no box in the even ones, one box between the ends in the odd ones,
-  drawn from a fixed seed: both ends reachable on a shared arm configuration), answered by
-  ``bezga.roadmap`` in turn on the cached, lazily filled grid: the first query's time, the time it
-  spent filling blocks and the share of the blocks it filled ("lazy first"), then the median and the
-  largest time of the others ("warm"), the verdicts, and the grid's memory after them all.
+  drawn from a fixed seed: both ends reachable on a shared arm configuration), each answered three
+  times by ``bezga.roadmap``: on a new grid of its own ("lazy first": what a query costs as the first
+  of its robot, the blocks it reads filled as it reads them; the time it spent filling them and the
+  blocks it filled), then twice on the cached grid, the second time "warm" (every block it reads
+  already filled): the median and the largest time of each over the queries, the verdicts, and the
+  cached grid's memory after them all. A query's first answer less its warm answer is what the
+  lazy grid costs it; the cold build plus the warm answer is what the grid built at once would.
 
 "opw-3.5m" is the Fanuc R-2000iB/200R's OPW parameters scaled to a wrist-centre reach of 3.5 m.
 """
@@ -93,30 +96,33 @@ def main() -> None:
     args = parser.parse_args()
     names = args.robots or [*bezga.Robot.preset_names(), "opw-3.5m"]
     print(
-        "| robot | h (m) | points | valid nodes | memory (MB) | cold build (ms) "
-        "| lazy first query (ms) | its filling (ms) | blocks filled | warm median (ms) | warm max (ms) "
-        "| memory after (MB) | verdicts |"
+        "| robot | h (m) | points | valid nodes | memory (MB) | cold build (ms) | lazy first: median (ms) "
+        "| max (ms) | filling, max (ms) | blocks filled, max | warm: median (ms) | max (ms) | memory after (MB) | verdicts |"
     )
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
     for name in names:
         robot = large_arm() if name == "opw-3.5m" else bezga.Robot.preset(name)
         h = args.at or default_resolution(robot)
         grid = _core.build_roadmap_grid(robot._core, rotation_from_rpy(DOWN), h)
-        answers, times = [], []
+        first, warm, fill, filled, codes, last = [], [], [], [], {}, None
         for scene in queries(robot, args.queries):
             t0 = time.perf_counter()
-            answers.append(bezga.roadmap(robot, scene, h))
-            times.append(time.perf_counter() - t0)
-        first, warm = answers[0], times[1:]
-        verdicts: dict[str, int] = {}
-        for a in answers:
-            verdicts[a.code] = verdicts.get(a.code, 0) + 1
+            a = bezga.roadmap(robot, scene, h, cache=False)
+            first.append(time.perf_counter() - t0)
+            fill.append(a.build_time)
+            filled.append(a.blocks_filled)
+            codes[a.code] = codes.get(a.code, 0) + 1
+            bezga.roadmap(robot, scene, h)
+            t0 = time.perf_counter()
+            last = bezga.roadmap(robot, scene, h)
+            warm.append(time.perf_counter() - t0)
+            assert last.code == a.code and np.array_equal(last.path, a.path), name
         print(
-            f"| {name} | {h:.4f} | {grid['points']:,} | {grid['valid_nodes']:,} "
-            f"| {grid['bytes'] / 2**20:.1f} | {1000 * grid['build_time']:.1f} | {1000 * times[0]:.1f} "
-            f"| {1000 * first.build_time:.1f} | {first.blocks_filled} of {first.grid_blocks} "
-            f"| {1000 * statistics.median(warm):.1f} | {1000 * max(warm):.1f} | {answers[-1].grid_bytes / 2**20:.1f} "
-            f"| {', '.join(f'{c} {n}' for c, n in sorted(verdicts.items()))} |",
+            f"| {name} | {h:.4f} | {grid['points']:,} | {grid['valid_nodes']:,} | {grid['bytes'] / 2**20:.1f} "
+            f"| {1000 * grid['build_time']:.1f} | {1000 * statistics.median(first):.1f} | {1000 * max(first):.1f} "
+            f"| {1000 * max(fill):.1f} | {max(filled)} of {a.grid_blocks} | {1000 * statistics.median(warm):.1f} "
+            f"| {1000 * max(warm):.1f} | {last.grid_bytes / 2**20:.1f} "
+            f"| {', '.join(f'{c} {n}' for c, n in sorted(codes.items()))} |",
             flush=True,
         )
 

@@ -115,8 +115,8 @@ std::vector<Scenario> random_queries(const Robot& robot, const Eigen::Vector3d& 
     if (out.size() % 2 == 1) {
       const Eigen::Vector3d m = 0.5 * (s.start + s.goal);
       const double half = 0.04 * r;
-      s.obstacles = {Box::from_limits(m.x() - half, m.y() - half, m.z() - half, m.x() + half, m.y() + half,
-                                      m.z() + half)};
+      s.obstacles = {
+          Box::from_limits(m.x() - half, m.y() - half, m.z() - half, m.x() + half, m.y() + half, m.z() + half)};
       s.safe_distance = 0.01;
     }
     out.push_back(s);
@@ -152,7 +152,8 @@ TEST(RoadmapGrid, AnswersOnALazyGridEqualTheFilledGrids) {
     lazy.use_cache = false;  // a new grid per query, filled as it reads
     for (std::size_t i = 0; i < queries.size(); ++i) {
       const std::string what = arm.robot.name() + " query " + std::to_string(i);
-      const RoadmapResult a = plan_roadmap(arm.robot, queries[i], lazy), b = plan_roadmap(arm.robot, queries[i], filled);
+      const RoadmapResult a = plan_roadmap(arm.robot, queries[i], lazy),
+                          b = plan_roadmap(arm.robot, queries[i], filled);
       ASSERT_TRUE(b.cached) << what;
       EXPECT_EQ(b.blocks_filled, 0u) << what << ": the filled grid is read, not filled";
       EXPECT_LT(a.blocks_filled, a.grid_blocks) << what << ": the lazy grid fills what the query reads";
@@ -204,7 +205,8 @@ TEST(RoadmapGrid, QueriesOnOtherThreadsFillOneGridAlike) {
         shared[i] = plan_roadmap(robot, queries[i]);
     });
   for (std::thread& t : threads) t.join();
-  for (std::size_t i = 0; i < queries.size(); ++i) expect_same_answer(shared[i], alone[i], "query " + std::to_string(i));
+  for (std::size_t i = 0; i < queries.size(); ++i)
+    expect_same_answer(shared[i], alone[i], "query " + std::to_string(i));
 }
 
 TEST(RoadmapGrid, DefaultStepScalesWithTheReachAboveThreeQuartersOfAMetre) {

@@ -221,7 +221,7 @@ def test_a_query_fills_the_grid_blocks_it_reads_and_the_next_reuses_them():
     assert first.solvable, first.reason
     assert first.grid_points > 2_000_000
     assert 0 < first.blocks_filled * 5 < first.grid_blocks  # a short path reads a small part of the lattice
-    assert 0 < first.grid_bytes
+    assert first.grid_bytes > 0
     cached = bezga.roadmap(robot, scene, 0.03)
     again = bezga.roadmap(robot, scene, 0.03)
     assert again.cached and again.blocks_filled == 0 and again.build_time == 0

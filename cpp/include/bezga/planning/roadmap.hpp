@@ -252,16 +252,16 @@ struct RoadmapResult {
   // is left out (the warnings say which), and then what the reason quotes for them.
   double arm_clearance = std::numeric_limits<double>::infinity();
   std::vector<std::string> warnings;  // the pinned links, one warning per link (pinned_pieces)
-  double resolution = 0;  // h, m (default_roadmap_resolution unless the options set it)
-  bool cached = false;    // the grid came from the cache
+  double resolution = 0;              // h, m (default_roadmap_resolution unless the options set it)
+  bool cached = false;                // the grid came from the cache
   // build_s: the time this query spent filling grid blocks; search_s: the rest of its work.
   double build_s = 0, search_s = 0, total_s = 0;
   std::size_t grid_points = 0;    // the lattice's points (RoadmapGrid::size)
   std::size_t grid_blocks = 0;    // its blocks (RoadmapGrid::block_count)
   std::size_t blocks_filled = 0;  // the blocks this query filled (the others were filled before or never read)
   std::size_t grid_bytes = 0;     // the grid's tables after this query (RoadmapGrid::bytes)
-  int rounds = 0;          // search + check rounds
-  long long expanded = 0;  // nodes the searches expanded
+  int rounds = 0;                 // search + check rounds
+  long long expanded = 0;         // nodes the searches expanded
 };
 
 // The roadmap's answer for this scenario (its start, goal, rotation, boxes, delta, points).

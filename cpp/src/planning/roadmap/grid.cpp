@@ -142,7 +142,8 @@ const RoadmapGrid::Block& RoadmapGrid::fill(std::size_t block) const {
   // The batch padded with copies of its first point to a whole number of lanes (8 is one for every
   // kernel), so that none of its own points falls to the kernel's tail.
   const std::size_t padded = (batch.size() + 7) / 8 * 8;
-  for (std::size_t n = batch.size(); n < padded; ++n) positions.insert(positions.end(), {positions[0], positions[1], positions[2]});
+  for (std::size_t n = batch.size(); n < padded; ++n)
+    positions.insert(positions.end(), {positions[0], positions[1], positions[2]});
   std::vector<double> q(std::max<std::size_t>(padded, 1) * 8 * kJoints);
   std::vector<std::uint8_t> valid(std::max<std::size_t>(padded, 1) * 8), singular(valid.size());
   const auto keep = [&](int o, const double* qs, const std::uint8_t* vs) {
@@ -187,8 +188,8 @@ std::size_t RoadmapGrid::valid_nodes() const { return store_->valid_nodes.load()
 std::size_t RoadmapGrid::bytes() const { return store_->bytes.load(); }
 
 Eigen::Vector3d RoadmapGrid::lattice_point(std::size_t p) const {
-  return origin_ + h_ * Eigen::Vector3d(static_cast<double>(i_of(p)), static_cast<double>(j_of(p)),
-                                        static_cast<double>(k_of(p)));
+  return origin_ +
+         h_ * Eigen::Vector3d(static_cast<double>(i_of(p)), static_cast<double>(j_of(p)), static_cast<double>(k_of(p)));
 }
 
 Eigen::Vector3d RoadmapGrid::position(std::size_t p) const {
