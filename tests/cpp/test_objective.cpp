@@ -5,6 +5,7 @@
 #include <string>
 
 #include "bezga/core/error.hpp"
+#include "bezga/core/math.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/planning/objective.hpp"
 #include "bezga/planning/planner.hpp"
@@ -251,6 +252,41 @@ TEST(ScenarioValidation, EveryRuleNamesItsField) {
   ok.goal = {-0.5, 0, 0.25};
   EXPECT_NO_THROW(validate(ok, Robot::preset("paper")));
   EXPECT_NO_THROW(validate(Scenario{}, r));
+}
+
+// With the rotation about the tool axis free, an end counts as reachable when some rotation of the
+// interval has a branch within the limits, not only the nominal one.
+TEST(ScenarioValidation, AnEndTheFreeRotationBringsWithinTheLimitsIsAccepted) {
+  const Robot paper = limited();
+  const Scenario nominal;
+  Pose pose = Pose::Identity();
+  pose.topLeftCorner<3, 3>() = tool_rotation(nominal);
+  pose.topRightCorner<3, 1>() = nominal.start;
+  const IkSolution at_start = solve_ik(paper, pose);
+  int branch = 0;
+  while (branch < kBranches && !at_start.valid[branch]) ++branch;
+  ASSERT_LT(branch, kBranches);
+  // Joint 6 allowed only in a 0.4 rad window 1 rad away from where the start puts it.
+  JointLimits narrow = paper.limits();
+  const double centre = std::remainder(at_start.q[branch][5] - 1.0, 2 * kPi);
+  narrow.lower[5] = centre - 0.2;
+  narrow.upper[5] = centre + 0.2;
+  const Robot r(paper.dh(), narrow, "narrow-wrist");
+  const std::string fixed = message_of([&] { validate(nominal, r); });
+  ASSERT_NE(fixed.find("scenario.start"), std::string::npos) << fixed;
+  ASSERT_NE(fixed.find("no IK branch is within the joint limits"), std::string::npos) << fixed;
+
+  Scenario free = nominal;
+  free.free_axis_rotation = std::array<double, 2>{-kPi, kPi};
+  EXPECT_NO_THROW(validate(free, r));
+
+  Scenario too_narrow = nominal;  // 0.1 rad of turn cannot bring joint 6 1 rad over
+  too_narrow.free_axis_rotation = std::array<double, 2>{-0.05, 0.05};
+  const std::string m = message_of([&] { validate(too_narrow, r); });
+  EXPECT_NE(m.find("scenario.start"), std::string::npos) << m;
+  EXPECT_NE(m.find("the same for every rotation about the tool axis in [-2.9, 2.9] deg (sampled every 5 deg)"),
+            std::string::npos)
+      << m;
 }
 
 TEST(ScenarioValidation, ObjectivesAndPlannersValidateOnConstruction) {

@@ -1,9 +1,13 @@
 #include "bezga/planning/scenario.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "bezga/core/error.hpp"
+#include "bezga/geometry/orientation.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "detail/number_format.hpp"
 
@@ -18,12 +22,11 @@ void check_finite3(const Eigen::Vector3d& v, const char* what) {
   if (!v.allFinite()) throw_invalid(what, " must be finite, got ", detail::shortest3(v));
 }
 
-// The start or the goal must have at least one IK branch within the limits.
-void check_endpoint(const Robot& robot, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& p, const char* what) {
+// Why no IK branch at (rotation, p) is within the limits ("" when one is), in words after the point.
+std::string endpoint_problem(const Robot& robot, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& p) {
   const double excess = robot.reach_excess(rotation, p);
   if (excess > 0)
-    throw_invalid(what, " ", detail::shortest3(p), " is out of reach: its wrist centre is ", metres(excess),
-                  " m beyond the arm's reach");
+    return detail::concat("is out of reach: its wrist centre is ", metres(excess), " m beyond the arm's reach");
   Pose pose = Pose::Identity();
   pose.topLeftCorner<3, 3>() = rotation;
   pose.topRightCorner<3, 1>() = p;
@@ -31,7 +34,7 @@ void check_endpoint(const Robot& robot, const Eigen::Matrix3d& rotation, const E
   std::string why;
   bool any_reachable = false;
   for (int b = 0; b < kBranches; ++b) {
-    if (s.valid[b]) return;
+    if (s.valid[b]) return "";
     if (!s.reachable[b]) continue;
     any_reachable = true;
     for (int j = 0; j < kJoints; ++j)
@@ -42,10 +45,55 @@ void check_endpoint(const Robot& robot, const Eigen::Matrix3d& rotation, const E
         break;
       }
   }
-  if (!any_reachable) throw_invalid(what, " ", detail::shortest3(p), " is out of reach: no IK branch reaches it");
-  throw_invalid(what, " ", detail::shortest3(p),
-                " is within reach, but no IK branch is within the joint limits of robot '", robot.name(), "' (", why,
-                ")");
+  if (!any_reachable) return "is out of reach: no IK branch reaches it";
+  return detail::concat("is within reach, but no IK branch is within the joint limits of robot '", robot.name(), "' (",
+                        why, ")");
+}
+
+// The rotations an end may take under the task's freedom, the nominal (or the interval's point
+// nearest it) first: the free angle every kEndpointStep across [lo, hi] and both ends, each
+// upright and tilted by tilt_tolerance in eight directions.
+constexpr double kEndpointStep = kPi / 36;  // 5 deg
+std::vector<Eigen::Matrix3d> endpoint_rotations(const Scenario& s, const Eigen::Matrix3d& nominal) {
+  std::vector<double> angles{0.0};
+  if (s.free_axis_rotation) {
+    const auto [lo, hi] = *s.free_axis_rotation;
+    angles = {std::clamp(0.0, lo, hi)};
+    const int steps = static_cast<int>(std::ceil((hi - lo) / kEndpointStep));
+    for (int k = 0; k <= steps; ++k) angles.push_back(k == steps ? hi : lo + k * kEndpointStep);
+  }
+  std::vector<std::array<double, 2>> tilts{{0.0, 0.0}};
+  if (s.tilt_tolerance > 0)
+    for (int k = 0; k < 8; ++k)
+      tilts.push_back({s.tilt_tolerance * std::cos(k * kPi / 4), s.tilt_tolerance * std::sin(k * kPi / 4)});
+  std::vector<Eigen::Matrix3d> out;
+  for (const auto& tilt : tilts)
+    for (double angle : angles) out.push_back(free_orientation(nominal, angle, tilt[0], tilt[1]));
+  return out;
+}
+
+// The start or the goal must have at least one IK branch within the limits: at the nominal
+// rotation, or with orientation freedom at one of the rotations the freedom allows (sampled).
+void check_endpoint(const Scenario& scenario, const Robot& robot, const Eigen::Matrix3d& nominal,
+                    const Eigen::Vector3d& p, const char* what) {
+  if (!has_orientation_freedom(scenario)) {
+    const std::string problem = endpoint_problem(robot, nominal, p);
+    if (!problem.empty()) throw_invalid(what, " ", detail::shortest3(p), " ", problem);
+    return;
+  }
+  const std::vector<Eigen::Matrix3d> rotations = endpoint_rotations(scenario, nominal);
+  const std::string first = endpoint_problem(robot, rotations.front(), p);
+  if (first.empty()) return;
+  for (std::size_t k = 1; k < rotations.size(); ++k)
+    if (endpoint_problem(robot, rotations[k], p).empty()) return;
+  std::string freedom;
+  if (scenario.free_axis_rotation)
+    freedom = detail::concat("for every rotation about the tool axis in [", degrees(scenario.free_axis_rotation->at(0)),
+                             ", ", degrees(scenario.free_axis_rotation->at(1)), "] deg (sampled every 5 deg)");
+  if (scenario.tilt_tolerance > 0)
+    freedom += detail::concat(freedom.empty() ? "" : " and ", "with the tool axis upright or tilted by ",
+                              degrees(scenario.tilt_tolerance), " deg");
+  throw_invalid(what, " ", detail::shortest3(p), " ", first, "; the same ", freedom);
 }
 
 }  // namespace
@@ -113,8 +161,8 @@ void validate(const Scenario& s) {
 
 void validate(const Scenario& s, const Robot& robot) {
   validate(s);
-  check_endpoint(robot, tool_rotation(s), s.start, "scenario.start");
-  check_endpoint(robot, goal_rotation(s), s.goal, "scenario.goal");
+  check_endpoint(s, robot, tool_rotation(s), s.start, "scenario.start");
+  check_endpoint(s, robot, goal_rotation(s), s.goal, "scenario.goal");
 }
 
 }  // namespace bezga
