@@ -73,15 +73,6 @@ def freedom_keywords(case: str) -> dict:
     raise ValueError(f"case must be 'a', 'b' or 'c', got {case!r}")
 
 
-def scenario_supports_freedom() -> bool:
-    """Whether bezga.Scenario takes free_axis_rotation and tilt_tolerance: the orientation freedom's keywords."""
-    try:
-        bezga.Scenario((0.4, 0.0, 0.4), (0.4, 0.1, 0.4), **freedom_keywords("c"))
-    except TypeError:
-        return False
-    return True
-
-
 def tool_axis_error(robot: bezga.Robot, q: np.ndarray, axis) -> np.ndarray:
     """(n,) angle (rad) between the tool's z axis at joint angles q (n, 6), by forward kinematics,
     and ``axis`` (3,) or (n, 3): a check of the path that uses neither IK nor the analysis."""

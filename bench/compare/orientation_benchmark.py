@@ -9,9 +9,7 @@ axis free, and with a tilt tolerance besides, beside a ladder graph and OMPL's c
 Cases per query (orientation.freedom_keywords): (a) the query's fixed orientation; (b) the rotation
 about the tool axis free over [-180, 180] deg (Scenario free_axis_rotation); (c) (b) plus a 5 deg tilt
 tolerance (tilt_tolerance). bezga runs Planner(objective="executable") (order 3, population 100,
-100 generations, bounds 1 m, the query's seed, one thread). When bezga.Scenario does not take the
-keywords yet, (b) and (c) are recorded as "not yet supported" and the script runs them the moment it
-does. Every executable answer of bezga is judged again: (a) by bezga.analyse_path at the query's
+100 generations, bounds 1 m, the query's seed, one thread). Every executable answer of bezga is judged again: (a) by bezga.analyse_path at the query's
 orientation; (b), (c) by result.analyse(robot) (the analysis under the scenario it was planned for);
 and always by forward kinematics of the analysed joint angles: the tool axis' largest angle from the
 nominal one (within 1e-9 rad, or the tilt tolerance in (c)) and the tool point's distance from the path.
@@ -31,7 +29,6 @@ import argparse
 import csv
 import math
 import sys
-import time
 from collections import Counter
 from pathlib import Path
 
@@ -39,8 +36,8 @@ import numpy as np
 import orientation
 from ladder_graph import plan as ladder_plan
 from ladder_graph import verify as ladder_verify
-from orientation import freedom_keywords, rotated_rpy, scenario_supports_freedom, tool_axis_error, tool_position_error
-from queries import QUERY_FILE, load, shared_branch
+from orientation import freedom_keywords, rotated_rpy, tool_axis_error, tool_position_error
+from queries import QUERY_FILE, executable_ga, load, shared_branch, timed_plan
 
 import bezga
 
@@ -51,7 +48,6 @@ AXIS_TOLERANCE = 1e-9  # rad: the tool axis held "exactly"
 TILT = math.radians(5.0)
 LINE_TOLERANCE = 1e-3  # m: the analysis' own position precision
 CHECK_POINTS = 1000
-NOT_SUPPORTED = "not yet supported"
 
 
 def axis_allowance(case: str) -> float:
@@ -60,30 +56,17 @@ def axis_allowance(case: str) -> float:
 
 def bezga_case(robot, query, header, case: str, args) -> dict:
     """bezga on one query in one case, judged twice."""
-    row = {f"{case}_status": NOT_SUPPORTED, f"{case}_reason": "", f"{case}_s": math.nan, f"{case}_success": False}
-    try:
-        scene = bezga.Scenario(
-            query.start,
-            query.goal,
-            rpy=query.rpy,
-            points=args.points,
-            obstacles=query.boxes,
-            safe_distance=header["safe_distance"],
-            **freedom_keywords(case),
-        )
-    except TypeError:
-        return row
-    ga = bezga.GAConfig(
-        objective="executable",
-        population=args.population,
-        generations=args.generations,
-        bounds=args.bounds,
-        seed=query.seed,
-        threads=1,
+    row = {f"{case}_reason": "", f"{case}_success": False}
+    scene = bezga.Scenario(
+        query.start,
+        query.goal,
+        rpy=query.rpy,
+        points=args.points,
+        obstacles=query.boxes,
+        safe_distance=header["safe_distance"],
+        **freedom_keywords(case),
     )
-    began = time.perf_counter()
-    result = bezga.Planner(robot, scene, ga).plan(order=args.order)
-    row[f"{case}_s"] = time.perf_counter() - began
+    result, row[f"{case}_s"] = timed_plan(robot, scene, executable_ga(args, query.seed), args.order)
     row[f"{case}_status"], row[f"{case}_reason"] = result.status, result.reason
     if result.status != "executable":
         return row
@@ -298,14 +281,14 @@ def median_ms(values) -> str:
 
 def report(rows: list[dict], args, name: str) -> None:
     print(f"{name}, tool {args.tool}: {len(rows)} queries; bezga order {args.order}, one thread; {bezga.__version__}")
-    print("\n| case | executable | infeasible | not-found | not yet supported | verified | median ms (executable) |")
-    print("|---|---:|---:|---:|---:|---:|---:|")
+    print("\n| case | executable | infeasible | not-found | verified | median ms (executable) |")
+    print("|---|---:|---:|---:|---:|---:|")
     for case in CASES:
         counts = Counter(r[f"{case}_status"] for r in rows)
         ok = [r for r in rows if r[f"{case}_status"] == "executable"]
         print(
             f"| ({case}) | {counts['executable']} | {counts['infeasible']} | {counts['not-found']} | "
-            f"{counts[NOT_SUPPORTED]} | {sum(r[f'{case}_success'] for r in ok)} | {median_ms(r[f'{case}_s'] for r in ok)} |"
+            f"{sum(r[f'{case}_success'] for r in ok)} | {median_ms(r[f'{case}_s'] for r in ok)} |"
         )
     for case in CASES:
         reasons = Counter(
@@ -344,7 +327,7 @@ def report(rows: list[dict], args, name: str) -> None:
         ]
         cells.append(f"{np.median(lengths):.2f}" if lengths else "-")
         print(f"| {label} | " + " | ".join(cells) + " |")
-    lost = [r["index"] for r in rows if r["a_success"] and r["b_status"] not in ("executable", NOT_SUPPORTED)]
+    lost = [r["index"] for r in rows if r["a_success"] and r["b_status"] != "executable"]
     print(f"\nexecutable in (a) but not in (b): {lost or 'none'}")
 
 
@@ -358,7 +341,6 @@ def main(argv=None) -> int:
     if args.only:
         queries = [q for q in queries if q.index in args.only]
     robot = orientation.tools(bezga.Robot.preset(header["preset"]))[args.tool]
-    print(f"Scenario takes free_axis_rotation and tilt_tolerance: {scenario_supports_freedom()}", file=sys.stderr)
     rows = []
     for q in queries:
         rows.append(run(robot, q, header, args))

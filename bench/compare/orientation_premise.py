@@ -35,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 from orientation import fixed_rotations, rotated_rpy, tools
-from queries import QUERY_FILE, load
+from queries import QUERY_FILE, executable_ga, load, timed_plan
 
 import bezga
 
@@ -53,20 +53,11 @@ def plan_at(robot, query, header, rpy, args) -> tuple[str, str, float, bool]:
         obstacles=query.boxes,
         safe_distance=header["safe_distance"],
     )
-    ga = bezga.GAConfig(
-        objective="executable",
-        population=args.population,
-        generations=args.generations,
-        bounds=args.bounds,
-        seed=query.seed,
-        threads=1,
-    )
     began = time.perf_counter()
     try:
-        result = bezga.Planner(robot, scene, ga).plan(order=args.order)
+        result, seconds = timed_plan(robot, scene, executable_ga(args, query.seed), args.order)
     except ValueError as refused:  # A or B out of reach or outside every branch's limits at this rotation
         return "refused", str(refused), time.perf_counter() - began, False
-    seconds = time.perf_counter() - began
     verified = False
     if result.status == "executable":
         report = bezga.analyse_path(

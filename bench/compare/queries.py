@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -81,3 +82,23 @@ def shared_branch(robot, query: Query, rpy) -> tuple[int, np.ndarray, np.ndarray
     if best < 0:
         return -1, np.full(6, np.nan), np.full(6, np.nan), -np.inf
     return best, q_start[best], q_goal[best], best_clearance
+
+
+def executable_ga(args, seed: int) -> bezga.GAConfig:
+    """The benchmarks' planner settings: the executable objective, one thread, the command line's
+    population, generations and bounds, the query's seed."""
+    return bezga.GAConfig(
+        objective="executable",
+        population=args.population,
+        generations=args.generations,
+        bounds=args.bounds,
+        seed=seed,
+        threads=1,
+    )
+
+
+def timed_plan(robot, scene, ga: bezga.GAConfig, order: int):
+    """(result, seconds) of one Planner(robot, scene, ga).plan(order), wall clock."""
+    began = time.perf_counter()
+    result = bezga.Planner(robot, scene, ga).plan(order=order)
+    return result, time.perf_counter() - began

@@ -23,13 +23,12 @@ from __future__ import annotations
 import argparse
 import csv
 import sys
-import time
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from queries import QUERY_FILE, load
+from queries import QUERY_FILE, executable_ga, load, timed_plan
 
 import bezga
 from bezga.roadmap import counterexample
@@ -72,17 +71,7 @@ def answer(query, header, robot, args) -> Answer:
         safe_distance=header["safe_distance"],
     )
     roadmap = bezga.roadmap(robot, scene)
-    ga = bezga.GAConfig(
-        objective="executable",
-        population=args.population,
-        generations=args.generations,
-        bounds=args.bounds,
-        seed=query.seed,
-        threads=1,
-    )
-    began = time.perf_counter()
-    result = bezga.Planner(robot, scene, ga).plan(order=args.order)
-    seconds = time.perf_counter() - began
+    result, seconds = timed_plan(robot, scene, executable_ga(args, query.seed), args.order)
     report = bezga.analyse_path(
         robot, result.path, rpy=query.rpy, obstacles=query.boxes, safe_distance=header["safe_distance"]
     )

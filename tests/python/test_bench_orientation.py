@@ -137,17 +137,15 @@ def test_ladder_says_why_it_fails_out_of_reach(robot):
     assert math.isinf(answer.joint_length)
 
 
-def test_benchmark_marks_the_freedom_cases_until_the_scenario_takes_them(robot, tmp_path):
-    supported = orientation.scenario_supports_freedom()
+def test_benchmark_runs_every_case_and_verifies_its_answers(robot, tmp_path):
     out = tmp_path / "rows.csv"
     assert orientation_benchmark.main(["--only", "1", "--no-ompl", "--csv", str(out)]) == 0
     with out.open() as f:
         values = next(csv.DictReader(f))
-    assert values["a_status"] in ("executable", "infeasible", "not-found")
-    if supported:
-        assert values["b_status"] in ("executable", "infeasible", "not-found")
-    else:
-        assert values["b_status"] == values["c_status"] == orientation_benchmark.NOT_SUPPORTED
+    for case in orientation_benchmark.CASES:
+        assert values[f"{case}_status"] in ("executable", "infeasible", "not-found")
+        if values[f"{case}_status"] == "executable":
+            assert float(values[f"{case}_axis_error"]) <= orientation_benchmark.axis_allowance(case)
 
 
 @pytest.mark.parametrize("fixed", [True, False])
