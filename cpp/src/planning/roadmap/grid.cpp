@@ -69,7 +69,8 @@ struct RoadmapGrid::Store {
 
 double RoadmapGrid::reach(const Robot& robot) {
   const Robot::Geometry& g = robot.geometry();
-  return std::hypot(std::abs(g.a1) + g.a2 + g.forearm, g.lateral);
+  const double arm = g.a2 + g.forearm;  // summed first: the lattice's origin depends on the rounding
+  return std::hypot(std::abs(g.a1) + arm, g.lateral);
 }
 
 RoadmapGrid::RoadmapGrid(const Robot& robot, const Eigen::Matrix3d& rotation, double resolution)
