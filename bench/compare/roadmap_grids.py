@@ -3,7 +3,7 @@
 
     taskset -c 0 env OMP_NUM_THREADS=1 .venv/bin/python bench/compare/roadmap_grids.py [--queries 10] [--at 0.03]
 
-Per robot, at its default step (``bezga.roadmap.default_resolution``: 3 cm up to 0.75 m of reach, scaled
+Per robot, at its default step (``default_resolution`` of ``bezga.roadmap``: 3 cm up to 0.75 m of reach, scaled
 with the reach above it) or at ``--at`` metres:
 - the whole grid built at once (every block filled, tool pointing down): lattice points, valid nodes,
   the memory of its tables and the build time ("cold");
