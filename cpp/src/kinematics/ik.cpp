@@ -9,6 +9,7 @@
 #include "bezga/core/error.hpp"
 #include "bezga/core/math.hpp"
 #include "detail/rotations.hpp"
+#include "kinematics/ik_shared.hpp"
 #include "kinematics/ik_three_parallel.hpp"
 #include "kinematics/ik_thresholds.hpp"
 
@@ -20,21 +21,26 @@ const std::array<const char*, kBranches> kBranchNames = {"front-up-noflip",  "fr
 const std::array<const char*, kArmConfigurations> kArmConfigurationNames = {"front-up", "front-down", "back-up",
                                                                             "back-down"};
 
-namespace {
-
-using detail::rot_x;
-using detail::rot_z;
-
-// v -> N^T v for N = Rz(t4) Rx(alpha4) Rz(t5) Rx(alpha5), given cos and sin of t4 and t5.
-struct WristTransposed {
-  double cos_alpha4, sin_alpha4, cos_alpha5, sin_alpha5;
-  Eigen::Vector3d apply(double c4, double s4, double c5, double s5, const Eigen::Vector3d& v) const {
-    const double x1 = c4 * v.x() + s4 * v.y(), y1 = c4 * v.y() - s4 * v.x();                            // Rz(t4)^T
-    const double y2 = cos_alpha4 * y1 + sin_alpha4 * v.z(), z2 = cos_alpha4 * v.z() - sin_alpha4 * y1;  // Rx^T
-    const double x3 = c5 * x1 + s5 * y2, y3 = c5 * y2 - s5 * x1;                                        // Rz(t5)^T
-    return {x3, cos_alpha5 * y3 + sin_alpha5 * z2, cos_alpha5 * z2 - sin_alpha5 * y3};                  // Rx(alpha5)^T
+// Joint 1: px sin(t1) - py cos(t1) = k, the lateral offset seen from the base.
+JointOneSolution solve_joint1(const Robot::Geometry& g, const Eigen::Vector3d& c, double reference_theta1) {
+  JointOneSolution out;
+  out.k = g.sigma1 * g.lateral;
+  out.rho2 = c.x() * c.x() + c.y() * c.y();
+  if (out.rho2 < out.k * out.k - kReachTolerance) return out;
+  out.reachable = true;
+  const double rho = std::sqrt(out.rho2);
+  if (rho < kShoulderSingularRadius) {
+    out.on_axis = true;
+    out.theta[0] = reference_theta1;
+    out.theta[1] = reference_theta1 + kPi;
+  } else {
+    const double beta = std::atan2(c.y(), c.x());
+    const double delta = std::asin(std::max(-1.0, std::min(1.0, out.k / rho)));
+    out.theta[0] = beta + delta;
+    out.theta[1] = beta + kPi - delta;
   }
-};
+  return out;
+}
 
 // Without a reference: each angle (wrapped into (-pi, pi]) as it is when it is within its
 // limits, else its 2 pi equivalent within them nearest it (the first turn up from below the
@@ -52,6 +58,22 @@ Vector6d in_limit_equivalent(const Robot& robot, const Vector6d& q) {
   }
   return out;
 }
+
+namespace {
+
+using detail::rot_x;
+using detail::rot_z;
+
+// v -> N^T v for N = Rz(t4) Rx(alpha4) Rz(t5) Rx(alpha5), given cos and sin of t4 and t5.
+struct WristTransposed {
+  double cos_alpha4, sin_alpha4, cos_alpha5, sin_alpha5;
+  Eigen::Vector3d apply(double c4, double s4, double c5, double s5, const Eigen::Vector3d& v) const {
+    const double x1 = c4 * v.x() + s4 * v.y(), y1 = c4 * v.y() - s4 * v.x();                            // Rz(t4)^T
+    const double y2 = cos_alpha4 * y1 + sin_alpha4 * v.z(), z2 = cos_alpha4 * v.z() - sin_alpha4 * y1;  // Rx^T
+    const double x3 = c5 * x1 + s5 * y2, y3 = c5 * y2 - s5 * x1;                                        // Rz(t5)^T
+    return {x3, cos_alpha5 * y3 + sin_alpha5 * z2, cos_alpha5 * z2 - sin_alpha5 * y3};                  // Rx(alpha5)^T
+  }
+};
 
 // The limit test's slack for a branch whose elbow sine is sin_gamma. theta2 and theta3 come from
 // gamma, fixed by cos gamma, whose rounding (a few ulps: the pose's own and the law of cosines')
@@ -106,23 +128,10 @@ IkSolution solve_spherical_wrist_ik(const Robot& robot, const Pose& pose, const 
   // Out of reach by far: refused before its squares can overflow.
   if (!(c.cwiseAbs().maxCoeff() <= g.reach_bound)) return out;
 
-  // Joint 1: px sin(t1) - py cos(t1) = k, the lateral offset seen from the base.
-  const double k = g.sigma1 * g.lateral;
-  const double rho2 = c.x() * c.x() + c.y() * c.y();
-  if (rho2 < k * k - kReachTolerance) return out;
-  const double rho = std::sqrt(rho2);
-  double theta1[2];
-  std::uint8_t shoulder_flag = 0;
-  if (rho < kShoulderSingularRadius) {
-    shoulder_flag = kShoulderSingular;
-    theta1[0] = ref_theta[0];
-    theta1[1] = ref_theta[0] + kPi;
-  } else {
-    const double beta = std::atan2(c.y(), c.x());
-    const double delta = std::asin(std::max(-1.0, std::min(1.0, k / rho)));
-    theta1[0] = beta + delta;
-    theta1[1] = beta + kPi - delta;
-  }
+  const JointOneSolution joint1 = solve_joint1(g, c, ref_theta[0]);
+  if (!joint1.reachable) return out;
+  const double* theta1 = joint1.theta;
+  const std::uint8_t shoulder_flag = joint1.on_axis ? kShoulderSingular : 0;
 
   const Eigen::Matrix3d wrist_rotation_tail = rot_x(dh.alpha[5]).transpose();
   const WristTransposed wrist_tail_t{std::cos(dh.alpha[3]), std::sin(dh.alpha[3]), std::cos(dh.alpha[4]),

@@ -30,6 +30,7 @@
 
 #include "bezga/core/math.hpp"
 #include "detail/rotations.hpp"
+#include "kinematics/ik_shared.hpp"
 #include "kinematics/ik_thresholds.hpp"
 
 namespace bezga {
@@ -74,24 +75,14 @@ IkSolution solve_three_parallel_ik(const Robot& robot, const Pose& pose, const V
   const Eigen::Vector3d z5 = rotation * Eigen::Vector3d(0, std::sin(dh.alpha[5]), std::cos(dh.alpha[5]));
   const Eigen::Matrix3d rx6 = rot_x(dh.alpha[5]);
 
-  // 1. Joint 1.
-  const double k = g.sigma1 * g.lateral;
-  const double rho2 = c.x() * c.x() + c.y() * c.y();
-  if (rho2 < k * k - kReachTolerance) return out;
-  const double rho = std::sqrt(rho2);
-  double theta1[2];
-  std::uint8_t shoulder_flag = 0;
-  if (rho < kShoulderSingularRadius) {
-    shoulder_flag = kShoulderSingular;
-    theta1[0] = ref_theta[0];
-    theta1[1] = ref_theta[0] + kPi;
-  } else {
-    const double beta = std::atan2(c.y(), c.x());
-    const double delta = std::asin(clamp_unit(k / rho));
-    theta1[0] = beta + delta;
-    theta1[1] = beta + kPi - delta;
-    if (std::sqrt(std::max(0.0, rho2 - k * k)) < kOffsetShoulderSingularDistance) shoulder_flag = kShoulderSingular;
-  }
+  // 1. Joint 1, as the spherical wrist's (ik.cpp); the two theta1 also meet when c lies in the
+  // plane of axes 1 and 2.
+  const JointOneSolution joint1 = solve_joint1(g, c, ref_theta[0]);
+  if (!joint1.reachable) return out;
+  const double* theta1 = joint1.theta;
+  const bool in_axis_plane =
+      std::sqrt(std::max(0.0, joint1.rho2 - joint1.k * joint1.k)) < kOffsetShoulderSingularDistance;
+  const std::uint8_t shoulder_flag = joint1.on_axis || in_axis_plane ? kShoulderSingular : 0;
 
   for (int shoulder = 0; shoulder < 2; ++shoulder) {
     const double t1 = theta1[shoulder];
