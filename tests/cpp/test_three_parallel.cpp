@@ -321,8 +321,9 @@ TEST(ThreeParallel, BatchEntriesAgreeWithTheScalarSolver) {
       ASSERT_EQ(valid[k], s.valid[b]);
       ASSERT_EQ(reachable[k], s.reachable[b]);
       ASSERT_EQ(singular[k], s.singular[b]);
-      for (int j = 0; j < kJoints; ++j)
-        if (s.reachable[b]) ASSERT_EQ(angles[k * kJoints + j], s.q[b][j]);
+      // The SIMD kernel's angles (test_simd_three_parallel.cpp holds them to 1e-12 where the pose
+      // is well-conditioned): here only that they are the same solution.
+      if (s.reachable[b]) ASSERT_LT(angle_distance(Eigen::Map<const Vector6d>(&angles[k * kJoints]), s.q[b]), 1e-9);
     }
   }
   // One rotation, many positions: branch_validity and branch_angles.

@@ -50,3 +50,41 @@ def test_a_ur5e_plan_is_executable_on_an_easy_query():
     # Every sample's tool pose is met by the planned joints.
     poses = robot.fk(result.joint_angles)
     np.testing.assert_allclose(poses[:, :3, 3], result.path, atol=1e-9)
+
+
+def _ur5e_roadmap_answers():
+    robot = bezga.Robot.preset("ur5e")
+    down = (math.pi, 0.0, 0.0)
+    scenes = [
+        bezga.Scenario(start=(0.45, -0.15, 0.35), goal=(0.35, 0.25, 0.45), rpy=down),
+        bezga.Scenario(start=(0.30, 0.30, 0.20), goal=(-0.30, 0.35, 0.30), rpy=down),
+        bezga.Scenario(start=(0.50, 0.00, 0.60), goal=(0.20, -0.45, 0.15), rpy=(math.pi / 2, 0.0, 0.0)),
+    ]
+    return [bezga.roadmap(robot, scene, resolution=0.05, cache=False) for scene in scenes]
+
+
+def test_the_ur5e_roadmap_answers_the_same_on_the_kernel_and_the_scalar_path(monkeypatch):
+    # BEZGA_SIMD caps the batch kernels' variant on every call: "scalar" runs the closed form pose by pose.
+    kernel_variant = bezga.simd_variant()
+    kernel = _ur5e_roadmap_answers()
+    monkeypatch.setenv("BEZGA_SIMD", "scalar")
+    assert bezga.simd_variant() == "scalar"
+    scalar = _ur5e_roadmap_answers()
+    assert any(a.solvable for a in kernel), [str(a) for a in kernel]
+    for a, b in zip(kernel, scalar):
+        assert (a.code, a.branch, a.reason) == (b.code, b.branch, b.reason), (kernel_variant, str(a), str(b))
+        np.testing.assert_allclose(a.path, b.path, atol=1e-9)
+        np.testing.assert_allclose(a.joints, b.joints, atol=1e-9)
+
+
+def test_batch_ik_of_a_ur_equals_the_one_pose_solver():
+    robot = bezga.Robot.preset("ur5e")
+    q = np.random.default_rng(11).uniform(robot.lower, robot.upper, size=(1000, 6))
+    poses = robot.fk(q)
+    batch = robot.ik_details(poses)
+    for i in range(0, 1000, 7):
+        one = robot.ik_details(poses[i])
+        np.testing.assert_array_equal(batch.valid[i], one.valid)
+        np.testing.assert_array_equal(batch.reachable[i], one.reachable)
+        np.testing.assert_array_equal(batch.singular[i], one.singular)
+        np.testing.assert_allclose(batch.q[i][one.reachable], one.q[one.reachable], atol=1e-9)

@@ -126,9 +126,10 @@ IkSolution solve_three_parallel_ik(const Robot& robot, const Pose& pose, const V
         Vector6d q;
         for (int j = 0; j < kJoints; ++j) q[j] = wrap_angle(sign[j] * (theta[j] - dh.offset[j]));
         if (reference) q = robot.nearest_alternative(q, ref);
+        out.valid[b] = robot.within_limits(q);
+        if (!reference) q = in_limit_equivalent(robot, q);
         out.q[b] = q;
         out.reachable[b] = true;
-        out.valid[b] = robot.within_limits(q);
         out.singular[b] =
             shoulder_flag | elbow_flag | (wrist_singular ? kWristSingular : 0) | (on_shoulder ? kElbowSingular : 0);
       }

@@ -6,14 +6,22 @@
 #include "ik_kernel.hpp"
 #include "kernel_table.hpp"
 #include "pose_kernel.hpp"
+#include "three_parallel_kernel.hpp"
 
 namespace bezga::simd {
 namespace {  // internal linkage, as the kernels: each ik_<arch>.cpp has its own
 
 template <class Arch>
 constexpr KernelTable kernel_table() {
-  return {&ValidityKernel<Arch>::run,       &PoseKernel<Arch>::run_poses, &PoseKernel<Arch>::run_rotations,
-          &PoseKernel<Arch>::run_positions, &FkKernel<Arch>::run,         &Atan2<Arch>::run};
+  return {&ValidityKernel<Arch>::run,
+          &PoseKernel<Arch>::run_poses,
+          &PoseKernel<Arch>::run_rotations,
+          &PoseKernel<Arch>::run_positions,
+          &FkKernel<Arch>::run,
+          &Atan2<Arch>::run,
+          &ThreeParallelKernel<Arch>::run_poses,
+          &ThreeParallelKernel<Arch>::run_rotations,
+          &ThreeParallelKernel<Arch>::run_positions};
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 // The batch IK: branch_validity(), branch_angles() and solve_ik_batch() build the robot-,
-// rotation- and reference-dependent constants once, run the SIMD kernel (ik_kernel.hpp,
-// pose_kernel.hpp) compiled for the best instruction set this CPU has, and finish the last
+// rotation- and reference-dependent constants once, run the SIMD kernel of the robot's closed
+// form (ik_kernel.hpp and pose_kernel.hpp for the spherical wrist, three_parallel_kernel.hpp for
+// three parallel axes) compiled for the best instruction set this CPU has, and finish the last
 // n % lanes points (and everything, in a BEZGA_SIMD=scalar build) with the scalar reference
-// (solve_ik). fk_batch.cpp does the same for FK.
+// (solve_ik). fk_batch.cpp does the same for FK, whose kernel serves every family.
 //
 // The kernels solve the canonical arm (robot.hpp), and every robot runs on them: the mapping
 // layer is applied the way solve_ik and Robot::frames apply it. World poses become canonical
@@ -83,10 +84,12 @@ void write_solution(const IkSolution& s, std::size_t i, const IkBatchOutput& out
 // passed by 1e-12 to 1e-7 rad: none among random ones), so the kernel keeps its plain test; this
 // costs a few compares per pose. Needs the angles (out.q) and the reachability to find them.
 // pose_of(i): pose i as the user gave it.
+// The slack is the spherical wrist's (solve_spherical_wrist_ik); the other family's limit test is
+// the plain one in both paths.
 template <class PoseOf>
 void refit_near_stretched_elbows(const Robot& robot, std::size_t begin, std::size_t count, const IkBatchOutput& out,
                                  const Vector6d* reference, const PoseOf& pose_of) {
-  if (!out.q || !out.reachable) return;
+  if (!out.q || !out.reachable || robot.ik_family() != IkFamily::kSphericalWrist) return;
   const double sign3 = robot.signs()[2], offset3 = robot.dh().offset[2];
   const double forearm_angle = robot.geometry().forearm_angle;
   for (std::size_t i = begin; i < begin + count; ++i) {
@@ -126,10 +129,21 @@ std::size_t map_poses(const Robot& robot, const double* poses, std::size_t n, do
   return n;
 }
 
-// The SIMD kernels solve the spherical-wrist family; an arm of another family (robot.hpp,
-// IkFamily) runs the whole batch on its scalar closed form (solve_ik), pose by pose.
-Variant kernel_variant(const Robot& robot) {
-  return robot.ik_family() == IkFamily::kSphericalWrist ? chosen_variant() : Variant::kScalar;
+// The general-pose kernel's entries for the robot's closed form (robot.hpp, IkFamily).
+struct FamilyEntries {
+  decltype(&KernelTable::solve_poses) poses;
+  decltype(&KernelTable::solve_rotations) rotations;
+  decltype(&KernelTable::solve_positions) positions;
+};
+FamilyEntries family_entries(const Robot& robot) {
+  switch (robot.ik_family()) {
+    case IkFamily::kThreeParallelAxes:
+      return {&KernelTable::three_parallel_poses, &KernelTable::three_parallel_rotations,
+              &KernelTable::three_parallel_positions};
+    case IkFamily::kSphericalWrist:
+      break;
+  }
+  return {&KernelTable::solve_poses, &KernelTable::solve_rotations, &KernelTable::solve_positions};
 }
 
 }  // namespace
@@ -137,12 +151,17 @@ Variant kernel_variant(const Robot& robot) {
 void branch_validity(const Robot& robot, const Eigen::Matrix3d& rotation, const double* positions, std::size_t n,
                      std::uint8_t* valid) {
   std::size_t done = 0;
-  const Variant v = kernel_variant(robot);
+  const Variant v = chosen_variant();
   // A non-finite rotation is left to the reference, which decides it pose by pose.
   if (v != Variant::kScalar && n >= 2 && rotation.allFinite()) {
     thread_local std::vector<double> buffer;
-    done = run(v, &KernelTable::branch_validity, make_setup(robot, robot.canonical_rotation(rotation)),
-               canonical_positions(robot, rotation, positions, n, buffer), n, valid);
+    const ValiditySetup setup = make_setup(robot, robot.canonical_rotation(rotation));
+    const double* canonical = canonical_positions(robot, rotation, positions, n, buffer);
+    if (robot.ik_family() == IkFamily::kSphericalWrist) {
+      done = run(v, &KernelTable::branch_validity, setup, canonical, n, valid);
+    } else {  // the family's general-pose kernel, writing the validity only
+      done = run(v, family_entries(robot).positions, setup, canonical, n, PoseOutput{nullptr, valid, nullptr, nullptr});
+    }
   }
 
   Pose pose = Pose::Identity();
@@ -163,7 +182,8 @@ void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, cons
     ref = Eigen::Map<const Vector6d>(reference);
     if (!ref.allFinite()) throw_invalid("reference must be finite, got ", ref.transpose());
   }
-  const Variant v = kernel_variant(robot);
+  const Variant v = chosen_variant();
+  const FamilyEntries entries = family_entries(robot);
   // The kernel solves the canonical arm: a robot with frames has its poses mapped block by
   // block (map_poses; without frames the user's pose is the canonical one, and the kernel's own
   // check sees it). The kernel writes the user's angles (reversed joints' signs applied,
@@ -184,7 +204,7 @@ void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, cons
       if (v != Variant::kScalar) {
         std::size_t done;
         if (!framed) {
-          done = run(v, &KernelTable::solve_poses, setup, poses + 16 * i, end - i, shifted(out, i, n));
+          done = run(v, entries.poses, setup, poses + 16 * i, end - i, shifted(out, i, n));
           refit_near_stretched_elbows(robot, i, done, out, reference ? &ref : nullptr, user_pose);
         } else {
           // Blocks of kMappedBlock that end where the chunks do (the whole batch comes here in
@@ -192,7 +212,7 @@ void solve_ik_batch(const Robot& robot, const double* poses, std::size_t n, cons
           // whatever the thread count.
           const std::size_t block = std::min(end, (i / kMappedBlock + 1) * kMappedBlock) - i;
           const std::size_t checked = map_poses(robot, poses + 16 * i, block, buffer);
-          done = run(v, &KernelTable::solve_poses, setup, buffer, checked, shifted(out, i, n));
+          done = run(v, entries.poses, setup, buffer, checked, shifted(out, i, n));
           refit_near_stretched_elbows(robot, i, done, out, reference ? &ref : nullptr, user_pose);
           if (done == block && i + done < end) {  // a whole block done: map the next
             count_kernel_items(done);
@@ -224,7 +244,8 @@ void solve_ik_batch(const Robot& robot, const double* rotations, const double* p
                     const IkBatchOutput& out, const double* reference) {
   Vector6d ref = Vector6d::Zero();
   if (reference) ref = Eigen::Map<const Vector6d>(reference);
-  const Variant v = kernel_variant(robot);
+  const Variant v = chosen_variant();
+  const FamilyEntries entries = family_entries(robot);
   const bool framed = !robot.identity_frames();  // as in the poses' overload
   const Vector6d canonical_ref = robot.to_canonical(ref);
   const ValiditySetup setup =
@@ -232,7 +253,7 @@ void solve_ik_batch(const Robot& robot, const double* rotations, const double* p
   std::size_t done = 0;
   if (v != Variant::kScalar && n >= 2) {
     if (!framed) {
-      done = run(v, &KernelTable::solve_rotations, setup, rotations, positions, n, shifted(out, 0, n));
+      done = run(v, entries.rotations, setup, rotations, positions, n, shifted(out, 0, n));
     } else {
       thread_local std::vector<double> mapped_rotations, mapped_positions;
       mapped_rotations.resize(9 * kMappedBlock);
@@ -251,8 +272,8 @@ void solve_ik_batch(const Robot& robot, const double* rotations, const double* p
           Eigen::Map<Eigen::Vector3d>(mapped_positions.data() + 3 * k) = flange.topRightCorner<3, 1>();
         }
         // kMappedBlock is a multiple of every lane count: only the last block leaves a tail.
-        const std::size_t k = run(v, &KernelTable::solve_rotations, setup, mapped_rotations.data(),
-                                  mapped_positions.data(), block, shifted(out, done, n));
+        const std::size_t k = run(v, entries.rotations, setup, mapped_rotations.data(), mapped_positions.data(),
+                                  block, shifted(out, done, n));
         done += k;
         if (k < block) break;
       }
@@ -287,11 +308,11 @@ void branch_angles(const Robot& robot, const Eigen::Matrix3d& rotation, const do
   IkBatchOutput out;
   out.q = q, out.valid = valid, out.singular = singular;
   std::size_t done = 0;
-  const Variant v = kernel_variant(robot);
+  const Variant v = chosen_variant();
   if (v != Variant::kScalar && n >= 2 && rotation.allFinite()) {
     thread_local std::vector<double> buffer;
     const double* pc = canonical_positions(robot, rotation, positions, n, buffer);
-    done = run(v, &KernelTable::solve_positions, make_setup(robot, robot.canonical_rotation(rotation)), pc, n,
+    done = run(v, family_entries(robot).positions, make_setup(robot, robot.canonical_rotation(rotation)), pc, n,
                shifted(out, 0, n));
   }
   Pose pose = Pose::Identity();

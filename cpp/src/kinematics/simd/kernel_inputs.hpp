@@ -28,6 +28,14 @@ struct JointRange {
   bool lifts = false;
 };
 
+// The three-parallel-axes family's constants (three_parallel_kernel.hpp): the D-H lengths of the
+// planar arm and the wrist, signed as in the table, and the free theta6 at a wrist singularity.
+struct ThreeParallelSetup {
+  double a2, a3, a4, a5, d5;
+  double a2_squared, a3_squared, cos3_denominator;  // 2 a2 a3
+  double singular_theta6, cos_singular_theta6, sin_singular_theta6;
+};
+
 struct ValiditySetup {
   double wrist_offset[3];  // R * tool_in_wrist: wrist centre = p - wrist_offset
   double reach_bound;      // Robot::Geometry::reach_bound: farther wrist centres are unreachable
@@ -61,6 +69,9 @@ struct ValiditySetup {
   double cos_singular_t23, sin_singular_t23;  // of singular_theta2 - forearm_angle
   bool has_reference;                         // q is moved to the 2*pi alternative nearest reference
   double reference[6];                        // the reference in joint terms (as given)
+
+  // Used by the three-parallel-axes kernel only (its other constants are the ones above).
+  ThreeParallelSetup three_parallel;
 };
 
 // Output per pose i: q[(8 i + b) * 6 + j] (NaN where branch b is out of reach), and bytes

@@ -33,6 +33,14 @@ struct KernelTable {
   std::size_t (*fk)(const FkSetup& setup, const double* q, std::size_t n, double* poses, double* frames);
   // atan2.hpp: out[i] = atan2(y[i], x[i]), for the accuracy test (detail::simd_atan2).
   std::size_t (*atan2)(const double* y, const double* x, std::size_t n, double* out);
+  // three_parallel_kernel.hpp: solve_poses, solve_rotations and solve_positions for the
+  // three-parallel-axes family (robot.hpp, IkFamily), with the same contracts.
+  std::size_t (*three_parallel_poses)(const ValiditySetup& setup, const double* poses, std::size_t n,
+                                      const PoseOutput& out);
+  std::size_t (*three_parallel_rotations)(const ValiditySetup& setup, const double* rotations,
+                                          const double* positions, std::size_t n, const PoseOutput& out);
+  std::size_t (*three_parallel_positions)(const ValiditySetup& setup, const double* positions, std::size_t n,
+                                          const PoseOutput& out);
 };
 
 // The tables of the compiled variants, one per ik_<arch>.cpp (entries.hpp).

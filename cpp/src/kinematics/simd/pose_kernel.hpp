@@ -434,6 +434,22 @@ struct PoseKernel {
   }
 
   static std::size_t run_poses(const ValiditySetup& s, const double* poses, std::size_t n, const PoseOutput& out) {
+    return run_poses_with<PoseKernel>(s, poses, n, out);
+  }
+  static std::size_t run_rotations(const ValiditySetup& s, const double* rotations, const double* positions,
+                                   std::size_t n, const PoseOutput& out) {
+    return run_rotations_with<PoseKernel>(s, rotations, positions, n, out);
+  }
+  static std::size_t run_positions(const ValiditySetup& s, const double* positions, std::size_t n,
+                                   const PoseOutput& out) {
+    return run_positions_with<PoseKernel>(s, positions, n, out);
+  }
+
+  // The loops over lanes, for any closed form with this kernel's solve() signature and Out
+  // (this one, and three_parallel_kernel.hpp's).
+  template <class Solver>
+  static std::size_t run_poses_with(const ValiditySetup& s, const double* poses, std::size_t n,
+                                    const PoseOutput& out) {
     const std::size_t whole = n - n % kLanes;
     Out o;
     for (std::size_t i = 0; i < whole; i += kLanes) {
@@ -449,15 +465,16 @@ struct PoseKernel {
         t[row] = in[4 * row + 3];
       }
       prepare(s, r, t, rp, c);
-      solve(s, rp, c[0], c[1], c[2], o);
+      Solver::solve(s, rp, c[0], c[1], c[2], o);
       store(o, i, out);
     }
     if (out.stream) stream_fence();
     return whole;
   }
 
-  static std::size_t run_rotations(const ValiditySetup& s, const double* rotations, const double* positions,
-                                   std::size_t n, const PoseOutput& out) {
+  template <class Solver>
+  static std::size_t run_rotations_with(const ValiditySetup& s, const double* rotations, const double* positions,
+                                        std::size_t n, const PoseOutput& out) {
     const std::size_t whole = n - n % kLanes;
     alignas(64) double in[12][kLanes];
     Out o;
@@ -472,15 +489,16 @@ struct PoseKernel {
         t[row] = B::load_aligned(in[9 + row]);
       }
       prepare(s, r, t, rp, c);
-      solve(s, rp, c[0], c[1], c[2], o);
+      Solver::solve(s, rp, c[0], c[1], c[2], o);
       store(o, i, out);
     }
     if (out.stream) stream_fence();
     return whole;
   }
 
-  static std::size_t run_positions(const ValiditySetup& s, const double* positions, std::size_t n,
-                                   const PoseOutput& out) {
+  template <class Solver>
+  static std::size_t run_positions_with(const ValiditySetup& s, const double* positions, std::size_t n,
+                                        const PoseOutput& out) {
     const std::size_t whole = n - n % kLanes;
     const B w0(s.wrist_offset[0]), w1(s.wrist_offset[1]), w2(s.wrist_offset[2]);
     B rp[3][3];
@@ -491,7 +509,7 @@ struct PoseKernel {
     for (std::size_t i = 0; i < whole; i += kLanes) {
       const double* p = positions + 3 * i;
       for (std::size_t l = 0; l < kLanes; ++l) px[l] = p[3 * l], py[l] = p[3 * l + 1], pz[l] = p[3 * l + 2];
-      solve(s, rp, B::load_aligned(px) - w0, B::load_aligned(py) - w1, B::load_aligned(pz) - w2, o);
+      Solver::solve(s, rp, B::load_aligned(px) - w0, B::load_aligned(py) - w1, B::load_aligned(pz) - w2, o);
       store(o, i, out);
     }
     if (out.stream) stream_fence();

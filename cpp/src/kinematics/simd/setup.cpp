@@ -98,6 +98,12 @@ ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotation, co
       s.short_forms = false;
   }
   s.wrist_needed = !(s.joint[3].full_turn && s.joint[4].full_turn && s.joint[5].full_turn);
+
+  ThreeParallelSetup& t = s.three_parallel;
+  t.a2 = dh.a[1], t.a3 = dh.a[2], t.a4 = dh.a[3], t.a5 = dh.a[4], t.d5 = dh.d[4];
+  t.a2_squared = t.a2 * t.a2, t.a3_squared = t.a3 * t.a3, t.cos3_denominator = 2 * t.a2 * t.a3;
+  t.singular_theta6 = ref_theta[5];
+  t.cos_singular_theta6 = std::cos(ref_theta[5]), t.sin_singular_theta6 = std::sin(ref_theta[5]);
   return s;
 }
 
