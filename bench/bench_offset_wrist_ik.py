@@ -9,8 +9,10 @@ solutions (PyPI `ik-geo`, IK-Geo's three-parallel, two-intersecting solver (its 
 be the same sets, every solution of each within --tolerance rad (each joint modulo 2 pi) of one of
 the other's; poses near a singularity (a bezga flag) are counted apart, as there the solutions meet.
 Then the time per pose (CPU time of the one thread, medians of --repeat runs): robot.ik on all
-poses at once (batch), robot.ik one pose per call (scalar, with the Python call), ik-geo one pose
-per call, and for scale the spherical-wrist kernel's robot.ik batch on the paper arm's poses.
+poses at once (batch: the family's SIMD kernel), the same batch on the scalar closed form
+(BEZGA_SIMD=scalar), robot.ik one pose per call (with the Python call), ik-geo one pose per call,
+and for scale the spherical-wrist kernel's robot.ik batch on the paper arm's poses; the goal is a
+batch within 2x of the spherical kernel's time per pose.
 """
 
 from __future__ import annotations
@@ -41,6 +43,19 @@ def median_time(fn, repeat):
         fn()
         times.append(time.process_time() - t)
     return statistics.median(times)
+
+
+def on_scalar_path(fn):
+    """fn() with the batch kernels capped to the scalar closed form (BEZGA_SIMD, read on every call)."""
+    before = os.environ.get("BEZGA_SIMD")
+    os.environ["BEZGA_SIMD"] = "scalar"
+    try:
+        return fn()
+    finally:
+        if before is None:
+            del os.environ["BEZGA_SIMD"]
+        else:
+            os.environ["BEZGA_SIMD"] = before
 
 
 def ik_geo_robot(robot):
@@ -106,6 +121,7 @@ def main() -> int:
             else:
                 differ += 1
         batch = median_time(lambda: robot.ik(T), args.repeat) / args.n
+        scalar_batch = on_scalar_path(lambda: median_time(lambda: robot.ik(T), args.repeat)) / args.n
         m = args.scalar_n
         scalar = median_time(lambda: [robot.ik(T[i]) for i in range(m)], args.repeat) / m
         ikgeo = median_time(lambda: [geo.get_ik(rots[i], pos[i]) for i in range(m)], args.repeat) / m
@@ -114,6 +130,7 @@ def main() -> int:
             f"differ {differ}, near a singularity (not compared) {singular}"
         )
         print(f"  bezga robot.ik batch        {batch * 1e6:9.3f} us/pose")
+        print(f"  the same on the scalar path {scalar_batch * 1e6:9.3f} us/pose (BEZGA_SIMD=scalar)")
         print(f"  bezga robot.ik one pose     {scalar * 1e6:9.3f} us/pose (with the Python call)")
         print(f"  ik-geo get_ik one pose      {ikgeo * 1e6:9.3f} us/pose (with the Python call)")
         print(f"  spherical kernel batch      {spherical * 1e6:9.3f} us/pose (paper-limited)")

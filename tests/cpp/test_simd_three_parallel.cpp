@@ -66,8 +66,7 @@ std::vector<double> poses_of(const Robot& robot, const std::vector<Vector6d>& qs
 }
 
 struct Agreement {
-  std::size_t branches = 0, reachable = 0, valid = 0, flag_differences = 0, angle_failures = 0,
-              ill_conditioned = 0;
+  std::size_t branches = 0, reachable = 0, valid = 0, flag_differences = 0, angle_failures = 0, ill_conditioned = 0;
   double worst = 0;
 };
 
@@ -120,8 +119,8 @@ Agreement compare(const std::string& variant, const Robot& robot, const std::vec
         ++a.ill_conditioned;
       } else if (++a.angle_failures <= 3) {
         ADD_FAILURE() << variant << " " << robot.name() << " pose " << i << " branch " << kBranchNames[b]
-                      << ": angles differ by " << err << ", FK residual " << residual << "\nkernel "
-                      << got.transpose() << "\nsolve_ik " << s.q[b].transpose();
+                      << ": angles differ by " << err << ", FK residual " << residual << "\nkernel " << got.transpose()
+                      << "\nsolve_ik " << s.q[b].transpose();
       }
     }
   }

@@ -10,10 +10,10 @@ namespace bezga {
 // Joint 1 of both families: c_x sin t1 - c_y cos t1 = k for the wrist point c, with
 // k = sigma1 * Geometry::lateral, the lateral offset seen from the base.
 struct JointOneSolution {
-  bool reachable = false;     // false: c lies inside the cylinder of radius |k| about axis 1
-  bool on_axis = false;       // c on axis 1 (closer than kShoulderSingularRadius): theta1 is free
-  double theta[2] = {0, 0};   // shoulder front, back; on the axis the reference's and a half turn on
-  double k = 0, rho2 = 0;     // the offset and c_x^2 + c_y^2
+  bool reachable = false;    // false: c lies inside the cylinder of radius |k| about axis 1
+  bool on_axis = false;      // c on axis 1 (closer than kShoulderSingularRadius): theta1 is free
+  double theta[2] = {0, 0};  // shoulder front, back; on the axis the reference's and a half turn on
+  double k = 0, rho2 = 0;    // the offset and c_x^2 + c_y^2
 };
 JointOneSolution solve_joint1(const Robot::Geometry& g, const Eigen::Vector3d& c, double reference_theta1);
 

@@ -22,7 +22,10 @@
 // (axis 6 parallel to axes 2-4: t6 comes from the reference), shoulder when c lies in the plane
 // of axes 1 and 2 (the two t1 meet; t1 from the reference only if c is on axis 1 too), elbow
 // when sin t3 = 0 (stretched or folded; t2 from the reference when the arm folds onto the
-// shoulder, |a2| = |a3|).
+// shoulder, |a2| = |a3|). Without a reference each angle is its in-limit 2 pi equivalent where it
+// has one (ik_shared.hpp), as for the spherical wrist. The batch SIMD kernel
+// (simd/three_parallel_kernel.hpp) is this closed form over lanes and must agree with it; tests
+// check that.
 #include "kinematics/ik_three_parallel.hpp"
 
 #include <cmath>

@@ -272,8 +272,8 @@ void solve_ik_batch(const Robot& robot, const double* rotations, const double* p
           Eigen::Map<Eigen::Vector3d>(mapped_positions.data() + 3 * k) = flange.topRightCorner<3, 1>();
         }
         // kMappedBlock is a multiple of every lane count: only the last block leaves a tail.
-        const std::size_t k = run(v, entries.rotations, setup, mapped_rotations.data(), mapped_positions.data(),
-                                  block, shifted(out, done, n));
+        const std::size_t k = run(v, entries.rotations, setup, mapped_rotations.data(), mapped_positions.data(), block,
+                                  shifted(out, done, n));
         done += k;
         if (k < block) break;
       }

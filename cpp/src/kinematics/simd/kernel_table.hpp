@@ -37,8 +37,8 @@ struct KernelTable {
   // three-parallel-axes family (robot.hpp, IkFamily), with the same contracts.
   std::size_t (*three_parallel_poses)(const ValiditySetup& setup, const double* poses, std::size_t n,
                                       const PoseOutput& out);
-  std::size_t (*three_parallel_rotations)(const ValiditySetup& setup, const double* rotations,
-                                          const double* positions, std::size_t n, const PoseOutput& out);
+  std::size_t (*three_parallel_rotations)(const ValiditySetup& setup, const double* rotations, const double* positions,
+                                          std::size_t n, const PoseOutput& out);
   std::size_t (*three_parallel_positions)(const ValiditySetup& setup, const double* positions, std::size_t n,
                                           const PoseOutput& out);
 };

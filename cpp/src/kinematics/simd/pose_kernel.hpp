@@ -448,8 +448,7 @@ struct PoseKernel {
   // The loops over lanes, for any closed form with this kernel's solve() signature and Out
   // (this one, and three_parallel_kernel.hpp's).
   template <class Solver>
-  static std::size_t run_poses_with(const ValiditySetup& s, const double* poses, std::size_t n,
-                                    const PoseOutput& out) {
+  static std::size_t run_poses_with(const ValiditySetup& s, const double* poses, std::size_t n, const PoseOutput& out) {
     const std::size_t whole = n - n % kLanes;
     Out o;
     for (std::size_t i = 0; i < whole; i += kLanes) {

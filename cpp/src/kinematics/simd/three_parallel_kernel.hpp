@@ -107,8 +107,8 @@ struct ThreeParallelKernel {
         xsimd::select(on_axis, B(s.singular_sin1[0]), sin_beta * cos_delta + cos_beta * sin_delta),
         xsimd::select(on_axis, B(s.singular_sin1[1]), cos_beta * sin_delta - sin_beta * cos_delta)};
     // The wrist point in the plane of axes 1 and 2, where the two theta1 meet.
-    const Mask shoulder_singular =
-        on_axis | (xsimd::sqrt(xsimd::max(B(0.), rho2 - B(s.lateral * s.lateral))) < B(kOffsetShoulderSingularDistance));
+    const Mask shoulder_singular = on_axis | (xsimd::sqrt(xsimd::max(B(0.), rho2 - B(s.lateral * s.lateral))) <
+                                              B(kOffsetShoulderSingularDistance));
     out.valid = out.reachable = out.singular = B(0.);
 
     // 2, 3. Joints 5 and 6 per shoulder: z1 = sigma1 (sin t1, -cos t1, 0), the parallel axes.
@@ -202,11 +202,9 @@ struct ThreeParallelKernel {
       // Bytes 4 shoulder + wrist and 4 shoulder + 2 + wrist: this pair's two elbows.
       const std::uint64_t pair_bytes = 0x00010001ull << (8 * (4 * sh + wrist));
       out.reachable = M::or_where(reachable[pair], out.reachable, pair_bytes);
-      out.singular =
-          M::or_where(reachable[pair] & shoulder_singular, out.singular, kShoulderSingularFlag * pair_bytes);
+      out.singular = M::or_where(reachable[pair] & shoulder_singular, out.singular, kShoulderSingularFlag * pair_bytes);
       out.singular = M::or_where(reachable[pair] & elbow_singular, out.singular, kElbowSingularFlag * pair_bytes);
-      out.singular =
-          M::or_where(reachable[pair] & wrist_singular[sh], out.singular, kWristSingularFlag * pair_bytes);
+      out.singular = M::or_where(reachable[pair] & wrist_singular[sh], out.singular, kWristSingularFlag * pair_bytes);
     }
 #pragma GCC unroll 8
     for (int pair = 0; pair < 4; ++pair) t3[pair] = A::upper(sin3[pair], c3[pair]);  // elbow 0; elbow 1 -t3
