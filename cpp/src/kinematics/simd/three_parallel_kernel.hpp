@@ -19,7 +19,8 @@
 //
 // Work per pose: 2 atan2 for theta1, per shoulder 2 (theta5, theta6), per shoulder and wrist 4
 // (the planar arm's direction, the wrist point's direction, theta3, the elbow angle): 22 atan2;
-// 11 square roots and 9 divisions; 48 final angles (wrap, limit test, in-limit equivalent).
+// 17 square roots and 11 divisions besides the atan2s'; 48 final angles (wrap, limit test,
+// in-limit equivalent).
 #include <limits>
 
 #include "atan2.hpp"
