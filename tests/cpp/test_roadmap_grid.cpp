@@ -83,6 +83,8 @@ TEST(RoadmapGrid, LazyBlocksEqualTheSlabBuildBitForBit) {
   expect_slab_build(paper.with_base(base).with_tool(tool), down, 0.04, "paper-limited mounted with a tool");
   const Robot large = Robot::preset("abb-irb4600");
   expect_slab_build(large, down, default_roadmap_resolution(large), "abb-irb4600 at its default step");
+  const Robot ur = Robot::preset("ur5e");  // the three-parallel-axes family's kernel
+  expect_slab_build(ur, down, default_roadmap_resolution(ur), "ur5e at its default step");
 }
 
 // Queries with both ends reachable on a shared arm configuration at this rotation, drawn in the
