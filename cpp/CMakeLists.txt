@@ -54,7 +54,8 @@ if(_simd STREQUAL "dispatch")
   foreach(v IN LISTS _variants)
     set(_src ${CMAKE_CURRENT_SOURCE_DIR}/src/kinematics/simd/ik_${v}.cpp)
     target_sources(bezga_core PRIVATE ${_src})
-    set_source_files_properties(${_src} PROPERTIES COMPILE_OPTIONS "${_flags_${v}}")
+    # A unity build (CMAKE_UNITY_BUILD) must never merge a kernel into code built without its flags.
+    set_source_files_properties(${_src} PROPERTIES COMPILE_OPTIONS "${_flags_${v}}" SKIP_UNITY_BUILD_INCLUSION ON)
   endforeach()
   target_compile_definitions(bezga_core PRIVATE BEZGA_SIMD_DISPATCH=1)
 elseif(_simd STREQUAL "native")
@@ -62,7 +63,7 @@ elseif(_simd STREQUAL "native")
   # that code including its headers sees.
   set(_src ${CMAKE_CURRENT_SOURCE_DIR}/src/kinematics/simd/ik_native.cpp)
   target_sources(bezga_core PRIVATE ${_src})
-  set_source_files_properties(${_src} PROPERTIES COMPILE_OPTIONS "-march=native")
+  set_source_files_properties(${_src} PROPERTIES COMPILE_OPTIONS "-march=native" SKIP_UNITY_BUILD_INCLUSION ON)
   target_compile_definitions(bezga_core PRIVATE BEZGA_SIMD_NATIVE=1)
 endif()
 

@@ -17,7 +17,9 @@ python_trees=(python tests bench fuzz examples)
 step "checking the package's types (mypy, pyproject.toml [tool.mypy], bezga._core through its stub _core.pyi)"
 .venv/bin/mypy
 
-cmake_args=(-G Ninja)
+# Unity builds (CMake batches the sources of a target into a few files, so Eigen's and FCL's
+# headers are parsed once per batch rather than once per file) for the two test trees.
+cmake_args=(-G Ninja -DCMAKE_UNITY_BUILD=ON)
 # A compiler cache, if the machine has one, makes a rerun after a small change quick.
 command -v ccache >/dev/null && cmake_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 jobs=${BEZGA_JOBS:-2}

@@ -12,13 +12,14 @@
 #include "bezga/core/math.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/robot.hpp"
+#include "test_support.hpp"
 
 namespace bezga {
 namespace {
 
-constexpr double kHalfPi = 1.57079632679489661923;
+using testing_support::pose_error;
 
-double pose_error(const Pose& a, const Pose& b) { return (a - b).cwiseAbs().maxCoeff(); }
+constexpr double kHalfPi = 1.57079632679489661923;
 
 // Runs `check` once for each SIMD variant this build and CPU can run (BEZGA_SIMD caps it).
 template <class Check>

@@ -9,18 +9,12 @@
 #include "bezga/core/math.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/robot.hpp"
+#include "test_support.hpp"
 
 namespace bezga {
 namespace {
 
-Vector6d random_within_limits(const Robot& robot, std::mt19937_64& rng) {
-  Vector6d q;
-  for (int j = 0; j < kJoints; ++j) {
-    std::uniform_real_distribution<double> u(robot.limits().lower[j], robot.limits().upper[j]);
-    q[j] = u(rng);
-  }
-  return q;
-}
+using testing_support::random_within_limits;
 
 double angle_distance(double a, double b) { return std::abs(wrap_angle(a - b)); }
 

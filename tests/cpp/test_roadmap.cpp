@@ -17,6 +17,7 @@
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/planning/planner.hpp"
 #include "bezga/planning/roadmap.hpp"
+#include "test_support.hpp"
 
 namespace bezga {
 
@@ -24,6 +25,8 @@ namespace bezga {
 void PrintTo(VerdictCode code, std::ostream* os) { *os << to_string(code); }
 
 namespace {
+
+using testing_support::resample;
 
 std::string deg1(double rad) {
   char buf[32];
@@ -35,23 +38,6 @@ Pose tool_pose(const Eigen::Vector3d& p) {
   Pose pose = Pose::Identity();
   pose.topRightCorner<3, 1>() = p;
   return pose;
-}
-
-// The polyline resampled at n points by arc length.
-Points resample(const Points& polyline, int n) {
-  std::vector<double> cumulative(polyline.rows(), 0.0);
-  for (Eigen::Index i = 1; i < polyline.rows(); ++i)
-    cumulative[i] = cumulative[i - 1] + (polyline.row(i) - polyline.row(i - 1)).norm();
-  Points out(n, 3);
-  Eigen::Index seg = 0;
-  for (int i = 0; i < n; ++i) {
-    const double s = cumulative.back() * i / (n - 1);
-    while (seg + 2 < polyline.rows() && cumulative[seg + 1] < s) ++seg;
-    const double span = cumulative[seg + 1] - cumulative[seg];
-    const double t = span > 0 ? std::clamp((s - cumulative[seg]) / span, 0.0, 1.0) : 0.0;
-    out.row(i) = (1 - t) * polyline.row(seg) + t * polyline.row(seg + 1);
-  }
-  return out;
 }
 
 // A solvable answer must pass the analysis: executable, and clear (>= delta when it says so).

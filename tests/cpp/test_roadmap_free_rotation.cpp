@@ -12,9 +12,12 @@
 #include "bezga/geometry/orientation.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/planning/roadmap.hpp"
+#include "test_support.hpp"
 
 namespace bezga {
 namespace {
+
+using testing_support::resample;
 
 constexpr double kDeg = kPi / 180;
 
@@ -23,23 +26,6 @@ Pose tool_pose(const Eigen::Matrix3d& r, const Eigen::Vector3d& p) {
   pose.topLeftCorner<3, 3>() = r;
   pose.topRightCorner<3, 1>() = p;
   return pose;
-}
-
-// The polyline (k x 3) resampled at n points by arc length.
-Points resample(const Points& polyline, int n) {
-  std::vector<double> cumulative(static_cast<std::size_t>(polyline.rows()), 0.0);
-  for (Eigen::Index i = 1; i < polyline.rows(); ++i)
-    cumulative[i] = cumulative[i - 1] + (polyline.row(i) - polyline.row(i - 1)).norm();
-  Points out(n, 3);
-  Eigen::Index seg = 0;
-  for (int i = 0; i < n; ++i) {
-    const double s = cumulative.back() * i / (n - 1);
-    while (seg + 2 < polyline.rows() && cumulative[seg + 1] < s) ++seg;
-    const double span = cumulative[seg + 1] - cumulative[seg];
-    const double t = span > 0 ? std::clamp((s - cumulative[seg]) / span, 0.0, 1.0) : 0.0;
-    out.row(i) = (1 - t) * polyline.row(seg) + t * polyline.row(seg + 1);
-  }
-  return out;
 }
 
 // The paper's arm with joint 6 allowed only `width` around `centre`.

@@ -25,6 +25,7 @@
 #include "bezga/core/math.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/robot.hpp"
+#include "test_support.hpp"
 
 #ifndef BEZGA_SOURCE_DIR
 #error "BEZGA_SOURCE_DIR must be defined (tests/cpp/CMakeLists.txt)"
@@ -33,17 +34,13 @@
 namespace bezga {
 namespace {
 
+using testing_support::pose_error;
+using testing_support::random_within_limits;
+
 const std::vector<std::string> kIndustrial = {"kuka-kr6-r700-sixx", "abb-irb2400", "abb-irb2600", "abb-irb4600",
                                               "fanuc-r2000ib-200r", "fanuc-m10ia", "staubli-tx40"};
 
 std::string example(const std::string& file) { return std::string(BEZGA_SOURCE_DIR) + "/examples/robots/" + file; }
-
-Vector6d random_within_limits(const Robot& robot, std::mt19937_64& rng) {
-  Vector6d q;
-  for (int j = 0; j < kJoints; ++j)
-    q[j] = std::uniform_real_distribution<double>(robot.limits().lower[j], robot.limits().upper[j])(rng);
-  return q;
-}
 
 Pose kdl_fk(const KDL::Chain& chain, const Vector6d& q) {
   KDL::ChainFkSolverPos_recursive solver(chain);
@@ -58,8 +55,6 @@ Pose kdl_fk(const KDL::Chain& chain, const Vector6d& q) {
   }
   return t;
 }
-
-double pose_error(const Pose& a, const Pose& b) { return (a - b).cwiseAbs().maxCoeff(); }
 
 // The OPW geometry built directly, independent of the D-H form robot.cpp derives: at
 // q_opw = 0 the arm stands upright, joint 1 about z, joints 2, 3 and 5 about y, 4 and 6 about

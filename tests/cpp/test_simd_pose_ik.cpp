@@ -42,7 +42,7 @@ namespace {
 using testing_support::ForcedVariant;
 using testing_support::runnable_variants;
 
-constexpr double kEdge = 1e-9;
+constexpr double kPoseEdge = 1e-9;
 constexpr double kAngleTolerance = 1e-11;
 constexpr double kResidual = 1e-9;
 
@@ -177,7 +177,8 @@ struct Agreement {
 bool at_edge(const Robot& robot, const Vector6d& q) {
   for (int j = 0; j < kJoints; ++j) {
     const bool here = robot.joint_within_limits(j, q[j]);
-    if (here != robot.joint_within_limits(j, q[j] + kEdge) || here != robot.joint_within_limits(j, q[j] - kEdge))
+    if (here != robot.joint_within_limits(j, q[j] + kPoseEdge) ||
+        here != robot.joint_within_limits(j, q[j] - kPoseEdge))
       return true;
   }
   return false;

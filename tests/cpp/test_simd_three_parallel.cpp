@@ -3,10 +3,10 @@
 // the UR e-Series presets and the UR5 URDF, random in-limit configurations and singular poses.
 //
 // What "equal" means: the same reachability, validity and singularity flags, and the same angles
-// to kAngleTolerance. Where the pose itself is ill-conditioned (near a singularity the angles of
+// to kKernelAngleTolerance. Where the pose itself is ill-conditioned (near a singularity the angles of
 // any closed form move by rounding / distance to it) both solutions may differ more while both
 // meet the pose: there the kernel's branch must reach the pose as well as the scalar one does
-// (to kResidual more; the UR5 URDF's axes are parallel to its import tolerance only, so neither
+// (to kKernelResidual more; the UR5 URDF's axes are parallel to its import tolerance only, so neither
 // closed form meets its poses better than about 1e-9), and such branches must be rare among
 // random configurations. At a singular configuration the singularity's own test (|sin theta3|
 // below 1e-7 at the stretched elbow) is decided within rounding, and the elbow flag may differ.
@@ -25,6 +25,7 @@
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/robot.hpp"
 #include "forced_variant.hpp"
+#include "test_support.hpp"
 
 #ifndef BEZGA_SOURCE_DIR
 #error "BEZGA_SOURCE_DIR must be defined (tests/cpp/CMakeLists.txt)"
@@ -33,11 +34,13 @@
 namespace bezga {
 namespace {
 
+using testing_support::random_within_limits;
+
 using testing_support::ForcedVariant;
 using testing_support::runnable_variants;
 
-constexpr double kAngleTolerance = 1e-12;
-constexpr double kResidual = 1e-12;
+constexpr double kKernelAngleTolerance = 1e-12;
+constexpr double kKernelResidual = 1e-12;
 constexpr double kIllConditionedAngle = 1e-9;  // the most an ill-conditioned branch may differ
 
 using RowMajor4 = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
@@ -52,27 +55,20 @@ std::vector<Robot> universal_robots() {
   return robots;
 }
 
-Vector6d random_within_limits(const Robot& robot, std::mt19937_64& rng) {
-  Vector6d q;
-  for (int j = 0; j < kJoints; ++j)
-    q[j] = std::uniform_real_distribution<double>(robot.limits().lower[j], robot.limits().upper[j])(rng);
-  return q;
-}
-
 std::vector<double> poses_of(const Robot& robot, const std::vector<Vector6d>& qs) {
   std::vector<double> poses(16 * qs.size());
   for (std::size_t i = 0; i < qs.size(); ++i) Eigen::Map<RowMajor4>(poses.data() + 16 * i) = robot.fk(qs[i]);
   return poses;
 }
 
-struct Agreement {
+struct KernelAgreement {
   std::size_t branches = 0, reachable = 0, valid = 0, flag_differences = 0, angle_failures = 0, ill_conditioned = 0;
   double worst = 0;
 };
 
 // solve_ik_batch on `variant` against solve_ik, pose by pose.
-Agreement compare(const std::string& variant, const Robot& robot, const std::vector<double>& poses,
-                  const Vector6d* reference) {
+KernelAgreement compare(const std::string& variant, const Robot& robot, const std::vector<double>& poses,
+                        const Vector6d* reference) {
   const std::size_t n = poses.size() / 16;
   std::vector<double> q(48 * n, -7.0);
   std::vector<std::uint8_t> valid(8 * n, 7), reachable(8 * n, 7), singular(8 * n, 7);
@@ -82,7 +78,7 @@ Agreement compare(const std::string& variant, const Robot& robot, const std::vec
     solve_ik_batch(robot, poses.data(), n, IkBatchOutput{q.data(), valid.data(), reachable.data(), singular.data()},
                    reference ? reference->data() : nullptr);
   }
-  Agreement a;
+  KernelAgreement a;
   for (std::size_t i = 0; i < n; ++i) {
     const Pose pose = Eigen::Map<const RowMajor4>(poses.data() + 16 * i);
     const IkSolution s = solve_ik(robot, pose, reference);
@@ -112,10 +108,10 @@ Agreement compare(const std::string& variant, const Robot& robot, const std::vec
         err = std::max(err, d);
       }
       a.worst = std::max(a.worst, err);
-      if (err <= kAngleTolerance) continue;
+      if (err <= kKernelAngleTolerance) continue;
       const double residual = (robot.fk(got) - pose).cwiseAbs().maxCoeff();
       const double scalar_residual = (robot.fk(s.q[b]) - pose).cwiseAbs().maxCoeff();
-      if (err <= kIllConditionedAngle && residual <= scalar_residual + kResidual) {
+      if (err <= kIllConditionedAngle && residual <= scalar_residual + kKernelResidual) {
         ++a.ill_conditioned;
       } else if (++a.angle_failures <= 3) {
         ADD_FAILURE() << variant << " " << robot.name() << " pose " << i << " branch " << kBranchNames[b]
@@ -143,7 +139,7 @@ TEST(SimdThreeParallel, EveryVariantEqualsTheScalarSolverOnRandomInLimitConfigur
     const Vector6d reference = random_within_limits(robot, rng);
     for (const std::string& v : runnable_variants()) {
       for (const bool with_reference : {false, true}) {
-        const Agreement a = compare(v, robot, poses, with_reference ? &reference : nullptr);
+        const KernelAgreement a = compare(v, robot, poses, with_reference ? &reference : nullptr);
         const std::string what = v + " " + robot.name() + (with_reference ? " with reference" : "");
         EXPECT_EQ(a.flag_differences, 0u) << what;
         EXPECT_EQ(a.angle_failures, 0u) << what;

@@ -18,6 +18,7 @@
 #include "bezga/kinematics/fk.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/robot.hpp"
+#include "test_support.hpp"
 
 #ifndef BEZGA_SOURCE_DIR
 #error "BEZGA_SOURCE_DIR must be defined (tests/cpp/CMakeLists.txt)"
@@ -25,6 +26,9 @@
 
 namespace bezga {
 namespace {
+
+using testing_support::pose_error;
+using testing_support::random_within_limits;
 
 const std::vector<std::string> kUniversal = {"ur3e", "ur5e", "ur10e", "ur16e"};
 
@@ -35,15 +39,6 @@ Robot ur5_without_meshes() {
   options.missing_meshes = MissingMeshes::fall_back;
   return Robot::from_urdf(ur5_urdf(), options);
 }
-
-Vector6d random_within_limits(const Robot& robot, std::mt19937_64& rng) {
-  Vector6d q;
-  for (int j = 0; j < kJoints; ++j)
-    q[j] = std::uniform_real_distribution<double>(robot.limits().lower[j], robot.limits().upper[j])(rng);
-  return q;
-}
-
-double pose_error(const Pose& a, const Pose& b) { return (a - b).cwiseAbs().maxCoeff(); }
 
 // The largest |q_j - p_j| over the joints, each taken modulo 2 pi.
 double angle_distance(const Vector6d& q, const Vector6d& p) {

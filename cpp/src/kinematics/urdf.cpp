@@ -302,8 +302,6 @@ LinkCapsule bounding_capsule(const std::vector<Piece>& pieces) {
   return out;
 }
 
-bool is_moving(const KDL::Joint& j) { return j.getType() != KDL::Joint::None; }
-
 // The robot of a parsed URDF and its warnings (Robot::warnings, set by the callers, which may);
 // messages start with parsed.where.
 std::pair<Robot, std::vector<std::string>> robot_from_urdf(const ParsedUrdf& parsed, const UrdfOptions& options) {

@@ -16,8 +16,6 @@ namespace {
 
 constexpr int kArmJoints = 6;
 
-bool is_moving(const KDL::Joint& j) { return j.getType() != KDL::Joint::None; }
-
 // A joint that turns (revolute or continuous), by urdfdom's type where it knows the joint.
 bool is_revolute(const KDL::Joint& j, const urdf::ModelInterface& model) {
   const urdf::JointConstSharedPtr uj = model.getJoint(j.getName());

@@ -9,6 +9,9 @@
 
 namespace bezga {
 
+// A joint that moves (revolute, continuous or prismatic), not a fixed one.
+inline bool is_moving(const KDL::Joint& j) { return j.getType() != KDL::Joint::None; }
+
 // The tip link of the arm from `base`: the one leaf whose chain has six moving joints with no
 // revolute joint after them anywhere in the tree (tool0 among several), else the chain's real
 // end, the leaf with the most revolute joints (then: no slider after them, the deepest, a frame

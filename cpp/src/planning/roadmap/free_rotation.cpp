@@ -18,12 +18,12 @@ namespace {
 // Angles closer than this are the same sample.
 constexpr double kSameAngle = 1e-12;
 
-std::string deg(double rad) { return detail::degrees(rad); }
+using detail::degrees;
 
 // The interval and its sampling, as the reasons quote it.
 std::string interval_words(double lo, double hi, std::size_t samples) {
-  return "[" + deg(lo) + " deg, " + deg(hi) + " deg] (" + std::to_string(samples) + " rotations, every " +
-         deg(kRoadmapAngleStep) + " deg)";
+  return "[" + degrees(lo) + " deg, " + degrees(hi) + " deg] (" + std::to_string(samples) + " rotations, every " +
+         degrees(kRoadmapAngleStep) + " deg)";
 }
 
 // Whether turning the tool about its own z axis turns joint 6 alone: the tool point lies on
@@ -138,10 +138,10 @@ RoadmapResult plan_free_rotation(const Robot& robot, const Scenario& scenario, c
     RoadmapResult r = plan_at_rotation(robot, scenario, nominal, options, true);
     build_s += r.build_s, search_s += r.search_s, rounds += r.rounds, expanded += r.expanded;
     cached = r.cached;
-    const std::string interval = "[" + deg(lo) + " deg, " + deg(hi) + " deg]";
+    const std::string interval = "[" + degrees(lo) + " deg, " + degrees(hi) + " deg]";
     if (r.solvable) {
       hold_joint6(robot, nominal, lo, r);
-      r.reason += " (joint 6 held at " + deg(r.joints(0, kJoints - 1)) +
+      r.reason += " (joint 6 held at " + degrees(r.joints(0, kJoints - 1)) +
                   " deg: the tool turns about its axis with the path, the free rotation in " + interval +
                   " moving joint 6 alone)";
       return finish(std::move(r), true);
@@ -161,7 +161,7 @@ RoadmapResult plan_free_rotation(const Robot& robot, const Scenario& scenario, c
     cached = cached && r.cached;
     set_freedom(angle, r);
     if (r.solvable) {
-      r.reason += " (at a fixed rotation of " + deg(angle) + " deg about the tool axis, in the free interval " +
+      r.reason += " (at a fixed rotation of " + degrees(angle) + " deg about the tool axis, in the free interval " +
                   interval_words(lo, hi, angles.size()) + ")";
       if (r.clear) return finish(std::move(r), false);
       if (!touching) touching = std::move(r);
@@ -177,7 +177,7 @@ RoadmapResult plan_free_rotation(const Robot& robot, const Scenario& scenario, c
   if (unresolved) {
     RoadmapResult r = std::move(*unresolved);
     r.reason = "no rotation about the tool axis in " + interval_words(lo, hi, angles.size()) +
-               " gave a path that passes the check; at " + deg(unresolved_angle) + " deg: " + r.reason;
+               " gave a path that passes the check; at " + degrees(unresolved_angle) + " deg: " + r.reason;
     return finish(std::move(r), false);
   }
   // Every sampled rotation has a verdict: the one most of them give (on a tie, the one given
@@ -193,7 +193,7 @@ RoadmapResult plan_free_rotation(const Robot& robot, const Scenario& scenario, c
   for (const auto& [c, count] : tally)
     counts += (counts.empty() ? "" : ", ") + std::string(to_string(c)) + " at " + std::to_string(count);
   r.reason = "no path at any fixed rotation about the tool axis sampled in " + interval_words(lo, hi, angles.size()) +
-             ": " + counts + "; at " + deg(verdict_angle) + " deg: " + r.reason;
+             ": " + counts + "; at " + degrees(verdict_angle) + " deg: " + r.reason;
   r.freedom.resize(0, 3);
   return finish(std::move(r), false);
 }
