@@ -1,10 +1,12 @@
 // The arm's exact distances and self-collision (collision/mesh_distance.hpp), its allowed pairs
-// (kinematics/srdf.hpp), and link and tool meshes from arrays. Module functions on a Robot.
+// (kinematics/srdf.hpp), the URDF link names behind its parts, and link and tool meshes from
+// arrays. Module functions on a Robot.
 #include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "bezga/collision/mesh_distance.hpp"
@@ -133,6 +135,24 @@ void wrap_mesh_distance(pyb::module_& m) {
         return to_matrix(sample_allowed_collisions(r, samples, seed));
       },
       pyb::arg("robot"), pyb::arg("samples"), pyb::arg("seed"));
+  m.def(
+      "robot_link_names",
+      [](const Robot& r) {
+        const LinkNames& names = r.link_names();
+        return std::make_pair(names.base,
+                              std::vector<std::vector<std::string>>(names.moving.begin(), names.moving.end()));
+      },
+      pyb::arg("robot"));
+  m.def(
+      "robot_with_link_names",
+      [](const Robot& r, const std::vector<std::string>& base, const std::vector<std::vector<std::string>>& moving) {
+        if (moving.size() != kJoints) throw_invalid("robot.link_names.moving must have 6 entries, got ", moving.size());
+        LinkNames names;
+        names.base = base;
+        std::copy(moving.begin(), moving.end(), names.moving.begin());
+        return r.with_link_names(names);
+      },
+      pyb::arg("robot"), pyb::arg("base"), pyb::arg("moving"));
   m.def(
       "robot_with_mesh_arrays",
       [](const Robot& r, const std::vector<std::optional<MeshArrays>>& links, const std::optional<MeshArrays>& tool) {

@@ -13,6 +13,7 @@ each a ValueError naming the field). A scenario builds the shapes once into the 
 
 from __future__ import annotations
 
+import hashlib
 import math
 import os
 from dataclasses import dataclass, field
@@ -113,11 +114,21 @@ class Cylinder:
     kind = "cylinder"
 
 
-@dataclass(frozen=True)
+def _digest(*arrays: np.ndarray) -> str:
+    """The SHA-256 of arrays' shapes and bytes: equal only when every value is."""
+    h = hashlib.sha256()
+    for array in arrays:
+        h.update(repr(array.shape).encode() + array.dtype.str.encode())
+        h.update(np.ascontiguousarray(array).tobytes())
+    return h.hexdigest()
+
+
+@dataclass(frozen=True, eq=False)
 class Mesh:
     """A triangle mesh from a file (STL, OBJ, PLY, COLLADA: read by assimp in the core), scaled by
     ``scale`` and then placed by ``pose`` (4x4 rigid, None: identity). Its distance is to its
-    surface."""
+    surface. Two meshes are equal when their path (or name), pose, scale and world triangles are;
+    a pickled copy carries the triangles (it does not read the file again)."""
 
     path: str
     pose: Any = None  # 4x4; stored as a tuple of rows
@@ -145,18 +156,61 @@ class Mesh:
         t = np.ascontiguousarray(np.asarray(triangles), dtype=np.int32)
         return cls(name, None, 1.0, _checked(_core.MeshObstacle(v, t, name), f"mesh '{name}'"))
 
+    @property
+    def vertices(self) -> np.ndarray:
+        """The world vertices (n, 3), m: pose and scale applied."""
+        return np.asarray(self._core_shape.vertices)
+
+    @property
+    def triangles(self) -> np.ndarray:
+        """The triangles (m, 3), indices into ``vertices``."""
+        return np.asarray(self._core_shape.triangles)
+
+    @property
+    def digest(self) -> str:
+        """The SHA-256 of the world triangles (computed once)."""
+        cached = self.__dict__.get("_digest")
+        if cached is None:
+            cached = _digest(self.vertices, self.triangles)
+            object.__setattr__(self, "_digest", cached)
+        return cached
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, Mesh):
+            return NotImplemented
+        return (self.path, self.pose, self.scale, self.digest) == (other.path, other.pose, other.scale, other.digest)
+
+    def __hash__(self) -> int:
+        return hash((self.path, self.pose, self.scale, self.digest))
+
+    def __reduce__(self):
+        name = str(self._core_shape.name)
+        return (_mesh_from_arrays, (self.path, self.pose, self.scale, self.vertices, self.triangles, name))
+
+
+def _mesh_from_arrays(path: str, pose, scale: float, vertices, triangles, name: str) -> Mesh:
+    """A Mesh as pickled: its world triangles and name as they were, the file not read again."""
+    v = np.ascontiguousarray(vertices, dtype=float)
+    t = np.ascontiguousarray(triangles, dtype=np.int32)
+    core = _checked(_core.MeshObstacle(v, t, name), "mesh")
+    return Mesh(path, pose, scale, core)
+
 
 @dataclass(frozen=True, eq=False)
 class PointCloud:
     """Points (an (n, 3) array, or a PLY or PCD file), each the centre of a ball of ``radius`` (m, >= 0).
-    Compared by identity (the points are an array)."""
+    Two are equal when their points (bit for bit), radius and name are; ``name`` is the file's name
+    (empty for an array), what reasons name it by."""
 
     points: Any  # (n, 3) array or a file path; stored as a read-only (n, 3) array
     radius: float
     _core_shape: Any = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
-        name = ""
+        if self._core_shape is not None:  # a pickled copy: its points and name as they were
+            name = self._core_shape.name
+        else:
+            name = ""
         if isinstance(self.points, (str, os.PathLike)):
             name = Path(os.fspath(self.points)).name
             array = _core.read_point_cloud_file(os.fspath(self.points))
@@ -173,6 +227,36 @@ class PointCloud:
 
     kind = "point cloud"
 
+    @property
+    def name(self) -> str:
+        return str(self._core_shape.name)
+
+    @property
+    def digest(self) -> str:
+        """The SHA-256 of the points (computed once)."""
+        cached = self.__dict__.get("_digest")
+        if cached is None:
+            cached = _digest(self.points)
+            object.__setattr__(self, "_digest", cached)
+        return cached
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, PointCloud):
+            return NotImplemented
+        return (self.radius, self.name, self.digest) == (other.radius, other.name, other.digest)
+
+    def __hash__(self) -> int:
+        return hash((self.radius, self.name, self.digest))
+
+    def __reduce__(self):
+        return (_point_cloud_from_arrays, (np.array(self.points), self.radius, self.name))
+
+
+def _point_cloud_from_arrays(points, radius: float, name: str) -> PointCloud:
+    """A PointCloud as pickled: its points and the name of the file they came from."""
+    array = np.ascontiguousarray(points, dtype=float)
+    return PointCloud(array, radius, _core.PointCloud(array, float(radius), name))
+
 
 Shape = Sphere | Cylinder | Mesh | PointCloud
 SHAPE_TYPES = (Sphere, Cylinder, Mesh, PointCloud)
@@ -186,6 +270,26 @@ def to_core_shape(shape: Shape):
         return _checked(_core.Cylinder(np.asarray(shape.pose), shape.radius, shape.length), "cylinder")
     if isinstance(shape, (Mesh, PointCloud)):
         return shape._core_shape
+    raise TypeError(f"not an obstacle shape: {type(shape).__name__}")
+
+
+def shape_identity(shape: Shape) -> dict:
+    """A plain (JSON-able) table that is equal for two shapes exactly when they are: the kind and the
+    fields, a mesh's and a point cloud's arrays by their SHA-256 (what a batch's settings digest holds)."""
+    if isinstance(shape, Sphere):
+        return {"kind": shape.kind, "center": list(shape.center), "radius": shape.radius}
+    if isinstance(shape, Cylinder):
+        return {
+            "kind": shape.kind,
+            "pose": [list(r) for r in shape.pose],
+            "radius": shape.radius,
+            "length": shape.length,
+        }
+    if isinstance(shape, Mesh):
+        pose = [list(r) for r in shape.pose]
+        return {"kind": shape.kind, "path": shape.path, "pose": pose, "scale": shape.scale, "sha256": shape.digest}
+    if isinstance(shape, PointCloud):
+        return {"kind": shape.kind, "radius": shape.radius, "name": shape.name, "sha256": shape.digest}
     raise TypeError(f"not an obstacle shape: {type(shape).__name__}")
 
 

@@ -46,6 +46,13 @@ _ROBOT_KEYS = {
     "max_velocity",
     "max_acceleration",
     "link_capsules",
+    "link_meshes",
+    "tool_mesh",
+    "allowed_collisions",
+    "link_names",
+    "package_dirs",
+    "srdf",
+    "missing_meshes",
 }
 _DH_KEYS = {"alpha", "a", "d", "offset"}
 _OPW_LENGTHS = ("a1", "a2", "b", "c1", "c2", "c3", "c4")
@@ -53,6 +60,8 @@ _OPW_KEYS = set(_OPW_LENGTHS) | {"offsets", "sign_corrections"}
 _LIMIT_KEYS = {"lower", "upper"}
 _FRAME_KEYS = {"xyz", "rpy", "matrix"}
 _CAPSULE_KEYS = {"a", "b", "radius"}
+_MESH_KEYS = {"vertices", "triangles"}
+_LINK_NAME_KEYS = {"base", "moving"}
 
 
 @dataclass(frozen=True)
@@ -270,8 +279,16 @@ class Robot:
         limits = table.get("limits", {})
         try:
             if "urdf" in table:
-                path = Path(base_dir or ".") / table["urdf"]
-                robot = cls.from_urdf(path, table.get("base_link"), table.get("tip_link"))
+                folder = Path(base_dir or ".")
+                path = folder / table["urdf"]
+                robot = cls.from_urdf(
+                    path,
+                    table.get("base_link"),
+                    table.get("tip_link"),
+                    package_dirs=[folder / d for d in table.get("package_dirs", [])],
+                    missing_meshes=table.get("missing_meshes", "error"),
+                    srdf=folder / table["srdf"] if "srdf" in table else None,
+                )
                 if "name" in table:
                     robot = robot._renamed(name)
             elif "opw" in table:
@@ -331,7 +348,7 @@ class Robot:
                         [None if not c else (c["a"], c["b"], float(c["radius"])) for c in table["link_capsules"]]
                     )
                 )
-            return robot
+            return _with_own_geometry(robot, table)
         except FileNotFoundError as exc:
             raise ValueError(
                 f"{where}.{'urdf' if 'urdf' in table else 'opw'}: no such file: {exc.filename or exc}"
@@ -360,7 +377,17 @@ class Robot:
 
     def to_dict(self) -> dict:
         """The TOML table that rebuilds this robot (radians): the canonical D-H table with its signs,
-        frames (only those that are not the identity), speeds and link capsules (when it has any)."""
+        frames (only those that are not the identity), speeds and link capsules (when it has any), and
+        the arm's own geometry when it has one: the link meshes (``link_meshes``, six tables, ``{}`` or
+        ``vertices`` and ``triangles`` in the link's D-H frame), the tool mesh (``tool_mesh``, in the
+        flange frame), the allowed self-collision pairs (``allowed_collisions``, part index pairs) and
+        the URDF link names behind the parts (``link_names``, what an SRDF is read by). The meshes are
+        carried as their arrays, not as the files they came from: the table describes the robot as it
+        is, whatever built it (a URDF, ``with_mesh_arrays``, a tool's primitives), and needs no file."""
+        return _plain_meshes(self._table())
+
+    def _table(self) -> dict:
+        """to_dict with the mesh arrays left as numpy arrays (what pickling carries)."""
         table = {
             "name": self.name,
             "unit": "rad",
@@ -381,16 +408,33 @@ class Robot:
                 {} if c is None else {"a": list(map(float, c[0])), "b": list(map(float, c[1])), "radius": float(c[2])}
                 for c in capsules
             ]
+        links = self._core.link_meshes
+        if any(m is not None for m in links):
+            table["link_meshes"] = [{} if m is None else _mesh_table(m) for m in links]
+        if self._core.tool_mesh is not None:
+            table["tool_mesh"] = _mesh_table(self._core.tool_mesh)
+        allowed = self.allowed_collisions
+        pairs = [[a, b] for a in range(len(allowed)) for b in range(a + 1, len(allowed)) if allowed[a, b]]
+        if pairs:
+            table["allowed_collisions"] = pairs
+        base, moving = _core.robot_link_names(self._core)
+        if base or any(moving):
+            table["link_names"] = {"base": list(base), "moving": [list(names) for names in moving]}
         return table
 
     def __reduce__(self):
-        return (_robot_from_dict, (self.to_dict(),))
+        return (_robot_from_dict, (self._table(),))
 
     def __eq__(self, other) -> bool:
-        return isinstance(other, Robot) and self.to_dict() == other.to_dict()
+        if not isinstance(other, Robot):
+            return False
+        mine, theirs = self._table(), other._table()
+        return _without_meshes(mine) == _without_meshes(theirs) and all(
+            _same_meshes(mine.get(key), theirs.get(key)) for key in ("link_meshes", "tool_mesh")
+        )
 
     def __hash__(self) -> int:
-        return hash(repr(self.to_dict()))
+        return hash(repr(_without_meshes(self._table())))
 
     def __repr__(self) -> str:
         return f"Robot(name={self.name!r})"
@@ -803,8 +847,9 @@ def robot_table_errors(table, where: str = "robot") -> list[str]:
                     errors.append(
                         f"{where}.link_capsules[{i}]: must be {{}} or a (3), b (3), radius >= 0, got {show(c)}"
                     )
+    errors += _geometry_errors(table, where)
     if "urdf" in table:
-        for key in ("urdf", "base_link", "tip_link"):
+        for key in ("urdf", "base_link", "tip_link", "srdf"):
             if key in table and (not isinstance(table[key], str) or not table[key]):
                 errors.append(f"{where}.{key}: must be a non-empty string, got {show(table[key])}")
         errors += [
@@ -812,8 +857,14 @@ def robot_table_errors(table, where: str = "robot") -> list[str]:
             for key in ("limits", "signs")
             if key in table
         ]
-    elif any(k in table for k in ("base_link", "tip_link")):
-        errors.append(f"{where}.base_link/tip_link: only with {where}.urdf")
+        dirs = table.get("package_dirs", [])
+        if not isinstance(dirs, list) or not all(isinstance(d, str) and d for d in dirs):
+            errors.append(f"{where}.package_dirs: must be a list of folder names, got {show(dirs)}")
+        if table.get("missing_meshes", "error") not in ("error", "fallback"):
+            errors.append(f"{where}.missing_meshes: must be 'error' or 'fallback', got {show(table['missing_meshes'])}")
+    elif any(k in table for k in ("base_link", "tip_link", "package_dirs", "srdf", "missing_meshes")):
+        given = "/".join(k for k in ("base_link", "tip_link", "package_dirs", "srdf", "missing_meshes") if k in table)
+        errors.append(f"{where}.{given}: only with {where}.urdf")
     if "opw" in table:
         opw = table["opw"]
         if isinstance(opw, str):
@@ -874,6 +925,53 @@ def robot_table_errors(table, where: str = "robot") -> list[str]:
     return errors
 
 
+def _geometry_errors(table: dict, where: str) -> list[str]:
+    """The problems with to_dict's geometry keys: link_meshes, tool_mesh, allowed_collisions, link_names
+    (the arrays' own shapes and values are checked when the meshes are built, naming the mesh)."""
+    errors = []
+
+    def mesh_ok(mesh) -> bool:
+        return isinstance(mesh, dict) and (not mesh or set(mesh) == _MESH_KEYS)
+
+    if "link_meshes" in table:
+        meshes = table["link_meshes"]
+        if not isinstance(meshes, list) or len(meshes) != 6 or not all(map(mesh_ok, meshes)):
+            errors.append(f"{where}.link_meshes: must be six tables ({{}} or vertices, triangles), got {show(meshes)}")
+    if "tool_mesh" in table and not (mesh_ok(table["tool_mesh"]) and table["tool_mesh"]):
+        errors.append(f"{where}.tool_mesh: must be a table with vertices and triangles, got {show(table['tool_mesh'])}")
+    if "allowed_collisions" in table:
+        pairs = table["allowed_collisions"]
+        parts = int(_core.ARM_PARTS)
+        if not isinstance(pairs, list) or not all(
+            isinstance(p, (list, tuple))
+            and len(p) == 2
+            and all(isinstance(x, (int, np.integer)) and not isinstance(x, bool) and 0 <= x < parts for x in p)
+            for p in pairs
+        ):
+            errors.append(
+                f"{where}.allowed_collisions: must be pairs of part indices 0..{parts - 1} "
+                f"(0..5 = link 1..6, {parts - 1} = the tool), got {show(pairs)}"
+            )
+    if "link_names" in table:
+        names = table["link_names"]
+
+        def strings(value) -> bool:
+            return isinstance(value, list) and all(isinstance(x, str) for x in value)
+
+        if not (
+            isinstance(names, dict)
+            and set(names) == _LINK_NAME_KEYS
+            and strings(names["base"])
+            and isinstance(names["moving"], list)
+            and len(names["moving"]) == 6
+            and all(map(strings, names["moving"]))
+        ):
+            errors.append(
+                f"{where}.link_names: must be a table with base (link names) and moving (six lists), got {show(names)}"
+            )
+    return errors
+
+
 def _finite_number(x) -> bool:
     if isinstance(x, bool) or not isinstance(x, (int, float)):
         return False
@@ -901,6 +999,71 @@ def _check_name(name, what: str) -> None:
         name.encode("utf-8")
     except UnicodeEncodeError as exc:
         raise ValueError(f"{what} must be valid Unicode text, got {show(name)} ({exc.reason} at {exc.start})") from None
+
+
+def _mesh_table(mesh) -> dict:
+    vertices, triangles = mesh
+    return {"vertices": np.asarray(vertices, dtype=float), "triangles": np.asarray(triangles, dtype=np.int64)}
+
+
+def _plain_meshes(table: dict) -> dict:
+    """The table with its mesh arrays as nested lists (TOML and JSON hold no arrays)."""
+
+    def plain(mesh: dict) -> dict:
+        return {key: np.asarray(value).tolist() for key, value in mesh.items()}
+
+    if "link_meshes" in table:
+        table["link_meshes"] = [plain(m) for m in table["link_meshes"]]
+    if "tool_mesh" in table:
+        table["tool_mesh"] = plain(table["tool_mesh"])
+    return table
+
+
+def _without_meshes(table: dict) -> dict:
+    return {key: value for key, value in table.items() if key not in ("link_meshes", "tool_mesh")}
+
+
+def _same_meshes(a, b) -> bool:
+    """Two link_meshes lists (or two tool_mesh tables, or None) hold the same arrays, bit for bit."""
+    if a is None or b is None:
+        return a is b
+    if isinstance(a, dict):
+        a, b = [a], [b]
+    return len(a) == len(b) and all(
+        set(x) == set(y) and all(np.array_equal(x[key], y[key]) for key in x) for x, y in zip(a, b)
+    )
+
+
+def _mesh_arrays(mesh: dict, what: str):
+    """A {vertices, triangles} table (lists or arrays) as with_mesh_arrays takes it; None for {}."""
+    if not mesh:
+        return None
+    try:
+        vertices = np.asarray(mesh["vertices"], dtype=np.float64)
+        triangles = np.asarray(mesh["triangles"])
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{what}: vertices must be (k, 3) numbers and triangles (m, 3) integers ({exc})") from None
+    if triangles.size == 0:
+        triangles = triangles.astype(np.int64).reshape(-1, 3)
+    return vertices, triangles
+
+
+def _with_own_geometry(robot: Robot, table: dict) -> Robot:
+    """The robot with the table's link and tool meshes, allowed pairs and link names (to_dict's keys)."""
+    if "link_meshes" in table or "tool_mesh" in table:
+        links = table.get("link_meshes") or [{}] * 6
+        entries = [_mesh_arrays(m, f"robot.link_meshes[{j}]") for j, m in enumerate(links)]
+        tool = _mesh_arrays(table["tool_mesh"], "robot.tool_mesh") if "tool_mesh" in table else None
+        if tool is None and "tool_mesh" not in table:
+            current = robot._core.tool_mesh
+            tool = None if current is None else tuple(current)
+        robot = robot.with_mesh_arrays(entries, tool)
+    if "link_names" in table:
+        names = table["link_names"]
+        robot = Robot(_core.robot_with_link_names(robot._core, list(names["base"]), [list(m) for m in names["moving"]]))
+    if "allowed_collisions" in table:
+        robot = robot.with_allowed_collisions([tuple(int(x) for x in pair) for pair in table["allowed_collisions"]])
+    return robot
 
 
 def _robot_from_dict(table: dict) -> Robot:

@@ -17,6 +17,7 @@ import time
 from dataclasses import asdict, dataclass
 
 from ..io.config import RunConfig
+from ..obstacles import shape_identity
 from ..robot import Robot
 from ..scenario import Box, GAConfig, Scenario, check_obstacle_count
 from .queries import AXES, NotText, Query
@@ -79,7 +80,7 @@ class BatchSettings:
         text = json.dumps(
             {
                 "robot": self.robot.to_dict(),
-                "scenario": asdict(self.scenario),
+                "scenario": _plain_scenario(self.scenario),
                 "ga": ga,
                 "order": self.order,
                 "bezga": bezga.__version__,
@@ -88,6 +89,17 @@ class BatchSettings:
             sort_keys=True,
         )
         return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _plain_scenario(scenario: Scenario) -> dict:
+    """The scenario as plain values: asdict, with each shape beyond boxes as its shape_identity (a mesh's
+    or a point cloud's arrays by their SHA-256). A box-only scenario is asdict's, as it always was."""
+    shapes = [o for o in scenario.obstacles if not isinstance(o, Box)]
+    if not shapes:
+        return asdict(scenario)
+    plain = asdict(dataclasses.replace(scenario, obstacles=tuple(o for o in scenario.obstacles if isinstance(o, Box))))
+    plain["obstacles"] = list(plain["obstacles"]) + [shape_identity(s) for s in shapes]
+    return plain
 
 
 class Cancelled(BaseException):
