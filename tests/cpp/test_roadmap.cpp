@@ -6,11 +6,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <set>
 #include <string>
+#include <utility>
 
 #include "bezga/analysis/executable.hpp"
 #include "bezga/collision/capsules.hpp"
+#include "bezga/collision/cell.hpp"
 #include "bezga/collision/obstacles.hpp"
 #include "bezga/core/error.hpp"
 #include "bezga/core/math.hpp"
@@ -175,6 +178,65 @@ TEST(Roadmap, BoxOnTheBaseColumnIsAStaticLinkWarning) {
   // A box away from the column gives no warning.
   s.obstacles = {Box::from_limits(0.3, 0.3, 0.0, 0.4, 0.4, 0.1)};
   EXPECT_TRUE(plan_roadmap(robot, s).warnings.empty());
+}
+
+// A closed box as a triangle mesh named `name` (what a fixture from a file is to the cell).
+MeshObstacle box_mesh(const Box& box, const std::string& name) {
+  auto mesh = std::make_shared<TriangleMesh>();
+  for (int i = 0; i < 8; ++i)
+    mesh->vertices.emplace_back(i & 1 ? box.max.x() : box.min.x(), i & 2 ? box.max.y() : box.min.y(),
+                                i & 4 ? box.max.z() : box.min.z());
+  const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                            {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (const auto& f : faces) mesh->triangles.emplace_back(f[0], f[1], f[2]);
+  return MeshObstacle{mesh, name};
+}
+
+TEST(Roadmap, ShapeBesideTheBaseColumnIsPinnedAndWarnedAboutAsABoxIs) {
+  // A table the base column stands beside, as a box, as a mesh and as a cylinder: each is within the
+  // safe distance of the column only, which no joint moves. Each is pinned, warned about by its name,
+  // and the query answered on the moving links (before, a shape was not pinned: the column's own
+  // clearance refused every branch at A, "start-in-collision").
+  const Robot robot = Robot::preset("paper-limited");
+  const Box table = Box::from_limits(-0.3, -0.1, 0.0, -0.1, 0.1, 0.15);
+  Cylinder drum;
+  drum.pose.topRightCorner<3, 1>() = Eigen::Vector3d(-0.2, 0.0, 0.075);
+  drum.radius = 0.1;
+  drum.length = 0.15;
+  Scenario boxes;
+  boxes.obstacles = {table};
+  const RoadmapResult as_box = plan_roadmap(robot, boxes);
+  ASSERT_TRUE(as_box.solvable) << as_box.reason;
+  ASSERT_EQ(as_box.warnings.size(), 1u);
+  const std::pair<Shape, std::string> shapes[] = {{box_mesh(table, "table"), "mesh 0 ('table')"}, {drum, "cylinder 0"}};
+  for (const auto& [shape, name] : shapes) {
+    Scenario s;
+    s.cell = std::make_shared<Cell>(std::vector<Shape>{shape});
+    const RoadmapResult r = plan_roadmap(robot, s);
+    EXPECT_TRUE(r.solvable) << name << ": " << r.reason;
+    ASSERT_EQ(r.warnings.size(), 1u) << name;
+    EXPECT_EQ(
+        r.warnings[0].rfind(name + " is within the safe distance of link 1 (the base column), which no joint moves", 0),
+        0u)
+        << r.warnings[0];
+    EXPECT_EQ(r.reason.find("(no boxes)"), std::string::npos) << r.reason;  // the scene has an obstacle
+    EXPECT_NE(r.reason.find("every obstacle"), std::string::npos) << r.reason;
+    expect_passes_analysis(robot, s, r);
+  }
+}
+
+TEST(Roadmap, ReasonsNameAShapeAsTheStatusDoes) {
+  const Robot robot = Robot::preset("paper-limited");
+  Scenario s;
+  const Eigen::Vector3d half(0.06, 0.06, 0.06);
+  s.obstacles = {Box::from_limits(0.6, 0.6, 0.0, 0.7, 0.7, 0.1)};  // one box far away: shapes are counted after it
+  s.cell = std::make_shared<Cell>(std::vector<Shape>{Sphere{Eigen::Vector3d(0.7, -0.6, 0.05), 0.05},
+                                                     box_mesh(Box{s.start - half, s.start + half}, "torus")});
+  const RoadmapResult r = plan_roadmap(robot, s);
+  EXPECT_EQ(r.code, VerdictCode::start_in_collision) << r.reason;
+  EXPECT_NE(r.reason.find("mesh 1 ('torus')"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.reason.find("shape "), std::string::npos) << r.reason;
+  EXPECT_EQ(obstacle_label(s, 2), "mesh 1 ('torus')");  // the status's name for the same obstacle
 }
 
 TEST(Roadmap, NoSharedBranch) {

@@ -196,3 +196,53 @@ def test_corridor_claim_agrees_with_the_warnings_and_the_analysis(limited):
     result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable")).plan(order=3)
     assert result.status == "executable", result.reason
     assert result.clearance >= scene.safe_distance  # the moving links and the tool
+
+
+BESIDE_THE_COLUMN = bezga.Box((-0.3, -0.1, 0.0), (-0.1, 0.1, 0.15))  # within the safe distance of the base column only
+
+
+def box_as_mesh(box: bezga.Box, name: str) -> bezga.Mesh:
+    lo, hi = np.asarray(box.min), np.asarray(box.max)
+    corners = np.array(
+        [[hi[0] if i & 1 else lo[0], hi[1] if i & 2 else lo[1], hi[2] if i & 4 else lo[2]] for i in range(8)]
+    )
+    faces = [[0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4]]
+    faces += [[2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5]]
+    return bezga.Mesh.from_triangles(corners, faces, name)
+
+
+@pytest.mark.parametrize(
+    "shape, name",
+    [
+        (box_as_mesh(BESIDE_THE_COLUMN, "table"), "mesh 0 ('table')"),
+        (bezga.Cylinder(0.1, 0.15, center=(-0.2, 0.0, 0.075)), "cylinder 0"),
+    ],
+)
+def test_a_shape_beside_the_base_column_is_pinned_and_warned_about_as_a_box_is(limited, shape, name):
+    # Before, only boxes pinned the column: its clearance to the shape refused every branch at A and the
+    # query was answered "infeasible" (start-in-collision, "link 1 (the base column) penetrates shape 0").
+    as_box = bezga.roadmap(limited, bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[BESIDE_THE_COLUMN]))
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[shape])
+    answer = bezga.roadmap(limited, scene)
+    assert answer.solvable, answer.reason
+    assert warned_links(answer.warnings) == warned_links(as_box.warnings) == ["1"], answer.warnings
+    assert answer.warnings[0].startswith(f"{name} is within the safe distance of link 1 (the base column)")
+    assert "every obstacle" in answer.reason and "(no boxes)" not in answer.reason
+    result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable")).plan(order=3)
+    assert result.status == "executable", result.reason
+    assert list(result.warnings) == list(answer.warnings)
+    assert result.clearance >= scene.safe_distance  # the moving links and the tool, as the warning says
+    column = bezga.analyse_path(limited, result.path, obstacles=scene.obstacles)
+    assert column.arm_clearance < scene.safe_distance  # the whole arm, the column included: what the warning says
+
+
+def test_reasons_name_a_shape_as_the_status_does(limited):
+    half = np.full(3, 0.06)
+    torus = box_as_mesh(bezga.Box(np.subtract(SEED_A, half), np.add(SEED_A, half)), "torus")
+    far = bezga.Box((0.6, 0.6, 0.0), (0.7, 0.7, 0.1))
+    scene = bezga.Scenario(start=SEED_A, goal=SEED_B, obstacles=[bezga.Sphere((0.7, -0.6, 0.05), 0.05), torus, far])
+    answer = bezga.roadmap(limited, scene)
+    assert answer.code == "start-in-collision", answer.reason
+    assert "mesh 1 ('torus')" in answer.reason and "shape " not in answer.reason
+    result = bezga.Planner(limited, scene, bezga.GAConfig(objective="executable", generations=5)).plan(order=3)
+    assert result.status == "infeasible" and "mesh 1 ('torus')" in result.reason, result.reason

@@ -1,9 +1,11 @@
-// The pieces of the arm no path of a scenario can keep the safe distance from its boxes
-// (roadmap.hpp, static_pieces and pinned_pieces).
+// The pieces of the arm no path of a scenario can keep the safe distance from its obstacles
+// (roadmap.hpp, static_pieces and pinned_pieces): its boxes and its cell's shapes.
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 #include "bezga/collision/capsules.hpp"
+#include "bezga/collision/cell.hpp"
 #include "bezga/collision/obstacles.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/planning/roadmap.hpp"
@@ -21,7 +23,7 @@ Vector6d some_configuration() {
 }
 
 // One warning per link, from the tightest of its pinned pieces.
-std::vector<std::string> pin_warnings(const std::vector<Box>& boxes, const ArmCapsules& pieces,
+std::vector<std::string> pin_warnings(const roadmap::ObstacleNames& obstacles, const ArmCapsules& pieces,
                                       const std::array<roadmap::Pin, 2 * kJoints>& pins, double delta) {
   std::vector<std::string> out;
   for (int link = 0; link < kJoints; ++link) {
@@ -29,12 +31,36 @@ std::vector<std::string> pin_warnings(const std::vector<Box>& boxes, const ArmCa
     for (int c = 0; c < pieces.count; ++c)
       if (pieces.capsule[c].link == link && pins[c].box >= 0 && (!tightest || pins[c].clearance < tightest->clearance))
         tightest = &pins[c];
-    if (tightest) out.push_back(roadmap::pin_warning(link, *tightest, delta, boxes));
+    if (tightest) out.push_back(roadmap::pin_warning(link, *tightest, delta, obstacles));
   }
   return out;
 }
 
-// The pieces with an end no joint moves within delta of a box: `piece` marks them, and the
+// A fixed piece (or its fixed end) against the cell's shapes: pinned when the field's bound, what
+// the roadmap's check measures it by, is below delta (it could never pass the check); the
+// clearance said is the exact one (FCL), the obstacle index counts the boxes first.
+std::optional<roadmap::Pin> cell_pin(const Cell& cell, const Capsule& piece, bool fixed_a, bool fixed_b, double delta,
+                                     int box_count) {
+  double bound = 0;
+  CellClearance exact;
+  if (fixed_a && fixed_b) {
+    bound = cell.segment_bound(piece.a, piece.b, delta + piece.radius) - piece.radius;
+    ArmCapsules one;
+    one.capsule[0] = piece;
+    one.count = 1;
+    exact = cell.arm_clearance_exact(one);
+  } else {
+    const Eigen::Vector3d& end = fixed_a ? piece.a : piece.b;
+    bound = cell.point_bound(end.data()) - piece.radius;
+    exact = cell.point_distance(end);
+    exact.clearance -= piece.radius;
+  }
+  if (!(bound < delta) || exact.shape < 0) return std::nullopt;
+  return roadmap::Pin{box_count + exact.shape, exact.clearance,
+                      fixed_a && fixed_b ? roadmap::PinPlace::whole_piece : roadmap::PinPlace::base_axis_end};
+}
+
+// The pieces with an end no joint moves within delta of an obstacle: `piece` marks them, and the
 // result says why for each.
 std::array<roadmap::Pin, 2 * kJoints> static_pins(const Robot& robot, const Scenario& scenario,
                                                   std::array<bool, 2 * kJoints>& piece) {
@@ -57,6 +83,12 @@ std::array<roadmap::Pin, 2 * kJoints> static_pins(const Robot& robot, const Scen
         pins[c] = roadmap::Pin{static_cast<int>(k), d,
                                fixed_a && fixed_b ? roadmap::PinPlace::whole_piece : roadmap::PinPlace::base_axis_end};
       }
+    }
+    if (piece[c] || !(fixed_a || fixed_b) || !scenario.cell || scenario.cell->empty()) continue;
+    if (const auto pin =
+            cell_pin(*scenario.cell, x, fixed_a, fixed_b, scenario.safe_distance, static_cast<int>(boxes.size()))) {
+      piece[c] = true;
+      pins[c] = *pin;
     }
   }
   return pins;
@@ -118,11 +150,11 @@ PinnedPieces pinned_pieces(const Robot& robot, const Scenario& scenario) {
 
 PinnedPieces roadmap::pinned_pieces_at(const Robot& robot, const Scenario& scenario, const Eigen::Matrix3d& rotation) {
   PinnedPieces out;
-  if (scenario.obstacles.empty()) return out;
+  if (!has_obstacles(scenario)) return out;
   const ArmCapsules pieces = arm_capsules(robot, Vector6d::Zero());
   const std::array<roadmap::Pin, 2 * kJoints> pins = static_pins(robot, scenario, out.piece);
   for (int e = 0; e < 2; ++e) add_end_contacts(robot, scenario, rotation, e, pieces, out);
-  out.warnings = pin_warnings(scenario.obstacles, pieces, pins, scenario.safe_distance);
+  out.warnings = pin_warnings(scenario, pieces, pins, scenario.safe_distance);
   return out;
 }
 

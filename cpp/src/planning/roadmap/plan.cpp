@@ -54,7 +54,7 @@ roadmap::Verdict solvable(const roadmap::Query& q, const roadmap::CheckedPath& b
   r.arm_clearance = std::min(c.clearance, c.left_out.value);
   set_path(q, best.nodes, r);
   const roadmap::Corridor facts{r.branch, q.left_out_links(), r.clear, q.delta(), r.clearance, c.left_out};
-  return {VerdictCode::solvable, describe(facts, q.boxes())};
+  return {VerdictCode::solvable, describe(facts, q)};
 }
 
 // unresolved: corridors join A and B in the graph, but no path the search found passed the
@@ -65,7 +65,7 @@ roadmap::Verdict unresolved(const roadmap::Query& q, const roadmap::Searched& se
   set_path(q, last.nodes, r);
   const Eigen::Vector3d at = q.position(last.nodes[static_cast<std::size_t>(last.check.broken_edge)]);
   return {VerdictCode::unresolved,
-          describe(roadmap::Unresolved{h, searched.refused, last.configuration, at, roadmap::refusal(last.check)})};
+          describe(roadmap::Unresolved{h, searched.refused, last.configuration, at, roadmap::refusal(last.check)}, q)};
 }
 
 }  // namespace
@@ -97,7 +97,7 @@ RoadmapResult roadmap::plan_at_rotation(const Robot& robot, const Scenario& scen
   roadmap::Usable usable_a{}, usable_b{};
   for (int e = 0; e < 2; ++e)
     if (const auto facts = roadmap::end_facts(robot, q, rotation, e, e == 0 ? usable_a : usable_b))
-      return answer(facts->code, describe(*facts, q.boxes()));
+      return answer(facts->code, describe(*facts, q));
   // Every branch at an end clear of the boxes, but some moving link within delta on all of them.
   if (!pinned.end_contacts.empty())
     return answer(
@@ -105,9 +105,9 @@ RoadmapResult roadmap::plan_at_rotation(const Robot& robot, const Scenario& scen
         roadmap::describe_end_contacts(pinned.end_contacts, scenario));
   const std::vector<int> shared = roadmap::shared_configurations(usable_a, usable_b);
   if (shared.empty())
-    return answer(VerdictCode::no_shared_branch,
-                  roadmap::describe_no_shared_branch(usable_a, usable_b,
-                                                     roadmap::excluded_configurations(robot, q, shared), q.boxes()));
+    return answer(
+        VerdictCode::no_shared_branch,
+        roadmap::describe_no_shared_branch(usable_a, usable_b, roadmap::excluded_configurations(robot, q, shared), q));
 
   // The search: a path that passes the check, or refused paths only (nothing proved).
   const roadmap::Searched searched = roadmap::search_corridors(q, shared, options, scenario.points);
@@ -126,7 +126,7 @@ RoadmapResult roadmap::plan_at_rotation(const Robot& robot, const Scenario& scen
   const roadmap::Unsolvable facts =
       roadmap::diagnose(robot, q, shared, usable_a, usable_b, options.rate, h, r.expanded);
   const VerdictCode code = roadmap::unsolvable_code(facts, shared);
-  return answer(code, describe(code, facts, q.boxes()));
+  return answer(code, describe(code, facts, q));
 }
 
 RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const RoadmapOptions& options) {

@@ -47,10 +47,18 @@ std::string deg(double rad) { return detail::degrees(rad); }
 std::string vec3(const Eigen::Vector3d& v) {
   return "(" + three_digits(v.x()) + ", " + three_digits(v.y()) + ", " + three_digits(v.z()) + ")";
 }
-std::string box_name(const std::vector<Box>& boxes, int k) {
-  if (k >= static_cast<int>(boxes.size())) return "shape " + std::to_string(k - static_cast<int>(boxes.size()));
-  return "box " + std::to_string(k) + " " + vec3(boxes[k].min) + "-" + vec3(boxes[k].max);
+// Obstacle k: "box 0 (x, y, z)-(x, y, z)", or past the boxes the cell's shape as the status names
+// it (shape_label: "mesh 0 ('torus.stl')", "sphere 1").
+std::string box_name(const ObstacleNames& obstacles, int k) {
+  const std::vector<Box>& boxes = obstacles.boxes;
+  if (k < static_cast<int>(boxes.size()))
+    return "box " + std::to_string(k) + " " + vec3(boxes[k].min) + "-" + vec3(boxes[k].max);
+  const auto i = static_cast<std::size_t>(k) - boxes.size();
+  if (obstacles.cell && i < obstacles.cell->shapes().size()) return shape_label(obstacles.cell->shapes()[i], i);
+  return "obstacle " + std::to_string(k);
 }
+// "box" in a scene of boxes only (the words the roadmap has always used there), else "obstacle".
+const char* obstacle_word(const ObstacleNames& obstacles) { return obstacles.cell ? "obstacle" : "box"; }
 std::string link_name(int link) {
   if (link < 0) return "the tool";
   return link == 0 ? "link 1 (the base column)" : "link " + std::to_string(link + 1);
@@ -64,12 +72,13 @@ std::string joined(const std::vector<std::string>& parts, const char* separator)
 }
 
 // "the tool is inside box 0 ...", "link 3 penetrates box 0 ... by 0.031 m".
-std::string contact_phrase(const Clearance& contact, const std::vector<Box>& boxes) {
-  if (contact.link < 0) return "the tool is inside " + box_name(boxes, contact.box);
-  return link_name(contact.link) + " penetrates " + box_name(boxes, contact.box) + " by " + mm(-contact.value) + " m";
+std::string contact_phrase(const Clearance& contact, const ObstacleNames& obstacles) {
+  if (contact.link < 0) return "the tool is inside " + box_name(obstacles, contact.box);
+  return link_name(contact.link) + " penetrates " + box_name(obstacles, contact.box) + " by " + mm(-contact.value) +
+         " m";
 }
 
-std::string describe(const EndExclusion& x, const std::vector<Box>& boxes) {
+std::string describe(const EndExclusion& x, const ObstacleNames& obstacles) {
   const std::string end = end_letter(x.end);
   switch (x.why) {
     case EndExclusion::Why::out_of_reach:
@@ -80,17 +89,17 @@ std::string describe(const EndExclusion& x, const std::vector<Box>& boxes) {
              deg(x.breach->angle) + " deg on " + kBranchNames[x.breach->branch] + ", limits [" + deg(x.breach->lower) +
              ", " + deg(x.breach->upper) + "] deg)";
     case EndExclusion::Why::in_collision:
-      return "in collision at " + end + " on every valid branch (" + contact_phrase(x.contact, boxes) + ")";
+      return "in collision at " + end + " on every valid branch (" + contact_phrase(x.contact, obstacles) + ")";
   }
   return "";
 }
 
 // "front-down: in collision at A on every valid branch (...); back-up: outside the joint limits at B (...)".
-std::string describe(const std::vector<ExcludedConfiguration>& excluded, const std::vector<Box>& boxes) {
+std::string describe(const std::vector<ExcludedConfiguration>& excluded, const ObstacleNames& obstacles) {
   std::vector<std::string> parts;
   for (const ExcludedConfiguration& c : excluded) {
     std::vector<std::string> why;
-    for (const EndExclusion& x : c.ends) why.push_back(describe(x, boxes));
+    for (const EndExclusion& x : c.ends) why.push_back(describe(x, obstacles));
     parts.push_back(std::string(kArmConfigurationNames[c.configuration]) + ": " + joined(why, ", and "));
   }
   return joined(parts, "; ");
@@ -105,12 +114,12 @@ std::string describe(const Separation& s) {
          deg(s.lower + kTwoPi) + ") deg is excluded)";
 }
 
-const char* describe(Refusal cause) {
+std::string describe(Refusal cause, const ObstacleNames& obstacles) {
   switch (cause) {
     case Refusal::joint_step:
       return "a joint step over the limit";
     case Refusal::near_box:
-      return "too close to a box";
+      return std::string("too close to ") + (obstacles.cell ? "an obstacle" : "a box");
     case Refusal::no_valid_branch:
       return "no branch valid along it";
   }
@@ -119,7 +128,7 @@ const char* describe(Refusal cause) {
 
 }  // namespace
 
-std::string describe(const EndFacts& f, const std::vector<Box>& boxes) {
+std::string describe(const EndFacts& f, const ObstacleNames& obstacles) {
   const std::string end = std::string("the ") + end_name(f.end) + " " + vec3(f.point);
   switch (f.code) {
     case VerdictCode::start_out_of_reach:
@@ -134,7 +143,7 @@ std::string describe(const EndFacts& f, const std::vector<Box>& boxes) {
       return end + " is within reach, but no IK branch is within the joint limits (" + joined(parts, "; ") + ")";
     }
     default: {
-      std::string contact = contact_phrase(f.contact, boxes);
+      std::string contact = contact_phrase(f.contact, obstacles);
       if (f.deepest_link >= 0)
         contact += ", and " + link_name(f.deepest_link) + " penetrates it by " + mm(-f.deepest) + " m";
       return end + " is in collision on every valid branch: even on " + kBranchNames[f.branch] +
@@ -149,12 +158,11 @@ std::string describe_end_contacts(const std::vector<EndContact>& contacts, const
     std::vector<std::string> links;
     for (const EndContact& c : contacts) {
       if (c.end != e) continue;
-      links.push_back(link_name(c.link) +
-                      (c.clearance <= 0
-                           ? " overlaps "
-                           : " is within the safe distance " + three_digits(scenario.safe_distance) + " m of ") +
-                      box_name(scenario.obstacles, c.box) + " (clearance " + mm(c.clearance) +
-                      " m on the branch that keeps it farthest)");
+      links.push_back(
+          link_name(c.link) +
+          (c.clearance <= 0 ? " overlaps "
+                            : " is within the safe distance " + three_digits(scenario.safe_distance) + " m of ") +
+          box_name(scenario, c.box) + " (clearance " + mm(c.clearance) + " m on the branch that keeps it farthest)");
     }
     if (links.empty()) continue;
     ends.push_back(std::string("at ") + (e == 0 ? "the start " : "the goal ") +
@@ -168,7 +176,7 @@ std::string describe_end_contacts(const std::vector<EndContact>& contacts, const
 std::string describe_no_shared_branch(const std::array<bool, kBranches>& usable_a,
                                       const std::array<bool, kBranches>& usable_b,
                                       const std::vector<ExcludedConfiguration>& excluded,
-                                      const std::vector<Box>& boxes) {
+                                      const ObstacleNames& obstacles) {
   const auto list = [](const std::array<bool, kBranches>& usable) {
     std::vector<std::string> names;
     for (int b = 0; b < kBranches; ++b)
@@ -176,14 +184,14 @@ std::string describe_no_shared_branch(const std::array<bool, kBranches>& usable_
     return joined(names, ", ");
   };
   return "no arm configuration is valid (and clear) at both ends: at A only " + list(usable_a) + ", at B only " +
-         list(usable_b) + " (" + describe(excluded, boxes) + ")";
+         list(usable_b) + " (" + describe(excluded, obstacles) + ")";
 }
 
-std::string describe(VerdictCode code, const Unsolvable& f, const std::vector<Box>& boxes) {
+std::string describe(VerdictCode code, const Unsolvable& f, const ObstacleNames& obstacles) {
   std::vector<std::string> separated;
   for (const Separation& s : f.separated) separated.push_back(describe(s));
   const std::string kinematic = joined(separated, "; ");
-  const std::string excluded = describe(f.excluded, boxes);
+  const std::string excluded = describe(f.excluded, obstacles);
   const std::string at_the_ends =
       excluded.empty() ? "" : "; the other arm configurations are ruled out at the ends: " + excluded;
   const std::string resolution = three_digits(f.resolution);
@@ -191,18 +199,18 @@ std::string describe(VerdictCode code, const Unsolvable& f, const std::vector<Bo
     return "no continuous motion joins A and B at resolution " + resolution +
            " m on any arm configuration valid at both ends: " + kinematic + at_the_ends;
   std::vector<std::string> names;
-  for (int k : f.blocking) names.push_back(box_name(boxes, k));
+  for (int k : f.blocking) names.push_back(box_name(obstacles, k));
   return "the obstacles cut every corridor from A to B at resolution " + resolution + " m (closed by " +
-         (names.empty() ? std::string("the boxes") : joined(names, ", ")) + ")" +
+         (names.empty() ? std::string(obstacles.cell ? "the obstacles" : "the boxes") : joined(names, ", ")) + ")" +
          (kinematic.empty() ? "" : "; without them, " + kinematic) + at_the_ends;
 }
 
 // What the checked path keeps, in the terms its check measured: the tool and the pieces not
 // pinned, and apart from them the pinned links a joint moves (said to be left out, with how
 // close they come), so the claim never contradicts the warnings or an analysis of the whole arm.
-std::string describe(const Corridor& f, const std::vector<Box>& boxes) {
+std::string describe(const Corridor& f, const ObstacleNames& obstacles) {
   const std::string on = "a path on branch " + std::string(kBranchNames[f.branch]);
-  if (boxes.empty()) return on + " joins A and B (no boxes)";
+  if (obstacles.boxes.empty() && !obstacles.cell) return on + " joins A and B (no boxes)";
   const std::vector<int>& links = f.left_out_links;
   std::string measured = "the tool and the moving links";
   if (!links.empty()) {
@@ -211,32 +219,38 @@ std::string describe(const Corridor& f, const std::vector<Box>& boxes) {
       measured += (i == 0 ? "" : i + 1 == links.size() ? " and " : ", ") + link_name(links[i]);
   }
   const std::string delta = three_digits(f.delta);
-  std::string claim = f.clear ? on + " keeps " + measured + " at least " + delta +
-                                    " m from every box (smallest clearance " + mm(f.clearance) + " m)"
-                              : on + " keeps " + measured + " off every box, but no corridor keeps " + delta +
+  const std::string every = std::string("every ") + obstacle_word(obstacles);
+  std::string claim = f.clear ? on + " keeps " + measured + " at least " + delta + " m from " + every +
+                                    " (smallest clearance " + mm(f.clearance) + " m)"
+                              : on + " keeps " + measured + " off " + every + ", but no corridor keeps " + delta +
                                     " m: their smallest clearance is " + mm(f.clearance) + " m";
   if (!links.empty() && f.left_out.box >= 0)
-    claim +=
-        "; of the links left out (see the warnings), " + link_name(f.left_out.link) +
-        (f.left_out.value <= 0 ? " overlaps " + box_name(boxes, f.left_out.box) + " by " + mm(-f.left_out.value) + " m"
-                               : " comes within " + mm(f.left_out.value) + " m of " + box_name(boxes, f.left_out.box)) +
-        " along it";
+    claim += "; of the links left out (see the warnings), " + link_name(f.left_out.link) +
+             (f.left_out.value <= 0
+                  ? " overlaps " + box_name(obstacles, f.left_out.box) + " by " + mm(-f.left_out.value) + " m"
+                  : " comes within " + mm(f.left_out.value) + " m of " + box_name(obstacles, f.left_out.box)) +
+             " along it";
   return claim;
 }
 
-std::string describe(const Unresolved& f) {
+std::string describe(const Unresolved& f, const ObstacleNames& obstacles) {
   return "corridors join A and B at resolution " + three_digits(f.resolution) + " m, but none of the " +
          std::to_string(f.refused) + " paths the search found passed the executable check; the last broke on " +
          kArmConfigurationNames[f.configuration] + " near (" + mm(f.at.x()) + ", " + mm(f.at.y()) + ", " +
-         mm(f.at.z()) + ") m, " + describe(f.cause) + "; nothing is proved either way";
+         mm(f.at.z()) + ") m, " + describe(f.cause, obstacles) + "; nothing is proved either way";
 }
 
-std::string pin_warning(int link, const Pin& pin, double delta, const std::vector<Box>& boxes) {
+std::string pin_warning(int link, const Pin& pin, double delta, const ObstacleNames& obstacles) {
   const double d = pin.clearance;
   const char* where = pin.where == PinPlace::whole_piece ? ", which no joint moves"
                                                          : " at its end on the base axis, which no joint moves";
-  return box_name(boxes, pin.box) + (d <= 0 ? " overlaps " : " is within the safe distance of ") + link_name(link) +
-         where + " (clearance " + mm(d) + " m): whole-arm clearance >= " + three_digits(delta) +
+  // A shape's pin is decided on the cell's conservative bound: it may hold a piece whose exact
+  // clearance is just above delta, within the bound's slack.
+  const char* how = d <= 0      ? " overlaps "
+                    : d < delta ? " is within the safe distance of "
+                                : " is, by the cell's conservative distance bound, within the safe distance of ";
+  return box_name(obstacles, pin.box) + how + link_name(link) + where + " (clearance " + mm(d) +
+         " m): whole-arm clearance >= " + three_digits(delta) +
          " m is impossible there, so that link is left out of the clearance and the other links and the tool "
          "are kept clear";
 }

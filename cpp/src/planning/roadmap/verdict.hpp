@@ -11,12 +11,24 @@
 #include <string>
 #include <vector>
 
+#include "bezga/collision/cell.hpp"
 #include "bezga/collision/obstacles.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/planning/roadmap.hpp"
 #include "planning/roadmap/query.hpp"
 
 namespace bezga::roadmap {
+
+// What the reasons name obstacles from: the boxes ("box 0 (x, y, z)-(x, y, z)"), then the cell's
+// shapes (obstacle index boxes.size() + i is shape i, named by shape_label as the status names it:
+// "mesh 0 ('torus.stl')", "sphere 1", "point cloud 2").
+// Built implicitly from a query or a scenario, at the call that words a reason.
+struct ObstacleNames {
+  ObstacleNames(const Query& q) : boxes(q.boxes()), cell(q.cell()) {}
+  ObstacleNames(const Scenario& s) : boxes(s.obstacles), cell(s.cell && !s.cell->empty() ? s.cell.get() : nullptr) {}
+  const std::vector<Box>& boxes;
+  const Cell* cell;  // nullptr: no shape beyond the boxes
+};
 
 // A verdict: its code and the reason in words.
 struct Verdict {
@@ -100,7 +112,8 @@ struct Unresolved {
 // Where a statically pinned piece is fixed: the whole piece, or its end on the base axis.
 enum class PinPlace { whole_piece, base_axis_end };
 
-// Why one piece is pinned: the box it is nearest, its clearance there and where it is fixed.
+// Why one piece is pinned: the obstacle it is nearest (boxes, then shapes), its clearance there
+// and where it is fixed.
 struct Pin {
   int box = -1;
   double clearance = 0;
@@ -108,16 +121,16 @@ struct Pin {
 };
 
 // The reasons.
-std::string describe(const EndFacts& facts, const std::vector<Box>& boxes);
+std::string describe(const EndFacts& facts, const ObstacleNames& obstacles);
 std::string describe_end_contacts(const std::vector<EndContact>& contacts, const Scenario& scenario);
 std::string describe_no_shared_branch(const std::array<bool, kBranches>& usable_a,
                                       const std::array<bool, kBranches>& usable_b,
                                       const std::vector<ExcludedConfiguration>& excluded,
-                                      const std::vector<Box>& boxes);
-std::string describe(VerdictCode code, const Unsolvable& facts, const std::vector<Box>& boxes);
-std::string describe(const Corridor& facts, const std::vector<Box>& boxes);
-std::string describe(const Unresolved& facts);
+                                      const ObstacleNames& obstacles);
+std::string describe(VerdictCode code, const Unsolvable& facts, const ObstacleNames& obstacles);
+std::string describe(const Corridor& facts, const ObstacleNames& obstacles);
+std::string describe(const Unresolved& facts, const ObstacleNames& obstacles);
 // The warning for a link left out of the clearance, from its tightest pinned piece.
-std::string pin_warning(int link, const Pin& pin, double delta, const std::vector<Box>& boxes);
+std::string pin_warning(int link, const Pin& pin, double delta, const ObstacleNames& obstacles);
 
 }  // namespace bezga::roadmap
