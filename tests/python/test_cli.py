@@ -427,3 +427,21 @@ def test_survey_bad_input(tmp_path, capsys):
     assert_user_error(capsys, main(["survey", "--robot", str(bad), "--out", ""]), "unit", "dh")
     assert_user_error(capsys, main(["survey", "--points", "1", "--out", ""]), "bezga: error: --points: ")
     assert_user_error(capsys, main(["survey", "--start", "nan", "0", "0", "--out", ""]), "bezga: error: --start: ")
+
+
+def test_show_and_the_plan_line_name_each_shape_with_the_tools_clearance(tmp_path, capsys):
+    from bezga.commands.plan_summary import run_lines
+    from bezga.io.log import write_log
+
+    sphere = bezga.Sphere((0.15, 0.0, 0.62), 0.05)
+    box = bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6))
+    scene = bezga.Scenario(points=60, obstacles=[box, sphere])
+    ga = bezga.GAConfig(population=10, generations=3)
+    result = bezga.Planner(bezga.Robot.preset("paper-limited"), scene, ga).plan(3)
+    tool = float((np.linalg.norm(result.path - np.asarray(sphere.center), axis=1) - sphere.radius).min())  # closed form
+    log = write_log(tmp_path / "run.mcap", result, robot=bezga.Robot.preset("paper-limited"), scenario=scene, ga=ga)
+    assert main(["show", str(log)]) == 0
+    line = next(x for x in capsys.readouterr().out.splitlines() if x.startswith("obstacles"))
+    assert f"tool clearance box 0 {result.min_clearance[0]:.4f} m, sphere 0 {tool:.4f} m;" in line, line
+    head = run_lines("order 3", result)[0]
+    assert f"min clearance box 0 {result.min_clearance[0]:.3f}, sphere 0 {tool:.3f} m" in head, head

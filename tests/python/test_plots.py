@@ -405,3 +405,75 @@ def test_every_figure_of_a_log_says_its_results_status(tmp_path, drawn, status):
         for ax in fig.axes:
             if hasattr(ax, "get_zlim") and path.name != "run-line.png":  # the path figures
                 assert bool(lines_with(ax, r.path)) == (status != "infeasible"), path.name
+
+
+# -- shapes beyond boxes: drawn as the planner saw them ---------------------------------------------
+
+
+def grid_mesh(n: int, corner, size: float, name: str) -> bezga.Mesh:
+    """A flat square of 2 n^2 triangles: a table top of as many faces as a scanned fixture."""
+    u = np.linspace(0.0, size, n + 1)
+    x, y = np.meshgrid(u, u, indexing="ij")
+    vertices = np.column_stack([x.ravel(), y.ravel(), np.zeros(x.size)]) + np.asarray(corner, float)
+    k = np.arange(n * (n + 1)).reshape(n, n + 1)[:, :n].ravel()
+    triangles = np.vstack([np.column_stack([k, k + n + 1, k + 1]), np.column_stack([k + 1, k + n + 1, k + n + 2])])
+    return bezga.Mesh.from_triangles(vertices, triangles, name)
+
+
+def test_a_figure_of_shapes_draws_each_one(tmp_path, drawn):
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection, Path3DCollection, Poly3DCollection
+
+    from bezga.viz import scene3d
+
+    table = grid_mesh(60, (-0.3, -0.3, 0.0), 0.6, "table.stl")  # 7200 triangles: drawn decimated
+    fixture = grid_mesh(10, (0.2, 0.2, 0.2), 0.1, "fixture.stl")  # 200 triangles: drawn whole
+    cloud = bezga.PointCloud(np.random.default_rng(5).uniform(-0.2, 0.2, (10_000, 3)) + [0.0, 0.4, 0.6], 0.01)
+    sphere = bezga.Sphere((0.1, -0.2, 0.5), 0.05)
+    cylinder = bezga.Cylinder(0.04, 0.3, center=(-0.3, 0.2, 0.3))
+    plots.plot_path_3d({"order 2": result(3)}, tmp_path / "shapes.png", [sphere, cylinder, table, fixture, cloud])
+    ax = drawn[-1].axes[0]
+    faces = sorted(len(c.get_paths()) for c in ax.collections if isinstance(c, Poly3DCollection))
+    assert faces[0] == 200 and scene3d.MAX_DRAWN_TRIANGLES / 4 < faces[1] <= scene3d.MAX_DRAWN_TRIANGLES, faces
+    wires = [c for c in ax.collections if isinstance(c, Line3DCollection) and c.get_label() == "obstacle"]
+    assert len(wires) == 1 and len(wires[0].get_segments()) == 3 + 2 + 4  # three great circles; two rims, four sides
+    dots = [c for c in ax.collections if isinstance(c, Path3DCollection) and "point cloud" in c.get_label()]
+    assert len(dots) == 1 and len(dots[0].get_offsets()) == len(range(0, 10_000, 3))
+    labels = [c.get_label() for c in ax.collections]
+    assert f"mesh: table.stl (decimated: {faces[1]:,} of 7,200 triangles)" in labels and "mesh: fixture.stl" in labels
+    assert "point cloud, radius 0.01 m (3,334 of 10,000 points drawn)" in labels
+    assert_png(tmp_path / "shapes.png")
+
+
+def test_a_decimated_mesh_keeps_its_surface():
+    from bezga.viz import scene3d
+
+    table = grid_mesh(60, (-0.3, -0.3, 0.0), 0.6, "table.stl")
+    faces = scene3d.decimated(table.vertices, table.triangles, 3000)
+    assert 500 < len(faces) <= 3000
+    area = 0.5 * np.linalg.norm(np.cross(faces[:, 1] - faces[:, 0], faces[:, 2] - faces[:, 0]), axis=1).sum()
+    assert area == pytest.approx(0.6 * 0.6, rel=0.1)  # the whole table top, no stripes or holes
+    assert np.all(faces.min(axis=(0, 1)) >= table.vertices.min(axis=0) - 1e-12)  # within the mesh's bounds
+    assert np.all(faces.max(axis=(0, 1)) <= table.vertices.max(axis=0) + 1e-12)
+
+
+def test_the_path_is_red_where_it_comes_within_delta_of_a_shape(tmp_path, drawn):
+    r = result(4, 2)
+    path = np.asarray(r.path)
+    centre, radius, delta = path[len(path) // 2] + [0.0, 0.0, 0.06], 0.03, 0.05
+    sphere = bezga.Sphere(tuple(centre), radius)
+    near = int((np.linalg.norm(path - centre, axis=1) - radius <= delta).sum())  # the sphere's closed form, here
+    assert 0 < near < len(path)
+    plots.plot_avoidance(r, r, sphere, delta, tmp_path / "near.png")
+    ax = drawn[-1].axes[0]
+    labels = [line.get_label() for line in ax.lines]
+    assert f"within δ = 0.05 m of an obstacle ({near} points)" in labels, labels
+    least = float((np.linalg.norm(path - centre, axis=1) - radius).min())
+    assert f"min distance: {least:.3f} (sphere 0) m" in figure_text(drawn[-1])
+
+
+def test_a_box_only_figure_keeps_its_words(tmp_path, drawn):
+    r = result(4, 2, boxes=BOXES[:1])
+    plots.plot_avoidance(r, r, BOXES[0], 0.05, tmp_path / "box.png")
+    ax = drawn[-1].axes[0]
+    assert any(line.get_label().startswith("within δ = 0.05 m of a box (") for line in ax.lines)
+    assert "min distance to box: " in figure_text(drawn[-1])

@@ -6,6 +6,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ..experiments.paper_results import SEED_ROBOTS, SEED_SMOOTHNESS_RAD
+from ..obstacle_distance import shape_clearances
 from ..report.tables import (
     box_text,
     clearance_text,
@@ -45,7 +46,11 @@ def run_lines(label: str, result: PlanResult, trajectory=None, files=()) -> list
         plural(result.switches, "switch", "switches"),
         f"{plural(result.gaps, 'point')} with none",
     ]
-    if len(result.min_clearance):
+    shapes = [] if result.scenario is None else shape_clearances(result.path, result.scenario.obstacles)
+    if shapes:  # each obstacle named: the boxes' from the result, the shapes' exact from the core's cell
+        named = [(f"box {k}", c) for k, c in enumerate(result.min_clearance)] + shapes
+        measures.append("min clearance " + ", ".join(f"{name} {c:.3f}" for name, c in named) + " m")
+    elif len(result.min_clearance):
         measures.append("min clearance " + ", ".join(f"{c:.3f}" for c in result.min_clearance) + " m")
     if trajectory is not None:
         written = f" written to {' and '.join(files)}" if files else ""
@@ -54,6 +59,10 @@ def run_lines(label: str, result: PlanResult, trajectory=None, files=()) -> list
         outcome = f"no trajectory file (status {result.status}: only an executable path gets one)"
     head = f"{label}: {status_text(result)}{interrupted(result)}"
     return [f"{head}; {', '.join(measures)}; {outcome}"] + [f"  warning: {w}" for w in result.warnings]
+
+
+def _boxes_named(r: PlanResult) -> str:
+    return ", ".join(f"box {k} {c:.3f}" + (" (enters)" if c <= 0 else "") for k, c in enumerate(r.min_clearance))
 
 
 def plan_summary(
@@ -108,7 +117,10 @@ def plan_summary(
     for label, r in [("1 (straight line)", straight)] + [(str(o), r) for o, r in results.items()]:
         row = result_row(label, None, r, status=True)
         if s.obstacles:
-            row += f" {clearance_text(r)} | {r.points_near_obstacles} |"
+            shapes = shape_clearances(r.path, s.obstacles)
+            extra = ", ".join(f"{name} {c:.3f}" + (" (enters)" if c <= 0 else "") for name, c in shapes)
+            text = clearance_text(r) if not shapes else ", ".join(t for t in (_boxes_named(r), extra) if t)
+            row += f" {text} | {r.points_near_obstacles} |"
         lines.append(row)
     lines += [
         "",

@@ -2,7 +2,7 @@
 
 Top: the arm in 3D as sticks (the D-H chain: each link's frame origin, the end of its offset d along z,
 the next origin; joints as dots) inside translucent capsules, the ones the core checks
-(bezga.arm_geometry: each a cylinder with a sphere at either end), the boxes and the tool path,
+(bezga.arm_geometry: each a cylinder with a sphere at either end), the obstacles (scene3d.draw_obstacles) and the tool path,
 the part already travelled drawn solid. Bottom: the six joint angles against time with a moving cursor.
 Frames are evenly spaced in trajectory time at ``fps`` per second, so the video plays in real time:
 ``frame_count(duration, fps)`` of them. GIF through Pillow; MP4 through ffmpeg, refused when it is missing.
@@ -18,7 +18,7 @@ import numpy as np
 from ..arm_geometry import arm_capsules
 from ..io.files import write_atomic_by_name
 from ..io.log import read_log_bundle, read_trajectory
-from .scene3d import as_boxes
+from .scene3d import draw_obstacles, obstacle_extent
 
 __all__ = ["DEFAULT_FPS", "MAX_FPS", "MIN_FPS", "animate_log", "frame_count"]
 
@@ -100,17 +100,6 @@ def _chain(frames: np.ndarray, d) -> np.ndarray:
     return chain
 
 
-def _box_edges(lo, hi):
-    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
-    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
-    return [
-        (corners[i], corners[j])
-        for i in range(8)
-        for j in range(i + 1, 8)
-        if np.count_nonzero(corners[i] != corners[j]) == 1
-    ]
-
-
 def _sparse_ticks(ax) -> None:
     """At most four ticks per axis with short labels: at this figure size, matplotlib's default of
     about eight, printed as -0.25, -0.20, …, run into each other along x and y."""
@@ -181,7 +170,7 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     # Fixed limits around everything the video shows, equal aspect.
     cloud = np.vstack(
         [chain.reshape(-1, 3), capsules.ends.reshape(-1, 3), tool_path]
-        + [np.array(e) for box in as_boxes(scenario.obstacles) for e in _box_edges(box.min, box.max)]
+        + [np.asarray(e, float).reshape(-1, 3) for e in obstacle_extent(scenario.obstacles, 0.0)]
     )
     centre = (cloud.max(axis=0) + cloud.min(axis=0)) / 2
     half = (cloud.max(axis=0) - cloud.min(axis=0)).max() / 2 + max(capsules.radius, default=0.0) + 0.02
@@ -193,16 +182,7 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
     ax.view_init(elev=22, azim=-55)
-    if as_boxes(scenario.obstacles):  # one artist for every edge of every box (shapes are not drawn here)
-        from mpl_toolkits.mplot3d.art3d import Line3DCollection
-
-        ax.add_collection3d(
-            Line3DCollection(
-                [np.array(e) for box in as_boxes(scenario.obstacles) for e in _box_edges(box.min, box.max)],
-                colors="#8d2a2a",
-                linewidths=1.2,
-            )
-        )
+    draw_obstacles(ax, scenario.obstacles, 0.0)  # boxes, spheres, cylinders, meshes, point clouds
     ax.plot(*tool_path.T, color="#00b8d4", lw=1.0, alpha=0.5)
     (travelled,) = ax.plot([], [], [], color="#00b8d4", lw=2.2)
     (sticks,) = ax.plot([], [], [], color="#333333", lw=2.5, marker="o", ms=4, mfc="#222222")

@@ -14,7 +14,7 @@ from .common import is_drawn, status_title, wrap
 from .configurations import plot_availability, plot_fitness_and_availability
 from .joints import plot_joint_angles
 from .paths import plot_line_3d, plot_path_3d
-from .scene3d import as_boxes, box_corners, control_polygon, draw_clearance, draw_no_path, frame_3d
+from .scene3d import control_polygon, draw_clearance, draw_no_path, frame_3d, obstacle_extent
 
 
 def plot_log(log_path, out_dir) -> list[Path]:
@@ -61,13 +61,12 @@ def plot_log(log_path, out_dir) -> list[Path]:
     if scenario.obstacles:
         fig = Figure(figsize=(9.5, 8), layout="constrained")
         ax = fig.add_subplot(projection="3d")
-        boxes = as_boxes(scenario.obstacles)  # the figure draws boxes; other shapes are in the log's scene
-        extent = box_corners(boxes, scenario.safe_distance)
+        extent = obstacle_extent(scenario.obstacles, scenario.safe_distance)
         if is_drawn(result):
-            draw_clearance(ax, result, boxes, scenario.safe_distance)
+            draw_clearance(ax, result, scenario.obstacles, scenario.safe_distance)
             extent += [np.asarray(result.path, float), control_polygon(result)]
         else:
-            draw_no_path(ax, result, boxes, scenario.safe_distance)
+            draw_no_path(ax, result, scenario.obstacles, scenario.safe_distance)
         frame_3d(ax, *extent)
         ax.legend(loc="upper left", fontsize=8)
         ax.set_title(wrap(f"the path near the obstacles, {run} ({source})", 90))

@@ -11,7 +11,6 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from ..result import PlanResult
-from ..scenario import Box
 from ..survey import Survey
 from . import common
 from .common import (
@@ -28,14 +27,14 @@ from .common import (
     wrap,
 )
 from .scene3d import (
-    as_boxes,
-    box_corners,
+    as_obstacles,
     control_polygon,
-    draw_boxes,
     draw_clearance,
     draw_no_path,
+    draw_obstacles,
     frame_3d,
     mark_ends,
+    obstacle_extent,
 )
 
 
@@ -76,7 +75,8 @@ def plot_path_3d(
     safe_distance: float = 0.05,
     title: str = "End-effector paths (Bézier curves found by the GA)",
 ) -> Path:
-    """Figures 6a-8a: the paths in 3D with control polygon and control points; boxes as wireframes.
+    """Figures 6a-8a: the paths in 3D with control polygon and control points; the obstacles as
+    scene3d.draw_obstacles draws them.
 
     Control points that coincide (the GA's genes at their bounds often do) get one label naming them
     all. An infeasible result's path is not drawn; the title says so.
@@ -130,13 +130,14 @@ def plot_path_pairs(
 def plot_avoidance(
     before: PlanResult,
     after: PlanResult,
-    box: Box,
+    box,
     safe_distance: float,
     out,
     title: str = "Obstacle avoidance",
     names: tuple[str, str] = ("(a) before", "(b) after"),
 ) -> Path:
     """Figures 9, 11, 13: the path before (a) and after (b) avoidance; the stretch within delta of the box in red.
+    ``box``: the obstacle (a Box, a shape) or a sequence of them.
 
     Each panel's title gives its result's status where it has one; an infeasible result's panel
     draws the box and no path (status_note).
@@ -146,14 +147,14 @@ def plot_avoidance(
     extent = (
         [np.asarray(r.path, float) for r in drawn]
         + [control_polygon(r) for r in drawn]
-        + box_corners([box], safe_distance)
+        + obstacle_extent(box, safe_distance)
     )
     for column, (name, result) in enumerate(zip(names, (before, after)), start=1):
         ax = fig.add_subplot(1, 2, column, projection="3d")
         if is_drawn(result):
-            draw_clearance(ax, result, [box], safe_distance)
+            draw_clearance(ax, result, box, safe_distance)
         else:
-            draw_no_path(ax, result, [box], safe_distance)
+            draw_no_path(ax, result, box, safe_distance)
         frame_3d(ax, *extent)
         heading = f"{name}: order {result.order}{status_title(result)}"
         long = len(heading) > 140  # a reason that names every configuration: smaller, so the panel keeps its room
@@ -196,12 +197,12 @@ def _missing_text(result: PlanResult) -> str:
 
 
 def _path_figure(series: list[_PathSeries], key: list, out, obstacles, safe_distance: float, title: str) -> Path:
-    boxes = as_boxes(obstacles)
+    obstacles = as_obstacles(obstacles)
     fig = Figure(figsize=(9.5, 8.4), layout="constrained")
     ax = fig.add_subplot(projection="3d")
     drawn = [s for s in series if s.drawn]
     clouds = [np.asarray(s.result.path, float) for s in drawn] + [control_polygon(s.result) for s in drawn]
-    clouds += box_corners(boxes, safe_distance)
+    clouds += obstacle_extent(obstacles, safe_distance)
     # Paths often run together (a curve along the straight line): the widest line first, so that
     # each shows around the next.
     for s in sorted(drawn, key=lambda s: -s.width):
@@ -215,7 +216,7 @@ def _path_figure(series: list[_PathSeries], key: list, out, obstacles, safe_dist
         if missing.any():
             ax.scatter(*path[missing].T, s=10, color=MISSING_COLOUR, depthshade=False)
     _label_control_points(ax, drawn, clouds)
-    draw_boxes(ax, boxes, safe_distance)
+    draw_obstacles(ax, obstacles, safe_distance)
     if drawn:
         mark_ends(ax, clouds[0])
     frame_3d(ax, *clouds)
@@ -234,7 +235,7 @@ def _path_figure(series: list[_PathSeries], key: list, out, obstacles, safe_dist
     ]
     if any((~np.asarray(s.result.available, bool).any(axis=1)).any() for s in drawn):
         key.append(Line2D([], [], color=MISSING_COLOUR, ls="", marker="o", ms=4, label="point with no configuration"))
-    handles, _ = ax.get_legend_handles_labels()  # the boxes
+    handles, _ = ax.get_legend_handles_labels()  # the obstacles
     ax.legend(handles=key + handles, loc="upper left", fontsize=8)
     notes = [
         wrap(

@@ -11,6 +11,7 @@ This module gathers their public names.
 
 from __future__ import annotations
 
+from ..obstacle_distance import distance_to_box
 from .common import (
     AVAILABLE_COLOUR,
     BOX_COLOUR,
@@ -26,7 +27,6 @@ from .configurations import plot_availability, plot_fitness, plot_fitness_and_av
 from .joints import plot_branch_joint_angles, plot_joint_angles
 from .log_figures import plot_log
 from .paths import control_point_labels, plot_avoidance, plot_line_3d, plot_path_3d, plot_path_pairs
-from .scene3d import distance_to_box
 
 __all__ = [
     "AVAILABLE_COLOUR",

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ...obstacle_distance import shape_clearances
 from ...report.text import orientation_freedom, plural, status_text, vector
 from ..files import printable
 from .format import CHANNELS
@@ -38,9 +39,9 @@ def summarise_log(path) -> str:
         f" ({'feasible' if r.feasible else 'not feasible'})",
     ]
     if s.obstacles:
-        clearance = ", ".join(
-            f"box {i} {c:.4f} m" + (" (enters)" if c <= 0 else "") for i, c in enumerate(r.min_clearance)
-        )  # boxes 0-based, as in the reasons and warnings
+        named = [(f"box {i}", c) for i, c in enumerate(r.min_clearance)]  # 0-based, as in the reasons and warnings
+        named += shape_clearances(r.path, s.obstacles)  # the other shapes, named as the status names them
+        clearance = ", ".join(f"{name} {c:.4f} m" + (" (enters)" if c <= 0 else "") for name, c in named)
         lines.append(
             f"obstacles    {len(s.obstacles)}, safe distance {s.safe_distance:g} m; tool clearance {clearance}; "
             f"{plural(r.points_near_obstacles, 'point')} within the safe distance"
