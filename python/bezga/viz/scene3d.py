@@ -28,7 +28,7 @@ def draw_clearance(ax, result: PlanResult, obstacles, safe_distance: float) -> N
     path = np.asarray(result.path, float)
     obstacles = as_obstacles(obstacles)
     distance, names = obstacle_distances(path, obstacles)
-    near = (distance <= safe_distance).any(axis=0) if len(names) else np.zeros(len(path), bool)
+    near: np.ndarray = np.asarray((distance <= safe_distance).any(axis=0)) if len(names) else np.zeros(len(path), bool)
     clearance = [float(np.nanmin(d)) if np.isfinite(d).any() else np.nan for d in distance]
     ax.plot(*_keep(path, ~near).T, color=AVAILABLE_COLOUR, lw=2.2, label=f"path (order {result.order})")
     only_boxes = all(isinstance(o, Box) for o in obstacles)
