@@ -265,8 +265,10 @@ class Robot:
     @classmethod
     def from_dict(cls, table: dict, where: str = "robot", base_dir=None) -> Robot:
         """A robot from a TOML-style table (see examples/robots/*.toml): a D-H table (``dh``), the OPW
-        form (``opw``) or a URDF file (``urdf``, relative to ``base_dir``), with optional signs, base,
-        tool, speeds and link radii."""
+        form (``opw``) or a URDF file (``urdf``, relative to ``base_dir``, with optional ``package_dirs``,
+        ``srdf`` and ``missing_meshes`` as ``from_urdf`` takes them), with optional signs, base, tool,
+        speeds and link radii, and the geometry keys ``to_dict`` writes (``link_meshes``, ``tool_mesh``,
+        ``allowed_collisions``, ``link_names``)."""
         errors = robot_table_errors(table, where)
         if errors:
             raise ValueError("; ".join(errors))

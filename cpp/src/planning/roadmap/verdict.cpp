@@ -49,7 +49,7 @@ std::string vec3(const Eigen::Vector3d& v) {
 }
 // Obstacle k: "box 0 (x, y, z)-(x, y, z)", or past the boxes the cell's shape as the status names
 // it (shape_label: "mesh 0 ('torus.stl')", "sphere 1").
-std::string box_name(const ObstacleNames& obstacles, int k) {
+std::string obstacle_name(const ObstacleNames& obstacles, int k) {
   const std::vector<Box>& boxes = obstacles.boxes;
   if (k < static_cast<int>(boxes.size()))
     return "box " + std::to_string(k) + " " + vec3(boxes[k].min) + "-" + vec3(boxes[k].max);
@@ -73,9 +73,9 @@ std::string joined(const std::vector<std::string>& parts, const char* separator)
 
 // "the tool is inside box 0 ...", "link 3 penetrates box 0 ... by 0.031 m".
 std::string contact_phrase(const Clearance& contact, const ObstacleNames& obstacles) {
-  if (contact.link < 0) return "the tool is inside " + box_name(obstacles, contact.box);
-  return link_name(contact.link) + " penetrates " + box_name(obstacles, contact.box) + " by " + mm(-contact.value) +
-         " m";
+  if (contact.link < 0) return "the tool is inside " + obstacle_name(obstacles, contact.box);
+  return link_name(contact.link) + " penetrates " + obstacle_name(obstacles, contact.box) + " by " +
+         mm(-contact.value) + " m";
 }
 
 std::string describe(const EndExclusion& x, const ObstacleNames& obstacles) {
@@ -158,11 +158,12 @@ std::string describe_end_contacts(const std::vector<EndContact>& contacts, const
     std::vector<std::string> links;
     for (const EndContact& c : contacts) {
       if (c.end != e) continue;
-      links.push_back(
-          link_name(c.link) +
-          (c.clearance <= 0 ? " overlaps "
-                            : " is within the safe distance " + three_digits(scenario.safe_distance) + " m of ") +
-          box_name(scenario, c.box) + " (clearance " + mm(c.clearance) + " m on the branch that keeps it farthest)");
+      links.push_back(link_name(c.link) +
+                      (c.clearance <= 0
+                           ? " overlaps "
+                           : " is within the safe distance " + three_digits(scenario.safe_distance) + " m of ") +
+                      obstacle_name(scenario, c.box) + " (clearance " + mm(c.clearance) +
+                      " m on the branch that keeps it farthest)");
     }
     if (links.empty()) continue;
     ends.push_back(std::string("at ") + (e == 0 ? "the start " : "the goal ") +
@@ -199,7 +200,7 @@ std::string describe(VerdictCode code, const Unsolvable& f, const ObstacleNames&
     return "no continuous motion joins A and B at resolution " + resolution +
            " m on any arm configuration valid at both ends: " + kinematic + at_the_ends;
   std::vector<std::string> names;
-  for (int k : f.blocking) names.push_back(box_name(obstacles, k));
+  for (int k : f.blocking) names.push_back(obstacle_name(obstacles, k));
   return "the obstacles cut every corridor from A to B at resolution " + resolution + " m (closed by " +
          (names.empty() ? std::string(obstacles.cell ? "the obstacles" : "the boxes") : joined(names, ", ")) + ")" +
          (kinematic.empty() ? "" : "; without them, " + kinematic) + at_the_ends;
@@ -227,8 +228,8 @@ std::string describe(const Corridor& f, const ObstacleNames& obstacles) {
   if (!links.empty() && f.left_out.box >= 0)
     claim += "; of the links left out (see the warnings), " + link_name(f.left_out.link) +
              (f.left_out.value <= 0
-                  ? " overlaps " + box_name(obstacles, f.left_out.box) + " by " + mm(-f.left_out.value) + " m"
-                  : " comes within " + mm(f.left_out.value) + " m of " + box_name(obstacles, f.left_out.box)) +
+                  ? " overlaps " + obstacle_name(obstacles, f.left_out.box) + " by " + mm(-f.left_out.value) + " m"
+                  : " comes within " + mm(f.left_out.value) + " m of " + obstacle_name(obstacles, f.left_out.box)) +
              " along it";
   return claim;
 }
@@ -249,7 +250,7 @@ std::string pin_warning(int link, const Pin& pin, double delta, const ObstacleNa
   const char* how = d <= 0      ? " overlaps "
                     : d < delta ? " is within the safe distance of "
                                 : " is, by the cell's conservative distance bound, within the safe distance of ";
-  return box_name(obstacles, pin.box) + how + link_name(link) + where + " (clearance " + mm(d) +
+  return obstacle_name(obstacles, pin.box) + how + link_name(link) + where + " (clearance " + mm(d) +
          " m): whole-arm clearance >= " + three_digits(delta) +
          " m is impossible there, so that link is left out of the clearance and the other links and the tool "
          "are kept clear";
