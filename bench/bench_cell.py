@@ -1,25 +1,31 @@
 #!/usr/bin/env python3
 """The cell benchmark: meshes of >= 100 000 triangles and a point cloud of 10^5 points around the
-ABB IRB 2400 against the same cell as boxes (docs/cell.md).
+ABB IRB 2400 with its own collision meshes, against the same cell as boxes (docs/cell.md).
 
-    taskset -c 0 env OMP_NUM_THREADS=1 .venv/bin/python bench/bench_cell.py
+    taskset -c 0 env OMP_NUM_THREADS=1 .venv/bin/python bench/bench_cell.py [--queries 10]
 
-The cell, generated here: a table (a box whose faces are fine grids), a fixture on it (a torus),
-a fence of four panels around the arm, and a scanned back wall (10^5 points, radius 1 cm). The
-box-only cell has one box per object: the table, the fixture's bounding box, each panel and the
-wall. Per query (start and goal above the table, tool pointing down): bezga.roadmap, then
+The robot: examples/robots/ros-industrial/'s irb2400.urdf through Robot.from_urdf with its package
+folder, so every link is its collision STL mesh (the planners' loops see the capsules fitted to
+it, the final check the meshes; docs/robot-geometry.md). The cell, generated here: a table (a box
+whose faces are fine grids), a fixture on it (a torus), a fence of four panels around the arm, and a
+scanned back wall (10^5 points, radius 1 cm). The box-only cell has one box per object, each
+holding its object: the table, the fixture's bounding box, each panel and the wall. Per query
+(start and goal above the table, tool pointing down): bezga.roadmap, then
 Planner(objective="executable", one thread).plan(3), timed together; the median over the queries
 for each cell (the roadmap's grid built once before, untimed), and the time to build the cell's
-distance structure (once per scene). Prints a
-markdown table for bench/RESULTS.md.
+distance structure (once per scene). Per query it also times, at a few of the path's joint vectors,
+what the final check measures exactly at every path sample (FCL: the link meshes against the
+boxes, the fitted capsules against the other shapes). Prints one line per query and a markdown table for bench/RESULTS.md.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -28,7 +34,8 @@ import bezga
 from bezga.obstacles import core_cell
 
 ROOT = Path(__file__).resolve().parents[1]
-URDF = ROOT / "examples/robots/ros-industrial/abb_irb2400_support/urdf/irb2400.urdf"
+PACKAGES = ROOT / "examples" / "robots" / "ros-industrial"
+URDF = PACKAGES / "abb_irb2400_support" / "urdf" / "irb2400.urdf"
 
 
 def grid_box(lo, hi, n: int):
@@ -67,8 +74,9 @@ def torus(centre, major: float, minor: float, n: int, m: int):
     return vertices, np.array(triangles)
 
 
-def cell_objects():
-    """(mesh obstacles, point cloud, the same objects as boxes)."""
+def cell_objects(grid: int = 40, torus_quads: tuple[int, int] = (250, 100), cloud_points: int = 100_000):
+    """(mesh obstacles, point cloud, the same objects as boxes): each box face a grid x grid mesh,
+    the torus torus_quads quads around and across, the wall cloud_points points."""
     table_lo, table_hi = (0.7, -0.6, 0.0), (1.3, 0.6, 0.35)
     torus_centre, major, minor = (1.0, 0.0, 0.42), 0.12, 0.05
     panels = [
@@ -77,11 +85,12 @@ def cell_objects():
         ((-2.0, 2.0, 0.0), (2.0, 2.05, 1.5)),
         ((-2.0, -2.05, 0.0), (2.0, -2.0, 1.5)),
     ]
-    meshes = [bezga.Mesh.from_triangles(*grid_box(table_lo, table_hi, 40), "table")]
-    meshes.append(bezga.Mesh.from_triangles(*torus(torus_centre, major, minor, 250, 100), "fixture"))
-    meshes += [bezga.Mesh.from_triangles(*grid_box(lo, hi, 40), f"fence {k}") for k, (lo, hi) in enumerate(panels)]
+    meshes = [bezga.Mesh.from_triangles(*grid_box(table_lo, table_hi, grid), "table")]
+    meshes.append(bezga.Mesh.from_triangles(*torus(torus_centre, major, minor, *torus_quads), "fixture"))
+    meshes += [bezga.Mesh.from_triangles(*grid_box(lo, hi, grid), f"fence {k}") for k, (lo, hi) in enumerate(panels)]
     rng = np.random.default_rng(0)
-    wall = np.column_stack([np.full(100_000, -1.2), rng.uniform(-1.0, 1.0, 100_000), rng.uniform(0.0, 2.0, 100_000)])
+    n = cloud_points
+    wall = np.column_stack([np.full(n, -1.2), rng.uniform(-1.0, 1.0, n), rng.uniform(0.0, 2.0, n)])
     cloud = bezga.PointCloud(wall, 0.01)
     fixture_box = bezga.Box(
         tuple(np.asarray(torus_centre) - (major + minor, major + minor, minor)),
@@ -103,9 +112,28 @@ def queries(count: int):
     return out
 
 
-def run(robot, obstacles, pairs, args) -> list[float]:
-    seconds = []
-    for start, goal in pairs:
+@dataclass
+class Answer:
+    status: str
+    clearance: float  # m, the result's (exact) clearance
+    seconds: float  # roadmap + plan
+    exact_seconds: float  # the final check's exact distance per path sample (FCL), NaN when not measured
+
+
+def measure(robot, q, obstacles) -> None:
+    """What the final check measures exactly at each path sample: the links' meshes against the
+    boxes (robot.clearance), the links' fitted capsules against the other shapes (FCL; docs/cell.md)."""
+    boxes = [o for o in obstacles if isinstance(o, bezga.Box)]
+    shapes = [o for o in obstacles if not isinstance(o, bezga.Box)]
+    if boxes:
+        robot.clearance(q, boxes)
+    if shapes:
+        robot.arm_clearance(q, shapes)
+
+
+def run(robot, obstacles, pairs, args, label: str) -> list[Answer]:
+    answers = []
+    for k, (start, goal) in enumerate(pairs):
         scene = bezga.Scenario(start, goal, rpy=(math.pi, 0.0, 0.0), points=args.points, obstacles=obstacles)
         ga = bezga.GAConfig(
             objective="executable", population=args.population, generations=args.generations, seed=0, threads=1
@@ -113,43 +141,73 @@ def run(robot, obstacles, pairs, args) -> list[float]:
         t0 = time.perf_counter()
         bezga.roadmap(robot, scene)
         result = bezga.Planner(robot, scene, ga).plan(3)
-        seconds.append(time.perf_counter() - t0)
-        print(f"  {start} -> {goal}: {result.status} ({seconds[-1] * 1e3:.0f} ms)", flush=True)
-    return seconds
+        seconds = time.perf_counter() - t0
+        exact = math.nan
+        angles = result.joint_angles[np.isfinite(result.joint_angles).all(axis=1)]
+        if args.exact_samples > 0 and len(angles):
+            sample = angles[np.linspace(0, len(angles) - 1, min(args.exact_samples, len(angles))).astype(int)]
+            t0 = time.perf_counter()
+            measure(robot, sample, obstacles)
+            exact = (time.perf_counter() - t0) / len(sample)
+        answers.append(Answer(result.status, result.clearance, seconds, exact))
+        print(
+            f"  {label} query {k}: {result.status}, clearance {result.clearance:.3f} m, {seconds * 1e3:.0f} ms"
+            + (f", exact distance {exact * 1e3:.1f} ms per sample" if math.isfinite(exact) else ""),
+            flush=True,
+        )
+    return answers
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--queries", type=int, default=8)
+    parser.add_argument("--queries", type=int, default=10)
     parser.add_argument("--points", type=int, default=500)
     parser.add_argument("--population", type=int, default=40)
     parser.add_argument("--generations", type=int, default=30)
+    parser.add_argument(
+        "--exact-samples", type=int, default=5, help="path samples per query whose exact distance is timed (0: none)"
+    )
+    parser.add_argument("--grid", type=int, default=40, help="quads along each edge of a box's faces")
+    parser.add_argument("--torus", type=int, nargs=2, default=(250, 100), help="the fixture's quads around, across")
+    parser.add_argument("--cloud", type=int, default=100_000, help="points in the wall's cloud")
     args = parser.parse_args()
-    robot = bezga.Robot.from_urdf(URDF)
-    meshes, cloud, boxes = cell_objects()
+    robot = bezga.Robot.from_urdf(URDF, package_dirs=[PACKAGES])
+    meshes, cloud, boxes = cell_objects(args.grid, tuple(args.torus), args.cloud)
     shapes = (*meshes, cloud)
     t0 = time.perf_counter()
     cell = core_cell(shapes, 0.05)
     build = time.perf_counter() - t0
     print(
         f"cell: {cell.triangle_count:,} triangles, {cell.point_count:,} points, grid {cell.grid_size} "
-        f"at {cell.resolution} m, built in {build:.2f} s"
+        f"at {cell.resolution} m, built in {build:.2f} s; load average {os.getloadavg()[0]:.1f}"
     )
     pairs = queries(args.queries)
     # The roadmap's grid (per robot and tool rotation) is built once and cached: build it untimed.
     bezga.roadmap(robot, bezga.Scenario(*pairs[0], rpy=(math.pi, 0.0, 0.0), points=args.points))
-    print("boxes only:")
-    box_times = run(robot, boxes, pairs, args)
-    print("meshes and point cloud:")
-    cell_times = run(robot, shapes, pairs, args)
-    box_median, cell_median = statistics.median(box_times), statistics.median(cell_times)
+    box_answers = run(robot, boxes, pairs, args, "boxes")
+    cell_answers = run(robot, shapes, pairs, args, "cell")
+    box_median = statistics.median(a.seconds for a in box_answers)
+    cell_median = statistics.median(a.seconds for a in cell_answers)
+    exact = [a.exact_seconds for a in cell_answers if math.isfinite(a.exact_seconds)]
+    print(f"load average {os.getloadavg()[0]:.1f}")
     print()
-    print("| cell | build (s) | roadmap + plan median per query (ms) | ratio to boxes |")
-    print("|---|---:|---:|---:|")
-    print(f"| {len(boxes)} boxes | - | {box_median * 1e3:.1f} | 1.00 |")
+    print("| query | boxes: status | clearance (m) | time (ms) | cell: status | clearance (m) | time (ms) |")
+    print("|---|---|---:|---:|---|---:|---:|")
+    for k, (b, c) in enumerate(zip(box_answers, cell_answers)):
+        print(
+            f"| {k} | {b.status} | {b.clearance:.3f} | {b.seconds * 1e3:.0f} | {c.status} | {c.clearance:.3f} "
+            f"| {c.seconds * 1e3:.0f} |"
+        )
+    print()
+    print(
+        "| cell | build (s) | roadmap + plan median per query (ms) | ratio to boxes | exact distance per sample (ms) |"
+    )
+    print("|---|---:|---:|---:|---:|")
+    print(f"| {len(boxes)} boxes | - | {box_median * 1e3:.1f} | 1.00 | - |")
     print(
         f"| {len(meshes)} meshes ({cell.triangle_count:,} triangles) + {cell.point_count:,} points "
-        f"| {build:.2f} | {cell_median * 1e3:.1f} | {cell_median / box_median:.2f} |"
+        f"| {build:.2f} | {cell_median * 1e3:.1f} | {cell_median / box_median:.2f} "
+        f"| {statistics.median(exact) * 1e3 if exact else math.nan:.1f} |"
     )
 
 

@@ -1,23 +1,24 @@
 #!/usr/bin/env python3
-"""Exact mesh distance and self-collision of the IRB 2400, against capsules fitted to its meshes.
+"""Exact mesh distance and self-collision of the IRB 2400, against the capsules fitted to its meshes.
 
-    OMP_NUM_THREADS=1 python3 bench/bench_mesh_distance.py [--configurations 10000] [--seed 0] [--repeats 3]
+    taskset -c 1 env OMP_NUM_THREADS=1 .venv/bin/python bench/bench_mesh_distance.py [--configurations 10000]
 
-The ABB IRB 2400 of examples/robots/ros-industrial/ with its collision STL meshes carried into
-its D-H frames (the same construction as tests/python/irb2400_meshes.py). Each link gets one
-capsule fitted to its mesh here, simply: the axis is the vertices' principal direction, the ends
-their extreme projections on it, the radius the largest distance of a vertex from that segment,
-so the capsule holds every vertex and, being convex, the whole mesh. Over N configurations drawn
+The ABB IRB 2400 of examples/robots/ros-industrial/ as Robot.from_urdf imports it with its package
+folder: every link is its collision STL mesh, and the roadmap and the GA see the capsules the import
+fits to each mesh (robot.fitted_capsules, docs/robot-geometry.md). Over N configurations drawn
 uniformly within the joint limits, against four boxes around the arm, per link: the margin =
-(mesh distance, FCL BVH) - (fitted capsule distance, FCL), which must never be negative; its
-median and maximum; and the time of robot.clearance and robot.self_collision per configuration
-(one batch call each, best of --repeats, OMP_NUM_THREADS as set).
+(mesh distance, FCL BVH) - (fitted capsule distance, the planners' closed form), which a conservative fit keeps
+>= 0 (the script fails otherwise); its min, median and max (the median and max over the
+configurations where the capsule does not touch a box, where the margin is the capsule's depth
+and says nothing of the fit). Then the time per configuration of robot.clearance, robot.self_collision
+and the capsules' closed form (robot.arm_clearance), one batch call each over the first
+--timed configurations, best of --repeats, OMP_NUM_THREADS as set. Prints markdown for
+bench/RESULTS.md.
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from pathlib import Path
 
@@ -26,9 +27,10 @@ import numpy as np
 import bezga
 from bezga import _core
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
-import irb2400_meshes  # noqa: E402  (the shared construction of the meshed arm)
-from irb2400_meshes import irb2400  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGES = ROOT / "examples" / "robots" / "ros-industrial"
+URDF = PACKAGES / "abb_irb2400_support" / "urdf" / "irb2400.urdf"
+SRDF = PACKAGES / "abb_irb2400_moveit_config" / "config" / "abb_irb2400.srdf"
 
 BOXES = [
     bezga.Box((0.6, -0.4, 0.0), (1.0, 0.4, 0.5)),  # a table in front
@@ -38,83 +40,71 @@ BOXES = [
 ]
 
 
-def fitted_capsule(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
-    """A capsule that holds every vertex: principal axis, extreme projections, largest offset."""
-    centre = vertices.mean(axis=0)
-    axis = np.linalg.svd(vertices - centre, full_matrices=False)[2][0]
-    t = (vertices - centre) @ axis
-    a, b = centre + t.min() * axis, centre + t.max() * axis
-    along = np.clip((vertices - a) @ (b - a) / max(float((b - a) @ (b - a)), 1e-300), 0.0, 1.0)
-    radius = float(np.linalg.norm(vertices - (a + along[:, None] * (b - a)), axis=1).max())
-    return a, b, radius * (1 + 1e-9) + 1e-12  # rounding of the distance itself
+# A stand-in for a link left out: a small capsule this far along its frame's z axis, far beyond every box.
+FAR = 1000.0
+
+
+def one_link_robot(meshed: bezga.Robot, link: int) -> bezga.Robot:
+    """The same arm without meshes whose link `link` is its fitted capsule and every other link a
+    small capsule far away: its robot.arm_clearance (the closed form the planners use) is that one
+    capsule's clearance."""
+    fitted = meshed.fitted_capsules
+    if any(len(capsules) != 1 for capsules in fitted):
+        raise SystemExit(f"a link has more than one fitted capsule ({[len(c) for c in fitted]}): not handled")
+    far = (np.array([0.0, 0.0, FAR]), np.array([0.0, 0.0, FAR]), 1e-3)
+    plain = meshed.with_mesh_arrays([None] * 6)
+    return bezga.Robot(plain._core.with_link_capsules([fitted[j][0] if j == link else far for j in range(6)]))
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--configurations", type=int, default=10_000)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--timed", type=int, default=1000, help="configurations in each timed call")
     parser.add_argument("--repeats", type=int, default=3, help="timed calls of each; the best is reported")
     args = parser.parse_args()
 
-    meshed = irb2400()
-    core = meshed._core
-    capsules = [fitted_capsule(_link_vertices(j)) for j in range(6)]
-    # No meshes: the links are the capsules fitted here.
-    plain = bezga.Robot.from_urdf(irb2400_meshes.URDF, package_dirs=[irb2400_meshes.PACKAGES]).with_mesh_arrays(
-        [None] * 6
-    )
-    capsuled = bezga.Robot(plain._core.with_link_capsules([(a, b, r) for a, b, r in capsules]))
-
+    robot = bezga.Robot.from_urdf(URDF, package_dirs=[PACKAGES])
+    meshed = robot.with_allowed_collisions(np.zeros((7, 7), dtype=bool))  # every non-adjacent pair checked
     rng = np.random.default_rng(args.seed)
     lower, upper = np.asarray(meshed.lower), np.asarray(meshed.upper)
     q = lower + rng.random((args.configurations, 6)) * (upper - lower)
     boxes = [_core.Box(b.min, b.max) for b in BOXES]
-    mesh_parts = _core.robot_part_clearances(core, q, boxes)[:, :6]
-    capsule_parts = _core.robot_part_clearances(capsuled._core, q, boxes)[:, :6]
+    mesh_parts = _core.robot_part_clearances(meshed._core, q, boxes)[:, :6]
+    capsule_parts = np.column_stack([one_link_robot(meshed, j).arm_clearance(q, BOXES) for j in range(6)])
+    # The stand-ins measure the very capsules the planners use: their minimum is the meshed arm's capsule clearance.
+    assert np.array_equal(capsule_parts.min(axis=1), meshed.arm_clearance(q, BOXES)), "the capsule stand-ins differ"
     margin = mesh_parts - capsule_parts
-    touching = capsule_parts <= 0  # the capsule touches a box: the mesh may or may not
-    print(f"{args.configurations} configurations, seed {args.seed}, {len(BOXES)} boxes; margin = mesh - capsule (m)")
+    touching = capsule_parts <= 0  # the capsule touches a box: the margin is its depth
+    print(f"{args.configurations} configurations, seed {args.seed}, {len(BOXES)} boxes; margin = mesh - capsule (mm)")
+    print()
     print("| link | triangles | capsule radius (m) | min margin | median margin | max margin | capsule touches |")
-    print("|---|---|---|---|---|---|---|")
-    for j in range(6):
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    for j, ((_, triangles), fitted) in enumerate(zip(meshed.link_meshes, meshed.fitted_capsules)):
         m = margin[~touching[:, j], j]
-        median, largest = (f"{np.median(m):.4f}", f"{m.max():.4f}") if len(m) else ("–", "–")
+        median, largest = (f"{np.median(m) * 1e3:.1f}", f"{m.max() * 1e3:.1f}") if len(m) else ("-", "-")
         print(
-            f"| {j + 1} | {len(_link_vertices(j)) // 3} | {capsules[j][2]:.3f} | {margin[:, j].min():.4f} | "
+            f"| {j + 1} | {len(triangles)} | {fitted[0][2]:.3f} | {margin[:, j].min() * 1e3:.3f} | "
             f"{median} | {largest} | {int(touching[:, j].sum())} |"
         )
     assert margin.min() >= -1e-9, f"a fitted capsule is closer than its mesh by {-margin.min():.3g} m"
+    print()
+    print(f"The margin is never negative: smallest {margin.min():.3g} m.")
 
+    timed = q[: args.timed]
+    print()
     for name, call in (
-        ("robot.clearance", lambda: meshed.clearance(q, BOXES)),
-        ("robot.self_collision", lambda: meshed.self_collision(q)),
-        ("robot.arm_clearance (capsules, closed form)", lambda: capsuled.arm_clearance(q, BOXES)),
+        ("robot.clearance", lambda: meshed.clearance(timed, BOXES)),
+        ("robot.self_collision", lambda: meshed.self_collision(timed)),
+        ("robot.arm_clearance (fitted capsules, closed form)", lambda: meshed.arm_clearance(timed, BOXES)),
     ):
         best = min(_timed(call) for _ in range(args.repeats))
-        print(f"{name}: {best / args.configurations * 1e6:.1f} us per configuration")
+        print(f"- {name}: {best / len(timed) * 1e6:.1f} us per configuration")
     collides = meshed.self_collision(q)
-    print(f"self-collision (no allowed pairs): {int(collides.sum())} of {args.configurations} configurations")
-    with_srdf = irb2400(srdf=True)
-    print(f"self-collision (the SRDF's allowed pairs): {int(with_srdf.self_collision(q).sum())}")
+    print(f"- self-collision with no allowed pairs: {int(collides.sum())} of {args.configurations} configurations")
+    with_srdf = bezga.Robot.from_urdf(URDF, package_dirs=[PACKAGES], srdf=SRDF)
+    print(f"- self-collision with the SRDF's allowed pairs: {int(with_srdf.self_collision(q).sum())}")
     return 0
-
-
-_VERTICES: dict[int, np.ndarray] = {}
-
-
-def _link_vertices(j: int) -> np.ndarray:
-    """Link j's mesh vertices in its D-H frame (as irb2400() sets them)."""
-    if j not in _VERTICES:
-        m = irb2400_meshes
-        robot = bezga.Robot.from_urdf(m.URDF, package_dirs=[m.PACKAGES])
-        frames = robot.frames(np.zeros(6))
-        origin = np.cumsum(np.asarray(m.JOINT_ORIGINS, dtype=float), axis=0)[j]
-        vertices, _ = m.read_binary_stl(m.COLLISION / f"{m.LINK_FILES[j]}.stl")
-        link = np.eye(4)
-        link[:3, 3] = origin
-        dh_from_urdf = np.linalg.inv(frames[j + 1]) @ link
-        _VERTICES[j] = vertices @ dh_from_urdf[:3, :3].T + dh_from_urdf[:3, 3]
-    return _VERTICES[j]
 
 
 def _timed(call) -> float:
