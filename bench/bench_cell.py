@@ -12,10 +12,12 @@ scanned back wall (10^5 points, radius 1 cm). The box-only cell has one box per 
 holding its object: the table, the fixture's bounding box, each panel and the wall. Per query
 (start and goal above the table, tool pointing down): bezga.roadmap, then
 Planner(objective="executable", one thread).plan(3), timed together; the median over the queries
-for each cell (the roadmap's grid built once before, untimed), and the time to build the cell's
+for each cell in this process's CPU time (one thread: other processes on a shared machine do not
+count; the wall time beside it; the roadmap's grid built once before, untimed), and the time to build the cell's
 distance structure (once per scene). Per query it also times, at a few of the path's joint vectors,
 what the final check measures exactly at every path sample (FCL: the link meshes against the
-boxes, the fitted capsules against the other shapes). Prints one line per query and a markdown table for bench/RESULTS.md.
+boxes, the fitted capsules against the other shapes). Prints one line per query and markdown tables for
+bench/RESULTS.md.
 """
 
 from __future__ import annotations
@@ -116,7 +118,8 @@ def queries(count: int):
 class Answer:
     status: str
     clearance: float  # m, the result's (exact) clearance
-    seconds: float  # roadmap + plan
+    seconds: float  # roadmap + plan, wall time
+    cpu_seconds: float  # the same in this process's CPU time (one thread: unaffected by other processes)
     exact_seconds: float  # the final check's exact distance per path sample (FCL), NaN when not measured
 
 
@@ -138,21 +141,22 @@ def run(robot, obstacles, pairs, args, label: str) -> list[Answer]:
         ga = bezga.GAConfig(
             objective="executable", population=args.population, generations=args.generations, seed=0, threads=1
         )
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         bezga.roadmap(robot, scene)
         result = bezga.Planner(robot, scene, ga).plan(3)
-        seconds = time.perf_counter() - t0
+        seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
         exact = math.nan
         angles = result.joint_angles[np.isfinite(result.joint_angles).all(axis=1)]
         if args.exact_samples > 0 and len(angles):
             sample = angles[np.linspace(0, len(angles) - 1, min(args.exact_samples, len(angles))).astype(int)]
-            t0 = time.perf_counter()
+            c0 = time.process_time()
             measure(robot, sample, obstacles)
-            exact = (time.perf_counter() - t0) / len(sample)
-        answers.append(Answer(result.status, result.clearance, seconds, exact))
+            exact = (time.process_time() - c0) / len(sample)
+        answers.append(Answer(result.status, result.clearance, seconds, cpu, exact))
         print(
-            f"  {label} query {k}: {result.status}, clearance {result.clearance:.3f} m, {seconds * 1e3:.0f} ms"
-            + (f", exact distance {exact * 1e3:.1f} ms per sample" if math.isfinite(exact) else ""),
+            f"  {label} query {k}: {result.status}, clearance {result.clearance:.3f} m, {seconds * 1e3:.0f} ms "
+            f"({cpu * 1e3:.0f} ms CPU)"
+            + (f", exact distance {exact * 1e3:.1f} ms CPU per sample" if math.isfinite(exact) else ""),
             flush=True,
         )
     return answers
@@ -165,7 +169,7 @@ def main() -> None:
     parser.add_argument("--population", type=int, default=40)
     parser.add_argument("--generations", type=int, default=30)
     parser.add_argument(
-        "--exact-samples", type=int, default=5, help="path samples per query whose exact distance is timed (0: none)"
+        "--exact-samples", type=int, default=10, help="path samples per query whose exact distance is timed (0: none)"
     )
     parser.add_argument("--grid", type=int, default=40, help="quads along each edge of a box's faces")
     parser.add_argument("--torus", type=int, nargs=2, default=(250, 100), help="the fixture's quads around, across")
@@ -186,29 +190,37 @@ def main() -> None:
     bezga.roadmap(robot, bezga.Scenario(*pairs[0], rpy=(math.pi, 0.0, 0.0), points=args.points))
     box_answers = run(robot, boxes, pairs, args, "boxes")
     cell_answers = run(robot, shapes, pairs, args, "cell")
-    box_median = statistics.median(a.seconds for a in box_answers)
-    cell_median = statistics.median(a.seconds for a in cell_answers)
-    exact = [a.exact_seconds for a in cell_answers if math.isfinite(a.exact_seconds)]
     print(f"load average {os.getloadavg()[0]:.1f}")
     print()
-    print("| query | boxes: status | clearance (m) | time (ms) | cell: status | clearance (m) | time (ms) |")
+    print("| query | boxes: status | clearance (m) | CPU (ms) | cell: status | clearance (m) | CPU (ms) |")
     print("|---|---|---:|---:|---|---:|---:|")
     for k, (b, c) in enumerate(zip(box_answers, cell_answers)):
         print(
-            f"| {k} | {b.status} | {b.clearance:.3f} | {b.seconds * 1e3:.0f} | {c.status} | {c.clearance:.3f} "
-            f"| {c.seconds * 1e3:.0f} |"
+            f"| {k} | {b.status} | {b.clearance:.3f} | {b.cpu_seconds * 1e3:.0f} | {c.status} | {c.clearance:.3f} "
+            f"| {c.cpu_seconds * 1e3:.0f} |"
         )
     print()
     print(
-        "| cell | build (s) | roadmap + plan median per query (ms) | ratio to boxes | exact distance per sample (ms) |"
+        "| cell | build (s) | roadmap + plan median per query (ms CPU) | ratio to boxes | median wall time (ms) "
+        "| final check's exact distance per sample (ms CPU) |"
     )
-    print("|---|---:|---:|---:|---:|")
-    print(f"| {len(boxes)} boxes | - | {box_median * 1e3:.1f} | 1.00 | - |")
-    print(
-        f"| {len(meshes)} meshes ({cell.triangle_count:,} triangles) + {cell.point_count:,} points "
-        f"| {build:.2f} | {cell_median * 1e3:.1f} | {cell_median / box_median:.2f} "
-        f"| {statistics.median(exact) * 1e3 if exact else math.nan:.1f} |"
-    )
+    print("|---|---:|---:|---:|---:|---:|")
+    box_cpu = statistics.median(a.cpu_seconds for a in box_answers)
+    for name, build_time, answers in (
+        (f"{len(boxes)} boxes", "-", box_answers),
+        (
+            f"{len(meshes)} meshes ({cell.triangle_count:,} triangles) + {cell.point_count:,} points",
+            f"{build:.2f}",
+            cell_answers,
+        ),
+    ):
+        cpu = statistics.median(a.cpu_seconds for a in answers)
+        wall = statistics.median(a.seconds for a in answers)
+        exact = [a.exact_seconds for a in answers if math.isfinite(a.exact_seconds)]
+        print(
+            f"| {name} | {build_time} | {cpu * 1e3:.1f} | {cpu / box_cpu:.2f} | {wall * 1e3:.1f} "
+            f"| {statistics.median(exact) * 1e3 if exact else math.nan:.2f} |"
+        )
 
 
 if __name__ == "__main__":

@@ -43,7 +43,8 @@ def test_bench_cell_one_small_query():
     build, median, ratio = float(cell[1]), float(cell[2]), float(cell[3])
     assert build > 0 and median > 0
     assert math.isclose(ratio, median / float(boxes[2]), rel_tol=0.01, abs_tol=0.01)
-    assert float(cell[4]) > 0  # the exact distance per sample was timed
+    assert float(boxes[4]) > 0 and float(cell[4]) > 0  # the wall times
+    assert float(boxes[5]) >= 0 and float(cell[5]) > 0  # the final check's exact distance per sample, timed
 
 
 def test_bench_mesh_distance_twenty_configurations():
