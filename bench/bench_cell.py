@@ -136,7 +136,7 @@ def measure(robot, q, obstacles) -> None:
 
 def run(robot, obstacles, pairs, args, label: str) -> list[Answer]:
     answers = []
-    for k, (start, goal) in enumerate(pairs):
+    for k, (start, goal) in enumerate(pairs, start=args.skip):
         scene = bezga.Scenario(start, goal, rpy=(math.pi, 0.0, 0.0), points=args.points, obstacles=obstacles)
         ga = bezga.GAConfig(
             objective="executable", population=args.population, generations=args.generations, seed=0, threads=1
@@ -165,6 +165,7 @@ def run(robot, obstacles, pairs, args, label: str) -> list[Answer]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--queries", type=int, default=10)
+    parser.add_argument("--skip", type=int, default=0, help="leave out the first SKIP queries (to split a run)")
     parser.add_argument("--points", type=int, default=500)
     parser.add_argument("--population", type=int, default=40)
     parser.add_argument("--generations", type=int, default=30)
@@ -185,7 +186,7 @@ def main() -> None:
         f"cell: {cell.triangle_count:,} triangles, {cell.point_count:,} points, grid {cell.grid_size} "
         f"at {cell.resolution} m, built in {build:.2f} s; load average {os.getloadavg()[0]:.1f}"
     )
-    pairs = queries(args.queries)
+    pairs = queries(args.skip + args.queries)[args.skip :]
     # The roadmap's grid (per robot and tool rotation) is built once and cached: build it untimed.
     bezga.roadmap(robot, bezga.Scenario(*pairs[0], rpy=(math.pi, 0.0, 0.0), points=args.points))
     box_answers = run(robot, boxes, pairs, args, "boxes")
@@ -194,7 +195,7 @@ def main() -> None:
     print()
     print("| query | boxes: status | clearance (m) | CPU (ms) | cell: status | clearance (m) | CPU (ms) |")
     print("|---|---|---:|---:|---|---:|---:|")
-    for k, (b, c) in enumerate(zip(box_answers, cell_answers)):
+    for k, (b, c) in enumerate(zip(box_answers, cell_answers), start=args.skip):
         print(
             f"| {k} | {b.status} | {b.clearance:.3f} | {b.cpu_seconds * 1e3:.0f} | {c.status} | {c.clearance:.3f} "
             f"| {c.cpu_seconds * 1e3:.0f} |"
