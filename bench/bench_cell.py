@@ -149,6 +149,7 @@ def run(robot, obstacles, pairs, args, label: str) -> list[Answer]:
         angles = result.joint_angles[np.isfinite(result.joint_angles).all(axis=1)]
         if args.exact_samples > 0 and len(angles):
             sample = angles[np.linspace(0, len(angles) - 1, min(args.exact_samples, len(angles))).astype(int)]
+            measure(robot, sample[:1], obstacles)  # untimed: robot.arm_clearance builds its own cell once
             c0 = time.process_time()
             measure(robot, sample, obstacles)
             exact = (time.process_time() - c0) / len(sample)
