@@ -7,6 +7,7 @@
 #include <tuple>
 #include <vector>
 
+#include "bezga/collision/cell.hpp"
 #include "bezga/collision/mesh_distance.hpp"
 #include "bezga/core/error.hpp"
 #include "bezga/kinematics/srdf.hpp"
@@ -27,8 +28,9 @@ std::shared_ptr<const TriangleMesh> mesh_from(const std::optional<MeshArrays>& a
   return mesh;
 }
 
-// q (N, 6) -> (N,) exact smallest distance of links and tool to the boxes.
-pyb::array_t<double> clearance(const Robot& robot, const DoubleArray& q, const std::vector<Box>& boxes) {
+// q (N, 6) -> (N,) exact smallest distance of links and tool to the boxes and the cell's shapes.
+pyb::array_t<double> clearance(const Robot& robot, const DoubleArray& q, const std::vector<Box>& boxes,
+                               const std::shared_ptr<Cell>& cell) {
   require_shape(q, "q", {6}, 2);
   for (std::size_t k = 0; k < boxes.size(); ++k) validate(boxes[k], detail::concat("obstacles[", k, "]"));
   pyb::array_t<double> out(q.shape(0));
@@ -37,7 +39,7 @@ pyb::array_t<double> clearance(const Robot& robot, const DoubleArray& q, const s
   const auto n = static_cast<std::size_t>(q.shape(0));
   pyb::gil_scoped_release release;
   const ArmMeshModel model(robot);
-  clearance_batch(model, in, n, boxes, o);
+  clearance_batch(model, in, n, boxes, cell.get(), o);
   return out;
 }
 
@@ -109,7 +111,7 @@ void wrap_mesh_distance(pyb::module_& m) {
   m.attr("ARM_PARTS") = kArmParts;
   m.attr("TOOL_PART") = kToolPart;
   m.attr("DEFAULT_ALLOWED_COLLISION_SAMPLES") = kDefaultAllowedCollisionSamples;
-  m.def("robot_clearance", &clearance, pyb::arg("robot"), pyb::arg("q"), pyb::arg("boxes"));
+  m.def("robot_clearance", &clearance, pyb::arg("robot"), pyb::arg("q"), pyb::arg("boxes"), pyb::arg("cell") = nullptr);
   m.def("robot_part_clearances", &part_clearances, pyb::arg("robot"), pyb::arg("q"), pyb::arg("boxes"));
   m.def("robot_self_collision", &self_collision, pyb::arg("robot"), pyb::arg("q"));
   m.def("robot_self_contact", &self_contact, pyb::arg("robot"), pyb::arg("q"));

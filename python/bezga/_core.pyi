@@ -607,7 +607,10 @@ def arm_clearance(
 def robot_allowed_collisions(robot: Robot) -> numpy.typing.NDArray[numpy.bool_]: ...
 def robot_checked_pairs(robot: Robot) -> list[tuple[int, int]]: ...
 def robot_clearance(
-    robot: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], boxes: collections.abc.Sequence[Box]
+    robot: Robot,
+    q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+    boxes: collections.abc.Sequence[Box],
+    cell: Cell | None = None,
 ) -> numpy.typing.NDArray[numpy.float64]: ...
 def robot_part_clearances(
     robot: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], boxes: collections.abc.Sequence[Box]

@@ -501,18 +501,16 @@ class Robot:
 
     # -- the arm's own geometry: exact distances and self-collision ---------------------------
     def clearance(self, q, obstacles=()):
-        """The exact smallest distance (m) from the arm's links and tool to the obstacles: each link's
-        mesh where the robot has one (FCL BVH; 0 when it touches or crosses a box), else its capsules
-        (below 0 by their depth), the tool's mesh or else the tool point. q (6,) gives a float,
-        (N, 6) gives (N,); inf without obstacles. cpp/include/bezga/collision/mesh_distance.hpp.
-        Shapes other than boxes (bezga.Sphere, Cylinder, Mesh, PointCloud) are measured against the
-        links' capsules (FCL, docs/cell.md), which hold the meshes: a lower bound of the mesh distance.
+        """The exact smallest distance (m) from the arm's links and tool to the obstacles (boxes and
+        bezga.Sphere, Cylinder, Mesh, PointCloud): each link's mesh where the robot has one (FCL BVH;
+        0 when it touches or crosses an obstacle), else its capsules (below 0 by their depth), the
+        tool's mesh or else the tool point. q (6,) gives a float, (N, 6) gives (N,); inf without
+        obstacles. cpp/include/bezga/collision/mesh_distance.hpp, docs/robot-geometry.md.
         """
         array, batched = as_float_array(q, "q", (6,))
         box_list, shapes = split_obstacles(obstacles)
-        out = _core.robot_clearance(self._core, array, [_core.Box(b.min, b.max) for b in box_list])
-        if shapes:
-            out = np.minimum(out, core_cell(shapes, 0.0).arm_clearance(self._core, array))
+        cell = core_cell(shapes, 0.0) if shapes else None
+        out = _core.robot_clearance(self._core, array, [_core.Box(b.min, b.max) for b in box_list], cell)
         return out if batched else float(out[0])
 
     def self_collision(self, q):

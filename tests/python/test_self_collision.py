@@ -156,3 +156,104 @@ def test_bad_input_names_the_field(tmp_path):
     nan_mesh = (np.array([[0.0, 0, 0], [np.nan, 0, 0], [0, 1, 0]]), np.array([[0, 1, 2]]))
     with pytest.raises(ValueError, match=r"robot.link_meshes\[2\]"):
         robot.with_mesh_arrays([None, None, nan_mesh, None, None, None])
+
+
+# --- the meshes against spheres, point clouds and meshes: exact, not the capsules -----------------
+REACH = np.array([0.3, 0.2, -0.1, 0.4, 0.6, 0.2])
+
+
+def _world_triangles(robot, q) -> np.ndarray:
+    """Every link's mesh triangles at q, world coordinates: (m, 3, 3)."""
+    frames = robot.frames(q)
+    out = []
+    for j, (vertices, triangles) in enumerate(robot.link_meshes):
+        world = vertices @ frames[j + 1][:3, :3].T + frames[j + 1][:3, 3]
+        out.append(world[triangles])
+    return np.concatenate(out)
+
+
+def _point_triangle_distances(points: np.ndarray, tri: np.ndarray) -> np.ndarray:
+    """(k,) the smallest distance from each point to the triangles (m, 3, 3): the plane where the
+    projection falls inside, else the nearest edge."""
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    normal = np.cross(b - a, c - a)
+    area = np.linalg.norm(normal, axis=1)
+    unit = normal / np.where(area > 0, area, 1.0)[:, None]
+    out = np.full(len(points), np.inf)
+    for k, p in enumerate(points):
+        height = np.einsum("ij,ij->i", p - a, unit)
+        foot = p - height[:, None] * unit
+        inside = area > 0
+        for u, v in ((a, b), (b, c), (c, a)):
+            inside &= np.einsum("ij,ij->i", np.cross(v - u, foot - u), normal) >= 0
+        best = np.where(inside, np.abs(height), np.inf)
+        for u, v in ((a, b), (b, c), (c, a)):
+            edge = v - u
+            t = np.clip(
+                np.einsum("ij,ij->i", p - u, edge) / np.maximum(np.einsum("ij,ij->i", edge, edge), 1e-300), 0, 1
+            )
+            best = np.minimum(best, np.linalg.norm(u + t[:, None] * edge - p, axis=1))
+        out[k] = best.min()
+    return out
+
+
+def _beyond(robot, q, link: int, direction, gap: float) -> np.ndarray:
+    """A point `gap` beyond the link's mesh at q along the unit direction."""
+    vertices, _ = robot.link_meshes[link]
+    frame = robot.frames(q)[link + 1]
+    world = vertices @ frame[:3, :3].T + frame[:3, 3]
+    direction = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
+    return world[np.argmax(world @ direction)] + gap * direction
+
+
+def _torus(centre, major: float, minor: float, n: int = 24, m: int = 12):
+    u, v = np.meshgrid(2 * np.pi * np.arange(n) / n, 2 * np.pi * np.arange(m) / m, indexing="ij")
+    ring = major + minor * np.cos(v)
+    vertices = np.stack([ring * np.cos(u), ring * np.sin(u), minor * np.sin(v)], axis=-1).reshape(-1, 3) + centre
+    i, j = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
+    a, b, c, d = i * m + j, ((i + 1) % n) * m + j, ((i + 1) % n) * m + (j + 1) % m, i * m + (j + 1) % m
+    triangles = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)])
+    return vertices, triangles
+
+
+def test_clearance_to_a_sphere_and_a_point_cloud_is_the_mesh_distance(meshed):
+    triangles = _world_triangles(meshed, REACH)
+    centre = _beyond(meshed, REACH, 3, (0.0, 1.0, 0.3), 0.07)
+    sphere = bezga.Sphere(tuple(centre), 0.03)
+    expected = _point_triangle_distances(centre[None], triangles)[0] - 0.03
+    assert expected > 0.01
+    assert meshed.clearance(REACH, [sphere]) == pytest.approx(expected, abs=1e-6)
+    assert abs(meshed.clearance(REACH, [sphere]) - meshed.arm_clearance(REACH, [sphere])) > 1e-3
+
+    rng = np.random.default_rng(5)
+    points = _beyond(meshed, REACH, 1, (-1.0, 0.0, 0.0), 0.15) + rng.normal(0.0, 0.02, (200, 3))
+    cloud = bezga.PointCloud(points, 0.01)
+    expected = _point_triangle_distances(points, triangles).min() - 0.01
+    assert expected > 0.005
+    assert meshed.clearance(REACH, [cloud]) == pytest.approx(expected, abs=1e-6)
+    assert abs(meshed.clearance(REACH, [cloud]) - meshed.arm_clearance(REACH, [cloud])) > 1e-3
+    # Both together, and with a box: the smallest of them.
+    many = meshed.clearance(np.stack([REACH, REACH]), [BOX, sphere, cloud])
+    assert (
+        many[0]
+        == many[1]
+        == min(meshed.clearance(REACH, [BOX]), meshed.clearance(REACH, [sphere]), meshed.clearance(REACH, [cloud]))
+    )
+
+
+def test_clearance_to_a_mesh_is_between_the_capsules_and_the_nearest_vertex(meshed):
+    """A torus above the forearm: the mesh distance is at least the capsules' (they hold the mesh)
+    and at most the nearest vertex-to-triangle distance either way (a distance between two points
+    of the meshes); the C++ tests check it against FCL's mesh-to-mesh distance to 1e-6."""
+    vertices, triangles = _torus(_beyond(meshed, REACH, 2, (0, 0, 1), 0.06), 0.08, 0.02)
+    torus = bezga.Mesh.from_triangles(vertices, triangles, "torus")
+    arm = _world_triangles(meshed, REACH)
+    arm_vertices = arm.reshape(-1, 3)
+    upper = min(
+        _point_triangle_distances(vertices, arm).min(),
+        _point_triangle_distances(arm_vertices, vertices[triangles]).min(),
+    )
+    got = meshed.clearance(REACH, [torus])
+    capsules = meshed.arm_clearance(REACH, [torus])
+    assert 0.01 < got <= upper + 1e-9
+    assert got > capsules + 1e-3

@@ -191,9 +191,11 @@ void check_precision(double value, const char* name) {
     throw_invalid(name, " must be finite and > 0, got ", detail::shortest(value));
 }
 
-// The exact mesh clearance and the self-collision of the stretch (mesh_distance.hpp), for a
-// robot with meshes; per point in parallel, the minimum and the first contact taken in order.
-void measure_meshes(const Robot& robot, const std::vector<Box>& boxes, int first, int last, ExecutableReport& r) {
+// The exact mesh clearance to the boxes and the cell's shapes and the self-collision of the
+// stretch (mesh_distance.hpp), for a robot with meshes; per point in parallel, the minimum and
+// the first contact taken in order.
+void measure_meshes(const Robot& robot, const std::vector<Box>& boxes, const Cell* cell, int first, int last,
+                    ExecutableReport& r) {
   const ArmMeshModel model(robot);
   if (!model.has_any_mesh()) return;
   std::array<bool, kArmParts> skip{};
@@ -204,7 +206,7 @@ void measure_meshes(const Robot& robot, const std::vector<Box>& boxes, int first
 #pragma omp parallel for schedule(static) if (count >= static_cast <int>(kParallelConfigurations))
   for (int k = 0; k < count; ++k) {
     const Vector6d q = r.joint_angles.row(first + k).transpose();
-    exact[k] = model.clearance(q, boxes, skip);
+    exact[k] = model.clearance(q, boxes, cell, skip);
     contact[k] = model.self_contact(q);
   }
   r.arm_clearance = std::numeric_limits<double>::infinity();
@@ -383,7 +385,7 @@ ExecutableReport analyse_executable(const Robot& robot, const Eigen::Ref<const P
   }
   r.largest_step = r.largest_step_per_joint.maxCoeff();
   r.capsule_clearance = r.arm_clearance;
-  measure_meshes(robot, boxes, best.first, best.last, r);
+  measure_meshes(robot, boxes, options.cell, best.first, best.last, r);
 
   if (options.check_between_samples) {
     check_between_samples(robot, points, orientation, options, best.first, best.last, r);

@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "bezga/core/error.hpp"
+#include "collision/mesh_bvh.hpp"
 #include "detail/number_format.hpp"
 
 namespace bezga {
@@ -164,6 +165,50 @@ struct Cell::Exact {
     if (d < q->best || (d == q->best && shape < q->shape)) q->best = d, q->shape = shape;
     dist = q->best;
     return q->best <= 0;
+  }
+
+  // The smallest distance <= at_most from the mesh at pose to an object, and its shape (first on
+  // ties); shape -1 when none is that close. Depth first through the tree, nearer child first; a
+  // node is skipped when the mesh's bounding capsules (world) are farther from its box than the
+  // best so far by more than kMeshBoundSlack. Each exact distance starts from the best so far, so
+  // FCL stops descending the mesh's own hierarchy where it cannot do better. Reads only: callers
+  // may run it on many threads.
+  CellClearance mesh_distance(const MeshBvh& mesh, const fcl::Transform3d& pose, const std::vector<Capsule>& bound,
+                              double at_most) const {
+    using Node = fcl::DynamicAABBTreeCollisionManagerd::DynamicAABBNode;
+    CellClearance best{at_most, -1, std::numeric_limits<int>::max()};
+    const auto lower_bound = [&](const Node* node) {
+      const Box box{node->bv.min_, node->bv.max_};
+      double b = std::numeric_limits<double>::infinity();
+      for (const Capsule& c : bound) b = std::min(b, segment_box_distance(box, c.a, c.b) - c.radius);
+      return b;
+    };
+    fcl::DistanceRequestd request;
+    request.gjk_solver_type = fcl::GST_INDEP;
+    request.distance_tolerance = 1e-9;
+    std::vector<std::pair<const Node*, double>> stack;
+    if (const Node* root = manager.getTree().getRoot()) stack.emplace_back(root, lower_bound(root));
+    while (!stack.empty()) {
+      const auto [node, b] = stack.back();
+      stack.pop_back();
+      if (b - kMeshBoundSlack > best.clearance) continue;
+      if (node->isLeaf()) {
+        const auto* object = static_cast<const fcl::CollisionObjectd*>(node->data);
+        const int shape = static_cast<int>(reinterpret_cast<std::intptr_t>(object->getUserData()));
+        fcl::DistanceResultd result(std::nextafter(best.clearance, std::numeric_limits<double>::infinity()));
+        const double d = std::max(0.0, fcl::distance(&mesh.model, pose, object->collisionGeometry().get(),
+                                                     object->getTransform(), request, result));
+        if (d < best.clearance || (d == best.clearance && shape < best.shape)) best.clearance = d, best.shape = shape;
+        continue;
+      }
+      const double b0 = lower_bound(node->children[0]), b1 = lower_bound(node->children[1]);
+      if (b0 <= b1)  // the nearer child on top
+        stack.emplace_back(node->children[1], b1), stack.emplace_back(node->children[0], b0);
+      else
+        stack.emplace_back(node->children[0], b0), stack.emplace_back(node->children[1], b1);
+    }
+    if (best.shape == std::numeric_limits<int>::max()) return CellClearance{};
+    return best;
   }
 
   // The distance from a shape placed at pose to the nearest object.
@@ -466,6 +511,20 @@ CellClearance Cell::arm_clearance_exact(const ArmCapsules& capsules) const {
     if (c.clearance < best.clearance) best = c;
   }
   return best;
+}
+
+CellClearance Cell::mesh_distance(const MeshBvh& mesh, const Pose& pose, double at_most) const {
+  if (shapes_.empty()) return CellClearance{};
+  std::vector<Capsule> bound;
+  bound.reserve(mesh.bound.size());
+  const Eigen::Matrix3d rotation = pose.topLeftCorner<3, 3>();
+  const Vec origin = pose.topRightCorner<3, 1>();
+  for (const LinkCapsule& c : mesh.bound)
+    bound.push_back(Capsule{rotation * c.a + origin, rotation * c.b + origin, c.radius, -1});
+  fcl::Transform3d t = fcl::Transform3d::Identity();
+  t.linear() = rotation;
+  t.translation() = origin;
+  return exact_->mesh_distance(mesh, t, bound, at_most);
 }
 
 }  // namespace bezga

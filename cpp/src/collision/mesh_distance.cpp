@@ -13,15 +13,14 @@
 #include <mutex>
 #include <random>
 #include <string>
+#include <tuple>
 
+#include "bezga/collision/cell.hpp"
 #include "bezga/core/error.hpp"
+#include "bezga/kinematics/capsule_fit.hpp"
+#include "collision/mesh_bvh.hpp"
 
 namespace bezga {
-
-struct MeshBvh {
-  fcl::BVHModel<fcl::OBBRSSd> model;
-};
-
 namespace {
 
 // One BVH per mesh object, shared while anything holds it. The key is the mesh's address; the
@@ -43,6 +42,7 @@ std::shared_ptr<const MeshBvh> build_bvh(const TriangleMesh& mesh) {
   out->model.addSubModel(vertices, triangles);
   out->model.endModel();
   out->model.computeLocalAABB();
+  for (const LinkCapsule& c : fit_capsules(mesh).capsules) out->bound.push_back(c);
   return out;
 }
 
@@ -65,27 +65,42 @@ fcl::Transform3d to_fcl(const Pose& pose) {
   return t;
 }
 
-// The mesh's distance to the box, 0 when they touch or cross (see the top of the header).
-double mesh_box_distance(const MeshBvh& bvh, const fcl::Transform3d& pose, const Box& box) {
+// The mesh's distance to the box, 0 when they touch or cross (see the top of the header), when
+// it is at most at_most; above at_most the answer is some value above it. FCL starts from
+// at_most, so it stops descending where it cannot do better.
+double mesh_box_distance(const MeshBvh& bvh, const fcl::Transform3d& pose, const Box& box,
+                         double at_most = std::numeric_limits<double>::infinity()) {
   const fcl::Boxd fcl_box(box.max - box.min);
   fcl::Transform3d box_pose = fcl::Transform3d::Identity();
   box_pose.translation() = 0.5 * (box.min + box.max);
   fcl::DistanceRequestd request;
   request.gjk_solver_type = fcl::GST_INDEP;
   request.distance_tolerance = 1e-9;
-  fcl::DistanceResultd result;
+  fcl::DistanceResultd result(std::nextafter(at_most, std::numeric_limits<double>::infinity()));
   const double d = fcl::distance(&bvh.model, pose, &fcl_box, box_pose, request, result);
   return std::max(d, 0.0);
 }
 
-// One obstacle kind: the distance of a part to boxes. Another kind of obstacle is another such
-// function.
-void keep_box_distances(const MeshBvh& bvh, const fcl::Transform3d& pose, const std::vector<Box>& boxes, int part,
-                        ArmClearance& best) {
-  for (std::size_t k = 0; k < boxes.size(); ++k) {
-    const double d = mesh_box_distance(bvh, pose, boxes[k]);
-    if (d < best.clearance) best = ArmClearance{d, part, static_cast<int>(k)};
+// A candidate for the closest pair: the distance, then the order that breaks ties (boxes before
+// the cell's shapes, then the part, then the obstacle): the first pair of measuring them all
+// in that order.
+struct Closest {
+  double d = std::numeric_limits<double>::infinity();
+  int group = std::numeric_limits<int>::max(), part = -1, index = -1;
+  bool beats(const Closest& o) const {
+    return d < o.d || (d == o.d && std::tie(group, part, index) < std::tie(o.group, o.part, o.index));
   }
+};
+constexpr int kBoxGroup = 0, kShapeGroup = 1;
+
+// The least distance from the capsules (mesh frame) placed at pose to the box, minus their radii:
+// a lower bound of the mesh's distance.
+double bound_to_box(const std::vector<LinkCapsule>& bound, const Pose& pose, const Box& box) {
+  double b = std::numeric_limits<double>::infinity();
+  const Eigen::Matrix3d r = pose.topLeftCorner<3, 3>();
+  const Eigen::Vector3d t = pose.topRightCorner<3, 1>();
+  for (const LinkCapsule& c : bound) b = std::min(b, segment_box_distance(box, r * c.a + t, r * c.b + t) - c.radius);
+  return b;
 }
 
 // The world poses of the parts' meshes at q: frame j + 1 for link j, frame 6 * flange for the tool.
@@ -125,39 +140,92 @@ bool ArmMeshModel::has_any_mesh() const {
 }
 
 ArmClearance ArmMeshModel::clearance(const Vector6d& q, const std::vector<Box>& boxes) const {
-  return clearance(q, boxes, std::array<bool, kArmParts>{});
+  return clearance(q, boxes, nullptr, std::array<bool, kArmParts>{});
 }
 
 ArmClearance ArmMeshModel::clearance(const Vector6d& q, const std::vector<Box>& boxes,
                                      const std::array<bool, kArmParts>& skip) const {
-  ArmClearance best;
-  if (boxes.empty()) return best;
+  return clearance(q, boxes, nullptr, skip);
+}
+
+ArmClearance ArmMeshModel::clearance(const Vector6d& q, const std::vector<Box>& boxes, const Cell* cell) const {
+  return clearance(q, boxes, cell, std::array<bool, kArmParts>{});
+}
+
+ArmClearance ArmMeshModel::clearance(const Vector6d& q, const std::vector<Box>& boxes, const Cell* cell,
+                                     const std::array<bool, kArmParts>& skip) const {
+  if (cell && cell->empty()) cell = nullptr;
+  if (boxes.empty() && !cell) return ArmClearance{};
   const std::array<Pose, kJoints + 1> frames = robot_.frames(q);
   const std::array<Pose, kArmParts> poses = part_poses(robot_, frames);
+  Closest best;
+  const auto keep = [&](const Closest& c) {
+    if (c.beats(best)) best = c;
+  };
+  // The parts without a mesh first: cheap, and their answer bounds the meshes' search.
   bool capsules_made = false;
   ArmCapsules capsules;
   for (int part = 0; part < kArmParts; ++part) {
-    if (skip[part]) continue;
-    if (bvh_[part]) {
-      keep_box_distances(*bvh_[part], to_fcl(poses[part]), boxes, part, best);
-    } else if (part == kToolPart) {  // the tool point
+    if (skip[part] || bvh_[part]) continue;
+    ArmClearance own;         // this part's closest box, in the order of its pieces
+    if (part == kToolPart) {  // the tool point
       const Eigen::Vector3d tcp = (poses[kToolPart] * robot_.tool()).topRightCorner<3, 1>();
       for (std::size_t k = 0; k < boxes.size(); ++k) {
         const double d = point_box_distance_fcl(boxes[k], tcp);
-        if (d < best.clearance) best = ArmClearance{d, part, static_cast<int>(k)};
+        if (d < own.clearance) own = ArmClearance{d, part, static_cast<int>(k)};
+      }
+      if (cell) {
+        const CellClearance c = cell->point_distance(tcp);
+        keep(Closest{c.clearance, kShapeGroup, part, c.shape});
       }
     } else {  // the link's capsules
       if (!capsules_made) capsules = arm_capsules(robot_, frames), capsules_made = true;
+      ArmCapsules mine;
       for (int c = 0; c < capsules.count; ++c) {
         if (capsules.capsule[c].link != part) continue;
+        mine.capsule[mine.count++] = capsules.capsule[c];
         for (std::size_t k = 0; k < boxes.size(); ++k) {
           const double d = capsule_box_clearance_fcl(boxes[k], capsules.capsule[c]);
-          if (d < best.clearance) best = ArmClearance{d, part, static_cast<int>(k)};
+          if (d < own.clearance) own = ArmClearance{d, part, static_cast<int>(k)};
         }
       }
+      if (cell && mine.count > 0) {
+        const CellClearance c = cell->arm_clearance_exact(mine);
+        keep(Closest{c.clearance, kShapeGroup, part, c.shape});
+      }
     }
+    if (own.box >= 0) keep(Closest{own.clearance, kBoxGroup, part, own.box});
   }
-  return best;
+  // The meshes against the boxes: every pair's lower bound from the mesh's capsules, measured
+  // nearest bound first, until the bound is beyond the best.
+  struct Pair {
+    double bound;
+    int part, box;
+  };
+  std::vector<Pair> pairs;
+  for (int part = 0; part < kArmParts; ++part) {
+    if (skip[part] || !bvh_[part]) continue;
+    for (std::size_t k = 0; k < boxes.size(); ++k)
+      pairs.push_back(Pair{bound_to_box(bvh_[part]->bound, poses[part], boxes[k]), part, static_cast<int>(k)});
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+    return std::tie(a.bound, a.part, a.box) < std::tie(b.bound, b.part, b.box);
+  });
+  for (const Pair& p : pairs) {
+    if (p.bound - kMeshBoundSlack > best.d) break;
+    keep(Closest{mesh_box_distance(*bvh_[p.part], to_fcl(poses[p.part]), boxes[p.box], best.d), kBoxGroup, p.part,
+                 p.box});
+  }
+  // The meshes against the cell's shapes.
+  if (cell)
+    for (int part = 0; part < kArmParts; ++part) {
+      if (skip[part] || !bvh_[part]) continue;
+      const CellClearance c = cell->mesh_distance(*bvh_[part], poses[part], best.d);
+      if (c.shape >= 0) keep(Closest{c.clearance, kShapeGroup, part, c.shape});
+    }
+  if (best.part < 0) return ArmClearance{};
+  return ArmClearance{best.d, best.part,
+                      best.group == kBoxGroup ? best.index : static_cast<int>(boxes.size()) + best.index};
 }
 
 std::array<double, kArmParts> ArmMeshModel::part_clearances(const Vector6d& q, const std::vector<Box>& boxes) const {
@@ -194,11 +262,11 @@ SelfContact ArmMeshModel::self_contact(const Vector6d& q) const {
 }
 
 void clearance_batch(const ArmMeshModel& model, const double* q, std::size_t n, const std::vector<Box>& boxes,
-                     double* out) {
+                     const Cell* cell, double* out) {
   const auto count = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static) if (n >= kParallelConfigurations)
   for (std::ptrdiff_t i = 0; i < count; ++i)
-    out[i] = model.clearance(Eigen::Map<const Vector6d>(q + kJoints * i), boxes).clearance;
+    out[i] = model.clearance(Eigen::Map<const Vector6d>(q + kJoints * i), boxes, cell).clearance;
 }
 
 void self_collision_batch(const ArmMeshModel& model, const double* q, std::size_t n, std::uint8_t* out) {

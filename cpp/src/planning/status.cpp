@@ -80,13 +80,13 @@ void measure_clearance(const Robot& robot, const Scenario& scenario, const Eigen
     if (!meshes.has_any_mesh()) {
       keep(arm.clearance, i, arm.link, arm.box);
     } else {
-      const ArmClearance exact = meshes.clearance(q, boxes, pinned_part);
+      const ArmClearance exact = meshes.clearance(q, boxes, cell, pinned_part);  // boxes and shapes
       keep(exact.clearance, i, exact.link, exact.box);
     }
     if (cell) {  // the shapes against the capsules (which hold the meshes): exact for them, FCL
       const CellClearance exact = cell->arm_clearance_exact(moving);
       check.capsule_clearance = std::min(check.capsule_clearance, exact.clearance);
-      keep(exact.clearance, i, exact.link, static_cast<int>(boxes.size()) + exact.shape);
+      if (!meshes.has_any_mesh()) keep(exact.clearance, i, exact.link, static_cast<int>(boxes.size()) + exact.shape);
     }
   }
 }

@@ -37,6 +37,8 @@
 
 namespace bezga {
 
+struct MeshBvh;  // an arm mesh's FCL hierarchy and bounding capsules (mesh_distance.hpp)
+
 constexpr double kDefaultCellResolution = 0.02;  // m, the field's grid spacing
 constexpr double kDefaultCellCap = 0.4;          // m, the largest distance the field holds
 // The field holds at most this many nodes; a finer resolution over a larger cell is refused.
@@ -95,6 +97,14 @@ class Cell {
   // radius is in the FCL capsule); on contact the segment's distance minus the radius gives
   // the depth (down to -radius). Which link and shape, first on ties.
   CellClearance arm_clearance_exact(const ArmCapsules& capsules) const;
+  // The exact distance (FCL) from one of the arm's meshes (mesh_distance.hpp's MeshBvh) placed at
+  // `pose` to the nearest shape, 0 when they touch or cross, and which shape (first on ties),
+  // when it is at most `at_most`; +inf and shape -1 otherwise (and for an empty cell). link is
+  // -1. The mesh's bounding capsules skip the shapes that cannot be nearer (the answer is the
+  // one of measuring every shape); a point cloud's points are found through the tree, not one by
+  // one. Safe to call from many threads at once.
+  CellClearance mesh_distance(const MeshBvh& mesh, const Pose& pose,
+                              double at_most = std::numeric_limits<double>::infinity()) const;
 
  private:
   struct Exact;

@@ -4,12 +4,20 @@
 // and of the tool mesh (Robot::tool_mesh, in the flange frame), built once per mesh and shared by
 // every model (and robot copy) that holds the same mesh.
 //
-// Parts: links 1..6 (0..5) and the tool (kToolPart). Against obstacles a part is its mesh where
-// the robot has one, else what capsules.hpp makes of the link (its D-H pieces or its bounding
-// capsule, FCL), and the tool without a mesh is the tool point (the TCP, Robot::fk). A mesh
-// touching or crossing a box gives 0 (FCL measures no depth between a triangle soup and a box);
-// the capsules' clearance goes below 0 by their depth. A box wholly inside a closed mesh, touching
-// no triangle, is not seen by the mesh distance (the fitted capsules, which contain the mesh, are).
+// Parts: links 1..6 (0..5) and the tool (kToolPart). Against obstacles (boxes and the cell's
+// shapes, cell.hpp) a part is its mesh where the robot has one, else what capsules.hpp makes of
+// the link (its D-H pieces or its bounding capsule, FCL), and the tool without a mesh is the tool
+// point (the TCP, Robot::fk). A mesh touching or crossing an obstacle gives 0 (FCL measures no
+// depth between a triangle soup and a solid); the capsules' clearance goes below 0 by their
+// depth. An obstacle wholly inside a closed mesh, touching no triangle, is not seen by the mesh
+// distance (the fitted capsules, which contain the mesh, are).
+//
+// Speed: each mesh also carries capsules that contain it (capsule_fit.hpp), so every pair of a
+// mesh and an obstacle has a cheap lower bound. The parts without a mesh are measured first, then
+// the mesh-box pairs in the order of their bounds, each FCL distance starting from the best so
+// far, until the next bound is above the best; the cell's shapes are searched through their AABB
+// tree in the same way (Cell::mesh_distance). The answer (distance, part and obstacle) is the one
+// of measuring every pair: a pair is skipped only when it cannot be nearer.
 //
 // Self-collision: the pairs of parts that both have a mesh, are not adjacent (links i and i + 1,
 // the tool and links 5 and 6 share a joint and touch by construction) and are not allowed
@@ -29,7 +37,8 @@
 
 namespace bezga {
 
-struct MeshBvh;  // an FCL BVH of one mesh (mesh_distance.cpp)
+struct MeshBvh;  // an FCL BVH of one mesh and its bounding capsules (mesh_distance.cpp)
+class Cell;      // the obstacles beyond boxes (cell.hpp)
 
 // The pairs the self-collision check tests (first part < second part), in this order.
 struct SelfCollisionPair {
@@ -64,6 +73,12 @@ class ArmMeshModel {
   // The same leaving out the parts with skip[part] set.
   ArmClearance clearance(const Vector6d& q, const std::vector<Box>& boxes,
                          const std::array<bool, kArmParts>& skip) const;
+  // The smallest distance to the boxes and the cell's shapes (cell may be null or empty): box is
+  // the box's index, or boxes.size() + the shape's index for a shape (the scenario's numbering,
+  // docs/cell.md). Ties go to the boxes, then the lower part, then the lower index.
+  ArmClearance clearance(const Vector6d& q, const std::vector<Box>& boxes, const Cell* cell) const;
+  ArmClearance clearance(const Vector6d& q, const std::vector<Box>& boxes, const Cell* cell,
+                         const std::array<bool, kArmParts>& skip) const;
   // Each part's own smallest distance to the boxes at q (+inf without boxes), as clearance measures it.
   std::array<double, kArmParts> part_clearances(const Vector6d& q, const std::vector<Box>& boxes) const;
   // The first checked pair in contact at q.
@@ -82,7 +97,7 @@ class ArmMeshModel {
 // answer does not depend on the thread count).
 constexpr std::size_t kParallelConfigurations = 64;
 void clearance_batch(const ArmMeshModel& model, const double* q, std::size_t n, const std::vector<Box>& boxes,
-                     double* out);
+                     const Cell* cell, double* out);
 void self_collision_batch(const ArmMeshModel& model, const double* q, std::size_t n, std::uint8_t* out);
 
 // The allowed pairs as MoveIt's setup assistant finds them: the adjacent pairs, and every pair of
