@@ -5,7 +5,7 @@ measuring every mesh-box pair, and the answers of both, which must be equal.
 Random configurations within the joint limits, against the four boxes of bench_mesh_distance.py,
 then against a cell of a sphere, a torus mesh and a point cloud. "Every pair" is each part
 against each box on its own (robot_part_clearances, one box at a time): what robot.clearance
-computed before the bound. Run with OMP_NUM_THREADS=1 for one core.
+computed before the bound. Run with OMP_NUM_THREADS=1 for one core; times are CPU time.
 
     OMP_NUM_THREADS=1 .venv/bin/python bench/bench_robot_clearance.py --configurations 2000
 """
@@ -39,9 +39,10 @@ def _torus(centre, major: float, minor: float, n: int = 48, m: int = 24):
 
 
 def _timed(call) -> tuple[float, np.ndarray]:
-    start = time.perf_counter()
+    """The call's CPU time (s; one thread: on a shared machine less noisy than the wall clock) and its answer."""
+    start = time.process_time()
     out = call()
-    return time.perf_counter() - start, out
+    return time.process_time() - start, out
 
 
 def main() -> int:

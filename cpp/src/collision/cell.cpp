@@ -513,14 +513,35 @@ CellClearance Cell::arm_clearance_exact(const ArmCapsules& capsules) const {
   return best;
 }
 
-CellClearance Cell::mesh_distance(const MeshBvh& mesh, const Pose& pose, double at_most) const {
-  if (shapes_.empty()) return CellClearance{};
+namespace {
+
+// The mesh's bounding capsules carried to the world by pose.
+std::vector<Capsule> world_bound(const MeshBvh& mesh, const Pose& pose) {
   std::vector<Capsule> bound;
   bound.reserve(mesh.bound.size());
   const Eigen::Matrix3d rotation = pose.topLeftCorner<3, 3>();
   const Vec origin = pose.topRightCorner<3, 1>();
   for (const LinkCapsule& c : mesh.bound)
     bound.push_back(Capsule{rotation * c.a + origin, rotation * c.b + origin, c.radius, -1});
+  return bound;
+}
+
+}  // namespace
+
+double Cell::mesh_bound(const MeshBvh& mesh, const Pose& pose) const {
+  const auto* root = exact_->manager.getTree().getRoot();
+  if (!root) return std::numeric_limits<double>::infinity();
+  const Box box{root->bv.min_, root->bv.max_};
+  double b = std::numeric_limits<double>::infinity();
+  for (const Capsule& c : world_bound(mesh, pose)) b = std::min(b, segment_box_distance(box, c.a, c.b) - c.radius);
+  return b;
+}
+
+CellClearance Cell::mesh_distance(const MeshBvh& mesh, const Pose& pose, double at_most) const {
+  if (shapes_.empty()) return CellClearance{};
+  const std::vector<Capsule> bound = world_bound(mesh, pose);
+  const Eigen::Matrix3d rotation = pose.topLeftCorner<3, 3>();
+  const Vec origin = pose.topRightCorner<3, 1>();
   fcl::Transform3d t = fcl::Transform3d::Identity();
   t.linear() = rotation;
   t.translation() = origin;

@@ -196,33 +196,34 @@ ArmClearance ArmMeshModel::clearance(const Vector6d& q, const std::vector<Box>& 
     }
     if (own.box >= 0) keep(Closest{own.clearance, kBoxGroup, part, own.box});
   }
-  // The meshes against the boxes: every pair's lower bound from the mesh's capsules, measured
+  // The meshes against the boxes and the cell: every mesh-box pair's and every mesh's lower bound
+  // from the mesh's capsules (to the box; to the box around all the cell's shapes), measured
   // nearest bound first, until the bound is beyond the best.
   struct Pair {
     double bound;
-    int part, box;
+    int group, part, box;  // box: the box's index (kBoxGroup), -1 for the whole cell (kShapeGroup)
   };
   std::vector<Pair> pairs;
   for (int part = 0; part < kArmParts; ++part) {
     if (skip[part] || !bvh_[part]) continue;
     for (std::size_t k = 0; k < boxes.size(); ++k)
-      pairs.push_back(Pair{bound_to_box(bvh_[part]->bound, poses[part], boxes[k]), part, static_cast<int>(k)});
+      pairs.push_back(
+          Pair{bound_to_box(bvh_[part]->bound, poses[part], boxes[k]), kBoxGroup, part, static_cast<int>(k)});
+    if (cell) pairs.push_back(Pair{cell->mesh_bound(*bvh_[part], poses[part]), kShapeGroup, part, -1});
   }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
-    return std::tie(a.bound, a.part, a.box) < std::tie(b.bound, b.part, b.box);
+    return std::tie(a.bound, a.group, a.part, a.box) < std::tie(b.bound, b.group, b.part, b.box);
   });
   for (const Pair& p : pairs) {
     if (p.bound - kMeshBoundSlack > best.d) break;
-    keep(Closest{mesh_box_distance(*bvh_[p.part], to_fcl(poses[p.part]), boxes[p.box], best.d), kBoxGroup, p.part,
-                 p.box});
-  }
-  // The meshes against the cell's shapes.
-  if (cell)
-    for (int part = 0; part < kArmParts; ++part) {
-      if (skip[part] || !bvh_[part]) continue;
-      const CellClearance c = cell->mesh_distance(*bvh_[part], poses[part], best.d);
-      if (c.shape >= 0) keep(Closest{c.clearance, kShapeGroup, part, c.shape});
+    if (p.group == kBoxGroup) {
+      keep(Closest{mesh_box_distance(*bvh_[p.part], to_fcl(poses[p.part]), boxes[p.box], best.d), kBoxGroup, p.part,
+                   p.box});
+    } else {
+      const CellClearance c = cell->mesh_distance(*bvh_[p.part], poses[p.part], best.d);
+      if (c.shape >= 0) keep(Closest{c.clearance, kShapeGroup, p.part, c.shape});
     }
+  }
   if (best.part < 0) return ArmClearance{};
   return ArmClearance{best.d, best.part,
                       best.group == kBoxGroup ? best.index : static_cast<int>(boxes.size()) + best.index};

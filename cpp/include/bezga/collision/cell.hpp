@@ -105,6 +105,9 @@ class Cell {
   // one. Safe to call from many threads at once.
   CellClearance mesh_distance(const MeshBvh& mesh, const Pose& pose,
                               double at_most = std::numeric_limits<double>::infinity()) const;
+  // A lower bound of that distance: the mesh's bounding capsules against the box around every
+  // shape (+inf for an empty cell).
+  double mesh_bound(const MeshBvh& mesh, const Pose& pose) const;
 
  private:
   struct Exact;
