@@ -1,12 +1,15 @@
 // The arm's exact distances and self-collision (collision/mesh_distance.hpp), its allowed pairs
-// (kinematics/srdf.hpp), and link and tool meshes from arrays. Module functions on a Robot.
+// (kinematics/srdf.hpp), the URDF link names behind its parts, and link and tool meshes from
+// arrays. Module functions on a Robot.
 #include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
+#include "bezga/collision/cell.hpp"
 #include "bezga/collision/mesh_distance.hpp"
 #include "bezga/core/error.hpp"
 #include "bezga/kinematics/srdf.hpp"
@@ -27,8 +30,9 @@ std::shared_ptr<const TriangleMesh> mesh_from(const std::optional<MeshArrays>& a
   return mesh;
 }
 
-// q (N, 6) -> (N,) exact smallest distance of links and tool to the boxes.
-pyb::array_t<double> clearance(const Robot& robot, const DoubleArray& q, const std::vector<Box>& boxes) {
+// q (N, 6) -> (N,) exact smallest distance of links and tool to the boxes and the cell's shapes.
+pyb::array_t<double> clearance(const Robot& robot, const DoubleArray& q, const std::vector<Box>& boxes,
+                               const std::shared_ptr<Cell>& cell) {
   require_shape(q, "q", {6}, 2);
   for (std::size_t k = 0; k < boxes.size(); ++k) validate(boxes[k], detail::concat("obstacles[", k, "]"));
   pyb::array_t<double> out(q.shape(0));
@@ -37,7 +41,7 @@ pyb::array_t<double> clearance(const Robot& robot, const DoubleArray& q, const s
   const auto n = static_cast<std::size_t>(q.shape(0));
   pyb::gil_scoped_release release;
   const ArmMeshModel model(robot);
-  clearance_batch(model, in, n, boxes, o);
+  clearance_batch(model, in, n, boxes, cell.get(), o);
   return out;
 }
 
@@ -109,7 +113,7 @@ void wrap_mesh_distance(pyb::module_& m) {
   m.attr("ARM_PARTS") = kArmParts;
   m.attr("TOOL_PART") = kToolPart;
   m.attr("DEFAULT_ALLOWED_COLLISION_SAMPLES") = kDefaultAllowedCollisionSamples;
-  m.def("robot_clearance", &clearance, pyb::arg("robot"), pyb::arg("q"), pyb::arg("boxes"));
+  m.def("robot_clearance", &clearance, pyb::arg("robot"), pyb::arg("q"), pyb::arg("boxes"), pyb::arg("cell") = nullptr);
   m.def("robot_part_clearances", &part_clearances, pyb::arg("robot"), pyb::arg("q"), pyb::arg("boxes"));
   m.def("robot_self_collision", &self_collision, pyb::arg("robot"), pyb::arg("q"));
   m.def("robot_self_contact", &self_contact, pyb::arg("robot"), pyb::arg("q"));
@@ -133,6 +137,24 @@ void wrap_mesh_distance(pyb::module_& m) {
         return to_matrix(sample_allowed_collisions(r, samples, seed));
       },
       pyb::arg("robot"), pyb::arg("samples"), pyb::arg("seed"));
+  m.def(
+      "robot_link_names",
+      [](const Robot& r) {
+        const LinkNames& names = r.link_names();
+        return std::make_pair(names.base,
+                              std::vector<std::vector<std::string>>(names.moving.begin(), names.moving.end()));
+      },
+      pyb::arg("robot"));
+  m.def(
+      "robot_with_link_names",
+      [](const Robot& r, const std::vector<std::string>& base, const std::vector<std::vector<std::string>>& moving) {
+        if (moving.size() != kJoints) throw_invalid("robot.link_names.moving must have 6 entries, got ", moving.size());
+        LinkNames names;
+        names.base = base;
+        std::copy(moving.begin(), moving.end(), names.moving.begin());
+        return r.with_link_names(names);
+      },
+      pyb::arg("robot"), pyb::arg("base"), pyb::arg("moving"));
   m.def(
       "robot_with_mesh_arrays",
       [](const Robot& r, const std::vector<std::optional<MeshArrays>>& links, const std::optional<MeshArrays>& tool) {
