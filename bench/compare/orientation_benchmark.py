@@ -37,7 +37,7 @@ import orientation
 from ladder_graph import plan as ladder_plan
 from ladder_graph import verify as ladder_verify
 from orientation import freedom_keywords, rotated_rpy, tool_axis_error, tool_position_error
-from queries import QUERY_FILE, executable_ga, load, shared_branch, timed_plan
+from queries import QUERY_FILE, executable_ga, load, query_scene, shared_branch, timed_plan
 
 import bezga
 
@@ -57,15 +57,7 @@ def axis_allowance(case: str) -> float:
 def bezga_case(robot, query, header, case: str, args) -> dict:
     """bezga on one query in one case, judged twice."""
     row = {f"{case}_reason": "", f"{case}_success": False}
-    scene = bezga.Scenario(
-        query.start,
-        query.goal,
-        rpy=query.rpy,
-        points=args.points,
-        obstacles=query.boxes,
-        safe_distance=header["safe_distance"],
-        **freedom_keywords(case),
-    )
+    scene = query_scene(query, header, args.points, **freedom_keywords(case))
     result, row[f"{case}_s"] = timed_plan(robot, scene, executable_ga(args, query.seed), args.order)
     row[f"{case}_status"], row[f"{case}_reason"] = result.status, result.reason
     if result.status != "executable":

@@ -84,6 +84,20 @@ def shared_branch(robot, query: Query, rpy) -> tuple[int, np.ndarray, np.ndarray
     return best, q_start[best], q_goal[best], best_clearance
 
 
+def query_scene(query: Query, header: dict, points: int, **keywords) -> bezga.Scenario:
+    """The query's scenario: its ends, orientation and boxes, the set's safe distance, `points`
+    samples; `keywords` (e.g. the orientation freedom) passed on to bezga.Scenario."""
+    return bezga.Scenario(
+        query.start,
+        query.goal,
+        rpy=query.rpy,
+        points=points,
+        obstacles=query.boxes,
+        safe_distance=header["safe_distance"],
+        **keywords,
+    )
+
+
 def executable_ga(args, seed: int) -> bezga.GAConfig:
     """The benchmarks' planner settings: the executable objective, one thread, the command line's
     population, generations and bounds, the query's seed."""

@@ -11,7 +11,7 @@ same density as compare_planners.py (success = executable and whole-arm clearanc
 >= delta beside it), each query at its own fixed orientation (the file's rpy, or the query's).
 On the first set, every query that some method solved in the earlier per-query CSVs
 (bench/results/compare-planners-*.csv, made on that set) is checked: it must be solved here, and
-never called infeasible. Every "infeasible" is cross-checked by bezga.roadmap.counterexample (the
+never called infeasible. Every "infeasible" is cross-checked by counterexample from the bezga.roadmap module (the
 straight line, then the executable objective's GA without the roadmap; column "refuted" says what
 either found, empty when neither found an executable path clear of the boxes), and the count of
 refuted ones is printed. Writes bench/results/roadmap-answers-<set>.csv (<set>: the query file's
@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from queries import QUERY_FILE, executable_ga, load, timed_plan
+from queries import QUERY_FILE, executable_ga, load, query_scene, timed_plan
 
 import bezga
 from bezga.roadmap import counterexample
@@ -62,14 +62,7 @@ class Answer:
 
 def answer(query, header, robot, args) -> Answer:
     """The roadmap and Planner(objective="executable") on one query, judged by bezga.analyse_path."""
-    scene = bezga.Scenario(
-        query.start,
-        query.goal,
-        rpy=query.rpy,
-        points=args.points,
-        obstacles=query.boxes,
-        safe_distance=header["safe_distance"],
-    )
+    scene = query_scene(query, header, args.points)
     roadmap = bezga.roadmap(robot, scene)
     result, seconds = timed_plan(robot, scene, executable_ga(args, query.seed), args.order)
     report = bezga.analyse_path(
