@@ -456,6 +456,19 @@ def test_a_decimated_mesh_keeps_its_surface():
     assert np.all(faces.max(axis=(0, 1)) <= table.vertices.max(axis=0) + 1e-12)
 
 
+def test_a_mesh_file_is_named_by_its_file_not_its_folders(tmp_path, drawn):
+    folder = tmp_path / "cell" / "fixtures"
+    folder.mkdir(parents=True)
+    stl = folder / "clamp.stl"
+    stl.write_text(
+        "solid clamp\n facet normal 0 0 1\n  outer loop\n   vertex 0.3 0.3 0.2\n   vertex 0.4 0.3 0.2\n"
+        "   vertex 0.3 0.4 0.2\n  endloop\n endfacet\nendsolid clamp\n"
+    )
+    plots.plot_path_3d({"order 2": result(3)}, tmp_path / "file.png", [bezga.Mesh(stl)])
+    labels = [c.get_label() for c in drawn[-1].axes[0].collections]
+    assert "mesh: clamp.stl" in labels, labels
+
+
 def test_the_path_is_red_where_it_comes_within_delta_of_a_shape(tmp_path, drawn):
     r = result(4, 2)
     path = np.asarray(r.path)

@@ -3,6 +3,8 @@ wireframes, meshes as faces, point clouds as dots), the path near them, the ends
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 from matplotlib.ticker import MaxNLocator
 
@@ -143,7 +145,8 @@ def draw_obstacles(ax, obstacles, safe_distance: float) -> None:
     for mesh in (o for o in items if isinstance(o, Mesh)):
         faces = decimated(mesh.vertices, mesh.triangles, MAX_DRAWN_TRIANGLES)
         total = len(mesh.triangles)
-        text = mesh.path if len(faces) == total else f"{mesh.path} (decimated: {len(faces):,} of {total:,} triangles)"
+        name = Path(mesh.path).name  # as summary.md names it: the file, not its folders
+        text = name if len(faces) == total else f"{name} (decimated: {len(faces):,} of {total:,} triangles)"
         ax.add_collection3d(
             Poly3DCollection(
                 faces,
