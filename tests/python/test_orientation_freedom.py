@@ -230,3 +230,22 @@ def test_the_batch_columns_reach_the_planner(tmp_path):
     assert (row["status"], row["reason"]) == (direct.status, direct.reason)
     assert row["fitness"] == direct.best_fitness
     assert row["one_branch"] == (direct.coverage == 1.0)
+
+
+def test_a_query_executable_at_the_nominal_rotation_is_not_lost_with_the_rotation_free():
+    """Query 18 of bench/compare/queries-paper-limited.json: at its fixed rotation only a C2 chain
+    through the roadmap's polyline is executable, which the search over the freedom has not; with the
+    rotation free the planner falls back on the nominal rotation, and the answer holds the angle at 0."""
+    robot = bezga.Robot.preset("paper-limited")
+    box = bezga.Box((-0.506, -0.115, 0.497), (-0.334, -0.054, 0.658))
+    ends = dict(start=(-0.579, 0.155, 0.678), goal=(0.051, -0.656, 0.321), obstacles=[box], safe_distance=0.05)
+    ga = bezga.GAConfig(objective="executable", population=40, generations=20, seed=446429690, threads=1)
+    fixed = bezga.Planner(robot, bezga.Scenario(**ends), ga).plan(3)
+    assert fixed.status == "executable" and "C2 chain" in fixed.reason, fixed.reason
+    free = bezga.Planner(robot, bezga.Scenario(**ends, free_axis_rotation=(-math.pi, math.pi)), ga).plan(3)
+    assert free.status == "executable", free.reason
+    assert "held at the nominal" in free.reason and "C2 chain" in free.reason, free.reason
+    assert free.freedom.shape == (len(free.path), 3) and not free.freedom.any()
+    np.testing.assert_array_equal(free.path, fixed.path)
+    report = free.analyse(robot)
+    assert report.executable and report.arm_clearance >= 0.05

@@ -85,7 +85,40 @@ Chain chain_through(const Objective& objective, const Points& polyline, int k) {
 
 }  // namespace
 
+// With orientation freedom that allows the nominal rotation, a path at that one rotation is an
+// answer too, and the fixed-orientation planner has what the search over the freedom lacks (C2
+// chains through the roadmap's polyline). So when the search over the freedom finds nothing, the
+// fixed-orientation plan gets its turn, and an executable path it finds is the answer, its angle
+// (and tilt) held at 0 and checked again under the task's own scenario.
 PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, const std::atomic<bool>* cancel) const {
+  PlanResult searched = plan_searched(order, segments, progress, cancel);
+  const bool nominal_allowed = !scenario_.free_axis_rotation ||
+                               ((*scenario_.free_axis_rotation)[0] <= 0 && 0 <= (*scenario_.free_axis_rotation)[1]);
+  if (searched.status != Status::not_found || searched.interrupted || !has_orientation_freedom(scenario_) ||
+      !nominal_allowed || config_.objective != ObjectiveKind::executable || !orientation_path(scenario_).fixed())
+    return searched;
+  Scenario nominal = scenario_;
+  nominal.free_axis_rotation.reset();
+  nominal.tilt_tolerance = 0;
+  PlanResult held =
+      Planner(robot_, nominal, config_).plan_searched(order, segments == 1 ? 1 : kSegmentsDefault, progress, cancel);
+  if (held.status != Status::executable) return searched;
+  const std::string how =
+      held.reason.substr(held.reason.find(';') == std::string::npos ? held.reason.size() : held.reason.find(';'));
+  held.freedom = Points::Zero(held.path.rows(), 3);
+  held.freedom_control_points = Points::Zero(held.order + 1, 3);
+  held.evaluations += searched.evaluations;
+  held.wall_time_s += searched.wall_time_s;
+  label(held);
+  if (held.status != Status::executable) return searched;
+  held.reason += how +
+                 "; the rotation about the tool axis held at the nominal (0 in the free interval): the search "
+                 "over the orientation freedom found no executable path";
+  return held;
+}
+
+PlanResult Planner::plan_searched(int order, int segments, const ProgressFn& progress,
+                                  const std::atomic<bool>* cancel) const {
   check_order(order);
   if (segments < kSegmentsDefault || segments > kMaxSegments)
     throw_invalid("segments must be \"auto\" (", kSegmentsAuto, "), the default (", kSegmentsDefault,

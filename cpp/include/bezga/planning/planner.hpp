@@ -72,6 +72,8 @@ class Planner {
   PlanResult straight_line() const;
 
  private:
+  // plan() without the nominal rotation's second chance (see plan's definition).
+  PlanResult plan_searched(int order, int segments, const ProgressFn& progress, const std::atomic<bool>* cancel) const;
   // known: the status check of the GA's best path when the caller made it already (the accept test).
   PlanResult finish(const class Objective& objective, const GAResult& ga, std::chrono::steady_clock::time_point t0,
                     const PathCheck* known = nullptr) const;
