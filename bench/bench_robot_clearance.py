@@ -24,18 +24,9 @@ from bezga import _core
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
+import mesh_shapes  # noqa: E402
 from bench_mesh_distance import BOXES  # noqa: E402  (the same four boxes)
 from irb2400_meshes import irb2400  # noqa: E402
-
-
-def _torus(centre, major: float, minor: float, n: int = 48, m: int = 24):
-    u, v = np.meshgrid(2 * np.pi * np.arange(n) / n, 2 * np.pi * np.arange(m) / m, indexing="ij")
-    ring = major + minor * np.cos(v)
-    vertices = np.stack([ring * np.cos(u), ring * np.sin(u), minor * np.sin(v)], axis=-1).reshape(-1, 3) + centre
-    i, j = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
-    a, b, c, d = i * m + j, ((i + 1) % n) * m + j, ((i + 1) % n) * m + (j + 1) % m, i * m + (j + 1) % m
-    triangles = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)])
-    return vertices, triangles
 
 
 def _timed(call) -> tuple[float, np.ndarray]:
@@ -68,7 +59,7 @@ def main() -> int:
     print(f"robot.clearance (bounded): {t_fast / n * 1e6:.1f} us per configuration, the same {n} answers")
 
     cloud = np.array([0.2, -0.7, 0.6]) + rng.uniform(-0.15, 0.15, (args.points, 3))
-    torus = _torus(np.array([-0.6, -0.5, 1.0]), 0.2, 0.05)
+    torus = mesh_shapes.torus(np.array([-0.6, -0.5, 1.0]), 0.2, 0.05, 48, 24)
     cell = [
         bezga.Sphere((0.7, 0.5, 1.3), 0.1),
         bezga.Mesh.from_triangles(*torus, "torus"),

@@ -28,7 +28,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from queries import QUERY_FILE, arm_clearance, load, shared_branch
+from queries import QUERY_FILE, arm_clearance, load, query_scene, shared_branch
 from report import float_rows, markdown
 
 import bezga
@@ -90,24 +90,14 @@ def ga_config(args, seed: int, objective: str) -> bezga.GAConfig:
 
 
 def run_bezga(prefix, robot, query, header, args, objective) -> dict:
-    def scenario(points):
-        return bezga.Scenario(
-            query.start,
-            query.goal,
-            rpy=query.rpy,
-            points=points,
-            obstacles=query.boxes,
-            safe_distance=header["safe_distance"],
-        )
-
     began = time.perf_counter()
-    result = bezga.Planner(robot, scenario(args.plan_points), ga_config(args, query.seed, objective)).plan(
-        order=args.order
-    )
+    result = bezga.Planner(
+        robot, query_scene(query, header, args.plan_points), ga_config(args, query.seed, objective)
+    ).plan(order=args.order)
     seconds = time.perf_counter() - began
     path = result.path
     if args.plan_points != args.points:  # judge the same curve at the same density as every other method
-        path = bezga.Planner(robot, scenario(args.points)).evaluate(result.control_points).path
+        path = bezga.Planner(robot, query_scene(query, header, args.points)).evaluate(result.control_points).path
     row = judged(prefix, robot, path, query, header, seconds)
     row[f"{prefix}_generations"] = result.generations_run
     row[f"{prefix}_objective"] = result.objective

@@ -4,6 +4,7 @@ its own collision meshes (tests/python/irb2400_meshes.py)."""
 
 from __future__ import annotations
 
+import mesh_shapes
 import numpy as np
 import pytest
 from irb2400_meshes import PACKAGES, SRDF, URDF, irb2400
@@ -206,16 +207,6 @@ def _beyond(robot, q, link: int, direction, gap: float) -> np.ndarray:
     return world[np.argmax(world @ direction)] + gap * direction
 
 
-def _torus(centre, major: float, minor: float, n: int = 24, m: int = 12):
-    u, v = np.meshgrid(2 * np.pi * np.arange(n) / n, 2 * np.pi * np.arange(m) / m, indexing="ij")
-    ring = major + minor * np.cos(v)
-    vertices = np.stack([ring * np.cos(u), ring * np.sin(u), minor * np.sin(v)], axis=-1).reshape(-1, 3) + centre
-    i, j = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
-    a, b, c, d = i * m + j, ((i + 1) % n) * m + j, ((i + 1) % n) * m + (j + 1) % m, i * m + (j + 1) % m
-    triangles = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)])
-    return vertices, triangles
-
-
 def test_clearance_to_a_sphere_and_a_point_cloud_is_the_mesh_distance(meshed):
     triangles = _world_triangles(meshed, REACH)
     centre = _beyond(meshed, REACH, 3, (0.0, 1.0, 0.3), 0.07)
@@ -245,7 +236,7 @@ def test_clearance_to_a_mesh_is_between_the_capsules_and_the_nearest_vertex(mesh
     """A torus above the forearm: the mesh distance is at least the capsules' (they hold the mesh)
     and at most the nearest vertex-to-triangle distance either way (a distance between two points
     of the meshes); the C++ tests check it against FCL's mesh-to-mesh distance to 1e-6."""
-    vertices, triangles = _torus(_beyond(meshed, REACH, 2, (0, 0, 1), 0.06), 0.08, 0.02)
+    vertices, triangles = mesh_shapes.torus(_beyond(meshed, REACH, 2, (0, 0, 1), 0.06), 0.08, 0.02, 24, 12)
     torus = bezga.Mesh.from_triangles(vertices, triangles, "torus")
     arm = _world_triangles(meshed, REACH)
     arm_vertices = arm.reshape(-1, 3)
