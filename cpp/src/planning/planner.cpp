@@ -47,6 +47,11 @@ OrientationPath orientation_of(const PlanResult& r, const Scenario& scenario) {
   return OrientationPath::sampled(std::move(samples));
 }
 
+// Does the task's freedom allow the nominal rotation (angle 0 within [lo, hi], or no free angle)?
+bool allows_nominal_rotation(const Scenario& s) {
+  return !s.free_axis_rotation || ((*s.free_axis_rotation)[0] <= 0 && 0 <= (*s.free_axis_rotation)[1]);
+}
+
 std::vector<double> inner_genes(const Points& cp) {
   std::vector<double> genes;
   for (Eigen::Index j = 1; j + 1 < cp.rows(); ++j)
@@ -92,10 +97,9 @@ Chain chain_through(const Objective& objective, const Points& polyline, int k) {
 // (and tilt) held at 0 and checked again under the task's own scenario.
 PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, const std::atomic<bool>* cancel) const {
   PlanResult searched = plan_searched(order, segments, progress, cancel);
-  const bool nominal_allowed = !scenario_.free_axis_rotation ||
-                               ((*scenario_.free_axis_rotation)[0] <= 0 && 0 <= (*scenario_.free_axis_rotation)[1]);
   if (searched.status != Status::not_found || searched.interrupted || !has_orientation_freedom(scenario_) ||
-      !nominal_allowed || config_.objective != ObjectiveKind::executable || !orientation_path(scenario_).fixed())
+      !allows_nominal_rotation(scenario_) || config_.objective != ObjectiveKind::executable ||
+      !orientation_path(scenario_).fixed())
     return searched;
   Scenario nominal = scenario_;
   nominal.free_axis_rotation.reset();
@@ -103,8 +107,8 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   PlanResult held =
       Planner(robot_, nominal, config_).plan_searched(order, segments == 1 ? 1 : kSegmentsDefault, progress, cancel);
   if (held.status != Status::executable) return searched;
-  const std::string how =
-      held.reason.substr(held.reason.find(';') == std::string::npos ? held.reason.size() : held.reason.find(';'));
+  const std::size_t how_at = held.reason.find(';');  // how it was found, after the check's own words
+  const std::string how = how_at == std::string::npos ? "" : held.reason.substr(how_at);
   held.freedom = Points::Zero(held.path.rows(), 3);
   held.freedom_control_points = Points::Zero(held.order + 1, 3);
   held.evaluations += searched.evaluations;
@@ -237,9 +241,7 @@ PlanResult Planner::plan_searched(int order, int segments, const ProgressFn& pro
   std::vector<std::vector<double>> seeds{inner_genes(fit)};
   if (freedom) {
     // A corridor the roadmap found without a profile holds at the nominal rotation (angle 0).
-    const bool nominal_allowed = !scenario_.free_axis_rotation ||
-                                 ((*scenario_.free_axis_rotation)[0] <= 0 && 0 <= (*scenario_.free_axis_rotation)[1]);
-    const Points profile = map.solvable && map.freedom.rows() == 0 && nominal_allowed
+    const Points profile = map.solvable && map.freedom.rows() == 0 && allows_nominal_rotation(scenario_)
                                ? Points(Points::Zero(map.path.rows(), 3))
                                : Points(map.freedom);
     const std::vector<double> angle_genes =

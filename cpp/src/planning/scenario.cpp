@@ -76,16 +76,12 @@ std::vector<Eigen::Matrix3d> endpoint_rotations(const Scenario& s, const Eigen::
 // rotation, or with orientation freedom at one of the rotations the freedom allows (sampled).
 void check_endpoint(const Scenario& scenario, const Robot& robot, const Eigen::Matrix3d& nominal,
                     const Eigen::Vector3d& p, const char* what) {
-  if (!has_orientation_freedom(scenario)) {
-    const std::string problem = endpoint_problem(robot, nominal, p);
-    if (!problem.empty()) throw_invalid(what, " ", detail::shortest3(p), " ", problem);
-    return;
-  }
-  const std::vector<Eigen::Matrix3d> rotations = endpoint_rotations(scenario, nominal);
+  const std::vector<Eigen::Matrix3d> rotations = endpoint_rotations(scenario, nominal);  // {nominal} without freedom
   const std::string first = endpoint_problem(robot, rotations.front(), p);
   if (first.empty()) return;
   for (std::size_t k = 1; k < rotations.size(); ++k)
     if (endpoint_problem(robot, rotations[k], p).empty()) return;
+  if (!has_orientation_freedom(scenario)) throw_invalid(what, " ", detail::shortest3(p), " ", first);
   std::string freedom;
   if (scenario.free_axis_rotation)
     freedom = detail::concat("for every rotation about the tool axis in [", degrees(scenario.free_axis_rotation->at(0)),
