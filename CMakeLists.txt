@@ -34,10 +34,8 @@ option(BEZGA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 set(BEZGA_SIMD "dispatch" CACHE STRING "SIMD strategy: dispatch, native or scalar")
 set_property(CACHE BEZGA_SIMD PROPERTY STRINGS dispatch native scalar)
 
-if(DEFINED SKBUILD)
-  set(BEZGA_BUILD_TESTS OFF)
-  set(BEZGA_BUILD_BENCH OFF)
-endif()
+# A wheel's build (pyproject.toml) sets BEZGA_BUILD_TESTS and BEZGA_BUILD_BENCH OFF; scripts/test.sh
+# turns them on in the same build folder, so the core is compiled once for the extension and the suite.
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)

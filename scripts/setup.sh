@@ -48,14 +48,15 @@ if ! "$venv/bin/python" -c "import scikit_build_core, pybind11" 2>/dev/null; the
 fi
 
 # The package itself with its test extras; editable, so the checkout is what runs. The build
-# folder build/<wheel tag> is kept, so a rebuild only compiles what changed. The stamp skips
-# pip altogether when no build input changed since the last successful install.
+# folder build/release is kept, so a rebuild only compiles what changed. The stamp skips
+# pip altogether when no build input changed since the last successful install (and the folder,
+# which scripts/test.sh builds the C++ suite in too, is there).
 # The editable install maps each Python module to its file, so a module added, moved or removed
 # needs a reinstall too: the stamp holds the list of modules it was made with.
 stamp=$venv/.bezga-installed
 build_inputs=(cpp cmake CMakeLists.txt pyproject.toml)
 modules=$(find python -name '*.py' | LC_ALL=C sort | md5sum | cut -d' ' -f1)
-if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$modules" ] \
+if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$modules" ] && [ -f build/release/CMakeCache.txt ] \
    && [ -z "$(find "${build_inputs[@]}" -newer "$stamp" -print -quit)" ] \
    && "$venv/bin/python" -c "import bezga._core" 2>/dev/null; then
   step "bezga up to date in $venv"

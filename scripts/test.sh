@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test: set-up (scripts/setup.sh), the style checks (clang-format, ruff, mypy), the C++ suite under
-# ctest (plain, then under ASan+UBSan), then pytest in the project's virtual environment .venv.
+# ctest, then pytest in the project's virtual environment .venv. BEZGA_SANITIZERS=1 adds the C++ suite
+# under ASan+UBSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -18,27 +19,28 @@ python_trees=(python tests bench fuzz examples)
 step "checking the package's types (mypy, pyproject.toml [tool.mypy], bezga._core through its stub _core.pyi)"
 .venv/bin/mypy
 
-# Unity builds (CMake batches the sources of a target into a few files, so Eigen's and FCL's
-# headers are parsed once per batch rather than once per file) for the two test trees.
-cmake_args=(-G Ninja -DCMAKE_UNITY_BUILD=ON)
-# A compiler cache, if the machine has one, makes a rerun after a small change quick.
-command -v ccache >/dev/null && cmake_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# The C++ suite and the benchmark programs are built in the extension's own build folder
+# (pyproject.toml's build-dir, configured by scripts/setup.sh's pip install): the core library is
+# compiled once for both. Configuring it again with the tests and benchmarks on keeps its
+# generator, compiler and flags; a later pip install turns them off again without rebuilding the core.
 jobs=${BEZGA_JOBS:-2}
-
-step "building the C++ suite and the benchmark programs (build/ctest)"
-cmake -S . -B build/ctest "${cmake_args[@]}" -DCMAKE_BUILD_TYPE=Release -DBEZGA_BUILD_BENCH=ON >/dev/null
-cmake --build build/ctest -j "$jobs"
+tree=build/release
+step "building the C++ suite and the benchmark programs ($tree)"
+cmake -S . -B "$tree" -DBEZGA_BUILD_TESTS=ON -DBEZGA_BUILD_BENCH=ON >/dev/null
+cmake --build "$tree" -j "$jobs"
 step "running the C++ suite (ctest)"
-ctest --test-dir build/ctest --output-on-failure -j "$jobs"
+ctest --test-dir "$tree" --output-on-failure -j "$jobs"
 
-# The same C++ suite under AddressSanitizer + UndefinedBehaviorSanitizer, in its own folder.
-# -O1 -g1: full sanitizer checks and stacks with file and line, about half the compile time of -O2;
-# -g1 (line tables, no variable locations) because GCC's variable tracking on the large SIMD kernel
-# functions under -g took most of this build. The benchmark programs are built once above, not here.
-# BEZGA_SKIP_SANITIZERS=1 skips it locally.
-if [ "${BEZGA_SKIP_SANITIZERS:-0}" != 1 ]; then
+# On request (BEZGA_SANITIZERS=1), the same C++ suite under AddressSanitizer +
+# UndefinedBehaviorSanitizer, in its own folder: a full second build of the core and the suite,
+# about 20 minutes on two cores, so not part of every run. -O1 -g1: full sanitizer checks and stacks
+# with file and line; -g1 (line tables, no variable locations) because GCC's variable tracking on
+# the large SIMD kernel functions under -g took most of this build.
+if [ "${BEZGA_SANITIZERS:-0}" = 1 ]; then
+  sanitizer_args=(-G Ninja -DCMAKE_UNITY_BUILD=ON)
+  command -v ccache >/dev/null && sanitizer_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   step "building the C++ suite under ASan+UBSan (build/asan)"
-  cmake -S . -B build/asan "${cmake_args[@]}" -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1 -DNDEBUG" \
+  cmake -S . -B build/asan "${sanitizer_args[@]}" -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1 -DNDEBUG" \
     -DBEZGA_SANITIZE=ON -DBEZGA_BUILD_BENCH=OFF >/dev/null
   cmake --build build/asan -j "$jobs"
   step "running the C++ suite under ASan+UBSan"
@@ -47,5 +49,5 @@ if [ "${BEZGA_SKIP_SANITIZERS:-0}" != 1 ]; then
 fi
 
 step "running pytest"
-.venv/bin/python -m pytest
+.venv/bin/python -m pytest --durations=25
 step "every check and test passed"

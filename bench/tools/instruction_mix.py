@@ -10,8 +10,8 @@ unit, the time per pose that unit alone needs for the mix: the kernel cannot run
 largest of them, and --measured (ns per pose of the kernel, in cache) says how far it is from that.
 
   for n in 64 128; do BEZGA_SIMD=avx512 OMP_NUM_THREADS=1 build/step_count --histogram build/mix$n.txt \\
-      build/ctest/bench/ik_instructions abb-irb2400 $n; done
-  python3 bench/tools/instruction_mix.py build/ctest/bench/ik_instructions build/mix64.txt 64 build/mix128.txt 128 \\
+      build/release/bench/ik_instructions abb-irb2400 $n; done
+  python3 bench/tools/instruction_mix.py build/release/bench/ik_instructions build/mix64.txt 64 build/mix128.txt 128 \\
       --throughput build/zmm_throughput.txt --measured 69.0
 """
 
