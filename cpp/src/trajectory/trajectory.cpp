@@ -66,8 +66,13 @@ std::string outside_range(const char* unit, double value) {
                         detail::shortest(kMaxSpeedLimit), " ", unit, ", got ", detail::shortest(value));
 }
 
-void check_limits(const TrajectoryLimits& limits, double rate) {
-  for (int j = 0; j < kJoints; ++j) {
+void check_limits(const JointSpeedLimits& limits, Eigen::Index joints, double rate) {
+  if (limits.max_velocity.size() != joints)
+    throw_invalid("max_velocity must have ", joints, " entries (one per joint), got ", limits.max_velocity.size());
+  if (limits.max_acceleration.size() != joints)
+    throw_invalid("max_acceleration must have ", joints, " entries (one per joint), got ",
+                  limits.max_acceleration.size());
+  for (Eigen::Index j = 0; j < joints; ++j) {
     if (!in_speed_range(limits.max_velocity[j]))
       throw_invalid("max_velocity[", j, "]", outside_range("rad/s", limits.max_velocity[j]));
     if (!in_speed_range(limits.max_acceleration[j]))
@@ -79,13 +84,23 @@ void check_limits(const TrajectoryLimits& limits, double rate) {
     throw_invalid("rate must be finite, > 0 and at most ", kMaxControllerRate, " Hz, got ", rate);
 }
 
-// |dp/ds| of the tool point at q with path tangent dq (= q'(s)): central differences of fk along dq.
-double tool_rate(const Robot& robot, const Vector6d& q, const Vector6d& dq) {
+JointSpeedLimits joint_speed_limits(const TrajectoryLimits& limits) {
+  JointSpeedLimits out;
+  out.max_velocity = Eigen::Map<const Eigen::VectorXd>(limits.max_velocity.data(), kJoints);
+  out.max_acceleration = Eigen::Map<const Eigen::VectorXd>(limits.max_acceleration.data(), kJoints);
+  out.max_tool_speed = limits.max_tool_speed;
+  return out;
+}
+
+// |dp/ds| of the tool point at q with path tangent dq (= q'(s)): central differences of the tool
+// point along dq.
+double tool_rate(const ToolPoint& tool_point, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) {
   const double norm = dq.cwiseAbs().maxCoeff();
   if (norm == 0) return 0;
   const double h = 1e-6 / std::max(1.0, norm);
-  const Eigen::Vector3d plus = robot.fk(q + h * dq).topRightCorner<3, 1>();
-  const Eigen::Vector3d minus = robot.fk(q - h * dq).topRightCorner<3, 1>();
+  const Eigen::VectorXd forward = q + h * dq, backward = q - h * dq;
+  const Eigen::Vector3d plus = tool_point(forward);
+  const Eigen::Vector3d minus = tool_point(backward);
   return (plus - minus).norm() / (2 * h);
 }
 
@@ -98,10 +113,20 @@ TrajectoryLimits robot_limits(const Robot& robot) {
   return limits;
 }
 
-Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPath>& q_path,
-                             const Eigen::Ref<const Eigen::VectorXd>& s_in, const TrajectoryLimits& limits,
-                             double rate) {
-  check_limits(limits, rate);
+JointSpeedLimits robot_limits(const RedundantArm& arm) {
+  JointSpeedLimits limits;
+  limits.max_velocity = Eigen::Map<const Eigen::VectorXd>(arm.max_velocity().data(), kRedundantJoints);
+  limits.max_acceleration = Eigen::Map<const Eigen::VectorXd>(arm.max_acceleration().data(), kRedundantJoints);
+  return limits;
+}
+
+Trajectory time_parameterize(const Eigen::Ref<const RowMatrixXd>& q_path, const Eigen::Ref<const Eigen::VectorXd>& s_in,
+                             const JointSpeedLimits& limits, const ToolPoint& tool_point, double rate) {
+  const Eigen::Index joint_count = q_path.cols();
+  if (joint_count < 1) throw_invalid("q must have at least 1 joint (column), got ", joint_count);
+  check_limits(limits, joint_count, rate);
+  if (!tool_point) throw_invalid("tool_point must be given (the tool speed is measured on it)");
+  const int J = static_cast<int>(joint_count);
   const Eigen::Index n = q_path.rows();
   if (n < 2) throw_invalid("q must have at least 2 points (rows), got ", n);
   if (s_in.size() != 0 && s_in.size() != n)
@@ -111,12 +136,12 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
   const int N = static_cast<int>(n) - 1;
 
   // Path derivatives and the pure bounds on x at every grid point.
-  RowMatrixXd d1(n, kJoints), d2(n, kJoints);
+  RowMatrixXd d1(n, J), d2(n, J);
   std::vector<double> x_bound(n, kInf);
   const double tool2 = limits.max_tool_speed * limits.max_tool_speed;
   for (int i = 0; i <= N; ++i) {
     spline.evaluate(grid[i], nullptr, &d1(i, 0), &d2(i, 0), std::min(i, N - 1));
-    for (int j = 0; j < kJoints; ++j) {
+    for (int j = 0; j < J; ++j) {
       const double v = limits.max_velocity[j], a = limits.max_acceleration[j];
       if (d1(i, j) != 0)
         x_bound[i] = std::min(x_bound[i], v * v / (d1(i, j) * d1(i, j)));
@@ -124,7 +149,7 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
         x_bound[i] = std::min(x_bound[i], a / std::abs(d2(i, j)));  // u has no say here
     }
     if (std::isfinite(tool2)) {
-      const double rate_s = tool_rate(robot, q_path.row(i).transpose(), d1.row(i).transpose());
+      const double rate_s = tool_rate(tool_point, q_path.row(i).transpose(), d1.row(i).transpose());
       if (rate_s > 0) x_bound[i] = std::min(x_bound[i], tool2 / (rate_s * rate_s));
     }
   }
@@ -143,7 +168,7 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
     still.rate = rate;
     still.t = Eigen::VectorXd::Zero(1);
     still.q = q_path.topRows(1);
-    still.qd = still.qdd = JointPath::Zero(1, kJoints);
+    still.qd = still.qdd = RowMatrixXd::Zero(1, J);
     still.s = Eigen::VectorXd::Constant(1, grid[0]);
     still.sd = still.tool_speed = Eigen::VectorXd::Zero(1);
     still.grid_s = grid;
@@ -165,7 +190,7 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
     Polygon p(0.0, x_bound[i], -x_bound[i] / (2 * delta), hi[i + 1] / (2 * delta));
     p.clip(-1.0, -2 * delta, slack);            // x_{i+1} = x + 2 delta u >= 0
     p.clip(1.0, 2 * delta, hi[i + 1] + slack);  // x_{i+1} <= hi_{i+1}
-    for (int j = 0; j < kJoints; ++j) {
+    for (int j = 0; j < J; ++j) {
       const double a = limits.max_acceleration[j];
       p.clip(d2(i, j), d1(i, j), a);    //   q'' x + q' u <= a
       p.clip(-d2(i, j), -d1(i, j), a);  // -(q'' x + q' u) <= a
@@ -178,7 +203,7 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
   for (int i = 0; i < N; ++i) {
     const double delta = grid[i + 1] - grid[i];
     double up = (hi[i + 1] - x[i]) / (2 * delta);
-    for (int j = 0; j < kJoints; ++j) {
+    for (int j = 0; j < J; ++j) {
       const double a = limits.max_acceleration[j], c1 = d1(i, j), c2 = d2(i, j);
       if (c1 > 0)
         up = std::min(up, (a - c2 * x[i]) / c1);
@@ -221,14 +246,15 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
     scale = out.duration / optimal;
     const Eigen::Index samples = steps + 1;
     out.t.resize(samples);
-    out.q.resize(samples, kJoints);
-    out.qd.resize(samples, kJoints);
-    out.qdd.resize(samples, kJoints);
+    out.q.resize(samples, J);
+    out.qd.resize(samples, J);
+    out.qdd.resize(samples, J);
     out.s.resize(samples);
     out.sd.resize(samples);
     out.tool_speed.resize(samples);
     double worst = 0;
     int seg = 0;
+    Eigen::VectorXd value(J), first(J), second(J);
     for (Eigen::Index k = 0; k < samples; ++k) {
       out.t[k] = static_cast<double>(k) / rate;
       const double tau = k == steps ? optimal : static_cast<double>(k) * optimal / static_cast<double>(steps);
@@ -243,15 +269,14 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
       }
       sd /= scale;
       sdd /= scale * scale;
-      Vector6d value, first, second;
       spline.evaluate(s, value.data(), first.data(), second.data(), seg);
       out.s[k] = s;
       out.sd[k] = sd;
       out.q.row(k) = value.transpose();
       out.qd.row(k) = (first * sd).transpose();
       out.qdd.row(k) = (first * sdd + second * sd * sd).transpose();
-      out.tool_speed[k] = sd == 0 ? 0.0 : tool_rate(robot, value, first) * sd;
-      for (int j = 0; j < kJoints; ++j) {
+      out.tool_speed[k] = sd == 0 ? 0.0 : tool_rate(tool_point, value, first) * sd;
+      for (int j = 0; j < J; ++j) {
         worst = std::max(worst, std::abs(out.qd(k, j)) / limits.max_velocity[j]);
         worst = std::max(worst, std::sqrt(std::abs(out.qdd(k, j)) / limits.max_acceleration[j]));
       }
@@ -273,9 +298,28 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
   return out;
 }
 
+Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPath>& q_path,
+                             const Eigen::Ref<const Eigen::VectorXd>& s, const TrajectoryLimits& limits, double rate) {
+  const ToolPoint tool_point = [&robot](const Eigen::Ref<const Eigen::VectorXd>& q) -> Eigen::Vector3d {
+    return robot.fk(Vector6d(q)).topRightCorner<3, 1>();
+  };
+  return time_parameterize(q_path, s, joint_speed_limits(limits), tool_point, rate);
+}
+
 Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPath>& q, const TrajectoryLimits& limits,
                              double rate) {
   return time_parameterize(robot, q, Eigen::VectorXd(), limits, rate);
+}
+
+Trajectory time_parameterize(const RedundantArm& arm, const Eigen::Ref<const RowMatrixXd>& q_path,
+                             const Eigen::Ref<const Eigen::VectorXd>& s, const JointSpeedLimits& limits, double rate) {
+  if (q_path.cols() != kRedundantJoints)
+    throw_invalid("q must have ", kRedundantJoints, " columns (one per joint of '", arm.name(), "'), got ",
+                  q_path.cols());
+  const ToolPoint tool_point = [&arm](const Eigen::Ref<const Eigen::VectorXd>& q) -> Eigen::Vector3d {
+    return arm.fk(Vector7d(q)).topRightCorner<3, 1>();
+  };
+  return time_parameterize(q_path, s, limits, tool_point, rate);
 }
 
 Trajectory time_parameterize(const Robot& robot, const ExecutableReport& report, const TrajectoryLimits& limits,

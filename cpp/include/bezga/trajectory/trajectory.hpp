@@ -28,10 +28,17 @@
 // the whole motion is slowed by the worst ratio r (velocities scale by 1/r, accelerations by
 // 1/r^2) and resampled: every streamed sample's qd, qdd and tool speed are within the limits to
 // 1e-9 relative, and `duration` >= `optimal_duration` says what that cost.
+//
+// Any number of joints J (six for a Robot, seven for a RedundantArm, J >= 1 for a joint path with
+// its own tool point): the constraints above are per joint, so the method is the same over J; the
+// six-joint entry points run the J-joint one with J = 6 (the same doubles as before it existed).
 #include <Eigen/Core>
+#include <functional>
 #include <limits>
 
 #include "bezga/analysis/executable.hpp"
+#include "bezga/geometry/bezier.hpp"
+#include "bezga/kinematics/redundant_arm.hpp"
 #include "bezga/kinematics/robot.hpp"
 
 namespace bezga {
@@ -42,8 +49,21 @@ struct TrajectoryLimits {
   double max_tool_speed = std::numeric_limits<double>::infinity();  // m/s, in the same range; +inf = none
 };
 
+// Limits over J joints: max_velocity and max_acceleration have J entries each.
+struct JointSpeedLimits {
+  Eigen::VectorXd max_velocity;                                     // rad/s, J entries in [kMinSpeedLimit, kMaxSpeedLimit]
+  Eigen::VectorXd max_acceleration;                                 // rad/s^2, J entries, the same range
+  double max_tool_speed = std::numeric_limits<double>::infinity();  // m/s, in the same range; +inf = none
+};
+
+// The tool point in the world (m) at a joint vector of J entries: what the tool speed is the speed of.
+using ToolPoint = std::function<Eigen::Vector3d(const Eigen::Ref<const Eigen::VectorXd>& q)>;
+
 // The robot's own limits (Robot::max_velocity, max_acceleration), no tool-speed limit.
 TrajectoryLimits robot_limits(const Robot& robot);
+// The seven-joint arm's own limits (RedundantArm::max_velocity, max_acceleration: its preset's or
+// its URDF's <limit velocity>), no tool-speed limit.
+JointSpeedLimits robot_limits(const RedundantArm& arm);
 
 constexpr double kDefaultControllerRate = 250;  // Hz
 constexpr double kMaxControllerRate = 1e5;      // Hz: far above any controller; bounds the memory
@@ -53,7 +73,7 @@ struct Trajectory {
   double duration = 0;                   // s, = t(K): the optimum rounded up to whole periods
   double optimal_duration = 0;           // s, T*: TOPP-RA's duration before rounding
   Eigen::VectorXd t;                     // K + 1 sample times k / rate
-  JointPath q, qd, qdd;                  // (K + 1) x 6: rad, rad/s, rad/s^2
+  RowMatrixXd q, qd, qdd;                // (K + 1) x J (6 for a Robot, 7 for a RedundantArm): rad, rad/s, rad/s^2
   Eigen::VectorXd s, sd;                 // the path parameter and its rate at each sample
   Eigen::VectorXd tool_speed;            // K + 1, m/s
   // TOPP-RA on the grid: the parameter, sdot at each grid point and sddot on each step
@@ -69,6 +89,18 @@ Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPat
                              const Eigen::Ref<const Eigen::VectorXd>& s, const TrajectoryLimits& limits,
                              double rate = kDefaultControllerRate);
 Trajectory time_parameterize(const Robot& robot, const Eigen::Ref<const JointPath>& q, const TrajectoryLimits& limits,
+                             double rate = kDefaultControllerRate);
+
+// The same over J joints: q is n x J (J >= 1, J = limits' lengths), the tool point from `tool_point`
+// (required: it gives tool_speed). Throws InvalidArgument as above, and "max_velocity must have J
+// entries ..." when the lengths differ from q's columns.
+Trajectory time_parameterize(const Eigen::Ref<const RowMatrixXd>& q, const Eigen::Ref<const Eigen::VectorXd>& s,
+                             const JointSpeedLimits& limits, const ToolPoint& tool_point,
+                             double rate = kDefaultControllerRate);
+
+// A seven-joint arm's joint path q (n x 7), the tool point from RedundantArm::fk; limits of 7 entries.
+Trajectory time_parameterize(const RedundantArm& arm, const Eigen::Ref<const RowMatrixXd>& q,
+                             const Eigen::Ref<const Eigen::VectorXd>& s, const JointSpeedLimits& limits,
                              double rate = kDefaultControllerRate);
 
 // The trajectory along the best branch of an executable path (analyse_executable): throws
