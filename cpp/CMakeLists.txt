@@ -21,7 +21,7 @@ set(BEZGA_CORE_SOURCES
   src/planning/scenario.cpp src/planning/status.cpp src/planning/plan_size.cpp
   src/planning/ga.cpp src/planning/eval_pool.cpp
   src/planning/objective.cpp src/planning/objective_paper.cpp src/planning/objective_executable.cpp
-  src/planning/planner.cpp src/planning/freedom_genes.cpp
+  src/planning/planner.cpp src/planning/freedom_genes.cpp src/planning/redundant_plan.cpp
   src/planning/roadmap/grid.cpp src/planning/roadmap/pinned.cpp src/planning/roadmap/search.cpp
   src/planning/roadmap/check.cpp src/planning/roadmap/ends.cpp src/planning/roadmap/repair.cpp
   src/planning/roadmap/diagnose.cpp src/planning/roadmap/verdict.cpp src/planning/roadmap/plan.cpp

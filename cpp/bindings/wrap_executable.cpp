@@ -9,7 +9,6 @@
 #include "common.hpp"
 
 namespace bezga::py {
-namespace {
 
 pyb::dict report_dict(const ExecutableReport& r) {
   pyb::dict d;
@@ -73,6 +72,8 @@ pyb::dict report_dict(const ExecutableReport& r) {
   d["between_self_found"] = b.self_found;
   return d;
 }
+
+namespace {
 
 pyb::dict analyse_path(const Robot& robot, const DoubleArray& points, const Eigen::Matrix3d& start_rotation,
                        const Eigen::Matrix3d& goal_rotation, const std::vector<Box>& boxes, double max_joint_step,

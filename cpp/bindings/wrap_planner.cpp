@@ -1,6 +1,8 @@
 // The planner: scenario and GA settings as plain structs with the core's own validate(), plan()
 // with the GIL released, progress forwarded and Ctrl-C checked once per generation, the result
 // handed back as the bound PlanResult (wrap_result.cpp).
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <memory>
 #include <utility>
@@ -8,6 +10,7 @@
 #include "bezga/planning/ga.hpp"
 #include "bezga/planning/plan_size.hpp"
 #include "bezga/planning/planner.hpp"
+#include "bezga/planning/redundant_plan.hpp"
 #include "bezga/planning/status.hpp"
 #include "common.hpp"
 
@@ -19,13 +22,10 @@ struct CancelFlag {
   std::atomic<bool> raised{false};
 };
 
-// Runs plan() without the GIL. Once per generation the GIL is taken back just long enough to
-// check for Ctrl-C and to call the Python progress callback. Returns (result, exception or
-// None): an exception raised meanwhile (KeyboardInterrupt, or one from the callback) stops the
-// run and comes back beside the partial result, for the Python layer to raise with it attached.
-pyb::tuple plan(const Planner& planner, int order, int segments, const pyb::object& progress, CancelFlag& cancel) {
-  pyb::object pending = pyb::none();
-  const ProgressFn forward = [&](int generation, double best, double mean) -> bool {
+// Once per generation the GIL is taken back just long enough to check for Ctrl-C and to call the
+// Python progress callback; an exception raised meanwhile stops the run and is kept in `pending`.
+ProgressFn forwarding(const pyb::object& progress, pyb::object& pending) {
+  return [&progress, &pending](int generation, double best, double mean) -> bool {
     pyb::gil_scoped_acquire gil;
     try {
       if (PyErr_CheckSignals() != 0) throw pyb::error_already_set();
@@ -39,12 +39,49 @@ pyb::tuple plan(const Planner& planner, int order, int segments, const pyb::obje
     }
     return true;
   };
+}
+
+// Runs plan() without the GIL, progress forwarded (above). Returns (result, exception or None):
+// an exception raised meanwhile (KeyboardInterrupt, or one from the callback) stops the run and
+// comes back beside the partial result, for the Python layer to raise with it attached.
+pyb::tuple plan(const Planner& planner, int order, int segments, const pyb::object& progress, CancelFlag& cancel) {
+  pyb::object pending = pyb::none();
+  const ProgressFn forward = forwarding(progress, pending);
   PlanResult result;
   {
     pyb::gil_scoped_release release;
     result = planner.plan(order, segments, forward, &cancel.raised);
   }
   return pyb::make_tuple(std::move(result), pending);
+}
+
+// plan_redundant (redundant_plan.hpp) as plan() runs the planner: (the result's fields as a dict,
+// exception or None). The dict: plan (the bound PlanResult), analysis (report_dict), joints,
+// redundancy, orientations (n, 3, 3), max_joint_step, largest_redundancy_step, status, reason, warnings.
+pyb::tuple plan_redundant_py(const RedundantArm& arm, const Scenario& scenario, const GAConfig& config, int order,
+                             int segments, const pyb::object& progress, CancelFlag& cancel) {
+  pyb::object pending = pyb::none();
+  const ProgressFn forward = forwarding(progress, pending);
+  RedundantPlanResult r;
+  {
+    pyb::gil_scoped_release release;
+    r = plan_redundant(arm, scenario, config, order, segments, forward, &cancel.raised);
+  }
+  pyb::dict d;
+  const pyb::ssize_t n = r.joints.rows();
+  d["analysis"] = report_dict(r.analysis);
+  d["joints"] = as_double_array(r.joints);
+  d["redundancy"] = as_double_array(r.redundancy);
+  pyb::array_t<double> rotations({n, pyb::ssize_t(3), pyb::ssize_t(3)});
+  std::copy(r.orientations.data(), r.orientations.data() + r.orientations.size(), rotations.mutable_data());
+  d["orientations"] = rotations;
+  d["max_joint_step"] = r.max_joint_step;
+  d["largest_redundancy_step"] = r.largest_redundancy_step;
+  d["status"] = std::string(to_string(r.status));
+  d["reason"] = r.reason;
+  d["warnings"] = r.warnings;
+  d["plan"] = std::move(r.plan);
+  return pyb::make_tuple(d, pending);
 }
 
 }  // namespace
@@ -138,6 +175,16 @@ void wrap_planner(pyb::module_& m) {
       .def("set", [](CancelFlag& f) { f.raised = true; })
       .def("clear", [](CancelFlag& f) { f.raised = false; })
       .def("is_set", [](const CancelFlag& f) { return f.raised.load(); });
+
+  m.def("plan_redundant", &plan_redundant_py, pyb::arg("arm"), pyb::arg("scenario"), pyb::arg("config"),
+        pyb::arg("order"), pyb::arg("segments"), pyb::arg("progress"), pyb::arg("cancel"));
+  m.def(
+      "joint7_turn_interval",
+      [](double lower, double upper, double turn) {
+        const std::array<double, 2> r = joint7_turn_interval(lower, upper, turn);
+        return pyb::make_tuple(r[0], r[1]);
+      },
+      pyb::arg("lower"), pyb::arg("upper"), pyb::arg("turn"));
 
   pyb::class_<Planner>(m, "Planner")
       .def(pyb::init<Robot, Scenario, GAConfig>(), pyb::arg("robot"), pyb::arg("scenario"), pyb::arg("config"))

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "bezga/core/error.hpp"
+#include "bezga/kinematics/redundant_arm.hpp"
 #include "bezga/trajectory/spline.hpp"
 #include "bezga/trajectory/trajectory.hpp"
 #include "common.hpp"
@@ -18,17 +19,24 @@ Joints six(const std::vector<double>& values, const char* name) {
   return out;
 }
 
+Eigen::VectorXd grid_of(const std::optional<DoubleArray>& s) {
+  Eigen::VectorXd grid;
+  if (s) {
+    if (s->ndim() != 1) throw_invalid("s must be one-dimensional, got ", s->ndim(), " dimensions");
+    grid = Eigen::Map<const Eigen::VectorXd>(s->data(), s->shape(0));
+  }
+  return grid;
+}
+
+pyb::dict trajectory_dict(const Trajectory& t);
+
 // q (n, 6), s (n,) or None -> the Trajectory's arrays and figures as a dict.
 pyb::dict time_parameterize_py(const Robot& robot, const DoubleArray& q, std::optional<DoubleArray> s,
                                const std::vector<double>& max_velocity, const std::vector<double>& max_acceleration,
                                double max_tool_speed, double rate) {
   require_shape(q, "q_path", {6}, 2);
   const Eigen::Map<const JointPath> path(q.data(), q.shape(0), kJoints);
-  Eigen::VectorXd grid;
-  if (s) {
-    if (s->ndim() != 1) throw_invalid("s must be one-dimensional, got ", s->ndim(), " dimensions");
-    grid = Eigen::Map<const Eigen::VectorXd>(s->data(), s->shape(0));
-  }
+  const Eigen::VectorXd grid = grid_of(s);
   TrajectoryLimits limits;
   limits.max_velocity = six(max_velocity, "max_velocity");
   limits.max_acceleration = six(max_acceleration, "max_acceleration");
@@ -38,6 +46,31 @@ pyb::dict time_parameterize_py(const Robot& robot, const DoubleArray& q, std::op
     pyb::gil_scoped_release release;
     t = time_parameterize(robot, path, grid, limits, rate);
   }
+  return trajectory_dict(t);
+}
+
+// The same for a seven-joint arm: q (n, 7), limits of 7 entries.
+pyb::dict time_parameterize_redundant(const RedundantArm& arm, const DoubleArray& q, std::optional<DoubleArray> s,
+                                      const std::vector<double>& max_velocity,
+                                      const std::vector<double>& max_acceleration, double max_tool_speed,
+                                      double rate) {
+  require_shape(q, "q_path", {kRedundantJoints}, 2);
+  const Eigen::Map<const RowMatrixXd> path(q.data(), q.shape(0), kRedundantJoints);
+  const Eigen::VectorXd grid = grid_of(s);
+  JointSpeedLimits limits;
+  limits.max_velocity = Eigen::Map<const Eigen::VectorXd>(max_velocity.data(), static_cast<Eigen::Index>(max_velocity.size()));
+  limits.max_acceleration =
+      Eigen::Map<const Eigen::VectorXd>(max_acceleration.data(), static_cast<Eigen::Index>(max_acceleration.size()));
+  limits.max_tool_speed = max_tool_speed;
+  Trajectory t;
+  {
+    pyb::gil_scoped_release release;
+    t = time_parameterize(arm, path, grid, limits, rate);
+  }
+  return trajectory_dict(t);
+}
+
+pyb::dict trajectory_dict(const Trajectory& t) {
   pyb::dict d;
   d["t"] = as_double_array(t.t);
   d["q"] = as_double_array(t.q);
@@ -80,6 +113,8 @@ void wrap_trajectory(pyb::module_& m) {
   m.attr("DEFAULT_CONTROLLER_RATE") = kDefaultControllerRate;
   m.attr("MAX_CONTROLLER_RATE") = kMaxControllerRate;
   m.def("time_parameterize", &time_parameterize_py, pyb::arg("robot"), pyb::arg("q"), pyb::arg("s"),
+        pyb::arg("max_velocity"), pyb::arg("max_acceleration"), pyb::arg("max_tool_speed"), pyb::arg("rate"));
+  m.def("time_parameterize_redundant", &time_parameterize_redundant, pyb::arg("robot"), pyb::arg("q"), pyb::arg("s"),
         pyb::arg("max_velocity"), pyb::arg("max_acceleration"), pyb::arg("max_tool_speed"), pyb::arg("rate"));
   m.def("cubic_spline", &cubic_spline, pyb::arg("s"), pyb::arg("y"), pyb::arg("at"));
 }

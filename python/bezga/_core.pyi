@@ -50,7 +50,10 @@ __all__: list[str] = [
     "roadmap",
     "rpy_to_rotation",
     "simd_variant",
+    "joint7_turn_interval",
+    "plan_redundant",
     "time_parameterize",
+    "time_parameterize_redundant",
 ]
 
 class RedundantArm:
@@ -778,6 +781,29 @@ def simd_variant() -> str:
 
 def time_parameterize(
     robot: Robot,
+    q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+    s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None,
+    max_velocity: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+    max_acceleration: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+    max_tool_speed: typing.SupportsFloat | typing.SupportsIndex,
+    rate: typing.SupportsFloat | typing.SupportsIndex,
+) -> dict[str, typing.Any]: ...
+def joint7_turn_interval(
+    lower: typing.SupportsFloat | typing.SupportsIndex,
+    upper: typing.SupportsFloat | typing.SupportsIndex,
+    turn: typing.SupportsFloat | typing.SupportsIndex,
+) -> tuple: ...
+def plan_redundant(
+    arm: RedundantArm,
+    scenario: Scenario,
+    config: GAConfig,
+    order: typing.SupportsInt | typing.SupportsIndex,
+    segments: typing.SupportsInt | typing.SupportsIndex,
+    progress: typing.Any,
+    cancel: CancelFlag,
+) -> tuple: ...
+def time_parameterize_redundant(
+    robot: RedundantArm,
     q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
     s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None,
     max_velocity: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],

@@ -345,6 +345,13 @@ def analyse_path(
             safe_distance,
             certify_between_samples,
         )
+    return report_from_fields(fields, path, boxes, cell, safe_distance)
+
+
+def report_from_fields(fields: dict, path: np.ndarray, boxes, cell, safe_distance: float) -> ExecutableReport:
+    """The ExecutableReport of the core's analysis fields (``_core.analyse_path``'s dict) for ``path``
+    with these boxes and cell (or None): the tool point's own clearance added."""
+    fields = dict(fields)
     fields["stretch"] = tuple(int(i) for i in fields["stretch"])
     tool = math.inf
     for b in boxes:  # the seed's own criterion, the tool point's Euclidean distance (closed form)

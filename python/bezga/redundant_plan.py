@@ -11,16 +11,18 @@ own step checked against the step limit too).
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .executable import ExecutableReport, default_max_joint_step
-from .planner import Planner
+from . import _core
+from ._arrays import as_int
+from .executable import ExecutableReport, default_max_joint_step, report_from_fields
+from .obstacles import core_cell
+from .planner import _segments_value
 from .result import EXECUTABLE, NOT_FOUND, PlanResult
 from .robot import Robot
-from .scenario import GAConfig, Scenario
+from .scenario import GAConfig, Scenario, split_obstacles, to_core_ga, to_core_scenario
 
 HELD_JOINT = 6  # joint 7, 0-based
 LIMIT_TOLERANCE = 1e-12  # rad, the joint limits' tolerance (robot.hpp, kLimitTolerance)
@@ -37,11 +39,8 @@ def _rotations_z(angles: np.ndarray) -> np.ndarray:
 def joint7_turn_interval(lower: float, upper: float, turn: float) -> tuple[float, float]:
     """The rotation about the tool axis that joint 7's limits [lower, upper] allow the sub-arm: the angle is
     -turn · q7. A range wider than a full turn is cut to the full turn about its middle (the scenario's
-    freedom spans at most 2π)."""
-    if upper - lower > 2 * math.pi:
-        middle = 0.5 * (lower + upper)
-        lower, upper = middle - math.pi, middle + math.pi
-    return (-upper, -lower) if turn > 0 else (lower, upper)
+    freedom spans at most 2π). The core's (redundant_plan.hpp)."""
+    return tuple(_core.joint7_turn_interval(float(lower), float(upper), float(turn)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,6 +76,50 @@ class RedundantPlanResult:
     def path(self) -> np.ndarray:
         return self.plan.path
 
+    def trajectory(
+        self,
+        robot,
+        max_velocity=None,
+        max_acceleration=None,
+        max_tool_speed=None,
+        rate=250,
+        *,
+        unsafe_ok: bool = False,
+    ):
+        """The time-optimal seven-joint trajectory (bezga.Trajectory, q (K + 1, 7)) along ``joints``, the
+        arm ``robot`` (the bezga.RedundantRobot planned) under its own joint limits unless given (7 each)
+        and ``rate``, as PlanResult.trajectory and bezga.time_parameterize.
+
+        ValueError naming the status and the reason unless ``status == "executable"`` (a joint-7 step
+        over the limit included). ``unsafe_ok=True`` (for studies) returns one for any plan whose joints
+        1-6 one IK branch covers; the trajectory then says so (``Trajectory.unsafe``, ``.status``,
+        ``.reason``).
+        """
+        from .redundant_robot import RedundantRobot
+        from .trajectory import executable_joint_path, time_parameterize
+
+        if not isinstance(unsafe_ok, bool):
+            raise TypeError(f"unsafe_ok must be True or False, got {unsafe_ok!r}")
+        if not isinstance(robot, RedundantRobot):
+            raise TypeError(
+                f"robot must be the bezga.RedundantRobot that was planned (seven joints), got {type(robot).__name__}"
+            )
+        if self.status != EXECUTABLE and not unsafe_ok:
+            raise ValueError(
+                f"no trajectory for a path whose status is {self.status!r}: {self.reason} "
+                f"(a controller must not run it; trajectory(..., unsafe_ok=True) returns one for a study)"
+            )
+        executable_joint_path(self.analysis)  # ValueError unless one branch covers joints 1-6 from A to B
+        traj = time_parameterize(
+            robot,
+            self.joints,
+            max_velocity=max_velocity,
+            max_acceleration=max_acceleration,
+            max_tool_speed=max_tool_speed,
+            rate=rate,
+        )
+        return traj.marked(self.status, self.reason)
+
     def summary(self) -> str:
         q7 = self.redundancy
         line = f"{self.status}: {self.reason}" if self.reason else self.status
@@ -103,14 +146,48 @@ def plan_redundant(
             f"axis and its limits are the freedom, got {scenario.free_axis_rotation!r}"
         )
     sub = Robot(robot._core.sub_arm())  # ValueError in words when the arm has no sub-arm
+    ga = GAConfig() if ga is None else ga
+    if not isinstance(ga, GAConfig):
+        raise TypeError(f"ga must be a bezga.GAConfig, got {type(ga).__name__}")
+    order = as_int(order, "order")
+    if not 1 <= order <= 10:
+        raise ValueError(f"order must be between 1 and 10, got {order}")
+    segments = _segments_value(segments)
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be callable, got {type(progress).__name__}")
     turn = float(robot._core.sub_arm_turn())
     interval = joint7_turn_interval(robot.lower[HELD_JOINT], robot.upper[HELD_JOINT], turn)
     planned_scenario = dataclasses.replace(scenario, free_axis_rotation=interval)
-    result = Planner(sub, planned_scenario, ga).plan(order, segments, progress=progress)
-    return _seven_joint_result(robot, sub, turn, result)
+    # The core plans the sub-arm, derives the seven joints and decides the status
+    # (cpp/include/bezga/planning/redundant_plan.hpp).
+    fields, pending = _core.plan_redundant(
+        robot._core, to_core_scenario(scenario), to_core_ga(ga), order, segments, progress, _core.CancelFlag()
+    )
+    plan = PlanResult.from_core(fields["plan"], planned_scenario)
+    boxes, shapes = split_obstacles(scenario.obstacles)
+    cell = core_cell(shapes, scenario.safe_distance) if shapes else None
+    result = RedundantPlanResult(
+        plan=plan,
+        sub_arm=sub,
+        analysis=report_from_fields(fields["analysis"], plan.path, boxes, cell, scenario.safe_distance),
+        joints=fields["joints"],
+        redundancy=fields["redundancy"],
+        orientations=fields["orientations"],
+        max_joint_step=float(fields["max_joint_step"]),
+        largest_redundancy_step=float(fields["largest_redundancy_step"]),
+        status=str(fields["status"]),
+        reason=str(fields["reason"]),
+        warnings=tuple(fields["warnings"]),
+    )
+    if pending is not None:
+        pending.partial_result = result  # type: ignore[attr-defined]  # the generations done, for the caller
+        raise pending
+    return result
 
 
 def _seven_joint_result(robot, sub: Robot, turn: float, result: PlanResult) -> RedundantPlanResult:
+    """The seven-joint result of a sub-arm plan, in NumPy: the core's redundant_result worked out again
+    (the tests compare the two, and try plans the planner would not return)."""
     n = len(result.path)
     angle = result.freedom[:, 0] if len(result.freedom) else np.zeros(n)
     # The angle curve's control points lie in the interval; its samples may pass an end by the

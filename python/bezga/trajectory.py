@@ -1,7 +1,7 @@
 """Time-optimal joint trajectories a controller can stream: TOPP-RA in the C++ core (trajectory.hpp).
 
     >>> traj = result.trajectory(robot)                      # along the plan's executable branch
-    >>> traj = bezga.time_parameterize(robot, q_path)        # any joint path (n, 6)
+    >>> traj = bezga.time_parameterize(robot, q_path)        # any joint path (n, 6), or (n, 7) for a RedundantRobot
     >>> traj.t, traj.q, traj.qd, traj.qdd, traj.duration, traj.tool_speed
 
 The method (Pham & Pham, "A New Approach to Time-Optimal Path Parameterization based on
@@ -23,6 +23,7 @@ import numpy as np
 
 from . import _core
 from ._arrays import as_float, as_float_array, as_vector
+from .redundant_robot import RedundantRobot
 from .robot import HELD_JOINT7_METHOD, Robot
 
 __all__ = ["DEFAULT_RATE", "Trajectory", "time_parameterize"]
@@ -36,16 +37,16 @@ class Trajectory:
     """A joint trajectory sampled at ``rate`` Hz: K + 1 samples from rest at t = 0 to rest at t = duration."""
 
     t: np.ndarray = field(repr=False)  # (K + 1,) s, k / rate
-    q: np.ndarray = field(repr=False)  # (K + 1, 6) rad
-    qd: np.ndarray = field(repr=False)  # (K + 1, 6) rad/s
-    qdd: np.ndarray = field(repr=False)  # (K + 1, 6) rad/s²
+    q: np.ndarray = field(repr=False)  # (K + 1, J) rad: J = 6, or 7 for a seven-joint arm
+    qd: np.ndarray = field(repr=False)  # (K + 1, J) rad/s
+    qdd: np.ndarray = field(repr=False)  # (K + 1, J) rad/s²
     tool_speed: np.ndarray = field(repr=False)  # (K + 1,) m/s of the tool point
     s: np.ndarray = field(repr=False)  # (K + 1,) the path parameter at each sample
     duration: float  # s, t[-1]
     optimal_duration: float  # s, TOPP-RA's optimum before rounding up to whole periods
     rate: float  # Hz
-    max_velocity: np.ndarray = field(repr=False)  # (6,) rad/s, the limits used
-    max_acceleration: np.ndarray = field(repr=False)  # (6,) rad/s²
+    max_velocity: np.ndarray = field(repr=False)  # (J,) rad/s, the limits used
+    max_acceleration: np.ndarray = field(repr=False)  # (J,) rad/s²
     max_tool_speed: float = math.inf  # m/s; inf = none
     # The status of the path it follows (PlanResult.status) and its reason; "" for a joint path
     # given directly. unsafe: made for a path whose status is not "executable" (unsafe_ok=True).
@@ -81,11 +82,16 @@ class Trajectory:
             f"{self.optimal_duration:.4f} s), peak tool speed {self.tool_speed.max():.3f} m/s{tool}"
         )
 
+    @property
+    def joints(self) -> int:
+        """J, the number of joints: 6, or 7 for a seven-joint arm."""
+        return int(np.shape(self.q)[1])
+
     def columns(self) -> dict[str, np.ndarray]:
-        """The samples as named columns: t, q1..q6, qd1..qd6, qdd1..qdd6, tool_speed, s."""
+        """The samples as named columns: t, q1..qJ, qd1..qdJ, qdd1..qdJ, tool_speed, s (J = 6 or 7)."""
         out = {"t": self.t}
         for prefix, values in (("q", self.q), ("qd", self.qd), ("qdd", self.qdd)):
-            out.update({f"{prefix}{j + 1}": values[:, j] for j in range(6)})
+            out.update({f"{prefix}{j + 1}": values[:, j] for j in range(self.joints)})
         out["tool_speed"] = self.tool_speed
         out["s"] = self.s
         return out
@@ -125,10 +131,10 @@ class Trajectory:
         return write_atomic(path, lambda stream: pq.write_table(table, stream))
 
 
-def _limits(robot: Robot, max_velocity, max_acceleration, max_tool_speed) -> tuple[np.ndarray, np.ndarray, float]:
-    velocity = robot.max_velocity if max_velocity is None else as_vector(max_velocity, "max_velocity", 6)
+def _limits(robot, max_velocity, max_acceleration, max_tool_speed, joints: int = 6) -> tuple[np.ndarray, np.ndarray, float]:
+    velocity = robot.max_velocity if max_velocity is None else as_vector(max_velocity, "max_velocity", joints)
     acceleration = (
-        robot.max_acceleration if max_acceleration is None else as_vector(max_acceleration, "max_acceleration", 6)
+        robot.max_acceleration if max_acceleration is None else as_vector(max_acceleration, "max_acceleration", joints)
     )
     for name, values, unit in (("max_velocity", velocity, "rad/s"), ("max_acceleration", acceleration, "rad/s²")):
         bad = np.flatnonzero(~(np.asarray(values) > 0))
@@ -150,21 +156,32 @@ def _rate(rate) -> float:
 
 
 def time_parameterize(
-    robot: Robot, q_path, *, s=None, max_velocity=None, max_acceleration=None, max_tool_speed=None, rate=DEFAULT_RATE
+    robot: Robot | RedundantRobot,
+    q_path,
+    *,
+    s=None,
+    max_velocity=None,
+    max_acceleration=None,
+    max_tool_speed=None,
+    rate=DEFAULT_RATE,
 ) -> Trajectory:
-    """The time-optimal trajectory along the joint path ``q_path`` (n, 6), n >= 2, from rest to rest.
+    """The time-optimal trajectory along the joint path ``q_path`` (n, J), n >= 2, from rest to rest:
+    J = 6 for a ``bezga.Robot``, 7 for a ``bezga.RedundantRobot`` (the tool speed from its seven-joint FK).
 
     ``s`` (n,) strictly increasing path-parameter values of the samples (None: i / (n - 1), the Bézier
-    parameter of a planned path's points). ``max_velocity`` (6,) rad/s and ``max_acceleration`` (6,)
+    parameter of a planned path's points). ``max_velocity`` (J,) rad/s and ``max_acceleration`` (J,)
     rad/s² override the robot's; ``max_tool_speed`` (m/s) limits the tool point's speed (None: no
     limit). ``rate`` (Hz) is the controller's. Raises ValueError naming the argument.
     """
+    if isinstance(robot, RedundantRobot):
+        return _time_parameterize_seven(robot, q_path, s, max_velocity, max_acceleration, max_tool_speed, rate)
     if not isinstance(robot, Robot):
-        raise TypeError(f"robot must be a bezga.Robot, got {type(robot).__name__}")
+        raise TypeError(f"robot must be a bezga.Robot or bezga.RedundantRobot, got {type(robot).__name__}")
     if robot.ik_method == HELD_JOINT7_METHOD:
         raise ValueError(
             f"robot {robot.name!r} is the six-joint sub-arm of a seven-joint arm: its trajectory would leave "
-            "joint 7 out, so it is no motion of the arm (a seven-joint trajectory is not made yet)"
+            "joint 7 out, so it is no motion of the arm (give the RedundantRobot and its (n, 7) joints, or "
+            "RedundantPlanResult.trajectory(robot))"
         )
     path, batched = as_float_array(q_path, "q_path", (6,))
     if not batched or len(path) < 2:
@@ -175,6 +192,25 @@ def time_parameterize(
         grid = grid[0]
     velocity, acceleration, tool = _limits(robot, max_velocity, max_acceleration, max_tool_speed)
     r = _core.time_parameterize(robot._core, path, grid, velocity.tolist(), acceleration.tolist(), tool, _rate(rate))
+    return _trajectory(r, velocity, acceleration, tool)
+
+
+def _time_parameterize_seven(robot, q_path, s, max_velocity, max_acceleration, max_tool_speed, rate) -> Trajectory:
+    path, batched = as_float_array(q_path, "q_path", (7,))
+    if not batched or len(path) < 2:
+        raise ValueError(f"q_path must have shape (n, 7) with n >= 2 for a seven-joint arm, got {np.shape(q_path)}")
+    grid = None
+    if s is not None:
+        grid, _ = as_float_array(s, "s", (len(path),), allow_batch=False)
+        grid = grid[0]
+    velocity, acceleration, tool = _limits(robot, max_velocity, max_acceleration, max_tool_speed, joints=7)
+    r = _core.time_parameterize_redundant(
+        robot._core, path, grid, velocity.tolist(), acceleration.tolist(), tool, _rate(rate)
+    )
+    return _trajectory(r, velocity, acceleration, tool)
+
+
+def _trajectory(r: dict, velocity: np.ndarray, acceleration: np.ndarray, tool: float) -> Trajectory:
     return Trajectory(
         t=r["t"],
         q=r["q"],

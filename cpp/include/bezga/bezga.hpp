@@ -34,6 +34,7 @@
 #include "bezga/planning/objective_kind.hpp"
 #include "bezga/planning/plan_size.hpp"
 #include "bezga/planning/planner.hpp"
+#include "bezga/planning/redundant_plan.hpp"
 #include "bezga/planning/result.hpp"
 #include "bezga/planning/roadmap.hpp"
 #include "bezga/planning/scenario.hpp"
