@@ -9,10 +9,6 @@
 #include <string>
 #include <vector>
 
-namespace bezga {
-struct ExecutableReport;
-}
-
 namespace bezga::py {
 
 namespace pyb = pybind11;
@@ -21,10 +17,6 @@ using DoubleArray = pyb::array_t<double, pyb::array::c_style | pyb::array::force
 
 // A numpy-style shape in words: "(3,)", "(2, 4)".
 std::string shape_text(const pyb::ssize_t* shape, pyb::ssize_t ndim);
-
-// An executable-path analysis as the dict python/bezga/executable.py builds its report from
-// (wrap_executable.cpp).
-pyb::dict report_dict(const ExecutableReport& r);
 
 // Raise ValueError unless `array` has exactly `ndim` dimensions with the given trailing shape.
 void require_shape(const DoubleArray& array, const char* name, std::initializer_list<pyb::ssize_t> trailing, int ndim);

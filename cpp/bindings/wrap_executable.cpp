@@ -7,6 +7,7 @@
 #include "bezga/collision/capsules.hpp"
 #include "bezga/core/error.hpp"
 #include "common.hpp"
+#include "report_dict.hpp"
 
 namespace bezga::py {
 

@@ -13,6 +13,7 @@
 #include "bezga/planning/redundant_plan.hpp"
 #include "bezga/planning/status.hpp"
 #include "common.hpp"
+#include "report_dict.hpp"
 
 namespace bezga::py {
 namespace {

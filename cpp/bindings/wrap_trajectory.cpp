@@ -52,13 +52,13 @@ pyb::dict time_parameterize_py(const Robot& robot, const DoubleArray& q, std::op
 // The same for a seven-joint arm: q (n, 7), limits of 7 entries.
 pyb::dict time_parameterize_redundant(const RedundantArm& arm, const DoubleArray& q, std::optional<DoubleArray> s,
                                       const std::vector<double>& max_velocity,
-                                      const std::vector<double>& max_acceleration, double max_tool_speed,
-                                      double rate) {
+                                      const std::vector<double>& max_acceleration, double max_tool_speed, double rate) {
   require_shape(q, "q_path", {kRedundantJoints}, 2);
   const Eigen::Map<const RowMatrixXd> path(q.data(), q.shape(0), kRedundantJoints);
   const Eigen::VectorXd grid = grid_of(s);
   JointSpeedLimits limits;
-  limits.max_velocity = Eigen::Map<const Eigen::VectorXd>(max_velocity.data(), static_cast<Eigen::Index>(max_velocity.size()));
+  limits.max_velocity =
+      Eigen::Map<const Eigen::VectorXd>(max_velocity.data(), static_cast<Eigen::Index>(max_velocity.size()));
   limits.max_acceleration =
       Eigen::Map<const Eigen::VectorXd>(max_acceleration.data(), static_cast<Eigen::Index>(max_acceleration.size()));
   limits.max_tool_speed = max_tool_speed;

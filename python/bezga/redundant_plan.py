@@ -19,7 +19,7 @@ from . import _core
 from ._arrays import as_int
 from .executable import ExecutableReport, default_max_joint_step, report_from_fields
 from .obstacles import core_cell
-from .planner import _segments_value
+from .planner import Planner, _segments_value
 from .result import EXECUTABLE, NOT_FOUND, PlanResult
 from .robot import Robot
 from .scenario import GAConfig, Scenario, split_obstacles, to_core_ga, to_core_scenario
@@ -140,11 +140,7 @@ def plan_redundant(
     """Plan a seven-joint arm of the joint kind (the Panda): ``RedundantRobot.plan``."""
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a bezga.Scenario, got {type(scenario).__name__}")
-    if scenario.free_axis_rotation is not None:
-        raise ValueError(
-            "scenario.free_axis_rotation must be None for a seven-joint plan: joint 7 turns the tool about its "
-            f"axis and its limits are the freedom, got {scenario.free_axis_rotation!r}"
-        )
+    _refuse_free_rotation(scenario)
     sub = Robot(robot._core.sub_arm())  # ValueError in words when the arm has no sub-arm
     ga = GAConfig() if ga is None else ga
     if not isinstance(ga, GAConfig):
@@ -183,6 +179,25 @@ def plan_redundant(
         pending.partial_result = result  # type: ignore[attr-defined]  # the generations done, for the caller
         raise pending
     return result
+
+
+def check_redundant_plan(robot, scenario: Scenario, ga: GAConfig | None = None) -> None:
+    """The refusals RedundantRobot.plan would raise before planning (its scenario's own free rotation, the
+    sub-arm's, start and goal within reach and limits), raised now: ValueError or TypeError."""
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a bezga.Scenario, got {type(scenario).__name__}")
+    _refuse_free_rotation(scenario)
+    sub = Robot(robot._core.sub_arm())
+    interval = joint7_turn_interval(robot.lower[HELD_JOINT], robot.upper[HELD_JOINT], float(robot._core.sub_arm_turn()))
+    Planner(sub, dataclasses.replace(scenario, free_axis_rotation=interval), ga)
+
+
+def _refuse_free_rotation(scenario: Scenario) -> None:
+    if scenario.free_axis_rotation is not None:
+        raise ValueError(
+            "scenario.free_axis_rotation must be None for a seven-joint plan: joint 7 turns the tool about its "
+            f"axis and its limits are the freedom, got {scenario.free_axis_rotation!r}"
+        )
 
 
 def _seven_joint_result(robot, sub: Robot, turn: float, result: PlanResult) -> RedundantPlanResult:

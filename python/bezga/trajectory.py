@@ -29,7 +29,6 @@ from .robot import HELD_JOINT7_METHOD, Robot
 __all__ = ["DEFAULT_RATE", "Trajectory", "time_parameterize"]
 
 DEFAULT_RATE = float(_core.DEFAULT_CONTROLLER_RATE)
-JOINT_NAMES = tuple(f"joint{j}" for j in range(1, 7))
 
 
 @dataclass(frozen=True, eq=False)

@@ -85,8 +85,8 @@ TEST(RedundantPlan, TheAnswerIsTheSameOnOneAndTwoThreads) {
   EXPECT_EQ(one.reason, two.reason);
   ASSERT_EQ(one.joints.rows(), two.joints.rows());
   EXPECT_TRUE((one.plan.path.array() == two.plan.path.array()).all());
-  EXPECT_TRUE(((one.joints.array() == two.joints.array()) || (one.joints.array().isNaN() && two.joints.array().isNaN()))
-                  .all());
+  EXPECT_TRUE(
+      ((one.joints.array() == two.joints.array()) || (one.joints.array().isNaN() && two.joints.array().isNaN())).all());
 }
 
 TEST(RedundantPlan, AJoint7StepOverTheLimitIsNotFoundAndItsOwnFreedomIsRefused) {

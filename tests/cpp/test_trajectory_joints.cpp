@@ -41,7 +41,8 @@ JointPath joints_curved_six(int n) {
   JointPath q(n, kJoints);
   for (int i = 0; i < n; ++i) {
     const double s = i / (n - 1.0);
-    for (int j = 0; j < kJoints; ++j) q(i, j) = 0.4 * std::sin(kPi * s * (j + 1) / 3.0 + j) + 0.8 * s * (j % 2 ? -1 : 1);
+    for (int j = 0; j < kJoints; ++j)
+      q(i, j) = 0.4 * std::sin(kPi * s * (j + 1) / 3.0 + j) + 0.8 * s * (j % 2 ? -1 : 1);
   }
   return q;
 }

@@ -5,6 +5,7 @@ pose, the answer does not depend on the thread count, and a query the joint cann
 six-joint wording. The 10^5-configuration round trips of the sub-arms run in C++
 (tests/cpp/test_sub_arm.cpp)."""
 
+import dataclasses
 import pickle
 from pathlib import Path
 
@@ -122,8 +123,6 @@ def test_joint7_interval_is_the_turn_joint_7_allows():
 
 
 def test_an_executable_sub_arm_plan_whose_joint_7_jumps_is_not_found():
-    import dataclasses
-
     from bezga.redundant_plan import _seven_joint_result
 
     robot, scenario, result = plan("panda")
@@ -135,3 +134,28 @@ def test_an_executable_sub_arm_plan_whose_joint_7_jumps_is_not_found():
     assert seven.status == "not-found"
     assert seven.reason.startswith("joint 7 moves 0.49") and "between points 99 and 100" in seven.reason
     assert seven.largest_redundancy_step == pytest.approx(0.5, abs=0.05)
+
+
+@pytest.mark.parametrize("name", ["panda", "iiwa14"])
+def test_the_core_seven_joint_result_is_the_numpy_derivation_bit_for_bit(name):
+    # RedundantRobot.plan's seven joints, profile, status and analysis come from the core
+    # (planning/redundant_plan.hpp); _seven_joint_result works them out again in NumPy from the same
+    # sub-arm plan, as RedundantRobot.plan did before the core did.
+    from bezga.redundant_plan import _seven_joint_result
+
+    robot, scenario, result = plan(name)
+    # The sub-arm's plan is the six-joint planner's on the scenario with joint 7's turn free.
+    sub_plan = bezga.Planner(result.sub_arm, result.plan.scenario, bezga.GAConfig(threads=1, **GA)).plan(3)
+    np.testing.assert_array_equal(sub_plan.path, result.plan.path)
+    np.testing.assert_array_equal(sub_plan.freedom, result.plan.freedom)
+    assert result.plan.scenario == dataclasses.replace(scenario, free_axis_rotation=result.plan.scenario.free_axis_rotation)
+    again = _seven_joint_result(robot, result.sub_arm, robot.sub_arm_turn, sub_plan)
+    np.testing.assert_array_equal(result.joints, again.joints)
+    np.testing.assert_array_equal(result.redundancy, again.redundancy)
+    np.testing.assert_array_equal(result.analysis.joint_angles, again.analysis.joint_angles)
+    np.testing.assert_allclose(result.orientations, again.orientations, atol=1e-15, rtol=0)
+    assert (result.status, result.reason, result.warnings) == (again.status, again.reason, again.warnings)
+    assert result.max_joint_step == again.max_joint_step
+    assert result.largest_redundancy_step == again.largest_redundancy_step
+    assert result.analysis.executable == again.analysis.executable
+    assert result.analysis.arm_clearance == again.analysis.arm_clearance

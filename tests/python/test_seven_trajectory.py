@@ -65,7 +65,7 @@ def test_a_seven_joint_trajectory_is_bezga_time_parameterize_of_the_joints(panda
     assert via == direct.marked(result.status, result.reason)
     with pytest.raises(ValueError, match=r"max_velocity must have 7 entries|max_velocity.*7"):
         bezga.time_parameterize(robot, result.joints, max_velocity=[1.0] * 6)
-    with pytest.raises(ValueError, match=r"q_path must have shape \(n, 7\)"):
+    with pytest.raises(ValueError, match=r"q_path must have shape .*7\), got \(200, 6\)"):
         bezga.time_parameterize(robot, result.joints[:, :6])
 
 

@@ -55,13 +55,13 @@ std::array<double, 2> joint7_turn_interval(double lower, double upper, double tu
   return turn > 0 ? std::array<double, 2>{-upper, -lower} : std::array<double, 2>{lower, upper};
 }
 
-RedundantPlanResult plan_redundant(const RedundantArm& arm, const Scenario& scenario, const GAConfig& config,
-                                   int order, int segments, const ProgressFn& progress,
-                                   const std::atomic<bool>* cancel) {
+RedundantPlanResult plan_redundant(const RedundantArm& arm, const Scenario& scenario, const GAConfig& config, int order,
+                                   int segments, const ProgressFn& progress, const std::atomic<bool>* cancel) {
   if (scenario.free_axis_rotation)
-    throw_invalid("scenario.free_axis_rotation must be empty for a seven-joint plan: joint 7 turns the tool about its "
-                  "axis and its limits are the freedom, got (",
-                  (*scenario.free_axis_rotation)[0], ", ", (*scenario.free_axis_rotation)[1], ")");
+    throw_invalid(
+        "scenario.free_axis_rotation must be empty for a seven-joint plan: joint 7 turns the tool about its "
+        "axis and its limits are the freedom, got (",
+        (*scenario.free_axis_rotation)[0], ", ", (*scenario.free_axis_rotation)[1], ")");
   const Robot sub = arm.sub_arm();  // InvalidArgument in words when the arm has no sub-arm
   const double turn = arm.sub_arm_turn();
   Scenario planned = scenario;
@@ -96,7 +96,8 @@ RedundantPlanResult redundant_result(const RedundantArm& arm, const Robot& sub_a
   const bool has_rotations = plan.orientations.rows() == n;
   for (Eigen::Index i = 0; i < n; ++i) {
     Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
-    if (has_rotations) r = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(plan.orientations.row(i).data());
+    if (has_rotations)
+      r = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(plan.orientations.row(i).data());
     const double a = turn * out.redundancy[i];
     const double c = std::cos(a), s = std::sin(a);
     const double z[3][3] = {{c, -s, 0.0}, {s, c, 0.0}, {0.0, 0.0, 1.0}};

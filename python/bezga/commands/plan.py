@@ -30,8 +30,8 @@ class PlanRun:
 
     config: RunConfig
     out: Path
-    straight: PlanResult = field(repr=False)
-    results: dict[int, PlanResult] = field(repr=False)
+    straight: PlanResult | None = field(repr=False)  # None for a seven-joint arm (no straight-line run)
+    results: dict[int, PlanResult] = field(repr=False)  # RedundantPlanResult for a seven-joint arm
     figures: list[Path]
     logs: list[Path]
     summary: Path
@@ -50,8 +50,12 @@ def check_plan(config: RunConfig) -> None:
     from .. import _core
     from .._machine import check_fits
     from ..io.log import LOG_BYTES_PER_POINT, check_loggable
+    from ..redundant_plan import check_redundant_plan
 
-    bezga.Planner(config.robot, config.scenario, config.ga)
+    if isinstance(config.robot, bezga.RedundantRobot):
+        check_redundant_plan(config.robot, config.scenario, config.ga)
+    else:
+        bezga.Planner(config.robot, config.scenario, config.ga)
     points, ga = config.scenario.points, config.ga
     threads = _core.resolve_threads(ga.threads)  # OMP_NUM_THREADS for 0, refused beyond 1024
     for order in config.orders:  # the core's own estimate; plan() checks it again (C++ users)
@@ -65,10 +69,16 @@ def check_plan(config: RunConfig) -> None:
 
 
 def run_plan(config: RunConfig, out=None, *, quiet: bool = False) -> PlanRun:
-    """Plan every order of a run file into ``out`` (default: the file's ``output``)."""
+    """Plan every order of a run file into ``out`` (default: the file's ``output``); a seven-joint arm's
+    through bezga.commands.plan_seven."""
     import bezga
 
     from ..viz import plots
+
+    if isinstance(config.robot, bezga.RedundantRobot):
+        from .plan_seven import run_seven_plan
+
+        return run_seven_plan(config, out, quiet=quiet)
 
     t0 = time.perf_counter()
     out = Path(out) if out is not None else config.output

@@ -14,6 +14,9 @@
     # ... or the OPW form: [robot.opw] a1, a2, b, c1, c2, c3, c4, offsets, sign_corrections and [robot.limits]
     # ... or a URDF file (relative to this file): urdf = "robots/kuka-kr6-r700-sixx.urdf", base_link, tip_link
     # with any of them: base / tool = {xyz = [...], rpy = [...]}, max_velocity, max_acceleration, link_radii
+    # A seven-joint arm: preset = "iiwa14" | "iiwa7" (bezga.RedundantRobot.preset_names()), or a URDF
+    # whose chain has seven joints (urdf = "robots/non-spherical/panda.urdf", base_link, tip_link);
+    # planned with joint 7 as the path's redundancy parameter (RedundantRobot.plan, docs/redundant-arms.md).
 
     [scenario]                     # defaults: the seed's section 4.1
     start = [-0.1, 0.2, 0.7]
@@ -54,6 +57,7 @@ import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..redundant_robot import RedundantRobot
 from ..robot import Robot, robot_table_errors
 from ..scenario import Box, GAConfig, Scenario, check_obstacle_count
 from .files import InputFileError, TomlFileError, check_utf8_name, printable, read_toml
@@ -94,7 +98,7 @@ class ConfigError(ValueError):
 class RunConfig:
     """A validated run file."""
 
-    robot: Robot
+    robot: Robot | RedundantRobot  # a RedundantRobot: a seven-joint arm, planned by RedundantRobot.plan
     scenario: Scenario
     ga: GAConfig
     orders: tuple[int, ...] = DEFAULT_ORDERS
@@ -193,12 +197,16 @@ def parse_config(table: dict, source: str = "<config>", *, base_dir=None, check_
     )
 
 
-def _reach_problems(robot: Robot, scenario: Scenario) -> list[str]:
+def _reach_problems(robot, scenario: Scenario) -> list[str]:
     """The core's checks of a scenario against the arm (start and goal within reach and limits)."""
     from ..planner import Planner
+    from ..redundant_plan import check_redundant_plan
 
     try:
-        Planner(robot, scenario)
+        if isinstance(robot, RedundantRobot):
+            check_redundant_plan(robot, scenario)
+        else:
+            Planner(robot, scenario)
     except (ValueError, TypeError) as exc:
         return [f"scenario: {line}" for line in str(exc).splitlines() if line.strip()]
     return []
@@ -225,6 +233,8 @@ def _parse_robot(table, base: Path, errors: list[str]) -> Robot | None:
                 errors.append(f"robot.{key}: must be a string, got {_type(value)}")
                 return None
             try:
+                if key == "preset" and value in RedundantRobot.preset_names():
+                    return RedundantRobot.preset(value)
                 if key == "preset":
                     return Robot.preset(value)
                 return Robot.from_toml(base / value)
@@ -239,21 +249,51 @@ def _parse_robot(table, base: Path, errors: list[str]) -> Robot | None:
         return None
     try:
         return Robot.from_dict(table, "robot", base_dir=base)
-    except (ValueError, TypeError) as exc:  # the core's own checks, e.g. lower above upper
-        message = str(exc).removeprefix("robot: ")
-        for key, section in (
-            ("lower", "limits"),
-            ("upper", "limits"),
-            ("alpha", "dh"),
-            ("a", "dh"),
-            ("d", "dh"),
-            ("offset", "dh"),
-        ):
-            message = message.replace(f"robot.{key}[", f"robot.{section}.{key}[")
-        head, sep, rest = message.partition(" ")
-        message = f"{head}: {rest}" if sep and head.startswith("robot.") and not head.endswith(":") else message
-        errors.append(f"{message} {PATH_RULE}" if "no such file" in message else message)
+    except ValueError as exc:
+        if "urdf" in table and SEVEN_JOINT_URDF in str(exc):
+            return _seven_joint_urdf(table, base, errors)
+        _robot_problem(exc, errors)
         return None
+    except TypeError as exc:
+        _robot_problem(exc, errors)
+        return None
+
+
+# What the core's URDF import says of a chain of seven joints (urdf_chain.cpp).
+SEVEN_JOINT_URDF = "a seven-joint (redundant) arm"
+SEVEN_JOINT_URDF_KEYS = ("urdf", "base_link", "tip_link")
+
+
+def _seven_joint_urdf(table: dict, base: Path, errors: list[str]) -> RedundantRobot | None:
+    """A run file's seven-joint URDF: urdf, base_link and tip_link, no other key."""
+    others = sorted(k for k in table if k not in SEVEN_JOINT_URDF_KEYS)
+    if others:
+        errors += [
+            f"robot.{k}: not allowed with a seven-joint URDF (allowed: {', '.join(SEVEN_JOINT_URDF_KEYS)})" for k in others
+        ]
+        return None
+    try:
+        return RedundantRobot.from_urdf(base / table["urdf"], table.get("base_link"), table.get("tip_link"))
+    except (ValueError, TypeError, FileNotFoundError) as exc:
+        errors.append(f"robot.urdf: {exc}")
+        return None
+
+
+def _robot_problem(exc: Exception, errors: list[str]) -> None:
+    """A robot table's error from the core (its own checks, e.g. lower above upper), named by its key path."""
+    message = str(exc).removeprefix("robot: ")
+    for key, section in (
+        ("lower", "limits"),
+        ("upper", "limits"),
+        ("alpha", "dh"),
+        ("a", "dh"),
+        ("d", "dh"),
+        ("offset", "dh"),
+    ):
+        message = message.replace(f"robot.{key}[", f"robot.{section}.{key}[")
+    head, sep, rest = message.partition(" ")
+    message = f"{head}: {rest}" if sep and head.startswith("robot.") and not head.endswith(":") else message
+    errors.append(f"{message} {PATH_RULE}" if "no such file" in message else message)
 
 
 def _parse_scenario(table, errors: list[str], base: Path = Path()) -> Scenario | None:

@@ -43,9 +43,9 @@ struct RedundantPlanResult {
   ExecutableReport analysis;  // the sub-arm's analysis of the path along plan.orientations
   // n x 7 rad: joints 1-6 on the analysis' best branch (NaN outside its stretch), joint 7 the profile.
   RowMatrixXd joints;
-  Eigen::VectorXd redundancy;  // n: joint 7's angle at each point
-  Rotations orientations;      // n x 9: the seven-joint arm's tool rotation (the task's)
-  double max_joint_step = 0;   // rad: default_max_joint_step(n), the limit joint 7's steps are held to
+  Eigen::VectorXd redundancy;          // n: joint 7's angle at each point
+  Rotations orientations;              // n x 9: the seven-joint arm's tool rotation (the task's)
+  double max_joint_step = 0;           // rad: default_max_joint_step(n), the limit joint 7's steps are held to
   double largest_redundancy_step = 0;  // rad: joint 7's largest step between two points
   Status status = Status::not_found;
   std::string reason;
@@ -60,8 +60,8 @@ std::array<double, 2> joint7_turn_interval(double lower, double upper, double tu
 // empty for a seven-joint plan ..." (joint 7 is that freedom), the sub-arm's refusals (an arm
 // without one, a tool off joint 7's axis), and every refusal of Planner and Planner::plan. The
 // answer is the same for every thread count (the planner's rule).
-RedundantPlanResult plan_redundant(const RedundantArm& arm, const Scenario& scenario, const GAConfig& config,
-                                   int order, int segments = kSegmentsDefault, const ProgressFn& progress = {},
+RedundantPlanResult plan_redundant(const RedundantArm& arm, const Scenario& scenario, const GAConfig& config, int order,
+                                   int segments = kSegmentsDefault, const ProgressFn& progress = {},
                                    const std::atomic<bool>* cancel = nullptr);
 
 // The seven-joint result of the sub-arm's plan `plan` (the second half of plan_redundant).

@@ -51,8 +51,8 @@ struct TrajectoryLimits {
 
 // Limits over J joints: max_velocity and max_acceleration have J entries each.
 struct JointSpeedLimits {
-  Eigen::VectorXd max_velocity;                                     // rad/s, J entries in [kMinSpeedLimit, kMaxSpeedLimit]
-  Eigen::VectorXd max_acceleration;                                 // rad/s^2, J entries, the same range
+  Eigen::VectorXd max_velocity;      // rad/s, J entries in [kMinSpeedLimit, kMaxSpeedLimit]
+  Eigen::VectorXd max_acceleration;  // rad/s^2, J entries, the same range
   double max_tool_speed = std::numeric_limits<double>::infinity();  // m/s, in the same range; +inf = none
 };
 

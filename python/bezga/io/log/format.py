@@ -26,6 +26,10 @@ TRAJECTORY_CHANNELS: dict[str, str] = {  # topic -> schema name, written after C
     "/arm/transforms": "foxglove.FrameTransforms",
     "/arm/joints": "foxglove.JointStates",
 }
+SEVEN_JOINT_TRAJECTORY_CHANNELS: dict[str, str] = {  # a seven-joint arm's: its samples and joint states
+    "/trajectory": "bezga.Trajectory",
+    "/arm/joints": "foxglove.JointStates",
+}
 TRAJECTORY_ARRAYS = ("t", "q", "qd", "qdd", "tool_speed", "s")
 """The sample arrays of ``/trajectory``, each as ``{"dtype", "shape", "values"}`` (codec.encode_array)."""
 ARM_FRAMES = ("link1", "link2", "link3", "link4", "link5", "link6", "tool")

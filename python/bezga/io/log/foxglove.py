@@ -21,7 +21,6 @@ _GREY, _ORANGE = (0.6, 0.6, 0.6, 1.0), (1.0, 0.55, 0.0, 1.0)
 # light theme) and about 5 against its near-black dark theme (tests/python/test_log.py); white was unreadable on light.
 LABEL_COLOR = (0.85, 0.33, 0.0, 1.0)
 _LINK_COLOUR = (0.95, 0.75, 0.2, 0.85)
-_JOINT_NAMES = tuple(f"joint{j}" for j in range(1, 7))
 
 
 def stamp(ns: int) -> dict:
@@ -226,8 +225,8 @@ def frame_transforms(stamp_ns: int, frames: np.ndarray, tool: np.ndarray) -> dic
 
 
 def joint_states(stamp_ns: int, position, velocity, acceleration) -> dict:
-    """``/arm/joints`` of one sample: joint1 .. joint6 with position (rad), velocity (rad/s) and
-    acceleration (rad/s²); ValueError for a value that is not finite."""
+    """``/arm/joints`` of one sample: joint1 .. jointJ (J = 6, or 7 for a seven-joint arm) with position
+    (rad), velocity (rad/s) and acceleration (rad/s²); ValueError for a value that is not finite."""
     return {
         "timestamp": stamp(stamp_ns),
         "joints": [
@@ -237,7 +236,7 @@ def joint_states(stamp_ns: int, position, velocity, acceleration) -> dict:
                 "velocity": _finite(velocity[j]),
                 "acceleration": _finite(acceleration[j]),
             }
-            for j, name in enumerate(_JOINT_NAMES)
+            for j, name in enumerate(f"joint{k}" for k in range(1, len(position) + 1))
         ],
     }
 

@@ -244,7 +244,14 @@ def _check_trajectory(tr) -> None:
     if t.ndim != 1 or len(t) < 1:
         raise ValueError(f"t has shape {t.shape}, expected (samples,) with at least one sample")
     n = len(t)
-    for name, shape in (("q", (n, 6)), ("qd", (n, 6)), ("qdd", (n, 6)), ("tool_speed", (n,)), ("s", (n,))):
+    joints = tr.q.shape[1] if tr.q.ndim == 2 and tr.q.shape[1] == 7 else 6  # 7: a seven-joint arm's
+    for name, shape in (
+        ("q", (n, joints)),
+        ("qd", (n, joints)),
+        ("qdd", (n, joints)),
+        ("tool_speed", (n,)),
+        ("s", (n,)),
+    ):
         if getattr(tr, name).shape != shape:
             raise ValueError(f"{name} has shape {getattr(tr, name).shape}, expected {shape} (for {n} samples of t)")
     for name in TRAJECTORY_ARRAYS:
@@ -258,7 +265,7 @@ def _check_trajectory(tr) -> None:
         raise ValueError(f"rate must be a positive number (Hz), got {tr.rate!r}")
     for name in ("max_velocity", "max_acceleration"):
         limits = getattr(tr, name)
-        if limits.shape != (6,) or not (limits > 0).all():
-            raise ValueError(f"{name} must be six positive numbers, got {limits.tolist()}")
+        if limits.shape != (joints,) or not (limits > 0).all():
+            raise ValueError(f"{name} must be {joints} positive numbers (one per joint), got {limits.tolist()}")
     if not tr.max_tool_speed > 0:
         raise ValueError(f"max_tool_speed must be positive (or Infinity), got {tr.max_tool_speed!r}")

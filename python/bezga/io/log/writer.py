@@ -18,7 +18,16 @@ from ...scenario import GAConfig, Scenario
 from ..files import write_atomic
 from . import codec, foxglove
 from . import format as _format
-from .format import CHANNELS, FORMAT, TRAJECTORY_ARRAYS, TRAJECTORY_CHANNELS, arm_stride, check_loggable, schema_text
+from .format import (
+    CHANNELS,
+    FORMAT,
+    SEVEN_JOINT_TRAJECTORY_CHANNELS,
+    TRAJECTORY_ARRAYS,
+    TRAJECTORY_CHANNELS,
+    arm_stride,
+    check_loggable,
+    schema_text,
+)
 
 _TICK_NS = 1_000_000  # log_time is a counter from the time of writing, 1 ms per message: order, not timing
 Payload = tuple[str, int, bytes]  # (topic, log_time in ns, JSON bytes)
@@ -61,7 +70,7 @@ def encode_log(
     channels = dict(CHANNELS)
     if trajectory is not None:
         payloads += _trajectory_payloads(trajectory, robot, start_ns=payloads[-1][1] + _TICK_NS)
-        channels.update(TRAJECTORY_CHANNELS)
+        channels.update(TRAJECTORY_CHANNELS if trajectory.joints == 6 else SEVEN_JOINT_TRAJECTORY_CHANNELS)
     metadata = {
         "run": _run(result),
         "status": result.status,
@@ -141,6 +150,16 @@ def _trajectory_payloads(trajectory, robot: Robot, start_ns: int) -> list[Payloa
     _format.check_trajectory_loggable(samples, trajectory.duration, trajectory.rate)
     stride = arm_stride(samples)
     logged = np.unique(np.append(np.arange(0, samples, stride), samples - 1))  # every stride-th sample and the last
+    times = np.asarray(trajectory.t, dtype=np.float64)
+    if trajectory.joints != 6:
+        # A seven-joint arm's (the run's robot is its six-joint sub-arm): the samples and the joint
+        # states; the arm's links and frames are the sub-arm's, which joint 7 turns, so not drawn.
+        payloads = [("/trajectory", start_ns, codec.dumps(_trajectory_message(trajectory)))]
+        for k in logged:
+            log_time = start_ns + int(round(float(times[k]) * 1e9))
+            joints = foxglove.joint_states(log_time, trajectory.q[k], trajectory.qd[k], trajectory.qdd[k])
+            payloads.append(("/arm/joints", log_time, codec.dumps(joints)))
+        return payloads
     payloads = [
         ("/trajectory", start_ns, codec.dumps(_trajectory_message(trajectory))),
         ("/arm/links", start_ns, codec.dumps(foxglove.arm_links(robot, start_ns))),
@@ -148,7 +167,6 @@ def _trajectory_payloads(trajectory, robot: Robot, start_ns: int) -> list[Payloa
     q = np.asarray(trajectory.q, dtype=np.float64)[logged]
     frames = robot.frames(q)  # (logged, 7, 4, 4), one batch FK call
     tools = robot.fk(q)  # (logged, 4, 4)
-    times = np.asarray(trajectory.t, dtype=np.float64)
     for i, k in enumerate(logged):
         log_time = start_ns + int(round(float(times[k]) * 1e9))
         joints = foxglove.joint_states(log_time, trajectory.q[k], trajectory.qd[k], trajectory.qdd[k])
