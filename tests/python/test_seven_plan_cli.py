@@ -89,6 +89,6 @@ def test_a_seven_joint_run_file_refuses_its_own_free_rotation_and_other_keys(tmp
 
     with pytest.raises(ConfigError, match="scenario.free_axis_rotation must be None for a seven-joint plan"):
         parse_config({"robot": {"preset": "iiwa14"}, "scenario": {"free_axis_rotation": [0.0, 1.0]}}, "x.toml")
-    panda = {"urdf": "robots/non-spherical/panda.urdf", "max_velocity": [1.0] * 7}
-    with pytest.raises(ConfigError, match="robot.max_velocity: not allowed with a seven-joint URDF"):
+    panda = {"urdf": "robots/non-spherical/panda.urdf", "tool": {"xyz": [0.0, 0.0, 0.1], "rpy": [0.0, 0.0, 0.0]}}
+    with pytest.raises(ConfigError, match="robot.tool: not allowed with a seven-joint URDF"):
         parse_config({"robot": panda}, "x.toml", base_dir=ROOT / "examples")

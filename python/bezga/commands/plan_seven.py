@@ -43,6 +43,7 @@ def seven_extra(result: RedundantPlanResult, robot, label: str) -> dict:
         "label": label,
         "seven_joint": {
             "robot": robot.name,
+            "arm": robot._table(),  # the seven-joint arm, from which a reader rebuilds the logged sub-arm
             "redundancy_kind": robot.redundancy_kind,
             "status": result.status,
             "reason": result.reason,
@@ -73,8 +74,18 @@ def seven_run_lines(label: str, result: RedundantPlanResult, trajectory=None, fi
     return [f"{head}; {profile}; {outcome}"] + [f"  warning: {w}" for w in result.warnings]
 
 
-def seven_summary(config: RunConfig, results: dict, trajectories: dict, *, figures=(), logs=(), out=None, version="",
-                  date="", wall_time=None) -> str:
+def seven_summary(
+    config: RunConfig,
+    results: dict,
+    trajectories: dict,
+    *,
+    figures=(),
+    logs=(),
+    out=None,
+    version="",
+    date="",
+    wall_time=None,
+) -> str:
     """summary.md for a seven-joint ``bezga plan``: each order's seven-joint status and reason, joint 7's
     profile, the trajectory's duration."""
     robot, s, ga = config.robot, config.scenario, config.ga
@@ -151,9 +162,7 @@ def run_seven_plan(config: RunConfig, out=None, *, quiet: bool = False):
     with RunProgress(len(config.orders), quiet=quiet) as progress:
         for order in config.orders:
             label = f"order {order}"
-            result = robot.plan(
-                scenario, ga, order, config.segments, progress=progress.run(label, ga.generations)
-            )
+            result = robot.plan(scenario, ga, order, config.segments, progress=progress.run(label, ga.generations))
             progress.finish_run()
             results[order] = result
             trajectory = seven_trajectory(result, robot)

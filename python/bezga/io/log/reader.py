@@ -102,7 +102,14 @@ def bundle_of(path: Path, records: Records) -> LogBundle:
         scenario_table["obstacles"] = _obstacles(boxes, records)
         scenario = Scenario(**scenario_table)
         ga = GAConfig(**config["ga"])
-        robot = _logged_robot(config["robot"])
+        seven = config.get("extra", {}).get("seven_joint") if isinstance(config.get("extra"), dict) else None
+        # A seven-joint run logs its six-joint sub-arm's plan: the sub-arm is rebuilt from the seven-joint
+        # arm's table (extra.seven_joint.arm), as it cannot be from its own.
+        robot = (
+            _logged_sub_arm(seven["arm"])
+            if isinstance(seven, dict) and "arm" in seven
+            else _logged_robot(config["robot"])
+        )
     message = records.decode("/result", -1, result_max_bytes(scenario, ga))  # bounded by the settings just read
     with _malformed(path):
         # Older logs lack the later fields (segments, the status's figures): their defaults; a
@@ -151,6 +158,15 @@ def _malformed(path: Path) -> Iterator[None]:
         yield
     except _DAMAGE as exc:
         raise ValueError(f"{path}: malformed bezga log: {type(exc).__name__}: {printable(exc)[:300]}") from None
+
+
+def _logged_sub_arm(table) -> Robot:
+    """The six-joint sub-arm of the seven-joint arm a log's ``extra.seven_joint.arm`` table describes."""
+    from ...redundant_robot import _redundant_from_table
+
+    if not isinstance(table, dict):
+        raise ValueError(f"extra.seven_joint.arm: must be a table, got {type(table).__name__}")
+    return _redundant_from_table(table).sub_arm()
 
 
 def _logged_robot(table) -> Robot:
