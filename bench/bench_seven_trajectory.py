@@ -82,8 +82,12 @@ def main() -> None:
         f"(streamed {ours.duration:.3f} s), toppra {theirs:.5f} s "
         f"(difference {100 * (ours.optimal_duration / theirs - 1):+.3f}%)"
     )
-    print(f"bezga RedundantPlanResult.trajectory (C++ TOPP-RA + 250 Hz): {bezga_s * 1e3:.3f} ms (median of {args.repeat})")
-    print(f"toppra (seidel, compute_parameterization):                   {toppra_s * 1e3:.3f} ms (median of {args.repeat})")
+    print(
+        f"bezga RedundantPlanResult.trajectory (C++ TOPP-RA + 250 Hz): {bezga_s * 1e3:.3f} ms (median of {args.repeat})"
+    )
+    print(
+        f"toppra (seidel, compute_parameterization):                   {toppra_s * 1e3:.3f} ms (median of {args.repeat})"
+    )
     print(f"ratio toppra / bezga: {toppra_s / bezga_s:.1f}x; load {os.getloadavg()[0]:.2f}")
 
 

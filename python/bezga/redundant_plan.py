@@ -176,7 +176,7 @@ def plan_redundant(
         warnings=tuple(fields["warnings"]),
     )
     if pending is not None:
-        pending.partial_result = result  # type: ignore[attr-defined]  # the generations done, for the caller
+        pending.partial_result = result  # the generations done, for the caller
         raise pending
     return result
 

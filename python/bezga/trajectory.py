@@ -130,7 +130,9 @@ class Trajectory:
         return write_atomic(path, lambda stream: pq.write_table(table, stream))
 
 
-def _limits(robot, max_velocity, max_acceleration, max_tool_speed, joints: int = 6) -> tuple[np.ndarray, np.ndarray, float]:
+def _limits(
+    robot, max_velocity, max_acceleration, max_tool_speed, joints: int = 6
+) -> tuple[np.ndarray, np.ndarray, float]:
     velocity = robot.max_velocity if max_velocity is None else as_vector(max_velocity, "max_velocity", joints)
     acceleration = (
         robot.max_acceleration if max_acceleration is None else as_vector(max_acceleration, "max_acceleration", joints)

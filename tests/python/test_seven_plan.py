@@ -148,7 +148,9 @@ def test_the_core_seven_joint_result_is_the_numpy_derivation_bit_for_bit(name):
     sub_plan = bezga.Planner(result.sub_arm, result.plan.scenario, bezga.GAConfig(threads=1, **GA)).plan(3)
     np.testing.assert_array_equal(sub_plan.path, result.plan.path)
     np.testing.assert_array_equal(sub_plan.freedom, result.plan.freedom)
-    assert result.plan.scenario == dataclasses.replace(scenario, free_axis_rotation=result.plan.scenario.free_axis_rotation)
+    assert result.plan.scenario == dataclasses.replace(
+        scenario, free_axis_rotation=result.plan.scenario.free_axis_rotation
+    )
     again = _seven_joint_result(robot, result.sub_arm, robot.sub_arm_turn, sub_plan)
     np.testing.assert_array_equal(result.joints, again.joints)
     np.testing.assert_array_equal(result.redundancy, again.redundancy)

@@ -75,9 +75,13 @@ def test_a_plan_that_is_not_executable_refuses_its_trajectory(panda_plan):
     robot, result = panda_plan
     steep = np.array(result.plan.freedom, copy=True)
     steep[100:, 0] += 0.5  # joint 7 jumps half a radian between points 99 and 100
-    jumped = _seven_joint_result(robot, result.sub_arm, robot.sub_arm_turn, dataclasses.replace(result.plan, freedom=steep))
+    jumped = _seven_joint_result(
+        robot, result.sub_arm, robot.sub_arm_turn, dataclasses.replace(result.plan, freedom=steep)
+    )
     assert jumped.status == "not-found"
-    with pytest.raises(ValueError, match=r"status is 'not-found': joint 7 moves 0\.49\d* rad between points 99 and 100"):
+    with pytest.raises(
+        ValueError, match=r"status is 'not-found': joint 7 moves 0\.49\d* rad between points 99 and 100"
+    ):
         jumped.trajectory(robot)
     study = jumped.trajectory(robot, unsafe_ok=True)
     assert study.unsafe and study.status == "not-found" and study.reason == jumped.reason
@@ -86,7 +90,8 @@ def test_a_plan_that_is_not_executable_refuses_its_trajectory(panda_plan):
 
 
 def test_the_seven_joint_duration_agrees_with_toppra(panda_plan):
-    toppra = pytest.importorskip("toppra", reason="toppra (the bench extra) is not installed")
+    pytest.importorskip("toppra", reason="toppra (the bench extra) is not installed")
+    import toppra
     import toppra.algorithm
     import toppra.constraint
 

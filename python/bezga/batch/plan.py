@@ -68,6 +68,11 @@ class BatchSettings:
 
     @classmethod
     def from_config(cls, config: RunConfig, *, threads: int = 1) -> BatchSettings:
+        if not isinstance(config.robot, Robot):  # a seven-joint arm: bezga plan runs it, bezga batch does not
+            raise ValueError(
+                f"robot: {config.robot.name!r} has seven joints; bezga batch plans six-joint robots (plan a "
+                "seven-joint arm with bezga plan or RedundantRobot.plan)"
+            )
         order = config.orders[0] if len(config.orders) == 1 else None
         return cls(robot=config.robot, scenario=config.scenario, ga=config.ga, order=order, threads=threads)
 

@@ -31,7 +31,7 @@ class PlanRun:
     config: RunConfig
     out: Path
     straight: PlanResult | None = field(repr=False)  # None for a seven-joint arm (no straight-line run)
-    results: dict[int, PlanResult] = field(repr=False)  # RedundantPlanResult for a seven-joint arm
+    results: dict = field(repr=False)  # order -> PlanResult (RedundantPlanResult for a seven-joint arm)
     figures: list[Path]
     logs: list[Path]
     summary: Path

@@ -70,7 +70,7 @@ def seven_run_lines(label: str, result: RedundantPlanResult, trajectory=None, fi
         outcome = f"trajectory {trajectory.duration:.3f} s over 7 joints{written}"
     else:
         outcome = f"no trajectory file (status {result.status}: only an executable path gets one)"
-    head = f"{label}: {status_text(result)}{interrupted(result.plan)}"
+    head = f"{label}: {status_text(result)}{interrupted(result.plan)}"  # type: ignore[arg-type]  # its status and reason
     return [f"{head}; {profile}; {outcome}"] + [f"  warning: {w}" for w in result.warnings]
 
 
@@ -157,6 +157,8 @@ def run_seven_plan(config: RunConfig, out=None, *, quiet: bool = False):
     out = Path(out) if out is not None else config.output
     logs_dir = make_folder(out / "logs")
     robot, scenario, ga = config.robot, config.scenario, config.ga
+    if not isinstance(robot, bezga.RedundantRobot):
+        raise TypeError(f"run_seven_plan plans a seven-joint arm, got {type(robot).__name__}")
     results: dict[int, RedundantPlanResult] = {}
     trajectories, trajectory_files, lines, logs = {}, [], [], []
     with RunProgress(len(config.orders), quiet=quiet) as progress:

@@ -215,7 +215,7 @@ def _reach_problems(robot, scenario: Scenario) -> list[str]:
 # -- sections ----------------------------------------------------------------------------------
 
 
-def _parse_robot(table, base: Path, errors: list[str]) -> Robot | None:
+def _parse_robot(table, base: Path, errors: list[str]) -> Robot | RedundantRobot | None:
     if not isinstance(table, dict):
         errors.append(f"robot: must be a table, got {_type(table)}")
         return None
@@ -269,7 +269,8 @@ def _seven_joint_urdf(table: dict, base: Path, errors: list[str]) -> RedundantRo
     others = sorted(k for k in table if k not in SEVEN_JOINT_URDF_KEYS)
     if others:
         errors += [
-            f"robot.{k}: not allowed with a seven-joint URDF (allowed: {', '.join(SEVEN_JOINT_URDF_KEYS)})" for k in others
+            f"robot.{k}: not allowed with a seven-joint URDF (allowed: {', '.join(SEVEN_JOINT_URDF_KEYS)})"
+            for k in others
         ]
         return None
     try:
