@@ -201,7 +201,8 @@ void check_arm_chain(const KDL::Chain& chain, const urdf::ModelInterface& model,
   if (moving.size() == 7)
     throw_invalid(head,
                   ": a seven-joint (redundant) arm: read it with bezga.RedundantRobot.from_urdf (C++: "
-                  "RedundantArm::from_urdf), which solves its kinematics; bezga does not plan seven joints yet, and "
+                  "RedundantArm::from_urdf), which solves its kinematics and plans it "
+                  "(RedundantRobot.plan, C++ plan_redundant; in a run file, urdf = as here), while "
                   "Robot's closed form needs 6 (if the seventh joint is a tool's, name the arm's last link with "
                   "tip_link)");
   const char* word = count_word(moving.size());

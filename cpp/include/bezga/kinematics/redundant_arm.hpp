@@ -2,8 +2,8 @@
 // A seven-revolute serial arm (KUKA LBR iiwa, Franka Panda): one degree of redundancy, solved by
 // fixing one redundancy parameter and solving the remaining six joints in closed form. Kinematics
 // only: the planner, the roadmap and the batch kernels take six-joint Robots (robot.hpp); they plan
-// this arm as its sub_arm() with joint 7 as a free turn about the tool axis (the Python front
-// end's RedundantRobot.plan, docs/redundant-arms.md).
+// this arm as its sub_arm() with joint 7 as a free turn about the tool axis (planning/
+// redundant_plan.hpp, plan_redundant; Python's RedundantRobot.plan; docs/redundant-arms.md).
 //
 // Canonical arm: seven standard (Spong) D-H rows, A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i),
 // theta_i = s_i q_i + offset_i (joint signs s_i = +-1, limits given for the user's q), and the
