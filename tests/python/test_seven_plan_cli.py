@@ -48,7 +48,9 @@ def test_the_example_runs_and_says_one_status_everywhere(panda_run):
     assert f"| 3 | {result.status} |" in summary and "seven joints" in summary
     log = run.out / "logs" / "order3.mcap"
     assert log in run.logs
-    seven = read_log_bundle(log).extra["seven_joint"]
+    bundle = read_log_bundle(log)
+    assert (bundle.result.status, bundle.result.reason) == (result.status, result.reason)
+    seven = bundle.extra["seven_joint"]
     assert (seven["status"], seven["reason"]) == (result.status, result.reason)
     np.testing.assert_array_equal(np.asarray(seven["joints"]), result.joints)
     np.testing.assert_array_equal(np.asarray(seven["redundancy"]), result.redundancy)

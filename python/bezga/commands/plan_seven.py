@@ -12,6 +12,7 @@ seven-joint status and reason, the same everywhere (RedundantPlanResult.status).
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from pathlib import Path
 
@@ -168,9 +169,12 @@ def run_seven_plan(config: RunConfig, out=None, *, quiet: bool = False):
             progress.finish_run()
             results[order] = result
             trajectory = seven_trajectory(result, robot)
+            # The log's /result and metadata say the seven-joint status and reason (joint 7's own step
+            # check included), the same as every other output of the run.
+            logged = dataclasses.replace(result.plan, status=result.status, reason=result.reason)
             log = write_log(
                 logs_dir / f"order{order}.mcap",
-                result.plan,
+                logged,
                 robot=result.sub_arm,
                 scenario=result.plan.scenario,
                 ga=ga,
