@@ -94,3 +94,11 @@ def test_a_seven_joint_run_file_refuses_its_own_free_rotation_and_other_keys(tmp
     panda = {"urdf": "robots/non-spherical/panda.urdf", "tool": {"xyz": [0.0, 0.0, 0.1], "rpy": [0.0, 0.0, 0.0]}}
     with pytest.raises(ConfigError, match="robot.tool: not allowed with a seven-joint URDF"):
         parse_config({"robot": panda}, "x.toml", base_dir=ROOT / "examples")
+
+
+def test_bezga_batch_refuses_a_seven_joint_arm_in_words():
+    from bezga.batch.plan import BatchSettings
+
+    config = load_config(EXAMPLE)
+    with pytest.raises(ValueError, match="'panda' has seven joints; bezga batch plans six-joint robots"):
+        BatchSettings.from_config(config)
