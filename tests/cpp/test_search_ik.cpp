@@ -122,9 +122,9 @@ TEST(SearchIk, FkAgreesWithKdl) {
 }
 
 // n random in-limit configurations: each pose's solutions (search_ik_solutions) hold the
-// configuration, each meets the pose, and solve_ik with the configuration as reference returns it
-// in a valid branch; returns the largest number of solutions of one pose, and in `missed` the
-// configurations not found.
+// configuration, each meets the pose, and on every tenth pose solve_ik with the configuration as
+// reference returns it in a valid branch; returns the largest number of solutions of one pose, and
+// in `missed` the configurations not found.
 std::size_t search_round_trip(const Robot& r, int n, std::uint64_t seed, int& missed) {
   std::mt19937_64 rng(seed);
   std::size_t most = 0;
@@ -142,6 +142,7 @@ std::size_t search_round_trip(const Robot& r, int n, std::uint64_t seed, int& mi
       found = found || wrapped_distance(user, q) < 1e-7;
     }
     misses += !found;
+    if (i % 10 != 0) continue;
     const IkSolution with_reference = solve_ik(r, pose, &q);
     bool returned = false;
     for (int b = 0; b < kBranches; ++b) {
@@ -151,26 +152,69 @@ std::size_t search_round_trip(const Robot& r, int n, std::uint64_t seed, int& mi
     }
     reference_misses += !returned;
   }
-  EXPECT_EQ(reference_misses, misses) << r.name();
+  EXPECT_EQ(reference_misses, 0) << r.name();
   missed = misses;
   return most;
 }
 
 TEST(SearchIk, RoundTripsFindEveryConfiguration) {
-  // A tenth of the closed forms' count: each pose costs the search (10^4 in the plain build).
-  const int n = testing_support::kRoundTripSamples / 10;
+  // Configurations whose joint 1 lies beside a fold of subproblem 4 or 3 (where its two solutions
+  // meet and e is steep), or on an island of solutions narrower than the samples, were lost before
+  // the search treated the folds (ik_search.cpp); at these seeds, of 10^4, 12 of the CRX's and 46
+  // of the pulled-apart paper arm's.
+  const int n = testing_support::kRoundTripSamples;
   int offset_missed = 0, crx_missed = 0;
   const std::size_t offset_most = search_round_trip(offset_paper_arm(), n, 11, offset_missed);
   const std::size_t crx_most = search_round_trip(Robot::from_urdf(crx_urdf()), n, 12, crx_missed);
-  // Not yet explained: the search loses some configurations (at these seeds, of 10^4: 46 of the
-  // pulled-apart paper arm's, 0.46%, and 12 of the CRX's, 0.12%); bounded here so that the loss
-  // cannot grow unseen. Every solution it does return is on the pose (search_round_trip).
-  EXPECT_LE(offset_missed, n / 200);
-  EXPECT_LE(crx_missed, n / 500);
+  EXPECT_EQ(offset_missed, 0);
+  EXPECT_EQ(crx_missed, 0);
   // A general 6R arm has at most 16 solutions; these have more than the eight branches hold.
   EXPECT_LE(offset_most, 16u);
   EXPECT_LE(crx_most, 16u);
   EXPECT_GT(crx_most, 8u);
+}
+
+// The numerical Jacobian's determinant (position and rotation rows) of the arm at q.
+double search_jacobian_determinant(const Robot& r, const Vector6d& q) {
+  Eigen::Matrix<double, 6, 6> j;
+  const double step = 1e-6;
+  const Eigen::Matrix3d r0 = r.fk(q).topLeftCorner<3, 3>();
+  for (int c = 0; c < kJoints; ++c) {
+    Vector6d up = q, down = q;
+    up[c] += step, down[c] -= step;
+    const Pose a = r.fk(up), b = r.fk(down);
+    j.block<3, 1>(0, c) = (a.topRightCorner<3, 1>() - b.topRightCorner<3, 1>()) / (2 * step);
+    const Eigen::Matrix3d w = (a.topLeftCorner<3, 3>() - b.topLeftCorner<3, 3>()) / (2 * step) * r0.transpose();
+    j(3, c) = w(2, 1), j(4, c) = w(0, 2), j(5, c) = w(1, 0);
+  }
+  return j.determinant();
+}
+
+TEST(SearchIk, TangentialRootAtASingularConfigurationIsFound) {
+  // Joint 5 moved to where the Jacobian is singular: two solutions meet there, and on its
+  // sub-branch e touches 0 without changing sign (a double root), away from the subproblems'
+  // folds. The bisection on sign changes alone cannot find it; the search of e's extremum does.
+  const Robot r = offset_paper_arm();
+  Vector6d q;
+  q << 0.3, -0.4, 0.5, 0.7, 0.1, 0.2;
+  double lo = 0.1, hi = 0.16;
+  const double det_lo = search_jacobian_determinant(r, q);
+  q[4] = hi;
+  ASSERT_NE(det_lo < 0, search_jacobian_determinant(r, q) < 0);
+  for (int i = 0; i < 60; ++i) {
+    q[4] = 0.5 * (lo + hi);
+    ((search_jacobian_determinant(r, q) < 0) == (det_lo < 0) ? lo : hi) = q[4];
+  }
+  const Pose pose = r.fk(q);
+  bool found = false;
+  for (const SearchSolution& s : search_ik_solutions(r.dh(), r.canonical_pose(pose))) {
+    Vector6d user;
+    for (int j = 0; j < kJoints; ++j) user[j] = r.signs()[j] * (s.theta[j] - r.dh().offset[j]);
+    EXPECT_LT(pose_error(r.fk(user), pose), 1e-9);
+    // A double root is flat: the solution is found to about the square root of the precision.
+    found = found || wrapped_distance(user, q) < 1e-6;
+  }
+  EXPECT_TRUE(found);
 }
 
 TEST(SearchIk, WithoutReferenceEveryReturnedBranchIsOnThePose) {

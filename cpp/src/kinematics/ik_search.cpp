@@ -16,9 +16,19 @@
 //     W1's (subproblem 3), two theta3, and theta2 turns the one onto the other (subproblem 1).
 //  3. Joint 5 turns about h5 and so keeps the angle between h5 and axis 6: the one equation left,
 //     e(theta1) = (R1 R23 R4 h5) . z6 - h5 . h6 = 0 on each of the four branches of 1 and 2.
-// e is sampled on kSamples angles theta1 around the circle, each sign change between neighbours
-// is bisected to the root, each local minimum of |e| is searched for a pair of close roots (or a
-// double one), and theta5 and theta6 follow from the orientation (subproblem 1 twice). Every
+// e and its slope are sampled on kSamples angles theta1 around the circle, one sub-branch at a
+// time. Between two neighbours where both subproblems are met, a sign change is one root (regula
+// falsi, bracketed), and e turning back towards 0 (the slopes at the two ends say so) is searched
+// for its extreme: two roots when it crosses 0, a double (tangential) root when it touches it.
+// Where a subproblem's cosine passes +-1 its two solutions meet (a fold): there the sub-branch
+// joins its partner and e is steep, like the square root of the distance to the fold, so a root
+// can lie between the fold and the last sample before it with no sign change between samples;
+// a subproblem can also lose or gain its solutions twice between two samples (a gap or an island
+// of solutions narrower than the samples). Both lost configurations (0.1-0.5% of random ones), so
+// each fold is found (a sign change of the subproblem's slack 1 - |cosine|, or its extreme across
+// 0 between samples of one sign) and each piece between folds on which both subproblems are met is
+// sampled again, evenly in the square root of the distance to its folds, where e is smooth.
+// theta5 and theta6 follow from the orientation (subproblem 1 twice). Every
 // solution then takes up to kSearchNewtonSteps Newton steps on the whole pose (the search assumes axes 2
 // and 3 exactly parallel, the table only to 1e-9) and is kept when it meets the pose to
 // kSearchResidual; duplicates (every angle within kSameSolution) are merged.
@@ -48,8 +58,12 @@ namespace {
 using SearchVec = Eigen::Vector3d;
 using SearchMat = Eigen::Matrix3d;
 
-constexpr int kSamples = 1440;          // theta1 every 0.25 degrees
+constexpr int kSamples = 360;           // theta1 every degree
 constexpr int kBisections = 44;         // a bracket of 2 pi / kSamples down to below 1e-15 rad
+constexpr int kRootSteps = 100;         // regula falsi's bound (it takes about 10)
+constexpr double kRootBracket = 1e-15;  // rad
+constexpr double kSlopeStep = 1e-7;     // rad: e's slope from the difference over this step
+constexpr int kFoldSamples = 16;        // the piece beside a fold, evenly in the root of the distance
 constexpr int kGoldenSteps = 48;        // a local minimum's search, to about 1e-12 rad
 constexpr int kSearchNewtonSteps = 4;   // on the whole pose, from the search's solution
 constexpr double kSameSolution = 1e-6;  // rad: two solutions this close in every joint are one
@@ -108,7 +122,8 @@ struct Target {
 struct Remainder {
   double c4, s4, c23, s23, c3, s3, c2, s2;
   double e;
-  bool met;  // both subproblems met within kInfeasible
+  double slack4, slack3;  // 1 - |cosine| of subproblems 4 and 3: negative where one has no solution
+  bool met;               // both subproblems met within kInfeasible
 };
 
 class Search {
@@ -124,54 +139,48 @@ class Search {
     const SearchVec& h2 = z_.h[1];
     const SearchVec d = z_.p[2] - z_.p[1];
     d_perp_ = d - h2.dot(d) * h2;
+    const SearchVec& h4 = z_.h[3];
+    const double hu = h4.dot(u_);
+    a4_ = h2.dot(u_ - hu * h4), b4_ = h2.dot(h4.cross(u_)), c4_ = hu * h2.dot(h4);
+    rho4_ = std::hypot(a4_, b4_);
   }
 
-  // All four sub-branches at theta1 (out[k], k = 2 * theta4 root + theta3 root).
-  void evaluate(double theta1, Remainder out[kSubBranches]) const {
+  // Sub-branch k (k = 2 * theta4 root + theta3 root) at theta1.
+  Remainder evaluate(double theta1, int k) const {
     const SearchVec &h1 = z_.h[0], &h2 = z_.h[1], &h4 = z_.h[3], &h5 = z_.h[4];
     const double c1 = std::cos(theta1), s1 = std::sin(theta1);
     const SearchVec w1 = z_.p[0] + turned_about(h1, c1, -s1, t_.w - z_.p[0]);
     const SearchVec z61 = turned_about(h1, c1, -s1, t_.z6);
     // 1. theta4: h2 . (p4 + R4 u) = h2 . W1.
-    const double hu = h4.dot(u_);
-    const double a4 = h2.dot(u_ - hu * h4), b4 = h2.dot(h4.cross(u_)), c4 = hu * h2.dot(h4);
-    const double x4 = (h2.dot(w1 - z_.p[3]) - c4) / std::hypot(a4, b4);
+    const double x4 = (h2.dot(w1 - z_.p[3]) - c4_) / rho4_;
     const SearchVec w_rel = w1 - z_.p[1];
     const SearchVec w_perp = w_rel - h2.dot(w_rel) * h2;
-    for (int i4 = 0; i4 < 2; ++i4) {
-      const Root r4 = circle_root(a4, b4, x4, i4 == 0 ? 1 : -1);
-      const SearchVec x = z_.p[3] + turned_about(h4, r4.c, r4.s, u_) - z_.p[2];
-      const SearchVec x_perp = x - h2.dot(x) * h2;
-      // 2. theta3: |d + R3 x| = |W1 - p2| in the plane normal to h2.
-      const double a3 = d_perp_.dot(x_perp), b3 = d_perp_.dot(h2.cross(x_perp));
-      const double k3 = 0.5 * (w_perp.squaredNorm() - d_perp_.squaredNorm() - x_perp.squaredNorm());
-      const double x3 = k3 / std::hypot(a3, b3);
-      const SearchVec h5_after4 = turned_about(h4, r4.c, r4.s, h5);
-      for (int i3 = 0; i3 < 2; ++i3) {
-        const Root r3 = circle_root(a3, b3, x3, i3 == 0 ? 1 : -1);
-        const SearchVec y = d_perp_ + turned_about(h2, r3.c, r3.s, x_perp);
-        const double yc = y.dot(w_perp), ys = h2.dot(y.cross(w_perp)), yn = std::hypot(yc, ys);
-        Remainder& r = out[2 * i4 + i3];
-        r.c4 = r4.c, r.s4 = r4.s, r.c3 = r3.c, r.s3 = r3.s;
-        r.c2 = yn > 0 ? yc / yn : 1, r.s2 = yn > 0 ? ys / yn : 0;
-        r.c23 = r.c2 * r.c3 - r.s2 * r.s3, r.s23 = r.s2 * r.c3 + r.c2 * r.s3;
-        r.e = turned_about(h2, r.c23, r.s23, h5_after4).dot(z61) - h56_;
-        r.met = r4.excess <= kInfeasible && r3.excess <= kInfeasible;
-      }
-    }
+    const Root r4 = circle_root(a4_, b4_, x4, k / 2 == 0 ? 1 : -1);
+    const SearchVec x = z_.p[3] + turned_about(h4, r4.c, r4.s, u_) - z_.p[2];
+    const SearchVec x_perp = x - h2.dot(x) * h2;
+    // 2. theta3: |d + R3 x| = |W1 - p2| in the plane normal to h2.
+    const double a3 = d_perp_.dot(x_perp), b3 = d_perp_.dot(h2.cross(x_perp));
+    const double k3 = 0.5 * (w_perp.squaredNorm() - d_perp_.squaredNorm() - x_perp.squaredNorm());
+    const double x3 = k3 / std::hypot(a3, b3);
+    const SearchVec h5_after4 = turned_about(h4, r4.c, r4.s, h5);
+    const Root r3 = circle_root(a3, b3, x3, k % 2 == 0 ? 1 : -1);
+    const SearchVec y = d_perp_ + turned_about(h2, r3.c, r3.s, x_perp);
+    const double yc = y.dot(w_perp), ys = h2.dot(y.cross(w_perp)), yn = std::hypot(yc, ys);
+    Remainder r;
+    r.c4 = r4.c, r.s4 = r4.s, r.c3 = r3.c, r.s3 = r3.s;
+    r.c2 = yn > 0 ? yc / yn : 1, r.s2 = yn > 0 ? ys / yn : 0;
+    r.c23 = r.c2 * r.c3 - r.s2 * r.s3, r.s23 = r.s2 * r.c3 + r.c2 * r.s3;
+    r.e = turned_about(h2, r.c23, r.s23, h5_after4).dot(z61) - h56_;
+    r.slack4 = 1 - std::abs(x4), r.slack3 = 1 - std::abs(x3);
+    r.met = r4.excess <= kInfeasible && r3.excess <= kInfeasible;
+    return r;
   }
 
-  double error(double theta1, int k) const {
-    Remainder r[kSubBranches];
-    evaluate(theta1, r);
-    return r[k].e;
-  }
+  double error(double theta1, int k) const { return evaluate(theta1, k).e; }
 
   // The whole solution at a root theta1 of sub-branch k, polished; false when it misses the pose.
   bool finish(double theta1, int k, int slot, SearchSolution& out) const {
-    Remainder rs[kSubBranches];
-    evaluate(theta1, rs);
-    const Remainder& r = rs[k];
+    const Remainder r = evaluate(theta1, k);
     const SearchVec &h1 = z_.h[0], &h2 = z_.h[1], &h4 = z_.h[3], &h5 = z_.h[4], &h6 = z_.h[5];
     Vector6d theta;
     theta[0] = theta1;
@@ -245,6 +254,7 @@ class Search {
   Target t_;
   double h56_ = 0;
   SearchVec u_, d_perp_;
+  double a4_ = 0, b4_ = 0, c4_ = 0, rho4_ = 0;  // subproblem 4's circle: a cos + b sin = x rho + c
 };
 
 double joint_distance(const Vector6d& a, const Vector6d& b) {
@@ -253,18 +263,87 @@ double joint_distance(const Vector6d& a, const Vector6d& b) {
   return d;
 }
 
-// Bisect e on sub-branch k over [lo, hi], where e changes sign.
-double bisect_root(const Search& s, int k, double lo, double hi, double e_lo) {
-  for (int i = 0; i < kBisections; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    const double e = s.error(mid, k);
+// The root of e on sub-branch k in [lo, hi], where e changes sign (e_lo, e_hi at the ends): regula
+// falsi with the Illinois modification, the bracket kept, to a bracket of about 1e-15 rad.
+double bracketed_root(const Search& s, int k, double lo, double hi, double e_lo, double e_hi) {
+  int kept_side = 0;  // the end kept twice in a row has its value halved (Illinois)
+  for (int i = 0; i < kRootSteps && hi - lo > kRootBracket; ++i) {
+    double x = (lo * e_hi - hi * e_lo) / (e_hi - e_lo);
+    if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
+    const double e = s.error(x, k);
+    if (e == 0) return x;
     if ((e < 0) == (e_lo < 0)) {
-      lo = mid, e_lo = e;
+      lo = x, e_lo = e;
+      if (kept_side == 1) e_hi *= 0.5;
+      kept_side = 1;
     } else {
-      hi = mid;
+      hi = x, e_hi = e;
+      if (kept_side == -1) e_lo *= 0.5;
+      kept_side = -1;
     }
   }
-  return 0.5 * (lo + hi);
+  return std::abs(e_lo) < std::abs(e_hi) ? lo : hi;
+}
+
+// e and the two subproblems' slacks on sub-branch k at a point of the search, with their slopes.
+struct Sample {
+  double theta1, e, slope;
+  double slack[2], slack_slope[2];  // subproblem 4's, subproblem 3's
+  bool met;
+};
+
+Sample sample_at(const Search& s, int k, double theta1, double step = kSlopeStep) {
+  const Remainder r = s.evaluate(theta1, k), n = s.evaluate(theta1 + step, k);
+  return {theta1,
+          r.e,
+          (n.e - r.e) / step,
+          {r.slack4, r.slack3},
+          {(n.slack4 - r.slack4) / step, (n.slack3 - r.slack3) / step},
+          r.met};
+}
+
+double slack_of(const Search& s, int k, int which, double theta1) {
+  const Remainder r = s.evaluate(theta1, k);
+  return which == 0 ? r.slack4 : r.slack3;
+}
+
+// The edge of where a subproblem has a solution between lo and hi, whose slacks have opposite
+// signs: bisection, returning the end on the side with a solution.
+double fold_between(const Search& s, int k, int which, double lo, double hi, double slack_lo) {
+  const bool lo_inside = slack_lo >= 0;
+  for (int i = 0; i < kBisections; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    ((slack_of(s, k, which, mid) >= 0) == lo_inside ? lo : hi) = mid;
+  }
+  return lo_inside ? lo : hi;
+}
+
+// The angles in (a, b) where subproblem `which` gains or loses its solutions (its slack crosses 0):
+// one where the slack changes sign, two where it turns back across 0 between two samples of one
+// sign (a gap in the subproblem's solutions, or an island of them, narrower than the samples).
+void folds_between(const Search& s, int k, int which, const Sample& a, const Sample& b, std::vector<double>& out) {
+  const double sa = a.slack[which], sb = b.slack[which];
+  if ((sa < 0) != (sb < 0)) {
+    out.push_back(fold_between(s, k, which, a.theta1, b.theta1, sa));
+    return;
+  }
+  const double side = sa < 0 ? -1.0 : 1.0;
+  if (!(side * a.slack_slope[which] < 0 && side * b.slack_slope[which] > 0)) return;
+  double x0 = a.theta1, x1 = b.theta1;
+  const double g = 0.5 * (std::sqrt(5.0) - 1);
+  double xa = x1 - g * (x1 - x0), xb = x0 + g * (x1 - x0);
+  double fa = side * slack_of(s, k, which, xa), fb = side * slack_of(s, k, which, xb);
+  for (int step = 0; step < kGoldenSteps && fa >= 0 && fb >= 0; ++step) {
+    if (fa < fb) {
+      x1 = xb, xb = xa, fb = fa, xa = x1 - g * (x1 - x0), fa = side * slack_of(s, k, which, xa);
+    } else {
+      x0 = xa, xa = xb, fa = fb, xb = x0 + g * (x1 - x0), fb = side * slack_of(s, k, which, xb);
+    }
+  }
+  const double xm = fa < fb ? xa : xb, fm = std::min(fa, fb);
+  if (!(fm < 0)) return;
+  out.push_back(fold_between(s, k, which, a.theta1, xm, sa));
+  out.push_back(fold_between(s, k, which, xm, b.theta1, side * fm));
 }
 
 }  // namespace
@@ -273,13 +352,6 @@ std::vector<SearchSolution> search_ik_solutions(const DHTable& dh, const Pose& f
   const Search s(dh, flange);
   std::vector<SearchSolution> found;
   if (!flange.allFinite()) return found;
-  // e on every sub-branch at every sample.
-  std::vector<Remainder> samples(static_cast<std::size_t>(kSamples) * kSubBranches);
-  const auto angle = [](int i) { return -kPi + kTwoPi * i / kSamples; };
-  for (int i = 0; i < kSamples; ++i) s.evaluate(angle(i), &samples[static_cast<std::size_t>(i) * kSubBranches]);
-  const auto at = [&](int i, int k) -> const Remainder& {
-    return samples[static_cast<std::size_t>((i + kSamples) % kSamples) * kSubBranches + k];
-  };
   const auto keep = [&](double theta1, int k, bool falling) {
     SearchSolution sol;
     if (!s.finish(theta1, k, 4 * (k / 2) + 2 * (k % 2) + (falling ? 1 : 0), sol)) return;
@@ -290,46 +362,85 @@ std::vector<SearchSolution> search_ik_solutions(const DHTable& dh, const Pose& f
       }
     found.push_back(sol);
   };
-  for (int k = 0; k < kSubBranches; ++k) {
-    for (int i = 0; i < kSamples; ++i) {
-      const Remainder &a = at(i, k), &b = at(i + 1, k), &before = at(i - 1, k);
-      const double lo = angle(i), hi = lo + kTwoPi / kSamples;
-      if (!(a.met || b.met)) continue;
-      if (a.e == 0) {
-        keep(lo, k, before.e > 0 || b.e < 0);
-        continue;
-      }
-      if ((a.e < 0) != (b.e < 0) && b.e != 0) {
-        keep(bisect_root(s, k, lo, hi, a.e), k, a.e > 0);
-        continue;
-      }
-      // A local minimum of |e| with no sign change beside it: two roots closer than the samples,
-      // or a double one. Golden-section search for the extreme of e towards 0 on [i-1, i+1].
-      if (!(std::abs(a.e) < std::abs(before.e) && std::abs(a.e) <= std::abs(b.e))) continue;
-      if ((before.e < 0) != (a.e < 0)) continue;  // that interval has its own sign change
-      // Far from 0 for the slope beside it (a smooth minimum well above 0): nothing to find.
-      if (!(std::abs(a.e) < 4 * std::max(std::abs(before.e - a.e), std::abs(b.e - a.e)))) continue;
-      const double side = a.e > 0 ? 1.0 : -1.0;
-      double x0 = lo - kTwoPi / kSamples, x1 = hi;
-      const double g = 0.5 * (std::sqrt(5.0) - 1);
-      double xa = x1 - g * (x1 - x0), xb = x0 + g * (x1 - x0);
-      double fa = side * s.error(xa, k), fb = side * s.error(xb, k);
-      for (int step = 0; step < kGoldenSteps; ++step) {
-        if (fa < fb) {
-          x1 = xb, xb = xa, fb = fa, xa = x1 - g * (x1 - x0), fa = side * s.error(xa, k);
-        } else {
-          x0 = xa, xa = xb, fa = fb, xb = x0 + g * (x1 - x0), fb = side * s.error(xb, k);
-        }
-      }
-      const double xm = 0.5 * (x0 + x1), fm = side * s.error(xm, k);
-      if (fm < 0) {  // two roots: one on each side of the minimum
-        keep(bisect_root(s, k, lo - kTwoPi / kSamples, xm, a.e), k, a.e > 0);
-        keep(bisect_root(s, k, xm, hi, -a.e), k, a.e < 0);
+  // The roots of e on sub-branch k between two points where both subproblems are met: a sign
+  // change is one root; without one, e turning back towards 0 inside (the slopes at the ends say
+  // so) is searched for its extreme, which is two roots when it crosses 0 and a double root when
+  // it touches it.
+  const auto roots_between = [&](int k, const Sample& a, const Sample& b) {
+    if (a.e == 0) {
+      keep(a.theta1, k, a.slope < 0);
+      return;
+    }
+    if (b.e == 0) return;  // the next interval's
+    if ((a.e < 0) != (b.e < 0)) {
+      keep(bracketed_root(s, k, a.theta1, b.theta1, a.e, b.e), k, a.e > 0);
+      return;
+    }
+    const double side = a.e > 0 ? 1.0 : -1.0;
+    if (!(side * a.slope < 0 && side * b.slope > 0)) return;  // no turn towards 0 inside
+    double x0 = a.theta1, x1 = b.theta1;
+    const double g = 0.5 * (std::sqrt(5.0) - 1);
+    double xa = x1 - g * (x1 - x0), xb = x0 + g * (x1 - x0);
+    double fa = side * s.error(xa, k), fb = side * s.error(xb, k);
+    for (int step = 0; step < kGoldenSteps && fa > 0 && fb > 0; ++step) {
+      if (fa < fb) {
+        x1 = xb, xb = xa, fb = fa, xa = x1 - g * (x1 - x0), fa = side * s.error(xa, k);
       } else {
-        keep(xm, k, false);  // a double root, if the pose is met there
+        x0 = xa, xa = xb, fa = fb, xb = x0 + g * (x1 - x0), fb = side * s.error(xb, k);
+      }
+    }
+    const double xm = fa < fb ? xa : xb, fm = std::min(fa, fb);
+    if (fm < 0) {  // two roots: one on each side of the crossing point
+      keep(bracketed_root(s, k, a.theta1, xm, a.e, side * fm), k, a.e > 0);
+      keep(bracketed_root(s, k, xm, b.theta1, side * fm, b.e), k, a.e < 0);
+    } else {
+      keep(xm, k, false);  // a double root, if the pose is met there
+    }
+  };
+  // e on every sub-branch at every sample, with its slope.
+  const double h = kTwoPi / kSamples;
+  std::vector<Sample> samples(static_cast<std::size_t>(kSamples + 1));
+  std::vector<double> folds;
+  for (int k = 0; k < kSubBranches; ++k) {
+    for (int i = 0; i < kSamples; ++i) samples[i] = sample_at(s, k, -kPi + h * i);
+    samples[kSamples] = samples[0];
+    samples[kSamples].theta1 += kTwoPi;
+    for (int i = 0; i < kSamples; ++i) {
+      const Sample &a = samples[i], &b = samples[i + 1];
+      folds.clear();
+      folds_between(s, k, 0, a, b, folds);
+      folds_between(s, k, 1, a, b, folds);
+      if (folds.empty()) {
+        if (a.met && b.met) roots_between(k, a, b);
+        continue;
+      }
+      // A subproblem's two solutions meet at a fold, where e is steep (a square root of the
+      // distance to it) and may cross 0 right beside it: each piece between folds on which both
+      // subproblems are met is sampled evenly in that square root towards its folds.
+      std::sort(folds.begin(), folds.end());
+      folds.insert(folds.begin(), a.theta1);
+      folds.push_back(b.theta1);
+      for (std::size_t j = 0; j + 1 < folds.size(); ++j) {
+        const double u = folds[j], v = folds[j + 1];
+        if (!(v > u) || !s.evaluate(0.5 * (u + v), k).met) continue;
+        const bool fold_u = j > 0, fold_v = j + 2 < folds.size();
+        const auto at = [&](double t) {
+          if (fold_u && fold_v) return u + (v - u) * 0.5 * (1 - std::cos(kPi * t));
+          if (fold_u) return u + (v - u) * t * t;
+          return v - (v - u) * (1 - t) * (1 - t);
+        };
+        Sample prev = fold_u ? sample_at(s, k, u) : a;
+        for (int m = 1; m <= kFoldSamples; ++m) {
+          const Sample next = m < kFoldSamples ? sample_at(s, k, at(static_cast<double>(m) / kFoldSamples))
+                              : fold_v         ? sample_at(s, k, v, -kSlopeStep)
+                                               : b;
+          roots_between(k, prev, next);
+          prev = next;
+        }
       }
     }
   }
+  for (SearchSolution& sol : found) sol.theta[0] = search_wrapped(sol.theta[0]);
   std::sort(found.begin(), found.end(),
             [](const SearchSolution& a, const SearchSolution& b) { return a.theta[0] < b.theta[0]; });
   return found;
