@@ -59,7 +59,6 @@ using SearchVec = Eigen::Vector3d;
 using SearchMat = Eigen::Matrix3d;
 
 constexpr int kSamples = 360;           // theta1 every degree
-constexpr int kBisections = 44;         // a bracket of 2 pi / kSamples down to below 1e-15 rad
 constexpr int kRootSteps = 100;         // regula falsi's bound (it takes about 10)
 constexpr double kRootBracket = 1e-15;  // rad
 constexpr double kSlopeStep = 1e-7;     // rad: e's slope from the difference over this step
@@ -145,8 +144,8 @@ class Search {
     rho4_ = std::hypot(a4_, b4_);
   }
 
-  // Sub-branch k (k = 2 * theta4 root + theta3 root) at theta1.
-  Remainder evaluate(double theta1, int k) const {
+  // Sub-branches k_begin to k_end - 1 (k = 2 * theta4 root + theta3 root) at theta1, into out[k].
+  void evaluate(double theta1, int k_begin, int k_end, Remainder* out) const {
     const SearchVec &h1 = z_.h[0], &h2 = z_.h[1], &h4 = z_.h[3], &h5 = z_.h[4];
     const double c1 = std::cos(theta1), s1 = std::sin(theta1);
     const SearchVec w1 = z_.p[0] + turned_about(h1, c1, -s1, t_.w - z_.p[0]);
@@ -155,25 +154,34 @@ class Search {
     const double x4 = (h2.dot(w1 - z_.p[3]) - c4_) / rho4_;
     const SearchVec w_rel = w1 - z_.p[1];
     const SearchVec w_perp = w_rel - h2.dot(w_rel) * h2;
-    const Root r4 = circle_root(a4_, b4_, x4, k / 2 == 0 ? 1 : -1);
-    const SearchVec x = z_.p[3] + turned_about(h4, r4.c, r4.s, u_) - z_.p[2];
-    const SearchVec x_perp = x - h2.dot(x) * h2;
-    // 2. theta3: |d + R3 x| = |W1 - p2| in the plane normal to h2.
-    const double a3 = d_perp_.dot(x_perp), b3 = d_perp_.dot(h2.cross(x_perp));
-    const double k3 = 0.5 * (w_perp.squaredNorm() - d_perp_.squaredNorm() - x_perp.squaredNorm());
-    const double x3 = k3 / std::hypot(a3, b3);
-    const SearchVec h5_after4 = turned_about(h4, r4.c, r4.s, h5);
-    const Root r3 = circle_root(a3, b3, x3, k % 2 == 0 ? 1 : -1);
-    const SearchVec y = d_perp_ + turned_about(h2, r3.c, r3.s, x_perp);
-    const double yc = y.dot(w_perp), ys = h2.dot(y.cross(w_perp)), yn = std::hypot(yc, ys);
-    Remainder r;
-    r.c4 = r4.c, r.s4 = r4.s, r.c3 = r3.c, r.s3 = r3.s;
-    r.c2 = yn > 0 ? yc / yn : 1, r.s2 = yn > 0 ? ys / yn : 0;
-    r.c23 = r.c2 * r.c3 - r.s2 * r.s3, r.s23 = r.s2 * r.c3 + r.c2 * r.s3;
-    r.e = turned_about(h2, r.c23, r.s23, h5_after4).dot(z61) - h56_;
-    r.slack4 = 1 - std::abs(x4), r.slack3 = 1 - std::abs(x3);
-    r.met = r4.excess <= kInfeasible && r3.excess <= kInfeasible;
-    return r;
+    for (int i4 = k_begin / 2; i4 <= (k_end - 1) / 2; ++i4) {
+      const Root r4 = circle_root(a4_, b4_, x4, i4 == 0 ? 1 : -1);
+      const SearchVec x = z_.p[3] + turned_about(h4, r4.c, r4.s, u_) - z_.p[2];
+      const SearchVec x_perp = x - h2.dot(x) * h2;
+      // 2. theta3: |d + R3 x| = |W1 - p2| in the plane normal to h2.
+      const double a3 = d_perp_.dot(x_perp), b3 = d_perp_.dot(h2.cross(x_perp));
+      const double k3 = 0.5 * (w_perp.squaredNorm() - d_perp_.squaredNorm() - x_perp.squaredNorm());
+      const double x3 = k3 / std::hypot(a3, b3);
+      const SearchVec h5_after4 = turned_about(h4, r4.c, r4.s, h5);
+      for (int k = std::max(k_begin, 2 * i4); k < std::min(k_end, 2 * i4 + 2); ++k) {
+        const Root r3 = circle_root(a3, b3, x3, k % 2 == 0 ? 1 : -1);
+        const SearchVec y = d_perp_ + turned_about(h2, r3.c, r3.s, x_perp);
+        const double yc = y.dot(w_perp), ys = h2.dot(y.cross(w_perp)), yn = std::hypot(yc, ys);
+        Remainder& r = out[k];
+        r.c4 = r4.c, r.s4 = r4.s, r.c3 = r3.c, r.s3 = r3.s;
+        r.c2 = yn > 0 ? yc / yn : 1, r.s2 = yn > 0 ? ys / yn : 0;
+        r.c23 = r.c2 * r.c3 - r.s2 * r.s3, r.s23 = r.s2 * r.c3 + r.c2 * r.s3;
+        r.e = turned_about(h2, r.c23, r.s23, h5_after4).dot(z61) - h56_;
+        r.slack4 = 1 - std::abs(x4), r.slack3 = 1 - std::abs(x3);
+        r.met = r4.excess <= kInfeasible && r3.excess <= kInfeasible;
+      }
+    }
+  }
+
+  Remainder evaluate(double theta1, int k) const {
+    Remainder r[kSubBranches];
+    evaluate(theta1, k, k + 1, r);
+    return r[k];
   }
 
   double error(double theta1, int k) const { return evaluate(theta1, k).e; }
@@ -263,26 +271,44 @@ double joint_distance(const Vector6d& a, const Vector6d& b) {
   return d;
 }
 
-// The root of e on sub-branch k in [lo, hi], where e changes sign (e_lo, e_hi at the ends): regula
-// falsi with the Illinois modification, the bracket kept, to a bracket of about 1e-15 rad.
-double bracketed_root(const Search& s, int k, double lo, double hi, double e_lo, double e_hi) {
+// Whether a smooth function, of one sign at two neighbouring samples and turning back towards 0
+// between them (its slopes say so), can reach 0 there: not when each end's value exceeds twice what
+// its slope could take off over the interval (a turning, locally convex piece lies above the
+// tangents at its ends).
+bool may_reach_zero(double side, double value_a, double slope_a, double value_b, double slope_b, double width) {
+  if (!(side * slope_a < 0 && side * slope_b > 0)) return false;
+  return side * value_a <= 2 * std::abs(slope_a) * width || side * value_b <= 2 * std::abs(slope_b) * width;
+}
+
+// A root of f in [lo, hi], where f changes sign (f_lo, f_hi at the ends): regula falsi with the
+// Illinois modification, the bracket kept, to a bracket of about 1e-15 rad. Returns the final
+// bracket's end where f has the sign of f_lo when `lo_side`, else the end nearer 0.
+template <class F>
+double bracketed(const F& f, double lo, double hi, double f_lo, double f_hi, bool lo_side = false) {
+  const double sign_lo = f_lo < 0 ? -1 : 1;
   int kept_side = 0;  // the end kept twice in a row has its value halved (Illinois)
   for (int i = 0; i < kRootSteps && hi - lo > kRootBracket; ++i) {
-    double x = (lo * e_hi - hi * e_lo) / (e_hi - e_lo);
+    double x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
     if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
-    const double e = s.error(x, k);
-    if (e == 0) return x;
-    if ((e < 0) == (e_lo < 0)) {
-      lo = x, e_lo = e;
-      if (kept_side == 1) e_hi *= 0.5;
+    const double v = f(x);
+    if (v == 0 && !lo_side) return x;
+    if ((v < 0) == (sign_lo < 0) && v != 0) {
+      lo = x, f_lo = v;
+      if (kept_side == 1) f_hi *= 0.5;
       kept_side = 1;
     } else {
-      hi = x, e_hi = e;
-      if (kept_side == -1) e_lo *= 0.5;
+      hi = x, f_hi = v;
+      if (kept_side == -1) f_lo *= 0.5;
       kept_side = -1;
     }
   }
-  return std::abs(e_lo) < std::abs(e_hi) ? lo : hi;
+  if (lo_side) return lo;
+  return std::abs(f_lo) < std::abs(f_hi) ? lo : hi;
+}
+
+// The root of e on sub-branch k in [lo, hi], where e changes sign.
+double bracketed_root(const Search& s, int k, double lo, double hi, double e_lo, double e_hi) {
+  return bracketed([&](double x) { return s.error(x, k); }, lo, hi, e_lo, e_hi);
 }
 
 // e and the two subproblems' slacks on sub-branch k at a point of the search, with their slopes.
@@ -292,14 +318,17 @@ struct Sample {
   bool met;
 };
 
-Sample sample_at(const Search& s, int k, double theta1, double step = kSlopeStep) {
-  const Remainder r = s.evaluate(theta1, k), n = s.evaluate(theta1 + step, k);
+Sample sample_of(double theta1, const Remainder& r, const Remainder& n, double step) {
   return {theta1,
           r.e,
           (n.e - r.e) / step,
           {r.slack4, r.slack3},
           {(n.slack4 - r.slack4) / step, (n.slack3 - r.slack3) / step},
           r.met};
+}
+
+Sample sample_at(const Search& s, int k, double theta1, double step = kSlopeStep) {
+  return sample_of(theta1, s.evaluate(theta1, k), s.evaluate(theta1 + step, k), step);
 }
 
 double slack_of(const Search& s, int k, int which, double theta1) {
@@ -309,13 +338,11 @@ double slack_of(const Search& s, int k, int which, double theta1) {
 
 // The edge of where a subproblem has a solution between lo and hi, whose slacks have opposite
 // signs: bisection, returning the end on the side with a solution.
-double fold_between(const Search& s, int k, int which, double lo, double hi, double slack_lo) {
-  const bool lo_inside = slack_lo >= 0;
-  for (int i = 0; i < kBisections; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    ((slack_of(s, k, which, mid) >= 0) == lo_inside ? lo : hi) = mid;
-  }
-  return lo_inside ? lo : hi;
+double fold_between(const Search& s, int k, int which, double lo, double hi, double slack_lo, double slack_hi) {
+  const auto slack = [&](double x) { return slack_of(s, k, which, x); };
+  if (slack_lo >= 0) return bracketed(slack, lo, hi, slack_lo, slack_hi, true);
+  // The side with a solution is hi's: the bracket from hi's end.
+  return -bracketed([&](double x) { return slack(-x); }, -hi, -lo, slack_hi, slack_lo, true);
 }
 
 // The angles in (a, b) where subproblem `which` gains or loses its solutions (its slack crosses 0):
@@ -324,11 +351,11 @@ double fold_between(const Search& s, int k, int which, double lo, double hi, dou
 void folds_between(const Search& s, int k, int which, const Sample& a, const Sample& b, std::vector<double>& out) {
   const double sa = a.slack[which], sb = b.slack[which];
   if ((sa < 0) != (sb < 0)) {
-    out.push_back(fold_between(s, k, which, a.theta1, b.theta1, sa));
+    out.push_back(fold_between(s, k, which, a.theta1, b.theta1, sa, sb));
     return;
   }
   const double side = sa < 0 ? -1.0 : 1.0;
-  if (!(side * a.slack_slope[which] < 0 && side * b.slack_slope[which] > 0)) return;
+  if (!may_reach_zero(side, sa, a.slack_slope[which], sb, b.slack_slope[which], b.theta1 - a.theta1)) return;
   double x0 = a.theta1, x1 = b.theta1;
   const double g = 0.5 * (std::sqrt(5.0) - 1);
   double xa = x1 - g * (x1 - x0), xb = x0 + g * (x1 - x0);
@@ -342,8 +369,8 @@ void folds_between(const Search& s, int k, int which, const Sample& a, const Sam
   }
   const double xm = fa < fb ? xa : xb, fm = std::min(fa, fb);
   if (!(fm < 0)) return;
-  out.push_back(fold_between(s, k, which, a.theta1, xm, sa));
-  out.push_back(fold_between(s, k, which, xm, b.theta1, side * fm));
+  out.push_back(fold_between(s, k, which, a.theta1, xm, sa, side * fm));
+  out.push_back(fold_between(s, k, which, xm, b.theta1, side * fm, sb));
 }
 
 }  // namespace
@@ -377,7 +404,7 @@ std::vector<SearchSolution> search_ik_solutions(const DHTable& dh, const Pose& f
       return;
     }
     const double side = a.e > 0 ? 1.0 : -1.0;
-    if (!(side * a.slope < 0 && side * b.slope > 0)) return;  // no turn towards 0 inside
+    if (!may_reach_zero(side, a.e, a.slope, b.e, b.slope, b.theta1 - a.theta1)) return;
     double x0 = a.theta1, x1 = b.theta1;
     const double g = 0.5 * (std::sqrt(5.0) - 1);
     double xa = x1 - g * (x1 - x0), xb = x0 + g * (x1 - x0);
@@ -399,14 +426,23 @@ std::vector<SearchSolution> search_ik_solutions(const DHTable& dh, const Pose& f
   };
   // e on every sub-branch at every sample, with its slope.
   const double h = kTwoPi / kSamples;
-  std::vector<Sample> samples(static_cast<std::size_t>(kSamples + 1));
+  std::vector<Sample> samples(static_cast<std::size_t>(kSubBranches) * (kSamples + 1));
+  const auto sample = [&](int k, int i) -> Sample& {
+    return samples[static_cast<std::size_t>(k) * (kSamples + 1) + i];
+  };
+  for (int i = 0; i < kSamples; ++i) {
+    Remainder r[kSubBranches], n[kSubBranches];
+    const double theta1 = -kPi + h * i;
+    s.evaluate(theta1, 0, kSubBranches, r);
+    s.evaluate(theta1 + kSlopeStep, 0, kSubBranches, n);
+    for (int k = 0; k < kSubBranches; ++k) sample(k, i) = sample_of(theta1, r[k], n[k], kSlopeStep);
+  }
   std::vector<double> folds;
   for (int k = 0; k < kSubBranches; ++k) {
-    for (int i = 0; i < kSamples; ++i) samples[i] = sample_at(s, k, -kPi + h * i);
-    samples[kSamples] = samples[0];
-    samples[kSamples].theta1 += kTwoPi;
+    sample(k, kSamples) = sample(k, 0);
+    sample(k, kSamples).theta1 += kTwoPi;
     for (int i = 0; i < kSamples; ++i) {
-      const Sample &a = samples[i], &b = samples[i + 1];
+      const Sample &a = sample(k, i), &b = sample(k, i + 1);
       folds.clear();
       folds_between(s, k, 0, a, b, folds);
       folds_between(s, k, 1, a, b, folds);
