@@ -160,8 +160,7 @@ std::size_t search_round_trip(const Robot& r, int n, std::uint64_t seed, int& mi
 TEST(SearchIk, RoundTripsFindEveryConfiguration) {
   // Configurations whose joint 1 lies beside a fold of subproblem 4 or 3 (where its two solutions
   // meet and e is steep), or on an island of solutions narrower than the samples, were lost before
-  // the search treated the folds (ik_search.cpp); at these seeds, of 10^4, 12 of the CRX's and 46
-  // of the pulled-apart paper arm's.
+  // the search treated the folds (ik_search.cpp; the counts in bench/RESULTS.md).
   const int n = testing_support::kRoundTripSamples;
   int offset_missed = 0, crx_missed = 0;
   const std::size_t offset_most = search_round_trip(offset_paper_arm(), n, 11, offset_missed);

@@ -16,21 +16,21 @@
 //     W1's (subproblem 3), two theta3, and theta2 turns the one onto the other (subproblem 1).
 //  3. Joint 5 turns about h5 and so keeps the angle between h5 and axis 6: the one equation left,
 //     e(theta1) = (R1 R23 R4 h5) . z6 - h5 . h6 = 0 on each of the four branches of 1 and 2.
-// e and its slope are sampled on kSamples angles theta1 around the circle, one sub-branch at a
-// time. Between two neighbours where both subproblems are met, a sign change is one root (regula
-// falsi, bracketed), and e turning back towards 0 (the slopes at the two ends say so) is searched
-// for its extreme: two roots when it crosses 0, a double (tangential) root when it touches it.
-// Where a subproblem's cosine passes +-1 its two solutions meet (a fold): there the sub-branch
-// joins its partner and e is steep, like the square root of the distance to the fold, so a root
-// can lie between the fold and the last sample before it with no sign change between samples;
-// a subproblem can also lose or gain its solutions twice between two samples (a gap or an island
-// of solutions narrower than the samples). Both lost configurations (0.1-0.5% of random ones), so
-// each fold is found (a sign change of the subproblem's slack 1 - |cosine|, or its extreme across
-// 0 between samples of one sign) and each piece between folds on which both subproblems are met is
-// sampled again, evenly in the square root of the distance to its folds, where e is smooth.
-// theta5 and theta6 follow from the orientation (subproblem 1 twice). Every
-// solution then takes up to kSearchNewtonSteps Newton steps on the whole pose (the search assumes axes 2
-// and 3 exactly parallel, the table only to 1e-9) and is kept when it meets the pose to
+// e and its slope are sampled on kSamples angles theta1 around the circle on all four
+// sub-branches. Between two neighbours where both subproblems are met, a sign change is one root
+// (regula falsi, bracketed), and e turning back towards 0 (the slopes at the two ends say so, and
+// the tangents there allow it to reach 0) is searched for its extreme: two roots when it crosses 0,
+// a double (tangential) root when it touches it. Where a subproblem's cosine passes +-1 its two
+// solutions meet (a fold): there the sub-branch joins its partner and e is steep, like the square
+// root of the distance to the fold, so a root can lie between the fold and the last sample before
+// it with no sign change between samples; a subproblem can also lose or gain its solutions twice
+// between two samples (a gap or an island of solutions narrower than the samples). Both lost
+// configurations, so each fold is found (a sign change of the subproblem's slack 1 - |cosine|, or
+// its extreme across 0 between samples of one sign) and each piece between folds on which both
+// subproblems are met is sampled again, evenly in the square root of the distance to its folds,
+// where e is smooth. theta5 and theta6 follow from the orientation (subproblem 1 twice). Every
+// solution then takes up to kSearchNewtonSteps Newton steps on the whole pose (the search assumes
+// axes 2 and 3 exactly parallel, the table only to 1e-9) and is kept when it meets the pose to
 // kSearchResidual; duplicates (every angle within kSameSolution) are merged.
 //
 // The branches of ik.hpp: a general 6R arm has up to 16 solutions, the branch arrays 8. Slot

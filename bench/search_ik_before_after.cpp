@@ -1,0 +1,124 @@
+// The 1-D search IK's time per pose and miss count, two versions of cpp/src/kinematics/ik_search.cpp
+// compiled into one program (bench/search_ik_before_after.sh builds it): BEFORE_SOURCE and
+// AFTER_SOURCE, each in its own namespace, on the same random in-limit configurations of the
+// FANUC CRX-10iA (tests/data/urdf) and of the paper arm with its wrist pulled apart (the arm of
+// tests/cpp/test_search_ik.cpp). Time: CPU time of the one thread, the best of three alternating
+// runs over the first --time poses; misses: configurations whose own solution is not among those
+// found, on all n poses.
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bezga/core/math.hpp"
+#include "bezga/kinematics/ik.hpp"
+#include "bezga/kinematics/robot.hpp"
+#include "kinematics/ik_search.hpp"
+#include "kinematics/ik_shared.hpp"
+
+// Each version's entry points renamed, so that neither clashes with the library's.
+#define search_ik_solutions versioned_search_ik_solutions
+#define solve_search_ik versioned_solve_search_ik
+namespace before {
+using namespace ::bezga;
+#include BEFORE_SOURCE
+}  // namespace before
+namespace after {
+using namespace ::bezga;
+#include AFTER_SOURCE
+}  // namespace after
+#undef search_ik_solutions
+#undef solve_search_ik
+
+namespace {
+
+using bezga::Pose;
+using bezga::Robot;
+using bezga::Vector6d;
+
+Robot pulled_apart_paper_arm() {
+  const Robot paper = Robot::preset("paper-limited");
+  bezga::DHTable dh = paper.dh();
+  dh.a[3] = 0.02;
+  dh.d[4] = 0.05;
+  return Robot(dh, paper.limits(), "offset-paper");
+}
+
+double thread_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+template <class Solve>
+int misses(const Robot& r, const std::vector<Pose>& poses, const std::vector<Vector6d>& configurations, Solve solve) {
+  int missed = 0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    bool found = false;
+    for (const bezga::SearchSolution& s : solve(r.dh(), poses[i])) {
+      double worst = 0;
+      for (int j = 0; j < bezga::kJoints; ++j) {
+        const double user = r.signs()[j] * (s.theta[j] - r.dh().offset[j]);
+        worst = std::max(worst, std::abs(bezga::wrap_angle(user - configurations[i][j])));
+      }
+      found = found || worst < 1e-7;
+    }
+    missed += !found;
+  }
+  return missed;
+}
+
+template <class Solve>
+double seconds_per_pose(const Robot& r, const std::vector<Pose>& poses, int n, Solve solve) {
+  const double t0 = thread_seconds();
+  std::size_t count = 0;
+  for (int i = 0; i < n; ++i) count += solve(r.dh(), poses[i]).size();
+  const double t = thread_seconds() - t0;
+  if (count == 0) std::printf("(no solutions found)\n");
+  return t / n;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int n = argc > 1 ? std::atoi(argv[1]) : 10000;
+  const int timed = std::min(n, argc > 2 ? std::atoi(argv[2]) : 1000);
+  const auto old_search = [](const bezga::DHTable& dh, const Pose& p) {
+    return before::bezga::versioned_search_ik_solutions(dh, p);
+  };
+  const auto new_search = [](const bezga::DHTable& dh, const Pose& p) {
+    return after::bezga::versioned_search_ik_solutions(dh, p);
+  };
+  for (int arm = 0; arm < 2; ++arm) {
+    const Robot r = arm == 0 ? Robot::from_urdf(std::string(BEZGA_SOURCE_DIR) + "/tests/data/urdf/crx10ia.urdf")
+                             : pulled_apart_paper_arm();
+    std::mt19937_64 rng(40 + arm);
+    std::vector<Pose> poses;
+    std::vector<Vector6d> configurations;
+    for (int i = 0; i < n; ++i) {
+      Vector6d q;
+      for (int j = 0; j < bezga::kJoints; ++j)
+        q[j] = std::uniform_real_distribution<double>(r.limits().lower[j], r.limits().upper[j])(rng);
+      poses.push_back(r.canonical_pose(r.fk(q)));
+      configurations.push_back(q);
+    }
+    double t_before = 1e9, t_after = 1e9;
+    for (int rep = 0; rep < 3; ++rep) {
+      t_before = std::min(t_before, seconds_per_pose(r, poses, timed, old_search));
+      t_after = std::min(t_after, seconds_per_pose(r, poses, timed, new_search));
+    }
+    std::printf("%s: time per pose (%d poses) before %.1f us, after %.1f us (%.2fx)\n", r.name().c_str(), timed,
+                1e6 * t_before, 1e6 * t_after, t_before / t_after);
+    std::printf("%s: misses of %d configurations: before %d, after %d\n", r.name().c_str(), n,
+                misses(r, poses, configurations, old_search), misses(r, poses, configurations, new_search));
+    std::fflush(stdout);
+  }
+  return 0;
+}
