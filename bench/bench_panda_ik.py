@@ -16,6 +16,9 @@ q7 random: per pose the branch counts and the solution sets, each solution of on
 dropped, and poses where bezga flags a branch singular are counted apart. Then the time per pose
 at one q7 (--q7) on --timing-n poses: bezga's C++ loop (the program's median of --repeat runs),
 and ik-geo's get_ik, one Python call per pose (CPU time of the one thread, median of --repeat runs).
+Last, the Panda URDF's sub-arm (joint 7 held at 0, what RedundantRobot.plan solves) in one batch call
+on its SIMD kernel and on the scalar closed form, beside the spherical-wrist kernel
+(sub_arm_timing.py), on --sub-arm-n poses.
 """
 
 from __future__ import annotations
@@ -31,6 +34,11 @@ from pathlib import Path
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
+
+import bezga  # noqa: E402
+import sub_arm_timing  # noqa: E402
+
+PANDA_URDF = Path(__file__).resolve().parent.parent / "examples/robots/non-spherical/panda.urdf"
 
 # Franka's modified D-H table (cpp/src/kinematics/ik_panda.hpp, docs/panda-ik.md): link i is
 # Rx(alpha) Tx(a) Rz(q) Tz(d); the flange is Tz(0.107) after link 7.
@@ -147,6 +155,7 @@ def main() -> int:
     ap.add_argument("--q7", type=float, default=0.5)
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--tolerance", type=float, default=1e-9)
+    ap.add_argument("--sub-arm-n", type=int, default=100_000)
     args = ap.parse_args()
     import ik_geo  # noqa: F401  (fail early when it is not installed)
 
@@ -216,6 +225,8 @@ def main() -> int:
         print(f"time per pose at q7 = {args.q7}, {args.timing_n} poses, median of {args.repeat} runs:")
         print(f"  bezga  {cpp_line}")
         print(f"  ik-geo get_ik, one Python call per pose: {statistics.median(times) * 1e6:.3f} us/pose")
+    print("Panda URDF:")
+    sub_arm_timing.report(bezga.RedundantRobot.from_urdf(str(PANDA_URDF)), args.sub_arm_n, args.repeat)
     return 0
 
 

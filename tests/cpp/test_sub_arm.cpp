@@ -14,6 +14,7 @@
 #include "bezga/core/error.hpp"
 #include "bezga/kinematics/ik.hpp"
 #include "bezga/kinematics/redundant_arm.hpp"
+#include "forced_variant.hpp"
 #include "test_support.hpp"
 
 namespace bezga {
@@ -137,6 +138,7 @@ TEST(SubArm, BranchesKeepTheirSlotsAlongAPath) {
   }
 }
 
+// On the scalar variant the batch is solve_ik itself (the kernels: test_simd_held_joint.cpp).
 TEST(SubArm, BatchIkIsTheScalarIk) {
   const Robot sub = RedundantArm::from_urdf(kSubArmPanda).sub_arm();
   std::mt19937_64 rng(3);
@@ -149,7 +151,10 @@ TEST(SubArm, BatchIkIsTheScalarIk) {
   }
   std::vector<double> q(static_cast<std::size_t>(n) * kBranches * kJoints);
   std::vector<std::uint8_t> valid(static_cast<std::size_t>(n) * kBranches);
-  solve_ik_batch(sub, poses.data(), n, q.data(), valid.data());
+  {
+    testing_support::ForcedVariant scalar("scalar");
+    solve_ik_batch(sub, poses.data(), n, q.data(), valid.data());
+  }
   for (int i = 0; i < n; ++i) {
     Pose p;
     for (int r = 0; r < 4; ++r)

@@ -9,64 +9,13 @@
 #include "detail/rotations.hpp"
 #include "kinematics/ik_arm_angle.hpp"
 #include "kinematics/ik_panda.hpp"
+#include "kinematics/sub_arm_ik.hpp"
 
 namespace bezga {
 namespace {
 
 // How far the tool may sit off joint 7's axis (m) or its z axis lean from it: rounding only.
 constexpr double kOnAxisTolerance = 1e-9;
-
-// The Panda's solver at q7 = 0 on the sub-arm's canonical pose: the flange in the arm's base
-// frame is mount * (frame 6 in frame 0) * (A_7(0) * flange), and each branch goes to its slot.
-class PandaSubArmIk final : public SubArmIk {
- public:
-  PandaSubArmIk(const Pose& mount, const Pose& flange) : mount_(mount), flange_(flange) {}
-
-  void solve(const Pose& canonical, std::array<Vector6d, kBranches>& q, std::array<bool, kBranches>& reachable,
-             std::array<std::uint8_t, kBranches>& singular) const override {
-    detail::PandaBranches found{};
-    std::array<std::uint8_t, detail::kPandaBranches> why{}, slot{};
-    const int n = detail::solve_panda_at_q7(mount_ * canonical * flange_, 0.0, found, why, slot);
-    reachable.fill(false);
-    singular.fill(0);
-    for (int k = 0; k < n; ++k) {
-      const int b = slot[k];
-      for (int j = 0; j < kJoints; ++j) q[b][j] = wrap_angle(found[k][j]);
-      reachable[b] = true;
-      singular[b] = static_cast<std::uint8_t>(
-          ((why[k] & detail::kPandaAxes1And3InLine) ? kShoulderSingular : 0) |
-          ((why[k] & detail::kPandaElbowDouble) ? kElbowSingular : 0) |
-          ((why[k] & (detail::kPandaShoulderOnAxis5 | detail::kPandaWristDouble)) ? kWristSingular : 0));
-    }
-  }
-
- private:
-  Pose mount_, flange_;
-};
-
-// An S-R-S arm's closed form at joint 7 held (solve_arm_angle_at_joint7): frame 7 in frame 0 is
-// (frame 6 in frame 0) * A_7(0), and the canonical angles map back to the user's by the signs.
-class ArmAngleSubArmIk final : public SubArmIk {
- public:
-  ArmAngleSubArmIk(const DHTable7& dh, const Joints7& signs, const Pose& link7)
-      : dh_(dh), signs_(signs), link7_(link7) {}
-
-  void solve(const Pose& canonical, std::array<Vector6d, kBranches>& q, std::array<bool, kBranches>& reachable,
-             std::array<std::uint8_t, kBranches>& singular) const override {
-    const ArmAngleBranches found = solve_arm_angle_at_joint7(dh_, canonical * link7_, dh_.offset[6], nullptr);
-    for (int b = 0; b < kBranches; ++b) {
-      reachable[b] = found.reachable[b];
-      singular[b] = found.singular[b];
-      if (!found.reachable[b]) continue;
-      for (int j = 0; j < kJoints; ++j) q[b][j] = wrap_angle(signs_[j] * (found.theta[b][j] - dh_.offset[j]));
-    }
-  }
-
- private:
-  DHTable7 dh_;
-  Joints7 signs_;
-  Pose link7_;
-};
 
 // Link 7 at q7 = 0 (A_7 = Rz(theta_7) Tz(d_7) Tx(a_7) Rx(alpha_7), theta_7 = offset_7) with the flange.
 Pose link7_and_flange(const DHTable7& dh, const Pose& flange) {
@@ -78,6 +27,36 @@ Pose link7_and_flange(const DHTable7& dh, const Pose& flange) {
 }
 
 }  // namespace
+
+void PandaSubArmIk::solve(const Pose& canonical, std::array<Vector6d, kBranches>& q,
+                          std::array<bool, kBranches>& reachable, std::array<std::uint8_t, kBranches>& singular) const {
+  detail::PandaBranches found{};
+  std::array<std::uint8_t, detail::kPandaBranches> why{}, slot{};
+  const int n = detail::solve_panda_at_q7(mount_ * canonical * flange_, 0.0, found, why, slot);
+  reachable.fill(false);
+  singular.fill(0);
+  for (int k = 0; k < n; ++k) {
+    const int b = slot[k];
+    for (int j = 0; j < kJoints; ++j) q[b][j] = wrap_angle(found[k][j]);
+    reachable[b] = true;
+    singular[b] = static_cast<std::uint8_t>(
+        ((why[k] & detail::kPandaAxes1And3InLine) ? kShoulderSingular : 0) |
+        ((why[k] & detail::kPandaElbowDouble) ? kElbowSingular : 0) |
+        ((why[k] & (detail::kPandaShoulderOnAxis5 | detail::kPandaWristDouble)) ? kWristSingular : 0));
+  }
+}
+
+void ArmAngleSubArmIk::solve(const Pose& canonical, std::array<Vector6d, kBranches>& q,
+                             std::array<bool, kBranches>& reachable,
+                             std::array<std::uint8_t, kBranches>& singular) const {
+  const ArmAngleBranches found = solve_arm_angle_at_joint7(dh_, canonical * link7_, dh_.offset[6], nullptr);
+  for (int b = 0; b < kBranches; ++b) {
+    reachable[b] = found.reachable[b];
+    singular[b] = found.singular[b];
+    if (!found.reachable[b]) continue;
+    for (int j = 0; j < kJoints; ++j) q[b][j] = wrap_angle(signs_[j] * (found.theta[b][j] - dh_.offset[j]));
+  }
+}
 
 double RedundantArm::sub_arm_turn() const {
   // The tool frame in canonical frame 6: joint 7's axis is that frame's z axis.

@@ -1,9 +1,10 @@
 // The batch IK: branch_validity(), branch_angles() and solve_ik_batch() build the robot-,
 // rotation- and reference-dependent constants once, run the SIMD kernel of the robot's closed
 // form (ik_kernel.hpp and pose_kernel.hpp for the spherical wrist, three_parallel_kernel.hpp for
-// three parallel axes) compiled for the best instruction set this CPU has, and finish the last
-// n % lanes points (and everything, in a BEZGA_SIMD=scalar build) with the scalar reference
-// (solve_ik); the search family (ik_search.cpp) has no kernel and runs on solve_ik throughout.
+// three parallel axes, arm_angle_kernel.hpp and panda_kernel.hpp for the seven-joint arms' sub-arms with joint 7
+// held) compiled for the best instruction set this CPU has, and finish the last n % lanes points
+// (and everything, in a BEZGA_SIMD=scalar build) with the scalar reference (solve_ik); the search
+// family (ik_search.cpp) has no kernel and runs on solve_ik throughout.
 // fk_batch.cpp does the same for FK, whose kernel serves every family.
 //
 // The kernels solve the canonical arm (robot.hpp), and every robot runs on them: the mapping
@@ -27,6 +28,7 @@
 #include "bezga/kinematics/ik.hpp"
 #include "kernel_table.hpp"
 #include "kinematics/ik_thresholds.hpp"
+#include "kinematics/sub_arm_ik.hpp"
 #include "setup.hpp"
 
 namespace bezga {
@@ -130,6 +132,16 @@ std::size_t map_poses(const Robot& robot, const double* poses, std::size_t n, do
   return n;
 }
 
+// A held-joint-7 sub-arm's closed form, by its seven-joint arm: the arm angle's
+// (arm_angle_kernel.hpp) or the Panda's (panda_kernel.hpp); none for another solver.
+enum class HeldKernel { kNone, kArmAngle, kPanda };
+HeldKernel held_kernel(const Robot& robot) {
+  if (robot.ik_family() != IkFamily::kHeldJoint7) return HeldKernel::kNone;
+  if (dynamic_cast<const ArmAngleSubArmIk*>(robot.sub_arm_ik())) return HeldKernel::kArmAngle;
+  if (dynamic_cast<const PandaSubArmIk*>(robot.sub_arm_ik())) return HeldKernel::kPanda;
+  return HeldKernel::kNone;
+}
+
 // The general-pose kernel's entries for the robot's closed form (robot.hpp, IkFamily).
 struct FamilyEntries {
   decltype(&KernelTable::solve_poses) poses;
@@ -141,20 +153,26 @@ FamilyEntries family_entries(const Robot& robot) {
     case IkFamily::kThreeParallelAxes:
       return {&KernelTable::three_parallel_poses, &KernelTable::three_parallel_rotations,
               &KernelTable::three_parallel_positions};
+    case IkFamily::kHeldJoint7:
+      if (held_kernel(robot) == HeldKernel::kArmAngle)
+        return {&KernelTable::arm_angle_poses, &KernelTable::arm_angle_rotations, &KernelTable::arm_angle_positions};
+      if (held_kernel(robot) == HeldKernel::kPanda)
+        return {&KernelTable::panda_poses, &KernelTable::panda_rotations, &KernelTable::panda_positions};
+      break;  // no kernel: batch_variant sends it to solve_ik
     case IkFamily::kSphericalWrist:
     case IkFamily::kSearchTwoIntersecting:  // no kernel: batch_variant sends it to solve_ik
-    case IkFamily::kHeldJoint7:             // no kernel: batch_variant sends it to solve_ik
       break;
   }
   return {&KernelTable::solve_poses, &KernelTable::solve_rotations, &KernelTable::solve_positions};
 }
 
-// The variant a batch runs on: the scalar reference for a family without a kernel (the sub-arm
-// of a seven-joint arm, whose closed form is its seven-joint arm's; the 1-D search, ik_search.cpp).
+// The variant a batch runs on: the scalar reference for a family without a kernel (the 1-D
+// search, ik_search.cpp; a sub-arm whose seven-joint solver has none).
 Variant batch_variant(const Robot& robot) {
   const IkFamily family = robot.ik_family();
-  return family == IkFamily::kHeldJoint7 || family == IkFamily::kSearchTwoIntersecting ? Variant::kScalar
-                                                                                       : chosen_variant();
+  const bool no_kernel = (family == IkFamily::kHeldJoint7 && held_kernel(robot) == HeldKernel::kNone) ||
+                         family == IkFamily::kSearchTwoIntersecting;
+  return no_kernel ? Variant::kScalar : chosen_variant();
 }
 
 }  // namespace

@@ -36,6 +36,40 @@ struct ThreeParallelSetup {
   double singular_theta6, cos_singular_theta6, sin_singular_theta6;
 };
 
+// The constants of an S-R-S arm's sub-arm with joint 7 held (arm_angle_kernel.hpp; ik_arm_angle.cpp
+// solve_arm_angle_at_joint7), from the seven-joint canonical D-H table. The kernel's wrist centre
+// (ValiditySetup::tool_in_wrist) is the seven-joint arm's wrist W = p_7 - d_7 z_7.
+struct ArmAngleSetup {
+  bool present = false;  // the robot is such a sub-arm
+  double d1, d3, d5;     // the shoulder's height and the upper arm's and forearm's lengths (d_1, d_3, d_5)
+  double cos_alpha[7], sin_alpha[7];
+  double shoulder_sign, wrist_sign;  // sign(sin alpha_1) sign(sin alpha_2), of alpha_5 and alpha_6
+  double sign_alpha[7];              // sign(sin alpha_j) (+1 at 0)
+  // |x_sw|^2 = cos4_numerator - cos4_denominator cos theta4, solved for cos theta4.
+  double cos4_numerator, cos4_denominator;
+  double cos_theta3, sin_theta3;  // of joint 3's angle in the reference configuration
+  // Rx(alpha_2) Rz(theta3_ref) Rx(alpha_3): the constant factor of the reference R_03.
+  double middle[3][3];
+  // Rx(alpha_6) Rz(theta_7) (0-based alphas: the sub-arm's last and the held link's): R_07 Rx(alpha_7)^T =
+  // R' times this, R' = R_06 Rx(alpha_6)^T the kernels' rotation.
+  double held[3][3];
+  double theta7;  // the held canonical angle
+};
+
+// The constants of the Panda's sub-arm (panda_kernel.hpp; ik_panda.cpp solve_panda_at_q7 at q7 = 0
+// on the flange mount * (frame 6 in frame 0) * flange, sub_arm.cpp). The kernel's wrist centre
+// (ValiditySetup::tool_in_wrist) is the Panda's wrist point W in the sub-arm's frame 0.
+struct PandaSetup {
+  bool present = false;  // the robot is the Panda's sub-arm
+  double shoulder[3];    // the shoulder point S in the sub-arm's frame 0: mount^T (S - mount's origin)
+  double mount[3][3];    // the mount's rotation
+  double right[3][3];    // Rx(alpha_6) flange Rx(alpha_7 of Franka)^T: R_6 = mount R' right
+  double rx4[3][3];      // Rx(alpha_4 of Franka)
+  double a4, a5, d3, d5;
+  // |p|^2 - length2 = P c4 + Q s4 (ik_panda.cpp step 2): P and Q by their length and angle.
+  double length2, elbow_radius, cos_elbow_phi, sin_elbow_phi, elbow_phi;
+};
+
 struct ValiditySetup {
   double wrist_offset[3];  // R * tool_in_wrist: wrist centre = p - wrist_offset
   double reach_bound;      // Robot::Geometry::reach_bound: farther wrist centres are unreachable
@@ -72,6 +106,11 @@ struct ValiditySetup {
 
   // Used by the three-parallel-axes kernel only (its other constants are the ones above).
   ThreeParallelSetup three_parallel;
+
+  // Used by the arm-angle sub-arm's kernel only.
+  ArmAngleSetup arm_angle;
+  // Used by the Panda sub-arm's kernel only.
+  PandaSetup panda;
 };
 
 // Output per pose i: q[(8 i + b) * 6 + j] (NaN where branch b is out of reach), and bytes

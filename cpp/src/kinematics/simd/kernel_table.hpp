@@ -41,6 +41,19 @@ struct KernelTable {
                                           std::size_t n, const PoseOutput& out);
   std::size_t (*three_parallel_positions)(const ValiditySetup& setup, const double* positions, std::size_t n,
                                           const PoseOutput& out);
+  // arm_angle_kernel.hpp: the same three for the sub-arm of an S-R-S arm with joint 7 held
+  // (IkFamily::kHeldJoint7 on an arm-angle arm: ValiditySetup::arm_angle).
+  std::size_t (*arm_angle_poses)(const ValiditySetup& setup, const double* poses, std::size_t n, const PoseOutput& out);
+  std::size_t (*arm_angle_rotations)(const ValiditySetup& setup, const double* rotations, const double* positions,
+                                     std::size_t n, const PoseOutput& out);
+  std::size_t (*arm_angle_positions)(const ValiditySetup& setup, const double* positions, std::size_t n,
+                                     const PoseOutput& out);
+  // panda_kernel.hpp: the same three for the Panda's sub-arm (ValiditySetup::panda).
+  std::size_t (*panda_poses)(const ValiditySetup& setup, const double* poses, std::size_t n, const PoseOutput& out);
+  std::size_t (*panda_rotations)(const ValiditySetup& setup, const double* rotations, const double* positions,
+                                 std::size_t n, const PoseOutput& out);
+  std::size_t (*panda_positions)(const ValiditySetup& setup, const double* positions, std::size_t n,
+                                 const PoseOutput& out);
 };
 
 // The tables of the compiled variants, one per ik_<arch>.cpp (entries.hpp).

@@ -7,11 +7,77 @@
 
 #include "bezga/core/math.hpp"
 #include "detail/rotations.hpp"
+#include "kinematics/ik_panda.hpp"
+#include "kinematics/sub_arm_ik.hpp"
 
 namespace bezga::simd {
 
 using detail::rot_x;
 using detail::rot_z;
+
+namespace {
+
+double sign_of_sine(double alpha) { return std::sin(alpha) >= 0 ? 1.0 : -1.0; }
+
+// The arm-angle sub-arm's constants (ArmAngleSetup), and its wrist centre as the kernels' tool
+// offset: W = p_7 - d_7 R_07 (0, sin alpha_7, cos alpha_7) = p_6 - R_06 tool_in_wrist.
+void set_arm_angle(const ArmAngleSubArmIk& ik, ValiditySetup& s) {
+  const DHTable7& dh = ik.dh();
+  ArmAngleSetup& a = s.arm_angle;
+  a.present = true;
+  a.d1 = dh.d[0], a.d3 = dh.d[2], a.d5 = dh.d[4];
+  for (int j = 0; j < kRedundantJoints; ++j) {
+    a.cos_alpha[j] = std::cos(dh.alpha[j]), a.sin_alpha[j] = std::sin(dh.alpha[j]);
+    a.sign_alpha[j] = sign_of_sine(dh.alpha[j]);
+  }
+  a.shoulder_sign = a.sign_alpha[0] * a.sign_alpha[1];
+  a.wrist_sign = a.sign_alpha[4] * a.sign_alpha[5];
+  const double sin34 = std::sin(dh.alpha[2]) * std::sin(dh.alpha[3]);
+  const double cos34 = std::cos(dh.alpha[2]) * std::cos(dh.alpha[3]);
+  a.cos4_numerator = a.d3 * a.d3 + a.d5 * a.d5 + 2 * a.d3 * a.d5 * cos34;
+  a.cos4_denominator = 2 * a.d3 * a.d5 * sin34;
+  const double theta3 = std::cos(dh.offset[2]) >= 0 ? 0.0 : kPi;  // ik_arm_angle.cpp reference_theta3
+  a.cos_theta3 = std::cos(theta3), a.sin_theta3 = std::sin(theta3);
+  const Eigen::Matrix3d middle = rot_x(dh.alpha[1]) * rot_z(theta3) * rot_x(dh.alpha[2]);
+  a.theta7 = dh.offset[6];
+  const Eigen::Matrix3d held = rot_x(dh.alpha[5]) * rot_z(a.theta7);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) a.middle[r][c] = middle(r, c), a.held[r][c] = held(r, c);
+  const Pose& link7 = ik.link7();
+  const Eigen::Vector3d along7(0, std::sin(dh.alpha[6]), std::cos(dh.alpha[6]));
+  const Eigen::Vector3d to_wrist = link7.topRightCorner<3, 1>() - dh.d[6] * (link7.topLeftCorner<3, 3>() * along7);
+  for (int i = 0; i < 3; ++i) s.tool_in_wrist[i] = -to_wrist[i];
+}
+
+// The Panda sub-arm's constants (PandaSetup), and its wrist point as the kernels' tool offset:
+// with F = mount C flange (C the canonical frame-6 pose), W = F's origin - d_f z_F - a_7 x_F
+// (ik_panda.cpp step 1 at q7 = 0) = mount (p_C - R_C tool_in_wrist) + mount's origin.
+void set_panda(const Robot& robot, const PandaSubArmIk& ik, ValiditySetup& s) {
+  using namespace detail;
+  PandaSetup& t = s.panda;
+  t.present = true;
+  const Eigen::Matrix3d mount = ik.mount().topLeftCorner<3, 3>();
+  const Eigen::Vector3d origin = ik.mount().topRightCorner<3, 1>();
+  const Eigen::Matrix3d flange = ik.flange().topLeftCorner<3, 3>();
+  const Eigen::Vector3d shoulder = mount.transpose() * (Eigen::Vector3d(0, 0, kPandaD[0]) - origin);
+  const Eigen::Matrix3d right = rot_x(robot.dh().alpha[5]) * flange * rot_x(kPandaAlpha[6]).transpose();
+  const Eigen::Matrix3d rx4 = rot_x(kPandaAlpha[3]);
+  for (int r = 0; r < 3; ++r) {
+    t.shoulder[r] = shoulder[r];
+    for (int c = 0; c < 3; ++c) t.mount[r][c] = mount(r, c), t.right[r][c] = right(r, c), t.rx4[r][c] = rx4(r, c);
+  }
+  t.a4 = kPandaA[3], t.a5 = kPandaA[4], t.d3 = kPandaD[2], t.d5 = kPandaD[4];
+  t.length2 = t.a4 * t.a4 + t.d3 * t.d3 + t.a5 * t.a5 + t.d5 * t.d5;
+  const double p = 2 * (t.a5 * t.a4 + t.d5 * t.d3), q = 2 * (t.a5 * t.d3 - t.d5 * t.a4);
+  t.elbow_radius = std::sqrt(p * p + q * q);
+  t.elbow_phi = std::atan2(q, p);
+  t.cos_elbow_phi = p / t.elbow_radius, t.sin_elbow_phi = q / t.elbow_radius;
+  const Eigen::Vector3d to_wrist = ik.flange().topRightCorner<3, 1>() - kPandaFlangeD * flange.col(2) -
+                                   kPandaA[6] * (flange * rot_x(kPandaAlpha[6]).transpose()).col(0);
+  for (int i = 0; i < 3; ++i) s.tool_in_wrist[i] = -to_wrist[i];
+}
+
+}  // namespace
 
 ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotation, const double* reference) {
   const Robot::Geometry& g = robot.geometry();
@@ -104,6 +170,17 @@ ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotation, co
   t.a2_squared = t.a2 * t.a2, t.a3_squared = t.a3 * t.a3, t.cos3_denominator = 2 * t.a2 * t.a3;
   t.singular_theta6 = ref_theta[5];
   t.cos_singular_theta6 = std::cos(ref_theta[5]), t.sin_singular_theta6 = std::sin(ref_theta[5]);
+
+  const SubArmIk* sub_arm = robot.sub_arm_ik();
+  const auto* arm_angle = dynamic_cast<const ArmAngleSubArmIk*>(sub_arm);
+  const auto* panda = dynamic_cast<const PandaSubArmIk*>(sub_arm);
+  if (arm_angle) set_arm_angle(*arm_angle, s);
+  if (panda) set_panda(robot, *panda, s);
+  if (arm_angle || panda) {
+    const Eigen::Vector3d offset =
+        rotation * Eigen::Vector3d(s.tool_in_wrist[0], s.tool_in_wrist[1], s.tool_in_wrist[2]);
+    for (int i = 0; i < 3; ++i) s.wrist_offset[i] = offset[i];
+  }
   return s;
 }
 
