@@ -34,9 +34,9 @@ from pathlib import Path
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
+import sub_arm_timing  # noqa: E402
 
 import bezga  # noqa: E402
-import sub_arm_timing  # noqa: E402
 
 PANDA_URDF = Path(__file__).resolve().parent.parent / "examples/robots/non-spherical/panda.urdf"
 

@@ -28,9 +28,9 @@ import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # per core: before the core's OpenMP starts
 import numpy as np  # noqa: E402
+import sub_arm_timing  # noqa: E402
 
 import bezga  # noqa: E402
-import sub_arm_timing  # noqa: E402
 
 
 def median_time(fn, repeat):
