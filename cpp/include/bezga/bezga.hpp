@@ -13,6 +13,7 @@
 #include "bezga/collision/path_clearance.hpp"
 #include "bezga/collision/point_cloud_file.hpp"
 #include "bezga/collision/shapes.hpp"
+#include "bezga/collision/sphere_cover.hpp"
 #include "bezga/core/error.hpp"
 #include "bezga/core/math.hpp"
 #include "bezga/core/mesh_file.hpp"

@@ -583,9 +583,19 @@ double Cell::capsule_bound(const Capsule& capsule) const {
 CellClearance Cell::arm_clearance_exact(const ArmCapsules& capsules, double at_most) const {
   CellClearance best{at_most, -1, -1};
   if (shapes_.empty()) return CellClearance{};
-  for (int k = 0; k < capsules.count; ++k) {
+  // The capsules in increasing order of their field bound, each from the best so far, until the
+  // next bound is above it: the answer of measuring them all in order (the first on ties).
+  std::array<std::pair<double, int>, kMaxArmCapsules> order;
+  for (int k = 0; k < capsules.count; ++k) order[k] = {capsule_bound(capsules.capsule[k]), k};
+  std::sort(order.begin(), order.begin() + capsules.count);
+  int best_k = -1;
+  for (int i = 0; i < capsules.count; ++i) {
+    const auto [bound, k] = order[i];
+    if (bound - kMeshBoundSlack > best.clearance) break;
     const CellClearance c = exact_->capsule_clearance(capsules.capsule[k], best.clearance);
-    if (c.shape >= 0 && (c.clearance < best.clearance || best.shape < 0)) best = c;
+    if (c.shape >= 0 &&
+        (best.shape < 0 || c.clearance < best.clearance || (c.clearance == best.clearance && k < best_k)))
+      best = c, best_k = k;
   }
   return best.shape < 0 ? CellClearance{} : best;
 }

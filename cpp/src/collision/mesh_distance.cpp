@@ -46,6 +46,7 @@ std::shared_ptr<const MeshBvh> build_bvh(const TriangleMesh& mesh) {
   out->model.endModel();
   out->model.computeLocalAABB();
   for (const LinkCapsule& c : fit_capsules(mesh).capsules) out->bound.push_back(c);
+  out->spheres = fit_sphere_cover(mesh, kCoverSpheres);
   return out;
 }
 
@@ -111,6 +112,19 @@ std::array<Pose, kArmParts> part_poses(const Robot& robot, const std::array<Pose
   std::array<Pose, kArmParts> out;
   for (int j = 0; j < kJoints; ++j) out[j] = frames[j + 1];
   out[kToolPart] = frames[kJoints] * robot.flange();
+  return out;
+}
+
+// The least field bound of the spheres placed at pose (the centre's bound less the radius): a lower
+// bound of the mesh's distance to the cell.
+double spheres_bound(const Cell& cell, const std::vector<BoundingSphere>& spheres, const Pose& pose) {
+  const Eigen::Matrix3d r = pose.topLeftCorner<3, 3>();
+  const Eigen::Vector3d t = pose.topRightCorner<3, 1>();
+  double out = std::numeric_limits<double>::infinity();
+  for (const BoundingSphere& s : spheres) {
+    const Eigen::Vector3d c = r * s.centre + t;
+    out = std::min(out, cell.point_bound(c.data()) - s.radius);
+  }
   return out;
 }
 
@@ -272,7 +286,8 @@ PathClearance ArmMeshModel::path_clearance(const std::vector<Vector6d>& q, const
           out.lower[i] = std::min(out.lower[i], bound - kMeshBoundSlack);
         }
         if (cell) {
-          const double bound = cell->mesh_bound(*bvh_[part], poses[i][part]);
+          const double bound = std::max(cell->mesh_bound(*bvh_[part], poses[i][part]),
+                                        spheres_bound(*cell, bvh_[part]->spheres, poses[i][part]));
           pairs.push_back(Pair{bound, i, kShapeGroup, part, -1, Kind::mesh_cell});
           out.lower[i] = std::min(out.lower[i], bound - kMeshBoundSlack);
         }

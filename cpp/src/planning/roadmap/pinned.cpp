@@ -38,29 +38,26 @@ std::vector<std::string> pin_warnings(const roadmap::ObstacleNames& obstacles, c
   return out;
 }
 
-// A fixed piece (or its fixed end) against the cell's shapes: pinned when the field's bound is
-// below delta (kept, it would put every node and sample of the roadmap below delta on the bound,
-// each then measured exactly); the clearance said is the exact one (FCL), the obstacle index
-// counts the boxes first.
+// A fixed piece (or its fixed end) against the cell's shapes: pinned when its exact clearance
+// (FCL) is below delta, measured only where the field's bound is below delta (the bound is never
+// above it); the clearance said is the exact one, the obstacle index counts the boxes first.
 std::optional<roadmap::Pin> cell_pin(const Cell& cell, const Capsule& piece, bool fixed_a, bool fixed_b, double delta,
                                      int box_count) {
-  double bound = 0;
+  const bool whole = fixed_a && fixed_b;
+  const Eigen::Vector3d& end = fixed_a ? piece.a : piece.b;
+  const double bound = whole ? cell.segment_bound(piece.a, piece.b, delta + piece.radius) - piece.radius
+                             : cell.point_bound(end.data()) - piece.radius;
+  if (!(bound < delta)) return std::nullopt;
   CellClearance exact;
-  if (fixed_a && fixed_b) {
-    bound = cell.segment_bound(piece.a, piece.b, delta + piece.radius) - piece.radius;
-    ArmCapsules one;
-    one.capsule[0] = piece;
-    one.count = 1;
-    exact = cell.arm_clearance_exact(one);
+  if (whole) {
+    exact = cell.capsule_clearance(piece, delta);
   } else {
-    const Eigen::Vector3d& end = fixed_a ? piece.a : piece.b;
-    bound = cell.point_bound(end.data()) - piece.radius;
-    exact = cell.point_distance(end);
+    exact = cell.point_distance(end, delta + piece.radius);
     exact.clearance -= piece.radius;
   }
-  if (!(bound < delta) || exact.shape < 0) return std::nullopt;
+  if (exact.shape < 0 || !(exact.clearance < delta)) return std::nullopt;
   return roadmap::Pin{box_count + exact.shape, exact.clearance,
-                      fixed_a && fixed_b ? roadmap::PinPlace::whole_piece : roadmap::PinPlace::base_axis_end};
+                      whole ? roadmap::PinPlace::whole_piece : roadmap::PinPlace::base_axis_end};
 }
 
 // The pieces with an end no joint moves within delta of an obstacle: `piece` marks them, and the
@@ -98,17 +95,15 @@ std::array<roadmap::Pin, 2 * kJoints> static_pins(const Robot& robot, const Scen
 }
 
 // A piece's clearance from the cell's shapes and the nearest one (boxes.size() + its index), the
-// exact one (FCL; below 0 by its depth on contact) whenever it can be below delta: a piece whose
-// field bound already clears delta keeps that bound, which decides nothing (it is not a contact
-// either way).
+// exact one (FCL; below 0 by its depth on contact) whenever it is at most delta; a piece that
+// clears delta (by the field's bound, or as the exact query finds nothing within delta) gets a
+// value not below delta, which decides nothing (it is not a contact either way).
 std::pair<double, int> cell_contact(const Cell& cell, const Capsule& piece, double delta, int box_count) {
   const double bound = cell.segment_bound(piece.a, piece.b, delta + piece.radius) - piece.radius;
   if (bound >= delta) return {bound, -1};
-  ArmCapsules one;
-  one.capsule[0] = piece;
-  one.count = 1;
-  const CellClearance exact = cell.arm_clearance_exact(one);
-  return {exact.clearance, exact.shape < 0 ? -1 : box_count + exact.shape};
+  const CellClearance exact = cell.capsule_clearance(piece, delta);
+  if (exact.shape < 0) return {delta, -1};
+  return {exact.clearance, box_count + exact.shape};
 }
 
 // A piece of a link with its own mesh (link 6: or the tool's) that its fitted capsules bring within

@@ -136,11 +136,12 @@ Clearance Query::pieces_clearance(const Vector6d& q, const Eigen::Vector3d* tool
     ArmCapsules kept;
     for (int c = 0; c < caps.count; ++c)
       if (!skip[c]) kept.capsule[kept.count++] = caps.capsule[c];
-    const CellClearance pieces = cell_->arm_clearance_exact(kept);
+    // Each from the best so far: what is found is what measuring from no bound finds.
+    const CellClearance pieces = cell_->arm_clearance_exact(kept, best.value);
     if (pieces.shape >= 0 && pieces.clearance < best.value)
       best = Clearance{pieces.clearance, pieces.link, static_cast<int>(boxes_.size()) + pieces.shape};
     if (tool) {
-      const CellClearance t = cell_->point_distance(*tool);
+      const CellClearance t = cell_->point_distance(*tool, best.value);
       if (t.shape >= 0 && t.clearance < best.value)
         best = Clearance{t.clearance, -1, static_cast<int>(boxes_.size()) + t.shape};
     }
