@@ -12,6 +12,7 @@
 #include "bezga/collision/capsules.hpp"
 #include "bezga/collision/cell.hpp"
 #include "bezga/collision/mesh_distance.hpp"
+#include "bezga/collision/point_cloud_file.hpp"
 #include "bezga/collision/sphere_cover.hpp"
 #include "bezga/core/error.hpp"
 #include "bezga/planning/roadmap.hpp"
