@@ -4,7 +4,8 @@
 // Every pair of a sample and a piece of the arm (a capsule; a part of mesh_distance.hpp) against
 // the boxes or the cell has a cheap conservative lower bound: a piece against a box its closed
 // form (the capsules, or a mesh's bounding capsules), against the cell the field's bound of its
-// capsules (Cell::capsule_bound, Cell::mesh_bound). The boxes are measured exactly at every
+// capsules (Cell::capsule_bound, Cell::mesh_bound) or, for a mesh, of its fitted spheres
+// (sphere_cover.hpp) where that is larger. The boxes are measured exactly at every
 // sample where that is the cheap closed form (capsules: arm_clearance_fcl); every other pair is
 // measured in order of increasing bound, each exact query starting from the best so far
 // (at_most), until the next bound exceeds the best by more than kMeshBoundSlack (FCL's rounding).
