@@ -45,6 +45,9 @@ class Roadmap:
     # (k, 3) (angle, tilt_x, tilt_y) per vertex, rad, when the scene leaves the orientation free
     # (free_axis_rotation); (0, 3) otherwise
     freedom: np.ndarray = field(repr=False)
+    # (k, 9) the tool rotation per vertex (row-major) when the orientation changes (goal_rpy another
+    # rotation than rpy): R(rpy) at A, R(goal_rpy) at B; (0, 9) otherwise
+    orientations: np.ndarray = field(repr=False)
     # With orientation freedom: the answer covers all of it (every rotation profile), not only the
     # sampled fixed rotations; only then is an unsolvable verdict a proof (docs/roadmap.md)
     covers_freedom: bool
@@ -96,7 +99,9 @@ def roadmap(
 
     ``resolution`` (m) is the grid step, None for the default (``default_resolution(robot)``: 3 cm up to
     0.75 m of reach, scaled with the reach above it). ``rate`` (rad/m) is the largest joint
-    move per metre an edge may make. The scene's orientation must be fixed (``goal_rpy`` None or rpy).
+    move per metre an edge may make. A ``goal_rpy`` other than rpy is searched over the orientation
+    layers from R(rpy) to R(goal_rpy) (docs/roadmap.md, "A changing orientation"); not with
+    ``free_axis_rotation`` at the same time.
     """
     if not isinstance(robot, Robot):
         raise not_a_six_joint_robot(robot)

@@ -508,8 +508,10 @@ TEST(Roadmap, RejectsBadInput) {
   const Robot robot = Robot::preset("paper-limited");
   Scenario s;
   s.goal_rpy = Eigen::Vector3d(0.3, 0, 0);
+  s.free_axis_rotation = std::array<double, 2>{-kPi, kPi};  // a changing orientation and a free rotation
   EXPECT_THROW(plan_roadmap(robot, s), InvalidArgument);
   s.goal_rpy.reset();
+  s.free_axis_rotation.reset();
   RoadmapOptions o;
   o.resolution = std::nan("");
   EXPECT_THROW(plan_roadmap(robot, s, o), InvalidArgument);

@@ -213,6 +213,7 @@ TEST(RoadmapFreeRotation, RefusesATiltItDoesNotSearch) {
   const Robot robot = Robot::preset("paper-limited");
   Scenario s;
   s.tilt_tolerance = 0.05;
+  s.free_axis_rotation = std::array<double, 2>{-1.0, 1.0};  // a part of a turn: sampled, not searched with a tilt
   try {
     plan_roadmap(robot, s);
     FAIL() << "no error";

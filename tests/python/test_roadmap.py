@@ -1,5 +1,7 @@
 """The workspace roadmap and the executable objective's answer, judged by the independent analysis."""
 
+import math
+
 import numpy as np
 import pytest
 from conftest import SEED_A, SEED_B
@@ -42,8 +44,11 @@ def test_roadmap_rejects_bad_input(limited):
         bezga.roadmap(limited, scene, resolution=-1)
     with pytest.raises(TypeError, match="scene"):
         bezga.roadmap(limited, "scene")
-    with pytest.raises(ValueError, match="fixed tool orientation"):
-        bezga.roadmap(limited, bezga.Scenario(start=SEED_A, goal=SEED_B, goal_rpy=(0.2, 0, 0)))
+    with pytest.raises(ValueError, match="not both"):
+        bezga.roadmap(
+            limited,
+            bezga.Scenario(start=SEED_A, goal=SEED_B, goal_rpy=(0.2, 0, 0), free_axis_rotation=(-math.pi, math.pi)),
+        )
 
 
 @pytest.mark.parametrize("threads", [1, 2, 4])

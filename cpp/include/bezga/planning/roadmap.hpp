@@ -246,6 +246,9 @@ struct RoadmapResult {
   // (angle, tilt_x, tilt_y) at each vertex, rad, as free_orientation (orientation.hpp) takes them;
   // empty otherwise.
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> freedom;
+  // k x 9 beside path when the orientation changes (goal_rpy another rotation than rpy): the tool
+  // rotation at each vertex, row-major, R(rpy) at A and R(goal_rpy) at B; empty otherwise.
+  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> orientations;
   // With orientation freedom: the answer accounts for all of it, every rotation profile the
   // scenario allows (when the turn moves joint 6 alone), rather than only the sampled fixed
   // rotations; only then may an unsolvable verdict be called infeasible. True without freedom.
@@ -271,9 +274,21 @@ struct RoadmapResult {
 };
 
 // The roadmap's answer for this scenario (its start, goal, rotation, boxes, delta, points).
-// Throws InvalidArgument when the scenario's orientation changes along the path (goal_rpy differs)
-// or its tool axis may tilt (tilt_tolerance > 0), or for non-finite fields / bad options, naming
-// the field.
+// Throws InvalidArgument for non-finite fields / bad options, naming the field, for a changing
+// orientation (goal_rpy differs) with a free rotation about the tool axis, and for a tilt with a
+// free rotation that is not a full turn moving joint 6 alone (roadmap_searches_tilt).
+//
+// Orientation layers (docs/roadmap.md, "Orientation layers"): a changing orientation (goal_rpy
+// differs from rpy) or a tilt tolerance (tilt_tolerance > 0) is searched over a finite set of tool
+// rotations, each with its own cached grid: the slerp from R(rpy) to R(goal_rpy) at fractions k / K
+// (K = the angle between them over kRoadmapAngleStep, rounded up), each with the axis upright and,
+// with a tilt, tilted by half the tolerance and by all of it in 8 directions. An edge moves within
+// a layer or enters a joined one: the next slerp fraction (never the one before), a neighbouring
+// tilt (both ways). A is in the first fraction's layers, B in the last's. A solvable answer's
+// `orientations` holds the rotation at each vertex (and `freedom` the tilt, with a tilt); the check
+// walks the path at the rotation of each sample (its edge's layers interpolated). An unsolvable
+// verdict is proved over every profile through those layers, "at the resolution of those
+// orientations" (its reason says so), and covers_freedom is true.
 //
 // Free rotation about the tool axis (scenario.free_axis_rotation = (lo, hi)), two cases
 // (docs/roadmap.md, "The rotation about the tool axis free"):
@@ -304,6 +319,9 @@ constexpr double kRoadmapAngleStep = 10 * kPi / 180;
 // multiples of kRoadmapAngleStep in [lo, hi] and lo and hi themselves (hi left out when it is lo's
 // rotation a full turn on), nearest to 0 first (the nominal rotation, when the interval holds it).
 std::vector<double> roadmap_free_angles(double lo, double hi);
+// Whether plan_roadmap searches this scenario's tilt: without a free rotation about the tool axis,
+// or with one over a full turn that moves joint 6 alone (the robot's tool on joint 6's axis).
+bool roadmap_searches_tilt(const Robot& robot, const Scenario& scenario);
 
 // The least-squares Bezier curve of this order (1..10) through a polyline (k x 3, k >= 2) with
 // its first and last points as the end control points: the polyline resampled at `samples`

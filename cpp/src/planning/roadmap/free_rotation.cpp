@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "bezga/collision/capsules.hpp"
+#include "bezga/core/error.hpp"
 #include "bezga/geometry/orientation.hpp"
 #include "detail/number_format.hpp"
 #include "planning/roadmap/clock.hpp"
@@ -108,6 +109,12 @@ std::vector<double> roadmap_free_angles(double lo, double hi) {
   return angles;
 }
 
+bool roadmap_searches_tilt(const Robot& robot, const Scenario& scenario) {
+  if (!scenario.free_axis_rotation) return true;
+  const auto [lo, hi] = *scenario.free_axis_rotation;
+  return hi - lo >= kTwoPi - roadmap::kSameAngle && roadmap::turns_joint6_alone(robot);
+}
+
 }  // namespace bezga
 
 namespace bezga::roadmap {
@@ -134,7 +141,16 @@ RoadmapResult plan_free_rotation(const Robot& robot, const Scenario& scenario, c
   // A full turn that moves joint 6 alone: one search with joint 6 left out, which holds for every
   // angle profile. Its graph holds every sampled rotation's, so when it cannot decide the sampled
   // rotations are not tried (36 more searches that end the same way, measured on both query sets).
-  if (hi - lo >= kTwoPi - kSameAngle && turns_joint6_alone(robot)) {
+  const bool joint6_alone = hi - lo >= kTwoPi - kSameAngle && turns_joint6_alone(robot);
+  // A tilt too: the orientation layers of the tilt, joint 6 left free where the turn moves it alone.
+  if (scenario.tilt_tolerance > 0) {
+    if (!joint6_alone)
+      throw_invalid("the roadmap searches a tilt with the rotation about the tool axis free only where that is a full "
+                    "turn moving joint 6 alone: scenario.tilt_tolerance must be 0 with scenario.free_axis_rotation (",
+                    lo, ", ", hi, ") on this robot, got ", scenario.tilt_tolerance);
+    return plan_orientation_layers(robot, scenario, options, true);
+  }
+  if (joint6_alone) {
     RoadmapResult r = plan_at_rotation(robot, scenario, nominal, options, true);
     build_s += r.build_s, search_s += r.search_s, rounds += r.rounds, expanded += r.expanded;
     cached = r.cached;

@@ -23,12 +23,10 @@ void check_query(const Scenario& scenario, const RoadmapOptions& options) {
     throw_invalid("scenario.safe_distance must be finite and at least 0, got ", scenario.safe_distance);
   for (std::size_t k = 0; k < scenario.obstacles.size(); ++k)
     validate(scenario.obstacles[k], detail::concat("scenario.obstacles[", k, "]"));
-  if (!orientation_path(scenario).fixed())
+  if (!orientation_path(scenario).fixed() && scenario.free_axis_rotation)
     throw_invalid(
-        "the roadmap needs a fixed tool orientation: scenario.goal_rpy must be empty or equal to scenario.rpy");
-  if (scenario.tilt_tolerance > 0)
-    throw_invalid("the roadmap does not search a tilt of the tool axis: scenario.tilt_tolerance must be 0, got ",
-                  scenario.tilt_tolerance);
+        "the roadmap searches a changing orientation or a free rotation about the tool axis, not both: "
+        "scenario.goal_rpy must be empty or equal to scenario.rpy with scenario.free_axis_rotation set");
   if (!std::isfinite(options.resolution)) throw_invalid("roadmap resolution must be finite, got ", options.resolution);
   if (!std::isfinite(options.rate) || !(options.rate > 0))
     throw_invalid("roadmap rate must be finite and above 0, got ", options.rate);
@@ -147,6 +145,8 @@ RoadmapResult roadmap::plan_at_rotation(const Robot& robot, const Scenario& scen
 RoadmapResult plan_roadmap(const Robot& robot, const Scenario& scenario, const RoadmapOptions& options) {
   check_query(scenario, options);
   if (scenario.free_axis_rotation) return roadmap::plan_free_rotation(robot, scenario, options);
+  if (!orientation_path(scenario).fixed() || scenario.tilt_tolerance > 0)
+    return roadmap::plan_orientation_layers(robot, scenario, options);
   return roadmap::plan_at_rotation(robot, scenario, tool_rotation(scenario), options);
 }
 

@@ -27,6 +27,14 @@ RoadmapResult plan_at_rotation(const Robot& robot, const Scenario& scenario, con
 // plan_roadmap with scenario.free_axis_rotation set (roadmap.hpp, "Free rotation about the tool axis").
 RoadmapResult plan_free_rotation(const Robot& robot, const Scenario& scenario, const RoadmapOptions& options);
 
+// --- orientation_layers.cpp ---
+// plan_roadmap over orientation layers (roadmap.hpp, docs/roadmap.md "Orientation layers"): the
+// scenario's goal_rpy another rotation than rpy, or its tilt_tolerance above 0, or both.
+// joint6_free: the rotation about the tool axis free over a full turn and turning joint 6 alone
+// (plan_free_rotation), so joint 6 is held at its angle at A as there.
+RoadmapResult plan_orientation_layers(const Robot& robot, const Scenario& scenario, const RoadmapOptions& options,
+                                      bool joint6_free = false);
+
 // --- pinned.cpp ---
 // pinned_pieces (roadmap.hpp) with the end contacts at this tool rotation instead of the scenario's.
 PinnedPieces pinned_pieces_at(const Robot& robot, const Scenario& scenario, const Eigen::Matrix3d& rotation);
