@@ -70,16 +70,16 @@ OrientationPath layers_profile(const Scenario& s, double (*profile)(double)) {
 
 TEST(RoadmapOrientationLayers, ChangingOrientationPlansAPathTheStatusCallsExecutable) {
   const Robot robot = Robot::preset("paper-limited");
-  Scenario s;  // the paper's A -> B, the tool turning by 60 deg about x on the way
-  s.goal_rpy = Eigen::Vector3d(60 * kPi / 180, 0, 0);
+  Scenario s;  // the paper's A -> B, the tool turning by 30 deg about y on the way
+  s.goal_rpy = Eigen::Vector3d(0, 30 * kPi / 180, 0);
   const RoadmapResult r = plan_roadmap(robot, s);
   ASSERT_TRUE(r.solvable) << r.reason;
   EXPECT_EQ(r.code, VerdictCode::solvable);
   ASSERT_EQ(r.orientations.rows(), r.path.rows());
   EXPECT_TRUE(layers_rotation_at(r, 0).isApprox(tool_rotation(s), 1e-12));
   EXPECT_TRUE(layers_rotation_at(r, r.path.rows() - 1).isApprox(goal_rotation(s), 1e-12));
-  EXPECT_NE(r.reason.find("turning from rpy to goal_rpy (60.0 deg)"), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find("7 orientations every 10.0 deg"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("turning from rpy to goal_rpy (30.0 deg)"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("4 orientations every 10.0 deg"), std::string::npos) << r.reason;
   // The orientation never turns back: the angle from R(rpy) grows along the path.
   double previous = -1;
   for (Eigen::Index i = 0; i < r.path.rows(); ++i) {

@@ -162,14 +162,12 @@ PlanResult Planner::plan_searched(int order, int segments, const ProgressFn& pro
 
   // The executable objective asks the roadmap first (roadmap.hpp).
   const auto t_roadmap = std::chrono::steady_clock::now();
-  // A tilt the roadmap does not search (with a free rotation off joint 6's axis): it answers for
-  // the untilted axis (a path it finds is one the tilt allows), its verdicts then covering only
-  // that part of the freedom.
-  const bool tilt_unsearched = scenario_.tilt_tolerance > 0 && !roadmap_searches_tilt(robot_, scenario_);
+  // The roadmap does not search a tilt: it answers for the untilted axis (a path it finds is one
+  // the tilt allows), and its verdicts then cover only that part of the freedom.
   Scenario untilted = scenario_;
-  if (tilt_unsearched) untilted.tilt_tolerance = 0;
+  untilted.tilt_tolerance = 0;
   RoadmapResult map = plan_roadmap(robot_, untilted);
-  if (tilt_unsearched && !map.solvable) {
+  if (scenario_.tilt_tolerance > 0 && !map.solvable) {
     map.covers_freedom = false;
     map.reason = "without the tilt tolerance: " + map.reason;
   }

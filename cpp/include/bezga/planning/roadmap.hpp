@@ -276,7 +276,7 @@ struct RoadmapResult {
 // The roadmap's answer for this scenario (its start, goal, rotation, boxes, delta, points).
 // Throws InvalidArgument for non-finite fields / bad options, naming the field, for a changing
 // orientation (goal_rpy differs) with a free rotation about the tool axis, and for a tilt with a
-// free rotation that is not a full turn moving joint 6 alone (roadmap_searches_tilt).
+// free rotation that is not a full turn moving joint 6 alone.
 //
 // Orientation layers (docs/roadmap.md, "Orientation layers"): a changing orientation (goal_rpy
 // differs from rpy) or a tilt tolerance (tilt_tolerance > 0) is searched over a finite set of tool
@@ -288,7 +288,8 @@ struct RoadmapResult {
 // `orientations` holds the rotation at each vertex (and `freedom` the tilt, with a tilt); the check
 // walks the path at the rotation of each sample (its edge's layers interpolated). An unsolvable
 // verdict is proved over every profile through those layers, "at the resolution of those
-// orientations" (its reason says so), and covers_freedom is true.
+// orientations" (its reason says so), and covers_freedom is true. The planner asks the roadmap
+// neither with a changing orientation nor with a tilt (it answers a tilt untilted, as before).
 //
 // Free rotation about the tool axis (scenario.free_axis_rotation = (lo, hi)), two cases
 // (docs/roadmap.md, "The rotation about the tool axis free"):

@@ -144,7 +144,7 @@ RoadmapResult plan_free_rotation(const Robot& robot, const Scenario& scenario, c
   const bool joint6_alone = hi - lo >= kTwoPi - kSameAngle && turns_joint6_alone(robot);
   // A tilt too: the orientation layers of the tilt, joint 6 left free where the turn moves it alone.
   if (scenario.tilt_tolerance > 0) {
-    if (!joint6_alone)
+    if (!roadmap_searches_tilt(robot, scenario))
       throw_invalid("the roadmap searches a tilt with the rotation about the tool axis free only where that is a full "
                     "turn moving joint 6 alone: scenario.tilt_tolerance must be 0 with scenario.free_axis_rotation (",
                     lo, ", ", hi, ") on this robot, got ", scenario.tilt_tolerance);

@@ -24,9 +24,9 @@ namespace {
 
 using detail::degrees;
 
-constexpr double kJointWeight = 0.02;     // m per rad in the edge cost, as the fixed roadmap's
-constexpr double kBandTolerance = 0.05;   // rad, as diagnose.cpp's separation
-constexpr double kLimitTouch = 0.15;      // rad, as diagnose.cpp's separation
+constexpr double kLayerJointWeight = 0.02;     // m per rad in the edge cost, as the fixed roadmap's
+constexpr double kLayerBandTolerance = 0.05;   // rad, as diagnose.cpp's separation
+constexpr double kLayerLimitTouch = 0.15;      // rad, as diagnose.cpp's separation
 
 // One layer's tool rotation: the slerp from R(rpy) to R(goal_rpy) at fraction tau, its z axis
 // tilted by (tilt_x, tilt_y) (free_orientation, the rotation about the axis 0).
@@ -47,7 +47,7 @@ struct LayerSet {
 using LayerNode = std::uint64_t;
 
 // The tilt directions sampled on the cone, as Scenario's end check samples them (scenario.cpp).
-constexpr int kTiltDirections = 8;
+constexpr int kLayerTiltDirections = 8;
 
 // The layers of a scenario: K + 1 slerp fractions (K = 0 without goal_rpy), each with the nominal
 // axis and, with a tilt tolerance, the axis tilted by half of it and by all of it in 8 directions.
@@ -60,7 +60,7 @@ LayerSet layer_set(const Scenario& scenario, double angle) {
   const bool changing = !orientation_path(scenario).fixed();
   set.slerp_steps = changing ? std::max(1, static_cast<int>(std::ceil(angle / kRoadmapAngleStep - 1e-9))) : 0;
   const double tol = scenario.tilt_tolerance;
-  set.tilt_directions = tol > 0 ? kTiltDirections : 0;
+  set.tilt_directions = tol > 0 ? kLayerTiltDirections : 0;
   const int d = set.tilt_directions;
   const int tilts = 1 + 2 * d;
   std::vector<std::pair<double, double>> tilt(1, {0.0, 0.0});
@@ -167,8 +167,9 @@ class Layers {
 
   // The neighbouring points of node n: f(layer, point id) for grid points, f(layer, -1) for B there.
   // A's: the 4 x 4 x 4 points around it in its layer and in each layer it may enter; a grid
-  // point's: its 26 neighbours in its layer and the 8 corners of the next layers' lattice cells
-  // holding it; B where it is in the 4 x 4 x 4 points around B.
+  // point's: its 26 neighbours in its layer, and in each layer it may enter the point nearest it
+  // and that point's 26 neighbours (a step there of length 0 moves no joint at a finite rate, so
+  // the orientation changes only as the path moves); B where it is in the 4 x 4 x 4 points around B.
   template <class F>
   void neighbours(LayerNode n, F&& f) const {
     const int k = layer(n);
@@ -195,7 +196,7 @@ class Layers {
     if (!next.empty()) {
       const Eigen::Vector3d here = g.position(p);
       for (int l : next)
-        for (std::size_t m : block_around(l, here, 2)) f(l, static_cast<std::int64_t>(m));
+        for (std::size_t m : block_around(l, here, 3)) f(l, static_cast<std::int64_t>(m));
     }
     if (near_b_[static_cast<std::size_t>(k)].count(p)) {
       if (is_goal_[static_cast<std::size_t>(k)]) f(k, -1);
@@ -205,14 +206,15 @@ class Layers {
   }
 
  private:
-  // The grid points of layer k's side x side x side block around a world point: side 4 as the
-  // query's ends, side 2 the corners of the lattice cell holding it.
+  // The grid points of layer k's side x side x side block around a world point: side 4 the
+  // 4 x 4 x 4 around it, as the query's ends; side 3 the nearest point and its 26 neighbours.
   std::vector<std::size_t> block_around(int k, const Eigen::Vector3d& point, int side) const {
     const RoadmapGrid& g = grid(k);
     const Eigen::Vector3d u = (g.to_lattice(point) - g.origin()) / g.resolution();
     std::vector<std::size_t> out;
     int lo[3];
-    for (int a = 0; a < 3; ++a) lo[a] = static_cast<int>(std::floor(u[a])) - (side - 2) / 2;
+    for (int a = 0; a < 3; ++a)
+      lo[a] = side == 4 ? static_cast<int>(std::floor(u[a])) - 1 : static_cast<int>(std::lround(u[a])) - 1;
     for (int z = lo[2]; z < lo[2] + side; ++z)
       for (int y = lo[1]; y < lo[1] + side; ++y)
         for (int x = lo[0]; x < lo[0] + side; ++x)
@@ -247,7 +249,7 @@ std::uint64_t layer_edge(LayerNode a, LayerNode b) { return a * 0x9E3779B97F4A7C
 
 // A* over arm configuration k at this tier, as Query::search does within one layer (a node
 // refused on a cell's field bound is measured exactly before the search gives up).
-LayerFound search(Layers& L, int k, Tier tier, double rate, const LayerBanned& banned, bool keep_closed) {
+LayerFound search_layered(Layers& L, int k, Tier tier, double rate, const LayerBanned& banned, bool keep_closed) {
   struct State {
     float g = std::numeric_limits<float>::infinity();
     LayerNode parent = ~LayerNode{0};
@@ -313,7 +315,7 @@ LayerFound search(Layers& L, int k, Tier tier, double rate, const LayerBanned& b
         const double joints = L.joint_step(angles, next_angles, rate * std::max(length, 1e-9));
         if (joints < 0) continue;
         if (!banned.empty() && banned.count(layer_edge(n, next))) continue;
-        const double g = g_here + length + kJointWeight * joints;
+        const double g = g_here + length + kLayerJointWeight * joints;
         if (!open(next)) {
           if (keep_closed) out.refused.push_back(next);
           if (L.query(layer).bounded(L.id(next))) offers.push_back(Offer{next, n, static_cast<float>(g)});
@@ -335,7 +337,7 @@ struct Resampled {
   std::vector<Eigen::Matrix3d> rotations;
 };
 
-Resampled resample(const Layers& L, const std::vector<LayerNode>& nodes, int n) {
+Resampled resample_layered(const Layers& L, const std::vector<LayerNode>& nodes, int n) {
   Points polyline(static_cast<Eigen::Index>(nodes.size()), 3);
   for (std::size_t i = 0; i < nodes.size(); ++i) polyline.row(static_cast<Eigen::Index>(i)) = L.position(nodes[i]);
   Resampled r{arc_length_samples(polyline, n), {}};
@@ -389,9 +391,9 @@ int walk_joint6_held(const Robot& robot, const PathIk& ik, int n, int b, double 
 
 // The executable check of a layered path (Query::check's, at the rotation of each sample); the
 // walked joints into `walked` when it passes.
-Check check(Layers& L, const std::vector<LayerNode>& nodes, Tier tier, int n, JointPath* walked = nullptr) {
+Check check_layered(Layers& L, const std::vector<LayerNode>& nodes, Tier tier, int n, JointPath* walked = nullptr) {
   Check out;
-  const Resampled r = resample(L, nodes, n);
+  const Resampled r = resample_layered(L, nodes, n);
   const Points& path = r.samples.points;
   out.length = r.samples.length;
   const OrientationPath orientation = OrientationPath::sampled(r.rotations);
@@ -465,10 +467,10 @@ LayerSearched search_rounds(Layers& L, const std::vector<int>& shared, const Roa
       int failed = 0;
       for (int round = 0; round < options.max_rounds; ++round) {
         ++out.rounds;
-        LayerFound f = search(L, k, tier, rate, banned, false);
+        LayerFound f = search_layered(L, k, tier, rate, banned, false);
         out.expanded += f.expanded;
         if (f.nodes.empty()) break;
-        const Check c = check(L, f.nodes, tier, points);
+        const Check c = check_layered(L, f.nodes, tier, points);
         if (c.broken_edge < 0) {
           if (f.cost < best_cost) best_cost = f.cost, out.best = LayerChecked{std::move(f.nodes), c, k};
           break;
@@ -497,7 +499,7 @@ LayerSearched search_rounds(Layers& L, const std::vector<int>& shared, const Roa
 // (not a full turn) whose range over the piece, every layer, touches a limit and holds none of
 // B's angles at any of B's layers (diagnose.cpp's rule). ik_a / ik_b: per branch, the end's IK in
 // the first of its layers where that branch is usable.
-Separation separation(const Layers& L, const Robot& robot, int k, const std::vector<LayerNode>& closed,
+Separation layer_separation(const Layers& L, const Robot& robot, int k, const std::vector<LayerNode>& closed,
                       const std::array<const IkSolution*, kBranches>& ik_a,
                       const std::array<const IkSolution*, kBranches>& ik_b, const Usable& usable_a,
                       const Usable& usable_b) {
@@ -521,12 +523,12 @@ Separation separation(const Layers& L, const Robot& robot, int k, const std::vec
           const IkSolution& x = L.query(g).end_ik(1);
           if (!x.valid[b]) continue;
           const double v = x.q[b][j];
-          outside &= v < lo[j] - kBandTolerance || v > hi[j] + kBandTolerance;
+          outside &= v < lo[j] - kLayerBandTolerance || v > hi[j] + kLayerBandTolerance;
         }
     for (int b = 2 * k; b < 2 * k + 2; ++b)
       if (usable_b[b] && ik_b[b]) b_angle = ik_b[b]->q[b][j];
-    const bool touches = std::abs(hi[j] - robot.limits().upper[j]) < kLimitTouch ||
-                         std::abs(lo[j] - robot.limits().lower[j]) < kLimitTouch;
+    const bool touches = std::abs(hi[j] - robot.limits().upper[j]) < kLayerLimitTouch ||
+                         std::abs(lo[j] - robot.limits().lower[j]) < kLayerLimitTouch;
     if (!outside || !touches) continue;
     s.joint = j;
     s.at_b = b_angle;
@@ -716,13 +718,13 @@ RoadmapResult plan_orientation_layers(const Robot& robot, const Scenario& scenar
   std::vector<int> blocking(qa.obstacle_count(), 0);
   const LayerBanned none;
   for (int k : shared) {
-    const LayerFound free = search(L, k, Tier::no_obstacles, options.rate, none, true);
+    const LayerFound free = search_layered(L, k, Tier::no_obstacles, options.rate, none, true);
     r.expanded += free.expanded;
     if (free.nodes.empty()) {
-      facts.separated.push_back(separation(L, robot, k, free.closed, at_a.ik, at_b.ik, at_a.usable, at_b.usable));
+      facts.separated.push_back(layer_separation(L, robot, k, free.closed, at_a.ik, at_b.ik, at_a.usable, at_b.usable));
       continue;
     }
-    const LayerFound blocked = search(L, k, Tier::touch_free, options.rate, none, true);
+    const LayerFound blocked = search_layered(L, k, Tier::touch_free, options.rate, none, true);
     r.expanded += blocked.expanded;
     for (LayerNode n : blocked.refused) {
       const int box = L.query(L.layer(n)).blocker(L.id(n));
