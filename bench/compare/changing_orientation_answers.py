@@ -3,6 +3,7 @@
 
     taskset -c 1 env OMP_NUM_THREADS=1 .venv/bin/python bench/compare/changing_orientation_answers.py \\
         [--file bench/compare/queries-paper-limited.json] [--turn 30] [--first 100] [--ga]
+    ... changing_orientation_answers.py --seed-turns [--ga]   # the paper's A -> B, turned 10..60 deg
 
 Each query of the file through bezga.roadmap twice: at its own fixed orientation, and with the tool
 turning by `turn` deg about the roll angle on the way (the orientation layers, docs/roadmap.md).
@@ -12,6 +13,8 @@ the scene's points with the answer's own rotation per vertex (slerp along each e
 bezga.analyse_path (executable, the tool and links clear of the boxes), and with --ga every
 unsolvable verdict is tried by the executable objective's GA at the scene's fixed slerp
 (population 30, 40 generations, order 3): an executable path it finds refutes the verdict.
+--seed-turns: instead of the file, the paper's A -> B at R = I with goal_rpy turned by 10, 20, 30,
+45 and 60 deg about each of roll, pitch and yaw (15 queries).
 """
 
 from __future__ import annotations
@@ -45,15 +48,43 @@ def resampled(answer, n: int):
     return points, out
 
 
+def seed_turns(robot, ga: bool) -> None:
+    """The paper's A -> B (Scenario()) with goal_rpy turned about roll, pitch or yaw, through the layers."""
+    for degrees in (10, 20, 30, 45, 60):
+        for axis, name in enumerate(("roll", "pitch", "yaw")):
+            turn = [0.0, 0.0, 0.0]
+            turn[axis] = math.radians(degrees)
+            scene = bezga.Scenario(goal_rpy=tuple(turn))
+            t0 = time.perf_counter()
+            answer = bezga.roadmap(robot, scene)
+            seconds = time.perf_counter() - t0
+            note = ""
+            if answer.solvable:
+                points, rotations = resampled(answer, scene.points)
+                report = bezga.analyse_path(robot, points, orientations=rotations, safe_distance=0.0)
+                note = " analysis: " + ("executable" if report.executable else "NOT EXECUTABLE")
+            elif ga and answer.code != "unresolved":
+                config = bezga.GAConfig(objective="executable", population=60, generations=80, threads=1)
+                status = [bezga.Planner(robot, scene, config).plan(order=o).status for o in (3, 5)]
+                note = f" GA at the slerp (order 3, 5): {', '.join(status)}"
+            print(
+                f"{degrees:3d} deg {name:5s} {answer.code:22s} {1000 * seconds:9.1f} ms rounds {answer.rounds:3d}{note}"
+            )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--file", default=str(QUERY_FILE))
     parser.add_argument("--turn", type=float, default=30.0, help="deg added to the roll angle at B")
     parser.add_argument("--first", type=int, default=100, help="the first this many queries")
     parser.add_argument("--ga", action="store_true", help="try every unsolvable verdict with the GA")
+    parser.add_argument("--seed-turns", action="store_true", help="the paper's A -> B turned about each axis")
     args = parser.parse_args()
     header, queries = load(args.file)
     robot = bezga.Robot.preset(header["preset"])
+    if args.seed_turns:
+        seed_turns(robot, args.ga)
+        return
     fixed_codes, changing_codes, times, verdict_times = Counter(), Counter(), [], []
     failed_checks, refuted, first = [], [], None
     for q in queries[: args.first]:

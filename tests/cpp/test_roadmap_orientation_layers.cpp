@@ -142,7 +142,6 @@ TEST(RoadmapOrientationLayers, GoalRpyEqualToRpyIsTheFixedRoadmapBitForBit) {
 TEST(RoadmapOrientationLayers, TiltSolvesAQueryTheUprightToolCannotStart) {
   const Robot robot = Robot::preset("paper-limited");
   Scenario s;
-  s.goal = Eigen::Vector3d(0.35, 0.0, 0.45);
   // The farthest x at this height where the upright tool reaches, to 0.1 mm.
   const auto reaches = [&](double x) {
     Pose pose = Pose::Identity();
@@ -156,6 +155,7 @@ TEST(RoadmapOrientationLayers, TiltSolvesAQueryTheUprightToolCannotStart) {
   ASSERT_TRUE(reaches(lo));
   while (hi - lo > 1e-4) (reaches(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
   s.start = Eigen::Vector3d(hi + 0.002, 0.0, 0.45);
+  s.goal = Eigen::Vector3d(hi - 0.05, 0.1, 0.45);  // the elbow on A's side of joint 3's band
   const RoadmapResult upright = plan_roadmap(robot, s);
   EXPECT_FALSE(upright.solvable) << upright.reason;
   s.tilt_tolerance = 5 * kPi / 180;
