@@ -64,7 +64,8 @@ Points layers_line(const Scenario& s) {
 OrientationPath layers_profile(const Scenario& s, double (*profile)(double)) {
   const Eigen::Quaterniond qa(tool_rotation(s)), qb(goal_rotation(s));
   std::vector<Eigen::Matrix3d> rotations;
-  for (int i = 0; i < s.points; ++i) rotations.push_back(qa.slerp(profile(double(i) / (s.points - 1)), qb).toRotationMatrix());
+  for (int i = 0; i < s.points; ++i)
+    rotations.push_back(qa.slerp(profile(double(i) / (s.points - 1)), qb).toRotationMatrix());
   return OrientationPath::sampled(std::move(rotations));
 }
 
@@ -110,8 +111,9 @@ TEST(RoadmapOrientationLayers, JointThreeBandIsProvedOverEveryOrientationProfile
   // Cross-check: the straight line under orientation profiles fixed in advance, and the GA's
   // order-3 search at the scenario's own slerp, find nothing executable either.
   const Points line = layers_line(s);
-  for (double (*profile)(double) : {+[](double t) { return t; }, +[](double t) { return t * t; },
-                                    +[](double t) { return std::sqrt(t); }, +[](double t) { return t < 0.5 ? 0.0 : 1.0; }})
+  for (double (*profile)(double) :
+       {+[](double t) { return t; }, +[](double t) { return t * t; }, +[](double t) { return std::sqrt(t); },
+        +[](double t) { return t < 0.5 ? 0.0 : 1.0; }})
     EXPECT_NE(check_path(robot, s, line, layers_profile(s, profile)).status, Status::executable);
   GAConfig config;
   config.objective = ObjectiveKind::executable;
@@ -170,8 +172,8 @@ TEST(RoadmapOrientationLayers, TiltSolvesAQueryTheUprightToolCannotStart) {
     // The axis stays within the tolerance of the upright one, and the rotation is what freedom says.
     const Eigen::Matrix3d rot = layers_rotation_at(r, i);
     EXPECT_LE(std::acos(std::min(1.0, rot(2, 2))), s.tilt_tolerance + 1e-9);
-    EXPECT_TRUE(rot.isApprox(free_orientation(tool_rotation(s), r.freedom(i, 0), r.freedom(i, 1), r.freedom(i, 2)),
-                             1e-9));
+    EXPECT_TRUE(
+        rot.isApprox(free_orientation(tool_rotation(s), r.freedom(i, 0), r.freedom(i, 1), r.freedom(i, 2)), 1e-9));
   }
   const LayersSampled sampled = layers_sample(r, s.points);
   const PathCheck check = check_path(robot, s, sampled.path, OrientationPath::sampled(sampled.rotations));

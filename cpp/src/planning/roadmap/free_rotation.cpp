@@ -145,9 +145,10 @@ RoadmapResult plan_free_rotation(const Robot& robot, const Scenario& scenario, c
   // A tilt too: the orientation layers of the tilt, joint 6 left free where the turn moves it alone.
   if (scenario.tilt_tolerance > 0) {
     if (!roadmap_searches_tilt(robot, scenario))
-      throw_invalid("the roadmap searches a tilt with the rotation about the tool axis free only where that is a full "
-                    "turn moving joint 6 alone: scenario.tilt_tolerance must be 0 with scenario.free_axis_rotation (",
-                    lo, ", ", hi, ") on this robot, got ", scenario.tilt_tolerance);
+      throw_invalid(
+          "the roadmap searches a tilt with the rotation about the tool axis free only where that is a full "
+          "turn moving joint 6 alone: scenario.tilt_tolerance must be 0 with scenario.free_axis_rotation (",
+          lo, ", ", hi, ") on this robot, got ", scenario.tilt_tolerance);
     return plan_orientation_layers(robot, scenario, options, true);
   }
   if (joint6_alone) {

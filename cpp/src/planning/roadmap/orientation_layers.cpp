@@ -24,9 +24,9 @@ namespace {
 
 using detail::degrees;
 
-constexpr double kLayerJointWeight = 0.02;     // m per rad in the edge cost, as the fixed roadmap's
-constexpr double kLayerBandTolerance = 0.05;   // rad, as diagnose.cpp's separation
-constexpr double kLayerLimitTouch = 0.15;      // rad, as diagnose.cpp's separation
+constexpr double kLayerJointWeight = 0.02;    // m per rad in the edge cost, as the fixed roadmap's
+constexpr double kLayerBandTolerance = 0.05;  // rad, as diagnose.cpp's separation
+constexpr double kLayerLimitTouch = 0.15;     // rad, as diagnose.cpp's separation
 
 // One layer's tool rotation: the slerp from R(rpy) to R(goal_rpy) at fraction tau, its z axis
 // tilted by (tilt_x, tilt_y) (free_orientation, the rotation about the axis 0).
@@ -131,8 +131,9 @@ class Layers {
   // The rotation at a (tau, tilt) between layers; a layer's own at tau 0 and 1 without tilt is
   // R(rpy) or R(goal_rpy) exactly.
   Eigen::Matrix3d rotation(const LayerAt& at) const {
-    const Eigen::Matrix3d slerp =
-        at.tau <= 0 ? r_a_ : at.tau >= 1 ? r_b_ : Eigen::Matrix3d(q_a_.slerp(at.tau, q_b_).toRotationMatrix());
+    const Eigen::Matrix3d slerp = at.tau <= 0   ? r_a_
+                                  : at.tau >= 1 ? r_b_
+                                                : Eigen::Matrix3d(q_a_.slerp(at.tau, q_b_).toRotationMatrix());
     return free_orientation(slerp, 0, at.tilt_x, at.tilt_y);
   }
   Query& query(int k) { return *queries_[static_cast<std::size_t>(k)]; }
@@ -432,7 +433,8 @@ Check check_layered(Layers& L, const std::vector<LayerNode>& nodes, Tier tier, i
     out.clearance = std::min(out.clearance, c.value);
     const Clearance l = q.left_out_clearance(joints);
     if (l.value < out.left_out.value) out.left_out = l;
-    const bool ok = tier == Tier::safe_distance ? c.value >= q.delta() : (tier == Tier::touch_free ? c.value > 0 : true);
+    const bool ok =
+        tier == Tier::safe_distance ? c.value >= q.delta() : (tier == Tier::touch_free ? c.value > 0 : true);
     if (!ok) {
       out.broken_edge = r.samples.edge[static_cast<std::size_t>(i)];
       return out;
@@ -500,9 +502,9 @@ LayerSearched search_rounds(Layers& L, const std::vector<int>& shared, const Roa
 // B's angles at any of B's layers (diagnose.cpp's rule). ik_a / ik_b: per branch, the end's IK in
 // the first of its layers where that branch is usable.
 Separation layer_separation(const Layers& L, const Robot& robot, int k, const std::vector<LayerNode>& closed,
-                      const std::array<const IkSolution*, kBranches>& ik_a,
-                      const std::array<const IkSolution*, kBranches>& ik_b, const Usable& usable_a,
-                      const Usable& usable_b) {
+                            const std::array<const IkSolution*, kBranches>& ik_a,
+                            const std::array<const IkSolution*, kBranches>& ik_b, const Usable& usable_a,
+                            const Usable& usable_b) {
   Separation s;
   s.configuration = k;
   Joints lo, hi;
@@ -551,18 +553,20 @@ std::string layer_words(const Layers& L, const Scenario& scenario) {
             " orientations every " + degrees(L.angle() / set.slerp_steps) + " deg";
   if (set.tilt_directions > 0)
     words += (words.empty() ? "the tool axis" : ", and at each the tool axis") + std::string(" tilted up to ") +
-             degrees(scenario.tilt_tolerance) + " deg, sampled upright and at " + degrees(0.5 * scenario.tilt_tolerance) +
-             " and " + degrees(scenario.tilt_tolerance) + " deg in " + std::to_string(set.tilt_directions) +
-             " directions (" + std::to_string(1 + 2 * set.tilt_directions) + " axes, neighbours joined)";
+             degrees(scenario.tilt_tolerance) + " deg, sampled upright and at " +
+             degrees(0.5 * scenario.tilt_tolerance) + " and " + degrees(scenario.tilt_tolerance) + " deg in " +
+             std::to_string(set.tilt_directions) + " directions (" + std::to_string(1 + 2 * set.tilt_directions) +
+             " axes, neighbours joined)";
   if (L.joint6_free())
-    words += ", the rotation about the tool axis free over a full turn (it turns joint 6 alone, which the search left free)";
+    words +=
+        ", the rotation about the tool axis free over a full turn (it turns joint 6 alone, which the search left free)";
   return words;
 }
 
 // Per end: each layer's usable branches, whether every layer has an end verdict, and the first.
 struct EndAcross {
   Usable usable{};
-  std::optional<EndFacts> facts;  // the first layer's, when no layer has a usable branch
+  std::optional<EndFacts> facts;                  // the first layer's, when no layer has a usable branch
   std::array<const IkSolution*, kBranches> ik{};  // per branch: the first layer's IK where it is usable
 };
 
@@ -699,8 +703,8 @@ RoadmapResult plan_orientation_layers(const Robot& robot, const Scenario& scenar
     r.clear = qa.no_obstacles() || c.clearance >= qa.delta();
     r.arm_clearance = std::min(c.clearance, c.left_out.value);
     set_path(searched.best->nodes);
-    const Corridor facts{r.branch,  qa.left_out_links(), r.clear, qa.delta(), r.clearance, c.left_out,
-                         measures_fitted_capsules(robot)};
+    const Corridor facts{
+        r.branch, qa.left_out_links(), r.clear, qa.delta(), r.clearance, c.left_out, measures_fitted_capsules(robot)};
     return answer(VerdictCode::solvable, describe(facts, qa) + " (with " + layers + ")");
   }
   if (searched.refused > 0) {
@@ -735,8 +739,8 @@ RoadmapResult plan_orientation_layers(const Robot& robot, const Scenario& scenar
     if (blocking[k] > 0) facts.blocking.push_back(static_cast<int>(k));
   facts.excluded = excluded(shared);
   const VerdictCode code = unsolvable_code(facts, shared);
-  return answer(code, "no path with " + layers + ", at the resolution of those orientations: " +
-                          describe(code, facts, qa));
+  return answer(code,
+                "no path with " + layers + ", at the resolution of those orientations: " + describe(code, facts, qa));
 }
 
 }  // namespace bezga::roadmap
