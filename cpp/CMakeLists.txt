@@ -26,6 +26,7 @@ set(BEZGA_CORE_SOURCES
   src/planning/roadmap/check.cpp src/planning/roadmap/ends.cpp src/planning/roadmap/repair.cpp
   src/planning/roadmap/diagnose.cpp src/planning/roadmap/verdict.cpp src/planning/roadmap/plan.cpp
   src/planning/roadmap/fit.cpp src/planning/roadmap/free_rotation.cpp
+  src/planning/roadmap/crossing.cpp
   src/trajectory/spline.cpp src/trajectory/trajectory.cpp)
 add_library(bezga_core ${BEZGA_CORE_SOURCES})
 add_library(bezga::core ALIAS bezga_core)

@@ -8,12 +8,13 @@ namespace bezga::py {
 namespace {
 
 pyb::dict roadmap(const Robot& robot, const Scenario& scenario, double resolution, double rate, int max_rounds,
-                  bool use_cache) {
+                  bool use_cache, bool cross_singularity) {
   RoadmapOptions options;
   options.resolution = resolution;
   options.rate = rate;
   options.max_rounds = max_rounds;
   options.use_cache = use_cache;
+  options.cross_singularity = cross_singularity;
   RoadmapResult r;
   {
     pyb::gil_scoped_release release;
@@ -68,7 +69,7 @@ pyb::dict build_roadmap_grid(const Robot& robot, const Eigen::Matrix3d& rotation
 
 void wrap_roadmap(pyb::module_& m) {
   m.def("roadmap", &roadmap, pyb::arg("robot"), pyb::arg("scenario"), pyb::arg("resolution"), pyb::arg("rate"),
-        pyb::arg("max_rounds"), pyb::arg("use_cache"));
+        pyb::arg("max_rounds"), pyb::arg("use_cache"), pyb::arg("cross_singularity") = true);
   m.attr("DEFAULT_ROADMAP_RESOLUTION") = kDefaultRoadmapResolution;
   m.def("default_roadmap_resolution", &default_roadmap_resolution, pyb::arg("robot"));
   m.def("build_roadmap_grid", &build_roadmap_grid, pyb::arg("robot"), pyb::arg("rotation"), pyb::arg("resolution"));

@@ -762,6 +762,7 @@ def roadmap(
     rate: typing.SupportsFloat | typing.SupportsIndex,
     max_rounds: typing.SupportsInt | typing.SupportsIndex,
     use_cache: bool,
+    cross_singularity: bool = True,
 ) -> dict[str, typing.Any]: ...
 def read_mesh_file(
     path: str, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0

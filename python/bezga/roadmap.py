@@ -91,12 +91,15 @@ def roadmap(
     rate: float = 20.0,
     max_rounds: int = 40,
     cache: bool = True,
+    cross_singularity: bool = True,
 ) -> Roadmap:
     """The roadmap's answer for ``scene`` (its start, goal, rpy, obstacles, safe distance, points).
 
     ``resolution`` (m) is the grid step, None for the default (``default_resolution(robot)``: 3 cm up to
     0.75 m of reach, scaled with the reach above it). ``rate`` (rad/m) is the largest joint
     move per metre an edge may make. The scene's orientation must be fixed (``goal_rpy`` None or rpy).
+    ``cross_singularity`` False leaves out the passages made straight through the wrist singularity
+    (docs/roadmap.md), which are tried only where every path found failed the check.
     """
     if not isinstance(robot, Robot):
         raise not_a_six_joint_robot(robot)
@@ -113,7 +116,9 @@ def roadmap(
     max_rounds = as_int(max_rounds, "max_rounds")
     if max_rounds < 1:
         raise ValueError(f"max_rounds must be at least 1, got {max_rounds}")
-    fields = _core.roadmap(robot._core, to_core_scenario(scene), h, rate, max_rounds, bool(cache))
+    if not isinstance(cross_singularity, bool):
+        raise ValueError(f"cross_singularity must be True or False, got {cross_singularity!r}")
+    fields = _core.roadmap(robot._core, to_core_scenario(scene), h, rate, max_rounds, bool(cache), cross_singularity)
     fields["warnings"] = tuple(fields["warnings"])
     return Roadmap(**fields)
 

@@ -102,6 +102,10 @@ struct RoadmapOptions {
   double rate = 20.0;     // rad per metre: the largest joint move per metre an edge may make
   int max_rounds = 40;    // search + check rounds before giving up
   bool use_cache = true;  // reuse the grid of an earlier query with the same robot, rotation and h
+  // Where every path the rounds found failed the check, try each one's passage near a wrist
+  // singularity as a straight line through the singular curve (docs/roadmap.md, "Through the
+  // wrist singularity") before answering unresolved. Off: unresolved as before.
+  bool cross_singularity = true;
 };
 
 // The obstacle-free grid of one robot at one rotation (see the top of this file), built lazily:

@@ -9,20 +9,23 @@
 namespace bezga::roadmap {
 
 Check Query::check(const std::vector<std::size_t>& nodes, Tier tier) {
-  Check out;
   Points polyline(static_cast<Eigen::Index>(nodes.size()), 3);
   for (std::size_t i = 0; i < nodes.size(); ++i) polyline.row(static_cast<Eigen::Index>(i)) = position(nodes[i]);
+  return check_polyline(polyline, branch(nodes[0]), angles_d(nodes[0])[kJoints - 1], tier);
+}
+
+Check Query::check_polyline(const Points& polyline, int b, double joint6, Tier tier, JointPath* walked) {
+  Check out;
   const int n = points_;
   const ArcLengthSamples samples = arc_length_samples(polyline, n);
   const Points& path = samples.points;
   out.length = samples.length;
   JointPath angles(n, kJoints);
-  const int b = branch(nodes[0]);
   if (joint6_free_) {
     ik_.q.resize(static_cast<std::size_t>(n) * 8 * kJoints);
     ik_.valid.resize(static_cast<std::size_t>(n) * 8);
     ik_.singular.resize(static_cast<std::size_t>(n) * 8);
-    const int at = walk_joint6_free(path, b, angles_d(nodes[0])[kJoints - 1], default_max_joint_step(n), angles);
+    const int at = walk_joint6_free(path, b, joint6, default_max_joint_step(n), angles);
     if (at >= 0) {
       out.broken_edge = samples.edge[static_cast<std::size_t>(at)];
       const std::size_t k0 = static_cast<std::size_t>(std::max(0, at - 1)) * 8, k1 = static_cast<std::size_t>(at) * 8;
@@ -31,6 +34,7 @@ Check Query::check(const std::vector<std::size_t>& nodes, Tier tier) {
       return out;
     }
     check_clearance(path, samples.edge, angles, tier, out);
+    if (walked) *walked = std::move(angles);
     return out;
   }
   const OrientationPath orientation(grid_.rotation());
@@ -52,6 +56,7 @@ Check Query::check(const std::vector<std::size_t>& nodes, Tier tier) {
     return out;
   }
   check_clearance(path, samples.edge, angles, tier, out);
+  if (walked) *walked = std::move(angles);
   return out;
 }
 

@@ -45,6 +45,13 @@ void set_path(const roadmap::Query& q, const std::vector<std::size_t>& nodes, Ro
   }
 }
 
+// The same for a path that holds its own polyline (a crossing of the wrist singularity).
+void set_path(const roadmap::Query& q, const roadmap::CheckedPath& path, RoadmapResult& r) {
+  if (path.polyline.rows() == 0) return set_path(q, path.nodes, r);
+  r.path = path.polyline;
+  r.joints = path.joints;
+}
+
 // solvable: the path that passed the check, into r, and what it keeps.
 roadmap::Verdict solvable(const Robot& robot, const roadmap::Query& q, const roadmap::CheckedPath& best,
                           RoadmapResult& r) {
@@ -54,14 +61,16 @@ roadmap::Verdict solvable(const Robot& robot, const roadmap::Query& q, const roa
   r.clearance = c.clearance;
   r.clear = q.no_obstacles() || c.clearance >= q.delta();
   r.arm_clearance = std::min(c.clearance, c.left_out.value);
-  set_path(q, best.nodes, r);
-  const roadmap::Corridor facts{r.branch,
-                                q.left_out_links(),
-                                r.clear,
-                                q.delta(),
-                                r.clearance,
-                                c.left_out,
-                                roadmap::measures_fitted_capsules(robot)};
+  set_path(q, best, r);
+  roadmap::Corridor facts{r.branch,
+                          q.left_out_links(),
+                          r.clear,
+                          q.delta(),
+                          r.clearance,
+                          c.left_out,
+                          roadmap::measures_fitted_capsules(robot),
+                          std::nullopt};
+  if (best.crossing >= 0) facts.crossing = best.polyline.row(best.crossing).transpose();
   return {VerdictCode::solvable, describe(facts, q)};
 }
 
@@ -133,6 +142,13 @@ RoadmapResult roadmap::plan_at_rotation(const Robot& robot, const Scenario& scen
     return answer(v.code, std::move(v.reason));
   }
   if (searched.refused > 0) {
+    // Before "unresolved": the refused paths' passages near a wrist singularity made straight through it.
+    const std::optional<roadmap::CheckedPath> crossed =
+        options.cross_singularity ? roadmap::cross_wrist_singularity(q, searched) : std::nullopt;
+    if (crossed) {
+      roadmap::Verdict v = solvable(robot, q, *crossed, r);
+      return answer(v.code, std::move(v.reason));
+    }
     roadmap::Verdict v = unresolved(q, searched, h, r);
     return answer(v.code, std::move(v.reason));
   }

@@ -139,7 +139,13 @@ class Query {
   // The executable check of a node path (roadmap.hpp, "The search"); with joint 6 free, the walk
   // of check_joint6_free instead of walk_branch.
   Check check(const std::vector<std::size_t>& nodes, Tier tier);
+  // The same check of any polyline (k x 3, A ... B) walked from branch b (joint 6 held at joint6
+  // when it is free); walked: the angles at the resampled points (points x 6) when it passes.
+  Check check_polyline(const Points& polyline, int b, double joint6, Tier tier, JointPath* walked = nullptr);
   bool joint6_free() const { return joint6_free_; }
+  const Robot& robot() const { return robot_; }
+  const Eigen::Matrix3d& rotation() const { return grid_.rotation(); }
+  double resolution() const { return grid_.resolution(); }
 
   const std::vector<Box>& boxes() const { return boxes_; }
   // Boxes, then the cell's shapes (obstacle index boxes().size() + i: shape i); nullptr: none.

@@ -37,6 +37,7 @@ std::optional<CheckedPath> rounds_on(Query& q, int k, Tier tier, const RoadmapOp
     }
     ++failed, ++out.refused;
     out.last_refused = CheckedPath{f.nodes, c, k};
+    out.refused_paths.emplace_back(tier, out.last_refused);
     const double allowed = default_max_joint_step(points) * (points - 1) / std::max(c.length, 1e-9);
     if (c.step_break && rate > 0.9 * allowed) {
       rate = 0.9 * allowed;  // the path is too long for its joint rate: ask for gentler edges

@@ -44,9 +44,18 @@ std::vector<ExcludedConfiguration> excluded_configurations(const Robot& robot, c
 // --- repair.cpp ---
 // A path the search found, and what the check said of it.
 struct CheckedPath {
+  CheckedPath() = default;
+  CheckedPath(std::vector<std::size_t> nodes_, const Check& check_, int configuration_)
+      : nodes(std::move(nodes_)), check(check_), configuration(configuration_) {}
   std::vector<std::size_t> nodes;
   Check check;
   int configuration = -1;
+  // A path made straight through the wrist singularity (crossing.cpp) has vertices off the grid:
+  // then these hold it (k x 3, A ... B) and its joints (k x 6), and `crossing` is the vertex that
+  // lies on the singular curve; empty for a path of grid nodes.
+  Points polyline;
+  JointPath joints;
+  int crossing = -1;
 };
 // A configuration's first search at one tier (nothing banned, the options' rate) when it did not
 // reach B, with every node it closed and refused: diagnose reads it instead of searching again.
@@ -63,6 +72,8 @@ struct Searched {
   int rounds = 0;          // search + check rounds
   long long expanded = 0;  // nodes the searches expanded
   std::vector<Unreached> unreached;
+  // Every refused path, with the tier it was found at, in the order the rounds found them.
+  std::vector<std::pair<Tier, CheckedPath>> refused_paths;
   // Configuration k's first search at this tier, when it did not reach B; nullptr otherwise.
   const Found* unreached_at(int k, Tier tier) const;
 };
@@ -71,6 +82,13 @@ struct Searched {
 Searched search_corridors(Query& q, const std::vector<int>& shared, const RoadmapOptions& options, int points);
 // Why the check refused a path.
 Refusal refusal(const Check& check);
+
+// --- crossing.cpp ---
+// The rounds found paths but none passed (the answer would be unresolved): each refused path
+// whose break lies near a wrist singularity gets its passage replaced by a straight line through
+// the singular curve (docs/roadmap.md, "Through the wrist singularity"), judged by the same check.
+// The first that passes, at the first tier with one; nullopt when none does.
+std::optional<CheckedPath> cross_wrist_singularity(Query& q, const Searched& searched);
 
 // --- diagnose.cpp ---
 // Why no path exists, from searches without the obstacles and with them (rate: the edges' rad

@@ -216,7 +216,10 @@ std::string describe(VerdictCode code, const Unsolvable& f, const ObstacleNames&
 // pinned, and apart from them the pinned links a joint moves (said to be left out, with how
 // close they come), so the claim never contradicts the warnings or an analysis of the whole arm.
 std::string describe(const Corridor& f, const ObstacleNames& obstacles) {
-  const std::string on = "a path on branch " + std::string(kBranchNames[f.branch]);
+  std::string on = "a path on branch " + std::string(kBranchNames[f.branch]);
+  if (f.crossing)
+    on += " (through the wrist singularity on a straight line at (" + mm(f.crossing->x()) + ", " +
+          mm(f.crossing->y()) + ", " + mm(f.crossing->z()) + ") m)";
   if (obstacles.boxes.empty() && !obstacles.cell) return on + " joins A and B (no boxes)";
   const std::vector<int>& links = f.left_out_links;
   std::string measured = "the tool and the moving links";

@@ -105,6 +105,8 @@ struct Corridor {
   double delta = 0, clearance = 0;  // m
   Clearance left_out;               // the left-out links at their closest along the path
   bool fitted = false;              // the links are their fitted capsules (measures_fitted_capsules)
+  // Where the path passes the wrist singularity on a straight line through it (crossing.cpp).
+  std::optional<Eigen::Vector3d> crossing;
 };
 
 // Why the last path the search found failed the executable check.
