@@ -17,9 +17,13 @@ inline double on_upper_side(const Robot& robot, int j, double angle) {
   return angle;
 }
 
-// Whether joint j's limits span a full turn: its angles then compare modulo 2 pi.
+// Whether joint j's limits span a full turn: its angles then compare modulo 2 pi. Limits that
+// exceed a turn by less than kFullTurnExcess (a URDF's +-3.1416 for +-pi) do not: such a joint
+// cannot pass its +-pi seam (a hair beyond it leaves the limits, and the executable check's walk
+// refuses the 2 pi step), so an edge across the seam would only be refused path after path.
+constexpr double kFullTurnExcess = 1e-3;  // rad
 inline bool full_turn(const Robot& robot, int j) {
-  return robot.limits().upper[j] - robot.limits().lower[j] >= kTwoPi + kLimitTolerance;
+  return robot.limits().upper[j] - robot.limits().lower[j] >= kTwoPi + kFullTurnExcess;
 }
 
 }  // namespace bezga::roadmap
