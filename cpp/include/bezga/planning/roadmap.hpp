@@ -17,7 +17,7 @@
 // and (p', b') for p' among p's 26 neighbours and b' in {b, b ^ 1} when every joint moves by at
 // most rate * |p' - p| (the continuity rule of docs/executable.md on a grid: a +-2 pi wrap,
 // a wrist flip or a branch change are jumps of pi or more over a few centimetres, far above the
-// rate; joints whose limits span a full turn compare angles modulo 2 pi). A and B are extra
+// rate; joints whose limits span a full turn by at least 1e-3 rad more compare angles modulo 2 pi). A and B are extra
 // nodes joined (by the same test, with their exact IK) to the grid points of the 4 x 4 x 4
 // block around them.
 //
