@@ -25,8 +25,8 @@ TEST(RoadmapSeam, QueryBehindTheIrb2400IsPlannedOnOneSideOfJointOnesSeam) {
   s.goal = Eigen::Vector3d(-0.39708372503243483, 0.349330092249714, 0.06703441616216982);
   s.rpy = Eigen::Vector3d(kPi, 0, 0);
   s.safe_distance = 0.01;
-  s.obstacles = {Box::from_limits(-0.8520089222322028, -0.124410247888708, 0.15145352695457898,
-                                  -0.7487796059552644, -0.02118093161176962, 0.25468284323151735)};
+  s.obstacles = {Box::from_limits(-0.8520089222322028, -0.124410247888708, 0.15145352695457898, -0.7487796059552644,
+                                  -0.02118093161176962, 0.25468284323151735)};
   const RoadmapResult r = plan_roadmap(robot, s);
   ASSERT_EQ(r.code, VerdictCode::solvable) << r.reason;
   const Points path = testing_support::resample(r.path, s.points);

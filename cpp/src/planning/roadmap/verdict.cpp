@@ -218,8 +218,8 @@ std::string describe(VerdictCode code, const Unsolvable& f, const ObstacleNames&
 std::string describe(const Corridor& f, const ObstacleNames& obstacles) {
   std::string on = "a path on branch " + std::string(kBranchNames[f.branch]);
   if (f.crossing)
-    on += " (through the wrist singularity on a straight line at (" + mm(f.crossing->x()) + ", " +
-          mm(f.crossing->y()) + ", " + mm(f.crossing->z()) + ") m)";
+    on += " (through the wrist singularity on a straight line at (" + mm(f.crossing->x()) + ", " + mm(f.crossing->y()) +
+          ", " + mm(f.crossing->z()) + ") m)";
   if (obstacles.boxes.empty() && !obstacles.cell) return on + " joins A and B (no boxes)";
   const std::vector<int>& links = f.left_out_links;
   std::string measured = "the tool and the moving links";
