@@ -129,10 +129,11 @@ def test_a_query_without_boxes_is_never_called_cut_by_obstacles(limited):
 
 
 def test_an_unproved_query_is_unresolved_and_the_planner_never_calls_it_infeasible(limited):
-    # Query 28 of bench/compare/queries-paper-limited-down.json: tool horizontal, no boxes. Every
-    # path the roadmap's search finds steps too fast past the wrist singularity, and its repairs
-    # close the corridor before one passes: nothing is proved, so it must not say "infeasible".
-    scene = bezga.Scenario(start=(0.461, 0.311, 0.72), goal=(0.672, -0.071, 0.15), rpy=(0.0, np.pi / 2, 0.0))
+    # Query 53 of bench/compare/queries-paper-limited-down.json: tool horizontal, no boxes. Every
+    # path the roadmap's search finds steps too fast past the wrist singularity, its repairs close
+    # the corridor before one passes, and no passage made straight through the singularity passes
+    # either: nothing is proved, so it must not say "infeasible".
+    scene = bezga.Scenario(start=(0.1, 0.293, 0.821), goal=(0.365, -0.584, 0.405), rpy=(0.0, np.pi / 2, 0.0))
     answer = bezga.roadmap(limited, scene)
     assert not answer.solvable and answer.code == "unresolved"
     assert "nothing is proved either way" in answer.reason and "joint step" in answer.reason

@@ -26,6 +26,7 @@ def test_sideways_query_is_planned_through_the_wrist_singularity(limited):
     assert answer.code == "solvable" and answer.solvable, answer.reason
     assert "through the wrist singularity" in answer.reason
     assert answer.joints.shape == (len(answer.path), 6)
+    np.testing.assert_allclose(limited.fk(answer.joints)[:, :3, 3], answer.path, atol=1e-6)  # off-grid vertices too
     report = bezga.analyse_path(limited, arc_length_resampled(answer.path, scene.points), rpy=SIDEWAYS)
     assert report.executable
     assert report.wrist_margin < 1e-3  # it does pass the singularity
