@@ -129,14 +129,21 @@ def test_a_query_without_boxes_is_never_called_cut_by_obstacles(limited):
 
 
 def test_an_unproved_query_is_unresolved_and_the_planner_never_calls_it_infeasible(limited):
-    # Query 53 of bench/compare/queries-paper-limited-down.json: tool horizontal, no boxes. Every
-    # path the roadmap's search finds steps too fast past the wrist singularity, its repairs close
-    # the corridor before one passes, and no passage made straight through the singularity passes
-    # either: nothing is proved, so it must not say "infeasible".
-    scene = bezga.Scenario(start=(0.1, 0.293, 0.821), goal=(0.365, -0.584, 0.405), rpy=(0.0, np.pi / 2, 0.0))
+    # Query 80 of bench/compare/queries-paper-limited.json: two boxes. Every path the roadmap's
+    # search finds touches a box between nodes or steps too fast next to the wrist singularity,
+    # and no passage made straight through the singularity passes either: nothing is proved, so
+    # it must not say "infeasible".
+    scene = bezga.Scenario(
+        start=(0.322, -0.116, 0.127),
+        goal=(0.139, 0.13, 0.189),
+        obstacles=[
+            bezga.Box((0.272, 0.02, 0.05), (0.402, 0.126, 0.234)),
+            bezga.Box((0.174, 0.037, 0.264), (0.359, 0.14, 0.399)),
+        ],
+    )
     answer = bezga.roadmap(limited, scene)
     assert not answer.solvable and answer.code == "unresolved"
-    assert "nothing is proved either way" in answer.reason and "joint step" in answer.reason
+    assert "nothing is proved either way" in answer.reason
     assert answer.path.shape[0] >= 2 and np.array_equal(answer.path[0], scene.start)  # the last refused path
     assert answer.joints.shape == (answer.path.shape[0], 6)
     np.testing.assert_allclose(

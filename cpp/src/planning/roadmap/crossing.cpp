@@ -12,7 +12,9 @@
 // singular curve, to a vertex after it, and the whole polyline is judged by the unchanged check.
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "planning/roadmap/steps.hpp"
 
@@ -102,9 +104,15 @@ JointPath vertex_joints(const Query& q, const Points& polyline, const Vector6d& 
 
 // Below this |sin theta5| near a break the passage counts as one through the wrist singularity.
 constexpr double kNearSingular = 0.3;
-// Vertices tried on either side of the broken edge, and the checks one query may spend.
-constexpr int kWindow = 4;
-constexpr int kMaxChecks = 2000;
+// Two passes over the refused paths, the second wider: the vertices tried on either side of the
+// broken edge, the distances (in grid steps) the line runs on past the point on the curve, and
+// the checks the pass may spend.
+struct Pass {
+  int window;
+  std::vector<double> beyond;
+  int max_checks;
+};
+const std::array<Pass, 2> kPasses{Pass{4, {1.0, 2.0}, 2000}, Pass{6, {1.0, 2.0, 3.0, 0.5}, 6000}};
 
 // The polyline of `nodes` with vertices i+1 .. j-1 replaced by `middle`.
 Points spliced(const Query& q, const std::vector<std::size_t>& nodes, int i, int j,
@@ -120,7 +128,7 @@ Points spliced(const Query& q, const std::vector<std::size_t>& nodes, int i, int
 }
 
 // Crossings of one refused path, tried in a fixed order until one passes the check.
-std::optional<CheckedPath> cross_one(Query& q, const CheckedPath& refused, Tier tier, int& checks) {
+std::optional<CheckedPath> cross_one(Query& q, const CheckedPath& refused, Tier tier, const Pass& pass, int& checks) {
   const std::vector<std::size_t>& nodes = refused.nodes;
   const int m = static_cast<int>(nodes.size());
   const int e = refused.check.broken_edge;
@@ -155,8 +163,8 @@ std::optional<CheckedPath> cross_one(Query& q, const CheckedPath& refused, Tier 
 
   const int b0 = q.branch(nodes[0]);
   const double joint6 = q.angles_d(nodes[0])[kJoints - 1];
-  for (int di = 0; di <= kWindow; ++di)
-    for (int dj = 0; dj <= kWindow; ++dj) {
+  for (int di = 0; di <= pass.window; ++di)
+    for (int dj = 0; dj <= pass.window; ++dj) {
       const int i = e - di, j = e + 1 + dj;
       if (i < 0 || j >= m) continue;
       const Eigen::Vector3d xi = q.position(nodes[static_cast<std::size_t>(i)]);
@@ -167,19 +175,19 @@ std::optional<CheckedPath> cross_one(Query& q, const CheckedPath& refused, Tier 
       const Eigen::Vector3d in = s - xi, out = xj - s;
       if (in.norm() > 1e-9 && transverse(in.normalized())) {
         const Eigen::Vector3d v = in.normalized();
-        for (double t : {1.0, 2.0}) middles.push_back({s, s + t * h * v});
+        for (double t : pass.beyond) middles.push_back({s, s + t * h * v});
       }
       if (out.norm() > 1e-9 && transverse(out.normalized())) {
         const Eigen::Vector3d v = out.normalized();
-        for (double t : {1.0, 2.0}) middles.push_back({s - t * h * v, s});
+        for (double t : pass.beyond) middles.push_back({s - t * h * v, s});
       }
       const Eigen::Vector3d chord = xj - xi;
       if (chord.norm() > 1e-9 && transverse(chord.normalized())) {
         const Eigen::Vector3d v = chord.normalized();
-        for (double t : {1.0, 2.0}) middles.push_back({s - t * h * v, s, s + t * h * v});
+        for (double t : pass.beyond) middles.push_back({s - t * h * v, s, s + t * h * v});
       }
       for (const std::vector<Eigen::Vector3d>& middle : middles) {
-        if (checks >= kMaxChecks) return std::nullopt;
+        if (checks >= pass.max_checks) return std::nullopt;
         ++checks;
         Points polyline = spliced(q, nodes, i, j, middle);
         const int crossing = i + 1 + static_cast<int>(std::find(middle.begin(), middle.end(), s) - middle.begin());
@@ -199,13 +207,15 @@ std::optional<CheckedPath> cross_one(Query& q, const CheckedPath& refused, Tier 
 
 std::optional<CheckedPath> cross_wrist_singularity(Query& q, const Searched& searched) {
   if (q.joint6_free()) return std::nullopt;  // joint 6 held: the wrist's free angle is not this one
-  int checks = 0;
-  for (Tier tier : {Tier::safe_distance, Tier::touch_free})
-    for (const auto& [at, refused] : searched.refused_paths) {
-      if (at != tier) continue;
-      std::optional<CheckedPath> found = cross_one(q, refused, tier, checks);
-      if (found) return found;
-    }
+  for (const Pass& pass : kPasses) {
+    int checks = 0;
+    for (Tier tier : {Tier::safe_distance, Tier::touch_free})
+      for (const auto& [at, refused] : searched.refused_paths) {
+        if (at != tier) continue;
+        std::optional<CheckedPath> found = cross_one(q, refused, tier, pass, checks);
+        if (found) return found;
+      }
+  }
   return std::nullopt;
 }
 
