@@ -16,12 +16,12 @@ set(BEZGA_CORE_SOURCES
   src/collision/obstacles.cpp src/collision/capsules.cpp src/collision/mesh_distance.cpp
   src/collision/shapes.cpp src/collision/cell.cpp src/collision/point_cloud_file.cpp src/collision/point_tree.cpp
   src/collision/path_clearance.cpp src/collision/motion_bound.cpp src/collision/capsule_mesh_distance.cpp
-  src/collision/mesh_mesh_distance.cpp
+  src/collision/mesh_mesh_distance.cpp src/collision/sphere_cover.cpp
   src/analysis/executable.cpp src/analysis/route.cpp src/analysis/between_samples.cpp
   src/planning/scenario.cpp src/planning/status.cpp src/planning/plan_size.cpp
   src/planning/ga.cpp src/planning/eval_pool.cpp
   src/planning/objective.cpp src/planning/objective_paper.cpp src/planning/objective_executable.cpp
-  src/planning/planner.cpp src/planning/freedom_genes.cpp
+  src/planning/planner.cpp src/planning/freedom_genes.cpp src/planning/redundant_plan.cpp
   src/planning/roadmap/grid.cpp src/planning/roadmap/pinned.cpp src/planning/roadmap/search.cpp
   src/planning/roadmap/check.cpp src/planning/roadmap/ends.cpp src/planning/roadmap/repair.cpp
   src/planning/roadmap/diagnose.cpp src/planning/roadmap/verdict.cpp src/planning/roadmap/plan.cpp

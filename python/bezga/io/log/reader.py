@@ -102,7 +102,14 @@ def bundle_of(path: Path, records: Records) -> LogBundle:
         scenario_table["obstacles"] = _obstacles(boxes, records)
         scenario = Scenario(**scenario_table)
         ga = GAConfig(**config["ga"])
-        robot = _logged_robot(config["robot"])
+        seven = config.get("extra", {}).get("seven_joint") if isinstance(config.get("extra"), dict) else None
+        # A seven-joint run logs its six-joint sub-arm's plan: the sub-arm is rebuilt from the seven-joint
+        # arm's table (extra.seven_joint.arm), as it cannot be from its own.
+        robot = (
+            _logged_sub_arm(seven["arm"])
+            if isinstance(seven, dict) and "arm" in seven
+            else _logged_robot(config["robot"])
+        )
     message = records.decode("/result", -1, result_max_bytes(scenario, ga))  # bounded by the settings just read
     with _malformed(path):
         # Older logs lack the later fields (segments, the status's figures): their defaults; a
@@ -151,6 +158,15 @@ def _malformed(path: Path) -> Iterator[None]:
         yield
     except _DAMAGE as exc:
         raise ValueError(f"{path}: malformed bezga log: {type(exc).__name__}: {printable(exc)[:300]}") from None
+
+
+def _logged_sub_arm(table) -> Robot:
+    """The six-joint sub-arm of the seven-joint arm a log's ``extra.seven_joint.arm`` table describes."""
+    from ...redundant_robot import _redundant_from_table
+
+    if not isinstance(table, dict):
+        raise ValueError(f"extra.seven_joint.arm: must be a table, got {type(table).__name__}")
+    return _redundant_from_table(table).sub_arm()
 
 
 def _logged_robot(table) -> Robot:
@@ -244,7 +260,14 @@ def _check_trajectory(tr) -> None:
     if t.ndim != 1 or len(t) < 1:
         raise ValueError(f"t has shape {t.shape}, expected (samples,) with at least one sample")
     n = len(t)
-    for name, shape in (("q", (n, 6)), ("qd", (n, 6)), ("qdd", (n, 6)), ("tool_speed", (n,)), ("s", (n,))):
+    joints = tr.q.shape[1] if tr.q.ndim == 2 and tr.q.shape[1] == 7 else 6  # 7: a seven-joint arm's
+    for name, shape in (
+        ("q", (n, joints)),
+        ("qd", (n, joints)),
+        ("qdd", (n, joints)),
+        ("tool_speed", (n,)),
+        ("s", (n,)),
+    ):
         if getattr(tr, name).shape != shape:
             raise ValueError(f"{name} has shape {getattr(tr, name).shape}, expected {shape} (for {n} samples of t)")
     for name in TRAJECTORY_ARRAYS:
@@ -258,7 +281,7 @@ def _check_trajectory(tr) -> None:
         raise ValueError(f"rate must be a positive number (Hz), got {tr.rate!r}")
     for name in ("max_velocity", "max_acceleration"):
         limits = getattr(tr, name)
-        if limits.shape != (6,) or not (limits > 0).all():
-            raise ValueError(f"{name} must be six positive numbers, got {limits.tolist()}")
+        if limits.shape != (joints,) or not (limits > 0).all():
+            raise ValueError(f"{name} must be {joints} positive numbers (one per joint), got {limits.tolist()}")
     if not tr.max_tool_speed > 0:
         raise ValueError(f"max_tool_speed must be positive (or Infinity), got {tr.max_tool_speed!r}")
