@@ -94,6 +94,7 @@ def roadmap(
     rate: float = 20.0,
     max_rounds: int = 40,
     cache: bool = True,
+    cross_singularity: bool = True,
 ) -> Roadmap:
     """The roadmap's answer for ``scene`` (its start, goal, rpy, obstacles, safe distance, points).
 
@@ -101,7 +102,9 @@ def roadmap(
     0.75 m of reach, scaled with the reach above it). ``rate`` (rad/m) is the largest joint
     move per metre an edge may make. A ``goal_rpy`` other than rpy is searched over the orientation
     layers from R(rpy) to R(goal_rpy) (docs/roadmap.md, "A changing orientation"); not with
-    ``free_axis_rotation`` at the same time.
+    ``free_axis_rotation`` at the same time. ``cross_singularity`` False leaves out the passages made
+    straight through the wrist singularity (docs/roadmap.md), which are tried only where every path
+    found failed the check.
     """
     if not isinstance(robot, Robot):
         raise not_a_six_joint_robot(robot)
@@ -118,7 +121,9 @@ def roadmap(
     max_rounds = as_int(max_rounds, "max_rounds")
     if max_rounds < 1:
         raise ValueError(f"max_rounds must be at least 1, got {max_rounds}")
-    fields = _core.roadmap(robot._core, to_core_scenario(scene), h, rate, max_rounds, bool(cache))
+    if not isinstance(cross_singularity, bool):
+        raise ValueError(f"cross_singularity must be True or False, got {cross_singularity!r}")
+    fields = _core.roadmap(robot._core, to_core_scenario(scene), h, rate, max_rounds, bool(cache), cross_singularity)
     fields["warnings"] = tuple(fields["warnings"])
     return Roadmap(**fields)
 

@@ -17,7 +17,7 @@
 // and (p', b') for p' among p's 26 neighbours and b' in {b, b ^ 1} when every joint moves by at
 // most rate * |p' - p| (the continuity rule of docs/executable.md on a grid: a +-2 pi wrap,
 // a wrist flip or a branch change are jumps of pi or more over a few centimetres, far above the
-// rate; joints whose limits span a full turn compare angles modulo 2 pi). A and B are extra
+// rate; joints whose limits span a full turn by at least 1e-3 rad more compare angles modulo 2 pi). A and B are extra
 // nodes joined (by the same test, with their exact IK) to the grid points of the 4 x 4 x 4
 // block around them.
 //
@@ -102,6 +102,10 @@ struct RoadmapOptions {
   double rate = 20.0;     // rad per metre: the largest joint move per metre an edge may make
   int max_rounds = 40;    // search + check rounds before giving up
   bool use_cache = true;  // reuse the grid of an earlier query with the same robot, rotation and h
+  // Where every path the rounds found failed the check, try each one's passage near a wrist
+  // singularity as a straight line through the singular curve (docs/roadmap.md, "Through the
+  // wrist singularity") before answering unresolved. Off: unresolved as before.
+  bool cross_singularity = true;
 };
 
 // The obstacle-free grid of one robot at one rotation (see the top of this file), built lazily:
