@@ -2,7 +2,6 @@
 bench_capsule_fit.py) on a few queries or configurations: each runs to the end and prints the
 table bench/RESULTS.md records, with the rows and values it promises."""
 
-import math
 import re
 import subprocess
 import sys
@@ -42,7 +41,9 @@ def test_bench_cell_one_small_query():
     assert float(boxes[2]) > 0 and boxes[3] == "1.00"
     build, median, ratio = float(cell[1]), float(cell[2]), float(cell[3])
     assert build > 0 and median > 0
-    assert math.isclose(ratio, median / float(boxes[2]), rel_tol=0.01, abs_tol=0.01)
+    # The medians are printed to 0.1 ms and the ratio, taken from the unrounded medians, to 0.01.
+    box_median = float(boxes[2])
+    assert (median - 0.05) / (box_median + 0.05) - 0.005 <= ratio <= (median + 0.05) / (box_median - 0.05) + 0.005
     assert float(boxes[4]) > 0 and float(cell[4]) > 0  # the wall times
     # the final check's clearance search per sample, timed both ways, and its exact queries
     assert float(boxes[5]) >= 0 and float(cell[5]) > 0 and float(cell[6]) > 0
