@@ -66,6 +66,16 @@ def test_the_example_runs_and_says_one_status_everywhere(panda_run):
     assert {f.name for f in run.figures} == {"fitness.png", "paths.png", "joint-angles.png"}
 
 
+def test_a_seven_joint_log_animates_its_arm(panda_run, tmp_path):
+    from bezga.viz.animate import animate_log, frame_count
+
+    _, run = panda_run
+    log = run.out / "logs" / "order3.mcap"
+    path, frames = animate_log(log, tmp_path / "panda.gif", fps=5)
+    assert path.is_file() and path.stat().st_size > 0
+    assert frames == frame_count(read_trajectory(log).duration, 5)
+
+
 def test_a_not_executable_seven_joint_run_writes_no_trajectory(tmp_path):
     table = {
         "orders": [2],

@@ -61,7 +61,7 @@ def seven_run_lines(label: str, result: RedundantPlanResult, trajectory=None, fi
     profile, the trajectory it wrote or why none, then each warning."""
     q7 = result.redundancy
     profile = (
-        f"joint 7 from {q7[0]:.4f} to {q7[-1]:.4f} rad within [{q7.min():.4f}, {q7.max():.4f}], "
+        f"joint 7 from {q7[0]:.4f} to {q7[-1]:.4f} rad, within [{q7.min():.4f}, {q7.max():.4f}], "
         f"largest step {result.largest_redundancy_step:.4g} rad"
         if len(q7) and np.all(np.isfinite(q7))
         else "no joint-7 profile"

@@ -30,7 +30,7 @@ MAX_FRAMES = 2000
 MIN_FPS, MAX_FPS = 0.01, 100.0
 """The frame rates a video may have: a GIF counts each frame's delay in hundredths of a second, so
 100 fps is its finest step, and 0.01 fps (100 s a frame) stays far inside its 655.35 s at most."""
-_JOINT_COLOURS = ("#1e88e5", "#fb8c00", "#43a047", "#8e24aa", "#6d4c41", "#00897b")
+_JOINT_COLOURS = ("#1e88e5", "#fb8c00", "#43a047", "#8e24aa", "#6d4c41", "#00897b", "#e53935")
 _ARM_COLOUR = "#f2bf33"
 MAX_LINK_TRIANGLES = 600
 """A link's mesh (with the tool's on link 6) of more triangles is drawn decimated to this many, redrawn
@@ -169,13 +169,19 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     robot, scenario = bundle.robot, bundle.scenario
     times = np.minimum(np.arange(frames_total) / fps, trajectory.duration)
     index = np.searchsorted(trajectory.t, times - 1e-12).clip(0, len(trajectory.t) - 1)
-    q = trajectory.q[index]
+    joints = trajectory.q
+    if joints.shape[1] == 7:
+        # A seven-joint log's robot is its six-joint sub-arm (read_log_bundle): joints 1-6 place every
+        # link, and joint 7 turns the flange about its own axis only (the sub-arm's FK times that turn
+        # is the seven-joint FK), so the sub-arm draws the arm and its tool point.
+        joints = joints[:, :6]
+    q = joints[index]
     frames = robot.frames(q)  # (F, 7, 4, 4)
     capsules = arm_capsules(robot, q)
     faces = link_faces(robot)  # the links with their own mesh are drawn as it, not as capsules
     own_mesh = [f is not None for f in faces]
     chain = _chain(frames, robot.d)  # (F, 13, 3)
-    tool_path = robot.fk(trajectory.q)[:, :3, 3]
+    tool_path = robot.fk(joints)[:, :3, 3]
 
     # A fixed layout: constrained layout would be solved again for every frame.
     fig = Figure(figsize=(6.4, 6.6))
@@ -214,7 +220,7 @@ def animate_log(log, out, *, fps: float = DEFAULT_FPS, dpi: int = 80) -> tuple[P
     title = ax.set_title("")
     if trajectory.unsafe:  # made with unsafe_ok=True: the video must not pass for an executable motion
         fig.text(0.5, 0.995, _unsafe_note(trajectory), ha="center", va="top", fontsize=7, color="#e53935")
-    for j in range(6):
+    for j in range(trajectory.q.shape[1]):  # six joints, or seven
         strip.plot(trajectory.t, np.degrees(trajectory.q[:, j]), color=_JOINT_COLOURS[j], lw=1.2, label=f"θ{j + 1}")
     cursor = strip.axvline(0.0, color="black", lw=1.0)
     strip.set_xlim(0, max(trajectory.duration, 1e-9))
