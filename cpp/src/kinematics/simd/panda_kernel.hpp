@@ -76,22 +76,7 @@ struct PandaKernel {
   }
 
   static void solve(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& out) {
-    bool reversed = false;
-    for (const JointRange& joint : s.joint) reversed = reversed || joint.sign < 0;
-    if (s.short_forms)
-      solve_with<true>(s, reversed, rp, cx, cy, cz, out);
-    else
-      solve_with<false>(s, reversed, rp, cx, cy, cz, out);
-  }
-  template <bool kShort>
-  static void solve_with(const ValiditySetup& s, bool reversed, const B (&rp)[3][3], const B& cx, const B& cy,
-                         const B& cz, Out& out) {
-    if (s.has_reference)
-      reversed ? solve_as<true, true, kShort>(s, rp, cx, cy, cz, out)
-               : solve_as<true, false, kShort>(s, rp, cx, cy, cz, out);
-    else
-      reversed ? solve_as<false, true, kShort>(s, rp, cx, cy, cz, out)
-               : solve_as<false, false, kShort>(s, rp, cx, cy, cz, out);
+    solve_dispatched<PandaKernel>(s, rp, cx, cy, cz, out);
   }
 
   // rp: R' = R_C Rx(alpha_6)^T per lane (R_C the sub-arm's canonical frame 6); (cx, cy, cz) the

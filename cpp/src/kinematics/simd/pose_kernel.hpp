@@ -40,6 +40,27 @@ namespace bezga::simd {
 
 constexpr double kRotationToleranceKernel = 1e-6;  // robot.hpp kRotationTolerance
 
+// A kernel's solve for one block of lanes: its solve_as<kReference, kReversed, kShort> with the
+// three choices (a reference, reversed joints, the short forms) made once per block, the same for
+// every kernel (this one, three_parallel_kernel.hpp, arm_angle_kernel.hpp, panda_kernel.hpp).
+template <class Kernel, bool kReference, bool kShort, class B, class Out>
+void solve_reversed_or_not(const ValiditySetup& s, bool reversed, const B (&rp)[3][3], const B& cx, const B& cy,
+                           const B& cz, Out& out) {
+  reversed ? Kernel::template solve_as<kReference, true, kShort>(s, rp, cx, cy, cz, out)
+           : Kernel::template solve_as<kReference, false, kShort>(s, rp, cx, cy, cz, out);
+}
+template <class Kernel, class B, class Out>
+void solve_dispatched(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& out) {
+  bool reversed = false;
+  for (const JointRange& joint : s.joint) reversed = reversed || joint.sign < 0;
+  if (s.has_reference)
+    s.short_forms ? solve_reversed_or_not<Kernel, true, true>(s, reversed, rp, cx, cy, cz, out)
+                  : solve_reversed_or_not<Kernel, true, false>(s, reversed, rp, cx, cy, cz, out);
+  else
+    s.short_forms ? solve_reversed_or_not<Kernel, false, true>(s, reversed, rp, cx, cy, cz, out)
+                  : solve_reversed_or_not<Kernel, false, false>(s, reversed, rp, cx, cy, cz, out);
+}
+
 namespace {
 
 template <class Arch>
@@ -195,22 +216,7 @@ struct PoseKernel {
   }
 
   static void solve(const ValiditySetup& s, const B (&rp)[3][3], const B& cx, const B& cy, const B& cz, Out& out) {
-    bool reversed = false;
-    for (const JointRange& joint : s.joint) reversed = reversed || joint.sign < 0;
-    if (s.short_forms)
-      solve_with<true>(s, reversed, rp, cx, cy, cz, out);
-    else
-      solve_with<false>(s, reversed, rp, cx, cy, cz, out);
-  }
-  template <bool kShort>
-  static void solve_with(const ValiditySetup& s, bool reversed, const B (&rp)[3][3], const B& cx, const B& cy,
-                         const B& cz, Out& out) {
-    if (s.has_reference)
-      reversed ? solve_as<true, true, kShort>(s, rp, cx, cy, cz, out)
-               : solve_as<true, false, kShort>(s, rp, cx, cy, cz, out);
-    else
-      reversed ? solve_as<false, true, kShort>(s, rp, cx, cy, cz, out)
-               : solve_as<false, false, kShort>(s, rp, cx, cy, cz, out);
+    solve_dispatched<PoseKernel>(s, rp, cx, cy, cz, out);
   }
 
   // With or without a reference, with or without reversed joints, short forms or not: decided
