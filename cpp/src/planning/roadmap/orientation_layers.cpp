@@ -703,8 +703,10 @@ RoadmapResult plan_orientation_layers(const Robot& robot, const Scenario& scenar
     r.clear = qa.no_obstacles() || c.clearance >= qa.delta();
     r.arm_clearance = std::min(c.clearance, c.left_out.value);
     set_path(searched.best->nodes);
+    // No crossing of the wrist singularity by a line (crossing.cpp): the layers' paths are lattice paths.
     const Corridor facts{
-        r.branch, qa.left_out_links(), r.clear, qa.delta(), r.clearance, c.left_out, measures_fitted_capsules(robot)};
+        r.branch,    qa.left_out_links(), r.clear, qa.delta(), r.clearance, c.left_out, measures_fitted_capsules(robot),
+        std::nullopt};
     return answer(VerdictCode::solvable, describe(facts, qa) + " (with " + layers + ")");
   }
   if (searched.refused > 0) {
