@@ -85,6 +85,11 @@ void Query::check_clearance(const Points& path, const std::vector<int>& edge, co
 int Query::walk_joint6_free(const Points& path, int b, double joint6, double max_step, JointPath& angles) {
   const int n = static_cast<int>(path.rows());
   solve_path_ik_batch(robot_, path.data(), n, OrientationPath(grid_.rotation()), ik_);
+  return walk_joint6_held(robot_, ik_, n, b, joint6, max_step, angles);
+}
+
+int walk_joint6_held(const Robot& robot, const PathIk& ik, int n, int b, double joint6, double max_step,
+                     JointPath& angles) {
   int label = b;
   Vector6d reference;
   for (int i = 0; i < n; ++i) {
@@ -92,12 +97,12 @@ int Query::walk_joint6_free(const Points& path, int b, double joint6, double max
     for (int c : {label, label ^ 1}) {
       if (i == 0 && c != b) continue;  // the path starts on its own branch
       const std::size_t k = static_cast<std::size_t>(i) * 8 + c;
-      if (!ik_.valid[k]) continue;
-      Vector6d q = Eigen::Map<const Vector6d>(ik_.q.data() + k * kJoints);
+      if (!ik.valid[k]) continue;
+      Vector6d q = Eigen::Map<const Vector6d>(ik.q.data() + k * kJoints);
       q[kJoints - 1] = joint6;
       if (i > 0) {
-        if (ik_.singular[k]) q[3] = reference[3];  // theta5 at 0: theta4 is free with joint 6
-        q = robot_.nearest_alternative(q, reference);
+        if (ik.singular[k]) q[3] = reference[3];  // theta5 at 0: theta4 is free with joint 6
+        q = robot.nearest_alternative(q, reference);
         q[kJoints - 1] = joint6;
         if (!((q - reference).head<kJoints - 1>().cwiseAbs().maxCoeff() <= max_step)) continue;
       }

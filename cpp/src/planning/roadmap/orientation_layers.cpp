@@ -359,37 +359,6 @@ Resampled resample_layered(const Layers& L, const std::vector<LayerNode>& nodes,
   return r;
 }
 
-// The walk of a resampled path on branch b with joint 6 held at `joint6` (Query's walk with joint
-// 6 free, at each sample's own rotation): the first sample where it breaks, -1 when it passes.
-int walk_joint6_held(const Robot& robot, const PathIk& ik, int n, int b, double joint6, double max_step,
-                     JointPath& angles) {
-  int label = b;
-  Vector6d reference;
-  for (int i = 0; i < n; ++i) {
-    bool found = false;
-    for (int c : {label, label ^ 1}) {
-      if (i == 0 && c != b) continue;
-      const std::size_t k = static_cast<std::size_t>(i) * 8 + c;
-      if (!ik.valid[k]) continue;
-      Vector6d q = Eigen::Map<const Vector6d>(ik.q.data() + k * kJoints);
-      q[kJoints - 1] = joint6;
-      if (i > 0) {
-        if (ik.singular[k]) q[3] = reference[3];
-        q = robot.nearest_alternative(q, reference);
-        q[kJoints - 1] = joint6;
-        if (!((q - reference).head<kJoints - 1>().cwiseAbs().maxCoeff() <= max_step)) continue;
-      }
-      angles.row(i) = q.transpose();
-      reference = q;
-      label = c;
-      found = true;
-      break;
-    }
-    if (!found) return i;
-  }
-  return -1;
-}
-
 // The executable check of a layered path (Query::check's, at the rotation of each sample); the
 // walked joints into `walked` when it passes.
 Check check_layered(Layers& L, const std::vector<LayerNode>& nodes, Tier tier, int n, JointPath* walked = nullptr) {

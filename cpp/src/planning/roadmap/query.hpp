@@ -223,4 +223,11 @@ class Query {
   PathIk ik_;
 };
 
+// The walk of a resampled path on branch b (its IK in `ik`, n samples) with joint 6 held at
+// `joint6`: the first sample where it breaks the step `max_step`, -1 when it passes; `angles` gets
+// the walked joints. Query::walk_joint6_free solves the IK at the grid's rotation first; the
+// orientation layers (orientation_layers.cpp) at each sample's own rotation.
+int walk_joint6_held(const Robot& robot, const PathIk& ik, int n, int b, double joint6, double max_step,
+                     JointPath& angles);
+
 }  // namespace bezga::roadmap
