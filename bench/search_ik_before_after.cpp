@@ -4,7 +4,8 @@
 // FANUC CRX-10iA (tests/data/urdf) and of the paper arm with its wrist pulled apart (the arm of
 // tests/cpp/test_search_ik.cpp). Time: CPU time of the one thread, the best of three alternating
 // runs over the first --time poses; misses: configurations whose own solution is not among those
-// found, on all n poses.
+// found, on all n poses; differences: poses whose solution lists (count, slots, angles to 1e-9 rad)
+// are not the same in the two versions.
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -75,6 +76,31 @@ int misses(const Robot& r, const std::vector<Pose>& poses, const std::vector<Vec
   return missed;
 }
 
+// Poses whose solution lists differ between the two versions: in length, in a solution's slot, or
+// in an angle by more than `tolerance` (rad); and the largest angle difference among the rest.
+template <class Before, class After>
+std::pair<int, double> differences(const Robot& r, const std::vector<Pose>& poses, Before before, After after,
+                                   double tolerance) {
+  int differ = 0;
+  double largest = 0;
+  for (const Pose& pose : poses) {
+    const auto a = before(r.dh(), pose), b = after(r.dh(), pose);
+    bool same = a.size() == b.size();
+    double worst = 0;
+    for (std::size_t k = 0; same && k < a.size(); ++k) {
+      same = a[k].slot == b[k].slot;
+      for (int j = 0; j < bezga::kJoints; ++j)
+        worst = std::max(worst, std::abs(bezga::wrap_angle(a[k].theta[j] - b[k].theta[j])));
+    }
+    if (!same || worst > tolerance) {
+      ++differ;
+    } else {
+      largest = std::max(largest, worst);
+    }
+  }
+  return {differ, largest};
+}
+
 template <class Solve>
 double seconds_per_pose(const Robot& r, const std::vector<Pose>& poses, int n, Solve solve) {
   const double t0 = thread_seconds();
@@ -118,6 +144,10 @@ int main(int argc, char** argv) {
                 1e6 * t_before, 1e6 * t_after, t_before / t_after);
     std::printf("%s: misses of %d configurations: before %d, after %d\n", r.name().c_str(), n,
                 misses(r, poses, configurations, old_search), misses(r, poses, configurations, new_search));
+    const auto [differ, largest] = differences(r, poses, old_search, new_search, 1e-9);
+    std::printf("%s: poses whose solutions differ (count, slot, or an angle by > 1e-9 rad): %d of %d; "
+                "largest angle difference of the rest %.2g rad\n",
+                r.name().c_str(), differ, n, largest);
     std::fflush(stdout);
   }
   return 0;

@@ -71,11 +71,6 @@ constexpr int kSubBranches = 4;         // 2 theta4 x 2 theta3
 
 double search_wrapped(double angle) { return wrap_angle(angle); }
 
-// v turned by the angle with cosine c and sine s about the unit axis h (Rodrigues).
-SearchVec turned_about(const SearchVec& h, double c, double s, const SearchVec& v) {
-  return c * v + s * h.cross(v) + (1 - c) * h.dot(v) * h;
-}
-
 // The arm's joint lines at theta = 0, and what the search needs from them.
 struct ZeroChain {
   std::array<SearchVec, kJoints> h, p;  // axis i + 1: direction, a point on it
@@ -96,13 +91,12 @@ ZeroChain zero_chain(const DHTable& dh) {
   return z;
 }
 
-// cos and sin of atan2(b, a) + sign * acos(x), x clamped to [-1, 1], without trigonometry.
-// `excess` is how far |x| passed 1.
+// cos and sin of atan2(b, a) + sign * acos(x), x clamped to [-1, 1], without trigonometry, given
+// rho = |(a, b)|. `excess` is how far |x| passed 1.
 struct Root {
   double c, s, excess;
 };
-Root circle_root(double a, double b, double x, int sign) {
-  const double rho = std::hypot(a, b);
+Root circle_root(double a, double b, double rho, double x, int sign) {
   const double excess = std::max(0.0, std::abs(x) - 1);
   x = std::max(-1.0, std::min(1.0, x));
   const double cp = rho > 0 ? a / rho : 1, sp = rho > 0 ? b / rho : 0, sq = std::sqrt(std::max(0.0, 1 - x * x));
@@ -134,44 +128,61 @@ class Search {
     t_.z6 = t_.r * z_.h[5];
     t_.flange = flange;
     h56_ = z_.h[4].dot(z_.h[5]);
-    u_ = z_.wrist - z_.p[3];
-    const SearchVec& h2 = z_.h[1];
+    const SearchVec &h1 = z_.h[0], &h2 = z_.h[1], &h4 = z_.h[3], &h5 = z_.h[4];
+    const SearchVec u = z_.wrist - z_.p[3];
     const SearchVec d = z_.p[2] - z_.p[1];
     d_perp_ = d - h2.dot(d) * h2;
-    const SearchVec& h4 = z_.h[3];
-    const double hu = h4.dot(u_);
-    a4_ = h2.dot(u_ - hu * h4), b4_ = h2.dot(h4.cross(u_)), c4_ = hu * h2.dot(h4);
-    rho4_ = std::hypot(a4_, b4_);
+    n_perp_ = d_perp_.cross(h2);
+    const double hu = h4.dot(u);
+    a4_ = h2.dot(u - hu * h4), b4_ = h2.dot(h4.cross(u)), c4_ = hu * h2.dot(h4);
+    rho4_ = std::sqrt(a4_ * a4_ + b4_ * b4_);
+    // W and z6 turned back by joint 1 (Rodrigues), as fixed vectors times c1 and s1.
+    v_ = t_.w - z_.p[0], hv_ = h1.cross(v_), dv_ = h1.dot(v_);
+    hz_ = h1.cross(t_.z6), dz_ = h1.dot(t_.z6);
+    // X = G4 W0 - p3 = x0 + c4 xc + s4 xs, and its part normal to h2.
+    const auto perp = [&](const SearchVec& a) -> SearchVec { return a - h2.dot(a) * h2; };
+    x_perp0_ = perp(z_.p[3] - z_.p[2] + hu * h4), x_perpc_ = perp(u - hu * h4), x_perps_ = perp(h4.cross(u));
+    // R4 h5 = c4 (h5 - (h4 . h5) h4) + s4 (h4 x h5) + (h4 . h5) h4.
+    h5c_ = h5 - h4.dot(h5) * h4, h5s_ = h4.cross(h5), h5_0_ = h4.dot(h5) * h4;
   }
 
   // Sub-branches k_begin to k_end - 1 (k = 2 * theta4 root + theta3 root) at theta1, into out[k].
+  // The rotations are written out with their sines and cosines, so that a sample costs one sin
+  // and cos and a few dot products per sub-branch.
   void evaluate(double theta1, int k_begin, int k_end, Remainder* out) const {
-    const SearchVec &h1 = z_.h[0], &h2 = z_.h[1], &h4 = z_.h[3], &h5 = z_.h[4];
+    const SearchVec &h1 = z_.h[0], &h2 = z_.h[1];
     const double c1 = std::cos(theta1), s1 = std::sin(theta1);
-    const SearchVec w1 = z_.p[0] + turned_about(h1, c1, -s1, t_.w - z_.p[0]);
-    const SearchVec z61 = turned_about(h1, c1, -s1, t_.z6);
+    const SearchVec w1 = z_.p[0] + c1 * v_ - s1 * hv_ + ((1 - c1) * dv_) * h1;
+    const SearchVec z61 = c1 * t_.z6 - s1 * hz_ + ((1 - c1) * dz_) * h1;
     // 1. theta4: h2 . (p4 + R4 u) = h2 . W1.
     const double x4 = (h2.dot(w1 - z_.p[3]) - c4_) / rho4_;
     const SearchVec w_rel = w1 - z_.p[1];
     const SearchVec w_perp = w_rel - h2.dot(w_rel) * h2;
+    const SearchVec m = w_perp.cross(h2), z61_h2 = z61.cross(h2);
+    const double dw = d_perp_.dot(w_perp), dm = d_perp_.dot(m), hz61 = h2.dot(z61);
+    const double k3_part = 0.5 * (w_perp.squaredNorm() - d_perp_.squaredNorm());
     for (int i4 = k_begin / 2; i4 <= (k_end - 1) / 2; ++i4) {
-      const Root r4 = circle_root(a4_, b4_, x4, i4 == 0 ? 1 : -1);
-      const SearchVec x = z_.p[3] + turned_about(h4, r4.c, r4.s, u_) - z_.p[2];
-      const SearchVec x_perp = x - h2.dot(x) * h2;
+      const Root r4 = circle_root(a4_, b4_, rho4_, x4, i4 == 0 ? 1 : -1);
+      const SearchVec x_perp = x_perp0_ + r4.c * x_perpc_ + r4.s * x_perps_;
+      const SearchVec hx = h2.cross(x_perp);
       // 2. theta3: |d + R3 x| = |W1 - p2| in the plane normal to h2.
-      const double a3 = d_perp_.dot(x_perp), b3 = d_perp_.dot(h2.cross(x_perp));
-      const double k3 = 0.5 * (w_perp.squaredNorm() - d_perp_.squaredNorm() - x_perp.squaredNorm());
-      const double x3 = k3 / std::hypot(a3, b3);
-      const SearchVec h5_after4 = turned_about(h4, r4.c, r4.s, h5);
+      const double a3 = d_perp_.dot(x_perp), b3 = n_perp_.dot(x_perp);
+      const double k3 = k3_part - 0.5 * x_perp.squaredNorm();
+      const double rho3 = std::sqrt(a3 * a3 + b3 * b3);
+      const double x3 = k3 / rho3;
+      // y = d + R3 x: its dot and cross with w_perp, and e's parts, as c3 and s3 times these.
+      const double xw = x_perp.dot(w_perp), hw = hx.dot(w_perp), xm = x_perp.dot(m), hm = hx.dot(m);
+      const SearchVec h5_after4 = r4.c * h5c_ + r4.s * h5s_ + h5_0_;
+      const double e_c = h5_after4.dot(z61), e_s = h5_after4.dot(z61_h2), e_0 = h2.dot(h5_after4) * hz61;
       for (int k = std::max(k_begin, 2 * i4); k < std::min(k_end, 2 * i4 + 2); ++k) {
-        const Root r3 = circle_root(a3, b3, x3, k % 2 == 0 ? 1 : -1);
-        const SearchVec y = d_perp_ + turned_about(h2, r3.c, r3.s, x_perp);
-        const double yc = y.dot(w_perp), ys = h2.dot(y.cross(w_perp)), yn = std::hypot(yc, ys);
+        const Root r3 = circle_root(a3, b3, rho3, x3, k % 2 == 0 ? 1 : -1);
+        const double yc = dw + r3.c * xw + r3.s * hw, ys = dm + r3.c * xm + r3.s * hm;
+        const double yn = std::sqrt(yc * yc + ys * ys);
         Remainder& r = out[k];
         r.c4 = r4.c, r.s4 = r4.s, r.c3 = r3.c, r.s3 = r3.s;
         r.c2 = yn > 0 ? yc / yn : 1, r.s2 = yn > 0 ? ys / yn : 0;
         r.c23 = r.c2 * r.c3 - r.s2 * r.s3, r.s23 = r.s2 * r.c3 + r.c2 * r.s3;
-        r.e = turned_about(h2, r.c23, r.s23, h5_after4).dot(z61) - h56_;
+        r.e = r.c23 * e_c + r.s23 * e_s + (1 - r.c23) * e_0 - h56_;
         r.slack4 = 1 - std::abs(x4), r.slack3 = 1 - std::abs(x3);
         r.met = r4.excess <= kInfeasible && r3.excess <= kInfeasible;
       }
@@ -261,8 +272,12 @@ class Search {
   ZeroChain z_;
   Target t_;
   double h56_ = 0;
-  SearchVec u_, d_perp_;
+  SearchVec d_perp_, n_perp_;                   // p3 - p2 normal to h2, and that times h2
   double a4_ = 0, b4_ = 0, c4_ = 0, rho4_ = 0;  // subproblem 4's circle: a cos + b sin = x rho + c
+  SearchVec v_, hv_, hz_;                       // W - p1, h1 x (W - p1), h1 x z6
+  double dv_ = 0, dz_ = 0;                      // h1 . (W - p1), h1 . z6
+  SearchVec x_perp0_, x_perpc_, x_perps_;       // X normal to h2: x0 + c4 xc + s4 xs
+  SearchVec h5c_, h5s_, h5_0_;                  // R4 h5 = c4 h5c + s4 h5s + h5_0
 };
 
 double joint_distance(const Vector6d& a, const Vector6d& b) {
