@@ -32,10 +32,9 @@ from pathlib import Path
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # per core: before the core's OpenMP starts
 import numpy as np  # noqa: E402
+import search_count_reference as reference  # noqa: E402  (bench/, beside this script)
 
 import bezga  # noqa: E402
-
-import search_count_reference as reference  # noqa: E402  (bench/, beside this script)
 
 CRX_URDF = Path(__file__).resolve().parents[1] / "tests" / "data" / "urdf" / "crx10ia.urdf"
 IK_GEO_SOLVERS = ("two_parallel", "two_intersecting", "gen_six_dof")
@@ -65,8 +64,9 @@ class Comparison:
     counts: dict[int, int] = field(default_factory=dict)
 
 
-def compare_with_reference(robot, q, samples, tolerance, chunk=1000) -> Comparison:
-    """bezga's solution sets of the poses of the joint vectors q against the reference's."""
+def compare_with_reference(robot, q, samples, tolerance, chunk=1000, progress=False) -> Comparison:
+    """bezga's solution sets of the poses of the joint vectors q against the reference's; with
+    `progress`, the running totals printed after each chunk of poses."""
     lines = reference.JointLines.of(robot)
     out = Comparison()
     for start in range(0, len(q), chunk):
@@ -85,6 +85,12 @@ def compare_with_reference(robot, q, samples, tolerance, chunk=1000) -> Comparis
                 cause = reference.classify_missed(robot, T[i], missed, samples, lines)
                 out.bezga_only[cause] = out.bezga_only.get(cause, 0) + 1
             out.same += bool(ours_matched.all() and theirs_matched.all() and len(ours) == len(theirs[i]))
+        if progress:
+            print(
+                f"  after {out.poses} poses: same {out.same}, reference only {out.reference_only}, "
+                f"bezga only {out.bezga_only}, own found {out.own_found}",
+                flush=True,
+            )
     out.counts = dict(sorted(out.counts.items()))
     return out
 
@@ -148,8 +154,10 @@ def main() -> int:
     rng = np.random.default_rng(29)
     q = rng.uniform(robot.lower, robot.upper, size=(args.n, 6))
     t0 = time.time()
-    c = compare_with_reference(robot, q, args.samples, args.tolerance)
-    print(f"\ncrx10ia: {c.poses} poses against the reference ({args.samples} samples of joint 4), {time.time() - t0:.0f} s")
+    c = compare_with_reference(robot, q, args.samples, args.tolerance, progress=True)
+    print(
+        f"\ncrx10ia: {c.poses} poses against the reference ({args.samples} samples of joint 4), {time.time() - t0:.0f} s"
+    )
     print(f"  solution sets the same within {args.tolerance:g} rad: {c.same}, differ {c.poses - c.same}")
     print(f"  solutions only the reference finds (a bug of bezga's search): {c.reference_only}")
     print(f"  bezga's solutions the reference misses, by cause: {c.bezga_only}")
@@ -170,7 +178,9 @@ def main() -> int:
             on, off_i, ls_i = ik_geo_answers(robot, geo, r6, T[i])
             exact, off, ls = exact + len(on) + off_i, off + off_i, ls + ls_i
             among += int(reference.matched(on, np.asarray(robot.ik_solutions(T[i])).reshape(-1, 6), 1e-6).sum())
-        print(f"  ik-geo {solver:17s} on {m} poses: exact {exact} (off the pose {off}, among bezga's {among}), least-squares {ls}")
+        print(
+            f"  ik-geo {solver:17s} on {m} poses: exact {exact} (off the pose {off}, among bezga's {among}), least-squares {ls}"
+        )
 
     m = min(args.n, args.timed)
     Tm = robot.fk(q[:m])

@@ -145,9 +145,10 @@ int main(int argc, char** argv) {
     std::printf("%s: misses of %d configurations: before %d, after %d\n", r.name().c_str(), n,
                 misses(r, poses, configurations, old_search), misses(r, poses, configurations, new_search));
     const auto [differ, largest] = differences(r, poses, old_search, new_search, 1e-9);
-    std::printf("%s: poses whose solutions differ (count, slot, or an angle by > 1e-9 rad): %d of %d; "
-                "largest angle difference of the rest %.2g rad\n",
-                r.name().c_str(), differ, n, largest);
+    std::printf(
+        "%s: poses whose solutions differ (count, slot, or an angle by > 1e-9 rad): %d of %d; "
+        "largest angle difference of the rest %.2g rad\n",
+        r.name().c_str(), differ, n, largest);
     std::fflush(stdout);
   }
   return 0;

@@ -1,7 +1,6 @@
 """The 1-D search IK (axes 2 and 3 parallel, axes 5 and 6 meeting, no closed form) from Python:
 the FANUC CRX-10iA (tests/data/urdf/crx10ia.urdf), every solution on the pose, and a plan on it.
-(ik-geo's 1-D search solvers return no exact solution on this arm: bench/RESULTS.md, "The 1-D
-search IK".)"""
+(Its solution count against an independent one: test_search_count.py.)"""
 
 from __future__ import annotations
 
