@@ -58,33 +58,34 @@ double thread_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-template <class Solve>
-int misses(const Robot& r, const std::vector<Pose>& poses, const std::vector<Vector6d>& configurations, Solve solve) {
-  int missed = 0;
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    bool found = false;
-    for (const bezga::SearchSolution& s : solve(r.dh(), poses[i])) {
-      double worst = 0;
-      for (int j = 0; j < bezga::kJoints; ++j) {
-        const double user = r.signs()[j] * (s.theta[j] - r.dh().offset[j]);
-        worst = std::max(worst, std::abs(bezga::wrap_angle(user - configurations[i][j])));
-      }
-      found = found || worst < 1e-7;
+// One pass over the poses with both versions: each one's misses (configurations whose own solution
+// is not among those found), the poses whose solution lists differ (in length, in a solution's
+// slot, or in an angle by more than `tolerance` rad), and the largest angle difference of the rest.
+struct Comparison {
+  int misses_before = 0, misses_after = 0, differ = 0;
+  double largest = 0;
+};
+
+bool has_configuration(const Robot& r, const std::vector<bezga::SearchSolution>& found, const Vector6d& q) {
+  for (const bezga::SearchSolution& s : found) {
+    double worst = 0;
+    for (int j = 0; j < bezga::kJoints; ++j) {
+      const double user = r.signs()[j] * (s.theta[j] - r.dh().offset[j]);
+      worst = std::max(worst, std::abs(bezga::wrap_angle(user - q[j])));
     }
-    missed += !found;
+    if (worst < 1e-7) return true;
   }
-  return missed;
+  return false;
 }
 
-// Poses whose solution lists differ between the two versions: in length, in a solution's slot, or
-// in an angle by more than `tolerance` (rad); and the largest angle difference among the rest.
 template <class Before, class After>
-std::pair<int, double> differences(const Robot& r, const std::vector<Pose>& poses, Before before, After after,
-                                   double tolerance) {
-  int differ = 0;
-  double largest = 0;
-  for (const Pose& pose : poses) {
-    const auto a = before(r.dh(), pose), b = after(r.dh(), pose);
+Comparison compare(const Robot& r, const std::vector<Pose>& poses, const std::vector<Vector6d>& configurations,
+                   Before before, After after, double tolerance) {
+  Comparison c;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const auto a = before(r.dh(), poses[i]), b = after(r.dh(), poses[i]);
+    c.misses_before += !has_configuration(r, a, configurations[i]);
+    c.misses_after += !has_configuration(r, b, configurations[i]);
     bool same = a.size() == b.size();
     double worst = 0;
     for (std::size_t k = 0; same && k < a.size(); ++k) {
@@ -93,12 +94,12 @@ std::pair<int, double> differences(const Robot& r, const std::vector<Pose>& pose
         worst = std::max(worst, std::abs(bezga::wrap_angle(a[k].theta[j] - b[k].theta[j])));
     }
     if (!same || worst > tolerance) {
-      ++differ;
+      ++c.differ;
     } else {
-      largest = std::max(largest, worst);
+      c.largest = std::max(c.largest, worst);
     }
   }
-  return {differ, largest};
+  return c;
 }
 
 template <class Solve>
@@ -142,13 +143,13 @@ int main(int argc, char** argv) {
     }
     std::printf("%s: time per pose (%d poses) before %.1f us, after %.1f us (%.2fx)\n", r.name().c_str(), timed,
                 1e6 * t_before, 1e6 * t_after, t_before / t_after);
-    std::printf("%s: misses of %d configurations: before %d, after %d\n", r.name().c_str(), n,
-                misses(r, poses, configurations, old_search), misses(r, poses, configurations, new_search));
-    const auto [differ, largest] = differences(r, poses, old_search, new_search, 1e-9);
+    const Comparison c = compare(r, poses, configurations, old_search, new_search, 1e-9);
+    std::printf("%s: misses of %d configurations: before %d, after %d\n", r.name().c_str(), n, c.misses_before,
+                c.misses_after);
     std::printf(
         "%s: poses whose solutions differ (count, slot, or an angle by > 1e-9 rad): %d of %d; "
         "largest angle difference of the rest %.2g rad\n",
-        r.name().c_str(), differ, n, largest);
+        r.name().c_str(), c.differ, n, c.largest);
     std::fflush(stdout);
   }
   return 0;
