@@ -136,8 +136,11 @@ def plan_redundant(
     segments: int | str = "auto",
     *,
     progress=None,
+    cancel: _core.CancelFlag | None = None,
 ) -> RedundantPlanResult:
-    """Plan a seven-joint arm of the joint kind (the Panda): ``RedundantRobot.plan``."""
+    """Plan a seven-joint arm of the joint kind (the Panda): ``RedundantRobot.plan``. ``cancel``: a flag
+    that stops the GA when set from another thread (the result's ``plan.interrupted``), as bezga batch
+    stops its running plans."""
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario must be a bezga.Scenario, got {type(scenario).__name__}")
     _refuse_free_rotation(scenario)
@@ -157,7 +160,13 @@ def plan_redundant(
     # The core plans the sub-arm, derives the seven joints and decides the status
     # (cpp/include/bezga/planning/redundant_plan.hpp).
     fields, pending = _core.plan_redundant(
-        robot._core, to_core_scenario(scenario), to_core_ga(ga), order, segments, progress, _core.CancelFlag()
+        robot._core,
+        to_core_scenario(scenario),
+        to_core_ga(ga),
+        order,
+        segments,
+        progress,
+        _core.CancelFlag() if cancel is None else cancel,
     )
     plan = PlanResult.from_core(fields["plan"], planned_scenario)
     boxes, shapes = split_obstacles(scenario.obstacles)

@@ -327,3 +327,56 @@ def test_a_xacro_file_is_expanded_by_the_xacro_package(tmp_path):
     five.write_text(text.replace('<link name="l6"/>', ""), encoding="utf-8")
     with pytest.raises(ValueError, match=rf"^{re.escape(str(five))} \(expanded by xacro\): the chain .* has 5 moving"):
         bezga.Robot.from_urdf(five)
+
+
+def test_bezga_plan_quiet_prints_no_third_party_line_for_a_urdf_with_a_root_inertia(tmp_path, capfd):
+    from bezga.cli import main
+
+    (tmp_path / "arm.urdf").write_text(urdf(base_inertia=True), encoding="utf-8")
+    settings = (
+        'orders = [2]\noutput = "out"\n[robot]\nurdf = "arm.urdf"\n'
+        "[scenario]\nstart = [0.45, -0.2, 0.5]\ngoal = [0.45, 0.2, 0.5]\npoints = 40\n"
+        "[ga]\npopulation = 4\ngenerations = 2\nseed = 1\n"
+    )
+    (tmp_path / "run.toml").write_text(settings, encoding="utf-8")
+    capfd.readouterr()
+    assert main(["plan", str(tmp_path / "run.toml"), "--quiet"]) == 0
+    out, err = capfd.readouterr()  # the file descriptors: the C++ libraries' own writes would show here
+    assert (out, err) == ("", "")
+    assert (tmp_path / "out" / "summary.md").is_file()
+    assert main(["plan", str(tmp_path / "run.toml")]) == 0  # without --quiet: bezga's lines, not kdl_parser's
+    out, err = capfd.readouterr()
+    assert "order 2:" in out and "kdl_parser" not in out + err and "inertia" not in out + err
+
+
+def test_a_seven_joint_import_keeps_the_third_party_lines_off_stderr_too(capfd, caplog):
+    text = (EXAMPLES / "non-spherical" / "panda.urdf").read_text(encoding="utf-8")
+    inertia = '<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>'
+    text = text.replace('<link name="panda_link0">', f'<link name="panda_link0">{inertia}', 1)
+    capfd.readouterr()
+    with caplog.at_level(logging.INFO, logger="bezga.urdf"):
+        robot = bezga.RedundantRobot.from_urdf_string(text)
+    assert robot.ik_method == "closed form: joint 7 held"
+    assert capfd.readouterr() == ("", "")
+    lines = [r.getMessage() for r in caplog.records if r.name == "bezga.urdf"]
+    assert any(line.startswith("kdl_parser: The root link panda_link0 has an inertia") for line in lines), lines
+
+
+def test_numbers_in_a_seven_joint_refusal_have_at_most_six_significant_digits(tmp_path):
+    # An iiwa-like S-R-S chain whose joint 3 sits 0.0123456789 m off axis 1: the D-H table's d_2, derived.
+    seven = [
+        ("j1", "revolute", "0 0 0.34", "0 0 1"),
+        ("j2", "revolute", "0 0 0", "0 1 0"),
+        ("j3", "revolute", "0 0.0123456789 0.4", "0 0 1"),
+        ("j4", "revolute", "0 0 0", "0 -1 0"),
+        ("j5", "revolute", "0 0 0.4", "0 0 1"),
+        ("j6", "revolute", "0 0 0", "0 1 0"),
+        ("j7", "revolute", "0 0 0.126", "0 0 1"),
+    ]
+    path = tmp_path / "seven.urdf"
+    path.write_text(urdf(seven), encoding="utf-8")
+    with pytest.raises(ValueError) as info:
+        bezga.RedundantRobot.from_urdf(path)
+    m = str(info.value).replace(str(path), "<file>")
+    assert "not an S-R-S arm (d_2 = 0.0123457 (must be 0))" in m and "not the Panda's pattern" in m, m
+    assert all(significant_digits(n) <= 6 for n in numbers_in(m)), m

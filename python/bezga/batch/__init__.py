@@ -10,7 +10,7 @@
 
 from .engines import ENGINES, make_engine
 from .journal import JOURNAL, RESULTS, result_schema
-from .plan import RESULT_FIELDS, BatchSettings, plan_query
+from .plan import REDUNDANCY_FIELDS, RESULT_FIELDS, SEVEN_JOINT_RESULT_FIELDS, BatchSettings, plan_query
 from .queries import Query, QueryTableError, read_queries
 from .run import BatchRun, run_batch
 
@@ -18,7 +18,9 @@ __all__ = [
     "ENGINES",
     "JOURNAL",
     "RESULTS",
+    "REDUNDANCY_FIELDS",
     "RESULT_FIELDS",
+    "SEVEN_JOINT_RESULT_FIELDS",
     "BatchRun",
     "BatchSettings",
     "Query",

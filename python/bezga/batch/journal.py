@@ -44,12 +44,13 @@ _MAX_LINE = 1 << 20  # a row is a few kB; a longer line is damage, skipped witho
 
 
 class Journal:
-    """The journal of one output folder; ``done`` maps each key already in it to its row."""
+    """The journal of one output folder; ``done`` maps each key already in it to its row (of the
+    columns ``fields``: RESULT_FIELDS, or SEVEN_JOINT_RESULT_FIELDS for a seven-joint arm)."""
 
-    def __init__(self, out: Path):
+    def __init__(self, out: Path, fields: tuple[str, ...] = RESULT_FIELDS):
         self.path = Path(out) / JOURNAL
         self.problems: list[str] = []  # "DIR/journal.jsonl:LINE: reason", one per line skipped
-        self.done: dict[str, dict] = _read(self.path, self.problems)
+        self.done: dict[str, dict] = _read(self.path, self.problems, fields)
         self._file: BinaryIO | None = None
         self._synced = time.monotonic()
 
@@ -89,7 +90,7 @@ class Journal:
             self._synced = time.monotonic()
 
 
-def result_schema(id_type: str):
+def result_schema(id_type: str, fields: tuple[str, ...] = RESULT_FIELDS):
     import pyarrow as pa
 
     types = {
@@ -104,6 +105,10 @@ def result_schema(id_type: str):
         "coverage": pa.float64(),
         "one_branch": pa.bool_(),
         "arm_clearance": pa.float64(),
+        "redundancy_min": pa.float64(),
+        "redundancy_max": pa.float64(),
+        "largest_redundancy_step": pa.float64(),
+        "joint_step_limit": pa.float64(),
         "order": pa.int64(),
         "seed": pa.uint64(),
         "objective": pa.string(),
@@ -112,18 +117,23 @@ def result_schema(id_type: str):
         "log": pa.string(),
         "error": pa.string(),
     }
-    return pa.schema([(name, types[name]) for name in RESULT_FIELDS])
+    return pa.schema([(name, types[name]) for name in fields])
 
 
 def write_results(
-    out: Path, queries: list[Query], keys: list[str], done: dict[str, dict], id_type: str
+    out: Path,
+    queries: list[Query],
+    keys: list[str],
+    done: dict[str, dict],
+    id_type: str,
+    fields: tuple[str, ...] = RESULT_FIELDS,
 ) -> tuple[Path, int]:
     """Write DIR/results.parquet: the finished queries, in the table's order. Returns (path, rows)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    rows = [{name: done[key].get(name) for name in RESULT_FIELDS} for key in keys if key in done]
-    table = pa.Table.from_pylist(rows, schema=result_schema(id_type))
+    rows = [{name: done[key].get(name) for name in fields} for key in keys if key in done]
+    table = pa.Table.from_pylist(rows, schema=result_schema(id_type, fields))
     path = write_atomic(Path(out) / RESULTS, lambda stream: pq.write_table(table, stream))
     return path, len(rows)
 
@@ -134,7 +144,7 @@ def _check(key: str, row: dict) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def _read(path: Path, problems: list[str]) -> dict[str, dict]:
+def _read(path: Path, problems: list[str], fields: tuple[str, ...]) -> dict[str, dict]:
     done: dict[str, dict] = {}
     try:
         f = open_input(path, what="journal")
@@ -153,7 +163,7 @@ def _read(path: Path, problems: list[str]) -> dict[str, dict]:
                 problems.append(f"{path}:{number}: a line longer than {_MAX_LINE:,} bytes")
                 continue
             try:
-                key, row = _entry(line)
+                key, row = _entry(line, fields)
             except ValueError as exc:
                 problems.append(f"{path}:{number}: {printable(exc)[:200]}")
                 continue
@@ -161,7 +171,7 @@ def _read(path: Path, problems: list[str]) -> dict[str, dict]:
     return done
 
 
-def _entry(line: bytes) -> tuple[str, dict]:
+def _entry(line: bytes, fields: tuple[str, ...]) -> tuple[str, dict]:
     """The key and row of one journal line; ValueError saying what is wrong with it."""
     if not line.endswith(b"\n"):
         raise ValueError("a line torn by an interrupted run (no newline)")
@@ -179,7 +189,7 @@ def _entry(line: bytes) -> tuple[str, dict]:
     key, row = entry["key"], entry["row"]
     if not (isinstance(key, str) and len(key) == 64 and all(c in "0123456789abcdef" for c in key)):
         raise ValueError("key: not a query key (64 hexadecimal digits)")
-    check_row(row)
+    check_row(row, fields)
     if entry["check"] != _check(key, row):
         raise ValueError("the checksum does not match: the line was changed or damaged")
     return key, row
@@ -198,6 +208,10 @@ _KINDS = {
     "coverage": "float",
     "one_branch": "bool",
     "arm_clearance": "float",
+    "redundancy_min": "float",
+    "redundancy_max": "float",
+    "largest_redundancy_step": "float",
+    "joint_step_limit": "float",
     "order": "int",
     "seed": "uint",
     "objective": "str",
@@ -208,13 +222,13 @@ _KINDS = {
 }
 
 
-def check_row(row) -> None:
-    """ValueError naming the column unless ``row`` has exactly the results' columns, each of its type
-    (result_schema) or empty: what a journal line must hold to go into results.parquet."""
+def check_row(row, fields: tuple[str, ...] = RESULT_FIELDS) -> None:
+    """ValueError naming the column unless ``row`` has exactly the results' columns ``fields``, each of
+    its type (result_schema) or empty: what a journal line must hold to go into results.parquet."""
     if not isinstance(row, dict):
         raise ValueError(f"row: expected an object, got {type(row).__name__}")
-    if set(row) != set(RESULT_FIELDS):
-        missing, extra = set(RESULT_FIELDS) - set(row), set(row) - set(RESULT_FIELDS)
+    if set(row) != set(fields):
+        missing, extra = set(fields) - set(row), set(row) - set(fields)
         raise ValueError(
             "row: "
             + "; ".join(
@@ -227,7 +241,7 @@ def check_row(row) -> None:
                 )
             )
         )
-    for name in RESULT_FIELDS:
+    for name in fields:
         value, kind = row[name], _KINDS[name]
         if value is None and name not in ("id", "status"):
             continue

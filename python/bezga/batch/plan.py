@@ -18,11 +18,20 @@ from dataclasses import asdict, dataclass
 
 from ..io.config import RunConfig
 from ..obstacles import shape_identity
+from ..redundant_robot import RedundantRobot
 from ..robot import Robot
 from ..scenario import Box, GAConfig, Scenario, check_obstacle_count
 from .queries import AXES, NotText, Query
 
-__all__ = ["BatchSettings", "RESULT_FIELDS", "cancel_running", "plan_chunk", "plan_query"]
+__all__ = [
+    "BatchSettings",
+    "REDUNDANCY_FIELDS",
+    "RESULT_FIELDS",
+    "SEVEN_JOINT_RESULT_FIELDS",
+    "cancel_running",
+    "plan_chunk",
+    "plan_query",
+]
 
 RESULT_FIELDS = (
     "id",
@@ -48,6 +57,14 @@ RESULT_FIELDS = (
 (PlanResult.status: "executable", "infeasible", "not-found") or "error" for a query that could not be
 planned; ``success`` is ``status == "executable"``."""
 
+REDUNDANCY_FIELDS = ("redundancy_min", "redundancy_max", "largest_redundancy_step", "joint_step_limit")
+"""A seven-joint arm's joint-7 profile (rad, bezga.report.redundancy): its range along the path, its largest
+step between two points and the step limit it is held to (``bezga plan``'s summary.md columns)."""
+SEVEN_JOINT_RESULT_FIELDS = (
+    RESULT_FIELDS[: RESULT_FIELDS.index("order")] + REDUNDANCY_FIELDS + RESULT_FIELDS[RESULT_FIELDS.index("order") :]
+)
+"""The columns of a seven-joint arm's results.parquet: RESULT_FIELDS with the profile after ``arm_clearance``."""
+
 ERROR = "error"
 """The status of a row whose query could not be planned (its message in ``error``)."""
 
@@ -60,7 +77,7 @@ _TRUE, _FALSE = ("true", "yes", "1"), ("false", "no", "0")
 class BatchSettings:
     """What every query shares: the robot, the scenario's defaults, the GA, the default order."""
 
-    robot: Robot
+    robot: Robot | RedundantRobot  # a seven-joint arm plans with joint 7 as its redundancy parameter
     scenario: Scenario  # start and goal come from each query; the rest are defaults or shared
     ga: GAConfig
     order: int | None  # the default order: the settings' one order, None when they list several
@@ -68,13 +85,13 @@ class BatchSettings:
 
     @classmethod
     def from_config(cls, config: RunConfig, *, threads: int = 1) -> BatchSettings:
-        if not isinstance(config.robot, Robot):  # a seven-joint arm: bezga plan runs it, bezga batch does not
-            raise ValueError(
-                f"robot: {config.robot.name!r} has seven joints; bezga batch plans six-joint robots (plan a "
-                "seven-joint arm with bezga plan or RedundantRobot.plan)"
-            )
         order = config.orders[0] if len(config.orders) == 1 else None
         return cls(robot=config.robot, scenario=config.scenario, ga=config.ga, order=order, threads=threads)
+
+    @property
+    def fields(self) -> tuple[str, ...]:
+        """The results' columns: RESULT_FIELDS, or SEVEN_JOINT_RESULT_FIELDS for a seven-joint arm."""
+        return SEVEN_JOINT_RESULT_FIELDS if isinstance(self.robot, RedundantRobot) else RESULT_FIELDS
 
     def digest(self) -> str:
         """A hash of everything that can change a result (not the thread count)."""
@@ -84,12 +101,12 @@ class BatchSettings:
         ga.pop("threads")
         text = json.dumps(
             {
-                "robot": self.robot.to_dict(),
+                "robot": self.robot._table() if isinstance(self.robot, RedundantRobot) else self.robot.to_dict(),
                 "scenario": _plain_scenario(self.scenario),
                 "ga": ga,
                 "order": self.order,
                 "bezga": bezga.__version__,
-                "columns": RESULT_FIELDS,
+                "columns": self.fields,
             },
             sort_keys=True,
         )
@@ -131,7 +148,7 @@ def plan_query(settings: BatchSettings, query: Query) -> dict:
     """The result row of one query: the plan's status and reason; a failure is a row with status "error"
     and the message."""
     t0 = time.perf_counter()
-    row = dict.fromkeys(RESULT_FIELDS)
+    row = dict.fromkeys(settings.fields)
     row["id"] = query.id
     try:
         _check_text(query.cells)
@@ -143,7 +160,7 @@ def plan_query(settings: BatchSettings, query: Query) -> dict:
     except Exception as exc:  # noqa: BLE001 (anything else ends this row, not the batch)
         row["status"], row["error"] = ERROR, _short(f"{type(exc).__name__}: {exc}")
     if row["status"] == ERROR:
-        for name in RESULT_FIELDS:
+        for name in settings.fields:
             if name not in ("id", "status", "error", "order", "seed", "objective"):
                 row[name] = None
         for name, value in _given(settings, query).items():  # what the row asked for, whatever failed
@@ -220,10 +237,13 @@ def resolve(settings: BatchSettings, query: Query) -> tuple[Scenario, GAConfig, 
 
 
 def _plan_into(
-    row: dict, robot: Robot, scenario: Scenario, ga: GAConfig, order: int, want_log: bool, query: Query
+    row: dict, robot: Robot | RedundantRobot, scenario: Scenario, ga: GAConfig, order: int, want_log: bool, query: Query
 ) -> None:
     import bezga
 
+    if isinstance(robot, RedundantRobot):
+        _plan_seven_into(row, robot, scenario, ga, order, want_log, query)
+        return
     planner = bezga.Planner(robot, scenario, ga)
     with _running_lock:
         _running.add(planner)
@@ -234,17 +254,7 @@ def _plan_into(
             _running.discard(planner)
     if result.interrupted:  # cancelled part way: not this query's result
         raise Cancelled
-    clearance = result.min_clearance
-    row.update(
-        status=result.status,
-        reason=result.reason,
-        success=result.status == "executable",
-        fitness=float(result.best_fitness),
-        switches=int(result.switches),
-        total_available=int(result.total_available),
-        min_clearance=float(clearance.min()) if len(clearance) else None,
-        control_points=result.control_points.tolist(),
-    )
+    _plan_fields(row, result)
     report = bezga.analyse_path(
         robot,
         result.path,
@@ -262,7 +272,76 @@ def _plan_into(
         row[LOG_BYTES] = _log_bytes(result, robot, scenario, ga, query)
 
 
-def _log_bytes(result, robot, scenario, ga, query: Query) -> bytes:
+def _plan_fields(row: dict, result) -> None:
+    """The columns read off a six-joint PlanResult (a seven-joint arm's: its sub-arm plan's)."""
+    clearance = result.min_clearance
+    row.update(
+        status=result.status,
+        reason=result.reason,
+        success=result.status == "executable",
+        fitness=float(result.best_fitness),
+        switches=int(result.switches),
+        total_available=int(result.total_available),
+        min_clearance=float(clearance.min()) if len(clearance) else None,
+        control_points=result.control_points.tolist(),
+    )
+
+
+def _plan_seven_into(
+    row: dict, robot: RedundantRobot, scenario: Scenario, ga: GAConfig, order: int, want_log: bool, query: Query
+) -> None:
+    """A seven-joint arm's row, as ``bezga plan`` plans it (RedundantRobot.plan): the seven-joint status and
+    reason (joint 7's own step checked), the sub-arm plan's measures, its analysis along the planned
+    orientations and joint 7's profile."""
+    from .. import _core
+    from ..commands.plan_seven import seven_extra
+    from ..redundant_plan import plan_redundant
+    from ..report.redundancy import redundancy_profile
+
+    stop = _SevenJointStop(_core.CancelFlag())
+    with _running_lock:
+        _running.add(stop)
+    try:
+        result = plan_redundant(robot, scenario, ga, order, cancel=stop.flag)
+    finally:
+        with _running_lock:
+            _running.discard(stop)
+    if result.plan.interrupted:  # cancelled part way: not this query's result
+        raise Cancelled
+    _plan_fields(row, result.plan)
+    profile = redundancy_profile(result)
+    analysis = result.analysis
+    row.update(
+        status=result.status,
+        reason=result.reason,
+        success=result.status == "executable",
+        coverage=float(analysis.coverage),
+        one_branch=bool(analysis.executable),
+        arm_clearance=float(analysis.arm_clearance),
+        redundancy_min=profile.low,
+        redundancy_max=profile.high,
+        largest_redundancy_step=profile.largest_step,
+        joint_step_limit=profile.step_limit,
+    )
+    if want_log:
+        logged = dataclasses.replace(result.plan, status=result.status, reason=result.reason)
+        extra = seven_extra(result, robot, str(query.id))
+        extra.update(experiment="batch", batch_id=query.id, batch_row=query.index)
+        row["log"] = f"logs/{query.id}.mcap"
+        row[LOG_BYTES] = _log_bytes(logged, result.sub_arm, result.plan.scenario, ga, query, extra)
+
+
+class _SevenJointStop:
+    """What cancel_running stops of a seven-joint plan: its cancel flag."""
+
+    def __init__(self, flag):
+        self.flag = flag
+
+    def cancel(self) -> None:
+        self.flag.set()
+
+
+def _log_bytes(result, robot, scenario, ga, query: Query, extra: dict | None = None) -> bytes:
     from ..io.log import encode_log
 
     return encode_log(
@@ -270,7 +349,7 @@ def _log_bytes(result, robot, scenario, ga, query: Query) -> bytes:
         robot=robot,
         scenario=scenario,
         ga=ga,
-        extra={"experiment": "batch", "batch_id": query.id, "batch_row": query.index},
+        extra=extra if extra is not None else {"experiment": "batch", "batch_id": query.id, "batch_row": query.index},
     )
 
 

@@ -86,7 +86,7 @@ def _run(
 ) -> BatchRun:
     digest = base.digest()
     keys = [q.key(digest) for q in table]
-    journal = Journal(out)
+    journal = Journal(out, base.fields)
     for q, key in zip(table, keys):  # a valid row under another query's key (ids swapped by hand): run it again
         row = journal.done.get(key)
         if row is not None and row["id"] != q.id:
@@ -112,15 +112,17 @@ def _run(
                 journal.record(key_of[query.index], row)
                 progress.advance(row)
     except BaseException as exc:  # Ctrl-C, SIGTERM (see bezga.cli) or a failure: keep what finished
-        run = _finish(out, table, keys, journal, id_type, runner, progress, len(todo), t0, True)
+        run = _finish(out, base, table, keys, journal, id_type, runner, progress, len(todo), t0, True)
         if isinstance(exc, KeyboardInterrupt):
             exc.batch_run = run  # type: ignore[attr-defined]  # the CLI reports what was kept (bezga.cli)
         raise
-    return _finish(out, table, keys, journal, id_type, runner, progress, len(todo), t0, False)
+    return _finish(out, base, table, keys, journal, id_type, runner, progress, len(todo), t0, False)
 
 
-def _finish(out, table, keys, journal, id_type, runner, progress, todo: int, t0: float, interrupted: bool) -> BatchRun:
-    path, written = write_results(out, table, keys, journal.done, id_type)
+def _finish(
+    out, base: BatchSettings, table, keys, journal, id_type, runner, progress, todo: int, t0: float, interrupted: bool
+) -> BatchRun:
+    path, written = write_results(out, table, keys, journal.done, id_type, base.fields)
     return BatchRun(
         out=out,
         results=path,

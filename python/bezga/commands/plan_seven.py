@@ -21,8 +21,10 @@ import numpy as np
 from ..io.config import RunConfig
 from ..io.files import copy_atomic, make_folder, write_text
 from ..redundant_plan import RedundantPlanResult
+from ..report.redundancy import redundancy_profile
 from ..report.tables import ga_text, limits_text
-from ..report.text import interrupted, link, relative, status_text, vector
+from ..report.text import interrupted, relative, status_text, vector
+from .plan_summary import files_section, run_line
 from .progress import RunProgress
 from .runs import now_text
 
@@ -59,20 +61,8 @@ def seven_extra(result: RedundantPlanResult, robot, label: str) -> dict:
 def seven_run_lines(label: str, result: RedundantPlanResult, trajectory=None, files=()) -> list[str]:
     """What ``bezga plan`` prints for one seven-joint run: the seven-joint status and reason, joint 7's
     profile, the trajectory it wrote or why none, then each warning."""
-    q7 = result.redundancy
-    profile = (
-        f"joint 7 from {q7[0]:.4f} to {q7[-1]:.4f} rad, within [{q7.min():.4f}, {q7.max():.4f}], "
-        f"largest step {result.largest_redundancy_step:.4g} rad"
-        if len(q7) and np.all(np.isfinite(q7))
-        else "no joint-7 profile"
-    )
-    if trajectory is not None:
-        written = f" written to {' and '.join(files)}" if files else ""
-        outcome = f"trajectory {trajectory.duration:.3f} s over 7 joints{written}"
-    else:
-        outcome = f"no trajectory file (status {result.status}: only an executable path gets one)"
     head = f"{label}: {status_text(result)}{interrupted(result.plan)}"  # type: ignore[arg-type]  # its status and reason
-    return [f"{head}; {profile}; {outcome}"] + [f"  warning: {w}" for w in result.warnings]
+    return run_line(head, redundancy_profile(result).text(), result, trajectory, files, joints_note=" over 7 joints")
 
 
 def seven_summary(
@@ -104,23 +94,16 @@ def seven_summary(
         "|---|---|---|---|---|---|---|",
     ]
     for order, r in results.items():
-        q7 = r.redundancy
-        span = f"[{q7.min():.4f}, {q7.max():.4f}]" if len(q7) and np.all(np.isfinite(q7)) else "—"
+        profile = redundancy_profile(r)
         traj = trajectories.get(order)
         duration = f"{traj.duration:.3f}" if traj is not None else "none (not executable)"
         lines.append(
-            f"| {order}{interrupted(r.plan)} | {r.status} | {r.reason or '—'} | {span} | "
-            f"{r.largest_redundancy_step:.4g} | {r.max_joint_step:.4g} | {duration} |"
+            f"| {order}{interrupted(r.plan)} | {r.status} | {r.reason or '—'} | {profile.range_text()} | "
+            f"{profile.largest_step:.4g} | {profile.step_limit:.4g} | {duration} |"
         )
         lines += [f"|  | warning: {w} |  |  |  |  |  |" for w in r.warnings]
     lines.append("")
-    if figures or logs:
-        lines += ["## Files", ""]
-        if figures:
-            lines.append("- figures: " + ", ".join(link(f, out_dir) for f in figures))
-        if logs:
-            lines.append("- logs: " + ", ".join(link(f, out_dir) for f in logs))
-        lines.append("")
+    lines += files_section(figures, logs, out_dir)
     return "\n".join(lines)
 
 
@@ -179,6 +162,7 @@ def run_seven_plan(config: RunConfig, out=None, *, quiet: bool = False):
                 scenario=result.plan.scenario,
                 ga=ga,
                 trajectory=trajectory,
+                seven_joint_arm=robot,
                 extra=seven_extra(result, robot, f"order{order}"),
             )
             logs.append(log)

@@ -34,7 +34,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..io.config import RunConfig
     from ..result import PlanResult
 
-__all__ = ["plan_summary", "run_lines"]
+__all__ = ["files_section", "plan_summary", "run_line", "run_lines"]
 
 
 def run_lines(label: str, result: PlanResult, trajectory=None, files=()) -> list[str]:
@@ -51,13 +51,32 @@ def run_lines(label: str, result: PlanResult, trajectory=None, files=()) -> list
         measures.append("min clearance " + ", ".join(f"{name} {c:.3f}" for name, c in named) + " m")
     elif len(result.min_clearance):
         measures.append("min clearance " + ", ".join(f"{c:.3f}" for c in result.min_clearance) + " m")
+    head = f"{label}: {status_text(result)}{interrupted(result)}"
+    return run_line(head, ", ".join(measures), result, trajectory, files)
+
+
+def run_line(head: str, measures: str, result, trajectory=None, files=(), joints_note: str = "") -> list[str]:
+    """One run's printed lines, six joints or seven: ``head`` (label, status and reason), its measures,
+    the trajectory it wrote (``joints_note`` after its duration, e.g. " over 7 joints") or why none,
+    then each of the result's warnings on its own line."""
     if trajectory is not None:
         written = f" written to {' and '.join(files)}" if files else ""
-        outcome = f"trajectory {trajectory.duration:.3f} s{written}"
+        outcome = f"trajectory {trajectory.duration:.3f} s{joints_note}{written}"
     else:
         outcome = f"no trajectory file (status {result.status}: only an executable path gets one)"
-    head = f"{label}: {status_text(result)}{interrupted(result)}"
-    return [f"{head}; {', '.join(measures)}; {outcome}"] + [f"  warning: {w}" for w in result.warnings]
+    return [f"{head}; {measures}; {outcome}"] + [f"  warning: {w}" for w in result.warnings]
+
+
+def files_section(figures, logs, out_dir: Path | None) -> list[str]:
+    """summary.md's "Files" section: the figures and the logs, linked relative to ``out_dir``."""
+    if not (figures or logs):
+        return []
+    lines = ["## Files", ""]
+    if figures:
+        lines.append("- figures: " + ", ".join(link(f, out_dir) for f in figures))
+    if logs:
+        lines.append("- logs: " + ", ".join(link(f, out_dir) for f in logs))
+    return lines + [""]
 
 
 def _has_shapes(r: PlanResult) -> bool:
@@ -143,11 +162,5 @@ def plan_summary(
     lines += smoothness_table(labelled)
     seed_step = SEED_SMOOTHNESS_RAD if config.robot.name in SEED_ROBOTS else None  # only the seed's arm compares
     lines += ["", smoothness_text(labelled, s.points, seed_step=seed_step), ""]
-    if figures or logs:
-        lines += ["## Files", ""]
-        if figures:
-            lines.append("- figures: " + ", ".join(link(f, out_dir) for f in figures))
-        if logs:
-            lines.append("- logs: " + ", ".join(link(f, out_dir) for f in logs))
-        lines.append("")
+    lines += files_section(figures, logs, out_dir)
     return "\n".join(lines)

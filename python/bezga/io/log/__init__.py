@@ -28,6 +28,12 @@ sample at trajectory time t is logged at T0 + t (nanoseconds; header timestamps 
 - ``/arm/joints`` (``foxglove.JointStates``, one per sample): joint1 .. joint6 with position (rad),
   velocity (rad/s) and acceleration (rad/s²).
 
+A seven-joint arm's log (``write_log(..., trajectory=traj, seven_joint_arm=arm)``: the run's robot is
+the arm's six-joint sub-arm, ``arm`` the ``bezga.RedundantRobot``) draws the seven-joint arm the same
+way: ``/arm/links`` holds ``link1`` .. ``link7`` (links 1-6 the sub-arm's meshes or capsules, link 7,
+which the core does not check, its D-H segments as a line), ``/arm/transforms`` the chain base ->
+link1 -> ... -> link7 -> tool (``RedundantRobot.frames`` and ``fk``) and ``/arm/joints`` joint1 .. joint7.
+
 A log must fit its budget (``LOG_BUDGET_BYTES``). The arm channels take about
 ``ARM_BYTES_PER_SAMPLE`` per sample, so a trajectory too long for half the budget has its arm drawn
 at every k-th sample (``arm_stride``; the last one always included), while ``/trajectory`` still holds
@@ -53,6 +59,7 @@ from .format import (
     FRAME,
     LOG_BUDGET_BYTES,
     LOG_BYTES_PER_POINT,
+    SEVEN_JOINT_ARM_FRAMES,
     TRAJECTORY_BYTES_PER_SAMPLE,
     TRAJECTORY_CHANNELS,
     TRAJECTORY_MAX_BYTES,
@@ -77,6 +84,7 @@ __all__ = [
     "LABEL_COLOR",
     "LOG_BUDGET_BYTES",
     "LOG_BYTES_PER_POINT",
+    "SEVEN_JOINT_ARM_FRAMES",
     "TRAJECTORY_BYTES_PER_SAMPLE",
     "TRAJECTORY_CHANNELS",
     "TRAJECTORY_MAX_BYTES",

@@ -26,14 +26,12 @@ TRAJECTORY_CHANNELS: dict[str, str] = {  # topic -> schema name, written after C
     "/arm/transforms": "foxglove.FrameTransforms",
     "/arm/joints": "foxglove.JointStates",
 }
-SEVEN_JOINT_TRAJECTORY_CHANNELS: dict[str, str] = {  # a seven-joint arm's: its samples and joint states
-    "/trajectory": "bezga.Trajectory",
-    "/arm/joints": "foxglove.JointStates",
-}
 TRAJECTORY_ARRAYS = ("t", "q", "qd", "qdd", "tool_speed", "s")
 """The sample arrays of ``/trajectory``, each as ``{"dtype", "shape", "values"}`` (codec.encode_array)."""
 ARM_FRAMES = ("link1", "link2", "link3", "link4", "link5", "link6", "tool")
 """Child frames of ``/arm/transforms``, in chain order; the first one's parent is ``base``."""
+SEVEN_JOINT_ARM_FRAMES = ARM_FRAMES[:-1] + ("link7", "tool")
+"""The same for a seven-joint arm's trajectory (``RedundantRobot.frames``: frame i = link<i>)."""
 
 LOG_BUDGET_BYTES = 256 * 2**20
 """The most a log may hold, file and decompressed records alike: the reader refuses more (a
@@ -44,6 +42,8 @@ TRAJECTORY_BYTES_PER_SAMPLE = 600
 """An upper estimate of the /trajectory message's bytes per sample (21 floats as JSON text)."""
 ARM_BYTES_PER_SAMPLE = 3400
 """An upper estimate of /arm/transforms and /arm/joints per sample (seven transforms, six joints)."""
+SEVEN_JOINT_ARM_BYTES_PER_SAMPLE = 3900
+"""The same for a seven-joint arm (eight transforms, seven joints)."""
 CONFIG_MAX_BYTES = 8 * 2**20
 """The largest /config message read (a robot table, a scenario of at most MAX_OBSTACLES boxes, GA settings)."""
 TRAJECTORY_MAX_BYTES = LOG_BUDGET_BYTES // 2
@@ -80,10 +80,11 @@ def check_trajectory_loggable(samples: int, duration: float, rate: float) -> Non
         )
 
 
-def arm_stride(samples: int) -> int:
+def arm_stride(samples: int, joints: int = 6) -> int:
     """Every how many trajectory samples the arm channels are logged: 1 unless they would take more
-    than half of LOG_BUDGET_BYTES."""
-    return max(1, math.ceil(samples * ARM_BYTES_PER_SAMPLE / (LOG_BUDGET_BYTES // 2)))
+    than half of LOG_BUDGET_BYTES (an arm of ``joints`` joints, 6 or 7)."""
+    per_sample = ARM_BYTES_PER_SAMPLE if joints == 6 else SEVEN_JOINT_ARM_BYTES_PER_SAMPLE
+    return max(1, math.ceil(samples * per_sample / (LOG_BUDGET_BYTES // 2)))
 
 
 def result_max_bytes(scenario: Scenario, ga: GAConfig) -> int:

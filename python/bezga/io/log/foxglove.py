@@ -1,6 +1,6 @@
 """Foxglove messages (the schemas pinned in ``schemas/``, copied verbatim from foxglove-sdk) as JSON
-values: the planned scene (``SceneUpdate``), the arm's links fixed in their frames (``SceneUpdate``), the
-arm's frames along a trajectory (``FrameTransforms``) and its joints (``JointStates``)."""
+values: the planned scene (``SceneUpdate``), the arm's links fixed in their frames (``SceneUpdate``; six
+joints or seven), the arm's frames along a trajectory (``FrameTransforms``) and its joints (``JointStates``)."""
 
 from __future__ import annotations
 
@@ -8,12 +8,12 @@ import math
 
 import numpy as np
 
-from ...arm_geometry import capsules_in_link_frames
+from ...arm_geometry import capsules_in_link_frames, seven_joint_capsules_in_link_frames
 from ...obstacles import SHAPE_TYPES, Cylinder, Mesh, PointCloud, Sphere
 from ...result import PlanResult
 from ...robot import Robot
 from ...scenario import Scenario
-from .format import ARM_FRAMES, FRAME
+from .format import ARM_FRAMES, FRAME, SEVEN_JOINT_ARM_FRAMES
 
 _CYAN, _RED = (0.0, 0.8, 0.9, 1.0), (0.95, 0.1, 0.1, 1.0)
 _GREY, _ORANGE = (0.6, 0.6, 0.6, 1.0), (1.0, 0.55, 0.0, 1.0)
@@ -162,10 +162,26 @@ def arm_links(robot: Robot, stamp_ns: int) -> dict:
     (frame_locked), so that it moves with ``/arm/transforms``: the link's own mesh as a triangle list
     when the robot has one (link 6 with the tool's), else its capsules as the core checks them (each
     a cylinder with a sphere at either end; a line where the radius is 0)."""
-    when = stamp(stamp_ns)
+    meshes = [_link_triangles(robot, i) for i in range(6)]
+    return _link_update(capsules_in_link_frames(robot), meshes, stamp(stamp_ns))
+
+
+def seven_joint_arm_links(arm, stamp_ns: int) -> dict:
+    """``/arm/links`` of a seven-joint arm (``bezga.RedundantRobot``): ``link1`` .. ``link7``, each fixed
+    in its frame ``link<i>`` as ``arm_links`` draws a six-joint arm's. Links 1-6 are the sub-arm's (its
+    own meshes when it has them, else its capsules); link 7, which the core does not check, is its
+    D-H segments as a line (metadata ``clearance``: not checked)."""
+    sub = arm.sub_arm()
+    meshes = [_link_triangles(sub, i) for i in range(6)] + [[]]
+    update = _link_update(seven_joint_capsules_in_link_frames(arm), meshes, stamp(stamp_ns))
+    update["entities"][6]["metadata"].append({"key": "clearance", "value": "not checked (counted with the tool)"})
+    return update
+
+
+def _link_update(links: list, meshes: list[list[dict]], when: dict) -> dict:
+    """One frame-locked entity ``link<i>`` per link: its triangle lists when it has any, else its pieces."""
     entities = []
-    for i, pieces in enumerate(capsules_in_link_frames(robot), start=1):
-        triangles = _link_triangles(robot, i - 1)
+    for i, (pieces, triangles) in enumerate(zip(links, meshes), start=1):
         if triangles:
             entity = _entity(
                 f"link{i}",
@@ -211,15 +227,17 @@ def arm_links(robot: Robot, stamp_ns: int) -> dict:
 
 
 def frame_transforms(stamp_ns: int, frames: np.ndarray, tool: np.ndarray) -> dict:
-    """``/arm/transforms`` of one configuration: the chain base -> link1 -> ... -> link6 -> tool, each
-    transform the child's frame in its parent's (``frames`` as ``Robot.frames`` gives them, ``tool`` the fk pose)."""
+    """``/arm/transforms`` of one configuration: the chain base -> link1 -> ... -> linkJ -> tool (J = 6,
+    or 7 for a seven-joint arm), each transform the child's frame in its parent's (``frames`` the J + 1
+    frames base, 1..J as ``Robot.frames`` or ``RedundantRobot.frames`` gives them, ``tool`` the fk pose)."""
     when = stamp(stamp_ns)
+    names = ARM_FRAMES if len(frames) == 7 else SEVEN_JOINT_ARM_FRAMES
     poses = list(frames[1:]) + [tool]
     parents = [np.eye(4)] + list(frames[1:])
     return {
         "transforms": [
             _frame_transform(when, parent_id, child_id, np.linalg.solve(parent, pose))
-            for parent_id, child_id, parent, pose in zip((FRAME,) + ARM_FRAMES[:-1], ARM_FRAMES, parents, poses)
+            for parent_id, child_id, parent, pose in zip((FRAME,) + names[:-1], names, parents, poses)
         ]
     }
 

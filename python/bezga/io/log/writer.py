@@ -21,7 +21,6 @@ from . import format as _format
 from .format import (
     CHANNELS,
     FORMAT,
-    SEVEN_JOINT_TRAJECTORY_CHANNELS,
     TRAJECTORY_ARRAYS,
     TRAJECTORY_CHANNELS,
     arm_stride,
@@ -42,19 +41,38 @@ def write_log(
     ga: GAConfig,
     extra: dict | None = None,
     trajectory=None,
+    seven_joint_arm=None,
 ) -> Path:
     """Write one planning run to the MCAP file ``path`` and return the path.
 
+    A seven-joint arm's run logs its sub-arm's plan (``robot`` the sub-arm) with the seven-joint
+    ``trajectory`` and ``seven_joint_arm``, the ``bezga.RedundantRobot`` whose links and frames are drawn
+    (without a trajectory nothing is drawn and it is not needed).
     The file appears whole or not at all: it is written under a temporary name in the same folder,
     fsynced and renamed over ``path``. An interrupted result is logged completely, marked interrupted.
     """
     # Encode everything before touching the disk, so that bad input leaves no file behind at all.
-    data = encode_log(result, robot=robot, scenario=scenario, ga=ga, extra=extra, trajectory=trajectory)
+    data = encode_log(
+        result,
+        robot=robot,
+        scenario=scenario,
+        ga=ga,
+        extra=extra,
+        trajectory=trajectory,
+        seven_joint_arm=seven_joint_arm,
+    )
     return write_atomic(Path(path), lambda stream: stream.write(data))
 
 
 def encode_log(
-    result: PlanResult, *, robot: Robot, scenario: Scenario, ga: GAConfig, extra: dict | None = None, trajectory=None
+    result: PlanResult,
+    *,
+    robot: Robot,
+    scenario: Scenario,
+    ga: GAConfig,
+    extra: dict | None = None,
+    trajectory=None,
+    seven_joint_arm=None,
 ) -> bytes:
     """The bytes of the MCAP log ``write_log`` writes (what bezga batch sends back from a worker)."""
     for name, value, kind in (
@@ -69,8 +87,8 @@ def encode_log(
     payloads = _run_payloads(result, robot, scenario, ga, extra, start_ns=time.time_ns())
     channels = dict(CHANNELS)
     if trajectory is not None:
-        payloads += _trajectory_payloads(trajectory, robot, start_ns=payloads[-1][1] + _TICK_NS)
-        channels.update(TRAJECTORY_CHANNELS if trajectory.joints == 6 else SEVEN_JOINT_TRAJECTORY_CHANNELS)
+        payloads += _trajectory_payloads(trajectory, robot, seven_joint_arm, start_ns=payloads[-1][1] + _TICK_NS)
+        channels.update(TRAJECTORY_CHANNELS)
     metadata = {
         "run": _run(result),
         "status": result.status,
@@ -139,34 +157,40 @@ def _run(result: PlanResult) -> str:
     return "interrupted" if result.interrupted else "complete"
 
 
-def _trajectory_payloads(trajectory, robot: Robot, start_ns: int) -> list[Payload]:
+def _trajectory_payloads(trajectory, robot: Robot, seven_joint_arm, start_ns: int) -> list[Payload]:
     """/trajectory and /arm/links at ``start_ns``, then /arm/transforms and /arm/joints on the
-    trajectory's time axis (sample time t at start_ns + t), every ``arm_stride``-th sample and the last."""
+    trajectory's time axis (sample time t at start_ns + t), every ``arm_stride``-th sample and the last.
+    A seven-joint trajectory's arm is ``seven_joint_arm`` (its links and frames, all seven)."""
+    from ...redundant_robot import RedundantRobot
     from ...trajectory import Trajectory
 
     if not isinstance(trajectory, Trajectory):
         raise TypeError(f"trajectory must be a bezga.Trajectory, got {type(trajectory).__name__}")
+    if trajectory.joints == 6:
+        if seven_joint_arm is not None:
+            raise ValueError("seven_joint_arm is for a seven-joint trajectory; this one has six joints")
+        drawn: Robot | RedundantRobot = robot
+        links = foxglove.arm_links(robot, start_ns)
+    else:
+        if not isinstance(seven_joint_arm, RedundantRobot):
+            raise TypeError(
+                "a seven-joint trajectory is drawn on its arm: seven_joint_arm must be a bezga.RedundantRobot, "
+                f"got {type(seven_joint_arm).__name__}"
+            )
+        drawn = seven_joint_arm
+        links = foxglove.seven_joint_arm_links(seven_joint_arm, start_ns)
     samples = len(trajectory.t)
     _format.check_trajectory_loggable(samples, trajectory.duration, trajectory.rate)
-    stride = arm_stride(samples)
+    stride = arm_stride(samples, trajectory.joints)
     logged = np.unique(np.append(np.arange(0, samples, stride), samples - 1))  # every stride-th sample and the last
     times = np.asarray(trajectory.t, dtype=np.float64)
-    if trajectory.joints != 6:
-        # A seven-joint arm's (the run's robot is its six-joint sub-arm): the samples and the joint
-        # states; the arm's links and frames are the sub-arm's, which joint 7 turns, so not drawn.
-        payloads = [("/trajectory", start_ns, codec.dumps(_trajectory_message(trajectory)))]
-        for k in logged:
-            log_time = start_ns + int(round(float(times[k]) * 1e9))
-            joints = foxglove.joint_states(log_time, trajectory.q[k], trajectory.qd[k], trajectory.qdd[k])
-            payloads.append(("/arm/joints", log_time, codec.dumps(joints)))
-        return payloads
     payloads = [
         ("/trajectory", start_ns, codec.dumps(_trajectory_message(trajectory))),
-        ("/arm/links", start_ns, codec.dumps(foxglove.arm_links(robot, start_ns))),
+        ("/arm/links", start_ns, codec.dumps(links)),
     ]
     q = np.asarray(trajectory.q, dtype=np.float64)[logged]
-    frames = robot.frames(q)  # (logged, 7, 4, 4), one batch FK call
-    tools = robot.fk(q)  # (logged, 4, 4)
+    frames = drawn.frames(q)  # (logged, J + 1, 4, 4), one batch FK call
+    tools = drawn.fk(q)  # (logged, 4, 4)
     for i, k in enumerate(logged):
         log_time = start_ns + int(round(float(times[k]) * 1e9))
         joints = foxglove.joint_states(log_time, trajectory.q[k], trajectory.qd[k], trajectory.qdd[k])
