@@ -146,6 +146,45 @@ TEST(ThreeParallel, Ur5UrdfIsAcceptedAndAgreesWithKdl) {
   }
 }
 
+// UR's published D-H tables of the e-Series arms (Universal Robots, "DH parameters for calculations
+// of kinematics and dynamics", the lengths docs/robots.md lists), written out here: each preset's FK
+// (q the controller's joint vector) is KDL's of its published table to 1e-12.
+struct UrPublishedTable {
+  const char* name;
+  double d1, a2, a3, d4, d5, d6;
+};
+
+TEST(ThreeParallel, PresetsAgreeWithKdlOfTheirPublishedTables) {
+  const std::vector<UrPublishedTable> published = {{"ur3e", 0.15185, -0.24355, -0.2132, 0.13105, 0.08535, 0.0921},
+                                                   {"ur5e", 0.1625, -0.425, -0.3922, 0.1333, 0.0997, 0.0996},
+                                                   {"ur10e", 0.1807, -0.6127, -0.57155, 0.17415, 0.11985, 0.11655},
+                                                   {"ur16e", 0.1807, -0.4784, -0.36, 0.17415, 0.11985, 0.11655}};
+  ASSERT_EQ(published.size(), kUniversal.size());
+  for (const UrPublishedTable& p : published) {
+    const Robot r = Robot::preset(p.name);
+    const double alpha[kJoints] = {kPi / 2, 0, 0, kPi / 2, -kPi / 2, 0};
+    const double a[kJoints] = {0, p.a2, p.a3, 0, 0, 0}, d[kJoints] = {p.d1, 0, 0, p.d4, p.d5, p.d6};
+    KDL::Chain chain;
+    for (int j = 0; j < kJoints; ++j)
+      chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(a[j], alpha[j], d[j], 0.0)));
+    KDL::ChainFkSolverPos_recursive solver(chain);
+    std::mt19937_64 rng(17);
+    for (int i = 0; i < 2000; ++i) {
+      const Vector6d q = random_within_limits(r, rng);
+      KDL::JntArray jq(kJoints);
+      for (int j = 0; j < kJoints; ++j) jq(j) = q[j];
+      KDL::Frame f;
+      ASSERT_GE(solver.JntToCart(jq, f), 0);
+      Pose t = Pose::Identity();
+      for (int row = 0; row < 3; ++row) {
+        t(row, 3) = f.p(row);
+        for (int col = 0; col < 3; ++col) t(row, col) = f.M(row, col);
+      }
+      ASSERT_LT(pose_error(r.fk(q), t), 1e-12) << p.name << ", q = " << q.transpose();
+    }
+  }
+}
+
 // 10^5 random in-limit configurations (10^4 under the sanitizers): FK, IK without a reference (some valid branch is q
 // modulo 2 pi) and with q as the reference (some branch is q itself).
 void expect_round_trips(const Robot& r, std::uint64_t seed, double tolerance) {

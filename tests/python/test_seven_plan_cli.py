@@ -3,6 +3,7 @@ URDF) and an iiwa 14 preset run file; the status and reason the same in the prin
 log and the trajectory files, the seven joints and joint 7's profile in the log, and the same answer as
 RedundantRobot.plan."""
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -263,3 +264,33 @@ def test_bezga_batch_plans_a_seven_joint_arm_as_bezga_plan_does(panda_run, tmp_p
     # A rerun skips every row (the journal holds the seven-joint columns).
     rerun = run_batch(table, EXAMPLE, tmp_path / "out", workers=1)
     assert (rerun.ran, rerun.skipped, rerun.journal_problems) == (0, 3, ())
+
+
+def test_cancel_running_stops_a_seven_joint_batch_plan_part_way():
+    import threading
+
+    from bezga.batch import plan as batch_plan
+    from bezga.batch.queries import Query
+
+    config = load_config(EXAMPLE)
+    settings = batch_plan.BatchSettings.from_config(config)
+    long = dataclasses.replace(settings, ga=dataclasses.replace(settings.ga, generations=100_000))
+    s = config.scenario
+    query = Query(index=0, id="long", cells={"start": list(s.start), "goal": list(s.goal)})
+    outcome: list[BaseException | dict] = []
+
+    def plan() -> None:
+        try:
+            outcome.append(batch_plan.plan_query(long, query))
+        except BaseException as exc:  # noqa: BLE001 (the outcome under test)
+            outcome.append(exc)
+
+    worker = threading.Thread(target=plan, daemon=True)
+    worker.start()
+    while worker.is_alive() and not batch_plan._running:
+        worker.join(0.01)
+    batch_plan.cancel_running()
+    worker.join(300)
+    assert not worker.is_alive()
+    (got,) = outcome
+    assert isinstance(got, batch_plan.Cancelled), got  # not a row: the query runs again next time
