@@ -184,6 +184,20 @@ def test_a_seven_joint_log_draws_all_seven_links_on_the_seven_joint_frames(panda
     np.testing.assert_allclose(ends[-1], frames[7][:3, 3], atol=1e-12)
 
 
+def test_the_seven_joint_arm_channels_keep_within_their_budget_per_sample(panda_run):
+    from bezga.io.log import format as log_format
+
+    _, run = panda_run
+    with open(run.out / "logs" / "order3.mcap", "rb") as stream:
+        sizes: dict[str, list[int]] = {"/arm/transforms": [], "/arm/joints": []}
+        for _, channel, message in make_reader(stream).iter_messages(topics=list(sizes)):
+            sizes[channel.topic].append(len(message.data))
+    per_sample = [a + b for a, b in zip(sizes["/arm/transforms"], sizes["/arm/joints"])]
+    assert per_sample and len(sizes["/arm/transforms"]) == len(sizes["/arm/joints"])
+    assert max(per_sample) <= log_format.SEVEN_JOINT_ARM_BYTES_PER_SAMPLE  # what arm_stride counts on
+    assert log_format.arm_stride(10**6, 7) > log_format.arm_stride(10**6, 6)  # seven joints' larger estimate
+
+
 def test_the_seven_joint_arm_messages_validate_against_their_pinned_schemas(panda_run):
     jsonschema = pytest.importorskip("jsonschema")
     from bezga.io.log import TRAJECTORY_CHANNELS, schema_text
