@@ -294,7 +294,7 @@ def _plan_seven_into(
     reason (joint 7's own step checked), the sub-arm plan's measures, its analysis along the planned
     orientations and joint 7's profile."""
     from .. import _core
-    from ..commands.plan_seven import seven_extra
+    from ..commands.plan_seven import seven_extra, seven_logged_plan
     from ..redundant_plan import plan_redundant
     from ..report.redundancy import redundancy_profile
 
@@ -324,11 +324,10 @@ def _plan_seven_into(
         joint_step_limit=profile.step_limit,
     )
     if want_log:
-        logged = dataclasses.replace(result.plan, status=result.status, reason=result.reason)
         extra = seven_extra(result, robot, str(query.id))
         extra.update(experiment="batch", batch_id=query.id, batch_row=query.index)
         row["log"] = f"logs/{query.id}.mcap"
-        row[LOG_BYTES] = _log_bytes(logged, result.sub_arm, result.plan.scenario, ga, query, extra)
+        row[LOG_BYTES] = _log_bytes(seven_logged_plan(result), result.sub_arm, result.plan.scenario, ga, query, extra)
 
 
 class _SevenJointStop:

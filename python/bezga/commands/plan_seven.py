@@ -28,7 +28,7 @@ from .plan_summary import files_section, run_line
 from .progress import RunProgress
 from .runs import now_text
 
-__all__ = ["run_seven_plan", "seven_run_lines", "seven_summary"]
+__all__ = ["run_seven_plan", "seven_extra", "seven_logged_plan", "seven_run_lines", "seven_summary"]
 
 
 def seven_trajectory(result: RedundantPlanResult, robot):
@@ -36,6 +36,12 @@ def seven_trajectory(result: RedundantPlanResult, robot):
     if result.status != "executable" or result.plan.interrupted:
         return None
     return result.trajectory(robot)
+
+
+def seven_logged_plan(result: RedundantPlanResult):
+    """The plan a seven-joint run's log holds: the sub-arm's, with the seven-joint status and reason
+    (joint 7's own step check included), the same as every other output of the run."""
+    return dataclasses.replace(result.plan, status=result.status, reason=result.reason)
 
 
 def seven_extra(result: RedundantPlanResult, robot, label: str) -> dict:
@@ -152,12 +158,9 @@ def run_seven_plan(config: RunConfig, out=None, *, quiet: bool = False):
             progress.finish_run()
             results[order] = result
             trajectory = seven_trajectory(result, robot)
-            # The log's /result and metadata say the seven-joint status and reason (joint 7's own step
-            # check included), the same as every other output of the run.
-            logged = dataclasses.replace(result.plan, status=result.status, reason=result.reason)
             log = write_log(
                 logs_dir / f"order{order}.mcap",
-                logged,
+                seven_logged_plan(result),
                 robot=result.sub_arm,
                 scenario=result.plan.scenario,
                 ga=ga,
