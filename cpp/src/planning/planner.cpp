@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include <omp.h>
@@ -85,6 +86,25 @@ Chain chain_through(const Objective& objective, const Points& polyline, int k) {
   c.segments = k;
   c.control_points = c2_spline(resample_polyline(polyline, k + 1), objective.order());
   c.path = sample_composite(c.control_points, k, objective.points());
+  return c;
+}
+
+// The polyline itself as a chain of straight segments of this order (one per edge, the control
+// points evenly spaced on it), its path the polyline sampled by arc length at `points` points, as
+// the roadmap's check walks it; none when it has more edges than a chain holds or an edge of length 0.
+std::optional<Chain> polyline_itself(const Points& polyline, int order, int points) {
+  const Eigen::Index edges = polyline.rows() - 1;
+  if (edges < 2 || edges > kMaxSegments || edges > points - 1) return std::nullopt;
+  Chain c;
+  c.segments = static_cast<int>(edges);
+  c.control_points.resize(edges * (order + 1), 3);
+  for (Eigen::Index s = 0; s < edges; ++s) {
+    if (!((polyline.row(s + 1) - polyline.row(s)).norm() > 0)) return std::nullopt;
+    for (int j = 0; j <= order; ++j)
+      c.control_points.row(s * (order + 1) + j) =
+          polyline.row(s) + (polyline.row(s + 1) - polyline.row(s)) * (static_cast<double>(j) / order);
+  }
+  c.path = resample_polyline(polyline, points);
   return c;
 }
 
@@ -269,6 +289,19 @@ PlanResult Planner::plan_searched(int order, int segments, const ProgressFn& pro
     for (double& g : genes) g += sigma * rng.normal();
     seeds.push_back(std::move(genes));
   }
+  // With orientation freedom a perturbation of the fit is often executable where the fit is not:
+  // each is tried in turn, under the GA's own accept test, before a whole generation is spent.
+  if (freedom) {
+    const std::unique_ptr<Workspace> ws = objective.make_workspace();
+    for (std::size_t s = 1; s < seeds.size() && !(cancel && cancel->load()); ++s) {
+      if (objective.evaluate(seeds[s].data(), *ws) < stop_at || !executable_genes(seeds[s])) continue;
+      PlanResult r = objective.analyse_genes(seeds[s].data());
+      label(r, &accepted.check);
+      r.evaluations = static_cast<std::int64_t>(s) + 1;
+      found_by(r, "a perturbation of the least-squares fit of " + from_where);
+      return r;
+    }
+  }
   // The gene box must hold the roadmap's corridor, or the seeds would be clipped off it.
   GAConfig config = config_;
   config.bounds = std::max({config.bounds, map.path.cwiseAbs().maxCoeff() + 0.05, freedom ? kFreedomGeneScale : 0.0});
@@ -302,6 +335,23 @@ PlanResult Planner::plan_searched(int order, int segments, const ProgressFn& pro
                         std::to_string(c.segments) + " order-" + std::to_string(chain_order) +
                         " segments through the roadmap's polyline is");
     return chain;
+  }
+  if (const std::optional<Chain> line =
+          map.solvable ? polyline_itself(map.path, chain_order, scenario_.points) : std::nullopt) {
+    // What the roadmap's check walked: a path through the wrist singularity on a straight line
+    // through a point of it, which no smooth curve near it keeps (the wrist would turn by pi).
+    const PathCheck check = check_path(robot_, scenario_, line->path);
+    ++tried;
+    if (check.status == Status::executable) {
+      PlanResult chain = chain_objective.analyse_path(line->path, line->control_points, line->segments);
+      chain.evaluations = r.evaluations + tried;
+      chain.threads = r.threads;
+      label(chain, &check);
+      found_by(chain, "neither one curve of order " + std::to_string(order) +
+                          " nor a C2 chain was executable, the roadmap's polyline itself is (" +
+                          std::to_string(line->segments) + " straight segments, sampled by arc length)");
+      return chain;
+    }
   }
   r.evaluations += tried;
   found_by(r, "neither the best Bezier curve of order " + std::to_string(order) +

@@ -38,7 +38,10 @@ class Planner {
   // warning); solvable -> the GA starts from the least-squares fit of its polyline plus
   // perturbations (the gene bounds widened to hold that path when it leaves them) and stops
   // once the best path is in the objective's top tier and its status is "executable" (unless
-  // GAConfig::refine); status "executable" or "not-found".
+  // GAConfig::refine); status "executable" or "not-found". With orientation freedom the
+  // perturbations are first judged one by one, in order, by the same test, and the first that
+  // passes is the answer before a generation runs (the fit's and the GA's stream, so the same
+  // seed gives the same answer whatever the thread count).
   // Runs the GA for a curve of this order (1..10: "order must be between 1 and 10, got 11").
   // Order 1 has no genes: the result is the straight line's analysis (generations_run = 0).
   // progress and cancel: see run_ga. Thread-safe (const): plans may run concurrently.
@@ -52,7 +55,10 @@ class Planner {
   //     waypoints equally spaced in arc length on the roadmap's polyline (c2_spline), each sampled
   //     at scenario.points points by parameter and checked with the objective, until one is
   //     executable and clear (as the GA's stop); the best of them is returned when it is
-  //     executable, else the single curve's "not-found". With the seed's objective, or without
+  //     executable; then the roadmap's polyline itself (one straight segment per edge, its path
+  //     the polyline sampled by arc length, as the roadmap's check walks it: a passage straight
+  //     through the wrist singularity that no smooth curve keeps); else the single curve's
+  //     "not-found". With the seed's objective, or without
   //     a roadmap (orientation not fixed), auto is 1;
   //   1: one curve (the behaviour before composite paths, bit for bit);
   //   2..kMaxSegments (at most scenario.points - 1): that chain of order-`order` segments
