@@ -1,5 +1,5 @@
 """plan() with the rotation about the tool axis free: the perturbations of the roadmap's fit judged
-one by one before the GA's first generation (docs/roadmap.md, "The planner with the rotation free")."""
+one by one before the GA's first generation (docs/roadmap.md, "The executable objective's answer")."""
 
 import math
 
