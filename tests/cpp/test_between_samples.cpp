@@ -173,7 +173,7 @@ TEST(BetweenSamples, AnArmSweepingThroughAThinBoxBetweenTwoSamplesIsFound) {
     const std::vector<Vector6d> q = {middle - turn, middle + turn};
     for (const Vector6d& end : q) ASSERT_GT(model.clearance(end, boxes).clearance, 0.01);  // the samples: clear
     std::array<bool, kArmParts> links_only{};
-    links_only[kToolPart] = true;  // the tool point is the status's, not the certificate's
+    links_only[kToolPart] = true;  // a link crosses the slab, not (only) the tool point
     ASSERT_LE(model.clearance(middle, boxes, links_only).clearance, 0.0);
     BetweenSamplesInput input;
     input.boxes = &boxes;
@@ -188,6 +188,60 @@ TEST(BetweenSamples, AnArmSweepingThroughAThinBoxBetweenTwoSamplesIsFound) {
     const BetweenSamples ok = certify_between_samples(robot, aside, input);
     EXPECT_EQ(ok.clearance_index, -1);
     EXPECT_GE(ok.clearance_bound, 0.0);
+  }
+}
+
+// The tool point of an arm without a tool mesh, 20 cm beyond the flange, clips a plate 4 mm thick
+// and 6 cm square between two samples as joint 1 turns: every link and both samples stay clear.
+TEST(BetweenSamples, AToolPointClippingAThinBoxBetweenTwoSamplesIsFound) {
+  for (const bool meshes : {false, true}) {
+    SCOPED_TRACE(meshes ? "meshes" : "capsules");
+    const Robot bare = meshes ? irb2400_with_meshes(irb2400_file(kBetweenSrdf)) : Robot::preset("paper");
+    Pose tool = Pose::Identity();
+    tool(2, 3) = 0.2;
+    const Robot robot = bare.with_tool(tool);
+    const ArmMeshModel model(robot);
+    ASSERT_FALSE(model.has_mesh(kToolPart));
+    const Vector6d middle = (Vector6d() << 0, -0.3, 0.2, 0, 0.5, 0).finished();
+    const Eigen::Vector3d tcp = robot.fk(middle).topRightCorner<3, 1>();
+    const double y = tcp.y();
+    const Box plate =
+        Box::from_limits(tcp.x() - 0.03, y - 0.002, tcp.z() - 0.03, tcp.x() + 0.03, y + 0.002, tcp.z() + 0.03);
+    const std::vector<Box> boxes = {Box::from_limits(3, 3, 0, 3.1, 3.1, 0.1), plate};  // the plate is box 1
+    const Vector6d turn = 0.05 * Vector6d::Unit(0);
+    const std::vector<Vector6d> q = {middle - turn, middle + turn};
+    for (const Vector6d& end : q) ASSERT_GT(model.clearance(end, boxes).clearance, 0.01);  // the samples: clear
+    std::array<bool, kArmParts> links_only{};
+    links_only[kToolPart] = true;
+    ASSERT_GT(model.clearance(middle, boxes, links_only).clearance, 0.05);  // the links never come near
+    std::array<bool, kArmParts> tool_only;
+    tool_only.fill(true);
+    tool_only[kToolPart] = false;
+    ASSERT_EQ(model.clearance(middle, boxes, tool_only).clearance, 0.0);  // the tool point is inside the plate
+    BetweenSamplesInput input;
+    input.boxes = &boxes;
+    input.threshold = 0.005;
+    const std::vector<double> links_lower = {model.clearance(q[0], boxes, links_only).clearance,
+                                             model.clearance(q[1], boxes, links_only).clearance};
+    input.lower = links_lower.data();  // the report's clearance holds the links only
+    const BetweenSamples b = certify_between_samples(robot, q, input);
+    EXPECT_EQ(b.clearance_failure, CertificateFailure::violated);
+    EXPECT_EQ(b.clearance_index, 0);
+    EXPECT_EQ(b.clearance_part, kToolPart);
+    EXPECT_EQ(b.clearance_box, 1);
+    EXPECT_LT(b.clearance_found, 0.005);
+    EXPECT_EQ(b.bisected_segments, 1);
+    // Beside the plate, out of the tool point's way, the same turn is certified, its bound the tool's.
+    std::vector<Box> aside = boxes;
+    aside[1] = Box::from_limits(tcp.x() - 0.03, y - 0.002, tcp.z() + 0.04, tcp.x() + 0.03, y + 0.002, tcp.z() + 0.1);
+    input.boxes = &aside;
+    const std::vector<double> aside_lower = {model.clearance(q[0], aside, links_only).clearance,
+                                             model.clearance(q[1], aside, links_only).clearance};
+    input.lower = aside_lower.data();
+    const BetweenSamples ok = certify_between_samples(robot, q, input);
+    EXPECT_EQ(ok.clearance_index, -1);
+    EXPECT_GE(ok.clearance_bound, input.threshold);
+    EXPECT_LE(ok.clearance_bound, model.clearance(middle, aside, tool_only).clearance);
   }
 }
 

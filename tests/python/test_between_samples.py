@@ -67,3 +67,50 @@ def test_a_safe_distance_the_segments_cannot_be_certified_above_is_said(meshed_s
 def test_bad_input_names_the_field(meshed_srdf):
     with pytest.raises(TypeError, match="certify_between_samples"):
         bezga.analyse_path(meshed_srdf, straight(5), rpy=DOWN, certify_between_samples=1)
+
+
+# The tool point of an arm without a tool mesh, 20 cm below the flange (the tool pointing down),
+# crosses a plate 2 mm thick in the middle of the straight path, between samples 24 and 25 (4.1 mm
+# either side of it): every sample is clear of the plate by 3 mm, and no link comes near it.
+TCP = np.eye(4)
+TCP[2, 3] = 0.2
+PLATE = bezga.Box((0.87, -0.001, 1.07), (0.93, 0.001, 1.13))
+PLATE_ASIDE = bezga.Box((0.87, -0.001, 1.15), (0.93, 0.001, 1.2))  # above the tool point, below the flange
+
+
+@pytest.fixture(scope="module")
+def tooled(meshed_srdf):
+    return meshed_srdf.with_tool(TCP)
+
+
+def plate_scenario(plate) -> bezga.Scenario:
+    return bezga.Scenario(
+        start=(0.9, 0.2, 1.1), goal=(0.9, -0.2, 1.1), rpy=DOWN, points=50, obstacles=[BOX, plate], safe_distance=0.002
+    )
+
+
+def test_a_tool_point_clipping_a_thin_box_between_samples_is_not_executable(tooled):
+    result = bezga.Planner(tooled, plate_scenario(PLATE), bezga.GAConfig()).straight_line()
+    assert result.tool_clearance > 0.002  # at every sample the tool point is clear of the plate
+    assert result.clearance > 0.002  # and so is every link
+    assert result.status == "not-found"
+    assert "between points 24 and 25 the tool comes within 0.000 m of box 1, safe distance 0.002 m" in result.reason
+    report = bezga.analyse_path(tooled, straight(50), rpy=DOWN, obstacles=[BOX, PLATE], safe_distance=0.002)
+    assert report.between_clearance_failure == "violated"
+    assert (report.between_clearance_index, report.between_clearance_part, report.between_clearance_box) == (24, 6, 1)
+    assert report.between_clearance_found < 0.002
+    assert "the tool within" in report.summary()
+
+
+def test_a_tool_point_clear_of_the_plate_between_samples_stays_executable_with_the_same_answer(tooled):
+    scenario = plate_scenario(PLATE_ASIDE)
+    result = bezga.Planner(tooled, scenario, bezga.GAConfig()).straight_line()
+    assert result.status == "executable", result.reason
+    report = bezga.analyse_path(tooled, straight(50), rpy=DOWN, obstacles=[BOX, PLATE_ASIDE], safe_distance=0.002)
+    samples_only = bezga.analyse_path(
+        tooled, straight(50), rpy=DOWN, obstacles=[BOX, PLATE_ASIDE], safe_distance=0.002, certify_between_samples=False
+    )
+    assert report.executable and samples_only.executable
+    assert report.arm_clearance == samples_only.arm_clearance
+    # The certified bound holds the tool point too: at most its clearance at the samples.
+    assert 0.002 <= report.between_clearance_bound <= result.tool_clearance

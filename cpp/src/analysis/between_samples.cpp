@@ -72,10 +72,21 @@ class PartClearance {
 
   std::vector<int> parts;
 
+  // A lower bound of the tool point's clearance at q (a tool without a mesh): its exact distance
+  // to the boxes, the cell's field bound beside it.
+  double tool_point_bound(const Vector6d& q) const {
+    const Pose tool = robot_.frames(q)[kJoints] * robot_.flange() * robot_.tool();  // as the model places it
+    const Eigen::Vector3d tcp = tool.topRightCorner<3, 1>();
+    double d = kUnbounded;
+    for (const Box& box : *input_.boxes) d = std::min(d, point_box_distance_fcl(box, tcp));
+    if (input_.cell) d = std::min(d, input_.cell->point_bound(tcp.data()));
+    return d;
+  }
+
   MeasuredDistance at(const Vector6d& q, int part) const {
     const std::vector<Box>& boxes = *input_.boxes;
     const Cell* cell = input_.cell;
-    if (model_.has_mesh(part)) {
+    if (model_.has_mesh(part) || part == kToolPart) {  // a mesh, or the tool point (no tool mesh)
       std::array<bool, kArmParts> skip;
       skip.fill(true);
       skip[part] = false;
@@ -159,6 +170,25 @@ BetweenSamples certify_between_samples(const Robot& robot, const std::vector<Vec
         sample_needed[i] = sample_needed[i + 1] = 1;
       }
     }
+  // The tool point (a tool without a mesh): its own bound at every sample with its own motion, the
+  // exact ends where not enough.
+  const bool tool_point = obstacles && !model.has_mesh(kToolPart);
+  std::vector<std::uint8_t> tool_needed(static_cast<std::size_t>(n - 1), 0),
+      tool_sample_needed(static_cast<std::size_t>(n), 0);
+  if (tool_point) {
+    std::vector<double> tool_lower(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) tool_lower[i] = clearance.tool_point_bound(q[i]);
+    for (int i = 0; i + 1 < n; ++i) {
+      const double bound = 0.5 * (tool_lower[i] + tool_lower[i + 1] - motion.motion(kToolPart, q[i + 1] - q[i]));
+      if (clearance_rule.holds(bound)) {
+        outcome[i].clearance_bound = std::min(outcome[i].clearance_bound, bound);
+      } else {
+        tool_needed[i] = 1;
+        tool_sample_needed[i] = tool_sample_needed[i + 1] = 1;
+      }
+    }
+  }
   // The pairs: their capsule bounds at every sample first, the exact distance where not enough.
   const std::size_t pair_count = pairs.size();
   std::vector<double> pair_lower(static_cast<std::size_t>(n) * pair_count);
@@ -179,7 +209,7 @@ BetweenSamples certify_between_samples(const Robot& robot, const std::vector<Vec
         pair_sample_needed[i * pair_count + p] = pair_sample_needed[(i + 1) * pair_count + p] = 1;
       }
     }
-  std::vector<MeasuredDistance> at_sample(static_cast<std::size_t>(n) * parts);
+  std::vector<MeasuredDistance> at_sample(static_cast<std::size_t>(n) * parts), tool_at(static_cast<std::size_t>(n));
   std::vector<double> pair_at(static_cast<std::size_t>(n) * pair_count, kUnbounded);
   std::vector<int> counted(static_cast<std::size_t>(n), 0);
 #pragma omp parallel for schedule(dynamic, 16)
@@ -187,6 +217,7 @@ BetweenSamples certify_between_samples(const Robot& robot, const std::vector<Vec
     if (sample_needed[i])
       for (int p = 0; p < parts; ++p) at_sample[i * parts + p] = clearance.at(q[i], clearance.parts[p]);
     counted[i] = sample_needed[i] ? parts : 0;
+    if (tool_sample_needed[i]) tool_at[i] = clearance.at(q[i], kToolPart), ++counted[i];
     for (std::size_t p = 0; p < pair_count; ++p)
       if (pair_sample_needed[i * pair_count + p]) {
         pair_at[i * pair_count + p] = model.pair_distance(q[i], pairs[p].first, pairs[p].second);
@@ -197,10 +228,9 @@ BetweenSamples certify_between_samples(const Robot& robot, const std::vector<Vec
   for (int i = 0; i < n - 1; ++i) {
     SegmentOutcome& o = outcome[i];
     const Vector6d dq = q[i + 1] - q[i];
-    for (int p = 0; needs_parts[i] && p < parts && o.clearance_failure != CertificateFailure::violated; ++p) {
-      const int part = clearance.parts[p];
-      const MeasuredDistance a = at_sample[i * parts + p], b = at_sample[(i + 1) * parts + p];
-      if (!clearance_rule.holds(a.d) || !clearance_rule.holds(b.d)) continue;  // the samples' own check says it
+    // One part's clearance along the segment from its exact distances a, b at the ends.
+    const auto certify_part = [&](int part, const MeasuredDistance& a, const MeasuredDistance& b) {
+      if (!clearance_rule.holds(a.d) || !clearance_rule.holds(b.d)) return;  // the samples' own check says it
       RefinedPiece r;
       const auto exact = [&](const Vector6d& qm) { return clearance.at(qm, part); };
       const CertificateFailure f =
@@ -216,7 +246,11 @@ BetweenSamples certify_between_samples(const Robot& robot, const std::vector<Vec
                 ? std::min(a, b, [](const MeasuredDistance& x, const MeasuredDistance& y) { return x.d < y.d; })
                       .obstacle
                 : r.found_obstacle;
-    }
+    };
+    for (int p = 0; needs_parts[i] && p < parts && o.clearance_failure != CertificateFailure::violated; ++p)
+      certify_part(clearance.parts[p], at_sample[i * parts + p], at_sample[(i + 1) * parts + p]);
+    if (tool_needed[i] && o.clearance_failure != CertificateFailure::violated)
+      certify_part(kToolPart, tool_at[i], tool_at[i + 1]);
     for (std::size_t p = 0; p < pair_count && o.self_failure != CertificateFailure::violated; ++p) {
       if (!pair_needed[i * pair_count + p]) continue;
       const double a = pair_at[i * pair_count + p], b = pair_at[(i + 1) * pair_count + p];

@@ -19,10 +19,13 @@
 //    the samples; a piece still uncertified at the last level is unresolved. Either way the
 //    segment is not certified.
 // A segment with an end already below the threshold for a part (or in contact for a pair) is left
-// to the samples' own check. The parts are those the final check measures: links 1..6, the
-// tool's mesh (the tool point without one is the status's, at the path's points), with the
-// left-out pieces (status.hpp: the pinned pieces) out as the final check leaves them out (a mesh
-// part with a left-out piece as a whole). Segments are independent and taken in parallel; the
+// to the samples' own check. The parts are those the final check measures: links 1..6 and the
+// tool's mesh, with the left-out pieces (status.hpp: the pinned pieces) out as the final check
+// leaves them out (a mesh part with a left-out piece as a whole); a tool without a mesh is its
+// tool point (the TCP, never left out), certified on its own: its lower bound at every sample (the
+// exact distance to the boxes, the cell's field bound) with its own motion M_tool, then its exact
+// distance at both ends and the bisection where not enough, as a part. Its failures name part
+// kToolPart. Segments are independent and taken in parallel; the
 // first (lowest) segment that fails is reported, whatever the thread count.
 #include <array>
 #include <limits>
