@@ -1,5 +1,6 @@
 #include "bezga/core/mesh_file.hpp"
 
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -53,6 +54,10 @@ TriangleMesh read_mesh_file(const std::string& path, double scale, const std::st
   Assimp::Importer importer;
   // Points and lines are not collision geometry; dropping them leaves triangles only.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // A COLLADA file's vertices are read in its own axes, as ROS reads a URDF's meshes: assimp would
+  // otherwise turn a Z_UP file (what ROS packages publish) into its Y-up convention, the link's
+  // mesh a quarter turn about x away from where the URDF puts it.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // Read first, check, then post-process: joining identical vertices compares coordinates, and
   // a NaN vertex would be merged into another one without a word.
   const aiScene* scene = importer.ReadFile(path, 0);
