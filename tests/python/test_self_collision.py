@@ -36,6 +36,18 @@ def test_clearance_takes_one_or_many_configurations(meshed):
     assert np.all(np.isinf(meshed.clearance(q, [])))
 
 
+def test_self_collision_takes_one_or_many_configurations_and_gives_bools(meshed):
+    allowed = np.zeros((7, 7), dtype=bool)
+    allowed[3, 5] = allowed[5, 3] = True  # link 4 and link 6 touch at q = 0 (the SRDF allows them)
+    robot = meshed.with_allowed_collisions(allowed)
+    q = np.array([FOLDED, np.zeros(6), [0.3, -0.2, 0.4, 0.5, -0.9, 1.0]])
+    many = robot.self_collision(q)
+    assert many.shape == (3,) and many.dtype == bool
+    assert many.tolist() == [True, False, False]
+    assert robot.self_collision(FOLDED) is True and robot.self_collision(q[1]) is False
+    assert robot.self_contact(FOLDED) == ("link 2", "link 4")
+
+
 def test_without_meshes_clearance_is_the_capsules_and_the_tool_point():
     robot = bezga.Robot.preset("paper-limited")
     box = bezga.Box((0.2, 0.3, 0.3), (0.4, 0.5, 0.6))
