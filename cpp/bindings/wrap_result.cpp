@@ -89,6 +89,9 @@ void wrap_result(pyb::module_& m) {
       .def_property_readonly("freedom", [](const pyb::object& s) { return doubles(s, of(s).freedom); })
       .def_property_readonly("freedom_control_points",
                              [](const pyb::object& s) { return doubles(s, of(s).freedom_control_points); })
+      .def_property_readonly("fraction", [](const pyb::object& s) { return doubles(s, of(s).fraction); })
+      .def_property_readonly("fraction_control_points",
+                             [](const pyb::object& s) { return doubles(s, of(s).fraction_control_points); })
       // the search
       .def_property_readonly("fitness_history",
                              [](const pyb::object& s) { return doubles(s, of(s).best_fitness_history); })

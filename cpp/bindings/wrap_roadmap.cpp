@@ -29,6 +29,7 @@ pyb::dict roadmap(const Robot& robot, const Scenario& scenario, double resolutio
   d["joints"] = as_double_array(r.joints);
   d["freedom"] = as_double_array(r.freedom);
   d["orientations"] = as_double_array(r.orientations);
+  d["fractions"] = as_double_array(r.fractions);
   d["covers_freedom"] = r.covers_freedom;
   d["clear"] = r.clear;
   d["clearance"] = r.clearance;

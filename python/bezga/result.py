@@ -118,6 +118,11 @@ class PlanResult:
     # Bézier control points, (order + 1, 3); (0, 3) without freedom.
     freedom: np.ndarray = field(default_factory=lambda: np.empty((0, 3)), repr=False)
     freedom_control_points: np.ndarray = field(default_factory=lambda: np.empty((0, 3)), repr=False)
+    # With a changing orientation planned over its progress (objective="executable", goal_rpy): the
+    # slerp fraction from R(rpy) to R(goal_rpy) at each point, (n,), rising from 0 to 1, and its Bézier
+    # control points, (order + 1,); (0,) otherwise (the scenario's own slerp).
+    fraction: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    fraction_control_points: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
     # What it was planned for (orientation at A and B, obstacles, safe distance); None for a result
     # built by hand.
     scenario: Scenario | None = field(default=None, repr=False)
@@ -134,6 +139,12 @@ class PlanResult:
         if isinstance(self.warnings, str):
             raise TypeError("warnings must be a tuple of strings, got a string")
         self.warnings = tuple(dict.fromkeys(self.warnings))
+
+    @property
+    def has_own_orientations(self) -> bool:
+        """Whether ``orientations`` are the plan's own rather than the scenario's slerp: with orientation
+        freedom (``freedom``) or a planned progress of a changing orientation (``fraction``)."""
+        return bool(len(self.freedom) or len(self.fraction))
 
     @property
     def executable(self) -> bool:
@@ -201,7 +212,7 @@ class PlanResult:
             self.path,
             rpy=scenario.rpy,
             goal_rpy=scenario.goal_rpy,
-            orientations=self.orientations if len(self.freedom) else None,
+            orientations=self.orientations if self.has_own_orientations else None,
             obstacles=scenario.obstacles,
             safe_distance=scenario.safe_distance,
             max_joint_step=max_joint_step,

@@ -68,6 +68,9 @@ class Roadmap:
     grid_blocks: int  # its blocks of 8 x 8 x 8 points, filled as queries first read them
     blocks_filled: int  # the blocks this query filled
     grid_bytes: int  # the grid's tables after this query, bytes
+    # (k,) the slerp fraction of each vertex's orientation layer when the orientation changes (0 at A,
+    # 1 at B, never falling); (0,) otherwise
+    fractions: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
 
     @property
     def branch_name(self) -> str:

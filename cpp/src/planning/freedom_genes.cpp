@@ -126,4 +126,68 @@ Points seed_freedom(const Robot& robot, const Scenario& s, int order, const Poin
   return cp;
 }
 
+namespace {
+
+// Control points made rising within [0, 1], the ends 0 and 1: each clamped, then no lower than the one before.
+void make_rising(Eigen::VectorXd& cp) {
+  const Eigen::Index last = cp.size() - 1;
+  cp[0] = 0;
+  cp[last] = 1;
+  for (Eigen::Index j = 1; j < last; ++j) cp[j] = std::clamp(cp[j], cp[j - 1], 1.0);
+}
+
+}  // namespace
+
+int fraction_gene_count(int order) { return order; }
+
+void decode_fraction(int order, const double* genes, Eigen::VectorXd& cp) {
+  cp.resize(order + 1);
+  double total = 0;
+  cp[0] = 0;
+  for (int j = 1; j <= order; ++j) {
+    const double rise = 0.5 * (1 + triangle(genes[j - 1] / kFreedomGeneScale));
+    total += rise;
+    cp[j] = total;
+  }
+  if (total > 0)
+    for (int j = 1; j < order; ++j) cp[j] /= total;
+  else
+    for (int j = 1; j < order; ++j) cp[j] = static_cast<double>(j) / order;
+  cp[order] = 1;
+}
+
+std::vector<double> encode_fraction(const Eigen::VectorXd& control_points) {
+  Eigen::VectorXd cp = control_points;
+  make_rising(cp);
+  const Eigen::Index order = cp.size() - 1;
+  double largest = 0;
+  for (Eigen::Index j = 1; j <= order; ++j) largest = std::max(largest, cp[j] - cp[j - 1]);
+  std::vector<double> genes;
+  // The largest rise decodes to 1 (its gene at the scale), the others in proportion: the same
+  // control points after the normalisation.
+  for (Eigen::Index j = 1; j <= order; ++j)
+    genes.push_back(largest > 0 ? kFreedomGeneScale * (2 * (cp[j] - cp[j - 1]) / largest - 1) : 0.0);
+  return genes;
+}
+
+Eigen::VectorXd seed_fraction(int order, const Points& polyline, const Eigen::VectorXd& fractions) {
+  Eigen::VectorXd cp(order + 1);
+  for (int j = 0; j <= order; ++j) cp[j] = static_cast<double>(j) / order;
+  const Eigen::Index k = fractions.size();
+  if (k < 2 || polyline.rows() != k || order < 2) return cp;
+  Eigen::VectorXd t(k);
+  t[0] = 0;
+  for (Eigen::Index i = 1; i < k; ++i) t[i] = t[i - 1] + (polyline.row(i) - polyline.row(i - 1)).norm();
+  if (!(t[k - 1] > 0)) return cp;
+  t /= t[k - 1];
+  // The ends are 0 and 1; the inner control points by least squares on what remains.
+  const RowMatrixXd b = bernstein_matrix(order, t);
+  const Eigen::MatrixXd inner = b.middleCols(1, order - 1);
+  const Eigen::VectorXd rhs = fractions - b.col(order);
+  const Eigen::VectorXd solved = inner.colPivHouseholderQr().solve(rhs);
+  for (int j = 1; j < order; ++j) cp[j] = solved[j - 1];
+  make_rising(cp);
+  return cp;
+}
+
 }  // namespace bezga

@@ -2,6 +2,7 @@
 // curve. The seed's fitness itself is in objective_paper.cpp.
 #include "bezga/planning/objective.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -50,9 +51,11 @@ Workspace::Workspace(const Objective& objective)
   control_points.row(0) = objective.scenario().start.transpose();
   control_points.row(objective.order()) = objective.scenario().goal.transpose();
   if (objective.has_freedom()) objective.set_freedom(objective.middle_freedom(), *this);
+  // The fraction curve alone: the scenario's slerp until set_fraction (the same rotations, sampled).
+  if (objective.has_fraction() && !objective.has_freedom()) objective.set_freedom(objective.middle_freedom(), *this);
 }
 
-Objective::Objective(Robot robot, Scenario scenario, int order)
+Objective::Objective(Robot robot, Scenario scenario, int order, bool fraction_curve)
     : robot_(std::move(robot)),
       scenario_(validated(std::move(scenario), robot_)),
       order_(validated_order(order)),
@@ -64,7 +67,11 @@ Objective::Objective(Robot robot, Scenario scenario, int order)
       cell_(scenario_.cell && !scenario_.cell->empty() ? scenario_.cell.get() : nullptr),
       sampler_(order_, scenario_.points, spacing()),
       freedom_(has_orientation_freedom(scenario_)),
-      freedom_genes_(bezga::freedom_gene_count(scenario_, order_)) {}
+      freedom_genes_(bezga::freedom_gene_count(scenario_, order_)),
+      fraction_genes_(fraction_curve && !orientation_.fixed() ? bezga::fraction_gene_count(order_) : 0),
+      sampled_(freedom_ || fraction_genes_ > 0),
+      q_start_(orientation_.start()),
+      q_goal_(orientation_.goal()) {}
 
 std::unique_ptr<Workspace> Objective::make_workspace() const { return std::make_unique<Workspace>(*this); }
 
@@ -77,8 +84,42 @@ Points Objective::freedom_control_points(const double* genes) const {
 void Objective::set_freedom(const Eigen::Ref<const Points>& freedom_control_points, Workspace& ws) const {
   ws.freedom_control_points = freedom_control_points;
   ws.freedom.noalias() = sampler_.weights() * ws.freedom_control_points;
-  // free_rotations(orientation_, ws.freedom) and its rows for the batch IK, in one pass and in the
-  // storage of the last evaluation's; the nominal rotations as orientation_.at() gives them.
+  update_rotations(ws);
+}
+
+Eigen::VectorXd Objective::fraction_control_points(const double* genes) const {
+  Eigen::VectorXd cp(order_ + 1);
+  if (fraction_genes_ > 0) {
+    decode_fraction(order_, genes + 3 * (order_ - 1) + freedom_genes_, cp);
+  } else {
+    for (int j = 0; j <= order_; ++j) cp[j] = static_cast<double>(j) / order_;
+  }
+  return cp;
+}
+
+void Objective::set_fraction(const Eigen::Ref<const Eigen::VectorXd>& fraction_control_points, Workspace& ws) const {
+  ws.fraction_control_points = fraction_control_points;
+  sample_fraction(ws);
+  update_rotations(ws);
+}
+
+void Objective::sample_fraction(Workspace& ws) const {
+  ws.fraction.noalias() = sampler_.weights() * ws.fraction_control_points;
+  const std::size_t n = static_cast<std::size_t>(scenario_.points);
+  ws.nominal.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    // The ends are R(rpy) and R(goal_rpy) exactly, as the scenario's slerp has them.
+    const double tau = std::clamp(ws.fraction[static_cast<Eigen::Index>(i)], 0.0, 1.0);
+    ws.nominal[i] = i == 0       ? orientation_.start()
+                    : i + 1 == n ? orientation_.goal()
+                                 : Eigen::Matrix3d(q_start_.slerp(tau, q_goal_).toRotationMatrix());
+  }
+}
+
+void Objective::update_rotations(Workspace& ws) const {
+  // free_rotations(nominal, ws.freedom) and its rows for the batch IK, in one pass and in the
+  // storage of the last evaluation's; the nominal rotations the fraction curve's when it is set,
+  // else as orientation_.at() gives them.
   const std::size_t n = static_cast<std::size_t>(scenario_.points);
   std::vector<Eigen::Matrix3d> samples = ws.orientation.release_samples();
   samples.resize(n);
@@ -86,10 +127,12 @@ void Objective::set_freedom(const Eigen::Ref<const Points>& freedom_control_poin
   using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
   for (std::size_t i = 0; i < n; ++i) {
     const auto row = static_cast<Eigen::Index>(i);
-    const Eigen::Matrix3d nominal = path_rotations_.empty()
-                                        ? orientation_.at(i, n)
-                                        : Eigen::Matrix3d(Eigen::Map<const RowMajor3>(path_rotations_.data() + 9 * i));
-    samples[i] = free_orientation(nominal, ws.freedom(row, 0), ws.freedom(row, 1), ws.freedom(row, 2));
+    const Eigen::Matrix3d nominal =
+        !ws.nominal.empty()     ? ws.nominal[i]
+        : path_rotations_.empty() ? orientation_.at(i, n)
+                                  : Eigen::Matrix3d(Eigen::Map<const RowMajor3>(path_rotations_.data() + 9 * i));
+    samples[i] = freedom_ ? free_orientation(nominal, ws.freedom(row, 0), ws.freedom(row, 1), ws.freedom(row, 2))
+                          : nominal;
     Eigen::Map<RowMajor3>(ws.rotations.data() + 9 * i) = samples[i];
   }
   ws.orientation = OrientationPath::sampled(std::move(samples));
@@ -101,8 +144,10 @@ Points Objective::middle_freedom() const {
 }
 
 PlanResult Objective::analyse_genes(const double* genes) const {
-  if (!freedom_) return analyse(control_points(genes));
-  return analyse(control_points(genes), freedom_control_points(genes));
+  if (!sampled_) return analyse(control_points(genes));
+  if (fraction_genes_ == 0) return analyse(control_points(genes), freedom_control_points(genes));
+  return analyse_sampled(control_points(genes), freedom_ ? freedom_control_points(genes) : Points(),
+                         fraction_control_points(genes));
 }
 
 Points Objective::control_points(const double* genes) const {
@@ -121,6 +166,11 @@ double Objective::evaluate(const double* genes, Workspace& ws) const {
     cp[3 * order_ + c] = scenario_.goal[c];
   }
   for (int g = 0; g < 3 * (order_ - 1); ++g) cp[3 + g] = genes[g];
+  if (fraction_genes_ > 0) {  // the nominal rotations first, then the freedom about them
+    decode_fraction(order_, genes + 3 * (order_ - 1) + freedom_genes_, ws.fraction_control_points);
+    sample_fraction(ws);
+    if (!freedom_) update_rotations(ws);
+  }
   if (freedom_) {
     decode_freedom(scenario_, order_, genes + 3 * (order_ - 1), ws.freedom_control_points);
     set_freedom(Points(ws.freedom_control_points), ws);
@@ -202,9 +252,16 @@ PlanResult Objective::analyse(const Eigen::Ref<const Points>& control_points,
     throw_invalid("freedom_control_points must be ", order_ + 1, " finite rows (angle, tilt_x, tilt_y), got ",
                   freedom_control_points.rows());
   if (!freedom_) throw_invalid("freedom_control_points need a scenario with orientation freedom");
+  return analyse_sampled(control_points, freedom_control_points, Eigen::VectorXd());
+}
+
+PlanResult Objective::analyse_sampled(const Eigen::Ref<const Points>& control_points,
+                                      const Eigen::Ref<const Points>& freedom_control_points,
+                                      const Eigen::Ref<const Eigen::VectorXd>& fraction_control_points) const {
   std::unique_ptr<Workspace> ws = make_workspace();
   ws->control_points = control_points;
-  set_freedom(freedom_control_points, *ws);
+  if (fraction_control_points.size() > 0) set_fraction(fraction_control_points, *ws);
+  if (freedom_control_points.rows() > 0) set_freedom(freedom_control_points, *ws);
 
   PlanResult r;
   r.objective = kind();
@@ -231,6 +288,10 @@ void Objective::analyse_workspace(Workspace& workspace, PlanResult& r) const {
   if (freedom_) {
     r.freedom_control_points = ws->freedom_control_points;
     r.freedom = ws->freedom;
+  }
+  if (ws->fraction.size() > 0) {
+    r.fraction_control_points = ws->fraction_control_points;
+    r.fraction = ws->fraction;
   }
 
   r.available8 = Eigen::Map<const BranchAvailability>(ws->valid8.data(), n, kBranches);

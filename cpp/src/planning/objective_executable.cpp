@@ -23,8 +23,9 @@ struct ExecutableWorkspace final : Workspace {
 
 }  // namespace
 
-ExecutableObjective::ExecutableObjective(Robot robot, Scenario scenario, int order, double max_joint_step)
-    : Objective(std::move(robot), std::move(scenario), order),
+ExecutableObjective::ExecutableObjective(Robot robot, Scenario scenario, int order, double max_joint_step,
+                                         bool fraction_curve)
+    : Objective(std::move(robot), std::move(scenario), order, fraction_curve),
       max_joint_step_(max_joint_step > 0 ? max_joint_step : default_max_joint_step(points())),
       largest_radius_(*std::max_element(this->robot().link_radii().begin(), this->robot().link_radii().end())),
       capsules_(this->robot()),
@@ -77,9 +78,10 @@ double ExecutableObjective::evaluate_curve(Workspace& base) const {
   return 1.0 + (margin >= min_margin ? clear : std::min(clear, margin / min_margin));
 }
 
-std::unique_ptr<Objective> make_objective(ObjectiveKind kind, Robot robot, Scenario scenario, int order) {
+std::unique_ptr<Objective> make_objective(ObjectiveKind kind, Robot robot, Scenario scenario, int order,
+                                          bool fraction_curve) {
   if (kind == ObjectiveKind::executable)
-    return std::make_unique<ExecutableObjective>(std::move(robot), std::move(scenario), order);
+    return std::make_unique<ExecutableObjective>(std::move(robot), std::move(scenario), order, 0, fraction_curve);
   return std::make_unique<PaperObjective>(std::move(robot), std::move(scenario), order);
 }
 

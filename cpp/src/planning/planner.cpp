@@ -39,7 +39,7 @@ void add_warnings(std::vector<std::string>& to, const std::vector<std::string>& 
 
 // The orientation a result was analysed along: one rotation per point with orientation freedom.
 OrientationPath orientation_of(const PlanResult& r, const Scenario& scenario) {
-  if (r.freedom.rows() == 0) return orientation_path(scenario);
+  if (r.freedom.rows() == 0 && r.fraction.size() == 0) return orientation_path(scenario);
   std::vector<Eigen::Matrix3d> samples(static_cast<std::size_t>(r.orientations.rows()));
   for (Eigen::Index i = 0; i < r.orientations.rows(); ++i)
     samples[static_cast<std::size_t>(i)] =
@@ -50,6 +50,12 @@ OrientationPath orientation_of(const PlanResult& r, const Scenario& scenario) {
 // Does the task's freedom allow the nominal rotation (angle 0 within [lo, hi], or no free angle)?
 bool allows_nominal_rotation(const Scenario& s) {
   return !s.free_axis_rotation || ((*s.free_axis_rotation)[0] <= 0 && 0 <= (*s.free_axis_rotation)[1]);
+}
+
+// Does the executable objective's plan of this changing orientation ask the roadmap's orientation
+// layers (and carry the slerp fraction as a curve)? Not with a free rotation about the tool axis.
+bool plans_over_layers(const Scenario& s, ObjectiveKind kind) {
+  return kind == ObjectiveKind::executable && !orientation_path(s).fixed() && !s.free_axis_rotation;
 }
 
 std::vector<double> inner_genes(const Points& cp) {
@@ -97,6 +103,21 @@ Chain chain_through(const Objective& objective, const Points& polyline, int k) {
 // (and tilt) held at 0 and checked again under the task's own scenario.
 PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, const std::atomic<bool>* cancel) const {
   PlanResult searched = plan_searched(order, segments, progress, cancel);
+  // A changing orientation the layers' search did not plan: the GA at the scenario's own slerp,
+  // as before the layers, so that no path that plan found is lost.
+  if (searched.status == Status::not_found && !searched.interrupted && order > 1 &&
+      plans_over_layers(scenario_, config_.objective)) {
+    PlanResult slerp = plan_at_slerp(order, progress, cancel);
+    if (slerp.status != Status::executable) return searched;
+    slerp.verdict_code = searched.verdict_code;
+    slerp.roadmap_s = searched.roadmap_s;
+    add_warnings(slerp.warnings, searched.warnings);
+    slerp.evaluations += searched.evaluations;
+    slerp.wall_time_s += searched.wall_time_s;
+    slerp.reason += "; found by the GA at the scenario's own slerp from rpy to goal_rpy: the search over the "
+                    "orientation layers' corridor found no executable path";
+    return slerp;
+  }
   if (searched.status != Status::not_found || searched.interrupted || !has_orientation_freedom(scenario_) ||
       !allows_nominal_rotation(scenario_) || config_.objective != ObjectiveKind::executable ||
       !orientation_path(scenario_).fixed())
@@ -119,6 +140,12 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
                  "; the rotation about the tool axis held at the nominal (0 in the free interval): the search "
                  "over the orientation freedom found no executable path";
   return held;
+}
+
+PlanResult Planner::plan_at_slerp(int order, const ProgressFn& progress, const std::atomic<bool>* cancel) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::unique_ptr<Objective> objective = make_objective(config_.objective, robot_, scenario_, order);
+  return finish(*objective, run_ga(*objective, config_, progress, cancel), t0);
 }
 
 PlanResult Planner::plan_searched(int order, int segments, const ProgressFn& progress,
@@ -155,9 +182,11 @@ PlanResult Planner::plan_searched(int order, int segments, const ProgressFn& pro
   }
   // Refused before anything is allocated: a plan that cannot fit is bad input, not std::bad_alloc.
   check_plan_memory(config_, scenario_, order, resolve_threads(config_));
-  const std::unique_ptr<Objective> chosen = make_objective(config_.objective, robot_, scenario_, order);
+  const bool layered = plans_over_layers(scenario_, config_.objective);
+  const std::unique_ptr<Objective> chosen = make_objective(config_.objective, robot_, scenario_, order, layered);
   const Objective& objective = *chosen;
-  const bool answer = config_.objective == ObjectiveKind::executable && orientation_path(scenario_).fixed();
+  const bool answer =
+      config_.objective == ObjectiveKind::executable && (orientation_path(scenario_).fixed() || layered);
   if (!answer) return finish(objective, run_ga(objective, config_, progress, cancel), t0);
 
   // The executable objective asks the roadmap first (roadmap.hpp).
@@ -248,6 +277,11 @@ PlanResult Planner::plan_searched(int order, int segments, const ProgressFn& pro
         encode_freedom(scenario_, seed_freedom(robot_, scenario_, order, map.path, profile));
     seeds[0].insert(seeds[0].end(), angle_genes.begin(), angle_genes.end());
   }
+  if (objective.has_fraction()) {  // the layers' fraction per vertex (none: the scenario's slerp)
+    const std::vector<double> fraction_genes =
+        encode_fraction(seed_fraction(order, map.path, map.fractions));
+    seeds[0].insert(seeds[0].end(), fraction_genes.begin(), fraction_genes.end());
+  }
   {
     const std::unique_ptr<Workspace> ws = objective.make_workspace();
     const double f = objective.evaluate(seeds[0].data(), *ws);
@@ -271,7 +305,8 @@ PlanResult Planner::plan_searched(int order, int segments, const ProgressFn& pro
   }
   // The gene box must hold the roadmap's corridor, or the seeds would be clipped off it.
   GAConfig config = config_;
-  config.bounds = std::max({config.bounds, map.path.cwiseAbs().maxCoeff() + 0.05, freedom ? kFreedomGeneScale : 0.0});
+  config.bounds = std::max({config.bounds, map.path.cwiseAbs().maxCoeff() + 0.05,
+                            freedom || objective.has_fraction() ? kFreedomGeneScale : 0.0});
   const GAResult ga = run_ga_from(objective, config, seeds, stop_at, progress, cancel, executable_genes);
   const bool known = !accepted.genes.empty() && accepted.genes == ga.best_genes;
   PlanResult r = finish(objective, ga, t0, known ? &accepted.check : nullptr);
@@ -344,7 +379,8 @@ PlanResult Planner::evaluate(const Eigen::Ref<const Points>& control_points) con
 void Planner::label(PlanResult& r, const PathCheck* known) const {
   r.scenario = scenario_;
   r.check = known                  ? *known
-            : r.freedom.rows() > 0 ? check_path(robot_, scenario_, r.path, orientation_of(r, scenario_))
+            : r.freedom.rows() > 0 || r.fraction.size() > 0
+                ? check_path(robot_, scenario_, r.path, orientation_of(r, scenario_))
                                    : check_path(robot_, scenario_, r.path);
   r.status = r.check.status;
   r.reason = r.check.reason;

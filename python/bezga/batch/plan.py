@@ -250,7 +250,7 @@ def _plan_into(
         result.path,
         rpy=scenario.rpy,
         goal_rpy=scenario.goal_rpy,
-        orientations=result.orientations if len(result.freedom) else None,
+        orientations=result.orientations if result.has_own_orientations else None,
         obstacles=scenario.obstacles,
         safe_distance=scenario.safe_distance,
     )

@@ -50,4 +50,22 @@ double best_endpoint_angle(const Robot& robot, const Scenario& scenario);
 Points seed_freedom(const Robot& robot, const Scenario& scenario, int order, const Points& polyline,
                     const Points& profile);
 
+// The orientation's progress along a changing orientation (goal_rpy another rotation than rpy) as
+// its own curve: the slerp fraction tau(t) from R(rpy) (tau 0) to R(goal_rpy) (tau 1), a scalar
+// Bézier of the path's order over the path's parameter whose control points rise from 0 to 1. Rising
+// control points make a rising curve (its derivative is a positive sum of their differences), so the
+// orientation progresses with the path and never turns back, as the roadmap's orientation layers do.
+// The genes are the order rises between consecutive control points: rise_j = (1 + triangle(g_j /
+// kFreedomGeneScale)) / 2 in [0, 1], normalised to sum 1 (all zero: equal rises); all-zero genes
+// give equal rises, the control points j / order, and so tau(t) = t, the scenario's own slerp.
+int fraction_gene_count(int order);
+// The fraction's control points (order + 1, 0 first, 1 last) from its genes.
+void decode_fraction(int order, const double* genes, Eigen::VectorXd& control_points);
+// The genes that decode to these control points (made rising within [0, 1] first).
+std::vector<double> encode_fraction(const Eigen::VectorXd& control_points);
+// The fraction's control points to seed the search with: the least-squares fit of the roadmap's
+// fraction per polyline vertex (RoadmapResult::fractions) over the polyline's arc length, made
+// rising within [0, 1]; the control points j / order (the scenario's slerp) when there is none.
+Eigen::VectorXd seed_fraction(int order, const Points& polyline, const Eigen::VectorXd& fractions);
+
 }  // namespace bezga

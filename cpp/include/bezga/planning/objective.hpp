@@ -7,7 +7,9 @@
 // the scenario's start and goal. Order 1 has no genes: its one curve is the straight line.
 // A scenario with orientation freedom adds the freedom's genes after them (freedom_genes.hpp):
 // the angle (and tilt) curves of the same order, sampled at t_i = i / (n - 1), give the
-// rotation at every point (free_orientation).
+// rotation at every point (free_orientation). An objective made with the fraction curve at a
+// changing orientation adds the slerp fraction's genes last (decode_fraction): the nominal rotation
+// at point i is then the slerp at tau(t_i) rather than at i / (n - 1).
 //
 // Threading: evaluate() is const and touches only its Workspace, so any number of threads
 // may evaluate at once, each with its own workspace (make_workspace()). Its result depends on
@@ -50,12 +52,20 @@ struct Workspace {
   Points freedom;
   OrientationPath orientation{Eigen::Matrix3d::Identity()};
   std::vector<double> rotations;
+  // With the fraction curve only (Objective::has_fraction): its control points (order + 1) and
+  // samples (n) once set_fraction gave them, and the nominal rotation at each point, the slerp at
+  // each sample's fraction; all empty until then (the nominal is the scenario's own slerp).
+  Eigen::VectorXd fraction_control_points;
+  Eigen::VectorXd fraction;
+  std::vector<Eigen::Matrix3d> nominal;
 };
 
 class Objective {
  public:
-  // Validates the scenario against the robot and the order (1..10).
-  Objective(Robot robot, Scenario scenario, int order);
+  // Validates the scenario against the robot and the order (1..10). fraction_curve: with a changing
+  // orientation, the slerp fraction is a curve of its own (freedom_genes.hpp, decode_fraction), its
+  // genes after the freedom's; ignored at a fixed orientation.
+  Objective(Robot robot, Scenario scenario, int order, bool fraction_curve = false);
   virtual ~Objective() = default;
   Objective(const Objective&) = delete;
   Objective& operator=(const Objective&) = delete;
@@ -63,10 +73,13 @@ class Objective {
   virtual ObjectiveKind kind() const = 0;
 
   int order() const { return order_; }
-  int gene_count() const { return 3 * (order_ - 1) + freedom_genes_; }
-  // The freedom's genes at the end of gene_count() (freedom_genes.hpp); 0 without freedom.
+  int gene_count() const { return 3 * (order_ - 1) + freedom_genes_ + fraction_genes_; }
+  // The freedom's genes after the position's (freedom_genes.hpp); 0 without freedom.
   int freedom_gene_count() const { return freedom_genes_; }
   bool has_freedom() const { return freedom_; }
+  // The fraction curve's genes, last (decode_fraction); 0 without it.
+  int fraction_gene_count() const { return fraction_genes_; }
+  bool has_fraction() const { return fraction_genes_ > 0; }
   int points() const { return scenario_.points; }
   const Robot& robot() const { return robot_; }
   const Scenario& scenario() const { return scenario_; }
@@ -90,9 +103,10 @@ class Objective {
   Points freedom_control_points(const double* genes) const;
   // The orientation along ws's path: the scenario's (orientation()) without freedom, else the
   // rotations set_freedom made; and the n x 9 rotations the batch IK reads (nullptr when fixed).
-  const OrientationPath& orientation(const Workspace& ws) const { return freedom_ ? ws.orientation : orientation_; }
+  // With the fraction curve too, the rotations its samples give.
+  const OrientationPath& orientation(const Workspace& ws) const { return sampled_ ? ws.orientation : orientation_; }
   const double* rotations(const Workspace& ws) const {
-    if (freedom_) return ws.rotations.data();
+    if (sampled_) return ws.rotations.data();
     return path_rotations_.empty() ? nullptr : path_rotations_.data();
   }
   // The freedom's control points of all-zero genes: the middle of [lo, hi], no tilt. What a
@@ -101,11 +115,21 @@ class Objective {
   // Samples the freedom curves with these control points into ws (freedom, orientation,
   // rotations). Only with freedom.
   void set_freedom(const Eigen::Ref<const Points>& freedom_control_points, Workspace& ws) const;
-  // analyse() of the curve these genes give, freedom included.
+  // The fraction's control points for these genes (the scenario's slerp, j / order, without the curve).
+  Eigen::VectorXd fraction_control_points(const double* genes) const;
+  // Samples the fraction curve with these control points into ws (fraction, nominal, and the
+  // orientation and rotations with ws's freedom). Only with the fraction curve.
+  void set_fraction(const Eigen::Ref<const Eigen::VectorXd>& fraction_control_points, Workspace& ws) const;
+  // analyse() of the curve these genes give, freedom and fraction included.
   PlanResult analyse_genes(const double* genes) const;
   // analyse() with the freedom's control points ((order + 1) x 3) beside the curve's.
   PlanResult analyse(const Eigen::Ref<const Points>& control_points,
                      const Eigen::Ref<const Points>& freedom_control_points) const;
+  // The same with the fraction's control points (order + 1) too; an empty argument is left at the
+  // workspace's start (the middle of the freedom, the scenario's slerp).
+  PlanResult analyse_sampled(const Eigen::Ref<const Points>& control_points,
+                             const Eigen::Ref<const Points>& freedom_control_points,
+                             const Eigen::Ref<const Eigen::VectorXd>& fraction_control_points) const;
 
   // Fitness of the curve whose inner control points are `genes` (gene_count() values, may be
   // nullptr for order 1). Writes the control points into ws.control_points and evaluates.
@@ -137,6 +161,11 @@ class Objective {
   void analyse_workspace(Workspace& ws, PlanResult& r) const;
 
  private:
+  // ws.orientation and ws.rotations from ws's nominal rotations and freedom samples.
+  void update_rotations(Workspace& ws) const;
+  // ws.fraction_control_points -> ws.fraction and ws.nominal.
+  void sample_fraction(Workspace& ws) const;
+
   Robot robot_;
   Scenario scenario_;
   int order_;
@@ -148,6 +177,9 @@ class Objective {
   PathSampler sampler_;  // the prototype every workspace copies
   bool freedom_;         // has_orientation_freedom(scenario_)
   int freedom_genes_;    // freedom_gene_count(scenario_, order_)
+  int fraction_genes_;   // fraction_gene_count(order_) with the fraction curve, else 0
+  bool sampled_;         // one rotation per point from the workspace: freedom or the fraction curve
+  Eigen::Quaterniond q_start_, q_goal_;  // the slerp's ends, for the fraction curve
 };
 
 // The seed's objective, equation (7) with Table 1 and docs/paper.md readings 5 and 6:

@@ -30,8 +30,9 @@ namespace bezga {
 
 class ExecutableObjective final : public Objective {
  public:
-  // max_joint_step <= 0: default_max_joint_step(scenario.points).
-  ExecutableObjective(Robot robot, Scenario scenario, int order, double max_joint_step = 0);
+  // max_joint_step <= 0: default_max_joint_step(scenario.points). fraction_curve: Objective's.
+  ExecutableObjective(Robot robot, Scenario scenario, int order, double max_joint_step = 0,
+                      bool fraction_curve = false);
   ObjectiveKind kind() const override { return ObjectiveKind::executable; }
   std::unique_ptr<Workspace> make_workspace() const override;
   double evaluate_curve(Workspace& ws) const override;
@@ -44,7 +45,9 @@ class ExecutableObjective final : public Objective {
   std::array<bool, kMaxArmCapsules> static_;  // pieces left out of the clearance
 };
 
-// ObjectiveKind::paper -> PaperObjective, ObjectiveKind::executable -> ExecutableObjective.
-std::unique_ptr<Objective> make_objective(ObjectiveKind kind, Robot robot, Scenario scenario, int order);
+// ObjectiveKind::paper -> PaperObjective, ObjectiveKind::executable -> ExecutableObjective (with the
+// fraction curve when fraction_curve is true; the paper objective never has it).
+std::unique_ptr<Objective> make_objective(ObjectiveKind kind, Robot robot, Scenario scenario, int order,
+                                          bool fraction_curve = false);
 
 }  // namespace bezga

@@ -39,6 +39,13 @@ class Planner {
   // perturbations (the gene bounds widened to hold that path when it leaves them) and stops
   // once the best path is in the objective's top tier and its status is "executable" (unless
   // GAConfig::refine); status "executable" or "not-found".
+  // A changing orientation (goal_rpy another rotation than rpy) with the executable objective asks
+  // the roadmap's orientation layers the same way (docs/roadmap.md, "Orientation layers"): their
+  // verdict, proved over every rising profile through the layers, ends the plan "infeasible";
+  // their answer seeds the GA, whose path carries the slerp fraction as its own rising curve
+  // (freedom_genes.hpp, decode_fraction; PlanResult::fraction), judged by the unchanged check
+  // along the rotations it gives. When that finds nothing executable, the GA at the scenario's
+  // own slerp (the plan before the layers, bit for bit) gets its turn.
   // Runs the GA for a curve of this order (1..10: "order must be between 1 and 10, got 11").
   // Order 1 has no genes: the result is the straight line's analysis (generations_run = 0).
   // progress and cancel: see run_ga. Thread-safe (const): plans may run concurrently.
@@ -74,6 +81,8 @@ class Planner {
  private:
   // plan() without the nominal rotation's second chance (see plan's definition).
   PlanResult plan_searched(int order, int segments, const ProgressFn& progress, const std::atomic<bool>* cancel) const;
+  // A changing orientation's GA at the scenario's own slerp, from a random population (no roadmap).
+  PlanResult plan_at_slerp(int order, const ProgressFn& progress, const std::atomic<bool>* cancel) const;
   // known: the status check of the GA's best path when the caller made it already (the accept test).
   PlanResult finish(const class Objective& objective, const GAResult& ga, std::chrono::steady_clock::time_point t0,
                     const PathCheck* known = nullptr) const;

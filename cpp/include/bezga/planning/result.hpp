@@ -37,6 +37,11 @@ struct PlanResult {
   // (order + 1) x 3 (angle, tilt_x, tilt_y), and their samples at the points, n x 3 (rad).
   Points freedom_control_points;
   Points freedom;
+  // With a changing orientation planned over its progress (the fraction curve, freedom_genes.hpp;
+  // else empty): the slerp fraction's control points (order + 1) and its value at each point (n),
+  // the nominal rotation at point i the slerp from R(rpy) to R(goal_rpy) at fraction[i].
+  Eigen::VectorXd fraction_control_points;
+  Eigen::VectorXd fraction;
 
   // --- the search (empty / 0 for an analysed curve: Planner::evaluate, order 1) ---
   Eigen::VectorXd best_fitness_history;  // one entry per generation run: that generation's best

@@ -253,6 +253,9 @@ struct RoadmapResult {
   // k x 9 beside path when the orientation changes (goal_rpy another rotation than rpy): the tool
   // rotation at each vertex, row-major, R(rpy) at A and R(goal_rpy) at B; empty otherwise.
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> orientations;
+  // k beside path when the orientation changes: the slerp fraction of each vertex's layer (0 at A,
+  // 1 at B, never falling), what the planner seeds its fraction curve from; empty otherwise.
+  Eigen::VectorXd fractions;
   // With orientation freedom: the answer accounts for all of it, every rotation profile the
   // scenario allows (when the turn moves joint 6 alone), rather than only the sampled fixed
   // rotations; only then may an unsolvable verdict be called infeasible. True without freedom.

@@ -639,6 +639,7 @@ RoadmapResult plan_orientation_layers(const Robot& robot, const Scenario& scenar
     r.path.resize(m, 3);
     r.joints.resize(m, kJoints);
     r.orientations.resize(m, 9);
+    if (L.set().slerp_steps > 0) r.fractions.resize(m);
     if (freedom) r.freedom.setZero(m, 3);
     const double joint6 = L.query(L.layer(nodes[0])).angles_d(L.id(nodes[0]))[kJoints - 1];
     double previous = 0;
@@ -661,6 +662,7 @@ RoadmapResult plan_orientation_layers(const Robot& robot, const Scenario& scenar
         rot = fk;
       }
       if (freedom) r.freedom(i, 1) = at.tilt_x, r.freedom(i, 2) = at.tilt_y;
+      if (L.set().slerp_steps > 0) r.fractions[i] = at.tau;
       r.orientations.row(i) = Eigen::Map<const Eigen::Matrix<double, 1, 9>>(rot.data());
     }
   };

@@ -210,6 +210,8 @@ def _check_shapes(r: PlanResult) -> None:
         "orientations": ((0, 3, 3), (n, 3, 3)),
         "freedom": ((0, 3), (n, 3)),
         "freedom_control_points": ((0, 3), (r.order + 1, 3)),
+        "fraction": ((0,), (n,)),
+        "fraction_control_points": ((0,), (r.order + 1,)),
     }
     for name, shapes in optional.items():
         got = getattr(r, name).shape
