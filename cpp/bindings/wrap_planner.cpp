@@ -201,14 +201,26 @@ void wrap_planner(pyb::module_& m) {
             return r;
           },
           pyb::arg("control_points"))
-      .def("straight_line", [](const Planner& p) {
-        PlanResult r;
-        {
-          pyb::gil_scoped_release release;
-          r = p.straight_line();
-        }
-        return r;
-      });
+      .def("straight_line",
+           [](const Planner& p) {
+             PlanResult r;
+             {
+               pyb::gil_scoped_release release;
+               r = p.straight_line();
+             }
+             return r;
+           })
+      .def(
+          "plan_without_roadmap",
+          [](const Planner& p, int order) {
+            PlanResult r;
+            {
+              pyb::gil_scoped_release release;
+              r = p.plan_without_roadmap(order);
+            }
+            return r;
+          },
+          pyb::arg("order"));
 }
 
 }  // namespace bezga::py

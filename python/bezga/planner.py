@@ -116,6 +116,15 @@ class Planner:
         """The analysis of the straight line from start to goal (order 1)."""
         return PlanResult.from_core(self._core.straight_line(), self.scenario)
 
+    def plan_without_roadmap(self, order: int = 3) -> PlanResult:
+        """The GA alone (order 2..10): from a random population at the scenario's own orientation (a
+        changing one at its slerp from rpy to goal_rpy), the roadmap not asked and no composite paths.
+        What ``bezga.roadmap.counterexample`` runs to cross-check a verdict."""
+        order = as_int(order, "order")
+        if not 2 <= order <= 10:
+            raise ValueError(f"order must be between 2 and 10 for plan_without_roadmap, got {order}")
+        return PlanResult.from_core(self._core.plan_without_roadmap(order), self.scenario)
+
     def __repr__(self) -> str:
         return f"Planner({self.robot!r}, {self.scenario!r}, {self.ga!r})"
 

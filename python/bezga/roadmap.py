@@ -188,7 +188,7 @@ def counterexample(
     ga_scene = dataclasses.replace(scene, goal_rpy=(roll + _GA_ONLY_TURN, pitch, yaw), min_wrist_margin=0.0)
     for order in orders:
         ga = GAConfig(objective="executable", population=population, generations=generations, seed=seed, threads=1)
-        found = refutes(Planner(robot, ga_scene, ga).plan(order=order).path)
+        found = refutes(Planner(robot, ga_scene, ga).plan_without_roadmap(order).path)
         if found:
             return f"the GA's order-{order} path: " + found
     return None

@@ -4,7 +4,7 @@ find_package(orocos_kdl REQUIRED)
 set(BEZGA_TEST_SOURCES
   test_bezier.cpp test_composite.cpp test_executable.cpp test_executable_capsules.cpp test_freedom_genes.cpp
   test_executable_kernel.cpp test_executable_objective.cpp test_ga.cpp test_ik_extremes.cpp
-  test_kinematics.cpp test_plan_size.cpp test_objective.cpp test_obstacles.cpp test_roadmap.cpp test_roadmap_free_rotation.cpp test_roadmap_orientation_layers.cpp test_roadmap_grid.cpp test_robots.cpp
+  test_kinematics.cpp test_plan_size.cpp test_objective.cpp test_obstacles.cpp test_roadmap.cpp test_roadmap_free_rotation.cpp test_roadmap_orientation_layers.cpp test_plan_orientation_layers.cpp test_roadmap_grid.cpp test_robots.cpp
   test_route.cpp test_simd_atan2.cpp test_simd_ik.cpp test_simd_pose_ik.cpp test_simd_three_parallel.cpp test_simd_held_joint.cpp test_status.cpp
   test_three_parallel.cpp test_search_ik.cpp test_trajectory.cpp test_robot_geometry.cpp test_mesh_distance.cpp
   test_cell.cpp test_cell_exact.cpp test_capsule_mesh_distance.cpp test_cell_results.cpp test_ik_panda.cpp

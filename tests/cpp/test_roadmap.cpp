@@ -91,7 +91,7 @@ void expect_no_counterexample(const Robot& robot, const Scenario& s, double leve
   config.population = 30;
   config.generations = 40;
   config.threads = 1;
-  const PlanResult r = Planner(robot, ga_only, config).plan(3);
+  const PlanResult r = Planner(robot, ga_only, config).plan_without_roadmap(3);
   EXPECT_EQ(refutes(robot, s, r.path, level), "") << "the GA's order-3 path refutes the verdict";
 }
 
@@ -508,7 +508,7 @@ TEST(Roadmap, RejectsBadInput) {
   const Robot robot = Robot::preset("paper-limited");
   Scenario s;
   s.goal_rpy = Eigen::Vector3d(0.3, 0, 0);
-  s.free_axis_rotation = std::array<double, 2>{-kPi, kPi};  // a changing orientation and a free rotation
+  s.free_axis_rotation = std::array<double, 2>{-1.0, 1.0};  // a changing orientation and part of a turn
   EXPECT_THROW(plan_roadmap(robot, s), InvalidArgument);
   s.goal_rpy.reset();
   s.free_axis_rotation.reset();

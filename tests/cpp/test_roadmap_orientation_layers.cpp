@@ -120,7 +120,7 @@ TEST(RoadmapOrientationLayers, JointThreeBandIsProvedOverEveryOrientationProfile
   config.population = 30;
   config.generations = 40;
   config.threads = 1;
-  const PlanResult ga = Planner(robot, s, config).plan(3);
+  const PlanResult ga = Planner(robot, s, config).plan_without_roadmap(3);
   EXPECT_NE(ga.status, Status::executable) << ga.reason;
 }
 
@@ -180,11 +180,11 @@ TEST(RoadmapOrientationLayers, TiltSolvesAQueryTheUprightToolCannotStart) {
   EXPECT_EQ(check.status, Status::executable) << check.reason;
 }
 
-TEST(RoadmapOrientationLayers, RefusesAChangingOrientationWithAFreeRotation) {
+TEST(RoadmapOrientationLayers, RefusesAChangingOrientationWithPartOfAFreeTurn) {
   const Robot robot = Robot::preset("paper-limited");
   Scenario s;
   s.goal_rpy = Eigen::Vector3d(0.3, 0, 0);
-  s.free_axis_rotation = std::array<double, 2>{-kPi, kPi};
+  s.free_axis_rotation = std::array<double, 2>{-1.0, 1.0};
   try {
     plan_roadmap(robot, s);
     ADD_FAILURE() << "no error";

@@ -44,10 +44,10 @@ def test_roadmap_rejects_bad_input(limited):
         bezga.roadmap(limited, scene, resolution=-1)
     with pytest.raises(TypeError, match="scene"):
         bezga.roadmap(limited, "scene")
-    with pytest.raises(ValueError, match="not both"):
+    with pytest.raises(ValueError, match="free_axis_rotation"):  # a changing orientation and part of a turn
         bezga.roadmap(
             limited,
-            bezga.Scenario(start=SEED_A, goal=SEED_B, goal_rpy=(0.2, 0, 0), free_axis_rotation=(-math.pi, math.pi)),
+            bezga.Scenario(start=SEED_A, goal=SEED_B, goal_rpy=(0.2, 0, 0), free_axis_rotation=(-1.0, 1.0)),
         )
 
 

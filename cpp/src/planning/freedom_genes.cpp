@@ -190,4 +190,36 @@ Eigen::VectorXd seed_fraction(int order, const Points& polyline, const Eigen::Ve
   return cp;
 }
 
+AxisTilt largest_axis_tilt(const Scenario& scenario,
+                           const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>>& orientations,
+                           const Eigen::VectorXd& fraction) {
+  AxisTilt out;
+  const Eigen::Index n = orientations.rows();
+  const OrientationPath nominal = orientation_path(scenario);
+  const Eigen::Quaterniond q_a(nominal.start()), q_b(nominal.goal());
+  const auto nominal_axis = [&](Eigen::Index i) -> Eigen::Vector3d {
+    if (fraction.size() == n && !nominal.fixed())
+      return q_a.slerp(std::clamp(fraction[i], 0.0, 1.0), q_b).toRotationMatrix().col(2);
+    return nominal.at(static_cast<std::size_t>(i), static_cast<std::size_t>(n)).col(2);
+  };
+  const auto rotation = [&](Eigen::Index i) {
+    return Eigen::Matrix3d(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(orientations.row(i).data()));
+  };
+  const auto angle = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::atan2(a.cross(b).norm(), a.dot(b));
+  };
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Matrix3d r = rotation(i);
+    const Eigen::Vector3d axis = nominal_axis(i);
+    double here = angle(r.col(2), axis);
+    if (i + 1 < n) {  // the middle of the motion to the next sample, against the middle of the nominal axes
+      const Eigen::Quaterniond middle = Eigen::Quaterniond(r).slerp(0.5, Eigen::Quaterniond(rotation(i + 1)));
+      const Eigen::Vector3d between = (axis + nominal_axis(i + 1)).normalized();
+      here = std::max(here, angle(middle.toRotationMatrix().col(2), between));
+    }
+    if (here > out.largest || out.index < 0) out.largest = here, out.index = static_cast<int>(i);
+  }
+  return out;
+}
+
 }  // namespace bezga

@@ -15,9 +15,13 @@
 #include "bezga/planning/plan_size.hpp"
 #include "bezga/planning/roadmap.hpp"
 #include "bezga/planning/status.hpp"
+#include "detail/number_format.hpp"
 
 namespace bezga {
 namespace {
+
+// The rounding a rotation's axis may carry beyond the tilt tolerance, rad.
+constexpr double kTiltSlack = 1e-9;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -53,9 +57,10 @@ bool allows_nominal_rotation(const Scenario& s) {
 }
 
 // Does the executable objective's plan of this changing orientation ask the roadmap's orientation
-// layers (and carry the slerp fraction as a curve)? Not with a free rotation about the tool axis.
-bool plans_over_layers(const Scenario& s, ObjectiveKind kind) {
-  return kind == ObjectiveKind::executable && !orientation_path(s).fixed() && !s.free_axis_rotation;
+// layers (and carry the slerp fraction as a curve)? Not with a free rotation about the tool axis
+// the layers do not search (roadmap_searches_tilt).
+bool plans_over_layers(const Robot& robot, const Scenario& s, ObjectiveKind kind) {
+  return kind == ObjectiveKind::executable && !orientation_path(s).fixed() && roadmap_searches_tilt(robot, s);
 }
 
 std::vector<double> inner_genes(const Points& cp) {
@@ -106,8 +111,8 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   // A changing orientation the layers' search did not plan: the GA at the scenario's own slerp,
   // as before the layers, so that no path that plan found is lost.
   if (searched.status == Status::not_found && !searched.interrupted && order > 1 &&
-      plans_over_layers(scenario_, config_.objective)) {
-    PlanResult slerp = plan_at_slerp(order, progress, cancel);
+      plans_over_layers(robot_, scenario_, config_.objective)) {
+    PlanResult slerp = plan_without_roadmap(order, progress, cancel);
     if (slerp.status != Status::executable) return searched;
     slerp.verdict_code = searched.verdict_code;
     slerp.roadmap_s = searched.roadmap_s;
@@ -142,8 +147,11 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
   return held;
 }
 
-PlanResult Planner::plan_at_slerp(int order, const ProgressFn& progress, const std::atomic<bool>* cancel) const {
+PlanResult Planner::plan_without_roadmap(int order, const ProgressFn& progress, const std::atomic<bool>* cancel) const {
+  check_order(order);
+  if (order < 2) throw_invalid("plan_without_roadmap needs order 2 to 10 (order 1 has no genes), got ", order);
   const auto t0 = std::chrono::steady_clock::now();
+  check_plan_memory(config_, scenario_, order, resolve_threads(config_));
   const std::unique_ptr<Objective> objective = make_objective(config_.objective, robot_, scenario_, order);
   return finish(*objective, run_ga(*objective, config_, progress, cancel), t0);
 }
@@ -182,7 +190,7 @@ PlanResult Planner::plan_searched(int order, int segments, const ProgressFn& pro
   }
   // Refused before anything is allocated: a plan that cannot fit is bad input, not std::bad_alloc.
   check_plan_memory(config_, scenario_, order, resolve_threads(config_));
-  const bool layered = plans_over_layers(scenario_, config_.objective);
+  const bool layered = plans_over_layers(robot_, scenario_, config_.objective);
   const std::unique_ptr<Objective> chosen = make_objective(config_.objective, robot_, scenario_, order, layered);
   const Objective& objective = *chosen;
   const bool answer =
@@ -191,12 +199,15 @@ PlanResult Planner::plan_searched(int order, int segments, const ProgressFn& pro
 
   // The executable objective asks the roadmap first (roadmap.hpp).
   const auto t_roadmap = std::chrono::steady_clock::now();
-  // The roadmap does not search a tilt: it answers for the untilted axis (a path it finds is one
-  // the tilt allows), and its verdicts then cover only that part of the freedom.
-  Scenario untilted = scenario_;
-  untilted.tilt_tolerance = 0;
-  RoadmapResult map = plan_roadmap(robot_, untilted);
-  if (scenario_.tilt_tolerance > 0 && !map.solvable) {
+  // A tilt goes to the roadmap's tilt layers where it searches them (roadmap_searches_tilt), their
+  // verdicts proved over every profile through the cone's layers. Elsewhere the roadmap answers for
+  // the untilted axis (a path it finds is one the tilt allows), its verdicts then covering only that
+  // part of the freedom.
+  const bool tilt_searched = scenario_.tilt_tolerance > 0 && roadmap_searches_tilt(robot_, scenario_);
+  Scenario asked = scenario_;
+  if (!tilt_searched) asked.tilt_tolerance = 0;
+  RoadmapResult map = plan_roadmap(robot_, asked);
+  if (scenario_.tilt_tolerance > 0 && !tilt_searched && !map.solvable) {
     map.covers_freedom = false;
     map.reason = "without the tilt tolerance: " + map.reason;
   }
@@ -385,6 +396,17 @@ void Planner::label(PlanResult& r, const PathCheck* known) const {
   r.status = r.check.status;
   r.reason = r.check.reason;
   add_warnings(r.warnings, r.check.warnings);
+  // A path with its own rotations must keep the tool axis within the task's tilt tolerance, at the
+  // samples and between them (freedom_genes.hpp, largest_axis_tilt).
+  if (r.status == Status::executable && (r.freedom.rows() > 0 || r.fraction.size() > 0)) {
+    const AxisTilt tilt = largest_axis_tilt(scenario_, r.orientations, r.fraction);
+    if (tilt.largest > scenario_.tilt_tolerance + kTiltSlack) {
+      r.status = Status::not_found;
+      r.reason = "the tool axis tilts " + detail::degrees(tilt.largest) + " deg from its nominal direction at point " +
+                 std::to_string(tilt.index) + ", beyond the tilt tolerance of " +
+                 detail::degrees(scenario_.tilt_tolerance) + " deg";
+    }
+  }
 }
 
 PlanResult Planner::straight_line() const {

@@ -78,11 +78,17 @@ class Planner {
   // The straight line from start to goal (order 1).
   PlanResult straight_line() const;
 
+  // The configured objective's GA from a random population, at the scenario's own orientation (a
+  // changing one at its slerp from rpy to goal_rpy), without asking the roadmap and without chains:
+  // the plan a changing orientation had before the orientation layers, bit for bit, and what a
+  // cross-check of a roadmap verdict runs (bezga.roadmap.counterexample). Order 2..10.
+  PlanResult plan_without_roadmap(int order, const ProgressFn& progress = {},
+                                  const std::atomic<bool>* cancel = nullptr) const;
+
  private:
   // plan() without the nominal rotation's second chance (see plan's definition).
   PlanResult plan_searched(int order, int segments, const ProgressFn& progress, const std::atomic<bool>* cancel) const;
-  // A changing orientation's GA at the scenario's own slerp, from a random population (no roadmap).
-  PlanResult plan_at_slerp(int order, const ProgressFn& progress, const std::atomic<bool>* cancel) const;
+
   // known: the status check of the GA's best path when the caller made it already (the accept test).
   PlanResult finish(const class Objective& objective, const GAResult& ga, std::chrono::steady_clock::time_point t0,
                     const PathCheck* known = nullptr) const;

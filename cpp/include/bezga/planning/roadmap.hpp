@@ -281,9 +281,9 @@ struct RoadmapResult {
 };
 
 // The roadmap's answer for this scenario (its start, goal, rotation, boxes, delta, points).
-// Throws InvalidArgument for non-finite fields / bad options, naming the field, for a changing
-// orientation (goal_rpy differs) with a free rotation about the tool axis, and for a tilt with a
-// free rotation that is not a full turn moving joint 6 alone.
+// Throws InvalidArgument for non-finite fields / bad options, naming the field, and for a changing
+// orientation (goal_rpy differs) or a tilt with a free rotation that is not a full turn moving
+// joint 6 alone (roadmap_searches_tilt).
 //
 // Orientation layers (docs/roadmap.md, "Orientation layers"): a changing orientation (goal_rpy
 // differs from rpy) or a tilt tolerance (tilt_tolerance > 0) is searched over a finite set of tool
@@ -327,8 +327,10 @@ constexpr double kRoadmapAngleStep = 10 * kPi / 180;
 // multiples of kRoadmapAngleStep in [lo, hi] and lo and hi themselves (hi left out when it is lo's
 // rotation a full turn on), nearest to 0 first (the nominal rotation, when the interval holds it).
 std::vector<double> roadmap_free_angles(double lo, double hi);
-// Whether plan_roadmap searches this scenario's tilt: without a free rotation about the tool axis,
-// or with one over a full turn that moves joint 6 alone (the robot's tool on joint 6's axis).
+// Whether plan_roadmap searches this scenario's tilt and changing orientation (its orientation
+// layers): without a free rotation about the tool axis, or with one over a full turn that moves
+// joint 6 alone (the robot's tool on joint 6's axis). Otherwise a tilt or a goal_rpy other than rpy
+// with that free rotation is refused (InvalidArgument naming free_axis_rotation).
 bool roadmap_searches_tilt(const Robot& robot, const Scenario& scenario);
 
 // The least-squares Bezier curve of this order (1..10) through a polyline (k x 3, k >= 2) with

@@ -142,13 +142,16 @@ RoadmapResult plan_free_rotation(const Robot& robot, const Scenario& scenario, c
   // angle profile. Its graph holds every sampled rotation's, so when it cannot decide the sampled
   // rotations are not tried (36 more searches that end the same way, measured on both query sets).
   const bool joint6_alone = hi - lo >= kTwoPi - kSameAngle && turns_joint6_alone(robot);
-  // A tilt too: the orientation layers of the tilt, joint 6 left free where the turn moves it alone.
-  if (scenario.tilt_tolerance > 0) {
+  // A tilt or a changing orientation too: the orientation layers, joint 6 left free where the turn
+  // moves it alone.
+  const bool changing = !orientation_path(scenario).fixed();
+  if (scenario.tilt_tolerance > 0 || changing) {
     if (!roadmap_searches_tilt(robot, scenario))
-      throw_invalid(
-          "the roadmap searches a tilt with the rotation about the tool axis free only where that is a full "
-          "turn moving joint 6 alone: scenario.tilt_tolerance must be 0 with scenario.free_axis_rotation (",
-          lo, ", ", hi, ") on this robot, got ", scenario.tilt_tolerance);
+      throw_invalid("the roadmap searches a ", changing ? "changing orientation (goal_rpy)" : "tilt",
+                    " with the rotation about the tool axis free only where that is a full turn moving joint 6 "
+                    "alone: scenario.free_axis_rotation (",
+                    lo, ", ", hi, ") on this robot must be empty or a full turn with ",
+                    changing ? "scenario.goal_rpy set" : "scenario.tilt_tolerance above 0");
     return plan_orientation_layers(robot, scenario, options, true);
   }
   if (joint6_alone) {

@@ -23,10 +23,6 @@ void check_query(const Scenario& scenario, const RoadmapOptions& options) {
     throw_invalid("scenario.safe_distance must be finite and at least 0, got ", scenario.safe_distance);
   for (std::size_t k = 0; k < scenario.obstacles.size(); ++k)
     validate(scenario.obstacles[k], detail::concat("scenario.obstacles[", k, "]"));
-  if (!orientation_path(scenario).fixed() && scenario.free_axis_rotation)
-    throw_invalid(
-        "the roadmap searches a changing orientation or a free rotation about the tool axis, not both: "
-        "scenario.goal_rpy must be empty or equal to scenario.rpy with scenario.free_axis_rotation set");
   if (!std::isfinite(options.resolution)) throw_invalid("roadmap resolution must be finite, got ", options.resolution);
   if (!std::isfinite(options.rate) || !(options.rate > 0))
     throw_invalid("roadmap rate must be finite and above 0, got ", options.rate);
