@@ -34,7 +34,9 @@ JointPath planned_joints(const Robot& robot, const Scenario& s, const PlanResult
   return report.joint_angles;
 }
 
-double axis_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+double axis_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
 
 GAConfig layers_ga(int threads = 1) {
   GAConfig config;
@@ -61,7 +63,8 @@ void expect_orientations_of_the_task(const Robot& robot, const Scenario& s, cons
   EXPECT_TRUE(planned_rotation_at(r, s.points - 1).isApprox(goal_rotation(s), 1e-9));
   double largest = 0;
   for (Eigen::Index i = 0; i + 1 < s.points; ++i)
-    largest = std::max(largest, Eigen::AngleAxisd(planned_rotation_at(r, i).transpose() * planned_rotation_at(r, i + 1)).angle());
+    largest = std::max(
+        largest, Eigen::AngleAxisd(planned_rotation_at(r, i).transpose() * planned_rotation_at(r, i + 1)).angle());
   EXPECT_LE(largest, step) << "the orientation jumps between neighbouring samples";
   const JointPath q = planned_joints(robot, s, r);
   for (Eigen::Index i = 0; i < s.points; i += 37) {
@@ -146,22 +149,46 @@ TEST(PlanOrientationLayers, ATiltOnlyQueryIsPlannedWithTheAxisWithinTheTolerance
     largest = std::max(largest, axis_angle(fk.block<3, 1>(0, 2), up));
   }
   EXPECT_LE(largest, s.tilt_tolerance + 1e-9);
-  EXPECT_GT(axis_angle(robot.fk(q.row(0).transpose()).block<3, 1>(0, 2), up), 0.01)
-      << "A is reached tilted";
+  EXPECT_GT(axis_angle(robot.fk(q.row(0).transpose()).block<3, 1>(0, 2), up), 0.01) << "A is reached tilted";
   // The check refuses rotations beyond the tolerance: the same path with the tolerance halved.
   Scenario tighter = s;
   tighter.tilt_tolerance = 0.5 * s.tilt_tolerance;
   EXPECT_GT(largest_axis_tilt(tighter, r.orientations, r.fraction).largest, tighter.tilt_tolerance);
 }
 
+// The paper's A -> B, the tool pitching by 45 deg on the way: the GA at the scenario's own slerp
+// finds nothing, the plan over the layers does, its orientation turning early and then slowly.
+TEST(PlanOrientationLayers, AGoalRpyTheSlerpCannotPlanIsPlannedOverTheLayers) {
+  const Robot robot = Robot::preset("paper-limited");
+  Scenario s;
+  s.goal_rpy = Eigen::Vector3d(0, 45 * kPi / 180, 0);
+  const Planner planner(robot, s, layers_ga());
+  const PlanResult slerp = planner.plan_without_roadmap(3);
+  EXPECT_NE(slerp.status, Status::executable) << slerp.reason;
+  const PlanResult r = planner.plan(3);
+  ASSERT_EQ(r.status, Status::executable) << r.reason;
+  EXPECT_EQ(r.verdict_code, "solvable");
+  ASSERT_EQ(r.fraction.size(), s.points);
+  expect_orientations_of_the_task(robot, s, r, 0.01);
+  // Not the slerp: the fraction runs ahead of the path parameter, and this path at the scenario's
+  // own slerp is not executable.
+  double ahead = 0;
+  for (Eigen::Index i = 0; i < s.points; ++i) {
+    EXPECT_GE(i == 0 ? 0.0 : r.fraction[i] - r.fraction[i - 1], -1e-12) << "the orientation turns back at " << i;
+    ahead = std::max(ahead, r.fraction[i] - static_cast<double>(i) / (s.points - 1));
+  }
+  EXPECT_GT(ahead, 0.1);
+  EXPECT_NE(check_path(robot, s, r.path).status, Status::executable);
+}
+
 // The same goal_rpy plan on one thread and on two: the same result.
 TEST(PlanOrientationLayers, AChangingOrientationPlansTheSameOnOneAndTwoThreads) {
   const Robot robot = Robot::preset("paper-limited");
   Scenario s;
-  s.goal_rpy = Eigen::Vector3d(0, 30 * kPi / 180, 0);
+  s.goal_rpy = Eigen::Vector3d(0, 0, 30 * kPi / 180);
   s.points = 300;
-  const PlanResult one = Planner(robot, s, layers_ga(1)).plan(4);
-  const PlanResult two = Planner(robot, s, layers_ga(2)).plan(4);
+  const PlanResult one = Planner(robot, s, layers_ga(1)).plan(3);
+  const PlanResult two = Planner(robot, s, layers_ga(2)).plan(3);
   ASSERT_EQ(one.status, Status::executable) << one.reason;
   EXPECT_EQ(two.status, one.status);
   EXPECT_EQ(two.reason, one.reason);

@@ -1,6 +1,5 @@
 """The workspace roadmap and the executable objective's answer, judged by the independent analysis."""
 
-import math
 
 import numpy as np
 import pytest

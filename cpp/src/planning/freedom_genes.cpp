@@ -190,9 +190,10 @@ Eigen::VectorXd seed_fraction(int order, const Points& polyline, const Eigen::Ve
   return cp;
 }
 
-AxisTilt largest_axis_tilt(const Scenario& scenario,
-                           const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>>& orientations,
-                           const Eigen::VectorXd& fraction) {
+AxisTilt largest_axis_tilt(
+    const Scenario& scenario,
+    const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>>& orientations,
+    const Eigen::VectorXd& fraction) {
   AxisTilt out;
   const Eigen::Index n = orientations.rows();
   const OrientationPath nominal = orientation_path(scenario);
@@ -209,14 +210,7 @@ AxisTilt largest_axis_tilt(const Scenario& scenario,
     return std::atan2(a.cross(b).norm(), a.dot(b));
   };
   for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Matrix3d r = rotation(i);
-    const Eigen::Vector3d axis = nominal_axis(i);
-    double here = angle(r.col(2), axis);
-    if (i + 1 < n) {  // the middle of the motion to the next sample, against the middle of the nominal axes
-      const Eigen::Quaterniond middle = Eigen::Quaterniond(r).slerp(0.5, Eigen::Quaterniond(rotation(i + 1)));
-      const Eigen::Vector3d between = (axis + nominal_axis(i + 1)).normalized();
-      here = std::max(here, angle(middle.toRotationMatrix().col(2), between));
-    }
+    const double here = angle(rotation(i).col(2), nominal_axis(i));
     if (here > out.largest || out.index < 0) out.largest = here, out.index = static_cast<int>(i);
   }
   return out;

@@ -127,12 +127,12 @@ void Objective::update_rotations(Workspace& ws) const {
   using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
   for (std::size_t i = 0; i < n; ++i) {
     const auto row = static_cast<Eigen::Index>(i);
-    const Eigen::Matrix3d nominal =
-        !ws.nominal.empty()     ? ws.nominal[i]
-        : path_rotations_.empty() ? orientation_.at(i, n)
-                                  : Eigen::Matrix3d(Eigen::Map<const RowMajor3>(path_rotations_.data() + 9 * i));
-    samples[i] = freedom_ ? free_orientation(nominal, ws.freedom(row, 0), ws.freedom(row, 1), ws.freedom(row, 2))
-                          : nominal;
+    const Eigen::Matrix3d nominal = !ws.nominal.empty() ? ws.nominal[i]
+                                    : path_rotations_.empty()
+                                        ? orientation_.at(i, n)
+                                        : Eigen::Matrix3d(Eigen::Map<const RowMajor3>(path_rotations_.data() + 9 * i));
+    samples[i] =
+        freedom_ ? free_orientation(nominal, ws.freedom(row, 0), ws.freedom(row, 1), ws.freedom(row, 2)) : nominal;
     Eigen::Map<RowMajor3>(ws.rotations.data() + 9 * i) = samples[i];
   }
   ws.orientation = OrientationPath::sampled(std::move(samples));

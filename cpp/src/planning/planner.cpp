@@ -119,8 +119,9 @@ PlanResult Planner::plan(int order, int segments, const ProgressFn& progress, co
     add_warnings(slerp.warnings, searched.warnings);
     slerp.evaluations += searched.evaluations;
     slerp.wall_time_s += searched.wall_time_s;
-    slerp.reason += "; found by the GA at the scenario's own slerp from rpy to goal_rpy: the search over the "
-                    "orientation layers' corridor found no executable path";
+    slerp.reason +=
+        "; found by the GA at the scenario's own slerp from rpy to goal_rpy: the search over the "
+        "orientation layers' corridor found no executable path";
     return slerp;
   }
   if (searched.status != Status::not_found || searched.interrupted || !has_orientation_freedom(scenario_) ||
@@ -199,17 +200,21 @@ PlanResult Planner::plan_searched(int order, int segments, const ProgressFn& pro
 
   // The executable objective asks the roadmap first (roadmap.hpp).
   const auto t_roadmap = std::chrono::steady_clock::now();
-  // A tilt goes to the roadmap's tilt layers where it searches them (roadmap_searches_tilt), their
-  // verdicts proved over every profile through the cone's layers. Elsewhere the roadmap answers for
-  // the untilted axis (a path it finds is one the tilt allows), its verdicts then covering only that
-  // part of the freedom.
-  const bool tilt_searched = scenario_.tilt_tolerance > 0 && roadmap_searches_tilt(robot_, scenario_);
-  Scenario asked = scenario_;
-  if (!tilt_searched) asked.tilt_tolerance = 0;
-  RoadmapResult map = plan_roadmap(robot_, asked);
-  if (scenario_.tilt_tolerance > 0 && !tilt_searched && !map.solvable) {
-    map.covers_freedom = false;
-    map.reason = "without the tilt tolerance: " + map.reason;
+  // A tilt: the roadmap answers for the untilted axis first (one grid per orientation, where the
+  // tilt layers have 17; a path it finds is one the tilt allows). Where that finds none, the tilt
+  // layers where the roadmap searches them (roadmap_searches_tilt): a tilted path, or a verdict
+  // proved over every profile through the cone's layers. Elsewhere the untilted verdict stands,
+  // covering only that part of the freedom.
+  Scenario untilted = scenario_;
+  untilted.tilt_tolerance = 0;
+  RoadmapResult map = plan_roadmap(robot_, untilted);
+  if (scenario_.tilt_tolerance > 0 && !map.solvable) {
+    if (roadmap_searches_tilt(robot_, scenario_)) {
+      map = plan_roadmap(robot_, scenario_);
+    } else {
+      map.covers_freedom = false;
+      map.reason = "without the tilt tolerance: " + map.reason;
+    }
   }
   const double roadmap_s = seconds_since(t_roadmap);
   // The roadmap's part of a result: its code, time and warnings; the status is the path's.
@@ -289,8 +294,7 @@ PlanResult Planner::plan_searched(int order, int segments, const ProgressFn& pro
     seeds[0].insert(seeds[0].end(), angle_genes.begin(), angle_genes.end());
   }
   if (objective.has_fraction()) {  // the layers' fraction per vertex (none: the scenario's slerp)
-    const std::vector<double> fraction_genes =
-        encode_fraction(seed_fraction(order, map.path, map.fractions));
+    const std::vector<double> fraction_genes = encode_fraction(seed_fraction(order, map.path, map.fractions));
     seeds[0].insert(seeds[0].end(), fraction_genes.begin(), fraction_genes.end());
   }
   {
@@ -389,10 +393,10 @@ PlanResult Planner::evaluate(const Eigen::Ref<const Points>& control_points) con
 
 void Planner::label(PlanResult& r, const PathCheck* known) const {
   r.scenario = scenario_;
-  r.check = known                  ? *known
+  r.check = known ? *known
             : r.freedom.rows() > 0 || r.fraction.size() > 0
                 ? check_path(robot_, scenario_, r.path, orientation_of(r, scenario_))
-                                   : check_path(robot_, scenario_, r.path);
+                : check_path(robot_, scenario_, r.path);
   r.status = r.check.status;
   r.reason = r.check.reason;
   add_warnings(r.warnings, r.check.warnings);
@@ -402,9 +406,9 @@ void Planner::label(PlanResult& r, const PathCheck* known) const {
     const AxisTilt tilt = largest_axis_tilt(scenario_, r.orientations, r.fraction);
     if (tilt.largest > scenario_.tilt_tolerance + kTiltSlack) {
       r.status = Status::not_found;
-      r.reason = "the tool axis tilts " + detail::degrees(tilt.largest) + " deg from its nominal direction at point " +
-                 std::to_string(tilt.index) + ", beyond the tilt tolerance of " +
-                 detail::degrees(scenario_.tilt_tolerance) + " deg";
+      r.reason = "the tool axis tilts " + detail::significant(tilt.largest, 3) +
+                 " rad from its nominal direction at point " + std::to_string(tilt.index) +
+                 ", beyond the tilt tolerance of " + detail::shortest(scenario_.tilt_tolerance) + " rad";
     }
   }
 }

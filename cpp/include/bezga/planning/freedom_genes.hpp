@@ -69,15 +69,17 @@ std::vector<double> encode_fraction(const Eigen::VectorXd& control_points);
 Eigen::VectorXd seed_fraction(int order, const Points& polyline, const Eigen::VectorXd& fractions);
 
 // Where a path's tool axis leaves the tilt tolerance: the largest angle between the tool's z axis
-// and its nominal direction, at every sample of `orientations` (n x 9, row-major) and at the middle
-// of the slerp between consecutive samples (the motion between them), and the point where it is
-// (the segment's first point for a middle). The nominal rotation at point i is the slerp from
-// R(rpy) to R(goal_rpy) at `fraction`[i] when given (n values), else at i / (n - 1).
+// and its nominal direction over the samples of `orientations` (n x 9, row-major), and the point.
+// The nominal rotation at point i is the slerp from R(rpy) to R(goal_rpy) at `fraction`[i] when
+// given (n values), else at i / (n - 1). Between two samples the analysis' precision check holds
+// the motion within its orientation precision of the slerp between them (executable.hpp).
 struct AxisTilt {
   double largest = 0;  // rad
   int index = -1;      // where it is largest; -1 for an empty path
 };
-AxisTilt largest_axis_tilt(const Scenario& scenario, const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>>& orientations,
-                           const Eigen::VectorXd& fraction);
+AxisTilt largest_axis_tilt(
+    const Scenario& scenario,
+    const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>>& orientations,
+    const Eigen::VectorXd& fraction);
 
 }  // namespace bezga

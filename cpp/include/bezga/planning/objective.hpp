@@ -173,12 +173,12 @@ class Objective {
   OrientationPath orientation_;
   std::vector<double> path_rotations_;
   ObstacleSet obstacles_;
-  const Cell* cell_;     // owned by scenario_
-  PathSampler sampler_;  // the prototype every workspace copies
-  bool freedom_;         // has_orientation_freedom(scenario_)
-  int freedom_genes_;    // freedom_gene_count(scenario_, order_)
-  int fraction_genes_;   // fraction_gene_count(order_) with the fraction curve, else 0
-  bool sampled_;         // one rotation per point from the workspace: freedom or the fraction curve
+  const Cell* cell_;                     // owned by scenario_
+  PathSampler sampler_;                  // the prototype every workspace copies
+  bool freedom_;                         // has_orientation_freedom(scenario_)
+  int freedom_genes_;                    // freedom_gene_count(scenario_, order_)
+  int fraction_genes_;                   // fraction_gene_count(order_) with the fraction curve, else 0
+  bool sampled_;                         // one rotation per point from the workspace: freedom or the fraction curve
   Eigen::Quaterniond q_start_, q_goal_;  // the slerp's ends, for the fraction curve
 };
 
