@@ -68,14 +68,17 @@ def main() -> None:
     tallies = {"before": Counter(), "after": Counter()}
     times = {"before": [], "after": []}
     rows, lost, unverified = [], [], []
+    refused = 0
     for q in queries[: args.first]:
         goal_rpy = (q.rpy[0] + math.radians(args.turn), q.rpy[1], q.rpy[2])
+        scene = query_scene(q, header, args.points, goal_rpy=goal_rpy)
+        ga = executable_ga(args, q.seed)
         try:
-            scene = query_scene(q, header, args.points, goal_rpy=goal_rpy)
+            bezga.Planner(robot, scene, ga)
         except ValueError as e:  # an end the turned orientation cannot reach
             print(f"query {q.index:3d} refused: {e}")
+            refused += 1
             continue
-        ga = executable_ga(args, q.seed)
         row = {"index": q.index}
         for how in ("before", "after"):
             result, seconds = planned(robot, scene, ga, args.order, how)
@@ -101,7 +104,10 @@ def main() -> None:
             f"query {q.index:3d} before {row['before_status']:11s} {1000 * row['before_s']:8.1f} ms   "
             f"after {row['after_status']:11s} {1000 * row['after_s']:8.1f} ms  {row['after_verdict_code']}"
         )
-    print(f"\n{len(rows)} queries, goal_rpy = rpy + ({args.turn:g} deg, 0, 0); {bezga.__version__}")
+    print(
+        f"\n{len(rows)} queries ({refused} refused: an end out of reach at goal_rpy), goal_rpy = rpy + "
+        f"({args.turn:g} deg, 0, 0); population {args.population}, {args.generations} generations; {bezga.__version__}"
+    )
     print("| plan | executable | infeasible | not-found | median s, executable | median s, all |")
     print("|---|---:|---:|---:|---:|---:|")
     for how in ("before", "after"):

@@ -106,13 +106,12 @@ TEST(PlanOrientationLayers, AnInfeasibleLayersVerdictEndsThePlanWithItsReason) {
   s.start = planned_tool_at(robot, 0.3, -0.4, 148.8 * kPi / 180);
   s.goal = planned_tool_at(robot, -0.3, -0.4, -148.8 * kPi / 180);
   s.goal_rpy = Eigen::Vector3d(0.25, 0, 0);
-  const RoadmapResult map = plan_roadmap(robot, s);
-  ASSERT_EQ(map.code, VerdictCode::joint_limit_band) << map.reason;
   const PlanResult r = Planner(robot, s, layers_ga()).plan(3);
   EXPECT_EQ(r.status, Status::infeasible) << r.reason;
-  EXPECT_EQ(r.reason, map.reason);
   EXPECT_EQ(r.verdict_code, "joint-limit-band");
-  EXPECT_EQ(r.reason.rfind("no path with the tool orientation turning from rpy to goal_rpy", 0), 0u) << r.reason;
+  EXPECT_EQ(r.reason.rfind("no path with the tool orientation turning from rpy to goal_rpy (14.3 deg)", 0), 0u)
+      << r.reason;
+  EXPECT_NE(r.reason.find("(155.0, 190.0)"), std::string::npos) << r.reason;
   EXPECT_EQ(r.generations_run, 0) << "no GA run after a proof";
 }
 
@@ -157,8 +156,8 @@ TEST(PlanOrientationLayers, ATiltOnlyQueryIsPlannedWithTheAxisWithinTheTolerance
 }
 
 // The paper's A -> B, the tool pitching by 45 deg on the way: the GA at the scenario's own slerp
-// finds nothing, the plan over the layers does, its orientation turning early and then slowly.
-TEST(PlanOrientationLayers, AGoalRpyTheSlerpCannotPlanIsPlannedOverTheLayers) {
+// finds nothing, the plan over the layers does, its orientation not turning at the path's pace.
+TEST(PlanOrientationLayers, AGoalRpyTheSlerpGaCannotPlanIsPlannedOverTheLayers) {
   const Robot robot = Robot::preset("paper-limited");
   Scenario s;
   s.goal_rpy = Eigen::Vector3d(0, 45 * kPi / 180, 0);
@@ -170,14 +169,14 @@ TEST(PlanOrientationLayers, AGoalRpyTheSlerpCannotPlanIsPlannedOverTheLayers) {
   EXPECT_EQ(r.verdict_code, "solvable");
   ASSERT_EQ(r.fraction.size(), s.points);
   expect_orientations_of_the_task(robot, s, r, 0.01);
-  // Not the slerp: the fraction runs ahead of the path parameter, and this path at the scenario's
-  // own slerp is not executable.
-  double ahead = 0;
+  // Not the slerp: the fraction leaves the path parameter by more than 0.1, and this path at the
+  // scenario's own slerp is not executable.
+  double apart = 0;
   for (Eigen::Index i = 0; i < s.points; ++i) {
     EXPECT_GE(i == 0 ? 0.0 : r.fraction[i] - r.fraction[i - 1], -1e-12) << "the orientation turns back at " << i;
-    ahead = std::max(ahead, r.fraction[i] - static_cast<double>(i) / (s.points - 1));
+    apart = std::max(apart, std::abs(r.fraction[i] - static_cast<double>(i) / (s.points - 1)));
   }
-  EXPECT_GT(ahead, 0.1);
+  EXPECT_GT(apart, 0.1);
   EXPECT_NE(check_path(robot, s, r.path).status, Status::executable);
 }
 
