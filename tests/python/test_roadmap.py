@@ -1,6 +1,5 @@
 """The workspace roadmap and the executable objective's answer, judged by the independent analysis."""
 
-
 import numpy as np
 import pytest
 from conftest import SEED_A, SEED_B
