@@ -68,6 +68,9 @@ class Roadmap:
     grid_blocks: int  # its blocks of 8 x 8 x 8 points, filled as queries first read them
     blocks_filled: int  # the blocks this query filled
     grid_bytes: int  # the grid's tables after this query, bytes
+    # (k,) the slerp fraction of each vertex's orientation layer when the orientation changes (0 at A,
+    # 1 at B, never falling); (0,) otherwise
+    fractions: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
 
     @property
     def branch_name(self) -> str:
@@ -185,7 +188,7 @@ def counterexample(
     ga_scene = dataclasses.replace(scene, goal_rpy=(roll + _GA_ONLY_TURN, pitch, yaw), min_wrist_margin=0.0)
     for order in orders:
         ga = GAConfig(objective="executable", population=population, generations=generations, seed=seed, threads=1)
-        found = refutes(Planner(robot, ga_scene, ga).plan(order=order).path)
+        found = refutes(Planner(robot, ga_scene, ga).plan_without_roadmap(order).path)
         if found:
             return f"the GA's order-{order} path: " + found
     return None
