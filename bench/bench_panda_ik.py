@@ -16,9 +16,12 @@ q7 random: per pose the branch counts and the solution sets, each solution of on
 dropped, and poses where bezga flags a branch singular are counted apart. Then the time per pose
 at one q7 (--q7) on --timing-n poses: bezga's C++ loop (the program's median of --repeat runs),
 and ik-geo's get_ik, one Python call per pose (CPU time of the one thread, median of --repeat runs).
-Last, the Panda URDF's sub-arm (joint 7 held at 0, what RedundantRobot.plan solves) in one batch call
-on its SIMD kernel and on the scalar closed form, beside the spherical-wrist kernel
-(sub_arm_timing.py), on --sub-arm-n poses.
+First of all, the Panda URDF's batch at a given q7 (RedundantRobot.ik(T, redundancy=q7) on the SIMD
+kernel) against ik-geo on --n poses, and its time per pose at redundancy= and reference= on the
+kernel and on the scalar closed form beside the spherical-wrist kernel (sub_arm_timing.py
+report_at_value); --batch-only stops there. Last, the Panda URDF's sub-arm (joint 7 held at 0, what
+RedundantRobot.plan solves) in one batch call on its SIMD kernel and on the scalar closed form,
+beside the spherical-wrist kernel (sub_arm_timing.py), on --sub-arm-n poses.
 """
 
 from __future__ import annotations
@@ -147,6 +150,38 @@ def run(binary, *args):
     return out.strip()
 
 
+def check_batch_against_ik_geo(arm, n, tolerance):
+    """The Panda URDF's batch IK at each pose's own q7 (RedundantRobot.ik_details(T, redundancy=q7),
+    one call, on the SIMD kernel) against ik-geo's solutions at that q7, on n poses of random
+    in-limit joints (the URDF arm's angles are Franka's, its world pose the flange's in
+    panda_link0): per pose the reachable branches' joints 1-6 and ik-geo's exact solutions, each
+    within tolerance of one of the other's. The batch does not flag the Panda's singular poses (as
+    RedundantRobot.ik does not), so poses that differ are listed with both sets' pose errors."""
+    rng = np.random.default_rng(26)
+    q = rng.uniform(arm.lower, arm.upper, size=(n, 7))
+    T = arm.fk(q)
+    sol = arm.ik_details(T, redundancy=q[:, 6])
+    same = 0
+    differing = []
+    for i in range(n):
+        ours = sol.q[i][sol.reachable[i]][:, :6]
+        robot, rf = reversed_robot(q[i, 6])
+        theirs = ik_geo_solutions(robot, *ik_geo_input(T[i], rf))
+        if covered(ours, theirs, tolerance) and covered(theirs, ours, tolerance):
+            same += 1
+        elif len(ours) and len(theirs):
+            differing.append(
+                (set_distance(ours, theirs), pose_error(T[i], ours, q[i, 6]), pose_error(T[i], theirs, q[i, 6]))
+            )
+        else:
+            differing.append((math.inf, len(ours), len(theirs)))
+    print(f"  {n} poses at their own q7: solution sets within {tolerance:g} rad: same {same}, differ {n - same}")
+    for distance, ours_error, theirs_error in sorted(differing, reverse=True)[:10]:
+        print(
+            f"  differing pose: sets {distance:.2e} rad apart; pose error of bezga's {ours_error:.1e}, of ik-geo's {theirs_error:.1e}"
+        )
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--binary", default="build/bench/bench/bench_panda_ik")
@@ -156,10 +191,21 @@ def main() -> int:
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--tolerance", type=float, default=1e-9)
     ap.add_argument("--sub-arm-n", type=int, default=100_000)
+    ap.add_argument(
+        "--batch-only",
+        action="store_true",
+        help="only the URDF arm's batch IK at a given q7 (its ik-geo check and its times), not the C++ program's runs",
+    )
     args = ap.parse_args()
     import ik_geo  # noqa: F401  (fail early when it is not installed)
 
     print(f"load {os.getloadavg()}")
+    arm = bezga.RedundantRobot.from_urdf(str(PANDA_URDF))
+    print("Panda URDF, the batch at each pose's q7 (RedundantRobot.ik(T, redundancy=q7), SIMD kernel) against ik-geo:")
+    check_batch_against_ik_geo(arm, args.n, args.tolerance)
+    sub_arm_timing.report_at_value(arm, args.sub_arm_n, args.repeat, args.timing_n)
+    if args.batch_only:
+        return 0
     with tempfile.TemporaryDirectory() as tmp:
         dump = Path(tmp) / "answers.txt"
         run(args.binary, "--n", args.n, "--repeat", 1, "--dump", dump)
@@ -226,7 +272,7 @@ def main() -> int:
         print(f"  bezga  {cpp_line}")
         print(f"  ik-geo get_ik, one Python call per pose: {statistics.median(times) * 1e6:.3f} us/pose")
     print("Panda URDF:")
-    sub_arm_timing.report(bezga.RedundantRobot.from_urdf(str(PANDA_URDF)), args.sub_arm_n, args.repeat)
+    sub_arm_timing.report(arm, args.sub_arm_n, args.repeat)
     return 0
 
 

@@ -13,9 +13,11 @@ near a singularity (a bezga flag) are counted apart. (ik-geo's set at a fixed q3
 solutions at other arm angles: those at the pose's own arm angle must be among bezga's branches.) Then the time per pose (CPU time of the
 one thread, medians of --repeat runs): robot.ik on all poses at once (one C++ batch call), robot.ik
 one pose per call (with the Python call), and ik-geo's get_ik one call per held joint 3 (with the
-Python call; one pose needs one per branch pair, up to four). Last, the sub-arm with joint 7 held (what
-RedundantRobot.plan solves) in one batch call on its SIMD kernel and on the scalar closed form, beside
-the spherical-wrist kernel (sub_arm_timing.py), on --sub-arm-n poses.
+Python call; one pose needs one per branch pair, up to four). Then the batch at redundancy= and reference= (each pose's own value, q) on
+the SIMD kernel and on the scalar closed form (on --scalar-n poses) beside the spherical-wrist kernel
+(sub_arm_timing.py report_at_value), on --sub-arm-n poses. Last (unless --skip-sub-arm), the sub-arm
+with joint 7 held (what RedundantRobot.plan solves) in one batch call on its SIMD kernel and on the
+scalar closed form, beside the spherical-wrist kernel, on --sub-arm-n poses.
 """
 
 from __future__ import annotations
@@ -119,6 +121,7 @@ def main() -> int:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--tolerance", type=float, default=1e-9)
     ap.add_argument("--sub-arm-n", type=int, default=100_000)
+    ap.add_argument("--skip-sub-arm", action="store_true", help="leave out the sub-arm's (joint 7 held) times")
     args = ap.parse_args()
     print(f"OMP_NUM_THREADS={os.environ['OMP_NUM_THREADS']}, load {os.getloadavg()}")
     for name in ("iiwa14", "iiwa7"):
@@ -144,7 +147,9 @@ def main() -> int:
         print(f"  bezga robot.ik batch (C++ loop, 8 branches)  {batch * 1e6:9.3f} us/pose")
         print(f"  bezga robot.ik one pose (with the Python call) {one * 1e6:9.3f} us/pose")
         print(f"  ik-geo get_ik one held q3 (with the Python call) {geo_one * 1e6:9.3f} us/call")
-        sub_arm_timing.report(robot, args.sub_arm_n, args.repeat)
+        sub_arm_timing.report_at_value(robot, args.sub_arm_n, args.repeat, args.scalar_n)
+        if not args.skip_sub_arm:
+            sub_arm_timing.report(robot, args.sub_arm_n, args.repeat)
     return 0
 
 

@@ -8,7 +8,8 @@ set(BEZGA_CORE_SOURCES
   src/kinematics/urdf_chain.cpp src/kinematics/package_path.cpp src/kinematics/capsule_fit.cpp src/kinematics/srdf.cpp
   src/kinematics/ik.cpp src/kinematics/ik_three_parallel.cpp src/kinematics/ik_search.cpp src/kinematics/ik_held_joint.cpp
   src/kinematics/ik_panda.cpp src/kinematics/urdf_axes.cpp
-  src/kinematics/redundant_arm.cpp src/kinematics/redundant_arm_presets.cpp src/kinematics/ik_arm_angle.cpp
+  src/kinematics/redundant_arm.cpp src/kinematics/redundant_arm_presets.cpp
+  src/kinematics/ik_arm_angle.cpp
   src/kinematics/urdf_redundant.cpp src/kinematics/sub_arm.cpp
   src/kinematics/simd/variant.cpp src/kinematics/simd/setup.cpp src/kinematics/simd/kernel_items.cpp
   src/kinematics/simd/ik_batch.cpp src/kinematics/simd/fk_batch.cpp
@@ -27,7 +28,9 @@ set(BEZGA_CORE_SOURCES
   src/planning/roadmap/diagnose.cpp src/planning/roadmap/verdict.cpp src/planning/roadmap/plan.cpp
   src/planning/roadmap/fit.cpp src/planning/roadmap/free_rotation.cpp
   src/planning/roadmap/orientation_layers.cpp src/planning/roadmap/crossing.cpp
-  src/trajectory/spline.cpp src/trajectory/trajectory.cpp)
+  src/trajectory/spline.cpp src/trajectory/trajectory.cpp
+  # The seven-joint batch IK (kinematics), last: new files here leave the unity batches above as they are.
+  src/kinematics/redundant_rows.cpp src/kinematics/simd/redundant_batch.cpp)
 add_library(bezga_core ${BEZGA_CORE_SOURCES})
 add_library(bezga::core ALIAS bezga_core)
 set_target_properties(bezga_core PROPERTIES EXPORT_NAME core OUTPUT_NAME bezga)

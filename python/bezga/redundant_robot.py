@@ -227,7 +227,8 @@ class RedundantRobot:
         value is used and whose nearest branch comes first (the rows sorted nearest it, ``branch`` says
         which each is). Without a reference every angle is wrapped into (-π, π] (or its 2π equivalent
         within the limits) and free angles at singular poses are 0; with one, each joint is the 2π
-        alternative within limits nearest it and free angles come from it."""
+        alternative within limits nearest it and free angles come from it. N poses are one C++ call, on
+        the SIMD kernels from 16 poses on (docs/redundant-arms.md, "Many poses at once")."""
         if (redundancy is None) == (reference is None):
             given = "both" if redundancy is not None else "neither"
             raise ValueError(f"give exactly one of redundancy= or reference=, got {given}")

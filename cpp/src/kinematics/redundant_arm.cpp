@@ -5,9 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <limits>
-#include <numeric>
 #include <utility>
 
 #include "bezga/core/error.hpp"
@@ -16,6 +14,7 @@
 #include "detail/rotations.hpp"
 #include "kinematics/ik_arm_angle.hpp"
 #include "kinematics/ik_panda.hpp"
+#include "kinematics/redundant_rows.hpp"
 
 namespace bezga {
 namespace {
@@ -96,20 +95,6 @@ bool held_frames_fit(const RedundantArm& arm) {
   return true;
 }
 // ---------------------------------------------------------------------------------------------
-
-// Robot's in_limit_equivalent for seven joints (ik.cpp): an angle outside its limits moved by
-// 2 pi k into them when such an equivalent exists.
-Vector7d in_limit_equivalent7(const JointLimits7& limits, const Vector7d& q) {
-  Vector7d out = q;
-  for (int j = 0; j < kRedundantJoints; ++j) {
-    const double lo = limits.lower[j] - kLimitTolerance, hi = limits.upper[j] + kLimitTolerance;
-    if (!(q[j] < lo || q[j] > hi)) continue;
-    const double turns = q[j] < lo ? std::ceil((lo - q[j]) / kTwoPi) : std::floor((hi - q[j]) / kTwoPi);
-    const double moved = q[j] + kTwoPi * turns;
-    if (moved >= lo && moved <= hi) out[j] = moved;
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -243,15 +228,7 @@ std::array<Pose, kRedundantJoints + 1> RedundantArm::frames(const Vector7d& q) c
 
 Pose RedundantArm::fk(const Vector7d& q) const { return frames(q)[kRedundantJoints] * frame7_to_tool_; }
 
-bool RedundantArm::within_limits(const Vector7d& q) const {
-  for (int j = 0; j < kRedundantJoints; ++j) {
-    const double lo = limits_.lower[j] - kLimitTolerance, hi = limits_.upper[j] + kLimitTolerance;
-    if (q[j] >= lo && q[j] <= hi) continue;
-    const double lifted = q[j] + kTwoPi * std::ceil((lo - q[j]) / kTwoPi);
-    if (!(lifted <= hi)) return false;
-  }
-  return true;
-}
+bool RedundantArm::within_limits(const Vector7d& q) const { return within_limits7(limits_, q); }
 
 Vector7d RedundantArm::nearest_alternative(const Vector7d& q, const Vector7d& reference) const {
   Vector7d out = q;
@@ -288,24 +265,8 @@ RedundantIkSolution RedundantArm::ik(const Pose& pose, const Vector7d& reference
   for (int j = 0; j < kRedundantJoints; ++j)
     if (!std::isfinite(reference[j]))
       throw_invalid("reference[", j, "] must be finite, got ", detail::shortest(reference[j]));
-  RedundantIkSolution out = solve(pose, redundancy_of(reference), &reference);
   // Nearest the reference first; unreachable rows last; ties by branch index.
-  std::array<double, kBranches> distance;
-  for (int b = 0; b < kBranches; ++b)
-    distance[b] = out.reachable[b] ? (out.q[b] - reference).norm() : std::numeric_limits<double>::infinity();
-  std::array<int, kBranches> order;
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return distance[x] < distance[y]; });
-  RedundantIkSolution sorted = out;
-  for (int k = 0; k < kBranches; ++k) {
-    const int b = order[k];
-    sorted.q[k] = out.q[b];
-    sorted.reachable[k] = out.reachable[b];
-    sorted.valid[k] = out.valid[b];
-    sorted.singular[k] = out.singular[b];
-    sorted.branch[k] = out.branch[b];
-  }
-  return sorted;
+  return nearest_first(solve(pose, redundancy_of(reference), &reference), reference);
 }
 
 RedundantIkSolution RedundantArm::solve(const Pose& pose, double redundancy, const Vector7d* reference) const {
@@ -332,7 +293,7 @@ RedundantIkSolution RedundantArm::solve(const Pose& pose, double redundancy, con
       for (int j = 0; j < kRedundantJoints; ++j) user[b][j] = wrap_angle(found[b][j]);
     }
   } else {
-    const Pose canonical = frame0_from_world_ * pose * tool_to_frame7_;
+    const Pose canonical = canonical_flange_pose(pose);
     Joints7 ref_theta{};
     if (reference) {
       const Vector7d t = to_canonical(*reference);
@@ -347,76 +308,12 @@ RedundantIkSolution RedundantArm::solve(const Pose& pose, double redundancy, con
         user[b][j] = wrap_angle(signs_[j] * (branches.theta[b][j] - dh_.offset[j]));
     }
   }
-  for (int b = 0; b < kBranches; ++b) {
-    if (!out.reachable[b]) continue;
-    Vector7d q = reference ? nearest_alternative(user[b], *reference) : user[b];
-    out.valid[b] = within_limits(q);
-    if (!reference) q = in_limit_equivalent7(limits_, q);
-    out.q[b] = q;
-  }
+  finish_branches(*this, user, reference, out);
   return out;
 }
 
-namespace {
-
-// One pose of redundant_ik_batch, written into row i of the outputs.
-void solve_one(const RedundantArm& arm, const double* poses, const double* redundancy, const double* references,
-               const RedundantIkBatchOutput& out, std::size_t i) {
-  const Pose pose = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(poses + 16 * i);
-  const RedundantIkSolution s =
-      references ? arm.ik(pose, Vector7d(Eigen::Map<const Vector7d>(references + kRedundantJoints * i)))
-                 : arm.ik(pose, redundancy[i]);
-  for (int b = 0; b < kBranches; ++b) {
-    const std::size_t row = i * kBranches + b;
-    if (out.q)
-      for (int j = 0; j < kRedundantJoints; ++j) out.q[row * kRedundantJoints + j] = s.q[b][j];
-    if (out.valid) out.valid[row] = s.valid[b];
-    if (out.reachable) out.reachable[row] = s.reachable[b];
-    if (out.singular) out.singular[row] = s.singular[b];
-    if (out.branch) out.branch[row] = s.branch[b];
-  }
-}
-
-}  // namespace
-
-void redundant_ik_batch(const RedundantArm& arm, const double* poses, std::size_t n, const double* redundancy,
-                        const double* references, const RedundantIkBatchOutput& out) {
-  // Checked first, in order, so the first bad input is the one named whatever the threads do.
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::string what = n == 1 ? std::string("T") : detail::concat("T[", i, "]");
-    check_pose(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(poses + 16 * i), what);
-    if (references) {
-      for (int j = 0; j < kRedundantJoints; ++j)
-        if (!std::isfinite(references[kRedundantJoints * i + j]))
-          throw_invalid(n == 1 ? std::string("reference") : detail::concat("reference[", i, "]"), "[", j,
-                        "] must be finite, got ", detail::shortest(references[kRedundantJoints * i + j]));
-    } else if (!std::isfinite(redundancy[i])) {
-      throw_invalid(n == 1 ? std::string("redundancy") : detail::concat("redundancy[", i, "]"), " must be finite, got ",
-                    detail::shortest(redundancy[i]));
-    }
-  }
-  // An exception must not leave the parallel region (std::terminate): one is kept and thrown after
-  // it. The inputs were checked above, so it is the arm's own (the joint kind's frames), the same
-  // for every pose.
-  std::exception_ptr failure;
-  bool has_failed = false;
-  const long count = static_cast<long>(n);
-#pragma omp parallel for schedule(static) if (count >= 256)
-  for (long i = 0; i < count; ++i) {
-    bool failed = false;
-#pragma omp atomic read
-    failed = has_failed;
-    if (failed) continue;
-    try {
-      solve_one(arm, poses, redundancy, references, out, static_cast<std::size_t>(i));
-    } catch (...) {
-#pragma omp critical(bezga_redundant_ik_failure)
-      if (!failure) failure = std::current_exception();
-#pragma omp atomic write
-      has_failed = true;
-    }
-  }
-  if (failure) std::rethrow_exception(failure);
+Pose RedundantArm::canonical_flange_pose(const Pose& world) const {
+  return frame0_from_world_ * world * tool_to_frame7_;
 }
 
 }  // namespace bezga

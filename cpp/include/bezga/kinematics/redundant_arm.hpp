@@ -171,6 +171,10 @@ class RedundantArm {
   // along joint 7's axis or against it, and joint 7's sign).
   double sub_arm_turn() const;
 
+  // The canonical flange pose (frame 7 in canonical frame 0, as the closed forms solve it) of the
+  // world tool pose `world`: (base * mount)^-1 * world * (flange * tool)^-1.
+  Pose canonical_flange_pose(const Pose& world) const;
+
   bool within_limits(const Vector7d& q) const;
   // Each joint moved by 2 pi k to the alternative within its limits nearest reference(j), as
   // Robot::nearest_alternative.
@@ -206,9 +210,14 @@ struct RedundantIkBatchOutput {
 };
 
 // RedundantArm::ik for n poses (n x 16, row-major 4x4): at redundancy[i] when references is null,
-// else from references (n x 7). Each pose is checked (check_pose) naming "T[i]" (or "T" for
-// n = 1), each value or reference finite. Runs on the OpenMP team for large n; the same result
-// whatever the thread count.
+// else from references (n x 7, each pose's value taken from its reference). Each pose is checked
+// (check_pose) naming "T[i]" (or "T" for n = 1), each value or reference finite. From
+// kMinRedundantKernelPoses poses on, the closed form runs on the SIMD kernels (simd/
+// redundant_batch.cpp: the arm angle's own kernel, the Panda's sub-arm kernel at each q7) and the
+// limit tests, 2 pi equivalents and the order nearest a reference are RedundantArm::ik's own code;
+// the answers are RedundantArm::ik's, flags branch for branch, angles to rounding (docs/batch.md).
+// Runs on the OpenMP team for large n; the same result whatever the thread count.
+constexpr std::size_t kMinRedundantKernelPoses = 16;
 void redundant_ik_batch(const RedundantArm& arm, const double* poses, std::size_t n, const double* redundancy,
                         const double* references, const RedundantIkBatchOutput& out);
 

@@ -2,6 +2,7 @@
 // The kernels of one instruction set as a KernelTable: each ik_<arch>.cpp includes this once,
 // with its own compiler flags, and returns kernel_table<Arch>() from its kernels_<arch>().
 #include "arm_angle_kernel.hpp"
+#include "arm_angle_psi_kernel.hpp"
 #include "atan2.hpp"
 #include "fk_kernel.hpp"
 #include "ik_kernel.hpp"
@@ -29,7 +30,8 @@ constexpr KernelTable kernel_table() {
           &ArmAngleKernel<Arch>::run_positions,
           &PandaKernel<Arch>::run_poses,
           &PandaKernel<Arch>::run_rotations,
-          &PandaKernel<Arch>::run_positions};
+          &PandaKernel<Arch>::run_positions,
+          &ArmAnglePsiKernel<Arch>::run};
 }
 
 }  // namespace

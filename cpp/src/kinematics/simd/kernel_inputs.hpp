@@ -70,6 +70,35 @@ struct PandaSetup {
   double length2, elbow_radius, cos_elbow_phi, sin_elbow_phi, elbow_phi;
 };
 
+// The seven-joint IK of an S-R-S arm at a given arm angle per pose (arm_angle_psi_kernel.hpp;
+// ik_arm_angle.cpp solve_arm_angle), from the seven-joint canonical D-H table: the arm-angle
+// constants (ArmAngleSetup; its held and theta7 unused), the wrist's offset along link 7 and each
+// joint's D-H offset and sign (the user's angle is sign (theta - offset), wrapped).
+struct ArmAnglePsiSetup {
+  ArmAngleSetup arm_angle;
+  double tool_along7[3];  // d_7 (0, sin alpha_7, cos alpha_7): W = p_7 - R_07 tool_along7
+  double offset[7], sign[7];
+};
+
+// One block of the arm-angle-at-psi kernel's inputs, a row per pose: the canonical flange pose
+// (frame 7 in frame 0) as rotation (9, row-major) and position (3), the arm angle, and the
+// canonical free angles at singular poses (theta_1 and theta_5; ik_arm_angle.cpp's ref_theta[0]
+// and [4]), or null: 0.
+struct ArmAnglePsiInput {
+  const double* flanges;  // n x 12
+  const double* psi;      // n
+  const double* free;     // n x 2, or null
+};
+
+// The seven-joint kernels' outputs per pose i: the user's angles q[(8 i + b) * 7 + j], wrapped into
+// (-pi, pi] (NaN where branch b is out of reach), and bytes reachable/singular[8 i + b]. The limit
+// tests are the caller's (redundant_batch.cpp).
+struct SevenJointOutput {
+  double* q;
+  std::uint8_t* reachable;
+  std::uint8_t* singular;
+};
+
 struct ValiditySetup {
   double wrist_offset[3];  // R * tool_in_wrist: wrist centre = p - wrist_offset
   double reach_bound;      // Robot::Geometry::reach_bound: farther wrist centres are unreachable

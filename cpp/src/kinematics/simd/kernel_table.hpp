@@ -54,6 +54,11 @@ struct KernelTable {
                                  std::size_t n, const PoseOutput& out);
   std::size_t (*panda_positions)(const ValiditySetup& setup, const double* positions, std::size_t n,
                                  const PoseOutput& out);
+  // arm_angle_psi_kernel.hpp: a seven-joint S-R-S arm (the iiwa) at a given arm angle per pose,
+  // every branch's seven angles (ArmAnglePsiInput, SevenJointOutput), the largest multiple of the
+  // lane count; the inputs are trusted (checked and mapped by redundant_batch.cpp).
+  std::size_t (*arm_angle_at_psi)(const ArmAnglePsiSetup& setup, const ArmAnglePsiInput& in, std::size_t n,
+                                  const SevenJointOutput& out);
 };
 
 // The tables of the compiled variants, one per ik_<arch>.cpp (entries.hpp).

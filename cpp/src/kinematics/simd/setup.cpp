@@ -19,11 +19,9 @@ namespace {
 
 double sign_of_sine(double alpha) { return std::sin(alpha) >= 0 ? 1.0 : -1.0; }
 
-// The arm-angle sub-arm's constants (ArmAngleSetup), and its wrist centre as the kernels' tool
-// offset: W = p_7 - d_7 R_07 (0, sin alpha_7, cos alpha_7) = p_6 - R_06 tool_in_wrist.
-void set_arm_angle(const ArmAngleSubArmIk& ik, ValiditySetup& s) {
-  const DHTable7& dh = ik.dh();
-  ArmAngleSetup& a = s.arm_angle;
+// The arm-angle constants of a seven-joint canonical D-H table, joint 7 held at theta7 (the
+// arm-angle-at-psi kernel ignores held and theta7).
+void fill_arm_angle(const DHTable7& dh, double theta7, ArmAngleSetup& a) {
   a.present = true;
   a.d1 = dh.d[0], a.d3 = dh.d[2], a.d5 = dh.d[4];
   for (int j = 0; j < kRedundantJoints; ++j) {
@@ -39,10 +37,17 @@ void set_arm_angle(const ArmAngleSubArmIk& ik, ValiditySetup& s) {
   const double theta3 = std::cos(dh.offset[2]) >= 0 ? 0.0 : kPi;  // ik_arm_angle.cpp reference_theta3
   a.cos_theta3 = std::cos(theta3), a.sin_theta3 = std::sin(theta3);
   const Eigen::Matrix3d middle = rot_x(dh.alpha[1]) * rot_z(theta3) * rot_x(dh.alpha[2]);
-  a.theta7 = dh.offset[6];
+  a.theta7 = theta7;
   const Eigen::Matrix3d held = rot_x(dh.alpha[5]) * rot_z(a.theta7);
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) a.middle[r][c] = middle(r, c), a.held[r][c] = held(r, c);
+}
+
+// The arm-angle sub-arm's constants (ArmAngleSetup), and its wrist centre as the kernels' tool
+// offset: W = p_7 - d_7 R_07 (0, sin alpha_7, cos alpha_7) = p_6 - R_06 tool_in_wrist.
+void set_arm_angle(const ArmAngleSubArmIk& ik, ValiditySetup& s) {
+  const DHTable7& dh = ik.dh();
+  fill_arm_angle(dh, dh.offset[6], s.arm_angle);
   const Pose& link7 = ik.link7();
   const Eigen::Vector3d along7(0, std::sin(dh.alpha[6]), std::cos(dh.alpha[6]));
   const Eigen::Vector3d to_wrist = link7.topRightCorner<3, 1>() - dh.d[6] * (link7.topLeftCorner<3, 3>() * along7);
@@ -181,6 +186,16 @@ ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotation, co
         rotation * Eigen::Vector3d(s.tool_in_wrist[0], s.tool_in_wrist[1], s.tool_in_wrist[2]);
     for (int i = 0; i < 3; ++i) s.wrist_offset[i] = offset[i];
   }
+  return s;
+}
+
+ArmAnglePsiSetup make_arm_angle_psi_setup(const RedundantArm& arm) {
+  const DHTable7& dh = arm.dh();
+  ArmAnglePsiSetup s{};
+  fill_arm_angle(dh, dh.offset[6], s.arm_angle);
+  s.tool_along7[0] = 0, s.tool_along7[1] = dh.d[6] * std::sin(dh.alpha[6]);
+  s.tool_along7[2] = dh.d[6] * std::cos(dh.alpha[6]);
+  for (int j = 0; j < kRedundantJoints; ++j) s.offset[j] = dh.offset[j], s.sign[j] = arm.signs()[j];
   return s;
 }
 

@@ -2,6 +2,7 @@
 // The kernels' constants from a robot (setup.cpp).
 #include <Eigen/Core>
 
+#include "bezga/kinematics/redundant_arm.hpp"
 #include "bezga/kinematics/robot.hpp"
 #include "kernel_inputs.hpp"
 
@@ -11,6 +12,9 @@ namespace bezga::simd {
 // points) and the reference (free angles at singularities, canonical angles; none = 0 in joint
 // terms, i.e. theta = offset). rotation and reference are the canonical arm's (robot.hpp).
 ValiditySetup make_setup(const Robot& robot, const Eigen::Matrix3d& rotation, const double* reference = nullptr);
+
+// The constants of the arm-angle-at-psi kernel (arm_angle_psi_kernel.hpp) of an S-R-S arm.
+ArmAnglePsiSetup make_arm_angle_psi_setup(const RedundantArm& arm);
 
 // The D-H table, cosines and sines of the alphas and the joint signs, for the FK kernel.
 FkSetup make_fk_setup(const Robot& robot);
