@@ -9,11 +9,23 @@
 #include "bezga/core/math.hpp"
 
 namespace bezga {
+namespace {
+
+// An angle in [-pi, pi] outside [lo, hi] has no 2 pi equivalent inside when both edges lie within
+// (-pi, pi) by more than rounding: every equivalent is beyond pi or below -pi. Then the tests below
+// need not count turns (a division each: most of their time, as a branch's angles often miss a limit).
+constexpr double kTurnMargin = 1e-9;
+bool no_equivalent_inside(double q, double lo, double hi) {
+  return std::abs(q) <= kPi && lo > -kPi + kTurnMargin && hi < kPi - kTurnMargin;
+}
+
+}  // namespace
 
 bool within_limits7(const JointLimits7& limits, const Vector7d& q) {
   for (int j = 0; j < kRedundantJoints; ++j) {
     const double lo = limits.lower[j] - kLimitTolerance, hi = limits.upper[j] + kLimitTolerance;
     if (q[j] >= lo && q[j] <= hi) continue;
+    if (no_equivalent_inside(q[j], lo, hi)) return false;
     const double lifted = q[j] + kTwoPi * std::ceil((lo - q[j]) / kTwoPi);
     if (!(lifted <= hi)) return false;
   }
@@ -24,7 +36,7 @@ Vector7d in_limit_equivalent7(const JointLimits7& limits, const Vector7d& q) {
   Vector7d out = q;
   for (int j = 0; j < kRedundantJoints; ++j) {
     const double lo = limits.lower[j] - kLimitTolerance, hi = limits.upper[j] + kLimitTolerance;
-    if (!(q[j] < lo || q[j] > hi)) continue;
+    if (!(q[j] < lo || q[j] > hi) || no_equivalent_inside(q[j], lo, hi)) continue;
     const double turns = q[j] < lo ? std::ceil((lo - q[j]) / kTwoPi) : std::floor((hi - q[j]) / kTwoPi);
     const double moved = q[j] + kTwoPi * turns;
     if (moved >= lo && moved <= hi) out[j] = moved;
