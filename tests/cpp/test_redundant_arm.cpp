@@ -314,7 +314,7 @@ TEST(RedundantArm, BatchIsTheScalarSolve) {
     for (int b = 0; b < kBranches; ++b) {
       EXPECT_EQ(valid[8 * i + b], s.valid[b]);
       for (int j = 0; j < 7; ++j)
-        if (s.reachable[b]) EXPECT_EQ(q[(8 * i + b) * 7 + j], s.q[b][j]);
+        if (s.reachable[b]) EXPECT_NEAR(q[(8 * i + b) * 7 + j], s.q[b][j], 1e-11);  // the kernels: to rounding
     }
   }
   redundant_ik_batch(arm, poses.data(), n, nullptr, refs.data(), out);
