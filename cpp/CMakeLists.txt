@@ -16,7 +16,7 @@ set(BEZGA_CORE_SOURCES
   src/collision/obstacles.cpp src/collision/capsules.cpp src/collision/mesh_distance.cpp
   src/collision/shapes.cpp src/collision/cell.cpp src/collision/point_cloud_file.cpp src/collision/point_tree.cpp
   src/collision/path_clearance.cpp src/collision/motion_bound.cpp src/collision/capsule_mesh_distance.cpp
-  src/collision/mesh_mesh_distance.cpp src/collision/sphere_cover.cpp
+  src/collision/mesh_mesh_distance.cpp src/collision/sphere_cover.cpp src/collision/support_planes.cpp
   src/analysis/executable.cpp src/analysis/route.cpp src/analysis/between_samples.cpp
   src/planning/scenario.cpp src/planning/status.cpp src/planning/plan_size.cpp
   src/planning/ga.cpp src/planning/eval_pool.cpp

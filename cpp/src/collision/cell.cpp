@@ -18,6 +18,7 @@
 #include "collision/mesh_mesh_distance.hpp"
 #include "collision/point_tree.hpp"
 #include "collision/point_triangle.hpp"
+#include "collision/support_planes.hpp"
 #include "detail/number_format.hpp"
 
 namespace bezga {
@@ -305,6 +306,7 @@ Cell::Cell(std::vector<Shape> shapes, double resolution, double cap)
   for (auto& o : exact_->objects) raw.push_back(o.get());
   if (!raw.empty()) exact_->manager.registerObjects(raw);
   exact_->manager.setup();
+  planes_ = std::make_unique<const SupportPlanes>(shapes_);
   build_field();
 }
 
@@ -580,13 +582,42 @@ double Cell::capsule_bound(const Capsule& capsule) const {
   return segment_bound(capsule.a, capsule.b, cap_) - capsule.radius;
 }
 
+double Cell::capsule_plane_bound(const Capsule& capsule) const {
+  if (shapes_.empty()) return std::numeric_limits<double>::infinity();
+  Eigen::VectorXd lowest(planes_->count());
+  planes_->capsule_lowest(capsule.a, capsule.b, capsule.radius, lowest.data());
+  return planes_->bound(lowest.data());
+}
+
+double Cell::mesh_plane_bound(const MeshBvh& mesh, const Pose& pose, Vec* witness) const {
+  const Eigen::Matrix3d rotation = pose.topLeftCorner<3, 3>();
+  const Vec origin = pose.topRightCorner<3, 1>();
+  if (shapes_.empty()) {
+    if (witness) *witness = rotation * mesh.vertices.col(0) + origin;
+    return std::numeric_limits<double>::infinity();
+  }
+  const SupportPlanes::Directions& u = planes_->directions();
+  // Row k of `local` is direction k in the mesh's frame: u_k . (R v + t) = (R^T u_k) . v + u_k . t.
+  const Eigen::Matrix<double, Eigen::Dynamic, 3> local = u * rotation;
+  const Eigen::MatrixXd reach = local * mesh.vertices;  // directions x vertices
+  Eigen::VectorXd lowest(u.rows());
+  std::vector<Eigen::Index> lowest_vertex(static_cast<std::size_t>(u.rows()));
+  for (Eigen::Index k = 0; k < u.rows(); ++k) lowest[k] = reach.row(k).minCoeff(&lowest_vertex[k]);
+  lowest += u * origin;
+  int direction = -1;
+  const double bound = planes_->bound(lowest.data(), &direction);
+  if (witness) *witness = rotation * mesh.vertices.col(lowest_vertex[static_cast<std::size_t>(direction)]) + origin;
+  return bound;
+}
+
 CellClearance Cell::arm_clearance_exact(const ArmCapsules& capsules, double at_most) const {
   CellClearance best{at_most, -1, -1};
   if (shapes_.empty()) return CellClearance{};
   // The capsules in increasing order of their field bound, each from the best so far, until the
   // next bound is above it: the answer of measuring them all in order (the first on ties).
   std::array<std::pair<double, int>, kMaxArmCapsules> order;
-  for (int k = 0; k < capsules.count; ++k) order[k] = {capsule_bound(capsules.capsule[k]), k};
+  for (int k = 0; k < capsules.count; ++k)
+    order[k] = {std::max(capsule_bound(capsules.capsule[k]), capsule_plane_bound(capsules.capsule[k])), k};
   std::sort(order.begin(), order.begin() + capsules.count);
   int best_k = -1;
   for (int i = 0; i < capsules.count; ++i) {

@@ -22,6 +22,9 @@ struct MeshBvh {
   // a lower bound of the mesh's distance to the cell, tighter than the capsules' where the
   // capsules are fat (path_clearance.hpp orders a path's pairs by the larger of the two).
   std::vector<BoundingSphere> spheres;
+  // The mesh's vertices, one a column: the lowest reach of the mesh along a direction is a
+  // vertex's (Cell::mesh_plane_bound).
+  Eigen::Matrix3Xd vertices;
 };
 
 constexpr int kCoverSpheres = 24;

@@ -47,6 +47,9 @@ std::shared_ptr<const MeshBvh> build_bvh(const TriangleMesh& mesh) {
   out->model.computeLocalAABB();
   for (const LinkCapsule& c : fit_capsules(mesh).capsules) out->bound.push_back(c);
   out->spheres = fit_sphere_cover(mesh, kCoverSpheres);
+  out->vertices.resize(3, static_cast<Eigen::Index>(mesh.vertices.size()));
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+    out->vertices.col(static_cast<Eigen::Index>(i)) = mesh.vertices[i];
   return out;
 }
 
@@ -226,7 +229,10 @@ ArmClearance ArmMeshModel::clearance(const Vector6d& q, const std::vector<Box>& 
     for (std::size_t k = 0; k < boxes.size(); ++k)
       pairs.push_back(
           Pair{bound_to_box(bvh_[part]->bound, poses[part], boxes[k]), kBoxGroup, part, static_cast<int>(k)});
-    if (cell) pairs.push_back(Pair{cell->mesh_bound(*bvh_[part], poses[part]), kShapeGroup, part, -1});
+    if (cell)
+      pairs.push_back(
+          Pair{std::max(cell->mesh_bound(*bvh_[part], poses[part]), cell->mesh_plane_bound(*bvh_[part], poses[part])),
+               kShapeGroup, part, -1});
   }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
     return std::tie(a.bound, a.group, a.part, a.box) < std::tie(b.bound, b.group, b.part, b.box);
@@ -269,6 +275,8 @@ PathClearance ArmMeshModel::path_clearance(const std::vector<Vector6d>& q, const
     double bound;
     int sample, group, part, box;
     Kind kind;
+    bool refined = false;                               // a mesh-cell pair's bound includes its planes' bound
+    Eigen::Vector3d witness = Eigen::Vector3d::Zero();  // and then its witness vertex
   };
   std::vector<Pair> pairs;
   std::vector<std::array<Pose, kArmParts>> poses(q.size());
@@ -328,9 +336,14 @@ PathClearance ArmMeshModel::path_clearance(const std::vector<Vector6d>& q, const
       }
     }
   }
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
-    return std::tie(a.bound, a.sample, a.group, a.part, a.box) < std::tie(b.bound, b.sample, b.group, b.part, b.box);
-  });
+  // A heap of the pairs, the smallest bound on top. A mesh-cell pair comes up first with its cheap
+  // bound; then its planes' bound (Cell::mesh_plane_bound, dearer) is taken and it goes back with
+  // the larger of the two, so only the pairs that the cheap bound cannot leave out pay for it.
+  const auto later = [](const Pair& a, const Pair& b) {
+    return std::tie(a.bound, a.sample, a.group, a.part, a.box, a.refined) >
+           std::tie(b.bound, b.sample, b.group, b.part, b.box, b.refined);
+  };
+  std::make_heap(pairs.begin(), pairs.end(), later);
   // A part's cell distances measured so far: a neighbour's less how far the mesh moved, the most
   // any point of its bounding capsules moves (their ends, and the radius turned by the rotation).
   std::vector<MeasuredAlong> measured(kArmParts, MeasuredAlong(n));
@@ -344,12 +357,14 @@ PathClearance ArmMeshModel::path_clearance(const std::vector<Vector6d>& q, const
           std::max(most, std::max((turn * c.a + shift).norm(), (turn * c.b + shift).norm()) + c.radius * turn.norm());
     return most;
   };
-  for (const Pair& p : pairs) {
-    if (p.bound - kMeshBoundSlack > best.d) break;
+  const auto left_out = [&](const Pair& p) {
+    return p.bound - kMeshBoundSlack > best.d ||
+           (p.kind == Kind::mesh_cell && measured[p.part].bound(p.sample, [&](int i) {
+             return moved(p.part, i, p.sample);
+           }) - kMeshBoundSlack > best.d);
+  };
+  const auto measure = [&](const Pair& p) {
     const Pose& pose = poses[p.sample][p.part];
-    if (p.kind == Kind::mesh_cell &&
-        measured[p.part].bound(p.sample, [&](int i) { return moved(p.part, i, p.sample); }) - kMeshBoundSlack > best.d)
-      continue;
     ++out.exact_queries;
     switch (p.kind) {
       case Kind::mesh_box:
@@ -378,7 +393,46 @@ PathClearance ArmMeshModel::path_clearance(const std::vector<Vector6d>& q, const
         break;
       }
     }
+  };
+  // The mesh-cell pairs that no bound leaves out wait as candidates, each with an upper bound of its
+  // distance (the exact distance of its witness vertex, Cell::mesh_plane_bound), until the next
+  // bound is above the smallest upper bound; they are then measured smallest upper bound first, so
+  // that the first exact query is near the answer and the others mostly find nothing within it (a
+  // query that finds nothing within at_most is far cheaper than one that finds a new best). The
+  // order of the queries changes nothing in the answer (each pair left out cannot be nearer).
+  struct Candidate {
+    double upper;
+    Pair pair;
+  };
+  std::vector<Candidate> candidates;
+  double upper_best = std::numeric_limits<double>::infinity();
+  while (!pairs.empty()) {
+    std::pop_heap(pairs.begin(), pairs.end(), later);
+    Pair p = pairs.back();
+    pairs.pop_back();
+    if (p.bound - kMeshBoundSlack > std::min(best.d, upper_best)) break;
+    if (p.kind != Kind::mesh_cell) {
+      measure(p);
+      continue;
+    }
+    if (!p.refined) {
+      p.bound = std::max(p.bound, cell->mesh_plane_bound(*bvh_[p.part], poses[p.sample][p.part], &p.witness));
+      p.refined = true;
+      pairs.push_back(p);
+      std::push_heap(pairs.begin(), pairs.end(), later);
+      continue;
+    }
+    if (left_out(p)) continue;
+    const CellClearance upper = cell->point_distance(p.witness, upper_best);
+    const double u = upper.shape >= 0 ? upper.clearance : std::numeric_limits<double>::infinity();
+    upper_best = std::min(upper_best, u);
+    candidates.push_back(Candidate{u, p});
   }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return std::tie(a.upper, a.pair.sample, a.pair.part) < std::tie(b.upper, b.pair.sample, b.pair.part);
+  });
+  for (const Candidate& c : candidates)
+    if (!left_out(c.pair)) measure(c.pair);
   if (best.sample < 0) return out;
   out.clearance = best.d, out.index = best.sample, out.link = best.part;
   out.box = best.group == kBoxGroup ? best.index : static_cast<int>(boxes.size()) + best.index;

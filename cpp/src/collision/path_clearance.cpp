@@ -62,8 +62,10 @@ PathClearance capsule_path_clearance(const std::vector<ArmCapsules>& samples, co
     std::vector<Pair> pairs;
     for (int i = 0; i < n; ++i)
       for (int k = 0; k < samples[i].count; ++k) {
+        // Ordered and left out by the tighter of the field's and the planes' bounds; the profile
+        // keeps the field's.
         const double bound = cell->capsule_bound(samples[i].capsule[k]);
-        pairs.push_back(Pair{bound, i, k});
+        pairs.push_back(Pair{std::max(bound, cell->capsule_plane_bound(samples[i].capsule[k])), i, k});
         out.lower[i] = std::min(out.lower[i], bound - kMeshBoundSlack);
       }
     std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {

@@ -42,7 +42,8 @@
 
 namespace bezga {
 
-struct MeshBvh;  // an arm mesh's FCL hierarchy and bounding capsules (mesh_distance.hpp)
+struct MeshBvh;       // an arm mesh's FCL hierarchy and bounding capsules (mesh_distance.hpp)
+class SupportPlanes;  // the cell's planes: each shape's support along a few directions
 
 constexpr double kDefaultCellResolution = 0.02;  // m, the field's grid spacing
 // The thickest link capsule (m) a cell's field is sized for: a fitted capsule of a real arm's base
@@ -135,6 +136,10 @@ class Cell {
   // A lower bound of that capsule's exact clearance from the field: its segment's bound (target
   // cap()) minus its radius (+inf for an empty cell).
   double capsule_bound(const Capsule& capsule) const;
+  // Another, from the cell's planes (see mesh_plane_bound): the lowest reach of the segment's ends
+  // along each direction less the radius. Exact where the capsule's lowest point faces a flat
+  // patch of a mesh; +inf for an empty cell.
+  double capsule_plane_bound(const Capsule& capsule) const;
   // The exact distance (FCL) from one of the arm's meshes (mesh_distance.hpp's MeshBvh) placed at
   // `pose` to the nearest shape, 0 when they touch or cross, and which shape (first on ties),
   // when it is at most `at_most`; +inf and shape -1 otherwise (and for an empty cell). link is
@@ -146,6 +151,16 @@ class Cell {
   // A lower bound of that distance: the larger of the mesh's bounding capsules against the boxes
   // around the shapes and their field bounds (segment bound minus radius); +inf for an empty cell.
   double mesh_bound(const MeshBvh& mesh, const Pose& pose) const;
+  // Another lower bound of that distance, from the cell's planes: per shape the largest over a few
+  // directions u of the mesh's lowest vertex along u less the shape's support along u, the
+  // smallest over the shapes (the directions: a cube's 26 and both normals of each large flat
+  // patch of the cell's meshes). Exact where the mesh's lowest point along a patch's normal lies
+  // over that patch (a link over a table top), where the field's bounds are up to bound_slack()
+  // below; dearer than mesh_bound (a dot product per vertex and direction). +inf for an empty cell.
+  // witness, when given, receives the mesh's vertex (world) lowest along the direction that gives
+  // the bound: the vertex likeliest to be nearest the cell, whose point_distance is an upper bound
+  // of the mesh's distance (its first vertex for an empty cell).
+  double mesh_plane_bound(const MeshBvh& mesh, const Pose& pose, Eigen::Vector3d* witness = nullptr) const;
 
  private:
   struct Exact;
@@ -159,6 +174,7 @@ class Cell {
   std::vector<float> field_;
   std::vector<std::int32_t> nearest_;
   std::unique_ptr<Exact> exact_;
+  std::unique_ptr<const SupportPlanes> planes_;
 };
 
 }  // namespace bezga
