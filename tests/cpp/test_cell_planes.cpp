@@ -169,8 +169,9 @@ TEST(CellPlanes, MeshBoundNeverAboveTheExactDistance) {
         exact = model.clearance(q, {}, &cell, skip).clearance;
       }
       ASSERT_LE(bound, exact + 1e-9) << "trial " << trial << " link " << j + 1;
-      // The witness is a point of the mesh: its distance is at least the mesh's.
-      ASSERT_GE(cell.point_distance(witness).clearance, exact - 1e-9) << "trial " << trial << " link " << j + 1;
+      // The witness is a point of the mesh: its distance is at least the mesh's (to FCL's GJK
+      // tolerance on the point's distance, which the final check adds to it).
+      ASSERT_GE(cell.point_distance(witness).clearance, exact - 1e-6) << "trial " << trial << " link " << j + 1;
       if (exact - bound < 1e-9) ++tight;
     }
   }

@@ -424,7 +424,9 @@ PathClearance ArmMeshModel::path_clearance(const std::vector<Vector6d>& q, const
     }
     if (left_out(p)) continue;
     const CellClearance upper = cell->point_distance(p.witness, upper_best);
-    const double u = upper.shape >= 0 ? upper.clearance : std::numeric_limits<double>::infinity();
+    // Raised by the bounds' slack: FCL's point distance (GJK) may fall short of the exact one by its
+    // tolerance.
+    const double u = upper.shape >= 0 ? upper.clearance + kMeshBoundSlack : std::numeric_limits<double>::infinity();
     upper_best = std::min(upper_best, u);
     candidates.push_back(Candidate{u, p});
   }
