@@ -10,9 +10,7 @@ set(BEZGA_TEST_SOURCES
   test_cell.cpp test_cell_exact.cpp test_capsule_mesh_distance.cpp test_cell_results.cpp test_ik_panda.cpp
   test_redundant_arm.cpp test_sub_arm.cpp test_evaluation_shortcuts.cpp test_roadmap_cell_verdicts.cpp test_roadmap_crossing.cpp test_roadmap_seam.cpp
   test_between_samples.cpp test_trajectory_joints.cpp test_redundant_plan.cpp test_sphere_cover.cpp
-  test_simd_redundant_batch.cpp)
-
-  test_cell_planes.cpp)
+  test_simd_redundant_batch.cpp test_cell_planes.cpp)
 add_executable(bezga_tests ${BEZGA_TEST_SOURCES})
 target_include_directories(bezga_tests PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 # Private solvers tested on their own (test_ik_panda.cpp: kinematics/ik_panda.hpp).
