@@ -22,3 +22,9 @@ endif()
 add_executable(bench_panda_ik ${CMAKE_CURRENT_SOURCE_DIR}/bench_panda_ik.cpp)
 target_include_directories(bench_panda_ik PRIVATE ${PROJECT_SOURCE_DIR}/cpp/src)
 target_link_libraries(bench_panda_ik PRIVATE bezga::core)
+
+# bench/peers/: OMPL's constrained planner against Debian's libompl-dev (optional, off by default).
+option(BEZGA_BUILD_OMPL_PEER "Build bench/peers/ompl_constrained (needs libompl-dev)" OFF)
+if(BEZGA_BUILD_OMPL_PEER)
+  add_subdirectory(peers)
+endif()
