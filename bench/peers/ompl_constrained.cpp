@@ -151,8 +151,8 @@ int run(const Query& query) {
   std::cout << "start_states " << starts.size() << "\ngoal_states " << goals.size() << "\n";
   auto seconds_since = [&](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
   if (starts.empty() || goals.empty()) {
-    std::cout << "solved 0\nreason no valid clear configuration at " << (starts.empty() ? "A" : "B")
-              << " at any of " << kEndRotations << " rotations\nseconds " << seconds_since(began) << "\n";
+    std::cout << "solved 0\nreason no valid clear configuration at " << (starts.empty() ? "A" : "B") << " at any of "
+              << kEndRotations << " rotations\nseconds " << seconds_since(began) << "\n";
     return 0;
   }
 
@@ -164,10 +164,12 @@ int run(const Query& query) {
   }
   ambient->setBounds(bounds);
   bezga_peer::SamplerCounts counts;
+  std::vector<bezga::Vector6d> ends(starts);
+  ends.insert(ends.end(), goals.begin(), goals.end());
   const auto box = bezga_peer::workspace_box(scenario.start, scenario.goal, query.margin);
   // ProjectedStateSpace samples through its ambient space's sampler (and projects the result).
   ambient->setStateSamplerAllocator([&](const ob::StateSpace* space) {
-    return std::make_shared<bezga_peer::ManifoldSampler>(space, robot, nominal, box, counts);
+    return std::make_shared<bezga_peer::ManifoldSampler>(space, robot, nominal, box, ends, counts);
   });
   auto constraint = std::make_shared<bezga_peer::ToolAxisConstraint>(robot, nominal);
   constraint->setTolerance(kProjectionTolerance);
@@ -210,8 +212,8 @@ int run(const Query& query) {
   std::cout << "solved " << solved << "\nreason "
             << (solved ? "exact solution" : "no path within the time limit (" + std::string(status.asString()) + ")")
             << "\nseconds " << seconds << "\nsolve_seconds " << solve_seconds << "\nchecks " << validity.checks()
-            << "\nsampler_draws " << counts.draws << "\nsampler_ik_tries " << counts.ik_tries
-            << "\nsampler_fallbacks " << counts.fallbacks << "\n";
+            << "\nsampler_draws " << counts.draws << "\nsampler_ik_tries " << counts.ik_tries << "\nsampler_fallbacks "
+            << counts.fallbacks << "\n";
   if (!solved) return 0;
   double worst_axis = 0, clearance = std::numeric_limits<double>::infinity(), wrist = 1, joint_length = 0;
   long invalid = 0;

@@ -23,9 +23,7 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> across(const Eigen::Vector3d& axis) 
   return {first, u.cross(first)};
 }
 
-double* values_of(ompl::base::State* state) {
-  return state->as<ompl::base::RealVectorStateSpace::StateType>()->values;
-}
+double* values_of(ompl::base::State* state) { return state->as<ompl::base::RealVectorStateSpace::StateType>()->values; }
 
 }  // namespace
 
@@ -62,11 +60,13 @@ WorkspaceBox workspace_box(const Eigen::Vector3d& start, const Eigen::Vector3d& 
 }
 
 ManifoldSampler::ManifoldSampler(const ompl::base::StateSpace* ambient, const bezga::Robot& robot,
-                                 const Eigen::Matrix3d& nominal, const WorkspaceBox& box, SamplerCounts& counts)
+                                 const Eigen::Matrix3d& nominal, const WorkspaceBox& box,
+                                 std::vector<bezga::Vector6d> ends, SamplerCounts& counts)
     : ompl::base::StateSampler(ambient),
       robot_(robot),
       nominal_(nominal),
       box_(box),
+      ends_(std::move(ends)),
       counts_(counts),
       ambient_(ambient->allocDefaultStateSampler()) {}
 
@@ -83,13 +83,22 @@ bool ManifoldSampler::draw_on_manifold(double* q) {
       if (ik.valid[b]) valid[count++] = b;
     if (count == 0) continue;
     const bezga::Vector6d& chosen = ik.q[valid[rng_.uniformInt(0, count - 1)]];
+    const bool any = rng_.uniformInt(0, kAnyAlternativeOneIn - 1) == 0;
+    const bezga::Vector6d& end = ends_[rng_.uniformInt(0, static_cast<int>(ends_.size()) - 1)];
     for (int j = 0; j < bezga::kJoints; ++j) {
-      // Every 2*pi alternative of the joint within its limits, one of them at random.
+      // The joint's 2*pi alternatives within its limits: lowest + turn * k, k = 0 .. alternatives - 1.
       const double tolerance = bezga::kLimitTolerance, turn = 2 * bezga::kPi;
       const double lowest = chosen[j] + turn * std::ceil((limits.lower[j] - tolerance - chosen[j]) / turn);
       int alternatives = 0;
       while (lowest + turn * alternatives <= limits.upper[j] + tolerance) ++alternatives;
-      q[j] = alternatives > 0 ? lowest + turn * rng_.uniformInt(0, alternatives - 1) : chosen[j];
+      if (alternatives <= 1) {
+        q[j] = chosen[j];
+      } else if (any) {
+        q[j] = lowest + turn * rng_.uniformInt(0, alternatives - 1);
+      } else {
+        const long nearest = std::lround((end[j] - lowest) / turn);
+        q[j] = lowest + turn * std::clamp<long>(nearest, 0, alternatives - 1);
+      }
     }
     return true;
   }

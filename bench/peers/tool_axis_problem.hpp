@@ -5,9 +5,12 @@
 //    (z . e1 = z . e2 = 0), so the manifold has dimension 6 - 2 = 4. The reversed axis satisfies the
 //    same equations; ToolAxisValidity refuses it.
 //  * ManifoldSampler: draws on the manifold with bezga's IK: a tool point uniform in the query's
-//    workspace box, a rotation about the axis uniform in [-pi, pi), one of the branches valid there,
-//    each joint a 2*pi alternative within the limits picked at random. OMPL's projected sampler
-//    wraps it (it then projects a state that already satisfies the constraint: no change).
+//    workspace box, a rotation about the axis uniform in [-pi, pi), one of the branches valid there;
+//    each joint the 2*pi alternative within the limits nearest the same joint of one of the ends'
+//    configurations (picked at random), or, one draw in kAnyAlternativeOneIn, any alternative within
+//    the limits (so that every copy of the manifold an arm with limits beyond +-pi has can be drawn).
+//    OMPL's projected sampler wraps it (it then projects a state that already satisfies the
+//    constraint: no change).
 //  * ToolAxisValidity: the state rules of bezga's status (planning/status.hpp) at one configuration:
 //    within the joint limits, the moving link capsules (collision/capsules.hpp; the statically pinned
 //    pieces left out, as the status does: roadmap.hpp pinned_pieces) and the tool point at least the
@@ -62,8 +65,10 @@ struct SamplerCounts {
 class ManifoldSampler : public ompl::base::StateSampler {
  public:
   static constexpr int kManifoldTries = 100;
+  static constexpr int kAnyAlternativeOneIn = 10;
+  // ends: the start and goal configurations (not empty).
   ManifoldSampler(const ompl::base::StateSpace* ambient, const bezga::Robot& robot, const Eigen::Matrix3d& nominal,
-                  const WorkspaceBox& box, SamplerCounts& counts);
+                  const WorkspaceBox& box, std::vector<bezga::Vector6d> ends, SamplerCounts& counts);
   void sampleUniform(ompl::base::State* state) override;
   // Near a state: the ambient space's own (a joint vector within `distance`), which OMPL then
   // projects onto the manifold.
@@ -75,6 +80,7 @@ class ManifoldSampler : public ompl::base::StateSampler {
   const bezga::Robot& robot_;
   Eigen::Matrix3d nominal_;
   WorkspaceBox box_;
+  std::vector<bezga::Vector6d> ends_;
   SamplerCounts& counts_;
   ompl::base::StateSamplerPtr ambient_;
 };
