@@ -87,6 +87,16 @@ def run_peer(query, header, args) -> tuple[dict, np.ndarray]:
     return values, np.array(states, dtype=float).reshape(-1, 6)
 
 
+def branch_sequence(robot, q: np.ndarray) -> str:
+    """The IK branches the joint path passes through, in order ("front-down-flip > front-up-flip"):
+    at each state the branch whose solution at that state's own tool pose equals it (mod 2 pi)."""
+    solutions = np.asarray(robot.ik(np.asarray(robot.fk(q)))[0])  # (n, 8, 6)
+    gap = np.angle(np.exp(1j * (solutions - q[:, None, :])))
+    nearest = np.argmin(np.where(np.isnan(gap), np.inf, np.abs(gap)).max(axis=2), axis=1)
+    names = [bezga.BRANCHES[b] for k, b in enumerate(nearest) if k == 0 or b != nearest[k - 1]]
+    return " > ".join(names)
+
+
 def ompl_case(robot, query, header, args) -> dict:
     """OMPL on one query in case (b), judged by the status' rules along its dense path."""
     values, q = run_peer(query, header, args)
@@ -130,6 +140,7 @@ def ompl_case(robot, query, header, args) -> dict:
         ompl_joint_length=float(report.joint_length),
         ompl_path_length=float(report.cartesian_length),
         ompl_turn_deg=float(np.degrees(np.ptp(np.unwrap(q[:, 5])))),
+        ompl_branches=branch_sequence(robot, q),
     )
     row["ompl_success"] = bool(
         report.executable
@@ -200,8 +211,12 @@ def report(rows: list[dict], args, name: str) -> None:
     print(f"{name}: {len(rows)} queries, case (b); OMPL time limit {args.ompl_time:g} s; bezga {bezga.__version__}")
     columns = [("bezga", "b_success", "b_s", "b_joint_length", "b_path_length")]
     if not args.no_ladder:
-        columns.append(("ladder graph", "ladder_b_success", "ladder_b_s", "ladder_b_joint_length", "ladder_b_path_length"))
-    columns.append(("OMPL ProjectedStateSpace + RRT-Connect", "ompl_success", "ompl_s", "ompl_joint_length", "ompl_path_length"))
+        columns.append(
+            ("ladder graph", "ladder_b_success", "ladder_b_s", "ladder_b_joint_length", "ladder_b_path_length")
+        )
+    columns.append(
+        ("OMPL ProjectedStateSpace + RRT-Connect", "ompl_success", "ompl_s", "ompl_joint_length", "ompl_path_length")
+    )
     print("\n| method | solved (verified) | median ms | median joint length, rad | median tool path, m |")
     print("|---|---:|---:|---:|---:|")
     for label, success, seconds, joints, tool in columns:
@@ -216,8 +231,10 @@ def report(rows: list[dict], args, name: str) -> None:
         if not r["ompl_success"]:
             print(f"  query {r['index']}: {r['ompl_reason']}")
     both = [r for r in rows if r["b_success"] and r["ompl_success"]]
-    print(f"both bezga and OMPL: {len(both)}; bezga only: {sum(r['b_success'] and not r['ompl_success'] for r in rows)}; "
-          f"OMPL only: {[r['index'] for r in rows if r['ompl_success'] and not r['b_success']]}")
+    print(
+        f"both bezga and OMPL: {len(both)}; bezga only: {sum(r['b_success'] and not r['ompl_success'] for r in rows)}; "
+        f"OMPL only: {[r['index'] for r in rows if r['ompl_success'] and not r['b_success']]}"
+    )
     statuses = {}
     for r in rows:
         if not r["ompl_success"]:
