@@ -106,6 +106,8 @@ def ompl_case(robot, query, header, args) -> dict:
         "ompl_solve_s": float(values.get("solve_seconds", "nan")),
         "ompl_reason": values.get("reason", ""),
         "ompl_start_states": int(values["start_states"]),
+        "ompl_configurations": int(values.get("configurations", 0)),
+        "ompl_configuration": values.get("configuration", ""),
         "ompl_goal_states": int(values["goal_states"]),
         "ompl_checks": int(values.get("checks", 0)),
         "ompl_sampler_draws": int(values.get("sampler_draws", 0)),

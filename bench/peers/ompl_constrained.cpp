@@ -11,14 +11,18 @@
 //   safe_distance 0.05          margin 0.3            points 1000
 //   box xmin ymin zmin xmax ymax zmax                 (one line per box, none or more)
 // margin: the sampler's tool points are drawn in A and B's bounding box grown by it each way.
-// Start and goal states: every branch valid and clear at A (and at B) at 36 rotations about the
-// tool axis (RRT-Connect's start states and its GoalStates). The solution is simplified, its
-// states joined along the manifold (PathGeometric::interpolate) and resampled at `points` states
-// equally spaced in joint-space arc length, each projected onto the manifold and checked again.
+// Per arm configuration (ik.hpp: a shoulder and elbow choice, both its wrist branches) with clear
+// states at both ends, in turn, each with an equal share of time_limit until one is solved: the
+// states on it valid and clear at A (and at B) at 36 rotations about the tool axis are RRT-Connect's
+// start states (and its GoalStates); states off the configuration are invalid, so that no motion
+// crosses a shoulder or elbow singularity (bezga's status asks for one branch from A to B). The solution is simplified,
+// its states joined along the manifold (PathGeometric::interpolate) and resampled at `points` states equally spaced in
+// joint-space arc length, each projected onto the manifold and checked again.
 //
 // Writes "key value" lines (solved, reason, seconds, solve_seconds, checks, sampler counts, the
 // dense path's largest tool-axis error by forward kinematics, smallest clearance and wrist margin,
 // invalid states) and, when solved, one "q" line per dense state.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -38,6 +42,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "bezga/core/error.hpp"
+#include "bezga/kinematics/ik.hpp"
 #include "tool_axis_problem.hpp"
 
 namespace ob = ompl::base;
@@ -136,26 +141,22 @@ std::vector<bezga::Vector6d> resample_on_manifold(const std::vector<bezga::Vecto
   return out;
 }
 
-int run(const Query& query) {
-  using Clock = std::chrono::steady_clock;
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  ompl::RNG::setSeed(query.seed);  // before any RNG exists: the whole run follows from the seed
-  const auto began = Clock::now();
-  const bezga::Robot robot = bezga::Robot::preset(query.preset);
-  const bezga::Scenario& scenario = query.scenario;
-  const Eigen::Matrix3d nominal = bezga::rpy_to_rotation(scenario.rpy[0], scenario.rpy[1], scenario.rpy[2]);
-  const ToolAxisValidity validity(robot, scenario);
-  const auto starts = bezga_peer::end_configurations(robot, nominal, scenario.start, kEndRotations, validity);
-  const auto goals = bezga_peer::end_configurations(robot, nominal, scenario.goal, kEndRotations, validity);
-  std::cout.precision(17);
-  std::cout << "start_states " << starts.size() << "\ngoal_states " << goals.size() << "\n";
-  auto seconds_since = [&](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
-  if (starts.empty() || goals.empty()) {
-    std::cout << "solved 0\nreason no valid clear configuration at " << (starts.empty() ? "A" : "B") << " at any of "
-              << kEndRotations << " rotations\nseconds " << seconds_since(began) << "\n";
-    return 0;
-  }
+struct ConfigurationAnswer {
+  bool solved = false;
+  std::string status;
+  double solve_seconds = 0;
+  std::vector<bezga::Vector6d> dense;
+  long failed_projections = 0;
+};
 
+// RRT-Connect on arm configuration `configuration` from `starts` to any of `goals`.
+ConfigurationAnswer plan_on_configuration(const Query& query, const bezga::Robot& robot, const Eigen::Matrix3d& nominal,
+                                          const ToolAxisValidity& validity, int configuration,
+                                          const std::vector<bezga::Vector6d>& starts,
+                                          const std::vector<bezga::Vector6d>& goals, double time_limit,
+                                          bezga_peer::SamplerCounts& counts) {
+  using Clock = std::chrono::steady_clock;
+  const bezga::Scenario& scenario = query.scenario;
   auto ambient = std::make_shared<ob::RealVectorStateSpace>(bezga::kJoints);
   ob::RealVectorBounds bounds(bezga::kJoints);
   for (int j = 0; j < bezga::kJoints; ++j) {
@@ -163,13 +164,12 @@ int run(const Query& query) {
     bounds.setHigh(j, robot.limits().upper[j]);
   }
   ambient->setBounds(bounds);
-  bezga_peer::SamplerCounts counts;
   std::vector<bezga::Vector6d> ends(starts);
   ends.insert(ends.end(), goals.begin(), goals.end());
   const auto box = bezga_peer::workspace_box(scenario.start, scenario.goal, query.margin);
   // ProjectedStateSpace samples through its ambient space's sampler (and projects the result).
   ambient->setStateSamplerAllocator([&](const ob::StateSpace* space) {
-    return std::make_shared<bezga_peer::ManifoldSampler>(space, robot, nominal, box, ends, counts);
+    return std::make_shared<bezga_peer::ManifoldSampler>(space, robot, nominal, box, configuration, ends, counts);
   });
   auto constraint = std::make_shared<bezga_peer::ToolAxisConstraint>(robot, nominal);
   constraint->setTolerance(kProjectionTolerance);
@@ -192,28 +192,81 @@ int run(const Query& query) {
   setup.setPlanner(std::make_shared<og::RRTConnect>(info));
   setup.setup();
 
+  ConfigurationAnswer answer;
   const auto solving = Clock::now();
-  const ob::PlannerStatus status = setup.solve(query.time_limit);
-  const double solve_seconds = seconds_since(solving);
-  const bool solved = status == ob::PlannerStatus::EXACT_SOLUTION;
-  std::vector<bezga::Vector6d> dense;
-  long failed_projections = 0;
-  if (solved) {
+  const ob::PlannerStatus status = setup.solve(time_limit);
+  answer.solve_seconds = std::chrono::duration<double>(Clock::now() - solving).count();
+  answer.status = status.asString();
+  answer.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
+  if (answer.solved) {
     setup.simplifySolution();
     og::PathGeometric path = setup.getSolutionPath();
     path.interpolate();  // states along the manifold, at most delta apart
     std::vector<bezga::Vector6d> states;
     for (std::size_t i = 0; i < path.getStateCount(); ++i) states.push_back(joints_of(path.getState(i)));
-    dense = resample_on_manifold(states, query.points, *constraint, failed_projections);
+    answer.dense = resample_on_manifold(states, query.points, *constraint, answer.failed_projections);
   }
-  const double seconds = seconds_since(began);
   for (ob::State* s : owned) space->freeState(s);
+  return answer;
+}
+
+int run(const Query& query) {
+  using Clock = std::chrono::steady_clock;
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ompl::RNG::setSeed(query.seed);  // before any RNG exists: the whole run follows from the seed
+  const auto began = Clock::now();
+  const bezga::Robot robot = bezga::Robot::preset(query.preset);
+  const bezga::Scenario& scenario = query.scenario;
+  const Eigen::Matrix3d nominal = bezga::rpy_to_rotation(scenario.rpy[0], scenario.rpy[1], scenario.rpy[2]);
+  ToolAxisValidity validity(robot, scenario);
+  // The arm configurations with clear states at both ends, each planned in turn with an equal share
+  // of the time limit until one is solved.
+  std::vector<int> configurations;
+  std::array<std::vector<bezga::Vector6d>, bezga::kArmConfigurations> starts, goals;
+  std::size_t start_states = 0, goal_states = 0;
+  for (int k = 0; k < bezga::kArmConfigurations; ++k) {
+    validity.require_configuration(k);
+    starts[k] = bezga_peer::end_configurations(robot, nominal, scenario.start, kEndRotations, k, validity);
+    goals[k] = bezga_peer::end_configurations(robot, nominal, scenario.goal, kEndRotations, k, validity);
+    start_states += starts[k].size();
+    goal_states += goals[k].size();
+    if (!starts[k].empty() && !goals[k].empty()) configurations.push_back(k);
+  }
+  std::cout.precision(17);
+  std::cout << "start_states " << start_states << "\ngoal_states " << goal_states << "\nconfigurations "
+            << configurations.size() << "\n";
+  auto seconds_since = [&](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  if (configurations.empty()) {
+    std::cout << "solved 0\nreason no arm configuration has clear states at both A and B at " << kEndRotations
+              << " rotations\nseconds " << seconds_since(began) << "\n";
+    return 0;
+  }
+  bezga_peer::SamplerCounts counts;
+  ConfigurationAnswer answer;
+  double solve_seconds = 0;
+  int solved_on = -1;
+  for (int k : configurations) {
+    validity.require_configuration(k);
+    answer = plan_on_configuration(query, robot, nominal, validity, k, starts[k], goals[k],
+                                   query.time_limit / configurations.size(), counts);
+    solve_seconds += answer.solve_seconds;
+    if (answer.solved) {
+      solved_on = k;
+      break;
+    }
+  }
+  const bool solved = answer.solved;
+  const std::vector<bezga::Vector6d>& dense = answer.dense;
+  const long failed_projections = answer.failed_projections;
+  const double seconds = seconds_since(began);
+  const std::string status = answer.status;
+  if (solved) std::cout << "configuration " << bezga::kArmConfigurationNames[solved_on] << "\n";
 
   std::cout << "solved " << solved << "\nreason "
-            << (solved ? "exact solution" : "no path within the time limit (" + std::string(status.asString()) + ")")
-            << "\nseconds " << seconds << "\nsolve_seconds " << solve_seconds << "\nchecks " << validity.checks()
-            << "\nsampler_draws " << counts.draws << "\nsampler_ik_tries " << counts.ik_tries << "\nsampler_fallbacks "
-            << counts.fallbacks << "\n";
+            << (solved ? "exact solution" : "no path within the time limit (" + status + ")") << "\nseconds " << seconds
+            << "\nsolve_seconds " << solve_seconds << "\nchecks " << validity.checks() << "\nsampler_draws "
+            << counts.draws << "\nsampler_ik_tries " << counts.ik_tries << "\nsampler_fallbacks " << counts.fallbacks
+            << "\n";
   if (!solved) return 0;
   double worst_axis = 0, clearance = std::numeric_limits<double>::infinity(), wrist = 1, joint_length = 0;
   long invalid = 0;

@@ -60,12 +60,13 @@ WorkspaceBox workspace_box(const Eigen::Vector3d& start, const Eigen::Vector3d& 
 }
 
 ManifoldSampler::ManifoldSampler(const ompl::base::StateSpace* ambient, const bezga::Robot& robot,
-                                 const Eigen::Matrix3d& nominal, const WorkspaceBox& box,
+                                 const Eigen::Matrix3d& nominal, const WorkspaceBox& box, int configuration,
                                  std::vector<bezga::Vector6d> ends, SamplerCounts& counts)
     : ompl::base::StateSampler(ambient),
       robot_(robot),
       nominal_(nominal),
       box_(box),
+      configuration_(configuration),
       ends_(std::move(ends)),
       counts_(counts),
       ambient_(ambient->allocDefaultStateSampler()) {}
@@ -79,7 +80,7 @@ bool ManifoldSampler::draw_on_manifold(double* q) {
     ++counts_.ik_tries;
     const bezga::IkSolution ik = bezga::solve_ik(robot_, pose);
     int valid[bezga::kBranches], count = 0;
-    for (int b = 0; b < bezga::kBranches; ++b)
+    for (int b = 2 * configuration_; b < 2 * configuration_ + 2; ++b)
       if (ik.valid[b]) valid[count++] = b;
     if (count == 0) continue;
     const bezga::Vector6d& chosen = ik.q[valid[rng_.uniformInt(0, count - 1)]];
@@ -144,10 +145,23 @@ bool ToolAxisValidity::valid(const bezga::Vector6d& q) const {
       return false;
   const bezga::Pose tool = robot_.fk(q);
   if (tool.block<3, 1>(0, 2).dot(axis_) <= 0 || wrist_margin(q) < min_wrist_margin_) return false;
+  if (configuration_ >= 0 && configuration_of(q) != configuration_) return false;
   for (const bezga::Box& box : boxes_)
     if (bezga::point_box_distance(box, tool.block<3, 1>(0, 3)) < safe_distance_) return false;
   return boxes_.empty() ||
          bezga::arm_clearance_capped(capsules_.at(q), boxes_, safe_distance_, pinned_) >= safe_distance_;
+}
+
+int ToolAxisValidity::configuration_of(const bezga::Vector6d& q) const {
+  const bezga::IkSolution ik = bezga::solve_ik(robot_, robot_.fk(q));
+  for (int b = 0; b < bezga::kBranches; ++b) {
+    if (!ik.reachable[b]) continue;
+    bool same = true;
+    for (int j = 0; j < bezga::kJoints && same; ++j)
+      same = std::abs(std::remainder(ik.q[b][j] - q[j], 2 * bezga::kPi)) < 1e-6;
+    if (same) return b / 2;
+  }
+  return -1;
 }
 
 double ToolAxisValidity::clearance(const bezga::Vector6d& q) const {
@@ -159,7 +173,7 @@ double ToolAxisValidity::clearance(const bezga::Vector6d& q) const {
 }
 
 std::vector<bezga::Vector6d> end_configurations(const bezga::Robot& robot, const Eigen::Matrix3d& nominal,
-                                                const Eigen::Vector3d& point, int rotations,
+                                                const Eigen::Vector3d& point, int rotations, int configuration,
                                                 const ToolAxisValidity& validity) {
   std::vector<bezga::Vector6d> out;
   for (int k = 0; k < rotations; ++k) {
@@ -167,7 +181,7 @@ std::vector<bezga::Vector6d> end_configurations(const bezga::Robot& robot, const
     pose.block<3, 3>(0, 0) = turned_about_axis(nominal, 2 * bezga::kPi * k / rotations);
     pose.block<3, 1>(0, 3) = point;
     const bezga::IkSolution ik = bezga::solve_ik(robot, pose);
-    for (int b = 0; b < bezga::kBranches; ++b)
+    for (int b = 2 * configuration; b < 2 * configuration + 2; ++b)
       if (ik.valid[b] && validity.valid(ik.q[b])) out.push_back(ik.q[b]);
   }
   return out;

@@ -15,7 +15,10 @@
 //    within the joint limits, the moving link capsules (collision/capsules.hpp; the statically pinned
 //    pieces left out, as the status does: roadmap.hpp pinned_pieces) and the tool point at least the
 //    scenario's safe distance from every box, the wrist margin |sin theta5| at least the scenario's;
-//    and the tool axis the nominal way (not reversed).
+//    the tool axis the nominal way (not reversed); and, once an arm configuration is set, the state
+//    on it (one of its two wrist branches, ik.hpp): a motion that crosses a shoulder or elbow
+//    singularity into another configuration (which the status' one-branch rule refuses) then
+//    meets an invalid state.
 // Benchmark code only: built against Debian's libompl-dev by bench/peers/CMakeLists.txt.
 #include <Eigen/Core>
 #include <array>
@@ -67,8 +70,9 @@ class ManifoldSampler : public ompl::base::StateSampler {
   static constexpr int kManifoldTries = 100;
   static constexpr int kAnyAlternativeOneIn = 10;
   // ends: the start and goal configurations (not empty).
+  // configuration: the arm configuration (0..3) whose two branches are drawn.
   ManifoldSampler(const ompl::base::StateSpace* ambient, const bezga::Robot& robot, const Eigen::Matrix3d& nominal,
-                  const WorkspaceBox& box, std::vector<bezga::Vector6d> ends, SamplerCounts& counts);
+                  const WorkspaceBox& box, int configuration, std::vector<bezga::Vector6d> ends, SamplerCounts& counts);
   void sampleUniform(ompl::base::State* state) override;
   // Near a state: the ambient space's own (a joint vector within `distance`), which OMPL then
   // projects onto the manifold.
@@ -80,6 +84,7 @@ class ManifoldSampler : public ompl::base::StateSampler {
   const bezga::Robot& robot_;
   Eigen::Matrix3d nominal_;
   WorkspaceBox box_;
+  int configuration_;
   std::vector<bezga::Vector6d> ends_;
   SamplerCounts& counts_;
   ompl::base::StateSamplerPtr ambient_;
@@ -90,6 +95,11 @@ class ToolAxisValidity {
   // scenario: its obstacles (boxes), safe_distance and min_wrist_margin; its rpy is the nominal.
   ToolAxisValidity(const bezga::Robot& robot, const bezga::Scenario& scenario);
   bool valid(const bezga::Vector6d& q) const;
+  // The arm configuration valid() asks for: 0..3, or -1 for any.
+  void require_configuration(int configuration) { configuration_ = configuration; }
+  // The arm configuration (0..3) of q: the branch whose IK solution at q's own tool pose equals q
+  // (mod 2 pi, within 1e-6 rad), over 2; -1 when none does (a singular pose).
+  int configuration_of(const bezga::Vector6d& q) const;
   // The smaller of the moving links' and the tool point's clearance (m), +inf without boxes.
   double clearance(const bezga::Vector6d& q) const;
   // |sin theta5| (the canonical joint 5).
@@ -101,15 +111,17 @@ class ToolAxisValidity {
   Eigen::Vector3d axis_;
   std::vector<bezga::Box> boxes_;
   double safe_distance_, min_wrist_margin_;
+  int configuration_ = -1;
   bezga::ArmCapsuleModel capsules_;
   std::array<bool, bezga::kMaxArmCapsules> pinned_{};
   mutable long checks_ = 0;
 };
 
 // The IK configurations of the tool at `point` with its axis on the nominal one, at `rotations`
-// rotations about it over a full turn, every branch valid there and clear (ToolAxisValidity).
+// rotations about it over a full turn, on the two branches of arm configuration `configuration`,
+// valid there and clear (ToolAxisValidity).
 std::vector<bezga::Vector6d> end_configurations(const bezga::Robot& robot, const Eigen::Matrix3d& nominal,
-                                                const Eigen::Vector3d& point, int rotations,
+                                                const Eigen::Vector3d& point, int rotations, int configuration,
                                                 const ToolAxisValidity& validity);
 
 }  // namespace bezga_peer
