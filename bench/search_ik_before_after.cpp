@@ -4,7 +4,8 @@
 // FANUC CRX-10iA (tests/data/urdf) and of the paper arm with its wrist pulled apart (the arm of
 // tests/cpp/test_search_ik.cpp). Time: CPU time of the one thread, the best of three alternating
 // runs over the first --time poses; misses: configurations whose own solution is not among those
-// found, on all n poses.
+// found, on all n poses; differences: poses whose solution lists (count, slots, angles to 1e-9 rad)
+// are not the same in the two versions.
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -57,22 +58,48 @@ double thread_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-template <class Solve>
-int misses(const Robot& r, const std::vector<Pose>& poses, const std::vector<Vector6d>& configurations, Solve solve) {
-  int missed = 0;
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    bool found = false;
-    for (const bezga::SearchSolution& s : solve(r.dh(), poses[i])) {
-      double worst = 0;
-      for (int j = 0; j < bezga::kJoints; ++j) {
-        const double user = r.signs()[j] * (s.theta[j] - r.dh().offset[j]);
-        worst = std::max(worst, std::abs(bezga::wrap_angle(user - configurations[i][j])));
-      }
-      found = found || worst < 1e-7;
+// One pass over the poses with both versions: each one's misses (configurations whose own solution
+// is not among those found), the poses whose solution lists differ (in length, in a solution's
+// slot, or in an angle by more than `tolerance` rad), and the largest angle difference of the rest.
+struct Comparison {
+  int misses_before = 0, misses_after = 0, differ = 0;
+  double largest = 0;
+};
+
+bool has_configuration(const Robot& r, const std::vector<bezga::SearchSolution>& found, const Vector6d& q) {
+  for (const bezga::SearchSolution& s : found) {
+    double worst = 0;
+    for (int j = 0; j < bezga::kJoints; ++j) {
+      const double user = r.signs()[j] * (s.theta[j] - r.dh().offset[j]);
+      worst = std::max(worst, std::abs(bezga::wrap_angle(user - q[j])));
     }
-    missed += !found;
+    if (worst < 1e-7) return true;
   }
-  return missed;
+  return false;
+}
+
+template <class Before, class After>
+Comparison compare(const Robot& r, const std::vector<Pose>& poses, const std::vector<Vector6d>& configurations,
+                   Before before, After after, double tolerance) {
+  Comparison c;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const auto a = before(r.dh(), poses[i]), b = after(r.dh(), poses[i]);
+    c.misses_before += !has_configuration(r, a, configurations[i]);
+    c.misses_after += !has_configuration(r, b, configurations[i]);
+    bool same = a.size() == b.size();
+    double worst = 0;
+    for (std::size_t k = 0; same && k < a.size(); ++k) {
+      same = a[k].slot == b[k].slot;
+      for (int j = 0; j < bezga::kJoints; ++j)
+        worst = std::max(worst, std::abs(bezga::wrap_angle(a[k].theta[j] - b[k].theta[j])));
+    }
+    if (!same || worst > tolerance) {
+      ++c.differ;
+    } else {
+      c.largest = std::max(c.largest, worst);
+    }
+  }
+  return c;
 }
 
 template <class Solve>
@@ -116,8 +143,13 @@ int main(int argc, char** argv) {
     }
     std::printf("%s: time per pose (%d poses) before %.1f us, after %.1f us (%.2fx)\n", r.name().c_str(), timed,
                 1e6 * t_before, 1e6 * t_after, t_before / t_after);
-    std::printf("%s: misses of %d configurations: before %d, after %d\n", r.name().c_str(), n,
-                misses(r, poses, configurations, old_search), misses(r, poses, configurations, new_search));
+    const Comparison c = compare(r, poses, configurations, old_search, new_search, 1e-9);
+    std::printf("%s: misses of %d configurations: before %d, after %d\n", r.name().c_str(), n, c.misses_before,
+                c.misses_after);
+    std::printf(
+        "%s: poses whose solutions differ (count, slot, or an angle by > 1e-9 rad): %d of %d; "
+        "largest angle difference of the rest %.2g rad\n",
+        r.name().c_str(), c.differ, n, c.largest);
     std::fflush(stdout);
   }
   return 0;

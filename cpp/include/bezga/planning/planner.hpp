@@ -42,6 +42,13 @@ class Planner {
   // perturbations are first judged one by one, in order, by the same test, and the first that
   // passes is the answer before a generation runs (the fit's and the GA's stream, so the same
   // seed gives the same answer whatever the thread count).
+  // A changing orientation (goal_rpy another rotation than rpy) with the executable objective asks
+  // the roadmap's orientation layers the same way (docs/roadmap.md, "Orientation layers"): their
+  // verdict, proved over every rising profile through the layers, ends the plan "infeasible";
+  // their answer seeds the GA, whose path carries the slerp fraction as its own rising curve
+  // (freedom_genes.hpp, decode_fraction; PlanResult::fraction), judged by the unchanged check
+  // along the rotations it gives. When that finds nothing executable, the GA at the scenario's
+  // own slerp (the plan before the layers, bit for bit) gets its turn.
   // Runs the GA for a curve of this order (1..10: "order must be between 1 and 10, got 11").
   // Order 1 has no genes: the result is the straight line's analysis (generations_run = 0).
   // progress and cancel: see run_ga. Thread-safe (const): plans may run concurrently.
@@ -77,9 +84,17 @@ class Planner {
   // The straight line from start to goal (order 1).
   PlanResult straight_line() const;
 
+  // The configured objective's GA from a random population, at the scenario's own orientation (a
+  // changing one at its slerp from rpy to goal_rpy), without asking the roadmap and without chains:
+  // the plan a changing orientation had before the orientation layers, bit for bit, and what a
+  // cross-check of a roadmap verdict runs (bezga.roadmap.counterexample). Order 2..10.
+  PlanResult plan_without_roadmap(int order, const ProgressFn& progress = {},
+                                  const std::atomic<bool>* cancel = nullptr) const;
+
  private:
   // plan() without the nominal rotation's second chance (see plan's definition).
   PlanResult plan_searched(int order, int segments, const ProgressFn& progress, const std::atomic<bool>* cancel) const;
+
   // known: the status check of the GA's best path when the caller made it already (the accept test).
   PlanResult finish(const class Objective& objective, const GAResult& ga, std::chrono::steady_clock::time_point t0,
                     const PathCheck* known = nullptr) const;

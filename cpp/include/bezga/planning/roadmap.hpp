@@ -253,6 +253,9 @@ struct RoadmapResult {
   // k x 9 beside path when the orientation changes (goal_rpy another rotation than rpy): the tool
   // rotation at each vertex, row-major, R(rpy) at A and R(goal_rpy) at B; empty otherwise.
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> orientations;
+  // k beside path when the orientation changes: the slerp fraction of each vertex's layer (0 at A,
+  // 1 at B, never falling), what the planner seeds its fraction curve from; empty otherwise.
+  Eigen::VectorXd fractions;
   // With orientation freedom: the answer accounts for all of it, every rotation profile the
   // scenario allows (when the turn moves joint 6 alone), rather than only the sampled fixed
   // rotations; only then may an unsolvable verdict be called infeasible. True without freedom.
@@ -278,9 +281,9 @@ struct RoadmapResult {
 };
 
 // The roadmap's answer for this scenario (its start, goal, rotation, boxes, delta, points).
-// Throws InvalidArgument for non-finite fields / bad options, naming the field, for a changing
-// orientation (goal_rpy differs) with a free rotation about the tool axis, and for a tilt with a
-// free rotation that is not a full turn moving joint 6 alone.
+// Throws InvalidArgument for non-finite fields / bad options, naming the field, and for a changing
+// orientation (goal_rpy differs) or a tilt with a free rotation that is not a full turn moving
+// joint 6 alone (roadmap_searches_tilt).
 //
 // Orientation layers (docs/roadmap.md, "Orientation layers"): a changing orientation (goal_rpy
 // differs from rpy) or a tilt tolerance (tilt_tolerance > 0) is searched over a finite set of tool
@@ -324,8 +327,10 @@ constexpr double kRoadmapAngleStep = 10 * kPi / 180;
 // multiples of kRoadmapAngleStep in [lo, hi] and lo and hi themselves (hi left out when it is lo's
 // rotation a full turn on), nearest to 0 first (the nominal rotation, when the interval holds it).
 std::vector<double> roadmap_free_angles(double lo, double hi);
-// Whether plan_roadmap searches this scenario's tilt: without a free rotation about the tool axis,
-// or with one over a full turn that moves joint 6 alone (the robot's tool on joint 6's axis).
+// Whether plan_roadmap searches this scenario's tilt and changing orientation (its orientation
+// layers): without a free rotation about the tool axis, or with one over a full turn that moves
+// joint 6 alone (the robot's tool on joint 6's axis). Otherwise a tilt or a goal_rpy other than rpy
+// with that free rotation is refused (InvalidArgument naming free_axis_rotation).
 bool roadmap_searches_tilt(const Robot& robot, const Scenario& scenario);
 
 // The least-squares Bezier curve of this order (1..10) through a polyline (k x 3, k >= 2) with
