@@ -35,15 +35,16 @@ ctest --test-dir "$tree" --output-on-failure -j "$jobs"
 # UndefinedBehaviorSanitizer, in its own folder: a full second build of the core and the suite,
 # about 20 minutes on two cores, so not part of every run. -O1 -g1: full sanitizer checks and stacks
 # with file and line; -g1 (line tables, no variable locations) because GCC's variable tracking on
-# the large SIMD kernel functions under -g took most of this build. BEZGA_SIMD=native: one kernel
-# variant, for this machine's instruction set, instead of the dispatch build's three (the AVX-512
-# variant alone took 15 minutes of CPU to compile under the sanitizers).
+# the large SIMD kernel functions under -g took most of this build. BEZGA_SIMD=scalar: the SIMD
+# kernels are left out of this tree (the batch calls run the scalar solvers they are tested
+# against): under the sanitizers one kernel file alone took over 90 minutes of CPU to compile,
+# even for the one native variant. The kernels are tested against the scalar solvers in ctest.
 if [ "${BEZGA_SANITIZERS:-0}" = 1 ]; then
   sanitizer_args=(-G Ninja -DCMAKE_UNITY_BUILD=ON)
   command -v ccache >/dev/null && sanitizer_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   step "building the C++ suite under ASan+UBSan (build/asan)"
   cmake -S . -B build/asan "${sanitizer_args[@]}" -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1 -DNDEBUG" \
-    -DBEZGA_SANITIZE=ON -DBEZGA_SIMD=native -DBEZGA_BUILD_BENCH=OFF >/dev/null
+    -DBEZGA_SANITIZE=ON -DBEZGA_SIMD=scalar -DBEZGA_BUILD_BENCH=OFF >/dev/null
   cmake --build build/asan -j "$jobs"
   step "running the C++ suite under ASan+UBSan"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
