@@ -173,6 +173,34 @@ TEST(SearchIk, RoundTripsFindEveryConfiguration) {
   EXPECT_GT(crx_most, 8u);
 }
 
+// Configurations once missed: two roots within 1e-7 rad of a fold of the subproblems (e turns
+// back between the fold and the first sample beside it; CRX and the offset paper arm), and three
+// roots within one sample interval (CRX). Each must be among the pose's solutions.
+TEST(SearchIk, RootsBesideAFoldAndThreeInOneSampleAreFound) {
+  const Robot crx = Robot::from_urdf(crx_urdf()), offset = offset_paper_arm();
+  const std::vector<std::pair<const Robot*, Vector6d>> cases = {
+      {&crx, (Vector6d() << 0.51951914142635092, -1.9450220391108308, 1.5935645587652874, -0.082710274275791473,
+              -1.1977349633354, 1.353878093849592)
+                 .finished()},
+      {&crx, (Vector6d() << -0.082093308070009918, 0.89797433491786904, 1.767763026051443, -2.6522469296758149,
+              2.9553005447840786, 2.4424437775954919)
+                 .finished()},
+      {&offset, (Vector6d() << 0.91411425126944978, 0.27399464545789654, 1.2479061315234832, -2.9632290975780764,
+                 -1.5212242656815138, 2.9169354268007064)
+                    .finished()},
+  };
+  for (const auto& [r, q] : cases) {
+    const std::vector<SearchSolution> all = search_ik_solutions(r->dh(), r->canonical_pose(r->fk(q)));
+    double nearest = 1e9;
+    for (const SearchSolution& s : all) {
+      Vector6d user;
+      for (int j = 0; j < kJoints; ++j) user[j] = r->signs()[j] * (s.theta[j] - r->dh().offset[j]);
+      nearest = std::min(nearest, wrapped_distance(user, q));
+    }
+    EXPECT_LT(nearest, 1e-7) << r->name() << " q = " << q.transpose();
+  }
+}
+
 // The numerical Jacobian's determinant (position and rotation rows) of the arm at q.
 double search_jacobian_determinant(const Robot& r, const Vector6d& q) {
   Eigen::Matrix<double, 6, 6> j;

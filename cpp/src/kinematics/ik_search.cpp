@@ -68,6 +68,8 @@ constexpr int kSearchNewtonSteps = 4;   // on the whole pose, from the search's 
 constexpr double kSameSolution = 1e-6;  // rad: two solutions this close in every joint are one
 constexpr double kInfeasible = 1e-6;    // how far a subproblem's cosine may pass 1 and count as met
 constexpr int kSubBranches = 4;         // 2 theta4 x 2 theta3
+constexpr int kSignChangeSplits = 4;      // a sign change's interval searched again in this many parts
+constexpr double kFoldSlopeStep = 1e-12;  // rad: e's slope at a fold, where e turns within 1e-7 rad
 
 double search_wrapped(double angle) { return wrap_angle(angle); }
 
@@ -462,7 +464,20 @@ std::vector<SearchSolution> search_ik_solutions(const DHTable& dh, const Pose& f
       folds_between(s, k, 0, a, b, folds);
       folds_between(s, k, 1, a, b, folds);
       if (folds.empty()) {
-        if (a.met && b.met) roots_between(k, a, b);
+        if (!(a.met && b.met)) continue;
+        if ((a.e < 0) == (b.e < 0) || a.e == 0 || b.e == 0) {
+          roots_between(k, a, b);
+          continue;
+        }
+        // A sign change is one root or three (e may cross back and forth within one sample):
+        // the interval is searched again in parts, each part's roots as above.
+        Sample prev = a;
+        for (int m = 1; m <= kSignChangeSplits; ++m) {
+          const Sample next =
+              m < kSignChangeSplits ? sample_at(s, k, a.theta1 + (b.theta1 - a.theta1) * m / kSignChangeSplits) : b;
+          roots_between(k, prev, next);
+          prev = next;
+        }
         continue;
       }
       // A subproblem's two solutions meet at a fold, where e is steep (a square root of the
@@ -480,10 +495,12 @@ std::vector<SearchSolution> search_ik_solutions(const DHTable& dh, const Pose& f
           if (fold_u) return u + (v - u) * t * t;
           return v - (v - u) * (1 - t) * (1 - t);
         };
-        Sample prev = fold_u ? sample_at(s, k, u) : a;
+        // At a fold e's slope is taken over a step far shorter than kSlopeStep: e may turn back
+        // within 1e-7 rad of the fold (two roots there), which a longer step would step over.
+        Sample prev = fold_u ? sample_at(s, k, u, kFoldSlopeStep) : a;
         for (int m = 1; m <= kFoldSamples; ++m) {
           const Sample next = m < kFoldSamples ? sample_at(s, k, at(static_cast<double>(m) / kFoldSamples))
-                              : fold_v         ? sample_at(s, k, v, -kSlopeStep)
+                              : fold_v         ? sample_at(s, k, v, -kFoldSlopeStep)
                                                : b;
           roots_between(k, prev, next);
           prev = next;
