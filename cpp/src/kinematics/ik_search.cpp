@@ -58,16 +58,16 @@ namespace {
 using SearchVec = Eigen::Vector3d;
 using SearchMat = Eigen::Matrix3d;
 
-constexpr int kSamples = 360;           // theta1 every degree
-constexpr int kRootSteps = 100;         // regula falsi's bound (it takes about 10)
-constexpr double kRootBracket = 1e-15;  // rad
-constexpr double kSlopeStep = 1e-7;     // rad: e's slope from the difference over this step
-constexpr int kFoldSamples = 16;        // the piece beside a fold, evenly in the root of the distance
-constexpr int kGoldenSteps = 48;        // a local minimum's search, to about 1e-12 rad
-constexpr int kSearchNewtonSteps = 4;   // on the whole pose, from the search's solution
-constexpr double kSameSolution = 1e-6;  // rad: two solutions this close in every joint are one
-constexpr double kInfeasible = 1e-6;    // how far a subproblem's cosine may pass 1 and count as met
-constexpr int kSubBranches = 4;         // 2 theta4 x 2 theta3
+constexpr int kSamples = 360;             // theta1 every degree
+constexpr int kRootSteps = 100;           // regula falsi's bound (it takes about 10)
+constexpr double kRootBracket = 1e-15;    // rad
+constexpr double kSlopeStep = 1e-7;       // rad: e's slope from the difference over this step
+constexpr int kFoldSamples = 16;          // the piece beside a fold, evenly in the root of the distance
+constexpr int kGoldenSteps = 48;          // a local minimum's search, to about 1e-12 rad
+constexpr int kSearchNewtonSteps = 4;     // on the whole pose, from the search's solution
+constexpr double kSameSolution = 1e-6;    // rad: two solutions this close in every joint are one
+constexpr double kInfeasible = 1e-6;      // how far a subproblem's cosine may pass 1 and count as met
+constexpr int kSubBranches = 4;           // 2 theta4 x 2 theta3
 constexpr int kSignChangeSplits = 4;      // a sign change's interval searched again in this many parts
 constexpr double kFoldSlopeStep = 1e-12;  // rad: e's slope at a fold, where e turns within 1e-7 rad
 
