@@ -232,11 +232,17 @@ def check_ik(robot, T, reference, details):
         # One pose goes through the scalar solve_ik, a batch through the SIMD kernel: the same
         # branches and flags, angles to a few ulps (xsimd's atan2 is not libm's), and so at the
         # seam of (-pi, pi] one may give pi where the other gives -pi + 1 ulp: compare modulo 2 pi.
+        # Near the wrist singularity theta4 and theta6 are fixed only in their sum (or difference):
+        # there the two solvers' few-ulp differences grow as 1 / |sin theta5|, so each branch's
+        # angles are compared to 1e-12 over that conditioning (the FK check below holds both to the pose).
         one = robot.ik_details(poses_[0], reference)
         assert np.array_equal(np.isnan(one.q), np.isnan(details.q[0]))
         finite = ~np.isnan(one.q)
-        difference = one.q[finite] - details.q[0][finite]
-        assert np.all(np.abs(np.remainder(difference + np.pi, 2 * np.pi) - np.pi) <= 1e-12), difference
+        wrist_sine = np.abs(np.sin(np.asarray(robot.signs)[4] * one.q[:, 4] + np.asarray(robot.offset)[4]))
+        tolerance = 1e-12 / np.clip(wrist_sine, 1e-6, 1.0)
+        difference = one.q - details.q[0]
+        wrapped = np.abs(np.remainder(difference + np.pi, 2 * np.pi) - np.pi)
+        assert np.all(wrapped[finite] <= np.broadcast_to(tolerance[:, None], wrapped.shape)[finite]), difference
         np.testing.assert_array_equal(one.valid, details.valid[0])
     for i in range(n):
         for b in np.flatnonzero(valid[i]):
