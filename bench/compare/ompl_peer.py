@@ -28,7 +28,6 @@ Writes bench/results/ompl-peer-<set>.csv (one row per query) and prints the tabl
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import subprocess
 import sys
@@ -271,14 +270,7 @@ def main(argv=None) -> int:
             flush=True,
         )
     if args.csv is not None:
-        keys: list[str] = []
-        for r in rows:
-            keys += [k for k in r if k not in keys]
-        args.csv.parent.mkdir(parents=True, exist_ok=True)
-        with args.csv.open("w", newline="") as f:
-            writer = csv.DictWriter(f, keys)
-            writer.writeheader()
-            writer.writerows(rows)
+        benchmark.write_csv(args.csv, rows)
     report(rows, args, name)
     return 0
 

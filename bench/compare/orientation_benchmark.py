@@ -61,6 +61,18 @@ def path_digest(path) -> str:
     return hashlib.sha256(np.ascontiguousarray(path, dtype=np.float64).tobytes()).hexdigest()
 
 
+def write_csv(path: Path, rows: list[dict]) -> None:
+    """The rows as CSV at path, one column per key any row has (in the order they first appear)."""
+    keys: list[str] = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as f:
+        writer = csv.DictWriter(f, keys)
+        writer.writeheader()
+        writer.writerows(rows)
+
+
 def bezga_case(robot, query, header, case: str, args) -> dict:
     """bezga on one query in one case, judged twice."""
     row = {f"{case}_reason": "", f"{case}_success": False}
@@ -357,14 +369,7 @@ def main(argv=None) -> int:
             flush=True,
         )
     if args.csv is not None:
-        keys: list[str] = []
-        for r in rows:
-            keys += [k for k in r if k not in keys]
-        args.csv.parent.mkdir(parents=True, exist_ok=True)
-        with args.csv.open("w", newline="") as f:
-            writer = csv.DictWriter(f, keys)
-            writer.writeheader()
-            writer.writerows(rows)
+        write_csv(args.csv, rows)
     if list(args.cases) == list(CASES):
         report(rows, args, name)
     return 0
