@@ -14,6 +14,7 @@ import argparse
 import sys
 import time
 
+import orientation_benchmark
 from orientation import freedom_keywords
 from queries import QUERY_FILE, executable_ga, load, query_scene, timed_plan
 
@@ -28,7 +29,7 @@ def main() -> int:
     args = parser.parse_args()
     header, queries = load(args.file)
     robot = bezga.Robot.preset(header["preset"])
-    settings = argparse.Namespace(points=1000, order=3, population=100, generations=100, bounds=1.0)
+    settings = orientation_benchmark.arguments([])  # the benchmark's own defaults
     for index in args.queries:
         query = queries[index]
         scene = query_scene(query, header, settings.points, **freedom_keywords(args.case))
